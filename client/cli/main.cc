@@ -1,0 +1,70 @@
+// automoma: command-line client of the planning service.
+//   automoma [--server host:port] info | health | metrics [--metrics host:port] [--grep PREFIX]
+
+#include <google/protobuf/util/json_util.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "client/client.h"
+#include "client/http_get.h"
+
+namespace {
+
+int Fail(const absl::Status& status) {
+  std::fprintf(stderr, "automoma: %s: %s\n", absl::StatusCodeToString(status.code()).c_str(),
+               std::string(status.message()).c_str());
+  return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"AutoMoMa planning service client"};
+  automoma::ClientOptions options;
+  app.add_option("--server", options.address, "Server address host:port")->capture_default_str();
+  app.add_option("--timeout", options.deadline_s, "Deadline per call, s")->capture_default_str();
+  app.require_subcommand(1);
+
+  auto* info = app.add_subcommand("info", "Print version, build, backend, threads, uptime (JSON)");
+  auto* health = app.add_subcommand("health", "grpc.health.v1 check; exit 0 only when SERVING");
+  std::string health_service;
+  health->add_option("--service", health_service, "Service name ('' = whole server)");
+  auto* metrics = app.add_subcommand("metrics", "Print /metrics lines of the server");
+  std::string metrics_address = "127.0.0.1:9464", metrics_grep;
+  metrics->add_option("--metrics", metrics_address, "Metrics address host:port")->capture_default_str();
+  metrics->add_option("--grep", metrics_grep, "Only lines starting with this prefix");
+  CLI11_PARSE(app, argc, argv);
+
+  automoma::Client client(options);
+  if (*info) {
+    auto result = client.GetServerInfo();
+    if (!result.ok()) return Fail(result.status());
+    std::string json;
+    google::protobuf::util::JsonPrintOptions print;
+    print.add_whitespace = true;
+    print.preserve_proto_field_names = true;
+    (void)google::protobuf::util::MessageToJsonString(*result, &json, print);
+    std::cout << json;
+    return 0;
+  }
+  if (*health) {
+    auto result = client.CheckHealth(health_service);
+    if (!result.ok()) return Fail(result.status());
+    const char* names[] = {"SERVING", "NOT_SERVING", "SERVICE_UNKNOWN"};
+    std::cout << names[static_cast<int>(*result)] << "\n";
+    return *result == automoma::HealthState::kServing ? 0 : 3;
+  }
+  if (*metrics) {
+    auto body = automoma::HttpGet(metrics_address, "/metrics");
+    if (!body.ok()) return Fail(body.status());
+    std::istringstream lines(*body);
+    for (std::string line; std::getline(lines, line);) {
+      if (metrics_grep.empty() || line.rfind(metrics_grep, 0) == 0) std::cout << line << "\n";
+    }
+    return 0;
+  }
+  return 0;
+}

@@ -1,0 +1,83 @@
+#pragma once
+// automoma::Client — typed C++ access to the planning service.
+//
+//   automoma::Client client({.address = "127.0.0.1:50051"});
+//   absl::StatusOr<automoma::v1::ServerInfo> info = client.GetServerInfo();
+//
+// Every call has a deadline (options.deadline_s unless given) and is retried
+// with exponential backoff on UNAVAILABLE only (the one code that says "try
+// again"); every other failure comes back at once as an absl::Status with the
+// server's code and message.
+
+#include <grpcpp/grpcpp.h>
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "absl/status/statusor.h"
+#include "automoma/v1/planner.grpc.pb.h"
+#include "grpc/health/v1/health.grpc.pb.h"
+
+namespace automoma {
+
+struct ClientOptions {
+  std::string address = "127.0.0.1:50051";
+  double deadline_s = 30.0;          // per call
+  int max_attempts = 4;              // 1 = no retries
+  double initial_backoff_s = 0.05;   // doubled after each UNAVAILABLE
+  int max_message_bytes = 64 << 20;
+};
+
+enum class HealthState { kServing, kNotServing, kServiceUnknown };
+
+class Client {
+ public:
+  explicit Client(ClientOptions options);
+
+  absl::StatusOr<v1::ServerInfo> GetServerInfo();
+  /// grpc.health.v1 check of `service` ("" = the whole server).
+  absl::StatusOr<HealthState> CheckHealth(const std::string& service = "");
+
+  /// Direct stub access for RPCs the typed API does not wrap yet.
+  v1::Planner::Stub& stub() { return *planner_; }
+  const ClientOptions& options() const { return options_; }
+
+  /// Unary call with deadline and UNAVAILABLE retries.
+  template <typename Stub, typename Request, typename Response>
+  absl::StatusOr<Response> Call(Stub& stub,
+                                grpc::Status (Stub::*method)(grpc::ClientContext*, const Request&, Response*),
+                                const Request& request);
+
+ private:
+  ClientOptions options_;
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<v1::Planner::Stub> planner_;
+  std::unique_ptr<grpc::health::v1::Health::Stub> health_;
+};
+
+/// grpc::Status → absl::Status, keeping code and message.
+absl::Status FromGrpcStatus(const grpc::Status& status);
+
+template <typename Stub, typename Request, typename Response>
+absl::StatusOr<Response> Client::Call(Stub& stub,
+                                      grpc::Status (Stub::*method)(grpc::ClientContext*, const Request&, Response*),
+                                      const Request& request) {
+  double backoff = options_.initial_backoff_s;
+  grpc::Status status;
+  for (int attempt = 1;; ++attempt) {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() +
+                         std::chrono::microseconds(static_cast<int64_t>(options_.deadline_s * 1e6)));
+    Response response;
+    status = (stub.*method)(&context, request, &response);
+    if (status.ok()) return response;
+    if (status.error_code() != grpc::StatusCode::UNAVAILABLE || attempt >= options_.max_attempts) break;
+    std::this_thread::sleep_for(std::chrono::microseconds(static_cast<int64_t>(backoff * 1e6)));
+    backoff *= 2.0;
+  }
+  return FromGrpcStatus(status);
+}
+
+}  // namespace automoma

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# The main job: builds, starts the server on loopback (built-in default
+# config), asks it for its info and health, shows metrics, stops it cleanly.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD_DIR=$(scripts/build.sh | tail -n 1)
+BIN="$BUILD_DIR/bin"
+
+WORK=$(mktemp -d)
+trap 'kill "$SERVER_PID" 2>/dev/null || true; rm -rf "$WORK"' EXIT
+"$BIN/automoma-server" --config configs/server.yaml --listen 127.0.0.1:0 --metrics 127.0.0.1:0 \
+  --port-file "$WORK/ports" 2> >(tee "$WORK/server.log" >&2) &
+SERVER_PID=$!
+for _ in $(seq 1 300); do [ -s "$WORK/ports" ] && break; sleep 0.1; done
+[ -s "$WORK/ports" ] || { echo "server did not start" >&2; exit 1; }
+read -r GRPC_PORT METRICS_PORT < "$WORK/ports"
+SERVER="127.0.0.1:$GRPC_PORT"
+
+echo "== automoma info"
+"$BIN/automoma" --server "$SERVER" info
+echo "== automoma health"
+"$BIN/automoma" --server "$SERVER" health
+echo "== metrics (automoma_rpc_requests_total, uptime)"
+"$BIN/automoma" metrics --metrics "127.0.0.1:$METRICS_PORT" --grep automoma_rpc_requests_total
+"$BIN/automoma" metrics --metrics "127.0.0.1:$METRICS_PORT" --grep automoma_process_uptime
+echo "== stopping (SIGTERM)"
+kill -TERM "$SERVER_PID"
+wait "$SERVER_PID"
+echo "server exited with status $?"

@@ -1,0 +1,153 @@
+#include "server/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "engine/common/status_macros.h"
+
+namespace automoma::server {
+namespace {
+
+absl::Status KeyError(const std::string& origin, const std::string& key, const YAML::Node& node,
+                      const std::string& what) {
+  return absl::InvalidArgumentError(absl::StrCat(origin, ":", node.Mark().line + 1, ": key '", key,
+                                                 "': ", what));
+}
+
+template <typename T>
+absl::StatusOr<T> As(const std::string& origin, const std::string& key, const YAML::Node& node,
+                     const char* type_name) {
+  try {
+    return node.as<T>();
+  } catch (const YAML::Exception&) {
+    return KeyError(origin, key, node, absl::StrCat("expected ", type_name));
+  }
+}
+
+absl::Status CheckHostPort(const std::string& what, const std::string& address) {
+  const auto colon = address.rfind(':');
+  if (colon == std::string::npos || colon == 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(what, " '", address, "' is not host:port (e.g. 127.0.0.1:50051)"));
+  }
+  int port = -1;
+  if (!absl::SimpleAtoi(address.substr(colon + 1), &port) || port < 0 || port > 65535) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(what, " '", address, "' has no valid port (0..65535)"));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<LogLevel> ParseLogLevel(const std::string& text) {
+  if (text == "debug") return LogLevel::kDebug;
+  if (text == "info") return LogLevel::kInfo;
+  if (text == "warning" || text == "warn") return LogLevel::kWarning;
+  if (text == "error") return LogLevel::kError;
+  return absl::InvalidArgumentError(
+      absl::StrCat("log level '", text, "' is not one of debug, info, warning, error"));
+}
+
+absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text, const std::string& origin) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    return absl::InvalidArgumentError(absl::StrCat(origin, ":", e.mark.line + 1, ": ", e.msg));
+  }
+  ServerConfig config;
+  if (root.IsNull()) return config;
+  if (!root.IsMap()) return absl::InvalidArgumentError(absl::StrCat(origin, ": expected a mapping"));
+
+  static const std::set<std::string> kKnown = {
+      "listen_address", "metrics_address", "worker_threads", "asset_roots",   "cache_budget_mb",
+      "max_message_mb", "max_batch_size",  "drain_grace_s",  "log_level"};
+  const std::filesystem::path base = std::filesystem::path(origin).parent_path();
+  for (const auto& item : root) {
+    const std::string key = item.first.as<std::string>();
+    const YAML::Node& value = item.second;
+    if (!kKnown.contains(key)) {
+      return KeyError(origin, key, item.first,
+                      absl::StrCat("unknown key (known: ", absl::StrJoin(kKnown, ", "), ")"));
+    }
+    if (key == "listen_address") {
+      AUTOMOMA_ASSIGN_OR_RETURN(config.listen_address, As<std::string>(origin, key, value, "a string"));
+    } else if (key == "metrics_address") {
+      AUTOMOMA_ASSIGN_OR_RETURN(config.metrics_address, As<std::string>(origin, key, value, "a string"));
+    } else if (key == "worker_threads") {
+      AUTOMOMA_ASSIGN_OR_RETURN(config.worker_threads, As<int>(origin, key, value, "an integer"));
+    } else if (key == "asset_roots") {
+      AUTOMOMA_ASSIGN_OR_RETURN(auto roots,
+                                As<std::vector<std::string>>(origin, key, value, "a list of folders"));
+      config.asset_roots.clear();
+      // Relative roots are relative to the config file's folder.
+      for (const auto& r : roots) {
+        const std::filesystem::path p(r);
+        config.asset_roots.push_back(p.is_absolute() ? p.string() : (base / p).lexically_normal().string());
+      }
+    } else if (key == "cache_budget_mb") {
+      AUTOMOMA_ASSIGN_OR_RETURN(const double mb, As<double>(origin, key, value, "a number"));
+      if (!(mb > 0)) return KeyError(origin, key, value, "must be > 0");
+      config.cache_budget_bytes = static_cast<uint64_t>(mb * 1024.0 * 1024.0);
+    } else if (key == "max_message_mb") {
+      AUTOMOMA_ASSIGN_OR_RETURN(const double mb, As<double>(origin, key, value, "a number"));
+      if (!(mb > 0 && mb <= 2047)) return KeyError(origin, key, value, "must be in (0, 2047]");
+      config.max_message_bytes = static_cast<int>(mb * 1024.0 * 1024.0);
+    } else if (key == "max_batch_size") {
+      AUTOMOMA_ASSIGN_OR_RETURN(config.max_batch_size, As<int>(origin, key, value, "an integer"));
+    } else if (key == "drain_grace_s") {
+      AUTOMOMA_ASSIGN_OR_RETURN(config.drain_grace_s, As<double>(origin, key, value, "a number"));
+    } else if (key == "log_level") {
+      AUTOMOMA_ASSIGN_OR_RETURN(const std::string level, As<std::string>(origin, key, value, "a string"));
+      auto parsed = ParseLogLevel(level);
+      if (!parsed.ok()) return KeyError(origin, key, value, std::string(parsed.status().message()));
+      config.log_level = *parsed;
+    }
+  }
+  return config;
+}
+
+absl::StatusOr<ServerConfig> LoadServerConfig(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return absl::NotFoundError(absl::StrCat("cannot read config file '", path, "'"));
+  std::stringstream text;
+  text << in.rdbuf();
+  return ParseServerConfig(text.str(), path);
+}
+
+absl::Status ValidateServerConfig(const ServerConfig& config) {
+  AUTOMOMA_RETURN_IF_ERROR(CheckHostPort("listen_address", config.listen_address));
+  if (!config.metrics_address.empty()) {
+    AUTOMOMA_RETURN_IF_ERROR(CheckHostPort("metrics_address", config.metrics_address));
+  }
+  if (config.worker_threads < 0 || config.worker_threads > 1024) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("worker_threads ", config.worker_threads, " must be in [0, 1024] (0 = all cores)"));
+  }
+  if (config.max_batch_size <= 0) {
+    return absl::InvalidArgumentError(absl::StrCat("max_batch_size ", config.max_batch_size, " must be > 0"));
+  }
+  if (config.max_message_bytes <= 0) {
+    return absl::InvalidArgumentError("max_message_mb must be > 0");
+  }
+  if (!(config.drain_grace_s >= 0)) {
+    return absl::InvalidArgumentError("drain_grace_s must be >= 0");
+  }
+  for (const auto& root : config.asset_roots) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(root, ec)) {
+      return absl::InvalidArgumentError(absl::StrCat("asset root '", root, "' is not a folder"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace automoma::server

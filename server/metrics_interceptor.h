@@ -1,0 +1,27 @@
+#pragma once
+// A server interceptor that records every RPC (method, status code, latency)
+// into Metrics, so handlers never do it themselves.
+
+#include <grpcpp/support/server_interceptor.h>
+
+#include "server/metrics.h"
+
+namespace automoma::server {
+
+class MetricsInterceptorFactory : public grpc::experimental::ServerInterceptorFactoryInterface {
+ public:
+  explicit MetricsInterceptorFactory(Metrics* metrics) : metrics_(metrics) {}
+  grpc::experimental::Interceptor* CreateServerInterceptor(
+      grpc::experimental::ServerRpcInfo* info) override;
+
+ private:
+  Metrics* metrics_;
+};
+
+/// "/automoma.v1.Planner/Plan" → "Plan"; other services keep their full name.
+std::string ShortMethodName(const char* full_method);
+
+/// grpc::StatusCode → "OK", "INVALID_ARGUMENT", ...
+const char* StatusCodeName(int code);
+
+}  // namespace automoma::server

@@ -1,0 +1,72 @@
+#include "server/server.h"
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <grpcpp/server_builder.h>
+
+#include <chrono>
+#include <thread>
+
+#include "absl/strings/str_cat.h"
+#include "engine/common/status_macros.h"
+#include "server/logging.h"
+#include "server/metrics_interceptor.h"
+
+namespace automoma::server {
+
+absl::StatusOr<std::unique_ptr<PlanningServer>> PlanningServer::Start(const ServerConfig& config) {
+  AUTOMOMA_RETURN_IF_ERROR(ValidateServerConfig(config));
+  std::unique_ptr<PlanningServer> self(new PlanningServer());
+  self->core_.config = config;
+  self->core_.worker_threads = config.worker_threads > 0
+                                   ? config.worker_threads
+                                   : std::max(1u, std::thread::hardware_concurrency());
+  self->service_ = std::make_unique<PlannerService>(&self->core_);
+
+  if (!config.metrics_address.empty()) {
+    AUTOMOMA_ASSIGN_OR_RETURN(self->exposer_,
+                              StartMetricsEndpoint(config.metrics_address, self->metrics_.registry()));
+    const auto ports = self->exposer_->GetListeningPorts();
+    self->metrics_port_ = ports.empty() ? 0 : ports.front();
+  }
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(config.listen_address, grpc::InsecureServerCredentials(), &self->grpc_port_);
+  builder.RegisterService(self->service_.get());
+  // gRPC sets SO_REUSEPORT by default, which would let two servers share a
+  // port silently; a taken port must be a start-up error instead.
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+  builder.SetMaxReceiveMessageSize(config.max_message_bytes);
+  builder.SetMaxSendMessageSize(config.max_message_bytes);
+  std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
+  interceptors.push_back(std::make_unique<MetricsInterceptorFactory>(&self->metrics_));
+  builder.experimental().SetInterceptorCreators(std::move(interceptors));
+  self->server_ = builder.BuildAndStart();
+  if (!self->server_ || self->grpc_port_ == 0) {
+    return absl::UnavailableError(absl::StrCat("cannot listen on '", config.listen_address,
+                                               "' (address in use or not local?)"));
+  }
+  self->server_->GetHealthCheckService()->SetServingStatus(true);
+  self->server_->GetHealthCheckService()->SetServingStatus("automoma.v1.Planner", true);
+  return self;
+}
+
+void PlanningServer::Drain(double grace_s) {
+  if (drained_) return;
+  drained_ = true;
+  server_->GetHealthCheckService()->SetServingStatus(false);
+  Log(LogLevel::kInfo, "draining", {{"grace_s", absl::StrCat(grace_s)}});
+  const auto deadline =
+      std::chrono::system_clock::now() + std::chrono::milliseconds(static_cast<int64_t>(grace_s * 1000));
+  server_->Shutdown(deadline);
+  server_->Wait();
+  Log(LogLevel::kInfo, "stopped");
+}
+
+PlanningServer::~PlanningServer() {
+  if (server_) Drain(0.0);
+}
+
+}  // namespace automoma::server
