@@ -1,6 +1,6 @@
 # The service: gRPC handlers, config, metrics, logging. Links the engine.
 add_library(automoma_server_lib STATIC
-  config.cc logging.cc metrics.cc metrics_interceptor.cc planner_service.cc server.cc)
+  asset_policy.cc config.cc logging.cc metrics.cc metrics_interceptor.cc planner_service.cc server.cc)
 target_include_directories(automoma_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(automoma_server_lib PUBLIC
   automoma_proto automoma_version gRPC::grpc++ gRPC::grpc++_reflection

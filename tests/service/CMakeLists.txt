@@ -4,3 +4,8 @@ automoma_add_test(NAME server_integration_test
   LIBS automoma_client automoma_version
   LABELS service)
 add_dependencies(server_integration_test automoma-server)
+
+automoma_add_test(NAME server_units_test
+  SOURCES asset_policy_test.cc lru_cache_test.cc
+  LIBS automoma_server_lib
+  LABELS service)
