@@ -90,4 +90,30 @@ void PointJacobian(const Model& model, const Data& data, int link, const Eigen::
 void ForwardKinematicsBatch(const Model& model, const Eigen::Ref<const Eigen::MatrixXd>& Q, int link,
                             std::vector<Eigen::Isometry3d>& X_WL_out, int num_threads = 1);
 
+// ---------------------------------------------------------------------------
+// Additions beyond the original contract (nothing above was renamed).
+
+/// q with every DoF at 0 clamped into [lower, upper]. O(num_dofs).
+Eigen::VectorXd NeutralConfiguration(const Model& model);
+
+/// Frame in which LinkJacobian expresses [v; ω].
+enum class JacobianFrame {
+  kWorld,  // v = velocity of the link origin Lo in W, ω in W (= PointJacobian at p_LQ = 0)
+  kLocal,  // both blocks expressed in L: [R_WL^T v; R_WL^T ω] (Pinocchio's LOCAL)
+};
+
+/// Jacobian (6 × num_dofs) of link frame L's origin in the given frame.
+/// Needs ForwardKinematics(q) first. O(depth); no allocation.
+void LinkJacobian(const Model& model, const Data& data, int link, JacobianFrame frame, Eigen::Ref<Matrix6Xd> J);
+
+/// Batch FK + PointJacobian of point Q (p_LQ on `link`): for column k of Q
+/// (num_dofs × N), X_WL_out[k] is the world pose of `link` and
+/// J_out.middleCols(k * num_dofs, num_dofs) its 6 × num_dofs world Jacobian
+/// at Q. X_WL_out and J_out (6 × N·num_dofs) are resized here, once.
+/// Threads over columns; results do not depend on num_threads.
+/// O(N · num_links).
+void ForwardKinematicsJacobianBatch(const Model& model, const Eigen::Ref<const Eigen::MatrixXd>& Q, int link,
+                                    const Eigen::Vector3d& p_LQ, std::vector<Eigen::Isometry3d>& X_WL_out,
+                                    Eigen::MatrixXd& J_out, int num_threads = 1);
+
 }  // namespace automoma
