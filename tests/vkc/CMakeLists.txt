@@ -1,0 +1,8 @@
+automoma_add_test(NAME vkc_tree_inversion_test SOURCES tree_inversion_test.cc LIBS automoma_vkc_tree)
+if(TARGET automoma_vkc)
+  foreach(t IN ITEMS vkc_test chain_constraint_test)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cc)
+      automoma_add_test(NAME ${t} SOURCES ${t}.cc LIBS automoma_vkc automoma_kinematics)
+    endif()
+  endforeach()
+endif()
