@@ -20,7 +20,7 @@ function(automoma_add_test)
   gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
 endfunction()
 
-foreach(module IN ITEMS common kinematics vkc geometry collision sdf ik trajopt validate tasks dataset service)
+foreach(module IN ITEMS common kinematics objects vkc geometry collision sdf ik trajopt validate tasks dataset service)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     if(module STREQUAL "service" AND NOT AUTOMOMA_BUILD_SERVICE)
       continue()

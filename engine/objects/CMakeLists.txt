@@ -1,0 +1,2 @@
+add_library(automoma_objects STATIC object_config.cc)
+target_link_libraries(automoma_objects PUBLIC automoma_common automoma_kinematics yaml-cpp)

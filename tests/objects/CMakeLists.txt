@@ -1,0 +1,1 @@
+automoma_add_test(NAME object_config_test SOURCES object_config_test.cc LIBS automoma_objects)
