@@ -1,0 +1,7 @@
+# Geometry: triangle meshes (assimp loading, primitives, utilities), exact
+# point-to-mesh distance, and collision-sphere fitting.
+add_library(automoma_geometry STATIC
+  mesh.cc
+  mesh_distance.cc
+)
+target_link_libraries(automoma_geometry PUBLIC automoma_common PRIVATE assimp::assimp)
