@@ -1,7 +1,11 @@
-# C++ client library (automoma_client) and the `automoma` CLI.
+# C++ client library (automoma_client) and the `automoma` CLI. The CLI also
+# runs engine commands in-process (inspect, fk), so it links the engine.
 add_library(automoma_client STATIC client.cc http_get.cc)
 target_include_directories(automoma_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(automoma_client PUBLIC automoma_proto gRPC::grpc++ absl::status absl::statusor absl::strings)
 
+add_library(automoma_cli_commands STATIC cli/local_commands.cc)
+target_link_libraries(automoma_cli_commands PUBLIC automoma_kinematics nlohmann_json::nlohmann_json)
+
 add_executable(automoma cli/main.cc)
-target_link_libraries(automoma PRIVATE automoma_client)
+target_link_libraries(automoma PRIVATE automoma_client automoma_cli_commands)

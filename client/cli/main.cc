@@ -1,5 +1,7 @@
 // automoma: command-line client of the planning service.
 //   automoma [--server host:port] info | health | metrics [--metrics host:port] [--grep PREFIX]
+//   automoma inspect FILE.urdf                      (in-process, no server)
+//   automoma fk FILE.urdf --joint NAME=VALUE ... [--link L ...]
 
 #include <google/protobuf/util/json_util.h>
 
@@ -9,6 +11,7 @@
 #include <sstream>
 
 #include "client/client.h"
+#include "client/cli/local_commands.h"
 #include "client/http_get.h"
 
 namespace {
@@ -36,7 +39,25 @@ int main(int argc, char** argv) {
   std::string metrics_address = "127.0.0.1:9464", metrics_grep;
   metrics->add_option("--metrics", metrics_address, "Metrics address host:port")->capture_default_str();
   metrics->add_option("--grep", metrics_grep, "Only lines starting with this prefix");
+  auto* inspect = app.add_subcommand("inspect", "Print a URDF's tree, DoF, limits, meshes and warnings (local)");
+  std::string inspect_path;
+  inspect->add_option("file", inspect_path, "URDF file")->required();
+  auto* fk = app.add_subcommand("fk", "Link poses in world for a joint configuration, as JSON (local)");
+  std::string fk_path;
+  std::vector<std::string> fk_joints, fk_links;
+  fk->add_option("file", fk_path, "URDF file")->required();
+  fk->add_option("--joint", fk_joints, "NAME=VALUE (rad or m), repeatable");
+  fk->add_option("--link", fk_links, "Only these links (repeatable)");
   CLI11_PARSE(app, argc, argv);
+
+  if (*inspect) {
+    const absl::Status status = automoma::cli::Inspect(inspect_path, std::cout);
+    return status.ok() ? 0 : Fail(status);
+  }
+  if (*fk) {
+    const absl::Status status = automoma::cli::ForwardKinematicsJson(fk_path, fk_joints, fk_links, std::cout);
+    return status.ok() ? 0 : Fail(status);
+  }
 
   automoma::Client client(options);
   if (*info) {
