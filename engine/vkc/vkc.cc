@@ -190,8 +190,8 @@ absl::StatusOr<Vkc> BuildVkc(const VkcRobot& robot, const KinematicTree& object,
           absl::StrCat("task joint '", name, "' of object '", object.name, "' is listed twice"));
     }
   }
-  AUTOMOMA_ASSIGN_OR_RETURN(std::map<std::string, double> object_values,
-                            ObjectValues(object, object_index, task.object_joint_values));
+  using ValueMap = std::map<std::string, double>;
+  AUTOMOMA_ASSIGN_OR_RETURN(ValueMap object_values, ObjectValues(object, object_index, task.object_joint_values));
   if (!task.X_W_object.matrix().allFinite() || !task.X_HE.matrix().allFinite()) {
     return absl::InvalidArgumentError("object placement or grasp pose is not finite");
   }

@@ -1,0 +1,457 @@
+// VKC assembly tests. Reference: the ORIGINAL object's forward kinematics by
+// an independent tree walk (TreeFk), placed at X_W_object. The robot is put
+// at the IK-free configuration that brings its TCP to X_W_H · X_HE (handle
+// pose from the original object × grasp), in closed form (FloatingRobotIk);
+// then the VKC's FK must reproduce every original object link (all branches)
+// and every geometry pose, with h_chain = 0; moving an object joint on the
+// grasp path alone must break the chain.
+
+#include "engine/vkc/vkc.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+
+#include "engine/kinematics/urdf_loader.h"
+#include "engine/vkc/chain_constraint.h"
+#include "tests/common/assets.h"
+#include "tests/common/status_matchers.h"
+#include "tests/vkc/vkc_test_util.h"
+
+namespace automoma {
+namespace {
+
+using ::automoma::testing::FloatingRobot;
+using ::automoma::testing::FloatingRobotIk;
+using ::automoma::testing::MakeFloatingRobot;
+using ::automoma::testing::MakeTestCabinet;
+using ::automoma::testing::Pose;
+using ::automoma::testing::PoseError;
+using ::automoma::testing::RandomJointValues;
+using ::automoma::testing::RandomPose;
+using ::automoma::testing::StatusIs;
+using ::automoma::testing::TreeFk;
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using Convention = InversionOptions::Convention;
+
+constexpr double kTol = 1e-9;
+
+VkcRobot MakeVkcRobot(const FloatingRobot& floating) {
+  VkcRobot robot;
+  robot.tree = floating.tree;
+  robot.end_effector_link = "tcp";
+  robot.locked_joints = {{"finger_a_joint", 0.03}};
+  return robot;
+}
+
+// A grasp case: which link is held and which joints stay actuated.
+struct GraspCase {
+  std::string grasp_link;
+  std::vector<std::string> task_joints;
+  std::vector<std::string> path_task_joints;  // task joints on the grasp path (perturbing one breaks closure)
+};
+
+// Runs the closure check of the header comment for `trials` random states.
+void CheckClosure(const KinematicTree& object, const GraspCase& grasp, Convention convention, int trials,
+                  unsigned seed, ChainConstraint constraint = ChainConstraint::kFixed) {
+  SCOPED_TRACE(object.name + " grasped at " + grasp.grasp_link);
+  const FloatingRobot floating = MakeFloatingRobot();
+  const VkcRobot robot = MakeVkcRobot(floating);
+  std::mt19937 rng(seed);
+  for (int trial = 0; trial < trials; ++trial) {
+    VkcTask task;
+    task.X_W_object = RandomPose(rng, 3.0);
+    task.object_joint_values = RandomJointValues(object, rng);
+    task.grasp_link = grasp.grasp_link;
+    task.X_HE = RandomPose(rng, 0.2);
+    task.task_joints = grasp.task_joints;
+    task.constraint = constraint;
+    VkcOptions options;
+    options.inversion.convention = convention;
+    ASSERT_OK_AND_ASSIGN(const Vkc vkc, BuildVkc(robot, object, task, options));
+    ASSERT_EQ(vkc.num_dofs(), 6 + static_cast<int>(grasp.task_joints.size()));
+
+    // Reference: the original object, and the IK-free robot configuration.
+    const auto X_W = TreeFk(object, task.X_W_object, task.object_joint_values);
+    const Eigen::Isometry3d X_W_tcp = X_W.at(grasp.grasp_link) * task.X_HE;
+    ASSERT_OK_AND_ASSIGN(const Eigen::VectorXd q_O, ObjectValuesToVkc(vkc, task.object_joint_values));
+    ASSERT_OK_AND_ASSIGN(const Eigen::VectorXd x,
+                         JoinState(vkc, FloatingRobotIk(floating, X_W_tcp).head<3>(),
+                                   FloatingRobotIk(floating, X_W_tcp).tail<3>(), q_O));
+
+    ChainWorkspace ws(vkc);
+    Eigen::VectorXd h(vkc.num_residuals());
+    ChainResidual(vkc, ws, x, h);
+    EXPECT_LT(PoseError(ws.data.X_WL[vkc.end_effector_link], X_W_tcp), kTol);
+    if (h.size() > 0) {
+      EXPECT_LT(h.cwiseAbs().maxCoeff(), kTol) << "h_chain = " << h.transpose();
+    }
+    EXPECT_LT(PoseError(FixedLinkPose(vkc, ws.data), task.X_W_object), kTol);
+
+    // (a) every original object link, every branch.
+    ASSERT_EQ(vkc.object_links.size(), object.links.size());
+    for (const LinkDescription& link : object.links) {
+      const int i = vkc.ObjectLinkIndex(link.name);
+      ASSERT_GE(i, 0) << link.name;
+      EXPECT_LT(PoseError(ObjectLinkPose(vkc, ws.data, i), X_W.at(link.name)), kTol) << "link " << link.name;
+      // (d) visual / collision / inertial origins land where the original puts them.
+      const int l = vkc.object_links[i].link;
+      const LinkDescription* vkc_link = nullptr;
+      for (const LinkDescription& candidate : vkc.tree.links) {
+        if (candidate.name == vkc.model.link_names[l]) vkc_link = &candidate;
+      }
+      ASSERT_NE(vkc_link, nullptr);
+      ASSERT_EQ(vkc_link->visuals.size(), link.visuals.size());
+      ASSERT_EQ(vkc_link->collisions.size(), link.collisions.size());
+      for (size_t g = 0; g < link.visuals.size(); ++g) {
+        EXPECT_LT(PoseError(ws.data.X_WL[l] * vkc_link->visuals[g].X_LG, X_W.at(link.name) * link.visuals[g].X_LG), kTol)
+            << "visual " << g << " of " << link.name;
+      }
+      for (size_t g = 0; g < link.collisions.size(); ++g) {
+        EXPECT_LT(
+            PoseError(ws.data.X_WL[l] * vkc_link->collisions[g].X_LG, X_W.at(link.name) * link.collisions[g].X_LG),
+            kTol)
+            << "collision " << g << " of " << link.name;
+      }
+      if (link.inertial.has_value()) {
+        ASSERT_TRUE(vkc_link->inertial.has_value());
+        EXPECT_LT(PoseError(ws.data.X_WL[l] * vkc_link->inertial->X_LI, X_W.at(link.name) * link.inertial->X_LI), kTol);
+      }
+    }
+
+    // Perturbing one path joint alone breaks the chain: the world-fixed link
+    // then moves by a rigid motion of size ~δ about / along that joint.
+    if (constraint != ChainConstraint::kFixed) continue;
+    for (const std::string& joint : grasp.path_task_joints) {
+      const int d = vkc.model.DofIndex(joint);
+      ASSERT_GE(d, 0) << joint;
+      for (double delta : {0.05, -0.05}) {
+        Eigen::VectorXd x2 = x;
+        x2[d] += delta;
+        ChainResidual(vkc, ws, x2, h);
+        EXPECT_GT(h.norm(), 0.5 * std::abs(delta)) << "perturbing " << joint << " by " << delta;
+      }
+    }
+  }
+}
+
+class TestCabinetClosure : public ::testing::TestWithParam<std::tuple<int, Convention>> {};
+
+const std::vector<GraspCase>& TestCabinetGrasps() {
+  static const std::vector<GraspCase> cases = {
+      {"handle", {"door_hinge"}, {"door_hinge"}},
+      {"handle", {"door_hinge", "drawer_slide", "latch_joint"}, {"door_hinge"}},  // off-path task joints
+      {"knob", {"knob_joint", "door_hinge"}, {"knob_joint", "door_hinge"}},
+      {"latch", {"latch_joint"}, {"latch_joint"}},
+      {"drawer_handle", {"drawer_slide"}, {"drawer_slide"}},
+      {"door", {}, {}},  // every object joint locked
+      {"body", {"door_hinge"}, {}},  // grasping the world-fixed link itself
+  };
+  return cases;
+}
+
+TEST_P(TestCabinetClosure, ReproducesEveryOriginalLinkPose) {
+  const auto& [index, convention] = GetParam();
+  CheckClosure(MakeTestCabinet(), TestCabinetGrasps()[index], convention, 20, 100 + index);
+}
+
+INSTANTIATE_TEST_SUITE_P(Grasps, TestCabinetClosure,
+                         ::testing::Combine(::testing::Range(0, 7),
+                                            ::testing::Values(Convention::kNegateAxis, Convention::kNegateValue)));
+
+TEST(VkcClosure, PlanarAndFreeConstraintsHoldAtTheIkFreeConfiguration) {
+  CheckClosure(MakeTestCabinet(), {"handle", {"door_hinge"}, {}}, Convention::kNegateAxis, 5, 3, ChainConstraint::kPlanar);
+  CheckClosure(MakeTestCabinet(), {"drawer_handle", {}, {}}, Convention::kNegateAxis, 5, 4, ChainConstraint::kFree);
+}
+
+// ---- Shared assets: the Sektion cabinet and the ReplicaCAD kitchen counter.
+
+absl::StatusOr<KinematicTree> LoadAsset(const std::string& relative) {
+  UrdfLoadOptions options;
+  options.missing_mesh = MissingMeshPolicy::kWarn;
+  return LoadUrdfFile(testing::SharedAsset(relative), options);
+}
+
+constexpr const char* kSektion = "sektion_cabinet_isaacgymenvs/sektion_cabinet_model/urdf/sektion_cabinet.urdf";
+constexpr const char* kSektion2 = "sektion_cabinet_isaacgymenvs/sektion_cabinet_model/urdf/sektion_cabinet_2.urdf";
+
+// The shared Sektion URDFs keep each door's prismatic "shift" joint (a mimic
+// of the hinge) commented out; this re-inserts it as that commented block
+// describes: sektion →fixed→ anchor →shift (prismatic y, mimic)→ joint anchor
+// →hinge→ door.
+KinematicTree WithDoorShiftJoints(KinematicTree tree) {
+  for (const std::string side : {"right", "left"}) {
+    const std::string hinge_name = "door_" + side + "_joint";
+    const Eigen::Isometry3d X_hinge = tree.FindJoint(hinge_name)->X_PJ;
+    const std::string anchor = "door_" + side + "_anchor_link";
+    const std::string joint_anchor = "door_" + side + "_joint_anchor_link";
+    tree.links.push_back(testing::MakeLink(anchor));
+    tree.links.push_back(testing::MakeLink(joint_anchor));
+    tree.joints.push_back(testing::MakeJoint("door_" + side + "_joint_fixed", JointType::kFixed, "sektion", anchor,
+                                             X_hinge));
+    JointDescription shift = testing::MakeJoint("door_" + side + "_shift_joint", JointType::kPrismatic, anchor,
+                                                joint_anchor, Eigen::Isometry3d::Identity(), {0, 1, 0}, -0.015, 0.0);
+    shift.mimic = Mimic{hinge_name, -0.009554, 0.0};
+    tree.joints.push_back(shift);
+    JointDescription* hinge = tree.FindJoint(hinge_name);
+    hinge->parent_link = joint_anchor;
+    hinge->X_PJ = Eigen::Isometry3d::Identity();
+  }
+  return tree;
+}
+
+const std::vector<GraspCase>& SektionGrasps() {
+  static const std::vector<GraspCase> cases = {
+      {"door_right_nob_link", {"door_right_joint"}, {"door_right_joint"}},
+      {"door_left_nob_link", {"door_left_joint", "drawer_top_joint"}, {"door_left_joint"}},
+      {"drawer_handle_top", {"drawer_top_joint"}, {"drawer_top_joint"}},
+      {"drawer_handle_bottom", {"drawer_bottom_joint", "door_right_joint"}, {"drawer_bottom_joint"}},
+  };
+  return cases;
+}
+
+TEST(VkcSharedAssets, SektionCabinetEveryGraspEveryBranch) {
+  SKIP_WITHOUT_SHARED_ASSETS();
+  for (const char* file : {kSektion, kSektion2}) {
+    ASSERT_OK_AND_ASSIGN(const KinematicTree cabinet, LoadAsset(file));
+    ASSERT_EQ(cabinet.links.size(), 9u);
+    for (const GraspCase& grasp : SektionGrasps()) {
+      for (Convention convention : {Convention::kNegateAxis, Convention::kNegateValue}) {
+        CheckClosure(cabinet, grasp, convention, 10, 21);
+      }
+    }
+  }
+}
+
+TEST(VkcSharedAssets, SektionCabinetWithShiftJoints) {
+  SKIP_WITHOUT_SHARED_ASSETS();
+  ASSERT_OK_AND_ASSIGN(const KinematicTree loaded, LoadAsset(kSektion));
+  const KinematicTree cabinet = WithDoorShiftJoints(loaded);
+  ASSERT_EQ(cabinet.links.size(), 13u);
+  for (const GraspCase& grasp : SektionGrasps()) {
+    for (Convention convention : {Convention::kNegateAxis, Convention::kNegateValue}) {
+      CheckClosure(cabinet, grasp, convention, 10, 22);
+    }
+  }
+  // The shift joint is on the path and mimics the hinge: the VKC keeps it a
+  // mimic of the hinge DoF (one object DoF, not two).
+  VkcTask task;
+  task.grasp_link = "door_right_nob_link";
+  task.task_joints = {"door_right_joint"};
+  ASSERT_OK_AND_ASSIGN(const Vkc vkc, BuildVkc(MakeVkcRobot(MakeFloatingRobot()), cabinet, task));
+  EXPECT_EQ(vkc.num_object_dofs, 1);
+  const int shift_link = vkc.model.LinkIndex("door_right_anchor_link");  // child of the inverted shift joint
+  ASSERT_GE(shift_link, 0);
+  EXPECT_EQ(vkc.model.joint_names[shift_link], "door_right_shift_joint");
+  EXPECT_EQ(vkc.model.dof_of_link[shift_link], vkc.model.DofIndex("door_right_joint"));
+  EXPECT_DOUBLE_EQ(vkc.model.dof_multiplier[shift_link], -0.009554);
+}
+
+TEST(VkcSharedAssets, KitchenCounterDrawers) {
+  SKIP_WITHOUT_SHARED_ASSETS();
+  ASSERT_OK_AND_ASSIGN(const KinematicTree counter, LoadAsset("habitat_replicacad_test/kitchen_counter/kitchen_counter.urdf"));
+  for (const auto& [link, joint] : std::vector<std::pair<std::string, std::string>>{{"drawer1_top", "left_slide_top"},
+                                                                                     {"drawer2_middle", "middle_slide_middle"},
+                                                                                     {"drawer4", "right_slide_bottom"}}) {
+    CheckClosure(counter, {link, {joint}, {joint}}, Convention::kNegateValue, 10, 31);
+    CheckClosure(counter, {link, {joint, "left_slide_bottom"}, {joint}}, Convention::kNegateAxis, 5, 32);
+  }
+}
+
+// The project's own objects (configs/objects/*.urdf), when present: every
+// link with a parent joint chain of at least one movable joint is grasped.
+TEST(VkcProjectObjects, EveryObjectEveryLeaf) {
+  const std::filesystem::path dir = testing::ProjectFile("configs/objects");
+  int checked = 0;
+  if (std::filesystem::is_directory(dir)) {
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+      if (entry.path().extension() != ".urdf") continue;
+      UrdfLoadOptions options;
+      options.missing_mesh = MissingMeshPolicy::kWarn;
+      ASSERT_OK_AND_ASSIGN(const KinematicTree object, LoadUrdfFile(entry.path().string(), options));
+      ASSERT_OK_AND_ASSIGN(const InvertedTree identity, InvertTree(object, object.root_link));
+      for (const LinkDescription& link : object.links) {
+        // Task joints: the movable joints on the path to this link.
+        ASSERT_OK_AND_ASSIGN(const InvertedTree inv, InvertTree(object, link.name));
+        GraspCase grasp{link.name, {}, {}};
+        for (const std::string& j : inv.path_joints) {
+          const JointDescription* joint = object.FindJoint(j);
+          if (joint->type != JointType::kFixed && !joint->mimic.has_value()) grasp.task_joints.push_back(j);
+        }
+        grasp.path_task_joints = grasp.task_joints;
+        CheckClosure(object, grasp, Convention::kNegateAxis, 5, 41);
+        ++checked;
+      }
+    }
+  }
+  if (checked == 0) GTEST_SKIP() << "no URDF in " << dir;
+}
+
+// ---- DoF mapping and state helpers.
+
+TEST(Vkc, StateLayoutAndDofMapping) {
+  VkcTask task;
+  task.grasp_link = "handle";
+  task.task_joints = {"door_hinge", "drawer_slide"};
+  task.object_joint_values = {{"door_hinge", 0.7}, {"drawer_slide", 0.2}, {"latch_joint", -0.3}, {"knob_joint", 2.0}};
+  VkcOptions options;
+  options.inversion.convention = Convention::kNegateValue;
+  options.object_prefix = "cab/";
+  ASSERT_OK_AND_ASSIGN(const Vkc vkc, BuildVkc(MakeVkcRobot(MakeFloatingRobot()), MakeTestCabinet(), task, options));
+  EXPECT_THAT(vkc.model.dof_names, ElementsAre("base_x", "base_y", "base_yaw", "arm_z", "arm_roll", "arm_pitch",
+                                               "cab/door_hinge", "cab/drawer_slide"));
+  EXPECT_EQ(vkc.num_base_dofs, 3);
+  EXPECT_EQ(vkc.num_arm_dofs, 3);
+  EXPECT_EQ(vkc.num_object_dofs, 2);
+  ASSERT_EQ(vkc.dofs.size(), 8u);
+  EXPECT_EQ(vkc.dofs[0].part, VkcDof::Part::kBase);
+  EXPECT_EQ(vkc.dofs[3].part, VkcDof::Part::kArm);
+  EXPECT_EQ(vkc.dofs[6].part, VkcDof::Part::kObject);
+  EXPECT_EQ(vkc.dofs[6].joint, "door_hinge");  // original name, no prefix
+  EXPECT_EQ(vkc.dofs[6].sign, -1.0);           // on the path, kNegateValue
+  EXPECT_EQ(vkc.dofs[7].sign, 1.0);            // off the path
+  // Limits follow the convention: hinge [-0.5, 1.6] → [-1.6, 0.5].
+  EXPECT_DOUBLE_EQ(vkc.model.lower[6], -1.6);
+  EXPECT_DOUBLE_EQ(vkc.model.upper[6], 0.5);
+  EXPECT_EQ(vkc.model.link_names[vkc.fixed_link], "cab/body");
+  EXPECT_EQ(vkc.model.link_names[vkc.grasp_link], "cab/handle");
+  EXPECT_EQ(vkc.model.link_names[vkc.end_effector_link], "tcp");
+  EXPECT_EQ(vkc.num_residuals(), 6);
+
+  ASSERT_OK_AND_ASSIGN(const Eigen::VectorXd q_O, ObjectValuesToVkc(vkc, task.object_joint_values));
+  EXPECT_TRUE(q_O.isApprox(Eigen::Vector2d(-0.7, 0.2)));
+  ASSERT_OK_AND_ASSIGN(const auto values, VkcToObjectValues(vkc, Eigen::Vector2d(-0.4, 0.1)));
+  EXPECT_DOUBLE_EQ(values.at("door_hinge"), 0.4);
+  EXPECT_DOUBLE_EQ(values.at("drawer_slide"), 0.1);
+  EXPECT_DOUBLE_EQ(values.at("latch_joint"), -0.3);  // locked
+  EXPECT_DOUBLE_EQ(values.at("knob_joint"), 2.0);    // locked
+  EXPECT_DOUBLE_EQ(values.at("door_shift"), -0.009554 * 0.4 + 0.001);  // mimic of the hinge
+
+  const Eigen::Vector3d q_B(1, 2, 3), q_M(4, 5, 6);
+  ASSERT_OK_AND_ASSIGN(const Eigen::VectorXd x, JoinState(vkc, q_B, q_M, q_O));
+  ASSERT_OK_AND_ASSIGN(const VkcState s, SplitState(vkc, x));
+  EXPECT_EQ(s.q_B, q_B);
+  EXPECT_EQ(s.q_M, q_M);
+  EXPECT_EQ(s.q_O, q_O);
+  EXPECT_THAT(JoinState(vkc, q_B, q_M, Eigen::VectorXd(1)), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("sizes")));
+  EXPECT_THAT(SplitState(vkc, Eigen::VectorXd(3)), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("8 DoFs")));
+  EXPECT_THAT(ObjectValuesToVkc(vkc, {{"door_hinge", 0.1}}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("no value for task joint 'drawer_slide'")));
+}
+
+TEST(Vkc, RobotLinksAreUnchangedByTheObject) {
+  const FloatingRobot floating = MakeFloatingRobot();
+  VkcTask task;
+  task.grasp_link = "handle";
+  task.task_joints = {"door_hinge"};
+  ASSERT_OK_AND_ASSIGN(const Vkc vkc, BuildVkc(MakeVkcRobot(floating), MakeTestCabinet(), task));
+  std::mt19937 rng(5);
+  Data data(vkc.model);
+  for (int trial = 0; trial < 10; ++trial) {
+    const auto robot_values = RandomJointValues(floating.tree, rng);
+    Eigen::VectorXd x(7);
+    for (int i = 0; i < 6; ++i) x[i] = robot_values.at(vkc.dofs[i].joint);
+    x[6] = 0.3;
+    ForwardKinematics(vkc.model, data, x, vkc.X_W_robot_root);
+    auto with_locks = robot_values;
+    with_locks["finger_a_joint"] = 0.03;
+    const auto reference = TreeFk(floating.tree, Eigen::Isometry3d::Identity(), with_locks);
+    for (const auto& [name, X] : reference) {
+      EXPECT_LT(PoseError(data.X_WL[vkc.model.LinkIndex(name)], X), kTol) << name;
+    }
+  }
+}
+
+// ---- (c) Errors name the offending element.
+
+class VkcErrors : public ::testing::Test {
+ protected:
+  VkcErrors() : robot_(MakeVkcRobot(MakeFloatingRobot())), cabinet_(MakeTestCabinet()) {
+    task_.grasp_link = "handle";
+    task_.task_joints = {"door_hinge"};
+  }
+  absl::StatusOr<Vkc> Build() const { return BuildVkc(robot_, cabinet_, task_, options_); }
+  VkcRobot robot_;
+  KinematicTree cabinet_;
+  VkcTask task_;
+  VkcOptions options_;
+};
+
+TEST_F(VkcErrors, Valid) { EXPECT_OK(Build()); }
+
+TEST_F(VkcErrors, GraspLinkNotInObject) {
+  task_.grasp_link = "tcp";  // a robot link
+  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
+                                HasSubstr("grasp link 'tcp' is not a link of object 'test_cabinet'")));
+}
+
+TEST_F(VkcErrors, UnknownEndEffectorLink) {
+  robot_.end_effector_link = "hand";
+  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
+                                HasSubstr("end-effector link 'hand' is not a link of robot 'floating_robot'")));
+}
+
+TEST_F(VkcErrors, TaskJointUnknownFixedMimicOrTwice) {
+  task_.task_joints = {"door_hinge", "hinge_2"};
+  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
+                                HasSubstr("task joint 'hinge_2' is not a joint of object 'test_cabinet'")));
+  task_.task_joints = {"handle_fixed"};
+  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
+                                HasSubstr("task joint 'handle_fixed' of object 'test_cabinet' is a fixed joint")));
+  task_.task_joints = {"door_shift"};
+  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
+                                HasSubstr("task joint 'door_shift' of object 'test_cabinet' is a mimic of 'door_hinge'")));
+  task_.task_joints = {"door_hinge", "door_hinge"};
+  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("'door_hinge' of object 'test_cabinet' is listed twice")));
+}
+
+TEST_F(VkcErrors, ObjectJointValues) {
+  task_.object_joint_values = {{"hinge_2", 0.1}};
+  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
+                                HasSubstr("object joint value for 'hinge_2', which is not a joint of object 'test_cabinet'")));
+  task_.object_joint_values = {{"door_hinge", 0.5}, {"door_shift", 0.3}};
+  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
+                                HasSubstr("mimic joint 'door_shift' of object 'test_cabinet' disagrees with its source")));
+  task_.object_joint_values = {{"door_hinge", 0.5}, {"door_shift", -0.009554 * 0.5 + 0.001}};
+  EXPECT_OK(Build());
+  task_.object_joint_values = {{"latch_joint", NAN}};
+  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("'latch_joint' of object 'test_cabinet' is not finite")));
+}
+
+TEST_F(VkcErrors, RobotJoints) {
+  robot_.base_joints = {"base_x", "base_y", "base_theta"};
+  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
+                                HasSubstr("base joint 'base_theta' is not a joint of robot 'floating_robot'")));
+  robot_.base_joints = {"base_x", "base_y", "base_yaw"};
+  robot_.locked_joints = {{"finger_c_joint", 0.0}};
+  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
+                                HasSubstr("locked joint 'finger_c_joint' is not a joint of the robot")));
+  robot_.locked_joints = {{"finger_a_joint", 0.0}};
+  robot_.arm_joints = {"arm_z", "arm_roll"};  // arm_pitch forgotten
+  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
+                                HasSubstr("joint 'arm_pitch' of robot 'floating_robot' is movable but neither")));
+  robot_.arm_joints = {"arm_z", "arm_roll", "arm_pitch", "finger_b_joint"};
+  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("arm joint 'finger_b_joint' of robot 'floating_robot' is a mimic")));
+  robot_.arm_joints = {"arm_z", "arm_roll", "arm_pitch", "base_x"};
+  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("joint 'base_x' of robot 'floating_robot' is listed twice")));
+}
+
+TEST_F(VkcErrors, NameCollisionAskForAPrefix) {
+  cabinet_.links[0].name = "base_link";  // the body shares the robot's base link name
+  for (JointDescription& j : cabinet_.joints) {
+    if (j.parent_link == "body") j.parent_link = "base_link";
+  }
+  cabinet_.root_link = "base_link";
+  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
+                                HasSubstr("link name 'base_link' is used by both robot 'floating_robot' and object "
+                                          "'test_cabinet'; set VkcOptions::object_prefix")));
+  options_.object_prefix = "object/";
+  ASSERT_OK_AND_ASSIGN(const Vkc vkc, Build());
+  EXPECT_EQ(vkc.model.link_names[vkc.fixed_link], "object/base_link");
+}
+
+}  // namespace
+}  // namespace automoma
