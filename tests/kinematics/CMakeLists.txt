@@ -10,3 +10,7 @@ foreach(name IN ITEMS fk_kdl model urdf_loader robot)
       LIBS automoma_kinematics automoma_kdl_reference yaml-cpp LABELS kinematics)
   endif()
 endforeach()
+# model_test counts heap allocations of the hot path (malloc from static objects too).
+if(TARGET kinematics_model_test)
+  target_link_options(kinematics_model_test PRIVATE -Wl,--wrap=malloc)
+endif()

@@ -1,0 +1,205 @@
+#pragma once
+// Robot assembly: the paper's embodiment = a virtual planar base + a
+// manipulator (DESIGN.md §2 step 1, §3 eq. 7), described by a small YAML file
+// in configs/robots/ and compiled into one Model.
+//
+// Virtual planar base (InsertPlanarBase). New links and joints in front of
+// the robot's root link B:
+//   O (origin link, fixed in the planning world W)
+//     --base_x   (prismatic, axis x of O)--> X link
+//     --base_y   (prismatic, axis y)      --> Y link
+//     --base_yaw (revolute about z, or continuous when unbounded)--> B
+// all joint origins identity, so  X_OB(x, y, θ) = Trans(x, y, 0) · Rz(θ)
+// and every robot link L has X_OL(q_B, q) = X_OB(q_B) · X_BL(q).
+//
+// Robot config file (YAML; relative paths are relative to the file):
+//
+//   name: summit_franka                # optional; default: the URDF's robot name
+//   # Either one URDF with base and arm ...
+//   urdf: summit_franka.urdf
+//   # ... or a base URDF + an arm URDF joined by a fixed mount joint:
+//   base_urdf: base.urdf
+//   arm_urdf: panda.urdf
+//   mount:                             # required with base_urdf/arm_urdf
+//     parent_link: base_link           # link of the base the arm sits on
+//     xyz: [0.16, 0, 0.38]             # X_PA: arm root frame A in that link (m)
+//     rpy: [0, 0, 0]                   # URDF convention R = Rz(y)·Ry(p)·Rx(r) (rad)
+//     joint: arm_mount_joint           # optional name of the fixed joint
+//   package_roots: {pkg_name: dir}     # optional, for package:// meshes
+//   missing_meshes: error              # error | warn | ignore (default error)
+//   base_link: base_link               # optional check: must be the tree's root
+//   end_effector_link: panda_tcp       # required
+//   virtual_base:                      # optional; absent = no virtual base
+//     x: [-5, 5]                       # m; optional, default unbounded
+//     y: [-5, 5]                       # m; optional, default unbounded
+//     yaw: continuous                  # or [lo, hi] rad; default continuous
+//     velocity: [0.5, 0.5, 1.0]        # m/s, m/s, rad/s (optional)
+//     acceleration: [1.0, 1.0, 2.0]    # m/s², m/s², rad/s² (optional)
+//   locked_joints: {wheel_joint: 0.0}  # rad or m; mimics of locked joints follow
+//   joint_weights: {base_x: 2.0, ...}  # per-DoF weight w (eq. 7), > 0, default 1
+//   velocity_limits: {joint: v}        # override the URDF's, > 0
+//   acceleration_limits: {joint: a}    # > 0
+//   default_acceleration_limit: 10.0   # for DoFs not given otherwise
+//   jerk_limits: {joint: j}            # > 0
+//   default_jerk_limit: 500.0
+//   retract_config: {joint: value}     # default pose; others at 0 clamped to limits
+//   curobo:                            # optional cuRobo robot YAML
+//     file: franka.yml                 # reads robot_cfg.kinematics.cspace
+//     lock_joints: true                # also lock its kinematics.lock_joints (default true)
+// Unknown keys are errors (typos do not pass silently). Joint-keyed maps must
+// name DoFs of the assembled model (not locked, not mimic).
+//
+// Precedence per DoF: explicit map in this file > virtual_base block (base
+// DoFs) > cuRobo cspace (joint_weights ← cspace_distance_weight,
+// acceleration ← max_acceleration, jerk ← max_jerk, retract ←
+// retract_config or default_joint_position) > URDF (velocity) > default_* >
+// 1 for weights, 0 clamped to the limits for retract, +inf for limits (with
+// a warning in RobotDescription::warnings for velocity and acceleration).
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "engine/kinematics/kinematic_tree.h"
+#include "engine/kinematics/model.h"
+#include "engine/kinematics/urdf_loader.h"
+
+namespace automoma {
+
+/// Names and limits of the virtual planar base (see the header comment).
+struct PlanarBaseOptions {
+  std::string origin_link = "base_origin";  // O, the new root (world-fixed)
+  std::string x_link = "base_x_link";
+  std::string y_link = "base_y_link";
+  std::string x_joint = "base_x";
+  std::string y_joint = "base_y";
+  std::string yaw_joint = "base_yaw";
+  /// Position limits (m). Unbounded by default; narrow them to the scene.
+  double x_lower = -std::numeric_limits<double>::infinity();
+  double x_upper = std::numeric_limits<double>::infinity();
+  double y_lower = -std::numeric_limits<double>::infinity();
+  double y_upper = std::numeric_limits<double>::infinity();
+  /// Yaw limits (rad); nullopt = a continuous joint.
+  std::optional<std::pair<double, double>> yaw_limits;
+  /// Velocity limits [x (m/s), y (m/s), yaw (rad/s)]; 0 = unspecified.
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+};
+
+/// Inserts the virtual planar base in front of tree.root_link (which becomes
+/// the child of the yaw joint); the origin link becomes the new root.
+/// Errors: InvalidArgument when a new name already exists in the tree, a
+/// limit is NaN or lower > upper, or the tree has no root link. O(tree size).
+absl::Status InsertPlanarBase(KinematicTree& tree, const PlanarBaseOptions& options = {});
+
+/// Adds every link and joint of `child` to `parent`, plus a fixed joint
+/// `joint_name` from `parent_link` to child.root_link with origin X_PC
+/// (child root frame C in the parent link P). child.warnings are appended.
+/// Errors: InvalidArgument for an unknown parent_link or any link/joint name
+/// present in both trees (all of them listed). O(size of both trees).
+absl::Status AttachTree(KinematicTree& parent, const KinematicTree& child, const std::string& parent_link,
+                        const Eigen::Isometry3d& X_PC, const std::string& joint_name);
+
+/// The `cspace` block of a cuRobo robot YAML (robot_cfg.kinematics.cspace),
+/// plus the sibling kinematics.lock_joints. Vectors are indexed like
+/// joint_names; max_acceleration/max_jerk given as a scalar are broadcast.
+/// Empty vectors = not given.
+struct CuroboCspace {
+  std::vector<std::string> joint_names;
+  std::vector<double> retract_config;  // retract_config, or v2's default_joint_position
+  std::vector<double> null_space_weight;
+  std::vector<double> cspace_distance_weight;
+  std::vector<double> max_acceleration;
+  std::vector<double> max_jerk;
+  std::map<std::string, double> lock_joints;
+};
+
+/// Reads the cspace block. Errors: NotFound (file), InvalidArgument (no
+/// cspace block, no joint_names, a list whose length differs from
+/// joint_names, non-numbers; messages give the YAML line).
+absl::StatusOr<CuroboCspace> ReadCuroboCspace(const std::string& path);
+
+struct MountConfig {
+  std::string parent_link;
+  Eigen::Isometry3d X_PA = Eigen::Isometry3d::Identity();  // arm root A in parent link P
+  std::string joint_name = "arm_mount_joint";
+};
+
+struct VirtualBaseConfig {
+  PlanarBaseOptions joints;
+  /// [x (m/s²), y (m/s²), yaw (rad/s²)]; nullopt = not given.
+  std::optional<Eigen::Vector3d> acceleration;
+};
+
+/// The parsed config file (all paths absolute). See the header comment.
+struct RobotConfig {
+  std::string source;  // the file, for messages ("" when built in code)
+  std::string name;
+  std::string urdf;       // single-URDF form, or
+  std::string base_urdf;  // base + arm form with `mount`
+  std::string arm_urdf;
+  std::optional<MountConfig> mount;
+  UrdfLoadOptions urdf_options;
+  std::string base_link;  // optional check
+  std::string end_effector_link;
+  std::optional<VirtualBaseConfig> virtual_base;
+  std::map<std::string, double> locked_joints;
+  std::map<std::string, double> joint_weights;
+  std::map<std::string, double> velocity_limits;
+  std::map<std::string, double> acceleration_limits;
+  std::map<std::string, double> jerk_limits;
+  std::map<std::string, double> retract_config;
+  std::optional<double> default_acceleration_limit;
+  std::optional<double> default_jerk_limit;
+  std::string curobo_yaml;
+  bool curobo_lock_joints = true;
+};
+
+/// An assembled robot. Per-DoF vectors have size model.num_dofs, in
+/// model.dof_names order (the virtual base first: base_x, base_y, base_yaw).
+struct RobotDescription {
+  std::string name;
+  /// The assembled tree (virtual base included) with the locked joints still
+  /// movable; `model` is CompileModel(tree, {locked_joints}). Hand `tree`
+  /// and `locked_joints` to the VKC builder.
+  KinematicTree tree;
+  Model model;
+  std::map<std::string, double> locked_joints;
+  std::string base_link;           // the real base (child of base_yaw), = the URDF root
+  std::string end_effector_link;
+  int end_effector = -1;           // index in model
+  bool has_virtual_base = false;
+  std::vector<std::string> base_dofs;  // {"base_x", "base_y", "base_yaw"} or empty
+  Eigen::VectorXd joint_weights;        // w (eq. 7)
+  Eigen::VectorXd velocity_limits;      // rad/s or m/s (+inf = none)
+  Eigen::VectorXd acceleration_limits;  // rad/s² or m/s² (+inf = none)
+  Eigen::VectorXd jerk_limits;          // rad/s³ or m/s³ (+inf = none)
+  Eigen::VectorXd retract_config;       // rad or m
+  Eigen::VectorXd null_space_weights;   // cuRobo null_space_weight (1 when not given)
+  std::vector<std::string> warnings;    // loader warnings + assembly notes
+};
+
+/// Parses robot-config YAML text; relative paths against `base_dir`.
+/// Errors: InvalidArgument naming the key and its line.
+absl::StatusOr<RobotConfig> ParseRobotConfig(const std::string& yaml_text, const std::string& base_dir,
+                                             const std::string& source = "<string>");
+
+/// Reads a robot config file. Errors: NotFound, InvalidArgument.
+absl::StatusOr<RobotConfig> ReadRobotConfigFile(const std::string& path);
+
+/// Loads the URDF(s), composes them, inserts the virtual base, reads the
+/// cuRobo cspace, applies the precedence above and compiles the Model.
+/// Errors: those of the loader and CompileModel, and InvalidArgument for an
+/// unknown end-effector link, a map key that is not a DoF, a non-positive
+/// weight or limit, a retract value outside the limits.
+absl::StatusOr<RobotDescription> AssembleRobot(const RobotConfig& config);
+
+/// ReadRobotConfigFile + AssembleRobot.
+absl::StatusOr<RobotDescription> LoadRobotConfig(const std::string& path);
+
+}  // namespace automoma
