@@ -1,26 +1,227 @@
 #include "server/planner_service.h"
 
+#include "absl/strings/str_cat.h"
+#include "engine/common/status_macros.h"
 #include "engine/common/version.h"
+#include "server/status_conversion.h"
+#include "server/wire_conversion.h"
 
 namespace automoma::server {
+namespace {
 
-std::vector<std::string> PlannerService::ImplementedRpcs() { return {"GetServerInfo"}; }
-
-grpc::ServerUnaryReactor* PlannerService::GetServerInfo(grpc::CallbackServerContext* context,
-                                                        const automoma::v1::GetServerInfoRequest*,
-                                                        automoma::v1::ServerInfo* response) {
-  response->set_version(std::string(kVersion));
-  response->set_build_flags(std::string(BuildFlags()));
-  response->set_backend("cpu");
-  response->set_worker_threads(core_->worker_threads);
-  response->set_uptime_s(
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - core_->start_time).count());
-  response->set_cache_budget_bytes(core_->config.cache_budget_bytes);
-  response->set_max_batch_size(core_->config.max_batch_size);
-  for (const auto& name : ImplementedRpcs()) response->add_implemented_rpcs(name);
+// Runs a handler body that returns absl::Status and finishes the call with it.
+template <typename Body>
+grpc::ServerUnaryReactor* Finish(grpc::CallbackServerContext* context, Body&& body) {
   auto* reactor = context->DefaultReactor();
-  reactor->Finish(grpc::Status::OK);
+  reactor->Finish(ToGrpcStatus(body()));
   return reactor;
+}
+
+absl::Status CheckBatchSize(int size, int limit, const char* what) {
+  if (size > limit) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat(size, " ", what, " exceed the server's max_batch_size of ", limit));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<ChainConstraint> FromWire(v1::ChainConstraint c) {
+  switch (c) {
+    case v1::CHAIN_CONSTRAINT_UNSPECIFIED:
+    case v1::FIXED: return ChainConstraint::kFixed;
+    case v1::PLANAR: return ChainConstraint::kPlanar;
+    case v1::FREE: return ChainConstraint::kFree;
+    default: return absl::InvalidArgumentError(absl::StrCat("unknown chain constraint ", static_cast<int>(c)));
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> PlannerService::ImplementedRpcs() {
+  return {"GetServerInfo", "LoadRobot", "LoadObject", "BuildVkc", "ForwardKinematics", "ListCache", "Evict"};
+}
+
+grpc::ServerUnaryReactor* PlannerService::GetServerInfo(Context* context, const v1::GetServerInfoRequest*,
+                                                        v1::ServerInfo* response) {
+  return Finish(context, [&] {
+    response->set_version(std::string(kVersion));
+    response->set_build_flags(std::string(BuildFlags()));
+    response->set_backend("cpu");
+    response->set_worker_threads(core_->worker_threads());
+    response->set_uptime_s(core_->uptime_s());
+    response->set_cache_budget_bytes(core_->config().cache_budget_bytes);
+    response->set_max_batch_size(core_->config().max_batch_size);
+    for (const auto& view : core_->ListCache("")) {
+      auto* summary = response->add_caches();
+      summary->set_kind(view.kind);
+      summary->set_entries(view.stats.entries);
+      summary->set_bytes(view.stats.bytes);
+    }
+    for (const auto& name : ImplementedRpcs()) response->add_implemented_rpcs(name);
+    return absl::OkStatus();
+  });
+}
+
+grpc::ServerUnaryReactor* PlannerService::LoadRobot(Context* context, const v1::LoadRobotRequest* request,
+                                                    v1::LoadRobotResponse* response) {
+  return Finish(context, [&]() -> absl::Status {
+    if (request->has_spheres()) {
+      return absl::UnimplementedError("LoadRobot.spheres (cuRobo sphere YAML) is not supported yet; name it in the robot config");
+    }
+    AUTOMOMA_ASSIGN_OR_RETURN(const AssetRequest asset, AssetFromWire(request->config(), "config"));
+    AUTOMOMA_ASSIGN_OR_RETURN(const auto loaded, core_->LoadRobot(asset));
+    const RobotDescription& robot = *loaded.value;
+    response->set_robot_id(loaded.id);
+    response->set_cache_hit(loaded.cache_hit);
+    for (const auto& n : robot.model.dof_names) response->add_dof_names(n);
+    for (const auto& n : robot.model.link_names) response->add_link_names(n);
+    response->set_end_effector_link(robot.end_effector_link);
+    for (int i = 0; i < robot.model.num_dofs; ++i) {
+      response->add_lower_limits(robot.model.lower[i]);
+      response->add_upper_limits(robot.model.upper[i]);
+      response->add_joint_weights(robot.joint_weights[i]);
+    }
+    for (const auto& w : robot.warnings) response->add_warnings(w);
+    return absl::OkStatus();
+  });
+}
+
+grpc::ServerUnaryReactor* PlannerService::LoadObject(Context* context, const v1::LoadObjectRequest* request,
+                                                     v1::LoadObjectResponse* response) {
+  return Finish(context, [&]() -> absl::Status {
+    AUTOMOMA_ASSIGN_OR_RETURN(const AssetRequest asset, AssetFromWire(request->config(), "config"));
+    AUTOMOMA_ASSIGN_OR_RETURN(const auto loaded, core_->LoadObject(asset));
+    const ObjectDescription& object = *loaded.value;
+    response->set_object_id(loaded.id);
+    response->set_cache_hit(loaded.cache_hit);
+    for (const auto& [name, value] : object.default_joint_values) response->add_joint_names(name);
+    for (const auto& link : object.tree.links) response->add_link_names(link.name);
+    response->set_fixed_link(object.fixed_link);
+    for (const auto& g : object.grasps) {
+      auto* grasp = response->add_grasps();
+      grasp->set_name(g.name);
+      grasp->set_link(g.link);
+      PoseToWire(g.X_LinkTcp, grasp->mutable_x_linktcp());
+    }
+    for (const auto& w : object.warnings) response->add_warnings(w);
+    return absl::OkStatus();
+  });
+}
+
+grpc::ServerUnaryReactor* PlannerService::BuildVkc(Context* context, const v1::BuildVkcRequest* request,
+                                                   v1::BuildVkcResponse* response) {
+  return Finish(context, [&]() -> absl::Status {
+    BuildVkcSpec spec;
+    spec.robot_id = request->robot_id();
+    spec.object_id = request->object_id();
+    if (request->has_grasp_pose()) {
+      Grasp grasp;
+      grasp.name = request->grasp_pose().name();
+      grasp.link = request->grasp_pose().link();
+      AUTOMOMA_ASSIGN_OR_RETURN(grasp.X_LinkTcp, PoseFromWire(request->grasp_pose().x_linktcp(), "grasp_pose.X_LinkTcp"));
+      spec.grasp = grasp;
+    } else {
+      spec.grasp_index = static_cast<int>(request->grasp_index());
+    }
+    if (request->has_x_wobject()) {
+      AUTOMOMA_ASSIGN_OR_RETURN(spec.X_W_object, PoseFromWire(request->x_wobject(), "X_WObject"));
+    }
+    AUTOMOMA_ASSIGN_OR_RETURN(spec.object_state, JointMapFromWire(request->object_state(), "object_state"));
+    spec.task_joints.assign(request->task_joints().begin(), request->task_joints().end());
+    AUTOMOMA_ASSIGN_OR_RETURN(spec.constraint, FromWire(request->constraint()));
+    if (!request->scene_id().empty()) {
+      return absl::UnimplementedError("BuildVkc.scene_id (base limits from scene bounds) needs scene loading, not yet served");
+    }
+    AUTOMOMA_ASSIGN_OR_RETURN(const auto loaded, core_->BuildVkc(spec));
+    const Vkc& vkc = loaded.value->vkc;
+    response->set_vkc_id(loaded.id);
+    response->set_cache_hit(loaded.cache_hit);
+    for (const auto& n : vkc.model.dof_names) response->add_dof_names(n);
+    response->set_num_base_dofs(vkc.num_base_dofs);
+    response->set_num_arm_dofs(vkc.num_arm_dofs);
+    response->set_num_object_dofs(vkc.num_object_dofs);
+    for (const auto& dof : vkc.dofs) {
+      if (dof.part == VkcDof::Part::kObject) response->add_object_dof_sign(dof.sign > 0 ? 1 : -1);
+    }
+    return absl::OkStatus();
+  });
+}
+
+grpc::ServerUnaryReactor* PlannerService::ForwardKinematics(Context* context,
+                                                            const v1::ForwardKinematicsRequest* request,
+                                                            v1::ForwardKinematicsResponse* response) {
+  return Finish(context, [&]() -> absl::Status {
+    AUTOMOMA_RETURN_IF_ERROR(
+        CheckBatchSize(request->configurations_size(), core_->config().max_batch_size, "configurations"));
+    AUTOMOMA_ASSIGN_OR_RETURN(const ModelHandle handle, core_->FindModel(request->model_id()));
+    const Model& model = *handle.model;
+    std::vector<int> links;
+    for (const auto& name : request->links()) {
+      const int link = model.LinkIndex(name);
+      if (link < 0) return absl::InvalidArgumentError(absl::StrCat("links: '", name, "' is not a link of the model"));
+      links.push_back(link);
+    }
+    if (links.empty()) {
+      for (int i = 0; i < model.num_links; ++i) links.push_back(i);
+    }
+    Data data(model);
+    for (int c = 0; c < request->configurations_size(); ++c) {
+      AUTOMOMA_ASSIGN_OR_RETURN(
+          const Eigen::VectorXd q,
+          StateFromWire(request->configurations(c), model.dof_names, absl::StrCat("configurations[", c, "]")));
+      automoma::ForwardKinematics(model, data, q);
+      auto* result = response->add_results();
+      for (int link : links) {
+        auto* pose = result->add_poses();
+        pose->set_frame(model.link_names[link]);
+        pose->set_parent_frame("world");
+        PoseToWire(data.X_WL[link], pose->mutable_pose());
+      }
+    }
+    return absl::OkStatus();
+  });
+}
+
+grpc::ServerUnaryReactor* PlannerService::ListCache(Context* context, const v1::ListCacheRequest* request,
+                                                    v1::ListCacheResponse* response) {
+  return Finish(context, [&]() -> absl::Status {
+    const std::string& kind = request->kind();
+    if (!kind.empty() && kind != "robot" && kind != "object" && kind != "vkc" && kind != "scene") {
+      return absl::InvalidArgumentError(absl::StrCat("unknown cache kind '", kind, "' (robot, object, scene, vkc)"));
+    }
+    for (const auto& view : core_->ListCache(kind)) {
+      auto* summary = response->add_summaries();
+      summary->set_kind(view.kind);
+      summary->set_entries(view.stats.entries);
+      summary->set_bytes(view.stats.bytes);
+      for (const auto& e : view.entries) {
+        auto* entry = response->add_entries();
+        entry->set_id(e.id);
+        entry->set_kind(view.kind);
+        entry->set_name(e.name);
+        entry->set_bytes(e.bytes);
+        entry->set_in_use(e.in_use);
+        entry->set_last_used_s_ago(e.last_used_s_ago);
+        entry->set_hits(e.hits);
+      }
+    }
+    response->set_budget_bytes(core_->config().cache_budget_bytes);
+    return absl::OkStatus();
+  });
+}
+
+grpc::ServerUnaryReactor* PlannerService::Evict(Context* context, const v1::EvictRequest* request,
+                                                v1::EvictResponse* response) {
+  return Finish(context, [&]() -> absl::Status {
+    if (request->ids().empty() && !request->all()) {
+      return absl::InvalidArgumentError("Evict needs ids, or all=true");
+    }
+    AUTOMOMA_ASSIGN_OR_RETURN(const auto result,
+                              core_->Evict({request->ids().begin(), request->ids().end()}, request->all()));
+    for (const auto& id : result.first) response->add_evicted(id);
+    for (const auto& id : result.second) response->add_in_use(id);
+    return absl::OkStatus();
+  });
 }
 
 }  // namespace automoma::server

@@ -1,31 +1,32 @@
 #pragma once
 // gRPC handlers of automoma.v1.Planner (callback API). Handlers only translate
-// between wire and domain types and call the ServerCore; RPCs whose engine
-// part has not landed keep the generated UNIMPLEMENTED answer.
+// between wire and domain types (wire_conversion.h) and call the ServerCore;
+// statuses are converted once (status_conversion.h) and metrics are recorded
+// by the interceptor. RPCs whose engine part has not landed keep the
+// generated UNIMPLEMENTED answer.
 
-#include <chrono>
 #include <string>
 #include <vector>
 
 #include "automoma/v1/planner.grpc.pb.h"
-#include "server/config.h"
+#include "server/server_core.h"
 
 namespace automoma::server {
-
-/// State shared by all handlers (config, start time; caches later).
-struct ServerCore {
-  ServerConfig config;
-  int worker_threads = 1;  // resolved from config (0 → hardware concurrency)
-  std::chrono::steady_clock::time_point start_time = std::chrono::steady_clock::now();
-};
 
 class PlannerService final : public automoma::v1::Planner::CallbackService {
  public:
   explicit PlannerService(ServerCore* core) : core_(core) {}
 
-  grpc::ServerUnaryReactor* GetServerInfo(grpc::CallbackServerContext* context,
-                                          const automoma::v1::GetServerInfoRequest* request,
-                                          automoma::v1::ServerInfo* response) override;
+  using Context = grpc::CallbackServerContext;
+  using Reactor = grpc::ServerUnaryReactor;
+
+  Reactor* GetServerInfo(Context*, const v1::GetServerInfoRequest*, v1::ServerInfo*) override;
+  Reactor* LoadRobot(Context*, const v1::LoadRobotRequest*, v1::LoadRobotResponse*) override;
+  Reactor* LoadObject(Context*, const v1::LoadObjectRequest*, v1::LoadObjectResponse*) override;
+  Reactor* BuildVkc(Context*, const v1::BuildVkcRequest*, v1::BuildVkcResponse*) override;
+  Reactor* ForwardKinematics(Context*, const v1::ForwardKinematicsRequest*, v1::ForwardKinematicsResponse*) override;
+  Reactor* ListCache(Context*, const v1::ListCacheRequest*, v1::ListCacheResponse*) override;
+  Reactor* Evict(Context*, const v1::EvictRequest*, v1::EvictResponse*) override;
 
   /// Method names answered by this build (the rest answer UNIMPLEMENTED).
   static std::vector<std::string> ImplementedRpcs();

@@ -17,11 +17,8 @@ namespace automoma::server {
 absl::StatusOr<std::unique_ptr<PlanningServer>> PlanningServer::Start(const ServerConfig& config) {
   AUTOMOMA_RETURN_IF_ERROR(ValidateServerConfig(config));
   std::unique_ptr<PlanningServer> self(new PlanningServer());
-  self->core_.config = config;
-  self->core_.worker_threads = config.worker_threads > 0
-                                   ? config.worker_threads
-                                   : std::max(1u, std::thread::hardware_concurrency());
-  self->service_ = std::make_unique<PlannerService>(&self->core_);
+  self->core_ = std::make_unique<ServerCore>(config);
+  self->service_ = std::make_unique<PlannerService>(self->core_.get());
 
   if (!config.metrics_address.empty()) {
     AUTOMOMA_ASSIGN_OR_RETURN(self->exposer_,

@@ -23,7 +23,7 @@ class PlanningServer {
 
   int grpc_port() const { return grpc_port_; }
   int metrics_port() const { return metrics_port_; }  // 0 when metrics are off
-  int worker_threads() const { return core_.worker_threads; }
+  int worker_threads() const { return core_->worker_threads(); }
 
   /// Health → NOT_SERVING, stop accepting new calls, let in-flight calls finish
   /// for up to `grace_s`, then cancel the rest. Idempotent.
@@ -32,7 +32,7 @@ class PlanningServer {
  private:
   PlanningServer() = default;
 
-  ServerCore core_;
+  std::unique_ptr<ServerCore> core_;
   Metrics metrics_;
   std::unique_ptr<PlannerService> service_;
   std::unique_ptr<grpc::Server> server_;

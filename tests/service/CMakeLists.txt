@@ -9,3 +9,9 @@ automoma_add_test(NAME server_units_test
   SOURCES asset_policy_test.cc lru_cache_test.cc
   LIBS automoma_server_lib
   LABELS service)
+
+automoma_add_test(NAME model_rpc_test
+  SOURCES model_rpc_test.cc server_process.cc
+  LIBS automoma_client automoma_kinematics automoma_objects automoma_vkc
+  LABELS service)
+add_dependencies(model_rpc_test automoma-server)

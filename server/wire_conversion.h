@@ -1,0 +1,32 @@
+#pragma once
+// Wire (proto) ↔ domain (Eigen, engine structs) conversions, with the input
+// checks every handler needs: finite numbers, unit quaternions, complete and
+// unique joint names. Errors are INVALID_ARGUMENT naming the field.
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "automoma/v1/planner.pb.h"
+#include "server/server_core.h"
+
+namespace automoma::server {
+
+/// Pose → X. An absent orientation is the identity; a present one must have
+/// norm in [0.9, 1.1] and is normalised. `field` names the field in errors.
+absl::StatusOr<Eigen::Isometry3d> PoseFromWire(const v1::Pose& pose, const std::string& field);
+void PoseToWire(const Eigen::Isometry3d& X, v1::Pose* pose);
+
+/// A named joint vector → a state in `dof_names` order. Every DoF must be
+/// named exactly once, and nothing else.
+absl::StatusOr<Eigen::VectorXd> StateFromWire(const v1::JointVector& joints, const std::vector<std::string>& dof_names,
+                                              const std::string& field);
+void StateToWire(const Eigen::VectorXd& x, const std::vector<std::string>& dof_names, v1::JointVector* joints);
+
+/// A partial named joint vector (object states): names unique, values finite.
+absl::StatusOr<std::map<std::string, double>> JointMapFromWire(const v1::JointVector& joints, const std::string& field);
+
+absl::StatusOr<AssetRequest> AssetFromWire(const v1::AssetSource& source, const std::string& field);
+
+}  // namespace automoma::server
