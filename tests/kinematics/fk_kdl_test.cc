@@ -192,6 +192,17 @@ std::vector<Asset> Assets() {
       shared("sektion_cabinet_2", "sektion_cabinet_isaacgymenvs/sektion_cabinet_model/urdf/sektion_cabinet_2.urdf"),
       shared("kitchen_counter", "habitat_replicacad_test/kitchen_counter/kitchen_counter.urdf"),
   };
+  // The project's own assets (configs/), always present.
+  const auto project = [](const std::string& label, const std::string& relative) {
+    return Asset{label, ::automoma::testing::ProjectFile(relative), false};
+  };
+  for (const Asset& a : {project("summit_franka", "configs/robots/summit_franka.urdf"),
+                         project("wall_cabinet", "configs/objects/wall_cabinet.urdf"),
+                         project("base_cabinet_drawer", "configs/objects/base_cabinet_drawer.urdf"),
+                         project("dishwasher", "configs/objects/dishwasher.urdf"),
+                         project("fridge", "configs/objects/fridge.urdf")}) {
+    assets.push_back(a);
+  }
   return assets;
 }
 
@@ -201,7 +212,19 @@ INSTANTIATE_TEST_SUITE_P(Assets, FkAgainstKdlTest, ::testing::ValuesIn(Assets())
 // shared assets exist, each of them must load (its own cases above compare).
 TEST(FkAgainstKdlAssetsTest, AllSharedAssetsPresentWhenFolderIs) {
   SKIP_WITHOUT_SHARED_ASSETS();
-  for (const Asset& a : Assets()) EXPECT_TRUE(std::filesystem::exists(a.path)) << a.path;
+  for (const Asset& a : Assets()) {
+    if (a.shared) {
+      EXPECT_TRUE(std::filesystem::exists(a.path)) << a.path;
+    }
+  }
+}
+
+TEST(FkAgainstKdlAssetsTest, ProjectAssetsPresent) {
+  for (const Asset& a : Assets()) {
+    if (!a.shared) {
+      EXPECT_TRUE(std::filesystem::exists(a.path)) << a.path;
+    }
+  }
 }
 
 }  // namespace
