@@ -251,6 +251,18 @@ TEST(So3, LogInvertsExpAndRightJacobianInverseInvertsTheSeries) {
   }
 }
 
+TEST(So3, RightJacobianInverseSeriesMatchesClosedFormAtTheSwitch) {
+  // For φ = θ e_x, [φ]×² = diag(0, −θ², −θ²), so c(θ) = −(J_r⁻¹ − I − ½[φ]×)(1, 1) / θ².
+  auto c = [](double theta) {
+    const Eigen::Vector3d phi(theta, 0, 0);
+    const Eigen::Matrix3d M = so3::RightJacobianInverse(phi) - Eigen::Matrix3d::Identity() - 0.5 * so3::Hat(phi);
+    return -M(1, 1) / (theta * theta);
+  };
+  EXPECT_NEAR(c(0.999e-3), 1.0 / 12.0 + 0.999e-6 * 0.999 / 720.0, 1e-9);  // series side
+  EXPECT_NEAR(c(1.001e-3), c(0.999e-3), 1e-7);              // closed form side, continuous
+  EXPECT_NEAR(c(1.0), 1.0 - (1.0 + std::cos(1.0)) / (2.0 * std::sin(1.0)), 1e-15);
+}
+
 #if AUTOMOMA_COUNT_MALLOC
 TEST(ChainResidualHotPath, DoesNotAllocate) {
   for (ChainConstraint constraint : {ChainConstraint::kFixed, ChainConstraint::kPlanar}) {
