@@ -1,5 +1,6 @@
 #include "engine/vkc/vkc.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <unordered_map>
@@ -107,6 +108,21 @@ void Prefix(KinematicTree& tree, const std::string& prefix) {
 
 }  // namespace
 
+VkcRobot MakeVkcRobot(const RobotDescription& robot) {
+  VkcRobot out;
+  out.tree = robot.tree;
+  out.end_effector_link = robot.end_effector_link;
+  out.base_joints = robot.base_dofs;
+  out.arm_joints.clear();
+  for (const std::string& dof : robot.model.dof_names) {
+    if (std::find(robot.base_dofs.begin(), robot.base_dofs.end(), dof) == robot.base_dofs.end()) {
+      out.arm_joints.push_back(dof);
+    }
+  }
+  out.locked_joints = robot.locked_joints;
+  return out;
+}
+
 int Vkc::num_residuals() const {
   switch (constraint) {
     case ChainConstraint::kFixed:
@@ -196,8 +212,23 @@ absl::StatusOr<Vkc> BuildVkc(const VkcRobot& robot, const KinematicTree& object,
     return absl::InvalidArgumentError("object placement or grasp pose is not finite");
   }
 
-  // ---- Invert at the grasp link and lock the non-task joints.
-  AUTOMOMA_ASSIGN_OR_RETURN(InvertedTree inverted, InvertTree(object, task.grasp_link, options.inversion));
+  // ---- Re-root at the world-fixed link if needed, invert at the grasp link,
+  // and lock the non-task joints.
+  const std::string fixed_link = task.fixed_link.empty() ? object.root_link : task.fixed_link;
+  if (!object_index.link.contains(fixed_link)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("fixed link '", fixed_link, "' is not a link of object '", object.name, "'"));
+  }
+  AUTOMOMA_ASSIGN_OR_RETURN(InvertedTree inverted, InvertTree(object, fixed_link, options.inversion));
+  if (task.grasp_link != fixed_link) {
+    AUTOMOMA_ASSIGN_OR_RETURN(InvertedTree second, InvertTree(inverted.tree, task.grasp_link, options.inversion));
+    for (auto& [name, sign] : second.joint_sign) sign *= inverted.joint_sign.at(name);
+    for (auto& [name, X] : second.X_NewOld) X = X * inverted.X_NewOld.at(name);
+    inverted = std::move(second);
+  } else {
+    inverted.old_root_link = fixed_link;  // grasping the world-fixed link itself
+    inverted.path_joints.clear();
+  }
   KinematicTree object_tree = inverted.tree;
   std::unordered_map<std::string, double> object_locks;
   for (const JointDescription& joint : object.joints) {
@@ -268,8 +299,8 @@ absl::StatusOr<Vkc> BuildVkc(const VkcRobot& robot, const KinematicTree& object,
   vkc.X_W_robot_root = options.X_W_robot_root;
   vkc.end_effector_link = vkc.model.LinkIndex(robot.end_effector_link);
   vkc.grasp_link = vkc.model.LinkIndex(options.object_prefix + task.grasp_link);
-  vkc.fixed_link = vkc.model.LinkIndex(options.object_prefix + inverted.old_root_link);
-  vkc.X_LF = inverted.X_OldRootNewOld();
+  vkc.fixed_link = vkc.model.LinkIndex(options.object_prefix + fixed_link);
+  vkc.X_LF = inverted.X_NewOld.at(fixed_link);
   vkc.X_WF_target = task.X_W_object;
   const Eigen::Vector3d c = task.X_W_object.linear().transpose() * Eigen::Vector3d::UnitZ();
   Eigen::Vector3d a = Eigen::Vector3d::UnitX() - c.x() * c;

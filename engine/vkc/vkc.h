@@ -31,6 +31,7 @@
 #include "absl/status/statusor.h"
 #include "engine/kinematics/kinematic_tree.h"
 #include "engine/kinematics/model.h"
+#include "engine/kinematics/robot.h"
 #include "engine/vkc/tree_inversion.h"
 
 namespace automoma {
@@ -59,7 +60,10 @@ struct VkcRobot {
 
 /// The object side of one task: placement, current state, grasp, task joints.
 struct VkcTask {
-  Eigen::Isometry3d X_W_object = Eigen::Isometry3d::Identity();  // X_WO, the object root's world pose
+  /// O, the object link fixed to the world; "" = the object's root link. When
+  /// it is not the root, the object is first re-rooted there (InvertTree).
+  std::string fixed_link;
+  Eigen::Isometry3d X_W_object = Eigen::Isometry3d::Identity();  // X_WO, O's world pose (its original frame)
   /// Current object joint values in the original object's convention (rad or
   /// m), by joint name. Missing joints are 0. Mimic joints follow their
   /// source (a value given for one must agree to 1e-9).
@@ -96,11 +100,19 @@ struct VkcObjectLink {
   Eigen::Isometry3d X_NewOld = Eigen::Isometry3d::Identity();  // original frame in the VKC link frame
 };
 
+/// The VKC robot side of an assembled robot (kinematics/robot.h): its tree,
+/// end effector, virtual base DoFs, the other model DoFs as arm joints, and
+/// its locked joints.
+VkcRobot MakeVkcRobot(const RobotDescription& robot);
+
 /// A compiled VKC. Immutable after BuildVkc; share as shared_ptr<const Vkc>.
 struct Vkc {
   KinematicTree tree;  // composed tree (locked joints baked), keeps all geometry
   Model model;         // compiled from `tree`, dof order = x
-  InvertedTree inverted_object;  // the re-rooted object (names without prefix, unlocked)
+  /// The object re-rooted at the grasp link with O as its old root (names
+  /// without prefix, nothing locked); signs and X_NewOld relative to the
+  /// ORIGINAL object, also when O was not the original root.
+  InvertedTree inverted_object;
 
   int num_base_dofs = 0;
   int num_arm_dofs = 0;
@@ -136,7 +148,7 @@ struct Vkc {
 ///     mimic or listed twice; a movable robot joint that is neither a DoF nor
 ///     locked (with explicit arm_joints);
 ///   object: grasp link not in the object ("grasp link 'X' is not a link of
-///     object 'Y'"); task joint unknown ("task joint 'X' is not a joint of
+///     object 'Y'"), fixed link not in the object ("fixed link 'X' ..."); task joint unknown ("task joint 'X' is not a joint of
 ///     object 'Y'"), fixed, mimic or listed twice; an object joint value for an
 ///     unknown or fixed joint, non-finite, or inconsistent with a mimic;
 ///   composition: a robot/object name collision (set object_prefix);

@@ -49,9 +49,15 @@ VkcRobot MakeVkcRobot(const FloatingRobot& floating) {
 
 // A grasp case: which link is held and which joints stay actuated.
 struct GraspCase {
+  GraspCase(std::string grasp, std::vector<std::string> task, std::vector<std::string> path_task, std::string fixed = "")
+      : grasp_link(std::move(grasp)),
+        task_joints(std::move(task)),
+        path_task_joints(std::move(path_task)),
+        fixed_link(std::move(fixed)) {}
   std::string grasp_link;
   std::vector<std::string> task_joints;
   std::vector<std::string> path_task_joints;  // task joints on the grasp path (perturbing one breaks closure)
+  std::string fixed_link;                     // "" = the object's root
 };
 
 // Runs the closure check of the header comment for `trials` random states.
@@ -63,8 +69,12 @@ void CheckClosure(const KinematicTree& object, const GraspCase& grasp, Conventio
   std::mt19937 rng(seed);
   for (int trial = 0; trial < trials; ++trial) {
     VkcTask task;
-    task.X_W_object = RandomPose(rng, 3.0);
+    const Eigen::Isometry3d X_W_root = RandomPose(rng, 3.0);
     task.object_joint_values = RandomJointValues(object, rng);
+    // Reference: the original object.
+    const auto X_W = TreeFk(object, X_W_root, task.object_joint_values);
+    task.fixed_link = grasp.fixed_link;
+    task.X_W_object = X_W.at(grasp.fixed_link.empty() ? object.root_link : grasp.fixed_link);
     task.grasp_link = grasp.grasp_link;
     task.X_HE = RandomPose(rng, 0.2);
     task.task_joints = grasp.task_joints;
@@ -74,8 +84,7 @@ void CheckClosure(const KinematicTree& object, const GraspCase& grasp, Conventio
     ASSERT_OK_AND_ASSIGN(const Vkc vkc, BuildVkc(robot, object, task, options));
     ASSERT_EQ(vkc.num_dofs(), 6 + static_cast<int>(grasp.task_joints.size()));
 
-    // Reference: the original object, and the IK-free robot configuration.
-    const auto X_W = TreeFk(object, task.X_W_object, task.object_joint_values);
+    // The IK-free robot configuration.
     const Eigen::Isometry3d X_W_tcp = X_W.at(grasp.grasp_link) * task.X_HE;
     ASSERT_OK_AND_ASSIGN(const Eigen::VectorXd q_O, ObjectValuesToVkc(vkc, task.object_joint_values));
     ASSERT_OK_AND_ASSIGN(const Eigen::VectorXd x,
@@ -149,6 +158,10 @@ const std::vector<GraspCase>& TestCabinetGrasps() {
       {"drawer_handle", {"drawer_slide"}, {"drawer_slide"}},
       {"door", {}, {}},  // every object joint locked
       {"body", {"door_hinge"}, {}},  // grasping the world-fixed link itself
+      // A world-fixed link that is not the root: the object is re-rooted there first.
+      {"handle", {"door_hinge"}, {"door_hinge"}, "drawer"},
+      {"drawer_handle", {"drawer_slide", "door_hinge", "knob_joint"}, {"drawer_slide", "door_hinge"}, "door"},
+      {"door", {"drawer_slide"}, {}, "door"},
   };
   return cases;
 }
@@ -159,7 +172,7 @@ TEST_P(TestCabinetClosure, ReproducesEveryOriginalLinkPose) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Grasps, TestCabinetClosure,
-                         ::testing::Combine(::testing::Range(0, 7),
+                         ::testing::Combine(::testing::Range(0, 10),
                                             ::testing::Values(Convention::kNegateAxis, Convention::kNegateValue)));
 
 TEST(VkcClosure, PlanarAndFreeConstraintsHoldAtTheIkFreeConfiguration) {
@@ -386,6 +399,12 @@ TEST_F(VkcErrors, GraspLinkNotInObject) {
   task_.grasp_link = "tcp";  // a robot link
   EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
                                 HasSubstr("grasp link 'tcp' is not a link of object 'test_cabinet'")));
+}
+
+TEST_F(VkcErrors, FixedLinkNotInObject) {
+  task_.fixed_link = "wall";
+  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
+                                HasSubstr("fixed link 'wall' is not a link of object 'test_cabinet'")));
 }
 
 TEST_F(VkcErrors, UnknownEndEffectorLink) {
