@@ -5,7 +5,7 @@ target_include_directories(automoma_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(automoma_client PUBLIC automoma_proto gRPC::grpc++ absl::status absl::statusor absl::strings)
 
 add_library(automoma_cli_commands STATIC cli/local_commands.cc)
-target_link_libraries(automoma_cli_commands PUBLIC automoma_kinematics nlohmann_json::nlohmann_json)
+target_link_libraries(automoma_cli_commands PUBLIC automoma_kinematics automoma_objects automoma_vkc nlohmann_json::nlohmann_json)
 
 add_executable(automoma cli/main.cc)
 target_link_libraries(automoma PRIVATE automoma_client automoma_cli_commands)

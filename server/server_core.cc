@@ -244,21 +244,7 @@ absl::StatusOr<Loaded<LoadedVkc>> ServerCore::BuildVkc(const BuildVkcSpec& spec)
               state_key, task_key, absl::StrCat(static_cast<int>(task.constraint))});
   if (auto hit = vkcs_.Find(id)) return Loaded<LoadedVkc>{id, hit, true};
 
-  VkcRobot vkc_robot;
-  vkc_robot.tree = robot->tree;
-  vkc_robot.end_effector_link = robot->end_effector_link;
-  vkc_robot.base_joints = robot->base_dofs;
-  vkc_robot.locked_joints = robot->locked_joints;
-  for (const auto& dof : robot->model.dof_names) {
-    if (std::find(robot->base_dofs.begin(), robot->base_dofs.end(), dof) == robot->base_dofs.end()) {
-      vkc_robot.arm_joints.push_back(dof);
-    }
-  }
-  if (object->is_rigid()) {
-    // A carried object: fixed to nothing, so there is no chain to close.
-    task.constraint = ChainConstraint::kFree;
-  }
-  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, automoma::BuildVkc(vkc_robot, object->tree, task));
+  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, automoma::BuildVkc(MakeVkcRobot(*robot), object->tree, task));
   LoadedVkc loaded{std::move(vkc), spec.robot_id, spec.object_id, robot};
   const uint64_t bytes = EstimateBytes(loaded.vkc.tree) + EstimateBytes(loaded.vkc.model);
   AUTOMOMA_ASSIGN_OR_RETURN(

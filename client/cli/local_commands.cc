@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <optional>
 #include <set>
 
 #include "absl/strings/numbers.h"
@@ -10,7 +11,11 @@
 #include "absl/strings/str_format.h"
 #include "engine/common/status_macros.h"
 #include "engine/kinematics/model.h"
+#include "engine/kinematics/robot.h"
 #include "engine/kinematics/urdf_loader.h"
+#include "engine/objects/object_config.h"
+#include "engine/vkc/chain_constraint.h"
+#include "engine/vkc/vkc.h"
 
 namespace automoma::cli {
 namespace {
@@ -36,6 +41,68 @@ void PrintSubtree(const KinematicTree& tree, const std::string& link, int depth,
   }
 }
 
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// The loaded thing behind a ModelSource.
+struct LocalModel {
+  std::string name;
+  KinematicTree tree;
+  Model model;
+  std::optional<Vkc> vkc;
+};
+
+absl::StatusOr<LocalModel> LoadLocalModel(const ModelSource& source) {
+  LocalModel local;
+  if (!source.vkc_object.empty()) {
+    AUTOMOMA_ASSIGN_OR_RETURN(const RobotConfig config, ReadRobotConfigFile(source.vkc_robot));
+    AUTOMOMA_ASSIGN_OR_RETURN(const RobotDescription robot, AssembleRobot(config));
+    AUTOMOMA_ASSIGN_OR_RETURN(const ObjectDescription object, LoadObjectConfig(source.vkc_object));
+    if (source.grasp_index < 0 || source.grasp_index >= static_cast<int>(object.grasps.size())) {
+      return absl::InvalidArgumentError(absl::StrCat("--grasp ", source.grasp_index, " is out of range: '",
+                                                     object.name, "' has ", object.grasps.size(), " grasps"));
+    }
+    VkcTask task;
+    if (!source.object_xyz.empty()) {
+      if (source.object_xyz.size() != 3) return absl::InvalidArgumentError("--object-xyz takes 3 values (m)");
+      task.X_W_object.translation() = Eigen::Vector3d(source.object_xyz[0], source.object_xyz[1], source.object_xyz[2]);
+    }
+    task.X_W_object.linear() = Eigen::AngleAxisd(source.object_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    task.object_joint_values = object.default_joint_values;
+    std::map<std::string, double> values;
+    AUTOMOMA_RETURN_IF_ERROR(ParseJointAssignments(source.object_joints, values));
+    for (const auto& [name, value] : values) task.object_joint_values[name] = value;
+    const Grasp& grasp = object.grasps[source.grasp_index];
+    task.grasp_link = grasp.link;
+    task.X_HE = grasp.X_LinkTcp;
+    task.task_joints = object.task_joints;
+    task.constraint = object.is_rigid() ? ChainConstraint::kFree : ChainConstraint::kFixed;
+    AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildVkc(MakeVkcRobot(robot), object.tree, task));
+    local.name = absl::StrCat(robot.name, "+", object.name, "@", grasp.name);
+    local.tree = vkc.tree;
+    local.model = vkc.model;
+    local.vkc = std::move(vkc);
+    return local;
+  }
+  if (EndsWith(source.file, ".yaml") || EndsWith(source.file, ".yml")) {
+    AUTOMOMA_ASSIGN_OR_RETURN(RobotConfig config, ReadRobotConfigFile(source.file));
+    config.urdf_options.missing_mesh = MissingMeshPolicy::kWarn;
+    AUTOMOMA_ASSIGN_OR_RETURN(RobotDescription robot, AssembleRobot(config));
+    local.name = robot.name;
+    local.tree = std::move(robot.tree);
+    local.model = std::move(robot.model);
+    local.tree.warnings.insert(local.tree.warnings.end(), robot.warnings.begin(), robot.warnings.end());
+    return local;
+  }
+  UrdfLoadOptions options;
+  options.missing_mesh = MissingMeshPolicy::kWarn;
+  AUTOMOMA_ASSIGN_OR_RETURN(local.tree, LoadUrdfFile(source.file, options));
+  AUTOMOMA_ASSIGN_OR_RETURN(local.model, CompileModel(local.tree));
+  local.name = local.tree.name;
+  return local;
+}
+
 }  // namespace
 
 absl::Status ParseJointAssignments(const std::vector<std::string>& assignments, std::map<std::string, double>& out) {
@@ -50,21 +117,25 @@ absl::Status ParseJointAssignments(const std::vector<std::string>& assignments, 
   return absl::OkStatus();
 }
 
-absl::Status Inspect(const std::string& urdf_path, std::ostream& out) {
-  UrdfLoadOptions options;
-  options.missing_mesh = MissingMeshPolicy::kWarn;
-  AUTOMOMA_ASSIGN_OR_RETURN(const KinematicTree tree, LoadUrdfFile(urdf_path, options));
-  AUTOMOMA_ASSIGN_OR_RETURN(const Model model, CompileModel(tree));
-  out << "robot: " << tree.name << "\n";
+absl::Status Inspect(const ModelSource& source, std::ostream& out) {
+  AUTOMOMA_ASSIGN_OR_RETURN(const LocalModel local, LoadLocalModel(source));
+  const KinematicTree& tree = local.tree;
+  const Model& model = local.model;
+  out << "model: " << local.name << "\n";
   out << "links: " << tree.links.size() << ", joints: " << tree.joints.size() << ", DoF: " << model.num_dofs << "\n";
   out << "tree:\n  " << tree.root_link << "\n";
   PrintSubtree(tree, tree.root_link, 0, out);
   out << "degrees of freedom (state order):\n";
   for (int i = 0; i < model.num_dofs; ++i) {
-    const JointDescription* joint = tree.FindJoint(model.dof_names[i]);
-    out << absl::StrFormat("  %2d  %-28s %-10s [% .4f, % .4f]  vmax %.3f\n", i, model.dof_names[i],
-                           TypeName(model.dof_type[i]), model.lower[i], model.upper[i], model.velocity_limit[i]);
-    (void)joint;
+    std::string origin;
+    if (local.vkc) {
+      const VkcDof& dof = local.vkc->dofs[i];
+      origin = dof.part == VkcDof::Part::kBase ? "base" : dof.part == VkcDof::Part::kArm ? "arm" : "object";
+      if (dof.part == VkcDof::Part::kObject) absl::StrAppend(&origin, " ", dof.joint, " sign ", dof.sign > 0 ? "+1" : "-1");
+    }
+    out << absl::StrFormat("  %2d  %-28s %-10s [% .4f, % .4f]  vmax %.3f  %s\n", i, model.dof_names[i],
+                           TypeName(model.dof_type[i]), model.lower[i], model.upper[i], model.velocity_limit[i],
+                           origin);
   }
   std::set<std::string> meshes;
   for (const auto& link : tree.links) {
@@ -83,14 +154,13 @@ absl::Status Inspect(const std::string& urdf_path, std::ostream& out) {
   return absl::OkStatus();
 }
 
-absl::Status ForwardKinematicsJson(const std::string& urdf_path, const std::vector<std::string>& joint_assignments,
+absl::Status ForwardKinematicsJson(const ModelSource& source, const std::vector<std::string>& joint_assignments,
                                    const std::vector<std::string>& links, std::ostream& out) {
   std::map<std::string, double> values;
   AUTOMOMA_RETURN_IF_ERROR(ParseJointAssignments(joint_assignments, values));
-  UrdfLoadOptions options;
-  options.missing_mesh = MissingMeshPolicy::kIgnore;
-  AUTOMOMA_ASSIGN_OR_RETURN(const KinematicTree tree, LoadUrdfFile(urdf_path, options));
-  AUTOMOMA_ASSIGN_OR_RETURN(const Model model, CompileModel(tree));
+  AUTOMOMA_ASSIGN_OR_RETURN(const LocalModel local, LoadLocalModel(source));
+  const Model& model = local.model;
+  const KinematicTree& tree = local.tree;
   Eigen::VectorXd q = NeutralConfiguration(model);
   for (const auto& [name, value] : values) {
     const int dof = model.DofIndex(name);
@@ -117,6 +187,12 @@ absl::Status ForwardKinematicsJson(const std::string& urdf_path, const std::vect
     result["links"][model.link_names[link]] = {
         {"position", {X.translation().x(), X.translation().y(), X.translation().z()}},
         {"orientation_wxyz", {quat.w(), quat.x(), quat.y(), quat.z()}}};
+  }
+  if (local.vkc) {
+    ChainWorkspace ws(*local.vkc);
+    Eigen::VectorXd residual(local.vkc->num_residuals());
+    ChainResidual(*local.vkc, ws, q, residual);
+    result["chain_residual"] = std::vector<double>(residual.data(), residual.data() + residual.size());
   }
   out << result.dump(2) << "\n";
   return absl::OkStatus();

@@ -10,13 +10,26 @@
 
 namespace automoma::cli {
 
-/// `automoma inspect FILE.urdf`: tree, DoF, limits, mesh references, warnings.
-absl::Status Inspect(const std::string& urdf_path, std::ostream& out);
+/// What a local command works on: a URDF file, a robot config YAML
+/// (configs/robots/*.yaml), or a VKC built from a robot config, an object
+/// config, a grasp and the object's placement/state.
+struct ModelSource {
+  std::string file;                // URDF or robot YAML (when vkc_object is empty)
+  std::string vkc_robot;           // robot YAML, with
+  std::string vkc_object;          // object YAML → a VKC
+  int grasp_index = 0;
+  std::vector<double> object_xyz;  // object root position in W (m), 3 values or empty
+  double object_yaw = 0.0;         // object root yaw about W z (rad)
+  std::vector<std::string> object_joints;  // NAME=VALUE, original object convention
+};
 
-/// `automoma fk FILE.urdf --joint NAME=VALUE ... [--link L]`: world poses of
-/// the links (all, or those named) as JSON. Unnamed DoF are 0 (or the lower
-/// limit when 0 is outside the limits).
-absl::Status ForwardKinematicsJson(const std::string& urdf_path, const std::vector<std::string>& joint_assignments,
+/// `automoma inspect`: tree, DoF, limits, mesh references, warnings.
+absl::Status Inspect(const ModelSource& source, std::ostream& out);
+
+/// `automoma fk ... --joint NAME=VALUE ... [--link L]`: world poses of the
+/// links (all, or those named) as JSON. Unnamed DoF take the neutral value
+/// (0 clamped to the limits); for a VKC the chain residual is printed too.
+absl::Status ForwardKinematicsJson(const ModelSource& source, const std::vector<std::string>& joint_assignments,
                                    const std::vector<std::string>& links, std::ostream& out);
 
 /// Parses "NAME=VALUE" pairs; InvalidArgument names the bad entry.

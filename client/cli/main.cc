@@ -1,7 +1,9 @@
 // automoma: command-line client of the planning service.
 //   automoma [--server host:port] info | health | metrics [--metrics host:port] [--grep PREFIX]
-//   automoma inspect FILE.urdf                      (in-process, no server)
-//   automoma fk FILE.urdf --joint NAME=VALUE ... [--link L ...]
+//   automoma inspect FILE.urdf|ROBOT.yaml            (in-process, no server)
+//   automoma inspect --vkc ROBOT.yaml OBJECT.yaml [--grasp N]
+//   automoma fk FILE.urdf|ROBOT.yaml --joint NAME=VALUE ... [--link L ...]
+//   automoma fk --vkc ROBOT.yaml OBJECT.yaml --grasp N [--object-xyz X Y Z] [--object-joint J=V] --joint ...
 
 #include <google/protobuf/util/json_util.h>
 
@@ -39,23 +41,35 @@ int main(int argc, char** argv) {
   std::string metrics_address = "127.0.0.1:9464", metrics_grep;
   metrics->add_option("--metrics", metrics_address, "Metrics address host:port")->capture_default_str();
   metrics->add_option("--grep", metrics_grep, "Only lines starting with this prefix");
-  auto* inspect = app.add_subcommand("inspect", "Print a URDF's tree, DoF, limits, meshes and warnings (local)");
-  std::string inspect_path;
-  inspect->add_option("file", inspect_path, "URDF file")->required();
+  // Both local commands take the same model source options.
+  automoma::cli::ModelSource source;
+  std::vector<std::string> vkc_files;
+  auto add_source_options = [&](CLI::App* sub) {
+    sub->add_option("file", source.file, "URDF file or robot config YAML");
+    sub->add_option("--vkc", vkc_files, "ROBOT.yaml OBJECT.yaml: a virtual kinematic chain")->expected(2);
+    sub->add_option("--grasp", source.grasp_index, "Grasp index of the object (with --vkc)");
+    sub->add_option("--object-xyz", source.object_xyz, "Object root position in world, m (with --vkc)")->expected(3);
+    sub->add_option("--object-yaw", source.object_yaw, "Object root yaw about world z, rad (with --vkc)");
+    sub->add_option("--object-joint", source.object_joints, "Object joint NAME=VALUE (with --vkc), repeatable");
+  };
+  auto* inspect = app.add_subcommand("inspect", "Print a model's tree, DoF, limits, meshes and warnings (local)");
+  add_source_options(inspect);
   auto* fk = app.add_subcommand("fk", "Link poses in world for a joint configuration, as JSON (local)");
-  std::string fk_path;
+  add_source_options(fk);
   std::vector<std::string> fk_joints, fk_links;
-  fk->add_option("file", fk_path, "URDF file")->required();
   fk->add_option("--joint", fk_joints, "NAME=VALUE (rad or m), repeatable");
   fk->add_option("--link", fk_links, "Only these links (repeatable)");
   CLI11_PARSE(app, argc, argv);
 
-  if (*inspect) {
-    const absl::Status status = automoma::cli::Inspect(inspect_path, std::cout);
-    return status.ok() ? 0 : Fail(status);
-  }
-  if (*fk) {
-    const absl::Status status = automoma::cli::ForwardKinematicsJson(fk_path, fk_joints, fk_links, std::cout);
+  if (*inspect || *fk) {
+    if (vkc_files.size() == 2) {
+      source.vkc_robot = vkc_files[0];
+      source.vkc_object = vkc_files[1];
+    } else if (source.file.empty()) {
+      return Fail(absl::InvalidArgumentError("give a URDF/robot YAML file, or --vkc ROBOT.yaml OBJECT.yaml"));
+    }
+    const absl::Status status = *inspect ? automoma::cli::Inspect(source, std::cout)
+                                         : automoma::cli::ForwardKinematicsJson(source, fk_joints, fk_links, std::cout);
     return status.ok() ? 0 : Fail(status);
   }
 

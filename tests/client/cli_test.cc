@@ -1,0 +1,124 @@
+// The `automoma` CLI's local commands, run as a real process; its JSON is
+// checked against the engine called in-process.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "engine/kinematics/robot.h"
+#include "engine/objects/object_config.h"
+#include "engine/vkc/chain_constraint.h"
+#include "engine/vkc/vkc.h"
+#include "tests/common/assets.h"
+#include "tests/common/status_matchers.h"
+
+namespace automoma {
+namespace {
+
+using ::automoma::testing::ProjectFile;
+using ::testing::HasSubstr;
+
+struct CommandResult {
+  int exit_code;
+  std::string output;  // stdout + stderr
+};
+
+CommandResult RunCli(const std::string& args) {
+  const std::string command = std::string(AUTOMOMA_BINARY_DIR) + "/bin/automoma " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  for (size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) output.append(buffer, n);
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), output};
+}
+
+Eigen::Vector3d Position(const nlohmann::json& link) {
+  return {link["position"][0].get<double>(), link["position"][1].get<double>(), link["position"][2].get<double>()};
+}
+
+TEST(CliTest, FkOfRobotConfigMatchesEngine) {
+  const std::string robot_yaml = ProjectFile("configs/robots/summit_franka.yaml");
+  const auto result = RunCli("fk " + robot_yaml + " --joint base_x=0.5 --joint base_yaw=0.7 --joint panda_joint2=0.4");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto json = nlohmann::json::parse(result.output);
+  ASSERT_OK_AND_ASSIGN(RobotConfig config, ReadRobotConfigFile(robot_yaml));
+  ASSERT_OK_AND_ASSIGN(RobotDescription robot, AssembleRobot(config));
+  Eigen::VectorXd q = NeutralConfiguration(robot.model);
+  q[robot.model.DofIndex("base_x")] = 0.5;
+  q[robot.model.DofIndex("base_yaw")] = 0.7;
+  q[robot.model.DofIndex("panda_joint2")] = 0.4;
+  Data data(robot.model);
+  ForwardKinematics(robot.model, data, q);
+  ASSERT_EQ(json["links"].size(), static_cast<size_t>(robot.model.num_links));
+  for (int i = 0; i < robot.model.num_links; ++i) {
+    const auto& link = json["links"][robot.model.link_names[i]];
+    EXPECT_NEAR((Position(link) - data.X_WL[i].translation()).norm(), 0, 1e-12) << robot.model.link_names[i];
+  }
+}
+
+TEST(CliTest, FkOfVkcReportsChainResidual) {
+  const std::string robot_yaml = ProjectFile("configs/robots/summit_franka.yaml");
+  const std::string object_yaml = ProjectFile("configs/objects/wall_cabinet.yaml");
+  const auto result = RunCli("fk --vkc " + robot_yaml + " " + object_yaml +
+                             " --grasp 2 --object-xyz 1.2 0.1 1.3 --object-joint door_joint=0.4 --link panda_tcp"
+                             " --joint door_joint=0.4");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto json = nlohmann::json::parse(result.output);
+  ASSERT_EQ(json["chain_residual"].size(), 6u);
+  ASSERT_EQ(json["links"].size(), 1u);
+
+  ASSERT_OK_AND_ASSIGN(RobotConfig config, ReadRobotConfigFile(robot_yaml));
+  ASSERT_OK_AND_ASSIGN(RobotDescription robot, AssembleRobot(config));
+  ASSERT_OK_AND_ASSIGN(ObjectDescription object, LoadObjectConfig(object_yaml));
+  VkcTask task;
+  task.X_W_object.translation() = Eigen::Vector3d(1.2, 0.1, 1.3);
+  task.object_joint_values = {{"door_joint", 0.4}};
+  task.grasp_link = object.grasps[2].link;
+  task.X_HE = object.grasps[2].X_LinkTcp;
+  task.task_joints = object.task_joints;
+  ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildVkc(MakeVkcRobot(robot), object.tree, task));
+  Eigen::VectorXd x = NeutralConfiguration(vkc.model);
+  x[vkc.model.DofIndex("door_joint")] = 0.4;
+  ChainWorkspace ws(vkc);
+  Eigen::VectorXd residual(vkc.num_residuals());
+  ChainResidual(vkc, ws, x, residual);
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(json["chain_residual"][i].get<double>(), residual[i], 1e-12);
+  EXPECT_GT(residual.norm(), 1e-3);  // neutral robot pose does not reach the handle
+}
+
+TEST(CliTest, InspectShowsTreeDofsAndWarnings) {
+  const auto result = RunCli("inspect " + ProjectFile("configs/objects/dishwasher.urdf"));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_THAT(result.output, HasSubstr("door_joint"));
+  EXPECT_THAT(result.output, HasSubstr("rack_joint"));
+  EXPECT_THAT(result.output, HasSubstr("DoF: 2"));
+  if (::automoma::testing::HaveSharedAssets()) {
+    const auto counter = RunCli("inspect " + ::automoma::testing::SharedAsset(
+                                                 "habitat_replicacad_test/kitchen_counter/kitchen_counter.urdf"));
+    ASSERT_EQ(counter.exit_code, 0) << counter.output;
+    EXPECT_THAT(counter.output, HasSubstr("commas in a number list"));
+    EXPECT_THAT(counter.output, HasSubstr(".glb"));
+  }
+}
+
+TEST(CliTest, BadInputFailsWithMessage) {
+  auto r = RunCli("fk " + ProjectFile("configs/robots/summit_franka.yaml") + " --joint panda_joint2=abc");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.output, HasSubstr("'panda_joint2=abc' is not NAME=VALUE"));
+  r = RunCli("fk " + ProjectFile("configs/robots/summit_franka.yaml") + " --link nowhere");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.output, HasSubstr("'nowhere' is not a link"));
+  r = RunCli("inspect /no/such/file.urdf");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.output, HasSubstr("/no/such/file.urdf"));
+  r = RunCli("fk --vkc " + ProjectFile("configs/robots/summit_franka.yaml") + " " +
+             ProjectFile("configs/objects/fridge.yaml") + " --grasp 40");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.output, HasSubstr("--grasp 40 is out of range"));
+}
+
+}  // namespace
+}  // namespace automoma
