@@ -7,9 +7,7 @@ add_library(automoma_vkc_tree STATIC
   tree_util_internal.cc)
 target_link_libraries(automoma_vkc_tree PUBLIC automoma_common)
 
-if(TARGET automoma_kinematics)
-  add_library(automoma_vkc STATIC
-    vkc.cc
-    chain_constraint.cc)
-  target_link_libraries(automoma_vkc PUBLIC automoma_vkc_tree automoma_kinematics automoma_common)
-endif()
+add_library(automoma_vkc STATIC
+  vkc.cc
+  chain_constraint.cc)
+target_link_libraries(automoma_vkc PUBLIC automoma_vkc_tree automoma_kinematics automoma_common)

@@ -12,10 +12,14 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <iostream>
 #include <random>
 
+#include "engine/kinematics/robot.h"
 #include "engine/kinematics/urdf_loader.h"
+#include "engine/objects/object_config.h"
 #include "engine/vkc/chain_constraint.h"
+#include "engine/vkc/so3.h"
 #include "tests/common/assets.h"
 #include "tests/common/status_matchers.h"
 #include "tests/vkc/vkc_test_util.h"
@@ -301,6 +305,124 @@ TEST(VkcProjectObjects, EveryObjectEveryLeaf) {
     }
   }
   if (checked == 0) GTEST_SKIP() << "no URDF in " << dir;
+}
+
+// ---- The project's robot and objects: summit_franka + each object, every grasp.
+
+// IK-free configuration for a general robot: Levenberg–Marquardt on the
+// robot's OWN model (not the VKC) for the TCP pose X_W_tcp, from seeds in
+// front of the target. Returns false when no seed converges to 1e-12.
+bool SolveRobotTcp(const RobotDescription& robot, const Eigen::Isometry3d& X_W_tcp, std::mt19937& rng,
+                   Eigen::VectorXd* q_out) {
+  const Model& model = robot.model;
+  Data data(model);
+  Matrix6Xd J(6, model.num_dofs);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::Vector3d approach = X_W_tcp.linear().col(2);
+  approach.z() = 0.0;
+  approach = approach.norm() > 1e-3 ? approach.normalized() : Eigen::Vector3d::UnitX();
+  for (int seed = 0; seed < 30; ++seed) {
+    Eigen::VectorXd q = robot.retract_config;
+    for (int i = 3; i < q.size(); ++i) q[i] += 0.3 * u(rng);
+    const Eigen::Vector3d base = X_W_tcp.translation() - (0.6 + 0.2 * u(rng)) * approach;
+    q[0] = base.x();
+    q[1] = base.y();
+    q[2] = std::atan2(approach.y(), approach.x()) + 0.5 * u(rng);
+    double lambda = 1e-3;
+    for (int it = 0; it < 200; ++it) {
+      ForwardKinematics(model, data, q);
+      const Eigen::Isometry3d& X = data.X_WL[robot.end_effector];
+      Eigen::Matrix<double, 6, 1> r;
+      r.head<3>() = X.translation() - X_W_tcp.translation();
+      r.tail<3>() = so3::Log(X_W_tcp.linear().transpose() * X.linear());
+      if (r.norm() < 1e-13) break;
+      PointJacobian(model, data, robot.end_effector, Eigen::Vector3d::Zero(), J);
+      Eigen::MatrixXd A(6, model.num_dofs);
+      A.topRows<3>() = J.topRows<3>();
+      A.bottomRows<3>() = so3::RightJacobianInverse(r.tail<3>()) * X.linear().transpose() * J.bottomRows<3>();
+      const Eigen::MatrixXd H = A.transpose() * A + lambda * Eigen::MatrixXd::Identity(model.num_dofs, model.num_dofs);
+      const Eigen::VectorXd dq = -H.ldlt().solve(A.transpose() * r);
+      const Eigen::VectorXd q_new = (q + dq).cwiseMax(model.lower).cwiseMin(model.upper);
+      ForwardKinematics(model, data, q_new);
+      const Eigen::Isometry3d& Xn = data.X_WL[robot.end_effector];
+      Eigen::Matrix<double, 6, 1> rn;
+      rn.head<3>() = Xn.translation() - X_W_tcp.translation();
+      rn.tail<3>() = so3::Log(X_W_tcp.linear().transpose() * Xn.linear());
+      if (rn.norm() < r.norm()) {
+        q = q_new;
+        lambda = std::max(1e-9, lambda * 0.3);
+      } else {
+        lambda *= 10.0;
+      }
+    }
+    ForwardKinematics(model, data, q);
+    if (PoseError(data.X_WL[robot.end_effector], X_W_tcp) < 1e-12) {
+      *q_out = q;
+      return true;
+    }
+  }
+  return false;
+}
+
+TEST(VkcProjectAssets, SummitFrankaWithEveryObjectAndGrasp) {
+  const std::string robot_file = testing::ProjectFile("configs/robots/summit_franka.yaml");
+  if (!std::filesystem::exists(robot_file)) GTEST_SKIP() << "no " << robot_file;
+  ASSERT_OK_AND_ASSIGN(const RobotDescription robot, LoadRobotConfig(robot_file));
+  const VkcRobot vkc_robot = MakeVkcRobot(robot);
+  std::mt19937 rng(2024);
+  int solved = 0, attempted = 0;
+  for (const char* name : {"wall_cabinet", "base_cabinet_drawer", "dishwasher", "fridge"}) {
+    const std::string file = testing::ProjectFile(std::string("configs/objects/") + name + ".yaml");
+    if (!std::filesystem::exists(file)) continue;
+    ASSERT_OK_AND_ASSIGN(const ObjectDescription object, LoadObjectConfig(file));
+    SCOPED_TRACE(name);
+    for (const Grasp& grasp : object.grasps) {
+      for (int trial = 0; trial < 3; ++trial) {
+        VkcTask task;
+        task.fixed_link = object.fixed_link;
+        task.object_joint_values = object.default_joint_values;
+        for (const std::string& j : object.task_joints) {
+          const JointDescription* joint = object.tree.FindJoint(j);
+          task.object_joint_values[j] = std::uniform_real_distribution<double>(
+              joint->limits->lower, joint->limits->lower + 0.6 * (joint->limits->upper - joint->limits->lower))(rng);
+        }
+        const Eigen::Isometry3d X_W_root = Pose({0.0, 0.0, std::string(name) == "wall_cabinet" ? 0.8 : 0.0}, {0, 0, 0});
+        const auto X_W = TreeFk(object.tree, X_W_root, task.object_joint_values);
+        task.X_W_object = X_W.at(object.fixed_link);
+        task.grasp_link = grasp.link;
+        task.X_HE = grasp.X_LinkTcp;
+        task.task_joints = object.task_joints;
+        ASSERT_OK_AND_ASSIGN(const Vkc vkc, BuildVkc(vkc_robot, object.tree, task));
+        ASSERT_EQ(vkc.num_dofs(), robot.model.num_dofs + static_cast<int>(object.task_joints.size()));
+        ++attempted;
+        Eigen::VectorXd q_robot;
+        if (!SolveRobotTcp(robot, X_W.at(grasp.link) * grasp.X_LinkTcp, rng, &q_robot)) continue;
+        ++solved;
+        ASSERT_OK_AND_ASSIGN(const Eigen::VectorXd q_O, ObjectValuesToVkc(vkc, task.object_joint_values));
+        Eigen::VectorXd x(vkc.num_dofs());
+        for (int i = 0; i < robot.model.num_dofs; ++i) x[i] = q_robot[robot.model.DofIndex(vkc.model.dof_names[i])];
+        x.tail(q_O.size()) = q_O;
+        ChainWorkspace ws(vkc);
+        Eigen::VectorXd h(6);
+        ChainResidual(vkc, ws, x, h);
+        EXPECT_LT(h.cwiseAbs().maxCoeff(), 1e-9) << grasp.name;
+        for (const LinkDescription& link : object.tree.links) {
+          EXPECT_LT(PoseError(ObjectLinkPose(vkc, ws.data, vkc.ObjectLinkIndex(link.name)), X_W.at(link.name)), 1e-9)
+              << grasp.name << " " << link.name;
+        }
+        for (int d = vkc.num_base_dofs + vkc.num_arm_dofs; d < vkc.num_dofs(); ++d) {
+          Eigen::VectorXd x2 = x;
+          x2[d] += 0.05;
+          ChainResidual(vkc, ws, x2, h);
+          EXPECT_GT(h.norm(), 0.025) << grasp.name;
+        }
+      }
+    }
+  }
+  if (attempted == 0) GTEST_SKIP() << "no project objects";
+  // Reachability is the assets' business; the closure check needs enough solved cases.
+  EXPECT_GE(solved, attempted / 2) << solved << " of " << attempted << " TCP targets reached";
+  std::cout << "[ info ] summit_franka closure checked on " << solved << " of " << attempted << " targets\n";
 }
 
 // ---- DoF mapping and state helpers.
