@@ -1,0 +1,119 @@
+#include "engine/sdf/esdf.h"
+
+#include <cmath>
+#include <limits>
+
+#include "absl/strings/str_cat.h"
+#include "engine/common/status_macros.h"
+#include "engine/sdf/edt.h"
+#include "engine/sdf/parallel_internal.h"
+
+namespace automoma::sdf {
+
+EsdfView Esdf::view() const {
+  EsdfView v;
+  v.data = grid_.data.data();
+  for (int a = 0; a < 3; ++a) {
+    v.origin[a] = grid_.spec.origin_W[a];
+    v.dims[a] = grid_.spec.dims[a];
+  }
+  v.resolution = grid_.spec.resolution;
+  return v;
+}
+
+double Esdf::Distance(const Eigen::Vector3d& p_WoQ_W, Eigen::Vector3d* grad_W) const {
+  const EsdfView v = view();
+  return EsdfDistance(v, p_WoQ_W.x(), p_WoQ_W.y(), p_WoQ_W.z(),
+                      grad_W != nullptr ? grad_W->data() : nullptr);
+}
+
+absl::Status Esdf::DistanceBatch(std::span<const double> points, std::span<double> distance,
+                                 std::span<double> gradient) const {
+  if (points.size() != 3 * distance.size() ||
+      (!gradient.empty() && gradient.size() != points.size())) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "DistanceBatch: ", points.size(), " coordinates, ", distance.size(), " distances, ",
+        gradient.size(), " gradient entries (want 3n, n, 3n or 0)"));
+  }
+  EsdfDistanceBatch(view(), points.data(), static_cast<std::int64_t>(distance.size()),
+                    distance.data(), gradient.empty() ? nullptr : gradient.data());
+  return absl::OkStatus();
+}
+
+absl::Status MarkShape(const EsdfShape& shape, OccupancyGrid* grid, const EsdfOptions& options) {
+  const Geometry& g = shape.geometry;
+  switch (g.kind) {
+    case Geometry::Kind::kBox:
+      if (!(g.box_size.array() > 0.0).all()) {
+        return absl::InvalidArgumentError("box obstacle needs positive extents");
+      }
+      break;
+    case Geometry::Kind::kSphere:
+      if (!(g.radius > 0.0)) return absl::InvalidArgumentError("sphere obstacle needs radius > 0");
+      break;
+    case Geometry::Kind::kCylinder:
+      if (!(g.radius > 0.0 && g.length > 0.0)) {
+        return absl::InvalidArgumentError("cylinder obstacle needs radius and length > 0");
+      }
+      break;
+    case Geometry::Kind::kMesh: {
+      if (shape.mesh != nullptr) {
+        MarkMesh(geometry::TransformMesh(*shape.mesh, shape.X_WG), grid, options.mesh_fill);
+      } else {
+        AUTOMOMA_ASSIGN_OR_RETURN(const geometry::TriangleMesh mesh,
+                                  geometry::LoadMesh(g.mesh_path, g.mesh_scale));
+        MarkMesh(geometry::TransformMesh(mesh, shape.X_WG), grid, options.mesh_fill);
+      }
+      return absl::OkStatus();
+    }
+  }
+  MarkPrimitive(g, shape.X_WG, grid);
+  return absl::OkStatus();
+}
+
+absl::StatusOr<Esdf> ComputeEsdf(const OccupancyGrid& occupancy, int num_threads) {
+  const GridSpec& spec = occupancy.spec;
+  if (!(spec.dims.array() >= 2).all() || !(spec.resolution > 0.0) ||
+      static_cast<std::int64_t>(occupancy.data.size()) != spec.size()) {
+    return absl::InvalidArgumentError("ComputeEsdf: malformed occupancy grid");
+  }
+  const int threads = internal::ResolveThreads(num_threads);
+  const std::int64_t n = spec.size();
+  DistanceGrid out;
+  out.spec = spec;
+  out.data.resize(static_cast<size_t>(n));
+  std::vector<float> inside(static_cast<size_t>(n));
+  SquaredEdt(occupancy.data, spec.dims, /*sites_are_set=*/true, out.data, threads);
+  SquaredEdt(occupancy.data, spec.dims, /*sites_are_set=*/false, inside, threads);
+
+  const float h = static_cast<float>(spec.resolution);
+  const float far = static_cast<float>(spec.resolution * spec.dims.cast<double>().norm());
+  const std::uint8_t* occ = occupancy.data.data();
+  float* o = out.data.data();
+  const float* in = inside.data();
+  internal::ParallelFor(n, threads, [&](std::int64_t begin, std::int64_t end, int) {
+    for (std::int64_t i = begin; i < end; ++i) {
+      if (occ[i] != 0) {
+        const float d2 = in[i];
+        o[i] = d2 < std::numeric_limits<float>::infinity() ? h - std::sqrt(d2) * h : -far;
+      } else {
+        const float d2 = o[i];
+        o[i] = d2 < std::numeric_limits<float>::infinity() ? std::sqrt(d2) * h : far;
+      }
+    }
+  });
+  return Esdf(std::move(out));
+}
+
+absl::StatusOr<Esdf> BuildEsdf(std::span<const EsdfShape> shapes, const Eigen::Vector3d& box_min_W,
+                               const Eigen::Vector3d& box_max_W, double resolution,
+                               const EsdfOptions& options) {
+  AUTOMOMA_ASSIGN_OR_RETURN(const GridSpec spec, MakeGridSpec(box_min_W, box_max_W, resolution));
+  OccupancyGrid occupancy(spec, 0);
+  for (const EsdfShape& shape : shapes) {
+    AUTOMOMA_RETURN_IF_ERROR(MarkShape(shape, &occupancy, options));
+  }
+  return ComputeEsdf(occupancy, options.num_threads);
+}
+
+}  // namespace automoma::sdf
