@@ -17,6 +17,7 @@ option(AUTOMOMA_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitiz
 option(AUTOMOMA_BUILD_SERVICE "Build proto/, server/ and client/ (needs gRPC)" ON)
 option(AUTOMOMA_BUILD_TESTS "Build tests/" ON)
 option(AUTOMOMA_BUILD_BENCH "Build bench/" ON)
+set(AUTOMOMA_SKIP_MODULES "" CACHE STRING "Engine modules (and their tests) to leave out, e.g. \"collision;ik\" (development only)")
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_compile_options(-Wall -Wextra)

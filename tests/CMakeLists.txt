@@ -21,7 +21,7 @@ function(automoma_add_test)
 endfunction()
 
 foreach(module IN ITEMS common kinematics objects vkc geometry collision sdf ik trajopt validate tasks dataset service client)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+  if(NOT module IN_LIST AUTOMOMA_SKIP_MODULES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     if((module STREQUAL "service" OR module STREQUAL "client") AND NOT AUTOMOMA_BUILD_SERVICE)
       continue()
     endif()

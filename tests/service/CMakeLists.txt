@@ -6,7 +6,7 @@ automoma_add_test(NAME server_integration_test
 add_dependencies(server_integration_test automoma-server)
 
 automoma_add_test(NAME server_units_test
-  SOURCES asset_policy_test.cc lru_cache_test.cc
+  SOURCES asset_policy_test.cc lru_cache_test.cc dynamic_batcher_test.cc
   LIBS automoma_server_lib
   LABELS service)
 
