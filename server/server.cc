@@ -19,10 +19,16 @@ absl::StatusOr<std::unique_ptr<PlanningServer>> PlanningServer::Start(const Serv
   std::unique_ptr<PlanningServer> self(new PlanningServer());
   self->core_ = std::make_unique<ServerCore>(config);
   self->service_ = std::make_unique<PlannerService>(self->core_.get());
+  ServerCore* core = self->core_.get();
+  self->metrics_.SetCacheProvider([core] {
+    std::vector<Metrics::CacheReading> readings;
+    for (const auto& view : core->ListCache("")) readings.push_back({view.kind, view.stats});
+    return readings;
+  });
 
   if (!config.metrics_address.empty()) {
     AUTOMOMA_ASSIGN_OR_RETURN(self->exposer_,
-                              StartMetricsEndpoint(config.metrics_address, self->metrics_.registry()));
+                              StartMetricsEndpoint(config.metrics_address, self->metrics_));
     const auto ports = self->exposer_->GetListeningPorts();
     self->metrics_port_ = ports.empty() ? 0 : ports.front();
   }

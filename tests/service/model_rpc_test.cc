@@ -9,6 +9,7 @@
 #include <random>
 
 #include "client/client.h"
+#include "client/http_get.h"
 #include "engine/kinematics/robot.h"
 #include "engine/objects/object_config.h"
 #include "engine/vkc/chain_constraint.h"
@@ -191,6 +192,26 @@ TEST_F(ModelRpcTest, ListCacheAndEvictThenNotFoundSaysEvicted) {
   ASSERT_OK_AND_ASSIGN(auto reloaded, LoadObject(ProjectFile("configs/objects/fridge.yaml")));
   EXPECT_EQ(reloaded.object_id(), object.object_id());
   EXPECT_FALSE(reloaded.cache_hit());
+}
+
+TEST_F(ModelRpcTest, CacheMetricsFollowLoadsAndHits) {
+  ASSERT_OK(LoadRobot(ProjectFile("configs/robots/summit_franka.yaml")).status());
+  ASSERT_OK(LoadRobot(ProjectFile("configs/robots/summit_franka.yaml")).status());
+  ASSERT_OK_AND_ASSIGN(std::string body, HttpGet(server_->metrics_address(), "/metrics"));
+  auto value = [&body](const std::string& prefix) {
+    // A sample line: "<name{labels}> <value>" at the start of a line.
+    const auto at = body.find("\n" + prefix + " ");
+    if (at == std::string::npos) return -1.0;
+    const auto end = body.find('\n', at);
+    const auto space = body.rfind(' ', end);
+    return std::stod(body.substr(space + 1, end - space - 1));
+  };
+  EXPECT_GE(value("automoma_cache_entries{kind=\"robot\"}"), 1);
+  EXPECT_GT(value("automoma_cache_bytes{kind=\"robot\"}"), 1000);
+  EXPECT_GE(value("automoma_cache_hits_total{kind=\"robot\"}"), 1);
+  EXPECT_GE(value("automoma_cache_misses_total{kind=\"robot\"}"), 1);
+  EXPECT_GE(value("automoma_cache_evictions_total{kind=\"object\"}"), 0);
+  EXPECT_GE(value("automoma_valid_trajectories_total"), 0);
 }
 
 struct BadRequest {
