@@ -202,7 +202,7 @@ TEST_F(ModelRpcTest, CacheMetricsFollowLoadsAndHits) {
     // A sample line: "<name{labels}> <value>" at the start of a line.
     const auto at = body.find("\n" + prefix + " ");
     if (at == std::string::npos) return -1.0;
-    const auto end = body.find('\n', at);
+    const auto end = body.find('\n', at + 1);
     const auto space = body.rfind(' ', end);
     return std::stod(body.substr(space + 1, end - space - 1));
   };
