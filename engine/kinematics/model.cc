@@ -23,6 +23,14 @@ bool IsFinite(const Eigen::Isometry3d& X) { return X.matrix().allFinite(); }
 
 bool IsActuated(JointType t) { return t != JointType::kFixed; }
 
+// k when the unit axis is ±e_k exactly (the common URDF case), else -1.
+inline int AlignedAxis(const Eigen::Vector3d& a) {
+  if (a.y() == 0.0 && a.z() == 0.0) return 0;
+  if (a.x() == 0.0 && a.z() == 0.0) return 1;
+  if (a.x() == 0.0 && a.y() == 0.0) return 2;
+  return -1;
+}
+
 // X_JC = M(axis, value) for a joint of `type`.
 Eigen::Isometry3d JointMotion(JointType type, const Eigen::Vector3d& axis, double value) {
   Eigen::Isometry3d M = Eigen::Isometry3d::Identity();
@@ -345,22 +353,33 @@ void ForwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Ei
     data.joint_value[i] = v;
     const Eigen::Vector3d& a = model.axis[i];
     if (model.joint_type[i] == JointType::kPrismatic) {
-      const Eigen::Matrix3d R_WJ = X_WP.linear() * X_PJ.linear();
-      X_WC.linear() = R_WJ;
+      X_WC.linear().noalias() = X_WP.linear() * X_PJ.linear();
       X_WC.translation().noalias() = X_WP.linear() * X_PJ.translation();
-      X_WC.translation().noalias() += R_WJ * (v * a);
+      X_WC.translation().noalias() += X_WC.linear() * (v * a);
       X_WC.translation() += X_WP.translation();
+      continue;
+    }
+    X_WC.translation().noalias() = X_WP.linear() * X_PJ.translation();
+    X_WC.translation() += X_WP.translation();
+    double s = std::sin(v);
+    const double c = std::cos(v);
+    if (const int k = AlignedAxis(a); k >= 0) {
+      // R_WC = R_WJ · R_k(±v): rotate two columns of R_WJ in place.
+      X_WC.linear().noalias() = X_WP.linear() * X_PJ.linear();
+      if (a[k] < 0) s = -s;
+      const int ci = (k + 1) % 3, cj = (k + 2) % 3;
+      const Eigen::Vector3d ri = X_WC.linear().col(ci), rj = X_WC.linear().col(cj);
+      X_WC.linear().col(ci) = c * ri + s * rj;
+      X_WC.linear().col(cj) = c * rj - s * ri;
     } else {
       // Rodrigues: R_JC = c·I + s·[a]× + (1 − c)·a·aᵀ.
-      const double s = std::sin(v), c = std::cos(v), t = 1.0 - c;
+      const double t = 1.0 - c;
       Eigen::Matrix3d R_JC;
       R_JC << t * a.x() * a.x() + c, t * a.x() * a.y() - s * a.z(), t * a.x() * a.z() + s * a.y(),
           t * a.x() * a.y() + s * a.z(), t * a.y() * a.y() + c, t * a.y() * a.z() - s * a.x(),
           t * a.x() * a.z() - s * a.y(), t * a.y() * a.z() + s * a.x(), t * a.z() * a.z() + c;
       const Eigen::Matrix3d R_WJ = X_WP.linear() * X_PJ.linear();
       X_WC.linear().noalias() = R_WJ * R_JC;
-      X_WC.translation().noalias() = X_WP.linear() * X_PJ.translation();
-      X_WC.translation() += X_WP.translation();
     }
   }
 }

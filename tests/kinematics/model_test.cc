@@ -174,6 +174,31 @@ TEST(ForwardKinematicsTest, ContinuousJointIsPeriodicAndRootFollowsBasePose) {
   }
 }
 
+// Axis-aligned axes (±x, ±y, ±z) take a shortcut in ForwardKinematics; check
+// each against R_PJ · AngleAxis(q, axis) computed by Eigen, plus one skew axis.
+TEST(ForwardKinematicsTest, EveryAxisDirectionMatchesAngleAxis) {
+  const Eigen::Isometry3d X_PJ = Translation(0.1, -0.2, 0.3) * Rotation(0.8, {0.3, -0.5, 0.2});
+  for (const Eigen::Vector3d& axis : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(-1, 0, 0), Eigen::Vector3d(0, 1, 0),
+                                      Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0, -1),
+                                      Eigen::Vector3d(0.2, -0.4, 0.9).normalized()}) {
+    for (JointType type : {JointType::kRevolute, JointType::kPrismatic}) {
+      KinematicTree t;
+      t.root_link = "p";
+      t.links = {LinkDescription{"p", {}, {}, {}}, LinkDescription{"c", {}, {}, {}}};
+      t.joints = {MakeJoint("j", type, "p", "c", X_PJ, axis)};
+      ASSERT_OK_AND_ASSIGN(const Model model, CompileModel(t));
+      Data data(model);
+      for (double q : {-2.5, -0.3, 0.0, 0.7, 2.9}) {
+        ForwardKinematics(model, data, Eigen::VectorXd::Constant(1, q));
+        Eigen::Isometry3d M = Eigen::Isometry3d::Identity();
+        if (type == JointType::kRevolute) M.linear() = Eigen::AngleAxisd(q, axis).toRotationMatrix();
+        else M.translation() = q * axis;
+        EXPECT_LT(MaxPoseError(data.X_WL[1], X_PJ * M), 1e-14) << "axis " << axis.transpose() << " q " << q;
+      }
+    }
+  }
+}
+
 // ---- Jacobians vs central finite differences ---------------------------------
 
 // Linear rows: (p_WQ(q + h e_i) − p_WQ(q − h e_i)) / 2h, in W; angular rows:
