@@ -5,13 +5,16 @@
 //
 // Frames: W world; R the robot's root link (world-fixed, X_W_R given in
 // VkcOptions, identity by default); E the end-effector (TCP) link; H the
-// grasped object link (handle); O the object's root link, the one fixed to
-// the world, with original frame F and VKC frame O' (tree_inversion.h:
-// X_{O' F} = X_NewOld[O]).
+// grasped object link (handle); O the object link fixed to the world (its
+// root unless VkcTask::fixed_link says otherwise), with original frame F and
+// VKC frame O' (tree_inversion.h: X_{O' F} = X_NewOld[O]).
 //
 // The chain R → … → E →(grasp, fixed, origin X_EH = X_HE⁻¹)→ H → … → O'
 // reaches the world-fixed link; the chain constraint (chain_constraint.h)
 // asks X_WF(x) = X_W_O, the object's given world placement.
+//
+// Cost of BuildVkc: O(size of both trees) + CompileModel; build once per
+// (robot, object, grasp, object state, task joints) and share the result.
 //
 // State x (size 3 + n + m, Model::dof_names in this order):
 //   x = [q_B (base_x, base_y, base_yaw: m, m, rad),
