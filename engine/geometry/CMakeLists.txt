@@ -3,5 +3,6 @@
 add_library(automoma_geometry STATIC
   mesh.cc
   mesh_distance.cc
+  sphere_fit.cc
 )
 target_link_libraries(automoma_geometry PUBLIC automoma_common PRIVATE assimp::assimp)
