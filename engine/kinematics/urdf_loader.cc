@@ -1,5 +1,6 @@
 #include "engine/kinematics/urdf_loader.h"
 
+#include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <mutex>
 #include <set>
 #include <sstream>
 #include <unordered_map>
@@ -83,6 +85,31 @@ bool ParseNumbers(absl::string_view text, std::vector<double>& out, std::string&
   return true;
 }
 
+// Collects urdfdom's console_bridge messages.
+class UrdfdomLog : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) errors.push_back(text);
+    else if (level == console_bridge::CONSOLE_BRIDGE_LOG_WARN) warnings.push_back(text);
+  }
+  std::vector<std::string> errors;
+  std::vector<std::string> warnings;
+};
+
+// Attributes urdfdom requires, per element inside a <link>.
+struct RequiredAttrs {
+  std::string_view tag;
+  std::vector<std::string_view> attrs;
+};
+const std::vector<RequiredAttrs>& LinkRequiredAttrs() {
+  static const std::vector<RequiredAttrs> kRequired = {
+      {"box", {"size"}},     {"cylinder", {"radius", "length"}},
+      {"sphere", {"radius"}}, {"mesh", {"filename"}},
+      {"mass", {"value"}},   {"inertia", {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}},
+  };
+  return kRequired;
+}
+
 class UrdfReader {
  public:
   UrdfReader(std::string source, std::string base_dir, const UrdfLoadOptions& options)
@@ -96,15 +123,26 @@ class UrdfReader {
     AUTOMOMA_RETURN_IF_ERROR(CheckStructure());
     AUTOMOMA_RETURN_IF_ERROR(CheckNumbers());
     urdf::ModelInterfaceSharedPtr model;
-    try {
-      model = urdf::parseURDF(sanitized_);
-    } catch (const std::exception& e) {
-      return absl::InvalidArgumentError(absl::StrCat(source_, ": urdfdom rejected the URDF: ", e.what()));
+    UrdfdomLog log;
+    {
+      // console_bridge's handler is process-global: capture urdfdom's messages
+      // for the status/warnings instead of printing them.
+      static std::mutex mutex;
+      std::lock_guard<std::mutex> lock(mutex);
+      console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
+      console_bridge::useOutputHandler(&log);
+      try {
+        model = urdf::parseURDF(sanitized_);
+      } catch (const std::exception& e) {
+        log.errors.push_back(e.what());
+      }
+      console_bridge::useOutputHandler(previous);
     }
     if (!model) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(source_, ": urdfdom rejected the URDF (its log on stderr says why)"));
+      return absl::InvalidArgumentError(absl::StrCat(
+          source_, ": urdfdom rejected the URDF: ", log.errors.empty() ? "no reason given" : absl::StrJoin(log.errors, "; ")));
     }
+    for (const std::string& w : log.warnings) warnings_.push_back(absl::StrCat(source_, ": urdfdom: ", w));
     return Convert(*model);
   }
 
@@ -164,6 +202,7 @@ class UrdfReader {
     if (link_order_.empty()) {
       return absl::InvalidArgumentError(absl::StrCat(source_, ": <robot> (line ", root.line, ") has no <link>"));
     }
+    for (int l : link_order_) AUTOMOMA_RETURN_IF_ERROR(CheckLinkElements(l));
 
     std::unordered_map<std::string, int> parent_joint_of;  // child link → joint element
     std::unordered_map<std::string, std::string> parent_link_of;
@@ -278,6 +317,39 @@ class UrdfReader {
         at = nit == joint_elements_.end() ? -1 : nit->second;
       }
     }
+    return absl::OkStatus();
+  }
+
+  // <visual>/<collision> hold one <geometry> with one known shape; <inertial>
+  // has <mass>; shapes, mass and inertia have the attributes urdfdom requires.
+  absl::Status CheckLinkElements(int link) const {
+    for (int c : doc_.elements[link].children) {
+      const XmlElement& el = doc_.elements[c];
+      if (el.tag == "visual" || el.tag == "collision") {
+        const int g = Child(c, "geometry");
+        if (g < 0) return Invalid(c, absl::StrCat("<", el.tag, "> without <geometry>"));
+        const std::vector<int>& shapes = doc_.elements[g].children;
+        if (shapes.size() != 1) return Invalid(g, "<geometry> must hold exactly one of box, cylinder, sphere, mesh");
+        const std::string& shape = doc_.elements[shapes[0]].tag;
+        if (shape != "box" && shape != "cylinder" && shape != "sphere" && shape != "mesh") {
+          return Invalid(shapes[0], absl::StrCat("unknown geometry type <", shape, ">"));
+        }
+      } else if (el.tag == "inertial" && Child(c, "mass") < 0) {
+        return Invalid(c, "<inertial> without <mass>");
+      }
+    }
+    return CheckRequiredBelow(link);
+  }
+
+  absl::Status CheckRequiredBelow(int element) const {
+    const XmlElement& el = doc_.elements[element];
+    for (const RequiredAttrs& r : LinkRequiredAttrs()) {
+      if (r.tag != el.tag) continue;
+      for (std::string_view a : r.attrs) {
+        if (!el.Find(a)) return Invalid(element, absl::StrCat("<", el.tag, "> without '", std::string(a), "'"));
+      }
+    }
+    for (int c : el.children) AUTOMOMA_RETURN_IF_ERROR(CheckRequiredBelow(c));
     return absl::OkStatus();
   }
 

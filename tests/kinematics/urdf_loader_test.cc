@@ -10,8 +10,10 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <random>
 #include <unistd.h>
 
+#include "engine/kinematics/model.h"
 #include "tests/common/assets.h"
 #include "tests/common/status_matchers.h"
 
@@ -123,6 +125,9 @@ TEST(UrdfLoaderTest, ConvertsLinksJointsGeometryAndLimits) {
   EXPECT_EQ(tree.ParentJoint("base"), nullptr);
 }
 
+// A loaded tree is always a valid tree: CompileModel accepts it.
+absl::Status CompileModelCheck(const KinematicTree& tree) { return CompileModel(tree).status(); }
+
 // ---- Malformed URDFs ---------------------------------------------------------------
 
 struct MalformedCase {
@@ -201,6 +206,19 @@ std::vector<MalformedCase> MalformedCases() {
        {"joint 'j' (line 4): <mimic> (line 8): mimics joint 'ghost', which is not defined"}},
       {"zero axis", WithJoint("revolute", kParentChild + kLimit + "    <axis xyz=\"0 0 0\"/>\n"),
        {"joint 'j' (line 4): <axis> (line 8): zero joint axis"}},
+      {"unknown geometry type",
+       "<robot name=\"r\">\n  <link name=\"a\">\n    <collision>\n      <geometry>\n"
+       "        <capsule radius=\"1\"/>\n      </geometry>\n    </collision>\n  </link>\n</robot>\n",
+       {"link 'a' (line 2): <capsule> (line 5): unknown geometry type <capsule>"}},
+      {"visual without geometry", "<robot name=\"r\">\n  <link name=\"a\">\n    <visual/>\n  </link>\n</robot>\n",
+       {"link 'a' (line 2): <visual> (line 3): <visual> without <geometry>"}},
+      {"mass without value",
+       "<robot name=\"r\">\n  <link name=\"a\">\n    <inertial>\n      <mass/>\n"
+       "      <inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/>\n    </inertial>\n  </link>\n</robot>\n",
+       {"link 'a' (line 2): <mass> (line 4): <mass> without 'value'"}},
+      // Rejected by urdfdom itself (not pre-checked): its message is captured.
+      {"robot without a name", "<robot>\n  <link name=\"a\"/>\n</robot>\n",
+       {"<string>: urdfdom rejected the URDF: No name given for the robot."}},
       {"lower above upper",
        WithJoint("prismatic", kParentChild + "    <limit lower=\"1\" upper=\"-1\" effort=\"1\" velocity=\"1\"/>\n"),
        {"joint 'j' (line 4): <limit> (line 7): lower limit 1 > upper limit -1"}},
@@ -218,6 +236,37 @@ TEST(UrdfLoaderTest, MalformedUrdfsNameTheElementAndLine) {
       EXPECT_THAT(std::string(result.status().message()), HasSubstr(part)) << c.label;
     }
   }
+}
+
+// Robustness (run under ASan/UBSan too): every truncation and a set of random
+// single-byte edits of a valid URDF either loads or returns InvalidArgument.
+TEST(UrdfLoaderTest, TruncatedOrMutatedTextNeverCrashes) {
+  const std::string good = kGoodUrdf;
+  for (size_t n = 0; n < good.size(); ++n) {
+    const absl::StatusOr<KinematicTree> r = LoadUrdfString(good.substr(0, n), "");
+    // Only the complete document ends </robot>; the last newline is optional.
+    if (n + 1 < good.size()) {
+      EXPECT_EQ(r.status().code(), absl::StatusCode::kInvalidArgument) << "prefix " << n;
+    }
+  }
+  std::mt19937 rng(77);
+  const std::string alphabet = "<>/=\"' a0.-,!?&;e";
+  int loaded = 0, rejected = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    std::string text = good;
+    text[std::uniform_int_distribution<size_t>(0, text.size() - 1)(rng)] =
+        alphabet[std::uniform_int_distribution<size_t>(0, alphabet.size() - 1)(rng)];
+    const absl::StatusOr<KinematicTree> r = LoadUrdfString(text, "");
+    if (r.ok()) {
+      ++loaded;
+      EXPECT_OK(CompileModelCheck(*r));
+    } else {
+      ++rejected;
+      EXPECT_EQ(r.status().code(), absl::StatusCode::kInvalidArgument) << r.status();
+    }
+  }
+  EXPECT_GT(loaded, 0);
+  EXPECT_GT(rejected, 0);
 }
 
 TEST(UrdfLoaderTest, FileErrorsStartWithTheFileName) {
