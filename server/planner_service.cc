@@ -38,7 +38,7 @@ absl::StatusOr<ChainConstraint> FromWire(v1::ChainConstraint c) {
 }  // namespace
 
 std::vector<std::string> PlannerService::ImplementedRpcs() {
-  return {"GetServerInfo", "LoadRobot", "LoadObject", "BuildVkc", "ForwardKinematics", "ListCache", "Evict"};
+  return {"GetServerInfo", "LoadRobot", "LoadObject", "LoadScene", "BuildVkc", "ForwardKinematics", "ListCache", "Evict"};
 }
 
 grpc::ServerUnaryReactor* PlannerService::GetServerInfo(Context* context, const v1::GetServerInfoRequest*,
@@ -104,6 +104,27 @@ grpc::ServerUnaryReactor* PlannerService::LoadObject(Context* context, const v1:
       PoseToWire(g.X_LinkTcp, grasp->mutable_x_linktcp());
     }
     for (const auto& w : object.warnings) response->add_warnings(w);
+    return absl::OkStatus();
+  });
+}
+
+grpc::ServerUnaryReactor* PlannerService::LoadScene(Context* context, const v1::LoadSceneRequest* request,
+                                                    v1::LoadSceneResponse* response) {
+  return Finish(context, [&]() -> absl::Status {
+    AUTOMOMA_ASSIGN_OR_RETURN(const AssetRequest asset, AssetFromWire(request->scene(), "scene"));
+    AUTOMOMA_ASSIGN_OR_RETURN(const auto loaded, core_->LoadScene(asset, request->esdf_resolution()));
+    const SceneDescription& scene = loaded.value->scene;
+    response->set_scene_id(loaded.id);
+    response->set_cache_hit(loaded.cache_hit);
+    const Eigen::Vector3d lo = scene.bounds.min(), hi = scene.bounds.max();
+    response->mutable_bounds_min()->set_x(lo.x());
+    response->mutable_bounds_min()->set_y(lo.y());
+    response->mutable_bounds_min()->set_z(lo.z());
+    response->mutable_bounds_max()->set_x(hi.x());
+    response->mutable_bounds_max()->set_y(hi.y());
+    response->mutable_bounds_max()->set_z(hi.z());
+    response->set_num_elements(scene.elements.size());
+    for (const auto& w : scene.warnings) response->add_warnings(w);
     return absl::OkStatus();
   });
 }

@@ -23,6 +23,7 @@ class PlannerService final : public automoma::v1::Planner::CallbackService {
   Reactor* GetServerInfo(Context*, const v1::GetServerInfoRequest*, v1::ServerInfo*) override;
   Reactor* LoadRobot(Context*, const v1::LoadRobotRequest*, v1::LoadRobotResponse*) override;
   Reactor* LoadObject(Context*, const v1::LoadObjectRequest*, v1::LoadObjectResponse*) override;
+  Reactor* LoadScene(Context*, const v1::LoadSceneRequest*, v1::LoadSceneResponse*) override;
   Reactor* BuildVkc(Context*, const v1::BuildVkcRequest*, v1::BuildVkcResponse*) override;
   Reactor* ForwardKinematics(Context*, const v1::ForwardKinematicsRequest*, v1::ForwardKinematicsResponse*) override;
   Reactor* ListCache(Context*, const v1::ListCacheRequest*, v1::ListCacheResponse*) override;

@@ -62,7 +62,8 @@ ServerCore::ServerCore(const ServerConfig& config)
       policy_(config.asset_roots),
       robots_("robot", config.cache_budget_bytes),
       objects_("object", config.cache_budget_bytes),
-      vkcs_("vkc", config.cache_budget_bytes) {}
+      vkcs_("vkc", config.cache_budget_bytes),
+      scenes_("scene", config.cache_budget_bytes) {}
 
 double ServerCore::uptime_s() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count();
@@ -91,6 +92,50 @@ absl::Status ServerCore::CheckTreeFiles(const KinematicTree& tree) const {
                               absl::StrCat("link '", link.name, "' mesh '", g.geometry.mesh_uri, "': ",
                                            resolved.status().message()));
         }
+      }
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ServerCore::CheckYamlFileRefs(const std::string& text, const std::string& base_dir,
+                                           const std::string& what, std::vector<std::string>& key_parts,
+                                           int depth) const {
+  if (depth > 4) return absl::InvalidArgumentError(absl::StrCat(what, ": files nest too deeply"));
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception&) {
+    return absl::OkStatus();  // malformed: the real parser reports it with its line
+  }
+  std::vector<YAML::Node> stack = {root};
+  while (!stack.empty()) {
+    const YAML::Node node = stack.back();
+    stack.pop_back();
+    if (node.IsSequence()) {
+      for (const auto& child : node) stack.push_back(child);
+      continue;
+    }
+    if (!node.IsMap()) continue;
+    for (const auto& item : node) {
+      const std::string key = item.first.as<std::string>();
+      if (!item.second.IsScalar() || (key != "urdf" && key != "config" && key != "file")) {
+        stack.push_back(item.second);
+        continue;
+      }
+      fs::path file(item.second.as<std::string>());
+      if (file.is_relative()) {
+        if (base_dir.empty()) {
+          return absl::InvalidArgumentError(
+              absl::StrCat("inline ", what, ": '", key, ": ", file.string(), "' must be an absolute server path"));
+        }
+        file = fs::path(base_dir) / file;
+      }
+      AUTOMOMA_ASSIGN_OR_RETURN(const fs::path resolved, ResolvePath(file.string()));
+      AUTOMOMA_ASSIGN_OR_RETURN(const std::string file_text, ReadText(resolved));
+      key_parts.push_back(file_text);
+      if (key == "config") {  // a nested object config names its own URDF
+        AUTOMOMA_RETURN_IF_ERROR(CheckYamlFileRefs(file_text, resolved.parent_path().string(), what, key_parts, depth + 1));
       }
     }
   }
@@ -161,24 +206,7 @@ absl::StatusOr<Loaded<ObjectDescription>> ServerCore::LoadObject(const AssetRequ
   const bool is_urdf = path.extension() == ".urdf" || (path.empty() && text.find('<') != std::string::npos &&
                                                        text.find_first_not_of(" \t\r\n") == text.find('<'));
   if (!is_urdf) {
-    // Check the YAML's urdf file against the roots before the loader opens it.
-    try {
-      const YAML::Node root = YAML::Load(text);
-      if (root.IsMap() && root["urdf"] && root["urdf"].IsScalar()) {
-        fs::path urdf(root["urdf"].as<std::string>());
-        if (urdf.is_relative()) {
-          if (base_dir.empty()) {
-            return absl::InvalidArgumentError("inline object config: 'urdf' must be an absolute server path");
-          }
-          urdf = fs::path(base_dir) / urdf;
-        }
-        AUTOMOMA_ASSIGN_OR_RETURN(const fs::path resolved, ResolvePath(urdf.string()));
-        AUTOMOMA_ASSIGN_OR_RETURN(const std::string urdf_text, ReadText(resolved));
-        key_parts.push_back(urdf_text);
-      }
-    } catch (const YAML::Exception&) {
-      // Malformed YAML: the parser below reports it with its line.
-    }
+    AUTOMOMA_RETURN_IF_ERROR(CheckYamlFileRefs(text, base_dir, "object config", key_parts));
   }
   const std::string id = ContentId("object", key_parts);
   if (auto hit = objects_.Find(id)) return Loaded<ObjectDescription>{id, hit, true};
@@ -253,6 +281,52 @@ absl::StatusOr<Loaded<LoadedVkc>> ServerCore::BuildVkc(const BuildVkcSpec& spec)
   return Loaded<LoadedVkc>{id, entry, false};
 }
 
+absl::StatusOr<Loaded<LoadedScene>> ServerCore::LoadScene(const AssetRequest& request, double resolution) {
+  if (request.path.empty() == request.inline_text.empty()) {
+    return absl::InvalidArgumentError("scene source needs exactly one of a path or inline text");
+  }
+  if (resolution == 0) resolution = 0.02;
+  if (!(resolution >= 0.005 && resolution <= 1.0)) {
+    return absl::InvalidArgumentError(absl::StrCat("esdf_resolution ", resolution, " m is outside [0.005, 1]"));
+  }
+  AUTOMOMA_ASSIGN_OR_RETURN(UrdfLoadOptions options, ResolvePackages(request.package_roots));
+  std::vector<std::string> key_parts = {PackageKey(request.package_roots), absl::StrCat(resolution)};
+  std::string text, base_dir, origin = "<inline scene>";
+  if (!request.path.empty()) {
+    AUTOMOMA_ASSIGN_OR_RETURN(const fs::path path, ResolvePath(request.path));
+    AUTOMOMA_ASSIGN_OR_RETURN(text, ReadText(path));
+    key_parts.push_back(path.string());
+    base_dir = path.parent_path().string();
+    origin = path.string();
+  } else {
+    text = request.inline_text;
+  }
+  key_parts.push_back(text);
+  AUTOMOMA_RETURN_IF_ERROR(CheckYamlFileRefs(text, base_dir, "scene", key_parts));
+  const std::string id = ContentId("scene", key_parts);
+  if (auto hit = scenes_.Find(id)) return Loaded<LoadedScene>{id, hit, true};
+
+  LoadedScene loaded;
+  AUTOMOMA_ASSIGN_OR_RETURN(loaded.scene, ParseScene(text, base_dir, origin, options));
+  for (const auto& e : loaded.scene.elements) {
+    if (e.object) AUTOMOMA_RETURN_IF_ERROR(CheckTreeFiles(e.object->tree));
+  }
+  loaded.resolution = resolution;
+  sdf::EsdfOptions esdf_options;
+  esdf_options.num_threads = worker_threads_;
+  AUTOMOMA_ASSIGN_OR_RETURN(sdf::Esdf esdf, BuildSceneEsdf(loaded.scene, loaded.scene.bounds, resolution, {}, esdf_options));
+  loaded.esdf = std::make_shared<const sdf::Esdf>(std::move(esdf));
+  const uint64_t bytes = loaded.esdf->values().size() * sizeof(float) + 4096 * loaded.scene.elements.size();
+  const std::string name = loaded.scene.name;
+  AUTOMOMA_ASSIGN_OR_RETURN(auto entry,
+                            scenes_.Insert(id, name, std::make_shared<const LoadedScene>(std::move(loaded)), bytes));
+  return Loaded<LoadedScene>{id, entry, false};
+}
+
+absl::StatusOr<std::shared_ptr<const LoadedScene>> ServerCore::FindScene(const std::string& id) {
+  return scenes_.Get(id);
+}
+
 absl::StatusOr<ModelHandle> ServerCore::FindModel(const std::string& id) {
   if (id.rfind("vkc-", 0) == 0) {
     AUTOMOMA_ASSIGN_OR_RETURN(auto vkc, vkcs_.Get(id));
@@ -274,6 +348,7 @@ std::vector<ServerCore::CacheView> ServerCore::ListCache(const std::string& kind
   add(robots_);
   add(objects_);
   add(vkcs_);
+  add(scenes_);
   return views;
 }
 
@@ -284,6 +359,7 @@ absl::StatusOr<std::pair<std::vector<std::string>, std::vector<std::string>>> Se
     for (auto& id : robots_.Ids()) targets.push_back(id);
     for (auto& id : objects_.Ids()) targets.push_back(id);
     for (auto& id : vkcs_.Ids()) targets.push_back(id);
+    for (auto& id : scenes_.Ids()) targets.push_back(id);
   }
   std::vector<std::string> evicted, in_use;
   // VKCs first: they hold their robot.
@@ -301,6 +377,9 @@ absl::StatusOr<std::pair<std::vector<std::string>, std::vector<std::string>>> Se
     } else if (vkcs_.Contains(id)) {
       known = true;
       done = vkcs_.Evict(id);
+    } else if (scenes_.Contains(id)) {
+      known = true;
+      done = scenes_.Evict(id);
     }
     if (!known) return absl::NotFoundError(absl::StrCat("unknown cache id '", id, "'"));
     (done ? evicted : in_use).push_back(id);

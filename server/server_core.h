@@ -14,6 +14,7 @@
 #include "absl/status/statusor.h"
 #include "engine/kinematics/robot.h"
 #include "engine/objects/object_config.h"
+#include "engine/scene/scene.h"
 #include "engine/vkc/vkc.h"
 #include "server/asset_policy.h"
 #include "server/config.h"
@@ -45,6 +46,13 @@ struct LoadedVkc {
   std::shared_ptr<const RobotDescription> robot;  // keeps the robot alive while the VKC is
 };
 
+/// A scene and its ESDF over the scene bounds, built once at load.
+struct LoadedScene {
+  SceneDescription scene;
+  std::shared_ptr<const sdf::Esdf> esdf;
+  double resolution = 0.02;  // m
+};
+
 struct BuildVkcSpec {
   std::string robot_id;
   std::string object_id;
@@ -74,6 +82,9 @@ class ServerCore {
   absl::StatusOr<Loaded<RobotDescription>> LoadRobot(const AssetRequest& request);
   absl::StatusOr<Loaded<ObjectDescription>> LoadObject(const AssetRequest& request);
   absl::StatusOr<Loaded<LoadedVkc>> BuildVkc(const BuildVkcSpec& spec);
+  /// Loads a scene and builds its ESDF at `resolution` (m; 0 = 0.02).
+  absl::StatusOr<Loaded<LoadedScene>> LoadScene(const AssetRequest& request, double resolution);
+  absl::StatusOr<std::shared_ptr<const LoadedScene>> FindScene(const std::string& id);
 
   /// A robot or VKC by id (NOT_FOUND says whether it was evicted).
   absl::StatusOr<ModelHandle> FindModel(const std::string& id);
@@ -92,6 +103,11 @@ class ServerCore {
  private:
   absl::StatusOr<std::filesystem::path> ResolvePath(const std::string& path) const;
   absl::StatusOr<UrdfLoadOptions> ResolvePackages(const std::map<std::string, std::string>& roots) const;
+  /// Checks every `urdf:`, `config:` and `file:` a YAML text names (nested
+  /// object configs too) against the asset roots before any loader opens
+  /// them, and appends their contents to the content-hash key.
+  absl::Status CheckYamlFileRefs(const std::string& text, const std::string& base_dir, const std::string& what,
+                                 std::vector<std::string>& key_parts, int depth = 0) const;
   /// Every mesh a loaded tree references must lie inside the asset roots too.
   absl::Status CheckTreeFiles(const KinematicTree& tree) const;
 
@@ -102,6 +118,7 @@ class ServerCore {
   LruCache<RobotDescription> robots_;
   LruCache<ObjectDescription> objects_;
   LruCache<LoadedVkc> vkcs_;
+  LruCache<LoadedScene> scenes_;
 };
 
 /// Rough resident size of a tree / model, for cache accounting.

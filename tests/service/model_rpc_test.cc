@@ -194,6 +194,37 @@ TEST_F(ModelRpcTest, ListCacheAndEvictThenNotFoundSaysEvicted) {
   EXPECT_FALSE(reloaded.cache_hit());
 }
 
+TEST_F(ModelRpcTest, LoadSceneBuildsOnceAndChecksEveryReferencedFile) {
+  v1::LoadSceneRequest request;
+  *request.mutable_scene() = PathSource(ProjectFile("configs/scenes/kitchen_basic.yaml"));
+  request.set_esdf_resolution(0.05);
+  ASSERT_OK_AND_ASSIGN(auto first, client_->Call(client_->stub(), &v1::Planner::Stub::LoadScene, request));
+  EXPECT_THAT(first.scene_id(), ::testing::StartsWith("scene-"));
+  EXPECT_FALSE(first.cache_hit());
+  EXPECT_EQ(first.num_elements(), 8u);
+  EXPECT_DOUBLE_EQ(first.bounds_min().x(), -2.5);
+  EXPECT_DOUBLE_EQ(first.bounds_max().z(), 2.5);
+  ASSERT_OK_AND_ASSIGN(auto second, client_->Call(client_->stub(), &v1::Planner::Stub::LoadScene, request));
+  EXPECT_EQ(second.scene_id(), first.scene_id());
+  EXPECT_TRUE(second.cache_hit());
+  request.set_esdf_resolution(0.1);  // another field is another entry
+  ASSERT_OK_AND_ASSIGN(auto coarse, client_->Call(client_->stub(), &v1::Planner::Stub::LoadScene, request));
+  EXPECT_NE(coarse.scene_id(), first.scene_id());
+
+  // Files named inside an inline scene are held to the asset roots too.
+  v1::LoadSceneRequest escape;
+  escape.mutable_scene()->set_inline_text("elements:\n  - {name: m, type: mesh, file: /etc/hostname}\n");
+  EXPECT_THAT(client_->Call(client_->stub(), &v1::Planner::Stub::LoadScene, escape),
+              StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("outside the allowed asset roots")));
+  escape.mutable_scene()->set_inline_text("elements:\n  - {name: m, type: mesh, file: relative.obj}\n");
+  EXPECT_THAT(client_->Call(client_->stub(), &v1::Planner::Stub::LoadScene, escape),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("must be an absolute server path")));
+  v1::LoadSceneRequest bad_resolution = request;
+  bad_resolution.set_esdf_resolution(-1);
+  EXPECT_THAT(client_->Call(client_->stub(), &v1::Planner::Stub::LoadScene, bad_resolution),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("esdf_resolution")));
+}
+
 TEST_F(ModelRpcTest, CacheMetricsFollowLoadsAndHits) {
   ASSERT_OK(LoadRobot(ProjectFile("configs/robots/summit_franka.yaml")).status());
   ASSERT_OK(LoadRobot(ProjectFile("configs/robots/summit_franka.yaml")).status());
