@@ -1,0 +1,6 @@
+# Trajectory optimization tests (engine/trajopt/). References: Eigen's dense
+# LLT, a chained Rosenbrock problem with a known minimizer, central finite
+# differences, an independent FK of the original object through the VKC's
+# object links, and the spline's closed-form derivatives.
+automoma_add_test(NAME trajopt_banded_solver_test SOURCES banded_solver_test.cc
+  LIBS automoma_trajopt LABELS trajopt)
