@@ -11,7 +11,7 @@ add_library(automoma_engine INTERFACE)
 target_link_libraries(automoma_engine INTERFACE automoma_common)
 
 # Modules, in dependency order. A module folder is picked up when it has a CMakeLists.txt.
-foreach(module IN ITEMS common kinematics objects vkc geometry sdf scene collision ik trajopt validate tasks dataset)
+foreach(module IN ITEMS common kinematics objects vkc geometry sdf scene scenegen collision ik trajopt validate tasks dataset)
   if(NOT module IN_LIST AUTOMOMA_SKIP_MODULES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
     if(TARGET automoma_${module} AND NOT module STREQUAL "common")

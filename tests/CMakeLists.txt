@@ -20,7 +20,7 @@ function(automoma_add_test)
   gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
 endfunction()
 
-foreach(module IN ITEMS common kinematics objects vkc geometry sdf scene collision ik trajopt validate tasks dataset service client)
+foreach(module IN ITEMS common kinematics objects vkc geometry sdf scene scenegen collision ik trajopt validate tasks dataset service client)
   if(NOT module IN_LIST AUTOMOMA_SKIP_MODULES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     if((module STREQUAL "service" OR module STREQUAL "client") AND NOT AUTOMOMA_BUILD_SERVICE)
       continue()
