@@ -1,3 +1,3 @@
-add_library(automoma_version STATIC version.cc)
+add_library(automoma_version STATIC version.cc sha256.cc)
 target_link_libraries(automoma_version PUBLIC automoma_common)
 target_link_libraries(automoma_engine INTERFACE automoma_version)

@@ -1,0 +1,1 @@
+automoma_add_test(NAME common_test SOURCES sha256_test.cc LIBS automoma_version)
