@@ -4,3 +4,5 @@
 # object links, and the spline's closed-form derivatives.
 automoma_add_test(NAME trajopt_banded_solver_test SOURCES banded_solver_test.cc
   LIBS automoma_trajopt LABELS trajopt)
+automoma_add_test(NAME trajopt_vkc_test SOURCES trajopt_vkc_test.cc
+  LIBS automoma_trajopt automoma_vkc automoma_objects automoma_kinematics LABELS trajopt)
