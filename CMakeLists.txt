@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(automoma VERSION 0.1.0 LANGUAGES CXX)
+project(automoma VERSION 0.1.0 LANGUAGES C CXX)  # C: FindHDF5 probes with a C compile
 
 # AutoMoMa planning service: whole-body trajectories for mobile manipulators.
 # Layout: proto/ (wire) -> server/ (gRPC) -> engine/ (planning library, no gRPC)

@@ -27,3 +27,5 @@ if(AUTOMOMA_BUILD_BENCH)
     find_package(orocos_kdl CONFIG REQUIRED)
   endif()
 endif()
+# HDF5 C++ API (Debian's serial build) for dataset files.
+find_package(HDF5 REQUIRED COMPONENTS C CXX)

@@ -1,0 +1,244 @@
+#include "engine/dataset/episode_file.h"
+
+#include <H5Cpp.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "absl/strings/str_cat.h"
+#include "engine/common/status_macros.h"
+
+namespace automoma {
+namespace {
+
+namespace fs = std::filesystem;
+
+const H5::StrType& VarString() {
+  static const H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+  return type;
+}
+
+void WriteStringAttr(H5::H5Object& obj, const char* name, const std::string& value) {
+  H5::Attribute attr = obj.createAttribute(name, VarString(), H5::DataSpace(H5S_SCALAR));
+  const char* c = value.c_str();
+  attr.write(VarString(), &c);
+}
+
+void WriteStringListAttr(H5::H5Object& obj, const char* name, const std::vector<std::string>& values) {
+  const hsize_t n = values.size();
+  H5::Attribute attr = obj.createAttribute(name, VarString(), H5::DataSpace(1, &n));
+  std::vector<const char*> ptrs;
+  for (const auto& v : values) ptrs.push_back(v.c_str());
+  if (n > 0) attr.write(VarString(), ptrs.data());
+}
+
+template <typename T>
+void WriteScalarAttr(H5::H5Object& obj, const char* name, const H5::PredType& type, T value) {
+  H5::Attribute attr = obj.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
+  attr.write(type, &value);
+}
+
+void WriteIntListAttr(H5::H5Object& obj, const char* name, const std::vector<int>& values) {
+  const hsize_t n = values.size();
+  H5::Attribute attr = obj.createAttribute(name, H5::PredType::NATIVE_INT, H5::DataSpace(1, &n));
+  if (n > 0) attr.write(H5::PredType::NATIVE_INT, values.data());
+}
+
+void WriteMatrix(H5::Group& group, const char* name, const RowMatrix& m) {
+  const hsize_t dims[2] = {static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols())};
+  H5::DataSet ds = group.createDataSet(name, H5::PredType::IEEE_F64LE, H5::DataSpace(2, dims));
+  if (m.size() > 0) ds.write(m.data(), H5::PredType::NATIVE_DOUBLE);
+}
+
+void WriteVector(H5::Group& group, const char* name, const Eigen::VectorXd& v) {
+  const hsize_t n = v.size();
+  H5::DataSet ds = group.createDataSet(name, H5::PredType::IEEE_F64LE, H5::DataSpace(1, &n));
+  if (n > 0) ds.write(v.data(), H5::PredType::NATIVE_DOUBLE);
+}
+
+std::string ReadStringAttr(const H5::H5Object& obj, const char* name) {
+  H5::Attribute attr = obj.openAttribute(name);
+  std::string value;
+  attr.read(attr.getStrType(), value);
+  return value;
+}
+
+std::vector<std::string> ReadStringListAttr(const H5::H5Object& obj, const char* name) {
+  H5::Attribute attr = obj.openAttribute(name);
+  const hssize_t n = attr.getSpace().getSimpleExtentNpoints();
+  std::vector<char*> ptrs(n);
+  if (n > 0) attr.read(VarString(), ptrs.data());
+  std::vector<std::string> out(ptrs.begin(), ptrs.end());
+  if (n > 0) H5Dvlen_reclaim(VarString().getId(), attr.getSpace().getId(), H5P_DEFAULT, ptrs.data());
+  return out;
+}
+
+template <typename T>
+T ReadScalarAttr(const H5::H5Object& obj, const char* name, const H5::PredType& type) {
+  T value{};
+  obj.openAttribute(name).read(type, &value);
+  return value;
+}
+
+RowMatrix ReadMatrix(const H5::Group& group, const char* name) {
+  H5::DataSet ds = group.openDataSet(name);
+  hsize_t dims[2] = {0, 0};
+  ds.getSpace().getSimpleExtentDims(dims);
+  RowMatrix m(dims[0], dims[1]);
+  if (m.size() > 0) ds.read(m.data(), H5::PredType::NATIVE_DOUBLE);
+  return m;
+}
+
+absl::Status CheckRecord(const EpisodeRecord& e, size_t index) {
+  const auto T = e.joint_pos.rows();
+  auto fail = [&](const std::string& what) {
+    return absl::InvalidArgumentError(absl::StrCat("episode ", index, ": ", what));
+  };
+  if (T < 1) return fail("no samples");
+  if (e.joint_pos.cols() != static_cast<Eigen::Index>(e.joint_names.size())) {
+    return fail(absl::StrCat("joint_pos has ", e.joint_pos.cols(), " columns for ", e.joint_names.size(), " names"));
+  }
+  if (e.object_joint_pos.cols() != static_cast<Eigen::Index>(e.object_joint_names.size())) {
+    return fail("object_joint_pos columns differ from object_joint_names");
+  }
+  const struct {
+    const char* name;
+    const RowMatrix* m;
+    Eigen::Index cols;
+  } checks[] = {{"object_joint_pos", &e.object_joint_pos, e.object_joint_pos.cols()},
+                {"base_pose", &e.base_pose, 3},
+                {"eef_pose", &e.eef_pose, 7},
+                {"object_link_pose", &e.object_link_pose, 7},
+                {"actions", &e.actions, e.joint_pos.cols()},
+                {"joint_pos", &e.joint_pos, e.joint_pos.cols()}};
+  for (const auto& c : checks) {
+    if (c.m->rows() != T || c.m->cols() != c.cols) {
+      return fail(absl::StrCat(c.name, " is ", c.m->rows(), "×", c.m->cols(), ", expected ", T, "×", c.cols));
+    }
+    if (!c.m->allFinite()) return fail(absl::StrCat(c.name, " has non-finite values"));
+  }
+  if (e.timestamps.size() != T || !e.timestamps.allFinite()) return fail("timestamps must have T finite values");
+  return absl::OkStatus();
+}
+
+absl::Status FsyncPath(const std::string& path, bool directory) {
+  const int fd = ::open(path.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
+  if (fd < 0) return absl::InternalError(absl::StrCat("cannot open '", path, "' to sync"));
+  const int rc = ::fsync(fd);
+  ::close(fd);
+  if (rc != 0) return absl::InternalError(absl::StrCat("fsync of '", path, "' failed"));
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::Status WriteEpisodeFile(const std::string& path, const DatasetFileInfo& info,
+                              const std::vector<EpisodeRecord>& episodes) {
+  for (size_t i = 0; i < episodes.size(); ++i) AUTOMOMA_RETURN_IF_ERROR(CheckRecord(episodes[i], i));
+  const std::string tmp = absl::StrCat(path, ".tmp-", ::getpid());
+  H5::Exception::dontPrint();
+  try {
+    H5::H5File file(tmp, H5F_ACC_TRUNC);
+    H5::Group data = file.createGroup("data");
+    WriteStringAttr(data, "job", info.job);
+    WriteStringAttr(data, "robot", info.robot);
+    WriteStringAttr(data, "software_version", info.software_version);
+    WriteStringAttr(data, "env_args", info.env_args_json);
+    WriteScalarAttr(data, "num_demos", H5::PredType::NATIVE_INT64, static_cast<int64_t>(episodes.size()));
+    for (size_t i = 0; i < episodes.size(); ++i) {
+      const EpisodeRecord& e = episodes[i];
+      H5::Group demo = data.createGroup(absl::StrCat("demo_", i));
+      WriteStringAttr(demo, "scene", e.scene);
+      WriteStringAttr(demo, "object", e.object);
+      WriteStringAttr(demo, "task", e.task);
+      WriteIntListAttr(demo, "grasp_ids", e.grasp_ids);
+      WriteScalarAttr(demo, "grasp_switch_index", H5::PredType::NATIVE_INT, e.grasp_switch_index);
+      WriteScalarAttr(demo, "seed", H5::PredType::NATIVE_UINT64, e.seed);
+      WriteScalarAttr(demo, "max_position_drift", H5::PredType::NATIVE_DOUBLE, e.max_position_drift);
+      WriteScalarAttr(demo, "max_rotation_drift", H5::PredType::NATIVE_DOUBLE, e.max_rotation_drift);
+      WriteScalarAttr(demo, "planning_time_s", H5::PredType::NATIVE_DOUBLE, e.planning_time_s);
+      WriteScalarAttr(demo, "num_samples", H5::PredType::NATIVE_INT64, static_cast<int64_t>(e.joint_pos.rows()));
+      WriteStringListAttr(demo, "joint_names", e.joint_names);
+      WriteStringListAttr(demo, "object_joint_names", e.object_joint_names);
+      H5::Group obs = demo.createGroup("obs");
+      WriteMatrix(obs, "joint_pos", e.joint_pos);
+      WriteMatrix(obs, "object_joint_pos", e.object_joint_pos);
+      WriteMatrix(obs, "base_pose", e.base_pose);
+      WriteMatrix(obs, "eef_pose", e.eef_pose);
+      WriteMatrix(obs, "object_link_pose", e.object_link_pose);
+      WriteVector(demo, "timestamps", e.timestamps);
+      WriteMatrix(demo, "actions", e.actions);
+    }
+    file.flush(H5F_SCOPE_GLOBAL);
+    file.close();
+  } catch (const H5::Exception& e) {
+    std::remove(tmp.c_str());
+    return absl::InternalError(absl::StrCat("writing '", path, "': HDF5: ", e.getDetailMsg()));
+  }
+  if (auto status = FsyncPath(tmp, false); !status.ok()) {
+    std::remove(tmp.c_str());
+    return status;
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    return absl::InternalError(absl::StrCat("cannot rename '", tmp, "' to '", path, "': ", ec.message()));
+  }
+  const std::string dir = fs::path(path).parent_path().empty() ? "." : fs::path(path).parent_path().string();
+  return FsyncPath(dir, true);
+}
+
+absl::StatusOr<std::vector<EpisodeRecord>> ReadEpisodeFile(const std::string& path, DatasetFileInfo* info) {
+  if (!fs::exists(path)) return absl::NotFoundError(absl::StrCat("dataset file '", path, "' does not exist"));
+  H5::Exception::dontPrint();
+  std::vector<EpisodeRecord> episodes;
+  try {
+    H5::H5File file(path, H5F_ACC_RDONLY);
+    H5::Group data = file.openGroup("data");
+    if (info) {
+      info->job = ReadStringAttr(data, "job");
+      info->robot = ReadStringAttr(data, "robot");
+      info->software_version = ReadStringAttr(data, "software_version");
+      info->env_args_json = ReadStringAttr(data, "env_args");
+    }
+    const auto n = ReadScalarAttr<int64_t>(data, "num_demos", H5::PredType::NATIVE_INT64);
+    for (int64_t i = 0; i < n; ++i) {
+      H5::Group demo = data.openGroup(absl::StrCat("demo_", i));
+      EpisodeRecord e;
+      e.scene = ReadStringAttr(demo, "scene");
+      e.object = ReadStringAttr(demo, "object");
+      e.task = ReadStringAttr(demo, "task");
+      {
+        H5::Attribute attr = demo.openAttribute("grasp_ids");
+        e.grasp_ids.resize(attr.getSpace().getSimpleExtentNpoints());
+        if (!e.grasp_ids.empty()) attr.read(H5::PredType::NATIVE_INT, e.grasp_ids.data());
+      }
+      e.grasp_switch_index = ReadScalarAttr<int>(demo, "grasp_switch_index", H5::PredType::NATIVE_INT);
+      e.seed = ReadScalarAttr<uint64_t>(demo, "seed", H5::PredType::NATIVE_UINT64);
+      e.max_position_drift = ReadScalarAttr<double>(demo, "max_position_drift", H5::PredType::NATIVE_DOUBLE);
+      e.max_rotation_drift = ReadScalarAttr<double>(demo, "max_rotation_drift", H5::PredType::NATIVE_DOUBLE);
+      e.planning_time_s = ReadScalarAttr<double>(demo, "planning_time_s", H5::PredType::NATIVE_DOUBLE);
+      e.joint_names = ReadStringListAttr(demo, "joint_names");
+      e.object_joint_names = ReadStringListAttr(demo, "object_joint_names");
+      H5::Group obs = demo.openGroup("obs");
+      e.joint_pos = ReadMatrix(obs, "joint_pos");
+      e.object_joint_pos = ReadMatrix(obs, "object_joint_pos");
+      e.base_pose = ReadMatrix(obs, "base_pose");
+      e.eef_pose = ReadMatrix(obs, "eef_pose");
+      e.object_link_pose = ReadMatrix(obs, "object_link_pose");
+      H5::DataSet ts = demo.openDataSet("timestamps");
+      e.timestamps.resize(ts.getSpace().getSimpleExtentNpoints());
+      if (e.timestamps.size() > 0) ts.read(e.timestamps.data(), H5::PredType::NATIVE_DOUBLE);
+      e.actions = ReadMatrix(demo, "actions");
+      episodes.push_back(std::move(e));
+    }
+  } catch (const H5::Exception& e) {
+    return absl::DataLossError(absl::StrCat("dataset file '", path, "' is unreadable: ", e.getDetailMsg()));
+  }
+  return episodes;
+}
+
+}  // namespace automoma

@@ -1,0 +1,70 @@
+#pragma once
+// Dataset files: HDF5 in a robomimic-like layout that learning code reads
+// without this project (h5py: f["data/demo_0/obs/joint_pos"][:]).
+//
+//   /data                         attrs: job, robot, software_version, num_demos, env_args (JSON)
+//   /data/demo_<i>                attrs: scene, object, task, grasp_ids (int[]), grasp_switch_index
+//                                        (-1 = none), seed, max_position_drift (m),
+//                                        max_rotation_drift (rad), planning_time_s, num_samples,
+//                                        joint_names (str[]), object_joint_names (str[])
+//   /data/demo_<i>/obs/joint_pos          T × n   robot joints, base + arm + gripper (rad, m)
+//   /data/demo_<i>/obs/object_joint_pos   T × m   object joints, original object convention
+//   /data/demo_<i>/obs/base_pose          T × 3   (x, y, yaw) of the base in W (m, m, rad)
+//   /data/demo_<i>/obs/eef_pose           T × 7   TCP in W: x, y, z, qw, qx, qy, qz
+//   /data/demo_<i>/obs/object_link_pose   T × 7   the grasped object link in W, same layout
+//   /data/demo_<i>/timestamps             T       s from the first sample
+//   /data/demo_<i>/actions                T × n   next joint targets (the last repeats)
+// All datasets are float64, row-major.
+//
+// Files are written atomically: to "<path>.tmp-<pid>" first, flushed and
+// fsync'ed, then renamed over <path>, so a crash leaves either the old file,
+// the new file, or a stray temporary that resume deletes — never a torn file.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+
+namespace automoma {
+
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+struct EpisodeRecord {
+  std::string scene;
+  std::string object;
+  std::string task;
+  std::vector<int> grasp_ids;
+  int grasp_switch_index = -1;  // waypoint where the grasp changes; -1 = none
+  uint64_t seed = 0;
+  double max_position_drift = 0;  // m
+  double max_rotation_drift = 0;  // rad
+  double planning_time_s = 0;
+  std::vector<std::string> joint_names;         // columns of joint_pos / actions
+  std::vector<std::string> object_joint_names;  // columns of object_joint_pos
+  RowMatrix joint_pos;         // T × n
+  RowMatrix object_joint_pos;  // T × m
+  RowMatrix base_pose;         // T × 3
+  RowMatrix eef_pose;          // T × 7
+  RowMatrix object_link_pose;  // T × 7
+  Eigen::VectorXd timestamps;  // T
+  RowMatrix actions;           // T × n
+};
+
+struct DatasetFileInfo {
+  std::string job;
+  std::string robot;
+  std::string software_version;
+  std::string env_args_json = "{}";
+};
+
+/// Checks shapes (every T equal, column counts match the names, finite
+/// values) and writes the file atomically. InvalidArgument for bad records,
+/// Internal for HDF5 or filesystem failures (the temporary is removed).
+absl::Status WriteEpisodeFile(const std::string& path, const DatasetFileInfo& info,
+                              const std::vector<EpisodeRecord>& episodes);
+
+/// Reads a file written by WriteEpisodeFile (for resume checks and tests).
+absl::StatusOr<std::vector<EpisodeRecord>> ReadEpisodeFile(const std::string& path, DatasetFileInfo* info = nullptr);
+
+}  // namespace automoma

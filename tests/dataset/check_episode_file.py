@@ -1,0 +1,57 @@
+#!/usr/bin/python3
+"""Independent reader of an AutoMoMa episode file (h5py), for the tests.
+
+usage: check_episode_file.py FILE EXPECTED.json
+EXPECTED.json: {"num_demos": N, "robot": str, "demos": [{"joint_names": [...], "T": int,
+                "joint_pos_00": float, "eef_pose_last": [7 floats], "scene": str, "grasp_ids": [...]}]}
+Exits 0 when the layout and the values match, else prints what differs and exits 1.
+"""
+import json
+import sys
+
+import h5py
+import numpy as np
+
+
+def main():
+    path, expected_path = sys.argv[1], sys.argv[2]
+    expected = json.load(open(expected_path))
+    errors = []
+
+    def check(cond, what):
+        if not cond:
+            errors.append(what)
+
+    with h5py.File(path, "r") as f:
+        data = f["data"]
+        check(int(data.attrs["num_demos"]) == expected["num_demos"], "num_demos")
+        check(data.attrs["robot"] == expected["robot"], "robot attr")
+        check(len(data.attrs["software_version"]) > 0, "software_version")
+        json.loads(data.attrs["env_args"])
+        for i, exp in enumerate(expected["demos"]):
+            demo = data[f"demo_{i}"]
+            T = exp["T"]
+            names = [n.decode() if isinstance(n, bytes) else n for n in demo.attrs["joint_names"]]
+            check(names == exp["joint_names"], f"demo_{i} joint_names {names}")
+            n = len(names)
+            for key, shape in [("obs/joint_pos", (T, n)), ("obs/base_pose", (T, 3)), ("obs/eef_pose", (T, 7)),
+                               ("obs/object_link_pose", (T, 7)), ("actions", (T, n)), ("timestamps", (T,))]:
+                check(demo[key].shape == shape, f"demo_{i}/{key} shape {demo[key].shape} != {shape}")
+                check(demo[key].dtype == np.float64, f"demo_{i}/{key} dtype {demo[key].dtype}")
+            check(abs(demo["obs/joint_pos"][0, 0] - exp["joint_pos_00"]) < 1e-15, f"demo_{i} joint_pos[0,0]")
+            check(np.allclose(demo["obs/eef_pose"][-1], exp["eef_pose_last"], atol=1e-15, rtol=0), f"demo_{i} eef_pose[-1]")
+            check(demo.attrs["scene"] == exp["scene"], f"demo_{i} scene")
+            check(list(demo.attrs["grasp_ids"]) == exp["grasp_ids"], f"demo_{i} grasp_ids")
+            check(int(demo.attrs["num_samples"]) == T, f"demo_{i} num_samples")
+            ts = demo["timestamps"][:]
+            check(ts[0] == 0.0 and np.all(np.diff(ts) > 0), f"demo_{i} timestamps not increasing from 0")
+            # actions are next joint targets: actions[t] == joint_pos[t+1]
+            check(np.array_equal(demo["actions"][:-1], demo["obs/joint_pos"][1:]), f"demo_{i} actions != next joint_pos")
+    if errors:
+        print("\n".join(errors))
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,147 @@
+#include "engine/dataset/episode_file.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "tests/common/assets.h"
+#include "tests/common/status_matchers.h"
+
+namespace automoma {
+namespace {
+
+namespace fs = std::filesystem;
+using ::automoma::testing::StatusIs;
+using ::testing::HasSubstr;
+
+EpisodeRecord MakeEpisode(int T, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  EpisodeRecord e;
+  e.scene = "kitchen_level2";
+  e.object = "wall_cabinet";
+  e.task = "open door_joint to 1.2";
+  e.grasp_ids = {0, 3};
+  e.grasp_switch_index = 7;
+  e.seed = 42 + seed;
+  e.max_position_drift = 0.001 * seed;
+  e.max_rotation_drift = 0.002;
+  e.planning_time_s = 0.05;
+  for (int j = 0; j < n; ++j) e.joint_names.push_back("joint_" + std::to_string(j));
+  e.object_joint_names = {"door_joint"};
+  auto random = [&](int rows, int cols) {
+    RowMatrix m(rows, cols);
+    for (int i = 0; i < m.size(); ++i) m.data()[i] = u(rng);
+    return m;
+  };
+  e.joint_pos = random(T, n);
+  e.object_joint_pos = random(T, 1);
+  e.base_pose = random(T, 3);
+  e.eef_pose = random(T, 7);
+  e.object_link_pose = random(T, 7);
+  e.timestamps = Eigen::VectorXd::LinSpaced(T, 0.0, 0.15 * (T - 1));
+  e.actions = e.joint_pos;
+  e.actions.topRows(T - 1) = e.joint_pos.bottomRows(T - 1);
+  return e;
+}
+
+class EpisodeFileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string pattern = (fs::temp_directory_path() / "automoma_episodes_XXXXXX").string();
+    dir_ = mkdtemp(pattern.data());
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(EpisodeFileTest, RoundTripIsExact) {
+  const std::vector<EpisodeRecord> episodes = {MakeEpisode(32, 11, 1), MakeEpisode(17, 11, 2)};
+  const DatasetFileInfo info{"job.yaml", "summit_franka", "0.1.0", R"({"dt": 0.15})"};
+  const std::string path = (dir_ / "unit.hdf5").string();
+  ASSERT_OK(WriteEpisodeFile(path, info, episodes));
+  DatasetFileInfo read_info;
+  ASSERT_OK_AND_ASSIGN(auto read, ReadEpisodeFile(path, &read_info));
+  EXPECT_EQ(read_info.robot, "summit_franka");
+  EXPECT_EQ(read_info.env_args_json, R"({"dt": 0.15})");
+  ASSERT_EQ(read.size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(read[i].joint_names, episodes[i].joint_names);
+    EXPECT_EQ(read[i].grasp_ids, episodes[i].grasp_ids);
+    EXPECT_EQ(read[i].grasp_switch_index, 7);
+    EXPECT_EQ(read[i].seed, episodes[i].seed);
+    EXPECT_EQ(read[i].joint_pos, episodes[i].joint_pos);  // bitwise
+    EXPECT_EQ(read[i].eef_pose, episodes[i].eef_pose);
+    EXPECT_EQ(read[i].actions, episodes[i].actions);
+    EXPECT_EQ(read[i].timestamps, episodes[i].timestamps);
+  }
+  // Nothing but the file is left behind.
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
+}
+
+TEST_F(EpisodeFileTest, PythonH5pyReadsTheDocumentedLayout) {
+  const std::vector<EpisodeRecord> episodes = {MakeEpisode(32, 11, 3), MakeEpisode(5, 11, 4)};
+  const std::string path = (dir_ / "unit.hdf5").string();
+  ASSERT_OK(WriteEpisodeFile(path, {"job.yaml", "summit_franka", "0.1.0", "{}"}, episodes));
+  nlohmann::json expected = {{"num_demos", 2}, {"robot", "summit_franka"}};
+  for (const auto& e : episodes) {
+    expected["demos"].push_back({{"joint_names", e.joint_names},
+                                 {"T", e.joint_pos.rows()},
+                                 {"joint_pos_00", e.joint_pos(0, 0)},
+                                 {"eef_pose_last", std::vector<double>(e.eef_pose.row(e.eef_pose.rows() - 1).data(),
+                                                                       e.eef_pose.row(e.eef_pose.rows() - 1).data() + 7)},
+                                 {"scene", e.scene},
+                                 {"grasp_ids", e.grasp_ids}});
+  }
+  std::ofstream(dir_ / "expected.json") << expected.dump();
+  const std::string command = "/usr/bin/python3 " + ::automoma::testing::ProjectFile("tests/dataset/check_episode_file.py") +
+                              " " + path + " " + (dir_ / "expected.json").string() + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string output;
+  char buffer[1024];
+  for (size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) output.append(buffer, n);
+  EXPECT_EQ(WEXITSTATUS(pclose(pipe)), 0) << output;
+}
+
+TEST_F(EpisodeFileTest, ReplacesAnExistingFileAtomically) {
+  const std::string path = (dir_ / "unit.hdf5").string();
+  ASSERT_OK(WriteEpisodeFile(path, {}, {MakeEpisode(8, 4, 5)}));
+  ASSERT_OK(WriteEpisodeFile(path, {}, {MakeEpisode(9, 4, 6), MakeEpisode(9, 4, 7)}));
+  ASSERT_OK_AND_ASSIGN(auto read, ReadEpisodeFile(path));
+  EXPECT_EQ(read.size(), 2u);
+}
+
+TEST_F(EpisodeFileTest, BadRecordsAreRejectedAndNothingIsWritten) {
+  const std::string path = (dir_ / "unit.hdf5").string();
+  EpisodeRecord wrong_names = MakeEpisode(8, 4, 8);
+  wrong_names.joint_names.pop_back();
+  EXPECT_THAT(WriteEpisodeFile(path, {}, {wrong_names}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("joint_pos has 4 columns for 3 names")));
+  EpisodeRecord short_eef = MakeEpisode(8, 4, 9);
+  short_eef.eef_pose.conservativeResize(7, 7);
+  EXPECT_THAT(WriteEpisodeFile(path, {}, {MakeEpisode(8, 4, 1), short_eef}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("episode 1: eef_pose is 7×7, expected 8×7")));
+  EpisodeRecord nan = MakeEpisode(8, 4, 10);
+  nan.base_pose(3, 1) = std::nan("");
+  EXPECT_THAT(WriteEpisodeFile(path, {}, {nan}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("base_pose has non-finite values")));
+  EXPECT_FALSE(fs::exists(path));
+  EXPECT_THAT(WriteEpisodeFile((dir_ / "no/such/dir/unit.hdf5").string(), {}, {MakeEpisode(8, 4, 1)}),
+              StatusIs(absl::StatusCode::kInternal, HasSubstr("unit.hdf5")));
+}
+
+TEST_F(EpisodeFileTest, TruncatedFileIsDataLoss) {
+  const std::string path = (dir_ / "unit.hdf5").string();
+  ASSERT_OK(WriteEpisodeFile(path, {}, {MakeEpisode(32, 11, 1)}));
+  fs::resize_file(path, fs::file_size(path) / 2);
+  EXPECT_THAT(ReadEpisodeFile(path), StatusIs(absl::StatusCode::kDataLoss, HasSubstr("unreadable")));
+  EXPECT_THAT(ReadEpisodeFile((dir_ / "none.hdf5").string()), StatusIs(absl::StatusCode::kNotFound, ::testing::_));
+}
+
+}  // namespace
+}  // namespace automoma
