@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -142,6 +143,27 @@ double RadiusAbout(const fcl::AABBd& local, const Eigen::Isometry3d& X_LG) {
     r = std::max(r, (X_LG * p).norm());
   }
   return r;
+}
+
+// FCL 0.7 returns nearest points in the world frame for shape–shape and
+// mesh–mesh pairs, but for mesh–shape pairs in the two objects' local
+// frames, mesh point first whatever the argument order. Of the four
+// readings, keep the one whose points are `d` apart.
+void NearestPointsInWorld(const fcl::DistanceResultd& r, double d, const Eigen::Isometry3d& X_WA,
+                          const Eigen::Isometry3d& X_WB, Eigen::Vector3d* p_WA, Eigen::Vector3d* p_WB) {
+  const Eigen::Vector3d& n0 = r.nearest_points[0];
+  const Eigen::Vector3d& n1 = r.nearest_points[1];
+  const Eigen::Vector3d candidates[4][2] = {
+      {n0, n1}, {X_WA * n0, X_WB * n1}, {X_WA * n1, X_WB * n0}, {n1, n0}};
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& c : candidates) {
+    const double err = std::abs((c[0] - c[1]).norm() - std::abs(d));
+    if (err < best - 1e-12) {
+      best = err;
+      *p_WA = c[0];
+      *p_WB = c[1];
+    }
+  }
 }
 
 }  // namespace
@@ -337,8 +359,7 @@ DistanceResult ExactChecker::WorldDistance(const Eigen::Ref<const Eigen::VectorX
       if (d < out.distance) {
         out.distance = d;
         out.pair = impl_->WorldPair(static_cast<int>(g), static_cast<int>(w));
-        out.p_WA = result.nearest_points[0];
-        out.p_WB = result.nearest_points[1];
+        NearestPointsInWorld(result, d, X[g], impl_->world[w].X_WG, &out.p_WA, &out.p_WB);
       }
     }
   }

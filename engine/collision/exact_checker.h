@@ -109,8 +109,11 @@ struct DistanceResult {
   /// estimate) when they touch; +inf with no world geometry.
   double distance = std::numeric_limits<double>::infinity();
   GeometryPair pair;
-  Eigen::Vector3d p_WA = Eigen::Vector3d::Zero();  // closest point on the robot
-  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();  // closest point in the world
+  /// Closest points on the robot (A) and in the world (B), in W. FCL 0.7
+  /// reports mesh–primitive points in local frames (and mesh first); they
+  /// are mapped to W here.
+  Eigen::Vector3d p_WA = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
   int num_narrow_phase = 0;
 };
 

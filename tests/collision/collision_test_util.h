@@ -11,12 +11,32 @@
 #include <string>
 
 #include "engine/collision/exact_checker.h"
+#include "engine/collision/self_collision.h"
+#include "engine/collision/sphere_model.h"
 #include "engine/kinematics/model.h"
 #include "engine/kinematics/robot.h"
 #include "engine/kinematics/urdf_loader.h"
 #include "tests/common/assets.h"
 
 namespace automoma::collision::testing {
+
+/// Options without fitting (config spheres only).
+inline SphereModelOptions NoFit() {
+  SphereModelOptions o;
+  o.fit_missing = false;
+  return o;
+}
+inline SphereModelOptions ExcludeLinks(std::vector<std::string> links) {
+  SphereModelOptions o;
+  o.exclude_links = std::move(links);
+  return o;
+}
+/// Self-collision options with `samples` always-colliding samples.
+inline SelfCollisionOptions WithSamples(int samples) {
+  SelfCollisionOptions o;
+  o.always_colliding.num_samples = samples;
+  return o;
+}
 
 inline std::string FrankaYaml() {
   return ::automoma::testing::SharedAsset("franka_panda_curobo/franka_curobo_v2.yml");

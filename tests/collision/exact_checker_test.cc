@@ -82,6 +82,12 @@ TEST(ExactChecker, BoxDistancesPenetrationAndNames) {
   EXPECT_EQ(checker.Check(q, data).num_narrow_phase, 0);
 }
 
+ExactCheckerOptions ExcludeNope() {
+  ExactCheckerOptions o;
+  o.exclude_links = {"nope"};
+  return o;
+}
+
 TEST(ExactChecker, CreateErrors) {
   Loaded r = Load(kSlider);
   CollisionWorld world;
@@ -98,7 +104,7 @@ TEST(ExactChecker, CreateErrors) {
   LinkPairMask wrong(5);
   EXPECT_THAT(ExactChecker::Create(Load(kSlider).tree, r.model, {}, &wrong),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("mask has 5 links")));
-  EXPECT_THAT(ExactChecker::Create(Load(kSlider).tree, r.model, {}, nullptr, {.exclude_links = {"nope"}}),
+  EXPECT_THAT(ExactChecker::Create(Load(kSlider).tree, r.model, {}, nullptr, ExcludeNope()),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("excluded link 'nope'")));
 }
 
@@ -160,7 +166,7 @@ TEST(ExactChecker, FrankaMeshesAsBvh) {
   world.AddBox("block", {0.05, 0.05, 0.05}, Translation(p_hand.x(), p_hand.y(), p_hand.z()));
   world.AddSphere("far_ball", 0.1, Translation(1.5, 0, 0.5));
   ASSERT_OK_AND_ASSIGN(const SphereConfig config, ReadCuroboSphereConfig(testing::FrankaYaml()));
-  ASSERT_OK_AND_ASSIGN(const SphereModel spheres, BuildSphereModel(model, &tree, &config, {.fit_missing = false}));
+  ASSERT_OK_AND_ASSIGN(const SphereModel spheres, BuildSphereModel(model, &tree, &config, testing::NoFit()));
   const SelfCollisionModel self = BuildSelfCollisionModel(model, spheres, &config, {});
   ASSERT_OK_AND_ASSIGN(const ExactChecker checker, ExactChecker::Create(tree, model, world, &self.mask));
   EXPECT_EQ(checker.num_robot_geometries(), 11);
@@ -220,7 +226,12 @@ TEST_F(SummitChecks, ContinuousCheckCatchesAThinWallBetweenFreeWaypoints) {
   const MotionCheckResult m = checker.CheckMotion(q0, q1, data, {.resolution = 0.004});
   ASSERT_TRUE(m.in_collision);
   EXPECT_EQ(m.contact.pair.name_b, "thin_wall");
-  EXPECT_NEAR(m.tau, tau_wall, 0.05);
+  // The first contact: at or before the plate's placement, the sample
+  // before it is free.
+  EXPECT_LE(m.tau, tau_wall + 1.0 / m.num_steps);
+  EXPECT_GT(m.tau, 0.0);
+  EXPECT_TRUE(checker.Check(q0 + m.tau * (q1 - q0), data).in_collision);
+  EXPECT_FALSE(checker.Check(q0 + (m.tau - 1.0 / m.num_steps) * (q1 - q0), data).in_collision);
   EXPECT_GE(m.num_steps, static_cast<int>(m.displacement_bound / 0.004));
   std::printf("[   INFO   ] thin wall: B = %.3f m, %d steps, hit at tau = %.3f by %s/%s\n", m.displacement_bound,
               m.num_steps, m.tau, m.contact.pair.link_a_name.c_str(), m.contact.pair.geometry_a.c_str());

@@ -82,7 +82,7 @@ TEST(SelfCollisionModel, CuroboIgnoreListOnTheFranka) {
   ASSERT_OK_AND_ASSIGN(const KinematicTree tree, LoadUrdfFile(testing::FrankaUrdf(), o));
   ASSERT_OK_AND_ASSIGN(const Model model, CompileModel(tree));
   ASSERT_OK_AND_ASSIGN(const SphereConfig config, ReadCuroboSphereConfig(testing::FrankaYaml()));
-  ASSERT_OK_AND_ASSIGN(const SphereModel spheres, BuildSphereModel(model, &tree, &config, {.fit_missing = false}));
+  ASSERT_OK_AND_ASSIGN(const SphereModel spheres, BuildSphereModel(model, &tree, &config, testing::NoFit()));
   SelfCollisionOptions options;
   options.always_colliding.num_samples = 0;
   const SelfCollisionModel self = BuildSelfCollisionModel(model, spheres, &config, {}, options);
@@ -196,11 +196,12 @@ TEST(AlwaysColliding, MarksOnlyPairsTouchingInEverySample) {
   }
   // Turning detection off leaves the pair in.
   const SelfCollisionModel no_detect =
-      BuildSelfCollisionModel(r.model, spheres, nullptr, {}, {.always_colliding = {.num_samples = 0}});
+      BuildSelfCollisionModel(r.model, spheres, nullptr, {}, testing::WithSamples(0));
   EXPECT_EQ(no_detect.mask.reason(base, l2), IgnoreReason::kNone);
   // User pairs.
-  const SelfCollisionModel user = BuildSelfCollisionModel(
-      r.model, spheres, nullptr, {}, {.always_colliding = {.num_samples = 0}, .ignore_pairs = {{"base", "l3"}}});
+  SelfCollisionOptions user_options = testing::WithSamples(0);
+  user_options.ignore_pairs = {{"base", "l3"}};
+  const SelfCollisionModel user = BuildSelfCollisionModel(r.model, spheres, nullptr, {}, user_options);
   EXPECT_EQ(user.mask.reason(base, l3), IgnoreReason::kUser);
 }
 

@@ -28,6 +28,7 @@
 // Heap allocation counter (see AllocationFree): operator new is replaced
 // here, and malloc of the statically linked objects is wrapped with
 // -Wl,--wrap=malloc (tests/collision/CMakeLists.txt).
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 namespace {
 std::atomic<long> g_allocations{0};
 }
@@ -95,7 +96,7 @@ class SphereCostTest : public ::testing::Test {
     ASSERT_TRUE(spheres.ok()) << spheres.status();
     spheres_ = std::make_unique<SphereModel>(*std::move(spheres));
     self_ = std::make_unique<SelfCollisionModel>(
-        BuildSelfCollisionModel(robot_->model, *spheres_, nullptr, {}, {.always_colliding = {.num_samples = 200}}));
+        BuildSelfCollisionModel(robot_->model, *spheres_, nullptr, {}, testing::WithSamples(200)));
     const std::vector<sdf::EsdfShape> shapes = testing::ClutteredWorld().ToEsdfShapes();
     auto esdf = sdf::BuildEsdf(shapes, Eigen::Vector3d(-2.5, -2.5, -0.3), Eigen::Vector3d(2.5, 2.5, 2.3), 0.03);
     ASSERT_TRUE(esdf.ok()) << esdf.status();
@@ -161,8 +162,8 @@ TEST_F(SphereCostTest, WorldGradientMatchesFiniteDifferencesAndJacobians) {
                 Eigen::Map<const Eigen::Vector3d>(ws.dcost_dc.data() + 3 * s);
     }
     EXPECT_LT((grad - grad_j).cwiseAbs().maxCoeff(), 1e-10 * (1 + grad.cwiseAbs().maxCoeff()));
-    // Central differences (the ESDF gradient jumps slightly across voxel
-    // faces, so the tolerance is relative to the gradient's size).
+    // Central differences (the ESDF gradient may jump slightly across voxel
+    // faces; the max tolerance leaves room for a rare crossing).
     errors.push_back(GradientError(
         q, grad, [&](const Eigen::VectorXd& x) { return SphereEsdfCost(model(), *spheres_, view, options, x, ws_fd); }));
   }
@@ -170,8 +171,8 @@ TEST_F(SphereCostTest, WorldGradientMatchesFiniteDifferencesAndJacobians) {
   std::sort(errors.begin(), errors.end());
   std::printf("[   INFO   ] world gradient vs FD: median rel. error %.2e, max %.2e over %d configurations\n",
               errors[errors.size() / 2], errors.back(), tested);
-  EXPECT_LT(errors[errors.size() / 2], 1e-6);
-  EXPECT_LT(errors.back(), 2e-3);
+  EXPECT_LT(errors[errors.size() / 2], 1e-7);
+  EXPECT_LT(errors.back(), 1e-4);
 }
 
 // A smooth synthetic field φ(p) = n·p + c0 sampled at voxel centres: the
@@ -255,8 +256,8 @@ TEST_F(SphereCostTest, SweptGradientMatchesFiniteDifferencesOnTheEsdf) {
   std::sort(errors.begin(), errors.end());
   std::printf("[   INFO   ] swept gradient vs FD: median rel. error %.2e, max %.2e\n", errors[errors.size() / 2],
               errors.back());
-  EXPECT_LT(errors[errors.size() / 2], 1e-6);
-  EXPECT_LT(errors.back(), 2e-3);
+  EXPECT_LT(errors[errors.size() / 2], 1e-7);
+  EXPECT_LT(errors.back(), 1e-4);
 }
 
 TEST_F(SphereCostTest, SelfGradientMatchesFiniteDifferences) {

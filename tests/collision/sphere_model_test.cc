@@ -172,7 +172,7 @@ TEST(SphereModel, BufferIsAddedToRadiiAndUnknownLinksAreReported) {
   ASSERT_OK_AND_ASSIGN(Franka f, LoadFranka());
   f.config.collision_sphere_buffer = 0.005;
   f.config.link_sphere_buffer["panda_hand"] = -0.001;
-  ASSERT_OK_AND_ASSIGN(const SphereModel m, BuildSphereModel(f.model, &f.tree, &f.config, {.fit_missing = false}));
+  ASSERT_OK_AND_ASSIGN(const SphereModel m, BuildSphereModel(f.model, &f.tree, &f.config, testing::NoFit()));
   const int hand = f.model.LinkIndex("panda_hand"), link0 = f.model.LinkIndex("panda_link0");
   EXPECT_DOUBLE_EQ(m.radius[m.link_begin[link0]], 0.03 + 0.005);
   EXPECT_DOUBLE_EQ(m.radius[m.link_begin[hand]], 0.023 - 0.001);
@@ -186,7 +186,7 @@ TEST(SphereModel, BufferIsAddedToRadiiAndUnknownLinksAreReported) {
   ASSERT_OK_AND_ASSIGN(const SphereModel m2, BuildSphereModel(f.model, &f.tree, &f.config, skip));
   EXPECT_EQ(m2.num_spheres, 61);
   EXPECT_THAT(m2.warnings, ::testing::Contains(HasSubstr("ghost_link")));
-  EXPECT_THAT(BuildSphereModel(f.model, &f.tree, &f.config, {.exclude_links = {"nope"}}),
+  EXPECT_THAT(BuildSphereModel(f.model, &f.tree, &f.config, testing::ExcludeLinks({"nope"})),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("excluded link 'nope'")));
 }
 
@@ -216,7 +216,7 @@ TEST(CoveringSpheres, PrimitivesAreCoveredIncludingCornersAndRims) {
   X_LG.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   X_LG.translation() = Eigen::Vector3d(0.1, -0.2, 0.3);
   std::vector<Geometry> shapes;
-  for (const Eigen::Vector3d size : {Eigen::Vector3d(0.72, 0.4, 0.26), Eigen::Vector3d(0.72, 0.61, 0.02),
+  for (const Eigen::Vector3d& size : {Eigen::Vector3d(0.72, 0.4, 0.26), Eigen::Vector3d(0.72, 0.61, 0.02),
                                      Eigen::Vector3d(0.022, 0.026, 0.054)}) {
     Geometry g;
     g.kind = Geometry::Kind::kBox;
