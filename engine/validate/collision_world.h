@@ -1,0 +1,31 @@
+#pragma once
+// A scene (scene.h) as the static world of the exact checker
+// (collision::CollisionWorld): one WorldElement per static shape of
+// StaticShapes(scene, exclude), named "element" for primitives and meshes and
+// "element/link" for the collision geometries of an object element's links
+// (the "#i" suffix is added when one link has several). Octomap elements are
+// not shapes (scene.h) and are left out: the report lists them in
+// `skipped_octomaps` so a caller can decide.
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "engine/collision/exact_checker.h"
+#include "engine/scene/scene.h"
+
+namespace automoma::validate {
+
+struct SceneCollisionWorld {
+  collision::CollisionWorld world;
+  std::vector<std::string> skipped_octomaps;  // element names
+};
+
+/// O(total geometries). Errors: InvalidArgument when an excluded name is not
+/// an element of the scene (a typo would silently keep the manipulated
+/// object in the world).
+absl::StatusOr<SceneCollisionWorld> BuildCollisionWorld(const SceneDescription& scene,
+                                                        const std::set<std::string>& exclude = {});
+
+}  // namespace automoma::validate

@@ -1,0 +1,175 @@
+#pragma once
+// Trajectory validation (DESIGN.md, paper §IV-D; issue 6): the independent
+// pass/fail verdict on a VKC trajectory X = [x_0 … x_{T−1}] (vkc.h: x = [q_B,
+// q_M, q_O], n = vkc.num_dofs()) at uniform spacing dt, before it is stored
+// or returned. Nothing here trusts the optimizer: every quantity is
+// recomputed from the VKC model and the exact collision geometry.
+//
+// Checks, per waypoint t (and per segment t → t+1):
+//  - kInvalidInput: X has n rows and T ≥ 1 columns, dt > 0 and finite, every
+//    entry finite. Checked over the whole X first; waypoint = the first
+//    column holding a NaN/inf (−1 for size or dt errors).
+//  - kJointLimit: lower_i − tol ≤ x_t,i ≤ upper_i + tol (tol =
+//    limit_tolerance, m or rad; continuous DoFs have no position limit).
+//    magnitude = distance beyond the limit.
+//  - kWorldCollision / kSelfCollision at the waypoint (ExactChecker::Check on
+//    the collision geometry of the VKC: robot + object links).
+//  - kChainDrift (kFixed) / kPlanarDrift (kPlanar), exactly as
+//    trajopt::ChainClosureError defines them, with F the world-fixed link's
+//    original frame and F* its target pose:
+//      kFixed:  d = ‖p_WF(x_t) − p_WF*‖,  θ = ‖Log(R_WF*ᵀ R_WF(x_t))‖;
+//      kPlanar: d = |p_WF,z − p*_WF,z|,   θ = ∠(R_WFᵀ e_z, R_WF*ᵀ e_z);
+//      kFree:   d = θ = 0.
+//    Violation when d > max_position_drift (magnitude d, m) or θ >
+//    max_rotation_drift (magnitude θ, rad; d is tested first).
+//  - kVelocityLimit at t (0 ≤ t ≤ T−2): v_t = Δ(x_{t+1}, x_t)/dt, violation
+//    when |v_t,i| > v_max,i · (1 + tol). Δ is the plain difference, wrapped
+//    into (−π, π] for continuous DoFs (the base yaw). magnitude = |v_t,i|.
+//  - kAccelerationLimit at t (1 ≤ t ≤ T−2): a_t = (Δ(x_{t+1}, x_t) −
+//    Δ(x_t, x_{t−1}))/dt², violation when |a_t,i| > a_max,i · (1 + tol).
+//  - kWorldCollision / kSelfCollision of the motion t → t+1:
+//    ExactChecker::CheckMotion on the straight joint-space segment (the
+//    continuous DoFs unwrapped to the short way), no robot point moving more
+//    than motion_resolution between checked poses. Reported at t, and only
+//    when x_t and x_{t+1} are both collision-free (a segment that ends in a
+//    colliding waypoint is that waypoint's violation). magnitude = FCL's
+//    penetration depth (m).
+// The verdict is the FIRST violation in the order (waypoint, then within a
+// waypoint: input, joint limit, world collision, self collision, drift,
+// velocity, acceleration, motion collision). The drift maxima cover every
+// waypoint whatever the verdict; the other checks stop at the first
+// violation. Limits are ±∞ (unchecked) where a limit vector holds +∞.
+//
+// Collision model (MakeValidationContext), two checkers on the same VKC:
+//  - world: every VKC link against the CollisionWorld, except the object's
+//    world-fixed link O' and the links rigidly attached to it (fixed joints):
+//    the carcass stands where the scene put it, its contacts with the wall or
+//    floor are not the robot's. Moving object parts (door, drawer) and the
+//    grasped handle are checked against the world.
+//  - self: robot–robot, robot–object and object–object link pairs, minus
+//    the mask:
+//      (a) robot–robot and object–object pairs that are adjacent (same rigid
+//          body, or rigid bodies joined by one movable joint:
+//          collision::AdjacentLinkMask of the VKC model, restricted to pairs
+//          on the same side);
+//      (b) THE GRASP RULE: robot–object pairs whose robot link is rigidly
+//          attached to the end effector E (hand, fingers — they are locked)
+//          and that touch at the grasp configuration: the object joints at
+//          ValidationContextOptions::grasp_configuration (default: the
+//          VKC's build-time object joint values). The relative pose of such
+//          a pair depends on q_O only, so the touching set is found once,
+//          exactly (FCL), before any trajectory. All other robot–object
+//          pairs (forearm vs door, base vs carcass, hand vs carcass when not
+//          touching at the grasp) are checked;
+//      (c) ValidationContextOptions::ignore_pairs (by link name).
+//    Consequence: a gripper–object pair that touches at the grasp is never
+//    reported later either (a known, documented blind spot).
+//
+// Cost: O(T · links) FK for the drift; collision O(T · (G·E + self pairs))
+// FCL tests plus, per segment, N = ⌈B / motion_resolution⌉ samples
+// (exact_checker.h). Allocates (FCL). Thread safety: a ValidationContext is
+// immutable; ValidateTrajectory may run concurrently on one context.
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "engine/collision/exact_checker.h"
+#include "engine/collision/self_collision.h"
+#include "engine/kinematics/robot.h"
+#include "engine/vkc/vkc.h"
+
+namespace automoma::validate {
+
+/// Thresholds of a validation. Defaults = the paper's thresholds.
+struct ValidationOptions {
+  double max_position_drift = 0.01;  // m, chain closure drift d
+  double max_rotation_drift = 0.05;  // rad, θ
+  bool check_limits = true;          // position, velocity, acceleration limits
+  bool check_collision = true;       // exact FCL, at waypoints and between them (CheckMotion)
+  double motion_resolution = 0.01;   // m, for CheckMotion (> 0)
+  double limit_tolerance = 1e-6;     // slack: absolute on positions (m, rad), relative on velocity/acceleration
+  /// 1 mm / 0.01 rad (the optimizer's success tolerances, trajopt.h).
+  static ValidationOptions Strict();
+};
+
+enum class ViolationKind {
+  kNone,
+  kInvalidInput,
+  kChainDrift,
+  kPlanarDrift,
+  kJointLimit,
+  kVelocityLimit,
+  kAccelerationLimit,
+  kWorldCollision,
+  kSelfCollision,
+};
+/// "none", "invalid_input", "chain_drift", "planar_drift", "joint_limit",
+/// "velocity_limit", "acceleration_limit", "world_collision", "self_collision".
+std::string_view ViolationKindName(ViolationKind kind);
+
+struct ValidationReport {
+  bool valid = false;
+  ViolationKind kind = ViolationKind::kNone;  // the first violation (kNone when valid)
+  int waypoint = -1;    // its waypoint (motion between t and t+1: t); −1 when valid
+  double magnitude = 0.0;  // in the violation's unit: m (drift d, beyond-limit, penetration), rad, rad/s or m/s, ...
+  int dof = -1;            // limit violations: the DoF index (its name is in `links` and the message)
+  double tau = -1.0;       // motion collisions: first colliding τ ∈ (0, 1] of the segment; else −1
+  std::vector<std::string> links;  // links / world elements / DoF involved
+  double max_position_drift = 0.0;  // m, over the whole trajectory
+  double max_rotation_drift = 0.0;  // rad, over the whole trajectory
+  int num_waypoints = 0;
+  bool world_collision_checked = false;  // false: no world checker in the context (or check_collision off)
+  bool self_collision_checked = false;
+  std::string message;  // human-readable: kind, waypoint, magnitude, links / DoF name, skipped checks
+};
+
+/// Constant, shareable across threads. Keeps a pointer to the VKC: the VKC
+/// must outlive the context (`vkc_owner` may hold it).
+struct ValidationContext {
+  const Vkc* vkc = nullptr;
+  std::shared_ptr<const Vkc> vkc_owner;           // optional
+  Eigen::VectorXd velocity_limits;                // size n, > 0, may be +inf
+  Eigen::VectorXd acceleration_limits;            // size n, > 0, may be +inf
+  /// World checker (VKC links vs the CollisionWorld, no self pairs); null =>
+  /// world collision checks skipped (the report says so).
+  std::shared_ptr<const collision::ExactChecker> checker;
+  /// Self checker (robot/object pairs under `self_mask`); null => skipped.
+  std::shared_ptr<const collision::ExactChecker> self_checker;
+  collision::LinkPairMask self_mask;              // num_links of vkc->model
+  std::vector<std::string> world_excluded_links;  // O' and its rigid body (+ options)
+  /// Robot–object pairs masked by the grasp rule, "robot_link|object_link".
+  std::vector<std::string> grasp_pairs;
+};
+
+struct ValidationContextOptions {
+  /// Extra links left out of the world check (model link names).
+  std::vector<std::string> world_excluded_links;
+  /// Extra self pairs to ignore (kUser), by model link name.
+  std::vector<std::pair<std::string, std::string>> ignore_pairs;
+  /// State (size n) whose q_O defines the grasp for the grasp rule; empty =
+  /// the VKC's build-time object joint values.
+  Eigen::VectorXd grasp_configuration;
+  bool check_self = true;
+};
+
+/// Limits: from `robot` (may be null) via trajopt::MakeVkcDofVectors
+/// (velocity and acceleration per robot DoF, object DoFs from the object
+/// URDF), else the VKC model's URDF velocity limits and +∞ acceleration.
+/// `world` may be null (no world checker). Errors: InvalidArgument (a VKC
+/// base/arm DoF unknown to `robot`, bad grasp_configuration size, unknown
+/// link names), and ExactChecker::Create's errors (meshes).
+absl::StatusOr<ValidationContext> MakeValidationContext(const Vkc& vkc, const RobotDescription* robot,
+                                                        const collision::CollisionWorld* world,
+                                                        const ValidationContextOptions& options = {});
+
+/// Validates X (n × T, column t = x_t) at spacing dt (s). See the header
+/// comment. Never fails: malformed input is a kInvalidInput verdict.
+ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::MatrixXd& X, double dt,
+                                    const ValidationOptions& options = {});
+
+}  // namespace automoma::validate
