@@ -1,0 +1,8 @@
+# Task planning on the VKC (DESIGN.md §3, issue 6): collision residual terms
+# for trajopt, the start/goal IK → clustering → trajopt → validation
+# pipeline (PlanTasks), fixed-base planning and grasp switching.
+add_library(automoma_tasks STATIC
+  collision_terms.cc)
+target_link_libraries(automoma_tasks
+  PUBLIC automoma_trajopt automoma_collision automoma_sdf automoma_vkc automoma_kinematics automoma_common
+  PRIVATE Threads::Threads)

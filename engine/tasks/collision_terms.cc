@@ -1,0 +1,201 @@
+#include "engine/tasks/collision_terms.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+
+#include "engine/collision/sphere_cost.h"
+#include "engine/sdf/esdf_query.h"
+
+namespace automoma::tasks {
+namespace {
+
+struct CollisionScratch final : trajopt::TermScratch {
+  CollisionScratch(const Vkc& vkc, int num_spheres)
+      : c0(3 * static_cast<size_t>(num_spheres)), c1(3 * static_cast<size_t>(num_spheres)), J(6, vkc.num_dofs()) {}
+  std::vector<double> c0, c1;  // sphere centres at the block's waypoints (3S)
+  Matrix6Xd J;                 // point Jacobian scratch
+};
+
+// row(0, col .. col+n) += uᵀ J_s, J_s the linear rows of the world point
+// Jacobian of sphere s at `data`.
+void AddSphereRow(const Vkc& vkc, const collision::SphereModel& spheres, const Data& data, int s,
+                  const Eigen::Vector3d& u, Matrix6Xd& J, Eigen::MatrixXd& jacobian, int row, int col) {
+  const Eigen::Vector3d p_LoS_L(spheres.center_L[3 * s], spheres.center_L[3 * s + 1], spheres.center_L[3 * s + 2]);
+  PointJacobian(vkc.model, data, spheres.link[s], p_LoS_L, J);
+  jacobian.block(row, col, 1, vkc.num_dofs()).noalias() += u.transpose() * J.topRows<3>();
+}
+
+}  // namespace
+
+std::vector<int> WorldSphereIndices(const Vkc& vkc, const collision::SphereModel& spheres) {
+  const Model& model = vkc.model;
+  std::vector<char> fixed(model.num_links, 0);
+  if (vkc.fixed_link >= 0 && vkc.constraint != ChainConstraint::kFree) {
+    fixed[vkc.fixed_link] = 1;
+    // parent[i] < i: one pass marks the whole subtree of O'.
+    for (int l = vkc.fixed_link + 1; l < model.num_links; ++l) {
+      if (model.parent[l] >= 0 && fixed[model.parent[l]] && model.joint_type[l] == JointType::kFixed) fixed[l] = 1;
+    }
+  }
+  std::vector<int> out;
+  out.reserve(spheres.num_spheres);
+  for (int s = 0; s < spheres.num_spheres; ++s) {
+    if (!fixed[spheres.link[s]]) out.push_back(s);
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------
+
+WorldCollisionTerm::WorldCollisionTerm(std::shared_ptr<const collision::SphereModel> spheres,
+                                       std::shared_ptr<const sdf::Esdf> esdf, std::vector<int> world_spheres,
+                                       const CollisionTermOptions& options)
+    : spheres_(std::move(spheres)), esdf_(std::move(esdf)), view_(esdf_->view()), world_(std::move(world_spheres)),
+      options_(options) {
+  if (world_.empty()) {
+    for (int s = 0; s < spheres_->num_spheres; ++s) world_.push_back(s);
+  }
+}
+
+std::unique_ptr<trajopt::TermScratch> WorldCollisionTerm::MakeScratch(const Vkc& vkc) const {
+  return std::make_unique<CollisionScratch>(vkc, spheres_->num_spheres);
+}
+
+int WorldCollisionTerm::Evaluate(const trajopt::BlockInput& in, trajopt::TermScratch* scratch,
+                                 Eigen::Ref<Eigen::VectorXd> residual, Eigen::MatrixXd* jacobian,
+                                 double* violation) const {
+  auto& ws = *static_cast<CollisionScratch*>(scratch);
+  const collision::SphereModel& sp = *spheres_;
+  const Data& data = in.data(0);
+  collision::ComputeSphereCenters(sp, data, ws.c0.data());
+  const double eta = options_.activation_distance, W = options_.weight;
+  const int n = in.vkc->num_dofs();
+  double worst = -std::numeric_limits<double>::infinity();
+  int m = 0;
+  for (const int s : world_) {
+    const double* c = ws.c0.data() + 3 * s;
+    double g[3];
+    const double phi = sdf::EsdfDistance(view_, c[0], c[1], c[2], g);
+    worst = std::max(worst, sp.radius[s] - phi);
+    double drho = 0.0;
+    const double rho = collision::HingeResidual(sp.radius[s] + eta - phi, eta, &drho);
+    if (drho == 0.0) continue;
+    residual[m] = W * rho;
+    if (jacobian != nullptr) {
+      jacobian->block(m, 0, 1, n).setZero();
+      const Eigen::Vector3d u = -W * drho * Eigen::Vector3d(g[0], g[1], g[2]);
+      AddSphereRow(*in.vkc, sp, data, s, u, ws.J, *jacobian, m, 0);
+    }
+    ++m;
+  }
+  *violation = worst;
+  return m;
+}
+
+// ---------------------------------------------------------------------------
+
+SweptCollisionTerm::SweptCollisionTerm(std::shared_ptr<const collision::SphereModel> spheres,
+                                       std::shared_ptr<const sdf::Esdf> esdf, std::vector<int> world_spheres,
+                                       const CollisionTermOptions& options)
+    : spheres_(std::move(spheres)), esdf_(std::move(esdf)), view_(esdf_->view()), world_(std::move(world_spheres)),
+      options_(options) {
+  options_.swept_samples = std::max(1, options_.swept_samples);
+  if (world_.empty()) {
+    for (int s = 0; s < spheres_->num_spheres; ++s) world_.push_back(s);
+  }
+}
+
+std::unique_ptr<trajopt::TermScratch> SweptCollisionTerm::MakeScratch(const Vkc& vkc) const {
+  return std::make_unique<CollisionScratch>(vkc, spheres_->num_spheres);
+}
+
+int SweptCollisionTerm::Evaluate(const trajopt::BlockInput& in, trajopt::TermScratch* scratch,
+                                 Eigen::Ref<Eigen::VectorXd> residual, Eigen::MatrixXd* jacobian,
+                                 double* violation) const {
+  auto& ws = *static_cast<CollisionScratch*>(scratch);
+  const collision::SphereModel& sp = *spheres_;
+  collision::ComputeSphereCenters(sp, in.data(0), ws.c0.data());
+  collision::ComputeSphereCenters(sp, in.data(1), ws.c1.data());
+  const double eta = options_.activation_distance, W = options_.weight;
+  const int k = options_.swept_samples;
+  const int n = in.vkc->num_dofs();
+  double worst = -std::numeric_limits<double>::infinity();
+  int m = 0;
+  for (const int s : world_) {
+    const double* a = ws.c0.data() + 3 * s;
+    const double* b = ws.c1.data() + 3 * s;
+    for (int j = 1; j <= k; ++j) {
+      const double tau = static_cast<double>(j) / (k + 1);
+      const double p[3] = {(1 - tau) * a[0] + tau * b[0], (1 - tau) * a[1] + tau * b[1], (1 - tau) * a[2] + tau * b[2]};
+      double g[3];
+      const double phi = sdf::EsdfDistance(view_, p[0], p[1], p[2], g);
+      worst = std::max(worst, sp.radius[s] - phi);
+      double drho = 0.0;
+      const double rho = collision::HingeResidual(sp.radius[s] + eta - phi, eta, &drho);
+      if (drho == 0.0) continue;
+      residual[m] = W * rho;
+      if (jacobian != nullptr) {
+        jacobian->block(m, 0, 1, 2 * n).setZero();
+        const Eigen::Vector3d u = -W * drho * Eigen::Vector3d(g[0], g[1], g[2]);
+        AddSphereRow(*in.vkc, sp, in.data(0), s, (1 - tau) * u, ws.J, *jacobian, m, 0);
+        AddSphereRow(*in.vkc, sp, in.data(1), s, tau * u, ws.J, *jacobian, m, n);
+      }
+      ++m;
+    }
+  }
+  *violation = worst;
+  return m;
+}
+
+// ---------------------------------------------------------------------------
+
+SelfCollisionTerm::SelfCollisionTerm(std::shared_ptr<const collision::SphereModel> spheres,
+                                     std::shared_ptr<const collision::SelfCollisionModel> self,
+                                     const CollisionTermOptions& options)
+    : spheres_(std::move(spheres)), self_(std::move(self)), options_(options) {}
+
+std::unique_ptr<trajopt::TermScratch> SelfCollisionTerm::MakeScratch(const Vkc& vkc) const {
+  return std::make_unique<CollisionScratch>(vkc, spheres_->num_spheres);
+}
+
+int SelfCollisionTerm::Evaluate(const trajopt::BlockInput& in, trajopt::TermScratch* scratch,
+                                Eigen::Ref<Eigen::VectorXd> residual, Eigen::MatrixXd* jacobian,
+                                double* violation) const {
+  auto& ws = *static_cast<CollisionScratch*>(scratch);
+  const collision::SphereModel& sp = *spheres_;
+  const collision::SelfCollisionModel& self = *self_;
+  const Data& data = in.data(0);
+  collision::ComputeSphereCenters(sp, data, ws.c0.data());
+  const double eta = options_.activation_distance, W = options_.weight;
+  const int n = in.vkc->num_dofs();
+  const double* c = ws.c0.data();
+  double worst = -std::numeric_limits<double>::infinity();
+  int m = 0;
+  for (int p = 0; p < self.num_pairs(); ++p) {
+    const int i = self.pair_a[p], j = self.pair_b[p];
+    const Eigen::Vector3d delta(c[3 * i] - c[3 * j], c[3 * i + 1] - c[3 * j + 1], c[3 * i + 2] - c[3 * j + 2]);
+    const double dist = delta.norm();
+    const double d = sp.radius[i] + sp.radius[j] + self.pair_buffer[p] - dist;
+    worst = std::max(worst, d);
+    double drho = 0.0;
+    const double rho = collision::HingeResidual(d, eta, &drho);
+    if (drho == 0.0) continue;
+    residual[m] = W * rho;
+    if (jacobian != nullptr) {
+      jacobian->block(m, 0, 1, n).setZero();
+      if (dist >= 1e-12) {
+        // ∂d/∂c_i = −n, ∂d/∂c_j = +n.
+        const Eigen::Vector3d u = W * drho * delta / dist;
+        AddSphereRow(*in.vkc, sp, data, i, -u, ws.J, *jacobian, m, 0);
+        AddSphereRow(*in.vkc, sp, data, j, u, ws.J, *jacobian, m, 0);
+      }
+    }
+    ++m;
+  }
+  *violation = self.num_pairs() > 0 ? worst : -std::numeric_limits<double>::infinity();
+  return m;
+}
+
+}  // namespace automoma::tasks

@@ -1,0 +1,133 @@
+#pragma once
+// Collision residual terms for trajectory optimization on a VKC
+// (DESIGN.md §3 "no robot/object/scene collision, no self-collision";
+// trajopt/residual_term.h for the interface). They turn the sphere kernels
+// of engine/collision/sphere_cost.h into trajopt::ResidualTerms that read
+// the solver's forward kinematics (BlockInput::kinematics, the VKC's X_WR
+// applied), so no term repeats FK.
+//
+// Notation (sphere_cost.h): sphere s on VKC link l_s, centre
+// c_s(x) = X_WL_s(x) · p_LoS_L, radius r_s (buffer included), ESDF φ (m,
+// negative inside), activation η > 0, weight W (1/√m), smooth hinge h(d) and
+// its residual form ρ(d) = √(2 h(d)) (½ρ² = h):
+//   ρ = d/√η (0 < d ≤ η),  ρ = √(2d − η) (d > η),  ρ = 0 (d ≤ 0).
+// Every term returns only ACTIVE rows (d > 0). Jacobian rows use the
+// 3 × n linear rows J_s of PointJacobian(l_s, p_LoS_L) at the waypoint.
+//
+// WorldCollisionTerm (span 1, one block per waypoint t, one row per active
+// sphere of the world set):
+//   d_s = r_s + η − φ(c_s(x_t)),      r = W ρ(d_s),
+//   ∂r/∂x_t = −W ρ'(d_s) ∇φ(c_s)ᵀ J_s.
+//   Violation: max_s (r_s − φ(c_s)) — penetration of the UN-inflated sphere
+//   (m); passes when ≤ tolerance (default 0).
+// SweptCollisionTerm (span 2, blocks t = 0..T−2; one row per active
+// interior sample j = 1..k of each world sphere, τ_j = j/(k+1)):
+//   p = (1−τ) c_s(x_t) + τ c_s(x_{t+1}),  d = r_s + η − φ(p),  r = W ρ(d),
+//   ∂r/∂x_t = −W ρ'(d)(1−τ) ∇φ(p)ᵀ J_s(x_t),
+//   ∂r/∂x_{t+1} = −W ρ'(d) τ ∇φ(p)ᵀ J_s(x_{t+1}).
+//   (The chord between the two waypoint centres, sphere_cost.h explains the
+//   approximation.) Violation: max (r_s − φ(p)) over samples.
+// SelfCollisionTerm (span 1, one row per active sphere pair p = (i, j) of a
+// SelfCollisionModel, buffer b_p):
+//   d_p = r_i + r_j + b_p − |c_i − c_j|,  r = W ρ(d_p),
+//   ∂r/∂x = W ρ'(d_p) n_pᵀ (J_j − J_i),  n_p = (c_i − c_j)/|c_i − c_j|
+//   (zero row for coincident centres). Violation: max_p d_p (m).
+//
+// World set. The world terms take the indices of the spheres they check
+// (WorldSphereIndices): in a VKC the object's world-fixed body O' and
+// everything rigidly below it never move (the chain holds them), and the
+// scene ESDF leaves the manipulated object out, so those spheres are left to
+// the self-collision term (robot vs. cabinet body) instead.
+//
+// Cost per block: world O(S_w + active·depth·n); swept O(S_w·k + active·
+// depth·n); self O(S + P + active·depth·n). No allocation in Evaluate.
+// Terms are immutable and thread-safe; the sphere models and ESDF are held
+// by shared_ptr.
+
+#include <Eigen/Core>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "engine/collision/self_collision.h"
+#include "engine/collision/sphere_model.h"
+#include "engine/sdf/esdf.h"
+#include "engine/trajopt/residual_term.h"
+#include "engine/vkc/vkc.h"
+
+namespace automoma::tasks {
+
+struct CollisionTermOptions {
+  double weight = 10.0;               // W (1/√m): r = W ρ, cost W² h
+  double activation_distance = 0.02;  // η (m), > 0
+  int swept_samples = 4;              // k ≥ 1 (swept term only)
+  double tolerance = 0.0;             // violation allowed (m)
+};
+
+/// Indices of the spheres of `spheres` (bound to vkc.model) that can move
+/// relative to the world: every sphere except those on O' (vkc.fixed_link)
+/// and the links below it. O(S + links).
+std::vector<int> WorldSphereIndices(const Vkc& vkc, const collision::SphereModel& spheres);
+
+/// World ESDF term (see the header comment). `world_spheres` empty = all.
+class WorldCollisionTerm final : public trajopt::ResidualTerm {
+ public:
+  WorldCollisionTerm(std::shared_ptr<const collision::SphereModel> spheres, std::shared_ptr<const sdf::Esdf> esdf,
+                     std::vector<int> world_spheres, const CollisionTermOptions& options);
+  std::string_view name() const override { return "world_collision"; }
+  int span() const override { return 1; }
+  int max_rows(const Vkc&) const override { return static_cast<int>(world_.size()); }
+  double tolerance() const override { return options_.tolerance; }
+  std::unique_ptr<trajopt::TermScratch> MakeScratch(const Vkc& vkc) const override;
+  int Evaluate(const trajopt::BlockInput& in, trajopt::TermScratch* scratch, Eigen::Ref<Eigen::VectorXd> residual,
+               Eigen::MatrixXd* jacobian, double* violation) const override;
+
+ private:
+  std::shared_ptr<const collision::SphereModel> spheres_;
+  std::shared_ptr<const sdf::Esdf> esdf_;
+  sdf::EsdfView view_;
+  std::vector<int> world_;
+  CollisionTermOptions options_;
+};
+
+/// Swept world ESDF term between consecutive waypoints.
+class SweptCollisionTerm final : public trajopt::ResidualTerm {
+ public:
+  SweptCollisionTerm(std::shared_ptr<const collision::SphereModel> spheres, std::shared_ptr<const sdf::Esdf> esdf,
+                     std::vector<int> world_spheres, const CollisionTermOptions& options);
+  std::string_view name() const override { return "swept_collision"; }
+  int span() const override { return 2; }
+  int max_rows(const Vkc&) const override { return static_cast<int>(world_.size()) * options_.swept_samples; }
+  double tolerance() const override { return options_.tolerance; }
+  std::unique_ptr<trajopt::TermScratch> MakeScratch(const Vkc& vkc) const override;
+  int Evaluate(const trajopt::BlockInput& in, trajopt::TermScratch* scratch, Eigen::Ref<Eigen::VectorXd> residual,
+               Eigen::MatrixXd* jacobian, double* violation) const override;
+
+ private:
+  std::shared_ptr<const collision::SphereModel> spheres_;
+  std::shared_ptr<const sdf::Esdf> esdf_;
+  sdf::EsdfView view_;
+  std::vector<int> world_;
+  CollisionTermOptions options_;
+};
+
+/// Self-collision term (robot, object and robot–object sphere pairs).
+class SelfCollisionTerm final : public trajopt::ResidualTerm {
+ public:
+  SelfCollisionTerm(std::shared_ptr<const collision::SphereModel> spheres,
+                    std::shared_ptr<const collision::SelfCollisionModel> self, const CollisionTermOptions& options);
+  std::string_view name() const override { return "self_collision"; }
+  int span() const override { return 1; }
+  int max_rows(const Vkc&) const override { return self_->num_pairs(); }
+  double tolerance() const override { return options_.tolerance; }
+  std::unique_ptr<trajopt::TermScratch> MakeScratch(const Vkc& vkc) const override;
+  int Evaluate(const trajopt::BlockInput& in, trajopt::TermScratch* scratch, Eigen::Ref<Eigen::VectorXd> residual,
+               Eigen::MatrixXd* jacobian, double* violation) const override;
+
+ private:
+  std::shared_ptr<const collision::SphereModel> spheres_;
+  std::shared_ptr<const collision::SelfCollisionModel> self_;
+  CollisionTermOptions options_;
+};
+
+}  // namespace automoma::tasks

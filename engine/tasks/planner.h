@@ -1,0 +1,216 @@
+#pragma once
+// Task planning on a VKC (DESIGN.md §3 pipeline, paper §IV; issue 6): for one
+// (robot, object, grasp, scene) VKC, plan whole-body trajectories that move
+// the object joints from a start to a goal state with the chain closed,
+// collision-free, within limits, and validated independently.
+//
+// Pipeline per PlanItem (x = [q_B, q_M, q_O], vkc.h):
+//  1. Starts. start_state when given (must close the chain), else VKC IK at
+//     start_object (SolveVkcIk with the context's collision costs: world
+//     spheres vs the scene ESDF + self-collision, as feasibility terms), then
+//     k-means++ clustering (ik_cluster.h) to ≤ PlanOptions::ik_clusters
+//     starts.
+//  2. Goals. goal_state when given, else goal_object: VKC IK at the goal
+//     angle (same costs, clustered) gives ≤ ik_clusters goal GUESSES; the
+//     goal itself is trajopt's kObjectJoints (q_O(x_{T−1}) = goal_object
+//     exactly, the robot part of x_{T−1} free, seeded by the guess).
+//  3. Pairs. starts × goals in order (start-major: pair (i, j) before
+//     (i, j+1) before (i+1, 0)); pairs whose base yaw differs by more than
+//     max_pair_yaw (default π/2, wrapped) are skipped — a larger base turn
+//     while holding a handle is implausible (the reference run keeps ≤ 2 rad;
+//     π/2 is stricter and prunes pairs that rarely succeed) — and pairs are
+//     tried one at a time: trajopt (TrajoptOptions built from PlanOptions, the
+//     context's collision terms: world ESDF, swept, self), then time scaling,
+//     then (validate on) ValidateTrajectory on the time-scaled samples. The
+//     FIRST pair that succeeds and validates wins.
+//  4. Fixed base (PlanOptions::fixed_base): the base DoFs are held at the
+//     start's q_B at every waypoint (trajopt bounds lower = upper, by a VKC
+//     copy whose base limits are pinned) and the IK goals fix them too.
+// Outcomes are per item (PlanStatus), never errors; an error Status is for
+// malformed calls (bad options, sizes).
+//
+// Determinism. Every random choice derives from (random_seed, item index):
+// IK seeds, clustering, trajopt seed perturbations. Items are distributed
+// over num_threads threads; each item is planned start to end by one thread,
+// so results (all but timings) are bitwise identical for any thread count,
+// unless a budget, deadline or cancellation cuts work short.
+//
+// Budgets. PlanOptions::time_budget_s is PER ITEM (wall clock from the
+// item's start; kTimedOut when exceeded before a success); deadline is an
+// absolute cut for the whole call. `cancel` is checked between stages and
+// inside IK/trajopt.
+//
+// Grasp switching (paper §IV-C d): PlanWithGraspSwitch plans grasp A on
+// [φ_0, φ_mid], a release–move–regrasp transition at φ_mid (object DoF held
+// constant; the robot moves between the two grasp configurations, planned on
+// grasp B's VKC with the object joint fixed and without the chain: the hand
+// is free), and grasp B on [φ_mid, φ_T], searching φ_mid over a grid.
+//
+// Cost: per item, IK O(seeds · iterations · (links + spheres)), per tried
+// pair trajopt O(iterations · T · n³ + T · (S + P)), validation O(T ·
+// FCL pairs).
+
+#include <Eigen/Core>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "engine/collision/exact_checker.h"
+#include "engine/collision/self_collision.h"
+#include "engine/collision/sphere_model.h"
+#include "engine/ik/ik_cost.h"
+#include "engine/kinematics/robot.h"
+#include "engine/scene/scene.h"
+#include "engine/sdf/esdf.h"
+#include "engine/tasks/collision_terms.h"
+#include "engine/trajopt/time_scaling.h"
+#include "engine/trajopt/trajopt.h"
+#include "engine/validate/validator.h"
+#include "engine/vkc/vkc.h"
+
+namespace automoma::tasks {
+
+/// Everything constant for planning one (robot, object, grasp, scene) VKC;
+/// built once, shared read-only across threads.
+struct PlanningContext {
+  std::shared_ptr<const Vkc> vkc;
+  std::shared_ptr<const RobotDescription> robot;
+  /// Spheres of every VKC link (robot + object), bound to vkc->model.
+  std::shared_ptr<const collision::SphereModel> spheres;
+  /// Indices of the spheres checked against the world (WorldSphereIndices).
+  std::vector<int> world_spheres;
+  /// Sphere pairs of the self-collision cost (see BuildPlanningContext).
+  std::shared_ptr<const collision::SelfCollisionModel> self;
+  /// ESDF of the scene without the manipulated object; null = free space.
+  std::shared_ptr<const sdf::Esdf> esdf;
+  /// The independent checker (validate/validator.h), always present (with
+  /// no world when there is no scene).
+  std::shared_ptr<const validate::ValidationContext> validation;
+  trajopt::VkcDofVectors dof;  // weights and limits per VKC DoF
+  /// Collision residual terms for trajopt (world + swept when an ESDF
+  /// exists, self always), built from the fields above.
+  std::vector<std::shared_ptr<const trajopt::ResidualTerm>> collision_terms;
+  /// The same collision model as IK feasibility costs.
+  std::vector<std::shared_ptr<const IkCostTerm>> ik_costs;
+  CollisionTermOptions collision_options;
+};
+
+struct PlanningContextOptions {
+  /// ESDF (when a scene is given): voxel size (m), and the margin (m) around
+  /// the task box — the object element's bounds ∪ the robot's reach around it
+  /// — that the field covers; the box is clipped to the scene bounds.
+  double esdf_resolution = 0.02;
+  double esdf_margin = 1.2;
+  /// Spheres of the VKC links (no sphere config: every link is fitted).
+  /// Default kCovering: milliseconds per link, and "spheres clear ⇒ exact
+  /// checker clear"; kGreedyCover is tighter but ~0.1–0.5 s per link.
+  collision::SphereModelOptions spheres = [] {
+    collision::SphereModelOptions o;
+    o.fitter = collision::SphereFitter::kCovering;
+    return o;
+  }();
+  /// Robot sphere config (cuRobo YAML) for the robot links; null = fit.
+  std::shared_ptr<const collision::SphereConfig> sphere_config;
+  /// Always-colliding detection samples for the self-collision mask.
+  int always_colliding_samples = 300;
+  CollisionTermOptions collision;
+  /// Weight of object DoFs in the smoothness cost (MakeVkcDofVectors).
+  double object_weight = 1.0;
+  /// Validator options for the context (extra excluded links, pairs).
+  validate::ValidationContextOptions validation;
+};
+
+/// Builds the context. `scene` may be null (free space); `object_element`
+/// names the scene element that is the manipulated object (left out of the
+/// ESDF and of the validator's world; may be empty). Self-collision mask:
+/// adjacent pairs on the same side (robot–robot, object–object), robot links
+/// rigid with the end effector vs object links (the grasp), always-colliding
+/// pairs, sphere_config's ignore list. Errors: InvalidArgument (unknown
+/// element, DoF mismatch), and those of sphere fitting, ESDF and validator
+/// construction.
+absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
+    std::shared_ptr<const Vkc> vkc, const RobotDescription& robot, const SceneDescription* scene,
+    const std::string& object_element, const PlanningContextOptions& options = {});
+
+enum class PlanStatus {
+  kSuccess,
+  kIkFail,             // no collision-free start or goal configuration
+  kStartInCollision,   // the given start_state collides (sphere model)
+  kGoalInCollision,    // the given goal_state collides
+  kTrajoptFail,        // every pair tried, no trajectory met the constraints
+  kConstraintViolated, // trajectories were found but none validated
+  kTimedOut,
+  kCancelled,
+  kInvalidInput,       // malformed item (sizes, limits, chain not closed)
+};
+/// "success", "ik_fail", ...
+std::string_view PlanStatusName(PlanStatus status);
+
+struct PlanItem {
+  std::optional<Eigen::VectorXd> start_state;   // full VKC state (closes the chain)
+  std::optional<Eigen::VectorXd> start_object;  // q_O at start (VKC convention): IK finds the robot
+  std::optional<Eigen::VectorXd> goal_state;    // full VKC state
+  std::optional<Eigen::VectorXd> goal_object;   // q_O at the goal (VKC convention)
+  Eigen::MatrixXd initial_trajectory;           // optional warm start, n × T
+};
+
+struct PlanOptions {
+  int num_waypoints = 32;
+  double dt = 0.15;  // s, the optimizer's spacing
+  // ---- IK (starts and goals).
+  int ik_seeds = 64;
+  int ik_clusters = 4;  // K: at most K starts × K goals
+  int ik_iterations = 100;
+  double max_pair_yaw = M_PI / 2;  // rad; pairs turning the base more are skipped
+  int max_pairs = 8;               // pairs tried per item at most
+  // ---- Trajopt.
+  int trajopt_seeds = 2;
+  int trajopt_iterations = 100;  // LM iterations per seed
+  /// Time-scaled output sampling (s); 0 = TimeScalingOptions default.
+  double interpolation_dt = 0.0;
+  bool fixed_base = false;
+  uint64_t random_seed = 0;
+  int num_threads = 1;  // over items; 0 = hardware concurrency
+  double time_budget_s = std::numeric_limits<double>::infinity();  // per item
+  std::optional<std::chrono::steady_clock::time_point> deadline;   // whole call
+  // ---- Validation.
+  bool validate = true;
+  validate::ValidationOptions validation;
+};
+
+struct PlanTimings {
+  double ik_s = 0.0, trajopt_s = 0.0, validate_s = 0.0, total_s = 0.0;
+};
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::kTrajoptFail;
+  std::string message;
+  Eigen::MatrixXd waypoints;  // n × T (the optimizer's; last tried on failure, may be empty)
+  double dt = 0.0;
+  std::optional<trajopt::TimedTrajectory> timed;
+  validate::ValidationReport validation;  // of the validated trajectory (the last one tried)
+  PlanTimings timings;
+  double cost = 0.0;                 // trajopt cost F(X) of `waypoints`
+  int num_starts = 0, num_goals = 0; // after clustering
+  int pairs_tried = 0;
+  /// Grasp index (into the contexts of PlanWithGraspSwitch) per waypoint of
+  /// `waypoints`; empty for a single grasp. A transition waypoint carries −1.
+  std::vector<int> grasp_schedule;
+};
+
+/// Plans every item (see the header comment); results in item order.
+/// Errors: InvalidArgument for bad options. `cancel` may be null.
+absl::StatusOr<std::vector<PlanResult>> PlanTasks(const PlanningContext& context, std::span<const PlanItem> items,
+                                                  const PlanOptions& options,
+                                                  const std::atomic<bool>* cancel = nullptr);
+
+}  // namespace automoma::tasks

@@ -1,0 +1,5 @@
+# Task planning tests (engine/tasks/). References: central finite
+# differences, sphere_cost.h's scalar costs, FCL on the real meshes, FK of
+# the original object through the VKC's object links.
+automoma_add_test(NAME tasks_collision_terms_test SOURCES collision_terms_test.cc
+  LIBS automoma_tasks automoma_objects LABELS tasks)
