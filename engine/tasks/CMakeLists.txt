@@ -2,7 +2,9 @@
 # for trajopt, the start/goal IK → clustering → trajopt → validation
 # pipeline (PlanTasks), fixed-base planning and grasp switching.
 add_library(automoma_tasks STATIC
-  collision_terms.cc)
+  collision_terms.cc
+  planner.cc)
 target_link_libraries(automoma_tasks
-  PUBLIC automoma_trajopt automoma_collision automoma_sdf automoma_vkc automoma_kinematics automoma_common
+  PUBLIC automoma_trajopt automoma_ik automoma_validate automoma_scene automoma_collision automoma_sdf
+         automoma_vkc automoma_kinematics automoma_common
   PRIVATE Threads::Threads)

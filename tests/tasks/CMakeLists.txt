@@ -3,3 +3,5 @@
 # the original object through the VKC's object links.
 automoma_add_test(NAME tasks_collision_terms_test SOURCES collision_terms_test.cc
   LIBS automoma_tasks automoma_objects LABELS tasks)
+automoma_add_test(NAME tasks_planner_test SOURCES planner_test.cc
+  LIBS automoma_tasks automoma_objects automoma_scene LABELS tasks)

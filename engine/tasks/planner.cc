@@ -1,0 +1,666 @@
+#include "engine/tasks/planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <set>
+#include <thread>
+
+#include "absl/strings/str_format.h"
+#include "engine/collision/sphere_cost.h"
+#include "engine/common/status_macros.h"
+#include "engine/ik/ik.h"
+#include "engine/ik/ik_cluster.h"
+#include "engine/sdf/esdf_query.h"
+#include "engine/validate/collision_world.h"
+#include "engine/vkc/chain_constraint.h"
+
+namespace automoma::tasks {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// SplitMix64 finalizer: independent streams per (seed, item, stage).
+uint64_t Mix(uint64_t a, uint64_t b) {
+  uint64_t z = a + 0x9e3779b97f4a7c15ULL * (b + 1);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+// ---------------------------------------------------------------------------
+// IK collision costs: the same sphere model as the trajopt terms, one row per
+// world sphere / self pair (fixed shape), zero rows where inactive.
+
+struct IkSphereWorkspace final : IkCostTerm::Workspace {
+  IkSphereWorkspace(const Model& model, int num_spheres) : centers(3 * static_cast<size_t>(num_spheres)), J(6, model.num_dofs) {}
+  std::vector<double> centers;
+  Matrix6Xd J;
+};
+
+void AddRow(const Model& model, const collision::SphereModel& sp, const Data& data, int s, const Eigen::Vector3d& u,
+            Matrix6Xd& J, Eigen::Ref<Eigen::MatrixXd>& jacobian, int row) {
+  const Eigen::Vector3d p(sp.center_L[3 * s], sp.center_L[3 * s + 1], sp.center_L[3 * s + 2]);
+  PointJacobian(model, data, sp.link[s], p, J);
+  jacobian.row(row).noalias() += u.transpose() * J.topRows<3>();
+}
+
+// r_s = W ρ(r_s + η − φ(c_s)); feasible when the un-inflated sphere does not
+// penetrate: ρ ≤ √η, i.e. |r| ≤ W √η.
+class IkWorldCost final : public IkCostTerm {
+ public:
+  IkWorldCost(std::shared_ptr<const collision::SphereModel> spheres, std::shared_ptr<const sdf::Esdf> esdf,
+              std::vector<int> world, CollisionTermOptions o)
+      : spheres_(std::move(spheres)), esdf_(std::move(esdf)), view_(esdf_->view()), world_(std::move(world)), o_(o) {}
+  std::string_view name() const override { return "world_collision"; }
+  int num_residuals(const Model&) const override { return static_cast<int>(world_.size()); }
+  double tolerance() const override { return o_.weight * std::sqrt(o_.activation_distance); }
+  std::unique_ptr<Workspace> NewWorkspace(const Model& model) const override {
+    return std::make_unique<IkSphereWorkspace>(model, spheres_->num_spheres);
+  }
+  void Evaluate(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>&, Workspace* workspace,
+                Eigen::Ref<Eigen::VectorXd> residual, Eigen::Ref<Eigen::MatrixXd>* jacobian) const override {
+    auto& ws = *static_cast<IkSphereWorkspace*>(workspace);
+    const collision::SphereModel& sp = *spheres_;
+    collision::ComputeSphereCenters(sp, data, ws.centers.data());
+    if (jacobian != nullptr) jacobian->setZero();
+    const double eta = o_.activation_distance;
+    for (size_t k = 0; k < world_.size(); ++k) {
+      const int s = world_[k];
+      const double* c = ws.centers.data() + 3 * s;
+      double g[3];
+      const double phi = sdf::EsdfDistance(view_, c[0], c[1], c[2], g);
+      double drho = 0.0;
+      const double rho = collision::HingeResidual(sp.radius[s] + eta - phi, eta, &drho);
+      residual[k] = o_.weight * rho;
+      if (jacobian != nullptr && drho != 0.0) {
+        AddRow(model, sp, data, s, -o_.weight * drho * Eigen::Vector3d(g[0], g[1], g[2]), ws.J, *jacobian,
+               static_cast<int>(k));
+      }
+    }
+  }
+
+ private:
+  std::shared_ptr<const collision::SphereModel> spheres_;
+  std::shared_ptr<const sdf::Esdf> esdf_;
+  sdf::EsdfView view_;
+  std::vector<int> world_;
+  CollisionTermOptions o_;
+};
+
+// r_p = W ρ(d_p); feasible when d_p ≤ tolerance (m): ρ ≤ tol/√η (linear band).
+class IkSelfCost final : public IkCostTerm {
+ public:
+  IkSelfCost(std::shared_ptr<const collision::SphereModel> spheres,
+             std::shared_ptr<const collision::SelfCollisionModel> self, CollisionTermOptions o)
+      : spheres_(std::move(spheres)), self_(std::move(self)), o_(o) {}
+  std::string_view name() const override { return "self_collision"; }
+  int num_residuals(const Model&) const override { return self_->num_pairs(); }
+  double tolerance() const override {
+    return o_.weight * std::min(o_.tolerance, o_.activation_distance) / std::sqrt(o_.activation_distance);
+  }
+  std::unique_ptr<Workspace> NewWorkspace(const Model& model) const override {
+    return std::make_unique<IkSphereWorkspace>(model, spheres_->num_spheres);
+  }
+  void Evaluate(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>&, Workspace* workspace,
+                Eigen::Ref<Eigen::VectorXd> residual, Eigen::Ref<Eigen::MatrixXd>* jacobian) const override {
+    auto& ws = *static_cast<IkSphereWorkspace*>(workspace);
+    const collision::SphereModel& sp = *spheres_;
+    const collision::SelfCollisionModel& self = *self_;
+    collision::ComputeSphereCenters(sp, data, ws.centers.data());
+    if (jacobian != nullptr) jacobian->setZero();
+    const double* c = ws.centers.data();
+    for (int p = 0; p < self.num_pairs(); ++p) {
+      const int i = self.pair_a[p], j = self.pair_b[p];
+      const Eigen::Vector3d delta(c[3 * i] - c[3 * j], c[3 * i + 1] - c[3 * j + 1], c[3 * i + 2] - c[3 * j + 2]);
+      const double dist = delta.norm();
+      double drho = 0.0;
+      const double rho = collision::HingeResidual(sp.radius[i] + sp.radius[j] + self.pair_buffer[p] - dist,
+                                                  o_.activation_distance, &drho);
+      residual[p] = o_.weight * rho;
+      if (jacobian != nullptr && drho != 0.0 && dist >= 1e-12) {
+        const Eigen::Vector3d u = o_.weight * drho * delta / dist;
+        AddRow(model, sp, data, i, -u, ws.J, *jacobian, p);
+        AddRow(model, sp, data, j, u, ws.J, *jacobian, p);
+      }
+    }
+  }
+
+ private:
+  std::shared_ptr<const collision::SphereModel> spheres_;
+  std::shared_ptr<const collision::SelfCollisionModel> self_;
+  CollisionTermOptions o_;
+};
+
+// The self-collision mask of the header comment.
+collision::LinkPairMask PlanningSelfMask(const Vkc& vkc, const collision::SphereModel& spheres,
+                                         const collision::SphereConfig* config, int always_colliding_samples) {
+  const Model& model = vkc.model;
+  const int L = model.num_links;
+  std::vector<char> is_object(L, 0);
+  for (const VkcObjectLink& l : vkc.object_links) {
+    if (l.link >= 0) is_object[l.link] = 1;
+  }
+  std::vector<int> body(L);
+  for (int l = 0; l < L; ++l) {
+    body[l] = (model.parent[l] >= 0 && model.joint_type[l] == JointType::kFixed) ? body[model.parent[l]] : l;
+  }
+  const collision::LinkPairMask adjacent = collision::AdjacentLinkMask(model);
+  collision::LinkPairMask mask(L);
+  const int hand_body = vkc.end_effector_link >= 0 ? body[vkc.end_effector_link] : -1;
+  for (int a = 0; a < L; ++a) {
+    for (int b = a + 1; b < L; ++b) {
+      if (is_object[a] == is_object[b]) {
+        if (adjacent.ignored(a, b)) mask.Ignore(a, b, collision::IgnoreReason::kAdjacent);
+      } else {
+        const int robot_link = is_object[a] ? b : a;
+        if (body[robot_link] == hand_body) mask.Ignore(a, b, collision::IgnoreReason::kUser);  // the grasp
+      }
+    }
+  }
+  if (config != nullptr) {
+    collision::IgnoreNamedPairs(model, config->self_collision_ignore, collision::IgnoreReason::kConfig, mask);
+  }
+  if (always_colliding_samples > 0) {
+    collision::AlwaysCollidingOptions ao;
+    ao.num_samples = always_colliding_samples;
+    collision::IgnoreAlwaysColliding(model, spheres, ao, mask);
+  }
+  return mask;
+}
+
+}  // namespace
+
+std::string_view PlanStatusName(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kSuccess: return "success";
+    case PlanStatus::kIkFail: return "ik_fail";
+    case PlanStatus::kStartInCollision: return "start_in_collision";
+    case PlanStatus::kGoalInCollision: return "goal_in_collision";
+    case PlanStatus::kTrajoptFail: return "trajopt_fail";
+    case PlanStatus::kConstraintViolated: return "constraint_violated";
+    case PlanStatus::kTimedOut: return "timed_out";
+    case PlanStatus::kCancelled: return "cancelled";
+    case PlanStatus::kInvalidInput: return "invalid_input";
+  }
+  return "unknown";
+}
+
+absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
+    std::shared_ptr<const Vkc> vkc, const RobotDescription& robot, const SceneDescription* scene,
+    const std::string& object_element, const PlanningContextOptions& options) {
+  if (vkc == nullptr) return absl::InvalidArgumentError("BuildPlanningContext: null VKC");
+  if (!(options.esdf_resolution > 0.0) || !(options.esdf_margin >= 0.0)) {
+    return absl::InvalidArgumentError("BuildPlanningContext: esdf_resolution must be > 0 and esdf_margin ≥ 0");
+  }
+  if (!(options.collision.activation_distance > 0.0) || !(options.collision.weight > 0.0) ||
+      options.collision.swept_samples < 1 || !(options.collision.tolerance >= 0.0)) {
+    return absl::InvalidArgumentError(
+        "BuildPlanningContext: collision options need activation_distance > 0, weight > 0, swept_samples ≥ 1, "
+        "tolerance ≥ 0");
+  }
+  auto ctx = std::make_shared<PlanningContext>();
+  ctx->vkc = vkc;
+  ctx->robot = std::make_shared<const RobotDescription>(robot);
+  ctx->collision_options = options.collision;
+  AUTOMOMA_ASSIGN_OR_RETURN(ctx->dof, trajopt::MakeVkcDofVectors(*vkc, robot, options.object_weight));
+  AUTOMOMA_ASSIGN_OR_RETURN(collision::SphereModel spheres,
+                            collision::BuildSphereModel(vkc->model, &vkc->tree, options.sphere_config.get(),
+                                                        options.spheres));
+  ctx->spheres = std::make_shared<const collision::SphereModel>(std::move(spheres));
+  ctx->world_spheres = WorldSphereIndices(*vkc, *ctx->spheres);
+  ctx->self = std::make_shared<const collision::SelfCollisionModel>(collision::MakeSelfCollisionModel(
+      *ctx->spheres,
+      PlanningSelfMask(*vkc, *ctx->spheres, options.sphere_config.get(), options.always_colliding_samples)));
+
+  std::set<std::string> exclude;
+  if (!object_element.empty()) {
+    if (scene == nullptr) return absl::InvalidArgumentError("BuildPlanningContext: object_element without a scene");
+    if (scene->FindElement(object_element) == nullptr) {
+      return absl::InvalidArgumentError(
+          absl::StrFormat("BuildPlanningContext: '%s' is not an element of scene '%s'", object_element, scene->name));
+    }
+    exclude.insert(object_element);
+  }
+  std::optional<validate::SceneCollisionWorld> world;
+  if (scene != nullptr) {
+    Eigen::AlignedBox3d box = scene->bounds;
+    if (!object_element.empty()) {
+      AUTOMOMA_ASSIGN_OR_RETURN(Eigen::AlignedBox3d object_box, ElementBounds(*scene, object_element));
+      object_box.min() -= Eigen::Vector3d::Constant(options.esdf_margin);
+      object_box.max() += Eigen::Vector3d::Constant(options.esdf_margin);
+      box = object_box.intersection(scene->bounds);
+      if (box.isEmpty()) box = scene->bounds;
+    }
+    AUTOMOMA_ASSIGN_OR_RETURN(sdf::Esdf esdf, BuildSceneEsdf(*scene, box, options.esdf_resolution, exclude));
+    ctx->esdf = std::make_shared<const sdf::Esdf>(std::move(esdf));
+    AUTOMOMA_ASSIGN_OR_RETURN(validate::SceneCollisionWorld w, validate::BuildCollisionWorld(*scene, exclude));
+    world = std::move(w);
+  }
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      validate::ValidationContext vctx,
+      validate::MakeValidationContext(*vkc, &robot, world ? &world->world : nullptr, options.validation));
+  vctx.vkc_owner = vkc;
+  ctx->validation = std::make_shared<const validate::ValidationContext>(std::move(vctx));
+
+  if (ctx->esdf != nullptr) {
+    ctx->collision_terms.push_back(
+        std::make_shared<WorldCollisionTerm>(ctx->spheres, ctx->esdf, ctx->world_spheres, options.collision));
+    ctx->collision_terms.push_back(
+        std::make_shared<SweptCollisionTerm>(ctx->spheres, ctx->esdf, ctx->world_spheres, options.collision));
+    ctx->ik_costs.push_back(
+        std::make_shared<IkWorldCost>(ctx->spheres, ctx->esdf, ctx->world_spheres, options.collision));
+  }
+  if (ctx->self->num_pairs() > 0) {
+    ctx->collision_terms.push_back(std::make_shared<SelfCollisionTerm>(ctx->spheres, ctx->self, options.collision));
+    ctx->ik_costs.push_back(std::make_shared<IkSelfCost>(ctx->spheres, ctx->self, options.collision));
+  }
+  return std::shared_ptr<const PlanningContext>(std::move(ctx));
+}
+
+namespace {
+
+// Worst sphere penetration at x: world (un-inflated spheres vs the ESDF) and
+// self (pair d_p), m.
+struct StatePenetration {
+  double world = -std::numeric_limits<double>::infinity();
+  double self = -std::numeric_limits<double>::infinity();
+};
+StatePenetration Penetration(const PlanningContext& ctx, const Eigen::VectorXd& x) {
+  const Vkc& vkc = *ctx.vkc;
+  const collision::SphereModel& sp = *ctx.spheres;
+  Data data(vkc.model);
+  ForwardKinematics(vkc.model, data, x, vkc.X_W_robot_root);
+  std::vector<double> c(3 * static_cast<size_t>(sp.num_spheres));
+  collision::ComputeSphereCenters(sp, data, c.data());
+  StatePenetration p;
+  if (ctx.esdf != nullptr) {
+    const sdf::EsdfView view = ctx.esdf->view();
+    for (const int s : ctx.world_spheres) {
+      p.world = std::max(p.world, sp.radius[s] - sdf::EsdfDistance(view, c[3 * s], c[3 * s + 1], c[3 * s + 2], nullptr));
+    }
+  }
+  const collision::SelfCollisionModel& self = *ctx.self;
+  for (int k = 0; k < self.num_pairs(); ++k) {
+    const int i = self.pair_a[k], j = self.pair_b[k];
+    const double d = std::sqrt((c[3 * i] - c[3 * j]) * (c[3 * i] - c[3 * j]) +
+                               (c[3 * i + 1] - c[3 * j + 1]) * (c[3 * i + 1] - c[3 * j + 1]) +
+                               (c[3 * i + 2] - c[3 * j + 2]) * (c[3 * i + 2] - c[3 * j + 2]));
+    p.self = std::max(p.self, sp.radius[i] + sp.radius[j] + self.pair_buffer[k] - d);
+  }
+  return p;
+}
+
+bool InCollision(const PlanningContext& ctx, const Eigen::VectorXd& x) {
+  const StatePenetration p = Penetration(ctx, x);
+  return p.world > ctx.collision_options.tolerance || p.self > ctx.collision_options.tolerance;
+}
+
+// Seeds for VKC IK at q_O: the base in front of the grasp frame, facing it,
+// the arm at its retract pose (a few distances and yaws), plus `extra`.
+Eigen::MatrixXd IkSeeds(const PlanningContext& ctx, const Eigen::VectorXd& q_O, const Eigen::VectorXd& retract,
+                        const std::vector<Eigen::VectorXd>& extra) {
+  const Vkc& vkc = *ctx.vkc;
+  const int n = vkc.num_dofs(), m = vkc.num_object_dofs;
+  Eigen::VectorXd x0 = retract;
+  x0.tail(m) = q_O;
+  Data data(vkc.model);
+  ForwardKinematics(vkc.model, data, x0, vkc.X_W_robot_root);
+  // The TCP sits at the grasp: X_WE = X_WH · X_HE, and X_WH does not depend on
+  // the robot part once the chain is closed; FK of the object side from O'
+  // gives it. Use the grasp link's pose relative to O' at q_O.
+  const Eigen::Isometry3d X_WF = FixedLinkPose(vkc, data);
+  const Eigen::Isometry3d X_WE_now = data.X_WL[vkc.end_effector_link];
+  const Eigen::Isometry3d X_EF = X_WE_now.inverse() * X_WF;  // depends on q_O only (object side)
+  const Eigen::Isometry3d X_WE = vkc.X_WF_target * X_EF.inverse();
+  Eigen::Vector3d approach = X_WE.linear().col(2);
+  approach.z() = 0.0;
+  approach = approach.norm() > 1e-3 ? approach.normalized() : Eigen::Vector3d::UnitX();
+  std::vector<Eigen::VectorXd> seeds = extra;
+  const double distances[] = {0.7, 0.85, 0.6, 0.95};
+  const double yaws[] = {0.0, 0.35, -0.35, 0.7, -0.7};
+  for (const double yaw : yaws) {
+    for (const double dist : distances) {
+      Eigen::VectorXd x = x0;
+      if (vkc.num_base_dofs >= 3) {
+        const Eigen::Vector3d base = X_WE.translation() - dist * approach;
+        x[0] = base.x();
+        x[1] = base.y();
+        x[2] = std::atan2(approach.y(), approach.x()) + yaw;
+      }
+      seeds.push_back(x);
+      if (seeds.size() >= extra.size() + 8) break;
+    }
+    if (seeds.size() >= extra.size() + 8) break;
+  }
+  Eigen::MatrixXd S(n, static_cast<int>(seeds.size()));
+  for (size_t k = 0; k < seeds.size(); ++k) S.col(static_cast<int>(k)) = seeds[k];
+  return S;
+}
+
+struct IkOutcomeStates {
+  std::vector<Eigen::VectorXd> states;
+  IkOutcome outcome = IkOutcome::kIkFail;
+  std::string message;
+};
+
+IkOutcomeStates RunIk(const PlanningContext& ctx, const Vkc& vkc, const Eigen::VectorXd& q_O,
+                      const std::vector<std::pair<int, double>>& extra_fixed, const Eigen::MatrixXd& seeds,
+                      const PlanOptions& o, uint64_t seed, const IkCancel& cancel, double budget_s,
+                      const Eigen::VectorXd& retract) {
+  IkOutcomeStates out;
+  auto goal = MakeVkcGoal(vkc, q_O);
+  if (!goal.ok()) {
+    out.outcome = IkOutcome::kInvalid;
+    out.message = std::string(goal.status().message());
+    return out;
+  }
+  goal->fixed_dofs.insert(goal->fixed_dofs.end(), extra_fixed.begin(), extra_fixed.end());
+  goal->seeds = seeds;
+  for (const auto& [d, v] : extra_fixed) goal->seeds.row(d).setConstant(v);
+  IkOptions io;
+  io.tolerance = IkTolerance::Strict();
+  io.num_seeds = std::max(o.ik_seeds, static_cast<int>(seeds.cols()));
+  io.seeds_per_wave = 8;
+  io.enough_solutions = 4 * o.ik_clusters;
+  io.max_iterations = o.ik_iterations;
+  io.random_seed = seed;
+  io.cluster_seed = Mix(seed, 17);
+  io.perturbations_per_seed = 3;
+  io.seed_perturbation = 0.15;
+  io.joint_weights = ctx.dof.joint_weights;
+  io.costs = ctx.ik_costs;
+  io.max_clusters = o.ik_clusters;
+  io.num_threads = 1;
+  io.time_budget_s = budget_s;
+  io.retract_config = retract;
+  io.retract_gain = 0.0;
+  auto r = SolveVkcIk(vkc, {&*goal, 1}, io, cancel);
+  if (!r.ok()) {
+    out.outcome = IkOutcome::kInvalid;
+    out.message = std::string(r.status().message());
+    return out;
+  }
+  const IkResult& res = (*r)[0];
+  out.outcome = res.outcome;
+  out.message = res.message;
+  for (const IkSolution& s : res.solutions) out.states.push_back(s.q);
+  return out;
+}
+
+double WrapAngle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
+
+absl::Status ValidatePlanOptions(const PlanOptions& o) {
+  if (o.num_waypoints < 3) return absl::InvalidArgumentError("PlanOptions.num_waypoints must be ≥ 3");
+  if (!(o.dt > 0.0) || !std::isfinite(o.dt)) return absl::InvalidArgumentError("PlanOptions.dt must be > 0");
+  if (o.ik_seeds < 1 || o.ik_clusters < 1 || o.ik_iterations < 1) {
+    return absl::InvalidArgumentError("PlanOptions.ik_seeds, ik_clusters, ik_iterations must be ≥ 1");
+  }
+  if (o.trajopt_seeds < 1 || o.trajopt_iterations < 1 || o.max_pairs < 1) {
+    return absl::InvalidArgumentError("PlanOptions.trajopt_seeds, trajopt_iterations, max_pairs must be ≥ 1");
+  }
+  if (!(o.max_pair_yaw > 0.0)) return absl::InvalidArgumentError("PlanOptions.max_pair_yaw must be > 0");
+  if (!(o.interpolation_dt >= 0.0)) return absl::InvalidArgumentError("PlanOptions.interpolation_dt must be ≥ 0");
+  if (!(o.time_budget_s > 0.0)) return absl::InvalidArgumentError("PlanOptions.time_budget_s must be > 0");
+  if (o.num_threads < 0) return absl::InvalidArgumentError("PlanOptions.num_threads must be ≥ 0");
+  return absl::OkStatus();
+}
+
+// A copy of the VKC whose base DoFs are pinned at q_B (fixed-base planning).
+std::shared_ptr<const Vkc> PinnedBase(const Vkc& vkc, const Eigen::VectorXd& x) {
+  auto pinned = std::make_shared<Vkc>(vkc);
+  for (int i = 0; i < vkc.num_base_dofs; ++i) {
+    pinned->model.lower[i] = x[i];
+    pinned->model.upper[i] = x[i];
+  }
+  return pinned;
+}
+
+std::string CheckState(const Vkc& vkc, const Eigen::VectorXd& x, const char* what) {
+  if (x.size() != vkc.num_dofs()) {
+    return absl::StrFormat("%s has size %d, the VKC has %d DoFs", what, x.size(), vkc.num_dofs());
+  }
+  if (!x.allFinite()) return absl::StrFormat("%s is not finite", what);
+  for (int i = 0; i < vkc.num_dofs(); ++i) {
+    if (x[i] < vkc.model.lower[i] - 1e-9 || x[i] > vkc.model.upper[i] + 1e-9) {
+      return absl::StrFormat("%s: DoF %s = %g outside [%g, %g]", what, vkc.model.dof_names[i], x[i],
+                             vkc.model.lower[i], vkc.model.upper[i]);
+    }
+  }
+  const trajopt::ChainError e = trajopt::ChainClosureError(vkc, x);
+  if (e.position > 1e-3 || e.rotation > 1e-2) {
+    return absl::StrFormat("%s does not close the chain (%.3g m, %.3g rad)", what, e.position, e.rotation);
+  }
+  return "";
+}
+
+std::string CheckObject(const Vkc& vkc, const Eigen::VectorXd& q_O, const char* what) {
+  const int m = vkc.num_object_dofs, o0 = vkc.num_dofs() - m;
+  if (q_O.size() != m) return absl::StrFormat("%s has size %d, the VKC has %d object DoFs", what, q_O.size(), m);
+  if (!q_O.allFinite()) return absl::StrFormat("%s is not finite", what);
+  for (int k = 0; k < m; ++k) {
+    if (q_O[k] < vkc.model.lower[o0 + k] - 1e-9 || q_O[k] > vkc.model.upper[o0 + k] + 1e-9) {
+      return absl::StrFormat("%s: %s = %g outside its range [%g, %g]", what, vkc.model.dof_names[o0 + k], q_O[k],
+                             vkc.model.lower[o0 + k], vkc.model.upper[o0 + k]);
+    }
+  }
+  return "";
+}
+
+PlanResult PlanOne(const PlanningContext& ctx, const PlanItem& item, int index, const PlanOptions& o,
+                   const std::atomic<bool>* cancel) {
+  const Clock::time_point t0 = Clock::now();
+  Clock::time_point deadline = Clock::time_point::max();
+  if (std::isfinite(o.time_budget_s)) {
+    deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_budget_s));
+  }
+  if (o.deadline) deadline = std::min(deadline, *o.deadline);
+  auto remaining = [&] { return deadline == Clock::time_point::max() ? std::numeric_limits<double>::infinity()
+                                                                      : Seconds(Clock::now(), deadline); };
+  auto cancelled = [&] { return cancel != nullptr && cancel->load(std::memory_order_relaxed); };
+
+  const Vkc& vkc = *ctx.vkc;
+  const int n = vkc.num_dofs(), m = vkc.num_object_dofs;
+  PlanResult res;
+  res.dt = o.dt;
+  auto finish = [&](PlanStatus status, std::string message) {
+    res.status = status;
+    res.message = std::move(message);
+    res.timings.total_s = Seconds(t0, Clock::now());
+    return res;
+  };
+  if (m == 0) return finish(PlanStatus::kInvalidInput, "the VKC has no object DoFs");
+  if (!item.start_state && !item.start_object) return finish(PlanStatus::kInvalidInput, "no start state or object");
+  if (!item.goal_state && !item.goal_object) return finish(PlanStatus::kInvalidInput, "no goal state or object");
+  if (item.start_state) {
+    if (std::string e = CheckState(vkc, *item.start_state, "start_state"); !e.empty()) {
+      return finish(PlanStatus::kInvalidInput, e);
+    }
+    if (InCollision(ctx, *item.start_state)) return finish(PlanStatus::kStartInCollision, "start_state collides");
+  } else if (std::string e = CheckObject(vkc, *item.start_object, "start_object"); !e.empty()) {
+    return finish(PlanStatus::kInvalidInput, e);
+  }
+  if (item.goal_state) {
+    if (std::string e = CheckState(vkc, *item.goal_state, "goal_state"); !e.empty()) {
+      return finish(PlanStatus::kInvalidInput, e);
+    }
+    if (InCollision(ctx, *item.goal_state)) return finish(PlanStatus::kGoalInCollision, "goal_state collides");
+  } else if (std::string e = CheckObject(vkc, *item.goal_object, "goal_object"); !e.empty()) {
+    return finish(PlanStatus::kInvalidInput, e);
+  }
+  if (item.initial_trajectory.size() != 0 &&
+      (item.initial_trajectory.rows() != n || item.initial_trajectory.cols() != o.num_waypoints)) {
+    return finish(PlanStatus::kInvalidInput, absl::StrFormat("initial_trajectory must be %d × %d", n, o.num_waypoints));
+  }
+
+  const uint64_t item_seed = Mix(o.random_seed, static_cast<uint64_t>(index));
+  IkCancel ik_cancel;
+  ik_cancel.flag = cancel;
+  if (deadline != Clock::time_point::max()) ik_cancel.deadline = deadline;
+  Eigen::VectorXd retract = Eigen::VectorXd::Zero(n);
+  if (auto r = RobotVectorToVkc(vkc, ctx.robot->model, ctx.robot->retract_config, 0.0); r.ok()) retract = *r;
+  retract = retract.cwiseMax(vkc.model.lower).cwiseMin(vkc.model.upper);
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(retract[i])) retract[i] = 0.0;
+  }
+  auto ik_status = [&](const IkOutcomeStates& r, const char* what) {
+    if (r.outcome == IkOutcome::kTimedOut) return finish(PlanStatus::kTimedOut, absl::StrFormat("%s IK timed out", what));
+    if (r.outcome == IkOutcome::kCancelled) return finish(PlanStatus::kCancelled, "cancelled");
+    if (r.outcome == IkOutcome::kInvalid) return finish(PlanStatus::kInvalidInput, absl::StrFormat("%s IK: %s", what, r.message));
+    return finish(PlanStatus::kIkFail, absl::StrFormat("no collision-free %s configuration", what));
+  };
+
+  // 1. Starts.
+  const Clock::time_point ik0 = Clock::now();
+  std::vector<Eigen::VectorXd> starts;
+  if (item.start_state) {
+    starts.push_back(*item.start_state);
+  } else {
+    const IkOutcomeStates r = RunIk(ctx, vkc, *item.start_object, {}, IkSeeds(ctx, *item.start_object, retract, {}), o,
+                                    Mix(item_seed, 1), ik_cancel, remaining(), retract);
+    res.timings.ik_s += Seconds(ik0, Clock::now());
+    if (r.states.empty()) return ik_status(r, "start");
+    starts = r.states;
+  }
+  res.num_starts = static_cast<int>(starts.size());
+
+  // 2. Goal guesses (or the given goal). Fixed base: per start, with q_B held.
+  auto goal_ik = [&](const std::vector<Eigen::VectorXd>& from, const std::vector<std::pair<int, double>>& fixed,
+                     uint64_t seed) {
+    std::vector<Eigen::VectorXd> extra;
+    for (const Eigen::VectorXd& s : from) {
+      Eigen::VectorXd x = s;
+      x.tail(m) = *item.goal_object;
+      extra.push_back(x);
+    }
+    const Clock::time_point a = Clock::now();
+    IkOutcomeStates r = RunIk(ctx, vkc, *item.goal_object, fixed, IkSeeds(ctx, *item.goal_object, retract, extra), o,
+                              seed, ik_cancel, remaining(), retract);
+    res.timings.ik_s += Seconds(a, Clock::now());
+    return r;
+  };
+  std::vector<std::vector<Eigen::VectorXd>> goals_for_start(starts.size());
+  if (item.goal_state) {
+    for (auto& g : goals_for_start) g = {*item.goal_state};
+  } else if (!o.fixed_base) {
+    const IkOutcomeStates r = goal_ik(starts, {}, Mix(item_seed, 2));
+    if (r.states.empty()) return ik_status(r, "goal");
+    for (auto& g : goals_for_start) g = r.states;
+  } else {
+    bool any = false;
+    IkOutcomeStates last;
+    for (size_t i = 0; i < starts.size(); ++i) {
+      std::vector<std::pair<int, double>> fixed;
+      for (int d = 0; d < vkc.num_base_dofs; ++d) fixed.emplace_back(d, starts[i][d]);
+      last = goal_ik({starts[i]}, fixed, Mix(item_seed, 100 + i));
+      goals_for_start[i] = last.states;
+      any |= !last.states.empty();
+      if (last.outcome == IkOutcome::kTimedOut || last.outcome == IkOutcome::kCancelled) break;
+    }
+    if (!any) return ik_status(last, "goal");
+  }
+  for (const auto& g : goals_for_start) res.num_goals = std::max(res.num_goals, static_cast<int>(g.size()));
+  if (cancelled()) return finish(PlanStatus::kCancelled, "cancelled");
+
+  // 3. Pairs.
+  trajopt::TrajoptOptions to;
+  to.num_waypoints = o.num_waypoints;
+  to.dt = o.dt;
+  trajopt::SetDofVectors(ctx.dof, to);
+  to.num_seeds = o.trajopt_seeds;
+  to.lm.max_iterations = o.trajopt_iterations;
+  to.lbfgs.max_iterations = o.trajopt_iterations;
+  to.num_threads = 1;
+  to.terms = ctx.collision_terms;
+  to.time_scale = true;
+  if (o.interpolation_dt > 0.0) to.time_scaling.sample_dt = o.interpolation_dt;
+  bool any_trajectory = false;
+  int pair = 0;
+  for (size_t i = 0; i < starts.size() && res.pairs_tried < o.max_pairs; ++i) {
+    const std::shared_ptr<const Vkc> pinned = o.fixed_base ? PinnedBase(vkc, starts[i]) : nullptr;
+    const Vkc& pv = o.fixed_base ? *pinned : vkc;
+    for (size_t j = 0; j < goals_for_start[i].size() && res.pairs_tried < o.max_pairs; ++j, ++pair) {
+      const Eigen::VectorXd& goal = goals_for_start[i][j];
+      if (vkc.num_base_dofs >= 3 && std::abs(WrapAngle(goal[2] - starts[i][2])) > o.max_pair_yaw) continue;
+      if (cancelled()) return finish(PlanStatus::kCancelled, "cancelled");
+      if (remaining() <= 0.0) return finish(PlanStatus::kTimedOut, "time budget spent");
+      ++res.pairs_tried;
+      trajopt::TrajoptProblem p = item.goal_state ? trajopt::TrajoptProblem::ToConfiguration(starts[i], goal)
+                                                  : trajopt::TrajoptProblem::ToObjectJoints(starts[i], *item.goal_object, goal);
+      if (item.initial_trajectory.size() != 0 && res.pairs_tried == 1) p.initial_trajectory = item.initial_trajectory;
+      to.random_seed = Mix(item_seed, 1000 + pair);
+      to.deadline = deadline == Clock::time_point::max() ? std::nullopt : std::optional(deadline);
+      const Clock::time_point a = Clock::now();
+      auto rs = trajopt::OptimizeTrajectories(pv, {&p, 1}, to, cancel);
+      res.timings.trajopt_s += Seconds(a, Clock::now());
+      if (!rs.ok()) return finish(PlanStatus::kInvalidInput, std::string(rs.status().message()));
+      trajopt::TrajoptResult& r = (*rs)[0];
+      if (r.outcome == trajopt::TrajoptOutcome::kCancelled) return finish(PlanStatus::kCancelled, "cancelled");
+      if (r.outcome == trajopt::TrajoptOutcome::kTimedOut) return finish(PlanStatus::kTimedOut, "time budget spent in trajopt");
+      if (r.outcome == trajopt::TrajoptOutcome::kInvalid) {
+        res.message = r.message;
+        continue;
+      }
+      if (r.outcome != trajopt::TrajoptOutcome::kSuccess) {
+        if (!any_trajectory) {
+          res.waypoints = r.waypoints;
+          res.cost = r.evaluation.cost;
+          res.message = r.message;
+        }
+        continue;
+      }
+      any_trajectory = true;
+      res.waypoints = std::move(r.waypoints);
+      res.cost = r.evaluation.cost;
+      res.timed = std::move(r.timed);
+      if (!o.validate) return finish(PlanStatus::kSuccess, "");
+      const Clock::time_point v = Clock::now();
+      if (res.timed && res.timed->samples.cols() >= 2) {
+        res.validation = validate::ValidateTrajectory(*ctx.validation, res.timed->samples, res.timed->sample_dt,
+                                                      o.validation);
+      } else if (res.timed) {
+        res.validation = validate::ValidateTrajectory(*ctx.validation, res.timed->waypoints, res.timed->dt, o.validation);
+      } else {
+        res.validation = validate::ValidateTrajectory(*ctx.validation, res.waypoints, o.dt, o.validation);
+      }
+      res.timings.validate_s += Seconds(v, Clock::now());
+      if (res.validation.valid) return finish(PlanStatus::kSuccess, "");
+      res.message = res.validation.message;
+    }
+  }
+  if (any_trajectory) return finish(PlanStatus::kConstraintViolated, "no trajectory validated: " + res.message);
+  if (res.pairs_tried == 0) return finish(PlanStatus::kTrajoptFail, "every start/goal pair exceeds max_pair_yaw");
+  return finish(PlanStatus::kTrajoptFail, "no pair gave a trajectory: " + res.message);
+}
+
+}  // namespace
+
+absl::StatusOr<std::vector<PlanResult>> PlanTasks(const PlanningContext& context, std::span<const PlanItem> items,
+                                                  const PlanOptions& options, const std::atomic<bool>* cancel) {
+  if (context.vkc == nullptr || context.spheres == nullptr || context.self == nullptr || context.validation == nullptr ||
+      context.robot == nullptr) {
+    return absl::InvalidArgumentError("PlanTasks: incomplete PlanningContext (use BuildPlanningContext)");
+  }
+  AUTOMOMA_RETURN_IF_ERROR(ValidatePlanOptions(options));
+  std::vector<PlanResult> results(items.size());
+  int threads = options.num_threads == 0 ? static_cast<int>(std::thread::hardware_concurrency()) : options.num_threads;
+  threads = std::max(1, std::min<int>(threads, static_cast<int>(items.size())));
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int k = next.fetch_add(1); k < static_cast<int>(items.size()); k = next.fetch_add(1)) {
+      results[k] = PlanOne(context, items[k], k, options, cancel);
+    }
+  };
+  if (threads <= 1) {
+    work();
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(work);
+    for (std::thread& t : pool) t.join();
+  }
+  return results;
+}
+
+}  // namespace automoma::tasks

@@ -1,0 +1,294 @@
+// PlanTasks on the project's summit_franka with its wall-cabinet door and
+// drawer, in free space and in configs/scenes/kitchen_basic.yaml. Results
+// must pass strict validation; on top of the validator, each success is
+// checked independently here: FK of the ORIGINAL object's links through the
+// VKC (ObjectLinkPose) against the placement at every waypoint (chain
+// closure), the final object value, and an independent tree walk of the
+// original object at φ_T (TreeFk) against the VKC's object links.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "engine/common/status_macros.h"
+#include "engine/objects/object_config.h"
+#include "engine/scene/scene.h"
+#include "engine/tasks/planner.h"
+#include "tests/common/assets.h"
+#include "tests/common/status_matchers.h"
+#include "tests/vkc/vkc_test_util.h"
+
+namespace automoma::tasks {
+namespace {
+
+using ::automoma::testing::ProjectFile;
+
+const RobotDescription& Robot() {
+  static const RobotDescription* r = [] {
+    auto robot = LoadRobotConfig(ProjectFile("configs/robots/summit_franka.yaml"));
+    EXPECT_TRUE(robot.ok()) << robot.status();
+    return new RobotDescription(*std::move(robot));
+  }();
+  return *r;
+}
+
+const SceneDescription& Kitchen() {
+  static const SceneDescription* s = [] {
+    auto scene = LoadScene(ProjectFile("configs/scenes/kitchen_basic.yaml"));
+    EXPECT_TRUE(scene.ok()) << scene.status();
+    return new SceneDescription(*std::move(scene));
+  }();
+  return *s;
+}
+
+struct Task {
+  ObjectDescription object;
+  std::string task_joint;
+  Eigen::Isometry3d X_W_object = Eigen::Isometry3d::Identity();
+  std::shared_ptr<const PlanningContext> context;
+};
+
+// Objects in free space stand 1.1 m in front of the origin facing it (as in
+// the trajopt tests); in the kitchen, where the scene element puts them.
+Eigen::Isometry3d FreePlacement(const std::string& name, double z) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X.translation() = Eigen::Vector3d(1.1, 0.0, name == "wall_cabinet" ? z : 0.0);
+  return X;
+}
+
+absl::StatusOr<Task> MakeTask(const std::string& object_name, const std::string& grasp_name, const SceneDescription* scene,
+                              const std::string& element, double z = 0.9) {
+  Task t;
+  AUTOMOMA_ASSIGN_OR_RETURN(t.object, LoadObjectConfig(ProjectFile("configs/objects/" + object_name + ".yaml")));
+  t.task_joint = t.object.task_joints.at(0);
+  const Grasp* grasp = nullptr;
+  for (const Grasp& g : t.object.grasps) {
+    if (g.name == grasp_name) grasp = &g;
+  }
+  if (grasp == nullptr) return absl::NotFoundError(grasp_name);
+  if (scene != nullptr) {
+    const SceneElement* e = scene->FindElement(element);
+    if (e == nullptr) return absl::NotFoundError(element);
+    t.X_W_object = e->X_WE;
+  } else {
+    t.X_W_object = FreePlacement(object_name, z);
+  }
+  VkcTask task;
+  task.fixed_link = t.object.fixed_link;
+  task.X_W_object = t.X_W_object;
+  task.object_joint_values = t.object.default_joint_values;
+  task.grasp_link = grasp->link;
+  task.X_HE = grasp->X_LinkTcp;
+  task.task_joints = t.object.task_joints;
+  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildVkc(MakeVkcRobot(Robot()), t.object.tree, task));
+  AUTOMOMA_ASSIGN_OR_RETURN(t.context, BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), Robot(), scene,
+                                                            scene != nullptr ? element : ""));
+  return t;
+}
+
+const Task& Cached(const std::string& key) {
+  static std::map<std::string, Task>* cache = new std::map<std::string, Task>;
+  auto it = cache->find(key);
+  if (it != cache->end()) return it->second;
+  absl::StatusOr<Task> t;
+  if (key == "door") t = MakeTask("wall_cabinet", "front_center", nullptr, "");
+  if (key == "drawer") t = MakeTask("base_cabinet_drawer", "front_center", nullptr, "");
+  if (key == "kitchen_door") t = MakeTask("wall_cabinet", "front_center", &Kitchen(), "wall_cabinet");
+  if (key == "kitchen_drawer") t = MakeTask("base_cabinet_drawer", "front_center", &Kitchen(), "counter_run");
+  if (key == "high_door") t = MakeTask("wall_cabinet", "front_center", nullptr, "", 3.2);
+  EXPECT_TRUE(t.ok()) << key << ": " << t.status();
+  return cache->emplace(key, *std::move(t)).first->second;
+}
+
+PlanOptions TestOptions() {
+  PlanOptions o;
+  o.ik_seeds = 32;
+  o.ik_clusters = 2;
+  o.trajopt_seeds = 2;
+  o.max_pairs = 4;
+  o.random_seed = 7;
+  o.time_budget_s = 60.0;
+  o.validation = validate::ValidationOptions::Strict();
+  return o;
+}
+
+PlanItem Item(const Task& t, double phi0, double phi1) {
+  PlanItem item;
+  auto q0 = ObjectValuesToVkc(*t.context->vkc, {{t.task_joint, phi0}});
+  auto q1 = ObjectValuesToVkc(*t.context->vkc, {{t.task_joint, phi1}});
+  EXPECT_TRUE(q0.ok() && q1.ok());
+  item.start_object = *q0;
+  item.goal_object = *q1;
+  return item;
+}
+
+void Print(const char* label, const PlanResult& r) {
+  std::cout << "[ info ] " << label << ": " << PlanStatusName(r.status) << " starts " << r.num_starts << " goals "
+            << r.num_goals << " pairs " << r.pairs_tried << ", ik " << r.timings.ik_s << " s, trajopt "
+            << r.timings.trajopt_s << " s, validate " << r.timings.validate_s << " s, total " << r.timings.total_s
+            << " s; drift " << r.validation.max_position_drift << " m / " << r.validation.max_rotation_drift << " rad "
+            << r.message << "\n";
+}
+
+double Angle(const Eigen::Isometry3d& A, const Eigen::Isometry3d& B) {
+  return Eigen::AngleAxisd(A.linear().transpose() * B.linear()).angle();
+}
+
+// The independent checks of the header comment.
+void CheckSuccess(const Task& t, const PlanResult& r, double phi_start, double phi_goal) {
+  ASSERT_EQ(r.status, PlanStatus::kSuccess) << r.message;
+  EXPECT_TRUE(r.validation.valid);
+  const Vkc& vkc = *t.context->vkc;
+  ASSERT_EQ(r.waypoints.rows(), vkc.num_dofs());
+  const int T = static_cast<int>(r.waypoints.cols());
+  Data data(vkc.model);
+  const int body = vkc.ObjectLinkIndex(t.object.fixed_link);
+  for (int k = 0; k < T; ++k) {
+    ForwardKinematics(vkc.model, data, r.waypoints.col(k), vkc.X_W_robot_root);
+    const Eigen::Isometry3d X = ObjectLinkPose(vkc, data, body);
+    EXPECT_LT((X.translation() - t.X_W_object.translation()).norm(), 1e-3) << "waypoint " << k;
+    EXPECT_LT(Angle(X, t.X_W_object), 0.01) << "waypoint " << k;
+  }
+  ASSERT_OK_AND_ASSIGN(const auto start_values, VkcToObjectValues(vkc, r.waypoints.col(0).tail(vkc.num_object_dofs)));
+  ASSERT_OK_AND_ASSIGN(const auto goal_values, VkcToObjectValues(vkc, r.waypoints.col(T - 1).tail(vkc.num_object_dofs)));
+  EXPECT_NEAR(start_values.at(t.task_joint), phi_start, 1e-9);
+  EXPECT_NEAR(goal_values.at(t.task_joint), phi_goal, 1e-9);
+  std::map<std::string, double> values = t.object.default_joint_values;
+  values[t.task_joint] = phi_goal;
+  const auto X_ref = testing::TreeFk(t.object.tree, t.X_W_object, values);
+  ForwardKinematics(vkc.model, data, r.waypoints.col(T - 1), vkc.X_W_robot_root);
+  for (const LinkDescription& link : t.object.tree.links) {
+    const Eigen::Isometry3d X = ObjectLinkPose(vkc, data, vkc.ObjectLinkIndex(link.name));
+    EXPECT_LT((X.translation() - X_ref.at(link.name).translation()).norm(), 1e-3) << link.name;
+    EXPECT_LT(Angle(X, X_ref.at(link.name)), 0.01) << link.name;
+  }
+  ASSERT_TRUE(r.timed.has_value());
+}
+
+TEST(PlanTasks, WallCabinetDoorToNinetyDegreesInFreeSpace) {
+  const Task& t = Cached("door");
+  ASSERT_NE(t.context, nullptr);
+  const PlanItem item = Item(t, 0.0, M_PI / 2);
+  ASSERT_OK_AND_ASSIGN(const auto results, PlanTasks(*t.context, {&item, 1}, TestOptions()));
+  Print("door, free space", results[0]);
+  CheckSuccess(t, results[0], 0.0, M_PI / 2);
+}
+
+TEST(PlanTasks, DrawerPullsThirtyCentimetresInFreeSpace) {
+  const Task& t = Cached("drawer");
+  ASSERT_NE(t.context, nullptr);
+  const PlanItem item = Item(t, 0.0, 0.3);
+  ASSERT_OK_AND_ASSIGN(const auto results, PlanTasks(*t.context, {&item, 1}, TestOptions()));
+  Print("drawer, free space", results[0]);
+  CheckSuccess(t, results[0], 0.0, 0.3);
+}
+
+TEST(PlanTasks, KitchenDoor) {
+  const Task& t = Cached("kitchen_door");
+  ASSERT_NE(t.context, nullptr);
+  ASSERT_NE(t.context->esdf, nullptr);
+  const PlanItem item = Item(t, 0.0, M_PI / 2);
+  ASSERT_OK_AND_ASSIGN(const auto results, PlanTasks(*t.context, {&item, 1}, TestOptions()));
+  Print("door, kitchen", results[0]);
+  CheckSuccess(t, results[0], 0.0, M_PI / 2);
+  EXPECT_TRUE(results[0].validation.world_collision_checked);
+}
+
+TEST(PlanTasks, KitchenDrawer) {
+  const Task& t = Cached("kitchen_drawer");
+  ASSERT_NE(t.context, nullptr);
+  const PlanItem item = Item(t, 0.0, 0.3);
+  ASSERT_OK_AND_ASSIGN(const auto results, PlanTasks(*t.context, {&item, 1}, TestOptions()));
+  Print("drawer, kitchen", results[0]);
+  CheckSuccess(t, results[0], 0.0, 0.3);
+  EXPECT_TRUE(results[0].validation.world_collision_checked);
+}
+
+TEST(PlanTasks, ImpossibleGoalsFail) {
+  const Task& t = Cached("door");
+  ASSERT_NE(t.context, nullptr);
+  PlanOptions o = TestOptions();
+  o.time_budget_s = 20.0;
+  // Beyond the door's range [0, 1.9].
+  const PlanItem beyond = Item(t, 0.0, 1.0);
+  PlanItem bad = beyond;
+  bad.goal_object = Eigen::VectorXd::Constant(1, 2.5 * t.context->vkc->dofs.back().sign);
+  ASSERT_OK_AND_ASSIGN(const auto r1, PlanTasks(*t.context, {&bad, 1}, o));
+  Print("door beyond its range", r1[0]);
+  EXPECT_EQ(r1[0].status, PlanStatus::kInvalidInput);
+  EXPECT_THAT(r1[0].message, ::testing::HasSubstr("outside its range"));
+  // Out of reach: the cabinet hangs at 3.2 m.
+  const Task& high = Cached("high_door");
+  ASSERT_NE(high.context, nullptr);
+  const PlanItem unreachable = Item(high, 0.0, 1.0);
+  ASSERT_OK_AND_ASSIGN(const auto r2, PlanTasks(*high.context, {&unreachable, 1}, o));
+  Print("door out of reach", r2[0]);
+  EXPECT_THAT(r2[0].status, ::testing::AnyOf(PlanStatus::kIkFail, PlanStatus::kTimedOut));
+  EXPECT_EQ(r2[0].waypoints.size(), 0);
+}
+
+TEST(PlanTasks, FixedBaseKeepsTheBaseStill) {
+  const Task& t = Cached("door");
+  ASSERT_NE(t.context, nullptr);
+  PlanOptions o = TestOptions();
+  o.fixed_base = true;
+  const PlanItem item = Item(t, 0.0, 0.6);
+  ASSERT_OK_AND_ASSIGN(const auto results, PlanTasks(*t.context, {&item, 1}, o));
+  Print("door, fixed base", results[0]);
+  CheckSuccess(t, results[0], 0.0, 0.6);
+  const PlanResult& r = results[0];
+  for (int k = 0; k < r.waypoints.cols(); ++k) {
+    for (int i = 0; i < t.context->vkc->num_base_dofs; ++i) EXPECT_EQ(r.waypoints(i, k), r.waypoints(i, 0)) << k;
+  }
+  for (int k = 0; k < r.timed->samples.cols(); ++k) {
+    for (int i = 0; i < t.context->vkc->num_base_dofs; ++i) {
+      EXPECT_NEAR(r.timed->samples(i, k), r.waypoints(i, 0), 1e-12) << k;
+    }
+  }
+}
+
+TEST(PlanTasks, DeterministicForASeedWhateverTheThreadCount) {
+  const Task& t = Cached("drawer");
+  ASSERT_NE(t.context, nullptr);
+  PlanOptions o = TestOptions();
+  o.validate = false;
+  const std::vector<PlanItem> items = {Item(t, 0.0, 0.2), Item(t, 0.05, 0.3)};
+  o.num_threads = 1;
+  ASSERT_OK_AND_ASSIGN(const auto a, PlanTasks(*t.context, items, o));
+  o.num_threads = 2;
+  ASSERT_OK_AND_ASSIGN(const auto b, PlanTasks(*t.context, items, o));
+  for (size_t k = 0; k < items.size(); ++k) {
+    Print("determinism", a[k]);
+    ASSERT_EQ(a[k].status, PlanStatus::kSuccess) << k;
+    ASSERT_EQ(a[k].status, b[k].status) << k;
+    ASSERT_EQ(a[k].waypoints.cols(), b[k].waypoints.cols());
+    EXPECT_TRUE((a[k].waypoints.array() == b[k].waypoints.array()).all()) << "item " << k;
+  }
+  // A different seed is allowed to differ; the same seed must not.
+  EXPECT_FALSE((a[0].waypoints.array() == a[1].waypoints.array()).all());
+}
+
+TEST(PlanTasks, RejectsBadOptionsAndItems) {
+  const Task& t = Cached("door");
+  ASSERT_NE(t.context, nullptr);
+  PlanOptions o = TestOptions();
+  o.num_waypoints = 2;
+  const PlanItem item = Item(t, 0.0, 1.0);
+  EXPECT_THAT(PlanTasks(*t.context, {&item, 1}, o), testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::HasSubstr("num_waypoints")));
+  PlanItem no_goal;
+  no_goal.start_object = item.start_object;
+  ASSERT_OK_AND_ASSIGN(const auto r, PlanTasks(*t.context, {&no_goal, 1}, TestOptions()));
+  EXPECT_EQ(r[0].status, PlanStatus::kInvalidInput);
+  PlanItem open_chain = item;
+  open_chain.start_state = Eigen::VectorXd::Zero(t.context->vkc->num_dofs());
+  ASSERT_OK_AND_ASSIGN(const auto r2, PlanTasks(*t.context, {&open_chain, 1}, TestOptions()));
+  EXPECT_EQ(r2[0].status, PlanStatus::kInvalidInput);
+  EXPECT_THAT(r2[0].message, ::testing::HasSubstr("chain"));
+  EXPECT_EQ(PlanStatusName(PlanStatus::kConstraintViolated), "constraint_violated");
+}
+
+}  // namespace
+}  // namespace automoma::tasks
