@@ -249,7 +249,8 @@ TEST(CollisionTerms, LmRemovesAnObstacleCrossing) {
   const int T = o.num_waypoints;
   Eigen::MatrixXd X(vkc.num_dofs(), T);
   for (int t = 0; t < T; ++t) X.col(t) = s.start + (s.goal - s.start) * (static_cast<double>(t) / (T - 1));
-  // The arm sphere that moves farthest from both ends at the middle waypoint.
+  // A box next to an arm sphere at the middle waypoint, clear (by 3 cm,
+  // bounding-sphere test) of every world sphere at the fixed start and goal.
   Data data(vkc.model);
   auto centers = [&](const Eigen::VectorXd& x) {
     std::vector<double> c(3 * m.spheres->num_spheres);
@@ -258,18 +259,28 @@ TEST(CollisionTerms, LmRemovesAnObstacleCrossing) {
     return c;
   };
   const auto c0 = centers(X.col(0)), cm = centers(X.col(T / 2)), c1 = centers(X.col(T - 1));
-  int best = -1;
-  double best_d = 0.0;
+  const double box = 0.06;
+  auto end_clearance = [&](const Eigen::Vector3d& b) {
+    double clear = std::numeric_limits<double>::infinity();
+    for (const int k : m.world) {
+      for (const auto* c : {&c0, &c1}) {
+        const Eigen::Vector3d p(c->data() + 3 * k);
+        clear = std::min(clear, (p - b).norm() - m.spheres->radius[k] - box * std::sqrt(3.0) / 2);
+      }
+    }
+    return clear;
+  };
+  Eigen::Vector3d box_center;
+  double best_clear = 0.03;
+  bool found = false;
   for (const int k : m.world) {
     if (m.spheres->link_names[m.spheres->link[k]].rfind("panda_link", 0) != 0) continue;
-    const Eigen::Vector3d a(c0.data() + 3 * k), b(cm.data() + 3 * k), e(c1.data() + 3 * k);
-    const double d = std::min((b - a).norm(), (b - e).norm()) - m.spheres->radius[k];
-    if (d > best_d) best_d = d, best = k;
+    // Off the sphere's centre (a centred box gives a zero ESDF gradient there).
+    const Eigen::Vector3d b = Eigen::Vector3d(cm.data() + 3 * k) + Eigen::Vector3d(0.0, 0.0, 0.03);
+    const double clear = end_clearance(b);
+    if (clear > best_clear) best_clear = clear, box_center = b, found = true;
   }
-  ASSERT_GE(best, 0);
-  ASSERT_GT(best_d, 0.12) << "no arm sphere moves far enough for the test";
-  const Eigen::Vector3d box_center(cm.data() + 3 * best);
-  const double box = 0.06;
+  ASSERT_TRUE(found) << "no arm sphere position at mid-trajectory is clear of the ends";
   const auto esdf = BoxEsdf(box_center, box, 0.01);
   CollisionTermOptions co;
   std::vector<std::shared_ptr<const trajopt::ResidualTerm>> terms = {
@@ -292,6 +303,13 @@ TEST(CollisionTerms, LmRemovesAnObstacleCrossing) {
   const trajopt::TrajoptResult& r = results[0];
   std::cout << "[ info ] obstacle: " << trajopt::TrajoptOutcomeName(r.outcome) << " iters " << r.iterations
             << ", world cost before " << world_before << "\n";
+  if (r.outcome != trajopt::TrajoptOutcome::kSuccess) {
+    for (int t = 0; t < T; ++t) {
+      const BlockEval e0 = EvalBlock(*terms[0], vkc, {X.col(t)}, false);
+      const BlockEval e1 = EvalBlock(*terms[0], vkc, {r.waypoints.col(t)}, false);
+      std::cout << "  t " << t << " before " << e0.violation << " after " << e1.violation << "\n";
+    }
+  }
   ASSERT_EQ(r.outcome, trajopt::TrajoptOutcome::kSuccess) << r.message;
   for (const auto& t : r.evaluation.terms) {
     if (t.name == "world_collision" || t.name == "swept_collision") {
