@@ -1,2 +1,4 @@
 automoma_add_test(NAME dataset_test SOURCES episode_file_test.cc LIBS automoma_dataset nlohmann_json::nlohmann_json
   LABELS dataset)
+automoma_add_test(NAME dataset_job_test SOURCES job_test.cc LIBS automoma_dataset LABELS dataset)
+automoma_add_test(NAME dataset_pipeline_test SOURCES pipeline_test.cc LIBS automoma_dataset LABELS dataset)

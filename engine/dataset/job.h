@@ -1,0 +1,127 @@
+#pragma once
+// Dataset-generation jobs: what to generate (robot, scenes, objects, grasps,
+// tasks, how many trajectories), how (IK seeds and clusters, validation
+// thresholds, base seed) and where (output directory), read from a YAML file
+// (configs/jobs/*.yaml).
+//
+// Job YAML (relative paths are relative to the job file; units m, rad):
+//   name: default                                   # optional; default: the file's stem
+//   robot: ../robots/summit_franka.yaml             # robot config (kinematics/robot.h)
+//   scenes: [../scenes/kitchen_basic.yaml]          # one or more scene files (scene/scene.h)
+//   objects:                                        # task objects, by scene element name
+//     - element: wall_cabinet                       # an element of type object in EVERY scene
+//       grasps: [front_center, front_upper]         # grasp names (or indices); default: all
+//       tasks:
+//         - name: open_door                         # unique within the object
+//           start: {door_joint: 0.0}                # original object convention; missing = element's state
+//           goal: {door_joint: 1.2}                 # task joints; must lie inside the joint limits
+//   trajectories_per_unit: 4                        # items planned per (scene, object, grasp, task)
+//   ik: {seeds: 512, clusters: 8}                   # IK seeds per state, clusters kept per state
+//   validation: {max_position_drift: 0.01, max_rotation_drift: 0.05}   # m, rad (DESIGN.md §3 step 4)
+//   seed: 1                                         # base seed (uint64)
+//   output: {dir: ../../out/default, format: hdf5}  # hdf5 is the only format
+// Unknown keys are errors (typos do not pass silently); messages name the
+// file and line.
+//
+// A unit is one (scene, object, grasp, task) shard: it is planned as a whole
+// and written to one file. Units are enumerated scene-major, then object,
+// grasp, task, in file order (EnumerateUnits).
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "engine/kinematics/robot.h"
+#include "engine/scene/scene.h"
+
+namespace automoma {
+
+struct JobTask {
+  std::string name;
+  std::map<std::string, double> start;  // object joint → value (rad or m), original convention
+  std::map<std::string, double> goal;
+};
+
+struct JobObject {
+  std::string element;              // scene element name
+  std::vector<std::string> grasps;  // names or decimal indices as written; empty = all
+  std::vector<JobTask> tasks;
+};
+
+struct JobConfig {
+  std::string source;  // the job file ("" when parsed from text without origin)
+  std::string name;
+  std::string robot;                // absolute path of the robot config
+  std::vector<std::string> scenes;  // absolute paths
+  std::vector<JobObject> objects;
+  int trajectories_per_unit = 4;
+  int ik_seeds = 512;
+  int ik_clusters = 8;
+  double max_position_drift = 0.01;  // m
+  double max_rotation_drift = 0.05;  // rad
+  uint64_t seed = 1;
+  std::string output_dir;  // absolute
+  std::string format = "hdf5";
+};
+
+/// Parses job YAML text; relative paths against `base_dir`. Checks syntax,
+/// types and ranges only (no files are opened). InvalidArgument with
+/// "<origin>:<line>: ..." messages.
+absl::StatusOr<JobConfig> ParseJob(const std::string& yaml_text, const std::string& base_dir,
+                                   const std::string& origin = "<string>");
+/// Reads and parses a job file. NotFound when it cannot be read.
+absl::StatusOr<JobConfig> LoadJob(const std::string& path);
+
+/// One (scene, object, grasp, task) shard of a validated job.
+struct JobUnit {
+  int index = 0;      // position in EnumerateUnits order
+  std::string id;     // "<scene>__<element>__<grasp>__<task>", also the file stem
+  int scene = 0;      // index into ValidatedJob::scenes
+  int object = 0;     // index into JobConfig::objects
+  int grasp = 0;      // index into the element object's grasps
+  int task = 0;       // index into JobObject::tasks
+  uint64_t seed = 0;  // UnitSeed(...)
+};
+
+/// A job with every input loaded and checked.
+struct ValidatedJob {
+  JobConfig config;
+  std::shared_ptr<const RobotDescription> robot;
+  std::vector<std::shared_ptr<const SceneDescription>> scenes;
+  std::vector<JobUnit> units;
+};
+
+/// Loads the robot and every scene and checks, before any work starts:
+/// the robot file loads (NotFound / its loader's error, prefixed with the job
+/// file); every object element exists in every scene and is of type object
+/// (NotFound "scene 'S' has no element 'E'"); every grasp exists
+/// (NotFound); start/goal joints are task joints of the object
+/// (InvalidArgument) and inside their limits (OutOfRange "goal door_joint =
+/// 3.5 is outside [0, 1.92] of ..."); the goal differs from the start;
+/// unit ids are unique; the output directory exists or can be created and is
+/// writable (FailedPrecondition); format is hdf5. Creates the output
+/// directory. Cost: loading the robot and scenes.
+absl::StatusOr<ValidatedJob> ValidateJob(const JobConfig& job);
+
+/// Creates `dir` (and parents) when missing and checks that a file can be
+/// written in it. FailedPrecondition naming the directory otherwise.
+absl::Status PrepareOutputDirectory(const std::string& dir);
+
+/// Seed of a unit: the first 8 bytes of SHA-256("automoma-unit|<seed>|<scene
+/// name>|<element>|<grasp name>|<task name>"), big-endian. Depends only on
+/// names, so adding a scene does not change the other units' data.
+uint64_t UnitSeed(uint64_t job_seed, const std::string& scene, const std::string& element, const std::string& grasp,
+                  const std::string& task);
+
+/// Seed of item i of a unit: SplitMix64 of unit_seed + (i + 1)·0x9E3779B97F4A7C15.
+uint64_t ItemSeed(uint64_t unit_seed, int item);
+
+/// SHA-256 of a canonical JSON form of everything that determines the data
+/// (all fields but output_dir and source). Stored in the manifest; resume
+/// refuses a manifest whose job hash differs.
+std::string JobHash(const JobConfig& job);
+
+}  // namespace automoma

@@ -1,0 +1,464 @@
+#include "engine/dataset/pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <thread>
+
+#include "absl/strings/str_cat.h"
+#include "engine/common/sha256.h"
+#include "engine/common/status_macros.h"
+#include "engine/common/version.h"
+#include "engine/dataset/episode_file.h"
+#include "engine/kinematics/model.h"
+
+namespace automoma {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
+
+uint64_t SplitMix64Next(uint64_t& state) {
+  uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+// Uniform in [0, 1), the same on every platform (unlike <random> distributions).
+double Uniform01(uint64_t& state) { return static_cast<double>(SplitMix64Next(state) >> 11) * 0x1.0p-53; }
+
+void PoseRow(const Eigen::Isometry3d& X, RowMatrix& m, Eigen::Index row) {
+  const Eigen::Quaterniond q(X.linear());
+  m.row(row) << X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(), q.y(), q.z();
+}
+
+struct Recheck {
+  bool ok = true;
+  std::string failure;
+  double max_position_drift = 0;
+  double max_rotation_drift = 0;
+};
+
+// One valid episode and its efforts.
+struct Episode {
+  EpisodeRecord record;
+  double base_travel = 0;
+  double arm_rotation = 0;
+};
+
+// Converts a planned trajectory into an episode after the independent
+// re-check; nullopt when the re-check fails.
+absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, const PlannedTrajectory& plan,
+                                                   uint64_t seed) {
+  const Vkc& vkc = *unit.vkc;
+  const Model& model = vkc.model;
+  const int n = vkc.num_dofs();
+  const Eigen::Index T = plan.waypoints.cols();
+  if (plan.waypoints.rows() != n || T < 2 || !(plan.dt > 0)) {
+    return absl::InternalError(absl::StrCat("planner returned ", plan.waypoints.rows(), "×", T,
+                                            " waypoints with dt ", plan.dt, " for a VKC with ", n, " DoF"));
+  }
+  if (!plan.waypoints.allFinite()) return std::optional<Episode>();
+  const JobConfig& job = unit.job->config;
+  const int nb = vkc.num_base_dofs, na = vkc.num_arm_dofs, nr = nb + na;
+
+  Episode episode;
+  EpisodeRecord& e = episode.record;
+  e.scene = unit.scene->name;
+  e.object = unit.element->name;
+  e.task = unit.task->name;
+  e.grasp_ids = {unit.unit->grasp};
+  e.seed = seed;
+  e.planning_time_s = plan.planning_time_s;
+  for (int i = 0; i < nr; ++i) e.joint_names.push_back(vkc.dofs[i].joint);
+  for (int i = nr; i < n; ++i) e.object_joint_names.push_back(vkc.dofs[i].joint);
+  e.joint_pos.resize(T, nr);
+  e.object_joint_pos.resize(T, n - nr);
+  e.base_pose = RowMatrix::Zero(T, 3);
+  e.eef_pose.resize(T, 7);
+  e.object_link_pose.resize(T, 7);
+  e.timestamps = Eigen::VectorXd::LinSpaced(T, 0.0, plan.dt * static_cast<double>(T - 1));
+
+  const int handle = vkc.ObjectLinkIndex(unit.grasp->link);
+  if (handle < 0) return absl::InternalError(absl::StrCat("grasp link '", unit.grasp->link, "' is not in the VKC"));
+  Data data(model);
+  constexpr double kLimitSlack = 1e-6;
+  for (Eigen::Index t = 0; t < T; ++t) {
+    const Eigen::VectorXd x = plan.waypoints.col(t);
+    for (int i = 0; i < n; ++i) {
+      if (x[i] < model.lower[i] - kLimitSlack || x[i] > model.upper[i] + kLimitSlack) {
+        return std::optional<Episode>();
+      }
+    }
+    ForwardKinematics(model, data, x, vkc.X_W_robot_root);
+    e.joint_pos.row(t) = x.head(nr).transpose();
+    if (nb == 3) e.base_pose.row(t) = x.head(3).transpose();
+    for (int i = nr; i < n; ++i) e.object_joint_pos(t, i - nr) = vkc.dofs[i].sign * x[i];
+    PoseRow(data.X_WL[vkc.end_effector_link], e.eef_pose, t);
+    PoseRow(ObjectLinkPose(vkc, data, handle), e.object_link_pose, t);
+    if (vkc.constraint == ChainConstraint::kFixed) {
+      const Eigen::Isometry3d X_WF = data.X_WL[vkc.fixed_link] * vkc.X_LF;
+      const double d = (X_WF.translation() - vkc.X_WF_target.translation()).norm();
+      const double theta = Eigen::AngleAxisd(vkc.X_WF_target.linear().transpose() * X_WF.linear()).angle();
+      e.max_position_drift = std::max(e.max_position_drift, d);
+      e.max_rotation_drift = std::max(e.max_rotation_drift, theta);
+    }
+    if (t > 0) {
+      if (nb == 3) episode.base_travel += (e.joint_pos.row(t).head(2) - e.joint_pos.row(t - 1).head(2)).norm();
+      for (int i = nb; i < nr; ++i) {
+        if (model.dof_type[i] == JointType::kRevolute || model.dof_type[i] == JointType::kContinuous) {
+          episode.arm_rotation += std::abs(e.joint_pos(t, i) - e.joint_pos(t - 1, i));
+        }
+      }
+    }
+  }
+  if (e.max_position_drift > job.max_position_drift || e.max_rotation_drift > job.max_rotation_drift) {
+    return std::optional<Episode>();
+  }
+  for (int i = nr; i < n; ++i) {
+    const double goal = unit.goal_values.at(vkc.dofs[i].joint);
+    if (std::abs(e.object_joint_pos(T - 1, i - nr) - goal) > 1e-3) return std::optional<Episode>();
+  }
+  e.actions = e.joint_pos;
+  e.actions.topRows(T - 1) = e.joint_pos.bottomRows(T - 1);
+  return std::optional<Episode>(std::move(episode));
+}
+
+bool IsStrayTemporary(const std::string& name) { return name.find(".tmp-") != std::string::npos; }
+
+}  // namespace
+
+EffortStats ComputeStats(const std::vector<double>& values) {
+  EffortStats s;
+  s.count = static_cast<int>(values.size());
+  if (values.empty()) return s;
+  double sum = 0;
+  for (double v : values) sum += v;
+  s.mean = sum / s.count;
+  double sq = 0;
+  for (double v : values) sq += (v - s.mean) * (v - s.mean);
+  s.stddev = std::sqrt(sq / s.count);
+  return s;
+}
+
+std::vector<SceneSummary> SummarizeManifest(const Manifest& manifest) {
+  std::vector<SceneSummary> scenes;
+  std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> efforts;
+  for (const auto& e : manifest.files) {
+    if (!e.complete) continue;
+    auto it = std::find_if(scenes.begin(), scenes.end(), [&](const SceneSummary& s) { return s.scene == e.scene; });
+    if (it == scenes.end()) {
+      scenes.emplace_back();
+      scenes.back().scene = e.scene;
+      it = scenes.end() - 1;
+    }
+    it->units += 1;
+    it->attempted += e.attempted;
+    it->valid += e.valid;
+    it->compute_s += e.compute_s;
+    auto& [base, arm] = efforts[e.scene];
+    base.insert(base.end(), e.base_travel_m.begin(), e.base_travel_m.end());
+    arm.insert(arm.end(), e.arm_rotation_rad.begin(), e.arm_rotation_rad.end());
+  }
+  for (auto& s : scenes) {
+    s.valid_per_s = s.compute_s > 0 ? s.valid / s.compute_s : 0;
+    s.success_rate = s.attempted > 0 ? static_cast<double>(s.valid) / s.attempted : 0;
+    s.base_travel_m = ComputeStats(efforts[s.scene].first);
+    s.arm_rotation_rad = ComputeStats(efforts[s.scene].second);
+  }
+  return scenes;
+}
+
+UnitPlanner MakeSyntheticPlanner(int delay_ms) {
+  return [delay_ms](const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
+                    const std::atomic<bool>* cancel) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
+    const Vkc& vkc = *unit.vkc;
+    const Model& model = vkc.model;
+    const int n = vkc.num_dofs(), nr = vkc.num_base_dofs + vkc.num_arm_dofs;
+    AUTOMOMA_ASSIGN_OR_RETURN(const Eigen::VectorXd q_O0, ObjectValuesToVkc(vkc, unit.start_values));
+    AUTOMOMA_ASSIGN_OR_RETURN(const Eigen::VectorXd q_O1, ObjectValuesToVkc(vkc, unit.goal_values));
+    constexpr int kT = 32;
+    std::vector<PlannedTrajectory> out;
+    for (const uint64_t seed : seeds) {
+      if (cancel != nullptr && cancel->load()) return absl::CancelledError("cancelled");
+      if (delay_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+      uint64_t state = seed;
+      PlannedTrajectory plan;
+      plan.dt = 0.15;
+      plan.valid = SplitMix64Next(state) % 4 != 0;
+      if (!plan.valid) plan.failure = "synthetic failure";
+      Eigen::VectorXd a(n), b(n);
+      for (int i = 0; i < nr; ++i) {
+        const double lo = std::isfinite(model.lower[i]) ? model.lower[i] : -1.0;
+        const double hi = std::isfinite(model.upper[i]) ? model.upper[i] : 1.0;
+        a[i] = lo + (hi - lo) * Uniform01(state);
+        b[i] = lo + (hi - lo) * Uniform01(state);
+      }
+      a.tail(n - nr) = q_O0;
+      b.tail(n - nr) = q_O1;
+      plan.waypoints.resize(n, kT);
+      for (int t = 0; t < kT; ++t) {
+        const double s = static_cast<double>(t) / (kT - 1);
+        const double w = s * s * (3 - 2 * s);
+        plan.waypoints.col(t) = (1 - w) * a + w * b;
+      }
+      plan.planning_time_s = delay_ms * 1e-3;
+      out.push_back(std::move(plan));
+    }
+    return out;
+  };
+}
+
+absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& options,
+                                  const ProgressCallback& progress) {
+  if (!options.planner) return absl::InvalidArgumentError("RunJob needs a planner");
+  const Clock::time_point start = Clock::now();
+  const JobConfig& config = job.config;
+  const std::string out_dir = options.output_dir.empty() ? config.output_dir : options.output_dir;
+  AUTOMOMA_RETURN_IF_ERROR(PrepareOutputDirectory(out_dir));
+  const std::string manifest_path = (fs::path(out_dir) / "manifest.json").string();
+  const int num_units = static_cast<int>(job.units.size());
+
+  Manifest manifest;
+  manifest.job = config.name;
+  manifest.job_hash = JobHash(config);
+  manifest.planner = options.planner_name;
+  manifest.seed = config.seed;
+  manifest.software_version = std::string(kVersion);
+  manifest.units_total = num_units;
+
+  // Units kept from a previous run, by unit index.
+  std::vector<std::optional<ManifestEntry>> entries(num_units);
+  std::error_code ec;
+  if (fs::exists(manifest_path, ec)) {
+    if (!options.resume) {
+      return absl::FailedPreconditionError(absl::StrCat("'", out_dir,
+                                                        "' already holds a dataset (manifest.json): pass --resume "
+                                                        "to continue it, or choose another output directory"));
+    }
+    AUTOMOMA_ASSIGN_OR_RETURN(const Manifest old, ReadManifest(manifest_path));
+    if (old.job_hash != manifest.job_hash || old.planner != manifest.planner) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "cannot resume '", out_dir, "': it was generated by a different job, seed or planner (manifest job '",
+          old.job, "', planner '", old.planner, "')"));
+    }
+    for (const JobUnit& unit : job.units) {
+      const ManifestEntry* entry = old.Find(unit.id);
+      if (entry == nullptr || !entry->complete) continue;
+      auto digest = Sha256File((fs::path(out_dir) / entry->file).string());
+      if (digest.ok() && *digest == entry->sha256) entries[unit.index] = *entry;
+    }
+  }
+  for (const auto& item : fs::directory_iterator(out_dir, ec)) {
+    if (item.is_regular_file() && IsStrayTemporary(item.path().filename().string())) fs::remove(item.path(), ec);
+  }
+
+  std::mutex mutex;  // guards everything below
+  JobProgress state;
+  state.units_total = num_units;
+  std::vector<int> todo;
+  for (const JobUnit& unit : job.units) {
+    if (entries[unit.index]) {
+      ++state.units_skipped;
+      state.attempted += entries[unit.index]->attempted;
+      state.valid += entries[unit.index]->valid;
+    } else {
+      todo.push_back(unit.index);
+    }
+  }
+  state.units_done = state.units_skipped;
+  int units_run = 0;
+  absl::Status first_error;
+  std::map<std::string, std::shared_ptr<const Vkc>> vkc_cache;
+  const VkcRobot vkc_robot = MakeVkcRobot(*job.robot);
+
+  auto write_manifest = [&]() -> absl::Status {
+    manifest.files.clear();
+    for (const auto& e : entries) {
+      if (e) manifest.files.push_back(*e);
+    }
+    return WriteManifest(manifest_path, manifest);
+  };
+  {
+    // A resumed manifest drops entries whose files did not check out.
+    std::lock_guard<std::mutex> lock(mutex);
+    AUTOMOMA_RETURN_IF_ERROR(write_manifest());
+  }
+
+  auto get_vkc = [&](const PlanningUnit& pu, const std::map<std::string, double>& state_values,
+                     const std::string& key) -> absl::StatusOr<std::shared_ptr<const Vkc>> {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      auto it = vkc_cache.find(key);
+      if (it != vkc_cache.end()) return it->second;
+    }
+    const ObjectDescription& object = *pu.element->object;
+    VkcTask task;
+    task.fixed_link = object.fixed_link;
+    task.X_W_object = pu.element->X_WE;
+    task.object_joint_values = state_values;
+    task.grasp_link = pu.grasp->link;
+    task.X_HE = pu.grasp->X_LinkTcp;
+    task.task_joints = object.task_joints;
+    task.constraint = object.is_rigid() ? ChainConstraint::kFree : ChainConstraint::kFixed;
+    auto vkc = BuildVkc(vkc_robot, object.tree, task);
+    if (!vkc.ok()) {
+      return absl::Status(vkc.status().code(), absl::StrCat("VKC of ", key, ": ", vkc.status().message()));
+    }
+    auto shared = std::make_shared<const Vkc>(*std::move(vkc));
+    std::lock_guard<std::mutex> lock(mutex);
+    return vkc_cache.emplace(key, std::move(shared)).first->second;
+  };
+
+  auto run_unit = [&](const JobUnit& unit) -> absl::Status {
+    const Clock::time_point unit_start = Clock::now();
+    PlanningUnit pu;
+    pu.job = &job;
+    pu.unit = &unit;
+    pu.scene = job.scenes[unit.scene].get();
+    const JobObject& job_object = config.objects[unit.object];
+    pu.element = pu.scene->FindElement(job_object.element);
+    pu.grasp = &pu.element->object->grasps[unit.grasp];
+    pu.task = &job_object.tasks[unit.task];
+    std::map<std::string, double> state_values = pu.element->joint_values;
+    for (const auto& [joint, value] : pu.task->start) state_values[joint] = value;
+    for (const std::string& joint : pu.element->object->task_joints) {
+      pu.start_values[joint] = state_values.at(joint);
+      auto goal = pu.task->goal.find(joint);
+      pu.goal_values[joint] = goal != pu.task->goal.end() ? goal->second : state_values.at(joint);
+    }
+    std::string key = absl::StrCat(pu.scene->name, "|", pu.element->name, "|", unit.grasp);
+    for (const auto& [joint, value] : state_values) absl::StrAppend(&key, "|", joint, "=", value);
+    AUTOMOMA_ASSIGN_OR_RETURN(pu.vkc, get_vkc(pu, state_values, key));
+
+    std::vector<uint64_t> seeds(config.trajectories_per_unit);
+    for (int i = 0; i < config.trajectories_per_unit; ++i) seeds[i] = ItemSeed(unit.seed, i);
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::vector<PlannedTrajectory> plans, options.planner(pu, seeds, options.cancel));
+    if (plans.size() != seeds.size()) {
+      return absl::InternalError(absl::StrCat("planner returned ", plans.size(), " results for ", seeds.size(),
+                                              " seeds in unit ", unit.id));
+    }
+    ManifestEntry entry;
+    entry.unit = unit.id;
+    entry.file = unit.id + ".hdf5";
+    entry.scene = pu.scene->name;
+    entry.object = pu.element->name;
+    entry.grasp = pu.grasp->name;
+    entry.task = pu.task->name;
+    entry.unit_seed = unit.seed;
+    entry.attempted = static_cast<int>(plans.size());
+    std::vector<EpisodeRecord> records;
+    for (size_t i = 0; i < plans.size(); ++i) {
+      entry.planning_s += plans[i].planning_time_s;
+      if (!plans[i].valid) continue;
+      AUTOMOMA_ASSIGN_OR_RETURN(std::optional<Episode> episode, MakeEpisode(pu, plans[i], seeds[i]));
+      if (!episode) continue;
+      entry.base_travel_m.push_back(episode->base_travel);
+      entry.arm_rotation_rad.push_back(episode->arm_rotation);
+      records.push_back(std::move(episode->record));
+    }
+    entry.valid = static_cast<int>(records.size());
+    DatasetFileInfo info;
+    info.job = config.name;
+    info.robot = job.robot->name;
+    info.software_version = std::string(kVersion);
+    nlohmann::json env = {{"scene", pu.scene->name},
+                          {"scene_file", fs::path(pu.scene->source_path).filename().string()},
+                          {"element", pu.element->name},
+                          {"object", pu.element->object->name},
+                          {"grasp", pu.grasp->name},
+                          {"task", pu.task->name},
+                          {"start", pu.start_values},
+                          {"goal", pu.goal_values},
+                          {"unit_seed", absl::StrCat(unit.seed)},
+                          {"job_hash", manifest.job_hash},
+                          {"planner", options.planner_name}};
+    info.env_args_json = env.dump();
+    const std::string path = (fs::path(out_dir) / entry.file).string();
+    AUTOMOMA_RETURN_IF_ERROR(WriteEpisodeFile(path, info, records));
+    AUTOMOMA_ASSIGN_OR_RETURN(entry.sha256, Sha256File(path));
+    entry.bytes = fs::file_size(path, ec);
+    entry.complete = true;
+    entry.compute_s = Seconds(unit_start);
+
+    std::lock_guard<std::mutex> lock(mutex);
+    entries[unit.index] = entry;
+    AUTOMOMA_RETURN_IF_ERROR(write_manifest());
+    ++units_run;
+    ++state.units_done;
+    state.attempted += entry.attempted;
+    state.valid += entry.valid;
+    state.valid_this_run += entry.valid;
+    state.elapsed_s = Seconds(start);
+    state.valid_per_s = state.elapsed_s > 0 ? state.valid_this_run / state.elapsed_s : 0;
+    state.eta_s = (num_units - state.units_done) * state.elapsed_s / units_run;
+    state.unit = unit.id;
+    if (progress) progress(state);
+    return absl::OkStatus();
+  };
+
+  std::atomic<size_t> next{0};
+  std::atomic<bool> failed{false};
+  auto worker = [&]() {
+    while (true) {
+      if (failed.load() || (options.cancel != nullptr && options.cancel->load())) return;
+      const size_t i = next.fetch_add(1);
+      if (i >= todo.size()) return;
+      absl::Status status = run_unit(job.units[todo[i]]);
+      if (!status.ok()) {
+        if (options.cancel != nullptr && options.cancel->load() && absl::IsCancelled(status)) return;
+        std::lock_guard<std::mutex> lock(mutex);
+        if (first_error.ok()) first_error = status;
+        failed = true;
+        return;
+      }
+    }
+  };
+  const int num_threads = std::max(1, std::min<int>(options.num_threads, static_cast<int>(todo.size())));
+  if (num_threads == 1) {
+    worker();
+  } else {
+    std::vector<std::thread> threads;
+    for (int t = 0; t < num_threads; ++t) threads.emplace_back(worker);
+    for (auto& t : threads) t.join();
+  }
+  if (!first_error.ok()) return first_error;
+
+  JobSummary summary;
+  summary.scenes = SummarizeManifest(manifest);
+  summary.total.scene = "all";
+  std::vector<double> base, arm;
+  for (const auto& e : manifest.files) {
+    summary.total.units += 1;
+    summary.total.attempted += e.attempted;
+    summary.total.valid += e.valid;
+    summary.total.compute_s += e.compute_s;
+    base.insert(base.end(), e.base_travel_m.begin(), e.base_travel_m.end());
+    arm.insert(arm.end(), e.arm_rotation_rad.begin(), e.arm_rotation_rad.end());
+  }
+  summary.total.valid_per_s = summary.total.compute_s > 0 ? summary.total.valid / summary.total.compute_s : 0;
+  summary.total.success_rate =
+      summary.total.attempted > 0 ? static_cast<double>(summary.total.valid) / summary.total.attempted : 0;
+  summary.total.base_travel_m = ComputeStats(base);
+  summary.total.arm_rotation_rad = ComputeStats(arm);
+  summary.units_run = units_run;
+  summary.units_skipped = state.units_skipped;
+  summary.valid_this_run = state.valid_this_run;
+  summary.elapsed_s = Seconds(start);
+  summary.valid_per_s = summary.elapsed_s > 0 ? summary.valid_this_run / summary.elapsed_s : 0;
+  summary.valid_per_h = 3600.0 * summary.valid_per_s;
+  summary.cancelled = options.cancel != nullptr && options.cancel->load() &&
+                      static_cast<int>(manifest.files.size()) < num_units;
+  summary.output_dir = out_dir;
+  summary.manifest_path = manifest_path;
+  return summary;
+}
+
+}  // namespace automoma
