@@ -1,7 +1,8 @@
 #pragma once
 // Covering spheres: a conservative sphere fit for collision geometry that has
-// no sphere model (the fallback used by BuildSphereModel, sphere_model.h,
-// until engine/geometry's sphere fitter is wired in).
+// no sphere model (SphereFitter::kCovering of BuildSphereModel,
+// sphere_model.h; the default there is engine/geometry's tighter greedy
+// cover, whose union covers the surface only up to a buffer).
 //
 // Guarantee. For a primitive, every point of the solid lies inside at least
 // one returned sphere (the union of spheres contains the geometry). For a

@@ -255,6 +255,7 @@ absl::StatusOr<SphereModel> BuildSphereModel(const Model& model, const Kinematic
   m.link_names = model.link_names;
   m.self_buffer.assign(model.num_links, 0.0);
   m.source.assign(model.num_links, SphereSource::kNone);
+  m.fit_report.assign(model.num_links, {});
   std::set<int> excluded;
   for (const std::string& name : options.exclude_links) {
     const int l = model.LinkIndex(name);
@@ -301,14 +302,35 @@ absl::StatusOr<SphereModel> BuildSphereModel(const Model& model, const Kinematic
       // (cuRobo's attached_object placeholder) stays empty.
       const LinkDescription* link = tree->FindLink(model.link_names[l]);
       if (link == nullptr || link->collisions.empty()) continue;
-      for (const GeometryInstance& g : link->collisions) {
-        auto fitted = FitCoveringSpheres(g.geometry, g.X_LG, options.fit);
-        if (!fitted.ok()) {
-          return absl::Status(fitted.status().code(),
-                              absl::StrCat("BuildSphereModel: link '", link->name, "' geometry '", g.name,
-                                           "': ", fitted.status().message()));
+      auto error = [&](const absl::Status& status) {
+        return absl::Status(status.code(), absl::StrCat("BuildSphereModel: link '", link->name, "': ", status.message()));
+      };
+      if (options.fitter == SphereFitter::kGreedyCover) {
+        auto fitted = geometry::FitLinkSpheres(*link, options.fit);
+        if (!fitted.ok()) return error(fitted.status());
+        for (const geometry::Sphere& s : fitted->spheres) Append(m, l, {s.p_LoC_L, s.radius});
+        m.fit_report[l] = fitted->report;
+      } else {
+        std::vector<geometry::Sphere> link_spheres;
+        geometry::TriangleMesh merged;
+        for (const GeometryInstance& g : link->collisions) {
+          auto fitted = FitCoveringSpheres(g.geometry, g.X_LG, options.covering);
+          if (!fitted.ok()) return error(fitted.status());
+          for (const SphereSpec& s : *fitted) {
+            Append(m, l, s);
+            link_spheres.push_back({s.p_LoS_L, s.radius});
+          }
+          if (options.covering_report_samples > 0) {
+            auto mesh = geometry::MeshFromGeometry(g.geometry);
+            if (!mesh.ok()) return error(mesh.status());
+            geometry::AppendMesh(geometry::TransformMesh(*mesh, g.X_LG), &merged);
+          }
         }
-        for (const SphereSpec& s : *fitted) Append(m, l, s);
+        if (options.covering_report_samples > 0) {
+          m.fit_report[l] = geometry::EvaluateSpheres(merged, link_spheres, options.fit.collision_buffer,
+                                                      options.covering_report_samples, options.fit.seed);
+        }
+        m.fit_report[l].num_spheres = static_cast<int>(link_spheres.size());
       }
       m.source[l] = SphereSource::kFitted;
     }
@@ -349,6 +371,7 @@ void RemoveLinkSpheres(SphereModel& spheres, int link) {
   m.radius.resize(w);
   m.center_L.resize(3 * w);
   m.source[link] = SphereSource::kNone;
+  m.fit_report[link] = {};
   Regroup(m);
 }
 

@@ -14,8 +14,19 @@
 //  - SphereModel: the flat arrays bound to one Model by link name (a robot
 //    Model or a VKC Model alike), spheres grouped by link in link order.
 //    Links without configured spheres but with collision geometry get
-//    covering spheres (covering_spheres.h) — in a VKC that includes every
-//    object link and a rigidly attached object.
+//    fitted spheres — in a VKC that includes every object link and a
+//    rigidly attached object. Two fitters:
+//      kCovering (default): covering_spheres.h, every point of the geometry
+//        inside a sphere (no buffer needed), more overshoot; what makes
+//        "spheres clear ⇒ exact checker clear" hold without exception, and
+//        measured the better planning model: summit_franka gets 347 spheres
+//        in milliseconds (kGreedyCover: 1213 spheres, ~30 s);
+//      kGreedyCover: geometry::FitLinkSpheres (engine/geometry/
+//        sphere_fit.h), tight spheres whose buffer-inflated union covers
+//        ≥ 99 % of the surface (less overshoot, many more spheres on large
+//        flat links such as a mobile base).
+//    Either way the per-link SphereFitReport (coverage within the fitter's
+//    buffer, max gap, overshoot) is kept in SphereModel::fit_report.
 //
 // Radii. The SphereModel radius is the effective radius used by every cost
 // and check: r = r_config + collision_sphere_buffer(link) (cuRobo adds the
@@ -38,6 +49,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "engine/collision/covering_spheres.h"
+#include "engine/geometry/sphere_fit.h"
 #include "engine/kinematics/kinematic_tree.h"
 #include "engine/kinematics/model.h"
 #include "engine/sdf/voxel_grid.h"  // AUTOMOMA_HOST_DEVICE
@@ -97,17 +109,33 @@ struct SphereModel {
   std::vector<double> self_buffer;   // num_links, self_collision_buffer (m)
   std::vector<SphereSource> source;  // num_links
   std::vector<std::string> link_names;  // num_links, copied from the Model
+  /// num_links; for fitted links the fitter's report (coverage of surface
+  /// samples within SphereModelOptions::fit.collision_buffer, max gap,
+  /// overshoot), default (num_spheres 0) for the others.
+  std::vector<geometry::SphereFitReport> fit_report;
   std::vector<std::string> warnings;    // config links not in the model, ...
 
   int num_link_spheres(int l) const { return link_begin[l + 1] - link_begin[l]; }
   double max_radius() const;
 };
 
+enum class SphereFitter {
+  kGreedyCover,  // geometry::FitLinkSpheres (tight, coverage within a buffer)
+  kCovering,     // FitCoveringSpheres (contains the geometry)
+};
+
 struct SphereModelOptions {
-  /// Fit covering spheres to links that have collision geometry in the tree
-  /// but no spheres in the config.
+  /// Fit spheres to links that have collision geometry in the tree but no
+  /// spheres in the config.
   bool fit_missing = true;
-  CoveringSphereOptions fit;
+  SphereFitter fitter = SphereFitter::kCovering;
+  /// kGreedyCover options; fit.collision_buffer is also the buffer the
+  /// coverage of both fitters' reports is measured with.
+  geometry::SphereFitOptions fit;
+  /// kCovering options.
+  CoveringSphereOptions covering;
+  /// Surface samples per link for the report of kCovering fits (0 = none).
+  int covering_report_samples = 2000;
   /// A config link that has spheres but is not a link of the Model is an
   /// error (NotFound) unless this is set; then it is skipped with a warning.
   bool skip_unknown_config_links = false;
@@ -120,8 +148,9 @@ struct SphereModelOptions {
 /// compiled from; same link names) supplies collision geometry for fitting
 /// and may be null (no fitting); `config` may be null (fit everything).
 /// Errors: NotFound for an unknown config link (see options), InvalidArgument
-/// for an unknown excluded link and from FitCoveringSpheres (bad geometry,
-/// missing meshes). O(links + spheres) plus the fits.
+/// for an unknown excluded link, and the fitter's errors (bad geometry,
+/// missing meshes) naming the link. O(links + spheres) plus the fits
+/// (kGreedyCover: ~0.1–0.5 s per link; kCovering: milliseconds).
 absl::StatusOr<SphereModel> BuildSphereModel(const Model& model, const KinematicTree* tree,
                                              const SphereConfig* config, const SphereModelOptions& options = {});
 

@@ -97,7 +97,12 @@ void SquaredEdt(std::span<const std::uint8_t> mask, const Eigen::Vector3i& dims,
     for (std::int64_t k = begin; k < end; ++k) {
       float* slice = o + k * nx * ny;
       for (int i = 0; i < nx; ++i) {
-        for (int j = 0; j < ny; ++j) s.f[j] = slice[i + std::int64_t{nx} * j];
+        bool all_zero = true;
+        for (int j = 0; j < ny; ++j) {
+          s.f[j] = slice[i + std::int64_t{nx} * j];
+          all_zero &= s.f[j] == 0.0f;
+        }
+        if (all_zero) continue;  // a column of sites stays zero
         SquaredDistanceTransform1D(s.f.data(), ny, s.d.data(), s.v.data(), s.z.data());
         for (int j = 0; j < ny; ++j) slice[i + std::int64_t{nx} * j] = s.d[j];
       }
@@ -116,7 +121,12 @@ void SquaredEdt(std::span<const std::uint8_t> mask, const Eigen::Vector3i& dims,
                     plane + std::int64_t{k} * nx);
       }
       for (int i = 0; i < nx; ++i) {
-        for (int k = 0; k < nz; ++k) s.f[k] = plane[i + std::int64_t{k} * nx];
+        bool all_zero = true;
+        for (int k = 0; k < nz; ++k) {
+          s.f[k] = plane[i + std::int64_t{k} * nx];
+          all_zero &= s.f[k] == 0.0f;
+        }
+        if (all_zero) continue;
         SquaredDistanceTransform1D(s.f.data(), nz, s.d.data(), s.v.data(), s.z.data());
         for (int k = 0; k < nz; ++k) plane[i + std::int64_t{k} * nx] = s.d[k];
       }

@@ -20,6 +20,12 @@
 
 namespace automoma::collision::testing {
 
+/// Covering-sphere fits (fast, contain the geometry).
+inline SphereModelOptions Covering() {
+  SphereModelOptions o;
+  o.fitter = SphereFitter::kCovering;
+  return o;
+}
 /// Options without fitting (config spheres only).
 inline SphereModelOptions NoFit() {
   SphereModelOptions o;
@@ -27,7 +33,7 @@ inline SphereModelOptions NoFit() {
   return o;
 }
 inline SphereModelOptions ExcludeLinks(std::vector<std::string> links) {
-  SphereModelOptions o;
+  SphereModelOptions o = Covering();
   o.exclude_links = std::move(links);
   return o;
 }

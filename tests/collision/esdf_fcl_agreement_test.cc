@@ -31,7 +31,7 @@ namespace {
 TEST(EsdfFclAgreement, SummitFrankaInClutterHasNoFalseNegatives) {
   ASSERT_OK_AND_ASSIGN(const RobotDescription robot, LoadRobotConfig(testing::SummitFrankaYaml()));
   const Model& model = robot.model;
-  ASSERT_OK_AND_ASSIGN(const SphereModel spheres, BuildSphereModel(model, &robot.tree, nullptr));
+  ASSERT_OK_AND_ASSIGN(const SphereModel spheres, BuildSphereModel(model, &robot.tree, nullptr, testing::Covering()));
   const SelfCollisionModel self = BuildSelfCollisionModel(model, spheres, nullptr, {});
   const CollisionWorld world = testing::ClutteredWorld();
   const double h = 0.02;

@@ -128,7 +128,7 @@ constexpr char kSpinner[] = R"(<robot name="spinner">
 
 TEST(ExactChecker, SelfCollisionUsesTheSphereMask) {
   const Loaded r = Load(kSpinner);
-  ASSERT_OK_AND_ASSIGN(const SphereModel spheres, BuildSphereModel(r.model, &r.tree, nullptr));
+  ASSERT_OK_AND_ASSIGN(const SphereModel spheres, BuildSphereModel(r.model, &r.tree, nullptr, testing::Covering()));
   const SelfCollisionModel self = BuildSelfCollisionModel(r.model, spheres, nullptr, {});
   ASSERT_OK_AND_ASSIGN(const ExactChecker checker, ExactChecker::Create(r.tree, r.model, {}, &self.mask));
   EXPECT_EQ(checker.num_self_pairs(), 2);  // base.hub–tip, base.stop–tip

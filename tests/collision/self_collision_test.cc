@@ -177,7 +177,7 @@ constexpr char kSpinner[] = R"(<robot name="spinner">
 
 TEST(AlwaysColliding, MarksOnlyPairsTouchingInEverySample) {
   ASSERT_OK_AND_ASSIGN(const Loaded r, Load(kSpinner));
-  ASSERT_OK_AND_ASSIGN(const SphereModel spheres, BuildSphereModel(r.model, &r.tree, nullptr));
+  ASSERT_OK_AND_ASSIGN(const SphereModel spheres, BuildSphereModel(r.model, &r.tree, nullptr, testing::Covering()));
   const int base = Link(r.model, "base"), l2 = Link(r.model, "l2"), l3 = Link(r.model, "l3");
   LinkPairMask mask = AdjacentLinkMask(r.model);
   EXPECT_FALSE(mask.ignored(base, l2));
@@ -207,7 +207,7 @@ TEST(AlwaysColliding, MarksOnlyPairsTouchingInEverySample) {
 
 TEST(AlwaysColliding, SummitFrankaDefaultMaskIsDeterministic) {
   ASSERT_OK_AND_ASSIGN(const RobotDescription robot, LoadRobotConfig(testing::SummitFrankaYaml()));
-  ASSERT_OK_AND_ASSIGN(const SphereModel spheres, BuildSphereModel(robot.model, &robot.tree, nullptr));
+  ASSERT_OK_AND_ASSIGN(const SphereModel spheres, BuildSphereModel(robot.model, &robot.tree, nullptr, testing::Covering()));
   const SelfCollisionModel a = BuildSelfCollisionModel(robot.model, spheres, nullptr, {});
   const SelfCollisionModel b = BuildSelfCollisionModel(robot.model, spheres, nullptr, {});
   EXPECT_EQ(a.pair_a, b.pair_a);

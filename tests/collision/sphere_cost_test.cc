@@ -92,7 +92,7 @@ class SphereCostTest : public ::testing::Test {
     auto robot = LoadRobotConfig(testing::SummitFrankaYaml());
     ASSERT_TRUE(robot.ok()) << robot.status();
     robot_ = std::make_unique<RobotDescription>(*std::move(robot));
-    auto spheres = BuildSphereModel(robot_->model, &robot_->tree, nullptr);
+    auto spheres = BuildSphereModel(robot_->model, &robot_->tree, nullptr, testing::Covering());
     ASSERT_TRUE(spheres.ok()) << spheres.status();
     spheres_ = std::make_unique<SphereModel>(*std::move(spheres));
     self_ = std::make_unique<SelfCollisionModel>(

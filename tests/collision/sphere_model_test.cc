@@ -9,6 +9,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -268,7 +269,7 @@ TEST(CoveringSpheres, PrimitivesAreCoveredIncludingCornersAndRims) {
 TEST(CoveringSpheres, FrankaMeshesAreCovered) {
   SKIP_WITHOUT_SHARED_ASSETS();
   ASSERT_OK_AND_ASSIGN(const Franka f, LoadFranka());
-  ASSERT_OK_AND_ASSIGN(const SphereModel m, BuildSphereModel(f.model, &f.tree, nullptr));
+  ASSERT_OK_AND_ASSIGN(const SphereModel m, BuildSphereModel(f.model, &f.tree, nullptr, testing::Covering()));
   int links = 0;
   for (const LinkDescription& link : f.tree.links) {
     if (link.collisions.empty()) continue;
@@ -300,7 +301,7 @@ TEST(CoveringSpheres, FrankaMeshesAreCovered) {
 TEST(SphereModel, JacobiansMatchPointJacobianAndFiniteDifferences) {
   ASSERT_OK_AND_ASSIGN(const RobotDescription robot, LoadRobotConfig(SummitFrankaYaml()));
   const Model& model = robot.model;
-  ASSERT_OK_AND_ASSIGN(const SphereModel m, BuildSphereModel(model, &robot.tree, nullptr));
+  ASSERT_OK_AND_ASSIGN(const SphereModel m, BuildSphereModel(model, &robot.tree, nullptr, testing::Covering()));
   ASSERT_GT(m.num_spheres, 30);
   SphereWorkspace ws(model, m), ws2(model, m);
   std::mt19937_64 rng(3);
@@ -337,7 +338,7 @@ TEST(SphereModel, JacobiansMatchPointJacobianAndFiniteDifferences) {
 
 TEST(SphereModel, SummitFrankaFitsEveryCollisionLinkAndCanMixWithCuroboSpheres) {
   ASSERT_OK_AND_ASSIGN(const RobotDescription robot, LoadRobotConfig(SummitFrankaYaml()));
-  ASSERT_OK_AND_ASSIGN(const SphereModel fitted, BuildSphereModel(robot.model, &robot.tree, nullptr));
+  ASSERT_OK_AND_ASSIGN(const SphereModel fitted, BuildSphereModel(robot.model, &robot.tree, nullptr, testing::Covering()));
   for (const LinkDescription& link : robot.tree.links) {
     const int l = robot.model.LinkIndex(link.name);
     EXPECT_EQ(fitted.num_link_spheres(l) > 0, !link.collisions.empty()) << link.name;
@@ -346,7 +347,7 @@ TEST(SphereModel, SummitFrankaFitsEveryCollisionLinkAndCanMixWithCuroboSpheres) 
   // The Panda-like arm uses the Franka frames: cuRobo spheres bind by name,
   // the base and wheels are fitted.
   ASSERT_OK_AND_ASSIGN(const SphereConfig config, ReadCuroboSphereConfig(FrankaYaml()));
-  ASSERT_OK_AND_ASSIGN(const SphereModel mixed, BuildSphereModel(robot.model, &robot.tree, &config));
+  ASSERT_OK_AND_ASSIGN(const SphereModel mixed, BuildSphereModel(robot.model, &robot.tree, &config, testing::Covering()));
   EXPECT_EQ(mixed.source[robot.model.LinkIndex("panda_link3")], SphereSource::kConfig);
   EXPECT_EQ(mixed.source[robot.model.LinkIndex("base_link")], SphereSource::kFitted);
   EXPECT_EQ(mixed.source[robot.model.LinkIndex("front_left_wheel_link")], SphereSource::kFitted);
@@ -368,7 +369,7 @@ TEST(SphereModel, VkcObjectLinksCarryFittedSpheres) {
   task.X_HE = object.grasps[0].X_LinkTcp;
   task.task_joints = object.task_joints;
   ASSERT_OK_AND_ASSIGN(const Vkc vkc, BuildVkc(MakeVkcRobot(robot), object.tree, task));
-  ASSERT_OK_AND_ASSIGN(const SphereModel m, BuildSphereModel(vkc.model, &vkc.tree, nullptr));
+  ASSERT_OK_AND_ASSIGN(const SphereModel m, BuildSphereModel(vkc.model, &vkc.tree, nullptr, testing::Covering()));
   int object_links_with_geometry = 0;
   for (const VkcObjectLink& ol : vkc.object_links) {
     const LinkDescription* original = object.tree.FindLink(ol.name);
@@ -392,11 +393,60 @@ TEST(SphereModel, VkcObjectLinksCarryFittedSpheres) {
     }
   }
   EXPECT_GT(object_links_with_geometry, 0);
+  // The default fitter is the covering one: the same spheres.
+  ASSERT_OK_AND_ASSIGN(const SphereModel by_default, BuildSphereModel(vkc.model, &vkc.tree, nullptr));
+  EXPECT_EQ(by_default.num_spheres, m.num_spheres);
+}
+
+// Fraction of area-uniform surface samples of the link's collision geometry
+// within `buffer` of one of its spheres (independent of the fitter's report).
+double SurfaceCoverage(const LinkDescription& link, const SphereModel& m, int l, double buffer) {
+  std::vector<SphereSpec> spheres;
+  for (int s = m.link_begin[l]; s < m.link_begin[l + 1]; ++s) {
+    spheres.push_back({Eigen::Vector3d(m.center_L[3 * s], m.center_L[3 * s + 1], m.center_L[3 * s + 2]),
+                       m.radius[s] + buffer});
+  }
+  geometry::TriangleMesh merged;
+  for (const GeometryInstance& g : link.collisions) {
+    auto mesh = geometry::MeshFromGeometry(g.geometry);
+    EXPECT_TRUE(mesh.ok()) << mesh.status();
+    geometry::AppendMesh(geometry::TransformMesh(*mesh, g.X_LG), &merged);
+  }
+  const geometry::SurfaceSamples samples = geometry::SampleSurface(merged, 4000, 99);
+  int covered = 0;
+  for (int i = 0; i < samples.points.rows(); ++i) covered += Covered(spheres, samples.points.row(i).transpose());
+  return double(covered) / samples.points.rows();
+}
+
+TEST(SphereModel, GreedyFitCoversSummitFrankaWithinTheBuffer) {
+  ASSERT_OK_AND_ASSIGN(const RobotDescription robot, LoadRobotConfig(SummitFrankaYaml()));
+  SphereModelOptions options;  // buffer 1 cm
+  options.fitter = SphereFitter::kGreedyCover;
+  ASSERT_OK_AND_ASSIGN(const SphereModel greedy, BuildSphereModel(robot.model, &robot.tree, nullptr, options));
+  ASSERT_OK_AND_ASSIGN(const SphereModel covering,
+                       BuildSphereModel(robot.model, &robot.tree, nullptr, testing::Covering()));
+  for (const LinkDescription& link : robot.tree.links) {
+    if (link.collisions.empty()) continue;
+    const int l = robot.model.LinkIndex(link.name);
+    EXPECT_EQ(greedy.source[l], SphereSource::kFitted);
+    EXPECT_EQ(greedy.fit_report[l].num_spheres, greedy.num_link_spheres(l));
+    EXPECT_GE(greedy.fit_report[l].coverage, 0.99) << link.name;
+    EXPECT_GE(SurfaceCoverage(link, greedy, l, options.fit.collision_buffer), 0.99) << link.name;
+    // Covering spheres contain the surface: full coverage without a buffer.
+    EXPECT_EQ(covering.fit_report[l].coverage, 1.0) << link.name;
+    EXPECT_LE(covering.fit_report[l].max_gap, 0.0) << link.name;
+    EXPECT_EQ(SurfaceCoverage(link, covering, l, 0.0), 1.0) << link.name;
+    std::printf("[   INFO   ] %-24s greedy %3d spheres (coverage %.4f, overshoot %.4f m) | covering %3d (overshoot %.4f m)\n",
+                link.name.c_str(), greedy.num_link_spheres(l), greedy.fit_report[l].coverage,
+                greedy.fit_report[l].overshoot, covering.num_link_spheres(l), covering.fit_report[l].overshoot);
+  }
+  std::printf("[   INFO   ] summit_franka: %d greedy spheres, %d covering spheres\n", greedy.num_spheres,
+              covering.num_spheres);
 }
 
 TEST(SphereModel, AttachAndRemoveObjectSpheres) {
   ASSERT_OK_AND_ASSIGN(const RobotDescription robot, LoadRobotConfig(SummitFrankaYaml()));
-  ASSERT_OK_AND_ASSIGN(SphereModel m, BuildSphereModel(robot.model, &robot.tree, nullptr));
+  ASSERT_OK_AND_ASSIGN(SphereModel m, BuildSphereModel(robot.model, &robot.tree, nullptr, testing::Covering()));
   const int before = m.num_spheres;
   const int tcp = robot.model.LinkIndex("panda_tcp");
   const Eigen::Isometry3d X_LO = testing::Translation(0, 0, 0.05);
@@ -417,7 +467,7 @@ TEST(SphereModel, AttachAndRemoveObjectSpheres) {
 
 TEST(SphereModel, BatchCentresMatchSingleAndIgnoreThreadCount) {
   ASSERT_OK_AND_ASSIGN(const RobotDescription robot, LoadRobotConfig(SummitFrankaYaml()));
-  ASSERT_OK_AND_ASSIGN(const SphereModel m, BuildSphereModel(robot.model, &robot.tree, nullptr));
+  ASSERT_OK_AND_ASSIGN(const SphereModel m, BuildSphereModel(robot.model, &robot.tree, nullptr, testing::Covering()));
   std::mt19937_64 rng(5);
   Eigen::MatrixXd Q(robot.model.num_dofs, 37);
   for (int k = 0; k < Q.cols(); ++k) Q.col(k) = RandomConfiguration(robot.model, rng);

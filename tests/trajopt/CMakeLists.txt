@@ -6,3 +6,5 @@ automoma_add_test(NAME trajopt_banded_solver_test SOURCES banded_solver_test.cc
   LIBS automoma_trajopt LABELS trajopt)
 automoma_add_test(NAME trajopt_vkc_test SOURCES trajopt_vkc_test.cc
   LIBS automoma_trajopt automoma_vkc automoma_objects automoma_kinematics LABELS trajopt)
+automoma_add_test(NAME trajopt_residual_term_test SOURCES residual_term_test.cc
+  LIBS automoma_trajopt automoma_vkc automoma_objects automoma_kinematics LABELS trajopt)

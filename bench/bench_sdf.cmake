@@ -1,0 +1,1 @@
+set(BENCH_LIBS_bench_sdf automoma_sdf automoma_geometry)
