@@ -1,0 +1,300 @@
+#include "engine/scenegen/kitchen_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "engine/common/status_macros.h"
+#include "engine/kinematics/model.h"
+
+namespace automoma {
+namespace {
+
+std::string BoxText(const Eigen::AlignedBox3d& b) {
+  return absl::StrFormat("[%.3f %.3f %.3f]..[%.3f %.3f %.3f]", b.min().x(), b.min().y(), b.min().z(), b.max().x(),
+                         b.max().y(), b.max().z());
+}
+
+// The AABB of one shape, through ElementBounds on a one-element scene so the
+// primitive/mesh bounds stay those of engine/scene.
+absl::StatusOr<Eigen::AlignedBox3d> ShapeBounds(const Geometry& geometry, const Eigen::Isometry3d& X_WG) {
+  SceneDescription probe;
+  probe.name = "shape";
+  SceneElement& e = probe.elements.emplace_back();
+  e.name = "shape";
+  switch (geometry.kind) {
+    case Geometry::Kind::kBox: e.type = SceneElement::Type::kBox; break;
+    case Geometry::Kind::kCylinder: e.type = SceneElement::Type::kCylinder; break;
+    case Geometry::Kind::kSphere: e.type = SceneElement::Type::kSphere; break;
+    case Geometry::Kind::kMesh: e.type = SceneElement::Type::kMesh; break;
+  }
+  e.geometry = geometry;
+  e.X_WE = X_WG;
+  return ElementBounds(probe, "shape");
+}
+
+absl::StatusOr<const SceneElement*> ObjectElement(const SceneDescription& scene, const std::string& element) {
+  const SceneElement* e = scene.FindElement(element);
+  if (e == nullptr) return absl::NotFoundError(absl::StrCat("scene '", scene.name, "' has no element '", element, "'"));
+  if (e->type != SceneElement::Type::kObject || e->object == nullptr) {
+    return absl::InvalidArgumentError(absl::StrCat("element '", element, "' is not an object"));
+  }
+  return e;
+}
+
+Eigen::VectorXd ElementConfiguration(const Model& model, const SceneElement& e) {
+  Eigen::VectorXd q = NeutralConfiguration(model);
+  for (int i = 0; i < model.num_dofs; ++i) {
+    if (auto it = e.joint_values.find(model.dof_names[i]); it != e.joint_values.end()) q[i] = it->second;
+  }
+  return q;
+}
+
+}  // namespace
+
+std::string_view KitchenTaskKindName(KitchenTaskKind kind) {
+  switch (kind) {
+    case KitchenTaskKind::kDoor: return "door";
+    case KitchenTaskKind::kDrawer: return "drawer";
+    case KitchenTaskKind::kDishwasher: return "dishwasher";
+    case KitchenTaskKind::kFridge: return "fridge";
+  }
+  return "?";
+}
+
+std::string_view KitchenProblemKindName(KitchenProblem::Kind kind) {
+  switch (kind) {
+    case KitchenProblem::Kind::kOverlap: return "overlap";
+    case KitchenProblem::Kind::kBounds: return "bounds";
+    case KitchenProblem::Kind::kTarget: return "target";
+    case KitchenProblem::Kind::kApproach: return "approach";
+    case KitchenProblem::Kind::kSweep: return "sweep";
+    case KitchenProblem::Kind::kReach: return "reach";
+  }
+  return "?";
+}
+
+bool BoxesOverlap(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b, double tolerance) {
+  for (int i = 0; i < 3; ++i) {
+    if (std::min(a.max()[i], b.max()[i]) - std::max(a.min()[i], b.min()[i]) <= tolerance) return false;
+  }
+  return true;
+}
+
+absl::StatusOr<Eigen::AlignedBox3d> SweptBounds(const SceneDescription& scene, const std::string& element,
+                                                const std::string& joint, int samples) {
+  AUTOMOMA_ASSIGN_OR_RETURN(const SceneElement* e, ObjectElement(scene, element));
+  const KinematicTree& tree = e->object->tree;
+  const JointDescription* j = tree.FindJoint(joint);
+  if (j == nullptr || !j->limits) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("object element '", element, "' has no joint '", joint, "' with limits"));
+  }
+  if (samples < 2) return absl::InvalidArgumentError(absl::StrCat("sweep samples must be >= 2, got ", samples));
+  // Links below the joint: its child and, transitively, their children.
+  std::set<std::string> moving{j->child_link};
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (const auto& other : tree.joints) {
+      if (moving.contains(other.parent_link) && moving.insert(other.child_link).second) grew = true;
+    }
+  }
+  AUTOMOMA_ASSIGN_OR_RETURN(const Model model, CompileModel(tree));
+  const int dof = model.DofIndex(joint);
+  if (dof < 0) return absl::InvalidArgumentError(absl::StrCat("joint '", joint, "' of '", element, "' is not a DoF"));
+  Eigen::VectorXd q = ElementConfiguration(model, *e);
+  Data data(model);
+  Eigen::AlignedBox3d box;
+  for (int s = 0; s < samples; ++s) {
+    q[dof] = j->limits->lower + (j->limits->upper - j->limits->lower) * s / (samples - 1);
+    ForwardKinematics(model, data, q, e->X_WE);
+    for (const auto& link : tree.links) {
+      if (!moving.contains(link.name)) continue;
+      const int index = model.LinkIndex(link.name);
+      for (const auto& c : link.collisions) {
+        AUTOMOMA_ASSIGN_OR_RETURN(const Eigen::AlignedBox3d b, ShapeBounds(c.geometry, data.X_WL[index] * c.X_LG));
+        box.extend(b);
+      }
+    }
+  }
+  return box;
+}
+
+absl::StatusOr<Eigen::Vector3d> HandlePosition(const SceneDescription& scene, const std::string& element) {
+  AUTOMOMA_ASSIGN_OR_RETURN(const SceneElement* e, ObjectElement(scene, element));
+  AUTOMOMA_ASSIGN_OR_RETURN(const Model model, CompileModel(e->object->tree));
+  const int link = model.LinkIndex(e->object->handle_link);
+  if (link < 0) return absl::InvalidArgumentError(absl::StrCat("object element '", element, "' has no handle link"));
+  Data data(model);
+  ForwardKinematics(model, data, ElementConfiguration(model, *e), e->X_WE);
+  return Eigen::Vector3d(data.X_WL[link].translation());
+}
+
+std::vector<KitchenProblem> CheckKitchen(const SceneDescription& scene, std::span<const KitchenTarget> targets,
+                                         const KitchenCheckOptions& options) {
+  using Kind = KitchenProblem::Kind;
+  std::vector<KitchenProblem> problems;
+  const double tol = options.contact_tolerance;
+
+  std::vector<Eigen::AlignedBox3d> boxes(scene.elements.size());
+  for (size_t i = 0; i < scene.elements.size(); ++i) {
+    auto b = ElementBounds(scene, scene.elements[i].name);
+    if (!b.ok()) {
+      problems.push_back({Kind::kBounds, scene.elements[i].name, "", std::string(b.status().message())});
+      continue;
+    }
+    boxes[i] = *b;
+  }
+  Eigen::AlignedBox2d floor;
+  for (size_t i = 0; i < scene.elements.size(); ++i) {
+    const SceneElement& e = scene.elements[i];
+    if (boxes[i].isEmpty()) continue;
+    if (std::find(e.tags.begin(), e.tags.end(), "floor") != e.tags.end()) {
+      floor.extend(boxes[i].min().head<2>());
+      floor.extend(boxes[i].max().head<2>());
+    }
+    Eigen::AlignedBox3d grown = scene.bounds;
+    grown.min().array() -= tol;
+    grown.max().array() += tol;
+    if (!grown.contains(boxes[i])) {
+      problems.push_back({Kind::kBounds, e.name, "",
+                          absl::StrCat("element '", e.name, "' ", BoxText(boxes[i]), " leaves the scene bounds ",
+                                       BoxText(scene.bounds))});
+    }
+    for (size_t k = 0; k < i; ++k) {
+      if (boxes[k].isEmpty() || !BoxesOverlap(boxes[i], boxes[k], tol)) continue;
+      const Eigen::AlignedBox3d common = boxes[i].intersection(boxes[k]);
+      problems.push_back({Kind::kOverlap, e.name, scene.elements[k].name,
+                          absl::StrCat("elements '", scene.elements[k].name, "' and '", e.name, "' overlap in ",
+                                       BoxText(common))});
+    }
+  }
+
+  // Elements (other than `self`) whose AABB overlaps `box`.
+  auto blockers = [&](const Eigen::AlignedBox3d& box, const std::string& self) {
+    std::vector<size_t> out;
+    for (size_t i = 0; i < scene.elements.size(); ++i) {
+      if (scene.elements[i].name == self || boxes[i].isEmpty()) continue;
+      if (BoxesOverlap(box, boxes[i], tol)) out.push_back(i);
+    }
+    return out;
+  };
+
+  const double need_long = options.robot_footprint.maxCoeff() + 2 * options.footprint_margin;
+  const double need_short = options.robot_footprint.minCoeff() + 2 * options.footprint_margin;
+  for (const KitchenTarget& t : targets) {
+    const SceneElement* e = scene.FindElement(t.element);
+    if (e == nullptr || e->type != SceneElement::Type::kObject || e->object == nullptr) {
+      problems.push_back({Kind::kTarget, t.element, "", absl::StrCat("target '", t.element, "' is not an object element")});
+      continue;
+    }
+    if (e->object->tree.FindJoint(t.joint) == nullptr) {
+      problems.push_back({Kind::kTarget, t.element, "", absl::StrCat("target '", t.element, "' has no joint '", t.joint, "'")});
+      continue;
+    }
+    // Approach region: big enough, on the floor, free.
+    const Eigen::AlignedBox3d& region = t.approach_region;
+    const Eigen::Vector3d size = region.sizes();
+    const double long_side = std::max(size.x(), size.y()), short_side = std::min(size.x(), size.y());
+    if (region.isEmpty() || long_side < need_long - 1e-9 || short_side < need_short - 1e-9 ||
+        size.z() < options.base_clearance - 1e-9) {
+      problems.push_back({Kind::kApproach, t.element, "",
+                          absl::StrFormat("approach region of '%s' is %.3f x %.3f x %.3f m; the base needs "
+                                          "%.3f x %.3f x %.3f",
+                                          t.element, size.x(), size.y(), size.z(), need_long, need_short,
+                                          options.base_clearance)});
+    }
+    Eigen::AlignedBox2d floor_grown = floor;
+    floor_grown.min().array() -= tol;
+    floor_grown.max().array() += tol;
+    if (floor.isEmpty() || !floor_grown.contains(Eigen::AlignedBox2d(region.min().head<2>(), region.max().head<2>()))) {
+      problems.push_back({Kind::kApproach, t.element, "",
+                          absl::StrCat("approach region of '", t.element, "' ", BoxText(region), " leaves the floor")});
+    }
+    for (size_t i : blockers(region, t.element)) {
+      problems.push_back({Kind::kApproach, t.element, scene.elements[i].name,
+                          absl::StrCat("approach region of '", t.element, "' is blocked by '", scene.elements[i].name,
+                                       "' in ", BoxText(region.intersection(boxes[i])))});
+    }
+    // Swept volume of the moving links.
+    auto swept = SweptBounds(scene, t.element, t.joint, options.sweep_samples);
+    if (!swept.ok()) {
+      problems.push_back({Kind::kTarget, t.element, "", std::string(swept.status().message())});
+      continue;
+    }
+    Eigen::AlignedBox3d sweep = *swept;
+    sweep.min().array() -= options.sweep_padding;
+    sweep.max().array() += options.sweep_padding;
+    for (size_t i : blockers(sweep, t.element)) {
+      problems.push_back({Kind::kSweep, t.element, scene.elements[i].name,
+                          absl::StrCat("opening '", t.element, "' (", t.joint, ") sweeps into '",
+                                       scene.elements[i].name, "' in ", BoxText(sweep.intersection(boxes[i])))});
+    }
+    // Reach of a wall-cabinet door handle.
+    if (t.kind == KitchenTaskKind::kDoor) {
+      auto handle = HandlePosition(scene, t.element);
+      if (!handle.ok()) {
+        problems.push_back({Kind::kTarget, t.element, "", std::string(handle.status().message())});
+        continue;
+      }
+      if (handle->z() < options.handle_min_z || handle->z() > options.handle_max_z) {
+        problems.push_back({Kind::kReach, t.element, "",
+                            absl::StrFormat("handle of '%s' at z = %.3f m is outside [%.3f, %.3f]", t.element,
+                                            handle->z(), options.handle_min_z, options.handle_max_z)});
+      }
+      // Setback: from the handle to the near edge of the region, along the
+      // object's front direction x_O (horizontal).
+      const Eigen::Vector3d x_O = t.X_WO.linear().col(0);
+      double near = std::numeric_limits<double>::infinity();
+      for (int c = 0; c < 4; ++c) {
+        const Eigen::Vector3d corner((c & 1) ? region.max().x() : region.min().x(),
+                                     (c & 2) ? region.max().y() : region.min().y(), handle->z());
+        near = std::min(near, (corner - *handle).dot(x_O));
+      }
+      if (near > options.handle_max_setback) {
+        problems.push_back({Kind::kReach, t.element, "",
+                            absl::StrFormat("handle of '%s' is %.3f m behind its approach region (max %.3f)",
+                                            t.element, near, options.handle_max_setback)});
+      }
+    }
+  }
+  return problems;
+}
+
+double FreeFloorArea(const SceneDescription& scene, double base_clearance, double resolution) {
+  Eigen::AlignedBox2d floor;
+  std::vector<Eigen::AlignedBox2d> blocked;
+  for (const auto& e : scene.elements) {
+    auto b = ElementBounds(scene, e.name);
+    if (!b.ok() || b->isEmpty()) continue;
+    const Eigen::AlignedBox2d b2(b->min().head<2>(), b->max().head<2>());
+    if (std::find(e.tags.begin(), e.tags.end(), "floor") != e.tags.end()) {
+      floor.extend(b2);
+    } else if (b->min().z() < base_clearance) {
+      blocked.push_back(b2);
+    }
+  }
+  if (floor.isEmpty()) return 0.0;
+  const int nx = static_cast<int>(std::floor(floor.sizes().x() / resolution));
+  const int ny = static_cast<int>(std::floor(floor.sizes().y() / resolution));
+  long free_cells = 0;
+  for (int ix = 0; ix < nx; ++ix) {
+    for (int iy = 0; iy < ny; ++iy) {
+      const Eigen::Vector2d p = floor.min() + resolution * Eigen::Vector2d(ix + 0.5, iy + 0.5);
+      bool is_free = true;
+      for (const auto& b : blocked) {
+        if (b.contains(p)) {
+          is_free = false;
+          break;
+        }
+      }
+      free_cells += is_free;
+    }
+  }
+  return free_cells * resolution * resolution;
+}
+
+}  // namespace automoma
