@@ -7,5 +7,13 @@ target_link_libraries(automoma_client PUBLIC automoma_proto gRPC::grpc++ absl::s
 add_library(automoma_cli_commands STATIC cli/local_commands.cc)
 target_link_libraries(automoma_cli_commands PUBLIC automoma_kinematics automoma_objects automoma_vkc nlohmann_json::nlohmann_json)
 
+add_library(automoma_cli_generate STATIC cli/generate_command.cc)
+target_link_libraries(automoma_cli_generate PUBLIC automoma_dataset)
+if(TARGET automoma_dataset_tasks)
+  target_link_libraries(automoma_cli_generate PUBLIC automoma_dataset_tasks)
+  target_compile_definitions(automoma_cli_generate PRIVATE AUTOMOMA_HAVE_TASK_PLANNER=1)
+endif()
+
 add_executable(automoma cli/main.cc)
+target_link_libraries(automoma PRIVATE automoma_cli_generate)
 target_link_libraries(automoma PRIVATE automoma_client automoma_cli_commands)

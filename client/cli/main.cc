@@ -1,6 +1,7 @@
 // automoma: command-line client of the planning service.
 //   automoma [--server host:port] info | health | metrics [--metrics host:port] [--grep PREFIX]
 //   automoma inspect FILE.urdf|ROBOT.yaml            (in-process, no server)
+//   automoma generate JOB.yaml [--local] [--resume] [--out DIR] [--seed S] [--threads N] [--planner P]
 //   automoma inspect --vkc ROBOT.yaml OBJECT.yaml [--grasp N]
 //   automoma fk FILE.urdf|ROBOT.yaml --joint NAME=VALUE ... [--link L ...]
 //   automoma fk --vkc ROBOT.yaml OBJECT.yaml --grasp N [--object-xyz X Y Z] [--object-joint J=V] --joint ...
@@ -13,6 +14,7 @@
 #include <sstream>
 
 #include "client/client.h"
+#include "client/cli/generate_command.h"
 #include "client/cli/local_commands.h"
 #include "client/http_get.h"
 
@@ -59,7 +61,36 @@ int main(int argc, char** argv) {
   std::vector<std::string> fk_joints, fk_links;
   fk->add_option("--joint", fk_joints, "NAME=VALUE (rad or m), repeatable");
   fk->add_option("--link", fk_links, "Only these links (repeatable)");
+  auto* generate = app.add_subcommand("generate", "Run a dataset job (configs/jobs/*.yaml); --local: in-process");
+  automoma::cli::GenerateArgs generate_args;
+  bool generate_local = false;
+  uint64_t generate_seed = 0;
+  generate->add_option("job", generate_args.job_file, "Job YAML")->required();
+  generate->add_flag("--local", generate_local, "Run in this process (the only mode so far)");
+  generate->add_flag("--resume", generate_args.resume, "Continue the job in its output directory");
+  generate->add_option("--out", generate_args.output_dir, "Output directory (overrides output.dir)");
+  auto* generate_seed_option = generate->add_option("--seed", generate_seed, "Base seed (overrides seed)");
+  generate->add_option("--threads", generate_args.num_threads, "Units planned concurrently")->capture_default_str();
+  generate->add_option("--planner", generate_args.planner, "tasks | synthetic (pipeline tests: stand-in data)")
+      ->capture_default_str();
+  generate->add_option("--synthetic-delay-ms", generate_args.synthetic_delay_ms, "Sleep per synthetic item (tests)");
+  // automoma scene generate --level N --seed S [--out FILE]: procedural kitchens (local).
+  auto* scene = app.add_subcommand("scene", "Scene tools (local)");
+  scene->require_subcommand(1);
+  auto* scene_generate = scene->add_subcommand("generate", "Procedural kitchen (levels 1-6) as scene YAML (local)");
+  automoma::cli::SceneGenerateArgs scene_args;
+  scene_generate->add_option("--level", scene_args.level, "Complexity level 1..6")->required();
+  scene_generate->add_option("--seed", scene_args.seed, "Layout seed")->capture_default_str();
+  scene_generate->add_option("--out", scene_args.out, "Output YAML file (default: stdout)");
+  scene_generate->add_option("--objects", scene_args.objects_dir, "Object config directory (default: configs/objects)");
   CLI11_PARSE(app, argc, argv);
+
+  if (*generate) {
+    if (*generate_seed_option) generate_args.seed = generate_seed;
+    (void)generate_local;  // server mode (GenerateDataset RPC) is not wired yet: always in-process
+    const absl::Status status = automoma::cli::RunGenerate(generate_args, std::cout, std::cerr);
+    return status.ok() ? 0 : Fail(status);
+  }
 
   if (*inspect || *fk) {
     if (vkc_files.size() == 2) {

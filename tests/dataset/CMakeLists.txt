@@ -2,3 +2,9 @@ automoma_add_test(NAME dataset_test SOURCES episode_file_test.cc LIBS automoma_d
   LABELS dataset)
 automoma_add_test(NAME dataset_job_test SOURCES job_test.cc LIBS automoma_dataset LABELS dataset)
 automoma_add_test(NAME dataset_pipeline_test SOURCES pipeline_test.cc LIBS automoma_dataset LABELS dataset)
+# `automoma generate` as a child process: SIGKILL mid-run, --resume, compare (needs the CLI).
+if(TARGET automoma)
+  automoma_add_test(NAME dataset_generate_cli_test SOURCES generate_cli_test.cc LIBS automoma_dataset
+    nlohmann_json::nlohmann_json LABELS dataset)
+  add_dependencies(dataset_generate_cli_test automoma)
+endif()

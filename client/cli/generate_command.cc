@@ -1,0 +1,98 @@
+#include "client/cli/generate_command.h"
+
+#include <atomic>
+#include <csignal>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "engine/common/status_macros.h"
+#include "engine/dataset/job.h"
+#include "engine/dataset/pipeline.h"
+#ifdef AUTOMOMA_HAVE_TASK_PLANNER
+#include "engine/dataset/task_planner.h"
+#endif
+
+namespace automoma::cli {
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void OnStopSignal(int) { g_stop = true; }
+
+std::string Duration(double s) {
+  if (!(s >= 0) || s > 1e7) return "--:--";
+  const int total = static_cast<int>(s + 0.5);
+  if (total >= 3600) return absl::StrFormat("%d:%02d:%02d", total / 3600, total / 60 % 60, total % 60);
+  return absl::StrFormat("%02d:%02d", total / 60, total % 60);
+}
+
+absl::StatusOr<UnitPlanner> MakePlanner(const GenerateArgs& args, const ValidatedJob& job) {
+  if (args.planner == "synthetic") return MakeSyntheticPlanner(args.synthetic_delay_ms);
+  if (args.planner == "tasks") {
+#ifdef AUTOMOMA_HAVE_TASK_PLANNER
+    return MakeTaskPlanner(job);
+#else
+    (void)job;
+    return absl::UnimplementedError(
+        "this build has no engine/tasks planner; --planner synthetic runs the pipeline with stand-in data");
+#endif
+  }
+  return absl::InvalidArgumentError(absl::StrCat("unknown --planner '", args.planner, "' (tasks | synthetic)"));
+}
+
+void PrintSummary(const JobSummary& s, int threads, std::ostream& out) {
+  out << absl::StrFormat("%-18s %6s %15s %8s %12s %22s %22s\n", "scene", "units", "valid/attempted", "success",
+                         "valid/s/thr", "base travel m (±std)", "arm rotation rad (±)");
+  auto row = [&](const SceneSummary& r) {
+    out << absl::StrFormat("%-18s %6d %15s %7.1f%% %12.3f %22s %22s\n", r.scene, r.units,
+                           absl::StrCat(r.valid, "/", r.attempted), 100.0 * r.success_rate, r.valid_per_s,
+                           absl::StrFormat("%.3f ± %.3f", r.base_travel_m.mean, r.base_travel_m.stddev),
+                           absl::StrFormat("%.3f ± %.3f", r.arm_rotation_rad.mean, r.arm_rotation_rad.stddev));
+  };
+  for (const auto& scene : s.scenes) row(scene);
+  if (s.scenes.size() > 1) row(s.total);
+  out << absl::StrFormat(
+      "throughput: %d valid in %.2f s wall (%d thread%s) = %.3f valid/s = %.0f valid/h; units run %d, skipped %d%s\n",
+      s.valid_this_run, s.elapsed_s, threads, threads == 1 ? "" : "s", s.valid_per_s, s.valid_per_h, s.units_run,
+      s.units_skipped, s.cancelled ? " (stopped early: rerun with --resume)" : "");
+  out << "output: " << s.output_dir << " (manifest " << s.manifest_path << ")\n";
+}
+
+}  // namespace
+
+absl::Status RunGenerate(const GenerateArgs& args, std::ostream& out, std::ostream& err) {
+  AUTOMOMA_ASSIGN_OR_RETURN(JobConfig config, LoadJob(args.job_file));
+  if (!args.output_dir.empty()) config.output_dir = args.output_dir;
+  if (args.seed) config.seed = *args.seed;
+  AUTOMOMA_ASSIGN_OR_RETURN(const ValidatedJob job, ValidateJob(config));
+  AUTOMOMA_ASSIGN_OR_RETURN(UnitPlanner planner, MakePlanner(args, job));
+  err << "job '" << config.name << "': " << job.units.size() << " units × " << config.trajectories_per_unit
+      << " trajectories, planner " << args.planner << ", " << args.num_threads << " thread(s) → "
+      << config.output_dir << "\n";
+
+  RunOptions options;
+  options.resume = args.resume;
+  options.num_threads = args.num_threads;
+  options.planner = std::move(planner);
+  options.planner_name = args.planner;
+  options.cancel = &g_stop;
+  std::signal(SIGINT, OnStopSignal);
+  std::signal(SIGTERM, OnStopSignal);
+  bool printed = false;
+  auto progress = [&](const JobProgress& p) {
+    err << absl::StrFormat("\r[%d/%d units] valid %d/%d | %.2f valid/s | ETA %s | %s\033[K", p.units_done,
+                           p.units_total, p.valid, p.attempted, p.valid_per_s, Duration(p.eta_s), p.unit)
+        << std::flush;
+    printed = true;
+  };
+  auto summary = RunJob(job, options, progress);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (printed) err << "\n";
+  if (!summary.ok()) return summary.status();
+  PrintSummary(*summary, args.num_threads, out);
+  if (summary->cancelled) return absl::CancelledError("stopped by a signal; rerun with --resume to finish");
+  return absl::OkStatus();
+}
+
+}  // namespace automoma::cli

@@ -1,0 +1,33 @@
+#pragma once
+// `automoma generate JOB.yaml [--local] [--resume] [--out DIR] [--seed S]
+//  [--threads N] [--planner tasks|synthetic]`: runs a dataset job
+// in-process (engine/dataset/pipeline.h) with a live progress line on
+// stderr and a per-scene summary table on stdout.
+
+#include <cstdint>
+#include <optional>
+#include <ostream>
+#include <string>
+
+#include "absl/status/status.h"
+
+namespace automoma::cli {
+
+struct GenerateArgs {
+  std::string job_file;
+  bool resume = false;
+  std::string output_dir;         // overrides the job's output.dir
+  std::optional<uint64_t> seed;   // overrides the job's seed
+  int num_threads = 1;
+  /// "tasks" (engine/tasks planner) or "synthetic" (pipeline tests only: not
+  /// physically valid data).
+  std::string planner = "tasks";
+  int synthetic_delay_ms = 0;
+};
+
+/// Validates the whole job first (nothing is planned when a check fails),
+/// then runs it. SIGINT/SIGTERM stop it after the current unit (the manifest
+/// stays consistent; rerun with --resume).
+absl::Status RunGenerate(const GenerateArgs& args, std::ostream& out, std::ostream& err);
+
+}  // namespace automoma::cli
