@@ -74,15 +74,6 @@ int main(int argc, char** argv) {
   generate->add_option("--planner", generate_args.planner, "tasks | synthetic (pipeline tests: stand-in data)")
       ->capture_default_str();
   generate->add_option("--synthetic-delay-ms", generate_args.synthetic_delay_ms, "Sleep per synthetic item (tests)");
-  // automoma scene generate --level N --seed S [--out FILE]: procedural kitchens (local).
-  auto* scene = app.add_subcommand("scene", "Scene tools (local)");
-  scene->require_subcommand(1);
-  auto* scene_generate = scene->add_subcommand("generate", "Procedural kitchen (levels 1-6) as scene YAML (local)");
-  automoma::cli::SceneGenerateArgs scene_args;
-  scene_generate->add_option("--level", scene_args.level, "Complexity level 1..6")->required();
-  scene_generate->add_option("--seed", scene_args.seed, "Layout seed")->capture_default_str();
-  scene_generate->add_option("--out", scene_args.out, "Output YAML file (default: stdout)");
-  scene_generate->add_option("--objects", scene_args.objects_dir, "Object config directory (default: configs/objects)");
   CLI11_PARSE(app, argc, argv);
 
   if (*generate) {

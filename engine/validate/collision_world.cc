@@ -7,11 +7,18 @@
 namespace automoma::validate {
 
 absl::StatusOr<SceneCollisionWorld> BuildCollisionWorld(const SceneDescription& scene,
-                                                        const std::set<std::string>& exclude) {
-  for (const std::string& name : exclude) {
+                                                        const std::set<std::string>& exclude_elements,
+                                                        const std::set<std::string>& exclude_tags) {
+  std::set<std::string> exclude = exclude_elements;
+  for (const std::string& name : exclude_elements) {
     if (scene.FindElement(name) == nullptr) {
       return absl::InvalidArgumentError(
           absl::StrCat("BuildCollisionWorld: excluded element '", name, "' is not an element of scene '", scene.name, "'"));
+    }
+  }
+  for (const SceneElement& e : scene.elements) {
+    for (const std::string& tag : e.tags) {
+      if (exclude_tags.contains(tag)) exclude.insert(e.name);
     }
   }
   SceneCollisionWorld out;

@@ -6,6 +6,10 @@
 // (the "#i" suffix is added when one link has several). Octomap elements are
 // not shapes (scene.h) and are left out: the report lists them in
 // `skipped_octomaps` so a caller can decide.
+//
+// `exclude_tags` leaves out every element carrying one of the tags, e.g.
+// {"floor"}: the wheels of a mobile base rest ON the floor (their cylinders
+// are tangent to its top face), which FCL may count as a contact.
 
 #include <set>
 #include <string>
@@ -26,6 +30,7 @@ struct SceneCollisionWorld {
 /// an element of the scene (a typo would silently keep the manipulated
 /// object in the world).
 absl::StatusOr<SceneCollisionWorld> BuildCollisionWorld(const SceneDescription& scene,
-                                                        const std::set<std::string>& exclude = {});
+                                                        const std::set<std::string>& exclude = {},
+                                                        const std::set<std::string>& exclude_tags = {});
 
 }  // namespace automoma::validate

@@ -1,6 +1,51 @@
 #include "engine/validate/validator.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <random>
+#include <set>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "engine/common/status_macros.h"
+#include "engine/trajopt/trajopt.h"
+
 namespace automoma::validate {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Rigid bodies of a Model: links joined by fixed joints share an id (the
+// index of the body's topmost link). parent[i] < i, so one forward pass.
+std::vector<int> RigidBodies(const Model& model) {
+  std::vector<int> body(model.num_links);
+  for (int i = 0; i < model.num_links; ++i) {
+    const int p = model.parent[i];
+    body[i] = (p >= 0 && model.joint_type[i] == JointType::kFixed) ? body[p] : i;
+  }
+  return body;
+}
+
+// a − b, wrapped into (−π, π] for continuous DoFs.
+double Difference(const Model& model, int dof, double a, double b) {
+  const double d = a - b;
+  if (model.dof_type[dof] != JointType::kContinuous) return d;
+  const double w = std::remainder(d, 2.0 * std::numbers::pi);  // [−π, π]
+  return w == -std::numbers::pi ? std::numbers::pi : w;
+}
+
+std::string PairName(const collision::GeometryPair& p) {
+  const std::string a = p.geometry_a.empty() ? p.link_a_name : absl::StrCat(p.link_a_name, " (", p.geometry_a, ")");
+  if (!p.self) return absl::StrCat(a, " vs world element '", p.name_b, "'");
+  const std::string b = p.geometry_b.empty() ? p.name_b : absl::StrCat(p.name_b, " (", p.geometry_b, ")");
+  return absl::StrCat(a, " vs ", b);
+}
+
+}  // namespace
 
 ValidationOptions ValidationOptions::Strict() {
   ValidationOptions o;
@@ -24,17 +69,389 @@ std::string_view ViolationKindName(ViolationKind kind) {
   return "unknown";
 }
 
-absl::StatusOr<ValidationContext> MakeValidationContext(const Vkc&, const RobotDescription*,
-                                                        const collision::CollisionWorld*,
-                                                        const ValidationContextOptions&) {
-  return absl::UnimplementedError("MakeValidationContext: not yet implemented");
+absl::StatusOr<ValidationContext> MakeValidationContext(const Vkc& vkc, const RobotDescription* robot,
+                                                        const collision::CollisionWorld* world,
+                                                        const ValidationContextOptions& options) {
+  const Model& model = vkc.model;
+  const int n = vkc.num_dofs();
+  ValidationContext ctx;
+  ctx.vkc = &vkc;
+  // ---- Limits.
+  if (robot != nullptr) {
+    AUTOMOMA_ASSIGN_OR_RETURN(const trajopt::VkcDofVectors v, trajopt::MakeVkcDofVectors(vkc, *robot));
+    ctx.velocity_limits = v.velocity_limits;
+    ctx.acceleration_limits = v.acceleration_limits;
+  } else {
+    ctx.velocity_limits = model.velocity_limit;
+    ctx.acceleration_limits = Eigen::VectorXd::Constant(n, kInf);
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!(ctx.velocity_limits[i] > 0) || !(ctx.acceleration_limits[i] > 0)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("MakeValidationContext: non-positive velocity/acceleration limit of DoF '", model.dof_names[i], "'"));
+    }
+  }
+  auto link_index = [&](const std::string& name) -> absl::StatusOr<int> {
+    const int l = model.LinkIndex(name);
+    if (l < 0) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("MakeValidationContext: '", name, "' is not a link of VKC model '", model.name, "'"));
+    }
+    return l;
+  };
+  // ---- Sides and rigid bodies.
+  const std::vector<int> body = RigidBodies(model);
+  std::vector<bool> is_object(model.num_links, false);
+  for (const VkcObjectLink& l : vkc.object_links) {
+    if (l.link >= 0) is_object[l.link] = true;
+  }
+  // ---- World checker: every link but O''s rigid body (kFixed/kPlanar).
+  std::set<std::string> excluded;
+  if (vkc.constraint != ChainConstraint::kFree && vkc.fixed_link >= 0) {
+    for (int l = 0; l < model.num_links; ++l) {
+      if (body[l] == body[vkc.fixed_link]) excluded.insert(model.link_names[l]);
+    }
+  }
+  for (const std::string& name : options.world_excluded_links) {
+    AUTOMOMA_RETURN_IF_ERROR(link_index(name).status());
+    excluded.insert(name);
+  }
+  ctx.world_excluded_links.assign(excluded.begin(), excluded.end());
+  if (world != nullptr) {
+    collision::ExactCheckerOptions wo;
+    wo.exclude_links = ctx.world_excluded_links;
+    wo.check_self = false;
+    AUTOMOMA_ASSIGN_OR_RETURN(collision::ExactChecker c,
+                              collision::ExactChecker::Create(vkc.tree, model, *world, nullptr, wo));
+    ctx.checker = std::make_shared<const collision::ExactChecker>(std::move(c));
+  }
+  // ---- Self mask: (a) adjacency on each side.
+  const collision::LinkPairMask adjacent = collision::AdjacentLinkMask(model);
+  ctx.self_mask = collision::LinkPairMask(model.num_links);
+  for (int a = 0; a < model.num_links; ++a) {
+    for (int b = a + 1; b < model.num_links; ++b) {
+      if (is_object[a] == is_object[b] && adjacent.ignored(a, b)) ctx.self_mask.Ignore(a, b, adjacent.reason(a, b));
+    }
+  }
+  // (c) user pairs.
+  for (const auto& [na, nb] : options.ignore_pairs) {
+    AUTOMOMA_ASSIGN_OR_RETURN(const int a, link_index(na));
+    AUTOMOMA_ASSIGN_OR_RETURN(const int b, link_index(nb));
+    if (a != b) ctx.self_mask.Ignore(a, b, collision::IgnoreReason::kUser);
+  }
+  if (!options.check_self) return ctx;
+  // (a') same-side pairs touching in every sampled configuration.
+  if (options.always_colliding_samples > 0) {
+    collision::LinkPairMask probe(model.num_links);
+    for (int a = 0; a < model.num_links; ++a) {
+      for (int b = a + 1; b < model.num_links; ++b) {
+        if (is_object[a] != is_object[b] || ctx.self_mask.ignored(a, b)) probe.Ignore(a, b, collision::IgnoreReason::kUser);
+      }
+    }
+    std::mt19937_64 rng(options.always_colliding_seed);
+    auto sample = [&]() {
+      Eigen::VectorXd q(n);
+      for (int d = 0; d < n; ++d) {
+        double lo = model.lower[d], hi = model.upper[d];
+        const bool prismatic = model.dof_type[d] == JointType::kPrismatic;
+        if (!std::isfinite(lo)) lo = prismatic ? -1.0 : -std::numbers::pi;
+        if (!std::isfinite(hi)) hi = prismatic ? 1.0 : std::numbers::pi;
+        q[d] = std::uniform_real_distribution<double>(lo, hi)(rng);
+      }
+      return q;
+    };
+    Data data(model);
+    // Every touching pair of the first sample (Check stops at the first
+    // contact: mask it and look again).
+    const Eigen::VectorXd q0 = sample();
+    std::vector<std::pair<int, int>> candidates;
+    for (int round = 0; round < model.num_links * model.num_links; ++round) {
+      AUTOMOMA_ASSIGN_OR_RETURN(const collision::ExactChecker pc,
+                                collision::ExactChecker::Create(vkc.tree, model, {}, &probe));
+      if (pc.num_self_pairs() == 0) break;
+      const collision::CheckResult c = pc.CheckSelf(q0, data);
+      if (!c.in_collision) break;
+      candidates.emplace_back(c.pair.link_a, c.pair.link_b);
+      probe.Ignore(c.pair.link_a, c.pair.link_b, collision::IgnoreReason::kUser);
+    }
+    // One two-link checker per candidate, then the other samples.
+    std::vector<collision::ExactChecker> pair_checkers;
+    for (const auto& [a, b] : candidates) {
+      collision::LinkPairMask only(model.num_links);
+      collision::ExactCheckerOptions po;
+      for (int l = 0; l < model.num_links; ++l) {
+        if (l != a && l != b) po.exclude_links.push_back(model.link_names[l]);
+      }
+      AUTOMOMA_ASSIGN_OR_RETURN(collision::ExactChecker pc,
+                                collision::ExactChecker::Create(vkc.tree, model, {}, &only, po));
+      pair_checkers.push_back(std::move(pc));
+    }
+    std::vector<bool> always(candidates.size(), true);
+    for (int s = 1; s < options.always_colliding_samples; ++s) {
+      const Eigen::VectorXd q = sample();
+      for (size_t c = 0; c < candidates.size(); ++c) {
+        if (always[c] && !pair_checkers[c].CheckSelf(q, data).in_collision) always[c] = false;
+      }
+    }
+    for (size_t c = 0; c < candidates.size(); ++c) {
+      if (!always[c]) continue;
+      const auto [a, b] = candidates[c];
+      ctx.self_mask.Ignore(a, b, collision::IgnoreReason::kAlwaysColliding);
+      ctx.always_colliding_pairs.push_back(absl::StrCat(model.link_names[a], "|", model.link_names[b]));
+    }
+  }
+  // (b) the grasp rule: robot links of E's rigid body × object links that
+  // touch at the grasp configuration. Probe with a checker that sees only
+  // those candidate pairs; each found pair is masked and the probe rerun
+  // (Check stops at the first contact).
+  Eigen::VectorXd x_ref;
+  if (options.grasp_configuration.size() != 0) {
+    if (options.grasp_configuration.size() != n || !options.grasp_configuration.allFinite()) {
+      return absl::InvalidArgumentError(absl::StrCat("MakeValidationContext: grasp_configuration has size ",
+                                                     options.grasp_configuration.size(), " (or non-finite values), VKC has ",
+                                                     n, " DoFs"));
+    }
+    x_ref = options.grasp_configuration;
+  } else {
+    x_ref = NeutralConfiguration(model);
+    if (vkc.num_object_dofs > 0) {
+      AUTOMOMA_ASSIGN_OR_RETURN(const Eigen::VectorXd q_O, ObjectValuesToVkc(vkc, vkc.object_joint_values));
+      x_ref.tail(vkc.num_object_dofs) = q_O;
+    }
+  }
+  if (vkc.end_effector_link >= 0) {
+    collision::LinkPairMask probe(model.num_links);
+    std::vector<std::string> probe_excluded;
+    std::vector<bool> in_probe(model.num_links, false);
+    for (int l = 0; l < model.num_links; ++l) {
+      in_probe[l] = is_object[l] || body[l] == body[vkc.end_effector_link];
+      if (!in_probe[l]) probe_excluded.push_back(model.link_names[l]);
+    }
+    int candidates = 0;
+    for (int a = 0; a < model.num_links; ++a) {
+      for (int b = a + 1; b < model.num_links; ++b) {
+        const bool candidate = in_probe[a] && in_probe[b] && is_object[a] != is_object[b] && !ctx.self_mask.ignored(a, b);
+        if (candidate) {
+          ++candidates;
+        } else {
+          probe.Ignore(a, b, collision::IgnoreReason::kUser);
+        }
+      }
+    }
+    collision::ExactCheckerOptions po;
+    po.exclude_links = probe_excluded;
+    Data data(model);
+    for (int round = 0; round <= candidates; ++round) {
+      AUTOMOMA_ASSIGN_OR_RETURN(const collision::ExactChecker pc,
+                                collision::ExactChecker::Create(vkc.tree, model, {}, &probe, po));
+      if (pc.num_self_pairs() == 0) break;
+      const collision::CheckResult r = pc.CheckSelf(x_ref, data);
+      if (!r.in_collision) break;
+      probe.Ignore(r.pair.link_a, r.pair.link_b, collision::IgnoreReason::kUser);
+      ctx.self_mask.Ignore(r.pair.link_a, r.pair.link_b, collision::IgnoreReason::kUser);
+      const bool a_robot = !is_object[r.pair.link_a];
+      ctx.grasp_pairs.push_back(a_robot ? absl::StrCat(r.pair.link_a_name, "|", r.pair.name_b)
+                                        : absl::StrCat(r.pair.name_b, "|", r.pair.link_a_name));
+    }
+  }
+  collision::ExactCheckerOptions so;
+  AUTOMOMA_ASSIGN_OR_RETURN(collision::ExactChecker sc,
+                            collision::ExactChecker::Create(vkc.tree, model, {}, &ctx.self_mask, so));
+  ctx.self_checker = std::make_shared<const collision::ExactChecker>(std::move(sc));
+  return ctx;
 }
 
-ValidationReport ValidateTrajectory(const ValidationContext&, const Eigen::MatrixXd&, double,
-                                    const ValidationOptions&) {
+namespace {
+
+// Fills the violation fields of `r` (first violation only).
+struct Verdict {
+  ValidationReport& r;
+  bool found() const { return r.kind != ViolationKind::kNone; }
+  void Set(ViolationKind kind, int waypoint, double magnitude, std::vector<std::string> links, std::string what) {
+    r.kind = kind;
+    r.waypoint = waypoint;
+    r.magnitude = magnitude;
+    r.links = std::move(links);
+    r.message = absl::StrCat(std::string(ViolationKindName(kind)), " at waypoint ", waypoint, ": ", what);
+  }
+};
+
+}  // namespace
+
+ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::MatrixXd& X, double dt,
+                                    const ValidationOptions& options) {
   ValidationReport r;
-  r.kind = ViolationKind::kInvalidInput;
-  r.message = "not yet implemented";
+  Verdict v{r};
+  r.num_waypoints = static_cast<int>(X.cols());
+  auto invalid = [&](int waypoint, std::string what) {
+    r.kind = ViolationKind::kInvalidInput;
+    r.waypoint = waypoint;
+    r.message = absl::StrCat("invalid_input", waypoint >= 0 ? absl::StrCat(" at waypoint ", waypoint) : "", ": ", what);
+    return r;
+  };
+  // ---- Input.
+  if (ctx.vkc == nullptr) return invalid(-1, "the validation context has no VKC");
+  const Vkc& vkc = *ctx.vkc;
+  const Model& model = vkc.model;
+  const int n = vkc.num_dofs();
+  const int T = static_cast<int>(X.cols());
+  if (X.rows() != n) return invalid(-1, absl::StrFormat("trajectory has %d rows, the VKC has %d DoFs", X.rows(), n));
+  if (T < 1) return invalid(-1, "trajectory has no waypoints");
+  if (!std::isfinite(dt) || dt <= 0) return invalid(-1, absl::StrFormat("dt = %g s is not positive and finite", dt));
+  if (!(options.motion_resolution > 0)) {
+    return invalid(-1, absl::StrFormat("motion_resolution = %g m is not positive", options.motion_resolution));
+  }
+  if (ctx.velocity_limits.size() != n || ctx.acceleration_limits.size() != n) {
+    return invalid(-1, "the validation context's limit vectors do not match the VKC");
+  }
+  for (int t = 0; t < T; ++t) {
+    for (int i = 0; i < n; ++i) {
+      if (!std::isfinite(X(i, t))) {
+        r.dof = i;
+        r.links = {model.dof_names[i]};
+        return invalid(t, absl::StrFormat("x[%d] (%s) = %g is not finite", i, model.dof_names[i], X(i, t)));
+      }
+    }
+  }
+  // ---- Drift over the whole trajectory (maxima regardless of the verdict).
+  std::vector<trajopt::ChainError> drift(T);
+  for (int t = 0; t < T; ++t) {
+    drift[t] = trajopt::ChainClosureError(vkc, X.col(t));
+    r.max_position_drift = std::max(r.max_position_drift, drift[t].position);
+    r.max_rotation_drift = std::max(r.max_rotation_drift, drift[t].rotation);
+  }
+  const bool world = options.check_collision && ctx.checker != nullptr;
+  const bool self = options.check_collision && ctx.self_checker != nullptr;
+  r.world_collision_checked = world;
+  r.self_collision_checked = self;
+  const double tol = options.limit_tolerance;
+  const ViolationKind drift_kind =
+      vkc.constraint == ChainConstraint::kPlanar ? ViolationKind::kPlanarDrift : ViolationKind::kChainDrift;
+  const std::string fixed_name = vkc.fixed_link >= 0 ? model.link_names[vkc.fixed_link] : "";
+  Data data(model);
+  // Static collision of waypoint t, computed once (segment t−1 → t needs it).
+  std::vector<std::optional<collision::CheckResult>> world_at(T), self_at(T);
+  auto static_world = [&](int t) -> const collision::CheckResult& {
+    if (!world_at[t]) world_at[t] = ctx.checker->CheckWorld(X.col(t), data);
+    return *world_at[t];
+  };
+  auto static_self = [&](int t) -> const collision::CheckResult& {
+    if (!self_at[t]) self_at[t] = ctx.self_checker->CheckSelf(X.col(t), data);
+    return *self_at[t];
+  };
+  auto contact_fields = [&](const collision::CheckResult& c) {
+    std::vector<std::string> links = {c.pair.link_a_name, c.pair.name_b};
+    return links;
+  };
+  auto waypoint_free = [&](int t) {
+    return (!world || !static_world(t).in_collision) && (!self || !static_self(t).in_collision);
+  };
+  auto velocity = [&](int t, int i) { return Difference(model, i, X(i, t + 1), X(i, t)) / dt; };
+  for (int t = 0; t < T && !v.found(); ++t) {
+    // Joint limits.
+    if (options.check_limits) {
+      for (int i = 0; i < n && !v.found(); ++i) {
+        const double x = X(i, t), lo = model.lower[i], hi = model.upper[i];
+        if (x < lo - tol || x > hi + tol) {
+          r.dof = i;
+          const double beyond = x < lo ? lo - x : x - hi;
+          v.Set(ViolationKind::kJointLimit, t, beyond, {model.dof_names[i]},
+                absl::StrFormat("DoF %s = %.6g outside [%.6g, %.6g] by %.3g", model.dof_names[i], x, lo, hi, beyond));
+        }
+      }
+    }
+    if (v.found()) break;
+    // Collision at the waypoint.
+    if (world && static_world(t).in_collision) {
+      const collision::CheckResult& c = static_world(t);
+      v.Set(ViolationKind::kWorldCollision, t, c.penetration_depth, contact_fields(c),
+            absl::StrFormat("%s, penetration %.3g m", PairName(c.pair), c.penetration_depth));
+      break;
+    }
+    if (self && static_self(t).in_collision) {
+      const collision::CheckResult& c = static_self(t);
+      v.Set(ViolationKind::kSelfCollision, t, c.penetration_depth, contact_fields(c),
+            absl::StrFormat("%s, penetration %.3g m", PairName(c.pair), c.penetration_depth));
+      break;
+    }
+    // Chain drift.
+    if (drift[t].position > options.max_position_drift) {
+      v.Set(drift_kind, t, drift[t].position, {fixed_name},
+            absl::StrFormat("world-fixed link %s drifts d = %.4g m > %.4g m (theta = %.4g rad)", fixed_name,
+                            drift[t].position, options.max_position_drift, drift[t].rotation));
+      break;
+    }
+    if (drift[t].rotation > options.max_rotation_drift) {
+      v.Set(drift_kind, t, drift[t].rotation, {fixed_name},
+            absl::StrFormat("world-fixed link %s drifts theta = %.4g rad > %.4g rad (d = %.4g m)", fixed_name,
+                            drift[t].rotation, options.max_rotation_drift, drift[t].position));
+      break;
+    }
+    // Velocity t → t+1 and acceleration at t.
+    if (options.check_limits && t + 1 < T) {
+      for (int i = 0; i < n && !v.found(); ++i) {
+        const double vel = velocity(t, i), vmax = ctx.velocity_limits[i];
+        if (std::abs(vel) > vmax * (1 + tol)) {
+          r.dof = i;
+          v.Set(ViolationKind::kVelocityLimit, t, std::abs(vel), {model.dof_names[i]},
+                absl::StrFormat("DoF %s velocity |%.4g| > %.4g between waypoints %d and %d (ratio %.3g)",
+                                model.dof_names[i], vel, vmax, t, t + 1, std::abs(vel) / vmax));
+        }
+      }
+      for (int i = 0; i < n && t >= 1 && !v.found(); ++i) {
+        const double acc = (velocity(t, i) - velocity(t - 1, i)) / dt, amax = ctx.acceleration_limits[i];
+        if (std::abs(acc) > amax * (1 + tol)) {
+          r.dof = i;
+          v.Set(ViolationKind::kAccelerationLimit, t, std::abs(acc), {model.dof_names[i]},
+                absl::StrFormat("DoF %s acceleration |%.4g| > %.4g (ratio %.3g)", model.dof_names[i], acc, amax,
+                                std::abs(acc) / amax));
+        }
+      }
+      if (v.found()) break;
+    }
+    // Motion t → t+1, between two free waypoints.
+    if ((world || self) && t + 1 < T && waypoint_free(t + 1)) {
+      Eigen::VectorXd q1 = X.col(t + 1);
+      for (int i = 0; i < n; ++i) q1[i] = X(i, t) + Difference(model, i, X(i, t + 1), X(i, t));
+      collision::MotionCheckOptions mo;
+      mo.resolution = options.motion_resolution;
+      std::optional<collision::MotionCheckResult> hit;
+      ViolationKind kind = ViolationKind::kNone;
+      if (world) {
+        collision::MotionCheckResult m = ctx.checker->CheckMotion(X.col(t), q1, data, mo);
+        if (m.in_collision) {
+          hit = std::move(m);
+          kind = ViolationKind::kWorldCollision;
+        }
+      }
+      if (self) {
+        collision::MotionCheckResult m = ctx.self_checker->CheckMotion(X.col(t), q1, data, mo);
+        if (m.in_collision && (!hit || m.tau < hit->tau)) {
+          hit = std::move(m);
+          kind = ViolationKind::kSelfCollision;
+        }
+      }
+      if (hit) {
+        r.tau = hit->tau;
+        v.Set(kind, t, hit->contact.penetration_depth, contact_fields(hit->contact),
+              absl::StrFormat("between waypoints %d and %d (tau = %.3g of %d steps%s): %s, penetration %.3g m", t, t + 1,
+                              hit->tau, hit->num_steps, hit->step_limited ? ", step-limited" : "",
+                              PairName(hit->contact.pair), hit->contact.penetration_depth));
+      }
+    }
+  }
+  r.valid = !v.found();
+  if (r.valid) {
+    r.message = absl::StrFormat("valid: %d waypoints, max drift %.3g m / %.3g rad", T, r.max_position_drift,
+                                r.max_rotation_drift);
+  }
+  if (!world || !self) {
+    std::vector<std::string> skipped;
+    if (!world) skipped.push_back("world collision");
+    if (!self) skipped.push_back("self collision");
+    absl::StrAppend(&r.message, " [not checked: ", absl::StrJoin(skipped, ", "), "]");
+  }
+  if (!options.check_limits) absl::StrAppend(&r.message, " [limits not checked]");
   return r;
 }
 

@@ -52,6 +52,12 @@
 //          body, or rigid bodies joined by one movable joint:
 //          collision::AdjacentLinkMask of the VKC model, restricted to pairs
 //          on the same side);
+//      (a') robot–robot and object–object pairs that touch (exact FCL) in
+//          EVERY one of always_colliding_samples seeded random
+//          configurations: built into each other by the model (summit_franka:
+//          panda_link5's joint-6 housing overlaps panda_link7's flange disc
+//          in every configuration), as MoveIt's setup assistant and cuRobo's
+//          self_collision_ignore lists treat them;
 //      (b) THE GRASP RULE: robot–object pairs whose robot link is rigidly
 //          attached to the end effector E (hand, fingers — they are locked)
 //          and that touch at the grasp configuration: the object joints at
@@ -71,6 +77,7 @@
 // immutable; ValidateTrajectory may run concurrently on one context.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -144,6 +151,8 @@ struct ValidationContext {
   std::vector<std::string> world_excluded_links;  // O' and its rigid body (+ options)
   /// Robot–object pairs masked by the grasp rule, "robot_link|object_link".
   std::vector<std::string> grasp_pairs;
+  /// Same-side pairs masked as always touching, "link_a|link_b".
+  std::vector<std::string> always_colliding_pairs;
 };
 
 struct ValidationContextOptions {
@@ -155,6 +164,10 @@ struct ValidationContextOptions {
   /// the VKC's build-time object joint values.
   Eigen::VectorXd grasp_configuration;
   bool check_self = true;
+  /// Rule (a'): random configurations (uniform within the limits; ±π / ±1 m
+  /// where unbounded) for the always-touching test; 0 = off.
+  int always_colliding_samples = 200;
+  uint64_t always_colliding_seed = 0x5eed;
 };
 
 /// Limits: from `robot` (may be null) via trajopt::MakeVkcDofVectors

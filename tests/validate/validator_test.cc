@@ -1,0 +1,519 @@
+// The trajectory validator on the project's summit_franka opening the
+// wall_cabinet door (a kFixed VKC). The reference trajectory comes from VKC
+// IK by continuation in the door angle (tests/trajopt/trajopt_test_util.h):
+// every waypoint closes the chain to 1e-10. Each tampered copy must be
+// caught with the right kind AND waypoint; the magnitudes are compared with
+// independent computations (rigid shifts, FK of the original object link,
+// plain finite differences), and the geometric set-ups are verified
+// independently of the validator (point-in-box, FCL distances).
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <optional>
+#include <set>
+
+#include "engine/validate/collision_world.h"
+#include "engine/trajopt/trajopt.h"
+#include "engine/validate/validator.h"
+#include "tests/common/assets.h"
+#include "tests/common/status_matchers.h"
+#include "tests/trajopt/trajopt_test_util.h"
+
+namespace automoma::validate {
+namespace {
+
+using ::automoma::testing::MakeScenario;
+using ::automoma::testing::Scenario;
+using ::automoma::testing::StatusIs;
+using ::testing::Contains;
+using ::testing::HasSubstr;
+
+constexpr int kWaypoints = 21;  // door 0 → 1 rad in 0.05 rad steps
+
+struct DoorFixture {
+  Scenario s;
+  Eigen::MatrixXd X;  // n × kWaypoints
+  double dt = 0.0;
+};
+
+Eigen::Isometry3d At(double x, double y, double z) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(x, y, z);
+  return X;
+}
+
+// A box well behind the robot: the "simple scene" of the valid trajectory.
+collision::CollisionWorld FarBoxWorld() {
+  collision::CollisionWorld w;
+  w.AddBox("far_box", {0.3, 0.3, 0.3}, At(-1.5, 0.0, 0.5));
+  return w;
+}
+
+const DoorFixture& Door() {
+  static const DoorFixture* f = [] {
+    auto r = MakeScenario(AUTOMOMA_SOURCE_DIR, "wall_cabinet", "front_center", 0.0, 1.0);
+    EXPECT_TRUE(r.ok()) << r.status();
+    if (!r.ok()) return static_cast<DoorFixture*>(nullptr);
+    auto* out = new DoorFixture{*std::move(r), {}, 0.0};
+    const Vkc& vkc = *out->s.vkc;
+    const int n = vkc.num_dofs();
+    out->X.resize(n, kWaypoints);
+    Eigen::VectorXd x = out->s.start;
+    for (int k = 0; k < kWaypoints; ++k) {
+      auto q = ObjectValuesToVkc(vkc, {{out->s.task_joint, 0.05 * k}});
+      EXPECT_TRUE(q.ok());
+      x.tail(vkc.num_object_dofs) = *q;
+      EXPECT_TRUE(testing::VkcChainIk(vkc, out->s.weights, x)) << "waypoint " << k;
+      out->X.col(k) = x;
+    }
+    // dt: twice the smallest spacing that keeps every finite-difference
+    // velocity and acceleration within the robot's limits (and ≥ 0.5 s).
+    auto v = ::automoma::trajopt::MakeVkcDofVectors(vkc, out->s.robot);
+    EXPECT_TRUE(v.ok());
+    double dt_v = 0.0, dt_a = 0.0;
+    for (int k = 0; k + 1 < kWaypoints; ++k) {
+      for (int i = 0; i < n; ++i) {
+        dt_v = std::max(dt_v, std::abs(out->X(i, k + 1) - out->X(i, k)) / v->velocity_limits[i]);
+        if (k >= 1) {
+          const double a = out->X(i, k + 1) - 2 * out->X(i, k) + out->X(i, k - 1);
+          dt_a = std::max(dt_a, std::sqrt(std::abs(a) / v->acceleration_limits[i]));
+        }
+      }
+    }
+    out->dt = std::max(0.5, 2.0 * std::max(dt_v, dt_a));
+    std::cout << "[ info ] door trajectory: " << kWaypoints << " waypoints, dt " << out->dt << " s (dt_v " << dt_v
+              << ", dt_a " << dt_a << ")\n";
+    return out;
+  }();
+  return *f;
+}
+
+const ValidationContext& Context() {
+  static const ValidationContext* ctx = [] {
+    static const collision::CollisionWorld world = FarBoxWorld();
+    auto c = MakeValidationContext(*Door().s.vkc, &Door().s.robot, &world);
+    EXPECT_TRUE(c.ok()) << c.status();
+    if (c.ok()) {
+      std::cout << "[ info ] grasp pairs masked:";
+      for (const std::string& p : c->grasp_pairs) std::cout << " " << p;
+      std::cout << "\n[ info ] world-excluded links:";
+      for (const std::string& l : c->world_excluded_links) std::cout << " " << l;
+      std::cout << "\n";
+    }
+    return c.ok() ? new ValidationContext(*std::move(c)) : nullptr;
+  }();
+  return *ctx;
+}
+
+int Dof(const Vkc& vkc, const std::string& name) {
+  const int i = vkc.model.DofIndex(name);
+  EXPECT_GE(i, 0) << name;
+  return i;
+}
+
+// The world position of F (original frame of the world-fixed link), through
+// the VKC's object links — the same check trajopt_vkc_test uses.
+Eigen::Vector3d FixedLinkPosition(const Scenario& s, const Eigen::VectorXd& x) {
+  const Vkc& vkc = *s.vkc;
+  Data data(vkc.model);
+  ForwardKinematics(vkc.model, data, x, vkc.X_W_robot_root);
+  return ObjectLinkPose(vkc, data, vkc.ObjectLinkIndex(s.object.fixed_link)).translation();
+}
+
+TEST(Validator, UntouchedTrajectoryPassesStrict) {
+  const DoorFixture& d = Door();
+  const ValidationReport r = ValidateTrajectory(Context(), d.X, d.dt, ValidationOptions::Strict());
+  EXPECT_TRUE(r.valid) << r.message;
+  EXPECT_EQ(r.kind, ViolationKind::kNone);
+  EXPECT_EQ(r.waypoint, -1);
+  EXPECT_TRUE(r.world_collision_checked);
+  EXPECT_TRUE(r.self_collision_checked);
+  EXPECT_EQ(r.num_waypoints, kWaypoints);
+  EXPECT_LT(r.max_position_drift, 1e-8);
+  EXPECT_LT(r.max_rotation_drift, 1e-8);
+  std::cout << "[ info ] " << r.message << "\n";
+  // The world-fixed body is out of the world check, the door is in it.
+  EXPECT_THAT(Context().world_excluded_links, Contains("cabinet_body"));
+  EXPECT_THAT(Context().world_excluded_links, ::testing::Not(Contains("door")));
+}
+
+TEST(Validator, NoCheckersMeansCollisionNotChecked) {
+  const DoorFixture& d = Door();
+  ValidationContextOptions o;
+  o.check_self = false;
+  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx, MakeValidationContext(*d.s.vkc, &d.s.robot, nullptr, o));
+  EXPECT_EQ(ctx.checker, nullptr);
+  EXPECT_EQ(ctx.self_checker, nullptr);
+  const ValidationReport r = ValidateTrajectory(ctx, d.X, d.dt);
+  EXPECT_TRUE(r.valid) << r.message;
+  EXPECT_FALSE(r.world_collision_checked);
+  EXPECT_FALSE(r.self_collision_checked);
+  EXPECT_THAT(r.message, HasSubstr("not checked: world collision, self collision"));
+}
+
+TEST(Validator, TwoCentimetreDriftAtOneWaypoint) {
+  const DoorFixture& d = Door();
+  const int k = 8;
+  Eigen::MatrixXd X = d.X;
+  // A rigid shift of the whole VKC by 2 cm along world x (base_x is the
+  // first joint from the world): F moves by exactly 2 cm.
+  X(Dof(*d.s.vkc, "base_x"), k) += 0.02;
+  const double d_fk = (FixedLinkPosition(d.s, X.col(k)) - d.s.X_W_object.translation()).norm();
+  EXPECT_NEAR(d_fk, 0.02, 1e-9);
+  const ValidationReport r = ValidateTrajectory(Context(), X, d.dt);  // default 1 cm
+  EXPECT_FALSE(r.valid);
+  EXPECT_EQ(r.kind, ViolationKind::kChainDrift) << r.message;
+  EXPECT_EQ(r.waypoint, k);
+  EXPECT_NEAR(r.magnitude, d_fk, 1e-9);
+  EXPECT_NEAR(r.max_position_drift, d_fk, 1e-9);
+  EXPECT_LT(r.max_rotation_drift, 1e-8);
+  EXPECT_THAT(r.links, Contains("cabinet_body"));
+  EXPECT_THAT(r.message, HasSubstr("chain_drift at waypoint 8"));
+  std::cout << "[ info ] " << r.message << "\n";
+}
+
+TEST(Validator, DriftThresholdsDefaultVersusStrict) {
+  const DoorFixture& d = Door();
+  const int k = 3;
+  Eigen::MatrixXd X = d.X;
+  X(Dof(*d.s.vkc, "base_y"), k) -= 0.005;  // 5 mm: within 1 cm, beyond 1 mm
+  EXPECT_TRUE(ValidateTrajectory(Context(), X, d.dt).valid);
+  const ValidationReport strict = ValidateTrajectory(Context(), X, d.dt, ValidationOptions::Strict());
+  EXPECT_EQ(strict.kind, ViolationKind::kChainDrift) << strict.message;
+  EXPECT_EQ(strict.waypoint, k);
+  EXPECT_NEAR(strict.magnitude, 0.005, 1e-9);
+  // Rotation drift: a base yaw of 0.03 rad at waypoint 0 turns F by 0.03 rad
+  // about the vertical (and moves it, so take a loose position threshold).
+  Eigen::MatrixXd Y = d.X;
+  Y(Dof(*d.s.vkc, "base_yaw"), 0) += 0.03;
+  ValidationOptions rot;
+  rot.max_position_drift = 1.0;
+  rot.max_rotation_drift = 0.02;
+  const ValidationReport rr = ValidateTrajectory(Context(), Y, d.dt, rot);
+  EXPECT_EQ(rr.kind, ViolationKind::kChainDrift) << rr.message;
+  EXPECT_EQ(rr.waypoint, 0);
+  EXPECT_NEAR(rr.magnitude, 0.03, 1e-9);
+}
+
+TEST(Validator, VelocitySpikeFromSkippedWaypoints) {
+  const DoorFixture& d = Door();
+  // Waypoints 0..3 then 18..20: every waypoint closes the chain, but the
+  // step 3 → 18 is taken in one dt.
+  const int n = d.s.vkc->num_dofs();
+  Eigen::MatrixXd X(n, 4 + 3);
+  X << d.X.leftCols(4), d.X.rightCols(3);
+  const ValidationReport r = ValidateTrajectory(Context(), X, d.dt, ValidationOptions::Strict());
+  EXPECT_EQ(r.kind, ViolationKind::kVelocityLimit) << r.message;
+  EXPECT_EQ(r.waypoint, 3);
+  ASSERT_GE(r.dof, 0);
+  auto v = ::automoma::trajopt::MakeVkcDofVectors(*d.s.vkc, d.s.robot);
+  ASSERT_TRUE(v.ok());
+  // Independent: the plain difference (no continuous DoF wraps here) and
+  // the first DoF, in order, over its limit.
+  int expected_dof = -1;
+  for (int i = 0; i < n && expected_dof < 0; ++i) {
+    if (std::abs(X(i, 4) - X(i, 3)) / d.dt > v->velocity_limits[i]) expected_dof = i;
+  }
+  ASSERT_GE(expected_dof, 0);
+  EXPECT_EQ(r.dof, expected_dof);
+  EXPECT_NEAR(r.magnitude, std::abs(X(r.dof, 4) - X(r.dof, 3)) / d.dt, 1e-12);
+  EXPECT_THAT(r.links, Contains(d.s.vkc->model.dof_names[r.dof]));
+  std::cout << "[ info ] " << r.message << "\n";
+}
+
+TEST(Validator, AccelerationLimit) {
+  const DoorFixture& d = Door();
+  // Within velocity limits but a sharp stop: the arm DoF j moves at 90 % of
+  // its velocity limit from waypoint 0 to 1 and then stays.
+  const Vkc& vkc = *d.s.vkc;
+  const int j = Dof(vkc, "panda_joint1");
+  auto v = ::automoma::trajopt::MakeVkcDofVectors(vkc, d.s.robot);
+  ASSERT_TRUE(v.ok());
+  ValidationContextOptions o;
+  o.check_self = false;
+  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx, MakeValidationContext(vkc, &d.s.robot, nullptr, o));
+  const double dt = 0.1;
+  Eigen::MatrixXd X(vkc.num_dofs(), 3);
+  X.col(0) = d.X.col(0);
+  X.col(1) = d.X.col(0);
+  X(j, 1) += 0.9 * v->velocity_limits[j] * dt;
+  X.col(2) = X.col(1);
+  ValidationOptions no_drift;
+  no_drift.max_position_drift = no_drift.max_rotation_drift = 10.0;
+  const ValidationReport r = ValidateTrajectory(ctx, X, dt, no_drift);
+  EXPECT_EQ(r.kind, ViolationKind::kAccelerationLimit) << r.message;
+  EXPECT_EQ(r.waypoint, 1);
+  EXPECT_EQ(r.dof, j);
+  EXPECT_NEAR(r.magnitude, 0.9 * v->velocity_limits[j] / dt, 1e-9);
+}
+
+TEST(Validator, JointBeyondItsLimit) {
+  const DoorFixture& d = Door();
+  const Vkc& vkc = *d.s.vkc;
+  // The arm DoF and waypoint closest to a limit; push it 1 cm/rad beyond.
+  int best_i = -1, best_k = -1;
+  double best = std::numeric_limits<double>::infinity(), sign = 1.0;
+  for (int k = 1; k < kWaypoints; ++k) {
+    for (int i = vkc.num_base_dofs; i < vkc.num_base_dofs + vkc.num_arm_dofs; ++i) {
+      const double up = vkc.model.upper[i] - d.X(i, k), lo = d.X(i, k) - vkc.model.lower[i];
+      if (std::min(up, lo) < best) {
+        best = std::min(up, lo);
+        best_i = i;
+        best_k = k;
+        sign = up < lo ? 1.0 : -1.0;
+      }
+    }
+  }
+  ASSERT_GE(best_i, 0);
+  Eigen::MatrixXd X = d.X;
+  X(best_i, best_k) = sign > 0 ? vkc.model.upper[best_i] + 0.01 : vkc.model.lower[best_i] - 0.01;
+  const ValidationReport r = ValidateTrajectory(Context(), X, d.dt);
+  EXPECT_EQ(r.kind, ViolationKind::kJointLimit) << r.message;
+  EXPECT_EQ(r.waypoint, best_k);
+  EXPECT_EQ(r.dof, best_i);
+  EXPECT_NEAR(r.magnitude, 0.01, 1e-12);
+  EXPECT_THAT(r.message, HasSubstr(vkc.model.dof_names[best_i]));
+  std::cout << "[ info ] " << r.message << "\n";
+  // Within the tolerance: passes.
+  X(best_i, best_k) = sign > 0 ? vkc.model.upper[best_i] + 5e-7 : vkc.model.lower[best_i] - 5e-7;
+  const ValidationReport ok = ValidateTrajectory(Context(), X, d.dt);
+  EXPECT_NE(ok.kind, ViolationKind::kJointLimit) << ok.message;
+}
+
+TEST(Validator, NanIsInvalidInput) {
+  const DoorFixture& d = Door();
+  Eigen::MatrixXd X = d.X;
+  X(4, 12) = std::numeric_limits<double>::quiet_NaN();
+  const ValidationReport r = ValidateTrajectory(Context(), X, d.dt);
+  EXPECT_FALSE(r.valid);
+  EXPECT_EQ(r.kind, ViolationKind::kInvalidInput);
+  EXPECT_EQ(r.waypoint, 12);
+  EXPECT_EQ(r.dof, 4);
+  EXPECT_THAT(r.message, HasSubstr("not finite"));
+  // Sizes and dt.
+  EXPECT_EQ(ValidateTrajectory(Context(), d.X.topRows(5), d.dt).kind, ViolationKind::kInvalidInput);
+  EXPECT_EQ(ValidateTrajectory(Context(), d.X, 0.0).kind, ViolationKind::kInvalidInput);
+  EXPECT_EQ(ValidateTrajectory(Context(), d.X, std::nan("")).kind, ViolationKind::kInvalidInput);
+  EXPECT_EQ(ValidateTrajectory(Context(), Eigen::MatrixXd(d.X.rows(), 0), d.dt).kind, ViolationKind::kInvalidInput);
+  EXPECT_EQ(ValidateTrajectory(ValidationContext{}, d.X, d.dt).kind, ViolationKind::kInvalidInput);
+}
+
+TEST(Validator, WaypointMovedIntoAnObstacle) {
+  const DoorFixture& d = Door();
+  const Vkc& vkc = *d.s.vkc;
+  const int k = 10;
+  // A 10 × 10 × 20 cm box to the right of the chassis at waypoint k, level
+  // with its top plate (base_link: chassis body 0.72 × 0.4 × 0.26 m at
+  // z = 0.23, top plate 0.72 × 0.61 × 0.02 m at z = 0.37).
+  Data data(vkc.model);
+  ForwardKinematics(vkc.model, data, d.X.col(k), vkc.X_W_robot_root);
+  const Eigen::Isometry3d X_WBase = data.X_WL[vkc.model.LinkIndex("base_link")];
+  const Eigen::Vector3d right = -X_WBase.linear().col(1);
+  // The box beside the chassis at waypoint k, pushed out until every
+  // waypoint of the untouched trajectory clears it by 2 cm (independent FCL
+  // distance; the base turns a little while the door opens).
+  ValidationContextOptions o;
+  o.check_self = false;
+  collision::CollisionWorld world;
+  std::optional<ValidationContext> found;
+  for (double offset = 0.04; offset < 0.5 && !found; offset += 0.02) {
+    world = FarBoxWorld();
+    Eigen::Isometry3d X_WBox = X_WBase;
+    X_WBox.translation() = X_WBase * Eigen::Vector3d(0.0, -(0.305 + offset + 0.05), 0.3);
+    world.AddBox("side_box", {0.1, 0.1, 0.2}, X_WBox);
+    ASSERT_OK_AND_ASSIGN(ValidationContext ctx, MakeValidationContext(vkc, &d.s.robot, &world, o));
+    bool clear = true;
+    for (int t = 0; t < kWaypoints && clear; ++t) clear = ctx.checker->WorldDistance(d.X.col(t), data).distance > 0.02;
+    if (clear) found = std::move(ctx);
+  }
+  ASSERT_TRUE(found.has_value());
+  const ValidationContext& ctx = *found;
+  const double clearance = ctx.checker->WorldDistance(d.X.col(k), data).distance;
+  {
+    const collision::DistanceResult dr = ctx.checker->WorldDistance(d.X.col(k), data);
+    std::cout << "[ info ] side box clearance at waypoint " << k << ": " << clearance << " m (" << dr.pair.link_a_name
+              << " " << dr.pair.geometry_a << " vs " << dr.pair.name_b << ")\n";
+  }
+  ASSERT_TRUE(ValidateTrajectory(ctx, d.X, d.dt).valid);
+  // Move the base to the right at waypoint k by the clearance + 3 cm: the
+  // top plate then overlaps the box.
+  const double shift = clearance + 0.03;
+  Eigen::MatrixXd X = d.X;
+  X(Dof(vkc, "base_x"), k) += shift * right.x();
+  X(Dof(vkc, "base_y"), k) += shift * right.y();
+  // Slow time (10 × dt) so that the displaced waypoint keeps within the
+  // base's velocity limit: the collision is the first violation.
+  const ValidationReport r = ValidateTrajectory(ctx, X, 10 * d.dt);
+  EXPECT_EQ(r.kind, ViolationKind::kWorldCollision) << r.message;
+  EXPECT_EQ(r.waypoint, k);
+  EXPECT_THAT(r.links, Contains("side_box"));
+  EXPECT_THAT(r.links, Contains("base_link"));
+  EXPECT_NEAR(r.max_position_drift, shift, 1e-9);  // drift maxima regardless of the verdict
+  std::cout << "[ info ] " << r.message << "\n";
+}
+
+TEST(Validator, ContinuousCheckCatchesAThinWallBetweenFreeWaypoints) {
+  const DoorFixture& d = Door();
+  const Vkc& vkc = *d.s.vkc;
+  // Two waypoints (door at 0 and 1 rad), far apart in time so no limit
+  // matters; a 2 cm plate where the TCP passes halfway along the straight
+  // joint-space segment, normal to its motion there.
+  Eigen::MatrixXd X(vkc.num_dofs(), 2);
+  X << d.X.col(0), d.X.col(kWaypoints - 1);
+  Data data(vkc.model);
+  auto tcp = [&](double tau) {
+    ForwardKinematics(vkc.model, data, X.col(0) + tau * (X.col(1) - X.col(0)), vkc.X_W_robot_root);
+    return Eigen::Vector3d(data.X_WL[vkc.end_effector_link].translation());
+  };
+  const Eigen::Vector3d p_mid = tcp(0.5), dir = (tcp(0.55) - tcp(0.45)).normalized();
+  Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
+  X_WP.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), dir).toRotationMatrix();
+  X_WP.translation() = p_mid;
+  collision::CollisionWorld world = FarBoxWorld();
+  world.AddBox("thin_plate", {0.02, 0.08, 0.08}, X_WP);
+  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx, MakeValidationContext(vkc, &d.s.robot, &world));
+  ValidationOptions o;
+  o.max_position_drift = 1e-3;
+  // Both waypoints are free (independent FCL distance), the segment without
+  // the plate is free too.
+  EXPECT_GT(ctx.checker->WorldDistance(X.col(0), data).distance, 0.02);
+  EXPECT_GT(ctx.checker->WorldDistance(X.col(1), data).distance, 0.02);
+  EXPECT_TRUE(ValidateTrajectory(Context(), X, 100.0, o).valid) << ValidateTrajectory(Context(), X, 100.0, o).message;
+  const ValidationReport r = ValidateTrajectory(ctx, X, 100.0, o);
+  EXPECT_EQ(r.kind, ViolationKind::kWorldCollision) << r.message;
+  EXPECT_EQ(r.waypoint, 0);
+  EXPECT_GT(r.tau, 0.0);
+  EXPECT_LT(r.tau, 1.0);
+  EXPECT_THAT(r.links, Contains("thin_plate"));
+  EXPECT_THAT(r.message, HasSubstr("between waypoints 0 and 1"));
+  std::cout << "[ info ] " << r.message << "\n";
+  // Without the motion check there is nothing to find.
+  ValidationOptions off = o;
+  off.check_collision = false;
+  EXPECT_TRUE(ValidateTrajectory(ctx, X, 100.0, off).valid);
+}
+
+TEST(Validator, ArmFoldedIntoTheBase) {
+  const DoorFixture& d = Door();
+  const Vkc& vkc = *d.s.vkc;
+  // Arm turned to the back (joint 1), shoulder and elbow folded: the hand
+  // goes down into the chassis behind the arm mount (found with a separate
+  // FK of the URDF; checked below).
+  Eigen::VectorXd x = d.X.col(0);
+  x[Dof(vkc, "panda_joint1")] = 2.8;
+  x[Dof(vkc, "panda_joint2")] = 1.2;
+  x[Dof(vkc, "panda_joint3")] = 0.0;
+  x[Dof(vkc, "panda_joint4")] = -2.0;
+  x[Dof(vkc, "panda_joint5")] = 0.0;
+  x[Dof(vkc, "panda_joint6")] = 2.0;
+  // Independent: the hand origin lies inside the chassis volume (base_link
+  // frame: chassis body |x| ≤ 0.36, |y| ≤ 0.2, z ∈ [0.1, 0.36]; top plate
+  // |y| ≤ 0.305, z ∈ [0.36, 0.38]).
+  Data data(vkc.model);
+  ForwardKinematics(vkc.model, data, x, vkc.X_W_robot_root);
+  const Eigen::Vector3d p = data.X_WL[vkc.model.LinkIndex("base_link")].inverse() *
+                            data.X_WL[vkc.model.LinkIndex("panda_hand")].translation();
+  std::cout << "[ info ] hand in base_link: " << p.transpose() << "\n";
+  ASSERT_LT(std::abs(p.x()), 0.36);
+  ASSERT_LT(std::abs(p.y()), 0.2);
+  ASSERT_GT(p.z(), 0.1);
+  ASSERT_LT(p.z(), 0.38);
+  Eigen::MatrixXd X = d.X;
+  const int k = 4;
+  X.col(k) = x;
+  ValidationOptions o;  // the fold also breaks the chain; collision is named first
+  const ValidationReport r = ValidateTrajectory(Context(), X, 1000.0, o);
+  EXPECT_EQ(r.kind, ViolationKind::kSelfCollision) << r.message;
+  EXPECT_EQ(r.waypoint, k);
+  EXPECT_THAT(r.links, Contains("base_link"));
+  std::cout << "[ info ] " << r.message << "\n";
+}
+
+TEST(Validator, GraspContactIsMaskedAndOnlyThere) {
+  const DoorFixture& d = Door();
+  const ValidationContext& ctx = Context();
+  const Vkc& vkc = *d.s.vkc;
+  // Every masked grasp pair pairs a link rigidly attached to the hand with an
+  // object link, and really touches at the grasp: with the mask minus the
+  // grasp pairs the start configuration is in self-collision.
+  std::set<std::pair<int, int>> grasp;
+  for (const std::string& p : ctx.grasp_pairs) {
+    const auto bar = p.find('|');
+    ASSERT_NE(bar, std::string::npos);
+    const int a = vkc.model.LinkIndex(p.substr(0, bar)), b = vkc.model.LinkIndex(p.substr(bar + 1));
+    ASSERT_GE(a, 0);
+    ASSERT_GE(b, 0);
+    EXPECT_TRUE(ctx.self_mask.ignored(a, b));
+    grasp.insert({std::min(a, b), std::max(a, b)});
+  }
+  if (!grasp.empty()) {
+    collision::LinkPairMask without(vkc.model.num_links);
+    for (int a = 0; a < vkc.model.num_links; ++a) {
+      for (int b = a + 1; b < vkc.model.num_links; ++b) {
+        if (ctx.self_mask.ignored(a, b) && !grasp.contains({a, b})) without.Ignore(a, b, ctx.self_mask.reason(a, b));
+      }
+    }
+    ASSERT_OK_AND_ASSIGN(const collision::ExactChecker unmasked,
+                         collision::ExactChecker::Create(vkc.tree, vkc.model, {}, &without));
+    Data data(vkc.model);
+    const collision::CheckResult c = unmasked.CheckSelf(d.X.col(0), data);  // door at its build-time angle
+    ASSERT_TRUE(c.in_collision);
+    EXPECT_TRUE(grasp.contains({std::min(c.pair.link_a, c.pair.link_b), std::max(c.pair.link_a, c.pair.link_b)}));
+  }
+  // Robot–object pairs off the grasp are checked: the forearm vs the door and
+  // the chassis vs the carcass.
+  for (const auto& [ra, ob] : {std::pair<std::string, std::string>{"panda_link5", "door"},
+                               {"base_link", "cabinet_body"}, {"panda_link6", "door"}}) {
+    const int a = vkc.model.LinkIndex(ra), b = vkc.model.LinkIndex(ob);
+    ASSERT_GE(a, 0) << ra;
+    ASSERT_GE(b, 0) << ob;
+    EXPECT_FALSE(ctx.self_mask.ignored(a, b)) << ra << " " << ob;
+  }
+  // Door vs carcass (one hinge apart) and the hand's own links are adjacent.
+  EXPECT_TRUE(ctx.self_mask.ignored(vkc.model.LinkIndex("door"), vkc.model.LinkIndex("cabinet_body")));
+  EXPECT_TRUE(ctx.self_mask.ignored(vkc.model.LinkIndex("panda_hand"), vkc.model.LinkIndex("panda_leftfinger")));
+}
+
+TEST(Validator, UnknownLinksAreErrors) {
+  const DoorFixture& d = Door();
+  ValidationContextOptions o;
+  o.world_excluded_links = {"no_such_link"};
+  EXPECT_THAT(MakeValidationContext(*d.s.vkc, &d.s.robot, nullptr, o),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("'no_such_link' is not a link")));
+  ValidationContextOptions g;
+  g.grasp_configuration = Eigen::VectorXd::Zero(3);
+  EXPECT_THAT(MakeValidationContext(*d.s.vkc, &d.s.robot, nullptr, g),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("grasp_configuration")));
+}
+
+TEST(SceneCollisionWorld, KitchenBasic) {
+  ASSERT_OK_AND_ASSIGN(const SceneDescription scene, LoadScene(::automoma::testing::ProjectFile("configs/scenes/kitchen_basic.yaml")));
+  ASSERT_OK_AND_ASSIGN(const SceneCollisionWorld all, BuildCollisionWorld(scene));
+  ASSERT_OK_AND_ASSIGN(const SceneCollisionWorld no_task, BuildCollisionWorld(scene, {"wall_cabinet"}, {"floor"}));
+  EXPECT_EQ(all.world.elements.size(), StaticShapes(scene).size());
+  EXPECT_EQ(no_task.world.elements.size(), StaticShapes(scene, {"wall_cabinet", "floor"}).size());
+  std::set<std::string> names;
+  for (const collision::WorldElement& e : all.world.elements) EXPECT_TRUE(names.insert(e.name).second) << e.name;
+  EXPECT_TRUE(names.contains("floor"));
+  EXPECT_TRUE(names.contains("table"));
+  for (const collision::WorldElement& e : no_task.world.elements) {
+    EXPECT_FALSE(e.name.starts_with("wall_cabinet")) << e.name;
+    EXPECT_NE(e.name, "floor");
+  }
+  // The table cylinder where the file puts it.
+  for (const collision::WorldElement& e : all.world.elements) {
+    if (e.name != "table") continue;
+    EXPECT_EQ(e.geometry.kind, Geometry::Kind::kCylinder);
+    EXPECT_NEAR(e.geometry.radius, 0.4, 1e-12);
+    EXPECT_LT((e.X_WG.translation() - Eigen::Vector3d(-1.2, -0.8, 0.375)).norm(), 1e-12);
+  }
+  EXPECT_THAT(BuildCollisionWorld(scene, {"no_such_element"}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("no_such_element")));
+}
+
+}  // namespace
+}  // namespace automoma::validate
