@@ -17,3 +17,9 @@ endif()
 add_executable(automoma cli/main.cc)
 target_link_libraries(automoma PRIVATE automoma_cli_generate)
 target_link_libraries(automoma PRIVATE automoma_client automoma_cli_commands)
+
+# `automoma scene generate`: procedural kitchens (engine/scenegen), in-process.
+add_library(automoma_cli_scene STATIC cli/scene_commands.cc)
+target_link_libraries(automoma_cli_scene PUBLIC automoma_scenegen)
+target_compile_definitions(automoma_cli_scene PRIVATE AUTOMOMA_DEFAULT_OBJECTS_DIR="${PROJECT_SOURCE_DIR}/configs/objects")
+target_link_libraries(automoma PRIVATE automoma_cli_scene)

@@ -1,6 +1,7 @@
 // automoma: command-line client of the planning service.
 //   automoma [--server host:port] info | health | metrics [--metrics host:port] [--grep PREFIX]
 //   automoma inspect FILE.urdf|ROBOT.yaml            (in-process, no server)
+//   automoma scene generate --level N [--seed S] [--out FILE] [--objects DIR]   (in-process)
 //   automoma generate JOB.yaml [--local] [--resume] [--out DIR] [--seed S] [--threads N] [--planner P]
 //   automoma inspect --vkc ROBOT.yaml OBJECT.yaml [--grasp N]
 //   automoma fk FILE.urdf|ROBOT.yaml --joint NAME=VALUE ... [--link L ...]
@@ -16,6 +17,7 @@
 #include "client/client.h"
 #include "client/cli/generate_command.h"
 #include "client/cli/local_commands.h"
+#include "client/cli/scene_commands.h"
 #include "client/http_get.h"
 
 namespace {
@@ -74,7 +76,21 @@ int main(int argc, char** argv) {
   generate->add_option("--planner", generate_args.planner, "tasks | synthetic (pipeline tests: stand-in data)")
       ->capture_default_str();
   generate->add_option("--synthetic-delay-ms", generate_args.synthetic_delay_ms, "Sleep per synthetic item (tests)");
+  // automoma scene generate --level N --seed S [--out FILE]: procedural kitchens (local).
+  auto* scene = app.add_subcommand("scene", "Scene tools (local)");
+  scene->require_subcommand(1);
+  auto* scene_generate = scene->add_subcommand("generate", "Procedural kitchen (levels 1-6) as scene YAML (local)");
+  automoma::cli::SceneGenerateArgs scene_args;
+  scene_generate->add_option("--level", scene_args.level, "Complexity level 1..6")->required();
+  scene_generate->add_option("--seed", scene_args.seed, "Layout seed")->capture_default_str();
+  scene_generate->add_option("--out", scene_args.out, "Output YAML file (default: stdout)");
+  scene_generate->add_option("--objects", scene_args.objects_dir, "Object config directory (default: configs/objects)");
   CLI11_PARSE(app, argc, argv);
+
+  if (*scene_generate) {
+    const absl::Status status = automoma::cli::SceneGenerate(scene_args, std::cout, std::cerr);
+    return status.ok() ? 0 : Fail(status);
+  }
 
   if (*generate) {
     if (*generate_seed_option) generate_args.seed = generate_seed;
