@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # The main job: builds, starts the server on loopback (built-in default
-# config), asks it for its info and health, shows metrics, stops it cleanly.
+# config), asks it for its info and health, shows metrics, generates the
+# default dataset job (configs/jobs/default.yaml) into a temporary directory
+# and prints its throughput, then stops the server cleanly. Idempotent: all
+# output goes to a fresh temporary directory that is removed at exit.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR=$(scripts/build.sh | tail -n 1)
@@ -23,6 +26,27 @@ echo "== automoma health"
 echo "== metrics (automoma_rpc_requests_total, uptime)"
 "$BIN/automoma" metrics --metrics "127.0.0.1:$METRICS_PORT" --grep automoma_rpc_requests_total
 "$BIN/automoma" metrics --metrics "127.0.0.1:$METRICS_PORT" --grep automoma_process_uptime
+echo "== automoma generate configs/jobs/default.yaml (in-process; GenerateDataset RPC not wired yet)"
+PLANNER=tasks
+if ! "$BIN/automoma" generate configs/jobs/default.yaml --local --threads 2 --planner "$PLANNER" \
+    --out "$WORK/dataset" > "$WORK/generate.out" 2> "$WORK/generate.err"; then
+  cat "$WORK/generate.err" >&2
+  if grep -q "no engine/tasks planner" "$WORK/generate.err"; then
+    echo "!! this build has no engine/tasks planner: running the pipeline with the SYNTHETIC planner" \
+         "(stand-in trajectories, not physically valid)" >&2
+    PLANNER=synthetic
+    rm -rf "$WORK/dataset"
+    "$BIN/automoma" generate configs/jobs/default.yaml --local --threads 2 --planner "$PLANNER" \
+      --out "$WORK/dataset" > "$WORK/generate.out" 2> "$WORK/generate.err"
+  else
+    exit 1
+  fi
+fi
+tail -n 1 "$WORK/generate.err" | tr '\r' '\n' | tail -n 1
+cat "$WORK/generate.out"
+echo "dataset files (planner $PLANNER):"
+ls -l "$WORK/dataset"
+grep -h "^throughput" "$WORK/generate.out"
 echo "== stopping (SIGTERM)"
 kill -TERM "$SERVER_PID"
 wait "$SERVER_PID"
