@@ -10,11 +10,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <limits>
 #include <optional>
 #include <set>
+#include <thread>
 
 #include "engine/validate/collision_world.h"
 #include "engine/trajopt/trajopt.h"
@@ -122,6 +124,28 @@ Eigen::Vector3d FixedLinkPosition(const Scenario& s, const Eigen::VectorXd& x) {
   Data data(vkc.model);
   ForwardKinematics(vkc.model, data, x, vkc.X_W_robot_root);
   return ObjectLinkPose(vkc, data, vkc.ObjectLinkIndex(s.object.fixed_link)).translation();
+}
+
+// A VKC of the door scenario's robot and object with another grasp or
+// constraint (same DoFs, same placement, door at 0).
+absl::StatusOr<Vkc> VariantVkc(const Scenario& s, const Eigen::Isometry3d& X_HE, ChainConstraint constraint) {
+  VkcTask task;
+  task.fixed_link = s.object.fixed_link;
+  task.X_W_object = s.X_W_object;
+  task.object_joint_values = s.object.default_joint_values;
+  task.grasp_link = s.object.handle_link;
+  task.X_HE = X_HE;
+  task.task_joints = s.object.task_joints;
+  task.constraint = constraint;
+  return BuildVkc(MakeVkcRobot(s.robot), s.object.tree, task);
+}
+
+Eigen::Isometry3d FrontCenterGrasp(const Scenario& s) {
+  for (const Grasp& g : s.object.grasps) {
+    if (g.name == "front_center") return g.X_LinkTcp;
+  }
+  ADD_FAILURE() << "no front_center grasp";
+  return Eigen::Isometry3d::Identity();
 }
 
 TEST(Validator, UntouchedTrajectoryPassesStrict) {
@@ -476,6 +500,122 @@ TEST(Validator, GraspContactIsMaskedAndOnlyThere) {
   // Door vs carcass (one hinge apart) and the hand's own links are adjacent.
   EXPECT_TRUE(ctx.self_mask.ignored(vkc.model.LinkIndex("door"), vkc.model.LinkIndex("cabinet_body")));
   EXPECT_TRUE(ctx.self_mask.ignored(vkc.model.LinkIndex("panda_hand"), vkc.model.LinkIndex("panda_leftfinger")));
+}
+
+TEST(Validator, PlanarConstraintIgnoresPlanarMotion) {
+  const DoorFixture& d = Door();
+  ASSERT_OK_AND_ASSIGN(const Vkc planar, VariantVkc(d.s, FrontCenterGrasp(d.s), ChainConstraint::kPlanar));
+  ASSERT_EQ(planar.num_dofs(), d.s.vkc->num_dofs());
+  ValidationContextOptions o;
+  o.check_self = false;
+  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx, MakeValidationContext(planar, &d.s.robot, nullptr, o));
+  EXPECT_TRUE(ValidateTrajectory(ctx, d.X, d.dt, ValidationOptions::Strict()).valid);
+  // Turning the arm about the vertical (joint 1) moves the carcass in the
+  // plane only: fine for kPlanar, a drift for kFixed.
+  Eigen::MatrixXd X = d.X;
+  X(Dof(planar, "panda_joint1"), 6) += 0.05;
+  EXPECT_TRUE(ValidateTrajectory(ctx, X, d.dt, ValidationOptions::Strict()).valid)
+      << ValidateTrajectory(ctx, X, d.dt, ValidationOptions::Strict()).message;
+  EXPECT_EQ(ValidateTrajectory(Context(), X, d.dt, ValidationOptions::Strict()).kind, ViolationKind::kChainDrift);
+  // The shoulder (joint 2) lifts/tilts it: kPlanarDrift with d = |Δz| by FK.
+  Eigen::MatrixXd Y = d.X;
+  Y(Dof(planar, "panda_joint2"), 6) += 0.05;
+  const ValidationReport r = ValidateTrajectory(ctx, Y, d.dt, ValidationOptions::Strict());
+  EXPECT_EQ(r.kind, ViolationKind::kPlanarDrift) << r.message;
+  EXPECT_EQ(r.waypoint, 6);
+  Data data(planar.model);
+  ForwardKinematics(planar.model, data, Y.col(6), planar.X_W_robot_root);
+  const Eigen::Isometry3d X_WF = ObjectLinkPose(planar, data, planar.ObjectLinkIndex(d.s.object.fixed_link));
+  const double dz = std::abs(X_WF.translation().z() - d.s.X_W_object.translation().z());
+  const double tilt = std::acos(std::clamp(X_WF.linear().col(2).dot(d.s.X_W_object.linear().col(2)), -1.0, 1.0));
+  if (dz > 1e-3) {
+    EXPECT_NEAR(r.magnitude, dz, 1e-9);
+  } else {
+    EXPECT_NEAR(r.magnitude, tilt, 1e-9);
+  }
+  EXPECT_NEAR(r.max_position_drift, dz, 1e-9);
+  EXPECT_NEAR(r.max_rotation_drift, tilt, 1e-9);
+  std::cout << "[ info ] " << r.message << "\n";
+}
+
+TEST(Validator, OffsetGraspTouchesTheHandleAndIsMasked) {
+  const DoorFixture& d = Door();
+  // The TCP 4 cm along its closing axis y: one finger pad (±0.04 m) now sits
+  // on the handle bar. The grasp rule must find that pair and mask it.
+  Eigen::Isometry3d X_HE = FrontCenterGrasp(d.s);
+  X_HE = X_HE * Eigen::Translation3d(0.0, 0.04, 0.0);
+  ASSERT_OK_AND_ASSIGN(const Vkc offset, VariantVkc(d.s, X_HE, ChainConstraint::kFixed));
+  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx, MakeValidationContext(offset, &d.s.robot, nullptr));
+  std::cout << "[ info ] offset grasp pairs masked:";
+  for (const std::string& p : ctx.grasp_pairs) std::cout << " " << p;
+  std::cout << "\n";
+  ASSERT_FALSE(ctx.grasp_pairs.empty());
+  std::set<std::pair<int, int>> grasp;
+  for (const std::string& p : ctx.grasp_pairs) {
+    const auto bar = p.find('|');
+    const int a = offset.model.LinkIndex(p.substr(0, bar)), b = offset.model.LinkIndex(p.substr(bar + 1));
+    ASSERT_GE(a, 0);
+    ASSERT_GE(b, 0);
+    EXPECT_THAT(p.substr(0, bar), HasSubstr("finger"));
+    grasp.insert({std::min(a, b), std::max(a, b)});
+  }
+  // Independent: without the grasp pairs the same geometry is in contact
+  // (a checker with only the finger/handle pair enabled, a configuration
+  // where nothing else touches).
+  const Eigen::VectorXd x = d.X.col(0);
+  for (const auto& [a, b] : grasp) {
+    collision::LinkPairMask only(offset.model.num_links);
+    collision::ExactCheckerOptions po;
+    for (int l = 0; l < offset.model.num_links; ++l) {
+      if (l != a && l != b) po.exclude_links.push_back(offset.model.link_names[l]);
+    }
+    ASSERT_OK_AND_ASSIGN(const collision::ExactChecker pair,
+                         collision::ExactChecker::Create(offset.tree, offset.model, {}, &only, po));
+    Data data(offset.model);
+    EXPECT_TRUE(pair.CheckSelf(x, data).in_collision) << offset.model.link_names[a] << " " << offset.model.link_names[b];
+  }
+  // With the mask the trajectory is not reported for it (drift ignored: this
+  // VKC's chain is not closed by the door trajectory).
+  ValidationOptions loose;
+  loose.max_position_drift = loose.max_rotation_drift = 100.0;
+  const ValidationReport r = ValidateTrajectory(ctx, d.X.leftCols(1), d.dt, loose);
+  EXPECT_TRUE(r.valid) << r.message;
+}
+
+TEST(Validator, ConcurrentValidationsAgree) {
+  const DoorFixture& d = Door();
+  Eigen::MatrixXd X = d.X;
+  X(Dof(*d.s.vkc, "base_x"), 12) += 0.02;
+  const ValidationReport ref = ValidateTrajectory(Context(), X, d.dt);
+  std::vector<ValidationReport> out(4);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < 4; ++i) threads.emplace_back([&, i] { out[i] = ValidateTrajectory(Context(), X, d.dt); });
+  for (std::thread& t : threads) t.join();
+  for (const ValidationReport& r : out) {
+    EXPECT_EQ(r.kind, ref.kind);
+    EXPECT_EQ(r.waypoint, ref.waypoint);
+    EXPECT_EQ(r.magnitude, ref.magnitude);
+    EXPECT_EQ(r.message, ref.message);
+  }
+  EXPECT_EQ(ref.kind, ViolationKind::kChainDrift);
+  EXPECT_EQ(ref.waypoint, 12);
+}
+
+TEST(Validator, AlwaysTouchingPairsAreMasked) {
+  // summit_franka's panda_link5 joint-6 housing overlaps panda_link7's
+  // flange disc in every configuration: masked as always colliding; with the
+  // rule off the untouched trajectory is (wrongly) in self-collision.
+  const DoorFixture& d = Door();
+  std::cout << "[ info ] always-colliding pairs:";
+  for (const std::string& p : Context().always_colliding_pairs) std::cout << " " << p;
+  std::cout << "\n";
+  EXPECT_THAT(Context().always_colliding_pairs, Contains("panda_link5|panda_link7"));
+  ValidationContextOptions o;
+  o.always_colliding_samples = 0;
+  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx, MakeValidationContext(*d.s.vkc, &d.s.robot, nullptr, o));
+  const ValidationReport r = ValidateTrajectory(ctx, d.X, d.dt);
+  EXPECT_EQ(r.kind, ViolationKind::kSelfCollision);
+  EXPECT_EQ(r.waypoint, 0);
 }
 
 TEST(Validator, UnknownLinksAreErrors) {
