@@ -35,16 +35,64 @@ double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::d
 // world sphere / self pair (fixed shape), zero rows where inactive.
 
 struct IkSphereWorkspace final : IkCostTerm::Workspace {
-  IkSphereWorkspace(const Model& model, int num_spheres) : centers(3 * static_cast<size_t>(num_spheres)), J(6, model.num_dofs) {}
+  IkSphereWorkspace(const Model& model, int num_spheres)
+      : centers(3 * static_cast<size_t>(num_spheres)), J(6, model.num_dofs), overflow(model.num_dofs) {}
   std::vector<double> centers;
   Matrix6Xd J;
+  Eigen::VectorXd overflow;  // Σ ρ ∂ρ/∂x of the rows folded into the last one
 };
 
+// Packs active residuals ρ_k (gradient g_k = ∂ρ_k/∂x) into R rows: rows
+// 0..R−2 take the first active terms, the last row takes
+// √(Σ_{rest} ρ_k²) with gradient Σ ρ_k g_k / √(Σ ρ_k²) (½‖r‖² unchanged).
+class RowPacker {
+ public:
+  RowPacker(Eigen::Ref<Eigen::VectorXd>& residual, Eigen::Ref<Eigen::MatrixXd>* jacobian, IkSphereWorkspace& ws)
+      : r_(residual), J_(jacobian), ws_(ws), rows_(static_cast<int>(residual.size())) {
+    r_.setZero();
+    if (J_ != nullptr) J_->setZero();
+    ws_.overflow.setZero();
+  }
+  // Adds ρ; `add_gradient(scale, row_or_overflow)` must add scale·∂ρ/∂x.
+  template <typename AddGradient>
+  void Add(double rho, AddGradient&& add_gradient) {
+    if (next_ < rows_ - 1) {
+      r_[next_] = rho;
+      if (J_ != nullptr) {
+        auto row = J_->row(next_);
+        add_gradient(1.0, row);
+      }
+      ++next_;
+      return;
+    }
+    overflow_sq_ += rho * rho;
+    if (J_ != nullptr) {
+      auto v = ws_.overflow.transpose();
+      add_gradient(rho, v);
+    }
+  }
+  void Finish() {
+    if (rows_ == 0 || overflow_sq_ == 0.0) return;
+    const double r = std::sqrt(overflow_sq_);
+    r_[rows_ - 1] = r;
+    if (J_ != nullptr) J_->row(rows_ - 1) = ws_.overflow.transpose() / r;
+  }
+
+ private:
+  Eigen::Ref<Eigen::VectorXd>& r_;
+  Eigen::Ref<Eigen::MatrixXd>* J_;
+  IkSphereWorkspace& ws_;
+  int rows_;
+  int next_ = 0;
+  double overflow_sq_ = 0.0;
+};
+
+template <typename Row>
 void AddRow(const Model& model, const collision::SphereModel& sp, const Data& data, int s, const Eigen::Vector3d& u,
-            Matrix6Xd& J, Eigen::Ref<Eigen::MatrixXd>& jacobian, int row) {
+            Matrix6Xd& J, Row& row) {
   const Eigen::Vector3d p(sp.center_L[3 * s], sp.center_L[3 * s + 1], sp.center_L[3 * s + 2]);
   PointJacobian(model, data, sp.link[s], p, J);
-  jacobian.row(row).noalias() += u.transpose() * J.topRows<3>();
+  row.noalias() += u.transpose() * J.topRows<3>();
 }
 
 // r_s = W ρ(r_s + η − φ(c_s)); feasible when the un-inflated sphere does not
@@ -52,10 +100,11 @@ void AddRow(const Model& model, const collision::SphereModel& sp, const Data& da
 class IkWorldCost final : public IkCostTerm {
  public:
   IkWorldCost(std::shared_ptr<const collision::SphereModel> spheres, std::shared_ptr<const sdf::Esdf> esdf,
-              std::vector<int> world, CollisionTermOptions o)
-      : spheres_(std::move(spheres)), esdf_(std::move(esdf)), view_(esdf_->view()), world_(std::move(world)), o_(o) {}
+              std::vector<int> world, CollisionTermOptions o, int rows)
+      : spheres_(std::move(spheres)), esdf_(std::move(esdf)), view_(esdf_->view()), world_(std::move(world)), o_(o),
+        rows_(std::max(1, std::min<int>(rows, static_cast<int>(world_.size())))) {}
   std::string_view name() const override { return "world_collision"; }
-  int num_residuals(const Model&) const override { return static_cast<int>(world_.size()); }
+  int num_residuals(const Model&) const override { return rows_; }
   double tolerance() const override { return o_.weight * std::sqrt(o_.activation_distance); }
   std::unique_ptr<Workspace> NewWorkspace(const Model& model) const override {
     return std::make_unique<IkSphereWorkspace>(model, spheres_->num_spheres);
@@ -65,21 +114,19 @@ class IkWorldCost final : public IkCostTerm {
     auto& ws = *static_cast<IkSphereWorkspace*>(workspace);
     const collision::SphereModel& sp = *spheres_;
     collision::ComputeSphereCenters(sp, data, ws.centers.data());
-    if (jacobian != nullptr) jacobian->setZero();
+    RowPacker pack(residual, jacobian, ws);
     const double eta = o_.activation_distance;
-    for (size_t k = 0; k < world_.size(); ++k) {
-      const int s = world_[k];
+    for (const int s : world_) {
       const double* c = ws.centers.data() + 3 * s;
       double g[3];
       const double phi = sdf::EsdfDistance(view_, c[0], c[1], c[2], g);
       double drho = 0.0;
       const double rho = collision::HingeResidual(sp.radius[s] + eta - phi, eta, &drho);
-      residual[k] = o_.weight * rho;
-      if (jacobian != nullptr && drho != 0.0) {
-        AddRow(model, sp, data, s, -o_.weight * drho * Eigen::Vector3d(g[0], g[1], g[2]), ws.J, *jacobian,
-               static_cast<int>(k));
-      }
+      if (drho == 0.0) continue;
+      const Eigen::Vector3d u = -o_.weight * drho * Eigen::Vector3d(g[0], g[1], g[2]);
+      pack.Add(o_.weight * rho, [&](double scale, auto& row) { AddRow(model, sp, data, s, scale * u, ws.J, row); });
     }
+    pack.Finish();
   }
 
  private:
@@ -88,16 +135,18 @@ class IkWorldCost final : public IkCostTerm {
   sdf::EsdfView view_;
   std::vector<int> world_;
   CollisionTermOptions o_;
+  int rows_;
 };
 
 // r_p = W ρ(d_p); feasible when d_p ≤ tolerance (m): ρ ≤ tol/√η (linear band).
 class IkSelfCost final : public IkCostTerm {
  public:
   IkSelfCost(std::shared_ptr<const collision::SphereModel> spheres,
-             std::shared_ptr<const collision::SelfCollisionModel> self, CollisionTermOptions o)
-      : spheres_(std::move(spheres)), self_(std::move(self)), o_(o) {}
+             std::shared_ptr<const collision::SelfCollisionModel> self, CollisionTermOptions o, int rows)
+      : spheres_(std::move(spheres)), self_(std::move(self)), o_(o),
+        rows_(std::max(1, std::min(rows, self_->num_pairs()))) {}
   std::string_view name() const override { return "self_collision"; }
-  int num_residuals(const Model&) const override { return self_->num_pairs(); }
+  int num_residuals(const Model&) const override { return rows_; }
   double tolerance() const override {
     return o_.weight * std::min(o_.tolerance, o_.activation_distance) / std::sqrt(o_.activation_distance);
   }
@@ -110,33 +159,50 @@ class IkSelfCost final : public IkCostTerm {
     const collision::SphereModel& sp = *spheres_;
     const collision::SelfCollisionModel& self = *self_;
     collision::ComputeSphereCenters(sp, data, ws.centers.data());
-    if (jacobian != nullptr) jacobian->setZero();
+    RowPacker pack(residual, jacobian, ws);
     const double* c = ws.centers.data();
     for (int p = 0; p < self.num_pairs(); ++p) {
       const int i = self.pair_a[p], j = self.pair_b[p];
+      const double reach = sp.radius[i] + sp.radius[j] + self.pair_buffer[p];
       const Eigen::Vector3d delta(c[3 * i] - c[3 * j], c[3 * i + 1] - c[3 * j + 1], c[3 * i + 2] - c[3 * j + 2]);
-      const double dist = delta.norm();
+      const double d2 = delta.squaredNorm();
+      if (d2 >= reach * reach) continue;
+      const double dist = std::sqrt(d2);
       double drho = 0.0;
-      const double rho = collision::HingeResidual(sp.radius[i] + sp.radius[j] + self.pair_buffer[p] - dist,
-                                                  o_.activation_distance, &drho);
-      residual[p] = o_.weight * rho;
-      if (jacobian != nullptr && drho != 0.0 && dist >= 1e-12) {
-        const Eigen::Vector3d u = o_.weight * drho * delta / dist;
-        AddRow(model, sp, data, i, -u, ws.J, *jacobian, p);
-        AddRow(model, sp, data, j, u, ws.J, *jacobian, p);
-      }
+      const double rho = collision::HingeResidual(reach - dist, o_.activation_distance, &drho);
+      if (drho == 0.0) continue;
+      const Eigen::Vector3d u = dist >= 1e-12 ? Eigen::Vector3d(o_.weight * drho * delta / dist) : Eigen::Vector3d::Zero();
+      pack.Add(o_.weight * rho, [&](double scale, auto& row) {
+        AddRow(model, sp, data, i, -scale * u, ws.J, row);
+        AddRow(model, sp, data, j, scale * u, ws.J, row);
+      });
     }
+    pack.Finish();
   }
 
  private:
   std::shared_ptr<const collision::SphereModel> spheres_;
   std::shared_ptr<const collision::SelfCollisionModel> self_;
   CollisionTermOptions o_;
+  int rows_;
 };
 
 // The self-collision mask of the header comment.
+// Movable joints on the tree path between links a and b (parent[i] < i).
+int MovableJointsBetween(const Model& model, int a, int b) {
+  int count = 0;
+  while (a != b) {
+    int& deeper = a > b ? a : b;
+    if (model.joint_type[deeper] != JointType::kFixed) ++count;
+    deeper = model.parent[deeper];
+    if (deeper < 0) return std::numeric_limits<int>::max();
+  }
+  return count;
+}
+
 collision::LinkPairMask PlanningSelfMask(const Vkc& vkc, const collision::SphereModel& spheres,
-                                         const collision::SphereConfig* config, int always_colliding_samples) {
+                                         const collision::SphereConfig* config, int always_colliding_samples,
+                                         int ignore_joint_distance) {
   const Model& model = vkc.model;
   const int L = model.num_links;
   std::vector<char> is_object(L, 0);
@@ -154,6 +220,9 @@ collision::LinkPairMask PlanningSelfMask(const Vkc& vkc, const collision::Sphere
     for (int b = a + 1; b < L; ++b) {
       if (is_object[a] == is_object[b]) {
         if (adjacent.ignored(a, b)) mask.Ignore(a, b, collision::IgnoreReason::kAdjacent);
+        if (!is_object[a] && MovableJointsBetween(model, a, b) <= ignore_joint_distance) {
+          mask.Ignore(a, b, collision::IgnoreReason::kUser);
+        }
       } else {
         const int robot_link = is_object[a] ? b : a;
         if (body[robot_link] == hand_body) mask.Ignore(a, b, collision::IgnoreReason::kUser);  // the grasp
@@ -192,6 +261,7 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
     std::shared_ptr<const Vkc> vkc, const RobotDescription& robot, const SceneDescription* scene,
     const std::string& object_element, const PlanningContextOptions& options) {
   if (vkc == nullptr) return absl::InvalidArgumentError("BuildPlanningContext: null VKC");
+  if (options.ik_collision_rows < 1) return absl::InvalidArgumentError("BuildPlanningContext: ik_collision_rows must be ≥ 1");
   if (!(options.esdf_resolution > 0.0) || !(options.esdf_margin >= 0.0)) {
     return absl::InvalidArgumentError("BuildPlanningContext: esdf_resolution must be > 0 and esdf_margin ≥ 0");
   }
@@ -213,7 +283,8 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
   ctx->world_spheres = WorldSphereIndices(*vkc, *ctx->spheres);
   ctx->self = std::make_shared<const collision::SelfCollisionModel>(collision::MakeSelfCollisionModel(
       *ctx->spheres,
-      PlanningSelfMask(*vkc, *ctx->spheres, options.sphere_config.get(), options.always_colliding_samples)));
+      PlanningSelfMask(*vkc, *ctx->spheres, options.sphere_config.get(), options.always_colliding_samples,
+                       options.self_ignore_joint_distance)));
 
   std::set<std::string> exclude;
   if (!object_element.empty()) {
@@ -251,11 +322,13 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
     ctx->collision_terms.push_back(
         std::make_shared<SweptCollisionTerm>(ctx->spheres, ctx->esdf, ctx->world_spheres, options.collision));
     ctx->ik_costs.push_back(
-        std::make_shared<IkWorldCost>(ctx->spheres, ctx->esdf, ctx->world_spheres, options.collision));
+        std::make_shared<IkWorldCost>(ctx->spheres, ctx->esdf, ctx->world_spheres, options.collision,
+                                      options.ik_collision_rows));
   }
   if (ctx->self->num_pairs() > 0) {
     ctx->collision_terms.push_back(std::make_shared<SelfCollisionTerm>(ctx->spheres, ctx->self, options.collision));
-    ctx->ik_costs.push_back(std::make_shared<IkSelfCost>(ctx->spheres, ctx->self, options.collision));
+    ctx->ik_costs.push_back(
+        std::make_shared<IkSelfCost>(ctx->spheres, ctx->self, options.collision, options.ik_collision_rows));
   }
   return std::shared_ptr<const PlanningContext>(std::move(ctx));
 }

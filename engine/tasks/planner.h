@@ -113,13 +113,30 @@ struct PlanningContextOptions {
   /// Spheres of the VKC links (no sphere config: every link is fitted).
   /// Default kCovering: milliseconds per link, and "spheres clear ⇒ exact
   /// checker clear"; kGreedyCover is tighter but ~0.1–0.5 s per link.
+  /// Covering grids of at most 12 spheres per geometry with a 4 cm overshoot
+  /// target: ~4× fewer spheres (~16× fewer self pairs) than the fitter's
+  /// defaults (32, 2 cm) on summit_franka + wall_cabinet, still containing
+  /// the geometry.
   collision::SphereModelOptions spheres = [] {
     collision::SphereModelOptions o;
     o.fitter = collision::SphereFitter::kCovering;
+    o.covering.max_spheres = 12;
+    o.covering.max_overshoot = 0.04;
     return o;
   }();
+  /// Rows of each IK collision cost (world, self): active terms fill the
+  /// rows in order, the overflow is folded into the last row as
+  /// √(Σ ρ²) (same cost ½Σρ², Gauss–Newton on the sum), so IK's normal
+  /// equations stay small whatever the number of sphere pairs.
+  int ik_collision_rows = 24;
   /// Robot sphere config (cuRobo YAML) for the robot links; null = fit.
   std::shared_ptr<const collision::SphereConfig> sphere_config;
+  /// Robot–robot link pairs whose kinematic path crosses at most this many
+  /// movable joints get no self-collision cost (cuRobo's Franka ignore list
+  /// does the same by hand: panda_link5 vs panda_hand, ...): fitted spheres
+  /// of such near neighbours overlap where the meshes do not. The validator
+  /// still checks them exactly. 0 = only the adjacency rule.
+  int self_ignore_joint_distance = 2;
   /// Always-colliding detection samples for the self-collision mask.
   int always_colliding_samples = 300;
   CollisionTermOptions collision;
@@ -132,7 +149,8 @@ struct PlanningContextOptions {
 /// Builds the context. `scene` may be null (free space); `object_element`
 /// names the scene element that is the manipulated object (left out of the
 /// ESDF and of the validator's world; may be empty). Self-collision mask:
-/// adjacent pairs on the same side (robot–robot, object–object), robot links
+/// adjacent pairs on the same side (robot–robot, object–object), robot–robot
+/// pairs within self_ignore_joint_distance movable joints, robot links
 /// rigid with the end effector vs object links (the grasp), always-colliding
 /// pairs, sphere_config's ignore list. Errors: InvalidArgument (unknown
 /// element, DoF mismatch), and those of sphere fitting, ESDF and validator

@@ -15,6 +15,8 @@
 #include "engine/common/status_macros.h"
 #include "engine/objects/object_config.h"
 #include "engine/scene/scene.h"
+#include "engine/collision/sphere_cost.h"
+#include "engine/ik/ik.h"
 #include "engine/tasks/planner.h"
 #include "tests/common/assets.h"
 #include "tests/common/status_matchers.h"
@@ -290,5 +292,43 @@ TEST(PlanTasks, RejectsBadOptionsAndItems) {
   EXPECT_EQ(PlanStatusName(PlanStatus::kConstraintViolated), "constraint_violated");
 }
 
+}  // namespace
+}  // namespace automoma::tasks
+
+namespace automoma::tasks {
+namespace {
+TEST(PlanTasksDebug, DISABLED_IkPenetration) {
+  for (const char* key : {"door", "drawer", "kitchen_door"}) {
+    const Task& t = Cached(key);
+    const PlanningContext& c = *t.context;
+    const Vkc& vkc = *c.vkc;
+    ASSERT_OK_AND_ASSIGN(IkGoal goal, MakeVkcGoal(vkc, *Item(t, 0.0, 0.1).start_object));
+    IkOptions io;
+    io.tolerance = IkTolerance::Strict();
+    io.num_seeds = 64;
+    io.enough_solutions = 0;
+    io.joint_weights = c.dof.joint_weights;
+    ASSERT_OK_AND_ASSIGN(auto r, SolveVkcIk(vkc, {&goal, 1}, io));
+    collision::SphereWorkspace ws(vkc.model, *c.spheres);
+    std::cout << key << ": " << r[0].solutions.size() << " solutions, " << c.spheres->num_spheres << " spheres, "
+              << c.self->num_pairs() << " pairs\n";
+    for (const auto& s : r[0].solutions) {
+      collision::UpdateSpheres(vkc.model, *c.spheres, s.q, ws);
+      int pair = -1;
+      const double self = collision::MaxSelfPenetration(*c.spheres, *c.self, ws, &pair);
+      std::cout << "  self " << self;
+      if (pair >= 0) {
+        std::cout << " " << c.spheres->link_names[c.spheres->link[c.self->pair_a[pair]]] << " / "
+                  << c.spheres->link_names[c.spheres->link[c.self->pair_b[pair]]];
+      }
+      if (c.esdf) {
+        int sph = -1;
+        const double cl = collision::MinSphereClearance(*c.spheres, c.esdf->view(), ws, &sph);
+        std::cout << " world clearance " << cl << " " << c.spheres->link_names[c.spheres->link[sph]];
+      }
+      std::cout << "\n";
+    }
+  }
+}
 }  // namespace
 }  // namespace automoma::tasks
