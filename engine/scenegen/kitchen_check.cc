@@ -53,6 +53,76 @@ Eigen::VectorXd ElementConfiguration(const Model& model, const SceneElement& e) 
   return q;
 }
 
+// The connectivity check (see the header): flood fill over drivable cells.
+void AppendConnectivityProblems(const SceneDescription& scene, const std::vector<Eigen::AlignedBox3d>& boxes,
+                                const Eigen::AlignedBox2d& floor, std::span<const KitchenTarget> targets,
+                                const KitchenCheckOptions& options, std::vector<KitchenProblem>& problems) {
+  if (targets.empty() || floor.isEmpty()) return;
+  const double h = options.grid_resolution, r = options.passage_width / 2;
+  const int nx = std::max(1, static_cast<int>(std::floor(floor.sizes().x() / h)));
+  const int ny = std::max(1, static_cast<int>(std::floor(floor.sizes().y() / h)));
+  std::vector<Eigen::AlignedBox2d> obstacles;
+  for (size_t i = 0; i < scene.elements.size(); ++i) {
+    const auto& tags = scene.elements[i].tags;
+    if (boxes[i].isEmpty() || boxes[i].min().z() >= options.base_clearance) continue;
+    if (std::find(tags.begin(), tags.end(), "floor") != tags.end()) continue;
+    obstacles.emplace_back(boxes[i].min().head<2>() - Eigen::Vector2d::Constant(r),
+                           boxes[i].max().head<2>() + Eigen::Vector2d::Constant(r));
+  }
+  auto centre = [&](int ix, int iy) { return Eigen::Vector2d(floor.min() + h * Eigen::Vector2d(ix + 0.5, iy + 0.5)); };
+  std::vector<char> free(static_cast<size_t>(nx) * ny, 1);
+  for (int ix = 0; ix < nx; ++ix) {
+    for (int iy = 0; iy < ny; ++iy) {
+      const Eigen::Vector2d p = centre(ix, iy);
+      for (const auto& o : obstacles) {
+        if (o.contains(p)) {
+          free[static_cast<size_t>(ix) * ny + iy] = 0;
+          break;
+        }
+      }
+    }
+  }
+  auto cell_of = [&](const KitchenTarget& t) {
+    const Eigen::Vector2d c = t.approach_region.center().head<2>();
+    const int ix = std::clamp(static_cast<int>(std::floor((c.x() - floor.min().x()) / h)), 0, nx - 1);
+    const int iy = std::clamp(static_cast<int>(std::floor((c.y() - floor.min().y()) / h)), 0, ny - 1);
+    return static_cast<size_t>(ix) * ny + iy;
+  };
+  const size_t start = cell_of(targets[0]);
+  std::vector<char> reached(free.size(), 0);
+  if (free[start]) {
+    std::vector<size_t> stack = {start};
+    reached[start] = 1;
+    while (!stack.empty()) {
+      const size_t c = stack.back();
+      stack.pop_back();
+      const int ix = static_cast<int>(c / ny), iy = static_cast<int>(c % ny);
+      const int next[4][2] = {{ix - 1, iy}, {ix + 1, iy}, {ix, iy - 1}, {ix, iy + 1}};
+      for (const auto& [jx, jy] : next) {
+        if (jx < 0 || jy < 0 || jx >= nx || jy >= ny) continue;
+        const size_t n = static_cast<size_t>(jx) * ny + jy;
+        if (free[n] && !reached[n]) {
+          reached[n] = 1;
+          stack.push_back(n);
+        }
+      }
+    }
+  }
+  for (const KitchenTarget& t : targets) {
+    const size_t c = cell_of(t);
+    if (!free[c]) {
+      problems.push_back({KitchenProblem::Kind::kConnectivity, t.element, "",
+                          absl::StrFormat("the centre of the approach region of '%s' has no %.2f m passage",
+                                          t.element, options.passage_width)});
+    } else if (!reached[c]) {
+      problems.push_back({KitchenProblem::Kind::kConnectivity, t.element, targets[0].element,
+                          absl::StrFormat("the approach region of '%s' is not connected to that of '%s' by a "
+                                          "%.2f m passage",
+                                          t.element, targets[0].element, options.passage_width)});
+    }
+  }
+}
+
 }  // namespace
 
 std::string_view KitchenTaskKindName(KitchenTaskKind kind) {
@@ -73,6 +143,7 @@ std::string_view KitchenProblemKindName(KitchenProblem::Kind kind) {
     case KitchenProblem::Kind::kApproach: return "approach";
     case KitchenProblem::Kind::kSweep: return "sweep";
     case KitchenProblem::Kind::kReach: return "reach";
+    case KitchenProblem::Kind::kConnectivity: return "connectivity";
   }
   return "?";
 }
@@ -261,6 +332,7 @@ std::vector<KitchenProblem> CheckKitchen(const SceneDescription& scene, std::spa
       }
     }
   }
+  AppendConnectivityProblems(scene, boxes, floor, targets, options, problems);
   return problems;
 }
 

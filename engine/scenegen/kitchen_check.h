@@ -22,11 +22,17 @@
 //   sweep        the swept volume of the target's moving links (the task
 //                joint from its lower to its upper limit, SweptBounds)
 //                overlaps an element other than the target.
+//   connectivity the approach regions do not all lie in one connected piece of
+//                the floor the base can drive on: a grid (grid_resolution)
+//                over the floor whose cells are more than passage_width / 2
+//                (xy) from every element reaching below base_clearance;
+//                4-neighbour flood fill from the first target's region centre.
 //   reach        a wall-cabinet target's handle is outside
 //                [handle_min_z, handle_max_z] or farther than
 //                `handle_max_setback` (horizontally, along the object's x)
 //                behind the near edge of its approach region.
-// Cost: O(E² + T·(E + samples·L)) for E elements, T targets, L object links.
+// Cost: O(E² + T·(E + samples·L) + cells·E) for E elements, T targets, L
+// object links.
 
 #include <Eigen/Geometry>
 #include <span>
@@ -61,6 +67,8 @@ struct KitchenCheckOptions {
   Eigen::Vector2d robot_footprint{0.72, 0.61};  // summit_franka base, m (length, width)
   double footprint_margin = 0.10;   // m on each side of the footprint
   double base_clearance = 0.40;     // m: top of the base (0.38) + margin
+  double passage_width = 0.70;      // m: base width (0.61) + margin, for connectivity
+  double grid_resolution = 0.05;    // m, connectivity grid
   // Reach of summit_franka to a wall-cabinet door handle with the front
   // grasps, measured by VKC IK with the base held at the approach region's
   // near edge (tests/scenegen/kitchen_reach_test.cc): over a counter with the
@@ -74,7 +82,7 @@ struct KitchenCheckOptions {
 };
 
 struct KitchenProblem {
-  enum class Kind { kOverlap, kBounds, kTarget, kApproach, kSweep, kReach };
+  enum class Kind { kOverlap, kBounds, kTarget, kApproach, kSweep, kReach, kConnectivity };
   Kind kind;
   std::string element;  // the element (or target element) concerned
   std::string other;    // the other element, "" when none
