@@ -41,11 +41,12 @@ absl::StatusOr<UnitPlanner> MakePlanner(const GenerateArgs& args, const Validate
 }
 
 void PrintSummary(const JobSummary& s, int threads, std::ostream& out) {
-  out << absl::StrFormat("%-18s %6s %15s %8s %12s %22s %22s\n", "scene", "units", "valid/attempted", "success",
-                         "valid/s/thr", "base travel m (±std)", "arm rotation rad (±)");
+  out << absl::StrFormat("%-18s %6s %15s %9s %8s %12s %22s %22s\n", "scene", "units", "valid/attempted",
+                         "rechecked", "success", "valid/s/thr", "base travel m (±std)", "arm rotation rad (±)");
   auto row = [&](const SceneSummary& r) {
-    out << absl::StrFormat("%-18s %6d %15s %7.1f%% %12.3f %22s %22s\n", r.scene, r.units,
-                           absl::StrCat(r.valid, "/", r.attempted), 100.0 * r.success_rate, r.valid_per_s,
+    out << absl::StrFormat("%-18s %6d %15s %9d %7.1f%% %12.3f %22s %22s\n", r.scene, r.units,
+                           absl::StrCat(r.valid, "/", r.attempted), r.planner_valid - r.valid, 100.0 * r.success_rate,
+                           r.valid_per_s,
                            absl::StrFormat("%.3f ± %.3f", r.base_travel_m.mean, r.base_travel_m.stddev),
                            absl::StrFormat("%.3f ± %.3f", r.arm_rotation_rad.mean, r.arm_rotation_rad.stddev));
   };

@@ -52,6 +52,7 @@ std::string ManifestToJson(const Manifest& m) {
                           {"unit_seed", absl::StrCat(e.unit_seed)},
                           {"attempted", e.attempted},
                           {"valid", e.valid},
+                          {"planner_valid", e.planner_valid},
                           {"bytes", e.bytes},
                           {"sha256", e.sha256},
                           {"complete", e.complete},
@@ -91,6 +92,7 @@ absl::StatusOr<Manifest> ManifestFromJson(const std::string& text) {
       }
       e.attempted = f.at("attempted").get<int>();
       e.valid = f.at("valid").get<int>();
+      e.planner_valid = f.value("planner_valid", e.valid);
       e.bytes = f.at("bytes").get<uint64_t>();
       e.sha256 = f.at("sha256").get<std::string>();
       e.complete = f.at("complete").get<bool>();

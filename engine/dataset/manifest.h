@@ -9,7 +9,7 @@
 //    "files": [{"unit": "kitchen_basic__wall_cabinet__front_center__open_door",
 //               "file": "kitchen_basic__wall_cabinet__front_center__open_door.hdf5",
 //               "scene": ..., "object": ..., "grasp": ..., "task": ..., "unit_seed": 123,
-//               "attempted": 4, "valid": 3, "bytes": 81234, "sha256": "<hex>", "complete": true,
+//               "attempted": 4, "valid": 3, "planner_valid": 3, "bytes": 81234, "sha256": "<hex>", "complete": true,
 //               "compute_s": 1.9, "planning_s": 1.7,
 //               "base_travel_m": [..per valid episode..], "arm_rotation_rad": [...]}, ...]}
 // unit_seed is written as a decimal string (JSON numbers lose 64-bit precision
@@ -30,6 +30,7 @@ struct ManifestEntry {
   uint64_t unit_seed = 0;
   int attempted = 0;
   int valid = 0;
+  int planner_valid = 0;  // items the planner called valid (valid = those that also passed the re-check)
   uint64_t bytes = 0;
   std::string sha256;
   bool complete = false;

@@ -162,6 +162,7 @@ std::vector<SceneSummary> SummarizeManifest(const Manifest& manifest) {
     it->units += 1;
     it->attempted += e.attempted;
     it->valid += e.valid;
+    it->planner_valid += e.planner_valid;
     it->compute_s += e.compute_s;
     auto& [base, arm] = efforts[e.scene];
     base.insert(base.end(), e.base_travel_m.begin(), e.base_travel_m.end());
@@ -358,6 +359,7 @@ absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& opt
     for (size_t i = 0; i < plans.size(); ++i) {
       entry.planning_s += plans[i].planning_time_s;
       if (!plans[i].valid) continue;
+      ++entry.planner_valid;
       AUTOMOMA_ASSIGN_OR_RETURN(std::optional<Episode> episode, MakeEpisode(pu, plans[i], seeds[i]));
       if (!episode) continue;
       entry.base_travel_m.push_back(episode->base_travel);
@@ -439,6 +441,7 @@ absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& opt
     summary.total.units += 1;
     summary.total.attempted += e.attempted;
     summary.total.valid += e.valid;
+    summary.total.planner_valid += e.planner_valid;
     summary.total.compute_s += e.compute_s;
     base.insert(base.end(), e.base_travel_m.begin(), e.base_travel_m.end());
     arm.insert(arm.end(), e.arm_rotation_rad.begin(), e.arm_rotation_rad.end());

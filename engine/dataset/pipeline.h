@@ -120,6 +120,7 @@ struct SceneSummary {
   int units = 0;
   int64_t attempted = 0;
   int64_t valid = 0;
+  int64_t planner_valid = 0;  // the planner's verdict before the re-check
   double compute_s = 0;     // Σ unit wall times (one worker thread each)
   double valid_per_s = 0;   // valid / compute_s (per worker thread)
   double success_rate = 0;  // valid / attempted

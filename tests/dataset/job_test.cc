@@ -65,6 +65,15 @@ TEST_F(JobTest, DefaultJobParsesAndValidates) {
   EXPECT_EQ(v.robot->name, "summit_franka");
 }
 
+TEST_F(JobTest, PaperKitchensJobValidates) {
+  ASSERT_OK_AND_ASSIGN(JobConfig job, LoadJob(ProjectFile("configs/jobs/paper_kitchens.yaml")));
+  job.output_dir = (dir_ / "paper").string();
+  ASSERT_OK_AND_ASSIGN(const ValidatedJob v, ValidateJob(job));
+  ASSERT_EQ(v.scenes.size(), 6u);
+  EXPECT_EQ(v.units.size(), 18u);  // 6 kitchens × 3 grasps × 1 task
+  EXPECT_EQ(v.units.back().id, "kitchen_level6__task_wall_cabinet__front_lower__open_door");
+}
+
 TEST_F(JobTest, GraspsByNameOrIndexAndAllByDefault) {
   ASSERT_OK_AND_ASSIGN(JobConfig job, Parse(JobText()));
   ASSERT_OK_AND_ASSIGN(ValidatedJob v, ValidateJob(job));

@@ -306,6 +306,7 @@ TEST_F(PipelineTest, RecheckRejectsDriftLimitAndGoalViolations) {
   ASSERT_OK_AND_ASSIGN(const JobSummary summary, RunJob(strict, options));
   EXPECT_EQ(summary.total.attempted, 36);
   EXPECT_EQ(summary.total.valid, 0);
+  EXPECT_EQ(summary.total.planner_valid, 24);  // the indexed planner calls 2 of every 3 valid
   ASSERT_OK_AND_ASSIGN(const auto episodes,
                        ReadEpisodeFile((dir_ / "strict" / "kitchen_basic__wall_cabinet__front_center__open.hdf5").string()));
   EXPECT_TRUE(episodes.empty());
@@ -326,6 +327,7 @@ TEST_F(PipelineTest, RecheckRejectsDriftLimitAndGoalViolations) {
   };
   ASSERT_OK_AND_ASSIGN(const JobSummary rechecked, RunJob(job_, Options("broken", broken)));
   EXPECT_EQ(rechecked.total.valid, 6 * 4);  // items 0 and 1 of each unit rejected
+  EXPECT_EQ(rechecked.total.planner_valid, 6 * 6);
 }
 
 TEST_F(PipelineTest, PlannerErrorsStopTheJobAndKeepFinishedUnits) {
