@@ -26,6 +26,8 @@ if(AUTOMOMA_BUILD_BENCH)
   if(NOT orocos_kdl_FOUND)
     find_package(orocos_kdl CONFIG REQUIRED)
   endif()
+  # Optional classical peer for bench_plan_franka (Debian's libompl-dev).
+  find_package(ompl QUIET)
 endif()
 # HDF5 C++ API (Debian's serial build) for dataset files.
 find_package(HDF5 REQUIRED COMPONENTS C CXX)

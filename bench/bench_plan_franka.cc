@@ -1,0 +1,623 @@
+// Franka planning benchmark with a classical peer (issue 6 "Benchmark"):
+// our trajectory optimizer vs OMPL RRTConnect + path simplification, both
+// collision-checked against the same scene, on the SAME start/goal pairs,
+// both validated by the SAME independent check.
+//
+// Robot: the 7-DoF Franka of the shared cuRobo assets
+// (franka_panda_curobo/franka_panda.urdf, fingers locked at 0.04 m, fixed
+// base at the world origin), cuRobo v2 collision spheres
+// (franka_curobo_v2.yml). Skips with a message when the asset is absent.
+//
+// Scene (built in code as a collision::CollisionWorld; the ESDF is built
+// from the same shapes at --esdf-res): a floor, a pedestal under the robot,
+// a table in front of it (x 0.35..1.05 m, top at z = 0.2 m) with boxes and
+// cylinders on it, a shelf board above it, a side wall, a pole and a crate
+// around it.
+//
+// Problems: configurations drawn uniformly within the joint limits, kept
+// when ExactChecker (FCL on the URDF collision meshes: world + self) finds
+// them free; a (start, goal) pair is kept when the straight joint-space
+// segment between them collides (ExactChecker::CheckMotion), so no problem
+// is trivial. Fixed seed.
+//
+// Our planner ("trajopt"): one Vkc of the robot alone — BuildVkc with an
+// empty base, the 7 arm joints and a one-link "payload" object without
+// geometry riding rigidly on panda_hand (ChainConstraint::kFree, no object
+// DoFs, 0 chain rows) —, OptimizeTrajectories with a kConfiguration goal,
+// T = 32, dt = 0.15 s, banded LM, time scaling on, the collision terms of
+// engine/tasks/collision_terms.h (world ESDF spheres + swept spheres + self
+// spheres), seeds = linear interpolation + sine-bump perturbations
+// (num_seeds = --seeds, first success stops). A problem whose optimisation
+// fails (no seed met its success conditions) is retried once with
+// --retry-seeds seeds and another random seed.
+//
+// Peer ("ompl"): og::SimpleSetup on a RealVectorStateSpace with the joint
+// limits, RRTConnect (default range), ExactChecker::Check as the state
+// validity checker and, by default (--ompl-motion exact), a MotionValidator
+// that is ExactChecker::CheckMotion at the validation resolution, so the
+// planner checks edges exactly as the validation does; --ompl-motion
+// discrete uses OMPL's DiscreteMotionValidator at --ompl-resolution (a
+// fraction of the space extent) instead. solve(--ompl-time) then
+// simplifySolution() (shortcutting, vertex reduction, smoothing, to its own
+// fixed point).
+//
+// Validation (both, the same function): the path starts at the start and
+// ends at the goal (1e-6), every waypoint lies within the joint limits,
+// and ExactChecker::CheckMotion (resolution --val-res m of robot-point
+// travel, world + self) finds every segment between consecutive waypoints
+// free. Only valid paths count as successes. For trajopt the checked path
+// is the optimizer's T waypoints (what the time-scaled spline interpolates).
+//
+// Latency = wall time of one planner call (trajopt: the optimisation and its
+// retry; ompl: solve + simplify), validation excluded; single problems on
+// one thread, then a batch of --batch problems on --threads threads
+// (trajopt: one OptimizeTrajectories call, plus one call for the retries;
+// ompl: one SimpleSetup per thread taking problems from a shared counter).
+//
+// Run: build/bin/bench_plan_franka [--problems 100] [--batch 32] [--threads 2]
+//        [--seeds 4] [--retry-seeds 16] [--ompl-time 1.0] [--ompl-motion exact|discrete]
+//        [--ompl-resolution 0.005] [--val-res 0.01] [--esdf-res 0.02] [--seed 1]
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "engine/collision/exact_checker.h"
+#include "engine/collision/self_collision.h"
+#include "engine/collision/sphere_model.h"
+#include "engine/kinematics/model.h"
+#include "engine/kinematics/robot.h"
+#include "engine/sdf/esdf.h"
+#include "engine/tasks/collision_terms.h"
+#include "engine/trajopt/trajopt.h"
+#include "engine/vkc/vkc.h"
+
+#if AUTOMOMA_HAVE_OMPL
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+#endif
+
+namespace {
+
+using namespace automoma;
+using Clock = std::chrono::steady_clock;
+
+struct Args {
+  int problems = 100;
+  int batch = 32;
+  int threads = 2;
+  int seeds = 4;
+  int retry_seeds = 16;
+  double ompl_time = 1.0;
+  std::string ompl_motion = "exact";
+  double ompl_resolution = 0.005;
+  double val_res = 0.01;
+  double esdf_res = 0.02;
+  unsigned seed = 1;
+};
+
+Args ParseArgs(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string k = argv[i];
+    const char* v = argv[i + 1];
+    if (k == "--problems") a.problems = std::atoi(v);
+    else if (k == "--batch") a.batch = std::atoi(v);
+    else if (k == "--threads") a.threads = std::atoi(v);
+    else if (k == "--seeds") a.seeds = std::atoi(v);
+    else if (k == "--retry-seeds") a.retry_seeds = std::atoi(v);
+    else if (k == "--ompl-time") a.ompl_time = std::atof(v);
+    else if (k == "--ompl-motion") a.ompl_motion = v;
+    else if (k == "--ompl-resolution") a.ompl_resolution = std::atof(v);
+    else if (k == "--val-res") a.val_res = std::atof(v);
+    else if (k == "--esdf-res") a.esdf_res = std::atof(v);
+    else if (k == "--seed") a.seed = static_cast<unsigned>(std::atoi(v));
+    else std::fprintf(stderr, "unknown option %s\n", k.c_str());
+  }
+  return a;
+}
+
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double idx = p * (v.size() - 1);
+  const size_t lo = static_cast<size_t>(idx);
+  const size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (idx - lo) * (v[hi] - v[lo]);
+}
+
+Eigen::Isometry3d At(double x, double y, double z) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(x, y, z);
+  return X;
+}
+
+// The cluttered table scene of the header comment (robot base at the origin).
+collision::CollisionWorld TableScene() {
+  collision::CollisionWorld w;
+  w.AddBox("floor", {3.0, 3.0, 0.05}, At(0.0, 0.0, -0.425));
+  w.AddBox("pedestal", {0.3, 0.3, 0.39}, At(0.0, 0.0, -0.205));
+  w.AddBox("table_top", {0.7, 1.2, 0.04}, At(0.7, 0.0, 0.18));
+  for (const double x : {0.4, 1.0}) {
+    for (const double y : {-0.55, 0.55}) {
+      w.AddCylinder("table_leg", 0.03, 0.56, At(x, y, -0.12));
+    }
+  }
+  w.AddBox("box_tall", {0.1, 0.1, 0.25}, At(0.5, 0.2, 0.325));
+  w.AddBox("box_flat", {0.15, 0.1, 0.12}, At(0.6, -0.25, 0.26));
+  w.AddBox("box_wide", {0.2, 0.2, 0.1}, At(0.85, -0.05, 0.25));
+  w.AddCylinder("bottle", 0.04, 0.3, At(0.45, -0.05, 0.35));
+  w.AddCylinder("can", 0.05, 0.2, At(0.75, 0.35, 0.3));
+  w.AddBox("shelf_board", {0.45, 0.8, 0.02}, At(0.75, 0.0, 0.75));
+  w.AddBox("side_wall", {0.6, 0.02, 0.9}, At(0.7, -0.62, 0.65));
+  w.AddCylinder("pole", 0.04, 1.2, At(0.1, 0.6, 0.2));
+  w.AddBox("crate", {0.3, 0.3, 0.5}, At(-0.45, -0.45, -0.15));
+  return w;
+}
+
+// Everything both planners share.
+struct Setup {
+  RobotDescription robot;
+  std::shared_ptr<const Vkc> vkc;
+  collision::CollisionWorld world;
+  std::shared_ptr<const sdf::Esdf> esdf;
+  std::shared_ptr<const collision::SphereModel> spheres;
+  std::shared_ptr<const collision::SelfCollisionModel> self;
+  std::vector<int> world_spheres;
+  std::unique_ptr<collision::ExactChecker> checker;
+  std::vector<std::shared_ptr<const trajopt::ResidualTerm>> terms;
+};
+
+template <typename T>
+T OrDie(absl::StatusOr<T> v, const char* what) {
+  if (!v.ok()) {
+    std::fprintf(stderr, "%s: %s\n", what, std::string(v.status().message()).c_str());
+    std::exit(1);
+  }
+  return *std::move(v);
+}
+
+Setup MakeSetup(const std::string& assets, const Args& args) {
+  Setup s;
+  RobotConfig cfg;
+  cfg.source = "bench_plan_franka";
+  cfg.urdf = assets + "/franka_panda_curobo/franka_panda.urdf";
+  cfg.urdf_options.load_visuals = false;
+  cfg.end_effector_link = "panda_hand";
+  cfg.curobo_yaml = assets + "/franka_panda_curobo/franka_curobo_v2.yml";
+  cfg.curobo_lock_joints = true;  // panda_finger_joint1/2 at 0.04 m
+  s.robot = OrDie(AssembleRobot(cfg), "AssembleRobot");
+
+  // The robot alone as a VKC: no base DoFs, a geometry-free payload link on
+  // the hand, nothing held by the chain.
+  const VkcRobot vr = MakeVkcRobot(s.robot);
+  KinematicTree payload;
+  payload.name = "payload";
+  payload.root_link = "payload";
+  payload.links.push_back(LinkDescription{"payload", {}, {}, std::nullopt});
+  VkcTask task;
+  task.grasp_link = "payload";
+  task.constraint = ChainConstraint::kFree;
+  VkcOptions vo;
+  vo.object_prefix = "payload_";
+  s.vkc = std::make_shared<const Vkc>(OrDie(BuildVkc(vr, payload, task, vo), "BuildVkc"));
+
+  s.world = TableScene();
+  const std::vector<sdf::EsdfShape> shapes = s.world.ToEsdfShapes();
+  s.esdf = std::make_shared<const sdf::Esdf>(
+      OrDie(sdf::BuildEsdf(shapes, Eigen::Vector3d(-1.1, -1.1, -0.5), Eigen::Vector3d(1.3, 1.1, 1.3), args.esdf_res),
+            "BuildEsdf"));
+
+  const collision::SphereConfig sc = OrDie(collision::ReadCuroboSphereConfig(cfg.curobo_yaml), "sphere config");
+  collision::SphereModelOptions so;
+  so.skip_unknown_config_links = true;  // attached_object
+  s.spheres = std::make_shared<const collision::SphereModel>(
+      OrDie(collision::BuildSphereModel(s.vkc->model, &s.vkc->tree, &sc, so), "BuildSphereModel"));
+  collision::SelfCollisionOptions self_o;
+  self_o.always_colliding.num_samples = 300;
+  s.self = std::make_shared<const collision::SelfCollisionModel>(
+      collision::BuildSelfCollisionModel(s.vkc->model, *s.spheres, &sc, {}, self_o));
+  s.world_spheres = tasks::WorldSphereIndices(*s.vkc, *s.spheres);
+  s.checker = std::make_unique<collision::ExactChecker>(
+      OrDie(collision::ExactChecker::Create(s.vkc->tree, s.vkc->model, s.world, &s.self->mask), "ExactChecker"));
+
+  tasks::CollisionTermOptions co;
+  s.terms.push_back(std::make_shared<tasks::WorldCollisionTerm>(s.spheres, s.esdf, s.world_spheres, co));
+  s.terms.push_back(std::make_shared<tasks::SweptCollisionTerm>(s.spheres, s.esdf, s.world_spheres, co));
+  s.terms.push_back(std::make_shared<tasks::SelfCollisionTerm>(s.spheres, s.self, co));
+  return s;
+}
+
+struct Problem {
+  Eigen::VectorXd start, goal;
+};
+
+std::vector<Problem> MakeProblems(const Setup& s, int count, unsigned seed, const collision::MotionCheckOptions& mo,
+                                  int* samples_drawn) {
+  const Model& m = s.vkc->model;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Data data(m);
+  auto free_config = [&]() {
+    for (;;) {
+      Eigen::VectorXd q(m.num_dofs);
+      for (int d = 0; d < m.num_dofs; ++d) q[d] = m.lower[d] + (m.upper[d] - m.lower[d]) * u(rng);
+      ++*samples_drawn;
+      if (!s.checker->Check(q, data).in_collision) return q;
+    }
+  };
+  std::vector<Problem> out;
+  while (static_cast<int>(out.size()) < count) {
+    Problem p{free_config(), free_config()};
+    if (s.checker->CheckMotion(p.start, p.goal, data, mo).in_collision) out.push_back(std::move(p));
+  }
+  return out;
+}
+
+// The independent check of the header comment. path: n × K.
+bool ValidPath(const Setup& s, const Problem& p, const Eigen::MatrixXd& path, const collision::MotionCheckOptions& mo,
+               Data& data) {
+  const Model& m = s.vkc->model;
+  if (path.rows() != m.num_dofs || path.cols() < 2) return false;
+  if ((path.col(0) - p.start).cwiseAbs().maxCoeff() > 1e-6) return false;
+  if ((path.col(path.cols() - 1) - p.goal).cwiseAbs().maxCoeff() > 1e-6) return false;
+  for (int k = 0; k < path.cols(); ++k) {
+    for (int d = 0; d < m.num_dofs; ++d) {
+      if (!(path(d, k) >= m.lower[d] && path(d, k) <= m.upper[d])) return false;
+    }
+  }
+  for (int k = 0; k + 1 < path.cols(); ++k) {
+    const collision::MotionCheckResult r = s.checker->CheckMotion(path.col(k), path.col(k + 1), data, mo);
+    if (r.in_collision || r.step_limited) return false;
+  }
+  return true;
+}
+
+// Worst sphere-model penetration at q (m): world spheres vs the ESDF and
+// self pairs; > 0 means trajopt's success test cannot pass at that waypoint.
+double SpherePenetration(const Setup& s, const Eigen::VectorXd& q) {
+  collision::SphereWorkspace ws(s.vkc->model, *s.spheres);
+  collision::UpdateSpheres(s.vkc->model, *s.spheres, q, ws);
+  double worst = -1.0;
+  const double* c = ws.centers_W.data();
+  for (const int i : s.world_spheres) {
+    worst = std::max(worst, s.spheres->radius[i] - s.esdf->Distance(Eigen::Vector3d(c[3 * i], c[3 * i + 1], c[3 * i + 2])));
+  }
+  for (int k = 0; k < s.self->num_pairs(); ++k) {
+    const int i = s.self->pair_a[k], j = s.self->pair_b[k];
+    const double d = (Eigen::Vector3d(c[3 * i], c[3 * i + 1], c[3 * i + 2]) -
+                      Eigen::Vector3d(c[3 * j], c[3 * j + 1], c[3 * j + 2])).norm();
+    worst = std::max(worst, s.spheres->radius[i] + s.spheres->radius[j] + s.self->pair_buffer[k] - d);
+  }
+  return worst;
+}
+
+struct Outcome {
+  double ms = 0.0;
+  bool planner_ok = false;  // the planner reported a solution
+  bool valid = false;       // ... that passed ValidPath
+  bool retried = false;
+  int waypoints = 0;
+  Eigen::MatrixXd path;
+};
+
+struct Stats {
+  std::vector<double> ms, ms_valid;
+  int planner_ok = 0, valid = 0, retried = 0, runs = 0;
+  void Add(const Outcome& o) {
+    ++runs;
+    ms.push_back(o.ms);
+    planner_ok += o.planner_ok;
+    valid += o.valid;
+    retried += o.retried;
+    if (o.valid) ms_valid.push_back(o.ms);
+  }
+};
+
+// ---- Our planner.
+trajopt::TrajoptOptions TrajoptBase(const Setup& s) {
+  trajopt::TrajoptOptions o;
+  trajopt::SetDofVectors(OrDie(trajopt::MakeVkcDofVectors(*s.vkc, s.robot), "MakeVkcDofVectors"), o);
+  o.terms = s.terms;
+  o.num_threads = 1;
+  return o;
+}
+
+// Plans problems[i] for i in `which` (one call), then retries the failures.
+std::vector<Outcome> PlanTrajopt(const Setup& s, const std::vector<Problem>& problems, const std::vector<int>& which,
+                                 const Args& args, int threads, uint64_t random_seed) {
+  trajopt::TrajoptOptions o = TrajoptBase(s);
+  o.num_threads = threads;
+  o.num_seeds = args.seeds;
+  o.random_seed = random_seed;
+  std::vector<trajopt::TrajoptProblem> tp;
+  for (const int i : which) tp.push_back(trajopt::TrajoptProblem::ToConfiguration(problems[i].start, problems[i].goal));
+  const auto t0 = Clock::now();
+  std::vector<trajopt::TrajoptResult> r = OrDie(trajopt::OptimizeTrajectories(*s.vkc, tp, o), "OptimizeTrajectories");
+  std::vector<int> failed;
+  for (size_t k = 0; k < r.size(); ++k) {
+    if (r[k].outcome != trajopt::TrajoptOutcome::kSuccess) failed.push_back(static_cast<int>(k));
+  }
+  std::vector<bool> retried(r.size(), false);
+  if (!failed.empty() && args.retry_seeds > 0) {
+    std::vector<trajopt::TrajoptProblem> again;
+    for (const int k : failed) again.push_back(tp[k]);
+    o.num_seeds = args.retry_seeds;
+    o.random_seed = random_seed ^ 0x9e3779b97f4a7c15ull;
+    std::vector<trajopt::TrajoptResult> r2 = OrDie(trajopt::OptimizeTrajectories(*s.vkc, again, o), "retry");
+    for (size_t j = 0; j < failed.size(); ++j) {
+      r[failed[j]] = std::move(r2[j]);
+      retried[failed[j]] = true;
+    }
+  }
+  const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  std::vector<Outcome> out(r.size());
+  for (size_t k = 0; k < r.size(); ++k) {
+    out[k].ms = ms;
+    out[k].planner_ok = r[k].outcome == trajopt::TrajoptOutcome::kSuccess;
+    out[k].retried = retried[k];
+    out[k].path = std::move(r[k].waypoints);
+    out[k].waypoints = static_cast<int>(out[k].path.cols());
+  }
+  return out;
+}
+
+#if AUTOMOMA_HAVE_OMPL
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+// Edges checked by ExactChecker::CheckMotion (the validation's check).
+class ExactMotionValidator final : public ob::MotionValidator {
+ public:
+  ExactMotionValidator(const ob::SpaceInformationPtr& si, const collision::ExactChecker* checker,
+                       collision::MotionCheckOptions options)
+      : ob::MotionValidator(si), checker_(checker), options_(options), data_(checker->model()),
+        q0_(checker->model().num_dofs), q1_(checker->model().num_dofs) {}
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    const collision::MotionCheckResult r = Run(s1, s2);
+    (r.in_collision ? invalid_ : valid_)++;
+    return !r.in_collision;
+  }
+  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override {
+    const collision::MotionCheckResult r = Run(s1, s2);
+    if (!r.in_collision) {
+      ++valid_;
+      return true;
+    }
+    ++invalid_;
+    // The sample before the first colliding one was free.
+    const double tau = std::max(0.0, r.tau - 1.0 / std::max(1, r.num_steps));
+    if (last_valid.first != nullptr) si_->getStateSpace()->interpolate(s1, s2, tau, last_valid.first);
+    last_valid.second = tau;
+    return false;
+  }
+
+ private:
+  collision::MotionCheckResult Run(const ob::State* s1, const ob::State* s2) const {
+    const auto* a = s1->as<ob::RealVectorStateSpace::StateType>();
+    const auto* b = s2->as<ob::RealVectorStateSpace::StateType>();
+    for (int d = 0; d < q0_.size(); ++d) {
+      q0_[d] = a->values[d];
+      q1_[d] = b->values[d];
+    }
+    return checker_->CheckMotion(q0_, q1_, data_, options_);
+  }
+  const collision::ExactChecker* checker_;
+  collision::MotionCheckOptions options_;
+  // One validator per SimpleSetup, one SimpleSetup per thread.
+  mutable Data data_;
+  mutable Eigen::VectorXd q0_, q1_;
+};
+
+class OmplPlanner {
+ public:
+  OmplPlanner(const Setup& s, const Args& args, const collision::MotionCheckOptions& mo)
+      : s_(s), args_(args), data_(s.vkc->model), q_(s.vkc->model.num_dofs) {
+    const Model& m = s.vkc->model;
+    const int n = m.num_dofs;
+    auto space = std::make_shared<ob::RealVectorStateSpace>(n);
+    ob::RealVectorBounds bounds(n);
+    for (int d = 0; d < n; ++d) {
+      bounds.setLow(d, m.lower[d]);
+      bounds.setHigh(d, m.upper[d]);
+    }
+    space->setBounds(bounds);
+    ss_ = std::make_unique<og::SimpleSetup>(space);
+    ss_->setStateValidityChecker([this](const ob::State* st) {
+      const auto* v = st->as<ob::RealVectorStateSpace::StateType>();
+      for (int d = 0; d < q_.size(); ++d) q_[d] = v->values[d];
+      return !s_.checker->Check(q_, data_).in_collision;
+    });
+    const ob::SpaceInformationPtr& si = ss_->getSpaceInformation();
+    if (args.ompl_motion == "exact") {
+      si->setMotionValidator(std::make_shared<ExactMotionValidator>(si, s.checker.get(), mo));
+    } else {
+      si->setStateValidityCheckingResolution(args.ompl_resolution);
+    }
+    ss_->setPlanner(std::make_shared<og::RRTConnect>(si));
+    ss_->setup();
+  }
+
+  Outcome Plan(const Problem& p) {
+    const int n = static_cast<int>(p.start.size());
+    ob::ScopedState<> start(ss_->getStateSpace()), goal(ss_->getStateSpace());
+    for (int d = 0; d < n; ++d) {
+      start[d] = p.start[d];
+      goal[d] = p.goal[d];
+    }
+    Outcome o;
+    const auto t0 = Clock::now();
+    ss_->clear();
+    ss_->setStartAndGoalStates(start, goal);
+    const ob::PlannerStatus st = ss_->solve(args_.ompl_time);
+    if (st == ob::PlannerStatus::EXACT_SOLUTION) {
+      ss_->simplifySolution();
+      o.planner_ok = true;
+    }
+    o.ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    if (o.planner_ok) {
+      const og::PathGeometric& path = ss_->getSolutionPath();
+      o.path.resize(n, static_cast<Eigen::Index>(path.getStateCount()));
+      for (size_t k = 0; k < path.getStateCount(); ++k) {
+        const auto* v = path.getState(k)->as<ob::RealVectorStateSpace::StateType>();
+        for (int d = 0; d < n; ++d) o.path(d, static_cast<Eigen::Index>(k)) = v->values[d];
+      }
+      o.waypoints = static_cast<int>(o.path.cols());
+    }
+    return o;
+  }
+
+ private:
+  const Setup& s_;
+  const Args& args_;
+  Data data_;
+  Eigen::VectorXd q_;
+  std::unique_ptr<og::SimpleSetup> ss_;
+};
+#endif
+
+void PrintRow(const char* name, const Stats& st) {
+  std::printf("%-8s %6d %9.1f%% %8.1f%% %10.2f %10.2f %13.2f %8d\n", name, st.runs, 100.0 * st.planner_ok / st.runs,
+              100.0 * st.valid / st.runs, Percentile(st.ms, 0.5), Percentile(st.ms, 0.95), Percentile(st.ms_valid, 0.5),
+              st.retried);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = ParseArgs(argc, argv);
+  const char* env = std::getenv("AUTOMOMA_SHARED_ASSETS");
+  const std::string assets = env && *env ? env : AUTOMOMA_SHARED_ASSETS_DIR;
+  if (!std::filesystem::exists(assets + "/franka_panda_curobo/franka_panda.urdf")) {
+    std::printf("bench_plan_franka: skipped, %s/franka_panda_curobo/franka_panda.urdf not found "
+                "(set AUTOMOMA_SHARED_ASSETS)\n", assets.c_str());
+    return 0;
+  }
+#if !AUTOMOMA_HAVE_OMPL
+  std::printf("bench_plan_franka: built without OMPL (install libompl-dev and reconfigure); only trajopt runs\n");
+#else
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  ompl::RNG::setSeed(args.seed);
+#endif
+  const auto t_setup = Clock::now();
+  const Setup s = MakeSetup(assets, args);
+  collision::MotionCheckOptions mo;
+  mo.resolution = args.val_res;
+  int drawn = 0;
+  const std::vector<Problem> problems = MakeProblems(s, std::max(args.problems, args.batch), args.seed, mo, &drawn);
+  const double setup_s = std::chrono::duration<double>(Clock::now() - t_setup).count();
+  int infeasible_for_spheres = 0;
+  for (const Problem& p : problems) {
+    infeasible_for_spheres += SpherePenetration(s, p.start) > 0.0 || SpherePenetration(s, p.goal) > 0.0;
+  }
+  std::printf("Franka (7 DoF, fingers locked), %zu world shapes, ESDF %.0f mm, %d spheres, %d self pairs, "
+              "%d exact self geometry pairs\n",
+              s.world.elements.size(), 1e3 * args.esdf_res, s.spheres->num_spheres, s.self->num_pairs(),
+              s.checker->num_self_pairs());
+  std::printf("%zu problems (seed %u; %d configurations drawn for them, free by ExactChecker; straight line collides); "
+              "%d with a start or goal that penetrates the sphere model; setup %.1f s\n",
+              problems.size(), args.seed, drawn, infeasible_for_spheres, setup_s);
+  std::printf("trajopt: T = 32, dt = 0.15 s, banded LM, %d seeds, retry with %d; ompl: RRTConnect, %.1f s limit, "
+              "simplifySolution, motion validator %s",
+              args.seeds, args.retry_seeds, args.ompl_time, args.ompl_motion.c_str());
+  if (args.ompl_motion != "exact") std::printf(" (resolution %.4f of the extent)", args.ompl_resolution);
+  std::printf("; validation CheckMotion %.0f mm\n\n", 1e3 * args.val_res);
+
+  Data data(s.vkc->model);
+  const int single = std::min<int>(args.problems, static_cast<int>(problems.size()));
+  // ---- Single problems.
+  Stats ours, peer;
+  double ours_wp = 0.0, peer_wp = 0.0;
+  for (int i = 0; i < single; ++i) {
+    Outcome o = PlanTrajopt(s, problems, {i}, args, 1, 1000 + i)[0];
+    o.valid = o.planner_ok && ValidPath(s, problems[i], o.path, mo, data);
+    ours.Add(o);
+    ours_wp += o.waypoints;
+  }
+#if AUTOMOMA_HAVE_OMPL
+  {
+    OmplPlanner planner(s, args, mo);
+    for (int i = 0; i < single; ++i) {
+      Outcome o = planner.Plan(problems[i]);
+      o.valid = o.planner_ok && ValidPath(s, problems[i], o.path, mo, data);
+      peer.Add(o);
+      peer_wp += o.waypoints;
+    }
+  }
+#endif
+  std::printf("single problems, 1 thread (latency over all problems; success = valid paths only)\n");
+  std::printf("%-8s %6s %10s %9s %10s %10s %13s %8s\n", "planner", "runs", "reported", "valid", "median_ms", "p95_ms",
+              "median_ok_ms", "retried");
+  PrintRow("trajopt", ours);
+  if (peer.runs > 0) PrintRow("ompl", peer);
+  std::printf("waypoints per path: trajopt %.1f, ompl %.1f (after simplification)\n", ours_wp / std::max(1, ours.runs),
+              peer_wp / std::max(1, peer.runs));
+  if (peer.runs > 0) {
+    std::printf("ratio ompl / trajopt: median %.2fx, p95 %.2fx; success %.1f%% vs %.1f%%\n",
+                Percentile(peer.ms, 0.5) / Percentile(ours.ms, 0.5), Percentile(peer.ms, 0.95) / Percentile(ours.ms, 0.95),
+                100.0 * peer.valid / peer.runs, 100.0 * ours.valid / ours.runs);
+  }
+  std::printf("vs cuRobo's reported 31 ms median at 99.85%% (workstation GPU, its own benchmark): trajopt %.2fx, "
+              "ompl %.2fx the median\n",
+              Percentile(ours.ms, 0.5) / 31.0, peer.runs > 0 ? Percentile(peer.ms, 0.5) / 31.0 : std::nan(""));
+
+  // ---- Batch.
+  const int nb = std::min<int>(args.batch, static_cast<int>(problems.size()));
+  std::vector<int> which(nb);
+  for (int i = 0; i < nb; ++i) which[i] = i;
+  std::printf("\nbatch of %d problems, %d threads (wall time of the whole batch)\n", nb, args.threads);
+  {
+    const auto t0 = Clock::now();
+    std::vector<Outcome> r = PlanTrajopt(s, problems, which, args, args.threads, 77);
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    int valid = 0, ok = 0;
+    for (int i = 0; i < nb; ++i) {
+      ok += r[i].planner_ok;
+      valid += r[i].planner_ok && ValidPath(s, problems[i], r[i].path, mo, data);
+    }
+    std::printf("  trajopt  %8.1f ms  %6.1f plans/s  reported %d/%d  valid %d/%d\n", 1e3 * wall, nb / wall, ok, nb,
+                valid, nb);
+#if AUTOMOMA_HAVE_OMPL
+    const double ours_wall = wall;
+    std::vector<Outcome> pr(nb);
+    std::atomic<int> next{0};
+    const auto t1 = Clock::now();
+    std::vector<std::thread> pool;
+    for (int t = 0; t < std::max(1, args.threads); ++t) {
+      pool.emplace_back([&] {
+        OmplPlanner planner(s, args, mo);
+        for (int i = next++; i < nb; i = next++) pr[i] = planner.Plan(problems[i]);
+      });
+    }
+    for (std::thread& th : pool) th.join();
+    const double pwall = std::chrono::duration<double>(Clock::now() - t1).count();
+    int pvalid = 0, pok = 0;
+    for (int i = 0; i < nb; ++i) {
+      pok += pr[i].planner_ok;
+      pvalid += pr[i].planner_ok && ValidPath(s, problems[i], pr[i].path, mo, data);
+    }
+    std::printf("  ompl     %8.1f ms  %6.1f plans/s  reported %d/%d  valid %d/%d\n", 1e3 * pwall, nb / pwall, pok, nb,
+                pvalid, nb);
+    std::printf("  ratio ompl / trajopt batch wall time: %.2fx\n", pwall / ours_wall);
+#endif
+  }
+  return 0;
+}
