@@ -11,10 +11,15 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <chrono>
+#include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "automoma/v1/planner.grpc.pb.h"
@@ -32,6 +37,27 @@ struct ClientOptions {
 
 enum class HealthState { kServing, kNotServing, kServiceUnknown };
 
+/// One IK goal: the pose X_WL of `link` in world (empty link = the robot's
+/// end effector), or, on a VKC, the object's joints at `object_state`
+/// (original object convention) with the chain closed.
+struct IkGoalSpec {
+  std::string link;
+  std::optional<Eigen::Isometry3d> X_WL;
+  std::map<std::string, double> object_state;
+  std::vector<double> axis_mask;       // (x, y, z, rx, ry, rz) of 0/1; empty = all six
+  std::vector<Eigen::VectorXd> seeds;  // in the `dof_names` order given to SolveIk
+};
+
+/// One goal's answer; solutions in the `dof_names` order given to SolveIk.
+struct IkAnswer {
+  v1::ItemStatus status = v1::ITEM_STATUS_UNSPECIFIED;
+  std::vector<Eigen::VectorXd> solutions;  // best first
+  std::vector<double> position_errors;     // m, per solution
+  std::vector<double> rotation_errors;     // rad, per solution
+  double solve_time_s = 0.0;
+  std::string message;
+};
+
 class Client {
  public:
   explicit Client(ClientOptions options);
@@ -39,6 +65,19 @@ class Client {
   absl::StatusOr<v1::ServerInfo> GetServerInfo();
   /// grpc.health.v1 check of `service` ("" = the whole server).
   absl::StatusOr<HealthState> CheckHealth(const std::string& service = "");
+
+  /// Loads a robot config (or URDF) by its server path; the response has
+  /// the id, DoF names (state order), links and limits.
+  absl::StatusOr<v1::LoadRobotResponse> LoadRobot(const std::string& server_path);
+
+  /// Batched IK on a robot or VKC. `dof_names` fixes the order of seeds and
+  /// solutions (normally LoadRobotResponse/BuildVkcResponse dof_names); the
+  /// server's answer is mapped by name. Per-goal failures are IkAnswer
+  /// statuses; the Status is the RPC's (INVALID_ARGUMENT, NOT_FOUND, ...).
+  absl::StatusOr<std::vector<IkAnswer>> SolveIk(const std::string& model_id,
+                                                const std::vector<std::string>& dof_names,
+                                                const std::vector<IkGoalSpec>& goals,
+                                                const v1::IkOptions& options = {});
 
   /// Direct stub access for RPCs the typed API does not wrap yet.
   v1::Planner::Stub& stub() { return *planner_; }
@@ -59,6 +98,16 @@ class Client {
 
 /// grpc::Status → absl::Status, keeping code and message.
 absl::Status FromGrpcStatus(const grpc::Status& status);
+
+/// The wire form of typed IK goals and back (SolveIk uses them; exposed for
+/// callers that batch requests themselves). InvalidArgument on a seed whose
+/// size is not dof_names.size(), or an answer missing a DoF.
+absl::StatusOr<v1::SolveIkRequest> MakeSolveIkRequest(const std::string& model_id,
+                                                      const std::vector<std::string>& dof_names,
+                                                      const std::vector<IkGoalSpec>& goals,
+                                                      const v1::IkOptions& options);
+absl::StatusOr<std::vector<IkAnswer>> IkAnswersFromWire(const v1::SolveIkResponse& response,
+                                                        const std::vector<std::string>& dof_names);
 
 template <typename Stub, typename Request, typename Response>
 absl::StatusOr<Response> Client::Call(Stub& stub,

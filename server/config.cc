@@ -69,7 +69,8 @@ absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text, con
 
   static const std::set<std::string> kKnown = {
       "listen_address", "metrics_address", "worker_threads", "asset_roots",   "cache_budget_mb",
-      "max_message_mb", "max_batch_size",  "drain_grace_s",  "log_level"};
+      "max_message_mb", "max_batch_size",  "drain_grace_s",  "log_level",     "batching",
+      "solver_batch_size", "batch_wait_us", "max_queued_items"};
   const std::filesystem::path base = std::filesystem::path(origin).parent_path();
   for (const auto& item : root) {
     const std::string key = item.first.as<std::string>();
@@ -103,6 +104,14 @@ absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text, con
       config.max_message_bytes = static_cast<int>(mb * 1024.0 * 1024.0);
     } else if (key == "max_batch_size") {
       AUTOMOMA_ASSIGN_OR_RETURN(config.max_batch_size, As<int>(origin, key, value, "an integer"));
+    } else if (key == "batching") {
+      AUTOMOMA_ASSIGN_OR_RETURN(config.batching, As<bool>(origin, key, value, "true or false"));
+    } else if (key == "solver_batch_size") {
+      AUTOMOMA_ASSIGN_OR_RETURN(config.solver_batch_size, As<int>(origin, key, value, "an integer"));
+    } else if (key == "batch_wait_us") {
+      AUTOMOMA_ASSIGN_OR_RETURN(config.batch_wait_us, As<int>(origin, key, value, "an integer"));
+    } else if (key == "max_queued_items") {
+      AUTOMOMA_ASSIGN_OR_RETURN(config.max_queued_items, As<int>(origin, key, value, "an integer"));
     } else if (key == "drain_grace_s") {
       AUTOMOMA_ASSIGN_OR_RETURN(config.drain_grace_s, As<double>(origin, key, value, "a number"));
     } else if (key == "log_level") {
@@ -134,6 +143,15 @@ absl::Status ValidateServerConfig(const ServerConfig& config) {
   }
   if (config.max_batch_size <= 0) {
     return absl::InvalidArgumentError(absl::StrCat("max_batch_size ", config.max_batch_size, " must be > 0"));
+  }
+  if (config.solver_batch_size <= 0) {
+    return absl::InvalidArgumentError(absl::StrCat("solver_batch_size ", config.solver_batch_size, " must be > 0"));
+  }
+  if (config.batch_wait_us < 0) {
+    return absl::InvalidArgumentError(absl::StrCat("batch_wait_us ", config.batch_wait_us, " must be >= 0"));
+  }
+  if (config.max_queued_items <= 0) {
+    return absl::InvalidArgumentError(absl::StrCat("max_queued_items ", config.max_queued_items, " must be > 0"));
   }
   if (config.max_message_bytes <= 0) {
     return absl::InvalidArgumentError("max_message_mb must be > 0");

@@ -19,6 +19,12 @@ struct ServerConfig {
   uint64_t cache_budget_bytes = 2ull << 30;        // all caches together
   int max_message_bytes = 64 << 20;                // gRPC send/receive limit
   int max_batch_size = 4096;                       // items per request
+  // Dynamic batching (dynamic_batcher.h): IK goals of concurrent calls on the
+  // same model and options are solved in one engine call.
+  bool batching = true;                            // false: every call solved on its own
+  int solver_batch_size = 64;                      // goals per engine call
+  int batch_wait_us = 2000;                        // oldest goal's wait before a partial batch runs
+  int max_queued_items = 65536;                    // across all queues; beyond: RESOURCE_EXHAUSTED
   double drain_grace_s = 10.0;                     // SIGTERM: time to finish in-flight calls
   LogLevel log_level = LogLevel::kInfo;
   std::string port_file;  // if set, "<grpc_port> <metrics_port>\n" is written here once listening

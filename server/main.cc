@@ -21,7 +21,8 @@ using automoma::server::LogLevel;
 int main(int argc, char** argv) {
   CLI::App app{"AutoMoMa planning service"};
   std::string config_path, listen, metrics, log_level, port_file;
-  int threads = 0, max_batch = 0;
+  int threads = 0, max_batch = 0, solver_batch = 0, batch_wait_us = 0, max_queued = 0;
+  std::string batching;
   double cache_mb = 0, max_message_mb = 0, grace_s = 0;
   std::vector<std::string> asset_roots;
   app.add_option("--config", config_path, "Server config YAML (configs/server.yaml)");
@@ -32,6 +33,10 @@ int main(int argc, char** argv) {
   app.add_option("--cache-budget-mb", cache_mb, "Memory budget of all caches, MiB");
   app.add_option("--max-message-mb", max_message_mb, "Largest gRPC message, MiB");
   app.add_option("--max-batch", max_batch, "Largest batch per request, items");
+  app.add_option("--batching", batching, "Dynamic batching across calls: on or off")->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--solver-batch", solver_batch, "Goals per engine call when batching");
+  app.add_option("--batch-wait-us", batch_wait_us, "Longest wait of a partial batch, µs");
+  app.add_option("--max-queued", max_queued, "Most items waiting in the batching queues");
   app.add_option("--grace-s", grace_s, "Drain grace period on SIGTERM, s");
   app.add_option("--log-level", log_level, "debug, info, warning, error");
   app.add_option("--port-file", port_file, "Write '<grpc port> <metrics port>' here once listening");
@@ -55,6 +60,10 @@ int main(int argc, char** argv) {
   if (app.count("--max-message-mb")) config.max_message_bytes = static_cast<int>(max_message_mb * (1 << 20));
   if (app.count("--max-batch")) config.max_batch_size = max_batch;
   if (app.count("--grace-s")) config.drain_grace_s = grace_s;
+  if (app.count("--batching")) config.batching = batching == "on";
+  if (app.count("--solver-batch")) config.solver_batch_size = solver_batch;
+  if (app.count("--batch-wait-us")) config.batch_wait_us = batch_wait_us;
+  if (app.count("--max-queued")) config.max_queued_items = max_queued;
   if (app.count("--port-file")) config.port_file = port_file;
   if (app.count("--log-level")) {
     auto level = automoma::server::ParseLogLevel(log_level);

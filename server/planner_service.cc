@@ -1,5 +1,8 @@
 #include "server/planner_service.h"
 
+#include <chrono>
+#include <optional>
+
 #include "absl/strings/str_cat.h"
 #include "engine/common/status_macros.h"
 #include "engine/common/version.h"
@@ -35,10 +38,19 @@ absl::StatusOr<ChainConstraint> FromWire(v1::ChainConstraint c) {
   }
 }
 
+// The call's gRPC deadline on the steady clock; none when infinite.
+std::optional<std::chrono::steady_clock::time_point> SteadyDeadline(const grpc::CallbackServerContext& context) {
+  const auto deadline = context.deadline();
+  const auto now = std::chrono::system_clock::now();
+  if (deadline >= now + std::chrono::hours(24 * 365)) return std::nullopt;
+  return std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(deadline - now);
+}
+
 }  // namespace
 
 std::vector<std::string> PlannerService::ImplementedRpcs() {
-  return {"GetServerInfo", "LoadRobot", "LoadObject", "LoadScene", "BuildVkc", "ForwardKinematics", "ListCache", "Evict"};
+  return {"GetServerInfo", "LoadRobot", "LoadObject", "LoadScene", "BuildVkc", "ForwardKinematics", "SolveIk",
+          "ListCache", "Evict"};
 }
 
 grpc::ServerUnaryReactor* PlannerService::GetServerInfo(Context* context, const v1::GetServerInfoRequest*,
@@ -201,6 +213,42 @@ grpc::ServerUnaryReactor* PlannerService::ForwardKinematics(Context* context,
     }
     return absl::OkStatus();
   });
+}
+
+grpc::ServerUnaryReactor* PlannerService::SolveIk(Context* context, const v1::SolveIkRequest* request,
+                                                  v1::SolveIkResponse* response) {
+  auto* reactor = context->DefaultReactor();
+  const absl::Status status = [&]() -> absl::Status {
+    if (request->goals().empty()) return absl::InvalidArgumentError("SolveIk needs at least one goal");
+    AUTOMOMA_RETURN_IF_ERROR(CheckBatchSize(request->goals_size(), core_->config().max_batch_size, "goals"));
+    IkCall call;
+    call.model_id = request->model_id();
+    AUTOMOMA_ASSIGN_OR_RETURN(call.model, core_->FindModel(request->model_id()));
+    AUTOMOMA_ASSIGN_OR_RETURN(call.options, IkOptionsFromWire(request->options(), call.model));
+    call.goals.reserve(request->goals_size());
+    for (int g = 0; g < request->goals_size(); ++g) {
+      AUTOMOMA_ASSIGN_OR_RETURN(IkGoal goal, IkGoalFromWire(request->goals(g), call.model, g));
+      call.goals.push_back(std::move(goal));
+    }
+    call.deadline = SteadyDeadline(*context);
+    call.cancelled = [context] { return context->IsCancelled(); };
+    const Model* model = call.model.model;
+    const std::shared_ptr<const void> owner = call.model.owner;  // keeps dof_names alive until Finish
+    return core_->SubmitIk(std::move(call), [reactor, response, model, owner, metrics = metrics_](
+                                                absl::StatusOr<std::vector<IkResult>> results) {
+      if (!results.ok()) {
+        reactor->Finish(ToGrpcStatus(results.status()));
+        return;
+      }
+      for (const IkResult& result : *results) {
+        IkResultToWire(result, model->dof_names, response->add_results());
+        if (metrics) metrics->RecordOutcome("SolveIk", v1::ItemStatus_Name(IkOutcomeToWire(result.outcome)));
+      }
+      reactor->Finish(grpc::Status::OK);
+    });
+  }();
+  if (!status.ok()) reactor->Finish(ToGrpcStatus(status));
+  return reactor;
 }
 
 grpc::ServerUnaryReactor* PlannerService::ListCache(Context* context, const v1::ListCacheRequest* request,

@@ -9,13 +9,15 @@
 #include <vector>
 
 #include "automoma/v1/planner.grpc.pb.h"
+#include "server/metrics.h"
 #include "server/server_core.h"
 
 namespace automoma::server {
 
 class PlannerService final : public automoma::v1::Planner::CallbackService {
  public:
-  explicit PlannerService(ServerCore* core) : core_(core) {}
+  /// `metrics` (may be null) receives per-item outcomes.
+  PlannerService(ServerCore* core, Metrics* metrics) : core_(core), metrics_(metrics) {}
 
   using Context = grpc::CallbackServerContext;
   using Reactor = grpc::ServerUnaryReactor;
@@ -26,6 +28,7 @@ class PlannerService final : public automoma::v1::Planner::CallbackService {
   Reactor* LoadScene(Context*, const v1::LoadSceneRequest*, v1::LoadSceneResponse*) override;
   Reactor* BuildVkc(Context*, const v1::BuildVkcRequest*, v1::BuildVkcResponse*) override;
   Reactor* ForwardKinematics(Context*, const v1::ForwardKinematicsRequest*, v1::ForwardKinematicsResponse*) override;
+  Reactor* SolveIk(Context*, const v1::SolveIkRequest*, v1::SolveIkResponse*) override;
   Reactor* ListCache(Context*, const v1::ListCacheRequest*, v1::ListCacheResponse*) override;
   Reactor* Evict(Context*, const v1::EvictRequest*, v1::EvictResponse*) override;
 
@@ -34,6 +37,7 @@ class PlannerService final : public automoma::v1::Planner::CallbackService {
 
  private:
   ServerCore* core_;
+  Metrics* metrics_;
 };
 
 }  // namespace automoma::server

@@ -17,8 +17,8 @@ namespace automoma::server {
 absl::StatusOr<std::unique_ptr<PlanningServer>> PlanningServer::Start(const ServerConfig& config) {
   AUTOMOMA_RETURN_IF_ERROR(ValidateServerConfig(config));
   std::unique_ptr<PlanningServer> self(new PlanningServer());
-  self->core_ = std::make_unique<ServerCore>(config);
-  self->service_ = std::make_unique<PlannerService>(self->core_.get());
+  self->core_ = std::make_unique<ServerCore>(config, CoreObservers{.ik = self->metrics_.MakeBatcherObserver("SolveIk"), .plan = self->metrics_.MakeBatcherObserver("Plan")});
+  self->service_ = std::make_unique<PlannerService>(self->core_.get(), &self->metrics_);
   ServerCore* core = self->core_.get();
   self->metrics_.SetCacheProvider([core] {
     std::vector<Metrics::CacheReading> readings;

@@ -2,13 +2,18 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cmath>
+#include <condition_variable>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <thread>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "engine/common/status_macros.h"
+#include "engine/validate/collision_world.h"
 #include "server/content_hash.h"
 
 namespace automoma::server {
@@ -55,7 +60,7 @@ uint64_t EstimateBytes(const Model& model) {
          model.num_dofs * 64;
 }
 
-ServerCore::ServerCore(const ServerConfig& config)
+ServerCore::ServerCore(const ServerConfig& config, CoreObservers observers)
     : config_(config),
       worker_threads_(config.worker_threads > 0 ? config.worker_threads
                                                 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
@@ -63,7 +68,132 @@ ServerCore::ServerCore(const ServerConfig& config)
       robots_("robot", config.cache_budget_bytes),
       objects_("object", config.cache_budget_bytes),
       vkcs_("vkc", config.cache_budget_bytes),
-      scenes_("scene", config.cache_budget_bytes) {}
+      scenes_("scene", config.cache_budget_bytes) {
+  BatcherOptions batching;
+  batching.enabled = config.batching;
+  batching.max_batch_size = config.solver_batch_size;
+  batching.max_wait = std::chrono::microseconds(config.batch_wait_us);
+  batching.max_queued_items = config.max_queued_items;
+  batching.num_workers = worker_threads_;
+  ik_batcher_ = std::make_unique<DynamicBatcher<IkWorkItem, IkResult>>(
+      batching,
+      [this](const std::string&, std::span<const BatchItem<IkWorkItem>> items, std::span<IkResult> results) {
+        SolveIkBatch(items, results);
+      },
+      std::move(observers.ik));
+  plan_batcher_ = std::make_unique<DynamicBatcher<PlanWorkItem, tasks::PlanResult>>(
+      batching,
+      [this](const std::string&, std::span<const BatchItem<PlanWorkItem>> items, std::span<tasks::PlanResult> results) {
+        PlanBatch(items, results);
+      },
+      std::move(observers.plan));
+}
+
+ServerCore::~ServerCore() {
+  ik_batcher_.reset();
+  plan_batcher_.reset();
+}
+
+// ---------------------------------------------------------------- IK
+
+struct ServerCore::IkCallState {
+  IkCall call;
+  IkDone done;
+  std::atomic<bool> stopped{false};
+  std::atomic<bool> client_cancelled{false};
+
+  // Latches the stop: past the deadline or the client gone.
+  bool Stopped() {
+    if (stopped.load(std::memory_order_relaxed)) return true;
+    if (call.cancelled && call.cancelled()) {
+      client_cancelled = true;
+      stopped = true;
+    } else if (call.deadline && std::chrono::steady_clock::now() >= *call.deadline) {
+      stopped = true;
+    }
+    return stopped.load(std::memory_order_relaxed);
+  }
+  absl::Status StopStatus() const {
+    if (client_cancelled) return absl::CancelledError("SolveIk was cancelled by the client");
+    return absl::DeadlineExceededError(
+        absl::StrCat("SolveIk deadline passed before its ", call.goals.size(), " goals were solved"));
+  }
+};
+
+std::string IkContextKey(const std::string& model_id, const IkOptions& o) {
+  // Only the options the wire can set (IkOptionsFromWire); the rest are defaults.
+  return absl::StrCat(model_id, "|tol=", o.tolerance.position, ",", o.tolerance.rotation, "|seeds=", o.num_seeds,
+                      "|enough=", o.enough_solutions, "|iters=", o.max_iterations, "|rs=", o.random_seed,
+                      "|clusters=", o.max_clusters, "|budget=", o.time_budget_s, "|w=", o.joint_weights.size(),
+                      "|costs=", o.costs.size());
+}
+
+absl::Status ServerCore::SubmitIk(IkCall call, IkDone done) {
+  if (call.model.model == nullptr) return absl::InvalidArgumentError("SolveIk: no model");
+  AUTOMOMA_RETURN_IF_ERROR(ValidateIkOptions(*call.model.model, call.options));
+  auto state = std::make_shared<IkCallState>();
+  state->call = std::move(call);
+  state->done = std::move(done);
+  std::vector<IkWorkItem> items;
+  items.reserve(state->call.goals.size());
+  for (size_t g = 0; g < state->call.goals.size(); ++g) items.push_back({state, static_cast<int>(g)});
+  const std::string key = IkContextKey(state->call.model_id, state->call.options);
+  return ik_batcher_->Submit(key, std::move(items), &state->stopped, [state](std::vector<IkResult> results) {
+    IkDone done = std::move(state->done);
+    if (state->Stopped()) {
+      done(state->StopStatus());
+    } else {
+      done(std::move(results));
+    }
+  });
+}
+
+void ServerCore::SolveIkBatch(std::span<const BatchItem<IkWorkItem>> items, std::span<IkResult> results) {
+  std::vector<IkGoal> goals;
+  std::vector<size_t> slots;
+  std::vector<IkCallState*> calls;  // distinct, in first-item order
+  for (size_t i = 0; i < items.size(); ++i) {
+    IkCallState* state = items[i].item->state.get();
+    if (state->Stopped()) {
+      results[i].outcome = state->client_cancelled ? IkOutcome::kCancelled : IkOutcome::kTimedOut;
+      continue;
+    }
+    if (std::find(calls.begin(), calls.end(), state) == calls.end()) calls.push_back(state);
+    goals.push_back(std::move(state->call.goals[items[i].item->goal]));  // each goal is solved once
+    goals.back().stream_index = items[i].item->goal;
+    slots.push_back(i);
+  }
+  if (goals.empty()) return;
+  const IkCall& first = calls.front()->call;  // every call of a context has the same options
+  IkOptions options = first.options;
+  options.num_threads = 1;  // parallelism comes from the batch workers
+  if (std::isfinite(options.time_budget_s)) options.time_budget_s *= static_cast<double>(goals.size());
+  IkCancel cancel;
+  cancel.callback = [&calls] {
+    for (IkCallState* c : calls) {
+      if (!c->Stopped()) return false;
+    }
+    return true;
+  };
+  bool all_have_deadlines = true;
+  std::chrono::steady_clock::time_point latest = std::chrono::steady_clock::time_point::min();
+  for (IkCallState* c : calls) {
+    if (!c->call.deadline) all_have_deadlines = false;
+    else latest = std::max(latest, *c->call.deadline);
+  }
+  if (all_have_deadlines) cancel.deadline = latest;
+  absl::StatusOr<std::vector<IkResult>> solved =
+      first.model.vkc != nullptr ? SolveVkcIk(*first.model.vkc, goals, options, cancel)
+                                 : SolveIk(*first.model.model, goals, options, cancel);
+  for (size_t k = 0; k < slots.size(); ++k) {
+    if (solved.ok()) {
+      results[slots[k]] = std::move((*solved)[k]);
+    } else {
+      results[slots[k]].outcome = IkOutcome::kInvalid;
+      results[slots[k]].message = std::string(solved.status().message());
+    }
+  }
+}
 
 double ServerCore::uptime_s() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count();
@@ -281,6 +411,197 @@ absl::StatusOr<Loaded<LoadedVkc>> ServerCore::BuildVkc(const BuildVkcSpec& spec)
   return Loaded<LoadedVkc>{id, entry, false};
 }
 
+// ---------------------------------------------------------------- validation and planning
+
+absl::StatusOr<std::shared_ptr<const LoadedVkc>> ServerCore::FindVkc(const std::string& id) { return vkcs_.Get(id); }
+
+namespace {
+
+// Drops entries whose VKC or scene is gone (evicted, or never to be reused).
+void PruneDerived(auto& map) {
+  for (auto it = map.begin(); it != map.end();) {
+    it = it->second.vkc.expired() ? map.erase(it) : std::next(it);
+  }
+}
+
+}  // namespace
+
+absl::StatusOr<ValidationHandle> ServerCore::GetValidationContext(const std::string& vkc_id,
+                                                                   const std::string& scene_id,
+                                                                   const std::string& object_element) {
+  ValidationHandle handle;
+  AUTOMOMA_ASSIGN_OR_RETURN(handle.vkc, vkcs_.Get(vkc_id));
+  if (!scene_id.empty()) {
+    AUTOMOMA_ASSIGN_OR_RETURN(handle.scene, scenes_.Get(scene_id));
+  } else if (!object_element.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat("object_element '", object_element, "' needs a scene_id"));
+  }
+  const std::string key = absl::StrCat(vkc_id, "|", scene_id, "|", object_element);
+  {
+    std::lock_guard lock(derived_mu_);
+    auto it = validation_contexts_.find(key);
+    if (it != validation_contexts_.end() && it->second.vkc.lock() == handle.vkc &&
+        it->second.scene.lock() == handle.scene) {
+      handle.context = it->second.validation;
+      return handle;
+    }
+  }
+  std::optional<validate::SceneCollisionWorld> world;
+  if (handle.scene) {
+    std::set<std::string> exclude;
+    if (!object_element.empty()) exclude.insert(object_element);
+    AUTOMOMA_ASSIGN_OR_RETURN(world, validate::BuildCollisionWorld(handle.scene->scene, exclude));
+  }
+  AUTOMOMA_ASSIGN_OR_RETURN(validate::ValidationContext context,
+                            validate::MakeValidationContext(handle.vkc->vkc, handle.vkc->robot.get(),
+                                                            world ? &world->world : nullptr));
+  handle.context = std::make_shared<const validate::ValidationContext>(std::move(context));
+  std::lock_guard lock(derived_mu_);
+  PruneDerived(validation_contexts_);
+  validation_contexts_[key] = {handle.vkc, handle.scene, handle.context, nullptr};
+  return handle;
+}
+
+struct ServerCore::PlanCallState {
+  PlanCall call;
+  PlanDone done;
+  std::shared_ptr<const LoadedVkc> vkc;
+  std::shared_ptr<const LoadedScene> scene;
+  std::shared_ptr<const tasks::PlanningContext> context;
+  std::atomic<bool> stopped{false};
+  std::atomic<bool> client_cancelled{false};
+
+  bool Stopped() {
+    if (stopped.load(std::memory_order_relaxed)) return true;
+    if (call.cancelled && call.cancelled()) {
+      client_cancelled = true;
+      stopped = true;
+    } else if (call.deadline && std::chrono::steady_clock::now() >= *call.deadline) {
+      stopped = true;
+    }
+    return stopped.load(std::memory_order_relaxed);
+  }
+  absl::Status StopStatus() const {
+    if (client_cancelled) return absl::CancelledError("Plan was cancelled by the client");
+    return absl::DeadlineExceededError(
+        absl::StrCat("Plan deadline passed before its ", call.items.size(), " items were planned"));
+  }
+};
+
+namespace {
+
+std::string PlanOptionsKey(const tasks::PlanOptions& o) {
+  const auto& v = o.validation;
+  return absl::StrCat("T=", o.num_waypoints, "|dt=", o.dt, "|ik=", o.ik_seeds, ",", o.ik_clusters, ",", o.ik_iterations,
+                      "|to=", o.trajopt_seeds, ",", o.trajopt_iterations, "|idt=", o.interpolation_dt,
+                      "|fixed=", o.fixed_base, "|rs=", o.random_seed, "|budget=", o.time_budget_s,
+                      "|val=", o.validate, ",", v.max_position_drift, ",", v.max_rotation_drift, ",", v.check_limits,
+                      ",", v.check_collision);
+}
+
+}  // namespace
+
+absl::Status ServerCore::SubmitPlan(PlanCall call, PlanDone done) {
+  auto state = std::make_shared<PlanCallState>();
+  AUTOMOMA_ASSIGN_OR_RETURN(state->vkc, vkcs_.Get(call.vkc_id));
+  if (!call.scene_id.empty()) {
+    AUTOMOMA_ASSIGN_OR_RETURN(state->scene, scenes_.Get(call.scene_id));
+  } else if (!call.object_element.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat("object_element '", call.object_element, "' needs a scene_id"));
+  }
+  const std::string key = absl::StrCat(call.vkc_id, "|", call.scene_id, "|", call.object_element);
+  {
+    std::lock_guard lock(derived_mu_);
+    auto it = planning_contexts_.find(key);
+    if (it != planning_contexts_.end() && it->second.vkc.lock() == state->vkc &&
+        it->second.scene.lock() == state->scene) {
+      state->context = it->second.planning;
+    }
+  }
+  if (!state->context) {
+    // Non-owning: the context is used only while a call holds the VKC entry.
+    std::shared_ptr<const Vkc> vkc(std::shared_ptr<const Vkc>(), &state->vkc->vkc);
+    tasks::PlanningContextOptions options;
+    if (state->scene) options.esdf_resolution = state->scene->resolution;
+    AUTOMOMA_ASSIGN_OR_RETURN(
+        state->context, tasks::BuildPlanningContext(vkc, *state->vkc->robot, state->scene ? &state->scene->scene : nullptr,
+                                                    call.object_element, options));
+    std::lock_guard lock(derived_mu_);
+    PruneDerived(planning_contexts_);
+    planning_contexts_[key] = {state->vkc, state->scene, nullptr, state->context};
+  }
+  if (call.items.empty()) return absl::InvalidArgumentError("Plan needs at least one item");
+  state->call = std::move(call);
+  state->done = std::move(done);
+  std::vector<PlanWorkItem> items;
+  for (size_t i = 0; i < state->call.items.size(); ++i) items.push_back({state, static_cast<int>(i)});
+  const std::string context_key = absl::StrCat(key, "|", PlanOptionsKey(state->call.options));
+  return plan_batcher_->Submit(context_key, std::move(items), &state->stopped,
+                               [state](std::vector<tasks::PlanResult> results) {
+                                 PlanDone done = std::move(state->done);
+                                 if (state->Stopped()) {
+                                   done(state->StopStatus());
+                                 } else {
+                                   done(std::move(results));
+                                 }
+                               });
+}
+
+void ServerCore::PlanBatch(std::span<const BatchItem<PlanWorkItem>> items, std::span<tasks::PlanResult> results) {
+  std::vector<tasks::PlanItem> batch;
+  std::vector<size_t> slots;
+  std::vector<PlanCallState*> calls;
+  for (size_t i = 0; i < items.size(); ++i) {
+    PlanCallState* state = items[i].item->state.get();
+    if (state->Stopped()) {
+      results[i].status = state->client_cancelled ? tasks::PlanStatus::kCancelled : tasks::PlanStatus::kTimedOut;
+      continue;
+    }
+    if (std::find(calls.begin(), calls.end(), state) == calls.end()) calls.push_back(state);
+    batch.push_back(std::move(state->call.items[items[i].item->item]));
+    slots.push_back(i);
+  }
+  if (batch.empty()) return;
+  PlanCallState& first = *calls.front();
+  tasks::PlanOptions options = first.call.options;
+  options.num_threads = 1;
+  options.deadline.reset();
+  bool all_have_deadlines = true;
+  for (PlanCallState* c : calls) {
+    if (!c->call.deadline) all_have_deadlines = false;
+    else options.deadline = options.deadline ? std::max(*options.deadline, *c->call.deadline) : *c->call.deadline;
+  }
+  if (!all_have_deadlines) options.deadline.reset();
+  // PlanTasks takes a flag: a watcher raises it once every call of the batch has stopped.
+  std::atomic<bool> cancel{false}, finished{false};
+  std::mutex mu;
+  std::condition_variable cv;
+  std::thread watcher([&] {
+    std::unique_lock lock(mu);
+    while (!finished) {
+      cv.wait_for(lock, std::chrono::milliseconds(10));
+      bool all = true;
+      for (PlanCallState* c : calls) all = all && c->Stopped();
+      if (all) cancel = true;
+    }
+  });
+  absl::StatusOr<std::vector<tasks::PlanResult>> planned = tasks::PlanTasks(*first.context, batch, options, &cancel);
+  {
+    std::lock_guard lock(mu);
+    finished = true;
+  }
+  cv.notify_all();
+  watcher.join();
+  for (size_t k = 0; k < slots.size(); ++k) {
+    if (planned.ok()) {
+      results[slots[k]] = std::move((*planned)[k]);
+    } else {
+      results[slots[k]].status = tasks::PlanStatus::kInvalidInput;
+      results[slots[k]].message = std::string(planned.status().message());
+    }
+  }
+}
+
 absl::StatusOr<Loaded<LoadedScene>> ServerCore::LoadScene(const AssetRequest& request, double resolution) {
   if (request.path.empty() == request.inline_text.empty()) {
     return absl::InvalidArgumentError("scene source needs exactly one of a path or inline text");
@@ -330,11 +651,11 @@ absl::StatusOr<std::shared_ptr<const LoadedScene>> ServerCore::FindScene(const s
 absl::StatusOr<ModelHandle> ServerCore::FindModel(const std::string& id) {
   if (id.rfind("vkc-", 0) == 0) {
     AUTOMOMA_ASSIGN_OR_RETURN(auto vkc, vkcs_.Get(id));
-    return ModelHandle{vkc, &vkc->vkc.model, "vkc"};
+    return ModelHandle{vkc, &vkc->vkc.model, "vkc", &vkc->vkc, vkc->robot};
   }
   if (id.rfind("robot-", 0) == 0) {
     AUTOMOMA_ASSIGN_OR_RETURN(auto robot, robots_.Get(id));
-    return ModelHandle{robot, &robot->model, "robot"};
+    return ModelHandle{robot, &robot->model, "robot", nullptr, robot};
   }
   return absl::NotFoundError(absl::StrCat("unknown model id '", id, "' (expected a robot- or vkc- id)"));
 }

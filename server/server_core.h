@@ -5,19 +5,25 @@
 // this is what tests drive in-process.
 
 #include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "engine/ik/ik.h"
 #include "engine/kinematics/robot.h"
 #include "engine/objects/object_config.h"
 #include "engine/scene/scene.h"
+#include "engine/tasks/planner.h"
+#include "engine/validate/validator.h"
 #include "engine/vkc/vkc.h"
 #include "server/asset_policy.h"
 #include "server/config.h"
+#include "server/dynamic_batcher.h"
 #include "server/lru_cache.h"
 
 namespace automoma::server {
@@ -64,16 +70,69 @@ struct BuildVkcSpec {
   ChainConstraint constraint = ChainConstraint::kFixed;
 };
 
-/// A kinematic model the FK RPC can evaluate: a robot or a VKC.
+/// A kinematic model the FK and IK RPCs can evaluate: a robot or a VKC.
 struct ModelHandle {
   std::shared_ptr<const void> owner;  // keeps the cache entry alive
   const Model* model = nullptr;
   std::string kind;                   // "robot" or "vkc"
+  const Vkc* vkc = nullptr;           // the VKC when kind == "vkc"
+  std::shared_ptr<const RobotDescription> robot;  // the robot (of the VKC)
+};
+
+/// One SolveIk request in engine terms. Goals of concurrent calls with the
+/// same model id and options are solved together (one engine call per
+/// batch); each goal's IkGoal::stream_index is its index in its own request,
+/// so a goal's result does not depend on what it was batched with.
+struct IkCall {
+  std::string model_id;
+  ModelHandle model;
+  std::vector<IkGoal> goals;
+  IkOptions options;  // time_budget_s is per goal here (the wire's meaning)
+  /// Absolute deadline of the call (the gRPC deadline), if any.
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+  /// Polled while queued and solving: true once the client has gone.
+  std::function<bool()> cancelled;
+};
+
+/// Per-goal results in goal order, or DEADLINE_EXCEEDED / CANCELLED when the
+/// call was stopped before its goals were solved.
+using IkDone = std::function<void(absl::StatusOr<std::vector<IkResult>>)>;
+
+/// A validation context for trajectories of one VKC in one scene (or free
+/// space), with the cache entries it points into.
+struct ValidationHandle {
+  std::shared_ptr<const LoadedVkc> vkc;
+  std::shared_ptr<const LoadedScene> scene;  // null: no world checks
+  std::shared_ptr<const validate::ValidationContext> context;
+};
+
+/// One Plan request in engine terms. Items of concurrent calls with the same
+/// planning context and options are planned in one PlanTasks call per
+/// batch. The engine keys an item's random streams by its index in the
+/// engine call, so results equal an in-process PlanTasks on the request's
+/// items when the request is planned alone (batching off, or no concurrent
+/// request on the same context and options).
+struct PlanCall {
+  std::string vkc_id;
+  std::string scene_id;        // empty: free space
+  std::string object_element;  // scene element that is the manipulated object
+  std::vector<tasks::PlanItem> items;
+  tasks::PlanOptions options;  // deadline set from `deadline`; num_threads is the server's
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+  std::function<bool()> cancelled;
+};
+using PlanDone = std::function<void(absl::StatusOr<std::vector<tasks::PlanResult>>)>;
+
+/// Observers of the server's batchers (metrics).
+struct CoreObservers {
+  BatcherObserver ik;
+  BatcherObserver plan;
 };
 
 class ServerCore {
  public:
-  explicit ServerCore(const ServerConfig& config);
+  explicit ServerCore(const ServerConfig& config, CoreObservers observers = {});
+  ~ServerCore();
 
   const ServerConfig& config() const { return config_; }
   int worker_threads() const { return worker_threads_; }
@@ -88,6 +147,29 @@ class ServerCore {
 
   /// A robot or VKC by id (NOT_FOUND says whether it was evicted).
   absl::StatusOr<ModelHandle> FindModel(const std::string& id);
+
+  /// Queues an IK call. Errors at once: InvalidArgument for bad options,
+  /// ResourceExhausted when the queue is full. Otherwise `done` runs exactly
+  /// once, on a batch worker. Stopping (deadline, cancel) is checked before
+  /// every batch and inside the solver; a stopped call's remaining goals are
+  /// skipped and the solver stops when every call of its batch is stopped.
+  absl::Status SubmitIk(IkCall call, IkDone done);
+
+  /// The VKC by id (NOT_FOUND says whether it was evicted).
+  absl::StatusOr<std::shared_ptr<const LoadedVkc>> FindVkc(const std::string& id);
+
+  /// The validator of `vkc_id` in `scene_id` ("" = free space), built once
+  /// per (vkc, scene, object element) and rebuilt if either was reloaded.
+  /// `object_element` (may be empty) is left out of the world. Errors:
+  /// NOT_FOUND ids, InvalidArgument (unknown element), mesh errors.
+  absl::StatusOr<ValidationHandle> GetValidationContext(const std::string& vkc_id, const std::string& scene_id,
+                                                        const std::string& object_element);
+
+  /// Builds (once per vkc, scene, element) the planning context and queues
+  /// the call's items; `done` runs once on a batch worker. Errors at once:
+  /// NOT_FOUND ids, InvalidArgument (bad options, unknown element),
+  /// ResourceExhausted (queue full).
+  absl::Status SubmitPlan(PlanCall call, PlanDone done);
 
   struct CacheView {
     std::string kind;
@@ -119,7 +201,42 @@ class ServerCore {
   LruCache<ObjectDescription> objects_;
   LruCache<LoadedVkc> vkcs_;
   LruCache<LoadedScene> scenes_;
+
+  struct IkCallState;
+  struct IkWorkItem {
+    std::shared_ptr<IkCallState> state;
+    int goal = 0;
+  };
+  void SolveIkBatch(std::span<const BatchItem<IkWorkItem>> items, std::span<IkResult> results);
+
+  // Derived contexts, keyed by "vkc|scene|element"; they point into the VKC
+  // and scene entries without owning them (so those stay evictable) and are
+  // used only while a call holds the entries; dropped when an entry expires.
+  struct DerivedEntry {
+    std::weak_ptr<const LoadedVkc> vkc;
+    std::weak_ptr<const LoadedScene> scene;
+    std::shared_ptr<const validate::ValidationContext> validation;
+    std::shared_ptr<const tasks::PlanningContext> planning;
+  };
+  std::mutex derived_mu_;
+  std::map<std::string, DerivedEntry> validation_contexts_;
+  std::map<std::string, DerivedEntry> planning_contexts_;
+
+  struct PlanCallState;
+  struct PlanWorkItem {
+    std::shared_ptr<PlanCallState> state;
+    int item = 0;
+  };
+  void PlanBatch(std::span<const BatchItem<PlanWorkItem>> items, std::span<tasks::PlanResult> results);
+
+  // Last members: their workers stop before the caches go.
+  std::unique_ptr<DynamicBatcher<IkWorkItem, IkResult>> ik_batcher_;
+  std::unique_ptr<DynamicBatcher<PlanWorkItem, tasks::PlanResult>> plan_batcher_;
 };
+
+/// The batching context of an IK call: model id and every option that
+/// changes the engine call (calls in one batch share one IkOptions).
+std::string IkContextKey(const std::string& model_id, const IkOptions& options);
 
 /// Rough resident size of a tree / model, for cache accounting.
 uint64_t EstimateBytes(const KinematicTree& tree);

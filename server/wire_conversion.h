@@ -27,6 +27,20 @@ void StateToWire(const Eigen::VectorXd& x, const std::vector<std::string>& dof_n
 /// A partial named joint vector (object states): names unique, values finite.
 absl::StatusOr<std::map<std::string, double>> JointMapFromWire(const v1::JointVector& joints, const std::string& field);
 
+/// goals[index] of a SolveIk request on `model` → an engine goal (its
+/// stream_index = index). INVALID_ARGUMENT, naming the field, for: no target,
+/// a frame that is not a link, a parent frame other than world, a non-finite
+/// or non-unit pose, a mask that is not 6 values of 0/1 (or has exactly one
+/// rotation flag), an object_state goal on a robot model or outside the
+/// object's limits, seeds that do not name every DoF.
+absl::StatusOr<IkGoal> IkGoalFromWire(const v1::IkGoal& goal, const ModelHandle& model, int index);
+/// IkOptions with the wire's defaults (0 = default) and the robot's joint
+/// weights; INVALID_ARGUMENT for non-positive / non-finite tolerances or
+/// budgets and counts beyond the server's limits.
+absl::StatusOr<IkOptions> IkOptionsFromWire(const v1::IkOptions& options, const ModelHandle& model);
+v1::ItemStatus IkOutcomeToWire(IkOutcome outcome);
+void IkResultToWire(const IkResult& result, const std::vector<std::string>& dof_names, v1::IkResult* out);
+
 absl::StatusOr<AssetRequest> AssetFromWire(const v1::AssetSource& source, const std::string& field);
 
 }  // namespace automoma::server

@@ -6,6 +6,7 @@
 //   automoma inspect --vkc ROBOT.yaml OBJECT.yaml [--grasp N]
 //   automoma fk FILE.urdf|ROBOT.yaml --joint NAME=VALUE ... [--link L ...]
 //   automoma fk --vkc ROBOT.yaml OBJECT.yaml --grasp N [--object-xyz X Y Z] [--object-joint J=V] --joint ...
+//   automoma [--server host:port] ik ROBOT.yaml|--model-id ID --xyz X Y Z [--quat W X Y Z] [--link L] ...
 
 #include <google/protobuf/util/json_util.h>
 
@@ -18,6 +19,7 @@
 #include "client/cli/generate_command.h"
 #include "client/cli/local_commands.h"
 #include "client/cli/scene_commands.h"
+#include "client/cli/remote_commands.h"
 #include "client/http_get.h"
 
 namespace {
@@ -63,6 +65,17 @@ int main(int argc, char** argv) {
   std::vector<std::string> fk_joints, fk_links;
   fk->add_option("--joint", fk_joints, "NAME=VALUE (rad or m), repeatable");
   fk->add_option("--link", fk_links, "Only these links (repeatable)");
+  auto* ik = app.add_subcommand("ik", "IK for a link pose on the server (--server); prints JSON, exit 4 if unsolved");
+  automoma::cli::IkCommand ik_command;
+  ik->add_option("file", ik_command.robot_file, "Robot config YAML or URDF, loaded on the server (server path)");
+  ik->add_option("--model-id", ik_command.model_id, "A robot-/vkc- id already loaded on the server");
+  ik->add_option("--link", ik_command.link, "Link whose pose is the target (default: end effector)");
+  ik->add_option("--xyz", ik_command.xyz, "Target position in world, m")->expected(3)->required();
+  ik->add_option("--quat", ik_command.quat_wxyz, "Target orientation w x y z (omit: position only)")->expected(4);
+  ik->add_option("--mask", ik_command.axis_mask, "Axis mask x y z rx ry rz of 0/1")->expected(6);
+  ik->add_option("--seeds", ik_command.num_seeds, "Random seeds (0 = server default)");
+  ik->add_option("--max-solutions", ik_command.max_solutions, "Stop after this many unique solutions");
+  ik->add_option("--random-seed", ik_command.random_seed, "Seed of the random streams");
   auto* generate = app.add_subcommand("generate", "Run a dataset job (configs/jobs/*.yaml); --local: in-process");
   automoma::cli::GenerateArgs generate_args;
   bool generate_local = false;
@@ -129,6 +142,12 @@ int main(int argc, char** argv) {
     const char* names[] = {"SERVING", "NOT_SERVING", "SERVICE_UNKNOWN"};
     std::cout << names[static_cast<int>(*result)] << "\n";
     return *result == automoma::HealthState::kServing ? 0 : 3;
+  }
+  if (*ik) {
+    bool solved = false;
+    const absl::Status status = automoma::cli::SolveIkCommand(client, ik_command, std::cout, &solved);
+    if (!status.ok()) return Fail(status);
+    return solved ? 0 : 4;
   }
   if (*metrics) {
     auto body = automoma::HttpGet(metrics_address, "/metrics");

@@ -73,6 +73,7 @@ absl::StatusOr<std::vector<IkResult>> Solve(const Model& model, const Vkc* vkc, 
   std::vector<IkResult> results(goals.size());
   std::vector<CompiledGoal> compiled;
   std::vector<int> goal_index;  // compiled → original index
+  std::vector<int> stream_key;  // compiled → random stream key (IkGoal::stream_index)
   int max_rows = 1;
   for (size_t g = 0; g < goals.size(); ++g) {
     absl::StatusOr<CompiledGoal> c = ik_internal::CompileGoal(ctx, goals[g]);
@@ -84,6 +85,7 @@ absl::StatusOr<std::vector<IkResult>> Solve(const Model& model, const Vkc* vkc, 
     max_rows = std::max(max_rows, c->num_rows);
     compiled.push_back(*std::move(c));
     goal_index.push_back(static_cast<int>(g));
+    stream_key.push_back(goals[g].stream_index >= 0 ? goals[g].stream_index : static_cast<int>(g));
   }
   const int G = static_cast<int>(compiled.size());
   if (G == 0) return results;
@@ -122,7 +124,7 @@ absl::StatusOr<std::vector<IkResult>> Solve(const Model& model, const Vkc* vkc, 
       const int s_end = std::min(options.num_seeds, (w + 1) * S);
       for (int s = w * S; s < s_end; ++s) {
         const Clock::time_point ts = Clock::now();
-        ik_internal::MakeSeed(ctx, goal, goal_index[gi], s, x);
+        ik_internal::MakeSeed(ctx, goal, stream_key[gi], s, x);
         const ik_internal::SeedResult sr = ik_internal::SolveSeed(ctx, goal, ws, x, stop);
         ++rec.seeds_tried;
         if (sr.success) {
@@ -191,7 +193,7 @@ absl::StatusOr<std::vector<IkResult>> Solve(const Model& model, const Vkc* vkc, 
       Eigen::MatrixXd U(n, unique.size());
       for (size_t j = 0; j < unique.size(); ++j) U.col(j) = Q.col(unique[j]);
       const Clustering c = KMeansPlusPlus(metric, U, options.max_clusters,
-                                          options.cluster_seed ^ (0x9E3779B97F4A7C15ull * (goal_index[gi] + 1)));
+                                          options.cluster_seed ^ (0x9E3779B97F4A7C15ull * (stream_key[gi] + 1)));
       for (size_t k = 0; k < c.representatives.size(); ++k) {
         IkSolution s = sols[unique[c.representatives[k]]];
         s.cluster_size = c.cluster_size[k];

@@ -131,6 +131,11 @@ struct IkGoal {
   std::vector<std::pair<int, double>> fixed_dofs;
   /// Optional seed configurations, num_dofs × k (one per column).
   Eigen::MatrixXd seeds;
+  /// Key of this goal's random streams (seeds, clustering) in place of its
+  /// index in the call; -1 = the index. A caller that solves goals of several
+  /// requests in one call (the server's dynamic batching) sets it to the
+  /// goal's index in its own request, so results do not depend on the batch.
+  int stream_index = -1;
 };
 
 /// Success tolerances.

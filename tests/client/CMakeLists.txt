@@ -1,5 +1,5 @@
 # The automoma CLI as a real process.
-automoma_add_test(NAME cli_test SOURCES cli_test.cc
+automoma_add_test(NAME cli_test SOURCES cli_test.cc ../service/server_process.cc
   LIBS automoma_kinematics automoma_objects automoma_vkc nlohmann_json::nlohmann_json
   LABELS client)
-add_dependencies(cli_test automoma)
+add_dependencies(cli_test automoma automoma-server)

@@ -13,6 +13,7 @@
 #include "engine/vkc/vkc.h"
 #include "tests/common/assets.h"
 #include "tests/common/status_matchers.h"
+#include "tests/service/server_process.h"
 
 namespace automoma {
 namespace {
@@ -118,6 +119,47 @@ TEST(CliTest, BadInputFailsWithMessage) {
              ProjectFile("configs/objects/fridge.yaml") + " --grasp 40");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.output, HasSubstr("--grasp 40 is out of range"));
+}
+
+TEST(CliTest, IkOnTheServerReachesTheTargetAndReportsErrors) {
+  automoma::testing::ServerProcess server({"--config", ProjectFile("configs/server.yaml")});
+  ASSERT_TRUE(server.started()) << server.error();
+  const std::string robot_yaml = ProjectFile("configs/robots/summit_franka.yaml");
+  // Target: the TCP at a known configuration (independent FK in-process).
+  ASSERT_OK_AND_ASSIGN(RobotConfig config, ReadRobotConfigFile(robot_yaml));
+  ASSERT_OK_AND_ASSIGN(RobotDescription robot, AssembleRobot(config));
+  Eigen::VectorXd q = NeutralConfiguration(robot.model);
+  q[robot.model.DofIndex("panda_joint2")] = 0.3;
+  q[robot.model.DofIndex("panda_joint4")] = -2.0;
+  q[robot.model.DofIndex("panda_joint6")] = 1.8;
+  Data data(robot.model);
+  ForwardKinematics(robot.model, data, q);
+  const Eigen::Isometry3d X = data.X_WL[robot.end_effector];
+  const Eigen::Quaterniond quat(X.linear());
+  char args[512];
+  std::snprintf(args, sizeof args, "--server %s ik %s --xyz %.17g %.17g %.17g --quat %.17g %.17g %.17g %.17g --random-seed 2",
+                server.grpc_address().c_str(), robot_yaml.c_str(), X.translation().x(), X.translation().y(),
+                X.translation().z(), quat.w(), quat.x(), quat.y(), quat.z());
+  const auto result = RunCli(args);
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto json = nlohmann::json::parse(result.output);
+  EXPECT_EQ(json["status"], "SUCCESS");
+  EXPECT_THAT(json["model_id"].get<std::string>(), ::testing::StartsWith("robot-"));
+  ASSERT_GE(json["solutions"].size(), 1u);
+  Eigen::VectorXd solution(robot.model.num_dofs);
+  for (int i = 0; i < robot.model.num_dofs; ++i) solution[i] = json["solutions"][0]["joints"][robot.model.dof_names[i]].get<double>();
+  ForwardKinematics(robot.model, data, solution);
+  EXPECT_LT((data.X_WL[robot.end_effector].translation() - X.translation()).norm(), 5e-3);
+  EXPECT_LT(Eigen::Quaterniond(data.X_WL[robot.end_effector].linear()).angularDistance(quat), 0.05);
+
+  // Unreachable: exit 4 with IK_FAIL in the JSON; bad input: exit 1 with the code.
+  const auto far = RunCli("--server " + server.grpc_address() + " ik " + robot_yaml + " --xyz 40 0 1 --seeds 8");
+  EXPECT_EQ(far.exit_code, 4) << far.output;
+  EXPECT_THAT(far.output, HasSubstr("IK_FAIL"));
+  const auto bad = RunCli("--server " + server.grpc_address() + " ik " + robot_yaml + " --xyz 1 0 1 --link nowhere");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_THAT(bad.output, HasSubstr("INVALID_ARGUMENT"));
+  EXPECT_THAT(bad.output, HasSubstr("'nowhere' is not a link"));
 }
 
 }  // namespace
