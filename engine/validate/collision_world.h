@@ -8,8 +8,10 @@
 // `skipped_octomaps` so a caller can decide.
 //
 // `exclude_tags` leaves out every element carrying one of the tags, e.g.
-// {"floor"}: the wheels of a mobile base rest ON the floor (their cylinders
-// are tangent to its top face), which FCL may count as a contact.
+// {"floor"}. Usually not needed for the floor: wheels resting on it are
+// tangent to its top face, which FCL's box–cylinder test does not count as
+// a contact (tests/validate: WheelsRestingOnTheFloor); a floor placed 1 mm
+// too high is reported.
 
 #include <set>
 #include <string>

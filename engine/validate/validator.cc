@@ -332,11 +332,17 @@ ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::M
   // Static collision of waypoint t, computed once (segment t−1 → t needs it).
   std::vector<std::optional<collision::CheckResult>> world_at(T), self_at(T);
   auto static_world = [&](int t) -> const collision::CheckResult& {
-    if (!world_at[t]) world_at[t] = ctx.checker->CheckWorld(X.col(t), data);
+    if (!world_at[t]) {
+      world_at[t] = ctx.checker->CheckWorld(X.col(t), data);
+      ++r.poses_checked;
+    }
     return *world_at[t];
   };
   auto static_self = [&](int t) -> const collision::CheckResult& {
-    if (!self_at[t]) self_at[t] = ctx.self_checker->CheckSelf(X.col(t), data);
+    if (!self_at[t]) {
+      self_at[t] = ctx.self_checker->CheckSelf(X.col(t), data);
+      ++r.poses_checked;
+    }
     return *self_at[t];
   };
   auto contact_fields = [&](const collision::CheckResult& c) {
@@ -419,6 +425,7 @@ ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::M
       ViolationKind kind = ViolationKind::kNone;
       if (world) {
         collision::MotionCheckResult m = ctx.checker->CheckMotion(X.col(t), q1, data, mo);
+        r.poses_checked += m.in_collision ? static_cast<int>(std::lround(m.tau * m.num_steps)) + 1 : m.num_steps + 1;
         if (m.in_collision) {
           hit = std::move(m);
           kind = ViolationKind::kWorldCollision;
@@ -426,6 +433,7 @@ ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::M
       }
       if (self) {
         collision::MotionCheckResult m = ctx.self_checker->CheckMotion(X.col(t), q1, data, mo);
+        r.poses_checked += m.in_collision ? static_cast<int>(std::lround(m.tau * m.num_steps)) + 1 : m.num_steps + 1;
         if (m.in_collision && (!hit || m.tau < hit->tau)) {
           hit = std::move(m);
           kind = ViolationKind::kSelfCollision;

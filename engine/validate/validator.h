@@ -132,6 +132,7 @@ struct ValidationReport {
   int num_waypoints = 0;
   bool world_collision_checked = false;  // false: no world checker in the context (or check_collision off)
   bool self_collision_checked = false;
+  int poses_checked = 0;  // configurations given to FCL (waypoints + CheckMotion samples, per checker)
   std::string message;  // human-readable: kind, waypoint, magnitude, links / DoF name, skipped checks
 };
 

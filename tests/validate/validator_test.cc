@@ -159,7 +159,10 @@ TEST(Validator, UntouchedTrajectoryPassesStrict) {
   EXPECT_EQ(r.num_waypoints, kWaypoints);
   EXPECT_LT(r.max_position_drift, 1e-8);
   EXPECT_LT(r.max_rotation_drift, 1e-8);
-  std::cout << "[ info ] " << r.message << "\n";
+  // Both checkers see every waypoint and at least the two ends of every
+  // segment again.
+  EXPECT_GE(r.poses_checked, 2 * kWaypoints + 2 * 2 * (kWaypoints - 1));
+  std::cout << "[ info ] " << r.message << ", " << r.poses_checked << " poses checked\n";
   // The world-fixed body is out of the world check, the door is in it.
   EXPECT_THAT(Context().world_excluded_links, Contains("cabinet_body"));
   EXPECT_THAT(Context().world_excluded_links, ::testing::Not(Contains("door")));
@@ -176,6 +179,7 @@ TEST(Validator, NoCheckersMeansCollisionNotChecked) {
   EXPECT_TRUE(r.valid) << r.message;
   EXPECT_FALSE(r.world_collision_checked);
   EXPECT_FALSE(r.self_collision_checked);
+  EXPECT_EQ(r.poses_checked, 0);
   EXPECT_THAT(r.message, HasSubstr("not checked: world collision, self collision"));
 }
 
@@ -616,6 +620,32 @@ TEST(Validator, AlwaysTouchingPairsAreMasked) {
   const ValidationReport r = ValidateTrajectory(ctx, d.X, d.dt);
   EXPECT_EQ(r.kind, ViolationKind::kSelfCollision);
   EXPECT_EQ(r.waypoint, 0);
+}
+
+TEST(Validator, WheelsRestingOnTheFloor) {
+  // The wheels (radius 0.127 m at z = 0.127) are tangent to a floor whose
+  // top face is z = 0: FCL's box–cylinder test does not count that as a
+  // contact, so a kitchen floor needs no special case. A floor 1 mm higher
+  // sinks the wheels into it.
+  const DoorFixture& d = Door();
+  ValidationContextOptions o;
+  o.check_self = false;
+  for (const double top : {0.0, 0.001}) {
+    collision::CollisionWorld world;
+    world.AddBox("floor", {6.0, 6.0, 0.05}, At(0.0, 0.0, top - 0.025));
+    ASSERT_OK_AND_ASSIGN(const ValidationContext ctx, MakeValidationContext(*d.s.vkc, &d.s.robot, &world, o));
+    const ValidationReport r = ValidateTrajectory(ctx, d.X, d.dt);
+    std::cout << "[ info ] floor top at z = " << top << ": " << r.message << "\n";
+    if (top == 0.0) {
+      EXPECT_TRUE(r.valid) << r.message;
+    } else {
+      EXPECT_EQ(r.kind, ViolationKind::kWorldCollision);
+      EXPECT_EQ(r.waypoint, 0);
+      EXPECT_THAT(r.links, Contains("floor"));
+      EXPECT_THAT(r.links[0], HasSubstr("wheel"));
+      EXPECT_NEAR(r.magnitude, 0.001, 2e-4);
+    }
+  }
 }
 
 TEST(Validator, UnknownLinksAreErrors) {
