@@ -14,6 +14,7 @@
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <set>
 #include <thread>
@@ -646,6 +647,25 @@ TEST(Validator, WheelsRestingOnTheFloor) {
       EXPECT_NEAR(r.magnitude, 0.001, 2e-4);
     }
   }
+}
+
+TEST(Validator, ContinuousYawWrapsInDifferences) {
+  // base_yaw is continuous: adding 2π from waypoint 10 on is the same
+  // motion (no velocity spike, same poses, the segment 9 → 10 is checked the
+  // short way round).
+  const DoorFixture& d = Door();
+  const int yaw = Dof(*d.s.vkc, "base_yaw");
+  ASSERT_EQ(d.s.vkc->model.dof_type[yaw], JointType::kContinuous);
+  Eigen::MatrixXd X = d.X;
+  X.row(yaw).rightCols(kWaypoints - 10).array() += 2 * std::numbers::pi;
+  const ValidationReport r = ValidateTrajectory(Context(), X, d.dt, ValidationOptions::Strict());
+  EXPECT_TRUE(r.valid) << r.message;
+  // A prismatic DoF gets no such treatment: 2π on base_x is a jump.
+  Eigen::MatrixXd Y = d.X;
+  Y.row(Dof(*d.s.vkc, "base_x")).rightCols(kWaypoints - 10).array() += 2 * std::numbers::pi;
+  const ValidationReport j = ValidateTrajectory(Context(), Y, d.dt, ValidationOptions::Strict());
+  EXPECT_EQ(j.kind, ViolationKind::kVelocityLimit) << j.message;
+  EXPECT_EQ(j.waypoint, 9);
 }
 
 TEST(Validator, UnknownLinksAreErrors) {
