@@ -171,6 +171,44 @@ TEST_F(GenerateCliTest, KilledJobResumesToTheUninterruptedResult) {
   EXPECT_THAT(python.output, HasSubstr("ok: 12 units"));
 }
 
+TEST_F(GenerateCliTest, SigtermStopsAfterTheCurrentUnitWithAConsistentManifest) {
+  const std::string out = (dir_ / "stopped").string();
+  const std::string log = (dir_ / "stopped.log").string();
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    const std::string job = (dir_ / "job.yaml").string();
+    execl(kCli.c_str(), kCli.c_str(), "generate", job.c_str(), "--local", "--planner", "synthetic",
+          "--synthetic-delay-ms", "30", "--out", out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (ManifestFiles(out) < 1 && std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_EQ(kill(child, SIGTERM), 0);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "SIGTERM must be handled, not kill the process";
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  std::stringstream text;
+  text << std::ifstream(log).rdbuf();
+  EXPECT_THAT(text.str(), HasSubstr("rerun with --resume"));
+  ASSERT_OK_AND_ASSIGN(const Manifest manifest, ReadManifest(out + "/manifest.json"));
+  EXPECT_GE(manifest.files.size(), 1u);
+  EXPECT_LT(manifest.files.size(), 12u);
+  for (const auto& e : manifest.files) {
+    ASSERT_OK_AND_ASSIGN(const std::string digest, Sha256File(out + "/" + e.file));
+    EXPECT_EQ(digest, e.sha256) << e.file;
+  }
+  for (const auto& f : fs::directory_iterator(out)) {
+    EXPECT_EQ(f.path().string().find(".tmp-"), std::string::npos) << "a clean stop leaves no temporary";
+  }
+}
+
 TEST_F(GenerateCliTest, InvalidJobFailsBeforeAnyWork) {
   std::ofstream(dir_ / "job.yaml") << JobText("3.0");  // door_joint range is [0, 1.9]
   const Result r = RunShell(Generate("never"));
