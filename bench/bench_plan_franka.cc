@@ -105,13 +105,18 @@ struct Args {
   int threads = 2;
   int seeds = 4;
   int retry_seeds = 16;
+  double sigma = 0.1;
+  double retry_sigma = 1.0;
+  int iters = 100;
   double ompl_time = 1.0;
   std::string ompl_motion = "exact";
   double ompl_resolution = 0.005;
   double val_res = 0.01;
   double esdf_res = 0.02;
   unsigned seed = 1;
+  bool verbose = false;
 };
+using trajopt::TrajoptOutcomeName;
 
 Args ParseArgs(int argc, char** argv) {
   Args a;
@@ -123,12 +128,16 @@ Args ParseArgs(int argc, char** argv) {
     else if (k == "--threads") a.threads = std::atoi(v);
     else if (k == "--seeds") a.seeds = std::atoi(v);
     else if (k == "--retry-seeds") a.retry_seeds = std::atoi(v);
+    else if (k == "--sigma") a.sigma = std::atof(v);
+    else if (k == "--retry-sigma") a.retry_sigma = std::atof(v);
+    else if (k == "--iters") a.iters = std::atoi(v);
     else if (k == "--ompl-time") a.ompl_time = std::atof(v);
     else if (k == "--ompl-motion") a.ompl_motion = v;
     else if (k == "--ompl-resolution") a.ompl_resolution = std::atof(v);
     else if (k == "--val-res") a.val_res = std::atof(v);
     else if (k == "--esdf-res") a.esdf_res = std::atof(v);
     else if (k == "--seed") a.seed = static_cast<unsigned>(std::atoi(v));
+    else if (k == "--verbose") a.verbose = std::atoi(v) != 0;
     else std::fprintf(stderr, "unknown option %s\n", k.c_str());
   }
   return a;
@@ -316,12 +325,16 @@ struct Outcome {
   bool retried = false;
   int waypoints = 0;
   Eigen::MatrixXd path;
+  Eigen::MatrixXd samples;  // trajopt: the time-scaled spline resampled (n × K)
 };
 
 struct Stats {
   std::vector<double> ms, ms_valid;
   int planner_ok = 0, valid = 0, retried = 0, runs = 0;
-  void Add(const Outcome& o) {
+  int feasible_runs = 0, feasible_valid = 0;  // problems whose start and goal clear the sphere model
+  void Add(const Outcome& o, bool sphere_feasible) {
+    feasible_runs += sphere_feasible;
+    feasible_valid += sphere_feasible && o.valid;
     ++runs;
     ms.push_back(o.ms);
     planner_ok += o.planner_ok;
@@ -346,6 +359,8 @@ std::vector<Outcome> PlanTrajopt(const Setup& s, const std::vector<Problem>& pro
   trajopt::TrajoptOptions o = TrajoptBase(s);
   o.num_threads = threads;
   o.num_seeds = args.seeds;
+  o.seed_perturbation = args.sigma;
+  o.lm.max_iterations = args.iters;
   o.random_seed = random_seed;
   std::vector<trajopt::TrajoptProblem> tp;
   for (const int i : which) tp.push_back(trajopt::TrajoptProblem::ToConfiguration(problems[i].start, problems[i].goal));
@@ -355,11 +370,18 @@ std::vector<Outcome> PlanTrajopt(const Setup& s, const std::vector<Problem>& pro
   for (size_t k = 0; k < r.size(); ++k) {
     if (r[k].outcome != trajopt::TrajoptOutcome::kSuccess) failed.push_back(static_cast<int>(k));
   }
+  if (args.verbose) {
+    for (size_t k = 0; k < r.size(); ++k) {
+      std::printf("  [%d] %s seeds %d iters %d %.1f ms: %s\n", which[k], std::string(TrajoptOutcomeName(r[k].outcome)).c_str(),
+                  r[k].seeds_tried, r[k].total_iterations, 1e3 * r[k].solve_time_s, r[k].message.c_str());
+    }
+  }
   std::vector<bool> retried(r.size(), false);
   if (!failed.empty() && args.retry_seeds > 0) {
     std::vector<trajopt::TrajoptProblem> again;
     for (const int k : failed) again.push_back(tp[k]);
     o.num_seeds = args.retry_seeds;
+    o.seed_perturbation = args.retry_sigma;
     o.random_seed = random_seed ^ 0x9e3779b97f4a7c15ull;
     std::vector<trajopt::TrajoptResult> r2 = OrDie(trajopt::OptimizeTrajectories(*s.vkc, again, o), "retry");
     for (size_t j = 0; j < failed.size(); ++j) {
@@ -374,6 +396,7 @@ std::vector<Outcome> PlanTrajopt(const Setup& s, const std::vector<Problem>& pro
     out[k].planner_ok = r[k].outcome == trajopt::TrajoptOutcome::kSuccess;
     out[k].retried = retried[k];
     out[k].path = std::move(r[k].waypoints);
+    if (r[k].timed) out[k].samples = std::move(r[k].timed->samples);
     out[k].waypoints = static_cast<int>(out[k].path.cols());
   }
   return out;
@@ -495,9 +518,10 @@ class OmplPlanner {
 #endif
 
 void PrintRow(const char* name, const Stats& st) {
-  std::printf("%-8s %6d %9.1f%% %8.1f%% %10.2f %10.2f %13.2f %8d\n", name, st.runs, 100.0 * st.planner_ok / st.runs,
-              100.0 * st.valid / st.runs, Percentile(st.ms, 0.5), Percentile(st.ms, 0.95), Percentile(st.ms_valid, 0.5),
-              st.retried);
+  std::printf("%-8s %6d %9.1f%% %8.1f%% %11.1f%% %10.2f %10.2f %13.2f %8d\n", name, st.runs,
+              100.0 * st.planner_ok / st.runs, 100.0 * st.valid / st.runs,
+              100.0 * st.feasible_valid / std::max(1, st.feasible_runs), Percentile(st.ms, 0.5), Percentile(st.ms, 0.95),
+              Percentile(st.ms_valid, 0.5), st.retried);
 }
 
 }  // namespace
@@ -525,8 +549,12 @@ int main(int argc, char** argv) {
   const std::vector<Problem> problems = MakeProblems(s, std::max(args.problems, args.batch), args.seed, mo, &drawn);
   const double setup_s = std::chrono::duration<double>(Clock::now() - t_setup).count();
   int infeasible_for_spheres = 0;
-  for (const Problem& p : problems) {
-    infeasible_for_spheres += SpherePenetration(s, p.start) > 0.0 || SpherePenetration(s, p.goal) > 0.0;
+  std::vector<bool> sphere_feasible(problems.size());
+  for (size_t i = 0; i < problems.size(); ++i) {
+    const double a = SpherePenetration(s, problems[i].start), b = SpherePenetration(s, problems[i].goal);
+    sphere_feasible[i] = a <= 0.0 && b <= 0.0;
+    infeasible_for_spheres += !sphere_feasible[i];
+    if (args.verbose) std::printf("  problem %zu: sphere penetration start %.4f goal %.4f m\n", i, a, b);
   }
   std::printf("Franka (7 DoF, fingers locked), %zu world shapes, ESDF %.0f mm, %d spheres, %d self pairs, "
               "%d exact self geometry pairs\n",
@@ -546,10 +574,15 @@ int main(int argc, char** argv) {
   // ---- Single problems.
   Stats ours, peer;
   double ours_wp = 0.0, peer_wp = 0.0;
+  int spline_checked = 0, spline_valid = 0;
   for (int i = 0; i < single; ++i) {
     Outcome o = PlanTrajopt(s, problems, {i}, args, 1, 1000 + i)[0];
     o.valid = o.planner_ok && ValidPath(s, problems[i], o.path, mo, data);
-    ours.Add(o);
+    if (o.valid && o.samples.cols() >= 2) {
+      ++spline_checked;
+      spline_valid += ValidPath(s, problems[i], o.samples, mo, data);
+    }
+    ours.Add(o, sphere_feasible[i]);
     ours_wp += o.waypoints;
   }
 #if AUTOMOMA_HAVE_OMPL
@@ -558,16 +591,20 @@ int main(int argc, char** argv) {
     for (int i = 0; i < single; ++i) {
       Outcome o = planner.Plan(problems[i]);
       o.valid = o.planner_ok && ValidPath(s, problems[i], o.path, mo, data);
-      peer.Add(o);
+      peer.Add(o, sphere_feasible[i]);
       peer_wp += o.waypoints;
     }
   }
 #endif
   std::printf("single problems, 1 thread (latency over all problems; success = valid paths only)\n");
-  std::printf("%-8s %6s %10s %9s %10s %10s %13s %8s\n", "planner", "runs", "reported", "valid", "median_ms", "p95_ms",
-              "median_ok_ms", "retried");
+  std::printf("%-8s %6s %10s %9s %12s %10s %10s %13s %8s\n", "planner", "runs", "reported", "valid", "valid_feas",
+              "median_ms", "p95_ms", "median_ok_ms", "retried");
   PrintRow("trajopt", ours);
   if (peer.runs > 0) PrintRow("ompl", peer);
+  std::printf("valid_feas: among the %d problems whose start and goal clear the sphere model\n",
+              ours.feasible_runs);
+  std::printf("trajopt's time-scaled spline (resampled at 20 ms) also valid: %d of %d valid plans\n", spline_valid,
+              spline_checked);
   std::printf("waypoints per path: trajopt %.1f, ompl %.1f (after simplification)\n", ours_wp / std::max(1, ours.runs),
               peer_wp / std::max(1, peer.runs));
   if (peer.runs > 0) {
