@@ -90,10 +90,8 @@ struct KitchenProblem {
 };
 std::string_view KitchenProblemKindName(KitchenProblem::Kind kind);
 
-/// Every problem of `scene` with `targets` (empty = a valid kitchen).
-/// Elements tagged `floor` are exempt from the approach test's "leaves the
-/// floor" clause only in that they define the floor (union of their xy
-/// AABBs).
+/// Every problem of `scene` with `targets` (empty = a valid kitchen). The
+/// floor is the union of the xy AABBs of the elements tagged `floor`.
 std::vector<KitchenProblem> CheckKitchen(const SceneDescription& scene, std::span<const KitchenTarget> targets,
                                          const KitchenCheckOptions& options = {});
 
