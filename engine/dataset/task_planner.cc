@@ -1,5 +1,6 @@
 #include "engine/dataset/task_planner.h"
 
+#include <deque>
 #include <mutex>
 
 #include "absl/strings/str_cat.h"
@@ -8,10 +9,13 @@
 namespace automoma {
 
 UnitPlanner MakeTaskPlanner(const ValidatedJob& job, const TaskPlannerOptions& options) {
+  // A few recent contexts (each holds an ESDF), keyed by VKC: units that
+  // share a VKC (same scene, object, grasp, start) share its context.
   struct Cache {
     std::mutex mutex;
-    std::map<const Vkc*, std::shared_ptr<const tasks::PlanningContext>> contexts;
+    std::deque<std::pair<std::shared_ptr<const Vkc>, std::shared_ptr<const tasks::PlanningContext>>> contexts;
   };
+  constexpr size_t kMaxContexts = 4;
   auto cache = std::make_shared<Cache>();
   tasks::PlanOptions plan = options.plan;
   plan.ik_seeds = job.config.ik_seeds;
@@ -20,20 +24,22 @@ UnitPlanner MakeTaskPlanner(const ValidatedJob& job, const TaskPlannerOptions& o
   plan.validation.max_rotation_drift = job.config.max_rotation_drift;
   plan.num_threads = 1;  // parallelism is over units
   const tasks::PlanningContextOptions context_options = options.context;
-  return [cache, plan, context_options](const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
+  return [cache, plan, context_options, kMaxContexts](const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
                                         const std::atomic<bool>* cancel)
              -> absl::StatusOr<std::vector<PlannedTrajectory>> {
     std::shared_ptr<const tasks::PlanningContext> context;
     {
       std::lock_guard<std::mutex> lock(cache->mutex);
-      auto it = cache->contexts.find(unit.vkc.get());
-      if (it != cache->contexts.end()) context = it->second;
+      for (const auto& [vkc, cached] : cache->contexts) {
+        if (vkc == unit.vkc) context = cached;
+      }
     }
     if (!context) {
       AUTOMOMA_ASSIGN_OR_RETURN(context, tasks::BuildPlanningContext(unit.vkc, *unit.job->robot, unit.scene,
                                                                      unit.element->name, context_options));
       std::lock_guard<std::mutex> lock(cache->mutex);
-      cache->contexts.emplace(unit.vkc.get(), context);
+      cache->contexts.emplace_back(unit.vkc, context);
+      if (cache->contexts.size() > kMaxContexts) cache->contexts.pop_front();
     }
     tasks::PlanItem item;
     AUTOMOMA_ASSIGN_OR_RETURN(item.start_object, ObjectValuesToVkc(*unit.vkc, unit.start_values));

@@ -1,7 +1,7 @@
 #pragma once
 // The production UnitPlanner: engine/tasks (planner.h). Per unit, one
 // PlanningContext (scene ESDF without the task object, spheres, validator)
-// built by BuildPlanningContext and cached per VKC; per seed one PlanTasks
+// built by BuildPlanningContext and cached per VKC (the 4 most recent); per seed one PlanTasks
 // call with a single item (start_object → goal_object, IK from scratch) and
 // PlanOptions::random_seed = the item seed, so item i's result depends only
 // on its seed (deterministic; the pipeline's units run on separate threads).

@@ -8,3 +8,8 @@ if(TARGET automoma)
     nlohmann_json::nlohmann_json LABELS dataset)
   add_dependencies(dataset_generate_cli_test automoma)
 endif()
+# The pipeline with the real engine/tasks planner (one unit, two items).
+if(TARGET automoma_dataset_tasks)
+  automoma_add_test(NAME dataset_task_planner_test SOURCES task_planner_test.cc LIBS automoma_dataset_tasks
+    LABELS dataset)
+endif()
