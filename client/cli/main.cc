@@ -107,7 +107,9 @@ int main(int argc, char** argv) {
 
   if (*generate) {
     if (*generate_seed_option) generate_args.seed = generate_seed;
-    (void)generate_local;  // server mode (GenerateDataset RPC) is not wired yet: always in-process
+    if (!generate_local) {  // server mode: the GenerateDataset RPC (wired by the service)
+      return Fail(absl::UnimplementedError("generate via the server is not wired yet; pass --local to run in-process"));
+    }
     const absl::Status status = automoma::cli::RunGenerate(generate_args, std::cout, std::cerr);
     return status.ok() ? 0 : Fail(status);
   }

@@ -220,6 +220,9 @@ TEST_F(GenerateCliTest, InvalidJobFailsBeforeAnyWork) {
                                                " --local --planner magic --out ", (dir_ / "never2").string()));
   EXPECT_EQ(planner.exit_code, 1);
   EXPECT_THAT(planner.output, HasSubstr("unknown --planner 'magic'"));
+  const Result remote = RunShell(absl::StrCat(kCli, " generate ", (dir_ / "job.yaml").string(), " --planner synthetic"));
+  EXPECT_EQ(remote.exit_code, 1);
+  EXPECT_THAT(remote.output, HasSubstr("pass --local"));
 }
 
 }  // namespace
