@@ -95,8 +95,9 @@ void AddRow(const Model& model, const collision::SphereModel& sp, const Data& da
   row.noalias() += u.transpose() * J.topRows<3>();
 }
 
-// r_s = W ρ(r_s + η − φ(c_s)); feasible when the un-inflated sphere does not
-// penetrate: ρ ≤ √η, i.e. |r| ≤ W √η.
+// r_s = W ρ(r_s + η − φ(c_s)), a soft cost (the folded overflow row makes a
+// per-row tolerance meaningless); feasibility is checked after the solve
+// (Penetration).
 class IkWorldCost final : public IkCostTerm {
  public:
   IkWorldCost(std::shared_ptr<const collision::SphereModel> spheres, std::shared_ptr<const sdf::Esdf> esdf,
@@ -105,7 +106,6 @@ class IkWorldCost final : public IkCostTerm {
         rows_(std::max(1, std::min<int>(rows, static_cast<int>(world_.size())))) {}
   std::string_view name() const override { return "world_collision"; }
   int num_residuals(const Model&) const override { return rows_; }
-  double tolerance() const override { return o_.weight * std::sqrt(o_.activation_distance); }
   std::unique_ptr<Workspace> NewWorkspace(const Model& model) const override {
     return std::make_unique<IkSphereWorkspace>(model, spheres_->num_spheres);
   }
@@ -138,7 +138,7 @@ class IkWorldCost final : public IkCostTerm {
   int rows_;
 };
 
-// r_p = W ρ(d_p); feasible when d_p ≤ tolerance (m): ρ ≤ tol/√η (linear band).
+// r_p = W ρ(d_p), a soft cost like IkWorldCost.
 class IkSelfCost final : public IkCostTerm {
  public:
   IkSelfCost(std::shared_ptr<const collision::SphereModel> spheres,
@@ -147,9 +147,6 @@ class IkSelfCost final : public IkCostTerm {
         rows_(std::max(1, std::min(rows, self_->num_pairs()))) {}
   std::string_view name() const override { return "self_collision"; }
   int num_residuals(const Model&) const override { return rows_; }
-  double tolerance() const override {
-    return o_.weight * std::min(o_.tolerance, o_.activation_distance) / std::sqrt(o_.activation_distance);
-  }
   std::unique_ptr<Workspace> NewWorkspace(const Model& model) const override {
     return std::make_unique<IkSphereWorkspace>(model, spheres_->num_spheres);
   }
@@ -297,6 +294,13 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
   }
   std::optional<validate::SceneCollisionWorld> world;
   if (scene != nullptr) {
+    for (const SceneElement& e : scene->elements) {
+      for (const std::string& tag : e.tags) {
+        if (std::find(options.ignore_tags.begin(), options.ignore_tags.end(), tag) != options.ignore_tags.end()) {
+          exclude.insert(e.name);
+        }
+      }
+    }
     Eigen::AlignedBox3d box = scene->bounds;
     if (!object_element.empty()) {
       AUTOMOMA_ASSIGN_OR_RETURN(Eigen::AlignedBox3d object_box, ElementBounds(*scene, object_element));
@@ -321,9 +325,21 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
         std::make_shared<WorldCollisionTerm>(ctx->spheres, ctx->esdf, ctx->world_spheres, options.collision));
     ctx->collision_terms.push_back(
         std::make_shared<SweptCollisionTerm>(ctx->spheres, ctx->esdf, ctx->world_spheres, options.collision));
-    ctx->ik_costs.push_back(
-        std::make_shared<IkWorldCost>(ctx->spheres, ctx->esdf, ctx->world_spheres, options.collision,
-                                      options.ik_collision_rows));
+    // IK holds q_O fixed and closes the chain, so the object's spheres are at
+    // fixed world positions: rows for them cannot be reduced and only pull
+    // the chain open (a door flush with a neighbouring cabinet sits inside
+    // the activation band). IK's world cost covers the robot links only; the
+    // feasibility check after IK (and trajopt) still sees every world sphere.
+    std::vector<char> is_object(vkc->model.num_links, 0);
+    for (const VkcObjectLink& l : vkc->object_links) {
+      if (l.link >= 0) is_object[l.link] = 1;
+    }
+    std::vector<int> robot_spheres;
+    for (const int k : ctx->world_spheres) {
+      if (!is_object[ctx->spheres->link[k]]) robot_spheres.push_back(k);
+    }
+    ctx->ik_costs.push_back(std::make_shared<IkWorldCost>(ctx->spheres, ctx->esdf, std::move(robot_spheres),
+                                                          options.collision, options.ik_collision_rows));
   }
   if (ctx->self->num_pairs() > 0) {
     ctx->collision_terms.push_back(std::make_shared<SelfCollisionTerm>(ctx->spheres, ctx->self, options.collision));
@@ -445,7 +461,7 @@ IkOutcomeStates RunIk(const PlanningContext& ctx, const Vkc& vkc, const Eigen::V
   io.seed_perturbation = 0.15;
   io.joint_weights = ctx.dof.joint_weights;
   io.costs = ctx.ik_costs;
-  io.max_clusters = o.ik_clusters;
+  io.max_clusters = 0;  // filtered for collision below, then clustered
   io.num_threads = 1;
   io.time_budget_s = budget_s;
   io.retract_config = retract;
@@ -459,7 +475,23 @@ IkOutcomeStates RunIk(const PlanningContext& ctx, const Vkc& vkc, const Eigen::V
   const IkResult& res = (*r)[0];
   out.outcome = res.outcome;
   out.message = res.message;
-  for (const IkSolution& s : res.solutions) out.states.push_back(s.q);
+  std::vector<Eigen::VectorXd> feasible;
+  for (const IkSolution& s : res.solutions) {
+    if (!InCollision(ctx, s.q)) feasible.push_back(s.q);
+  }
+  if (feasible.empty()) {
+    if (out.outcome == IkOutcome::kSuccess) out.outcome = IkOutcome::kIkFail;
+    return out;
+  }
+  if (static_cast<int>(feasible.size()) <= o.ik_clusters) {
+    out.states = std::move(feasible);
+    return out;
+  }
+  Eigen::MatrixXd Q(vkc.num_dofs(), static_cast<int>(feasible.size()));
+  for (size_t k = 0; k < feasible.size(); ++k) Q.col(static_cast<int>(k)) = feasible[k];
+  const Clustering c =
+      KMeansPlusPlus(JointMetric::ForModel(vkc.model, ctx.dof.joint_weights), Q, o.ik_clusters, Mix(seed, 17));
+  for (const int k : c.representatives) out.states.push_back(feasible[k]);
   return out;
 }
 
@@ -614,11 +646,34 @@ PlanResult PlanOne(const PlanningContext& ctx, const PlanItem& item, int index, 
     res.timings.ik_s += Seconds(a, Clock::now());
     return r;
   };
+  // Continuation when the goal IK alone finds nothing (wide door swings):
+  // IK at φ_k = φ_0 + (k/N)(φ_T − φ_0), each stage seeded by the previous
+  // stage's solutions, N = ⌈|Δφ|_∞ / 0.3⌉.
+  auto goal_by_continuation = [&](const std::vector<std::pair<int, double>>& fixed, uint64_t seed) {
+    IkOutcomeStates r;
+    std::vector<Eigen::VectorXd> from = starts;
+    const Eigen::VectorXd q0 = starts[0].tail(m), q1 = *item.goal_object;
+    const int N = std::max(1, static_cast<int>(std::ceil((q1 - q0).cwiseAbs().maxCoeff() / 0.3)));
+    for (int k = 1; k <= N && !from.empty(); ++k) {
+      const Eigen::VectorXd q = q0 + (q1 - q0) * (static_cast<double>(k) / N);
+      Eigen::MatrixXd S(n, static_cast<int>(from.size()));
+      for (size_t c = 0; c < from.size(); ++c) {
+        S.col(static_cast<int>(c)) = from[c];
+        S.col(static_cast<int>(c)).tail(m) = q;
+      }
+      const Clock::time_point a = Clock::now();
+      r = RunIk(ctx, vkc, q, fixed, S, o, Mix(seed, k), ik_cancel, remaining(), retract);
+      res.timings.ik_s += Seconds(a, Clock::now());
+      from = r.states;
+    }
+    return r;
+  };
   std::vector<std::vector<Eigen::VectorXd>> goals_for_start(starts.size());
   if (item.goal_state) {
     for (auto& g : goals_for_start) g = {*item.goal_state};
   } else if (!o.fixed_base) {
-    const IkOutcomeStates r = goal_ik(starts, {}, Mix(item_seed, 2));
+    IkOutcomeStates r = goal_ik(starts, {}, Mix(item_seed, 2));
+    if (r.states.empty() && r.outcome == IkOutcome::kIkFail) r = goal_by_continuation({}, Mix(item_seed, 3));
     if (r.states.empty()) return ik_status(r, "goal");
     for (auto& g : goals_for_start) g = r.states;
   } else {

@@ -110,6 +110,11 @@ struct PlanningContextOptions {
   /// — that the field covers; the box is clipped to the scene bounds.
   double esdf_resolution = 0.02;
   double esdf_margin = 1.2;
+  /// Scene elements with any of these tags are left out of the ESDF and the
+  /// validator's world. Default {"floor"}: the planar base drives on it (its
+  /// wheels touch it by construction, and fitted spheres overshoot into it);
+  /// consequence: arm–floor contact is not checked.
+  std::vector<std::string> ignore_tags = {"floor"};
   /// Spheres of the VKC links (no sphere config: every link is fitted).
   /// Default kCovering: milliseconds per link, and "spheres clear ⇒ exact
   /// checker clear"; kGreedyCover is tighter but ~0.1–0.5 s per link.
