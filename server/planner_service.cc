@@ -50,7 +50,7 @@ std::optional<std::chrono::steady_clock::time_point> SteadyDeadline(const grpc::
 
 std::vector<std::string> PlannerService::ImplementedRpcs() {
   return {"GetServerInfo", "LoadRobot", "LoadObject", "LoadScene", "BuildVkc", "ForwardKinematics", "SolveIk",
-          "ListCache", "Evict"};
+          "Plan", "Validate", "ListCache", "Evict"};
 }
 
 grpc::ServerUnaryReactor* PlannerService::GetServerInfo(Context* context, const v1::GetServerInfoRequest*,
@@ -244,6 +244,77 @@ grpc::ServerUnaryReactor* PlannerService::SolveIk(Context* context, const v1::So
         IkResultToWire(result, model->dof_names, response->add_results());
         if (metrics) metrics->RecordOutcome("SolveIk", v1::ItemStatus_Name(IkOutcomeToWire(result.outcome)));
       }
+      reactor->Finish(grpc::Status::OK);
+    });
+  }();
+  if (!status.ok()) reactor->Finish(ToGrpcStatus(status));
+  return reactor;
+}
+
+grpc::ServerUnaryReactor* PlannerService::Validate(Context* context, const v1::ValidateRequest* request,
+                                                   v1::ValidateResponse* response) {
+  return Finish(context, [&]() -> absl::Status {
+    if (request->trajectories().empty()) return absl::InvalidArgumentError("Validate needs at least one trajectory");
+    AUTOMOMA_RETURN_IF_ERROR(
+        CheckBatchSize(request->trajectories_size(), core_->config().max_batch_size, "trajectories"));
+    AUTOMOMA_ASSIGN_OR_RETURN(const validate::ValidationOptions options,
+                              ValidationOptionsFromWire(request->options(), "options"));
+    AUTOMOMA_ASSIGN_OR_RETURN(const ValidationHandle handle,
+                              core_->GetValidationContext(request->vkc_id(), request->scene_id(), request->object_element()));
+    const std::vector<std::string>& dofs = handle.vkc->vkc.model.dof_names;
+    std::vector<std::pair<Eigen::MatrixXd, double>> trajectories;
+    for (int k = 0; k < request->trajectories_size(); ++k) {
+      AUTOMOMA_ASSIGN_OR_RETURN(auto trajectory,
+                                TrajectoryFromWire(request->trajectories(k), dofs, absl::StrCat("trajectories[", k, "]")));
+      trajectories.push_back(std::move(trajectory));
+    }
+    const auto deadline = SteadyDeadline(*context);
+    for (size_t k = 0; k < trajectories.size(); ++k) {
+      if (context->IsCancelled()) return absl::CancelledError("Validate was cancelled by the client");
+      if (deadline && std::chrono::steady_clock::now() >= *deadline) {
+        return absl::DeadlineExceededError(absl::StrCat("Validate deadline passed after ", k, " of ", trajectories.size(),
+                                                        " trajectories"));
+      }
+      const validate::ValidationReport report =
+          validate::ValidateTrajectory(*handle.context, trajectories[k].first, trajectories[k].second, options);
+      ValidationReportToWire(report, response->add_reports());
+      if (metrics_) metrics_->RecordOutcome("Validate", v1::ItemStatus_Name(response->reports().rbegin()->verdict()));
+    }
+    return absl::OkStatus();
+  });
+}
+
+grpc::ServerUnaryReactor* PlannerService::Plan(Context* context, const v1::PlanRequest* request,
+                                               v1::PlanResponse* response) {
+  auto* reactor = context->DefaultReactor();
+  const absl::Status status = [&]() -> absl::Status {
+    if (request->items().empty()) return absl::InvalidArgumentError("Plan needs at least one item");
+    AUTOMOMA_RETURN_IF_ERROR(CheckBatchSize(request->items_size(), core_->config().max_batch_size, "items"));
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::shared_ptr<const LoadedVkc> vkc, core_->FindVkc(request->vkc_id()));
+    PlanCall call;
+    call.vkc_id = request->vkc_id();
+    call.scene_id = request->options().scene_id();
+    call.object_element = request->options().object_element();
+    AUTOMOMA_ASSIGN_OR_RETURN(call.options, PlanOptionsFromWire(request->options()));
+    for (int i = 0; i < request->items_size(); ++i) {
+      AUTOMOMA_ASSIGN_OR_RETURN(tasks::PlanItem item, PlanItemFromWire(request->items(i), vkc->vkc, i));
+      call.items.push_back(std::move(item));
+    }
+    call.deadline = SteadyDeadline(*context);
+    call.cancelled = [context] { return context->IsCancelled(); };
+    return core_->SubmitPlan(std::move(call), [reactor, response, vkc, metrics = metrics_](
+                                                  absl::StatusOr<std::vector<tasks::PlanResult>> results) {
+      if (!results.ok()) {
+        reactor->Finish(ToGrpcStatus(results.status()));
+        return;
+      }
+      int valid = 0;
+      for (const tasks::PlanResult& result : *results) {
+        PlanResultToWire(result, vkc->vkc.model.dof_names, response->add_results());
+        valid += result.status == tasks::PlanStatus::kSuccess;
+        if (metrics) metrics->RecordOutcome("Plan", v1::ItemStatus_Name(PlanStatusToWire(result.status)));
+      }
+      if (metrics && valid > 0) metrics->AddValidTrajectories(valid);
       reactor->Finish(grpc::Status::OK);
     });
   }();

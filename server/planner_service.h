@@ -29,6 +29,8 @@ class PlannerService final : public automoma::v1::Planner::CallbackService {
   Reactor* BuildVkc(Context*, const v1::BuildVkcRequest*, v1::BuildVkcResponse*) override;
   Reactor* ForwardKinematics(Context*, const v1::ForwardKinematicsRequest*, v1::ForwardKinematicsResponse*) override;
   Reactor* SolveIk(Context*, const v1::SolveIkRequest*, v1::SolveIkResponse*) override;
+  Reactor* Plan(Context*, const v1::PlanRequest*, v1::PlanResponse*) override;
+  Reactor* Validate(Context*, const v1::ValidateRequest*, v1::ValidateResponse*) override;
   Reactor* ListCache(Context*, const v1::ListCacheRequest*, v1::ListCacheResponse*) override;
   Reactor* Evict(Context*, const v1::EvictRequest*, v1::EvictResponse*) override;
 

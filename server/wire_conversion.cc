@@ -247,6 +247,228 @@ void IkResultToWire(const IkResult& result, const std::vector<std::string>& dof_
   }
 }
 
+absl::StatusOr<validate::ValidationOptions> ValidationOptionsFromWire(const v1::ValidationOptions& wire,
+                                                                      const std::string& field) {
+  validate::ValidationOptions o = wire.strict() ? validate::ValidationOptions::Strict() : validate::ValidationOptions();
+  auto threshold = [&](double value, double& out, const char* name, const char* unit) -> absl::Status {
+    if (value == 0.0) return absl::OkStatus();
+    if (!(value > 0.0) || !std::isfinite(value)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, ".", name, " must be positive and finite (", unit, "; 0 = default), got ", value));
+    }
+    out = value;
+    return absl::OkStatus();
+  };
+  if (auto s = threshold(wire.max_position_drift(), o.max_position_drift, "max_position_drift", "m"); !s.ok()) return s;
+  if (auto s = threshold(wire.max_rotation_drift(), o.max_rotation_drift, "max_rotation_drift", "rad"); !s.ok()) return s;
+  o.check_collision = wire.check_collision();
+  o.check_limits = wire.check_limits();
+  return o;
+}
+
+absl::StatusOr<std::pair<Eigen::MatrixXd, double>> TrajectoryFromWire(const v1::Trajectory& wire,
+                                                                      const std::vector<std::string>& dof_names,
+                                                                      const std::string& field) {
+  const int n = static_cast<int>(dof_names.size());
+  const int64_t T = wire.num_waypoints();
+  if (T < 1) return absl::InvalidArgumentError(absl::StrCat(field, ".num_waypoints is 0; give at least one waypoint"));
+  if (wire.joint_names_size() != n) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ".joint_names has ", wire.joint_names_size(),
+                                                   " names but the model has ", n, " DoF"));
+  }
+  if (static_cast<int64_t>(wire.positions_size()) != T * n) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ".positions has ", wire.positions_size(), " values; expected ",
+                                                   T, " waypoints × ", n, " joints = ", T * n));
+  }
+  if (!(wire.dt() > 0.0) || !std::isfinite(wire.dt())) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ".dt must be positive and finite (s), got ", wire.dt()));
+  }
+  std::vector<int> column_of(n, -1);  // model DoF → column in the wire rows
+  for (int c = 0; c < n; ++c) {
+    const auto it = std::find(dof_names.begin(), dof_names.end(), wire.joint_names(c));
+    if (it == dof_names.end()) {
+      return absl::InvalidArgumentError(absl::StrCat(field, ".joint_names: '", wire.joint_names(c), "' is not a DoF of the model"));
+    }
+    const int dof = static_cast<int>(it - dof_names.begin());
+    if (column_of[dof] >= 0) {
+      return absl::InvalidArgumentError(absl::StrCat(field, ".joint_names: '", wire.joint_names(c), "' is named twice"));
+    }
+    column_of[dof] = c;
+  }
+  Eigen::MatrixXd X(n, T);
+  for (int64_t t = 0; t < T; ++t) {
+    for (int i = 0; i < n; ++i) {
+      const double v = wire.positions(t * n + column_of[i]);
+      if (!std::isfinite(v)) {
+        return absl::InvalidArgumentError(
+            absl::StrCat(field, ".positions: waypoint ", t, ", joint '", dof_names[i], "' is not finite"));
+      }
+      X(i, t) = v;
+    }
+  }
+  return std::make_pair(std::move(X), wire.dt());
+}
+
+void TrajectoryToWire(const Eigen::MatrixXd& X, double dt, const std::vector<std::string>& dof_names,
+                      v1::Trajectory* out) {
+  for (const auto& name : dof_names) out->add_joint_names(name);
+  out->set_num_waypoints(X.cols());
+  out->set_dt(dt);
+  for (Eigen::Index t = 0; t < X.cols(); ++t) {
+    for (Eigen::Index i = 0; i < X.rows(); ++i) out->add_positions(X(i, t));
+  }
+}
+
+v1::ItemStatus ViolationToWire(validate::ViolationKind kind) {
+  using validate::ViolationKind;
+  switch (kind) {
+    case ViolationKind::kNone: return v1::SUCCESS;
+    case ViolationKind::kInvalidInput: return v1::INVALID_ITEM;
+    case ViolationKind::kChainDrift:
+    case ViolationKind::kPlanarDrift: return v1::CONSTRAINT_VIOLATED;
+    case ViolationKind::kJointLimit: return v1::JOINT_LIMIT_VIOLATED;
+    case ViolationKind::kVelocityLimit: return v1::VELOCITY_LIMIT_VIOLATED;
+    case ViolationKind::kAccelerationLimit: return v1::ACCELERATION_LIMIT_VIOLATED;
+    case ViolationKind::kWorldCollision: return v1::WORLD_COLLISION;
+    case ViolationKind::kSelfCollision: return v1::SELF_COLLISION;
+  }
+  return v1::ITEM_STATUS_UNSPECIFIED;
+}
+
+void ValidationReportToWire(const validate::ValidationReport& report, v1::ValidationReport* out) {
+  out->set_verdict(report.valid ? v1::SUCCESS : ViolationToWire(report.kind));
+  out->set_first_violation_waypoint(report.valid ? -1 : report.waypoint);
+  out->set_violation_magnitude(report.magnitude);
+  for (const auto& link : report.links) out->add_links_involved(link);
+  out->set_max_position_drift(report.max_position_drift);
+  out->set_max_rotation_drift(report.max_rotation_drift);
+  out->set_message(report.message);
+}
+
+namespace {
+
+absl::StatusOr<Eigen::VectorXd> ObjectVectorFromWire(const v1::JointVector& joints, const Vkc& vkc,
+                                                     const std::string& field) {
+  auto values = JointMapFromWire(joints, field);
+  if (!values.ok()) return values.status();
+  auto q_O = ObjectValuesToVkc(vkc, *values);
+  if (!q_O.ok()) return absl::InvalidArgumentError(absl::StrCat(field, ": ", q_O.status().message()));
+  // Limits are checked here, where the field can be named.
+  auto goal = MakeVkcGoal(vkc, *q_O);
+  if (!goal.ok()) return absl::InvalidArgumentError(absl::StrCat(field, ": ", goal.status().message()));
+  return *q_O;
+}
+
+}  // namespace
+
+absl::StatusOr<tasks::PlanItem> PlanItemFromWire(const v1::PlanItem& wire, const Vkc& vkc, int index) {
+  const std::string field = absl::StrCat("items[", index, "]");
+  tasks::PlanItem item;
+  switch (wire.start_case()) {
+    case v1::PlanItem::kStartState: {
+      auto x = StateFromWire(wire.start_state(), vkc.model.dof_names, field + ".start_state");
+      if (!x.ok()) return x.status();
+      item.start_state = *x;
+      break;
+    }
+    case v1::PlanItem::kStartObject: {
+      auto q = ObjectVectorFromWire(wire.start_object(), vkc, field + ".start_object");
+      if (!q.ok()) return q.status();
+      item.start_object = *q;
+      break;
+    }
+    default: return absl::InvalidArgumentError(absl::StrCat(field, " has no start: set start_state or start_object"));
+  }
+  switch (wire.goal_case()) {
+    case v1::PlanItem::kGoalState: {
+      auto x = StateFromWire(wire.goal_state(), vkc.model.dof_names, field + ".goal_state");
+      if (!x.ok()) return x.status();
+      item.goal_state = *x;
+      break;
+    }
+    case v1::PlanItem::kGoalObject: {
+      auto q = ObjectVectorFromWire(wire.goal_object(), vkc, field + ".goal_object");
+      if (!q.ok()) return q.status();
+      item.goal_object = *q;
+      break;
+    }
+    case v1::PlanItem::kGoalObjectPose:
+      return absl::UnimplementedError(absl::StrCat(field, ".goal_object_pose (rigid-object relocation) is not served yet"));
+    default: return absl::InvalidArgumentError(absl::StrCat(field, " has no goal: set goal_state or goal_object"));
+  }
+  return item;
+}
+
+absl::StatusOr<tasks::PlanOptions> PlanOptionsFromWire(const v1::PlanOptions& wire) {
+  tasks::PlanOptions o;
+  auto bad = [](auto&&... parts) { return absl::InvalidArgumentError(absl::StrCat("options.", parts...)); };
+  if (wire.num_waypoints() != 0) {
+    if (wire.num_waypoints() < 2 || wire.num_waypoints() > 1024) return bad("num_waypoints ", wire.num_waypoints(), " is outside [2, 1024]");
+    o.num_waypoints = static_cast<int>(wire.num_waypoints());
+  }
+  if (wire.dt() != 0.0) {
+    if (!(wire.dt() > 0.0) || !std::isfinite(wire.dt())) return bad("dt must be positive and finite (s; 0 = 0.15), got ", wire.dt());
+    o.dt = wire.dt();
+  }
+  if (wire.num_seeds() > 100000) return bad("num_seeds ", wire.num_seeds(), " exceeds 100000");
+  if (wire.num_seeds() != 0) o.ik_seeds = static_cast<int>(wire.num_seeds());
+  if (wire.max_iterations() > 100000) return bad("max_iterations ", wire.max_iterations(), " exceeds 100000");
+  if (wire.max_iterations() != 0) o.trajopt_iterations = static_cast<int>(wire.max_iterations());
+  if (!(wire.interpolation_dt() >= 0.0) || !std::isfinite(wire.interpolation_dt())) {
+    return bad("interpolation_dt must be >= 0 and finite (s), got ", wire.interpolation_dt());
+  }
+  o.interpolation_dt = wire.interpolation_dt();
+  o.random_seed = wire.random_seed();
+  o.fixed_base = wire.fixed_base();
+  if (wire.time_budget_s() != 0.0) {
+    if (!(wire.time_budget_s() > 0.0) || !std::isfinite(wire.time_budget_s())) {
+      return bad("time_budget_s must be positive and finite (s; 0 = none), got ", wire.time_budget_s());
+    }
+    o.time_budget_s = wire.time_budget_s();
+  }
+  if (wire.has_validation()) {
+    auto v = ValidationOptionsFromWire(wire.validation(), "options.validation");
+    if (!v.ok()) return v.status();
+    o.validation = *v;
+  }
+  o.num_threads = 1;
+  return o;
+}
+
+v1::ItemStatus PlanStatusToWire(tasks::PlanStatus status) {
+  using tasks::PlanStatus;
+  switch (status) {
+    case PlanStatus::kSuccess: return v1::SUCCESS;
+    case PlanStatus::kIkFail: return v1::IK_FAIL;
+    case PlanStatus::kStartInCollision: return v1::START_IN_COLLISION;
+    case PlanStatus::kGoalInCollision: return v1::GOAL_IN_COLLISION;
+    case PlanStatus::kTrajoptFail: return v1::TRAJOPT_FAIL;
+    case PlanStatus::kConstraintViolated: return v1::CONSTRAINT_VIOLATED;
+    case PlanStatus::kTimedOut: return v1::TIMED_OUT;
+    case PlanStatus::kCancelled: return v1::CANCELLED;
+    case PlanStatus::kInvalidInput: return v1::INVALID_ITEM;
+  }
+  return v1::ITEM_STATUS_UNSPECIFIED;
+}
+
+void PlanResultToWire(const tasks::PlanResult& result, const std::vector<std::string>& dof_names, v1::PlanResult* out) {
+  out->set_status(PlanStatusToWire(result.status));
+  out->set_message(result.message);
+  out->set_plan_time_s(result.timings.total_s);
+  // The time-scaled samples when resampled, else the optimizer's waypoints at the scaled spacing.
+  if (result.timed && result.timed->samples.cols() > 0) {
+    TrajectoryToWire(result.timed->samples, result.timed->sample_dt, dof_names, out->mutable_trajectory());
+  } else if (result.timed) {
+    TrajectoryToWire(result.timed->waypoints, result.timed->dt, dof_names, out->mutable_trajectory());
+  } else if (result.waypoints.size() > 0) {
+    TrajectoryToWire(result.waypoints, result.dt, dof_names, out->mutable_trajectory());
+  }
+  if (static_cast<int64_t>(result.grasp_schedule.size()) == out->trajectory().num_waypoints()) {
+    for (int g : result.grasp_schedule) out->mutable_trajectory()->add_grasp_index(g);
+  }
+  ValidationReportToWire(result.validation, out->mutable_validation());
+}
+
 absl::StatusOr<AssetRequest> AssetFromWire(const v1::AssetSource& source, const std::string& field) {
   AssetRequest request;
   switch (source.source_case()) {

@@ -41,6 +41,30 @@ absl::StatusOr<IkOptions> IkOptionsFromWire(const v1::IkOptions& options, const 
 v1::ItemStatus IkOutcomeToWire(IkOutcome outcome);
 void IkResultToWire(const IkResult& result, const std::vector<std::string>& dof_names, v1::IkResult* out);
 
+/// Validation thresholds: 0 = default (strict: 1 mm / 0.01 rad, else
+/// 0.01 m / 0.05 rad); negative or non-finite values are INVALID_ARGUMENT.
+absl::StatusOr<validate::ValidationOptions> ValidationOptionsFromWire(const v1::ValidationOptions& options,
+                                                                      const std::string& field);
+/// A trajectory → X (n × T, column t = x_t, in `dof_names` order) and dt.
+/// INVALID_ARGUMENT (naming the field): names not exactly the model's DoFs,
+/// positions not num_waypoints × names, non-finite values, dt ≤ 0.
+absl::StatusOr<std::pair<Eigen::MatrixXd, double>> TrajectoryFromWire(const v1::Trajectory& trajectory,
+                                                                      const std::vector<std::string>& dof_names,
+                                                                      const std::string& field);
+void TrajectoryToWire(const Eigen::MatrixXd& X, double dt, const std::vector<std::string>& dof_names,
+                      v1::Trajectory* out);
+v1::ItemStatus ViolationToWire(validate::ViolationKind kind);
+void ValidationReportToWire(const validate::ValidationReport& report, v1::ValidationReport* out);
+
+/// items[index] of a Plan request on `vkc` → an engine item. INVALID_ARGUMENT
+/// for a missing start or goal, bad joint vectors, object values outside the
+/// limits; UNIMPLEMENTED for goal_object_pose (relocation).
+absl::StatusOr<tasks::PlanItem> PlanItemFromWire(const v1::PlanItem& item, const Vkc& vkc, int index);
+/// Plan options with the wire's defaults; INVALID_ARGUMENT for bad values.
+absl::StatusOr<tasks::PlanOptions> PlanOptionsFromWire(const v1::PlanOptions& options);
+v1::ItemStatus PlanStatusToWire(tasks::PlanStatus status);
+void PlanResultToWire(const tasks::PlanResult& result, const std::vector<std::string>& dof_names, v1::PlanResult* out);
+
 absl::StatusOr<AssetRequest> AssetFromWire(const v1::AssetSource& source, const std::string& field);
 
 }  // namespace automoma::server

@@ -21,3 +21,9 @@ automoma_add_test(NAME ik_rpc_test
   LIBS automoma_client automoma_ik automoma_kinematics automoma_objects automoma_vkc
   LABELS service)
 add_dependencies(ik_rpc_test automoma-server)
+
+automoma_add_test(NAME plan_rpc_test
+  SOURCES plan_rpc_test.cc server_process.cc
+  LIBS automoma_client automoma_tasks automoma_validate automoma_kinematics automoma_objects automoma_vkc
+  LABELS service)
+add_dependencies(plan_rpc_test automoma-server)

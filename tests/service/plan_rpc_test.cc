@@ -1,0 +1,350 @@
+// Plan and Validate over a real socket against the real server binary: the
+// answers equal PlanTasks / ValidateTrajectory run in-process on the same VKC,
+// the returned trajectory keeps the chain closed (checked independently with
+// the VKC's own chain residual), bad input gets precise codes.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <sstream>
+#include <thread>
+#include <tuple>
+
+#include "client/client.h"
+#include "client/http_get.h"
+#include "engine/kinematics/robot.h"
+#include "engine/objects/object_config.h"
+#include "engine/tasks/planner.h"
+#include "engine/validate/validator.h"
+#include "engine/vkc/chain_constraint.h"
+#include "engine/vkc/vkc.h"
+#include "tests/common/assets.h"
+#include "tests/common/status_matchers.h"
+#include "tests/service/server_process.h"
+
+namespace automoma {
+namespace {
+
+using ::automoma::testing::ProjectFile;
+using ::automoma::testing::ServerProcess;
+using ::automoma::testing::StatusIs;
+using ::testing::HasSubstr;
+
+double MetricValue(const std::string& body, const std::string& name, const std::vector<std::string>& parts) {
+  std::istringstream lines(body);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind(name + "{", 0) != 0 && line.rfind(name + " ", 0) != 0) continue;
+    bool all = true;
+    for (const auto& part : parts) all = all && line.find(part) != std::string::npos;
+    if (all) return std::stod(line.substr(line.rfind(' ') + 1));
+  }
+  return -1;
+}
+
+Eigen::MatrixXd FromWire(const v1::Trajectory& t) {
+  const int n = t.joint_names_size();
+  Eigen::MatrixXd X(n, t.num_waypoints());
+  for (uint32_t k = 0; k < t.num_waypoints(); ++k) {
+    for (int i = 0; i < n; ++i) X(i, k) = t.positions(k * n + i);
+  }
+  return X;
+}
+
+v1::Trajectory ToWire(const Eigen::MatrixXd& X, double dt, const std::vector<std::string>& names) {
+  v1::Trajectory t;
+  for (const auto& n : names) t.add_joint_names(n);
+  t.set_num_waypoints(X.cols());
+  t.set_dt(dt);
+  for (int k = 0; k < X.cols(); ++k) {
+    for (int i = 0; i < X.rows(); ++i) t.add_positions(X(i, k));
+  }
+  return t;
+}
+
+class PlanRpcTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    server_ = new ServerProcess({"--config", ProjectFile("configs/server.yaml"), "--max-batch", "16", "--threads", "2"});
+  }
+  static void TearDownTestSuite() {
+    delete server_;
+    server_ = nullptr;
+  }
+  void SetUp() override {
+    ASSERT_TRUE(server_->started()) << server_->error();
+    client_ = std::make_unique<Client>(ClientOptions{.address = server_->grpc_address(), .deadline_s = 120});
+    ASSERT_OK_AND_ASSIGN(auto robot, client_->LoadRobot(ProjectFile("configs/robots/summit_franka.yaml")));
+    v1::LoadObjectRequest load;
+    load.mutable_config()->set_path(ProjectFile("configs/objects/wall_cabinet.yaml"));
+    ASSERT_OK_AND_ASSIGN(auto object, client_->Call(client_->stub(), &v1::Planner::Stub::LoadObject, load));
+    int grasp = -1;
+    for (int g = 0; g < object.grasps_size(); ++g) {
+      if (object.grasps(g).name() == "front_center") grasp = g;
+    }
+    ASSERT_GE(grasp, 0);
+    v1::BuildVkcRequest build;
+    build.set_robot_id(robot.robot_id());
+    build.set_object_id(object.object_id());
+    build.set_grasp_index(grasp);
+    build.mutable_x_wobject()->mutable_position()->set_x(1.1);
+    build.mutable_x_wobject()->mutable_position()->set_z(0.9);
+    ASSERT_OK_AND_ASSIGN(vkc_wire_, client_->Call(client_->stub(), &v1::Planner::Stub::BuildVkc, build));
+    dofs_.assign(vkc_wire_.dof_names().begin(), vkc_wire_.dof_names().end());
+
+    // The same VKC in-process, as ServerCore::BuildVkc builds it.
+    ASSERT_OK_AND_ASSIGN(RobotConfig config, ReadRobotConfigFile(ProjectFile("configs/robots/summit_franka.yaml")));
+    ASSERT_OK_AND_ASSIGN(robot_, AssembleRobot(config));
+    ASSERT_OK_AND_ASSIGN(object_, LoadObjectConfig(ProjectFile("configs/objects/wall_cabinet.yaml")));
+    VkcTask task;
+    task.X_W_object.translation() = Eigen::Vector3d(1.1, 0, 0.9);
+    task.object_joint_values = object_.default_joint_values;
+    task.grasp_link = object_.grasps[grasp].link;
+    task.X_HE = object_.grasps[grasp].X_LinkTcp;
+    task.task_joints = object_.task_joints;
+    ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildVkc(MakeVkcRobot(robot_), object_.tree, task));
+    vkc_ = std::make_shared<const Vkc>(std::move(vkc));
+    ASSERT_EQ(vkc_->model.dof_names, dofs_);
+    joint_ = object_.task_joints.at(0);
+  }
+
+  v1::PlanRequest DoorRequest(double from, double to) const {
+    v1::PlanRequest request;
+    request.set_vkc_id(vkc_wire_.vkc_id());
+    auto* item = request.add_items();
+    item->mutable_start_object()->add_names(joint_);
+    item->mutable_start_object()->add_values(from);
+    item->mutable_goal_object()->add_names(joint_);
+    item->mutable_goal_object()->add_values(to);
+    auto* o = request.mutable_options();
+    o->set_num_seeds(32);
+    o->set_random_seed(7);
+    o->set_time_budget_s(60);
+    o->mutable_validation()->set_strict(true);
+    o->mutable_validation()->set_check_collision(true);
+    o->mutable_validation()->set_check_limits(true);
+    return request;
+  }
+  tasks::PlanOptions DoorOptions() const {  // what the server makes of DoorRequest's options
+    tasks::PlanOptions o;
+    o.ik_seeds = 32;
+    o.random_seed = 7;
+    o.time_budget_s = 60;
+    o.validation = validate::ValidationOptions::Strict();
+    o.validation.check_collision = true;
+    o.validation.check_limits = true;
+    return o;
+  }
+
+  static ServerProcess* server_;
+  std::unique_ptr<Client> client_;
+  v1::BuildVkcResponse vkc_wire_;
+  std::vector<std::string> dofs_;
+  RobotDescription robot_;
+  ObjectDescription object_;
+  std::shared_ptr<const Vkc> vkc_;
+  std::string joint_;
+};
+ServerProcess* PlanRpcTest::server_ = nullptr;
+
+TEST_F(PlanRpcTest, DoorPlanEqualsInProcessPlanTasksAndKeepsTheChainClosed) {
+  ASSERT_OK_AND_ASSIGN(auto response, client_->Call(client_->stub(), &v1::Planner::Stub::Plan, DoorRequest(0.0, 1.2)));
+  ASSERT_EQ(response.results_size(), 1);
+  const v1::PlanResult& wire = response.results(0);
+  ASSERT_EQ(wire.status(), v1::SUCCESS) << wire.message();
+  EXPECT_EQ(wire.validation().verdict(), v1::SUCCESS);
+
+  ASSERT_OK_AND_ASSIGN(auto context, tasks::BuildPlanningContext(vkc_, robot_, nullptr, ""));
+  tasks::PlanItem item;
+  ASSERT_OK_AND_ASSIGN(item.start_object, ObjectValuesToVkc(*vkc_, {{joint_, 0.0}}));
+  ASSERT_OK_AND_ASSIGN(item.goal_object, ObjectValuesToVkc(*vkc_, {{joint_, 1.2}}));
+  ASSERT_OK_AND_ASSIGN(auto local, tasks::PlanTasks(*context, {&item, 1}, DoorOptions()));
+  ASSERT_EQ(local[0].status, tasks::PlanStatus::kSuccess);
+  ASSERT_TRUE(local[0].timed.has_value());
+  const Eigen::MatrixXd& expected = local[0].timed->samples.cols() > 0 ? local[0].timed->samples : local[0].timed->waypoints;
+  const Eigen::MatrixXd X = FromWire(wire.trajectory());
+  ASSERT_EQ(X.rows(), expected.rows());
+  ASSERT_EQ(X.cols(), expected.cols());
+  EXPECT_LT((X - expected).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_DOUBLE_EQ(wire.validation().max_position_drift(), local[0].validation.max_position_drift);
+
+  // Independent: the chain stays closed along the trajectory and the door ends at 1.2 rad.
+  ChainWorkspace ws(*vkc_);
+  Eigen::VectorXd residual(vkc_->num_residuals());
+  for (int k = 0; k < X.cols(); ++k) {
+    ChainResidual(*vkc_, ws, X.col(k), residual);
+    EXPECT_LT(residual.norm(), 0.02) << "waypoint " << k;
+  }
+  ASSERT_OK_AND_ASSIGN(auto end, VkcToObjectValues(*vkc_, X.col(X.cols() - 1).tail(vkc_->num_object_dofs)));
+  EXPECT_NEAR(end.at(joint_), 1.2, 1e-6);
+
+  ASSERT_OK_AND_ASSIGN(std::string body, HttpGet(server_->metrics_address(), "/metrics"));
+  EXPECT_GE(MetricValue(body, "automoma_valid_trajectories_total", {}), 1);
+  EXPECT_GE(MetricValue(body, "automoma_item_outcomes_total", {"rpc=\"Plan\"", "status=\"SUCCESS\""}), 1);
+  EXPECT_GE(MetricValue(body, "automoma_batch_size_count", {"rpc=\"Plan\""}), 1);
+}
+
+TEST_F(PlanRpcTest, ValidateEqualsTheInProcessValidator) {
+  ASSERT_OK_AND_ASSIGN(auto planned, client_->Call(client_->stub(), &v1::Planner::Stub::Plan, DoorRequest(0.0, 0.8)));
+  ASSERT_EQ(planned.results(0).status(), v1::SUCCESS) << planned.results(0).message();
+  const v1::Trajectory& good = planned.results(0).trajectory();
+  Eigen::MatrixXd bad = FromWire(good);
+  const int k = static_cast<int>(bad.cols()) / 2;
+  bad(vkc_->num_base_dofs + 1, k) += 0.2;  // an arm joint: the chain opens at waypoint k
+  Eigen::MatrixXd limit = FromWire(good);
+  const int joint = vkc_->num_base_dofs + 3;
+  limit(joint, 0) = vkc_->model.upper[joint] + 0.3;  // waypoint 0: before any velocity check
+
+  // Drift only (limits off: the jump at k also breaks the velocity limit at k − 1).
+  v1::ValidateRequest drift;
+  drift.set_vkc_id(vkc_wire_.vkc_id());
+  *drift.add_trajectories() = good;
+  *drift.add_trajectories() = ToWire(bad, good.dt(), dofs_);
+  ASSERT_OK_AND_ASSIGN(auto drift_reports, client_->Call(client_->stub(), &v1::Planner::Stub::Validate, drift));
+  ASSERT_EQ(drift_reports.reports_size(), 2);
+  EXPECT_EQ(drift_reports.reports(0).verdict(), v1::SUCCESS) << drift_reports.reports(0).message();
+  EXPECT_EQ(drift_reports.reports(0).first_violation_waypoint(), -1);
+  EXPECT_EQ(drift_reports.reports(1).verdict(), v1::CONSTRAINT_VIOLATED);
+  EXPECT_EQ(drift_reports.reports(1).first_violation_waypoint(), k);
+
+  // Everything on: the planned trajectory passes, the limit breach is found.
+  v1::ValidateRequest full;
+  full.set_vkc_id(vkc_wire_.vkc_id());
+  *full.add_trajectories() = good;
+  *full.add_trajectories() = ToWire(limit, good.dt(), dofs_);
+  full.mutable_options()->set_check_limits(true);
+  full.mutable_options()->set_check_collision(true);
+  ASSERT_OK_AND_ASSIGN(auto full_reports, client_->Call(client_->stub(), &v1::Planner::Stub::Validate, full));
+  ASSERT_EQ(full_reports.reports_size(), 2);
+  EXPECT_EQ(full_reports.reports(0).verdict(), v1::SUCCESS) << full_reports.reports(0).message();
+  EXPECT_EQ(full_reports.reports(1).verdict(), v1::JOINT_LIMIT_VIOLATED);
+  EXPECT_EQ(full_reports.reports(1).first_violation_waypoint(), 0);
+  EXPECT_NEAR(full_reports.reports(1).violation_magnitude(), 0.3, 1e-5);
+
+  // The in-process validator gives the same reports.
+  ASSERT_OK_AND_ASSIGN(auto context, validate::MakeValidationContext(*vkc_, &robot_, nullptr));
+  validate::ValidationOptions drift_only;
+  drift_only.check_limits = false;
+  drift_only.check_collision = false;
+  const validate::ValidationOptions all;
+  const std::vector<std::tuple<Eigen::MatrixXd, validate::ValidationOptions, v1::ValidationReport>> checks = {
+      {FromWire(good), drift_only, drift_reports.reports(0)},
+      {bad, drift_only, drift_reports.reports(1)},
+      {FromWire(good), all, full_reports.reports(0)},
+      {limit, all, full_reports.reports(1)}};
+  for (size_t t = 0; t < checks.size(); ++t) {
+    SCOPED_TRACE(t);
+    const auto& [X, options, wire] = checks[t];
+    const validate::ValidationReport local = validate::ValidateTrajectory(context, X, good.dt(), options);
+    EXPECT_EQ(wire.verdict() == v1::SUCCESS, local.valid);
+    EXPECT_EQ(wire.violation_magnitude(), local.magnitude);
+    EXPECT_EQ(wire.max_position_drift(), local.max_position_drift);
+    EXPECT_EQ(wire.max_rotation_drift(), local.max_rotation_drift);
+    EXPECT_EQ(wire.message(), local.message);
+  }
+}
+
+struct BadCall {
+  std::string name;
+  std::function<absl::Status(Client&)> call;
+  absl::StatusCode code;
+  std::string message;
+};
+
+TEST_F(PlanRpcTest, BadPlanAndValidateInputGetPreciseErrors) {
+  auto plan = [this](std::function<void(v1::PlanRequest&)> edit) {
+    return [this, edit](Client& c) {
+      v1::PlanRequest r = DoorRequest(0.0, 0.5);
+      edit(r);
+      return c.Call(c.stub(), &v1::Planner::Stub::Plan, r).status();
+    };
+  };
+  Eigen::MatrixXd still(dofs_.size(), 3);
+  still.setZero();
+  const v1::Trajectory trajectory = ToWire(still, 0.1, dofs_);
+  auto validate = [this, trajectory](std::function<void(v1::ValidateRequest&)> edit) {
+    return [this, edit, trajectory](Client& c) {
+      v1::ValidateRequest r;
+      r.set_vkc_id(vkc_wire_.vkc_id());
+      *r.add_trajectories() = trajectory;
+      edit(r);
+      return c.Call(c.stub(), &v1::Planner::Stub::Validate, r).status();
+    };
+  };
+  using Code = absl::StatusCode;
+  const std::vector<BadCall> cases = {
+      {"plan: no items", plan([](auto& r) { r.clear_items(); }), Code::kInvalidArgument, "at least one item"},
+      {"plan: unknown vkc", plan([](auto& r) { r.set_vkc_id("vkc-nothing"); }), Code::kNotFound, "unknown vkc id"},
+      {"plan: unknown scene", plan([](auto& r) { r.mutable_options()->set_scene_id("scene-nothing"); }),
+       Code::kNotFound, "unknown scene id"},
+      {"plan: element without scene", plan([](auto& r) { r.mutable_options()->set_object_element("wall_cabinet"); }),
+       Code::kInvalidArgument, "needs a scene_id"},
+      {"plan: no start", plan([](auto& r) { r.mutable_items(0)->clear_start_object(); }), Code::kInvalidArgument,
+       "items[0] has no start"},
+      {"plan: no goal", plan([](auto& r) { r.mutable_items(0)->clear_goal_object(); }), Code::kInvalidArgument,
+       "items[0] has no goal"},
+      {"plan: goal beyond limits", plan([](auto& r) { r.mutable_items(0)->mutable_goal_object()->set_values(0, 9.0); }),
+       Code::kInvalidArgument, "items[0].goal_object"},
+      {"plan: nan start", plan([](auto& r) { r.mutable_items(0)->mutable_start_object()->set_values(0, std::nan("")); }),
+       Code::kInvalidArgument, "is not finite"},
+      {"plan: short start state", plan([this](auto& r) {
+         auto* s = r.mutable_items(0)->mutable_start_state();
+         for (size_t i = 0; i + 1 < dofs_.size(); ++i) { s->add_names(dofs_[i]); s->add_values(0); } }),
+       Code::kInvalidArgument, "items[0].start_state names 10 joints but the model has 11 DoF"},
+      {"plan: relocation", plan([](auto& r) { r.mutable_items(0)->mutable_goal_object_pose()->set_frame("x"); }),
+       Code::kUnimplemented, "goal_object_pose"},
+      {"plan: bad dt", plan([](auto& r) { r.mutable_options()->set_dt(-0.1); }), Code::kInvalidArgument, "options.dt"},
+      {"plan: bad waypoints", plan([](auto& r) { r.mutable_options()->set_num_waypoints(1); }), Code::kInvalidArgument,
+       "num_waypoints 1 is outside [2, 1024]"},
+      {"plan: bad drift tolerance", plan([](auto& r) { r.mutable_options()->mutable_validation()->set_max_position_drift(-1); }),
+       Code::kInvalidArgument, "options.validation.max_position_drift must be positive"},
+      {"plan: oversize batch", plan([](auto& r) { for (int i = 0; i < 16; ++i) *r.add_items() = r.items(0); }),
+       Code::kResourceExhausted, "17 items exceed the server's max_batch_size of 16"},
+      {"validate: no trajectories", validate([](auto& r) { r.clear_trajectories(); }), Code::kInvalidArgument,
+       "at least one trajectory"},
+      {"validate: unknown vkc", validate([](auto& r) { r.set_vkc_id("vkc-nothing"); }), Code::kNotFound, "unknown vkc id"},
+      {"validate: positions size", validate([](auto& r) { r.mutable_trajectories(0)->add_positions(0); }),
+       Code::kInvalidArgument, "trajectories[0].positions has 34 values; expected 3 waypoints × 11 joints = 33"},
+      {"validate: nan", validate([](auto& r) { r.mutable_trajectories(0)->set_positions(13, std::nan("")); }),
+       Code::kInvalidArgument, "waypoint 1, joint"},
+      {"validate: zero dt", validate([](auto& r) { r.mutable_trajectories(0)->set_dt(0); }), Code::kInvalidArgument,
+       "trajectories[0].dt must be positive"},
+      {"validate: unknown joint", validate([](auto& r) { r.mutable_trajectories(0)->set_joint_names(2, "elbow"); }),
+       Code::kInvalidArgument, "'elbow' is not a DoF"},
+      {"validate: duplicate joint", validate([this](auto& r) { r.mutable_trajectories(0)->set_joint_names(2, dofs_[1]); }),
+       Code::kInvalidArgument, "is named twice"},
+      {"validate: no waypoints", validate([](auto& r) { r.mutable_trajectories(0)->set_num_waypoints(0); }),
+       Code::kInvalidArgument, "num_waypoints is 0"},
+      {"validate: bad tolerance", validate([](auto& r) { r.mutable_options()->set_max_rotation_drift(std::nan("")); }),
+       Code::kInvalidArgument, "options.max_rotation_drift"},
+      {"validate: unknown scene", validate([](auto& r) { r.set_scene_id("scene-nothing"); }), Code::kNotFound,
+       "unknown scene id"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    EXPECT_THAT(c.call(*client_), StatusIs(c.code, HasSubstr(c.message)));
+  }
+  ASSERT_OK_AND_ASSIGN(HealthState health, client_->CheckHealth());
+  EXPECT_EQ(health, HealthState::kServing);
+}
+
+TEST_F(PlanRpcTest, DeadlineStopsPlanningAndTheNextCallIsServed) {
+  v1::PlanRequest request = DoorRequest(0.0, 1.2);
+  for (int i = 0; i < 15; ++i) *request.add_items() = request.items(0);  // seconds of work
+  Client hurried(ClientOptions{.address = server_->grpc_address(), .deadline_s = 0.1, .max_attempts = 1});
+  EXPECT_THAT(hurried.Call(hurried.stub(), &v1::Planner::Stub::Plan, request),
+              StatusIs(absl::StatusCode::kDeadlineExceeded, ::testing::_));
+  // The work stops: the workers go idle well before the 16 items (seconds of
+  // planning on one worker) could have finished.
+  double busy = -1;
+  for (int i = 0; i < 30 && busy != 0; ++i) {
+    ASSERT_OK_AND_ASSIGN(std::string body, HttpGet(server_->metrics_address(), "/metrics"));
+    busy = MetricValue(body, "automoma_busy_workers", {"rpc=\"Plan\""});
+    if (busy != 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_EQ(busy, 0);
+  ASSERT_OK_AND_ASSIGN(auto next, client_->Call(client_->stub(), &v1::Planner::Stub::Plan, DoorRequest(0.0, 0.3)));
+  EXPECT_EQ(next.results(0).status(), v1::SUCCESS) << next.results(0).message();
+}
+
+}  // namespace
+}  // namespace automoma
