@@ -105,9 +105,12 @@ struct Args {
   int threads = 2;
   int seeds = 4;
   int retry_seeds = 16;
-  double sigma = 0.1;
+  double sigma = 0.5;
   double retry_sigma = 1.0;
   int iters = 100;
+  bool precheck = true;
+  double sphere_buffer = 0.0;
+  bool validate_retry = true;
   double ompl_time = 1.0;
   std::string ompl_motion = "exact";
   double ompl_resolution = 0.005;
@@ -131,6 +134,9 @@ Args ParseArgs(int argc, char** argv) {
     else if (k == "--sigma") a.sigma = std::atof(v);
     else if (k == "--retry-sigma") a.retry_sigma = std::atof(v);
     else if (k == "--iters") a.iters = std::atoi(v);
+    else if (k == "--precheck") a.precheck = std::atoi(v) != 0;
+    else if (k == "--sphere-buffer") a.sphere_buffer = std::atof(v);
+    else if (k == "--validate-retry") a.validate_retry = std::atoi(v) != 0;
     else if (k == "--ompl-time") a.ompl_time = std::atof(v);
     else if (k == "--ompl-motion") a.ompl_motion = v;
     else if (k == "--ompl-resolution") a.ompl_resolution = std::atof(v);
@@ -234,7 +240,8 @@ Setup MakeSetup(const std::string& assets, const Args& args) {
       OrDie(sdf::BuildEsdf(shapes, Eigen::Vector3d(-1.1, -1.1, -0.5), Eigen::Vector3d(1.3, 1.1, 1.3), args.esdf_res),
             "BuildEsdf"));
 
-  const collision::SphereConfig sc = OrDie(collision::ReadCuroboSphereConfig(cfg.curobo_yaml), "sphere config");
+  collision::SphereConfig sc = OrDie(collision::ReadCuroboSphereConfig(cfg.curobo_yaml), "sphere config");
+  sc.collision_sphere_buffer += args.sphere_buffer;  // cuRobo's collision_sphere_buffer (0 in the file)
   collision::SphereModelOptions so;
   so.skip_unknown_config_links = true;  // attached_object
   s.spheres = std::make_shared<const collision::SphereModel>(
@@ -282,7 +289,7 @@ std::vector<Problem> MakeProblems(const Setup& s, int count, unsigned seed, cons
 
 // The independent check of the header comment. path: n × K.
 bool ValidPath(const Setup& s, const Problem& p, const Eigen::MatrixXd& path, const collision::MotionCheckOptions& mo,
-               Data& data) {
+               Data& data, std::string* why = nullptr) {
   const Model& m = s.vkc->model;
   if (path.rows() != m.num_dofs || path.cols() < 2) return false;
   if ((path.col(0) - p.start).cwiseAbs().maxCoeff() > 1e-6) return false;
@@ -294,7 +301,15 @@ bool ValidPath(const Setup& s, const Problem& p, const Eigen::MatrixXd& path, co
   }
   for (int k = 0; k + 1 < path.cols(); ++k) {
     const collision::MotionCheckResult r = s.checker->CheckMotion(path.col(k), path.col(k + 1), data, mo);
-    if (r.in_collision || r.step_limited) return false;
+    if (r.in_collision || r.step_limited) {
+      if (why != nullptr) {
+        *why = r.step_limited ? "step limited"
+                              : "segment " + std::to_string(k) + " tau " + std::to_string(r.tau) + ": " +
+                                    r.contact.pair.link_a_name + " vs " + r.contact.pair.name_b + " depth " +
+                                    std::to_string(r.contact.penetration_depth);
+      }
+      return false;
+    }
   }
   return true;
 }
@@ -355,31 +370,65 @@ trajopt::TrajoptOptions TrajoptBase(const Setup& s) {
 
 // Plans problems[i] for i in `which` (one call), then retries the failures.
 std::vector<Outcome> PlanTrajopt(const Setup& s, const std::vector<Problem>& problems, const std::vector<int>& which,
-                                 const Args& args, int threads, uint64_t random_seed) {
+                                 const Args& args, int threads, uint64_t random_seed,
+                                 const collision::MotionCheckOptions& mo) {
   trajopt::TrajoptOptions o = TrajoptBase(s);
   o.num_threads = threads;
   o.num_seeds = args.seeds;
   o.seed_perturbation = args.sigma;
   o.lm.max_iterations = args.iters;
   o.random_seed = random_seed;
-  std::vector<trajopt::TrajoptProblem> tp;
-  for (const int i : which) tp.push_back(trajopt::TrajoptProblem::ToConfiguration(problems[i].start, problems[i].goal));
   const auto t0 = Clock::now();
+  // Precheck (like OMPL's and cuRobo's invalid-start answers): a start or
+  // goal that penetrates the sphere model cannot meet trajopt's success
+  // conditions, so it is answered at once as a failure.
+  std::vector<int> posed;  // indices into `which` that go to the optimizer
+  std::vector<trajopt::TrajoptProblem> tp;
+  for (size_t k = 0; k < which.size(); ++k) {
+    const Problem& p = problems[which[k]];
+    if (args.precheck && (SpherePenetration(s, p.start) > 0.0 || SpherePenetration(s, p.goal) > 0.0)) continue;
+    posed.push_back(static_cast<int>(k));
+    tp.push_back(trajopt::TrajoptProblem::ToConfiguration(p.start, p.goal));
+  }
   std::vector<trajopt::TrajoptResult> r = OrDie(trajopt::OptimizeTrajectories(*s.vkc, tp, o), "OptimizeTrajectories");
+  // Retry set: optimizer failures and (validate_retry) successes that the
+  // exact check rejects — the service's plan-then-validate loop.
   std::vector<int> failed;
+  Data vdata(s.vkc->model);
   for (size_t k = 0; k < r.size(); ++k) {
-    if (r[k].outcome != trajopt::TrajoptOutcome::kSuccess) failed.push_back(static_cast<int>(k));
+    const bool ok = r[k].outcome == trajopt::TrajoptOutcome::kSuccess &&
+                    (!args.validate_retry || ValidPath(s, problems[which[posed[k]]], r[k].waypoints, mo, vdata));
+    if (!ok) failed.push_back(static_cast<int>(k));
   }
   if (args.verbose) {
     for (size_t k = 0; k < r.size(); ++k) {
-      std::printf("  [%d] %s seeds %d iters %d %.1f ms: %s\n", which[k], std::string(TrajoptOutcomeName(r[k].outcome)).c_str(),
+      std::printf("  [%d] %s seeds %d iters %d %.1f ms: %s\n", which[posed[k]], std::string(TrajoptOutcomeName(r[k].outcome)).c_str(),
                   r[k].seeds_tried, r[k].total_iterations, 1e3 * r[k].solve_time_s, r[k].message.c_str());
     }
   }
   std::vector<bool> retried(r.size(), false);
   if (!failed.empty() && args.retry_seeds > 0) {
+    // Seed 0 of a retry would again be the linear interpolation that the
+    // first attempt already tried, so the retry's warm start is that line
+    // plus a sine bump with ε_i ~ N(0, retry_sigma²), clamped to the limits
+    // (the optimizer's own seeds s ≥ 1 perturb around it).
     std::vector<trajopt::TrajoptProblem> again;
-    for (const int k : failed) again.push_back(tp[k]);
+    const Model& m = s.vkc->model;
+    const int T = o.num_waypoints;
+    for (const int k : failed) {
+      trajopt::TrajoptProblem q = tp[k];
+      std::mt19937_64 rng(random_seed * 7919 + k);
+      std::normal_distribution<double> normal(0.0, args.retry_sigma);
+      Eigen::VectorXd eps(m.num_dofs);
+      for (int d = 0; d < m.num_dofs; ++d) eps[d] = normal(rng);
+      q.initial_trajectory.resize(m.num_dofs, T);
+      for (int t = 0; t < T; ++t) {
+        const double a = static_cast<double>(t) / (T - 1);
+        Eigen::VectorXd x = q.start + a * (q.goal - q.start) + std::sin(M_PI * a) * eps;
+        q.initial_trajectory.col(t) = x.cwiseMax(m.lower).cwiseMin(m.upper);
+      }
+      again.push_back(std::move(q));
+    }
     o.num_seeds = args.retry_seeds;
     o.seed_perturbation = args.retry_sigma;
     o.random_seed = random_seed ^ 0x9e3779b97f4a7c15ull;
@@ -390,14 +439,15 @@ std::vector<Outcome> PlanTrajopt(const Setup& s, const std::vector<Problem>& pro
     }
   }
   const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-  std::vector<Outcome> out(r.size());
+  std::vector<Outcome> out(which.size());
+  for (Outcome& x : out) x.ms = ms;
   for (size_t k = 0; k < r.size(); ++k) {
-    out[k].ms = ms;
-    out[k].planner_ok = r[k].outcome == trajopt::TrajoptOutcome::kSuccess;
-    out[k].retried = retried[k];
-    out[k].path = std::move(r[k].waypoints);
-    if (r[k].timed) out[k].samples = std::move(r[k].timed->samples);
-    out[k].waypoints = static_cast<int>(out[k].path.cols());
+    Outcome& x = out[posed[k]];
+    x.planner_ok = r[k].outcome == trajopt::TrajoptOutcome::kSuccess;
+    x.retried = retried[k];
+    x.path = std::move(r[k].waypoints);
+    if (r[k].timed) x.samples = std::move(r[k].timed->samples);
+    x.waypoints = static_cast<int>(x.path.cols());
   }
   return out;
 }
@@ -563,9 +613,11 @@ int main(int argc, char** argv) {
   std::printf("%zu problems (seed %u; %d configurations drawn for them, free by ExactChecker; straight line collides); "
               "%d with a start or goal that penetrates the sphere model; setup %.1f s\n",
               problems.size(), args.seed, drawn, infeasible_for_spheres, setup_s);
-  std::printf("trajopt: T = 32, dt = 0.15 s, banded LM, %d seeds, retry with %d; ompl: RRTConnect, %.1f s limit, "
-              "simplifySolution, motion validator %s",
-              args.seeds, args.retry_seeds, args.ompl_time, args.ompl_motion.c_str());
+  std::printf("trajopt: T = 32, dt = 0.15 s, banded LM %d iterations, %d seeds (sigma %.2f), retry with %d "
+              "(sigma %.2f), sphere precheck %s, validate-retry %s, sphere buffer %.1f mm; ompl: RRTConnect, %.1f s limit, simplifySolution, motion validator %s",
+              args.iters, args.seeds, args.sigma, args.retry_seeds, args.retry_sigma, args.precheck ? "on" : "off",
+              args.validate_retry ? "on" : "off", 1e3 * args.sphere_buffer,
+              args.ompl_time, args.ompl_motion.c_str());
   if (args.ompl_motion != "exact") std::printf(" (resolution %.4f of the extent)", args.ompl_resolution);
   std::printf("; validation CheckMotion %.0f mm\n\n", 1e3 * args.val_res);
 
@@ -576,14 +628,16 @@ int main(int argc, char** argv) {
   double ours_wp = 0.0, peer_wp = 0.0;
   int spline_checked = 0, spline_valid = 0;
   for (int i = 0; i < single; ++i) {
-    Outcome o = PlanTrajopt(s, problems, {i}, args, 1, 1000 + i)[0];
-    o.valid = o.planner_ok && ValidPath(s, problems[i], o.path, mo, data);
+    Outcome o = PlanTrajopt(s, problems, {i}, args, 1, 1000 + i, mo)[0];
+    std::string why;
+    o.valid = o.planner_ok && ValidPath(s, problems[i], o.path, mo, data, &why);
+    if (args.verbose && o.planner_ok && !o.valid) std::printf("  problem %d: trajopt path invalid: %s\n", i, why.c_str());
     if (o.valid && o.samples.cols() >= 2) {
       ++spline_checked;
       spline_valid += ValidPath(s, problems[i], o.samples, mo, data);
     }
     ours.Add(o, sphere_feasible[i]);
-    ours_wp += o.waypoints;
+    if (o.valid) ours_wp += o.waypoints;
   }
 #if AUTOMOMA_HAVE_OMPL
   {
@@ -592,7 +646,7 @@ int main(int argc, char** argv) {
       Outcome o = planner.Plan(problems[i]);
       o.valid = o.planner_ok && ValidPath(s, problems[i], o.path, mo, data);
       peer.Add(o, sphere_feasible[i]);
-      peer_wp += o.waypoints;
+      if (o.valid) peer_wp += o.waypoints;
     }
   }
 #endif
@@ -605,16 +659,20 @@ int main(int argc, char** argv) {
               ours.feasible_runs);
   std::printf("trajopt's time-scaled spline (resampled at 20 ms) also valid: %d of %d valid plans\n", spline_valid,
               spline_checked);
-  std::printf("waypoints per path: trajopt %.1f, ompl %.1f (after simplification)\n", ours_wp / std::max(1, ours.runs),
-              peer_wp / std::max(1, peer.runs));
+  std::printf("waypoints per valid path: trajopt %.1f, ompl %.1f (after simplification)\n",
+              ours_wp / std::max(1, ours.valid), peer_wp / std::max(1, peer.valid));
   if (peer.runs > 0) {
     std::printf("ratio ompl / trajopt: median %.2fx, p95 %.2fx; success %.1f%% vs %.1f%%\n",
                 Percentile(peer.ms, 0.5) / Percentile(ours.ms, 0.5), Percentile(peer.ms, 0.95) / Percentile(ours.ms, 0.95),
                 100.0 * peer.valid / peer.runs, 100.0 * ours.valid / ours.runs);
   }
-  std::printf("vs cuRobo's reported 31 ms median at 99.85%% (workstation GPU, its own benchmark): trajopt %.2fx, "
-              "ompl %.2fx the median\n",
-              Percentile(ours.ms, 0.5) / 31.0, peer.runs > 0 ? Percentile(peer.ms, 0.5) / 31.0 : std::nan(""));
+  if (peer.runs > 0) {
+    std::printf("ratio ompl / trajopt, median over valid plans only: %.2fx\n",
+                Percentile(peer.ms_valid, 0.5) / Percentile(ours.ms_valid, 0.5));
+  }
+  std::printf("vs cuRobo's reported 31 ms median at 99.85%% (workstation GPU, its own benchmark), median over valid "
+              "plans: trajopt %.2fx, ompl %.2fx\n",
+              Percentile(ours.ms_valid, 0.5) / 31.0, peer.runs > 0 ? Percentile(peer.ms_valid, 0.5) / 31.0 : std::nan(""));
 
   // ---- Batch.
   const int nb = std::min<int>(args.batch, static_cast<int>(problems.size()));
@@ -623,7 +681,7 @@ int main(int argc, char** argv) {
   std::printf("\nbatch of %d problems, %d threads (wall time of the whole batch)\n", nb, args.threads);
   {
     const auto t0 = Clock::now();
-    std::vector<Outcome> r = PlanTrajopt(s, problems, which, args, args.threads, 77);
+    std::vector<Outcome> r = PlanTrajopt(s, problems, which, args, args.threads, 77, mo);
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
     int valid = 0, ok = 0;
     for (int i = 0; i < nb; ++i) {
