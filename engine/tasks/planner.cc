@@ -743,6 +743,14 @@ PlanResult PlanOne(const PlanningContext& ctx, const PlanItem& item, int index, 
       res.waypoints = std::move(r.waypoints);
       res.cost = r.evaluation.cost;
       res.timed = std::move(r.timed);
+      if (res.timed) {
+        // The cubic spline through waypoints that sit on a joint bound can
+        // overshoot it between them (measured: 6e-6 rad); clamp the samples.
+        Eigen::MatrixXd& S = res.timed->samples;
+        for (int row = 0; row < S.rows(); ++row) {
+          S.row(row) = S.row(row).cwiseMax(vkc.model.lower[row]).cwiseMin(vkc.model.upper[row]);
+        }
+      }
       if (!o.validate) return finish(PlanStatus::kSuccess, "");
       const Clock::time_point v = Clock::now();
       if (res.timed && res.timed->samples.cols() >= 2) {

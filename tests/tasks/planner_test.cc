@@ -45,6 +45,28 @@ const SceneDescription& Kitchen() {
   return *s;
 }
 
+// A small room around the free-space door placement: floor, the wall
+// cabinet on a back wall, a counter-height box to the robot's left and a
+// pillar where the free-space plan's base ends up (measured: the base goes
+// from (0.24, 0.28) to (−0.03, −0.62)), so the obstacles matter.
+const SceneDescription& DoorRoom() {
+  static const SceneDescription* s = [] {
+    const std::string yaml = R"(name: door_room
+bounds: {min: [-1.5, -1.5, -0.05], max: [2.0, 1.5, 2.3]}
+elements:
+  - {name: floor, type: box, size: [3.5, 3.0, 0.05], xyz: [0.25, 0, -0.025], tags: [floor]}
+  - {name: back_wall, type: box, size: [0.1, 3.0, 2.3], xyz: [1.5, 0, 1.15], tags: [wall]}
+  - {name: cabinet, type: object, config: ../objects/wall_cabinet.yaml, xyz: [1.1, 0, 0.9], rpy: [0, 0, 3.14159265358979], tags: [task]}
+  - {name: side_box, type: box, size: [0.5, 0.4, 0.8], xyz: [1.1, 0.85, 0.4]}
+  - {name: pillar, type: cylinder, radius: 0.12, length: 2.0, xyz: [-0.05, -0.85, 1.0]}
+)";
+    auto scene = ParseScene(yaml, ProjectFile("configs/scenes"), "door_room.yaml");
+    EXPECT_TRUE(scene.ok()) << scene.status();
+    return new SceneDescription(*std::move(scene));
+  }();
+  return *s;
+}
+
 struct Task {
   ObjectDescription object;
   std::string task_joint;
@@ -101,6 +123,7 @@ const Task& Cached(const std::string& key) {
   if (key == "drawer") t = MakeTask("base_cabinet_drawer", "front_center", nullptr, "");
   if (key == "kitchen_wall_cabinet") t = MakeTask("wall_cabinet", "front_center", &Kitchen(), "wall_cabinet");
   if (key == "kitchen_drawer") t = MakeTask("base_cabinet_drawer", "front_center", &Kitchen(), "counter_run");
+  if (key == "room_door") t = MakeTask("wall_cabinet", "front_center", &DoorRoom(), "cabinet");
   if (key == "high_door") t = MakeTask("wall_cabinet", "front_center", nullptr, "", 3.2);
   EXPECT_TRUE(t.ok()) << key << ": " << t.status();
   return cache->emplace(key, *std::move(t)).first->second;
@@ -177,6 +200,7 @@ TEST(PlanTasks, WallCabinetDoorToNinetyDegreesInFreeSpace) {
   const PlanItem item = Item(t, 0.0, M_PI / 2);
   ASSERT_OK_AND_ASSIGN(const auto results, PlanTasks(*t.context, {&item, 1}, TestOptions()));
   Print("door, free space", results[0]);
+
   CheckSuccess(t, results[0], 0.0, M_PI / 2);
 }
 
@@ -204,6 +228,28 @@ TEST(PlanTasks, KitchenWallCabinetIsOutOfReach) {
   ASSERT_OK_AND_ASSIGN(const auto results, PlanTasks(*t.context, {&item, 1}, TestOptions()));
   Print("wall cabinet, kitchen", results[0]);
   EXPECT_EQ(results[0].status, PlanStatus::kIkFail);
+}
+
+TEST(PlanTasks, DoorToNinetyDegreesInASceneWithObstacles) {
+  const Task& t = Cached("room_door");
+  ASSERT_NE(t.context, nullptr);
+  ASSERT_NE(t.context->esdf, nullptr);
+  const PlanItem item = Item(t, 0.0, M_PI / 2);
+  ASSERT_OK_AND_ASSIGN(const auto results, PlanTasks(*t.context, {&item, 1}, TestOptions()));
+  Print("door, room with obstacles", results[0]);
+  CheckSuccess(t, results[0], 0.0, M_PI / 2);
+  EXPECT_TRUE(results[0].validation.world_collision_checked);
+  // The obstacles matter: the free-space plan (same seed) hits the room.
+  const Task& free = Cached("door");
+  ASSERT_OK_AND_ASSIGN(const auto free_results, PlanTasks(*free.context, {&item, 1}, TestOptions()));
+  ASSERT_EQ(free_results[0].status, PlanStatus::kSuccess);
+  ASSERT_TRUE(free_results[0].timed.has_value());
+  const validate::ValidationReport in_room =
+      validate::ValidateTrajectory(*t.context->validation, free_results[0].timed->samples,
+                                   free_results[0].timed->sample_dt, validate::ValidationOptions::Strict());
+  std::cout << "[ info ] free-space plan in the room: " << in_room.message << "\n";
+  EXPECT_FALSE(in_room.valid);
+  EXPECT_EQ(in_room.kind, validate::ViolationKind::kWorldCollision);
 }
 
 TEST(PlanTasks, KitchenDrawer) {
