@@ -127,4 +127,115 @@ absl::StatusOr<std::vector<IkAnswer>> Client::SolveIk(const std::string& model_i
   return IkAnswersFromWire(*response, dof_names);
 }
 
+v1::Trajectory TrajectoryToWire(const Eigen::MatrixXd& X, double dt, const std::vector<std::string>& dof_names) {
+  v1::Trajectory t;
+  for (const auto& name : dof_names) t.add_joint_names(name);
+  t.set_num_waypoints(X.cols());
+  t.set_dt(dt);
+  for (Eigen::Index k = 0; k < X.cols(); ++k) {
+    for (Eigen::Index i = 0; i < X.rows(); ++i) t.add_positions(X(i, k));
+  }
+  return t;
+}
+
+absl::StatusOr<Eigen::MatrixXd> TrajectoryFromWire(const v1::Trajectory& t, const std::vector<std::string>& dof_names) {
+  const int n = t.joint_names_size();
+  if (static_cast<int64_t>(t.positions_size()) != static_cast<int64_t>(n) * t.num_waypoints()) {
+    return absl::InvalidArgumentError(absl::StrCat("trajectory has ", t.positions_size(), " positions for ",
+                                                   t.num_waypoints(), " waypoints × ", n, " joints"));
+  }
+  Eigen::MatrixXd X(dof_names.size(), t.num_waypoints());
+  for (size_t i = 0; i < dof_names.size(); ++i) {
+    int column = -1;
+    for (int c = 0; c < n; ++c) {
+      if (t.joint_names(c) == dof_names[i]) column = c;
+    }
+    if (column < 0) return absl::InvalidArgumentError(absl::StrCat("trajectory has no joint '", dof_names[i], "'"));
+    for (uint32_t k = 0; k < t.num_waypoints(); ++k) X(i, k) = t.positions(k * n + column);
+  }
+  return X;
+}
+
+namespace {
+
+void JointsToWire(const std::map<std::string, double>& values, v1::JointVector* out) {
+  for (const auto& [name, value] : values) {
+    out->add_names(name);
+    out->add_values(value);
+  }
+}
+
+absl::Status StateToWire(const Eigen::VectorXd& x, const std::vector<std::string>& dof_names, v1::JointVector* out,
+                         const std::string& field) {
+  if (x.size() != static_cast<Eigen::Index>(dof_names.size())) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, " has ", x.size(), " values; dof_names has ", dof_names.size()));
+  }
+  for (size_t i = 0; i < dof_names.size(); ++i) {
+    out->add_names(dof_names[i]);
+    out->add_values(x[i]);
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<std::vector<PlanAnswer>> Client::Plan(const std::string& vkc_id,
+                                                     const std::vector<std::string>& dof_names,
+                                                     const std::vector<PlanItemSpec>& items,
+                                                     const v1::PlanOptions& options) {
+  v1::PlanRequest request;
+  request.set_vkc_id(vkc_id);
+  *request.mutable_options() = options;
+  for (size_t i = 0; i < items.size(); ++i) {
+    const PlanItemSpec& spec = items[i];
+    v1::PlanItem* item = request.add_items();
+    if (spec.start_state) {
+      auto s = StateToWire(*spec.start_state, dof_names, item->mutable_start_state(), absl::StrCat("items[", i, "].start_state"));
+      if (!s.ok()) return s;
+    } else if (!spec.start_object.empty()) {
+      JointsToWire(spec.start_object, item->mutable_start_object());
+    }
+    if (spec.goal_state) {
+      auto s = StateToWire(*spec.goal_state, dof_names, item->mutable_goal_state(), absl::StrCat("items[", i, "].goal_state"));
+      if (!s.ok()) return s;
+    } else if (!spec.goal_object.empty()) {
+      JointsToWire(spec.goal_object, item->mutable_goal_object());
+    }
+  }
+  auto response = Call(*planner_, &v1::Planner::Stub::Plan, request);
+  if (!response.ok()) return response.status();
+  std::vector<PlanAnswer> answers;
+  for (const v1::PlanResult& r : response->results()) {
+    PlanAnswer a;
+    a.status = r.status();
+    a.dt = r.trajectory().dt();
+    a.validation = r.validation();
+    a.plan_time_s = r.plan_time_s();
+    a.message = r.message();
+    if (r.trajectory().num_waypoints() > 0) {
+      auto X = TrajectoryFromWire(r.trajectory(), dof_names);
+      if (!X.ok()) return X.status();
+      a.X = *std::move(X);
+    }
+    answers.push_back(std::move(a));
+  }
+  return answers;
+}
+
+absl::StatusOr<std::vector<v1::ValidationReport>> Client::Validate(const std::string& vkc_id,
+                                                                   const std::vector<std::string>& dof_names,
+                                                                   const std::vector<TrajectorySpec>& trajectories,
+                                                                   const v1::ValidationOptions& options,
+                                                                   const std::string& scene_id) {
+  v1::ValidateRequest request;
+  request.set_vkc_id(vkc_id);
+  request.set_scene_id(scene_id);
+  *request.mutable_options() = options;
+  for (const TrajectorySpec& t : trajectories) *request.add_trajectories() = TrajectoryToWire(t.X, t.dt, dof_names);
+  auto response = Call(*planner_, &v1::Planner::Stub::Validate, request);
+  if (!response.ok()) return response.status();
+  return std::vector<v1::ValidationReport>(response->reports().begin(), response->reports().end());
+}
+
 }  // namespace automoma

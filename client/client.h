@@ -48,6 +48,32 @@ struct IkGoalSpec {
   std::vector<Eigen::VectorXd> seeds;  // in the `dof_names` order given to SolveIk
 };
 
+/// One Plan item: a start and a goal, each either an object state
+/// (original object convention, by joint name) or a full VKC state (in the
+/// `dof_names` order given to Plan).
+struct PlanItemSpec {
+  std::map<std::string, double> start_object;
+  std::optional<Eigen::VectorXd> start_state;
+  std::map<std::string, double> goal_object;
+  std::optional<Eigen::VectorXd> goal_state;
+};
+
+/// One item's plan; X is n × T in the `dof_names` order, spaced dt (s).
+struct PlanAnswer {
+  v1::ItemStatus status = v1::ITEM_STATUS_UNSPECIFIED;
+  Eigen::MatrixXd X;
+  double dt = 0.0;
+  v1::ValidationReport validation;
+  double plan_time_s = 0.0;
+  std::string message;
+};
+
+/// A trajectory for Validate: X is n × T in the `dof_names` order.
+struct TrajectorySpec {
+  Eigen::MatrixXd X;
+  double dt = 0.0;
+};
+
 /// One goal's answer; solutions in the `dof_names` order given to SolveIk.
 struct IkAnswer {
   v1::ItemStatus status = v1::ITEM_STATUS_UNSPECIFIED;
@@ -79,6 +105,19 @@ class Client {
                                                 const std::vector<IkGoalSpec>& goals,
                                                 const v1::IkOptions& options = {});
 
+  /// Plans items on a VKC (BuildVkcResponse::vkc_id, dof_names). Per-item
+  /// failures are PlanAnswer statuses; the Status is the RPC's.
+  absl::StatusOr<std::vector<PlanAnswer>> Plan(const std::string& vkc_id, const std::vector<std::string>& dof_names,
+                                               const std::vector<PlanItemSpec>& items,
+                                               const v1::PlanOptions& options = {});
+
+  /// Validates trajectories of a VKC (in a scene when scene_id is set).
+  absl::StatusOr<std::vector<v1::ValidationReport>> Validate(const std::string& vkc_id,
+                                                             const std::vector<std::string>& dof_names,
+                                                             const std::vector<TrajectorySpec>& trajectories,
+                                                             const v1::ValidationOptions& options = {},
+                                                             const std::string& scene_id = "");
+
   /// Direct stub access for RPCs the typed API does not wrap yet.
   v1::Planner::Stub& stub() { return *planner_; }
   const ClientOptions& options() const { return options_; }
@@ -106,6 +145,10 @@ absl::StatusOr<v1::SolveIkRequest> MakeSolveIkRequest(const std::string& model_i
                                                       const std::vector<std::string>& dof_names,
                                                       const std::vector<IkGoalSpec>& goals,
                                                       const v1::IkOptions& options);
+/// X (n × T, dof_names order) ↔ the wire's row-major trajectory.
+v1::Trajectory TrajectoryToWire(const Eigen::MatrixXd& X, double dt, const std::vector<std::string>& dof_names);
+absl::StatusOr<Eigen::MatrixXd> TrajectoryFromWire(const v1::Trajectory& trajectory,
+                                                   const std::vector<std::string>& dof_names);
 absl::StatusOr<std::vector<IkAnswer>> IkAnswersFromWire(const v1::SolveIkResponse& response,
                                                         const std::vector<std::string>& dof_names);
 

@@ -346,5 +346,27 @@ TEST_F(PlanRpcTest, DeadlineStopsPlanningAndTheNextCallIsServed) {
   EXPECT_EQ(next.results(0).status(), v1::SUCCESS) << next.results(0).message();
 }
 
+TEST_F(PlanRpcTest, TypedClientPlanAndValidateMatchTheWire) {
+  const v1::PlanRequest request = DoorRequest(0.0, 0.6);
+  ASSERT_OK_AND_ASSIGN(auto wire, client_->Call(client_->stub(), &v1::Planner::Stub::Plan, request));
+  ASSERT_OK_AND_ASSIGN(auto typed, client_->Plan(vkc_wire_.vkc_id(), dofs_, {{.start_object = {{joint_, 0.0}}, .goal_object = {{joint_, 0.6}}}},
+                                                 request.options()));
+  ASSERT_EQ(typed.size(), 1u);
+  EXPECT_EQ(typed[0].status, wire.results(0).status());
+  EXPECT_EQ(typed[0].dt, wire.results(0).trajectory().dt());
+  const Eigen::MatrixXd X = FromWire(wire.results(0).trajectory());
+  ASSERT_EQ(typed[0].X.rows(), X.rows());
+  ASSERT_EQ(typed[0].X.cols(), X.cols());
+  EXPECT_EQ((typed[0].X - X).cwiseAbs().maxCoeff(), 0.0);
+  v1::ValidationOptions options;
+  options.set_check_limits(true);
+  ASSERT_OK_AND_ASSIGN(auto reports, client_->Validate(vkc_wire_.vkc_id(), dofs_, {{typed[0].X, typed[0].dt}}, options));
+  ASSERT_EQ(reports.size(), 1u);
+  EXPECT_EQ(reports[0].verdict(), v1::SUCCESS) << reports[0].message();
+  // A state of the wrong size is refused before anything is sent.
+  EXPECT_THAT(client_->Plan(vkc_wire_.vkc_id(), dofs_, {{.start_state = Eigen::VectorXd::Zero(3), .goal_object = {{joint_, 0.6}}}}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("items[0].start_state has 3 values")));
+}
+
 }  // namespace
 }  // namespace automoma
