@@ -5,27 +5,36 @@
 // collision-free, within limits, and validated independently.
 //
 // Pipeline per PlanItem (x = [q_B, q_M, q_O], vkc.h):
-//  1. Starts. start_state when given (must close the chain), else VKC IK at
-//     start_object (SolveVkcIk with the context's collision costs: world
-//     spheres vs the scene ESDF + self-collision, as feasibility terms), then
-//     k-means++ clustering (ik_cluster.h) to ≤ PlanOptions::ik_clusters
-//     starts.
-//  2. Goals. goal_state when given, else goal_object: VKC IK at the goal
-//     angle (same costs, clustered) gives ≤ ik_clusters goal GUESSES; the
-//     goal itself is trajopt's kObjectJoints (q_O(x_{T−1}) = goal_object
-//     exactly, the robot part of x_{T−1} free, seeded by the guess).
+//  1. Starts. start_state when given (checked: size, limits, chain closed
+//     within 1 mm / 0.01 rad, sphere model collision-free), else VKC IK at
+//     start_object (SolveVkcIk, strict 1 mm / 0.01 rad, seeds: the base in
+//     front of the grasp frame facing it with the arm at its retract pose,
+//     plus perturbations). The context's sphere costs enter IK as SOFT costs
+//     (robot spheres vs the ESDF, self pairs; ≤ ik_collision_rows rows each);
+//     every IK solution is then checked against the full sphere model (world
+//     spheres incl. the object's, self pairs: penetration ≤
+//     collision.tolerance) and the feasible ones are reduced to ≤
+//     ik_clusters by k-means++ (ik_cluster.h).
+//  2. Goals. goal_state when given (same checks), else goal_object: VKC IK
+//     at the goal (seeded by the starts with q_O replaced, and the same
+//     heuristic seeds; if that finds nothing, by continuation in steps of
+//     ≤ 0.3 rad from the starts), filtered and clustered the same way. They
+//     are GUESSES: trajopt's goal is kObjectJoints (q_O(x_{T−1}) =
+//     goal_object exactly, the robot part of x_{T−1} free).
 //  3. Pairs. starts × goals in order (start-major: pair (i, j) before
 //     (i, j+1) before (i+1, 0)); pairs whose base yaw differs by more than
 //     max_pair_yaw (default π/2, wrapped) are skipped — a larger base turn
 //     while holding a handle is implausible (the reference run keeps ≤ 2 rad;
-//     π/2 is stricter and prunes pairs that rarely succeed) — and pairs are
-//     tried one at a time: trajopt (TrajoptOptions built from PlanOptions, the
-//     context's collision terms: world ESDF, swept, self), then time scaling,
-//     then (validate on) ValidateTrajectory on the time-scaled samples. The
-//     FIRST pair that succeeds and validates wins.
-//  4. Fixed base (PlanOptions::fixed_base): the base DoFs are held at the
-//     start's q_B at every waypoint (trajopt bounds lower = upper, by a VKC
-//     copy whose base limits are pinned) and the IK goals fix them too.
+//     π/2 is stricter and prunes pairs that rarely succeed) — and at most
+//     max_pairs are tried, one at a time: trajopt (TrajoptOptions from
+//     PlanOptions; the context's collision terms: world ESDF, swept, self),
+//     time scaling + resampling (samples clamped into the joint limits: the
+//     spline may overshoot a bound a waypoint touches by ~1e-5), then
+//     (validate on) ValidateTrajectory on the resampled samples at their
+//     spacing. The FIRST pair that succeeds and validates wins.
+//  4. Fixed base (PlanOptions::fixed_base): the base DoFs are held at each
+//     start's q_B at every waypoint (trajopt on a VKC copy whose base limits
+//     are pinned, lower = upper) and the goal IK fixes them too.
 // Outcomes are per item (PlanStatus), never errors; an error Status is for
 // malformed calls (bad options, sizes).
 //
@@ -40,11 +49,8 @@
 // absolute cut for the whole call. `cancel` is checked between stages and
 // inside IK/trajopt.
 //
-// Grasp switching (paper §IV-C d): PlanWithGraspSwitch plans grasp A on
-// [φ_0, φ_mid], a release–move–regrasp transition at φ_mid (object DoF held
-// constant; the robot moves between the two grasp configurations, planned on
-// grasp B's VKC with the object joint fixed and without the chain: the hand
-// is free), and grasp B on [φ_mid, φ_T], searching φ_mid over a grid.
+// Grasp switching (paper §IV-C d) is NOT implemented yet: PlanResult::
+// grasp_schedule is reserved for it (empty for a single grasp).
 //
 // Cost: per item, IK O(seeds · iterations · (links + spheres)), per tried
 // pair trajopt O(iterations · T · n³ + T · (S + P)), validation O(T ·
@@ -222,11 +228,11 @@ struct PlanResult {
   std::optional<trajopt::TimedTrajectory> timed;
   validate::ValidationReport validation;  // of the validated trajectory (the last one tried)
   PlanTimings timings;
-  double cost = 0.0;                 // trajopt cost F(X) of `waypoints`
+  double cost = 0.0;                 // trajopt cost F(X) of `waypoints` (collision terms included)
   int num_starts = 0, num_goals = 0; // after clustering
   int pairs_tried = 0;
-  /// Grasp index (into the contexts of PlanWithGraspSwitch) per waypoint of
-  /// `waypoints`; empty for a single grasp. A transition waypoint carries −1.
+  /// Reserved for grasp switching (not implemented): grasp index per
+  /// waypoint of `waypoints`. Always empty for now.
   std::vector<int> grasp_schedule;
 };
 

@@ -250,6 +250,38 @@ TEST(PlanTasks, DoorToNinetyDegreesInASceneWithObstacles) {
   std::cout << "[ info ] free-space plan in the room: " << in_room.message << "\n";
   EXPECT_FALSE(in_room.valid);
   EXPECT_EQ(in_room.kind, validate::ViolationKind::kWorldCollision);
+
+  // Given start and goal states (the room plan's ends): planned as a
+  // configuration-to-configuration problem.
+  PlanItem given;
+  given.start_state = results[0].waypoints.col(0);
+  given.goal_state = results[0].waypoints.col(results[0].waypoints.cols() - 1);
+  ASSERT_OK_AND_ASSIGN(const auto again, PlanTasks(*t.context, {&given, 1}, TestOptions()));
+  Print("door, room, given states", again[0]);
+  CheckSuccess(t, again[0], 0.0, M_PI / 2);
+  EXPECT_EQ(again[0].waypoints.col(0), *given.start_state);
+  EXPECT_EQ(again[0].waypoints.col(again[0].waypoints.cols() - 1), *given.goal_state);
+
+  // A free-space waypoint near the pillar as the start: kStartInCollision
+  // (probed from the end of the free-space plan, where it meets the pillar).
+  int colliding = -1;
+  const Eigen::MatrixXd& W = free_results[0].waypoints;
+  for (int k = static_cast<int>(W.cols()) - 1; k >= 0 && colliding < 0; --k) {
+    PlanItem probe;
+    probe.start_state = W.col(k);
+    probe.goal_state = W.col(k);
+    ASSERT_OK_AND_ASSIGN(const auto p, PlanTasks(*t.context, {&probe, 1}, TestOptions()));
+    if (p[0].status == PlanStatus::kStartInCollision) colliding = k;
+  }
+  EXPECT_GE(colliding, 0);
+  if (colliding >= 0) {
+    PlanItem probe;
+    probe.start_state = W.col(0);
+    probe.goal_state = W.col(colliding);
+    ASSERT_OK_AND_ASSIGN(const auto p, PlanTasks(*t.context, {&probe, 1}, TestOptions()));
+    // W.col(0) may itself collide in the room; otherwise the goal does.
+    EXPECT_THAT(p[0].status, ::testing::AnyOf(PlanStatus::kGoalInCollision, PlanStatus::kStartInCollision));
+  }
 }
 
 TEST(PlanTasks, KitchenDrawer) {
