@@ -463,7 +463,7 @@ IkOutcomeStates RunIk(const PlanningContext& ctx, const Vkc& vkc, const Eigen::V
   io.costs = ctx.ik_costs;
   io.max_clusters = 0;  // filtered for collision below, then clustered
   io.num_threads = 1;
-  io.time_budget_s = budget_s;
+  io.time_budget_s = std::max(budget_s, 1e-6);
   io.retract_config = retract;
   io.retract_gain = 0.0;
   auto r = SolveVkcIk(vkc, {&*goal, 1}, io, cancel);
@@ -617,7 +617,13 @@ PlanResult PlanOne(const PlanningContext& ctx, const PlanItem& item, int index, 
     return finish(PlanStatus::kIkFail, absl::StrFormat("no collision-free %s configuration", what));
   };
 
+  auto interrupted = [&]() -> std::optional<PlanResult> {
+    if (cancelled()) return finish(PlanStatus::kCancelled, "cancelled");
+    if (remaining() <= 0.0) return finish(PlanStatus::kTimedOut, "time budget or deadline reached");
+    return std::nullopt;
+  };
   // 1. Starts.
+  if (auto stop = interrupted()) return *stop;
   const Clock::time_point ik0 = Clock::now();
   std::vector<Eigen::VectorXd> starts;
   if (item.start_state) {
@@ -668,6 +674,7 @@ PlanResult PlanOne(const PlanningContext& ctx, const PlanItem& item, int index, 
     }
     return r;
   };
+  if (auto stop = interrupted()) return *stop;
   std::vector<std::vector<Eigen::VectorXd>> goals_for_start(starts.size());
   if (item.goal_state) {
     for (auto& g : goals_for_start) g = {*item.goal_state};

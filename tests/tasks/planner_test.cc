@@ -358,6 +358,23 @@ TEST(PlanTasks, DeterministicForASeedWhateverTheThreadCount) {
   EXPECT_FALSE((a[0].waypoints.array() == a[1].waypoints.array()).all());
 }
 
+TEST(PlanTasks, CancelAndBudgetStopTheItem) {
+  const Task& t = Cached("door");
+  ASSERT_NE(t.context, nullptr);
+  const std::vector<PlanItem> items = {Item(t, 0.0, 1.0), Item(t, 0.0, 1.2)};
+  std::atomic<bool> cancel{true};
+  ASSERT_OK_AND_ASSIGN(const auto c, PlanTasks(*t.context, items, TestOptions(), &cancel));
+  for (const PlanResult& r : c) EXPECT_EQ(r.status, PlanStatus::kCancelled) << r.message;
+  PlanOptions o = TestOptions();
+  o.time_budget_s = 1e-6;
+  ASSERT_OK_AND_ASSIGN(const auto b, PlanTasks(*t.context, items, o));
+  for (const PlanResult& r : b) EXPECT_EQ(r.status, PlanStatus::kTimedOut) << r.message;
+  o.time_budget_s = 60.0;
+  o.deadline = std::chrono::steady_clock::now();
+  ASSERT_OK_AND_ASSIGN(const auto d, PlanTasks(*t.context, items, o));
+  for (const PlanResult& r : d) EXPECT_EQ(r.status, PlanStatus::kTimedOut) << r.message;
+}
+
 TEST(PlanTasks, RejectsBadOptionsAndItems) {
   const Task& t = Cached("door");
   ASSERT_NE(t.context, nullptr);
