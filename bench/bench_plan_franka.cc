@@ -27,9 +27,14 @@
 // T = 32, dt = 0.15 s, banded LM, time scaling on, the collision terms of
 // engine/tasks/collision_terms.h (world ESDF spheres + swept spheres + self
 // spheres), seeds = linear interpolation + sine-bump perturbations
-// (num_seeds = --seeds, first success stops). A problem whose optimisation
-// fails (no seed met its success conditions) is retried once with
-// --retry-seeds seeds and another random seed.
+// (num_seeds = --seeds, σ = --sigma, first success stops). Around the
+// optimizer, in this file only: (1) a precheck — a start or goal that
+// penetrates the sphere model cannot meet trajopt's success test and is
+// answered as a failure at once (--precheck 0 turns it off); (2) one retry
+// for every problem whose optimisation failed or (--validate-retry, on by
+// default) whose result the validation below rejects: --retry-seeds seeds,
+// σ = --retry-sigma, warm-started from the line plus one random sine bump
+// (the linear seed itself already failed).
 //
 // Peer ("ompl"): og::SimpleSetup on a RealVectorStateSpace with the joint
 // limits, RRTConnect (default range), ExactChecker::Check as the state
@@ -48,15 +53,19 @@
 // free. Only valid paths count as successes. For trajopt the checked path
 // is the optimizer's T waypoints (what the time-scaled spline interpolates).
 //
-// Latency = wall time of one planner call (trajopt: the optimisation and its
-// retry; ompl: solve + simplify), validation excluded; single problems on
+// Latency = wall time of one planner call (trajopt: precheck, optimisation,
+// the in-loop validation that decides the retry, and the retry; ompl:
+// solve + simplify), the final validation excluded; single problems on
 // one thread, then a batch of --batch problems on --threads threads
 // (trajopt: one OptimizeTrajectories call, plus one call for the retries;
 // ompl: one SimpleSetup per thread taking problems from a shared counter).
 //
 // Run: build/bin/bench_plan_franka [--problems 100] [--batch 32] [--threads 2]
-//        [--seeds 4] [--retry-seeds 16] [--ompl-time 1.0] [--ompl-motion exact|discrete]
-//        [--ompl-resolution 0.005] [--val-res 0.01] [--esdf-res 0.02] [--seed 1]
+//        [--seeds 4] [--sigma 0.5] [--retry-seeds 16] [--retry-sigma 1.0] [--iters 100]
+//        [--precheck 1] [--validate-retry 1] [--sphere-buffer 0 (m)]
+//        [--ompl-time 1.0] [--ompl-motion exact|discrete] [--ompl-resolution 0.005]
+//        [--val-res 0.01] [--esdf-res 0.02] [--seed 1] [--verbose 0]
+// Results and reading: bench/RESULTS.md "Franka planning vs OMPL".
 
 #include <algorithm>
 #include <atomic>
