@@ -7,6 +7,8 @@
 //   automoma fk FILE.urdf|ROBOT.yaml --joint NAME=VALUE ... [--link L ...]
 //   automoma fk --vkc ROBOT.yaml OBJECT.yaml --grasp N [--object-xyz X Y Z] [--object-joint J=V] --joint ...
 //   automoma [--server host:port] ik ROBOT.yaml|--model-id ID --xyz X Y Z [--quat W X Y Z] [--link L] ...
+//   automoma [--server host:port] plan ROBOT.yaml OBJECT.yaml --from A --to B [--grasp N] [--object-xyz X Y Z] ...
+//   automoma [--server host:port] validate ROBOT.yaml OBJECT.yaml TRAJECTORY.json [--grasp N] [--object-xyz X Y Z] ...
 
 #include <google/protobuf/util/json_util.h>
 
@@ -76,6 +78,35 @@ int main(int argc, char** argv) {
   ik->add_option("--seeds", ik_command.num_seeds, "Random seeds (0 = server default)");
   ik->add_option("--max-solutions", ik_command.max_solutions, "Stop after this many unique solutions");
   ik->add_option("--random-seed", ik_command.random_seed, "Seed of the random streams");
+  // plan / validate: a VKC built on the server from local (absolute) paths.
+  auto add_vkc_options = [](CLI::App* sub, automoma::cli::VkcSource& vkc) {
+    sub->add_option("robot", vkc.robot_file, "Robot config YAML (server-visible path)")->required();
+    sub->add_option("object", vkc.object_file, "Object config YAML (server-visible path)")->required();
+    sub->add_option("--grasp", vkc.grasp_index, "Grasp index of the object");
+    sub->add_option("--object-xyz", vkc.object_xyz, "Object root position in world, m")->expected(3);
+    sub->add_option("--object-yaw", vkc.object_yaw, "Object root yaw about world z, rad");
+  };
+  auto* plan = app.add_subcommand("plan", "Plan the object's joint from --from to --to on the server; JSON, exit 4 if unsolved");
+  automoma::cli::PlanCommand plan_command;
+  add_vkc_options(plan, plan_command.vkc);
+  plan->add_option("--joint", plan_command.joint, "Object joint (default: its first joint)");
+  plan->add_option("--from", plan_command.from, "Start value of the joint (rad or m)")->required();
+  plan->add_option("--to", plan_command.to, "Goal value of the joint (rad or m)")->required();
+  plan->add_option("--seeds", plan_command.num_seeds, "IK seeds (0 = server default)");
+  plan->add_option("--random-seed", plan_command.random_seed, "Seed of the random streams");
+  plan->add_option("--time-budget", plan_command.time_budget_s, "Per-item budget, s (0 = none)");
+  plan->add_option("--scene", plan_command.scene_file, "Scene YAML loaded on the server (default: free space)");
+  plan->add_option("--element", plan_command.object_element, "Scene element that is the object");
+  auto* validate = app.add_subcommand("validate", "Validate a trajectory JSON (from `plan`) on the server; exit 4 if invalid");
+  automoma::cli::ValidateCommand validate_command;
+  add_vkc_options(validate, validate_command.vkc);
+  validate->add_option("trajectory", validate_command.trajectory_file, "Trajectory JSON")->required();
+  bool no_limits = false, no_collision = false;
+  validate->add_flag("--no-limits", no_limits, "Skip position/velocity/acceleration limits");
+  validate->add_flag("--no-collision", no_collision, "Skip exact collision checks");
+  validate->add_flag("--strict", validate_command.strict, "1 mm / 0.01 rad drift thresholds");
+  validate->add_option("--scene", validate_command.scene_file, "Scene YAML loaded on the server (default: free space)");
+  validate->add_option("--element", validate_command.object_element, "Scene element that is the object");
   auto* generate = app.add_subcommand("generate", "Run a dataset job (configs/jobs/*.yaml); --local: in-process");
   automoma::cli::GenerateArgs generate_args;
   bool generate_local = false;
@@ -150,6 +181,15 @@ int main(int argc, char** argv) {
     const absl::Status status = automoma::cli::SolveIkCommand(client, ik_command, std::cout, &solved);
     if (!status.ok()) return Fail(status);
     return solved ? 0 : 4;
+  }
+  if (*plan || *validate) {
+    validate_command.check_limits = !no_limits;
+    validate_command.check_collision = !no_collision;
+    bool ok = false;
+    const absl::Status status = *plan ? automoma::cli::PlanCommandRun(client, plan_command, std::cout, &ok)
+                                      : automoma::cli::ValidateCommandRun(client, validate_command, std::cout, &ok);
+    if (!status.ok()) return Fail(status);
+    return ok ? 0 : 4;
   }
   if (*metrics) {
     auto body = automoma::HttpGet(metrics_address, "/metrics");

@@ -30,4 +30,44 @@ struct IkCommand {
 /// status in the JSON (and exit code 4 in main.cc).
 absl::Status SolveIkCommand(Client& client, const IkCommand& command, std::ostream& out, bool* solved);
 
+/// A VKC built on the server from a robot config and an object config
+/// (local paths, sent absolute: the server must see the same files).
+struct VkcSource {
+  std::string robot_file;
+  std::string object_file;
+  int grasp_index = 0;
+  std::vector<double> object_xyz;  // object root in world, m (3 values or empty)
+  double object_yaw = 0.0;         // about world z, rad
+};
+
+/// `automoma plan`: one item moving the object's task joint from `from` to
+/// `to` (original convention). Prints {"vkc_id", "status", "message",
+/// "plan_time_s", "validation": {...}, "trajectory": {"joint_names", "dt",
+/// "positions": [[row per waypoint]]}}; *success = status SUCCESS.
+struct PlanCommand {
+  VkcSource vkc;
+  std::string joint;  // empty = the object's first joint
+  double from = 0.0, to = 0.0;
+  uint32_t num_seeds = 0;
+  uint64_t random_seed = 0;
+  double time_budget_s = 0.0;
+  std::string scene_file;      // optional, loaded on the server
+  std::string object_element;  // the scene element that is the object
+};
+absl::Status PlanCommandRun(Client& client, const PlanCommand& command, std::ostream& out, bool* success);
+
+/// `automoma validate`: a trajectory JSON (the "trajectory" object printed by
+/// `automoma plan`, or the same keys at top level) checked on the server.
+/// Prints the report as JSON; *valid = verdict SUCCESS.
+struct ValidateCommand {
+  VkcSource vkc;
+  std::string trajectory_file;
+  bool check_limits = true;
+  bool check_collision = true;
+  bool strict = false;
+  std::string scene_file;
+  std::string object_element;
+};
+absl::Status ValidateCommandRun(Client& client, const ValidateCommand& command, std::ostream& out, bool* valid);
+
 }  // namespace automoma::cli

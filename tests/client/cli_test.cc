@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "engine/kinematics/robot.h"
@@ -160,6 +161,63 @@ TEST(CliTest, IkOnTheServerReachesTheTargetAndReportsErrors) {
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_THAT(bad.output, HasSubstr("INVALID_ARGUMENT"));
   EXPECT_THAT(bad.output, HasSubstr("'nowhere' is not a link"));
+}
+
+TEST(CliTest, PlanThenValidateOnTheServer) {
+  automoma::testing::ServerProcess server({"--config", ProjectFile("configs/server.yaml")});
+  ASSERT_TRUE(server.started()) << server.error();
+  const std::string files = ProjectFile("configs/robots/summit_franka.yaml") + " " +
+                            ProjectFile("configs/objects/wall_cabinet.yaml");
+  const std::string vkc_args = files + " --object-xyz 1.1 0 0.9";
+  const std::string prefix = "--server " + server.grpc_address() + " ";
+  const auto planned = RunCli(prefix + "plan " + vkc_args + " --from 0 --to 0.7 --seeds 32 --random-seed 7");
+  ASSERT_EQ(planned.exit_code, 0) << planned.output;
+  const auto json = nlohmann::json::parse(planned.output);
+  EXPECT_EQ(json["status"], "SUCCESS");
+  EXPECT_EQ(json["validation"]["verdict"], "SUCCESS");
+  const auto& trajectory = json["trajectory"];
+  ASSERT_GE(trajectory["positions"].size(), 2u);
+
+  // Independent: the same VKC in-process; the chain stays closed and the door ends at 0.7 rad.
+  ASSERT_OK_AND_ASSIGN(RobotConfig config, ReadRobotConfigFile(ProjectFile("configs/robots/summit_franka.yaml")));
+  ASSERT_OK_AND_ASSIGN(RobotDescription robot, AssembleRobot(config));
+  ASSERT_OK_AND_ASSIGN(ObjectDescription object, LoadObjectConfig(ProjectFile("configs/objects/wall_cabinet.yaml")));
+  VkcTask task;
+  task.X_W_object.translation() = Eigen::Vector3d(1.1, 0, 0.9);
+  task.object_joint_values = object.default_joint_values;
+  task.grasp_link = object.grasps[0].link;
+  task.X_HE = object.grasps[0].X_LinkTcp;
+  task.task_joints = object.task_joints;
+  ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildVkc(MakeVkcRobot(robot), object.tree, task));
+  ASSERT_EQ(trajectory["joint_names"].get<std::vector<std::string>>(), vkc.model.dof_names);
+  ChainWorkspace ws(vkc);
+  Eigen::VectorXd residual(vkc.num_residuals()), x(vkc.num_dofs());
+  for (const auto& row : trajectory["positions"]) {
+    for (int i = 0; i < x.size(); ++i) x[i] = row[i].get<double>();
+    ChainResidual(vkc, ws, x, residual);
+    EXPECT_LT(residual.norm(), 0.02);
+  }
+  ASSERT_OK_AND_ASSIGN(auto end, VkcToObjectValues(vkc, x.tail(vkc.num_object_dofs)));
+  EXPECT_NEAR(end.at(object.task_joints[0]), 0.7, 1e-6);
+
+  // The printed trajectory validates; with one arm joint bent mid-way it does not.
+  const std::string dir = ::testing::TempDir();
+  { std::ofstream(dir + "/planned.json") << planned.output; }
+  const auto valid = RunCli(prefix + "validate " + files + " " + dir + "/planned.json --object-xyz 1.1 0 0.9");
+  EXPECT_EQ(valid.exit_code, 0) << valid.output;
+  EXPECT_THAT(valid.output, HasSubstr("\"verdict\": \"SUCCESS\""));
+  nlohmann::json bent = json["trajectory"];
+  const size_t k = bent["positions"].size() / 2;
+  bent["positions"][k][vkc.num_base_dofs + 1] = bent["positions"][k][vkc.num_base_dofs + 1].get<double>() + 0.3;
+  { std::ofstream(dir + "/bent.json") << bent.dump(); }
+  const auto invalid = RunCli(prefix + "validate " + files + " " + dir + "/bent.json --object-xyz 1.1 0 0.9 --no-limits");
+  ASSERT_EQ(invalid.exit_code, 4) << invalid.output;
+  const auto report = nlohmann::json::parse(invalid.output);
+  EXPECT_EQ(report["verdict"], "CONSTRAINT_VIOLATED");
+  EXPECT_EQ(report["first_violation_waypoint"], static_cast<int>(k));
+  const auto missing = RunCli(prefix + "validate " + files + " " + dir + "/none.json");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_THAT(missing.output, HasSubstr("NOT_FOUND"));
 }
 
 }  // namespace
