@@ -17,6 +17,7 @@
 #include <iostream>
 #include <numbers>
 
+#include "absl/strings/str_format.h"
 #include "engine/ik/ik.h"
 #include "engine/kinematics/robot.h"
 #include "engine/objects/object_config.h"
@@ -138,7 +139,7 @@ TEST_F(Reach, ScanOfHandleHeightsOverACounter) {
       const Synthetic s = CabinetOver(front, z);
       const int at_edge = Reachable(s.X_WO, BasePoses(s.X_WO, s.region, 0.0));
       const int inset = Reachable(s.X_WO, BasePoses(s.X_WO, s.region, check.footprint_margin));
-      line += " " + std::to_string(z).substr(0, 4) + ":" + std::to_string(at_edge) + "/" + std::to_string(inset);
+      line += absl::StrFormat(" %.2f:%d/%d", z, at_edge, inset);
       // The configured range must be reachable with the base at the region's edge.
       if (z >= check.handle_min_z - 1e-9 && z <= check.handle_max_z + 1e-9) {
         EXPECT_GT(at_edge, 0) << "front " << front << " handle z " << z;
