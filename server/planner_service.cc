@@ -1,11 +1,19 @@
 #include "server/planner_service.h"
 
+#include <atomic>
 #include <chrono>
+#include <deque>
+#include <mutex>
 #include <optional>
+#include <thread>
 
 #include "absl/strings/str_cat.h"
 #include "engine/common/status_macros.h"
 #include "engine/common/version.h"
+#include "engine/dataset/pipeline.h"
+#ifdef AUTOMOMA_HAVE_TASK_PLANNER
+#include "engine/dataset/task_planner.h"
+#endif
 #include "server/status_conversion.h"
 #include "server/wire_conversion.h"
 
@@ -50,7 +58,7 @@ std::optional<std::chrono::steady_clock::time_point> SteadyDeadline(const grpc::
 
 std::vector<std::string> PlannerService::ImplementedRpcs() {
   return {"GetServerInfo", "LoadRobot", "LoadObject", "LoadScene", "BuildVkc", "ForwardKinematics", "SolveIk",
-          "Plan", "Validate", "ListCache", "Evict"};
+          "Plan", "Validate", "GenerateDataset", "ListCache", "Evict"};
 }
 
 grpc::ServerUnaryReactor* PlannerService::GetServerInfo(Context* context, const v1::GetServerInfoRequest*,
@@ -320,6 +328,153 @@ grpc::ServerUnaryReactor* PlannerService::Plan(Context* context, const v1::PlanR
   }();
   if (!status.ok()) reactor->Finish(ToGrpcStatus(status));
   return reactor;
+}
+
+namespace {
+
+// Runs a dataset job on its own thread and streams its progress. Progress
+// messages are coalesced (a slow reader gets the latest one); the final
+// message is always sent, then the status.
+class DatasetReactor : public grpc::ServerWriteReactor<v1::DatasetProgress> {
+ public:
+  // The job starts once the call is bound (initial metadata sent), on its own thread.
+  DatasetReactor(ValidatedJob job, bool resume, Metrics* metrics)
+      : job_(std::move(job)), resume_(resume), metrics_(metrics) {
+    StartSendInitialMetadata();
+  }
+  explicit DatasetReactor(const absl::Status& error) { Finish(ToGrpcStatus(error)); }
+
+  void OnSendInitialMetadataDone(bool ok) override {
+    if (!ok) {
+      cancel_ = true;
+      Finish(grpc::Status(grpc::StatusCode::CANCELLED, "client went away"));
+      return;
+    }
+    worker_ = std::thread([this] { Run(); });
+  }
+  void OnWriteDone(bool ok) override {
+    {
+      std::lock_guard lock(mu_);
+      writing_ = false;
+      if (!ok) cancel_ = true;
+    }
+    Pump();
+  }
+  void OnCancel() override { cancel_ = true; }
+  void OnDone() override {
+    // Finish may complete inline on the worker thread, which then touches nothing more.
+    if (worker_.joinable()) {
+      if (worker_.get_id() == std::this_thread::get_id()) worker_.detach();
+      else worker_.join();
+    }
+    delete this;
+  }
+
+ private:
+  static v1::DatasetProgress ToWire(const JobProgress& p) {
+    v1::DatasetProgress m;
+    m.set_units_done(p.units_done);
+    m.set_units_total(p.units_total);
+    m.set_valid_trajectories(p.valid);
+    m.set_attempted_trajectories(p.attempted);
+    m.set_valid_per_second(p.valid_per_s);
+    m.set_eta_s(p.eta_s);
+    m.set_current_unit(p.unit);
+    return m;
+  }
+
+  void Run() {
+    RunOptions options;
+    options.resume = resume_;
+    options.cancel = &cancel_;
+#ifdef AUTOMOMA_HAVE_TASK_PLANNER
+    options.planner = MakeTaskPlanner(job_);
+    options.planner_name = "tasks";
+#endif
+    absl::StatusOr<JobSummary> summary =
+        options.planner ? RunJob(job_, options, [this](const JobProgress& p) { Post(ToWire(p)); })
+                        : absl::UnimplementedError("this build has no engine/tasks planner");
+    v1::DatasetProgress last;
+    absl::Status status = summary.status();
+    if (summary.ok()) {
+      last.set_units_done(summary->units_run + summary->units_skipped);
+      last.set_units_total(job_.units.size());
+      last.set_valid_trajectories(summary->total.valid);
+      last.set_attempted_trajectories(summary->total.attempted);
+      last.set_valid_per_second(summary->valid_per_s);
+      last.set_finished(!summary->cancelled);
+      last.add_output_files(summary->manifest_path);
+      last.set_message(absl::StrCat(summary->valid_this_run, " valid trajectories in ", summary->elapsed_s, " s; output ",
+                                    summary->output_dir));
+      if (metrics_ && summary->valid_this_run > 0) metrics_->AddValidTrajectories(summary->valid_this_run);
+      if (summary->cancelled) status = absl::CancelledError("GenerateDataset was cancelled; rerun with resume");
+    }
+    {
+      std::lock_guard lock(mu_);
+      if (status.ok()) queue_.push_back(std::move(last));
+      status_ = status;
+      done_ = true;
+    }
+    Pump();  // last statement: the reactor may be gone after it
+  }
+
+  void Post(v1::DatasetProgress message) {
+    {
+      std::lock_guard lock(mu_);
+      if (!queue_.empty()) queue_.pop_back();  // coalesce: the newest progress wins
+      queue_.push_back(std::move(message));
+    }
+    Pump();
+  }
+
+  // Starts the next write, or finishes; never holds mu_ while calling gRPC.
+  void Pump() {
+    grpc::Status finish_status;
+    bool finish = false;
+    {
+      std::lock_guard lock(mu_);
+      if (writing_ || finished_) return;
+      if (!queue_.empty() && !cancel_) {
+        current_ = std::move(queue_.front());
+        queue_.pop_front();
+        writing_ = true;
+      } else if (done_) {
+        finished_ = finish = true;
+        finish_status = ToGrpcStatus(status_);
+      } else {
+        return;
+      }
+    }
+    if (finish) {
+      Finish(finish_status);
+    } else {
+      StartWrite(&current_);
+    }
+  }
+
+  ValidatedJob job_;
+  bool resume_ = false;
+  Metrics* metrics_ = nullptr;
+  std::mutex mu_;
+  std::deque<v1::DatasetProgress> queue_;
+  v1::DatasetProgress current_;
+  bool writing_ = false, done_ = false, finished_ = false;
+  absl::Status status_;
+  std::atomic<bool> cancel_{false};
+  std::thread worker_;
+};
+
+}  // namespace
+
+grpc::ServerWriteReactor<v1::DatasetProgress>* PlannerService::GenerateDataset(Context* context,
+                                                                              const v1::GenerateDatasetRequest* request) {
+  (void)context;
+  auto job = [&]() -> absl::StatusOr<ValidatedJob> {
+    AUTOMOMA_ASSIGN_OR_RETURN(const AssetRequest asset, AssetFromWire(request->job(), "job"));
+    return core_->PrepareDatasetJob(asset, request->output_dir(), request->seed());
+  }();
+  if (!job.ok()) return new DatasetReactor(job.status());
+  return new DatasetReactor(*std::move(job), request->resume(), metrics_);
 }
 
 grpc::ServerUnaryReactor* PlannerService::ListCache(Context* context, const v1::ListCacheRequest* request,

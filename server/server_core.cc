@@ -602,6 +602,44 @@ void ServerCore::PlanBatch(std::span<const BatchItem<PlanWorkItem>> items, std::
   }
 }
 
+absl::StatusOr<ValidatedJob> ServerCore::PrepareDatasetJob(const AssetRequest& request, const std::string& output_dir,
+                                                           uint64_t seed) {
+  if (request.path.empty() == request.inline_text.empty()) {
+    return absl::InvalidArgumentError("job source needs exactly one of a path or inline text");
+  }
+  JobConfig config;
+  if (!request.path.empty()) {
+    AUTOMOMA_ASSIGN_OR_RETURN(const fs::path path, ResolvePath(request.path));
+    AUTOMOMA_ASSIGN_OR_RETURN(config, LoadJob(path.string()));
+  } else {
+    AUTOMOMA_ASSIGN_OR_RETURN(config, ParseJob(request.inline_text, "", "<inline job>"));
+  }
+  std::vector<std::string> ignored;
+  for (const std::string* file : {&config.robot}) {
+    AUTOMOMA_ASSIGN_OR_RETURN(const fs::path resolved, ResolvePath(*file));
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::string text, ReadText(resolved));
+    AUTOMOMA_RETURN_IF_ERROR(CheckYamlFileRefs(text, resolved.parent_path().string(), "job robot", ignored));
+  }
+  for (const std::string& scene : config.scenes) {
+    AUTOMOMA_ASSIGN_OR_RETURN(const fs::path resolved, ResolvePath(scene));
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::string text, ReadText(resolved));
+    AUTOMOMA_RETURN_IF_ERROR(CheckYamlFileRefs(text, resolved.parent_path().string(), "job scene", ignored));
+  }
+  if (!output_dir.empty()) config.output_dir = output_dir;
+  if (config.output_dir.empty()) return absl::InvalidArgumentError("the job has no output folder; set output_dir");
+  const fs::path out = fs::path(config.output_dir).lexically_normal();
+  std::error_code ec;
+  const fs::path existing = fs::exists(out, ec) ? out : out.parent_path();
+  auto inside = ResolvePath(existing.string());
+  if (!inside.ok()) {
+    return absl::Status(inside.status().code(),
+                        absl::StrCat("output folder '", out.string(), "': ", inside.status().message()));
+  }
+  config.output_dir = (*inside / (existing == out ? fs::path() : out.filename())).lexically_normal().string();
+  if (seed != 0) config.seed = seed;
+  return ValidateJob(config);
+}
+
 absl::StatusOr<Loaded<LoadedScene>> ServerCore::LoadScene(const AssetRequest& request, double resolution) {
   if (request.path.empty() == request.inline_text.empty()) {
     return absl::InvalidArgumentError("scene source needs exactly one of a path or inline text");

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "engine/dataset/job.h"
 #include "engine/ik/ik.h"
 #include "engine/kinematics/robot.h"
 #include "engine/objects/object_config.h"
@@ -170,6 +171,13 @@ class ServerCore {
   /// NOT_FOUND ids, InvalidArgument (bad options, unknown element),
   /// ResourceExhausted (queue full).
   absl::Status SubmitPlan(PlanCall call, PlanDone done);
+
+  /// Loads and validates a dataset job (engine/dataset/job.h). The job
+  /// file, its robot and scene files (and the files those name) must lie in
+  /// the asset roots (PERMISSION_DENIED otherwise); so must the output
+  /// folder (`output_dir` if non-empty, else the job's), which must exist or
+  /// have an existing parent there. `seed` != 0 overrides the job's seed.
+  absl::StatusOr<ValidatedJob> PrepareDatasetJob(const AssetRequest& job, const std::string& output_dir, uint64_t seed);
 
   struct CacheView {
     std::string kind;

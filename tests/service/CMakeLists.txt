@@ -27,3 +27,9 @@ automoma_add_test(NAME plan_rpc_test
   LIBS automoma_client automoma_tasks automoma_validate automoma_kinematics automoma_objects automoma_vkc
   LABELS service)
 add_dependencies(plan_rpc_test automoma-server)
+
+automoma_add_test(NAME dataset_rpc_test
+  SOURCES dataset_rpc_test.cc server_process.cc
+  LIBS automoma_client
+  LABELS service)
+add_dependencies(dataset_rpc_test automoma-server)
