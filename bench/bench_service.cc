@@ -3,7 +3,10 @@
 // with dynamic batching on and off in the same run.
 //
 //   build/bin/bench_service [--clients 1,4,16,64] [--duration-s 3] [--seeds 16]
-//                           [--goals-per-call 1] [--threads 2] [--batch-wait-us W] [--address HOST:PORT]
+//                           [--goals-per-call 1] [--threads 2] [--batch-wait-us W] [--plan] [--address HOST:PORT]
+//
+// --plan adds Plan rows (1, 2, 4 clients): one item per call, the wall-cabinet
+// door from 0 to 0.8 rad in free space, 32 IK seeds, random_seed varied.
 //
 // Without --address it starts build/bin/automoma-server twice (--batching on,
 // then off; --threads workers each). With --address it measures that server
@@ -38,6 +41,8 @@ struct Args {
   int goals_per_call = 1;
   int threads = 2;
   int batch_wait_us = -1;  // -1 = the server's default
+  bool plan = false;       // also measure Plan (door, free space)
+  std::vector<int> plan_clients = {1, 2, 4};
   std::string address;
 };
 
@@ -60,6 +65,8 @@ bool ParseArgs(int argc, char** argv, Args& args) {
       if (!absl::SimpleAtoi(next(), &args.goals_per_call)) return false;
     } else if (a == "--threads") {
       if (!absl::SimpleAtoi(next(), &args.threads)) return false;
+    } else if (a == "--plan") {
+      args.plan = true;
     } else if (a == "--batch-wait-us") {
       if (!absl::SimpleAtoi(next(), &args.batch_wait_us)) return false;
     } else if (a == "--address") {
@@ -84,8 +91,10 @@ double Percentile(std::vector<double> v, double p) {
   return v[std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5))];
 }
 
-Row Measure(const std::string& address, const std::string& mode, int clients, const std::vector<automoma::v1::SolveIkRequest>& requests,
-            const Args& args) {
+template <typename Request, typename Response>
+Row Measure(const std::string& address, const std::string& mode, int clients, const std::vector<Request>& requests,
+            const Args& args,
+            grpc::Status (automoma::v1::Planner::Stub::*method)(grpc::ClientContext*, const Request&, Response*)) {
   std::vector<std::vector<double>> latencies(clients);
   std::vector<int64_t> goals(clients, 0), errors(clients, 0), solved(clients, 0);
   const auto start = Clock::now();
@@ -97,7 +106,7 @@ Row Measure(const std::string& address, const std::string& mode, int clients, co
       for (size_t k = c; Clock::now() < stop; k += clients) {
         const auto& request = requests[k % requests.size()];
         const auto t0 = Clock::now();
-        auto response = client.Call(client.stub(), &automoma::v1::Planner::Stub::SolveIk, request);
+        auto response = client.Call(client.stub(), method, request);
         latencies[c].push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
         if (!response.ok()) {
           ++errors[c];
@@ -134,7 +143,7 @@ int main(int argc, char** argv) {
   if (!ParseArgs(argc, argv, args)) {
     std::fprintf(stderr,
                  "usage: bench_service [--clients 1,4,16,64] [--duration-s S] [--seeds N] [--goals-per-call G] "
-                 "[--threads T] [--batch-wait-us W] [--address HOST:PORT]\n");
+                 "[--threads T] [--batch-wait-us W] [--plan] [--address HOST:PORT]\n");
     return 2;
   }
   const std::string robot_yaml = std::string(AUTOMOMA_SOURCE_DIR) + "/configs/robots/summit_franka.yaml";
@@ -178,8 +187,45 @@ int main(int argc, char** argv) {
       if (!request.ok()) return false;
       requests.push_back(*request);
     }
-    (void)Measure(address, mode, 1, requests, Args{.duration_s = 0.3});  // warm-up
-    for (int c : args.clients) rows.push_back(Measure(address, mode, c, requests, args));
+    const auto solve_ik = &automoma::v1::Planner::Stub::SolveIk;
+    (void)Measure(address, mode, 1, requests, Args{.duration_s = 0.3}, solve_ik);  // warm-up
+    for (int c : args.clients) rows.push_back(Measure(address, mode, c, requests, args, solve_ik));
+    if (!args.plan) return true;
+    // Plan: the wall-cabinet door (front_center grasp, cabinet at (1.1, 0, 0.9)) from 0 to 0.8 rad, free space.
+    automoma::v1::LoadObjectRequest load;
+    load.mutable_config()->set_path(std::string(AUTOMOMA_SOURCE_DIR) + "/configs/objects/wall_cabinet.yaml");
+    auto object = client.Call(client.stub(), &automoma::v1::Planner::Stub::LoadObject, load);
+    if (!object.ok()) return false;
+    automoma::v1::BuildVkcRequest build;
+    build.set_robot_id(loaded->robot_id());
+    build.set_object_id(object->object_id());
+    for (int g = 0; g < object->grasps_size(); ++g) {
+      if (object->grasps(g).name() == "front_center") build.set_grasp_index(g);
+    }
+    build.mutable_x_wobject()->mutable_position()->set_x(1.1);
+    build.mutable_x_wobject()->mutable_position()->set_z(0.9);
+    auto vkc = client.Call(client.stub(), &automoma::v1::Planner::Stub::BuildVkc, build);
+    if (!vkc.ok()) return false;
+    std::vector<automoma::v1::PlanRequest> plans;
+    for (int k = 0; k < 64; ++k) {
+      automoma::v1::PlanRequest plan;
+      plan.set_vkc_id(vkc->vkc_id());
+      auto* item = plan.add_items();
+      item->mutable_start_object()->add_names(object->joint_names(0));
+      item->mutable_start_object()->add_values(0.0);
+      item->mutable_goal_object()->add_names(object->joint_names(0));
+      item->mutable_goal_object()->add_values(0.8);
+      plan.mutable_options()->set_num_seeds(32);
+      plan.mutable_options()->set_random_seed(k);
+      plans.push_back(plan);
+    }
+    const auto plan_method = &automoma::v1::Planner::Stub::Plan;
+    (void)Measure(address, mode, 1, plans, Args{.duration_s = 0.5}, plan_method);  // builds the planning context
+    for (int c : args.plan_clients) {
+      Row row = Measure(address, mode, c, plans, args, plan_method);
+      row.mode += " (Plan)";
+      rows.push_back(row);
+    }
     return true;
   };
 
@@ -204,7 +250,7 @@ int main(int argc, char** argv) {
               "batch wait %s us\n",
               args.seeds, args.goals_per_call, args.duration_s, args.threads,
               args.batch_wait_us >= 0 ? std::to_string(args.batch_wait_us).c_str() : "default (2000)");
-  std::printf("| mode | clients | calls | goals/s | p50 ms | p99 ms | solved | errors |\n");
+  std::printf("| mode | clients | calls | items/s | p50 ms | p99 ms | solved | errors |\n");
   std::printf("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
   for (const Row& r : rows) {
     std::printf("| %s | %d | %lld | %.0f | %.2f | %.2f | %.1f %% | %lld |\n", r.mode.c_str(), r.clients,
