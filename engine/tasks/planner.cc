@@ -237,6 +237,35 @@ collision::LinkPairMask PlanningSelfMask(const Vkc& vkc, const collision::Sphere
   return mask;
 }
 
+// `base` with the spheres of the links where use_other[l] taken from
+// `other` (both bound to the same Model), sorted by link as SphereModel
+// requires.
+collision::SphereModel SpliceLinkSpheres(const collision::SphereModel& base, const collision::SphereModel& other,
+                                         const std::vector<char>& use_other) {
+  collision::SphereModel out = base;
+  out.link.clear();
+  out.center_L.clear();
+  out.radius.clear();
+  out.link_begin.assign(1, 0);
+  for (int l = 0; l < base.num_links; ++l) {
+    const collision::SphereModel& src = use_other[l] ? other : base;
+    for (int s = src.link_begin[l]; s < src.link_begin[l + 1]; ++s) {
+      out.link.push_back(l);
+      out.center_L.insert(out.center_L.end(), src.center_L.begin() + 3 * s, src.center_L.begin() + 3 * s + 3);
+      out.radius.push_back(src.radius[s]);
+    }
+    out.link_begin.push_back(static_cast<int>(out.link.size()));
+    if (use_other[l]) {
+      out.self_buffer[l] = other.self_buffer[l];
+      out.source[l] = other.source[l];
+      out.fit_report[l] = other.fit_report[l];
+    }
+  }
+  out.num_spheres = static_cast<int>(out.link.size());
+  out.warnings.insert(out.warnings.end(), other.warnings.begin(), other.warnings.end());
+  return out;
+}
+
 }  // namespace
 
 std::string_view PlanStatusName(PlanStatus status) {
@@ -262,6 +291,9 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
   if (!(options.esdf_resolution > 0.0) || !(options.esdf_margin >= 0.0)) {
     return absl::InvalidArgumentError("BuildPlanningContext: esdf_resolution must be > 0 and esdf_margin ≥ 0");
   }
+  if (!(options.moving_object_activation > 0.0)) {
+    return absl::InvalidArgumentError("BuildPlanningContext: moving_object_activation must be > 0");
+  }
   if (!(options.collision.activation_distance > 0.0) || !(options.collision.weight > 0.0) ||
       options.collision.swept_samples < 1 || !(options.collision.tolerance >= 0.0)) {
     return absl::InvalidArgumentError(
@@ -276,6 +308,25 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
   AUTOMOMA_ASSIGN_OR_RETURN(collision::SphereModel spheres,
                             collision::BuildSphereModel(vkc->model, &vkc->tree, options.sphere_config.get(),
                                                         options.spheres));
+  if (options.moving_object_spheres.covering.max_spheres > 0 && !vkc->object_links.empty()) {
+    // Refit the moving object links (see PlanningContextOptions::
+    // moving_object_spheres): a second fit of those links only, spliced in.
+    std::vector<char> is_object(vkc->model.num_links, 0);
+    for (const VkcObjectLink& l : vkc->object_links) {
+      if (l.link >= 0) is_object[l.link] = 1;
+    }
+    std::vector<char> moving(vkc->model.num_links, 0);
+    for (const int k : WorldSphereIndices(*vkc, spheres)) moving[spheres.link[k]] = is_object[spheres.link[k]];
+    if (std::find(moving.begin(), moving.end(), 1) != moving.end()) {
+      collision::SphereModelOptions mo = options.moving_object_spheres;
+      for (int l = 0; l < vkc->model.num_links; ++l) {
+        if (!moving[l]) mo.exclude_links.push_back(vkc->model.link_names[l]);
+      }
+      AUTOMOMA_ASSIGN_OR_RETURN(const collision::SphereModel fine,
+                                collision::BuildSphereModel(vkc->model, &vkc->tree, nullptr, mo));
+      spheres = SpliceLinkSpheres(spheres, fine, moving);
+    }
+  }
   ctx->spheres = std::make_shared<const collision::SphereModel>(std::move(spheres));
   ctx->world_spheres = WorldSphereIndices(*vkc, *ctx->spheres);
   ctx->self = std::make_shared<const collision::SelfCollisionModel>(collision::MakeSelfCollisionModel(
@@ -321,10 +372,24 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
   ctx->validation = std::make_shared<const validate::ValidationContext>(std::move(vctx));
 
   if (ctx->esdf != nullptr) {
-    ctx->collision_terms.push_back(
-        std::make_shared<WorldCollisionTerm>(ctx->spheres, ctx->esdf, ctx->world_spheres, options.collision));
-    ctx->collision_terms.push_back(
-        std::make_shared<SweptCollisionTerm>(ctx->spheres, ctx->esdf, ctx->world_spheres, options.collision));
+    // Robot spheres with the activation band η; the moving object's spheres
+    // with moving_object_activation (see PlanningContextOptions): same
+    // violation (penetration > tolerance), less pull on the chain.
+    std::vector<char> moving_object(vkc->model.num_links, 0);
+    for (const VkcObjectLink& l : vkc->object_links) {
+      if (l.link >= 0) moving_object[l.link] = 1;
+    }
+    std::vector<int> robot_world, object_world;
+    for (const int k : ctx->world_spheres) {
+      (moving_object[ctx->spheres->link[k]] ? object_world : robot_world).push_back(k);
+    }
+    CollisionTermOptions object_options = options.collision;
+    object_options.activation_distance = std::min(options.collision.activation_distance, options.moving_object_activation);
+    for (const auto& [indices, o] : {std::pair{&robot_world, options.collision}, std::pair{&object_world, object_options}}) {
+      if (indices->empty()) continue;
+      ctx->collision_terms.push_back(std::make_shared<WorldCollisionTerm>(ctx->spheres, ctx->esdf, *indices, o));
+      ctx->collision_terms.push_back(std::make_shared<SweptCollisionTerm>(ctx->spheres, ctx->esdf, *indices, o));
+    }
     // IK holds q_O fixed and closes the chain, so the object's spheres are at
     // fixed world positions: rows for them cannot be reduced and only pull
     // the chain open (a door flush with a neighbouring cabinet sits inside
@@ -408,6 +473,35 @@ Eigen::MatrixXd IkSeeds(const PlanningContext& ctx, const Eigen::VectorXd& q_O, 
   approach.z() = 0.0;
   approach = approach.norm() > 1e-3 ? approach.normalized() : Eigen::Vector3d::UnitX();
   std::vector<Eigen::VectorXd> seeds = extra;
+  // Free-floor seeds first: each heuristic base pose below, slid back along
+  // −approach in 5 cm steps (≤ 1 m) until the spheres of the base links
+  // (links moved by base DoFs only) clear the scene ESDF by 2 cm — IK's soft
+  // collision cost cannot push a base that starts inside a counter out of it
+  // (kitchen_basic: the counter is 0.6 m deep under the wall cabinet).
+  std::vector<int> base_spheres;
+  if (ctx.esdf != nullptr && vkc.num_base_dofs >= 3) {
+    for (const int k : ctx.world_spheres) {
+      bool base_only = true;
+      for (int l = ctx.spheres->link[k]; l >= 0 && base_only; l = vkc.model.parent[l]) {
+        base_only = vkc.model.dof_of_link[l] < vkc.num_base_dofs;
+      }
+      if (base_only) base_spheres.push_back(k);
+    }
+  }
+  auto base_clear = [&](const Eigen::VectorXd& x) {
+    Data d(vkc.model);
+    ForwardKinematics(vkc.model, d, x, vkc.X_W_robot_root);
+    std::vector<double> c(3 * static_cast<size_t>(ctx.spheres->num_spheres));
+    collision::ComputeSphereCenters(*ctx.spheres, d, c.data());
+    const sdf::EsdfView view = ctx.esdf->view();
+    for (const int k : base_spheres) {
+      if (sdf::EsdfDistance(view, c[3 * k], c[3 * k + 1], c[3 * k + 2], nullptr) < ctx.spheres->radius[k] + 0.02) {
+        return false;
+      }
+    }
+    return true;
+  };
+  std::vector<Eigen::VectorXd> heuristic;
   const double distances[] = {0.7, 0.85, 0.6, 0.95};
   const double yaws[] = {0.0, 0.35, -0.35, 0.7, -0.7};
   for (const double yaw : yaws) {
@@ -419,11 +513,26 @@ Eigen::MatrixXd IkSeeds(const PlanningContext& ctx, const Eigen::VectorXd& q_O, 
         x[1] = base.y();
         x[2] = std::atan2(approach.y(), approach.x()) + yaw;
       }
-      seeds.push_back(x);
-      if (seeds.size() >= extra.size() + 8) break;
+      heuristic.push_back(x);
+      if (heuristic.size() >= 8) break;
     }
-    if (seeds.size() >= extra.size() + 8) break;
+    if (heuristic.size() >= 8) break;
   }
+  if (!base_spheres.empty()) {
+    for (const Eigen::VectorXd& h : heuristic) {
+      if (base_clear(h)) continue;  // the heuristic seed itself is free
+      for (int step = 1; step <= 20; ++step) {
+        Eigen::VectorXd x = h;
+        x[0] -= 0.05 * step * approach.x();
+        x[1] -= 0.05 * step * approach.y();
+        if (base_clear(x)) {
+          seeds.push_back(x);
+          break;
+        }
+      }
+    }
+  }
+  seeds.insert(seeds.end(), heuristic.begin(), heuristic.end());
   Eigen::MatrixXd S(n, static_cast<int>(seeds.size()));
   for (size_t k = 0; k < seeds.size(); ++k) S.col(static_cast<int>(k)) = seeds[k];
   return S;
@@ -466,18 +575,28 @@ IkOutcomeStates RunIk(const PlanningContext& ctx, const Vkc& vkc, const Eigen::V
   io.time_budget_s = std::max(budget_s, 1e-6);
   io.retract_config = retract;
   io.retract_gain = 0.0;
-  auto r = SolveVkcIk(vkc, {&*goal, 1}, io, cancel);
-  if (!r.ok()) {
-    out.outcome = IkOutcome::kInvalid;
-    out.message = std::string(r.status().message());
-    return out;
-  }
-  const IkResult& res = (*r)[0];
-  out.outcome = res.outcome;
-  out.message = res.message;
+  // Round 1 stops at enough_solutions unique solutions; when none of them is
+  // collision-free and seeds were left, round 2 runs every seed (another
+  // stream): in a confined kitchen most converged solutions collide.
   std::vector<Eigen::VectorXd> feasible;
-  for (const IkSolution& s : res.solutions) {
-    if (!InCollision(ctx, s.q)) feasible.push_back(s.q);
+  for (int round = 0; round < 2 && feasible.empty(); ++round) {
+    if (round == 1) {
+      io.enough_solutions = 0;
+      io.random_seed = Mix(seed, 23);
+    }
+    auto r = SolveVkcIk(vkc, {&*goal, 1}, io, cancel);
+    if (!r.ok()) {
+      out.outcome = IkOutcome::kInvalid;
+      out.message = std::string(r.status().message());
+      return out;
+    }
+    const IkResult& res = (*r)[0];
+    out.outcome = res.outcome;
+    out.message = res.message;
+    for (const IkSolution& s : res.solutions) {
+      if (!InCollision(ctx, s.q)) feasible.push_back(s.q);
+    }
+    if (res.interrupted || res.outcome == IkOutcome::kInvalid || res.seeds_tried >= io.num_seeds) break;
   }
   if (feasible.empty()) {
     if (out.outcome == IkOutcome::kSuccess) out.outcome = IkOutcome::kIkFail;
@@ -712,12 +831,35 @@ PlanResult PlanOne(const PlanningContext& ctx, const PlanItem& item, int index, 
   to.time_scale = true;
   if (o.interpolation_dt > 0.0) to.time_scaling.sample_dt = o.interpolation_dt;
   bool any_trajectory = false;
-  int pair = 0;
-  for (size_t i = 0; i < starts.size() && res.pairs_tried < o.max_pairs; ++i) {
+  // Pair order (see the header): rounds over the starts; in round r each
+  // start takes its r-th nearest goal (weighted joint distance), so one bad
+  // start (an arm joint on its limit, ...) cannot use up max_pairs.
+  const JointMetric metric = JointMetric::ForModel(vkc.model, ctx.dof.joint_weights);
+  std::vector<std::vector<int>> goal_order(starts.size());
+  size_t rounds = 0;
+  for (size_t i = 0; i < starts.size(); ++i) {
+    std::vector<std::pair<double, int>> d;
+    for (size_t j = 0; j < goals_for_start[i].size(); ++j) {
+      d.emplace_back(metric.Distance(starts[i], goals_for_start[i][j]), static_cast<int>(j));
+    }
+    std::stable_sort(d.begin(), d.end());
+    for (const auto& [dist, j] : d) goal_order[i].push_back(j);
+    rounds = std::max(rounds, d.size());
+  }
+  std::vector<std::pair<int, int>> pairs;
+  for (size_t round = 0; round < rounds; ++round) {
+    for (size_t i = 0; i < starts.size(); ++i) {
+      if (round < goal_order[i].size()) pairs.emplace_back(static_cast<int>(i), goal_order[i][round]);
+    }
+  }
+  for (const auto& [pi, pj] : pairs) {
+    if (res.pairs_tried >= o.max_pairs) break;
+    const size_t i = static_cast<size_t>(pi);
+    const int pair = pi * static_cast<int>(std::max<size_t>(rounds, 1)) + pj;
     const std::shared_ptr<const Vkc> pinned = o.fixed_base ? PinnedBase(vkc, starts[i]) : nullptr;
     const Vkc& pv = o.fixed_base ? *pinned : vkc;
-    for (size_t j = 0; j < goals_for_start[i].size() && res.pairs_tried < o.max_pairs; ++j, ++pair) {
-      const Eigen::VectorXd& goal = goals_for_start[i][j];
+    {
+      const Eigen::VectorXd& goal = goals_for_start[i][pj];
       if (vkc.num_base_dofs >= 3 && std::abs(WrapAngle(goal[2] - starts[i][2])) > o.max_pair_yaw) continue;
       if (cancelled()) return finish(PlanStatus::kCancelled, "cancelled");
       if (remaining() <= 0.0) return finish(PlanStatus::kTimedOut, "time budget spent");

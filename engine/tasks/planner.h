@@ -9,7 +9,11 @@
 //     within 1 mm / 0.01 rad, sphere model collision-free), else VKC IK at
 //     start_object (SolveVkcIk, strict 1 mm / 0.01 rad, seeds: the base in
 //     front of the grasp frame facing it with the arm at its retract pose,
-//     plus perturbations). The context's sphere costs enter IK as SOFT costs
+//     each such base pose that collides also slid back along the approach
+//     until the base links' spheres clear the ESDF by 2 cm (free-floor
+//     seeds, tried first), plus perturbations; when the first IK round's
+//     solutions all collide and seeds were left, a second round runs every
+//     seed). The context's sphere costs enter IK as SOFT costs
 //     (robot spheres vs the ESDF, self pairs; ≤ ik_collision_rows rows each);
 //     every IK solution is then checked against the full sphere model (world
 //     spheres incl. the object's, self pairs: penetration ≤
@@ -21,13 +25,16 @@
 //     ≤ 0.3 rad from the starts), filtered and clustered the same way. They
 //     are GUESSES: trajopt's goal is kObjectJoints (q_O(x_{T−1}) =
 //     goal_object exactly, the robot part of x_{T−1} free).
-//  3. Pairs. starts × goals in order (start-major: pair (i, j) before
-//     (i, j+1) before (i+1, 0)); pairs whose base yaw differs by more than
+//  3. Pairs. starts × goals in rounds: round r takes, for each start i in
+//     order, its r-th nearest goal (weighted joint distance, JointMetric),
+//     so a bad start (an arm joint on its limit) cannot use up max_pairs;
+//     pairs whose base yaw differs by more than
 //     max_pair_yaw (default π/2, wrapped) are skipped — a larger base turn
 //     while holding a handle is implausible (the reference run keeps ≤ 2 rad;
 //     π/2 is stricter and prunes pairs that rarely succeed) — and at most
 //     max_pairs are tried, one at a time: trajopt (TrajoptOptions from
-//     PlanOptions; the context's collision terms: world ESDF, swept, self),
+//     PlanOptions; the context's collision terms: world ESDF, swept (robot
+//     spheres, and the moving object's with a narrower band), self),
 //     time scaling + resampling (samples clamped into the joint limits: the
 //     spline may overshoot a bound a waypoint touches by ~1e-5), then
 //     (validate on) ValidateTrajectory on the resampled samples at their
@@ -135,6 +142,30 @@ struct PlanningContextOptions {
     o.covering.max_overshoot = 0.04;
     return o;
   }();
+  /// Spheres of the object's MOVING links (the door, the drawer: object
+  /// links not rigid with O'), which the world terms check against the
+  /// scene. Generated kitchens hang wall cabinets 2 cm apart; the default
+  /// grid above (12 spheres, a door panel 0.018 × 0.596 × 0.696 m) bulges
+  /// 3.3 cm past the door's free edge, so the CLOSED door "penetrates" its
+  /// neighbour by 1–2 cm whatever the robot does and every start fails.
+  /// This finer grid (≤ 128 spheres: 1 × 10 × 12 cells on that door) bulges
+  /// 1.3 cm. Self pairs grow with it (door spheres × robot spheres).
+  /// max_spheres ≤ 0 = the `spheres` options for every link.
+  collision::SphereModelOptions moving_object_spheres = [] {
+    collision::SphereModelOptions o;
+    o.fitter = collision::SphereFitter::kCovering;
+    o.covering.max_spheres = 128;
+    o.covering.max_overshoot = 0.01;
+    return o;
+  }();
+  /// Activation band η (m) of the world terms for the moving object's
+  /// spheres (collision.activation_distance for the robot's). The door's
+  /// spheres move with q_O only, and a closed door flush with a neighbour
+  /// starts inside a 2 cm band: the hinge cost then pushes q_O against the
+  /// chain penalty, and trajopt ends with the chain open by ~1 mm / 0.012
+  /// rad at the first waypoints (kitchen_level2/3). Penetration (the
+  /// violation) is checked the same; the band only shapes the cost.
+  double moving_object_activation = 0.002;
   /// Rows of each IK collision cost (world, self): active terms fill the
   /// rows in order, the overflow is folded into the last row as
   /// √(Σ ρ²) (same cost ½Σρ², Gauss–Newton on the sum), so IK's normal

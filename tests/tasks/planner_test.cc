@@ -17,6 +17,7 @@
 #include "engine/scene/scene.h"
 #include "engine/collision/sphere_cost.h"
 #include "engine/ik/ik.h"
+#include "engine/sdf/esdf_query.h"
 #include "engine/tasks/planner.h"
 #include "tests/common/assets.h"
 #include "tests/common/status_matchers.h"
@@ -34,6 +35,16 @@ const RobotDescription& Robot() {
     return new RobotDescription(*std::move(robot));
   }();
   return *r;
+}
+
+// configs/scenes/kitchen_level<level>.yaml, loaded once per level.
+const SceneDescription& KitchenLevel(int level) {
+  static std::map<int, SceneDescription>* scenes = new std::map<int, SceneDescription>;
+  auto it = scenes->find(level);
+  if (it != scenes->end()) return it->second;
+  auto scene = LoadScene(ProjectFile("configs/scenes/kitchen_level" + std::to_string(level) + ".yaml"));
+  EXPECT_TRUE(scene.ok()) << scene.status();
+  return scenes->emplace(level, scene.ok() ? *std::move(scene) : SceneDescription{}).first->second;
 }
 
 const SceneDescription& Kitchen() {
@@ -123,6 +134,8 @@ const Task& Cached(const std::string& key) {
   if (key == "drawer") t = MakeTask("base_cabinet_drawer", "front_center", nullptr, "");
   if (key == "kitchen_wall_cabinet") t = MakeTask("wall_cabinet", "front_center", &Kitchen(), "wall_cabinet");
   if (key == "kitchen_drawer") t = MakeTask("base_cabinet_drawer", "front_center", &Kitchen(), "counter_run");
+  if (key == "level2_wall_cabinet") t = MakeTask("wall_cabinet", "front_center", &KitchenLevel(2), "task_wall_cabinet");
+  if (key == "level3_wall_cabinet") t = MakeTask("wall_cabinet", "front_center", &KitchenLevel(3), "task_wall_cabinet");
   if (key == "room_door") t = MakeTask("wall_cabinet", "front_center", &DoorRoom(), "cabinet");
   if (key == "high_door") t = MakeTask("wall_cabinet", "front_center", nullptr, "", 3.2);
   EXPECT_TRUE(t.ok()) << key << ": " << t.status();
@@ -213,22 +226,73 @@ TEST(PlanTasks, DrawerPullsThirtyCentimetresInFreeSpace) {
   CheckSuccess(t, results[0], 0.0, 0.3);
 }
 
-// The kitchen's own task element, the wall cabinet over the counter, is out
-// of summit_franka's reach: every IK solution puts the base inside the
-// counter (measured: the best sphere clearance of collision-blind IK
-// solutions is −5 cm). PlanTasks must say so (kIkFail), quickly. (The
-// fridge door in this kitchen fails too: one collision-free start, and the
-// goal configurations need more than π/2 of base yaw. Doors in a scene are
-// left to a roomier scene.)
-TEST(PlanTasks, KitchenWallCabinetIsOutOfReach) {
+// The kitchen's own task element, the wall cabinet over the counter: the
+// handle sits at the top of summit_franka's reach band with the base at the
+// counter front (engine/scenegen/kitchen_check.h), so collision-blind IK
+// from the heuristic seeds puts the base inside the counter; the planner's
+// free-floor seeds (the base slid back until its spheres clear the ESDF)
+// and the second, exhaustive IK round find the few collision-free starts.
+// The job's IK budget (configs/jobs: 512 seeds, 8 clusters).
+TEST(PlanTasks, KitchenWallCabinetDoorOpens) {
   const Task& t = Cached("kitchen_wall_cabinet");
   ASSERT_NE(t.context, nullptr);
   ASSERT_NE(t.context->esdf, nullptr);
-  const PlanItem item = Item(t, 0.0, M_PI / 2);
-  ASSERT_OK_AND_ASSIGN(const auto results, PlanTasks(*t.context, {&item, 1}, TestOptions()));
+  const PlanItem item = Item(t, 0.0, 1.2);
+  PlanOptions o = TestOptions();
+  o.ik_seeds = 512;
+  o.ik_clusters = 8;
+  o.random_seed = 1;
+  ASSERT_OK_AND_ASSIGN(const auto results, PlanTasks(*t.context, {&item, 1}, o));
   Print("wall cabinet, kitchen", results[0]);
-  EXPECT_EQ(results[0].status, PlanStatus::kIkFail);
+  CheckSuccess(t, results[0], 0.0, 1.2);
+  EXPECT_TRUE(results[0].validation.world_collision_checked);
 }
+
+// kitchen_level2 and 3 (the paper's experiment, engine/scenegen): the task wall
+// cabinet hangs 2 cm from its neighbour. With the coarse object spheres
+// (12 per door) the CLOSED door's spheres penetrated the neighbour by
+// ~2 cm, so every start was "in collision" (0/12 in the paper run); with
+// finer ones the door still starts inside the 2 cm activation band, which
+// pulled the chain open at the first waypoints (strict drift failed): the
+// moving object's world terms now use a 2 mm band. Checked here: the
+// door's spheres clear the neighbour at the start, and the plan passes
+// strict validation.
+class GeneratedKitchen : public ::testing::TestWithParam<int> {};
+
+TEST_P(GeneratedKitchen, WallCabinetNextToANeighbour) {
+  const Task& t = Cached("level" + std::to_string(GetParam()) + "_wall_cabinet");
+  ASSERT_NE(t.context, nullptr);
+  ASSERT_NE(t.context->esdf, nullptr);
+  const PlanItem item = Item(t, 0.0, 1.2);
+  PlanOptions o = TestOptions();
+  o.ik_seeds = 128;
+  o.ik_clusters = 4;
+  o.random_seed = 1;
+  ASSERT_OK_AND_ASSIGN(const auto results, PlanTasks(*t.context, {&item, 1}, o));
+  Print(("wall cabinet, kitchen_level" + std::to_string(GetParam())).c_str(), results[0]);
+  CheckSuccess(t, results[0], 0.0, 1.2);
+  EXPECT_TRUE(results[0].validation.world_collision_checked);
+  // The door's spheres at the start, against the ESDF: clear (≤ tolerance).
+  const Vkc& vkc = *t.context->vkc;
+  const collision::SphereModel& sp = *t.context->spheres;
+  Data data(vkc.model);
+  ForwardKinematics(vkc.model, data, results[0].waypoints.col(0), vkc.X_W_robot_root);
+  std::vector<double> c(3 * static_cast<size_t>(sp.num_spheres));
+  collision::ComputeSphereCenters(sp, data, c.data());
+  const int door_index = vkc.ObjectLinkIndex("door");
+  ASSERT_GE(door_index, 0);
+  const int door = vkc.object_links[door_index].link;
+  int door_spheres = 0;
+  for (const int s : t.context->world_spheres) {
+    if (sp.link[s] != door) continue;
+    ++door_spheres;
+    EXPECT_LE(sp.radius[s] - sdf::EsdfDistance(t.context->esdf->view(), c[3 * s], c[3 * s + 1], c[3 * s + 2], nullptr),
+              0.0);
+  }
+  EXPECT_GT(door_spheres, 12);
+}
+
+INSTANTIATE_TEST_SUITE_P(PlanTasks, GeneratedKitchen, ::testing::Values(2, 3));
 
 TEST(PlanTasks, DoorToNinetyDegreesInASceneWithObstacles) {
   const Task& t = Cached("room_door");
