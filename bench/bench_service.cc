@@ -43,7 +43,7 @@ struct Args {
   int batch_wait_us = -1;  // -1 = the server's default
   bool plan = false;       // also measure Plan (door, free space)
   std::vector<int> plan_clients = {1, 2, 4};
-  std::string address;
+  std::string address{};
 };
 
 bool ParseArgs(int argc, char** argv, Args& args) {

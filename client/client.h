@@ -41,21 +41,21 @@ enum class HealthState { kServing, kNotServing, kServiceUnknown };
 /// end effector), or, on a VKC, the object's joints at `object_state`
 /// (original object convention) with the chain closed.
 struct IkGoalSpec {
-  std::string link;
-  std::optional<Eigen::Isometry3d> X_WL;
-  std::map<std::string, double> object_state;
-  std::vector<double> axis_mask;       // (x, y, z, rx, ry, rz) of 0/1; empty = all six
-  std::vector<Eigen::VectorXd> seeds;  // in the `dof_names` order given to SolveIk
+  std::string link{};
+  std::optional<Eigen::Isometry3d> X_WL{};
+  std::map<std::string, double> object_state{};
+  std::vector<double> axis_mask{};       // (x, y, z, rx, ry, rz) of 0/1; empty = all six
+  std::vector<Eigen::VectorXd> seeds{};  // in the `dof_names` order given to SolveIk
 };
 
 /// One Plan item: a start and a goal, each either an object state
 /// (original object convention, by joint name) or a full VKC state (in the
 /// `dof_names` order given to Plan).
 struct PlanItemSpec {
-  std::map<std::string, double> start_object;
-  std::optional<Eigen::VectorXd> start_state;
-  std::map<std::string, double> goal_object;
-  std::optional<Eigen::VectorXd> goal_state;
+  std::map<std::string, double> start_object{};
+  std::optional<Eigen::VectorXd> start_state{};
+  std::map<std::string, double> goal_object{};
+  std::optional<Eigen::VectorXd> goal_state{};
 };
 
 /// One item's plan; X is n × T in the `dof_names` order, spaced dt (s).

@@ -7,5 +7,9 @@ asset_roots: [.]                  # relative to this file: the configs/ folder
 cache_budget_mb: 2048             # robots + objects + scenes/ESDFs + VKCs
 max_message_mb: 64
 max_batch_size: 4096              # items per request
+batching: true                    # IK/Plan items of concurrent calls solved together
+solver_batch_size: 64             # items per engine call
+batch_wait_us: 0                  # 0: batch only what queues while workers are busy
+max_queued_items: 65536           # beyond: RESOURCE_EXHAUSTED
 drain_grace_s: 10                 # SIGTERM: time for in-flight calls
 log_level: info

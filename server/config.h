@@ -23,7 +23,12 @@ struct ServerConfig {
   // same model and options are solved in one engine call.
   bool batching = true;                            // false: every call solved on its own
   int solver_batch_size = 64;                      // goals per engine call
-  int batch_wait_us = 2000;                        // oldest goal's wait before a partial batch runs
+  // Oldest goal's wait before a partial batch runs. 0 (default): a free
+  // worker takes whatever is queued at once, so batches form only while all
+  // workers are busy — measured best on CPU (bench/RESULTS.md "service":
+  // 2000 µs cost a lone client 10× its throughput, 0 µs gains 1.5× at 16
+  // clients over no batching).
+  int batch_wait_us = 0;
   int max_queued_items = 65536;                    // across all queues; beyond: RESOURCE_EXHAUSTED
   double drain_grace_s = 10.0;                     // SIGTERM: time to finish in-flight calls
   LogLevel log_level = LogLevel::kInfo;

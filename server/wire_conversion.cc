@@ -361,6 +361,11 @@ absl::StatusOr<Eigen::VectorXd> ObjectVectorFromWire(const v1::JointVector& join
 
 }  // namespace
 
+// g++ 12 reports the disengaged std::optional<Eigen::VectorXd> members of
+// PlanItem as "maybe uninitialized" when the item is moved into the StatusOr
+// (a known false positive with optional + Eigen's DenseStorage).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 absl::StatusOr<tasks::PlanItem> PlanItemFromWire(const v1::PlanItem& wire, const Vkc& vkc, int index) {
   const std::string field = absl::StrCat("items[", index, "]");
   tasks::PlanItem item;
@@ -398,6 +403,7 @@ absl::StatusOr<tasks::PlanItem> PlanItemFromWire(const v1::PlanItem& wire, const
   }
   return item;
 }
+#pragma GCC diagnostic pop
 
 absl::StatusOr<tasks::PlanOptions> PlanOptionsFromWire(const v1::PlanOptions& wire) {
   tasks::PlanOptions o;

@@ -31,7 +31,7 @@ struct WaveRecord {
 
 struct GoalState {
   std::mutex mutex;
-  std::vector<WaveRecord> waves;
+  std::vector<WaveRecord> waves;         // grown as waves finish (num_seeds may be huge)
   int prefix_end = 0;                    // waves [0, prefix_end) are complete and accounted
   std::vector<Eigen::VectorXd> unique;   // unique solutions of the prefix
   std::atomic<int> resolved_wave{INT_MAX};  // last wave of the result once enough solutions
@@ -47,8 +47,10 @@ bool IsUnique(const JointMetric& metric, const std::vector<Eigen::VectorXd>& kep
 }
 
 // Advances the goal's complete prefix; called with the goal's mutex held.
-void AdvancePrefix(GoalState& st, const JointMetric& metric, const IkOptions& o) {
-  if (st.resolved_wave.load() != INT_MAX) return;
+// Returns true when this call finished the goal: enough solutions, or all
+// `num_waves` waves accounted.
+bool AdvancePrefix(GoalState& st, const JointMetric& metric, const IkOptions& o, int num_waves) {
+  if (st.resolved_wave.load() != INT_MAX || st.prefix_end == num_waves) return false;
   const int W = static_cast<int>(st.waves.size());
   while (st.prefix_end < W && st.waves[st.prefix_end].done && !st.waves[st.prefix_end].interrupted) {
     for (const IkSolution& s : st.waves[st.prefix_end].solutions) {
@@ -57,9 +59,10 @@ void AdvancePrefix(GoalState& st, const JointMetric& metric, const IkOptions& o)
     ++st.prefix_end;
     if (o.enough_solutions > 0 && static_cast<int>(st.unique.size()) >= o.enough_solutions) {
       st.resolved_wave.store(st.prefix_end - 1);
-      return;
+      return true;
     }
   }
+  return st.prefix_end == num_waves;
 }
 
 absl::StatusOr<std::vector<IkResult>> Solve(const Model& model, const Vkc* vkc, std::span<const IkGoal> goals,
@@ -93,7 +96,6 @@ absl::StatusOr<std::vector<IkResult>> Solve(const Model& model, const Vkc* vkc, 
   const int S = options.seeds_per_wave;
   const int W = (options.num_seeds + S - 1) / S;
   std::vector<GoalState> states(G);
-  for (GoalState& st : states) st.waves.resize(W);
 
   std::optional<Clock::time_point> deadline = cancel.deadline;
   if (std::isfinite(options.time_budget_s)) {
@@ -102,6 +104,7 @@ absl::StatusOr<std::vector<IkResult>> Solve(const Model& model, const Vkc* vkc, 
     deadline = deadline.has_value() ? std::min(*deadline, budget) : budget;
   }
   std::atomic<int> stop_reason{0};
+  std::atomic<int> unresolved{G};  // goals that may still need waves
   std::atomic<int64_t> next{0};
   const int64_t total = static_cast<int64_t>(G) * W;
 
@@ -110,7 +113,7 @@ absl::StatusOr<std::vector<IkResult>> Solve(const Model& model, const Vkc* vkc, 
     ik_internal::StopCheck stop(cancel, deadline, &stop_reason);
     Eigen::VectorXd x(n);
     std::vector<Eigen::VectorXd> wave_unique;
-    while (stop_reason.load(std::memory_order_relaxed) == 0) {
+    while (stop_reason.load(std::memory_order_relaxed) == 0 && unresolved.load(std::memory_order_relaxed) > 0) {
       const int64_t u = next.fetch_add(1);
       if (u >= total) break;
       const int w = static_cast<int>(u / G);
@@ -149,9 +152,10 @@ absl::StatusOr<std::vector<IkResult>> Solve(const Model& model, const Vkc* vkc, 
       const double dt = Seconds(Clock::now() - t0);
       std::lock_guard<std::mutex> lock(st.mutex);
       rec.done = true;
+      if (static_cast<int>(st.waves.size()) <= w) st.waves.resize(w + 1);
       st.waves[w] = std::move(rec);
       st.compute_time_s += dt;
-      AdvancePrefix(st, metric, options);
+      if (AdvancePrefix(st, metric, options, W)) unresolved.fetch_sub(1);
     }
   };
 
@@ -173,7 +177,7 @@ absl::StatusOr<std::vector<IkResult>> Solve(const Model& model, const Vkc* vkc, 
     IkResult& res = results[goal_index[gi]];
     const int resolved = st.resolved_wave.load();
     const bool complete = resolved != INT_MAX || st.prefix_end == W;
-    const int last = resolved != INT_MAX ? resolved : W - 1;
+    const int last = resolved != INT_MAX ? resolved : static_cast<int>(st.waves.size()) - 1;
     std::vector<IkSolution> sols;
     for (int w = 0; w <= last; ++w) {
       const WaveRecord& rec = st.waves[w];

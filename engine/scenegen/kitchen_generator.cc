@@ -744,7 +744,7 @@ std::string Num(double v) {
   std::string s = absl::StrFormat("%.4f", v);
   while (!s.empty() && s.back() == '0') s.pop_back();
   if (!s.empty() && s.back() == '.') s.pop_back();
-  if (s == "-0") s = "0";
+  if (s == "-0") return std::string(1, '0');  // (not s = "0": g++ 12 -Wrestrict false positive)
   return s;
 }
 std::string Vec(const Eigen::Vector3d& v) { return absl::StrCat("[", Num(v.x()), ", ", Num(v.y()), ", ", Num(v.z()), "]"); }

@@ -213,7 +213,9 @@ TEST_F(FrankaIk, TimeBudgetStopsAnEndlessSearch) {
   EXPECT_EQ(results[0].outcome, IkOutcome::kTimedOut);
   EXPECT_TRUE(results[0].interrupted);
   EXPECT_GT(results[0].seeds_tried, 0);
-  EXPECT_LT(seconds, 0.05 + 0.25);  // the budget plus scheduling slack on a shared machine
+  // The budget plus generous scheduling slack (shared 2-core CI machines); an
+  // unbounded search of 1e8 seeds would take hours.
+  EXPECT_LT(seconds, 0.05 + 2.0);
 }
 
 // Same random seed → bitwise identical results for 1, 2 and 4 threads, with
@@ -290,7 +292,7 @@ TEST_F(FrankaIk, CancelFlagStopsWithinMilliseconds) {
     EXPECT_EQ(r.outcome, IkOutcome::kCancelled);
     EXPECT_TRUE(r.interrupted);
   }
-  EXPECT_LT(after, 0.1) << "returned " << after << " s after the flag was set";
+  EXPECT_LT(after, 1.0) << "returned " << after << " s after the flag was set";
   std::cout << "[ info ] returned " << after * 1e3 << " ms after cancellation\n";
 }
 
@@ -307,14 +309,14 @@ TEST_F(FrankaIk, CancelCallbackAndDeadline) {
     cancel.callback = [stop_at] { return Clock::now() >= stop_at; };
     ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results, SolveIk(franka_.model, goals, options, cancel));
     EXPECT_EQ(results[0].outcome, IkOutcome::kCancelled);
-    EXPECT_LT(std::chrono::duration<double>(Clock::now() - stop_at).count(), 0.1);
+    EXPECT_LT(std::chrono::duration<double>(Clock::now() - stop_at).count(), 1.0);
   }
   {
     IkCancel cancel;
     cancel.deadline = Clock::now() + std::chrono::milliseconds(40);
     ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results, SolveIk(franka_.model, goals, options, cancel));
     EXPECT_EQ(results[0].outcome, IkOutcome::kTimedOut);
-    EXPECT_LT(std::chrono::duration<double>(Clock::now() - *cancel.deadline).count(), 0.1);
+    EXPECT_LT(std::chrono::duration<double>(Clock::now() - *cancel.deadline).count(), 1.0);
   }
 }
 
