@@ -249,7 +249,7 @@ int main(int argc, char** argv) {
   std::printf("SolveIk, summit_franka TCP pose goals, %d seeds/goal, %d goal(s)/call, %.1f s per row, server threads %d, "
               "batch wait %s us\n",
               args.seeds, args.goals_per_call, args.duration_s, args.threads,
-              args.batch_wait_us >= 0 ? std::to_string(args.batch_wait_us).c_str() : "default (2000)");
+              args.batch_wait_us >= 0 ? std::to_string(args.batch_wait_us).c_str() : "the server default (0)");
   std::printf("| mode | clients | calls | items/s | p50 ms | p99 ms | solved | errors |\n");
   std::printf("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
   for (const Row& r : rows) {
