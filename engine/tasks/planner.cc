@@ -237,29 +237,33 @@ collision::LinkPairMask PlanningSelfMask(const Vkc& vkc, const collision::Sphere
   return mask;
 }
 
-// `base` with the spheres of the links where use_other[l] taken from
-// `other` (both bound to the same Model), sorted by link as SphereModel
-// requires.
-collision::SphereModel SpliceLinkSpheres(const collision::SphereModel& base, const collision::SphereModel& other,
-                                         const std::vector<char>& use_other) {
+// Which checks a sphere of a spliced model takes part in.
+enum class SphereRole : char { kBoth, kSelfOnly, kWorldOnly };
+
+// `base` plus, on the links where add[l], the spheres of `other` (both bound
+// to the same Model), sorted by link as SphereModel requires; role[s]: base
+// spheres of those links kSelfOnly, the added ones kWorldOnly, the rest
+// kBoth.
+collision::SphereModel AddLinkSpheres(const collision::SphereModel& base, const collision::SphereModel& other,
+                                      const std::vector<char>& add, std::vector<SphereRole>& role) {
   collision::SphereModel out = base;
   out.link.clear();
   out.center_L.clear();
   out.radius.clear();
   out.link_begin.assign(1, 0);
-  for (int l = 0; l < base.num_links; ++l) {
-    const collision::SphereModel& src = use_other[l] ? other : base;
+  role.clear();
+  auto copy = [&](const collision::SphereModel& src, int l, SphereRole r) {
     for (int s = src.link_begin[l]; s < src.link_begin[l + 1]; ++s) {
       out.link.push_back(l);
       out.center_L.insert(out.center_L.end(), src.center_L.begin() + 3 * s, src.center_L.begin() + 3 * s + 3);
       out.radius.push_back(src.radius[s]);
+      role.push_back(r);
     }
+  };
+  for (int l = 0; l < base.num_links; ++l) {
+    copy(base, l, add[l] ? SphereRole::kSelfOnly : SphereRole::kBoth);
+    if (add[l]) copy(other, l, SphereRole::kWorldOnly);
     out.link_begin.push_back(static_cast<int>(out.link.size()));
-    if (use_other[l]) {
-      out.self_buffer[l] = other.self_buffer[l];
-      out.source[l] = other.source[l];
-      out.fit_report[l] = other.fit_report[l];
-    }
   }
   out.num_spheres = static_cast<int>(out.link.size());
   out.warnings.insert(out.warnings.end(), other.warnings.begin(), other.warnings.end());
@@ -308,9 +312,11 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
   AUTOMOMA_ASSIGN_OR_RETURN(collision::SphereModel spheres,
                             collision::BuildSphereModel(vkc->model, &vkc->tree, options.sphere_config.get(),
                                                         options.spheres));
+  std::vector<SphereRole> role;
   if (options.moving_object_spheres.covering.max_spheres > 0 && !vkc->object_links.empty()) {
     // Refit the moving object links (see PlanningContextOptions::
-    // moving_object_spheres): a second fit of those links only, spliced in.
+    // moving_object_spheres): a second, finer fit of those links only, added
+    // for the world terms; their coarse spheres stay for the self pairs.
     std::vector<char> is_object(vkc->model.num_links, 0);
     for (const VkcObjectLink& l : vkc->object_links) {
       if (l.link >= 0) is_object[l.link] = 1;
@@ -324,15 +330,32 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
       }
       AUTOMOMA_ASSIGN_OR_RETURN(const collision::SphereModel fine,
                                 collision::BuildSphereModel(vkc->model, &vkc->tree, nullptr, mo));
-      spheres = SpliceLinkSpheres(spheres, fine, moving);
+      spheres = AddLinkSpheres(spheres, fine, moving, role);
     }
   }
   ctx->spheres = std::make_shared<const collision::SphereModel>(std::move(spheres));
-  ctx->world_spheres = WorldSphereIndices(*vkc, *ctx->spheres);
-  ctx->self = std::make_shared<const collision::SelfCollisionModel>(collision::MakeSelfCollisionModel(
-      *ctx->spheres,
-      PlanningSelfMask(*vkc, *ctx->spheres, options.sphere_config.get(), options.always_colliding_samples,
-                       options.self_ignore_joint_distance)));
+  if (role.empty()) role.assign(ctx->spheres->num_spheres, SphereRole::kBoth);
+  for (const int k : WorldSphereIndices(*vkc, *ctx->spheres)) {
+    if (role[k] != SphereRole::kSelfOnly) ctx->world_spheres.push_back(k);
+  }
+  collision::SelfCollisionModel self = collision::MakeSelfCollisionModel(
+      *ctx->spheres, PlanningSelfMask(*vkc, *ctx->spheres, options.sphere_config.get(), options.always_colliding_samples,
+                                      options.self_ignore_joint_distance));
+  {
+    // The fine moving-object spheres are for the world only.
+    size_t kept = 0;
+    for (size_t p = 0; p < self.pair_a.size(); ++p) {
+      if (role[self.pair_a[p]] == SphereRole::kWorldOnly || role[self.pair_b[p]] == SphereRole::kWorldOnly) continue;
+      self.pair_a[kept] = self.pair_a[p];
+      self.pair_b[kept] = self.pair_b[p];
+      self.pair_buffer[kept] = self.pair_buffer[p];
+      ++kept;
+    }
+    self.pair_a.resize(kept);
+    self.pair_b.resize(kept);
+    self.pair_buffer.resize(kept);
+  }
+  ctx->self = std::make_shared<const collision::SelfCollisionModel>(std::move(self));
 
   std::set<std::string> exclude;
   if (!object_element.empty()) {

@@ -149,8 +149,10 @@ struct PlanningContextOptions {
   /// 3.3 cm past the door's free edge, so the CLOSED door "penetrates" its
   /// neighbour by 1–2 cm whatever the robot does and every start fails.
   /// This finer grid (≤ 128 spheres: 1 × 10 × 12 cells on that door) bulges
-  /// 1.3 cm. Self pairs grow with it (door spheres × robot spheres).
-  /// max_spheres ≤ 0 = the `spheres` options for every link.
+  /// 1.3 cm. These fine spheres enter the WORLD checks only (world, swept,
+  /// IK feasibility); the coarse ones stay for the self pairs (robot vs
+  /// door), so the pair count does not grow. max_spheres ≤ 0 = the coarse
+  /// spheres everywhere.
   collision::SphereModelOptions moving_object_spheres = [] {
     collision::SphereModelOptions o;
     o.fitter = collision::SphereFitter::kCovering;
