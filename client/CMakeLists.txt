@@ -11,7 +11,7 @@ add_library(automoma_cli_remote STATIC cli/remote_commands.cc)
 target_link_libraries(automoma_cli_remote PUBLIC automoma_client nlohmann_json::nlohmann_json)
 
 add_library(automoma_cli_generate STATIC cli/generate_command.cc)
-target_link_libraries(automoma_cli_generate PUBLIC automoma_dataset)
+target_link_libraries(automoma_cli_generate PUBLIC automoma_dataset automoma_client)
 if(TARGET automoma_dataset_tasks)
   target_link_libraries(automoma_cli_generate PUBLIC automoma_dataset_tasks)
   target_compile_definitions(automoma_cli_generate PRIVATE AUTOMOMA_HAVE_TASK_PLANNER=1)

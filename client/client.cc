@@ -22,6 +22,34 @@ absl::StatusOr<v1::ServerInfo> Client::GetServerInfo() {
   return Call(*planner_, &v1::Planner::Stub::GetServerInfo, v1::GetServerInfoRequest());
 }
 
+absl::StatusOr<v1::DatasetProgress> Client::GenerateDataset(
+    const std::string& job_path, const std::string& output_dir, bool resume, uint64_t seed,
+    const std::function<void(const v1::DatasetProgress&)>& on_progress, double deadline_s) {
+  v1::GenerateDatasetRequest request;
+  request.mutable_job()->set_path(job_path);
+  request.set_output_dir(output_dir);
+  request.set_resume(resume);
+  request.set_seed(seed);
+  grpc::ClientContext context;
+  if (deadline_s > 0) {
+    context.set_deadline(std::chrono::system_clock::now() +
+                         std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                             std::chrono::duration<double>(deadline_s)));
+  }
+  std::unique_ptr<grpc::ClientReader<v1::DatasetProgress>> reader = planner_->GenerateDataset(&context, request);
+  v1::DatasetProgress message, last;
+  bool finished = false;
+  while (reader->Read(&message)) {
+    if (on_progress) on_progress(message);
+    finished = finished || message.finished();
+    last = message;
+  }
+  const grpc::Status status = reader->Finish();
+  if (!status.ok()) return FromGrpcStatus(status);
+  if (!finished) return absl::InternalError("GenerateDataset ended without a final progress message");
+  return last;
+}
+
 absl::StatusOr<HealthState> Client::CheckHealth(const std::string& service) {
   grpc::health::v1::HealthCheckRequest request;
   request.set_service(service);

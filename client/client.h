@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -119,6 +120,17 @@ class Client {
                                                              const std::string& scene_id = "");
 
   /// Direct stub access for RPCs the typed API does not wrap yet.
+  /// Runs a dataset job on the server (GenerateDataset, server streaming):
+  /// `job_path` and `output_dir` are server paths inside its asset roots
+  /// (output_dir "" = the job's). `on_progress` sees every message, the last
+  /// one with finished = true, which is also returned. No deadline unless
+  /// `deadline_s` > 0 (a job may run for hours); not retried (a job is not
+  /// idempotent without resume).
+  absl::StatusOr<v1::DatasetProgress> GenerateDataset(const std::string& job_path, const std::string& output_dir,
+                                                      bool resume, uint64_t seed,
+                                                      const std::function<void(const v1::DatasetProgress&)>& on_progress,
+                                                      double deadline_s = 0.0);
+
   v1::Planner::Stub& stub() { return *planner_; }
   const ClientOptions& options() const { return options_; }
 

@@ -2,11 +2,13 @@
 
 #include <atomic>
 #include <csignal>
+#include <filesystem>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "engine/common/status_macros.h"
 #include "engine/dataset/job.h"
+#include "engine/dataset/manifest.h"
 #include "engine/dataset/pipeline.h"
 #ifdef AUTOMOMA_HAVE_TASK_PLANNER
 #include "engine/dataset/task_planner.h"
@@ -40,7 +42,7 @@ absl::StatusOr<UnitPlanner> MakePlanner(const GenerateArgs& args, const Validate
   return absl::InvalidArgumentError(absl::StrCat("unknown --planner '", args.planner, "' (tasks | synthetic)"));
 }
 
-void PrintSummary(const JobSummary& s, int threads, std::ostream& out) {
+void PrintSceneTable(const std::vector<SceneSummary>& scenes, const SceneSummary* total, std::ostream& out) {
   out << absl::StrFormat("%-18s %6s %15s %9s %8s %12s %22s %22s\n", "scene", "units", "valid/attempted",
                          "rechecked", "success", "valid/s/thr", "base travel m (±std)", "arm rotation rad (±)");
   auto row = [&](const SceneSummary& r) {
@@ -50,8 +52,19 @@ void PrintSummary(const JobSummary& s, int threads, std::ostream& out) {
                            absl::StrFormat("%.3f ± %.3f", r.base_travel_m.mean, r.base_travel_m.stddev),
                            absl::StrFormat("%.3f ± %.3f", r.arm_rotation_rad.mean, r.arm_rotation_rad.stddev));
   };
-  for (const auto& scene : s.scenes) row(scene);
-  if (s.scenes.size() > 1) row(s.total);
+  for (const auto& scene : scenes) row(scene);
+  if (total != nullptr && scenes.size() > 1) row(*total);
+}
+
+void PrintProgressLine(int units_done, int units_total, int64_t valid, int64_t attempted, double valid_per_s,
+                       double eta_s, const std::string& unit, std::ostream& err) {
+  err << absl::StrFormat("\r[%d/%d units] valid %d/%d | %.2f valid/s | ETA %s | %s\033[K", units_done, units_total,
+                         valid, attempted, valid_per_s, Duration(eta_s), unit)
+      << std::flush;
+}
+
+void PrintSummary(const JobSummary& s, int threads, std::ostream& out) {
+  PrintSceneTable(s.scenes, &s.total, out);
   out << absl::StrFormat(
       "throughput: %d valid in %.2f s wall (%d thread%s) = %.3f valid/s = %.0f valid/h; units run %d, skipped %d%s\n",
       s.valid_this_run, s.elapsed_s, threads, threads == 1 ? "" : "s", s.valid_per_s, s.valid_per_h, s.units_run,
@@ -81,9 +94,7 @@ absl::Status RunGenerate(const GenerateArgs& args, std::ostream& out, std::ostre
   std::signal(SIGTERM, OnStopSignal);
   bool printed = false;
   auto progress = [&](const JobProgress& p) {
-    err << absl::StrFormat("\r[%d/%d units] valid %d/%d | %.2f valid/s | ETA %s | %s\033[K", p.units_done,
-                           p.units_total, p.valid, p.attempted, p.valid_per_s, Duration(p.eta_s), p.unit)
-        << std::flush;
+    PrintProgressLine(p.units_done, p.units_total, p.valid, p.attempted, p.valid_per_s, p.eta_s, p.unit, err);
     printed = true;
   };
   auto summary = RunJob(job, options, progress);
@@ -93,6 +104,38 @@ absl::Status RunGenerate(const GenerateArgs& args, std::ostream& out, std::ostre
   if (!summary.ok()) return summary.status();
   PrintSummary(*summary, args.num_threads, out);
   if (summary->cancelled) return absl::CancelledError("stopped by a signal; rerun with --resume to finish");
+  return absl::OkStatus();
+}
+
+absl::Status RunGenerateOnServer(Client& client, const GenerateArgs& args, std::ostream& out, std::ostream& err) {
+  auto absolute = [](const std::string& path) {
+    return path.empty() ? path : std::filesystem::absolute(path).lexically_normal().string();
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  bool printed = false;
+  auto final_message = client.GenerateDataset(
+      absolute(args.job_file), absolute(args.output_dir), args.resume, args.seed.value_or(0),
+      [&](const v1::DatasetProgress& p) {
+        if (p.finished()) return;
+        PrintProgressLine(p.units_done(), p.units_total(), p.valid_trajectories(), p.attempted_trajectories(),
+                          p.valid_per_second(), p.eta_s(), p.current_unit(), err);
+        printed = true;
+      });
+  if (printed) err << "\n";
+  if (!final_message.ok()) return final_message.status();
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (const std::string& file : final_message->output_files()) {
+    auto manifest = ReadManifest(file);
+    if (manifest.ok()) {
+      PrintSceneTable(SummarizeManifest(*manifest), nullptr, out);
+    } else {
+      out << "(manifest " << file << " is not readable here: " << manifest.status().message() << ")\n";
+    }
+  }
+  out << absl::StrFormat("throughput (server): %d valid of %d attempted in %.2f s wall = %.3f valid/s = %.0f valid/h\n",
+                         final_message->valid_trajectories(), final_message->attempted_trajectories(), wall_s,
+                         final_message->valid_per_second(), 3600.0 * final_message->valid_per_second());
+  out << final_message->message() << "\n";
   return absl::OkStatus();
 }
 

@@ -1,8 +1,9 @@
 #pragma once
 // `automoma generate JOB.yaml [--local] [--resume] [--out DIR] [--seed S]
 //  [--threads N] [--planner tasks|synthetic]`: runs a dataset job
-// in-process (engine/dataset/pipeline.h) with a live progress line on
-// stderr and a per-scene summary table on stdout.
+// in-process (--local, engine/dataset/pipeline.h) or on a server (the
+// GenerateDataset RPC), with a live progress line on stderr and a per-scene
+// summary table on stdout.
 
 #include <cstdint>
 #include <optional>
@@ -10,6 +11,7 @@
 #include <string>
 
 #include "absl/status/status.h"
+#include "client/client.h"
 
 namespace automoma::cli {
 
@@ -29,5 +31,13 @@ struct GenerateArgs {
 /// then runs it. SIGINT/SIGTERM stop it after the current unit (the manifest
 /// stays consistent; rerun with --resume).
 absl::Status RunGenerate(const GenerateArgs& args, std::ostream& out, std::ostream& err);
+
+/// The same job on a server (GenerateDataset RPC): `args.job_file` and
+/// `args.output_dir` are server paths inside its asset roots (relative paths
+/// are made absolute against this process's working directory, which is
+/// right for a server on the same machine). Live progress on stderr; at the
+/// end the totals, and the per-scene table when the manifest is readable
+/// here. --threads and --planner are the server's business and ignored.
+absl::Status RunGenerateOnServer(Client& client, const GenerateArgs& args, std::ostream& out, std::ostream& err);
 
 }  // namespace automoma::cli

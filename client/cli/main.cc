@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
   bool generate_local = false;
   uint64_t generate_seed = 0;
   generate->add_option("job", generate_args.job_file, "Job YAML")->required();
-  generate->add_flag("--local", generate_local, "Run in this process (the only mode so far)");
+  generate->add_flag("--local", generate_local, "Run in this process instead of on --server");
   generate->add_flag("--resume", generate_args.resume, "Continue the job in its output directory");
   generate->add_option("--out", generate_args.output_dir, "Output directory (overrides output.dir)");
   auto* generate_seed_option = generate->add_option("--seed", generate_seed, "Base seed (overrides seed)");
@@ -138,8 +138,10 @@ int main(int argc, char** argv) {
 
   if (*generate) {
     if (*generate_seed_option) generate_args.seed = generate_seed;
-    if (!generate_local) {  // server mode: the GenerateDataset RPC (wired by the service)
-      return Fail(absl::UnimplementedError("generate via the server is not wired yet; pass --local to run in-process"));
+    if (!generate_local) {  // server mode: the GenerateDataset RPC
+      automoma::Client client(options);
+      const absl::Status status = automoma::cli::RunGenerateOnServer(client, generate_args, std::cout, std::cerr);
+      return status.ok() ? 0 : Fail(status);
     }
     const absl::Status status = automoma::cli::RunGenerate(generate_args, std::cout, std::cerr);
     return status.ok() ? 0 : Fail(status);
