@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "absl/strings/str_cat.h"
 #include "engine/kinematics/robot.h"
 #include "engine/objects/object_config.h"
 #include "engine/vkc/chain_constraint.h"
@@ -218,6 +220,48 @@ TEST(CliTest, PlanThenValidateOnTheServer) {
   const auto missing = RunCli(prefix + "validate " + files + " " + dir + "/none.json");
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_THAT(missing.output, HasSubstr("NOT_FOUND"));
+}
+
+// `automoma --server ADDR generate JOB.yaml --out DIR`: the job runs on the
+// server (GenerateDataset); the CLI's totals agree with the manifest the
+// server wrote, and the per-scene table is printed from it.
+TEST(CliTest, GenerateOnTheServerWritesTheManifestItReports) {
+  const std::string root = ::testing::TempDir() + "/automoma_cli_generate_" + std::to_string(::getpid());
+  std::filesystem::remove_all(root);
+  std::filesystem::create_directories(root);
+  automoma::testing::ServerProcess server({"--config", ProjectFile("configs/server.yaml"), "--asset-root",
+                                           ProjectFile("configs"), "--asset-root", root});
+  ASSERT_TRUE(server.started()) << server.error();
+  {
+    std::ofstream job(root + "/job.yaml");
+    job << "name: cli_remote\n"
+        << "robot: " << ProjectFile("configs/robots/summit_franka.yaml") << "\n"
+        << "scenes: [" << ProjectFile("configs/scenes/kitchen_basic.yaml") << "]\n"
+        << "objects:\n  - element: wall_cabinet\n    grasps: [front_center]\n    tasks:\n"
+        << "      - {name: open_door, start: {door_joint: 0.0}, goal: {door_joint: 0.6}}\n"
+        << "trajectories_per_unit: 2\nik: {seeds: 32, clusters: 2}\nseed: 5\n"
+        << "output: {dir: " << root << "/unused, format: hdf5}\n";
+  }
+  const auto result = RunCli("--server " + server.grpc_address() + " generate " + root + "/job.yaml --out " + root +
+                             "/out");
+  ASSERT_EQ(result.exit_code, 0) << result.output << "\n" << server.Stderr();
+  EXPECT_THAT(result.output, HasSubstr("throughput (server):"));
+  EXPECT_THAT(result.output, HasSubstr("kitchen_basic"));  // the per-scene table from the manifest
+  std::ifstream manifest_file(root + "/out/manifest.json");
+  ASSERT_TRUE(manifest_file.good()) << result.output;
+  const nlohmann::json manifest = nlohmann::json::parse(manifest_file);
+  int64_t valid = 0, attempted = 0;
+  for (const auto& file : manifest.at("files")) {
+    valid += file.value("valid", int64_t{0});
+    attempted += file.value("attempted", int64_t{0});
+  }
+  EXPECT_EQ(attempted, 2);
+  EXPECT_THAT(result.output, HasSubstr(absl::StrCat(valid, " valid of ", attempted, " attempted")));
+  // A job outside the server's asset roots is refused with the server's message.
+  const auto escape = RunCli("--server " + server.grpc_address() + " generate /etc/hostname");
+  EXPECT_NE(escape.exit_code, 0);
+  EXPECT_THAT(escape.output, HasSubstr("PERMISSION_DENIED"));
+  std::filesystem::remove_all(root);
 }
 
 }  // namespace
