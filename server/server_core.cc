@@ -96,28 +96,36 @@ ServerCore::~ServerCore() {
 
 // ---------------------------------------------------------------- IK
 
-struct ServerCore::IkCallState {
-  IkCall call;
-  IkDone done;
-  std::atomic<bool> stopped{false};
-  std::atomic<bool> client_cancelled{false};
-
-  // Latches the stop: past the deadline or the client gone.
-  bool Stopped() {
+// Latches the stop of a batched call: once its deadline passes or its client
+// goes away it stays stopped, and says which of the two it was.
+struct CallStopLatch {
+  bool Stopped(const std::optional<std::chrono::steady_clock::time_point>& deadline,
+               const std::function<bool()>& cancelled) {
     if (stopped.load(std::memory_order_relaxed)) return true;
-    if (call.cancelled && call.cancelled()) {
+    if (cancelled && cancelled()) {
       client_cancelled = true;
       stopped = true;
-    } else if (call.deadline && std::chrono::steady_clock::now() >= *call.deadline) {
+    } else if (deadline && std::chrono::steady_clock::now() >= *deadline) {
       stopped = true;
     }
     return stopped.load(std::memory_order_relaxed);
   }
-  absl::Status StopStatus() const {
-    if (client_cancelled) return absl::CancelledError("SolveIk was cancelled by the client");
-    return absl::DeadlineExceededError(
-        absl::StrCat("SolveIk deadline passed before its ", call.goals.size(), " goals were solved"));
+  absl::Status Status(const char* rpc, size_t num_items, const char* what) const {
+    if (client_cancelled) return absl::CancelledError(absl::StrCat(rpc, " was cancelled by the client"));
+    return absl::DeadlineExceededError(absl::StrCat(rpc, " deadline passed before its ", num_items, " ", what));
   }
+
+  std::atomic<bool> stopped{false};  // also the batcher's cancel flag for the call's items
+  std::atomic<bool> client_cancelled{false};
+};
+
+struct ServerCore::IkCallState {
+  IkCall call;
+  IkDone done;
+  CallStopLatch stop;
+
+  bool Stopped() { return stop.Stopped(call.deadline, call.cancelled); }
+  absl::Status StopStatus() const { return stop.Status("SolveIk", call.goals.size(), "goals were solved"); }
 };
 
 std::string IkContextKey(const std::string& model_id, const IkOptions& o) {
@@ -138,7 +146,7 @@ absl::Status ServerCore::SubmitIk(IkCall call, IkDone done) {
   items.reserve(state->call.goals.size());
   for (size_t g = 0; g < state->call.goals.size(); ++g) items.push_back({state, static_cast<int>(g)});
   const std::string key = IkContextKey(state->call.model_id, state->call.options);
-  return ik_batcher_->Submit(key, std::move(items), &state->stopped, [state](std::vector<IkResult> results) {
+  return ik_batcher_->Submit(key, std::move(items), &state->stop.stopped, [state](std::vector<IkResult> results) {
     IkDone done = std::move(state->done);
     if (state->Stopped()) {
       done(state->StopStatus());
@@ -155,7 +163,7 @@ void ServerCore::SolveIkBatch(std::span<const BatchItem<IkWorkItem>> items, std:
   for (size_t i = 0; i < items.size(); ++i) {
     IkCallState* state = items[i].item->state.get();
     if (state->Stopped()) {
-      results[i].outcome = state->client_cancelled ? IkOutcome::kCancelled : IkOutcome::kTimedOut;
+      results[i].outcome = state->stop.client_cancelled ? IkOutcome::kCancelled : IkOutcome::kTimedOut;
       continue;
     }
     if (std::find(calls.begin(), calls.end(), state) == calls.end()) calls.push_back(state);
@@ -468,24 +476,10 @@ struct ServerCore::PlanCallState {
   std::shared_ptr<const LoadedVkc> vkc;
   std::shared_ptr<const LoadedScene> scene;
   std::shared_ptr<const tasks::PlanningContext> context;
-  std::atomic<bool> stopped{false};
-  std::atomic<bool> client_cancelled{false};
+  CallStopLatch stop;
 
-  bool Stopped() {
-    if (stopped.load(std::memory_order_relaxed)) return true;
-    if (call.cancelled && call.cancelled()) {
-      client_cancelled = true;
-      stopped = true;
-    } else if (call.deadline && std::chrono::steady_clock::now() >= *call.deadline) {
-      stopped = true;
-    }
-    return stopped.load(std::memory_order_relaxed);
-  }
-  absl::Status StopStatus() const {
-    if (client_cancelled) return absl::CancelledError("Plan was cancelled by the client");
-    return absl::DeadlineExceededError(
-        absl::StrCat("Plan deadline passed before its ", call.items.size(), " items were planned"));
-  }
+  bool Stopped() { return stop.Stopped(call.deadline, call.cancelled); }
+  absl::Status StopStatus() const { return stop.Status("Plan", call.items.size(), "items were planned"); }
 };
 
 namespace {
@@ -536,7 +530,7 @@ absl::Status ServerCore::SubmitPlan(PlanCall call, PlanDone done) {
   std::vector<PlanWorkItem> items;
   for (size_t i = 0; i < state->call.items.size(); ++i) items.push_back({state, static_cast<int>(i)});
   const std::string context_key = absl::StrCat(key, "|", PlanOptionsKey(state->call.options));
-  return plan_batcher_->Submit(context_key, std::move(items), &state->stopped,
+  return plan_batcher_->Submit(context_key, std::move(items), &state->stop.stopped,
                                [state](std::vector<tasks::PlanResult> results) {
                                  PlanDone done = std::move(state->done);
                                  if (state->Stopped()) {
@@ -554,7 +548,7 @@ void ServerCore::PlanBatch(std::span<const BatchItem<PlanWorkItem>> items, std::
   for (size_t i = 0; i < items.size(); ++i) {
     PlanCallState* state = items[i].item->state.get();
     if (state->Stopped()) {
-      results[i].status = state->client_cancelled ? tasks::PlanStatus::kCancelled : tasks::PlanStatus::kTimedOut;
+      results[i].status = state->stop.client_cancelled ? tasks::PlanStatus::kCancelled : tasks::PlanStatus::kTimedOut;
       continue;
     }
     if (std::find(calls.begin(), calls.end(), state) == calls.end()) calls.push_back(state);

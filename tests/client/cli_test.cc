@@ -15,6 +15,7 @@
 #include "engine/vkc/chain_constraint.h"
 #include "engine/vkc/vkc.h"
 #include "tests/common/assets.h"
+#include "tests/common/run_command.h"
 #include "tests/common/status_matchers.h"
 #include "tests/service/server_process.h"
 
@@ -24,20 +25,7 @@ namespace {
 using ::automoma::testing::ProjectFile;
 using ::testing::HasSubstr;
 
-struct CommandResult {
-  int exit_code;
-  std::string output;  // stdout + stderr
-};
-
-CommandResult RunCli(const std::string& args) {
-  const std::string command = std::string(AUTOMOMA_BINARY_DIR) + "/bin/automoma " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  for (size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) output.append(buffer, n);
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), output};
-}
+using ::automoma::testing::RunCli;
 
 Eigen::Vector3d Position(const nlohmann::json& link) {
   return {link["position"][0].get<double>(), link["position"][1].get<double>(), link["position"][2].get<double>()};

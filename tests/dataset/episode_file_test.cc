@@ -9,6 +9,7 @@
 #include <random>
 
 #include "tests/common/assets.h"
+#include "tests/common/run_command.h"
 #include "tests/common/status_matchers.h"
 
 namespace automoma {
@@ -99,13 +100,9 @@ TEST_F(EpisodeFileTest, PythonH5pyReadsTheDocumentedLayout) {
   }
   std::ofstream(dir_ / "expected.json") << expected.dump();
   const std::string command = "/usr/bin/python3 " + ::automoma::testing::ProjectFile("tests/dataset/check_episode_file.py") +
-                              " " + path + " " + (dir_ / "expected.json").string() + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string output;
-  char buffer[1024];
-  for (size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) output.append(buffer, n);
-  EXPECT_EQ(WEXITSTATUS(pclose(pipe)), 0) << output;
+                              " " + path + " " + (dir_ / "expected.json").string();
+  const ::automoma::testing::CommandResult checked = ::automoma::testing::RunCommand(command);
+  EXPECT_EQ(checked.exit_code, 0) << checked.output;
 }
 
 TEST_F(EpisodeFileTest, ReplacesAnExistingFileAtomically) {

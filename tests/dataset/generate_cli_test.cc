@@ -22,6 +22,7 @@
 #include "engine/dataset/episode_file.h"
 #include "engine/dataset/manifest.h"
 #include "tests/common/assets.h"
+#include "tests/common/run_command.h"
 #include "tests/common/status_matchers.h"
 
 namespace automoma {
@@ -45,22 +46,8 @@ std::string JobText(const std::string& goal = "1.2") {
                       "seed: 3\noutput: {dir: unused}\n");
 }
 
-struct Result {
-  int exit_code = -1;
-  std::string output;
-};
-
-Result RunShell(const std::string& command) {
-  Result r;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[4096];
-  size_t n;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) r.output.append(buffer, n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using Result = ::automoma::testing::CommandResult;
+inline Result RunShell(const std::string& command) { return ::automoma::testing::RunCommand(command); }
 
 class GenerateCliTest : public ::testing::Test {
  protected:
@@ -220,9 +207,13 @@ TEST_F(GenerateCliTest, InvalidJobFailsBeforeAnyWork) {
                                                " --local --planner magic --out ", (dir_ / "never2").string()));
   EXPECT_EQ(planner.exit_code, 1);
   EXPECT_THAT(planner.output, HasSubstr("unknown --planner 'magic'"));
-  const Result remote = RunShell(absl::StrCat(kCli, " generate ", (dir_ / "job.yaml").string(), " --planner synthetic"));
+  // Without --local the job goes to --server; with nothing listening there the
+  // CLI says so (UNAVAILABLE) and writes nothing.
+  const Result remote = RunShell(absl::StrCat(kCli, " --server 127.0.0.1:1 generate ", (dir_ / "job.yaml").string(),
+                                              " --out ", (dir_ / "never3").string()));
   EXPECT_EQ(remote.exit_code, 1);
-  EXPECT_THAT(remote.output, HasSubstr("pass --local"));
+  EXPECT_THAT(remote.output, HasSubstr("UNAVAILABLE"));
+  EXPECT_FALSE(fs::exists(dir_ / "never3"));
 }
 
 }  // namespace

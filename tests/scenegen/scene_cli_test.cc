@@ -13,6 +13,7 @@
 #include "engine/scene/scene.h"
 #include "engine/scenegen/kitchen_generator.h"
 #include "tests/common/assets.h"
+#include "tests/common/run_command.h"
 #include "tests/common/status_matchers.h"
 
 namespace automoma {
@@ -21,20 +22,7 @@ namespace {
 using ::automoma::testing::ProjectFile;
 using ::testing::HasSubstr;
 
-struct CommandResult {
-  int exit_code;
-  std::string output;  // stdout + stderr
-};
-
-CommandResult RunCli(const std::string& args) {
-  const std::string command = std::string(AUTOMOMA_BINARY_DIR) + "/bin/automoma " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  for (size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) output.append(buffer, n);
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), output};
-}
+using ::automoma::testing::RunCli;
 
 TEST(SceneCli, GenerateWritesTheLibrarysYaml) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "automoma_scene_cli_test";
