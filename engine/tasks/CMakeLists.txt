@@ -1,7 +1,9 @@
-# Task planning on the VKC (DESIGN.md §3, issue 6): collision residual terms
-# for trajopt, the start/goal IK → clustering → trajopt → validation
+# Task planning on the VKC (DESIGN.md §3, issues 5–6): collision residual terms
+# for trajopt, collision-aware IK (collision_ik.h),
+# the start/goal IK → clustering → trajopt → validation
 # pipeline (PlanTasks), fixed-base planning and grasp switching.
 add_library(automoma_tasks STATIC
+  collision_ik.cc
   collision_terms.cc
   planner.cc)
 target_link_libraries(automoma_tasks

@@ -12,6 +12,7 @@
 #include "engine/ik/ik.h"
 #include "engine/ik/ik_cluster.h"
 #include "engine/sdf/esdf_query.h"
+#include "engine/tasks/collision_ik.h"
 #include "engine/validate/collision_world.h"
 #include "engine/vkc/chain_constraint.h"
 
@@ -30,173 +31,8 @@ uint64_t Mix(uint64_t a, uint64_t b) {
 
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
-// ---------------------------------------------------------------------------
-// IK collision costs: the same sphere model as the trajopt terms, one row per
-// world sphere / self pair (fixed shape), zero rows where inactive.
-
-struct IkSphereWorkspace final : IkCostTerm::Workspace {
-  IkSphereWorkspace(const Model& model, int num_spheres)
-      : centers(3 * static_cast<size_t>(num_spheres)), J(6, model.num_dofs), overflow(model.num_dofs) {}
-  std::vector<double> centers;
-  Matrix6Xd J;
-  Eigen::VectorXd overflow;  // Σ ρ ∂ρ/∂x of the rows folded into the last one
-};
-
-// Packs active residuals ρ_k (gradient g_k = ∂ρ_k/∂x) into R rows: rows
-// 0..R−2 take the first active terms, the last row takes
-// √(Σ_{rest} ρ_k²) with gradient Σ ρ_k g_k / √(Σ ρ_k²) (½‖r‖² unchanged).
-class RowPacker {
- public:
-  RowPacker(Eigen::Ref<Eigen::VectorXd>& residual, Eigen::Ref<Eigen::MatrixXd>* jacobian, IkSphereWorkspace& ws)
-      : r_(residual), J_(jacobian), ws_(ws), rows_(static_cast<int>(residual.size())) {
-    r_.setZero();
-    if (J_ != nullptr) J_->setZero();
-    ws_.overflow.setZero();
-  }
-  // Adds ρ; `add_gradient(scale, row_or_overflow)` must add scale·∂ρ/∂x.
-  template <typename AddGradient>
-  void Add(double rho, AddGradient&& add_gradient) {
-    if (next_ < rows_ - 1) {
-      r_[next_] = rho;
-      if (J_ != nullptr) {
-        auto row = J_->row(next_);
-        add_gradient(1.0, row);
-      }
-      ++next_;
-      return;
-    }
-    overflow_sq_ += rho * rho;
-    if (J_ != nullptr) {
-      auto v = ws_.overflow.transpose();
-      add_gradient(rho, v);
-    }
-  }
-  void Finish() {
-    if (rows_ == 0 || overflow_sq_ == 0.0) return;
-    const double r = std::sqrt(overflow_sq_);
-    r_[rows_ - 1] = r;
-    if (J_ != nullptr) J_->row(rows_ - 1) = ws_.overflow.transpose() / r;
-  }
-
- private:
-  Eigen::Ref<Eigen::VectorXd>& r_;
-  Eigen::Ref<Eigen::MatrixXd>* J_;
-  IkSphereWorkspace& ws_;
-  int rows_;
-  int next_ = 0;
-  double overflow_sq_ = 0.0;
-};
-
-template <typename Row>
-void AddRow(const Model& model, const collision::SphereModel& sp, const Data& data, int s, const Eigen::Vector3d& u,
-            Matrix6Xd& J, Row& row) {
-  const Eigen::Vector3d p(sp.center_L[3 * s], sp.center_L[3 * s + 1], sp.center_L[3 * s + 2]);
-  PointJacobian(model, data, sp.link[s], p, J);
-  row.noalias() += u.transpose() * J.topRows<3>();
-}
-
-// r_s = W ρ(r_s + η − φ(c_s)), a soft cost (the folded overflow row makes a
-// per-row tolerance meaningless); feasibility is checked after the solve
-// (Penetration).
-class IkWorldCost final : public IkCostTerm {
- public:
-  IkWorldCost(std::shared_ptr<const collision::SphereModel> spheres, std::shared_ptr<const sdf::Esdf> esdf,
-              std::vector<int> world, CollisionTermOptions o, int rows)
-      : spheres_(std::move(spheres)), esdf_(std::move(esdf)), view_(esdf_->view()), world_(std::move(world)), o_(o),
-        rows_(std::max(1, std::min<int>(rows, static_cast<int>(world_.size())))) {}
-  std::string_view name() const override { return "world_collision"; }
-  int num_residuals(const Model&) const override { return rows_; }
-  std::unique_ptr<Workspace> NewWorkspace(const Model& model) const override {
-    return std::make_unique<IkSphereWorkspace>(model, spheres_->num_spheres);
-  }
-  void Evaluate(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>&, Workspace* workspace,
-                Eigen::Ref<Eigen::VectorXd> residual, Eigen::Ref<Eigen::MatrixXd>* jacobian) const override {
-    auto& ws = *static_cast<IkSphereWorkspace*>(workspace);
-    const collision::SphereModel& sp = *spheres_;
-    collision::ComputeSphereCenters(sp, data, ws.centers.data());
-    RowPacker pack(residual, jacobian, ws);
-    const double eta = o_.activation_distance;
-    for (const int s : world_) {
-      const double* c = ws.centers.data() + 3 * s;
-      double g[3];
-      const double phi = sdf::EsdfDistance(view_, c[0], c[1], c[2], g);
-      double drho = 0.0;
-      const double rho = collision::HingeResidual(sp.radius[s] + eta - phi, eta, &drho);
-      if (drho == 0.0) continue;
-      const Eigen::Vector3d u = -o_.weight * drho * Eigen::Vector3d(g[0], g[1], g[2]);
-      pack.Add(o_.weight * rho, [&](double scale, auto& row) { AddRow(model, sp, data, s, scale * u, ws.J, row); });
-    }
-    pack.Finish();
-  }
-
- private:
-  std::shared_ptr<const collision::SphereModel> spheres_;
-  std::shared_ptr<const sdf::Esdf> esdf_;
-  sdf::EsdfView view_;
-  std::vector<int> world_;
-  CollisionTermOptions o_;
-  int rows_;
-};
-
-// r_p = W ρ(d_p), a soft cost like IkWorldCost.
-class IkSelfCost final : public IkCostTerm {
- public:
-  IkSelfCost(std::shared_ptr<const collision::SphereModel> spheres,
-             std::shared_ptr<const collision::SelfCollisionModel> self, CollisionTermOptions o, int rows)
-      : spheres_(std::move(spheres)), self_(std::move(self)), o_(o),
-        rows_(std::max(1, std::min(rows, self_->num_pairs()))) {}
-  std::string_view name() const override { return "self_collision"; }
-  int num_residuals(const Model&) const override { return rows_; }
-  std::unique_ptr<Workspace> NewWorkspace(const Model& model) const override {
-    return std::make_unique<IkSphereWorkspace>(model, spheres_->num_spheres);
-  }
-  void Evaluate(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>&, Workspace* workspace,
-                Eigen::Ref<Eigen::VectorXd> residual, Eigen::Ref<Eigen::MatrixXd>* jacobian) const override {
-    auto& ws = *static_cast<IkSphereWorkspace*>(workspace);
-    const collision::SphereModel& sp = *spheres_;
-    const collision::SelfCollisionModel& self = *self_;
-    collision::ComputeSphereCenters(sp, data, ws.centers.data());
-    RowPacker pack(residual, jacobian, ws);
-    const double* c = ws.centers.data();
-    for (int p = 0; p < self.num_pairs(); ++p) {
-      const int i = self.pair_a[p], j = self.pair_b[p];
-      const double reach = sp.radius[i] + sp.radius[j] + self.pair_buffer[p];
-      const Eigen::Vector3d delta(c[3 * i] - c[3 * j], c[3 * i + 1] - c[3 * j + 1], c[3 * i + 2] - c[3 * j + 2]);
-      const double d2 = delta.squaredNorm();
-      if (d2 >= reach * reach) continue;
-      const double dist = std::sqrt(d2);
-      double drho = 0.0;
-      const double rho = collision::HingeResidual(reach - dist, o_.activation_distance, &drho);
-      if (drho == 0.0) continue;
-      const Eigen::Vector3d u = dist >= 1e-12 ? Eigen::Vector3d(o_.weight * drho * delta / dist) : Eigen::Vector3d::Zero();
-      pack.Add(o_.weight * rho, [&](double scale, auto& row) {
-        AddRow(model, sp, data, i, -scale * u, ws.J, row);
-        AddRow(model, sp, data, j, scale * u, ws.J, row);
-      });
-    }
-    pack.Finish();
-  }
-
- private:
-  std::shared_ptr<const collision::SphereModel> spheres_;
-  std::shared_ptr<const collision::SelfCollisionModel> self_;
-  CollisionTermOptions o_;
-  int rows_;
-};
-
-// The self-collision mask of the header comment.
-// Movable joints on the tree path between links a and b (parent[i] < i).
-int MovableJointsBetween(const Model& model, int a, int b) {
-  int count = 0;
-  while (a != b) {
-    int& deeper = a > b ? a : b;
-    if (model.joint_type[deeper] != JointType::kFixed) ++count;
-    deeper = model.parent[deeper];
-    if (deeper < 0) return std::numeric_limits<int>::max();
-  }
-  return count;
-}
-
+// The self-collision mask of the header comment (MovableJointsBetween:
+// collision_ik.h).
 collision::LinkPairMask PlanningSelfMask(const Vkc& vkc, const collision::SphereModel& spheres,
                                          const collision::SphereConfig* config, int always_colliding_samples,
                                          int ignore_joint_distance) {
@@ -426,13 +262,13 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
     for (const int k : ctx->world_spheres) {
       if (!is_object[ctx->spheres->link[k]]) robot_spheres.push_back(k);
     }
-    ctx->ik_costs.push_back(std::make_shared<IkWorldCost>(ctx->spheres, ctx->esdf, std::move(robot_spheres),
+    ctx->ik_costs.push_back(std::make_shared<IkWorldCollisionCost>(ctx->spheres, ctx->esdf, std::move(robot_spheres),
                                                           options.collision, options.ik_collision_rows));
   }
   if (ctx->self->num_pairs() > 0) {
     ctx->collision_terms.push_back(std::make_shared<SelfCollisionTerm>(ctx->spheres, ctx->self, options.collision));
     ctx->ik_costs.push_back(
-        std::make_shared<IkSelfCost>(ctx->spheres, ctx->self, options.collision, options.ik_collision_rows));
+        std::make_shared<IkSelfCollisionCost>(ctx->spheres, ctx->self, options.collision, options.ik_collision_rows));
   }
   return std::shared_ptr<const PlanningContext>(std::move(ctx));
 }

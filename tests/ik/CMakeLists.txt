@@ -16,3 +16,8 @@ if(TARGET automoma_ik)
     endif()
   endforeach()
 endif()
+# Collision-aware IK (engine/tasks/collision_ik.h): FCL reference checks.
+if(TARGET automoma_tasks AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ik_collision_test.cc)
+  automoma_add_test(NAME ik_collision_test SOURCES ik_collision_test.cc
+    LIBS automoma_tasks automoma_collision automoma_sdf automoma_kinematics LABELS ik)
+endif()
