@@ -1,0 +1,241 @@
+// Grasp switching (engine/tasks/grasp_switch.h) on the dishwasher door with
+// summit_franka in free space (door 1.1 m in front of the origin, facing
+// it). Measured with these options (seed 7): no single grasp opens the
+// door past ~1.2 rad — at the full range 1.57 rad (door horizontal, the
+// handle ~0.15 m above the floor) the goal IK finds no collision-free
+// configuration for any grasp, so a switch cannot reach it either; the
+// test's target is therefore φ_T = 1.2 rad, where every grasp alone fails
+// (IK at the goal or trajopt) but A on [0, φ_mid] + B on [φ_mid, 1.2]
+// succeeds. Independent checks on the spliced result: per-sample steps
+// against the velocity limits, the object value (original convention, from
+// the DoF signs) monotone and held during the transition, the grasp
+// schedule, each segment re-validated strictly with its own grasp's VKC
+// validator, the chain closure by FK of the original object's fixed link,
+// and the TCP's distance from the handle during the transition (the hand
+// does leave it).
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "engine/common/status_macros.h"
+#include "engine/objects/object_config.h"
+#include "engine/tasks/grasp_switch.h"
+#include "engine/tasks/planner.h"
+#include "tests/common/assets.h"
+#include "tests/common/status_matchers.h"
+
+namespace automoma::tasks {
+namespace {
+
+using ::automoma::testing::ProjectFile;
+
+constexpr double kGoal = 1.2;  // rad, door_joint (see the file comment)
+
+struct Dishwasher {
+  std::shared_ptr<const RobotDescription> robot;
+  std::shared_ptr<const ObjectDescription> object;
+  Eigen::Isometry3d X_W_object = Eigen::Isometry3d::Identity();
+  std::vector<std::shared_ptr<const PlanningContext>> contexts;  // one per grasp, config order
+  std::vector<const PlanningContext*> raw;
+};
+
+absl::StatusOr<Dishwasher> MakeDishwasher() {
+  Dishwasher d;
+  AUTOMOMA_ASSIGN_OR_RETURN(RobotDescription robot, LoadRobotConfig(ProjectFile("configs/robots/summit_franka.yaml")));
+  d.robot = std::make_shared<const RobotDescription>(std::move(robot));
+  AUTOMOMA_ASSIGN_OR_RETURN(ObjectDescription object, LoadObjectConfig(ProjectFile("configs/objects/dishwasher.yaml")));
+  d.object = std::make_shared<const ObjectDescription>(std::move(object));
+  d.X_W_object.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  d.X_W_object.translation() = Eigen::Vector3d(1.1, 0.0, 0.0);
+  for (const Grasp& g : d.object->grasps) {
+    VkcTask task;
+    task.fixed_link = d.object->fixed_link;
+    task.X_W_object = d.X_W_object;
+    task.object_joint_values = d.object->default_joint_values;
+    task.grasp_link = g.link;
+    task.X_HE = g.X_LinkTcp;
+    task.task_joints = d.object->task_joints;
+    AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildVkc(MakeVkcRobot(*d.robot), d.object->tree, task));
+    AUTOMOMA_ASSIGN_OR_RETURN(auto ctx,
+                              BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), *d.robot, nullptr, ""));
+    d.contexts.push_back(ctx);
+    d.raw.push_back(ctx.get());
+  }
+  return d;
+}
+
+const Dishwasher& Get() {
+  static const Dishwasher* d = [] {
+    auto made = MakeDishwasher();
+    EXPECT_TRUE(made.ok()) << made.status();
+    return new Dishwasher(made.ok() ? *std::move(made) : Dishwasher{});
+  }();
+  return *d;
+}
+
+PlanOptions TestOptions() {
+  PlanOptions o;
+  o.ik_seeds = 32;
+  o.ik_clusters = 2;
+  o.trajopt_seeds = 2;
+  o.max_pairs = 4;
+  o.random_seed = 7;
+  o.time_budget_s = 60.0;
+  o.validation = validate::ValidationOptions::Strict();
+  return o;
+}
+
+PlanItem Item(const Vkc& vkc, double phi0, double phi1) {
+  PlanItem item;
+  auto q0 = ObjectValuesToVkc(vkc, {{"door_joint", phi0}});
+  auto q1 = ObjectValuesToVkc(vkc, {{"door_joint", phi1}});
+  EXPECT_TRUE(q0.ok() && q1.ok());
+  item.start_object = *q0;
+  item.goal_object = *q1;
+  return item;
+}
+
+// door_joint in the ORIGINAL convention from a VKC state (q = sign · x).
+double Door(const Vkc& vkc, const Eigen::VectorXd& x) {
+  const int i = vkc.num_dofs() - 1;
+  EXPECT_EQ(vkc.dofs[i].joint, "door_joint");
+  return vkc.dofs[i].sign * x[i];
+}
+
+// (a) Each grasp alone fails on 0 → φ_T and on the full range 0 → 1.57.
+TEST(GraspSwitchTest, NoSingleGraspOpensTheDoor) {
+  const Dishwasher& d = Get();
+  ASSERT_EQ(d.contexts.size(), 7u);
+  for (size_t g = 0; g < d.contexts.size(); ++g) {
+    for (const double goal : {kGoal, 1.57}) {
+      const PlanItem item = Item(*d.contexts[g]->vkc, 0.0, goal);
+      ASSERT_OK_AND_ASSIGN(auto r, PlanTasks(*d.contexts[g], std::span(&item, 1), TestOptions()));
+      std::cout << "[ info ] " << d.object->grasps[g].name << " 0 → " << goal << ": " << PlanStatusName(r[0].status)
+                << " " << r[0].message << "\n";
+      EXPECT_NE(r[0].status, PlanStatus::kSuccess) << d.object->grasps[g].name << " to " << goal;
+    }
+  }
+}
+
+// (b) Switching succeeds; the spliced trajectory is checked independently.
+TEST(GraspSwitchTest, SwitchOpensTheDoor) {
+  const Dishwasher& d = Get();
+  ASSERT_EQ(d.contexts.size(), 7u);
+  const Vkc& v0 = *d.contexts[0]->vkc;
+  const PlanItem item = Item(v0, 0.0, kGoal);
+  GraspSwitchWorld world;
+  world.object = d.object;
+  world.X_W_object = d.X_W_object;
+  GraspSwitchOptions so;
+  so.try_single_grasp = false;  // shown by NoSingleGraspOpensTheDoor
+  ASSERT_OK_AND_ASSIGN(GraspSwitchResult r, PlanWithGraspSwitch(d.raw, item, world, TestOptions(), so));
+  std::cout << "[ info ] switch: " << PlanStatusName(r.plan.status) << " " << r.plan.message << "; grasps "
+            << (r.grasp_a >= 0 ? d.object->grasps[r.grasp_a].name : "-") << " → "
+            << (r.grasp_b >= 0 ? d.object->grasps[r.grasp_b].name : "-") << ", splits " << r.splits_tried
+            << ", transitions " << r.transitions_tried << ", samples " << r.plan.waypoints.cols() << " (transition ["
+            << r.transition_begin << ", " << r.switch_index << "]), total " << r.plan.timings.total_s << " s\n";
+  for (const std::string& line : r.attempts) std::cout << "[ info ]   " << line << "\n";
+  ASSERT_EQ(r.plan.status, PlanStatus::kSuccess) << r.plan.message;
+  ASSERT_GE(r.grasp_a, 0);
+  ASSERT_GE(r.grasp_b, 0);
+  ASSERT_NE(r.grasp_a, r.grasp_b);
+  const Vkc& va = *d.contexts[r.grasp_a]->vkc;
+  const Vkc& vb = *d.contexts[r.grasp_b]->vkc;
+  const Eigen::MatrixXd& X = r.plan.waypoints;
+  const int n = v0.num_dofs();
+  ASSERT_EQ(X.rows(), n);
+  const int T = static_cast<int>(X.cols());
+  ASSERT_GT(r.transition_begin, 0);
+  ASSERT_GT(r.switch_index, r.transition_begin);
+  ASSERT_LT(r.switch_index, T - 1);
+  ASSERT_GT(r.plan.dt, 0.0);
+
+  // Grasp schedule: A … A then B … B, switching at switch_index.
+  ASSERT_EQ(static_cast<int>(r.plan.grasp_schedule.size()), T);
+  for (int t = 0; t < T; ++t) {
+    EXPECT_EQ(r.plan.grasp_schedule[t], t < r.switch_index ? r.grasp_a : r.grasp_b) << t;
+  }
+
+  // Continuity: no step larger than the velocity limit allows at dt.
+  const Eigen::VectorXd& vmax = d.contexts[0]->dof.velocity_limits;
+  double worst = 0.0;
+  for (int t = 0; t + 1 < T; ++t) {
+    for (int i = 0; i < n; ++i) {
+      const double step = std::abs(X(i, t + 1) - X(i, t));
+      if (std::isfinite(vmax[i])) worst = std::max(worst, step / (vmax[i] * r.plan.dt));
+      ASSERT_LE(step, vmax[i] * r.plan.dt * (1.0 + 1e-6) + 1e-9) << "dof " << v0.model.dof_names[i] << " at " << t;
+    }
+  }
+  std::cout << "[ info ] worst step / (v_max dt) = " << worst << "\n";
+
+  // Object value: from 0 to the goal, monotone, held during the transition.
+  EXPECT_NEAR(Door(v0, X.col(0)), 0.0, 1e-9);
+  EXPECT_NEAR(Door(v0, X.col(T - 1)), kGoal, 1e-9);
+  const double mid = Door(v0, X.col(r.transition_begin));
+  EXPECT_GT(mid, 0.05);
+  EXPECT_LT(mid, kGoal - 0.05);
+  for (int t = 0; t + 1 < T; ++t) EXPECT_GE(Door(v0, X.col(t + 1)), Door(v0, X.col(t)) - 1e-6) << t;
+  for (int t = r.transition_begin; t <= r.switch_index; ++t) EXPECT_EQ(Door(v0, X.col(t)), mid) << t;
+
+  // Segments: strict validation with their own VKC's validator, on the
+  // spliced columns (independently of what PlanTasks reported).
+  EXPECT_TRUE(r.segment_a.validation.valid);
+  EXPECT_TRUE(r.segment_b.validation.valid);
+  const auto strict = validate::ValidationOptions::Strict();
+  const auto rep_a = validate::ValidateTrajectory(*d.contexts[r.grasp_a]->validation,
+                                                  X.leftCols(r.transition_begin + 1), r.plan.dt, strict);
+  const auto rep_b = validate::ValidateTrajectory(*d.contexts[r.grasp_b]->validation,
+                                                  X.rightCols(T - r.switch_index), r.plan.dt, strict);
+  EXPECT_TRUE(rep_a.valid) << rep_a.message;
+  EXPECT_TRUE(rep_b.valid) << rep_b.message;
+  EXPECT_TRUE(r.transition_validation.valid) << r.transition_validation.message;
+
+  // Chain closure by FK of the dishwasher body (original frame) in A and B.
+  auto chain_error = [&](const Vkc& vkc, int t) {
+    Data data(vkc.model);
+    ForwardKinematics(vkc.model, data, X.col(t), vkc.X_W_robot_root);
+    const Eigen::Isometry3d Xb = ObjectLinkPose(vkc, data, vkc.ObjectLinkIndex(d.object->fixed_link));
+    return (Xb.translation() - d.X_W_object.translation()).norm();
+  };
+  for (int t = 0; t <= r.transition_begin; ++t) EXPECT_LT(chain_error(va, t), 1e-2) << t;
+  for (int t = r.switch_index; t < T; ++t) EXPECT_LT(chain_error(vb, t), 1e-2) << t;
+
+  // The hand leaves the handle during the transition: the TCP's largest
+  // distance from grasp A's TCP pose at φ_mid (= the handle, held still).
+  Data da(va.model);
+  ForwardKinematics(va.model, da, X.col(r.transition_begin), va.X_W_robot_root);
+  const Eigen::Vector3d p_grasp_a = da.X_WL[va.end_effector_link].translation();
+  double away = 0.0;
+  for (int t = r.transition_begin; t <= r.switch_index; ++t) {
+    Data dt(va.model);
+    ForwardKinematics(va.model, dt, X.col(t), va.X_W_robot_root);
+    away = std::max(away, (dt.X_WL[va.end_effector_link].translation() - p_grasp_a).norm());
+  }
+  std::cout << "[ info ] TCP leaves grasp A's pose by up to " << away << " m\n";
+  EXPECT_GT(away, so.retreat_distance - 1e-3);
+}
+
+TEST(GraspSwitchTest, RejectsMalformedCalls) {
+  const Dishwasher& d = Get();
+  ASSERT_FALSE(d.raw.empty());
+  GraspSwitchWorld world;
+  world.object = d.object;
+  const PlanItem item = Item(*d.contexts[0]->vkc, 0.0, kGoal);
+  EXPECT_THAT(PlanWithGraspSwitch({}, item, world, TestOptions()).status(),
+              ::automoma::testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
+  GraspSwitchOptions bad;
+  bad.split_fractions = {1.0};
+  EXPECT_THAT(PlanWithGraspSwitch(d.raw, item, world, TestOptions(), bad).status(),
+              ::automoma::testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
+  EXPECT_THAT(PlanWithGraspSwitch(d.raw, PlanItem{}, world, TestOptions()).status(),
+              ::automoma::testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
+  GraspSwitchWorld no_object;
+  EXPECT_THAT(PlanWithGraspSwitch(d.raw, item, no_object, TestOptions()).status(),
+              ::automoma::testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
+}
+
+}  // namespace
+}  // namespace automoma::tasks
