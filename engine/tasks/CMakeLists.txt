@@ -5,8 +5,9 @@
 add_library(automoma_tasks STATIC
   collision_ik.cc
   collision_terms.cc
+  grasp_switch.cc
   planner.cc)
 target_link_libraries(automoma_tasks
   PUBLIC automoma_trajopt automoma_ik automoma_validate automoma_scene automoma_collision automoma_sdf
-         automoma_vkc automoma_kinematics automoma_common
+         automoma_vkc automoma_kinematics automoma_objects automoma_common
   PRIVATE Threads::Threads)

@@ -5,3 +5,5 @@ automoma_add_test(NAME tasks_collision_terms_test SOURCES collision_terms_test.c
   LIBS automoma_tasks automoma_objects LABELS tasks)
 automoma_add_test(NAME tasks_planner_test SOURCES planner_test.cc
   LIBS automoma_tasks automoma_objects automoma_scene LABELS tasks)
+automoma_add_test(NAME tasks_grasp_switch_test SOURCES grasp_switch_test.cc
+  LIBS automoma_tasks automoma_objects automoma_scene LABELS tasks)
