@@ -203,6 +203,7 @@ struct Transition {
   std::string message;
   Eigen::MatrixXd robot_samples;  // free-hand states, spacing sample_dt
   validate::ValidationReport report;
+  bool touch_free = false;  // retreat/approach valid with the gripper in the world check too
 };
 
 absl::StatusOr<Transition> PlanTransition(const TransitionWorld& tw, const Eigen::VectorXd& r_a,
@@ -259,6 +260,8 @@ absl::StatusOr<Transition> PlanTransition(const TransitionWorld& tw, const Eigen
       break;
     }
   }
+  out.touch_free = validate::ValidateTrajectory(*ctx.validation, p1.samples, sample_dt, o.validation).valid &&
+                   validate::ValidateTrajectory(*ctx.validation, p3.samples, sample_dt, o.validation).valid;
   const Eigen::Index n = r_a.size();
   out.robot_samples.resize(n, p1.samples.cols() + p2.samples.cols() + p3.samples.cols() - 2);
   Eigen::Index c = 0;
@@ -454,6 +457,7 @@ absl::StatusOr<GraspSwitchResult> PlanWithGraspSwitch(std::span<const PlanningCo
         res.segment_a = seg_a[a];
         res.segment_b = seg_b[b];
         res.transition_validation = tr.report;
+        res.transition_touch_free = tr.touch_free;
         return finish(PlanStatus::kSuccess, "");
       }
     }

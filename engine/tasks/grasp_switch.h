@@ -119,6 +119,9 @@ struct GraspSwitchResult {
   int switch_index = -1;
   PlanResult segment_a, segment_b;  // as PlanTasks returned them
   validate::ValidationReport transition_validation;  // the worst (first failing) of its pieces
+  /// The retreat/approach also pass the FULL world check (the touch rule
+  /// was not needed): the gripper touched nothing anywhere.
+  bool transition_touch_free = false;
   int splits_tried = 0;
   /// One line per split candidate and per transition attempt (statuses), for diagnostics.
   std::vector<std::string> attempts;

@@ -214,6 +214,7 @@ TEST(GraspSwitchTest, SwitchOpensTheDoor) {
     ForwardKinematics(va.model, dt, X.col(t), va.X_W_robot_root);
     away = std::max(away, (dt.X_WL[va.end_effector_link].translation() - p_grasp_a).norm());
   }
+  std::cout << "[ info ] gripper touch-free through the retreat/approach: " << r.transition_touch_free << "\n";
   std::cout << "[ info ] TCP leaves grasp A's pose by up to " << away << " m\n";
   EXPECT_GT(away, so.retreat_distance - 1e-3);
 }
