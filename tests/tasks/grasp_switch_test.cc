@@ -219,6 +219,50 @@ TEST(GraspSwitchTest, SwitchOpensTheDoor) {
   EXPECT_GT(away, so.retreat_distance - 1e-3);
 }
 
+// A goal one grasp reaches alone: returned as is, constant schedule.
+TEST(GraspSwitchTest, SingleGraspWhenItSuffices) {
+  const Dishwasher& d = Get();
+  ASSERT_EQ(d.contexts.size(), 7u);
+  const std::vector<const PlanningContext*> ctxs = {d.raw[6], d.raw[2]};  // from_door_bottom_45 fails, front_neg_y works
+  GraspSwitchWorld world;
+  world.object = d.object;
+  world.X_W_object = d.X_W_object;
+  const PlanItem item = Item(*d.contexts[2]->vkc, 0.0, 0.6);
+  ASSERT_OK_AND_ASSIGN(GraspSwitchResult r, PlanWithGraspSwitch(ctxs, item, world, TestOptions()));
+  ASSERT_EQ(r.plan.status, PlanStatus::kSuccess) << r.plan.message;
+  EXPECT_EQ(r.grasp_a, 1);
+  EXPECT_EQ(r.grasp_b, 1);
+  EXPECT_EQ(r.switch_index, -1);
+  ASSERT_EQ(r.plan.grasp_schedule.size(), static_cast<size_t>(r.plan.waypoints.cols()));
+  for (const int g : r.plan.grasp_schedule) EXPECT_EQ(g, 1);
+  EXPECT_NEAR(Door(*d.contexts[2]->vkc, r.plan.waypoints.col(r.plan.waypoints.cols() - 1)), 0.6, 1e-9);
+  const auto rep = validate::ValidateTrajectory(*d.contexts[2]->validation, r.plan.waypoints, r.plan.dt,
+                                                validate::ValidationOptions::Strict());
+  EXPECT_TRUE(rep.valid) << rep.message;
+}
+
+// No grasp of the list plans segment B (φ_mid = 0.6 → 1.2: front_neg_y's
+// goal IK fails, from_door_bottom_45 never starts): a failure status, no
+// transition tried, no trajectory, no schedule.
+TEST(GraspSwitchTest, FailsWhenNoGraspCoversSegmentB) {
+  const Dishwasher& d = Get();
+  ASSERT_EQ(d.contexts.size(), 7u);
+  const std::vector<const PlanningContext*> ctxs = {d.raw[2], d.raw[6]};
+  GraspSwitchWorld world;
+  world.object = d.object;
+  world.X_W_object = d.X_W_object;
+  GraspSwitchOptions so;
+  so.try_single_grasp = false;
+  so.split_fractions = {0.5};
+  const PlanItem item = Item(*d.contexts[2]->vkc, 0.0, kGoal);
+  ASSERT_OK_AND_ASSIGN(GraspSwitchResult r, PlanWithGraspSwitch(ctxs, item, world, TestOptions(), so));
+  EXPECT_NE(r.plan.status, PlanStatus::kSuccess);
+  EXPECT_EQ(r.splits_tried, 1);
+  EXPECT_EQ(r.transitions_tried, 0);
+  EXPECT_TRUE(r.plan.grasp_schedule.empty());
+  EXPECT_EQ(r.plan.waypoints.cols(), 0);
+}
+
 TEST(GraspSwitchTest, RejectsMalformedCalls) {
   const Dishwasher& d = Get();
   ASSERT_FALSE(d.raw.empty());
