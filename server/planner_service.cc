@@ -233,6 +233,8 @@ grpc::ServerUnaryReactor* PlannerService::SolveIk(Context* context, const v1::So
     call.model_id = request->model_id();
     AUTOMOMA_ASSIGN_OR_RETURN(call.model, core_->FindModel(request->model_id()));
     AUTOMOMA_ASSIGN_OR_RETURN(call.options, IkOptionsFromWire(request->options(), call.model));
+    call.check_collision = request->options().check_collision();
+    call.scene_id = request->options().scene_id();
     call.goals.reserve(request->goals_size());
     for (int g = 0; g < request->goals_size(); ++g) {
       AUTOMOMA_ASSIGN_OR_RETURN(IkGoal goal, IkGoalFromWire(request->goals(g), call.model, g));

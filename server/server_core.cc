@@ -139,13 +139,23 @@ std::string IkContextKey(const std::string& model_id, const IkOptions& o) {
 absl::Status ServerCore::SubmitIk(IkCall call, IkDone done) {
   if (call.model.model == nullptr) return absl::InvalidArgumentError("SolveIk: no model");
   AUTOMOMA_RETURN_IF_ERROR(ValidateIkOptions(*call.model.model, call.options));
+  if (call.check_collision) {
+    if (!call.scene_id.empty()) {
+      AUTOMOMA_ASSIGN_OR_RETURN(call.scene, scenes_.Get(call.scene_id));
+    }
+    AUTOMOMA_ASSIGN_OR_RETURN(call.collision, GetIkCollisionModel(call.model_id, call.model, call.scene_id, call.scene));
+  } else if (!call.scene_id.empty()) {
+    return absl::InvalidArgumentError("SolveIk: options.scene_id is only used with options.check_collision");
+  }
   auto state = std::make_shared<IkCallState>();
   state->call = std::move(call);
   state->done = std::move(done);
   std::vector<IkWorkItem> items;
   items.reserve(state->call.goals.size());
   for (size_t g = 0; g < state->call.goals.size(); ++g) items.push_back({state, static_cast<int>(g)});
-  const std::string key = IkContextKey(state->call.model_id, state->call.options);
+  std::string model_key = state->call.model_id;
+  if (state->call.check_collision) model_key += "|collision=" + state->call.scene_id;
+  const std::string key = IkContextKey(model_key, state->call.options);
   return ik_batcher_->Submit(key, std::move(items), &state->stop.stopped, [state](std::vector<IkResult> results) {
     IkDone done = std::move(state->done);
     if (state->Stopped()) {
@@ -191,8 +201,10 @@ void ServerCore::SolveIkBatch(std::span<const BatchItem<IkWorkItem>> items, std:
   }
   if (all_have_deadlines) cancel.deadline = latest;
   absl::StatusOr<std::vector<IkResult>> solved =
-      first.model.vkc != nullptr ? SolveVkcIk(*first.model.vkc, goals, options, cancel)
-                                 : SolveIk(*first.model.model, goals, options, cancel);
+      first.collision != nullptr
+          ? tasks::SolveCollisionFreeIk(*first.model.model, first.model.vkc, *first.collision, goals, options, cancel)
+      : first.model.vkc != nullptr ? SolveVkcIk(*first.model.vkc, goals, options, cancel)
+                                   : SolveIk(*first.model.model, goals, options, cancel);
   for (size_t k = 0; k < slots.size(); ++k) {
     if (solved.ok()) {
       results[slots[k]] = std::move((*solved)[k]);
@@ -468,6 +480,58 @@ absl::StatusOr<ValidationHandle> ServerCore::GetValidationContext(const std::str
   PruneDerived(validation_contexts_);
   validation_contexts_[key] = {handle.vkc, handle.scene, handle.context, nullptr};
   return handle;
+}
+
+absl::StatusOr<std::shared_ptr<const tasks::IkCollisionModel>> ServerCore::GetIkCollisionModel(
+    const std::string& model_id, const ModelHandle& model, const std::string& scene_id,
+    const std::shared_ptr<const LoadedScene>& scene) {
+  if (model.model == nullptr || model.owner == nullptr) return absl::InvalidArgumentError("SolveIk: no model");
+  const std::string key = absl::StrCat(model_id, "|", scene_id);
+  {
+    std::lock_guard lock(derived_mu_);
+    auto it = ik_collision_models_.find(key);
+    if (it != ik_collision_models_.end() && it->second.model.lock() == model.owner &&
+        it->second.scene.lock() == scene) {
+      return it->second.collision;
+    }
+  }
+  std::shared_ptr<const tasks::IkCollisionModel> built;
+  if (model.vkc != nullptr) {
+    if (model.robot == nullptr) return absl::InvalidArgumentError("SolveIk: the VKC has no robot description");
+    // Non-owning: used only while a call holds the VKC entry (ModelHandle::owner).
+    std::shared_ptr<const Vkc> vkc(std::shared_ptr<const Vkc>(), model.vkc);
+    tasks::PlanningContextOptions options;
+    if (scene) options.esdf_resolution = scene->resolution;
+    AUTOMOMA_ASSIGN_OR_RETURN(
+        const std::shared_ptr<const tasks::PlanningContext> context,
+        tasks::BuildPlanningContext(vkc, *model.robot, scene ? &scene->scene : nullptr, "", options));
+    built = std::make_shared<const tasks::IkCollisionModel>(tasks::IkCollisionModelFromPlanning(*context));
+  } else {
+    if (model.robot == nullptr) return absl::InvalidArgumentError("SolveIk: the robot has no description");
+    std::optional<validate::SceneCollisionWorld> world;
+    std::shared_ptr<const sdf::Esdf> esdf;
+    if (scene) {
+      // The floor is left out as in the planner (wheels rest on it).
+      std::set<std::string> floor;
+      for (const SceneElement& e : scene->scene.elements) {
+        if (std::find(e.tags.begin(), e.tags.end(), "floor") != e.tags.end()) floor.insert(e.name);
+      }
+      AUTOMOMA_ASSIGN_OR_RETURN(world, validate::BuildCollisionWorld(scene->scene, floor));
+      AUTOMOMA_ASSIGN_OR_RETURN(sdf::Esdf field,
+                                BuildSceneEsdf(scene->scene, scene->scene.bounds, scene->resolution, floor));
+      esdf = std::make_shared<const sdf::Esdf>(std::move(field));
+    }
+    AUTOMOMA_ASSIGN_OR_RETURN(tasks::IkCollisionModel m,
+                              tasks::BuildIkCollisionModel(model.robot->tree, *model.model, nullptr,
+                                                           world ? &world->world : nullptr, esdf));
+    built = std::make_shared<const tasks::IkCollisionModel>(std::move(m));
+  }
+  std::lock_guard lock(derived_mu_);
+  for (auto it = ik_collision_models_.begin(); it != ik_collision_models_.end();) {
+    it = it->second.model.expired() ? ik_collision_models_.erase(it) : std::next(it);
+  }
+  ik_collision_models_[key] = {model.owner, scene, built};
+  return built;
 }
 
 struct ServerCore::PlanCallState {

@@ -19,6 +19,7 @@
 #include "engine/kinematics/robot.h"
 #include "engine/objects/object_config.h"
 #include "engine/scene/scene.h"
+#include "engine/tasks/collision_ik.h"
 #include "engine/tasks/planner.h"
 #include "engine/validate/validator.h"
 #include "engine/vkc/vkc.h"
@@ -89,6 +90,13 @@ struct IkCall {
   ModelHandle model;
   std::vector<IkGoal> goals;
   IkOptions options;  // time_budget_s is per goal here (the wire's meaning)
+  /// Collision-aware IK (tasks::SolveCollisionFreeIk): ESDF + self sphere
+  /// costs and a final FCL check against scene `scene_id`; without a scene
+  /// id, self-collision only (costs and FCL). SubmitIk fills `collision`.
+  bool check_collision = false;
+  std::string scene_id;
+  std::shared_ptr<const tasks::IkCollisionModel> collision;
+  std::shared_ptr<const LoadedScene> scene;  // held while the call runs
   /// Absolute deadline of the call (the gRPC deadline), if any.
   std::optional<std::chrono::steady_clock::time_point> deadline;
   /// Polled while queued and solving: true once the client has gone.
@@ -155,6 +163,18 @@ class ServerCore {
   /// every batch and inside the solver; a stopped call's remaining goals are
   /// skipped and the solver stops when every call of its batch is stopped.
   absl::Status SubmitIk(IkCall call, IkDone done);
+
+  /// The collision model of a robot or VKC in scene `scene_id` ("" = self
+  /// only), built once per (model id, scene id) and rebuilt when either was
+  /// reloaded. Robot: spheres fitted to every link (covering, as the
+  /// planner), self mask + FCL checker of tasks::BuildIkCollisionModel, the
+  /// scene without its "floor"-tagged elements (ESDF at the scene's
+  /// resolution over its bounds, FCL world). VKC: the planner's context
+  /// (tasks::BuildPlanningContext, no object element: the scene is taken
+  /// as is). Errors: NOT_FOUND ids, sphere/mesh/ESDF errors.
+  absl::StatusOr<std::shared_ptr<const tasks::IkCollisionModel>> GetIkCollisionModel(
+      const std::string& model_id, const ModelHandle& model, const std::string& scene_id,
+      const std::shared_ptr<const LoadedScene>& scene);
 
   /// The VKC by id (NOT_FOUND says whether it was evicted).
   absl::StatusOr<std::shared_ptr<const LoadedVkc>> FindVkc(const std::string& id);
@@ -229,6 +249,12 @@ class ServerCore {
   std::mutex derived_mu_;
   std::map<std::string, DerivedEntry> validation_contexts_;
   std::map<std::string, DerivedEntry> planning_contexts_;
+  struct IkCollisionEntry {
+    std::weak_ptr<const void> model;
+    std::weak_ptr<const LoadedScene> scene;
+    std::shared_ptr<const tasks::IkCollisionModel> collision;
+  };
+  std::map<std::string, IkCollisionEntry> ik_collision_models_;  // "model|scene"
 
   struct PlanCallState;
   struct PlanWorkItem {
@@ -243,7 +269,8 @@ class ServerCore {
 };
 
 /// The batching context of an IK call: model id and every option that
-/// changes the engine call (calls in one batch share one IkOptions).
+/// changes the engine call (calls in one batch share one IkOptions). The
+/// collision check and scene are keyed by SubmitIk in `model_id`.
 std::string IkContextKey(const std::string& model_id, const IkOptions& options);
 
 /// Rough resident size of a tree / model, for cache accounting.

@@ -203,9 +203,8 @@ absl::StatusOr<IkOptions> IkOptionsFromWire(const v1::IkOptions& wire, const Mod
     }
     o.time_budget_s = wire.time_budget_s();
   }
-  if (wire.check_collision()) {
-    return absl::UnimplementedError("options.check_collision is not served by this build yet (IK without collision costs)");
-  }
+  // check_collision and scene_id select the collision model (IkCall), not
+  // engine options; the handler copies them.
   o.random_seed = wire.random_seed();
   o.num_threads = 1;
   if (handle.robot) {

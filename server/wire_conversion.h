@@ -36,7 +36,8 @@ absl::StatusOr<std::map<std::string, double>> JointMapFromWire(const v1::JointVe
 absl::StatusOr<IkGoal> IkGoalFromWire(const v1::IkGoal& goal, const ModelHandle& model, int index);
 /// IkOptions with the wire's defaults (0 = default) and the robot's joint
 /// weights; INVALID_ARGUMENT for non-positive / non-finite tolerances or
-/// budgets and counts beyond the server's limits.
+/// budgets and counts beyond the server's limits. check_collision and
+/// scene_id are not engine options: the handler puts them on the IkCall.
 absl::StatusOr<IkOptions> IkOptionsFromWire(const v1::IkOptions& options, const ModelHandle& model);
 v1::ItemStatus IkOutcomeToWire(IkOutcome outcome);
 void IkResultToWire(const IkResult& result, const std::vector<std::string>& dof_names, v1::IkResult* out);

@@ -18,7 +18,7 @@ add_dependencies(model_rpc_test automoma-server)
 
 automoma_add_test(NAME ik_rpc_test
   SOURCES ik_rpc_test.cc server_process.cc
-  LIBS automoma_client automoma_ik automoma_kinematics automoma_objects automoma_vkc
+  LIBS automoma_client automoma_tasks automoma_ik automoma_kinematics automoma_objects automoma_vkc
   LABELS service)
 add_dependencies(ik_rpc_test automoma-server)
 

@@ -19,6 +19,9 @@
 #include "engine/ik/ik.h"
 #include "engine/kinematics/robot.h"
 #include "engine/objects/object_config.h"
+#include "engine/scene/scene.h"
+#include "engine/tasks/collision_ik.h"
+#include "engine/validate/collision_world.h"
 #include "engine/vkc/chain_constraint.h"
 #include "engine/vkc/vkc.h"
 #include "tests/common/assets.h"
@@ -504,8 +507,12 @@ TEST_F(IkRpcTest, BadIkInputGetsPreciseErrorsAndServerStaysHealthy) {
        "options.num_seeds 4000000000 exceeds"},
       {"oversize batch", [](auto& r) { for (int g = 0; g < 64; ++g) *r.add_goals() = r.goals(0); },
        Code::kResourceExhausted, "65 goals exceed the server's max_batch_size of 64"},
-      {"collision not served", [](auto& r) { r.mutable_options()->set_check_collision(true); }, Code::kUnimplemented,
-       "check_collision"},
+      {"unknown collision scene",
+       [](auto& r) {
+         r.mutable_options()->set_check_collision(true);
+         r.mutable_options()->set_scene_id("scene-0000");
+       },
+       Code::kNotFound, "scene-0000"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.name);
@@ -517,6 +524,153 @@ TEST_F(IkRpcTest, BadIkInputGetsPreciseErrorsAndServerStaysHealthy) {
   EXPECT_EQ(health, HealthState::kServing);
   ASSERT_OK_AND_ASSIGN(auto fine, Ik(PoseRequest({target}, 1, 8)));
   EXPECT_EQ(fine.results_size(), 1);
+}
+
+// A small cluttered room for collision-aware IK: a table with boxes, a
+// shelf board above it and a pillar, in front of the robot (inline YAML, so
+// the test needs no scene file).
+const char kClutterScene[] = R"(name: ik_clutter
+bounds: {min: [-1.0, -1.5, -0.05], max: [2.0, 1.5, 1.8]}
+elements:
+  - {name: floor, type: box, size: [3.0, 3.0, 0.05], xyz: [0.5, 0, -0.025], tags: [floor]}
+  - {name: table, type: box, size: [0.6, 1.2, 0.05], xyz: [1.2, 0, 0.7]}
+  - {name: table_base, type: box, size: [0.3, 0.3, 0.675], xyz: [1.2, 0, 0.3375]}
+  - {name: box_a, type: box, size: [0.12, 0.12, 0.25], xyz: [1.05, 0.2, 0.85]}
+  - {name: box_b, type: box, size: [0.15, 0.1, 0.15], xyz: [1.1, -0.25, 0.8]}
+  - {name: can, type: cylinder, radius: 0.05, length: 0.2, xyz: [1.3, 0.05, 0.825]}
+  - {name: shelf, type: box, size: [0.5, 1.0, 0.02], xyz: [1.25, 0, 1.2]}
+  - {name: pillar, type: cylinder, radius: 0.06, length: 1.8, xyz: [0.6, 0.55, 0.9]}
+)";
+
+// The same world built here (not from the scene loader): the reference
+// checker's input.
+collision::CollisionWorld ClutterWorld() {
+  auto at = [](double x, double y, double z) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = Eigen::Vector3d(x, y, z);
+    return X;
+  };
+  collision::CollisionWorld w;
+  w.AddBox("table", {0.6, 1.2, 0.05}, at(1.2, 0, 0.7));
+  w.AddBox("table_base", {0.3, 0.3, 0.675}, at(1.2, 0, 0.3375));
+  w.AddBox("box_a", {0.12, 0.12, 0.25}, at(1.05, 0.2, 0.85));
+  w.AddBox("box_b", {0.15, 0.1, 0.15}, at(1.1, -0.25, 0.8));
+  w.AddCylinder("can", 0.05, 0.2, at(1.3, 0.05, 0.825));
+  w.AddBox("shelf", {0.5, 1.0, 0.02}, at(1.25, 0, 1.2));
+  w.AddCylinder("pillar", 0.06, 1.8, at(0.6, 0.55, 0.9));
+  return w;
+}
+
+TEST_F(IkRpcTest, CollisionAwareIkIsFreeByFclAndEqualsTheInProcessEngine) {
+  v1::LoadSceneRequest load_scene;
+  load_scene.mutable_scene()->set_inline_text(kClutterScene);
+  ASSERT_OK_AND_ASSIGN(auto scene_loaded, client_->Call(client_->stub(), &v1::Planner::Stub::LoadScene, load_scene));
+
+  // Reference: world-only FCL checker on the hand-built world.
+  ASSERT_OK_AND_ASSIGN(collision::ExactChecker reference,
+                       collision::ExactChecker::Create(robot_.tree, robot_.model, ClutterWorld(), nullptr));
+  Data data(robot_.model);
+  // Targets: TCP poses over the table, among the boxes, of random
+  // configurations (base within 1 m of the origin) that are collision free.
+  std::mt19937 rng(21);
+  std::vector<Target> targets;
+  for (int tries = 0; tries < 200000 && targets.size() < 6; ++tries) {
+    Eigen::VectorXd q(robot_.model.num_dofs);
+    for (int i = 0; i < q.size(); ++i) {
+      const double lo = std::isfinite(robot_.model.lower[i]) ? robot_.model.lower[i] : -1.0;
+      const double hi = std::isfinite(robot_.model.upper[i]) ? robot_.model.upper[i] : 1.0;
+      q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
+    }
+    ForwardKinematics(robot_.model, data, q);
+    const Eigen::Isometry3d X = data.X_WL[robot_.end_effector];
+    const Eigen::Vector3d p = X.translation();
+    if (p.x() < 0.95 || p.x() > 1.45 || std::abs(p.y()) > 0.4 || p.z() < 0.76 || p.z() > 1.1) continue;
+    if (reference.CheckWorld(q, data).in_collision) continue;
+    targets.push_back({p, Eigen::Quaterniond(X.linear())});
+  }
+  ASSERT_EQ(targets.size(), 6u);
+
+  v1::SolveIkRequest request = PoseRequest(targets, 9, 128);
+  request.mutable_options()->set_max_solutions(4);
+  request.mutable_options()->set_check_collision(true);
+  request.mutable_options()->set_scene_id(scene_loaded.scene_id());
+  ASSERT_OK_AND_ASSIGN(auto response, Ik(request));
+  ASSERT_EQ(response.results_size(), 6);
+
+  // In-process: the model the server documents (ServerCore::
+  // GetIkCollisionModel): fitted spheres, the scene without its floor.
+  ASSERT_OK_AND_ASSIGN(SceneDescription scene, ParseScene(kClutterScene, ProjectFile("configs/scenes"), "inline"));
+  ASSERT_OK_AND_ASSIGN(validate::SceneCollisionWorld world, validate::BuildCollisionWorld(scene, {"floor"}));
+  ASSERT_OK_AND_ASSIGN(sdf::Esdf esdf, BuildSceneEsdf(scene, scene.bounds, 0.02, {"floor"}));
+  ASSERT_OK_AND_ASSIGN(const tasks::IkCollisionModel local_model,
+                       tasks::BuildIkCollisionModel(robot_.tree, robot_.model, nullptr, &world.world,
+                                                    std::make_shared<const sdf::Esdf>(std::move(esdf))));
+  std::vector<IkGoal> goals(targets.size());
+  for (size_t g = 0; g < targets.size(); ++g) {
+    goals[g].poses.push_back({robot_.end_effector, Eigen::Isometry3d::Identity(), targets[g].X(), kFullPose});
+  }
+  IkOptions options = EngineOptions(9, 128);
+  options.enough_solutions = 4;
+  ASSERT_OK_AND_ASSIGN(auto local, tasks::SolveCollisionFreeIk(robot_.model, nullptr, local_model, goals, options));
+  int solved = 0;
+  for (size_t g = 0; g < targets.size(); ++g) {
+    SCOPED_TRACE(g);
+    const v1::IkResult& wire = response.results(g);
+    EXPECT_EQ(wire.status(), local[g].outcome == IkOutcome::kSuccess ? v1::SUCCESS : v1::IK_FAIL) << wire.message();
+    ASSERT_EQ(wire.solutions_size(), static_cast<int>(local[g].solutions.size()));
+    for (int k = 0; k < wire.solutions_size(); ++k) {
+      Eigen::VectorXd q(robot_.model.num_dofs);
+      for (int i = 0; i < q.size(); ++i) q[i] = wire.solutions(k).values(i);
+      EXPECT_EQ(q, local[g].solutions[k].q);
+      EXPECT_FALSE(reference.CheckWorld(q, data).in_collision) << q.transpose();
+      ForwardKinematics(robot_.model, data, q);
+      EXPECT_LT((data.X_WL[robot_.end_effector].translation() - targets[g].p).norm(), 5e-3);
+    }
+    solved += wire.status() == v1::SUCCESS;
+  }
+  // Every target has a free solution (the sampled one); the fitted
+  // covering spheres (≤ 4 cm overshoot) make some of them too tight.
+  EXPECT_GE(solved, 3);
+
+  // Without the check, the same targets give colliding solutions.
+  v1::SolveIkRequest plain = PoseRequest(targets, 9, 32);
+  plain.mutable_options()->set_max_solutions(1000);  // every unique solution
+  ASSERT_OK_AND_ASSIGN(auto unchecked, Ik(plain));
+  int colliding = 0, total = 0;
+  for (const v1::IkResult& r : unchecked.results()) {
+    for (const v1::JointVector& s : r.solutions()) {
+      Eigen::VectorXd q(robot_.model.num_dofs);
+      for (int i = 0; i < q.size(); ++i) q[i] = s.values(i);
+      ++total;
+      colliding += reference.CheckWorld(q, data).in_collision;
+    }
+  }
+  EXPECT_GT(colliding, 0) << "of " << total;
+  std::printf("collision-aware: %d/6 solved; unchecked: %d of %d solutions collide\n", solved, colliding, total);
+
+  // A second call reuses the cached collision model: same answer.
+  ASSERT_OK_AND_ASSIGN(auto again, Ik(request));
+  for (int g = 0; g < again.results_size(); ++g) ExpectSameIkAnswer(again.results(g), response.results(g));
+}
+
+TEST_F(IkRpcTest, CollisionAwareIkBadInputs) {
+  const std::vector<Target> targets = ReachableTargets(robot_, 1, 3);
+  v1::SolveIkRequest request = PoseRequest(targets, 1, 8);
+  request.mutable_options()->set_check_collision(true);
+  request.mutable_options()->set_scene_id("scene-doesnotexist");
+  EXPECT_THAT(Ik(request), StatusIs(absl::StatusCode::kNotFound, HasSubstr("scene-doesnotexist")));
+  // scene_id without check_collision is a mistake, not silently ignored.
+  request.mutable_options()->set_check_collision(false);
+  EXPECT_THAT(Ik(request), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("check_collision")));
+  // check_collision without a scene: self-collision only, answered.
+  request.mutable_options()->set_check_collision(true);
+  request.mutable_options()->clear_scene_id();
+  ASSERT_OK_AND_ASSIGN(auto response, Ik(request));
+  ASSERT_EQ(response.results_size(), 1);
+  EXPECT_NE(response.results(0).status(), v1::INVALID_ITEM) << response.results(0).message();
+  // The server is still healthy.
+  request.mutable_options()->set_check_collision(false);
+  EXPECT_THAT(Ik(request), ::automoma::testing::IsOk());
 }
 
 TEST(IkRpcLimitsTest, MessageSizeQueueLimitAndSmallCacheBudget) {
