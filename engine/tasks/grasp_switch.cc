@@ -406,9 +406,11 @@ absl::StatusOr<GraspSwitchResult> PlanWithGraspSwitch(std::span<const PlanningCo
         if (b == a || seg_b[b].status != PlanStatus::kSuccess) continue;
         if (res.transitions_tried >= so.max_transitions || Cancelled(cancel)) break;
         if (!tw) {
+          const auto tbuild = std::chrono::steady_clock::now();
           AUTOMOMA_ASSIGN_OR_RETURN(TransitionWorld built,
                                     BuildTransitionWorld(hand, *ctxs[0]->robot, world, mid_values, so));
           tw = std::move(built);
+          res.transition_world_s += Seconds(tbuild);
         }
         ++res.transitions_tried;
         const auto [XA, dtA] = ValidatedSamples(seg_a[a]);
@@ -419,7 +421,7 @@ absl::StatusOr<GraspSwitchResult> PlanWithGraspSwitch(std::span<const PlanningCo
         const auto tstart = std::chrono::steady_clock::now();
         AUTOMOMA_ASSIGN_OR_RETURN(Transition tr, PlanTransition(*tw, XA.col(XA.cols() - 1).head(nr), XB.col(0).head(nr),
                                                                 dtA, options, so, cancel));
-        res.plan.timings.trajopt_s += Seconds(tstart);
+        res.transition_s += Seconds(tstart);
         if (!tr.ok) {
           last_status = tr.robot_samples.cols() > 0 ? PlanStatus::kConstraintViolated : PlanStatus::kTrajoptFail;
           last_message = absl::StrFormat("f = %.2f, grasps %d → %d: %s", f, a, b, tr.message);

@@ -122,6 +122,9 @@ struct GraspSwitchResult {
   /// The retreat/approach also pass the FULL world check (the touch rule
   /// was not needed): the gripper touched nothing anywhere.
   bool transition_touch_free = false;
+  /// Wall time (s) spent building free-hand worlds and planning transitions
+  /// (the PlanTasks calls are in plan.timings).
+  double transition_world_s = 0.0, transition_s = 0.0;
   int splits_tried = 0;
   /// One line per split candidate and per transition attempt (statuses), for diagnostics.
   std::vector<std::string> attempts;

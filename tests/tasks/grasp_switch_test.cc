@@ -136,7 +136,10 @@ TEST(GraspSwitchTest, SwitchOpensTheDoor) {
             << (r.grasp_a >= 0 ? d.object->grasps[r.grasp_a].name : "-") << " → "
             << (r.grasp_b >= 0 ? d.object->grasps[r.grasp_b].name : "-") << ", splits " << r.splits_tried
             << ", transitions " << r.transitions_tried << ", samples " << r.plan.waypoints.cols() << " (transition ["
-            << r.transition_begin << ", " << r.switch_index << "]), total " << r.plan.timings.total_s << " s\n";
+            << r.transition_begin << ", " << r.switch_index << "]), dt " << r.plan.dt << " s; time: total " << r.plan.timings.total_s << " s (IK "
+            << r.plan.timings.ik_s << ", trajopt " << r.plan.timings.trajopt_s << ", validate "
+            << r.plan.timings.validate_s << "), transition world " << r.transition_world_s << " s, transition "
+            << r.transition_s << " s\n";
   for (const std::string& line : r.attempts) std::cout << "[ info ]   " << line << "\n";
   ASSERT_EQ(r.plan.status, PlanStatus::kSuccess) << r.plan.message;
   ASSERT_GE(r.grasp_a, 0);
