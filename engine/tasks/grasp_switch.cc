@@ -460,6 +460,7 @@ absl::StatusOr<GraspSwitchResult> PlanWithGraspSwitch(std::span<const PlanningCo
         res.segment_b = seg_b[b];
         res.transition_validation = tr.report;
         res.transition_touch_free = tr.touch_free;
+        res.transition_context = tw->context;
         return finish(PlanStatus::kSuccess, "");
       }
     }

@@ -119,6 +119,9 @@ struct GraspSwitchResult {
   int switch_index = -1;
   PlanResult segment_a, segment_b;  // as PlanTasks returned them
   validate::ValidationReport transition_validation;  // the worst (first failing) of its pieces
+  /// The free-hand context of the chosen transition (its world holds the
+  /// object at φ_mid); states are the robot part x.head(n − m).
+  std::shared_ptr<const PlanningContext> transition_context;
   /// The retreat/approach also pass the FULL world check (the touch rule
   /// was not needed): the gripper touched nothing anywhere.
   bool transition_touch_free = false;

@@ -195,6 +195,25 @@ TEST(GraspSwitchTest, SwitchOpensTheDoor) {
   EXPECT_TRUE(rep_a.valid) << rep_a.message;
   EXPECT_TRUE(rep_b.valid) << rep_b.message;
   EXPECT_TRUE(r.transition_validation.valid) << r.transition_validation.message;
+  EXPECT_TRUE(r.transition_validation.world_collision_checked);
+  EXPECT_TRUE(r.transition_validation.self_collision_checked);
+
+  // The transition's world holds the dishwasher at φ_mid: re-validating the
+  // transition's robot columns there passes, and the same robot pushed
+  // 0.3 m further into the door (base x toward the dishwasher) collides.
+  ASSERT_NE(r.transition_context, nullptr);
+  const int nr = r.transition_context->vkc->num_dofs();
+  ASSERT_EQ(nr, n - 1);
+  const Eigen::MatrixXd R = X.block(0, r.transition_begin, nr, r.switch_index - r.transition_begin + 1);
+  const auto rep_t = validate::ValidateTrajectory(*r.transition_context->validation, R, r.plan.dt, strict);
+  std::cout << "[ info ] transition re-validated: " << rep_t.message << " (" << rep_t.poses_checked << " poses)\n";
+  Eigen::MatrixXd pushed = R.col(0);
+  const Eigen::Vector3d toward = (d.X_W_object.translation() - Eigen::Vector3d(R(0, 0), R(1, 0), 0.0)).normalized();
+  pushed(0, 0) += 0.3 * toward.x();
+  pushed(1, 0) += 0.3 * toward.y();
+  const auto rep_p = validate::ValidateTrajectory(*r.transition_context->validation, pushed, r.plan.dt, strict);
+  EXPECT_FALSE(rep_p.valid);
+  EXPECT_EQ(rep_p.kind, validate::ViolationKind::kWorldCollision) << rep_p.message;
 
   // Chain closure by FK of the dishwasher body (original frame) in A and B.
   auto chain_error = [&](const Vkc& vkc, int t) {
