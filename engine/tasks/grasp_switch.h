@@ -28,7 +28,7 @@
 //     handle; z = approach direction) by retreat_distance, with a cosine
 //     profile s_k = d·(1 − cos(π k/K))/2, k = 0..K (K = retreat_steps), each
 //     pose solved by pose IK (strict 1 mm / 0.01 rad) seeded by the previous
-//     one; a joint step above max_ik_step (weighted by nothing, rad or m)
+//     one; a joint step above max_ik_step (any DoF, rad or m)
 //     is a failure (a branch flip);
 //  2. move: trajopt kConfiguration on the free-hand VKC from the end of the
 //     retreat to the start of B's approach, with the context's world, swept

@@ -56,8 +56,9 @@
 // absolute cut for the whole call. `cancel` is checked between stages and
 // inside IK/trajopt.
 //
-// Grasp switching (paper §IV-C d) is NOT implemented yet: PlanResult::
-// grasp_schedule is reserved for it (empty for a single grasp).
+// Grasp switching (paper §IV-C d) is PlanWithGraspSwitch (grasp_switch.h),
+// built on PlanTasks; it fills PlanResult::grasp_schedule (PlanTasks
+// leaves it empty: one grasp).
 //
 // Cost: per item, IK O(seeds · iterations · (links + spheres)), per tried
 // pair trajopt O(iterations · T · n³ + T · (S + P)), validation O(T ·
@@ -264,8 +265,8 @@ struct PlanResult {
   double cost = 0.0;                 // trajopt cost F(X) of `waypoints` (collision terms included)
   int num_starts = 0, num_goals = 0; // after clustering
   int pairs_tried = 0;
-  /// Reserved for grasp switching (not implemented): grasp index per
-  /// waypoint of `waypoints`. Always empty for now.
+  /// Grasp index per waypoint of `waypoints`, filled by grasp switching
+  /// (grasp_switch.h); empty from PlanTasks (one grasp).
   std::vector<int> grasp_schedule;
 };
 
