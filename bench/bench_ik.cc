@@ -14,12 +14,23 @@
 //     the chain closed" for φ spread over [0, 1.6] rad: goals/s and success.
 //     Then the pipeline mode (DESIGN.md §3 steps 1–2): one door state,
 //     --pipeline-seeds seeds, every seed run, unique + k-means++ into 20.
-//  Collision-free IK in a cluttered scene is not measured yet: it needs the
-//  collision module's costs (engine/collision), which plug in via
-//  IkOptions::costs.
+//  3. Collision-free IK (engine/tasks/collision_ik.h): the Franka with its
+//     cuRobo spheres (franka_curobo_v2.yml) at a cluttered table
+//     (tests/ik/cluttered_table.h: table, boxes, bottle, can, shelf board,
+//     side wall, pole; ESDF at 2 cm). Targets = hand poses of uniform random
+//     configurations that an FCL checker built here (adjacent links +
+//     cuRobo's ignore list) finds collision free (std::mt19937(5)): set
+//     "anywhere", and set "clutter" with the hand among the objects on the
+//     table (x 0.35–0.95 m, |y| ≤ 0.5 m, z 0.22–0.6 m). SolveCollisionFreeIk
+//     (sphere world + self costs, then the exact FCL filter) at --threads,
+//     up to --seeds seeds, first free solution; every returned solution is
+//     re-checked by the bench's FCL checker and FK. Reference: cuRobo's
+//     ~9,000 collision-free IK/s (DESIGN.md, RTX 6000 Ada). Plain SolveIk on
+//     the same targets shows how many of its answers collide.
 //
 // Run: build-ik/bin/bench_ik [--targets 1000] [--threads 2] [--seeds 64]
 //      [--mode active|project] [--ow 0.1] [--strict] [--no-kdl] [--no-vkc]
+//      [--cfree-targets 500] [--no-cfree]
 
 #include <benchmark/benchmark.h>
 
@@ -44,9 +55,12 @@
 #include "engine/kinematics/robot.h"
 #include "engine/kinematics/urdf_loader.h"
 #include "engine/objects/object_config.h"
+#include "engine/sdf/esdf.h"
+#include "engine/tasks/collision_ik.h"
 #include "engine/vkc/chain_constraint.h"
 #include "engine/vkc/so3.h"
 #include "engine/vkc/vkc.h"
+#include "tests/ik/cluttered_table.h"
 #include "tests/kinematics/kdl_reference.h"
 
 namespace {
@@ -67,6 +81,7 @@ struct Args {
   double ow = 0.1;
   int stall = 5;
   int max_iterations = 100;
+  int cfree_targets = 500;
 };
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
@@ -381,6 +396,121 @@ int RunVkc(const Args& args) {
 
 }  // namespace
 
+int RunCollisionFree(const Args& args) {
+  const std::string assets = AUTOMOMA_SHARED_ASSETS_DIR;
+  auto robot_or = testing::AssembleFranka(assets);
+  if (!robot_or.ok()) {
+    std::printf("collision-free IK: skipped (%s)\n", std::string(robot_or.status().message()).c_str());
+    return 0;
+  }
+  const RobotDescription& robot = *robot_or;
+  const Model& model = robot.model;
+  const collision::CollisionWorld world = testing::ClutteredTable();
+  const Clock::time_point t0 = Clock::now();
+  auto esdf = sdf::BuildEsdf(world.ToEsdfShapes(), testing::ClutteredTableMin(), testing::ClutteredTableMax(), 0.02);
+  auto spheres = collision::ReadCuroboSphereConfig(assets + "/franka_panda_curobo/franka_curobo_v2.yml");
+  if (!esdf.ok() || !spheres.ok()) {
+    std::printf("collision-free IK: setup failed\n");
+    return 1;
+  }
+  auto cm = tasks::BuildIkCollisionModel(robot.tree, model, &*spheres, &world,
+                                         std::make_shared<const sdf::Esdf>(*std::move(esdf)));
+  if (!cm.ok()) {
+    std::printf("collision-free IK: %s\n", std::string(cm.status().message()).c_str());
+    return 1;
+  }
+  const double setup_s = Seconds(Clock::now() - t0);
+  // The bench's own FCL checker.
+  collision::LinkPairMask mask = collision::AdjacentLinkMask(model);
+  collision::IgnoreNamedPairs(model, spheres->self_collision_ignore, collision::IgnoreReason::kConfig, mask);
+  auto reference = collision::ExactChecker::Create(robot.tree, model, world, &mask);
+  if (!reference.ok()) return 1;
+  Data data(model);
+
+  std::printf("\n== Collision-free IK, Franka (cuRobo spheres: %d, self pairs %d) at a cluttered table (%zu "
+              "obstacles), up to %d seeds/target, %d threads; setup %.2f s ==\n",
+              cm->spheres->num_spheres, cm->self->num_pairs(), world.elements.size(), args.seeds, args.threads,
+              setup_s);
+  for (const bool clutter : {false, true}) {
+    std::mt19937 rng(5);
+    std::vector<Eigen::Isometry3d> targets;
+    long drawn = 0;
+    while (static_cast<int>(targets.size()) < args.cfree_targets && drawn < 50000000) {
+      ++drawn;
+      Eigen::VectorXd q(model.num_dofs);
+      for (int d = 0; d < q.size(); ++d) {
+        q[d] = std::uniform_real_distribution<double>(model.lower[d], model.upper[d])(rng);
+      }
+      ForwardKinematics(model, data, q);
+      const Eigen::Vector3d p = data.X_WL[robot.end_effector].translation();
+      if (clutter && (p.x() < 0.35 || p.x() > 0.95 || std::abs(p.y()) > 0.5 || p.z() < 0.22 || p.z() > 0.6)) continue;
+      if (reference->Check(q, data).in_collision) continue;
+      targets.push_back(data.X_WL[robot.end_effector]);
+    }
+    std::vector<IkGoal> goals(targets.size());
+    for (size_t g = 0; g < targets.size(); ++g) {
+      goals[g].poses.push_back({robot.end_effector, Eigen::Isometry3d::Identity(), targets[g], kFullPose});
+    }
+    IkOptions options;
+    options.num_seeds = args.seeds;
+    options.num_threads = args.threads;
+    options.joint_weights = robot.joint_weights;
+    options.random_seed = 1;
+    const double c0 = ProcessCpuSeconds();
+    const Clock::time_point w0 = Clock::now();
+    auto results = tasks::SolveCollisionFreeIk(model, nullptr, *cm, goals, options);
+    const double wall = Seconds(Clock::now() - w0);
+    const double cpu = ProcessCpuSeconds() - c0;
+    if (!results.ok()) return 1;
+    int ok = 0, verified = 0, all_collide = 0;
+    for (size_t g = 0; g < goals.size(); ++g) {
+      const IkResult& r = (*results)[g];
+      if (r.outcome != IkOutcome::kSuccess) {
+        all_collide += r.message.find("collide") != std::string::npos;
+        continue;
+      }
+      ++ok;
+      const Eigen::VectorXd& q = r.solutions.front().q;
+      ForwardKinematics(model, data, q);
+      const auto [ep, er] = PoseErrors(data.X_WL[robot.end_effector], targets[g]);
+      if (ep <= options.tolerance.position && er <= options.tolerance.rotation && !reference->Check(q, data).in_collision) {
+        ++verified;
+      }
+    }
+    // The exact filter alone (no sphere costs): the cost terms' share.
+    tasks::IkCollisionModel filter_only = *cm;
+    filter_only.costs.clear();
+    const Clock::time_point f0 = Clock::now();
+    auto filtered = tasks::SolveCollisionFreeIk(model, nullptr, filter_only, goals, options);
+    const double filter_wall = Seconds(Clock::now() - f0);
+    int filter_ok = 0;
+    for (const IkResult& r : *filtered) filter_ok += r.outcome == IkOutcome::kSuccess;
+    // Plain IK on the same targets: how often its first answer collides.
+    IkOptions plain = options;
+    auto unchecked = SolveIk(model, goals, plain);
+    int plain_ok = 0, plain_colliding = 0;
+    for (const IkResult& r : *unchecked) {
+      if (r.outcome != IkOutcome::kSuccess) continue;
+      ++plain_ok;
+      plain_colliding += reference->Check(r.solutions.front().q, data).in_collision;
+    }
+    const double n = static_cast<double>(goals.size());
+    std::printf("%-8s %4zu targets (%ld draws): %7.0f collision-free IK/s wall, %7.0f per CPU-second  success %.1f %% "
+                "(FCL+FK-verified %.1f %%, %d ended 'all solutions collide')  %.3f s wall, %.3f s CPU\n",
+                clutter ? "clutter" : "anywhere", goals.size(), drawn, n / wall, n / cpu, 100.0 * ok / n,
+                100.0 * verified / n, all_collide, wall, cpu);
+    std::printf("         plain SolveIk on the same targets: %d solved, first answer collides in %d (%.1f %%)\n",
+                plain_ok, plain_colliding, plain_ok ? 100.0 * plain_colliding / plain_ok : 0.0);
+    std::printf("         FCL filter only (no sphere costs): %7.0f collision-free IK/s wall, success %.1f %%\n",
+                n / filter_wall, 100.0 * filter_ok / n);
+    std::printf("         vs cuRobo ~9,000 collision-free IK/s (GPU, RTX 6000 Ada): ours %d threads wall %.3fx; "
+                "CPU-time bound for %u cores: %.0f/s = %.3fx\n",
+                args.threads, n / wall / 9000.0, std::thread::hardware_concurrency(),
+                std::thread::hardware_concurrency() * n / cpu, std::thread::hardware_concurrency() * n / cpu / 9000.0);
+  }
+  return 0;
+}
+
 int main(int argc, char** argv) {
   Args args;
   for (int i = 1; i < argc; ++i) {
@@ -392,6 +522,8 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--pipeline-seeds")) args.pipeline_seeds = std::atoi(next());
     else if (!std::strcmp(argv[i], "--no-kdl")) args.kdl = false;
     else if (!std::strcmp(argv[i], "--no-vkc")) args.vkc = false;
+    else if (!std::strcmp(argv[i], "--cfree-targets")) args.cfree_targets = std::atoi(next());
+    else if (!std::strcmp(argv[i], "--no-cfree")) args.cfree_targets = 0;
     else if (!std::strcmp(argv[i], "--no-franka")) args.targets = 0;
     else if (!std::strcmp(argv[i], "--strict")) args.strict = true;
     else if (!std::strcmp(argv[i], "--ow")) args.ow = std::atof(next());
@@ -409,6 +541,7 @@ int main(int argc, char** argv) {
   int rc = 0;
   if (args.targets > 0) rc |= RunFranka(args);
   if (args.vkc) rc |= RunVkc(args);
+  if (args.cfree_targets > 0) rc |= RunCollisionFree(args);
   std::printf("load average %.2f at end\n", LoadAverage());
   return rc;
 }

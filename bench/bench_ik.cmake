@@ -15,7 +15,7 @@ if(NOT TARGET automoma_bench_ik_support)
     set(automoma_bench_ik_kdl automoma_bench_ik_kdl_reference)
   endif()
   target_include_directories(automoma_bench_ik_support INTERFACE ${orocos_kdl_INCLUDE_DIRS})
-  target_link_libraries(automoma_bench_ik_support INTERFACE automoma_ik automoma_objects automoma_vkc
+  target_link_libraries(automoma_bench_ik_support INTERFACE automoma_tasks automoma_ik automoma_objects automoma_vkc
                         automoma_kinematics ${automoma_bench_ik_kdl} ${orocos_kdl_LIBRARIES})
 endif()
 set(BENCH_LIBS_bench_ik automoma_bench_ik_support)

@@ -307,16 +307,19 @@ absl::StatusOr<std::vector<IkResult>> SolveCollisionFreeIk(const Model& model, c
   std::vector<size_t> retry_slots;
   for (size_t g = 0; g < results.size(); ++g) {
     IkResult& r = results[g];
-    if (r.outcome != IkOutcome::kSuccess) continue;
-    filter(r, g);
-    if (r.solutions.empty() && !r.interrupted && r.seeds_tried < o.num_seeds) {
+    if (r.outcome == IkOutcome::kSuccess) filter(r, g);
+    const bool retryable = r.outcome == IkOutcome::kSuccess || r.outcome == IkOutcome::kIkFail;
+    if (retryable && r.solutions.empty() && !r.interrupted) {
       retry.push_back(keyed[g]);
       retry_slots.push_back(g);
     }
   }
   if (!retry.empty()) {
-    IkOptions ro = o;
-    ro.enough_solutions = 0;  // every seed
+    // Round 2: without the costs, every seed, another stream; the exact
+    // filter alone decides (see the header comment).
+    IkOptions ro = options;
+    ro.max_clusters = 0;
+    ro.enough_solutions = 0;
     ro.random_seed = Mix(o.random_seed, 23);
     AUTOMOMA_ASSIGN_OR_RETURN(std::vector<IkResult> again, solve(retry, ro));
     for (size_t k = 0; k < retry.size(); ++k) {

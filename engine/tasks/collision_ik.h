@@ -24,11 +24,14 @@
 // then checked by the exact checkers (ExactChecker::CheckWorld on the world
 // checker, CheckSelf on the self checker; FCL on the real collision
 // geometry, independent of the spheres). Colliding solutions are dropped. A
-// goal that converged but whose solutions all collide is solved once more
-// with every seed run (enough_solutions = 0, a second random stream, the
-// planner's rule: in clutter most converged seeds may collide); if still
-// none is free it ends kIkFail with a message "all N IK solutions collide
-// (first: <pair>)". With IkOptions::max_clusters = K > 0 the free solutions
+// goal left without a free solution (none converged, or all collide) is
+// solved once more WITHOUT the collision costs, every seed run
+// (enough_solutions = 0, a second random stream), and filtered the same:
+// the soft costs act inside the activation band η, so near obstacles they
+// can hold the pose error above tolerance where a plain solution is free
+// (measured in bench/RESULTS.md, IK). If still none is free the goal ends
+// kIkFail, with the message "all N IK solutions collide (first: <pair>)"
+// when solutions converged but collided. With IkOptions::max_clusters = K > 0 the free solutions
 // are then clustered by k-means++ (ik_cluster.h) into K representatives.
 // Results stay deterministic for any thread count (both IK calls are).
 //

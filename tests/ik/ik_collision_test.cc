@@ -132,7 +132,7 @@ TEST_F(IkCollisionTest, EveryReturnedSolutionIsCollisionFreeAndPlainIkCollides) 
       ExpectReaches(s.q, targets_[g]);
     }
   }
-  EXPECT_GE(solved, 9) << "of 12 targets with a known free solution";
+  EXPECT_GE(solved, 11) << "of 12 targets with a known free solution";
 
   // Without collision checking the same targets give colliding solutions
   // (every unique solution of every seed is kept).

@@ -628,9 +628,8 @@ TEST_F(IkRpcTest, CollisionAwareIkIsFreeByFclAndEqualsTheInProcessEngine) {
     }
     solved += wire.status() == v1::SUCCESS;
   }
-  // Every target has a free solution (the sampled one); the fitted
-  // covering spheres (≤ 4 cm overshoot) make some of them too tight.
-  EXPECT_GE(solved, 3);
+  // Every target has a free solution (the sampled one).
+  EXPECT_GE(solved, 5);
 
   // Without the check, the same targets give colliding solutions.
   v1::SolveIkRequest plain = PoseRequest(targets, 9, 32);
