@@ -173,6 +173,21 @@ TEST(GraspSwitchTest, SwitchOpensTheDoor) {
     }
   }
   std::cout << "[ info ] worst step / (v_max dt) = " << worst << "\n";
+  {
+    // Position, velocity and acceleration limits over the WHOLE spliced
+    // trajectory, junctions included (no drift or collision check: no one
+    // VKC describes all three parts).
+    validate::ValidationOptions limits_only = validate::ValidationOptions::Strict();
+    limits_only.check_collision = false;
+    limits_only.max_position_drift = std::numeric_limits<double>::infinity();
+    limits_only.max_rotation_drift = std::numeric_limits<double>::infinity();
+    const auto rep = validate::ValidateTrajectory(*d.contexts[0]->validation, X, r.plan.dt, limits_only);
+    EXPECT_TRUE(rep.valid) << rep.message;
+    Eigen::MatrixXd jump = X;  // control: a 0.2 rad jump of the first arm joint after the switch
+    jump.rightCols(T - r.switch_index).row(3).array() += 0.2;
+    const auto bad = validate::ValidateTrajectory(*d.contexts[0]->validation, jump, r.plan.dt, limits_only);
+    EXPECT_FALSE(bad.valid);
+  }
 
   // Object value: from 0 to the goal, monotone, held during the transition.
   EXPECT_NEAR(Door(v0, X.col(0)), 0.0, 1e-9);
