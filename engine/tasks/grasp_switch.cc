@@ -310,6 +310,9 @@ absl::StatusOr<GraspSwitchResult> PlanWithGraspSwitch(std::span<const PlanningCo
   const int m = v0.num_object_dofs;
   const int n = v0.num_dofs();
   const int nr = n - m;
+  if ((item.start_state && item.start_state->size() != n) || (item.goal_state && item.goal_state->size() != n)) {
+    return absl::InvalidArgumentError(absl::StrFormat("PlanWithGraspSwitch: start/goal state size must be %d", n));
+  }
   Eigen::VectorXd phi0, phiT;
   if (item.start_state) phi0 = item.start_state->tail(m);
   else if (item.start_object) phi0 = *item.start_object;

@@ -56,6 +56,10 @@
 // grasp A for t < switch_index, grasp B from switch_index on (the
 // transition is executed with A's VKC pinned at φ_mid: the robot part only).
 //
+// Budgets: PlanOptions apply to every PlanTasks call (time_budget_s per
+// call); options.deadline and `cancel` also stop the transition's trajopt
+// and the search.
+//
 // Cost: per φ_mid candidate up to 2·K PlanTasks calls (K grasps), per
 // tried pair one free-hand context (ESDF of the object at φ_mid, sphere
 // fitting of the robot), 2·retreat_steps small IK solves and one trajopt.

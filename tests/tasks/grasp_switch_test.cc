@@ -314,6 +314,10 @@ TEST(GraspSwitchTest, RejectsMalformedCalls) {
               ::automoma::testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
   EXPECT_THAT(PlanWithGraspSwitch(d.raw, PlanItem{}, world, TestOptions()).status(),
               ::automoma::testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
+  PlanItem short_state = item;
+  short_state.start_state = Eigen::VectorXd::Zero(3);
+  EXPECT_THAT(PlanWithGraspSwitch(d.raw, short_state, world, TestOptions()).status(),
+              ::automoma::testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
   GraspSwitchWorld no_object;
   EXPECT_THAT(PlanWithGraspSwitch(d.raw, item, no_object, TestOptions()).status(),
               ::automoma::testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
