@@ -473,8 +473,14 @@ int RunCollisionFree(const Args& args) {
       const Eigen::VectorXd& q = r.solutions.front().q;
       ForwardKinematics(model, data, q);
       const auto [ep, er] = PoseErrors(data.X_WL[robot.end_effector], targets[g]);
-      if (ep <= options.tolerance.position && er <= options.tolerance.rotation && !reference->Check(q, data).in_collision) {
+      const collision::CheckResult check = reference->Check(q, data);
+      if (ep <= options.tolerance.position && er <= options.tolerance.rotation && !check.in_collision) {
         ++verified;
+      } else if (ok - verified <= 3) {  // the first few, for diagnosis
+        std::printf("         not verified: target %zu, errors %.2g m %.2g rad, %s\n", g, ep, er,
+                    check.in_collision ? (check.pair.link_a_name + " vs " + check.pair.name_b + " depth " +
+                                          std::to_string(check.penetration_depth)).c_str()
+                                       : "no contact");
       }
     }
     // The exact filter alone (no sphere costs): the cost terms' share.

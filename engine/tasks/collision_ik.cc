@@ -254,16 +254,13 @@ IkCollisionModel IkCollisionModelFromPlanning(const PlanningContext& context) {
 }
 
 bool CollidesExactly(const IkCollisionModel& collision, const Eigen::VectorXd& q, Data& data, std::string* why) {
-  for (const auto* checker : {collision.world_checker.get(), collision.self_checker.get()}) {
-    if (checker == nullptr) continue;
-    const collision::CheckResult c =
-        checker == collision.world_checker.get() ? checker->CheckWorld(q, data) : checker->CheckSelf(q, data);
-    if (c.in_collision) {
-      if (why != nullptr) *why = PairName(c);
-      return true;
-    }
-  }
-  return false;
+  // The two checkers may be one object (BuildIkCollisionModel): world from
+  // the first, self from the second, each asked explicitly.
+  collision::CheckResult c;
+  if (collision.world_checker != nullptr) c = collision.world_checker->CheckWorld(q, data);
+  if (!c.in_collision && collision.self_checker != nullptr) c = collision.self_checker->CheckSelf(q, data);
+  if (c.in_collision && why != nullptr) *why = PairName(c);
+  return c.in_collision;
 }
 
 absl::StatusOr<std::vector<IkResult>> SolveCollisionFreeIk(const Model& model, const Vkc* vkc,

@@ -218,5 +218,38 @@ TEST_F(IkCollisionTest, SelfOnlyModelChecksNoWorld) {
               automoma::testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::HasSubstr("ik_collision_rows")));
 }
 
+TEST_F(IkCollisionTest, ExactCheckAgreesWithTheReferenceOnWorldAndSelfContacts) {
+  // Random configurations: CollidesExactly (one checker serving world and
+  // self) must agree with the reference on each kind of contact.
+  std::mt19937 rng(13);
+  Data data(robot_.model);
+  int self_only = 0, world = 0, free = 0;
+  for (int k = 0; k < 400; ++k) {
+    Eigen::VectorXd q(robot_.model.num_dofs);
+    for (int d = 0; d < q.size(); ++d) {
+      q[d] = std::uniform_real_distribution<double>(robot_.model.lower[d], robot_.model.upper[d])(rng);
+    }
+    const bool w = reference_->CheckWorld(q, data).in_collision;
+    const bool s = reference_->CheckSelf(q, data).in_collision;
+    std::string why;
+    const bool ours = CollidesExactly(collision_, q, data, &why);
+    if (s && !w) {
+      ++self_only;
+      EXPECT_TRUE(ours) << q.transpose();
+      EXPECT_NE(why.find("vs link"), std::string::npos) << why;
+    } else if (w) {
+      ++world;
+      EXPECT_TRUE(ours);
+      EXPECT_NE(why.find("vs world"), std::string::npos) << why;
+    } else {
+      ++free;
+      EXPECT_FALSE(ours) << why;
+    }
+  }
+  EXPECT_GT(self_only, 0);
+  EXPECT_GT(world, 0);
+  EXPECT_GT(free, 0);
+}
+
 }  // namespace
 }  // namespace automoma::tasks
