@@ -30,7 +30,7 @@
 //
 // Run: build-ik/bin/bench_ik [--targets 1000] [--threads 2] [--seeds 64]
 //      [--mode active|project] [--ow 0.1] [--strict] [--no-kdl] [--no-vkc]
-//      [--cfree-targets 500] [--no-cfree]
+//      [--cfree-targets 500] [--cfree-rows 24] [--no-cfree]
 
 #include <benchmark/benchmark.h>
 
@@ -82,6 +82,7 @@ struct Args {
   int stall = 5;
   int max_iterations = 100;
   int cfree_targets = 500;
+  int cfree_rows = 24;  // IkCollisionModelOptions::ik_collision_rows
 };
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
@@ -413,8 +414,10 @@ int RunCollisionFree(const Args& args) {
     std::printf("collision-free IK: setup failed\n");
     return 1;
   }
+  tasks::IkCollisionModelOptions cmo;
+  cmo.ik_collision_rows = args.cfree_rows;
   auto cm = tasks::BuildIkCollisionModel(robot.tree, model, &*spheres, &world,
-                                         std::make_shared<const sdf::Esdf>(*std::move(esdf)));
+                                         std::make_shared<const sdf::Esdf>(*std::move(esdf)), cmo);
   if (!cm.ok()) {
     std::printf("collision-free IK: %s\n", std::string(cm.status().message()).c_str());
     return 1;
@@ -428,9 +431,9 @@ int RunCollisionFree(const Args& args) {
   Data data(model);
 
   std::printf("\n== Collision-free IK, Franka (cuRobo spheres: %d, self pairs %d) at a cluttered table (%zu "
-              "obstacles), up to %d seeds/target, %d threads; setup %.2f s ==\n",
+              "obstacles), up to %d seeds/target, %d threads, %d rows per cost; setup %.2f s ==\n",
               cm->spheres->num_spheres, cm->self->num_pairs(), world.elements.size(), args.seeds, args.threads,
-              setup_s);
+              args.cfree_rows, setup_s);
   for (const bool clutter : {false, true}) {
     std::mt19937 rng(5);
     std::vector<Eigen::Isometry3d> targets;
@@ -463,13 +466,16 @@ int RunCollisionFree(const Args& args) {
     const double cpu = ProcessCpuSeconds() - c0;
     if (!results.ok()) return 1;
     int ok = 0, verified = 0, all_collide = 0;
+    long iterations = 0, seeds_tried = 0;
     for (size_t g = 0; g < goals.size(); ++g) {
       const IkResult& r = (*results)[g];
+      seeds_tried += r.seeds_tried;
       if (r.outcome != IkOutcome::kSuccess) {
         all_collide += r.message.find("collide") != std::string::npos;
         continue;
       }
       ++ok;
+      iterations += r.solutions.front().iterations;
       const Eigen::VectorXd& q = r.solutions.front().q;
       ForwardKinematics(model, data, q);
       const auto [ep, er] = PoseErrors(data.X_WL[robot.end_effector], targets[g]);
@@ -490,7 +496,13 @@ int RunCollisionFree(const Args& args) {
     auto filtered = tasks::SolveCollisionFreeIk(model, nullptr, filter_only, goals, options);
     const double filter_wall = Seconds(Clock::now() - f0);
     int filter_ok = 0;
-    for (const IkResult& r : *filtered) filter_ok += r.outcome == IkOutcome::kSuccess;
+    long filter_iterations = 0, filter_seeds = 0;
+    for (const IkResult& r : *filtered) {
+      filter_seeds += r.seeds_tried;
+      if (r.outcome != IkOutcome::kSuccess) continue;
+      ++filter_ok;
+      filter_iterations += r.solutions.front().iterations;
+    }
     // Plain IK on the same targets: how often its first answer collides.
     IkOptions plain = options;
     auto unchecked = SolveIk(model, goals, plain);
@@ -507,8 +519,12 @@ int RunCollisionFree(const Args& args) {
                 100.0 * verified / n, all_collide, wall, cpu);
     std::printf("         plain SolveIk on the same targets: %d solved, first answer collides in %d (%.1f %%)\n",
                 plain_ok, plain_colliding, plain_ok ? 100.0 * plain_colliding / plain_ok : 0.0);
-    std::printf("         FCL filter only (no sphere costs): %7.0f collision-free IK/s wall, success %.1f %%\n",
-                n / filter_wall, 100.0 * filter_ok / n);
+    std::printf("         with costs: %.2f seeds/target (accepted waves), %.1f iterations/solution\n",
+                seeds_tried / n, ok ? static_cast<double>(iterations) / ok : 0.0);
+    std::printf("         FCL filter only (no sphere costs): %7.0f collision-free IK/s wall, success %.1f %%, %.2f "
+                "seeds/target, %.1f iterations/solution\n",
+                n / filter_wall, 100.0 * filter_ok / n, filter_seeds / n,
+                filter_ok ? static_cast<double>(filter_iterations) / filter_ok : 0.0);
     std::printf("         vs cuRobo ~9,000 collision-free IK/s (GPU, RTX 6000 Ada): ours %d threads wall %.3fx; "
                 "CPU-time bound for %u cores: %.0f/s = %.3fx\n",
                 args.threads, n / wall / 9000.0, std::thread::hardware_concurrency(),
@@ -530,6 +546,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--no-vkc")) args.vkc = false;
     else if (!std::strcmp(argv[i], "--cfree-targets")) args.cfree_targets = std::atoi(next());
     else if (!std::strcmp(argv[i], "--no-cfree")) args.cfree_targets = 0;
+    else if (!std::strcmp(argv[i], "--cfree-rows")) args.cfree_rows = std::atoi(next());
     else if (!std::strcmp(argv[i], "--no-franka")) args.targets = 0;
     else if (!std::strcmp(argv[i], "--strict")) args.strict = true;
     else if (!std::strcmp(argv[i], "--ow")) args.ow = std::atof(next());
