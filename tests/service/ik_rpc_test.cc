@@ -21,7 +21,9 @@
 #include "engine/objects/object_config.h"
 #include "engine/scene/scene.h"
 #include "engine/tasks/collision_ik.h"
+#include "engine/tasks/planner.h"
 #include "engine/validate/collision_world.h"
+#include "engine/validate/validator.h"
 #include "engine/vkc/chain_constraint.h"
 #include "engine/vkc/vkc.h"
 #include "tests/common/assets.h"
@@ -275,6 +277,35 @@ TEST_F(IkRpcTest, VkcObjectGoalOverTheSocketEqualsTheInProcessEngine) {
     }
   }
   EXPECT_EQ(response.results(0).status(), v1::SUCCESS);
+
+  // check_collision without a scene on a VKC: self collision only, with the
+  // planner's context (ServerCore::GetIkCollisionModel); equals in-process.
+  request.mutable_options()->set_check_collision(true);
+  ASSERT_OK_AND_ASSIGN(auto checked, Ik(request));
+  auto shared_vkc = std::make_shared<const Vkc>(vkc);
+  ASSERT_OK_AND_ASSIGN(auto context, tasks::BuildPlanningContext(shared_vkc, robot_, nullptr, "", {}));
+  const tasks::IkCollisionModel cm = tasks::IkCollisionModelFromPlanning(*context);
+  ASSERT_NE(cm.self_checker, nullptr);
+  EXPECT_EQ(cm.world_checker, nullptr);
+  ASSERT_OK_AND_ASSIGN(auto local_checked,
+                       tasks::SolveCollisionFreeIk(shared_vkc->model, shared_vkc.get(), cm, goals, options));
+  // Independent self check: the validator's context built here.
+  ASSERT_OK_AND_ASSIGN(validate::ValidationContext vctx, validate::MakeValidationContext(*shared_vkc, &robot_, nullptr));
+  ASSERT_NE(vctx.self_checker, nullptr);
+  Data vdata(shared_vkc->model);
+  ASSERT_EQ(checked.results_size(), 2);
+  for (int g = 0; g < 2; ++g) {
+    SCOPED_TRACE(g);
+    EXPECT_EQ(checked.results(g).status(), local_checked[g].outcome == IkOutcome::kSuccess ? v1::SUCCESS : v1::IK_FAIL);
+    ASSERT_EQ(checked.results(g).solutions_size(), static_cast<int>(local_checked[g].solutions.size()));
+    for (int k = 0; k < checked.results(g).solutions_size(); ++k) {
+      Eigen::VectorXd x(vkc.num_dofs());
+      for (int i = 0; i < x.size(); ++i) x[i] = checked.results(g).solutions(k).values(i);
+      EXPECT_EQ(x, local_checked[g].solutions[k].q);
+      EXPECT_FALSE(vctx.self_checker->CheckSelf(x, vdata).in_collision);
+    }
+  }
+  EXPECT_EQ(checked.results(0).status(), v1::SUCCESS) << checked.results(0).message();
 }
 
 TEST_F(IkRpcTest, SixteenConcurrentClientsGetTheSerialAnswers) {
