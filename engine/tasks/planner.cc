@@ -262,8 +262,8 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
     for (const int k : ctx->world_spheres) {
       if (!is_object[ctx->spheres->link[k]]) robot_spheres.push_back(k);
     }
-    ctx->ik_costs.push_back(std::make_shared<IkWorldCollisionCost>(ctx->spheres, ctx->esdf, std::move(robot_spheres),
-                                                          options.collision, options.ik_collision_rows));
+    ctx->ik_costs.push_back(std::make_shared<IkWorldCollisionCost>(
+        ctx->spheres, ctx->esdf, std::move(robot_spheres), options.collision, options.ik_collision_rows));
   }
   if (ctx->self->num_pairs() > 0) {
     ctx->collision_terms.push_back(std::make_shared<SelfCollisionTerm>(ctx->spheres, ctx->self, options.collision));
