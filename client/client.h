@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <map>
@@ -119,7 +121,6 @@ class Client {
                                                              const v1::ValidationOptions& options = {},
                                                              const std::string& scene_id = "");
 
-  /// Direct stub access for RPCs the typed API does not wrap yet.
   /// Runs a dataset job on the server (GenerateDataset, server streaming):
   /// `job_path` and `output_dir` are server paths inside its asset roots
   /// (output_dir "" = the job's). `on_progress` sees every message, the last
@@ -131,6 +132,7 @@ class Client {
                                                       const std::function<void(const v1::DatasetProgress&)>& on_progress,
                                                       double deadline_s = 0.0);
 
+  /// Direct stub access for RPCs the typed API does not wrap yet.
   v1::Planner::Stub& stub() { return *planner_; }
   const ClientOptions& options() const { return options_; }
 
@@ -139,6 +141,17 @@ class Client {
   absl::StatusOr<Response> Call(Stub& stub,
                                 grpc::Status (Stub::*method)(grpc::ClientContext*, const Request&, Response*),
                                 const Request& request);
+
+  /// Sends every request, keeping at most `max_in_flight` calls outstanding
+  /// (each a Call() with its deadline and retries; a finished call's slot
+  /// takes the next request at once). Results in request order, one Status
+  /// per request; the channel and stub are shared (gRPC stubs are
+  /// thread-safe). Use it to keep a server's dynamic batcher fed:
+  ///   auto answers = client.CallInFlight(client.stub(), &v1::Planner::Stub::SolveIk, requests, 16);
+  template <typename Stub, typename Request, typename Response>
+  std::vector<absl::StatusOr<Response>> CallInFlight(
+      Stub& stub, grpc::Status (Stub::*method)(grpc::ClientContext*, const Request&, Response*),
+      const std::vector<Request>& requests, int max_in_flight);
 
  private:
   ClientOptions options_;
@@ -182,6 +195,23 @@ absl::StatusOr<Response> Client::Call(Stub& stub,
     backoff *= 2.0;
   }
   return FromGrpcStatus(status);
+}
+
+template <typename Stub, typename Request, typename Response>
+std::vector<absl::StatusOr<Response>> Client::CallInFlight(
+    Stub& stub, grpc::Status (Stub::*method)(grpc::ClientContext*, const Request&, Response*),
+    const std::vector<Request>& requests, int max_in_flight) {
+  std::vector<absl::StatusOr<Response>> results(requests.size(), absl::UnknownError("not sent"));
+  std::atomic<size_t> next{0};
+  auto worker = [&] {
+    for (size_t i; (i = next.fetch_add(1)) < requests.size();) results[i] = Call(stub, method, requests[i]);
+  };
+  const size_t lanes = std::min<size_t>(std::max(max_in_flight, 1), requests.size());
+  std::vector<std::thread> threads;
+  for (size_t t = 1; t < lanes; ++t) threads.emplace_back(worker);
+  worker();
+  for (std::thread& t : threads) t.join();
+  return results;
 }
 
 }  // namespace automoma

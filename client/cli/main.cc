@@ -2,6 +2,7 @@
 //   automoma [--server host:port] info | health | metrics [--metrics host:port] [--grep PREFIX]
 //   automoma inspect FILE.urdf|ROBOT.yaml            (in-process, no server)
 //   automoma scene generate --level N [--seed S] [--out FILE] [--objects DIR]   (in-process)
+//   automoma load robot|object|scene PATH | cache [--kind K] | evict ID... [--all]   (server)
 //   automoma generate JOB.yaml [--local] [--resume] [--out DIR] [--seed S] [--threads N] [--planner P]
 //   automoma inspect --vkc ROBOT.yaml OBJECT.yaml [--grasp N]
 //   automoma fk FILE.urdf|ROBOT.yaml --joint NAME=VALUE ... [--link L ...]
@@ -14,6 +15,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -42,6 +44,19 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   auto* info = app.add_subcommand("info", "Print version, build, backend, threads, uptime (JSON)");
+  // Cache management on the server: load (prints the id), list, evict.
+  auto* load = app.add_subcommand("load", "Load a robot, object or scene on the server; prints its id and summary (JSON)");
+  std::string load_kind, load_path;
+  load->add_option("kind", load_kind, "robot | object | scene")->required()->check(CLI::IsMember({"robot", "object", "scene"}));
+  load->add_option("path", load_path, "Server path (inside its asset roots; relative = this directory)")->required();
+  auto* cache = app.add_subcommand("cache", "List the server's cache entries (JSON)");
+  std::string cache_kind;
+  cache->add_option("--kind", cache_kind, "robot | object | scene | vkc (default: all)");
+  auto* evict = app.add_subcommand("evict", "Evict cache entries by id (--all: everything not in use)");
+  std::vector<std::string> evict_ids;
+  bool evict_all = false;
+  evict->add_option("ids", evict_ids, "Entry ids");
+  evict->add_flag("--all", evict_all, "Evict every entry no call holds");
   auto* health = app.add_subcommand("health", "grpc.health.v1 check; exit 0 only when SERVING");
   std::string health_service;
   health->add_option("--service", health_service, "Service name ('' = whole server)");
@@ -177,6 +192,57 @@ int main(int argc, char** argv) {
     const char* names[] = {"SERVING", "NOT_SERVING", "SERVICE_UNKNOWN"};
     std::cout << names[static_cast<int>(*result)] << "\n";
     return *result == automoma::HealthState::kServing ? 0 : 3;
+  }
+  if (*load || *cache || *evict) {
+    auto print = [](const google::protobuf::Message& message) {
+      std::string json;
+      google::protobuf::util::JsonPrintOptions options;
+      options.add_whitespace = true;
+      options.preserve_proto_field_names = true;
+      (void)google::protobuf::util::MessageToJsonString(message, &json, options);
+      std::cout << json;
+    };
+    if (*load) {
+      automoma::v1::AssetSource source;
+      source.set_path(std::filesystem::absolute(load_path).lexically_normal().string());
+      absl::Status status;
+      if (load_kind == "robot") {
+        automoma::v1::LoadRobotRequest request;
+        *request.mutable_config() = source;
+        auto r = client.Call(client.stub(), &automoma::v1::Planner::Stub::LoadRobot, request);
+        status = r.status();
+        if (r.ok()) print(*r);
+      } else if (load_kind == "object") {
+        automoma::v1::LoadObjectRequest request;
+        *request.mutable_config() = source;
+        auto r = client.Call(client.stub(), &automoma::v1::Planner::Stub::LoadObject, request);
+        status = r.status();
+        if (r.ok()) print(*r);
+      } else {
+        automoma::v1::LoadSceneRequest request;
+        *request.mutable_scene() = source;
+        auto r = client.Call(client.stub(), &automoma::v1::Planner::Stub::LoadScene, request);
+        status = r.status();
+        if (r.ok()) print(*r);
+      }
+      return status.ok() ? 0 : Fail(status);
+    }
+    if (*cache) {
+      automoma::v1::ListCacheRequest request;
+      request.set_kind(cache_kind);
+      auto r = client.Call(client.stub(), &automoma::v1::Planner::Stub::ListCache, request);
+      if (!r.ok()) return Fail(r.status());
+      print(*r);
+      return 0;
+    }
+    if (evict_ids.empty() && !evict_all) return Fail(absl::InvalidArgumentError("give entry ids or --all"));
+    automoma::v1::EvictRequest request;
+    for (const std::string& id : evict_ids) request.add_ids(id);
+    request.set_all(evict_all);
+    auto r = client.Call(client.stub(), &automoma::v1::Planner::Stub::Evict, request);
+    if (!r.ok()) return Fail(r.status());
+    print(*r);
+    return 0;
   }
   if (*ik) {
     bool solved = false;

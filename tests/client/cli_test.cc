@@ -24,6 +24,7 @@ namespace {
 
 using ::automoma::testing::ProjectFile;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 using ::automoma::testing::RunCli;
 
@@ -250,6 +251,36 @@ TEST(CliTest, GenerateOnTheServerWritesTheManifestItReports) {
   EXPECT_NE(escape.exit_code, 0);
   EXPECT_THAT(escape.output, HasSubstr("PERMISSION_DENIED"));
   std::filesystem::remove_all(root);
+}
+
+// `automoma load`, `cache`, `evict` against a real server: the id printed by
+// load is listed by cache, evict removes it, and bad input is refused.
+TEST(CliTest, LoadCacheEvictOnTheServer) {
+  automoma::testing::ServerProcess server({"--config", ProjectFile("configs/server.yaml")});
+  ASSERT_TRUE(server.started()) << server.error();
+  const std::string prefix = "--server " + server.grpc_address() + " ";
+  const auto loaded = RunCli(prefix + "load robot " + ProjectFile("configs/robots/summit_franka.yaml"));
+  ASSERT_EQ(loaded.exit_code, 0) << loaded.output;
+  const std::string id = nlohmann::json::parse(loaded.output).at("robot_id");
+  EXPECT_EQ(id.rfind("robot-", 0), 0u) << id;
+  const auto again = RunCli(prefix + "load robot " + ProjectFile("configs/robots/summit_franka.yaml"));
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_EQ(nlohmann::json::parse(again.output).at("robot_id"), id);  // content hash: same id
+  const auto listed = RunCli(prefix + "cache --kind robot");
+  ASSERT_EQ(listed.exit_code, 0) << listed.output;
+  EXPECT_THAT(listed.output, HasSubstr(id));
+  const auto evicted = RunCli(prefix + "evict " + id);
+  ASSERT_EQ(evicted.exit_code, 0) << evicted.output;
+  EXPECT_THAT(evicted.output, HasSubstr(id));
+  const auto after = RunCli(prefix + "cache --kind robot");
+  ASSERT_EQ(after.exit_code, 0) << after.output;
+  EXPECT_THAT(after.output, Not(HasSubstr(id)));
+  const auto missing = RunCli(prefix + "load scene /no/such/scene.yaml");
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_THAT(missing.output, HasSubstr("PERMISSION_DENIED"));  // outside the asset roots
+  const auto nothing = RunCli(prefix + "evict");
+  EXPECT_NE(nothing.exit_code, 0);
+  EXPECT_THAT(nothing.output, HasSubstr("give entry ids or --all"));
 }
 
 }  // namespace

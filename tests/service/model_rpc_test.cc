@@ -122,6 +122,39 @@ TEST_F(ModelRpcTest, ForwardKinematicsMatchesTheInProcessEngine) {
   }
 }
 
+// Client::CallInFlight keeps N calls outstanding: 48 one-configuration FK
+// requests, 8 in flight, answer in request order exactly as serial calls do.
+TEST_F(ModelRpcTest, CallInFlightAnswersInRequestOrderLikeSerialCalls) {
+  ASSERT_OK_AND_ASSIGN(auto robot, LoadRobot(ProjectFile("configs/robots/summit_franka.yaml")));
+  std::vector<v1::ForwardKinematicsRequest> requests;
+  for (int c = 0; c < 48; ++c) {
+    v1::ForwardKinematicsRequest request;
+    request.set_model_id(robot.robot_id());
+    auto* joints = request.add_configurations();
+    joints->add_names("base_x");
+    joints->add_values(0.01 * c);
+    joints->add_names("panda_joint2");
+    joints->add_values(-0.5 + 0.02 * c);
+    requests.push_back(request);
+  }
+  requests[17].set_model_id("robot-unknown");  // one failure stays in its slot
+  const auto answers = client_->CallInFlight(client_->stub(), &v1::Planner::Stub::ForwardKinematics, requests, 8);
+  ASSERT_EQ(answers.size(), requests.size());
+  for (size_t i = 0; i < requests.size(); ++i) {
+    const auto serial = Fk(requests[i]);
+    ASSERT_EQ(answers[i].ok(), serial.ok()) << i;
+    if (!serial.ok()) {
+      EXPECT_EQ(answers[i].status().code(), serial.status().code());
+      continue;
+    }
+    EXPECT_EQ(answers[i]->SerializeAsString(), serial->SerializeAsString()) << "request " << i;
+  }
+  EXPECT_FALSE(answers[17].ok());
+  EXPECT_TRUE(client_->CallInFlight(client_->stub(), &v1::Planner::Stub::ForwardKinematics,
+                                    std::vector<v1::ForwardKinematicsRequest>{}, 8)
+                  .empty());
+}
+
 TEST_F(ModelRpcTest, BuildVkcIsCachedAndItsFkMatchesTheRobot) {
   ASSERT_OK_AND_ASSIGN(auto robot, LoadRobot(ProjectFile("configs/robots/summit_franka.yaml")));
   ASSERT_OK_AND_ASSIGN(auto object, LoadObject(ProjectFile("configs/objects/wall_cabinet.yaml")));

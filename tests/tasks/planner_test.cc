@@ -21,6 +21,7 @@
 #include "engine/tasks/planner.h"
 #include "tests/common/assets.h"
 #include "tests/common/status_matchers.h"
+#include "tests/tasks/tasks_test_util.h"
 #include "tests/vkc/vkc_test_util.h"
 
 namespace automoma::tasks {
@@ -142,17 +143,7 @@ const Task& Cached(const std::string& key) {
   return cache->emplace(key, *std::move(t)).first->second;
 }
 
-PlanOptions TestOptions() {
-  PlanOptions o;
-  o.ik_seeds = 32;
-  o.ik_clusters = 2;
-  o.trajopt_seeds = 2;
-  o.max_pairs = 4;
-  o.random_seed = 7;
-  o.time_budget_s = 60.0;
-  o.validation = validate::ValidationOptions::Strict();
-  return o;
-}
+PlanOptions TestOptions() { return test_util::FastPlanOptions(); }
 
 PlanItem Item(const Task& t, double phi0, double phi1) {
   PlanItem item;
