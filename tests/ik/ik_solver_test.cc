@@ -23,28 +23,7 @@
 #include "tests/common/assets.h"
 #include "tests/common/status_matchers.h"
 #include "tests/ik/ik_test_util.h"
-
-// Counts malloc calls in this binary (glibc symbol interposition), to check
-// that the per-seed kernel does not allocate. Not under sanitizers.
-#if defined(__SANITIZE_ADDRESS__)
-#define AUTOMOMA_COUNT_MALLOC 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define AUTOMOMA_COUNT_MALLOC 0
-#endif
-#endif
-#ifndef AUTOMOMA_COUNT_MALLOC
-#define AUTOMOMA_COUNT_MALLOC 1
-#endif
-
-#if AUTOMOMA_COUNT_MALLOC
-std::atomic<long> g_malloc_calls{0};
-extern "C" void* __libc_malloc(size_t size);
-extern "C" void* malloc(size_t size) {
-  g_malloc_calls.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-#endif
+#include "tests/common/malloc_counter.h"  // this binary counts malloc calls
 
 namespace automoma {
 namespace {
