@@ -4,6 +4,7 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 #include "engine/collision/sphere_cost.h"
 #include "engine/sdf/esdf_query.h"
@@ -25,6 +26,13 @@ void AddSphereRow(const Vkc& vkc, const collision::SphereModel& spheres, const D
   const Eigen::Vector3d p_LoS_L(spheres.center_L[3 * s], spheres.center_L[3 * s + 1], spheres.center_L[3 * s + 2]);
   PointJacobian(vkc.model, data, spheres.link[s], p_LoS_L, J);
   jacobian.block(row, col, 1, vkc.num_dofs()).noalias() += u.transpose() * J.topRows<3>();
+}
+
+// The world terms' default sphere set: every sphere of the model.
+std::vector<int> AllSpheres(const collision::SphereModel& spheres) {
+  std::vector<int> all(spheres.num_spheres);
+  std::iota(all.begin(), all.end(), 0);
+  return all;
 }
 
 }  // namespace
@@ -54,9 +62,7 @@ WorldCollisionTerm::WorldCollisionTerm(std::shared_ptr<const collision::SphereMo
                                        const CollisionTermOptions& options)
     : spheres_(std::move(spheres)), esdf_(std::move(esdf)), view_(esdf_->view()), world_(std::move(world_spheres)),
       options_(options) {
-  if (world_.empty()) {
-    for (int s = 0; s < spheres_->num_spheres; ++s) world_.push_back(s);
-  }
+  if (world_.empty()) world_ = AllSpheres(*spheres_);
 }
 
 std::unique_ptr<trajopt::TermScratch> WorldCollisionTerm::MakeScratch(const Vkc& vkc) const {
@@ -102,9 +108,7 @@ SweptCollisionTerm::SweptCollisionTerm(std::shared_ptr<const collision::SphereMo
     : spheres_(std::move(spheres)), esdf_(std::move(esdf)), view_(esdf_->view()), world_(std::move(world_spheres)),
       options_(options) {
   options_.swept_samples = std::max(1, options_.swept_samples);
-  if (world_.empty()) {
-    for (int s = 0; s < spheres_->num_spheres; ++s) world_.push_back(s);
-  }
+  if (world_.empty()) world_ = AllSpheres(*spheres_);
 }
 
 std::unique_ptr<trajopt::TermScratch> SweptCollisionTerm::MakeScratch(const Vkc& vkc) const {
