@@ -41,6 +41,8 @@ double MetricValue(const std::string& body, const std::string& name, const std::
   return -1;
 }
 
+// An independent decoding of the wire trajectory (the reference the typed
+// client is compared with); inputs are encoded with the client's TrajectoryToWire.
 Eigen::MatrixXd FromWire(const v1::Trajectory& t) {
   const int n = t.joint_names_size();
   Eigen::MatrixXd X(n, t.num_waypoints());
@@ -48,17 +50,6 @@ Eigen::MatrixXd FromWire(const v1::Trajectory& t) {
     for (int i = 0; i < n; ++i) X(i, k) = t.positions(k * n + i);
   }
   return X;
-}
-
-v1::Trajectory ToWire(const Eigen::MatrixXd& X, double dt, const std::vector<std::string>& names) {
-  v1::Trajectory t;
-  for (const auto& n : names) t.add_joint_names(n);
-  t.set_num_waypoints(X.cols());
-  t.set_dt(dt);
-  for (int k = 0; k < X.cols(); ++k) {
-    for (int i = 0; i < X.rows(); ++i) t.add_positions(X(i, k));
-  }
-  return t;
 }
 
 class PlanRpcTest : public ::testing::Test {
@@ -198,7 +189,7 @@ TEST_F(PlanRpcTest, ValidateEqualsTheInProcessValidator) {
   v1::ValidateRequest drift;
   drift.set_vkc_id(vkc_wire_.vkc_id());
   *drift.add_trajectories() = good;
-  *drift.add_trajectories() = ToWire(bad, good.dt(), dofs_);
+  *drift.add_trajectories() = TrajectoryToWire(bad, good.dt(), dofs_);
   ASSERT_OK_AND_ASSIGN(auto drift_reports, client_->Call(client_->stub(), &v1::Planner::Stub::Validate, drift));
   ASSERT_EQ(drift_reports.reports_size(), 2);
   EXPECT_EQ(drift_reports.reports(0).verdict(), v1::SUCCESS) << drift_reports.reports(0).message();
@@ -210,7 +201,7 @@ TEST_F(PlanRpcTest, ValidateEqualsTheInProcessValidator) {
   v1::ValidateRequest full;
   full.set_vkc_id(vkc_wire_.vkc_id());
   *full.add_trajectories() = good;
-  *full.add_trajectories() = ToWire(limit, good.dt(), dofs_);
+  *full.add_trajectories() = TrajectoryToWire(limit, good.dt(), dofs_);
   full.mutable_options()->set_check_limits(true);
   full.mutable_options()->set_check_collision(true);
   ASSERT_OK_AND_ASSIGN(auto full_reports, client_->Call(client_->stub(), &v1::Planner::Stub::Validate, full));
@@ -260,7 +251,7 @@ TEST_F(PlanRpcTest, BadPlanAndValidateInputGetPreciseErrors) {
   };
   Eigen::MatrixXd still(dofs_.size(), 3);
   still.setZero();
-  const v1::Trajectory trajectory = ToWire(still, 0.1, dofs_);
+  const v1::Trajectory trajectory = TrajectoryToWire(still, 0.1, dofs_);
   auto validate = [this, trajectory](std::function<void(v1::ValidateRequest&)> edit) {
     return [this, edit, trajectory](Client& c) {
       v1::ValidateRequest r;
