@@ -120,6 +120,14 @@ absl::Status CheckRecord(const EpisodeRecord& e, size_t index) {
     if (!c.m->allFinite()) return fail(absl::StrCat(c.name, " has non-finite values"));
   }
   if (e.timestamps.size() != T || !e.timestamps.allFinite()) return fail("timestamps must have T finite values");
+  if (!e.grasp_names.empty() && e.grasp_names.size() != e.grasp_ids.size()) {
+    return fail("grasp_names and grasp_ids differ in length");
+  }
+  if ((e.grasp_switch_index >= 0) != (e.transition_begin_index >= 0) ||
+      (e.grasp_switch_index >= 0 && !(e.transition_begin_index < e.grasp_switch_index && e.grasp_switch_index < T))) {
+    return fail(absl::StrCat("transition [", e.transition_begin_index, ", ", e.grasp_switch_index,
+                             "] is not inside the ", T, " samples"));
+  }
   return absl::OkStatus();
 }
 
@@ -154,7 +162,9 @@ absl::Status WriteEpisodeFile(const std::string& path, const DatasetFileInfo& in
       WriteStringAttr(demo, "object", e.object);
       WriteStringAttr(demo, "task", e.task);
       WriteIntListAttr(demo, "grasp_ids", e.grasp_ids);
+      WriteStringListAttr(demo, "grasp_names", e.grasp_names);
       WriteScalarAttr(demo, "grasp_switch_index", H5::PredType::NATIVE_INT, e.grasp_switch_index);
+      WriteScalarAttr(demo, "transition_begin_index", H5::PredType::NATIVE_INT, e.transition_begin_index);
       WriteScalarAttr(demo, "seed", H5::PredType::NATIVE_UINT64, e.seed);
       WriteScalarAttr(demo, "max_position_drift", H5::PredType::NATIVE_DOUBLE, e.max_position_drift);
       WriteScalarAttr(demo, "max_rotation_drift", H5::PredType::NATIVE_DOUBLE, e.max_rotation_drift);
@@ -216,7 +226,11 @@ absl::StatusOr<std::vector<EpisodeRecord>> ReadEpisodeFile(const std::string& pa
         e.grasp_ids.resize(attr.getSpace().getSimpleExtentNpoints());
         if (!e.grasp_ids.empty()) attr.read(H5::PredType::NATIVE_INT, e.grasp_ids.data());
       }
+      if (demo.attrExists("grasp_names")) e.grasp_names = ReadStringListAttr(demo, "grasp_names");
       e.grasp_switch_index = ReadScalarAttr<int>(demo, "grasp_switch_index", H5::PredType::NATIVE_INT);
+      if (demo.attrExists("transition_begin_index")) {
+        e.transition_begin_index = ReadScalarAttr<int>(demo, "transition_begin_index", H5::PredType::NATIVE_INT);
+      }
       e.seed = ReadScalarAttr<uint64_t>(demo, "seed", H5::PredType::NATIVE_UINT64);
       e.max_position_drift = ReadScalarAttr<double>(demo, "max_position_drift", H5::PredType::NATIVE_DOUBLE);
       e.max_rotation_drift = ReadScalarAttr<double>(demo, "max_rotation_drift", H5::PredType::NATIVE_DOUBLE);

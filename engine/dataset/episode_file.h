@@ -3,7 +3,8 @@
 // without this project (h5py: f["data/demo_0/obs/joint_pos"][:]).
 //
 //   /data                         attrs: job, robot, software_version, num_demos, env_args (JSON)
-//   /data/demo_<i>                attrs: scene, object, task, grasp_ids (int[]), grasp_switch_index
+//   /data/demo_<i>                attrs: scene, object, task, grasp_ids (int[]), grasp_names (str[]),
+//                                        grasp_switch_index (-1 = none), transition_begin_index
 //                                        (-1 = none), seed, max_position_drift (m),
 //                                        max_rotation_drift (rad), planning_time_s, num_samples,
 //                                        joint_names (str[]), object_joint_names (str[])
@@ -15,6 +16,12 @@
 //   /data/demo_<i>/timestamps             T       s from the first sample
 //   /data/demo_<i>/actions                T × n   next joint targets (the last repeats)
 // All datasets are float64, row-major.
+// Grasps: grasp_ids / grasp_names are the object's grasp indices / names in
+// use, one for a single-grasp demo; for a grasp switch {A, B}: A holds the
+// object on samples [0, transition_begin_index], the hand is released and
+// the object held still on [transition_begin_index, grasp_switch_index], B
+// holds it from grasp_switch_index on. Files written before grasp_names /
+// transition_begin_index existed read back with empty names and -1.
 //
 // Files are written atomically: to "<path>.tmp-<pid>" first, flushed and
 // fsync'ed, then renamed over <path>, so a crash leaves either the old file,
@@ -35,7 +42,9 @@ struct EpisodeRecord {
   std::string object;
   std::string task;
   std::vector<int> grasp_ids;
-  int grasp_switch_index = -1;  // waypoint where the grasp changes; -1 = none
+  std::vector<std::string> grasp_names;  // same length as grasp_ids
+  int grasp_switch_index = -1;      // waypoint where grasp B holds the object; -1 = none
+  int transition_begin_index = -1;  // waypoint where grasp A releases it; -1 = none
   uint64_t seed = 0;
   double max_position_drift = 0;  // m
   double max_rotation_drift = 0;  // rad

@@ -77,6 +77,12 @@ class JobParser {
     return value;
   }
 
+  // Only the literals true / false (YAML's yes/on/1 are not booleans here).
+  absl::StatusOr<bool> Bool(const YAML::Node& node, const std::string& key) const {
+    if (node.IsScalar() && (node.Scalar() == "true" || node.Scalar() == "false")) return node.Scalar() == "true";
+    return Error(node, absl::StrCat("'", key, "' must be true or false"));
+  }
+
   absl::StatusOr<std::map<std::string, double>> JointMap(const YAML::Node& node, const std::string& key) const {
     if (!node.IsMap()) return Error(node, absl::StrCat("'", key, "' must be a map joint: value"));
     std::map<std::string, double> out;
@@ -88,7 +94,7 @@ class JobParser {
   }
 
   absl::StatusOr<JobTask> Task(const YAML::Node& node) const {
-    AUTOMOMA_RETURN_IF_ERROR(CheckKeys(node, {"name", "start", "goal"}, "task"));
+    AUTOMOMA_RETURN_IF_ERROR(CheckKeys(node, {"name", "start", "goal", "grasp_switch"}, "task"));
     JobTask task;
     if (!node["name"]) return Error(node, "task needs a 'name'");
     AUTOMOMA_ASSIGN_OR_RETURN(task.name, String(node["name"], "name"));
@@ -98,6 +104,9 @@ class JobParser {
     if (!node["goal"]) return Error(node, absl::StrCat("task '", task.name, "' needs a 'goal'"));
     AUTOMOMA_ASSIGN_OR_RETURN(task.goal, JointMap(node["goal"], "goal"));
     if (task.goal.empty()) return Error(node["goal"], absl::StrCat("task '", task.name, "' has an empty goal"));
+    if (node["grasp_switch"]) {
+      AUTOMOMA_ASSIGN_OR_RETURN(task.grasp_switch, Bool(node["grasp_switch"], "grasp_switch"));
+    }
     return task;
   }
 
@@ -280,6 +289,33 @@ absl::Status CheckJointValues(const ObjectDescription& object, const std::map<st
   return absl::OkStatus();
 }
 
+// A grasp-switching task's context list: ≥ 2 distinct grasps, all on one
+// link (PlanWithGraspSwitch needs the same VKC state layout for every grasp).
+absl::Status CheckSwitchGrasps(const ObjectDescription& object, const std::vector<int>& grasps,
+                               const std::string& where) {
+  std::vector<std::string> names;
+  for (const int g : grasps) names.push_back(object.grasps[g].name);
+  if (std::set<int>(grasps.begin(), grasps.end()).size() != grasps.size()) {
+    return absl::InvalidArgumentError(absl::StrCat(where, ": grasp_switch lists a grasp twice (",
+                                                   absl::StrJoin(names, ", "), ")"));
+  }
+  if (grasps.size() < 2) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        where, ": grasp_switch needs at least two grasps to switch between; ",
+        object.grasps.size() > 1 ? "the job lists " : "the object has ", grasps.size(), " for object '", object.name,
+        "' (", absl::StrJoin(names, ", "), ")"));
+  }
+  for (const int g : grasps) {
+    if (object.grasps[g].link != object.grasps[grasps[0]].link) {
+      return absl::InvalidArgumentError(absl::StrCat(where, ": grasp_switch needs grasps on one link; '",
+                                                     object.grasps[grasps[0]].name, "' holds '",
+                                                     object.grasps[grasps[0]].link, "', '", object.grasps[g].name,
+                                                     "' holds '", object.grasps[g].link, "'"));
+    }
+  }
+  return absl::OkStatus();
+}
+
 void AppendFileDigest(nlohmann::json& j, const std::string& key, const std::string& path) {
   auto digest = Sha256File(path);
   j[key] = {{"path", fs::path(path).filename().string()}, {"sha256", digest.ok() ? *digest : "unreadable"}};
@@ -401,21 +437,29 @@ absl::StatusOr<ValidatedJob> ValidateJob(const JobConfig& job) {
         if (!moves) {
           return absl::InvalidArgumentError(absl::StrCat(task_where, ": the goal equals the start state"));
         }
-        for (const int g : grasps) {
+        auto add_unit = [&](std::vector<int> unit_grasps, const std::string& grasp_name) -> absl::Status {
           JobUnit unit;
           unit.index = static_cast<int>(out.units.size());
           unit.scene = s;
           unit.object = o;
-          unit.grasp = g;
+          unit.grasp = unit_grasps[0];
+          unit.grasps = std::move(unit_grasps);
+          unit.grasp_switch = task.grasp_switch;
           unit.task = t;
-          const std::string& grasp_name = description.grasps[g].name;
           unit.id = absl::StrCat(scene.name, "__", object.element, "__", grasp_name, "__", task.name);
           unit.seed = UnitSeed(job.seed, scene.name, object.element, grasp_name, task.name);
           if (!ids.insert(unit.id).second) {
             return absl::InvalidArgumentError(absl::StrCat(where, ": unit '", unit.id, "' is listed twice"));
           }
           out.units.push_back(std::move(unit));
+          return absl::OkStatus();
+        };
+        if (task.grasp_switch) {
+          AUTOMOMA_RETURN_IF_ERROR(CheckSwitchGrasps(description, grasps, task_where));
+          AUTOMOMA_RETURN_IF_ERROR(add_unit(grasps, kSwitchGraspId));
+          continue;
         }
+        for (const int g : grasps) AUTOMOMA_RETURN_IF_ERROR(add_unit({g}, description.grasps[g].name));
       }
     }
   }
@@ -452,7 +496,11 @@ std::string JobHash(const JobConfig& job) {
   j["objects"] = nlohmann::json::array();
   for (const auto& o : job.objects) {
     nlohmann::json oj = {{"element", o.element}, {"grasps", o.grasps}, {"tasks", nlohmann::json::array()}};
-    for (const auto& t : o.tasks) oj["tasks"].push_back({{"name", t.name}, {"start", t.start}, {"goal", t.goal}});
+    for (const auto& t : o.tasks) {
+      nlohmann::json tj = {{"name", t.name}, {"start", t.start}, {"goal", t.goal}};
+      if (t.grasp_switch) tj["grasp_switch"] = true;  // absent when false: older hashes stay valid
+      oj["tasks"].push_back(tj);
+    }
     j["objects"].push_back(oj);
   }
   j["trajectories_per_unit"] = job.trajectories_per_unit;

@@ -15,6 +15,7 @@
 //         - name: open_door                         # unique within the object
 //           start: {door_joint: 0.0}                # original object convention; missing = element's state
 //           goal: {door_joint: 1.2}                 # task joints; must lie inside the joint limits
+//           grasp_switch: false                     # optional (true/false); see "Grasp switching"
 //   trajectories_per_unit: 4                        # items planned per (scene, object, grasp, task)
 //   ik: {seeds: 512, clusters: 8}                   # IK seeds per state, clusters kept per state
 //   validation: {max_position_drift: 0.01, max_rotation_drift: 0.05}   # m, rad (DESIGN.md §3 step 4)
@@ -26,6 +27,18 @@
 // A unit is one (scene, object, grasp, task) shard: it is planned as a whole
 // and written to one file. Units are enumerated scene-major, then object,
 // grasp, task, in file order (EnumerateUnits).
+//
+// Grasp switching (`grasp_switch: true` on a task; tasks/grasp_switch.h):
+// the task is ONE unit per (scene, object, task) whose grasp is the whole
+// grasp list (the object's `grasps`, or all of its grasps), in list order; it
+// is planned with PlanWithGraspSwitch over one planning context per listed
+// grasp (each item: one grasp alone if one suffices, else grasp A up to φ_mid,
+// release – move – regrasp, grasp B to the goal). Its grasp id is "switch"
+// (kSwitchGraspId): unit id "<scene>__<element>__switch__<task>", unit seed
+// UnitSeed(seed, scene, element, "switch", task). ValidateJob requires at
+// least two distinct grasps in the list, all on the same object link (so
+// every per-grasp VKC has the same state layout). The key enters JobHash only
+// when true (hashes of jobs without switching are unchanged).
 
 #include <cstdint>
 #include <map>
@@ -43,6 +56,7 @@ struct JobTask {
   std::string name;
   std::map<std::string, double> start;  // object joint → value (rad or m), original convention
   std::map<std::string, double> goal;
+  bool grasp_switch = false;  // one unit over the grasp list, PlanWithGraspSwitch (header comment)
 };
 
 struct JobObject {
@@ -75,15 +89,22 @@ absl::StatusOr<JobConfig> ParseJob(const std::string& yaml_text, const std::stri
 /// Reads and parses a job file. NotFound when it cannot be read.
 absl::StatusOr<JobConfig> LoadJob(const std::string& path);
 
+/// Grasp id of grasp-switching units (in unit ids, seeds, manifests).
+inline constexpr char kSwitchGraspId[] = "switch";
+
 /// One (scene, object, grasp, task) shard of a validated job.
 struct JobUnit {
   int index = 0;      // position in EnumerateUnits order
   std::string id;     // "<scene>__<element>__<grasp>__<task>", also the file stem
   int scene = 0;      // index into ValidatedJob::scenes
   int object = 0;     // index into JobConfig::objects
-  int grasp = 0;      // index into the element object's grasps
+  int grasp = 0;      // index into the element object's grasps (grasp switching: grasps[0])
   int task = 0;       // index into JobObject::tasks
   uint64_t seed = 0;  // UnitSeed(...)
+  /// Indices into the element object's grasps: {grasp} for an ordinary unit;
+  /// the per-grasp context list (≥ 2, distinct) for a grasp-switching unit.
+  std::vector<int> grasps;
+  bool grasp_switch = false;
 };
 
 /// A job with every input loaded and checked.
@@ -101,7 +122,8 @@ struct ValidatedJob {
 /// (NotFound); start/goal joints are task joints of the object
 /// (InvalidArgument) and inside their limits (OutOfRange "goal door_joint =
 /// 3.5 is outside [0, 1.92] of ..."); the goal differs from the start;
-/// unit ids are unique; the output directory exists or can be created and is
+/// unit ids are unique; grasp_switch tasks list ≥ 2 distinct grasps on one
+/// link (InvalidArgument); the output directory exists or can be created and is
 /// writable (FailedPrecondition); format is hdf5. Creates the output
 /// directory. Cost: loading the robot and scenes.
 absl::StatusOr<ValidatedJob> ValidateJob(const JobConfig& job);

@@ -54,31 +54,55 @@ struct Episode {
 };
 
 // Converts a planned trajectory into an episode after the independent
-// re-check; nullopt when the re-check fails.
+// re-check; nullopt when the re-check fails. A grasp-switching trajectory is
+// checked piecewise: grasp A's VKC on [0, transition_begin], grasp B's on
+// [switch_index, T), and on the transition in between (the hand released)
+// the object DoFs must stay at their transition_begin values.
 absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, const PlannedTrajectory& plan,
                                                    uint64_t seed) {
-  const Vkc& vkc = *unit.vkc;
-  const Model& model = vkc.model;
-  const int n = vkc.num_dofs();
+  const int num_grasps = static_cast<int>(unit.vkcs.size());
+  const bool switches = plan.switch_index >= 0;
+  if (plan.grasp_a < 0 || plan.grasp_a >= num_grasps || (switches && (plan.grasp_b < 0 || plan.grasp_b >= num_grasps ||
+                                                                      plan.grasp_b == plan.grasp_a))) {
+    return absl::InternalError(absl::StrCat("planner returned grasps ", plan.grasp_a, ", ", plan.grasp_b, " for ",
+                                            num_grasps, " grasps of unit ", unit.unit->id));
+  }
+  const Vkc& vkc_a = *unit.vkcs[plan.grasp_a];
+  const Vkc& vkc_b = *unit.vkcs[switches ? plan.grasp_b : plan.grasp_a];
+  const Model& model = vkc_a.model;
+  const int n = vkc_a.num_dofs();
   const Eigen::Index T = plan.waypoints.cols();
   if (plan.waypoints.rows() != n || T < 2 || !(plan.dt > 0)) {
     return absl::InternalError(absl::StrCat("planner returned ", plan.waypoints.rows(), "×", T,
                                             " waypoints with dt ", plan.dt, " for a VKC with ", n, " DoF"));
   }
+  if (switches && !(0 <= plan.transition_begin && plan.transition_begin < plan.switch_index && plan.switch_index < T)) {
+    return absl::InternalError(absl::StrCat("planner returned transition [", plan.transition_begin, ", ",
+                                            plan.switch_index, "] for ", T, " waypoints"));
+  }
   if (!plan.waypoints.allFinite()) return std::optional<Episode>();
   const JobConfig& job = unit.job->config;
-  const int nb = vkc.num_base_dofs, na = vkc.num_arm_dofs, nr = nb + na;
+  const int nb = vkc_a.num_base_dofs, na = vkc_a.num_arm_dofs, nr = nb + na;
 
   Episode episode;
   EpisodeRecord& e = episode.record;
   e.scene = unit.scene->name;
   e.object = unit.element->name;
   e.task = unit.task->name;
-  e.grasp_ids = {unit.unit->grasp};
+  const std::vector<int> unit_grasps = unit.unit->grasps.empty() ? std::vector<int>{unit.unit->grasp}
+                                                                  : unit.unit->grasps;
+  e.grasp_ids = {unit_grasps[plan.grasp_a]};
+  e.grasp_names = {unit.grasps[plan.grasp_a]->name};
+  if (switches) {
+    e.grasp_ids.push_back(unit_grasps[plan.grasp_b]);
+    e.grasp_names.push_back(unit.grasps[plan.grasp_b]->name);
+    e.grasp_switch_index = plan.switch_index;
+    e.transition_begin_index = plan.transition_begin;
+  }
   e.seed = seed;
   e.planning_time_s = plan.planning_time_s;
-  for (int i = 0; i < nr; ++i) e.joint_names.push_back(vkc.dofs[i].joint);
-  for (int i = nr; i < n; ++i) e.object_joint_names.push_back(vkc.dofs[i].joint);
+  for (int i = 0; i < nr; ++i) e.joint_names.push_back(vkc_a.dofs[i].joint);
+  for (int i = nr; i < n; ++i) e.object_joint_names.push_back(vkc_a.dofs[i].joint);
   e.joint_pos.resize(T, nr);
   e.object_joint_pos.resize(T, n - nr);
   e.base_pose = RowMatrix::Zero(T, 3);
@@ -86,9 +110,14 @@ absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, con
   e.object_link_pose.resize(T, 7);
   e.timestamps = Eigen::VectorXd::LinSpaced(T, 0.0, plan.dt * static_cast<double>(T - 1));
 
-  const int handle = vkc.ObjectLinkIndex(unit.grasp->link);
-  if (handle < 0) return absl::InternalError(absl::StrCat("grasp link '", unit.grasp->link, "' is not in the VKC"));
-  Data data(model);
+  const Grasp& grasp_a = *unit.grasps[plan.grasp_a];
+  const Grasp& grasp_b = *unit.grasps[switches ? plan.grasp_b : plan.grasp_a];
+  const int handle_a = vkc_a.ObjectLinkIndex(grasp_a.link), handle_b = vkc_b.ObjectLinkIndex(grasp_b.link);
+  if (handle_a < 0 || handle_b < 0) {
+    return absl::InternalError(absl::StrCat("grasp link '", handle_a < 0 ? grasp_a.link : grasp_b.link,
+                                            "' is not in the VKC"));
+  }
+  Data data_a(model), data_b(vkc_b.model);
   constexpr double kLimitSlack = 1e-6;
   for (Eigen::Index t = 0; t < T; ++t) {
     const Eigen::VectorXd x = plan.waypoints.col(t);
@@ -97,18 +126,29 @@ absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, con
         return std::optional<Episode>();
       }
     }
-    ForwardKinematics(model, data, x, vkc.X_W_robot_root);
+    const bool in_b = switches && t >= plan.switch_index;
+    const bool in_transition = switches && t > plan.transition_begin && !in_b;
+    const Vkc& vkc = in_b ? vkc_b : vkc_a;
+    Data& data = in_b ? data_b : data_a;
+    ForwardKinematics(vkc.model, data, x, vkc.X_W_robot_root);
     e.joint_pos.row(t) = x.head(nr).transpose();
     if (nb == 3) e.base_pose.row(t) = x.head(3).transpose();
     for (int i = nr; i < n; ++i) e.object_joint_pos(t, i - nr) = vkc.dofs[i].sign * x[i];
     PoseRow(data.X_WL[vkc.end_effector_link], e.eef_pose, t);
-    PoseRow(ObjectLinkPose(vkc, data, handle), e.object_link_pose, t);
-    if (vkc.constraint == ChainConstraint::kFixed) {
-      const Eigen::Isometry3d X_WF = data.X_WL[vkc.fixed_link] * vkc.X_LF;
-      const double d = (X_WF.translation() - vkc.X_WF_target.translation()).norm();
-      const double theta = Eigen::AngleAxisd(vkc.X_WF_target.linear().transpose() * X_WF.linear()).angle();
-      e.max_position_drift = std::max(e.max_position_drift, d);
-      e.max_rotation_drift = std::max(e.max_rotation_drift, theta);
+    if (in_transition) {
+      // Released: the object is held still where segment A left it.
+      const Eigen::VectorXd held = plan.waypoints.col(plan.transition_begin).tail(n - nr);
+      if ((x.tail(n - nr) - held).cwiseAbs().maxCoeff() > 1e-9) return std::optional<Episode>();
+      e.object_link_pose.row(t) = e.object_link_pose.row(plan.transition_begin);
+    } else {
+      PoseRow(ObjectLinkPose(vkc, data, in_b ? handle_b : handle_a), e.object_link_pose, t);
+      if (vkc.constraint == ChainConstraint::kFixed) {
+        const Eigen::Isometry3d X_WF = data.X_WL[vkc.fixed_link] * vkc.X_LF;
+        const double d = (X_WF.translation() - vkc.X_WF_target.translation()).norm();
+        const double theta = Eigen::AngleAxisd(vkc.X_WF_target.linear().transpose() * X_WF.linear()).angle();
+        e.max_position_drift = std::max(e.max_position_drift, d);
+        e.max_rotation_drift = std::max(e.max_rotation_drift, theta);
+      }
     }
     if (t > 0) {
       if (nb == 3) episode.base_travel += (e.joint_pos.row(t).head(2) - e.joint_pos.row(t - 1).head(2)).norm();
@@ -123,12 +163,29 @@ absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, con
     return std::optional<Episode>();
   }
   for (int i = nr; i < n; ++i) {
-    const double goal = unit.goal_values.at(vkc.dofs[i].joint);
+    const double goal = unit.goal_values.at(vkc_a.dofs[i].joint);
     if (std::abs(e.object_joint_pos(T - 1, i - nr) - goal) > 1e-3) return std::optional<Episode>();
   }
   e.actions = e.joint_pos;
   e.actions.topRows(T - 1) = e.joint_pos.bottomRows(T - 1);
   return std::optional<Episode>(std::move(episode));
+}
+
+// The per-grasp VKCs of a grasp-switching unit must share the state layout
+// (DoF names and object-DoF signs).
+absl::Status CheckSameLayout(const std::vector<std::shared_ptr<const Vkc>>& vkcs, const std::string& unit) {
+  for (const auto& v : vkcs) {
+    bool same = v->num_dofs() == vkcs[0]->num_dofs() && v->num_base_dofs == vkcs[0]->num_base_dofs &&
+                v->num_arm_dofs == vkcs[0]->num_arm_dofs;
+    for (int i = 0; same && i < v->num_dofs(); ++i) {
+      same = v->dofs[i].joint == vkcs[0]->dofs[i].joint && v->dofs[i].sign == vkcs[0]->dofs[i].sign;
+    }
+    if (!same) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("unit ", unit, ": the per-grasp VKCs differ in their state layout (grasp switching needs one)"));
+    }
+  }
+  return absl::OkStatus();
 }
 
 bool IsStrayTemporary(const std::string& name) { return name.find(".tmp-") != std::string::npos; }
@@ -293,7 +350,7 @@ absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& opt
     AUTOMOMA_RETURN_IF_ERROR(write_manifest());
   }
 
-  auto get_vkc = [&](const PlanningUnit& pu, const std::map<std::string, double>& state_values,
+  auto get_vkc = [&](const PlanningUnit& pu, const Grasp& grasp, const std::map<std::string, double>& state_values,
                      const std::string& key) -> absl::StatusOr<std::shared_ptr<const Vkc>> {
     {
       std::lock_guard<std::mutex> lock(mutex);
@@ -305,8 +362,8 @@ absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& opt
     task.fixed_link = object.fixed_link;
     task.X_W_object = pu.element->X_WE;
     task.object_joint_values = state_values;
-    task.grasp_link = pu.grasp->link;
-    task.X_HE = pu.grasp->X_LinkTcp;
+    task.grasp_link = grasp.link;
+    task.X_HE = grasp.X_LinkTcp;
     task.task_joints = object.task_joints;
     task.constraint = object.is_rigid() ? ChainConstraint::kFree : ChainConstraint::kFixed;
     auto vkc = BuildVkc(vkc_robot, object.tree, task);
@@ -326,7 +383,9 @@ absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& opt
     pu.scene = job.scenes[unit.scene].get();
     const JobObject& job_object = config.objects[unit.object];
     pu.element = pu.scene->FindElement(job_object.element);
-    pu.grasp = &pu.element->object->grasps[unit.grasp];
+    const std::vector<int> unit_grasps = unit.grasps.empty() ? std::vector<int>{unit.grasp} : unit.grasps;
+    for (const int g : unit_grasps) pu.grasps.push_back(&pu.element->object->grasps[g]);
+    pu.grasp = pu.grasps[0];
     pu.task = &job_object.tasks[unit.task];
     std::map<std::string, double> state_values = pu.element->joint_values;
     for (const auto& [joint, value] : pu.task->start) state_values[joint] = value;
@@ -335,9 +394,14 @@ absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& opt
       auto goal = pu.task->goal.find(joint);
       pu.goal_values[joint] = goal != pu.task->goal.end() ? goal->second : state_values.at(joint);
     }
-    std::string key = absl::StrCat(pu.scene->name, "|", pu.element->name, "|", unit.grasp);
-    for (const auto& [joint, value] : state_values) absl::StrAppend(&key, "|", joint, "=", value);
-    AUTOMOMA_ASSIGN_OR_RETURN(pu.vkc, get_vkc(pu, state_values, key));
+    for (size_t i = 0; i < unit_grasps.size(); ++i) {
+      std::string key = absl::StrCat(pu.scene->name, "|", pu.element->name, "|", unit_grasps[i]);
+      for (const auto& [joint, value] : state_values) absl::StrAppend(&key, "|", joint, "=", value);
+      AUTOMOMA_ASSIGN_OR_RETURN(std::shared_ptr<const Vkc> vkc, get_vkc(pu, *pu.grasps[i], state_values, key));
+      pu.vkcs.push_back(std::move(vkc));
+    }
+    AUTOMOMA_RETURN_IF_ERROR(CheckSameLayout(pu.vkcs, unit.id));
+    pu.vkc = pu.vkcs[0];
 
     std::vector<uint64_t> seeds(config.trajectories_per_unit);
     for (int i = 0; i < config.trajectories_per_unit; ++i) seeds[i] = ItemSeed(unit.seed, i);
@@ -351,7 +415,7 @@ absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& opt
     entry.file = unit.id + ".hdf5";
     entry.scene = pu.scene->name;
     entry.object = pu.element->name;
-    entry.grasp = pu.grasp->name;
+    entry.grasp = unit.grasp_switch ? std::string(kSwitchGraspId) : pu.grasp->name;
     entry.task = pu.task->name;
     entry.unit_seed = unit.seed;
     entry.attempted = static_cast<int>(plans.size());
@@ -367,6 +431,8 @@ absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& opt
       records.push_back(std::move(episode->record));
     }
     entry.valid = static_cast<int>(records.size());
+    std::vector<std::string> grasp_names;
+    for (const Grasp* g : pu.grasps) grasp_names.push_back(g->name);
     DatasetFileInfo info;
     info.job = config.name;
     info.robot = job.robot->name;
@@ -375,13 +441,17 @@ absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& opt
                           {"scene_file", fs::path(pu.scene->source_path).filename().string()},
                           {"element", pu.element->name},
                           {"object", pu.element->object->name},
-                          {"grasp", pu.grasp->name},
+                          {"grasp", entry.grasp},
                           {"task", pu.task->name},
                           {"start", pu.start_values},
                           {"goal", pu.goal_values},
                           {"unit_seed", absl::StrCat(unit.seed)},
                           {"job_hash", manifest.job_hash},
                           {"planner", options.planner_name}};
+    if (unit.grasp_switch) {
+      env["grasp_switch"] = true;
+      env["grasps"] = grasp_names;  // the per-grasp context list, in order
+    }
     info.env_args_json = env.dump();
     const std::string path = (fs::path(out_dir) / entry.file).string();
     AUTOMOMA_RETURN_IF_ERROR(WriteEpisodeFile(path, info, records));

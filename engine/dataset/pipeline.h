@@ -28,6 +28,15 @@
 //      (the last repeats). Efforts for the summary: base travel Σ_t ‖Δ(x, y)‖
 //      (m) and arm rotation Σ_t Σ_{revolute arm DoF} |Δq| (rad).
 //   5. Write <unit id>.hdf5 atomically, then the manifest atomically.
+// Grasp-switching units (job.h): one VKC per listed grasp (PlanningUnit::
+// vkcs, same state layout, checked); a trajectory that switches names
+// grasps A, B (positions in PlanningUnit::grasps) and the columns
+// transition_begin < switch_index. The step-3 re-check then uses A's VKC on
+// [0, transition_begin], B's on [switch_index, T), and on the transition
+// (released hand) requires the object DoFs held at their transition_begin
+// values; object_link_pose there is the held pose at transition_begin.
+// Episodes record grasp_ids/grasp_names {A, B} and both indices
+// (episode_file.h); a single-grasp result records that grasp and −1.
 // Cost: dominated by the planner; FK re-check O(T · links) per trajectory.
 
 #include <Eigen/Core>
@@ -51,9 +60,12 @@ struct PlanningUnit {
   const JobUnit* unit = nullptr;
   const SceneDescription* scene = nullptr;
   const SceneElement* element = nullptr;  // the task object in the scene
-  const Grasp* grasp = nullptr;
+  const Grasp* grasp = nullptr;    // == grasps[0]
   const JobTask* task = nullptr;
-  std::shared_ptr<const Vkc> vkc;  // built at the start state
+  std::shared_ptr<const Vkc> vkc;  // built at the start state; == vkcs[0]
+  /// One per JobUnit::grasps (a single one for ordinary units), same order.
+  std::vector<const Grasp*> grasps;
+  std::vector<std::shared_ptr<const Vkc>> vkcs;
   /// Task joints (original convention) at the start and the goal, complete.
   std::map<std::string, double> start_values;
   std::map<std::string, double> goal_values;
@@ -67,6 +79,12 @@ struct PlannedTrajectory {
   Eigen::MatrixXd waypoints;
   double dt = 0;
   double planning_time_s = 0;
+  /// Grasps used (positions in PlanningUnit::grasps): grasp_a before
+  /// switch_index, grasp_b from it on; columns [transition_begin,
+  /// switch_index] are the release – move – regrasp with the object held.
+  /// switch_index = transition_begin = −1: one grasp (grasp_a) throughout.
+  int grasp_a = 0, grasp_b = 0;
+  int transition_begin = -1, switch_index = -1;
 };
 
 /// The planner seam: plans `seeds.size()` items of a unit, one result per

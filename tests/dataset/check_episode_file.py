@@ -3,7 +3,11 @@
 
 usage: check_episode_file.py FILE EXPECTED.json
 EXPECTED.json: {"num_demos": N, "robot": str, "demos": [{"joint_names": [...], "T": int,
-                "joint_pos_00": float, "eef_pose_last": [7 floats], "scene": str, "grasp_ids": [...]}]}
+                "joint_pos_00": float, "eef_pose_last": [7 floats], "scene": str, "grasp_ids": [...],
+                optional: "grasp_names": [...], "grasp_switch_index": int, "transition_begin_index": int}]}
+Grasp attributes are always checked for consistency: names as many as ids; a switch
+(grasp_switch_index >= 0) has two different grasps and 0 <= transition_begin_index <
+grasp_switch_index < T; no switch has one grasp and both indices -1.
 Exits 0 when the layout and the values match, else prints what differs and exits 1.
 """
 import json
@@ -43,6 +47,19 @@ def main():
             check(demo.attrs["scene"] == exp["scene"], f"demo_{i} scene")
             check(list(demo.attrs["grasp_ids"]) == exp["grasp_ids"], f"demo_{i} grasp_ids")
             check(int(demo.attrs["num_samples"]) == T, f"demo_{i} num_samples")
+            ids = [int(g) for g in demo.attrs["grasp_ids"]]
+            gnames = [n.decode() if isinstance(n, bytes) else n for n in demo.attrs["grasp_names"]]
+            switch, begin = int(demo.attrs["grasp_switch_index"]), int(demo.attrs["transition_begin_index"])
+            check(len(gnames) == len(ids), f"demo_{i} grasp_names {gnames} vs grasp_ids {ids}")
+            if switch >= 0:
+                check(len(ids) == 2 and ids[0] != ids[1], f"demo_{i} a switch needs two grasps, got {ids}")
+                check(0 <= begin < switch < T, f"demo_{i} transition [{begin}, {switch}] outside {T} samples")
+            else:
+                check(len(ids) == 1 and begin == -1, f"demo_{i} no switch: grasps {ids}, transition begin {begin}")
+            for key in ("grasp_names", "grasp_switch_index", "transition_begin_index"):
+                if key in exp:
+                    got = gnames if key == "grasp_names" else int(demo.attrs[key])
+                    check(got == exp[key], f"demo_{i} {key} {got} != {exp[key]}")
             ts = demo["timestamps"][:]
             check(ts[0] == 0.0 and np.all(np.diff(ts) > 0), f"demo_{i} timestamps not increasing from 0")
             # actions are next joint targets: actions[t] == joint_pos[t+1]

@@ -27,7 +27,9 @@ EpisodeRecord MakeEpisode(int T, int n, unsigned seed) {
   e.object = "wall_cabinet";
   e.task = "open door_joint to 1.2";
   e.grasp_ids = {0, 3};
-  e.grasp_switch_index = 7;
+  e.grasp_names = {"front_center", "front_flipped"};
+  e.transition_begin_index = T / 4;  // a switch: A on [0, T/4], released to T/2, B from T/2
+  e.grasp_switch_index = T / 2;
   e.seed = 42 + seed;
   e.max_position_drift = 0.001 * seed;
   e.max_rotation_drift = 0.002;
@@ -73,7 +75,9 @@ TEST_F(EpisodeFileTest, RoundTripIsExact) {
   for (size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(read[i].joint_names, episodes[i].joint_names);
     EXPECT_EQ(read[i].grasp_ids, episodes[i].grasp_ids);
-    EXPECT_EQ(read[i].grasp_switch_index, 7);
+    EXPECT_EQ(read[i].grasp_names, episodes[i].grasp_names);
+    EXPECT_EQ(read[i].grasp_switch_index, episodes[i].joint_pos.rows() / 2);
+    EXPECT_EQ(read[i].transition_begin_index, episodes[i].joint_pos.rows() / 4);
     EXPECT_EQ(read[i].seed, episodes[i].seed);
     EXPECT_EQ(read[i].joint_pos, episodes[i].joint_pos);  // bitwise
     EXPECT_EQ(read[i].eef_pose, episodes[i].eef_pose);
@@ -85,7 +89,10 @@ TEST_F(EpisodeFileTest, RoundTripIsExact) {
 }
 
 TEST_F(EpisodeFileTest, PythonH5pyReadsTheDocumentedLayout) {
-  const std::vector<EpisodeRecord> episodes = {MakeEpisode(32, 11, 3), MakeEpisode(5, 11, 4)};
+  std::vector<EpisodeRecord> episodes = {MakeEpisode(32, 11, 3), MakeEpisode(5, 11, 4)};
+  episodes[1].grasp_ids = {2};  // one grasp, no switch
+  episodes[1].grasp_names = {"front_lower"};
+  episodes[1].grasp_switch_index = episodes[1].transition_begin_index = -1;
   const std::string path = (dir_ / "unit.hdf5").string();
   ASSERT_OK(WriteEpisodeFile(path, {"job.yaml", "summit_franka", "0.1.0", "{}"}, episodes));
   nlohmann::json expected = {{"num_demos", 2}, {"robot", "summit_franka"}};
@@ -96,7 +103,10 @@ TEST_F(EpisodeFileTest, PythonH5pyReadsTheDocumentedLayout) {
                                  {"eef_pose_last", std::vector<double>(e.eef_pose.row(e.eef_pose.rows() - 1).data(),
                                                                        e.eef_pose.row(e.eef_pose.rows() - 1).data() + 7)},
                                  {"scene", e.scene},
-                                 {"grasp_ids", e.grasp_ids}});
+                                 {"grasp_ids", e.grasp_ids},
+                                 {"grasp_names", e.grasp_names},
+                                 {"grasp_switch_index", e.grasp_switch_index},
+                                 {"transition_begin_index", e.transition_begin_index}});
   }
   std::ofstream(dir_ / "expected.json") << expected.dump();
   const std::string command = "/usr/bin/python3 " + ::automoma::testing::ProjectFile("tests/dataset/check_episode_file.py") +
@@ -127,9 +137,37 @@ TEST_F(EpisodeFileTest, BadRecordsAreRejectedAndNothingIsWritten) {
   nan.base_pose(3, 1) = std::nan("");
   EXPECT_THAT(WriteEpisodeFile(path, {}, {nan}),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("base_pose has non-finite values")));
+  EpisodeRecord names = MakeEpisode(8, 4, 11);
+  names.grasp_names.pop_back();
+  EXPECT_THAT(WriteEpisodeFile(path, {}, {names}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("grasp_names and grasp_ids differ")));
+  EpisodeRecord late_switch = MakeEpisode(8, 4, 12);
+  late_switch.grasp_switch_index = 8;
+  EXPECT_THAT(WriteEpisodeFile(path, {}, {late_switch}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("transition [2, 8] is not inside the 8 samples")));
+  EpisodeRecord half_switch = MakeEpisode(8, 4, 13);
+  half_switch.transition_begin_index = -1;
+  EXPECT_THAT(WriteEpisodeFile(path, {}, {half_switch}), StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
   EXPECT_FALSE(fs::exists(path));
   EXPECT_THAT(WriteEpisodeFile((dir_ / "no/such/dir/unit.hdf5").string(), {}, {MakeEpisode(8, 4, 1)}),
               StatusIs(absl::StatusCode::kInternal, HasSubstr("unit.hdf5")));
+}
+
+// Files from before grasp_names / transition_begin_index (h5py removes the
+// two attributes) still read: empty names, -1.
+TEST_F(EpisodeFileTest, FilesWithoutTheGraspNamesStillRead) {
+  const std::string path = (dir_ / "unit.hdf5").string();
+  ASSERT_OK(WriteEpisodeFile(path, {}, {MakeEpisode(16, 4, 14)}));
+  const auto removed = ::automoma::testing::RunCommand(
+      "/usr/bin/python3 -c \"import h5py, sys; d = h5py.File(sys.argv[1], 'r+')['data/demo_0']; "
+      "del d.attrs['grasp_names']; del d.attrs['transition_begin_index']\" " + path);
+  ASSERT_EQ(removed.exit_code, 0) << removed.output;
+  ASSERT_OK_AND_ASSIGN(auto read, ReadEpisodeFile(path));
+  ASSERT_EQ(read.size(), 1u);
+  EXPECT_TRUE(read[0].grasp_names.empty());
+  EXPECT_EQ(read[0].transition_begin_index, -1);
+  EXPECT_EQ(read[0].grasp_switch_index, 8);
+  EXPECT_EQ(read[0].grasp_ids, (std::vector<int>{0, 3}));
 }
 
 TEST_F(EpisodeFileTest, TruncatedFileIsDataLoss) {
