@@ -1,10 +1,12 @@
 # Task planning on the VKC (DESIGN.md §3, issues 5–6): collision residual terms
 # for trajopt, collision-aware IK (collision_ik.h),
 # the start/goal IK → clustering → trajopt → validation
-# pipeline (PlanTasks), fixed-base planning and grasp switching.
+# pipeline (PlanTasks), fixed-base planning, free-hand motion (approach and
+# grasp) and grasp switching.
 add_library(automoma_tasks STATIC
   collision_ik.cc
   collision_terms.cc
+  free_hand_motion.cc
   grasp_switch.cc
   planner.cc)
 target_link_libraries(automoma_tasks

@@ -3,17 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <set>
 #include <utility>
 
 #include "absl/strings/str_format.h"
 #include "engine/common/status_macros.h"
-#include "engine/ik/ik.h"
-#include "engine/kinematics/model.h"
-#include "engine/kinematics/urdf_loader.h"
-#include "engine/trajopt/time_scaling.h"
-#include "engine/trajopt/trajopt.h"
-#include "engine/validate/collision_world.h"
+#include "engine/tasks/free_hand_motion.h"
 #include "engine/validate/validator.h"
 
 namespace automoma::tasks {
@@ -33,169 +27,21 @@ std::pair<Eigen::MatrixXd, double> ValidatedSamples(const PlanResult& r) {
   return {r.waypoints, r.dt};
 }
 
-// The robot side alone: the robot VKC with a link-only dummy object held
-// by the TCP under ChainConstraint::kFree (no chain rows, no object DoFs).
-absl::StatusOr<std::shared_ptr<const Vkc>> BuildFreeHandVkc(const RobotDescription& robot,
-                                                             const Eigen::Isometry3d& X_W_robot_root) {
-  AUTOMOMA_ASSIGN_OR_RETURN(
-      KinematicTree dummy,
-      LoadUrdfString("<robot name=\"grasp_switch_free_hand\"><link name=\"grasp_switch_free_hand\"/></robot>", ""));
-  VkcTask task;
-  task.grasp_link = "grasp_switch_free_hand";
-  task.constraint = ChainConstraint::kFree;
-  VkcOptions vo;
-  vo.X_W_robot_root = X_W_robot_root;
-  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildVkc(MakeVkcRobot(robot), dummy, task, vo));
-  return std::make_shared<const Vkc>(std::move(vkc));
-}
-
-// Links rigid with link `e` (same rigid body: no movable joint between).
-std::vector<std::string> RigidWith(const Model& model, int e) {
-  auto body_root = [&](int l) {
-    while (l > 0 && model.dof_of_link[l] < 0) l = model.parent[l];
-    return l;
-  };
-  const int root = body_root(e);
-  std::vector<std::string> out;
-  for (int l = 0; l < model.num_links; ++l) {
-    if (body_root(l) == root) out.push_back(model.link_names[l]);
-  }
-  return out;
-}
-
-// Everything of one free-hand transition world at φ_mid.
-struct TransitionWorld {
-  std::shared_ptr<const PlanningContext> context;  // full world (object at φ_mid)
-  std::shared_ptr<const validate::ValidationContext> gripper_free;  // gripper links out of the world check
-  std::shared_ptr<const validate::SceneCollisionWorld> world;       // owned for gripper_free's checker
-};
-
-absl::StatusOr<TransitionWorld> BuildTransitionWorld(std::shared_ptr<const Vkc> free_hand, const RobotDescription& robot,
+// The free-hand world at φ_mid (free_hand_motion.h).
+absl::StatusOr<FreeHandContext> BuildTransitionWorld(std::shared_ptr<const Vkc> free_hand, const RobotDescription& robot,
                                                      const GraspSwitchWorld& w,
                                                      const std::map<std::string, double>& object_values,
                                                      const GraspSwitchOptions& so) {
-  SceneDescription scene;
-  if (w.scene != nullptr) {
-    scene = *w.scene;
-    std::erase_if(scene.elements, [&](const SceneElement& e) { return e.name == w.object_element; });
-  } else {
-    scene.name = "grasp_switch_free_space";
-    const Eigen::Vector3d c = w.X_W_object.translation();
-    const double r = so.free_space_extent;
-    scene.bounds = Eigen::AlignedBox3d(Eigen::Vector3d(c.x() - r, c.y() - r, -0.1), Eigen::Vector3d(c.x() + r, c.y() + r, 2.3));
-  }
-  SceneElement e;
-  e.name = w.object_element.empty() ? std::string("grasp_switch_object") : w.object_element;
-  e.type = SceneElement::Type::kObject;
-  e.X_WE = w.X_W_object;
-  e.object = w.object;
-  e.joint_values = w.object->default_joint_values;
-  for (const auto& [name, value] : object_values) e.joint_values[name] = value;
-  e.file = w.object->source_path;
-  scene.elements.push_back(std::move(e));
-
-  TransitionWorld out;
-  AUTOMOMA_ASSIGN_OR_RETURN(out.context, BuildPlanningContext(free_hand, robot, &scene, "", so.transition_context));
-  std::set<std::string> exclude;
-  for (const SceneElement& el : scene.elements) {
-    for (const std::string& tag : el.tags) {
-      const auto& ig = so.transition_context.ignore_tags;
-      if (std::find(ig.begin(), ig.end(), tag) != ig.end()) exclude.insert(el.name);
-    }
-  }
-  AUTOMOMA_ASSIGN_OR_RETURN(validate::SceneCollisionWorld world, validate::BuildCollisionWorld(scene, exclude));
-  out.world = std::make_shared<const validate::SceneCollisionWorld>(std::move(world));
-  validate::ValidationContextOptions vo = so.transition_context.validation;
-  for (const std::string& l : RigidWith(free_hand->model, free_hand->end_effector_link)) {
-    if (l != "grasp_switch_free_hand") vo.world_excluded_links.push_back(l);
-  }
-  AUTOMOMA_ASSIGN_OR_RETURN(validate::ValidationContext v,
-                            validate::MakeValidationContext(*free_hand, &robot, &out.world->world, vo));
-  v.vkc_owner = free_hand;
-  out.gripper_free = std::make_shared<const validate::ValidationContext>(std::move(v));
-  return out;
-}
-
-// The straight retreat of the TCP along its −z from robot configuration r0
-// (free-hand VKC state): K+1 columns, column 0 = r0. Empty on failure.
-absl::StatusOr<Eigen::MatrixXd> Retreat(const Vkc& hand, const trajopt::VkcDofVectors& dof, const Eigen::VectorXd& r0,
-                                        const GraspSwitchOptions& so, uint64_t seed, std::string& why) {
-  Data data(hand.model);
-  ForwardKinematics(hand.model, data, r0, hand.X_W_robot_root);
-  const Eigen::Isometry3d X_WE0 = data.X_WL[hand.end_effector_link];
-  const int K = so.retreat_steps;
-  Eigen::MatrixXd path(r0.size(), K + 1);
-  path.col(0) = r0;
-  IkOptions io;
-  io.tolerance = IkTolerance::Strict();
-  io.num_seeds = 4;
-  io.perturbations_per_seed = 3;
-  io.seed_perturbation = 0.02;
-  io.enough_solutions = 4;
-  io.max_iterations = 100;
-  io.joint_weights = dof.joint_weights;
-  io.random_seed = seed;
-  for (int k = 1; k <= K; ++k) {
-    const double s = so.retreat_distance * 0.5 * (1.0 - std::cos(M_PI * k / K));
-    IkGoal goal;
-    PoseTarget target;
-    target.link = hand.end_effector_link;
-    target.X_WT = X_WE0 * Eigen::Translation3d(0.0, 0.0, -s);
-    goal.poses.push_back(target);
-    goal.seeds = path.col(k - 1);
-    AUTOMOMA_ASSIGN_OR_RETURN(std::vector<IkResult> r, SolveIk(hand.model, std::span<const IkGoal>(&goal, 1), io));
-    double best = std::numeric_limits<double>::infinity();
-    for (const IkSolution& sol : r[0].solutions) {
-      const double step = (sol.q - path.col(k - 1)).cwiseAbs().maxCoeff();
-      if (step < best) {
-        best = step;
-        path.col(k) = sol.q;
-      }
-    }
-    if (!(best <= so.max_ik_step)) {
-      why = r[0].solutions.empty() ? absl::StrFormat("retreat IK failed at %.3f m", s)
-                                   : absl::StrFormat("retreat IK jumps %.3f at %.3f m", best, s);
-      return Eigen::MatrixXd();
-    }
-  }
-  return path;
-}
-
-struct Piece {
-  Eigen::MatrixXd samples;
-  validate::ValidationReport report;
-};
-
-absl::StatusOr<Piece> ScaleAndValidate(const Eigen::MatrixXd& waypoints, const PlanningContext& ctx,
-                                       const validate::ValidationContext& vctx, double dt, double sample_dt,
-                                       const PlanOptions& o) {
-  trajopt::TimeScalingOptions ts;
-  ts.sample_dt = sample_dt;
-  AUTOMOMA_ASSIGN_OR_RETURN(trajopt::TimedTrajectory t,
-                            trajopt::TimeScaleAndResample(waypoints, dt, ctx.dof.velocity_limits,
-                                                          ctx.dof.acceleration_limits, ctx.dof.jerk_limits, ts));
-  Piece p;
-  p.samples = std::move(t.samples);
-  // Clamp into the limits (the spline may overshoot a bound a waypoint touches by ~1e-5), as PlanTasks does.
-  for (int i = 0; i < p.samples.rows(); ++i) {
-    const double lo = ctx.vkc->model.lower[i], hi = ctx.vkc->model.upper[i];
-    p.samples.row(i) = p.samples.row(i).cwiseMax(lo).cwiseMin(hi);
-  }
-  p.report = validate::ValidateTrajectory(vctx, p.samples, sample_dt, o.validation);
-  return p;
-}
-
-// Continuous DoFs (the base yaw) made continuous from column to column:
-// each step wrapped into (−π, π] and accumulated (the move's goal is
-// unwrapped nearest its start by trajopt, the approach starts wrapped).
-void UnwrapContinuous(const Model& model, Eigen::MatrixXd& X) {
-  for (int i = 0; i < model.num_dofs && i < X.rows(); ++i) {
-    if (model.dof_type[i] != JointType::kContinuous) continue;
-    for (Eigen::Index t = 1; t < X.cols(); ++t) {
-      const double d = std::remainder(X(i, t) - X(i, t - 1), 2.0 * M_PI);
-      X(i, t) = X(i, t - 1) + d;
-    }
-  }
+  FreeHandWorld fw;
+  fw.object = w.object;
+  fw.X_W_object = w.X_W_object;
+  fw.object_joint_values = object_values;
+  fw.scene = w.scene;
+  fw.object_element = w.object_element;
+  FreeHandContextOptions fo;
+  fo.context = so.transition_context;
+  fo.free_space_extent = so.free_space_extent;
+  return BuildFreeHandContext(std::move(free_hand), robot, fw, fo);
 }
 
 struct Transition {
@@ -206,50 +52,45 @@ struct Transition {
   bool touch_free = false;  // retreat/approach valid with the gripper in the world check too
 };
 
-absl::StatusOr<Transition> PlanTransition(const TransitionWorld& tw, const Eigen::VectorXd& r_a,
+absl::StatusOr<Transition> PlanTransition(const FreeHandContext& tw, const Eigen::VectorXd& r_a,
                                           const Eigen::VectorXd& r_b, double sample_dt, const PlanOptions& o,
                                           const GraspSwitchOptions& so, const std::atomic<bool>* cancel) {
   const PlanningContext& ctx = *tw.context;
   const Vkc& hand = *ctx.vkc;
   Transition out;
-  std::string why;
-  AUTOMOMA_ASSIGN_OR_RETURN(Eigen::MatrixXd ret_a, Retreat(hand, ctx.dof, r_a, so, o.random_seed, why));
-  if (ret_a.cols() == 0) {
-    out.message = "grasp A: " + why;
+  StraightLineOptions lo;
+  lo.distance = so.retreat_distance;
+  lo.steps = so.retreat_steps;
+  lo.max_ik_step = so.max_ik_step;
+  AUTOMOMA_ASSIGN_OR_RETURN(StraightLine ret_a, StraightTcpRetreat(hand, ctx.dof, r_a, lo, o.random_seed));
+  if (!ret_a.ok) {
+    out.message = "grasp A: " + ret_a.message;
     return out;
   }
-  AUTOMOMA_ASSIGN_OR_RETURN(Eigen::MatrixXd ret_b, Retreat(hand, ctx.dof, r_b, so, o.random_seed + 1, why));
-  if (ret_b.cols() == 0) {
-    out.message = "grasp B: " + why;
+  AUTOMOMA_ASSIGN_OR_RETURN(StraightLine ret_b, StraightTcpRetreat(hand, ctx.dof, r_b, lo, o.random_seed + 1));
+  if (!ret_b.ok) {
+    out.message = "grasp B: " + ret_b.message;
     return out;
   }
-  trajopt::TrajoptOptions to;
-  to.num_waypoints = so.transition_waypoints;
-  to.dt = o.dt;
-  trajopt::SetDofVectors(ctx.dof, to);
-  to.num_seeds = std::max(o.trajopt_seeds, 1);
-  to.lm.max_iterations = o.trajopt_iterations;
-  to.lbfgs.max_iterations = o.trajopt_iterations;
-  to.terms = ctx.collision_terms;
-  to.random_seed = o.random_seed;
-  to.deadline = o.deadline;
-  const trajopt::TrajoptProblem problem =
-      trajopt::TrajoptProblem::ToConfiguration(ret_a.col(ret_a.cols() - 1), ret_b.col(ret_b.cols() - 1));
-  AUTOMOMA_ASSIGN_OR_RETURN(std::vector<trajopt::TrajoptResult> tr,
-                            trajopt::OptimizeTrajectories(hand, std::span(&problem, 1), to, cancel));
-  if (tr[0].outcome != trajopt::TrajoptOutcome::kSuccess) {
-    out.message = "transition trajopt: " + std::string(trajopt::TrajoptOutcomeName(tr[0].outcome)) + " " + tr[0].message;
+  AUTOMOMA_ASSIGN_OR_RETURN(FreeHandMove move,
+                            PlanFreeHandMove(ctx, ret_a.path.col(ret_a.path.cols() - 1),
+                                             ret_b.path.col(ret_b.path.cols() - 1), so.transition_waypoints, o, cancel));
+  if (!move.ok) {
+    out.message = "transition trajopt: " + move.message;
     return out;
   }
   // Approach of B = B's retreat reversed; the move's goal may be unwrapped in
   // yaw (nearest the start): keep its columns as they are, they end where
   // ret_b ends up to 2π on continuous DoFs, which the validator's Δ wraps.
-  Eigen::MatrixXd approach = ret_b.rowwise().reverse();
-  AUTOMOMA_ASSIGN_OR_RETURN(Piece p1, ScaleAndValidate(ret_a, ctx, *tw.gripper_free, o.dt, sample_dt, o));
-  AUTOMOMA_ASSIGN_OR_RETURN(Piece p2, ScaleAndValidate(tr[0].waypoints, ctx, *ctx.validation, o.dt, sample_dt, o));
-  AUTOMOMA_ASSIGN_OR_RETURN(Piece p3, ScaleAndValidate(approach, ctx, *tw.gripper_free, o.dt, sample_dt, o));
+  const Eigen::MatrixXd approach = ret_b.path.rowwise().reverse();
+  AUTOMOMA_ASSIGN_OR_RETURN(FreeHandPiece p1, ScaleAndValidatePiece(tw, ret_a.path, o.dt, sample_dt,
+                                                                    PieceRule::kGripperMayTouch, o.validation));
+  AUTOMOMA_ASSIGN_OR_RETURN(FreeHandPiece p2, ScaleAndValidatePiece(tw, move.waypoints, o.dt, sample_dt,
+                                                                    PieceRule::kStrict, o.validation));
+  AUTOMOMA_ASSIGN_OR_RETURN(FreeHandPiece p3, ScaleAndValidatePiece(tw, approach, o.dt, sample_dt,
+                                                                    PieceRule::kGripperMayTouch, o.validation));
   const char* names[] = {"retreat", "move", "approach"};
-  const Piece* pieces[] = {&p1, &p2, &p3};
+  const FreeHandPiece* pieces[] = {&p1, &p2, &p3};
   out.ok = true;
   out.report = p2.report;
   for (int i = 0; i < 3; ++i) {
@@ -260,8 +101,7 @@ absl::StatusOr<Transition> PlanTransition(const TransitionWorld& tw, const Eigen
       break;
     }
   }
-  out.touch_free = validate::ValidateTrajectory(*ctx.validation, p1.samples, sample_dt, o.validation).valid &&
-                   validate::ValidateTrajectory(*ctx.validation, p3.samples, sample_dt, o.validation).valid;
+  out.touch_free = p1.touch_free && p3.touch_free;
   const Eigen::Index n = r_a.size();
   out.robot_samples.resize(n, p1.samples.cols() + p2.samples.cols() + p3.samples.cols() - 2);
   Eigen::Index c = 0;
@@ -402,7 +242,7 @@ absl::StatusOr<GraspSwitchResult> PlanWithGraspSwitch(std::span<const PlanningCo
     }
     using ObjectValues = std::map<std::string, double>;
     AUTOMOMA_ASSIGN_OR_RETURN(ObjectValues mid_values, VkcToObjectValues(v0, mid));
-    std::optional<TransitionWorld> tw;
+    std::optional<FreeHandContext> tw;
     for (size_t a = 0; a < ctxs.size(); ++a) {
       if (seg_a[a].status != PlanStatus::kSuccess) continue;
       for (size_t b = 0; b < ctxs.size(); ++b) {
@@ -410,7 +250,7 @@ absl::StatusOr<GraspSwitchResult> PlanWithGraspSwitch(std::span<const PlanningCo
         if (res.transitions_tried >= so.max_transitions || Cancelled(cancel)) break;
         if (!tw) {
           const auto tbuild = std::chrono::steady_clock::now();
-          AUTOMOMA_ASSIGN_OR_RETURN(TransitionWorld built,
+          AUTOMOMA_ASSIGN_OR_RETURN(FreeHandContext built,
                                     BuildTransitionWorld(hand, *ctxs[0]->robot, world, mid_values, so));
           tw = std::move(built);
           res.transition_world_s += Seconds(tbuild);
@@ -441,7 +281,7 @@ absl::StatusOr<GraspSwitchResult> PlanWithGraspSwitch(std::span<const PlanningCo
           X.col(TA - 1 + k).tail(m) = mid;
         }
         X.rightCols(TB) = XB;
-        UnwrapContinuous(v0.model, X);
+        UnwrapContinuousDofs(v0.model, X);
         res.plan.waypoints = std::move(X);
         res.plan.dt = dtA;
         res.plan.status = PlanStatus::kSuccess;

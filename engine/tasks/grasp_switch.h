@@ -17,33 +17,34 @@
 // (A outer) until a transition succeeds. φ_0 / φ_T come from the item's
 // start_object / goal_object (start_state / goal_state: their q_O).
 //
-// Transition (robot joints only). A "free hand" VKC: the robot with a
-// link-only dummy object and ChainConstraint::kFree (no chain rows, no
-// object DoFs), so the hand is free to leave the handle. Its world is the
-// caller's scene (or free space) PLUS the manipulated object as a static
-// scene element at φ_mid (original convention via VkcToObjectValues); the
-// planning context of that VKC (BuildPlanningContext) supplies the ESDF,
-// sphere costs and the exact validator. The motion has three pieces:
-//  1. retreat: a straight line of the TCP along its own −z (back out of the
-//     handle; z = approach direction) by retreat_distance, with a cosine
-//     profile s_k = d·(1 − cos(π k/K))/2, k = 0..K (K = retreat_steps), each
-//     pose solved by pose IK (strict 1 mm / 0.01 rad) seeded by the previous
-//     one; a joint step above max_ik_step (any DoF, rad or m)
-//     is a failure (a branch flip);
-//  2. move: trajopt kConfiguration on the free-hand VKC from the end of the
-//     retreat to the start of B's approach, with the context's world, swept
-//     and self collision terms;
+// Transition (robot joints only), built from free_hand_motion.h: the
+// free-hand VKC (BuildFreeHandVkc: the robot alone, ChainConstraint::kFree,
+// no object DoFs), so the hand is free to leave the handle, in the
+// free-hand world (BuildFreeHandContext) = the caller's scene (or free
+// space) PLUS the manipulated object as a static scene element at φ_mid
+// (original convention via VkcToObjectValues). The motion has three pieces:
+//  1. retreat: StraightTcpRetreat from the end of A — the TCP along its own
+//     −z (back out of the handle; z = approach direction) by
+//     retreat_distance, cosine profile, K = retreat_steps pose IK solves
+//     (strict 1 mm / 0.01 rad), a joint step above max_ik_step (any DoF,
+//     rad or m) is a failure (a branch flip);
+//  2. move: PlanFreeHandMove (trajopt kConfiguration with the context's
+//     world, swept and self collision terms) from the end of the retreat to
+//     the start of B's approach;
 //  3. approach: B's retreat (computed from B's first configuration), reversed.
-// Each piece is time scaled and resampled on its own (clamped cubic spline:
-// each starts and ends at rest) at the segments' sample spacing.
+// Each piece is time scaled, resampled and validated on its own
+// (ScaleAndValidatePiece; clamped cubic spline: each starts and ends at
+// rest) at the segments' sample spacing.
 //
-// THE TOUCH RULE (exact check). The move piece is validated strictly
-// against the full world (static object included). The retreat/approach
-// pieces are validated with the gripper links — the robot links rigid with
-// the TCP (hand, fingers) — left out of the WORLD check only: during the
-// straight retreat/approach of retreat_distance the gripper may touch the
-// handle it is leaving/taking (fitted fingers around a bar); the arm, base,
-// self pairs, limits and velocities are still checked there, and from the
+// THE TOUCH RULE (exact check; free_hand_motion.h). The move piece is
+// validated strictly against the full world (static object included). The
+// retreat/approach pieces are validated with PieceRule::kGripperMayTouch:
+// the gripper links — the robot links rigid with the TCP (hand, fingers) —
+// may touch the OBJECT only (left out of the full world check, and checked
+// against the world without the object): during the straight
+// retreat/approach of retreat_distance the gripper may touch the handle it
+// is leaving/taking (fitted fingers around a bar); the arm, base, self
+// pairs, limits and velocities are still checked there, and from the
 // retreat end on everything is checked.
 //
 // Verdict: segments A and B as validated by PlanTasks with their own VKC's
