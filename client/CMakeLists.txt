@@ -8,7 +8,7 @@ add_library(automoma_cli_commands STATIC cli/local_commands.cc)
 target_link_libraries(automoma_cli_commands PUBLIC automoma_kinematics automoma_objects automoma_vkc nlohmann_json::nlohmann_json)
 
 add_library(automoma_cli_remote STATIC cli/remote_commands.cc)
-target_link_libraries(automoma_cli_remote PUBLIC automoma_client nlohmann_json::nlohmann_json)
+target_link_libraries(automoma_cli_remote PUBLIC automoma_client automoma_cli_commands nlohmann_json::nlohmann_json)
 
 add_library(automoma_cli_generate STATIC cli/generate_command.cc)
 target_link_libraries(automoma_cli_generate PUBLIC automoma_dataset automoma_client)

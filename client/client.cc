@@ -68,6 +68,217 @@ absl::StatusOr<v1::LoadRobotResponse> Client::LoadRobot(const std::string& serve
   return Call(*planner_, &v1::Planner::Stub::LoadRobot, request);
 }
 
+namespace {
+
+v1::AssetSource InlineToWire(const InlineAsset& asset) {
+  v1::AssetSource source;
+  source.set_inline_text(asset.text);
+  for (const auto& [name, dir] : asset.package_roots) (*source.mutable_package_roots())[name] = dir;
+  return source;
+}
+
+}  // namespace
+
+absl::StatusOr<v1::LoadRobotResponse> Client::LoadRobot(const InlineAsset& config) {
+  v1::LoadRobotRequest request;
+  *request.mutable_config() = InlineToWire(config);
+  return Call(*planner_, &v1::Planner::Stub::LoadRobot, request);
+}
+
+absl::StatusOr<v1::LoadObjectResponse> Client::LoadObject(const std::string& server_path) {
+  v1::LoadObjectRequest request;
+  request.mutable_config()->set_path(server_path);
+  return Call(*planner_, &v1::Planner::Stub::LoadObject, request);
+}
+
+absl::StatusOr<v1::LoadObjectResponse> Client::LoadObject(const InlineAsset& config) {
+  v1::LoadObjectRequest request;
+  *request.mutable_config() = InlineToWire(config);
+  return Call(*planner_, &v1::Planner::Stub::LoadObject, request);
+}
+
+absl::StatusOr<v1::LoadSceneResponse> Client::LoadScene(const std::string& server_path, double esdf_resolution) {
+  v1::LoadSceneRequest request;
+  request.mutable_scene()->set_path(server_path);
+  request.set_esdf_resolution(esdf_resolution);
+  return Call(*planner_, &v1::Planner::Stub::LoadScene, request);
+}
+
+absl::StatusOr<v1::LoadSceneResponse> Client::LoadScene(const InlineAsset& scene, double esdf_resolution) {
+  v1::LoadSceneRequest request;
+  *request.mutable_scene() = InlineToWire(scene);
+  request.set_esdf_resolution(esdf_resolution);
+  return Call(*planner_, &v1::Planner::Stub::LoadScene, request);
+}
+
+v1::Pose PoseToWire(const Eigen::Isometry3d& X_AB) {
+  v1::Pose pose;
+  const Eigen::Vector3d p = X_AB.translation();
+  pose.mutable_position()->set_x(p.x());
+  pose.mutable_position()->set_y(p.y());
+  pose.mutable_position()->set_z(p.z());
+  Eigen::Quaterniond q(X_AB.linear());
+  if (q.w() < 0) q.coeffs() *= -1;  // q and -q are the same rotation; w >= 0 is canonical
+  pose.mutable_orientation()->set_w(q.w());
+  pose.mutable_orientation()->set_x(q.x());
+  pose.mutable_orientation()->set_y(q.y());
+  pose.mutable_orientation()->set_z(q.z());
+  return pose;
+}
+
+absl::StatusOr<Eigen::Isometry3d> PoseFromWire(const v1::Pose& pose) {
+  const Eigen::Vector3d p(pose.position().x(), pose.position().y(), pose.position().z());
+  if (!p.allFinite()) return absl::InvalidArgumentError("pose position has a non-finite component");
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = p;
+  if (pose.has_orientation()) {
+    const v1::Quaternion& o = pose.orientation();
+    const Eigen::Quaterniond q(o.w(), o.x(), o.y(), o.z());
+    if (!q.coeffs().allFinite()) return absl::InvalidArgumentError("pose orientation has a non-finite component");
+    if (q.norm() < 0.9 || q.norm() > 1.1) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("pose orientation (w, x, y, z) has norm ", q.norm(), "; expected a unit quaternion"));
+    }
+    X.linear() = q.normalized().toRotationMatrix();
+  }
+  return X;
+}
+
+absl::StatusOr<uint32_t> GraspIndex(const v1::LoadObjectResponse& object, const std::string& name) {
+  std::string names;
+  for (int i = 0; i < object.grasps_size(); ++i) {
+    if (object.grasps(i).name() == name) return static_cast<uint32_t>(i);
+    absl::StrAppend(&names, i == 0 ? "" : ", ", object.grasps(i).name());
+  }
+  return absl::NotFoundError(absl::StrCat("object ", object.object_id(), " has no grasp '", name, "' (it has: ",
+                                          names.empty() ? "none" : names, ")"));
+}
+
+absl::StatusOr<VkcInfo> Client::BuildVkc(const VkcSpec& spec) {
+  v1::BuildVkcRequest request;
+  request.set_robot_id(spec.robot_id);
+  request.set_object_id(spec.object_id);
+  if (spec.grasp_pose) {
+    v1::Grasp* grasp = request.mutable_grasp_pose();
+    grasp->set_name(spec.grasp_pose->name);
+    grasp->set_link(spec.grasp_pose->link);
+    *grasp->mutable_x_linktcp() = PoseToWire(spec.grasp_pose->X_LinkTcp);
+  } else {
+    request.set_grasp_index(spec.grasp_index);
+  }
+  *request.mutable_x_wobject() = PoseToWire(spec.X_WObject);
+  for (const auto& [name, value] : spec.object_state) {
+    request.mutable_object_state()->add_names(name);
+    request.mutable_object_state()->add_values(value);
+  }
+  for (const auto& joint : spec.task_joints) request.add_task_joints(joint);
+  request.set_constraint(spec.constraint);
+  auto response = Call(*planner_, &v1::Planner::Stub::BuildVkc, request);
+  if (!response.ok()) return response.status();
+  VkcInfo info;
+  info.vkc_id = response->vkc_id();
+  info.dof_names.assign(response->dof_names().begin(), response->dof_names().end());
+  info.num_base_dofs = static_cast<int>(response->num_base_dofs());
+  info.num_arm_dofs = static_cast<int>(response->num_arm_dofs());
+  info.num_object_dofs = static_cast<int>(response->num_object_dofs());
+  info.object_dof_sign.assign(response->object_dof_sign().begin(), response->object_dof_sign().end());
+  info.cache_hit = response->cache_hit();
+  return info;
+}
+
+absl::StatusOr<v1::ForwardKinematicsRequest> MakeForwardKinematicsRequest(const std::string& model_id,
+                                                                          const std::vector<std::string>& dof_names,
+                                                                          const std::vector<Eigen::VectorXd>& states,
+                                                                          const std::vector<std::string>& links) {
+  v1::ForwardKinematicsRequest request;
+  request.set_model_id(model_id);
+  for (size_t k = 0; k < states.size(); ++k) {
+    if (states[k].size() != static_cast<Eigen::Index>(dof_names.size())) {
+      return absl::InvalidArgumentError(absl::StrCat("states[", k, "] has ", states[k].size(),
+                                                     " values; dof_names has ", dof_names.size()));
+    }
+    v1::JointVector* configuration = request.add_configurations();
+    for (size_t i = 0; i < dof_names.size(); ++i) {
+      configuration->add_names(dof_names[i]);
+      configuration->add_values(states[k][i]);
+    }
+  }
+  for (const auto& link : links) request.add_links(link);
+  return request;
+}
+
+absl::StatusOr<std::vector<LinkPoseMap>> LinkPosesFromWire(const v1::ForwardKinematicsResponse& response,
+                                                           size_t num_states) {
+  if (static_cast<size_t>(response.results_size()) != num_states) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("ForwardKinematics answered ", response.results_size(), " configurations for ", num_states));
+  }
+  std::vector<LinkPoseMap> poses(num_states);
+  for (size_t k = 0; k < num_states; ++k) {
+    for (const v1::FramedPose& framed : response.results(k).poses()) {
+      auto X = PoseFromWire(framed.pose());
+      if (!X.ok()) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("results[", k, "] pose of '", framed.frame(), "': ", X.status().message()));
+      }
+      poses[k][framed.frame()] = *X;
+    }
+  }
+  return poses;
+}
+
+absl::StatusOr<std::vector<LinkPoseMap>> Client::ForwardKinematics(const std::string& model_id,
+                                                                   const std::vector<std::string>& dof_names,
+                                                                   const std::vector<Eigen::VectorXd>& states,
+                                                                   const std::vector<std::string>& links) {
+  auto request = MakeForwardKinematicsRequest(model_id, dof_names, states, links);
+  if (!request.ok()) return request.status();
+  auto response = Call(*planner_, &v1::Planner::Stub::ForwardKinematics, *request);
+  if (!response.ok()) return response.status();
+  return LinkPosesFromWire(*response, states.size());
+}
+
+absl::StatusOr<std::vector<CacheEntryInfo>> Client::ListCache(const std::string& kind) {
+  v1::ListCacheRequest request;
+  request.set_kind(kind);
+  auto response = Call(*planner_, &v1::Planner::Stub::ListCache, request);
+  if (!response.ok()) return response.status();
+  std::vector<CacheEntryInfo> entries;
+  for (const v1::CacheEntry& e : response->entries()) {
+    entries.push_back({.id = e.id(),
+                       .kind = e.kind(),
+                       .name = e.name(),
+                       .bytes = e.bytes(),
+                       .in_use = e.in_use(),
+                       .last_used_s_ago = e.last_used_s_ago(),
+                       .hits = e.hits()});
+  }
+  return entries;
+}
+
+namespace {
+
+absl::StatusOr<EvictResult> EvictResultFromWire(const absl::StatusOr<v1::EvictResponse>& response) {
+  if (!response.ok()) return response.status();
+  return EvictResult{{response->evicted().begin(), response->evicted().end()},
+                     {response->in_use().begin(), response->in_use().end()}};
+}
+
+}  // namespace
+
+absl::StatusOr<EvictResult> Client::Evict(const std::vector<std::string>& ids) {
+  if (ids.empty()) return absl::InvalidArgumentError("Evict needs at least one id (EvictAll evicts everything)");
+  v1::EvictRequest request;
+  for (const auto& id : ids) request.add_ids(id);
+  return EvictResultFromWire(Call(*planner_, &v1::Planner::Stub::Evict, request));
+}
+
+absl::StatusOr<EvictResult> Client::EvictAll() {
+  v1::EvictRequest request;
+  request.set_all(true);
+  return EvictResultFromWire(Call(*planner_, &v1::Planner::Stub::Evict, request));
+}
+
 absl::StatusOr<v1::SolveIkRequest> MakeSolveIkRequest(const std::string& model_id,
                                                       const std::vector<std::string>& dof_names,
                                                       const std::vector<IkGoalSpec>& goals,
@@ -82,15 +293,7 @@ absl::StatusOr<v1::SolveIkRequest> MakeSolveIkRequest(const std::string& model_i
       v1::FramedPose* target = goal->mutable_link_pose();
       target->set_frame(spec.link);
       target->set_parent_frame("world");
-      const Eigen::Vector3d p = spec.X_WL->translation();
-      target->mutable_pose()->mutable_position()->set_x(p.x());
-      target->mutable_pose()->mutable_position()->set_y(p.y());
-      target->mutable_pose()->mutable_position()->set_z(p.z());
-      const Eigen::Quaterniond q(spec.X_WL->linear());
-      target->mutable_pose()->mutable_orientation()->set_w(q.w());
-      target->mutable_pose()->mutable_orientation()->set_x(q.x());
-      target->mutable_pose()->mutable_orientation()->set_y(q.y());
-      target->mutable_pose()->mutable_orientation()->set_z(q.z());
+      *target->mutable_pose() = PoseToWire(*spec.X_WL);
     } else if (!spec.object_state.empty()) {
       for (const auto& [name, value] : spec.object_state) {
         goal->mutable_object_state()->add_names(name);

@@ -87,6 +87,63 @@ struct IkAnswer {
   std::string message;
 };
 
+/// A config given by its text instead of a server path (AssetSource
+/// inline_text). Files the text names must be absolute server paths inside
+/// the asset roots; `package_roots` maps package:// names to server folders.
+struct InlineAsset {
+  std::string text;
+  std::map<std::string, std::string> package_roots{};
+};
+
+/// An explicit grasp for BuildVkc: the TCP pose X_LinkTcp in the frame of
+/// the object link `link` (empty = the object's handle link).
+struct GraspPose {
+  std::string name{};
+  std::string link{};
+  Eigen::Isometry3d X_LinkTcp = Eigen::Isometry3d::Identity();
+};
+
+/// What BuildVkc compiles: robot + inverted object + grasp (DESIGN.md §2).
+struct VkcSpec {
+  std::string robot_id;                 // LoadRobotResponse::robot_id
+  std::string object_id;                // LoadObjectResponse::object_id
+  uint32_t grasp_index = 0;             // into LoadObjectResponse::grasps (see GraspIndex), unless
+  std::optional<GraspPose> grasp_pose{};  // an explicit grasp is given
+  Eigen::Isometry3d X_WObject = Eigen::Isometry3d::Identity();  // object root in W
+  std::map<std::string, double> object_state{};  // original object convention; unnamed joints keep their defaults
+  std::vector<std::string> task_joints{};        // object joints left actuated; empty = the object's
+  v1::ChainConstraint constraint = v1::CHAIN_CONSTRAINT_UNSPECIFIED;  // = FIXED; rigid objects are FREE
+};
+
+/// A compiled VKC on the server: x = [q_B, q_M, q_O] in `dof_names` order.
+struct VkcInfo {
+  std::string vkc_id;
+  std::vector<std::string> dof_names;
+  int num_base_dofs = 0, num_arm_dofs = 0, num_object_dofs = 0;
+  std::vector<int> object_dof_sign;  // per object DoF, ±1: VKC value = sign × original joint value
+  bool cache_hit = false;
+};
+
+/// World poses X_WL of the requested links of one configuration, by link name.
+using LinkPoseMap = std::map<std::string, Eigen::Isometry3d>;
+
+/// One cache entry of the server (ListCacheResponse::entries).
+struct CacheEntryInfo {
+  std::string id;
+  std::string kind;         // "robot", "object", "scene", "vkc"
+  std::string name;         // human name from the source
+  uint64_t bytes = 0;       // estimated resident bytes
+  uint32_t in_use = 0;      // in-flight calls holding it
+  double last_used_s_ago = 0.0;
+  uint64_t hits = 0;
+};
+
+/// What Evict did: ids removed, and ids a call still holds (not removed).
+struct EvictResult {
+  std::vector<std::string> evicted;
+  std::vector<std::string> in_use;
+};
+
 class Client {
  public:
   explicit Client(ClientOptions options);
@@ -98,6 +155,41 @@ class Client {
   /// Loads a robot config (or URDF) by its server path; the response has
   /// the id, DoF names (state order), links and limits.
   absl::StatusOr<v1::LoadRobotResponse> LoadRobot(const std::string& server_path);
+  absl::StatusOr<v1::LoadRobotResponse> LoadRobot(const InlineAsset& config);
+
+  /// Loads an object config (configs/objects/*.yaml) or a bare URDF; the
+  /// response has the id, actuated joint names, links, fixed link and
+  /// grasps (indices for VkcSpec::grasp_index). Ids are content hashes: the
+  /// same file twice gives the same id (cache_hit on the second).
+  absl::StatusOr<v1::LoadObjectResponse> LoadObject(const std::string& server_path);
+  absl::StatusOr<v1::LoadObjectResponse> LoadObject(const InlineAsset& config);
+
+  /// Loads a scene YAML and builds its ESDF once (esdf_resolution m per
+  /// voxel; 0 = the server default); the response has the id and bounds.
+  absl::StatusOr<v1::LoadSceneResponse> LoadScene(const std::string& server_path, double esdf_resolution = 0.0);
+  absl::StatusOr<v1::LoadSceneResponse> LoadScene(const InlineAsset& scene, double esdf_resolution = 0.0);
+
+  /// Compiles a VKC from a loaded robot and object. NOT_FOUND for an
+  /// unknown or evicted id; INVALID_ARGUMENT for a grasp index out of range
+  /// or an object_state joint the object does not have.
+  absl::StatusOr<VkcInfo> BuildVkc(const VkcSpec& spec);
+
+  /// World poses of `links` (empty = all links) of a robot or VKC for each
+  /// state; states[k] has dof_names.size() values in `dof_names` order
+  /// (every DoF of the model, e.g. LoadRobotResponse/VkcInfo dof_names) and
+  /// is sent by name. INVALID_ARGUMENT here for a state of the wrong size,
+  /// at the server for names that are not the model's DoF or unknown links.
+  absl::StatusOr<std::vector<LinkPoseMap>> ForwardKinematics(const std::string& model_id,
+                                                             const std::vector<std::string>& dof_names,
+                                                             const std::vector<Eigen::VectorXd>& states,
+                                                             const std::vector<std::string>& links = {});
+
+  /// The server's cache entries of `kind` ("" = all; robot, object, scene, vkc).
+  absl::StatusOr<std::vector<CacheEntryInfo>> ListCache(const std::string& kind = "");
+  /// Evicts entries by id (NOT_FOUND for an id the server never had), or
+  /// every entry no call holds. An evicted id then answers NOT_FOUND.
+  absl::StatusOr<EvictResult> Evict(const std::vector<std::string>& ids);
+  absl::StatusOr<EvictResult> EvictAll();
 
   /// Batched IK on a robot or VKC. `dof_names` fixes the order of seeds and
   /// solutions (normally LoadRobotResponse/BuildVkcResponse dof_names); the
@@ -170,6 +262,23 @@ absl::StatusOr<v1::SolveIkRequest> MakeSolveIkRequest(const std::string& model_i
                                                       const std::vector<std::string>& dof_names,
                                                       const std::vector<IkGoalSpec>& goals,
                                                       const v1::IkOptions& options);
+/// X_AB ↔ the wire's Pose (position, unit quaternion w x y z with w >= 0).
+/// PoseFromWire: INVALID_ARGUMENT for a non-finite value or a quaternion
+/// norm outside [0.9, 1.1] (it is normalised); no orientation = identity.
+v1::Pose PoseToWire(const Eigen::Isometry3d& X_AB);
+absl::StatusOr<Eigen::Isometry3d> PoseFromWire(const v1::Pose& pose);
+/// The index of the grasp called `name` in a LoadObject answer (for
+/// VkcSpec::grasp_index); NOT_FOUND lists the names it has.
+absl::StatusOr<uint32_t> GraspIndex(const v1::LoadObjectResponse& object, const std::string& name);
+/// The wire form of FK states (dof_names order) and the answer back, one
+/// LinkPoseMap per configuration. INVALID_ARGUMENT on a state of the wrong
+/// size, or an answer whose count does not match.
+absl::StatusOr<v1::ForwardKinematicsRequest> MakeForwardKinematicsRequest(const std::string& model_id,
+                                                                          const std::vector<std::string>& dof_names,
+                                                                          const std::vector<Eigen::VectorXd>& states,
+                                                                          const std::vector<std::string>& links);
+absl::StatusOr<std::vector<LinkPoseMap>> LinkPosesFromWire(const v1::ForwardKinematicsResponse& response,
+                                                           size_t num_states);
 /// X (n × T, dof_names order) ↔ the wire's row-major trajectory.
 v1::Trajectory TrajectoryToWire(const Eigen::MatrixXd& X, double dt, const std::vector<std::string>& dof_names);
 absl::StatusOr<Eigen::MatrixXd> TrajectoryFromWire(const v1::Trajectory& trajectory,

@@ -7,6 +7,8 @@
 //   automoma inspect --vkc ROBOT.yaml OBJECT.yaml [--grasp N]
 //   automoma fk FILE.urdf|ROBOT.yaml --joint NAME=VALUE ... [--link L ...]
 //   automoma fk --vkc ROBOT.yaml OBJECT.yaml --grasp N [--object-xyz X Y Z] [--object-joint J=V] --joint ...
+//   automoma --server host:port fk ROBOT.yaml --joint NAME=VALUE ... [--link L ...]   (ForwardKinematics RPC)
+//   automoma [--server host:port] vkc ROBOT.yaml OBJECT.yaml [--grasp N | --grasp-name G] [--object-xyz X Y Z] ...
 //   automoma [--server host:port] ik ROBOT.yaml|--model-id ID --xyz X Y Z [--quat W X Y Z] [--link L] ...
 //   automoma [--server host:port] plan ROBOT.yaml OBJECT.yaml --from A --to B [--grasp N] [--object-xyz X Y Z] ...
 //   automoma [--server host:port] validate ROBOT.yaml OBJECT.yaml TRAJECTORY.json [--grasp N] [--object-xyz X Y Z] ...
@@ -39,7 +41,8 @@ int Fail(const absl::Status& status) {
 int main(int argc, char** argv) {
   CLI::App app{"AutoMoMa planning service client"};
   automoma::ClientOptions options;
-  app.add_option("--server", options.address, "Server address host:port")->capture_default_str();
+  auto* server_option =
+      app.add_option("--server", options.address, "Server address host:port")->capture_default_str();
   app.add_option("--timeout", options.deadline_s, "Deadline per call, s")->capture_default_str();
   app.require_subcommand(1);
 
@@ -77,7 +80,9 @@ int main(int argc, char** argv) {
   };
   auto* inspect = app.add_subcommand("inspect", "Print a model's tree, DoF, limits, meshes and warnings (local)");
   add_source_options(inspect);
-  auto* fk = app.add_subcommand("fk", "Link poses in world for a joint configuration, as JSON (local)");
+  auto* fk = app.add_subcommand(
+      "fk", "Link poses in world for a joint configuration, as JSON (local; with --server: the robot file is loaded "
+            "on the server and the poses come from its ForwardKinematics RPC)");
   add_source_options(fk);
   std::vector<std::string> fk_joints, fk_links;
   fk->add_option("--joint", fk_joints, "NAME=VALUE (rad or m), repeatable");
@@ -101,6 +106,15 @@ int main(int argc, char** argv) {
     sub->add_option("--object-xyz", vkc.object_xyz, "Object root position in world, m")->expected(3);
     sub->add_option("--object-yaw", vkc.object_yaw, "Object root yaw about world z, rad");
   };
+  auto* vkc = app.add_subcommand("vkc", "Load a robot and an object on the server and build their VKC; prints the "
+                                        "vkc id and its DoF names (JSON)");
+  automoma::cli::VkcSource vkc_source;
+  add_vkc_options(vkc, vkc_source);
+  vkc->add_option("--grasp-name", vkc_source.grasp_name, "Grasp by name (instead of --grasp)");
+  vkc->add_option("--object-joint", vkc_source.object_joints, "Object joint NAME=VALUE at build time, repeatable");
+  vkc->add_option("--task-joint", vkc_source.task_joints, "Object joint left actuated, repeatable (default: the object's)");
+  vkc->add_option("--constraint", vkc_source.constraint, "Chain constraint: fixed | planar | free (default: fixed)")
+      ->check(CLI::IsMember({"fixed", "planar", "free"}));
   auto* plan = app.add_subcommand("plan", "Plan the object's joint from --from to --to on the server; JSON, exit 4 if unsolved");
   automoma::cli::PlanCommand plan_command;
   add_vkc_options(plan, plan_command.vkc);
@@ -162,6 +176,16 @@ int main(int argc, char** argv) {
     return status.ok() ? 0 : Fail(status);
   }
 
+  if (*fk && server_option->count() > 0) {  // server mode: the ForwardKinematics RPC
+    if (!vkc_files.empty()) {
+      return Fail(absl::InvalidArgumentError(
+          "fk --server takes a robot file; --vkc is local only (drop --server)"));
+    }
+    automoma::Client client(options);
+    const absl::Status status =
+        automoma::cli::ForwardKinematicsOnServer(client, {source.file, fk_joints, fk_links}, std::cout);
+    return status.ok() ? 0 : Fail(status);
+  }
   if (*inspect || *fk) {
     if (vkc_files.size() == 2) {
       source.vkc_robot = vkc_files[0];
@@ -243,6 +267,10 @@ int main(int argc, char** argv) {
     if (!r.ok()) return Fail(r.status());
     print(*r);
     return 0;
+  }
+  if (*vkc) {
+    const absl::Status status = automoma::cli::BuildVkcCommand(client, vkc_source, std::cout);
+    return status.ok() ? 0 : Fail(status);
   }
   if (*ik) {
     bool solved = false;

@@ -2,11 +2,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "absl/strings/str_cat.h"
+#include "client/cli/local_commands.h"
+#include "engine/common/status_macros.h"
 
 namespace automoma::cli {
 
@@ -79,38 +83,45 @@ std::string Absolute(const std::string& path) {
 }
 
 struct ServerVkc {
-  v1::BuildVkcResponse vkc;
+  VkcInfo vkc;
+  v1::LoadRobotResponse robot;
   v1::LoadObjectResponse object;
+  uint32_t grasp_index = 0;
 };
+
+absl::StatusOr<v1::ChainConstraint> ConstraintFromName(const std::string& name) {
+  if (name.empty()) return v1::CHAIN_CONSTRAINT_UNSPECIFIED;
+  if (name == "fixed") return v1::FIXED;
+  if (name == "planar") return v1::PLANAR;
+  if (name == "free") return v1::FREE;
+  return absl::InvalidArgumentError(absl::StrCat("--constraint '", name, "' is not fixed, planar or free"));
+}
 
 absl::StatusOr<ServerVkc> BuildVkcOnServer(Client& client, const VkcSource& source) {
   if (source.robot_file.empty() || source.object_file.empty()) {
     return absl::InvalidArgumentError("give ROBOT.yaml OBJECT.yaml");
   }
-  auto robot = client.LoadRobot(Absolute(source.robot_file));
-  if (!robot.ok()) return robot.status();
+  if (source.grasp_index < 0) return absl::InvalidArgumentError(absl::StrCat("--grasp ", source.grasp_index, " is negative"));
   ServerVkc out;
-  v1::LoadObjectRequest load;
-  load.mutable_config()->set_path(Absolute(source.object_file));
-  auto object = client.Call(client.stub(), &v1::Planner::Stub::LoadObject, load);
-  if (!object.ok()) return object.status();
-  out.object = *object;
-  v1::BuildVkcRequest build;
-  build.set_robot_id(robot->robot_id());
-  build.set_object_id(object->object_id());
-  build.set_grasp_index(source.grasp_index);
+  AUTOMOMA_ASSIGN_OR_RETURN(out.robot, client.LoadRobot(Absolute(source.robot_file)));
+  AUTOMOMA_ASSIGN_OR_RETURN(out.object, client.LoadObject(Absolute(source.object_file)));
+  VkcSpec spec;
+  spec.robot_id = out.robot.robot_id();
+  spec.object_id = out.object.object_id();
+  out.grasp_index = static_cast<uint32_t>(source.grasp_index);
+  if (!source.grasp_name.empty()) {
+    AUTOMOMA_ASSIGN_OR_RETURN(out.grasp_index, GraspIndex(out.object, source.grasp_name));
+  }
+  spec.grasp_index = out.grasp_index;
   if (!source.object_xyz.empty()) {
     if (source.object_xyz.size() != 3) return absl::InvalidArgumentError("--object-xyz takes 3 values (m)");
-    build.mutable_x_wobject()->mutable_position()->set_x(source.object_xyz[0]);
-    build.mutable_x_wobject()->mutable_position()->set_y(source.object_xyz[1]);
-    build.mutable_x_wobject()->mutable_position()->set_z(source.object_xyz[2]);
+    spec.X_WObject.translation() = Eigen::Vector3d(source.object_xyz[0], source.object_xyz[1], source.object_xyz[2]);
   }
-  auto* q = build.mutable_x_wobject()->mutable_orientation();
-  q->set_w(std::cos(source.object_yaw / 2));
-  q->set_z(std::sin(source.object_yaw / 2));
-  auto vkc = client.Call(client.stub(), &v1::Planner::Stub::BuildVkc, build);
-  if (!vkc.ok()) return vkc.status();
-  out.vkc = *vkc;
+  spec.X_WObject.linear() = Eigen::AngleAxisd(source.object_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  AUTOMOMA_RETURN_IF_ERROR(ParseJointAssignments(source.object_joints, spec.object_state));
+  spec.task_joints = source.task_joints;
+  AUTOMOMA_ASSIGN_OR_RETURN(spec.constraint, ConstraintFromName(source.constraint));
+  AUTOMOMA_ASSIGN_OR_RETURN(out.vkc, client.BuildVkc(spec));
   return out;
 }
 
@@ -146,7 +157,7 @@ absl::Status PlanCommandRun(Client& client, const PlanCommand& command, std::ost
     joint = vkc->object.joint_names(0);
   }
   v1::PlanRequest request;
-  request.set_vkc_id(vkc->vkc.vkc_id());
+  request.set_vkc_id(vkc->vkc.vkc_id);
   auto* item = request.add_items();
   item->mutable_start_object()->add_names(joint);
   item->mutable_start_object()->add_values(command.from);
@@ -162,7 +173,7 @@ absl::Status PlanCommandRun(Client& client, const PlanCommand& command, std::ost
   if (!response.ok()) return response.status();
   const v1::PlanResult& r = response->results(0);
   nlohmann::json json;
-  json["vkc_id"] = vkc->vkc.vkc_id();
+  json["vkc_id"] = vkc->vkc.vkc_id;
   json["status"] = v1::ItemStatus_Name(r.status());
   json["message"] = r.message();
   json["plan_time_s"] = r.plan_time_s();
@@ -205,7 +216,7 @@ absl::Status ValidateCommandRun(Client& client, const ValidateCommand& command, 
   if (!vkc.ok()) return vkc.status();
   auto scene_id = LoadSceneOnServer(client, command.scene_file);
   if (!scene_id.ok()) return scene_id.status();
-  request.set_vkc_id(vkc->vkc.vkc_id());
+  request.set_vkc_id(vkc->vkc.vkc_id);
   request.set_scene_id(*scene_id);
   request.set_object_element(command.object_element);
   request.mutable_options()->set_check_limits(command.check_limits);
@@ -215,6 +226,65 @@ absl::Status ValidateCommandRun(Client& client, const ValidateCommand& command, 
   if (!response.ok()) return response.status();
   out << ReportJson(response->reports(0)).dump(2) << "\n";
   if (valid) *valid = response->reports(0).verdict() == v1::SUCCESS;
+  return absl::OkStatus();
+}
+
+absl::Status BuildVkcCommand(Client& client, const VkcSource& source, std::ostream& out) {
+  AUTOMOMA_ASSIGN_OR_RETURN(const ServerVkc vkc, BuildVkcOnServer(client, source));
+  nlohmann::json json;
+  json["vkc_id"] = vkc.vkc.vkc_id;
+  json["robot_id"] = vkc.robot.robot_id();
+  json["object_id"] = vkc.object.object_id();
+  json["grasp"] = {{"index", vkc.grasp_index},
+                   {"name", vkc.grasp_index < static_cast<uint32_t>(vkc.object.grasps_size())
+                                ? vkc.object.grasps(vkc.grasp_index).name()
+                                : std::string()}};
+  json["dof_names"] = vkc.vkc.dof_names;
+  json["num_base_dofs"] = vkc.vkc.num_base_dofs;
+  json["num_arm_dofs"] = vkc.vkc.num_arm_dofs;
+  json["num_object_dofs"] = vkc.vkc.num_object_dofs;
+  json["object_dof_sign"] = vkc.vkc.object_dof_sign;
+  json["cache_hit"] = vkc.vkc.cache_hit;
+  out << json.dump(2) << "\n";
+  return absl::OkStatus();
+}
+
+absl::Status ForwardKinematicsOnServer(Client& client, const FkCommand& command, std::ostream& out) {
+  if (command.robot_file.empty()) return absl::InvalidArgumentError("fk --server needs a robot config YAML or URDF");
+  std::map<std::string, double> values;
+  AUTOMOMA_RETURN_IF_ERROR(ParseJointAssignments(command.joints, values));
+  AUTOMOMA_ASSIGN_OR_RETURN(const v1::LoadRobotResponse robot, client.LoadRobot(Absolute(command.robot_file)));
+  const std::vector<std::string> dofs(robot.dof_names().begin(), robot.dof_names().end());
+  if (robot.lower_limits_size() != robot.dof_names_size() || robot.upper_limits_size() != robot.dof_names_size()) {
+    return absl::InternalError(absl::StrCat("LoadRobot answered ", robot.dof_names_size(), " DoF but ",
+                                            robot.lower_limits_size(), "/", robot.upper_limits_size(), " limits"));
+  }
+  // The model's name, as the local command prints it: the cache entry's name.
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::vector<CacheEntryInfo> entries, client.ListCache("robot"));
+  std::string name;
+  for (const CacheEntryInfo& entry : entries) {
+    if (entry.id == robot.robot_id()) name = entry.name;
+  }
+  // Neutral state: 0 clamped to [lower, upper], as NeutralConfiguration().
+  Eigen::VectorXd q(dofs.size());
+  for (size_t i = 0; i < dofs.size(); ++i) q[i] = std::clamp(0.0, robot.lower_limits(i), robot.upper_limits(i));
+  for (const auto& [joint, value] : values) {
+    const auto it = std::find(dofs.begin(), dofs.end(), joint);
+    if (it == dofs.end()) return absl::InvalidArgumentError(absl::StrCat("'", joint, "' is not a degree of freedom of ", name));
+    q[it - dofs.begin()] = value;
+  }
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::vector<LinkPoseMap> poses,
+                            client.ForwardKinematics(robot.robot_id(), dofs, {q}, command.links));
+  nlohmann::json json;
+  json["model"] = name;
+  json["model_id"] = robot.robot_id();
+  for (size_t i = 0; i < dofs.size(); ++i) json["joints"][dofs[i]] = q[i];
+  for (const auto& [link, X] : poses.at(0)) {
+    const Eigen::Quaterniond quat(X.linear());
+    json["links"][link] = {{"position", {X.translation().x(), X.translation().y(), X.translation().z()}},
+                           {"orientation_wxyz", {quat.w(), quat.x(), quat.y(), quat.z()}}};
+  }
+  out << json.dump(2) << "\n";
   return absl::OkStatus();
 }
 

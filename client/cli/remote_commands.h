@@ -30,15 +30,38 @@ struct IkCommand {
 /// status in the JSON (and exit code 4 in main.cc).
 absl::Status SolveIkCommand(Client& client, const IkCommand& command, std::ostream& out, bool* solved);
 
+/// `automoma --server ADDR fk ROBOT.yaml --joint NAME=VALUE ... [--link L]`:
+/// the robot is loaded on the server (by its absolute path) and its link
+/// poses come from the ForwardKinematics RPC; the JSON is the local `fk`'s
+/// ({"model", "joints", "links": {name: {"position", "orientation_wxyz"}}})
+/// plus "model_id". Unnamed DoF take the neutral value (0 clamped to the
+/// limits the server reports).
+struct FkCommand {
+  std::string robot_file;
+  std::vector<std::string> joints;  // NAME=VALUE
+  std::vector<std::string> links;   // empty = all
+};
+absl::Status ForwardKinematicsOnServer(Client& client, const FkCommand& command, std::ostream& out);
+
 /// A VKC built on the server from a robot config and an object config
 /// (local paths, sent absolute: the server must see the same files).
 struct VkcSource {
   std::string robot_file;
   std::string object_file;
   int grasp_index = 0;
+  std::string grasp_name;          // when set, the grasp of this name (instead of grasp_index)
   std::vector<double> object_xyz;  // object root in world, m (3 values or empty)
   double object_yaw = 0.0;         // about world z, rad
+  std::vector<std::string> object_joints;  // NAME=VALUE, original object convention
+  std::vector<std::string> task_joints;    // empty = the object's
+  std::string constraint;                  // "" | fixed | planar | free
 };
+
+/// `automoma --server ADDR vkc ROBOT.yaml OBJECT.yaml [--grasp N|--grasp-name G] ...`:
+/// loads both on the server, builds the VKC and prints {"vkc_id",
+/// "robot_id", "object_id", "grasp", "dof_names", "num_base_dofs",
+/// "num_arm_dofs", "num_object_dofs", "object_dof_sign", "cache_hit"}.
+absl::Status BuildVkcCommand(Client& client, const VkcSource& source, std::ostream& out);
 
 /// `automoma plan`: one item moving the object's task joint from `from` to
 /// `to` (original convention). Prints {"vkc_id", "status", "message",
