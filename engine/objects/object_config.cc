@@ -100,7 +100,7 @@ absl::StatusOr<ObjectDescription> ParseObjectConfig(const std::string& yaml_text
   if (!root.IsMap()) return absl::InvalidArgumentError(absl::StrCat(origin, ": expected a mapping"));
   AUTOMOMA_RETURN_IF_ERROR(CheckKeys(ctx, root,
                                      {"name", "urdf", "fixed_link", "handle_link", "task_joints",
-                                      "default_joint_values", "grasps"},
+                                      "default_joint_values", "grasps", "constraint"},
                                      "object config"));
   if (!root["urdf"]) return absl::InvalidArgumentError(absl::StrCat(origin, ": missing required key 'urdf'"));
 
@@ -126,6 +126,20 @@ absl::StatusOr<ObjectDescription> ParseObjectConfig(const std::string& yaml_text
   }
   if (root["handle_link"]) {
     AUTOMOMA_RETURN_IF_ERROR(require_link(root["handle_link"], "handle_link", object.handle_link));
+  }
+
+  object.constraint = object.fixed_link.empty() ? ObjectConstraint::kFree : ObjectConstraint::kFixed;
+  if (root["constraint"]) {
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::string c, ReadString(ctx, root["constraint"], "constraint"));
+    if (c == "fixed") {
+      object.constraint = ObjectConstraint::kFixed;
+    } else if (c == "planar") {
+      object.constraint = ObjectConstraint::kPlanar;
+    } else if (c == "free") {
+      object.constraint = ObjectConstraint::kFree;
+    } else {
+      return ctx.Error(root["constraint"], absl::StrCat("constraint '", c, "' is not one of fixed, planar, free"));
+    }
   }
 
   auto require_joint = [&](const YAML::Node& node, const std::string& name) -> absl::StatusOr<const JointDescription*> {

@@ -8,6 +8,7 @@ add_library(automoma_tasks STATIC
   collision_terms.cc
   free_hand_motion.cc
   grasp_switch.cc
+  object_pose_goal.cc
   planner.cc)
 target_link_libraries(automoma_tasks
   PUBLIC automoma_trajopt automoma_ik automoma_validate automoma_scene automoma_collision automoma_sdf

@@ -40,7 +40,7 @@ std::vector<int> AllSpheres(const collision::SphereModel& spheres) {
 std::vector<int> WorldSphereIndices(const Vkc& vkc, const collision::SphereModel& spheres) {
   const Model& model = vkc.model;
   std::vector<char> fixed(model.num_links, 0);
-  if (vkc.fixed_link >= 0 && vkc.constraint != ChainConstraint::kFree) {
+  if (vkc.fixed_link >= 0 && vkc.constraint == ChainConstraint::kFixed) {
     fixed[vkc.fixed_link] = 1;
     // parent[i] < i: one pass marks the whole subtree of O'.
     for (int l = vkc.fixed_link + 1; l < model.num_links; ++l) {

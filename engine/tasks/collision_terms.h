@@ -34,10 +34,12 @@
 //   (zero row for coincident centres). Violation: max_p d_p (m).
 //
 // World set. The world terms take the indices of the spheres they check
-// (WorldSphereIndices): in a VKC the object's world-fixed body O' and
+// (WorldSphereIndices): in a kFixed VKC the object's world-fixed body O' and
 // everything rigidly below it never move (the chain holds them), and the
 // scene ESDF leaves the manipulated object out, so those spheres are left to
-// the self-collision term (robot vs. cabinet body) instead.
+// the self-collision term (robot vs. cabinet body) instead. Under kPlanar
+// (a pushed chair) and kFree (a carried box) the whole object moves with the
+// robot: every sphere is a world sphere.
 //
 // Cost per block: world O(S_w + active·depth·n); swept O(S_w·k + active·
 // depth·n); self O(S + P + active·depth·n). No allocation in Evaluate.
@@ -65,8 +67,9 @@ struct CollisionTermOptions {
 };
 
 /// Indices of the spheres of `spheres` (bound to vkc.model) that can move
-/// relative to the world: every sphere except those on O' (vkc.fixed_link)
-/// and the links below it. O(S + links).
+/// relative to the world: every sphere except, for ChainConstraint::kFixed,
+/// those on O' (vkc.fixed_link) and the links rigidly below it; all of them
+/// for kPlanar and kFree. O(S + links).
 std::vector<int> WorldSphereIndices(const Vkc& vkc, const collision::SphereModel& spheres);
 
 /// World ESDF term (see the header comment). `world_spheres` empty = all.

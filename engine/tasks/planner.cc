@@ -13,8 +13,10 @@
 #include "engine/ik/ik_cluster.h"
 #include "engine/sdf/esdf_query.h"
 #include "engine/tasks/collision_ik.h"
+#include "engine/tasks/object_pose_goal.h"
 #include "engine/validate/collision_world.h"
 #include "engine/vkc/chain_constraint.h"
+#include "engine/vkc/so3.h"
 
 namespace automoma::tasks {
 namespace {
@@ -311,11 +313,11 @@ bool InCollision(const PlanningContext& ctx, const Eigen::VectorXd& x) {
   return p.world > ctx.collision_options.tolerance || p.self > ctx.collision_options.tolerance;
 }
 
-// Seeds for VKC IK at q_O: the base in front of the grasp frame, facing it,
-// the arm at its retract pose (a few distances and yaws), plus `extra`.
-Eigen::MatrixXd IkSeeds(const PlanningContext& ctx, const Eigen::VectorXd& q_O, const Eigen::VectorXd& retract,
-                        const std::vector<Eigen::VectorXd>& extra) {
-  const Vkc& vkc = *ctx.vkc;
+// Seeds for VKC IK at q_O on `vkc` (the context's, or a copy closed at an
+// object pose): the base in front of the grasp frame, facing it, the arm at
+// its retract pose (a few distances and yaws), plus `extra`.
+Eigen::MatrixXd IkSeeds(const PlanningContext& ctx, const Vkc& vkc, const Eigen::VectorXd& q_O,
+                        const Eigen::VectorXd& retract, const std::vector<Eigen::VectorXd>& extra) {
   const int n = vkc.num_dofs(), m = vkc.num_object_dofs;
   Eigen::VectorXd x0 = retract;
   x0.tail(m) = q_O;
@@ -554,31 +556,55 @@ PlanResult PlanOne(const PlanningContext& ctx, const PlanItem& item, int index, 
     res.timings.total_s = Seconds(t0, Clock::now());
     return res;
   };
-  if (m == 0) return finish(PlanStatus::kInvalidInput, "the VKC has no object DoFs");
-  if (!item.start_state && !item.start_object) return finish(PlanStatus::kInvalidInput, "no start state or object");
-  if (!item.goal_state && !item.goal_object) return finish(PlanStatus::kInvalidInput, "no goal state or object");
+  // Object-pose items (header, 5.): the goal pose projected exactly onto the
+  // plane (kPlanar) once it passed the plane check.
+  const bool pose_goal = item.goal_object_pose.has_value();
+  Eigen::Isometry3d goal_pose = Eigen::Isometry3d::Identity();
+  if (pose_goal) {
+    if (item.goal_state) return finish(PlanStatus::kInvalidInput, "give goal_state or goal_object_pose, not both");
+    if (absl::Status s = CheckObjectPoseGoal(vkc, *item.goal_object_pose, "goal_object_pose"); !s.ok()) {
+      return finish(PlanStatus::kInvalidInput, std::string(s.message()));
+    }
+    if (item.start_object_pose) {
+      if (absl::Status s = CheckObjectPoseGoal(vkc, *item.start_object_pose, "start_object_pose"); !s.ok()) {
+        return finish(PlanStatus::kInvalidInput, std::string(s.message()));
+      }
+    }
+    goal_pose = ProjectOntoPlane(vkc, *item.goal_object_pose);
+  } else {
+    if (item.start_object_pose) return finish(PlanStatus::kInvalidInput, "start_object_pose needs goal_object_pose");
+    if (m == 0) return finish(PlanStatus::kInvalidInput, "the VKC has no object DoFs");
+    if (!item.start_state && !item.start_object) return finish(PlanStatus::kInvalidInput, "no start state or object");
+    if (!item.goal_state && !item.goal_object) return finish(PlanStatus::kInvalidInput, "no goal state or object");
+  }
   if (item.start_state) {
     if (std::string e = CheckState(vkc, *item.start_state, "start_state"); !e.empty()) {
       return finish(PlanStatus::kInvalidInput, e);
     }
     if (InCollision(ctx, *item.start_state)) return finish(PlanStatus::kStartInCollision, "start_state collides");
-  } else if (std::string e = CheckObject(vkc, *item.start_object, "start_object"); !e.empty()) {
-    return finish(PlanStatus::kInvalidInput, e);
+  } else if (item.start_object) {
+    if (std::string e = CheckObject(vkc, *item.start_object, "start_object"); !e.empty()) {
+      return finish(PlanStatus::kInvalidInput, e);
+    }
   }
   if (item.goal_state) {
     if (std::string e = CheckState(vkc, *item.goal_state, "goal_state"); !e.empty()) {
       return finish(PlanStatus::kInvalidInput, e);
     }
     if (InCollision(ctx, *item.goal_state)) return finish(PlanStatus::kGoalInCollision, "goal_state collides");
-  } else if (std::string e = CheckObject(vkc, *item.goal_object, "goal_object"); !e.empty()) {
-    return finish(PlanStatus::kInvalidInput, e);
+  } else if (item.goal_object) {
+    if (std::string e = CheckObject(vkc, *item.goal_object, "goal_object"); !e.empty()) {
+      return finish(PlanStatus::kInvalidInput, e);
+    }
   }
   if (item.initial_trajectory.size() != 0 &&
       (item.initial_trajectory.rows() != n || item.initial_trajectory.cols() != o.num_waypoints)) {
     return finish(PlanStatus::kInvalidInput, absl::StrFormat("initial_trajectory must be %d × %d", n, o.num_waypoints));
   }
 
-  const uint64_t item_seed = Mix(o.random_seed, static_cast<uint64_t>(index));
+  // The item's stream index, when set, replaces its position: a server that
+  // batches several calls together keeps each item's randomness.
+  const uint64_t item_seed = Mix(o.random_seed, static_cast<uint64_t>(item.stream_index >= 0 ? item.stream_index : index));
   IkCancel ik_cancel;
   ik_cancel.flag = cancel;
   if (deadline != Clock::time_point::max()) ik_cancel.deadline = deadline;
@@ -606,8 +632,24 @@ PlanResult PlanOne(const PlanningContext& ctx, const PlanItem& item, int index, 
   std::vector<Eigen::VectorXd> starts;
   if (item.start_state) {
     starts.push_back(*item.start_state);
+  } else if (pose_goal) {
+    // IK with the chain fully closed at the start pose; q_O = start_object,
+    // else the build-time values.
+    Eigen::VectorXd q_O = Eigen::VectorXd::Zero(m);
+    if (item.start_object) {
+      q_O = *item.start_object;
+    } else if (auto v = ObjectValuesToVkc(vkc, vkc.object_joint_values); v.ok()) {
+      q_O = *v;
+    }
+    const std::shared_ptr<const Vkc> closed =
+        ClosedAtPose(vkc, ProjectOntoPlane(vkc, item.start_object_pose.value_or(vkc.X_WF_target)));
+    const IkOutcomeStates r = RunIk(ctx, *closed, q_O, {}, IkSeeds(ctx, *closed, q_O, retract, {}), o,
+                                    Mix(item_seed, 1), ik_cancel, remaining(), retract);
+    res.timings.ik_s += Seconds(ik0, Clock::now());
+    if (r.states.empty()) return ik_status(r, "start");
+    starts = r.states;
   } else {
-    const IkOutcomeStates r = RunIk(ctx, vkc, *item.start_object, {}, IkSeeds(ctx, *item.start_object, retract, {}), o,
+    const IkOutcomeStates r = RunIk(ctx, vkc, *item.start_object, {}, IkSeeds(ctx, vkc, *item.start_object, retract, {}), o,
                                     Mix(item_seed, 1), ik_cancel, remaining(), retract);
     res.timings.ik_s += Seconds(ik0, Clock::now());
     if (r.states.empty()) return ik_status(r, "start");
@@ -616,8 +658,33 @@ PlanResult PlanOne(const PlanningContext& ctx, const PlanItem& item, int index, 
   res.num_starts = static_cast<int>(starts.size());
 
   // 2. Goal guesses (or the given goal). Fixed base: per start, with q_B held.
+  // Pose items: q_O at the goal, and the IK goal at a pose (a VKC copy closed
+  // there), seeded by `from` with the base moved along with the object.
+  const Eigen::VectorXd goal_q_O = item.goal_object ? *item.goal_object : Eigen::VectorXd(starts[0].tail(m));
+  auto pose_ik = [&](const Eigen::Isometry3d& pose, const std::vector<Eigen::VectorXd>& from, bool heuristic,
+                     const std::vector<std::pair<int, double>>& fixed, uint64_t seed) {
+    const std::shared_ptr<const Vkc> closed = ClosedAtPose(vkc, pose);
+    std::vector<Eigen::VectorXd> extra;
+    for (const Eigen::VectorXd& s : from) {
+      Eigen::VectorXd x = MoveBaseWithObject(vkc, s, ObjectPoseAt(vkc, s), pose);
+      x.tail(m) = goal_q_O;
+      extra.push_back(x);
+    }
+    Eigen::MatrixXd S;
+    if (heuristic) {
+      S = IkSeeds(ctx, *closed, goal_q_O, retract, extra);
+    } else {
+      S.resize(n, static_cast<int>(extra.size()));
+      for (size_t c = 0; c < extra.size(); ++c) S.col(static_cast<int>(c)) = extra[c];
+    }
+    const Clock::time_point a = Clock::now();
+    IkOutcomeStates r = RunIk(ctx, *closed, goal_q_O, fixed, S, o, seed, ik_cancel, remaining(), retract);
+    res.timings.ik_s += Seconds(a, Clock::now());
+    return r;
+  };
   auto goal_ik = [&](const std::vector<Eigen::VectorXd>& from, const std::vector<std::pair<int, double>>& fixed,
                      uint64_t seed) {
+    if (pose_goal) return pose_ik(goal_pose, from, true, fixed, seed);
     std::vector<Eigen::VectorXd> extra;
     for (const Eigen::VectorXd& s : from) {
       Eigen::VectorXd x = s;
@@ -625,7 +692,7 @@ PlanResult PlanOne(const PlanningContext& ctx, const PlanItem& item, int index, 
       extra.push_back(x);
     }
     const Clock::time_point a = Clock::now();
-    IkOutcomeStates r = RunIk(ctx, vkc, *item.goal_object, fixed, IkSeeds(ctx, *item.goal_object, retract, extra), o,
+    IkOutcomeStates r = RunIk(ctx, vkc, *item.goal_object, fixed, IkSeeds(ctx, vkc, *item.goal_object, retract, extra), o,
                               seed, ik_cancel, remaining(), retract);
     res.timings.ik_s += Seconds(a, Clock::now());
     return r;
@@ -633,7 +700,24 @@ PlanResult PlanOne(const PlanningContext& ctx, const PlanItem& item, int index, 
   // Continuation when the goal IK alone finds nothing (wide door swings):
   // IK at φ_k = φ_0 + (k/N)(φ_T − φ_0), each stage seeded by the previous
   // stage's solutions, N = ⌈|Δφ|_∞ / 0.3⌉.
+  // Pose items: along the geodesic from the first start's object pose,
+  // N = ⌈max(|Δp| / 0.25 m, |ΔR| / 0.3 rad)⌉ stages.
+  auto pose_by_continuation = [&](const std::vector<std::pair<int, double>>& fixed, uint64_t seed) {
+    IkOutcomeStates r;
+    std::vector<Eigen::VectorXd> from = starts;
+    const Eigen::Isometry3d P0 = ObjectPoseAt(vkc, starts[0]);
+    const double dp = (goal_pose.translation() - P0.translation()).norm();
+    const double dR = so3::Log(P0.linear().transpose() * goal_pose.linear()).norm();
+    const int N = std::max(1, static_cast<int>(std::ceil(std::max(dp / 0.25, dR / 0.3))));
+    for (int k = 1; k <= N && !from.empty(); ++k) {
+      r = pose_ik(k == N ? goal_pose : InterpolatePose(P0, goal_pose, static_cast<double>(k) / N), from, false, fixed,
+                  Mix(seed, k));
+      from = r.states;
+    }
+    return r;
+  };
   auto goal_by_continuation = [&](const std::vector<std::pair<int, double>>& fixed, uint64_t seed) {
+    if (pose_goal) return pose_by_continuation(fixed, seed);
     IkOutcomeStates r;
     std::vector<Eigen::VectorXd> from = starts;
     const Eigen::VectorXd q0 = starts[0].tail(m), q1 = *item.goal_object;
@@ -723,7 +807,7 @@ PlanResult PlanOne(const PlanningContext& ctx, const PlanItem& item, int index, 
       if (cancelled()) return finish(PlanStatus::kCancelled, "cancelled");
       if (remaining() <= 0.0) return finish(PlanStatus::kTimedOut, "time budget spent");
       ++res.pairs_tried;
-      trajopt::TrajoptProblem p = item.goal_state ? trajopt::TrajoptProblem::ToConfiguration(starts[i], goal)
+      trajopt::TrajoptProblem p = item.goal_state || pose_goal ? trajopt::TrajoptProblem::ToConfiguration(starts[i], goal)
                                                   : trajopt::TrajoptProblem::ToObjectJoints(starts[i], *item.goal_object, goal);
       if (item.initial_trajectory.size() != 0 && res.pairs_tried == 1) p.initial_trajectory = item.initial_trajectory;
       to.random_seed = Mix(item_seed, 1000 + pair);
@@ -759,15 +843,37 @@ PlanResult PlanOne(const PlanningContext& ctx, const PlanItem& item, int index, 
           S.row(row) = S.row(row).cwiseMax(vkc.model.lower[row]).cwiseMin(vkc.model.upper[row]);
         }
       }
-      if (!o.validate) return finish(PlanStatus::kSuccess, "");
+      // Pose items: where the object ends (last sample, else last waypoint).
+      auto record_pose_error = [&](const Eigen::MatrixXd& X) {
+        if (!pose_goal || X.cols() == 0) return;
+        const PoseError e = ObjectPoseError(vkc, X.col(X.cols() - 1), goal_pose);
+        res.goal_pose_position_error = e.position;
+        res.goal_pose_rotation_error = e.rotation;
+      };
+      if (!o.validate) {
+        record_pose_error(res.timed && res.timed->samples.cols() >= 1 ? res.timed->samples : res.waypoints);
+        return finish(PlanStatus::kSuccess, "");
+      }
       const Clock::time_point v = Clock::now();
       if (res.timed && res.timed->samples.cols() >= 2) {
         res.validation = validate::ValidateTrajectory(*ctx.validation, res.timed->samples, res.timed->sample_dt,
                                                       o.validation);
+        record_pose_error(res.timed->samples);
       } else if (res.timed) {
         res.validation = validate::ValidateTrajectory(*ctx.validation, res.timed->waypoints, res.timed->dt, o.validation);
+        record_pose_error(res.timed->waypoints);
       } else {
         res.validation = validate::ValidateTrajectory(*ctx.validation, res.waypoints, o.dt, o.validation);
+        record_pose_error(res.waypoints);
+      }
+      if (pose_goal && res.validation.valid &&
+          (res.goal_pose_position_error > o.validation.max_position_drift ||
+           res.goal_pose_rotation_error > o.validation.max_rotation_drift)) {
+        res.validation.valid = false;
+        res.validation.message = absl::StrFormat(
+            "final object pose misses goal_object_pose by %.3g m / %.3g rad (thresholds %g m / %g rad)",
+            res.goal_pose_position_error, res.goal_pose_rotation_error, o.validation.max_position_drift,
+            o.validation.max_rotation_drift);
       }
       res.timings.validate_s += Seconds(v, Clock::now());
       if (res.validation.valid) return finish(PlanStatus::kSuccess, "");

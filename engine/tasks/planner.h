@@ -42,10 +42,43 @@
 //  4. Fixed base (PlanOptions::fixed_base): the base DoFs are held at each
 //     start's q_B at every waypoint (trajopt on a VKC copy whose base limits
 //     are pinned, lower = upper) and the goal IK fixes them too.
+//  5. Object pose goals (PlanItem::goal_object_pose; issue 6: planar push,
+//     rigid relocation). On a VKC whose object moves (constraint kPlanar: a
+//     pushed chair, z/roll/pitch of F held; kFree: a carried box, the
+//     object rides on the TCP), the goal is a pose X_WF* of the object's
+//     world-fixed link F (its original frame), not joint values. kFixed
+//     VKCs reject it (kInvalidInput); a kPlanar target must lie in the
+//     VKC's plane (1 mm / 0.01 rad, object_pose_goal.h), only (x, y, yaw)
+//     is the goal. Starts: start_state, else IK with the chain fully closed
+//     at start_object_pose (default: the build placement vkc.X_WF_target).
+//     Goals: IK with the chain fully closed at X_WF* (a kFixed copy of the
+//     VKC, object_pose_goal.h: same DoF layout), seeded by each start with
+//     its base moved along with the object (MoveBaseWithObject: an exact
+//     solution for a planar displacement within the base limits) and the
+//     heuristic seeds; when that finds nothing, by continuation along the
+//     geodesic from the start pose in steps of ≤ 0.25 m / 0.3 rad. q_O (m ≥
+//     0 object DoFs, usually 0) at the start: start_object, else the
+//     build-time values; at the goal: goal_object, else the start's. The
+//     IK goals are EXACT: trajopt runs on the real (planar/free) VKC with
+//     GoalType kConfiguration (the object then ends at X_WF*), the planar
+//     chain rows at every waypoint (none for kFree). Validation as above
+//     (kPlanarDrift for kPlanar), then the final sample's object pose must
+//     be within (max_position_drift, max_rotation_drift) of X_WF* (else the
+//     pair fails validation: kConstraintViolated when no pair is left).
+//     Collision: the whole object moves, so every object link's spheres are
+//     checked against the world (WorldSphereIndices, the validator's world
+//     checker) and robot–object pairs other than the grasp stay checked.
+//     Support contact (a box on a table): the planner has no contact rule;
+//     the caller places the object RELEASED above its support surface by
+//     more than the object spheres' overshoot (moving_object_spheres: ≤ 1
+//     cm; configs/objects/box.yaml uses 2 cm), and every check stays exact.
+//     The floor is ignored by default (ignore_tags), so chair legs on it are
+//     fine.
 // Outcomes are per item (PlanStatus), never errors; an error Status is for
 // malformed calls (bad options, sizes).
 //
-// Determinism. Every random choice derives from (random_seed, item index):
+// Determinism. Every random choice derives from (random_seed, item index =
+// PlanItem::stream_index when set, else the position in `items`):
 // IK seeds, clustering, trajopt seed perturbations. Items are distributed
 // over num_threads threads; each item is planned start to end by one thread,
 // so results (all but timings) are bitwise identical for any thread count,
@@ -65,6 +98,7 @@
 // FCL pairs).
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -224,6 +258,18 @@ struct PlanItem {
   std::optional<Eigen::VectorXd> goal_state;    // full VKC state
   std::optional<Eigen::VectorXd> goal_object;   // q_O at the goal (VKC convention)
   Eigen::MatrixXd initial_trajectory;           // optional warm start, n × T
+  /// Object-pose goal X_WF* (see 5. in the header comment): the world pose of
+  /// the object's world-fixed link F at the goal. Only on kPlanar / kFree
+  /// VKCs; excludes goal_state. goal_object, when also given, is q_O there.
+  std::optional<Eigen::Isometry3d> goal_object_pose;
+  /// Start pose X_WF for pose items without start_state; default the build
+  /// placement vkc.X_WF_target.
+  std::optional<Eigen::Isometry3d> start_object_pose;
+  /// Index of the item in its caller's stream (≥ 0), used instead of its
+  /// position in the `items` span to key its randomness: items merged into
+  /// one batch from several calls then plan as they would alone. −1 = the
+  /// position.
+  int stream_index = -1;
 };
 
 struct PlanOptions {
@@ -268,6 +314,11 @@ struct PlanResult {
   /// Grasp index per waypoint of `waypoints`, filled by grasp switching
   /// (grasp_switch.h); empty from PlanTasks (one grasp).
   std::vector<int> grasp_schedule;
+  /// Object-pose items: distance of the object's final pose (last validated
+  /// sample, or the last waypoint without validation) from goal_object_pose
+  /// (object_pose_goal.h, ObjectPoseError); 0 otherwise.
+  double goal_pose_position_error = 0.0;  // m
+  double goal_pose_rotation_error = 0.0;  // rad
 };
 
 /// Plans every item (see the header comment); results in item order.

@@ -105,9 +105,10 @@ absl::StatusOr<ValidationContext> MakeValidationContext(const Vkc& vkc, const Ro
   for (const VkcObjectLink& l : vkc.object_links) {
     if (l.link >= 0) is_object[l.link] = true;
   }
-  // ---- World checker: every link but O''s rigid body (kFixed/kPlanar).
+  // ---- World checker: every link but O''s rigid body (kFixed only: under
+  // kPlanar / kFree the whole object moves with the robot).
   std::set<std::string> excluded;
-  if (vkc.constraint != ChainConstraint::kFree && vkc.fixed_link >= 0) {
+  if (vkc.constraint == ChainConstraint::kFixed && vkc.fixed_link >= 0) {
     for (int l = 0; l < model.num_links; ++l) {
       if (body[l] == body[vkc.fixed_link]) excluded.insert(model.link_names[l]);
     }

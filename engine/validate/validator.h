@@ -41,11 +41,12 @@
 // violation. Limits are ±∞ (unchecked) where a limit vector holds +∞.
 //
 // Collision model (MakeValidationContext), two checkers on the same VKC:
-//  - world: every VKC link against the CollisionWorld, except the object's
-//    world-fixed link O' and the links rigidly attached to it (fixed joints):
-//    the carcass stands where the scene put it, its contacts with the wall or
-//    floor are not the robot's. Moving object parts (door, drawer) and the
-//    grasped handle are checked against the world.
+//  - world: every VKC link against the CollisionWorld, except (kFixed only)
+//    the object's world-fixed link O' and the links rigidly attached to it
+//    (fixed joints): the carcass stands where the scene put it, its contacts
+//    with the wall or floor are not the robot's. Moving object parts (door,
+//    drawer) and the grasped handle are checked against the world; under
+//    kPlanar (a pushed chair) and kFree (a carried box) every object link is.
 //  - self: robot–robot, robot–object and object–object link pairs, minus
 //    the mask:
 //      (a) robot–robot and object–object pairs that are adjacent (same rigid
