@@ -1,0 +1,335 @@
+// Free-hand motion (engine/tasks/free_hand_motion.h): PlanApproach with
+// summit_franka to the project's wall-cabinet handle (front_center grasp,
+// door closed), in free space (cabinet 1.1 m in front of the origin at
+// 0.9 m, facing it) and in configs/scenes/kitchen_basic.yaml. The grasp
+// configuration is the robot part of a collision-free VKC IK solution
+// (SolveCollisionFreeIk on the task VKC's planning context); the start is
+// the robot's retract pose with the base 1.5 m back from the grasp base.
+//
+// Independent checks of a success: the final TCP pose by FK of the
+// free-hand model against the grasp pose computed from the ORIGINAL object
+// tree (TreeFk of the handle · the grasp's X_HandleTcp, no VKC involved),
+// the approach piece's TCP positions collinear along the grasp's z and its
+// orientation constant (FK), the move piece re-validated strictly and the
+// approach under the touch rule, the whole spliced trajectory within the
+// position/velocity/acceleration limits, and a negative control (the grasp
+// configuration pushed into the cabinet collides in the free-hand world).
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "engine/common/status_macros.h"
+#include "engine/ik/ik.h"
+#include "engine/objects/object_config.h"
+#include "engine/scene/scene.h"
+#include "engine/tasks/collision_ik.h"
+#include "engine/tasks/free_hand_motion.h"
+#include "engine/tasks/planner.h"
+#include "tests/common/assets.h"
+#include "tests/common/status_matchers.h"
+#include "tests/tasks/tasks_test_util.h"
+#include "tests/vkc/vkc_test_util.h"
+
+namespace automoma::tasks {
+namespace {
+
+using ::automoma::testing::ProjectFile;
+
+// One approach problem: the task VKC (for IK only), the free-hand world.
+struct ApproachSetup {
+  std::shared_ptr<const RobotDescription> robot;
+  std::shared_ptr<const ObjectDescription> object;
+  Eigen::Isometry3d X_W_object = Eigen::Isometry3d::Identity();
+  std::shared_ptr<const PlanningContext> task;  // VKC with the front_center grasp
+  std::shared_ptr<const Vkc> hand;
+  FreeHandContext free_hand;
+  Eigen::Isometry3d X_WE_grasp;  // from the original object tree
+  Eigen::VectorXd grasp, start;  // free-hand states
+};
+
+const SceneDescription& Kitchen() {
+  static const SceneDescription* s = [] {
+    auto scene = LoadScene(ProjectFile("configs/scenes/kitchen_basic.yaml"));
+    EXPECT_TRUE(scene.ok()) << scene.status();
+    return new SceneDescription(scene.ok() ? *std::move(scene) : SceneDescription{});
+  }();
+  return *s;
+}
+
+absl::StatusOr<ApproachSetup> MakeSetup(bool kitchen) {
+  ApproachSetup s;
+  AUTOMOMA_ASSIGN_OR_RETURN(RobotDescription robot, LoadRobotConfig(ProjectFile("configs/robots/summit_franka.yaml")));
+  s.robot = std::make_shared<const RobotDescription>(std::move(robot));
+  AUTOMOMA_ASSIGN_OR_RETURN(ObjectDescription object, LoadObjectConfig(ProjectFile("configs/objects/wall_cabinet.yaml")));
+  s.object = std::make_shared<const ObjectDescription>(std::move(object));
+  const SceneDescription* scene = kitchen ? &Kitchen() : nullptr;
+  if (kitchen) {
+    const SceneElement* e = scene->FindElement("wall_cabinet");
+    if (e == nullptr) return absl::NotFoundError("wall_cabinet");
+    s.X_W_object = e->X_WE;
+  } else {
+    s.X_W_object.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    s.X_W_object.translation() = Eigen::Vector3d(1.1, 0.0, 0.9);
+  }
+  const Grasp* grasp = nullptr;
+  for (const Grasp& g : s.object->grasps) {
+    if (g.name == "front_center") grasp = &g;
+  }
+  if (grasp == nullptr) return absl::NotFoundError("front_center");
+  // The grasp pose from the original tree (door closed).
+  const auto X_links = ::automoma::testing::TreeFk(s.object->tree, s.X_W_object, s.object->default_joint_values);
+  s.X_WE_grasp = X_links.at(grasp->link) * grasp->X_LinkTcp;
+
+  VkcTask task;
+  task.fixed_link = s.object->fixed_link;
+  task.X_W_object = s.X_W_object;
+  task.object_joint_values = s.object->default_joint_values;
+  task.grasp_link = grasp->link;
+  task.X_HE = grasp->X_LinkTcp;
+  task.task_joints = s.object->task_joints;
+  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildVkc(MakeVkcRobot(*s.robot), s.object->tree, task));
+  AUTOMOMA_ASSIGN_OR_RETURN(s.task, BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), *s.robot, scene,
+                                                         kitchen ? "wall_cabinet" : ""));
+  const Vkc& v = *s.task->vkc;
+
+  // VKC IK at the closed door, seeded with the base 0.8 m in front of the
+  // cabinet facing it and the arm at its retract pose.
+  const Eigen::Vector3d front = s.X_W_object.linear().col(0);  // out of the cabinet's front
+  const Eigen::Vector3d p_base = s.X_W_object.translation() + 0.8 * front;
+  const double yaw = std::atan2(-front.y(), -front.x());
+  AUTOMOMA_ASSIGN_OR_RETURN(Eigen::VectorXd seed, RobotVectorToVkc(v, s.robot->model, s.robot->retract_config, 0.0));
+  seed[0] = p_base.x();
+  seed[1] = p_base.y();
+  seed[2] = yaw;
+  AUTOMOMA_ASSIGN_OR_RETURN(IkGoal goal, MakeVkcGoal(v, s.object->default_joint_values));
+  goal.seeds = seed;
+  IkOptions io;
+  io.tolerance = IkTolerance::Strict();
+  io.num_seeds = 32;
+  io.joint_weights = s.task->dof.joint_weights;
+  io.random_seed = 7;
+  AUTOMOMA_ASSIGN_OR_RETURN(std::vector<IkResult> ik, SolveCollisionFreeIk(v.model, &v, IkCollisionModelFromPlanning(*s.task),
+                                                                           std::span(&goal, 1), io));
+  if (ik[0].solutions.empty()) return absl::InternalError("no collision-free grasp IK: " + ik[0].message);
+  const int nr = v.num_dofs() - v.num_object_dofs;
+  s.grasp = ik[0].solutions[0].q.head(nr);
+
+  s.hand = nullptr;
+  AUTOMOMA_ASSIGN_OR_RETURN(s.hand, BuildFreeHandVkc(*s.robot, v.X_W_robot_root));
+  if (s.hand->num_dofs() != nr) return absl::InternalError("free-hand DoFs differ from the task VKC's robot part");
+  FreeHandWorld w;
+  w.object = s.object;
+  w.X_W_object = s.X_W_object;
+  w.scene = scene;
+  w.object_element = kitchen ? "wall_cabinet" : "";
+  AUTOMOMA_ASSIGN_OR_RETURN(s.free_hand, BuildFreeHandContext(s.hand, *s.robot, w));
+
+  // Start: retract arm, the base 1.5 m further back along the cabinet's
+  // front normal, facing the cabinet.
+  AUTOMOMA_ASSIGN_OR_RETURN(s.start, RobotVectorToVkc(*s.hand, s.robot->model, s.robot->retract_config, 0.0));
+  s.start[0] = s.grasp[0] + 1.5 * front.x();
+  s.start[1] = s.grasp[1] + 1.5 * front.y();
+  s.start[2] = yaw;
+  return s;
+}
+
+const ApproachSetup& Get(bool kitchen) {
+  static const ApproachSetup* setups[2] = {nullptr, nullptr};
+  const ApproachSetup*& s = setups[kitchen ? 1 : 0];
+  if (s == nullptr) {
+    auto made = MakeSetup(kitchen);
+    EXPECT_TRUE(made.ok()) << made.status();
+    s = new ApproachSetup(made.ok() ? *std::move(made) : ApproachSetup{});
+  }
+  return *s;
+}
+
+Eigen::Isometry3d Tcp(const Vkc& hand, const Eigen::VectorXd& r) {
+  Data data(hand.model);
+  ForwardKinematics(hand.model, data, r, hand.X_W_robot_root);
+  return data.X_WL[hand.end_effector_link];
+}
+
+double Angle(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) { return Eigen::AngleAxisd(A.transpose() * B).angle(); }
+
+// The independent checks of the file comment on a successful approach.
+void CheckApproach(const ApproachSetup& s, const ApproachResult& r, const ApproachOptions& ao) {
+  ASSERT_EQ(r.status, PlanStatus::kSuccess) << r.message;
+  const Vkc& hand = *s.hand;
+  const Eigen::MatrixXd& X = r.waypoints;
+  ASSERT_EQ(X.rows(), hand.num_dofs());
+  const int T = static_cast<int>(X.cols());
+  ASSERT_GT(r.approach_begin, 0);
+  ASSERT_LT(r.approach_begin, T - 1);
+  ASSERT_GT(r.dt, 0.0);
+  EXPECT_LT((X.col(0) - s.start).cwiseAbs().maxCoeff(), 1e-9);
+
+  // Ends at the grasp: TCP by FK vs the grasp pose from the object tree.
+  const Eigen::Isometry3d X_end = Tcp(hand, X.col(T - 1));
+  const double end_p = (X_end.translation() - s.X_WE_grasp.translation()).norm();
+  const double end_r = Angle(X_end.linear(), s.X_WE_grasp.linear());
+  std::cout << "[ info ] final TCP vs grasp: " << end_p * 1e3 << " mm, " << end_r << " rad\n";
+  EXPECT_LT(end_p, 1e-3);
+  EXPECT_LT(end_r, 0.01);
+
+  // The approach is a straight line along the grasp's +z, orientation held.
+  const Eigen::Vector3d z = s.X_WE_grasp.linear().col(2);
+  const Eigen::Vector3d p_end = X_end.translation();
+  double off_line = 0.0, turn = 0.0, back = 0.0;
+  for (int t = r.approach_begin; t < T; ++t) {
+    const Eigen::Isometry3d X_t = Tcp(hand, X.col(t));
+    const Eigen::Vector3d d = X_t.translation() - p_end;
+    off_line = std::max(off_line, (d - d.dot(z) * z).norm());
+    turn = std::max(turn, Angle(X_t.linear(), X_end.linear()));
+    back = std::max(back, -d.dot(z));
+    EXPECT_LE(d.dot(z), 1e-3) << "the TCP passes the grasp at " << t;
+  }
+  std::cout << "[ info ] approach: " << T - r.approach_begin << " samples, off the line " << off_line * 1e3
+            << " mm, orientation change " << turn << " rad, length " << back << " m\n";
+  EXPECT_LT(off_line, 1e-3);
+  EXPECT_LT(turn, 0.01);
+  EXPECT_NEAR(back, ao.approach.distance, 1e-3);
+  // The approach is monotone: the distance to the grasp along z never grows.
+  double prev = std::numeric_limits<double>::infinity();
+  for (int t = r.approach_begin; t < T; ++t) {
+    const double ahead = -(Tcp(hand, X.col(t)).translation() - p_end).dot(z);
+    EXPECT_LE(ahead, prev + 1e-4) << t;
+    prev = ahead;
+  }
+  // The move starts far away: the TCP travels (the start is ~1.5 m back).
+  EXPECT_GT((Tcp(hand, X.col(0)).translation() - p_end).norm(), 1.0);
+
+  // Exact validation, re-run here on the spliced columns.
+  const auto strict = validate::ValidationOptions::Strict();
+  const Eigen::MatrixXd move = X.leftCols(r.approach_begin + 1);
+  const Eigen::MatrixXd approach = X.rightCols(T - r.approach_begin);
+  const auto rm = validate::ValidateTrajectory(*s.free_hand.context->validation, move, r.dt, strict);
+  EXPECT_TRUE(rm.valid) << rm.message;
+  EXPECT_TRUE(rm.world_collision_checked);
+  EXPECT_TRUE(rm.self_collision_checked);
+  const auto ra = ValidateFreeHandSamples(s.free_hand, approach, r.dt, PieceRule::kGripperMayTouch, strict);
+  EXPECT_TRUE(ra.valid) << ra.message;
+  const auto rs = validate::ValidateTrajectory(*s.free_hand.context->validation, approach, r.dt, strict);
+  std::cout << "[ info ] approach under the strict rule: " << rs.message << " (touch-free reported "
+            << r.approach_touch_free << ")\n";
+  EXPECT_EQ(rs.valid, r.approach_touch_free);
+  // Limits (position, velocity, acceleration) over the whole trajectory,
+  // the splice included.
+  const auto rl = validate::ValidateTrajectory(*s.free_hand.without_object, X, r.dt, strict);
+  EXPECT_TRUE(rl.valid) << rl.message;
+
+  // Negative control: the free-hand world holds the cabinet — the grasp
+  // configuration with the base pushed 0.3 m toward the cabinet collides.
+  Eigen::VectorXd pushed = s.grasp;
+  const Eigen::Vector3d front = s.X_W_object.linear().col(0);
+  pushed[0] -= 0.3 * front.x();
+  pushed[1] -= 0.3 * front.y();
+  const auto rp = validate::ValidateTrajectory(*s.free_hand.context->validation, Eigen::MatrixXd(pushed), r.dt, strict);
+  EXPECT_FALSE(rp.valid);
+  EXPECT_EQ(rp.kind, validate::ViolationKind::kWorldCollision) << rp.message;
+}
+
+void Print(const char* label, const ApproachResult& r) {
+  std::cout << "[ info ] " << label << ": " << PlanStatusName(r.status) << " " << r.message << "; "
+            << r.waypoints.cols() << " samples at " << r.dt << " s (approach from " << r.approach_begin << "), IK "
+            << r.ik_s << " s, trajopt " << r.trajopt_s << " s, validate " << r.validate_s << " s, total " << r.total_s
+            << " s\n";
+}
+
+PlanOptions TestOptions() {
+  PlanOptions o = test_util::FastPlanOptions();
+  o.validation = validate::ValidationOptions::Strict();
+  return o;
+}
+
+TEST(FreeHandMotionTest, ApproachesTheCabinetHandleInFreeSpace) {
+  const ApproachSetup& s = Get(false);
+  ASSERT_NE(s.hand, nullptr);
+  const ApproachOptions ao;
+  ASSERT_OK_AND_ASSIGN(ApproachResult r, PlanApproach(s.free_hand, s.start, s.grasp, TestOptions(), ao));
+  Print("free space", r);
+  CheckApproach(s, r, ao);
+}
+
+TEST(FreeHandMotionTest, ApproachesTheCabinetHandleInTheKitchen) {
+  const ApproachSetup& s = Get(true);
+  ASSERT_NE(s.hand, nullptr);
+  const ApproachOptions ao;
+  ASSERT_OK_AND_ASSIGN(ApproachResult r, PlanApproach(s.free_hand, s.start, s.grasp, TestOptions(), ao));
+  Print("kitchen", r);
+  CheckApproach(s, r, ao);
+}
+
+// The straight line alone: K+1 columns, TCP along −z by d, orientation held.
+TEST(FreeHandMotionTest, StraightRetreatFollowsTheTcpZ) {
+  const ApproachSetup& s = Get(false);
+  ASSERT_NE(s.hand, nullptr);
+  StraightLineOptions lo;
+  lo.distance = 0.1;
+  lo.steps = 5;
+  ASSERT_OK_AND_ASSIGN(StraightLine line, StraightTcpRetreat(*s.hand, s.free_hand.context->dof, s.grasp, lo, 3));
+  ASSERT_TRUE(line.ok) << line.message;
+  ASSERT_EQ(line.path.cols(), 6);
+  const Eigen::Isometry3d X0 = Tcp(*s.hand, s.grasp);
+  for (int k = 0; k <= lo.steps; ++k) {
+    const double s_k = lo.distance * 0.5 * (1.0 - std::cos(M_PI * k / lo.steps));
+    const Eigen::Isometry3d X = Tcp(*s.hand, line.path.col(k));
+    const Eigen::Vector3d expected = X0.translation() - s_k * X0.linear().col(2);
+    EXPECT_LT((X.translation() - expected).norm(), 1e-3) << k;
+    EXPECT_LT(Angle(X.linear(), X0.linear()), 0.01) << k;
+  }
+  // A branch-flip bound no step can meet fails without an error.
+  lo.max_ik_step = 1e-6;
+  ASSERT_OK_AND_ASSIGN(StraightLine flip, StraightTcpRetreat(*s.hand, s.free_hand.context->dof, s.grasp, lo, 3));
+  EXPECT_FALSE(flip.ok);
+  EXPECT_THAT(flip.message, ::testing::HasSubstr("jumps"));
+}
+
+// Bad inputs: failure statuses (no trajectory), or InvalidArgument.
+TEST(FreeHandMotionTest, FailsOnCollidingOrUnreachableInputs) {
+  const ApproachSetup& s = Get(false);
+  ASSERT_NE(s.hand, nullptr);
+  const Eigen::Vector3d front = s.X_W_object.linear().col(0);
+  // Start in collision: the grasp configuration with the base 0.4 m into the cabinet.
+  Eigen::VectorXd inside = s.grasp;
+  inside[0] -= 0.4 * front.x();
+  inside[1] -= 0.4 * front.y();
+  ASSERT_OK_AND_ASSIGN(ApproachResult a, PlanApproach(s.free_hand, inside, s.grasp, TestOptions()));
+  Print("start in collision", a);
+  EXPECT_EQ(a.status, PlanStatus::kStartInCollision);
+  EXPECT_EQ(a.waypoints.cols(), 0);
+  EXPECT_EQ(a.move_validation.kind, validate::ViolationKind::kWorldCollision);
+  // Grasp colliding: the arm, not only the gripper, in the cabinet.
+  ASSERT_OK_AND_ASSIGN(ApproachResult b, PlanApproach(s.free_hand, s.start, inside, TestOptions()));
+  Print("grasp in collision", b);
+  EXPECT_EQ(b.status, PlanStatus::kGoalInCollision);
+  EXPECT_EQ(b.waypoints.cols(), 0);
+  // Grasp unreachable: an arm joint beyond its limit.
+  Eigen::VectorXd beyond = s.grasp;
+  beyond[3] = s.hand->model.upper[3] + 0.5;
+  ASSERT_OK_AND_ASSIGN(ApproachResult c, PlanApproach(s.free_hand, s.start, beyond, TestOptions()));
+  EXPECT_EQ(c.status, PlanStatus::kInvalidInput) << c.message;
+  // Pre-grasp unreachable: the straight line cannot be followed within the step bound.
+  ApproachOptions stiff;
+  stiff.approach.max_ik_step = 1e-6;
+  ASSERT_OK_AND_ASSIGN(ApproachResult d, PlanApproach(s.free_hand, s.start, s.grasp, TestOptions(), stiff));
+  EXPECT_EQ(d.status, PlanStatus::kIkFail) << d.message;
+  // Malformed calls.
+  EXPECT_THAT(PlanApproach(s.free_hand, s.start.head(3), s.grasp, TestOptions()).status(),
+              ::automoma::testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
+  ApproachOptions bad;
+  bad.move_waypoints = 2;
+  EXPECT_THAT(PlanApproach(s.free_hand, s.start, s.grasp, TestOptions(), bad).status(),
+              ::automoma::testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
+  EXPECT_THAT(PlanApproach(FreeHandContext{}, s.start, s.grasp, TestOptions()).status(),
+              ::automoma::testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
+  FreeHandWorld no_object;
+  EXPECT_THAT(BuildFreeHandContext(s.hand, *s.robot, no_object).status(),
+              ::automoma::testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
+}
+
+}  // namespace
+}  // namespace automoma::tasks
