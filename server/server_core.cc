@@ -617,6 +617,9 @@ void ServerCore::PlanBatch(std::span<const BatchItem<PlanWorkItem>> items, std::
     }
     if (std::find(calls.begin(), calls.end(), state) == calls.end()) calls.push_back(state);
     batch.push_back(std::move(state->call.items[items[i].item->item]));
+    // Randomness keyed by the item's place in ITS call, not in this batch:
+    // the answer does not depend on which calls shared the batch.
+    batch.back().stream_index = items[i].item->item;
     slots.push_back(i);
   }
   if (batch.empty()) return;

@@ -12,6 +12,7 @@
 
 #include "client/client.h"
 #include "client/http_get.h"
+#include "engine/common/status_macros.h"
 #include "engine/kinematics/robot.h"
 #include "engine/objects/object_config.h"
 #include "engine/tasks/planner.h"
@@ -52,6 +53,27 @@ Eigen::MatrixXd FromWire(const v1::Trajectory& t) {
   return X;
 }
 
+// Loads the default robot and the wall cabinet on a server and builds the
+// door VKC with the front_center grasp (the cabinet at (1.1, 0, 0.9)).
+absl::StatusOr<v1::BuildVkcResponse> LoadDoorVkc(Client& client, int& grasp) {
+  AUTOMOMA_ASSIGN_OR_RETURN(auto robot, client.LoadRobot(ProjectFile("configs/robots/summit_franka.yaml")));
+  v1::LoadObjectRequest load;
+  load.mutable_config()->set_path(ProjectFile("configs/objects/wall_cabinet.yaml"));
+  AUTOMOMA_ASSIGN_OR_RETURN(auto object, client.Call(client.stub(), &v1::Planner::Stub::LoadObject, load));
+  grasp = -1;
+  for (int g = 0; g < object.grasps_size(); ++g) {
+    if (object.grasps(g).name() == "front_center") grasp = g;
+  }
+  if (grasp < 0) return absl::NotFoundError("wall_cabinet has no grasp front_center");
+  v1::BuildVkcRequest build;
+  build.set_robot_id(robot.robot_id());
+  build.set_object_id(object.object_id());
+  build.set_grasp_index(grasp);
+  build.mutable_x_wobject()->mutable_position()->set_x(1.1);
+  build.mutable_x_wobject()->mutable_position()->set_z(0.9);
+  return client.Call(client.stub(), &v1::Planner::Stub::BuildVkc, build);
+}
+
 class PlanRpcTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -64,22 +86,7 @@ class PlanRpcTest : public ::testing::Test {
   void SetUp() override {
     ASSERT_TRUE(server_->started()) << server_->error();
     client_ = std::make_unique<Client>(ClientOptions{.address = server_->grpc_address(), .deadline_s = 120});
-    ASSERT_OK_AND_ASSIGN(auto robot, client_->LoadRobot(ProjectFile("configs/robots/summit_franka.yaml")));
-    v1::LoadObjectRequest load;
-    load.mutable_config()->set_path(ProjectFile("configs/objects/wall_cabinet.yaml"));
-    ASSERT_OK_AND_ASSIGN(auto object, client_->Call(client_->stub(), &v1::Planner::Stub::LoadObject, load));
-    int grasp = -1;
-    for (int g = 0; g < object.grasps_size(); ++g) {
-      if (object.grasps(g).name() == "front_center") grasp = g;
-    }
-    ASSERT_GE(grasp, 0);
-    v1::BuildVkcRequest build;
-    build.set_robot_id(robot.robot_id());
-    build.set_object_id(object.object_id());
-    build.set_grasp_index(grasp);
-    build.mutable_x_wobject()->mutable_position()->set_x(1.1);
-    build.mutable_x_wobject()->mutable_position()->set_z(0.9);
-    ASSERT_OK_AND_ASSIGN(vkc_wire_, client_->Call(client_->stub(), &v1::Planner::Stub::BuildVkc, build));
+    ASSERT_OK_AND_ASSIGN(vkc_wire_, LoadDoorVkc(*client_, grasp_));
     dofs_.assign(vkc_wire_.dof_names().begin(), vkc_wire_.dof_names().end());
 
     // The same VKC in-process, as ServerCore::BuildVkc builds it.
@@ -89,8 +96,8 @@ class PlanRpcTest : public ::testing::Test {
     VkcTask task;
     task.X_W_object.translation() = Eigen::Vector3d(1.1, 0, 0.9);
     task.object_joint_values = object_.default_joint_values;
-    task.grasp_link = object_.grasps[grasp].link;
-    task.X_HE = object_.grasps[grasp].X_LinkTcp;
+    task.grasp_link = object_.grasps[grasp_].link;
+    task.X_HE = object_.grasps[grasp_].X_LinkTcp;
     task.task_joints = object_.task_joints;
     ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildVkc(MakeVkcRobot(robot_), object_.tree, task));
     vkc_ = std::make_shared<const Vkc>(std::move(vkc));
@@ -134,6 +141,7 @@ class PlanRpcTest : public ::testing::Test {
   ObjectDescription object_;
   std::shared_ptr<const Vkc> vkc_;
   std::string joint_;
+  int grasp_ = -1;
 };
 ServerProcess* PlanRpcTest::server_ = nullptr;
 
@@ -357,6 +365,60 @@ TEST_F(PlanRpcTest, TypedClientPlanAndValidateMatchTheWire) {
   // A state of the wrong size is refused before anything is sent.
   EXPECT_THAT(client_->Plan(vkc_wire_.vkc_id(), dofs_, {{.start_state = Eigen::VectorXd::Zero(3), .goal_object = {{joint_, 0.6}}}}),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("items[0].start_state has 3 values")));
+}
+
+// Calls merged into one batch by the dynamic batcher plan exactly as they
+// would alone: randomness is keyed by each item's place in its own call
+// (PlanItem::stream_index), not by its place in the merged batch.
+TEST_F(PlanRpcTest, CallsMergedIntoOneBatchPlanAsTheyWouldAlone) {
+  // One worker and a long batch wait, so concurrent calls share a batch.
+  ServerProcess batching({"--config", ProjectFile("configs/server.yaml"), "--max-batch", "16", "--threads", "1",
+                          "--batch-wait-us", "400000"});
+  ASSERT_TRUE(batching.started()) << batching.error();
+  Client client(ClientOptions{.address = batching.grpc_address(), .deadline_s = 120});
+  int grasp = -1;
+  ASSERT_OK_AND_ASSIGN(auto vkc, LoadDoorVkc(client, grasp));
+  ASSERT_EQ(vkc.vkc_id(), vkc_wire_.vkc_id());  // content hashes: same VKC, same id
+
+  // Call 0 has two items (door to 1.2 and to 0.5), call 1 one (to 0.8).
+  std::vector<v1::PlanRequest> requests = {DoorRequest(0.0, 1.2), DoorRequest(0.0, 0.8)};
+  *requests[0].add_items() = DoorRequest(0.0, 0.5).items(0);
+  const std::vector<std::vector<std::pair<double, double>>> spans = {{{0.0, 1.2}, {0.0, 0.5}}, {{0.0, 0.8}}};
+  auto answers = client.CallInFlight(client.stub(), &v1::Planner::Stub::Plan, requests, 2);
+
+  ASSERT_OK_AND_ASSIGN(std::string body, HttpGet(batching.metrics_address(), "/metrics"));
+  const double batches = MetricValue(body, "automoma_batch_size_count", {"rpc=\"Plan\""});
+  const double batched_items = MetricValue(body, "automoma_batch_size_sum", {"rpc=\"Plan\""});
+  EXPECT_LT(batches, batched_items) << "no batch held items of both calls; the test did not exercise merging";
+
+  ASSERT_OK_AND_ASSIGN(auto context, tasks::BuildPlanningContext(vkc_, robot_, nullptr, ""));
+  for (size_t c = 0; c < requests.size(); ++c) {
+    ASSERT_TRUE(answers[c].ok()) << answers[c].status();
+    ASSERT_EQ(answers[c]->results_size(), static_cast<int>(spans[c].size()));
+    std::vector<tasks::PlanItem> items(spans[c].size());
+    for (size_t i = 0; i < items.size(); ++i) {
+      ASSERT_OK_AND_ASSIGN(items[i].start_object, ObjectValuesToVkc(*vkc_, {{joint_, spans[c][i].first}}));
+      ASSERT_OK_AND_ASSIGN(items[i].goal_object, ObjectValuesToVkc(*vkc_, {{joint_, spans[c][i].second}}));
+    }
+    ASSERT_OK_AND_ASSIGN(auto alone, tasks::PlanTasks(*context, items, DoorOptions()));
+    // Not vacuous: the same items at other stream indices (where a merged
+    // batch would put them without PlanItem::stream_index) plan differently.
+    std::vector<tasks::PlanItem> shifted = items;
+    for (size_t i = 0; i < shifted.size(); ++i) shifted[i].stream_index = static_cast<int>(i) + 1;
+    ASSERT_OK_AND_ASSIGN(auto moved, tasks::PlanTasks(*context, shifted, DoorOptions()));
+    for (size_t i = 0; i < items.size(); ++i) {
+      EXPECT_GT((moved[i].waypoints - alone[i].waypoints).cwiseAbs().maxCoeff(), 1e-6) << "call " << c << " item " << i;
+    }
+    for (size_t i = 0; i < items.size(); ++i) {
+      const v1::PlanResult& wire = answers[c]->results(static_cast<int>(i));
+      ASSERT_EQ(wire.status(), v1::SUCCESS) << "call " << c << " item " << i << ": " << wire.message();
+      ASSERT_EQ(alone[i].status, tasks::PlanStatus::kSuccess);
+      const Eigen::MatrixXd& expected = alone[i].timed->samples.cols() > 0 ? alone[i].timed->samples : alone[i].timed->waypoints;
+      const Eigen::MatrixXd X = FromWire(wire.trajectory());
+      ASSERT_EQ(X.cols(), expected.cols()) << "call " << c << " item " << i;
+      EXPECT_LT((X - expected).cwiseAbs().maxCoeff(), 1e-12) << "call " << c << " item " << i;
+    }
+  }
 }
 
 }  // namespace
