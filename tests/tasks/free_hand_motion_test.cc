@@ -21,6 +21,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "absl/strings/str_format.h"
 #include "engine/common/status_macros.h"
 #include "engine/ik/ik.h"
 #include "engine/objects/object_config.h"
@@ -286,6 +287,72 @@ TEST(FreeHandMotionTest, StraightRetreatFollowsTheTcpZ) {
   ASSERT_OK_AND_ASSIGN(StraightLine flip, StraightTcpRetreat(*s.hand, s.free_hand.context->dof, s.grasp, lo, 3));
   EXPECT_FALSE(flip.ok);
   EXPECT_THAT(flip.message, ::testing::HasSubstr("jumps"));
+}
+
+// The touch rule, exactly. Pushing the grasp configuration along the TCP's
+// +z (the base slides toward the cabinet) first makes the GRIPPER touch the
+// cabinet (strict rule fails on a gripper link vs the object, the touch
+// rule passes), then the arm (both fail). A box of the scene around the
+// fingers is not the object: the touch rule fails on it (rule (b)).
+TEST(FreeHandMotionTest, TouchRuleLetsTheGripperTouchOnlyTheObject) {
+  const ApproachSetup& s = Get(false);
+  ASSERT_NE(s.hand, nullptr);
+  const auto strict = validate::ValidationOptions::Strict();
+  const Eigen::Vector3d z = s.X_WE_grasp.linear().col(2);
+  const auto& G = s.free_hand.gripper_links;
+  ASSERT_FALSE(G.empty());
+  auto is_gripper = [&](const validate::ValidationReport& r) {
+    for (const std::string& l : r.links) {
+      if (std::find(G.begin(), G.end(), l) != G.end()) return true;
+    }
+    return false;
+  };
+  double gripper_only = -1.0, arm_too = -1.0;
+  for (double d = 0.005; d <= 0.3 && arm_too < 0.0; d += 0.005) {
+    Eigen::VectorXd x = s.grasp;
+    x[0] += d * z.x();
+    x[1] += d * z.y();
+    const Eigen::MatrixXd X = x;
+    const auto rs = ValidateFreeHandSamples(s.free_hand, X, 0.02, PieceRule::kStrict, strict);
+    const auto rt = ValidateFreeHandSamples(s.free_hand, X, 0.02, PieceRule::kGripperMayTouch, strict);
+    if (!rs.valid && gripper_only < 0.0) {
+      std::cout << "[ info ] pushed " << d << " m: strict " << rs.message << "; touch rule " << rt.message << "\n";
+      EXPECT_EQ(rs.kind, validate::ViolationKind::kWorldCollision);
+      EXPECT_TRUE(is_gripper(rs)) << rs.message;
+      EXPECT_THAT(rs.message, ::testing::HasSubstr("free_hand_object"));
+      if (rt.valid) gripper_only = d;
+    }
+    if (!rt.valid) {
+      std::cout << "[ info ] pushed " << d << " m: touch rule " << rt.message << "\n";
+      EXPECT_EQ(rt.kind, validate::ViolationKind::kWorldCollision);
+      EXPECT_FALSE(is_gripper(rt)) << rt.message;
+      arm_too = d;
+    }
+  }
+  EXPECT_GT(gripper_only, 0.0) << "no push where only the gripper touches";
+  EXPECT_GT(arm_too, gripper_only);
+
+  // A scene box around the fingers at the grasp: not the object.
+  const Eigen::Vector3d p = s.X_WE_grasp.translation();
+  const std::string yaml = absl::StrFormat(R"(name: finger_box
+bounds: {min: [-1.5, -2.0, -0.1], max: [3.0, 2.0, 2.3]}
+elements:
+  - {name: finger_box, type: box, size: [0.08, 0.08, 0.08], xyz: [%.6f, %.6f, %.6f]}
+)",
+                                           p.x(), p.y(), p.z());
+  ASSERT_OK_AND_ASSIGN(SceneDescription scene, ParseScene(yaml, ProjectFile("configs/scenes"), "finger_box.yaml"));
+  FreeHandWorld w;
+  w.object = s.object;
+  w.X_W_object = s.X_W_object;
+  w.scene = &scene;
+  ASSERT_OK_AND_ASSIGN(FreeHandContext boxed, BuildFreeHandContext(s.hand, *s.robot, w));
+  const auto rb = ValidateFreeHandSamples(boxed, Eigen::MatrixXd(s.grasp), 0.02, PieceRule::kGripperMayTouch, strict);
+  std::cout << "[ info ] finger box: " << rb.message << "\n";
+  ASSERT_FALSE(rb.valid);
+  EXPECT_EQ(rb.kind, validate::ViolationKind::kWorldCollision);
+  EXPECT_THAT(rb.message, ::testing::HasSubstr("finger_box"));
+  ASSERT_OK_AND_ASSIGN(ApproachResult r, PlanApproach(boxed, s.start, s.grasp, TestOptions()));
+  EXPECT_EQ(r.status, PlanStatus::kGoalInCollision) << r.message;
 }
 
 // Bad inputs: failure statuses (no trajectory), or InvalidArgument.
