@@ -264,6 +264,24 @@ TEST(FreeHandMotionTest, ApproachesTheCabinetHandleInTheKitchen) {
   CheckApproach(s, r, ao);
 }
 
+// From the side: the base 1.5 m away (1.0 m back, 1.1 m to the left of the
+// grasp base), turned a quarter turn away: the move turns and drives past
+// the dishwasher.
+TEST(FreeHandMotionTest, ApproachesTheCabinetHandleFromTheSideInTheKitchen) {
+  const ApproachSetup& s = Get(true);
+  ASSERT_NE(s.hand, nullptr);
+  ApproachSetup side = s;
+  side.start[0] = s.grasp[0] - 1.0;
+  side.start[1] = s.grasp[1] + 1.1;
+  side.start[2] = M_PI / 2;
+  std::cout << "[ info ] start base (" << side.start[0] << ", " << side.start[1] << "), grasp base (" << s.grasp[0]
+            << ", " << s.grasp[1] << ", yaw " << s.grasp[2] << ")\n";
+  const ApproachOptions ao;
+  ASSERT_OK_AND_ASSIGN(ApproachResult r, PlanApproach(side.free_hand, side.start, side.grasp, TestOptions(), ao));
+  Print("kitchen, from the side", r);
+  CheckApproach(side, r, ao);
+}
+
 // The straight line alone: K+1 columns, TCP along −z by d, orientation held.
 TEST(FreeHandMotionTest, StraightRetreatFollowsTheTcpZ) {
   const ApproachSetup& s = Get(false);
