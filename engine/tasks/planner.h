@@ -70,8 +70,10 @@
 //     checker) and robot–object pairs other than the grasp stay checked.
 //     Support contact (a box on a table): the planner has no contact rule;
 //     the caller places the object RELEASED above its support surface by
-//     more than the object spheres' overshoot (moving_object_spheres: ≤ 1
-//     cm; configs/objects/box.yaml uses 2 cm), and every check stays exact.
+//     more than the object spheres' overshoot plus the ESDF's voxel error
+//     (measured on the box: the fine spheres reach 1.5 cm below its bottom;
+//     2 cm fails IK feasibility, 2.5 cm passes; configs/objects/box.yaml
+//     uses 3 cm: "released 3 cm above"), and every check stays exact.
 //     The floor is ignored by default (ignore_tags), so chair legs on it are
 //     fine.
 // Outcomes are per item (PlanStatus), never errors; an error Status is for

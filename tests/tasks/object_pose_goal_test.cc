@@ -68,9 +68,10 @@ elements:
   return *s;
 }
 
-// Two tables 1 m apart (centres), tops at 0.45 m; the box starts on A and
-// goes to B, released 2 cm above the top (configs/objects/box.yaml).
-constexpr double kTableTop = 0.45, kRelease = 0.02;
+// Two tables 1 m apart (centres), tops at 0.45 m, with a divider 0.65 m high
+// between them; the box starts on A and goes to B over the divider, released
+// 3 cm above the table tops (configs/objects/box.yaml).
+constexpr double kTableTop = 0.45, kRelease = 0.03;
 const SceneDescription& TableRoom() {
   static const SceneDescription* s = new SceneDescription(MakeScene(R"(name: table_room
 bounds: {min: [-1.0, -1.5, -0.05], max: [2.0, 1.5, 1.6]}
@@ -78,6 +79,7 @@ elements:
   - {name: floor, type: box, size: [3.0, 3.0, 0.05], xyz: [0.5, 0, -0.025], tags: [floor]}
   - {name: table_a, type: box, size: [0.6, 0.6, 0.45], xyz: [1.05, -0.5, 0.225]}
   - {name: table_b, type: box, size: [0.6, 0.6, 0.45], xyz: [1.05, 0.5, 0.225]}
+  - {name: divider, type: box, size: [0.4, 0.06, 0.65], xyz: [1.05, 0, 0.325]}
 )"));
   return *s;
 }
@@ -269,7 +271,7 @@ TEST(ObjectPoseGoal, ChairPushedAcrossTheFloor) {
   CheckObjectMotion(t, r, goal, /*planar=*/true);
 }
 
-TEST(ObjectPoseGoal, DISABLED_BoxCarriedToAnotherTable) {
+TEST(ObjectPoseGoal, BoxCarriedToAnotherTable) {
   const Task& t = Box();
   PlanItem item;
   const Eigen::Isometry3d goal = PlanarPose(1.05, 0.5, kTableTop + kRelease, 0.0);
@@ -280,6 +282,20 @@ TEST(ObjectPoseGoal, DISABLED_BoxCarriedToAnotherTable) {
   EXPECT_TRUE(r.validation.valid);
   EXPECT_TRUE(r.validation.world_collision_checked);
   CheckObjectMotion(t, r, goal, /*planar=*/false);
+  // Control: the straight joint-space line between the plan's start and goal
+  // carries the box through the divider, and the validator sees it.
+  const int T = 32;
+  Eigen::MatrixXd line(r.waypoints.rows(), T);
+  for (int c = 0; c < T; ++c) {
+    const double s = static_cast<double>(c) / (T - 1);
+    line.col(c) = (1 - s) * r.waypoints.col(0) + s * r.waypoints.col(r.waypoints.cols() - 1);
+  }
+  validate::ValidationOptions vo = validate::ValidationOptions::Strict();
+  vo.check_limits = false;
+  const validate::ValidationReport v = validate::ValidateTrajectory(*t.context->validation, line, 1.0, vo);
+  EXPECT_EQ(v.kind, validate::ViolationKind::kWorldCollision) << v.message;
+  EXPECT_THAT(v.links, ::testing::Contains("divider")) << v.message;
+  EXPECT_THAT(v.links, ::testing::Contains(::testing::AnyOf("box", "box_handle"))) << v.message;
 }
 
 TEST(ObjectPoseGoal, PoseGoalOnAFixedVkcIsInvalid) {
