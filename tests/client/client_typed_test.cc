@@ -406,6 +406,7 @@ std::map<std::string, Eigen::Isometry3d> FkJsonPoses(const nlohmann::json& json)
 
 TEST_F(ClientTypedTest, CliFkOnTheServerEqualsLocalFk) {
   const std::string robot_yaml = ProjectFile(kRobot);
+  ASSERT_OK_AND_ASSIGN(const v1::LoadRobotResponse robot, client_->LoadRobot(robot_yaml));
   const std::string joints = " --joint base_x=0.5 --joint base_y=-0.2 --joint base_yaw=0.7 --joint panda_joint2=0.4"
                              " --joint panda_joint4=-1.9 --joint panda_joint7=2.2";
   for (const std::string links : {std::string(), std::string(" --link panda_tcp --link panda_link3")}) {
@@ -423,7 +424,7 @@ TEST_F(ClientTypedTest, CliFkOnTheServerEqualsLocalFk) {
     }
     const auto lp = FkJsonPoses(l), rp = FkJsonPoses(r);
     ASSERT_EQ(rp.size(), lp.size());
-    EXPECT_EQ(lp.size(), links.empty() ? 0u + l.at("links").size() : 2u);
+    EXPECT_EQ(lp.size(), links.empty() ? static_cast<size_t>(robot.link_names_size()) : 2u);
     for (const auto& [name, X] : lp) {
       ASSERT_TRUE(rp.contains(name)) << name;
       EXPECT_LT((rp.at(name).matrix() - X.matrix()).cwiseAbs().maxCoeff(), 1e-9) << name;
