@@ -227,25 +227,18 @@ int main(int argc, char** argv) {
       std::cout << json;
     };
     if (*load) {
-      automoma::v1::AssetSource source;
-      source.set_path(std::filesystem::absolute(load_path).lexically_normal().string());
+      const std::string path = std::filesystem::absolute(load_path).lexically_normal().string();
       absl::Status status;
       if (load_kind == "robot") {
-        automoma::v1::LoadRobotRequest request;
-        *request.mutable_config() = source;
-        auto r = client.Call(client.stub(), &automoma::v1::Planner::Stub::LoadRobot, request);
+        auto r = client.LoadRobot(path);
         status = r.status();
         if (r.ok()) print(*r);
       } else if (load_kind == "object") {
-        automoma::v1::LoadObjectRequest request;
-        *request.mutable_config() = source;
-        auto r = client.Call(client.stub(), &automoma::v1::Planner::Stub::LoadObject, request);
+        auto r = client.LoadObject(path);
         status = r.status();
         if (r.ok()) print(*r);
       } else {
-        automoma::v1::LoadSceneRequest request;
-        *request.mutable_scene() = source;
-        auto r = client.Call(client.stub(), &automoma::v1::Planner::Stub::LoadScene, request);
+        auto r = client.LoadScene(path);
         status = r.status();
         if (r.ok()) print(*r);
       }
