@@ -22,13 +22,15 @@
 //     cuRobo's ignore list) finds collision free (std::mt19937(5)): set
 //     "anywhere", and set "clutter" with the hand among the objects on the
 //     table (x 0.35–0.95 m, |y| ≤ 0.5 m, z 0.22–0.6 m). SolveCollisionFreeIk
-//     (sphere world + self costs, then the exact FCL filter) at --threads,
+//     (default order: plain IK + the exact FCL filter, then sphere world +
+//     self costs for goals left without a free solution; also timed with
+//     the costs first, and with no costs at all) at --threads,
 //     up to --seeds seeds, first free solution; every returned solution is
 //     re-checked by the bench's FCL checker and FK. Reference: cuRobo's
 //     ~9,000 collision-free IK/s (DESIGN.md, RTX 6000 Ada). Plain SolveIk on
 //     the same targets shows how many of its answers collide.
 //
-// Run: build-ik/bin/bench_ik [--targets 1000] [--threads 2] [--seeds 64]
+// Run: build/bin/bench_ik [--targets 1000] [--threads 2] [--seeds 64]
 //      [--mode active|project] [--ow 0.1] [--strict] [--no-kdl] [--no-vkc]
 //      [--cfree-targets 500] [--cfree-rows 24] [--no-cfree]
 
@@ -503,6 +505,13 @@ int RunCollisionFree(const Args& args) {
       ++filter_ok;
       filter_iterations += r.solutions.front().iterations;
     }
+    // The other round order (sphere costs in the first round).
+    const Clock::time_point k0 = Clock::now();
+    auto costs_first = tasks::SolveCollisionFreeIk(model, nullptr, *cm, goals, options, {},
+                                                   {.order = tasks::CollisionIkOrder::kCostsFirst});
+    const double costs_first_wall = Seconds(Clock::now() - k0);
+    int costs_first_ok = 0;
+    for (const IkResult& r : *costs_first) costs_first_ok += r.outcome == IkOutcome::kSuccess;
     // Plain IK on the same targets: how often its first answer collides.
     IkOptions plain = options;
     auto unchecked = SolveIk(model, goals, plain);
@@ -519,12 +528,15 @@ int RunCollisionFree(const Args& args) {
                 100.0 * verified / n, all_collide, wall, cpu);
     std::printf("         plain SolveIk on the same targets: %d solved, first answer collides in %d (%.1f %%)\n",
                 plain_ok, plain_colliding, plain_ok ? 100.0 * plain_colliding / plain_ok : 0.0);
-    std::printf("         with costs: %.2f seeds/target (accepted waves), %.1f iterations/solution\n",
+    std::printf("         default order: %.2f seeds/target (accepted waves), %.1f iterations/solution\n",
                 seeds_tried / n, ok ? static_cast<double>(iterations) / ok : 0.0);
     std::printf("         FCL filter only (no sphere costs): %7.0f collision-free IK/s wall, success %.1f %%, %.2f "
                 "seeds/target, %.1f iterations/solution\n",
                 n / filter_wall, 100.0 * filter_ok / n, filter_seeds / n,
                 filter_ok ? static_cast<double>(filter_iterations) / filter_ok : 0.0);
+    std::printf("         costs first (CollisionIkOrder::kCostsFirst): %7.0f collision-free IK/s wall, success %.1f %%; "
+                "default filter-first is %.2fx faster\n",
+                n / costs_first_wall, 100.0 * costs_first_ok / n, costs_first_wall / wall);
     std::printf("         vs cuRobo ~9,000 collision-free IK/s (GPU, RTX 6000 Ada): ours %d threads wall %.3fx; "
                 "CPU-time bound for %u cores: %.0f/s = %.3fx\n",
                 args.threads, n / wall / 9000.0, std::thread::hardware_concurrency(),

@@ -266,13 +266,11 @@ bool CollidesExactly(const IkCollisionModel& collision, const Eigen::VectorXd& q
 absl::StatusOr<std::vector<IkResult>> SolveCollisionFreeIk(const Model& model, const Vkc* vkc,
                                                            const IkCollisionModel& collision,
                                                            std::span<const IkGoal> goals, const IkOptions& options,
-                                                           const IkCancel& cancel) {
+                                                           const IkCancel& cancel,
+                                                           const CollisionIkOptions& collision_options) {
   if (vkc != nullptr && &vkc->model != &model) {
     return absl::InvalidArgumentError("SolveCollisionFreeIk: model must be vkc->model");
   }
-  IkOptions o = options;
-  o.costs.insert(o.costs.end(), collision.costs.begin(), collision.costs.end());
-  o.max_clusters = 0;  // clustered after the exact filter
   // Every goal carries its stream key, so a re-solve of a subset draws the
   // same seeds as the goal would in the full call.
   std::vector<IkGoal> keyed(goals.begin(), goals.end());
@@ -282,9 +280,26 @@ absl::StatusOr<std::vector<IkResult>> SolveCollisionFreeIk(const Model& model, c
   auto solve = [&](std::span<const IkGoal> gs, const IkOptions& io) {
     return vkc != nullptr ? SolveVkcIk(*vkc, gs, io, cancel) : SolveIk(model, gs, io, cancel);
   };
-  AUTOMOMA_ASSIGN_OR_RETURN(std::vector<IkResult> results, solve(keyed, o));
+  // The rounds of the header comment: which IK options each uses.
+  IkOptions plain = options;
+  plain.max_clusters = 0;  // clustered after the exact filter
+  IkOptions with_costs = plain;
+  with_costs.costs.insert(with_costs.costs.end(), collision.costs.begin(), collision.costs.end());
+  IkOptions plain_all_seeds = plain;
+  plain_all_seeds.enough_solutions = 0;
+  plain_all_seeds.random_seed = Mix(options.random_seed, 23);
+  std::vector<const IkOptions*> rounds;
+  if (collision_options.order == CollisionIkOrder::kFilterFirst) {
+    // Round 2 draws the caller's stream, as round 1 of kCostsFirst does: a
+    // goal either order solves, filter-first solves too.
+    rounds = {&plain, &with_costs, &plain_all_seeds};
+  } else {
+    rounds = {&with_costs, &plain_all_seeds};
+  }
+  if (collision.costs.empty()) rounds = {&plain, &plain_all_seeds};  // no costs: the filter alone
 
   Data data(model);
+  std::vector<IkResult> results(keyed.size());
   std::vector<std::string> first_pair(results.size());
   std::vector<int> num_colliding(results.size(), 0);
   auto filter = [&](IkResult& r, size_t g) {
@@ -300,32 +315,24 @@ absl::StatusOr<std::vector<IkResult>> SolveCollisionFreeIk(const Model& model, c
     }
     r.solutions = std::move(kept);
   };
-  std::vector<IkGoal> retry;
-  std::vector<size_t> retry_slots;
-  for (size_t g = 0; g < results.size(); ++g) {
-    IkResult& r = results[g];
-    if (r.outcome == IkOutcome::kSuccess) filter(r, g);
-    const bool retryable = r.outcome == IkOutcome::kSuccess || r.outcome == IkOutcome::kIkFail;
-    if (retryable && r.solutions.empty() && !r.interrupted) {
-      retry.push_back(keyed[g]);
-      retry_slots.push_back(g);
-    }
-  }
-  if (!retry.empty()) {
-    // Round 2: without the costs, every seed, another stream; the exact
-    // filter alone decides (see the header comment).
-    IkOptions ro = options;
-    ro.max_clusters = 0;
-    ro.enough_solutions = 0;
-    ro.random_seed = Mix(o.random_seed, 23);
-    AUTOMOMA_ASSIGN_OR_RETURN(std::vector<IkResult> again, solve(retry, ro));
-    for (size_t k = 0; k < retry.size(); ++k) {
-      const size_t g = retry_slots[k];
+  std::vector<size_t> pending(keyed.size());
+  for (size_t g = 0; g < pending.size(); ++g) pending[g] = g;
+  for (size_t round = 0; round < rounds.size() && !pending.empty(); ++round) {
+    std::vector<IkGoal> subset;
+    for (size_t g : pending) subset.push_back(keyed[g]);
+    AUTOMOMA_ASSIGN_OR_RETURN(std::vector<IkResult> solved, solve(subset, *rounds[round]));
+    std::vector<size_t> still;
+    for (size_t k = 0; k < pending.size(); ++k) {
+      const size_t g = pending[k];
       const double earlier_time = results[g].solve_time_s;
-      results[g] = std::move(again[k]);
+      results[g] = std::move(solved[k]);
       results[g].solve_time_s += earlier_time;
-      if (results[g].outcome == IkOutcome::kSuccess) filter(results[g], g);
+      IkResult& r = results[g];
+      if (r.outcome == IkOutcome::kSuccess) filter(r, g);
+      const bool retryable = r.outcome == IkOutcome::kSuccess || r.outcome == IkOutcome::kIkFail;
+      if (retryable && r.solutions.empty() && !r.interrupted) still.push_back(g);
     }
+    pending = std::move(still);
   }
   for (size_t g = 0; g < results.size(); ++g) {
     IkResult& r = results[g];

@@ -19,20 +19,28 @@
 // Because of the folded row a per-row tolerance means nothing: both terms
 // are soft costs (tolerance +∞) and feasibility is decided afterwards.
 //
-// Final check (SolveCollisionFreeIk). IK runs with the model's costs
-// appended to IkOptions::costs and clustering off; every unique solution is
-// then checked by the exact checkers (ExactChecker::CheckWorld on the world
-// checker, CheckSelf on the self checker; FCL on the real collision
-// geometry, independent of the spheres). Colliding solutions are dropped. A
-// goal left without a free solution (none converged, or all collide) is
-// solved once more WITHOUT the collision costs, every seed run
-// (enough_solutions = 0, a second random stream), and filtered the same:
-// the soft costs act inside the activation band η, so near obstacles they
-// can hold the pose error above tolerance where a plain solution is free
-// (measured in bench/RESULTS.md, IK). If still none is free the goal ends
-// kIkFail, with the message "all N IK solutions collide (first: <pair>)"
-// when solutions converged but collided. With IkOptions::max_clusters = K > 0 the free solutions
-// are then clustered by k-means++ (ik_cluster.h) into K representatives.
+// Rounds (SolveCollisionFreeIk). Every round solves the goals still
+// without a collision-free solution, with clustering off; every unique
+// solution is then checked by the exact checkers (ExactChecker::CheckWorld
+// on the world checker, CheckSelf on the self checker; FCL on the real
+// collision geometry, independent of the spheres) and colliding solutions
+// are dropped. Order kFilterFirst (default):
+//   1. plain IK (the caller's options, no costs),
+//   2. IK with the model's costs appended to IkOptions::costs (the same
+//      seeds: so every goal kCostsFirst solves, kFilterFirst solves too),
+//   3. plain IK, every seed run (enough_solutions = 0, a third stream).
+// Order kCostsFirst runs 2 (on the caller's stream) then 3. Filter-first
+// is the default by measurement (bench_ik, bench/RESULTS.md "IK"): away
+// from obstacles plain IK's first answers are free and the sphere costs
+// (O(S + P) per evaluation) only slow the solve: 5.3× faster than
+// kCostsFirst on the Franka's "anywhere" targets, 2.8× among the clutter,
+// where 22.8 % of plain first answers collide. Round 3 exists because the soft
+// costs act inside the activation band η, so near obstacles they can hold
+// the pose error above tolerance where a plain solution is free. A goal
+// still without a free solution ends kIkFail, with the message "all N IK
+// solutions collide (first: <pair>)" when solutions converged but collided.
+// With IkOptions::max_clusters = K > 0 the free solutions are then
+// clustered by k-means++ (ik_cluster.h) into K representatives.
 // Results stay deterministic for any thread count (both IK calls are).
 //
 // Cost: the IK solve plus, per row evaluation, O(S_w) ESDF lookups and
@@ -159,13 +167,21 @@ absl::StatusOr<IkCollisionModel> BuildIkCollisionModel(const KinematicTree& tree
 /// costs and its validator's world and self checkers).
 IkCollisionModel IkCollisionModelFromPlanning(const PlanningContext& context);
 
+/// Which round comes first (header comment, "Rounds").
+enum class CollisionIkOrder { kFilterFirst, kCostsFirst };
+
+struct CollisionIkOptions {
+  CollisionIkOrder order = CollisionIkOrder::kFilterFirst;
+};
+
 /// IK with collision (header comment). `vkc` null: pose IK (SolveIk) on
 /// `model`; else VKC IK (SolveVkcIk) and `model` must be vkc->model. Same
 /// errors as SolveIk / SolveVkcIk.
 absl::StatusOr<std::vector<IkResult>> SolveCollisionFreeIk(const Model& model, const Vkc* vkc,
                                                            const IkCollisionModel& collision,
                                                            std::span<const IkGoal> goals, const IkOptions& options,
-                                                           const IkCancel& cancel = {});
+                                                           const IkCancel& cancel = {},
+                                                           const CollisionIkOptions& collision_options = {});
 
 /// Movable joints on the tree path between links a and b (int max when
 /// they are not connected). O(depth).

@@ -115,24 +115,37 @@ class IkCollisionTest : public ::testing::Test {
 TEST_F(IkCollisionTest, EveryReturnedSolutionIsCollisionFreeAndPlainIkCollides) {
   ASSERT_EQ(collision_.costs.size(), 2u);  // world + self
   const std::vector<IkGoal> goals = Goals();
-  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results,
-                       SolveCollisionFreeIk(robot_.model, nullptr, collision_, goals, Options()));
-  ASSERT_EQ(results.size(), goals.size());
+  // Both round orders; filter-first solves every goal costs-first solves
+  // (its second round is costs-first's first, on the same seeds).
+  std::vector<bool> solved_by_costs_first;
   int solved = 0;
-  for (size_t g = 0; g < results.size(); ++g) {
-    SCOPED_TRACE(g);
-    if (results[g].outcome != IkOutcome::kSuccess) {
-      EXPECT_EQ(results[g].outcome, IkOutcome::kIkFail);
-      continue;
+  for (const CollisionIkOrder order : {CollisionIkOrder::kCostsFirst, CollisionIkOrder::kFilterFirst}) {
+    SCOPED_TRACE(order == CollisionIkOrder::kCostsFirst ? "costs first" : "filter first");
+    ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results,
+                         SolveCollisionFreeIk(robot_.model, nullptr, collision_, goals, Options(), {}, {.order = order}));
+    ASSERT_EQ(results.size(), goals.size());
+    solved = 0;
+    for (size_t g = 0; g < results.size(); ++g) {
+      SCOPED_TRACE(g);
+      const bool ok = results[g].outcome == IkOutcome::kSuccess;
+      if (order == CollisionIkOrder::kCostsFirst) {
+        solved_by_costs_first.push_back(ok);
+      } else if (solved_by_costs_first[g]) {
+        EXPECT_TRUE(ok) << "costs-first solved this goal: " << results[g].message;
+      }
+      if (!ok) {
+        EXPECT_EQ(results[g].outcome, IkOutcome::kIkFail);
+        continue;
+      }
+      ++solved;
+      EXPECT_FALSE(results[g].solutions.empty());
+      for (const IkSolution& s : results[g].solutions) {
+        EXPECT_FALSE(ReferenceCollides(s.q)) << s.q.transpose();
+        ExpectReaches(s.q, targets_[g]);
+      }
     }
-    ++solved;
-    EXPECT_FALSE(results[g].solutions.empty());
-    for (const IkSolution& s : results[g].solutions) {
-      EXPECT_FALSE(ReferenceCollides(s.q)) << s.q.transpose();
-      ExpectReaches(s.q, targets_[g]);
-    }
+    EXPECT_GE(solved, 11) << "of 12 targets with a known free solution";
   }
-  EXPECT_GE(solved, 11) << "of 12 targets with a known free solution";
 
   // Without collision checking the same targets give colliding solutions
   // (every unique solution of every seed is kept).
