@@ -243,4 +243,28 @@ absl::StatusOr<ApproachResult> PlanApproach(const FreeHandContext& context, cons
                                             const ApproachOptions& approach_options = {},
                                             const std::atomic<bool>* cancel = nullptr);
 
+// Rigid-object relocation (issue 6: "approach and grasp, then carry") is
+// NOT implemented here yet; it composes from PlanApproach and PlanTasks'
+// object-pose goals (planner.h 5., object_pose_goal.h) as follows, for a
+// rigid object (m = 0 object DoFs, ChainConstraint::kFree, e.g.
+// configs/objects/box.yaml placed released 2 cm above its support):
+//  1. carry context: the object's VKC for grasp g (kFree) and
+//     BuildPlanningContext(vkc, robot, scene, object_element) — the object
+//     rides on the TCP, left out of the ESDF and the validator's world;
+//  2. grasp configuration r_g: VKC IK closed at the object's start pose (a
+//     kFixed copy, ClosedAtPose in object_pose_goal.h, with the context's
+//     IK collision costs: SolveCollisionFreeIk); with m = 0 the VKC state IS
+//     the robot state, so r_g is a free-hand state as it stands;
+//  3. approach: BuildFreeHandContext (the object static at its start pose,
+//     its element replaced) and PlanApproach(start, r_g) — the gripper may
+//     touch only that object, only in the straight approach;
+//  4. carry: PlanTasks on the carry context with PlanItem{start_state = r_g,
+//     goal_object_pose = X_WF*} (same PlanOptions: the same sample_dt);
+//  5. splice: the approach's samples, then the carry's validated samples
+//     without their first column (= r_g; both pieces are at rest there,
+//     clamped splines, so velocity/acceleration limits hold across the
+//     junction), UnwrapContinuousDofs over the whole; grasp_schedule = −1
+//     on [0, carry_begin) (hand free), g from carry_begin = the approach's
+//     last column on. Verdict: kSuccess when both parts are.
+
 }  // namespace automoma::tasks
