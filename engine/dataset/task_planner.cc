@@ -1,12 +1,75 @@
 #include "engine/dataset/task_planner.h"
 
+#include <algorithm>
 #include <deque>
+#include <functional>
 #include <mutex>
 
 #include "absl/strings/str_cat.h"
 #include "engine/common/status_macros.h"
 
 namespace automoma {
+namespace {
+
+using ContextGetter =
+    std::function<absl::StatusOr<std::shared_ptr<const tasks::PlanningContext>>(const std::shared_ptr<const Vkc>&)>;
+
+// A grasp-switching unit: contexts for every listed grasp, one
+// PlanWithGraspSwitch call per seed (task_planner.h).
+absl::StatusOr<std::vector<PlannedTrajectory>> PlanGraspSwitchUnit(const PlanningUnit& unit,
+                                                                   const std::vector<uint64_t>& seeds,
+                                                                   const std::atomic<bool>* cancel,
+                                                                   const tasks::PlanOptions& plan,
+                                                                   const tasks::GraspSwitchOptions& switch_options,
+                                                                   const ContextGetter& get_context) {
+  std::vector<std::shared_ptr<const tasks::PlanningContext>> contexts;  // keeps them alive
+  std::vector<const tasks::PlanningContext*> raw;
+  for (const auto& vkc : unit.vkcs) {
+    AUTOMOMA_ASSIGN_OR_RETURN(std::shared_ptr<const tasks::PlanningContext> context, get_context(vkc));
+    raw.push_back(context.get());
+    contexts.push_back(std::move(context));
+  }
+  tasks::GraspSwitchWorld world;
+  world.object = unit.element->object;
+  world.X_W_object = unit.element->X_WE;
+  world.scene = unit.scene;
+  world.object_element = unit.element->name;
+  tasks::PlanItem item;
+  AUTOMOMA_ASSIGN_OR_RETURN(item.start_object, ObjectValuesToVkc(*unit.vkc, unit.start_values));
+  AUTOMOMA_ASSIGN_OR_RETURN(item.goal_object, ObjectValuesToVkc(*unit.vkc, unit.goal_values));
+  std::vector<PlannedTrajectory> out;
+  for (const uint64_t seed : seeds) {
+    if (cancel != nullptr && cancel->load()) return absl::CancelledError("cancelled");
+    tasks::PlanOptions item_options = plan;
+    item_options.random_seed = seed;
+    AUTOMOMA_ASSIGN_OR_RETURN(tasks::GraspSwitchResult r,
+                              tasks::PlanWithGraspSwitch(raw, item, world, item_options, switch_options, cancel));
+    if (r.plan.status == tasks::PlanStatus::kCancelled) return absl::CancelledError("cancelled");
+    PlannedTrajectory p;
+    p.valid = r.plan.status == tasks::PlanStatus::kSuccess;
+    p.failure = p.valid ? "" : absl::StrCat(std::string(tasks::PlanStatusName(r.plan.status)), ": ", r.plan.message);
+    p.waypoints = std::move(r.plan.waypoints);
+    p.dt = r.plan.dt;
+    if (p.valid) {
+      p.grasp_a = r.grasp_a;
+      p.grasp_b = r.grasp_b;
+      p.transition_begin = r.transition_begin;
+      p.switch_index = r.switch_index;
+    }
+    if (p.waypoints.cols() < 2 || !(p.dt > 0) || p.grasp_a < 0 || p.grasp_b < 0) {
+      p.valid = false;
+      p.grasp_a = p.grasp_b = 0;
+      p.transition_begin = p.switch_index = -1;
+      p.waypoints = Eigen::MatrixXd::Zero(unit.vkc->num_dofs(), 2);
+      p.dt = plan.dt;
+    }
+    p.planning_time_s = r.plan.timings.total_s;
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+}  // namespace
 
 UnitPlanner MakeTaskPlanner(const ValidatedJob& job, const TaskPlannerOptions& options) {
   // A few recent contexts (each holds an ESDF), keyed by VKC: units that
@@ -15,7 +78,9 @@ UnitPlanner MakeTaskPlanner(const ValidatedJob& job, const TaskPlannerOptions& o
     std::mutex mutex;
     std::deque<std::pair<std::shared_ptr<const Vkc>, std::shared_ptr<const tasks::PlanningContext>>> contexts;
   };
-  constexpr size_t kMaxContexts = 4;
+  // At least 4; a grasp-switching unit needs all of its grasps' at once.
+  size_t max_contexts = 4;
+  for (const JobUnit& unit : job.units) max_contexts = std::max(max_contexts, unit.grasps.size());
   auto cache = std::make_shared<Cache>();
   tasks::PlanOptions plan = options.plan;
   plan.ik_seeds = job.config.ik_seeds;
@@ -24,23 +89,28 @@ UnitPlanner MakeTaskPlanner(const ValidatedJob& job, const TaskPlannerOptions& o
   plan.validation.max_rotation_drift = job.config.max_rotation_drift;
   plan.num_threads = 1;  // parallelism is over units
   const tasks::PlanningContextOptions context_options = options.context;
-  return [cache, plan, context_options, kMaxContexts](const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
-                                        const std::atomic<bool>* cancel)
-             -> absl::StatusOr<std::vector<PlannedTrajectory>> {
-    std::shared_ptr<const tasks::PlanningContext> context;
-    {
-      std::lock_guard<std::mutex> lock(cache->mutex);
-      for (const auto& [vkc, cached] : cache->contexts) {
-        if (vkc == unit.vkc) context = cached;
+  const tasks::GraspSwitchOptions switch_options = options.grasp_switch;
+  return [cache, plan, context_options, switch_options, max_contexts](
+             const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
+             const std::atomic<bool>* cancel) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
+    auto get_context =
+        [&](const std::shared_ptr<const Vkc>& vkc) -> absl::StatusOr<std::shared_ptr<const tasks::PlanningContext>> {
+      {
+        std::lock_guard<std::mutex> lock(cache->mutex);
+        for (const auto& [cached_vkc, cached] : cache->contexts) {
+          if (cached_vkc == vkc) return cached;
+        }
       }
-    }
-    if (!context) {
-      AUTOMOMA_ASSIGN_OR_RETURN(context, tasks::BuildPlanningContext(unit.vkc, *unit.job->robot, unit.scene,
-                                                                     unit.element->name, context_options));
+      AUTOMOMA_ASSIGN_OR_RETURN(std::shared_ptr<const tasks::PlanningContext> context,
+                                tasks::BuildPlanningContext(vkc, *unit.job->robot, unit.scene, unit.element->name,
+                                                            context_options));
       std::lock_guard<std::mutex> lock(cache->mutex);
-      cache->contexts.emplace_back(unit.vkc, context);
-      if (cache->contexts.size() > kMaxContexts) cache->contexts.pop_front();
-    }
+      cache->contexts.emplace_back(vkc, context);
+      if (cache->contexts.size() > max_contexts) cache->contexts.pop_front();
+      return context;
+    };
+    if (unit.unit->grasp_switch) return PlanGraspSwitchUnit(unit, seeds, cancel, plan, switch_options, get_context);
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::shared_ptr<const tasks::PlanningContext> context, get_context(unit.vkc));
     tasks::PlanItem item;
     AUTOMOMA_ASSIGN_OR_RETURN(item.start_object, ObjectValuesToVkc(*unit.vkc, unit.start_values));
     AUTOMOMA_ASSIGN_OR_RETURN(item.goal_object, ObjectValuesToVkc(*unit.vkc, unit.goal_values));

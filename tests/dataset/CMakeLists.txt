@@ -13,3 +13,8 @@ if(TARGET automoma_dataset_tasks)
   automoma_add_test(NAME dataset_task_planner_test SOURCES task_planner_test.cc LIBS automoma_dataset_tasks
     LABELS dataset)
 endif()
+# A grasp-switching unit (dishwasher, two grasps) with the real planner; re-validated per segment.
+if(TARGET automoma_dataset_tasks)
+  automoma_add_test(NAME dataset_grasp_switch_job_test SOURCES grasp_switch_job_test.cc LIBS automoma_dataset_tasks
+    nlohmann_json::nlohmann_json LABELS dataset)
+endif()
