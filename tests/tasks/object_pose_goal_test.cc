@@ -355,5 +355,42 @@ TEST(ObjectPoseGoal, UnreachableTargetFailsWithinItsBudget) {
   EXPECT_FALSE(r.timed.has_value());
 }
 
+
+// Success and plan time over 8 random seeds per task (deterministic per
+// seed); each success is re-checked independently as above.
+TEST(ObjectPoseGoal, SucceedsOverSeeds) {
+  struct Case {
+    const char* name;
+    const Task* task;
+    Eigen::Isometry3d goal;
+    bool planar;
+  };
+  const Case cases[] = {{"chair push", &Chair(), PlanarPose(1.5, 0.0, 0.0, 0.3), true},
+                        {"box carry", &Box(), PlanarPose(1.05, 0.5, kTableTop + kRelease, 0.0), false}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    int ok = 0;
+    std::vector<double> times;
+    for (uint64_t seed = 1; seed <= 8; ++seed) {
+      PlanItem item;
+      item.goal_object_pose = c.goal;
+      PlanOptions o = test_util::FastPlanOptions();
+      o.random_seed = seed;
+      const PlanResult r = PlanOnce(*c.task, item, o);
+      times.push_back(r.timings.total_s);
+      if (r.status != PlanStatus::kSuccess) {
+        Report(c.name, r);
+        continue;
+      }
+      ++ok;
+      CheckObjectMotion(*c.task, r, c.goal, c.planar);
+    }
+    std::sort(times.begin(), times.end());
+    std::cout << c.name << ": " << ok << "/8 succeeded, plan time median " << 0.5 * (times[3] + times[4])
+              << " s, max " << times.back() << " s\n";
+    EXPECT_GE(ok, 7);
+  }
+}
+
 }  // namespace
 }  // namespace automoma::tasks
