@@ -362,4 +362,77 @@ absl::StatusOr<ApproachResult> PlanApproach(const FreeHandContext& c, const Eige
   return finish(PlanStatus::kSuccess, "");
 }
 
+absl::StatusOr<RelocationResult> PlanRelocation(const PlanningContext& carry, int grasp_index,
+                                                const FreeHandContext& world, const Eigen::VectorXd& start,
+                                                const Eigen::Isometry3d& X_WF_goal, const PlanOptions& options,
+                                                const ApproachOptions& approach_options,
+                                                const std::atomic<bool>* cancel) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (carry.vkc == nullptr || world.context == nullptr || world.context->vkc == nullptr) {
+    return absl::InvalidArgumentError("PlanRelocation: null context");
+  }
+  const Vkc& v = *carry.vkc;
+  const Vkc& hand = *world.context->vkc;
+  if (v.constraint != ChainConstraint::kFree || v.num_object_dofs != 0) {
+    return absl::InvalidArgumentError("PlanRelocation: the carry VKC must be a rigid object under kFree");
+  }
+  if (v.model.dof_names != hand.model.dof_names) {
+    return absl::InvalidArgumentError("PlanRelocation: the carry VKC's robot DoFs differ from the free hand's");
+  }
+  if (grasp_index < 0) return absl::InvalidArgumentError("PlanRelocation: grasp_index must be ≥ 0");
+
+  RelocationResult res;
+  auto finish = [&](PlanStatus s, std::string msg) {
+    res.plan.status = s;
+    res.plan.message = std::move(msg);
+    res.plan.timings.total_s = Seconds(t0);
+    return res;
+  };
+  PlanItem item;
+  item.goal_object_pose = X_WF_goal;
+  AUTOMOMA_ASSIGN_OR_RETURN(std::vector<PlanResult> carried, PlanTasks(carry, std::span(&item, 1), options, cancel));
+  res.carry = std::move(carried[0]);
+  res.plan.timings = res.carry.timings;
+  res.plan.validation = res.carry.validation;
+  if (res.carry.status != PlanStatus::kSuccess) return finish(res.carry.status, "carry: " + res.carry.message);
+  if (!res.carry.timed || res.carry.timed->samples.cols() < 1) {
+    return absl::InternalError("PlanRelocation: the carry has no validated samples");
+  }
+  const Eigen::MatrixXd& C = res.carry.timed->samples;
+  const double carry_dt = res.carry.timed->sample_dt;
+  const Eigen::VectorXd grasp = C.col(0);
+
+  AUTOMOMA_ASSIGN_OR_RETURN(res.approach,
+                            PlanApproach(world, start, grasp, options, approach_options, cancel));
+  res.plan.timings.ik_s += res.approach.ik_s;
+  res.plan.timings.trajopt_s += res.approach.trajopt_s;
+  res.plan.timings.validate_s += res.approach.validate_s;
+  if (res.approach.status != PlanStatus::kSuccess) {
+    res.plan.validation = !res.approach.move_validation.valid ? res.approach.move_validation
+                                                              : res.approach.approach_validation;
+    return finish(res.approach.status, "approach: " + res.approach.message);
+  }
+  if (std::abs(res.approach.dt - carry_dt) > 1e-12) {
+    return absl::InternalError("PlanRelocation: approach and carry sampled at different spacings");
+  }
+  const Eigen::MatrixXd& A = res.approach.waypoints;
+  const Eigen::Index TA = A.cols(), TC = C.cols();
+  Eigen::MatrixXd X(A.rows(), TA + TC - 1);
+  X.leftCols(TA) = A;
+  X.rightCols(TC - 1) = C.rightCols(TC - 1);
+  UnwrapContinuousDofs(v.model, X);
+  res.carry_begin = static_cast<int>(TA - 1);
+  res.plan.waypoints = std::move(X);
+  res.plan.dt = carry_dt;
+  res.plan.grasp_schedule.assign(res.plan.waypoints.cols(), grasp_index);
+  std::fill(res.plan.grasp_schedule.begin(), res.plan.grasp_schedule.begin() + res.carry_begin, -1);
+  res.plan.num_starts = res.carry.num_starts;
+  res.plan.num_goals = res.carry.num_goals;
+  res.plan.pairs_tried = res.carry.pairs_tried;
+  res.plan.cost = res.carry.cost;
+  res.plan.goal_pose_position_error = res.carry.goal_pose_position_error;
+  res.plan.goal_pose_rotation_error = res.carry.goal_pose_rotation_error;
+  return finish(PlanStatus::kSuccess, "");
+}
+
 }  // namespace automoma::tasks

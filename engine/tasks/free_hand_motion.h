@@ -243,28 +243,51 @@ absl::StatusOr<ApproachResult> PlanApproach(const FreeHandContext& context, cons
                                             const ApproachOptions& approach_options = {},
                                             const std::atomic<bool>* cancel = nullptr);
 
-// Rigid-object relocation (issue 6: "approach and grasp, then carry") is
-// NOT implemented here yet; it composes from PlanApproach and PlanTasks'
-// object-pose goals (planner.h 5., object_pose_goal.h) as follows, for a
-// rigid object (m = 0 object DoFs, ChainConstraint::kFree, e.g.
-// configs/objects/box.yaml placed released 2 cm above its support):
-//  1. carry context: the object's VKC for grasp g (kFree) and
-//     BuildPlanningContext(vkc, robot, scene, object_element) — the object
-//     rides on the TCP, left out of the ESDF and the validator's world;
-//  2. grasp configuration r_g: VKC IK closed at the object's start pose (a
-//     kFixed copy, ClosedAtPose in object_pose_goal.h, with the context's
-//     IK collision costs: SolveCollisionFreeIk); with m = 0 the VKC state IS
-//     the robot state, so r_g is a free-hand state as it stands;
-//  3. approach: BuildFreeHandContext (the object static at its start pose,
-//     its element replaced) and PlanApproach(start, r_g) — the gripper may
-//     touch only that object, only in the straight approach;
-//  4. carry: PlanTasks on the carry context with PlanItem{start_state = r_g,
-//     goal_object_pose = X_WF*} (same PlanOptions: the same sample_dt);
-//  5. splice: the approach's samples, then the carry's validated samples
-//     without their first column (= r_g; both pieces are at rest there,
+// Rigid-object relocation (issue 6: "approach and grasp, then carry to a
+// target placement pose"; PlanRelocation). For a rigid object (m = 0
+// object DoFs, ChainConstraint::kFree, e.g. configs/objects/box.yaml placed
+// released above its support, planner.h 5.) and one grasp g:
+//  1. carry first: PlanTasks on the carry context (the object's kFree VKC
+//     for grasp g, its world without the object) with PlanItem{
+//     goal_object_pose = X_WF*}: the planner's own IK closes the chain at
+//     the object's start pose (vkc.X_WF_target) and plans the carry. Its
+//     first validated sample is the GRASP configuration r_g; with m = 0 the
+//     VKC state is the robot state, a free-hand state as it stands;
+//  2. approach: PlanApproach(start, r_g) in the free-hand world (the object
+//     static at its start pose) — the gripper may touch only that object,
+//     only in the straight approach;
+//  3. splice: the approach's samples, then the carry's validated samples
+//     without their first column (= r_g; both parts are at rest there,
 //     clamped splines, so velocity/acceleration limits hold across the
-//     junction), UnwrapContinuousDofs over the whole; grasp_schedule = −1
-//     on [0, carry_begin) (hand free), g from carry_begin = the approach's
-//     last column on. Verdict: kSuccess when both parts are.
+//     junction), UnwrapContinuousDofs over the whole. grasp_schedule = −1
+//     (hand free) on [0, carry_begin), g from carry_begin (the junction:
+//     the hand closes there) on.
+// Verdict: kSuccess when both parts are; otherwise the first failing
+// part's status (the carry is planned first). Both parts must sample at the
+// same spacing (PlanOptions::interpolation_dt, 0 = 0.02 s).
+
+struct RelocationResult {
+  /// The spliced plan: status, message, waypoints (n × T at dt), validation
+  /// (the carry's, or the first failing part's), grasp_schedule, timings
+  /// summed (the approach's IK/trajopt/validate added to the carry's).
+  PlanResult plan;
+  ApproachResult approach;
+  PlanResult carry;    // as PlanTasks returned it
+  int carry_begin = -1;  // column of r_g in plan.waypoints
+};
+
+/// Rigid relocation (comment above): `carry` is the object's kFree planning
+/// context for grasp `grasp_index` (recorded in the schedule), `world` the
+/// free-hand context with the object at its start pose (carry.vkc's
+/// X_WF_target), `start` a robot state (size n_r), X_WF_goal the target
+/// pose of the object's root frame F. Errors: InvalidArgument (a carry VKC
+/// that is not kFree rigid, robot DoFs that differ from the free hand's,
+/// sizes, options) and those of PlanTasks / PlanApproach. `cancel` may be
+/// null.
+absl::StatusOr<RelocationResult> PlanRelocation(const PlanningContext& carry, int grasp_index,
+                                                const FreeHandContext& world, const Eigen::VectorXd& start,
+                                                const Eigen::Isometry3d& X_WF_goal, const PlanOptions& options,
+                                                const ApproachOptions& approach_options = {},
+                                                const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace automoma::tasks

@@ -373,6 +373,134 @@ elements:
   EXPECT_EQ(r.status, PlanStatus::kGoalInCollision) << r.message;
 }
 
+// Rigid relocation end to end: the project's box (configs/objects/box.yaml,
+// grasp "top") released 3 cm above table A, carried over a divider to table
+// B (the scene of object_pose_goal_test), the robot starting at its retract
+// pose ~1.5 m from the box. Checks: the schedule (−1 then the grasp), the
+// TCP at the junction against the grasp pose from the box's own tree, the
+// box's final pose by FK of the free-hand model (X_WF = X_WE · X_HandleTcp⁻¹
+// · X_FH⁻¹, no VKC), each part re-validated (approach: move strict,
+// straight approach under the touch rule; carry: strict on the carry VKC),
+// and the limits over the whole spliced trajectory.
+TEST(FreeHandMotionTest, RelocatesTheBoxFromTableToTable) {
+  constexpr double kTableTop = 0.45, kRelease = 0.03;
+  const std::string yaml = R"(name: table_room
+bounds: {min: [-1.0, -1.5, -0.05], max: [2.0, 1.5, 1.6]}
+elements:
+  - {name: floor, type: box, size: [3.0, 3.0, 0.05], xyz: [0.5, 0, -0.025], tags: [floor]}
+  - {name: table_a, type: box, size: [0.6, 0.6, 0.45], xyz: [1.05, -0.5, 0.225]}
+  - {name: table_b, type: box, size: [0.6, 0.6, 0.45], xyz: [1.05, 0.5, 0.225]}
+  - {name: divider, type: box, size: [0.4, 0.06, 0.65], xyz: [1.05, 0, 0.325]}
+)";
+  ASSERT_OK_AND_ASSIGN(const SceneDescription scene, ParseScene(yaml, ProjectFile("configs/scenes"), "table_room.yaml"));
+  ASSERT_OK_AND_ASSIGN(RobotDescription robot_desc, LoadRobotConfig(ProjectFile("configs/robots/summit_franka.yaml")));
+  const auto robot = std::make_shared<const RobotDescription>(std::move(robot_desc));
+  ASSERT_OK_AND_ASSIGN(ObjectDescription box_desc, LoadObjectConfig(ProjectFile("configs/objects/box.yaml")));
+  const auto box = std::make_shared<const ObjectDescription>(std::move(box_desc));
+  const int g = 0;
+  const Grasp& grasp = box->grasps.at(g);
+  Eigen::Isometry3d X_WF0 = Eigen::Isometry3d::Identity(), X_WF1 = Eigen::Isometry3d::Identity();
+  X_WF0.translation() = Eigen::Vector3d(1.05, -0.5, kTableTop + kRelease);
+  X_WF1.translation() = Eigen::Vector3d(1.05, 0.5, kTableTop + kRelease);
+
+  VkcTask task;
+  task.fixed_link = box->fixed_link;
+  task.X_W_object = X_WF0;
+  task.object_joint_values = box->default_joint_values;
+  task.grasp_link = grasp.link;
+  task.X_HE = grasp.X_LinkTcp;
+  task.task_joints = box->task_joints;
+  task.constraint = ChainConstraint::kFree;
+  ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildVkc(MakeVkcRobot(*robot), box->tree, task));
+  ASSERT_OK_AND_ASSIGN(auto carry, BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), *robot, &scene, ""));
+  ASSERT_OK_AND_ASSIGN(auto hand, BuildFreeHandVkc(*robot, carry->vkc->X_W_robot_root));
+  FreeHandWorld w;
+  w.object = box;
+  w.X_W_object = X_WF0;
+  w.scene = &scene;
+  ASSERT_OK_AND_ASSIGN(const FreeHandContext world, BuildFreeHandContext(hand, *robot, w));
+  ASSERT_OK_AND_ASSIGN(Eigen::VectorXd start, RobotVectorToVkc(*hand, robot->model, robot->retract_config, 0.0));
+  start[0] = -0.45;
+  start[1] = -0.5;
+  start[2] = 0.0;
+
+  ASSERT_OK_AND_ASSIGN(RelocationResult r, PlanRelocation(*carry, g, world, start, X_WF1, TestOptions()));
+  std::cout << "[ info ] relocation: " << PlanStatusName(r.plan.status) << " " << r.plan.message << "; "
+            << r.plan.waypoints.cols() << " samples (carry from " << r.carry_begin << "), total " << r.plan.timings.total_s
+            << " s (IK " << r.plan.timings.ik_s << ", trajopt " << r.plan.timings.trajopt_s << ", validate "
+            << r.plan.timings.validate_s << ")\n";
+  Print("relocation approach", r.approach);
+  ASSERT_EQ(r.plan.status, PlanStatus::kSuccess) << r.plan.message;
+  const Eigen::MatrixXd& X = r.plan.waypoints;
+  const int T = static_cast<int>(X.cols());
+  ASSERT_EQ(X.rows(), hand->num_dofs());
+  ASSERT_GT(r.carry_begin, r.approach.approach_begin);
+  ASSERT_LT(r.carry_begin, T - 1);
+  EXPECT_LT((X.col(0) - start).cwiseAbs().maxCoeff(), 1e-9);
+  ASSERT_EQ(static_cast<int>(r.plan.grasp_schedule.size()), T);
+  for (int t = 0; t < T; ++t) EXPECT_EQ(r.plan.grasp_schedule[t], t < r.carry_begin ? -1 : g) << t;
+
+  // The hand closes at the grasp: the TCP vs the box tree's handle · grasp.
+  const auto X_F = ::automoma::testing::TreeFk(box->tree, Eigen::Isometry3d::Identity(), box->default_joint_values);
+  const Eigen::Isometry3d X_FH = X_F.at(grasp.link);
+  const Eigen::Isometry3d X_WE_grasp = X_WF0 * X_FH * grasp.X_LinkTcp;
+  const Eigen::Isometry3d X_junction = Tcp(*hand, X.col(r.carry_begin));
+  EXPECT_LT((X_junction.translation() - X_WE_grasp.translation()).norm(), 1e-3);
+  EXPECT_LT(Angle(X_junction.linear(), X_WE_grasp.linear()), 0.01);
+  // The box ends at its target (held: X_WF = X_WE · X_HandleTcp⁻¹ · X_FH⁻¹).
+  const Eigen::Isometry3d X_WF_end = Tcp(*hand, X.col(T - 1)) * grasp.X_LinkTcp.inverse() * X_FH.inverse();
+  const double end_p = (X_WF_end.translation() - X_WF1.translation()).norm();
+  const double end_r = Angle(X_WF_end.linear(), X_WF1.linear());
+  std::cout << "[ info ] box final pose vs target: " << end_p * 1e3 << " mm, " << end_r << " rad\n";
+  EXPECT_LT(end_p, 1e-3);
+  EXPECT_LT(end_r, 0.01);
+  // The box moved: it was carried ~1 m.
+  const Eigen::Isometry3d X_WF_mid = Tcp(*hand, X.col((r.carry_begin + T) / 2)) * grasp.X_LinkTcp.inverse() * X_FH.inverse();
+  EXPECT_GT(X_WF_mid.translation().z(), kTableTop + kRelease - 1e-3);
+
+  // Each part re-validated; limits over the whole.
+  const auto strict = validate::ValidationOptions::Strict();
+  const int ab = r.approach.approach_begin;
+  const auto rm = validate::ValidateTrajectory(*world.context->validation, X.leftCols(ab + 1), r.plan.dt, strict);
+  EXPECT_TRUE(rm.valid) << rm.message;
+  const auto ra = ValidateFreeHandSamples(world, X.middleCols(ab, r.carry_begin - ab + 1), r.plan.dt,
+                                          PieceRule::kGripperMayTouch, strict);
+  EXPECT_TRUE(ra.valid) << ra.message;
+  const auto rc = validate::ValidateTrajectory(*carry->validation, X.rightCols(T - r.carry_begin), r.plan.dt, strict);
+  EXPECT_TRUE(rc.valid) << rc.message;
+  EXPECT_TRUE(rc.world_collision_checked);
+  validate::ValidationOptions limits_only = strict;
+  limits_only.check_collision = false;
+  const auto rl = validate::ValidateTrajectory(*carry->validation, X, r.plan.dt, limits_only);
+  EXPECT_TRUE(rl.valid) << rl.message;
+  // Control: the box is in the free-hand world — the approach's end state
+  // with the base 0.25 m toward the box collides there.
+  Eigen::VectorXd pushed = X.col(r.carry_begin);
+  const Eigen::Vector2d toward =
+      (X_WF0.translation().head<2>() - Eigen::Vector2d(pushed[0], pushed[1])).normalized();
+  pushed[0] += 0.25 * toward.x();
+  pushed[1] += 0.25 * toward.y();
+  const auto rp = validate::ValidateTrajectory(*world.context->validation, Eigen::MatrixXd(pushed), r.plan.dt, strict);
+  EXPECT_FALSE(rp.valid);
+
+  // The approach fails (start inside table A): the relocation fails with
+  // its status, no trajectory, no schedule.
+  Eigen::VectorXd bad_start = start;
+  bad_start[0] = 1.05;
+  bad_start[1] = -0.5;
+  ASSERT_OK_AND_ASSIGN(RelocationResult bad, PlanRelocation(*carry, g, world, bad_start, X_WF1, TestOptions()));
+  EXPECT_EQ(bad.plan.status, PlanStatus::kStartInCollision) << bad.plan.message;
+  EXPECT_EQ(bad.plan.waypoints.cols(), 0);
+  EXPECT_TRUE(bad.plan.grasp_schedule.empty());
+  EXPECT_EQ(bad.carry.status, PlanStatus::kSuccess);
+
+  // A carry VKC that is not rigid/kFree is rejected.
+  const ApproachSetup& s = Get(false);
+  ASSERT_NE(s.task, nullptr);
+  EXPECT_THAT(PlanRelocation(*s.task, 0, world, start, X_WF1, TestOptions()).status(),
+              ::automoma::testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
+}
+
 // Bad inputs: failure statuses (no trajectory), or InvalidArgument.
 TEST(FreeHandMotionTest, FailsOnCollidingOrUnreachableInputs) {
   const ApproachSetup& s = Get(false);
