@@ -176,5 +176,106 @@ TEST_F(JobTest, JobHashIgnoresOutputButNotSeed) {
   EXPECT_NE(JobHash(more), h);
 }
 
+// A job text with the task's grasp_switch value (raw YAML) and grasp list.
+std::string WithSwitch(std::string text, const std::string& value, const std::string& grasps = "[front_center, 1]") {
+  text.replace(text.find("goal: {door_joint: 1.2}}"), 24, absl::StrCat("goal: {door_joint: 1.2}, grasp_switch: ", value, "}"));
+  text.replace(text.find("grasps: [front_center, 1]"), 25, absl::StrCat("grasps: ", grasps));
+  return text;
+}
+
+TEST_F(JobTest, GraspSwitchMustBeABoolean) {
+  ASSERT_OK_AND_ASSIGN(const JobConfig on, Parse(WithSwitch(JobText(), "true")));
+  EXPECT_TRUE(on.objects[0].tasks[0].grasp_switch);
+  ASSERT_OK_AND_ASSIGN(const JobConfig off, Parse(WithSwitch(JobText(), "false")));
+  EXPECT_FALSE(off.objects[0].tasks[0].grasp_switch);
+  ASSERT_OK_AND_ASSIGN(const JobConfig absent, Parse(JobText()));
+  EXPECT_FALSE(absent.objects[0].tasks[0].grasp_switch);
+  for (const std::string bad : {"yes", "1", "maybe", "[true]", "{a: 1}"}) {
+    EXPECT_THAT(Parse(WithSwitch(JobText(), bad)),
+                StatusIs(absl::StatusCode::kInvalidArgument,
+                         AllOf(HasSubstr("job.yaml:8:"), HasSubstr("'grasp_switch' must be true or false"))))
+        << bad;
+  }
+}
+
+TEST_F(JobTest, GraspSwitchTaskIsOneUnitOverTheGraspList) {
+  // Two tasks: the switching one is one unit, the other one per grasp.
+  std::string text = WithSwitch(JobText(), "true");
+  text.replace(text.find("trajectories_per_unit"), 0,
+               "      - {name: half, start: {door_joint: 0.0}, goal: {door_joint: 0.6}}\n");
+  ASSERT_OK_AND_ASSIGN(JobConfig job, Parse(text));
+  ASSERT_OK_AND_ASSIGN(ValidatedJob v, ValidateJob(job));
+  ASSERT_EQ(v.units.size(), 3u);
+  EXPECT_EQ(v.units[0].id, "kitchen_basic__wall_cabinet__switch__open");
+  EXPECT_TRUE(v.units[0].grasp_switch);
+  EXPECT_EQ(v.units[0].grasps, (std::vector<int>{0, 1}));
+  EXPECT_EQ(v.units[0].grasp, 0);
+  EXPECT_EQ(v.units[0].seed, UnitSeed(9, "kitchen_basic", "wall_cabinet", kSwitchGraspId, "open"));
+  EXPECT_EQ(v.units[1].id, "kitchen_basic__wall_cabinet__front_center__half");
+  EXPECT_FALSE(v.units[1].grasp_switch);
+  EXPECT_EQ(v.units[1].grasps, (std::vector<int>{0}));
+  EXPECT_EQ(v.units[2].grasps, (std::vector<int>{1}));
+  // No grasp list: all of the object's grasps form the context list.
+  job.objects[0].grasps.clear();
+  ASSERT_OK_AND_ASSIGN(v, ValidateJob(job));
+  ASSERT_EQ(v.units.size(), 7u);  // 1 switching unit + 6 grasps of "half"
+  EXPECT_EQ(v.units[0].grasps, (std::vector<int>{0, 1, 2, 3, 4, 5}));
+}
+
+TEST_F(JobTest, GraspSwitchNeedsTwoGraspsOnOneLinkBeforeAnyWork) {
+  ASSERT_OK_AND_ASSIGN(const JobConfig one, Parse(WithSwitch(JobText(), "true", "[front_center]")));
+  EXPECT_THAT(ValidateJob(one),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       AllOf(HasSubstr("task 'open'"), HasSubstr("grasp_switch needs at least two grasps"),
+                             HasSubstr("the job lists 1 for object 'wall_cabinet' (front_center)"))));
+  ASSERT_OK_AND_ASSIGN(const JobConfig twice, Parse(WithSwitch(JobText(), "true", "[front_center, 0]")));
+  EXPECT_THAT(ValidateJob(twice), StatusIs(absl::StatusCode::kInvalidArgument,
+                                           HasSubstr("grasp_switch lists a grasp twice (front_center, front_center)")));
+  EXPECT_FALSE(fs::exists(dir_ / "out")) << "nothing may be created before every check passed";
+
+  // Objects of their own (the wall cabinet's URDF): one grasp only, and two
+  // grasps on different links.
+  const std::string urdf = ProjectFile("configs/objects/wall_cabinet.urdf");
+  const std::string head = absl::StrCat("urdf: ", urdf,
+                                        "\nfixed_link: cabinet_body\nhandle_link: door_handle\ntask_joints: "
+                                        "[door_joint]\ndefault_joint_values: {door_joint: 0.0}\ngrasps:\n");
+  std::ofstream(dir_ / "one_grasp.yaml") << "name: one_grasp\n"
+                                         << head << "  - {name: only, xyz: [0, 0, 0], rpy: [0, -1.5707963267949, 0]}\n";
+  std::ofstream(dir_ / "two_links.yaml") << "name: two_links\n"
+                                         << head << "  - {name: bar, xyz: [0, 0, 0], rpy: [0, -1.5707963267949, 0]}\n"
+                                         << "  - {name: carcass, link: cabinet_body, xyz: [0.3, 0, 0.3], rpy: [0, "
+                                            "-1.5707963267949, 0]}\n";
+  for (const std::string object : {"one_grasp", "two_links"}) {
+    std::ofstream(dir_ / (object + "_scene.yaml"))
+        << "name: " << object << "_scene\nelements:\n  - {name: cabinet, type: object, config: " << object
+        << ".yaml, xyz: [1.5, 0, 1.35], rpy: [0, 0, 3.14159265358979]}\n";
+  }
+  auto job_for = [&](const std::string& object) {
+    return absl::StrCat("robot: ", ProjectFile("configs/robots/summit_franka.yaml"), "\nscenes: [", object,
+                        "_scene.yaml]\nobjects:\n  - element: cabinet\n    tasks:\n      - {name: open, goal: "
+                        "{door_joint: 1.2}, grasp_switch: true}\noutput: {dir: ",
+                        (dir_ / "out").string(), "}\n");
+  };
+  ASSERT_OK_AND_ASSIGN(const JobConfig single,
+                       ParseJob(job_for("one_grasp"), dir_.string(), (dir_ / "single.yaml").string()));
+  EXPECT_THAT(ValidateJob(single),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       AllOf(HasSubstr("single.yaml"), HasSubstr("the object has 1 for object 'one_grasp' (only)"))));
+  ASSERT_OK_AND_ASSIGN(const JobConfig links,
+                       ParseJob(job_for("two_links"), dir_.string(), (dir_ / "links.yaml").string()));
+  EXPECT_THAT(ValidateJob(links), StatusIs(absl::StatusCode::kInvalidArgument,
+                                           HasSubstr("grasp_switch needs grasps on one link; 'bar' holds "
+                                                     "'door_handle', 'carcass' holds 'cabinet_body'")));
+  EXPECT_FALSE(fs::exists(dir_ / "out")) << "nothing may be created before every check passed";
+}
+
+TEST_F(JobTest, JobHashSeesGraspSwitchAndKeepsOlderHashes) {
+  ASSERT_OK_AND_ASSIGN(const JobConfig absent, Parse(JobText()));
+  ASSERT_OK_AND_ASSIGN(const JobConfig off, Parse(WithSwitch(JobText(), "false")));
+  ASSERT_OK_AND_ASSIGN(const JobConfig on, Parse(WithSwitch(JobText(), "true")));
+  EXPECT_EQ(JobHash(off), JobHash(absent));
+  EXPECT_NE(JobHash(on), JobHash(absent));
+}
+
 }  // namespace
 }  // namespace automoma
