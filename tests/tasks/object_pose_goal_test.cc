@@ -254,6 +254,23 @@ TEST(ObjectPoseGoal, MovingObjectSpheresAreWorldSpheres) {
     for (const int k : t->context->world_spheres) world_links.insert(t->context->spheres->link[k]);
     for (const VkcObjectLink& l : vkc.object_links) EXPECT_TRUE(world_links.contains(l.link)) << l.name;
     EXPECT_TRUE(t->context->validation->world_excluded_links.empty());
+    // Robot–object pairs away from the grasp stay checked: the base and the
+    // object's root (chair legs, box body), in the planner's sphere pairs and
+    // in the validator's mask.
+    const int base = vkc.model.LinkIndex(Robot().base_link);
+    const int root = vkc.object_links[vkc.ObjectLinkIndex(t->object.tree.root_link)].link;
+    ASSERT_GE(base, 0);
+    EXPECT_FALSE(t->context->validation->self_mask.ignored(base, root));
+    const collision::SelfCollisionModel& self = *t->context->self;
+    const collision::SphereModel& sp = *t->context->spheres;
+    bool paired = false;
+    for (int p = 0; p < self.num_pairs() && !paired; ++p) {
+      const int a = sp.link[self.pair_a[p]], b = sp.link[self.pair_b[p]];
+      paired = (a == base && b == root) || (a == root && b == base);
+    }
+    EXPECT_TRUE(paired);
+    std::cout << t->object.name << ": " << t->context->world_spheres.size() << " world spheres, " << self.num_pairs()
+              << " self pairs\n";
   }
 }
 
