@@ -430,6 +430,8 @@ absl::StatusOr<std::vector<PlanAnswer>> Client::Plan(const std::string& vkc_id,
     if (spec.goal_state) {
       auto s = StateToWire(*spec.goal_state, dof_names, item->mutable_goal_state(), absl::StrCat("items[", i, "].goal_state"));
       if (!s.ok()) return s;
+    } else if (spec.goal_object_pose) {
+      *item->mutable_goal_object_pose()->mutable_pose() = PoseToWire(*spec.goal_object_pose);
     } else if (!spec.goal_object.empty()) {
       JointsToWire(spec.goal_object, item->mutable_goal_object());
     }

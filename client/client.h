@@ -59,6 +59,10 @@ struct PlanItemSpec {
   std::optional<Eigen::VectorXd> start_state{};
   std::map<std::string, double> goal_object{};
   std::optional<Eigen::VectorXd> goal_state{};
+  /// World pose of the object's world-fixed link at the goal, on a VKC
+  /// built with constraint planar (push) or free (carry); without a start
+  /// the object starts at the VKC's placement.
+  std::optional<Eigen::Isometry3d> goal_object_pose{};
 };
 
 /// One item's plan; X is n × T in the `dof_names` order, spaced dt (s).
@@ -112,7 +116,7 @@ struct VkcSpec {
   Eigen::Isometry3d X_WObject = Eigen::Isometry3d::Identity();  // object root in W
   std::map<std::string, double> object_state{};  // original object convention; unnamed joints keep their defaults
   std::vector<std::string> task_joints{};        // object joints left actuated; empty = the object's
-  v1::ChainConstraint constraint = v1::CHAIN_CONSTRAINT_UNSPECIFIED;  // = FIXED; rigid objects are FREE
+  v1::ChainConstraint constraint = v1::CHAIN_CONSTRAINT_UNSPECIFIED;  // = the object's declared one
 };
 
 /// A compiled VKC on the server: x = [q_B, q_M, q_O] in `dof_names` order.

@@ -169,7 +169,9 @@ grpc::ServerUnaryReactor* PlannerService::BuildVkc(Context* context, const v1::B
     }
     AUTOMOMA_ASSIGN_OR_RETURN(spec.object_state, JointMapFromWire(request->object_state(), "object_state"));
     spec.task_joints.assign(request->task_joints().begin(), request->task_joints().end());
-    AUTOMOMA_ASSIGN_OR_RETURN(spec.constraint, FromWire(request->constraint()));
+    if (request->constraint() != v1::CHAIN_CONSTRAINT_UNSPECIFIED) {
+      AUTOMOMA_ASSIGN_OR_RETURN(spec.constraint, FromWire(request->constraint()));
+    }
     if (!request->scene_id().empty()) {
       return absl::UnimplementedError("BuildVkc.scene_id (base limits from scene bounds) needs scene loading, not yet served");
     }

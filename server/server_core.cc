@@ -413,7 +413,13 @@ absl::StatusOr<Loaded<LoadedVkc>> ServerCore::BuildVkc(const BuildVkcSpec& spec)
   task.grasp_link = grasp.link;
   task.X_HE = grasp.X_LinkTcp;
   task.task_joints = spec.task_joints.empty() ? object->task_joints : spec.task_joints;
-  task.constraint = object->is_rigid() ? ChainConstraint::kFree : spec.constraint;
+  if (spec.constraint) {
+    task.constraint = object->is_rigid() ? ChainConstraint::kFree : *spec.constraint;
+  } else if (object->is_rigid() || object->constraint == ObjectConstraint::kFree) {
+    task.constraint = ChainConstraint::kFree;
+  } else {
+    task.constraint = object->constraint == ObjectConstraint::kPlanar ? ChainConstraint::kPlanar : ChainConstraint::kFixed;
+  }
 
   std::string state_key, task_key = absl::StrJoin(task.task_joints, ",");
   for (const auto& [name, value] : task.object_joint_values) absl::StrAppend(&state_key, name, "=", value, ";");

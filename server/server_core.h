@@ -69,7 +69,9 @@ struct BuildVkcSpec {
   Eigen::Isometry3d X_W_object = Eigen::Isometry3d::Identity();
   std::map<std::string, double> object_state;  // original object convention; missing → defaults
   std::vector<std::string> task_joints;        // empty → the object's task joints
-  ChainConstraint constraint = ChainConstraint::kFixed;
+  /// Unset: the object's declared constraint (ObjectDescription::constraint;
+  /// a rigid object without a fixed link is carried: kFree).
+  std::optional<ChainConstraint> constraint;
 };
 
 /// A kinematic model the FK and IK RPCs can evaluate: a robot or a VKC.

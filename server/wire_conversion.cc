@@ -381,7 +381,10 @@ absl::StatusOr<tasks::PlanItem> PlanItemFromWire(const v1::PlanItem& wire, const
       item.start_object = *q;
       break;
     }
-    default: return absl::InvalidArgumentError(absl::StrCat(field, " has no start: set start_state or start_object"));
+    default:
+      // An object-pose item starts at the VKC's placement.
+      if (wire.goal_case() == v1::PlanItem::kGoalObjectPose) break;
+      return absl::InvalidArgumentError(absl::StrCat(field, " has no start: set start_state or start_object"));
   }
   switch (wire.goal_case()) {
     case v1::PlanItem::kGoalState: {
@@ -396,9 +399,34 @@ absl::StatusOr<tasks::PlanItem> PlanItemFromWire(const v1::PlanItem& wire, const
       item.goal_object = *q;
       break;
     }
-    case v1::PlanItem::kGoalObjectPose:
-      return absl::UnimplementedError(absl::StrCat(field, ".goal_object_pose (rigid-object relocation) is not served yet"));
-    default: return absl::InvalidArgumentError(absl::StrCat(field, " has no goal: set goal_state or goal_object"));
+    case v1::PlanItem::kGoalObjectPose: {
+      const v1::FramedPose& target = wire.goal_object_pose();
+      const std::string where = field + ".goal_object_pose";
+      if (vkc.constraint == ChainConstraint::kFixed) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            where, " needs a VKC built with constraint planar or free; this VKC holds its object fixed "
+                   "(set goal_object for its joints)"));
+      }
+      if (!target.frame().empty()) {
+        const int l = vkc.ObjectLinkIndex(target.frame());
+        if (l < 0 || vkc.object_links[l].link != vkc.fixed_link) {
+          return absl::InvalidArgumentError(absl::StrCat(where, ".frame: '", target.frame(),
+                                                         "' is not the object's world-fixed link (leave it empty)"));
+        }
+      }
+      if (!target.parent_frame().empty() && target.parent_frame() != "world") {
+        return absl::InvalidArgumentError(absl::StrCat(where, ".parent_frame: '", target.parent_frame(),
+                                                       "' is not supported; targets are in 'world'"));
+      }
+      if (!target.has_pose()) return absl::InvalidArgumentError(absl::StrCat(where, ".pose is missing"));
+      auto X = PoseFromWire(target.pose(), where + ".pose");
+      if (!X.ok()) return X.status();
+      item.goal_object_pose = *X;
+      break;
+    }
+    default:
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, " has no goal: set goal_state, goal_object or goal_object_pose"));
   }
   return item;
 }

@@ -290,7 +290,7 @@ TEST_F(PlanRpcTest, BadPlanAndValidateInputGetPreciseErrors) {
          for (size_t i = 0; i + 1 < dofs_.size(); ++i) { s->add_names(dofs_[i]); s->add_values(0); } }),
        Code::kInvalidArgument, "items[0].start_state names 10 joints but the model has 11 DoF"},
       {"plan: relocation", plan([](auto& r) { r.mutable_items(0)->mutable_goal_object_pose()->set_frame("x"); }),
-       Code::kUnimplemented, "goal_object_pose"},
+       Code::kInvalidArgument, "goal_object_pose needs a VKC built with constraint planar or free"},
       {"plan: bad dt", plan([](auto& r) { r.mutable_options()->set_dt(-0.1); }), Code::kInvalidArgument, "options.dt"},
       {"plan: bad waypoints", plan([](auto& r) { r.mutable_options()->set_num_waypoints(1); }), Code::kInvalidArgument,
        "num_waypoints 1 is outside [2, 1024]"},
@@ -417,6 +417,65 @@ TEST_F(PlanRpcTest, CallsMergedIntoOneBatchPlanAsTheyWouldAlone) {
       const Eigen::MatrixXd X = FromWire(wire.trajectory());
       ASSERT_EQ(X.cols(), expected.cols()) << "call " << c << " item " << i;
       EXPECT_LT((X - expected).cwiseAbs().maxCoeff(), 1e-12) << "call " << c << " item " << i;
+    }
+  }
+}
+
+// A planar push over the wire (typed client): BuildVkc takes the chair's
+// declared constraint (planar), the item has only goal_object_pose (the
+// chair starts at the VKC's placement), the answer equals PlanTasks
+// in-process, and the chair ends at the goal (FK of the VKC).
+TEST_F(PlanRpcTest, ChairPushWithAnObjectPoseGoalEqualsInProcessPlanTasks) {
+  ASSERT_OK_AND_ASSIGN(auto robot, client_->LoadRobot(ProjectFile("configs/robots/summit_franka.yaml")));
+  ASSERT_OK_AND_ASSIGN(auto chair, client_->LoadObject(ProjectFile("configs/objects/chair.yaml")));
+  VkcSpec spec;
+  spec.robot_id = robot.robot_id();
+  spec.object_id = chair.object_id();
+  spec.X_WObject.translation() = Eigen::Vector3d(1.0, 0.0, 0.0);
+  ASSERT_OK_AND_ASSIGN(VkcInfo info, client_->BuildVkc(spec));
+  Eigen::Isometry3d goal = Eigen::Isometry3d::Identity();
+  goal.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  goal.translation() = Eigen::Vector3d(1.5, 0.0, 0.0);
+  v1::PlanOptions options = DoorRequest(0, 0).options();
+  ASSERT_OK_AND_ASSIGN(auto answers, client_->Plan(info.vkc_id, info.dof_names, {{.goal_object_pose = goal}}, options));
+  ASSERT_EQ(answers.size(), 1u);
+  ASSERT_EQ(answers[0].status, v1::SUCCESS) << answers[0].message << " / " << answers[0].validation.message();
+
+  // In-process: the same VKC (the chair's own constraint) and options.
+  ASSERT_OK_AND_ASSIGN(ObjectDescription object, LoadObjectConfig(ProjectFile("configs/objects/chair.yaml")));
+  ASSERT_EQ(object.constraint, ObjectConstraint::kPlanar);
+  VkcTask task;
+  task.fixed_link = object.fixed_link;
+  task.X_W_object = spec.X_WObject;
+  task.object_joint_values = object.default_joint_values;
+  task.grasp_link = object.grasps[0].link;
+  task.X_HE = object.grasps[0].X_LinkTcp;
+  task.task_joints = object.task_joints;
+  task.constraint = ChainConstraint::kPlanar;
+  ASSERT_OK_AND_ASSIGN(Vkc built, BuildVkc(MakeVkcRobot(robot_), object.tree, task));
+  auto vkc = std::make_shared<const Vkc>(std::move(built));
+  ASSERT_EQ(vkc->model.dof_names, info.dof_names);
+  ASSERT_OK_AND_ASSIGN(auto context, tasks::BuildPlanningContext(vkc, robot_, nullptr, ""));
+  tasks::PlanItem item;
+  item.goal_object_pose = goal;
+  ASSERT_OK_AND_ASSIGN(auto local, tasks::PlanTasks(*context, {&item, 1}, DoorOptions()));
+  ASSERT_EQ(local[0].status, tasks::PlanStatus::kSuccess) << local[0].message;
+  const Eigen::MatrixXd& expected = local[0].timed->samples.cols() > 0 ? local[0].timed->samples : local[0].timed->waypoints;
+  ASSERT_EQ(answers[0].X.cols(), expected.cols());
+  EXPECT_LT((answers[0].X - expected).cwiseAbs().maxCoeff(), 1e-12);
+
+  // The chair's root ends at the goal, on the floor plane all along.
+  Data data(vkc->model);
+  const int root = vkc->ObjectLinkIndex(object.tree.root_link);
+  ASSERT_GE(root, 0);
+  for (int k = 0; k < answers[0].X.cols(); ++k) {
+    ForwardKinematics(vkc->model, data, answers[0].X.col(k));
+    const Eigen::Isometry3d X_WF = ObjectLinkPose(*vkc, data, root);
+    EXPECT_LT(std::abs(X_WF.translation().z()), 1e-3) << "sample " << k;
+    EXPECT_LT(std::acos(std::min(1.0, X_WF.linear()(2, 2))), 0.01) << "sample " << k;
+    if (k + 1 == answers[0].X.cols()) {
+      EXPECT_LT((X_WF.translation() - goal.translation()).norm(), 1e-3);
+      EXPECT_LT(Eigen::AngleAxisd(goal.linear().transpose() * X_WF.linear()).angle(), 0.01);
     }
   }
 }
