@@ -5,7 +5,7 @@ usage: check_dataset.py REFERENCE_DIR CANDIDATE_DIR
 Both must hold a manifest.json whose every file exists, has the listed SHA-256 and
 size, opens with h5py, and has num_demos == the manifest's valid count. The two
 datasets must list the same units and hold the same trajectories (seeds, joint_pos,
-object_joint_pos, actions); no seed may appear twice. No temporary files may remain.
+object_joint_pos, actions, grasp ids/names and switch indices); no seed may appear twice. No temporary files may remain.
 Exits 0 when all holds, else prints what differs and exits 1.
 """
 import hashlib
@@ -39,6 +39,9 @@ def load(directory, errors):
                     "joint_pos": d["obs/joint_pos"][:],
                     "object_joint_pos": d["obs/object_joint_pos"][:],
                     "actions": d["actions"][:],
+                    "grasps": ([int(g) for g in d.attrs["grasp_ids"]],
+                               [g.decode() if isinstance(g, bytes) else g for g in d.attrs["grasp_names"]],
+                               int(d.attrs["transition_begin_index"]), int(d.attrs["grasp_switch_index"])),
                 })
         if entry["unit"] in units:
             errors.append(f"{directory}: unit {entry['unit']} listed twice")
@@ -68,6 +71,8 @@ def main():
         for i, (x, y) in enumerate(zip(a, b)):
             if x["seed"] != y["seed"]:
                 errors.append(f"{unit} demo {i}: seed {x['seed']} vs {y['seed']}")
+            if x["grasps"] != y["grasps"]:
+                errors.append(f"{unit} demo {i}: grasps {x['grasps']} vs {y['grasps']}")
             for key in ("joint_pos", "object_joint_pos", "actions"):
                 if x[key].shape != y[key].shape or not np.array_equal(x[key], y[key]):
                     errors.append(f"{unit} demo {i}: {key} differs")

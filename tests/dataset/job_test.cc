@@ -74,6 +74,16 @@ TEST_F(JobTest, PaperKitchensJobValidates) {
   EXPECT_EQ(v.units.back().id, "kitchen_level6__task_wall_cabinet__front_lower__open_door");
 }
 
+TEST_F(JobTest, DishwasherSwitchJobValidates) {
+  ASSERT_OK_AND_ASSIGN(JobConfig job, LoadJob(ProjectFile("configs/jobs/dishwasher_switch.yaml")));
+  job.output_dir = (dir_ / "switch").string();
+  ASSERT_OK_AND_ASSIGN(const ValidatedJob v, ValidateJob(job));
+  ASSERT_EQ(v.units.size(), 1u);
+  EXPECT_EQ(v.units[0].id, "kitchen_basic__dishwasher__switch__open_fully");
+  EXPECT_TRUE(v.units[0].grasp_switch);
+  EXPECT_EQ(v.units[0].grasps.size(), 2u);
+}
+
 TEST_F(JobTest, GraspsByNameOrIndexAndAllByDefault) {
   ASSERT_OK_AND_ASSIGN(JobConfig job, Parse(JobText()));
   ASSERT_OK_AND_ASSIGN(ValidatedJob v, ValidateJob(job));

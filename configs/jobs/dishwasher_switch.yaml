@@ -1,0 +1,24 @@
+# dishwasher_switch: grasp switching in a dataset job — summit_franka opens the
+# kitchen_basic dishwasher door from closed to 1.2 rad (the handle ends ~0.3 m
+# above the floor). Per item the planner first tries each listed grasp alone
+# and otherwise switches (engine/tasks/grasp_switch.h): grasp A up to φ_mid,
+# release – move – regrasp, grasp B to the goal. The episodes say which
+# (grasp_names, transition_begin_index, grasp_switch_index; -1 = one grasp).
+# One unit (kitchen_basic__dishwasher__switch__open_fully) × 4 items; measured
+# 4/4 valid, 2 of them switched (front_neg_y → from_door_top_45 at 0.6 rad),
+# 37 s on one thread.
+# `automoma generate configs/jobs/dishwasher_switch.yaml --local`.
+# Relative paths are relative to this file (engine/dataset/job.h documents every key).
+name: dishwasher_switch
+robot: ../robots/summit_franka.yaml
+scenes: [../scenes/kitchen_basic.yaml]
+objects:
+  - element: dishwasher
+    grasps: [front_neg_y, from_door_top_45]     # the context list of the switch (A and B among them)
+    tasks:
+      - {name: open_fully, start: {door_joint: 0.0}, goal: {door_joint: 1.2}, grasp_switch: true}
+trajectories_per_unit: 4
+ik: {seeds: 64, clusters: 4}
+validation: {max_position_drift: 0.01, max_rotation_drift: 0.05}   # m, rad (DESIGN.md §3 step 4)
+seed: 1
+output: {dir: ../../out/dishwasher_switch, format: hdf5}
