@@ -79,20 +79,57 @@ Eigen::MatrixXd VkcStates(const Vkc& vkc, const EpisodeRecord& e) {
   return X;
 }
 
-TEST(GraspSwitchJobTest, SwitchUnitWritesASplicedTrajectoryThatValidatesPiecewise) {
-  std::string pattern = (fs::temp_directory_path() / "automoma_grasp_switch_job_XXXXXX").string();
-  const fs::path dir = mkdtemp(pattern.data());
-  ASSERT_OK_AND_ASSIGN(JobConfig config, ParseJob(kJob, ProjectFile("tests/dataset"), "grasp_switch_job_test.yaml"));
-  config.output_dir = dir.string();
-  ASSERT_OK_AND_ASSIGN(const ValidatedJob job, ValidateJob(config));
+// The job, planned once for the suite; the planner's results are kept for
+// the replay test.
+class GraspSwitchJobTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    std::string pattern = (fs::temp_directory_path() / "automoma_grasp_switch_job_XXXXXX").string();
+    dir_ = new fs::path(mkdtemp(pattern.data()));
+    auto config = ParseJob(kJob, ProjectFile("tests/dataset"), "grasp_switch_job_test.yaml");
+    ASSERT_TRUE(config.ok()) << config.status();
+    config->output_dir = (*dir_ / "run").string();
+    auto job = ValidateJob(*config);
+    ASSERT_TRUE(job.ok()) << job.status();
+    job_ = new ValidatedJob(*std::move(job));
+    plans_ = new std::vector<PlannedTrajectory>();
+    RunOptions options;
+    const UnitPlanner planner = MakeTaskPlanner(*job_, FastOptions());
+    options.planner = [planner](const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
+                                const std::atomic<bool>* cancel) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
+      auto planned = planner(unit, seeds, cancel);
+      if (planned.ok()) *plans_ = *planned;
+      return planned;
+    };
+    options.planner_name = "tasks";
+    auto summary = RunJob(*job_, options);
+    ASSERT_TRUE(summary.ok()) << summary.status();
+    summary_ = new JobSummary(*std::move(summary));
+  }
+  static void TearDownTestSuite() {
+    if (dir_ != nullptr) fs::remove_all(*dir_);
+  }
+  void SetUp() override {
+    ASSERT_NE(summary_, nullptr) << "the job did not run";
+  }
+  static fs::path* dir_;
+  static ValidatedJob* job_;
+  static JobSummary* summary_;
+  static std::vector<PlannedTrajectory>* plans_;
+};
+fs::path* GraspSwitchJobTest::dir_ = nullptr;
+ValidatedJob* GraspSwitchJobTest::job_ = nullptr;
+JobSummary* GraspSwitchJobTest::summary_ = nullptr;
+std::vector<PlannedTrajectory>* GraspSwitchJobTest::plans_ = nullptr;
+
+TEST_F(GraspSwitchJobTest, SwitchUnitWritesASplicedTrajectoryThatValidatesPiecewise) {
+  const ValidatedJob& job = *job_;
+  const JobSummary& summary = *summary_;
+  const fs::path dir = *dir_ / "run";
   ASSERT_EQ(job.units.size(), 1u);
   const JobUnit& unit = job.units[0];
   EXPECT_EQ(unit.id, "dishwasher_free_space__dishwasher__switch__open_fully");
   EXPECT_TRUE(unit.grasp_switch);
-  RunOptions options;
-  options.planner = MakeTaskPlanner(job, FastOptions());
-  options.planner_name = "tasks";
-  ASSERT_OK_AND_ASSIGN(const JobSummary summary, RunJob(job, options));
   std::cout << "[ info ] valid " << summary.total.valid << " / " << summary.total.attempted << " (planner "
             << summary.total.planner_valid << ") in " << summary.elapsed_s << " s\n";
   EXPECT_EQ(summary.total.attempted, 2);
@@ -198,7 +235,61 @@ TEST(GraspSwitchJobTest, SwitchUnitWritesASplicedTrajectoryThatValidatesPiecewis
       absl::StrCat("/usr/bin/python3 ", ProjectFile("tests/dataset/check_episode_file.py"), " ",
                    (dir / (unit.id + ".hdf5")).string(), " ", (dir / "expected.json").string()));
   EXPECT_EQ(checked.exit_code, 0) << checked.output;
-  fs::remove_all(dir);
+}
+
+// The pipeline's own re-check of a switched trajectory (pipeline.h): the
+// planner's results replayed — unchanged they are written again, bitwise;
+// with the door moved during the transition, with A and B swapped, or with
+// the switch claimed early (B's VKC on samples where the hand is away) they
+// are rejected although the planner calls them valid.
+TEST_F(GraspSwitchJobTest, PipelineRecheckRejectsCorruptedSwitches) {
+  ASSERT_EQ(plans_->size(), 2u);
+  int first = -1;
+  for (size_t i = 0; i < plans_->size(); ++i) {
+    if ((*plans_)[i].valid && (*plans_)[i].switch_index >= 0 && first < 0) first = static_cast<int>(i);
+  }
+  ASSERT_GE(first, 0) << "no switched trajectory to replay";
+  const PlannedTrajectory& good = (*plans_)[first];
+  auto replay = [&](const std::string& name, const PlannedTrajectory& plan) -> absl::StatusOr<JobSummary> {
+    RunOptions options;
+    options.output_dir = (*dir_ / name).string();
+    options.planner_name = "replay";
+    options.planner = [plan](const PlanningUnit&, const std::vector<uint64_t>& seeds,
+                             const std::atomic<bool>*) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
+      return std::vector<PlannedTrajectory>(seeds.size(), plan);
+    };
+    return RunJob(*job_, options);
+  };
+  {
+    ASSERT_OK_AND_ASSIGN(const JobSummary same, replay("same", good));
+    EXPECT_EQ(same.total.valid, 2);
+    const std::string file = job_->units[0].id + ".hdf5";
+    ASSERT_OK_AND_ASSIGN(const auto original, ReadEpisodeFile((*dir_ / "run" / file).string()));
+    ASSERT_OK_AND_ASSIGN(const auto replayed, ReadEpisodeFile((*dir_ / "same" / file).string()));
+    ASSERT_EQ(replayed.size(), 2u);
+    const EpisodeRecord& a = original.at(0);  // the first valid item
+    EXPECT_EQ(replayed[0].joint_pos, a.joint_pos);
+    EXPECT_EQ(replayed[0].object_link_pose, a.object_link_pose);
+    EXPECT_EQ(replayed[0].grasp_ids, a.grasp_ids);
+  }
+  const int nr = static_cast<int>(good.waypoints.rows()) - 1;
+  PlannedTrajectory moved = good;
+  moved.waypoints(nr, (good.transition_begin + good.switch_index) / 2) += 0.05;
+  PlannedTrajectory swapped = good;
+  std::swap(swapped.grasp_a, swapped.grasp_b);
+  PlannedTrajectory early = good;
+  early.switch_index = good.transition_begin + 1;
+  const std::pair<std::string, PlannedTrajectory> bad[] = {{"moved", moved}, {"swapped", swapped}, {"early", early}};
+  for (const auto& [name, plan] : bad) {
+    ASSERT_OK_AND_ASSIGN(const JobSummary s, replay(name, plan));
+    EXPECT_EQ(s.total.planner_valid, 2) << name;
+    EXPECT_EQ(s.total.valid, 0) << name;
+  }
+  // Indices outside the trajectory are the planner's error, not a rejection.
+  PlannedTrajectory outside = good;
+  outside.switch_index = static_cast<int>(good.waypoints.cols());
+  EXPECT_THAT(replay("outside", outside).status(),
+              ::automoma::testing::StatusIs(absl::StatusCode::kInternal, ::testing::HasSubstr("transition")));
 }
 
 }  // namespace
