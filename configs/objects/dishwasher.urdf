@@ -12,10 +12,16 @@
       down toward the floor.
     dishwasher_door: panel x in [0, 0.04], y in [-0.298, 0.298], z in [0, 0.73] of the
       door frame (= body frame translated to the hinge at q = 0).
-    dishwasher_handle: fixed to the door near its top, frame at the centre of a
-      horizontal bar (0.02 x 0.36 x 0.02, along y), axes parallel to the door frame,
-      bar centre 0.06 m in front of the outer face, 0.66 m above the hinge
-      (0.78 m above the floor when closed).
+    dishwasher_handle: a grip bar on the door's TOP EDGE (as on real dishwashers,
+      where the hand takes the door at its top), fixed to the door; frame at the
+      centre of a horizontal bar (0.02 x 0.36 x 0.02, along y), axes parallel to the
+      door frame, bar centre over the middle of the door's thickness (x = 0.02 of the
+      door frame) and 0.02 m above the top edge (z = 0.75: the bar spans z in
+      [0.74, 0.76], a 1 cm gap over the edge), on two posts (0.012 x 0.012 x 0.01)
+      at y = +-0.15 that stand on the edge.  Closed: bar centre 0.87 m above the
+      floor (2 cm above the carcass top).  Open flat (q = 1.57): bar centre 1.31 m
+      out from the back and 0.10 m above the floor, beyond the door's free edge,
+      where a hand can take it from beyond the edge or from above.
     rack_joint: prismatic along +x, 0 .. 0.45 m (rolls out over the open door);
       rack frame at its back-bottom-centre, (x = 0.04, y = 0, z = 0.15) in the body
       frame at q = 0.  An extra branch that is not on the handle's path.
@@ -110,7 +116,7 @@
   <joint name="dishwasher_handle_joint" type="fixed">
     <parent link="dishwasher_door"/>
     <child link="dishwasher_handle"/>
-    <origin xyz="0.1 0 0.66" rpy="0 0 0"/>
+    <origin xyz="0.02 0 0.75" rpy="0 0 0"/>
   </joint>
   <link name="dishwasher_handle">
     <inertial>
@@ -124,13 +130,13 @@
       <material name="steel"/>
     </visual>
     <visual name="dishwasher_handle_post_0">
-      <origin xyz="-0.035 -0.15 0" rpy="0 0 0"/>
-      <geometry><box size="0.05 0.012 0.012"/></geometry>
+      <origin xyz="0 -0.15 -0.015" rpy="0 0 0"/>
+      <geometry><box size="0.012 0.012 0.01"/></geometry>
       <material name="steel"/>
     </visual>
     <visual name="dishwasher_handle_post_1">
-      <origin xyz="-0.035 0.15 0" rpy="0 0 0"/>
-      <geometry><box size="0.05 0.012 0.012"/></geometry>
+      <origin xyz="0 0.15 -0.015" rpy="0 0 0"/>
+      <geometry><box size="0.012 0.012 0.01"/></geometry>
       <material name="steel"/>
     </visual>
     <collision name="dishwasher_handle_bar">
@@ -138,12 +144,12 @@
       <geometry><box size="0.02 0.36 0.02"/></geometry>
     </collision>
     <collision name="dishwasher_handle_post_0">
-      <origin xyz="-0.035 -0.15 0" rpy="0 0 0"/>
-      <geometry><box size="0.05 0.012 0.012"/></geometry>
+      <origin xyz="0 -0.15 -0.015" rpy="0 0 0"/>
+      <geometry><box size="0.012 0.012 0.01"/></geometry>
     </collision>
     <collision name="dishwasher_handle_post_1">
-      <origin xyz="-0.035 0.15 0" rpy="0 0 0"/>
-      <geometry><box size="0.05 0.012 0.012"/></geometry>
+      <origin xyz="0 0.15 -0.015" rpy="0 0 0"/>
+      <geometry><box size="0.012 0.012 0.01"/></geometry>
     </collision>
   </link>
   <joint name="rack_joint" type="prismatic">

@@ -1,8 +1,22 @@
-# dishwasher: door hinged about a horizontal axis at the bottom front edge;
-# the handle ends up low as the door opens, so several grasps rotated about the bar
-# are given for grasp switching.  Root frame dishwasher_body on the floor at the
-# bottom-back-centre (see the URDF).  rack_joint is a non-task branch (locked at
-# its default value when planning the door task).
+# dishwasher: door hinged about a horizontal axis at the bottom front edge, with
+# a grip bar on the door's top edge (see the URDF).  Root frame dishwasher_body
+# on the floor at the bottom-back-centre.  rack_joint is a non-task branch
+# (locked at its default value when planning the door task).
+# Grasps, by the approach direction a (from the gripper toward the bar) in the
+# handle frame's x-z plane, a = cos(alpha) x + sin(alpha) z (x out of the door's
+# front face, z along the door toward its top edge); every one closes across
+# the bar (TCP y in the x-z plane):
+#   front_*          alpha = 45 deg: from the front and above the top edge.  The
+#                    door CLOSED or partly open; with the door flat these come
+#                    from under the floor (bar 0.10 m up).
+#   from_door_edge   alpha = 90 deg: from beyond the top edge, along the door.
+#   from_door_top_45* alpha = 135 deg: from over the top edge, 45 deg from the
+#                    door's inner side: from above and beyond once the door is
+#                    down; on the closed door the hand would pass through the
+#                    carcass top.
+#   The top-edge bar leaves no room for a square-on front grasp (alpha = 0: the
+#   lower finger would sit in the door panel).  alpha = 90 and 135 fall outside
+#   tools/check_assets.py's front-handle rule ("approach into the front face").
 # Grasp convention (same for every object in configs/objects/):
 #   Each grasp is X_HandleTcp: the pose of the gripper TCP frame (robot link
 #   panda_tcp) expressed in the handle link frame; xyz in metres, rpy in radians
@@ -24,10 +38,10 @@ handle_link: dishwasher_handle
 task_joints: [door_joint]
 default_joint_values: {door_joint: 0.0, rack_joint: 0.0}
 grasps:
-  - {name: front_center, xyz: [0, 0, 0], rpy: [1.5707963267949, 0, -1.5707963267949]}
-  - {name: front_pos_y, xyz: [0, 0.08, 0], rpy: [1.5707963267949, 0, -1.5707963267949]}
-  - {name: front_neg_y, xyz: [0, -0.08, 0], rpy: [1.5707963267949, 0, -1.5707963267949]}
-  - {name: front_center_flipped, xyz: [0, 0, 0], rpy: [-1.5707963267949, 0, 1.5707963267949]}
-  - {name: from_door_top_45, xyz: [0, 0, 0], rpy: [2.35619449019234, 0, -1.5707963267949]}
-  - {name: from_door_top_45_pos_y, xyz: [0, 0.08, 0], rpy: [2.35619449019234, 0, -1.5707963267949]}
-  - {name: from_door_bottom_45, xyz: [0, 0, 0], rpy: [0.785398163397448, 0, -1.5707963267949]}
+  - {name: front_center, xyz: [0, 0, 0], rpy: [2.35619449019234, 0, -1.5707963267949]}
+  - {name: front_pos_y, xyz: [0, 0.08, 0], rpy: [2.35619449019234, 0, -1.5707963267949]}
+  - {name: front_neg_y, xyz: [0, -0.08, 0], rpy: [2.35619449019234, 0, -1.5707963267949]}
+  - {name: front_center_flipped, xyz: [0, 0, 0], rpy: [-2.35619449019234, 0, 1.5707963267949]}
+  - {name: from_door_top_45, xyz: [0, 0, 0], rpy: [-2.35619449019234, 0, -1.5707963267949]}
+  - {name: from_door_top_45_pos_y, xyz: [0, 0.08, 0], rpy: [-2.35619449019234, 0, -1.5707963267949]}
+  - {name: from_door_edge, xyz: [0, 0, 0], rpy: [3.14159265358979, 0, -1.5707963267949]}

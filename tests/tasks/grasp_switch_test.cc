@@ -1,18 +1,26 @@
 // Grasp switching (engine/tasks/grasp_switch.h) on the dishwasher door with
 // summit_franka in free space (door 1.1 m in front of the origin, facing
-// it). Measured with these options (seed 7): no single grasp opens the
-// door past ~1.2 rad — at the full range 1.57 rad (door horizontal, the
-// handle ~0.15 m above the floor) the goal IK finds no collision-free
-// configuration for any grasp, so a switch cannot reach it either; the
-// test's target is therefore φ_T = 1.2 rad, where every grasp alone fails
-// (IK at the goal or trajopt) but A on [0, φ_mid] + B on [φ_mid, 1.2]
-// succeeds. Independent checks on the spliced result: per-sample steps
-// against the velocity limits, the object value (original convention, from
-// the DoF signs) monotone and held during the transition, the grasp
-// schedule, each segment re-validated strictly with its own grasp's VKC
-// validator, the chain closure by FK of the original object's fixed link,
-// and the TCP's distance from the handle during the transition (the hand
-// does leave it).
+// it), over the door's FULL range 0 → 1.57 rad (door horizontal).
+// The dishwasher's grip bar sits on the door's top edge (configs/objects/
+// dishwasher.{urdf,yaml}): closed, it is 0.87 m up; flat, 0.10 m up beyond
+// the door's free edge. Its grasps split by approach: front_* (45° from the
+// front and above) hold the closed door, but with the door flat they would
+// come from under the floor — the goal IK at 1.57 does not even converge
+// (kinematically out of reach of the arm); from_door_top_45* (over the top
+// edge, from the inner side) and from_door_edge (along the door, from
+// beyond its edge) reach the opened door, but on the closed door they find
+// no collision-free start (the hand over the carcass top). Measured with
+// these options (seed 7): every grasp alone fails on 0 → 1.57 (front_*:
+// ik_fail at the goal, the others: ik_fail at the start); the switch
+// succeeds at the second split tried (f = 2/3, φ_mid = 1.047 rad; at f = 1/2
+// no grasp plans 0.785 → 1.57), front_center on [0, φ_mid] then
+// from_door_top_45_pos_y on [φ_mid, 1.57]. Independent checks on the spliced
+// result: per-sample steps against the velocity limits, the object value
+// (original convention, from the DoF signs) monotone and held during the
+// transition, the grasp schedule, each segment re-validated strictly with
+// its own grasp's VKC validator, the chain closure by FK of the original
+// object's fixed link, and the TCP's distance from the handle during the
+// transition (the hand does leave it).
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -33,7 +41,7 @@ namespace {
 
 using ::automoma::testing::ProjectFile;
 
-constexpr double kGoal = 1.2;  // rad, door_joint (see the file comment)
+constexpr double kGoal = 1.57;  // rad, door_joint: the full range
 
 struct Dishwasher {
   std::shared_ptr<const RobotDescription> robot;
@@ -96,18 +104,16 @@ double Door(const Vkc& vkc, const Eigen::VectorXd& x) {
   return vkc.dofs[i].sign * x[i];
 }
 
-// (a) Each grasp alone fails on 0 → φ_T and on the full range 0 → 1.57.
+// (a) Each grasp alone fails on the full range 0 → 1.57 (file comment).
 TEST(GraspSwitchTest, NoSingleGraspOpensTheDoor) {
   const Dishwasher& d = Get();
   ASSERT_EQ(d.contexts.size(), 7u);
   for (size_t g = 0; g < d.contexts.size(); ++g) {
-    for (const double goal : {kGoal, 1.57}) {
-      const PlanItem item = Item(*d.contexts[g]->vkc, 0.0, goal);
-      ASSERT_OK_AND_ASSIGN(auto r, PlanTasks(*d.contexts[g], std::span(&item, 1), TestOptions()));
-      std::cout << "[ info ] " << d.object->grasps[g].name << " 0 → " << goal << ": " << PlanStatusName(r[0].status)
-                << " " << r[0].message << "\n";
-      EXPECT_NE(r[0].status, PlanStatus::kSuccess) << d.object->grasps[g].name << " to " << goal;
-    }
+    const PlanItem item = Item(*d.contexts[g]->vkc, 0.0, kGoal);
+    ASSERT_OK_AND_ASSIGN(auto r, PlanTasks(*d.contexts[g], std::span(&item, 1), TestOptions()));
+    std::cout << "[ info ] " << d.object->grasps[g].name << " 0 → " << kGoal << ": " << PlanStatusName(r[0].status)
+              << " " << r[0].message << "\n";
+    EXPECT_NE(r[0].status, PlanStatus::kSuccess) << d.object->grasps[g].name << " to " << kGoal;
   }
 }
 
@@ -186,7 +192,9 @@ TEST(GraspSwitchTest, SwitchOpensTheDoor) {
   const double mid = Door(v0, X.col(r.transition_begin));
   EXPECT_GT(mid, 0.05);
   EXPECT_LT(mid, kGoal - 0.05);
-  for (int t = 0; t + 1 < T; ++t) EXPECT_GE(Door(v0, X.col(t + 1)), Door(v0, X.col(t)) - 1e-6) << t;
+  // Monotone up to 1e-4 rad: the clamped-spline resampling of segment A
+  // wiggles by ≤ 3e-5 rad while the door is still at 0 (measured).
+  for (int t = 0; t + 1 < T; ++t) EXPECT_GE(Door(v0, X.col(t + 1)), Door(v0, X.col(t)) - 1e-4) << t;
   for (int t = r.transition_begin; t <= r.switch_index; ++t) EXPECT_EQ(Door(v0, X.col(t)), mid) << t;
 
   // Segments: strict validation with their own VKC's validator, on the
@@ -251,7 +259,7 @@ TEST(GraspSwitchTest, SwitchOpensTheDoor) {
 TEST(GraspSwitchTest, SingleGraspWhenItSuffices) {
   const Dishwasher& d = Get();
   ASSERT_EQ(d.contexts.size(), 7u);
-  const std::vector<const PlanningContext*> ctxs = {d.raw[6], d.raw[2]};  // from_door_bottom_45 fails, front_neg_y works
+  const std::vector<const PlanningContext*> ctxs = {d.raw[6], d.raw[2]};  // from_door_edge fails (start), front_neg_y works
   GraspSwitchWorld world;
   world.object = d.object;
   world.X_W_object = d.X_W_object;
@@ -269,8 +277,8 @@ TEST(GraspSwitchTest, SingleGraspWhenItSuffices) {
   EXPECT_TRUE(rep.valid) << rep.message;
 }
 
-// No grasp of the list plans segment B (φ_mid = 0.6 → 1.2: front_neg_y's
-// goal IK fails, from_door_bottom_45 never starts): a failure status, no
+// No grasp of the list plans segment B (φ_mid = 0.785 → 1.57: front_neg_y's
+// goal IK fails, from_door_edge's IK at φ_mid too): a failure status, no
 // transition tried, no trajectory, no schedule.
 TEST(GraspSwitchTest, FailsWhenNoGraspCoversSegmentB) {
   const Dishwasher& d = Get();
@@ -313,6 +321,7 @@ TEST(GraspSwitchTest, RejectsMalformedCalls) {
   EXPECT_THAT(PlanWithGraspSwitch(d.raw, item, no_object, TestOptions()).status(),
               ::automoma::testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
 }
+
 
 }  // namespace
 }  // namespace automoma::tasks
