@@ -204,7 +204,11 @@ TEST_F(GraspSwitchJobTest, SwitchUnitWritesASplicedTrajectoryThatValidatesPiecew
 
     // Controls: B's samples under A's VKC open the chain; a 0.2 rad jump of
     // the first arm joint after the switch breaks the limits.
-    const auto wrong_vkc = validate::ValidateTrajectory(*contexts[0]->validation, XB, dt, v);
+    // (Drift only: under A's VKC the door B holds is placed where the robot
+    // would pass through it, so a collision would be reported first.)
+    validate::ValidationOptions drift_only = v;
+    drift_only.check_collision = false;
+    const auto wrong_vkc = validate::ValidateTrajectory(*contexts[0]->validation, XB, dt, drift_only);
     EXPECT_FALSE(wrong_vkc.valid);
     EXPECT_EQ(wrong_vkc.kind, validate::ViolationKind::kChainDrift) << wrong_vkc.message;
 
