@@ -405,11 +405,7 @@ absl::StatusOr<ValidatedJob> ValidateJob(const JobConfig& job) {
                                                        scene.name, "' is not an object"));
       }
       const ObjectDescription& description = *element->object;
-      if (!description.is_rigid() && description.fixed_link != description.tree.root_link) {
-        return absl::UnimplementedError(absl::StrCat(where, ": object '", description.name, "' is fixed to the world at '",
-                                                     description.fixed_link, "', not at its root link '",
-                                                     description.tree.root_link, "'; jobs need the root fixed"));
-      }
+      const bool fixed_below_root = !description.is_rigid() && description.fixed_link != description.tree.root_link;
       if (description.grasps.empty()) {
         return absl::FailedPreconditionError(
             absl::StrCat(where, ": object '", description.name, "' (element '", object.element, "') has no grasps"));
@@ -455,6 +451,15 @@ absl::StatusOr<ValidatedJob> ValidateJob(const JobConfig& job) {
           return absl::OkStatus();
         };
         if (task.grasp_switch) {
+          if (fixed_below_root) {
+            // The transition's static object is placed by its root frame
+            // (GraspSwitchWorld), which moves with the task joints when they
+            // lie between the root and the world-fixed link.
+            return absl::UnimplementedError(absl::StrCat(
+                task_where, ": grasp_switch needs the object fixed to the world at its root link; '",
+                description.name, "' is fixed at '", description.fixed_link, "' (root '",
+                description.tree.root_link, "')"));
+          }
           AUTOMOMA_RETURN_IF_ERROR(CheckSwitchGrasps(description, grasps, task_where));
           AUTOMOMA_RETURN_IF_ERROR(add_unit(grasps, kSwitchGraspId));
           continue;

@@ -123,7 +123,9 @@ struct ValidatedJob {
 /// (InvalidArgument) and inside their limits (OutOfRange "goal door_joint =
 /// 3.5 is outside [0, 1.92] of ..."); the goal differs from the start;
 /// unit ids are unique; grasp_switch tasks list ≥ 2 distinct grasps on one
-/// link (InvalidArgument); the output directory exists or can be created and is
+/// link (InvalidArgument) of an object fixed to the world at its root link
+/// (Unimplemented otherwise; ordinary tasks accept any world-fixed link,
+/// pipeline.h step 1); the output directory exists or can be created and is
 /// writable (FailedPrecondition); format is hdf5. Creates the output
 /// directory. Cost: loading the robot and scenes.
 absl::StatusOr<ValidatedJob> ValidateJob(const JobConfig& job);

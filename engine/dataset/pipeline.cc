@@ -188,6 +188,26 @@ absl::Status CheckSameLayout(const std::vector<std::shared_ptr<const Vkc>>& vkcs
   return absl::OkStatus();
 }
 
+// X_WF, the world pose of the object's world-fixed link F where the scene
+// puts it: X_WE · X_EF(q_scene), FK of the object alone at the element's
+// joint values (E = the object's root frame). X_WE when F is the root (or
+// the object is rigid, carried).
+absl::StatusOr<Eigen::Isometry3d> FixedLinkPose(const SceneElement& element) {
+  const ObjectDescription& object = *element.object;
+  if (object.is_rigid() || object.fixed_link == object.tree.root_link) return element.X_WE;
+  AUTOMOMA_ASSIGN_OR_RETURN(const Model model, CompileModel(object.tree));
+  Eigen::VectorXd q = NeutralConfiguration(model);
+  for (const auto& [joint, value] : element.joint_values) {
+    const int i = model.DofIndex(joint);
+    if (i >= 0) q[i] = value;
+  }
+  Data data(model);
+  ForwardKinematics(model, data, q, element.X_WE);
+  const int fixed = model.LinkIndex(object.fixed_link);
+  if (fixed < 0) return absl::InternalError(absl::StrCat("object '", object.name, "' has no link '", object.fixed_link, "'"));
+  return data.X_WL[fixed];
+}
+
 bool IsStrayTemporary(const std::string& name) { return name.find(".tmp-") != std::string::npos; }
 
 }  // namespace
@@ -360,7 +380,7 @@ absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& opt
     const ObjectDescription& object = *pu.element->object;
     VkcTask task;
     task.fixed_link = object.fixed_link;
-    task.X_W_object = pu.element->X_WE;
+    AUTOMOMA_ASSIGN_OR_RETURN(task.X_W_object, FixedLinkPose(*pu.element));
     task.object_joint_values = state_values;
     task.grasp_link = grasp.link;
     task.X_HE = grasp.X_LinkTcp;

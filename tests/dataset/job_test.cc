@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 
 #include "absl/strings/str_cat.h"
 #include "tests/common/assets.h"
@@ -285,6 +286,42 @@ TEST_F(JobTest, JobHashSeesGraspSwitchAndKeepsOlderHashes) {
   ASSERT_OK_AND_ASSIGN(const JobConfig on, Parse(WithSwitch(JobText(), "true")));
   EXPECT_EQ(JobHash(off), JobHash(absent));
   EXPECT_NE(JobHash(on), JobHash(absent));
+}
+
+// Objects fixed to the world below their URDF root (a link-only "mount"
+// root above the wall cabinet's body): ordinary tasks are accepted (the
+// pipeline targets the fixed link's pose, task_planner_test), grasp
+// switching is refused before any work.
+TEST_F(JobTest, ObjectFixedBelowItsRootAcceptedButNotForGraspSwitching) {
+  std::ifstream in(ProjectFile("configs/objects/wall_cabinet.urdf"));
+  std::stringstream urdf;
+  urdf << in.rdbuf();
+  std::string text = urdf.str();
+  text.replace(text.find("<link name=\"cabinet_body\">"), 0,
+               "<link name=\"mount\"/><joint name=\"mount_joint\" type=\"fixed\"><parent link=\"mount\"/>"
+               "<child link=\"cabinet_body\"/><origin xyz=\"0 0 0.2\"/></joint>\n");
+  std::ofstream(dir_ / "mounted.urdf") << text;
+  std::ofstream(dir_ / "mounted.yaml")
+      << "name: mounted\nurdf: mounted.urdf\nfixed_link: cabinet_body\nhandle_link: door_handle\ntask_joints: "
+         "[door_joint]\ngrasps:\n  - {name: a, xyz: [0, 0, 0], rpy: [0, -1.5707963267949, 0]}\n"
+         "  - {name: b, xyz: [0, 0, 0.05], rpy: [0, -1.5707963267949, 0]}\n";
+  std::ofstream(dir_ / "scene.yaml") << "name: s\nelements:\n  - {name: cabinet, type: object, config: mounted.yaml, "
+                                        "xyz: [1.5, 0, 1.15], rpy: [0, 0, 3.14159265358979]}\n";
+  auto job = [&](bool grasp_switch) {
+    return absl::StrCat("robot: ", ProjectFile("configs/robots/summit_franka.yaml"),
+                        "\nscenes: [scene.yaml]\nobjects:\n  - element: cabinet\n    tasks:\n      - {name: open, goal: "
+                        "{door_joint: 1.2}, grasp_switch: ",
+                        grasp_switch ? "true" : "false", "}\noutput: {dir: ", (dir_ / "out").string(), "}\n");
+  };
+  ASSERT_OK_AND_ASSIGN(const JobConfig switching, ParseJob(job(true), dir_.string(), (dir_ / "j.yaml").string()));
+  EXPECT_THAT(ValidateJob(switching),
+              StatusIs(absl::StatusCode::kUnimplemented,
+                       AllOf(HasSubstr("grasp_switch needs the object fixed to the world at its root link"),
+                             HasSubstr("fixed at 'cabinet_body' (root 'mount')"))));
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+  ASSERT_OK_AND_ASSIGN(const JobConfig ordinary, ParseJob(job(false), dir_.string(), (dir_ / "j.yaml").string()));
+  ASSERT_OK_AND_ASSIGN(const ValidatedJob v, ValidateJob(ordinary));
+  EXPECT_EQ(v.units.size(), 2u);
 }
 
 }  // namespace
