@@ -32,7 +32,13 @@ absl::StatusOr<UnitPlanner> MakePlanner(const GenerateArgs& args, const Validate
   if (args.planner == "synthetic") return MakeSyntheticPlanner(args.synthetic_delay_ms);
   if (args.planner == "tasks") {
 #ifdef AUTOMOMA_HAVE_TASK_PLANNER
-    return MakeTaskPlanner(job);
+    TaskPlannerOptions options;
+    if (args.ik_order == "costs-first") {
+      options.plan.ik_filter_first = false;
+    } else if (args.ik_order != "filter-first") {
+      return absl::InvalidArgumentError(absl::StrCat("unknown --ik-order '", args.ik_order, "' (costs-first | filter-first)"));
+    }
+    return MakeTaskPlanner(job, options);
 #else
     (void)job;
     return absl::UnimplementedError(

@@ -25,6 +25,9 @@ struct GenerateArgs {
   /// physically valid data).
   std::string planner = "tasks";
   int synthetic_delay_ms = 0;
+  /// IK round order of the tasks planner (tasks::PlanOptions::ik_filter_first):
+  /// "filter-first" (default) or "costs-first". Local runs only.
+  std::string ik_order = "filter-first";
 };
 
 /// Validates the whole job first (nothing is planned when a check fails),

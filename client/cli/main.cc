@@ -149,6 +149,8 @@ int main(int argc, char** argv) {
   generate->add_option("--planner", generate_args.planner, "tasks | synthetic (pipeline tests: stand-in data)")
       ->capture_default_str();
   generate->add_option("--synthetic-delay-ms", generate_args.synthetic_delay_ms, "Sleep per synthetic item (tests)");
+  generate->add_option("--ik-order", generate_args.ik_order,
+                       "IK rounds of the tasks planner: costs-first | filter-first (local runs)");
   // automoma scene generate --level N --seed S [--out FILE]: procedural kitchens (local).
   auto* scene = app.add_subcommand("scene", "Scene tools (local)");
   scene->require_subcommand(1);

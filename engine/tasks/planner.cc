@@ -438,9 +438,12 @@ IkOutcomeStates RunIk(const PlanningContext& ctx, const Vkc& vkc, const Eigen::V
   io.retract_gain = 0.0;
   // Round 1 stops at enough_solutions unique solutions; when none of them is
   // collision-free and seeds were left, round 2 runs every seed (another
-  // stream): in a confined kitchen most converged solutions collide.
+  // stream): in a confined kitchen most converged solutions collide. With
+  // ik_filter_first a plain round (no costs, same seeds) comes first.
   std::vector<Eigen::VectorXd> feasible;
-  for (int round = 0; round < 2 && feasible.empty(); ++round) {
+  const int first_round = o.ik_filter_first ? -1 : 0;
+  for (int round = first_round; round < 2 && feasible.empty(); ++round) {
+    io.costs = round < 0 ? std::vector<std::shared_ptr<const IkCostTerm>>{} : ctx.ik_costs;
     if (round == 1) {
       io.enough_solutions = 0;
       io.random_seed = Mix(seed, 23);
@@ -457,7 +460,8 @@ IkOutcomeStates RunIk(const PlanningContext& ctx, const Vkc& vkc, const Eigen::V
     for (const IkSolution& s : res.solutions) {
       if (!InCollision(ctx, s.q)) feasible.push_back(s.q);
     }
-    if (res.interrupted || res.outcome == IkOutcome::kInvalid || res.seeds_tried >= io.num_seeds) break;
+    if (res.interrupted || res.outcome == IkOutcome::kInvalid) break;
+    if (round >= 0 && res.seeds_tried >= io.num_seeds) break;  // every seed ran with the costs
   }
   if (feasible.empty()) {
     if (out.outcome == IkOutcome::kSuccess) out.outcome = IkOutcome::kIkFail;

@@ -11,10 +11,11 @@
 //     front of the grasp frame facing it with the arm at its retract pose,
 //     each such base pose that collides also slid back along the approach
 //     until the base links' spheres clear the ESDF by 2 cm (free-floor
-//     seeds, tried first), plus perturbations; when the first IK round's
-//     solutions all collide and seeds were left, a second round runs every
-//     seed). The context's sphere costs enter IK as SOFT costs
-//     (robot spheres vs the ESDF, self pairs; ≤ ik_collision_rows rows each);
+//     seeds, tried first), plus perturbations; IK rounds: plain IK first
+//     (PlanOptions::ik_filter_first, default), then — only when none of its
+//     solutions is collision-free — the same seeds with the context's sphere
+//     costs, then every seed with the costs (another stream). The costs are
+//     SOFT (robot spheres vs the ESDF, self pairs; ≤ ik_collision_rows rows each);
 //     every IK solution is then checked against the full sphere model (world
 //     spheres incl. the object's, self pairs: penetration ≤
 //     collision.tolerance) and the feasible ones are reduced to ≤
@@ -281,6 +282,12 @@ struct PlanOptions {
   int ik_seeds = 64;
   int ik_clusters = 4;  // K: at most K starts × K goals
   int ik_iterations = 100;
+  /// IK rounds: plain IK + the sphere-model filter first, the collision
+  /// costs only when no plain solution is collision-free (as
+  /// SolveCollisionFreeIk's kFilterFirst); false = the costs from round 1.
+  /// Default by measurement: the paper's kitchen job (paper_kitchens.yaml)
+  /// gives the same 64/72 valid 1.9× faster (bench/RESULTS.md "Dataset").
+  bool ik_filter_first = true;
   double max_pair_yaw = M_PI / 2;  // rad; pairs turning the base more are skipped
   int max_pairs = 8;               // pairs tried per item at most
   // ---- Trajopt.

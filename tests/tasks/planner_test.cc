@@ -190,10 +190,16 @@ void CheckSuccess(const Task& t, const PlanResult& r, double phi_start, double p
   values[t.task_joint] = phi_goal;
   const auto X_ref = testing::TreeFk(t.object.tree, t.X_W_object, values);
   ForwardKinematics(vkc.model, data, r.waypoints.col(T - 1), vkc.X_W_robot_root);
+  // Every link of the object as the original tree places it at φ_goal, up
+  // to the chain error at the fixed link F (≤ 1 mm, checked above) carried
+  // rigidly: a link at lever ℓ from F moves by at most e_p + ℓ·e_R.
+  const Eigen::Isometry3d X_F = ObjectLinkPose(vkc, data, body);
+  const double e_p = (X_F.translation() - t.X_W_object.translation()).norm(), e_R = Angle(X_F, t.X_W_object);
   for (const LinkDescription& link : t.object.tree.links) {
     const Eigen::Isometry3d X = ObjectLinkPose(vkc, data, vkc.ObjectLinkIndex(link.name));
-    EXPECT_LT((X.translation() - X_ref.at(link.name).translation()).norm(), 1e-3) << link.name;
-    EXPECT_LT(Angle(X, X_ref.at(link.name)), 0.01) << link.name;
+    const double lever = (X_ref.at(link.name).translation() - t.X_W_object.translation()).norm();
+    EXPECT_LT((X.translation() - X_ref.at(link.name).translation()).norm(), e_p + lever * e_R + 1e-9) << link.name;
+    EXPECT_LT(Angle(X, X_ref.at(link.name)), e_R + 1e-9) << link.name;
   }
   ASSERT_TRUE(r.timed.has_value());
 }
