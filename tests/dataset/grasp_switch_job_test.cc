@@ -241,6 +241,29 @@ TEST_F(GraspSwitchJobTest, SwitchUnitWritesASplicedTrajectoryThatValidatesPiecew
   EXPECT_EQ(checked.exit_code, 0) << checked.output;
 }
 
+// Deterministic: a second run with a fresh planner (no shared context
+// cache) writes the same trajectories, bit for bit, and the same grasps.
+TEST_F(GraspSwitchJobTest, SameJobAndSeedGiveTheSameSwitches) {
+  RunOptions options;
+  options.output_dir = (*dir_ / "again").string();
+  options.planner = MakeTaskPlanner(*job_, FastOptions());
+  options.planner_name = "tasks";
+  ASSERT_OK_AND_ASSIGN(const JobSummary again, RunJob(*job_, options));
+  EXPECT_EQ(again.total.valid, summary_->total.valid);
+  const std::string file = job_->units[0].id + ".hdf5";
+  ASSERT_OK_AND_ASSIGN(const auto a, ReadEpisodeFile((*dir_ / "run" / file).string()));
+  ASSERT_OK_AND_ASSIGN(const auto b, ReadEpisodeFile((*dir_ / "again" / file).string()));
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].seed, b[i].seed);
+    EXPECT_EQ(a[i].joint_pos, b[i].joint_pos);
+    EXPECT_EQ(a[i].object_joint_pos, b[i].object_joint_pos);
+    EXPECT_EQ(a[i].grasp_ids, b[i].grasp_ids);
+    EXPECT_EQ(a[i].grasp_switch_index, b[i].grasp_switch_index);
+    EXPECT_EQ(a[i].transition_begin_index, b[i].transition_begin_index);
+  }
+}
+
 // The pipeline's own re-check of a switched trajectory (pipeline.h): the
 // planner's results replayed — unchanged they are written again, bitwise;
 // with the door moved during the transition, with A and B swapped, or with
