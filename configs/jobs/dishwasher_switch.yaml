@@ -4,9 +4,10 @@
 # and otherwise switches (engine/tasks/grasp_switch.h): grasp A up to φ_mid,
 # release – move – regrasp, grasp B to the goal. The episodes say which
 # (grasp_names, transition_begin_index, grasp_switch_index; -1 = one grasp).
-# One unit (kitchen_basic__dishwasher__switch__open_fully) × 4 items; measured
-# 4/4 valid, 2 of them switched (front_neg_y → from_door_top_45 at 0.6 rad),
-# 37 s on one thread.
+# One unit (kitchen_basic__dishwasher__switch__open_fully) × 4 items. Measured
+# on the 2-core dev machine, one thread: 4/4 valid in 11–37 s; 1–2 of the 4
+# switch (front_neg_y → from_door_top_45 at φ_mid 0.6 or 0.8 rad), the others
+# succeed with one grasp — the split depends on the planner version.
 # `automoma generate configs/jobs/dishwasher_switch.yaml --local`.
 # Relative paths are relative to this file (engine/dataset/job.h documents every key).
 name: dishwasher_switch
