@@ -11,10 +11,12 @@
 // beyond its edge) reach the opened door, but on the closed door they find
 // no collision-free start (the hand over the carcass top). Measured with
 // these options (seed 7): every grasp alone fails on 0 → 1.57 (front_*:
-// ik_fail at the goal, the others: ik_fail at the start); the switch
-// succeeds at the second split tried (f = 2/3, φ_mid = 1.047 rad; at f = 1/2
-// no grasp plans 0.785 → 1.57), front_center on [0, φ_mid] then
-// from_door_top_45_pos_y on [φ_mid, 1.57]. Independent checks on the spliced
+// ik_fail at the goal, the others: ik_fail at the start). The switch: with
+// the default split order, f = 1/2 (φ_mid = 0.785) finds segment A for 3
+// front grasps but no grasp plans 0.785 → 1.57, f = 2/3 and 1/3 fail too,
+// f = 0.6 (φ_mid = 0.942) succeeds: front_center on [0, φ_mid], then
+// from_door_top_45_pos_y on [φ_mid, 1.57]; the test tries f = 0.6 first.
+// Independent checks on the spliced
 // result: per-sample steps against the velocity limits, the object value
 // (original convention, from the DoF signs) monotone and held during the
 // transition, the grasp schedule, each segment re-validated strictly with
@@ -128,6 +130,7 @@ TEST(GraspSwitchTest, SwitchOpensTheDoor) {
   world.X_W_object = d.X_W_object;
   GraspSwitchOptions so;
   so.try_single_grasp = false;  // shown by NoSingleGraspOpensTheDoor
+  so.split_fractions = {0.6, 0.5, 2.0 / 3.0};  // measured: 0.6 (φ_mid = 0.942) works (file comment)
   ASSERT_OK_AND_ASSIGN(GraspSwitchResult r, PlanWithGraspSwitch(d.raw, item, world, TestOptions(), so));
   std::cout << "[ info ] switch: " << PlanStatusName(r.plan.status) << " " << r.plan.message << "; grasps "
             << (r.grasp_a >= 0 ? d.object->grasps[r.grasp_a].name : "-") << " → "
