@@ -204,7 +204,9 @@ absl::StatusOr<Eigen::Isometry3d> FixedLinkPose(const SceneElement& element) {
   Data data(model);
   ForwardKinematics(model, data, q, element.X_WE);
   const int fixed = model.LinkIndex(object.fixed_link);
-  if (fixed < 0) return absl::InternalError(absl::StrCat("object '", object.name, "' has no link '", object.fixed_link, "'"));
+  if (fixed < 0) {
+    return absl::InternalError(absl::StrCat("object '", object.name, "' has no link '", object.fixed_link, "'"));
+  }
   return data.X_WL[fixed];
 }
 

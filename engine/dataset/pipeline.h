@@ -8,9 +8,9 @@
 // Per unit (scene s, object element e, grasp g, task k):
 //   1. VKC = BuildVkc(MakeVkcRobot(robot), e's object tree, {fixed link F and
 //      X_WO = its pose where the scene puts it (X_WE of e when F is the root,
-//      else X_WE · the object's own FK to F at e's joint values), object state = e's joint values overridden by k.start, grasp g, the
-//      object's task joints}); shared by the units with the same (s, e, g,
-//      start).
+//      else X_WE · the object's own FK to F at e's joint values), object
+//      state = e's joint values overridden by k.start, grasp g, the object's
+//      task joints}); shared by the units with the same (s, e, g, start).
 //   2. seeds_i = ItemSeed(unit.seed, i), i < trajectories_per_unit; the
 //      planner returns one PlannedTrajectory per seed. Same job + seed → same
 //      seeds → same trajectories (the planner must be deterministic in them;

@@ -189,7 +189,8 @@ TEST_F(JobTest, JobHashIgnoresOutputButNotSeed) {
 
 // A job text with the task's grasp_switch value (raw YAML) and grasp list.
 std::string WithSwitch(std::string text, const std::string& value, const std::string& grasps = "[front_center, 1]") {
-  text.replace(text.find("goal: {door_joint: 1.2}}"), 24, absl::StrCat("goal: {door_joint: 1.2}, grasp_switch: ", value, "}"));
+  text.replace(text.find("goal: {door_joint: 1.2}}"), 24,
+               absl::StrCat("goal: {door_joint: 1.2}, grasp_switch: ", value, "}"));
   text.replace(text.find("grasps: [front_center, 1]"), 25, absl::StrCat("grasps: ", grasps));
   return text;
 }
