@@ -1,7 +1,7 @@
 # Test scene for the grasp-switching job (grasp_switch_job_test): the
 # dishwasher alone, 1.1 m in front of the origin and facing it — the setup of
-# tests/tasks/grasp_switch_test.cc (free space there), so the same switch
-# (A up to φ_mid ≈ 0.8 rad, B from there to 1.2 rad) is expected.
+# tests/tasks/grasp_switch_test.cc (free space there). Opening it 0 → 1.2 rad
+# over [front_neg_y, from_door_top_45] switches at φ_mid = 0.8 rad (seed 1).
 name: dishwasher_free_space
 bounds: {min: [-1.5, -1.5, -0.1], max: [2.0, 1.5, 2.3]}
 elements:

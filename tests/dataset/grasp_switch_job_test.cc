@@ -56,8 +56,8 @@ output: {dir: /nonexistent}
 )";
 
 // The small budgets of tests/tasks (tasks_test_util.h FastPlanOptions) but
-// the job's seeds and thresholds; no single-grasp attempt (shown impossible
-// by GraspSwitchTest.NoSingleGraspOpensTheDoor), φ_mid = 0.8 rad first.
+// the job's seeds and thresholds; no single-grasp attempt (this test is about
+// the switch; tests/tasks covers the fallback), φ_mid = 0.8 rad first.
 TaskPlannerOptions FastOptions() {
   TaskPlannerOptions o;
   o.plan.trajopt_seeds = 2;
