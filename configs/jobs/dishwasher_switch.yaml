@@ -5,7 +5,7 @@
 # release – move – regrasp, grasp B to the goal. The episodes say which
 # (grasp_names, transition_begin_index, grasp_switch_index; -1 = one grasp).
 # One unit (kitchen_basic__dishwasher__switch__open_fully) × 4 items. Measured
-# on the 2-core dev machine, one thread: 4/4 valid in 11–37 s; 1–2 of the 4
+# on the 2-core dev machine, one thread: 4/4 valid in 10–37 s; 1–2 of the 4
 # switch (front_neg_y → from_door_top_45 at φ_mid 0.6 or 0.8 rad), the others
 # succeed with one grasp — the split depends on the planner version.
 # `automoma generate configs/jobs/dishwasher_switch.yaml --local`.
