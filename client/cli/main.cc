@@ -10,7 +10,7 @@
 //   automoma --server host:port fk ROBOT.yaml --joint NAME=VALUE ... [--link L ...]   (ForwardKinematics RPC)
 //   automoma [--server host:port] vkc ROBOT.yaml OBJECT.yaml [--grasp N | --grasp-name G] [--object-xyz X Y Z] ...
 //   automoma [--server host:port] ik ROBOT.yaml|--model-id ID --xyz X Y Z [--quat W X Y Z] [--link L] ...
-//   automoma [--server host:port] plan ROBOT.yaml OBJECT.yaml --from A --to B [--grasp N] [--object-xyz X Y Z] ...
+//   automoma [--server host:port] plan ROBOT.yaml OBJECT.yaml (--from A --to B | --goal-xyz X Y Z [--goal-rpy R P Y]) [--grasp N] ...
 //   automoma [--server host:port] validate ROBOT.yaml OBJECT.yaml TRAJECTORY.json [--grasp N] [--object-xyz X Y Z] ...
 
 #include <google/protobuf/util/json_util.h>
@@ -113,14 +113,17 @@ int main(int argc, char** argv) {
   vkc->add_option("--grasp-name", vkc_source.grasp_name, "Grasp by name (instead of --grasp)");
   vkc->add_option("--object-joint", vkc_source.object_joints, "Object joint NAME=VALUE at build time, repeatable");
   vkc->add_option("--task-joint", vkc_source.task_joints, "Object joint left actuated, repeatable (default: the object's)");
-  vkc->add_option("--constraint", vkc_source.constraint, "Chain constraint: fixed | planar | free (default: fixed)")
+  vkc->add_option("--constraint", vkc_source.constraint, "Chain constraint: fixed | planar | free (default: the object's declared one)")
       ->check(CLI::IsMember({"fixed", "planar", "free"}));
-  auto* plan = app.add_subcommand("plan", "Plan the object's joint from --from to --to on the server; JSON, exit 4 if unsolved");
+  auto* plan = app.add_subcommand("plan", "Plan the object's joint --from → --to, or to an object pose --goal-xyz/--goal-rpy, on the server; JSON, exit 4 if unsolved");
   automoma::cli::PlanCommand plan_command;
   add_vkc_options(plan, plan_command.vkc);
   plan->add_option("--joint", plan_command.joint, "Object joint (default: its first joint)");
-  plan->add_option("--from", plan_command.from, "Start value of the joint (rad or m)")->required();
-  plan->add_option("--to", plan_command.to, "Goal value of the joint (rad or m)")->required();
+  plan->add_option("--from", plan_command.from, "Start value of the joint (rad or m)");
+  plan->add_option("--to", plan_command.to, "Goal value of the joint (rad or m)");
+  plan->add_option("--goal-xyz", plan_command.goal_xyz, "Object pose goal instead: world position (m) of its fixed link")
+      ->expected(3);
+  plan->add_option("--goal-rpy", plan_command.goal_rpy, "Object pose goal: roll pitch yaw (rad; default 0 0 0)")->expected(3);
   plan->add_option("--seeds", plan_command.num_seeds, "IK seeds (0 = server default)");
   plan->add_option("--random-seed", plan_command.random_seed, "Seed of the random streams");
   plan->add_option("--time-budget", plan_command.time_budget_s, "Per-item budget, s (0 = none)");

@@ -11,6 +11,7 @@
 #include "absl/strings/str_cat.h"
 #include "client/cli/local_commands.h"
 #include "engine/common/status_macros.h"
+#include "engine/objects/object_config.h"
 
 namespace automoma::cli {
 
@@ -151,18 +152,32 @@ absl::Status PlanCommandRun(Client& client, const PlanCommand& command, std::ost
   if (!vkc.ok()) return vkc.status();
   auto scene_id = LoadSceneOnServer(client, command.scene_file);
   if (!scene_id.ok()) return scene_id.status();
-  std::string joint = command.joint;
-  if (joint.empty()) {
-    if (vkc->object.joint_names().empty()) return absl::InvalidArgumentError("the object has no joints to move");
-    joint = vkc->object.joint_names(0);
-  }
   v1::PlanRequest request;
   request.set_vkc_id(vkc->vkc.vkc_id);
   auto* item = request.add_items();
-  item->mutable_start_object()->add_names(joint);
-  item->mutable_start_object()->add_values(command.from);
-  item->mutable_goal_object()->add_names(joint);
-  item->mutable_goal_object()->add_values(command.to);
+  const bool pose_goal = !command.goal_xyz.empty();
+  if (pose_goal == (command.from.has_value() || command.to.has_value())) {
+    return absl::InvalidArgumentError("give --from and --to (object joint) or --goal-xyz [--goal-rpy] (object pose), not both");
+  }
+  if (pose_goal) {
+    if (command.goal_xyz.size() != 3) return absl::InvalidArgumentError("--goal-xyz takes 3 values (m)");
+    std::vector<double> rpy = command.goal_rpy.empty() ? std::vector<double>{0, 0, 0} : command.goal_rpy;
+    if (rpy.size() != 3) return absl::InvalidArgumentError("--goal-rpy takes 3 values (rad)");
+    const Eigen::Isometry3d X =
+        PoseFromXyzRpy({command.goal_xyz[0], command.goal_xyz[1], command.goal_xyz[2]}, {rpy[0], rpy[1], rpy[2]});
+    *item->mutable_goal_object_pose()->mutable_pose() = PoseToWire(X);
+  } else {
+    if (!command.from || !command.to) return absl::InvalidArgumentError("--from and --to go together");
+    std::string joint = command.joint;
+    if (joint.empty()) {
+      if (vkc->object.joint_names().empty()) return absl::InvalidArgumentError("the object has no joints to move");
+      joint = vkc->object.joint_names(0);
+    }
+    item->mutable_start_object()->add_names(joint);
+    item->mutable_start_object()->add_values(*command.from);
+    item->mutable_goal_object()->add_names(joint);
+    item->mutable_goal_object()->add_values(*command.to);
+  }
   auto* o = request.mutable_options();
   o->set_num_seeds(command.num_seeds);
   o->set_random_seed(command.random_seed);

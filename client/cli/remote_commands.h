@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <ostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -70,7 +71,11 @@ absl::Status BuildVkcCommand(Client& client, const VkcSource& source, std::ostre
 struct PlanCommand {
   VkcSource vkc;
   std::string joint;  // empty = the object's first joint
-  double from = 0.0, to = 0.0;
+  std::optional<double> from, to;  // object joint start/goal (rad or m), or:
+  /// Object pose goal (a VKC whose object moves: planar push, free carry):
+  /// the world pose of its world-fixed link, xyz (m) and rpy (rad); the
+  /// object starts at its placement.
+  std::vector<double> goal_xyz, goal_rpy;
   uint32_t num_seeds = 0;
   uint64_t random_seed = 0;
   double time_budget_s = 0.0;

@@ -211,6 +211,52 @@ TEST(CliTest, PlanThenValidateOnTheServer) {
   EXPECT_THAT(missing.output, HasSubstr("NOT_FOUND"));
 }
 
+// `automoma plan ... --goal-xyz X Y Z --goal-rpy R P Y`: a planar push of the
+// chair (its declared constraint) to an object pose; the chair's root ends
+// there by FK of the VKC built in-process, on the floor all along; the
+// joint form and the pose form together are refused.
+TEST(CliTest, PlanAChairPushToAnObjectPoseOnTheServer) {
+  automoma::testing::ServerProcess server({"--config", ProjectFile("configs/server.yaml")});
+  ASSERT_TRUE(server.started()) << server.error();
+  const std::string files = ProjectFile("configs/robots/summit_franka.yaml") + " " +
+                            ProjectFile("configs/objects/chair.yaml");
+  const std::string prefix = "--server " + server.grpc_address() + " plan " + files + " --object-xyz 1 0 0 ";
+  const auto planned = RunCli(prefix + "--goal-xyz 1.4 0.1 0 --goal-rpy 0 0 0.2 --random-seed 3");
+  ASSERT_EQ(planned.exit_code, 0) << planned.output;
+  const auto json = nlohmann::json::parse(planned.output);
+  EXPECT_EQ(json["status"], "SUCCESS");
+  EXPECT_EQ(json["validation"]["verdict"], "SUCCESS");
+
+  ASSERT_OK_AND_ASSIGN(RobotConfig config, ReadRobotConfigFile(ProjectFile("configs/robots/summit_franka.yaml")));
+  ASSERT_OK_AND_ASSIGN(RobotDescription robot, AssembleRobot(config));
+  ASSERT_OK_AND_ASSIGN(ObjectDescription object, LoadObjectConfig(ProjectFile("configs/objects/chair.yaml")));
+  VkcTask task;
+  task.fixed_link = object.fixed_link;
+  task.X_W_object.translation() = Eigen::Vector3d(1, 0, 0);
+  task.grasp_link = object.grasps[0].link;
+  task.X_HE = object.grasps[0].X_LinkTcp;
+  task.constraint = ChainConstraint::kPlanar;
+  ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildVkc(MakeVkcRobot(robot), object.tree, task));
+  const auto& trajectory = json["trajectory"];
+  ASSERT_EQ(trajectory["joint_names"].get<std::vector<std::string>>(), vkc.model.dof_names);
+  Data data(vkc.model);
+  const int root = vkc.ObjectLinkIndex(object.tree.root_link);
+  Eigen::VectorXd x(vkc.num_dofs());
+  Eigen::Isometry3d X_WF = Eigen::Isometry3d::Identity();
+  for (const auto& row : trajectory["positions"]) {
+    for (int i = 0; i < x.size(); ++i) x[i] = row[i].get<double>();
+    ForwardKinematics(vkc.model, data, x);
+    X_WF = ObjectLinkPose(vkc, data, root);
+    EXPECT_LT(std::abs(X_WF.translation().z()), 1e-3);
+  }
+  EXPECT_LT((X_WF.translation() - Eigen::Vector3d(1.4, 0.1, 0)).norm(), 1e-3);
+  EXPECT_NEAR(std::atan2(X_WF.linear()(1, 0), X_WF.linear()(0, 0)), 0.2, 0.01);
+
+  const auto both = RunCli(prefix + "--from 0 --to 1 --goal-xyz 1.4 0 0");
+  EXPECT_EQ(both.exit_code, 1);
+  EXPECT_THAT(both.output, HasSubstr("not both"));
+}
+
 // `automoma --server ADDR generate JOB.yaml --out DIR`: the job runs on the
 // server (GenerateDataset); the CLI's totals agree with the manifest the
 // server wrote, and the per-scene table is printed from it.
