@@ -46,6 +46,19 @@ void WriteIntListAttr(H5::H5Object& obj, const char* name, const std::vector<int
   if (n > 0) attr.write(H5::PredType::NATIVE_INT, values.data());
 }
 
+void WriteDoubleListAttr(H5::H5Object& obj, const char* name, const std::vector<double>& values) {
+  const hsize_t n = values.size();
+  H5::Attribute attr = obj.createAttribute(name, H5::PredType::IEEE_F64LE, H5::DataSpace(1, &n));
+  if (n > 0) attr.write(H5::PredType::NATIVE_DOUBLE, values.data());
+}
+
+std::vector<double> ReadDoubleListAttr(const H5::H5Object& obj, const char* name) {
+  H5::Attribute attr = obj.openAttribute(name);
+  std::vector<double> values(attr.getSpace().getSimpleExtentNpoints());
+  if (!values.empty()) attr.read(H5::PredType::NATIVE_DOUBLE, values.data());
+  return values;
+}
+
 void WriteMatrix(H5::Group& group, const char* name, const RowMatrix& m) {
   const hsize_t dims[2] = {static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols())};
   H5::DataSet ds = group.createDataSet(name, H5::PredType::IEEE_F64LE, H5::DataSpace(2, dims));
@@ -120,6 +133,15 @@ absl::Status CheckRecord(const EpisodeRecord& e, size_t index) {
     if (!c.m->allFinite()) return fail(absl::StrCat(c.name, " has non-finite values"));
   }
   if (e.timestamps.size() != T || !e.timestamps.allFinite()) return fail("timestamps must have T finite values");
+  if (e.object_pose.size() > 0 && (e.object_pose.rows() != T || e.object_pose.cols() != 7 ||
+                                   !e.object_pose.allFinite())) {
+    return fail(absl::StrCat("object_pose is ", e.object_pose.rows(), "×", e.object_pose.cols(), ", expected ", T,
+                             "×7 finite"));
+  }
+  if ((e.goal_object_pose.size() != 0 && e.goal_object_pose.size() != 7) ||
+      e.start_object_pose.size() != e.goal_object_pose.size()) {
+    return fail("goal_object_pose / start_object_pose must both have 7 values or both be empty");
+  }
   if (!e.grasp_names.empty() && e.grasp_names.size() != e.grasp_ids.size()) {
     return fail("grasp_names and grasp_ids differ in length");
   }
@@ -172,12 +194,20 @@ absl::Status WriteEpisodeFile(const std::string& path, const DatasetFileInfo& in
       WriteScalarAttr(demo, "num_samples", H5::PredType::NATIVE_INT64, static_cast<int64_t>(e.joint_pos.rows()));
       WriteStringListAttr(demo, "joint_names", e.joint_names);
       WriteStringListAttr(demo, "object_joint_names", e.object_joint_names);
+      WriteStringAttr(demo, "task_kind", e.task_kind);
+      if (!e.goal_object_pose.empty()) {
+        WriteDoubleListAttr(demo, "goal_object_pose", e.goal_object_pose);
+        WriteDoubleListAttr(demo, "start_object_pose", e.start_object_pose);
+        WriteScalarAttr(demo, "goal_position_error", H5::PredType::NATIVE_DOUBLE, e.goal_position_error);
+        WriteScalarAttr(demo, "goal_rotation_error", H5::PredType::NATIVE_DOUBLE, e.goal_rotation_error);
+      }
       H5::Group obs = demo.createGroup("obs");
       WriteMatrix(obs, "joint_pos", e.joint_pos);
       WriteMatrix(obs, "object_joint_pos", e.object_joint_pos);
       WriteMatrix(obs, "base_pose", e.base_pose);
       WriteMatrix(obs, "eef_pose", e.eef_pose);
       WriteMatrix(obs, "object_link_pose", e.object_link_pose);
+      if (e.object_pose.size() > 0) WriteMatrix(obs, "object_pose", e.object_pose);
       WriteVector(demo, "timestamps", e.timestamps);
       WriteMatrix(demo, "actions", e.actions);
     }
@@ -237,12 +267,20 @@ absl::StatusOr<std::vector<EpisodeRecord>> ReadEpisodeFile(const std::string& pa
       e.planning_time_s = ReadScalarAttr<double>(demo, "planning_time_s", H5::PredType::NATIVE_DOUBLE);
       e.joint_names = ReadStringListAttr(demo, "joint_names");
       e.object_joint_names = ReadStringListAttr(demo, "object_joint_names");
+      if (demo.attrExists("task_kind")) e.task_kind = ReadStringAttr(demo, "task_kind");
+      if (demo.attrExists("goal_object_pose")) {
+        e.goal_object_pose = ReadDoubleListAttr(demo, "goal_object_pose");
+        e.start_object_pose = ReadDoubleListAttr(demo, "start_object_pose");
+        e.goal_position_error = ReadScalarAttr<double>(demo, "goal_position_error", H5::PredType::NATIVE_DOUBLE);
+        e.goal_rotation_error = ReadScalarAttr<double>(demo, "goal_rotation_error", H5::PredType::NATIVE_DOUBLE);
+      }
       H5::Group obs = demo.openGroup("obs");
       e.joint_pos = ReadMatrix(obs, "joint_pos");
       e.object_joint_pos = ReadMatrix(obs, "object_joint_pos");
       e.base_pose = ReadMatrix(obs, "base_pose");
       e.eef_pose = ReadMatrix(obs, "eef_pose");
       e.object_link_pose = ReadMatrix(obs, "object_link_pose");
+      if (obs.nameExists("object_pose")) e.object_pose = ReadMatrix(obs, "object_pose");
       H5::DataSet ts = demo.openDataSet("timestamps");
       e.timestamps.resize(ts.getSpace().getSimpleExtentNpoints());
       if (e.timestamps.size() > 0) ts.read(e.timestamps.data(), H5::PredType::NATIVE_DOUBLE);

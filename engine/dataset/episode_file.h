@@ -7,15 +7,26 @@
 //                                        grasp_switch_index (-1 = none), transition_begin_index
 //                                        (-1 = none), seed, max_position_drift (m),
 //                                        max_rotation_drift (rad), planning_time_s, num_samples,
-//                                        joint_names (str[]), object_joint_names (str[])
+//                                        joint_names (str[]), object_joint_names (str[]),
+//                                        task_kind ("joints" | "pose_offset" | "pose", job.h)
+//                          pose tasks also: goal_object_pose (float64[7]: X_WF* as x, y, z, qw, qx,
+//                                        qy, qz), start_object_pose (float64[7]: X_WF0),
+//                                        goal_position_error (m), goal_rotation_error (rad): the
+//                                        last sample's obs/object_pose against goal_object_pose
 //   /data/demo_<i>/obs/joint_pos          T × n   robot joints, base + arm + gripper (rad, m)
 //   /data/demo_<i>/obs/object_joint_pos   T × m   object joints, original object convention
 //   /data/demo_<i>/obs/base_pose          T × 3   (x, y, yaw) of the base in W (m, m, rad)
 //   /data/demo_<i>/obs/eef_pose           T × 7   TCP in W: x, y, z, qw, qx, qy, qz
 //   /data/demo_<i>/obs/object_link_pose   T × 7   the grasped object link in W, same layout
+//   /data/demo_<i>/obs/object_pose        T × 7   pose tasks only: F, the object's world-fixed
+//                                                 link (the frame of goal_object_pose), in W
 //   /data/demo_<i>/timestamps             T       s from the first sample
 //   /data/demo_<i>/actions                T × n   next joint targets (the last repeats)
 // All datasets are float64, row-major.
+// Pose tasks (a pushed chair, a carried box) usually have no object joints
+// (m = 0): obs/object_joint_pos is then a T × 0 dataset (present, with zero
+// columns, so readers need no special case) and object_joint_names is empty.
+// Files written before task_kind existed read back as "joints".
 // Grasps: grasp_ids / grasp_names are the object's grasp indices / names in
 // use, one for a single-grasp demo; for a grasp switch {A, B}: A holds the
 // object on samples [0, transition_begin_index], the hand is released and
@@ -56,6 +67,12 @@ struct EpisodeRecord {
   RowMatrix base_pose;         // T × 3
   RowMatrix eef_pose;          // T × 7
   RowMatrix object_link_pose;  // T × 7
+  std::string task_kind = "joints";
+  RowMatrix object_pose;                  // T × 7 for pose tasks; empty (0 × 0) = not written
+  std::vector<double> goal_object_pose;   // 7 for pose tasks, else empty
+  std::vector<double> start_object_pose;  // 7 for pose tasks, else empty
+  double goal_position_error = 0;         // m, pose tasks
+  double goal_rotation_error = 0;         // rad, pose tasks
   Eigen::VectorXd timestamps;  // T
   RowMatrix actions;           // T × n
 };

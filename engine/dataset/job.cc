@@ -16,6 +16,8 @@
 #include "absl/strings/str_join.h"
 #include "engine/common/sha256.h"
 #include "engine/common/status_macros.h"
+#include "engine/kinematics/model.h"
+#include "engine/tasks/object_pose_goal.h"  // kPlanarGoal*Tolerance (header-only constants)
 
 namespace automoma {
 namespace {
@@ -93,17 +95,67 @@ class JobParser {
     return out;
   }
 
+  // {xyz: [x, y, z], rpy: [r, p, y]} or {xyz, yaw}; every key optional.
+  absl::StatusOr<JobPose> Pose(const YAML::Node& node, const std::string& key) const {
+    AUTOMOMA_RETURN_IF_ERROR(CheckKeys(node, {"xyz", "rpy", "yaw"}, key));
+    JobPose pose;
+    auto triple = [&](const char* name, Eigen::Vector3d& out) -> absl::Status {
+      const YAML::Node v = node[name];
+      if (!v.IsSequence() || v.size() != 3) {
+        return Error(v, absl::StrCat("'", key, ".", name, "' must be a list of 3 numbers"));
+      }
+      for (int i = 0; i < 3; ++i) {
+        AUTOMOMA_ASSIGN_OR_RETURN(out[i], Number(v[i], absl::StrCat(key, ".", name, "[", i, "]")));
+      }
+      return absl::OkStatus();
+    };
+    if (node["xyz"]) AUTOMOMA_RETURN_IF_ERROR(triple("xyz", pose.xyz));
+    if (node["rpy"] && node["yaw"]) {
+      return Error(node["yaw"], absl::StrCat("'", key, "' has both 'rpy' and 'yaw': give one"));
+    }
+    if (node["rpy"]) AUTOMOMA_RETURN_IF_ERROR(triple("rpy", pose.rpy));
+    if (node["yaw"]) {
+      AUTOMOMA_ASSIGN_OR_RETURN(pose.rpy[2], Number(node["yaw"], absl::StrCat(key, ".yaw")));
+    }
+    return pose;
+  }
+
   absl::StatusOr<JobTask> Task(const YAML::Node& node) const {
-    AUTOMOMA_RETURN_IF_ERROR(CheckKeys(node, {"name", "start", "goal", "grasp_switch"}, "task"));
+    AUTOMOMA_RETURN_IF_ERROR(
+        CheckKeys(node, {"name", "start", "goal", "goal_offset", "goal_pose", "grasp_switch"}, "task"));
     JobTask task;
+    task.line = node.Mark().line + 1;
     if (!node["name"]) return Error(node, "task needs a 'name'");
     AUTOMOMA_ASSIGN_OR_RETURN(task.name, String(node["name"], "name"));
     if (node["start"]) {
       AUTOMOMA_ASSIGN_OR_RETURN(task.start, JointMap(node["start"], "start"));
     }
-    if (!node["goal"]) return Error(node, absl::StrCat("task '", task.name, "' needs a 'goal'"));
-    AUTOMOMA_ASSIGN_OR_RETURN(task.goal, JointMap(node["goal"], "goal"));
-    if (task.goal.empty()) return Error(node["goal"], absl::StrCat("task '", task.name, "' has an empty goal"));
+    // Exactly one goal key; the second one found is the error's line.
+    std::vector<std::string> goal_keys;
+    for (const auto& kv : node) {
+      const std::string key = kv.first.as<std::string>();
+      if (key == "goal" || key == "goal_offset" || key == "goal_pose") {
+        goal_keys.push_back(key);
+        if (goal_keys.size() > 1) {
+          return Error(kv.first, absl::StrCat("task '", task.name, "' has both '", goal_keys[0], "' and '", key,
+                                              "': give exactly one of goal / goal_offset / goal_pose"));
+        }
+      }
+    }
+    if (goal_keys.empty()) {
+      return Error(node, absl::StrCat("task '", task.name,
+                                      "' needs one of 'goal' (joint values), 'goal_offset' or 'goal_pose'"));
+    }
+    if (node["goal"]) {
+      AUTOMOMA_ASSIGN_OR_RETURN(task.goal, JointMap(node["goal"], "goal"));
+      if (task.goal.empty()) return Error(node["goal"], absl::StrCat("task '", task.name, "' has an empty goal"));
+    } else if (node["goal_offset"]) {
+      task.kind = JobTaskKind::kPoseOffset;
+      AUTOMOMA_ASSIGN_OR_RETURN(task.goal_pose, Pose(node["goal_offset"], "goal_offset"));
+    } else {
+      task.kind = JobTaskKind::kPose;
+      AUTOMOMA_ASSIGN_OR_RETURN(task.goal_pose, Pose(node["goal_pose"], "goal_pose"));
+    }
     if (node["grasp_switch"]) {
       AUTOMOMA_ASSIGN_OR_RETURN(task.grasp_switch, Bool(node["grasp_switch"], "grasp_switch"));
     }
@@ -227,6 +279,43 @@ fs::path ExistingAncestor(fs::path dir) {
 
 }  // namespace
 
+Eigen::Isometry3d JobPose::ToIsometry() const {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  X.translation() = xyz;
+  return X;
+}
+
+const char* JobTaskKindName(JobTaskKind kind) {
+  switch (kind) {
+    case JobTaskKind::kJoints: return "joints";
+    case JobTaskKind::kPoseOffset: return "pose_offset";
+    case JobTaskKind::kPose: return "pose";
+  }
+  return "?";
+}
+
+absl::StatusOr<Eigen::Isometry3d> ObjectFixedLinkPose(const SceneElement& element) {
+  const ObjectDescription& object = *element.object;
+  if (object.is_rigid() || object.fixed_link == object.tree.root_link) return element.X_WE;
+  AUTOMOMA_ASSIGN_OR_RETURN(const Model model, CompileModel(object.tree));
+  Eigen::VectorXd q = NeutralConfiguration(model);
+  for (const auto& [joint, value] : element.joint_values) {
+    const int i = model.DofIndex(joint);
+    if (i >= 0) q[i] = value;
+  }
+  Data data(model);
+  ForwardKinematics(model, data, q, element.X_WE);
+  const int fixed = model.LinkIndex(object.fixed_link);
+  if (fixed < 0) {
+    return absl::InternalError(absl::StrCat("object '", object.name, "' has no link '", object.fixed_link, "'"));
+  }
+  return data.X_WL[fixed];
+}
+
 absl::Status PrepareOutputDirectory(const std::string& dir) {
   std::error_code ec;
   const fs::path existing = ExistingAncestor(dir);
@@ -312,6 +401,47 @@ absl::Status CheckSwitchGrasps(const ObjectDescription& object, const std::vecto
                                                      object.grasps[grasps[0]].link, "', '", object.grasps[g].name,
                                                      "' holds '", object.grasps[g].link, "'"));
     }
+  }
+  return absl::OkStatus();
+}
+
+const char* ConstraintName(ObjectConstraint c) {
+  switch (c) {
+    case ObjectConstraint::kFixed: return "fixed";
+    case ObjectConstraint::kPlanar: return "planar";
+    case ObjectConstraint::kFree: return "free";
+  }
+  return "?";
+}
+
+// A pose task's target X_WF* against the placement X_WF0 (header comment):
+// the object must move (planar / free), a planar target stays on the plane
+// (tasks::CheckObjectPoseGoal's measure and tolerances), and it must differ
+// from the placement.
+absl::Status CheckPoseTarget(const ObjectDescription& object, const std::string& element,
+                             const Eigen::Isometry3d& X_WF0, const Eigen::Isometry3d& X_WF, const std::string& where) {
+  if (object.constraint == ObjectConstraint::kFixed) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        where, ": an object-pose goal needs an object that moves (constraint planar or free); object '", object.name,
+        "' (element '", element, "') has constraint fixed: give joint values with 'goal'"));
+  }
+  if (!X_WF.matrix().allFinite()) return absl::InvalidArgumentError(absl::StrCat(where, ": the target is not finite"));
+  if (object.constraint == ObjectConstraint::kPlanar) {
+    const double dz = std::abs(X_WF.translation().z() - X_WF0.translation().z());
+    const Eigen::Vector3d c = X_WF0.linear().transpose().col(2), c_goal = X_WF.linear().transpose().col(2);
+    const double tilt = std::acos(std::clamp(c.dot(c_goal), -1.0, 1.0));
+    if (dz > tasks::kPlanarGoalPositionTolerance || tilt > tasks::kPlanarGoalRotationTolerance) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          where, ": the target leaves the plane of planar object '", object.name, "' (element '", element,
+          "'): height off by ", FormatValue(dz), " m, tilt ", FormatValue(tilt), " rad (tolerances ",
+          FormatValue(tasks::kPlanarGoalPositionTolerance), " m, ", FormatValue(tasks::kPlanarGoalRotationTolerance),
+          " rad; only x, y and yaw may change)"));
+    }
+  }
+  const double dp = (X_WF.translation() - X_WF0.translation()).norm();
+  const double dr = Eigen::AngleAxisd(X_WF0.linear().transpose() * X_WF.linear()).angle();
+  if (dp < 1e-9 && dr < 1e-9) {
+    return absl::InvalidArgumentError(absl::StrCat(where, ": the target equals the element's placement"));
   }
   return absl::OkStatus();
 }
@@ -421,17 +551,38 @@ absl::StatusOr<ValidatedJob> ValidateJob(const JobConfig& job) {
       }
       for (int t = 0; t < static_cast<int>(object.tasks.size()); ++t) {
         const JobTask& task = object.tasks[t];
-        const std::string task_where = absl::StrCat(where, ": task '", task.name, "'");
+        const std::string task_where =
+            task.line > 0 ? absl::StrCat(where, ":", task.line, ": task '", task.name, "'")
+                          : absl::StrCat(where, ": task '", task.name, "'");
         AUTOMOMA_RETURN_IF_ERROR(CheckJointValues(description, task.start, "start", task_where));
-        AUTOMOMA_RETURN_IF_ERROR(CheckJointValues(description, task.goal, "goal", task_where));
-        bool moves = false;
-        for (const auto& [joint, goal] : task.goal) {
-          auto it = task.start.find(joint);
-          const double start = it != task.start.end() ? it->second : element->joint_values.at(joint);
-          if (std::abs(goal - start) > 1e-9) moves = true;
-        }
-        if (!moves) {
-          return absl::InvalidArgumentError(absl::StrCat(task_where, ": the goal equals the start state"));
+        std::optional<Eigen::Isometry3d> goal_pose, start_pose;
+        if (task.is_pose()) {
+          if (task.grasp_switch) {
+            return absl::UnimplementedError(
+                absl::StrCat(task_where, ": grasp_switch is for joint-value goals, not object-pose goals"));
+          }
+          AUTOMOMA_ASSIGN_OR_RETURN(start_pose, ObjectFixedLinkPose(*element));
+          goal_pose = task.kind == JobTaskKind::kPoseOffset ? *start_pose * task.goal_pose.ToIsometry()
+                                                            : task.goal_pose.ToIsometry();
+          AUTOMOMA_RETURN_IF_ERROR(
+              CheckPoseTarget(description, object.element, *start_pose, *goal_pose,
+                              absl::StrCat(task_where, " in scene '", scene.name, "'")));
+        } else {
+          if (description.task_joints.empty()) {
+            return absl::InvalidArgumentError(absl::StrCat(
+                task_where, ": object '", description.name, "' (constraint ", ConstraintName(description.constraint),
+                ") has no task joints, so a joint-value 'goal' means nothing: use 'goal_offset' or 'goal_pose'"));
+          }
+          AUTOMOMA_RETURN_IF_ERROR(CheckJointValues(description, task.goal, "goal", task_where));
+          bool moves = false;
+          for (const auto& [joint, goal] : task.goal) {
+            auto it = task.start.find(joint);
+            const double start = it != task.start.end() ? it->second : element->joint_values.at(joint);
+            if (std::abs(goal - start) > 1e-9) moves = true;
+          }
+          if (!moves) {
+            return absl::InvalidArgumentError(absl::StrCat(task_where, ": the goal equals the start state"));
+          }
         }
         auto add_unit = [&](std::vector<int> unit_grasps, const std::string& grasp_name) -> absl::Status {
           JobUnit unit;
@@ -444,6 +595,8 @@ absl::StatusOr<ValidatedJob> ValidateJob(const JobConfig& job) {
           unit.task = t;
           unit.id = absl::StrCat(scene.name, "__", object.element, "__", grasp_name, "__", task.name);
           unit.seed = UnitSeed(job.seed, scene.name, object.element, grasp_name, task.name);
+          unit.goal_object_pose = goal_pose;
+          unit.start_object_pose = start_pose;
           if (!ids.insert(unit.id).second) {
             return absl::InvalidArgumentError(absl::StrCat(where, ": unit '", unit.id, "' is listed twice"));
           }
@@ -504,6 +657,12 @@ std::string JobHash(const JobConfig& job) {
     for (const auto& t : o.tasks) {
       nlohmann::json tj = {{"name", t.name}, {"start", t.start}, {"goal", t.goal}};
       if (t.grasp_switch) tj["grasp_switch"] = true;  // absent when false: older hashes stay valid
+      if (t.is_pose()) {  // absent on joint tasks: older hashes stay valid
+        tj["goal"] = nullptr;
+        tj[t.kind == JobTaskKind::kPoseOffset ? "goal_offset" : "goal_pose"] = {
+            {"xyz", {t.goal_pose.xyz.x(), t.goal_pose.xyz.y(), t.goal_pose.xyz.z()}},
+            {"rpy", {t.goal_pose.rpy.x(), t.goal_pose.rpy.y(), t.goal_pose.rpy.z()}}};
+      }
       oj["tasks"].push_back(tj);
     }
     j["objects"].push_back(oj);

@@ -16,6 +16,12 @@
 //           start: {door_joint: 0.0}                # original object convention; missing = element's state
 //           goal: {door_joint: 1.2}                 # task joints; must lie inside the joint limits
 //           grasp_switch: false                     # optional (true/false); see "Grasp switching"
+//     - element: chair                              # an object with constraint planar / free
+//       tasks:
+//         - name: push_forward
+//           goal_offset: {xyz: [0.5, 0.0, 0.0], yaw: 0.3}   # in the element's own frame F
+//         - name: to_counter
+//           goal_pose: {xyz: [2.0, 1.0, 0.93], rpy: [0, 0, 0]}  # world frame, absolute
 //   trajectories_per_unit: 4                        # items planned per (scene, object, grasp, task)
 //   ik: {seeds: 512, clusters: 8}                   # IK seeds per state, clusters kept per state
 //   validation: {max_position_drift: 0.01, max_rotation_drift: 0.05}   # m, rad (DESIGN.md §3 step 4)
@@ -27,6 +33,24 @@
 // A unit is one (scene, object, grasp, task) shard: it is planned as a whole
 // and written to one file. Units are enumerated scene-major, then object,
 // grasp, task, in file order (EnumerateUnits).
+//
+// Object-pose tasks (tasks/planner.h point 5, tasks/object_pose_goal.h):
+// exactly one of `goal` (joint values), `goal_offset` or `goal_pose` per task.
+// A pose target is X_WF*, the world pose of the object's world-fixed link F
+// (its root for the project's chair and box): goal_pose gives it in W;
+// goal_offset gives X_FF* in F's own frame at the element's placement,
+// X_WF* = X_WF0 · X_FF* (X_WF0 = ObjectFixedLinkPose(element)), so one task
+// fits every scene. Poses are {xyz: [x, y, z], rpy: [r, p, y]} or {xyz, yaw}
+// (rpy = [0, 0, yaw]); xyz defaults to 0, R = Rz(y) Ry(p) Rx(r). ValidateJob
+// requires the object's constraint (objects/object_config.h) to be planar or
+// free (a fixed object, e.g. a door: InvalidArgument "<file>:<line>: task 'T'
+// ... object 'wall_cabinet' has constraint fixed"); for planar, the target on
+// the placement's plane with the tolerances of tasks::CheckObjectPoseGoal
+// (|z* − z0| ≤ 1 mm, ∠(R*ᵀ e_z, R0ᵀ e_z) ≤ 0.01 rad); the target differs from
+// the placement; no grasp_switch. Joint-value tasks on an object without task
+// joints (m = 0: chair, box) are refused. The VKC of every unit is built with
+// the object's declared constraint. The target enters JobHash only on pose
+// tasks (older hashes are unchanged).
 //
 // Grasp switching (`grasp_switch: true` on a task; tasks/grasp_switch.h):
 // the task is ONE unit per (scene, object, task) whose grasp is the whole
@@ -46,18 +70,38 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+#include <optional>
+
 #include "absl/status/statusor.h"
 #include "engine/kinematics/robot.h"
 #include "engine/scene/scene.h"
 
 namespace automoma {
 
+/// A pose as written in a job file (m, rad): X = Trans(xyz) · Rz(rpy[2]) Ry(rpy[1]) Rx(rpy[0]).
+struct JobPose {
+  Eigen::Vector3d xyz = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
+  Eigen::Isometry3d ToIsometry() const;
+};
+
+/// What a task's goal is: object joint values, or an object pose (header comment).
+enum class JobTaskKind { kJoints, kPoseOffset, kPose };
+
 struct JobTask {
   std::string name;
   std::map<std::string, double> start;  // object joint → value (rad or m), original convention
-  std::map<std::string, double> goal;
+  std::map<std::string, double> goal;   // kJoints only
+  JobTaskKind kind = JobTaskKind::kJoints;
+  JobPose goal_pose;  // kPoseOffset: X_FF* in F at the placement; kPose: X_WF* in W
   bool grasp_switch = false;  // one unit over the grasp list, PlanWithGraspSwitch (header comment)
+  int line = 0;               // 1-based line of the task in the job file (0 = unknown), for messages
+  bool is_pose() const { return kind != JobTaskKind::kJoints; }
 };
+
+/// "joints" / "pose_offset" / "pose" (episode attributes, env_args).
+const char* JobTaskKindName(JobTaskKind kind);
 
 struct JobObject {
   std::string element;              // scene element name
@@ -105,6 +149,10 @@ struct JobUnit {
   /// the per-grasp context list (≥ 2, distinct) for a grasp-switching unit.
   std::vector<int> grasps;
   bool grasp_switch = false;
+  /// Pose tasks: X_WF* (the target, W) and X_WF0 (the element's placement of
+  /// F, the start), resolved per scene.
+  std::optional<Eigen::Isometry3d> goal_object_pose;
+  std::optional<Eigen::Isometry3d> start_object_pose;
 };
 
 /// A job with every input loaded and checked.
@@ -122,13 +170,21 @@ struct ValidatedJob {
 /// (NotFound); start/goal joints are task joints of the object
 /// (InvalidArgument) and inside their limits (OutOfRange "goal door_joint =
 /// 3.5 is outside [0, 1.92] of ..."); the goal differs from the start;
-/// unit ids are unique; grasp_switch tasks list ≥ 2 distinct grasps on one
+/// unit ids are unique; pose tasks as in the header comment ("Object-pose
+/// tasks", messages "<file>:<line>: task 'T' in scene 'S': ...") with the
+/// targets resolved into JobUnit::goal_object_pose; grasp_switch tasks list ≥ 2 distinct grasps on one
 /// link (InvalidArgument) of an object fixed to the world at its root link
 /// (Unimplemented otherwise; ordinary tasks accept any world-fixed link,
 /// pipeline.h step 1); the output directory exists or can be created and is
 /// writable (FailedPrecondition); format is hdf5. Creates the output
 /// directory. Cost: loading the robot and scenes.
 absl::StatusOr<ValidatedJob> ValidateJob(const JobConfig& job);
+
+/// X_WF0, the world pose of the object's world-fixed link F where the scene
+/// puts it: X_WE · X_EF(q_scene), FK of the object alone at the element's
+/// joint values (E = the object's root frame); X_WE when F is the root or the
+/// object is rigid (carried). Internal when F is not a link of the object.
+absl::StatusOr<Eigen::Isometry3d> ObjectFixedLinkPose(const SceneElement& element);
 
 /// Creates `dir` (and parents) when missing and checks that a file can be
 /// written in it. FailedPrecondition naming the directory otherwise.

@@ -39,6 +39,16 @@ void PoseRow(const Eigen::Isometry3d& X, RowMatrix& m, Eigen::Index row) {
   m.row(row) << X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(), q.y(), q.z();
 }
 
+std::vector<double> PoseVector(const Eigen::Isometry3d& X) {
+  const Eigen::Quaterniond q(X.linear());
+  return {X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(), q.y(), q.z()};
+}
+
+// Angle of the relative rotation R_aᵀ R_b (rad).
+double RotationAngle(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b) {
+  return Eigen::AngleAxisd(R_a.transpose() * R_b).angle();
+}
+
 struct Recheck {
   bool ok = true;
   std::string failure;
@@ -109,6 +119,10 @@ absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, con
   e.eef_pose.resize(T, 7);
   e.object_link_pose.resize(T, 7);
   e.timestamps = Eigen::VectorXd::LinSpaced(T, 0.0, plan.dt * static_cast<double>(T - 1));
+  const JobUnit& job_unit = *unit.unit;
+  const bool pose_task = job_unit.goal_object_pose.has_value();
+  e.task_kind = JobTaskKindName(unit.task->kind);
+  if (pose_task) e.object_pose.resize(T, 7);
 
   const Grasp& grasp_a = *unit.grasps[plan.grasp_a];
   const Grasp& grasp_b = *unit.grasps[switches ? plan.grasp_b : plan.grasp_a];
@@ -142,12 +156,20 @@ absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, con
       e.object_link_pose.row(t) = e.object_link_pose.row(plan.transition_begin);
     } else {
       PoseRow(ObjectLinkPose(vkc, data, in_b ? handle_b : handle_a), e.object_link_pose, t);
+      const Eigen::Isometry3d X_WF = data.X_WL[vkc.fixed_link] * vkc.X_LF;
+      if (pose_task) PoseRow(X_WF, e.object_pose, t);
+      // Chain drift per constraint: kFixed the whole pose of F, kPlanar its
+      // height and tilt (c = R_WFᵀ e_z against the target's), kFree none.
       if (vkc.constraint == ChainConstraint::kFixed) {
-        const Eigen::Isometry3d X_WF = data.X_WL[vkc.fixed_link] * vkc.X_LF;
-        const double d = (X_WF.translation() - vkc.X_WF_target.translation()).norm();
-        const double theta = Eigen::AngleAxisd(vkc.X_WF_target.linear().transpose() * X_WF.linear()).angle();
-        e.max_position_drift = std::max(e.max_position_drift, d);
-        e.max_rotation_drift = std::max(e.max_rotation_drift, theta);
+        e.max_position_drift =
+            std::max(e.max_position_drift, (X_WF.translation() - vkc.X_WF_target.translation()).norm());
+        e.max_rotation_drift = std::max(e.max_rotation_drift, RotationAngle(vkc.X_WF_target.linear(), X_WF.linear()));
+      } else if (vkc.constraint == ChainConstraint::kPlanar) {
+        const Eigen::Vector3d c = X_WF.linear().transpose().col(2);
+        const Eigen::Vector3d c_target = vkc.X_WF_target.linear().transpose().col(2);
+        e.max_position_drift =
+            std::max(e.max_position_drift, std::abs(X_WF.translation().z() - vkc.X_WF_target.translation().z()));
+        e.max_rotation_drift = std::max(e.max_rotation_drift, std::acos(std::clamp(c.dot(c_target), -1.0, 1.0)));
       }
     }
     if (t > 0) {
@@ -165,6 +187,29 @@ absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, con
   for (int i = nr; i < n; ++i) {
     const double goal = unit.goal_values.at(vkc_a.dofs[i].joint);
     if (std::abs(e.object_joint_pos(T - 1, i - nr) - goal) > 1e-3) return std::optional<Episode>();
+  }
+  if (pose_task) {
+    // The object starts at its placement and ends at the target, both within
+    // the validation thresholds.
+    const Eigen::Isometry3d& X_goal = *job_unit.goal_object_pose;
+    const Eigen::Isometry3d& X_start = *job_unit.start_object_pose;
+    auto pose_at = [&](Eigen::Index t) {
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.translation() = e.object_pose.row(t).head(3).transpose();
+      X.linear() = Eigen::Quaterniond(e.object_pose(t, 3), e.object_pose(t, 4), e.object_pose(t, 5),
+                                      e.object_pose(t, 6)).toRotationMatrix();
+      return X;
+    };
+    const Eigen::Isometry3d X_first = pose_at(0), X_last = pose_at(T - 1);
+    e.goal_position_error = (X_last.translation() - X_goal.translation()).norm();
+    e.goal_rotation_error = RotationAngle(X_goal.linear(), X_last.linear());
+    if (e.goal_position_error > job.max_position_drift || e.goal_rotation_error > job.max_rotation_drift ||
+        (X_first.translation() - X_start.translation()).norm() > job.max_position_drift ||
+        RotationAngle(X_start.linear(), X_first.linear()) > job.max_rotation_drift) {
+      return std::optional<Episode>();
+    }
+    e.goal_object_pose = PoseVector(X_goal);
+    e.start_object_pose = PoseVector(X_start);
   }
   e.actions = e.joint_pos;
   e.actions.topRows(T - 1) = e.joint_pos.bottomRows(T - 1);
@@ -188,26 +233,14 @@ absl::Status CheckSameLayout(const std::vector<std::shared_ptr<const Vkc>>& vkcs
   return absl::OkStatus();
 }
 
-// X_WF, the world pose of the object's world-fixed link F where the scene
-// puts it: X_WE · X_EF(q_scene), FK of the object alone at the element's
-// joint values (E = the object's root frame). X_WE when F is the root (or
-// the object is rigid, carried).
-absl::StatusOr<Eigen::Isometry3d> FixedLinkPose(const SceneElement& element) {
-  const ObjectDescription& object = *element.object;
-  if (object.is_rigid() || object.fixed_link == object.tree.root_link) return element.X_WE;
-  AUTOMOMA_ASSIGN_OR_RETURN(const Model model, CompileModel(object.tree));
-  Eigen::VectorXd q = NeutralConfiguration(model);
-  for (const auto& [joint, value] : element.joint_values) {
-    const int i = model.DofIndex(joint);
-    if (i >= 0) q[i] = value;
+// The VKC's chain constraint from the object's declared one (object_config.h).
+ChainConstraint ToChainConstraint(ObjectConstraint c) {
+  switch (c) {
+    case ObjectConstraint::kPlanar: return ChainConstraint::kPlanar;
+    case ObjectConstraint::kFree: return ChainConstraint::kFree;
+    case ObjectConstraint::kFixed: break;
   }
-  Data data(model);
-  ForwardKinematics(model, data, q, element.X_WE);
-  const int fixed = model.LinkIndex(object.fixed_link);
-  if (fixed < 0) {
-    return absl::InternalError(absl::StrCat("object '", object.name, "' has no link '", object.fixed_link, "'"));
-  }
-  return data.X_WL[fixed];
+  return ChainConstraint::kFixed;
 }
 
 bool IsStrayTemporary(const std::string& name) { return name.find(".tmp-") != std::string::npos; }
@@ -382,12 +415,12 @@ absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& opt
     const ObjectDescription& object = *pu.element->object;
     VkcTask task;
     task.fixed_link = object.fixed_link;
-    AUTOMOMA_ASSIGN_OR_RETURN(task.X_W_object, FixedLinkPose(*pu.element));
+    AUTOMOMA_ASSIGN_OR_RETURN(task.X_W_object, ObjectFixedLinkPose(*pu.element));
     task.object_joint_values = state_values;
     task.grasp_link = grasp.link;
     task.X_HE = grasp.X_LinkTcp;
     task.task_joints = object.task_joints;
-    task.constraint = object.is_rigid() ? ChainConstraint::kFree : ChainConstraint::kFixed;
+    task.constraint = ToChainConstraint(object.constraint);
     auto vkc = BuildVkc(vkc_robot, object.tree, task);
     if (!vkc.ok()) {
       return absl::Status(vkc.status().code(), absl::StrCat("VKC of ", key, ": ", vkc.status().message()));
@@ -470,6 +503,11 @@ absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& opt
                           {"unit_seed", absl::StrCat(unit.seed)},
                           {"job_hash", manifest.job_hash},
                           {"planner", options.planner_name}};
+    if (unit.goal_object_pose) {
+      env["task_kind"] = JobTaskKindName(pu.task->kind);
+      env["goal_object_pose"] = PoseVector(*unit.goal_object_pose);
+      env["start_object_pose"] = PoseVector(*unit.start_object_pose);
+    }
     if (unit.grasp_switch) {
       env["grasp_switch"] = true;
       env["grasps"] = grasp_names;  // the per-grasp context list, in order

@@ -10,7 +10,9 @@
 //      X_WO = its pose where the scene puts it (X_WE of e when F is the root,
 //      else X_WE · the object's own FK to F at e's joint values), object
 //      state = e's joint values overridden by k.start, grasp g, the object's
-//      task joints}); shared by the units with the same (s, e, g, start).
+//      task joints, the chain constraint the object declares (fixed / planar /
+//      free, objects/object_config.h)}); shared by the units with the same
+//      (s, e, g, start).
 //   2. seeds_i = ItemSeed(unit.seed, i), i < trajectories_per_unit; the
 //      planner returns one PlannedTrajectory per seed. Same job + seed → same
 //      seeds → same trajectories (the planner must be deterministic in them;
@@ -20,12 +22,19 @@
 //        d_t = ‖p_WF(x_t) − p_WF*‖,  θ_t = ∠(R_WF*ᵀ R_WF(x_t))  (angle of the
 //      relative rotation), max_t d_t ≤ max_position_drift, max_t θ_t ≤
 //      max_rotation_drift; x_t inside the VKC's joint limits (1e-6 slack);
-//      the last waypoint's task joints within 1e-3 of the goal. Only
-//      trajectories the planner calls valid AND that pass are written.
+//      the last waypoint's task joints within 1e-3 of the goal. The drift
+//      follows the VKC's constraint (validate/validator.h): kFixed as above;
+//      kPlanar d_t = |p_WF,z(x_t) − p*_z|, θ_t = ∠(R_WFᵀ e_z, R*ᵀ e_z)
+//      (height and tilt); kFree none (d = θ = 0). Pose tasks (job.h, m = 0
+//      usually): the first waypoint's X_WF within the thresholds of the
+//      placement X_WF0 and the last one's of the target X_WF* (‖Δp‖, angle of
+//      R*ᵀ R). Only trajectories the planner calls valid AND that pass are
+//      written.
 //   4. Episode: joint_pos = [q_B, q_M] (VKC DoF order, robot joint names),
 //      object_joint_pos = task joints in the original convention, base_pose =
 //      q_B, eef_pose = X_WE(x_t), object_link_pose = X_WH(x_t) (grasped link
-//      in its original frame), timestamps t·dt, actions = next joint_pos row
+//      in its original frame), pose tasks also object_pose = X_WF(x_t) and
+//      the goal attributes (episode_file.h), timestamps t·dt, actions = next joint_pos row
 //      (the last repeats). Efforts for the summary: base travel Σ_t ‖Δ(x, y)‖
 //      (m) and arm rotation Σ_t Σ_{revolute arm DoF} |Δq| (rad).
 //   5. Write <unit id>.hdf5 atomically, then the manifest atomically.

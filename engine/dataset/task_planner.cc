@@ -112,8 +112,18 @@ UnitPlanner MakeTaskPlanner(const ValidatedJob& job, const TaskPlannerOptions& o
     if (unit.unit->grasp_switch) return PlanGraspSwitchUnit(unit, seeds, cancel, plan, switch_options, get_context);
     AUTOMOMA_ASSIGN_OR_RETURN(const std::shared_ptr<const tasks::PlanningContext> context, get_context(unit.vkc));
     tasks::PlanItem item;
-    AUTOMOMA_ASSIGN_OR_RETURN(item.start_object, ObjectValuesToVkc(*unit.vkc, unit.start_values));
-    AUTOMOMA_ASSIGN_OR_RETURN(item.goal_object, ObjectValuesToVkc(*unit.vkc, unit.goal_values));
+    if (unit.unit->goal_object_pose) {
+      // Object-pose goal (planner.h point 5): from the element's placement to
+      // X_WF*; q_O (m ≥ 0 object DoFs) given only when there are any.
+      item.goal_object_pose = *unit.unit->goal_object_pose;
+      item.start_object_pose = *unit.unit->start_object_pose;
+      if (unit.vkc->num_object_dofs > 0) {
+        AUTOMOMA_ASSIGN_OR_RETURN(item.start_object, ObjectValuesToVkc(*unit.vkc, unit.start_values));
+      }
+    } else {
+      AUTOMOMA_ASSIGN_OR_RETURN(item.start_object, ObjectValuesToVkc(*unit.vkc, unit.start_values));
+      AUTOMOMA_ASSIGN_OR_RETURN(item.goal_object, ObjectValuesToVkc(*unit.vkc, unit.goal_values));
+    }
     std::vector<PlannedTrajectory> out;
     for (const uint64_t seed : seeds) {
       if (cancel != nullptr && cancel->load()) return absl::CancelledError("cancelled");

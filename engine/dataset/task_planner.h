@@ -2,7 +2,9 @@
 // The production UnitPlanner: engine/tasks (planner.h). Per unit, one
 // PlanningContext (scene ESDF without the task object, spheres, validator)
 // built by BuildPlanningContext and cached per VKC (the 4 most recent); per seed one PlanTasks
-// call with a single item (start_object → goal_object, IK from scratch) and
+// call with a single item (start_object → goal_object, IK from scratch; for
+// an object-pose task goal_object_pose = the unit's X_WF* from
+// start_object_pose = the element's placement X_WF0, planner.h point 5) and
 // PlanOptions::random_seed = the item seed, so item i's result depends only
 // on its seed (deterministic; the pipeline's units run on separate threads).
 // The job's ik.seeds / ik.clusters and validation thresholds go into
