@@ -1,5 +1,6 @@
 #include "engine/validate/collision_world.h"
 
+#include <algorithm>
 #include <map>
 
 #include "absl/strings/str_cat.h"
@@ -37,6 +38,19 @@ absl::StatusOr<SceneCollisionWorld> BuildCollisionWorld(const SceneDescription& 
     w.geometry = s.geometry;
     w.X_WG = s.X_WG;
     out.world.elements.push_back(std::move(w));
+    out.scene_element.push_back(s.element);
+  }
+  return out;
+}
+
+std::vector<std::string> SceneCollisionWorld::ElementsTagged(const SceneDescription& scene,
+                                                             const std::string& tag) const {
+  std::vector<std::string> out;
+  for (size_t i = 0; i < world.elements.size() && i < scene_element.size(); ++i) {
+    const SceneElement* e = scene.FindElement(scene_element[i]);
+    if (e != nullptr && std::find(e->tags.begin(), e->tags.end(), tag) != e->tags.end()) {
+      out.push_back(world.elements[i].name);
+    }
   }
   return out;
 }

@@ -47,6 +47,34 @@ std::string PairName(const collision::GeometryPair& p) {
 
 }  // namespace
 
+std::vector<std::string> FloorRestingLinks(const Vkc& vkc) {
+  const Model& model = vkc.model;
+  std::vector<char> is_object(model.num_links, 0);
+  for (const VkcObjectLink& l : vkc.object_links) {
+    if (l.link >= 0) is_object[l.link] = 1;
+  }
+  // on_base[l]: every movable joint from the root to l is a base DoF
+  // (x = [q_B, q_M, q_O]: base DoFs are the first num_base_dofs).
+  std::vector<char> on_base(model.num_links, 0);
+  for (int l = 0; l < model.num_links; ++l) {
+    const int p = model.parent[l];
+    const int dof = model.dof_of_link[l];
+    const bool joint_ok = dof < 0 || dof < vkc.num_base_dofs;
+    on_base[l] = (p < 0 || on_base[p]) && joint_ok;
+  }
+  std::set<std::string> out;
+  for (int l = 0; l < model.num_links; ++l) {
+    if (on_base[l] && !is_object[l]) out.insert(model.link_names[l]);
+  }
+  if (vkc.constraint == ChainConstraint::kPlanar && vkc.fixed_link >= 0) {
+    const std::vector<int> body = RigidBodies(model);
+    for (int l = 0; l < model.num_links; ++l) {
+      if (body[l] == body[vkc.fixed_link]) out.insert(model.link_names[l]);
+    }
+  }
+  return {out.begin(), out.end()};
+}
+
 ValidationOptions ValidationOptions::Strict() {
   ValidationOptions o;
   o.max_position_drift = 1e-3;
@@ -118,13 +146,47 @@ absl::StatusOr<ValidationContext> MakeValidationContext(const Vkc& vkc, const Ro
     excluded.insert(name);
   }
   ctx.world_excluded_links.assign(excluded.begin(), excluded.end());
+  if (world == nullptr && !options.floor_elements.empty()) {
+    return absl::InvalidArgumentError("MakeValidationContext: floor_elements given without a world");
+  }
   if (world != nullptr) {
+    // Split the world: the floor elements go to their own checker, which
+    // also leaves out the floor-resting links.
+    const std::set<std::string> floor_names(options.floor_elements.begin(), options.floor_elements.end());
+    collision::CollisionWorld rest, floor;
+    for (const collision::WorldElement& e : world->elements) {
+      (floor_names.contains(e.name) ? floor : rest).elements.push_back(e);
+    }
+    for (const std::string& name : floor_names) {
+      const bool known = std::any_of(floor.elements.begin(), floor.elements.end(),
+                                     [&](const collision::WorldElement& e) { return e.name == name; });
+      if (!known) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("MakeValidationContext: floor element '", name, "' is not an element of the world"));
+      }
+    }
     collision::ExactCheckerOptions wo;
     wo.exclude_links = ctx.world_excluded_links;
     wo.check_self = false;
     AUTOMOMA_ASSIGN_OR_RETURN(collision::ExactChecker c,
-                              collision::ExactChecker::Create(vkc.tree, model, *world, nullptr, wo));
+                              collision::ExactChecker::Create(vkc.tree, model, rest, nullptr, wo));
     ctx.checker = std::make_shared<const collision::ExactChecker>(std::move(c));
+    if (!floor.elements.empty()) {
+      std::set<std::string> excused;
+      for (const std::string& name : FloorRestingLinks(vkc)) excused.insert(name);
+      for (const std::string& name : options.floor_excused_links) {
+        AUTOMOMA_RETURN_IF_ERROR(link_index(name).status());
+        excused.insert(name);
+      }
+      ctx.floor_excused_links.assign(excused.begin(), excused.end());
+      collision::ExactCheckerOptions fo = wo;
+      for (const std::string& name : excused) {
+        if (!excluded.contains(name)) fo.exclude_links.push_back(name);
+      }
+      AUTOMOMA_ASSIGN_OR_RETURN(collision::ExactChecker f,
+                                collision::ExactChecker::Create(vkc.tree, model, floor, nullptr, fo));
+      ctx.floor_checker = std::make_shared<const collision::ExactChecker>(std::move(f));
+    }
   }
   // ---- Self mask: (a) adjacency on each side.
   const collision::LinkPairMask adjacent = collision::AdjacentLinkMask(model);
@@ -336,6 +398,10 @@ ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::M
     if (!world_at[t]) {
       world_at[t] = ctx.checker->CheckWorld(X.col(t), data);
       ++r.poses_checked;
+      if (!world_at[t]->in_collision && ctx.floor_checker != nullptr) {
+        world_at[t] = ctx.floor_checker->CheckWorld(X.col(t), data);
+        ++r.poses_checked;
+      }
     }
     return *world_at[t];
   };
@@ -425,11 +491,14 @@ ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::M
       std::optional<collision::MotionCheckResult> hit;
       ViolationKind kind = ViolationKind::kNone;
       if (world) {
-        collision::MotionCheckResult m = ctx.checker->CheckMotion(X.col(t), q1, data, mo);
-        r.poses_checked += m.in_collision ? static_cast<int>(std::lround(m.tau * m.num_steps)) + 1 : m.num_steps + 1;
-        if (m.in_collision) {
-          hit = std::move(m);
-          kind = ViolationKind::kWorldCollision;
+        for (const collision::ExactChecker* c : {ctx.checker.get(), ctx.floor_checker.get()}) {
+          if (c == nullptr) continue;
+          collision::MotionCheckResult m = c->CheckMotion(X.col(t), q1, data, mo);
+          r.poses_checked += m.in_collision ? static_cast<int>(std::lround(m.tau * m.num_steps)) + 1 : m.num_steps + 1;
+          if (m.in_collision && (!hit || m.tau < hit->tau)) {
+            hit = std::move(m);
+            kind = ViolationKind::kWorldCollision;
+          }
         }
       }
       if (self) {

@@ -69,6 +69,15 @@
 //          pairs (forearm vs door, base vs carcass, hand vs carcass when not
 //          touching at the grasp) are checked;
 //      (c) ValidationContextOptions::ignore_pairs (by link name).
+//  - floor (ValidationContextOptions::floor_elements, the world elements
+//    that are the robot's support): checked, exactly and between samples as
+//    the rest of the world, against every link the world check sees EXCEPT
+//    the floor-resting links (FloorRestingLinks): the base body and wheels
+//    stand on the floor by design (wheel-on-floor is tangent, and any
+//    sub-millimetre placement error of a floor box would fail every
+//    trajectory), and under kPlanar the pushed object's body (chair legs).
+//    The arm, hand, fingers and every other object link (a door, a drawer,
+//    a carried box) are checked against the floor.
 //    Consequence: a gripper–object pair that touches at the grasp is never
 //    reported later either (a known, documented blind spot).
 //
@@ -155,6 +164,11 @@ struct ValidationContext {
   std::vector<std::string> grasp_pairs;
   /// Same-side pairs masked as always touching, "link_a|link_b".
   std::vector<std::string> always_colliding_pairs;
+  /// Floor checker: the floor elements only, every world-checked link but
+  /// the floor-resting ones; null when the world has no floor element (or
+  /// no world). `checker` then holds the world without the floor.
+  std::shared_ptr<const collision::ExactChecker> floor_checker;
+  std::vector<std::string> floor_excused_links;  // model link names, sorted
 };
 
 struct ValidationContextOptions {
@@ -166,18 +180,37 @@ struct ValidationContextOptions {
   /// the VKC's build-time object joint values.
   Eigen::VectorXd grasp_configuration;
   bool check_self = true;
+  /// Names of world elements (CollisionWorld::elements[i].name) that are the
+  /// floor: checked against every world-checked link except
+  /// FloorRestingLinks(vkc) and floor_excused_links (see the header comment).
+  /// Empty = no element is special (the floor, if present, is checked
+  /// against every link: wheels tangent to its top pass, FCL does not count
+  /// tangency).
+  std::vector<std::string> floor_elements;
+  /// Extra links excused from the floor (model link names).
+  std::vector<std::string> floor_excused_links;
   /// Rule (a'): random configurations (uniform within the limits; ±π / ±1 m
   /// where unbounded) for the always-touching test; 0 = off.
   int always_colliding_samples = 200;
   uint64_t always_colliding_seed = 0x5eed;
 };
 
+/// The links that rest on the floor by design: robot links whose path to
+/// the model root crosses no movable joint other than the VKC's base DoFs
+/// (the virtual planar base: base body, wheels, anything bolted to the
+/// chassis), plus, under kPlanar (a pushed object sliding on the floor),
+/// the object's world-fixed link O' and the links rigidly attached to it.
+/// Under kFree (carried) no object link rests on the floor; under kFixed
+/// O''s body is out of the world check anyway. Sorted names. O(links).
+std::vector<std::string> FloorRestingLinks(const Vkc& vkc);
+
 /// Limits: from `robot` (may be null) via trajopt::MakeVkcDofVectors
 /// (velocity and acceleration per robot DoF, object DoFs from the object
 /// URDF), else the VKC model's URDF velocity limits and +∞ acceleration.
 /// `world` may be null (no world checker). Errors: InvalidArgument (a VKC
 /// base/arm DoF unknown to `robot`, bad grasp_configuration size, unknown
-/// link names), and ExactChecker::Create's errors (meshes).
+/// link names, a floor element that is not in `world`), and
+/// ExactChecker::Create's errors (meshes).
 absl::StatusOr<ValidationContext> MakeValidationContext(const Vkc& vkc, const RobotDescription* robot,
                                                         const collision::CollisionWorld* world,
                                                         const ValidationContextOptions& options = {});

@@ -649,6 +649,181 @@ TEST(Validator, WheelsRestingOnTheFloor) {
   }
 }
 
+// Lowest world z of link l's collision geometry at `data` (boxes: corners;
+// cylinders: c_z − |a_z| L/2 − r √(1 − a_z²); spheres: c_z − r), from the
+// tree's geometry and FK — independent of FCL. +inf for no geometry.
+double LowestPointZ(const Vkc& vkc, const Data& data, int l) {
+  const LinkDescription* link = vkc.tree.FindLink(vkc.model.link_names[l]);
+  double z = std::numeric_limits<double>::infinity();
+  if (link == nullptr) return z;
+  for (const GeometryInstance& g : link->collisions) {
+    const Eigen::Isometry3d X_WG = data.X_WL[l] * g.X_LG;
+    const double c = X_WG.translation().z();
+    const Eigen::Matrix3d& R = X_WG.linear();
+    switch (g.geometry.kind) {
+      case Geometry::Kind::kBox: {
+        const Eigen::Vector3d h = 0.5 * g.geometry.box_size;
+        z = std::min(z, c - (std::abs(R(2, 0)) * h.x() + std::abs(R(2, 1)) * h.y() + std::abs(R(2, 2)) * h.z()));
+        break;
+      }
+      case Geometry::Kind::kCylinder: {
+        const double az = std::abs(R(2, 2));
+        z = std::min(z, c - az * 0.5 * g.geometry.length - g.geometry.radius * std::sqrt(std::max(0.0, 1 - az * az)));
+        break;
+      }
+      case Geometry::Kind::kSphere: z = std::min(z, c - g.geometry.radius); break;
+      case Geometry::Kind::kMesh: ADD_FAILURE() << "mesh geometry on " << link->name; break;
+    }
+  }
+  return z;
+}
+
+collision::CollisionWorld FloorWorld(double top) {
+  collision::CollisionWorld world;
+  world.AddBox("floor", {6.0, 6.0, 0.05}, At(0.0, 0.0, top - 0.025));
+  return world;
+}
+
+TEST(Validator, FloorRestingLinksAreTheBaseBody) {
+  const DoorFixture& d = Door();
+  const Vkc& vkc = *d.s.vkc;
+  const std::vector<std::string> links = FloorRestingLinks(vkc);
+  std::cout << "[ info ] floor-resting links:";
+  for (const std::string& l : links) std::cout << " " << l;
+  std::cout << "\n";
+  EXPECT_THAT(links, Contains("base_link"));
+  for (const char* w : {"front_left_wheel_link", "front_right_wheel_link", "rear_left_wheel_link", "rear_right_wheel_link"}) {
+    EXPECT_THAT(links, Contains(w));
+  }
+  // Independently: no link beyond a movable arm or object joint.
+  for (const std::string& name : links) {
+    for (int l = vkc.model.LinkIndex(name); l >= 0; l = vkc.model.parent[l]) {
+      const int dof = vkc.model.dof_of_link[l];
+      EXPECT_TRUE(dof < 0 || vkc.dofs[dof].part == VkcDof::Part::kBase) << name << " moves with " << vkc.model.dof_names[dof];
+    }
+  }
+  for (const char* arm : {"panda_link1", "panda_link7", "panda_hand", "panda_leftfinger"}) {
+    EXPECT_THAT(links, ::testing::Not(Contains(arm)));
+  }
+  for (const VkcObjectLink& o : vkc.object_links) EXPECT_THAT(links, ::testing::Not(Contains(vkc.model.link_names[o.link])));
+  // A pushed (kPlanar) object's body slides on the floor: excused; carried
+  // (kFree): not.
+  ASSERT_OK_AND_ASSIGN(const Vkc planar, VariantVkc(d.s, FrontCenterGrasp(d.s), ChainConstraint::kPlanar));
+  EXPECT_THAT(FloorRestingLinks(planar), Contains(planar.model.link_names[planar.fixed_link]));
+  ASSERT_OK_AND_ASSIGN(const Vkc carried, VariantVkc(d.s, FrontCenterGrasp(d.s), ChainConstraint::kFree));
+  EXPECT_THAT(FloorRestingLinks(carried), ::testing::Not(Contains(carried.model.link_names[carried.fixed_link])));
+}
+
+TEST(Validator, BaseSunkIntoTheFloorIsExcused) {
+  // A floor named as floor_elements excuses the floor-resting links: the
+  // wheels sunk 1 mm (which WheelsRestingOnTheFloor reports without the
+  // option) pass, and only the base links are excused (checked below).
+  const DoorFixture& d = Door();
+  ValidationContextOptions o;
+  o.check_self = false;
+  o.floor_elements = {"floor"};
+  const collision::CollisionWorld world = FloorWorld(0.001);
+  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx, MakeValidationContext(*d.s.vkc, &d.s.robot, &world, o));
+  ASSERT_NE(ctx.floor_checker, nullptr);
+  EXPECT_EQ(ctx.floor_excused_links, FloorRestingLinks(*d.s.vkc));
+  const ValidationReport r = ValidateTrajectory(ctx, d.X, d.dt);
+  EXPECT_TRUE(r.valid) << r.message;
+  EXPECT_TRUE(r.world_collision_checked);
+  o.floor_elements = {"no_such_floor"};
+  EXPECT_THAT(MakeValidationContext(*d.s.vkc, &d.s.robot, &world, o),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("'no_such_floor'")));
+}
+
+// The door fixture's waypoint `k` with the arm stretched forward and down
+// (panda_joint2 bisected) until the hand's lowest point (LowestPointZ over
+// panda_hand and the fingers) is at z = hand_z, every other non-base link
+// staying above z = 1 cm. nullopt when the scan finds no such pose.
+std::optional<Eigen::VectorXd> HandDownAt(const DoorFixture& d, int k, double hand_z) {
+  const Vkc& vkc = *d.s.vkc;
+  const std::vector<std::string> resting = FloorRestingLinks(vkc);
+  const std::set<std::string> hand = {"panda_hand", "panda_leftfinger", "panda_rightfinger"};
+  Data data(vkc.model);
+  Eigen::VectorXd x = d.X.col(k);
+  x[Dof(vkc, "panda_joint1")] = 0.0;
+  x[Dof(vkc, "panda_joint3")] = 0.0;
+  x[Dof(vkc, "panda_joint5")] = 0.0;
+  x[Dof(vkc, "panda_joint7")] = 0.785;
+  const int j2 = Dof(vkc, "panda_joint2"), j4 = Dof(vkc, "panda_joint4"), j6 = Dof(vkc, "panda_joint6");
+  // (lowest hand z, lowest other z).
+  auto lowest = [&](const Eigen::VectorXd& q) {
+    ForwardKinematics(vkc.model, data, q, vkc.X_W_robot_root);
+    double h = std::numeric_limits<double>::infinity(), o = h;
+    for (int l = 0; l < vkc.model.num_links; ++l) {
+      const std::string& name = vkc.model.link_names[l];
+      if (std::find(resting.begin(), resting.end(), name) != resting.end()) continue;
+      if (vkc.ObjectLinkIndex(name) >= 0 || vkc.model.LinkIndex(name) == vkc.fixed_link) continue;
+      (hand.contains(name) ? h : o) = std::min(hand.contains(name) ? h : o, LowestPointZ(vkc, data, l));
+    }
+    return std::pair{h, o};
+  };
+  for (const double q4 : {-0.6, -1.0, -1.4, -1.8}) {
+    for (const double q6 : {1.2, 1.6, 2.0, 2.4}) {
+      x[j4] = q4;
+      x[j6] = q6;
+      double lo = 0.0;
+      x[j2] = lo;
+      if (lowest(x).first <= hand_z) continue;
+      for (double hi = 0.05; hi <= vkc.model.upper[j2]; hi += 0.05) {
+        x[j2] = hi;
+        if (lowest(x).first > hand_z) {
+          lo = hi;
+          continue;
+        }
+        for (int it = 0; it < 60; ++it) {
+          x[j2] = 0.5 * (lo + hi);
+          (lowest(x).first > hand_z ? lo : hi) = x[j2];
+        }
+        x[j2] = hi;
+        const auto [h, o] = lowest(x);
+        if (std::abs(h - hand_z) < 1e-6 && o > 0.01) return x;
+        break;
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+TEST(Validator, HandTwoCentimetresBelowTheFloor) {
+  const DoorFixture& d = Door();
+  const Vkc& vkc = *d.s.vkc;
+  const int k = 7;
+  const std::optional<Eigen::VectorXd> x = HandDownAt(d, k, -0.02);
+  ASSERT_TRUE(x.has_value()) << "no arm pose puts the hand 2 cm below the floor";
+  std::cout << "[ info ] hand 2 cm down: panda_joint2 = " << (*x)[Dof(vkc, "panda_joint2")] << ", joint4 = "
+            << (*x)[Dof(vkc, "panda_joint4")] << ", joint6 = " << (*x)[Dof(vkc, "panda_joint6")] << "\n";
+  Eigen::MatrixXd X = d.X;
+  X.col(k) = *x;
+  ValidationOptions vo;  // the pose also breaks the chain; collision is named first
+  ValidationContextOptions o;
+  o.check_self = false;
+  o.floor_elements = {"floor"};
+  const collision::CollisionWorld world = FloorWorld(0.0);
+  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx, MakeValidationContext(vkc, &d.s.robot, &world, o));
+  EXPECT_TRUE(ValidateTrajectory(ctx, d.X, d.dt).valid);  // the untouched trajectory, base on the floor
+  const ValidationReport r = ValidateTrajectory(ctx, X, 1000.0, vo);
+  EXPECT_EQ(r.kind, ViolationKind::kWorldCollision) << r.message;
+  EXPECT_EQ(r.waypoint, k);
+  ASSERT_EQ(r.links.size(), 2u);
+  EXPECT_THAT(r.links[0], ::testing::AnyOf("panda_hand", "panda_leftfinger", "panda_rightfinger"));
+  EXPECT_EQ(r.links[1], "floor");
+  EXPECT_NEAR(r.magnitude, 0.02, 2e-3);
+  std::cout << "[ info ] " << r.message << "\n";
+  // 1 cm above the floor the robot is free. (The open chain drags the door
+  // and its handle along with the hand: excuse the object links here.)
+  const std::optional<Eigen::VectorXd> above = HandDownAt(d, k, 0.01);
+  ASSERT_TRUE(above.has_value());
+  X.col(k) = *above;
+  for (const VkcObjectLink& l : vkc.object_links) o.floor_excused_links.push_back(vkc.model.link_names[l.link]);
+  ASSERT_OK_AND_ASSIGN(const ValidationContext robot_only, MakeValidationContext(vkc, &d.s.robot, &world, o));
+  const ValidationReport a = ValidateTrajectory(robot_only, X, 1000.0, vo);
+  EXPECT_NE(a.kind, ViolationKind::kWorldCollision) << a.message;
+}
+
 TEST(Validator, ContinuousYawWrapsInDifferences) {
   // base_yaw is continuous: adding 2π from waypoint 10 on is the same
   // motion (no velocity spike, same poses, the segment 9 → 10 is checked the
