@@ -8,6 +8,7 @@
 
 #include "engine/collision/sphere_cost.h"
 #include "engine/sdf/esdf_query.h"
+#include "engine/validate/validator.h"
 
 namespace automoma::tasks {
 namespace {
@@ -148,6 +149,55 @@ int SweptCollisionTerm::Evaluate(const trajopt::BlockInput& in, trajopt::TermScr
       }
       ++m;
     }
+  }
+  *violation = worst;
+  return m;
+}
+
+// ---------------------------------------------------------------------------
+
+std::vector<int> FloorSphereIndices(const Vkc& vkc, const collision::SphereModel& spheres,
+                                    const std::vector<int>& world_spheres) {
+  std::vector<char> resting(vkc.model.num_links, 0);
+  for (const std::string& name : validate::FloorRestingLinks(vkc)) resting[vkc.model.LinkIndex(name)] = 1;
+  std::vector<int> out;
+  for (const int s : world_spheres) {
+    if (!resting[spheres.link[s]]) out.push_back(s);
+  }
+  return out;
+}
+
+FloorCollisionTerm::FloorCollisionTerm(std::shared_ptr<const collision::SphereModel> spheres, double floor_z,
+                                       std::vector<int> floor_spheres, const CollisionTermOptions& options)
+    : spheres_(std::move(spheres)), floor_z_(floor_z), floor_(std::move(floor_spheres)), options_(options) {}
+
+std::unique_ptr<trajopt::TermScratch> FloorCollisionTerm::MakeScratch(const Vkc& vkc) const {
+  return std::make_unique<CollisionScratch>(vkc, spheres_->num_spheres);
+}
+
+int FloorCollisionTerm::Evaluate(const trajopt::BlockInput& in, trajopt::TermScratch* scratch,
+                                 Eigen::Ref<Eigen::VectorXd> residual, Eigen::MatrixXd* jacobian,
+                                 double* violation) const {
+  auto& ws = *static_cast<CollisionScratch*>(scratch);
+  const collision::SphereModel& sp = *spheres_;
+  const Data& data = in.data(0);
+  collision::ComputeSphereCenters(sp, data, ws.c0.data());
+  const double eta = options_.activation_distance, W = options_.weight;
+  const int n = in.vkc->num_dofs();
+  double worst = -std::numeric_limits<double>::infinity();
+  int m = 0;
+  for (const int s : floor_) {
+    const double height = ws.c0[3 * s + 2] - floor_z_;  // signed distance of the centre to the plane
+    worst = std::max(worst, sp.radius[s] - height);
+    double drho = 0.0;
+    const double rho = collision::HingeResidual(sp.radius[s] + eta - height, eta, &drho);
+    if (drho == 0.0) continue;
+    residual[m] = W * rho;
+    if (jacobian != nullptr) {
+      jacobian->block(m, 0, 1, n).setZero();
+      AddSphereRow(*in.vkc, sp, data, s, Eigen::Vector3d(0.0, 0.0, -W * drho), ws.J, *jacobian, m, 0);
+    }
+    ++m;
   }
   *violation = worst;
   return m;

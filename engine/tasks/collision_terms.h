@@ -32,6 +32,15 @@
 //   d_p = r_i + r_j + b_p − |c_i − c_j|,  r = W ρ(d_p),
 //   ∂r/∂x = W ρ'(d_p) n_pᵀ (J_j − J_i),  n_p = (c_i − c_j)/|c_i − c_j|
 //   (zero row for coincident centres). Violation: max_p d_p (m).
+// FloorCollisionTerm (span 1, one row per active sphere of its set): the
+// floor as the analytic half-space z ≤ z_f (z_f = the floor's top; it is not
+// in the ESDF: the base's spheres would overshoot into it),
+//   d_s = r_s + η − (c_s,z(x_t) − z_f),  r = W ρ(d_s),
+//   ∂r/∂x_t = −W ρ'(d_s) e_zᵀ J_s  (the z row of the point Jacobian).
+//   Violation: max_s (r_s − (c_s,z − z_f)) (m). Its set is the world set
+//   minus the floor-resting links' spheres (validate::FloorRestingLinks:
+//   base body and wheels, a pushed object's body): arm, hand, fingers and
+//   the object's moving or carried links.
 //
 // World set. The world terms take the indices of the spheres they check
 // (WorldSphereIndices): in a kFixed VKC the object's world-fixed body O' and
@@ -111,6 +120,33 @@ class SweptCollisionTerm final : public trajopt::ResidualTerm {
   std::shared_ptr<const sdf::Esdf> esdf_;
   sdf::EsdfView view_;
   std::vector<int> world_;
+  CollisionTermOptions options_;
+};
+
+/// Indices of the spheres of `world_spheres` on links that do not rest on
+/// the floor (validate::FloorRestingLinks(vkc)): the floor term's set.
+std::vector<int> FloorSphereIndices(const Vkc& vkc, const collision::SphereModel& spheres,
+                                    const std::vector<int>& world_spheres);
+
+/// Floor half-space term (see the header comment): z_f = floor_z (m).
+/// `floor_spheres` are indices into *spheres (FloorSphereIndices).
+class FloorCollisionTerm final : public trajopt::ResidualTerm {
+ public:
+  FloorCollisionTerm(std::shared_ptr<const collision::SphereModel> spheres, double floor_z,
+                     std::vector<int> floor_spheres, const CollisionTermOptions& options);
+  std::string_view name() const override { return "floor_collision"; }
+  int span() const override { return 1; }
+  int max_rows(const Vkc&) const override { return static_cast<int>(floor_.size()); }
+  double tolerance() const override { return options_.tolerance; }
+  std::unique_ptr<trajopt::TermScratch> MakeScratch(const Vkc& vkc) const override;
+  int Evaluate(const trajopt::BlockInput& in, trajopt::TermScratch* scratch, Eigen::Ref<Eigen::VectorXd> residual,
+               Eigen::MatrixXd* jacobian, double* violation) const override;
+  double floor_z() const { return floor_z_; }
+
+ private:
+  std::shared_ptr<const collision::SphereModel> spheres_;
+  double floor_z_;
+  std::vector<int> floor_;
   CollisionTermOptions options_;
 };
 

@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <iostream>
+#include <limits>
+#include <set>
 #include <random>
 
 #include "engine/collision/exact_checker.h"
@@ -200,6 +202,58 @@ TEST(CollisionTerms, WorldAndSweptJacobiansMatchFiniteDifferences) {
   Eigen::VectorXd g0(vkc.num_dofs()), g1(vkc.num_dofs());
   const double Cs = collision::SweptSphereEsdfCost(vkc.model, *m.spheres, esdf->view(), co, s.start, x1, ws, ws1, g0, g1);
   EXPECT_NEAR(0.5 * es.r.squaredNorm(), o.weight * o.weight * Cs, 1e-9 * std::max(1.0, Cs));
+}
+
+// The floor half-space term with the plane raised to the elbow: Jacobian vs
+// central differences, residuals vs the header's hinge written out here
+// (h(d) = d²/(2η) on (0, η], d − η/2 beyond), no base sphere in its set.
+TEST(CollisionTerms, FloorJacobianMatchesFiniteDifferences) {
+  const Scenario& s = Door();
+  const Vkc& vkc = *s.vkc;
+  const Models& m = DoorModels();
+  const std::vector<int> floor = FloorSphereIndices(vkc, *m.spheres, m.world);
+  const std::set<std::string> resting = {"base_link", "front_left_wheel_link", "rear_right_wheel_link", "panda_link0"};
+  int base_spheres = 0;
+  for (const int k : m.world) base_spheres += resting.contains(vkc.model.link_names[m.spheres->link[k]]);
+  EXPECT_GT(base_spheres, 0);
+  for (const int k : floor) {
+    EXPECT_FALSE(resting.contains(vkc.model.link_names[m.spheres->link[k]])) << vkc.model.link_names[m.spheres->link[k]];
+  }
+  EXPECT_LT(floor.size(), m.world.size());
+  Data data(vkc.model);
+  ForwardKinematics(vkc.model, data, s.start, vkc.X_W_robot_root);
+  std::vector<double> c(3 * m.spheres->num_spheres);
+  collision::ComputeSphereCenters(*m.spheres, data, c.data());
+  const int elbow = vkc.model.LinkIndex("panda_link4");
+  int target = -1;
+  for (const int k : floor) {
+    if (m.spheres->link[k] == elbow) target = k;
+  }
+  ASSERT_GE(target, 0);
+  const double z_f = c[3 * target + 2];
+  CollisionTermOptions o;
+  o.weight = 3.0;
+  const FloorCollisionTerm term(m.spheres, z_f, floor, o);
+  CheckJacobian(term, vkc, {s.start}, 3);
+  const BlockEval e = EvalBlock(term, vkc, {s.start}, false);
+  const double eta = o.activation_distance;
+  double cost = 0.0, worst = -std::numeric_limits<double>::infinity();
+  int active = 0;
+  for (const int k : floor) {
+    const double r = m.spheres->radius[k], height = c[3 * k + 2] - z_f;
+    const double d = r + eta - height;
+    worst = std::max(worst, r - height);
+    if (d <= 0) continue;
+    ++active;
+    cost += d <= eta ? d * d / (2 * eta) : d - eta / 2;
+  }
+  EXPECT_EQ(e.rows, active);
+  EXPECT_NEAR(0.5 * e.r.squaredNorm(), o.weight * o.weight * cost, 1e-9 * std::max(1.0, cost));
+  EXPECT_NEAR(e.violation, worst, 1e-12);
+  EXPECT_GT(e.violation, 0.0);
+  // A floor far below: no rows, violation = −(lowest clearance).
+  const FloorCollisionTerm low(m.spheres, -5.0, floor, o);
+  EXPECT_EQ(EvalBlock(low, vkc, {s.start}, false).rows, 0);
 }
 
 TEST(CollisionTerms, SelfJacobianMatchesFiniteDifferences) {
