@@ -18,3 +18,8 @@ if(TARGET automoma_dataset_tasks)
   automoma_add_test(NAME dataset_grasp_switch_job_test SOURCES grasp_switch_job_test.cc LIBS automoma_dataset_tasks
     nlohmann_json::nlohmann_json LABELS dataset)
 endif()
+# Object-pose tasks (push the chair, carry the box) with the real planner; re-validated, independent FK, h5py.
+if(TARGET automoma_dataset_tasks)
+  automoma_add_test(NAME dataset_pose_job_test SOURCES pose_job_test.cc LIBS automoma_dataset_tasks
+    nlohmann_json::nlohmann_json LABELS dataset)
+endif()

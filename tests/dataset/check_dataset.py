@@ -5,7 +5,8 @@ usage: check_dataset.py REFERENCE_DIR CANDIDATE_DIR
 Both must hold a manifest.json whose every file exists, has the listed SHA-256 and
 size, opens with h5py, and has num_demos == the manifest's valid count. The two
 datasets must list the same units and hold the same trajectories (seeds, joint_pos,
-object_joint_pos, actions, grasp ids/names and switch indices); no seed may appear twice. No temporary files may remain.
+object_joint_pos, actions, grasp ids/names and switch indices, task kind, goal object pose); no seed may
+appear twice. obs/object_joint_pos may have zero columns (object-pose tasks on objects without joints). No temporary files may remain.
 Exits 0 when all holds, else prints what differs and exits 1.
 """
 import hashlib
@@ -15,6 +16,13 @@ import sys
 
 import h5py
 import numpy as np
+
+
+def attr_str(group, key, default):
+    if key not in group.attrs:
+        return default
+    v = group.attrs[key]
+    return v.decode() if isinstance(v, bytes) else str(v)
 
 
 def load(directory, errors):
@@ -42,7 +50,14 @@ def load(directory, errors):
                     "grasps": ([int(g) for g in d.attrs["grasp_ids"]],
                                [g.decode() if isinstance(g, bytes) else g for g in d.attrs["grasp_names"]],
                                int(d.attrs["transition_begin_index"]), int(d.attrs["grasp_switch_index"])),
+                    "task": (attr_str(d, "task_kind", "joints"),
+                             [float(v) for v in d.attrs["goal_object_pose"]] if "goal_object_pose" in d.attrs
+                             else None),
                 })
+                names = d.attrs["object_joint_names"]
+                if demos[-1]["object_joint_pos"].shape != (demos[-1]["joint_pos"].shape[0], len(names)):
+                    errors.append(f"{path} demo {i}: object_joint_pos shape {demos[-1]['object_joint_pos'].shape}"
+                                  f" for {len(names)} object joints")
         if entry["unit"] in units:
             errors.append(f"{directory}: unit {entry['unit']} listed twice")
         units[entry["unit"]] = demos
@@ -71,6 +86,8 @@ def main():
         for i, (x, y) in enumerate(zip(a, b)):
             if x["seed"] != y["seed"]:
                 errors.append(f"{unit} demo {i}: seed {x['seed']} vs {y['seed']}")
+            if x["task"] != y["task"]:
+                errors.append(f"{unit} demo {i}: task kind / goal {x['task']} vs {y['task']}")
             if x["grasps"] != y["grasps"]:
                 errors.append(f"{unit} demo {i}: grasps {x['grasps']} vs {y['grasps']}")
             for key in ("joint_pos", "object_joint_pos", "actions"):

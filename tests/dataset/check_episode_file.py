@@ -4,7 +4,13 @@
 usage: check_episode_file.py FILE EXPECTED.json
 EXPECTED.json: {"num_demos": N, "robot": str, "demos": [{"joint_names": [...], "T": int,
                 "joint_pos_00": float, "eef_pose_last": [7 floats], "scene": str, "grasp_ids": [...],
-                optional: "grasp_names": [...], "grasp_switch_index": int, "transition_begin_index": int}]}
+                optional: "grasp_names": [...], "grasp_switch_index": int, "transition_begin_index": int,
+                "task_kind": str, "goal_object_pose": [7 floats], "goal_tolerance": [m, rad]}]}
+Object joints: obs/object_joint_pos is T x len(object_joint_names) (T x 0 for an object-pose task on an
+object without joints). Pose tasks (task_kind "pose" / "pose_offset"): obs/object_pose (T x 7), the
+attributes goal_object_pose / start_object_pose (7 values each), goal_position_error and
+goal_rotation_error recomputed here from object_pose[-1] (and within goal_tolerance when given);
+object_pose[0] at start_object_pose within the same tolerance.
 Grasp attributes are always checked for consistency: names as many as ids; a switch
 (grasp_switch_index >= 0) has two different grasps and 0 <= transition_begin_index <
 grasp_switch_index < T; no switch has one grasp and both indices -1.
@@ -15,6 +21,33 @@ import sys
 
 import h5py
 import numpy as np
+
+
+def rotation_angle(qa, qb):
+    """Angle (rad) between two unit quaternions (w, x, y, z)."""
+    d = abs(float(np.dot(qa / np.linalg.norm(qa), qb / np.linalg.norm(qb))))
+    return 2.0 * np.arccos(min(1.0, d))
+
+
+def check_pose_demo(demo, i, T, exp, check):
+    check("obs/object_pose" in demo and demo["obs/object_pose"].shape == (T, 7), f"demo_{i} obs/object_pose")
+    if "obs/object_pose" not in demo:
+        return
+    pose = demo["obs/object_pose"][:]
+    goal = np.array(demo.attrs["goal_object_pose"], dtype=float)
+    start = np.array(demo.attrs["start_object_pose"], dtype=float)
+    check(goal.shape == (7,) and start.shape == (7,), f"demo_{i} goal/start_object_pose shape")
+    if "goal_object_pose" in exp:
+        check(np.allclose(goal, exp["goal_object_pose"], atol=1e-12, rtol=0), f"demo_{i} goal_object_pose {goal}")
+    ep = float(np.linalg.norm(pose[-1, :3] - goal[:3]))
+    er = rotation_angle(pose[-1, 3:], goal[3:])
+    check(abs(ep - float(demo.attrs["goal_position_error"])) < 1e-9, f"demo_{i} goal_position_error")
+    check(abs(er - float(demo.attrs["goal_rotation_error"])) < 1e-6, f"demo_{i} goal_rotation_error")
+    if "goal_tolerance" in exp:
+        tp, tr = exp["goal_tolerance"]
+        check(ep <= tp and er <= tr, f"demo_{i} final object pose off the goal by {ep} m, {er} rad")
+        check(float(np.linalg.norm(pose[0, :3] - start[:3])) <= tp and rotation_angle(pose[0, 3:], start[3:]) <= tr,
+              f"demo_{i} first object pose off the start")
 
 
 def main():
@@ -60,6 +93,15 @@ def main():
                 if key in exp:
                     got = gnames if key == "grasp_names" else int(demo.attrs[key])
                     check(got == exp[key], f"demo_{i} {key} {got} != {exp[key]}")
+            onames = [n.decode() if isinstance(n, bytes) else n for n in demo.attrs["object_joint_names"]]
+            check(demo["obs/object_joint_pos"].shape == (T, len(onames)),
+                  f"demo_{i}/obs/object_joint_pos shape {demo['obs/object_joint_pos'].shape} != {(T, len(onames))}")
+            kind = demo.attrs["task_kind"] if "task_kind" in demo.attrs else "joints"
+            kind = kind.decode() if isinstance(kind, bytes) else kind
+            if "task_kind" in exp:
+                check(kind == exp["task_kind"], f"demo_{i} task_kind {kind} != {exp['task_kind']}")
+            if kind in ("pose", "pose_offset"):
+                check_pose_demo(demo, i, T, exp, check)
             ts = demo["timestamps"][:]
             check(ts[0] == 0.0 and np.all(np.diff(ts) > 0), f"demo_{i} timestamps not increasing from 0")
             # actions are next joint targets: actions[t] == joint_pos[t+1]
