@@ -8,7 +8,9 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "engine/common/status_macros.h"
+#include "engine/ik/ik.h"
 #include "engine/kinematics/model.h"
+#include "engine/vkc/vkc.h"
 
 namespace automoma {
 namespace {
@@ -204,6 +206,117 @@ absl::StatusOr<Eigen::Vector3d> HandlePosition(const SceneDescription& scene, co
   return Eigen::Vector3d(data.X_WL[link].translation());
 }
 
+absl::StatusOr<std::vector<GraspReach>> GraspReachOf(const SceneDescription& scene, const KitchenTarget& target,
+                                                     const RobotDescription& robot,
+                                                     const KitchenCheckOptions& options) {
+  AUTOMOMA_ASSIGN_OR_RETURN(const SceneElement* e, ObjectElement(scene, target.element));
+  const ObjectDescription& object = *e->object;
+  const JointDescription* j = object.tree.FindJoint(target.joint);
+  if (j == nullptr || !j->limits) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("object element '", target.element, "' has no joint '", target.joint, "' with limits"));
+  }
+  std::vector<const Grasp*> grasps;
+  if (options.reach_grasps.empty()) {
+    for (const Grasp& g : object.grasps) grasps.push_back(&g);
+  } else {
+    for (const std::string& name : options.reach_grasps) {
+      auto it = std::find_if(object.grasps.begin(), object.grasps.end(), [&](const Grasp& g) { return g.name == name; });
+      if (it == object.grasps.end()) {
+        return absl::InvalidArgumentError(absl::StrCat("object element '", target.element, "' has no grasp '", name, "'"));
+      }
+      grasps.push_back(&*it);
+    }
+  }
+  for (double v : options.reach_joint_values) {
+    if (v < j->limits->lower - 1e-9 || v > j->limits->upper + 1e-9) {
+      return absl::InvalidArgumentError(absl::StrFormat("reach joint value %.4f of '%s' is outside [%.4f, %.4f]", v,
+                                                        target.joint, j->limits->lower, j->limits->upper));
+    }
+  }
+
+  // Base box: the base origin (footprint centre) keeps the footprint
+  // (length a along the base's x, width b) inside the region for every yaw
+  // in yaw0 ± δ, yaw0 facing −x_O. Half extents of the rotated footprint
+  // along W x / y: a|cos ψ| + b|sin ψ| and a|sin ψ| + b|cos ψ|, maximised over
+  // ψ by sampling (they are smooth; 17 samples over ±δ).
+  const Eigen::Vector3d x_O = target.X_WO.linear().col(0);
+  const double yaw0 = std::atan2(-x_O.y(), -x_O.x()), delta = options.reach_yaw_range;
+  const double a = options.robot_footprint.x() / 2, b = options.robot_footprint.y() / 2;
+  Eigen::Vector2d half = Eigen::Vector2d::Zero();
+  for (int k = 0; k <= 16; ++k) {
+    const double psi = yaw0 - delta + 2 * delta * k / 16.0;
+    half = half.cwiseMax(Eigen::Vector2d(a * std::abs(std::cos(psi)) + b * std::abs(std::sin(psi)),
+                                         a * std::abs(std::sin(psi)) + b * std::abs(std::cos(psi))));
+  }
+  const Eigen::Vector2d lo = target.approach_region.min().head<2>() + half;
+  const Eigen::Vector2d hi = target.approach_region.max().head<2>() - half;
+  if ((hi - lo).minCoeff() < 0) {
+    return absl::InvalidArgumentError(absl::StrCat("approach region of '", target.element, "' ",
+                                                   BoxText(target.approach_region), " cannot hold the base footprint"));
+  }
+
+  AUTOMOMA_ASSIGN_OR_RETURN(const Model object_model, CompileModel(object.tree));
+  const int handle = object_model.LinkIndex(object.handle_link);
+  const int dof = object_model.DofIndex(target.joint);
+  Data object_data(object_model);
+  Eigen::VectorXd q_object = ElementConfiguration(object_model, *e);
+
+  const VkcRobot vkc_robot = MakeVkcRobot(robot);
+  IkOptions ik;
+  ik.num_seeds = options.reach_seeds;
+  ik.num_threads = 1;
+  ik.random_seed = options.reach_random_seed;
+  ik.enough_solutions = 1;
+  std::vector<GraspReach> out;
+  for (const Grasp* g : grasps) {
+    VkcTask task;
+    task.fixed_link = object.fixed_link;
+    // The object raised by reach_height_margin: the TCP must be reachable
+    // with that much to spare (the arm short of full stretch).
+    task.X_W_object = Eigen::Translation3d(0, 0, options.reach_height_margin) * e->X_WE;
+    task.object_joint_values = e->joint_values;
+    task.grasp_link = g->link;
+    task.X_HE = g->X_LinkTcp;
+    task.task_joints = {target.joint};
+    AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildVkc(vkc_robot, object.tree, task));
+    if (vkc.num_base_dofs != 3) {
+      return absl::InvalidArgumentError(absl::StrCat("robot '", robot.name, "' has no planar base (x, y, yaw)"));
+    }
+    // VKC dof order: base_x, base_y, base_yaw first (vkc.h).
+    vkc.model.lower.head<3>() = Eigen::Vector3d(lo.x(), lo.y(), yaw0 - delta);
+    vkc.model.upper.head<3>() = Eigen::Vector3d(hi.x(), hi.y(), yaw0 + delta);
+    vkc.model.dof_type[2] = JointType::kRevolute;  // a bounded yaw (the IK wraps continuous DoFs)
+    std::vector<IkGoal> goals;
+    for (double v : options.reach_joint_values) {
+      AUTOMOMA_ASSIGN_OR_RETURN(IkGoal goal, MakeVkcGoal(vkc, std::map<std::string, double>{{target.joint, v}}));
+      goals.push_back(std::move(goal));
+    }
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::vector<IkResult> results, SolveVkcIk(vkc, goals, ik));
+    const int grasp_link = object_model.LinkIndex(g->link);
+    for (size_t i = 0; i < goals.size(); ++i) {
+      GraspReach r;
+      r.grasp = g->name;
+      r.joint_value = options.reach_joint_values[i];
+      if (dof >= 0) q_object[dof] = r.joint_value;
+      ForwardKinematics(object_model, object_data, q_object, e->X_WE);
+      r.p_W_tcp = (object_data.X_WL[grasp_link >= 0 ? grasp_link : handle] * g->X_LinkTcp).translation();
+      r.reached = results[i].outcome == IkOutcome::kSuccess;
+      r.seeds_tried = results[i].seeds_tried;
+      if (r.reached) {
+        const Eigen::VectorXd& q = results[i].solutions.front().q;
+        r.q_robot.resize(robot.model.num_dofs);
+        for (int d = 0; d < robot.model.num_dofs; ++d) {
+          const int k = vkc.model.DofIndex(robot.model.dof_names[d]);
+          r.q_robot[d] = k >= 0 ? q[k] : 0.0;
+        }
+      }
+      out.push_back(std::move(r));
+    }
+  }
+  return out;
+}
+
 std::vector<KitchenProblem> CheckKitchen(const SceneDescription& scene, std::span<const KitchenTarget> targets,
                                          const KitchenCheckOptions& options) {
   using Kind = KitchenProblem::Kind;
@@ -329,6 +442,23 @@ std::vector<KitchenProblem> CheckKitchen(const SceneDescription& scene, std::spa
         problems.push_back({Kind::kReach, t.element, "",
                             absl::StrFormat("handle of '%s' is %.3f m behind its approach region (max %.3f)",
                                             t.element, near, options.handle_max_setback)});
+      }
+      // Every grasp at the start and goal joint values, by the robot's IK.
+      if (options.reach_robot != nullptr) {
+        auto reach = GraspReachOf(scene, t, *options.reach_robot, options);
+        if (!reach.ok()) {
+          problems.push_back({Kind::kReach, t.element, "", std::string(reach.status().message())});
+          continue;
+        }
+        for (const GraspReach& r : *reach) {
+          if (r.reached) continue;
+          problems.push_back({Kind::kReach, t.element, r.grasp,
+                              absl::StrFormat("grasp '%s' of '%s' at %s = %.3f (TCP at [%.3f %.3f %.3f]) is out of "
+                                              "reach of '%s' from its approach region (%d IK seeds)",
+                                              r.grasp, t.element, t.joint, r.joint_value, r.p_W_tcp.x(),
+                                              r.p_W_tcp.y(), r.p_W_tcp.z(), options.reach_robot->name,
+                                              r.seeds_tried)});
+        }
       }
     }
   }

@@ -30,9 +30,18 @@
 //   reach        a wall-cabinet target's handle is outside
 //                [handle_min_z, handle_max_z] or farther than
 //                `handle_max_setback` (horizontally, along the object's x)
-//                behind the near edge of its approach region.
+//                behind the near edge of its approach region; or, with
+//                `reach_robot` given, one of its grasps cannot be reached
+//                (GraspReachOf): for every grasp g and every task joint value
+//                q in `reach_joint_values` (the job's start and goal: closed
+//                and open door, the handle moves), the VKC IK of the robot
+//                must close the chain X_W_object · X_O_handle(q) · X_handle_tcp(g)
+//                with the base inside the approach region, the object raised
+//                by `reach_height_margin` (reach to spare).
 // Cost: O(E² + T·(E + samples·L) + cells·E) for E elements, T targets, L
-// object links.
+// object links, plus per door target grasps × joint values IK solves of at
+// most `reach_seeds` seeds each (~ms each; measured in
+// tests/scenegen/kitchen_reach_test.cc).
 
 #include <Eigen/Geometry>
 #include <span>
@@ -41,6 +50,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "engine/kinematics/robot.h"
 #include "engine/scene/scene.h"
 
 namespace automoma {
@@ -79,7 +89,56 @@ struct KitchenCheckOptions {
   double handle_min_z = 1.36;        // m above the floor
   double handle_max_z = 1.47;
   double handle_max_setback = 0.30;  // m from the approach region's near edge
+  // Grasp reach by the robot's own kinematics (GraspReachOf), for door
+  // targets; skipped when reach_robot is null. A necessary condition for the
+  // planner's collision-aware IK: the arm may still hit the scene (the
+  // planner's business), but a TCP pose no free-arm IK can close with the
+  // base on the approach floor is out of reach for any planner.
+  const RobotDescription* reach_robot = nullptr;  // not owned; summit_franka for the generator
+  std::vector<std::string> reach_grasps;          // grasp names; empty = every grasp of the object
+  /// Task joint values checked (rad or m of the target's joint): the paper
+  /// job's open_door start and goal (configs/jobs/paper_kitchens.yaml).
+  std::vector<double> reach_joint_values = {0.0, 1.2};
+  /// The base may turn this far either way from facing the object (its
+  /// footprint, rotated, stays inside the approach region).
+  double reach_yaw_range = 0.35;  // rad
+  /// The TCP is checked this much higher than it is: the planner's
+  /// collision-aware IK needs the arm short of full stretch. Measured on the
+  /// paper kitchens (front_upper, handle 0.63 m behind the region's near
+  /// edge): free-arm IK reaches TCP heights up to 1.48 m, the planner plans
+  /// 1.46 m (level 3: 12/12) and not 1.48 m (level 6: 0/4); 0.02 m separates
+  /// them (tests/scenegen/kitchen_reach_test.cc, ScanOfFrontUpperHeights).
+  double reach_height_margin = 0.02;  // m
+  int reach_seeds = 32;           // IK seeds per (grasp, joint value); stops at the first success
+  uint64_t reach_random_seed = 7;  // IK seed stream (deterministic)
 };
+
+/// One (grasp, task joint value) of a target, as the reach rule sees it.
+struct GraspReach {
+  std::string grasp;
+  double joint_value = 0.0;  // the target's joint
+  /// TCP position in W: X_W_object · X_O_handle(q) · X_handle_tcp (FK of the object).
+  Eigen::Vector3d p_W_tcp = Eigen::Vector3d::Zero();
+  bool reached = false;      // the VKC IK closed the chain with the base in the approach region
+  int seeds_tried = 0;
+  /// The IK solution's robot joints (robot.model DoF order; base_x, base_y,
+  /// base_yaw first), empty when not reached. Its TCP sits at p_W_tcp raised
+  /// by reach_height_margin.
+  Eigen::VectorXd q_robot;
+};
+
+/// The reach of every grasp of `target` (options.reach_grasps, empty = the
+/// object's) at every options.reach_joint_values, by VKC IK of `robot`
+/// (BuildVkc + SolveVkcIk, default tolerances 5 mm / 0.05 rad, arm-scene
+/// collisions ignored): the other object joints at the element's values, the
+/// base bounded to the approach region shrunk by the rotated footprint's half
+/// extents (yaw within ±reach_yaw_range of facing −x_O), the arm within its
+/// limits. Deterministic (one thread, reach_random_seed). NotFound / 
+/// InvalidArgument as SweptBounds, or for an unknown grasp name, a joint value
+/// outside the limits, or an approach region too small for the footprint.
+absl::StatusOr<std::vector<GraspReach>> GraspReachOf(const SceneDescription& scene, const KitchenTarget& target,
+                                                     const RobotDescription& robot,
+                                                     const KitchenCheckOptions& options);
 
 struct KitchenProblem {
   enum class Kind { kOverlap, kBounds, kTarget, kApproach, kSweep, kReach, kConnectivity };

@@ -10,6 +10,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "engine/common/status_macros.h"
+#include "engine/kinematics/robot.h"
 
 namespace automoma {
 namespace {
@@ -810,6 +811,18 @@ absl::StatusOr<GeneratedKitchen> GenerateKitchen(const KitchenOptions& options) 
   const fs::path object_dir = fs::absolute(options.object_config_dir);
   const fs::path scene_dir = fs::absolute(options.scene_dir);
   AUTOMOMA_ASSIGN_OR_RETURN(const ObjectInfos objects, MeasureObjects(object_dir.string(), options.check));
+  KitchenCheckOptions check = options.check;
+  std::optional<RobotDescription> robot;
+  if (check.reach_robot == nullptr) {
+    const fs::path robot_path = options.robot_config.empty()
+                                    ? (object_dir / ".." / "robots" / "summit_franka.yaml").lexically_normal()
+                                    : fs::absolute(options.robot_config);
+    if (!fs::exists(robot_path)) {
+      return absl::NotFoundError(absl::StrCat("robot config '", robot_path.string(), "' not found"));
+    }
+    AUTOMOMA_ASSIGN_OR_RETURN(robot, LoadRobotConfig(robot_path.string()));
+    check.reach_robot = &*robot;
+  }
   std::string prefix = fs::path(fs::relative(object_dir, scene_dir)).generic_string();
   if (prefix.empty() || prefix == ".") {
     prefix = "";
@@ -843,7 +856,7 @@ absl::StatusOr<GeneratedKitchen> GenerateKitchen(const KitchenOptions& options) 
       target.approach_region = t.region;
       out.targets.push_back(std::move(target));
     }
-    const std::vector<KitchenProblem> problems = CheckKitchen(out.scene, out.targets, options.check);
+    const std::vector<KitchenProblem> problems = CheckKitchen(out.scene, out.targets, check);
     if (!problems.empty()) {
       std::vector<std::string> lines;
       for (const auto& p : problems) lines.push_back(p.message);

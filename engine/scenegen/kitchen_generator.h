@@ -23,7 +23,9 @@
 // the room (yaw a multiple of π/2).
 //
 // Validity: every layout goes through CheckKitchen on the parsed scene
-// (AABB overlaps, door/drawer sweeps, approach regions, handle reach); a
+// (AABB overlaps, door/drawer sweeps, approach regions, handle reach, and
+// every grasp of the task cabinet at the door's start and goal reachable by
+// summit_franka's IK from its approach region); a
 // layout with problems is redrawn from a derived seed, up to max_attempts.
 // Randomness is a SplitMix64 counter stream (not std:: distributions, whose
 // output differs between standard libraries), so the YAML is byte-identical
@@ -52,6 +54,11 @@ struct KitchenOptions {
   /// Directory the YAML is meant to live in: object paths in the YAML are
   /// written relative to it, and the scene is parsed against it.
   std::string scene_dir;
+  /// The robot whose reach every task grasp must respect (the IK part of
+  /// CheckKitchen's reach rule, KitchenCheckOptions::reach_robot); "" =
+  /// `<object_config_dir>/../robots/summit_franka.yaml` (the project layout).
+  /// Ignored when check.reach_robot is already set.
+  std::string robot_config;
   int max_attempts = 64;  // layouts drawn before giving up (≥ 1)
   KitchenCheckOptions check;
 };
@@ -67,9 +74,10 @@ struct GeneratedKitchen {
 };
 
 /// Generates the kitchen. InvalidArgument: level outside 1..6, bad options;
-/// NotFound: object configs missing; Internal: no valid layout within
+/// NotFound: object configs or the robot config missing; Internal: no valid layout within
 /// max_attempts (the message lists the last layout's problems).
-/// Cost: a few ms per attempt (parsing the object URDFs dominates).
+/// Cost: a few ms per attempt (the object URDFs' parsing and the reach IK,
+/// ~10 ms, dominate) plus loading the robot once.
 absl::StatusOr<GeneratedKitchen> GenerateKitchen(const KitchenOptions& options);
 
 /// The scene name for (level, seed): "kitchen_level<N>" for seed 0,

@@ -13,6 +13,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <numbers>
@@ -162,6 +164,184 @@ TEST_F(Reach, EveryLevelsTaskCabinetIsReachable) {
     const int solved = Reachable(t.X_WO, BasePoses(t.X_WO, t.approach_region, 0.0));
     std::cout << "[ info ] level " << level << ": " << solved << "/25 (grasp, base pose) pairs reach the handle\n";
     EXPECT_GT(solved, 0) << "level " << level;
+  }
+}
+
+// GraspReachOf on every level's task cabinet, each grasp of the object at
+// the paper job's start and goal (door 0 and 1.2 rad): prints the TCP height
+// and the outcome; all must be reachable (the generator enforces it), and
+// the cost per target is printed.
+TEST_F(Reach, GraspReachOfEveryLevelsTaskCabinet) {
+  for (int level = kMinKitchenLevel; level <= kMaxKitchenLevel; ++level) {
+    KitchenOptions o;
+    o.level = level;
+    o.seed = 0;
+    o.object_config_dir = ProjectFile("configs/objects");
+    o.scene_dir = ProjectFile("configs/scenes");
+    ASSERT_OK_AND_ASSIGN(const GeneratedKitchen k, GenerateKitchen(o));
+    KitchenCheckOptions check;  // every grasp of the object
+    const auto t0 = std::chrono::steady_clock::now();
+    ASSERT_OK_AND_ASSIGN(const std::vector<GraspReach> reach, GraspReachOf(k.scene, k.targets[0], *robot_, check));
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    std::string line;
+    for (const GraspReach& r : reach) {
+      line += absl::StrFormat(" %s@%.1f:z=%.3f:%s(%d)", r.grasp, r.joint_value, r.p_W_tcp.z(),
+                              r.reached ? "ok" : "NO", r.seeds_tried);
+      EXPECT_TRUE(r.reached) << "level " << level << " " << r.grasp << " at " << r.joint_value;
+    }
+    std::cout << "[ info ] level " << level << " (" << ms << " ms):" << line << "\n";
+  }
+}
+
+GeneratedKitchen Level(int level) {
+  KitchenOptions o;
+  o.level = level;
+  o.seed = 0;
+  o.object_config_dir = ProjectFile("configs/objects");
+  o.scene_dir = ProjectFile("configs/scenes");
+  auto k = GenerateKitchen(o);
+  EXPECT_TRUE(k.ok()) << k.status();
+  return k.ok() ? *std::move(k) : GeneratedKitchen{};
+}
+
+// `scene` with the task cabinet moved up by dz.
+SceneDescription Raised(SceneDescription scene, double dz) {
+  for (SceneElement& e : scene.elements) {
+    if (e.name == kTaskWallCabinet) e.X_WE.translation().z() += dz;
+  }
+  return scene;
+}
+
+// The calibration of reach_height_margin (kitchen_check.h): front_upper,
+// closed door, the cabinet over a 0.60 m counter with the generator's
+// approach region (CabinetOver; the old kitchen_level3 and kitchen_level6
+// task cabinets stood so, 0.63 m from the region's near edge). Free-arm IK
+// reaches TCP heights up to 1.48 m; with the margin the rule accepts 1.46 m
+// (level 3: planned 12/12 in the paper job) and rejects 1.48 m (the old
+// level 6: planned 0/4).
+TEST_F(Reach, ScanOfFrontUpperHeights) {
+  KitchenCheckOptions with_margin;
+  with_margin.reach_grasps = {"front_upper"};
+  with_margin.reach_joint_values = {0.0};
+  KitchenCheckOptions no_margin = with_margin;
+  no_margin.reach_height_margin = 0.0;
+  const double upper_offset = 0.05;  // front_upper: TCP 0.05 m above the handle centre
+  auto reached_at = [&](double tcp_z, const KitchenCheckOptions& o) {
+    const Synthetic s = CabinetOver(0.60, tcp_z - upper_offset);
+    auto scene = ParseScene(absl::StrFormat("name: s\nelements:\n  - {name: %s, type: object, config: "
+                                            "../objects/wall_cabinet.yaml, xyz: [0, 0, %.4f]}\n",
+                                            kTaskWallCabinet, s.X_WO.translation().z()),
+                            ProjectFile("configs/scenes"), "synthetic.yaml");
+    EXPECT_TRUE(scene.ok()) << scene.status();
+    if (!scene.ok()) return false;
+    KitchenTarget t;
+    t.element = kTaskWallCabinet;
+    t.joint = "door_joint";
+    t.X_WO = s.X_WO;
+    t.approach_region = s.region;
+    auto r = GraspReachOf(*scene, t, *robot_, o);
+    EXPECT_TRUE(r.ok()) << r.status();
+    if (!r.ok()) return false;
+    EXPECT_NEAR((*r)[0].p_W_tcp.z(), tcp_z, 1e-9);
+    return (*r)[0].reached;
+  };
+  std::string line;
+  for (int cm = 140; cm <= 152; ++cm) {
+    line += absl::StrFormat(" %.2f:%d/%d", cm / 100.0, reached_at(cm / 100.0, no_margin),
+                            reached_at(cm / 100.0, with_margin));
+  }
+  std::cout << "[ info ] front 0.60 m, front_upper TCP z: reached without / with the margin:" << line << "\n";
+  EXPECT_TRUE(reached_at(1.46, with_margin));
+  EXPECT_TRUE(reached_at(1.48, no_margin));
+  EXPECT_FALSE(reached_at(1.48, with_margin));
+  EXPECT_FALSE(reached_at(1.55, no_margin));
+}
+
+// A level-4 layout with the task cabinet 5 cm higher: the handle (1.45 m)
+// still passes the handle-height band, but the front_upper TCP (1.50 m) is
+// out of reach: only the IK rule finds it, and names the grasp.
+TEST_F(Reach, CheckKitchenRejectsAnUpperGraspOutOfReach) {
+  const GeneratedKitchen k = Level(4);
+  ASSERT_FALSE(k.targets.empty());
+  const SceneDescription raised = Raised(k.scene, 0.05);
+  ASSERT_OK_AND_ASSIGN(const Eigen::Vector3d handle, HandlePosition(raised, kTaskWallCabinet));
+  KitchenCheckOptions band_only;
+  ASSERT_GE(handle.z(), band_only.handle_min_z);
+  ASSERT_LE(handle.z(), band_only.handle_max_z);
+  EXPECT_TRUE(CheckKitchen(raised, k.targets, band_only).empty());
+
+  KitchenCheckOptions with_robot;
+  with_robot.reach_robot = robot_;
+  EXPECT_TRUE(CheckKitchen(k.scene, k.targets, with_robot).empty());
+  const std::vector<KitchenProblem> problems = CheckKitchen(raised, k.targets, with_robot);
+  bool upper = false;
+  for (const KitchenProblem& p : problems) {
+    std::cout << "[ info ] " << p.message << "\n";
+    EXPECT_EQ(p.kind, KitchenProblem::Kind::kReach) << p.message;
+    EXPECT_EQ(p.element, kTaskWallCabinet);
+    EXPECT_NE(p.other, "front_lower") << p.message;
+    upper |= p.other == "front_upper";
+  }
+  EXPECT_TRUE(upper);
+}
+
+// GraspReachOf against independent references: the TCP position from the
+// handle position and the grasp offset (closed door: the handle frame is
+// parallel to O), and a reached grasp's robot joints put the robot's own FK
+// TCP on the (raised) target with the base footprint inside the region.
+TEST_F(Reach, GraspReachOfMatchesTheRobotsForwardKinematics) {
+  const GeneratedKitchen k = Level(6);
+  ASSERT_FALSE(k.targets.empty());
+  const KitchenTarget& t = k.targets[0];
+  KitchenCheckOptions o;
+  ASSERT_OK_AND_ASSIGN(const auto reach, GraspReachOf(k.scene, t, *robot_, o));
+  ASSERT_EQ(reach.size(), object_->grasps.size() * o.reach_joint_values.size());
+  ASSERT_OK_AND_ASSIGN(const Eigen::Vector3d handle, HandlePosition(k.scene, kTaskWallCabinet));
+  Data data(robot_->model);
+  for (const GraspReach& r : reach) {
+    const Grasp& g = *std::find_if(object_->grasps.begin(), object_->grasps.end(),
+                                   [&](const Grasp& x) { return x.name == r.grasp; });
+    if (r.joint_value == 0.0) {
+      EXPECT_LT((r.p_W_tcp - (handle + t.X_WO.linear() * g.X_LinkTcp.translation())).norm(), 1e-9) << r.grasp;
+    } else {  // the door swung: the TCP stays at the handle's height
+      EXPECT_NEAR(r.p_W_tcp.z(), handle.z() + g.X_LinkTcp.translation().z(), 1e-9) << r.grasp;
+      EXPECT_GT((r.p_W_tcp - (handle + t.X_WO.linear() * g.X_LinkTcp.translation())).norm(), 0.1) << r.grasp;
+    }
+    ASSERT_TRUE(r.reached) << r.grasp << " at " << r.joint_value;
+    ASSERT_EQ(r.q_robot.size(), robot_->model.num_dofs);
+    ForwardKinematics(robot_->model, data, r.q_robot);
+    const Eigen::Vector3d tcp = data.X_WL[robot_->end_effector].translation();
+    // The IK's tolerances bound the chain closure at the cabinet root F
+    // (5 mm, 0.05 rad): at the TCP, e_p + lever · e_R.
+    const Eigen::Vector3d target = r.p_W_tcp + Eigen::Vector3d(0, 0, o.reach_height_margin);
+    const double lever = (target - (t.X_WO.translation() + Eigen::Vector3d(0, 0, o.reach_height_margin))).norm();
+    EXPECT_LT((tcp - target).norm(), 5e-3 + lever * 0.05 + 1e-6) << r.grasp << " at " << r.joint_value;
+    const int bx = robot_->model.DofIndex("base_x"), by = robot_->model.DofIndex("base_y");
+    const double yaw = r.q_robot[robot_->model.DofIndex("base_yaw")];
+    for (int c = 0; c < 4; ++c) {  // footprint corners
+      const Eigen::Vector2d local((c & 1 ? 1 : -1) * o.robot_footprint.x() / 2,
+                                  (c & 2 ? 1 : -1) * o.robot_footprint.y() / 2);
+      const Eigen::Vector2d corner =
+          Eigen::Vector2d(r.q_robot[bx], r.q_robot[by]) + Eigen::Rotation2Dd(yaw) * local;
+      EXPECT_GE(corner.x(), t.approach_region.min().x() - 1e-6) << r.grasp;
+      EXPECT_LE(corner.x(), t.approach_region.max().x() + 1e-6) << r.grasp;
+      EXPECT_GE(corner.y(), t.approach_region.min().y() - 1e-6) << r.grasp;
+      EXPECT_LE(corner.y(), t.approach_region.max().y() + 1e-6) << r.grasp;
+    }
+  }
+}
+
+// The committed scenes pass the full check, IK reach rule included.
+TEST_F(Reach, CommittedLevelsPassTheGraspReachRule) {
+  KitchenCheckOptions with_robot;
+  with_robot.reach_robot = robot_;
+  for (int level = kMinKitchenLevel; level <= kMaxKitchenLevel; ++level) {
+    const GeneratedKitchen k = Level(level);
+    ASSERT_OK_AND_ASSIGN(const SceneDescription committed,
+                         LoadScene(ProjectFile("configs/scenes/kitchen_level" + std::to_string(level) + ".yaml")));
+    for (const KitchenProblem& p : CheckKitchen(committed, k.targets, with_robot)) {
+      ADD_FAILURE() << "level " << level << ": " << p.message;
+    }
   }
 }
 
