@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <Eigen/Geometry>
+#include <cmath>
+
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -86,6 +89,78 @@ TEST_F(EpisodeFileTest, RoundTripIsExact) {
   }
   // Nothing but the file is left behind.
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
+}
+
+// An object-pose demo (job.h "Object-pose tasks"): no object joints (T × 0
+// obs/object_joint_pos), obs/object_pose and the goal attributes; exact
+// round trip, read by h5py, which recomputes the goal error (control: the
+// same file against a goal tolerance the last pose misses fails).
+TEST_F(EpisodeFileTest, PoseDemoRoundTripsWithZeroObjectJoints) {
+  EpisodeRecord e = MakeEpisode(12, 10, 5);
+  e.grasp_ids = {0};
+  e.grasp_names = {"top"};
+  e.grasp_switch_index = e.transition_begin_index = -1;
+  e.object_joint_names.clear();
+  e.object_joint_pos.resize(12, 0);
+  e.task_kind = "pose";
+  const Eigen::Quaterniond q_start(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()));
+  const Eigen::Quaterniond q_goal(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()));
+  e.object_pose.resize(12, 7);
+  for (int t = 0; t < 12; ++t) {
+    const double s = t / 11.0;
+    const Eigen::Quaterniond q = q_start.slerp(s, q_goal);
+    e.object_pose.row(t) << 1.0, -0.5 + s, 0.48 + 0.2 * std::sin(M_PI * s), q.w(), q.x(), q.y(), q.z();
+  }
+  e.object_pose(11, 0) += 0.004;  // ends 4 mm off the goal
+  e.start_object_pose = {1.0, -0.5, 0.48, q_start.w(), q_start.x(), q_start.y(), q_start.z()};
+  e.goal_object_pose = {1.0, 0.5, 0.48, q_goal.w(), q_goal.x(), q_goal.y(), q_goal.z()};
+  e.goal_position_error = 0.004;
+  e.goal_rotation_error = 0.0;
+  const std::string path = (dir_ / "pose.hdf5").string();
+  ASSERT_OK(WriteEpisodeFile(path, {"job.yaml", "summit_franka", "0.1.0", "{}"}, {e}));
+  ASSERT_OK_AND_ASSIGN(const auto read, ReadEpisodeFile(path));
+  ASSERT_EQ(read.size(), 1u);
+  EXPECT_EQ(read[0].object_joint_pos.rows(), 12);
+  EXPECT_EQ(read[0].object_joint_pos.cols(), 0);
+  EXPECT_TRUE(read[0].object_joint_names.empty());
+  EXPECT_EQ(read[0].task_kind, "pose");
+  EXPECT_EQ(read[0].object_pose, e.object_pose);
+  EXPECT_EQ(read[0].goal_object_pose, e.goal_object_pose);
+  EXPECT_EQ(read[0].start_object_pose, e.start_object_pose);
+  EXPECT_EQ(read[0].goal_position_error, 0.004);
+  auto python = [&](double tolerance) {
+    nlohmann::json expected = {{"num_demos", 1}, {"robot", "summit_franka"}};
+    expected["demos"].push_back({{"joint_names", e.joint_names},
+                                 {"T", 12},
+                                 {"joint_pos_00", e.joint_pos(0, 0)},
+                                 {"eef_pose_last", std::vector<double>(e.eef_pose.row(11).data(),
+                                                                       e.eef_pose.row(11).data() + 7)},
+                                 {"scene", e.scene},
+                                 {"grasp_ids", e.grasp_ids},
+                                 {"task_kind", "pose"},
+                                 {"goal_object_pose", e.goal_object_pose},
+                                 {"goal_tolerance", {tolerance, 0.01}}});
+    std::ofstream((dir_ / "expected.json").string()) << expected.dump();
+    return ::automoma::testing::RunCommand("/usr/bin/python3 " +
+                                           ::automoma::testing::ProjectFile("tests/dataset/check_episode_file.py") +
+                                           " " + path + " " + (dir_ / "expected.json").string());
+  };
+  const auto ok = python(0.005);
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  const auto off = python(0.003);
+  EXPECT_NE(off.exit_code, 0);
+  EXPECT_THAT(off.output, HasSubstr("final object pose off the goal"));
+  // A joint demo reads back as "joints" without pose attributes.
+  ASSERT_OK(WriteEpisodeFile(path, {"job.yaml", "summit_franka", "0.1.0", "{}"}, {MakeEpisode(6, 10, 6)}));
+  ASSERT_OK_AND_ASSIGN(const auto joints, ReadEpisodeFile(path));
+  EXPECT_EQ(joints[0].task_kind, "joints");
+  EXPECT_TRUE(joints[0].goal_object_pose.empty());
+  EXPECT_EQ(joints[0].object_pose.size(), 0);
+  // Shapes are checked before writing.
+  EpisodeRecord bad = e;
+  bad.object_pose.resize(12, 6);
+  EXPECT_THAT(WriteEpisodeFile(path, {"job.yaml", "summit_franka", "0.1.0", "{}"}, {bad}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("object_pose is 12×6")));
 }
 
 TEST_F(EpisodeFileTest, PythonH5pyReadsTheDocumentedLayout) {
