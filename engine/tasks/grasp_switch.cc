@@ -38,10 +38,7 @@ absl::StatusOr<FreeHandContext> BuildTransitionWorld(std::shared_ptr<const Vkc> 
   fw.object_joint_values = object_values;
   fw.scene = w.scene;
   fw.object_element = w.object_element;
-  FreeHandContextOptions fo;
-  fo.context = so.transition_context;
-  fo.free_space_extent = so.free_space_extent;
-  return BuildFreeHandContext(std::move(free_hand), robot, fw, fo);
+  return BuildFreeHandContext(std::move(free_hand), robot, fw, so.transition_world);
 }
 
 struct Transition {

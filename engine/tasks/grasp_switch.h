@@ -75,6 +75,7 @@
 #include "absl/status/statusor.h"
 #include "engine/objects/object_config.h"
 #include "engine/scene/scene.h"
+#include "engine/tasks/free_hand_motion.h"
 #include "engine/tasks/planner.h"
 
 namespace automoma::tasks {
@@ -105,15 +106,9 @@ struct GraspSwitchOptions {
   double max_ik_step = 0.25;       // rad or m, per DoF between retreat steps
   int transition_waypoints = 32;   // trajopt waypoints of the move piece (≥ 3)
   int max_transitions = 8;         // transition attempts over the whole search
-  /// Free-hand context (ESDF resolution, spheres, collision terms).
-  PlanningContextOptions transition_context = [] {
-    PlanningContextOptions o;
-    o.esdf_resolution = 0.03;
-    return o;
-  }();
-  /// Free space: half extent (m) of the ESDF box around the object in x, y;
-  /// z spans [−0.1, 2.3] m.
-  double free_space_extent = 2.0;
+  /// The free-hand world of the transition (ESDF at 3 cm, spheres,
+  /// collision terms; the world box in free space).
+  FreeHandContextOptions transition_world;
 };
 
 struct GraspSwitchResult {

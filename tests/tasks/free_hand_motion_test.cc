@@ -384,17 +384,10 @@ elements:
 // and the limits over the whole spliced trajectory.
 TEST(FreeHandMotionTest, RelocatesTheBoxFromTableToTable) {
   constexpr double kTableTop = 0.45, kRelease = 0.03;
-  const std::string yaml = R"(name: table_room
-bounds: {min: [-1.0, -1.5, -0.05], max: [2.0, 1.5, 1.6]}
-elements:
-  - {name: floor, type: box, size: [3.0, 3.0, 0.05], xyz: [0.5, 0, -0.025], tags: [floor]}
-  - {name: table_a, type: box, size: [0.6, 0.6, 0.45], xyz: [1.05, -0.5, 0.225]}
-  - {name: table_b, type: box, size: [0.6, 0.6, 0.45], xyz: [1.05, 0.5, 0.225]}
-  - {name: divider, type: box, size: [0.4, 0.06, 0.65], xyz: [1.05, 0, 0.325]}
-)";
+  const std::string yaml = test_util::kTableRoomYaml;
   ASSERT_OK_AND_ASSIGN(const SceneDescription scene, ParseScene(yaml, ProjectFile("configs/scenes"), "table_room.yaml"));
-  ASSERT_OK_AND_ASSIGN(RobotDescription robot_desc, LoadRobotConfig(ProjectFile("configs/robots/summit_franka.yaml")));
-  const auto robot = std::make_shared<const RobotDescription>(std::move(robot_desc));
+  const std::shared_ptr<const RobotDescription> robot = test_util::SummitFranka();
+  ASSERT_NE(robot, nullptr);
   ASSERT_OK_AND_ASSIGN(ObjectDescription box_desc, LoadObjectConfig(ProjectFile("configs/objects/box.yaml")));
   const auto box = std::make_shared<const ObjectDescription>(std::move(box_desc));
   const int g = 0;

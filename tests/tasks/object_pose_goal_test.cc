@@ -33,14 +33,7 @@ using ::automoma::testing::ProjectFile;
 using ::automoma::testing::StatusIs;
 using ::testing::HasSubstr;
 
-const RobotDescription& Robot() {
-  static const RobotDescription* r = [] {
-    auto robot = LoadRobotConfig(ProjectFile("configs/robots/summit_franka.yaml"));
-    EXPECT_TRUE(robot.ok()) << robot.status();
-    return new RobotDescription(*std::move(robot));
-  }();
-  return *r;
-}
+const RobotDescription& Robot() { return *test_util::SummitFranka(); }
 
 Eigen::Isometry3d PlanarPose(double x, double y, double z, double yaw) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -73,14 +66,7 @@ elements:
 // 3 cm above the table tops (configs/objects/box.yaml).
 constexpr double kTableTop = 0.45, kRelease = 0.03;
 const SceneDescription& TableRoom() {
-  static const SceneDescription* s = new SceneDescription(MakeScene(R"(name: table_room
-bounds: {min: [-1.0, -1.5, -0.05], max: [2.0, 1.5, 1.6]}
-elements:
-  - {name: floor, type: box, size: [3.0, 3.0, 0.05], xyz: [0.5, 0, -0.025], tags: [floor]}
-  - {name: table_a, type: box, size: [0.6, 0.6, 0.45], xyz: [1.05, -0.5, 0.225]}
-  - {name: table_b, type: box, size: [0.6, 0.6, 0.45], xyz: [1.05, 0.5, 0.225]}
-  - {name: divider, type: box, size: [0.4, 0.06, 0.65], xyz: [1.05, 0, 0.325]}
-)"));
+  static const SceneDescription* s = new SceneDescription(MakeScene(test_util::kTableRoomYaml));
   return *s;
 }
 

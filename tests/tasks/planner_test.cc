@@ -29,14 +29,7 @@ namespace {
 
 using ::automoma::testing::ProjectFile;
 
-const RobotDescription& Robot() {
-  static const RobotDescription* r = [] {
-    auto robot = LoadRobotConfig(ProjectFile("configs/robots/summit_franka.yaml"));
-    EXPECT_TRUE(robot.ok()) << robot.status();
-    return new RobotDescription(*std::move(robot));
-  }();
-  return *r;
-}
+const RobotDescription& Robot() { return *test_util::SummitFranka(); }
 
 // configs/scenes/kitchen_level<level>.yaml, loaded once per level.
 const SceneDescription& KitchenLevel(int level) {
