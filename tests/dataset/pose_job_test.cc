@@ -469,6 +469,27 @@ TEST_F(PoseJobTest, PushAndCarryEpisodesReachTheirTargetsByIndependentFkAndValid
   EXPECT_EQ(checked.exit_code, 0) << checked.output;
 }
 
+// Deterministic: a fresh planner writes the same trajectories, bit for bit.
+TEST_F(PoseJobTest, SameJobAndSeedGiveTheSameTrajectories) {
+  RunOptions options;
+  options.output_dir = (*dir_ / "again").string();
+  options.planner = MakeTaskPlanner(*job_, FastOptions());
+  options.planner_name = "tasks";
+  ASSERT_OK_AND_ASSIGN(const JobSummary again, RunJob(*job_, options));
+  EXPECT_EQ(again.total.valid, summary_->total.valid);
+  for (const JobUnit& unit : job_->units) {
+    ASSERT_OK_AND_ASSIGN(const auto a, ReadEpisodeFile((*dir_ / "run" / (unit.id + ".hdf5")).string()));
+    ASSERT_OK_AND_ASSIGN(const auto b, ReadEpisodeFile((*dir_ / "again" / (unit.id + ".hdf5")).string()));
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].seed, b[i].seed);
+      EXPECT_EQ(a[i].joint_pos, b[i].joint_pos);
+      EXPECT_EQ(a[i].object_pose, b[i].object_pose);
+      EXPECT_EQ(a[i].timestamps, b[i].timestamps);
+    }
+  }
+}
+
 TEST_F(PoseJobTest, PipelineRecheckRejectsATrajectoryCutBeforeTheGoal) {
   // Replay the planner's own results with every valid one cut at half its
   // samples (still "valid" for the planner): the re-check must refuse them
