@@ -30,6 +30,7 @@
 #include "engine/dataset/episode_file.h"
 #include "engine/dataset/task_planner.h"
 #include "engine/kinematics/model.h"
+#include "engine/tasks/object_pose_goal.h"
 #include "engine/tasks/planner.h"
 #include "engine/validate/validator.h"
 #include "tests/common/assets.h"
@@ -52,6 +53,15 @@ fs::path TempDir(const char* name) {
 
 absl::StatusOr<JobConfig> Parse(const std::string& text) {
   return ParseJob(text, ProjectFile("configs"), "job.yaml");
+}
+
+const RobotDescription& Robot() {
+  static const RobotDescription* r = [] {
+    auto robot = LoadRobotConfig(ProjectFile("configs/robots/summit_franka.yaml"));
+    EXPECT_TRUE(robot.ok()) << robot.status();
+    return new RobotDescription(*std::move(robot));
+  }();
+  return *r;
 }
 
 // ---------------------------------------------------------------------------
@@ -229,6 +239,39 @@ TEST_F(PoseJobValidate, PlanarTargetOffThePlaneFailsBeforeAnyWork) {
   EXPECT_FALSE(fs::exists(dir_ / "out"));
 }
 
+// ValidateJob's plane check agrees with the planner's own
+// (tasks::CheckObjectPoseGoal on the chair's planar VKC at its placement)
+// across the tolerance boundaries.
+TEST_F(PoseJobValidate, PlaneCheckAgreesWithThePlanner) {
+  ASSERT_OK_AND_ASSIGN(const SceneDescription scene, LoadScene(ProjectFile("configs/scenes/push_and_carry.yaml")));
+  const SceneElement& chair = *scene.FindElement("chair");
+  const Grasp& grasp = chair.object->grasps[0];
+  VkcTask task;
+  task.fixed_link = chair.object->fixed_link;
+  task.X_W_object = chair.X_WE;
+  task.grasp_link = grasp.link;
+  task.X_HE = grasp.X_LinkTcp;
+  task.constraint = ChainConstraint::kPlanar;
+  ASSERT_OK_AND_ASSIGN(const Vkc vkc, BuildVkc(MakeVkcRobot(Robot()), chair.object->tree, task));
+  int accepted = 0, refused = 0;
+  for (const double dz : {0.0, 5e-4, 0.0015, 0.05}) {
+    for (const double roll : {0.0, 0.005, 0.02}) {
+      SCOPED_TRACE(absl::StrCat("dz ", dz, ", roll ", roll));
+      JobPose offset;
+      offset.xyz = Eigen::Vector3d(0.4, -0.1, dz);
+      offset.rpy = Eigen::Vector3d(roll, 0.0, 0.2);
+      const bool planner_ok = tasks::CheckObjectPoseGoal(vkc, chair.X_WE * offset.ToIsometry(), "goal").ok();
+      const absl::Status job = Validate(absl::StrCat(
+          "  - element: chair\n    tasks:\n      - {name: p, goal_offset: {xyz: [0.4, -0.1, ", dz, "], rpy: [", roll,
+          ", 0, 0.2]}}\n"));
+      EXPECT_EQ(job.ok(), planner_ok) << job;
+      (planner_ok ? accepted : refused) += 1;
+    }
+  }
+  EXPECT_EQ(accepted, 4);  // dz ≤ 1 mm and roll ≤ 0.01 rad
+  EXPECT_EQ(refused, 8);
+}
+
 TEST_F(PoseJobValidate, JointGoalOnAnObjectWithoutJointsAndSwitchingAreRefused) {
   EXPECT_THAT(Validate("  - element: chair\n    tasks:\n      - {name: open, goal: {door_joint: 1.0}}\n"),
               StatusIs(absl::StatusCode::kInvalidArgument,
@@ -278,15 +321,6 @@ TaskPlannerOptions FastOptions() {
   o.plan.max_pairs = 4;
   o.plan.time_budget_s = 60.0;
   return o;
-}
-
-const RobotDescription& Robot() {
-  static const RobotDescription* r = [] {
-    auto robot = LoadRobotConfig(ProjectFile("configs/robots/summit_franka.yaml"));
-    EXPECT_TRUE(robot.ok()) << robot.status();
-    return new RobotDescription(*std::move(robot));
-  }();
-  return *r;
 }
 
 // X_WF of the object's root from the robot model alone (header comment).
