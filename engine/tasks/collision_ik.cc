@@ -125,6 +125,34 @@ void IkWorldCollisionCost::Evaluate(const Model& model, const Data& data, const 
   pack.Finish();
 }
 
+IkFloorCollisionCost::IkFloorCollisionCost(std::shared_ptr<const collision::SphereModel> spheres, double floor_z,
+                                           std::vector<int> floor, const CollisionTermOptions& options, int rows)
+    : spheres_(std::move(spheres)), floor_z_(floor_z), floor_(std::move(floor)), options_(options),
+      rows_(std::max(1, std::min<int>(rows, static_cast<int>(floor_.size())))) {}
+
+std::unique_ptr<IkCostTerm::Workspace> IkFloorCollisionCost::NewWorkspace(const Model& model) const {
+  return std::make_unique<IkSphereWorkspace>(model, spheres_->num_spheres);
+}
+
+void IkFloorCollisionCost::Evaluate(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>&,
+                                    Workspace* workspace, Eigen::Ref<Eigen::VectorXd> residual,
+                                    Eigen::Ref<Eigen::MatrixXd>* jacobian) const {
+  auto& ws = *static_cast<IkSphereWorkspace*>(workspace);
+  const collision::SphereModel& sp = *spheres_;
+  collision::ComputeSphereCenters(sp, data, ws.centers.data());
+  RowPacker pack(residual, jacobian, ws);
+  const double eta = options_.activation_distance;
+  for (const int s : floor_) {
+    const double height = ws.centers[3 * s + 2] - floor_z_;
+    double drho = 0.0;
+    const double rho = collision::HingeResidual(sp.radius[s] + eta - height, eta, &drho);
+    if (drho == 0.0) continue;
+    const Eigen::Vector3d u(0.0, 0.0, -options_.weight * drho);
+    pack.Add(options_.weight * rho, [&](double scale, auto& row) { AddRow(model, sp, data, s, scale * u, ws.J, row); });
+  }
+  pack.Finish();
+}
+
 IkSelfCollisionCost::IkSelfCollisionCost(std::shared_ptr<const collision::SphereModel> spheres,
                                          std::shared_ptr<const collision::SelfCollisionModel> self,
                                          const CollisionTermOptions& options, int rows)
@@ -249,6 +277,7 @@ IkCollisionModel IkCollisionModelFromPlanning(const PlanningContext& context) {
   if (context.validation != nullptr) {
     out.world_checker = context.validation->checker;
     out.self_checker = context.validation->self_checker;
+    out.floor_checker = context.validation->floor_checker;
   }
   return out;
 }
@@ -258,6 +287,7 @@ bool CollidesExactly(const IkCollisionModel& collision, const Eigen::VectorXd& q
   // the first, self from the second, each asked explicitly.
   collision::CheckResult c;
   if (collision.world_checker != nullptr) c = collision.world_checker->CheckWorld(q, data);
+  if (!c.in_collision && collision.floor_checker != nullptr) c = collision.floor_checker->CheckWorld(q, data);
   if (!c.in_collision && collision.self_checker != nullptr) c = collision.self_checker->CheckSelf(q, data);
   if (c.in_collision && why != nullptr) *why = PairName(c);
   return c.in_collision;

@@ -93,6 +93,28 @@ class IkWorldCollisionCost final : public IkCostTerm {
   int rows_;
 };
 
+/// Floor half-space cost (collision_terms.h, FloorCollisionTerm): per sphere
+/// s of `floor` (FloorSphereIndices), ρ = W ρ_h(r_s + η − (c_s,z − z_f)),
+/// gradient −W ρ_h' e_zᵀ J_s; at most `rows` rows (packed as the world
+/// cost). A soft cost.
+class IkFloorCollisionCost final : public IkCostTerm {
+ public:
+  IkFloorCollisionCost(std::shared_ptr<const collision::SphereModel> spheres, double floor_z, std::vector<int> floor,
+                       const CollisionTermOptions& options, int rows);
+  std::string_view name() const override { return "floor_collision"; }
+  int num_residuals(const Model&) const override { return rows_; }
+  std::unique_ptr<Workspace> NewWorkspace(const Model& model) const override;
+  void Evaluate(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>& x, Workspace* workspace,
+                Eigen::Ref<Eigen::VectorXd> residual, Eigen::Ref<Eigen::MatrixXd>* jacobian) const override;
+
+ private:
+  std::shared_ptr<const collision::SphereModel> spheres_;
+  double floor_z_;
+  std::vector<int> floor_;
+  CollisionTermOptions options_;
+  int rows_;
+};
+
 /// Self-collision cost of the header comment over the pairs of *self, at
 /// most `rows` rows. A soft cost.
 class IkSelfCollisionCost final : public IkCostTerm {
@@ -123,6 +145,9 @@ struct IkCollisionModel {
   /// Exact checks of the returned solutions; null = that check is skipped.
   std::shared_ptr<const collision::ExactChecker> world_checker;
   std::shared_ptr<const collision::ExactChecker> self_checker;
+  /// The validator's floor checker (floor elements vs the links that do not
+  /// rest on the floor); null = none.
+  std::shared_ptr<const collision::ExactChecker> floor_checker;
 };
 
 struct IkCollisionModelOptions {

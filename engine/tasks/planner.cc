@@ -125,6 +125,44 @@ std::string_view PlanStatusName(PlanStatus status) {
   return "unknown";
 }
 
+absl::StatusOr<std::optional<double>> FloorHeight(const SceneDescription& scene,
+                                                  const std::vector<std::string>& floor_tags) {
+  std::optional<double> z_f;
+  std::string first;
+  for (const SceneElement& e : scene.elements) {
+    const bool floor = std::any_of(e.tags.begin(), e.tags.end(), [&](const std::string& t) {
+      return std::find(floor_tags.begin(), floor_tags.end(), t) != floor_tags.end();
+    });
+    if (!floor) continue;
+    if (e.type != SceneElement::Type::kBox) {
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "FloorHeight: floor element '%s' of scene '%s' is not a box (only box floors are supported)", e.name,
+          scene.name));
+    }
+    // Top of a box with one axis vertical: c_z + ½ size_i along that axis.
+    const Eigen::Matrix3d& R = e.X_WE.linear();
+    int vertical = -1;
+    for (int i = 0; i < 3; ++i) {
+      if (std::abs(R(2, i)) >= 1.0 - 1e-9) vertical = i;
+    }
+    if (vertical < 0) {
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "FloorHeight: floor element '%s' of scene '%s' is tilted (no box axis is vertical): unsupported", e.name,
+          scene.name));
+    }
+    const double top = e.X_WE.translation().z() + 0.5 * e.geometry.box_size[vertical];
+    if (z_f && std::abs(top - *z_f) > 1e-3) {
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "FloorHeight: floor elements '%s' (top z = %.4f m) and '%s' (top z = %.4f m) of scene '%s' are at "
+          "different heights: unsupported (one floor plane)",
+          first, *z_f, e.name, top, scene.name));
+    }
+    if (!z_f) first = e.name;
+    z_f = z_f ? std::max(*z_f, top) : top;
+  }
+  return z_f;
+}
+
 absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
     std::shared_ptr<const Vkc> vkc, const RobotDescription& robot, const SceneDescription* scene,
     const std::string& object_element, const PlanningContextOptions& options) {
@@ -205,13 +243,27 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
     exclude.insert(object_element);
   }
   std::optional<validate::SceneCollisionWorld> world;
+  validate::ValidationContextOptions validation_options = options.validation;
   if (scene != nullptr) {
+    std::set<std::string> floor;  // left out of the ESDF only
     for (const SceneElement& e : scene->elements) {
       for (const std::string& tag : e.tags) {
         if (std::find(options.ignore_tags.begin(), options.ignore_tags.end(), tag) != options.ignore_tags.end()) {
           exclude.insert(e.name);
         }
+        if (std::find(options.floor_tags.begin(), options.floor_tags.end(), tag) != options.floor_tags.end()) {
+          floor.insert(e.name);
+        }
       }
+    }
+    for (const std::string& name : exclude) floor.erase(name);
+    if (!floor.empty()) {
+      SceneDescription floors;
+      for (const SceneElement& e : scene->elements) {
+        if (floor.contains(e.name)) floors.elements.push_back(e);
+      }
+      floors.name = scene->name;
+      AUTOMOMA_ASSIGN_OR_RETURN(ctx->floor_z, FloorHeight(floors, options.floor_tags));
     }
     Eigen::AlignedBox3d box = scene->bounds;
     if (!object_element.empty()) {
@@ -221,14 +273,20 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
       box = object_box.intersection(scene->bounds);
       if (box.isEmpty()) box = scene->bounds;
     }
-    AUTOMOMA_ASSIGN_OR_RETURN(sdf::Esdf esdf, BuildSceneEsdf(*scene, box, options.esdf_resolution, exclude));
+    std::set<std::string> esdf_exclude = exclude;
+    esdf_exclude.insert(floor.begin(), floor.end());
+    AUTOMOMA_ASSIGN_OR_RETURN(sdf::Esdf esdf, BuildSceneEsdf(*scene, box, options.esdf_resolution, esdf_exclude));
     ctx->esdf = std::make_shared<const sdf::Esdf>(std::move(esdf));
     AUTOMOMA_ASSIGN_OR_RETURN(validate::SceneCollisionWorld w, validate::BuildCollisionWorld(*scene, exclude));
+    for (size_t i = 0; i < w.world.elements.size(); ++i) {
+      if (floor.contains(w.scene_element[i])) validation_options.floor_elements.push_back(w.world.elements[i].name);
+    }
     world = std::move(w);
   }
+  if (ctx->floor_z) ctx->floor_spheres = FloorSphereIndices(*vkc, *ctx->spheres, ctx->world_spheres);
   AUTOMOMA_ASSIGN_OR_RETURN(
       validate::ValidationContext vctx,
-      validate::MakeValidationContext(*vkc, &robot, world ? &world->world : nullptr, options.validation));
+      validate::MakeValidationContext(*vkc, &robot, world ? &world->world : nullptr, validation_options));
   vctx.vkc_owner = vkc;
   ctx->validation = std::make_shared<const validate::ValidationContext>(std::move(vctx));
 
@@ -267,6 +325,29 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
     ctx->ik_costs.push_back(std::make_shared<IkWorldCollisionCost>(
         ctx->spheres, ctx->esdf, std::move(robot_spheres), options.collision, options.ik_collision_rows));
   }
+  if (ctx->floor_z && !ctx->floor_spheres.empty()) {
+    // Floor half-space: robot spheres with the activation band η, the
+    // moving object's with moving_object_activation (as the world terms).
+    // IK's cost: the robot's spheres only (q_O is held, see above).
+    std::vector<char> is_object(vkc->model.num_links, 0);
+    for (const VkcObjectLink& l : vkc->object_links) {
+      if (l.link >= 0) is_object[l.link] = 1;
+    }
+    std::vector<int> robot_floor, object_floor;
+    for (const int k : ctx->floor_spheres) (is_object[ctx->spheres->link[k]] ? object_floor : robot_floor).push_back(k);
+    CollisionTermOptions object_options = options.collision;
+    object_options.activation_distance = std::min(options.collision.activation_distance, options.moving_object_activation);
+    if (!robot_floor.empty()) {
+      ctx->collision_terms.push_back(
+          std::make_shared<FloorCollisionTerm>(ctx->spheres, *ctx->floor_z, robot_floor, options.collision));
+      ctx->ik_costs.push_back(std::make_shared<IkFloorCollisionCost>(ctx->spheres, *ctx->floor_z, robot_floor,
+                                                                     options.collision, options.ik_collision_rows));
+    }
+    if (!object_floor.empty()) {
+      ctx->collision_terms.push_back(
+          std::make_shared<FloorCollisionTerm>(ctx->spheres, *ctx->floor_z, object_floor, object_options));
+    }
+  }
   if (ctx->self->num_pairs() > 0) {
     ctx->collision_terms.push_back(std::make_shared<SelfCollisionTerm>(ctx->spheres, ctx->self, options.collision));
     ctx->ik_costs.push_back(
@@ -296,6 +377,10 @@ StatePenetration Penetration(const PlanningContext& ctx, const Eigen::VectorXd& 
     for (const int s : ctx.world_spheres) {
       p.world = std::max(p.world, sp.radius[s] - sdf::EsdfDistance(view, c[3 * s], c[3 * s + 1], c[3 * s + 2], nullptr));
     }
+  }
+  if (ctx.floor_z) {
+    // The floor half-space z ≤ z_f: penetration r_s − (c_z − z_f).
+    for (const int s : ctx.floor_spheres) p.world = std::max(p.world, sp.radius[s] - (c[3 * s + 2] - *ctx.floor_z));
   }
   const collision::SelfCollisionModel& self = *ctx.self;
   for (int k = 0; k < self.num_pairs(); ++k) {

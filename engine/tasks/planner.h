@@ -75,8 +75,13 @@
 //     (measured on the box: the fine spheres reach 1.5 cm below its bottom;
 //     2 cm fails IK feasibility, 2.5 cm passes; configs/objects/box.yaml
 //     uses 3 cm: "released 3 cm above"), and every check stays exact.
-//     The floor is ignored by default (ignore_tags), so chair legs on it are
-//     fine.
+//     Floor (PlanningContextOptions::floor_tags): not in the ESDF; the
+//     planner's costs and sphere checks see it as the half-space z ≤ z_f
+//     (FloorCollisionTerm, IkFloorCollisionCost) on every sphere but the
+//     floor-resting links' (validate::FloorRestingLinks: base body and
+//     wheels; a pushed chair's body, so its legs may rest on the floor; a
+//     carried box is checked), and the validator keeps the floor in its
+//     exact world with only those links excused.
 // Outcomes are per item (PlanStatus), never errors; an error Status is for
 // malformed calls (bad options, sizes).
 //
@@ -152,6 +157,10 @@ struct PlanningContext {
   std::vector<std::shared_ptr<const trajopt::ResidualTerm>> collision_terms;
   /// The same collision model as IK feasibility costs.
   std::vector<std::shared_ptr<const IkCostTerm>> ik_costs;
+  /// Floor half-space z ≤ floor_z (FloorHeight; nullopt: no floor) and the
+  /// spheres checked against it (FloorSphereIndices of world_spheres).
+  std::optional<double> floor_z;
+  std::vector<int> floor_spheres;
   CollisionTermOptions collision_options;
 };
 
@@ -162,10 +171,16 @@ struct PlanningContextOptions {
   double esdf_resolution = 0.02;
   double esdf_margin = 1.2;
   /// Scene elements with any of these tags are left out of the ESDF and the
-  /// validator's world. Default {"floor"}: the planar base drives on it (its
-  /// wheels touch it by construction, and fitted spheres overshoot into it);
-  /// consequence: arm–floor contact is not checked.
-  std::vector<std::string> ignore_tags = {"floor"};
+  /// validator's world entirely (nothing checks them). Default none.
+  std::vector<std::string> ignore_tags;
+  /// Scene elements with any of these tags are the floor (FloorHeight): left
+  /// out of the ESDF (the base's wheels rest on it and fitted spheres
+  /// overshoot into it), checked analytically as the half-space z ≤ z_f by
+  /// the planner's costs and sphere checks, and kept in the validator's
+  /// exact world with only the floor-resting links excused
+  /// (ValidationContextOptions::floor_elements). Empty = no floor handling
+  /// (a floor element is then an ordinary obstacle, in the ESDF).
+  std::vector<std::string> floor_tags = {"floor"};
   /// Spheres of the VKC links (no sphere config: every link is fitted).
   /// Default kCovering: milliseconds per link, and "spheres clear ⇒ exact
   /// checker clear"; kGreedyCover is tighter but ~0.1–0.5 s per link.
@@ -228,6 +243,17 @@ struct PlanningContextOptions {
   validate::ValidationContextOptions validation;
 };
 
+/// The floor height z_f of `scene`: the top of its elements carrying one of
+/// `floor_tags`. Supported: boxes with one axis vertical (any yaw), several
+/// of them when their tops agree within 1 mm (z_f = the highest top); the
+/// floor is then the whole half-space z ≤ z_f, also beyond the boxes' edges
+/// (conservative). Refused (InvalidArgument, naming the element): a
+/// floor-tagged element that is not a box, a tilted box, floors at
+/// different heights (a step or a ramp is not a floor: tag it otherwise and
+/// it becomes an ordinary obstacle). nullopt when no element is tagged.
+absl::StatusOr<std::optional<double>> FloorHeight(const SceneDescription& scene,
+                                                  const std::vector<std::string>& floor_tags);
+
 /// Builds the context. `scene` may be null (free space); `object_element`
 /// names the scene element that is the manipulated object (left out of the
 /// ESDF and of the validator's world; may be empty). Self-collision mask:
@@ -235,8 +261,8 @@ struct PlanningContextOptions {
 /// pairs within self_ignore_joint_distance movable joints, robot links
 /// rigid with the end effector vs object links (the grasp), always-colliding
 /// pairs, sphere_config's ignore list. Errors: InvalidArgument (unknown
-/// element, DoF mismatch), and those of sphere fitting, ESDF and validator
-/// construction.
+/// element, DoF mismatch, an unsupported floor: FloorHeight), and those of
+/// sphere fitting, ESDF and validator construction.
 absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
     std::shared_ptr<const Vkc> vkc, const RobotDescription& robot, const SceneDescription* scene,
     const std::string& object_element, const PlanningContextOptions& options = {});

@@ -11,6 +11,8 @@
 
 #include <cmath>
 #include <iostream>
+#include <optional>
+#include <limits>
 
 #include "engine/common/status_macros.h"
 #include "engine/objects/object_config.h"
@@ -19,6 +21,8 @@
 #include "engine/ik/ik.h"
 #include "engine/sdf/esdf_query.h"
 #include "engine/tasks/planner.h"
+#include "engine/validate/validator.h"
+#include "absl/strings/str_format.h"
 #include "tests/common/assets.h"
 #include "tests/common/status_matchers.h"
 #include "tests/tasks/tasks_test_util.h"
@@ -452,6 +456,171 @@ TEST(PlanTasks, RejectsBadOptionsAndItems) {
   EXPECT_EQ(r2[0].status, PlanStatus::kInvalidInput);
   EXPECT_THAT(r2[0].message, ::testing::HasSubstr("chain"));
   EXPECT_EQ(PlanStatusName(PlanStatus::kConstraintViolated), "constraint_violated");
+}
+
+
+// ---- The floor (PlanningContextOptions::floor_tags).
+
+// Lowest world z of link l's collision boxes/cylinders/spheres at `data`
+// (corners; c_z − |a_z| L/2 − r √(1 − a_z²); c_z − r): tree geometry + FK,
+// independent of FCL and of the sphere model.
+double LowestPointZ(const Vkc& vkc, const Data& data, int l) {
+  const LinkDescription* link = vkc.tree.FindLink(vkc.model.link_names[l]);
+  double z = std::numeric_limits<double>::infinity();
+  if (link == nullptr) return z;
+  for (const GeometryInstance& g : link->collisions) {
+    const Eigen::Isometry3d X_WG = data.X_WL[l] * g.X_LG;
+    const double c = X_WG.translation().z();
+    const Eigen::Matrix3d& R = X_WG.linear();
+    if (g.geometry.kind == Geometry::Kind::kBox) {
+      const Eigen::Vector3d h = 0.5 * g.geometry.box_size;
+      z = std::min(z, c - (std::abs(R(2, 0)) * h.x() + std::abs(R(2, 1)) * h.y() + std::abs(R(2, 2)) * h.z()));
+    } else if (g.geometry.kind == Geometry::Kind::kCylinder) {
+      const double az = std::abs(R(2, 2));
+      z = std::min(z, c - az * 0.5 * g.geometry.length - g.geometry.radius * std::sqrt(std::max(0.0, 1 - az * az)));
+    } else if (g.geometry.kind == Geometry::Kind::kSphere) {
+      z = std::min(z, c - g.geometry.radius);
+    }
+  }
+  return z;
+}
+
+// Lowest point over the columns of X of the links in `links`.
+double LowestOver(const Vkc& vkc, const Eigen::MatrixXd& X, const std::vector<int>& links, std::string* which) {
+  Data data(vkc.model);
+  double low = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < X.cols(); ++k) {
+    ForwardKinematics(vkc.model, data, X.col(k), vkc.X_W_robot_root);
+    for (const int l : links) {
+      const double z = LowestPointZ(vkc, data, l);
+      if (z < low) {
+        low = z;
+        if (which != nullptr) *which = vkc.model.link_names[l];
+      }
+    }
+  }
+  return low;
+}
+
+// The wall cabinet hung low (bottom at 0.55 m) in free space: opening its
+// door to 90° takes the arm low. Then the same task over a synthetic floor
+// raised 3 cm above the free-space plan's lowest robot point (links that
+// move in z: not the floor-resting ones, not panda_link1 whose height is
+// fixed by the base): the free-space plan passes through that floor (the
+// validator says so), the planner's floor terms find a plan that stays
+// above it (checked on every validated sample with the lowest-point
+// reference), and the plan validates against the exact floor.
+TEST(PlanTasks, RaisedFloorIsAvoided) {
+  // The first cabinet height (bottom at z) whose free-space plan leaves room
+  // for such a floor: 3 cm above its lowest robot point, 6 cm below
+  // panda_link1's bottom (its spheres overshoot ≤ 4 cm), 2 cm below the
+  // door's lowest point (its fine spheres bulge 1.3 cm).
+  std::optional<Task> found;
+  std::optional<PlanResult> free_result;
+  double kCabinetZ = 0.0, z_f = 0.0;
+  std::vector<int> moving_robot, object_moving;
+  for (const double z : {0.45, 0.35, 0.25, 0.15}) {
+    ASSERT_OK_AND_ASSIGN(Task free, MakeTask("wall_cabinet", "front_center", nullptr, "", z));
+    const Vkc& vkc = *free.context->vkc;
+    const PlanItem item = Item(free, 0.0, M_PI / 2);
+    ASSERT_OK_AND_ASSIGN(auto free_results, PlanTasks(*free.context, {&item, 1}, TestOptions()));
+    Print("low door, free space", free_results[0]);
+    if (free_results[0].status != PlanStatus::kSuccess) continue;
+    const std::vector<std::string> resting = validate::FloorRestingLinks(vkc);
+    moving_robot.clear();
+    object_moving.clear();
+    for (int l = 0; l < vkc.model.num_links; ++l) {
+      const std::string& name = vkc.model.link_names[l];
+      if (std::find(resting.begin(), resting.end(), name) != resting.end()) continue;
+      if (vkc.ObjectLinkIndex(name) >= 0 || l == vkc.fixed_link) continue;
+      if (name != "panda_link1") moving_robot.push_back(l);
+    }
+    for (const VkcObjectLink& o : vkc.object_links) {
+      if (o.link != vkc.fixed_link && o.name != free.object.fixed_link) object_moving.push_back(o.link);
+    }
+    const Eigen::MatrixXd& samples = free_results[0].timed->samples;
+    std::string which;
+    const double low = LowestOver(vkc, samples, moving_robot, &which);
+    const double link1 = LowestOver(vkc, samples.leftCols(1), {vkc.model.LinkIndex("panda_link1")}, nullptr);
+    const double door = LowestOver(vkc, samples, object_moving, nullptr);
+    std::cout << "[ info ] cabinet at z = " << z << ": free-space plan's lowest robot point " << low << " m (" << which
+              << "), panda_link1 bottom " << link1 << " m, door bottom " << door << " m\n";
+    if (low + 0.03 < std::min(link1 - 0.06, door - 0.02)) {
+      kCabinetZ = z;
+      z_f = low + 0.03;
+      found = std::move(free);
+      free_result = std::move(free_results[0]);
+      break;
+    }
+  }
+  ASSERT_TRUE(found.has_value()) << "no cabinet height leaves room for the raised floor";
+  const Task& free = *found;
+  const Vkc& vkc = *free.context->vkc;
+  const PlanItem item = Item(free, 0.0, M_PI / 2);
+  const Eigen::MatrixXd& free_samples = free_result->timed->samples;
+  std::string which;
+  std::cout << "[ info ] floor top z_f = " << z_f << " m under the cabinet at " << kCabinetZ << " m\n";
+
+  const std::string yaml = absl::StrFormat(R"(name: raised_floor
+bounds: {min: [-2.0, -2.0, -0.1], max: [2.5, 2.0, 2.3]}
+elements:
+  - {name: floor, type: box, size: [4.5, 4.0, 0.2], xyz: [0.25, 0, %.6f], tags: [floor]}
+  - {name: cabinet, type: object, config: ../objects/wall_cabinet.yaml, xyz: [1.1, 0, %.6f], rpy: [0, 0, 3.14159265358979], tags: [task]}
+)", z_f - 0.1, kCabinetZ);
+  ASSERT_OK_AND_ASSIGN(const SceneDescription scene, ParseScene(yaml, ProjectFile("configs/scenes"), "raised_floor.yaml"));
+  ASSERT_OK_AND_ASSIGN(const Task floor, MakeTask("wall_cabinet", "front_center", &scene, "cabinet", kCabinetZ));
+  ASSERT_TRUE(floor.context->floor_z.has_value());
+  EXPECT_NEAR(*floor.context->floor_z, z_f, 1e-6);  // the YAML's 6 decimals
+  EXPECT_FALSE(floor.context->floor_spheres.empty());
+  ASSERT_NE(floor.context->validation->floor_checker, nullptr);
+  // The free-space plan goes through the floor (exactly: FCL).
+  const validate::ValidationReport through =
+      validate::ValidateTrajectory(*floor.context->validation, free_samples, free_result->timed->sample_dt);
+  std::cout << "[ info ] free-space plan over the floor: " << through.message << "\n";
+  EXPECT_EQ(through.kind, validate::ViolationKind::kWorldCollision);
+  EXPECT_THAT(through.links, ::testing::Contains("floor"));
+
+  // The job's IK budget (configs/jobs: 512 seeds, 8 clusters): the floor
+  // leaves fewer arm poses.
+  PlanOptions po = TestOptions();
+  po.ik_seeds = 512;
+  po.ik_clusters = 8;
+  po.max_pairs = 8;
+  ASSERT_OK_AND_ASSIGN(const auto results, PlanTasks(*floor.context, {&item, 1}, po));
+  Print("low door, raised floor", results[0]);
+  CheckSuccess(floor, results[0], 0.0, M_PI / 2);
+  ASSERT_TRUE(results[0].timed.has_value());
+  const double robot_low = LowestOver(vkc, results[0].timed->samples, moving_robot, &which);
+  const double object_low = LowestOver(vkc, results[0].timed->samples, object_moving, nullptr);
+  std::cout << "[ info ] raised-floor plan: lowest robot point " << robot_low << " m (" << which << "), door "
+            << object_low << " m, floor " << z_f << " m\n";
+  EXPECT_GT(robot_low, z_f);
+  EXPECT_GT(object_low, z_f);
+  EXPECT_TRUE(results[0].validation.valid) << results[0].validation.message;
+}
+
+TEST(PlanTasks, FloorHeightSupportsLevelBoxesOnly) {
+  auto parse = [](const std::string& elements) {
+    return ParseScene("name: floors\nbounds: {min: [-3, -3, -0.5], max: [3, 3, 2]}\nelements:\n" + elements,
+                      ProjectFile("configs/scenes"), "floors.yaml");
+  };
+  ASSERT_OK_AND_ASSIGN(const SceneDescription two, parse(
+      "  - {name: a, type: box, size: [2, 2, 0.05], xyz: [0, 0, -0.025], rpy: [0, 0, 0.7], tags: [floor]}\n"
+      "  - {name: b, type: box, size: [2, 2, 0.1], xyz: [2, 0, -1.0], rpy: [0, 1.5707963267948966, 0], tags: [floor]}\n"));
+  ASSERT_OK_AND_ASSIGN(const std::optional<double> z, FloorHeight(two, {"floor"}));
+  ASSERT_TRUE(z.has_value());
+  EXPECT_NEAR(*z, 0.0, 1e-9);  // b: pitched 90°, its x axis is vertical: top at −1 + 2/2 = 0
+  EXPECT_FALSE(FloorHeight(two, {"ground"})->has_value());
+  ASSERT_OK_AND_ASSIGN(const SceneDescription step, parse(
+      "  - {name: a, type: box, size: [2, 2, 0.05], xyz: [0, 0, -0.025], tags: [floor]}\n"
+      "  - {name: b, type: box, size: [2, 2, 0.05], xyz: [2, 0, 0.075], tags: [floor]}\n"));
+  EXPECT_THAT(FloorHeight(step, {"floor"}), testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::HasSubstr("different heights")));
+  ASSERT_OK_AND_ASSIGN(const SceneDescription tilted, parse(
+      "  - {name: ramp, type: box, size: [2, 2, 0.05], xyz: [0, 0, 0], rpy: [0.1, 0, 0], tags: [floor]}\n"));
+  EXPECT_THAT(FloorHeight(tilted, {"floor"}), testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::HasSubstr("tilted")));
+  ASSERT_OK_AND_ASSIGN(const SceneDescription round, parse(
+      "  - {name: disc, type: cylinder, radius: 2, length: 0.05, xyz: [0, 0, -0.025], tags: [floor]}\n"));
+  EXPECT_THAT(FloorHeight(round, {"floor"}), testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::HasSubstr("not a box")));
 }
 
 }  // namespace
