@@ -9,8 +9,10 @@
 # obs/object_joint_pos with zero columns (episode_file.h).
 # Two units × 4 items. Measured once on the 2-core dev machine
 # (`automoma generate configs/jobs/push_and_carry.yaml --local --threads 2`):
-# 8/8 valid (4 distinct trajectories per unit), 1.65 s wall = 17,430 valid/h;
-# plan time per item 0.07–0.14 s (chair), 0.20–0.52 s (box).
+# 8/8 valid (4 distinct trajectories per unit), 1.65 s wall = 17,430 valid/h
+# (a rerun on the shared machine after the planner's floor change, same
+# trajectories: 2.24 s = 12,840 valid/h); plan time per item 0.07–0.14 s
+# (chair), 0.20–0.52 s (box).
 # Relative paths are relative to this file.
 name: push_and_carry
 robot: ../robots/summit_franka.yaml
