@@ -4,10 +4,11 @@
 # Frames: W has z up, the floor top at z = 0. Object roots sit at their
 # carcass bottom-back-centre, x out of the front (see configs/objects/*.urdf),
 # so yaw = π turns a cabinet on the east wall to face the room (−x).
-# The wall cabinet's bottom is at 1.30 m (0.4 m over the worktop, the
-# object's documented 1.3–1.4 m band; handle centre at 1.42 m): at 1.35 m
-# (handle 1.47 m) its front_upper grasp was out of summit_franka's reach from
-# the counter front (configs/jobs/default.yaml: 5/12 valid; now 9/12).
+# The wall cabinet's bottom is at 1.28 m, 0.43 m over the 0.85 m worktop (as
+# in the generated kitchens; handle centre 1.40 m): at 1.35 m (handle 1.47 m)
+# its upper grasps were out of summit_franka's reach from the counter front
+# (engine/scenegen reach rule; configs/jobs/default.yaml planned 5/12 there,
+# 9/12 at 1.30 m, 12/12 at 1.28 m).
 name: kitchen_basic
 bounds: {min: [-2.5, -2.0, -0.05], max: [2.5, 2.0, 2.5]}
 elements:
@@ -17,7 +18,7 @@ elements:
   - {name: counter_run, type: object, config: ../objects/base_cabinet_drawer.yaml,
      xyz: [2.0, -0.3, 0.0], rpy: [0, 0, 3.14159265358979], joints: {drawer_joint: 0.0}, tags: [counter]}
   - {name: wall_cabinet, type: object, config: ../objects/wall_cabinet.yaml,
-     xyz: [2.0, -0.3, 1.30], rpy: [0, 0, 3.14159265358979], joints: {door_joint: 0.0}, tags: [task]}
+     xyz: [2.0, -0.3, 1.28], rpy: [0, 0, 3.14159265358979], joints: {door_joint: 0.0}, tags: [task]}
   - {name: dishwasher, type: object, config: ../objects/dishwasher.yaml,
      xyz: [2.0, 0.45, 0.0], rpy: [0, 0, 3.14159265358979], tags: [appliance]}
   - {name: fridge, type: object, config: ../objects/fridge.yaml,

@@ -103,12 +103,16 @@ struct KitchenCheckOptions {
   /// footprint, rotated, stays inside the approach region).
   double reach_yaw_range = 0.35;  // rad
   /// The TCP is checked this much higher than it is: the planner's
-  /// collision-aware IK needs the arm short of full stretch. Measured on the
-  /// paper kitchens (front_upper, handle 0.63 m behind the region's near
-  /// edge): free-arm IK reaches TCP heights up to 1.48 m, the planner plans
-  /// 1.46 m (level 3: 12/12) and not 1.48 m (level 6: 0/4); 0.02 m separates
-  /// them (tests/scenegen/kitchen_reach_test.cc, ScanOfFrontUpperHeights).
-  double reach_height_margin = 0.02;  // m
+  /// collision-aware IK needs the arm a little short of full stretch.
+  /// Measured with the paper and default jobs (front_upper, door closed; TCP
+  /// heights at 1 cm resolution): over a 0.60 m counter free-arm IK reaches
+  /// up to 1.48 m and the planner plans 1.46 m (kitchen_level3, 4/4) but not
+  /// 1.48 m (old kitchen_level6, 0/4); over kitchen_basic's 0.67 m run free-arm
+  /// IK reaches 1.46 m and the planner plans 1.45 m (4/4), 1.47 m only 1/4 and
+  /// 1.52 m 0/4. 0.01 m accepts every 4/4 case and rejects the others
+  /// (tests/scenegen/kitchen_reach_test.cc: ScanOfFrontUpperHeights,
+  /// KitchenBasicWallCabinetGrasps).
+  double reach_height_margin = 0.01;  // m
   int reach_seeds = 32;           // IK seeds per (grasp, joint value); stops at the first success
   uint64_t reach_random_seed = 7;  // IK seed stream (deterministic)
 };

@@ -49,7 +49,7 @@ TEST(SceneTest, ObjectShapesArePosedByFkOfThePlacedObject) {
   ASSERT_OK_AND_ASSIGN(Eigen::AlignedBox3d box, ElementBounds(scene, "wall_cabinet"));
   EXPECT_NEAR(box.max().x(), 2.0, 1e-9);
   EXPECT_LT(box.min().x(), 2.0 - 0.35);
-  EXPECT_NEAR(box.min().z(), 1.30, 1e-9);
+  EXPECT_NEAR(box.min().z(), 1.28, 1e-9);
 }
 
 TEST(SceneTest, EsdfSeesPrimitivesAndObjectsAndExcludesTheTaskObject) {

@@ -296,19 +296,24 @@ TEST_F(Checker, FindsAnUnreachableHandle) {
 TEST(CheckerConnectivity, FindsACutFloor) {
   ASSERT_OK_AND_ASSIGN(const GeneratedKitchen k, GenerateKitchen(Options(4, 0)));
   double north_min = 1e9, west_max = -1e9;
+  std::string west_drawer;  // the west run's drawer (its name depends on the run's shuffle)
   for (const auto& t : k.targets) {
     const SceneElement* e = k.scene.FindElement(t.element);
     if (HasTag(*e, "run_north")) north_min = std::min(north_min, t.approach_region.min().y());
-    if (HasTag(*e, "run_west")) west_max = std::max(west_max, t.approach_region.max().y());
+    if (HasTag(*e, "run_west")) {
+      west_max = std::max(west_max, t.approach_region.max().y());
+      west_drawer = t.element;
+    }
   }
+  ASSERT_FALSE(west_drawer.empty());
   ASSERT_LT(west_max + 0.1, north_min);
   ASSERT_TRUE(CheckKitchen(k.scene, k.targets).empty());
   const Eigen::AlignedBox3d floor = *ElementBounds(k.scene, "floor");
   const auto problems = CheckKitchen(
       WithExtra(k, BoxLine("fence", {floor.sizes().x() - 0.2, 0.04, 0.2}, {0, (west_max + north_min) / 2, 0.1})),
       k.targets);
-  EXPECT_TRUE(std::any_of(problems.begin(), problems.end(), [](const KitchenProblem& p) {
-    return p.kind == KitchenProblem::Kind::kConnectivity && p.element == "base_cabinet_W_0" &&
+  EXPECT_TRUE(std::any_of(problems.begin(), problems.end(), [&](const KitchenProblem& p) {
+    return p.kind == KitchenProblem::Kind::kConnectivity && p.element == west_drawer &&
            p.other == kTaskWallCabinet;
   })) << Describe(problems);
   for (const auto& p : problems) EXPECT_NE(p.kind, KitchenProblem::Kind::kApproach) << p.message;

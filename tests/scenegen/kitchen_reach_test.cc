@@ -204,10 +204,10 @@ GeneratedKitchen Level(int level) {
   return k.ok() ? *std::move(k) : GeneratedKitchen{};
 }
 
-// `scene` with the task cabinet moved up by dz.
-SceneDescription Raised(SceneDescription scene, double dz) {
+// `scene` with the task cabinet (`element`) moved up by dz.
+SceneDescription Raised(SceneDescription scene, double dz, const std::string& element = kTaskWallCabinet) {
   for (SceneElement& e : scene.elements) {
-    if (e.name == kTaskWallCabinet) e.X_WE.translation().z() += dz;
+    if (e.name == element) e.X_WE.translation().z() += dz;
   }
   return scene;
 }
@@ -217,7 +217,7 @@ SceneDescription Raised(SceneDescription scene, double dz) {
 // approach region (CabinetOver; the old kitchen_level3 and kitchen_level6
 // task cabinets stood so, 0.63 m from the region's near edge). Free-arm IK
 // reaches TCP heights up to 1.48 m; with the margin the rule accepts 1.46 m
-// (level 3: planned 12/12 in the paper job) and rejects 1.48 m (the old
+// (level 3: planned 4/4 in the paper job) and rejects 1.48 m (the old
 // level 6: planned 0/4).
 TEST_F(Reach, ScanOfFrontUpperHeights) {
   KitchenCheckOptions with_margin;
@@ -341,6 +341,41 @@ TEST_F(Reach, CommittedLevelsPassTheGraspReachRule) {
                          LoadScene(ProjectFile("configs/scenes/kitchen_level" + std::to_string(level) + ".yaml")));
     for (const KitchenProblem& p : CheckKitchen(committed, k.targets, with_robot)) {
       ADD_FAILURE() << "level " << level << ": " << p.message;
+    }
+  }
+}
+
+// kitchen_basic (hand-written, no approach regions): its wall cabinet over
+// the counter run, with the generator's approach region in front of the run
+// (0.03 m gap, 0.95 m deep, 1.0 m wide). At the committed height (bottom
+// 1.28 m) the default job's three grasps pass the rule; at 1.30 m and at the
+// old 1.35 m front_upper fails it, front_lower passes (the default job
+// planned front_upper 0/4 at 1.35 m, 1/4 at 1.30 m, 4/4 at 1.28 m;
+// front_lower 4/4 at each).
+TEST_F(Reach, KitchenBasicWallCabinetGrasps) {
+  ASSERT_OK_AND_ASSIGN(const SceneDescription scene, LoadScene(ProjectFile("configs/scenes/kitchen_basic.yaml")));
+  ASSERT_OK_AND_ASSIGN(const Eigen::AlignedBox3d counter, ElementBounds(scene, "counter_run"));
+  const SceneElement* cabinet = scene.FindElement("wall_cabinet");
+  ASSERT_NE(cabinet, nullptr);
+  ASSERT_NEAR(cabinet->X_WE.translation().z(), 1.28, 1e-9);
+  KitchenTarget t;
+  t.element = "wall_cabinet";
+  t.joint = "door_joint";
+  t.X_WO = cabinet->X_WE;
+  const double y = cabinet->X_WE.translation().y();
+  t.approach_region = Eigen::AlignedBox3d(Eigen::Vector3d(counter.min().x() - 0.98, y - 0.5, 0),
+                                          Eigen::Vector3d(counter.min().x() - 0.03, y + 0.5, 0.4));
+  KitchenCheckOptions o;
+  o.reach_grasps = {"front_center", "front_upper", "front_lower"};  // configs/jobs/default.yaml
+  ASSERT_OK_AND_ASSIGN(const auto now, GraspReachOf(scene, t, *robot_, o));
+  for (const GraspReach& r : now) EXPECT_TRUE(r.reached) << r.grasp << " at " << r.joint_value;
+  for (double bottom : {1.30, 1.35}) {
+    ASSERT_OK_AND_ASSIGN(const auto higher, GraspReachOf(Raised(scene, bottom - 1.28, "wall_cabinet"), t, *robot_, o));
+    for (const GraspReach& r : higher) {
+      std::cout << "[ info ] kitchen_basic, cabinet bottom " << bottom << " m: " << r.grasp << " at "
+                << r.joint_value << (r.reached ? " reached" : " out of reach") << "\n";
+      if (r.grasp == "front_upper" && r.joint_value == 0.0) EXPECT_FALSE(r.reached) << bottom;
+      if (r.grasp == "front_lower") EXPECT_TRUE(r.reached) << bottom;
     }
   }
 }
