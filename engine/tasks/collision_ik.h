@@ -11,6 +11,9 @@
 //   self:  one row per active sphere pair p = (i, j) of a SelfCollisionModel,
 //          r_p = W ρ(r_i + r_j + b_p − |c_i − c_j|),
 //          ∂r_p/∂x = W ρ' n_pᵀ (J_j − J_i),  n_p = (c_i − c_j)/|c_i − c_j|
+//   floor: one row per active sphere of the floor set (the half-space
+//          z ≤ z_f, IkFloorCollisionCost; the planner's contexts only),
+//          r_s = W ρ(r_s + η − (c_s,z − z_f)),  ∂r_s/∂x = −W ρ' e_zᵀ J_s
 // IK needs a fixed residual shape (ik_cost.h), so each term has R rows
 // (IkCollisionModelOptions::ik_collision_rows): rows 0..R−2 take the first
 // active terms in sphere/pair order, the last row folds the rest,
@@ -22,7 +25,8 @@
 // Rounds (SolveCollisionFreeIk). Every round solves the goals still
 // without a collision-free solution, with clustering off; every unique
 // solution is then checked by the exact checkers (ExactChecker::CheckWorld
-// on the world checker, CheckSelf on the self checker; FCL on the real
+// on the world checker and the floor checker when there is one, CheckSelf
+// on the self checker; FCL on the real
 // collision geometry, independent of the spheres) and colliding solutions
 // are dropped. Order kFilterFirst (default):
 //   1. plain IK (the caller's options, no costs),

@@ -15,9 +15,9 @@
 //     (PlanOptions::ik_filter_first, default), then — only when none of its
 //     solutions is collision-free — the same seeds with the context's sphere
 //     costs, then every seed with the costs (another stream). The costs are
-//     SOFT (robot spheres vs the ESDF, self pairs; ≤ ik_collision_rows rows each);
+//     SOFT (robot spheres vs the ESDF and the floor half-space, self pairs; ≤ ik_collision_rows rows each);
 //     every IK solution is then checked against the full sphere model (world
-//     spheres incl. the object's, self pairs: penetration ≤
+//     spheres incl. the object's, the floor, self pairs: penetration ≤
 //     collision.tolerance) and the feasible ones are reduced to ≤
 //     ik_clusters by k-means++ (ik_cluster.h).
 //  2. Goals. goal_state when given (same checks), else goal_object: VKC IK
@@ -34,7 +34,7 @@
 //     while holding a handle is implausible (the reference run keeps ≤ 2 rad;
 //     π/2 is stricter and prunes pairs that rarely succeed) — and at most
 //     max_pairs are tried, one at a time: trajopt (TrajoptOptions from
-//     PlanOptions; the context's collision terms: world ESDF, swept (robot
+//     PlanOptions; the context's collision terms: world ESDF, floor half-space, swept (robot
 //     spheres, and the moving object's with a narrower band), self),
 //     time scaling + resampling (samples clamped into the joint limits: the
 //     spline may overshoot a bound a waypoint touches by ~1e-5), then

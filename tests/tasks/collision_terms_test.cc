@@ -14,6 +14,7 @@
 
 #include "engine/collision/exact_checker.h"
 #include "engine/collision/sphere_cost.h"
+#include "engine/tasks/collision_ik.h"
 #include "engine/tasks/collision_terms.h"
 #include "engine/trajopt/trajopt.h"
 #include "tests/common/status_matchers.h"
@@ -254,6 +255,61 @@ TEST(CollisionTerms, FloorJacobianMatchesFiniteDifferences) {
   // A floor far below: no rows, violation = −(lowest clearance).
   const FloorCollisionTerm low(m.spheres, -5.0, floor, o);
   EXPECT_EQ(EvalBlock(low, vkc, {s.start}, false).rows, 0);
+}
+
+// IK's floor cost: the same ½‖r‖² as the trajopt term when its rows hold
+// every active sphere, and with the overflow folded into the last row; its
+// Jacobian vs central differences of its own residuals.
+TEST(CollisionTerms, IkFloorCostMatchesTheTermAndFiniteDifferences) {
+  const Scenario& s = Door();
+  const Vkc& vkc = *s.vkc;
+  const Models& m = DoorModels();
+  const std::vector<int> floor = FloorSphereIndices(vkc, *m.spheres, m.world);
+  Data data(vkc.model);
+  ForwardKinematics(vkc.model, data, s.start, vkc.X_W_robot_root);
+  std::vector<double> c(3 * m.spheres->num_spheres);
+  collision::ComputeSphereCenters(*m.spheres, data, c.data());
+  const int elbow = vkc.model.LinkIndex("panda_link4");
+  double z_f = 0.0;
+  for (const int k : floor) {
+    if (m.spheres->link[k] == elbow) z_f = c[3 * k + 2];
+  }
+  CollisionTermOptions o;
+  o.weight = 3.0;
+  const FloorCollisionTerm term(m.spheres, z_f, floor, o);
+  const BlockEval e = EvalBlock(term, vkc, {s.start}, false);
+  ASSERT_GT(e.rows, 4);
+  const int n = vkc.num_dofs();
+  for (const int rows : {static_cast<int>(floor.size()), 4}) {
+    const IkFloorCollisionCost cost(m.spheres, z_f, floor, o, rows);
+    auto ws = cost.NewWorkspace(vkc.model);
+    auto eval = [&](const Eigen::VectorXd& x, Eigen::MatrixXd* J) {
+      Data d(vkc.model);
+      ForwardKinematics(vkc.model, d, x, vkc.X_W_robot_root);
+      Eigen::VectorXd r(cost.num_residuals(vkc.model));
+      Eigen::MatrixXd Jm(r.size(), n);
+      Eigen::Ref<Eigen::VectorXd> rr(r);
+      Eigen::Ref<Eigen::MatrixXd> Jr(Jm);
+      cost.Evaluate(vkc.model, d, x, ws.get(), rr, J != nullptr ? &Jr : nullptr);
+      if (J != nullptr) *J = Jm;
+      return r;
+    };
+    Eigen::MatrixXd J;
+    const Eigen::VectorXd r = eval(s.start, &J);
+    EXPECT_NEAR(0.5 * r.squaredNorm(), 0.5 * e.r.squaredNorm(), 1e-9) << rows << " rows";
+    double worst = 0.0, scale = 0.0;
+    for (int i = 0; i < n; ++i) {
+      Eigen::VectorXd p = s.start, q = s.start;
+      p[i] += 1e-6;
+      q[i] -= 1e-6;
+      const Eigen::VectorXd fd = (eval(p, nullptr) - eval(q, nullptr)) / 2e-6;
+      worst = std::max(worst, (fd - J.col(i)).cwiseAbs().maxCoeff());
+      scale = std::max(scale, fd.cwiseAbs().maxCoeff());
+    }
+    std::cout << "[ info ] IK floor cost, " << rows << " rows: max |J − FD| " << worst << " (max |FD| " << scale << ")\n";
+    EXPECT_GT(scale, 1e-2);
+    EXPECT_LT(worst, 1e-5 * std::max(1.0, scale));
+  }
 }
 
 TEST(CollisionTerms, SelfJacobianMatchesFiniteDifferences) {
