@@ -137,7 +137,7 @@ struct GraspReach {
 /// collisions ignored): the other object joints at the element's values, the
 /// base bounded to the approach region shrunk by the rotated footprint's half
 /// extents (yaw within ±reach_yaw_range of facing −x_O), the arm within its
-/// limits. Deterministic (one thread, reach_random_seed). NotFound / 
+/// limits. Deterministic (one thread, reach_random_seed). NotFound /
 /// InvalidArgument as SweptBounds, or for an unknown grasp name, a joint value
 /// outside the limits, or an approach region too small for the footprint.
 absl::StatusOr<std::vector<GraspReach>> GraspReachOf(const SceneDescription& scene, const KitchenTarget& target,

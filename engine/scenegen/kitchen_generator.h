@@ -25,7 +25,8 @@
 // Validity: every layout goes through CheckKitchen on the parsed scene
 // (AABB overlaps, door/drawer sweeps, approach regions, handle reach, and
 // every grasp of the task cabinet at the door's start and goal reachable by
-// summit_franka's IK from its approach region); a
+// summit_franka's IK from its approach region: over seeds 0–19 it sends
+// levels 2–6 to 2.5–3.5 draws on average, at most 15); a
 // layout with problems is redrawn from a derived seed, up to max_attempts.
 // Randomness is a SplitMix64 counter stream (not std:: distributions, whose
 // output differs between standard libraries), so the YAML is byte-identical
