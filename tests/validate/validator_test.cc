@@ -865,6 +865,10 @@ TEST(SceneCollisionWorld, KitchenBasic) {
   for (const collision::WorldElement& e : all.world.elements) EXPECT_TRUE(names.insert(e.name).second) << e.name;
   EXPECT_TRUE(names.contains("floor"));
   EXPECT_TRUE(names.contains("table"));
+  // The floor's world elements by tag (for floor_elements); none once excluded.
+  EXPECT_EQ(all.ElementsTagged(scene, "floor"), std::vector<std::string>{"floor"});
+  EXPECT_TRUE(no_task.ElementsTagged(scene, "floor").empty());
+  ASSERT_EQ(all.scene_element.size(), all.world.elements.size());
   for (const collision::WorldElement& e : no_task.world.elements) {
     EXPECT_FALSE(e.name.starts_with("wall_cabinet")) << e.name;
     EXPECT_NE(e.name, "floor");
