@@ -738,7 +738,8 @@ TEST(Validator, BaseSunkIntoTheFloorIsExcused) {
 // (panda_joint2 bisected) until the hand's lowest point (LowestPointZ over
 // panda_hand and the fingers) is at z = hand_z, every other non-base link
 // staying above z = 1 cm. nullopt when the scan finds no such pose.
-std::optional<Eigen::VectorXd> HandDownAt(const DoorFixture& d, int k, double hand_z) {
+std::optional<Eigen::VectorXd> HandDownAt(const DoorFixture& d, int k, double hand_z,
+                                          const std::vector<double>& joint6 = {1.2, 1.6, 2.0, 2.4}) {
   const Vkc& vkc = *d.s.vkc;
   const std::vector<std::string> resting = FloorRestingLinks(vkc);
   const std::set<std::string> hand = {"panda_hand", "panda_leftfinger", "panda_rightfinger"};
@@ -762,7 +763,7 @@ std::optional<Eigen::VectorXd> HandDownAt(const DoorFixture& d, int k, double ha
     return std::pair{h, o};
   };
   for (const double q4 : {-0.6, -1.0, -1.4, -1.8}) {
-    for (const double q6 : {1.2, 1.6, 2.0, 2.4}) {
+    for (const double q6 : joint6) {
       x[j4] = q4;
       x[j6] = q6;
       double lo = 0.0;
@@ -822,6 +823,66 @@ TEST(Validator, HandTwoCentimetresBelowTheFloor) {
   ASSERT_OK_AND_ASSIGN(const ValidationContext robot_only, MakeValidationContext(vkc, &d.s.robot, &world, o));
   const ValidationReport a = ValidateTrajectory(robot_only, X, 1000.0, vo);
   EXPECT_NE(a.kind, ViolationKind::kWorldCollision) << a.message;
+}
+
+TEST(Validator, HandSweepsThroughTheFloorBetweenFreeWaypoints) {
+  // A dip pose P (hand 2 cm below the floor) where turning the wrist
+  // (panda_joint6) by ±δ lifts the hand above the floor both ways: the
+  // waypoints P ± δ e_6 are free, the straight segment between them passes
+  // P (τ = ½). Found by a scan; the heights come from the lowest-point
+  // reference, not from FCL.
+  const DoorFixture& d = Door();
+  const Vkc& vkc = *d.s.vkc;
+  const int k = 7, j6 = Dof(vkc, "panda_joint6");
+  Data data(vkc.model);
+  auto hand_low = [&](const Eigen::VectorXd& q) {
+    ForwardKinematics(vkc.model, data, q, vkc.X_W_robot_root);
+    double z = std::numeric_limits<double>::infinity();
+    for (const char* h : {"panda_hand", "panda_leftfinger", "panda_rightfinger"}) {
+      z = std::min(z, LowestPointZ(vkc, data, vkc.model.LinkIndex(h)));
+    }
+    return z;
+  };
+  std::optional<Eigen::MatrixXd> X;
+  for (double q6 = 0.0; q6 <= 3.7 && !X; q6 += 0.1) {
+    const std::optional<Eigen::VectorXd> p = HandDownAt(d, k, -0.02, {q6});
+    if (!p) continue;
+    for (const double delta : {0.4, 0.6, 0.8}) {
+      Eigen::VectorXd a = *p, b = *p;
+      a[j6] -= delta;
+      b[j6] += delta;
+      if (a[j6] < vkc.model.lower[j6] || b[j6] > vkc.model.upper[j6]) continue;
+      if (hand_low(a) > 0.01 && hand_low(b) > 0.01) {
+        X = Eigen::MatrixXd(vkc.num_dofs(), 2);
+        *X << a, b;
+        std::cout << "[ info ] wrist sweep: joint6 " << a[j6] << " -> " << b[j6] << " through " << (*p)[j6]
+                  << ", hand lowest " << hand_low(a) << " / " << hand_low(*p) << " / " << hand_low(b) << " m\n";
+        break;
+      }
+    }
+  }
+  ASSERT_TRUE(X.has_value()) << "no wrist sweep through the floor found";
+  ValidationContextOptions o;
+  o.check_self = false;
+  o.floor_elements = {"floor"};
+  // The open chain drags the door along with the hand: excuse the object
+  // links, so only the robot meets the floor.
+  for (const VkcObjectLink& l : vkc.object_links) o.floor_excused_links.push_back(vkc.model.link_names[l.link]);
+  const collision::CollisionWorld world = FloorWorld(0.0);
+  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx, MakeValidationContext(vkc, &d.s.robot, &world, o));
+  ValidationOptions vo;
+  vo.max_position_drift = vo.max_rotation_drift = 1e3;  // the arm poses open the chain
+  vo.check_limits = false;
+  const ValidationReport r = ValidateTrajectory(ctx, *X, 1000.0, vo);
+  EXPECT_EQ(r.kind, ViolationKind::kWorldCollision) << r.message;
+  EXPECT_EQ(r.waypoint, 0);
+  EXPECT_GT(r.tau, 0.0);
+  EXPECT_LT(r.tau, 0.5 + 1e-9);
+  ASSERT_EQ(r.links.size(), 2u);
+  EXPECT_THAT(r.links[0], ::testing::AnyOf("panda_hand", "panda_leftfinger", "panda_rightfinger"));
+  EXPECT_EQ(r.links[1], "floor");
+  EXPECT_THAT(r.message, HasSubstr("between waypoints 0 and 1"));
+  std::cout << "[ info ] " << r.message << "\n";
 }
 
 TEST(Validator, ContinuousYawWrapsInDifferences) {
