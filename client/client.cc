@@ -435,6 +435,14 @@ absl::StatusOr<std::vector<PlanAnswer>> Client::Plan(const std::string& vkc_id,
     } else if (!spec.goal_object.empty()) {
       JointsToWire(spec.goal_object, item->mutable_goal_object());
     }
+    if (spec.initial_trajectory) {
+      if (spec.initial_trajectory->rows() != static_cast<int>(dof_names.size())) {
+        return absl::InvalidArgumentError(absl::StrCat("items[", i, "].initial_trajectory has ",
+                                                       spec.initial_trajectory->rows(), " rows; expected ",
+                                                       dof_names.size(), " (dof_names)"));
+      }
+      *item->mutable_initial_trajectory() = TrajectoryToWire(*spec.initial_trajectory, 1.0, dof_names);
+    }
   }
   auto response = Call(*planner_, &v1::Planner::Stub::Plan, request);
   if (!response.ok()) return response.status();

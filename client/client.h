@@ -63,6 +63,8 @@ struct PlanItemSpec {
   /// built with constraint planar (push) or free (carry); without a start
   /// the object starts at the VKC's placement.
   std::optional<Eigen::Isometry3d> goal_object_pose{};
+  /// Warm start: n × T (T = the options' num_waypoints) in `dof_names` order.
+  std::optional<Eigen::MatrixXd> initial_trajectory{};
 };
 
 /// One item's plan; X is n × T in the `dof_names` order, spaced dt (s).

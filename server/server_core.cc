@@ -473,14 +473,18 @@ absl::StatusOr<ValidationHandle> ServerCore::GetValidationContext(const std::str
     }
   }
   std::optional<validate::SceneCollisionWorld> world;
+  validate::ValidationContextOptions options;
   if (handle.scene) {
     std::set<std::string> exclude;
     if (!object_element.empty()) exclude.insert(object_element);
     AUTOMOMA_ASSIGN_OR_RETURN(world, validate::BuildCollisionWorld(handle.scene->scene, exclude));
+    // As the planner's validator: the floor checked against every link but
+    // those resting on it (base, wheels; a pushed object's body).
+    options.floor_elements = world->ElementsTagged(handle.scene->scene, "floor");
   }
   AUTOMOMA_ASSIGN_OR_RETURN(validate::ValidationContext context,
                             validate::MakeValidationContext(handle.vkc->vkc, handle.vkc->robot.get(),
-                                                            world ? &world->world : nullptr));
+                                                            world ? &world->world : nullptr, options));
   handle.context = std::make_shared<const validate::ValidationContext>(std::move(context));
   std::lock_guard lock(derived_mu_);
   PruneDerived(validation_contexts_);

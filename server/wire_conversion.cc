@@ -428,6 +428,13 @@ absl::StatusOr<tasks::PlanItem> PlanItemFromWire(const v1::PlanItem& wire, const
       return absl::InvalidArgumentError(
           absl::StrCat(field, " has no goal: set goal_state, goal_object or goal_object_pose"));
   }
+  if (wire.has_initial_trajectory()) {
+    v1::Trajectory warm = wire.initial_trajectory();
+    warm.set_dt(1.0);  // not used: the optimizer's spacing is options.dt
+    auto X = TrajectoryFromWire(warm, vkc.model.dof_names, field + ".initial_trajectory");
+    if (!X.ok()) return X.status();
+    item.initial_trajectory = std::move(X->first);
+  }
   return item;
 }
 #pragma GCC diagnostic pop

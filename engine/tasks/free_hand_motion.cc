@@ -119,7 +119,16 @@ absl::StatusOr<FreeHandContext> BuildFreeHandContext(std::shared_ptr<const Vkc> 
   for (const std::string& l : RigidWith(free_hand->model, free_hand->end_effector_link)) {
     if (l != kFreeHandDummyLink) out.gripper_links.push_back(l);
   }
-  validate::ValidationContextOptions vo = options.context.validation;
+  // Both touch-rule validators check the floor as the strict one does:
+  // against every link but those resting on it (floor_tags).
+  auto with_floor = [&](const validate::SceneCollisionWorld& w) {
+    validate::ValidationContextOptions o = options.context.validation;
+    for (const std::string& tag : options.context.floor_tags) {
+      for (std::string& name : w.ElementsTagged(scene, tag)) o.floor_elements.push_back(std::move(name));
+    }
+    return o;
+  };
+  validate::ValidationContextOptions vo = with_floor(*out.world);
   vo.world_excluded_links.insert(vo.world_excluded_links.end(), out.gripper_links.begin(), out.gripper_links.end());
   AUTOMOMA_ASSIGN_OR_RETURN(validate::ValidationContext a,
                             validate::MakeValidationContext(*free_hand, &robot, &out.world->world, vo));
@@ -127,7 +136,8 @@ absl::StatusOr<FreeHandContext> BuildFreeHandContext(std::shared_ptr<const Vkc> 
   out.gripper_free = std::make_shared<const validate::ValidationContext>(std::move(a));
   AUTOMOMA_ASSIGN_OR_RETURN(
       validate::ValidationContext b,
-      validate::MakeValidationContext(*free_hand, &robot, &out.world_without_object->world, options.context.validation));
+      validate::MakeValidationContext(*free_hand, &robot, &out.world_without_object->world,
+                                      with_floor(*out.world_without_object)));
   b.vkc_owner = free_hand;
   out.without_object = std::make_shared<const validate::ValidationContext>(std::move(b));
   return out;

@@ -480,5 +480,47 @@ TEST_F(PlanRpcTest, ChairPushWithAnObjectPoseGoalEqualsInProcessPlanTasks) {
   }
 }
 
+// Warm start over the wire (online replanning): an initial trajectory
+// (n × T, T = num_waypoints) reaches the optimizer exactly as in-process;
+// one with the wrong number of waypoints is an item-level INVALID_INPUT.
+TEST_F(PlanRpcTest, WarmStartTrajectoryEqualsInProcessPlanTasks) {
+  ASSERT_OK_AND_ASSIGN(auto context, tasks::BuildPlanningContext(vkc_, robot_, nullptr, ""));
+  tasks::PlanItem item;
+  ASSERT_OK_AND_ASSIGN(item.start_object, ObjectValuesToVkc(*vkc_, {{joint_, 0.0}}));
+  ASSERT_OK_AND_ASSIGN(item.goal_object, ObjectValuesToVkc(*vkc_, {{joint_, 0.9}}));
+  ASSERT_OK_AND_ASSIGN(auto first, tasks::PlanTasks(*context, {&item, 1}, DoorOptions()));
+  ASSERT_EQ(first[0].status, tasks::PlanStatus::kSuccess) << first[0].message;
+  // Replan to 1.0 rad from the previous plan's optimizer waypoints.
+  item.initial_trajectory = first[0].waypoints;
+  ASSERT_EQ(item.initial_trajectory.cols(), DoorOptions().num_waypoints);
+  ASSERT_OK_AND_ASSIGN(item.goal_object, ObjectValuesToVkc(*vkc_, {{joint_, 1.0}}));
+  ASSERT_OK_AND_ASSIGN(auto local, tasks::PlanTasks(*context, {&item, 1}, DoorOptions()));
+  ASSERT_EQ(local[0].status, tasks::PlanStatus::kSuccess) << local[0].message;
+
+  const v1::PlanOptions options = DoorRequest(0, 0).options();
+  ASSERT_OK_AND_ASSIGN(auto answers,
+                       client_->Plan(vkc_wire_.vkc_id(), dofs_,
+                                     {{.start_object = {{joint_, 0.0}}, .goal_object = {{joint_, 1.0}},
+                                       .initial_trajectory = first[0].waypoints}},
+                                     options));
+  ASSERT_EQ(answers[0].status, v1::SUCCESS) << answers[0].message;
+  const Eigen::MatrixXd& expected = local[0].timed->samples.cols() > 0 ? local[0].timed->samples : local[0].timed->waypoints;
+  ASSERT_EQ(answers[0].X.cols(), expected.cols());
+  EXPECT_LT((answers[0].X - expected).cwiseAbs().maxCoeff(), 1e-12);
+  // Not vacuous: without the warm start the same request plans differently.
+  ASSERT_OK_AND_ASSIGN(auto cold, client_->Plan(vkc_wire_.vkc_id(), dofs_,
+                                                {{.start_object = {{joint_, 0.0}}, .goal_object = {{joint_, 1.0}}}}, options));
+  ASSERT_EQ(cold[0].status, v1::SUCCESS);
+  EXPECT_TRUE(cold[0].X.cols() != answers[0].X.cols() || (cold[0].X - answers[0].X).cwiseAbs().maxCoeff() > 1e-9);
+
+  const Eigen::MatrixXd short_warm = first[0].waypoints.leftCols(5);
+  ASSERT_OK_AND_ASSIGN(auto bad, client_->Plan(vkc_wire_.vkc_id(), dofs_,
+                                               {{.start_object = {{joint_, 0.0}}, .goal_object = {{joint_, 1.0}},
+                                                 .initial_trajectory = short_warm}},
+                                               options));
+  EXPECT_EQ(bad[0].status, v1::INVALID_ITEM) << bad[0].message;
+  EXPECT_THAT(bad[0].message, HasSubstr("initial_trajectory"));
+}
+
 }  // namespace
 }  // namespace automoma
