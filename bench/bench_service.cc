@@ -3,9 +3,10 @@
 // with dynamic batching on and off in the same run.
 //
 //   build/bin/bench_service [--clients 1,4,16,64] [--duration-s 3] [--seeds 16]
-//                           [--goals-per-call 1] [--threads 2] [--batch-wait-us W] [--plan] [--address HOST:PORT]
+//                           [--goals-per-call 1] [--threads 2] [--batch-wait-us W] [--plan]
+//                           [--plan-clients 1,2,4] [--address HOST:PORT]
 //
-// --plan adds Plan rows (1, 2, 4 clients): one item per call, the wall-cabinet
+// --plan adds Plan rows (--plan-clients, default 1, 2, 4): one item per call, the wall-cabinet
 // door from 0 to 0.8 rad in free space, 32 IK seeds, random_seed varied.
 //
 // Without --address it starts build/bin/automoma-server twice (--batching on,
@@ -50,12 +51,13 @@ bool ParseArgs(int argc, char** argv, Args& args) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
-    if (a == "--clients") {
-      args.clients.clear();
+    if (a == "--clients" || a == "--plan-clients") {
+      std::vector<int>& list = a == "--clients" ? args.clients : args.plan_clients;
+      list.clear();
       for (auto part : absl::StrSplit(next(), ',')) {
         int c = 0;
         if (!absl::SimpleAtoi(part, &c) || c < 1) return false;
-        args.clients.push_back(c);
+        list.push_back(c);
       }
     } else if (a == "--duration-s") {
       if (!absl::SimpleAtod(next(), &args.duration_s)) return false;
@@ -143,7 +145,7 @@ int main(int argc, char** argv) {
   if (!ParseArgs(argc, argv, args)) {
     std::fprintf(stderr,
                  "usage: bench_service [--clients 1,4,16,64] [--duration-s S] [--seeds N] [--goals-per-call G] "
-                 "[--threads T] [--batch-wait-us W] [--plan] [--address HOST:PORT]\n");
+                 "[--threads T] [--batch-wait-us W] [--plan] [--plan-clients 1,2,4] [--address HOST:PORT]\n");
     return 2;
   }
   const std::string robot_yaml = std::string(AUTOMOMA_SOURCE_DIR) + "/configs/robots/summit_franka.yaml";

@@ -311,8 +311,11 @@ struct PlanOptions {
   /// IK rounds: plain IK + the sphere-model filter first, the collision
   /// costs only when no plain solution is collision-free (as
   /// SolveCollisionFreeIk's kFilterFirst); false = the costs from round 1.
-  /// Default by measurement: the paper's kitchen job (paper_kitchens.yaml)
-  /// gives the same 64/72 valid 1.9× faster (bench/RESULTS.md "Dataset").
+  /// Measured on the paper's kitchen job (bench/RESULTS.md "Dataset"): 1.9×
+  /// faster at the same 64/72 valid on the earlier kitchens; on the current
+  /// ones (72/72 valid) both orders run at the same rate within noise.
+  /// Default true: never slower there, and SolveCollisionFreeIk's own
+  /// measurement favours it 2.7–5×.
   bool ik_filter_first = true;
   double max_pair_yaw = M_PI / 2;  // rad; pairs turning the base more are skipped
   int max_pairs = 8;               // pairs tried per item at most
