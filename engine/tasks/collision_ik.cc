@@ -93,6 +93,30 @@ std::string PairName(const collision::CheckResult& c) {
 
 }  // namespace
 
+
+// The IK form of the clearance rows (collision_terms.cc): one hinge row per
+// active sphere s against d(c) with gradient ∇d, packed into the cost's
+// fixed rows. The world and floor costs.
+template <typename Clearance>
+void EvaluateIkSphereClearance(const Model& model, const Data& data, IkSphereWorkspace& ws,
+                               const collision::SphereModel& sp, const std::vector<int>& indices,
+                               const CollisionTermOptions& options, Clearance clearance,
+                               Eigen::Ref<Eigen::VectorXd> residual, Eigen::Ref<Eigen::MatrixXd>* jacobian) {
+  collision::ComputeSphereCenters(sp, data, ws.centers.data());
+  RowPacker pack(residual, jacobian, ws);
+  const double eta = options.activation_distance;
+  for (const int s : indices) {
+    Eigen::Vector3d g;
+    const double d = clearance(ws.centers.data() + 3 * s, g);
+    double drho = 0.0;
+    const double rho = collision::HingeResidual(sp.radius[s] + eta - d, eta, &drho);
+    if (drho == 0.0) continue;
+    const Eigen::Vector3d u = -options.weight * drho * g;
+    pack.Add(options.weight * rho, [&](double scale, auto& row) { AddRow(model, sp, data, s, scale * u, ws.J, row); });
+  }
+  pack.Finish();
+}
+
 // ---------------------------------------------------------------------------
 IkWorldCollisionCost::IkWorldCollisionCost(std::shared_ptr<const collision::SphereModel> spheres,
                                            std::shared_ptr<const sdf::Esdf> esdf, std::vector<int> world,
@@ -107,22 +131,11 @@ std::unique_ptr<IkCostTerm::Workspace> IkWorldCollisionCost::NewWorkspace(const 
 void IkWorldCollisionCost::Evaluate(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>&,
                                     Workspace* workspace, Eigen::Ref<Eigen::VectorXd> residual,
                                     Eigen::Ref<Eigen::MatrixXd>* jacobian) const {
-  auto& ws = *static_cast<IkSphereWorkspace*>(workspace);
-  const collision::SphereModel& sp = *spheres_;
-  collision::ComputeSphereCenters(sp, data, ws.centers.data());
-  RowPacker pack(residual, jacobian, ws);
-  const double eta = options_.activation_distance;
-  for (const int s : world_) {
-    const double* c = ws.centers.data() + 3 * s;
-    double g[3];
-    const double phi = sdf::EsdfDistance(view_, c[0], c[1], c[2], g);
-    double drho = 0.0;
-    const double rho = collision::HingeResidual(sp.radius[s] + eta - phi, eta, &drho);
-    if (drho == 0.0) continue;
-    const Eigen::Vector3d u = -options_.weight * drho * Eigen::Vector3d(g[0], g[1], g[2]);
-    pack.Add(options_.weight * rho, [&](double scale, auto& row) { AddRow(model, sp, data, s, scale * u, ws.J, row); });
-  }
-  pack.Finish();
+  auto esdf = [this](const double* c, Eigen::Vector3d& g) {
+    return sdf::EsdfDistance(view_, c[0], c[1], c[2], g.data());
+  };
+  EvaluateIkSphereClearance(model, data, *static_cast<IkSphereWorkspace*>(workspace), *spheres_, world_, options_, esdf,
+                            residual, jacobian);
 }
 
 IkFloorCollisionCost::IkFloorCollisionCost(std::shared_ptr<const collision::SphereModel> spheres, double floor_z,
@@ -137,20 +150,12 @@ std::unique_ptr<IkCostTerm::Workspace> IkFloorCollisionCost::NewWorkspace(const 
 void IkFloorCollisionCost::Evaluate(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>&,
                                     Workspace* workspace, Eigen::Ref<Eigen::VectorXd> residual,
                                     Eigen::Ref<Eigen::MatrixXd>* jacobian) const {
-  auto& ws = *static_cast<IkSphereWorkspace*>(workspace);
-  const collision::SphereModel& sp = *spheres_;
-  collision::ComputeSphereCenters(sp, data, ws.centers.data());
-  RowPacker pack(residual, jacobian, ws);
-  const double eta = options_.activation_distance;
-  for (const int s : floor_) {
-    const double height = ws.centers[3 * s + 2] - floor_z_;
-    double drho = 0.0;
-    const double rho = collision::HingeResidual(sp.radius[s] + eta - height, eta, &drho);
-    if (drho == 0.0) continue;
-    const Eigen::Vector3d u(0.0, 0.0, -options_.weight * drho);
-    pack.Add(options_.weight * rho, [&](double scale, auto& row) { AddRow(model, sp, data, s, scale * u, ws.J, row); });
-  }
-  pack.Finish();
+  auto plane = [this](const double* c, Eigen::Vector3d& g) {
+    g = Eigen::Vector3d::UnitZ();
+    return c[2] - floor_z_;
+  };
+  EvaluateIkSphereClearance(model, data, *static_cast<IkSphereWorkspace*>(workspace), *spheres_, floor_, options_,
+                            plane, residual, jacobian);
 }
 
 IkSelfCollisionCost::IkSelfCollisionCost(std::shared_ptr<const collision::SphereModel> spheres,

@@ -29,6 +29,38 @@ void AddSphereRow(const Vkc& vkc, const collision::SphereModel& spheres, const D
   jacobian.block(row, col, 1, vkc.num_dofs()).noalias() += u.transpose() * J.topRows<3>();
 }
 
+// One hinge row per active sphere s of `indices` against a clearance d(c)
+// with gradient ∇d at the sphere centre c (the ESDF; the floor plane):
+// r_s = W ρ(r_s + η − d), ∂r_s/∂x = −W ρ' ∇dᵀ J_s. The world and floor terms.
+template <typename Clearance>
+int EvaluateSphereClearance(const trajopt::BlockInput& in, CollisionScratch& ws, const collision::SphereModel& sp,
+                            const std::vector<int>& indices, const CollisionTermOptions& options,
+                            Clearance clearance, Eigen::Ref<Eigen::VectorXd> residual, Eigen::MatrixXd* jacobian,
+                            double* violation) {
+  const Data& data = in.data(0);
+  collision::ComputeSphereCenters(sp, data, ws.c0.data());
+  const double eta = options.activation_distance, W = options.weight;
+  const int n = in.vkc->num_dofs();
+  double worst = -std::numeric_limits<double>::infinity();
+  int m = 0;
+  for (const int s : indices) {
+    Eigen::Vector3d g;
+    const double d = clearance(ws.c0.data() + 3 * s, g);
+    worst = std::max(worst, sp.radius[s] - d);
+    double drho = 0.0;
+    const double rho = collision::HingeResidual(sp.radius[s] + eta - d, eta, &drho);
+    if (drho == 0.0) continue;
+    residual[m] = W * rho;
+    if (jacobian != nullptr) {
+      jacobian->block(m, 0, 1, n).setZero();
+      AddSphereRow(*in.vkc, sp, data, s, -W * drho * g, ws.J, *jacobian, m, 0);
+    }
+    ++m;
+  }
+  *violation = worst;
+  return m;
+}
+
 // The world terms' default sphere set: every sphere of the model.
 std::vector<int> AllSpheres(const collision::SphereModel& spheres) {
   std::vector<int> all(spheres.num_spheres);
@@ -73,32 +105,11 @@ std::unique_ptr<trajopt::TermScratch> WorldCollisionTerm::MakeScratch(const Vkc&
 int WorldCollisionTerm::Evaluate(const trajopt::BlockInput& in, trajopt::TermScratch* scratch,
                                  Eigen::Ref<Eigen::VectorXd> residual, Eigen::MatrixXd* jacobian,
                                  double* violation) const {
-  auto& ws = *static_cast<CollisionScratch*>(scratch);
-  const collision::SphereModel& sp = *spheres_;
-  const Data& data = in.data(0);
-  collision::ComputeSphereCenters(sp, data, ws.c0.data());
-  const double eta = options_.activation_distance, W = options_.weight;
-  const int n = in.vkc->num_dofs();
-  double worst = -std::numeric_limits<double>::infinity();
-  int m = 0;
-  for (const int s : world_) {
-    const double* c = ws.c0.data() + 3 * s;
-    double g[3];
-    const double phi = sdf::EsdfDistance(view_, c[0], c[1], c[2], g);
-    worst = std::max(worst, sp.radius[s] - phi);
-    double drho = 0.0;
-    const double rho = collision::HingeResidual(sp.radius[s] + eta - phi, eta, &drho);
-    if (drho == 0.0) continue;
-    residual[m] = W * rho;
-    if (jacobian != nullptr) {
-      jacobian->block(m, 0, 1, n).setZero();
-      const Eigen::Vector3d u = -W * drho * Eigen::Vector3d(g[0], g[1], g[2]);
-      AddSphereRow(*in.vkc, sp, data, s, u, ws.J, *jacobian, m, 0);
-    }
-    ++m;
-  }
-  *violation = worst;
-  return m;
+  auto esdf = [this](const double* c, Eigen::Vector3d& g) {
+    return sdf::EsdfDistance(view_, c[0], c[1], c[2], g.data());
+  };
+  return EvaluateSphereClearance(in, *static_cast<CollisionScratch*>(scratch), *spheres_, world_, options_, esdf,
+                                 residual, jacobian, violation);
 }
 
 // ---------------------------------------------------------------------------
@@ -178,29 +189,12 @@ std::unique_ptr<trajopt::TermScratch> FloorCollisionTerm::MakeScratch(const Vkc&
 int FloorCollisionTerm::Evaluate(const trajopt::BlockInput& in, trajopt::TermScratch* scratch,
                                  Eigen::Ref<Eigen::VectorXd> residual, Eigen::MatrixXd* jacobian,
                                  double* violation) const {
-  auto& ws = *static_cast<CollisionScratch*>(scratch);
-  const collision::SphereModel& sp = *spheres_;
-  const Data& data = in.data(0);
-  collision::ComputeSphereCenters(sp, data, ws.c0.data());
-  const double eta = options_.activation_distance, W = options_.weight;
-  const int n = in.vkc->num_dofs();
-  double worst = -std::numeric_limits<double>::infinity();
-  int m = 0;
-  for (const int s : floor_) {
-    const double height = ws.c0[3 * s + 2] - floor_z_;  // signed distance of the centre to the plane
-    worst = std::max(worst, sp.radius[s] - height);
-    double drho = 0.0;
-    const double rho = collision::HingeResidual(sp.radius[s] + eta - height, eta, &drho);
-    if (drho == 0.0) continue;
-    residual[m] = W * rho;
-    if (jacobian != nullptr) {
-      jacobian->block(m, 0, 1, n).setZero();
-      AddSphereRow(*in.vkc, sp, data, s, Eigen::Vector3d(0.0, 0.0, -W * drho), ws.J, *jacobian, m, 0);
-    }
-    ++m;
-  }
-  *violation = worst;
-  return m;
+  auto plane = [this](const double* c, Eigen::Vector3d& g) {
+    g = Eigen::Vector3d::UnitZ();
+    return c[2] - floor_z_;  // signed distance of the centre to the plane
+  };
+  return EvaluateSphereClearance(in, *static_cast<CollisionScratch*>(scratch), *spheres_, floor_, options_, plane,
+                                 residual, jacobian, violation);
 }
 
 // ---------------------------------------------------------------------------
