@@ -409,7 +409,7 @@ TEST_F(ClientTypedTest, CliFkOnTheServerEqualsLocalFk) {
   ASSERT_OK_AND_ASSIGN(const v1::LoadRobotResponse robot, client_->LoadRobot(robot_yaml));
   const std::string joints = " --joint base_x=0.5 --joint base_y=-0.2 --joint base_yaw=0.7 --joint panda_joint2=0.4"
                              " --joint panda_joint4=-1.9 --joint panda_joint7=2.2";
-  for (const std::string links : {std::string(), std::string(" --link panda_tcp --link panda_link3")}) {
+  for (const std::string& links : {std::string(), std::string(" --link panda_tcp --link panda_link3")}) {
     SCOPED_TRACE(links);
     const auto local = RunCli("fk " + robot_yaml + joints + links);
     ASSERT_EQ(local.exit_code, 0) << local.output;
@@ -459,7 +459,7 @@ TEST_F(ClientTypedTest, CliVkcPrintsTheTypedApisDofNames) {
                                                               .X_WObject = X_WObject}));
   const std::string prefix = "--server " + server_->grpc_address() + " vkc " + robot_yaml + " " + object_yaml +
                              " --object-xyz 1.5 -0.2 0 --object-yaw 0.25";
-  for (const std::string grasp : {std::string(" --grasp 1"), " --grasp-name " + object.grasps(1).name()}) {
+  for (const std::string& grasp : {std::string(" --grasp 1"), " --grasp-name " + object.grasps(1).name()}) {
     SCOPED_TRACE(grasp);
     const auto result = RunCli(prefix + grasp);
     ASSERT_EQ(result.exit_code, 0) << result.output;

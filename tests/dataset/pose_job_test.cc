@@ -477,7 +477,9 @@ TEST_F(PoseJobTest, PushAndCarryEpisodesReachTheirTargetsByIndependentFkAndValid
       EXPECT_TRUE(rep.valid) << rep.message;
       EXPECT_TRUE(rep.world_collision_checked);
       EXPECT_TRUE(rep.self_collision_checked);
-      if (planar) EXPECT_NEAR(rep.max_position_drift, e.max_position_drift, 1e-9);
+      if (planar) {
+        EXPECT_NEAR(rep.max_position_drift, e.max_position_drift, 1e-9);
+      }
 
       expected["demos"].push_back(
           {{"joint_names", e.joint_names},

@@ -374,8 +374,12 @@ TEST_F(Reach, KitchenBasicWallCabinetGrasps) {
     for (const GraspReach& r : higher) {
       std::cout << "[ info ] kitchen_basic, cabinet bottom " << bottom << " m: " << r.grasp << " at "
                 << r.joint_value << (r.reached ? " reached" : " out of reach") << "\n";
-      if (r.grasp == "front_upper" && r.joint_value == 0.0) EXPECT_FALSE(r.reached) << bottom;
-      if (r.grasp == "front_lower") EXPECT_TRUE(r.reached) << bottom;
+      if (r.grasp == "front_upper" && r.joint_value == 0.0) {
+        EXPECT_FALSE(r.reached) << bottom;
+      }
+      if (r.grasp == "front_lower") {
+        EXPECT_TRUE(r.reached) << bottom;
+      }
     }
   }
 }
