@@ -17,6 +17,7 @@
 #include "engine/common/sha256.h"
 #include "engine/common/status_macros.h"
 #include "engine/kinematics/model.h"
+#include "engine/objects/object_config.h"
 #include "engine/tasks/object_pose_goal.h"  // kPlanarGoal*Tolerance (header-only constants)
 
 namespace automoma {
@@ -279,15 +280,7 @@ fs::path ExistingAncestor(fs::path dir) {
 
 }  // namespace
 
-Eigen::Isometry3d JobPose::ToIsometry() const {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-                   .toRotationMatrix();
-  X.translation() = xyz;
-  return X;
-}
+Eigen::Isometry3d JobPose::ToIsometry() const { return PoseFromXyzRpy(xyz, rpy); }
 
 const char* JobTaskKindName(JobTaskKind kind) {
   switch (kind) {
