@@ -384,6 +384,8 @@ class DatasetReactor : public grpc::ServerWriteReactor<v1::DatasetProgress> {
     m.set_valid_per_second(p.valid_per_s);
     m.set_eta_s(p.eta_s);
     m.set_current_unit(p.unit);
+    for (const auto& [status, count] : p.failures) (*m.mutable_failures())[status] = static_cast<uint64_t>(count);
+    m.set_unit_top_failure(p.unit_top_failure);
     return m;
   }
 
@@ -406,6 +408,10 @@ class DatasetReactor : public grpc::ServerWriteReactor<v1::DatasetProgress> {
       last.set_valid_trajectories(summary->total.valid);
       last.set_attempted_trajectories(summary->total.attempted);
       last.set_valid_per_second(summary->valid_per_s);
+      for (const auto& [status, count] : summary->total.failures) {
+        (*last.mutable_failures())[status] = static_cast<uint64_t>(count);
+      }
+      last.set_unit_top_failure(summary->total.top_failure);
       last.set_finished(!summary->cancelled);
       last.add_output_files(summary->manifest_path);
       last.set_message(absl::StrCat(summary->valid_this_run, " valid trajectories in ", summary->elapsed_s, " s; output ",

@@ -309,7 +309,7 @@ absl::StatusOr<Loaded<RobotDescription>> ServerCore::LoadRobot(const AssetReques
     AUTOMOMA_ASSIGN_OR_RETURN(config, ParseRobotConfig(request.inline_text, "", "<inline robot config>"));
   }
   // Every file the config names must be inside the asset roots.
-  for (std::string* file : {&config.urdf, &config.base_urdf, &config.arm_urdf, &config.curobo_yaml}) {
+  for (std::string* file : {&config.urdf, &config.base_urdf, &config.arm_urdf, &config.curobo_yaml, &config.srdf}) {
     if (file->empty()) continue;
     AUTOMOMA_ASSIGN_OR_RETURN(const fs::path resolved, ResolvePath(*file));
     *file = resolved.string();
@@ -328,6 +328,7 @@ absl::StatusOr<Loaded<RobotDescription>> ServerCore::LoadRobot(const AssetReques
 
   AUTOMOMA_ASSIGN_OR_RETURN(RobotDescription robot, AssembleRobot(config));
   AUTOMOMA_RETURN_IF_ERROR(CheckTreeFiles(robot.tree));
+  AUTOMOMA_RETURN_IF_ERROR(validate::WarnHomePoseContacts(robot));
   const uint64_t bytes = EstimateBytes(robot.tree) + EstimateBytes(robot.model);
   const std::string name = robot.name;
   AUTOMOMA_ASSIGN_OR_RETURN(auto entry,

@@ -341,6 +341,8 @@ void ValidationReportToWire(const validate::ValidationReport& report, v1::Valida
   for (const auto& link : report.links) out->add_links_involved(link);
   out->set_max_position_drift(report.max_position_drift);
   out->set_max_rotation_drift(report.max_rotation_drift);
+  out->set_max_grasp_position_drift(report.max_grasp_position_drift);
+  out->set_max_grasp_rotation_drift(report.max_grasp_rotation_drift);
   out->set_message(report.message);
 }
 

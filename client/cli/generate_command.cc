@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "engine/common/status_macros.h"
 #include "engine/dataset/job.h"
 #include "engine/dataset/manifest.h"
@@ -60,6 +61,15 @@ void PrintSceneTable(const std::vector<SceneSummary>& scenes, const SceneSummary
   };
   for (const auto& scene : scenes) row(scene);
   if (total != nullptr && scenes.size() > 1) row(*total);
+  // Why items gave no episode, per scene: counts by status and the most
+  // frequent message, so a 0-valid job says what to fix.
+  for (const auto& scene : scenes) {
+    if (scene.failures.empty()) continue;
+    std::vector<std::string> parts;
+    for (const auto& [status, count] : scene.failures) parts.push_back(absl::StrCat(status, " ", count));
+    out << absl::StrFormat("failures %-9s %s; most frequent: %s\n", scene.scene, absl::StrJoin(parts, ", "),
+                           scene.top_failure);
+  }
 }
 
 void PrintProgressLine(int units_done, int units_total, int64_t valid, int64_t attempted, double valid_per_s,

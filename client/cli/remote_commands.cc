@@ -142,6 +142,8 @@ nlohmann::json ReportJson(const v1::ValidationReport& r) {
           {"links_involved", std::vector<std::string>(r.links_involved().begin(), r.links_involved().end())},
           {"max_position_drift", r.max_position_drift()},
           {"max_rotation_drift", r.max_rotation_drift()},
+          {"max_grasp_position_drift", r.max_grasp_position_drift()},
+          {"max_grasp_rotation_drift", r.max_grasp_rotation_drift()},
           {"message", r.message()}};
 }
 

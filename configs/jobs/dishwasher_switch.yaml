@@ -20,6 +20,6 @@ objects:
       - {name: open_fully, start: {door_joint: 0.0}, goal: {door_joint: 1.2}, grasp_switch: true}
 trajectories_per_unit: 4
 ik: {seeds: 64, clusters: 4}
-validation: {max_position_drift: 0.01, max_rotation_drift: 0.05}   # m, rad (DESIGN.md §3 step 4)
+validation: {max_position_drift: 0.001, max_rotation_drift: 0.01}   # m, rad, at the grasp and the object root (the AutoMoMa code's recommended thresholds)
 seed: 1
 output: {dir: ../../out/dishwasher_switch, format: hdf5}

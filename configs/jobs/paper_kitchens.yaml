@@ -20,6 +20,6 @@ objects:
       - {name: open_door, start: {door_joint: 0.0}, goal: {door_joint: 1.2}}
 trajectories_per_unit: 4
 ik: {seeds: 512, clusters: 8}
-validation: {max_position_drift: 0.01, max_rotation_drift: 0.05}   # the paper's reference thresholds
+validation: {max_position_drift: 0.001, max_rotation_drift: 0.01}   # m, rad, at the grasp and the object root (the AutoMoMa code's recommended thresholds)
 seed: 1
 output: {dir: ../../out/paper_kitchens, format: hdf5}

@@ -30,6 +30,6 @@ objects:
         goal_pose: {xyz: [1.05, 0.5, 0.48], rpy: [0, 0, 0]}
 trajectories_per_unit: 4
 ik: {seeds: 64, clusters: 4}
-validation: {max_position_drift: 0.01, max_rotation_drift: 0.05}   # m, rad (DESIGN.md §3 step 4)
+validation: {max_position_drift: 0.001, max_rotation_drift: 0.01}   # m, rad, at the grasp and the object root (the AutoMoMa code's recommended thresholds)
 seed: 1
 output: {dir: ../../out/push_and_carry, format: hdf5}

@@ -33,6 +33,7 @@
 #include "absl/status/statusor.h"
 #include "engine/collision/sphere_model.h"
 #include "engine/kinematics/model.h"
+#include "engine/kinematics/srdf.h"
 
 namespace automoma::collision {
 
@@ -72,18 +73,10 @@ LinkPairMask AdjacentLinkMask(const Model& model);
 void IgnoreNamedPairs(const Model& model, std::span<const std::pair<std::string, std::string>> pairs,
                       IgnoreReason reason, LinkPairMask& mask, std::vector<std::string>* warnings = nullptr);
 
-/// One <disable_collisions> entry of a MoveIt SRDF.
-struct DisabledCollision {
-  std::string link1, link2, reason;
-};
-
-/// The <disable_collisions> entries of SRDF text (other elements are
-/// ignored). Errors: InvalidArgument for malformed XML, a root other than
-/// <robot>, or an entry without link1/link2 (naming its line).
-absl::StatusOr<std::vector<DisabledCollision>> ParseSrdfDisabledCollisions(const std::string& srdf_text,
-                                                                           const std::string& source = "<string>");
-/// Reads an SRDF file. NotFound when absent, else as above.
-absl::StatusOr<std::vector<DisabledCollision>> ReadSrdfDisabledCollisions(const std::string& path);
+// SRDF parsing lives with the robot description (kinematics/srdf.h).
+using ::automoma::DisabledCollision;
+using ::automoma::ParseSrdfDisabledCollisions;
+using ::automoma::ReadSrdfDisabledCollisions;
 
 /// Marks SRDF pairs (kSrdf); unknown links are warnings as in IgnoreNamedPairs.
 void IgnoreSrdfPairs(const Model& model, std::span<const DisabledCollision> entries, LinkPairMask& mask,

@@ -190,6 +190,8 @@ absl::Status WriteEpisodeFile(const std::string& path, const DatasetFileInfo& in
       WriteScalarAttr(demo, "seed", H5::PredType::NATIVE_UINT64, e.seed);
       WriteScalarAttr(demo, "max_position_drift", H5::PredType::NATIVE_DOUBLE, e.max_position_drift);
       WriteScalarAttr(demo, "max_rotation_drift", H5::PredType::NATIVE_DOUBLE, e.max_rotation_drift);
+      WriteScalarAttr(demo, "max_grasp_position_drift", H5::PredType::NATIVE_DOUBLE, e.max_grasp_position_drift);
+      WriteScalarAttr(demo, "max_grasp_rotation_drift", H5::PredType::NATIVE_DOUBLE, e.max_grasp_rotation_drift);
       WriteScalarAttr(demo, "planning_time_s", H5::PredType::NATIVE_DOUBLE, e.planning_time_s);
       WriteScalarAttr(demo, "num_samples", H5::PredType::NATIVE_INT64, static_cast<int64_t>(e.joint_pos.rows()));
       WriteStringListAttr(demo, "joint_names", e.joint_names);
@@ -264,6 +266,12 @@ absl::StatusOr<std::vector<EpisodeRecord>> ReadEpisodeFile(const std::string& pa
       e.seed = ReadScalarAttr<uint64_t>(demo, "seed", H5::PredType::NATIVE_UINT64);
       e.max_position_drift = ReadScalarAttr<double>(demo, "max_position_drift", H5::PredType::NATIVE_DOUBLE);
       e.max_rotation_drift = ReadScalarAttr<double>(demo, "max_rotation_drift", H5::PredType::NATIVE_DOUBLE);
+      if (demo.attrExists("max_grasp_position_drift")) {  // absent in files written before it existed
+        e.max_grasp_position_drift =
+            ReadScalarAttr<double>(demo, "max_grasp_position_drift", H5::PredType::NATIVE_DOUBLE);
+        e.max_grasp_rotation_drift =
+            ReadScalarAttr<double>(demo, "max_grasp_rotation_drift", H5::PredType::NATIVE_DOUBLE);
+      }
       e.planning_time_s = ReadScalarAttr<double>(demo, "planning_time_s", H5::PredType::NATIVE_DOUBLE);
       e.joint_names = ReadStringListAttr(demo, "joint_names");
       e.object_joint_names = ReadStringListAttr(demo, "object_joint_names");

@@ -6,7 +6,11 @@
 //   /data/demo_<i>                attrs: scene, object, task, grasp_ids (int[]), grasp_names (str[]),
 //                                        grasp_switch_index (-1 = none), transition_begin_index
 //                                        (-1 = none), seed, max_position_drift (m),
-//                                        max_rotation_drift (rad), planning_time_s, num_samples,
+//                                        max_rotation_drift (rad) (chain closure at the object's
+//                                        root), max_grasp_position_drift (m),
+//                                        max_grasp_rotation_drift (rad) (at the grasp: the TCP
+//                                        against the object's grasp frame, ChainDrift in
+//                                        vkc/chain_constraint.h), planning_time_s, num_samples,
 //                                        joint_names (str[]), object_joint_names (str[]),
 //                                        task_kind ("joints" | "pose_offset" | "pose", job.h)
 //                          pose tasks also: goal_object_pose (float64[7]: X_WF* as x, y, z, qw, qx,
@@ -57,8 +61,10 @@ struct EpisodeRecord {
   int grasp_switch_index = -1;      // waypoint where grasp B holds the object; -1 = none
   int transition_begin_index = -1;  // waypoint where grasp A releases it; -1 = none
   uint64_t seed = 0;
-  double max_position_drift = 0;  // m
-  double max_rotation_drift = 0;  // rad
+  double max_position_drift = 0;        // m, at the object's root
+  double max_rotation_drift = 0;        // rad
+  double max_grasp_position_drift = 0;  // m, at the grasp (TCP vs the object's grasp frame)
+  double max_grasp_rotation_drift = 0;  // rad
   double planning_time_s = 0;
   std::vector<std::string> joint_names;         // columns of joint_pos / actions
   std::vector<std::string> object_joint_names;  // columns of object_joint_pos

@@ -24,7 +24,7 @@
 //           goal_pose: {xyz: [2.0, 1.0, 0.93], rpy: [0, 0, 0]}  # world frame, absolute
 //   trajectories_per_unit: 4                        # items planned per (scene, object, grasp, task)
 //   ik: {seeds: 512, clusters: 8}                   # IK seeds per state, clusters kept per state
-//   validation: {max_position_drift: 0.01, max_rotation_drift: 0.05}   # m, rad (DESIGN.md §3 step 4)
+//   validation: {max_position_drift: 0.001, max_rotation_drift: 0.01}  # m, rad; defaults, measured at the grasp
 //   seed: 1                                         # base seed (uint64)
 //   output: {dir: ../../out/default, format: hdf5}  # hdf5 is the only format
 // Unknown keys are errors (typos do not pass silently); messages name the
@@ -118,8 +118,8 @@ struct JobConfig {
   int trajectories_per_unit = 4;
   int ik_seeds = 512;
   int ik_clusters = 8;
-  double max_position_drift = 0.01;  // m
-  double max_rotation_drift = 0.05;  // rad
+  double max_position_drift = 1e-3;  // m, at the grasp and at the object root
+  double max_rotation_drift = 0.01;  // rad
   uint64_t seed = 1;
   std::string output_dir;  // absolute
   std::string format = "hdf5";

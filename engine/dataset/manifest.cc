@@ -59,7 +59,9 @@ std::string ManifestToJson(const Manifest& m) {
                           {"compute_s", e.compute_s},
                           {"planning_s", e.planning_s},
                           {"base_travel_m", e.base_travel_m},
-                          {"arm_rotation_rad", e.arm_rotation_rad}});
+                          {"arm_rotation_rad", e.arm_rotation_rad},
+                          {"failures", e.failures},
+                          {"top_failure", e.top_failure}});
   }
   return j.dump(1) + "\n";
 }
@@ -100,6 +102,8 @@ absl::StatusOr<Manifest> ManifestFromJson(const std::string& text) {
       e.planning_s = f.at("planning_s").get<double>();
       e.base_travel_m = f.at("base_travel_m").get<std::vector<double>>();
       e.arm_rotation_rad = f.at("arm_rotation_rad").get<std::vector<double>>();
+      if (f.contains("failures")) e.failures = f.at("failures").get<std::map<std::string, int>>();
+      e.top_failure = f.value("top_failure", "");
       m.files.push_back(std::move(e));
     }
     return m;

@@ -11,11 +11,16 @@
 //               "scene": ..., "object": ..., "grasp": ..., "task": ..., "unit_seed": 123,
 //               "attempted": 4, "valid": 3, "planner_valid": 3, "bytes": 81234, "sha256": "<hex>", "complete": true,
 //               "compute_s": 1.9, "planning_s": 1.7,
-//               "base_travel_m": [..per valid episode..], "arm_rotation_rad": [...]}, ...]}
+//               "base_travel_m": [..per valid episode..], "arm_rotation_rad": [...],
+//               "failures": {"ik_fail": 1}, "top_failure": "ik_fail: no collision-free start ..."}, ...]}
+// failures counts the items that gave no episode by planner status, plus
+// "recheck" for items the planner called valid that the re-check refused;
+// top_failure is the most frequent full message among them ("" when none).
 // unit_seed is written as a decimal string (JSON numbers lose 64-bit precision
 // in most readers).
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -38,6 +43,8 @@ struct ManifestEntry {
   double planning_s = 0;  // sum of the planner's per-item times
   std::vector<double> base_travel_m;     // per valid episode: Σ_t ‖Δ(x, y)‖
   std::vector<double> arm_rotation_rad;  // per valid episode: Σ_t Σ_arm |Δq|
+  std::map<std::string, int> failures;   // status → items (see the header comment)
+  std::string top_failure;               // the most frequent failure message
 };
 
 struct Manifest {

@@ -15,6 +15,7 @@
 #include "engine/common/version.h"
 #include "engine/dataset/episode_file.h"
 #include "engine/kinematics/model.h"
+#include "engine/vkc/chain_constraint.h"
 
 namespace automoma {
 namespace {
@@ -158,19 +159,13 @@ absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, con
       PoseRow(ObjectLinkPose(vkc, data, in_b ? handle_b : handle_a), e.object_link_pose, t);
       const Eigen::Isometry3d X_WF = data.X_WL[vkc.fixed_link] * vkc.X_LF;
       if (pose_task) PoseRow(X_WF, e.object_pose, t);
-      // Chain drift per constraint: kFixed the whole pose of F, kPlanar its
-      // height and tilt (c = R_WFᵀ e_z against the target's), kFree none.
-      if (vkc.constraint == ChainConstraint::kFixed) {
-        e.max_position_drift =
-            std::max(e.max_position_drift, (X_WF.translation() - vkc.X_WF_target.translation()).norm());
-        e.max_rotation_drift = std::max(e.max_rotation_drift, RotationAngle(vkc.X_WF_target.linear(), X_WF.linear()));
-      } else if (vkc.constraint == ChainConstraint::kPlanar) {
-        const Eigen::Vector3d c = X_WF.linear().transpose().col(2);
-        const Eigen::Vector3d c_target = vkc.X_WF_target.linear().transpose().col(2);
-        e.max_position_drift =
-            std::max(e.max_position_drift, std::abs(X_WF.translation().z() - vkc.X_WF_target.translation().z()));
-        e.max_rotation_drift = std::max(e.max_rotation_drift, std::acos(std::clamp(c.dot(c_target), -1.0, 1.0)));
-      }
+      // Chain drift at the object's root and at the grasp (ChainDrift:
+      // kFixed the whole pose of F, kPlanar its height and tilt, kFree none).
+      const ChainDrift d = ChainDriftAfterFk(vkc, data);
+      e.max_position_drift = std::max(e.max_position_drift, d.position);
+      e.max_rotation_drift = std::max(e.max_rotation_drift, d.rotation);
+      e.max_grasp_position_drift = std::max(e.max_grasp_position_drift, d.grasp_position);
+      e.max_grasp_rotation_drift = std::max(e.max_grasp_rotation_drift, d.grasp_rotation);
     }
     if (t > 0) {
       if (nb == 3) episode.base_travel += (e.joint_pos.row(t).head(2) - e.joint_pos.row(t - 1).head(2)).norm();
@@ -181,7 +176,8 @@ absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, con
       }
     }
   }
-  if (e.max_position_drift > job.max_position_drift || e.max_rotation_drift > job.max_rotation_drift) {
+  if (std::max(e.max_position_drift, e.max_grasp_position_drift) > job.max_position_drift ||
+      std::max(e.max_rotation_drift, e.max_grasp_rotation_drift) > job.max_rotation_drift) {
     return std::optional<Episode>();
   }
   for (int i = nr; i < n; ++i) {
@@ -260,8 +256,21 @@ EffortStats ComputeStats(const std::vector<double>& values) {
   return s;
 }
 
+void AddFailures(const ManifestEntry& entry, SceneSummary& summary, int& most_failed) {
+  int failed = 0;
+  for (const auto& [status, count] : entry.failures) {
+    summary.failures[status] += count;
+    failed += count;
+  }
+  if (failed > most_failed && !entry.top_failure.empty()) {
+    most_failed = failed;
+    summary.top_failure = entry.top_failure;
+  }
+}
+
 std::vector<SceneSummary> SummarizeManifest(const Manifest& manifest) {
   std::vector<SceneSummary> scenes;
+  std::map<std::string, int> most_failed;
   std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> efforts;
   for (const auto& e : manifest.files) {
     if (!e.complete) continue;
@@ -276,6 +285,7 @@ std::vector<SceneSummary> SummarizeManifest(const Manifest& manifest) {
     it->valid += e.valid;
     it->planner_valid += e.planner_valid;
     it->compute_s += e.compute_s;
+    AddFailures(e, *it, most_failed[e.scene]);
     auto& [base, arm] = efforts[e.scene];
     base.insert(base.end(), e.base_travel_m.begin(), e.base_travel_m.end());
     arm.insert(arm.end(), e.arm_rotation_rad.begin(), e.arm_rotation_rad.end());
@@ -382,6 +392,7 @@ absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& opt
       ++state.units_skipped;
       state.attempted += entries[unit.index]->attempted;
       state.valid += entries[unit.index]->valid;
+      for (const auto& [status, count] : entries[unit.index]->failures) state.failures[status] += count;
     } else {
       todo.push_back(unit.index);
     }
@@ -475,17 +486,33 @@ absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& opt
     entry.unit_seed = unit.seed;
     entry.attempted = static_cast<int>(plans.size());
     std::vector<EpisodeRecord> records;
+    std::map<std::string, int> messages;  // failure message → items
+    auto fail = [&](const std::string& status, const std::string& message) {
+      ++entry.failures[status];
+      ++messages[message];
+    };
     for (size_t i = 0; i < plans.size(); ++i) {
       entry.planning_s += plans[i].planning_time_s;
-      if (!plans[i].valid) continue;
+      if (!plans[i].valid) {
+        const std::string& f = plans[i].failure;
+        const size_t colon = f.find(':');
+        fail(colon == std::string::npos ? (f.empty() ? "unknown" : f) : f.substr(0, colon), f);
+        continue;
+      }
       ++entry.planner_valid;
       AUTOMOMA_ASSIGN_OR_RETURN(std::optional<Episode> episode, MakeEpisode(pu, plans[i], seeds[i]));
-      if (!episode) continue;
+      if (!episode) {
+        fail("recheck", "recheck: the planner's trajectory failed the dataset re-check (limits, drift or goal)");
+        continue;
+      }
       entry.base_travel_m.push_back(episode->base_travel);
       entry.arm_rotation_rad.push_back(episode->arm_rotation);
       records.push_back(std::move(episode->record));
     }
     entry.valid = static_cast<int>(records.size());
+    for (const auto& [message, count] : messages) {
+      if (entry.top_failure.empty() || count > messages[entry.top_failure]) entry.top_failure = message;
+    }
     std::vector<std::string> grasp_names;
     for (const Grasp* g : pu.grasps) grasp_names.push_back(g->name);
     DatasetFileInfo info;
@@ -532,6 +559,8 @@ absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& opt
     state.valid_per_s = state.elapsed_s > 0 ? state.valid_this_run / state.elapsed_s : 0;
     state.eta_s = (num_units - state.units_done) * state.elapsed_s / units_run;
     state.unit = unit.id;
+    for (const auto& [status, count] : entry.failures) state.failures[status] += count;
+    state.unit_top_failure = entry.top_failure;
     if (progress) progress(state);
     return absl::OkStatus();
   };
@@ -567,7 +596,9 @@ absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& opt
   summary.scenes = SummarizeManifest(manifest);
   summary.total.scene = "all";
   std::vector<double> base, arm;
+  int most_failed = 0;
   for (const auto& e : manifest.files) {
+    AddFailures(e, summary.total, most_failed);
     summary.total.units += 1;
     summary.total.attempted += e.attempted;
     summary.total.valid += e.valid;

@@ -134,6 +134,10 @@ struct JobProgress {
   double valid_per_s = 0;  // valid_this_run / elapsed_s
   double eta_s = 0;        // remaining units × elapsed / units run so far
   std::string unit;        // the unit just finished
+  /// Items without an episode so far, by status (ManifestEntry::failures),
+  /// and the most frequent message of the unit just finished.
+  std::map<std::string, int64_t> failures;
+  std::string unit_top_failure;
 };
 using ProgressCallback = std::function<void(const JobProgress&)>;
 
@@ -154,7 +158,15 @@ struct SceneSummary {
   double success_rate = 0;  // valid / attempted
   EffortStats base_travel_m;
   EffortStats arm_rotation_rad;
+  /// Items without an episode by status, and the top_failure of the unit
+  /// with the most failed items ("" when none failed).
+  std::map<std::string, int64_t> failures;
+  std::string top_failure;
 };
+
+/// Adds a unit's failure counts to a summary's (and takes its top_failure
+/// when the unit failed more items than any before). For scene and job rows.
+void AddFailures(const ManifestEntry& entry, SceneSummary& summary, int& most_failed);
 
 struct JobSummary {
   std::vector<SceneSummary> scenes;  // job order

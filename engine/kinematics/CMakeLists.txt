@@ -4,6 +4,7 @@ set(automoma_kinematics_sources
   kinematic_tree.cc
   xml_scan_internal.cc
   urdf_loader.cc
+  srdf.cc
 )
 foreach(src IN ITEMS model.cc robot.cc)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${src})

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +12,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "engine/common/status_macros.h"
+#include "engine/kinematics/srdf.h"
 
 namespace automoma {
 namespace {
@@ -285,7 +287,8 @@ absl::StatusOr<RobotConfig> ParseRobotConfig(const std::string& yaml_text, const
       root, "",
       {"name", "urdf", "base_urdf", "arm_urdf", "mount", "package_roots", "missing_meshes", "base_link",
        "end_effector_link", "virtual_base", "locked_joints", "joint_weights", "velocity_limits", "acceleration_limits",
-       "default_acceleration_limit", "jerk_limits", "default_jerk_limit", "retract_config", "curobo"}));
+       "default_acceleration_limit", "jerk_limits", "default_jerk_limit", "retract_config", "curobo", "srdf",
+       "self_collision_ignore", "home_pose_contacts"}));
   RobotConfig c;
   c.source = source;
   auto string_key = [&](const char* key, std::string& dst, bool is_path) -> absl::Status {
@@ -401,6 +404,41 @@ absl::StatusOr<RobotConfig> ParseRobotConfig(const std::string& yaml_text, const
     AUTOMOMA_ASSIGN_OR_RETURN(double v, yaml.Double(root[key], key));
     if (!(v > 0)) return yaml.Error(root[key], key, "must be > 0");
     (key == std::string("default_acceleration_limit") ? c.default_acceleration_limit : c.default_jerk_limit) = v;
+  }
+  AUTOMOMA_RETURN_IF_ERROR(string_key("srdf", c.srdf, true));
+  if (const YAML::Node ig = root["self_collision_ignore"]) {
+    // cuRobo's {link: [links]} or a list of [a, b] pairs.
+    auto pair = [&](const std::string& a, const std::string& b) {
+      if (a != b) c.self_collision_ignore.emplace_back(std::min(a, b), std::max(a, b));
+    };
+    if (ig.IsMap()) {
+      for (const auto& kv : ig) {
+        const std::string a = kv.first.as<std::string>();
+        const std::string key = absl::StrCat("self_collision_ignore.", a);
+        if (!kv.second.IsSequence()) return yaml.Error(kv.second, key, "expected a list of link names");
+        for (const YAML::Node& b : kv.second) {
+          AUTOMOMA_ASSIGN_OR_RETURN(const std::string name, yaml.String(b, key));
+          pair(a, name);
+        }
+      }
+    } else if (ig.IsSequence()) {
+      for (const YAML::Node& p : ig) {
+        if (!p.IsSequence() || p.size() != 2) {
+          return yaml.Error(p, "self_collision_ignore", "expected a pair [link_a, link_b]");
+        }
+        AUTOMOMA_ASSIGN_OR_RETURN(const std::string a, yaml.String(p[0], "self_collision_ignore"));
+        AUTOMOMA_ASSIGN_OR_RETURN(const std::string b, yaml.String(p[1], "self_collision_ignore"));
+        pair(a, b);
+      }
+    } else {
+      return yaml.Error(ig, "self_collision_ignore", "expected {link: [links]} or a list of [link_a, link_b] pairs");
+    }
+  }
+  if (const YAML::Node h = root["home_pose_contacts"]) {
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::string v, yaml.String(h, "home_pose_contacts"));
+    if (v == "excuse") c.excuse_home_pose_contacts = true;
+    else if (v == "check") c.excuse_home_pose_contacts = false;
+    else return yaml.Error(h, "home_pose_contacts", "expected excuse or check");
   }
   if (const YAML::Node cu = root["curobo"]) {
     AUTOMOMA_RETURN_IF_ERROR(yaml.CheckKeys(cu, "curobo", {"file", "lock_joints"}));
@@ -556,6 +594,23 @@ absl::StatusOr<RobotDescription> AssembleRobot(const RobotConfig& config) {
       robot.warnings.push_back(absl::StrCat(where, ": DoF '", dof, "' has no acceleration limit"));
     }
   }
+  // Self-collision pairs named by the SRDF and the config, links of this robot only.
+  std::vector<std::pair<std::string, std::string>> ignore = config.self_collision_ignore;
+  if (!config.srdf.empty()) {
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::vector<DisabledCollision> srdf, ReadSrdfDisabledCollisions(config.srdf));
+    for (const DisabledCollision& d : srdf) ignore.emplace_back(std::min(d.link1, d.link2), std::max(d.link1, d.link2));
+  }
+  std::sort(ignore.begin(), ignore.end());
+  ignore.erase(std::unique(ignore.begin(), ignore.end()), ignore.end());
+  for (const auto& [a, b] : ignore) {
+    if (model.LinkIndex(a) < 0 || model.LinkIndex(b) < 0) {
+      robot.warnings.push_back(absl::StrCat(where, ": self-collision ignore pair (", a, ", ", b, ") names '",
+                                            model.LinkIndex(a) < 0 ? a : b, "', not a link of the robot; skipped"));
+      continue;
+    }
+    robot.self_collision_ignore.emplace_back(a, b);
+  }
+  robot.excuse_home_pose_contacts = config.excuse_home_pose_contacts;
   robot.warnings.insert(robot.warnings.begin(), tree.warnings.begin(), tree.warnings.end());
   robot.tree = std::move(tree);
   return robot;

@@ -46,6 +46,13 @@
 //   curobo:                            # optional cuRobo robot YAML
 //     file: franka.yml                 # reads robot_cfg.kinematics.cspace
 //     lock_joints: true                # also lock its kinematics.lock_joints (default true)
+//   # Self-collision, for robots whose collision meshes touch by design:
+//   srdf: panda.srdf                   # optional MoveIt SRDF: its <disable_collisions> pairs
+//   self_collision_ignore:             # optional, cuRobo style {link: [links]} or [[a, b], ...]
+//     panda_link5: [panda_hand]
+//   home_pose_contacts: excuse         # excuse (default) | check: robot link pairs that touch
+//                                      # in the retract pose are built into each other; excused
+//                                      # with a warning naming them (validate::HomePoseContacts)
 // Unknown keys are errors (typos do not pass silently). Joint-keyed maps must
 // name DoFs of the assembled model (not locked, not mimic).
 //
@@ -158,6 +165,9 @@ struct RobotConfig {
   std::optional<double> default_jerk_limit;
   std::string curobo_yaml;
   bool curobo_lock_joints = true;
+  std::string srdf;  // absolute path, or ""
+  std::vector<std::pair<std::string, std::string>> self_collision_ignore;
+  bool excuse_home_pose_contacts = true;
 };
 
 /// An assembled robot. Per-DoF vectors have size model.num_dofs, in
@@ -181,6 +191,13 @@ struct RobotDescription {
   Eigen::VectorXd jerk_limits;          // rad/s³ or m/s³ (+inf = none)
   Eigen::VectorXd retract_config;       // rad or m
   Eigen::VectorXd null_space_weights;   // cuRobo null_space_weight (1 when not given)
+  /// Robot link pairs never checked for self-collision: the SRDF's
+  /// <disable_collisions> and the config's self_collision_ignore, both
+  /// restricted to links of the robot (unknown names become warnings).
+  std::vector<std::pair<std::string, std::string>> self_collision_ignore;
+  /// Also excuse the pairs that touch in the retract pose (the planner's
+  /// context computes them, validate::HomePoseContacts).
+  bool excuse_home_pose_contacts = true;
   std::vector<std::string> warnings;    // loader warnings + assembly notes
 };
 

@@ -37,7 +37,8 @@ double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::d
 // collision_ik.h).
 collision::LinkPairMask PlanningSelfMask(const Vkc& vkc, const collision::SphereModel& spheres,
                                          const collision::SphereConfig* config, int always_colliding_samples,
-                                         int ignore_joint_distance) {
+                                         int ignore_joint_distance,
+                                         std::span<const std::pair<std::string, std::string>> robot_pairs) {
   const Model& model = vkc.model;
   const int L = model.num_links;
   std::vector<char> is_object(L, 0);
@@ -67,6 +68,7 @@ collision::LinkPairMask PlanningSelfMask(const Vkc& vkc, const collision::Sphere
   if (config != nullptr) {
     collision::IgnoreNamedPairs(model, config->self_collision_ignore, collision::IgnoreReason::kConfig, mask);
   }
+  collision::IgnoreNamedPairs(model, robot_pairs, collision::IgnoreReason::kConfig, mask);
   if (always_colliding_samples > 0) {
     collision::AlwaysCollidingOptions ao;
     ao.num_samples = always_colliding_samples;
@@ -214,9 +216,16 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
   for (const int k : WorldSphereIndices(*vkc, *ctx->spheres)) {
     if (role[k] != SphereRole::kSelfOnly) ctx->world_spheres.push_back(k);
   }
+  // The robot's own never-checked pairs (SRDF, config) and, unless the robot
+  // says otherwise, those built into each other in its home pose.
+  std::vector<std::pair<std::string, std::string>> robot_pairs = robot.self_collision_ignore;
+  if (robot.excuse_home_pose_contacts) {
+    AUTOMOMA_ASSIGN_OR_RETURN(const auto home, validate::HomePoseContacts(robot));
+    robot_pairs.insert(robot_pairs.end(), home.begin(), home.end());
+  }
   collision::SelfCollisionModel self = collision::MakeSelfCollisionModel(
       *ctx->spheres, PlanningSelfMask(*vkc, *ctx->spheres, options.sphere_config.get(), options.always_colliding_samples,
-                                      options.self_ignore_joint_distance));
+                                      options.self_ignore_joint_distance, robot_pairs));
   {
     // The fine moving-object spheres are for the world only.
     size_t kept = 0;
@@ -244,6 +253,7 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
   }
   std::optional<validate::SceneCollisionWorld> world;
   validate::ValidationContextOptions validation_options = options.validation;
+  validation_options.ignore_pairs.insert(validation_options.ignore_pairs.end(), robot_pairs.begin(), robot_pairs.end());
   if (scene != nullptr) {
     std::set<std::string> floor;  // left out of the ESDF only
     for (const SceneElement& e : scene->elements) {
@@ -526,6 +536,12 @@ IkOutcomeStates RunIk(const PlanningContext& ctx, const Vkc& vkc, const Eigen::V
   // stream): in a confined kitchen most converged solutions collide. With
   // ik_filter_first a plain round (no costs, same seeds) comes first.
   std::vector<Eigen::VectorXd> feasible;
+  ChainWorkspace chain_ws(vkc);
+  std::vector<int> held;  // the DoFs IK held (object joints at φ, a pinned base)
+  for (const auto& [d, v] : goal->fixed_dofs) held.push_back(d);
+  for (int i = 0; i < vkc.num_dofs(); ++i) {
+    if (vkc.model.lower[i] == vkc.model.upper[i]) held.push_back(i);
+  }
   const int first_round = o.ik_filter_first ? -1 : 0;
   for (int round = first_round; round < 2 && feasible.empty(); ++round) {
     io.costs = round < 0 ? std::vector<std::shared_ptr<const IkCostTerm>>{} : ctx.ik_costs;
@@ -543,7 +559,11 @@ IkOutcomeStates RunIk(const PlanningContext& ctx, const Vkc& vkc, const Eigen::V
     out.outcome = res.outcome;
     out.message = res.message;
     for (const IkSolution& s : res.solutions) {
-      if (!InCollision(ctx, s.q)) feasible.push_back(s.q);
+      // IK stops at 1 mm / 0.01 rad at the object's root, which a handle
+      // 0.5 m away sees as up to 5 mm: polish the closure to ~1e-9 first.
+      Eigen::VectorXd q = s.q;
+      if (!CloseChain(vkc, chain_ws, q, held, ctx.dof.joint_weights).converged) continue;
+      if (!InCollision(ctx, q)) feasible.push_back(std::move(q));
     }
     if (res.interrupted || res.outcome == IkOutcome::kInvalid) break;
     if (round >= 0 && res.seeds_tried >= io.num_seeds) break;  // every seed ran with the costs
@@ -603,9 +623,10 @@ std::string CheckState(const Vkc& vkc, const Eigen::VectorXd& x, const char* wha
                              vkc.model.lower[i], vkc.model.upper[i]);
     }
   }
-  const trajopt::ChainError e = trajopt::ChainClosureError(vkc, x);
-  if (e.position > 1e-3 || e.rotation > 1e-2) {
-    return absl::StrFormat("%s does not close the chain (%.3g m, %.3g rad)", what, e.position, e.rotation);
+  const ChainDrift e = ComputeChainDrift(vkc, x);
+  if (std::max(e.position, e.grasp_position) > 1e-3 || e.rotation > 1e-2) {
+    return absl::StrFormat("%s does not close the chain (%.3g m at the grasp, %.3g m at the object, %.3g rad)", what,
+                           e.grasp_position, e.position, e.rotation);
   }
   return "";
 }

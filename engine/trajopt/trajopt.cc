@@ -156,22 +156,7 @@ absl::Status ValidateTrajoptOptions(const Vkc& vkc, const TrajoptOptions& o) {
 namespace {
 
 // Chain errors from FK data (see trajopt.h, "Success").
-ChainError ChainErrorFromData(const Vkc& vkc, const Data& data) {
-  ChainError e;
-  if (vkc.constraint == ChainConstraint::kFree) return e;
-  const Eigen::Isometry3d X_WF = FixedLinkPose(vkc, data);
-  const Eigen::Isometry3d& X_target = vkc.X_WF_target;
-  if (vkc.constraint == ChainConstraint::kFixed) {
-    e.position = (X_WF.translation() - X_target.translation()).norm();
-    e.rotation = so3::Log(X_target.linear().transpose() * X_WF.linear()).norm();
-  } else {
-    e.position = std::abs(X_WF.translation().z() - X_target.translation().z());
-    const Eigen::Vector3d v = X_WF.linear().transpose().col(2);
-    const Eigen::Vector3d c = X_target.linear().transpose().col(2);
-    e.rotation = std::acos(std::clamp(v.dot(c), -1.0, 1.0));
-  }
-  return e;
-}
+ChainError ChainErrorFromData(const Vkc& vkc, const Data& data) { return ChainDriftAfterFk(vkc, data); }
 
 // Options with defaults filled and the built-in terms constructed.
 struct ResolvedOptions {
@@ -235,9 +220,12 @@ std::string CheckProblem(const Vkc& vkc, const TrajoptProblem& p, const TrajoptO
     if (closed) {
       ForwardKinematics(vkc.model, ws.data, x, vkc.X_W_robot_root);
       const ChainError e = ChainErrorFromData(vkc, ws.data);
-      if (e.position > o.chain_position_tolerance || e.rotation > o.chain_rotation_tolerance) {
-        return absl::StrFormat("%s does not close the chain (d = %.3g m, theta = %.3g rad; tolerance %g m, %g rad)",
-                               what, e.position, e.rotation, o.chain_position_tolerance, o.chain_rotation_tolerance);
+      if (std::max(e.position, e.grasp_position) > o.chain_position_tolerance ||
+          e.rotation > o.chain_rotation_tolerance) {
+        return absl::StrFormat(
+            "%s does not close the chain (d = %.3g m at the object, %.3g m at the grasp, theta = %.3g rad; tolerance "
+            "%g m, %g rad)",
+            what, e.position, e.grasp_position, e.rotation, o.chain_position_tolerance, o.chain_rotation_tolerance);
       }
     }
     return "";
@@ -322,9 +310,10 @@ SeedOutcome Assess(const Vkc& vkc, const TrajoptOptions& o, const ResolvedOption
   double worst = -1.0;
   for (int t = 0; t < T; ++t) {
     const ChainError e = ChainErrorFromData(vkc, prob.data(t));
-    eval->max_chain_position_error = std::max(eval->max_chain_position_error, e.position);
+    const double d = std::max(e.position, e.grasp_position);
+    eval->max_chain_position_error = std::max(eval->max_chain_position_error, d);
     eval->max_chain_rotation_error = std::max(eval->max_chain_rotation_error, e.rotation);
-    const double score = std::max(e.position / o.chain_position_tolerance, e.rotation / o.chain_rotation_tolerance);
+    const double score = std::max(d / o.chain_position_tolerance, e.rotation / o.chain_rotation_tolerance);
     if (score > worst) {
       worst = score;
       eval->worst_chain_waypoint = t;
@@ -500,6 +489,19 @@ void SolveOne(const Vkc& vkc, const TrajoptProblem& p, int problem_index, const 
     result.message = "time budget or deadline reached: " + result.message;
   } else {
     result.outcome = TrajoptOutcome::kTrajoptFail;
+  }
+  if (result.outcome == TrajoptOutcome::kSuccess && o.close_chain && vkc.num_residuals() > 0) {
+    ChainWorkspace chain_ws(vkc);
+    std::vector<int> held;
+    for (int i = 0; i < n; ++i) {
+      if (i >= n - vkc.num_object_dofs || vkc.model.lower[i] == vkc.model.upper[i]) held.push_back(i);
+    }
+    const int last = fixed_goal ? T - 2 : T - 1;
+    for (int t = 1; t <= last; ++t) {
+      Eigen::VectorXd x = result.waypoints.col(t);
+      CloseChain(vkc, chain_ws, x, held, r.weights);
+      result.waypoints.col(t) = x;
+    }
   }
   if (result.outcome == TrajoptOutcome::kSuccess && o.time_scale) {
     absl::StatusOr<TimedTrajectory> timed =

@@ -52,7 +52,9 @@
 // Success of a seed: at every waypoint the chain closes within
 // (chain_position_tolerance, chain_rotation_tolerance) — for kFixed
 // d = ‖p_WF(x_t) − p_WF*‖ and θ = ‖Log(R_WF*ᵀ R_WF(x_t))‖; for kPlanar
-// d = |Δz| and θ = the angle between R_WFᵀ e_z and R_WF*ᵀ e_z —, the goal
+// d = |Δz| and θ = the angle between R_WFᵀ e_z and R_WF*ᵀ e_z; and the
+// same d bound at the grasp (ChainDrift::grasp_position, chain_constraint.h:
+// a small rotation error at F moves the handle by its lever arm) —, the goal
 // holds, and every term's blocks have violation ≤ its tolerance (e.g. no
 // penetration). Velocity and acceleration limits are success conditions
 // only when time scaling is off; with time scaling on (default) they hold
@@ -87,6 +89,7 @@
 #include "engine/trajopt/banded_lm.h"
 #include "engine/trajopt/residual_term.h"
 #include "engine/trajopt/time_scaling.h"
+#include "engine/vkc/chain_constraint.h"
 #include "engine/vkc/vkc.h"
 
 namespace automoma::trajopt {
@@ -153,6 +156,13 @@ struct TrajoptOptions {
   int num_threads = 1;  // 0 = std::thread::hardware_concurrency()
   double time_budget_s = std::numeric_limits<double>::infinity();  // whole call, wall clock
   std::optional<std::chrono::steady_clock::time_point> deadline;   // e.g. the gRPC deadline
+  // ---- Chain polish of successful results, before time scaling: every
+  // waypoint the problem leaves free (not x_0, not a fixed goal) is
+  // projected onto h_chain = 0 with its object DoFs held (CloseChain,
+  // chain_constraint.h). The penalty W_c leaves ~1e-3 rad at the object's
+  // root, which a handle 0.6 m away sees as 0.6 mm; after the polish the
+  // waypoints close to ~1e-9 and only the spline's chord error remains.
+  bool close_chain = true;
   // ---- Time scaling and resampling of successful results.
   bool time_scale = true;
   TimeScalingOptions time_scaling;
@@ -197,7 +207,7 @@ struct TermReport {
 struct TrajectoryEvaluation {
   double cost = 0.0;  // F(X)
   std::vector<TermReport> terms;
-  double max_chain_position_error = 0.0;  // m
+  double max_chain_position_error = 0.0;  // m, the larger of the object's and the grasp's
   double max_chain_rotation_error = 0.0;  // rad
   int worst_chain_waypoint = -1;          // the waypoint of the largest normalized chain error
   double max_velocity_ratio = 0.0;        // max |ẋ_t,i| / v_max,i at the optimizer's dt
@@ -252,12 +262,10 @@ absl::StatusOr<TrajectoryEvaluation> EvaluateTrajectory(
     const Vkc& vkc, const Eigen::MatrixXd& X, const TrajoptOptions& options,
     std::span<const std::shared_ptr<const ResidualTerm>> extra_terms = {});
 
-/// Chain closure errors at one state (see "Success" above): d (m) and θ
-/// (rad). O(links). Allocates a workspace: for checks, not hot loops.
-struct ChainError {
-  double position = 0.0;
-  double rotation = 0.0;
-};
+/// Chain closure errors at one state (see "Success" above): d and θ at F,
+/// and at the grasp (chain_constraint.h). O(links). Allocates a workspace:
+/// for checks, not hot loops.
+using ChainError = ::automoma::ChainDrift;
 ChainError ChainClosureError(const Vkc& vkc, const Eigen::VectorXd& x);
 
 }  // namespace automoma::trajopt

@@ -45,6 +45,27 @@ std::string PairName(const collision::GeometryPair& p) {
   return absl::StrCat(a, " vs ", b);
 }
 
+using LinkIndexPairs = std::vector<std::pair<int, int>>;
+
+// Every link pair that touches at q among those `probe` leaves checked
+// (ExactChecker::CheckSelf stops at the first contact: mask it, look again).
+absl::StatusOr<LinkIndexPairs> TouchingPairs(const KinematicTree& tree, const Model& model,
+                                                               const Eigen::VectorXd& q, collision::LinkPairMask probe,
+                                                               const collision::ExactCheckerOptions& options = {}) {
+  std::vector<std::pair<int, int>> out;
+  Data data(model);
+  for (int round = 0; round < model.num_links * model.num_links; ++round) {
+    AUTOMOMA_ASSIGN_OR_RETURN(const collision::ExactChecker pc,
+                              collision::ExactChecker::Create(tree, model, {}, &probe, options));
+    if (pc.num_self_pairs() == 0) break;
+    const collision::CheckResult c = pc.CheckSelf(q, data);
+    if (!c.in_collision) break;
+    out.emplace_back(c.pair.link_a, c.pair.link_b);
+    probe.Ignore(c.pair.link_a, c.pair.link_b, collision::IgnoreReason::kUser);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<std::string> FloorRestingLinks(const Vkc& vkc) {
@@ -224,19 +245,9 @@ absl::StatusOr<ValidationContext> MakeValidationContext(const Vkc& vkc, const Ro
       return q;
     };
     Data data(model);
-    // Every touching pair of the first sample (Check stops at the first
-    // contact: mask it and look again).
-    const Eigen::VectorXd q0 = sample();
-    std::vector<std::pair<int, int>> candidates;
-    for (int round = 0; round < model.num_links * model.num_links; ++round) {
-      AUTOMOMA_ASSIGN_OR_RETURN(const collision::ExactChecker pc,
-                                collision::ExactChecker::Create(vkc.tree, model, {}, &probe));
-      if (pc.num_self_pairs() == 0) break;
-      const collision::CheckResult c = pc.CheckSelf(q0, data);
-      if (!c.in_collision) break;
-      candidates.emplace_back(c.pair.link_a, c.pair.link_b);
-      probe.Ignore(c.pair.link_a, c.pair.link_b, collision::IgnoreReason::kUser);
-    }
+    // Every touching pair of the first sample.
+    AUTOMOMA_ASSIGN_OR_RETURN(const LinkIndexPairs candidates,
+                              TouchingPairs(vkc.tree, model, sample(), probe));
     // One two-link checker per candidate, then the other samples.
     std::vector<collision::ExactChecker> pair_checkers;
     for (const auto& [a, b] : candidates) {
@@ -303,18 +314,14 @@ absl::StatusOr<ValidationContext> MakeValidationContext(const Vkc& vkc, const Ro
     }
     collision::ExactCheckerOptions po;
     po.exclude_links = probe_excluded;
-    Data data(model);
-    for (int round = 0; round <= candidates; ++round) {
-      AUTOMOMA_ASSIGN_OR_RETURN(const collision::ExactChecker pc,
-                                collision::ExactChecker::Create(vkc.tree, model, {}, &probe, po));
-      if (pc.num_self_pairs() == 0) break;
-      const collision::CheckResult r = pc.CheckSelf(x_ref, data);
-      if (!r.in_collision) break;
-      probe.Ignore(r.pair.link_a, r.pair.link_b, collision::IgnoreReason::kUser);
-      ctx.self_mask.Ignore(r.pair.link_a, r.pair.link_b, collision::IgnoreReason::kUser);
-      const bool a_robot = !is_object[r.pair.link_a];
-      ctx.grasp_pairs.push_back(a_robot ? absl::StrCat(r.pair.link_a_name, "|", r.pair.name_b)
-                                        : absl::StrCat(r.pair.name_b, "|", r.pair.link_a_name));
+    if (candidates > 0) {
+      AUTOMOMA_ASSIGN_OR_RETURN(const LinkIndexPairs touching,
+                                TouchingPairs(vkc.tree, model, x_ref, probe, po));
+      for (const auto& [a, b] : touching) {
+        ctx.self_mask.Ignore(a, b, collision::IgnoreReason::kUser);
+        const int robot_link = is_object[a] ? b : a, object_link = is_object[a] ? a : b;
+        ctx.grasp_pairs.push_back(absl::StrCat(model.link_names[robot_link], "|", model.link_names[object_link]));
+      }
     }
   }
   collision::ExactCheckerOptions so;
@@ -382,6 +389,8 @@ ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::M
     drift[t] = trajopt::ChainClosureError(vkc, X.col(t));
     r.max_position_drift = std::max(r.max_position_drift, drift[t].position);
     r.max_rotation_drift = std::max(r.max_rotation_drift, drift[t].rotation);
+    r.max_grasp_position_drift = std::max(r.max_grasp_position_drift, drift[t].grasp_position);
+    r.max_grasp_rotation_drift = std::max(r.max_grasp_rotation_drift, drift[t].grasp_rotation);
   }
   const bool world = options.check_collision && ctx.checker != nullptr;
   const bool self = options.check_collision && ctx.self_checker != nullptr;
@@ -391,6 +400,7 @@ ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::M
   const ViolationKind drift_kind =
       vkc.constraint == ChainConstraint::kPlanar ? ViolationKind::kPlanarDrift : ViolationKind::kChainDrift;
   const std::string fixed_name = vkc.fixed_link >= 0 ? model.link_names[vkc.fixed_link] : "";
+  const std::string grasp_name = vkc.grasp_link >= 0 ? model.link_names[vkc.grasp_link] : "";
   Data data(model);
   // Static collision of waypoint t, computed once (segment t−1 → t needs it).
   std::vector<std::optional<collision::CheckResult>> world_at(T), self_at(T);
@@ -447,7 +457,14 @@ ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::M
             absl::StrFormat("%s, penetration %.3g m", PairName(c.pair), c.penetration_depth));
       break;
     }
-    // Chain drift.
+    // Chain drift: at the grasp, then at the object's root.
+    if (drift[t].grasp_position > options.max_position_drift) {
+      v.Set(drift_kind, t, drift[t].grasp_position, {grasp_name, fixed_name},
+            absl::StrFormat("the grasp on %s drifts d = %.4g m > %.4g m (theta = %.4g rad; at %s: %.4g m)",
+                            grasp_name, drift[t].grasp_position, options.max_position_drift,
+                            drift[t].grasp_rotation, fixed_name, drift[t].position));
+      break;
+    }
     if (drift[t].position > options.max_position_drift) {
       v.Set(drift_kind, t, drift[t].position, {fixed_name},
             absl::StrFormat("world-fixed link %s drifts d = %.4g m > %.4g m (theta = %.4g rad)", fixed_name,
@@ -520,8 +537,8 @@ ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::M
   }
   r.valid = !v.found();
   if (r.valid) {
-    r.message = absl::StrFormat("valid: %d waypoints, max drift %.3g m / %.3g rad", T, r.max_position_drift,
-                                r.max_rotation_drift);
+    r.message = absl::StrFormat("valid: %d waypoints, max drift at the grasp %.3g m / %.3g rad (object %.3g m)", T,
+                              r.max_grasp_position_drift, r.max_grasp_rotation_drift, r.max_position_drift);
   }
   if (!world || !self) {
     std::vector<std::string> skipped;
@@ -531,6 +548,33 @@ ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::M
   }
   if (!options.check_limits) absl::StrAppend(&r.message, " [limits not checked]");
   return r;
+}
+
+absl::StatusOr<std::vector<std::pair<std::string, std::string>>> HomePoseContacts(const RobotDescription& robot) {
+  const Model& model = robot.model;
+  collision::LinkPairMask probe = collision::AdjacentLinkMask(model);
+  collision::IgnoreNamedPairs(model, robot.self_collision_ignore, collision::IgnoreReason::kConfig, probe);
+  Eigen::VectorXd q = robot.retract_config;
+  if (q.size() != model.num_dofs) q = NeutralConfiguration(model);
+  AUTOMOMA_ASSIGN_OR_RETURN(const LinkIndexPairs touching,
+                            TouchingPairs(robot.tree, model, q, std::move(probe)));
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& [a, b] : touching) {
+    out.emplace_back(std::min(model.link_names[a], model.link_names[b]), std::max(model.link_names[a], model.link_names[b]));
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+absl::Status WarnHomePoseContacts(RobotDescription& robot) {
+  AUTOMOMA_ASSIGN_OR_RETURN(const auto pairs, HomePoseContacts(robot));
+  for (const auto& [a, b] : pairs) {
+    robot.warnings.push_back(absl::StrCat(
+        "links ", a, " and ", b, " touch in the home (retract) pose: ",
+        robot.excuse_home_pose_contacts ? "excused from self-collision checks (home_pose_contacts: check keeps them)"
+                                        : "checked (home_pose_contacts: check), so plans near that pose will fail"));
+  }
+  return absl::OkStatus();
 }
 
 }  // namespace automoma::validate

@@ -14,14 +14,18 @@
 //    magnitude = distance beyond the limit.
 //  - kWorldCollision / kSelfCollision at the waypoint (ExactChecker::Check on
 //    the collision geometry of the VKC: robot + object links).
-//  - kChainDrift (kFixed) / kPlanarDrift (kPlanar), exactly as
-//    trajopt::ChainClosureError defines them, with F the world-fixed link's
-//    original frame and F* its target pose:
+//  - kChainDrift (kFixed) / kPlanarDrift (kPlanar), exactly as ChainDrift
+//    (vkc/chain_constraint.h) defines them, with F the world-fixed link's
+//    original frame and F* its target pose, at the object's root:
 //      kFixed:  d = ‖p_WF(x_t) − p_WF*‖,  θ = ‖Log(R_WF*ᵀ R_WF(x_t))‖;
 //      kPlanar: d = |p_WF,z − p*_WF,z|,   θ = ∠(R_WFᵀ e_z, R_WF*ᵀ e_z);
-//      kFree:   d = θ = 0.
-//    Violation when d > max_position_drift (magnitude d, m) or θ >
-//    max_rotation_drift (magnitude θ, rad; d is tested first).
+//      kFree:   d = θ = 0;
+//    and at the grasp: d_G = how far the TCP is from the object's grasp
+//    frame when the object stands where the constraint puts it (a root
+//    rotation θ moves a handle a lever arm ℓ away by ≈ θ·ℓ), θ_G = θ.
+//    Violation when d_G > max_position_drift (tested first: it is what an
+//    independent FK of robot and object sees), d > max_position_drift, or
+//    θ > max_rotation_drift (magnitude in m or rad).
 //  - kVelocityLimit at t (0 ≤ t ≤ T−2): v_t = Δ(x_{t+1}, x_t)/dt, violation
 //    when |v_t,i| > v_max,i · (1 + tol). Δ is the plain difference, wrapped
 //    into (−π, π] for continuous DoFs (the base yaw). magnitude = |v_t,i|.
@@ -102,15 +106,18 @@
 
 namespace automoma::validate {
 
-/// Thresholds of a validation. Defaults = the paper's thresholds.
+/// Thresholds of a validation. Defaults 1 mm / 0.01 rad, the thresholds
+/// AutoMoMa's code recommends (its 1 cm / 0.05 rad default is a loose
+/// setting that lets a handle slip 5 mm in the hand).
 struct ValidationOptions {
-  double max_position_drift = 0.01;  // m, chain closure drift d
-  double max_rotation_drift = 0.05;  // rad, θ
+  double max_position_drift = 1e-3;  // m, chain closure drift d_G (at the grasp) and d (at the root)
+  double max_rotation_drift = 0.01;  // rad, θ
   bool check_limits = true;          // position, velocity, acceleration limits
   bool check_collision = true;       // exact FCL, at waypoints and between them (CheckMotion)
   double motion_resolution = 0.01;   // m, for CheckMotion (> 0)
   double limit_tolerance = 1e-6;     // slack: absolute on positions (m, rad), relative on velocity/acceleration
-  /// 1 mm / 0.01 rad (the optimizer's success tolerances, trajopt.h).
+  /// 1 mm / 0.01 rad (the optimizer's success tolerances, trajopt.h): the
+  /// defaults, named for callers that must not follow a change of default.
   static ValidationOptions Strict();
 };
 
@@ -137,8 +144,10 @@ struct ValidationReport {
   int dof = -1;            // limit violations: the DoF index (its name is in `links` and the message)
   double tau = -1.0;       // motion collisions: first colliding τ ∈ (0, 1] of the segment; else −1
   std::vector<std::string> links;  // links / world elements / DoF involved
-  double max_position_drift = 0.0;  // m, over the whole trajectory
-  double max_rotation_drift = 0.0;  // rad, over the whole trajectory
+  double max_position_drift = 0.0;        // m, d at the object's root, over the whole trajectory
+  double max_rotation_drift = 0.0;        // rad, θ, over the whole trajectory
+  double max_grasp_position_drift = 0.0;  // m, d_G at the grasp, over the whole trajectory
+  double max_grasp_rotation_drift = 0.0;  // rad, θ_G
   int num_waypoints = 0;
   bool world_collision_checked = false;  // false: no world checker in the context (or check_collision off)
   bool self_collision_checked = false;
@@ -219,5 +228,21 @@ absl::StatusOr<ValidationContext> MakeValidationContext(const Vkc& vkc, const Ro
 /// comment. Never fails: malformed input is a kInvalidInput verdict.
 ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::MatrixXd& X, double dt,
                                     const ValidationOptions& options = {});
+
+/// Robot link pairs whose collision geometry touches (exact FCL) in the
+/// robot's retract pose (its home; the URDF zero clamped into the limits
+/// when none is configured), other than adjacent pairs and the robot's own
+/// self_collision_ignore. A third-party robot's meshes are often built into
+/// each other there (PR2's shoulder pan vs upper arm: 13 mm); such pairs can
+/// never be separated by planning, so the planner excuses them (with
+/// RobotDescription::excuse_home_pose_contacts) and the server warns with
+/// their names. Sorted, each pair (a, b) with a < b. Cost: one FCL self
+/// check per touching pair.
+absl::StatusOr<std::vector<std::pair<std::string, std::string>>> HomePoseContacts(const RobotDescription& robot);
+
+/// Appends one warning per HomePoseContacts pair to robot.warnings, saying
+/// whether it is excused (RobotDescription::excuse_home_pose_contacts).
+/// For loaders that report warnings (LoadRobot, `automoma inspect`).
+absl::Status WarnHomePoseContacts(RobotDescription& robot);
 
 }  // namespace automoma::validate

@@ -1,7 +1,9 @@
 // Chain constraint tests: the analytic Jacobian against central finite
 // differences of the residual (fixed and planar, several VKCs, random states
 // off the constraint manifold), the residual's meaning against known pose
-// offsets, and the absence of heap allocation in the hot path.
+// offsets, the drift at the grasp against an independent object FK from the
+// placement (TreeFk), CloseChain's projection, and the absence of heap
+// allocation in the hot path.
 
 #include "engine/vkc/chain_constraint.h"
 
@@ -207,6 +209,112 @@ TEST(ChainResidualFree, HasNoRows) {
   Eigen::MatrixXd J(0, vkc.num_dofs());
   ChainResidual(vkc, ws, Eigen::VectorXd::Zero(vkc.num_dofs()), r, J);
   EXPECT_EQ(r.size(), 0);
+}
+
+// The grasp drift is what an outside check sees: the TCP (robot side, VKC
+// FK) against the grasp frame of the object computed by its own FK from the
+// scene placement X_WO at the state's object joint values.
+TEST(ChainDrift, GraspDriftEqualsTcpAgainstObjectFkFromThePlacement) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Eigen::Isometry3d X_HE = Pose({0.01, 0.0, 0.1}, {3.0, 0.1, -0.2});
+  for (const std::string grasp : {"handle", "knob", "drawer_handle"}) {
+    for (int trial = 0; trial < 10; ++trial) {
+      const Eigen::Isometry3d X_WO = RandomPose(rng, 2.0);
+      const std::vector<std::string> joints =
+          grasp == "drawer_handle" ? std::vector<std::string>{"drawer_slide"} : std::vector<std::string>{"door_hinge"};
+      const Vkc vkc = Build(grasp, joints, ChainConstraint::kFixed, X_WO, InversionOptions::Convention::kNegateAxis);
+      const int n = vkc.num_dofs();
+      Eigen::VectorXd x(n);
+      x.tail(1).setConstant(0.3 * u(rng));
+      auto values = VkcToObjectValues(vkc, x.tail(1));
+      ASSERT_TRUE(values.ok()) << values.status();
+      const auto X_W = TreeFk(MakeTestCabinet(), X_WO, *values);
+      x.head<6>() = FloatingRobotIk(MakeFloatingRobot(), X_W.at(grasp) * X_HE);
+      // Closed: no drift anywhere.
+      ChainDrift closed = ComputeChainDrift(vkc, x);
+      EXPECT_LT(closed.grasp_position, 1e-9);
+      EXPECT_LT(closed.position, 1e-9);
+      // Off the manifold by a few mm / mrad in the robot joints.
+      for (int i = 0; i < 6; ++i) x[i] += 0.01 * u(rng);
+      Data data(vkc.model);
+      ForwardKinematics(vkc.model, data, x, vkc.X_W_robot_root);
+      const ChainDrift d = ChainDriftAfterFk(vkc, data);
+      const Eigen::Isometry3d X_WG = X_W.at(grasp) * X_HE;  // the grasp frame where the object stands
+      const Eigen::Isometry3d& X_WE = data.X_WL[vkc.end_effector_link];
+      EXPECT_NEAR(d.grasp_position, (X_WE.translation() - X_WG.translation()).norm(), 1e-12) << grasp;
+      EXPECT_NEAR(d.grasp_rotation, so3::Log(X_WE.linear().transpose() * X_WG.linear()).norm(), 1e-9) << grasp;
+      EXPECT_NEAR(d.rotation, d.grasp_rotation, 1e-9);
+      EXPECT_GT(d.grasp_position, 1e-4);
+    }
+  }
+}
+
+TEST(ChainDrift, PlanarMotionIsNoDriftAndTiltIsSeenAtTheGrasp) {
+  const Eigen::Isometry3d X_WO = Pose({1.0, -0.5, 0.3}, {0.0, 0.0, 0.7});
+  Vkc vkc = Build("handle", {"door_hinge"}, ChainConstraint::kPlanar, X_WO, InversionOptions::Convention::kNegateAxis);
+  const auto X_W = TreeFk(MakeTestCabinet(), X_WO, vkc.object_joint_values);
+  Eigen::VectorXd x(7);
+  x << FloatingRobotIk(MakeFloatingRobot(), X_W.at("handle") * Pose({0.01, 0.0, 0.1}, {3.0, 0.1, -0.2})), 0.0;
+  // The object slid and turned in the plane: nothing to report.
+  Eigen::Isometry3d planar = Eigen::Isometry3d::Identity();
+  planar.linear() = Eigen::AngleAxisd(0.9, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  planar.translation() = Eigen::Vector3d(0.4, -0.3, 0.0);
+  vkc.X_WF_target = planar * X_WO;
+  ChainDrift d = ComputeChainDrift(vkc, x);
+  EXPECT_LT(d.grasp_position + d.position + d.rotation, 1e-9);
+  // Raised by 2 mm: the object would have to drop 2 mm, the grasp with it.
+  vkc.X_WF_target = X_WO;
+  vkc.X_WF_target.translation().z() -= 0.002;
+  d = ComputeChainDrift(vkc, x);
+  EXPECT_NEAR(d.position, 0.002, 1e-12);
+  EXPECT_NEAR(d.grasp_position, 0.002, 1e-12);
+  EXPECT_LT(d.grasp_rotation, 1e-12);
+}
+
+TEST(CloseChain, ProjectsOntoTheManifoldHoldingTheObjectJoints) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (ChainConstraint constraint : {ChainConstraint::kFixed, ChainConstraint::kPlanar}) {
+    for (int trial = 0; trial < 10; ++trial) {
+      const Eigen::Isometry3d X_WO = Pose({u(rng), u(rng), 0.3}, {0.0, 0.0, u(rng)});
+      const Vkc vkc = Build("handle", {"door_hinge"}, constraint, X_WO, InversionOptions::Convention::kNegateAxis);
+      Eigen::VectorXd x(7);
+      x[6] = 0.2 * u(rng);
+      auto values = VkcToObjectValues(vkc, x.tail(1));
+      ASSERT_TRUE(values.ok());
+      const auto X_W = TreeFk(MakeTestCabinet(), X_WO, *values);
+      x.head<6>() = FloatingRobotIk(MakeFloatingRobot(), X_W.at("handle") * Pose({0.01, 0.0, 0.1}, {3.0, 0.1, -0.2}));
+      for (int i = 0; i < 6; ++i) x[i] += 0.003 * u(rng);  // an IK answer at ~1 mm / 0.01 rad
+      const double q_O = x[6];
+      ChainWorkspace ws(vkc);
+      const std::vector<int> held = {6};
+      const CloseChainResult r = CloseChain(vkc, ws, x, held);
+      EXPECT_TRUE(r.converged) << "residual " << r.residual;
+      EXPECT_LE(r.iterations, 6);
+      EXPECT_EQ(x[6], q_O);
+      Eigen::VectorXd h(vkc.num_residuals());
+      ChainResidual(vkc, ws, x, h);
+      EXPECT_LE(h.lpNorm<Eigen::Infinity>(), 1e-9);
+      EXPECT_LT(ComputeChainDrift(vkc, x).grasp_position, 1e-8);
+    }
+  }
+}
+
+TEST(CloseChain, AnUnreachableTargetLeavesXAlone) {
+  const Eigen::Isometry3d X_WO = Pose({1.0, -0.5, 0.3}, {0.0, 0.0, 0.7});
+  const Vkc vkc = Build("handle", {"door_hinge"}, ChainConstraint::kFixed, X_WO, InversionOptions::Convention::kNegateAxis);
+  const auto X_W = TreeFk(MakeTestCabinet(), X_WO, vkc.object_joint_values);
+  Eigen::VectorXd off(7);
+  off << FloatingRobotIk(MakeFloatingRobot(), X_W.at("handle") * Pose({0.01, 0.0, 0.1}, {3.0, 0.1, -0.2})), 0.0;
+  off[0] += 0.002;
+  off[3] += 0.002;
+  ChainWorkspace ws(vkc);
+  // Every robot DoF held: nothing can move, x stays as it was.
+  Eigen::VectorXd stuck = off;
+  const CloseChainResult r = CloseChain(vkc, ws, stuck, std::vector<int>{0, 1, 2, 3, 4, 5, 6});
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(stuck, off);
 }
 
 TEST(So3, LogInvertsExpAndRightJacobianInverseInvertsTheSeries) {
