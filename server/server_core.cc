@@ -303,10 +303,18 @@ absl::StatusOr<Loaded<RobotDescription>> ServerCore::LoadRobot(const AssetReques
     AUTOMOMA_ASSIGN_OR_RETURN(const std::string text, ReadText(path));
     key_parts.push_back(path.string());
     key_parts.push_back(text);
-    AUTOMOMA_ASSIGN_OR_RETURN(config, ParseRobotConfig(text, path.parent_path().string(), path.string()));
+    if (IsBareUrdf(path.string())) {
+      config = BareUrdfRobotConfig(path.string());
+    } else {
+      AUTOMOMA_ASSIGN_OR_RETURN(config, ParseRobotConfig(text, path.parent_path().string(), path.string()));
+    }
   } else {
     key_parts.push_back(request.inline_text);
-    AUTOMOMA_ASSIGN_OR_RETURN(config, ParseRobotConfig(request.inline_text, "", "<inline robot config>"));
+    if (IsBareUrdf(request.inline_text)) {
+      config = BareUrdfRobotConfig(request.inline_text);
+    } else {
+      AUTOMOMA_ASSIGN_OR_RETURN(config, ParseRobotConfig(request.inline_text, "", "<inline robot config>"));
+    }
   }
   // Every file the config names must be inside the asset roots.
   for (std::string* file : {&config.urdf, &config.base_urdf, &config.arm_urdf, &config.curobo_yaml, &config.srdf}) {

@@ -458,6 +458,41 @@ absl::StatusOr<RobotConfig> ReadRobotConfigFile(const std::string& path) {
   return ParseRobotConfig(text, fs::absolute(fs::path(path), ec).parent_path().string(), path);
 }
 
+namespace {
+
+// The link with the most movable joints between it and the root (the tip of
+// the longest chain: an arm's flange or hand); ties go to the first link.
+std::string DeepestLink(const Model& model) {
+  std::vector<int> depth(model.num_links, 0);
+  int best = 0;
+  for (int l = 1; l < model.num_links; ++l) {
+    depth[l] = depth[model.parent[l]] + (model.dof_of_link[l] >= 0 ? 1 : 0);
+    if (depth[l] > depth[best]) best = l;
+  }
+  return model.link_names[best];
+}
+
+}  // namespace
+
+bool IsBareUrdf(const std::string& path_or_text) {
+  const size_t first = path_or_text.find_first_not_of(" \t\r\n");
+  if (first != std::string::npos && path_or_text[first] == '<') return true;
+  return path_or_text.size() > 5 && path_or_text.substr(path_or_text.size() - 5) == ".urdf";
+}
+
+RobotConfig BareUrdfRobotConfig(const std::string& path_or_text) {
+  RobotConfig c;
+  const size_t first = path_or_text.find_first_not_of(" \t\r\n");
+  if (first != std::string::npos && path_or_text[first] == '<') {
+    c.urdf_text = path_or_text;
+    c.source = "<inline URDF>";
+  } else {
+    c.urdf = path_or_text;
+    c.source = path_or_text;
+  }
+  return c;
+}
+
 absl::StatusOr<RobotDescription> AssembleRobot(const RobotConfig& config) {
   const std::string where = config.source.empty() ? "AssembleRobot" : config.source;
   auto error = [&](auto&&... parts) { return absl::InvalidArgumentError(absl::StrCat(where, ": ", parts...)); };
@@ -466,6 +501,8 @@ absl::StatusOr<RobotDescription> AssembleRobot(const RobotConfig& config) {
   KinematicTree tree;
   if (!config.urdf.empty()) {
     AUTOMOMA_ASSIGN_OR_RETURN(tree, LoadUrdfFile(config.urdf, config.urdf_options));
+  } else if (!config.urdf_text.empty()) {
+    AUTOMOMA_ASSIGN_OR_RETURN(tree, LoadUrdfString(config.urdf_text, "", config.urdf_options));
   } else {
     if (config.base_urdf.empty() || config.arm_urdf.empty() || !config.mount) {
       return error("give either urdf, or base_urdf + arm_urdf + mount");
@@ -510,8 +547,13 @@ absl::StatusOr<RobotDescription> AssembleRobot(const RobotConfig& config) {
   const int n = model.num_dofs;
 
   robot.end_effector_link = config.end_effector_link;
-  robot.end_effector = model.LinkIndex(config.end_effector_link);
-  if (robot.end_effector < 0) return error("end_effector_link '", config.end_effector_link, "' is not a link of the robot");
+  if (robot.end_effector_link.empty()) {
+    robot.end_effector_link = DeepestLink(model);
+    robot.warnings.push_back(absl::StrCat(where, ": no end_effector_link given; using '", robot.end_effector_link,
+                                          "', the link behind the most movable joints"));
+  }
+  robot.end_effector = model.LinkIndex(robot.end_effector_link);
+  if (robot.end_effector < 0) return error("end_effector_link '", robot.end_effector_link, "' is not a link of the robot");
 
   // DoF index of a joint named in `what`, with a precise error.
   auto dof_of = [&](const std::string& joint, const std::string& what) -> absl::StatusOr<int> {

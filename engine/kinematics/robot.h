@@ -28,7 +28,7 @@
 //   package_roots: {pkg_name: dir}     # optional, for package:// meshes
 //   missing_meshes: error              # error | warn | ignore (default error)
 //   base_link: base_link               # optional check: must be the tree's root
-//   end_effector_link: panda_tcp       # required
+//   end_effector_link: panda_tcp       # required (AssembleRobot of a bare URDF picks one)
 //   virtual_base:                      # optional; absent = no virtual base
 //     x: [-5, 5]                       # m; optional, default unbounded
 //     y: [-5, 5]                       # m; optional, default unbounded
@@ -148,6 +148,7 @@ struct RobotConfig {
   std::string source;  // the file, for messages ("" when built in code)
   std::string name;
   std::string urdf;       // single-URDF form, or
+  std::string urdf_text;  // the same as text (a bare inline URDF: relative meshes unresolvable), or
   std::string base_urdf;  // base + arm form with `mount`
   std::string arm_urdf;
   std::optional<MountConfig> mount;
@@ -208,6 +209,17 @@ absl::StatusOr<RobotConfig> ParseRobotConfig(const std::string& yaml_text, const
 
 /// Reads a robot config file. Errors: NotFound, InvalidArgument.
 absl::StatusOr<RobotConfig> ReadRobotConfigFile(const std::string& path);
+
+/// Whether LoadRobot was handed a bare URDF rather than a robot config: a
+/// path ending in ".urdf", or text whose first non-blank character is '<'.
+bool IsBareUrdf(const std::string& path_or_text);
+
+/// The config of a bare URDF, with every default: no virtual base (a
+/// fixed-base arm at the world origin), no locked joints (mimic joints
+/// follow their source), weights 1, limits from the URDF, retract 0 clamped
+/// into the limits, and the end effector chosen by AssembleRobot (the link
+/// behind the most movable joints, with a warning naming it).
+RobotConfig BareUrdfRobotConfig(const std::string& path_or_text);
 
 /// Loads the URDF(s), composes them, inserts the virtual base, reads the
 /// cuRobo cspace, applies the precedence above and compiles the Model.

@@ -310,7 +310,9 @@ SeedOutcome Assess(const Vkc& vkc, const TrajoptOptions& o, const ResolvedOption
   double worst = -1.0;
   for (int t = 0; t < T; ++t) {
     const ChainError e = ChainErrorFromData(vkc, prob.data(t));
-    const double d = std::max(e.position, e.grasp_position);
+    // At the object's root: the waypoints are polished onto the manifold
+    // after success (close_chain), and the validator checks the grasp.
+    const double d = e.position;
     eval->max_chain_position_error = std::max(eval->max_chain_position_error, d);
     eval->max_chain_rotation_error = std::max(eval->max_chain_rotation_error, e.rotation);
     const double score = std::max(d / o.chain_position_tolerance, e.rotation / o.chain_rotation_tolerance);

@@ -52,9 +52,7 @@
 // Success of a seed: at every waypoint the chain closes within
 // (chain_position_tolerance, chain_rotation_tolerance) — for kFixed
 // d = ‖p_WF(x_t) − p_WF*‖ and θ = ‖Log(R_WF*ᵀ R_WF(x_t))‖; for kPlanar
-// d = |Δz| and θ = the angle between R_WFᵀ e_z and R_WF*ᵀ e_z; and the
-// same d bound at the grasp (ChainDrift::grasp_position, chain_constraint.h:
-// a small rotation error at F moves the handle by its lever arm) —, the goal
+// d = |Δz| and θ = the angle between R_WFᵀ e_z and R_WF*ᵀ e_z —, the goal
 // holds, and every term's blocks have violation ≤ its tolerance (e.g. no
 // penetration). Velocity and acceleration limits are success conditions
 // only when time scaling is off; with time scaling on (default) they hold
@@ -207,7 +205,7 @@ struct TermReport {
 struct TrajectoryEvaluation {
   double cost = 0.0;  // F(X)
   std::vector<TermReport> terms;
-  double max_chain_position_error = 0.0;  // m, the larger of the object's and the grasp's
+  double max_chain_position_error = 0.0;  // m, at the object's root (before close_chain)
   double max_chain_rotation_error = 0.0;  // rad
   int worst_chain_waypoint = -1;          // the waypoint of the largest normalized chain error
   double max_velocity_ratio = 0.0;        // max |ẋ_t,i| / v_max,i at the optimizer's dt

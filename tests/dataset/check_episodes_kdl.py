@@ -345,7 +345,7 @@ class Checker:
                 z0 = frame_from_pose7(opose[0])
                 for t in range(T):
                     X = frame_from_pose7(opose[t])
-                    tilt = math.acos(max(-1.0, min(1.0, kdl.dot(X.M.UnZ(), z0.M.UnZ()))))
+                    tilt = math.acos(max(-1.0, min(1.0, kdl.dot(X.M.UnitZ(), z0.M.UnitZ()))))
                     if abs(X.p.z() - z0.p.z()) > self.ptol or tilt > self.rtol:
                         self.error(f"{where} t={t}: the pushed object left its plane "
                                    f"(dz {abs(X.p.z() - z0.p.z()) * 1e3:.3f} mm, tilt {tilt:.4f} rad)")
