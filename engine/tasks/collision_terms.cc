@@ -171,6 +171,15 @@ std::vector<int> FloorSphereIndices(const Vkc& vkc, const collision::SphereModel
                                     const std::vector<int>& world_spheres) {
   std::vector<char> resting(vkc.model.num_links, 0);
   for (const std::string& name : validate::FloorRestingLinks(vkc)) resting[vkc.model.LinkIndex(name)] = 1;
+  if (vkc.constraint == ChainConstraint::kFixed) {
+    // A door or drawer of an object standing on the floor moves by q_O
+    // alone, along the task's path: its covering spheres overshoot its
+    // bottom edge (a fridge door 2 cm above the floor) into the floor at
+    // every state. The exact validator checks those links against the floor.
+    for (const VkcObjectLink& l : vkc.object_links) {
+      if (l.link >= 0) resting[l.link] = 1;
+    }
+  }
   std::vector<int> out;
   for (const int s : world_spheres) {
     if (!resting[spheres.link[s]]) out.push_back(s);

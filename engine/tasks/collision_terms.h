@@ -39,8 +39,11 @@
 //   ∂r/∂x_t = −W ρ'(d_s) e_zᵀ J_s  (the z row of the point Jacobian).
 //   Violation: max_s (r_s − (c_s,z − z_f)) (m). Its set is the world set
 //   minus the floor-resting links' spheres (validate::FloorRestingLinks:
-//   base body and wheels, a pushed object's body): arm, hand, fingers and
-//   the object's moving or carried links.
+//   base body and wheels, a pushed object's body) and, in a kFixed VKC, the
+//   object's links (a fridge door 2 cm above the floor moves by q_O only;
+//   its covering spheres overshoot into the floor whatever the robot does,
+//   so they are left to the exact validator, which checks them): arm, hand,
+//   fingers and a carried object's links.
 //
 // World set. The world terms take the indices of the spheres they check
 // (WorldSphereIndices): in a kFixed VKC the object's world-fixed body O' and
@@ -124,7 +127,8 @@ class SweptCollisionTerm final : public trajopt::ResidualTerm {
 };
 
 /// Indices of the spheres of `world_spheres` on links that do not rest on
-/// the floor (validate::FloorRestingLinks(vkc)): the floor term's set.
+/// the floor (validate::FloorRestingLinks(vkc)) and, under kFixed, are not
+/// object links (see the header comment): the floor term's set.
 std::vector<int> FloorSphereIndices(const Vkc& vkc, const collision::SphereModel& spheres,
                                     const std::vector<int>& world_spheres);
 

@@ -498,7 +498,63 @@ struct IkOutcomeStates {
   std::vector<Eigen::VectorXd> states;
   IkOutcome outcome = IkOutcome::kIkFail;
   std::string message;
+  /// When every IK answer collided: the least penetrating one, and how many
+  /// were rejected (for DescribeCollision in the failure message).
+  std::optional<Eigen::VectorXd> closest;
+  int rejected = 0;
 };
+
+// What collides at x, for a failure message: the deepest sphere contact of
+// the planner's model (link vs the scene field, the floor, or a self pair)
+// and the exact checkers' first contact (naming the scene element).
+std::string DescribeCollision(const PlanningContext& ctx, const Eigen::VectorXd& x) {
+  const Vkc& vkc = *ctx.vkc;
+  const collision::SphereModel& sp = *ctx.spheres;
+  Data data(vkc.model);
+  ForwardKinematics(vkc.model, data, x, vkc.X_W_robot_root);
+  std::vector<double> c(3 * static_cast<size_t>(sp.num_spheres));
+  collision::ComputeSphereCenters(sp, data, c.data());
+  double worst = -std::numeric_limits<double>::infinity();
+  std::string what;
+  auto consider = [&](double d, std::string name) {
+    if (d > worst) {
+      worst = d;
+      what = std::move(name);
+    }
+  };
+  if (ctx.esdf != nullptr) {
+    const sdf::EsdfView view = ctx.esdf->view();
+    for (const int s : ctx.world_spheres) {
+      consider(sp.radius[s] - sdf::EsdfDistance(view, c[3 * s], c[3 * s + 1], c[3 * s + 2], nullptr),
+               absl::StrCat(vkc.model.link_names[sp.link[s]], " vs the scene"));
+    }
+  }
+  if (ctx.floor_z) {
+    for (const int s : ctx.floor_spheres) {
+      consider(sp.radius[s] - (c[3 * s + 2] - *ctx.floor_z), absl::StrCat(vkc.model.link_names[sp.link[s]], " vs the floor"));
+    }
+  }
+  const collision::SelfCollisionModel& self = *ctx.self;
+  for (int k = 0; k < self.num_pairs(); ++k) {
+    const int i = self.pair_a[k], j = self.pair_b[k];
+    const double d = (Eigen::Vector3d(c[3 * i], c[3 * i + 1], c[3 * i + 2]) -
+                      Eigen::Vector3d(c[3 * j], c[3 * j + 1], c[3 * j + 2])).norm();
+    consider(sp.radius[i] + sp.radius[j] + self.pair_buffer[k] - d,
+             absl::StrCat(vkc.model.link_names[sp.link[i]], " vs ", vkc.model.link_names[sp.link[j]]));
+  }
+  std::string out = absl::StrFormat("spheres: %s by %.3g m", what, worst);
+  const validate::ValidationContext& v = *ctx.validation;
+  for (const auto* checker : {v.checker.get(), v.floor_checker.get(), v.self_checker.get()}) {
+    if (checker == nullptr) continue;
+    const collision::CheckResult r =
+        checker == v.self_checker.get() ? checker->CheckSelf(x, data) : checker->CheckWorld(x, data);
+    if (r.in_collision) {
+      return absl::StrFormat("%s; exact: %s vs %s by %.3g m", out, r.pair.link_a_name, r.pair.name_b,
+                             r.penetration_depth);
+    }
+  }
+  return out + "; exact geometry clear (the spheres' overshoot)";
+}
 
 IkOutcomeStates RunIk(const PlanningContext& ctx, const Vkc& vkc, const Eigen::VectorXd& q_O,
                       const std::vector<std::pair<int, double>>& extra_fixed, const Eigen::MatrixXd& seeds,
@@ -536,6 +592,7 @@ IkOutcomeStates RunIk(const PlanningContext& ctx, const Vkc& vkc, const Eigen::V
   // stream): in a confined kitchen most converged solutions collide. With
   // ik_filter_first a plain round (no costs, same seeds) comes first.
   std::vector<Eigen::VectorXd> feasible;
+  double closest_depth = std::numeric_limits<double>::infinity();
   ChainWorkspace chain_ws(vkc);
   std::vector<int> held;  // the DoFs IK held (object joints at φ, a pinned base)
   for (const auto& [d, v] : goal->fixed_dofs) held.push_back(d);
@@ -563,7 +620,17 @@ IkOutcomeStates RunIk(const PlanningContext& ctx, const Vkc& vkc, const Eigen::V
       // 0.5 m away sees as up to 5 mm: polish the closure to ~1e-9 first.
       Eigen::VectorXd q = s.q;
       if (!CloseChain(vkc, chain_ws, q, held, ctx.dof.joint_weights).converged) continue;
-      if (!InCollision(ctx, q)) feasible.push_back(std::move(q));
+      const StatePenetration p = Penetration(ctx, q);
+      const double depth = std::max(p.world, p.self);
+      if (depth <= ctx.collision_options.tolerance) {
+        feasible.push_back(std::move(q));
+      } else {
+        ++out.rejected;
+        if (closest_depth > depth) {
+          closest_depth = depth;
+          out.closest = std::move(q);
+        }
+      }
     }
     if (res.interrupted || res.outcome == IkOutcome::kInvalid) break;
     if (round >= 0 && res.seeds_tried >= io.num_seeds) break;  // every seed ran with the costs
@@ -728,7 +795,12 @@ PlanResult PlanOne(const PlanningContext& ctx, const PlanItem& item, int index, 
     if (r.outcome == IkOutcome::kTimedOut) return finish(PlanStatus::kTimedOut, absl::StrFormat("%s IK timed out", what));
     if (r.outcome == IkOutcome::kCancelled) return finish(PlanStatus::kCancelled, "cancelled");
     if (r.outcome == IkOutcome::kInvalid) return finish(PlanStatus::kInvalidInput, absl::StrFormat("%s IK: %s", what, r.message));
-    return finish(PlanStatus::kIkFail, absl::StrFormat("no collision-free %s configuration", what));
+    if (r.closest) {
+      return finish(PlanStatus::kIkFail,
+                    absl::StrFormat("no collision-free %s configuration (%d IK answers collide; the closest: %s)", what,
+                                    r.rejected, DescribeCollision(ctx, *r.closest)));
+    }
+    return finish(PlanStatus::kIkFail, absl::StrFormat("no collision-free %s configuration (no IK answer)", what));
   };
 
   auto interrupted = [&]() -> std::optional<PlanResult> {
