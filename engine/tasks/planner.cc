@@ -616,10 +616,7 @@ IkOutcomeStates RunIk(const PlanningContext& ctx, const Vkc& vkc, const Eigen::V
     out.outcome = res.outcome;
     out.message = res.message;
     for (const IkSolution& s : res.solutions) {
-      // IK stops at 1 mm / 0.01 rad at the object's root, which a handle
-      // 0.5 m away sees as up to 5 mm: polish the closure to ~1e-9 first.
       Eigen::VectorXd q = s.q;
-      if (!CloseChain(vkc, chain_ws, q, held, ctx.dof.joint_weights).converged) continue;
       const StatePenetration p = Penetration(ctx, q);
       const double depth = std::max(p.world, p.self);
       if (depth <= ctx.collision_options.tolerance) {
@@ -639,15 +636,26 @@ IkOutcomeStates RunIk(const PlanningContext& ctx, const Vkc& vkc, const Eigen::V
     if (out.outcome == IkOutcome::kSuccess) out.outcome = IkOutcome::kIkFail;
     return out;
   }
+  std::vector<Eigen::VectorXd> chosen;
   if (static_cast<int>(feasible.size()) <= o.ik_clusters) {
-    out.states = std::move(feasible);
-    return out;
+    chosen = std::move(feasible);
+  } else {
+    Eigen::MatrixXd Q(vkc.num_dofs(), static_cast<int>(feasible.size()));
+    for (size_t k = 0; k < feasible.size(); ++k) Q.col(static_cast<int>(k)) = feasible[k];
+    const Clustering c =
+        KMeansPlusPlus(JointMetric::ForModel(vkc.model, ctx.dof.joint_weights), Q, o.ik_clusters, Mix(seed, 17));
+    for (const int k : c.representatives) chosen.push_back(feasible[k]);
   }
-  Eigen::MatrixXd Q(vkc.num_dofs(), static_cast<int>(feasible.size()));
-  for (size_t k = 0; k < feasible.size(); ++k) Q.col(static_cast<int>(k)) = feasible[k];
-  const Clustering c =
-      KMeansPlusPlus(JointMetric::ForModel(vkc.model, ctx.dof.joint_weights), Q, o.ik_clusters, Mix(seed, 17));
-  for (const int k : c.representatives) out.states.push_back(feasible[k]);
+  // IK stops at 1 mm / 0.01 rad at the object's root, which a handle 0.5 m
+  // away sees as up to 5 mm: polish each chosen answer's closure to ~1e-9
+  // (steps of ~1e-3 rad; best effort: a DoF on its limit may stop it short,
+  // and the validator judges the drift that is left). Done after the
+  // clustering so that the choice of answers is the IK's own.
+  for (Eigen::VectorXd& q : chosen) {
+    CloseChain(vkc, chain_ws, q, held, ctx.dof.joint_weights);
+    if (!InCollision(ctx, q)) out.states.push_back(std::move(q));
+  }
+  if (out.states.empty() && out.outcome == IkOutcome::kSuccess) out.outcome = IkOutcome::kIkFail;
   return out;
 }
 

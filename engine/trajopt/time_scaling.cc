@@ -161,6 +161,9 @@ absl::StatusOr<TimedTrajectory> TimeScaleAndResample(const Eigen::MatrixXd& wayp
         const double yi = waypoints(i, seg), yj = waypoints(i, seg + 1);
         out.samples(i, k) = spline ? SplineValue(yi, yj, M[seg], M[seg + 1], h, tau) : yi + (yj - yi) * tau / h;
       }
+      // Both ends exactly (the spline formula at τ = 0 can be 1 ulp off):
+      // consecutive segments must meet bit for bit.
+      out.samples(i, 0) = waypoints(i, 0);
       out.samples(i, K) = waypoints(i, T - 1);
     }
   }

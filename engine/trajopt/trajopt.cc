@@ -492,6 +492,12 @@ void SolveOne(const Vkc& vkc, const TrajoptProblem& p, int problem_index, const 
   } else {
     result.outcome = TrajoptOutcome::kTrajoptFail;
   }
+  if (result.outcome == TrajoptOutcome::kSuccess && p.goal_type == GoalType::kObjectJoints) {
+    // The goal is met to rounding; make it exact, so that a segment that
+    // ends at φ and the one that starts there agree bit for bit (grasp
+    // switching holds the object at exactly that value in between).
+    result.waypoints.col(T - 1).tail(vkc.num_object_dofs) = p.goal_object;
+  }
   if (result.outcome == TrajoptOutcome::kSuccess && o.close_chain && vkc.num_residuals() > 0) {
     ChainWorkspace chain_ws(vkc);
     std::vector<int> held;

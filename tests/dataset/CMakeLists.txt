@@ -23,3 +23,19 @@ if(TARGET automoma_dataset_tasks)
   automoma_add_test(NAME dataset_pose_job_test SOURCES pose_job_test.cc LIBS automoma_dataset_tasks
     nlohmann_json::nlohmann_json LABELS dataset)
 endif()
+# Every job in configs/jobs, generated in-process and re-checked by an
+# independent PyKDL + h5py checker that reads only the URDFs, YAMLs and HDF5
+# (issue 12); the default job also shows that a tampered copy is flagged.
+if(TARGET automoma AND TARGET automoma_dataset_tasks)
+  file(GLOB automoma_jobs ${PROJECT_SOURCE_DIR}/configs/jobs/*.yaml)
+  foreach(job IN LISTS automoma_jobs)
+    get_filename_component(job_name ${job} NAME_WE)
+    set(extra)
+    if(job_name STREQUAL "default")
+      set(extra --tamper)
+    endif()
+    add_test(NAME dataset_kdl_check_${job_name}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_jobs_kdl.sh $<TARGET_FILE:automoma> ${extra} ${job})
+    set_tests_properties(dataset_kdl_check_${job_name} PROPERTIES LABELS "dataset;independent" TIMEOUT 900)
+  endforeach()
+endif()

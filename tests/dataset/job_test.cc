@@ -54,8 +54,8 @@ TEST_F(JobTest, DefaultJobParsesAndValidates) {
   EXPECT_EQ(job.objects[0].element, "wall_cabinet");
   ASSERT_EQ(job.objects[0].tasks.size(), 1u);
   EXPECT_DOUBLE_EQ(job.objects[0].tasks[0].goal.at("door_joint"), 1.2);
-  EXPECT_DOUBLE_EQ(job.max_position_drift, 0.01);
-  EXPECT_DOUBLE_EQ(job.max_rotation_drift, 0.05);
+  EXPECT_DOUBLE_EQ(job.max_position_drift, 0.001);
+  EXPECT_DOUBLE_EQ(job.max_rotation_drift, 0.01);
   job.output_dir = (dir_ / "default").string();
   ASSERT_OK_AND_ASSIGN(const ValidatedJob v, ValidateJob(job));
   ASSERT_EQ(v.units.size(), 3u);  // 1 scene × 1 object × 3 grasps × 1 task

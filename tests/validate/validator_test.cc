@@ -193,7 +193,7 @@ TEST(Validator, TwoCentimetreDriftAtOneWaypoint) {
   X(Dof(*d.s.vkc, "base_x"), k) += 0.02;
   const double d_fk = (FixedLinkPosition(d.s, X.col(k)) - d.s.X_W_object.translation()).norm();
   EXPECT_NEAR(d_fk, 0.02, 1e-9);
-  const ValidationReport r = ValidateTrajectory(Context(), X, d.dt);  // default 1 cm
+  const ValidationReport r = ValidateTrajectory(Context(), X, d.dt);  // default 1 mm
   EXPECT_FALSE(r.valid);
   EXPECT_EQ(r.kind, ViolationKind::kChainDrift) << r.message;
   EXPECT_EQ(r.waypoint, k);
@@ -209,12 +209,21 @@ TEST(Validator, DriftThresholdsDefaultVersusStrict) {
   const DoorFixture& d = Door();
   const int k = 3;
   Eigen::MatrixXd X = d.X;
-  X(Dof(*d.s.vkc, "base_y"), k) -= 0.005;  // 5 mm: within 1 cm, beyond 1 mm
-  EXPECT_TRUE(ValidateTrajectory(Context(), X, d.dt).valid);
-  const ValidationReport strict = ValidateTrajectory(Context(), X, d.dt, ValidationOptions::Strict());
+  X(Dof(*d.s.vkc, "base_y"), k) -= 0.005;  // 5 mm: within a loose 1 cm, beyond the default 1 mm
+  ValidationOptions loose;
+  loose.max_position_drift = 0.01;
+  loose.max_rotation_drift = 0.05;
+  EXPECT_TRUE(ValidateTrajectory(Context(), X, d.dt, loose).valid);
+  // The default is strict: 1 mm / 0.01 rad.
+  EXPECT_EQ(ValidationOptions().max_position_drift, ValidationOptions::Strict().max_position_drift);
+  EXPECT_EQ(ValidationOptions().max_rotation_drift, ValidationOptions::Strict().max_rotation_drift);
+  const ValidationReport strict = ValidateTrajectory(Context(), X, d.dt);
   EXPECT_EQ(strict.kind, ViolationKind::kChainDrift) << strict.message;
   EXPECT_EQ(strict.waypoint, k);
+  // A pure translation of the chain moves the grasp and the root alike.
   EXPECT_NEAR(strict.magnitude, 0.005, 1e-9);
+  EXPECT_NEAR(strict.max_grasp_position_drift, 0.005, 1e-9);
+  EXPECT_NEAR(strict.max_position_drift, 0.005, 1e-9);
   // Rotation drift: a base yaw of 0.03 rad at waypoint 0 turns F by 0.03 rad
   // about the vertical (and moves it, so take a loose position threshold).
   Eigen::MatrixXd Y = d.X;
@@ -533,11 +542,12 @@ TEST(Validator, PlanarConstraintIgnoresPlanarMotion) {
   const Eigen::Isometry3d X_WF = ObjectLinkPose(planar, data, planar.ObjectLinkIndex(d.s.object.fixed_link));
   const double dz = std::abs(X_WF.translation().z() - d.s.X_W_object.translation().z());
   const double tilt = std::acos(std::clamp(X_WF.linear().col(2).dot(d.s.X_W_object.linear().col(2)), -1.0, 1.0));
-  if (dz > 1e-3) {
-    EXPECT_NEAR(r.magnitude, dz, 1e-9);
-  } else {
-    EXPECT_NEAR(r.magnitude, tilt, 1e-9);
-  }
+  // The grasp is tested first: the hand would have to follow the object back
+  // into its plane (a tilt about F's origin moves the handle by its lever arm).
+  EXPECT_NEAR(r.magnitude, r.max_grasp_position_drift, 1e-12);
+  EXPECT_GT(r.max_grasp_position_drift, 1e-3);
+  EXPECT_THAT(r.links, Contains(d.s.object.handle_link));
+  EXPECT_NEAR(r.max_grasp_rotation_drift, tilt, 1e-9);
   EXPECT_NEAR(r.max_position_drift, dz, 1e-9);
   EXPECT_NEAR(r.max_rotation_drift, tilt, 1e-9);
   std::cout << "[ info ] " << r.message << "\n";
