@@ -15,6 +15,7 @@
 #include <random>
 
 #include "tests/common/assets.h"
+#include "tests/common/folding_arm.h"
 #include "tests/common/status_matchers.h"
 
 namespace automoma {
@@ -25,6 +26,7 @@ using ::automoma::testing::ProjectFile;
 using ::automoma::testing::SharedAsset;
 using ::automoma::testing::StatusIs;
 using ::testing::AllOf;
+using ::testing::Contains;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
@@ -60,6 +62,7 @@ class TempDir {
     std::ofstream(p) << text;
     return p.string();
   }
+  std::string path() const { return path_.string(); }
 
  private:
   fs::path path_;
@@ -411,6 +414,59 @@ TEST(RobotConfigTest, MissingLimitsAreWarnedNotInvented) {
   EXPECT_EQ(robot.model.lower[1], -kInf);  // y not given: unbounded
   EXPECT_THAT(robot.warnings, ::testing::Contains(HasSubstr("DoF 'base_x' has no velocity limit")));
   EXPECT_THAT(robot.warnings, ::testing::Contains(HasSubstr("DoF 'panda_joint3' has no acceleration limit")));
+}
+
+
+using ::automoma::testing::kFoldingArmUrdf;
+
+TEST(RobotConfigTest, SelfCollisionIgnoreFromSrdfAndBothYamlForms) {
+  TempDir dir("ignore");
+  dir.Write("arm.urdf", kFoldingArmUrdf);
+  dir.Write("arm.srdf", R"(<robot name="folding_arm">
+    <group name="arm"><chain base_link="base" tip_link="tip"/></group>
+    <disable_collisions link1="tip" link2="base" reason="Never"/>
+    <disable_collisions link1="a" link2="ghost_link" reason="Other variant"/>
+  </robot>)");
+  const std::string common = "urdf: arm.urdf\nend_effector_link: tip\nsrdf: arm.srdf\n";
+  for (const std::string ignore : {"self_collision_ignore: {a: [tip], b: [base]}\n",
+                                   "self_collision_ignore: [[tip, a], [b, base]]\n"}) {
+    ASSERT_OK_AND_ASSIGN(RobotConfig config, ParseRobotConfig(common + ignore, dir.path(), "arm.yaml"));
+    EXPECT_TRUE(config.excuse_home_pose_contacts);
+    ASSERT_OK_AND_ASSIGN(const RobotDescription robot, AssembleRobot(config));
+    using P = std::pair<std::string, std::string>;
+    // Sorted, each pair (min, max), duplicates folded, the SRDF's unknown link dropped with a warning.
+    EXPECT_THAT(robot.self_collision_ignore, ElementsAre(P{"a", "tip"}, P{"b", "base"}, P{"base", "tip"})) << ignore;
+    EXPECT_THAT(robot.warnings, Contains(AllOf(HasSubstr("ghost_link"), HasSubstr("not a link of the robot"))));
+  }
+  // home_pose_contacts: check | excuse; anything else names the key.
+  ASSERT_OK_AND_ASSIGN(RobotConfig checked, ParseRobotConfig(common + "home_pose_contacts: check\n", dir.path(), "arm.yaml"));
+  EXPECT_FALSE(checked.excuse_home_pose_contacts);
+  EXPECT_THAT(ParseRobotConfig(common + "home_pose_contacts: maybe\n", dir.path(), "arm.yaml").status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("home_pose_contacts")));
+  EXPECT_THAT(ParseRobotConfig(common + "self_collision_ignore: [[a]]\n", dir.path(), "arm.yaml").status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("self_collision_ignore")));
+  // A missing SRDF is an error naming it.
+  ASSERT_OK_AND_ASSIGN(RobotConfig missing,
+                       ParseRobotConfig("urdf: arm.urdf\nend_effector_link: tip\nsrdf: nope.srdf\n", dir.path(), "arm.yaml"));
+  EXPECT_THAT(AssembleRobot(missing).status(), StatusIs(absl::StatusCode::kNotFound, HasSubstr("nope.srdf")));
+}
+
+TEST(RobotConfigTest, BareUrdfLoadsWithDefaults) {
+  TempDir dir("bare");
+  const std::string path = dir.Write("arm.urdf", kFoldingArmUrdf);
+  EXPECT_TRUE(IsBareUrdf(path));
+  EXPECT_TRUE(IsBareUrdf(std::string("  \n") + kFoldingArmUrdf));
+  EXPECT_FALSE(IsBareUrdf("configs/robots/summit_franka.yaml"));
+  EXPECT_FALSE(IsBareUrdf("urdf: arm.urdf\nend_effector_link: tip\n"));
+  for (const std::string& source : {path, std::string(kFoldingArmUrdf)}) {
+    ASSERT_OK_AND_ASSIGN(const RobotDescription robot, AssembleRobot(BareUrdfRobotConfig(source)));
+    EXPECT_FALSE(robot.has_virtual_base);
+    EXPECT_THAT(robot.model.dof_names, ElementsAre("j1", "j2", "j3"));
+    // The end effector: the link behind the most movable joints, named in a warning.
+    EXPECT_EQ(robot.end_effector_link, "tip");
+    EXPECT_THAT(robot.warnings, Contains(AllOf(HasSubstr("no end_effector_link"), HasSubstr("'tip'"))));
+    EXPECT_EQ(robot.retract_config, Eigen::VectorXd::Zero(3));
+  }
 }
 
 }  // namespace

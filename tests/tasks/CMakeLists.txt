@@ -11,3 +11,5 @@ automoma_add_test(NAME tasks_free_hand_motion_test SOURCES free_hand_motion_test
   LIBS automoma_tasks automoma_objects automoma_scene LABELS tasks)
 automoma_add_test(NAME tasks_object_pose_goal_test SOURCES object_pose_goal_test.cc
   LIBS automoma_tasks automoma_objects automoma_scene LABELS tasks)
+automoma_add_test(NAME tasks_home_pose_contacts_test SOURCES home_pose_contacts_test.cc
+  LIBS automoma_tasks LABELS tasks)
