@@ -420,7 +420,7 @@ absl::StatusOr<Loaded<LoadedVkc>> ServerCore::BuildVkc(const BuildVkcSpec& spec)
     task.object_joint_values[name] = value;
   }
   task.grasp_link = grasp.link;
-  task.X_HE = grasp.X_LinkTcp;
+  task.X_HE = RobotTcpInGrasp(*robot, grasp.X_LinkTcp);
   task.task_joints = spec.task_joints.empty() ? object->task_joints : spec.task_joints;
   if (spec.constraint) {
     task.constraint = object->is_rigid() ? ChainConstraint::kFree : *spec.constraint;

@@ -75,7 +75,7 @@ absl::StatusOr<LocalModel> LoadLocalModel(const ModelSource& source) {
     for (const auto& [name, value] : values) task.object_joint_values[name] = value;
     const Grasp& grasp = object.grasps[source.grasp_index];
     task.grasp_link = grasp.link;
-    task.X_HE = grasp.X_LinkTcp;
+    task.X_HE = RobotTcpInGrasp(robot, grasp.X_LinkTcp);
     task.task_joints = object.task_joints;
     task.constraint = object.is_rigid() ? ChainConstraint::kFree : ChainConstraint::kFixed;
     AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildVkc(MakeVkcRobot(robot), object.tree, task));

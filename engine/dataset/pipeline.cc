@@ -429,7 +429,7 @@ absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& opt
     AUTOMOMA_ASSIGN_OR_RETURN(task.X_W_object, ObjectFixedLinkPose(*pu.element));
     task.object_joint_values = state_values;
     task.grasp_link = grasp.link;
-    task.X_HE = grasp.X_LinkTcp;
+    task.X_HE = RobotTcpInGrasp(*job.robot, grasp.X_LinkTcp);
     task.task_joints = object.task_joints;
     task.constraint = ToChainConstraint(object.constraint);
     auto vkc = BuildVkc(vkc_robot, object.tree, task);

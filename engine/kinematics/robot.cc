@@ -288,7 +288,7 @@ absl::StatusOr<RobotConfig> ParseRobotConfig(const std::string& yaml_text, const
       {"name", "urdf", "base_urdf", "arm_urdf", "mount", "package_roots", "missing_meshes", "base_link",
        "end_effector_link", "virtual_base", "locked_joints", "joint_weights", "velocity_limits", "acceleration_limits",
        "default_acceleration_limit", "jerk_limits", "default_jerk_limit", "retract_config", "curobo", "srdf",
-       "self_collision_ignore", "home_pose_contacts"}));
+       "self_collision_ignore", "home_pose_contacts", "tcp_axes"}));
   RobotConfig c;
   c.source = source;
   auto string_key = [&](const char* key, std::string& dst, bool is_path) -> absl::Status {
@@ -432,6 +432,24 @@ absl::StatusOr<RobotConfig> ParseRobotConfig(const std::string& yaml_text, const
       }
     } else {
       return yaml.Error(ig, "self_collision_ignore", "expected {link: [links]} or a list of [link_a, link_b] pairs");
+    }
+  }
+  if (const YAML::Node ax = root["tcp_axes"]) {
+    AUTOMOMA_RETURN_IF_ERROR(yaml.CheckKeys(ax, "tcp_axes", {"approach", "closing"}));
+    auto axis = [&](const char* key, Eigen::Vector3d& out) -> absl::Status {
+      if (!ax[key]) return absl::OkStatus();
+      const std::string where = absl::StrCat("tcp_axes.", key);
+      AUTOMOMA_ASSIGN_OR_RETURN(const std::string v, yaml.String(ax[key], where));
+      const bool negative = !v.empty() && v[0] == '-';
+      const std::string name = negative ? v.substr(1) : v;
+      if (name != "x" && name != "y" && name != "z") return yaml.Error(ax[key], where, "expected x, y, z, -x, -y or -z");
+      out = Eigen::Vector3d::Unit(name[0] - 'x') * (negative ? -1.0 : 1.0);
+      return absl::OkStatus();
+    };
+    AUTOMOMA_RETURN_IF_ERROR(axis("approach", c.tcp_approach));
+    AUTOMOMA_RETURN_IF_ERROR(axis("closing", c.tcp_closing));
+    if (std::abs(c.tcp_approach.dot(c.tcp_closing)) > 0.5) {
+      return yaml.Error(ax, "tcp_axes", "approach and closing must be perpendicular axes");
     }
   }
   if (const YAML::Node h = root["home_pose_contacts"]) {
@@ -653,6 +671,15 @@ absl::StatusOr<RobotDescription> AssembleRobot(const RobotConfig& config) {
     robot.self_collision_ignore.emplace_back(a, b);
   }
   robot.excuse_home_pose_contacts = config.excuse_home_pose_contacts;
+  {
+    // R_GT maps T's approach to G's z and T's closing axis to G's y:
+    // rows of R_GT are T's (closing × approach, closing, approach).
+    Eigen::Matrix3d R;
+    R.row(0) = config.tcp_closing.cross(config.tcp_approach).transpose();
+    R.row(1) = config.tcp_closing.transpose();
+    R.row(2) = config.tcp_approach.transpose();
+    robot.X_GraspTcp.linear() = R;
+  }
   robot.warnings.insert(robot.warnings.begin(), tree.warnings.begin(), tree.warnings.end());
   robot.tree = std::move(tree);
   return robot;

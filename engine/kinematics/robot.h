@@ -29,6 +29,12 @@
 //   missing_meshes: error              # error | warn | ignore (default error)
 //   base_link: base_link               # optional check: must be the tree's root
 //   end_effector_link: panda_tcp       # required (AssembleRobot of a bare URDF picks one)
+//   tcp_axes: {approach: z, closing: y}  # optional: the TCP frame's approach and finger-closing
+//                                      # axes (x, y, z, -x, -y, -z; perpendicular). Grasps in
+//                                      # object YAML are written for z = approach, y = closing
+//                                      # (configs/objects/*.yaml); a hand whose TCP approaches
+//                                      # along x says {approach: x, closing: y} and the same
+//                                      # object YAML serves it (RobotTcpInGrasp).
 //   virtual_base:                      # optional; absent = no virtual base
 //     x: [-5, 5]                       # m; optional, default unbounded
 //     y: [-5, 5]                       # m; optional, default unbounded
@@ -166,6 +172,9 @@ struct RobotConfig {
   std::optional<double> default_jerk_limit;
   std::string curobo_yaml;
   bool curobo_lock_joints = true;
+  /// tcp_axes as unit vectors in the TCP frame.
+  Eigen::Vector3d tcp_approach = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d tcp_closing = Eigen::Vector3d::UnitY();
   std::string srdf;  // absolute path, or ""
   std::vector<std::pair<std::string, std::string>> self_collision_ignore;
   bool excuse_home_pose_contacts = true;
@@ -184,6 +193,10 @@ struct RobotDescription {
   std::string base_link;           // the real base (child of base_yaw), = the URDF root
   std::string end_effector_link;
   int end_effector = -1;           // index in model
+  /// The robot's TCP frame T in the grasp convention's frame G (z =
+  /// approach, y = closing, x = y × z): a rotation, identity for a TCP that
+  /// follows the convention. A grasp X_HG (object YAML) puts T at X_HG · X_GT.
+  Eigen::Isometry3d X_GraspTcp = Eigen::Isometry3d::Identity();
   bool has_virtual_base = false;
   std::vector<std::string> base_dofs;  // {"base_x", "base_y", "base_yaw"} or empty
   Eigen::VectorXd joint_weights;        // w (eq. 7)
@@ -209,6 +222,12 @@ absl::StatusOr<RobotConfig> ParseRobotConfig(const std::string& yaml_text, const
 
 /// Reads a robot config file. Errors: NotFound, InvalidArgument.
 absl::StatusOr<RobotConfig> ReadRobotConfigFile(const std::string& path);
+
+/// The robot's TCP pose in the grasped link H for a grasp written in the
+/// project's convention (object YAML X_HandleTcp = X_HG): X_HG · X_GT.
+inline Eigen::Isometry3d RobotTcpInGrasp(const RobotDescription& robot, const Eigen::Isometry3d& X_HG) {
+  return X_HG * robot.X_GraspTcp;
+}
 
 /// Whether LoadRobot was handed a bare URDF rather than a robot config: a
 /// path ending in ".urdf", or text whose first non-blank character is '<'.

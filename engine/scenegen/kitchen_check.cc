@@ -277,7 +277,7 @@ absl::StatusOr<std::vector<GraspReach>> GraspReachOf(const SceneDescription& sce
     task.X_W_object = Eigen::Translation3d(0, 0, options.reach_height_margin) * e->X_WE;
     task.object_joint_values = e->joint_values;
     task.grasp_link = g->link;
-    task.X_HE = g->X_LinkTcp;
+    task.X_HE = RobotTcpInGrasp(robot, g->X_LinkTcp);
     task.task_joints = {target.joint};
     AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildVkc(vkc_robot, object.tree, task));
     if (vkc.num_base_dofs != 3) {

@@ -172,7 +172,7 @@ absl::StatusOr<StraightLine> StraightTcpRetreat(const Vkc& hand, const trajopt::
     IkGoal goal;
     PoseTarget target;
     target.link = hand.end_effector_link;
-    target.X_WT = X_WE0 * Eigen::Translation3d(0.0, 0.0, -s);
+    target.X_WT = X_WE0 * Eigen::Translation3d(-s * so.tcp_approach);
     goal.poses.push_back(target);
     goal.seeds = path.col(k - 1);
     AUTOMOMA_ASSIGN_OR_RETURN(std::vector<IkResult> r, SolveIk(hand.model, std::span<const IkGoal>(&goal, 1), io));
@@ -322,8 +322,10 @@ absl::StatusOr<ApproachResult> PlanApproach(const FreeHandContext& c, const Eige
   }
 
   auto tik = std::chrono::steady_clock::now();
+  StraightLineOptions line_options = ao.approach;
+  line_options.tcp_approach = TcpApproachAxis(*c.context->robot);
   AUTOMOMA_ASSIGN_OR_RETURN(StraightLine line,
-                            StraightTcpRetreat(hand, c.context->dof, grasp, ao.approach, options.random_seed));
+                            StraightTcpRetreat(hand, c.context->dof, grasp, line_options, options.random_seed));
   res.ik_s += Seconds(tik);
   if (!line.ok) return finish(PlanStatus::kIkFail, "pre-grasp line: " + line.message);
   res.pre_grasp = line.path.col(line.path.cols() - 1);

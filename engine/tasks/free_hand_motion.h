@@ -150,10 +150,19 @@ absl::StatusOr<FreeHandContext> BuildFreeHandContext(std::shared_ptr<const Vkc> 
                                                      const FreeHandContextOptions& options = {});
 
 struct StraightLineOptions {
-  double distance = 0.08;     // d (m) along the TCP's −z (≥ 0)
+  double distance = 0.08;     // d (m) along the TCP's −approach axis (≥ 0)
+  /// The approach axis in the TCP frame: z in the grasp convention, else
+  /// TcpApproachAxis(robot) (a hand that approaches along x).
+  Eigen::Vector3d tcp_approach = Eigen::Vector3d::UnitZ();
   int steps = 8;              // K ≥ 1
   double max_ik_step = 0.25;  // rad or m, per DoF between steps (> 0)
 };
+
+/// The robot's approach axis in its TCP frame (X_GraspTcp maps it to the
+/// grasp convention's z).
+inline Eigen::Vector3d TcpApproachAxis(const RobotDescription& robot) {
+  return robot.X_GraspTcp.linear().transpose() * Eigen::Vector3d::UnitZ();
+}
 
 struct StraightLine {
   bool ok = false;

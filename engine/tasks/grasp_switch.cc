@@ -58,6 +58,7 @@ absl::StatusOr<Transition> PlanTransition(const FreeHandContext& tw, const Eigen
   StraightLineOptions lo;
   lo.distance = so.retreat_distance;
   lo.steps = so.retreat_steps;
+  lo.tcp_approach = TcpApproachAxis(*ctx.robot);
   lo.max_ik_step = so.max_ik_step;
   AUTOMOMA_ASSIGN_OR_RETURN(StraightLine ret_a, StraightTcpRetreat(hand, ctx.dof, r_a, lo, o.random_seed));
   if (!ret_a.ok) {

@@ -11,7 +11,8 @@ episode it computes, with its own URDF parser and PyKDL's forward kinematics:
     values, mimic joints from their source);
   - the object's grasp frame: the object placed where the scene puts it (for pose tasks:
     at obs/object_pose), its joints at obs/object_joint_pos (the others at the scene's
-    / object's values), the grasp link's pose times the grasp's X_HandleTcp;
+    / object's values), the grasp link's pose times the grasp's X_HandleTcp (and the
+    robot YAML's tcp_axes: a TCP that approaches along another axis than z);
 and checks
   - grasp closure: TCP against the grasp frame, <= position-tol / rotation-tol (default
     1 mm / 0.01 rad), while a grasp holds (a grasp switch's transition is skipped);
@@ -174,6 +175,16 @@ class Robot:
                                 "velocity": math.inf, "mimic": None}
             self.urdf = Urdf(joints=joints, root=base.root)
         self.tcp = cfg["end_effector_link"]
+        # tcp_axes: the TCP's approach / closing axes; grasps are written for z / y.
+        axes = cfg.get("tcp_axes") or {}
+        unit = {"x": kdl.Vector(1, 0, 0), "y": kdl.Vector(0, 1, 0), "z": kdl.Vector(0, 0, 1)}
+        def axis(name, default):
+            v = str(axes.get(name, default))
+            return -unit[v[1:]] if v.startswith("-") else unit[v]
+        a, c = axis("approach", "z"), axis("closing", "y")
+        b = c * a  # cross product
+        # Rows of R_GT are T's (closing x approach, closing, approach).
+        self.X_GT = kdl.Frame(kdl.Rotation(b.x(), b.y(), b.z(), c.x(), c.y(), c.z(), a.x(), a.y(), a.z()))
         self.locked = {k: float(v) for k, v in (cfg.get("locked_joints") or {}).items()}
         self.velocity = {j["name"]: j["velocity"] for j in self.urdf.joints.values()}
         self.limits = {j["name"]: (j["lower"], j["upper"]) for j in self.urdf.joints.values()}
@@ -308,7 +319,7 @@ class Checker:
                 X_W_root = frame_from_pose7(opose[t]) * X_root_F.Inverse()
             link = obj.grasp_links[g]
             X_W_handle = obj.link_pose(X_W_root, link, values)
-            dp, dr = frame_error(X_tcp, X_W_handle * obj.grasps[g])
+            dp, dr = frame_error(X_tcp, X_W_handle * obj.grasps[g] * self.robot.X_GT)
             self.worst = (max(self.worst[0], dp), max(self.worst[1], dr))
             if dp > self.ptol or dr > self.rtol:
                 self.error(f"{where} t={t}: TCP is {dp * 1e3:.3f} mm / {dr:.4f} rad from grasp '{g}' "

@@ -12,6 +12,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <regex>
 #include <iostream>
 #include <random>
 
@@ -362,6 +365,77 @@ bool SolveRobotTcp(const RobotDescription& robot, const Eigen::Isometry3d& X_W_t
     }
   }
   return false;
+}
+
+// tcp_axes: a hand whose TCP frame approaches along x (a frame tcp_x =
+// panda_tcp · R_y(−π/2) on a copy of summit_franka, tcp_axes {approach: x,
+// closing: y}) holds the same grasp of the same object YAML at the same
+// physical pose: the two VKCs' chain residuals agree at every state.
+TEST(VkcProjectAssets, TcpAxesLetOneObjectYamlServeAHandApproachingAlongX) {
+  const std::string robot_file = testing::ProjectFile("configs/robots/summit_franka.yaml");
+  const std::string urdf_file = testing::ProjectFile("configs/robots/summit_franka.urdf");
+  if (!std::filesystem::exists(robot_file)) GTEST_SKIP() << "no " << robot_file;
+  std::ifstream in(urdf_file);
+  std::string urdf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t end = urdf.rfind("</robot>");
+  ASSERT_NE(end, std::string::npos);
+  urdf.insert(end, R"(<link name="tcp_x"/>
+  <joint name="tcp_x_joint" type="fixed"><parent link="panda_tcp"/><child link="tcp_x"/>
+    <origin xyz="0 0 0" rpy="0 -1.5707963267948966 0"/></joint>
+)");
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "automoma_vkc_tcp_axes";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "robot.urdf") << urdf;
+  std::ifstream yin(robot_file);
+  std::string yaml((std::istreambuf_iterator<char>(yin)), std::istreambuf_iterator<char>());
+  yaml = std::regex_replace(yaml, std::regex("urdf: summit_franka.urdf"), "urdf: robot.urdf");
+  yaml = std::regex_replace(yaml, std::regex("end_effector_link: panda_tcp"), "end_effector_link: tcp_x");
+  yaml += "\ntcp_axes: {approach: x, closing: y}\n";
+  std::ofstream(dir / "robot.yaml") << yaml;
+  ASSERT_OK_AND_ASSIGN(const RobotDescription z_hand, LoadRobotConfig(robot_file));
+  ASSERT_OK_AND_ASSIGN(const RobotDescription x_hand, LoadRobotConfig((dir / "robot.yaml").string()));
+  std::filesystem::remove_all(dir);
+  EXPECT_EQ(x_hand.end_effector_link, "tcp_x");
+  // X_GT maps the hand's x (approach) to z and keeps y (closing).
+  EXPECT_LT((x_hand.X_GraspTcp.linear() * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitZ()).norm(), 1e-15);
+  EXPECT_LT((x_hand.X_GraspTcp.linear() * Eigen::Vector3d::UnitY() - Eigen::Vector3d::UnitY()).norm(), 1e-15);
+  EXPECT_TRUE(z_hand.X_GraspTcp.isApprox(Eigen::Isometry3d::Identity()));
+  ASSERT_OK_AND_ASSIGN(const ObjectDescription object,
+                       LoadObjectConfig(testing::ProjectFile("configs/objects/wall_cabinet.yaml")));
+  std::mt19937 rng(11);
+  for (const Grasp& grasp : object.grasps) {
+    VkcTask task;
+    task.fixed_link = object.fixed_link;
+    task.object_joint_values = object.default_joint_values;
+    task.X_W_object = Pose({1.5, 0.2, 1.3}, {0, 0, 3.0});
+    task.grasp_link = grasp.link;
+    task.task_joints = object.task_joints;
+    task.X_HE = RobotTcpInGrasp(z_hand, grasp.X_LinkTcp);
+    ASSERT_OK_AND_ASSIGN(const Vkc vz, BuildVkc(MakeVkcRobot(z_hand), object.tree, task));
+    task.X_HE = RobotTcpInGrasp(x_hand, grasp.X_LinkTcp);
+    ASSERT_OK_AND_ASSIGN(const Vkc vx, BuildVkc(MakeVkcRobot(x_hand), object.tree, task));
+    ASSERT_EQ(vz.model.dof_names, vx.model.dof_names);
+    ChainWorkspace wz(vz), wx(vx);
+    for (int trial = 0; trial < 5; ++trial) {
+      Eigen::VectorXd x(vz.num_dofs());
+      for (int i = 0; i < x.size(); ++i) {
+        const double lo = std::isfinite(vz.model.lower[i]) ? vz.model.lower[i] : -2.0;
+        const double hi = std::isfinite(vz.model.upper[i]) ? vz.model.upper[i] : 2.0;
+        x[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
+      }
+      Eigen::VectorXd rz(6), rx(6);
+      ChainResidual(vz, wz, x, rz);
+      ChainResidual(vx, wx, x, rx);
+      EXPECT_LT((rz - rx).cwiseAbs().maxCoeff(), 1e-12) << grasp.name;
+      EXPECT_GT(rz.norm(), 1e-3);  // a random state: the comparison is not between zeros
+    }
+  }
+  // Bad axes name the key.
+  EXPECT_THAT(ParseRobotConfig("urdf: a.urdf\nend_effector_link: t\ntcp_axes: {approach: x, closing: x}\n", "/", "r.yaml")
+                  .status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("perpendicular")));
+  EXPECT_THAT(ParseRobotConfig("urdf: a.urdf\nend_effector_link: t\ntcp_axes: {approach: w}\n", "/", "r.yaml").status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("tcp_axes.approach")));
 }
 
 TEST(VkcProjectAssets, SummitFrankaWithEveryObjectAndGrasp) {
