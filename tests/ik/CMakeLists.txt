@@ -9,7 +9,7 @@ if(TARGET automoma_ik)
     target_link_libraries(automoma_ik_kdl_reference PUBLIC urdfdom::urdfdom_model ${orocos_kdl_LIBRARIES})
     set(ik_kdl automoma_ik_kdl_reference)
   endif()
-  foreach(name IN ITEMS ik_franka ik_vkc ik_solver ik_cluster)
+  foreach(name IN ITEMS ik_franka ik_vkc ik_solver ik_cluster ik_lifter7)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cc)
       automoma_add_test(NAME ${name}_test SOURCES ${name}_test.cc
         LIBS automoma_ik automoma_objects automoma_kinematics ${ik_kdl} LABELS ik)

@@ -197,6 +197,7 @@ std::vector<Asset> Assets() {
     return Asset{label, ::automoma::testing::ProjectFile(relative), false};
   };
   for (const Asset& a : {project("summit_franka", "configs/robots/summit_franka.urdf"),
+                         project("lifter7", "configs/robots/lifter7.urdf"),
                          project("wall_cabinet", "configs/objects/wall_cabinet.urdf"),
                          project("base_cabinet_drawer", "configs/objects/base_cabinet_drawer.urdf"),
                          project("dishwasher", "configs/objects/dishwasher.urdf"),
