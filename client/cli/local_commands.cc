@@ -9,6 +9,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "engine/common/status_macros.h"
 #include "engine/kinematics/model.h"
 #include "engine/kinematics/robot.h"
@@ -51,6 +52,7 @@ struct LocalModel {
   KinematicTree tree;
   Model model;
   std::optional<Vkc> vkc;
+  std::optional<ObjectDescription> object;  // an object config: its grasps and roles
 };
 
 absl::StatusOr<LocalModel> LoadLocalModel(const ModelSource& source) {
@@ -64,11 +66,7 @@ absl::StatusOr<LocalModel> LoadLocalModel(const ModelSource& source) {
                                                      object.name, "' has ", object.grasps.size(), " grasps"));
     }
     VkcTask task;
-    if (!source.object_xyz.empty()) {
-      if (source.object_xyz.size() != 3) return absl::InvalidArgumentError("--object-xyz takes 3 values (m)");
-      task.X_W_object.translation() = Eigen::Vector3d(source.object_xyz[0], source.object_xyz[1], source.object_xyz[2]);
-    }
-    task.X_W_object.linear() = Eigen::AngleAxisd(source.object_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    AUTOMOMA_ASSIGN_OR_RETURN(task.X_W_object, ObjectPlacement(source.object_xyz, source.object_yaw, source.object_rpy));
     task.object_joint_values = object.default_joint_values;
     std::map<std::string, double> values;
     AUTOMOMA_RETURN_IF_ERROR(ParseJointAssignments(source.object_joints, values));
@@ -86,9 +84,23 @@ absl::StatusOr<LocalModel> LoadLocalModel(const ModelSource& source) {
     return local;
   }
   if (EndsWith(source.file, ".yaml") || EndsWith(source.file, ".yml")) {
-    AUTOMOMA_ASSIGN_OR_RETURN(RobotConfig config, ReadRobotConfigFile(source.file));
-    config.urdf_options.missing_mesh = MissingMeshPolicy::kWarn;
-    AUTOMOMA_ASSIGN_OR_RETURN(RobotDescription robot, AssembleRobot(config));
+    // A robot config (its missing_meshes policy as the server applies it),
+    // else an object config.
+    absl::StatusOr<RobotConfig> config = ReadRobotConfigFile(source.file);
+    if (!config.ok()) {
+      absl::StatusOr<ObjectDescription> object = LoadObjectConfig(source.file);
+      if (!object.ok()) {
+        return absl::InvalidArgumentError(absl::StrCat(source.file, " is neither a robot config (",
+                                                       config.status().message(), ") nor an object config (",
+                                                       object.status().message(), ")"));
+      }
+      local.name = object->name;
+      local.tree = object->tree;
+      AUTOMOMA_ASSIGN_OR_RETURN(local.model, CompileModel(local.tree));
+      local.object = *std::move(object);
+      return local;
+    }
+    AUTOMOMA_ASSIGN_OR_RETURN(RobotDescription robot, AssembleRobot(*config));
     local.name = robot.name;
     local.tree = std::move(robot.tree);
     local.model = std::move(robot.model);
@@ -104,6 +116,22 @@ absl::StatusOr<LocalModel> LoadLocalModel(const ModelSource& source) {
 }
 
 }  // namespace
+
+absl::StatusOr<Eigen::Isometry3d> ObjectPlacement(const std::vector<double>& xyz, double yaw,
+                                                  const std::vector<double>& rpy) {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero(), r(0.0, 0.0, yaw);
+  if (!xyz.empty()) {
+    if (xyz.size() != 3) return absl::InvalidArgumentError("--object-xyz takes 3 values (m)");
+    p = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
+  }
+  if (!rpy.empty()) {
+    if (rpy.size() != 3) return absl::InvalidArgumentError("--object-rpy takes 3 values (rad)");
+    if (yaw != 0.0) return absl::InvalidArgumentError("give --object-yaw or --object-rpy, not both");
+    r = Eigen::Vector3d(rpy[0], rpy[1], rpy[2]);
+  }
+  if (!p.allFinite() || !r.allFinite()) return absl::InvalidArgumentError("the object placement must be finite");
+  return PoseFromXyzRpy(p, r);
+}
 
 absl::Status ParseJointAssignments(const std::vector<std::string>& assignments, std::map<std::string, double>& out) {
   for (const auto& a : assignments) {
@@ -145,6 +173,19 @@ absl::Status Inspect(const ModelSource& source, std::ostream& out) {
           meshes.insert(absl::StrCat(g.geometry.mesh_uri, " -> ", g.geometry.mesh_path.empty() ? "(missing)" : g.geometry.mesh_path));
         }
       }
+    }
+  }
+  if (local.object) {
+    const ObjectDescription& o = *local.object;
+    out << "object: fixed link " << (o.fixed_link.empty() ? "(none: carried)" : o.fixed_link) << ", handle link "
+        << o.handle_link << ", task joints " << (o.task_joints.empty() ? "(none)" : absl::StrJoin(o.task_joints, ", "))
+        << "\n";
+    out << "grasps: " << o.grasps.size() << "\n";
+    for (size_t g = 0; g < o.grasps.size(); ++g) {
+      const Eigen::Vector3d p = o.grasps[g].X_LinkTcp.translation();
+      const Eigen::Vector3d z = o.grasps[g].X_LinkTcp.linear().col(2);
+      out << absl::StrFormat("  %2d  %-24s on %s: TCP at (%.3f, %.3f, %.3f), approach (%.3f, %.3f, %.3f)\n", g,
+                             o.grasps[g].name, o.grasps[g].link, p.x(), p.y(), p.z(), z.x(), z.y(), z.z());
     }
   }
   out << "mesh references: " << meshes.size() << "\n";

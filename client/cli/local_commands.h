@@ -1,12 +1,14 @@
 #pragma once
 // CLI subcommands that run the engine in-process (no server needed).
 
+#include <Eigen/Geometry>
 #include <map>
 #include <ostream>
 #include <string>
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
 
 namespace automoma::cli {
 
@@ -20,8 +22,15 @@ struct ModelSource {
   int grasp_index = 0;
   std::vector<double> object_xyz;  // object root position in W (m), 3 values or empty
   double object_yaw = 0.0;         // object root yaw about W z (rad)
+  std::vector<double> object_rpy;  // full orientation (URDF rpy, rad), 3 values or empty; excludes object_yaw
   std::vector<std::string> object_joints;  // NAME=VALUE, original object convention
 };
+
+/// The object's placement X_WO from the --object-xyz / --object-yaw /
+/// --object-rpy flags (rpy: URDF convention R = Rz·Ry·Rx). InvalidArgument
+/// for a wrong count, non-finite values, or both yaw and rpy.
+absl::StatusOr<Eigen::Isometry3d> ObjectPlacement(const std::vector<double>& xyz, double yaw,
+                                                  const std::vector<double>& rpy);
 
 /// `automoma inspect`: tree, DoF, limits, mesh references, warnings.
 absl::Status Inspect(const ModelSource& source, std::ostream& out);

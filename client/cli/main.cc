@@ -76,6 +76,8 @@ int main(int argc, char** argv) {
     sub->add_option("--grasp", source.grasp_index, "Grasp index of the object (with --vkc)");
     sub->add_option("--object-xyz", source.object_xyz, "Object root position in world, m (with --vkc)")->expected(3);
     sub->add_option("--object-yaw", source.object_yaw, "Object root yaw about world z, rad (with --vkc)");
+    sub->add_option("--object-rpy", source.object_rpy, "Object root roll pitch yaw, rad (with --vkc; URDF rpy)")
+        ->expected(3);
     sub->add_option("--object-joint", source.object_joints, "Object joint NAME=VALUE (with --vkc), repeatable");
   };
   auto* inspect = app.add_subcommand("inspect", "Print a model's tree, DoF, limits, meshes and warnings (local)");
@@ -105,6 +107,7 @@ int main(int argc, char** argv) {
     sub->add_option("--grasp", vkc.grasp_index, "Grasp index of the object");
     sub->add_option("--object-xyz", vkc.object_xyz, "Object root position in world, m")->expected(3);
     sub->add_option("--object-yaw", vkc.object_yaw, "Object root yaw about world z, rad");
+    sub->add_option("--object-rpy", vkc.object_rpy, "Object root roll pitch yaw, rad (URDF rpy)")->expected(3);
   };
   auto* vkc = app.add_subcommand("vkc", "Load a robot and an object on the server and build their VKC; prints the "
                                         "vkc id and its DoF names (JSON)");

@@ -114,11 +114,7 @@ absl::StatusOr<ServerVkc> BuildVkcOnServer(Client& client, const VkcSource& sour
     AUTOMOMA_ASSIGN_OR_RETURN(out.grasp_index, GraspIndex(out.object, source.grasp_name));
   }
   spec.grasp_index = out.grasp_index;
-  if (!source.object_xyz.empty()) {
-    if (source.object_xyz.size() != 3) return absl::InvalidArgumentError("--object-xyz takes 3 values (m)");
-    spec.X_WObject.translation() = Eigen::Vector3d(source.object_xyz[0], source.object_xyz[1], source.object_xyz[2]);
-  }
-  spec.X_WObject.linear() = Eigen::AngleAxisd(source.object_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  AUTOMOMA_ASSIGN_OR_RETURN(spec.X_WObject, ObjectPlacement(source.object_xyz, source.object_yaw, source.object_rpy));
   AUTOMOMA_RETURN_IF_ERROR(ParseJointAssignments(source.object_joints, spec.object_state));
   spec.task_joints = source.task_joints;
   AUTOMOMA_ASSIGN_OR_RETURN(spec.constraint, ConstraintFromName(source.constraint));

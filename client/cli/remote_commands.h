@@ -53,6 +53,7 @@ struct VkcSource {
   std::string grasp_name;          // when set, the grasp of this name (instead of grasp_index)
   std::vector<double> object_xyz;  // object root in world, m (3 values or empty)
   double object_yaw = 0.0;         // about world z, rad
+  std::vector<double> object_rpy;  // full orientation (URDF rpy, rad), or empty
   std::vector<std::string> object_joints;  // NAME=VALUE, original object convention
   std::vector<std::string> task_joints;    // empty = the object's
   std::string constraint;                  // "" | fixed | planar | free

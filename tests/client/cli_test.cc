@@ -97,6 +97,46 @@ TEST(CliTest, InspectShowsTreeDofsAndWarnings) {
   }
 }
 
+TEST(CliTest, FkOfVkcTakesTheFullObjectOrientation) {
+  const std::string robot_yaml = ProjectFile("configs/robots/summit_franka.yaml");
+  const std::string object_yaml = ProjectFile("configs/objects/wall_cabinet.yaml");
+  const auto result = RunCli("fk --vkc " + robot_yaml + " " + object_yaml +
+                             " --grasp 0 --object-xyz 1.2 0.1 1.3 --object-rpy 0.1 -0.2 2.5 --link panda_tcp");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto json = nlohmann::json::parse(result.output);
+  ASSERT_OK_AND_ASSIGN(RobotDescription robot, LoadRobotConfig(robot_yaml));
+  ASSERT_OK_AND_ASSIGN(ObjectDescription object, LoadObjectConfig(object_yaml));
+  VkcTask task;
+  // Reference placement: R = Rz(yaw) Ry(pitch) Rx(roll) written out here.
+  task.X_W_object.translation() = Eigen::Vector3d(1.2, 0.1, 1.3);
+  task.X_W_object.linear() = (Eigen::AngleAxisd(2.5, Eigen::Vector3d::UnitZ()) *
+                              Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitY()) *
+                              Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX())).toRotationMatrix();
+  task.object_joint_values = object.default_joint_values;
+  task.grasp_link = object.grasps[0].link;
+  task.X_HE = object.grasps[0].X_LinkTcp;
+  task.task_joints = object.task_joints;
+  ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildVkc(MakeVkcRobot(robot), object.tree, task));
+  ChainWorkspace ws(vkc);
+  Eigen::VectorXd residual(vkc.num_residuals());
+  ChainResidual(vkc, ws, NeutralConfiguration(vkc.model), residual);
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(json["chain_residual"][i].get<double>(), residual[i], 1e-12);
+  const auto both = RunCli("fk --vkc " + robot_yaml + " " + object_yaml + " --object-yaw 1 --object-rpy 0 0 1");
+  EXPECT_NE(both.exit_code, 0);
+  EXPECT_THAT(both.output, HasSubstr("not both"));
+}
+
+TEST(CliTest, InspectOfAnObjectConfigListsItsGrasps) {
+  const auto result = RunCli("inspect " + ProjectFile("configs/objects/fridge.yaml"));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_THAT(result.output, HasSubstr("fixed link fridge_body"));
+  EXPECT_THAT(result.output, HasSubstr("grasps: 6"));
+  EXPECT_THAT(result.output, HasSubstr("front_upper"));
+  const auto neither = RunCli("inspect " + ProjectFile("configs/jobs/default.yaml"));
+  EXPECT_NE(neither.exit_code, 0);
+  EXPECT_THAT(neither.output, HasSubstr("neither a robot config"));
+}
+
 TEST(CliTest, BadInputFailsWithMessage) {
   auto r = RunCli("fk " + ProjectFile("configs/robots/summit_franka.yaml") + " --joint panda_joint2=abc");
   EXPECT_EQ(r.exit_code, 1);
