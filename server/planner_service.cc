@@ -172,9 +172,7 @@ grpc::ServerUnaryReactor* PlannerService::BuildVkc(Context* context, const v1::B
     if (request->constraint() != v1::CHAIN_CONSTRAINT_UNSPECIFIED) {
       AUTOMOMA_ASSIGN_OR_RETURN(spec.constraint, FromWire(request->constraint()));
     }
-    if (!request->scene_id().empty()) {
-      return absl::UnimplementedError("BuildVkc.scene_id (base limits from scene bounds) needs scene loading, not yet served");
-    }
+    spec.scene_id = request->scene_id();
     AUTOMOMA_ASSIGN_OR_RETURN(const auto loaded, core_->BuildVkc(spec));
     const Vkc& vkc = loaded.value->vkc;
     response->set_vkc_id(loaded.id);
@@ -185,6 +183,10 @@ grpc::ServerUnaryReactor* PlannerService::BuildVkc(Context* context, const v1::B
     response->set_num_object_dofs(vkc.num_object_dofs);
     for (const auto& dof : vkc.dofs) {
       if (dof.part == VkcDof::Part::kObject) response->add_object_dof_sign(dof.sign > 0 ? 1 : -1);
+    }
+    for (int i = 0; i < vkc.num_dofs(); ++i) {
+      response->add_lower_limits(vkc.model.lower[i]);
+      response->add_upper_limits(vkc.model.upper[i]);
     }
     return absl::OkStatus();
   });

@@ -434,10 +434,14 @@ absl::StatusOr<Loaded<LoadedVkc>> ServerCore::BuildVkc(const BuildVkcSpec& spec)
   for (const auto& [name, value] : task.object_joint_values) absl::StrAppend(&state_key, name, "=", value, ";");
   const std::string id = ContentId(
       "vkc", {spec.robot_id, spec.object_id, grasp.link, PoseKey(grasp.X_LinkTcp), PoseKey(spec.X_W_object),
-              state_key, task_key, absl::StrCat(static_cast<int>(task.constraint))});
+              state_key, task_key, absl::StrCat(static_cast<int>(task.constraint)), spec.scene_id});
   if (auto hit = vkcs_.Find(id)) return Loaded<LoadedVkc>{id, hit, true};
 
   AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, automoma::BuildVkc(MakeVkcRobot(*robot), object->tree, task));
+  if (!spec.scene_id.empty()) {
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::shared_ptr<const LoadedScene> scene, scenes_.Get(spec.scene_id));
+    AUTOMOMA_RETURN_IF_ERROR(NarrowBaseToBounds(vkc, scene->scene.bounds));
+  }
   LoadedVkc loaded{std::move(vkc), spec.robot_id, spec.object_id, robot};
   const uint64_t bytes = EstimateBytes(loaded.vkc.tree) + EstimateBytes(loaded.vkc.model);
   AUTOMOMA_ASSIGN_OR_RETURN(

@@ -72,6 +72,9 @@ struct BuildVkcSpec {
   /// Unset: the object's declared constraint (ObjectDescription::constraint;
   /// a rigid object without a fixed link is carried: kFree).
   std::optional<ChainConstraint> constraint;
+  /// A loaded scene: the base's x/y limits are narrowed to its bounds
+  /// (NarrowBaseToBounds). Empty: the robot's own limits.
+  std::string scene_id;
 };
 
 /// A kinematic model the FK and IK RPCs can evaluate: a robot or a VKC.

@@ -385,4 +385,24 @@ absl::StatusOr<std::map<std::string, double>> VkcToObjectValues(const Vkc& vkc, 
   return values;
 }
 
+absl::Status NarrowBaseToBounds(Vkc& vkc, const Eigen::AlignedBox3d& bounds_W) {
+  if (vkc.num_base_dofs < 2 || bounds_W.isEmpty()) return absl::OkStatus();
+  const Eigen::Isometry3d X_RW = vkc.X_W_robot_root.inverse();
+  Eigen::AlignedBox3d box_R;
+  for (int c = 0; c < 8; ++c) box_R.extend(X_RW * bounds_W.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
+  for (int i = 0; i < 2; ++i) {
+    const double lo = std::max(vkc.model.lower[i], box_R.min()[i]);
+    const double hi = std::min(vkc.model.upper[i], box_R.max()[i]);
+    if (!(lo <= hi)) {
+      return absl::InvalidArgumentError(absl::StrCat("base DoF '", vkc.model.dof_names[i], "' limits [",
+                                                     vkc.model.lower[i], ", ", vkc.model.upper[i],
+                                                     "] do not overlap the scene's [", box_R.min()[i], ", ",
+                                                     box_R.max()[i], "]"));
+    }
+    vkc.model.lower[i] = lo;
+    vkc.model.upper[i] = hi;
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace automoma

@@ -159,6 +159,14 @@ struct Vkc {
 absl::StatusOr<Vkc> BuildVkc(const VkcRobot& robot, const KinematicTree& object, const VkcTask& task,
                              const VkcOptions& options = {});
 
+/// Narrows the planar base's x and y limits (the first two base DoFs) to a
+/// box given in the world frame W (a scene's bounds): the box is seen from
+/// the robot root frame (vkc.X_W_robot_root, where base_x/base_y live) and
+/// its x/y extent intersected with the current limits. No base (fewer than
+/// two base DoFs): nothing to do. InvalidArgument when the intersection is
+/// empty (the robot's limits and the scene do not overlap).
+absl::Status NarrowBaseToBounds(Vkc& vkc, const Eigen::AlignedBox3d& bounds_W);
+
 /// The three parts of a state.
 struct VkcState {
   Eigen::VectorXd q_B, q_M, q_O;

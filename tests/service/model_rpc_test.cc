@@ -200,6 +200,38 @@ TEST_F(ModelRpcTest, BuildVkcIsCachedAndItsFkMatchesTheRobot) {
   EXPECT_NEAR((Eigen::Vector3d(p.x(), p.y(), p.z()) - data.X_WL[local_robot.end_effector].translation()).norm(), 0, 1e-12);
 }
 
+// BuildVkc.scene_id narrows the base's x/y limits to the scene's bounds (the
+// robot's own are ±5 m; kitchen_basic spans x ∈ [−2.5, 2.5] with its margin).
+TEST_F(ModelRpcTest, BuildVkcWithASceneNarrowsTheBaseToItsBounds) {
+  ASSERT_OK_AND_ASSIGN(auto robot, LoadRobot(ProjectFile("configs/robots/summit_franka.yaml")));
+  ASSERT_OK_AND_ASSIGN(auto object, LoadObject(ProjectFile("configs/objects/wall_cabinet.yaml")));
+  v1::LoadSceneRequest load;
+  *load.mutable_scene() = PathSource(ProjectFile("configs/scenes/kitchen_basic.yaml"));
+  load.set_esdf_resolution(0.05);
+  ASSERT_OK_AND_ASSIGN(auto scene, client_->Call(client_->stub(), &v1::Planner::Stub::LoadScene, load));
+  v1::BuildVkcRequest request;
+  request.set_robot_id(robot.robot_id());
+  request.set_object_id(object.object_id());
+  request.mutable_x_wobject()->mutable_position()->set_x(1.5);
+  ASSERT_OK_AND_ASSIGN(auto free, client_->Call(client_->stub(), &v1::Planner::Stub::BuildVkc, request));
+  ASSERT_EQ(free.lower_limits_size(), free.dof_names_size());
+  EXPECT_DOUBLE_EQ(free.lower_limits(0), -5.0);
+  EXPECT_DOUBLE_EQ(free.upper_limits(1), 5.0);
+  request.set_scene_id(scene.scene_id());
+  ASSERT_OK_AND_ASSIGN(auto narrowed, client_->Call(client_->stub(), &v1::Planner::Stub::BuildVkc, request));
+  EXPECT_NE(narrowed.vkc_id(), free.vkc_id());
+  EXPECT_DOUBLE_EQ(narrowed.lower_limits(0), scene.bounds_min().x());
+  EXPECT_DOUBLE_EQ(narrowed.upper_limits(0), scene.bounds_max().x());
+  EXPECT_DOUBLE_EQ(narrowed.lower_limits(1), scene.bounds_min().y());
+  EXPECT_DOUBLE_EQ(narrowed.upper_limits(1), scene.bounds_max().y());
+  for (int i = 2; i < narrowed.dof_names_size(); ++i) {  // yaw, arm, object: untouched
+    EXPECT_EQ(narrowed.lower_limits(i), free.lower_limits(i)) << narrowed.dof_names(i);
+  }
+  request.set_scene_id("scene-unknown");
+  EXPECT_THAT(client_->Call(client_->stub(), &v1::Planner::Stub::BuildVkc, request),
+              StatusIs(absl::StatusCode::kNotFound, ::testing::_));
+}
+
 TEST_F(ModelRpcTest, ListCacheAndEvictThenNotFoundSaysEvicted) {
   ASSERT_OK_AND_ASSIGN(auto object, LoadObject(ProjectFile("configs/objects/fridge.yaml")));
   v1::ListCacheRequest list;
