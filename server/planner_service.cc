@@ -239,6 +239,7 @@ grpc::ServerUnaryReactor* PlannerService::SolveIk(Context* context, const v1::So
     AUTOMOMA_ASSIGN_OR_RETURN(call.options, IkOptionsFromWire(request->options(), call.model));
     call.check_collision = request->options().check_collision();
     call.scene_id = request->options().scene_id();
+    call.object_element = request->options().object_element();
     call.goals.reserve(request->goals_size());
     for (int g = 0; g < request->goals_size(); ++g) {
       AUTOMOMA_ASSIGN_OR_RETURN(IkGoal goal, IkGoalFromWire(request->goals(g), call.model, g));

@@ -143,9 +143,14 @@ absl::Status ServerCore::SubmitIk(IkCall call, IkDone done) {
     if (!call.scene_id.empty()) {
       AUTOMOMA_ASSIGN_OR_RETURN(call.scene, scenes_.Get(call.scene_id));
     }
-    AUTOMOMA_ASSIGN_OR_RETURN(call.collision, GetIkCollisionModel(call.model_id, call.model, call.scene_id, call.scene));
-  } else if (!call.scene_id.empty()) {
-    return absl::InvalidArgumentError("SolveIk: options.scene_id is only used with options.check_collision");
+    if (!call.object_element.empty() && call.scene_id.empty()) {
+      return absl::InvalidArgumentError("SolveIk: options.object_element needs options.scene_id");
+    }
+    AUTOMOMA_ASSIGN_OR_RETURN(call.collision, GetIkCollisionModel(call.model_id, call.model, call.scene_id, call.scene,
+                                                                  call.object_element));
+  } else if (!call.scene_id.empty() || !call.object_element.empty()) {
+    return absl::InvalidArgumentError(
+        "SolveIk: options.scene_id and options.object_element are only used with options.check_collision");
   }
   auto state = std::make_shared<IkCallState>();
   state->call = std::move(call);
@@ -154,7 +159,7 @@ absl::Status ServerCore::SubmitIk(IkCall call, IkDone done) {
   items.reserve(state->call.goals.size());
   for (size_t g = 0; g < state->call.goals.size(); ++g) items.push_back({state, static_cast<int>(g)});
   std::string model_key = state->call.model_id;
-  if (state->call.check_collision) model_key += "|collision=" + state->call.scene_id;
+  if (state->call.check_collision) model_key += "|collision=" + state->call.scene_id + "|" + state->call.object_element;
   const std::string key = IkContextKey(model_key, state->call.options);
   return ik_batcher_->Submit(key, std::move(items), &state->stop.stopped, [state](std::vector<IkResult> results) {
     IkDone done = std::move(state->done);
@@ -507,9 +512,12 @@ absl::StatusOr<ValidationHandle> ServerCore::GetValidationContext(const std::str
 
 absl::StatusOr<std::shared_ptr<const tasks::IkCollisionModel>> ServerCore::GetIkCollisionModel(
     const std::string& model_id, const ModelHandle& model, const std::string& scene_id,
-    const std::shared_ptr<const LoadedScene>& scene) {
+    const std::shared_ptr<const LoadedScene>& scene, const std::string& object_element) {
   if (model.model == nullptr || model.owner == nullptr) return absl::InvalidArgumentError("SolveIk: no model");
-  const std::string key = absl::StrCat(model_id, "|", scene_id);
+  if (!object_element.empty() && model.vkc == nullptr) {
+    return absl::InvalidArgumentError("SolveIk: options.object_element needs a VKC model (a robot holds no object)");
+  }
+  const std::string key = absl::StrCat(model_id, "|", scene_id, "|", object_element);
   {
     std::lock_guard lock(derived_mu_);
     auto it = ik_collision_models_.find(key);
@@ -527,7 +535,7 @@ absl::StatusOr<std::shared_ptr<const tasks::IkCollisionModel>> ServerCore::GetIk
     if (scene) options.esdf_resolution = scene->resolution;
     AUTOMOMA_ASSIGN_OR_RETURN(
         const std::shared_ptr<const tasks::PlanningContext> context,
-        tasks::BuildPlanningContext(vkc, *model.robot, scene ? &scene->scene : nullptr, "", options));
+        tasks::BuildPlanningContext(vkc, *model.robot, scene ? &scene->scene : nullptr, object_element, options));
     built = std::make_shared<const tasks::IkCollisionModel>(tasks::IkCollisionModelFromPlanning(*context));
   } else {
     if (model.robot == nullptr) return absl::InvalidArgumentError("SolveIk: the robot has no description");

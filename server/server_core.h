@@ -100,6 +100,9 @@ struct IkCall {
   /// id, self-collision only (costs and FCL). SubmitIk fills `collision`.
   bool check_collision = false;
   std::string scene_id;
+  /// With a scene: the element that is the manipulated object (VKC models
+  /// only), left out of the world like the planner does.
+  std::string object_element;
   std::shared_ptr<const tasks::IkCollisionModel> collision;
   std::shared_ptr<const LoadedScene> scene;  // held while the call runs
   /// Absolute deadline of the call (the gRPC deadline), if any.
@@ -175,11 +178,13 @@ class ServerCore {
   /// planner), self mask + FCL checker of tasks::BuildIkCollisionModel, the
   /// scene without its "floor"-tagged elements (ESDF at the scene's
   /// resolution over its bounds, FCL world). VKC: the planner's context
-  /// (tasks::BuildPlanningContext, no object element: the scene is taken
-  /// as is). Errors: NOT_FOUND ids, sphere/mesh/ESDF errors.
+  /// (tasks::BuildPlanningContext with `object_element` left out of the
+  /// scene; empty: the scene is taken as is). Errors: NOT_FOUND ids,
+  /// INVALID_ARGUMENT for an object element on a robot model or an unknown
+  /// element, sphere/mesh/ESDF errors.
   absl::StatusOr<std::shared_ptr<const tasks::IkCollisionModel>> GetIkCollisionModel(
       const std::string& model_id, const ModelHandle& model, const std::string& scene_id,
-      const std::shared_ptr<const LoadedScene>& scene);
+      const std::shared_ptr<const LoadedScene>& scene, const std::string& object_element);
 
   /// The VKC by id (NOT_FOUND says whether it was evicted).
   absl::StatusOr<std::shared_ptr<const LoadedVkc>> FindVkc(const std::string& id);

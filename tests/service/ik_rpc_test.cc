@@ -683,6 +683,80 @@ TEST_F(IkRpcTest, CollisionAwareIkIsFreeByFclAndEqualsTheInProcessEngine) {
   for (int g = 0; g < again.results_size(); ++g) ExpectSameIkAnswer(again.results(g), response.results(g));
 }
 
+// SolveIk on a VKC in the scene that holds its object: the object's own
+// element (the wall cabinet the hand grasps) must be left out of the world,
+// or every answer "collides" with the handle in the hand. Independent check
+// of the answers: an FCL world of the scene without that element.
+TEST_F(IkRpcTest, CollisionAwareVkcIkLeavesTheObjectsOwnElementOut) {
+  v1::LoadSceneRequest load_scene;
+  load_scene.mutable_scene()->set_path(ProjectFile("configs/scenes/kitchen_basic.yaml"));
+  ASSERT_OK_AND_ASSIGN(auto scene_loaded, client_->Call(client_->stub(), &v1::Planner::Stub::LoadScene, load_scene));
+  v1::LoadObjectRequest load_object;
+  load_object.mutable_config()->set_path(ProjectFile("configs/objects/wall_cabinet.yaml"));
+  ASSERT_OK_AND_ASSIGN(auto object, client_->Call(client_->stub(), &v1::Planner::Stub::LoadObject, load_object));
+  ASSERT_OK_AND_ASSIGN(SceneDescription scene, LoadScene(ProjectFile("configs/scenes/kitchen_basic.yaml")));
+  const SceneElement* element = scene.FindElement("wall_cabinet");
+  ASSERT_NE(element, nullptr);
+  v1::BuildVkcRequest build;
+  build.set_robot_id(loaded_.robot_id());
+  build.set_object_id(object.object_id());
+  build.set_grasp_index(0);
+  {
+    const Eigen::Vector3d p = element->X_WE.translation();
+    const Eigen::Quaterniond q(element->X_WE.linear());
+    auto* pose = build.mutable_x_wobject();
+    pose->mutable_position()->set_x(p.x());
+    pose->mutable_position()->set_y(p.y());
+    pose->mutable_position()->set_z(p.z());
+    pose->mutable_orientation()->set_w(q.w());
+    pose->mutable_orientation()->set_x(q.x());
+    pose->mutable_orientation()->set_y(q.y());
+    pose->mutable_orientation()->set_z(q.z());
+  }
+  ASSERT_OK_AND_ASSIGN(auto vkc_wire, client_->Call(client_->stub(), &v1::Planner::Stub::BuildVkc, build));
+  v1::SolveIkRequest request;
+  request.set_model_id(vkc_wire.vkc_id());
+  request.mutable_options()->set_random_seed(3);
+  request.mutable_options()->set_num_seeds(256);
+  request.mutable_options()->set_check_collision(true);
+  request.mutable_options()->set_scene_id(scene_loaded.scene_id());
+  auto* goal = request.add_goals()->mutable_object_state();
+  goal->add_names("door_joint");
+  goal->add_values(0.0);
+  // Without the element: the handle is part of the world.
+  ASSERT_OK_AND_ASSIGN(auto blocked, Ik(request));
+  ASSERT_EQ(blocked.results_size(), 1);
+  EXPECT_NE(blocked.results(0).status(), v1::SUCCESS) << "every answer should touch the cabinet it grasps";
+  request.mutable_options()->set_object_element("wall_cabinet");
+  ASSERT_OK_AND_ASSIGN(auto response, Ik(request));
+  ASSERT_EQ(response.results(0).status(), v1::SUCCESS) << response.results(0).message();
+  // Reference world: the scene without the cabinet and the floor (the
+  // wheels rest on it), the robot's links only.
+  ASSERT_OK_AND_ASSIGN(validate::SceneCollisionWorld world,
+                       validate::BuildCollisionWorld(scene, {"wall_cabinet", "floor"}));
+  ASSERT_OK_AND_ASSIGN(collision::ExactChecker reference,
+                       collision::ExactChecker::Create(robot_.tree, robot_.model, world.world, nullptr));
+  Data data(robot_.model);
+  for (const auto& solution : response.results(0).solutions()) {
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(robot_.model.num_dofs);
+    for (int i = 0; i < solution.names_size(); ++i) {
+      const int d = robot_.model.DofIndex(solution.names(i));
+      if (d >= 0) q[d] = solution.values(i);
+    }
+    EXPECT_FALSE(reference.CheckWorld(q, data).in_collision);
+  }
+  // A robot holds no object; an element needs a scene; it must exist.
+  v1::SolveIkRequest robot_request = PoseRequest(ReachableTargets(robot_, 1, 3), 1, 8);
+  *robot_request.mutable_options() = request.options();
+  EXPECT_THAT(Ik(robot_request), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("object_element")));
+  v1::SolveIkRequest no_scene = request;
+  no_scene.mutable_options()->clear_scene_id();
+  EXPECT_THAT(Ik(no_scene), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("scene_id")));
+  v1::SolveIkRequest unknown = request;
+  unknown.mutable_options()->set_object_element("no_such_element");
+  EXPECT_THAT(Ik(unknown), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("no_such_element")));
+}
+
 TEST_F(IkRpcTest, CollisionAwareIkBadInputs) {
   const std::vector<Target> targets = ReachableTargets(robot_, 1, 3);
   v1::SolveIkRequest request = PoseRequest(targets, 1, 8);
