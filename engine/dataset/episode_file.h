@@ -17,7 +17,10 @@
 //                                        qy, qz), start_object_pose (float64[7]: X_WF0),
 //                                        goal_position_error (m), goal_rotation_error (rad): the
 //                                        last sample's obs/object_pose against goal_object_pose
-//   /data/demo_<i>/obs/joint_pos          T × n   robot joints, base + arm + gripper (rad, m)
+//   /data/demo_<i>/obs/joint_pos          T × n   the robot's planned DoFs: virtual base + arm (rad, m),
+//                                                 columns named by joint_names; joints the robot
+//                                                 YAML locks (gripper fingers, wheels) hold their
+//                                                 values throughout, given in env_args.locked_joints
 //   /data/demo_<i>/obs/object_joint_pos   T × m   object joints, original object convention
 //   /data/demo_<i>/obs/base_pose          T × 3   (x, y, yaw) of the base in W (m, m, rad)
 //   /data/demo_<i>/obs/eef_pose           T × 7   TCP in W: x, y, z, qw, qx, qy, qz

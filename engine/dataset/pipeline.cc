@@ -529,7 +529,8 @@ absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& opt
                           {"goal", pu.goal_values},
                           {"unit_seed", absl::StrCat(unit.seed)},
                           {"job_hash", manifest.job_hash},
-                          {"planner", options.planner_name}};
+                          {"planner", options.planner_name},
+                          {"locked_joints", job.robot->locked_joints}};
     if (unit.goal_object_pose) {
       env["task_kind"] = JobTaskKindName(pu.task->kind);
       env["goal_object_pose"] = PoseVector(*unit.goal_object_pose);

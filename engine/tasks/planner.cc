@@ -216,6 +216,17 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
   for (const int k : WorldSphereIndices(*vkc, *ctx->spheres)) {
     if (role[k] != SphereRole::kSelfOnly) ctx->world_spheres.push_back(k);
   }
+  {
+    std::vector<char> is_object(vkc->model.num_links, 0);
+    for (const VkcObjectLink& l : vkc->object_links) {
+      if (l.link >= 0) is_object[l.link] = 1;
+    }
+    for (const int k : ctx->world_spheres) {
+      if (vkc->constraint != ChainConstraint::kFixed || !is_object[ctx->spheres->link[k]]) {
+        ctx->feasibility_world_spheres.push_back(k);
+      }
+    }
+  }
   // The robot's own never-checked pairs (SRDF, config) and, unless the robot
   // says otherwise, those built into each other in its home pose.
   std::vector<std::pair<std::string, std::string>> robot_pairs = robot.self_collision_ignore;
@@ -314,6 +325,9 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
     }
     CollisionTermOptions object_options = options.collision;
     object_options.activation_distance = std::min(options.collision.activation_distance, options.moving_object_activation);
+    // Under kFixed the object's spheres move by q_O alone: a cost, not a
+    // success condition (see PlanningContext::feasibility_world_spheres).
+    if (vkc->constraint == ChainConstraint::kFixed) object_options.tolerance = std::numeric_limits<double>::infinity();
     for (const auto& [indices, o] : {std::pair{&robot_world, options.collision}, std::pair{&object_world, object_options}}) {
       if (indices->empty()) continue;
       ctx->collision_terms.push_back(std::make_shared<WorldCollisionTerm>(ctx->spheres, ctx->esdf, *indices, o));
@@ -384,7 +398,7 @@ StatePenetration Penetration(const PlanningContext& ctx, const Eigen::VectorXd& 
   StatePenetration p;
   if (ctx.esdf != nullptr) {
     const sdf::EsdfView view = ctx.esdf->view();
-    for (const int s : ctx.world_spheres) {
+    for (const int s : ctx.feasibility_world_spheres) {
       p.world = std::max(p.world, sp.radius[s] - sdf::EsdfDistance(view, c[3 * s], c[3 * s + 1], c[3 * s + 2], nullptr));
     }
   }
@@ -524,7 +538,7 @@ std::string DescribeCollision(const PlanningContext& ctx, const Eigen::VectorXd&
   };
   if (ctx.esdf != nullptr) {
     const sdf::EsdfView view = ctx.esdf->view();
-    for (const int s : ctx.world_spheres) {
+    for (const int s : ctx.feasibility_world_spheres) {
       consider(sp.radius[s] - sdf::EsdfDistance(view, c[3 * s], c[3 * s + 1], c[3 * s + 2], nullptr),
                absl::StrCat(vkc.model.link_names[sp.link[s]], " vs the scene"));
     }
@@ -1018,6 +1032,19 @@ PlanResult PlanOne(const PlanningContext& ctx, const PlanItem& item, int index, 
           res.waypoints = r.waypoints;
           res.cost = r.evaluation.cost;
           res.message = r.message;
+          if (r.message.find("collision") != std::string::npos && r.waypoints.cols() > 0) {
+            // Name what collides, at the deepest waypoint.
+            int worst = 0;
+            double depth = -std::numeric_limits<double>::infinity();
+            for (int t = 0; t < r.waypoints.cols(); ++t) {
+              const StatePenetration pen = Penetration(ctx, r.waypoints.col(t));
+              if (std::max(pen.world, pen.self) > depth) {
+                depth = std::max(pen.world, pen.self);
+                worst = t;
+              }
+            }
+            res.message += absl::StrFormat(" (waypoint %d: %s)", worst, DescribeCollision(ctx, r.waypoints.col(worst)));
+          }
         }
         continue;
       }

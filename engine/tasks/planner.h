@@ -144,6 +144,14 @@ struct PlanningContext {
   std::shared_ptr<const collision::SphereModel> spheres;
   /// Indices of the spheres checked against the world (WorldSphereIndices).
   std::vector<int> world_spheres;
+  /// The world spheres an IK answer's feasibility check uses. Under kFixed
+  /// the object's own spheres are left out: with q_O held they sit where the
+  /// task puts them whatever the robot does (a closed fridge door's fine
+  /// spheres overshoot 1–2 mm into the cabinet beside it, exact geometry
+  /// clear), so they would veto every answer; the exact validator checks
+  /// the object's links against the scene, and trajopt's world term on them
+  /// is a soft cost (tolerance +∞) under kFixed for the same reason.
+  std::vector<int> feasibility_world_spheres;
   /// Sphere pairs of the self-collision cost (see BuildPlanningContext).
   std::shared_ptr<const collision::SelfCollisionModel> self;
   /// ESDF of the scene without the manipulated object; null = free space.

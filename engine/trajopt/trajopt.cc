@@ -155,6 +155,25 @@ absl::Status ValidateTrajoptOptions(const Vkc& vkc, const TrajoptOptions& o) {
 
 namespace {
 
+// Projects columns [first, last] of X onto the chain manifold (CloseChain),
+// the object DoFs and pinned DoFs held. Nothing to do for kFree.
+void CloseChainColumns(const Vkc& vkc, Eigen::MatrixXd& X, Eigen::Index first, Eigen::Index last,
+                       const Eigen::VectorXd& weights) {
+  if (vkc.num_residuals() == 0) return;
+  const int n = vkc.num_dofs();
+  std::vector<int> held;
+  for (int i = 0; i < n; ++i) {
+    if (i >= n - vkc.num_object_dofs || vkc.model.lower[i] == vkc.model.upper[i]) held.push_back(i);
+  }
+  ChainWorkspace ws(vkc);
+  Eigen::VectorXd x(n);
+  for (Eigen::Index t = first; t <= last; ++t) {
+    x = X.col(t);
+    CloseChain(vkc, ws, x, held, weights);
+    X.col(t) = x;
+  }
+}
+
 // Chain errors from FK data (see trajopt.h, "Success").
 ChainError ChainErrorFromData(const Vkc& vkc, const Data& data) { return ChainDriftAfterFk(vkc, data); }
 
@@ -498,24 +517,22 @@ void SolveOne(const Vkc& vkc, const TrajoptProblem& p, int problem_index, const 
     // switching holds the object at exactly that value in between).
     result.waypoints.col(T - 1).tail(vkc.num_object_dofs) = p.goal_object;
   }
-  if (result.outcome == TrajoptOutcome::kSuccess && o.close_chain && vkc.num_residuals() > 0) {
-    ChainWorkspace chain_ws(vkc);
-    std::vector<int> held;
-    for (int i = 0; i < n; ++i) {
-      if (i >= n - vkc.num_object_dofs || vkc.model.lower[i] == vkc.model.upper[i]) held.push_back(i);
-    }
-    const int last = fixed_goal ? T - 2 : T - 1;
-    for (int t = 1; t <= last; ++t) {
-      Eigen::VectorXd x = result.waypoints.col(t);
-      CloseChain(vkc, chain_ws, x, held, r.weights);
-      result.waypoints.col(t) = x;
-    }
+  if (result.outcome == TrajoptOutcome::kSuccess && o.close_chain) {
+    CloseChainColumns(vkc, result.waypoints, 1, fixed_goal ? T - 2 : T - 1, r.weights);
   }
   if (result.outcome == TrajoptOutcome::kSuccess && o.time_scale) {
     absl::StatusOr<TimedTrajectory> timed =
         TimeScaleAndResample(result.waypoints, o.dt, r.vmax, r.amax, r.jmax, o.time_scaling);
     if (timed.ok()) {
       result.timed = *std::move(timed);
+      if (o.close_chain) {
+        // The spline between closed waypoints leaves the manifold by its
+        // chord error (measured: up to 1 mm at a fridge's root on a 20 ms
+        // resampling): close the samples too, ends excepted (they are the
+        // waypoints). The corrections are smooth and far inside the
+        // scaling's margin on velocity.
+        CloseChainColumns(vkc, result.timed->samples, 1, result.timed->samples.cols() - 2, r.weights);
+      }
     } else {
       result.outcome = TrajoptOutcome::kTrajoptFail;
       result.message = "time scaling: " + std::string(timed.status().message());
