@@ -382,29 +382,27 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
 
 namespace {
 
-// Worst sphere penetration at x: world (un-inflated spheres vs the ESDF) and
-// self (pair d_p), m.
-struct StatePenetration {
-  double world = -std::numeric_limits<double>::infinity();
-  double self = -std::numeric_limits<double>::infinity();
-};
-StatePenetration Penetration(const PlanningContext& ctx, const Eigen::VectorXd& x) {
+// Every sphere contact candidate of the planner's model at x: world spheres
+// vs the ESDF (b = −1), the floor half-space (b = −2), self pairs (a, b);
+// visit(a, b, depth) with depth = penetration (m; negative = clearance).
+// `data` receives the FK.
+enum : int { kSceneContact = -1, kFloorContact = -2 };
+template <typename Visit>
+void VisitSphereContacts(const PlanningContext& ctx, const Eigen::VectorXd& x, Data& data, Visit&& visit) {
   const Vkc& vkc = *ctx.vkc;
   const collision::SphereModel& sp = *ctx.spheres;
-  Data data(vkc.model);
   ForwardKinematics(vkc.model, data, x, vkc.X_W_robot_root);
   std::vector<double> c(3 * static_cast<size_t>(sp.num_spheres));
   collision::ComputeSphereCenters(sp, data, c.data());
-  StatePenetration p;
   if (ctx.esdf != nullptr) {
     const sdf::EsdfView view = ctx.esdf->view();
     for (const int s : ctx.feasibility_world_spheres) {
-      p.world = std::max(p.world, sp.radius[s] - sdf::EsdfDistance(view, c[3 * s], c[3 * s + 1], c[3 * s + 2], nullptr));
+      visit(s, kSceneContact, sp.radius[s] - sdf::EsdfDistance(view, c[3 * s], c[3 * s + 1], c[3 * s + 2], nullptr));
     }
   }
   if (ctx.floor_z) {
     // The floor half-space z ≤ z_f: penetration r_s − (c_z − z_f).
-    for (const int s : ctx.floor_spheres) p.world = std::max(p.world, sp.radius[s] - (c[3 * s + 2] - *ctx.floor_z));
+    for (const int s : ctx.floor_spheres) visit(s, kFloorContact, sp.radius[s] - (c[3 * s + 2] - *ctx.floor_z));
   }
   const collision::SelfCollisionModel& self = *ctx.self;
   for (int k = 0; k < self.num_pairs(); ++k) {
@@ -412,8 +410,23 @@ StatePenetration Penetration(const PlanningContext& ctx, const Eigen::VectorXd& 
     const double d = std::sqrt((c[3 * i] - c[3 * j]) * (c[3 * i] - c[3 * j]) +
                                (c[3 * i + 1] - c[3 * j + 1]) * (c[3 * i + 1] - c[3 * j + 1]) +
                                (c[3 * i + 2] - c[3 * j + 2]) * (c[3 * i + 2] - c[3 * j + 2]));
-    p.self = std::max(p.self, sp.radius[i] + sp.radius[j] + self.pair_buffer[k] - d);
+    visit(i, j, sp.radius[i] + sp.radius[j] + self.pair_buffer[k] - d);
   }
+}
+
+// Worst sphere penetration at x: world (un-inflated spheres vs the ESDF and
+// the floor) and self (pair d_p), m.
+struct StatePenetration {
+  double world = -std::numeric_limits<double>::infinity();
+  double self = -std::numeric_limits<double>::infinity();
+};
+StatePenetration Penetration(const PlanningContext& ctx, const Eigen::VectorXd& x) {
+  Data data(ctx.vkc->model);
+  StatePenetration p;
+  VisitSphereContacts(ctx, x, data, [&](int, int b, double depth) {
+    double& worst = b < 0 ? p.world : p.self;
+    worst = std::max(worst, depth);
+  });
   return p;
 }
 
@@ -522,40 +535,19 @@ struct IkOutcomeStates {
 // the planner's model (link vs the scene field, the floor, or a self pair)
 // and the exact checkers' first contact (naming the scene element).
 std::string DescribeCollision(const PlanningContext& ctx, const Eigen::VectorXd& x) {
-  const Vkc& vkc = *ctx.vkc;
+  const Model& model = ctx.vkc->model;
   const collision::SphereModel& sp = *ctx.spheres;
-  Data data(vkc.model);
-  ForwardKinematics(vkc.model, data, x, vkc.X_W_robot_root);
-  std::vector<double> c(3 * static_cast<size_t>(sp.num_spheres));
-  collision::ComputeSphereCenters(sp, data, c.data());
+  Data data(model);
   double worst = -std::numeric_limits<double>::infinity();
   std::string what;
-  auto consider = [&](double d, std::string name) {
-    if (d > worst) {
-      worst = d;
-      what = std::move(name);
-    }
-  };
-  if (ctx.esdf != nullptr) {
-    const sdf::EsdfView view = ctx.esdf->view();
-    for (const int s : ctx.feasibility_world_spheres) {
-      consider(sp.radius[s] - sdf::EsdfDistance(view, c[3 * s], c[3 * s + 1], c[3 * s + 2], nullptr),
-               absl::StrCat(vkc.model.link_names[sp.link[s]], " vs the scene"));
-    }
-  }
-  if (ctx.floor_z) {
-    for (const int s : ctx.floor_spheres) {
-      consider(sp.radius[s] - (c[3 * s + 2] - *ctx.floor_z), absl::StrCat(vkc.model.link_names[sp.link[s]], " vs the floor"));
-    }
-  }
-  const collision::SelfCollisionModel& self = *ctx.self;
-  for (int k = 0; k < self.num_pairs(); ++k) {
-    const int i = self.pair_a[k], j = self.pair_b[k];
-    const double d = (Eigen::Vector3d(c[3 * i], c[3 * i + 1], c[3 * i + 2]) -
-                      Eigen::Vector3d(c[3 * j], c[3 * j + 1], c[3 * j + 2])).norm();
-    consider(sp.radius[i] + sp.radius[j] + self.pair_buffer[k] - d,
-             absl::StrCat(vkc.model.link_names[sp.link[i]], " vs ", vkc.model.link_names[sp.link[j]]));
-  }
+  VisitSphereContacts(ctx, x, data, [&](int a, int b, double depth) {
+    if (depth <= worst) return;
+    worst = depth;
+    const std::string& link = model.link_names[sp.link[a]];
+    what = b == kSceneContact   ? absl::StrCat(link, " vs the scene")
+           : b == kFloorContact ? absl::StrCat(link, " vs the floor")
+                                : absl::StrCat(link, " vs ", model.link_names[sp.link[b]]);
+  });
   std::string out = absl::StrFormat("spheres: %s by %.3g m", what, worst);
   const validate::ValidationContext& v = *ctx.validation;
   for (const auto* checker : {v.checker.get(), v.floor_checker.get(), v.self_checker.get()}) {
