@@ -165,6 +165,10 @@ TEST_F(PlanRpcTest, DoorPlanEqualsInProcessPlanTasksAndKeepsTheChainClosed) {
   ASSERT_EQ(X.cols(), expected.cols());
   EXPECT_LT((X - expected).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_DOUBLE_EQ(wire.validation().max_position_drift(), local[0].validation.max_position_drift);
+  EXPECT_DOUBLE_EQ(wire.validation().max_grasp_position_drift(), local[0].validation.max_grasp_position_drift);
+  EXPECT_DOUBLE_EQ(wire.validation().max_grasp_rotation_drift(), local[0].validation.max_grasp_rotation_drift);
+  // Closed at the grasp far inside the 1 mm threshold (IK answers, waypoints and samples are polished).
+  EXPECT_LT(wire.validation().max_grasp_position_drift(), 1e-6);
 
   // Independent: the chain stays closed along the trajectory and the door ends at 1.2 rad.
   ChainWorkspace ws(*vkc_);
@@ -238,6 +242,8 @@ TEST_F(PlanRpcTest, ValidateEqualsTheInProcessValidator) {
     EXPECT_EQ(wire.violation_magnitude(), local.magnitude);
     EXPECT_EQ(wire.max_position_drift(), local.max_position_drift);
     EXPECT_EQ(wire.max_rotation_drift(), local.max_rotation_drift);
+    EXPECT_EQ(wire.max_grasp_position_drift(), local.max_grasp_position_drift);
+    EXPECT_EQ(wire.max_grasp_rotation_drift(), local.max_grasp_rotation_drift);
     EXPECT_EQ(wire.message(), local.message);
   }
 }
