@@ -15,6 +15,7 @@
 #include "engine/vkc/chain_constraint.h"
 #include "engine/vkc/vkc.h"
 #include "tests/common/assets.h"
+#include "tests/common/folding_arm.h"
 #include "tests/common/status_matchers.h"
 #include "tests/service/server_process.h"
 
@@ -64,6 +65,28 @@ class ModelRpcTest : public ::testing::Test {
   std::unique_ptr<Client> client_;
 };
 ServerProcess* ModelRpcTest::server_ = nullptr;
+
+// LoadRobot takes a bare URDF, by path or inline: a fixed-base robot with
+// defaults, the end effector chosen (and named in a warning).
+TEST_F(ModelRpcTest, LoadRobotAcceptsABareUrdf) {
+  ASSERT_OK_AND_ASSIGN(auto by_path, LoadRobot(ProjectFile("configs/robots/lifter7.urdf")));
+  EXPECT_EQ(by_path.dof_names(0), "torso_lift_joint");  // no virtual base
+  EXPECT_EQ(by_path.end_effector_link(), "l_gripper_finger_link");  // behind the most movable joints
+  bool warned = false;
+  for (const auto& w : by_path.warnings()) warned = warned || w.find("no end_effector_link") != std::string::npos;
+  EXPECT_TRUE(warned);
+  v1::LoadRobotRequest inline_request;
+  inline_request.mutable_config()->set_inline_text(::automoma::testing::kFoldingArmUrdf);
+  ASSERT_OK_AND_ASSIGN(auto inline_robot,
+                       client_->Call(client_->stub(), &v1::Planner::Stub::LoadRobot, inline_request));
+  EXPECT_EQ(inline_robot.end_effector_link(), "tip");
+  EXPECT_EQ(inline_robot.dof_names_size(), 3);
+  // Malformed inline URDF: a precise error, the server stays up.
+  inline_request.mutable_config()->set_inline_text("<robot name='x'><link name='a'/><joint name='j'");
+  EXPECT_THAT(client_->Call(client_->stub(), &v1::Planner::Stub::LoadRobot, inline_request),
+              StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
+  EXPECT_OK(LoadRobot(ProjectFile("configs/robots/summit_franka.yaml")).status());
+}
 
 TEST_F(ModelRpcTest, LoadRobotTwiceIsACacheHitWithTheSameId) {
   ASSERT_OK_AND_ASSIGN(auto first, LoadRobot(ProjectFile("configs/robots/summit_franka.yaml")));
