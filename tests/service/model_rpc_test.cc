@@ -230,7 +230,7 @@ TEST_F(ModelRpcTest, BuildVkcWithASceneNarrowsTheBaseToItsBounds) {
   ASSERT_OK_AND_ASSIGN(auto object, LoadObject(ProjectFile("configs/objects/wall_cabinet.yaml")));
   v1::LoadSceneRequest load;
   *load.mutable_scene() = PathSource(ProjectFile("configs/scenes/kitchen_basic.yaml"));
-  load.set_esdf_resolution(0.05);
+  load.set_esdf_resolution(0.04);  // not LoadSceneBuildsOnce's entry (one server serves the suite)
   ASSERT_OK_AND_ASSIGN(auto scene, client_->Call(client_->stub(), &v1::Planner::Stub::LoadScene, load));
   v1::BuildVkcRequest request;
   request.set_robot_id(robot.robot_id());
