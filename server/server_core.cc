@@ -341,7 +341,7 @@ absl::StatusOr<Loaded<RobotDescription>> ServerCore::LoadRobot(const AssetReques
 
   AUTOMOMA_ASSIGN_OR_RETURN(RobotDescription robot, AssembleRobot(config));
   AUTOMOMA_RETURN_IF_ERROR(CheckTreeFiles(robot.tree));
-  AUTOMOMA_RETURN_IF_ERROR(validate::WarnHomePoseContacts(robot));
+  AUTOMOMA_RETURN_IF_ERROR(validate::FindHomePoseContacts(robot));
   const uint64_t bytes = EstimateBytes(robot.tree) + EstimateBytes(robot.model);
   const std::string name = robot.name;
   AUTOMOMA_ASSIGN_OR_RETURN(auto entry,

@@ -50,13 +50,6 @@ double RotationAngle(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b) {
   return Eigen::AngleAxisd(R_a.transpose() * R_b).angle();
 }
 
-struct Recheck {
-  bool ok = true;
-  std::string failure;
-  double max_position_drift = 0;
-  double max_rotation_drift = 0;
-};
-
 // One valid episode and its efforts.
 struct Episode {
   EpisodeRecord record;

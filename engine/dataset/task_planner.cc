@@ -7,6 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "engine/common/status_macros.h"
+#include "engine/validate/validator.h"
 
 namespace automoma {
 namespace {
@@ -90,7 +91,11 @@ UnitPlanner MakeTaskPlanner(const ValidatedJob& job, const TaskPlannerOptions& o
   plan.num_threads = 1;  // parallelism is over units
   const tasks::PlanningContextOptions context_options = options.context;
   const tasks::GraspSwitchOptions switch_options = options.grasp_switch;
-  return [cache, plan, context_options, switch_options, max_contexts](
+  // The job's robot with its home-pose contacts found once, not per context
+  // (on an error, each context looks again and reports it).
+  auto robot = std::make_shared<RobotDescription>(*job.robot);
+  if (!validate::FindHomePoseContacts(*robot).ok()) robot->home_pose_contacts.reset();
+  return [cache, plan, context_options, switch_options, max_contexts, robot](
              const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
              const std::atomic<bool>* cancel) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
     auto get_context =
@@ -102,7 +107,7 @@ UnitPlanner MakeTaskPlanner(const ValidatedJob& job, const TaskPlannerOptions& o
         }
       }
       AUTOMOMA_ASSIGN_OR_RETURN(std::shared_ptr<const tasks::PlanningContext> context,
-                                tasks::BuildPlanningContext(vkc, *unit.job->robot, unit.scene, unit.element->name,
+                                tasks::BuildPlanningContext(vkc, *robot, unit.scene, unit.element->name,
                                                             context_options));
       std::lock_guard<std::mutex> lock(cache->mutex);
       cache->contexts.emplace_back(vkc, context);

@@ -212,6 +212,9 @@ struct RobotDescription {
   /// Also excuse the pairs that touch in the retract pose (the planner's
   /// context computes them, validate::HomePoseContacts).
   bool excuse_home_pose_contacts = true;
+  /// Those pairs, once found for this robot (validate::FindHomePoseContacts
+  /// at load); unset: each planning context finds them itself.
+  std::optional<std::vector<std::pair<std::string, std::string>>> home_pose_contacts;
   std::vector<std::string> warnings;    // loader warnings + assembly notes
 };
 

@@ -190,15 +190,16 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
   AUTOMOMA_ASSIGN_OR_RETURN(collision::SphereModel spheres,
                             collision::BuildSphereModel(vkc->model, &vkc->tree, options.sphere_config.get(),
                                                         options.spheres));
+  // Which VKC links belong to the object (the rest are the robot's).
+  std::vector<char> is_object(vkc->model.num_links, 0);
+  for (const VkcObjectLink& l : vkc->object_links) {
+    if (l.link >= 0) is_object[l.link] = 1;
+  }
   std::vector<SphereRole> role;
   if (options.moving_object_spheres.covering.max_spheres > 0 && !vkc->object_links.empty()) {
     // Refit the moving object links (see PlanningContextOptions::
     // moving_object_spheres): a second, finer fit of those links only, added
     // for the world terms; their coarse spheres stay for the self pairs.
-    std::vector<char> is_object(vkc->model.num_links, 0);
-    for (const VkcObjectLink& l : vkc->object_links) {
-      if (l.link >= 0) is_object[l.link] = 1;
-    }
     std::vector<char> moving(vkc->model.num_links, 0);
     for (const int k : WorldSphereIndices(*vkc, spheres)) moving[spheres.link[k]] = is_object[spheres.link[k]];
     if (std::find(moving.begin(), moving.end(), 1) != moving.end()) {
@@ -216,22 +217,21 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
   for (const int k : WorldSphereIndices(*vkc, *ctx->spheres)) {
     if (role[k] != SphereRole::kSelfOnly) ctx->world_spheres.push_back(k);
   }
-  {
-    std::vector<char> is_object(vkc->model.num_links, 0);
-    for (const VkcObjectLink& l : vkc->object_links) {
-      if (l.link >= 0) is_object[l.link] = 1;
-    }
-    for (const int k : ctx->world_spheres) {
-      if (vkc->constraint != ChainConstraint::kFixed || !is_object[ctx->spheres->link[k]]) {
-        ctx->feasibility_world_spheres.push_back(k);
-      }
+  for (const int k : ctx->world_spheres) {
+    if (vkc->constraint != ChainConstraint::kFixed || !is_object[ctx->spheres->link[k]]) {
+      ctx->feasibility_world_spheres.push_back(k);
     }
   }
   // The robot's own never-checked pairs (SRDF, config) and, unless the robot
   // says otherwise, those built into each other in its home pose.
   std::vector<std::pair<std::string, std::string>> robot_pairs = robot.self_collision_ignore;
   if (robot.excuse_home_pose_contacts) {
-    AUTOMOMA_ASSIGN_OR_RETURN(const auto home, validate::HomePoseContacts(robot));
+    std::vector<std::pair<std::string, std::string>> home;
+    if (robot.home_pose_contacts) {
+      home = *robot.home_pose_contacts;  // found at load
+    } else {
+      AUTOMOMA_ASSIGN_OR_RETURN(home, validate::HomePoseContacts(robot));
+    }
     robot_pairs.insert(robot_pairs.end(), home.begin(), home.end());
   }
   collision::SelfCollisionModel self = collision::MakeSelfCollisionModel(
@@ -315,13 +315,9 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
     // Robot spheres with the activation band η; the moving object's spheres
     // with moving_object_activation (see PlanningContextOptions): same
     // violation (penetration > tolerance), less pull on the chain.
-    std::vector<char> moving_object(vkc->model.num_links, 0);
-    for (const VkcObjectLink& l : vkc->object_links) {
-      if (l.link >= 0) moving_object[l.link] = 1;
-    }
     std::vector<int> robot_world, object_world;
     for (const int k : ctx->world_spheres) {
-      (moving_object[ctx->spheres->link[k]] ? object_world : robot_world).push_back(k);
+      (is_object[ctx->spheres->link[k]] ? object_world : robot_world).push_back(k);
     }
     CollisionTermOptions object_options = options.collision;
     object_options.activation_distance = std::min(options.collision.activation_distance, options.moving_object_activation);
@@ -338,10 +334,6 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
     // the chain open (a door flush with a neighbouring cabinet sits inside
     // the activation band). IK's world cost covers the robot links only; the
     // feasibility check after IK (and trajopt) still sees every world sphere.
-    std::vector<char> is_object(vkc->model.num_links, 0);
-    for (const VkcObjectLink& l : vkc->object_links) {
-      if (l.link >= 0) is_object[l.link] = 1;
-    }
     std::vector<int> robot_spheres;
     for (const int k : ctx->world_spheres) {
       if (!is_object[ctx->spheres->link[k]]) robot_spheres.push_back(k);
@@ -353,10 +345,6 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
     // Floor half-space: robot spheres with the activation band η, the
     // moving object's with moving_object_activation (as the world terms).
     // IK's cost: the robot's spheres only (q_O is held, see above).
-    std::vector<char> is_object(vkc->model.num_links, 0);
-    for (const VkcObjectLink& l : vkc->object_links) {
-      if (l.link >= 0) is_object[l.link] = 1;
-    }
     std::vector<int> robot_floor, object_floor;
     for (const int k : ctx->floor_spheres) (is_object[ctx->spheres->link[k]] ? object_floor : robot_floor).push_back(k);
     CollisionTermOptions object_options = options.collision;
@@ -600,11 +588,8 @@ IkOutcomeStates RunIk(const PlanningContext& ctx, const Vkc& vkc, const Eigen::V
   std::vector<Eigen::VectorXd> feasible;
   double closest_depth = std::numeric_limits<double>::infinity();
   ChainWorkspace chain_ws(vkc);
-  std::vector<int> held;  // the DoFs IK held (object joints at φ, a pinned base)
-  for (const auto& [d, v] : goal->fixed_dofs) held.push_back(d);
-  for (int i = 0; i < vkc.num_dofs(); ++i) {
-    if (vkc.model.lower[i] == vkc.model.upper[i]) held.push_back(i);
-  }
+  std::vector<int> held = ObjectAndPinnedDofs(vkc);  // and the DoFs this goal also fixes
+  for (const auto& [d, v] : extra_fixed) held.push_back(d);
   const int first_round = o.ik_filter_first ? -1 : 0;
   for (int round = first_round; round < 2 && feasible.empty(); ++round) {
     io.costs = round < 0 ? std::vector<std::shared_ptr<const IkCostTerm>>{} : ctx.ik_costs;

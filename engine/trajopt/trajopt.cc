@@ -160,22 +160,15 @@ namespace {
 void CloseChainColumns(const Vkc& vkc, Eigen::MatrixXd& X, Eigen::Index first, Eigen::Index last,
                        const Eigen::VectorXd& weights) {
   if (vkc.num_residuals() == 0) return;
-  const int n = vkc.num_dofs();
-  std::vector<int> held;
-  for (int i = 0; i < n; ++i) {
-    if (i >= n - vkc.num_object_dofs || vkc.model.lower[i] == vkc.model.upper[i]) held.push_back(i);
-  }
+  const std::vector<int> held = ObjectAndPinnedDofs(vkc);
   ChainWorkspace ws(vkc);
-  Eigen::VectorXd x(n);
+  Eigen::VectorXd x(vkc.num_dofs());
   for (Eigen::Index t = first; t <= last; ++t) {
     x = X.col(t);
     CloseChain(vkc, ws, x, held, weights);
     X.col(t) = x;
   }
 }
-
-// Chain errors from FK data (see trajopt.h, "Success").
-ChainError ChainErrorFromData(const Vkc& vkc, const Data& data) { return ChainDriftAfterFk(vkc, data); }
 
 // Options with defaults filled and the built-in terms constructed.
 struct ResolvedOptions {
@@ -238,7 +231,7 @@ std::string CheckProblem(const Vkc& vkc, const TrajoptProblem& p, const TrajoptO
     }
     if (closed) {
       ForwardKinematics(vkc.model, ws.data, x, vkc.X_W_robot_root);
-      const ChainError e = ChainErrorFromData(vkc, ws.data);
+      const ChainDrift e = ChainDriftAfterFk(vkc, ws.data);
       if (std::max(e.position, e.grasp_position) > o.chain_position_tolerance ||
           e.rotation > o.chain_rotation_tolerance) {
         return absl::StrFormat(
@@ -328,13 +321,12 @@ SeedOutcome Assess(const Vkc& vkc, const TrajoptOptions& o, const ResolvedOption
   eval->worst_chain_waypoint = -1;
   double worst = -1.0;
   for (int t = 0; t < T; ++t) {
-    const ChainError e = ChainErrorFromData(vkc, prob.data(t));
+    const ChainDrift e = ChainDriftAfterFk(vkc, prob.data(t));
     // At the object's root: the waypoints are polished onto the manifold
     // after success (close_chain), and the validator checks the grasp.
-    const double d = e.position;
-    eval->max_chain_position_error = std::max(eval->max_chain_position_error, d);
+    eval->max_chain_position_error = std::max(eval->max_chain_position_error, e.position);
     eval->max_chain_rotation_error = std::max(eval->max_chain_rotation_error, e.rotation);
-    const double score = std::max(d / o.chain_position_tolerance, e.rotation / o.chain_rotation_tolerance);
+    const double score = std::max(e.position / o.chain_position_tolerance, e.rotation / o.chain_rotation_tolerance);
     if (score > worst) {
       worst = score;
       eval->worst_chain_waypoint = t;
@@ -543,11 +535,6 @@ void SolveOne(const Vkc& vkc, const TrajoptProblem& p, int problem_index, const 
 
 }  // namespace
 
-ChainError ChainClosureError(const Vkc& vkc, const Eigen::VectorXd& x) {
-  Data data(vkc.model);
-  ForwardKinematics(vkc.model, data, x, vkc.X_W_robot_root);
-  return ChainErrorFromData(vkc, data);
-}
 
 absl::StatusOr<std::vector<TrajoptResult>> OptimizeTrajectories(const Vkc& vkc, std::span<const TrajoptProblem> problems,
                                                                 const TrajoptOptions& options,

@@ -260,10 +260,5 @@ absl::StatusOr<TrajectoryEvaluation> EvaluateTrajectory(
     const Vkc& vkc, const Eigen::MatrixXd& X, const TrajoptOptions& options,
     std::span<const std::shared_ptr<const ResidualTerm>> extra_terms = {});
 
-/// Chain closure errors at one state (see "Success" above): d and θ at F,
-/// and at the grasp (chain_constraint.h). O(links). Allocates a workspace:
-/// for checks, not hot loops.
-using ChainError = ::automoma::ChainDrift;
-ChainError ChainClosureError(const Vkc& vkc, const Eigen::VectorXd& x);
 
 }  // namespace automoma::trajopt

@@ -13,6 +13,7 @@
 #include "absl/strings/str_join.h"
 #include "engine/common/status_macros.h"
 #include "engine/trajopt/trajopt.h"
+#include "engine/vkc/chain_constraint.h"
 
 namespace automoma::validate {
 namespace {
@@ -49,10 +50,10 @@ using LinkIndexPairs = std::vector<std::pair<int, int>>;
 
 // Every link pair that touches at q among those `probe` leaves checked
 // (ExactChecker::CheckSelf stops at the first contact: mask it, look again).
-absl::StatusOr<LinkIndexPairs> TouchingPairs(const KinematicTree& tree, const Model& model,
-                                                               const Eigen::VectorXd& q, collision::LinkPairMask probe,
-                                                               const collision::ExactCheckerOptions& options = {}) {
-  std::vector<std::pair<int, int>> out;
+absl::StatusOr<LinkIndexPairs> TouchingPairs(const KinematicTree& tree, const Model& model, const Eigen::VectorXd& q,
+                                             collision::LinkPairMask probe,
+                                             const collision::ExactCheckerOptions& options = {}) {
+  LinkIndexPairs out;
   Data data(model);
   for (int round = 0; round < model.num_links * model.num_links; ++round) {
     AUTOMOMA_ASSIGN_OR_RETURN(const collision::ExactChecker pc,
@@ -384,9 +385,9 @@ ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::M
     }
   }
   // ---- Drift over the whole trajectory (maxima regardless of the verdict).
-  std::vector<trajopt::ChainError> drift(T);
+  std::vector<ChainDrift> drift(T);
   for (int t = 0; t < T; ++t) {
-    drift[t] = trajopt::ChainClosureError(vkc, X.col(t));
+    drift[t] = ComputeChainDrift(vkc, X.col(t));
     r.max_position_drift = std::max(r.max_position_drift, drift[t].position);
     r.max_rotation_drift = std::max(r.max_rotation_drift, drift[t].rotation);
     r.max_grasp_position_drift = std::max(r.max_grasp_position_drift, drift[t].grasp_position);
@@ -566,9 +567,9 @@ absl::StatusOr<std::vector<std::pair<std::string, std::string>>> HomePoseContact
   return out;
 }
 
-absl::Status WarnHomePoseContacts(RobotDescription& robot) {
-  AUTOMOMA_ASSIGN_OR_RETURN(const auto pairs, HomePoseContacts(robot));
-  for (const auto& [a, b] : pairs) {
+absl::Status FindHomePoseContacts(RobotDescription& robot) {
+  AUTOMOMA_ASSIGN_OR_RETURN(robot.home_pose_contacts, HomePoseContacts(robot));
+  for (const auto& [a, b] : *robot.home_pose_contacts) {
     robot.warnings.push_back(absl::StrCat(
         "links ", a, " and ", b, " touch in the home (retract) pose: ",
         robot.excuse_home_pose_contacts ? "excused from self-collision checks (home_pose_contacts: check keeps them)"

@@ -240,9 +240,10 @@ ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::M
 /// check per touching pair.
 absl::StatusOr<std::vector<std::pair<std::string, std::string>>> HomePoseContacts(const RobotDescription& robot);
 
-/// Appends one warning per HomePoseContacts pair to robot.warnings, saying
-/// whether it is excused (RobotDescription::excuse_home_pose_contacts).
-/// For loaders that report warnings (LoadRobot, `automoma inspect`).
-absl::Status WarnHomePoseContacts(RobotDescription& robot);
+/// HomePoseContacts once, at load: stores them in robot.home_pose_contacts
+/// (so planning contexts need not look again) and appends one warning per
+/// pair to robot.warnings, saying whether it is excused
+/// (RobotDescription::excuse_home_pose_contacts).
+absl::Status FindHomePoseContacts(RobotDescription& robot);
 
 }  // namespace automoma::validate

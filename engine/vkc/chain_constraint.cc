@@ -139,12 +139,11 @@ CloseChainResult CloseChain(const Vkc& vkc, ChainWorkspace& ws, Eigen::VectorXd&
   if (weights.size() == n) inv_w2 = weights.cwiseAbs2().cwiseInverse();
   Eigen::VectorXd h(rows);
   Eigen::MatrixXd J(rows, n);
-  ChainResidual(vkc, ws, x, h);
+  ChainResidual(vkc, ws, x, h, J);  // h and J at the current iterate, one FK each
   const double input_residual = h.lpNorm<Eigen::Infinity>();
   Eigen::VectorXd y = x;
   double residual = input_residual;
   for (int it = 0; it < options.max_iterations && residual > options.residual_tolerance; ++it) {
-    ChainResidual(vkc, ws, y, h, J);
     for (int i = 0; i < n; ++i) {
       if (!free[static_cast<size_t>(i)]) J.col(i).setZero();  // held DoFs take no step
     }
@@ -165,7 +164,7 @@ CloseChainResult CloseChain(const Vkc& vkc, ChainWorkspace& ws, Eigen::VectorXd&
       }
     }
     ++out.iterations;
-    ChainResidual(vkc, ws, y, h);
+    ChainResidual(vkc, ws, y, h, J);
     residual = h.lpNorm<Eigen::Infinity>();
   }
   out.converged = residual <= options.residual_tolerance;
@@ -176,6 +175,15 @@ CloseChainResult CloseChain(const Vkc& vkc, ChainWorkspace& ws, Eigen::VectorXd&
     out.residual = input_residual;
   }
   return out;
+}
+
+std::vector<int> ObjectAndPinnedDofs(const Vkc& vkc) {
+  const int n = vkc.num_dofs();
+  std::vector<int> held;
+  for (int i = 0; i < n; ++i) {
+    if (i >= n - vkc.num_object_dofs || vkc.model.lower[i] == vkc.model.upper[i]) held.push_back(i);
+  }
+  return held;
 }
 
 }  // namespace automoma

@@ -33,6 +33,7 @@
 
 #include <Eigen/Core>
 #include <span>
+#include <vector>
 
 #include "engine/kinematics/model.h"
 #include "engine/vkc/vkc.h"
@@ -127,5 +128,9 @@ struct CloseChainResult {
 /// PointJacobian + a 6×6 solve.
 CloseChainResult CloseChain(const Vkc& vkc, ChainWorkspace& ws, Eigen::VectorXd& x, std::span<const int> held,
                             const Eigen::VectorXd& weights = {}, const CloseChainOptions& options = {});
+
+/// What a polish of a VKC state holds: the object DoFs (the task's φ, the
+/// last num_object_dofs) and every pinned DoF (lower = upper: a fixed base).
+std::vector<int> ObjectAndPinnedDofs(const Vkc& vkc);
 
 }  // namespace automoma

@@ -64,8 +64,11 @@ TEST(HomePoseContacts, TheFoldedTipTouchesTheBase) {
   ignoring.self_collision_ignore = {{"base", "tip"}};
   ASSERT_OK_AND_ASSIGN(const auto ignored, validate::HomePoseContacts(ignoring));
   EXPECT_TRUE(ignored.empty());
-  // The warning names both links.
-  ASSERT_OK(validate::WarnHomePoseContacts(robot));
+  // Found once at load: stored, and the warning names both links.
+  EXPECT_FALSE(robot.home_pose_contacts.has_value());
+  ASSERT_OK(validate::FindHomePoseContacts(robot));
+  ASSERT_TRUE(robot.home_pose_contacts.has_value());
+  EXPECT_EQ(*robot.home_pose_contacts, pairs);
   EXPECT_THAT(robot.warnings, Contains(AllOf(HasSubstr("base"), HasSubstr("tip"), HasSubstr("excused"))));
 }
 
@@ -85,6 +88,10 @@ TEST(HomePoseContacts, ExcusedByDefaultCheckedOnRequest) {
   const validate::ValidationReport excused = ValidateAtHome(LoadFoldingArm(""));
   EXPECT_TRUE(excused.valid) << excused.message;
   EXPECT_TRUE(excused.self_collision_checked);
+  // The same with the pairs found at load (the context takes them as given).
+  RobotDescription loaded = LoadFoldingArm("");
+  ASSERT_OK(validate::FindHomePoseContacts(loaded));
+  EXPECT_TRUE(ValidateAtHome(loaded).valid);
   const RobotDescription strict = LoadFoldingArm("home_pose_contacts: check\n");
   EXPECT_FALSE(strict.excuse_home_pose_contacts);
   const validate::ValidationReport checked = ValidateAtHome(strict);
