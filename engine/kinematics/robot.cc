@@ -490,18 +490,22 @@ std::string DeepestLink(const Model& model) {
   return model.link_names[best];
 }
 
+// XML text rather than a path: the first non-blank character is '<'.
+bool IsXmlText(const std::string& s) {
+  const size_t first = s.find_first_not_of(" \t\r\n");
+  return first != std::string::npos && s[first] == '<';
+}
+
 }  // namespace
 
 bool IsBareUrdf(const std::string& path_or_text) {
-  const size_t first = path_or_text.find_first_not_of(" \t\r\n");
-  if (first != std::string::npos && path_or_text[first] == '<') return true;
-  return path_or_text.size() > 5 && path_or_text.substr(path_or_text.size() - 5) == ".urdf";
+  return IsXmlText(path_or_text) ||
+         (path_or_text.size() > 5 && path_or_text.compare(path_or_text.size() - 5, 5, ".urdf") == 0);
 }
 
 RobotConfig BareUrdfRobotConfig(const std::string& path_or_text) {
   RobotConfig c;
-  const size_t first = path_or_text.find_first_not_of(" \t\r\n");
-  if (first != std::string::npos && path_or_text[first] == '<') {
+  if (IsXmlText(path_or_text)) {
     c.urdf_text = path_or_text;
     c.source = "<inline URDF>";
   } else {
