@@ -11,11 +11,7 @@ add_library(automoma_cli_remote STATIC cli/remote_commands.cc)
 target_link_libraries(automoma_cli_remote PUBLIC automoma_client automoma_cli_commands nlohmann_json::nlohmann_json)
 
 add_library(automoma_cli_generate STATIC cli/generate_command.cc)
-target_link_libraries(automoma_cli_generate PUBLIC automoma_dataset automoma_client)
-if(TARGET automoma_dataset_tasks)
-  target_link_libraries(automoma_cli_generate PUBLIC automoma_dataset_tasks)
-  target_compile_definitions(automoma_cli_generate PRIVATE AUTOMOMA_HAVE_TASK_PLANNER=1)
-endif()
+target_link_libraries(automoma_cli_generate PUBLIC automoma_dataset automoma_client automoma_dataset_tasks)
 
 add_executable(automoma cli/main.cc)
 target_link_libraries(automoma PRIVATE automoma_cli_generate)

@@ -8,7 +8,4 @@ target_link_libraries(automoma_server_lib PUBLIC
 
 add_executable(automoma-server main.cc)
 target_link_libraries(automoma-server PRIVATE automoma_server_lib)
-if(TARGET automoma_dataset_tasks)
-  target_link_libraries(automoma_server_lib PUBLIC automoma_dataset_tasks)
-  target_compile_definitions(automoma_server_lib PRIVATE AUTOMOMA_HAVE_TASK_PLANNER=1)
-endif()
+target_link_libraries(automoma_server_lib PUBLIC automoma_dataset_tasks)

@@ -11,9 +11,7 @@
 #include "engine/common/status_macros.h"
 #include "engine/common/version.h"
 #include "engine/dataset/pipeline.h"
-#ifdef AUTOMOMA_HAVE_TASK_PLANNER
 #include "engine/dataset/task_planner.h"
-#endif
 #include "server/status_conversion.h"
 #include "server/wire_conversion.h"
 
@@ -52,6 +50,15 @@ std::optional<std::chrono::steady_clock::time_point> SteadyDeadline(const grpc::
   const auto now = std::chrono::system_clock::now();
   if (deadline >= now + std::chrono::hours(24 * 365)) return std::nullopt;
   return std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(deadline - now);
+}
+
+// The call's stop: its gRPC deadline and its client's cancel, polled by the
+// engine's loops (IsCancelled is thread-safe and cheap).
+StopCondition CallStop(grpc::CallbackServerContext* context) {
+  StopCondition stop;
+  stop.deadline = SteadyDeadline(*context);
+  stop.callback = [context] { return context->IsCancelled(); };
+  return stop;
 }
 
 }  // namespace
@@ -245,8 +252,7 @@ grpc::ServerUnaryReactor* PlannerService::SolveIk(Context* context, const v1::So
       AUTOMOMA_ASSIGN_OR_RETURN(IkGoal goal, IkGoalFromWire(request->goals(g), call.model, g));
       call.goals.push_back(std::move(goal));
     }
-    call.deadline = SteadyDeadline(*context);
-    call.cancelled = [context] { return context->IsCancelled(); };
+    call.stop = CallStop(context);
     const Model* model = call.model.model;
     const std::shared_ptr<const void> owner = call.model.owner;  // keeps dof_names alive until Finish
     return core_->SubmitIk(std::move(call), [reactor, response, model, owner, metrics = metrics_](
@@ -315,8 +321,7 @@ grpc::ServerUnaryReactor* PlannerService::Plan(Context* context, const v1::PlanR
       AUTOMOMA_ASSIGN_OR_RETURN(tasks::PlanItem item, PlanItemFromWire(request->items(i), vkc->vkc, i));
       call.items.push_back(std::move(item));
     }
-    call.deadline = SteadyDeadline(*context);
-    call.cancelled = [context] { return context->IsCancelled(); };
+    call.stop = CallStop(context);
     return core_->SubmitPlan(std::move(call), [reactor, response, vkc, metrics = metrics_](
                                                   absl::StatusOr<std::vector<tasks::PlanResult>> results) {
       if (!results.ok()) {
@@ -395,14 +400,10 @@ class DatasetReactor : public grpc::ServerWriteReactor<v1::DatasetProgress> {
   void Run() {
     RunOptions options;
     options.resume = resume_;
-    options.cancel = &cancel_;
-#ifdef AUTOMOMA_HAVE_TASK_PLANNER
+    options.stop.flag = &cancel_;
     options.planner = MakeTaskPlanner(job_);
     options.planner_name = "tasks";
-#endif
-    absl::StatusOr<JobSummary> summary =
-        options.planner ? RunJob(job_, options, [this](const JobProgress& p) { Post(ToWire(p)); })
-                        : absl::UnimplementedError("this build has no engine/tasks planner");
+    absl::StatusOr<JobSummary> summary = RunJob(job_, options, [this](const JobProgress& p) { Post(ToWire(p)); });
     v1::DatasetProgress last;
     absl::Status status = summary.status();
     if (summary.ok()) {

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <condition_variable>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -99,13 +98,12 @@ ServerCore::~ServerCore() {
 // Latches the stop of a batched call: once its deadline passes or its client
 // goes away it stays stopped, and says which of the two it was.
 struct CallStopLatch {
-  bool Stopped(const std::optional<std::chrono::steady_clock::time_point>& deadline,
-               const std::function<bool()>& cancelled) {
+  bool Stopped(const StopCondition& stop) {
     if (stopped.load(std::memory_order_relaxed)) return true;
-    if (cancelled && cancelled()) {
+    if (stop.Cancelled()) {
       client_cancelled = true;
       stopped = true;
-    } else if (deadline && std::chrono::steady_clock::now() >= *deadline) {
+    } else if (stop.Expired()) {
       stopped = true;
     }
     return stopped.load(std::memory_order_relaxed);
@@ -119,12 +117,36 @@ struct CallStopLatch {
   std::atomic<bool> client_cancelled{false};
 };
 
+// The stop of one engine call serving several client calls: it stops once
+// every call has stopped (each by its own deadline or cancel), and at the
+// latest of their deadlines when all have one.
+template <typename CallState>
+StopCondition BatchStop(const std::vector<CallState*>& calls) {
+  StopCondition stop;
+  bool all_have_deadlines = true;
+  for (const CallState* c : calls) {
+    if (!c->call.stop.deadline) {
+      all_have_deadlines = false;
+    } else if (!stop.deadline || *stop.deadline < *c->call.stop.deadline) {
+      stop.deadline = c->call.stop.deadline;
+    }
+  }
+  if (!all_have_deadlines) stop.deadline.reset();
+  stop.callback = [calls] {
+    for (CallState* c : calls) {
+      if (!c->Stopped()) return false;
+    }
+    return true;
+  };
+  return stop;
+}
+
 struct ServerCore::IkCallState {
   IkCall call;
   IkDone done;
   CallStopLatch stop;
 
-  bool Stopped() { return stop.Stopped(call.deadline, call.cancelled); }
+  bool Stopped() { return stop.Stopped(call.stop); }
   absl::Status StopStatus() const { return stop.Status("SolveIk", call.goals.size(), "goals were solved"); }
 };
 
@@ -191,25 +213,12 @@ void ServerCore::SolveIkBatch(std::span<const BatchItem<IkWorkItem>> items, std:
   IkOptions options = first.options;
   options.num_threads = 1;  // parallelism comes from the batch workers
   if (std::isfinite(options.time_budget_s)) options.time_budget_s *= static_cast<double>(goals.size());
-  IkCancel cancel;
-  cancel.callback = [&calls] {
-    for (IkCallState* c : calls) {
-      if (!c->Stopped()) return false;
-    }
-    return true;
-  };
-  bool all_have_deadlines = true;
-  std::chrono::steady_clock::time_point latest = std::chrono::steady_clock::time_point::min();
-  for (IkCallState* c : calls) {
-    if (!c->call.deadline) all_have_deadlines = false;
-    else latest = std::max(latest, *c->call.deadline);
-  }
-  if (all_have_deadlines) cancel.deadline = latest;
+  const StopCondition stop = BatchStop(calls);
   absl::StatusOr<std::vector<IkResult>> solved =
       first.collision != nullptr
-          ? tasks::SolveCollisionFreeIk(*first.model.model, first.model.vkc, *first.collision, goals, options, cancel)
-      : first.model.vkc != nullptr ? SolveVkcIk(*first.model.vkc, goals, options, cancel)
-                                   : SolveIk(*first.model.model, goals, options, cancel);
+          ? tasks::SolveCollisionFreeIk(*first.model.model, first.model.vkc, *first.collision, goals, options, stop)
+      : first.model.vkc != nullptr ? SolveVkcIk(*first.model.vkc, goals, options, stop)
+                                   : SolveIk(*first.model.model, goals, options, stop);
   for (size_t k = 0; k < slots.size(); ++k) {
     if (solved.ok()) {
       results[slots[k]] = std::move((*solved)[k]);
@@ -573,7 +582,7 @@ struct ServerCore::PlanCallState {
   std::shared_ptr<const tasks::PlanningContext> context;
   CallStopLatch stop;
 
-  bool Stopped() { return stop.Stopped(call.deadline, call.cancelled); }
+  bool Stopped() { return stop.Stopped(call.stop); }
   absl::Status StopStatus() const { return stop.Status("Plan", call.items.size(), "items were planned"); }
 };
 
@@ -657,33 +666,8 @@ void ServerCore::PlanBatch(std::span<const BatchItem<PlanWorkItem>> items, std::
   PlanCallState& first = *calls.front();
   tasks::PlanOptions options = first.call.options;
   options.num_threads = 1;
-  options.deadline.reset();
-  bool all_have_deadlines = true;
-  for (PlanCallState* c : calls) {
-    if (!c->call.deadline) all_have_deadlines = false;
-    else options.deadline = options.deadline ? std::max(*options.deadline, *c->call.deadline) : *c->call.deadline;
-  }
-  if (!all_have_deadlines) options.deadline.reset();
-  // PlanTasks takes a flag: a watcher raises it once every call of the batch has stopped.
-  std::atomic<bool> cancel{false}, finished{false};
-  std::mutex mu;
-  std::condition_variable cv;
-  std::thread watcher([&] {
-    std::unique_lock lock(mu);
-    while (!finished) {
-      cv.wait_for(lock, std::chrono::milliseconds(10));
-      bool all = true;
-      for (PlanCallState* c : calls) all = all && c->Stopped();
-      if (all) cancel = true;
-    }
-  });
-  absl::StatusOr<std::vector<tasks::PlanResult>> planned = tasks::PlanTasks(*first.context, batch, options, &cancel);
-  {
-    std::lock_guard lock(mu);
-    finished = true;
-  }
-  cv.notify_all();
-  watcher.join();
+  absl::StatusOr<std::vector<tasks::PlanResult>> planned =
+      tasks::PlanTasks(*first.context, batch, options, BatchStop(calls));
   for (size_t k = 0; k < slots.size(); ++k) {
     if (planned.ok()) {
       results[slots[k]] = std::move((*planned)[k]);

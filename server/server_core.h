@@ -105,10 +105,8 @@ struct IkCall {
   std::string object_element;
   std::shared_ptr<const tasks::IkCollisionModel> collision;
   std::shared_ptr<const LoadedScene> scene;  // held while the call runs
-  /// Absolute deadline of the call (the gRPC deadline), if any.
-  std::optional<std::chrono::steady_clock::time_point> deadline;
-  /// Polled while queued and solving: true once the client has gone.
-  std::function<bool()> cancelled;
+  /// The call's deadline and client cancel, polled while queued and solving.
+  StopCondition stop;
 };
 
 /// Per-goal results in goal order, or DEADLINE_EXCEEDED / CANCELLED when the
@@ -134,9 +132,9 @@ struct PlanCall {
   std::string scene_id;        // empty: free space
   std::string object_element;  // scene element that is the manipulated object
   std::vector<tasks::PlanItem> items;
-  tasks::PlanOptions options;  // deadline set from `deadline`; num_threads is the server's
-  std::optional<std::chrono::steady_clock::time_point> deadline;
-  std::function<bool()> cancelled;
+  tasks::PlanOptions options;  // num_threads is the server's
+  /// The call's deadline and client cancel, polled while queued and planning.
+  StopCondition stop;
 };
 using PlanDone = std::function<void(absl::StatusOr<std::vector<tasks::PlanResult>>)>;
 

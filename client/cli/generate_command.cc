@@ -11,9 +11,7 @@
 #include "engine/dataset/job.h"
 #include "engine/dataset/manifest.h"
 #include "engine/dataset/pipeline.h"
-#ifdef AUTOMOMA_HAVE_TASK_PLANNER
 #include "engine/dataset/task_planner.h"
-#endif
 
 namespace automoma::cli {
 namespace {
@@ -32,7 +30,6 @@ std::string Duration(double s) {
 absl::StatusOr<UnitPlanner> MakePlanner(const GenerateArgs& args, const ValidatedJob& job) {
   if (args.planner == "synthetic") return MakeSyntheticPlanner(args.synthetic_delay_ms);
   if (args.planner == "tasks") {
-#ifdef AUTOMOMA_HAVE_TASK_PLANNER
     TaskPlannerOptions options;
     if (args.ik_order == "costs-first") {
       options.plan.ik_filter_first = false;
@@ -40,11 +37,6 @@ absl::StatusOr<UnitPlanner> MakePlanner(const GenerateArgs& args, const Validate
       return absl::InvalidArgumentError(absl::StrCat("unknown --ik-order '", args.ik_order, "' (costs-first | filter-first)"));
     }
     return MakeTaskPlanner(job, options);
-#else
-    (void)job;
-    return absl::UnimplementedError(
-        "this build has no engine/tasks planner; --planner synthetic runs the pipeline with stand-in data");
-#endif
   }
   return absl::InvalidArgumentError(absl::StrCat("unknown --planner '", args.planner, "' (tasks | synthetic)"));
 }
@@ -105,7 +97,7 @@ absl::Status RunGenerate(const GenerateArgs& args, std::ostream& out, std::ostre
   options.num_threads = args.num_threads;
   options.planner = std::move(planner);
   options.planner_name = args.planner;
-  options.cancel = &g_stop;
+  options.stop.flag = &g_stop;
   std::signal(SIGINT, OnStopSignal);
   std::signal(SIGTERM, OnStopSignal);
   bool printed = false;

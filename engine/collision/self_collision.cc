@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
-#include <random>
 #include <sstream>
 
 #include "absl/strings/str_cat.h"
+#include "engine/common/random.h"
 #include "engine/common/status_macros.h"
 
 namespace automoma::collision {
@@ -103,8 +103,7 @@ int IgnoreAlwaysColliding(const Model& model, const SphereModel& spheres, const 
       if (spheres.num_link_spheres(b) > 0 && !mask.ignored(a, b)) candidates.emplace_back(a, b);
     }
   }
-  std::mt19937_64 rng(options.seed);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Rng rng(options.seed);
   SphereWorkspace ws(model, spheres);
   Eigen::VectorXd q(model.num_dofs);
   const double* c = ws.centers_W.data();
@@ -118,7 +117,7 @@ int IgnoreAlwaysColliding(const Model& model, const SphereModel& spheres, const 
         hi = std::isfinite(hi) ? hi : range;
         if (lo > hi) std::swap(lo, hi);
       }
-      q[d] = lo + (hi - lo) * unit(rng);
+      q[d] = rng.Uniform(lo, hi);
     }
     UpdateSpheres(model, spheres, q, ws);
     size_t w = 0;

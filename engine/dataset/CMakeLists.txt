@@ -5,9 +5,6 @@ target_link_libraries(automoma_dataset
   PUBLIC automoma_common automoma_version automoma_kinematics automoma_objects automoma_scene automoma_vkc
   PRIVATE ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
 
-# The engine/tasks planner behind the pipeline's UnitPlanner seam, once the
-# planner implementation exists.
-if(TARGET automoma_tasks AND EXISTS ${PROJECT_SOURCE_DIR}/engine/tasks/planner.cc)
-  add_library(automoma_dataset_tasks STATIC task_planner.cc)
-  target_link_libraries(automoma_dataset_tasks PUBLIC automoma_dataset automoma_tasks)
-endif()
+# The engine/tasks planner behind the pipeline's UnitPlanner seam.
+add_library(automoma_dataset_tasks STATIC task_planner.cc)
+target_link_libraries(automoma_dataset_tasks PUBLIC automoma_dataset automoma_tasks)

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "absl/strings/str_cat.h"
+#include "engine/common/random.h"
 #include "engine/common/sha256.h"
 #include "engine/common/status_macros.h"
 #include "engine/common/version.h"
@@ -25,15 +26,6 @@ using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
-uint64_t SplitMix64Next(uint64_t& state) {
-  uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-// Uniform in [0, 1), the same on every platform (unlike <random> distributions).
-double Uniform01(uint64_t& state) { return static_cast<double>(SplitMix64Next(state) >> 11) * 0x1.0p-53; }
 
 void PoseRow(const Eigen::Isometry3d& X, RowMatrix& m, Eigen::Index row) {
   const Eigen::Quaterniond q(X.linear());
@@ -294,7 +286,7 @@ std::vector<SceneSummary> SummarizeManifest(const Manifest& manifest) {
 
 UnitPlanner MakeSyntheticPlanner(int delay_ms) {
   return [delay_ms](const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
-                    const std::atomic<bool>* cancel) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
+                    const StopCondition& stop) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
     const Vkc& vkc = *unit.vkc;
     const Model& model = vkc.model;
     const int n = vkc.num_dofs(), nr = vkc.num_base_dofs + vkc.num_arm_dofs;
@@ -303,7 +295,7 @@ UnitPlanner MakeSyntheticPlanner(int delay_ms) {
     constexpr int kT = 32;
     std::vector<PlannedTrajectory> out;
     for (const uint64_t seed : seeds) {
-      if (cancel != nullptr && cancel->load()) return absl::CancelledError("cancelled");
+      if (stop.Cancelled()) return absl::CancelledError("cancelled");
       if (delay_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
       uint64_t state = seed;
       PlannedTrajectory plan;
@@ -314,8 +306,8 @@ UnitPlanner MakeSyntheticPlanner(int delay_ms) {
       for (int i = 0; i < nr; ++i) {
         const double lo = std::isfinite(model.lower[i]) ? model.lower[i] : -1.0;
         const double hi = std::isfinite(model.upper[i]) ? model.upper[i] : 1.0;
-        a[i] = lo + (hi - lo) * Uniform01(state);
-        b[i] = lo + (hi - lo) * Uniform01(state);
+        a[i] = lo + (hi - lo) * UnitDouble(SplitMix64Next(state));
+        b[i] = lo + (hi - lo) * UnitDouble(SplitMix64Next(state));
       }
       a.tail(n - nr) = q_O0;
       b.tail(n - nr) = q_O1;
@@ -464,7 +456,7 @@ absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& opt
 
     std::vector<uint64_t> seeds(config.trajectories_per_unit);
     for (int i = 0; i < config.trajectories_per_unit; ++i) seeds[i] = ItemSeed(unit.seed, i);
-    AUTOMOMA_ASSIGN_OR_RETURN(const std::vector<PlannedTrajectory> plans, options.planner(pu, seeds, options.cancel));
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::vector<PlannedTrajectory> plans, options.planner(pu, seeds, options.stop));
     if (plans.size() != seeds.size()) {
       return absl::InternalError(absl::StrCat("planner returned ", plans.size(), " results for ", seeds.size(),
                                               " seeds in unit ", unit.id));
@@ -563,12 +555,12 @@ absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& opt
   std::atomic<bool> failed{false};
   auto worker = [&]() {
     while (true) {
-      if (failed.load() || (options.cancel != nullptr && options.cancel->load())) return;
+      if (failed.load() || options.stop.Cancelled()) return;
       const size_t i = next.fetch_add(1);
       if (i >= todo.size()) return;
       absl::Status status = run_unit(job.units[todo[i]]);
       if (!status.ok()) {
-        if (options.cancel != nullptr && options.cancel->load() && absl::IsCancelled(status)) return;
+        if (options.stop.Cancelled() && absl::IsCancelled(status)) return;
         std::lock_guard<std::mutex> lock(mutex);
         if (first_error.ok()) first_error = status;
         failed = true;
@@ -612,7 +604,7 @@ absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& opt
   summary.elapsed_s = Seconds(start);
   summary.valid_per_s = summary.elapsed_s > 0 ? summary.valid_this_run / summary.elapsed_s : 0;
   summary.valid_per_h = 3600.0 * summary.valid_per_s;
-  summary.cancelled = options.cancel != nullptr && options.cancel->load() &&
+  summary.cancelled = options.stop.Cancelled() &&
                       static_cast<int>(manifest.files.size()) < num_units;
   summary.output_dir = out_dir;
   summary.manifest_path = manifest_path;

@@ -58,6 +58,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "engine/common/stop.h"
 #include "engine/dataset/job.h"
 #include "engine/dataset/manifest.h"
 #include "engine/vkc/vkc.h"
@@ -100,9 +101,9 @@ struct PlannedTrajectory {
 /// The planner seam: plans `seeds.size()` items of a unit, one result per
 /// seed in seed order; a status only for errors that doom the unit (bad
 /// inputs, cancellation). Must be deterministic in the seeds and safe to call
-/// from several threads at once (different units).
+/// from several threads at once (different units); `stop` is the job's.
 using UnitPlanner = std::function<absl::StatusOr<std::vector<PlannedTrajectory>>(
-    const PlanningUnit& unit, const std::vector<uint64_t>& seeds, const std::atomic<bool>* cancel)>;
+    const PlanningUnit& unit, const std::vector<uint64_t>& seeds, const StopCondition& stop)>;
 
 /// A deterministic stand-in planner for tests and pipeline benchmarks: NOT
 /// physically valid data (the chain is not closed; files say planner
@@ -117,7 +118,7 @@ struct RunOptions {
   bool resume = false;
   int num_threads = 1;             // units planned concurrently
   std::string output_dir;          // overrides the job's output.dir when non-empty
-  const std::atomic<bool>* cancel = nullptr;  // stops before the next unit (and inside the planner)
+  StopCondition stop;  // cancel: stops before the next unit and inside the planner (not an error)
   UnitPlanner planner;             // required
   std::string planner_name = "unnamed";  // recorded in the manifest; resume requires the same
 };

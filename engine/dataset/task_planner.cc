@@ -19,7 +19,7 @@ using ContextGetter =
 // PlanWithGraspSwitch call per seed (task_planner.h).
 absl::StatusOr<std::vector<PlannedTrajectory>> PlanGraspSwitchUnit(const PlanningUnit& unit,
                                                                    const std::vector<uint64_t>& seeds,
-                                                                   const std::atomic<bool>* cancel,
+                                                                   const StopCondition& stop,
                                                                    const tasks::PlanOptions& plan,
                                                                    const tasks::GraspSwitchOptions& switch_options,
                                                                    const ContextGetter& get_context) {
@@ -40,11 +40,11 @@ absl::StatusOr<std::vector<PlannedTrajectory>> PlanGraspSwitchUnit(const Plannin
   AUTOMOMA_ASSIGN_OR_RETURN(item.goal_object, ObjectValuesToVkc(*unit.vkc, unit.goal_values));
   std::vector<PlannedTrajectory> out;
   for (const uint64_t seed : seeds) {
-    if (cancel != nullptr && cancel->load()) return absl::CancelledError("cancelled");
+    if (stop.Cancelled()) return absl::CancelledError("cancelled");
     tasks::PlanOptions item_options = plan;
     item_options.random_seed = seed;
     AUTOMOMA_ASSIGN_OR_RETURN(tasks::GraspSwitchResult r,
-                              tasks::PlanWithGraspSwitch(raw, item, world, item_options, switch_options, cancel));
+                              tasks::PlanWithGraspSwitch(raw, item, world, item_options, switch_options, stop));
     if (r.plan.status == tasks::PlanStatus::kCancelled) return absl::CancelledError("cancelled");
     PlannedTrajectory p;
     p.valid = r.plan.status == tasks::PlanStatus::kSuccess;
@@ -97,7 +97,7 @@ UnitPlanner MakeTaskPlanner(const ValidatedJob& job, const TaskPlannerOptions& o
   if (!validate::FindHomePoseContacts(*robot).ok()) robot->home_pose_contacts.reset();
   return [cache, plan, context_options, switch_options, max_contexts, robot](
              const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
-             const std::atomic<bool>* cancel) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
+             const StopCondition& stop) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
     auto get_context =
         [&](const std::shared_ptr<const Vkc>& vkc) -> absl::StatusOr<std::shared_ptr<const tasks::PlanningContext>> {
       {
@@ -114,7 +114,7 @@ UnitPlanner MakeTaskPlanner(const ValidatedJob& job, const TaskPlannerOptions& o
       if (cache->contexts.size() > max_contexts) cache->contexts.pop_front();
       return context;
     };
-    if (unit.unit->grasp_switch) return PlanGraspSwitchUnit(unit, seeds, cancel, plan, switch_options, get_context);
+    if (unit.unit->grasp_switch) return PlanGraspSwitchUnit(unit, seeds, stop, plan, switch_options, get_context);
     AUTOMOMA_ASSIGN_OR_RETURN(const std::shared_ptr<const tasks::PlanningContext> context, get_context(unit.vkc));
     tasks::PlanItem item;
     if (unit.unit->goal_object_pose) {
@@ -131,12 +131,12 @@ UnitPlanner MakeTaskPlanner(const ValidatedJob& job, const TaskPlannerOptions& o
     }
     std::vector<PlannedTrajectory> out;
     for (const uint64_t seed : seeds) {
-      if (cancel != nullptr && cancel->load()) return absl::CancelledError("cancelled");
+      if (stop.Cancelled()) return absl::CancelledError("cancelled");
       tasks::PlanOptions item_options = plan;
       item_options.random_seed = seed;
       AUTOMOMA_ASSIGN_OR_RETURN(std::vector<tasks::PlanResult> results,
                                 tasks::PlanTasks(*context, std::span<const tasks::PlanItem>(&item, 1), item_options,
-                                                 cancel));
+                                                 stop));
       if (results.size() != 1) return absl::InternalError("PlanTasks returned no result for one item");
       tasks::PlanResult& r = results[0];
       if (r.status == tasks::PlanStatus::kCancelled) return absl::CancelledError("cancelled");

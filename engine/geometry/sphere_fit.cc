@@ -6,11 +6,11 @@
 #include <numeric>
 #include <optional>
 #include <queue>
-#include <random>
 #include <utility>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "engine/common/random.h"
 #include "engine/common/status_macros.h"
 #include "engine/geometry/mesh_distance.h"
 
@@ -419,11 +419,11 @@ std::vector<Sphere> KMeansFit(const Solid& solid, const std::vector<Candidate>& 
                               const std::vector<Eigen::Vector3d>& samples,
                               const SphereFitOptions& o) {
   auto run = [&](int k) {
-    std::mt19937_64 rng(o.seed);
+    Rng rng(o.seed);
     std::vector<Eigen::Vector3d> centres;
     // k-means++ seeding.
     std::vector<double> d2(lattice.size(), kInf);
-    centres.push_back(lattice[rng() % lattice.size()].centre);
+    centres.push_back(lattice[rng.Next() % lattice.size()].centre);
     while (static_cast<int>(centres.size()) < k) {
       double total = 0.0;
       for (size_t i = 0; i < lattice.size(); ++i) {
@@ -431,7 +431,7 @@ std::vector<Sphere> KMeansFit(const Solid& solid, const std::vector<Candidate>& 
         total += d2[i];
       }
       if (!(total > 0.0)) break;
-      double u = std::uniform_real_distribution<double>(0.0, total)(rng);
+      double u = rng.Uniform(0.0, total);
       size_t pick = 0;
       for (; pick + 1 < lattice.size() && u > d2[pick]; ++pick) u -= d2[pick];
       centres.push_back(lattice[pick].centre);

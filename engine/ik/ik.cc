@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "absl/strings/str_cat.h"
+#include "engine/common/random.h"
 #include "engine/common/status_macros.h"
 #include "engine/ik/ik_cluster.h"
 #include "engine/ik/ik_solver_internal.h"
@@ -65,19 +66,17 @@ bool AdvancePrefix(GoalState& st, const JointMetric& metric, const IkOptions& o,
   return st.prefix_end == num_waves;
 }
 
-absl::StatusOr<std::vector<IkResult>> Solve(const Model& model, const Vkc* vkc, std::span<const IkGoal> goals,
-                                            const IkOptions& options, const IkCancel& cancel) {
-  const Clock::time_point start = Clock::now();
-  AUTOMOMA_RETURN_IF_ERROR(ValidateIkOptions(model, options));
-  const Context ctx = ik_internal::MakeContext(model, vkc, options);
-  const JointMetric metric = JointMetric::ForModel(model, ctx.weights);
-  const int n = model.num_dofs;
-
-  std::vector<IkResult> results(goals.size());
-  std::vector<CompiledGoal> compiled;
-  std::vector<int> goal_index;  // compiled → original index
-  std::vector<int> stream_key;  // compiled → random stream key (IkGoal::stream_index)
+// The goals that compile, with their original index and random-stream key
+// (IkGoal::stream_index when set); the others are marked kInvalid.
+struct CompiledGoals {
+  std::vector<CompiledGoal> goals;
+  std::vector<int> original_index;
+  std::vector<int> stream_key;
   int max_rows = 1;
+};
+
+CompiledGoals CompileGoals(const Context& ctx, std::span<const IkGoal> goals, std::vector<IkResult>& results) {
+  CompiledGoals out;
   for (size_t g = 0; g < goals.size(); ++g) {
     absl::StatusOr<CompiledGoal> c = ik_internal::CompileGoal(ctx, goals[g]);
     if (!c.ok()) {
@@ -85,70 +84,75 @@ absl::StatusOr<std::vector<IkResult>> Solve(const Model& model, const Vkc* vkc, 
       results[g].message = std::string(c.status().message());
       continue;
     }
-    max_rows = std::max(max_rows, c->num_rows);
-    compiled.push_back(*std::move(c));
-    goal_index.push_back(static_cast<int>(g));
-    stream_key.push_back(goals[g].stream_index >= 0 ? goals[g].stream_index : static_cast<int>(g));
+    out.max_rows = std::max(out.max_rows, c->num_rows);
+    out.goals.push_back(*std::move(c));
+    out.original_index.push_back(static_cast<int>(g));
+    out.stream_key.push_back(goals[g].stream_index >= 0 ? goals[g].stream_index : static_cast<int>(g));
   }
-  const int G = static_cast<int>(compiled.size());
-  if (G == 0) return results;
+  return out;
+}
 
+// The seeds [first, end) of one wave of one goal, stopping early once the
+// wave alone has enough unique solutions or a stop is seen.
+WaveRecord SolveWave(const Context& ctx, const JointMetric& metric, const IkOptions& options,
+                     const CompiledGoal& goal, int stream_key, int first, int end, ik_internal::Workspace& ws,
+                     StopPoller& stop) {
+  WaveRecord rec;
+  std::vector<Eigen::VectorXd> wave_unique;
+  Eigen::VectorXd x(ctx.model->num_dofs);
+  for (int s = first; s < end; ++s) {
+    const Clock::time_point ts = Clock::now();
+    ik_internal::MakeSeed(ctx, goal, stream_key, s, x);
+    const ik_internal::SeedResult sr = ik_internal::SolveSeed(ctx, goal, ws, x, stop);
+    ++rec.seeds_tried;
+    if (sr.success) {
+      IkSolution sol;
+      ik_internal::WrapContinuous(ctx, x);
+      sol.q = x;
+      sol.position_error = sr.errors.position;
+      sol.rotation_error = sr.errors.rotation;
+      sol.cost = sr.errors.cost;
+      sol.seed_index = s;
+      sol.iterations = sr.iterations;
+      sol.time_s = Seconds(Clock::now() - ts);
+      if (IsUnique(metric, wave_unique, sol.q, options.unique_distance)) wave_unique.push_back(sol.q);
+      rec.solutions.push_back(std::move(sol));
+    }
+    if (sr.exit == ik_internal::SeedExit::kStopped) {
+      rec.interrupted = true;  // even a success here would have converged further
+      break;
+    }
+    if (options.enough_solutions > 0 && static_cast<int>(wave_unique.size()) >= options.enough_solutions) break;
+  }
+  return rec;
+}
+
+// Work items are (wave, goal) pairs in wave-major order, taken by every
+// thread from one counter; a goal's later waves are skipped once its
+// complete prefix has enough solutions. Returns why it stopped, if it did.
+StopReason RunWaves(const Context& ctx, const JointMetric& metric, const IkOptions& options,
+                    const CompiledGoals& compiled, const StopCondition& stop, std::vector<GoalState>& states) {
+  const int G = static_cast<int>(compiled.goals.size());
   const int S = options.seeds_per_wave;
   const int W = (options.num_seeds + S - 1) / S;
-  std::vector<GoalState> states(G);
-
-  std::optional<Clock::time_point> deadline = cancel.deadline;
-  if (std::isfinite(options.time_budget_s)) {
-    const auto budget = start + std::chrono::duration_cast<Clock::duration>(
-                                    std::chrono::duration<double>(options.time_budget_s));
-    deadline = deadline.has_value() ? std::min(*deadline, budget) : budget;
-  }
-  std::atomic<int> stop_reason{0};
+  std::atomic<int> latch{0};
   std::atomic<int> unresolved{G};  // goals that may still need waves
   std::atomic<int64_t> next{0};
   const int64_t total = static_cast<int64_t>(G) * W;
 
   auto worker = [&] {
-    ik_internal::Workspace ws(ctx, max_rows);
-    ik_internal::StopCheck stop(cancel, deadline, &stop_reason);
-    Eigen::VectorXd x(n);
-    std::vector<Eigen::VectorXd> wave_unique;
-    while (stop_reason.load(std::memory_order_relaxed) == 0 && unresolved.load(std::memory_order_relaxed) > 0) {
+    ik_internal::Workspace ws(ctx, compiled.max_rows);
+    StopPoller poller(stop, &latch);
+    while (latch.load(std::memory_order_relaxed) == 0 && unresolved.load(std::memory_order_relaxed) > 0) {
       const int64_t u = next.fetch_add(1);
       if (u >= total) break;
       const int w = static_cast<int>(u / G);
       const int gi = static_cast<int>(u % G);
       GoalState& st = states[gi];
       if (w > st.resolved_wave.load()) continue;
-      const CompiledGoal& goal = compiled[gi];
-      WaveRecord rec;
-      wave_unique.clear();
       const Clock::time_point t0 = Clock::now();
-      const int s_end = std::min(options.num_seeds, (w + 1) * S);
-      for (int s = w * S; s < s_end; ++s) {
-        const Clock::time_point ts = Clock::now();
-        ik_internal::MakeSeed(ctx, goal, stream_key[gi], s, x);
-        const ik_internal::SeedResult sr = ik_internal::SolveSeed(ctx, goal, ws, x, stop);
-        ++rec.seeds_tried;
-        if (sr.success) {
-          IkSolution sol;
-          ik_internal::WrapContinuous(ctx, x);
-          sol.q = x;
-          sol.position_error = sr.errors.position;
-          sol.rotation_error = sr.errors.rotation;
-          sol.cost = sr.errors.cost;
-          sol.seed_index = s;
-          sol.iterations = sr.iterations;
-          sol.time_s = Seconds(Clock::now() - ts);
-          if (IsUnique(metric, wave_unique, sol.q, options.unique_distance)) wave_unique.push_back(sol.q);
-          rec.solutions.push_back(std::move(sol));
-        }
-        if (sr.exit == ik_internal::SeedExit::kStopped) {
-          rec.interrupted = true;  // even a success here would have converged further
-          break;
-        }
-        if (options.enough_solutions > 0 && static_cast<int>(wave_unique.size()) >= options.enough_solutions) break;
-      }
+      WaveRecord rec = SolveWave(ctx, metric, options, compiled.goals[gi], compiled.stream_key[gi], w * S,
+                                 std::min(options.num_seeds, (w + 1) * S), ws, poller);
       const double dt = Seconds(Clock::now() - t0);
       std::lock_guard<std::mutex> lock(st.mutex);
       rec.done = true;
@@ -162,57 +166,75 @@ absl::StatusOr<std::vector<IkResult>> Solve(const Model& model, const Vkc* vkc, 
   int threads = options.num_threads > 0 ? options.num_threads
                                         : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = static_cast<int>(std::min<int64_t>(threads, total));
-  {
-    std::vector<std::thread> pool;
-    pool.reserve(threads - 1);
-    for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-    worker();
-    for (std::thread& t : pool) t.join();
-  }
+  std::vector<std::thread> pool;
+  pool.reserve(threads - 1);
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  return LatchedReason(latch);
+}
 
-  // ---- Assemble per goal.
-  const int reason = stop_reason.load();
+// One goal's result from its accounted waves: the unique solutions of the
+// complete prefix (or of everything that ran, when a stop cut it short),
+// clustered to max_clusters representatives.
+void AssembleResult(const JointMetric& metric, const IkOptions& options, GoalState& st, int num_waves,
+                    int stream_key, StopReason stop_reason, IkResult& res) {
+  const int resolved = st.resolved_wave.load();
+  const bool complete = resolved != INT_MAX || st.prefix_end == num_waves;
+  const int last = resolved != INT_MAX ? resolved : static_cast<int>(st.waves.size()) - 1;
+  std::vector<IkSolution> sols;
+  for (int w = 0; w <= last; ++w) {
+    const WaveRecord& rec = st.waves[w];
+    if (!rec.done) continue;
+    if (complete && w >= st.prefix_end && resolved == INT_MAX) continue;
+    res.seeds_tried += rec.seeds_tried;
+    for (const IkSolution& s : rec.solutions) sols.push_back(s);
+  }
+  res.num_converged = static_cast<int>(sols.size());
+  res.interrupted = !complete;
+  res.solve_time_s = st.compute_time_s;
+  Eigen::MatrixXd Q(metric.weights.size(), sols.size());
+  for (size_t j = 0; j < sols.size(); ++j) Q.col(j) = sols[j].q;
+  const std::vector<int> unique = UniqueColumns(metric, Q, options.unique_distance);
+  res.num_unique = static_cast<int>(unique.size());
+  if (options.max_clusters > 0 && static_cast<int>(unique.size()) > options.max_clusters) {
+    Eigen::MatrixXd U(Q.rows(), unique.size());
+    for (size_t j = 0; j < unique.size(); ++j) U.col(j) = Q.col(unique[j]);
+    const Clustering c =
+        KMeansPlusPlus(metric, U, options.max_clusters, options.cluster_seed ^ (kGoldenGamma * (stream_key + 1)));
+    for (size_t k = 0; k < c.representatives.size(); ++k) {
+      IkSolution s = sols[unique[c.representatives[k]]];
+      s.cluster_size = c.cluster_size[k];
+      res.solutions.push_back(std::move(s));
+    }
+  } else {
+    for (int j : unique) res.solutions.push_back(sols[j]);
+  }
+  if (!res.solutions.empty()) {
+    res.outcome = IkOutcome::kSuccess;
+  } else if (!complete) {
+    res.outcome = stop_reason == StopReason::kCancelled ? IkOutcome::kCancelled : IkOutcome::kTimedOut;
+  } else {
+    res.outcome = IkOutcome::kIkFail;
+  }
+}
+
+absl::StatusOr<std::vector<IkResult>> Solve(const Model& model, const Vkc* vkc, std::span<const IkGoal> goals,
+                                            const IkOptions& options, const StopCondition& caller_stop) {
+  const StopCondition stop = caller_stop.WithBudget(options.time_budget_s);
+  AUTOMOMA_RETURN_IF_ERROR(ValidateIkOptions(model, options));
+  const Context ctx = ik_internal::MakeContext(model, vkc, options);
+  const JointMetric metric = JointMetric::ForModel(model, ctx.weights);
+  std::vector<IkResult> results(goals.size());
+  const CompiledGoals compiled = CompileGoals(ctx, goals, results);
+  const int G = static_cast<int>(compiled.goals.size());
+  if (G == 0) return results;
+  std::vector<GoalState> states(G);
+  const StopReason reason = RunWaves(ctx, metric, options, compiled, stop, states);
+  const int num_waves = (options.num_seeds + options.seeds_per_wave - 1) / options.seeds_per_wave;
   for (int gi = 0; gi < G; ++gi) {
-    GoalState& st = states[gi];
-    IkResult& res = results[goal_index[gi]];
-    const int resolved = st.resolved_wave.load();
-    const bool complete = resolved != INT_MAX || st.prefix_end == W;
-    const int last = resolved != INT_MAX ? resolved : static_cast<int>(st.waves.size()) - 1;
-    std::vector<IkSolution> sols;
-    for (int w = 0; w <= last; ++w) {
-      const WaveRecord& rec = st.waves[w];
-      if (!rec.done) continue;
-      if (complete && w >= st.prefix_end && resolved == INT_MAX) continue;
-      res.seeds_tried += rec.seeds_tried;
-      for (const IkSolution& s : rec.solutions) sols.push_back(s);
-    }
-    res.num_converged = static_cast<int>(sols.size());
-    res.interrupted = !complete;
-    res.solve_time_s = st.compute_time_s;
-    Eigen::MatrixXd Q(n, sols.size());
-    for (size_t j = 0; j < sols.size(); ++j) Q.col(j) = sols[j].q;
-    const std::vector<int> unique = UniqueColumns(metric, Q, options.unique_distance);
-    res.num_unique = static_cast<int>(unique.size());
-    if (options.max_clusters > 0 && static_cast<int>(unique.size()) > options.max_clusters) {
-      Eigen::MatrixXd U(n, unique.size());
-      for (size_t j = 0; j < unique.size(); ++j) U.col(j) = Q.col(unique[j]);
-      const Clustering c = KMeansPlusPlus(metric, U, options.max_clusters,
-                                          options.cluster_seed ^ (0x9E3779B97F4A7C15ull * (stream_key[gi] + 1)));
-      for (size_t k = 0; k < c.representatives.size(); ++k) {
-        IkSolution s = sols[unique[c.representatives[k]]];
-        s.cluster_size = c.cluster_size[k];
-        res.solutions.push_back(std::move(s));
-      }
-    } else {
-      for (int j : unique) res.solutions.push_back(sols[j]);
-    }
-    if (!res.solutions.empty()) {
-      res.outcome = IkOutcome::kSuccess;
-    } else if (!complete) {
-      res.outcome = reason == 1 ? IkOutcome::kCancelled : IkOutcome::kTimedOut;
-    } else {
-      res.outcome = IkOutcome::kIkFail;
-    }
+    AssembleResult(metric, options, states[gi], num_waves, compiled.stream_key[gi], reason,
+                   results[compiled.original_index[gi]]);
   }
   return results;
 }
@@ -300,13 +322,13 @@ absl::Status ValidateIkOptions(const Model& model, const IkOptions& o) {
 }
 
 absl::StatusOr<std::vector<IkResult>> SolveIk(const Model& model, std::span<const IkGoal> goals,
-                                              const IkOptions& options, const IkCancel& cancel) {
-  return Solve(model, nullptr, goals, options, cancel);
+                                              const IkOptions& options, const StopCondition& stop) {
+  return Solve(model, nullptr, goals, options, stop);
 }
 
 absl::StatusOr<std::vector<IkResult>> SolveVkcIk(const Vkc& vkc, std::span<const IkGoal> goals,
-                                                 const IkOptions& options, const IkCancel& cancel) {
-  return Solve(vkc.model, &vkc, goals, options, cancel);
+                                                 const IkOptions& options, const StopCondition& stop) {
+  return Solve(vkc.model, &vkc, goals, options, stop);
 }
 
 absl::StatusOr<IkGoal> MakeVkcGoal(const Vkc& vkc, const Eigen::VectorXd& q_O) {

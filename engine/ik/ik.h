@@ -97,6 +97,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "engine/common/stop.h"
 #include "engine/ik/ik_cost.h"
 #include "engine/kinematics/model.h"
 #include "engine/vkc/vkc.h"
@@ -186,14 +187,6 @@ struct IkOptions {
   uint64_t cluster_seed = 1;      // k-means++ stream (combined with the goal index)
 };
 
-/// Stops a running solve. Every check is cheap; none is needed.
-struct IkCancel {
-  const std::atomic<bool>* flag = nullptr;  // checked every iteration of every seed
-  std::function<bool()> callback;           // checked every 64 iterations per thread
-  /// Absolute deadline (e.g. the gRPC deadline), checked every 8 iterations.
-  std::optional<std::chrono::steady_clock::time_point> deadline;
-};
-
 enum class IkOutcome {
   kSuccess,    // at least one solution
   kIkFail,     // every seed was tried, none succeeded
@@ -234,13 +227,13 @@ absl::Status ValidateIkOptions(const Model& model, const IkOptions& options);
 /// no target, non-finite pose, bad mask, seed size, fixed DoF out of range
 /// or outside its limits) gives IkOutcome::kInvalid for that goal only.
 absl::StatusOr<std::vector<IkResult>> SolveIk(const Model& model, std::span<const IkGoal> goals,
-                                              const IkOptions& options, const IkCancel& cancel = {});
+                                              const IkOptions& options, const StopCondition& stop = {});
 
 /// VKC IK on vkc.model: every goal closes the chain (h_chain = 0) in
 /// addition to its pose targets and fixed DoFs (MakeVkcGoal fixes the object
 /// joints at φ). Same errors and outcomes as SolveIk.
 absl::StatusOr<std::vector<IkResult>> SolveVkcIk(const Vkc& vkc, std::span<const IkGoal> goals,
-                                                 const IkOptions& options, const IkCancel& cancel = {});
+                                                 const IkOptions& options, const StopCondition& stop = {});
 
 /// The VKC goal "object joints at q_O with the chain closed": fixed_dofs =
 /// the object DoFs at q_O (VKC convention, size vkc.num_object_dofs).

@@ -6,7 +6,7 @@
 #include <limits>
 #include <numbers>
 
-#include "engine/ik/rng_internal.h"
+#include "engine/common/random.h"
 
 namespace automoma {
 namespace {
@@ -80,7 +80,7 @@ Clustering KMeansPlusPlus(const JointMetric& metric, const Eigen::Ref<const Eige
   }
 
   // ---- k-means++ seeding (D² sampling).
-  ik_internal::Rng rng(seed, 0x6b6d65616e73ull);
+  Rng rng(seed, 0x6b6d65616e73ull);
   Eigen::MatrixXd C(n, K);
   std::vector<double> d2(N, std::numeric_limits<double>::infinity());
   int first = static_cast<int>(rng.Uniform() * N);

@@ -8,7 +8,7 @@
 #include <set>
 
 #include "absl/strings/str_cat.h"
-#include "engine/ik/rng_internal.h"
+#include "engine/common/random.h"
 #include "engine/vkc/so3.h"
 
 namespace automoma::ik_internal {
@@ -89,26 +89,6 @@ void LogAndRightJacobianInverse(const Eigen::Matrix3d& R, Eigen::Vector3d& e, Ei
 
 }  // namespace
 
-bool StopCheck::ShouldStop() {
-  if (stop_reason_->load(std::memory_order_relaxed) != 0) return true;
-  if (cancel_.flag != nullptr && cancel_.flag->load(std::memory_order_relaxed)) {
-    int expected = 0;
-    stop_reason_->compare_exchange_strong(expected, 1);
-    return true;
-  }
-  const unsigned c = counter_++;
-  if (deadline_.has_value() && (c & 7u) == 0 && std::chrono::steady_clock::now() >= *deadline_) {
-    int expected = 0;
-    stop_reason_->compare_exchange_strong(expected, 2);
-    return true;
-  }
-  if (cancel_.callback && (c & 63u) == 0 && cancel_.callback()) {
-    int expected = 0;
-    stop_reason_->compare_exchange_strong(expected, 1);
-    return true;
-  }
-  return false;
-}
 
 Context MakeContext(const Model& model, const Vkc* vkc, const IkOptions& options) {
   Context ctx;
@@ -372,7 +352,7 @@ Errors Evaluate(const Context& ctx, const CompiledGoal& goal, Workspace& ws, con
 }
 
 SeedResult SolveSeed(const Context& ctx, const CompiledGoal& goal, Workspace& ws, Eigen::Ref<Eigen::VectorXd> x,
-                     StopCheck& stop) {
+                     StopPoller& stop) {
   const IkOptions& o = *ctx.options;
   const int n = ctx.model->num_dofs;
   const int m = goal.num_rows;

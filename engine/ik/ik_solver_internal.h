@@ -104,23 +104,6 @@ struct SeedResult {
   int iterations = 0;
 };
 
-/// Checked by the kernel once per iteration: cancel flag, deadline (every 8
-/// checks) and callback (every 64 checks). The first thread to see a stop
-/// condition records it in `stop_reason` (1 cancelled, 2 timed out) and all
-/// threads stop at their next check.
-class StopCheck {
- public:
-  StopCheck(const IkCancel& cancel, const std::optional<std::chrono::steady_clock::time_point>& deadline,
-            std::atomic<int>* stop_reason)
-      : cancel_(cancel), deadline_(deadline), stop_reason_(stop_reason) {}
-  bool ShouldStop();
-
- private:
-  const IkCancel& cancel_;
-  std::optional<std::chrono::steady_clock::time_point> deadline_;
-  std::atomic<int>* stop_reason_;
-  unsigned counter_ = 0;
-};
 
 /// Seed `seed_index` of goal `goal_index` (ik.h, "Seeds") into x.
 void MakeSeed(const Context& ctx, const CompiledGoal& goal, int goal_index, int seed_index,
@@ -133,7 +116,7 @@ Errors Evaluate(const Context& ctx, const CompiledGoal& goal, Workspace& ws, con
 
 /// LM from the seed in x; x holds the final iterate (inside the box).
 SeedResult SolveSeed(const Context& ctx, const CompiledGoal& goal, Workspace& ws, Eigen::Ref<Eigen::VectorXd> x,
-                     StopCheck& stop);
+                     StopPoller& stop);
 
 /// Wraps continuous DoFs into (−π, π].
 void WrapContinuous(const Context& ctx, Eigen::Ref<Eigen::VectorXd> x);

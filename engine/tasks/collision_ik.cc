@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "engine/collision/sphere_cost.h"
+#include "engine/common/random.h"
 #include "engine/common/status_macros.h"
 #include "engine/ik/ik_cluster.h"
 #include "engine/sdf/esdf_query.h"
@@ -78,13 +79,6 @@ void AddRow(const Model& model, const collision::SphereModel& sp, const Data& da
   row.noalias() += u.transpose() * J.topRows<3>();
 }
 
-// SplitMix64 finalizer (independent streams).
-uint64_t Mix(uint64_t a, uint64_t b) {
-  uint64_t z = a + 0x9e3779b97f4a7c15ULL * (b + 1);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
 
 std::string PairName(const collision::CheckResult& c) {
   const collision::GeometryPair& p = c.pair;
@@ -301,7 +295,7 @@ bool CollidesExactly(const IkCollisionModel& collision, const Eigen::VectorXd& q
 absl::StatusOr<std::vector<IkResult>> SolveCollisionFreeIk(const Model& model, const Vkc* vkc,
                                                            const IkCollisionModel& collision,
                                                            std::span<const IkGoal> goals, const IkOptions& options,
-                                                           const IkCancel& cancel,
+                                                           const StopCondition& stop,
                                                            const CollisionIkOptions& collision_options) {
   if (vkc != nullptr && &vkc->model != &model) {
     return absl::InvalidArgumentError("SolveCollisionFreeIk: model must be vkc->model");
@@ -313,7 +307,7 @@ absl::StatusOr<std::vector<IkResult>> SolveCollisionFreeIk(const Model& model, c
     if (keyed[g].stream_index < 0) keyed[g].stream_index = static_cast<int>(g);
   }
   auto solve = [&](std::span<const IkGoal> gs, const IkOptions& io) {
-    return vkc != nullptr ? SolveVkcIk(*vkc, gs, io, cancel) : SolveIk(model, gs, io, cancel);
+    return vkc != nullptr ? SolveVkcIk(*vkc, gs, io, stop) : SolveIk(model, gs, io, stop);
   };
   // The rounds of the header comment: which IK options each uses.
   IkOptions plain = options;
@@ -322,7 +316,7 @@ absl::StatusOr<std::vector<IkResult>> SolveCollisionFreeIk(const Model& model, c
   with_costs.costs.insert(with_costs.costs.end(), collision.costs.begin(), collision.costs.end());
   IkOptions plain_all_seeds = plain;
   plain_all_seeds.enough_solutions = 0;
-  plain_all_seeds.random_seed = Mix(options.random_seed, 23);
+  plain_all_seeds.random_seed = MixSeed(options.random_seed, 23);
   std::vector<const IkOptions*> rounds;
   if (collision_options.order == CollisionIkOrder::kFilterFirst) {
     // Round 2 draws the caller's stream, as round 1 of kCostsFirst does: a
@@ -384,7 +378,7 @@ absl::StatusOr<std::vector<IkResult>> SolveCollisionFreeIk(const Model& model, c
                                      ? JointMetric::ForModel(model, options.joint_weights)
                                      : JointMetric::ForModel(model);
       const Clustering c = KMeansPlusPlus(metric, Q, options.max_clusters,
-                                          Mix(options.cluster_seed, static_cast<uint64_t>(keyed[g].stream_index)));
+                                          MixSeed(options.cluster_seed, static_cast<uint64_t>(keyed[g].stream_index)));
       std::vector<IkSolution> reps;
       for (size_t k = 0; k < c.representatives.size(); ++k) {
         IkSolution s = r.solutions[c.representatives[k]];

@@ -209,7 +209,7 @@ struct CollisionIkOptions {
 absl::StatusOr<std::vector<IkResult>> SolveCollisionFreeIk(const Model& model, const Vkc* vkc,
                                                            const IkCollisionModel& collision,
                                                            std::span<const IkGoal> goals, const IkOptions& options,
-                                                           const IkCancel& cancel = {},
+                                                           const StopCondition& stop = {},
                                                            const CollisionIkOptions& collision_options = {});
 
 /// Movable joints on the tree path between links a and b (int max when

@@ -197,7 +197,7 @@ absl::StatusOr<StraightLine> StraightTcpRetreat(const Vkc& hand, const trajopt::
 
 absl::StatusOr<FreeHandMove> PlanFreeHandMove(const PlanningContext& ctx, const Eigen::VectorXd& from,
                                               const Eigen::VectorXd& to, int num_waypoints, const PlanOptions& o,
-                                              const std::atomic<bool>* cancel) {
+                                              const StopCondition& stop) {
   if (ctx.vkc == nullptr) return absl::InvalidArgumentError("PlanFreeHandMove: null VKC");
   trajopt::TrajoptOptions to_options;
   to_options.num_waypoints = num_waypoints;
@@ -208,10 +208,9 @@ absl::StatusOr<FreeHandMove> PlanFreeHandMove(const PlanningContext& ctx, const 
   to_options.lbfgs.max_iterations = o.trajopt_iterations;
   to_options.terms = ctx.collision_terms;
   to_options.random_seed = o.random_seed;
-  to_options.deadline = o.deadline;
   const trajopt::TrajoptProblem problem = trajopt::TrajoptProblem::ToConfiguration(from, to);
   AUTOMOMA_ASSIGN_OR_RETURN(std::vector<trajopt::TrajoptResult> tr,
-                            trajopt::OptimizeTrajectories(*ctx.vkc, std::span(&problem, 1), to_options, cancel));
+                            trajopt::OptimizeTrajectories(*ctx.vkc, std::span(&problem, 1), to_options, stop));
   FreeHandMove out;
   out.outcome = tr[0].outcome;
   out.cost = tr[0].evaluation.cost;
@@ -268,7 +267,7 @@ void UnwrapContinuousDofs(const Model& model, Eigen::MatrixXd& X) {
 
 absl::StatusOr<ApproachResult> PlanApproach(const FreeHandContext& c, const Eigen::VectorXd& start,
                                             const Eigen::VectorXd& grasp, const PlanOptions& options,
-                                            const ApproachOptions& ao, const std::atomic<bool>* cancel) {
+                                            const ApproachOptions& ao, const StopCondition& caller_stop) {
   const auto t0 = std::chrono::steady_clock::now();
   if (c.context == nullptr || c.context->vkc == nullptr || c.gripper_free == nullptr || c.without_object == nullptr) {
     return absl::InvalidArgumentError("PlanApproach: incomplete free-hand context");
@@ -290,14 +289,8 @@ absl::StatusOr<ApproachResult> PlanApproach(const FreeHandContext& c, const Eige
     res.total_s = Seconds(t0);
     return res;
   };
-  auto cancelled = [&] { return cancel != nullptr && cancel->load(); };
-  PlanOptions o = options;
-  if (std::isfinite(options.time_budget_s)) {
-    const auto budget = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                 std::chrono::duration<double>(options.time_budget_s));
-    o.deadline = o.deadline ? std::min(*o.deadline, budget) : budget;
-  }
-  auto past_deadline = [&] { return o.deadline && std::chrono::steady_clock::now() > *o.deadline; };
+  const StopCondition stop = caller_stop.WithBudget(options.time_budget_s);
+  const PlanOptions& o = options;
 
   for (const auto& [x, what] : {std::pair{&start, "start"}, std::pair{&grasp, "grasp"}}) {
     const int i = OutsideLimits(hand.model, *x);
@@ -337,12 +330,12 @@ absl::StatusOr<ApproachResult> PlanApproach(const FreeHandContext& c, const Eige
     res.move_validation = rp;
     return finish(PlanStatus::kGoalInCollision, "pre-grasp: " + rp.message);
   }
-  if (cancelled()) return finish(PlanStatus::kCancelled, "cancelled");
-  if (past_deadline()) return finish(PlanStatus::kTimedOut, "deadline before the move");
+  if (stop.Cancelled()) return finish(PlanStatus::kCancelled, "cancelled");
+  if (stop.Expired()) return finish(PlanStatus::kTimedOut, "deadline before the move");
 
   const auto tt = std::chrono::steady_clock::now();
   AUTOMOMA_ASSIGN_OR_RETURN(FreeHandMove move,
-                            PlanFreeHandMove(*c.context, start, res.pre_grasp, ao.move_waypoints, o, cancel));
+                            PlanFreeHandMove(*c.context, start, res.pre_grasp, ao.move_waypoints, o, stop));
   res.trajopt_s += Seconds(tt);
   if (!move.ok) {
     const PlanStatus s = move.outcome == trajopt::TrajoptOutcome::kTimedOut   ? PlanStatus::kTimedOut
@@ -378,7 +371,7 @@ absl::StatusOr<RelocationResult> PlanRelocation(const PlanningContext& carry, in
                                                 const FreeHandContext& world, const Eigen::VectorXd& start,
                                                 const Eigen::Isometry3d& X_WF_goal, const PlanOptions& options,
                                                 const ApproachOptions& approach_options,
-                                                const std::atomic<bool>* cancel) {
+                                                const StopCondition& stop) {
   const auto t0 = std::chrono::steady_clock::now();
   if (carry.vkc == nullptr || world.context == nullptr || world.context->vkc == nullptr) {
     return absl::InvalidArgumentError("PlanRelocation: null context");
@@ -402,7 +395,7 @@ absl::StatusOr<RelocationResult> PlanRelocation(const PlanningContext& carry, in
   };
   PlanItem item;
   item.goal_object_pose = X_WF_goal;
-  AUTOMOMA_ASSIGN_OR_RETURN(std::vector<PlanResult> carried, PlanTasks(carry, std::span(&item, 1), options, cancel));
+  AUTOMOMA_ASSIGN_OR_RETURN(std::vector<PlanResult> carried, PlanTasks(carry, std::span(&item, 1), options, stop));
   res.carry = std::move(carried[0]);
   res.plan.timings = res.carry.timings;
   res.plan.validation = res.carry.validation;
@@ -415,7 +408,7 @@ absl::StatusOr<RelocationResult> PlanRelocation(const PlanningContext& carry, in
   const Eigen::VectorXd grasp = C.col(0);
 
   AUTOMOMA_ASSIGN_OR_RETURN(res.approach,
-                            PlanApproach(world, start, grasp, options, approach_options, cancel));
+                            PlanApproach(world, start, grasp, options, approach_options, stop));
   res.plan.timings.ik_s += res.approach.ik_s;
   res.plan.timings.trajopt_s += res.approach.trajopt_s;
   res.plan.timings.validate_s += res.approach.validate_s;

@@ -187,10 +187,10 @@ struct FreeHandMove {
 };
 
 /// The free-hand move of the header comment (num_waypoints ≥ 3). Errors:
-/// OptimizeTrajectories'. `cancel` may be null.
+/// OptimizeTrajectories'. `stop` is the caller's cancel/deadline.
 absl::StatusOr<FreeHandMove> PlanFreeHandMove(const PlanningContext& context, const Eigen::VectorXd& from,
                                               const Eigen::VectorXd& to, int num_waypoints,
-                                              const PlanOptions& options, const std::atomic<bool>* cancel = nullptr);
+                                              const PlanOptions& options, const StopCondition& stop = {});
 
 enum class PieceRule {
   kStrict,          // full world, every link
@@ -244,13 +244,13 @@ struct ApproachResult {
 /// Approach and grasp (header comment) in `context` from `start` to `grasp`
 /// (both size n_r). sample_dt = options.interpolation_dt, or 0.02 s when
 /// that is ≤ 0; PlanOptions also gives dt, trajopt seeds/iterations,
-/// random_seed, deadline and validation. Errors: InvalidArgument (null
-/// context, sizes, bad options); outcomes are in the status. `cancel` may be
-/// null.
+/// random_seed, time_budget_s (tightening `stop`) and validation. Errors:
+/// InvalidArgument (null context, sizes, bad options); outcomes are in the
+/// status.
 absl::StatusOr<ApproachResult> PlanApproach(const FreeHandContext& context, const Eigen::VectorXd& start,
                                             const Eigen::VectorXd& grasp, const PlanOptions& options,
                                             const ApproachOptions& approach_options = {},
-                                            const std::atomic<bool>* cancel = nullptr);
+                                            const StopCondition& stop = {});
 
 // Rigid-object relocation (issue 6: "approach and grasp, then carry to a
 // target placement pose"; PlanRelocation). For a rigid object (m = 0
@@ -291,12 +291,11 @@ struct RelocationResult {
 /// X_WF_target), `start` a robot state (size n_r), X_WF_goal the target
 /// pose of the object's root frame F. Errors: InvalidArgument (a carry VKC
 /// that is not kFree rigid, robot DoFs that differ from the free hand's,
-/// sizes, options) and those of PlanTasks / PlanApproach. `cancel` may be
-/// null.
+/// sizes, options) and those of PlanTasks / PlanApproach.
 absl::StatusOr<RelocationResult> PlanRelocation(const PlanningContext& carry, int grasp_index,
                                                 const FreeHandContext& world, const Eigen::VectorXd& start,
                                                 const Eigen::Isometry3d& X_WF_goal, const PlanOptions& options,
                                                 const ApproachOptions& approach_options = {},
-                                                const std::atomic<bool>* cancel = nullptr);
+                                                const StopCondition& stop = {});
 
 }  // namespace automoma::tasks

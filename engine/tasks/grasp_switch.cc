@@ -13,8 +13,6 @@
 namespace automoma::tasks {
 namespace {
 
-bool Cancelled(const std::atomic<bool>* cancel) { return cancel != nullptr && cancel->load(); }
-
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
@@ -51,7 +49,7 @@ struct Transition {
 
 absl::StatusOr<Transition> PlanTransition(const FreeHandContext& tw, const Eigen::VectorXd& r_a,
                                           const Eigen::VectorXd& r_b, double sample_dt, const PlanOptions& o,
-                                          const GraspSwitchOptions& so, const std::atomic<bool>* cancel) {
+                                          const GraspSwitchOptions& so, const StopCondition& stop) {
   const PlanningContext& ctx = *tw.context;
   const Vkc& hand = *ctx.vkc;
   Transition out;
@@ -72,7 +70,7 @@ absl::StatusOr<Transition> PlanTransition(const FreeHandContext& tw, const Eigen
   }
   AUTOMOMA_ASSIGN_OR_RETURN(FreeHandMove move,
                             PlanFreeHandMove(ctx, ret_a.path.col(ret_a.path.cols() - 1),
-                                             ret_b.path.col(ret_b.path.cols() - 1), so.transition_waypoints, o, cancel));
+                                             ret_b.path.col(ret_b.path.cols() - 1), so.transition_waypoints, o, stop));
   if (!move.ok) {
     out.message = "transition trajopt: " + move.message;
     return out;
@@ -134,7 +132,7 @@ absl::Status CheckContexts(std::span<const PlanningContext* const> ctxs) {
 
 absl::StatusOr<GraspSwitchResult> PlanWithGraspSwitch(std::span<const PlanningContext* const> ctxs, const PlanItem& item,
                                                       const GraspSwitchWorld& world, const PlanOptions& options,
-                                                      const GraspSwitchOptions& so, const std::atomic<bool>* cancel) {
+                                                      const GraspSwitchOptions& so, const StopCondition& stop) {
   const auto t0 = std::chrono::steady_clock::now();
   AUTOMOMA_RETURN_IF_ERROR(CheckContexts(ctxs));
   if (world.object == nullptr) return absl::InvalidArgumentError("PlanWithGraspSwitch: world.object is null");
@@ -167,7 +165,7 @@ absl::StatusOr<GraspSwitchResult> PlanWithGraspSwitch(std::span<const PlanningCo
     res.plan.timings.validate_s += r.timings.validate_s;
   };
   auto plan_one = [&](const PlanningContext& c, const PlanItem& it) -> absl::StatusOr<PlanResult> {
-    AUTOMOMA_ASSIGN_OR_RETURN(std::vector<PlanResult> r, PlanTasks(c, std::span(&it, 1), options, cancel));
+    AUTOMOMA_ASSIGN_OR_RETURN(std::vector<PlanResult> r, PlanTasks(c, std::span(&it, 1), options, stop));
     add_timings(r[0]);
     return r[0];
   };
@@ -192,7 +190,7 @@ absl::StatusOr<GraspSwitchResult> PlanWithGraspSwitch(std::span<const PlanningCo
         res.grasp_a = res.grasp_b = static_cast<int>(g);
         return finish(PlanStatus::kSuccess, "");
       }
-      if (Cancelled(cancel)) return finish(PlanStatus::kCancelled, "cancelled");
+      if (stop.Cancelled()) return finish(PlanStatus::kCancelled, "cancelled");
     }
   }
 
@@ -200,7 +198,7 @@ absl::StatusOr<GraspSwitchResult> PlanWithGraspSwitch(std::span<const PlanningCo
   PlanStatus last_status = PlanStatus::kTrajoptFail;
   std::string last_message = "no split candidate";
   for (const double f : so.split_fractions) {
-    if (Cancelled(cancel)) return finish(PlanStatus::kCancelled, "cancelled");
+    if (stop.Cancelled()) return finish(PlanStatus::kCancelled, "cancelled");
     if (res.transitions_tried >= so.max_transitions) break;
     ++res.splits_tried;
     const Eigen::VectorXd mid = phi0 + f * (phiT - phi0);
@@ -245,7 +243,7 @@ absl::StatusOr<GraspSwitchResult> PlanWithGraspSwitch(std::span<const PlanningCo
       if (seg_a[a].status != PlanStatus::kSuccess) continue;
       for (size_t b = 0; b < ctxs.size(); ++b) {
         if (b == a || seg_b[b].status != PlanStatus::kSuccess) continue;
-        if (res.transitions_tried >= so.max_transitions || Cancelled(cancel)) break;
+        if (res.transitions_tried >= so.max_transitions || stop.Cancelled()) break;
         if (!tw) {
           const auto tbuild = std::chrono::steady_clock::now();
           AUTOMOMA_ASSIGN_OR_RETURN(FreeHandContext built,
@@ -261,7 +259,7 @@ absl::StatusOr<GraspSwitchResult> PlanWithGraspSwitch(std::span<const PlanningCo
         }
         const auto tstart = std::chrono::steady_clock::now();
         AUTOMOMA_ASSIGN_OR_RETURN(Transition tr, PlanTransition(*tw, XA.col(XA.cols() - 1).head(nr), XB.col(0).head(nr),
-                                                                dtA, options, so, cancel));
+                                                                dtA, options, so, stop));
         res.transition_s += Seconds(tstart);
         if (!tr.ok) {
           last_status = tr.robot_samples.cols() > 0 ? PlanStatus::kConstraintViolated : PlanStatus::kTrajoptFail;

@@ -58,7 +58,7 @@
 // transition is executed with A's VKC pinned at φ_mid: the robot part only).
 //
 // Budgets: PlanOptions apply to every PlanTasks call (time_budget_s per
-// call); options.deadline and `cancel` also stop the transition's trajopt
+// call); the caller's StopCondition also stops the transition's trajopt
 // and the search.
 //
 // Cost: per φ_mid candidate up to 2·K PlanTasks calls (K grasps), per
@@ -142,11 +142,11 @@ struct GraspSwitchResult {
 /// Outcomes are in result.plan.status (kSuccess, or the last failure met);
 /// errors: InvalidArgument for an empty/null/mismatched context list, an
 /// item without start/goal, a bad option; and those of building the
-/// free-hand context. `cancel` may be null.
+/// free-hand context.
 absl::StatusOr<GraspSwitchResult> PlanWithGraspSwitch(std::span<const PlanningContext* const> per_grasp_contexts,
                                                       const PlanItem& item, const GraspSwitchWorld& world,
                                                       const PlanOptions& options,
                                                       const GraspSwitchOptions& switch_options = {},
-                                                      const std::atomic<bool>* cancel = nullptr);
+                                                      const StopCondition& stop = {});
 
 }  // namespace automoma::tasks

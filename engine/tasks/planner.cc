@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_format.h"
 #include "engine/collision/sphere_cost.h"
+#include "engine/common/random.h"
 #include "engine/common/status_macros.h"
 #include "engine/ik/ik.h"
 #include "engine/ik/ik_cluster.h"
@@ -23,13 +24,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// SplitMix64 finalizer: independent streams per (seed, item, stage).
-uint64_t Mix(uint64_t a, uint64_t b) {
-  uint64_t z = a + 0x9e3779b97f4a7c15ULL * (b + 1);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
 
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
@@ -552,7 +546,7 @@ std::string DescribeCollision(const PlanningContext& ctx, const Eigen::VectorXd&
 
 IkOutcomeStates RunIk(const PlanningContext& ctx, const Vkc& vkc, const Eigen::VectorXd& q_O,
                       const std::vector<std::pair<int, double>>& extra_fixed, const Eigen::MatrixXd& seeds,
-                      const PlanOptions& o, uint64_t seed, const IkCancel& cancel, double budget_s,
+                      const PlanOptions& o, uint64_t seed, const StopCondition& stop, double budget_s,
                       const Eigen::VectorXd& retract) {
   IkOutcomeStates out;
   auto goal = MakeVkcGoal(vkc, q_O);
@@ -571,7 +565,7 @@ IkOutcomeStates RunIk(const PlanningContext& ctx, const Vkc& vkc, const Eigen::V
   io.enough_solutions = 4 * o.ik_clusters;
   io.max_iterations = o.ik_iterations;
   io.random_seed = seed;
-  io.cluster_seed = Mix(seed, 17);
+  io.cluster_seed = MixSeed(seed, 17);
   io.perturbations_per_seed = 3;
   io.seed_perturbation = 0.15;
   io.joint_weights = ctx.dof.joint_weights;
@@ -595,9 +589,9 @@ IkOutcomeStates RunIk(const PlanningContext& ctx, const Vkc& vkc, const Eigen::V
     io.costs = round < 0 ? std::vector<std::shared_ptr<const IkCostTerm>>{} : ctx.ik_costs;
     if (round == 1) {
       io.enough_solutions = 0;
-      io.random_seed = Mix(seed, 23);
+      io.random_seed = MixSeed(seed, 23);
     }
-    auto r = SolveVkcIk(vkc, {&*goal, 1}, io, cancel);
+    auto r = SolveVkcIk(vkc, {&*goal, 1}, io, stop);
     if (!r.ok()) {
       out.outcome = IkOutcome::kInvalid;
       out.message = std::string(r.status().message());
@@ -634,7 +628,7 @@ IkOutcomeStates RunIk(const PlanningContext& ctx, const Vkc& vkc, const Eigen::V
     Eigen::MatrixXd Q(vkc.num_dofs(), static_cast<int>(feasible.size()));
     for (size_t k = 0; k < feasible.size(); ++k) Q.col(static_cast<int>(k)) = feasible[k];
     const Clustering c =
-        KMeansPlusPlus(JointMetric::ForModel(vkc.model, ctx.dof.joint_weights), Q, o.ik_clusters, Mix(seed, 17));
+        KMeansPlusPlus(JointMetric::ForModel(vkc.model, ctx.dof.joint_weights), Q, o.ik_clusters, MixSeed(seed, 17));
     for (const int k : c.representatives) chosen.push_back(feasible[k]);
   }
   // IK stops at 1 mm / 0.01 rad at the object's root, which a handle 0.5 m
@@ -710,379 +704,441 @@ std::string CheckObject(const Vkc& vkc, const Eigen::VectorXd& q_O, const char* 
   return "";
 }
 
-PlanResult PlanOne(const PlanningContext& ctx, const PlanItem& item, int index, const PlanOptions& o,
-                   const std::atomic<bool>* cancel) {
-  const Clock::time_point t0 = Clock::now();
-  Clock::time_point deadline = Clock::time_point::max();
-  if (std::isfinite(o.time_budget_s)) {
-    deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_budget_s));
+// Plans one item through its stages (the header's 1.–4.): check the inputs,
+// find starts, find goals, then optimize start/goal pairs in order and
+// validate each trajectory until one is valid. Every stage returns false once
+// it has finished the result (a failure, a stop, or the success of the last).
+class ItemPlanner {
+ public:
+  ItemPlanner(const PlanningContext& ctx, const PlanItem& item, int index, const PlanOptions& options,
+              const StopCondition& stop)
+      : ctx_(ctx),
+        vkc_(*ctx.vkc),
+        item_(item),
+        o_(options),
+        stop_(stop.WithBudget(options.time_budget_s)),
+        n_(vkc_.num_dofs()),
+        m_(vkc_.num_object_dofs),
+        pose_goal_(item.goal_object_pose.has_value()),
+        // The item's stream index, when set, replaces its position: a server
+        // that batches several calls together keeps each item's randomness.
+        item_seed_(MixSeed(options.random_seed, static_cast<uint64_t>(item.stream_index >= 0 ? item.stream_index : index))),
+        retract_(ClampedRetract(ctx)) {
+    res_.dt = options.dt;
   }
-  if (o.deadline) deadline = std::min(deadline, *o.deadline);
-  auto remaining = [&] { return deadline == Clock::time_point::max() ? std::numeric_limits<double>::infinity()
-                                                                      : Seconds(Clock::now(), deadline); };
-  auto cancelled = [&] { return cancel != nullptr && cancel->load(std::memory_order_relaxed); };
 
-  const Vkc& vkc = *ctx.vkc;
-  const int n = vkc.num_dofs(), m = vkc.num_object_dofs;
-  PlanResult res;
-  res.dt = o.dt;
-  auto finish = [&](PlanStatus status, std::string message) {
-    res.status = status;
-    res.message = std::move(message);
-    res.timings.total_s = Seconds(t0, Clock::now());
-    return res;
-  };
-  // Object-pose items (header, 5.): the goal pose projected exactly onto the
-  // plane (kPlanar) once it passed the plane check.
-  const bool pose_goal = item.goal_object_pose.has_value();
-  Eigen::Isometry3d goal_pose = Eigen::Isometry3d::Identity();
-  if (pose_goal) {
-    if (item.goal_state) return finish(PlanStatus::kInvalidInput, "give goal_state or goal_object_pose, not both");
-    if (absl::Status s = CheckObjectPoseGoal(vkc, *item.goal_object_pose, "goal_object_pose"); !s.ok()) {
-      return finish(PlanStatus::kInvalidInput, std::string(s.message()));
+  PlanResult Run() {
+    if (CheckInputs() && FindStarts() && FindGoals()) OptimizePairs();
+    return std::move(res_);
+  }
+
+ private:
+  using FixedDofs = std::vector<std::pair<int, double>>;
+
+  static Eigen::VectorXd ClampedRetract(const PlanningContext& ctx) {
+    const Vkc& vkc = *ctx.vkc;
+    Eigen::VectorXd retract = Eigen::VectorXd::Zero(vkc.num_dofs());
+    if (auto r = RobotVectorToVkc(vkc, ctx.robot->model, ctx.robot->retract_config, 0.0); r.ok()) retract = *r;
+    retract = retract.cwiseMax(vkc.model.lower).cwiseMin(vkc.model.upper);
+    for (int i = 0; i < vkc.num_dofs(); ++i) {
+      if (!std::isfinite(retract[i])) retract[i] = 0.0;
     }
-    if (item.start_object_pose) {
-      if (absl::Status s = CheckObjectPoseGoal(vkc, *item.start_object_pose, "start_object_pose"); !s.ok()) {
-        return finish(PlanStatus::kInvalidInput, std::string(s.message()));
+    return retract;
+  }
+
+  bool Finish(PlanStatus status, std::string message) {
+    res_.status = status;
+    res_.message = std::move(message);
+    res_.timings.total_s = Seconds(t0_, Clock::now());
+    return false;
+  }
+  bool FinishStopped(std::string_view when_timed_out) {
+    return stop_.Cancelled() ? Finish(PlanStatus::kCancelled, "cancelled")
+                             : Finish(PlanStatus::kTimedOut, std::string(when_timed_out));
+  }
+  bool FinishIk(const IkOutcomeStates& r, const char* what) {
+    if (r.outcome == IkOutcome::kTimedOut) return Finish(PlanStatus::kTimedOut, absl::StrFormat("%s IK timed out", what));
+    if (r.outcome == IkOutcome::kCancelled) return Finish(PlanStatus::kCancelled, "cancelled");
+    if (r.outcome == IkOutcome::kInvalid) {
+      return Finish(PlanStatus::kInvalidInput, absl::StrFormat("%s IK: %s", what, r.message));
+    }
+    if (r.closest) {
+      return Finish(PlanStatus::kIkFail,
+                    absl::StrFormat("no collision-free %s configuration (%d IK answers collide; the closest: %s)", what,
+                                    r.rejected, DescribeCollision(ctx_, *r.closest)));
+    }
+    return Finish(PlanStatus::kIkFail, absl::StrFormat("no collision-free %s configuration (no IK answer)", what));
+  }
+  // False (finished) when cancelled or out of time.
+  bool NotStopped() { return !stop_.ShouldStop() || FinishStopped("time budget or deadline reached"); }
+
+  // ---- Stage 0: inputs. Object-pose items (header, 5.): the goal pose is
+  // projected exactly onto the plane (kPlanar) once it passed the plane check.
+  bool CheckInputs() {
+    const PlanItem& item = item_;
+    if (pose_goal_) {
+      if (item.goal_state) return Finish(PlanStatus::kInvalidInput, "give goal_state or goal_object_pose, not both");
+      if (absl::Status s = CheckObjectPoseGoal(vkc_, *item.goal_object_pose, "goal_object_pose"); !s.ok()) {
+        return Finish(PlanStatus::kInvalidInput, std::string(s.message()));
+      }
+      if (item.start_object_pose) {
+        if (absl::Status s = CheckObjectPoseGoal(vkc_, *item.start_object_pose, "start_object_pose"); !s.ok()) {
+          return Finish(PlanStatus::kInvalidInput, std::string(s.message()));
+        }
+      }
+      goal_pose_ = ProjectOntoPlane(vkc_, *item.goal_object_pose);
+    } else {
+      if (item.start_object_pose) return Finish(PlanStatus::kInvalidInput, "start_object_pose needs goal_object_pose");
+      if (m_ == 0) return Finish(PlanStatus::kInvalidInput, "the VKC has no object DoFs");
+      if (!item.start_state && !item.start_object) return Finish(PlanStatus::kInvalidInput, "no start state or object");
+      if (!item.goal_state && !item.goal_object) return Finish(PlanStatus::kInvalidInput, "no goal state or object");
+    }
+    if (!CheckEnd(item.start_state, item.start_object, "start_state", "start_object", PlanStatus::kStartInCollision) ||
+        !CheckEnd(item.goal_state, item.goal_object, "goal_state", "goal_object", PlanStatus::kGoalInCollision)) {
+      return false;
+    }
+    if (item.initial_trajectory.size() != 0 &&
+        (item.initial_trajectory.rows() != n_ || item.initial_trajectory.cols() != o_.num_waypoints)) {
+      return Finish(PlanStatus::kInvalidInput,
+                    absl::StrFormat("initial_trajectory must be %d × %d", n_, o_.num_waypoints));
+    }
+    return true;
+  }
+  bool CheckEnd(const std::optional<Eigen::VectorXd>& state, const std::optional<Eigen::VectorXd>& object,
+                const char* state_name, const char* object_name, PlanStatus in_collision) {
+    if (state) {
+      if (std::string e = CheckState(vkc_, *state, state_name); !e.empty()) {
+        return Finish(PlanStatus::kInvalidInput, e);
+      }
+      if (InCollision(ctx_, *state)) return Finish(in_collision, absl::StrCat(state_name, " collides"));
+    } else if (object) {
+      if (std::string e = CheckObject(vkc_, *object, object_name); !e.empty()) {
+        return Finish(PlanStatus::kInvalidInput, e);
       }
     }
-    goal_pose = ProjectOntoPlane(vkc, *item.goal_object_pose);
-  } else {
-    if (item.start_object_pose) return finish(PlanStatus::kInvalidInput, "start_object_pose needs goal_object_pose");
-    if (m == 0) return finish(PlanStatus::kInvalidInput, "the VKC has no object DoFs");
-    if (!item.start_state && !item.start_object) return finish(PlanStatus::kInvalidInput, "no start state or object");
-    if (!item.goal_state && !item.goal_object) return finish(PlanStatus::kInvalidInput, "no goal state or object");
-  }
-  if (item.start_state) {
-    if (std::string e = CheckState(vkc, *item.start_state, "start_state"); !e.empty()) {
-      return finish(PlanStatus::kInvalidInput, e);
-    }
-    if (InCollision(ctx, *item.start_state)) return finish(PlanStatus::kStartInCollision, "start_state collides");
-  } else if (item.start_object) {
-    if (std::string e = CheckObject(vkc, *item.start_object, "start_object"); !e.empty()) {
-      return finish(PlanStatus::kInvalidInput, e);
-    }
-  }
-  if (item.goal_state) {
-    if (std::string e = CheckState(vkc, *item.goal_state, "goal_state"); !e.empty()) {
-      return finish(PlanStatus::kInvalidInput, e);
-    }
-    if (InCollision(ctx, *item.goal_state)) return finish(PlanStatus::kGoalInCollision, "goal_state collides");
-  } else if (item.goal_object) {
-    if (std::string e = CheckObject(vkc, *item.goal_object, "goal_object"); !e.empty()) {
-      return finish(PlanStatus::kInvalidInput, e);
-    }
-  }
-  if (item.initial_trajectory.size() != 0 &&
-      (item.initial_trajectory.rows() != n || item.initial_trajectory.cols() != o.num_waypoints)) {
-    return finish(PlanStatus::kInvalidInput, absl::StrFormat("initial_trajectory must be %d × %d", n, o.num_waypoints));
+    return true;
   }
 
-  // The item's stream index, when set, replaces its position: a server that
-  // batches several calls together keeps each item's randomness.
-  const uint64_t item_seed = Mix(o.random_seed, static_cast<uint64_t>(item.stream_index >= 0 ? item.stream_index : index));
-  IkCancel ik_cancel;
-  ik_cancel.flag = cancel;
-  if (deadline != Clock::time_point::max()) ik_cancel.deadline = deadline;
-  Eigen::VectorXd retract = Eigen::VectorXd::Zero(n);
-  if (auto r = RobotVectorToVkc(vkc, ctx.robot->model, ctx.robot->retract_config, 0.0); r.ok()) retract = *r;
-  retract = retract.cwiseMax(vkc.model.lower).cwiseMin(vkc.model.upper);
-  for (int i = 0; i < n; ++i) {
-    if (!std::isfinite(retract[i])) retract[i] = 0.0;
+  // IK on `chain` (the VKC or a copy closed at a pose), timed into ik_s.
+  IkOutcomeStates TimedIk(const Vkc& chain, const Eigen::VectorXd& q_O, const FixedDofs& fixed,
+                          const Eigen::MatrixXd& seeds, uint64_t seed) {
+    const Clock::time_point a = Clock::now();
+    IkOutcomeStates r = RunIk(ctx_, chain, q_O, fixed, seeds, o_, seed, stop_, stop_.RemainingSeconds(), retract_);
+    res_.timings.ik_s += Seconds(a, Clock::now());
+    return r;
   }
-  auto ik_status = [&](const IkOutcomeStates& r, const char* what) {
-    if (r.outcome == IkOutcome::kTimedOut) return finish(PlanStatus::kTimedOut, absl::StrFormat("%s IK timed out", what));
-    if (r.outcome == IkOutcome::kCancelled) return finish(PlanStatus::kCancelled, "cancelled");
-    if (r.outcome == IkOutcome::kInvalid) return finish(PlanStatus::kInvalidInput, absl::StrFormat("%s IK: %s", what, r.message));
-    if (r.closest) {
-      return finish(PlanStatus::kIkFail,
-                    absl::StrFormat("no collision-free %s configuration (%d IK answers collide; the closest: %s)", what,
-                                    r.rejected, DescribeCollision(ctx, *r.closest)));
-    }
-    return finish(PlanStatus::kIkFail, absl::StrFormat("no collision-free %s configuration (no IK answer)", what));
-  };
 
-  auto interrupted = [&]() -> std::optional<PlanResult> {
-    if (cancelled()) return finish(PlanStatus::kCancelled, "cancelled");
-    if (remaining() <= 0.0) return finish(PlanStatus::kTimedOut, "time budget or deadline reached");
-    return std::nullopt;
-  };
-  // 1. Starts.
-  if (auto stop = interrupted()) return *stop;
-  const Clock::time_point ik0 = Clock::now();
-  std::vector<Eigen::VectorXd> starts;
-  if (item.start_state) {
-    starts.push_back(*item.start_state);
-  } else if (pose_goal) {
-    // IK with the chain fully closed at the start pose; q_O = start_object,
-    // else the build-time values.
-    Eigen::VectorXd q_O = Eigen::VectorXd::Zero(m);
-    if (item.start_object) {
-      q_O = *item.start_object;
-    } else if (auto v = ObjectValuesToVkc(vkc, vkc.object_joint_values); v.ok()) {
-      q_O = *v;
+  // ---- Stage 1: starts (the given state, or IK at the start object values
+  // or, for pose items, with the chain closed at the start pose).
+  bool FindStarts() {
+    if (!NotStopped()) return false;
+    if (item_.start_state) {
+      starts_.push_back(*item_.start_state);
+    } else {
+      IkOutcomeStates r;
+      if (pose_goal_) {
+        // q_O = start_object, else the build-time values.
+        Eigen::VectorXd q_O = Eigen::VectorXd::Zero(m_);
+        if (item_.start_object) {
+          q_O = *item_.start_object;
+        } else if (auto v = ObjectValuesToVkc(vkc_, vkc_.object_joint_values); v.ok()) {
+          q_O = *v;
+        }
+        const std::shared_ptr<const Vkc> closed =
+            ClosedAtPose(vkc_, ProjectOntoPlane(vkc_, item_.start_object_pose.value_or(vkc_.X_WF_target)));
+        r = TimedIk(*closed, q_O, {}, IkSeeds(ctx_, *closed, q_O, retract_, {}), MixSeed(item_seed_, 1));
+      } else {
+        r = TimedIk(vkc_, *item_.start_object, {}, IkSeeds(ctx_, vkc_, *item_.start_object, retract_, {}),
+                    MixSeed(item_seed_, 1));
+      }
+      if (r.states.empty()) return FinishIk(r, "start");
+      starts_ = std::move(r.states);
     }
-    const std::shared_ptr<const Vkc> closed =
-        ClosedAtPose(vkc, ProjectOntoPlane(vkc, item.start_object_pose.value_or(vkc.X_WF_target)));
-    const IkOutcomeStates r = RunIk(ctx, *closed, q_O, {}, IkSeeds(ctx, *closed, q_O, retract, {}), o,
-                                    Mix(item_seed, 1), ik_cancel, remaining(), retract);
-    res.timings.ik_s += Seconds(ik0, Clock::now());
-    if (r.states.empty()) return ik_status(r, "start");
-    starts = r.states;
-  } else {
-    const IkOutcomeStates r = RunIk(ctx, vkc, *item.start_object, {}, IkSeeds(ctx, vkc, *item.start_object, retract, {}), o,
-                                    Mix(item_seed, 1), ik_cancel, remaining(), retract);
-    res.timings.ik_s += Seconds(ik0, Clock::now());
-    if (r.states.empty()) return ik_status(r, "start");
-    starts = r.states;
+    res_.num_starts = static_cast<int>(starts_.size());
+    goal_q_O_ = item_.goal_object ? *item_.goal_object : Eigen::VectorXd(starts_[0].tail(m_));
+    return true;
   }
-  res.num_starts = static_cast<int>(starts.size());
 
-  // 2. Goal guesses (or the given goal). Fixed base: per start, with q_B held.
-  // Pose items: q_O at the goal, and the IK goal at a pose (a VKC copy closed
-  // there), seeded by `from` with the base moved along with the object.
-  const Eigen::VectorXd goal_q_O = item.goal_object ? *item.goal_object : Eigen::VectorXd(starts[0].tail(m));
-  auto pose_ik = [&](const Eigen::Isometry3d& pose, const std::vector<Eigen::VectorXd>& from, bool heuristic,
-                     const std::vector<std::pair<int, double>>& fixed, uint64_t seed) {
-    const std::shared_ptr<const Vkc> closed = ClosedAtPose(vkc, pose);
+  // Goal IK at `pose` (pose items: a VKC copy closed there), seeded by `from`
+  // with the base moved along with the object; `heuristic` adds IkSeeds.
+  IkOutcomeStates PoseIk(const Eigen::Isometry3d& pose, const std::vector<Eigen::VectorXd>& from, bool heuristic,
+                         const FixedDofs& fixed, uint64_t seed) {
+    const std::shared_ptr<const Vkc> closed = ClosedAtPose(vkc_, pose);
     std::vector<Eigen::VectorXd> extra;
     for (const Eigen::VectorXd& s : from) {
-      Eigen::VectorXd x = MoveBaseWithObject(vkc, s, ObjectPoseAt(vkc, s), pose);
-      x.tail(m) = goal_q_O;
+      Eigen::VectorXd x = MoveBaseWithObject(vkc_, s, ObjectPoseAt(vkc_, s), pose);
+      x.tail(m_) = goal_q_O_;
       extra.push_back(x);
     }
     Eigen::MatrixXd S;
     if (heuristic) {
-      S = IkSeeds(ctx, *closed, goal_q_O, retract, extra);
+      S = IkSeeds(ctx_, *closed, goal_q_O_, retract_, extra);
     } else {
-      S.resize(n, static_cast<int>(extra.size()));
+      S.resize(n_, static_cast<int>(extra.size()));
       for (size_t c = 0; c < extra.size(); ++c) S.col(static_cast<int>(c)) = extra[c];
     }
-    const Clock::time_point a = Clock::now();
-    IkOutcomeStates r = RunIk(ctx, *closed, goal_q_O, fixed, S, o, seed, ik_cancel, remaining(), retract);
-    res.timings.ik_s += Seconds(a, Clock::now());
-    return r;
-  };
-  auto goal_ik = [&](const std::vector<Eigen::VectorXd>& from, const std::vector<std::pair<int, double>>& fixed,
-                     uint64_t seed) {
-    if (pose_goal) return pose_ik(goal_pose, from, true, fixed, seed);
+    return TimedIk(*closed, goal_q_O_, fixed, S, seed);
+  }
+  IkOutcomeStates GoalIk(const std::vector<Eigen::VectorXd>& from, const FixedDofs& fixed, uint64_t seed) {
+    if (pose_goal_) return PoseIk(goal_pose_, from, true, fixed, seed);
     std::vector<Eigen::VectorXd> extra;
     for (const Eigen::VectorXd& s : from) {
       Eigen::VectorXd x = s;
-      x.tail(m) = *item.goal_object;
+      x.tail(m_) = *item_.goal_object;
       extra.push_back(x);
     }
-    const Clock::time_point a = Clock::now();
-    IkOutcomeStates r = RunIk(ctx, vkc, *item.goal_object, fixed, IkSeeds(ctx, vkc, *item.goal_object, retract, extra), o,
-                              seed, ik_cancel, remaining(), retract);
-    res.timings.ik_s += Seconds(a, Clock::now());
-    return r;
-  };
+    return TimedIk(vkc_, *item_.goal_object, fixed, IkSeeds(ctx_, vkc_, *item_.goal_object, retract_, extra), seed);
+  }
   // Continuation when the goal IK alone finds nothing (wide door swings):
   // IK at φ_k = φ_0 + (k/N)(φ_T − φ_0), each stage seeded by the previous
-  // stage's solutions, N = ⌈|Δφ|_∞ / 0.3⌉.
-  // Pose items: along the geodesic from the first start's object pose,
-  // N = ⌈max(|Δp| / 0.25 m, |ΔR| / 0.3 rad)⌉ stages.
-  auto pose_by_continuation = [&](const std::vector<std::pair<int, double>>& fixed, uint64_t seed) {
+  // stage's solutions, N = ⌈|Δφ|_∞ / 0.3⌉. Pose items: along the geodesic
+  // from the first start's object pose, N = ⌈max(|Δp| / 0.25 m, |ΔR| / 0.3 rad)⌉.
+  IkOutcomeStates GoalByContinuation(const FixedDofs& fixed, uint64_t seed) {
     IkOutcomeStates r;
-    std::vector<Eigen::VectorXd> from = starts;
-    const Eigen::Isometry3d P0 = ObjectPoseAt(vkc, starts[0]);
-    const double dp = (goal_pose.translation() - P0.translation()).norm();
-    const double dR = so3::Log(P0.linear().transpose() * goal_pose.linear()).norm();
-    const int N = std::max(1, static_cast<int>(std::ceil(std::max(dp / 0.25, dR / 0.3))));
-    for (int k = 1; k <= N && !from.empty(); ++k) {
-      r = pose_ik(k == N ? goal_pose : InterpolatePose(P0, goal_pose, static_cast<double>(k) / N), from, false, fixed,
-                  Mix(seed, k));
-      from = r.states;
+    std::vector<Eigen::VectorXd> from = starts_;
+    if (pose_goal_) {
+      const Eigen::Isometry3d P0 = ObjectPoseAt(vkc_, starts_[0]);
+      const double dp = (goal_pose_.translation() - P0.translation()).norm();
+      const double dR = so3::Log(P0.linear().transpose() * goal_pose_.linear()).norm();
+      const int N = std::max(1, static_cast<int>(std::ceil(std::max(dp / 0.25, dR / 0.3))));
+      for (int k = 1; k <= N && !from.empty(); ++k) {
+        const Eigen::Isometry3d pose = k == N ? goal_pose_ : InterpolatePose(P0, goal_pose_, static_cast<double>(k) / N);
+        r = PoseIk(pose, from, false, fixed, MixSeed(seed, k));
+        from = r.states;
+      }
+      return r;
     }
-    return r;
-  };
-  auto goal_by_continuation = [&](const std::vector<std::pair<int, double>>& fixed, uint64_t seed) {
-    if (pose_goal) return pose_by_continuation(fixed, seed);
-    IkOutcomeStates r;
-    std::vector<Eigen::VectorXd> from = starts;
-    const Eigen::VectorXd q0 = starts[0].tail(m), q1 = *item.goal_object;
+    const Eigen::VectorXd q0 = starts_[0].tail(m_), q1 = *item_.goal_object;
     const int N = std::max(1, static_cast<int>(std::ceil((q1 - q0).cwiseAbs().maxCoeff() / 0.3)));
     for (int k = 1; k <= N && !from.empty(); ++k) {
       const Eigen::VectorXd q = q0 + (q1 - q0) * (static_cast<double>(k) / N);
-      Eigen::MatrixXd S(n, static_cast<int>(from.size()));
+      Eigen::MatrixXd S(n_, static_cast<int>(from.size()));
       for (size_t c = 0; c < from.size(); ++c) {
         S.col(static_cast<int>(c)) = from[c];
-        S.col(static_cast<int>(c)).tail(m) = q;
+        S.col(static_cast<int>(c)).tail(m_) = q;
       }
-      const Clock::time_point a = Clock::now();
-      r = RunIk(ctx, vkc, q, fixed, S, o, Mix(seed, k), ik_cancel, remaining(), retract);
-      res.timings.ik_s += Seconds(a, Clock::now());
+      r = TimedIk(vkc_, q, fixed, S, MixSeed(seed, k));
       from = r.states;
     }
     return r;
-  };
-  if (auto stop = interrupted()) return *stop;
-  std::vector<std::vector<Eigen::VectorXd>> goals_for_start(starts.size());
-  if (item.goal_state) {
-    for (auto& g : goals_for_start) g = {*item.goal_state};
-  } else if (!o.fixed_base) {
-    IkOutcomeStates r = goal_ik(starts, {}, Mix(item_seed, 2));
-    if (r.states.empty() && r.outcome == IkOutcome::kIkFail) r = goal_by_continuation({}, Mix(item_seed, 3));
-    if (r.states.empty()) return ik_status(r, "goal");
-    for (auto& g : goals_for_start) g = r.states;
-  } else {
-    bool any = false;
-    IkOutcomeStates last;
-    for (size_t i = 0; i < starts.size(); ++i) {
-      std::vector<std::pair<int, double>> fixed;
-      for (int d = 0; d < vkc.num_base_dofs; ++d) fixed.emplace_back(d, starts[i][d]);
-      last = goal_ik({starts[i]}, fixed, Mix(item_seed, 100 + i));
-      goals_for_start[i] = last.states;
-      any |= !last.states.empty();
-      if (last.outcome == IkOutcome::kTimedOut || last.outcome == IkOutcome::kCancelled) break;
-    }
-    if (!any) return ik_status(last, "goal");
   }
-  for (const auto& g : goals_for_start) res.num_goals = std::max(res.num_goals, static_cast<int>(g.size()));
-  if (cancelled()) return finish(PlanStatus::kCancelled, "cancelled");
 
-  // 3. Pairs.
-  trajopt::TrajoptOptions to;
-  to.num_waypoints = o.num_waypoints;
-  to.dt = o.dt;
-  trajopt::SetDofVectors(ctx.dof, to);
-  to.num_seeds = o.trajopt_seeds;
-  to.lm.max_iterations = o.trajopt_iterations;
-  to.lbfgs.max_iterations = o.trajopt_iterations;
-  to.num_threads = 1;
-  to.terms = ctx.collision_terms;
-  to.time_scale = true;
-  if (o.interpolation_dt > 0.0) to.time_scaling.sample_dt = o.interpolation_dt;
-  bool any_trajectory = false;
+  // ---- Stage 2: goals (the given goal, or goal IK shared by every start;
+  // fixed base: per start, with q_B held).
+  bool FindGoals() {
+    if (!NotStopped()) return false;
+    goals_for_start_.resize(starts_.size());
+    if (item_.goal_state) {
+      for (auto& g : goals_for_start_) g = {*item_.goal_state};
+    } else if (!o_.fixed_base) {
+      IkOutcomeStates r = GoalIk(starts_, {}, MixSeed(item_seed_, 2));
+      if (r.states.empty() && r.outcome == IkOutcome::kIkFail) r = GoalByContinuation({}, MixSeed(item_seed_, 3));
+      if (r.states.empty()) return FinishIk(r, "goal");
+      for (auto& g : goals_for_start_) g = r.states;
+    } else {
+      bool any = false;
+      IkOutcomeStates last;
+      for (size_t i = 0; i < starts_.size(); ++i) {
+        FixedDofs fixed;
+        for (int d = 0; d < vkc_.num_base_dofs; ++d) fixed.emplace_back(d, starts_[i][d]);
+        last = GoalIk({starts_[i]}, fixed, MixSeed(item_seed_, 100 + i));
+        goals_for_start_[i] = last.states;
+        any |= !last.states.empty();
+        if (last.outcome == IkOutcome::kTimedOut || last.outcome == IkOutcome::kCancelled) break;
+      }
+      if (!any) return FinishIk(last, "goal");
+    }
+    for (const auto& g : goals_for_start_) res_.num_goals = std::max(res_.num_goals, static_cast<int>(g.size()));
+    if (stop_.Cancelled()) return Finish(PlanStatus::kCancelled, "cancelled");
+    return true;
+  }
+
   // Pair order (see the header): rounds over the starts; in round r each
   // start takes its r-th nearest goal (weighted joint distance), so one bad
-  // start (an arm joint on its limit, ...) cannot use up max_pairs.
-  const JointMetric metric = JointMetric::ForModel(vkc.model, ctx.dof.joint_weights);
-  std::vector<std::vector<int>> goal_order(starts.size());
-  size_t rounds = 0;
-  for (size_t i = 0; i < starts.size(); ++i) {
-    std::vector<std::pair<double, int>> d;
-    for (size_t j = 0; j < goals_for_start[i].size(); ++j) {
-      d.emplace_back(metric.Distance(starts[i], goals_for_start[i][j]), static_cast<int>(j));
+  // start (an arm joint on its limit, ...) cannot use up max_pairs. Also
+  // returns the number of rounds (the pair key's stride).
+  std::pair<std::vector<std::pair<int, int>>, size_t> PairOrder() const {
+    const JointMetric metric = JointMetric::ForModel(vkc_.model, ctx_.dof.joint_weights);
+    std::vector<std::vector<int>> goal_order(starts_.size());
+    size_t rounds = 0;
+    for (size_t i = 0; i < starts_.size(); ++i) {
+      std::vector<std::pair<double, int>> d;
+      for (size_t j = 0; j < goals_for_start_[i].size(); ++j) {
+        d.emplace_back(metric.Distance(starts_[i], goals_for_start_[i][j]), static_cast<int>(j));
+      }
+      std::stable_sort(d.begin(), d.end());
+      for (const auto& [dist, j] : d) goal_order[i].push_back(j);
+      rounds = std::max(rounds, d.size());
     }
-    std::stable_sort(d.begin(), d.end());
-    for (const auto& [dist, j] : d) goal_order[i].push_back(j);
-    rounds = std::max(rounds, d.size());
-  }
-  std::vector<std::pair<int, int>> pairs;
-  for (size_t round = 0; round < rounds; ++round) {
-    for (size_t i = 0; i < starts.size(); ++i) {
-      if (round < goal_order[i].size()) pairs.emplace_back(static_cast<int>(i), goal_order[i][round]);
+    std::vector<std::pair<int, int>> pairs;
+    for (size_t round = 0; round < rounds; ++round) {
+      for (size_t i = 0; i < starts_.size(); ++i) {
+        if (round < goal_order[i].size()) pairs.emplace_back(static_cast<int>(i), goal_order[i][round]);
+      }
     }
+    return {pairs, rounds};
   }
-  for (const auto& [pi, pj] : pairs) {
-    if (res.pairs_tried >= o.max_pairs) break;
-    const size_t i = static_cast<size_t>(pi);
-    const int pair = pi * static_cast<int>(std::max<size_t>(rounds, 1)) + pj;
-    const std::shared_ptr<const Vkc> pinned = o.fixed_base ? PinnedBase(vkc, starts[i]) : nullptr;
-    const Vkc& pv = o.fixed_base ? *pinned : vkc;
-    {
-      const Eigen::VectorXd& goal = goals_for_start[i][pj];
-      if (vkc.num_base_dofs >= 3 && std::abs(WrapAngle(goal[2] - starts[i][2])) > o.max_pair_yaw) continue;
-      if (cancelled()) return finish(PlanStatus::kCancelled, "cancelled");
-      if (remaining() <= 0.0) return finish(PlanStatus::kTimedOut, "time budget spent");
-      ++res.pairs_tried;
-      trajopt::TrajoptProblem p = item.goal_state || pose_goal ? trajopt::TrajoptProblem::ToConfiguration(starts[i], goal)
-                                                  : trajopt::TrajoptProblem::ToObjectJoints(starts[i], *item.goal_object, goal);
-      if (item.initial_trajectory.size() != 0 && res.pairs_tried == 1) p.initial_trajectory = item.initial_trajectory;
-      to.random_seed = Mix(item_seed, 1000 + pair);
-      to.deadline = deadline == Clock::time_point::max() ? std::nullopt : std::optional(deadline);
-      const Clock::time_point a = Clock::now();
-      auto rs = trajopt::OptimizeTrajectories(pv, {&p, 1}, to, cancel);
-      res.timings.trajopt_s += Seconds(a, Clock::now());
-      if (!rs.ok()) return finish(PlanStatus::kInvalidInput, std::string(rs.status().message()));
-      trajopt::TrajoptResult& r = (*rs)[0];
-      if (r.outcome == trajopt::TrajoptOutcome::kCancelled) return finish(PlanStatus::kCancelled, "cancelled");
-      if (r.outcome == trajopt::TrajoptOutcome::kTimedOut) return finish(PlanStatus::kTimedOut, "time budget spent in trajopt");
-      if (r.outcome == trajopt::TrajoptOutcome::kInvalid) {
-        res.message = r.message;
-        continue;
+
+  trajopt::TrajoptOptions PairTrajoptOptions() const {
+    trajopt::TrajoptOptions to;
+    to.num_waypoints = o_.num_waypoints;
+    to.dt = o_.dt;
+    trajopt::SetDofVectors(ctx_.dof, to);
+    to.num_seeds = o_.trajopt_seeds;
+    to.lm.max_iterations = o_.trajopt_iterations;
+    to.lbfgs.max_iterations = o_.trajopt_iterations;
+    to.num_threads = 1;
+    to.terms = ctx_.collision_terms;
+    to.time_scale = true;
+    if (o_.interpolation_dt > 0.0) to.time_scaling.sample_dt = o_.interpolation_dt;
+    return to;
+  }
+
+  // ---- Stage 3: optimize the pairs in order; stage 4 validates each
+  // trajectory. Always finishes the result.
+  void OptimizePairs() {
+    trajopt::TrajoptOptions to = PairTrajoptOptions();
+    const auto [pairs, rounds] = PairOrder();
+    for (const auto& [i, j] : pairs) {
+      if (res_.pairs_tried >= o_.max_pairs) break;
+      const Eigen::VectorXd& start = starts_[i];
+      const Eigen::VectorXd& goal = goals_for_start_[i][j];
+      if (vkc_.num_base_dofs >= 3 && std::abs(WrapAngle(goal[2] - start[2])) > o_.max_pair_yaw) continue;
+      if (stop_.ShouldStop()) {
+        FinishStopped("time budget spent");
+        return;
       }
-      if (r.outcome != trajopt::TrajoptOutcome::kSuccess) {
-        if (!any_trajectory) {
-          res.waypoints = r.waypoints;
-          res.cost = r.evaluation.cost;
-          res.message = r.message;
-          if (r.message.find("collision") != std::string::npos && r.waypoints.cols() > 0) {
-            // Name what collides, at the deepest waypoint.
-            int worst = 0;
-            double depth = -std::numeric_limits<double>::infinity();
-            for (int t = 0; t < r.waypoints.cols(); ++t) {
-              const StatePenetration pen = Penetration(ctx, r.waypoints.col(t));
-              if (std::max(pen.world, pen.self) > depth) {
-                depth = std::max(pen.world, pen.self);
-                worst = t;
-              }
-            }
-            res.message += absl::StrFormat(" (waypoint %d: %s)", worst, DescribeCollision(ctx, r.waypoints.col(worst)));
-          }
-        }
-        continue;
-      }
-      any_trajectory = true;
-      res.waypoints = std::move(r.waypoints);
-      res.cost = r.evaluation.cost;
-      res.timed = std::move(r.timed);
-      if (res.timed) {
-        // The cubic spline through waypoints that sit on a joint bound can
-        // overshoot it between them (measured: 6e-6 rad); clamp the samples.
-        Eigen::MatrixXd& S = res.timed->samples;
-        for (int row = 0; row < S.rows(); ++row) {
-          S.row(row) = S.row(row).cwiseMax(vkc.model.lower[row]).cwiseMin(vkc.model.upper[row]);
-        }
-      }
-      // Pose items: where the object ends (last sample, else last waypoint).
-      auto record_pose_error = [&](const Eigen::MatrixXd& X) {
-        if (!pose_goal || X.cols() == 0) return;
-        const PoseError e = ObjectPoseError(vkc, X.col(X.cols() - 1), goal_pose);
-        res.goal_pose_position_error = e.position;
-        res.goal_pose_rotation_error = e.rotation;
-      };
-      if (!o.validate) {
-        record_pose_error(res.timed && res.timed->samples.cols() >= 1 ? res.timed->samples : res.waypoints);
-        return finish(PlanStatus::kSuccess, "");
-      }
-      const Clock::time_point v = Clock::now();
-      if (res.timed && res.timed->samples.cols() >= 2) {
-        res.validation = validate::ValidateTrajectory(*ctx.validation, res.timed->samples, res.timed->sample_dt,
-                                                      o.validation);
-        record_pose_error(res.timed->samples);
-      } else if (res.timed) {
-        res.validation = validate::ValidateTrajectory(*ctx.validation, res.timed->waypoints, res.timed->dt, o.validation);
-        record_pose_error(res.timed->waypoints);
-      } else {
-        res.validation = validate::ValidateTrajectory(*ctx.validation, res.waypoints, o.dt, o.validation);
-        record_pose_error(res.waypoints);
-      }
-      if (pose_goal && res.validation.valid &&
-          (res.goal_pose_position_error > o.validation.max_position_drift ||
-           res.goal_pose_rotation_error > o.validation.max_rotation_drift)) {
-        res.validation.valid = false;
-        res.validation.message = absl::StrFormat(
-            "final object pose misses goal_object_pose by %.3g m / %.3g rad (thresholds %g m / %g rad)",
-            res.goal_pose_position_error, res.goal_pose_rotation_error, o.validation.max_position_drift,
-            o.validation.max_rotation_drift);
-      }
-      res.timings.validate_s += Seconds(v, Clock::now());
-      if (res.validation.valid) return finish(PlanStatus::kSuccess, "");
-      res.message = res.validation.message;
+      ++res_.pairs_tried;
+      to.random_seed = MixSeed(item_seed_, 1000 + i * static_cast<int>(std::max<size_t>(rounds, 1)) + j);
+      if (!OptimizePair(start, goal, to)) return;
+    }
+    if (any_trajectory_) {
+      Finish(PlanStatus::kConstraintViolated, "no trajectory validated: " + res_.message);
+    } else if (res_.pairs_tried == 0) {
+      Finish(PlanStatus::kTrajoptFail, "every start/goal pair exceeds max_pair_yaw");
+    } else {
+      Finish(PlanStatus::kTrajoptFail, "no pair gave a trajectory: " + res_.message);
     }
   }
-  if (any_trajectory) return finish(PlanStatus::kConstraintViolated, "no trajectory validated: " + res.message);
-  if (res.pairs_tried == 0) return finish(PlanStatus::kTrajoptFail, "every start/goal pair exceeds max_pair_yaw");
-  return finish(PlanStatus::kTrajoptFail, "no pair gave a trajectory: " + res.message);
-}
+
+  // One pair; false once the result is finished (success, stop, bad input).
+  bool OptimizePair(const Eigen::VectorXd& start, const Eigen::VectorXd& goal, const trajopt::TrajoptOptions& to) {
+    const std::shared_ptr<const Vkc> pinned = o_.fixed_base ? PinnedBase(vkc_, start) : nullptr;
+    trajopt::TrajoptProblem p = item_.goal_state || pose_goal_
+                                    ? trajopt::TrajoptProblem::ToConfiguration(start, goal)
+                                    : trajopt::TrajoptProblem::ToObjectJoints(start, *item_.goal_object, goal);
+    if (item_.initial_trajectory.size() != 0 && res_.pairs_tried == 1) p.initial_trajectory = item_.initial_trajectory;
+    const Clock::time_point a = Clock::now();
+    auto rs = trajopt::OptimizeTrajectories(pinned ? *pinned : vkc_, {&p, 1}, to, stop_);
+    res_.timings.trajopt_s += Seconds(a, Clock::now());
+    if (!rs.ok()) return Finish(PlanStatus::kInvalidInput, std::string(rs.status().message()));
+    trajopt::TrajoptResult& r = (*rs)[0];
+    switch (r.outcome) {
+      case trajopt::TrajoptOutcome::kCancelled:
+        return Finish(PlanStatus::kCancelled, "cancelled");
+      case trajopt::TrajoptOutcome::kTimedOut:
+        return Finish(PlanStatus::kTimedOut, "time budget spent in trajopt");
+      case trajopt::TrajoptOutcome::kInvalid:
+        res_.message = r.message;
+        return true;
+      case trajopt::TrajoptOutcome::kSuccess:
+        break;
+      default:
+        if (!any_trajectory_) RecordFailedTrajectory(r);
+        return true;
+    }
+    any_trajectory_ = true;
+    res_.waypoints = std::move(r.waypoints);
+    res_.cost = r.evaluation.cost;
+    res_.timed = std::move(r.timed);
+    if (res_.timed) {
+      // The cubic spline through waypoints that sit on a joint bound can
+      // overshoot it between them (measured: 6e-6 rad); clamp the samples.
+      Eigen::MatrixXd& S = res_.timed->samples;
+      for (int row = 0; row < S.rows(); ++row) {
+        S.row(row) = S.row(row).cwiseMax(vkc_.model.lower[row]).cwiseMin(vkc_.model.upper[row]);
+      }
+    }
+    if (!o_.validate) {
+      RecordPoseError(res_.timed && res_.timed->samples.cols() >= 1 ? res_.timed->samples : res_.waypoints);
+      return Finish(PlanStatus::kSuccess, "");
+    }
+    if (Validate()) return Finish(PlanStatus::kSuccess, "");
+    res_.message = res_.validation.message;
+    return true;
+  }
+
+  // The first failed trajectory is returned when nothing succeeds; a
+  // collision failure names what collides at the deepest waypoint.
+  void RecordFailedTrajectory(const trajopt::TrajoptResult& r) {
+    res_.waypoints = r.waypoints;
+    res_.cost = r.evaluation.cost;
+    res_.message = r.message;
+    if (r.message.find("collision") == std::string::npos || r.waypoints.cols() == 0) return;
+    int worst = 0;
+    double depth = -std::numeric_limits<double>::infinity();
+    for (int t = 0; t < r.waypoints.cols(); ++t) {
+      const StatePenetration pen = Penetration(ctx_, r.waypoints.col(t));
+      if (std::max(pen.world, pen.self) > depth) {
+        depth = std::max(pen.world, pen.self);
+        worst = t;
+      }
+    }
+    res_.message += absl::StrFormat(" (waypoint %d: %s)", worst, DescribeCollision(ctx_, r.waypoints.col(worst)));
+  }
+
+  // Pose items: where the object ends (the last column of X).
+  void RecordPoseError(const Eigen::MatrixXd& X) {
+    if (!pose_goal_ || X.cols() == 0) return;
+    const PoseError e = ObjectPoseError(vkc_, X.col(X.cols() - 1), goal_pose_);
+    res_.goal_pose_position_error = e.position;
+    res_.goal_pose_rotation_error = e.rotation;
+  }
+
+  // ---- Stage 4: the validator on what is returned (the time-scaled
+  // samples, else the waypoints); pose items must also reach the pose.
+  bool Validate() {
+    const Clock::time_point v = Clock::now();
+    const bool samples = res_.timed && res_.timed->samples.cols() >= 2;
+    const Eigen::MatrixXd& X = samples ? res_.timed->samples : res_.timed ? res_.timed->waypoints : res_.waypoints;
+    const double dt = samples ? res_.timed->sample_dt : res_.timed ? res_.timed->dt : o_.dt;
+    res_.validation = validate::ValidateTrajectory(*ctx_.validation, X, dt, o_.validation);
+    RecordPoseError(X);
+    if (pose_goal_ && res_.validation.valid &&
+        (res_.goal_pose_position_error > o_.validation.max_position_drift ||
+         res_.goal_pose_rotation_error > o_.validation.max_rotation_drift)) {
+      res_.validation.valid = false;
+      res_.validation.message = absl::StrFormat(
+          "final object pose misses goal_object_pose by %.3g m / %.3g rad (thresholds %g m / %g rad)",
+          res_.goal_pose_position_error, res_.goal_pose_rotation_error, o_.validation.max_position_drift,
+          o_.validation.max_rotation_drift);
+    }
+    res_.timings.validate_s += Seconds(v, Clock::now());
+    return res_.validation.valid;
+  }
+
+  const PlanningContext& ctx_;
+  const Vkc& vkc_;
+  const PlanItem& item_;
+  const PlanOptions& o_;
+  const StopCondition stop_;  // the caller's, tightened by the per-item budget
+  const Clock::time_point t0_ = Clock::now();
+  const int n_, m_;
+  const bool pose_goal_;
+  const uint64_t item_seed_;
+  const Eigen::VectorXd retract_;
+  Eigen::Isometry3d goal_pose_ = Eigen::Isometry3d::Identity();
+  Eigen::VectorXd goal_q_O_;
+  std::vector<Eigen::VectorXd> starts_;
+  std::vector<std::vector<Eigen::VectorXd>> goals_for_start_;
+  bool any_trajectory_ = false;
+  PlanResult res_;
+};
 
 }  // namespace
 
 absl::StatusOr<std::vector<PlanResult>> PlanTasks(const PlanningContext& context, std::span<const PlanItem> items,
-                                                  const PlanOptions& options, const std::atomic<bool>* cancel) {
+                                                  const PlanOptions& options, const StopCondition& stop) {
   if (context.vkc == nullptr || context.spheres == nullptr || context.self == nullptr || context.validation == nullptr ||
       context.robot == nullptr) {
     return absl::InvalidArgumentError("PlanTasks: incomplete PlanningContext (use BuildPlanningContext)");
@@ -1094,7 +1150,7 @@ absl::StatusOr<std::vector<PlanResult>> PlanTasks(const PlanningContext& context
   std::atomic<int> next{0};
   auto work = [&] {
     for (int k = next.fetch_add(1); k < static_cast<int>(items.size()); k = next.fetch_add(1)) {
-      results[k] = PlanOne(context, items[k], k, options, cancel);
+      results[k] = ItemPlanner(context, items[k], k, options, stop).Run();
     }
   };
   if (threads <= 1) {

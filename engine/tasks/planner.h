@@ -93,9 +93,9 @@
 // unless a budget, deadline or cancellation cuts work short.
 //
 // Budgets. PlanOptions::time_budget_s is PER ITEM (wall clock from the
-// item's start; kTimedOut when exceeded before a success); deadline is an
-// absolute cut for the whole call. `cancel` is checked between stages and
-// inside IK/trajopt.
+// item's start; kTimedOut when exceeded before a success); the caller's
+// StopCondition (a deadline for the whole call, a cancel flag or callback)
+// is checked between stages and inside IK/trajopt.
 //
 // Grasp switching (paper §IV-C d) is PlanWithGraspSwitch (grasp_switch.h),
 // built on PlanTasks; it fills PlanResult::grasp_schedule (PlanTasks
@@ -123,6 +123,7 @@
 #include "engine/collision/exact_checker.h"
 #include "engine/collision/self_collision.h"
 #include "engine/collision/sphere_model.h"
+#include "engine/common/stop.h"
 #include "engine/ik/ik_cost.h"
 #include "engine/kinematics/robot.h"
 #include "engine/scene/scene.h"
@@ -335,8 +336,7 @@ struct PlanOptions {
   bool fixed_base = false;
   uint64_t random_seed = 0;
   int num_threads = 1;  // over items; 0 = hardware concurrency
-  double time_budget_s = std::numeric_limits<double>::infinity();  // per item
-  std::optional<std::chrono::steady_clock::time_point> deadline;   // whole call
+  double time_budget_s = std::numeric_limits<double>::infinity();  // per item (tightens the caller's stop)
   // ---- Validation.
   bool validate = true;
   validate::ValidationOptions validation;
@@ -368,9 +368,8 @@ struct PlanResult {
 };
 
 /// Plans every item (see the header comment); results in item order.
-/// Errors: InvalidArgument for bad options. `cancel` may be null.
+/// Errors: InvalidArgument for bad options.
 absl::StatusOr<std::vector<PlanResult>> PlanTasks(const PlanningContext& context, std::span<const PlanItem> items,
-                                                  const PlanOptions& options,
-                                                  const std::atomic<bool>* cancel = nullptr);
+                                                  const PlanOptions& options, const StopCondition& stop = {});
 
 }  // namespace automoma::tasks

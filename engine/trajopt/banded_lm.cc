@@ -48,14 +48,17 @@ void LbfgsWorkspace::Resize(int dim, int memory) {
 
 namespace {
 
+// Checked once per iteration (an iteration costs far more than the check).
 bool ShouldStop(const StopCondition& stop, SolveStatus* status) {
-  if (stop.cancel != nullptr && stop.cancel->load(std::memory_order_relaxed)) {
-    *status = SolveStatus::kCancelled;
-    return true;
-  }
-  if (stop.deadline.has_value() && std::chrono::steady_clock::now() >= *stop.deadline) {
-    *status = SolveStatus::kTimedOut;
-    return true;
+  switch (stop.Check()) {
+    case StopReason::kNone:
+      return false;
+    case StopReason::kCancelled:
+      *status = SolveStatus::kCancelled;
+      return true;
+    case StopReason::kTimedOut:
+      *status = SolveStatus::kTimedOut;
+      return true;
   }
   return false;
 }

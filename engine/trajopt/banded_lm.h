@@ -42,6 +42,7 @@
 #include <optional>
 #include <string_view>
 
+#include "engine/common/stop.h"
 #include "engine/trajopt/banded_cholesky.h"
 
 namespace automoma::trajopt {
@@ -68,11 +69,6 @@ enum class SolveStatus {
   kNumericalFailure,  // non-finite cost at the start
 };
 std::string_view SolveStatusName(SolveStatus status);
-
-struct StopCondition {
-  const std::atomic<bool>* cancel = nullptr;  // checked every iteration
-  std::optional<std::chrono::steady_clock::time_point> deadline;
-};
 
 struct LmOptions {
   int max_iterations = 100;

@@ -7,7 +7,7 @@
 
 #include "absl/strings/str_format.h"
 #include "engine/common/status_macros.h"
-#include "engine/trajopt/rng_internal.h"
+#include "engine/common/random.h"
 #include "engine/trajopt/trajectory_problem_internal.h"
 #include "engine/vkc/chain_constraint.h"
 #include "engine/vkc/so3.h"
@@ -433,7 +433,7 @@ void SolveOne(const Vkc& vkc, const TrajoptProblem& p, int problem_index, const 
     // Seed trajectory.
     tw.problem.X = tw.seed0;
     if (s > 0 && o.seed_perturbation > 0.0) {
-      internal::Rng rng(o.random_seed, static_cast<uint64_t>(problem_index), static_cast<uint64_t>(s));
+      Rng rng(o.random_seed, static_cast<uint64_t>(problem_index), static_cast<uint64_t>(s));
       Eigen::VectorXd eps(n);
       for (int i = 0; i < n; ++i) eps[i] = rng.Normal() * o.seed_perturbation / r.weights[i];
       for (int t = 1; t < T - 1; ++t) {
@@ -538,17 +538,10 @@ void SolveOne(const Vkc& vkc, const TrajoptProblem& p, int problem_index, const 
 
 absl::StatusOr<std::vector<TrajoptResult>> OptimizeTrajectories(const Vkc& vkc, std::span<const TrajoptProblem> problems,
                                                                 const TrajoptOptions& options,
-                                                                const std::atomic<bool>* cancel) {
+                                                                const StopCondition& caller_stop) {
   AUTOMOMA_RETURN_IF_ERROR(ValidateTrajoptOptions(vkc, options));
   const ResolvedOptions resolved = Resolve(vkc, options);
-  StopCondition stop;
-  stop.cancel = cancel;
-  stop.deadline = options.deadline;
-  if (std::isfinite(options.time_budget_s)) {
-    const auto budget_end =
-        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_budget_s));
-    stop.deadline = stop.deadline.has_value() ? std::min(*stop.deadline, budget_end) : budget_end;
-  }
+  const StopCondition stop = caller_stop.WithBudget(options.time_budget_s);
   std::vector<TrajoptResult> results(problems.size());
   int threads = options.num_threads == 0 ? static_cast<int>(std::thread::hardware_concurrency()) : options.num_threads;
   threads = std::max(1, std::min<int>(threads, static_cast<int>(problems.size())));
@@ -556,9 +549,9 @@ absl::StatusOr<std::vector<TrajoptResult>> OptimizeTrajectories(const Vkc& vkc, 
   auto worker = [&]() {
     ThreadWorkspace tw;
     for (size_t i = next.fetch_add(1); i < problems.size(); i = next.fetch_add(1)) {
-      const bool cancelled = cancel != nullptr && cancel->load(std::memory_order_relaxed);
-      const bool late = stop.deadline.has_value() && Clock::now() >= *stop.deadline;
-      if (cancelled || late) {
+      const StopReason reason = stop.Check();
+      if (reason != StopReason::kNone) {
+        const bool cancelled = reason == StopReason::kCancelled;
         results[i] = TrajoptResult{};
         results[i].dt = options.dt;
         results[i].outcome = cancelled ? TrajoptOutcome::kCancelled : TrajoptOutcome::kTimedOut;

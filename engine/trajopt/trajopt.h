@@ -152,8 +152,7 @@ struct TrajoptOptions {
   uint64_t random_seed = 0;
   // ---- Batch.
   int num_threads = 1;  // 0 = std::thread::hardware_concurrency()
-  double time_budget_s = std::numeric_limits<double>::infinity();  // whole call, wall clock
-  std::optional<std::chrono::steady_clock::time_point> deadline;   // e.g. the gRPC deadline
+  double time_budget_s = std::numeric_limits<double>::infinity();  // whole call, wall clock (tightens `stop`)
   // ---- Chain polish of successful results, before time scaling: every
   // waypoint the problem leaves free (not x_0, not a fixed goal) is
   // projected onto h_chain = 0 with its object DoFs held (CloseChain,
@@ -248,10 +247,11 @@ struct TrajoptResult {
 /// null term). A malformed problem — sizes, non-finite values, start/goal
 /// outside the joint limits or not closing the chain, kObjectJoints on a
 /// VKC without object DoFs, a bad initial_trajectory — gives kInvalid for
-/// that problem only. `cancel` (may be null) is checked every iteration.
+/// that problem only. `stop` (the caller's cancel and deadline, tightened by
+/// options.time_budget_s) is checked every iteration.
 absl::StatusOr<std::vector<TrajoptResult>> OptimizeTrajectories(const Vkc& vkc, std::span<const TrajoptProblem> problems,
                                                                 const TrajoptOptions& options,
-                                                                const std::atomic<bool>* cancel = nullptr);
+                                                                const StopCondition& stop = {});
 
 /// Costs and errors of a given trajectory X (n × T, spacing options.dt)
 /// under the options' terms plus `extra_terms`. Errors: InvalidArgument for

@@ -96,8 +96,8 @@ class GraspSwitchJobTest : public ::testing::Test {
     RunOptions options;
     const UnitPlanner planner = MakeTaskPlanner(*job_, FastOptions());
     options.planner = [planner](const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
-                                const std::atomic<bool>* cancel) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
-      auto planned = planner(unit, seeds, cancel);
+                                const StopCondition& stop) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
+      auto planned = planner(unit, seeds, stop);
       if (planned.ok()) *plans_ = *planned;
       return planned;
     };
@@ -282,7 +282,7 @@ TEST_F(GraspSwitchJobTest, PipelineRecheckRejectsCorruptedSwitches) {
     options.output_dir = (*dir_ / name).string();
     options.planner_name = "replay";
     options.planner = [plan](const PlanningUnit&, const std::vector<uint64_t>& seeds,
-                             const std::atomic<bool>*) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
+                             const StopCondition&) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
       return std::vector<PlannedTrajectory>(seeds.size(), plan);
     };
     return RunJob(*job_, options);

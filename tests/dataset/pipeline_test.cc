@@ -44,9 +44,9 @@ output: {dir: /nonexistent}
 UnitPlanner IndexedPlanner(int* calls = nullptr) {
   UnitPlanner synthetic = MakeSyntheticPlanner();
   return [synthetic, calls](const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
-                            const std::atomic<bool>* cancel) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
+                            const StopCondition& stop) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
     if (calls != nullptr) ++*calls;
-    auto plans = synthetic(unit, seeds, cancel);
+    auto plans = synthetic(unit, seeds, stop);
     if (!plans.ok()) return plans;
     for (size_t i = 0; i < plans->size(); ++i) {
       EXPECT_EQ(seeds[i], ItemSeed(unit.unit->seed, static_cast<int>(i)));
@@ -244,7 +244,7 @@ TEST_F(PipelineTest, ResumeAfterCancelSkipsFinishedUnitsAndRedoesBrokenOnes) {
 
   std::atomic<bool> cancel{false};
   RunOptions first = Options("resumed");
-  first.cancel = &cancel;
+  first.stop.flag = &cancel;
   ASSERT_OK_AND_ASSIGN(const JobSummary cut,
                        RunJob(job_, first, [&](const JobProgress& p) { cancel = p.units_done >= 2; }));
   EXPECT_TRUE(cut.cancelled);
@@ -314,8 +314,8 @@ TEST_F(PipelineTest, RecheckRejectsDriftLimitAndGoalViolations) {
   // Out of joint limits, and short of the goal.
   UnitPlanner synthetic = MakeSyntheticPlanner();
   auto broken = [synthetic](const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
-                            const std::atomic<bool>* cancel) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
-    auto plans = synthetic(unit, seeds, cancel);
+                            const StopCondition& stop) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
+    auto plans = synthetic(unit, seeds, stop);
     if (!plans.ok()) return plans;
     for (size_t i = 0; i < plans->size(); ++i) {
       auto& p = (*plans)[i];
@@ -334,9 +334,9 @@ TEST_F(PipelineTest, PlannerErrorsStopTheJobAndKeepFinishedUnits) {
   int calls = 0;
   UnitPlanner synthetic = MakeSyntheticPlanner();
   auto failing = [&](const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
-                     const std::atomic<bool>* cancel) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
+                     const StopCondition& stop) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
     if (++calls == 3) return absl::InternalError("solver exploded");
-    return synthetic(unit, seeds, cancel);
+    return synthetic(unit, seeds, stop);
   };
   EXPECT_THAT(RunJob(job_, Options("fail", failing)), StatusIs(absl::StatusCode::kInternal, HasSubstr("exploded")));
   ASSERT_OK_AND_ASSIGN(const Manifest manifest, ReadManifest((dir_ / "fail" / "manifest.json").string()));

@@ -365,8 +365,8 @@ class PoseJobTest : public ::testing::Test {
     const UnitPlanner planner = MakeTaskPlanner(*job_, FastOptions());
     RunOptions options;
     options.planner = [planner](const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
-                                const std::atomic<bool>* cancel) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
-      auto planned = planner(unit, seeds, cancel);
+                                const StopCondition& stop) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
+      auto planned = planner(unit, seeds, stop);
       if (planned.ok()) (*plans_)[unit.unit->id] = *planned;
       return planned;
     };
@@ -533,7 +533,7 @@ TEST_F(PoseJobTest, PipelineRecheckRejectsATrajectoryCutBeforeTheGoal) {
   // them all again.
   auto replay = [](bool cut) {
     return [cut](const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
-                 const std::atomic<bool>*) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
+                 const StopCondition&) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
       std::vector<PlannedTrajectory> plans = plans_->at(unit.unit->id);
       EXPECT_EQ(plans.size(), seeds.size());
       for (PlannedTrajectory& p : plans) {

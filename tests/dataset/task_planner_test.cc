@@ -142,9 +142,9 @@ TEST(TaskPlannerTest, ObjectFixedBelowItsRootLink) {
   const UnitPlanner planner = MakeTaskPlanner(job);
   Eigen::Isometry3d chain_target = Eigen::Isometry3d::Identity();
   options.planner = [&](const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
-                        const std::atomic<bool>* cancel) {
+                        const StopCondition& stop) {
     chain_target = unit.vkc->X_WF_target;
-    return planner(unit, seeds, cancel);
+    return planner(unit, seeds, stop);
   };
   options.planner_name = "tasks";
   ASSERT_OK_AND_ASSIGN(const JobSummary summary, RunJob(job, options));

@@ -277,7 +277,7 @@ TEST_F(FrankaIk, CancelFlagStopsWithinMilliseconds) {
   options.num_seeds = 100000000;
   options.num_threads = 2;
   std::atomic<bool> cancel_flag{false};
-  IkCancel cancel;
+  StopCondition cancel;
   cancel.flag = &cancel_flag;
   Clock::time_point cancelled_at;
   std::thread canceller([&] {
@@ -305,14 +305,14 @@ TEST_F(FrankaIk, CancelCallbackAndDeadline) {
   options.num_seeds = 100000000;
   {
     const Clock::time_point stop_at = Clock::now() + std::chrono::milliseconds(40);
-    IkCancel cancel;
+    StopCondition cancel;
     cancel.callback = [stop_at] { return Clock::now() >= stop_at; };
     ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results, SolveIk(franka_.model, goals, options, cancel));
     EXPECT_EQ(results[0].outcome, IkOutcome::kCancelled);
     EXPECT_LT(std::chrono::duration<double>(Clock::now() - stop_at).count(), 1.0);
   }
   {
-    IkCancel cancel;
+    StopCondition cancel;
     cancel.deadline = Clock::now() + std::chrono::milliseconds(40);
     ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results, SolveIk(franka_.model, goals, options, cancel));
     EXPECT_EQ(results[0].outcome, IkOutcome::kTimedOut);

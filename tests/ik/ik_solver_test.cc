@@ -372,8 +372,8 @@ TEST(SeedKernel, DoesNotAllocate) {
   ASSERT_OK_AND_ASSIGN(const ik_internal::CompiledGoal compiled, ik_internal::CompileGoal(ctx, goal));
   ik_internal::Workspace ws(ctx, compiled.num_rows);
   std::atomic<int> reason{0};
-  const IkCancel cancel;
-  ik_internal::StopCheck stop(cancel, std::nullopt, &reason);
+  const StopCondition never;
+  StopPoller stop(never, &reason);
   Eigen::VectorXd x(model.num_dofs);
   int iterations = 0;
   const long before = g_malloc_calls.load();

@@ -259,7 +259,7 @@ TEST(BandedSolvers, StopWhenCancelledOrPastTheDeadline) {
   const Eigen::VectorXd lo = Eigen::VectorXd::Constant(20, -1e9), hi = -lo;
   std::atomic<bool> cancel{true};
   StopCondition stop;
-  stop.cancel = &cancel;
+  stop.flag = &cancel;
   Eigen::VectorXd z = RosenbrockStart(10);
   BandedLmWorkspace wl;
   SolveSummary s = SolveBandedLm(problem, z.data(), lo.data(), hi.data(), LmOptions{}, stop, wl);
