@@ -424,25 +424,10 @@ absl::StatusOr<Loaded<LoadedVkc>> ServerCore::BuildVkc(const BuildVkcSpec& spec)
     }
     grasp = object->grasps[index];
   }
-  VkcTask task;
-  task.X_W_object = spec.X_W_object;
-  task.object_joint_values = object->default_joint_values;
-  for (const auto& [name, value] : spec.object_state) {
-    if (!object->default_joint_values.contains(name)) {
-      return absl::InvalidArgumentError(absl::StrCat("'", name, "' is not an actuated joint of object '", object->name, "'"));
-    }
-    task.object_joint_values[name] = value;
-  }
-  task.grasp_link = grasp.link;
-  task.X_HE = RobotTcpInGrasp(*robot, grasp.X_LinkTcp);
-  task.task_joints = spec.task_joints.empty() ? object->task_joints : spec.task_joints;
-  if (spec.constraint) {
-    task.constraint = object->is_rigid() ? ChainConstraint::kFree : *spec.constraint;
-  } else if (object->is_rigid() || object->constraint == ObjectConstraint::kFree) {
-    task.constraint = ChainConstraint::kFree;
-  } else {
-    task.constraint = object->constraint == ObjectConstraint::kPlanar ? ChainConstraint::kPlanar : ChainConstraint::kFixed;
-  }
+  AUTOMOMA_ASSIGN_OR_RETURN(const VkcTask task,
+                            MakeVkcTask(*robot, *object, grasp,
+                                        {.X_W_root = spec.X_W_object, .joint_values = spec.object_state,
+                                         .task_joints = spec.task_joints, .constraint = spec.constraint}));
 
   std::string state_key, task_key = absl::StrJoin(task.task_joints, ",");
   for (const auto& [name, value] : task.object_joint_values) absl::StrAppend(&state_key, name, "=", value, ";");

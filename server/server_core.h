@@ -23,6 +23,7 @@
 #include "engine/tasks/planner.h"
 #include "engine/validate/validator.h"
 #include "engine/vkc/vkc.h"
+#include "engine/vkc/vkc_task.h"
 #include "server/asset_policy.h"
 #include "server/config.h"
 #include "server/dynamic_batcher.h"

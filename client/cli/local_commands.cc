@@ -17,6 +17,7 @@
 #include "engine/objects/object_config.h"
 #include "engine/vkc/chain_constraint.h"
 #include "engine/vkc/vkc.h"
+#include "engine/vkc/vkc_task.h"
 
 namespace automoma::cli {
 namespace {
@@ -65,17 +66,11 @@ absl::StatusOr<LocalModel> LoadLocalModel(const ModelSource& source) {
       return absl::InvalidArgumentError(absl::StrCat("--grasp ", source.grasp_index, " is out of range: '",
                                                      object.name, "' has ", object.grasps.size(), " grasps"));
     }
-    VkcTask task;
-    AUTOMOMA_ASSIGN_OR_RETURN(task.X_W_object, ObjectPlacement(source.object_xyz, source.object_yaw, source.object_rpy));
-    task.object_joint_values = object.default_joint_values;
-    std::map<std::string, double> values;
-    AUTOMOMA_RETURN_IF_ERROR(ParseJointAssignments(source.object_joints, values));
-    for (const auto& [name, value] : values) task.object_joint_values[name] = value;
+    VkcTaskSpec spec;
+    AUTOMOMA_ASSIGN_OR_RETURN(spec.X_W_root, ObjectPlacement(source.object_xyz, source.object_yaw, source.object_rpy));
+    AUTOMOMA_RETURN_IF_ERROR(ParseJointAssignments(source.object_joints, spec.joint_values));
     const Grasp& grasp = object.grasps[source.grasp_index];
-    task.grasp_link = grasp.link;
-    task.X_HE = RobotTcpInGrasp(robot, grasp.X_LinkTcp);
-    task.task_joints = object.task_joints;
-    task.constraint = object.is_rigid() ? ChainConstraint::kFree : ChainConstraint::kFixed;
+    AUTOMOMA_ASSIGN_OR_RETURN(const VkcTask task, MakeVkcTask(robot, object, grasp, spec));
     AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildVkc(MakeVkcRobot(robot), object.tree, task));
     local.name = absl::StrCat(robot.name, "+", object.name, "@", grasp.name);
     local.tree = vkc.tree;

@@ -17,6 +17,7 @@
 #include "engine/dataset/episode_file.h"
 #include "engine/kinematics/model.h"
 #include "engine/vkc/chain_constraint.h"
+#include "engine/vkc/vkc_task.h"
 
 namespace automoma {
 namespace {
@@ -214,15 +215,6 @@ absl::Status CheckSameLayout(const std::vector<std::shared_ptr<const Vkc>>& vkcs
   return absl::OkStatus();
 }
 
-// The VKC's chain constraint from the object's declared one (object_config.h).
-ChainConstraint ToChainConstraint(ObjectConstraint c) {
-  switch (c) {
-    case ObjectConstraint::kPlanar: return ChainConstraint::kPlanar;
-    case ObjectConstraint::kFree: return ChainConstraint::kFree;
-    case ObjectConstraint::kFixed: break;
-  }
-  return ChainConstraint::kFixed;
-}
 
 bool IsStrayTemporary(const std::string& name) { return name.find(".tmp-") != std::string::npos; }
 
@@ -409,14 +401,8 @@ absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& opt
       if (it != vkc_cache.end()) return it->second;
     }
     const ObjectDescription& object = *pu.element->object;
-    VkcTask task;
-    task.fixed_link = object.fixed_link;
-    AUTOMOMA_ASSIGN_OR_RETURN(task.X_W_object, ObjectFixedLinkPose(*pu.element));
-    task.object_joint_values = state_values;
-    task.grasp_link = grasp.link;
-    task.X_HE = RobotTcpInGrasp(*job.robot, grasp.X_LinkTcp);
-    task.task_joints = object.task_joints;
-    task.constraint = ToChainConstraint(object.constraint);
+    AUTOMOMA_ASSIGN_OR_RETURN(const VkcTask task, MakeVkcTask(*job.robot, object, grasp,
+                                                              {.X_W_root = pu.element->X_WE, .joint_values = state_values}));
     auto vkc = BuildVkc(vkc_robot, object.tree, task);
     if (!vkc.ok()) {
       return absl::Status(vkc.status().code(), absl::StrCat("VKC of ", key, ": ", vkc.status().message()));

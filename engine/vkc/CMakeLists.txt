@@ -9,5 +9,6 @@ target_link_libraries(automoma_vkc_tree PUBLIC automoma_common)
 
 add_library(automoma_vkc STATIC
   vkc.cc
+  vkc_task.cc
   chain_constraint.cc)
-target_link_libraries(automoma_vkc PUBLIC automoma_vkc_tree automoma_kinematics automoma_common)
+target_link_libraries(automoma_vkc PUBLIC automoma_vkc_tree automoma_kinematics automoma_objects automoma_common)

@@ -7,3 +7,5 @@ automoma_add_test(NAME vkc_build_test SOURCES vkc_test.cc
   LIBS automoma_vkc automoma_kinematics automoma_objects LABELS vkc)
 automoma_add_test(NAME vkc_chain_constraint_test SOURCES chain_constraint_test.cc
   LIBS automoma_vkc automoma_kinematics LABELS vkc)
+automoma_add_test(NAME vkc_task_test SOURCES vkc_task_test.cc
+  LIBS automoma_vkc automoma_kinematics automoma_objects LABELS vkc)
