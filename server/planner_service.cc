@@ -11,7 +11,6 @@
 #include "engine/common/status_macros.h"
 #include "engine/common/version.h"
 #include "engine/dataset/pipeline.h"
-#include "engine/dataset/task_planner.h"
 #include "server/status_conversion.h"
 #include "server/wire_conversion.h"
 
@@ -206,28 +205,24 @@ grpc::ServerUnaryReactor* PlannerService::ForwardKinematics(Context* context,
     AUTOMOMA_RETURN_IF_ERROR(
         CheckBatchSize(request->configurations_size(), core_->config().max_batch_size, "configurations"));
     AUTOMOMA_ASSIGN_OR_RETURN(const ModelHandle handle, core_->FindModel(request->model_id()));
-    const Model& model = *handle.model;
-    std::vector<int> links;
-    for (const auto& name : request->links()) {
-      const int link = model.LinkIndex(name);
-      if (link < 0) return absl::InvalidArgumentError(absl::StrCat("links: '", name, "' is not a link of the model"));
-      links.push_back(link);
-    }
-    if (links.empty()) {
-      for (int i = 0; i < model.num_links; ++i) links.push_back(i);
-    }
-    Data data(model);
+    const Model& model = handle.model();
+    std::vector<Eigen::VectorXd> configurations;
+    configurations.reserve(request->configurations_size());
     for (int c = 0; c < request->configurations_size(); ++c) {
       AUTOMOMA_ASSIGN_OR_RETURN(
-          const Eigen::VectorXd q,
+          configurations.emplace_back(),
           StateFromWire(request->configurations(c), model.dof_names, absl::StrCat("configurations[", c, "]")));
-      automoma::ForwardKinematics(model, data, q);
+    }
+    const std::vector<std::string> links(request->links().begin(), request->links().end());
+    AUTOMOMA_ASSIGN_OR_RETURN(const FkBatch fk,
+                              core_->ForwardKinematics(handle, configurations, links, CallStop(context)));
+    for (const std::vector<Eigen::Isometry3d>& poses : fk.poses) {
       auto* result = response->add_results();
-      for (int link : links) {
+      for (size_t k = 0; k < fk.links.size(); ++k) {
         auto* pose = result->add_poses();
-        pose->set_frame(model.link_names[link]);
+        pose->set_frame(model.link_names[fk.links[k]]);
         pose->set_parent_frame("world");
-        PoseToWire(data.X_WL[link], pose->mutable_pose());
+        PoseToWire(poses[k], pose->mutable_pose());
       }
     }
     return absl::OkStatus();
@@ -253,8 +248,8 @@ grpc::ServerUnaryReactor* PlannerService::SolveIk(Context* context, const v1::So
       call.goals.push_back(std::move(goal));
     }
     call.stop = CallStop(context);
-    const Model* model = call.model.model;
-    const std::shared_ptr<const void> owner = call.model.owner;  // keeps dof_names alive until Finish
+    const Model* model = &call.model.model();
+    const std::shared_ptr<const void> owner = call.model.owner();  // keeps dof_names alive until Finish
     return core_->SubmitIk(std::move(call), [reactor, response, model, owner, metrics = metrics_](
                                                 absl::StatusOr<std::vector<IkResult>> results) {
       if (!results.ok()) {
@@ -283,21 +278,15 @@ grpc::ServerUnaryReactor* PlannerService::Validate(Context* context, const v1::V
     AUTOMOMA_ASSIGN_OR_RETURN(const ValidationHandle handle,
                               core_->GetValidationContext(request->vkc_id(), request->scene_id(), request->object_element()));
     const std::vector<std::string>& dofs = handle.vkc->vkc.model.dof_names;
-    std::vector<std::pair<Eigen::MatrixXd, double>> trajectories;
+    std::vector<TimedWaypoints> trajectories;
     for (int k = 0; k < request->trajectories_size(); ++k) {
       AUTOMOMA_ASSIGN_OR_RETURN(auto trajectory,
                                 TrajectoryFromWire(request->trajectories(k), dofs, absl::StrCat("trajectories[", k, "]")));
-      trajectories.push_back(std::move(trajectory));
+      trajectories.push_back({std::move(trajectory.first), trajectory.second});
     }
-    const auto deadline = SteadyDeadline(*context);
-    for (size_t k = 0; k < trajectories.size(); ++k) {
-      if (context->IsCancelled()) return absl::CancelledError("Validate was cancelled by the client");
-      if (deadline && std::chrono::steady_clock::now() >= *deadline) {
-        return absl::DeadlineExceededError(absl::StrCat("Validate deadline passed after ", k, " of ", trajectories.size(),
-                                                        " trajectories"));
-      }
-      const validate::ValidationReport report =
-          validate::ValidateTrajectory(*handle.context, trajectories[k].first, trajectories[k].second, options);
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::vector<validate::ValidationReport> reports,
+                              core_->ValidateTrajectories(handle, trajectories, options, CallStop(context)));
+    for (const validate::ValidationReport& report : reports) {
       ValidationReportToWire(report, response->add_reports());
       if (metrics_) metrics_->RecordOutcome("Validate", v1::ItemStatus_Name(response->reports().rbegin()->verdict()));
     }
@@ -350,8 +339,8 @@ namespace {
 class DatasetReactor : public grpc::ServerWriteReactor<v1::DatasetProgress> {
  public:
   // The job starts once the call is bound (initial metadata sent), on its own thread.
-  DatasetReactor(ValidatedJob job, bool resume, Metrics* metrics)
-      : job_(std::move(job)), resume_(resume), metrics_(metrics) {
+  DatasetReactor(ServerCore* core, ValidatedJob job, bool resume, Metrics* metrics)
+      : core_(core), job_(std::move(job)), resume_(resume), metrics_(metrics) {
     StartSendInitialMetadata();
   }
   explicit DatasetReactor(const absl::Status& error) { Finish(ToGrpcStatus(error)); }
@@ -398,12 +387,8 @@ class DatasetReactor : public grpc::ServerWriteReactor<v1::DatasetProgress> {
   }
 
   void Run() {
-    RunOptions options;
-    options.resume = resume_;
-    options.stop.flag = &cancel_;
-    options.planner = MakeTaskPlanner(job_);
-    options.planner_name = "tasks";
-    absl::StatusOr<JobSummary> summary = RunJob(job_, options, [this](const JobProgress& p) { Post(ToWire(p)); });
+    absl::StatusOr<JobSummary> summary = core_->RunDatasetJob(job_, resume_, StopCondition{.flag = &cancel_},
+                                                              [this](const JobProgress& p) { Post(ToWire(p)); });
     v1::DatasetProgress last;
     absl::Status status = summary.status();
     if (summary.ok()) {
@@ -466,6 +451,7 @@ class DatasetReactor : public grpc::ServerWriteReactor<v1::DatasetProgress> {
     }
   }
 
+  ServerCore* core_ = nullptr;
   ValidatedJob job_;
   bool resume_ = false;
   Metrics* metrics_ = nullptr;
@@ -488,7 +474,7 @@ grpc::ServerWriteReactor<v1::DatasetProgress>* PlannerService::GenerateDataset(C
     return core_->PrepareDatasetJob(asset, request->output_dir(), request->seed());
   }();
   if (!job.ok()) return new DatasetReactor(job.status());
-  return new DatasetReactor(*std::move(job), request->resume(), metrics_);
+  return new DatasetReactor(core_, *std::move(job), request->resume(), metrics_);
 }
 
 grpc::ServerUnaryReactor* PlannerService::ListCache(Context* context, const v1::ListCacheRequest* request,

@@ -1,8 +1,14 @@
 #pragma once
 // ServerCore: the state behind the handlers — asset policy, the content-hash
-// caches of robots, objects and VKCs — and the domain operations the RPCs
-// call. No gRPC or proto types here (handlers translate, planner_service.cc);
-// this is what tests drive in-process.
+// caches of robots, objects, VKCs and scenes, the contexts derived from them,
+// the batchers and the thread budget — and the domain operations the RPCs
+// call. No gRPC or proto types here (handlers only translate,
+// planner_service.cc); tests drive it in-process (server_core_test.cc).
+//
+// The implementation is split by concern: server_core.cc (caches, FK,
+// validation, dataset jobs), asset_loading.cc (robots, objects, scenes, VKCs,
+// job files through the asset policy), ik_dispatch.cc and plan_dispatch.cc
+// (batched SolveIk and Plan).
 
 #include <chrono>
 #include <functional>
@@ -14,7 +20,9 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "engine/common/stop.h"
 #include "engine/dataset/job.h"
+#include "engine/dataset/pipeline.h"
 #include "engine/ik/ik.h"
 #include "engine/kinematics/robot.h"
 #include "engine/objects/object_config.h"
@@ -26,8 +34,10 @@
 #include "engine/vkc/vkc_task.h"
 #include "server/asset_policy.h"
 #include "server/config.h"
+#include "server/derived_cache.h"
 #include "server/dynamic_batcher.h"
 #include "server/lru_cache.h"
+#include "server/model_handle.h"
 
 namespace automoma::server {
 
@@ -45,14 +55,6 @@ struct Loaded {
   std::string id;
   std::shared_ptr<const T> value;
   bool cache_hit = false;
-};
-
-/// A compiled VKC and the ids it was built from.
-struct LoadedVkc {
-  Vkc vkc;
-  std::string robot_id;
-  std::string object_id;
-  std::shared_ptr<const RobotDescription> robot;  // keeps the robot alive while the VKC is
 };
 
 /// A scene and its ESDF over the scene bounds, built once at load.
@@ -76,15 +78,6 @@ struct BuildVkcSpec {
   /// A loaded scene: the base's x/y limits are narrowed to its bounds
   /// (NarrowBaseToBounds). Empty: the robot's own limits.
   std::string scene_id;
-};
-
-/// A kinematic model the FK and IK RPCs can evaluate: a robot or a VKC.
-struct ModelHandle {
-  std::shared_ptr<const void> owner;  // keeps the cache entry alive
-  const Model* model = nullptr;
-  std::string kind;                   // "robot" or "vkc"
-  const Vkc* vkc = nullptr;           // the VKC when kind == "vkc"
-  std::shared_ptr<const RobotDescription> robot;  // the robot (of the VKC)
 };
 
 /// One SolveIk request in engine terms. Goals of concurrent calls with the
@@ -139,6 +132,19 @@ struct PlanCall {
 };
 using PlanDone = std::function<void(absl::StatusOr<std::vector<tasks::PlanResult>>)>;
 
+/// Link poses of a batch of configurations: poses[c][k] is X_W of links[k] at
+/// configuration c.
+struct FkBatch {
+  std::vector<int> links;
+  std::vector<std::vector<Eigen::Isometry3d>> poses;
+};
+
+/// A trajectory to validate: waypoints (n × T) sampled every dt seconds.
+struct TimedWaypoints {
+  Eigen::MatrixXd waypoints;
+  double dt = 0.0;
+};
+
 /// Observers of the server's batchers (metrics).
 struct CoreObservers {
   BatcherObserver ik;
@@ -159,10 +165,23 @@ class ServerCore {
   absl::StatusOr<Loaded<LoadedVkc>> BuildVkc(const BuildVkcSpec& spec);
   /// Loads a scene and builds its ESDF at `resolution` (m; 0 = 0.02).
   absl::StatusOr<Loaded<LoadedScene>> LoadScene(const AssetRequest& request, double resolution);
-  absl::StatusOr<std::shared_ptr<const LoadedScene>> FindScene(const std::string& id);
 
   /// A robot or VKC by id (NOT_FOUND says whether it was evicted).
   absl::StatusOr<ModelHandle> FindModel(const std::string& id);
+
+  /// FK of every configuration (each of size num_dofs, finite) at the named
+  /// links (empty: every link, in model order). Errors: InvalidArgument for an
+  /// unknown link or a bad configuration (naming its index); the stop's
+  /// deadline/cancel as DEADLINE_EXCEEDED / CANCELLED.
+  absl::StatusOr<FkBatch> ForwardKinematics(const ModelHandle& model, std::span<const Eigen::VectorXd> configurations,
+                                            const std::vector<std::string>& link_names, const StopCondition& stop);
+
+  /// Validates each trajectory (validate::ValidateTrajectory) in `handle`'s
+  /// context; reports in order. DEADLINE_EXCEEDED / CANCELLED when the stop
+  /// fires before the last one (saying how many were done).
+  absl::StatusOr<std::vector<validate::ValidationReport>> ValidateTrajectories(
+      const ValidationHandle& handle, std::span<const TimedWaypoints> trajectories,
+      const validate::ValidationOptions& options, const StopCondition& stop);
 
   /// Queues an IK call. Errors at once: InvalidArgument for bad options,
   /// ResourceExhausted when the queue is full. Otherwise `done` runs exactly
@@ -208,6 +227,12 @@ class ServerCore {
   /// have an existing parent there. `seed` != 0 overrides the job's seed.
   absl::StatusOr<ValidatedJob> PrepareDatasetJob(const AssetRequest& job, const std::string& output_dir, uint64_t seed);
 
+  /// Runs a prepared job (RunJob with the engine/tasks planner) on the
+  /// caller's thread with the server's worker-thread budget. `progress` is
+  /// called after every unit. A cancel is not an error (summary.cancelled).
+  absl::StatusOr<JobSummary> RunDatasetJob(const ValidatedJob& job, bool resume, const StopCondition& stop,
+                                           const ProgressCallback& progress);
+
   struct CacheView {
     std::string kind;
     CacheStats stats;
@@ -246,24 +271,18 @@ class ServerCore {
   };
   void SolveIkBatch(std::span<const BatchItem<IkWorkItem>> items, std::span<IkResult> results);
 
-  // Derived contexts, keyed by "vkc|scene|element"; they point into the VKC
-  // and scene entries without owning them (so those stay evictable) and are
-  // used only while a call holds the entries; dropped when an entry expires.
-  struct DerivedEntry {
-    std::weak_ptr<const LoadedVkc> vkc;
-    std::weak_ptr<const LoadedScene> scene;
-    std::shared_ptr<const validate::ValidationContext> validation;
-    std::shared_ptr<const tasks::PlanningContext> planning;
-  };
-  std::mutex derived_mu_;
-  std::map<std::string, DerivedEntry> validation_contexts_;
-  std::map<std::string, DerivedEntry> planning_contexts_;
-  struct IkCollisionEntry {
-    std::weak_ptr<const void> model;
-    std::weak_ptr<const LoadedScene> scene;
-    std::shared_ptr<const tasks::IkCollisionModel> collision;
-  };
-  std::map<std::string, IkCollisionEntry> ik_collision_models_;  // "model|scene"
+  /// The planning context of a VKC in a scene (or free space), built once
+  /// per (vkc, scene, element).
+  absl::StatusOr<std::shared_ptr<const tasks::PlanningContext>> GetPlanningContext(
+      const std::shared_ptr<const LoadedVkc>& vkc, const std::shared_ptr<const LoadedScene>& scene,
+      const std::string& key, const std::string& object_element);
+
+  // Derived contexts, keyed by "model|scene|element"; they point into the
+  // model and scene entries without owning them (so those stay evictable)
+  // and are used only while a call holds the entries.
+  DerivedCache<validate::ValidationContext, LoadedVkc, LoadedScene> validation_contexts_;
+  DerivedCache<tasks::PlanningContext, LoadedVkc, LoadedScene> planning_contexts_;
+  DerivedCache<tasks::IkCollisionModel, void, LoadedScene> ik_collision_models_;
 
   struct PlanCallState;
   struct PlanWorkItem {
@@ -276,11 +295,6 @@ class ServerCore {
   std::unique_ptr<DynamicBatcher<IkWorkItem, IkResult>> ik_batcher_;
   std::unique_ptr<DynamicBatcher<PlanWorkItem, tasks::PlanResult>> plan_batcher_;
 };
-
-/// The batching context of an IK call: model id and every option that
-/// changes the engine call (calls in one batch share one IkOptions). The
-/// collision check and scene are keyed by SubmitIk in `model_id`.
-std::string IkContextKey(const std::string& model_id, const IkOptions& options);
 
 /// Rough resident size of a tree / model, for cache accounting.
 uint64_t EstimateBytes(const KinematicTree& tree);

@@ -90,7 +90,7 @@ void StateToWire(const Eigen::VectorXd& x, const std::vector<std::string>& dof_n
 }
 
 absl::StatusOr<IkGoal> IkGoalFromWire(const v1::IkGoal& wire, const ModelHandle& handle, int index) {
-  const Model& model = *handle.model;
+  const Model& model = handle.model();
   const std::string field = absl::StrCat("goals[", index, "]");
   IkGoal goal;
   goal.stream_index = index;
@@ -98,7 +98,7 @@ absl::StatusOr<IkGoal> IkGoalFromWire(const v1::IkGoal& wire, const ModelHandle&
     case v1::IkGoal::kLinkPose: {
       const v1::FramedPose& target = wire.link_pose();
       std::string frame = target.frame();
-      if (frame.empty() && handle.robot) frame = handle.robot->end_effector_link;
+      if (frame.empty()) frame = handle.robot().end_effector_link;
       PoseTarget pose;
       pose.link = model.LinkIndex(frame);
       if (pose.link < 0) {
@@ -136,16 +136,16 @@ absl::StatusOr<IkGoal> IkGoalFromWire(const v1::IkGoal& wire, const ModelHandle&
       break;
     }
     case v1::IkGoal::kObjectState: {
-      if (handle.vkc == nullptr) {
+      if (handle.vkc() == nullptr) {
         return absl::InvalidArgumentError(
-            absl::StrCat(field, ".object_state needs a VKC model (a vkc- id); this is a ", handle.kind));
+            absl::StrCat(field, ".object_state needs a VKC model (a vkc- id); this is a ", std::string(handle.kind())));
       }
       if (!wire.axis_mask().empty()) {
         return absl::InvalidArgumentError(absl::StrCat(field, ".axis_mask applies to link_pose goals only"));
       }
       auto values = JointMapFromWire(wire.object_state(), absl::StrCat(field, ".object_state"));
       if (!values.ok()) return values.status();
-      auto made = MakeVkcGoal(*handle.vkc, *values);
+      auto made = MakeVkcGoal(*handle.vkc(), *values);
       if (!made.ok()) {
         return absl::InvalidArgumentError(absl::StrCat(field, ".object_state: ", made.status().message()));
       }
@@ -207,13 +207,12 @@ absl::StatusOr<IkOptions> IkOptionsFromWire(const v1::IkOptions& wire, const Mod
   // engine options; the handler copies them.
   o.random_seed = wire.random_seed();
   o.num_threads = 1;
-  if (handle.robot) {
-    if (handle.vkc != nullptr) {
-      auto weights = RobotVectorToVkc(*handle.vkc, handle.robot->model, handle.robot->joint_weights, 1.0);
-      if (weights.ok()) o.joint_weights = *weights;
-    } else if (handle.robot->joint_weights.size() == handle.model->num_dofs) {
-      o.joint_weights = handle.robot->joint_weights;
-    }
+  const RobotDescription& robot = handle.robot();
+  if (handle.vkc() != nullptr) {
+    auto weights = RobotVectorToVkc(*handle.vkc(), robot.model, robot.joint_weights, 1.0);
+    if (weights.ok()) o.joint_weights = *weights;
+  } else if (robot.joint_weights.size() == handle.model().num_dofs) {
+    o.joint_weights = robot.joint_weights;
   }
   return o;
 }

@@ -33,3 +33,9 @@ automoma_add_test(NAME dataset_rpc_test
   LIBS automoma_client
   LABELS service)
 add_dependencies(dataset_rpc_test automoma-server)
+
+# ServerCore in-process (no sockets, no gRPC).
+automoma_add_test(NAME server_core_test
+  SOURCES server_core_test.cc
+  LIBS automoma_server_core
+  LABELS service)
