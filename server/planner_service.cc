@@ -387,7 +387,7 @@ class DatasetReactor : public grpc::ServerWriteReactor<v1::DatasetProgress> {
   }
 
   void Run() {
-    absl::StatusOr<JobSummary> summary = core_->RunDatasetJob(job_, resume_, StopCondition{.flag = &cancel_},
+    absl::StatusOr<JobSummary> summary = core_->RunDatasetJob(job_, resume_, StopCondition{}.WithFlag(&cancel_),
                                                               [this](const JobProgress& p) { Post(ToWire(p)); });
     v1::DatasetProgress last;
     absl::Status status = summary.status();

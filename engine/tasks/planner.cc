@@ -159,10 +159,9 @@ absl::StatusOr<std::optional<double>> FloorHeight(const SceneDescription& scene,
   return z_f;
 }
 
-absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
-    std::shared_ptr<const Vkc> vkc, const RobotDescription& robot, const SceneDescription* scene,
-    const std::string& object_element, const PlanningContextOptions& options) {
-  if (vkc == nullptr) return absl::InvalidArgumentError("BuildPlanningContext: null VKC");
+namespace {
+
+absl::Status CheckContextOptions(const PlanningContextOptions& options) {
   if (options.ik_collision_rows < 1) return absl::InvalidArgumentError("BuildPlanningContext: ik_collision_rows must be ≥ 1");
   if (!(options.esdf_resolution > 0.0) || !(options.esdf_margin >= 0.0)) {
     return absl::InvalidArgumentError("BuildPlanningContext: esdf_resolution must be > 0 and esdf_margin ≥ 0");
@@ -176,49 +175,49 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
         "BuildPlanningContext: collision options need activation_distance > 0, weight > 0, swept_samples ≥ 1, "
         "tolerance ≥ 0");
   }
-  auto ctx = std::make_shared<PlanningContext>();
-  ctx->vkc = vkc;
-  ctx->robot = std::make_shared<const RobotDescription>(robot);
-  ctx->collision_options = options.collision;
-  AUTOMOMA_ASSIGN_OR_RETURN(ctx->dof, trajopt::MakeVkcDofVectors(*vkc, robot, options.object_weight));
+  return absl::OkStatus();
+}
+
+// The sphere model (with the moving object refit, see PlanningContextOptions::
+// moving_object_spheres), each sphere's role, and the world sphere lists.
+absl::Status BuildContextSpheres(PlanningContext& ctx, const PlanningContextOptions& options,
+                                 const std::vector<char>& is_object, std::vector<SphereRole>& role) {
+  const Vkc& vkc = *ctx.vkc;
   AUTOMOMA_ASSIGN_OR_RETURN(collision::SphereModel spheres,
-                            collision::BuildSphereModel(vkc->model, &vkc->tree, options.sphere_config.get(),
+                            collision::BuildSphereModel(vkc.model, &vkc.tree, options.sphere_config.get(),
                                                         options.spheres));
-  // Which VKC links belong to the object (the rest are the robot's).
-  std::vector<char> is_object(vkc->model.num_links, 0);
-  for (const VkcObjectLink& l : vkc->object_links) {
-    if (l.link >= 0) is_object[l.link] = 1;
-  }
-  std::vector<SphereRole> role;
-  if (options.moving_object_spheres.covering.max_spheres > 0 && !vkc->object_links.empty()) {
-    // Refit the moving object links (see PlanningContextOptions::
-    // moving_object_spheres): a second, finer fit of those links only, added
-    // for the world terms; their coarse spheres stay for the self pairs.
-    std::vector<char> moving(vkc->model.num_links, 0);
-    for (const int k : WorldSphereIndices(*vkc, spheres)) moving[spheres.link[k]] = is_object[spheres.link[k]];
+  if (options.moving_object_spheres.covering.max_spheres > 0 && !vkc.object_links.empty()) {
+    // A second, finer fit of the moving object links only, added for the
+    // world terms; their coarse spheres stay for the self pairs.
+    std::vector<char> moving(vkc.model.num_links, 0);
+    for (const int k : WorldSphereIndices(vkc, spheres)) moving[spheres.link[k]] = is_object[spheres.link[k]];
     if (std::find(moving.begin(), moving.end(), 1) != moving.end()) {
       collision::SphereModelOptions mo = options.moving_object_spheres;
-      for (int l = 0; l < vkc->model.num_links; ++l) {
-        if (!moving[l]) mo.exclude_links.push_back(vkc->model.link_names[l]);
+      for (int l = 0; l < vkc.model.num_links; ++l) {
+        if (!moving[l]) mo.exclude_links.push_back(vkc.model.link_names[l]);
       }
       AUTOMOMA_ASSIGN_OR_RETURN(const collision::SphereModel fine,
-                                collision::BuildSphereModel(vkc->model, &vkc->tree, nullptr, mo));
+                                collision::BuildSphereModel(vkc.model, &vkc.tree, nullptr, mo));
       spheres = AddLinkSpheres(spheres, fine, moving, role);
     }
   }
-  ctx->spheres = std::make_shared<const collision::SphereModel>(std::move(spheres));
-  if (role.empty()) role.assign(ctx->spheres->num_spheres, SphereRole::kBoth);
-  for (const int k : WorldSphereIndices(*vkc, *ctx->spheres)) {
-    if (role[k] != SphereRole::kSelfOnly) ctx->world_spheres.push_back(k);
+  ctx.spheres = std::make_shared<const collision::SphereModel>(std::move(spheres));
+  if (role.empty()) role.assign(ctx.spheres->num_spheres, SphereRole::kBoth);
+  for (const int k : WorldSphereIndices(vkc, *ctx.spheres)) {
+    if (role[k] != SphereRole::kSelfOnly) ctx.world_spheres.push_back(k);
   }
-  for (const int k : ctx->world_spheres) {
-    if (vkc->constraint != ChainConstraint::kFixed || !is_object[ctx->spheres->link[k]]) {
-      ctx->feasibility_world_spheres.push_back(k);
+  for (const int k : ctx.world_spheres) {
+    if (vkc.constraint != ChainConstraint::kFixed || !is_object[ctx.spheres->link[k]]) {
+      ctx.feasibility_world_spheres.push_back(k);
     }
   }
-  // The robot's own never-checked pairs (SRDF, config) and, unless the robot
-  // says otherwise, those built into each other in its home pose.
-  std::vector<std::pair<std::string, std::string>> robot_pairs = robot.self_collision_ignore;
+  return absl::OkStatus();
+}
+
+// The robot's own never-checked pairs (SRDF, config) and, unless the robot
+// says otherwise, those built into each other in its home pose.
+absl::StatusOr<std::vector<std::pair<std::string, std::string>>> RobotIgnoredPairs(const RobotDescription& robot) {
+  std::vector<std::pair<std::string, std::string>> pairs = robot.self_collision_ignore;
   if (robot.excuse_home_pose_contacts) {
     std::vector<std::pair<std::string, std::string>> home;
     if (robot.home_pose_contacts) {
@@ -226,27 +225,41 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
     } else {
       AUTOMOMA_ASSIGN_OR_RETURN(home, validate::HomePoseContacts(robot));
     }
-    robot_pairs.insert(robot_pairs.end(), home.begin(), home.end());
+    pairs.insert(pairs.end(), home.begin(), home.end());
   }
-  collision::SelfCollisionModel self = collision::MakeSelfCollisionModel(
-      *ctx->spheres, PlanningSelfMask(*vkc, *ctx->spheres, options.sphere_config.get(), options.always_colliding_samples,
-                                      options.self_ignore_joint_distance, robot_pairs));
-  {
-    // The fine moving-object spheres are for the world only.
-    size_t kept = 0;
-    for (size_t p = 0; p < self.pair_a.size(); ++p) {
-      if (role[self.pair_a[p]] == SphereRole::kWorldOnly || role[self.pair_b[p]] == SphereRole::kWorldOnly) continue;
-      self.pair_a[kept] = self.pair_a[p];
-      self.pair_b[kept] = self.pair_b[p];
-      self.pair_buffer[kept] = self.pair_buffer[p];
-      ++kept;
-    }
-    self.pair_a.resize(kept);
-    self.pair_b.resize(kept);
-    self.pair_buffer.resize(kept);
-  }
-  ctx->self = std::make_shared<const collision::SelfCollisionModel>(std::move(self));
+  return pairs;
+}
 
+// The self pairs of the planning mask, without the fine moving-object
+// spheres (those are for the world only).
+collision::SelfCollisionModel BuildSelfModel(const PlanningContext& ctx, const PlanningContextOptions& options,
+                                             const std::vector<std::pair<std::string, std::string>>& robot_pairs,
+                                             const std::vector<SphereRole>& role) {
+  collision::SelfCollisionModel self = collision::MakeSelfCollisionModel(
+      *ctx.spheres, PlanningSelfMask(*ctx.vkc, *ctx.spheres, options.sphere_config.get(),
+                                     options.always_colliding_samples, options.self_ignore_joint_distance,
+                                     robot_pairs));
+  size_t kept = 0;
+  for (size_t p = 0; p < self.pair_a.size(); ++p) {
+    if (role[self.pair_a[p]] == SphereRole::kWorldOnly || role[self.pair_b[p]] == SphereRole::kWorldOnly) continue;
+    self.pair_a[kept] = self.pair_a[p];
+    self.pair_b[kept] = self.pair_b[p];
+    self.pair_buffer[kept] = self.pair_buffer[p];
+    ++kept;
+  }
+  self.pair_a.resize(kept);
+  self.pair_b.resize(kept);
+  self.pair_buffer.resize(kept);
+  return self;
+}
+
+// The scene's parts of the context: the floor height, the ESDF (over the
+// object element's box when one is given) and the exact collision world, with
+// `object_element` and the ignore-tagged elements left out; floor elements
+// are named in the validation options.
+absl::StatusOr<std::optional<validate::SceneCollisionWorld>> BuildSceneParts(
+    PlanningContext& ctx, const SceneDescription* scene, const std::string& object_element,
+    const PlanningContextOptions& options, validate::ValidationContextOptions& validation_options) {
   std::set<std::string> exclude;
   if (!object_element.empty()) {
     if (scene == nullptr) return absl::InvalidArgumentError("BuildPlanningContext: object_element without a scene");
@@ -256,109 +269,136 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
     }
     exclude.insert(object_element);
   }
-  std::optional<validate::SceneCollisionWorld> world;
-  validate::ValidationContextOptions validation_options = options.validation;
-  validation_options.ignore_pairs.insert(validation_options.ignore_pairs.end(), robot_pairs.begin(), robot_pairs.end());
-  if (scene != nullptr) {
-    std::set<std::string> floor;  // left out of the ESDF only
-    for (const SceneElement& e : scene->elements) {
-      for (const std::string& tag : e.tags) {
-        if (std::find(options.ignore_tags.begin(), options.ignore_tags.end(), tag) != options.ignore_tags.end()) {
-          exclude.insert(e.name);
-        }
-        if (std::find(options.floor_tags.begin(), options.floor_tags.end(), tag) != options.floor_tags.end()) {
-          floor.insert(e.name);
-        }
+  if (scene == nullptr) return std::nullopt;
+  std::set<std::string> floor;  // left out of the ESDF only
+  for (const SceneElement& e : scene->elements) {
+    for (const std::string& tag : e.tags) {
+      if (std::find(options.ignore_tags.begin(), options.ignore_tags.end(), tag) != options.ignore_tags.end()) {
+        exclude.insert(e.name);
+      }
+      if (std::find(options.floor_tags.begin(), options.floor_tags.end(), tag) != options.floor_tags.end()) {
+        floor.insert(e.name);
       }
     }
-    for (const std::string& name : exclude) floor.erase(name);
-    if (!floor.empty()) {
-      SceneDescription floors;
-      for (const SceneElement& e : scene->elements) {
-        if (floor.contains(e.name)) floors.elements.push_back(e);
-      }
-      floors.name = scene->name;
-      AUTOMOMA_ASSIGN_OR_RETURN(ctx->floor_z, FloorHeight(floors, options.floor_tags));
-    }
-    Eigen::AlignedBox3d box = scene->bounds;
-    if (!object_element.empty()) {
-      AUTOMOMA_ASSIGN_OR_RETURN(Eigen::AlignedBox3d object_box, ElementBounds(*scene, object_element));
-      object_box.min() -= Eigen::Vector3d::Constant(options.esdf_margin);
-      object_box.max() += Eigen::Vector3d::Constant(options.esdf_margin);
-      box = object_box.intersection(scene->bounds);
-      if (box.isEmpty()) box = scene->bounds;
-    }
-    std::set<std::string> esdf_exclude = exclude;
-    esdf_exclude.insert(floor.begin(), floor.end());
-    AUTOMOMA_ASSIGN_OR_RETURN(sdf::Esdf esdf, BuildSceneEsdf(*scene, box, options.esdf_resolution, esdf_exclude));
-    ctx->esdf = std::make_shared<const sdf::Esdf>(std::move(esdf));
-    AUTOMOMA_ASSIGN_OR_RETURN(validate::SceneCollisionWorld w, validate::BuildCollisionWorld(*scene, exclude));
-    for (size_t i = 0; i < w.world.elements.size(); ++i) {
-      if (floor.contains(w.scene_element[i])) validation_options.floor_elements.push_back(w.world.elements[i].name);
-    }
-    world = std::move(w);
   }
-  if (ctx->floor_z) ctx->floor_spheres = FloorSphereIndices(*vkc, *ctx->spheres, ctx->world_spheres);
-  AUTOMOMA_ASSIGN_OR_RETURN(
-      validate::ValidationContext vctx,
-      validate::MakeValidationContext(*vkc, &robot, world ? &world->world : nullptr, validation_options));
-  vctx.vkc_owner = vkc;
-  ctx->validation = std::make_shared<const validate::ValidationContext>(std::move(vctx));
-
-  if (ctx->esdf != nullptr) {
-    // Robot spheres with the activation band η; the moving object's spheres
-    // with moving_object_activation (see PlanningContextOptions): same
-    // violation (penetration > tolerance), less pull on the chain.
-    std::vector<int> robot_world, object_world;
-    for (const int k : ctx->world_spheres) {
-      (is_object[ctx->spheres->link[k]] ? object_world : robot_world).push_back(k);
+  for (const std::string& name : exclude) floor.erase(name);
+  if (!floor.empty()) {
+    SceneDescription floors;
+    for (const SceneElement& e : scene->elements) {
+      if (floor.contains(e.name)) floors.elements.push_back(e);
     }
-    CollisionTermOptions object_options = options.collision;
-    object_options.activation_distance = std::min(options.collision.activation_distance, options.moving_object_activation);
+    floors.name = scene->name;
+    AUTOMOMA_ASSIGN_OR_RETURN(ctx.floor_z, FloorHeight(floors, options.floor_tags));
+  }
+  Eigen::AlignedBox3d box = scene->bounds;
+  if (!object_element.empty()) {
+    AUTOMOMA_ASSIGN_OR_RETURN(Eigen::AlignedBox3d object_box, ElementBounds(*scene, object_element));
+    object_box.min() -= Eigen::Vector3d::Constant(options.esdf_margin);
+    object_box.max() += Eigen::Vector3d::Constant(options.esdf_margin);
+    box = object_box.intersection(scene->bounds);
+    if (box.isEmpty()) box = scene->bounds;
+  }
+  std::set<std::string> esdf_exclude = exclude;
+  esdf_exclude.insert(floor.begin(), floor.end());
+  AUTOMOMA_ASSIGN_OR_RETURN(sdf::Esdf esdf, BuildSceneEsdf(*scene, box, options.esdf_resolution, esdf_exclude));
+  ctx.esdf = std::make_shared<const sdf::Esdf>(std::move(esdf));
+  AUTOMOMA_ASSIGN_OR_RETURN(validate::SceneCollisionWorld world, validate::BuildCollisionWorld(*scene, exclude));
+  for (size_t i = 0; i < world.world.elements.size(); ++i) {
+    if (floor.contains(world.scene_element[i])) validation_options.floor_elements.push_back(world.world.elements[i].name);
+  }
+  return world;
+}
+
+// Trajopt's collision terms and IK's costs: world (ESDF), floor and self.
+void AddCollisionTerms(PlanningContext& ctx, const PlanningContextOptions& options, const std::vector<char>& is_object) {
+  const Vkc& vkc = *ctx.vkc;
+  // Robot spheres with the activation band η; the moving object's spheres
+  // with moving_object_activation (see PlanningContextOptions): same
+  // violation (penetration > tolerance), less pull on the chain.
+  CollisionTermOptions object_options = options.collision;
+  object_options.activation_distance = std::min(options.collision.activation_distance, options.moving_object_activation);
+  auto split = [&](const std::vector<int>& spheres, std::vector<int>& robot, std::vector<int>& object) {
+    for (const int k : spheres) (is_object[ctx.spheres->link[k]] ? object : robot).push_back(k);
+  };
+  if (ctx.esdf != nullptr) {
+    std::vector<int> robot_world, object_world;
+    split(ctx.world_spheres, robot_world, object_world);
     // Under kFixed the object's spheres move by q_O alone: a cost, not a
     // success condition (see PlanningContext::feasibility_world_spheres).
-    if (vkc->constraint == ChainConstraint::kFixed) object_options.tolerance = std::numeric_limits<double>::infinity();
-    for (const auto& [indices, o] : {std::pair{&robot_world, options.collision}, std::pair{&object_world, object_options}}) {
+    CollisionTermOptions world_object_options = object_options;
+    if (vkc.constraint == ChainConstraint::kFixed) {
+      world_object_options.tolerance = std::numeric_limits<double>::infinity();
+    }
+    for (const auto& [indices, o] :
+         {std::pair{&robot_world, options.collision}, std::pair{&object_world, world_object_options}}) {
       if (indices->empty()) continue;
-      ctx->collision_terms.push_back(std::make_shared<WorldCollisionTerm>(ctx->spheres, ctx->esdf, *indices, o));
-      ctx->collision_terms.push_back(std::make_shared<SweptCollisionTerm>(ctx->spheres, ctx->esdf, *indices, o));
+      ctx.collision_terms.push_back(std::make_shared<WorldCollisionTerm>(ctx.spheres, ctx.esdf, *indices, o));
+      ctx.collision_terms.push_back(std::make_shared<SweptCollisionTerm>(ctx.spheres, ctx.esdf, *indices, o));
     }
     // IK holds q_O fixed and closes the chain, so the object's spheres are at
     // fixed world positions: rows for them cannot be reduced and only pull
     // the chain open (a door flush with a neighbouring cabinet sits inside
     // the activation band). IK's world cost covers the robot links only; the
     // feasibility check after IK (and trajopt) still sees every world sphere.
-    std::vector<int> robot_spheres;
-    for (const int k : ctx->world_spheres) {
-      if (!is_object[ctx->spheres->link[k]]) robot_spheres.push_back(k);
-    }
-    ctx->ik_costs.push_back(std::make_shared<IkWorldCollisionCost>(
-        ctx->spheres, ctx->esdf, std::move(robot_spheres), options.collision, options.ik_collision_rows));
+    ctx.ik_costs.push_back(std::make_shared<IkWorldCollisionCost>(ctx.spheres, ctx.esdf, std::move(robot_world),
+                                                                  options.collision, options.ik_collision_rows));
   }
-  if (ctx->floor_z && !ctx->floor_spheres.empty()) {
-    // Floor half-space: robot spheres with the activation band η, the
-    // moving object's with moving_object_activation (as the world terms).
-    // IK's cost: the robot's spheres only (q_O is held, see above).
+  if (ctx.floor_z && !ctx.floor_spheres.empty()) {
+    // Floor half-space, split the same way; IK's cost: the robot's spheres
+    // only (q_O is held, see above).
     std::vector<int> robot_floor, object_floor;
-    for (const int k : ctx->floor_spheres) (is_object[ctx->spheres->link[k]] ? object_floor : robot_floor).push_back(k);
-    CollisionTermOptions object_options = options.collision;
-    object_options.activation_distance = std::min(options.collision.activation_distance, options.moving_object_activation);
+    split(ctx.floor_spheres, robot_floor, object_floor);
     if (!robot_floor.empty()) {
-      ctx->collision_terms.push_back(
-          std::make_shared<FloorCollisionTerm>(ctx->spheres, *ctx->floor_z, robot_floor, options.collision));
-      ctx->ik_costs.push_back(std::make_shared<IkFloorCollisionCost>(ctx->spheres, *ctx->floor_z, robot_floor,
-                                                                     options.collision, options.ik_collision_rows));
+      ctx.collision_terms.push_back(
+          std::make_shared<FloorCollisionTerm>(ctx.spheres, *ctx.floor_z, robot_floor, options.collision));
+      ctx.ik_costs.push_back(std::make_shared<IkFloorCollisionCost>(ctx.spheres, *ctx.floor_z, robot_floor,
+                                                                    options.collision, options.ik_collision_rows));
     }
     if (!object_floor.empty()) {
-      ctx->collision_terms.push_back(
-          std::make_shared<FloorCollisionTerm>(ctx->spheres, *ctx->floor_z, object_floor, object_options));
+      ctx.collision_terms.push_back(
+          std::make_shared<FloorCollisionTerm>(ctx.spheres, *ctx.floor_z, object_floor, object_options));
     }
   }
-  if (ctx->self->num_pairs() > 0) {
-    ctx->collision_terms.push_back(std::make_shared<SelfCollisionTerm>(ctx->spheres, ctx->self, options.collision));
-    ctx->ik_costs.push_back(
-        std::make_shared<IkSelfCollisionCost>(ctx->spheres, ctx->self, options.collision, options.ik_collision_rows));
+  if (ctx.self->num_pairs() > 0) {
+    ctx.collision_terms.push_back(std::make_shared<SelfCollisionTerm>(ctx.spheres, ctx.self, options.collision));
+    ctx.ik_costs.push_back(
+        std::make_shared<IkSelfCollisionCost>(ctx.spheres, ctx.self, options.collision, options.ik_collision_rows));
   }
+}
+
+}  // namespace
+
+absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
+    std::shared_ptr<const Vkc> vkc, const RobotDescription& robot, const SceneDescription* scene,
+    const std::string& object_element, const PlanningContextOptions& options) {
+  if (vkc == nullptr) return absl::InvalidArgumentError("BuildPlanningContext: null VKC");
+  AUTOMOMA_RETURN_IF_ERROR(CheckContextOptions(options));
+  auto ctx = std::make_shared<PlanningContext>();
+  ctx->vkc = vkc;
+  ctx->robot = std::make_shared<const RobotDescription>(robot);
+  ctx->collision_options = options.collision;
+  AUTOMOMA_ASSIGN_OR_RETURN(ctx->dof, trajopt::MakeVkcDofVectors(*vkc, robot, options.object_weight));
+  // Which VKC links belong to the object (the rest are the robot's).
+  std::vector<char> is_object(vkc->model.num_links, 0);
+  for (const VkcObjectLink& l : vkc->object_links) {
+    if (l.link >= 0) is_object[l.link] = 1;
+  }
+  std::vector<SphereRole> role;
+  AUTOMOMA_RETURN_IF_ERROR(BuildContextSpheres(*ctx, options, is_object, role));
+  AUTOMOMA_ASSIGN_OR_RETURN(const auto robot_pairs, RobotIgnoredPairs(robot));
+  ctx->self = std::make_shared<const collision::SelfCollisionModel>(BuildSelfModel(*ctx, options, robot_pairs, role));
+
+  validate::ValidationContextOptions validation_options = options.validation;
+  validation_options.ignore_pairs.insert(validation_options.ignore_pairs.end(), robot_pairs.begin(), robot_pairs.end());
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::optional<validate::SceneCollisionWorld> world,
+                            BuildSceneParts(*ctx, scene, object_element, options, validation_options));
+  if (ctx->floor_z) ctx->floor_spheres = FloorSphereIndices(*vkc, *ctx->spheres, ctx->world_spheres);
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      validate::ValidationContext vctx,
+      validate::MakeValidationContext(*vkc, &robot, world ? &world->world : nullptr, validation_options));
+  vctx.vkc_owner = vkc;
+  ctx->validation = std::make_shared<const validate::ValidationContext>(std::move(vctx));
+  AddCollisionTerms(*ctx, options, is_object);
   return std::shared_ptr<const PlanningContext>(std::move(ctx));
 }
 

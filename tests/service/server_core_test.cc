@@ -112,7 +112,7 @@ TEST_F(ServerCoreTest, ValidateStopsAtTheDeadlineAndSaysHowFarItGot) {
   EXPECT_EQ(late.status().code(), absl::StatusCode::kDeadlineExceeded);
   EXPECT_NE(late.status().message().find("after 0 of 3"), std::string_view::npos) << late.status();
   std::atomic<bool> cancelled{true};
-  EXPECT_EQ(core_->ValidateTrajectories(handle, trajectories, {}, StopCondition{.flag = &cancelled}).status().code(),
+  EXPECT_EQ(core_->ValidateTrajectories(handle, trajectories, {}, StopCondition{}.WithFlag(&cancelled)).status().code(),
             absl::StatusCode::kCancelled);
   ASSERT_OK_AND_ASSIGN(const auto reports, core_->ValidateTrajectories(handle, trajectories, {}, {}));
   ASSERT_EQ(reports.size(), 3u);
@@ -144,7 +144,7 @@ TEST_F(ServerCoreTest, AStoppedIkCallFinishesWithItsStatus) {
     return future.get();
   };
   std::atomic<bool> cancelled{true};
-  EXPECT_EQ(submit(StopCondition{.flag = &cancelled}).code(), absl::StatusCode::kCancelled);
+  EXPECT_EQ(submit(StopCondition{}.WithFlag(&cancelled)).code(), absl::StatusCode::kCancelled);
   EXPECT_EQ(submit(StopCondition{}.WithBudget(0.2)).code(), absl::StatusCode::kDeadlineExceeded);
 }
 

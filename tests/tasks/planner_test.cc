@@ -421,14 +421,14 @@ TEST(PlanTasks, CancelAndBudgetStopTheItem) {
   ASSERT_NE(t.context, nullptr);
   const std::vector<PlanItem> items = {Item(t, 0.0, 1.0), Item(t, 0.0, 1.2)};
   std::atomic<bool> cancel{true};
-  ASSERT_OK_AND_ASSIGN(const auto c, PlanTasks(*t.context, items, TestOptions(), StopCondition{.flag = &cancel}));
+  ASSERT_OK_AND_ASSIGN(const auto c, PlanTasks(*t.context, items, TestOptions(), StopCondition{}.WithFlag(&cancel)));
   for (const PlanResult& r : c) EXPECT_EQ(r.status, PlanStatus::kCancelled) << r.message;
   PlanOptions o = TestOptions();
   o.time_budget_s = 1e-6;
   ASSERT_OK_AND_ASSIGN(const auto b, PlanTasks(*t.context, items, o));
   for (const PlanResult& r : b) EXPECT_EQ(r.status, PlanStatus::kTimedOut) << r.message;
   o.time_budget_s = 60.0;
-  const StopCondition past{.deadline = std::chrono::steady_clock::now()};
+  const StopCondition past = StopCondition{}.WithDeadline(std::chrono::steady_clock::now());
   ASSERT_OK_AND_ASSIGN(const auto d, PlanTasks(*t.context, items, o, past));
   for (const PlanResult& r : d) EXPECT_EQ(r.status, PlanStatus::kTimedOut) << r.message;
 }
