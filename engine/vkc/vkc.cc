@@ -142,9 +142,16 @@ int Vkc::ObjectLinkIndex(const std::string& original_link) const {
   return -1;
 }
 
-absl::StatusOr<Vkc> BuildVkc(const VkcRobot& robot, const KinematicTree& object, const VkcTask& task,
-                             const VkcOptions& options) {
-  // ---- Robot: DoFs and locks.
+namespace {
+
+// The robot side: its arm DoFs (given, or every movable, unlocked joint in
+// depth-first order) and its tree with the locked joints baked in.
+struct RobotSide {
+  std::vector<std::string> arm_joints;
+  KinematicTree tree;
+};
+
+absl::StatusOr<RobotSide> PrepareRobot(const VkcRobot& robot) {
   AUTOMOMA_ASSIGN_OR_RETURN(const vkc_internal::TreeIndex robot_index, vkc_internal::IndexTree(robot.tree));
   if (!robot_index.link.contains(robot.end_effector_link)) {
     return absl::InvalidArgumentError(absl::StrCat("end-effector link '", robot.end_effector_link,
@@ -154,37 +161,38 @@ absl::StatusOr<Vkc> BuildVkc(const VkcRobot& robot, const KinematicTree& object,
   for (const std::string& name : robot.base_joints) {
     AUTOMOMA_RETURN_IF_ERROR(CheckRobotDof(robot, robot_index, name, "base", seen));
   }
-  std::vector<std::string> arm_joints = robot.arm_joints;
-  if (arm_joints.empty()) {
+  RobotSide side;
+  side.arm_joints = robot.arm_joints;
+  if (side.arm_joints.empty()) {
     std::vector<int> joint_order, link_order;
     vkc_internal::DepthFirstOrder(robot.tree, robot_index, &joint_order, &link_order);
     for (int j : joint_order) {
       const JointDescription& joint = robot.tree.joints[j];
       if (IsMovable(joint.type) && !joint.mimic.has_value() && !robot.locked_joints.contains(joint.name) &&
           !seen.contains(joint.name)) {
-        arm_joints.push_back(joint.name);
+        side.arm_joints.push_back(joint.name);
       }
     }
   }
-  for (const std::string& name : arm_joints) {
+  for (const std::string& name : side.arm_joints) {
     AUTOMOMA_RETURN_IF_ERROR(CheckRobotDof(robot, robot_index, name, "arm", seen));
   }
-  KinematicTree robot_tree = robot.tree;
+  side.tree = robot.tree;
   AUTOMOMA_RETURN_IF_ERROR(vkc_internal::BakeLockedJoints(
-      robot_tree, {robot.locked_joints.begin(), robot.locked_joints.end()}, "robot"));
-  for (const JointDescription& joint : robot_tree.joints) {
+      side.tree, {robot.locked_joints.begin(), robot.locked_joints.end()}, "robot"));
+  for (const JointDescription& joint : side.tree.joints) {
     if (IsMovable(joint.type) && !joint.mimic.has_value() && !seen.contains(joint.name)) {
       return absl::InvalidArgumentError(absl::StrCat("joint '", joint.name, "' of robot '", robot.tree.name,
                                                      "' is movable but neither a base/arm DoF nor locked"));
     }
   }
+  return side;
+}
 
-  // ---- Object: grasp link, task joints, values.
-  AUTOMOMA_ASSIGN_OR_RETURN(const vkc_internal::TreeIndex object_index, vkc_internal::IndexTree(object));
-  if (!object_index.link.contains(task.grasp_link)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("grasp link '", task.grasp_link, "' is not a link of object '", object.name, "'"));
-  }
+// Task joints must be distinct, movable, non-mimic joints of the object.
+absl::StatusOr<std::unordered_set<std::string>> CheckTaskJoints(const KinematicTree& object,
+                                                                const vkc_internal::TreeIndex& object_index,
+                                                                const VkcTask& task) {
   std::unordered_set<std::string> task_set;
   for (const std::string& name : task.task_joints) {
     const JointDescription* joint = Joint(object, object_index, name);
@@ -206,44 +214,66 @@ absl::StatusOr<Vkc> BuildVkc(const VkcRobot& robot, const KinematicTree& object,
           absl::StrCat("task joint '", name, "' of object '", object.name, "' is listed twice"));
     }
   }
-  using ValueMap = std::map<std::string, double>;
-  AUTOMOMA_ASSIGN_OR_RETURN(ValueMap object_values, ObjectValues(object, object_index, task.object_joint_values));
+  return task_set;
+}
+
+// The object side: re-rooted at the world-fixed link if needed, inverted at
+// the grasp link, the non-task joints locked at their values, names prefixed.
+struct ObjectSide {
+  std::string fixed_link;
+  InvertedTree inverted;
+  KinematicTree tree;
+  std::map<std::string, double> values;  // every actuated joint, original convention
+};
+
+absl::StatusOr<ObjectSide> PrepareObject(const KinematicTree& object, const VkcTask& task, const VkcOptions& options) {
+  AUTOMOMA_ASSIGN_OR_RETURN(const vkc_internal::TreeIndex object_index, vkc_internal::IndexTree(object));
+  if (!object_index.link.contains(task.grasp_link)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("grasp link '", task.grasp_link, "' is not a link of object '", object.name, "'"));
+  }
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::unordered_set<std::string> task_set, CheckTaskJoints(object, object_index, task));
+  ObjectSide side;
+  AUTOMOMA_ASSIGN_OR_RETURN(side.values, ObjectValues(object, object_index, task.object_joint_values));
   if (!task.X_W_object.matrix().allFinite() || !task.X_HE.matrix().allFinite()) {
     return absl::InvalidArgumentError("object placement or grasp pose is not finite");
   }
-
-  // ---- Re-root at the world-fixed link if needed, invert at the grasp link,
-  // and lock the non-task joints.
-  const std::string fixed_link = task.fixed_link.empty() ? object.root_link : task.fixed_link;
-  if (!object_index.link.contains(fixed_link)) {
+  side.fixed_link = task.fixed_link.empty() ? object.root_link : task.fixed_link;
+  if (!object_index.link.contains(side.fixed_link)) {
     return absl::InvalidArgumentError(
-        absl::StrCat("fixed link '", fixed_link, "' is not a link of object '", object.name, "'"));
+        absl::StrCat("fixed link '", side.fixed_link, "' is not a link of object '", object.name, "'"));
   }
-  AUTOMOMA_ASSIGN_OR_RETURN(InvertedTree inverted, InvertTree(object, fixed_link, options.inversion));
-  if (task.grasp_link != fixed_link) {
-    AUTOMOMA_ASSIGN_OR_RETURN(InvertedTree second, InvertTree(inverted.tree, task.grasp_link, options.inversion));
-    for (auto& [name, sign] : second.joint_sign) sign *= inverted.joint_sign.at(name);
-    for (auto& [name, X] : second.X_NewOld) X = X * inverted.X_NewOld.at(name);
-    inverted = std::move(second);
+  AUTOMOMA_ASSIGN_OR_RETURN(side.inverted, InvertTree(object, side.fixed_link, options.inversion));
+  if (task.grasp_link != side.fixed_link) {
+    AUTOMOMA_ASSIGN_OR_RETURN(InvertedTree second, InvertTree(side.inverted.tree, task.grasp_link, options.inversion));
+    for (auto& [name, sign] : second.joint_sign) sign *= side.inverted.joint_sign.at(name);
+    for (auto& [name, X] : second.X_NewOld) X = X * side.inverted.X_NewOld.at(name);
+    side.inverted = std::move(second);
   } else {
-    inverted.old_root_link = fixed_link;  // grasping the world-fixed link itself
-    inverted.path_joints.clear();
+    side.inverted.old_root_link = side.fixed_link;  // grasping the world-fixed link itself
+    side.inverted.path_joints.clear();
   }
-  KinematicTree object_tree = inverted.tree;
+  side.tree = side.inverted.tree;
   std::unordered_map<std::string, double> object_locks;
   for (const JointDescription& joint : object.joints) {
     if (!IsMovable(joint.type) || joint.mimic.has_value() || task_set.contains(joint.name)) continue;
-    object_locks[joint.name] = inverted.Sign(joint.name) * object_values.at(joint.name);
+    object_locks[joint.name] = side.inverted.Sign(joint.name) * side.values.at(joint.name);
   }
-  AUTOMOMA_RETURN_IF_ERROR(vkc_internal::BakeLockedJoints(object_tree, object_locks, "object"));
-  Prefix(object_tree, options.object_prefix);
+  AUTOMOMA_RETURN_IF_ERROR(vkc_internal::BakeLockedJoints(side.tree, object_locks, "object"));
+  Prefix(side.tree, options.object_prefix);
+  return side;
+}
 
-  // ---- Compose: robot, grasp joint E → H, object.
-  Vkc vkc;
-  vkc.tree.name = absl::StrCat(robot.tree.name, "+", object.name);
-  vkc.tree.root_link = robot_tree.root_link;
-  vkc.tree.warnings = robot_tree.warnings;
-  for (const std::string& w : object_tree.warnings) vkc.tree.warnings.push_back(w);
+// The VKC tree: robot, the fixed grasp joint E → H (X_EH = X_HE⁻¹), object.
+// Robot and object names must not collide.
+absl::StatusOr<KinematicTree> ComposeTree(const VkcRobot& robot, const KinematicTree& robot_tree,
+                                          const KinematicTree& object, KinematicTree object_tree,
+                                          const VkcTask& task, const VkcOptions& options) {
+  KinematicTree tree;
+  tree.name = absl::StrCat(robot.tree.name, "+", object.name);
+  tree.root_link = robot_tree.root_link;
+  tree.warnings = robot_tree.warnings;
+  for (const std::string& w : object_tree.warnings) tree.warnings.push_back(w);
   std::set<std::string> names;
   for (const LinkDescription& link : robot_tree.links) names.insert("link:" + link.name);
   for (const JointDescription& joint : robot_tree.joints) names.insert("joint:" + joint.name);
@@ -262,55 +292,42 @@ absl::StatusOr<Vkc> BuildVkc(const VkcRobot& robot, const KinematicTree& object,
                                                      "' (or is the grasp joint); set VkcOptions::object_prefix"));
     }
   }
-  vkc.tree.links = robot_tree.links;
-  vkc.tree.joints = robot_tree.joints;
+  tree.links = robot_tree.links;
+  tree.joints = robot_tree.joints;
   JointDescription grasp;
   grasp.name = options.grasp_joint_name;
   grasp.type = JointType::kFixed;
   grasp.parent_link = robot.end_effector_link;
   grasp.child_link = object_tree.root_link;
   grasp.X_PJ = task.X_HE.inverse();  // X_EH
-  vkc.tree.joints.push_back(grasp);
-  for (LinkDescription& link : object_tree.links) vkc.tree.links.push_back(std::move(link));
-  for (JointDescription& joint : object_tree.joints) vkc.tree.joints.push_back(std::move(joint));
+  tree.joints.push_back(grasp);
+  for (LinkDescription& link : object_tree.links) tree.links.push_back(std::move(link));
+  for (JointDescription& joint : object_tree.joints) tree.joints.push_back(std::move(joint));
+  return tree;
+}
 
-  CompileOptions compile;
-  for (const std::string& name : robot.base_joints) {
-    compile.dof_order.push_back(name);
-    vkc.dofs.push_back({VkcDof::Part::kBase, name, 1.0});
-  }
-  for (const std::string& name : arm_joints) {
-    compile.dof_order.push_back(name);
-    vkc.dofs.push_back({VkcDof::Part::kArm, name, 1.0});
-  }
-  for (const std::string& name : task.task_joints) {
-    compile.dof_order.push_back(options.object_prefix + name);
-    vkc.dofs.push_back({VkcDof::Part::kObject, name, inverted.Sign(name)});
-  }
-  AUTOMOMA_ASSIGN_OR_RETURN(vkc.model, CompileModel(vkc.tree, compile));
-  if (vkc.model.dof_names != compile.dof_order) {
-    return absl::InternalError(absl::StrCat("VKC '", vkc.tree.name, "': compiled DoF order differs from x"));
-  }
-
+// The chain's frames and sizes once the model is compiled (vkc.h).
+absl::Status FillChain(const VkcRobot& robot, const KinematicTree& object, const VkcTask& task,
+                       const VkcOptions& options, int num_arm_dofs, ObjectSide& side, Vkc& vkc) {
   vkc.num_base_dofs = static_cast<int>(robot.base_joints.size());
-  vkc.num_arm_dofs = static_cast<int>(arm_joints.size());
+  vkc.num_arm_dofs = num_arm_dofs;
   vkc.num_object_dofs = static_cast<int>(task.task_joints.size());
   vkc.constraint = task.constraint;
   vkc.X_W_robot_root = options.X_W_robot_root;
   vkc.end_effector_link = vkc.model.LinkIndex(robot.end_effector_link);
   vkc.grasp_link = vkc.model.LinkIndex(options.object_prefix + task.grasp_link);
-  vkc.fixed_link = vkc.model.LinkIndex(options.object_prefix + fixed_link);
-  vkc.X_LF = inverted.X_NewOld.at(fixed_link);
+  vkc.fixed_link = vkc.model.LinkIndex(options.object_prefix + side.fixed_link);
+  vkc.X_LF = side.inverted.X_NewOld.at(side.fixed_link);
   vkc.X_WF_target = task.X_W_object;
   const Eigen::Vector3d c = task.X_W_object.linear().transpose() * Eigen::Vector3d::UnitZ();
   Eigen::Vector3d a = Eigen::Vector3d::UnitX() - c.x() * c;
   if (a.norm() < 0.1) a = Eigen::Vector3d::UnitY() - c.y() * c;
   vkc.planar_a = a.normalized();
   vkc.planar_b = c.cross(vkc.planar_a);
-  vkc.object_joint_values = std::move(object_values);
+  vkc.object_joint_values = std::move(side.values);
   for (const LinkDescription& link : object.links) {
     vkc.object_links.push_back(
-        {link.name, vkc.model.LinkIndex(options.object_prefix + link.name), inverted.X_NewOld.at(link.name)});
+        {link.name, vkc.model.LinkIndex(options.object_prefix + link.name), side.inverted.X_NewOld.at(link.name)});
     if (vkc.object_links.back().link < 0) {
       return absl::InternalError(absl::StrCat("VKC '", vkc.tree.name, "': object link '", link.name,
                                               "' missing from the compiled model"));
@@ -319,7 +336,38 @@ absl::StatusOr<Vkc> BuildVkc(const VkcRobot& robot, const KinematicTree& object,
   if (vkc.end_effector_link < 0 || vkc.grasp_link < 0 || vkc.fixed_link < 0) {
     return absl::InternalError(absl::StrCat("VKC '", vkc.tree.name, "': chain links missing from the model"));
   }
-  vkc.inverted_object = std::move(inverted);
+  vkc.inverted_object = std::move(side.inverted);
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<Vkc> BuildVkc(const VkcRobot& robot, const KinematicTree& object, const VkcTask& task,
+                             const VkcOptions& options) {
+  AUTOMOMA_ASSIGN_OR_RETURN(RobotSide robot_side, PrepareRobot(robot));
+  AUTOMOMA_ASSIGN_OR_RETURN(ObjectSide object_side, PrepareObject(object, task, options));
+  Vkc vkc;
+  AUTOMOMA_ASSIGN_OR_RETURN(vkc.tree, ComposeTree(robot, robot_side.tree, object, object_side.tree, task, options));
+  // DoF order x = (q_B, q_M, q_O).
+  CompileOptions compile;
+  for (const std::string& name : robot.base_joints) {
+    compile.dof_order.push_back(name);
+    vkc.dofs.push_back({VkcDof::Part::kBase, name, 1.0});
+  }
+  for (const std::string& name : robot_side.arm_joints) {
+    compile.dof_order.push_back(name);
+    vkc.dofs.push_back({VkcDof::Part::kArm, name, 1.0});
+  }
+  for (const std::string& name : task.task_joints) {
+    compile.dof_order.push_back(options.object_prefix + name);
+    vkc.dofs.push_back({VkcDof::Part::kObject, name, object_side.inverted.Sign(name)});
+  }
+  AUTOMOMA_ASSIGN_OR_RETURN(vkc.model, CompileModel(vkc.tree, compile));
+  if (vkc.model.dof_names != compile.dof_order) {
+    return absl::InternalError(absl::StrCat("VKC '", vkc.tree.name, "': compiled DoF order differs from x"));
+  }
+  AUTOMOMA_RETURN_IF_ERROR(
+      FillChain(robot, object, task, options, static_cast<int>(robot_side.arm_joints.size()), object_side, vkc));
   return vkc;
 }
 
