@@ -356,44 +356,27 @@ SeedOutcome Assess(const Vkc& vkc, const TrajoptOptions& o, const ResolvedOption
   return out;
 }
 
-void SolveOne(const Vkc& vkc, const TrajoptProblem& p, int problem_index, const TrajoptOptions& o,
-              const ResolvedOptions& r, const StopCondition& stop, ThreadWorkspace& tw, TrajoptResult& result) {
-  const auto t_begin = Clock::now();
-  const int n = vkc.num_dofs(), T = o.num_waypoints;
-  result = TrajoptResult{};
-  result.dt = o.dt;
-  {
-    ChainWorkspace ws(vkc);
-    if (std::string m = CheckProblem(vkc, p, o, ws); !m.empty()) {
-      result.outcome = TrajoptOutcome::kInvalid;
-      result.message = m;
-      return;
-    }
-  }
-  // Terms: built-in, call-wide, this problem's.
-  std::vector<const ResidualTerm*> terms;
-  for (const auto& t : r.builtin) terms.push_back(t.get());
-  for (const auto& t : o.terms) terms.push_back(t.get());
-  for (const auto& t : p.terms) terms.push_back(t.get());
-
-  const bool fixed_goal = p.goal_type == GoalType::kConfiguration;
-  const int num_free = fixed_goal ? T - 2 : T - 1;
-  tw.problem.Setup(vkc, T, o.dt, terms, 1, num_free);
-
-  // Endpoints (continuous DoFs of a fixed goal / guess unwrapped toward the start).
-  Eigen::VectorXd goal;
+// The problem's goal with continuous DoFs of a fixed goal unwrapped toward
+// the start (the start itself for a free goal); kObjectJoints sets q_O.
+Eigen::VectorXd UnwrappedGoal(const Vkc& vkc, const TrajoptProblem& p) {
+  const int n = vkc.num_dofs();
+  Eigen::VectorXd goal = p.start;
   if (p.goal.size() == n) {
     goal = p.goal;
     for (int i = 0; i < n; ++i) {
       if (IsContinuous(vkc, i)) goal[i] = p.start[i] + WrapToPi(goal[i] - p.start[i]);
     }
-  } else {
-    goal = p.start;
   }
-  const int o0 = n - vkc.num_object_dofs;
   if (p.goal_type == GoalType::kObjectJoints) goal.tail(vkc.num_object_dofs) = p.goal_object;
+  return goal;
+}
 
-  // Bounds of the free waypoints.
+// Bounds of the free waypoints (the joint limits; kObjectJoints pins q_O of
+// the last one) and seed 0 (the initial trajectory, else the straight line).
+void SetupBoundsAndSeed(const Vkc& vkc, const TrajoptProblem& p, const TrajoptOptions& o, const Eigen::VectorXd& goal,
+                        int num_free, ThreadWorkspace& tw) {
+  const int n = vkc.num_dofs(), T = o.num_waypoints;
+  const int o0 = n - vkc.num_object_dofs;
   const int dim = num_free * n;
   tw.lo.resize(dim);
   tw.hi.resize(dim);
@@ -406,8 +389,6 @@ void SolveOne(const Vkc& vkc, const TrajoptProblem& p, int problem_index, const 
       tw.lo[(num_free - 1) * n + o0 + k] = tw.hi[(num_free - 1) * n + o0 + k] = p.goal_object[k];
     }
   }
-
-  // Seed 0.
   tw.seed0.resize(n, T);
   if (p.initial_trajectory.size() != 0) {
     tw.seed0 = p.initial_trajectory;
@@ -418,19 +399,29 @@ void SolveOne(const Vkc& vkc, const TrajoptProblem& p, int problem_index, const 
     }
   }
   tw.seed0.col(0) = p.start;
-  if (fixed_goal) tw.seed0.col(T - 1) = goal;
+  if (p.goal_type == GoalType::kConfiguration) tw.seed0.col(T - 1) = goal;
   if (p.goal_type == GoalType::kObjectJoints) tw.seed0.col(T - 1).tail(vkc.num_object_dofs) = p.goal_object;
+}
 
-  std::vector<const ResidualTerm*>& term_list = terms;
+// Seeds in order: seed s > 0 perturbs seed 0 by a sine bump of N(0, σ/w_i)
+// amplitudes; keeps the best (a success over a failure, then the lower cost,
+// or the lower chain score among failures) in tw.best and `result`.
+struct SeedSearch {
+  bool best_success = false;
+  SolveStatus last_status = SolveStatus::kConverged;
+};
+
+SeedSearch RunSeeds(const Vkc& vkc, int problem_index, const TrajoptOptions& o, const ResolvedOptions& r,
+                    const std::vector<const ResidualTerm*>& terms, int num_free, const StopCondition& stop,
+                    ThreadWorkspace& tw, TrajoptResult& result) {
+  const int n = vkc.num_dofs(), T = o.num_waypoints, dim = num_free * n;
+  SeedSearch search;
   int successes = 0;
   bool have_best = false;
-  bool best_success = false;
   double best_cost = kInf, best_chain = kInf;
   TrajectoryEvaluation eval;
-  SolveStatus last_status = SolveStatus::kConverged;
   for (int s = 0; s < o.num_seeds; ++s) {
     const auto t_seed = Clock::now();
-    // Seed trajectory.
     tw.problem.X = tw.seed0;
     if (s > 0 && o.seed_perturbation > 0.0) {
       Rng rng(o.random_seed, static_cast<uint64_t>(problem_index), static_cast<uint64_t>(s));
@@ -449,7 +440,7 @@ void SolveOne(const Vkc& vkc, const TrajoptProblem& p, int problem_index, const 
     }
     // The problem's X holds the last evaluated point; restore the accepted one.
     Eigen::Map<Eigen::VectorXd>(tw.problem.X.data() + n, dim) = tw.z;
-    const SeedOutcome so = Assess(vkc, o, r, term_list, tw, &eval);
+    const SeedOutcome so = Assess(vkc, o, r, terms, tw, &eval);
     SeedReport report;
     report.seed = s;
     report.success = so.success;
@@ -465,14 +456,14 @@ void SolveOne(const Vkc& vkc, const TrajoptProblem& p, int problem_index, const 
     result.total_iterations += summary.iterations;
     result.evaluations += summary.evaluations;
     ++result.seeds_tried;
-    last_status = summary.status;
+    search.last_status = summary.status;
 
-    const bool better = !have_best || (so.success && !best_success) ||
-                        (so.success == best_success &&
+    const bool better = !have_best || (so.success && !search.best_success) ||
+                        (so.success == search.best_success &&
                          (so.success ? eval.cost < best_cost : so.chain_score < best_chain));
     if (better) {
       have_best = true;
-      best_success = so.success;
+      search.best_success = so.success;
       best_cost = eval.cost;
       best_chain = so.chain_score;
       tw.best = tw.problem.X;
@@ -485,50 +476,84 @@ void SolveOne(const Vkc& vkc, const TrajoptProblem& p, int problem_index, const 
     if (summary.status == SolveStatus::kCancelled || summary.status == SolveStatus::kTimedOut) break;
     if (o.stop_after_successes > 0 && successes >= o.stop_after_successes) break;
   }
+  return search;
+}
+
+// A success's finish: the exact object goal, the chain polish of the free
+// waypoints, and the time-scaled samples (closed too).
+void FinishSuccess(const Vkc& vkc, const TrajoptProblem& p, const TrajoptOptions& o, const ResolvedOptions& r,
+                   TrajoptResult& result) {
+  const int T = o.num_waypoints;
+  const bool fixed_goal = p.goal_type == GoalType::kConfiguration;
+  if (p.goal_type == GoalType::kObjectJoints) {
+    // The goal is met to rounding; make it exact, so that a segment that
+    // ends at φ and the one that starts there agree bit for bit (grasp
+    // switching holds the object at exactly that value in between).
+    result.waypoints.col(T - 1).tail(vkc.num_object_dofs) = p.goal_object;
+  }
+  if (o.close_chain) CloseChainColumns(vkc, result.waypoints, 1, fixed_goal ? T - 2 : T - 1, r.weights);
+  if (!o.time_scale) return;
+  absl::StatusOr<TimedTrajectory> timed =
+      TimeScaleAndResample(result.waypoints, o.dt, r.vmax, r.amax, r.jmax, o.time_scaling);
+  if (!timed.ok()) {
+    result.outcome = TrajoptOutcome::kTrajoptFail;
+    result.message = "time scaling: " + std::string(timed.status().message());
+    return;
+  }
+  result.timed = *std::move(timed);
+  if (o.close_chain) {
+    // The spline between closed waypoints leaves the manifold by its chord
+    // error (measured: up to 1 mm at a fridge's root on a 20 ms resampling):
+    // close the samples too, ends excepted (they are the waypoints). The
+    // corrections are smooth and far inside the scaling's margin on velocity.
+    CloseChainColumns(vkc, result.timed->samples, 1, result.timed->samples.cols() - 2, r.weights);
+  }
+}
+
+void SolveOne(const Vkc& vkc, const TrajoptProblem& p, int problem_index, const TrajoptOptions& o,
+              const ResolvedOptions& r, const StopCondition& stop, ThreadWorkspace& tw, TrajoptResult& result) {
+  const auto t_begin = Clock::now();
+  const int T = o.num_waypoints;
+  result = TrajoptResult{};
+  result.dt = o.dt;
+  {
+    ChainWorkspace ws(vkc);
+    if (std::string m = CheckProblem(vkc, p, o, ws); !m.empty()) {
+      result.outcome = TrajoptOutcome::kInvalid;
+      result.message = m;
+      return;
+    }
+  }
+  // Terms: built-in, call-wide, this problem's.
+  std::vector<const ResidualTerm*> terms;
+  for (const auto& t : r.builtin) terms.push_back(t.get());
+  for (const auto& t : o.terms) terms.push_back(t.get());
+  for (const auto& t : p.terms) terms.push_back(t.get());
+  const bool fixed_goal = p.goal_type == GoalType::kConfiguration;
+  const int num_free = fixed_goal ? T - 2 : T - 1;
+  tw.problem.Setup(vkc, T, o.dt, terms, 1, num_free);
+  const Eigen::VectorXd goal = UnwrappedGoal(vkc, p);
+  SetupBoundsAndSeed(vkc, p, o, goal, num_free, tw);
+
+  const SeedSearch search = RunSeeds(vkc, problem_index, o, r, terms, num_free, stop, tw, result);
   result.waypoints = tw.best;
   if (fixed_goal) {
     result.goal_error = (result.waypoints.col(T - 1) - goal).cwiseAbs().maxCoeff();
   } else if (p.goal_type == GoalType::kObjectJoints) {
     result.goal_error = (result.waypoints.col(T - 1).tail(vkc.num_object_dofs) - p.goal_object).cwiseAbs().maxCoeff();
   }
-  if (last_status == SolveStatus::kCancelled) {
+  if (search.last_status == SolveStatus::kCancelled) {
     result.outcome = TrajoptOutcome::kCancelled;
     if (result.message.empty()) result.message = "cancelled";
-  } else if (best_success) {
+  } else if (search.best_success) {
     result.outcome = TrajoptOutcome::kSuccess;
     result.message.clear();
-  } else if (last_status == SolveStatus::kTimedOut) {
+    FinishSuccess(vkc, p, o, r, result);
+  } else if (search.last_status == SolveStatus::kTimedOut) {
     result.outcome = TrajoptOutcome::kTimedOut;
     result.message = "time budget or deadline reached: " + result.message;
   } else {
     result.outcome = TrajoptOutcome::kTrajoptFail;
-  }
-  if (result.outcome == TrajoptOutcome::kSuccess && p.goal_type == GoalType::kObjectJoints) {
-    // The goal is met to rounding; make it exact, so that a segment that
-    // ends at φ and the one that starts there agree bit for bit (grasp
-    // switching holds the object at exactly that value in between).
-    result.waypoints.col(T - 1).tail(vkc.num_object_dofs) = p.goal_object;
-  }
-  if (result.outcome == TrajoptOutcome::kSuccess && o.close_chain) {
-    CloseChainColumns(vkc, result.waypoints, 1, fixed_goal ? T - 2 : T - 1, r.weights);
-  }
-  if (result.outcome == TrajoptOutcome::kSuccess && o.time_scale) {
-    absl::StatusOr<TimedTrajectory> timed =
-        TimeScaleAndResample(result.waypoints, o.dt, r.vmax, r.amax, r.jmax, o.time_scaling);
-    if (timed.ok()) {
-      result.timed = *std::move(timed);
-      if (o.close_chain) {
-        // The spline between closed waypoints leaves the manifold by its
-        // chord error (measured: up to 1 mm at a fridge's root on a 20 ms
-        // resampling): close the samples too, ends excepted (they are the
-        // waypoints). The corrections are smooth and far inside the
-        // scaling's margin on velocity.
-        CloseChainColumns(vkc, result.timed->samples, 1, result.timed->samples.cols() - 2, r.weights);
-      }
-    } else {
-      result.outcome = TrajoptOutcome::kTrajoptFail;
-      result.message = "time scaling: " + std::string(timed.status().message());
-    }
   }
   result.solve_time_s = std::chrono::duration<double>(Clock::now() - t_begin).count();
 }
