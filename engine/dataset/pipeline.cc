@@ -55,8 +55,10 @@ struct Episode {
 // checked piecewise: grasp A's VKC on [0, transition_begin], grasp B's on
 // [switch_index, T), and on the transition in between (the hand released)
 // the object DoFs must stay at their transition_begin values.
-absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, const PlannedTrajectory& plan,
-                                                   uint64_t seed) {
+namespace {
+
+// The planner's result must fit the unit (an error otherwise: a planner bug).
+absl::Status CheckPlanShape(const PlanningUnit& unit, const PlannedTrajectory& plan) {
   const int num_grasps = static_cast<int>(unit.vkcs.size());
   const bool switches = plan.switch_index >= 0;
   if (plan.grasp_a < 0 || plan.grasp_a >= num_grasps || (switches && (plan.grasp_b < 0 || plan.grasp_b >= num_grasps ||
@@ -64,10 +66,7 @@ absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, con
     return absl::InternalError(absl::StrCat("planner returned grasps ", plan.grasp_a, ", ", plan.grasp_b, " for ",
                                             num_grasps, " grasps of unit ", unit.unit->id));
   }
-  const Vkc& vkc_a = *unit.vkcs[plan.grasp_a];
-  const Vkc& vkc_b = *unit.vkcs[switches ? plan.grasp_b : plan.grasp_a];
-  const Model& model = vkc_a.model;
-  const int n = vkc_a.num_dofs();
+  const int n = unit.vkcs[plan.grasp_a]->num_dofs();
   const Eigen::Index T = plan.waypoints.cols();
   if (plan.waypoints.rows() != n || T < 2 || !(plan.dt > 0)) {
     return absl::InternalError(absl::StrCat("planner returned ", plan.waypoints.rows(), "×", T,
@@ -77,12 +76,14 @@ absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, con
     return absl::InternalError(absl::StrCat("planner returned transition [", plan.transition_begin, ", ",
                                             plan.switch_index, "] for ", T, " waypoints"));
   }
-  if (!plan.waypoints.allFinite()) return std::optional<Episode>();
-  const JobConfig& job = unit.job->config;
-  const int nb = vkc_a.num_base_dofs, na = vkc_a.num_arm_dofs, nr = nb + na;
+  return absl::OkStatus();
+}
 
-  Episode episode;
-  EpisodeRecord& e = episode.record;
+// The record's identity and the arrays sized for T samples.
+void StartRecord(const PlanningUnit& unit, const PlannedTrajectory& plan, uint64_t seed, EpisodeRecord& e) {
+  const Vkc& vkc_a = *unit.vkcs[plan.grasp_a];
+  const int n = vkc_a.num_dofs(), nr = vkc_a.num_base_dofs + vkc_a.num_arm_dofs;
+  const Eigen::Index T = plan.waypoints.cols();
   e.scene = unit.scene->name;
   e.object = unit.element->name;
   e.task = unit.task->name;
@@ -90,7 +91,7 @@ absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, con
                                                                   : unit.unit->grasps;
   e.grasp_ids = {unit_grasps[plan.grasp_a]};
   e.grasp_names = {unit.grasps[plan.grasp_a]->name};
-  if (switches) {
+  if (plan.switch_index >= 0) {
     e.grasp_ids.push_back(unit_grasps[plan.grasp_b]);
     e.grasp_names.push_back(unit.grasps[plan.grasp_b]->name);
     e.grasp_switch_index = plan.switch_index;
@@ -106,11 +107,23 @@ absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, con
   e.eef_pose.resize(T, 7);
   e.object_link_pose.resize(T, 7);
   e.timestamps = Eigen::VectorXd::LinSpaced(T, 0.0, plan.dt * static_cast<double>(T - 1));
-  const JobUnit& job_unit = *unit.unit;
-  const bool pose_task = job_unit.goal_object_pose.has_value();
   e.task_kind = JobTaskKindName(unit.task->kind);
-  if (pose_task) e.object_pose.resize(T, 7);
+  if (unit.unit->goal_object_pose.has_value()) e.object_pose.resize(T, 7);
+}
 
+// Every sample by an FK of its own VKC (B's after the switch): joint and
+// object values, end-effector, held-link and object poses, the chain drift
+// (ChainDrift: kFixed the whole pose of F, kPlanar its height and tilt,
+// kFree none), base travel and arm rotation. False when a sample leaves the
+// joint limits or the released object moves during a transition.
+absl::StatusOr<bool> FillSamples(const PlanningUnit& unit, const PlannedTrajectory& plan, Episode& episode) {
+  const bool switches = plan.switch_index >= 0;
+  const Vkc& vkc_a = *unit.vkcs[plan.grasp_a];
+  const Vkc& vkc_b = *unit.vkcs[switches ? plan.grasp_b : plan.grasp_a];
+  const Model& model = vkc_a.model;
+  const int n = vkc_a.num_dofs(), nb = vkc_a.num_base_dofs, nr = nb + vkc_a.num_arm_dofs;
+  const bool pose_task = unit.unit->goal_object_pose.has_value();
+  EpisodeRecord& e = episode.record;
   const Grasp& grasp_a = *unit.grasps[plan.grasp_a];
   const Grasp& grasp_b = *unit.grasps[switches ? plan.grasp_b : plan.grasp_a];
   const int handle_a = vkc_a.ObjectLinkIndex(grasp_a.link), handle_b = vkc_b.ObjectLinkIndex(grasp_b.link);
@@ -120,12 +133,10 @@ absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, con
   }
   Data data_a(model), data_b(vkc_b.model);
   constexpr double kLimitSlack = 1e-6;
-  for (Eigen::Index t = 0; t < T; ++t) {
+  for (Eigen::Index t = 0; t < plan.waypoints.cols(); ++t) {
     const Eigen::VectorXd x = plan.waypoints.col(t);
     for (int i = 0; i < n; ++i) {
-      if (x[i] < model.lower[i] - kLimitSlack || x[i] > model.upper[i] + kLimitSlack) {
-        return std::optional<Episode>();
-      }
+      if (x[i] < model.lower[i] - kLimitSlack || x[i] > model.upper[i] + kLimitSlack) return false;
     }
     const bool in_b = switches && t >= plan.switch_index;
     const bool in_transition = switches && t > plan.transition_begin && !in_b;
@@ -139,14 +150,11 @@ absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, con
     if (in_transition) {
       // Released: the object is held still where segment A left it.
       const Eigen::VectorXd held = plan.waypoints.col(plan.transition_begin).tail(n - nr);
-      if ((x.tail(n - nr) - held).cwiseAbs().maxCoeff() > 1e-9) return std::optional<Episode>();
+      if ((x.tail(n - nr) - held).cwiseAbs().maxCoeff() > 1e-9) return false;
       e.object_link_pose.row(t) = e.object_link_pose.row(plan.transition_begin);
     } else {
       PoseRow(ObjectLinkPose(vkc, data, in_b ? handle_b : handle_a), e.object_link_pose, t);
-      const Eigen::Isometry3d X_WF = data.X_WL[vkc.fixed_link] * vkc.X_LF;
-      if (pose_task) PoseRow(X_WF, e.object_pose, t);
-      // Chain drift at the object's root and at the grasp (ChainDrift:
-      // kFixed the whole pose of F, kPlanar its height and tilt, kFree none).
+      if (pose_task) PoseRow(data.X_WL[vkc.fixed_link] * vkc.X_LF, e.object_pose, t);
       const ChainDrift d = ChainDriftAfterFk(vkc, data);
       e.max_position_drift = std::max(e.max_position_drift, d.position);
       e.max_rotation_drift = std::max(e.max_rotation_drift, d.rotation);
@@ -162,6 +170,49 @@ absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, con
       }
     }
   }
+  return true;
+}
+
+// Pose tasks: the object starts at its placement and ends at the target,
+// both within the job's thresholds; the errors and poses are recorded.
+bool CheckPoseTask(const JobUnit& unit, const JobConfig& job, EpisodeRecord& e) {
+  const Eigen::Isometry3d& X_goal = *unit.goal_object_pose;
+  const Eigen::Isometry3d& X_start = *unit.start_object_pose;
+  auto pose_at = [&](Eigen::Index t) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = e.object_pose.row(t).head(3).transpose();
+    X.linear() = Eigen::Quaterniond(e.object_pose(t, 3), e.object_pose(t, 4), e.object_pose(t, 5),
+                                    e.object_pose(t, 6)).toRotationMatrix();
+    return X;
+  };
+  const Eigen::Isometry3d X_first = pose_at(0), X_last = pose_at(e.object_pose.rows() - 1);
+  e.goal_position_error = (X_last.translation() - X_goal.translation()).norm();
+  e.goal_rotation_error = RotationAngle(X_goal.linear(), X_last.linear());
+  if (e.goal_position_error > job.max_position_drift || e.goal_rotation_error > job.max_rotation_drift ||
+      (X_first.translation() - X_start.translation()).norm() > job.max_position_drift ||
+      RotationAngle(X_start.linear(), X_first.linear()) > job.max_rotation_drift) {
+    return false;
+  }
+  e.goal_object_pose = PoseVector(X_goal);
+  e.start_object_pose = PoseVector(X_start);
+  return true;
+}
+
+}  // namespace
+
+absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, const PlannedTrajectory& plan,
+                                                   uint64_t seed) {
+  AUTOMOMA_RETURN_IF_ERROR(CheckPlanShape(unit, plan));
+  if (!plan.waypoints.allFinite()) return std::optional<Episode>();
+  const JobConfig& job = unit.job->config;
+  const Vkc& vkc_a = *unit.vkcs[plan.grasp_a];
+  const int n = vkc_a.num_dofs(), nr = vkc_a.num_base_dofs + vkc_a.num_arm_dofs;
+  const Eigen::Index T = plan.waypoints.cols();
+  Episode episode;
+  EpisodeRecord& e = episode.record;
+  StartRecord(unit, plan, seed, e);
+  AUTOMOMA_ASSIGN_OR_RETURN(const bool inside, FillSamples(unit, plan, episode));
+  if (!inside) return std::optional<Episode>();
   if (std::max(e.max_position_drift, e.max_grasp_position_drift) > job.max_position_drift ||
       std::max(e.max_rotation_drift, e.max_grasp_rotation_drift) > job.max_rotation_drift) {
     return std::optional<Episode>();
@@ -170,29 +221,7 @@ absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, con
     const double goal = unit.goal_values.at(vkc_a.dofs[i].joint);
     if (std::abs(e.object_joint_pos(T - 1, i - nr) - goal) > 1e-3) return std::optional<Episode>();
   }
-  if (pose_task) {
-    // The object starts at its placement and ends at the target, both within
-    // the validation thresholds.
-    const Eigen::Isometry3d& X_goal = *job_unit.goal_object_pose;
-    const Eigen::Isometry3d& X_start = *job_unit.start_object_pose;
-    auto pose_at = [&](Eigen::Index t) {
-      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-      X.translation() = e.object_pose.row(t).head(3).transpose();
-      X.linear() = Eigen::Quaterniond(e.object_pose(t, 3), e.object_pose(t, 4), e.object_pose(t, 5),
-                                      e.object_pose(t, 6)).toRotationMatrix();
-      return X;
-    };
-    const Eigen::Isometry3d X_first = pose_at(0), X_last = pose_at(T - 1);
-    e.goal_position_error = (X_last.translation() - X_goal.translation()).norm();
-    e.goal_rotation_error = RotationAngle(X_goal.linear(), X_last.linear());
-    if (e.goal_position_error > job.max_position_drift || e.goal_rotation_error > job.max_rotation_drift ||
-        (X_first.translation() - X_start.translation()).norm() > job.max_position_drift ||
-        RotationAngle(X_start.linear(), X_first.linear()) > job.max_rotation_drift) {
-      return std::optional<Episode>();
-    }
-    e.goal_object_pose = PoseVector(X_goal);
-    e.start_object_pose = PoseVector(X_start);
-  }
+  if (unit.unit->goal_object_pose.has_value() && !CheckPoseTask(*unit.unit, job, e)) return std::optional<Episode>();
   e.actions = e.joint_pos;
   e.actions.topRows(T - 1) = e.joint_pos.bottomRows(T - 1);
   return std::optional<Episode>(std::move(episode));
