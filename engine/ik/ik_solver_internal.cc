@@ -351,6 +351,61 @@ Errors Evaluate(const Context& ctx, const CompiledGoal& goal, Workspace& ws, con
   return e;
 }
 
+namespace {
+
+// The DoFs of the step: the free ones, minus (kActiveSet) bounded ones whose
+// gradient g = Jᵀr pushes them outward. Fills ws.active.
+inline void SelectActiveDofs(const Context& ctx, const CompiledGoal& goal, Workspace& ws,
+                             const Eigen::Ref<const Eigen::VectorXd>& x) {
+  const IkOptions& o = *ctx.options;
+  ws.active.clear();
+  for (int d = 0; d < ctx.model->num_dofs; ++d) {
+    if (goal.fixed[d]) continue;
+    if (o.limit_mode == JointLimitMode::kActiveSet) {
+      if (x[d] <= goal.lower[d] && ws.g[d] > 0.0) continue;
+      if (x[d] >= goal.upper[d] && ws.g[d] < 0.0) continue;
+    }
+    ws.active.push_back(d);
+  }
+}
+
+// The reduced JᵀJ over the active DoFs (lower triangle, row-major) into
+// ws.M2, the undamped copy; returns max_i (JᵀJ)_ii / D_ii, the damping scale.
+template <typename JacobianRows>
+inline double ReducedNormalMatrix(const JacobianRows& J, const Eigen::VectorXd& D, Workspace& ws) {
+  const int na = static_cast<int>(ws.active.size());
+  double scale = 0.0;
+  for (int a = 0; a < na; ++a) {
+    const int i = ws.active[a];
+    for (int c = 0; c <= a; ++c) ws.M2[a * na + c] = J.col(i).dot(J.col(ws.active[c]));
+    scale = std::max(scale, ws.M2[a * na + a] / D[i]);
+  }
+  return scale;
+}
+
+// The null-space pull toward the retract configuration, added to
+// ws.x_trial: (JᵀJ + εD)⁻¹ εD δ₀ with δ₀ = −retract_gain · (x − x_retract).
+inline void AddRetractPull(const Context& ctx, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& x,
+                           double scale) {
+  const IkOptions& o = *ctx.options;
+  const Eigen::VectorXd& D = ctx.damping;
+  const int na = static_cast<int>(ws.active.size());
+  const double eps = 1e-6 * std::max(scale, 1e-12);
+  for (int a = 0; a < na; ++a) {
+    const int i = ws.active[a];
+    for (int c = 0; c <= a; ++c) ws.M[a * na + c] = ws.M2[a * na + c];
+    ws.M[a * na + a] += eps * D[i];
+    double diff = x[i] - ctx.retract_config[i];
+    if (ctx.continuous[i]) diff = WrapAngle(diff);
+    ws.b2[a] = eps * D[i] * (-o.retract_gain * diff);
+  }
+  if (CholeskySolve(ws.M.data(), na, ws.b2.data(), ws.inv_diag.data())) {
+    for (int a = 0; a < na; ++a) ws.x_trial[ws.active[a]] += ws.b2[a];
+  }
+}
+
+}  // namespace
+
 SeedResult SolveSeed(const Context& ctx, const CompiledGoal& goal, Workspace& ws, Eigen::Ref<Eigen::VectorXd> x,
                      StopPoller& stop) {
   const IkOptions& o = *ctx.options;
@@ -390,33 +445,14 @@ SeedResult SolveSeed(const Context& ctx, const CompiledGoal& goal, Workspace& ws
       result.exit = SeedExit::kStopped;
       break;
     }
-    // g = Jᵀ r.
     ws.g.noalias() = J.transpose() * r;
-    // Active set: free DoFs, minus bounded ones pushed outward.
-    ws.active.clear();
-    for (int d = 0; d < n; ++d) {
-      if (goal.fixed[d]) continue;
-      if (o.limit_mode == JointLimitMode::kActiveSet) {
-        if (x[d] <= goal.lower[d] && ws.g[d] > 0.0) continue;
-        if (x[d] >= goal.upper[d] && ws.g[d] < 0.0) continue;
-      }
-      ws.active.push_back(d);
-    }
+    SelectActiveDofs(ctx, goal, ws, x);
     const int na = static_cast<int>(ws.active.size());
     if (na == 0) {
       result.exit = SeedExit::kStalled;
       break;
     }
-    // Reduced JᵀJ (lower triangle, row-major) into M2 as the undamped copy.
-    double scale = 0.0;
-    for (int a = 0; a < na; ++a) {
-      const int i = ws.active[a];
-      for (int c = 0; c <= a; ++c) {
-        const int j = ws.active[c];
-        ws.M2[a * na + c] = J.col(i).dot(J.col(j));
-      }
-      scale = std::max(scale, ws.M2[a * na + a] / D[i]);
-    }
+    const double scale = ReducedNormalMatrix(J, D, ws);
     if (lambda < 0.0) lambda = std::max(o.initial_damping * scale, 1e-12);
     for (int a = 0; a < na; ++a) {
       for (int c = 0; c <= a; ++c) ws.M[a * na + c] = ws.M2[a * na + c];
@@ -430,21 +466,7 @@ SeedResult SolveSeed(const Context& ctx, const CompiledGoal& goal, Workspace& ws
     }
     ws.x_trial = x;
     for (int a = 0; a < na; ++a) ws.x_trial[ws.active[a]] += ws.b[a];
-    // Null-space pull toward the retract configuration: (JᵀJ + εD)⁻¹ εD δ₀.
-    if (pull_ok) {
-      const double eps = 1e-6 * std::max(scale, 1e-12);
-      for (int a = 0; a < na; ++a) {
-        const int i = ws.active[a];
-        for (int c = 0; c <= a; ++c) ws.M[a * na + c] = ws.M2[a * na + c];
-        ws.M[a * na + a] += eps * D[i];
-        double diff = x[i] - ctx.retract_config[i];
-        if (ctx.continuous[i]) diff = WrapAngle(diff);
-        ws.b2[a] = eps * D[i] * (-o.retract_gain * diff);
-      }
-      if (CholeskySolve(ws.M.data(), na, ws.b2.data(), ws.inv_diag.data())) {
-        for (int a = 0; a < na; ++a) ws.x_trial[ws.active[a]] += ws.b2[a];
-      }
-    }
+    if (pull_ok) AddRetractPull(ctx, ws, x, scale);
     for (int d = 0; d < n; ++d) ws.x_trial[d] = std::clamp(ws.x_trial[d], goal.lower[d], goal.upper[d]);
     ws.step = ws.x_trial - x;
     if (ws.step.cwiseAbs().maxCoeff() < 1e-14) {
