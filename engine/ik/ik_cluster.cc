@@ -64,24 +64,14 @@ std::vector<int> UniqueColumns(const JointMetric& metric, const Eigen::Ref<const
   return kept;
 }
 
-Clustering KMeansPlusPlus(const JointMetric& metric, const Eigen::Ref<const Eigen::MatrixXd>& Q, int K,
-                          uint64_t seed, int iterations) {
-  const int N = static_cast<int>(Q.cols());
-  const int n = static_cast<int>(Q.rows());
-  Clustering out;
-  if (N == 0 || K <= 0) return out;
-  if (N <= K) {
-    for (int j = 0; j < N; ++j) {
-      out.representatives.push_back(j);
-      out.assignment.push_back(j);
-      out.cluster_size.push_back(1);
-    }
-    return out;
-  }
+namespace {
 
-  // ---- k-means++ seeding (D² sampling).
+// k-means++ seeding (D² sampling): K centres from the columns of Q.
+Eigen::MatrixXd SeedCentres(const JointMetric& metric, const Eigen::Ref<const Eigen::MatrixXd>& Q, int K,
+                            uint64_t seed) {
+  const int N = static_cast<int>(Q.cols());
   Rng rng(seed, 0x6b6d65616e73ull);
-  Eigen::MatrixXd C(n, K);
+  Eigen::MatrixXd C(Q.rows(), K);
   std::vector<double> d2(N, std::numeric_limits<double>::infinity());
   int first = static_cast<int>(rng.Uniform() * N);
   first = std::min(first, N - 1);
@@ -108,65 +98,74 @@ Clustering KMeansPlusPlus(const JointMetric& metric, const Eigen::Ref<const Eige
     }
     C.col(c) = Q.col(pick);
   }
+  return C;
+}
 
-  // ---- Lloyd iterations.
-  std::vector<int> assign(N, -1);
-  std::vector<double> sum_sin(n), sum_cos(n);
-  for (int it = 0; it < std::max(1, iterations); ++it) {
-    bool changed = false;
-    for (int j = 0; j < N; ++j) {
-      int best = 0;
-      double best_d = std::numeric_limits<double>::infinity();
-      for (int c = 0; c < K; ++c) {
-        const double d = Distance2(metric, Q.col(j), C.col(c));
-        if (d < best_d) {
-          best_d = d;
-          best = c;
-        }
-      }
-      if (assign[j] != best) {
-        assign[j] = best;
-        changed = true;
+// Assigns every column to its nearest centre; true when any assignment changed.
+bool AssignToNearest(const JointMetric& metric, const Eigen::Ref<const Eigen::MatrixXd>& Q, const Eigen::MatrixXd& C,
+                     std::vector<int>& assign) {
+  bool changed = false;
+  for (int j = 0; j < static_cast<int>(Q.cols()); ++j) {
+    int best = 0;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < C.cols(); ++c) {
+      const double d = Distance2(metric, Q.col(j), C.col(c));
+      if (d < best_d) {
+        best_d = d;
+        best = c;
       }
     }
-    if (!changed && it > 0) break;
-    // Update centroids.
-    std::vector<int> count(K, 0);
-    for (int j = 0; j < N; ++j) ++count[assign[j]];
-    for (int c = 0; c < K; ++c) {
-      if (count[c] == 0) {
-        // Re-seed an empty cluster with the point farthest from its centroid.
-        int far = 0;
-        double far_d = -1.0;
-        for (int j = 0; j < N; ++j) {
-          const double d = Distance2(metric, Q.col(j), C.col(assign[j]));
-          if (d > far_d) {
-            far_d = d;
-            far = j;
-          }
-        }
-        C.col(c) = Q.col(far);
-        assign[far] = c;
-        changed = true;
-        continue;
-      }
-      for (int i = 0; i < n; ++i) {
-        double s = 0.0, ss = 0.0, sc = 0.0;
-        for (int j = 0; j < N; ++j) {
-          if (assign[j] != c) continue;
-          if (metric.continuous[i]) {
-            ss += std::sin(Q(i, j));
-            sc += std::cos(Q(i, j));
-          } else {
-            s += Q(i, j);
-          }
-        }
-        C(i, c) = metric.continuous[i] ? std::atan2(ss, sc) : s / count[c];
-      }
+    if (assign[j] != best) {
+      assign[j] = best;
+      changed = true;
     }
   }
+  return changed;
+}
 
-  // ---- Representatives: the member nearest to each centroid.
+// Centroids of the clusters (circular means for continuous DoFs); an empty
+// cluster is re-seeded with the point farthest from its centroid.
+void UpdateCentroids(const JointMetric& metric, const Eigen::Ref<const Eigen::MatrixXd>& Q, Eigen::MatrixXd& C,
+                     std::vector<int>& assign) {
+  const int N = static_cast<int>(Q.cols()), n = static_cast<int>(Q.rows()), K = static_cast<int>(C.cols());
+  std::vector<int> count(K, 0);
+  for (int j = 0; j < N; ++j) ++count[assign[j]];
+  for (int c = 0; c < K; ++c) {
+    if (count[c] == 0) {
+      int far = 0;
+      double far_d = -1.0;
+      for (int j = 0; j < N; ++j) {
+        const double d = Distance2(metric, Q.col(j), C.col(assign[j]));
+        if (d > far_d) {
+          far_d = d;
+          far = j;
+        }
+      }
+      C.col(c) = Q.col(far);
+      assign[far] = c;
+      continue;
+    }
+    for (int i = 0; i < n; ++i) {
+      double s = 0.0, ss = 0.0, sc = 0.0;
+      for (int j = 0; j < N; ++j) {
+        if (assign[j] != c) continue;
+        if (metric.continuous[i]) {
+          ss += std::sin(Q(i, j));
+          sc += std::cos(Q(i, j));
+        } else {
+          s += Q(i, j);
+        }
+      }
+      C(i, c) = metric.continuous[i] ? std::atan2(ss, sc) : s / count[c];
+    }
+  }
+}
+
+// Representatives (the member nearest to each centroid), clusters ordered by
+// their representative's index.
+Clustering Representatives(const JointMetric& metric, const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                           const Eigen::MatrixXd& C, const std::vector<int>& assign) {
+  const int N = static_cast<int>(Q.cols()), K = static_cast<int>(C.cols());
   std::vector<int> rep(K, -1);
   std::vector<double> rep_d(K, std::numeric_limits<double>::infinity());
   for (int j = 0; j < N; ++j) {
@@ -177,12 +176,12 @@ Clustering KMeansPlusPlus(const JointMetric& metric, const Eigen::Ref<const Eige
       rep[c] = j;
     }
   }
-  // Order clusters by their representative's index.
   std::vector<int> order;
   for (int c = 0; c < K; ++c) {
     if (rep[c] >= 0) order.push_back(c);
   }
   std::sort(order.begin(), order.end(), [&](int a, int b) { return rep[a] < rep[b]; });
+  Clustering out;
   std::vector<int> new_index(K, -1);
   for (int k = 0; k < static_cast<int>(order.size()); ++k) {
     new_index[order[k]] = k;
@@ -195,6 +194,30 @@ Clustering KMeansPlusPlus(const JointMetric& metric, const Eigen::Ref<const Eige
     ++out.cluster_size[out.assignment[j]];
   }
   return out;
+}
+
+}  // namespace
+
+Clustering KMeansPlusPlus(const JointMetric& metric, const Eigen::Ref<const Eigen::MatrixXd>& Q, int K,
+                          uint64_t seed, int iterations) {
+  const int N = static_cast<int>(Q.cols());
+  Clustering out;
+  if (N == 0 || K <= 0) return out;
+  if (N <= K) {
+    for (int j = 0; j < N; ++j) {
+      out.representatives.push_back(j);
+      out.assignment.push_back(j);
+      out.cluster_size.push_back(1);
+    }
+    return out;
+  }
+  Eigen::MatrixXd C = SeedCentres(metric, Q, K, seed);
+  std::vector<int> assign(N, -1);
+  for (int it = 0; it < std::max(1, iterations); ++it) {
+    if (!AssignToNearest(metric, Q, C, assign) && it > 0) break;
+    UpdateCentroids(metric, Q, C, assign);
+  }
+  return Representatives(metric, Q, C, assign);
 }
 
 }  // namespace automoma
