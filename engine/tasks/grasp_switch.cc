@@ -130,181 +130,248 @@ absl::Status CheckContexts(std::span<const PlanningContext* const> ctxs) {
 
 }  // namespace
 
-absl::StatusOr<GraspSwitchResult> PlanWithGraspSwitch(std::span<const PlanningContext* const> ctxs, const PlanItem& item,
-                                                      const GraspSwitchWorld& world, const PlanOptions& options,
-                                                      const GraspSwitchOptions& so, const StopCondition& stop) {
-  const auto t0 = std::chrono::steady_clock::now();
-  AUTOMOMA_RETURN_IF_ERROR(CheckContexts(ctxs));
-  if (world.object == nullptr) return absl::InvalidArgumentError("PlanWithGraspSwitch: world.object is null");
-  if (so.retreat_steps < 1 || !(so.retreat_distance >= 0.0) || so.transition_waypoints < 3 || !(so.max_ik_step > 0.0)) {
-    return absl::InvalidArgumentError("PlanWithGraspSwitch: bad GraspSwitchOptions");
-  }
-  for (const double f : so.split_fractions) {
-    if (!(f > 0.0 && f < 1.0)) return absl::InvalidArgumentError("PlanWithGraspSwitch: split fractions must lie in (0, 1)");
-  }
-  const Vkc& v0 = *ctxs[0]->vkc;
-  const int m = v0.num_object_dofs;
-  const int n = v0.num_dofs();
-  const int nr = n - m;
-  if ((item.start_state && item.start_state->size() != n) || (item.goal_state && item.goal_state->size() != n)) {
-    return absl::InvalidArgumentError(absl::StrFormat("PlanWithGraspSwitch: start/goal state size must be %d", n));
-  }
-  Eigen::VectorXd phi0, phiT;
-  if (item.start_state) phi0 = item.start_state->tail(m);
-  else if (item.start_object) phi0 = *item.start_object;
-  if (item.goal_state) phiT = item.goal_state->tail(m);
-  else if (item.goal_object) phiT = *item.goal_object;
-  if (phi0.size() != m || phiT.size() != m) {
-    return absl::InvalidArgumentError("PlanWithGraspSwitch: the item needs a start and a goal of the object joints");
-  }
+namespace {
 
-  GraspSwitchResult res;
-  auto add_timings = [&](const PlanResult& r) {
-    res.plan.timings.ik_s += r.timings.ik_s;
-    res.plan.timings.trajopt_s += r.timings.trajopt_s;
-    res.plan.timings.validate_s += r.timings.validate_s;
-  };
-  auto plan_one = [&](const PlanningContext& c, const PlanItem& it) -> absl::StatusOr<PlanResult> {
-    AUTOMOMA_ASSIGN_OR_RETURN(std::vector<PlanResult> r, PlanTasks(c, std::span(&it, 1), options, stop));
-    add_timings(r[0]);
-    return r[0];
-  };
-  auto finish = [&](PlanStatus s, std::string msg) {
-    res.plan.status = s;
-    res.plan.message = std::move(msg);
-    res.plan.timings.total_s = Seconds(t0);
-    return res;
-  };
+// One PlanWithGraspSwitch call (the header's steps): first each grasp alone
+// (try_single_grasp), then per split fraction f the segments A (start → φ_mid)
+// and B (φ_mid → goal) with every grasp, and a transition for each pair of
+// grasps (a, b ≠ a) whose segments both succeeded, until one splices.
+class GraspSwitchPlanner {
+ public:
+  GraspSwitchPlanner(std::span<const PlanningContext* const> ctxs, const PlanItem& item, const GraspSwitchWorld& world,
+                     const PlanOptions& options, const GraspSwitchOptions& so, const StopCondition& stop)
+      : ctxs_(ctxs), item_(item), world_(world), options_(options), so_(so), stop_(stop), v0_(*ctxs[0]->vkc) {}
 
-  if (so.try_single_grasp) {
-    for (size_t g = 0; g < ctxs.size(); ++g) {
-      AUTOMOMA_ASSIGN_OR_RETURN(PlanResult r, plan_one(*ctxs[g], item));
-      if (r.status == PlanStatus::kSuccess) {
-        const auto timings = res.plan.timings;
-        res.plan = std::move(r);
-        res.plan.timings = timings;
-        auto [X, dt] = ValidatedSamples(res.plan);
-        res.plan.waypoints = X;
-        res.plan.dt = dt;
-        res.plan.grasp_schedule.assign(X.cols(), static_cast<int>(g));
-        res.grasp_a = res.grasp_b = static_cast<int>(g);
-        return finish(PlanStatus::kSuccess, "");
-      }
-      if (stop.Cancelled()) return finish(PlanStatus::kCancelled, "cancelled");
+  absl::StatusOr<GraspSwitchResult> Run() {
+    AUTOMOMA_ASSIGN_OR_RETURN(const bool done, TrySingleGrasps());
+    if (done) return std::move(res_);
+    AUTOMOMA_ASSIGN_OR_RETURN(hand_, BuildFreeHandVkc(*ctxs_[0]->robot, v0_.X_W_robot_root));
+    for (const double f : so_.split_fractions) {
+      if (stop_.Cancelled()) return Finish(PlanStatus::kCancelled, "cancelled");
+      if (res_.transitions_tried >= so_.max_transitions) break;
+      AUTOMOMA_ASSIGN_OR_RETURN(const bool spliced, TrySplit(f));
+      if (spliced) return Finish(PlanStatus::kSuccess, "");
     }
+    return Finish(last_status_, last_message_);
   }
 
-  AUTOMOMA_ASSIGN_OR_RETURN(std::shared_ptr<const Vkc> hand, BuildFreeHandVkc(*ctxs[0]->robot, v0.X_W_robot_root));
-  PlanStatus last_status = PlanStatus::kTrajoptFail;
-  std::string last_message = "no split candidate";
-  for (const double f : so.split_fractions) {
-    if (stop.Cancelled()) return finish(PlanStatus::kCancelled, "cancelled");
-    if (res.transitions_tried >= so.max_transitions) break;
-    ++res.splits_tried;
-    const Eigen::VectorXd mid = phi0 + f * (phiT - phi0);
+  // The item's object values at the start and the goal (VKC convention).
+  absl::Status CheckInputs() {
+    const int m = v0_.num_object_dofs, n = v0_.num_dofs();
+    if (world_.object == nullptr) return absl::InvalidArgumentError("PlanWithGraspSwitch: world.object is null");
+    if (so_.retreat_steps < 1 || !(so_.retreat_distance >= 0.0) || so_.transition_waypoints < 3 ||
+        !(so_.max_ik_step > 0.0)) {
+      return absl::InvalidArgumentError("PlanWithGraspSwitch: bad GraspSwitchOptions");
+    }
+    for (const double f : so_.split_fractions) {
+      if (!(f > 0.0 && f < 1.0)) {
+        return absl::InvalidArgumentError("PlanWithGraspSwitch: split fractions must lie in (0, 1)");
+      }
+    }
+    if ((item_.start_state && item_.start_state->size() != n) || (item_.goal_state && item_.goal_state->size() != n)) {
+      return absl::InvalidArgumentError(absl::StrFormat("PlanWithGraspSwitch: start/goal state size must be %d", n));
+    }
+    if (item_.start_state) {
+      phi0_ = item_.start_state->tail(m);
+    } else if (item_.start_object) {
+      phi0_ = *item_.start_object;
+    }
+    if (item_.goal_state) {
+      phiT_ = item_.goal_state->tail(m);
+    } else if (item_.goal_object) {
+      phiT_ = *item_.goal_object;
+    }
+    if (phi0_.size() != m || phiT_.size() != m) {
+      return absl::InvalidArgumentError("PlanWithGraspSwitch: the item needs a start and a goal of the object joints");
+    }
+    return absl::OkStatus();
+  }
+
+ private:
+  GraspSwitchResult Finish(PlanStatus s, std::string message) {
+    res_.plan.status = s;
+    res_.plan.message = std::move(message);
+    res_.plan.timings.total_s = Seconds(t0_);
+    return std::move(res_);
+  }
+
+  absl::StatusOr<PlanResult> PlanOne(const PlanningContext& c, const PlanItem& it) {
+    AUTOMOMA_ASSIGN_OR_RETURN(std::vector<PlanResult> r, PlanTasks(c, std::span(&it, 1), options_, stop_));
+    res_.plan.timings.ik_s += r[0].timings.ik_s;
+    res_.plan.timings.trajopt_s += r[0].timings.trajopt_s;
+    res_.plan.timings.validate_s += r[0].timings.validate_s;
+    return r[0];
+  }
+
+  // True (result finished) when one grasp plans the whole item.
+  absl::StatusOr<bool> TrySingleGrasps() {
+    if (!so_.try_single_grasp) return false;
+    for (size_t g = 0; g < ctxs_.size(); ++g) {
+      AUTOMOMA_ASSIGN_OR_RETURN(PlanResult r, PlanOne(*ctxs_[g], item_));
+      if (r.status == PlanStatus::kSuccess) {
+        const auto timings = res_.plan.timings;
+        res_.plan = std::move(r);
+        res_.plan.timings = timings;
+        auto [X, dt] = ValidatedSamples(res_.plan);
+        res_.plan.waypoints = X;
+        res_.plan.dt = dt;
+        res_.plan.grasp_schedule.assign(X.cols(), static_cast<int>(g));
+        res_.grasp_a = res_.grasp_b = static_cast<int>(g);
+        res_ = Finish(PlanStatus::kSuccess, "");
+        return true;
+      }
+      if (stop_.Cancelled()) {
+        res_ = Finish(PlanStatus::kCancelled, "cancelled");
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // Segments A and B at f with every grasp, then the transitions; true once
+  // one splices into res_.
+  absl::StatusOr<bool> TrySplit(double f) {
+    ++res_.splits_tried;
+    const Eigen::VectorXd mid = phi0_ + f * (phiT_ - phi0_);
     PlanItem ia;
-    ia.start_state = item.start_state;
-    ia.start_object = item.start_state ? std::nullopt : std::optional<Eigen::VectorXd>(phi0);
+    ia.start_state = item_.start_state;
+    ia.start_object = item_.start_state ? std::nullopt : std::optional<Eigen::VectorXd>(phi0_);
     ia.goal_object = mid;
     PlanItem ib;
     ib.start_object = mid;
-    ib.goal_state = item.goal_state;
-    ib.goal_object = item.goal_state ? std::nullopt : std::optional<Eigen::VectorXd>(phiT);
-    std::vector<PlanResult> seg_a(ctxs.size()), seg_b(ctxs.size());
+    ib.goal_state = item_.goal_state;
+    ib.goal_object = item_.goal_state ? std::nullopt : std::optional<Eigen::VectorXd>(phiT_);
+    std::vector<PlanResult> seg_a(ctxs_.size()), seg_b(ctxs_.size());
     bool any_a = false, any_b = false;
-    for (size_t g = 0; g < ctxs.size(); ++g) {
-      AUTOMOMA_ASSIGN_OR_RETURN(seg_a[g], plan_one(*ctxs[g], ia));
+    for (size_t g = 0; g < ctxs_.size(); ++g) {
+      AUTOMOMA_ASSIGN_OR_RETURN(seg_a[g], PlanOne(*ctxs_[g], ia));
       any_a |= seg_a[g].status == PlanStatus::kSuccess;
     }
     std::string line = absl::StrFormat("f = %.2f, φ_mid = %.3f: A", f, mid[0]);
     for (const PlanResult& r : seg_a) line += " " + std::string(PlanStatusName(r.status));
     if (!any_a) {
-      res.attempts.push_back(line);
-      last_status = seg_a.back().status;
-      last_message = absl::StrFormat("f = %.2f: no grasp plans segment A", f);
-      continue;
+      res_.attempts.push_back(line);
+      last_status_ = seg_a.back().status;
+      last_message_ = absl::StrFormat("f = %.2f: no grasp plans segment A", f);
+      return false;
     }
-    for (size_t g = 0; g < ctxs.size(); ++g) {
-      AUTOMOMA_ASSIGN_OR_RETURN(seg_b[g], plan_one(*ctxs[g], ib));
+    for (size_t g = 0; g < ctxs_.size(); ++g) {
+      AUTOMOMA_ASSIGN_OR_RETURN(seg_b[g], PlanOne(*ctxs_[g], ib));
       any_b |= seg_b[g].status == PlanStatus::kSuccess;
     }
     line += "; B";
     for (const PlanResult& r : seg_b) line += " " + std::string(PlanStatusName(r.status));
-    res.attempts.push_back(line);
+    res_.attempts.push_back(line);
     if (!any_b) {
-      last_status = seg_b.back().status;
-      last_message = absl::StrFormat("f = %.2f: no grasp plans segment B", f);
-      continue;
+      last_status_ = seg_b.back().status;
+      last_message_ = absl::StrFormat("f = %.2f: no grasp plans segment B", f);
+      return false;
     }
+    return TryTransitions(f, mid, seg_a, seg_b);
+  }
+
+  absl::StatusOr<bool> TryTransitions(double f, const Eigen::VectorXd& mid, const std::vector<PlanResult>& seg_a,
+                                      const std::vector<PlanResult>& seg_b) {
+    const int nr = v0_.num_dofs() - v0_.num_object_dofs;
     using ObjectValues = std::map<std::string, double>;
-    AUTOMOMA_ASSIGN_OR_RETURN(ObjectValues mid_values, VkcToObjectValues(v0, mid));
+    AUTOMOMA_ASSIGN_OR_RETURN(ObjectValues mid_values, VkcToObjectValues(v0_, mid));
     std::optional<FreeHandContext> tw;
-    for (size_t a = 0; a < ctxs.size(); ++a) {
+    for (size_t a = 0; a < ctxs_.size(); ++a) {
       if (seg_a[a].status != PlanStatus::kSuccess) continue;
-      for (size_t b = 0; b < ctxs.size(); ++b) {
+      for (size_t b = 0; b < ctxs_.size(); ++b) {
         if (b == a || seg_b[b].status != PlanStatus::kSuccess) continue;
-        if (res.transitions_tried >= so.max_transitions || stop.Cancelled()) break;
+        if (res_.transitions_tried >= so_.max_transitions || stop_.Cancelled()) break;
         if (!tw) {
           const auto tbuild = std::chrono::steady_clock::now();
           AUTOMOMA_ASSIGN_OR_RETURN(FreeHandContext built,
-                                    BuildTransitionWorld(hand, *ctxs[0]->robot, world, mid_values, so));
+                                    BuildTransitionWorld(hand_, *ctxs_[0]->robot, world_, mid_values, so_));
           tw = std::move(built);
-          res.transition_world_s += Seconds(tbuild);
+          res_.transition_world_s += Seconds(tbuild);
         }
-        ++res.transitions_tried;
+        ++res_.transitions_tried;
         const auto [XA, dtA] = ValidatedSamples(seg_a[a]);
         const auto [XB, dtB] = ValidatedSamples(seg_b[b]);
         if (std::abs(dtA - dtB) > 1e-12) {
           return absl::InternalError("PlanWithGraspSwitch: segments sampled at different spacings");
         }
         const auto tstart = std::chrono::steady_clock::now();
-        AUTOMOMA_ASSIGN_OR_RETURN(Transition tr, PlanTransition(*tw, XA.col(XA.cols() - 1).head(nr), XB.col(0).head(nr),
-                                                                dtA, options, so, stop));
-        res.transition_s += Seconds(tstart);
+        AUTOMOMA_ASSIGN_OR_RETURN(Transition tr, PlanTransition(*tw, XA.col(XA.cols() - 1).head(nr),
+                                                                XB.col(0).head(nr), dtA, options_, so_, stop_));
+        res_.transition_s += Seconds(tstart);
         if (!tr.ok) {
-          last_status = tr.robot_samples.cols() > 0 ? PlanStatus::kConstraintViolated : PlanStatus::kTrajoptFail;
-          last_message = absl::StrFormat("f = %.2f, grasps %d → %d: %s", f, a, b, tr.message);
-          res.transition_validation = tr.report;
-          res.attempts.push_back(last_message);
+          last_status_ = tr.robot_samples.cols() > 0 ? PlanStatus::kConstraintViolated : PlanStatus::kTrajoptFail;
+          last_message_ = absl::StrFormat("f = %.2f, grasps %d → %d: %s", f, a, b, tr.message);
+          res_.transition_validation = tr.report;
+          res_.attempts.push_back(last_message_);
           continue;
         }
-        // Splice: A, transition (q_O held at φ_mid), B; shared ends once.
-        const Eigen::Index TA = XA.cols(), TT = tr.robot_samples.cols(), TB = XB.cols();
-        Eigen::MatrixXd X(n, TA + TT - 2 + TB);
-        X.leftCols(TA) = XA;
-        for (Eigen::Index k = 1; k + 1 < TT; ++k) {
-          X.col(TA - 1 + k).head(nr) = tr.robot_samples.col(k);
-          X.col(TA - 1 + k).tail(m) = mid;
-        }
-        X.rightCols(TB) = XB;
-        UnwrapContinuousDofs(v0.model, X);
-        res.plan.waypoints = std::move(X);
-        res.plan.dt = dtA;
-        res.plan.status = PlanStatus::kSuccess;
-        res.plan.validation = tr.report;
-        res.plan.timed.reset();
-        res.plan.num_starts = seg_a[a].num_starts;
-        res.plan.num_goals = seg_b[b].num_goals;
-        res.plan.pairs_tried = seg_a[a].pairs_tried + seg_b[b].pairs_tried;
-        res.plan.cost = seg_a[a].cost + seg_b[b].cost;
-        res.grasp_a = static_cast<int>(a);
-        res.grasp_b = static_cast<int>(b);
-        res.object_mid = mid;
-        res.transition_begin = static_cast<int>(TA - 1);
-        res.switch_index = static_cast<int>(TA - 1 + TT - 1);
-        res.plan.grasp_schedule.assign(res.plan.waypoints.cols(), static_cast<int>(b));
-        std::fill(res.plan.grasp_schedule.begin(), res.plan.grasp_schedule.begin() + res.switch_index,
-                  static_cast<int>(a));
-        res.segment_a = seg_a[a];
-        res.segment_b = seg_b[b];
-        res.transition_validation = tr.report;
-        res.transition_touch_free = tr.touch_free;
-        res.transition_context = tw->context;
-        return finish(PlanStatus::kSuccess, "");
+        Splice(XA, XB, dtA, tr, mid, static_cast<int>(a), static_cast<int>(b), seg_a[a], seg_b[b]);
+        res_.transition_context = tw->context;
+        return true;
       }
     }
+    return false;
   }
-  return finish(last_status, last_message);
+
+  // A, the transition (q_O held at φ_mid), B; shared ends once.
+  void Splice(const Eigen::MatrixXd& XA, const Eigen::MatrixXd& XB, double dt, const Transition& tr,
+              const Eigen::VectorXd& mid, int a, int b, const PlanResult& seg_a, const PlanResult& seg_b) {
+    const int n = v0_.num_dofs(), m = v0_.num_object_dofs, nr = n - m;
+    const Eigen::Index TA = XA.cols(), TT = tr.robot_samples.cols(), TB = XB.cols();
+    Eigen::MatrixXd X(n, TA + TT - 2 + TB);
+    X.leftCols(TA) = XA;
+    for (Eigen::Index k = 1; k + 1 < TT; ++k) {
+      X.col(TA - 1 + k).head(nr) = tr.robot_samples.col(k);
+      X.col(TA - 1 + k).tail(m) = mid;
+    }
+    X.rightCols(TB) = XB;
+    UnwrapContinuousDofs(v0_.model, X);
+    res_.plan.waypoints = std::move(X);
+    res_.plan.dt = dt;
+    res_.plan.status = PlanStatus::kSuccess;
+    res_.plan.validation = tr.report;
+    res_.plan.timed.reset();
+    res_.plan.num_starts = seg_a.num_starts;
+    res_.plan.num_goals = seg_b.num_goals;
+    res_.plan.pairs_tried = seg_a.pairs_tried + seg_b.pairs_tried;
+    res_.plan.cost = seg_a.cost + seg_b.cost;
+    res_.grasp_a = a;
+    res_.grasp_b = b;
+    res_.object_mid = mid;
+    res_.transition_begin = static_cast<int>(TA - 1);
+    res_.switch_index = static_cast<int>(TA - 1 + TT - 1);
+    res_.plan.grasp_schedule.assign(res_.plan.waypoints.cols(), b);
+    std::fill(res_.plan.grasp_schedule.begin(), res_.plan.grasp_schedule.begin() + res_.switch_index, a);
+    res_.segment_a = seg_a;
+    res_.segment_b = seg_b;
+    res_.transition_validation = tr.report;
+    res_.transition_touch_free = tr.touch_free;
+  }
+
+  std::span<const PlanningContext* const> ctxs_;
+  const PlanItem& item_;
+  const GraspSwitchWorld& world_;
+  const PlanOptions& options_;
+  const GraspSwitchOptions& so_;
+  const StopCondition& stop_;
+  const Vkc& v0_;
+  const std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+  Eigen::VectorXd phi0_, phiT_;
+  std::shared_ptr<const Vkc> hand_;
+  PlanStatus last_status_ = PlanStatus::kTrajoptFail;
+  std::string last_message_ = "no split candidate";
+  GraspSwitchResult res_;
+};
+
+}  // namespace
+
+absl::StatusOr<GraspSwitchResult> PlanWithGraspSwitch(std::span<const PlanningContext* const> ctxs, const PlanItem& item,
+                                                      const GraspSwitchWorld& world, const PlanOptions& options,
+                                                      const GraspSwitchOptions& so, const StopCondition& stop) {
+  AUTOMOMA_RETURN_IF_ERROR(CheckContexts(ctxs));
+  GraspSwitchPlanner planner(ctxs, item, world, options, so, stop);
+  AUTOMOMA_RETURN_IF_ERROR(planner.CheckInputs());
+  return planner.Run();
 }
 
 }  // namespace automoma::tasks
