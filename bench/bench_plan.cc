@@ -1,4 +1,4 @@
-// Planning latency and success (issue 6): summit_franka opens the wall-cabinet
+// Planning latency and success: summit_franka opens the wall-cabinet
 // door (configs/objects/wall_cabinet.yaml, grasp front_center, φ 0 → 1.0 rad
 // by default), 11-DoF VKC, the whole PlanTasks pipeline per item: VKC IK at
 // φ_0 and φ_T with the sphere collision costs, clustering, trajopt (T = 32,

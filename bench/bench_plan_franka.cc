@@ -1,4 +1,4 @@
-// Franka planning benchmark with a classical peer (issue 6 "Benchmark"):
+// Franka planning benchmark with a classical peer:
 // our trajectory optimizer vs OMPL RRTConnect + path simplification, both
 // collision-checked against the same scene, on the SAME start/goal pairs,
 // both validated by the SAME independent check.
@@ -371,7 +371,7 @@ struct Stats {
 // ---- Our planner.
 trajopt::TrajoptOptions TrajoptBase(const Setup& s) {
   trajopt::TrajoptOptions o;
-  trajopt::SetDofVectors(OrDie(trajopt::MakeVkcDofVectors(*s.vkc, s.robot), "MakeVkcDofVectors"), o);
+  trajopt::SetDofVectors(OrDie(MakeVkcDofVectors(*s.vkc, s.robot), "MakeVkcDofVectors"), o);
   o.terms = s.terms;
   o.num_threads = 1;
   return o;

@@ -1,4 +1,4 @@
-// Trajectory optimization throughput and success (issue 6): summit_franka
+// Trajectory optimization throughput and success: summit_franka
 // opens the wall-cabinet door (configs/objects/wall_cabinet.yaml, grasp
 // front_center, door φ 0 → 1.0 rad), 11-DoF VKC, T = 32 waypoints,
 // dt = 0.15 s, fixed start and goal (closed-chain configurations from an LM

@@ -136,13 +136,6 @@ class LruCache {
 
   const std::string& kind() const { return kind_; }
 
-  /// Changes the budget (evicting at once if needed).
-  void SetBudget(uint64_t budget_bytes) {
-    std::lock_guard lock(mu_);
-    budget_ = budget_bytes;
-    EvictToBudget();
-  }
-
  private:
   using Clock = std::chrono::steady_clock;
   struct Node {

@@ -91,9 +91,6 @@ grpc::ServerUnaryReactor* PlannerService::GetServerInfo(Context* context, const 
 grpc::ServerUnaryReactor* PlannerService::LoadRobot(Context* context, const v1::LoadRobotRequest* request,
                                                     v1::LoadRobotResponse* response) {
   return Finish(context, [&]() -> absl::Status {
-    if (request->has_spheres()) {
-      return absl::UnimplementedError("LoadRobot.spheres (cuRobo sphere YAML) is not supported yet; name it in the robot config");
-    }
     AUTOMOMA_ASSIGN_OR_RETURN(const AssetRequest asset, AssetFromWire(request->config(), "config"));
     AUTOMOMA_ASSIGN_OR_RETURN(const auto loaded, core_->LoadRobot(asset));
     const RobotDescription& robot = *loaded.value;

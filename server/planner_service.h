@@ -2,8 +2,7 @@
 // gRPC handlers of automoma.v1.Planner (callback API). Handlers only translate
 // between wire and domain types (wire_conversion.h) and call the ServerCore;
 // statuses are converted once (status_conversion.h) and metrics are recorded
-// by the interceptor. RPCs whose engine part has not landed keep the
-// generated UNIMPLEMENTED answer.
+// by the interceptor.
 
 #include <string>
 #include <vector>
@@ -38,7 +37,7 @@ class PlannerService final : public automoma::v1::Planner::CallbackService {
   Reactor* ListCache(Context*, const v1::ListCacheRequest*, v1::ListCacheResponse*) override;
   Reactor* Evict(Context*, const v1::EvictRequest*, v1::EvictResponse*) override;
 
-  /// Method names answered by this build (the rest answer UNIMPLEMENTED).
+  /// Method names answered by this build (GetServerInfo.implemented_rpcs).
   static std::vector<std::string> ImplementedRpcs();
 
  private:

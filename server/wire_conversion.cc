@@ -517,9 +517,6 @@ absl::StatusOr<AssetRequest> AssetFromWire(const v1::AssetSource& source, const 
     case v1::AssetSource::kInlineText: request.inline_text = source.inline_text(); break;
     default: return absl::InvalidArgumentError(absl::StrCat(field, " is empty: give a path or inline_text"));
   }
-  if (!source.attachments().empty()) {
-    return absl::UnimplementedError(absl::StrCat(field, ".attachments are not supported yet; use server paths"));
-  }
   for (const auto& [name, dir] : source.package_roots()) request.package_roots[name] = dir;
   return request;
 }

@@ -1,4 +1,4 @@
-# floor_objects: objects that stand on the floor of kitchen_basic (issue 12) —
+# floor_objects: objects that stand on the floor of kitchen_basic —
 # the fridge door, the dishwasher door and the base cabinet's drawer. Their
 # carcasses rest on the floor (allowed: the object's world-fixed links may
 # touch what they stand on); the robot and every moving object link may not.

@@ -1,12 +1,11 @@
 # kitchen_fridges: the procedural kitchens that have a fridge (levels 3–6;
 # configs/scenes/kitchen_level{3..6}.yaml, element fridge_N_4 at the open
 # end of the north run, its hinge side kept clear by the generator) — open
-# the fridge door, an object that stands on the floor (issue 12). Measured
+# the fridge door, an object that stands on the floor. Measured
 # (2 threads, seed 1): 13/24 valid at 1.0 rad (10/24 at 1.2 rad). What stops
 # the rest is named in the summary: summit_franka's fitted base spheres
 # against the galley's island and counters or the open door, with the exact
-# geometry clear — the sphere model's overshoot (a tight robot sphere model
-# is issue 15), not the floor.
+# geometry clear — the sphere model's overshoot, not the floor.
 # `automoma generate configs/jobs/kitchen_fridges.yaml --local --threads 2`.
 name: kitchen_fridges
 robot: ../robots/summit_franka.yaml

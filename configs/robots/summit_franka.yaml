@@ -1,7 +1,7 @@
 # summit_franka: the project's default mobile manipulator (Summit-XL-class 4-wheel
 # base + Franka-Panda-like 7-DoF arm + parallel gripper), see summit_franka.urdf.
 #
-# Schema note: written to the schema proposed in issue 3's brief; the loader
+# Schema note: written to the project\'s robot schema; the loader
 # (engine/kinematics/robot.h) did not exist yet when this file was written.
 #
 # Units: metres, radians, seconds.  Joint-indexed maps are keyed by joint name;

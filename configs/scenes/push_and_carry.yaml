@@ -1,4 +1,4 @@
-# push_and_carry: an open room for object-pose tasks (issue 8) — a chair on the
+# push_and_carry: an open room for object-pose tasks — a chair on the
 # floor (pushed: configs/objects/chair.yaml, constraint planar) and a box on a
 # table (carried: configs/objects/box.yaml, constraint free) to a second table
 # behind a 0.65 m divider. The layouts are those of tests/tasks/

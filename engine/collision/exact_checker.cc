@@ -45,13 +45,6 @@ void CollisionWorld::AddSphere(std::string name, double radius, const Eigen::Iso
   elements.push_back(std::move(e));
 }
 
-void CollisionWorld::AddMesh(std::string name, std::shared_ptr<const geometry::TriangleMesh> mesh,
-                             const Eigen::Isometry3d& X_WG) {
-  WorldElement e{std::move(name), {}, X_WG, std::move(mesh)};
-  e.geometry.kind = Geometry::Kind::kMesh;
-  elements.push_back(std::move(e));
-}
-
 std::vector<sdf::EsdfShape> CollisionWorld::ToEsdfShapes() const {
   std::vector<sdf::EsdfShape> shapes;
   shapes.reserve(elements.size());

@@ -80,7 +80,6 @@ struct CollisionWorld {
   void AddBox(std::string name, const Eigen::Vector3d& size, const Eigen::Isometry3d& X_WG);
   void AddCylinder(std::string name, double radius, double length, const Eigen::Isometry3d& X_WG);
   void AddSphere(std::string name, double radius, const Eigen::Isometry3d& X_WG);
-  void AddMesh(std::string name, std::shared_ptr<const geometry::TriangleMesh> mesh, const Eigen::Isometry3d& X_WG);
   /// The same elements as ESDF input (sdf::BuildEsdf).
   std::vector<sdf::EsdfShape> ToEsdfShapes() const;
 };

@@ -1,4 +1,4 @@
-# Task planning on the VKC (DESIGN.md §3, issues 5–6): collision residual terms
+# Task planning on the VKC (DESIGN.md §3): collision residual terms
 # for trajopt, collision-aware IK (collision_ik.h),
 # the start/goal IK → clustering → trajopt → validation
 # pipeline (PlanTasks), fixed-base planning, free-hand motion (approach and

@@ -1,5 +1,5 @@
 #pragma once
-// Collision-aware IK (issue 5; DESIGN.md §3 step 1): IK goals on a robot
+// Collision-aware IK (DESIGN.md §3 step 1): IK goals on a robot
 // Model or a VKC with world and self collision as a soft cost, then an exact
 // FCL check of every returned solution.
 //

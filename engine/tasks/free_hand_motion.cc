@@ -143,7 +143,7 @@ absl::StatusOr<FreeHandContext> BuildFreeHandContext(std::shared_ptr<const Vkc> 
   return out;
 }
 
-absl::StatusOr<StraightLine> StraightTcpRetreat(const Vkc& hand, const trajopt::VkcDofVectors& dof,
+absl::StatusOr<StraightLine> StraightTcpRetreat(const Vkc& hand, const VkcDofVectors& dof,
                                                 const Eigen::VectorXd& r0, const StraightLineOptions& so,
                                                 uint64_t seed) {
   AUTOMOMA_RETURN_IF_ERROR(CheckLineOptions(so));

@@ -1,5 +1,5 @@
 #pragma once
-// Free-hand motion (issue 6): the robot alone, its hand empty, moving among
+// Free-hand motion: the robot alone, its hand empty, moving among
 // an object that stands still — the release–move–regrasp transition of grasp
 // switching (grasp_switch.h) and the "approach and grasp" phase of rigid
 // object relocation are both made of these pieces.
@@ -174,7 +174,7 @@ struct StraightLine {
 /// joint weights from `dof`, randomness from `seed`). Errors:
 /// InvalidArgument (sizes, options) and SolveIk's; "no solution" and branch
 /// flips are ok = false.
-absl::StatusOr<StraightLine> StraightTcpRetreat(const Vkc& free_hand, const trajopt::VkcDofVectors& dof,
+absl::StatusOr<StraightLine> StraightTcpRetreat(const Vkc& free_hand, const VkcDofVectors& dof,
                                                 const Eigen::VectorXd& r0, const StraightLineOptions& options,
                                                 uint64_t seed);
 
@@ -252,7 +252,7 @@ absl::StatusOr<ApproachResult> PlanApproach(const FreeHandContext& context, cons
                                             const ApproachOptions& approach_options = {},
                                             const StopCondition& stop = {});
 
-// Rigid-object relocation (issue 6: "approach and grasp, then carry to a
+// Rigid-object relocation ("approach and grasp, then carry to a
 // target placement pose"; PlanRelocation). For a rigid object (m = 0
 // object DoFs, ChainConstraint::kFree, e.g. configs/objects/box.yaml placed
 // released above its support, planner.h 5.) and one grasp g:

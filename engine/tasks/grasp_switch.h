@@ -1,5 +1,5 @@
 #pragma once
-// Grasp switching (paper §IV-C d; issue 6): when no single grasp carries the
+// Grasp switching (paper §IV-C d): when no single grasp carries the
 // object joints from φ_0 to φ_T, split at φ_mid and plan
 //   segment A: grasp A, φ_0 → φ_mid   (PlanTasks on A's context)
 //   transition: release – move – regrasp, the object held still at φ_mid

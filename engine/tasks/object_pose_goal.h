@@ -1,5 +1,5 @@
 #pragma once
-// Object-pose goals (issue 6: planar push, rigid relocation): the small
+// Object-pose goals (planar push, rigid relocation): the small
 // geometry that PlanTasks (planner.h, "Object pose goals") needs to plan a
 // VKC whose object MOVES in the world — ChainConstraint kPlanar (a pushed
 // chair: z, roll, pitch of F held) or kFree (a carried box: nothing held) —

@@ -377,7 +377,7 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
   ctx->vkc = vkc;
   ctx->robot = std::make_shared<const RobotDescription>(robot);
   ctx->collision_options = options.collision;
-  AUTOMOMA_ASSIGN_OR_RETURN(ctx->dof, trajopt::MakeVkcDofVectors(*vkc, robot, options.object_weight));
+  AUTOMOMA_ASSIGN_OR_RETURN(ctx->dof, MakeVkcDofVectors(*vkc, robot, options.object_weight));
   // Which VKC links belong to the object (the rest are the robot's).
   std::vector<char> is_object(vkc->model.num_links, 0);
   for (const VkcObjectLink& l : vkc->object_links) {

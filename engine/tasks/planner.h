@@ -1,5 +1,5 @@
 #pragma once
-// Task planning on a VKC (DESIGN.md §3 pipeline, paper §IV; issue 6): for one
+// Task planning on a VKC (DESIGN.md §3 pipeline, paper §IV): for one
 // (robot, object, grasp, scene) VKC, plan whole-body trajectories that move
 // the object joints from a start to a goal state with the chain closed,
 // collision-free, within limits, and validated independently.
@@ -43,7 +43,7 @@
 //  4. Fixed base (PlanOptions::fixed_base): the base DoFs are held at each
 //     start's q_B at every waypoint (trajopt on a VKC copy whose base limits
 //     are pinned, lower = upper) and the goal IK fixes them too.
-//  5. Object pose goals (PlanItem::goal_object_pose; issue 6: planar push,
+//  5. Object pose goals (PlanItem::goal_object_pose; planar push,
 //     rigid relocation). On a VKC whose object moves (constraint kPlanar: a
 //     pushed chair, z/roll/pitch of F held; kFree: a carried box, the
 //     object rides on the TCP), the goal is a pose X_WF* of the object's
@@ -160,7 +160,7 @@ struct PlanningContext {
   /// The independent checker (validate/validator.h), always present (with
   /// no world when there is no scene).
   std::shared_ptr<const validate::ValidationContext> validation;
-  trajopt::VkcDofVectors dof;  // weights and limits per VKC DoF
+  VkcDofVectors dof;  // weights and limits per VKC DoF
   /// Collision residual terms for trajopt (world + swept when an ESDF
   /// exists, self always), built from the fields above.
   std::vector<std::shared_ptr<const trajopt::ResidualTerm>> collision_terms;

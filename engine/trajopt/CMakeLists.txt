@@ -1,4 +1,4 @@
-# Trajectory optimization (DESIGN.md §3, issue 6): residual terms over
+# Trajectory optimization (DESIGN.md §3): residual terms over
 # consecutive waypoints, banded Levenberg–Marquardt and projected L-BFGS,
 # batched multi-seed OptimizeTrajectories, time scaling and resampling.
 add_library(automoma_trajopt STATIC

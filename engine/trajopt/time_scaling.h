@@ -1,5 +1,5 @@
 #pragma once
-// Time scaling and resampling of an optimized trajectory (issue 6, "Time").
+// Time scaling and resampling of an optimized trajectory.
 //
 // Input: waypoints X = [x_0 … x_{T−1}] (n × T, one column per waypoint,
 // units of the DoFs: rad or m) at uniform spacing dt (s), and per-DoF limits

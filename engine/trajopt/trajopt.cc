@@ -37,10 +37,6 @@ TrajoptProblem TrajoptProblem::ToObjectJoints(Eigen::VectorXd start, Eigen::Vect
   return p;
 }
 
-std::string_view TrajoptSolverName(TrajoptSolver solver) {
-  return solver == TrajoptSolver::kBandedLm ? "banded_lm" : "lbfgs";
-}
-
 std::string_view TrajoptOutcomeName(TrajoptOutcome outcome) {
   switch (outcome) {
     case TrajoptOutcome::kSuccess: return "SUCCESS";
@@ -50,29 +46,6 @@ std::string_view TrajoptOutcomeName(TrajoptOutcome outcome) {
     case TrajoptOutcome::kInvalid: return "INVALID";
   }
   return "UNKNOWN";
-}
-
-absl::StatusOr<VkcDofVectors> MakeVkcDofVectors(const Vkc& vkc, const RobotDescription& robot,
-                                                double object_weight) {
-  const int n = vkc.num_dofs();
-  VkcDofVectors v;
-  v.joint_weights.setConstant(n, object_weight);
-  v.velocity_limits = vkc.model.velocity_limit;
-  v.acceleration_limits.setConstant(n, kInf);
-  v.jerk_limits.setConstant(n, kInf);
-  for (int i = 0; i < n; ++i) {
-    if (vkc.dofs[i].part == VkcDof::Part::kObject) continue;
-    const int r = robot.model.DofIndex(vkc.model.dof_names[i]);
-    if (r < 0) {
-      return absl::InvalidArgumentError(
-          absl::StrFormat("VKC DoF '%s' is not a DoF of robot '%s'", vkc.model.dof_names[i], robot.name));
-    }
-    v.joint_weights[i] = robot.joint_weights[r];
-    v.velocity_limits[i] = robot.velocity_limits[r];
-    v.acceleration_limits[i] = robot.acceleration_limits[r];
-    v.jerk_limits[i] = robot.jerk_limits[r];
-  }
-  return v;
 }
 
 void SetDofVectors(const VkcDofVectors& vectors, TrajoptOptions& options) {

@@ -1,6 +1,6 @@
 #pragma once
-// Whole-body trajectory optimization on a VKC (DESIGN.md §3, eqs. 1–7;
-// issue 6). Many problems per call, several seeds per problem, threads
+// Whole-body trajectory optimization on a VKC (DESIGN.md §3, eqs. 1–7).
+// Many problems per call, several seeds per problem, threads
 // across problems; deterministic for a seed whatever the thread count.
 //
 // Decision variables. X = [x_0 … x_{T−1}], x_t ∈ Rⁿ the VKC state
@@ -117,7 +117,6 @@ struct TrajoptProblem {
 };
 
 enum class TrajoptSolver { kBandedLm, kLbfgs };
-std::string_view TrajoptSolverName(TrajoptSolver solver);
 
 struct TrajoptOptions {
   // ---- Trajectory shape.
@@ -167,16 +166,7 @@ struct TrajoptOptions {
   std::vector<std::shared_ptr<const ResidualTerm>> terms;
 };
 
-/// Per-DoF weights and limits of the VKC from a robot description: base and
-/// arm DoFs by name, object DoFs weight object_weight, velocity from the
-/// object URDF (vkc.model.velocity_limit), acceleration / jerk +∞.
-struct VkcDofVectors {
-  Eigen::VectorXd joint_weights, velocity_limits, acceleration_limits, jerk_limits;
-};
-/// InvalidArgument when a base/arm DoF of the VKC is not a DoF of `robot`.
-absl::StatusOr<VkcDofVectors> MakeVkcDofVectors(const Vkc& vkc, const RobotDescription& robot,
-                                                double object_weight = 1.0);
-/// Copies the four vectors into options.
+/// Copies the four vectors of VkcDofVectors (vkc.h) into options.
 void SetDofVectors(const VkcDofVectors& vectors, TrajoptOptions& options);
 
 /// Checks sizes, signs and ranges. InvalidArgument naming the field.

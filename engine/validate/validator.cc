@@ -12,7 +12,6 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "engine/common/status_macros.h"
-#include "engine/trajopt/trajopt.h"
 #include "engine/vkc/chain_constraint.h"
 
 namespace automoma::validate {
@@ -128,7 +127,7 @@ absl::StatusOr<ValidationContext> MakeValidationContext(const Vkc& vkc, const Ro
   ctx.vkc = &vkc;
   // ---- Limits.
   if (robot != nullptr) {
-    AUTOMOMA_ASSIGN_OR_RETURN(const trajopt::VkcDofVectors v, trajopt::MakeVkcDofVectors(vkc, *robot));
+    AUTOMOMA_ASSIGN_OR_RETURN(const VkcDofVectors v, MakeVkcDofVectors(vkc, *robot));
     ctx.velocity_limits = v.velocity_limits;
     ctx.acceleration_limits = v.acceleration_limits;
   } else {

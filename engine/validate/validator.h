@@ -1,5 +1,5 @@
 #pragma once
-// Trajectory validation (DESIGN.md, paper §IV-D; issue 6): the independent
+// Trajectory validation (DESIGN.md, paper §IV-D): the independent
 // pass/fail verdict on a VKC trajectory X = [x_0 … x_{T−1}] (vkc.h: x = [q_B,
 // q_M, q_O], n = vkc.num_dofs()) at uniform spacing dt, before it is stored
 // or returned. Nothing here trusts the optimizer: every quantity is
@@ -213,7 +213,7 @@ struct ValidationContextOptions {
 /// O''s body is out of the world check anyway. Sorted names. O(links).
 std::vector<std::string> FloorRestingLinks(const Vkc& vkc);
 
-/// Limits: from `robot` (may be null) via trajopt::MakeVkcDofVectors
+/// Limits: from `robot` (may be null) via MakeVkcDofVectors
 /// (velocity and acceleration per robot DoF, object DoFs from the object
 /// URDF), else the VKC model's URDF velocity limits and +∞ acceleration.
 /// `world` may be null (no world checker). Errors: InvalidArgument (a VKC

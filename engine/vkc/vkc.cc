@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <unordered_map>
 #include <unordered_set>
@@ -369,6 +370,29 @@ absl::StatusOr<Vkc> BuildVkc(const VkcRobot& robot, const KinematicTree& object,
   AUTOMOMA_RETURN_IF_ERROR(
       FillChain(robot, object, task, options, static_cast<int>(robot_side.arm_joints.size()), object_side, vkc));
   return vkc;
+}
+
+absl::StatusOr<VkcDofVectors> MakeVkcDofVectors(const Vkc& vkc, const RobotDescription& robot,
+                                                double object_weight) {
+  const int n = vkc.num_dofs();
+  VkcDofVectors v;
+  v.joint_weights.setConstant(n, object_weight);
+  v.velocity_limits = vkc.model.velocity_limit;
+  v.acceleration_limits.setConstant(n, std::numeric_limits<double>::infinity());
+  v.jerk_limits.setConstant(n, std::numeric_limits<double>::infinity());
+  for (int i = 0; i < n; ++i) {
+    if (vkc.dofs[i].part == VkcDof::Part::kObject) continue;
+    const int r = robot.model.DofIndex(vkc.model.dof_names[i]);
+    if (r < 0) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("VKC DoF '", vkc.model.dof_names[i], "' is not a DoF of robot '", robot.name, "'"));
+    }
+    v.joint_weights[i] = robot.joint_weights[r];
+    v.velocity_limits[i] = robot.velocity_limits[r];
+    v.acceleration_limits[i] = robot.acceleration_limits[r];
+    v.jerk_limits[i] = robot.jerk_limits[r];
+  }
+  return v;
 }
 
 absl::StatusOr<Eigen::VectorXd> JoinState(const Vkc& vkc, const Eigen::VectorXd& q_B, const Eigen::VectorXd& q_M,

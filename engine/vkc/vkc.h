@@ -172,6 +172,16 @@ struct VkcState {
   Eigen::VectorXd q_B, q_M, q_O;
 };
 
+/// Per-DoF weights and limits of the VKC from a robot description: base and
+/// arm DoFs by name, object DoFs weight object_weight, velocity from the
+/// object URDF (vkc.model.velocity_limit), acceleration / jerk +∞.
+struct VkcDofVectors {
+  Eigen::VectorXd joint_weights, velocity_limits, acceleration_limits, jerk_limits;
+};
+/// InvalidArgument when a base/arm DoF of the VKC is not a DoF of `robot`.
+absl::StatusOr<VkcDofVectors> MakeVkcDofVectors(const Vkc& vkc, const RobotDescription& robot,
+                                                double object_weight = 1.0);
+
 /// x = [q_B, q_M, q_O] (q_O in VKC convention). InvalidArgument on size mismatch.
 absl::StatusOr<Eigen::VectorXd> JoinState(const Vkc& vkc, const Eigen::VectorXd& q_B, const Eigen::VectorXd& q_M,
                                           const Eigen::VectorXd& q_O);

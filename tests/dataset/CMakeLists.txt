@@ -9,24 +9,18 @@ if(TARGET automoma)
   add_dependencies(dataset_generate_cli_test automoma)
 endif()
 # The pipeline with the real engine/tasks planner (one unit, two items).
-if(TARGET automoma_dataset_tasks)
-  automoma_add_test(NAME dataset_task_planner_test SOURCES task_planner_test.cc LIBS automoma_dataset_tasks
-    LABELS dataset)
-endif()
+automoma_add_test(NAME dataset_task_planner_test SOURCES task_planner_test.cc LIBS automoma_dataset_tasks
+  LABELS dataset)
 # A grasp-switching unit (dishwasher, two grasps) with the real planner; re-validated per segment.
-if(TARGET automoma_dataset_tasks)
-  automoma_add_test(NAME dataset_grasp_switch_job_test SOURCES grasp_switch_job_test.cc LIBS automoma_dataset_tasks
-    nlohmann_json::nlohmann_json LABELS dataset)
-endif()
+automoma_add_test(NAME dataset_grasp_switch_job_test SOURCES grasp_switch_job_test.cc LIBS automoma_dataset_tasks
+  nlohmann_json::nlohmann_json LABELS dataset)
 # Object-pose tasks (push the chair, carry the box) with the real planner; re-validated, independent FK, h5py.
-if(TARGET automoma_dataset_tasks)
-  automoma_add_test(NAME dataset_pose_job_test SOURCES pose_job_test.cc LIBS automoma_dataset_tasks
-    nlohmann_json::nlohmann_json LABELS dataset)
-endif()
+automoma_add_test(NAME dataset_pose_job_test SOURCES pose_job_test.cc LIBS automoma_dataset_tasks
+  nlohmann_json::nlohmann_json LABELS dataset)
 # Every job in configs/jobs, generated in-process and re-checked by an
-# independent PyKDL + h5py checker that reads only the URDFs, YAMLs and HDF5
-# (issue 12); the default job also shows that a tampered copy is flagged.
-if(TARGET automoma AND TARGET automoma_dataset_tasks)
+# independent PyKDL + h5py checker that reads only the URDFs, YAMLs and HDF5;
+# the default job also shows that a tampered copy is flagged.
+if(TARGET automoma)
   file(GLOB automoma_jobs ${PROJECT_SOURCE_DIR}/configs/jobs/*.yaml)
   foreach(job IN LISTS automoma_jobs)
     get_filename_component(job_name ${job} NAME_WE)

@@ -1,4 +1,4 @@
-// Object-pose tasks in dataset jobs (job.h "Object-pose tasks", issue 8):
+// Object-pose tasks in dataset jobs (job.h "Object-pose tasks"):
 // summit_franka pushes the chair of configs/scenes/push_and_carry.yaml (a
 // planar VKC, goal_offset in the chair's own frame) and carries its box from
 // table to table (a free VKC, goal_pose in W) through the production planner.

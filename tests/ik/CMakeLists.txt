@@ -10,14 +10,10 @@ if(TARGET automoma_ik)
     set(ik_kdl automoma_ik_kdl_reference)
   endif()
   foreach(name IN ITEMS ik_franka ik_vkc ik_solver ik_cluster ik_lifter7)
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cc)
-      automoma_add_test(NAME ${name}_test SOURCES ${name}_test.cc
-        LIBS automoma_ik automoma_objects automoma_kinematics ${ik_kdl} LABELS ik)
-    endif()
+    automoma_add_test(NAME ${name}_test SOURCES ${name}_test.cc
+      LIBS automoma_ik automoma_objects automoma_kinematics ${ik_kdl} LABELS ik)
   endforeach()
-endif()
-# Collision-aware IK (engine/tasks/collision_ik.h): FCL reference checks.
-if(TARGET automoma_tasks AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ik_collision_test.cc)
+  # Collision-aware IK (engine/tasks/collision_ik.h): FCL reference checks.
   automoma_add_test(NAME ik_collision_test SOURCES ik_collision_test.cc
     LIBS automoma_tasks automoma_collision automoma_sdf automoma_kinematics LABELS ik)
 endif()

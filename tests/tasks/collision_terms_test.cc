@@ -353,7 +353,7 @@ TEST(CollisionTerms, LmRemovesAnObstacleCrossing) {
   const Vkc& vkc = *s.vkc;
   const Models& m = DoorModels();
   trajopt::TrajoptOptions o;
-  ASSERT_OK_AND_ASSIGN(const trajopt::VkcDofVectors v, trajopt::MakeVkcDofVectors(vkc, s.robot));
+  ASSERT_OK_AND_ASSIGN(const VkcDofVectors v, MakeVkcDofVectors(vkc, s.robot));
   trajopt::SetDofVectors(v, o);
   o.num_seeds = 2;
   const int T = o.num_waypoints;

@@ -1,4 +1,4 @@
-// Object-pose goals in PlanTasks (issue 6): summit_franka pushes the
+// Object-pose goals in PlanTasks: summit_franka pushes the
 // project's chair across the floor (ChainConstraint::kPlanar) and carries the
 // project's box from one table to another (kFree). On top of the planner's
 // own strict validation, every success is checked independently here: the

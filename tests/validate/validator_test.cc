@@ -75,7 +75,7 @@ const DoorFixture& Door() {
     }
     // dt: twice the smallest spacing that keeps every finite-difference
     // velocity and acceleration within the robot's limits (and ≥ 0.5 s).
-    auto v = ::automoma::trajopt::MakeVkcDofVectors(vkc, out->s.robot);
+    auto v = ::automoma::MakeVkcDofVectors(vkc, out->s.robot);
     EXPECT_TRUE(v.ok());
     double dt_v = 0.0, dt_a = 0.0;
     for (int k = 0; k + 1 < kWaypoints; ++k) {
@@ -248,7 +248,7 @@ TEST(Validator, VelocitySpikeFromSkippedWaypoints) {
   EXPECT_EQ(r.kind, ViolationKind::kVelocityLimit) << r.message;
   EXPECT_EQ(r.waypoint, 3);
   ASSERT_GE(r.dof, 0);
-  auto v = ::automoma::trajopt::MakeVkcDofVectors(*d.s.vkc, d.s.robot);
+  auto v = ::automoma::MakeVkcDofVectors(*d.s.vkc, d.s.robot);
   ASSERT_TRUE(v.ok());
   // Independent: the plain difference (no continuous DoF wraps here) and
   // the first DoF, in order, over its limit.
@@ -269,7 +269,7 @@ TEST(Validator, AccelerationLimit) {
   // its velocity limit from waypoint 0 to 1 and then stays.
   const Vkc& vkc = *d.s.vkc;
   const int j = Dof(vkc, "panda_joint1");
-  auto v = ::automoma::trajopt::MakeVkcDofVectors(vkc, d.s.robot);
+  auto v = ::automoma::MakeVkcDofVectors(vkc, d.s.robot);
   ASSERT_TRUE(v.ok());
   ValidationContextOptions o;
   o.check_self = false;
