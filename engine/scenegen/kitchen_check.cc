@@ -206,16 +206,11 @@ absl::StatusOr<Eigen::Vector3d> HandlePosition(const SceneDescription& scene, co
   return Eigen::Vector3d(data.X_WL[link].translation());
 }
 
-absl::StatusOr<std::vector<GraspReach>> GraspReachOf(const SceneDescription& scene, const KitchenTarget& target,
-                                                     const RobotDescription& robot,
-                                                     const KitchenCheckOptions& options) {
-  AUTOMOMA_ASSIGN_OR_RETURN(const SceneElement* e, ObjectElement(scene, target.element));
-  const ObjectDescription& object = *e->object;
-  const JointDescription* j = object.tree.FindJoint(target.joint);
-  if (j == nullptr || !j->limits) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("object element '", target.element, "' has no joint '", target.joint, "' with limits"));
-  }
+namespace {
+
+// The grasps the reach check tries: options.reach_grasps by name, or all.
+absl::StatusOr<std::vector<const Grasp*>> ReachGrasps(const ObjectDescription& object, const KitchenTarget& target,
+                                                      const KitchenCheckOptions& options) {
   std::vector<const Grasp*> grasps;
   if (options.reach_grasps.empty()) {
     for (const Grasp& g : object.grasps) grasps.push_back(&g);
@@ -228,18 +223,22 @@ absl::StatusOr<std::vector<GraspReach>> GraspReachOf(const SceneDescription& sce
       grasps.push_back(&*it);
     }
   }
-  for (double v : options.reach_joint_values) {
-    if (v < j->limits->lower - 1e-9 || v > j->limits->upper + 1e-9) {
-      return absl::InvalidArgumentError(absl::StrFormat("reach joint value %.4f of '%s' is outside [%.4f, %.4f]", v,
-                                                        target.joint, j->limits->lower, j->limits->upper));
-    }
-  }
+  return grasps;
+}
 
-  // Base box: the base origin (footprint centre) keeps the footprint
-  // (length a along the base's x, width b) inside the region for every yaw
-  // in yaw0 ± δ, yaw0 facing −x_O. Half extents of the rotated footprint
-  // along W x / y: a|cos ψ| + b|sin ψ| and a|sin ψ| + b|cos ψ|, maximised over
-  // ψ by sampling (they are smooth; 17 samples over ±δ).
+// Where the reach IK may put the base: origin in [lo, hi] (W, xy), yaw in
+// yaw0 ± delta.
+struct ReachBaseBox {
+  Eigen::Vector2d lo, hi;
+  double yaw0 = 0, delta = 0;
+};
+
+// The base origin (footprint centre) keeps the footprint (length a along the
+// base's x, width b) inside the region for every yaw in yaw0 ± δ, yaw0 facing
+// −x_O. Half extents of the rotated footprint along W x / y:
+// a|cos ψ| + b|sin ψ| and a|sin ψ| + b|cos ψ|, maximised over ψ by sampling
+// (they are smooth; 17 samples over ±δ).
+absl::StatusOr<ReachBaseBox> MakeReachBaseBox(const KitchenTarget& target, const KitchenCheckOptions& options) {
   const Eigen::Vector3d x_O = target.X_WO.linear().col(0);
   const double yaw0 = std::atan2(-x_O.y(), -x_O.x()), delta = options.reach_yaw_range;
   const double a = options.robot_footprint.x() / 2, b = options.robot_footprint.y() / 2;
@@ -255,6 +254,46 @@ absl::StatusOr<std::vector<GraspReach>> GraspReachOf(const SceneDescription& sce
     return absl::InvalidArgumentError(absl::StrCat("approach region of '", target.element, "' ",
                                                    BoxText(target.approach_region), " cannot hold the base footprint"));
   }
+  return ReachBaseBox{lo, hi, yaw0, delta};
+}
+
+// The VKC task of `robot` holding `object` (scene element `element`) by
+// `grasp`, with `task_joint` actuated. The object is raised by
+// `height_margin`: the TCP must be reachable with that much to spare (the
+// arm short of full stretch). (One of the tree's VkcTask assemblies; kept on
+// its own so a shared one can replace it.)
+VkcTask ReachVkcTask(const RobotDescription& robot, const ObjectDescription& object, const SceneElement& element,
+                     const Grasp& grasp, const std::string& task_joint, double height_margin) {
+  VkcTask task;
+  task.fixed_link = object.fixed_link;
+  task.X_W_object = Eigen::Translation3d(0, 0, height_margin) * element.X_WE;
+  task.object_joint_values = element.joint_values;
+  task.grasp_link = grasp.link;
+  task.X_HE = RobotTcpInGrasp(robot, grasp.X_LinkTcp);
+  task.task_joints = {task_joint};
+  return task;
+}
+
+}  // namespace
+
+absl::StatusOr<std::vector<GraspReach>> GraspReachOf(const SceneDescription& scene, const KitchenTarget& target,
+                                                     const RobotDescription& robot,
+                                                     const KitchenCheckOptions& options) {
+  AUTOMOMA_ASSIGN_OR_RETURN(const SceneElement* e, ObjectElement(scene, target.element));
+  const ObjectDescription& object = *e->object;
+  const JointDescription* j = object.tree.FindJoint(target.joint);
+  if (j == nullptr || !j->limits) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("object element '", target.element, "' has no joint '", target.joint, "' with limits"));
+  }
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::vector<const Grasp*> grasps, ReachGrasps(object, target, options));
+  for (double v : options.reach_joint_values) {
+    if (v < j->limits->lower - 1e-9 || v > j->limits->upper + 1e-9) {
+      return absl::InvalidArgumentError(absl::StrFormat("reach joint value %.4f of '%s' is outside [%.4f, %.4f]", v,
+                                                        target.joint, j->limits->lower, j->limits->upper));
+    }
+  }
+  AUTOMOMA_ASSIGN_OR_RETURN(const ReachBaseBox base, MakeReachBaseBox(target, options));
 
   AUTOMOMA_ASSIGN_OR_RETURN(const Model object_model, CompileModel(object.tree));
   const int handle = object_model.LinkIndex(object.handle_link);
@@ -270,22 +309,14 @@ absl::StatusOr<std::vector<GraspReach>> GraspReachOf(const SceneDescription& sce
   ik.enough_solutions = 1;
   std::vector<GraspReach> out;
   for (const Grasp* g : grasps) {
-    VkcTask task;
-    task.fixed_link = object.fixed_link;
-    // The object raised by reach_height_margin: the TCP must be reachable
-    // with that much to spare (the arm short of full stretch).
-    task.X_W_object = Eigen::Translation3d(0, 0, options.reach_height_margin) * e->X_WE;
-    task.object_joint_values = e->joint_values;
-    task.grasp_link = g->link;
-    task.X_HE = RobotTcpInGrasp(robot, g->X_LinkTcp);
-    task.task_joints = {target.joint};
+    const VkcTask task = ReachVkcTask(robot, object, *e, *g, target.joint, options.reach_height_margin);
     AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildVkc(vkc_robot, object.tree, task));
     if (vkc.num_base_dofs != 3) {
       return absl::InvalidArgumentError(absl::StrCat("robot '", robot.name, "' has no planar base (x, y, yaw)"));
     }
     // VKC dof order: base_x, base_y, base_yaw first (vkc.h).
-    vkc.model.lower.head<3>() = Eigen::Vector3d(lo.x(), lo.y(), yaw0 - delta);
-    vkc.model.upper.head<3>() = Eigen::Vector3d(hi.x(), hi.y(), yaw0 + delta);
+    vkc.model.lower.head<3>() = Eigen::Vector3d(base.lo.x(), base.lo.y(), base.yaw0 - base.delta);
+    vkc.model.upper.head<3>() = Eigen::Vector3d(base.hi.x(), base.hi.y(), base.yaw0 + base.delta);
     vkc.model.dof_type[2] = JointType::kRevolute;  // a bounded yaw (the IK wraps continuous DoFs)
     std::vector<IkGoal> goals;
     for (double v : options.reach_joint_values) {
@@ -317,21 +348,46 @@ absl::StatusOr<std::vector<GraspReach>> GraspReachOf(const SceneDescription& sce
   return out;
 }
 
-std::vector<KitchenProblem> CheckKitchen(const SceneDescription& scene, std::span<const KitchenTarget> targets,
-                                         const KitchenCheckOptions& options) {
-  using Kind = KitchenProblem::Kind;
-  std::vector<KitchenProblem> problems;
-  const double tol = options.contact_tolerance;
+namespace {
 
-  std::vector<Eigen::AlignedBox3d> boxes(scene.elements.size());
+using Kind = KitchenProblem::Kind;
+
+// The elements' world AABBs (empty, with a bounds problem, where
+// ElementBounds fails), and which of them overlap a box.
+struct ElementBoxes {
+  const SceneDescription& scene;
+  std::vector<Eigen::AlignedBox3d> boxes;
+  double tol;
+
+  // Elements (other than `self`) whose AABB overlaps `box`.
+  std::vector<size_t> Blockers(const Eigen::AlignedBox3d& box, const std::string& self) const {
+    std::vector<size_t> out;
+    for (size_t i = 0; i < scene.elements.size(); ++i) {
+      if (scene.elements[i].name == self || boxes[i].isEmpty()) continue;
+      if (BoxesOverlap(box, boxes[i], tol)) out.push_back(i);
+    }
+    return out;
+  }
+};
+
+ElementBoxes MeasureElements(const SceneDescription& scene, double tol, std::vector<KitchenProblem>& problems) {
+  ElementBoxes out{scene, std::vector<Eigen::AlignedBox3d>(scene.elements.size()), tol};
   for (size_t i = 0; i < scene.elements.size(); ++i) {
     auto b = ElementBounds(scene, scene.elements[i].name);
     if (!b.ok()) {
       problems.push_back({Kind::kBounds, scene.elements[i].name, "", std::string(b.status().message())});
       continue;
     }
-    boxes[i] = *b;
+    out.boxes[i] = *b;
   }
+  return out;
+}
+
+// Bounds and overlap problems, element by element; returns the floor's xy extent.
+Eigen::AlignedBox2d AppendPlacementProblems(const ElementBoxes& measured, std::vector<KitchenProblem>& problems) {
+  const SceneDescription& scene = measured.scene;
+  const std::vector<Eigen::AlignedBox3d>& boxes = measured.boxes;
+  const double tol = measured.tol;
   Eigen::AlignedBox2d floor;
   for (size_t i = 0; i < scene.elements.size(); ++i) {
     const SceneElement& e = scene.elements[i];
@@ -356,113 +412,146 @@ std::vector<KitchenProblem> CheckKitchen(const SceneDescription& scene, std::spa
                                        BoxText(common))});
     }
   }
+  return floor;
+}
 
-  // Elements (other than `self`) whose AABB overlaps `box`.
-  auto blockers = [&](const Eigen::AlignedBox3d& box, const std::string& self) {
-    std::vector<size_t> out;
-    for (size_t i = 0; i < scene.elements.size(); ++i) {
-      if (scene.elements[i].name == self || boxes[i].isEmpty()) continue;
-      if (BoxesOverlap(box, boxes[i], tol)) out.push_back(i);
-    }
-    return out;
-  };
+// False (with a target problem) when the target's element is no object with the joint.
+bool CheckTargetElement(const SceneDescription& scene, const KitchenTarget& t, std::vector<KitchenProblem>& problems) {
+  const SceneElement* e = scene.FindElement(t.element);
+  if (e == nullptr || e->type != SceneElement::Type::kObject || e->object == nullptr) {
+    problems.push_back(
+        {Kind::kTarget, t.element, "", absl::StrCat("target '", t.element, "' is not an object element")});
+    return false;
+  }
+  if (e->object->tree.FindJoint(t.joint) == nullptr) {
+    problems.push_back(
+        {Kind::kTarget, t.element, "", absl::StrCat("target '", t.element, "' has no joint '", t.joint, "'")});
+    return false;
+  }
+  return true;
+}
 
+// Approach region: big enough, on the floor, free.
+void AppendApproachProblems(const ElementBoxes& measured, const Eigen::AlignedBox2d& floor, const KitchenTarget& t,
+                            const KitchenCheckOptions& options, std::vector<KitchenProblem>& problems) {
   const double need_long = options.robot_footprint.maxCoeff() + 2 * options.footprint_margin;
   const double need_short = options.robot_footprint.minCoeff() + 2 * options.footprint_margin;
-  for (const KitchenTarget& t : targets) {
-    const SceneElement* e = scene.FindElement(t.element);
-    if (e == nullptr || e->type != SceneElement::Type::kObject || e->object == nullptr) {
-      problems.push_back({Kind::kTarget, t.element, "", absl::StrCat("target '", t.element, "' is not an object element")});
-      continue;
-    }
-    if (e->object->tree.FindJoint(t.joint) == nullptr) {
-      problems.push_back({Kind::kTarget, t.element, "", absl::StrCat("target '", t.element, "' has no joint '", t.joint, "'")});
-      continue;
-    }
-    // Approach region: big enough, on the floor, free.
-    const Eigen::AlignedBox3d& region = t.approach_region;
-    const Eigen::Vector3d size = region.sizes();
-    const double long_side = std::max(size.x(), size.y()), short_side = std::min(size.x(), size.y());
-    if (region.isEmpty() || long_side < need_long - 1e-9 || short_side < need_short - 1e-9 ||
-        size.z() < options.base_clearance - 1e-9) {
-      problems.push_back({Kind::kApproach, t.element, "",
-                          absl::StrFormat("approach region of '%s' is %.3f x %.3f x %.3f m; the base needs "
-                                          "%.3f x %.3f x %.3f",
-                                          t.element, size.x(), size.y(), size.z(), need_long, need_short,
-                                          options.base_clearance)});
-    }
-    Eigen::AlignedBox2d floor_grown = floor;
-    floor_grown.min().array() -= tol;
-    floor_grown.max().array() += tol;
-    if (floor.isEmpty() || !floor_grown.contains(Eigen::AlignedBox2d(region.min().head<2>(), region.max().head<2>()))) {
-      problems.push_back({Kind::kApproach, t.element, "",
-                          absl::StrCat("approach region of '", t.element, "' ", BoxText(region), " leaves the floor")});
-    }
-    for (size_t i : blockers(region, t.element)) {
-      problems.push_back({Kind::kApproach, t.element, scene.elements[i].name,
-                          absl::StrCat("approach region of '", t.element, "' is blocked by '", scene.elements[i].name,
-                                       "' in ", BoxText(region.intersection(boxes[i])))});
-    }
-    // Swept volume of the moving links.
-    auto swept = SweptBounds(scene, t.element, t.joint, options.sweep_samples);
-    if (!swept.ok()) {
-      problems.push_back({Kind::kTarget, t.element, "", std::string(swept.status().message())});
-      continue;
-    }
-    Eigen::AlignedBox3d sweep = *swept;
-    sweep.min().array() -= options.sweep_padding;
-    sweep.max().array() += options.sweep_padding;
-    for (size_t i : blockers(sweep, t.element)) {
-      problems.push_back({Kind::kSweep, t.element, scene.elements[i].name,
-                          absl::StrCat("opening '", t.element, "' (", t.joint, ") sweeps into '",
-                                       scene.elements[i].name, "' in ", BoxText(sweep.intersection(boxes[i])))});
-    }
-    // Reach of a wall-cabinet door handle.
-    if (t.kind == KitchenTaskKind::kDoor) {
-      auto handle = HandlePosition(scene, t.element);
-      if (!handle.ok()) {
-        problems.push_back({Kind::kTarget, t.element, "", std::string(handle.status().message())});
-        continue;
-      }
-      if (handle->z() < options.handle_min_z || handle->z() > options.handle_max_z) {
-        problems.push_back({Kind::kReach, t.element, "",
-                            absl::StrFormat("handle of '%s' at z = %.3f m is outside [%.3f, %.3f]", t.element,
-                                            handle->z(), options.handle_min_z, options.handle_max_z)});
-      }
-      // Setback: from the handle to the near edge of the region, along the
-      // object's front direction x_O (horizontal).
-      const Eigen::Vector3d x_O = t.X_WO.linear().col(0);
-      double near = std::numeric_limits<double>::infinity();
-      for (int c = 0; c < 4; ++c) {
-        const Eigen::Vector3d corner((c & 1) ? region.max().x() : region.min().x(),
-                                     (c & 2) ? region.max().y() : region.min().y(), handle->z());
-        near = std::min(near, (corner - *handle).dot(x_O));
-      }
-      if (near > options.handle_max_setback) {
-        problems.push_back({Kind::kReach, t.element, "",
-                            absl::StrFormat("handle of '%s' is %.3f m behind its approach region (max %.3f)",
-                                            t.element, near, options.handle_max_setback)});
-      }
-      // Every grasp at the start and goal joint values, by the robot's IK.
-      if (options.reach_robot != nullptr) {
-        auto reach = GraspReachOf(scene, t, *options.reach_robot, options);
-        if (!reach.ok()) {
-          problems.push_back({Kind::kReach, t.element, "", std::string(reach.status().message())});
-          continue;
-        }
-        for (const GraspReach& r : *reach) {
-          if (r.reached) continue;
-          problems.push_back({Kind::kReach, t.element, r.grasp,
-                              absl::StrFormat("grasp '%s' of '%s' at %s = %.3f (TCP at [%.3f %.3f %.3f]) is out of "
-                                              "reach of '%s' from its approach region (%d IK seeds)",
-                                              r.grasp, t.element, t.joint, r.joint_value, r.p_W_tcp.x(),
-                                              r.p_W_tcp.y(), r.p_W_tcp.z(), options.reach_robot->name,
-                                              r.seeds_tried)});
-        }
-      }
-    }
+  const Eigen::AlignedBox3d& region = t.approach_region;
+  const Eigen::Vector3d size = region.sizes();
+  const double long_side = std::max(size.x(), size.y()), short_side = std::min(size.x(), size.y());
+  if (region.isEmpty() || long_side < need_long - 1e-9 || short_side < need_short - 1e-9 ||
+      size.z() < options.base_clearance - 1e-9) {
+    problems.push_back({Kind::kApproach, t.element, "",
+                        absl::StrFormat("approach region of '%s' is %.3f x %.3f x %.3f m; the base needs "
+                                        "%.3f x %.3f x %.3f",
+                                        t.element, size.x(), size.y(), size.z(), need_long, need_short,
+                                        options.base_clearance)});
   }
-  AppendConnectivityProblems(scene, boxes, floor, targets, options, problems);
+  Eigen::AlignedBox2d floor_grown = floor;
+  floor_grown.min().array() -= measured.tol;
+  floor_grown.max().array() += measured.tol;
+  if (floor.isEmpty() || !floor_grown.contains(Eigen::AlignedBox2d(region.min().head<2>(), region.max().head<2>()))) {
+    problems.push_back({Kind::kApproach, t.element, "",
+                        absl::StrCat("approach region of '", t.element, "' ", BoxText(region), " leaves the floor")});
+  }
+  for (size_t i : measured.Blockers(region, t.element)) {
+    problems.push_back({Kind::kApproach, t.element, measured.scene.elements[i].name,
+                        absl::StrCat("approach region of '", t.element, "' is blocked by '",
+                                     measured.scene.elements[i].name, "' in ",
+                                     BoxText(region.intersection(measured.boxes[i])))});
+  }
+}
+
+// Swept volume of the moving links; false (with a target problem) when it cannot be computed.
+bool AppendSweepProblems(const ElementBoxes& measured, const KitchenTarget& t, const KitchenCheckOptions& options,
+                         std::vector<KitchenProblem>& problems) {
+  auto swept = SweptBounds(measured.scene, t.element, t.joint, options.sweep_samples);
+  if (!swept.ok()) {
+    problems.push_back({Kind::kTarget, t.element, "", std::string(swept.status().message())});
+    return false;
+  }
+  Eigen::AlignedBox3d sweep = *swept;
+  sweep.min().array() -= options.sweep_padding;
+  sweep.max().array() += options.sweep_padding;
+  for (size_t i : measured.Blockers(sweep, t.element)) {
+    problems.push_back({Kind::kSweep, t.element, measured.scene.elements[i].name,
+                        absl::StrCat("opening '", t.element, "' (", t.joint, ") sweeps into '",
+                                     measured.scene.elements[i].name, "' in ",
+                                     BoxText(sweep.intersection(measured.boxes[i])))});
+  }
+  return true;
+}
+
+// Height and setback of a wall-cabinet door handle; false (with a target
+// problem) when the handle cannot be found.
+bool AppendHandleProblems(const SceneDescription& scene, const KitchenTarget& t, const KitchenCheckOptions& options,
+                          std::vector<KitchenProblem>& problems) {
+  auto handle = HandlePosition(scene, t.element);
+  if (!handle.ok()) {
+    problems.push_back({Kind::kTarget, t.element, "", std::string(handle.status().message())});
+    return false;
+  }
+  if (handle->z() < options.handle_min_z || handle->z() > options.handle_max_z) {
+    problems.push_back({Kind::kReach, t.element, "",
+                        absl::StrFormat("handle of '%s' at z = %.3f m is outside [%.3f, %.3f]", t.element,
+                                        handle->z(), options.handle_min_z, options.handle_max_z)});
+  }
+  // Setback: from the handle to the near edge of the region, along the
+  // object's front direction x_O (horizontal).
+  const Eigen::AlignedBox3d& region = t.approach_region;
+  const Eigen::Vector3d x_O = t.X_WO.linear().col(0);
+  double near = std::numeric_limits<double>::infinity();
+  for (int c = 0; c < 4; ++c) {
+    const Eigen::Vector3d corner((c & 1) ? region.max().x() : region.min().x(),
+                                 (c & 2) ? region.max().y() : region.min().y(), handle->z());
+    near = std::min(near, (corner - *handle).dot(x_O));
+  }
+  if (near > options.handle_max_setback) {
+    problems.push_back({Kind::kReach, t.element, "",
+                        absl::StrFormat("handle of '%s' is %.3f m behind its approach region (max %.3f)", t.element,
+                                        near, options.handle_max_setback)});
+  }
+  return true;
+}
+
+// Every grasp at the start and goal joint values, by the robot's IK.
+void AppendGraspReachProblems(const SceneDescription& scene, const KitchenTarget& t,
+                              const KitchenCheckOptions& options, std::vector<KitchenProblem>& problems) {
+  auto reach = GraspReachOf(scene, t, *options.reach_robot, options);
+  if (!reach.ok()) {
+    problems.push_back({Kind::kReach, t.element, "", std::string(reach.status().message())});
+    return;
+  }
+  for (const GraspReach& r : *reach) {
+    if (r.reached) continue;
+    problems.push_back({Kind::kReach, t.element, r.grasp,
+                        absl::StrFormat("grasp '%s' of '%s' at %s = %.3f (TCP at [%.3f %.3f %.3f]) is out of "
+                                        "reach of '%s' from its approach region (%d IK seeds)",
+                                        r.grasp, t.element, t.joint, r.joint_value, r.p_W_tcp.x(), r.p_W_tcp.y(),
+                                        r.p_W_tcp.z(), options.reach_robot->name, r.seeds_tried)});
+  }
+}
+
+void AppendTargetProblems(const ElementBoxes& measured, const Eigen::AlignedBox2d& floor, const KitchenTarget& t,
+                          const KitchenCheckOptions& options, std::vector<KitchenProblem>& problems) {
+  if (!CheckTargetElement(measured.scene, t, problems)) return;
+  AppendApproachProblems(measured, floor, t, options, problems);
+  if (!AppendSweepProblems(measured, t, options, problems)) return;
+  // Reach of a wall-cabinet door handle.
+  if (t.kind != KitchenTaskKind::kDoor) return;
+  if (!AppendHandleProblems(measured.scene, t, options, problems)) return;
+  if (options.reach_robot != nullptr) AppendGraspReachProblems(measured.scene, t, options, problems);
+}
+
+}  // namespace
+
+std::vector<KitchenProblem> CheckKitchen(const SceneDescription& scene, std::span<const KitchenTarget> targets,
+                                         const KitchenCheckOptions& options) {
+  std::vector<KitchenProblem> problems;
+  const ElementBoxes measured = MeasureElements(scene, options.contact_tolerance, problems);
+  const Eigen::AlignedBox2d floor = AppendPlacementProblems(measured, problems);
+  for (const KitchenTarget& t : targets) AppendTargetProblems(measured, floor, t, options, problems);
+  AppendConnectivityProblems(scene, measured.boxes, floor, targets, options, problems);
   return problems;
 }
 
