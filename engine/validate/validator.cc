@@ -119,14 +119,14 @@ std::string_view ViolationKindName(ViolationKind kind) {
   return "unknown";
 }
 
-absl::StatusOr<ValidationContext> MakeValidationContext(const Vkc& vkc, const RobotDescription* robot,
-                                                        const collision::CollisionWorld* world,
-                                                        const ValidationContextOptions& options) {
+namespace {
+
+// Velocity and acceleration limits per VKC DoF: the robot's (and the
+// object's) when a robot is given, else the model's velocity limits and no
+// acceleration limit.
+absl::Status FillLimits(const Vkc& vkc, const RobotDescription* robot, ValidationContext& ctx) {
   const Model& model = vkc.model;
   const int n = vkc.num_dofs();
-  ValidationContext ctx;
-  ctx.vkc = &vkc;
-  // ---- Limits.
   if (robot != nullptr) {
     AUTOMOMA_ASSIGN_OR_RETURN(const trajopt::VkcDofVectors v, trajopt::MakeVkcDofVectors(vkc, *robot));
     ctx.velocity_limits = v.velocity_limits;
@@ -137,200 +137,263 @@ absl::StatusOr<ValidationContext> MakeValidationContext(const Vkc& vkc, const Ro
   }
   for (int i = 0; i < n; ++i) {
     if (!(ctx.velocity_limits[i] > 0) || !(ctx.acceleration_limits[i] > 0)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("MakeValidationContext: non-positive velocity/acceleration limit of DoF '", model.dof_names[i], "'"));
+      return absl::InvalidArgumentError(absl::StrCat(
+          "MakeValidationContext: non-positive velocity/acceleration limit of DoF '", model.dof_names[i], "'"));
     }
   }
-  auto link_index = [&](const std::string& name) -> absl::StatusOr<int> {
-    const int l = model.LinkIndex(name);
-    if (l < 0) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("MakeValidationContext: '", name, "' is not a link of VKC model '", model.name, "'"));
-    }
-    return l;
-  };
-  // ---- Sides and rigid bodies.
-  const std::vector<int> body = RigidBodies(model);
-  std::vector<bool> is_object(model.num_links, false);
+  return absl::OkStatus();
+}
+
+absl::StatusOr<int> ContextLinkIndex(const Model& model, const std::string& name) {
+  const int l = model.LinkIndex(name);
+  if (l < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("MakeValidationContext: '", name, "' is not a link of VKC model '", model.name, "'"));
+  }
+  return l;
+}
+
+// Which side (robot or object) and which rigid body each VKC link is on.
+struct LinkSides {
+  std::vector<int> body;
+  std::vector<bool> is_object;
+};
+
+LinkSides MakeLinkSides(const Vkc& vkc) {
+  LinkSides sides{RigidBodies(vkc.model), std::vector<bool>(vkc.model.num_links, false)};
   for (const VkcObjectLink& l : vkc.object_links) {
-    if (l.link >= 0) is_object[l.link] = true;
+    if (l.link >= 0) sides.is_object[l.link] = true;
   }
-  // ---- World checker: every link but O''s rigid body (kFixed only: under
-  // kPlanar / kFree the whole object moves with the robot).
+  return sides;
+}
+
+// Links the world checker leaves out: O''s rigid body (kFixed only: under
+// kPlanar / kFree the whole object moves with the robot) and the caller's.
+absl::StatusOr<std::set<std::string>> WorldExcludedLinks(const Vkc& vkc, const LinkSides& sides,
+                                                         const ValidationContextOptions& options) {
+  const Model& model = vkc.model;
   std::set<std::string> excluded;
   if (vkc.constraint == ChainConstraint::kFixed && vkc.fixed_link >= 0) {
     for (int l = 0; l < model.num_links; ++l) {
-      if (body[l] == body[vkc.fixed_link]) excluded.insert(model.link_names[l]);
+      if (sides.body[l] == sides.body[vkc.fixed_link]) excluded.insert(model.link_names[l]);
     }
   }
   for (const std::string& name : options.world_excluded_links) {
-    AUTOMOMA_RETURN_IF_ERROR(link_index(name).status());
+    AUTOMOMA_RETURN_IF_ERROR(ContextLinkIndex(model, name).status());
     excluded.insert(name);
   }
+  return excluded;
+}
+
+// The world checker, and the floor checker when options name floor elements:
+// they go to their own checker, which also leaves out the floor-resting links.
+absl::Status MakeWorldCheckers(const Vkc& vkc, const collision::CollisionWorld& world,
+                               const ValidationContextOptions& options, const std::set<std::string>& excluded,
+                               ValidationContext& ctx) {
+  const Model& model = vkc.model;
+  const std::set<std::string> floor_names(options.floor_elements.begin(), options.floor_elements.end());
+  collision::CollisionWorld rest, floor;
+  for (const collision::WorldElement& e : world.elements) {
+    (floor_names.contains(e.name) ? floor : rest).elements.push_back(e);
+  }
+  for (const std::string& name : floor_names) {
+    const bool known = std::any_of(floor.elements.begin(), floor.elements.end(),
+                                   [&](const collision::WorldElement& e) { return e.name == name; });
+    if (!known) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("MakeValidationContext: floor element '", name, "' is not an element of the world"));
+    }
+  }
+  collision::ExactCheckerOptions wo;
+  wo.exclude_links = ctx.world_excluded_links;
+  wo.check_self = false;
+  AUTOMOMA_ASSIGN_OR_RETURN(collision::ExactChecker c,
+                            collision::ExactChecker::Create(vkc.tree, model, rest, nullptr, wo));
+  ctx.checker = std::make_shared<const collision::ExactChecker>(std::move(c));
+  if (floor.elements.empty()) return absl::OkStatus();
+  std::set<std::string> excused;
+  for (const std::string& name : FloorRestingLinks(vkc)) excused.insert(name);
+  for (const std::string& name : options.floor_excused_links) {
+    AUTOMOMA_RETURN_IF_ERROR(ContextLinkIndex(model, name).status());
+    excused.insert(name);
+  }
+  ctx.floor_excused_links.assign(excused.begin(), excused.end());
+  collision::ExactCheckerOptions fo = wo;
+  for (const std::string& name : excused) {
+    if (!excluded.contains(name)) fo.exclude_links.push_back(name);
+  }
+  AUTOMOMA_ASSIGN_OR_RETURN(collision::ExactChecker f,
+                            collision::ExactChecker::Create(vkc.tree, model, floor, nullptr, fo));
+  ctx.floor_checker = std::make_shared<const collision::ExactChecker>(std::move(f));
+  return absl::OkStatus();
+}
+
+// Self mask rules (a) adjacency on each side and (c) the caller's pairs.
+absl::Status MaskAdjacentAndUserPairs(const Model& model, const LinkSides& sides,
+                                      const ValidationContextOptions& options, ValidationContext& ctx) {
+  const collision::LinkPairMask adjacent = collision::AdjacentLinkMask(model);
+  ctx.self_mask = collision::LinkPairMask(model.num_links);
+  for (int a = 0; a < model.num_links; ++a) {
+    for (int b = a + 1; b < model.num_links; ++b) {
+      if (sides.is_object[a] == sides.is_object[b] && adjacent.ignored(a, b)) {
+        ctx.self_mask.Ignore(a, b, adjacent.reason(a, b));
+      }
+    }
+  }
+  for (const auto& [na, nb] : options.ignore_pairs) {
+    AUTOMOMA_ASSIGN_OR_RETURN(const int a, ContextLinkIndex(model, na));
+    AUTOMOMA_ASSIGN_OR_RETURN(const int b, ContextLinkIndex(model, nb));
+    if (a != b) ctx.self_mask.Ignore(a, b, collision::IgnoreReason::kUser);
+  }
+  return absl::OkStatus();
+}
+
+// Self mask rule (a'): same-side pairs touching in every sampled configuration.
+absl::Status MaskAlwaysCollidingPairs(const Vkc& vkc, const LinkSides& sides, const ValidationContextOptions& options,
+                                      ValidationContext& ctx) {
+  const Model& model = vkc.model;
+  const int n = vkc.num_dofs();
+  collision::LinkPairMask probe(model.num_links);
+  for (int a = 0; a < model.num_links; ++a) {
+    for (int b = a + 1; b < model.num_links; ++b) {
+      if (sides.is_object[a] != sides.is_object[b] || ctx.self_mask.ignored(a, b)) {
+        probe.Ignore(a, b, collision::IgnoreReason::kUser);
+      }
+    }
+  }
+  std::mt19937_64 rng(options.always_colliding_seed);
+  auto sample = [&]() {
+    Eigen::VectorXd q(n);
+    for (int d = 0; d < n; ++d) {
+      double lo = model.lower[d], hi = model.upper[d];
+      const bool prismatic = model.dof_type[d] == JointType::kPrismatic;
+      if (!std::isfinite(lo)) lo = prismatic ? -1.0 : -std::numbers::pi;
+      if (!std::isfinite(hi)) hi = prismatic ? 1.0 : std::numbers::pi;
+      q[d] = std::uniform_real_distribution<double>(lo, hi)(rng);
+    }
+    return q;
+  };
+  Data data(model);
+  // Every touching pair of the first sample.
+  AUTOMOMA_ASSIGN_OR_RETURN(const LinkIndexPairs candidates, TouchingPairs(vkc.tree, model, sample(), probe));
+  // One two-link checker per candidate, then the other samples.
+  std::vector<collision::ExactChecker> pair_checkers;
+  for (const auto& [a, b] : candidates) {
+    collision::LinkPairMask only(model.num_links);
+    collision::ExactCheckerOptions po;
+    for (int l = 0; l < model.num_links; ++l) {
+      if (l != a && l != b) po.exclude_links.push_back(model.link_names[l]);
+    }
+    AUTOMOMA_ASSIGN_OR_RETURN(collision::ExactChecker pc,
+                              collision::ExactChecker::Create(vkc.tree, model, {}, &only, po));
+    pair_checkers.push_back(std::move(pc));
+  }
+  std::vector<bool> always(candidates.size(), true);
+  for (int s = 1; s < options.always_colliding_samples; ++s) {
+    const Eigen::VectorXd q = sample();
+    for (size_t c = 0; c < candidates.size(); ++c) {
+      if (always[c] && !pair_checkers[c].CheckSelf(q, data).in_collision) always[c] = false;
+    }
+  }
+  for (size_t c = 0; c < candidates.size(); ++c) {
+    if (!always[c]) continue;
+    const auto [a, b] = candidates[c];
+    ctx.self_mask.Ignore(a, b, collision::IgnoreReason::kAlwaysColliding);
+    ctx.always_colliding_pairs.push_back(absl::StrCat(model.link_names[a], "|", model.link_names[b]));
+  }
+  return absl::OkStatus();
+}
+
+// The configuration the grasp rule probes: options.grasp_configuration, or
+// the neutral one with the object at its build-time joint values.
+absl::StatusOr<Eigen::VectorXd> GraspReference(const Vkc& vkc, const ValidationContextOptions& options) {
+  const int n = vkc.num_dofs();
+  if (options.grasp_configuration.size() != 0) {
+    if (options.grasp_configuration.size() != n || !options.grasp_configuration.allFinite()) {
+      return absl::InvalidArgumentError(absl::StrCat("MakeValidationContext: grasp_configuration has size ",
+                                                     options.grasp_configuration.size(),
+                                                     " (or non-finite values), VKC has ", n, " DoFs"));
+    }
+    return options.grasp_configuration;
+  }
+  Eigen::VectorXd x_ref = NeutralConfiguration(vkc.model);
+  if (vkc.num_object_dofs > 0) {
+    AUTOMOMA_ASSIGN_OR_RETURN(const Eigen::VectorXd q_O, ObjectValuesToVkc(vkc, vkc.object_joint_values));
+    x_ref.tail(vkc.num_object_dofs) = q_O;
+  }
+  return x_ref;
+}
+
+// Self mask rule (b), the grasp rule: robot links of E's rigid body × object
+// links that touch at the grasp configuration. Probe with a checker that sees
+// only those candidate pairs; each found pair is masked and the probe rerun
+// (Check stops at the first contact).
+absl::Status MaskGraspPairs(const Vkc& vkc, const LinkSides& sides, const Eigen::VectorXd& x_ref,
+                            ValidationContext& ctx) {
+  const Model& model = vkc.model;
+  if (vkc.end_effector_link < 0) return absl::OkStatus();
+  collision::LinkPairMask probe(model.num_links);
+  std::vector<std::string> probe_excluded;
+  std::vector<bool> in_probe(model.num_links, false);
+  for (int l = 0; l < model.num_links; ++l) {
+    in_probe[l] = sides.is_object[l] || sides.body[l] == sides.body[vkc.end_effector_link];
+    if (!in_probe[l]) probe_excluded.push_back(model.link_names[l]);
+  }
+  int candidates = 0;
+  for (int a = 0; a < model.num_links; ++a) {
+    for (int b = a + 1; b < model.num_links; ++b) {
+      const bool candidate = in_probe[a] && in_probe[b] && sides.is_object[a] != sides.is_object[b] &&
+                             !ctx.self_mask.ignored(a, b);
+      if (candidate) {
+        ++candidates;
+      } else {
+        probe.Ignore(a, b, collision::IgnoreReason::kUser);
+      }
+    }
+  }
+  collision::ExactCheckerOptions po;
+  po.exclude_links = probe_excluded;
+  if (candidates == 0) return absl::OkStatus();
+  AUTOMOMA_ASSIGN_OR_RETURN(const LinkIndexPairs touching, TouchingPairs(vkc.tree, model, x_ref, probe, po));
+  for (const auto& [a, b] : touching) {
+    ctx.self_mask.Ignore(a, b, collision::IgnoreReason::kUser);
+    const int robot_link = sides.is_object[a] ? b : a, object_link = sides.is_object[a] ? a : b;
+    ctx.grasp_pairs.push_back(absl::StrCat(model.link_names[robot_link], "|", model.link_names[object_link]));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<ValidationContext> MakeValidationContext(const Vkc& vkc, const RobotDescription* robot,
+                                                        const collision::CollisionWorld* world,
+                                                        const ValidationContextOptions& options) {
+  ValidationContext ctx;
+  ctx.vkc = &vkc;
+  AUTOMOMA_RETURN_IF_ERROR(FillLimits(vkc, robot, ctx));
+  const LinkSides sides = MakeLinkSides(vkc);
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::set<std::string> excluded, WorldExcludedLinks(vkc, sides, options));
   ctx.world_excluded_links.assign(excluded.begin(), excluded.end());
   if (world == nullptr && !options.floor_elements.empty()) {
     return absl::InvalidArgumentError("MakeValidationContext: floor_elements given without a world");
   }
   if (world != nullptr) {
-    // Split the world: the floor elements go to their own checker, which
-    // also leaves out the floor-resting links.
-    const std::set<std::string> floor_names(options.floor_elements.begin(), options.floor_elements.end());
-    collision::CollisionWorld rest, floor;
-    for (const collision::WorldElement& e : world->elements) {
-      (floor_names.contains(e.name) ? floor : rest).elements.push_back(e);
-    }
-    for (const std::string& name : floor_names) {
-      const bool known = std::any_of(floor.elements.begin(), floor.elements.end(),
-                                     [&](const collision::WorldElement& e) { return e.name == name; });
-      if (!known) {
-        return absl::InvalidArgumentError(
-            absl::StrCat("MakeValidationContext: floor element '", name, "' is not an element of the world"));
-      }
-    }
-    collision::ExactCheckerOptions wo;
-    wo.exclude_links = ctx.world_excluded_links;
-    wo.check_self = false;
-    AUTOMOMA_ASSIGN_OR_RETURN(collision::ExactChecker c,
-                              collision::ExactChecker::Create(vkc.tree, model, rest, nullptr, wo));
-    ctx.checker = std::make_shared<const collision::ExactChecker>(std::move(c));
-    if (!floor.elements.empty()) {
-      std::set<std::string> excused;
-      for (const std::string& name : FloorRestingLinks(vkc)) excused.insert(name);
-      for (const std::string& name : options.floor_excused_links) {
-        AUTOMOMA_RETURN_IF_ERROR(link_index(name).status());
-        excused.insert(name);
-      }
-      ctx.floor_excused_links.assign(excused.begin(), excused.end());
-      collision::ExactCheckerOptions fo = wo;
-      for (const std::string& name : excused) {
-        if (!excluded.contains(name)) fo.exclude_links.push_back(name);
-      }
-      AUTOMOMA_ASSIGN_OR_RETURN(collision::ExactChecker f,
-                                collision::ExactChecker::Create(vkc.tree, model, floor, nullptr, fo));
-      ctx.floor_checker = std::make_shared<const collision::ExactChecker>(std::move(f));
-    }
+    AUTOMOMA_RETURN_IF_ERROR(MakeWorldCheckers(vkc, *world, options, excluded, ctx));
   }
-  // ---- Self mask: (a) adjacency on each side.
-  const collision::LinkPairMask adjacent = collision::AdjacentLinkMask(model);
-  ctx.self_mask = collision::LinkPairMask(model.num_links);
-  for (int a = 0; a < model.num_links; ++a) {
-    for (int b = a + 1; b < model.num_links; ++b) {
-      if (is_object[a] == is_object[b] && adjacent.ignored(a, b)) ctx.self_mask.Ignore(a, b, adjacent.reason(a, b));
-    }
-  }
-  // (c) user pairs.
-  for (const auto& [na, nb] : options.ignore_pairs) {
-    AUTOMOMA_ASSIGN_OR_RETURN(const int a, link_index(na));
-    AUTOMOMA_ASSIGN_OR_RETURN(const int b, link_index(nb));
-    if (a != b) ctx.self_mask.Ignore(a, b, collision::IgnoreReason::kUser);
-  }
+  AUTOMOMA_RETURN_IF_ERROR(MaskAdjacentAndUserPairs(vkc.model, sides, options, ctx));
   if (!options.check_self) return ctx;
-  // (a') same-side pairs touching in every sampled configuration.
   if (options.always_colliding_samples > 0) {
-    collision::LinkPairMask probe(model.num_links);
-    for (int a = 0; a < model.num_links; ++a) {
-      for (int b = a + 1; b < model.num_links; ++b) {
-        if (is_object[a] != is_object[b] || ctx.self_mask.ignored(a, b)) probe.Ignore(a, b, collision::IgnoreReason::kUser);
-      }
-    }
-    std::mt19937_64 rng(options.always_colliding_seed);
-    auto sample = [&]() {
-      Eigen::VectorXd q(n);
-      for (int d = 0; d < n; ++d) {
-        double lo = model.lower[d], hi = model.upper[d];
-        const bool prismatic = model.dof_type[d] == JointType::kPrismatic;
-        if (!std::isfinite(lo)) lo = prismatic ? -1.0 : -std::numbers::pi;
-        if (!std::isfinite(hi)) hi = prismatic ? 1.0 : std::numbers::pi;
-        q[d] = std::uniform_real_distribution<double>(lo, hi)(rng);
-      }
-      return q;
-    };
-    Data data(model);
-    // Every touching pair of the first sample.
-    AUTOMOMA_ASSIGN_OR_RETURN(const LinkIndexPairs candidates,
-                              TouchingPairs(vkc.tree, model, sample(), probe));
-    // One two-link checker per candidate, then the other samples.
-    std::vector<collision::ExactChecker> pair_checkers;
-    for (const auto& [a, b] : candidates) {
-      collision::LinkPairMask only(model.num_links);
-      collision::ExactCheckerOptions po;
-      for (int l = 0; l < model.num_links; ++l) {
-        if (l != a && l != b) po.exclude_links.push_back(model.link_names[l]);
-      }
-      AUTOMOMA_ASSIGN_OR_RETURN(collision::ExactChecker pc,
-                                collision::ExactChecker::Create(vkc.tree, model, {}, &only, po));
-      pair_checkers.push_back(std::move(pc));
-    }
-    std::vector<bool> always(candidates.size(), true);
-    for (int s = 1; s < options.always_colliding_samples; ++s) {
-      const Eigen::VectorXd q = sample();
-      for (size_t c = 0; c < candidates.size(); ++c) {
-        if (always[c] && !pair_checkers[c].CheckSelf(q, data).in_collision) always[c] = false;
-      }
-    }
-    for (size_t c = 0; c < candidates.size(); ++c) {
-      if (!always[c]) continue;
-      const auto [a, b] = candidates[c];
-      ctx.self_mask.Ignore(a, b, collision::IgnoreReason::kAlwaysColliding);
-      ctx.always_colliding_pairs.push_back(absl::StrCat(model.link_names[a], "|", model.link_names[b]));
-    }
+    AUTOMOMA_RETURN_IF_ERROR(MaskAlwaysCollidingPairs(vkc, sides, options, ctx));
   }
-  // (b) the grasp rule: robot links of E's rigid body × object links that
-  // touch at the grasp configuration. Probe with a checker that sees only
-  // those candidate pairs; each found pair is masked and the probe rerun
-  // (Check stops at the first contact).
-  Eigen::VectorXd x_ref;
-  if (options.grasp_configuration.size() != 0) {
-    if (options.grasp_configuration.size() != n || !options.grasp_configuration.allFinite()) {
-      return absl::InvalidArgumentError(absl::StrCat("MakeValidationContext: grasp_configuration has size ",
-                                                     options.grasp_configuration.size(), " (or non-finite values), VKC has ",
-                                                     n, " DoFs"));
-    }
-    x_ref = options.grasp_configuration;
-  } else {
-    x_ref = NeutralConfiguration(model);
-    if (vkc.num_object_dofs > 0) {
-      AUTOMOMA_ASSIGN_OR_RETURN(const Eigen::VectorXd q_O, ObjectValuesToVkc(vkc, vkc.object_joint_values));
-      x_ref.tail(vkc.num_object_dofs) = q_O;
-    }
-  }
-  if (vkc.end_effector_link >= 0) {
-    collision::LinkPairMask probe(model.num_links);
-    std::vector<std::string> probe_excluded;
-    std::vector<bool> in_probe(model.num_links, false);
-    for (int l = 0; l < model.num_links; ++l) {
-      in_probe[l] = is_object[l] || body[l] == body[vkc.end_effector_link];
-      if (!in_probe[l]) probe_excluded.push_back(model.link_names[l]);
-    }
-    int candidates = 0;
-    for (int a = 0; a < model.num_links; ++a) {
-      for (int b = a + 1; b < model.num_links; ++b) {
-        const bool candidate = in_probe[a] && in_probe[b] && is_object[a] != is_object[b] && !ctx.self_mask.ignored(a, b);
-        if (candidate) {
-          ++candidates;
-        } else {
-          probe.Ignore(a, b, collision::IgnoreReason::kUser);
-        }
-      }
-    }
-    collision::ExactCheckerOptions po;
-    po.exclude_links = probe_excluded;
-    if (candidates > 0) {
-      AUTOMOMA_ASSIGN_OR_RETURN(const LinkIndexPairs touching,
-                                TouchingPairs(vkc.tree, model, x_ref, probe, po));
-      for (const auto& [a, b] : touching) {
-        ctx.self_mask.Ignore(a, b, collision::IgnoreReason::kUser);
-        const int robot_link = is_object[a] ? b : a, object_link = is_object[a] ? a : b;
-        ctx.grasp_pairs.push_back(absl::StrCat(model.link_names[robot_link], "|", model.link_names[object_link]));
-      }
-    }
-  }
+  AUTOMOMA_ASSIGN_OR_RETURN(const Eigen::VectorXd x_ref, GraspReference(vkc, options));
+  AUTOMOMA_RETURN_IF_ERROR(MaskGraspPairs(vkc, sides, x_ref, ctx));
   collision::ExactCheckerOptions so;
   AUTOMOMA_ASSIGN_OR_RETURN(collision::ExactChecker sc,
-                            collision::ExactChecker::Create(vkc.tree, model, {}, &ctx.self_mask, so));
+                            collision::ExactChecker::Create(vkc.tree, vkc.model, {}, &ctx.self_mask, so));
   ctx.self_checker = std::make_shared<const collision::ExactChecker>(std::move(sc));
   return ctx;
 }
+
 
 namespace {
 
@@ -347,199 +410,265 @@ struct Verdict {
   }
 };
 
-}  // namespace
+// Marks `r` as invalid input at `waypoint` (−1: the whole call).
+void SetInvalidInput(ValidationReport& r, int waypoint, std::string what) {
+  r.kind = ViolationKind::kInvalidInput;
+  r.waypoint = waypoint;
+  r.message = absl::StrCat("invalid_input", waypoint >= 0 ? absl::StrCat(" at waypoint ", waypoint) : "", ": ", what);
+}
 
-ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::MatrixXd& X, double dt,
-                                    const ValidationOptions& options) {
-  ValidationReport r;
-  Verdict v{r};
-  r.num_waypoints = static_cast<int>(X.cols());
-  auto invalid = [&](int waypoint, std::string what) {
-    r.kind = ViolationKind::kInvalidInput;
-    r.waypoint = waypoint;
-    r.message = absl::StrCat("invalid_input", waypoint >= 0 ? absl::StrCat(" at waypoint ", waypoint) : "", ": ", what);
-    return r;
-  };
-  // ---- Input.
-  if (ctx.vkc == nullptr) return invalid(-1, "the validation context has no VKC");
-  const Vkc& vkc = *ctx.vkc;
-  const Model& model = vkc.model;
-  const int n = vkc.num_dofs();
-  const int T = static_cast<int>(X.cols());
-  if (X.rows() != n) return invalid(-1, absl::StrFormat("trajectory has %d rows, the VKC has %d DoFs", X.rows(), n));
-  if (T < 1) return invalid(-1, "trajectory has no waypoints");
-  if (!std::isfinite(dt) || dt <= 0) return invalid(-1, absl::StrFormat("dt = %g s is not positive and finite", dt));
-  if (!(options.motion_resolution > 0)) {
-    return invalid(-1, absl::StrFormat("motion_resolution = %g m is not positive", options.motion_resolution));
+// False (with `r` marked invalid input) when the context, the trajectory, dt
+// or the options cannot be validated.
+bool CheckInput(const ValidationContext& ctx, const Eigen::MatrixXd& X, double dt, const ValidationOptions& options,
+                ValidationReport& r) {
+  if (ctx.vkc == nullptr) {
+    SetInvalidInput(r, -1, "the validation context has no VKC");
+    return false;
   }
-  if (ctx.velocity_limits.size() != n || ctx.acceleration_limits.size() != n) {
-    return invalid(-1, "the validation context's limit vectors do not match the VKC");
+  const Model& model = ctx.vkc->model;
+  const int n = ctx.vkc->num_dofs();
+  const int T = static_cast<int>(X.cols());
+  std::string what;
+  if (X.rows() != n) {
+    what = absl::StrFormat("trajectory has %d rows, the VKC has %d DoFs", X.rows(), n);
+  } else if (T < 1) {
+    what = "trajectory has no waypoints";
+  } else if (!std::isfinite(dt) || dt <= 0) {
+    what = absl::StrFormat("dt = %g s is not positive and finite", dt);
+  } else if (!(options.motion_resolution > 0)) {
+    what = absl::StrFormat("motion_resolution = %g m is not positive", options.motion_resolution);
+  } else if (ctx.velocity_limits.size() != n || ctx.acceleration_limits.size() != n) {
+    what = "the validation context's limit vectors do not match the VKC";
+  }
+  if (!what.empty()) {
+    SetInvalidInput(r, -1, std::move(what));
+    return false;
   }
   for (int t = 0; t < T; ++t) {
     for (int i = 0; i < n; ++i) {
       if (!std::isfinite(X(i, t))) {
         r.dof = i;
         r.links = {model.dof_names[i]};
-        return invalid(t, absl::StrFormat("x[%d] (%s) = %g is not finite", i, model.dof_names[i], X(i, t)));
+        SetInvalidInput(r, t, absl::StrFormat("x[%d] (%s) = %g is not finite", i, model.dof_names[i], X(i, t)));
+        return false;
       }
     }
   }
-  // ---- Drift over the whole trajectory (maxima regardless of the verdict).
-  std::vector<ChainDrift> drift(T);
-  for (int t = 0; t < T; ++t) {
-    drift[t] = ComputeChainDrift(vkc, X.col(t));
-    r.max_position_drift = std::max(r.max_position_drift, drift[t].position);
-    r.max_rotation_drift = std::max(r.max_rotation_drift, drift[t].rotation);
-    r.max_grasp_position_drift = std::max(r.max_grasp_position_drift, drift[t].grasp_position);
-    r.max_grasp_rotation_drift = std::max(r.max_grasp_rotation_drift, drift[t].grasp_rotation);
-  }
-  const bool world = options.check_collision && ctx.checker != nullptr;
-  const bool self = options.check_collision && ctx.self_checker != nullptr;
-  r.world_collision_checked = world;
-  r.self_collision_checked = self;
-  const double tol = options.limit_tolerance;
-  const ViolationKind drift_kind =
-      vkc.constraint == ChainConstraint::kPlanar ? ViolationKind::kPlanarDrift : ViolationKind::kChainDrift;
-  const std::string fixed_name = vkc.fixed_link >= 0 ? model.link_names[vkc.fixed_link] : "";
-  const std::string grasp_name = vkc.grasp_link >= 0 ? model.link_names[vkc.grasp_link] : "";
-  Data data(model);
-  // Static collision of waypoint t, computed once (segment t−1 → t needs it).
-  std::vector<std::optional<collision::CheckResult>> world_at(T), self_at(T);
-  auto static_world = [&](int t) -> const collision::CheckResult& {
-    if (!world_at[t]) {
-      world_at[t] = ctx.checker->CheckWorld(X.col(t), data);
-      ++r.poses_checked;
-      if (!world_at[t]->in_collision && ctx.floor_checker != nullptr) {
-        world_at[t] = ctx.floor_checker->CheckWorld(X.col(t), data);
-        ++r.poses_checked;
-      }
-    }
-    return *world_at[t];
-  };
-  auto static_self = [&](int t) -> const collision::CheckResult& {
-    if (!self_at[t]) {
-      self_at[t] = ctx.self_checker->CheckSelf(X.col(t), data);
-      ++r.poses_checked;
-    }
-    return *self_at[t];
-  };
-  auto contact_fields = [&](const collision::CheckResult& c) {
-    std::vector<std::string> links = {c.pair.link_a_name, c.pair.name_b};
-    return links;
-  };
-  auto waypoint_free = [&](int t) {
-    return (!world || !static_world(t).in_collision) && (!self || !static_self(t).in_collision);
-  };
-  auto velocity = [&](int t, int i) { return Difference(model, i, X(i, t + 1), X(i, t)) / dt; };
-  for (int t = 0; t < T && !v.found(); ++t) {
-    // Joint limits.
-    if (options.check_limits) {
-      for (int i = 0; i < n && !v.found(); ++i) {
-        const double x = X(i, t), lo = model.lower[i], hi = model.upper[i];
-        if (x < lo - tol || x > hi + tol) {
-          r.dof = i;
-          const double beyond = x < lo ? lo - x : x - hi;
-          v.Set(ViolationKind::kJointLimit, t, beyond, {model.dof_names[i]},
-                absl::StrFormat("DoF %s = %.6g outside [%.6g, %.6g] by %.3g", model.dof_names[i], x, lo, hi, beyond));
-        }
-      }
-    }
-    if (v.found()) break;
-    // Collision at the waypoint.
-    if (world && static_world(t).in_collision) {
-      const collision::CheckResult& c = static_world(t);
-      v.Set(ViolationKind::kWorldCollision, t, c.penetration_depth, contact_fields(c),
-            absl::StrFormat("%s, penetration %.3g m", PairName(c.pair), c.penetration_depth));
-      break;
-    }
-    if (self && static_self(t).in_collision) {
-      const collision::CheckResult& c = static_self(t);
-      v.Set(ViolationKind::kSelfCollision, t, c.penetration_depth, contact_fields(c),
-            absl::StrFormat("%s, penetration %.3g m", PairName(c.pair), c.penetration_depth));
-      break;
-    }
-    // Chain drift: at the grasp, then at the object's root.
-    if (drift[t].grasp_position > options.max_position_drift) {
-      v.Set(drift_kind, t, drift[t].grasp_position, {grasp_name, fixed_name},
-            absl::StrFormat("the grasp on %s drifts d = %.4g m > %.4g m (theta = %.4g rad; at %s: %.4g m)",
-                            grasp_name, drift[t].grasp_position, options.max_position_drift,
-                            drift[t].grasp_rotation, fixed_name, drift[t].position));
-      break;
-    }
-    if (drift[t].position > options.max_position_drift) {
-      v.Set(drift_kind, t, drift[t].position, {fixed_name},
-            absl::StrFormat("world-fixed link %s drifts d = %.4g m > %.4g m (theta = %.4g rad)", fixed_name,
-                            drift[t].position, options.max_position_drift, drift[t].rotation));
-      break;
-    }
-    if (drift[t].rotation > options.max_rotation_drift) {
-      v.Set(drift_kind, t, drift[t].rotation, {fixed_name},
-            absl::StrFormat("world-fixed link %s drifts theta = %.4g rad > %.4g rad (d = %.4g m)", fixed_name,
-                            drift[t].rotation, options.max_rotation_drift, drift[t].position));
-      break;
-    }
-    // Velocity t → t+1 and acceleration at t.
-    if (options.check_limits && t + 1 < T) {
-      for (int i = 0; i < n && !v.found(); ++i) {
-        const double vel = velocity(t, i), vmax = ctx.velocity_limits[i];
-        if (std::abs(vel) > vmax * (1 + tol)) {
-          r.dof = i;
-          v.Set(ViolationKind::kVelocityLimit, t, std::abs(vel), {model.dof_names[i]},
-                absl::StrFormat("DoF %s velocity |%.4g| > %.4g between waypoints %d and %d (ratio %.3g)",
-                                model.dof_names[i], vel, vmax, t, t + 1, std::abs(vel) / vmax));
-        }
-      }
-      for (int i = 0; i < n && t >= 1 && !v.found(); ++i) {
-        const double acc = (velocity(t, i) - velocity(t - 1, i)) / dt, amax = ctx.acceleration_limits[i];
-        if (std::abs(acc) > amax * (1 + tol)) {
-          r.dof = i;
-          v.Set(ViolationKind::kAccelerationLimit, t, std::abs(acc), {model.dof_names[i]},
-                absl::StrFormat("DoF %s acceleration |%.4g| > %.4g (ratio %.3g)", model.dof_names[i], acc, amax,
-                                std::abs(acc) / amax));
-        }
-      }
-      if (v.found()) break;
-    }
-    // Motion t → t+1, between two free waypoints.
-    if ((world || self) && t + 1 < T && waypoint_free(t + 1)) {
-      Eigen::VectorXd q1 = X.col(t + 1);
-      for (int i = 0; i < n; ++i) q1[i] = X(i, t) + Difference(model, i, X(i, t + 1), X(i, t));
-      collision::MotionCheckOptions mo;
-      mo.resolution = options.motion_resolution;
-      std::optional<collision::MotionCheckResult> hit;
-      ViolationKind kind = ViolationKind::kNone;
-      if (world) {
-        for (const collision::ExactChecker* c : {ctx.checker.get(), ctx.floor_checker.get()}) {
-          if (c == nullptr) continue;
-          collision::MotionCheckResult m = c->CheckMotion(X.col(t), q1, data, mo);
-          r.poses_checked += m.in_collision ? static_cast<int>(std::lround(m.tau * m.num_steps)) + 1 : m.num_steps + 1;
-          if (m.in_collision && (!hit || m.tau < hit->tau)) {
-            hit = std::move(m);
-            kind = ViolationKind::kWorldCollision;
-          }
-        }
-      }
-      if (self) {
-        collision::MotionCheckResult m = ctx.self_checker->CheckMotion(X.col(t), q1, data, mo);
-        r.poses_checked += m.in_collision ? static_cast<int>(std::lround(m.tau * m.num_steps)) + 1 : m.num_steps + 1;
-        if (m.in_collision && (!hit || m.tau < hit->tau)) {
-          hit = std::move(m);
-          kind = ViolationKind::kSelfCollision;
-        }
-      }
-      if (hit) {
-        r.tau = hit->tau;
-        v.Set(kind, t, hit->contact.penetration_depth, contact_fields(hit->contact),
-              absl::StrFormat("between waypoints %d and %d (tau = %.3g of %d steps%s): %s, penetration %.3g m", t, t + 1,
-                              hit->tau, hit->num_steps, hit->step_limited ? ", step-limited" : "",
-                              PairName(hit->contact.pair), hit->contact.penetration_depth));
-      }
+  return true;
+}
+
+// The checks of one trajectory, waypoint by waypoint, into one report.
+// Static collision of a waypoint is computed once (segment t−1 → t needs it).
+class TrajectoryCheck {
+ public:
+  TrajectoryCheck(const ValidationContext& ctx, const Eigen::MatrixXd& X, double dt, const ValidationOptions& options,
+                  ValidationReport& r)
+      : ctx_(ctx),
+        model_(ctx.vkc->model),
+        X_(X),
+        dt_(dt),
+        options_(options),
+        r_(r),
+        v_{r},
+        n_(ctx.vkc->num_dofs()),
+        T_(static_cast<int>(X.cols())),
+        world_(options.check_collision && ctx.checker != nullptr),
+        self_(options.check_collision && ctx.self_checker != nullptr),
+        drift_kind_(ctx.vkc->constraint == ChainConstraint::kPlanar ? ViolationKind::kPlanarDrift
+                                                                    : ViolationKind::kChainDrift),
+        fixed_name_(ctx.vkc->fixed_link >= 0 ? model_.link_names[ctx.vkc->fixed_link] : ""),
+        grasp_name_(ctx.vkc->grasp_link >= 0 ? model_.link_names[ctx.vkc->grasp_link] : ""),
+        data_(model_),
+        world_at_(T_),
+        self_at_(T_) {}
+
+  bool world() const { return world_; }
+  bool self() const { return self_; }
+  bool found() const { return v_.found(); }
+
+  /// Drift over the whole trajectory (maxima regardless of the verdict).
+  void MeasureDrift() {
+    drift_.resize(T_);
+    for (int t = 0; t < T_; ++t) {
+      drift_[t] = ComputeChainDrift(*ctx_.vkc, X_.col(t));
+      r_.max_position_drift = std::max(r_.max_position_drift, drift_[t].position);
+      r_.max_rotation_drift = std::max(r_.max_rotation_drift, drift_[t].rotation);
+      r_.max_grasp_position_drift = std::max(r_.max_grasp_position_drift, drift_[t].grasp_position);
+      r_.max_grasp_rotation_drift = std::max(r_.max_grasp_rotation_drift, drift_[t].grasp_rotation);
     }
   }
-  r.valid = !v.found();
+
+  /// Every check in waypoint order up to the first violation.
+  void Run() {
+    for (int t = 0; t < T_ && !found(); ++t) {
+      if (options_.check_limits && JointLimitViolated(t)) break;
+      if (WaypointCollides(t) || Drifts(t)) break;
+      if (options_.check_limits && t + 1 < T_ && RateLimitViolated(t)) break;
+      if ((world_ || self_) && t + 1 < T_ && WaypointFree(t + 1)) CheckMotion(t);
+    }
+  }
+
+ private:
+  const collision::CheckResult& StaticWorld(int t) {
+    if (!world_at_[t]) {
+      world_at_[t] = ctx_.checker->CheckWorld(X_.col(t), data_);
+      ++r_.poses_checked;
+      if (!world_at_[t]->in_collision && ctx_.floor_checker != nullptr) {
+        world_at_[t] = ctx_.floor_checker->CheckWorld(X_.col(t), data_);
+        ++r_.poses_checked;
+      }
+    }
+    return *world_at_[t];
+  }
+  const collision::CheckResult& StaticSelf(int t) {
+    if (!self_at_[t]) {
+      self_at_[t] = ctx_.self_checker->CheckSelf(X_.col(t), data_);
+      ++r_.poses_checked;
+    }
+    return *self_at_[t];
+  }
+  static std::vector<std::string> ContactLinks(const collision::CheckResult& c) {
+    return {c.pair.link_a_name, c.pair.name_b};
+  }
+  bool WaypointFree(int t) {
+    return (!world_ || !StaticWorld(t).in_collision) && (!self_ || !StaticSelf(t).in_collision);
+  }
+  double Velocity(int t, int i) const { return Difference(model_, i, X_(i, t + 1), X_(i, t)) / dt_; }
+
+  bool JointLimitViolated(int t) {
+    const double tol = options_.limit_tolerance;
+    for (int i = 0; i < n_ && !found(); ++i) {
+      const double x = X_(i, t), lo = model_.lower[i], hi = model_.upper[i];
+      if (x < lo - tol || x > hi + tol) {
+        r_.dof = i;
+        const double beyond = x < lo ? lo - x : x - hi;
+        v_.Set(ViolationKind::kJointLimit, t, beyond, {model_.dof_names[i]},
+               absl::StrFormat("DoF %s = %.6g outside [%.6g, %.6g] by %.3g", model_.dof_names[i], x, lo, hi, beyond));
+      }
+    }
+    return found();
+  }
+
+  // Collision at the waypoint.
+  bool WaypointCollides(int t) {
+    if (world_ && StaticWorld(t).in_collision) {
+      const collision::CheckResult& c = StaticWorld(t);
+      v_.Set(ViolationKind::kWorldCollision, t, c.penetration_depth, ContactLinks(c),
+             absl::StrFormat("%s, penetration %.3g m", PairName(c.pair), c.penetration_depth));
+      return true;
+    }
+    if (self_ && StaticSelf(t).in_collision) {
+      const collision::CheckResult& c = StaticSelf(t);
+      v_.Set(ViolationKind::kSelfCollision, t, c.penetration_depth, ContactLinks(c),
+             absl::StrFormat("%s, penetration %.3g m", PairName(c.pair), c.penetration_depth));
+      return true;
+    }
+    return false;
+  }
+
+  // Chain drift: at the grasp, then at the object's root.
+  bool Drifts(int t) {
+    const ChainDrift& d = drift_[t];
+    const double max_d = options_.max_position_drift, max_theta = options_.max_rotation_drift;
+    if (d.grasp_position > max_d) {
+      v_.Set(drift_kind_, t, d.grasp_position, {grasp_name_, fixed_name_},
+             absl::StrFormat("the grasp on %s drifts d = %.4g m > %.4g m (theta = %.4g rad; at %s: %.4g m)",
+                             grasp_name_, d.grasp_position, max_d, d.grasp_rotation, fixed_name_, d.position));
+      return true;
+    }
+    if (d.position > max_d) {
+      v_.Set(drift_kind_, t, d.position, {fixed_name_},
+             absl::StrFormat("world-fixed link %s drifts d = %.4g m > %.4g m (theta = %.4g rad)", fixed_name_,
+                             d.position, max_d, d.rotation));
+      return true;
+    }
+    if (d.rotation > max_theta) {
+      v_.Set(drift_kind_, t, d.rotation, {fixed_name_},
+             absl::StrFormat("world-fixed link %s drifts theta = %.4g rad > %.4g rad (d = %.4g m)", fixed_name_,
+                             d.rotation, max_theta, d.position));
+      return true;
+    }
+    return false;
+  }
+
+  // Velocity t → t+1 and acceleration at t.
+  bool RateLimitViolated(int t) {
+    const double tol = options_.limit_tolerance;
+    for (int i = 0; i < n_ && !found(); ++i) {
+      const double vel = Velocity(t, i), vmax = ctx_.velocity_limits[i];
+      if (std::abs(vel) > vmax * (1 + tol)) {
+        r_.dof = i;
+        v_.Set(ViolationKind::kVelocityLimit, t, std::abs(vel), {model_.dof_names[i]},
+               absl::StrFormat("DoF %s velocity |%.4g| > %.4g between waypoints %d and %d (ratio %.3g)",
+                               model_.dof_names[i], vel, vmax, t, t + 1, std::abs(vel) / vmax));
+      }
+    }
+    for (int i = 0; i < n_ && t >= 1 && !found(); ++i) {
+      const double acc = (Velocity(t, i) - Velocity(t - 1, i)) / dt_, amax = ctx_.acceleration_limits[i];
+      if (std::abs(acc) > amax * (1 + tol)) {
+        r_.dof = i;
+        v_.Set(ViolationKind::kAccelerationLimit, t, std::abs(acc), {model_.dof_names[i]},
+               absl::StrFormat("DoF %s acceleration |%.4g| > %.4g (ratio %.3g)", model_.dof_names[i], acc, amax,
+                               std::abs(acc) / amax));
+      }
+    }
+    return found();
+  }
+
+  // Motion t → t+1, between two free waypoints: the earliest contact of the
+  // world, floor and self checkers.
+  void CheckMotion(int t) {
+    Eigen::VectorXd q1 = X_.col(t + 1);
+    for (int i = 0; i < n_; ++i) q1[i] = X_(i, t) + Difference(model_, i, X_(i, t + 1), X_(i, t));
+    collision::MotionCheckOptions mo;
+    mo.resolution = options_.motion_resolution;
+    std::optional<collision::MotionCheckResult> hit;
+    ViolationKind kind = ViolationKind::kNone;
+    auto check = [&](const collision::ExactChecker& c, ViolationKind contact_kind) {
+      collision::MotionCheckResult m = c.CheckMotion(X_.col(t), q1, data_, mo);
+      r_.poses_checked += m.in_collision ? static_cast<int>(std::lround(m.tau * m.num_steps)) + 1 : m.num_steps + 1;
+      if (m.in_collision && (!hit || m.tau < hit->tau)) {
+        hit = std::move(m);
+        kind = contact_kind;
+      }
+    };
+    if (world_) {
+      for (const collision::ExactChecker* c : {ctx_.checker.get(), ctx_.floor_checker.get()}) {
+        if (c != nullptr) check(*c, ViolationKind::kWorldCollision);
+      }
+    }
+    if (self_) check(*ctx_.self_checker, ViolationKind::kSelfCollision);
+    if (!hit) return;
+    r_.tau = hit->tau;
+    v_.Set(kind, t, hit->contact.penetration_depth, ContactLinks(hit->contact),
+           absl::StrFormat("between waypoints %d and %d (tau = %.3g of %d steps%s): %s, penetration %.3g m", t, t + 1,
+                           hit->tau, hit->num_steps, hit->step_limited ? ", step-limited" : "",
+                           PairName(hit->contact.pair), hit->contact.penetration_depth));
+  }
+
+  const ValidationContext& ctx_;
+  const Model& model_;
+  const Eigen::MatrixXd& X_;
+  const double dt_;
+  const ValidationOptions& options_;
+  ValidationReport& r_;
+  Verdict v_;
+  const int n_, T_;
+  const bool world_, self_;
+  const ViolationKind drift_kind_;
+  const std::string fixed_name_, grasp_name_;
+  std::vector<ChainDrift> drift_;
+  Data data_;
+  std::vector<std::optional<collision::CheckResult>> world_at_, self_at_;
+};
+
+// The verdict's message when valid, and what was not checked.
+void FinishReport(const ValidationOptions& options, bool world, bool self, ValidationReport& r) {
+  r.valid = r.kind == ViolationKind::kNone;
   if (r.valid) {
-    r.message = absl::StrFormat("valid: %d waypoints, max drift at the grasp %.3g m / %.3g rad (object %.3g m)", T,
-                              r.max_grasp_position_drift, r.max_grasp_rotation_drift, r.max_position_drift);
+    r.message = absl::StrFormat("valid: %d waypoints, max drift at the grasp %.3g m / %.3g rad (object %.3g m)",
+                                r.num_waypoints, r.max_grasp_position_drift, r.max_grasp_rotation_drift,
+                                r.max_position_drift);
   }
   if (!world || !self) {
     std::vector<std::string> skipped;
@@ -548,8 +677,24 @@ ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::M
     absl::StrAppend(&r.message, " [not checked: ", absl::StrJoin(skipped, ", "), "]");
   }
   if (!options.check_limits) absl::StrAppend(&r.message, " [limits not checked]");
+}
+
+}  // namespace
+
+ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::MatrixXd& X, double dt,
+                                    const ValidationOptions& options) {
+  ValidationReport r;
+  r.num_waypoints = static_cast<int>(X.cols());
+  if (!CheckInput(ctx, X, dt, options, r)) return r;
+  TrajectoryCheck check(ctx, X, dt, options, r);
+  check.MeasureDrift();
+  r.world_collision_checked = check.world();
+  r.self_collision_checked = check.self();
+  check.Run();
+  FinishReport(options, check.world(), check.self(), r);
   return r;
 }
+
 
 absl::StatusOr<std::vector<std::pair<std::string, std::string>>> HomePoseContacts(const RobotDescription& robot) {
   const Model& model = robot.model;
