@@ -36,266 +36,364 @@ int Fail(const absl::Status& status) {
   return 1;
 }
 
-}  // namespace
+int Exit(const absl::Status& status) { return status.ok() ? 0 : Fail(status); }
 
-int main(int argc, char** argv) {
+void PrintJson(const google::protobuf::Message& message) {
+  std::string json;
+  google::protobuf::util::JsonPrintOptions options;
+  options.add_whitespace = true;
+  options.preserve_proto_field_names = true;
+  (void)google::protobuf::util::MessageToJsonString(message, &json, options);
+  std::cout << json;
+}
+
+// Every subcommand and the values its options parse into. The subcommands
+// bind to these members, so a CommandLine stays where it was built.
+struct CommandLine {
   CLI::App app{"AutoMoMa planning service client"};
   automoma::ClientOptions options;
-  auto* server_option =
-      app.add_option("--server", options.address, "Server address host:port")->capture_default_str();
-  app.add_option("--timeout", options.deadline_s, "Deadline per call, s")->capture_default_str();
-  app.require_subcommand(1);
-
-  auto* info = app.add_subcommand("info", "Print version, build, backend, threads, uptime (JSON)");
-  // Cache management on the server: load (prints the id), list, evict.
-  auto* load = app.add_subcommand("load", "Load a robot, object or scene on the server; prints its id and summary (JSON)");
-  std::string load_kind, load_path;
-  load->add_option("kind", load_kind, "robot | object | scene")->required()->check(CLI::IsMember({"robot", "object", "scene"}));
-  load->add_option("path", load_path, "Server path (inside its asset roots; relative = this directory)")->required();
-  auto* cache = app.add_subcommand("cache", "List the server's cache entries (JSON)");
-  std::string cache_kind;
-  cache->add_option("--kind", cache_kind, "robot | object | scene | vkc (default: all)");
-  auto* evict = app.add_subcommand("evict", "Evict cache entries by id (--all: everything not in use)");
+  CLI::Option* server_option = nullptr;
+  // Server: info, load, cache, evict, health, metrics.
+  CLI::App *info = nullptr, *load = nullptr, *cache = nullptr, *evict = nullptr, *health = nullptr,
+           *metrics = nullptr;
+  std::string load_kind, load_path, cache_kind, health_service;
   std::vector<std::string> evict_ids;
   bool evict_all = false;
-  evict->add_option("ids", evict_ids, "Entry ids");
-  evict->add_flag("--all", evict_all, "Evict every entry no call holds");
-  auto* health = app.add_subcommand("health", "grpc.health.v1 check; exit 0 only when SERVING");
-  std::string health_service;
-  health->add_option("--service", health_service, "Service name ('' = whole server)");
-  auto* metrics = app.add_subcommand("metrics", "Print /metrics lines of the server");
   std::string metrics_address = "127.0.0.1:9464", metrics_grep;
-  metrics->add_option("--metrics", metrics_address, "Metrics address host:port")->capture_default_str();
-  metrics->add_option("--grep", metrics_grep, "Only lines starting with this prefix");
-  // Both local commands take the same model source options.
+  // Models: inspect, fk (local, or fk on the server), ik (server).
+  CLI::App *inspect = nullptr, *fk = nullptr, *ik = nullptr;
   automoma::cli::ModelSource source;
-  std::vector<std::string> vkc_files;
-  auto add_source_options = [&](CLI::App* sub) {
-    sub->add_option("file", source.file, "URDF file or robot config YAML");
-    sub->add_option("--vkc", vkc_files, "ROBOT.yaml OBJECT.yaml: a virtual kinematic chain")->expected(2);
-    sub->add_option("--grasp", source.grasp_index, "Grasp index of the object (with --vkc)");
-    sub->add_option("--object-xyz", source.object_xyz, "Object root position in world, m (with --vkc)")->expected(3);
-    sub->add_option("--object-yaw", source.object_yaw, "Object root yaw about world z, rad (with --vkc)");
-    sub->add_option("--object-rpy", source.object_rpy, "Object root roll pitch yaw, rad (with --vkc; URDF rpy)")
-        ->expected(3);
-    sub->add_option("--object-joint", source.object_joints, "Object joint NAME=VALUE (with --vkc), repeatable");
-  };
-  auto* inspect = app.add_subcommand("inspect", "Print a model's tree, DoF, limits, meshes and warnings (local)");
-  add_source_options(inspect);
-  auto* fk = app.add_subcommand(
-      "fk", "Link poses in world for a joint configuration, as JSON (local; with --server: the robot file is loaded "
-            "on the server and the poses come from its ForwardKinematics RPC)");
-  add_source_options(fk);
-  std::vector<std::string> fk_joints, fk_links;
-  fk->add_option("--joint", fk_joints, "NAME=VALUE (rad or m), repeatable");
-  fk->add_option("--link", fk_links, "Only these links (repeatable)");
-  auto* ik = app.add_subcommand("ik", "IK for a link pose on the server (--server); prints JSON, exit 4 if unsolved");
+  std::vector<std::string> vkc_files, fk_joints, fk_links;
   automoma::cli::IkCommand ik_command;
-  ik->add_option("file", ik_command.robot_file, "Robot config YAML or URDF, loaded on the server (server path)");
-  ik->add_option("--model-id", ik_command.model_id, "A robot-/vkc- id already loaded on the server");
-  ik->add_option("--link", ik_command.link, "Link whose pose is the target (default: end effector)");
-  ik->add_option("--xyz", ik_command.xyz, "Target position in world, m")->expected(3)->required();
-  ik->add_option("--quat", ik_command.quat_wxyz, "Target orientation w x y z (omit: position only)")->expected(4);
-  ik->add_option("--mask", ik_command.axis_mask, "Axis mask x y z rx ry rz of 0/1")->expected(6);
-  ik->add_option("--seeds", ik_command.num_seeds, "Random seeds (0 = server default)");
-  ik->add_option("--max-solutions", ik_command.max_solutions, "Stop after this many unique solutions");
-  ik->add_option("--random-seed", ik_command.random_seed, "Seed of the random streams");
-  // plan / validate: a VKC built on the server from local (absolute) paths.
-  auto add_vkc_options = [](CLI::App* sub, automoma::cli::VkcSource& vkc) {
-    sub->add_option("robot", vkc.robot_file, "Robot config YAML (server-visible path)")->required();
-    sub->add_option("object", vkc.object_file, "Object config YAML (server-visible path)")->required();
-    sub->add_option("--grasp", vkc.grasp_index, "Grasp index of the object");
-    sub->add_option("--object-xyz", vkc.object_xyz, "Object root position in world, m")->expected(3);
-    sub->add_option("--object-yaw", vkc.object_yaw, "Object root yaw about world z, rad");
-    sub->add_option("--object-rpy", vkc.object_rpy, "Object root roll pitch yaw, rad (URDF rpy)")->expected(3);
-  };
-  auto* vkc = app.add_subcommand("vkc", "Load a robot and an object on the server and build their VKC; prints the "
-                                        "vkc id and its DoF names (JSON)");
+  // VKCs on the server: vkc, plan, validate.
+  CLI::App *vkc = nullptr, *plan = nullptr, *validate = nullptr;
   automoma::cli::VkcSource vkc_source;
-  add_vkc_options(vkc, vkc_source);
-  vkc->add_option("--grasp-name", vkc_source.grasp_name, "Grasp by name (instead of --grasp)");
-  vkc->add_option("--object-joint", vkc_source.object_joints, "Object joint NAME=VALUE at build time, repeatable");
-  vkc->add_option("--task-joint", vkc_source.task_joints, "Object joint left actuated, repeatable (default: the object's)");
-  vkc->add_option("--constraint", vkc_source.constraint, "Chain constraint: fixed | planar | free (default: the object's declared one)")
-      ->check(CLI::IsMember({"fixed", "planar", "free"}));
-  auto* plan = app.add_subcommand("plan", "Plan the object's joint --from → --to, or to an object pose --goal-xyz/--goal-rpy, on the server; JSON, exit 4 if unsolved");
   automoma::cli::PlanCommand plan_command;
-  add_vkc_options(plan, plan_command.vkc);
-  plan->add_option("--joint", plan_command.joint, "Object joint (default: its first joint)");
-  plan->add_option("--from", plan_command.from, "Start value of the joint (rad or m)");
-  plan->add_option("--to", plan_command.to, "Goal value of the joint (rad or m)");
-  plan->add_option("--goal-xyz", plan_command.goal_xyz, "Object pose goal instead: world position (m) of its fixed link")
-      ->expected(3);
-  plan->add_option("--goal-rpy", plan_command.goal_rpy, "Object pose goal: roll pitch yaw (rad; default 0 0 0)")->expected(3);
-  plan->add_option("--seeds", plan_command.num_seeds, "IK seeds (0 = server default)");
-  plan->add_option("--random-seed", plan_command.random_seed, "Seed of the random streams");
-  plan->add_option("--time-budget", plan_command.time_budget_s, "Per-item budget, s (0 = none)");
-  plan->add_option("--scene", plan_command.scene_file, "Scene YAML loaded on the server (default: free space)");
-  plan->add_option("--element", plan_command.object_element, "Scene element that is the object");
-  auto* validate = app.add_subcommand("validate", "Validate a trajectory JSON (from `plan`) on the server; exit 4 if invalid");
   automoma::cli::ValidateCommand validate_command;
-  add_vkc_options(validate, validate_command.vkc);
-  validate->add_option("trajectory", validate_command.trajectory_file, "Trajectory JSON")->required();
   bool no_limits = false, no_collision = false;
-  validate->add_flag("--no-limits", no_limits, "Skip position/velocity/acceleration limits");
-  validate->add_flag("--no-collision", no_collision, "Skip exact collision checks");
-  validate->add_flag("--strict", validate_command.strict, "1 mm / 0.01 rad drift thresholds");
-  validate->add_option("--scene", validate_command.scene_file, "Scene YAML loaded on the server (default: free space)");
-  validate->add_option("--element", validate_command.object_element, "Scene element that is the object");
-  auto* generate = app.add_subcommand("generate", "Run a dataset job (configs/jobs/*.yaml); --local: in-process");
+  // Datasets and scenes: generate, scene generate.
+  CLI::App *generate = nullptr, *scene_generate = nullptr;
   automoma::cli::GenerateArgs generate_args;
   bool generate_local = false;
   uint64_t generate_seed = 0;
-  generate->add_option("job", generate_args.job_file, "Job YAML")->required();
-  generate->add_flag("--local", generate_local, "Run in this process instead of on --server");
-  generate->add_flag("--resume", generate_args.resume, "Continue the job in its output directory");
-  generate->add_option("--out", generate_args.output_dir, "Output directory (overrides output.dir)");
-  auto* generate_seed_option = generate->add_option("--seed", generate_seed, "Base seed (overrides seed)");
-  generate->add_option("--threads", generate_args.num_threads, "Units planned concurrently")->capture_default_str();
-  generate->add_option("--planner", generate_args.planner, "tasks | synthetic (pipeline tests: stand-in data)")
+  CLI::Option* generate_seed_option = nullptr;
+  automoma::cli::SceneGenerateArgs scene_args;
+};
+
+// ---------------------------------------------------------------- options
+void AddServerCommands(CommandLine& c) {
+  CLI::App& app = c.app;
+  c.info = app.add_subcommand("info", "Print version, build, backend, threads, uptime (JSON)");
+  // Cache management on the server: load (prints the id), list, evict.
+  c.load = app.add_subcommand("load", "Load a robot, object or scene on the server; prints its id and summary (JSON)");
+  c.load->add_option("kind", c.load_kind, "robot | object | scene")
+      ->required()
+      ->check(CLI::IsMember({"robot", "object", "scene"}));
+  c.load->add_option("path", c.load_path, "Server path (inside its asset roots; relative = this directory)")
+      ->required();
+  c.cache = app.add_subcommand("cache", "List the server's cache entries (JSON)");
+  c.cache->add_option("--kind", c.cache_kind, "robot | object | scene | vkc (default: all)");
+  c.evict = app.add_subcommand("evict", "Evict cache entries by id (--all: everything not in use)");
+  c.evict->add_option("ids", c.evict_ids, "Entry ids");
+  c.evict->add_flag("--all", c.evict_all, "Evict every entry no call holds");
+  c.health = app.add_subcommand("health", "grpc.health.v1 check; exit 0 only when SERVING");
+  c.health->add_option("--service", c.health_service, "Service name ('' = whole server)");
+  c.metrics = app.add_subcommand("metrics", "Print /metrics lines of the server");
+  c.metrics->add_option("--metrics", c.metrics_address, "Metrics address host:port")->capture_default_str();
+  c.metrics->add_option("--grep", c.metrics_grep, "Only lines starting with this prefix");
+}
+
+// inspect and fk take the same model source options.
+void AddModelSourceOptions(CLI::App* sub, CommandLine& c) {
+  automoma::cli::ModelSource& source = c.source;
+  sub->add_option("file", source.file, "URDF file or robot config YAML");
+  sub->add_option("--vkc", c.vkc_files, "ROBOT.yaml OBJECT.yaml: a virtual kinematic chain")->expected(2);
+  sub->add_option("--grasp", source.grasp_index, "Grasp index of the object (with --vkc)");
+  sub->add_option("--object-xyz", source.object_xyz, "Object root position in world, m (with --vkc)")->expected(3);
+  sub->add_option("--object-yaw", source.object_yaw, "Object root yaw about world z, rad (with --vkc)");
+  sub->add_option("--object-rpy", source.object_rpy, "Object root roll pitch yaw, rad (with --vkc; URDF rpy)")
+      ->expected(3);
+  sub->add_option("--object-joint", source.object_joints, "Object joint NAME=VALUE (with --vkc), repeatable");
+}
+
+void AddModelCommands(CommandLine& c) {
+  CLI::App& app = c.app;
+  c.inspect = app.add_subcommand("inspect", "Print a model's tree, DoF, limits, meshes and warnings (local)");
+  AddModelSourceOptions(c.inspect, c);
+  c.fk = app.add_subcommand(
+      "fk", "Link poses in world for a joint configuration, as JSON (local; with --server: the robot file is loaded "
+            "on the server and the poses come from its ForwardKinematics RPC)");
+  AddModelSourceOptions(c.fk, c);
+  c.fk->add_option("--joint", c.fk_joints, "NAME=VALUE (rad or m), repeatable");
+  c.fk->add_option("--link", c.fk_links, "Only these links (repeatable)");
+  c.ik = app.add_subcommand("ik", "IK for a link pose on the server (--server); prints JSON, exit 4 if unsolved");
+  automoma::cli::IkCommand& ik = c.ik_command;
+  c.ik->add_option("file", ik.robot_file, "Robot config YAML or URDF, loaded on the server (server path)");
+  c.ik->add_option("--model-id", ik.model_id, "A robot-/vkc- id already loaded on the server");
+  c.ik->add_option("--link", ik.link, "Link whose pose is the target (default: end effector)");
+  c.ik->add_option("--xyz", ik.xyz, "Target position in world, m")->expected(3)->required();
+  c.ik->add_option("--quat", ik.quat_wxyz, "Target orientation w x y z (omit: position only)")->expected(4);
+  c.ik->add_option("--mask", ik.axis_mask, "Axis mask x y z rx ry rz of 0/1")->expected(6);
+  c.ik->add_option("--seeds", ik.num_seeds, "Random seeds (0 = server default)");
+  c.ik->add_option("--max-solutions", ik.max_solutions, "Stop after this many unique solutions");
+  c.ik->add_option("--random-seed", ik.random_seed, "Seed of the random streams");
+}
+
+// plan / validate: a VKC built on the server from local (absolute) paths.
+void AddVkcOptions(CLI::App* sub, automoma::cli::VkcSource& vkc) {
+  sub->add_option("robot", vkc.robot_file, "Robot config YAML (server-visible path)")->required();
+  sub->add_option("object", vkc.object_file, "Object config YAML (server-visible path)")->required();
+  sub->add_option("--grasp", vkc.grasp_index, "Grasp index of the object");
+  sub->add_option("--object-xyz", vkc.object_xyz, "Object root position in world, m")->expected(3);
+  sub->add_option("--object-yaw", vkc.object_yaw, "Object root yaw about world z, rad");
+  sub->add_option("--object-rpy", vkc.object_rpy, "Object root roll pitch yaw, rad (URDF rpy)")->expected(3);
+}
+
+void AddVkcCommands(CommandLine& c) {
+  CLI::App& app = c.app;
+  c.vkc = app.add_subcommand("vkc", "Load a robot and an object on the server and build their VKC; prints the "
+                                    "vkc id and its DoF names (JSON)");
+  automoma::cli::VkcSource& vkc_source = c.vkc_source;
+  AddVkcOptions(c.vkc, vkc_source);
+  c.vkc->add_option("--grasp-name", vkc_source.grasp_name, "Grasp by name (instead of --grasp)");
+  c.vkc->add_option("--object-joint", vkc_source.object_joints, "Object joint NAME=VALUE at build time, repeatable");
+  c.vkc->add_option("--task-joint", vkc_source.task_joints,
+                    "Object joint left actuated, repeatable (default: the object's)");
+  c.vkc->add_option("--constraint", vkc_source.constraint,
+                    "Chain constraint: fixed | planar | free (default: the object's declared one)")
+      ->check(CLI::IsMember({"fixed", "planar", "free"}));
+  c.plan = app.add_subcommand("plan",
+                              "Plan the object's joint --from → --to, or to an object pose --goal-xyz/--goal-rpy, "
+                              "on the server; JSON, exit 4 if unsolved");
+  automoma::cli::PlanCommand& plan = c.plan_command;
+  AddVkcOptions(c.plan, plan.vkc);
+  c.plan->add_option("--joint", plan.joint, "Object joint (default: its first joint)");
+  c.plan->add_option("--from", plan.from, "Start value of the joint (rad or m)");
+  c.plan->add_option("--to", plan.to, "Goal value of the joint (rad or m)");
+  c.plan->add_option("--goal-xyz", plan.goal_xyz, "Object pose goal instead: world position (m) of its fixed link")
+      ->expected(3);
+  c.plan->add_option("--goal-rpy", plan.goal_rpy, "Object pose goal: roll pitch yaw (rad; default 0 0 0)")->expected(3);
+  c.plan->add_option("--seeds", plan.num_seeds, "IK seeds (0 = server default)");
+  c.plan->add_option("--random-seed", plan.random_seed, "Seed of the random streams");
+  c.plan->add_option("--time-budget", plan.time_budget_s, "Per-item budget, s (0 = none)");
+  c.plan->add_option("--scene", plan.scene_file, "Scene YAML loaded on the server (default: free space)");
+  c.plan->add_option("--element", plan.object_element, "Scene element that is the object");
+  c.validate =
+      app.add_subcommand("validate", "Validate a trajectory JSON (from `plan`) on the server; exit 4 if invalid");
+  automoma::cli::ValidateCommand& validate = c.validate_command;
+  AddVkcOptions(c.validate, validate.vkc);
+  c.validate->add_option("trajectory", validate.trajectory_file, "Trajectory JSON")->required();
+  c.validate->add_flag("--no-limits", c.no_limits, "Skip position/velocity/acceleration limits");
+  c.validate->add_flag("--no-collision", c.no_collision, "Skip exact collision checks");
+  c.validate->add_flag("--strict", validate.strict, "1 mm / 0.01 rad drift thresholds");
+  c.validate->add_option("--scene", validate.scene_file, "Scene YAML loaded on the server (default: free space)");
+  c.validate->add_option("--element", validate.object_element, "Scene element that is the object");
+}
+
+void AddGenerateCommands(CommandLine& c) {
+  CLI::App& app = c.app;
+  c.generate = app.add_subcommand("generate", "Run a dataset job (configs/jobs/*.yaml); --local: in-process");
+  automoma::cli::GenerateArgs& args = c.generate_args;
+  c.generate->add_option("job", args.job_file, "Job YAML")->required();
+  c.generate->add_flag("--local", c.generate_local, "Run in this process instead of on --server");
+  c.generate->add_flag("--resume", args.resume, "Continue the job in its output directory");
+  c.generate->add_option("--out", args.output_dir, "Output directory (overrides output.dir)");
+  c.generate_seed_option = c.generate->add_option("--seed", c.generate_seed, "Base seed (overrides seed)");
+  c.generate->add_option("--threads", args.num_threads, "Units planned concurrently")->capture_default_str();
+  c.generate->add_option("--planner", args.planner, "tasks | synthetic (pipeline tests: stand-in data)")
       ->capture_default_str();
-  generate->add_option("--synthetic-delay-ms", generate_args.synthetic_delay_ms, "Sleep per synthetic item (tests)");
-  generate->add_option("--ik-order", generate_args.ik_order,
-                       "IK rounds of the tasks planner: costs-first | filter-first (local runs)");
+  c.generate->add_option("--synthetic-delay-ms", args.synthetic_delay_ms, "Sleep per synthetic item (tests)");
+  c.generate->add_option("--ik-order", args.ik_order,
+                         "IK rounds of the tasks planner: costs-first | filter-first (local runs)");
   // automoma scene generate --level N --seed S [--out FILE]: procedural kitchens (local).
   auto* scene = app.add_subcommand("scene", "Scene tools (local)");
   scene->require_subcommand(1);
-  auto* scene_generate = scene->add_subcommand("generate", "Procedural kitchen (levels 1-6) as scene YAML (local)");
-  automoma::cli::SceneGenerateArgs scene_args;
-  scene_generate->add_option("--level", scene_args.level, "Complexity level 1..6")->required();
-  scene_generate->add_option("--seed", scene_args.seed, "Layout seed")->capture_default_str();
-  scene_generate->add_option("--out", scene_args.out, "Output YAML file (default: stdout)");
-  scene_generate->add_option("--objects", scene_args.objects_dir, "Object config directory (default: configs/objects)");
-  CLI11_PARSE(app, argc, argv);
+  c.scene_generate = scene->add_subcommand("generate", "Procedural kitchen (levels 1-6) as scene YAML (local)");
+  automoma::cli::SceneGenerateArgs& scene_args = c.scene_args;
+  c.scene_generate->add_option("--level", scene_args.level, "Complexity level 1..6")->required();
+  c.scene_generate->add_option("--seed", scene_args.seed, "Layout seed")->capture_default_str();
+  c.scene_generate->add_option("--out", scene_args.out, "Output YAML file (default: stdout)");
+  c.scene_generate->add_option("--objects", scene_args.objects_dir,
+                               "Object config directory (default: configs/objects)");
+}
 
-  if (*scene_generate) {
-    const absl::Status status = automoma::cli::SceneGenerate(scene_args, std::cout, std::cerr);
-    return status.ok() ? 0 : Fail(status);
-  }
+void DefineCommandLine(CommandLine& c) {
+  c.server_option = c.app.add_option("--server", c.options.address, "Server address host:port")->capture_default_str();
+  c.app.add_option("--timeout", c.options.deadline_s, "Deadline per call, s")->capture_default_str();
+  c.app.require_subcommand(1);
+  AddServerCommands(c);
+  AddModelCommands(c);
+  AddVkcCommands(c);
+  AddGenerateCommands(c);
+}
 
-  if (*generate) {
-    if (*generate_seed_option) generate_args.seed = generate_seed;
-    if (!generate_local) {  // server mode: the GenerateDataset RPC
-      automoma::Client client(options);
-      const absl::Status status = automoma::cli::RunGenerateOnServer(client, generate_args, std::cout, std::cerr);
-      return status.ok() ? 0 : Fail(status);
-    }
-    const absl::Status status = automoma::cli::RunGenerate(generate_args, std::cout, std::cerr);
-    return status.ok() ? 0 : Fail(status);
-  }
+// ---------------------------------------------------------------- commands without a server client
+int RunSceneGenerate(CommandLine& c) { return Exit(automoma::cli::SceneGenerate(c.scene_args, std::cout, std::cerr)); }
 
-  if (*fk && server_option->count() > 0) {  // server mode: the ForwardKinematics RPC
-    if (!vkc_files.empty()) {
-      return Fail(absl::InvalidArgumentError(
-          "fk --server takes a robot file; --vkc is local only (drop --server)"));
-    }
-    automoma::Client client(options);
-    const absl::Status status =
-        automoma::cli::ForwardKinematicsOnServer(client, {source.file, fk_joints, fk_links}, std::cout);
-    return status.ok() ? 0 : Fail(status);
+int RunDatasetGenerate(CommandLine& c) {
+  if (*c.generate_seed_option) c.generate_args.seed = c.generate_seed;
+  if (!c.generate_local) {  // server mode: the GenerateDataset RPC
+    automoma::Client client(c.options);
+    return Exit(automoma::cli::RunGenerateOnServer(client, c.generate_args, std::cout, std::cerr));
   }
-  if (*inspect || *fk) {
-    if (vkc_files.size() == 2) {
-      source.vkc_robot = vkc_files[0];
-      source.vkc_object = vkc_files[1];
-    } else if (source.file.empty()) {
-      return Fail(absl::InvalidArgumentError("give a URDF/robot YAML file, or --vkc ROBOT.yaml OBJECT.yaml"));
-    }
-    const absl::Status status = *inspect ? automoma::cli::Inspect(source, std::cout)
-                                         : automoma::cli::ForwardKinematicsJson(source, fk_joints, fk_links, std::cout);
-    return status.ok() ? 0 : Fail(status);
-  }
+  return Exit(automoma::cli::RunGenerate(c.generate_args, std::cout, std::cerr));
+}
 
-  automoma::Client client(options);
-  if (*info) {
-    auto result = client.GetServerInfo();
-    if (!result.ok()) return Fail(result.status());
-    std::string json;
-    google::protobuf::util::JsonPrintOptions print;
-    print.add_whitespace = true;
-    print.preserve_proto_field_names = true;
-    (void)google::protobuf::util::MessageToJsonString(*result, &json, print);
-    std::cout << json;
-    return 0;
+bool FkOnServerSelected(const CommandLine& c) { return *c.fk && c.server_option->count() > 0; }
+
+int RunFkOnServer(CommandLine& c) {  // the ForwardKinematics RPC
+  if (!c.vkc_files.empty()) {
+    return Fail(absl::InvalidArgumentError("fk --server takes a robot file; --vkc is local only (drop --server)"));
   }
-  if (*health) {
-    auto result = client.CheckHealth(health_service);
-    if (!result.ok()) return Fail(result.status());
-    const char* names[] = {"SERVING", "NOT_SERVING", "SERVICE_UNKNOWN"};
-    std::cout << names[static_cast<int>(*result)] << "\n";
-    return *result == automoma::HealthState::kServing ? 0 : 3;
+  automoma::Client client(c.options);
+  return Exit(automoma::cli::ForwardKinematicsOnServer(client, {c.source.file, c.fk_joints, c.fk_links}, std::cout));
+}
+
+int RunInspectOrFk(CommandLine& c) {
+  if (c.vkc_files.size() == 2) {
+    c.source.vkc_robot = c.vkc_files[0];
+    c.source.vkc_object = c.vkc_files[1];
+  } else if (c.source.file.empty()) {
+    return Fail(absl::InvalidArgumentError("give a URDF/robot YAML file, or --vkc ROBOT.yaml OBJECT.yaml"));
   }
-  if (*load || *cache || *evict) {
-    auto print = [](const google::protobuf::Message& message) {
-      std::string json;
-      google::protobuf::util::JsonPrintOptions options;
-      options.add_whitespace = true;
-      options.preserve_proto_field_names = true;
-      (void)google::protobuf::util::MessageToJsonString(message, &json, options);
-      std::cout << json;
-    };
-    if (*load) {
-      const std::string path = std::filesystem::absolute(load_path).lexically_normal().string();
-      absl::Status status;
-      if (load_kind == "robot") {
-        auto r = client.LoadRobot(path);
-        status = r.status();
-        if (r.ok()) print(*r);
-      } else if (load_kind == "object") {
-        auto r = client.LoadObject(path);
-        status = r.status();
-        if (r.ok()) print(*r);
-      } else {
-        auto r = client.LoadScene(path);
-        status = r.status();
-        if (r.ok()) print(*r);
-      }
-      return status.ok() ? 0 : Fail(status);
-    }
-    if (*cache) {
-      automoma::v1::ListCacheRequest request;
-      request.set_kind(cache_kind);
-      auto r = client.Call(client.stub(), &automoma::v1::Planner::Stub::ListCache, request);
-      if (!r.ok()) return Fail(r.status());
-      print(*r);
-      return 0;
-    }
-    if (evict_ids.empty() && !evict_all) return Fail(absl::InvalidArgumentError("give entry ids or --all"));
-    automoma::v1::EvictRequest request;
-    for (const std::string& id : evict_ids) request.add_ids(id);
-    request.set_all(evict_all);
-    auto r = client.Call(client.stub(), &automoma::v1::Planner::Stub::Evict, request);
-    if (!r.ok()) return Fail(r.status());
-    print(*r);
-    return 0;
+  return Exit(*c.inspect ? automoma::cli::Inspect(c.source, std::cout)
+                         : automoma::cli::ForwardKinematicsJson(c.source, c.fk_joints, c.fk_links, std::cout));
+}
+
+// ---------------------------------------------------------------- commands on the server
+int RunInfo(CommandLine&, automoma::Client& client) {
+  auto result = client.GetServerInfo();
+  if (!result.ok()) return Fail(result.status());
+  PrintJson(*result);
+  return 0;
+}
+
+int RunHealth(CommandLine& c, automoma::Client& client) {
+  auto result = client.CheckHealth(c.health_service);
+  if (!result.ok()) return Fail(result.status());
+  const char* names[] = {"SERVING", "NOT_SERVING", "SERVICE_UNKNOWN"};
+  std::cout << names[static_cast<int>(*result)] << "\n";
+  return *result == automoma::HealthState::kServing ? 0 : 3;
+}
+
+int RunLoad(CommandLine& c, automoma::Client& client) {
+  const std::string path = std::filesystem::absolute(c.load_path).lexically_normal().string();
+  absl::Status status;
+  if (c.load_kind == "robot") {
+    auto r = client.LoadRobot(path);
+    status = r.status();
+    if (r.ok()) PrintJson(*r);
+  } else if (c.load_kind == "object") {
+    auto r = client.LoadObject(path);
+    status = r.status();
+    if (r.ok()) PrintJson(*r);
+  } else {
+    auto r = client.LoadScene(path);
+    status = r.status();
+    if (r.ok()) PrintJson(*r);
   }
-  if (*vkc) {
-    const absl::Status status = automoma::cli::BuildVkcCommand(client, vkc_source, std::cout);
-    return status.ok() ? 0 : Fail(status);
-  }
-  if (*ik) {
-    bool solved = false;
-    const absl::Status status = automoma::cli::SolveIkCommand(client, ik_command, std::cout, &solved);
-    if (!status.ok()) return Fail(status);
-    return solved ? 0 : 4;
-  }
-  if (*plan || *validate) {
-    validate_command.check_limits = !no_limits;
-    validate_command.check_collision = !no_collision;
-    bool ok = false;
-    const absl::Status status = *plan ? automoma::cli::PlanCommandRun(client, plan_command, std::cout, &ok)
-                                      : automoma::cli::ValidateCommandRun(client, validate_command, std::cout, &ok);
-    if (!status.ok()) return Fail(status);
-    return ok ? 0 : 4;
-  }
-  if (*metrics) {
-    auto body = automoma::HttpGet(metrics_address, "/metrics");
-    if (!body.ok()) return Fail(body.status());
-    std::istringstream lines(*body);
-    for (std::string line; std::getline(lines, line);) {
-      if (metrics_grep.empty() || line.rfind(metrics_grep, 0) == 0) std::cout << line << "\n";
-    }
-    return 0;
+  return Exit(status);
+}
+
+int RunCache(CommandLine& c, automoma::Client& client) {
+  automoma::v1::ListCacheRequest request;
+  request.set_kind(c.cache_kind);
+  auto r = client.Call(client.stub(), &automoma::v1::Planner::Stub::ListCache, request);
+  if (!r.ok()) return Fail(r.status());
+  PrintJson(*r);
+  return 0;
+}
+
+int RunEvict(CommandLine& c, automoma::Client& client) {
+  if (c.evict_ids.empty() && !c.evict_all) return Fail(absl::InvalidArgumentError("give entry ids or --all"));
+  automoma::v1::EvictRequest request;
+  for (const std::string& id : c.evict_ids) request.add_ids(id);
+  request.set_all(c.evict_all);
+  auto r = client.Call(client.stub(), &automoma::v1::Planner::Stub::Evict, request);
+  if (!r.ok()) return Fail(r.status());
+  PrintJson(*r);
+  return 0;
+}
+
+int RunVkc(CommandLine& c, automoma::Client& client) {
+  return Exit(automoma::cli::BuildVkcCommand(client, c.vkc_source, std::cout));
+}
+
+int RunIk(CommandLine& c, automoma::Client& client) {
+  bool solved = false;
+  const absl::Status status = automoma::cli::SolveIkCommand(client, c.ik_command, std::cout, &solved);
+  if (!status.ok()) return Fail(status);
+  return solved ? 0 : 4;
+}
+
+int RunPlanOrValidate(CommandLine& c, automoma::Client& client) {
+  c.validate_command.check_limits = !c.no_limits;
+  c.validate_command.check_collision = !c.no_collision;
+  bool ok = false;
+  const absl::Status status = *c.plan ? automoma::cli::PlanCommandRun(client, c.plan_command, std::cout, &ok)
+                                      : automoma::cli::ValidateCommandRun(client, c.validate_command, std::cout, &ok);
+  if (!status.ok()) return Fail(status);
+  return ok ? 0 : 4;
+}
+
+int RunMetrics(CommandLine& c, automoma::Client&) {
+  auto body = automoma::HttpGet(c.metrics_address, "/metrics");
+  if (!body.ok()) return Fail(body.status());
+  std::istringstream lines(*body);
+  for (std::string line; std::getline(lines, line);) {
+    if (c.metrics_grep.empty() || line.rfind(c.metrics_grep, 0) == 0) std::cout << line << "\n";
   }
   return 0;
+}
+
+// The commands in the order they are tried: the first selected one runs.
+// Local ones first (fk goes to the server only with --server); the others
+// share one client of the server.
+struct LocalCommand {
+  bool (*selected)(const CommandLine&);
+  int (*run)(CommandLine&);
+};
+struct ServerCommand {
+  bool (*selected)(const CommandLine&);
+  int (*run)(CommandLine&, automoma::Client&);
+};
+
+constexpr LocalCommand kLocalCommands[] = {
+    {[](const CommandLine& c) { return static_cast<bool>(*c.scene_generate); }, RunSceneGenerate},
+    {[](const CommandLine& c) { return static_cast<bool>(*c.generate); }, RunDatasetGenerate},
+    {FkOnServerSelected, RunFkOnServer},
+    {[](const CommandLine& c) { return *c.inspect || *c.fk; }, RunInspectOrFk},
+};
+
+constexpr ServerCommand kServerCommands[] = {
+    {[](const CommandLine& c) { return static_cast<bool>(*c.info); }, RunInfo},
+    {[](const CommandLine& c) { return static_cast<bool>(*c.health); }, RunHealth},
+    {[](const CommandLine& c) { return static_cast<bool>(*c.load); }, RunLoad},
+    {[](const CommandLine& c) { return static_cast<bool>(*c.cache); }, RunCache},
+    {[](const CommandLine& c) { return static_cast<bool>(*c.evict); }, RunEvict},
+    {[](const CommandLine& c) { return static_cast<bool>(*c.vkc); }, RunVkc},
+    {[](const CommandLine& c) { return static_cast<bool>(*c.ik); }, RunIk},
+    {[](const CommandLine& c) { return *c.plan || *c.validate; }, RunPlanOrValidate},
+    {[](const CommandLine& c) { return static_cast<bool>(*c.metrics); }, RunMetrics},
+};
+
+int Dispatch(CommandLine& c) {
+  for (const LocalCommand& command : kLocalCommands) {
+    if (command.selected(c)) return command.run(c);
+  }
+  automoma::Client client(c.options);
+  for (const ServerCommand& command : kServerCommands) {
+    if (command.selected(c)) return command.run(c, client);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CommandLine command_line;
+  DefineCommandLine(command_line);
+  CLI::App& app = command_line.app;
+  CLI11_PARSE(app, argc, argv);
+  return Dispatch(command_line);
 }
