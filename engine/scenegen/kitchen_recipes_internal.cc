@@ -201,7 +201,8 @@ RunSpan LayRun(const RunRecipe& run, const std::vector<Piece>& pieces, const Obj
 // The island: a worktop of its own.
 void LayIsland(const BoxRecipe& island, KitchenLayout& L) {
   Stream& rng = L.rng();
-  // (The size's two draws in one constructor call, as the kitchens were first generated with.)
+  // Both draws in one constructor call, as before: C++ leaves their order open, and the committed
+  // scenes hold the order this compiler picks (see also FreeStanding, WorktopClutter).
   const Eigen::Vector3d size = Eigen::Vector3d(rng.Cm(island.x.lo, island.x.hi), rng.Cm(island.y.lo, island.y.hi),
                                                kIslandHeight);
   if (!L.FreeStanding("island", size, 0, island.clearance, false, {"island", "counter"})) {
