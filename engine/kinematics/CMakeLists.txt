@@ -13,5 +13,5 @@ foreach(src IN ITEMS model.cc robot.cc)
 endforeach()
 add_library(automoma_kinematics STATIC ${automoma_kinematics_sources})
 target_link_libraries(automoma_kinematics
-  PUBLIC automoma_common
+  PUBLIC automoma_common automoma_files automoma_yaml
   PRIVATE urdfdom::urdfdom_model yaml-cpp Threads::Threads)

@@ -79,6 +79,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "engine/common/file_access.h"
 #include "engine/kinematics/kinematic_tree.h"
 #include "engine/kinematics/model.h"
 #include "engine/kinematics/urdf_loader.h"
@@ -132,10 +133,11 @@ struct CuroboCspace {
   std::map<std::string, double> lock_joints;
 };
 
-/// Reads the cspace block. Errors: NotFound (file), InvalidArgument (no
-/// cspace block, no joint_names, a list whose length differs from
-/// joint_names, non-numbers; messages give the YAML line).
-absl::StatusOr<CuroboCspace> ReadCuroboCspace(const std::string& path);
+/// Reads the cspace block, through `files` (file_access.h; null = every
+/// path). Errors: NotFound (file), the resolver's PermissionDenied,
+/// InvalidArgument (no cspace block, no joint_names, a list whose length
+/// differs from joint_names, non-numbers; "<file>:<line>: <key>: ...").
+absl::StatusOr<CuroboCspace> ReadCuroboCspace(const std::string& path, const FileResolver* files = nullptr);
 
 struct MountConfig {
   std::string parent_link;
@@ -218,13 +220,17 @@ struct RobotDescription {
   std::vector<std::string> warnings;    // loader warnings + assembly notes
 };
 
-/// Parses robot-config YAML text; relative paths against `base_dir`.
-/// Errors: InvalidArgument naming the key and its line.
+/// Parses robot-config YAML text; relative paths against `base_dir`. Opens
+/// no file. Errors: InvalidArgument "<source>:<line>: <key>: <problem>".
 absl::StatusOr<RobotConfig> ParseRobotConfig(const std::string& yaml_text, const std::string& base_dir,
                                              const std::string& source = "<string>");
 
-/// Reads a robot config file. Errors: NotFound, InvalidArgument.
-absl::StatusOr<RobotConfig> ReadRobotConfigFile(const std::string& path);
+/// Reads a robot config file through `files` (file_access.h; null = every
+/// path) and sets urdf_options.files = files, so AssembleRobot opens every
+/// file the config names (URDFs and their meshes, SRDF, cuRobo YAML, package
+/// roots) through the same resolver. Errors: NotFound, InvalidArgument, the
+/// resolver's PermissionDenied.
+absl::StatusOr<RobotConfig> ReadRobotConfigFile(const std::string& path, const FileResolver* files = nullptr);
 
 /// The robot's TCP pose in the grasped link H for a grasp written in the
 /// project's convention (object YAML X_HandleTcp = X_HG): X_HG · X_GT.
@@ -244,13 +250,16 @@ bool IsBareUrdf(const std::string& path_or_text);
 RobotConfig BareUrdfRobotConfig(const std::string& path_or_text);
 
 /// Loads the URDF(s), composes them, inserts the virtual base, reads the
-/// cuRobo cspace, applies the precedence above and compiles the Model.
-/// Errors: those of the loader and CompileModel, and InvalidArgument for an
-/// unknown end-effector link, a map key that is not a DoF, a non-positive
-/// weight or limit, a retract value outside the limits.
+/// cuRobo cspace, applies the precedence above and compiles the Model. Every
+/// file is opened through config.urdf_options.files (null = every path); the
+/// package_roots folders must pass it too.
+/// Errors: those of the loader and CompileModel, the resolver's
+/// PermissionDenied, and InvalidArgument for an unknown end-effector link, a
+/// map key that is not a DoF, a non-positive weight or limit, a retract
+/// value outside the limits.
 absl::StatusOr<RobotDescription> AssembleRobot(const RobotConfig& config);
 
-/// ReadRobotConfigFile + AssembleRobot.
-absl::StatusOr<RobotDescription> LoadRobotConfig(const std::string& path);
+/// ReadRobotConfigFile + AssembleRobot, every file through `files`.
+absl::StatusOr<RobotDescription> LoadRobotConfig(const std::string& path, const FileResolver* files = nullptr);
 
 }  // namespace automoma

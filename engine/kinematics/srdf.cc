@@ -1,9 +1,9 @@
 #include "engine/kinematics/srdf.h"
 
-#include <fstream>
-#include <sstream>
+#include <filesystem>
 
 #include "absl/strings/str_cat.h"
+#include "engine/common/status_macros.h"
 #include "engine/kinematics/xml_scan_internal.h"
 
 namespace automoma {
@@ -30,12 +30,11 @@ absl::StatusOr<std::vector<DisabledCollision>> ParseSrdfDisabledCollisions(const
   return out;
 }
 
-absl::StatusOr<std::vector<DisabledCollision>> ReadSrdfDisabledCollisions(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return absl::NotFoundError(absl::StrCat("SRDF '", path, "' not found"));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ParseSrdfDisabledCollisions(ss.str(), path);
+absl::StatusOr<std::vector<DisabledCollision>> ReadSrdfDisabledCollisions(const std::string& path,
+                                                                          const FileResolver* files) {
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::filesystem::path resolved, ResolveFile(files, path, "SRDF"));
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::string text, ReadFile(resolved, "SRDF"));
+  return ParseSrdfDisabledCollisions(text, path);
 }
 
 }  // namespace automoma

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "engine/common/file_access.h"
 
 namespace automoma {
 
@@ -21,7 +22,9 @@ struct DisabledCollision {
 /// <robot>, or an entry without link1/link2 (naming its line).
 absl::StatusOr<std::vector<DisabledCollision>> ParseSrdfDisabledCollisions(const std::string& srdf_text,
                                                                            const std::string& source = "<string>");
-/// Reads an SRDF file. NotFound when absent, else as above.
-absl::StatusOr<std::vector<DisabledCollision>> ReadSrdfDisabledCollisions(const std::string& path);
+/// Reads an SRDF file through `files` (file_access.h; null = every path).
+/// NotFound when absent, the resolver's PermissionDenied, else as above.
+absl::StatusOr<std::vector<DisabledCollision>> ReadSrdfDisabledCollisions(const std::string& path,
+                                                                          const FileResolver* files = nullptr);
 
 }  // namespace automoma

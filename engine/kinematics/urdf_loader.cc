@@ -19,6 +19,7 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "engine/common/file_access.h"
 #include "engine/common/status_macros.h"
 #include "engine/kinematics/xml_scan_internal.h"
 
@@ -31,15 +32,6 @@ using internal::XmlDocument;
 using internal::XmlElement;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-absl::StatusOr<std::string> ReadTextFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return absl::NotFoundError(absl::StrCat("cannot open '", path, "'"));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return absl::DataLossError(absl::StrCat("error reading '", path, "'"));
-  return ss.str();
-}
 
 // Number attributes checked (and comma-repaired) per element tag; `count` is
 // how many numbers the attribute holds.
@@ -181,7 +173,20 @@ class UrdfReader {
     return -1;
   }
 
+  // Root element, unique link and joint names, link elements, joints, one
+  // tree, mimic references.
   absl::Status CheckStructure() {
+    AUTOMOMA_RETURN_IF_ERROR(IndexTopLevel());
+    for (int l : link_order_) AUTOMOMA_RETURN_IF_ERROR(CheckLinkElements(l));
+    ParentMaps parents;
+    for (int j : joint_order_) AUTOMOMA_RETURN_IF_ERROR(CheckJoint(j, parents));
+    AUTOMOMA_RETURN_IF_ERROR(CheckOneTree(parents));
+    for (int j : joint_order_) AUTOMOMA_RETURN_IF_ERROR(CheckMimic(j));
+    return absl::OkStatus();
+  }
+
+  // The <robot> root and its named <link>/<joint> children, in file order.
+  absl::Status IndexTopLevel() {
     const XmlElement& root = doc_.elements[0];
     if (root.tag != "robot") {
       return absl::InvalidArgumentError(absl::StrCat(source_, ": not a URDF: the root element is <", root.tag,
@@ -202,88 +207,95 @@ class UrdfReader {
     if (link_order_.empty()) {
       return absl::InvalidArgumentError(absl::StrCat(source_, ": <robot> (line ", root.line, ") has no <link>"));
     }
-    for (int l : link_order_) AUTOMOMA_RETURN_IF_ERROR(CheckLinkElements(l));
+    return absl::OkStatus();
+  }
 
-    std::unordered_map<std::string, int> parent_joint_of;  // child link → joint element
-    std::unordered_map<std::string, std::string> parent_link_of;
-    for (int j : joint_order_) {
-      const XmlElement& el = doc_.elements[j];
-      const XmlAttribute* type = el.Find("type");
-      if (!type) return Invalid(j, "joint without a type");
-      const std::string& t = type->value;
-      if (t == "floating" || t == "planar") {
-        return Invalid(j, absl::StrCat(t, " joints are not supported (use fixed, revolute, continuous or "
-                                          "prismatic; robot assembly inserts the planar virtual base)"));
-      }
-      if (t != "fixed" && t != "revolute" && t != "continuous" && t != "prismatic") {
-        return Invalid(j, absl::StrCat("unknown joint type '", t, "'"));
-      }
-      std::string link_names[2];
-      const char* roles[2] = {"parent", "child"};
-      for (int r = 0; r < 2; ++r) {
-        const int e = Child(j, roles[r]);
-        const XmlAttribute* link = e >= 0 ? doc_.elements[e].Find("link") : nullptr;
-        if (!link || link->value.empty()) return Invalid(j, absl::StrCat("no <", roles[r], " link=...>"));
-        if (!link_elements_.contains(link->value)) {
-          return Invalid(j, absl::StrCat(roles[r], " link '", link->value, "' is not defined"));
-        }
-        link_names[r] = link->value;
-      }
-      if (link_names[0] == link_names[1]) {
-        return Invalid(j, absl::StrCat("parent and child are the same link '", link_names[0], "'"));
-      }
-      if (auto [it, inserted] = parent_joint_of.emplace(link_names[1], j); !inserted) {
-        return Invalid(j, absl::StrCat("link '", link_names[1], "' is already the child of ",
-                                       Describe(it->second), "; a link has one parent joint"));
-      }
-      parent_link_of[link_names[1]] = link_names[0];
+  struct ParentMaps {
+    std::unordered_map<std::string, int> joint_of;          // child link → joint element
+    std::unordered_map<std::string, std::string> link_of;   // child link → parent link
+  };
 
-      if (t == "revolute" || t == "prismatic") {
-        const int limit = Child(j, "limit");
-        if (limit < 0) return Invalid(j, absl::StrCat(t, " joint without <limit>"));
-        for (const char* required : {"effort", "velocity"}) {
-          if (!doc_.elements[limit].Find(required)) {
-            return Invalid(limit, absl::StrCat("<limit> without '", required, "'"));
-          }
+  // Type, parent/child links (one parent joint per link), limits, axis.
+  absl::Status CheckJoint(int j, ParentMaps& parents) const {
+    const XmlElement& el = doc_.elements[j];
+    const XmlAttribute* type = el.Find("type");
+    if (!type) return Invalid(j, "joint without a type");
+    const std::string& t = type->value;
+    if (t == "floating" || t == "planar") {
+      return Invalid(j, absl::StrCat(t, " joints are not supported (use fixed, revolute, continuous or "
+                                        "prismatic; robot assembly inserts the planar virtual base)"));
+    }
+    if (t != "fixed" && t != "revolute" && t != "continuous" && t != "prismatic") {
+      return Invalid(j, absl::StrCat("unknown joint type '", t, "'"));
+    }
+    std::string link_names[2];
+    const char* roles[2] = {"parent", "child"};
+    for (int r = 0; r < 2; ++r) {
+      const int e = Child(j, roles[r]);
+      const XmlAttribute* link = e >= 0 ? doc_.elements[e].Find("link") : nullptr;
+      if (!link || link->value.empty()) return Invalid(j, absl::StrCat("no <", roles[r], " link=...>"));
+      if (!link_elements_.contains(link->value)) {
+        return Invalid(j, absl::StrCat(roles[r], " link '", link->value, "' is not defined"));
+      }
+      link_names[r] = link->value;
+    }
+    if (link_names[0] == link_names[1]) {
+      return Invalid(j, absl::StrCat("parent and child are the same link '", link_names[0], "'"));
+    }
+    if (auto [it, inserted] = parents.joint_of.emplace(link_names[1], j); !inserted) {
+      return Invalid(j, absl::StrCat("link '", link_names[1], "' is already the child of ", Describe(it->second),
+                                     "; a link has one parent joint"));
+    }
+    parents.link_of[link_names[1]] = link_names[0];
+
+    if (t == "revolute" || t == "prismatic") {
+      const int limit = Child(j, "limit");
+      if (limit < 0) return Invalid(j, absl::StrCat(t, " joint without <limit>"));
+      for (const char* required : {"effort", "velocity"}) {
+        if (!doc_.elements[limit].Find(required)) {
+          return Invalid(limit, absl::StrCat("<limit> without '", required, "'"));
         }
       }
-      if (t != "fixed") {
-        if (const int axis = Child(j, "axis"); axis >= 0) {
-          if (const XmlAttribute* xyz = doc_.elements[axis].Find("xyz")) {
-            std::vector<double> v;
-            std::string bad;
-            std::string value = xyz->value;
-            std::replace(value.begin(), value.end(), ',', ' ');
-            if (ParseNumbers(value, v, bad) && v.size() == 3 && std::isfinite(v[0]) && std::isfinite(v[1]) &&
-                std::isfinite(v[2]) && v[0] == 0 && v[1] == 0 && v[2] == 0) {
-              return Invalid(axis, "zero joint axis");
-            }
+    }
+    if (t != "fixed") {
+      if (const int axis = Child(j, "axis"); axis >= 0) {
+        if (const XmlAttribute* xyz = doc_.elements[axis].Find("xyz")) {
+          std::vector<double> v;
+          std::string bad;
+          std::string value = xyz->value;
+          std::replace(value.begin(), value.end(), ',', ' ');
+          if (ParseNumbers(value, v, bad) && v.size() == 3 && std::isfinite(v[0]) && std::isfinite(v[1]) &&
+              std::isfinite(v[2]) && v[0] == 0 && v[1] == 0 && v[2] == 0) {
+            return Invalid(axis, "zero joint axis");
           }
         }
       }
     }
+    return absl::OkStatus();
+  }
 
-    // Roots and cycles.
+  // No cycles and exactly one root link; sets root_link_.
+  absl::Status CheckOneTree(const ParentMaps& parents) {
     std::vector<int> roots;
     for (int l : link_order_) {
-      if (!parent_joint_of.contains(doc_.elements[l].Find("name")->value)) roots.push_back(l);
+      if (!parents.joint_of.contains(doc_.elements[l].Find("name")->value)) roots.push_back(l);
     }
     // A link is in (or below) a cycle if walking up its parents never reaches a root.
     for (int l : link_order_) {
       std::string link = doc_.elements[l].Find("name")->value;
       std::set<std::string> seen;
-      while (parent_link_of.contains(link)) {
+      while (parents.link_of.contains(link)) {
         if (!seen.insert(link).second) {
           std::vector<std::string> cycle;
           std::string at = link;
           do {
-            cycle.push_back(Describe(parent_joint_of.at(at)));
-            at = parent_link_of.at(at);
+            cycle.push_back(Describe(parents.joint_of.at(at)));
+            at = parents.link_of.at(at);
           } while (at != link);
           return absl::InvalidArgumentError(
               absl::StrCat(source_, ": kinematic cycle through ", absl::StrJoin(cycle, ", ")));
         }
-        link = parent_link_of.at(link);
+        link = parents.link_of.at(link);
       }
     }
     if (roots.size() != 1) {
@@ -293,29 +305,30 @@ class UrdfReader {
                                                      absl::StrJoin(names, ", "), "; a URDF must form one tree"));
     }
     root_link_ = doc_.elements[roots[0]].Find("name")->value;
+    return absl::OkStatus();
+  }
 
-    // Mimic references.
-    for (int j : joint_order_) {
-      const int mimic = Child(j, "mimic");
-      if (mimic < 0) continue;
-      const XmlAttribute* target = doc_.elements[mimic].Find("joint");
-      if (!target || target->value.empty()) return Invalid(mimic, "<mimic> without 'joint'");
-      auto it = joint_elements_.find(target->value);
-      if (it == joint_elements_.end()) {
-        return Invalid(mimic, absl::StrCat("mimics joint '", target->value, "', which is not defined"));
-      }
-      if (doc_.elements[j].Find("type")->value == "fixed") return Invalid(mimic, "a fixed joint cannot mimic");
-      if (doc_.elements[it->second].Find("type")->value == "fixed") {
-        return Invalid(mimic, absl::StrCat("mimics fixed joint '", target->value, "'"));
-      }
-      std::set<int> seen = {j};
-      for (int at = it->second; at >= 0;) {
-        if (!seen.insert(at).second) return Invalid(mimic, "mimic joints form a cycle");
-        const int m = Child(at, "mimic");
-        const XmlAttribute* next = m >= 0 ? doc_.elements[m].Find("joint") : nullptr;
-        auto nit = next ? joint_elements_.find(next->value) : joint_elements_.end();
-        at = nit == joint_elements_.end() ? -1 : nit->second;
-      }
+  // A <mimic> names a defined, non-fixed joint and mimic chains have no cycle.
+  absl::Status CheckMimic(int j) const {
+    const int mimic = Child(j, "mimic");
+    if (mimic < 0) return absl::OkStatus();
+    const XmlAttribute* target = doc_.elements[mimic].Find("joint");
+    if (!target || target->value.empty()) return Invalid(mimic, "<mimic> without 'joint'");
+    auto it = joint_elements_.find(target->value);
+    if (it == joint_elements_.end()) {
+      return Invalid(mimic, absl::StrCat("mimics joint '", target->value, "', which is not defined"));
+    }
+    if (doc_.elements[j].Find("type")->value == "fixed") return Invalid(mimic, "a fixed joint cannot mimic");
+    if (doc_.elements[it->second].Find("type")->value == "fixed") {
+      return Invalid(mimic, absl::StrCat("mimics fixed joint '", target->value, "'"));
+    }
+    std::set<int> seen = {j};
+    for (int at = it->second; at >= 0;) {
+      if (!seen.insert(at).second) return Invalid(mimic, "mimic joints form a cycle");
+      const int m = Child(at, "mimic");
+      const XmlAttribute* next = m >= 0 ? doc_.elements[m].Find("joint") : nullptr;
+      auto nit = next ? joint_elements_.find(next->value) : joint_elements_.end();
+      at = nit == joint_elements_.end() ? -1 : nit->second;
     }
     return absl::OkStatus();
   }
@@ -461,7 +474,9 @@ class UrdfReader {
           return absl::OkStatus();
         }
         const std::string what = absl::StrCat("mesh '", m.filename, "': ", problem.message());
-        if (options_.missing_mesh == MissingMeshPolicy::kError) {
+        // A refused mesh is an error under every policy: the policy is for missing files.
+        if (options_.missing_mesh == MissingMeshPolicy::kError ||
+            problem.code() == absl::StatusCode::kPermissionDenied) {
           return absl::Status(problem.code(), absl::StrCat(source_, ": ", DescribeNested(element), ": ", what));
         }
         if (options_.missing_mesh == MissingMeshPolicy::kWarn) Warn(element, what);
@@ -471,9 +486,14 @@ class UrdfReader {
     return Invalid(element, "unknown geometry type");
   }
 
+  // ResolveMeshUri, then the file resolver (options.files) on the result.
   absl::StatusOr<std::string> ResolveCached(const std::string& uri) {
     if (auto it = resolved_.find(uri); it != resolved_.end()) return it->second;
     absl::StatusOr<std::string> path = ResolveMeshUri(uri, base_dir_, options_);
+    if (path.ok() && options_.files != nullptr) {
+      absl::StatusOr<fs::path> allowed = options_.files->Resolve(*path, "mesh file");
+      path = allowed.ok() ? absl::StatusOr<std::string>(allowed->string()) : allowed.status();
+    }
     resolved_.emplace(uri, path);
     return path;
   }
@@ -578,11 +598,12 @@ class UrdfReader {
   std::unordered_map<std::string, absl::StatusOr<std::string>> resolved_;
 };
 
-// <name> of a package.xml, or "" when unreadable.
-std::string PackageXmlName(const fs::path& package_xml) {
+// <name> of a package.xml, or "" when unreadable or refused by `files`
+// (discovery probes the URDF's ancestors; a refused one is not the package).
+std::string PackageXmlName(const fs::path& package_xml, const FileResolver* files) {
   std::error_code ec;
   if (!fs::is_regular_file(package_xml, ec)) return "";
-  absl::StatusOr<std::string> text = ReadTextFile(package_xml.string());
+  absl::StatusOr<std::string> text = ReadFile(package_xml, "package.xml", files);
   if (!text.ok()) return "";
   std::string s = *std::move(text);
   for (size_t a; (a = s.find("<!--")) != std::string::npos;) {
@@ -617,8 +638,10 @@ absl::StatusOr<std::string> ResolveMeshUri(std::string_view uri_in, const std::s
     }
     if (options.discover_packages && !base_dir.empty()) {
       for (fs::path at = fs::absolute(fs::path(base_dir), ec).lexically_normal();; at = at.parent_path()) {
-        if (PackageXmlName(at / "package.xml") == name) return (at / rest).lexically_normal().string();
-        if (PackageXmlName(at / name / "package.xml") == name) return (at / name / rest).lexically_normal().string();
+        if (PackageXmlName(at / "package.xml", options.files) == name) return (at / rest).lexically_normal().string();
+        if (PackageXmlName(at / name / "package.xml", options.files) == name) {
+          return (at / name / rest).lexically_normal().string();
+        }
         if (at == at.parent_path() || at.empty()) break;
       }
     }
@@ -647,9 +670,11 @@ absl::StatusOr<std::string> ResolveMeshUri(std::string_view uri_in, const std::s
 }
 
 absl::StatusOr<KinematicTree> LoadUrdfFile(const std::string& path, const UrdfLoadOptions& options) {
-  AUTOMOMA_ASSIGN_OR_RETURN(std::string text, ReadTextFile(path));
+  AUTOMOMA_ASSIGN_OR_RETURN(const fs::path resolved, ResolveFile(options.files, path, "URDF"));
+  AUTOMOMA_ASSIGN_OR_RETURN(std::string text, ReadFile(resolved, "URDF"));
   std::error_code ec;
-  const std::string base_dir = fs::absolute(fs::path(path), ec).parent_path().string();
+  // Relative meshes resolve against the folder of the file actually read.
+  const std::string base_dir = fs::absolute(resolved, ec).parent_path().string();
   return UrdfReader(path, base_dir, options).Load(text);
 }
 

@@ -52,6 +52,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "engine/common/file_access.h"
 #include "engine/kinematics/kinematic_tree.h"
 
 namespace automoma {
@@ -72,11 +73,19 @@ struct UrdfLoadOptions {
   MissingMeshPolicy missing_mesh = MissingMeshPolicy::kError;
   /// When false, <visual> elements are skipped (their meshes are not resolved).
   bool load_visuals = true;
+  /// Which files may be opened (file_access.h); null = every path. Asked for
+  /// the URDF, every package.xml read by discovery (a refused one is skipped)
+  /// and every resolved mesh path, which becomes what the resolver returns; a
+  /// refused mesh is an error whatever missing_mesh says. Loaders that take
+  /// UrdfLoadOptions (robot, object and scene configs) use it for their own
+  /// files too. Not owned; must outlive the load.
+  const FileResolver* files = nullptr;
 };
 
-/// Reads and loads the URDF file at `path`; relative meshes resolve against
-/// its folder. Errors: NotFound (file, package, mesh), InvalidArgument
-/// (malformed URDF, see above). Messages start with the file name.
+/// Reads and loads the URDF file at `path` (through options.files); relative
+/// meshes resolve against its folder. Errors: NotFound (file, package, mesh),
+/// InvalidArgument (malformed URDF, see above), the resolver's
+/// PermissionDenied. Messages start with the file name.
 absl::StatusOr<KinematicTree> LoadUrdfFile(const std::string& path, const UrdfLoadOptions& options = {});
 
 /// Loads URDF text. `base_dir` is the folder that relative mesh paths and

@@ -342,11 +342,11 @@ TEST(CuroboCspaceTest, V1StyleListsAndErrors) {
 )");
   EXPECT_THAT(ReadCuroboCspace(short_list),
               StatusIs(absl::StatusCode::kInvalidArgument,
-                       HasSubstr("'cspace.null_space_weight' (line 5): expected 2 numbers, found 1")));
+                       HasSubstr("short.yml:5: cspace.null_space_weight: expected 2 numbers, found 1")));
   const std::string none = dir.Write("none.yml", "robot_cfg: {kinematics: {}}\n");
   EXPECT_THAT(ReadCuroboCspace(none), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("no robot_cfg.kinematics.cspace")));
   EXPECT_THAT(ReadCuroboCspace(dir.Write("bad.yml", "robot_cfg: [unclosed\n")),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("not valid YAML")));
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("malformed YAML")));
   EXPECT_THAT(ReadCuroboCspace("/nonexistent/x.yml"), StatusIs(absl::StatusCode::kNotFound, HasSubstr("x.yml")));
 }
 
@@ -365,16 +365,17 @@ TEST(RobotConfigTest, ErrorsNameTheKeyAndLine) {
     bool parse_error;  // from ParseRobotConfig (else from AssembleRobot)
   };
   const std::vector<Case> cases = {
-      {"unknown key", head + "jiont_weights: {a: 1}\n", "'jiont_weights' (line 3): unknown key", true},
+      {"unknown key", head + "jiont_weights: {a: 1}\n", "robot.yaml:3: unknown key 'jiont_weights'", true},
       {"no end effector", "urdf: x.urdf\n", "'end_effector_link'", true},
       {"urdf and base_urdf", head + "base_urdf: b.urdf\n", "give either 'urdf' or both 'base_urdf' and 'arm_urdf'", true},
       {"mount missing", "base_urdf: b.urdf\narm_urdf: a.urdf\nend_effector_link: e\n", "'mount'", true},
-      {"bad range", head + "virtual_base: {x: [1, -1]}\n", "'virtual_base.x' (line 3): lower 1 > upper -1", true},
+      {"bad range", head + "virtual_base: {x: [1, -1]}\n", "robot.yaml:3: virtual_base.x: lower 1 > upper -1", true},
       {"not a number", head + "joint_weights: {panda_joint1: heavy}\n",
-       "'joint_weights.panda_joint1' (line 3): 'heavy' is not a number", true},
-      {"non-positive weight", head + "joint_weights: {panda_joint1: -1}\n", "'joint_weights.panda_joint1' (line 3): must be > 0",
-       true},
-      {"bad mesh policy", head + "missing_meshes: maybe\n", "'missing_meshes' (line 3): expected error, warn or ignore", true},
+       "robot.yaml:3: joint_weights.panda_joint1: expected a finite number, got 'heavy'", true},
+      {"non-positive weight", head + "joint_weights: {panda_joint1: -1}\n",
+       "robot.yaml:3: joint_weights.panda_joint1: must be > 0", true},
+      {"bad mesh policy", head + "missing_meshes: maybe\n",
+       "robot.yaml:3: missing_meshes: expected error, warn or ignore", true},
       {"unknown end effector", "urdf: " + urdf + "\nend_effector_link: claw\n",
        "end_effector_link 'claw' is not a link of the robot", false},
       {"weight for a locked joint", head + wheels + "joint_weights: {front_left_wheel_joint: 2}\n",
@@ -467,6 +468,56 @@ TEST(RobotConfigTest, BareUrdfLoadsWithDefaults) {
     EXPECT_THAT(robot.warnings, Contains(AllOf(HasSubstr("no end_effector_link"), HasSubstr("'tip'"))));
     EXPECT_EQ(robot.retract_config, Eigen::VectorXd::Zero(3));
   }
+}
+
+// ---- File resolver --------------------------------------------------------------------
+
+TEST(RobotConfigTest, RootedResolverRefusesEveryFileOutsideTheRoot) {
+  TempDir dir("rooted");
+  fs::create_directories(dir.path() + "/root");
+  fs::create_directories(dir.path() + "/outside");
+  const std::string base = R"(<robot name="cart"><link name="cart"/></robot>)";
+  const std::string arm = R"(<robot name="arm"><link name="a0"/><link name="a1"/>
+    <joint name="j" type="revolute"><parent link="a0"/><child link="a1"/><axis xyz="0 0 1"/>
+      <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>)";
+  dir.Write("root/base.urdf", base);
+  dir.Write("outside/base.urdf", base);
+  dir.Write("root/arm.urdf", arm);
+  const std::string mount = "mount: {parent_link: cart}\nend_effector_link: a1\n";
+  const std::string inside = dir.Write("root/robot.yaml", "base_urdf: base.urdf\narm_urdf: arm.urdf\n" + mount);
+  const std::string escape =
+      dir.Write("root/escape.yaml", "base_urdf: ../outside/base.urdf\narm_urdf: arm.urdf\n" + mount);
+  const RootedFileResolver files({dir.path() + "/root"});
+  ASSERT_OK(LoadRobotConfig(inside, &files).status());
+  EXPECT_OK(LoadRobotConfig(escape).status());  // no resolver: every path, as before
+  EXPECT_THAT(LoadRobotConfig(escape, &files).status(),
+              StatusIs(absl::StatusCode::kPermissionDenied, AllOf(HasSubstr("URDF '"), HasSubstr("outside/base.urdf"),
+                                                                  HasSubstr("outside the allowed asset roots"))));
+  // The robot YAML itself.
+  const std::string outside_yaml = dir.Write("outside/robot.yaml", "urdf: ../root/arm.urdf\nend_effector_link: a1\n");
+  EXPECT_THAT(LoadRobotConfig(outside_yaml, &files).status(),
+              StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("robot config '" + outside_yaml + "'")));
+  // A mesh outside, named by a URDF inside: refused even when missing meshes are ignored.
+  dir.Write("outside/m.stl", "solid m\nendsolid m\n");
+  dir.Write("root/meshy.urdf", R"(<robot name="m"><link name="b"><collision><geometry>
+    <mesh filename="../outside/m.stl"/></geometry></collision></link></robot>)");
+  const std::string meshy =
+      dir.Write("root/meshy.yaml", "urdf: meshy.urdf\nend_effector_link: b\nmissing_meshes: ignore\n");
+  EXPECT_OK(LoadRobotConfig(meshy).status());
+  EXPECT_THAT(LoadRobotConfig(meshy, &files).status(),
+              StatusIs(absl::StatusCode::kPermissionDenied, AllOf(HasSubstr("mesh file"), HasSubstr("m.stl"))));
+  // The SRDF and a package root.
+  dir.Write("outside/x.srdf", R"(<robot name="arm"/>)");
+  const std::string srdf =
+      dir.Write("root/srdf.yaml", "urdf: arm.urdf\nend_effector_link: a1\nsrdf: ../outside/x.srdf\n");
+  EXPECT_OK(LoadRobotConfig(srdf).status());
+  EXPECT_THAT(LoadRobotConfig(srdf, &files).status(),
+              StatusIs(absl::StatusCode::kPermissionDenied, AllOf(HasSubstr("SRDF"), HasSubstr("x.srdf"))));
+  const std::string package =
+      dir.Write("root/package.yaml", "urdf: arm.urdf\nend_effector_link: a1\npackage_roots: {other: ../outside}\n");
+  EXPECT_OK(LoadRobotConfig(package).status());
+  EXPECT_THAT(LoadRobotConfig(package, &files).status(),
+              StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("package root 'other'")));
 }
 
 }  // namespace
