@@ -58,11 +58,15 @@ struct ObjectDescription {
 };
 
 /// Loads an object YAML (or a bare URDF by extension). Errors name the file,
-/// line and key: unknown keys, links/joints not in the URDF, default values
-/// outside limits, non-finite numbers, missing files (NotFound).
+/// line and key ("<file>:<line>: <key>: <problem>"): unknown keys,
+/// links/joints not in the URDF, default values outside limits, non-finite
+/// numbers, missing files (NotFound). The YAML, its URDF and the meshes are
+/// opened through options.files (file_access.h; null = every path); a
+/// refused file is the resolver's PermissionDenied.
 absl::StatusOr<ObjectDescription> LoadObjectConfig(const std::string& path, const UrdfLoadOptions& options = {});
 
-/// The same from YAML text; `base_dir` anchors the relative `urdf:` path.
+/// The same from YAML text; `base_dir` anchors the relative `urdf:` path
+/// (opened through options.files).
 absl::StatusOr<ObjectDescription> ParseObjectConfig(const std::string& yaml_text, const std::string& base_dir,
                                                     const std::string& origin, const UrdfLoadOptions& options = {});
 

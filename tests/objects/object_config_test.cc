@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -14,6 +16,7 @@ namespace {
 
 using ::automoma::testing::ProjectFile;
 using ::automoma::testing::StatusIs;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 TEST(ObjectConfigTest, LoadsEveryProjectObject) {
@@ -90,14 +93,37 @@ INSTANTIATE_TEST_SUITE_P(
         BadObjectCase{"value_outside_limits", std::string(kHeader) + "default_joint_values: {door_joint: 3.5}\n",
                       absl::StatusCode::kInvalidArgument, "default value 3.5 of 'door_joint' is outside [0, 1.9]"},
         BadObjectCase{"nan_value", std::string(kHeader) + "default_joint_values: {door_joint: .nan}\n",
-                      absl::StatusCode::kInvalidArgument, "'door_joint' is not finite"},
+                      absl::StatusCode::kInvalidArgument,
+                      "default_joint_values.door_joint: expected a finite number, got '.nan'"},
         BadObjectCase{"short_xyz", std::string(kHeader) + "handle_link: door_handle\ngrasps:\n  - {name: g, xyz: [0, 0]}\n",
-                      absl::StatusCode::kInvalidArgument, "bad.yaml:4: 'xyz' must be [a, b, c]"},
+                      absl::StatusCode::kInvalidArgument, "bad.yaml:4: grasps.g.xyz: expected 3 numbers, found 2"},
         BadObjectCase{"duplicate_grasp",
                       std::string(kHeader) + "handle_link: door_handle\ngrasps:\n  - {name: g}\n  - {name: g}\n",
                       absl::StatusCode::kInvalidArgument, "duplicate grasp name 'g'"},
         BadObjectCase{"not_yaml", "urdf: [\n", absl::StatusCode::kInvalidArgument, "bad.yaml:"}),
     [](const auto& info) { return info.param.name; });
+
+TEST(ObjectConfigTest, RootedResolverRefusesAUrdfOutsideTheRoot) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("automoma_object_rooted_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "root");
+  fs::create_directories(dir / "outside");
+  std::ofstream(dir / "outside/o.urdf") << R"(<robot name="o"><link name="b"/></robot>)";
+  std::ofstream(dir / "root/o.urdf") << R"(<robot name="o"><link name="b"/></robot>)";
+  std::ofstream(dir / "root/escape.yaml") << "urdf: ../outside/o.urdf\n";
+  std::ofstream(dir / "root/ok.yaml") << "urdf: o.urdf\n";
+  const RootedFileResolver files({(dir / "root").string()});
+  UrdfLoadOptions rooted;
+  rooted.files = &files;
+  EXPECT_OK(LoadObjectConfig((dir / "root/ok.yaml").string(), rooted).status());
+  EXPECT_OK(LoadObjectConfig((dir / "root/escape.yaml").string()).status());  // no resolver: as before
+  EXPECT_THAT(LoadObjectConfig((dir / "root/escape.yaml").string(), rooted).status(),
+              StatusIs(absl::StatusCode::kPermissionDenied, AllOf(HasSubstr("URDF"), HasSubstr("outside/o.urdf"))));
+  EXPECT_THAT(LoadObjectConfig((dir / "outside/o.urdf").string(), rooted).status(),
+              StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("URDF")));
+  fs::remove_all(dir);
+}
 
 }  // namespace
 }  // namespace automoma
