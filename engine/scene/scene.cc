@@ -4,12 +4,12 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "engine/common/file_access.h"
 #include "engine/common/status_macros.h"
+#include "engine/common/yaml_reader.h"
 #include "engine/geometry/mesh.h"
 #include "engine/kinematics/model.h"
 
@@ -17,39 +17,6 @@ namespace automoma {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Context {
-  std::string origin;
-  absl::Status Error(const YAML::Node& node, const std::string& what) const {
-    return absl::InvalidArgumentError(absl::StrCat(origin, ":", node.Mark().line + 1, ": ", what));
-  }
-};
-
-absl::StatusOr<double> Finite(const Context& ctx, const YAML::Node& node, const std::string& what) {
-  double v = 0;
-  try {
-    v = node.as<double>();
-  } catch (const YAML::Exception&) {
-    return ctx.Error(node, absl::StrCat(what, " must be a number"));
-  }
-  if (!std::isfinite(v)) return ctx.Error(node, absl::StrCat(what, " is not finite"));
-  return v;
-}
-
-absl::StatusOr<Eigen::Vector3d> Vector3(const Context& ctx, const YAML::Node& node, const std::string& what) {
-  if (!node.IsSequence() || node.size() != 3) return ctx.Error(node, absl::StrCat(what, " must be [a, b, c]"));
-  Eigen::Vector3d v;
-  for (int i = 0; i < 3; ++i) {
-    AUTOMOMA_ASSIGN_OR_RETURN(v[i], Finite(ctx, node[i], what));
-  }
-  return v;
-}
-
-absl::StatusOr<double> Positive(const Context& ctx, const YAML::Node& node, const std::string& what) {
-  AUTOMOMA_ASSIGN_OR_RETURN(const double v, Finite(ctx, node, what));
-  if (v <= 0) return ctx.Error(node, absl::StrCat(what, " must be > 0, got ", v));
-  return v;
-}
 
 fs::path Resolve(const std::string& base_dir, const std::string& file) {
   const fs::path p(file);
@@ -107,162 +74,214 @@ const SceneElement* SceneDescription::FindElement(const std::string& element_nam
   return nullptr;
 }
 
-absl::StatusOr<SceneDescription> ParseScene(const std::string& yaml_text, const std::string& base_dir,
-                                            const std::string& origin, const UrdfLoadOptions& options) {
-  const Context ctx{origin};
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    return absl::InvalidArgumentError(absl::StrCat(origin, ":", e.mark.line + 1, ": ", e.msg));
-  }
-  if (!root.IsMap()) return absl::InvalidArgumentError(absl::StrCat(origin, ": expected a mapping"));
-  static const std::set<std::string> kSceneKeys = {"name", "bounds", "elements"};
-  for (const auto& item : root) {
-    if (!kSceneKeys.contains(item.first.as<std::string>())) {
-      return ctx.Error(item.first, absl::StrCat("unknown key '", item.first.as<std::string>(), "' (known: ",
-                                                absl::StrJoin(kSceneKeys, ", "), ")"));
-    }
-  }
-  SceneDescription scene;
-  scene.name = root["name"] ? root["name"].as<std::string>() : fs::path(origin).stem().string();
-  const YAML::Node elements = root["elements"];
-  if (!elements || !elements.IsSequence()) return ctx.Error(root, "'elements' must be a list");
+namespace {
 
-  static const std::map<std::string, SceneElement::Type> kTypes = {
-      {"box", SceneElement::Type::kBox},       {"cylinder", SceneElement::Type::kCylinder},
-      {"sphere", SceneElement::Type::kSphere}, {"mesh", SceneElement::Type::kMesh},
-      {"object", SceneElement::Type::kObject}, {"octomap", SceneElement::Type::kOctomap}};
-  static const std::set<std::string> kElementKeys = {"name",   "type",   "size",   "radius", "length", "file",
-                                                     "config", "scale",  "xyz",    "rpy",    "joints", "tags"};
-  std::set<std::string> names;
-  for (const auto& node : elements) {
-    if (!node.IsMap()) return ctx.Error(node, "an element must be a mapping");
-    SceneElement e;
-    e.name = node["name"] ? node["name"].as<std::string>() : absl::StrCat("element_", scene.elements.size());
-    const std::string where = absl::StrCat("element '", e.name, "': ");
-    for (const auto& item : node) {
-      const std::string key = item.first.as<std::string>();
-      if (!kElementKeys.contains(key)) return ctx.Error(item.first, absl::StrCat(where, "unknown key '", key, "'"));
+// ParseScene: the elements one by one (common keys, then the type's own),
+// then the bounds. Element keys read "elements.<name>.<key>".
+class SceneParser {
+ public:
+  SceneParser(const std::string& base_dir, const std::string& origin, const UrdfLoadOptions& options)
+      : yaml_(origin), base_dir_(base_dir), options_(options) {}
+
+  absl::StatusOr<SceneDescription> Parse(const YAML::Node& root) {
+    if (!root.IsMap()) return yaml_.Error(root, "", "expected a mapping");
+    AUTOMOMA_RETURN_IF_ERROR(yaml_.CheckKeys(root, "", {"name", "bounds", "elements"}));
+    SceneDescription scene;
+    scene.name = fs::path(yaml_.source()).stem().string();
+    if (root["name"]) {
+      AUTOMOMA_ASSIGN_OR_RETURN(scene.name, yaml_.String(root["name"], "name"));
     }
-    if (!names.insert(e.name).second) return ctx.Error(node, absl::StrCat("duplicate element name '", e.name, "'"));
-    if (!node["type"]) return ctx.Error(node, absl::StrCat(where, "missing 'type'"));
-    const auto type = kTypes.find(node["type"].as<std::string>());
+    AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node elements, yaml_.Required(root, "", "elements"));
+    AUTOMOMA_RETURN_IF_ERROR(yaml_.CheckSequence(elements, "elements"));
+    std::set<std::string> names;
+    for (const auto& node : elements) {
+      AUTOMOMA_ASSIGN_OR_RETURN(SceneElement e, Element(node, scene.elements.size(), names));
+      scene.elements.push_back(std::move(e));
+    }
+    AUTOMOMA_RETURN_IF_ERROR(Bounds(root, scene));
+    return scene;
+  }
+
+ private:
+  // "elements.<name>", or "elements.<name>.<key>".
+  static std::string Key(const std::string& element, std::string_view key) {
+    const std::string prefix = absl::StrCat("elements.", element);
+    return key.empty() ? prefix : YamlReader::Join(prefix, key);
+  }
+
+  // Name, keys, type, pose, tags; then the type's own keys.
+  absl::StatusOr<SceneElement> Element(const YAML::Node& node, size_t index, std::set<std::string>& names) const {
+    if (!node.IsMap()) return yaml_.Error(node, "elements", "an element must be a mapping");
+    SceneElement e;
+    e.name = absl::StrCat("element_", index);
+    if (node["name"]) {
+      AUTOMOMA_ASSIGN_OR_RETURN(e.name, yaml_.String(node["name"], "elements.name"));
+    }
+    AUTOMOMA_RETURN_IF_ERROR(yaml_.CheckKeys(node, Key(e.name, ""),
+                                             {"name", "type", "size", "radius", "length", "file", "config", "scale",
+                                              "xyz", "rpy", "joints", "tags"}));
+    if (!names.insert(e.name).second) {
+      return yaml_.Error(node, Key(e.name, ""), absl::StrCat("duplicate element name '", e.name, "'"));
+    }
+    static const std::map<std::string, SceneElement::Type> kTypes = {
+        {"box", SceneElement::Type::kBox},       {"cylinder", SceneElement::Type::kCylinder},
+        {"sphere", SceneElement::Type::kSphere}, {"mesh", SceneElement::Type::kMesh},
+        {"object", SceneElement::Type::kObject}, {"octomap", SceneElement::Type::kOctomap}};
+    AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node type_node, yaml_.Required(node, Key(e.name, ""), "type"));
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::string type_name, yaml_.String(type_node, Key(e.name, "type")));
+    const auto type = kTypes.find(type_name);
     if (type == kTypes.end()) {
-      return ctx.Error(node["type"], absl::StrCat(where, "unknown type '", node["type"].as<std::string>(),
-                                                  "' (box, cylinder, sphere, mesh, object, octomap)"));
+      return yaml_.Error(type_node, Key(e.name, "type"),
+                         absl::StrCat("unknown type '", type_name, "' (box, cylinder, sphere, mesh, object, octomap)"));
     }
     e.type = type->second;
-    Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), rpy = Eigen::Vector3d::Zero();
-    if (node["xyz"]) {
-      AUTOMOMA_ASSIGN_OR_RETURN(xyz, Vector3(ctx, node["xyz"], where + "xyz"));
-    }
-    if (node["rpy"]) {
-      AUTOMOMA_ASSIGN_OR_RETURN(rpy, Vector3(ctx, node["rpy"], where + "rpy"));
-    }
-    e.X_WE = PoseFromXyzRpy(xyz, rpy);
+    AUTOMOMA_ASSIGN_OR_RETURN(e.X_WE, yaml_.XyzRpyPose(node, Key(e.name, "")));
     if (const YAML::Node tags = node["tags"]) {
-      if (!tags.IsSequence()) return ctx.Error(tags, where + "'tags' must be a list");
-      for (const auto& t : tags) e.tags.push_back(t.as<std::string>());
+      AUTOMOMA_RETURN_IF_ERROR(yaml_.CheckSequence(tags, Key(e.name, "tags")));
+      for (const auto& t : tags) {
+        AUTOMOMA_ASSIGN_OR_RETURN(std::string tag, yaml_.String(t, Key(e.name, "tags")));
+        e.tags.push_back(std::move(tag));
+      }
     }
-    auto need = [&](const char* key) -> absl::StatusOr<YAML::Node> {
-      if (!node[key]) return ctx.Error(node, absl::StrCat(where, "type ", node["type"].as<std::string>(), " needs '", key, "'"));
-      return node[key];
-    };
     switch (e.type) {
-      case SceneElement::Type::kBox: {
-        e.geometry.kind = Geometry::Kind::kBox;
-        AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node size, need("size"));
-        AUTOMOMA_ASSIGN_OR_RETURN(e.geometry.box_size, Vector3(ctx, size, where + "size"));
-        if ((e.geometry.box_size.array() <= 0).any()) return ctx.Error(size, where + "size must be > 0 in every axis");
-        break;
-      }
-      case SceneElement::Type::kCylinder: {
-        e.geometry.kind = Geometry::Kind::kCylinder;
-        AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node radius, need("radius"));
-        AUTOMOMA_ASSIGN_OR_RETURN(e.geometry.radius, Positive(ctx, radius, where + "radius"));
-        AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node length, need("length"));
-        AUTOMOMA_ASSIGN_OR_RETURN(e.geometry.length, Positive(ctx, length, where + "length"));
-        break;
-      }
-      case SceneElement::Type::kSphere: {
-        e.geometry.kind = Geometry::Kind::kSphere;
-        AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node radius, need("radius"));
-        AUTOMOMA_ASSIGN_OR_RETURN(e.geometry.radius, Positive(ctx, radius, where + "radius"));
-        break;
-      }
-      case SceneElement::Type::kMesh: {
-        e.geometry.kind = Geometry::Kind::kMesh;
-        AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node file, need("file"));
-        e.file = Resolve(base_dir, file.as<std::string>()).string();
-        if (!fs::exists(e.file)) return absl::NotFoundError(absl::StrCat(origin, ": ", where, "mesh file '", e.file, "' does not exist"));
-        e.geometry.mesh_uri = file.as<std::string>();
-        e.geometry.mesh_path = e.file;
-        if (node["scale"]) {
-          AUTOMOMA_ASSIGN_OR_RETURN(e.geometry.mesh_scale, Vector3(ctx, node["scale"], where + "scale"));
-        }
-        break;
-      }
-      case SceneElement::Type::kObject: {
-        AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node config, need("config"));
-        e.file = Resolve(base_dir, config.as<std::string>()).string();
-        auto object = LoadObjectConfig(e.file, options);
-        if (!object.ok()) {
-          return absl::Status(object.status().code(), absl::StrCat(origin, ": ", where, object.status().message()));
-        }
-        e.joint_values = object->default_joint_values;
-        if (const YAML::Node joints = node["joints"]) {
-          if (!joints.IsMap()) return ctx.Error(joints, where + "'joints' must map joint names to values");
-          for (const auto& j : joints) {
-            const std::string joint = j.first.as<std::string>();
-            if (!e.joint_values.contains(joint)) {
-              return ctx.Error(j.first, absl::StrCat(where, "'", joint, "' is not an actuated joint of ", object->name));
-            }
-            AUTOMOMA_ASSIGN_OR_RETURN(e.joint_values[joint], Finite(ctx, j.second, where + joint));
-          }
-        }
-        e.object = std::make_shared<const ObjectDescription>(*std::move(object));
-        break;
-      }
-      case SceneElement::Type::kOctomap: {
-        AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node file, need("file"));
-        e.file = Resolve(base_dir, file.as<std::string>()).string();
-        auto cells = sdf::LoadOctomap(e.file);
-        if (!cells.ok()) {
-          return absl::Status(cells.status().code(), absl::StrCat(origin, ": ", where, cells.status().message()));
-        }
-        e.octomap = std::make_shared<const sdf::OctomapCells>(*std::move(cells));
-        break;
-      }
+      case SceneElement::Type::kBox:
+      case SceneElement::Type::kCylinder:
+      case SceneElement::Type::kSphere: AUTOMOMA_RETURN_IF_ERROR(Primitive(node, type_name, e)); break;
+      case SceneElement::Type::kMesh: AUTOMOMA_RETURN_IF_ERROR(Mesh(node, type_name, e)); break;
+      case SceneElement::Type::kObject: AUTOMOMA_RETURN_IF_ERROR(Object(node, type_name, e)); break;
+      case SceneElement::Type::kOctomap: AUTOMOMA_RETURN_IF_ERROR(Octomap(node, type_name, e)); break;
     }
-    scene.elements.push_back(std::move(e));
+    return e;
   }
 
-  if (const YAML::Node bounds = root["bounds"]) {
-    if (!bounds.IsMap() || !bounds["min"] || !bounds["max"]) return ctx.Error(bounds, "'bounds' needs {min: [..], max: [..]}");
-    AUTOMOMA_ASSIGN_OR_RETURN(const Eigen::Vector3d lo, Vector3(ctx, bounds["min"], "bounds.min"));
-    AUTOMOMA_ASSIGN_OR_RETURN(const Eigen::Vector3d hi, Vector3(ctx, bounds["max"], "bounds.max"));
-    if ((hi.array() <= lo.array()).any()) return ctx.Error(bounds, "bounds.max must exceed bounds.min in every axis");
-    scene.bounds = Eigen::AlignedBox3d(lo, hi);
-  } else {
+  absl::StatusOr<YAML::Node> Need(const YAML::Node& node, const std::string& type, const SceneElement& e,
+                                  const char* key) const {
+    if (!node[key]) return yaml_.Error(node, Key(e.name, ""), absl::StrCat("type ", type, " needs '", key, "'"));
+    return node[key];
+  }
+
+  absl::StatusOr<double> Positive(const YAML::Node& node, const std::string& key) const {
+    AUTOMOMA_ASSIGN_OR_RETURN(const double v, yaml_.Double(node, key));
+    if (v <= 0) return yaml_.Error(node, key, absl::StrCat("must be > 0, got ", v));
+    return v;
+  }
+
+  absl::Status Primitive(const YAML::Node& node, const std::string& type, SceneElement& e) const {
+    if (e.type == SceneElement::Type::kBox) {
+      e.geometry.kind = Geometry::Kind::kBox;
+      AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node size, Need(node, type, e, "size"));
+      AUTOMOMA_ASSIGN_OR_RETURN(e.geometry.box_size, yaml_.Vector3(size, Key(e.name, "size")));
+      if ((e.geometry.box_size.array() <= 0).any()) {
+        return yaml_.Error(size, Key(e.name, "size"), "must be > 0 in every axis");
+      }
+      return absl::OkStatus();
+    }
+    e.geometry.kind = e.type == SceneElement::Type::kCylinder ? Geometry::Kind::kCylinder : Geometry::Kind::kSphere;
+    AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node radius, Need(node, type, e, "radius"));
+    AUTOMOMA_ASSIGN_OR_RETURN(e.geometry.radius, Positive(radius, Key(e.name, "radius")));
+    if (e.type == SceneElement::Type::kCylinder) {
+      AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node length, Need(node, type, e, "length"));
+      AUTOMOMA_ASSIGN_OR_RETURN(e.geometry.length, Positive(length, Key(e.name, "length")));
+    }
+    return absl::OkStatus();
+  }
+
+  // A file the element names, relative to the scene, through options.files.
+  absl::StatusOr<std::string> File(const YAML::Node& file, const std::string& key, std::string_view what) const {
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::string name, yaml_.String(file, key));
+    const fs::path path = Resolve(base_dir_, name);
+    const absl::StatusOr<fs::path> allowed = ResolveFile(options_.files, path, what);
+    if (!allowed.ok()) return yaml_.Annotate(file, key, allowed.status());
+    return allowed->string();
+  }
+
+  absl::Status Mesh(const YAML::Node& node, const std::string& type, SceneElement& e) const {
+    e.geometry.kind = Geometry::Kind::kMesh;
+    AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node file, Need(node, type, e, "file"));
+    AUTOMOMA_ASSIGN_OR_RETURN(e.file, File(file, Key(e.name, "file"), "mesh file"));
+    if (!fs::exists(e.file)) {
+      return absl::NotFoundError(absl::StrCat(yaml_.Where(file), ": ", Key(e.name, "file"), ": mesh file '", e.file,
+                                              "' does not exist"));
+    }
+    e.geometry.mesh_uri = file.Scalar();
+    e.geometry.mesh_path = e.file;
+    if (node["scale"]) {
+      AUTOMOMA_ASSIGN_OR_RETURN(e.geometry.mesh_scale, yaml_.Vector3(node["scale"], Key(e.name, "scale")));
+    }
+    return absl::OkStatus();
+  }
+
+  absl::Status Object(const YAML::Node& node, const std::string& type, SceneElement& e) const {
+    AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node config, Need(node, type, e, "config"));
+    AUTOMOMA_ASSIGN_OR_RETURN(e.file, File(config, Key(e.name, "config"), "object config"));
+    auto object = LoadObjectConfig(e.file, options_);
+    if (!object.ok()) return yaml_.Annotate(config, Key(e.name, "config"), object.status());
+    e.joint_values = object->default_joint_values;
+    if (const YAML::Node joints = node["joints"]) {
+      if (!joints.IsMap()) return yaml_.Error(joints, Key(e.name, "joints"), "expected a map of joint name to value");
+      for (const auto& j : joints) {
+        AUTOMOMA_ASSIGN_OR_RETURN(const std::string joint, yaml_.String(j.first, Key(e.name, "joints")));
+        const std::string key = Key(e.name, absl::StrCat("joints.", joint));
+        if (!e.joint_values.contains(joint)) {
+          return yaml_.Error(j.first, key, absl::StrCat("'", joint, "' is not an actuated joint of ", object->name));
+        }
+        AUTOMOMA_ASSIGN_OR_RETURN(e.joint_values[joint], yaml_.Double(j.second, key));
+      }
+    }
+    e.object = std::make_shared<const ObjectDescription>(*std::move(object));
+    return absl::OkStatus();
+  }
+
+  absl::Status Octomap(const YAML::Node& node, const std::string& type, SceneElement& e) const {
+    AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node file, Need(node, type, e, "file"));
+    AUTOMOMA_ASSIGN_OR_RETURN(e.file, File(file, Key(e.name, "file"), "octomap file"));
+    auto cells = sdf::LoadOctomap(e.file);
+    if (!cells.ok()) return yaml_.Annotate(file, Key(e.name, "file"), cells.status());
+    e.octomap = std::make_shared<const sdf::OctomapCells>(*std::move(cells));
+    return absl::OkStatus();
+  }
+
+  // `bounds`, or the elements' AABB grown by 0.5 m.
+  absl::Status Bounds(const YAML::Node& root, SceneDescription& scene) const {
+    if (const YAML::Node bounds = root["bounds"]) {
+      if (!bounds.IsMap() || !bounds["min"] || !bounds["max"]) {
+        return yaml_.Error(bounds, "bounds", "expected {min: [..], max: [..]}");
+      }
+      AUTOMOMA_ASSIGN_OR_RETURN(const Eigen::Vector3d lo, yaml_.Vector3(bounds["min"], "bounds.min"));
+      AUTOMOMA_ASSIGN_OR_RETURN(const Eigen::Vector3d hi, yaml_.Vector3(bounds["max"], "bounds.max"));
+      if ((hi.array() <= lo.array()).any()) {
+        return yaml_.Error(bounds, "bounds", "bounds.max must exceed bounds.min in every axis");
+      }
+      scene.bounds = Eigen::AlignedBox3d(lo, hi);
+      return absl::OkStatus();
+    }
     for (const auto& e : scene.elements) {
       AUTOMOMA_ASSIGN_OR_RETURN(const Eigen::AlignedBox3d box, ElementBounds(scene, e.name));
       scene.bounds.extend(box);
     }
-    if (scene.bounds.isEmpty()) return ctx.Error(root, "empty scene: give elements or bounds");
+    if (scene.bounds.isEmpty()) return yaml_.Error(root, "", "empty scene: give elements or bounds");
     scene.bounds.min() -= Eigen::Vector3d::Constant(0.5);
     scene.bounds.max() += Eigen::Vector3d::Constant(0.5);
+    return absl::OkStatus();
   }
-  return scene;
+
+  const YamlReader yaml_;
+  const std::string base_dir_;
+  const UrdfLoadOptions& options_;
+};
+
+}  // namespace
+
+absl::StatusOr<SceneDescription> ParseScene(const std::string& yaml_text, const std::string& base_dir,
+                                            const std::string& origin, const UrdfLoadOptions& options) {
+  AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node root, ParseYamlText(yaml_text, origin));
+  return SceneParser(base_dir, origin, options).Parse(root);
 }
 
 absl::StatusOr<SceneDescription> LoadScene(const std::string& path, const UrdfLoadOptions& options) {
-  std::ifstream in(path);
-  if (!in) return absl::NotFoundError(absl::StrCat("cannot read scene file '", path, "'"));
-  std::stringstream text;
-  text << in.rdbuf();
-  AUTOMOMA_ASSIGN_OR_RETURN(SceneDescription scene,
-                            ParseScene(text.str(), fs::path(path).parent_path().string(), path, options));
+  AUTOMOMA_ASSIGN_OR_RETURN(const fs::path resolved, ResolveFile(options.files, path, "scene file"));
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::string text, ReadFile(resolved, "scene file"));
+  AUTOMOMA_ASSIGN_OR_RETURN(SceneDescription scene, ParseScene(text, resolved.parent_path().string(), path, options));
   scene.source_path = path;
   return scene;
 }

@@ -71,8 +71,11 @@ struct SceneShape {
   Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
 };
 
-/// Reads a scene YAML file. Errors: NotFound (file, referenced files),
-/// InvalidArgument (malformed, with file:line and element name).
+/// Reads a scene YAML file. The scene, every file its elements name (meshes,
+/// object configs with their URDFs and meshes, octomaps) are opened through
+/// options.files (file_access.h; null = every path). Errors: NotFound (file,
+/// referenced files), the resolver's PermissionDenied, InvalidArgument
+/// (malformed: "<file>:<line>: elements.<name>.<key>: <problem>").
 absl::StatusOr<SceneDescription> LoadScene(const std::string& path, const UrdfLoadOptions& options = {});
 absl::StatusOr<SceneDescription> ParseScene(const std::string& yaml_text, const std::string& base_dir,
                                             const std::string& origin, const UrdfLoadOptions& options = {});

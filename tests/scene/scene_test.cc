@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -17,6 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::automoma::testing::ProjectFile;
 using ::automoma::testing::StatusIs;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 TEST(SceneTest, DefaultKitchenLoads) {
@@ -109,18 +112,46 @@ INSTANTIATE_TEST_SUITE_P(
     Cases, BadSceneTest,
     ::testing::Values(
         BadScene{"unknown_key", "name: x\nelemnts: []\n", absl::StatusCode::kInvalidArgument, "bad.yaml:2: unknown key 'elemnts'"},
-        BadScene{"no_elements", "name: x\n", absl::StatusCode::kInvalidArgument, "'elements' must be a list"},
-        BadScene{"bad_type", "elements:\n  - {name: a, type: cone}\n", absl::StatusCode::kInvalidArgument, "element 'a': unknown type 'cone'"},
-        BadScene{"negative_size", "elements:\n  - {name: a, type: box, size: [1, -1, 1]}\n", absl::StatusCode::kInvalidArgument, "size must be > 0"},
-        BadScene{"nan_pose", "elements:\n  - {name: a, type: sphere, radius: 1, xyz: [0, .nan, 0]}\n", absl::StatusCode::kInvalidArgument, "xyz is not finite"},
+        BadScene{"no_elements", "name: x\n", absl::StatusCode::kInvalidArgument, "bad.yaml:1: missing required key 'elements'"},
+        BadScene{"bad_type", "elements:\n  - {name: a, type: cone}\n", absl::StatusCode::kInvalidArgument, "elements.a.type: unknown type 'cone'"},
+        BadScene{"negative_size", "elements:\n  - {name: a, type: box, size: [1, -1, 1]}\n", absl::StatusCode::kInvalidArgument, "elements.a.size: must be > 0"},
+        BadScene{"nan_pose", "elements:\n  - {name: a, type: sphere, radius: 1, xyz: [0, .nan, 0]}\n", absl::StatusCode::kInvalidArgument, "elements.a.xyz: expected a finite number, got '.nan'"},
         BadScene{"missing_radius", "elements:\n  - {name: a, type: cylinder, length: 1}\n", absl::StatusCode::kInvalidArgument, "type cylinder needs 'radius'"},
         BadScene{"duplicate", "elements:\n  - {name: a, type: sphere, radius: 1}\n  - {name: a, type: sphere, radius: 1}\n", absl::StatusCode::kInvalidArgument, "duplicate element name 'a'"},
         BadScene{"missing_mesh", "elements:\n  - {name: m, type: mesh, file: nothere.obj}\n", absl::StatusCode::kNotFound, "nothere.obj"},
         BadScene{"missing_object", "elements:\n  - {name: o, type: object, config: nope.yaml}\n", absl::StatusCode::kNotFound, "nope.yaml"},
         BadScene{"bad_object_joint", "elements:\n  - {name: o, type: object, config: ../objects/fridge.yaml, joints: {hinge: 1}}\n", absl::StatusCode::kInvalidArgument, "'hinge' is not an actuated joint of fridge"},
         BadScene{"bad_bounds", "bounds: {min: [0, 0, 0], max: [1, 0, 1]}\nelements: []\n", absl::StatusCode::kInvalidArgument, "bounds.max must exceed"},
-        BadScene{"unknown_element_key", "elements:\n  - {name: a, type: sphere, radius: 1, colour: red}\n", absl::StatusCode::kInvalidArgument, "element 'a': unknown key 'colour'"}),
+        BadScene{"unknown_element_key", "elements:\n  - {name: a, type: sphere, radius: 1, colour: red}\n", absl::StatusCode::kInvalidArgument, "elements.a: unknown key 'colour'"}),
     [](const auto& info) { return info.param.name; });
+
+TEST(SceneTest, RootedResolverRefusesElementFilesOutsideTheRoot) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("automoma_scene_rooted_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "root");
+  fs::create_directories(dir / "outside");
+  std::ofstream(dir / "outside/m.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  std::ofstream(dir / "root/m.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  std::ofstream(dir / "outside/o.urdf") << R"(<robot name="o"><link name="b"/></robot>)";
+  std::ofstream(dir / "root/mesh.yaml") << "elements:\n  - {name: m, type: mesh, file: ../outside/m.obj}\n";
+  std::ofstream(dir / "root/object.yaml") << "elements:\n  - {name: o, type: object, config: ../outside/o.urdf}\n";
+  std::ofstream(dir / "root/ok.yaml") << "elements:\n  - {name: m, type: mesh, file: m.obj}\n";
+  std::ofstream(dir / "outside/scene.yaml") << "elements:\n  - {name: m, type: mesh, file: ../root/m.obj}\n";
+  const RootedFileResolver files({(dir / "root").string()});
+  UrdfLoadOptions rooted;
+  rooted.files = &files;
+  EXPECT_OK(LoadScene((dir / "root/ok.yaml").string(), rooted).status());
+  EXPECT_OK(LoadScene((dir / "root/mesh.yaml").string()).status());  // no resolver: as before
+  EXPECT_THAT(LoadScene((dir / "root/mesh.yaml").string(), rooted).status(),
+              StatusIs(absl::StatusCode::kPermissionDenied,
+                       AllOf(HasSubstr("mesh.yaml:2: elements.m.file: mesh file"), HasSubstr("m.obj"))));
+  EXPECT_THAT(LoadScene((dir / "root/object.yaml").string(), rooted).status(),
+              StatusIs(absl::StatusCode::kPermissionDenied, AllOf(HasSubstr("object config"), HasSubstr("o.urdf"))));
+  EXPECT_THAT(LoadScene((dir / "outside/scene.yaml").string(), rooted).status(),
+              StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("scene file")));
+  fs::remove_all(dir);
+}
 
 }  // namespace
 }  // namespace automoma
