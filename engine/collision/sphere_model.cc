@@ -4,87 +4,38 @@
 #include <cassert>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <thread>
 
 #include <yaml-cpp/yaml.h>
 
 #include "absl/strings/str_cat.h"
+#include "engine/common/file_access.h"
 #include "engine/common/status_macros.h"
+#include "engine/common/yaml_reader.h"
 
 namespace automoma::collision {
 namespace {
 
-// "<source>:<line>: <what>" for a YAML node (yaml-cpp lines are 0-based).
-std::string Where(const std::string& source, const YAML::Node& node) {
-  const YAML::Mark m = node.Mark();
-  if (m.line < 0) return source;
-  return absl::StrCat(source, ":", m.line + 1);
-}
-
-absl::Status YamlError(const std::string& source, const YAML::Node& node, const std::string& key,
-                       const std::string& what) {
-  return absl::InvalidArgumentError(absl::StrCat(Where(source, node), ": ", key, ": ", what));
-}
-
-absl::StatusOr<double> ReadNumber(const std::string& source, const YAML::Node& node, const std::string& key) {
-  if (!node.IsScalar()) return YamlError(source, node, key, "expected a number");
-  double v = 0;
-  if (!YAML::convert<double>::decode(node, v) || !std::isfinite(v)) {
-    return YamlError(source, node, key, absl::StrCat("expected a finite number, got '", node.Scalar(), "'"));
-  }
-  return v;
-}
-
-absl::StatusOr<std::string> ReadString(const std::string& source, const YAML::Node& node, const std::string& key) {
-  if (!node.IsScalar()) return YamlError(source, node, key, "expected a string");
-  return node.Scalar();
-}
-
-absl::StatusOr<std::string> ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return absl::NotFoundError(absl::StrCat("cannot read '", path, "'"));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-absl::StatusOr<YAML::Node> LoadYaml(const std::string& text, const std::string& source) {
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    return absl::InvalidArgumentError(absl::StrCat(source, ":", e.mark.line + 1, ": malformed YAML: ", e.msg));
-  }
-}
-
 // link → [{center: [x, y, z], radius: r}, ...]
-absl::Status ReadSphereMap(const std::string& source, const YAML::Node& map, SphereConfig* config) {
-  if (!map.IsMap()) return YamlError(source, map, "collision_spheres", "expected a map of link -> sphere list");
+absl::Status ReadSphereMap(const YamlReader& yaml, const YAML::Node& map, SphereConfig* config) {
+  if (!map.IsMap()) return yaml.Error(map, "collision_spheres", "expected a map of link -> sphere list");
   for (const auto& kv : map) {
-    AUTOMOMA_ASSIGN_OR_RETURN(const std::string link, ReadString(source, kv.first, "collision_spheres key"));
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::string link, yaml.String(kv.first, "collision_spheres key"));
     const std::string key = absl::StrCat("collision_spheres.", link);
     std::vector<SphereSpec>& out = config->spheres[link];
     if (kv.second.IsNull()) continue;
-    if (!kv.second.IsSequence()) return YamlError(source, kv.second, key, "expected a list of spheres");
+    if (!kv.second.IsSequence()) return yaml.Error(kv.second, key, "expected a list of spheres");
     for (size_t i = 0; i < kv.second.size(); ++i) {
       const YAML::Node s = kv.second[i];
       const std::string skey = absl::StrCat(key, "[", i, "]");
-      if (!s.IsMap()) return YamlError(source, s, skey, "expected {center: [x, y, z], radius: r}");
-      for (const auto& f : s) {
-        const std::string name = f.first.Scalar();
-        if (name != "center" && name != "radius") return YamlError(source, f.first, skey, "unknown key '" + name + "'");
-      }
-      const YAML::Node c = s["center"], r = s["radius"];
-      if (!c) return YamlError(source, s, skey, "missing 'center'");
-      if (!r) return YamlError(source, s, skey, "missing 'radius'");
-      if (!c.IsSequence() || c.size() != 3) return YamlError(source, c, skey + ".center", "expected 3 numbers");
+      if (!s.IsMap()) return yaml.Error(s, skey, "expected {center: [x, y, z], radius: r}");
+      AUTOMOMA_RETURN_IF_ERROR(yaml.CheckKeys(s, skey, {"center", "radius"}));
+      AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node c, yaml.Required(s, skey, "center"));
+      AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node r, yaml.Required(s, skey, "radius"));
       SphereSpec spec;
-      for (int a = 0; a < 3; ++a) {
-        AUTOMOMA_ASSIGN_OR_RETURN(spec.p_LoS_L[a], ReadNumber(source, c[a], skey + ".center"));
-      }
-      AUTOMOMA_ASSIGN_OR_RETURN(spec.radius, ReadNumber(source, r, skey + ".radius"));
+      AUTOMOMA_ASSIGN_OR_RETURN(spec.p_LoS_L, yaml.Vector3(c, skey + ".center"));
+      AUTOMOMA_ASSIGN_OR_RETURN(spec.radius, yaml.Double(r, skey + ".radius"));
       if (spec.radius < 0) {
         ++config->num_disabled_spheres;
         continue;
@@ -93,6 +44,24 @@ absl::Status ReadSphereMap(const std::string& source, const YAML::Node& map, Sph
     }
   }
   return absl::OkStatus();
+}
+
+// collision_spheres: a path (relative to base_dir) to a YAML file whose root
+// holds the sphere map, directly or under `collision_spheres`.
+absl::Status ReadSphereFile(const YamlReader& yaml, const YAML::Node& n, const std::string& base_dir,
+                            const FileResolver* files, SphereConfig* config) {
+  std::filesystem::path p(n.Scalar());
+  if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
+  const std::string file = p.lexically_normal().string();
+  const absl::StatusOr<std::filesystem::path> resolved = ResolveFile(files, file, "sphere file");
+  if (!resolved.ok()) return yaml.Annotate(n, "collision_spheres", resolved.status());
+  if (!std::filesystem::exists(*resolved)) {
+    return absl::NotFoundError(absl::StrCat(yaml.Where(n), ": collision_spheres: sphere file '", file, "' not found"));
+  }
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::string text, ReadFile(*resolved, "sphere file"));
+  AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node sroot, ParseYamlText(text, file));
+  const YAML::Node map = sroot.IsMap() && sroot["collision_spheres"] ? sroot["collision_spheres"] : sroot;
+  return ReadSphereMap(YamlReader(file), map, config);
 }
 
 void Sort(std::pair<std::string, std::string>& p) {
@@ -113,75 +82,66 @@ double SphereConfig::SphereBuffer(const std::string& link) const {
 }
 
 absl::StatusOr<SphereConfig> ParseCuroboSphereConfig(const std::string& yaml_text, const std::string& base_dir,
-                                                     const std::string& source) {
-  AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node root, LoadYaml(yaml_text, source));
-  if (!root.IsMap()) return absl::InvalidArgumentError(absl::StrCat(source, ": expected a YAML map at the root"));
+                                                     const std::string& source, const FileResolver* files) {
+  AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node root, ParseYamlText(yaml_text, source));
+  const YamlReader yaml(source);
+  if (!root.IsMap()) return yaml.Error(root, "", "expected a YAML map at the root");
   YAML::Node k = root;
   if (root["robot_cfg"] && root["robot_cfg"]["kinematics"]) {
     k = root["robot_cfg"]["kinematics"];
   } else if (root["kinematics"]) {
     k = root["kinematics"];
   }
-  if (!k.IsMap()) return YamlError(source, k, "kinematics", "expected a map");
+  if (!k.IsMap()) return yaml.Error(k, "kinematics", "expected a map");
   SphereConfig config;
   config.source = source;
 
   if (const YAML::Node n = k["collision_link_names"]; n && !n.IsNull()) {
-    if (!n.IsSequence()) return YamlError(source, n, "collision_link_names", "expected a list of link names");
+    if (!n.IsSequence()) return yaml.Error(n, "collision_link_names", "expected a list of link names");
     for (const auto& e : n) {
-      AUTOMOMA_ASSIGN_OR_RETURN(std::string name, ReadString(source, e, "collision_link_names"));
+      AUTOMOMA_ASSIGN_OR_RETURN(std::string name, yaml.String(e, "collision_link_names"));
       config.collision_link_names.push_back(std::move(name));
     }
   }
   if (const YAML::Node n = k["collision_spheres"]; n && !n.IsNull()) {
     if (n.IsScalar()) {
-      std::filesystem::path p(n.Scalar());
-      if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
-      const std::string file = p.lexically_normal().string();
-      if (!std::filesystem::exists(file)) {
-        return absl::NotFoundError(
-            absl::StrCat(Where(source, n), ": collision_spheres: sphere file '", file, "' not found"));
-      }
-      AUTOMOMA_ASSIGN_OR_RETURN(const std::string text, ReadFile(file));
-      AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node sroot, LoadYaml(text, file));
-      const YAML::Node map = sroot.IsMap() && sroot["collision_spheres"] ? sroot["collision_spheres"] : sroot;
-      AUTOMOMA_RETURN_IF_ERROR(ReadSphereMap(file, map, &config));
+      AUTOMOMA_RETURN_IF_ERROR(ReadSphereFile(yaml, n, base_dir, files, &config));
     } else {
-      AUTOMOMA_RETURN_IF_ERROR(ReadSphereMap(source, n, &config));
+      AUTOMOMA_RETURN_IF_ERROR(ReadSphereMap(yaml, n, &config));
     }
   }
   if (const YAML::Node n = k["collision_sphere_buffer"]; n && !n.IsNull()) {
     if (n.IsScalar()) {
-      AUTOMOMA_ASSIGN_OR_RETURN(config.collision_sphere_buffer, ReadNumber(source, n, "collision_sphere_buffer"));
+      AUTOMOMA_ASSIGN_OR_RETURN(config.collision_sphere_buffer, yaml.Double(n, "collision_sphere_buffer"));
     } else if (n.IsMap()) {
       for (const auto& kv : n) {
-        AUTOMOMA_ASSIGN_OR_RETURN(const std::string link, ReadString(source, kv.first, "collision_sphere_buffer"));
+        AUTOMOMA_ASSIGN_OR_RETURN(const std::string link, yaml.String(kv.first, "collision_sphere_buffer"));
         AUTOMOMA_ASSIGN_OR_RETURN(config.link_sphere_buffer[link],
-                                  ReadNumber(source, kv.second, "collision_sphere_buffer." + link));
+                                  yaml.Double(kv.second, "collision_sphere_buffer." + link));
       }
     } else {
-      return YamlError(source, n, "collision_sphere_buffer", "expected a number or a map link -> number");
+      return yaml.Error(n, "collision_sphere_buffer", "expected a number or a map link -> number");
     }
   }
   if (const YAML::Node n = k["self_collision_buffer"]; n && !n.IsNull()) {
-    if (!n.IsMap()) return YamlError(source, n, "self_collision_buffer", "expected a map link -> number");
+    if (!n.IsMap()) return yaml.Error(n, "self_collision_buffer", "expected a map link -> number");
     for (const auto& kv : n) {
-      AUTOMOMA_ASSIGN_OR_RETURN(const std::string link, ReadString(source, kv.first, "self_collision_buffer"));
+      AUTOMOMA_ASSIGN_OR_RETURN(const std::string link, yaml.String(kv.first, "self_collision_buffer"));
       AUTOMOMA_ASSIGN_OR_RETURN(config.self_collision_buffer[link],
-                                ReadNumber(source, kv.second, "self_collision_buffer." + link));
+                                yaml.Double(kv.second, "self_collision_buffer." + link));
     }
   }
   if (const YAML::Node n = k["self_collision_ignore"]; n && !n.IsNull()) {
-    if (!n.IsMap()) return YamlError(source, n, "self_collision_ignore", "expected a map link -> list of links");
+    if (!n.IsMap()) return yaml.Error(n, "self_collision_ignore", "expected a map link -> list of links");
     std::set<std::pair<std::string, std::string>> pairs;
     for (const auto& kv : n) {
-      AUTOMOMA_ASSIGN_OR_RETURN(const std::string a, ReadString(source, kv.first, "self_collision_ignore"));
+      AUTOMOMA_ASSIGN_OR_RETURN(const std::string a, yaml.String(kv.first, "self_collision_ignore"));
       if (kv.second.IsNull()) continue;
       if (!kv.second.IsSequence()) {
-        return YamlError(source, kv.second, "self_collision_ignore." + a, "expected a list of link names");
+        return yaml.Error(kv.second, "self_collision_ignore." + a, "expected a list of link names");
       }
       for (const auto& e : kv.second) {
-        AUTOMOMA_ASSIGN_OR_RETURN(const std::string b, ReadString(source, e, "self_collision_ignore." + a));
+        AUTOMOMA_ASSIGN_OR_RETURN(const std::string b, yaml.String(e, "self_collision_ignore." + a));
         if (a == b) continue;
         std::pair<std::string, std::string> p(a, b);
         Sort(p);
@@ -190,12 +150,12 @@ absl::StatusOr<SphereConfig> ParseCuroboSphereConfig(const std::string& yaml_tex
     }
   }
   if (const YAML::Node n = k["extra_collision_spheres"]; n && !n.IsNull()) {
-    if (!n.IsMap()) return YamlError(source, n, "extra_collision_spheres", "expected a map link -> count");
+    if (!n.IsMap()) return yaml.Error(n, "extra_collision_spheres", "expected a map link -> count");
     for (const auto& kv : n) {
-      AUTOMOMA_ASSIGN_OR_RETURN(const std::string link, ReadString(source, kv.first, "extra_collision_spheres"));
-      AUTOMOMA_ASSIGN_OR_RETURN(const double c, ReadNumber(source, kv.second, "extra_collision_spheres." + link));
+      AUTOMOMA_ASSIGN_OR_RETURN(const std::string link, yaml.String(kv.first, "extra_collision_spheres"));
+      AUTOMOMA_ASSIGN_OR_RETURN(const double c, yaml.Double(kv.second, "extra_collision_spheres." + link));
       if (c < 0 || c != std::floor(c)) {
-        return YamlError(source, kv.second, "extra_collision_spheres." + link, "expected a non-negative integer");
+        return yaml.Error(kv.second, "extra_collision_spheres." + link, "expected a non-negative integer");
       }
       config.extra_collision_spheres[link] = static_cast<int>(c);
     }
@@ -203,10 +163,10 @@ absl::StatusOr<SphereConfig> ParseCuroboSphereConfig(const std::string& yaml_tex
   return config;
 }
 
-absl::StatusOr<SphereConfig> ReadCuroboSphereConfig(const std::string& path) {
-  if (!std::filesystem::exists(path)) return absl::NotFoundError(absl::StrCat("sphere config '", path, "' not found"));
-  AUTOMOMA_ASSIGN_OR_RETURN(const std::string text, ReadFile(path));
-  return ParseCuroboSphereConfig(text, std::filesystem::path(path).parent_path().string(), path);
+absl::StatusOr<SphereConfig> ReadCuroboSphereConfig(const std::string& path, const FileResolver* files) {
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::filesystem::path resolved, ResolveFile(files, path, "sphere config"));
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::string text, ReadFile(resolved, "sphere config"));
+  return ParseCuroboSphereConfig(text, resolved.parent_path().string(), path, files);
 }
 
 double SphereModel::max_radius() const {

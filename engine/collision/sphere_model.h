@@ -49,6 +49,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "engine/collision/covering_spheres.h"
+#include "engine/common/file_access.h"
 #include "engine/geometry/sphere_fit.h"
 #include "engine/kinematics/kinematic_tree.h"
 #include "engine/kinematics/model.h"
@@ -88,11 +89,14 @@ struct SphereConfig {
 /// relative to `base_dir`, whose root holds such a map (directly or under
 /// `collision_spheres`). Errors: InvalidArgument naming the key and its line
 /// ("<source>:L: collision_spheres.panda_link0[1].center: ..."), NotFound for
-/// a referenced sphere file.
+/// a referenced sphere file, which is opened through `files` (file_access.h;
+/// null = every path; a refusal is the resolver's PermissionDenied).
 absl::StatusOr<SphereConfig> ParseCuroboSphereConfig(const std::string& yaml_text, const std::string& base_dir,
-                                                     const std::string& source = "<string>");
-/// Reads a cuRobo robot YAML file (paths relative to its folder).
-absl::StatusOr<SphereConfig> ReadCuroboSphereConfig(const std::string& path);
+                                                     const std::string& source = "<string>",
+                                                     const FileResolver* files = nullptr);
+/// Reads a cuRobo robot YAML file (paths relative to its folder), it and its
+/// sphere file through `files`.
+absl::StatusOr<SphereConfig> ReadCuroboSphereConfig(const std::string& path, const FileResolver* files = nullptr);
 
 /// Where a link's spheres came from.
 enum class SphereSource : std::uint8_t { kNone, kConfig, kFitted, kAttached };
