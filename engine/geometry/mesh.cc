@@ -169,11 +169,20 @@ void FlipOrientation(TriangleMesh* mesh) { mesh->triangles.col(1).swap(mesh->tri
 
 }  // namespace
 
-absl::StatusOr<TriangleMesh> LoadMesh(const std::string& path, const Eigen::Vector3d& scale) {
+absl::StatusOr<TriangleMesh> LoadMesh(const std::string& requested, const Eigen::Vector3d& scale,
+                                      const FileResolver* files) {
   if (!scale.allFinite() || (scale.array() == 0.0).any()) {
     return absl::InvalidArgumentError(
         absl::StrCat("mesh scale must be finite and nonzero, got (", scale.x(), ", ", scale.y(),
-                     ", ", scale.z(), ") for ", path));
+                     ", ", scale.z(), ") for ", requested));
+  }
+  // Only the interface is used here (a virtual call), so geometry needs no
+  // link dependency on the file-access library.
+  std::string path = requested;
+  if (files != nullptr) {
+    absl::StatusOr<fs::path> allowed = files->Resolve(requested, "mesh file");
+    if (!allowed.ok()) return allowed.status();
+    path = allowed->string();
   }
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);

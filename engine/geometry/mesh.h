@@ -15,6 +15,7 @@
 #include <Eigen/Geometry>
 
 #include "absl/status/statusor.h"
+#include "engine/common/file_access.h"
 #include "engine/kinematics/kinematic_tree.h"
 
 namespace automoma::geometry {
@@ -57,12 +58,17 @@ struct TriangleMesh {
 /// A negative scale product (mirroring) or node transform flips triangle
 /// order so normals stay outward.
 ///
+/// With `files` (file_access.h; null = every path) the path is resolved
+/// first and the file the resolver returns is read.
+///
 /// Errors: NotFound (naming the path) when the file does not exist;
 /// InvalidArgument when it exists but cannot be parsed, holds no triangles,
-/// or `scale` has a zero or non-finite component.
+/// or `scale` has a zero or non-finite component; the resolver's
+/// PermissionDenied.
 /// Cost: O(file size).
 absl::StatusOr<TriangleMesh> LoadMesh(const std::string& path,
-                                      const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
+                                      const Eigen::Vector3d& scale = Eigen::Vector3d::Ones(),
+                                      const FileResolver* files = nullptr);
 
 // ---------------------------------------------------------------------------
 // Primitives, in their geometry frame G (URDF conventions: box and sphere
