@@ -1,9 +1,10 @@
 # Dataset generation: episode files (HDF5), manifests, jobs, the pipeline.
-add_library(automoma_dataset STATIC episode_file.cc job.cc manifest.cc pipeline.cc)
+add_library(automoma_dataset STATIC episode_file.cc job_parser.cc job_validation.cc manifest.cc pipeline.cc)
 target_include_directories(automoma_dataset SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(automoma_dataset
-  PUBLIC automoma_common automoma_version automoma_kinematics automoma_objects automoma_scene automoma_vkc
-  PRIVATE ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+  PUBLIC automoma_common automoma_version automoma_files automoma_kinematics automoma_objects automoma_scene
+    automoma_vkc
+  PRIVATE automoma_yaml ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
 
 # The engine/tasks planner behind the pipeline's UnitPlanner seam, once the
 # planner implementation exists.

@@ -74,6 +74,7 @@
 #include <optional>
 
 #include "absl/status/statusor.h"
+#include "engine/common/file_access.h"
 #include "engine/kinematics/robot.h"
 #include "engine/scene/scene.h"
 
@@ -130,8 +131,10 @@ struct JobConfig {
 /// "<origin>:<line>: ..." messages.
 absl::StatusOr<JobConfig> ParseJob(const std::string& yaml_text, const std::string& base_dir,
                                    const std::string& origin = "<string>");
-/// Reads and parses a job file. NotFound when it cannot be read.
-absl::StatusOr<JobConfig> LoadJob(const std::string& path);
+/// Reads and parses a job file, through `files` when given (file_access.h;
+/// null = every path allowed). NotFound when it cannot be read; the
+/// resolver's PermissionDenied when it refuses the file.
+absl::StatusOr<JobConfig> LoadJob(const std::string& path, const FileResolver* files = nullptr);
 
 /// Grasp id of grasp-switching units (in unit ids, seeds, manifests).
 inline constexpr char kSwitchGraspId[] = "switch";
@@ -178,7 +181,12 @@ struct ValidatedJob {
 /// pipeline.h step 1); the output directory exists or can be created and is
 /// writable (FailedPrecondition); format is hdf5. Creates the output
 /// directory. Cost: loading the robot and scenes.
-absl::StatusOr<ValidatedJob> ValidateJob(const JobConfig& job);
+///
+/// With `files` (null = every path allowed) the robot config, the scenes and
+/// every file they name are opened through the resolver, and the output
+/// directory's nearest existing ancestor must pass it too; a refusal is the
+/// resolver's status (PermissionDenied) prefixed with the job file.
+absl::StatusOr<ValidatedJob> ValidateJob(const JobConfig& job, const FileResolver* files = nullptr);
 
 /// X_WF0, the world pose of the object's world-fixed link F where the scene
 /// puts it: X_WE · X_EF(q_scene), FK of the object alone at the element's

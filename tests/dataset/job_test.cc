@@ -104,7 +104,7 @@ TEST_F(JobTest, SyntaxErrorsNameTheLine) {
   text.replace(text.find("trajectories_per_unit: 2"), 24, "trajectories_per_unit: 0");
   EXPECT_THAT(Parse(text), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("trajectories_per_unit")));
   EXPECT_THAT(Parse(JobText() + "validation: {max_position_drift: -1}\n"),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("max_position_drift' must be > 0")));
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("validation.max_position_drift: must be > 0")));
   EXPECT_THAT(Parse(absl::StrCat(JobText().substr(0, JobText().find("output:")), "output: {dir: x, format: csv}\n")),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("unsupported output format 'csv'")));
 }
@@ -205,7 +205,7 @@ TEST_F(JobTest, GraspSwitchMustBeABoolean) {
   for (const std::string bad : {"yes", "1", "maybe", "[true]", "{a: 1}"}) {
     EXPECT_THAT(Parse(WithSwitch(JobText(), bad)),
                 StatusIs(absl::StatusCode::kInvalidArgument,
-                         AllOf(HasSubstr("job.yaml:8:"), HasSubstr("'grasp_switch' must be true or false"))))
+                         AllOf(HasSubstr("job.yaml:8:"), HasSubstr("grasp_switch: expected true or false"))))
         << bad;
   }
 }
@@ -323,6 +323,42 @@ TEST_F(JobTest, ObjectFixedBelowItsRootAcceptedButNotForGraspSwitching) {
   ASSERT_OK_AND_ASSIGN(const JobConfig ordinary, ParseJob(job(false), dir_.string(), (dir_ / "j.yaml").string()));
   ASSERT_OK_AND_ASSIGN(const ValidatedJob v, ValidateJob(ordinary));
   EXPECT_EQ(v.units.size(), 2u);
+}
+
+TEST_F(JobTest, RootedResolverRefusesARobotOutsideTheRoot) {
+  fs::create_directories(dir_ / "root");
+  const fs::path job_file = dir_ / "root/job.yaml";
+  // Absolute paths into configs/, which lies outside the root.
+  std::ofstream(job_file) << JobText(ProjectFile("configs/robots/summit_franka.yaml"), "wall_cabinet", "1.2",
+                                     (dir_ / "root/out").string())
+                          << "";
+  {
+    std::ifstream in(job_file);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string s = text.str();
+    s.replace(s.find("scenes/kitchen_basic.yaml"), 25, ProjectFile("configs/scenes/kitchen_basic.yaml"));
+    std::ofstream(job_file) << s;
+  }
+  const RootedFileResolver root_only({(dir_ / "root").string()});
+  ASSERT_OK_AND_ASSIGN(const JobConfig job, LoadJob(job_file.string(), &root_only));
+  EXPECT_THAT(ValidateJob(job, &root_only),
+              StatusIs(absl::StatusCode::kPermissionDenied,
+                       AllOf(HasSubstr("job.yaml"), HasSubstr("robot config '" + job.robot + "'"),
+                             HasSubstr("outside the allowed asset roots"))));
+  EXPECT_FALSE(fs::exists(dir_ / "root/out")) << "nothing may be created before every check passed";
+  // With configs/ allowed too the job validates; an output folder outside every root is refused.
+  const RootedFileResolver both({(dir_ / "root").string(), ProjectFile("configs")});
+  ASSERT_OK_AND_ASSIGN(const ValidatedJob v, ValidateJob(job, &both));
+  EXPECT_EQ(v.units.size(), 2u);
+  JobConfig elsewhere = job;
+  elsewhere.output_dir = (dir_ / "out_elsewhere/deeper").string();
+  EXPECT_THAT(ValidateJob(elsewhere, &both),
+              StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("output directory")));
+  EXPECT_FALSE(fs::exists(dir_ / "out_elsewhere"));
+  // A job file outside every root is refused before it is read.
+  EXPECT_THAT(LoadJob(ProjectFile("configs/jobs/default.yaml"), &root_only),
+              StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("job file")));
 }
 
 }  // namespace
