@@ -40,10 +40,12 @@ struct ObjectYaml {
   ObjectDescription& object;
   std::string urdf_name;  // for messages
 
-  absl::Status RequireLink(const YAML::Node& node, const std::string& key, std::string& out) const {
+  // `label` names the link's role in the message ("fixed_link", "grasp link").
+  absl::Status RequireLink(const YAML::Node& node, const std::string& key, const std::string& label,
+                           std::string& out) const {
     AUTOMOMA_ASSIGN_OR_RETURN(out, yaml.String(node, key));
     if (!out.empty() && object.tree.FindLink(out) == nullptr) {
-      return yaml.Error(node, key, absl::StrCat(key, " '", out, "' is not a link of ", urdf_name));
+      return yaml.Error(node, key, absl::StrCat(label, " '", out, "' is not a link of ", urdf_name));
     }
     return absl::OkStatus();
   }
@@ -59,9 +61,11 @@ struct ObjectYaml {
   }
 
   absl::Status Links(const YAML::Node& root) const {
-    if (root["fixed_link"]) AUTOMOMA_RETURN_IF_ERROR(RequireLink(root["fixed_link"], "fixed_link", object.fixed_link));
+    if (root["fixed_link"]) {
+      AUTOMOMA_RETURN_IF_ERROR(RequireLink(root["fixed_link"], "fixed_link", "fixed_link", object.fixed_link));
+    }
     if (root["handle_link"]) {
-      AUTOMOMA_RETURN_IF_ERROR(RequireLink(root["handle_link"], "handle_link", object.handle_link));
+      AUTOMOMA_RETURN_IF_ERROR(RequireLink(root["handle_link"], "handle_link", "handle_link", object.handle_link));
     }
     object.constraint = object.fixed_link.empty() ? ObjectConstraint::kFree : ObjectConstraint::kFixed;
     if (const YAML::Node node = root["constraint"]) {
@@ -124,7 +128,9 @@ struct ObjectYaml {
         return yaml.Error(g, key, absl::StrCat("duplicate grasp name '", grasp.name, "'"));
       }
       grasp.link = object.handle_link;
-      if (g["link"]) AUTOMOMA_RETURN_IF_ERROR(RequireLink(g["link"], "grasp link", grasp.link));
+      if (g["link"]) {
+        AUTOMOMA_RETURN_IF_ERROR(RequireLink(g["link"], YamlReader::Join(key, "link"), "grasp link", grasp.link));
+      }
       if (grasp.link.empty()) return yaml.Error(g, key, "grasp has no link and the object has no handle_link");
       AUTOMOMA_ASSIGN_OR_RETURN(grasp.X_LinkTcp, yaml.XyzRpyPose(g, key));
       object.grasps.push_back(std::move(grasp));

@@ -295,6 +295,24 @@ TEST(LoadMeshTest, MissingFileIsNotFoundAndNamesThePath) {
   EXPECT_THAT(LoadMesh(path), StatusIs(absl::StatusCode::kNotFound, HasSubstr(path)));
 }
 
+TEST(LoadMeshTest, ResolverIsAskedBeforeTheFileIsOpened) {
+  namespace fs = std::filesystem;
+  const fs::path root = TempPath("rooted_root");
+  fs::create_directories(root);
+  const std::string inside = (root / "tri.obj").string();
+  const std::string outside = TempPath("rooted_outside_tri.obj");
+  WriteFile(inside, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  WriteFile(outside, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const RootedFileResolver files({root.string()});
+  ASSERT_OK_AND_ASSIGN(const TriangleMesh mesh, LoadMesh(inside, Eigen::Vector3d::Ones(), &files));
+  EXPECT_EQ(mesh.triangles.rows(), 1);
+  EXPECT_OK(LoadMesh(outside).status());  // no resolver: every path
+  EXPECT_THAT(LoadMesh(outside, Eigen::Vector3d::Ones(), &files),
+              StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("mesh file '" + outside + "'")));
+  fs::remove_all(root);
+  fs::remove(outside);
+}
+
 TEST(LoadMeshTest, UnreadableFileIsInvalidArgument) {
   const std::string path = TempPath("garbage.dae");
   WriteFile(path, "<COLLADA this is not xml");
