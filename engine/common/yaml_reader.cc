@@ -34,7 +34,7 @@ absl::StatusOr<YAML::Node> ParseYamlFile(const std::filesystem::path& path, std:
                                          const FileResolver* files) {
   AUTOMOMA_ASSIGN_OR_RETURN(const std::filesystem::path resolved, ResolveFile(files, path, what));
   AUTOMOMA_ASSIGN_OR_RETURN(const std::string text, ReadFile(resolved, what));
-  return ParseYamlText(text, resolved.string());
+  return ParseYamlText(text, path.string());
 }
 
 int YamlReader::Line(const YAML::Node& node) {

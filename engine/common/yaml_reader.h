@@ -34,7 +34,7 @@ absl::StatusOr<YAML::Node> ParseYamlText(std::string_view text, std::string_view
 
 /// Reads (through `files`, see file_access.h) and parses a YAML file; `what`
 /// names its role ("robot config"). Errors: those of ReadFile, and
-/// INVALID_ARGUMENT as ParseYamlText (the file's path as source).
+/// INVALID_ARGUMENT as ParseYamlText (`path` as written is the source).
 absl::StatusOr<YAML::Node> ParseYamlFile(const std::filesystem::path& path, std::string_view what,
                                          const FileResolver* files = nullptr);
 

@@ -260,7 +260,7 @@ absl::StatusOr<JobConfig> LoadJob(const std::string& path, const FileResolver* f
   AUTOMOMA_ASSIGN_OR_RETURN(const fs::path resolved, ResolveFile(files, path, "job file"));
   AUTOMOMA_ASSIGN_OR_RETURN(const std::string text, ReadFile(resolved, "job file"));
   const std::string base_dir = fs::absolute(resolved).parent_path().string();
-  return ParseJob(text, base_dir, resolved.string());
+  return ParseJob(text, base_dir, path);
 }
 
 std::string JobHash(const JobConfig& job) {
