@@ -6,7 +6,3 @@ foreach(name IN ITEMS sphere_model self_collision sphere_cost exact_checker esdf
       LABELS collision)
   endif()
 endforeach()
-# sphere_cost_test counts heap allocations of the hot path (see the test).
-if(TARGET collision_sphere_cost_test)
-  target_link_options(collision_sphere_cost_test PRIVATE -Wl,--wrap=malloc)
-endif()

@@ -23,27 +23,8 @@
 #include "engine/kinematics/robot.h"
 #include "engine/sdf/esdf.h"
 #include "tests/collision/collision_test_util.h"
+#include "tests/common/malloc_counter.h"  // this binary counts malloc calls (AllocationFree)
 #include "tests/common/status_matchers.h"
-
-// Heap allocation counter (see AllocationFree): operator new is replaced
-// here, and malloc of the statically linked objects is wrapped with
-// -Wl,--wrap=malloc (tests/collision/CMakeLists.txt).
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<long> g_allocations{0};
-}
-extern "C" void* __real_malloc(std::size_t size);
-extern "C" void* __wrap_malloc(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __real_malloc(size);
-}
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace automoma::collision {
 namespace {
@@ -385,6 +366,9 @@ TEST_F(SphereCostTest, SweptCostSeesAWallBetweenClearWaypoints) {
 }
 
 TEST_F(SphereCostTest, AllocationFree) {
+#if !AUTOMOMA_COUNT_MALLOC
+  GTEST_SKIP() << "malloc is owned by the sanitizer";
+#else
   const SphereCostOptions options{.activation_distance = 0.05, .swept_samples = 4};
   const sdf::EsdfView view = esdf_->view();
   const int S = spheres_->num_spheres, n = model().num_dofs;
@@ -394,7 +378,7 @@ TEST_F(SphereCostTest, AllocationFree) {
   std::mt19937_64 rng(1);
   std::vector<Eigen::VectorXd> qs;
   for (int i = 0; i < 20; ++i) qs.push_back(Sample(rng));
-  const long before = g_allocations.load();
+  const long before = g_malloc_calls.load();
   double sink = 0;
   for (size_t i = 0; i + 1 < qs.size(); ++i) {
     sink += SphereEsdfCost(model(), *spheres_, view, options, qs[i], ws0, g0);
@@ -405,12 +389,13 @@ TEST_F(SphereCostTest, AllocationFree) {
     sink += SelfCollisionResiduals(model(), *spheres_, *self_, options, qs[i], ws0, rp, Jp);
     ComputeSphereJacobians(model(), *spheres_, ws0.data, ws0.centers_W.data(), ws0.jacobians.data());
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(g_malloc_calls.load() - before, 0);
   EXPECT_GT(sink, 0.0);
   // The counter works.
-  const long after = g_allocations.load();
+  const long after = g_malloc_calls.load();
   std::vector<double> v(10);
-  EXPECT_GT(g_allocations.load(), after);
+  EXPECT_GT(g_malloc_calls.load(), after);
+#endif
 }
 
 }  // namespace

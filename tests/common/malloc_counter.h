@@ -4,6 +4,11 @@
 // after. Include it in exactly ONE translation unit of the binary (it defines
 // malloc). Off under AddressSanitizer, which owns malloc:
 // AUTOMOMA_COUNT_MALLOC is 0 there and tests should skip the check.
+//
+// The definition in the executable catches every malloc of the process: the
+// statically linked engine objects, and operator new (libstdc++ allocates
+// with malloc), so a binary needs neither a replaced operator new nor
+// -Wl,--wrap=malloc.
 
 #include <atomic>
 #include <cstddef>
