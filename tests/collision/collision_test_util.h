@@ -17,6 +17,7 @@
 #include "engine/kinematics/robot.h"
 #include "engine/kinematics/urdf_loader.h"
 #include "tests/common/assets.h"
+#include "tests/common/random_configuration.h"
 
 namespace automoma::collision::testing {
 
@@ -51,21 +52,10 @@ inline std::string FrankaUrdf() { return ::automoma::testing::SharedAsset("frank
 inline std::string SummitFrankaYaml() { return ::automoma::testing::ProjectFile("configs/robots/summit_franka.yaml"); }
 
 /// Uniform within limits; unbounded revolute in [-π, π], unbounded prismatic
-/// in [lo_inf, hi_inf].
+/// in [lo_inf, hi_inf] (tests/common/random_configuration.h).
 inline Eigen::VectorXd RandomConfiguration(const Model& model, std::mt19937_64& rng, double lo_inf = -1.0,
                                            double hi_inf = 1.0) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  Eigen::VectorXd q(model.num_dofs);
-  for (int d = 0; d < model.num_dofs; ++d) {
-    double lo = model.lower[d], hi = model.upper[d];
-    if (!std::isfinite(lo) || !std::isfinite(hi)) {
-      const bool prismatic = model.dof_type[d] == JointType::kPrismatic;
-      lo = std::isfinite(lo) ? lo : (prismatic ? lo_inf : -std::numbers::pi);
-      hi = std::isfinite(hi) ? hi : (prismatic ? hi_inf : std::numbers::pi);
-    }
-    q[d] = lo + (hi - lo) * u(rng);
-  }
-  return q;
+  return ::automoma::testing::RandomConfiguration(model, rng, {.prismatic_lo = lo_inf, .prismatic_hi = hi_inf});
 }
 
 inline Eigen::Isometry3d Translation(double x, double y, double z, double yaw = 0.0) {

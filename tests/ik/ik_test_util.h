@@ -21,6 +21,7 @@
 #include "engine/kinematics/urdf_loader.h"
 #include "engine/vkc/so3.h"
 #include "tests/common/assets.h"
+#include "tests/common/random_configuration.h"
 #include "tests/kinematics/kdl_reference.h"
 
 namespace automoma::testing {
@@ -93,15 +94,11 @@ inline bool LoadFranka(Franka& out, std::string& why) {
   return true;
 }
 
-/// Uniform in the limits (continuous: [−π, π]).
+/// Uniform in the limits; unbounded DoFs, revolute or prismatic (the
+/// virtual base), in [−π, π] (tests/common/random_configuration.h).
 inline Eigen::VectorXd RandomConfiguration(const Model& model, std::mt19937& rng) {
-  Eigen::VectorXd q(model.num_dofs);
-  for (int d = 0; d < model.num_dofs; ++d) {
-    const double lo = std::isfinite(model.lower[d]) ? model.lower[d] : -std::numbers::pi;
-    const double hi = std::isfinite(model.upper[d]) ? model.upper[d] : std::numbers::pi;
-    q[d] = std::uniform_real_distribution<double>(lo, hi)(rng);
-  }
-  return q;
+  return RandomConfiguration(model, rng,
+                             UnboundedDofRange{.prismatic_lo = -std::numbers::pi, .prismatic_hi = std::numbers::pi});
 }
 
 /// Uniform random rotation (normalized Gaussian quaternion).
