@@ -14,6 +14,7 @@
 #include "tests/common/assets.h"
 #include "tests/common/run_command.h"
 #include "tests/common/status_matchers.h"
+#include "tests/common/temp_dir.h"
 
 namespace automoma {
 namespace {
@@ -57,12 +58,7 @@ EpisodeRecord MakeEpisode(int T, int n, unsigned seed) {
 
 class EpisodeFileTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "automoma_episodes_XXXXXX").string();
-    dir_ = mkdtemp(pattern.data());
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  const ::automoma::testing::TempDir dir_{"automoma_episodes"};
 };
 
 TEST_F(EpisodeFileTest, RoundTripIsExact) {

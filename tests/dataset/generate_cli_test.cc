@@ -24,6 +24,7 @@
 #include "tests/common/assets.h"
 #include "tests/common/run_command.h"
 #include "tests/common/status_matchers.h"
+#include "tests/common/temp_dir.h"
 
 namespace automoma {
 namespace {
@@ -52,12 +53,9 @@ inline Result RunShell(const std::string& command) { return ::automoma::testing:
 class GenerateCliTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "automoma_generate_XXXXXX").string();
-    dir_ = mkdtemp(pattern.data());
     std::ofstream(dir_ / "job.yaml") << JobText();
     ASSERT_TRUE(fs::exists(kCli)) << kCli;
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   std::string Generate(const std::string& out, const std::string& extra = "") const {
     return absl::StrCat(kCli, " generate ", (dir_ / "job.yaml").string(), " --local --planner synthetic --out ",
@@ -73,7 +71,7 @@ class GenerateCliTest : public ::testing::Test {
     return m.ok() ? static_cast<int>(m->files.size()) : -1;  // -1: a torn manifest
   }
 
-  fs::path dir_;
+  const ::automoma::testing::TempDir dir_{"automoma_generate"};
 };
 
 TEST_F(GenerateCliTest, KilledJobResumesToTheUninterruptedResult) {

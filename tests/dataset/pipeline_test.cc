@@ -14,6 +14,7 @@
 #include "engine/kinematics/model.h"
 #include "tests/common/assets.h"
 #include "tests/common/status_matchers.h"
+#include "tests/common/temp_dir.h"
 
 namespace automoma {
 namespace {
@@ -59,8 +60,6 @@ UnitPlanner IndexedPlanner(int* calls = nullptr) {
 class PipelineTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "automoma_pipeline_XXXXXX").string();
-    dir_ = mkdtemp(pattern.data());
     auto config = ParseJob(kJob, ProjectFile("configs"), "pipeline_test.yaml");
     ASSERT_OK(config.status());
     config->output_dir = (dir_ / "validated").string();
@@ -68,7 +67,6 @@ class PipelineTest : public ::testing::Test {
     ASSERT_OK(job.status());
     job_ = *std::move(job);
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   RunOptions Options(const std::string& out, UnitPlanner planner = IndexedPlanner()) const {
     RunOptions options;
@@ -108,7 +106,7 @@ class PipelineTest : public ::testing::Test {
     }
   }
 
-  fs::path dir_;
+  const ::automoma::testing::TempDir dir_{"automoma_pipeline"};
   ValidatedJob job_;
 };
 

@@ -19,6 +19,7 @@
 #include "engine/kinematics/model.h"
 #include "tests/common/assets.h"
 #include "tests/common/status_matchers.h"
+#include "tests/common/temp_dir.h"
 
 namespace automoma {
 namespace {
@@ -40,8 +41,7 @@ output: {dir: /nonexistent}
 )";
 
 TEST(TaskPlannerTest, WrittenTrajectoriesCloseTheChainByIndependentObjectFk) {
-  std::string pattern = (fs::temp_directory_path() / "automoma_task_planner_XXXXXX").string();
-  const fs::path dir = mkdtemp(pattern.data());
+  const ::automoma::testing::TempDir dir("automoma_task_planner");
   ASSERT_OK_AND_ASSIGN(JobConfig config, ParseJob(kJob, ProjectFile("configs"), "task_planner_test.yaml"));
   config.output_dir = dir.string();
   ASSERT_OK_AND_ASSIGN(const ValidatedJob job, ValidateJob(config));
@@ -81,7 +81,6 @@ TEST(TaskPlannerTest, WrittenTrajectoriesCloseTheChainByIndependentObjectFk) {
       EXPECT_LT(r.angularDistance(Eigen::Quaterniond(X_WH.linear())), 0.05) << "waypoint " << t;
     }
   }
-  fs::remove_all(dir);
 }
 
 // An object fixed to the world below its URDF root: the wall cabinet's URDF
@@ -91,8 +90,7 @@ TEST(TaskPlannerTest, WrittenTrajectoriesCloseTheChainByIndependentObjectFk) {
 // world pose (X_WE · X_mount_body, not X_WE); the written trajectory closes
 // the chain on the body as an independent FK of the object alone sees it.
 TEST(TaskPlannerTest, ObjectFixedBelowItsRootLink) {
-  std::string pattern = (fs::temp_directory_path() / "automoma_task_planner_XXXXXX").string();
-  const fs::path dir = mkdtemp(pattern.data());
+  const ::automoma::testing::TempDir dir("automoma_task_planner");
   std::ifstream in(ProjectFile("configs/objects/wall_cabinet.urdf"));
   std::stringstream urdf;
   urdf << in.rdbuf();
@@ -171,7 +169,6 @@ TEST(TaskPlannerTest, ObjectFixedBelowItsRootLink) {
     const Eigen::Vector3d p(e.object_link_pose(t, 0), e.object_link_pose(t, 1), e.object_link_pose(t, 2));
     EXPECT_LT((p - X_WH.translation()).norm(), 0.01) << "waypoint " << t;
   }
-  fs::remove_all(dir);
 }
 
 }  // namespace

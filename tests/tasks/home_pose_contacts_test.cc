@@ -20,6 +20,7 @@
 #include "engine/validate/validator.h"
 #include "tests/common/folding_arm.h"
 #include "tests/common/status_matchers.h"
+#include "tests/common/temp_dir.h"
 
 namespace automoma::tasks {
 namespace {
@@ -33,12 +34,10 @@ using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
 RobotDescription LoadFoldingArm(const std::string& extra_yaml) {
-  const fs::path dir = fs::temp_directory_path() / ("automoma_home_pose_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const ::automoma::testing::TempDir dir("automoma_home_pose");
   std::ofstream(dir / "arm.urdf") << kFoldingArmUrdf;
   std::ofstream(dir / "arm.yaml") << "urdf: arm.urdf\nend_effector_link: tip\n" << kFoldingArmRetract << extra_yaml;
   absl::StatusOr<RobotDescription> robot = LoadRobotConfig((dir / "arm.yaml").string());
-  fs::remove_all(dir);
   EXPECT_TRUE(robot.ok()) << robot.status();
   return robot.ok() ? *std::move(robot) : RobotDescription{};
 }
