@@ -20,12 +20,14 @@
 #include "engine/vkc/chain_constraint.h"
 #include "tests/common/assets.h"
 #include "tests/common/status_matchers.h"
+#include "tests/common/vkc_tasks.h"
 #include "tests/ik/ik_test_util.h"
 #include "tests/vkc/vkc_test_util.h"
 
 namespace automoma {
 namespace {
 
+using ::automoma::testing::BuildObjectVkc;
 using ::automoma::testing::PositionError;
 using ::automoma::testing::RotationError;
 using ::automoma::testing::StatusIs;
@@ -49,14 +51,7 @@ class VkcIk : public ::testing::TestWithParam<Scene> {
   }
 
   Vkc Build(const Grasp& grasp) const {
-    VkcTask task;
-    task.fixed_link = object_.fixed_link;
-    task.X_W_object = X_W_object_;
-    task.object_joint_values = object_.default_joint_values;
-    task.grasp_link = grasp.link;
-    task.X_HE = grasp.X_LinkTcp;
-    task.task_joints = object_.task_joints;
-    auto vkc = BuildVkc(MakeVkcRobot(robot_), object_.tree, task);
+    auto vkc = BuildObjectVkc(robot_, object_, grasp, {.X_W_root = X_W_object_});
     EXPECT_TRUE(vkc.ok()) << vkc.status();
     return *std::move(vkc);
   }
@@ -180,12 +175,7 @@ TEST(VkcGoal, RejectsBadObjectValues) {
                        LoadRobotConfig(::automoma::testing::ProjectFile("configs/robots/summit_franka.yaml")));
   ASSERT_OK_AND_ASSIGN(const ObjectDescription object,
                        LoadObjectConfig(::automoma::testing::ProjectFile("configs/objects/wall_cabinet.yaml")));
-  VkcTask task;
-  task.fixed_link = object.fixed_link;
-  task.grasp_link = object.grasps[0].link;
-  task.X_HE = object.grasps[0].X_LinkTcp;
-  task.task_joints = object.task_joints;
-  ASSERT_OK_AND_ASSIGN(const Vkc vkc, BuildVkc(MakeVkcRobot(robot), object.tree, task));
+  ASSERT_OK_AND_ASSIGN(const Vkc vkc, BuildObjectVkc(robot, object, object.grasps[0]));
   EXPECT_THAT(MakeVkcGoal(vkc, Eigen::VectorXd::Zero(2)),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("object values have size 2; the VKC has 1")));
   EXPECT_THAT(MakeVkcGoal(vkc, std::map<std::string, double>{{"door_joint", 2.5}}),

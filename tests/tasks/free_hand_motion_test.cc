@@ -31,12 +31,14 @@
 #include "engine/tasks/planner.h"
 #include "tests/common/assets.h"
 #include "tests/common/status_matchers.h"
+#include "tests/common/vkc_tasks.h"
 #include "tests/tasks/tasks_test_util.h"
 #include "tests/vkc/vkc_test_util.h"
 
 namespace automoma::tasks {
 namespace {
 
+using ::automoma::testing::BuildObjectVkc;
 using ::automoma::testing::ProjectFile;
 
 // One approach problem: the task VKC (for IK only), the free-hand world.
@@ -84,14 +86,7 @@ absl::StatusOr<ApproachSetup> MakeSetup(bool kitchen) {
   const auto X_links = ::automoma::testing::TreeFk(s.object->tree, s.X_W_object, s.object->default_joint_values);
   s.X_WE_grasp = X_links.at(grasp->link) * grasp->X_LinkTcp;
 
-  VkcTask task;
-  task.fixed_link = s.object->fixed_link;
-  task.X_W_object = s.X_W_object;
-  task.object_joint_values = s.object->default_joint_values;
-  task.grasp_link = grasp->link;
-  task.X_HE = grasp->X_LinkTcp;
-  task.task_joints = s.object->task_joints;
-  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildVkc(MakeVkcRobot(*s.robot), s.object->tree, task));
+  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildObjectVkc(*s.robot, *s.object, *grasp, {.X_W_root = s.X_W_object}));
   AUTOMOMA_ASSIGN_OR_RETURN(s.task, BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), *s.robot, scene,
                                                          kitchen ? "wall_cabinet" : ""));
   const Vkc& v = *s.task->vkc;
@@ -396,15 +391,8 @@ TEST(FreeHandMotionTest, RelocatesTheBoxFromTableToTable) {
   X_WF0.translation() = Eigen::Vector3d(1.05, -0.5, kTableTop + kRelease);
   X_WF1.translation() = Eigen::Vector3d(1.05, 0.5, kTableTop + kRelease);
 
-  VkcTask task;
-  task.fixed_link = box->fixed_link;
-  task.X_W_object = X_WF0;
-  task.object_joint_values = box->default_joint_values;
-  task.grasp_link = grasp.link;
-  task.X_HE = grasp.X_LinkTcp;
-  task.task_joints = box->task_joints;
-  task.constraint = ChainConstraint::kFree;
-  ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildVkc(MakeVkcRobot(*robot), box->tree, task));
+  ASSERT_OK_AND_ASSIGN(Vkc vkc,
+                       BuildObjectVkc(*robot, *box, grasp, {.X_W_root = X_WF0, .constraint = ChainConstraint::kFree}));
   ASSERT_OK_AND_ASSIGN(auto carry, BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), *robot, &scene, ""));
   ASSERT_OK_AND_ASSIGN(auto hand, BuildFreeHandVkc(*robot, carry->vkc->X_W_robot_root));
   FreeHandWorld w;

@@ -36,11 +36,13 @@
 #include "engine/tasks/planner.h"
 #include "tests/common/assets.h"
 #include "tests/common/status_matchers.h"
+#include "tests/common/vkc_tasks.h"
 #include "tests/tasks/tasks_test_util.h"
 
 namespace automoma::tasks {
 namespace {
 
+using ::automoma::testing::BuildObjectVkc;
 using ::automoma::testing::ProjectFile;
 
 constexpr double kGoal = 1.57;  // rad, door_joint: the full range
@@ -62,14 +64,7 @@ absl::StatusOr<Dishwasher> MakeDishwasher() {
   d.X_W_object.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   d.X_W_object.translation() = Eigen::Vector3d(1.1, 0.0, 0.0);
   for (const Grasp& g : d.object->grasps) {
-    VkcTask task;
-    task.fixed_link = d.object->fixed_link;
-    task.X_W_object = d.X_W_object;
-    task.object_joint_values = d.object->default_joint_values;
-    task.grasp_link = g.link;
-    task.X_HE = g.X_LinkTcp;
-    task.task_joints = d.object->task_joints;
-    AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildVkc(MakeVkcRobot(*d.robot), d.object->tree, task));
+    AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildObjectVkc(*d.robot, *d.object, g, {.X_W_root = d.X_W_object}));
     AUTOMOMA_ASSIGN_OR_RETURN(auto ctx,
                               BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), *d.robot, nullptr, ""));
     d.contexts.push_back(ctx);

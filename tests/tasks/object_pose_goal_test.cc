@@ -24,11 +24,13 @@
 #include "engine/vkc/so3.h"
 #include "tests/common/status_matchers.h"
 #include "tests/common/assets.h"
+#include "tests/common/vkc_tasks.h"
 #include "tests/tasks/tasks_test_util.h"
 
 namespace automoma::tasks {
 namespace {
 
+using ::automoma::testing::BuildObjectVkc;
 using ::automoma::testing::ProjectFile;
 using ::automoma::testing::StatusIs;
 using ::testing::HasSubstr;
@@ -77,30 +79,14 @@ struct Task {
   std::shared_ptr<const PlanningContext> context;
 };
 
-ChainConstraint ToChain(ObjectConstraint c) {
-  switch (c) {
-    case ObjectConstraint::kPlanar: return ChainConstraint::kPlanar;
-    case ObjectConstraint::kFree: return ChainConstraint::kFree;
-    case ObjectConstraint::kFixed: break;
-  }
-  return ChainConstraint::kFixed;
-}
-
 absl::StatusOr<Task> MakeTask(const std::string& name, const Eigen::Isometry3d& X_W_object,
                               const SceneDescription* scene) {
   Task t;
   AUTOMOMA_ASSIGN_OR_RETURN(t.object, LoadObjectConfig(ProjectFile("configs/objects/" + name + ".yaml")));
   t.grasp = t.object.grasps.at(0);
   t.X_W_object = X_W_object;
-  VkcTask task;
-  task.fixed_link = t.object.fixed_link;
-  task.X_W_object = X_W_object;
-  task.object_joint_values = t.object.default_joint_values;
-  task.grasp_link = t.grasp.link;
-  task.X_HE = t.grasp.X_LinkTcp;
-  task.task_joints = t.object.task_joints;
-  task.constraint = ToChain(t.object.constraint);
-  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildVkc(MakeVkcRobot(Robot()), t.object.tree, task));
+  // The object's declared constraint (planar chair, free box).
+  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildObjectVkc(Robot(), t.object, t.grasp, {.X_W_root = X_W_object}));
   AUTOMOMA_ASSIGN_OR_RETURN(t.context,
                             BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), Robot(), scene, ""));
   return t;
@@ -303,12 +289,8 @@ TEST(ObjectPoseGoal, BoxCarriedToAnotherTable) {
 
 TEST(ObjectPoseGoal, PoseGoalOnAFixedVkcIsInvalid) {
   ASSERT_OK_AND_ASSIGN(const ObjectDescription door, LoadObjectConfig(ProjectFile("configs/objects/wall_cabinet.yaml")));
-  VkcTask task;
-  task.fixed_link = door.fixed_link;
-  task.X_W_object = PlanarPose(1.1, 0.0, 0.9, M_PI);
-  task.grasp_link = door.grasps[0].link;
-  task.X_HE = door.grasps[0].X_LinkTcp;
-  task.task_joints = door.task_joints;
+  ASSERT_OK_AND_ASSIGN(const VkcTask task,
+                       MakeVkcTask(Robot(), door, door.grasps[0], {.X_W_root = PlanarPose(1.1, 0.0, 0.9, M_PI)}));
   ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildVkc(MakeVkcRobot(Robot()), door.tree, task));
   ASSERT_EQ(vkc.constraint, ChainConstraint::kFixed);
   EXPECT_THAT(CheckObjectPoseGoal(vkc, task.X_W_object, "goal_object_pose"),

@@ -22,6 +22,7 @@
 #include "engine/vkc/chain_constraint.h"
 #include "engine/vkc/so3.h"
 #include "engine/vkc/vkc.h"
+#include "tests/common/vkc_tasks.h"
 
 namespace automoma::testing {
 
@@ -99,15 +100,8 @@ inline absl::StatusOr<Scenario> MakeScenario(const std::string& source_dir, cons
   }
   if (grasp == nullptr) return absl::NotFoundError("no grasp " + grasp_name);
   s.X_W_object = placement.value_or(DefaultPlacement(object_name));
-  VkcTask task;
-  task.fixed_link = s.object.fixed_link;
-  task.X_W_object = s.X_W_object;
-  task.object_joint_values = s.object.default_joint_values;
-  task.object_joint_values[s.task_joint] = phi_start;
-  task.grasp_link = grasp->link;
-  task.X_HE = grasp->X_LinkTcp;
-  task.task_joints = s.object.task_joints;
-  auto vkc = BuildVkc(MakeVkcRobot(s.robot), s.object.tree, task);
+  auto vkc = BuildObjectVkc(s.robot, s.object, *grasp,
+                            {.X_W_root = s.X_W_object, .joint_values = {{s.task_joint, phi_start}}});
   if (!vkc.ok()) return vkc.status();
   s.vkc = std::make_shared<const Vkc>(*std::move(vkc));
   const Vkc& v = *s.vkc;

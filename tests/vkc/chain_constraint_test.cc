@@ -16,6 +16,7 @@
 
 #include "engine/vkc/so3.h"
 #include "tests/common/status_matchers.h"
+#include "tests/common/vkc_tasks.h"
 #include "tests/vkc/vkc_test_util.h"
 #include "tests/common/malloc_counter.h"  // this binary counts malloc calls
 
@@ -40,13 +41,9 @@ VkcRobot Robot() {
 
 Vkc Build(const std::string& grasp, std::vector<std::string> task_joints, ChainConstraint constraint,
           const Eigen::Isometry3d& X_W_object, InversionOptions::Convention convention) {
-  VkcTask task;
-  task.grasp_link = grasp;
-  task.task_joints = std::move(task_joints);
-  task.constraint = constraint;
-  task.X_W_object = X_W_object;
-  task.X_HE = Pose({0.01, 0.0, 0.1}, {3.0, 0.1, -0.2});
-  task.object_joint_values = {{"latch_joint", 0.2}, {"drawer_slide", 0.1}};
+  const VkcTask task = ::automoma::testing::SyntheticVkcTask(grasp, std::move(task_joints),
+                                                            {{"latch_joint", 0.2}, {"drawer_slide", 0.1}}, X_W_object,
+                                                            Pose({0.01, 0.0, 0.1}, {3.0, 0.1, -0.2}), constraint);
   VkcOptions options;
   options.inversion.convention = convention;
   auto vkc = BuildVkc(Robot(), MakeTestCabinet(), task, options);

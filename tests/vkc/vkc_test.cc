@@ -25,11 +25,14 @@
 #include "engine/vkc/so3.h"
 #include "tests/common/assets.h"
 #include "tests/common/status_matchers.h"
+#include "tests/common/temp_dir.h"
+#include "tests/common/vkc_tasks.h"
 #include "tests/vkc/vkc_test_util.h"
 
 namespace automoma {
 namespace {
 
+using ::automoma::testing::BuildObjectVkc;
 using ::automoma::testing::FloatingRobot;
 using ::automoma::testing::FloatingRobotIk;
 using ::automoma::testing::MakeFloatingRobot;
@@ -39,6 +42,7 @@ using ::automoma::testing::PoseError;
 using ::automoma::testing::RandomJointValues;
 using ::automoma::testing::RandomPose;
 using ::automoma::testing::StatusIs;
+using ::automoma::testing::SyntheticVkcTask;
 using ::automoma::testing::TreeFk;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
@@ -258,9 +262,7 @@ TEST(VkcSharedAssets, SektionCabinetWithShiftJoints) {
   }
   // The shift joint is on the path and mimics the hinge: the VKC keeps it a
   // mimic of the hinge DoF (one object DoF, not two).
-  VkcTask task;
-  task.grasp_link = "door_right_nob_link";
-  task.task_joints = {"door_right_joint"};
+  const VkcTask task = SyntheticVkcTask("door_right_nob_link", {"door_right_joint"});
   ASSERT_OK_AND_ASSIGN(const Vkc vkc, BuildVkc(MakeVkcRobot(MakeFloatingRobot()), cabinet, task));
   EXPECT_EQ(vkc.num_object_dofs, 1);
   const int shift_link = vkc.model.LinkIndex("door_right_anchor_link");  // child of the inverted shift joint
@@ -383,8 +385,7 @@ TEST(VkcProjectAssets, TcpAxesLetOneObjectYamlServeAHandApproachingAlongX) {
   <joint name="tcp_x_joint" type="fixed"><parent link="panda_tcp"/><child link="tcp_x"/>
     <origin xyz="0 0 0" rpy="0 -1.5707963267948966 0"/></joint>
 )");
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "automoma_vkc_tcp_axes";
-  std::filesystem::create_directories(dir);
+  const ::automoma::testing::TempDir dir("automoma_vkc_tcp_axes");
   std::ofstream(dir / "robot.urdf") << urdf;
   std::ifstream yin(robot_file);
   std::string yaml((std::istreambuf_iterator<char>(yin)), std::istreambuf_iterator<char>());
@@ -394,7 +395,6 @@ TEST(VkcProjectAssets, TcpAxesLetOneObjectYamlServeAHandApproachingAlongX) {
   std::ofstream(dir / "robot.yaml") << yaml;
   ASSERT_OK_AND_ASSIGN(const RobotDescription z_hand, LoadRobotConfig(robot_file));
   ASSERT_OK_AND_ASSIGN(const RobotDescription x_hand, LoadRobotConfig((dir / "robot.yaml").string()));
-  std::filesystem::remove_all(dir);
   EXPECT_EQ(x_hand.end_effector_link, "tcp_x");
   // X_GT maps the hand's x (approach) to z and keeps y (closing).
   EXPECT_LT((x_hand.X_GraspTcp.linear() * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitZ()).norm(), 1e-15);
@@ -404,16 +404,10 @@ TEST(VkcProjectAssets, TcpAxesLetOneObjectYamlServeAHandApproachingAlongX) {
                        LoadObjectConfig(testing::ProjectFile("configs/objects/wall_cabinet.yaml")));
   std::mt19937 rng(11);
   for (const Grasp& grasp : object.grasps) {
-    VkcTask task;
-    task.fixed_link = object.fixed_link;
-    task.object_joint_values = object.default_joint_values;
-    task.X_W_object = Pose({1.5, 0.2, 1.3}, {0, 0, 3.0});
-    task.grasp_link = grasp.link;
-    task.task_joints = object.task_joints;
-    task.X_HE = RobotTcpInGrasp(z_hand, grasp.X_LinkTcp);
-    ASSERT_OK_AND_ASSIGN(const Vkc vz, BuildVkc(MakeVkcRobot(z_hand), object.tree, task));
-    task.X_HE = RobotTcpInGrasp(x_hand, grasp.X_LinkTcp);
-    ASSERT_OK_AND_ASSIGN(const Vkc vx, BuildVkc(MakeVkcRobot(x_hand), object.tree, task));
+    // Each robot's TCP in the grasp (MakeVkcTask: RobotTcpInGrasp).
+    const VkcTaskSpec spec{.X_W_root = Pose({1.5, 0.2, 1.3}, {0, 0, 3.0})};
+    ASSERT_OK_AND_ASSIGN(const Vkc vz, BuildObjectVkc(z_hand, object, grasp, spec));
+    ASSERT_OK_AND_ASSIGN(const Vkc vx, BuildObjectVkc(x_hand, object, grasp, spec));
     ASSERT_EQ(vz.model.dof_names, vx.model.dof_names);
     ChainWorkspace wz(vz), wx(vx);
     for (int trial = 0; trial < 5; ++trial) {
@@ -502,10 +496,9 @@ TEST(VkcProjectAssets, SummitFrankaWithEveryObjectAndGrasp) {
 // ---- DoF mapping and state helpers.
 
 TEST(Vkc, StateLayoutAndDofMapping) {
-  VkcTask task;
-  task.grasp_link = "handle";
-  task.task_joints = {"door_hinge", "drawer_slide"};
-  task.object_joint_values = {{"door_hinge", 0.7}, {"drawer_slide", 0.2}, {"latch_joint", -0.3}, {"knob_joint", 2.0}};
+  const VkcTask task = SyntheticVkcTask(
+      "handle", {"door_hinge", "drawer_slide"},
+      {{"door_hinge", 0.7}, {"drawer_slide", 0.2}, {"latch_joint", -0.3}, {"knob_joint", 2.0}});
   VkcOptions options;
   options.inversion.convention = Convention::kNegateValue;
   options.object_prefix = "cab/";
@@ -553,9 +546,7 @@ TEST(Vkc, StateLayoutAndDofMapping) {
 
 TEST(Vkc, RobotLinksAreUnchangedByTheObject) {
   const FloatingRobot floating = MakeFloatingRobot();
-  VkcTask task;
-  task.grasp_link = "handle";
-  task.task_joints = {"door_hinge"};
+  const VkcTask task = SyntheticVkcTask("handle", {"door_hinge"});
   ASSERT_OK_AND_ASSIGN(const Vkc vkc, BuildVkc(MakeVkcRobot(floating), MakeTestCabinet(), task));
   std::mt19937 rng(5);
   Data data(vkc.model);
@@ -578,10 +569,10 @@ TEST(Vkc, RobotLinksAreUnchangedByTheObject) {
 
 class VkcErrors : public ::testing::Test {
  protected:
-  VkcErrors() : robot_(MakeVkcRobot(MakeFloatingRobot())), cabinet_(MakeTestCabinet()) {
-    task_.grasp_link = "handle";
-    task_.task_joints = {"door_hinge"};
-  }
+  VkcErrors()
+      : robot_(MakeVkcRobot(MakeFloatingRobot())),
+        cabinet_(MakeTestCabinet()),
+        task_(SyntheticVkcTask("handle", {"door_hinge"})) {}
   absl::StatusOr<Vkc> Build() const { return BuildVkc(robot_, cabinet_, task_, options_); }
   VkcRobot robot_;
   KinematicTree cabinet_;
