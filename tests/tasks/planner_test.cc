@@ -24,13 +24,17 @@
 #include "engine/validate/validator.h"
 #include "absl/strings/str_format.h"
 #include "tests/common/assets.h"
+#include "tests/common/lowest_point.h"
 #include "tests/common/status_matchers.h"
+#include "tests/common/vkc_tasks.h"
 #include "tests/tasks/tasks_test_util.h"
 #include "tests/vkc/vkc_test_util.h"
 
 namespace automoma::tasks {
 namespace {
 
+using ::automoma::testing::BuildObjectVkc;
+using ::automoma::testing::LowestPointZ;
 using ::automoma::testing::ProjectFile;
 
 const RobotDescription& Robot() { return *test_util::SummitFranka(); }
@@ -109,14 +113,7 @@ absl::StatusOr<Task> MakeTask(const std::string& object_name, const std::string&
   } else {
     t.X_W_object = FreePlacement(object_name, z);
   }
-  VkcTask task;
-  task.fixed_link = t.object.fixed_link;
-  task.X_W_object = t.X_W_object;
-  task.object_joint_values = t.object.default_joint_values;
-  task.grasp_link = grasp->link;
-  task.X_HE = grasp->X_LinkTcp;
-  task.task_joints = t.object.task_joints;
-  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildVkc(MakeVkcRobot(Robot()), t.object.tree, task));
+  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildObjectVkc(Robot(), t.object, *grasp, {.X_W_root = t.X_W_object}));
   PlanningContextOptions co;
   AUTOMOMA_ASSIGN_OR_RETURN(t.context, BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), Robot(), scene,
                                                             scene != nullptr ? element : "", co));
@@ -460,30 +457,6 @@ TEST(PlanTasks, RejectsBadOptionsAndItems) {
 
 
 // ---- The floor (PlanningContextOptions::floor_tags).
-
-// Lowest world z of link l's collision boxes/cylinders/spheres at `data`
-// (corners; c_z − |a_z| L/2 − r √(1 − a_z²); c_z − r): tree geometry + FK,
-// independent of FCL and of the sphere model.
-double LowestPointZ(const Vkc& vkc, const Data& data, int l) {
-  const LinkDescription* link = vkc.tree.FindLink(vkc.model.link_names[l]);
-  double z = std::numeric_limits<double>::infinity();
-  if (link == nullptr) return z;
-  for (const GeometryInstance& g : link->collisions) {
-    const Eigen::Isometry3d X_WG = data.X_WL[l] * g.X_LG;
-    const double c = X_WG.translation().z();
-    const Eigen::Matrix3d& R = X_WG.linear();
-    if (g.geometry.kind == Geometry::Kind::kBox) {
-      const Eigen::Vector3d h = 0.5 * g.geometry.box_size;
-      z = std::min(z, c - (std::abs(R(2, 0)) * h.x() + std::abs(R(2, 1)) * h.y() + std::abs(R(2, 2)) * h.z()));
-    } else if (g.geometry.kind == Geometry::Kind::kCylinder) {
-      const double az = std::abs(R(2, 2));
-      z = std::min(z, c - az * 0.5 * g.geometry.length - g.geometry.radius * std::sqrt(std::max(0.0, 1 - az * az)));
-    } else if (g.geometry.kind == Geometry::Kind::kSphere) {
-      z = std::min(z, c - g.geometry.radius);
-    }
-  }
-  return z;
-}
 
 // Lowest point over the columns of X of the links in `links`.
 double LowestOver(const Vkc& vkc, const Eigen::MatrixXd& X, const std::vector<int>& links, std::string* which) {
