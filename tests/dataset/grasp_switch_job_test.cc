@@ -34,6 +34,8 @@
 #include "tests/common/assets.h"
 #include "tests/common/run_command.h"
 #include "tests/common/status_matchers.h"
+#include "tests/common/vkc_tasks.h"
+#include "tests/dataset/dataset_test_util.h"
 
 namespace automoma {
 namespace {
@@ -59,10 +61,7 @@ output: {dir: /nonexistent}
 // the job's seeds and thresholds; no single-grasp attempt (this test is about
 // the switch; tests/tasks covers the fallback), φ_mid = 0.8 rad first.
 TaskPlannerOptions FastOptions() {
-  TaskPlannerOptions o;
-  o.plan.trajopt_seeds = 2;
-  o.plan.max_pairs = 4;
-  o.plan.time_budget_s = 60.0;
+  TaskPlannerOptions o = ::automoma::testing::FastTaskPlannerOptions();
   o.grasp_switch.try_single_grasp = false;
   o.grasp_switch.split_fractions = {2.0 / 3.0, 0.5};
   return o;
@@ -84,43 +83,33 @@ Eigen::MatrixXd VkcStates(const Vkc& vkc, const EpisodeRecord& e) {
 class GraspSwitchJobTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    std::string pattern = (fs::temp_directory_path() / "automoma_grasp_switch_job_XXXXXX").string();
-    dir_ = new fs::path(mkdtemp(pattern.data()));
-    auto config = ParseJob(kJob, ProjectFile("tests/dataset"), "grasp_switch_job_test.yaml");
-    ASSERT_TRUE(config.ok()) << config.status();
-    config->output_dir = (*dir_ / "run").string();
-    auto job = ValidateJob(*config);
-    ASSERT_TRUE(job.ok()) << job.status();
-    job_ = new ValidatedJob(*std::move(job));
-    plans_ = new std::vector<PlannedTrajectory>();
-    RunOptions options;
-    const UnitPlanner planner = MakeTaskPlanner(*job_, FastOptions());
-    options.planner = [planner](const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
-                                const StopCondition& stop) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
-      auto planned = planner(unit, seeds, stop);
-      if (planned.ok()) *plans_ = *planned;
-      return planned;
-    };
-    options.planner_name = "tasks";
-    auto summary = RunJob(*job_, options);
-    ASSERT_TRUE(summary.ok()) << summary.status();
-    summary_ = new JobSummary(*std::move(summary));
+    auto run = ::automoma::testing::RunJobWithTaskPlanner(
+        "automoma_grasp_switch_job", kJob, ProjectFile("tests/dataset"), "grasp_switch_job_test.yaml", FastOptions());
+    ASSERT_TRUE(run.ok()) << run.status();
+    run_ = run->release();
+    dir_ = &run_->dir.path();
+    job_ = &run_->job;
+    summary_ = &run_->summary;
+    plans_ = &run_->OnlyUnitPlans();
   }
   static void TearDownTestSuite() {
-    if (dir_ != nullptr) fs::remove_all(*dir_);
+    delete run_;
+    run_ = nullptr;
   }
   void SetUp() override {
     ASSERT_NE(summary_, nullptr) << "the job did not run";
   }
-  static fs::path* dir_;
-  static ValidatedJob* job_;
-  static JobSummary* summary_;
-  static std::vector<PlannedTrajectory>* plans_;
+  static ::automoma::testing::PlannedJob* run_;
+  static const fs::path* dir_;
+  static const ValidatedJob* job_;
+  static const JobSummary* summary_;
+  static const std::vector<PlannedTrajectory>* plans_;
 };
-fs::path* GraspSwitchJobTest::dir_ = nullptr;
-ValidatedJob* GraspSwitchJobTest::job_ = nullptr;
-JobSummary* GraspSwitchJobTest::summary_ = nullptr;
-std::vector<PlannedTrajectory>* GraspSwitchJobTest::plans_ = nullptr;
+::automoma::testing::PlannedJob* GraspSwitchJobTest::run_ = nullptr;
+const fs::path* GraspSwitchJobTest::dir_ = nullptr;
+const ValidatedJob* GraspSwitchJobTest::job_ = nullptr;
+const JobSummary* GraspSwitchJobTest::summary_ = nullptr;
+const std::vector<PlannedTrajectory>* GraspSwitchJobTest::plans_ = nullptr;
 
 TEST_F(GraspSwitchJobTest, SwitchUnitWritesASplicedTrajectoryThatValidatesPiecewise) {
   const ValidatedJob& job = *job_;
@@ -173,14 +162,8 @@ TEST_F(GraspSwitchJobTest, SwitchUnitWritesASplicedTrajectoryThatValidatesPiecew
     std::vector<std::shared_ptr<const tasks::PlanningContext>> contexts;
     for (int k = 0; k < 2; ++k) {
       const Grasp& g = object.grasps[e.grasp_ids[k]];
-      VkcTask task;
-      task.fixed_link = object.fixed_link;
-      task.X_W_object = element.X_WE;
-      task.object_joint_values = {{"door_joint", 0.0}};
-      task.grasp_link = g.link;
-      task.X_HE = g.X_LinkTcp;
-      task.task_joints = object.task_joints;
-      ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildVkc(MakeVkcRobot(robot), object.tree, task));
+      ASSERT_OK_AND_ASSIGN(Vkc vkc, ::automoma::testing::BuildObjectVkc(
+                                        robot, object, g, {.X_W_root = element.X_WE, .joint_values = {{"door_joint", 0.0}}}));
       ASSERT_OK_AND_ASSIGN(auto ctx, tasks::BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), robot,
                                                                  job.scenes[0].get(), "dishwasher"));
       contexts.push_back(ctx);

@@ -36,20 +36,21 @@
 #include "tests/common/assets.h"
 #include "tests/common/run_command.h"
 #include "tests/common/status_matchers.h"
+#include "tests/common/temp_dir.h"
+#include "tests/common/vkc_tasks.h"
+#include "tests/dataset/dataset_test_util.h"
 
 namespace automoma {
 namespace {
 
 namespace fs = std::filesystem;
+using ::automoma::testing::BuildObjectVkc;
+using ::automoma::testing::FastTaskPlannerOptions;
 using ::automoma::testing::ProjectFile;
+using ::automoma::testing::RunJobWithTaskPlanner;
 using ::automoma::testing::StatusIs;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
-
-fs::path TempDir(const char* name) {
-  std::string pattern = (fs::temp_directory_path() / absl::StrCat(name, "_XXXXXX")).string();
-  return fs::path(mkdtemp(pattern.data()));
-}
 
 absl::StatusOr<JobConfig> Parse(const std::string& text) {
   return ParseJob(text, ProjectFile("configs"), "job.yaml");
@@ -166,8 +167,6 @@ TEST(PoseJobParse, PoseTargetEntersTheJobHash) {
 
 class PoseJobValidate : public ::testing::Test {
  protected:
-  void SetUp() override { dir_ = TempDir("automoma_pose_job_validate"); }
-  void TearDown() override { fs::remove_all(dir_); }
   absl::Status Validate(const std::string& objects, const std::string& scene = "scenes/push_and_carry.yaml") {
     std::string text = JobWith(objects, (dir_ / "out").string());
     text.replace(text.find("scenes/push_and_carry.yaml"), std::string("scenes/push_and_carry.yaml").size(), scene);
@@ -175,7 +174,7 @@ class PoseJobValidate : public ::testing::Test {
     if (!job.ok()) return job.status();
     return ValidateJob(*job).status();
   }
-  fs::path dir_;
+  const ::automoma::testing::TempDir dir_{"automoma_pose_job_validate"};
 };
 
 TEST_F(PoseJobValidate, ResolvesTargetsPerScene) {
@@ -246,13 +245,8 @@ TEST_F(PoseJobValidate, PlaneCheckAgreesWithThePlanner) {
   ASSERT_OK_AND_ASSIGN(const SceneDescription scene, LoadScene(ProjectFile("configs/scenes/push_and_carry.yaml")));
   const SceneElement& chair = *scene.FindElement("chair");
   const Grasp& grasp = chair.object->grasps[0];
-  VkcTask task;
-  task.fixed_link = chair.object->fixed_link;
-  task.X_W_object = chair.X_WE;
-  task.grasp_link = grasp.link;
-  task.X_HE = grasp.X_LinkTcp;
-  task.constraint = ChainConstraint::kPlanar;
-  ASSERT_OK_AND_ASSIGN(const Vkc vkc, BuildVkc(MakeVkcRobot(Robot()), chair.object->tree, task));
+  ASSERT_OK_AND_ASSIGN(const Vkc vkc, BuildObjectVkc(Robot(), *chair.object, grasp,
+                                                     {.X_W_root = chair.X_WE, .constraint = ChainConstraint::kPlanar}));
   int accepted = 0, refused = 0;
   for (const double dz : {0.0, 5e-4, 0.0015, 0.05}) {
     for (const double roll : {0.0, 0.005, 0.02}) {
@@ -284,13 +278,12 @@ TEST_F(PoseJobValidate, JointGoalOnAnObjectWithoutJointsAndSwitchingAreRefused) 
 
 TEST(PoseJobConfig, ProjectJobValidates) {
   ASSERT_OK_AND_ASSIGN(JobConfig config, LoadJob(ProjectFile("configs/jobs/push_and_carry.yaml")));
-  const fs::path dir = TempDir("automoma_pose_job_config");
+  const ::automoma::testing::TempDir dir("automoma_pose_job_config");
   config.output_dir = dir.string();
   ASSERT_OK_AND_ASSIGN(const ValidatedJob job, ValidateJob(config));
   ASSERT_EQ(job.units.size(), 2u);
   EXPECT_TRUE(job.units[0].goal_object_pose.has_value());
   EXPECT_TRUE(job.units[1].goal_object_pose.has_value());
-  fs::remove_all(dir);
 }
 
 // ---------------------------------------------------------------------------
@@ -313,15 +306,6 @@ ik: {seeds: 32, clusters: 2}
 seed: 1
 output: {dir: /nonexistent}
 )";
-
-// The small budgets of tests/tasks (tasks_test_util.h FastPlanOptions).
-TaskPlannerOptions FastOptions() {
-  TaskPlannerOptions o;
-  o.plan.trajopt_seeds = 2;
-  o.plan.max_pairs = 4;
-  o.plan.time_budget_s = 60.0;
-  return o;
-}
 
 // X_WF of the object's root from the robot model alone (header comment).
 Eigen::Isometry3d RobotOnlyObjectPose(const ObjectDescription& object, const Grasp& grasp, const EpisodeRecord& e,
@@ -354,40 +338,31 @@ std::vector<double> PoseVector(const Eigen::Isometry3d& X) {
 class PoseJobTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new fs::path(TempDir("automoma_pose_job"));
-    auto config = ParseJob(kJob, ProjectFile("configs"), "pose_job_test.yaml");
-    ASSERT_TRUE(config.ok()) << config.status();
-    config->output_dir = (*dir_ / "run").string();
-    auto job = ValidateJob(*config);
-    ASSERT_TRUE(job.ok()) << job.status();
-    job_ = new ValidatedJob(*std::move(job));
-    plans_ = new std::map<std::string, std::vector<PlannedTrajectory>>();
-    const UnitPlanner planner = MakeTaskPlanner(*job_, FastOptions());
-    RunOptions options;
-    options.planner = [planner](const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
-                                const StopCondition& stop) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
-      auto planned = planner(unit, seeds, stop);
-      if (planned.ok()) (*plans_)[unit.unit->id] = *planned;
-      return planned;
-    };
-    options.planner_name = "tasks";
-    auto summary = RunJob(*job_, options);
-    ASSERT_TRUE(summary.ok()) << summary.status();
-    summary_ = new JobSummary(*std::move(summary));
+    auto run = RunJobWithTaskPlanner("automoma_pose_job", kJob, ProjectFile("configs"), "pose_job_test.yaml",
+                                     FastTaskPlannerOptions());
+    ASSERT_TRUE(run.ok()) << run.status();
+    run_ = run->release();
+    dir_ = &run_->dir.path();
+    job_ = &run_->job;
+    summary_ = &run_->summary;
+    plans_ = &run_->plans;
   }
   static void TearDownTestSuite() {
-    if (dir_ != nullptr) fs::remove_all(*dir_);
+    delete run_;
+    run_ = nullptr;
   }
   void SetUp() override { ASSERT_NE(summary_, nullptr) << "the job did not run"; }
-  static fs::path* dir_;
-  static ValidatedJob* job_;
-  static JobSummary* summary_;
-  static std::map<std::string, std::vector<PlannedTrajectory>>* plans_;
+  static ::automoma::testing::PlannedJob* run_;
+  static const fs::path* dir_;
+  static const ValidatedJob* job_;
+  static const JobSummary* summary_;
+  static const std::map<std::string, std::vector<PlannedTrajectory>>* plans_;
 };
-fs::path* PoseJobTest::dir_ = nullptr;
-ValidatedJob* PoseJobTest::job_ = nullptr;
-JobSummary* PoseJobTest::summary_ = nullptr;
-std::map<std::string, std::vector<PlannedTrajectory>>* PoseJobTest::plans_ = nullptr;
+::automoma::testing::PlannedJob* PoseJobTest::run_ = nullptr;
+const fs::path* PoseJobTest::dir_ = nullptr;
+const ValidatedJob* PoseJobTest::job_ = nullptr;
+const JobSummary* PoseJobTest::summary_ = nullptr;
+const std::map<std::string, std::vector<PlannedTrajectory>>* PoseJobTest::plans_ = nullptr;
 
 TEST_F(PoseJobTest, PushAndCarryEpisodesReachTheirTargetsByIndependentFkAndValidateAgain) {
   const ValidatedJob& job = *job_;
@@ -411,14 +386,10 @@ TEST_F(PoseJobTest, PushAndCarryEpisodesReachTheirTargetsByIndependentFkAndValid
 
     // A validator of its own: VKC from the object config with its declared
     // constraint, at the scene's placement.
-    VkcTask task;
-    task.fixed_link = object.fixed_link;
-    task.X_W_object = element.X_WE;
-    task.grasp_link = grasp.link;
-    task.X_HE = grasp.X_LinkTcp;
-    task.task_joints = object.task_joints;
-    task.constraint = planar ? ChainConstraint::kPlanar : ChainConstraint::kFree;
-    ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildVkc(MakeVkcRobot(Robot()), object.tree, task));
+    ASSERT_OK_AND_ASSIGN(Vkc vkc,
+                         BuildObjectVkc(Robot(), object, grasp,
+                                        {.X_W_root = element.X_WE,
+                                         .constraint = planar ? ChainConstraint::kPlanar : ChainConstraint::kFree}));
     ASSERT_EQ(vkc.num_object_dofs, 0);
     ASSERT_OK_AND_ASSIGN(auto ctx, tasks::BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), Robot(),
                                                                job.scenes[0].get(), element.name));
@@ -509,7 +480,7 @@ TEST_F(PoseJobTest, PushAndCarryEpisodesReachTheirTargetsByIndependentFkAndValid
 TEST_F(PoseJobTest, SameJobAndSeedGiveTheSameTrajectories) {
   RunOptions options;
   options.output_dir = (*dir_ / "again").string();
-  options.planner = MakeTaskPlanner(*job_, FastOptions());
+  options.planner = MakeTaskPlanner(*job_, FastTaskPlannerOptions());
   options.planner_name = "tasks";
   ASSERT_OK_AND_ASSIGN(const JobSummary again, RunJob(*job_, options));
   EXPECT_EQ(again.total.valid, summary_->total.valid);
