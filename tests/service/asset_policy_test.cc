@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "tests/common/status_matchers.h"
+#include "tests/common/temp_dir.h"
 
 namespace automoma::server {
 namespace {
@@ -18,8 +19,6 @@ using ::testing::HasSubstr;
 class AssetPolicyTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "automoma_policy_XXXXXX").string();
-    base_ = mkdtemp(pattern.data());
     fs::create_directories(base_ / "root" / "robots");
     fs::create_directories(base_ / "outside");
     std::ofstream(base_ / "root" / "robots" / "r.urdf") << "<robot/>";
@@ -28,8 +27,8 @@ class AssetPolicyTest : public ::testing::Test {
     fs::create_directory_symlink(base_ / "outside", base_ / "root" / "dir_out");
     fs::create_symlink(base_ / "root" / "robots" / "r.urdf", base_ / "outside" / "link_in.urdf");
   }
-  void TearDown() override { fs::remove_all(base_); }
-  fs::path base_;
+  const ::automoma::testing::TempDir dir_{"automoma_policy"};
+  const fs::path& base_ = dir_.path();
 };
 
 TEST_F(AssetPolicyTest, InsideRootResolves) {

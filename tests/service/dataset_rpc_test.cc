@@ -11,6 +11,7 @@
 #include "client/client.h"
 #include "tests/common/assets.h"
 #include "tests/common/status_matchers.h"
+#include "tests/common/temp_dir.h"
 #include "tests/service/server_process.h"
 
 namespace automoma {
@@ -37,9 +38,8 @@ Streamed Generate(Client& client, const v1::GenerateDatasetRequest& request) {
 }
 
 TEST(DatasetRpcTest, OneUnitJobStreamsProgressWritesFilesAndResumes) {
-  const fs::path root = fs::path(::testing::TempDir()) / ("automoma_dataset_rpc_" + std::to_string(::getpid()));
-  fs::remove_all(root);
-  fs::create_directories(root);
+  const ::automoma::testing::TempDir dir("automoma_dataset_rpc");
+  const fs::path& root = dir.path();
   ServerProcess server({"--config", ProjectFile("configs/server.yaml"), "--asset-root", ProjectFile("configs"),
                         "--asset-root", root.string()});
   ASSERT_TRUE(server.started()) << server.error();
@@ -109,7 +109,6 @@ TEST(DatasetRpcTest, OneUnitJobStreamsProgressWritesFilesAndResumes) {
   EXPECT_THAT(empty.status.error_message(), HasSubstr("job is empty"));
   ASSERT_OK_AND_ASSIGN(HealthState health, client.CheckHealth());
   EXPECT_EQ(health, HealthState::kServing);
-  fs::remove_all(root);
 }
 
 }  // namespace

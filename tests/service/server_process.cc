@@ -18,11 +18,6 @@ extern char** environ;
 namespace automoma::testing {
 namespace {
 
-std::string MakeTempDir() {
-  std::string pattern = (std::filesystem::temp_directory_path() / "automoma_server_XXXXXX").string();
-  return mkdtemp(pattern.data()) ? pattern : std::string();
-}
-
 int Spawn(const std::vector<std::string>& args, const std::string& stderr_path) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
@@ -61,12 +56,11 @@ int WaitFor(int pid, double timeout_s) {
 std::string ServerBinary() { return std::string(AUTOMOMA_BINARY_DIR) + "/bin/automoma-server"; }
 
 ServerProcess::ServerProcess(std::vector<std::string> extra_args) {
-  dir_ = MakeTempDir();
-  const std::string port_file = dir_ + "/ports";
+  const std::string port_file = dir_.string() + "/ports";
   std::vector<std::string> args = {ServerBinary(), "--listen", "127.0.0.1:0", "--metrics", "127.0.0.1:0",
                                     "--port-file", port_file};
   args.insert(args.end(), extra_args.begin(), extra_args.end());
-  pid_ = Spawn(args, dir_ + "/stderr");
+  pid_ = Spawn(args, dir_.string() + "/stderr");
   if (pid_ <= 0) {
     error_ = "cannot spawn " + ServerBinary();
     return;
@@ -91,7 +85,7 @@ ServerProcess::~ServerProcess() {
     kill(pid_, SIGKILL);
     WaitFor(pid_, 10);
   }
-  if (!dir_.empty()) std::filesystem::remove_all(dir_);
+  // dir_ removes itself after this.
 }
 
 int ServerProcess::StopWith(int signal, double timeout_s) {
@@ -102,14 +96,14 @@ int ServerProcess::StopWith(int signal, double timeout_s) {
   return code;
 }
 
-std::string ServerProcess::Stderr() const { return ReadFile(dir_ + "/stderr"); }
+std::string ServerProcess::Stderr() const { return ReadFile(dir_.string() + "/stderr"); }
 
 RunResult RunServerToExit(const std::vector<std::string>& args, double timeout_s) {
-  const std::string dir = MakeTempDir();
+  const TempDir dir("automoma_server");
   std::vector<std::string> full = {ServerBinary()};
   full.insert(full.end(), args.begin(), args.end());
   RunResult result;
-  const int pid = Spawn(full, dir + "/stderr");
+  const int pid = Spawn(full, dir.string() + "/stderr");
   if (pid > 0) {
     result.exit_code = WaitFor(pid, timeout_s);
     if (result.exit_code < 0) {
@@ -117,8 +111,7 @@ RunResult RunServerToExit(const std::vector<std::string>& args, double timeout_s
       WaitFor(pid, 5);
     }
   }
-  result.stderr_text = ReadFile(dir + "/stderr");
-  std::filesystem::remove_all(dir);
+  result.stderr_text = ReadFile(dir.string() + "/stderr");
   return result;
 }
 

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/common/temp_dir.h"
+
 namespace automoma::testing {
 
 class ServerProcess {
@@ -30,7 +32,7 @@ class ServerProcess {
   int pid_ = -1;
   int grpc_port_ = 0;
   int metrics_port_ = 0;
-  std::string dir_;
+  TempDir dir_{"automoma_server"};  // --port-file and stderr
   std::string error_;
 };
 
