@@ -23,7 +23,8 @@
 #include "tests/common/assets.h"
 #include "tests/common/run_command.h"
 #include "tests/common/status_matchers.h"
-#include "tests/service/server_process.h"
+#include "tests/common/vkc_tasks.h"
+#include "tests/service/rpc_fixture.h"
 
 namespace automoma {
 namespace {
@@ -46,17 +47,9 @@ std::string ReadText(const std::string& path) {
 }
 
 // A server on ephemeral ports and a client of it, one per test.
-class ClientTypedTest : public ::testing::Test {
+class ClientTypedTest : public ::automoma::testing::ServerPerTest {
  protected:
-  void SetUp() override {
-    server_ = std::make_unique<automoma::testing::ServerProcess>(
-        std::vector<std::string>{"--config", ProjectFile("configs/server.yaml")});
-    ASSERT_TRUE(server_->started()) << server_->error();
-    client_ = std::make_unique<Client>(ClientOptions{.address = server_->grpc_address(), .deadline_s = 20.0});
-  }
-
-  std::unique_ptr<automoma::testing::ServerProcess> server_;
-  std::unique_ptr<Client> client_;
+  void SetUp() override { StartServer({"--config", ProjectFile("configs/server.yaml")}, 20.0); }
 };
 
 // Uniform in the limits; unbounded DoF (the planar base) in [-2, 2].
@@ -174,15 +167,11 @@ absl::StatusOr<Vkc> LocalVkc(const std::string& object_yaml, int grasp, const Ei
   AUTOMOMA_ASSIGN_OR_RETURN(const RobotConfig config, ReadRobotConfigFile(ProjectFile(kRobot)));
   AUTOMOMA_ASSIGN_OR_RETURN(const RobotDescription robot, AssembleRobot(config));
   AUTOMOMA_ASSIGN_OR_RETURN(const ObjectDescription object, LoadObjectConfig(object_yaml));
-  VkcTask task;
-  task.X_W_object = X_WObject;
-  task.object_joint_values = object.default_joint_values;
-  for (const auto& [name, value] : state) task.object_joint_values[name] = value;
-  task.grasp_link = object.grasps[grasp].link;
-  task.X_HE = object.grasps[grasp].X_LinkTcp;
-  task.task_joints = object.task_joints;
-  task.constraint = object.is_rigid() ? ChainConstraint::kFree : ChainConstraint::kFixed;
-  return BuildVkc(MakeVkcRobot(robot), object.tree, task);
+  return ::automoma::testing::BuildObjectVkc(
+      robot, object, object.grasps[grasp],
+      {.X_W_root = X_WObject,
+       .joint_values = state,
+       .constraint = object.is_rigid() ? ChainConstraint::kFree : ChainConstraint::kFixed});
 }
 
 TEST_F(ClientTypedTest, BuildVkcMatchesInProcessVkc) {

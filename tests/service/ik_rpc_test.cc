@@ -28,11 +28,14 @@
 #include "engine/vkc/vkc.h"
 #include "tests/common/assets.h"
 #include "tests/common/status_matchers.h"
+#include "tests/common/vkc_tasks.h"
+#include "tests/service/rpc_fixture.h"
 #include "tests/service/server_process.h"
 
 namespace automoma {
 namespace {
 
+using ::automoma::testing::BuildObjectVkc;
 using ::automoma::testing::ProjectFile;
 using ::automoma::testing::ServerProcess;
 using ::automoma::testing::StatusIs;
@@ -109,18 +112,17 @@ void ExpectSameIkAnswer(const v1::IkResult& a, const v1::IkResult& b) {
   }
 }
 
-class IkRpcTest : public ::testing::Test {
+class IkRpcTest : public ::automoma::testing::SharedServerTest<IkRpcTest> {
+ public:
+  static std::vector<std::string> ServerArgs() {
+    return {"--config", ProjectFile("configs/server.yaml"), "--max-batch", "64", "--threads", "2"};
+  }
+  static constexpr double kDeadlineS = 60;
+
  protected:
-  static void SetUpTestSuite() {
-    server_ = new ServerProcess({"--config", ProjectFile("configs/server.yaml"), "--max-batch", "64", "--threads", "2"});
-  }
-  static void TearDownTestSuite() {
-    delete server_;
-    server_ = nullptr;
-  }
   void SetUp() override {
-    ASSERT_TRUE(server_->started()) << server_->error();
-    client_ = std::make_unique<Client>(ClientOptions{.address = server_->grpc_address(), .deadline_s = 60});
+    SharedServerTest::SetUp();
+    if (HasFatalFailure()) return;
     ASSERT_OK_AND_ASSIGN(RobotConfig config, ReadRobotConfigFile(ProjectFile(kRobotYaml)));
     ASSERT_OK_AND_ASSIGN(robot_, AssembleRobot(config));
     ASSERT_OK_AND_ASSIGN(loaded_, client_->LoadRobot(ProjectFile(kRobotYaml)));
@@ -152,12 +154,9 @@ class IkRpcTest : public ::testing::Test {
     return o;
   }
 
-  static ServerProcess* server_;
-  std::unique_ptr<Client> client_;
   RobotDescription robot_;
   v1::LoadRobotResponse loaded_;
 };
-ServerProcess* IkRpcTest::server_ = nullptr;
 
 TEST_F(IkRpcTest, PoseIkOverTheSocketEqualsTheInProcessEngine) {
   const std::vector<Target> targets = ReachableTargets(robot_, 6, 11);
@@ -228,14 +227,10 @@ TEST_F(IkRpcTest, VkcObjectGoalOverTheSocketEqualsTheInProcessEngine) {
 
   // The same VKC in-process (as ServerCore::BuildVkc builds it).
   ASSERT_OK_AND_ASSIGN(ObjectDescription local_object, LoadObjectConfig(ProjectFile("configs/objects/wall_cabinet.yaml")));
-  VkcTask task;
-  task.X_W_object.translation() = Eigen::Vector3d(1.2, 0, 1.3);
-  task.object_joint_values = local_object.default_joint_values;
-  task.grasp_link = local_object.grasps[0].link;
-  task.X_HE = local_object.grasps[0].X_LinkTcp;
-  task.task_joints = local_object.task_joints;
-  task.constraint = ChainConstraint::kFixed;
-  ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildVkc(MakeVkcRobot(robot_), local_object.tree, task));
+  Eigen::Isometry3d X_W_root = Eigen::Isometry3d::Identity();
+  X_W_root.translation() = Eigen::Vector3d(1.2, 0, 1.3);
+  ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildObjectVkc(robot_, local_object, local_object.grasps[0],
+                                               {.X_W_root = X_W_root, .constraint = ChainConstraint::kFixed}));
   ASSERT_EQ(vkc.num_object_dofs, 1);
   const std::string joint = local_object.task_joints.at(0);
 

@@ -17,6 +17,7 @@
 #include "tests/common/assets.h"
 #include "tests/common/folding_arm.h"
 #include "tests/common/status_matchers.h"
+#include "tests/service/rpc_fixture.h"
 #include "tests/service/server_process.h"
 
 namespace automoma {
@@ -33,19 +34,14 @@ v1::AssetSource PathSource(const std::string& path) {
   return source;
 }
 
-class ModelRpcTest : public ::testing::Test {
+class ModelRpcTest : public ::automoma::testing::SharedServerTest<ModelRpcTest> {
+ public:
+  static std::vector<std::string> ServerArgs() {
+    return {"--config", ProjectFile("configs/server.yaml"), "--max-batch", "64"};
+  }
+  static constexpr double kDeadlineS = 30;
+
  protected:
-  static void SetUpTestSuite() {
-    server_ = new ServerProcess({"--config", ProjectFile("configs/server.yaml"), "--max-batch", "64"});
-  }
-  static void TearDownTestSuite() {
-    delete server_;
-    server_ = nullptr;
-  }
-  void SetUp() override {
-    ASSERT_TRUE(server_->started()) << server_->error();
-    client_ = std::make_unique<Client>(ClientOptions{.address = server_->grpc_address(), .deadline_s = 30});
-  }
 
   absl::StatusOr<v1::LoadRobotResponse> LoadRobot(const std::string& path) {
     v1::LoadRobotRequest request;
@@ -61,10 +57,7 @@ class ModelRpcTest : public ::testing::Test {
     return client_->Call(client_->stub(), &v1::Planner::Stub::ForwardKinematics, request);
   }
 
-  static ServerProcess* server_;
-  std::unique_ptr<Client> client_;
 };
-ServerProcess* ModelRpcTest::server_ = nullptr;
 
 // LoadRobot takes a bare URDF, by path or inline: a fixed-base robot with
 // defaults, the end effector chosen (and named in a warning).

@@ -21,11 +21,14 @@
 #include "engine/vkc/vkc.h"
 #include "tests/common/assets.h"
 #include "tests/common/status_matchers.h"
+#include "tests/common/vkc_tasks.h"
+#include "tests/service/rpc_fixture.h"
 #include "tests/service/server_process.h"
 
 namespace automoma {
 namespace {
 
+using ::automoma::testing::BuildObjectVkc;
 using ::automoma::testing::ProjectFile;
 using ::automoma::testing::ServerProcess;
 using ::automoma::testing::StatusIs;
@@ -74,18 +77,17 @@ absl::StatusOr<v1::BuildVkcResponse> LoadDoorVkc(Client& client, int& grasp) {
   return client.Call(client.stub(), &v1::Planner::Stub::BuildVkc, build);
 }
 
-class PlanRpcTest : public ::testing::Test {
+class PlanRpcTest : public ::automoma::testing::SharedServerTest<PlanRpcTest> {
+ public:
+  static std::vector<std::string> ServerArgs() {
+    return {"--config", ProjectFile("configs/server.yaml"), "--max-batch", "16", "--threads", "2"};
+  }
+  static constexpr double kDeadlineS = 120;
+
  protected:
-  static void SetUpTestSuite() {
-    server_ = new ServerProcess({"--config", ProjectFile("configs/server.yaml"), "--max-batch", "16", "--threads", "2"});
-  }
-  static void TearDownTestSuite() {
-    delete server_;
-    server_ = nullptr;
-  }
   void SetUp() override {
-    ASSERT_TRUE(server_->started()) << server_->error();
-    client_ = std::make_unique<Client>(ClientOptions{.address = server_->grpc_address(), .deadline_s = 120});
+    SharedServerTest::SetUp();
+    if (HasFatalFailure()) return;
     ASSERT_OK_AND_ASSIGN(vkc_wire_, LoadDoorVkc(*client_, grasp_));
     dofs_.assign(vkc_wire_.dof_names().begin(), vkc_wire_.dof_names().end());
 
@@ -93,13 +95,9 @@ class PlanRpcTest : public ::testing::Test {
     ASSERT_OK_AND_ASSIGN(RobotConfig config, ReadRobotConfigFile(ProjectFile("configs/robots/summit_franka.yaml")));
     ASSERT_OK_AND_ASSIGN(robot_, AssembleRobot(config));
     ASSERT_OK_AND_ASSIGN(object_, LoadObjectConfig(ProjectFile("configs/objects/wall_cabinet.yaml")));
-    VkcTask task;
-    task.X_W_object.translation() = Eigen::Vector3d(1.1, 0, 0.9);
-    task.object_joint_values = object_.default_joint_values;
-    task.grasp_link = object_.grasps[grasp_].link;
-    task.X_HE = object_.grasps[grasp_].X_LinkTcp;
-    task.task_joints = object_.task_joints;
-    ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildVkc(MakeVkcRobot(robot_), object_.tree, task));
+    Eigen::Isometry3d X_W_root = Eigen::Isometry3d::Identity();
+    X_W_root.translation() = Eigen::Vector3d(1.1, 0, 0.9);
+    ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildObjectVkc(robot_, object_, object_.grasps[grasp_], {.X_W_root = X_W_root}));
     vkc_ = std::make_shared<const Vkc>(std::move(vkc));
     ASSERT_EQ(vkc_->model.dof_names, dofs_);
     joint_ = object_.task_joints.at(0);
@@ -133,8 +131,6 @@ class PlanRpcTest : public ::testing::Test {
     return o;
   }
 
-  static ServerProcess* server_;
-  std::unique_ptr<Client> client_;
   v1::BuildVkcResponse vkc_wire_;
   std::vector<std::string> dofs_;
   RobotDescription robot_;
@@ -143,7 +139,6 @@ class PlanRpcTest : public ::testing::Test {
   std::string joint_;
   int grasp_ = -1;
 };
-ServerProcess* PlanRpcTest::server_ = nullptr;
 
 TEST_F(PlanRpcTest, DoorPlanEqualsInProcessPlanTasksAndKeepsTheChainClosed) {
   ASSERT_OK_AND_ASSIGN(auto response, client_->Call(client_->stub(), &v1::Planner::Stub::Plan, DoorRequest(0.0, 1.2)));
@@ -450,15 +445,8 @@ TEST_F(PlanRpcTest, ChairPushWithAnObjectPoseGoalEqualsInProcessPlanTasks) {
   // In-process: the same VKC (the chair's own constraint) and options.
   ASSERT_OK_AND_ASSIGN(ObjectDescription object, LoadObjectConfig(ProjectFile("configs/objects/chair.yaml")));
   ASSERT_EQ(object.constraint, ObjectConstraint::kPlanar);
-  VkcTask task;
-  task.fixed_link = object.fixed_link;
-  task.X_W_object = spec.X_WObject;
-  task.object_joint_values = object.default_joint_values;
-  task.grasp_link = object.grasps[0].link;
-  task.X_HE = object.grasps[0].X_LinkTcp;
-  task.task_joints = object.task_joints;
-  task.constraint = ChainConstraint::kPlanar;
-  ASSERT_OK_AND_ASSIGN(Vkc built, BuildVkc(MakeVkcRobot(robot_), object.tree, task));
+  ASSERT_OK_AND_ASSIGN(Vkc built, BuildObjectVkc(robot_, object, object.grasps[0],
+                                                 {.X_W_root = spec.X_WObject, .constraint = ChainConstraint::kPlanar}));
   auto vkc = std::make_shared<const Vkc>(std::move(built));
   ASSERT_EQ(vkc->model.dof_names, info.dof_names);
   ASSERT_OK_AND_ASSIGN(auto context, tasks::BuildPlanningContext(vkc, robot_, nullptr, ""));

@@ -14,6 +14,7 @@
 #include "client/http_get.h"
 #include "engine/common/version.h"
 #include "tests/common/status_matchers.h"
+#include "tests/service/rpc_fixture.h"
 #include "tests/service/server_process.h"
 
 namespace automoma {
@@ -36,16 +37,11 @@ double MetricValue(const std::string& body, const std::string& name, std::vector
   return -1;
 }
 
-class ServerIntegrationTest : public ::testing::Test {
+class ServerIntegrationTest : public ::automoma::testing::ServerPerTest {
  protected:
   void SetUp() override {
-    server_ = std::make_unique<ServerProcess>(std::vector<std::string>{
-        "--config", std::string(AUTOMOMA_SOURCE_DIR) + "/configs/server.yaml", "--threads", "3"});
-    ASSERT_TRUE(server_->started()) << server_->error();
-    client_ = std::make_unique<Client>(ClientOptions{.address = server_->grpc_address(), .deadline_s = 10});
+    StartServer({"--config", std::string(AUTOMOMA_SOURCE_DIR) + "/configs/server.yaml", "--threads", "3"}, 10);
   }
-  std::unique_ptr<ServerProcess> server_;
-  std::unique_ptr<Client> client_;
 };
 
 TEST_F(ServerIntegrationTest, HealthAndInfo) {
