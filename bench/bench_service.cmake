@@ -6,7 +6,7 @@ if(NOT TARGET automoma_bench_service_support)
   target_compile_definitions(automoma_bench_service_support PUBLIC
     AUTOMOMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" AUTOMOMA_BINARY_DIR="${PROJECT_BINARY_DIR}")
   if(TARGET automoma_client)
-    target_link_libraries(automoma_bench_service_support PUBLIC automoma_client automoma_kinematics)
+    target_link_libraries(automoma_bench_service_support PUBLIC automoma_client automoma_kinematics GTest::gtest)
   endif()
 endif()
 set(BENCH_LIBS_bench_service automoma_bench_service_support)
