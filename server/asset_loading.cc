@@ -1,13 +1,13 @@
 // ServerCore's asset loading: robots, objects, scenes, VKCs and dataset job
-// files, every file through the asset policy, content-hash cache ids.
-#include <yaml-cpp/yaml.h>
-
+// files. Every file a request makes the engine open goes through the asset
+// policy (a FileResolver handed to the loaders), and the cache id of what is
+// loaded hashes the request and every file that was opened for it.
 #include <algorithm>
-#include <fstream>
-#include <sstream>
+#include <mutex>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "engine/common/file_access.h"
 #include "engine/common/status_macros.h"
 #include "engine/validate/collision_world.h"
 #include "server/content_hash.h"
@@ -18,13 +18,51 @@ namespace {
 
 namespace fs = std::filesystem;
 
-absl::StatusOr<std::string> ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return absl::NotFoundError(absl::StrCat("cannot read '", path.string(), "'"));
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+// The resolver of one load request: the asset policy, relative paths refused
+// for inline text (there is no folder they could be relative to), and a
+// record of every file it allowed, whose contents make the cache id.
+class RequestFiles final : public FileResolver {
+ public:
+  RequestFiles(const AssetPolicy& policy, std::string request) : policy_(policy), request_(std::move(request)) {}
+
+  absl::StatusOr<fs::path> Resolve(const fs::path& path, std::string_view what) const override {
+    if (path.is_relative()) {
+      return absl::InvalidArgumentError(absl::StrCat("inline ", request_, ": ", std::string(what), " '", path.string(),
+                                                     "' must be an absolute server path"));
+    }
+    AUTOMOMA_ASSIGN_OR_RETURN(fs::path resolved, policy_.Resolve(path, what));
+    std::lock_guard lock(mu_);
+    opened_.push_back(resolved);
+    return resolved;
+  }
+
+  /// Each opened file's path and contents, in path order (directories, such
+  /// as package roots, by path only).
+  absl::StatusOr<std::vector<std::string>> KeyParts() const {
+    std::vector<fs::path> files;
+    {
+      std::lock_guard lock(mu_);
+      files = opened_;
+    }
+    std::sort(files.begin(), files.end());
+    files.erase(std::unique(files.begin(), files.end()), files.end());
+    std::vector<std::string> parts;
+    for (const fs::path& f : files) {
+      parts.push_back(f.string());
+      std::error_code ec;
+      if (fs::is_directory(f, ec)) continue;
+      AUTOMOMA_ASSIGN_OR_RETURN(std::string text, ReadFile(f, "asset"));
+      parts.push_back(std::move(text));
+    }
+    return parts;
+  }
+
+ private:
+  const AssetPolicy& policy_;
+  const std::string request_;
+  mutable std::mutex mu_;
+  mutable std::vector<fs::path> opened_;
+};
 
 std::string PackageKey(const std::map<std::string, std::string>& roots) {
   std::string key;
@@ -40,125 +78,73 @@ std::string PoseKey(const Eigen::Isometry3d& X) {
   return key;
 }
 
+// The request's own text: the file it names (through `files`) or the inline text.
+struct RequestText {
+  std::string text;
+  std::string base_dir;  // "" for inline text
+  std::string origin;    // for messages
+  fs::path path;         // the resolved file, or empty
+};
+
+absl::StatusOr<RequestText> ReadRequest(const AssetRequest& request, const RequestFiles& files, const char* what) {
+  if (request.path.empty() == request.inline_text.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat(what, " source needs exactly one of a path or inline text"));
+  }
+  RequestText out;
+  if (request.path.empty()) {
+    out.text = request.inline_text;
+    out.origin = absl::StrCat("<inline ", what, ">");
+    return out;
+  }
+  AUTOMOMA_ASSIGN_OR_RETURN(out.path, files.Resolve(fs::path(request.path), what));
+  AUTOMOMA_ASSIGN_OR_RETURN(out.text, ReadFile(out.path, what));
+  out.base_dir = out.path.parent_path().string();
+  out.origin = out.path.string();
+  return out;
+}
+
+// The cache id: the kind, the request's package roots and text, and every
+// file that loading it opened.
+absl::StatusOr<std::string> RequestId(const char* kind, const AssetRequest& request, const RequestText& text,
+                                      const RequestFiles& files, std::vector<std::string> extra = {}) {
+  std::vector<std::string> parts = {PackageKey(request.package_roots), text.path.string(), text.text};
+  for (std::string& e : extra) parts.push_back(std::move(e));
+  AUTOMOMA_ASSIGN_OR_RETURN(std::vector<std::string> opened, files.KeyParts());
+  for (std::string& o : opened) parts.push_back(std::move(o));
+  return ContentId(kind, parts);
+}
+
 }  // namespace
 
-absl::StatusOr<fs::path> ServerCore::ResolvePath(const std::string& path) const { return policy_.Resolve(path); }
-
-absl::StatusOr<UrdfLoadOptions> ServerCore::ResolvePackages(const std::map<std::string, std::string>& roots) const {
+absl::StatusOr<UrdfLoadOptions> ServerCore::ResolvePackages(const std::map<std::string, std::string>& roots,
+                                                            const FileResolver& files) const {
   UrdfLoadOptions options;
   options.missing_mesh = MissingMeshPolicy::kError;
+  options.files = &files;
   for (const auto& [name, dir] : roots) {
-    AUTOMOMA_ASSIGN_OR_RETURN(const fs::path resolved, ResolvePath(dir));
+    AUTOMOMA_ASSIGN_OR_RETURN(const fs::path resolved, files.Resolve(dir, absl::StrCat("package root '", name, "'")));
     options.package_roots[name] = resolved.string();
   }
   return options;
 }
 
-absl::Status ServerCore::CheckTreeFiles(const KinematicTree& tree) const {
-  for (const auto& link : tree.links) {
-    for (const auto* list : {&link.visuals, &link.collisions}) {
-      for (const auto& g : *list) {
-        if (g.geometry.kind != Geometry::Kind::kMesh || g.geometry.mesh_path.empty()) continue;
-        auto resolved = ResolvePath(g.geometry.mesh_path);
-        if (!resolved.ok()) {
-          return absl::Status(resolved.status().code(),
-                              absl::StrCat("link '", link.name, "' mesh '", g.geometry.mesh_uri, "': ",
-                                           resolved.status().message()));
-        }
-      }
-    }
-  }
-  return absl::OkStatus();
-}
-
-absl::Status ServerCore::CheckYamlFileRefs(const std::string& text, const std::string& base_dir,
-                                           const std::string& what, std::vector<std::string>& key_parts,
-                                           int depth) const {
-  if (depth > 4) return absl::InvalidArgumentError(absl::StrCat(what, ": files nest too deeply"));
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception&) {
-    return absl::OkStatus();  // malformed: the real parser reports it with its line
-  }
-  std::vector<YAML::Node> stack = {root};
-  while (!stack.empty()) {
-    const YAML::Node node = stack.back();
-    stack.pop_back();
-    if (node.IsSequence()) {
-      for (const auto& child : node) stack.push_back(child);
-      continue;
-    }
-    if (!node.IsMap()) continue;
-    for (const auto& item : node) {
-      const std::string key = item.first.as<std::string>();
-      if (!item.second.IsScalar() || (key != "urdf" && key != "config" && key != "file")) {
-        stack.push_back(item.second);
-        continue;
-      }
-      fs::path file(item.second.as<std::string>());
-      if (file.is_relative()) {
-        if (base_dir.empty()) {
-          return absl::InvalidArgumentError(
-              absl::StrCat("inline ", what, ": '", key, ": ", file.string(), "' must be an absolute server path"));
-        }
-        file = fs::path(base_dir) / file;
-      }
-      AUTOMOMA_ASSIGN_OR_RETURN(const fs::path resolved, ResolvePath(file.string()));
-      AUTOMOMA_ASSIGN_OR_RETURN(const std::string file_text, ReadText(resolved));
-      key_parts.push_back(file_text);
-      if (key == "config") {  // a nested object config names its own URDF
-        AUTOMOMA_RETURN_IF_ERROR(CheckYamlFileRefs(file_text, resolved.parent_path().string(), what, key_parts, depth + 1));
-      }
-    }
-  }
-  return absl::OkStatus();
-}
-
 absl::StatusOr<Loaded<RobotDescription>> ServerCore::LoadRobot(const AssetRequest& request) {
-  if (request.path.empty() == request.inline_text.empty()) {
-    return absl::InvalidArgumentError("robot source needs exactly one of a path or inline text");
-  }
+  RequestFiles files(policy_, "robot config");
+  AUTOMOMA_ASSIGN_OR_RETURN(const RequestText text, ReadRequest(request, files, "robot config"));
   RobotConfig config;
-  std::vector<std::string> key_parts = {PackageKey(request.package_roots)};
-  if (!request.path.empty()) {
-    AUTOMOMA_ASSIGN_OR_RETURN(const fs::path path, ResolvePath(request.path));
-    AUTOMOMA_ASSIGN_OR_RETURN(const std::string text, ReadText(path));
-    key_parts.push_back(path.string());
-    key_parts.push_back(text);
-    if (IsBareUrdf(path.string())) {
-      config = BareUrdfRobotConfig(path.string());
-    } else {
-      AUTOMOMA_ASSIGN_OR_RETURN(config, ParseRobotConfig(text, path.parent_path().string(), path.string()));
-    }
+  if (IsBareUrdf(text.path.empty() ? text.text : text.path.string())) {
+    config = BareUrdfRobotConfig(text.path.empty() ? text.text : text.path.string());
   } else {
-    key_parts.push_back(request.inline_text);
-    if (IsBareUrdf(request.inline_text)) {
-      config = BareUrdfRobotConfig(request.inline_text);
-    } else {
-      AUTOMOMA_ASSIGN_OR_RETURN(config, ParseRobotConfig(request.inline_text, "", "<inline robot config>"));
-    }
+    AUTOMOMA_ASSIGN_OR_RETURN(config, ParseRobotConfig(text.text, text.base_dir, text.origin));
   }
-  // Every file the config names must be inside the asset roots.
-  for (std::string* file : {&config.urdf, &config.base_urdf, &config.arm_urdf, &config.curobo_yaml, &config.srdf}) {
-    if (file->empty()) continue;
-    AUTOMOMA_ASSIGN_OR_RETURN(const fs::path resolved, ResolvePath(*file));
-    *file = resolved.string();
-    AUTOMOMA_ASSIGN_OR_RETURN(const std::string text, ReadText(resolved));
-    key_parts.push_back(text);
-  }
-  AUTOMOMA_ASSIGN_OR_RETURN(UrdfLoadOptions packages, ResolvePackages(request.package_roots));
-  for (auto& [name, dir] : config.urdf_options.package_roots) {
-    AUTOMOMA_ASSIGN_OR_RETURN(const fs::path resolved, ResolvePath(dir));
-    dir = resolved.string();
-  }
+  AUTOMOMA_ASSIGN_OR_RETURN(UrdfLoadOptions packages, ResolvePackages(request.package_roots, files));
+  config.urdf_options.files = &files;
   config.urdf_options.package_roots.merge(packages.package_roots);
-
-  const std::string id = ContentId("robot", key_parts);
-  if (auto hit = robots_.Find(id)) return Loaded<RobotDescription>{id, hit, true};
-
+  // Assembling opens every file the config names (URDFs, SRDF, cuRobo YAML,
+  // meshes) through `files`: the id covers them all.
   AUTOMOMA_ASSIGN_OR_RETURN(RobotDescription robot, AssembleRobot(config));
-  AUTOMOMA_RETURN_IF_ERROR(CheckTreeFiles(robot.tree));
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::string id, RequestId("robot", request, text, files));
+  if (auto hit = robots_.Find(id)) return Loaded<RobotDescription>{id, hit, true};
   AUTOMOMA_RETURN_IF_ERROR(validate::FindHomePoseContacts(robot));
   const uint64_t bytes = EstimateBytes(robot.tree) + EstimateBytes(robot.model);
   const std::string name = robot.name;
@@ -168,36 +154,17 @@ absl::StatusOr<Loaded<RobotDescription>> ServerCore::LoadRobot(const AssetReques
 }
 
 absl::StatusOr<Loaded<ObjectDescription>> ServerCore::LoadObject(const AssetRequest& request) {
-  if (request.path.empty() == request.inline_text.empty()) {
-    return absl::InvalidArgumentError("object source needs exactly one of a path or inline text");
-  }
-  AUTOMOMA_ASSIGN_OR_RETURN(UrdfLoadOptions options, ResolvePackages(request.package_roots));
-  std::vector<std::string> key_parts = {PackageKey(request.package_roots)};
-  fs::path path;
-  std::string text;
-  std::string base_dir;
-  if (!request.path.empty()) {
-    AUTOMOMA_ASSIGN_OR_RETURN(path, ResolvePath(request.path));
-    AUTOMOMA_ASSIGN_OR_RETURN(text, ReadText(path));
-    key_parts.push_back(path.string());
-    base_dir = path.parent_path().string();
-  } else {
-    text = request.inline_text;
-  }
-  key_parts.push_back(text);
-  const bool is_urdf = path.extension() == ".urdf" || (path.empty() && text.find('<') != std::string::npos &&
-                                                       text.find_first_not_of(" \t\r\n") == text.find('<'));
-  if (!is_urdf) {
-    AUTOMOMA_RETURN_IF_ERROR(CheckYamlFileRefs(text, base_dir, "object config", key_parts));
-  }
-  const std::string id = ContentId("object", key_parts);
-  if (auto hit = objects_.Find(id)) return Loaded<ObjectDescription>{id, hit, true};
-
+  RequestFiles files(policy_, "object config");
+  AUTOMOMA_ASSIGN_OR_RETURN(const RequestText text, ReadRequest(request, files, "object config"));
+  AUTOMOMA_ASSIGN_OR_RETURN(UrdfLoadOptions options, ResolvePackages(request.package_roots, files));
+  const bool is_urdf = text.path.extension() == ".urdf" ||
+                       (text.path.empty() && text.text.find('<') != std::string::npos &&
+                        text.text.find_first_not_of(" \t\r\n") == text.text.find('<'));
   ObjectDescription object;
-  if (is_urdf && !path.empty()) {
-    AUTOMOMA_ASSIGN_OR_RETURN(object, LoadObjectConfig(path.string(), options));
+  if (is_urdf && !text.path.empty()) {
+    AUTOMOMA_ASSIGN_OR_RETURN(object, LoadObjectConfig(text.path.string(), options));
   } else if (is_urdf) {
-    AUTOMOMA_ASSIGN_OR_RETURN(object.tree, LoadUrdfString(text, "", options));
+    AUTOMOMA_ASSIGN_OR_RETURN(object.tree, LoadUrdfString(text.text, "", options));
     object.name = object.tree.name;
     object.fixed_link = object.handle_link = object.tree.root_link;
     for (const auto& j : object.tree.joints) {
@@ -207,9 +174,10 @@ absl::StatusOr<Loaded<ObjectDescription>> ServerCore::LoadObject(const AssetRequ
       }
     }
   } else {
-    AUTOMOMA_ASSIGN_OR_RETURN(object, ParseObjectConfig(text, base_dir, path.empty() ? "<inline object config>" : path.string(), options));
+    AUTOMOMA_ASSIGN_OR_RETURN(object, ParseObjectConfig(text.text, text.base_dir, text.origin, options));
   }
-  AUTOMOMA_RETURN_IF_ERROR(CheckTreeFiles(object.tree));
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::string id, RequestId("object", request, text, files));
+  if (auto hit = objects_.Find(id)) return Loaded<ObjectDescription>{id, hit, true};
   const uint64_t bytes = EstimateBytes(object.tree);
   const std::string name = object.name;
   AUTOMOMA_ASSIGN_OR_RETURN(auto entry,
@@ -260,72 +228,38 @@ absl::StatusOr<Loaded<LoadedVkc>> ServerCore::BuildVkc(const BuildVkcSpec& spec)
 
 absl::StatusOr<ValidatedJob> ServerCore::PrepareDatasetJob(const AssetRequest& request, const std::string& output_dir,
                                                            uint64_t seed) {
-  if (request.path.empty() == request.inline_text.empty()) {
-    return absl::InvalidArgumentError("job source needs exactly one of a path or inline text");
-  }
-  JobConfig config;
-  if (!request.path.empty()) {
-    AUTOMOMA_ASSIGN_OR_RETURN(const fs::path path, ResolvePath(request.path));
-    AUTOMOMA_ASSIGN_OR_RETURN(config, LoadJob(path.string()));
-  } else {
-    AUTOMOMA_ASSIGN_OR_RETURN(config, ParseJob(request.inline_text, "", "<inline job>"));
-  }
-  std::vector<std::string> ignored;
-  for (const std::string* file : {&config.robot}) {
-    AUTOMOMA_ASSIGN_OR_RETURN(const fs::path resolved, ResolvePath(*file));
-    AUTOMOMA_ASSIGN_OR_RETURN(const std::string text, ReadText(resolved));
-    AUTOMOMA_RETURN_IF_ERROR(CheckYamlFileRefs(text, resolved.parent_path().string(), "job robot", ignored));
-  }
-  for (const std::string& scene : config.scenes) {
-    AUTOMOMA_ASSIGN_OR_RETURN(const fs::path resolved, ResolvePath(scene));
-    AUTOMOMA_ASSIGN_OR_RETURN(const std::string text, ReadText(resolved));
-    AUTOMOMA_RETURN_IF_ERROR(CheckYamlFileRefs(text, resolved.parent_path().string(), "job scene", ignored));
-  }
+  // The job's robot, scenes, objects, meshes and output folder are all
+  // opened through the policy by LoadJob / ValidateJob.
+  RequestFiles files(policy_, "job");
+  AUTOMOMA_ASSIGN_OR_RETURN(const RequestText text, ReadRequest(request, files, "job"));
+  AUTOMOMA_ASSIGN_OR_RETURN(JobConfig config, ParseJob(text.text, text.base_dir, text.origin));
   if (!output_dir.empty()) config.output_dir = output_dir;
   if (config.output_dir.empty()) return absl::InvalidArgumentError("the job has no output folder; set output_dir");
   const fs::path out = fs::path(config.output_dir).lexically_normal();
   std::error_code ec;
   const fs::path existing = fs::exists(out, ec) ? out : out.parent_path();
-  auto inside = ResolvePath(existing.string());
+  auto inside = files.Resolve(existing, "output folder");
   if (!inside.ok()) {
     return absl::Status(inside.status().code(),
                         absl::StrCat("output folder '", out.string(), "': ", inside.status().message()));
   }
   config.output_dir = (*inside / (existing == out ? fs::path() : out.filename())).lexically_normal().string();
   if (seed != 0) config.seed = seed;
-  return ValidateJob(config);
+  return ValidateJob(config, &files);
 }
 
 absl::StatusOr<Loaded<LoadedScene>> ServerCore::LoadScene(const AssetRequest& request, double resolution) {
-  if (request.path.empty() == request.inline_text.empty()) {
-    return absl::InvalidArgumentError("scene source needs exactly one of a path or inline text");
-  }
   if (resolution == 0) resolution = 0.02;
   if (!(resolution >= 0.005 && resolution <= 1.0)) {
     return absl::InvalidArgumentError(absl::StrCat("esdf_resolution ", resolution, " m is outside [0.005, 1]"));
   }
-  AUTOMOMA_ASSIGN_OR_RETURN(UrdfLoadOptions options, ResolvePackages(request.package_roots));
-  std::vector<std::string> key_parts = {PackageKey(request.package_roots), absl::StrCat(resolution)};
-  std::string text, base_dir, origin = "<inline scene>";
-  if (!request.path.empty()) {
-    AUTOMOMA_ASSIGN_OR_RETURN(const fs::path path, ResolvePath(request.path));
-    AUTOMOMA_ASSIGN_OR_RETURN(text, ReadText(path));
-    key_parts.push_back(path.string());
-    base_dir = path.parent_path().string();
-    origin = path.string();
-  } else {
-    text = request.inline_text;
-  }
-  key_parts.push_back(text);
-  AUTOMOMA_RETURN_IF_ERROR(CheckYamlFileRefs(text, base_dir, "scene", key_parts));
-  const std::string id = ContentId("scene", key_parts);
-  if (auto hit = scenes_.Find(id)) return Loaded<LoadedScene>{id, hit, true};
-
+  RequestFiles files(policy_, "scene");
+  AUTOMOMA_ASSIGN_OR_RETURN(const RequestText text, ReadRequest(request, files, "scene"));
+  AUTOMOMA_ASSIGN_OR_RETURN(UrdfLoadOptions options, ResolvePackages(request.package_roots, files));
   LoadedScene loaded;
-  AUTOMOMA_ASSIGN_OR_RETURN(loaded.scene, ParseScene(text, base_dir, origin, options));
-  for (const auto& e : loaded.scene.elements) {
-    if (e.object) AUTOMOMA_RETURN_IF_ERROR(CheckTreeFiles(e.object->tree));
-  }
+  AUTOMOMA_ASSIGN_OR_RETURN(loaded.scene, ParseScene(text.text, text.base_dir, text.origin, options));
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::string id, RequestId("scene", request, text, files, {absl::StrCat(resolution)}));
+  if (auto hit = scenes_.Find(id)) return Loaded<LoadedScene>{id, hit, true};
   loaded.resolution = resolution;
   sdf::EsdfOptions esdf_options;
   esdf_options.num_threads = worker_threads_;

@@ -245,15 +245,10 @@ class ServerCore {
       const std::vector<std::string>& ids, bool all);
 
  private:
-  absl::StatusOr<std::filesystem::path> ResolvePath(const std::string& path) const;
-  absl::StatusOr<UrdfLoadOptions> ResolvePackages(const std::map<std::string, std::string>& roots) const;
-  /// Checks every `urdf:`, `config:` and `file:` a YAML text names (nested
-  /// object configs too) against the asset roots before any loader opens
-  /// them, and appends their contents to the content-hash key.
-  absl::Status CheckYamlFileRefs(const std::string& text, const std::string& base_dir, const std::string& what,
-                                 std::vector<std::string>& key_parts, int depth = 0) const;
-  /// Every mesh a loaded tree references must lie inside the asset roots too.
-  absl::Status CheckTreeFiles(const KinematicTree& tree) const;
+  /// Load options whose package roots (server folders) and every file go
+  /// through `files`; a missing mesh is an error.
+  absl::StatusOr<UrdfLoadOptions> ResolvePackages(const std::map<std::string, std::string>& roots,
+                                                  const FileResolver& files) const;
 
   ServerConfig config_;
   int worker_threads_;

@@ -9,9 +9,12 @@
 #include <future>
 
 #include "engine/kinematics/model.h"
+#include <fstream>
+
 #include "server/batch_key.h"
 #include "tests/common/assets.h"
 #include "tests/common/status_matchers.h"
+#include "tests/common/temp_dir.h"
 
 namespace automoma::server {
 namespace {
@@ -146,6 +149,91 @@ TEST_F(ServerCoreTest, AStoppedIkCallFinishesWithItsStatus) {
   std::atomic<bool> cancelled{true};
   EXPECT_EQ(submit(StopCondition{}.WithFlag(&cancelled)).code(), absl::StatusCode::kCancelled);
   EXPECT_EQ(submit(StopCondition{}.WithBudget(0.2)).code(), absl::StatusCode::kDeadlineExceeded);
+}
+
+// The sandbox: files named from inside an asset root that lie outside it are
+// refused wherever they are named (a robot config's URDF, a mesh in a URDF, a
+// job's robot), not only the keys that look like paths.
+class SandboxTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ServerConfig config;
+    config.asset_roots = {root_.string()};
+    config.worker_threads = 1;
+    core_ = std::make_unique<ServerCore>(config);
+  }
+  std::string Write(const std::string& name, const std::string& text) {
+    const std::string path = (root_ / name).string();
+    std::ofstream(path) << text;
+    return path;
+  }
+  testing::TempDir root_{"automoma_sandbox"};
+  std::unique_ptr<ServerCore> core_;
+};
+
+TEST_F(SandboxTest, ARobotConfigInsideNamingAUrdfOutsideIsRefused) {
+  // lifter7's own config, its URDF named by the absolute path outside the root.
+  std::ifstream in(ProjectFile("configs/robots/lifter7.yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string key = "urdf: lifter7.urdf";
+  ASSERT_NE(text.find(key), std::string::npos);
+  text.replace(text.find(key), key.size(), "urdf: " + ProjectFile("configs/robots/lifter7.urdf"));
+  const std::string yaml = Write("robot.yaml", text);
+  const auto loaded = core_->LoadRobot({.path = yaml});
+  EXPECT_EQ(loaded.status().code(), absl::StatusCode::kPermissionDenied) << loaded.status();
+  EXPECT_NE(loaded.status().message().find("lifter7.urdf"), std::string_view::npos) << loaded.status();
+  // The same config as inline text is refused the same way.
+  const auto inline_robot = core_->LoadRobot({.inline_text = text});
+  EXPECT_EQ(inline_robot.status().code(), absl::StatusCode::kPermissionDenied) << inline_robot.status();
+}
+
+TEST_F(SandboxTest, AMeshOutsideIsRefusedEvenFromAUrdfInside) {
+  const std::string outside_mesh = (std::filesystem::temp_directory_path() / "automoma_outside_mesh.stl").string();
+  std::ofstream(outside_mesh) << "solid x\nendsolid x\n";
+  const std::string urdf = Write("box.urdf", "<robot name=\"box\"><link name=\"base\"><collision><geometry>"
+                                             "<mesh filename=\"" + outside_mesh + "\"/></geometry></collision>"
+                                             "</link></robot>");
+  const auto loaded = core_->LoadObject({.path = urdf});
+  EXPECT_EQ(loaded.status().code(), absl::StatusCode::kPermissionDenied) << loaded.status();
+  std::filesystem::remove(outside_mesh);
+}
+
+TEST_F(SandboxTest, AJobInsideNamingARobotOutsideIsRefused) {
+  const std::string job = Write("job.yaml", "name: escape\nrobot: " + ProjectFile("configs/robots/summit_franka.yaml") +
+                                                "\nscenes: [" + ProjectFile("configs/scenes/kitchen_basic.yaml") +
+                                                "]\nobjects:\n  - element: wall_cabinet\n    grasps: [front_center]\n"
+                                                "    tasks:\n      - {name: open, start: {door_joint: 0.0}, "
+                                                "goal: {door_joint: 1.0}}\ntrajectories_per_unit: 1\noutput: {dir: " +
+                                                (root_ / "out").string() + "}\n");
+  const auto prepared = core_->PrepareDatasetJob({.path = job}, "", 0);
+  EXPECT_EQ(prepared.status().code(), absl::StatusCode::kPermissionDenied) << prepared.status();
+  EXPECT_NE(prepared.status().message().find("summit_franka.yaml"), std::string_view::npos) << prepared.status();
+  // And an output folder outside the roots.
+  const auto out = core_->PrepareDatasetJob({.path = job}, "/tmp/automoma_escape_out", 0);
+  EXPECT_EQ(out.status().code(), absl::StatusCode::kPermissionDenied) << out.status();
+}
+
+// A key that does not look like a path: the old checker only followed
+// urdf/config/file keys, so a job's robot could open an SRDF anywhere.
+TEST_F(SandboxTest, AJobsRobotNamingAnSrdfOutsideIsRefused) {
+  std::ifstream urdf_in(ProjectFile("configs/robots/lifter7.urdf"));
+  Write("lifter7.urdf", std::string((std::istreambuf_iterator<char>(urdf_in)), std::istreambuf_iterator<char>()));
+  std::ifstream yaml_in(ProjectFile("configs/robots/lifter7.yaml"));
+  std::string yaml((std::istreambuf_iterator<char>(yaml_in)), std::istreambuf_iterator<char>());
+  const std::string outside_srdf = (std::filesystem::temp_directory_path() / "automoma_outside.srdf").string();
+  std::ofstream(outside_srdf) << "<robot name=\"lifter7\"></robot>\n";
+  Write("robot.yaml", yaml + "\nsrdf: " + outside_srdf + "\n");
+  const std::string job = Write("job.yaml", "name: escape\nrobot: robot.yaml\nscenes: [scene.yaml]\nobjects:\n"
+                                            "  - element: cabinet\n    grasps: [front_center]\n    tasks:\n"
+                                            "      - {name: open, start: {door_joint: 0.0}, goal: {door_joint: 1.0}}\n"
+                                            "trajectories_per_unit: 1\noutput: {dir: out}\n");
+  const auto prepared = core_->PrepareDatasetJob({.path = job}, "", 0);
+  EXPECT_EQ(prepared.status().code(), absl::StatusCode::kPermissionDenied) << prepared.status();
+  EXPECT_NE(prepared.status().message().find("automoma_outside.srdf"), std::string_view::npos) << prepared.status();
+  // The robot config on its own too.
+  const auto robot = core_->LoadRobot({.path = (root_ / "robot.yaml").string()});
+  EXPECT_EQ(robot.status().code(), absl::StatusCode::kPermissionDenied) << robot.status();
+  std::filesystem::remove(outside_srdf);
 }
 
 TEST(BatchKey, EveryOptionSeparatesBatches) {
