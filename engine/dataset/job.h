@@ -39,7 +39,7 @@
 // A pose target is X_WF*, the world pose of the object's world-fixed link F
 // (its root for the project's chair and box): goal_pose gives it in W;
 // goal_offset gives X_FF* in F's own frame at the element's placement,
-// X_WF* = X_WF0 · X_FF* (X_WF0 = ObjectFixedLinkPose(element)), so one task
+// X_WF* = X_WF0 · X_FF* (X_WF0 = ObjectFixedLinkPose(object, X_WE, q_scene), vkc_task.h), so one task
 // fits every scene. Poses are {xyz: [x, y, z], rpy: [r, p, y]} or {xyz, yaw}
 // (rpy = [0, 0, yaw]); xyz defaults to 0, R = Rz(y) Ry(p) Rx(r). ValidateJob
 // requires the object's constraint (objects/object_config.h) to be planar or
@@ -188,11 +188,6 @@ struct ValidatedJob {
 /// resolver's status (PermissionDenied) prefixed with the job file.
 absl::StatusOr<ValidatedJob> ValidateJob(const JobConfig& job, const FileResolver* files = nullptr);
 
-/// X_WF0, the world pose of the object's world-fixed link F where the scene
-/// puts it: X_WE · X_EF(q_scene), FK of the object alone at the element's
-/// joint values (E = the object's root frame); X_WE when F is the root or the
-/// object is rigid (carried). Internal when F is not a link of the object.
-absl::StatusOr<Eigen::Isometry3d> ObjectFixedLinkPose(const SceneElement& element);
 
 /// Creates `dir` (and parents) when missing and checks that a file can be
 /// written in it. FailedPrecondition naming the directory otherwise.

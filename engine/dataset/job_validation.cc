@@ -15,11 +15,13 @@
 #include "absl/strings/str_join.h"
 #include "engine/common/file_access.h"
 #include "engine/common/sha256.h"
+#include "engine/common/random.h"
 #include "engine/common/status_macros.h"
 #include "engine/dataset/job.h"
 #include "engine/kinematics/model.h"
 #include "engine/objects/object_config.h"
 #include "engine/tasks/object_pose_goal.h"  // kPlanarGoal*Tolerance (header-only constants)
+#include "engine/vkc/vkc_task.h"
 
 namespace automoma {
 namespace {
@@ -37,13 +39,6 @@ fs::path ExistingAncestor(fs::path dir) {
     dir = parent;
   }
   return dir;
-}
-
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
 }
 
 // Index of a grasp given by name or decimal index.
@@ -236,7 +231,7 @@ absl::StatusOr<TaskTarget> CheckTaskGoal(const SceneDescription& scene, const Sc
       return absl::UnimplementedError(
           absl::StrCat(task_where, ": grasp_switch is for joint-value goals, not object-pose goals"));
     }
-    AUTOMOMA_ASSIGN_OR_RETURN(target.start_pose, ObjectFixedLinkPose(element));
+    AUTOMOMA_ASSIGN_OR_RETURN(target.start_pose, ObjectFixedLinkPose(*element.object, element.X_WE, element.joint_values));
     target.goal_pose = task.kind == JobTaskKind::kPoseOffset ? *target.start_pose * task.goal_pose.ToIsometry()
                                                              : task.goal_pose.ToIsometry();
     AUTOMOMA_RETURN_IF_ERROR(CheckPoseTarget(description, element.name, *target.start_pose, *target.goal_pose,
@@ -357,23 +352,6 @@ absl::StatusOr<ValidatedJob> ValidateJob(const JobConfig& job, const FileResolve
   return out;
 }
 
-absl::StatusOr<Eigen::Isometry3d> ObjectFixedLinkPose(const SceneElement& element) {
-  const ObjectDescription& object = *element.object;
-  if (object.is_rigid() || object.fixed_link == object.tree.root_link) return element.X_WE;
-  AUTOMOMA_ASSIGN_OR_RETURN(const Model model, CompileModel(object.tree));
-  Eigen::VectorXd q = NeutralConfiguration(model);
-  for (const auto& [joint, value] : element.joint_values) {
-    const int i = model.DofIndex(joint);
-    if (i >= 0) q[i] = value;
-  }
-  Data data(model);
-  ForwardKinematics(model, data, q, element.X_WE);
-  const int fixed = model.LinkIndex(object.fixed_link);
-  if (fixed < 0) {
-    return absl::InternalError(absl::StrCat("object '", object.name, "' has no link '", object.fixed_link, "'"));
-  }
-  return data.X_WL[fixed];
-}
 
 absl::Status PrepareOutputDirectory(const std::string& dir) {
   std::error_code ec;
@@ -412,7 +390,7 @@ uint64_t UnitSeed(uint64_t job_seed, const std::string& scene, const std::string
 }
 
 uint64_t ItemSeed(uint64_t unit_seed, int item) {
-  return SplitMix64(unit_seed + static_cast<uint64_t>(item + 1) * 0x9E3779B97F4A7C15ull);
+  return MixSeed(unit_seed, static_cast<uint64_t>(item));
 }
 
 }  // namespace automoma

@@ -8,7 +8,6 @@
 #include <map>
 #include <numbers>
 #include <optional>
-#include <random>
 #include <utility>
 #include <vector>
 
@@ -20,6 +19,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
+#include "engine/common/random.h"
 
 namespace automoma::geometry {
 namespace {
@@ -422,18 +422,17 @@ SurfaceSamples SampleSurface(const TriangleMesh& mesh, int count, std::uint64_t 
     total += 0.5 * (Vertex(mesh, t, 1) - a).cross(Vertex(mesh, t, 2) - a).norm();
     cumulative[t] = total;
   }
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  Rng rng(seed);
   for (int i = 0; i < count; ++i) {
-    const double u = uniform(rng) * total;
+    const double u = rng.Uniform() * total;
     int t = static_cast<int>(std::upper_bound(cumulative.begin(), cumulative.end(), u) -
                              cumulative.begin());
     t = std::min(t, mesh.num_triangles() - 1);
     const Eigen::Vector3d a = Vertex(mesh, t, 0);
     const Eigen::Vector3d b = Vertex(mesh, t, 1);
     const Eigen::Vector3d c = Vertex(mesh, t, 2);
-    const double r1 = std::sqrt(uniform(rng));
-    const double r2 = uniform(rng);
+    const double r1 = std::sqrt(rng.Uniform());
+    const double r2 = rng.Uniform();
     samples.points.row(i) = ((1.0 - r1) * a + r1 * (1.0 - r2) * b + r1 * r2 * c).transpose();
     samples.normals.row(i) = (b - a).cross(c - a).normalized().transpose();
   }

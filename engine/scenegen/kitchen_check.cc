@@ -11,6 +11,7 @@
 #include "engine/ik/ik.h"
 #include "engine/kinematics/model.h"
 #include "engine/vkc/vkc.h"
+#include "engine/vkc/vkc_task.h"
 
 namespace automoma {
 namespace {
@@ -262,16 +263,16 @@ absl::StatusOr<ReachBaseBox> MakeReachBaseBox(const KitchenTarget& target, const
 // `height_margin`: the TCP must be reachable with that much to spare (the
 // arm short of full stretch). (One of the tree's VkcTask assemblies; kept on
 // its own so a shared one can replace it.)
-VkcTask ReachVkcTask(const RobotDescription& robot, const ObjectDescription& object, const SceneElement& element,
-                     const Grasp& grasp, const std::string& task_joint, double height_margin) {
-  VkcTask task;
-  task.fixed_link = object.fixed_link;
-  task.X_W_object = Eigen::Translation3d(0, 0, height_margin) * element.X_WE;
-  task.object_joint_values = element.joint_values;
-  task.grasp_link = grasp.link;
-  task.X_HE = RobotTcpInGrasp(robot, grasp.X_LinkTcp);
-  task.task_joints = {task_joint};
-  return task;
+// The object raised by height_margin: the TCP must be reachable with that
+// much to spare (the arm short of full stretch).
+absl::StatusOr<VkcTask> ReachVkcTask(const RobotDescription& robot, const ObjectDescription& object,
+                                     const SceneElement& element, const Grasp& grasp, const std::string& task_joint,
+                                     double height_margin) {
+  VkcTaskSpec spec;
+  spec.X_W_root = Eigen::Translation3d(0, 0, height_margin) * element.X_WE;
+  spec.joint_values = element.joint_values;
+  spec.task_joints = {task_joint};
+  return MakeVkcTask(robot, object, grasp, spec);
 }
 
 }  // namespace
@@ -309,7 +310,8 @@ absl::StatusOr<std::vector<GraspReach>> GraspReachOf(const SceneDescription& sce
   ik.enough_solutions = 1;
   std::vector<GraspReach> out;
   for (const Grasp* g : grasps) {
-    const VkcTask task = ReachVkcTask(robot, object, *e, *g, target.joint, options.reach_height_margin);
+    AUTOMOMA_ASSIGN_OR_RETURN(const VkcTask task,
+                              ReachVkcTask(robot, object, *e, *g, target.joint, options.reach_height_margin));
     AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildVkc(vkc_robot, object.tree, task));
     if (vkc.num_base_dofs != 3) {
       return absl::InvalidArgumentError(absl::StrCat("robot '", robot.name, "' has no planar base (x, y, yaw)"));

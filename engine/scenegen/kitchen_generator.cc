@@ -19,9 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using scenegen_internal::BuildKitchen;
 using scenegen_internal::Elem;
-using scenegen_internal::Finalize;
 using scenegen_internal::kFloorThickness;
-using scenegen_internal::kGolden;
 using scenegen_internal::KitchenLayout;
 using scenegen_internal::KitchenRecipe;
 using scenegen_internal::KitchenRecipeOf;
@@ -136,7 +134,7 @@ struct Generation {
 };
 
 uint64_t LayoutSeed(const KitchenOptions& options, int attempt) {
-  return Finalize(Finalize(options.seed + kGolden * static_cast<uint64_t>(options.level)) +
+  return SplitMix64Finalize(SplitMix64Finalize(options.seed + kGoldenGamma * static_cast<uint64_t>(options.level)) +
                   static_cast<uint64_t>(attempt));
 }
 
@@ -219,7 +217,7 @@ absl::StatusOr<GeneratedKitchen> GenerateKitchen(const KitchenOptions& options) 
   KitchenCheckOptions check = options.check;
   if (robot) check.reach_robot = &*robot;
 
-  Stream room_stream(Finalize(options.seed ^ 0x6B69746368656E00ULL));  // seed only: same room draw for every level
+  Stream room_stream(SplitMix64Finalize(options.seed ^ 0x6B69746368656E00ULL));  // seed only: same room draw for every level
   const RoomDraw room{room_stream.Uniform(0, 1), room_stream.Uniform(0, 1)};
   const Generation g{options, objects, check, room, KitchenSceneName(options.level, options.seed),
                      ObjectPathPrefix(object_dir, scene_dir), scene_dir};

@@ -15,25 +15,20 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "engine/common/random.h"
 #include "engine/scenegen/kitchen_check.h"
 
 namespace automoma::scenegen_internal {
 
 // ---------------------------------------------------------------- randomness
-// SplitMix64 finalizer (Steele, Lea & Flood, OOPSLA 2014). A stream is the
-// counter sequence Finalize(seed + k·φ64), k = 1, 2, ...: the same numbers on
-// every platform and standard library.
-inline constexpr uint64_t kGolden = 0x9E3779B97F4A7C15ULL;
-inline uint64_t Finalize(uint64_t z) {
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
+// The SplitMix64 counter stream of engine/common/random.h: z_k =
+// Finalize(seed + k·φ64), k = 1, 2, ..., the same numbers on every platform
+// and standard library.
 
 class Stream {
  public:
-  explicit Stream(uint64_t seed) : seed_(seed) {}
-  uint64_t Next() { return Finalize(seed_ + kGolden * ++counter_); }
+  explicit Stream(uint64_t seed) : state_(seed) {}
+  uint64_t Next() { return SplitMix64Next(state_); }
   /// Uniform in [a, b) from the top 53 bits.
   double Uniform(double a, double b) { return a + (b - a) * static_cast<double>(Next() >> 11) * 0x1.0p-53; }
   /// Uniform in [a, b], rounded to whole centimetres (tidy YAML, exact layout arithmetic in cm).
@@ -47,8 +42,7 @@ class Stream {
   }
 
  private:
-  uint64_t seed_;
-  uint64_t counter_ = 0;
+  uint64_t state_;
 };
 
 // ---------------------------------------------------------------- constants

@@ -5,12 +5,12 @@
 #include <limits>
 #include <numbers>
 #include <optional>
-#include <random>
 #include <set>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "engine/common/random.h"
 #include "engine/common/status_macros.h"
 #include "engine/vkc/chain_constraint.h"
 
@@ -260,7 +260,7 @@ absl::Status MaskAlwaysCollidingPairs(const Vkc& vkc, const LinkSides& sides, co
       }
     }
   }
-  std::mt19937_64 rng(options.always_colliding_seed);
+  Rng rng(options.always_colliding_seed);
   auto sample = [&]() {
     Eigen::VectorXd q(n);
     for (int d = 0; d < n; ++d) {
@@ -268,7 +268,7 @@ absl::Status MaskAlwaysCollidingPairs(const Vkc& vkc, const LinkSides& sides, co
       const bool prismatic = model.dof_type[d] == JointType::kPrismatic;
       if (!std::isfinite(lo)) lo = prismatic ? -1.0 : -std::numbers::pi;
       if (!std::isfinite(hi)) hi = prismatic ? 1.0 : std::numbers::pi;
-      q[d] = std::uniform_real_distribution<double>(lo, hi)(rng);
+      q[d] = rng.Uniform(lo, hi);
     }
     return q;
   };
