@@ -103,11 +103,11 @@ absl::Status CheckSwitchGrasps(const ObjectDescription& object, const std::vecto
   return absl::OkStatus();
 }
 
-const char* ConstraintName(ObjectConstraint c) {
+const char* ConstraintName(ChainConstraint c) {
   switch (c) {
-    case ObjectConstraint::kFixed: return "fixed";
-    case ObjectConstraint::kPlanar: return "planar";
-    case ObjectConstraint::kFree: return "free";
+    case ChainConstraint::kFixed: return "fixed";
+    case ChainConstraint::kPlanar: return "planar";
+    case ChainConstraint::kFree: return "free";
   }
   return "?";
 }
@@ -118,13 +118,13 @@ const char* ConstraintName(ObjectConstraint c) {
 // from the placement.
 absl::Status CheckPoseTarget(const ObjectDescription& object, const std::string& element,
                              const Eigen::Isometry3d& X_WF0, const Eigen::Isometry3d& X_WF, const std::string& where) {
-  if (object.constraint == ObjectConstraint::kFixed) {
+  if (object.constraint == ChainConstraint::kFixed) {
     return absl::InvalidArgumentError(
         absl::StrCat(where, ": an object-pose goal needs an object that moves (constraint planar or free); object '",
                      object.name, "' (element '", element, "') has constraint fixed: give joint values with 'goal'"));
   }
   if (!X_WF.matrix().allFinite()) return absl::InvalidArgumentError(absl::StrCat(where, ": the target is not finite"));
-  if (object.constraint == ObjectConstraint::kPlanar) {
+  if (object.constraint == ChainConstraint::kPlanar) {
     const double dz = std::abs(X_WF.translation().z() - X_WF0.translation().z());
     const Eigen::Vector3d c = X_WF0.linear().transpose().col(2), c_goal = X_WF.linear().transpose().col(2);
     const double tilt = std::acos(std::clamp(c.dot(c_goal), -1.0, 1.0));

@@ -67,15 +67,15 @@ struct ObjectYaml {
     if (root["handle_link"]) {
       AUTOMOMA_RETURN_IF_ERROR(RequireLink(root["handle_link"], "handle_link", "handle_link", object.handle_link));
     }
-    object.constraint = object.fixed_link.empty() ? ObjectConstraint::kFree : ObjectConstraint::kFixed;
+    object.constraint = object.fixed_link.empty() ? ChainConstraint::kFree : ChainConstraint::kFixed;
     if (const YAML::Node node = root["constraint"]) {
       AUTOMOMA_ASSIGN_OR_RETURN(const std::string c, yaml.String(node, "constraint"));
       if (c == "fixed") {
-        object.constraint = ObjectConstraint::kFixed;
+        object.constraint = ChainConstraint::kFixed;
       } else if (c == "planar") {
-        object.constraint = ObjectConstraint::kPlanar;
+        object.constraint = ChainConstraint::kPlanar;
       } else if (c == "free") {
-        object.constraint = ObjectConstraint::kFree;
+        object.constraint = ChainConstraint::kFree;
       } else {
         return yaml.Error(node, "constraint", absl::StrCat("constraint '", c, "' is not one of fixed, planar, free"));
       }

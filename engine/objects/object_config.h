@@ -12,7 +12,7 @@
 //   default_joint_values: {door_joint: 0.0}
 //   grasps:                           # X_HandleTcp: pose of the gripper TCP in the handle frame
 //     - {name: front_center, xyz: [0, 0, 0], rpy: [0, -1.5708, 0]}   # m, rad (URDF rpy)
-//   constraint: planar                # optional: fixed | planar | free (see ObjectConstraint)
+//   constraint: planar                # optional: fixed | planar | free (see ChainConstraint)
 // Optional per grasp: `link` (defaults to handle_link).
 // A bare .urdf is accepted too: fixed_link = root link, handle = root link,
 // all actuated joints are task joints, no grasps.
@@ -34,13 +34,16 @@ struct Grasp {
   Eigen::Isometry3d X_LinkTcp = Eigen::Isometry3d::Identity();  // TCP pose in that link
 };
 
-/// How the planner's chain holds the object's world-fixed link (its
-/// fixed_link, or its root when fixed_link is empty): the VKC's
-/// ChainConstraint (vkc.h) kFixed / kPlanar / kFree. YAML key `constraint`;
-/// default kFixed when fixed_link is set, kFree for a rigid, carried object.
-/// kPlanar: the object slides on the floor (a pushed chair or box): z, roll
-/// and pitch of that link held, x, y, yaw free.
-enum class ObjectConstraint { kFixed, kPlanar, kFree };
+/// Which components of the object's world-fixed link's pose (its
+/// fixed_link, or its root when fixed_link is empty) the planner's chain
+/// holds: one concept for the object's declaration (YAML key `constraint`;
+/// default kFixed when fixed_link is set, kFree for a rigid, carried object)
+/// and the VKC (vkc.h, chain_constraint.h).
+enum class ChainConstraint {
+  kFixed,   // full pose, 6 residual rows (doors, drawers)
+  kPlanar,  // z, roll, pitch, 3 rows (a pushed chair or box sliding on the floor; x, y, yaw free)
+  kFree,    // nothing, 0 rows (a carried rigid object)
+};
 
 struct ObjectDescription {
   std::string name;
@@ -52,7 +55,7 @@ struct ObjectDescription {
   std::map<std::string, double> default_joint_values;  // every actuated joint (rad or m)
   std::vector<Grasp> grasps;
   std::vector<std::string> warnings;
-  ObjectConstraint constraint = ObjectConstraint::kFixed;
+  ChainConstraint constraint = ChainConstraint::kFixed;
 
   bool is_rigid() const { return fixed_link.empty(); }
 };

@@ -35,16 +35,10 @@
 #include "engine/kinematics/kinematic_tree.h"
 #include "engine/kinematics/model.h"
 #include "engine/kinematics/robot.h"
+#include "engine/objects/object_config.h"  // ChainConstraint
 #include "engine/vkc/tree_inversion.h"
 
 namespace automoma {
-
-/// Which components of the world-fixed link's pose the chain holds.
-enum class ChainConstraint {
-  kFixed,   // full pose, 6 residual rows (doors, drawers)
-  kPlanar,  // z, roll, pitch, 3 rows (a pushed chair; x, y, yaw free)
-  kFree,    // nothing, 0 rows (a carried rigid object)
-};
 
 /// The robot side: its tree (with the virtual planar base already inserted,
 /// see kinematics/robot.h) and which joints are DoFs.

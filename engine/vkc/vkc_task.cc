@@ -7,13 +7,7 @@
 namespace automoma {
 
 ChainConstraint ToChainConstraint(const ObjectDescription& object) {
-  if (object.is_rigid()) return ChainConstraint::kFree;
-  switch (object.constraint) {
-    case ObjectConstraint::kPlanar: return ChainConstraint::kPlanar;
-    case ObjectConstraint::kFree: return ChainConstraint::kFree;
-    case ObjectConstraint::kFixed: break;
-  }
-  return ChainConstraint::kFixed;
+  return object.is_rigid() ? ChainConstraint::kFree : object.constraint;
 }
 
 absl::StatusOr<Eigen::Isometry3d> ObjectFixedLinkPose(const ObjectDescription& object,

@@ -24,9 +24,8 @@
 
 namespace automoma {
 
-/// The chain constraint an object declares (object_config.h): the same
-/// three cases as ChainConstraint; a rigid object (no fixed link) is always
-/// carried, kFree.
+/// The chain constraint an object declares (object_config.h); a rigid
+/// object (no fixed link) is always carried, kFree.
 ChainConstraint ToChainConstraint(const ObjectDescription& object);
 
 struct VkcTaskSpec {

@@ -377,7 +377,7 @@ TEST_F(PoseJobTest, PushAndCarryEpisodesReachTheirTargetsByIndependentFkAndValid
     const SceneElement& element = *job.scenes[0]->FindElement(job.config.objects[unit.object].element);
     const ObjectDescription& object = *element.object;
     const Grasp& grasp = object.grasps[unit.grasp];
-    const bool planar = object.constraint == ObjectConstraint::kPlanar;
+    const bool planar = object.constraint == ChainConstraint::kPlanar;
     EXPECT_EQ(planar, unit.id.find("chair") != std::string::npos);
     const Eigen::Isometry3d& goal = *unit.goal_object_pose;
     const std::string file = (dir / (unit.id + ".hdf5")).string();

@@ -444,7 +444,7 @@ TEST_F(PlanRpcTest, ChairPushWithAnObjectPoseGoalEqualsInProcessPlanTasks) {
 
   // In-process: the same VKC (the chair's own constraint) and options.
   ASSERT_OK_AND_ASSIGN(ObjectDescription object, LoadObjectConfig(ProjectFile("configs/objects/chair.yaml")));
-  ASSERT_EQ(object.constraint, ObjectConstraint::kPlanar);
+  ASSERT_EQ(object.constraint, ChainConstraint::kPlanar);
   ASSERT_OK_AND_ASSIGN(Vkc built, BuildObjectVkc(robot_, object, object.grasps[0],
                                                  {.X_W_root = spec.X_WObject, .constraint = ChainConstraint::kPlanar}));
   auto vkc = std::make_shared<const Vkc>(std::move(built));

@@ -182,19 +182,19 @@ void Report(const char* what, const PlanResult& r) {
 
 // ---------------------------------------------------------------------------
 
-TEST(ObjectConstraintConfig, ProjectObjectsDeclareTheirConstraint) {
+TEST(ChainConstraintConfig, ProjectObjectsDeclareTheirConstraint) {
   ASSERT_OK_AND_ASSIGN(const ObjectDescription chair, LoadObjectConfig(ProjectFile("configs/objects/chair.yaml")));
-  EXPECT_EQ(chair.constraint, ObjectConstraint::kPlanar);
+  EXPECT_EQ(chair.constraint, ChainConstraint::kPlanar);
   EXPECT_TRUE(chair.task_joints.empty());
   ASSERT_OK_AND_ASSIGN(const ObjectDescription box, LoadObjectConfig(ProjectFile("configs/objects/box.yaml")));
-  EXPECT_EQ(box.constraint, ObjectConstraint::kFree);
+  EXPECT_EQ(box.constraint, ChainConstraint::kFree);
   ASSERT_OK_AND_ASSIGN(const ObjectDescription door, LoadObjectConfig(ProjectFile("configs/objects/wall_cabinet.yaml")));
-  EXPECT_EQ(door.constraint, ObjectConstraint::kFixed);  // default with a fixed_link
+  EXPECT_EQ(door.constraint, ChainConstraint::kFixed);  // default with a fixed_link
   const std::string dir = ProjectFile("configs/objects");
   EXPECT_THAT(ParseObjectConfig("urdf: box.urdf\nconstraint: sliding\n", dir, "bad.yaml").status(),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("constraint 'sliding' is not one of")));
   ASSERT_OK_AND_ASSIGN(const ObjectDescription rigid, ParseObjectConfig("urdf: box.urdf\n", dir, "rigid.yaml"));
-  EXPECT_EQ(rigid.constraint, ObjectConstraint::kFree);  // default without a fixed_link
+  EXPECT_EQ(rigid.constraint, ChainConstraint::kFree);  // default without a fixed_link
 }
 
 TEST(ObjectPoseGoal, MoveBaseWithObjectCarriesTheObjectExactly) {

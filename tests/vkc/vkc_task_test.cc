@@ -35,7 +35,7 @@ RobotDescription* VkcTaskTest::robot_ = nullptr;
 
 TEST_F(VkcTaskTest, UsesTheDeclaredConstraintAndRigidObjectsAreCarried) {
   const ObjectDescription chair = Object("chair");
-  ASSERT_EQ(chair.constraint, ObjectConstraint::kPlanar);
+  ASSERT_EQ(chair.constraint, ChainConstraint::kPlanar);
   ASSERT_OK_AND_ASSIGN(VkcTask task, MakeVkcTask(*robot_, chair, chair.grasps[0], {}));
   EXPECT_EQ(task.constraint, ChainConstraint::kPlanar);  // the CLI once built it as kFixed
   ASSERT_OK_AND_ASSIGN(task, MakeVkcTask(*robot_, chair, chair.grasps[0], {.constraint = ChainConstraint::kFixed}));
