@@ -325,12 +325,12 @@ int RunVkc(const Args& args) {
     return 0;
   }
   VkcTask task;
-  task.X_W_object = Eigen::Isometry3d::Identity();
-  task.X_W_object.translation() = Eigen::Vector3d(1.6, 0.0, 1.3);
-  task.X_W_object.linear() = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  task.X_WO = Eigen::Isometry3d::Identity();
+  task.X_WO.translation() = Eigen::Vector3d(1.6, 0.0, 1.3);
+  task.X_WO.linear() = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   task.object_joint_values = object->default_joint_values;
   task.grasp_link = object->grasps[0].link;
-  task.X_HE = object->grasps[0].X_LinkTcp;
+  task.X_HE = object->grasps[0].X_HG;
   task.task_joints = object->task_joints;
   auto vkc = BuildVkc(MakeVkcRobot(*robot), object->tree, task);
   if (!vkc.ok()) {

@@ -74,16 +74,16 @@ int main(int argc, char** argv) {
   task.object_joint_values = object->default_joint_values;
   task.task_joints = object->task_joints;
   for (const Grasp& g : object->grasps) {
-    if (g.name == "front_center") task.grasp_link = g.link, task.X_HE = g.X_LinkTcp;
+    if (g.name == "front_center") task.grasp_link = g.link, task.X_HE = g.X_HG;
   }
   if (kitchen) {
     auto s = LoadScene(root + "/configs/scenes/kitchen_basic.yaml");
     if (!s.ok()) return Fail(s.status());
     scene = *std::move(s);
-    task.X_W_object = scene->FindElement("wall_cabinet")->X_WE;
+    task.X_WO = scene->FindElement("wall_cabinet")->X_WE;
   } else {
-    task.X_W_object.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    task.X_W_object.translation() = Eigen::Vector3d(1.1, 0.0, 0.9);
+    task.X_WO.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    task.X_WO.translation() = Eigen::Vector3d(1.1, 0.0, 0.9);
   }
   auto vkc = BuildVkc(MakeVkcRobot(*robot), object->tree, task);
   if (!vkc.ok()) return Fail(vkc.status());

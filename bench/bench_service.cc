@@ -204,8 +204,8 @@ int main(int argc, char** argv) {
     for (int g = 0; g < object->grasps_size(); ++g) {
       if (object->grasps(g).name() == "front_center") build.set_grasp_index(g);
     }
-    build.mutable_x_wobject()->mutable_position()->set_x(1.1);
-    build.mutable_x_wobject()->mutable_position()->set_z(0.9);
+    build.mutable_x_wo()->mutable_position()->set_x(1.1);
+    build.mutable_x_wo()->mutable_position()->set_z(0.9);
     auto vkc = client.Call(client.stub(), &automoma::v1::Planner::Stub::BuildVkc, build);
     if (!vkc.ok()) return false;
     std::vector<automoma::v1::PlanRequest> plans;

@@ -55,15 +55,15 @@ double Percentile(std::vector<double> v, double p) {
   return v[lo] + (idx - lo) * (v[hi] - v[lo]);
 }
 
-bool IndependentlyValid(const Vkc& vkc, const Eigen::Isometry3d& X_W_object, int body, const Eigen::MatrixXd& X,
+bool IndependentlyValid(const Vkc& vkc, const Eigen::Isometry3d& X_WO, int body, const Eigen::MatrixXd& X,
                         double* worst_mm) {
   Data data(vkc.model);
   bool ok = true;
   for (int t = 0; t < X.cols(); ++t) {
     ForwardKinematics(vkc.model, data, X.col(t), vkc.X_W_robot_root);
     const Eigen::Isometry3d P = ObjectLinkPose(vkc, data, body);
-    const double d = (P.translation() - X_W_object.translation()).norm();
-    const double th = Eigen::AngleAxisd(P.linear().transpose() * X_W_object.linear()).angle();
+    const double d = (P.translation() - X_WO.translation()).norm();
+    const double th = Eigen::AngleAxisd(P.linear().transpose() * X_WO.linear()).angle();
     *worst_mm = std::max(*worst_mm, 1e3 * d);
     ok &= d <= 1e-3 && th <= 0.01;
     for (int i = 0; i < vkc.num_dofs(); ++i) ok &= X(i, t) >= vkc.model.lower[i] && X(i, t) <= vkc.model.upper[i];
@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
   // Problems: one VKC, P start configurations (IK seeds), goals by continuation.
   std::vector<TrajoptProblem> problems;
   std::shared_ptr<const Vkc> vkc;
-  Eigen::Isometry3d X_W_object;
+  Eigen::Isometry3d X_WO;
   RobotDescription robot;
   std::string fixed_link;
   for (unsigned seed = 1; static_cast<int>(problems.size()) < num_problems && seed < 10u * num_problems; ++seed) {
@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
     if (!s.ok()) continue;
     if (vkc == nullptr) {
       vkc = s->vkc;
-      X_W_object = s->X_W_object;
+      X_WO = s->X_WO;
       robot = s->robot;
       fixed_link = s->object.fixed_link;
     }
@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
         ++st.runs;
         st.iterations += res.iterations;
         if (res.outcome == TrajoptOutcome::kSuccess) ++st.success;
-        if (IndependentlyValid(*vkc, X_W_object, body, res.waypoints, &st.worst_chain_mm)) ++st.valid;
+        if (IndependentlyValid(*vkc, X_WO, body, res.waypoints, &st.worst_chain_mm)) ++st.valid;
       }
     }
     const double mean = std::accumulate(st.ms.begin(), st.ms.end(), 0.0) / st.ms.size();

@@ -97,11 +97,11 @@ absl::Status MakeSetup(Setup& s) {
   if (!object.ok()) return object.status();
   VkcTask task;
   task.fixed_link = object->fixed_link;
-  task.X_W_object.translation() = Eigen::Vector3d(1.2, 0.0, 1.3);
-  task.X_W_object.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  task.X_WO.translation() = Eigen::Vector3d(1.2, 0.0, 1.3);
+  task.X_WO.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   task.object_joint_values = object->default_joint_values;
   task.grasp_link = object->grasps.at(0).link;
-  task.X_HE = object->grasps.at(0).X_LinkTcp;
+  task.X_HE = object->grasps.at(0).X_HG;
   task.task_joints = object->task_joints;
   auto vkc = BuildVkc(MakeVkcRobot(*robot), object->tree, task);
   if (!vkc.ok()) return vkc.status();

@@ -162,11 +162,11 @@ absl::StatusOr<VkcInfo> Client::BuildVkc(const VkcSpec& spec) {
     v1::Grasp* grasp = request.mutable_grasp_pose();
     grasp->set_name(spec.grasp_pose->name);
     grasp->set_link(spec.grasp_pose->link);
-    *grasp->mutable_x_linktcp() = PoseToWire(spec.grasp_pose->X_LinkTcp);
+    *grasp->mutable_x_hg() = PoseToWire(spec.grasp_pose->X_HG);
   } else {
     request.set_grasp_index(spec.grasp_index);
   }
-  *request.mutable_x_wobject() = PoseToWire(spec.X_WObject);
+  *request.mutable_x_wo() = PoseToWire(spec.X_WO);
   for (const auto& [name, value] : spec.object_state) {
     request.mutable_object_state()->add_names(name);
     request.mutable_object_state()->add_values(value);

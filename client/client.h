@@ -101,12 +101,12 @@ struct InlineAsset {
   std::map<std::string, std::string> package_roots{};
 };
 
-/// An explicit grasp for BuildVkc: the TCP pose X_LinkTcp in the frame of
+/// An explicit grasp for BuildVkc: the TCP pose X_HG in the frame of
 /// the object link `link` (empty = the object's handle link).
 struct GraspPose {
   std::string name{};
   std::string link{};
-  Eigen::Isometry3d X_LinkTcp = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_HG = Eigen::Isometry3d::Identity();
 };
 
 /// What BuildVkc compiles: robot + inverted object + grasp (DESIGN.md §2).
@@ -115,7 +115,7 @@ struct VkcSpec {
   std::string object_id;                // LoadObjectResponse::object_id
   uint32_t grasp_index = 0;             // into LoadObjectResponse::grasps (see GraspIndex), unless
   std::optional<GraspPose> grasp_pose{};  // an explicit grasp is given
-  Eigen::Isometry3d X_WObject = Eigen::Isometry3d::Identity();  // object root in W
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  // object root in W
   std::map<std::string, double> object_state{};  // original object convention; unnamed joints keep their defaults
   std::vector<std::string> task_joints{};        // object joints left actuated; empty = the object's
   v1::ChainConstraint constraint = v1::CHAIN_CONSTRAINT_UNSPECIFIED;  // = the object's declared one

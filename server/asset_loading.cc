@@ -203,13 +203,13 @@ absl::StatusOr<Loaded<LoadedVkc>> ServerCore::BuildVkc(const BuildVkcSpec& spec)
   }
   AUTOMOMA_ASSIGN_OR_RETURN(const VkcTask task,
                             MakeVkcTask(*robot, *object, grasp,
-                                        {.X_W_root = spec.X_W_object, .joint_values = spec.object_state,
+                                        {.X_W_root = spec.X_WO, .joint_values = spec.object_state,
                                          .task_joints = spec.task_joints, .constraint = spec.constraint}));
 
   std::string state_key, task_key = absl::StrJoin(task.task_joints, ",");
   for (const auto& [name, value] : task.object_joint_values) absl::StrAppend(&state_key, name, "=", value, ";");
   const std::string id = ContentId(
-      "vkc", {spec.robot_id, spec.object_id, grasp.link, PoseKey(grasp.X_LinkTcp), PoseKey(spec.X_W_object),
+      "vkc", {spec.robot_id, spec.object_id, grasp.link, PoseKey(grasp.X_HG), PoseKey(spec.X_WO),
               state_key, task_key, absl::StrCat(static_cast<int>(task.constraint)), spec.scene_id});
   if (auto hit = vkcs_.Find(id)) return Loaded<LoadedVkc>{id, hit, true};
 

@@ -124,7 +124,7 @@ grpc::ServerUnaryReactor* PlannerService::LoadObject(Context* context, const v1:
       auto* grasp = response->add_grasps();
       grasp->set_name(g.name);
       grasp->set_link(g.link);
-      PoseToWire(g.X_LinkTcp, grasp->mutable_x_linktcp());
+      PoseToWire(g.X_HG, grasp->mutable_x_hg());
     }
     for (const auto& w : object.warnings) response->add_warnings(w);
     return absl::OkStatus();
@@ -162,13 +162,13 @@ grpc::ServerUnaryReactor* PlannerService::BuildVkc(Context* context, const v1::B
       Grasp grasp;
       grasp.name = request->grasp_pose().name();
       grasp.link = request->grasp_pose().link();
-      AUTOMOMA_ASSIGN_OR_RETURN(grasp.X_LinkTcp, PoseFromWire(request->grasp_pose().x_linktcp(), "grasp_pose.X_LinkTcp"));
+      AUTOMOMA_ASSIGN_OR_RETURN(grasp.X_HG, PoseFromWire(request->grasp_pose().x_hg(), "grasp_pose.X_HG"));
       spec.grasp = grasp;
     } else {
       spec.grasp_index = static_cast<int>(request->grasp_index());
     }
-    if (request->has_x_wobject()) {
-      AUTOMOMA_ASSIGN_OR_RETURN(spec.X_W_object, PoseFromWire(request->x_wobject(), "X_WObject"));
+    if (request->has_x_wo()) {
+      AUTOMOMA_ASSIGN_OR_RETURN(spec.X_WO, PoseFromWire(request->x_wo(), "X_WO"));
     }
     AUTOMOMA_ASSIGN_OR_RETURN(spec.object_state, JointMapFromWire(request->object_state(), "object_state"));
     spec.task_joints.assign(request->task_joints().begin(), request->task_joints().end());

@@ -69,7 +69,7 @@ struct BuildVkcSpec {
   std::string object_id;
   std::optional<int> grasp_index;   // into the object's grasps, or
   std::optional<Grasp> grasp;       // an explicit grasp
-  Eigen::Isometry3d X_W_object = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   std::map<std::string, double> object_state;  // original object convention; missing → defaults
   std::vector<std::string> task_joints;        // empty → the object's task joints
   /// Unset: the object's declared constraint (ObjectDescription::constraint;

@@ -177,8 +177,8 @@ absl::Status Inspect(const ModelSource& source, std::ostream& out) {
         << "\n";
     out << "grasps: " << o.grasps.size() << "\n";
     for (size_t g = 0; g < o.grasps.size(); ++g) {
-      const Eigen::Vector3d p = o.grasps[g].X_LinkTcp.translation();
-      const Eigen::Vector3d z = o.grasps[g].X_LinkTcp.linear().col(2);
+      const Eigen::Vector3d p = o.grasps[g].X_HG.translation();
+      const Eigen::Vector3d z = o.grasps[g].X_HG.linear().col(2);
       out << absl::StrFormat("  %2d  %-24s on %s: TCP at (%.3f, %.3f, %.3f), approach (%.3f, %.3f, %.3f)\n", g,
                              o.grasps[g].name, o.grasps[g].link, p.x(), p.y(), p.z(), z.x(), z.y(), z.z());
     }

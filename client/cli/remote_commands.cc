@@ -114,7 +114,7 @@ absl::StatusOr<ServerVkc> BuildVkcOnServer(Client& client, const VkcSource& sour
     AUTOMOMA_ASSIGN_OR_RETURN(out.grasp_index, GraspIndex(out.object, source.grasp_name));
   }
   spec.grasp_index = out.grasp_index;
-  AUTOMOMA_ASSIGN_OR_RETURN(spec.X_WObject, ObjectPlacement(source.object_xyz, source.object_yaw, source.object_rpy));
+  AUTOMOMA_ASSIGN_OR_RETURN(spec.X_WO, ObjectPlacement(source.object_xyz, source.object_yaw, source.object_rpy));
   AUTOMOMA_RETURN_IF_ERROR(ParseJointAssignments(source.object_joints, spec.object_state));
   spec.task_joints = source.task_joints;
   AUTOMOMA_ASSIGN_OR_RETURN(spec.constraint, ConstraintFromName(source.constraint));

@@ -1,10 +1,10 @@
 # fridge: one hinged door (vertical hinge), vertical bar handle.
 # Root frame fridge_body on the floor at the bottom-back-centre (see the URDF).
 # Grasp convention (same for every object in configs/objects/):
-#   Each grasp is X_HandleTcp: the pose of the gripper TCP frame (robot link
+#   Each grasp is X_HG: the pose of the gripper TCP frame (robot link
 #   panda_tcp) expressed in the handle link frame; xyz in metres, rpy in radians
 #   (URDF convention: R = Rz(yaw) Ry(pitch) Rx(roll)).  The planner's virtual
-#   grasp joint (TCP -> handle) therefore has origin X_TcpHandle = inverse(X_HandleTcp).
+#   grasp joint (TCP -> handle) therefore has origin X_TcpHandle = inverse(X_HG).
 #   TCP frame: z = approach direction (points from the gripper INTO the handle),
 #   y = finger closing axis (the fingers close along +-y, across the bar),
 #   x = y cross z.  With the fingers open (0.04 m each) the pads are +-0.04 m from

@@ -2,10 +2,10 @@
 # Root frame cabinet_body at the carcass bottom-back-centre (see the URDF header);
 # place it on a wall with the cabinet bottom ~1.3-1.4 m above the floor.
 # Grasp convention (same for every object in configs/objects/):
-#   Each grasp is X_HandleTcp: the pose of the gripper TCP frame (robot link
+#   Each grasp is X_HG: the pose of the gripper TCP frame (robot link
 #   panda_tcp) expressed in the handle link frame; xyz in metres, rpy in radians
 #   (URDF convention: R = Rz(yaw) Ry(pitch) Rx(roll)).  The planner's virtual
-#   grasp joint (TCP -> handle) therefore has origin X_TcpHandle = inverse(X_HandleTcp).
+#   grasp joint (TCP -> handle) therefore has origin X_TcpHandle = inverse(X_HG).
 #   TCP frame: z = approach direction (points from the gripper INTO the handle),
 #   y = finger closing axis (the fingers close along +-y, across the bar),
 #   x = y cross z.  With the fingers open (0.04 m each) the pads are +-0.04 m from

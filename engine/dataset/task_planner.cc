@@ -32,7 +32,7 @@ absl::StatusOr<std::vector<PlannedTrajectory>> PlanGraspSwitchUnit(const Plannin
   }
   tasks::GraspSwitchWorld world;
   world.object = unit.element->object;
-  world.X_W_object = unit.element->X_WE;
+  world.X_WO = unit.element->X_WE;
   world.scene = unit.scene;
   world.object_element = unit.element->name;
   tasks::PlanItem item;

@@ -233,7 +233,7 @@ absl::StatusOr<RobotConfig> ParseRobotConfig(const std::string& yaml_text, const
 absl::StatusOr<RobotConfig> ReadRobotConfigFile(const std::string& path, const FileResolver* files = nullptr);
 
 /// The robot's TCP pose in the grasped link H for a grasp written in the
-/// project's convention (object YAML X_HandleTcp = X_HG): X_HG · X_GT.
+/// project's convention (object YAML X_HG = X_HG): X_HG · X_GT.
 inline Eigen::Isometry3d RobotTcpInGrasp(const RobotDescription& robot, const Eigen::Isometry3d& X_HG) {
   return X_HG * robot.X_GraspTcp;
 }

@@ -132,7 +132,7 @@ struct ObjectYaml {
         AUTOMOMA_RETURN_IF_ERROR(RequireLink(g["link"], YamlReader::Join(key, "link"), "grasp link", grasp.link));
       }
       if (grasp.link.empty()) return yaml.Error(g, key, "grasp has no link and the object has no handle_link");
-      AUTOMOMA_ASSIGN_OR_RETURN(grasp.X_LinkTcp, yaml.XyzRpyPose(g, key));
+      AUTOMOMA_ASSIGN_OR_RETURN(grasp.X_HG, yaml.XyzRpyPose(g, key));
       object.grasps.push_back(std::move(grasp));
     }
     return absl::OkStatus();

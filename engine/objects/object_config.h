@@ -10,7 +10,7 @@
 //   handle_link: door_handle          # the link grasps refer to
 //   task_joints: [door_joint]         # joints the task moves; others are locked
 //   default_joint_values: {door_joint: 0.0}
-//   grasps:                           # X_HandleTcp: pose of the gripper TCP in the handle frame
+//   grasps:                           # X_HG: pose of the gripper TCP in the handle frame
 //     - {name: front_center, xyz: [0, 0, 0], rpy: [0, -1.5708, 0]}   # m, rad (URDF rpy)
 //   constraint: planar                # optional: fixed | planar | free (see ChainConstraint)
 // Optional per grasp: `link` (defaults to handle_link).
@@ -31,7 +31,7 @@ namespace automoma {
 struct Grasp {
   std::string name;
   std::string link;                                           // object link held
-  Eigen::Isometry3d X_LinkTcp = Eigen::Isometry3d::Identity();  // TCP pose in that link
+  Eigen::Isometry3d X_HG = Eigen::Isometry3d::Identity();  // TCP pose in that link
 };
 
 /// Which components of the object's world-fixed link's pose (its

@@ -333,7 +333,7 @@ absl::StatusOr<std::vector<GraspReach>> GraspReachOf(const SceneDescription& sce
       r.joint_value = options.reach_joint_values[i];
       if (dof >= 0) q_object[dof] = r.joint_value;
       ForwardKinematics(object_model, object_data, q_object, e->X_WE);
-      r.p_W_tcp = (object_data.X_WL[grasp_link >= 0 ? grasp_link : handle] * g->X_LinkTcp).translation();
+      r.p_W_tcp = (object_data.X_WL[grasp_link >= 0 ? grasp_link : handle] * g->X_HG).translation();
       r.reached = results[i].outcome == IkOutcome::kSuccess;
       r.seeds_tried = results[i].seeds_tried;
       if (r.reached) {

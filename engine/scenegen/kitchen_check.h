@@ -35,7 +35,7 @@
 //                (GraspReachOf): for every grasp g and every task joint value
 //                q in `reach_joint_values` (the job's start and goal: closed
 //                and open door, the handle moves), the VKC IK of the robot
-//                must close the chain X_W_object · X_O_handle(q) · X_handle_tcp(g)
+//                must close the chain X_WO · X_O_handle(q) · X_HG(g)
 //                with the base inside the approach region, the object raised
 //                by `reach_height_margin` (reach to spare).
 // Cost: O(E² + T·(E + samples·L) + cells·E) for E elements, T targets, L
@@ -121,7 +121,7 @@ struct KitchenCheckOptions {
 struct GraspReach {
   std::string grasp;
   double joint_value = 0.0;  // the target's joint
-  /// TCP position in W: X_W_object · X_O_handle(q) · X_handle_tcp (FK of the object).
+  /// TCP position in W: X_WO · X_O_handle(q) · X_HG (FK of the object).
   Eigen::Vector3d p_W_tcp = Eigen::Vector3d::Zero();
   bool reached = false;      // the VKC IK closed the chain with the base in the approach region
   int seeds_tried = 0;

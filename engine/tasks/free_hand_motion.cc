@@ -84,7 +84,7 @@ absl::StatusOr<FreeHandContext> BuildFreeHandContext(std::shared_ptr<const Vkc> 
     std::erase_if(scene.elements, [&](const SceneElement& e) { return e.name == w.object_element; });
   } else {
     scene.name = "free_hand_free_space";
-    const Eigen::Vector3d c = w.X_W_object.translation();
+    const Eigen::Vector3d c = w.X_WO.translation();
     const double r = options.free_space_extent;
     scene.bounds =
         Eigen::AlignedBox3d(Eigen::Vector3d(c.x() - r, c.y() - r, -0.1), Eigen::Vector3d(c.x() + r, c.y() + r, 2.3));
@@ -92,7 +92,7 @@ absl::StatusOr<FreeHandContext> BuildFreeHandContext(std::shared_ptr<const Vkc> 
   SceneElement e;
   e.name = w.object_element.empty() ? std::string("free_hand_object") : w.object_element;
   e.type = SceneElement::Type::kObject;
-  e.X_WE = w.X_W_object;
+  e.X_WE = w.X_WO;
   e.object = w.object;
   e.joint_values = w.object->default_joint_values;
   for (const auto& [name, value] : w.object_joint_values) e.joint_values[name] = value;

@@ -18,7 +18,7 @@
 // The free-hand world (BuildFreeHandContext). The caller's scene (or, null,
 // free space: bounds = a box of half extent free_space_extent around the
 // object in x, y, z ∈ [−0.1, 2.3] m) with the element `object_element`
-// replaced by the object as a STATIC scene element at X_W_object and its
+// replaced by the object as a STATIC scene element at X_WO and its
 // joints at `object_joint_values` (original convention, by joint name;
 // missing joints at the object's defaults). Its planning context
 // (BuildPlanningContext) supplies the ESDF, sphere costs and the exact
@@ -105,7 +105,7 @@ absl::StatusOr<std::shared_ptr<const Vkc>> BuildFreeHandVkc(const RobotDescripti
 /// The object standing still among the scene.
 struct FreeHandWorld {
   std::shared_ptr<const ObjectDescription> object;  // required
-  Eigen::Isometry3d X_W_object = Eigen::Isometry3d::Identity();  // X_WO, the object's root frame in W
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  // X_WO, the object's root frame in W
   /// Joint values, original convention, by joint name; missing = defaults.
   std::map<std::string, double> object_joint_values;
   /// The rest of the world; null = free space. When it holds an element

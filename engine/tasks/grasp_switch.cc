@@ -32,7 +32,7 @@ absl::StatusOr<FreeHandContext> BuildTransitionWorld(std::shared_ptr<const Vkc> 
                                                      const GraspSwitchOptions& so) {
   FreeHandWorld fw;
   fw.object = w.object;
-  fw.X_W_object = w.X_W_object;
+  fw.X_WO = w.X_WO;
   fw.object_joint_values = object_values;
   fw.scene = w.scene;
   fw.object_element = w.object_element;

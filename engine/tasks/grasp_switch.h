@@ -86,9 +86,9 @@ struct GraspSwitchWorld {
   std::shared_ptr<const ObjectDescription> object;
   /// World pose of the object's ROOT frame (the static element's placement
   /// in the transition world, free_hand_motion.h). Equals the contexts'
-  /// VkcTask::X_W_object (the world-fixed link's pose) only when the fixed
+  /// VkcTask::X_WO (the world-fixed link's pose) only when the fixed
   /// link is the root; callers with another fixed link convert it.
-  Eigen::Isometry3d X_W_object = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   /// The rest of the world; null = free space. When it holds an element
   /// named object_element, that element is replaced by the object at φ_mid.
   const SceneDescription* scene = nullptr;

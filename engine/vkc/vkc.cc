@@ -236,7 +236,7 @@ absl::StatusOr<ObjectSide> PrepareObject(const KinematicTree& object, const VkcT
   AUTOMOMA_ASSIGN_OR_RETURN(const std::unordered_set<std::string> task_set, CheckTaskJoints(object, object_index, task));
   ObjectSide side;
   AUTOMOMA_ASSIGN_OR_RETURN(side.values, ObjectValues(object, object_index, task.object_joint_values));
-  if (!task.X_W_object.matrix().allFinite() || !task.X_HE.matrix().allFinite()) {
+  if (!task.X_WO.matrix().allFinite() || !task.X_HE.matrix().allFinite()) {
     return absl::InvalidArgumentError("object placement or grasp pose is not finite");
   }
   side.fixed_link = task.fixed_link.empty() ? object.root_link : task.fixed_link;
@@ -319,8 +319,8 @@ absl::Status FillChain(const VkcRobot& robot, const KinematicTree& object, const
   vkc.grasp_link = vkc.model.LinkIndex(options.object_prefix + task.grasp_link);
   vkc.fixed_link = vkc.model.LinkIndex(options.object_prefix + side.fixed_link);
   vkc.X_LF = side.inverted.X_NewOld.at(side.fixed_link);
-  vkc.X_WF_target = task.X_W_object;
-  const Eigen::Vector3d c = task.X_W_object.linear().transpose() * Eigen::Vector3d::UnitZ();
+  vkc.X_WF_target = task.X_WO;
+  const Eigen::Vector3d c = task.X_WO.linear().transpose() * Eigen::Vector3d::UnitZ();
   Eigen::Vector3d a = Eigen::Vector3d::UnitX() - c.x() * c;
   if (a.norm() < 0.1) a = Eigen::Vector3d::UnitY() - c.y() * c;
   vkc.planar_a = a.normalized();

@@ -11,7 +11,7 @@
 //
 // The chain R → … → E →(grasp, fixed, origin X_EH = X_HE⁻¹)→ H → … → O'
 // reaches the world-fixed link; the chain constraint (chain_constraint.h)
-// asks X_WF(x) = X_W_O, the object's given world placement.
+// asks X_WF(x) = X_WO, the object's given world placement.
 //
 // Cost of BuildVkc: O(size of both trees) + CompileModel; build once per
 // (robot, object, grasp, object state, task joints) and share the result.
@@ -60,13 +60,13 @@ struct VkcTask {
   /// O, the object link fixed to the world; "" = the object's root link. When
   /// it is not the root, the object is first re-rooted there (InvertTree).
   std::string fixed_link;
-  Eigen::Isometry3d X_W_object = Eigen::Isometry3d::Identity();  // X_WO, O's world pose (its original frame)
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  // X_WO, O's world pose (its original frame)
   /// Current object joint values in the original object's convention (rad or
   /// m), by joint name. Missing joints are 0. Mimic joints follow their
   /// source (a value given for one must agree to 1e-9).
   std::map<std::string, double> object_joint_values;
   std::string grasp_link;                                      // H
-  Eigen::Isometry3d X_HE = Eigen::Isometry3d::Identity();      // grasp: TCP pose in H (X_HandleTcp)
+  Eigen::Isometry3d X_HE = Eigen::Isometry3d::Identity();      // grasp: TCP pose in H (X_HG)
   /// Object joints that stay actuated, in the order of q_O. Must be movable,
   /// non-mimic joints; may lie on or off the grasp path.
   std::vector<std::string> task_joints;
@@ -122,7 +122,7 @@ struct Vkc {
   int grasp_link = -1;         // H in model
   int fixed_link = -1;         // O' in model: the object's world-fixed link
   Eigen::Isometry3d X_LF = Eigen::Isometry3d::Identity();       // F (original frame of O) in O'
-  Eigen::Isometry3d X_WF_target = Eigen::Isometry3d::Identity();  // = VkcTask::X_W_object
+  Eigen::Isometry3d X_WF_target = Eigen::Isometry3d::Identity();  // = VkcTask::X_WO
   /// Planar constraint: unit vectors a, b ⊥ c = R_WF_targetᵀ e_z (in F), b = c × a.
   Eigen::Vector3d planar_a = Eigen::Vector3d::UnitX();
   Eigen::Vector3d planar_b = Eigen::Vector3d::UnitY();

@@ -44,9 +44,9 @@ absl::StatusOr<VkcTask> MakeVkcTask(const RobotDescription& robot, const ObjectD
     }
     task.object_joint_values[name] = value;
   }
-  AUTOMOMA_ASSIGN_OR_RETURN(task.X_W_object, ObjectFixedLinkPose(object, spec.X_W_root, task.object_joint_values));
+  AUTOMOMA_ASSIGN_OR_RETURN(task.X_WO, ObjectFixedLinkPose(object, spec.X_W_root, task.object_joint_values));
   task.grasp_link = grasp.link.empty() ? object.handle_link : grasp.link;
-  task.X_HE = RobotTcpInGrasp(robot, grasp.X_LinkTcp);
+  task.X_HE = RobotTcpInGrasp(robot, grasp.X_HG);
   task.task_joints = spec.task_joints.empty() ? object.task_joints : spec.task_joints;
   task.constraint = object.is_rigid() ? ChainConstraint::kFree : spec.constraint.value_or(ToChainConstraint(object));
   return task;

@@ -67,10 +67,10 @@ TEST(CliTest, FkOfVkcReportsChainResidual) {
   ASSERT_OK_AND_ASSIGN(RobotDescription robot, AssembleRobot(config));
   ASSERT_OK_AND_ASSIGN(ObjectDescription object, LoadObjectConfig(object_yaml));
   VkcTask task;
-  task.X_W_object.translation() = Eigen::Vector3d(1.2, 0.1, 1.3);
+  task.X_WO.translation() = Eigen::Vector3d(1.2, 0.1, 1.3);
   task.object_joint_values = {{"door_joint", 0.4}};
   task.grasp_link = object.grasps[2].link;
-  task.X_HE = object.grasps[2].X_LinkTcp;
+  task.X_HE = object.grasps[2].X_HG;
   task.task_joints = object.task_joints;
   ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildVkc(MakeVkcRobot(robot), object.tree, task));
   Eigen::VectorXd x = NeutralConfiguration(vkc.model);
@@ -108,13 +108,13 @@ TEST(CliTest, FkOfVkcTakesTheFullObjectOrientation) {
   ASSERT_OK_AND_ASSIGN(ObjectDescription object, LoadObjectConfig(object_yaml));
   VkcTask task;
   // Reference placement: R = Rz(yaw) Ry(pitch) Rx(roll) written out here.
-  task.X_W_object.translation() = Eigen::Vector3d(1.2, 0.1, 1.3);
-  task.X_W_object.linear() = (Eigen::AngleAxisd(2.5, Eigen::Vector3d::UnitZ()) *
+  task.X_WO.translation() = Eigen::Vector3d(1.2, 0.1, 1.3);
+  task.X_WO.linear() = (Eigen::AngleAxisd(2.5, Eigen::Vector3d::UnitZ()) *
                               Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitY()) *
                               Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX())).toRotationMatrix();
   task.object_joint_values = object.default_joint_values;
   task.grasp_link = object.grasps[0].link;
-  task.X_HE = object.grasps[0].X_LinkTcp;
+  task.X_HE = object.grasps[0].X_HG;
   task.task_joints = object.task_joints;
   ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildVkc(MakeVkcRobot(robot), object.tree, task));
   ChainWorkspace ws(vkc);
@@ -214,10 +214,10 @@ TEST(CliTest, PlanThenValidateOnTheServer) {
   ASSERT_OK_AND_ASSIGN(RobotDescription robot, AssembleRobot(config));
   ASSERT_OK_AND_ASSIGN(ObjectDescription object, LoadObjectConfig(ProjectFile("configs/objects/wall_cabinet.yaml")));
   VkcTask task;
-  task.X_W_object.translation() = Eigen::Vector3d(1.1, 0, 0.9);
+  task.X_WO.translation() = Eigen::Vector3d(1.1, 0, 0.9);
   task.object_joint_values = object.default_joint_values;
   task.grasp_link = object.grasps[0].link;
-  task.X_HE = object.grasps[0].X_LinkTcp;
+  task.X_HE = object.grasps[0].X_HG;
   task.task_joints = object.task_joints;
   ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildVkc(MakeVkcRobot(robot), object.tree, task));
   ASSERT_EQ(trajectory["joint_names"].get<std::vector<std::string>>(), vkc.model.dof_names);
@@ -272,9 +272,9 @@ TEST(CliTest, PlanAChairPushToAnObjectPoseOnTheServer) {
   ASSERT_OK_AND_ASSIGN(ObjectDescription object, LoadObjectConfig(ProjectFile("configs/objects/chair.yaml")));
   VkcTask task;
   task.fixed_link = object.fixed_link;
-  task.X_W_object.translation() = Eigen::Vector3d(1, 0, 0);
+  task.X_WO.translation() = Eigen::Vector3d(1, 0, 0);
   task.grasp_link = object.grasps[0].link;
-  task.X_HE = object.grasps[0].X_LinkTcp;
+  task.X_HE = object.grasps[0].X_HG;
   task.constraint = ChainConstraint::kPlanar;
   ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildVkc(MakeVkcRobot(robot), object.tree, task));
   const auto& trajectory = json["trajectory"];

@@ -125,8 +125,8 @@ TEST_F(ClientTypedTest, LoadObjectAndSceneIdsAreStable) {
   ASSERT_EQ(first.grasps_size(), static_cast<int>(object.grasps.size()));
   for (size_t g = 0; g < object.grasps.size(); ++g) {
     EXPECT_EQ(first.grasps(g).name(), object.grasps[g].name);
-    ASSERT_OK_AND_ASSIGN(const Eigen::Isometry3d X, PoseFromWire(first.grasps(g).x_linktcp()));
-    EXPECT_LT((X.matrix() - object.grasps[g].X_LinkTcp.matrix()).cwiseAbs().maxCoeff(), 1e-12);
+    ASSERT_OK_AND_ASSIGN(const Eigen::Isometry3d X, PoseFromWire(first.grasps(g).x_hg()));
+    EXPECT_LT((X.matrix() - object.grasps[g].X_HG.matrix()).cwiseAbs().maxCoeff(), 1e-12);
   }
   EXPECT_EQ(first.fixed_link(), object.fixed_link);
 
@@ -162,23 +162,23 @@ TEST_F(ClientTypedTest, LoadObjectAndSceneIdsAreStable) {
 }
 
 // The in-process VKC the server should have built for the same inputs.
-absl::StatusOr<Vkc> LocalVkc(const std::string& object_yaml, int grasp, const Eigen::Isometry3d& X_WObject,
+absl::StatusOr<Vkc> LocalVkc(const std::string& object_yaml, int grasp, const Eigen::Isometry3d& X_WO,
                              const std::map<std::string, double>& state) {
   AUTOMOMA_ASSIGN_OR_RETURN(const RobotConfig config, ReadRobotConfigFile(ProjectFile(kRobot)));
   AUTOMOMA_ASSIGN_OR_RETURN(const RobotDescription robot, AssembleRobot(config));
   AUTOMOMA_ASSIGN_OR_RETURN(const ObjectDescription object, LoadObjectConfig(object_yaml));
   return ::automoma::testing::BuildObjectVkc(
       robot, object, object.grasps[grasp],
-      {.X_W_root = X_WObject,
+      {.X_W_root = X_WO,
        .joint_values = state,
        .constraint = object.is_rigid() ? ChainConstraint::kFree : ChainConstraint::kFixed});
 }
 
 TEST_F(ClientTypedTest, BuildVkcMatchesInProcessVkc) {
   ASSERT_OK_AND_ASSIGN(const v1::LoadRobotResponse robot, client_->LoadRobot(ProjectFile(kRobot)));
-  Eigen::Isometry3d X_WObject = Eigen::Isometry3d::Identity();
-  X_WObject.translation() = Eigen::Vector3d(1.2, 0.1, 0.0);
-  X_WObject.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.translation() = Eigen::Vector3d(1.2, 0.1, 0.0);
+  X_WO.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   for (const std::string name : {"wall_cabinet", "dishwasher", "fridge", "base_cabinet_drawer"}) {
     SCOPED_TRACE(name);
     const std::string object_yaml = ProjectFile("configs/objects/" + name + ".yaml");
@@ -191,9 +191,9 @@ TEST_F(ClientTypedTest, BuildVkcMatchesInProcessVkc) {
     ASSERT_OK_AND_ASSIGN(const VkcInfo vkc, client_->BuildVkc({.robot_id = robot.robot_id(),
                                                               .object_id = object.object_id(),
                                                               .grasp_index = index,
-                                                              .X_WObject = X_WObject,
+                                                              .X_WO = X_WO,
                                                               .object_state = state}));
-    ASSERT_OK_AND_ASSIGN(const Vkc local, LocalVkc(object_yaml, grasp, X_WObject, state));
+    ASSERT_OK_AND_ASSIGN(const Vkc local, LocalVkc(object_yaml, grasp, X_WO, state));
     EXPECT_THAT(vkc.vkc_id, ::testing::StartsWith("vkc-"));
     EXPECT_THAT(vkc.dof_names, ElementsAreArray(local.model.dof_names));
     EXPECT_EQ(vkc.num_base_dofs, local.num_base_dofs);
@@ -207,12 +207,12 @@ TEST_F(ClientTypedTest, BuildVkcMatchesInProcessVkc) {
     EXPECT_FALSE(vkc.cache_hit);
 
     // The same grasp as an explicit pose gives the same chain.
-    ASSERT_OK_AND_ASSIGN(const Eigen::Isometry3d X_LinkTcp, PoseFromWire(object.grasps(grasp).x_linktcp()));
+    ASSERT_OK_AND_ASSIGN(const Eigen::Isometry3d X_HG, PoseFromWire(object.grasps(grasp).x_hg()));
     ASSERT_OK_AND_ASSIGN(const VkcInfo explicit_grasp,
                          client_->BuildVkc({.robot_id = robot.robot_id(),
                                             .object_id = object.object_id(),
-                                            .grasp_pose = GraspPose{"explicit", object.grasps(grasp).link(), X_LinkTcp},
-                                            .X_WObject = X_WObject,
+                                            .grasp_pose = GraspPose{"explicit", object.grasps(grasp).link(), X_HG},
+                                            .X_WO = X_WO,
                                             .object_state = state}));
     EXPECT_EQ(explicit_grasp.dof_names, vkc.dof_names);
   }
@@ -261,16 +261,16 @@ TEST_F(ClientTypedTest, ForwardKinematicsEqualsTheEngine) {
   for (size_t k = 0; k < states.size(); ++k) ExpectPosesEqualEngine(robot.model, states[k], some[k], links);
 
   // On a VKC (door at 0.3 rad): its model, its DoF names.
-  Eigen::Isometry3d X_WObject = Eigen::Isometry3d::Identity();
-  X_WObject.translation() = Eigen::Vector3d(1.1, 0.0, 0.9);
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.translation() = Eigen::Vector3d(1.1, 0.0, 0.9);
   ASSERT_OK_AND_ASSIGN(const v1::LoadObjectResponse object,
                        client_->LoadObject(ProjectFile("configs/objects/wall_cabinet.yaml")));
   ASSERT_OK_AND_ASSIGN(const VkcInfo vkc, client_->BuildVkc({.robot_id = loaded.robot_id(),
                                                             .object_id = object.object_id(),
                                                             .grasp_index = 2,
-                                                            .X_WObject = X_WObject,
+                                                            .X_WO = X_WO,
                                                             .object_state = {{"door_joint", 0.3}}}));
-  ASSERT_OK_AND_ASSIGN(const Vkc local, LocalVkc(ProjectFile("configs/objects/wall_cabinet.yaml"), 2, X_WObject,
+  ASSERT_OK_AND_ASSIGN(const Vkc local, LocalVkc(ProjectFile("configs/objects/wall_cabinet.yaml"), 2, X_WO,
                                                  {{"door_joint", 0.3}}));
   std::vector<Eigen::VectorXd> vkc_states;
   for (int k = 0; k < 8; ++k) vkc_states.push_back(RandomState(local.model, rng));
@@ -439,13 +439,13 @@ TEST_F(ClientTypedTest, CliVkcPrintsTheTypedApisDofNames) {
   ASSERT_OK_AND_ASSIGN(const v1::LoadRobotResponse robot, client_->LoadRobot(robot_yaml));
   ASSERT_OK_AND_ASSIGN(const v1::LoadObjectResponse object, client_->LoadObject(object_yaml));
   ASSERT_GE(object.grasps_size(), 2);
-  Eigen::Isometry3d X_WObject = Eigen::Isometry3d::Identity();
-  X_WObject.translation() = Eigen::Vector3d(1.5, -0.2, 0.0);
-  X_WObject.linear() = Eigen::AngleAxisd(0.25, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.translation() = Eigen::Vector3d(1.5, -0.2, 0.0);
+  X_WO.linear() = Eigen::AngleAxisd(0.25, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   ASSERT_OK_AND_ASSIGN(const VkcInfo typed, client_->BuildVkc({.robot_id = robot.robot_id(),
                                                               .object_id = object.object_id(),
                                                               .grasp_index = 1,
-                                                              .X_WObject = X_WObject}));
+                                                              .X_WO = X_WO}));
   const std::string prefix = "--server " + server_->grpc_address() + " vkc " + robot_yaml + " " + object_yaml +
                              " --object-xyz 1.5 -0.2 0 --object-yaw 0.25";
   for (const std::string& grasp : {std::string(" --grasp 1"), " --grasp-name " + object.grasps(1).name()}) {

@@ -364,9 +364,9 @@ TEST(SphereModel, VkcObjectLinksCarryFittedSpheres) {
   VkcTask task;
   task.fixed_link = object.fixed_link;
   task.object_joint_values = object.default_joint_values;
-  task.X_W_object = testing::Translation(1.0, 0.0, 0.8);
+  task.X_WO = testing::Translation(1.0, 0.0, 0.8);
   task.grasp_link = object.grasps[0].link;
-  task.X_HE = object.grasps[0].X_LinkTcp;
+  task.X_HE = object.grasps[0].X_HG;
   task.task_joints = object.task_joints;
   ASSERT_OK_AND_ASSIGN(const Vkc vkc, BuildVkc(MakeVkcRobot(robot), object.tree, task));
   ASSERT_OK_AND_ASSIGN(const SphereModel m, BuildSphereModel(vkc.model, &vkc.tree, nullptr, testing::Covering()));

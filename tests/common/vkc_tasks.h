@@ -38,11 +38,11 @@ inline absl::StatusOr<Vkc> BuildObjectVkc(const RobotDescription& robot, const O
 /// object fixed at its root.
 inline VkcTask SyntheticVkcTask(std::string grasp_link, std::vector<std::string> task_joints,
                                 std::map<std::string, double> object_joint_values = {},
-                                const Eigen::Isometry3d& X_W_object = Eigen::Isometry3d::Identity(),
+                                const Eigen::Isometry3d& X_WO = Eigen::Isometry3d::Identity(),
                                 const Eigen::Isometry3d& X_HE = Eigen::Isometry3d::Identity(),
                                 ChainConstraint constraint = ChainConstraint::kFixed) {
   VkcTask task;
-  task.X_W_object = X_W_object;
+  task.X_WO = X_WO;
   task.object_joint_values = std::move(object_joint_values);
   task.grasp_link = std::move(grasp_link);
   task.X_HE = X_HE;

@@ -11,7 +11,7 @@ episode it computes, with its own URDF parser and PyKDL's forward kinematics:
     values, mimic joints from their source);
   - the object's grasp frame: the object placed where the scene puts it (for pose tasks:
     at obs/object_pose), its joints at obs/object_joint_pos (the others at the scene's
-    / object's values), the grasp link's pose times the grasp's X_HandleTcp (and the
+    / object's values), the grasp link's pose times the grasp's X_HG (and the
     robot YAML's tcp_axes: a TCP that approaches along another axis than z);
 and checks
   - grasp closure: TCP against the grasp frame, <= position-tol / rotation-tol (default

@@ -207,7 +207,7 @@ TEST_F(PipelineTest, EpisodesMatchIndependentRobotForwardKinematics) {
         EXPECT_LT((ep.eef_pose.row(t).head(3).transpose() - X_WTcp.translation()).norm(), 1e-9);
         EXPECT_LT(r.angularDistance(Eigen::Quaterniond(X_WTcp.linear())), 1e-9);
         // The handle rides on the TCP through the grasp: X_WH = X_WTcp · X_HTcp⁻¹.
-        const Eigen::Isometry3d X_WH = X_WTcp * grasp->X_LinkTcp.inverse();
+        const Eigen::Isometry3d X_WH = X_WTcp * grasp->X_HG.inverse();
         EXPECT_LT((ep.object_link_pose.row(t).head(3).transpose() - X_WH.translation()).norm(), 1e-9);
         ++checked;
       }

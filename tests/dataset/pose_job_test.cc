@@ -325,7 +325,7 @@ Eigen::Isometry3d RobotOnlyObjectPose(const ObjectDescription& object, const Gra
   }
   EXPECT_NE(handle_joint, nullptr);
   EXPECT_EQ(handle_joint->parent_link, object.tree.root_link);
-  return data.X_WL[Robot().end_effector] * grasp.X_LinkTcp.inverse() * handle_joint->X_PJ.inverse();
+  return data.X_WL[Robot().end_effector] * grasp.X_HG.inverse() * handle_joint->X_PJ.inverse();
 }
 
 double Angle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) { return Eigen::AngleAxisd(a.transpose() * b).angle(); }

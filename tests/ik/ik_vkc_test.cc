@@ -77,7 +77,7 @@ class VkcIk : public ::testing::TestWithParam<Scene> {
     std::map<std::string, double> values = object_.default_joint_values;
     values[object_.task_joints[0]] = phi;
     const auto X = TreeFk(object_.tree, Eigen::Isometry3d::Identity(), values);
-    const Eigen::Isometry3d X_WF = data.X_WL[robot_.end_effector] * grasp.X_LinkTcp.inverse() *
+    const Eigen::Isometry3d X_WF = data.X_WL[robot_.end_effector] * grasp.X_HG.inverse() *
                                    X.at(grasp.link).inverse() * X.at(object_.fixed_link);
     return {PositionError(X_WF, X_W_object_), RotationError(X_WF, X_W_object_)};
   }

@@ -32,8 +32,8 @@ TEST(ObjectConfigTest, LoadsEveryProjectObject) {
     for (const auto& g : object.grasps) {
       EXPECT_EQ(g.link, object.handle_link);
       // A proper rigid transform.
-      EXPECT_NEAR((g.X_LinkTcp.linear() * g.X_LinkTcp.linear().transpose() - Eigen::Matrix3d::Identity()).norm(), 0, 1e-12);
-      EXPECT_NEAR(g.X_LinkTcp.linear().determinant(), 1.0, 1e-12);
+      EXPECT_NEAR((g.X_HG.linear() * g.X_HG.linear().transpose() - Eigen::Matrix3d::Identity()).norm(), 0, 1e-12);
+      EXPECT_NEAR(g.X_HG.linear().determinant(), 1.0, 1e-12);
     }
     for (const auto& j : object.tree.joints) {
       if (j.type != JointType::kFixed && !j.mimic) {

@@ -82,10 +82,10 @@ class Reach : public ::testing::Test {
       const Grasp& grasp = object_->grasps[g];
       VkcTask task;
       task.fixed_link = object_->fixed_link;
-      task.X_W_object = X_WO;
+      task.X_WO = X_WO;
       task.object_joint_values = object_->default_joint_values;
       task.grasp_link = grasp.link;
-      task.X_HE = grasp.X_LinkTcp;
+      task.X_HE = grasp.X_HG;
       task.task_joints = object_->task_joints;
       auto vkc = BuildVkc(MakeVkcRobot(*robot_), object_->tree, task);
       EXPECT_TRUE(vkc.ok()) << vkc.status();
@@ -302,10 +302,10 @@ TEST_F(Reach, GraspReachOfMatchesTheRobotsForwardKinematics) {
     const Grasp& g = *std::find_if(object_->grasps.begin(), object_->grasps.end(),
                                    [&](const Grasp& x) { return x.name == r.grasp; });
     if (r.joint_value == 0.0) {
-      EXPECT_LT((r.p_W_tcp - (handle + t.X_WO.linear() * g.X_LinkTcp.translation())).norm(), 1e-9) << r.grasp;
+      EXPECT_LT((r.p_W_tcp - (handle + t.X_WO.linear() * g.X_HG.translation())).norm(), 1e-9) << r.grasp;
     } else {  // the door swung: the TCP stays at the handle's height
-      EXPECT_NEAR(r.p_W_tcp.z(), handle.z() + g.X_LinkTcp.translation().z(), 1e-9) << r.grasp;
-      EXPECT_GT((r.p_W_tcp - (handle + t.X_WO.linear() * g.X_LinkTcp.translation())).norm(), 0.1) << r.grasp;
+      EXPECT_NEAR(r.p_W_tcp.z(), handle.z() + g.X_HG.translation().z(), 1e-9) << r.grasp;
+      EXPECT_GT((r.p_W_tcp - (handle + t.X_WO.linear() * g.X_HG.translation())).norm(), 0.1) << r.grasp;
     }
     ASSERT_TRUE(r.reached) << r.grasp << " at " << r.joint_value;
     ASSERT_EQ(r.q_robot.size(), robot_->model.num_dofs);

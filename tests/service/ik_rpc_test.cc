@@ -221,8 +221,8 @@ TEST_F(IkRpcTest, VkcObjectGoalOverTheSocketEqualsTheInProcessEngine) {
   build.set_robot_id(loaded_.robot_id());
   build.set_object_id(object.object_id());
   build.set_grasp_index(0);
-  build.mutable_x_wobject()->mutable_position()->set_x(1.2);
-  build.mutable_x_wobject()->mutable_position()->set_z(1.3);
+  build.mutable_x_wo()->mutable_position()->set_x(1.2);
+  build.mutable_x_wo()->mutable_position()->set_z(1.3);
   ASSERT_OK_AND_ASSIGN(auto vkc_wire, client_->Call(client_->stub(), &v1::Planner::Stub::BuildVkc, build));
 
   // The same VKC in-process (as ServerCore::BuildVkc builds it).
@@ -458,9 +458,9 @@ TEST_F(IkRpcTest, BadIkInputGetsPreciseErrorsAndServerStaysHealthy) {
   v1::BuildVkcRequest build;
   build.set_robot_id(loaded_.robot_id());
   build.set_object_id(object.object_id());
-  build.mutable_x_wobject()->mutable_position()->set_x(1.0);
+  build.mutable_x_wo()->mutable_position()->set_x(1.0);
   ASSERT_OK_AND_ASSIGN(auto vkc, client_->Call(client_->stub(), &v1::Planner::Stub::BuildVkc, build));
-  build.mutable_x_wobject()->mutable_position()->set_x(1.1);
+  build.mutable_x_wo()->mutable_position()->set_x(1.1);
   ASSERT_OK_AND_ASSIGN(auto doomed, client_->Call(client_->stub(), &v1::Planner::Stub::BuildVkc, build));
   v1::EvictRequest evict;
   evict.add_ids(doomed.vkc_id());
@@ -699,7 +699,7 @@ TEST_F(IkRpcTest, CollisionAwareVkcIkLeavesTheObjectsOwnElementOut) {
   {
     const Eigen::Vector3d p = element->X_WE.translation();
     const Eigen::Quaterniond q(element->X_WE.linear());
-    auto* pose = build.mutable_x_wobject();
+    auto* pose = build.mutable_x_wo();
     pose->mutable_position()->set_x(p.x());
     pose->mutable_position()->set_y(p.y());
     pose->mutable_position()->set_z(p.z());

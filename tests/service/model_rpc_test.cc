@@ -180,8 +180,8 @@ TEST_F(ModelRpcTest, BuildVkcIsCachedAndItsFkMatchesTheRobot) {
   request.set_robot_id(robot.robot_id());
   request.set_object_id(object.object_id());
   request.set_grasp_index(0);
-  request.mutable_x_wobject()->mutable_position()->set_x(1.5);
-  request.mutable_x_wobject()->mutable_position()->set_z(1.3);
+  request.mutable_x_wo()->mutable_position()->set_x(1.5);
+  request.mutable_x_wo()->mutable_position()->set_z(1.3);
   ASSERT_OK_AND_ASSIGN(auto vkc, client_->Call(client_->stub(), &v1::Planner::Stub::BuildVkc, request));
   EXPECT_EQ(vkc.num_base_dofs(), 3u);
   EXPECT_EQ(vkc.num_arm_dofs(), 7u);
@@ -228,7 +228,7 @@ TEST_F(ModelRpcTest, BuildVkcWithASceneNarrowsTheBaseToItsBounds) {
   v1::BuildVkcRequest request;
   request.set_robot_id(robot.robot_id());
   request.set_object_id(object.object_id());
-  request.mutable_x_wobject()->mutable_position()->set_x(1.5);
+  request.mutable_x_wo()->mutable_position()->set_x(1.5);
   ASSERT_OK_AND_ASSIGN(auto free, client_->Call(client_->stub(), &v1::Planner::Stub::BuildVkc, request));
   ASSERT_EQ(free.lower_limits_size(), free.dof_names_size());
   EXPECT_DOUBLE_EQ(free.lower_limits(0), -5.0);
@@ -394,7 +394,7 @@ TEST_F(ModelRpcTest, BadInputGetsPreciseErrorsAndServerStaysHealthy) {
        absl::StatusCode::kInvalidArgument, "'no_such_link' is not a link"},
       {"bad quaternion", [&](Client& c, const std::string& id) {
          v1::BuildVkcRequest r; r.set_robot_id(id); r.set_object_id("object-x");
-         r.mutable_x_wobject()->mutable_orientation()->set_w(3.0);
+         r.mutable_x_wo()->mutable_orientation()->set_w(3.0);
          return c.Call(c.stub(), &v1::Planner::Stub::BuildVkc, r).status(); },
        absl::StatusCode::kInvalidArgument, "expected a unit quaternion"},
       {"grasp out of range", [&](Client& c, const std::string& id) {

@@ -72,8 +72,8 @@ absl::StatusOr<v1::BuildVkcResponse> LoadDoorVkc(Client& client, int& grasp) {
   build.set_robot_id(robot.robot_id());
   build.set_object_id(object.object_id());
   build.set_grasp_index(grasp);
-  build.mutable_x_wobject()->mutable_position()->set_x(1.1);
-  build.mutable_x_wobject()->mutable_position()->set_z(0.9);
+  build.mutable_x_wo()->mutable_position()->set_x(1.1);
+  build.mutable_x_wo()->mutable_position()->set_z(0.9);
   return client.Call(client.stub(), &v1::Planner::Stub::BuildVkc, build);
 }
 
@@ -432,7 +432,7 @@ TEST_F(PlanRpcTest, ChairPushWithAnObjectPoseGoalEqualsInProcessPlanTasks) {
   VkcSpec spec;
   spec.robot_id = robot.robot_id();
   spec.object_id = chair.object_id();
-  spec.X_WObject.translation() = Eigen::Vector3d(1.0, 0.0, 0.0);
+  spec.X_WO.translation() = Eigen::Vector3d(1.0, 0.0, 0.0);
   ASSERT_OK_AND_ASSIGN(VkcInfo info, client_->BuildVkc(spec));
   Eigen::Isometry3d goal = Eigen::Isometry3d::Identity();
   goal.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -446,7 +446,7 @@ TEST_F(PlanRpcTest, ChairPushWithAnObjectPoseGoalEqualsInProcessPlanTasks) {
   ASSERT_OK_AND_ASSIGN(ObjectDescription object, LoadObjectConfig(ProjectFile("configs/objects/chair.yaml")));
   ASSERT_EQ(object.constraint, ChainConstraint::kPlanar);
   ASSERT_OK_AND_ASSIGN(Vkc built, BuildObjectVkc(robot_, object, object.grasps[0],
-                                                 {.X_W_root = spec.X_WObject, .constraint = ChainConstraint::kPlanar}));
+                                                 {.X_W_root = spec.X_WO, .constraint = ChainConstraint::kPlanar}));
   auto vkc = std::make_shared<const Vkc>(std::move(built));
   ASSERT_EQ(vkc->model.dof_names, info.dof_names);
   ASSERT_OK_AND_ASSIGN(auto context, tasks::BuildPlanningContext(vkc, robot_, nullptr, ""));

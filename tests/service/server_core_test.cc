@@ -40,7 +40,7 @@ class ServerCoreTest : public ::testing::Test {
     spec.robot_id = robot_.id;
     spec.object_id = object_.id;
     spec.grasp_index = 0;
-    spec.X_W_object.translation() = Eigen::Vector3d(1.2, 0.0, 0.8);
+    spec.X_WO.translation() = Eigen::Vector3d(1.2, 0.0, 0.8);
     return core_->BuildVkc(spec);
   }
   std::unique_ptr<ServerCore> core_;

@@ -8,7 +8,7 @@
 //
 // Independent checks of a success: the final TCP pose by FK of the
 // free-hand model against the grasp pose computed from the ORIGINAL object
-// tree (TreeFk of the handle · the grasp's X_HandleTcp, no VKC involved),
+// tree (TreeFk of the handle · the grasp's X_HG, no VKC involved),
 // the approach piece's TCP positions collinear along the grasp's z and its
 // orientation constant (FK), the move piece re-validated strictly and the
 // approach under the touch rule, the whole spliced trajectory within the
@@ -45,7 +45,7 @@ using ::automoma::testing::ProjectFile;
 struct ApproachSetup {
   std::shared_ptr<const RobotDescription> robot;
   std::shared_ptr<const ObjectDescription> object;
-  Eigen::Isometry3d X_W_object = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   std::shared_ptr<const PlanningContext> task;  // VKC with the front_center grasp
   std::shared_ptr<const Vkc> hand;
   FreeHandContext free_hand;
@@ -72,10 +72,10 @@ absl::StatusOr<ApproachSetup> MakeSetup(bool kitchen) {
   if (kitchen) {
     const SceneElement* e = scene->FindElement("wall_cabinet");
     if (e == nullptr) return absl::NotFoundError("wall_cabinet");
-    s.X_W_object = e->X_WE;
+    s.X_WO = e->X_WE;
   } else {
-    s.X_W_object.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    s.X_W_object.translation() = Eigen::Vector3d(1.1, 0.0, 0.9);
+    s.X_WO.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    s.X_WO.translation() = Eigen::Vector3d(1.1, 0.0, 0.9);
   }
   const Grasp* grasp = nullptr;
   for (const Grasp& g : s.object->grasps) {
@@ -83,18 +83,18 @@ absl::StatusOr<ApproachSetup> MakeSetup(bool kitchen) {
   }
   if (grasp == nullptr) return absl::NotFoundError("front_center");
   // The grasp pose from the original tree (door closed).
-  const auto X_links = ::automoma::testing::TreeFk(s.object->tree, s.X_W_object, s.object->default_joint_values);
-  s.X_WE_grasp = X_links.at(grasp->link) * grasp->X_LinkTcp;
+  const auto X_links = ::automoma::testing::TreeFk(s.object->tree, s.X_WO, s.object->default_joint_values);
+  s.X_WE_grasp = X_links.at(grasp->link) * grasp->X_HG;
 
-  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildObjectVkc(*s.robot, *s.object, *grasp, {.X_W_root = s.X_W_object}));
+  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildObjectVkc(*s.robot, *s.object, *grasp, {.X_W_root = s.X_WO}));
   AUTOMOMA_ASSIGN_OR_RETURN(s.task, BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), *s.robot, scene,
                                                          kitchen ? "wall_cabinet" : ""));
   const Vkc& v = *s.task->vkc;
 
   // VKC IK at the closed door, seeded with the base 0.8 m in front of the
   // cabinet facing it and the arm at its retract pose.
-  const Eigen::Vector3d front = s.X_W_object.linear().col(0);  // out of the cabinet's front
-  const Eigen::Vector3d p_base = s.X_W_object.translation() + 0.8 * front;
+  const Eigen::Vector3d front = s.X_WO.linear().col(0);  // out of the cabinet's front
+  const Eigen::Vector3d p_base = s.X_WO.translation() + 0.8 * front;
   const double yaw = std::atan2(-front.y(), -front.x());
   AUTOMOMA_ASSIGN_OR_RETURN(Eigen::VectorXd seed, RobotVectorToVkc(v, s.robot->model, s.robot->retract_config, 0.0));
   seed[0] = p_base.x();
@@ -118,7 +118,7 @@ absl::StatusOr<ApproachSetup> MakeSetup(bool kitchen) {
   if (s.hand->num_dofs() != nr) return absl::InternalError("free-hand DoFs differ from the task VKC's robot part");
   FreeHandWorld w;
   w.object = s.object;
-  w.X_W_object = s.X_W_object;
+  w.X_WO = s.X_WO;
   w.scene = scene;
   w.object_element = kitchen ? "wall_cabinet" : "";
   AUTOMOMA_ASSIGN_OR_RETURN(s.free_hand, BuildFreeHandContext(s.hand, *s.robot, w));
@@ -220,7 +220,7 @@ void CheckApproach(const ApproachSetup& s, const ApproachResult& r, const Approa
   // Negative control: the free-hand world holds the cabinet — the grasp
   // configuration with the base pushed 0.3 m toward the cabinet collides.
   Eigen::VectorXd pushed = s.grasp;
-  const Eigen::Vector3d front = s.X_W_object.linear().col(0);
+  const Eigen::Vector3d front = s.X_WO.linear().col(0);
   pushed[0] -= 0.3 * front.x();
   pushed[1] -= 0.3 * front.y();
   const auto rp = validate::ValidateTrajectory(*s.free_hand.context->validation, Eigen::MatrixXd(pushed), r.dt, strict);
@@ -356,7 +356,7 @@ elements:
   ASSERT_OK_AND_ASSIGN(SceneDescription scene, ParseScene(yaml, ProjectFile("configs/scenes"), "finger_box.yaml"));
   FreeHandWorld w;
   w.object = s.object;
-  w.X_W_object = s.X_W_object;
+  w.X_WO = s.X_WO;
   w.scene = &scene;
   ASSERT_OK_AND_ASSIGN(FreeHandContext boxed, BuildFreeHandContext(s.hand, *s.robot, w));
   const auto rb = ValidateFreeHandSamples(boxed, Eigen::MatrixXd(s.grasp), 0.02, PieceRule::kGripperMayTouch, strict);
@@ -373,7 +373,7 @@ elements:
 // B (the scene of object_pose_goal_test), the robot starting at its retract
 // pose ~1.5 m from the box. Checks: the schedule (−1 then the grasp), the
 // TCP at the junction against the grasp pose from the box's own tree, the
-// box's final pose by FK of the free-hand model (X_WF = X_WE · X_HandleTcp⁻¹
+// box's final pose by FK of the free-hand model (X_WF = X_WE · X_HG⁻¹
 // · X_FH⁻¹, no VKC), each part re-validated (approach: move strict,
 // straight approach under the touch rule; carry: strict on the carry VKC),
 // and the limits over the whole spliced trajectory.
@@ -397,7 +397,7 @@ TEST(FreeHandMotionTest, RelocatesTheBoxFromTableToTable) {
   ASSERT_OK_AND_ASSIGN(auto hand, BuildFreeHandVkc(*robot, carry->vkc->X_W_robot_root));
   FreeHandWorld w;
   w.object = box;
-  w.X_W_object = X_WF0;
+  w.X_WO = X_WF0;
   w.scene = &scene;
   ASSERT_OK_AND_ASSIGN(const FreeHandContext world, BuildFreeHandContext(hand, *robot, w));
   ASSERT_OK_AND_ASSIGN(Eigen::VectorXd start, RobotVectorToVkc(*hand, robot->model, robot->retract_config, 0.0));
@@ -424,19 +424,19 @@ TEST(FreeHandMotionTest, RelocatesTheBoxFromTableToTable) {
   // The hand closes at the grasp: the TCP vs the box tree's handle · grasp.
   const auto X_F = ::automoma::testing::TreeFk(box->tree, Eigen::Isometry3d::Identity(), box->default_joint_values);
   const Eigen::Isometry3d X_FH = X_F.at(grasp.link);
-  const Eigen::Isometry3d X_WE_grasp = X_WF0 * X_FH * grasp.X_LinkTcp;
+  const Eigen::Isometry3d X_WE_grasp = X_WF0 * X_FH * grasp.X_HG;
   const Eigen::Isometry3d X_junction = Tcp(*hand, X.col(r.carry_begin));
   EXPECT_LT((X_junction.translation() - X_WE_grasp.translation()).norm(), 1e-3);
   EXPECT_LT(Angle(X_junction.linear(), X_WE_grasp.linear()), 0.01);
-  // The box ends at its target (held: X_WF = X_WE · X_HandleTcp⁻¹ · X_FH⁻¹).
-  const Eigen::Isometry3d X_WF_end = Tcp(*hand, X.col(T - 1)) * grasp.X_LinkTcp.inverse() * X_FH.inverse();
+  // The box ends at its target (held: X_WF = X_WE · X_HG⁻¹ · X_FH⁻¹).
+  const Eigen::Isometry3d X_WF_end = Tcp(*hand, X.col(T - 1)) * grasp.X_HG.inverse() * X_FH.inverse();
   const double end_p = (X_WF_end.translation() - X_WF1.translation()).norm();
   const double end_r = Angle(X_WF_end.linear(), X_WF1.linear());
   std::cout << "[ info ] box final pose vs target: " << end_p * 1e3 << " mm, " << end_r << " rad\n";
   EXPECT_LT(end_p, 1e-3);
   EXPECT_LT(end_r, 0.01);
   // The box moved: it was carried ~1 m.
-  const Eigen::Isometry3d X_WF_mid = Tcp(*hand, X.col((r.carry_begin + T) / 2)) * grasp.X_LinkTcp.inverse() * X_FH.inverse();
+  const Eigen::Isometry3d X_WF_mid = Tcp(*hand, X.col((r.carry_begin + T) / 2)) * grasp.X_HG.inverse() * X_FH.inverse();
   EXPECT_GT(X_WF_mid.translation().z(), kTableTop + kRelease - 1e-3);
 
   // Each part re-validated; limits over the whole.
@@ -486,7 +486,7 @@ TEST(FreeHandMotionTest, RelocatesTheBoxFromTableToTable) {
 TEST(FreeHandMotionTest, FailsOnCollidingOrUnreachableInputs) {
   const ApproachSetup& s = Get(false);
   ASSERT_NE(s.hand, nullptr);
-  const Eigen::Vector3d front = s.X_W_object.linear().col(0);
+  const Eigen::Vector3d front = s.X_WO.linear().col(0);
   // Start in collision: the grasp configuration with the base 0.4 m into the cabinet.
   Eigen::VectorXd inside = s.grasp;
   inside[0] -= 0.4 * front.x();

@@ -50,7 +50,7 @@ constexpr double kGoal = 1.57;  // rad, door_joint: the full range
 struct Dishwasher {
   std::shared_ptr<const RobotDescription> robot;
   std::shared_ptr<const ObjectDescription> object;
-  Eigen::Isometry3d X_W_object = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   std::vector<std::shared_ptr<const PlanningContext>> contexts;  // one per grasp, config order
   std::vector<const PlanningContext*> raw;
 };
@@ -61,10 +61,10 @@ absl::StatusOr<Dishwasher> MakeDishwasher() {
   d.robot = std::make_shared<const RobotDescription>(std::move(robot));
   AUTOMOMA_ASSIGN_OR_RETURN(ObjectDescription object, LoadObjectConfig(ProjectFile("configs/objects/dishwasher.yaml")));
   d.object = std::make_shared<const ObjectDescription>(std::move(object));
-  d.X_W_object.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  d.X_W_object.translation() = Eigen::Vector3d(1.1, 0.0, 0.0);
+  d.X_WO.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  d.X_WO.translation() = Eigen::Vector3d(1.1, 0.0, 0.0);
   for (const Grasp& g : d.object->grasps) {
-    AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildObjectVkc(*d.robot, *d.object, g, {.X_W_root = d.X_W_object}));
+    AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildObjectVkc(*d.robot, *d.object, g, {.X_W_root = d.X_WO}));
     AUTOMOMA_ASSIGN_OR_RETURN(auto ctx,
                               BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), *d.robot, nullptr, ""));
     d.contexts.push_back(ctx);
@@ -122,7 +122,7 @@ TEST(GraspSwitchTest, SwitchOpensTheDoor) {
   const PlanItem item = Item(v0, 0.0, kGoal);
   GraspSwitchWorld world;
   world.object = d.object;
-  world.X_W_object = d.X_W_object;
+  world.X_WO = d.X_WO;
   GraspSwitchOptions so;
   so.try_single_grasp = false;  // shown by NoSingleGraspOpensTheDoor
   so.split_fractions = {0.6, 0.5, 2.0 / 3.0};  // measured: 0.6 (φ_mid = 0.942) works (file comment)
@@ -220,7 +220,7 @@ TEST(GraspSwitchTest, SwitchOpensTheDoor) {
   const auto rep_t = validate::ValidateTrajectory(*r.transition_context->validation, R, r.plan.dt, strict);
   std::cout << "[ info ] transition re-validated: " << rep_t.message << " (" << rep_t.poses_checked << " poses)\n";
   Eigen::MatrixXd pushed = R.col(0);
-  const Eigen::Vector3d toward = (d.X_W_object.translation() - Eigen::Vector3d(R(0, 0), R(1, 0), 0.0)).normalized();
+  const Eigen::Vector3d toward = (d.X_WO.translation() - Eigen::Vector3d(R(0, 0), R(1, 0), 0.0)).normalized();
   pushed(0, 0) += 0.3 * toward.x();
   pushed(1, 0) += 0.3 * toward.y();
   const auto rep_p = validate::ValidateTrajectory(*r.transition_context->validation, pushed, r.plan.dt, strict);
@@ -232,7 +232,7 @@ TEST(GraspSwitchTest, SwitchOpensTheDoor) {
     Data data(vkc.model);
     ForwardKinematics(vkc.model, data, X.col(t), vkc.X_W_robot_root);
     const Eigen::Isometry3d Xb = ObjectLinkPose(vkc, data, vkc.ObjectLinkIndex(d.object->fixed_link));
-    return (Xb.translation() - d.X_W_object.translation()).norm();
+    return (Xb.translation() - d.X_WO.translation()).norm();
   };
   for (int t = 0; t <= r.transition_begin; ++t) EXPECT_LT(chain_error(va, t), 1e-2) << t;
   for (int t = r.switch_index; t < T; ++t) EXPECT_LT(chain_error(vb, t), 1e-2) << t;
@@ -260,7 +260,7 @@ TEST(GraspSwitchTest, SingleGraspWhenItSuffices) {
   const std::vector<const PlanningContext*> ctxs = {d.raw[6], d.raw[2]};  // from_door_edge fails (start), front_neg_y works
   GraspSwitchWorld world;
   world.object = d.object;
-  world.X_W_object = d.X_W_object;
+  world.X_WO = d.X_WO;
   const PlanItem item = Item(*d.contexts[2]->vkc, 0.0, 0.6);
   ASSERT_OK_AND_ASSIGN(GraspSwitchResult r, PlanWithGraspSwitch(ctxs, item, world, TestOptions()));
   ASSERT_EQ(r.plan.status, PlanStatus::kSuccess) << r.plan.message;
@@ -284,7 +284,7 @@ TEST(GraspSwitchTest, FailsWhenNoGraspCoversSegmentB) {
   const std::vector<const PlanningContext*> ctxs = {d.raw[2], d.raw[6]};
   GraspSwitchWorld world;
   world.object = d.object;
-  world.X_W_object = d.X_W_object;
+  world.X_WO = d.X_WO;
   GraspSwitchOptions so;
   so.try_single_grasp = false;
   so.split_fractions = {0.5};

@@ -75,18 +75,18 @@ const SceneDescription& TableRoom() {
 struct Task {
   ObjectDescription object;
   Grasp grasp;
-  Eigen::Isometry3d X_W_object;
+  Eigen::Isometry3d X_WO;
   std::shared_ptr<const PlanningContext> context;
 };
 
-absl::StatusOr<Task> MakeTask(const std::string& name, const Eigen::Isometry3d& X_W_object,
+absl::StatusOr<Task> MakeTask(const std::string& name, const Eigen::Isometry3d& X_WO,
                               const SceneDescription* scene) {
   Task t;
   AUTOMOMA_ASSIGN_OR_RETURN(t.object, LoadObjectConfig(ProjectFile("configs/objects/" + name + ".yaml")));
   t.grasp = t.object.grasps.at(0);
-  t.X_W_object = X_W_object;
+  t.X_WO = X_WO;
   // The object's declared constraint (planar chair, free box).
-  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildObjectVkc(Robot(), t.object, t.grasp, {.X_W_root = X_W_object}));
+  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildObjectVkc(Robot(), t.object, t.grasp, {.X_W_root = X_WO}));
   AUTOMOMA_ASSIGN_OR_RETURN(t.context,
                             BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), Robot(), scene, ""));
   return t;
@@ -132,7 +132,7 @@ Eigen::Isometry3d IndependentObjectPose(const Task& t, const Eigen::VectorXd& x)
   }
   EXPECT_NE(handle_joint, nullptr);
   EXPECT_EQ(handle_joint->parent_link, t.object.tree.root_link);
-  return X_WE * t.grasp.X_LinkTcp.inverse() * handle_joint->X_PJ.inverse();
+  return X_WE * t.grasp.X_HG.inverse() * handle_joint->X_PJ.inverse();
 }
 
 double Yaw(const Eigen::Isometry3d& X) { return std::atan2(X.linear()(1, 0), X.linear()(0, 0)); }
@@ -146,7 +146,7 @@ void CheckObjectMotion(const Task& t, const PlanResult& r, const Eigen::Isometry
   double max_dz = 0.0, max_tilt = 0.0;
   for (int c = 0; c < S.cols(); ++c) {
     const Eigen::Isometry3d X = IndependentObjectPose(t, S.col(c));
-    max_dz = std::max(max_dz, std::abs(X.translation().z() - t.X_W_object.translation().z()));
+    max_dz = std::max(max_dz, std::abs(X.translation().z() - t.X_WO.translation().z()));
     max_tilt = std::max(max_tilt, std::acos(std::clamp(X.linear().col(2).z(), -1.0, 1.0)));
   }
   const Eigen::Isometry3d X0 = IndependentObjectPose(t, S.col(0));
@@ -159,8 +159,8 @@ void CheckObjectMotion(const Task& t, const PlanResult& r, const Eigen::Isometry
     EXPECT_LE(max_tilt, 0.01);
   }
   // Start at the build placement, end at the goal (IK strict: 1 mm / 0.01 rad).
-  EXPECT_LE((X0.translation() - t.X_W_object.translation()).norm(), 1e-3);
-  EXPECT_LE(so3::Log(t.X_W_object.linear().transpose() * X0.linear()).norm(), 0.01);
+  EXPECT_LE((X0.translation() - t.X_WO.translation()).norm(), 1e-3);
+  EXPECT_LE(so3::Log(t.X_WO.linear().transpose() * X0.linear()).norm(), 0.01);
   EXPECT_LE((XT.translation() - goal.translation()).norm(), 1e-3);
   EXPECT_LE(so3::Log(goal.linear().transpose() * XT.linear()).norm(), 0.01);
   EXPECT_LE(r.goal_pose_position_error, 1e-3);
@@ -293,7 +293,7 @@ TEST(ObjectPoseGoal, PoseGoalOnAFixedVkcIsInvalid) {
                        MakeVkcTask(Robot(), door, door.grasps[0], {.X_W_root = PlanarPose(1.1, 0.0, 0.9, M_PI)}));
   ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildVkc(MakeVkcRobot(Robot()), door.tree, task));
   ASSERT_EQ(vkc.constraint, ChainConstraint::kFixed);
-  EXPECT_THAT(CheckObjectPoseGoal(vkc, task.X_W_object, "goal_object_pose"),
+  EXPECT_THAT(CheckObjectPoseGoal(vkc, task.X_WO, "goal_object_pose"),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("constraint fixed")));
   PlanningContextOptions co;
   co.always_colliding_samples = 20;

@@ -83,7 +83,7 @@ elements:
 struct Task {
   ObjectDescription object;
   std::string task_joint;
-  Eigen::Isometry3d X_W_object = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   std::shared_ptr<const PlanningContext> context;
 };
 
@@ -109,11 +109,11 @@ absl::StatusOr<Task> MakeTask(const std::string& object_name, const std::string&
   if (scene != nullptr) {
     const SceneElement* e = scene->FindElement(element);
     if (e == nullptr) return absl::NotFoundError(element);
-    t.X_W_object = e->X_WE;
+    t.X_WO = e->X_WE;
   } else {
-    t.X_W_object = FreePlacement(object_name, z);
+    t.X_WO = FreePlacement(object_name, z);
   }
-  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildObjectVkc(Robot(), t.object, *grasp, {.X_W_root = t.X_W_object}));
+  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildObjectVkc(Robot(), t.object, *grasp, {.X_W_root = t.X_WO}));
   PlanningContextOptions co;
   AUTOMOMA_ASSIGN_OR_RETURN(t.context, BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), Robot(), scene,
                                                             scene != nullptr ? element : "", co));
@@ -173,8 +173,8 @@ void CheckSuccess(const Task& t, const PlanResult& r, double phi_start, double p
   for (int k = 0; k < T; ++k) {
     ForwardKinematics(vkc.model, data, r.waypoints.col(k), vkc.X_W_robot_root);
     const Eigen::Isometry3d X = ObjectLinkPose(vkc, data, body);
-    EXPECT_LT((X.translation() - t.X_W_object.translation()).norm(), 1e-3) << "waypoint " << k;
-    EXPECT_LT(Angle(X, t.X_W_object), 0.01) << "waypoint " << k;
+    EXPECT_LT((X.translation() - t.X_WO.translation()).norm(), 1e-3) << "waypoint " << k;
+    EXPECT_LT(Angle(X, t.X_WO), 0.01) << "waypoint " << k;
   }
   ASSERT_OK_AND_ASSIGN(const auto start_values, VkcToObjectValues(vkc, r.waypoints.col(0).tail(vkc.num_object_dofs)));
   ASSERT_OK_AND_ASSIGN(const auto goal_values, VkcToObjectValues(vkc, r.waypoints.col(T - 1).tail(vkc.num_object_dofs)));
@@ -182,16 +182,16 @@ void CheckSuccess(const Task& t, const PlanResult& r, double phi_start, double p
   EXPECT_NEAR(goal_values.at(t.task_joint), phi_goal, 1e-9);
   std::map<std::string, double> values = t.object.default_joint_values;
   values[t.task_joint] = phi_goal;
-  const auto X_ref = testing::TreeFk(t.object.tree, t.X_W_object, values);
+  const auto X_ref = testing::TreeFk(t.object.tree, t.X_WO, values);
   ForwardKinematics(vkc.model, data, r.waypoints.col(T - 1), vkc.X_W_robot_root);
   // Every link of the object as the original tree places it at φ_goal, up
   // to the chain error at the fixed link F (≤ 1 mm, checked above) carried
   // rigidly: a link at lever ℓ from F moves by at most e_p + ℓ·e_R.
   const Eigen::Isometry3d X_F = ObjectLinkPose(vkc, data, body);
-  const double e_p = (X_F.translation() - t.X_W_object.translation()).norm(), e_R = Angle(X_F, t.X_W_object);
+  const double e_p = (X_F.translation() - t.X_WO.translation()).norm(), e_R = Angle(X_F, t.X_WO);
   for (const LinkDescription& link : t.object.tree.links) {
     const Eigen::Isometry3d X = ObjectLinkPose(vkc, data, vkc.ObjectLinkIndex(link.name));
-    const double lever = (X_ref.at(link.name).translation() - t.X_W_object.translation()).norm();
+    const double lever = (X_ref.at(link.name).translation() - t.X_WO.translation()).norm();
     EXPECT_LT((X.translation() - X_ref.at(link.name).translation()).norm(), e_p + lever * e_R + 1e-9) << link.name;
     EXPECT_LT(Angle(X, X_ref.at(link.name)), e_R + 1e-9) << link.name;
   }

@@ -62,7 +62,7 @@ struct Scenario {
   RobotDescription robot;
   ObjectDescription object;
   std::shared_ptr<const Vkc> vkc;
-  Eigen::Isometry3d X_W_object = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   std::string task_joint;
   Eigen::VectorXd weights;  // VKC joint weights
   Eigen::VectorXd start, goal;
@@ -99,9 +99,9 @@ inline absl::StatusOr<Scenario> MakeScenario(const std::string& source_dir, cons
     if (g.name == grasp_name) grasp = &g;
   }
   if (grasp == nullptr) return absl::NotFoundError("no grasp " + grasp_name);
-  s.X_W_object = placement.value_or(DefaultPlacement(object_name));
+  s.X_WO = placement.value_or(DefaultPlacement(object_name));
   auto vkc = BuildObjectVkc(s.robot, s.object, *grasp,
-                            {.X_W_root = s.X_W_object, .joint_values = {{s.task_joint, phi_start}}});
+                            {.X_W_root = s.X_WO, .joint_values = {{s.task_joint, phi_start}}});
   if (!vkc.ok()) return vkc.status();
   s.vkc = std::make_shared<const Vkc>(*std::move(vkc));
   const Vkc& v = *s.vkc;
@@ -126,7 +126,7 @@ inline absl::StatusOr<Scenario> MakeScenario(const std::string& source_dir, cons
   x0.tail(v.num_object_dofs) = *qs;
   ForwardKinematics(v.model, ws.data, x0, v.X_W_robot_root);
   const Eigen::Isometry3d X_W_handle = ObjectLinkPose(v, ws.data, v.ObjectLinkIndex(grasp->link));
-  const Eigen::Isometry3d X_W_tcp = X_W_handle * grasp->X_LinkTcp;
+  const Eigen::Isometry3d X_W_tcp = X_W_handle * grasp->X_HG;
   Eigen::Vector3d approach = X_W_tcp.linear().col(2);
   approach.z() = 0.0;
   approach = approach.norm() > 1e-3 ? approach.normalized() : Eigen::Vector3d::UnitX();

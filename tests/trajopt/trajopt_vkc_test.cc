@@ -74,8 +74,8 @@ void CheckTrajectory(const Scenario& s, const TrajoptOptions& o, const TrajoptRe
     const Eigen::VectorXd x = r.waypoints.col(t);
     ForwardKinematics(vkc.model, data, x, vkc.X_W_robot_root);
     const Eigen::Isometry3d X = ObjectLinkPose(vkc, data, body);
-    worst_p = std::max(worst_p, (X.translation() - s.X_W_object.translation()).norm());
-    worst_r = std::max(worst_r, RotationAngle(X, s.X_W_object));
+    worst_p = std::max(worst_p, (X.translation() - s.X_WO.translation()).norm());
+    worst_r = std::max(worst_r, RotationAngle(X, s.X_WO));
     for (int i = 0; i < vkc.num_dofs(); ++i) {
       EXPECT_GE(x[i], vkc.model.lower[i]) << "waypoint " << t << " DoF " << vkc.model.dof_names[i];
       EXPECT_LE(x[i], vkc.model.upper[i]) << "waypoint " << t << " DoF " << vkc.model.dof_names[i];
@@ -89,7 +89,7 @@ void CheckTrajectory(const Scenario& s, const TrajoptOptions& o, const TrajoptRe
   ForwardKinematics(vkc.model, data, r.waypoints.col(T - 1), vkc.X_W_robot_root);
   std::map<std::string, double> values = s.object.default_joint_values;
   values[s.task_joint] = s.phi_goal;
-  const auto X_ref = testing::TreeFk(s.object.tree, s.X_W_object, values);
+  const auto X_ref = testing::TreeFk(s.object.tree, s.X_WO, values);
   for (const LinkDescription& link : s.object.tree.links) {
     const Eigen::Isometry3d X = ObjectLinkPose(vkc, data, vkc.ObjectLinkIndex(link.name));
     EXPECT_LT((X.translation() - X_ref.at(link.name).translation()).norm(), pos_tol) << link.name;

@@ -132,7 +132,7 @@ Eigen::Vector3d FixedLinkPosition(const Scenario& s, const Eigen::VectorXd& x) {
 absl::StatusOr<Vkc> VariantVkc(const Scenario& s, const Eigen::Isometry3d& X_HE, ChainConstraint constraint) {
   VkcTask task;
   task.fixed_link = s.object.fixed_link;
-  task.X_W_object = s.X_W_object;
+  task.X_WO = s.X_WO;
   task.object_joint_values = s.object.default_joint_values;
   task.grasp_link = s.object.handle_link;
   task.X_HE = X_HE;
@@ -143,7 +143,7 @@ absl::StatusOr<Vkc> VariantVkc(const Scenario& s, const Eigen::Isometry3d& X_HE,
 
 Eigen::Isometry3d FrontCenterGrasp(const Scenario& s) {
   for (const Grasp& g : s.object.grasps) {
-    if (g.name == "front_center") return g.X_LinkTcp;
+    if (g.name == "front_center") return g.X_HG;
   }
   ADD_FAILURE() << "no front_center grasp";
   return Eigen::Isometry3d::Identity();
@@ -191,7 +191,7 @@ TEST(Validator, TwoCentimetreDriftAtOneWaypoint) {
   // A rigid shift of the whole VKC by 2 cm along world x (base_x is the
   // first joint from the world): F moves by exactly 2 cm.
   X(Dof(*d.s.vkc, "base_x"), k) += 0.02;
-  const double d_fk = (FixedLinkPosition(d.s, X.col(k)) - d.s.X_W_object.translation()).norm();
+  const double d_fk = (FixedLinkPosition(d.s, X.col(k)) - d.s.X_WO.translation()).norm();
   EXPECT_NEAR(d_fk, 0.02, 1e-9);
   const ValidationReport r = ValidateTrajectory(Context(), X, d.dt);  // default 1 mm
   EXPECT_FALSE(r.valid);
@@ -540,8 +540,8 @@ TEST(Validator, PlanarConstraintIgnoresPlanarMotion) {
   Data data(planar.model);
   ForwardKinematics(planar.model, data, Y.col(6), planar.X_W_robot_root);
   const Eigen::Isometry3d X_WF = ObjectLinkPose(planar, data, planar.ObjectLinkIndex(d.s.object.fixed_link));
-  const double dz = std::abs(X_WF.translation().z() - d.s.X_W_object.translation().z());
-  const double tilt = std::acos(std::clamp(X_WF.linear().col(2).dot(d.s.X_W_object.linear().col(2)), -1.0, 1.0));
+  const double dz = std::abs(X_WF.translation().z() - d.s.X_WO.translation().z());
+  const double tilt = std::acos(std::clamp(X_WF.linear().col(2).dot(d.s.X_WO.linear().col(2)), -1.0, 1.0));
   // The grasp is tested first: the hand would have to follow the object back
   // into its plane (a tilt about F's origin moves the handle by its lever arm).
   EXPECT_NEAR(r.magnitude, r.max_grasp_position_drift, 1e-12);

@@ -40,9 +40,9 @@ VkcRobot Robot() {
 }
 
 Vkc Build(const std::string& grasp, std::vector<std::string> task_joints, ChainConstraint constraint,
-          const Eigen::Isometry3d& X_W_object, InversionOptions::Convention convention) {
+          const Eigen::Isometry3d& X_WO, InversionOptions::Convention convention) {
   const VkcTask task = ::automoma::testing::SyntheticVkcTask(grasp, std::move(task_joints),
-                                                            {{"latch_joint", 0.2}, {"drawer_slide", 0.1}}, X_W_object,
+                                                            {{"latch_joint", 0.2}, {"drawer_slide", 0.1}}, X_WO,
                                                             Pose({0.01, 0.0, 0.1}, {3.0, 0.1, -0.2}), constraint);
   VkcOptions options;
   options.inversion.convention = convention;

@@ -51,7 +51,7 @@ TEST_F(VkcTaskTest, UsesTheDeclaredConstraintAndRigidObjectsAreCarried) {
   EXPECT_EQ(task.constraint, ChainConstraint::kFixed);
   EXPECT_EQ(task.fixed_link, cabinet.fixed_link);
   EXPECT_EQ(task.task_joints, cabinet.task_joints);
-  EXPECT_TRUE(task.X_HE.isApprox(RobotTcpInGrasp(*robot_, cabinet.grasps[0].X_LinkTcp), 1e-15));
+  EXPECT_TRUE(task.X_HE.isApprox(RobotTcpInGrasp(*robot_, cabinet.grasps[0].X_HG), 1e-15));
 }
 
 TEST_F(VkcTaskTest, MergesJointValuesOverTheDefaultsAndRejectsUnknownNames) {
@@ -88,8 +88,8 @@ TEST_F(VkcTaskTest, FixesTheFixedLinkAtItsWorldPoseWhenItIsNotTheRoot) {
   const Eigen::Isometry3d X_W_root = testing::Pose(Eigen::Vector3d(2.0, -0.3, 1.0), Eigen::Vector3d(0.1, 0.0, 2.0));
   ASSERT_OK_AND_ASSIGN(const VkcTask task, MakeVkcTask(*robot_, cabinet, cabinet.grasps[0], {.X_W_root = X_W_root}));
   const auto fk = testing::TreeFk(tree, X_W_root, task.object_joint_values);
-  EXPECT_TRUE(task.X_W_object.isApprox(fk.at(cabinet.fixed_link), 1e-12));
-  EXPECT_FALSE(task.X_W_object.isApprox(X_W_root, 1e-3));
+  EXPECT_TRUE(task.X_WO.isApprox(fk.at(cabinet.fixed_link), 1e-12));
+  EXPECT_FALSE(task.X_WO.isApprox(X_W_root, 1e-3));
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // VKC assembly tests. Reference: the ORIGINAL object's forward kinematics by
-// an independent tree walk (TreeFk), placed at X_W_object. The robot is put
+// an independent tree walk (TreeFk), placed at X_WO. The robot is put
 // at the IK-free configuration that brings its TCP to X_W_H · X_HE (handle
 // pose from the original object × grasp), in closed form (FloatingRobotIk);
 // then the VKC's FK must reproduce every original object link (all branches)
@@ -85,7 +85,7 @@ void CheckClosure(const KinematicTree& object, const GraspCase& grasp, Conventio
     // Reference: the original object.
     const auto X_W = TreeFk(object, X_W_root, task.object_joint_values);
     task.fixed_link = grasp.fixed_link;
-    task.X_W_object = X_W.at(grasp.fixed_link.empty() ? object.root_link : grasp.fixed_link);
+    task.X_WO = X_W.at(grasp.fixed_link.empty() ? object.root_link : grasp.fixed_link);
     task.grasp_link = grasp.grasp_link;
     task.X_HE = RandomPose(rng, 0.2);
     task.task_joints = grasp.task_joints;
@@ -109,7 +109,7 @@ void CheckClosure(const KinematicTree& object, const GraspCase& grasp, Conventio
     if (h.size() > 0) {
       EXPECT_LT(h.cwiseAbs().maxCoeff(), kTol) << "h_chain = " << h.transpose();
     }
-    EXPECT_LT(PoseError(FixedLinkPose(vkc, ws.data), task.X_W_object), kTol);
+    EXPECT_LT(PoseError(FixedLinkPose(vkc, ws.data), task.X_WO), kTol);
 
     // (a) every original object link, every branch.
     ASSERT_EQ(vkc.object_links.size(), object.links.size());
@@ -456,15 +456,15 @@ TEST(VkcProjectAssets, SummitFrankaWithEveryObjectAndGrasp) {
         }
         const Eigen::Isometry3d X_W_root = Pose({0.0, 0.0, std::string(name) == "wall_cabinet" ? 0.8 : 0.0}, {0, 0, 0});
         const auto X_W = TreeFk(object.tree, X_W_root, task.object_joint_values);
-        task.X_W_object = X_W.at(object.fixed_link);
+        task.X_WO = X_W.at(object.fixed_link);
         task.grasp_link = grasp.link;
-        task.X_HE = grasp.X_LinkTcp;
+        task.X_HE = grasp.X_HG;
         task.task_joints = object.task_joints;
         ASSERT_OK_AND_ASSIGN(const Vkc vkc, BuildVkc(vkc_robot, object.tree, task));
         ASSERT_EQ(vkc.num_dofs(), robot.model.num_dofs + static_cast<int>(object.task_joints.size()));
         ++attempted;
         Eigen::VectorXd q_robot;
-        if (!SolveRobotTcp(robot, X_W.at(grasp.link) * grasp.X_LinkTcp, rng, &q_robot)) continue;
+        if (!SolveRobotTcp(robot, X_W.at(grasp.link) * grasp.X_HG, rng, &q_robot)) continue;
         ++solved;
         ASSERT_OK_AND_ASSIGN(const Eigen::VectorXd q_O, ObjectValuesToVkc(vkc, task.object_joint_values));
         Eigen::VectorXd x(vkc.num_dofs());
