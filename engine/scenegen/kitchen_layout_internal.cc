@@ -181,25 +181,20 @@ double KitchenLayout::Run(char side_id, double t0, const std::vector<Piece>& pie
   return t;
 }
 
-double KitchenLayout::FrontOver(char side_id, double a, double b) const {
-  double f = 0;
+// The largest `field` of the side's modules that overlap (a, b); 0 for none.
+double KitchenLayout::MaxOver(char side_id, double a, double b, double Module::*field) const {
+  double most = 0;
   auto it = modules_.find(side_id);
-  if (it == modules_.end()) return f;
+  if (it == modules_.end()) return most;
   for (const Module& m : it->second) {
-    if (m.t1 > a + kTol && m.t0 < b - kTol) f = std::max(f, m.front);
+    if (m.t1 > a + kTol && m.t0 < b - kTol) most = std::max(most, m.*field);
   }
-  return f;
+  return most;
 }
 
-double KitchenLayout::TopOver(char side_id, double a, double b) const {
-  double top = 0;
-  auto it = modules_.find(side_id);
-  if (it == modules_.end()) return top;
-  for (const Module& m : it->second) {
-    if (m.t1 > a + kTol && m.t0 < b - kTol) top = std::max(top, m.top);
-  }
-  return top;
-}
+double KitchenLayout::FrontOver(char side_id, double a, double b) const { return MaxOver(side_id, a, b, &Module::front); }
+
+double KitchenLayout::TopOver(char side_id, double a, double b) const { return MaxOver(side_id, a, b, &Module::top); }
 
 bool KitchenLayout::TaskWallCabinet(char side_id, double a, double b) {
   const ObjectInfo& info = objects_.at(ObjectKind::kWallCabinet);

@@ -200,6 +200,7 @@ class KitchenLayout {
   double FrontOver(char side_id, double a, double b) const;
   /// Highest module under [a, b] (0 when none).
   double TopOver(char side_id, double a, double b) const;
+  double MaxOver(char side_id, double a, double b, double Module::*field) const;
   /// True when `box` (inflated by `margin` in xy) touches no element (floor
   /// aside; walls too unless `walls` is false) and, with `reservations`, no
   /// reserved region or sweep.

@@ -23,6 +23,7 @@
 #include "engine/trajopt/trajopt.h"
 #include "engine/validate/validator.h"
 #include "tests/common/assets.h"
+#include "tests/common/lowest_point.h"
 #include "tests/common/status_matchers.h"
 #include "tests/trajopt/trajopt_test_util.h"
 
@@ -659,33 +660,8 @@ TEST(Validator, WheelsRestingOnTheFloor) {
   }
 }
 
-// Lowest world z of link l's collision geometry at `data` (boxes: corners;
-// cylinders: c_z − |a_z| L/2 − r √(1 − a_z²); spheres: c_z − r), from the
-// tree's geometry and FK — independent of FCL. +inf for no geometry.
 double LowestPointZ(const Vkc& vkc, const Data& data, int l) {
-  const LinkDescription* link = vkc.tree.FindLink(vkc.model.link_names[l]);
-  double z = std::numeric_limits<double>::infinity();
-  if (link == nullptr) return z;
-  for (const GeometryInstance& g : link->collisions) {
-    const Eigen::Isometry3d X_WG = data.X_WL[l] * g.X_LG;
-    const double c = X_WG.translation().z();
-    const Eigen::Matrix3d& R = X_WG.linear();
-    switch (g.geometry.kind) {
-      case Geometry::Kind::kBox: {
-        const Eigen::Vector3d h = 0.5 * g.geometry.box_size;
-        z = std::min(z, c - (std::abs(R(2, 0)) * h.x() + std::abs(R(2, 1)) * h.y() + std::abs(R(2, 2)) * h.z()));
-        break;
-      }
-      case Geometry::Kind::kCylinder: {
-        const double az = std::abs(R(2, 2));
-        z = std::min(z, c - az * 0.5 * g.geometry.length - g.geometry.radius * std::sqrt(std::max(0.0, 1 - az * az)));
-        break;
-      }
-      case Geometry::Kind::kSphere: z = std::min(z, c - g.geometry.radius); break;
-      case Geometry::Kind::kMesh: ADD_FAILURE() << "mesh geometry on " << link->name; break;
-    }
-  }
-  return z;
+  return testing::LowestPointZ(vkc, data, l, testing::MeshGeometry::kFail);
 }
 
 collision::CollisionWorld FloorWorld(double top) {
