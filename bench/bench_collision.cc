@@ -32,7 +32,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
 
 Eigen::Isometry3d T(double x, double y, double z, double yaw = 0.0) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -98,8 +100,9 @@ int Run(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--resolution")) resolution = std::atof(argv[i + 1]);
   }
   // The project's robot, found from this source file (CMake compiles it by absolute path).
-  std::string robot_file =
-      (std::filesystem::path(__FILE__).parent_path().parent_path() / "configs/robots/summit_franka.yaml").string();
+  std::string robot_file = (std::filesystem::path(__FILE__).parent_path().parent_path() /
+                            "configs/robots/summit_franka.yaml")
+                               .string();
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--robot")) robot_file = argv[i + 1];
   }
@@ -118,7 +121,8 @@ int Run(int argc, char** argv) {
   const CollisionWorld world = Scene();
   const std::vector<sdf::EsdfShape> shapes = world.ToEsdfShapes();
   const auto t_esdf0 = Clock::now();
-  auto esdf = sdf::BuildEsdf(shapes, Eigen::Vector3d(-2.6, -2.6, -0.2), Eigen::Vector3d(2.6, 2.6, 2.3), resolution);
+  auto esdf = sdf::BuildEsdf(shapes, Eigen::Vector3d(-2.6, -2.6, -0.2),
+                             Eigen::Vector3d(2.6, 2.6, 2.3), resolution);
   const auto t_esdf1 = Clock::now();
   if (!esdf.ok()) {
     std::fprintf(stderr, "%s\n", std::string(esdf.status().message()).c_str());
@@ -129,14 +133,18 @@ int Run(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", std::string(checker.status().message()).c_str());
     return 1;
   }
-  std::printf("machine: %u hardware threads, %s\n", std::thread::hardware_concurrency(), CpuModel().c_str());
-  std::printf("robot: summit_franka, %d DoF, %d spheres (covering fit), %d self pairs, %d FCL geometries\n",
-              model.num_dofs, spheres->num_spheres, self.num_pairs(), checker->num_robot_geometries());
-  std::printf("scene: %d elements; ESDF %dx%dx%d at %.3f m built in %.2f s\n", checker->num_world_geometries(),
-              esdf->spec().dims.x(), esdf->spec().dims.y(), esdf->spec().dims.z(), resolution,
-              Seconds(t_esdf0, t_esdf1));
-  std::printf("configurations: %d (base in [-1.4, 1.4]^2 m, any yaw, arm uniform in limits), single thread\n\n",
-              configs);
+  std::printf("machine: %u hardware threads, %s\n", std::thread::hardware_concurrency(),
+              CpuModel().c_str());
+  std::printf(
+      "robot: summit_franka, %d DoF, %d spheres (covering fit), %d self pairs, %d FCL geometries\n",
+      model.num_dofs, spheres->num_spheres, self.num_pairs(), checker->num_robot_geometries());
+  std::printf("scene: %d elements; ESDF %dx%dx%d at %.3f m built in %.2f s\n",
+              checker->num_world_geometries(), esdf->spec().dims.x(), esdf->spec().dims.y(),
+              esdf->spec().dims.z(), resolution, Seconds(t_esdf0, t_esdf1));
+  std::printf(
+      "configurations: %d (base in [-1.4, 1.4]^2 m, any yaw, arm uniform in limits), single "
+      "thread\n\n",
+      configs);
 
   std::mt19937_64 rng(7);
   std::vector<Eigen::VectorXd> qs;
@@ -154,27 +162,32 @@ int Run(int argc, char** argv) {
 
   auto t0 = Clock::now();
   for (int r = 0; r < repeat; ++r) {
-    for (const Eigen::VectorXd& q : qs) sink += SphereEsdfCost(model, *spheres, view, options, q, ws0, g0);
+    for (const Eigen::VectorXd& q : qs)
+      sink += SphereEsdfCost(model, *spheres, view, options, q, ws0, g0);
   }
-  const double sphere_rate = rate("sphere-ESDF cost + gradient (FK incl.)", repeat * configs, Seconds(t0, Clock::now()));
+  const double sphere_rate =
+      rate("sphere-ESDF cost + gradient (FK incl.)", repeat * configs, Seconds(t0, Clock::now()));
 
   t0 = Clock::now();
   for (int r = 0; r < repeat; ++r) {
-    for (const Eigen::VectorXd& q : qs) sink += SphereEsdfCost(model, *spheres, view, options, q, ws0);
+    for (const Eigen::VectorXd& q : qs)
+      sink += SphereEsdfCost(model, *spheres, view, options, q, ws0);
   }
   rate("sphere-ESDF cost only (FK incl.)", repeat * configs, Seconds(t0, Clock::now()));
 
   t0 = Clock::now();
   for (int r = 0; r < repeat; ++r) {
     for (size_t i = 0; i + 1 < qs.size(); ++i) {
-      sink += SweptSphereEsdfCost(model, *spheres, view, options, qs[i], qs[i + 1], ws0, ws1, g0, g1);
+      sink +=
+          SweptSphereEsdfCost(model, *spheres, view, options, qs[i], qs[i + 1], ws0, ws1, g0, g1);
     }
   }
   rate("swept cost + 2 gradients (k = 4, 2 FK)", repeat * (configs - 1), Seconds(t0, Clock::now()));
 
   t0 = Clock::now();
   for (int r = 0; r < repeat; ++r) {
-    for (const Eigen::VectorXd& q : qs) sink += SelfCollisionCost(model, *spheres, self, options, q, ws0, g0);
+    for (const Eigen::VectorXd& q : qs)
+      sink += SelfCollisionCost(model, *spheres, self, options, q, ws0, g0);
   }
   rate("self-collision cost + gradient", repeat * configs, Seconds(t0, Clock::now()));
 
@@ -189,8 +202,10 @@ int Run(int argc, char** argv) {
       narrow += d.num_narrow_phase;
     }
   }
-  const double fcl_rate = rate("FCL robot-world min distance", fcl_repeat * configs, Seconds(t0, Clock::now()));
-  std::printf("%-44s %10.1f narrow-phase pairs per query (of %d)\n", "", double(narrow) / (fcl_repeat * configs),
+  const double fcl_rate =
+      rate("FCL robot-world min distance", fcl_repeat * configs, Seconds(t0, Clock::now()));
+  std::printf("%-44s %10.1f narrow-phase pairs per query (of %d)\n", "",
+              double(narrow) / (fcl_repeat * configs),
               checker->num_robot_geometries() * checker->num_world_geometries());
 
   t0 = Clock::now();
@@ -198,10 +213,13 @@ int Run(int argc, char** argv) {
   for (int r = 0; r < fcl_repeat; ++r) {
     for (const Eigen::VectorXd& q : qs) collisions += checker->CheckWorld(q, data).in_collision;
   }
-  rate("FCL robot-world collision (first contact)", fcl_repeat * configs, Seconds(t0, Clock::now()));
+  rate("FCL robot-world collision (first contact)", fcl_repeat * configs,
+       Seconds(t0, Clock::now()));
 
-  std::printf("\nratio sphere cost+gradient / FCL distance: %.1fx  (%.1f%% of configurations in collision)\n",
-              sphere_rate / fcl_rate, 100.0 * collisions / (fcl_repeat * configs));
+  std::printf(
+      "\nratio sphere cost+gradient / FCL distance: %.1fx  (%.1f%% of configurations in "
+      "collision)\n",
+      sphere_rate / fcl_rate, 100.0 * collisions / (fcl_repeat * configs));
   std::printf("(checksum %.6g)\n", sink);
   return 0;
 }

@@ -124,7 +124,8 @@ Eigen::Isometry3d FromKdl(const KDL::Frame& F) {
 
 KDL::Frame ToKdl(const Eigen::Isometry3d& X) {
   const Eigen::Matrix3d& R = X.linear();
-  return KDL::Frame(KDL::Rotation(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)),
+  return KDL::Frame(KDL::Rotation(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0),
+                                  R(2, 1), R(2, 2)),
                     KDL::Vector(X.translation().x(), X.translation().y(), X.translation().z()));
 }
 
@@ -135,7 +136,8 @@ std::pair<double, double> PoseErrors(const Eigen::Isometry3d& X, const Eigen::Is
 }
 
 int RunFranka(const Args& args) {
-  const std::string urdf = std::string(AUTOMOMA_SHARED_ASSETS_DIR) + "/franka_panda_curobo/franka_panda.urdf";
+  const std::string urdf =
+      std::string(AUTOMOMA_SHARED_ASSETS_DIR) + "/franka_panda_curobo/franka_panda.urdf";
   UrdfLoadOptions load;
   load.load_visuals = false;  // the asset ships collision meshes only
   auto tree = LoadUrdfFile(urdf, load);
@@ -165,7 +167,8 @@ int RunFranka(const Args& args) {
   ref.tree.getChain(model.link_names[0], "panda_hand", chain);
   std::vector<int> kdl_to_dof;
   for (const KDL::Segment& s : chain.segments) {
-    if (s.getJoint().getType() != KDL::Joint::Fixed) kdl_to_dof.push_back(model.DofIndex(s.getJoint().getName()));
+    if (s.getJoint().getType() != KDL::Joint::Fixed)
+      kdl_to_dof.push_back(model.DofIndex(s.getJoint().getName()));
   }
   if (static_cast<int>(kdl_to_dof.size()) != n) {
     std::printf("kdl chain has %zu joints, model %d\n", kdl_to_dof.size(), n);
@@ -185,7 +188,8 @@ int RunFranka(const Args& args) {
   std::vector<Eigen::Isometry3d> targets(args.targets);
   for (auto& X : targets) {
     Eigen::VectorXd q(n);
-    for (int d = 0; d < n; ++d) q[d] = std::uniform_real_distribution<double>(model.lower[d], model.upper[d])(rng);
+    for (int d = 0; d < n; ++d)
+      q[d] = std::uniform_real_distribution<double>(model.lower[d], model.upper[d])(rng);
     X = kdl_pose(q);
   }
   const IkTolerance tol = args.strict ? IkTolerance::Strict() : IkTolerance::Default();
@@ -201,7 +205,8 @@ int RunFranka(const Args& args) {
   options.stall_iterations = args.stall;
   options.max_iterations = args.max_iterations;
   std::vector<IkGoal> goals(args.targets);
-  for (int t = 0; t < args.targets; ++t) goals[t].poses.push_back(PoseTarget{ee, Eigen::Isometry3d::Identity(), targets[t], kFullPose});
+  for (int t = 0; t < args.targets; ++t)
+    goals[t].poses.push_back(PoseTarget{ee, Eigen::Isometry3d::Identity(), targets[t], kFullPose});
   // Warm-up (page in code and data), then the timed run.
   (void)SolveIk(model, std::span(goals).first(std::min(20, args.targets)), options);
   const double c0 = ProcessCpuSeconds();
@@ -228,14 +233,19 @@ int RunFranka(const Args& args) {
     if (ep <= tol.position && er <= tol.rotation && in_limits) ++ours_verified;
   }
 
-  std::printf("\n== Franka IK, %d reachable targets, tolerance %.1f mm / %.3f rad, up to %d seeds/target ==\n",
-              args.targets, tol.position * 1e3, tol.rotation, args.seeds);
-  std::printf("ours  (%d threads, %s, ow %.2f): %8.0f solves/s wall, %8.0f solves per CPU-second  success %.1f %% "
-              "(KDL-verified %.1f %%)  %.2f seeds/target, %.1f iterations/solution, %.3f s wall, %.3f s CPU\n",
-              args.threads, args.mode == JointLimitMode::kActiveSet ? "active-set" : "project", args.ow,
-              args.targets / ours_s, args.targets / ours_cpu, 100.0 * ours_ok / args.targets,
-              100.0 * ours_verified / args.targets, static_cast<double>(seeds_used) / args.targets,
-              ours_ok ? static_cast<double>(iterations) / ours_ok : 0.0, ours_s, ours_cpu);
+  std::printf(
+      "\n== Franka IK, %d reachable targets, tolerance %.1f mm / %.3f rad, up to %d seeds/target "
+      "==\n",
+      args.targets, tol.position * 1e3, tol.rotation, args.seeds);
+  std::printf(
+      "ours  (%d threads, %s, ow %.2f): %8.0f solves/s wall, %8.0f solves per CPU-second  success "
+      "%.1f %% "
+      "(KDL-verified %.1f %%)  %.2f seeds/target, %.1f iterations/solution, %.3f s wall, %.3f s "
+      "CPU\n",
+      args.threads, args.mode == JointLimitMode::kActiveSet ? "active-set" : "project", args.ow,
+      args.targets / ours_s, args.targets / ours_cpu, 100.0 * ours_ok / args.targets,
+      100.0 * ours_verified / args.targets, static_cast<double>(seeds_used) / args.targets,
+      ours_ok ? static_cast<double>(iterations) / ours_ok : 0.0, ours_s, ours_cpu);
 
   // Single-thread figure as well when running more threads.
   if (args.threads != 1) {
@@ -251,13 +261,17 @@ int RunFranka(const Args& args) {
     for (int t = 0; t < args.targets; ++t) {
       ok1 += (*r1)[t].outcome == IkOutcome::kSuccess;
       if ((*r1)[t].solutions.size() != (*results)[t].solutions.size() ||
-          (!(*r1)[t].solutions.empty() && (*r1)[t].solutions[0].q != (*results)[t].solutions[0].q)) {
+          (!(*r1)[t].solutions.empty() &&
+           (*r1)[t].solutions[0].q != (*results)[t].solutions[0].q)) {
         same = false;
       }
     }
-    std::printf("ours  (1 thread):                   %8.0f solves/s wall, %8.0f solves per CPU-second  success %.1f %%  "
-                "(identical to %d threads: %s)\n",
-                args.targets / s1, args.targets / cpu1, 100.0 * ok1 / args.targets, args.threads, same ? "yes" : "NO");
+    std::printf(
+        "ours  (1 thread):                   %8.0f solves/s wall, %8.0f solves per CPU-second  "
+        "success %.1f %%  "
+        "(identical to %d threads: %s)\n",
+        args.targets / s1, args.targets / cpu1, 100.0 * ok1 / args.targets, args.threads,
+        same ? "yes" : "NO");
   }
 
   if (args.kdl) {
@@ -300,17 +314,21 @@ int RunFranka(const Args& args) {
     }
     const double kdl_s = Seconds(Clock::now() - t2);
     const double kdl_cpu = ProcessCpuSeconds() - c2;
-    std::printf("KDL LMA (1 thread, restarts):       %8.0f solves/s wall, %8.0f solves per CPU-second  success %.1f %%  "
-                "%.2f seeds/target (%d converged outside the limits), %.3f s wall, %.3f s CPU\n",
-                args.targets / kdl_s, args.targets / kdl_cpu, 100.0 * kdl_ok / args.targets,
-                static_cast<double>(kdl_seeds) / args.targets, kdl_out_of_limits, kdl_s, kdl_cpu);
-    std::printf("ratio ours(%d threads)/KDL(1 thread), wall: %.1fx; per CPU-second: %.1fx\n", args.threads,
-                kdl_s / ours_s, kdl_cpu / ours_cpu);
-    std::printf("cuRobo reference (GPU, RTX 6000 Ada): ~42,000 solves/s; ours %d threads wall: %.2fx of it; "
-                "CPU-time bound for %u idle cores: %.0f solves/s = %.2fx\n",
-                args.threads, args.targets / ours_s / 42000.0, std::thread::hardware_concurrency(),
-                std::thread::hardware_concurrency() * args.targets / ours_cpu,
-                std::thread::hardware_concurrency() * args.targets / ours_cpu / 42000.0);
+    std::printf(
+        "KDL LMA (1 thread, restarts):       %8.0f solves/s wall, %8.0f solves per CPU-second  "
+        "success %.1f %%  "
+        "%.2f seeds/target (%d converged outside the limits), %.3f s wall, %.3f s CPU\n",
+        args.targets / kdl_s, args.targets / kdl_cpu, 100.0 * kdl_ok / args.targets,
+        static_cast<double>(kdl_seeds) / args.targets, kdl_out_of_limits, kdl_s, kdl_cpu);
+    std::printf("ratio ours(%d threads)/KDL(1 thread), wall: %.1fx; per CPU-second: %.1fx\n",
+                args.threads, kdl_s / ours_s, kdl_cpu / ours_cpu);
+    std::printf(
+        "cuRobo reference (GPU, RTX 6000 Ada): ~42,000 solves/s; ours %d threads wall: %.2fx of "
+        "it; "
+        "CPU-time bound for %u idle cores: %.0f solves/s = %.2fx\n",
+        args.threads, args.targets / ours_s / 42000.0, std::thread::hardware_concurrency(),
+        std::thread::hardware_concurrency() * args.targets / ours_cpu,
+        std::thread::hardware_concurrency() * args.targets / ours_cpu / 42000.0);
   }
   return 0;
 }
@@ -327,7 +345,8 @@ int RunVkc(const Args& args) {
   VkcTask task;
   task.X_WO = Eigen::Isometry3d::Identity();
   task.X_WO.translation() = Eigen::Vector3d(1.6, 0.0, 1.3);
-  task.X_WO.linear() = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  task.X_WO.linear() =
+      Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   task.object_joint_values = object->default_joint_values;
   task.grasp_link = object->grasps[0].link;
   task.X_HE = object->grasps[0].X_HG;
@@ -367,15 +386,21 @@ int RunVkc(const Args& args) {
     ++ok;
     iterations += r.solutions[0].iterations;
     ChainResidual(*vkc, cws, r.solutions[0].q, h);
-    if (h.head<3>().norm() <= options.tolerance.position && h.tail<3>().norm() <= options.tolerance.rotation) ++verified;
+    if (h.head<3>().norm() <= options.tolerance.position &&
+        h.tail<3>().norm() <= options.tolerance.rotation)
+      ++verified;
   }
-  std::printf("\n== VKC IK, summit_franka + wall_cabinet door (%d DoF), %d door angles in [0, 1.6] rad ==\n",
-              vkc->num_dofs(), args.vkc_goals);
-  std::printf("ours  (%d threads): %8.0f solves/s wall, %8.0f solves per CPU-second  success %.1f %% (chain re-checked "
-              "%.1f %%)  %.2f seeds/goal, %.1f iterations/solution, %.3f s wall, %.3f s CPU\n",
-              args.threads, goals.size() / dt, goals.size() / cpu, 100.0 * ok / goals.size(),
-              100.0 * verified / goals.size(), static_cast<double>(seeds) / goals.size(),
-              ok ? static_cast<double>(iterations) / ok : 0.0, dt, cpu);
+  std::printf(
+      "\n== VKC IK, summit_franka + wall_cabinet door (%d DoF), %d door angles in [0, 1.6] rad "
+      "==\n",
+      vkc->num_dofs(), args.vkc_goals);
+  std::printf(
+      "ours  (%d threads): %8.0f solves/s wall, %8.0f solves per CPU-second  success %.1f %% "
+      "(chain re-checked "
+      "%.1f %%)  %.2f seeds/goal, %.1f iterations/solution, %.3f s wall, %.3f s CPU\n",
+      args.threads, goals.size() / dt, goals.size() / cpu, 100.0 * ok / goals.size(),
+      100.0 * verified / goals.size(), static_cast<double>(seeds) / goals.size(),
+      ok ? static_cast<double>(iterations) / ok : 0.0, dt, cpu);
 
   // Pipeline mode: one state, many seeds, every seed run, unique + clustered.
   IkOptions pipe = options;
@@ -383,17 +408,20 @@ int RunVkc(const Args& args) {
   pipe.enough_solutions = 0;
   pipe.max_clusters = 20;
   pipe.seeds_per_wave = 32;
-  const std::vector<IkGoal> one = {*MakeVkcGoal(*vkc, std::map<std::string, double>{{"door_joint", 0.8}})};
+  const std::vector<IkGoal> one = {
+      *MakeVkcGoal(*vkc, std::map<std::string, double>{{"door_joint", 0.8}})};
   const double c1 = ProcessCpuSeconds();
   const Clock::time_point t1 = Clock::now();
   auto pr = SolveVkcIk(*vkc, one, pipe);
   const double pt = Seconds(Clock::now() - t1);
   const double pcpu = ProcessCpuSeconds() - c1;
   const IkResult& r = (*pr)[0];
-  std::printf("pipeline (door 0.8 rad, %d seeds, %d threads): %.3f s wall (%.0f seeds/s), %.3f s CPU; %d converged, "
-              "%d unique, %zu clusters\n",
-              args.pipeline_seeds, args.threads, pt, args.pipeline_seeds / pt, pcpu, r.num_converged, r.num_unique,
-              r.solutions.size());
+  std::printf(
+      "pipeline (door 0.8 rad, %d seeds, %d threads): %.3f s wall (%.0f seeds/s), %.3f s CPU; %d "
+      "converged, "
+      "%d unique, %zu clusters\n",
+      args.pipeline_seeds, args.threads, pt, args.pipeline_seeds / pt, pcpu, r.num_converged,
+      r.num_unique, r.solutions.size());
   return 0;
 }
 
@@ -403,15 +431,18 @@ int RunCollisionFree(const Args& args) {
   const std::string assets = AUTOMOMA_SHARED_ASSETS_DIR;
   auto robot_or = testing::AssembleFranka(assets);
   if (!robot_or.ok()) {
-    std::printf("collision-free IK: skipped (%s)\n", std::string(robot_or.status().message()).c_str());
+    std::printf("collision-free IK: skipped (%s)\n",
+                std::string(robot_or.status().message()).c_str());
     return 0;
   }
   const RobotDescription& robot = *robot_or;
   const Model& model = robot.model;
   const collision::CollisionWorld world = testing::ClutteredTable();
   const Clock::time_point t0 = Clock::now();
-  auto esdf = sdf::BuildEsdf(world.ToEsdfShapes(), testing::ClutteredTableMin(), testing::ClutteredTableMax(), 0.02);
-  auto spheres = collision::ReadCuroboSphereConfig(assets + "/franka_panda_curobo/franka_curobo_v2.yml");
+  auto esdf = sdf::BuildEsdf(world.ToEsdfShapes(), testing::ClutteredTableMin(),
+                             testing::ClutteredTableMax(), 0.02);
+  auto spheres =
+      collision::ReadCuroboSphereConfig(assets + "/franka_panda_curobo/franka_curobo_v2.yml");
   if (!esdf.ok() || !spheres.ok()) {
     std::printf("collision-free IK: setup failed\n");
     return 1;
@@ -427,15 +458,18 @@ int RunCollisionFree(const Args& args) {
   const double setup_s = Seconds(Clock::now() - t0);
   // The bench's own FCL checker.
   collision::LinkPairMask mask = collision::AdjacentLinkMask(model);
-  collision::IgnoreNamedPairs(model, spheres->self_collision_ignore, collision::IgnoreReason::kConfig, mask);
+  collision::IgnoreNamedPairs(model, spheres->self_collision_ignore,
+                              collision::IgnoreReason::kConfig, mask);
   auto reference = collision::ExactChecker::Create(robot.tree, model, world, &mask);
   if (!reference.ok()) return 1;
   Data data(model);
 
-  std::printf("\n== Collision-free IK, Franka (cuRobo spheres: %d, self pairs %d) at a cluttered table (%zu "
-              "obstacles), up to %d seeds/target, %d threads, %d rows per cost; setup %.2f s ==\n",
-              cm->spheres->num_spheres, cm->self->num_pairs(), world.elements.size(), args.seeds, args.threads,
-              args.cfree_rows, setup_s);
+  std::printf(
+      "\n== Collision-free IK, Franka (cuRobo spheres: %d, self pairs %d) at a cluttered table "
+      "(%zu "
+      "obstacles), up to %d seeds/target, %d threads, %d rows per cost; setup %.2f s ==\n",
+      cm->spheres->num_spheres, cm->self->num_pairs(), world.elements.size(), args.seeds,
+      args.threads, args.cfree_rows, setup_s);
   for (const bool clutter : {false, true}) {
     std::mt19937 rng(5);
     std::vector<Eigen::Isometry3d> targets;
@@ -448,13 +482,16 @@ int RunCollisionFree(const Args& args) {
       }
       ForwardKinematics(model, data, q);
       const Eigen::Vector3d p = data.X_WL[robot.end_effector].translation();
-      if (clutter && (p.x() < 0.35 || p.x() > 0.95 || std::abs(p.y()) > 0.5 || p.z() < 0.22 || p.z() > 0.6)) continue;
+      if (clutter &&
+          (p.x() < 0.35 || p.x() > 0.95 || std::abs(p.y()) > 0.5 || p.z() < 0.22 || p.z() > 0.6))
+        continue;
       if (reference->Check(q, data).in_collision) continue;
       targets.push_back(data.X_WL[robot.end_effector]);
     }
     std::vector<IkGoal> goals(targets.size());
     for (size_t g = 0; g < targets.size(); ++g) {
-      goals[g].poses.push_back({robot.end_effector, Eigen::Isometry3d::Identity(), targets[g], kFullPose});
+      goals[g].poses.push_back(
+          {robot.end_effector, Eigen::Isometry3d::Identity(), targets[g], kFullPose});
     }
     IkOptions options;
     options.num_seeds = args.seeds;
@@ -482,12 +519,14 @@ int RunCollisionFree(const Args& args) {
       ForwardKinematics(model, data, q);
       const auto [ep, er] = PoseErrors(data.X_WL[robot.end_effector], targets[g]);
       const collision::CheckResult check = reference->Check(q, data);
-      if (ep <= options.tolerance.position && er <= options.tolerance.rotation && !check.in_collision) {
+      if (ep <= options.tolerance.position && er <= options.tolerance.rotation &&
+          !check.in_collision) {
         ++verified;
       } else if (ok - verified <= 3) {  // the first few, for diagnosis
         std::printf("         not verified: target %zu, errors %.2g m %.2g rad, %s\n", g, ep, er,
-                    check.in_collision ? (check.pair.link_a_name + " vs " + check.pair.name_b + " depth " +
-                                          std::to_string(check.penetration_depth)).c_str()
+                    check.in_collision ? (check.pair.link_a_name + " vs " + check.pair.name_b +
+                                          " depth " + std::to_string(check.penetration_depth))
+                                             .c_str()
                                        : "no contact");
       }
     }
@@ -522,25 +561,37 @@ int RunCollisionFree(const Args& args) {
       plain_colliding += reference->Check(r.solutions.front().q, data).in_collision;
     }
     const double n = static_cast<double>(goals.size());
-    std::printf("%-8s %4zu targets (%ld draws): %7.0f collision-free IK/s wall, %7.0f per CPU-second  success %.1f %% "
-                "(FCL+FK-verified %.1f %%, %d ended 'all solutions collide')  %.3f s wall, %.3f s CPU\n",
-                clutter ? "clutter" : "anywhere", goals.size(), drawn, n / wall, n / cpu, 100.0 * ok / n,
-                100.0 * verified / n, all_collide, wall, cpu);
-    std::printf("         plain SolveIk on the same targets: %d solved, first answer collides in %d (%.1f %%)\n",
-                plain_ok, plain_colliding, plain_ok ? 100.0 * plain_colliding / plain_ok : 0.0);
-    std::printf("         default order: %.2f seeds/target (accepted waves), %.1f iterations/solution\n",
-                seeds_tried / n, ok ? static_cast<double>(iterations) / ok : 0.0);
-    std::printf("         FCL filter only (no sphere costs): %7.0f collision-free IK/s wall, success %.1f %%, %.2f "
-                "seeds/target, %.1f iterations/solution\n",
-                n / filter_wall, 100.0 * filter_ok / n, filter_seeds / n,
-                filter_ok ? static_cast<double>(filter_iterations) / filter_ok : 0.0);
-    std::printf("         costs first (CollisionIkOrder::kCostsFirst): %7.0f collision-free IK/s wall, success %.1f %%; "
-                "default filter-first is %.2fx faster\n",
-                n / costs_first_wall, 100.0 * costs_first_ok / n, costs_first_wall / wall);
-    std::printf("         vs cuRobo ~9,000 collision-free IK/s (GPU, RTX 6000 Ada): ours %d threads wall %.3fx; "
-                "CPU-time bound for %u cores: %.0f/s = %.3fx\n",
-                args.threads, n / wall / 9000.0, std::thread::hardware_concurrency(),
-                std::thread::hardware_concurrency() * n / cpu, std::thread::hardware_concurrency() * n / cpu / 9000.0);
+    std::printf(
+        "%-8s %4zu targets (%ld draws): %7.0f collision-free IK/s wall, %7.0f per CPU-second  "
+        "success %.1f %% "
+        "(FCL+FK-verified %.1f %%, %d ended 'all solutions collide')  %.3f s wall, %.3f s CPU\n",
+        clutter ? "clutter" : "anywhere", goals.size(), drawn, n / wall, n / cpu, 100.0 * ok / n,
+        100.0 * verified / n, all_collide, wall, cpu);
+    std::printf(
+        "         plain SolveIk on the same targets: %d solved, first answer collides in %d (%.1f "
+        "%%)\n",
+        plain_ok, plain_colliding, plain_ok ? 100.0 * plain_colliding / plain_ok : 0.0);
+    std::printf(
+        "         default order: %.2f seeds/target (accepted waves), %.1f iterations/solution\n",
+        seeds_tried / n, ok ? static_cast<double>(iterations) / ok : 0.0);
+    std::printf(
+        "         FCL filter only (no sphere costs): %7.0f collision-free IK/s wall, success %.1f "
+        "%%, %.2f "
+        "seeds/target, %.1f iterations/solution\n",
+        n / filter_wall, 100.0 * filter_ok / n, filter_seeds / n,
+        filter_ok ? static_cast<double>(filter_iterations) / filter_ok : 0.0);
+    std::printf(
+        "         costs first (CollisionIkOrder::kCostsFirst): %7.0f collision-free IK/s wall, "
+        "success %.1f %%; "
+        "default filter-first is %.2fx faster\n",
+        n / costs_first_wall, 100.0 * costs_first_ok / n, costs_first_wall / wall);
+    std::printf(
+        "         vs cuRobo ~9,000 collision-free IK/s (GPU, RTX 6000 Ada): ours %d threads wall "
+        "%.3fx; "
+        "CPU-time bound for %u cores: %.0f/s = %.3fx\n",
+        args.threads, n / wall / 9000.0, std::thread::hardware_concurrency(),
+        std::thread::hardware_concurrency() * n / cpu,
+        std::thread::hardware_concurrency() * n / cpu / 9000.0);
   }
   return 0;
 }
@@ -549,30 +600,46 @@ int main(int argc, char** argv) {
   Args args;
   for (int i = 1; i < argc; ++i) {
     auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : ""; };
-    if (!std::strcmp(argv[i], "--targets")) args.targets = std::atoi(next());
-    else if (!std::strcmp(argv[i], "--threads")) args.threads = std::atoi(next());
-    else if (!std::strcmp(argv[i], "--seeds")) args.seeds = std::atoi(next());
-    else if (!std::strcmp(argv[i], "--vkc-goals")) args.vkc_goals = std::atoi(next());
-    else if (!std::strcmp(argv[i], "--pipeline-seeds")) args.pipeline_seeds = std::atoi(next());
-    else if (!std::strcmp(argv[i], "--no-kdl")) args.kdl = false;
-    else if (!std::strcmp(argv[i], "--no-vkc")) args.vkc = false;
-    else if (!std::strcmp(argv[i], "--cfree-targets")) args.cfree_targets = std::atoi(next());
-    else if (!std::strcmp(argv[i], "--no-cfree")) args.cfree_targets = 0;
-    else if (!std::strcmp(argv[i], "--cfree-rows")) args.cfree_rows = std::atoi(next());
-    else if (!std::strcmp(argv[i], "--no-franka")) args.targets = 0;
-    else if (!std::strcmp(argv[i], "--strict")) args.strict = true;
-    else if (!std::strcmp(argv[i], "--ow")) args.ow = std::atof(next());
-    else if (!std::strcmp(argv[i], "--stall")) args.stall = std::atoi(next());
-    else if (!std::strcmp(argv[i], "--max-iterations")) args.max_iterations = std::atoi(next());
+    if (!std::strcmp(argv[i], "--targets"))
+      args.targets = std::atoi(next());
+    else if (!std::strcmp(argv[i], "--threads"))
+      args.threads = std::atoi(next());
+    else if (!std::strcmp(argv[i], "--seeds"))
+      args.seeds = std::atoi(next());
+    else if (!std::strcmp(argv[i], "--vkc-goals"))
+      args.vkc_goals = std::atoi(next());
+    else if (!std::strcmp(argv[i], "--pipeline-seeds"))
+      args.pipeline_seeds = std::atoi(next());
+    else if (!std::strcmp(argv[i], "--no-kdl"))
+      args.kdl = false;
+    else if (!std::strcmp(argv[i], "--no-vkc"))
+      args.vkc = false;
+    else if (!std::strcmp(argv[i], "--cfree-targets"))
+      args.cfree_targets = std::atoi(next());
+    else if (!std::strcmp(argv[i], "--no-cfree"))
+      args.cfree_targets = 0;
+    else if (!std::strcmp(argv[i], "--cfree-rows"))
+      args.cfree_rows = std::atoi(next());
+    else if (!std::strcmp(argv[i], "--no-franka"))
+      args.targets = 0;
+    else if (!std::strcmp(argv[i], "--strict"))
+      args.strict = true;
+    else if (!std::strcmp(argv[i], "--ow"))
+      args.ow = std::atof(next());
+    else if (!std::strcmp(argv[i], "--stall"))
+      args.stall = std::atoi(next());
+    else if (!std::strcmp(argv[i], "--max-iterations"))
+      args.max_iterations = std::atoi(next());
     else if (!std::strcmp(argv[i], "--mode")) {
-      args.mode = std::strcmp(next(), "project") == 0 ? JointLimitMode::kProject : JointLimitMode::kActiveSet;
+      args.mode = std::strcmp(next(), "project") == 0 ? JointLimitMode::kProject
+                                                      : JointLimitMode::kActiveSet;
     } else {
       std::printf("unknown argument %s\n", argv[i]);
       return 2;
     }
   }
-  std::printf("machine: %u hardware threads, load average %.2f at start\n", std::thread::hardware_concurrency(),
-              LoadAverage());
+  std::printf("machine: %u hardware threads, load average %.2f at start\n",
+              std::thread::hardware_concurrency(), LoadAverage());
   int rc = 0;
   if (args.targets > 0) rc |= RunFranka(args);
   if (args.vkc) rc |= RunVkc(args);

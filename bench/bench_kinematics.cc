@@ -42,7 +42,8 @@ constexpr int kNumConfigurations = 1024;
 // tree itself is cross-checked against an independent urdfdom → KDL
 // conversion in tests/kinematics/fk_kdl_test.cc). Locked joints become fixed
 // segments at their value, mimic joints are not on these chains.
-KDL::Chain ChainTo(const KinematicTree& tree, const std::string& tip, const std::map<std::string, double>& locked,
+KDL::Chain ChainTo(const KinematicTree& tree, const std::string& tip,
+                   const std::map<std::string, double>& locked,
                    std::vector<std::string>& dof_names) {
   std::vector<const JointDescription*> path;
   for (std::string link = tip; link != tree.root_link;) {
@@ -66,12 +67,16 @@ KDL::Chain ChainTo(const KinematicTree& tree, const std::string& tip, const std:
     if (j->type != JointType::kFixed && lock == locked.end()) {
       const KDL::Frame F = frame(X_PJ);
       const KDL::Vector axis = F.M * KDL::Vector(j->axis.x(), j->axis.y(), j->axis.z());
-      joint = KDL::Joint(j->name, F.p, axis, j->type == JointType::kPrismatic ? KDL::Joint::TransAxis : KDL::Joint::RotAxis);
+      joint = KDL::Joint(
+          j->name, F.p, axis,
+          j->type == JointType::kPrismatic ? KDL::Joint::TransAxis : KDL::Joint::RotAxis);
       dof_names.push_back(j->name);
     } else if (lock != locked.end()) {
       Eigen::Isometry3d M = Eigen::Isometry3d::Identity();
-      if (j->type == JointType::kPrismatic) M.translation() = j->axis * lock->second;
-      else M.linear() = Eigen::AngleAxisd(lock->second, j->axis).toRotationMatrix();
+      if (j->type == JointType::kPrismatic)
+        M.translation() = j->axis * lock->second;
+      else
+        M.linear() = Eigen::AngleAxisd(lock->second, j->axis).toRotationMatrix();
       X_PJ = X_PJ * M;
     }
     chain.addSegment(KDL::Segment(j->child_link, joint, frame(X_PJ)));
@@ -205,16 +210,18 @@ class RatioReporter : public benchmark::ConsoleReporter {
     }
   }
   void PrintRatios() const {
-    std::printf("\nconfigurations per second per core (FK of all links + EE Jacobian unless noted):\n");
+    std::printf(
+        "\nconfigurations per second per core (FK of all links + EE Jacobian unless noted):\n");
     for (const auto& c : Cases()) {
       for (const auto& [ours, theirs, what] :
-           {std::tuple{"BM_Ours_FkAllLinksAndEeJacobian/", "BM_Kdl_FkAllSegmentsAndEeJacobian/", "FK+Jacobian"},
+           {std::tuple{"BM_Ours_FkAllLinksAndEeJacobian/", "BM_Kdl_FkAllSegmentsAndEeJacobian/",
+                       "FK+Jacobian"},
             std::tuple{"BM_Ours_FkAllLinks/", "BM_Kdl_FkAllSegments/", "FK only"}}) {
         auto a = cpu_ns_.find(std::string(ours) + c->name);
         auto b = cpu_ns_.find(std::string(theirs) + c->name);
         if (a == cpu_ns_.end() || b == cpu_ns_.end()) continue;
-        std::printf("  %-14s %-12s ours %10.0f /s   KDL %10.0f /s   ratio ours/KDL = %.2fx\n", c->name.c_str(), what,
-                    1e9 / a->second, 1e9 / b->second, b->second / a->second);
+        std::printf("  %-14s %-12s ours %10.0f /s   KDL %10.0f /s   ratio ours/KDL = %.2fx\n",
+                    c->name.c_str(), what, 1e9 / a->second, 1e9 / b->second, b->second / a->second);
       }
     }
   }
@@ -236,7 +243,8 @@ int main(int argc, char** argv) {
     absl::StatusOr<KinematicTree> tree = LoadUrdfFile(panda, options);
     CompileOptions compile;
     compile.locked_joints = {{"panda_finger_joint1", 0.04}, {"panda_finger_joint2", 0.04}};
-    absl::StatusOr<Model> model = tree.ok() ? CompileModel(*tree, compile) : absl::StatusOr<Model>(tree.status());
+    absl::StatusOr<Model> model =
+        tree.ok() ? CompileModel(*tree, compile) : absl::StatusOr<Model>(tree.status());
     if (!model.ok()) {
       std::fprintf(stderr, "panda: %s\n", std::string(model.status().message()).c_str());
       return 1;
@@ -245,21 +253,28 @@ int main(int argc, char** argv) {
   } else {
     std::printf("panda7: skipped (%s not found)\n", panda.c_str());
   }
-  const std::string summit = std::string(AUTOMOMA_SOURCE_DIR) + "/configs/robots/summit_franka.yaml";
+  const std::string summit =
+      std::string(AUTOMOMA_SOURCE_DIR) + "/configs/robots/summit_franka.yaml";
   if (std::filesystem::exists(summit)) {
     absl::StatusOr<RobotDescription> robot = LoadRobotConfig(summit);
     if (!robot.ok()) {
       std::fprintf(stderr, "summit_franka: %s\n", std::string(robot.status().message()).c_str());
       return 1;
     }
-    AddCase("summit_franka10", robot->tree, robot->model, robot->end_effector_link, robot->locked_joints);
+    AddCase("summit_franka10", robot->tree, robot->model, robot->end_effector_link,
+            robot->locked_joints);
   }
   for (const auto& c : Cases()) {
-    benchmark::RegisterBenchmark(("BM_Ours_FkAllLinksAndEeJacobian/" + c->name).c_str(), BM_Ours_FkAllLinksAndEeJacobian, c.get());
-    benchmark::RegisterBenchmark(("BM_Kdl_FkAllSegmentsAndEeJacobian/" + c->name).c_str(), BM_Kdl_FkAllSegmentsAndEeJacobian, c.get());
-    benchmark::RegisterBenchmark(("BM_Ours_FkAllLinks/" + c->name).c_str(), BM_Ours_FkAllLinks, c.get());
-    benchmark::RegisterBenchmark(("BM_Kdl_FkAllSegments/" + c->name).c_str(), BM_Kdl_FkAllSegments, c.get());
-    benchmark::RegisterBenchmark(("BM_Ours_BatchFkJacobian1024/" + c->name).c_str(), BM_Ours_BatchFkJacobian1024, c.get());
+    benchmark::RegisterBenchmark(("BM_Ours_FkAllLinksAndEeJacobian/" + c->name).c_str(),
+                                 BM_Ours_FkAllLinksAndEeJacobian, c.get());
+    benchmark::RegisterBenchmark(("BM_Kdl_FkAllSegmentsAndEeJacobian/" + c->name).c_str(),
+                                 BM_Kdl_FkAllSegmentsAndEeJacobian, c.get());
+    benchmark::RegisterBenchmark(("BM_Ours_FkAllLinks/" + c->name).c_str(), BM_Ours_FkAllLinks,
+                                 c.get());
+    benchmark::RegisterBenchmark(("BM_Kdl_FkAllSegments/" + c->name).c_str(), BM_Kdl_FkAllSegments,
+                                 c.get());
+    benchmark::RegisterBenchmark(("BM_Ours_BatchFkJacobian1024/" + c->name).c_str(),
+                                 BM_Ours_BatchFkJacobian1024, c.get());
   }
   benchmark::Initialize(&argc, argv);
   RatioReporter reporter;

@@ -52,14 +52,23 @@ int main(int argc, char** argv) {
   double goal = 1.0;
   bool kitchen = false;
   for (int i = 1; i < argc; ++i) {
-    auto next = [&] { return i + 1 < argc ? argv[++i] : (std::fprintf(stderr, "missing value\n"), std::exit(2), ""); };
-    if (!std::strcmp(argv[i], "--repeats")) repeats = std::atoi(next());
-    else if (!std::strcmp(argv[i], "--batch")) batch = std::atoi(next());
-    else if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(next());
-    else if (!std::strcmp(argv[i], "--goal")) goal = std::atof(next());
-    else if (!std::strcmp(argv[i], "--kitchen")) kitchen = true;
+    auto next = [&] {
+      return i + 1 < argc ? argv[++i] : (std::fprintf(stderr, "missing value\n"), std::exit(2), "");
+    };
+    if (!std::strcmp(argv[i], "--repeats"))
+      repeats = std::atoi(next());
+    else if (!std::strcmp(argv[i], "--batch"))
+      batch = std::atoi(next());
+    else if (!std::strcmp(argv[i], "--threads"))
+      threads = std::atoi(next());
+    else if (!std::strcmp(argv[i], "--goal"))
+      goal = std::atof(next());
+    else if (!std::strcmp(argv[i], "--kitchen"))
+      kitchen = true;
     else {
-      std::fprintf(stderr, "usage: bench_plan [--repeats N] [--batch N] [--threads N] [--goal rad] [--kitchen]\n");
+      std::fprintf(
+          stderr,
+          "usage: bench_plan [--repeats N] [--batch N] [--threads N] [--goal rad] [--kitchen]\n");
       return 2;
     }
   }
@@ -88,8 +97,8 @@ int main(int argc, char** argv) {
   auto vkc = BuildVkc(MakeVkcRobot(*robot), object->tree, task);
   if (!vkc.ok()) return Fail(vkc.status());
   const Clock::time_point c0 = Clock::now();
-  auto ctx = BuildPlanningContext(std::make_shared<const Vkc>(*std::move(vkc)), *robot, scene ? &*scene : nullptr,
-                                  kitchen ? "wall_cabinet" : "");
+  auto ctx = BuildPlanningContext(std::make_shared<const Vkc>(*std::move(vkc)), *robot,
+                                  scene ? &*scene : nullptr, kitchen ? "wall_cabinet" : "");
   if (!ctx.ok()) return Fail(ctx.status());
   const double context_s = std::chrono::duration<double>(Clock::now() - c0).count();
   const PlanningContext& c = **ctx;
@@ -105,10 +114,12 @@ int main(int argc, char** argv) {
   o.max_pairs = 4;
   o.time_budget_s = 30.0;
   o.validation = validate::ValidationOptions::Strict();
-  std::printf("bench_plan: wall_cabinet door 0 -> %.2f rad, %s, %d DoF, %d spheres (%zu world), %d self pairs, "
-              "context %.2f s\n",
-              goal, kitchen ? "kitchen_basic" : "free space", c.vkc->num_dofs(), c.spheres->num_spheres,
-              c.world_spheres.size(), c.self->num_pairs(), context_s);
+  std::printf(
+      "bench_plan: wall_cabinet door 0 -> %.2f rad, %s, %d DoF, %d spheres (%zu world), %d self "
+      "pairs, "
+      "context %.2f s\n",
+      goal, kitchen ? "kitchen_basic" : "free space", c.vkc->num_dofs(), c.spheres->num_spheres,
+      c.world_spheres.size(), c.self->num_pairs(), context_s);
 
   std::vector<double> lat, ik, opt, val;
   int ok = 0;
@@ -129,10 +140,12 @@ int main(int argc, char** argv) {
                   (*r)[0].message.c_str());
     }
   }
-  std::printf("single (1 thread, %d runs): success %d/%d, latency median %.3f s, p95 %.3f s; median ik %.3f s, "
-              "trajopt %.3f s, validate %.3f s\n",
-              repeats, ok, repeats, Percentile(lat, 0.5), Percentile(lat, 0.95), Percentile(ik, 0.5),
-              Percentile(opt, 0.5), Percentile(val, 0.5));
+  std::printf(
+      "single (1 thread, %d runs): success %d/%d, latency median %.3f s, p95 %.3f s; median ik "
+      "%.3f s, "
+      "trajopt %.3f s, validate %.3f s\n",
+      repeats, ok, repeats, Percentile(lat, 0.5), Percentile(lat, 0.95), Percentile(ik, 0.5),
+      Percentile(opt, 0.5), Percentile(val, 0.5));
 
   if (batch > 0) {
     o.random_seed = 1000;
@@ -144,10 +157,14 @@ int main(int argc, char** argv) {
     if (!r.ok()) return Fail(r.status());
     int good = 0;
     std::vector<double> per;
-    for (const PlanResult& p : *r) good += p.status == PlanStatus::kSuccess, per.push_back(p.timings.total_s);
-    std::printf("batch (%d items, %d threads): %.2f s wall, %.2f plans/s, %.2f valid plans/s, success %d/%d, "
-                "per-item median %.3f s, p95 %.3f s\n",
-                batch, threads, s, batch / s, good / s, good, batch, Percentile(per, 0.5), Percentile(per, 0.95));
+    for (const PlanResult& p : *r)
+      good += p.status == PlanStatus::kSuccess, per.push_back(p.timings.total_s);
+    std::printf(
+        "batch (%d items, %d threads): %.2f s wall, %.2f plans/s, %.2f valid plans/s, success "
+        "%d/%d, "
+        "per-item median %.3f s, p95 %.3f s\n",
+        batch, threads, s, batch / s, good / s, good, batch, Percentile(per, 0.5),
+        Percentile(per, 0.95));
   }
   return 0;
 }

@@ -135,25 +135,44 @@ Args ParseArgs(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i];
     const char* v = argv[i + 1];
-    if (k == "--problems") a.problems = std::atoi(v);
-    else if (k == "--batch") a.batch = std::atoi(v);
-    else if (k == "--threads") a.threads = std::atoi(v);
-    else if (k == "--seeds") a.seeds = std::atoi(v);
-    else if (k == "--retry-seeds") a.retry_seeds = std::atoi(v);
-    else if (k == "--sigma") a.sigma = std::atof(v);
-    else if (k == "--retry-sigma") a.retry_sigma = std::atof(v);
-    else if (k == "--iters") a.iters = std::atoi(v);
-    else if (k == "--precheck") a.precheck = std::atoi(v) != 0;
-    else if (k == "--sphere-buffer") a.sphere_buffer = std::atof(v);
-    else if (k == "--validate-retry") a.validate_retry = std::atoi(v) != 0;
-    else if (k == "--ompl-time") a.ompl_time = std::atof(v);
-    else if (k == "--ompl-motion") a.ompl_motion = v;
-    else if (k == "--ompl-resolution") a.ompl_resolution = std::atof(v);
-    else if (k == "--val-res") a.val_res = std::atof(v);
-    else if (k == "--esdf-res") a.esdf_res = std::atof(v);
-    else if (k == "--seed") a.seed = static_cast<unsigned>(std::atoi(v));
-    else if (k == "--verbose") a.verbose = std::atoi(v) != 0;
-    else std::fprintf(stderr, "unknown option %s\n", k.c_str());
+    if (k == "--problems")
+      a.problems = std::atoi(v);
+    else if (k == "--batch")
+      a.batch = std::atoi(v);
+    else if (k == "--threads")
+      a.threads = std::atoi(v);
+    else if (k == "--seeds")
+      a.seeds = std::atoi(v);
+    else if (k == "--retry-seeds")
+      a.retry_seeds = std::atoi(v);
+    else if (k == "--sigma")
+      a.sigma = std::atof(v);
+    else if (k == "--retry-sigma")
+      a.retry_sigma = std::atof(v);
+    else if (k == "--iters")
+      a.iters = std::atoi(v);
+    else if (k == "--precheck")
+      a.precheck = std::atoi(v) != 0;
+    else if (k == "--sphere-buffer")
+      a.sphere_buffer = std::atof(v);
+    else if (k == "--validate-retry")
+      a.validate_retry = std::atoi(v) != 0;
+    else if (k == "--ompl-time")
+      a.ompl_time = std::atof(v);
+    else if (k == "--ompl-motion")
+      a.ompl_motion = v;
+    else if (k == "--ompl-resolution")
+      a.ompl_resolution = std::atof(v);
+    else if (k == "--val-res")
+      a.val_res = std::atof(v);
+    else if (k == "--esdf-res")
+      a.esdf_res = std::atof(v);
+    else if (k == "--seed")
+      a.seed = static_cast<unsigned>(std::atoi(v));
+    else if (k == "--verbose")
+      a.verbose = std::atoi(v) != 0;
+    else
+      std::fprintf(stderr, "unknown option %s\n", k.c_str());
   }
   return a;
 }
@@ -246,11 +265,14 @@ Setup MakeSetup(const std::string& assets, const Args& args) {
   s.world = TableScene();
   const std::vector<sdf::EsdfShape> shapes = s.world.ToEsdfShapes();
   s.esdf = std::make_shared<const sdf::Esdf>(
-      OrDie(sdf::BuildEsdf(shapes, Eigen::Vector3d(-1.1, -1.1, -0.5), Eigen::Vector3d(1.3, 1.1, 1.3), args.esdf_res),
+      OrDie(sdf::BuildEsdf(shapes, Eigen::Vector3d(-1.1, -1.1, -0.5),
+                           Eigen::Vector3d(1.3, 1.1, 1.3), args.esdf_res),
             "BuildEsdf"));
 
-  collision::SphereConfig sc = OrDie(collision::ReadCuroboSphereConfig(cfg.curobo_yaml), "sphere config");
-  sc.collision_sphere_buffer += args.sphere_buffer;  // cuRobo's collision_sphere_buffer (0 in the file)
+  collision::SphereConfig sc =
+      OrDie(collision::ReadCuroboSphereConfig(cfg.curobo_yaml), "sphere config");
+  sc.collision_sphere_buffer +=
+      args.sphere_buffer;  // cuRobo's collision_sphere_buffer (0 in the file)
   collision::SphereModelOptions so;
   so.skip_unknown_config_links = true;  // attached_object
   s.spheres = std::make_shared<const collision::SphereModel>(
@@ -261,11 +283,14 @@ Setup MakeSetup(const std::string& assets, const Args& args) {
       collision::BuildSelfCollisionModel(s.vkc->model, *s.spheres, &sc, {}, self_o));
   s.world_spheres = tasks::WorldSphereIndices(*s.vkc, *s.spheres);
   s.checker = std::make_unique<collision::ExactChecker>(
-      OrDie(collision::ExactChecker::Create(s.vkc->tree, s.vkc->model, s.world, &s.self->mask), "ExactChecker"));
+      OrDie(collision::ExactChecker::Create(s.vkc->tree, s.vkc->model, s.world, &s.self->mask),
+            "ExactChecker"));
 
   tasks::CollisionTermOptions co;
-  s.terms.push_back(std::make_shared<tasks::WorldCollisionTerm>(s.spheres, s.esdf, s.world_spheres, co));
-  s.terms.push_back(std::make_shared<tasks::SweptCollisionTerm>(s.spheres, s.esdf, s.world_spheres, co));
+  s.terms.push_back(
+      std::make_shared<tasks::WorldCollisionTerm>(s.spheres, s.esdf, s.world_spheres, co));
+  s.terms.push_back(
+      std::make_shared<tasks::SweptCollisionTerm>(s.spheres, s.esdf, s.world_spheres, co));
   s.terms.push_back(std::make_shared<tasks::SelfCollisionTerm>(s.spheres, s.self, co));
   return s;
 }
@@ -274,8 +299,8 @@ struct Problem {
   Eigen::VectorXd start, goal;
 };
 
-std::vector<Problem> MakeProblems(const Setup& s, int count, unsigned seed, const collision::MotionCheckOptions& mo,
-                                  int* samples_drawn) {
+std::vector<Problem> MakeProblems(const Setup& s, int count, unsigned seed,
+                                  const collision::MotionCheckOptions& mo, int* samples_drawn) {
   const Model& m = s.vkc->model;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -297,8 +322,8 @@ std::vector<Problem> MakeProblems(const Setup& s, int count, unsigned seed, cons
 }
 
 // The independent check of the header comment. path: n × K.
-bool ValidPath(const Setup& s, const Problem& p, const Eigen::MatrixXd& path, const collision::MotionCheckOptions& mo,
-               Data& data, std::string* why = nullptr) {
+bool ValidPath(const Setup& s, const Problem& p, const Eigen::MatrixXd& path,
+               const collision::MotionCheckOptions& mo, Data& data, std::string* why = nullptr) {
   const Model& m = s.vkc->model;
   if (path.rows() != m.num_dofs || path.cols() < 2) return false;
   if ((path.col(0) - p.start).cwiseAbs().maxCoeff() > 1e-6) return false;
@@ -309,13 +334,15 @@ bool ValidPath(const Setup& s, const Problem& p, const Eigen::MatrixXd& path, co
     }
   }
   for (int k = 0; k + 1 < path.cols(); ++k) {
-    const collision::MotionCheckResult r = s.checker->CheckMotion(path.col(k), path.col(k + 1), data, mo);
+    const collision::MotionCheckResult r =
+        s.checker->CheckMotion(path.col(k), path.col(k + 1), data, mo);
     if (r.in_collision || r.step_limited) {
       if (why != nullptr) {
-        *why = r.step_limited ? "step limited"
-                              : "segment " + std::to_string(k) + " tau " + std::to_string(r.tau) + ": " +
-                                    r.contact.pair.link_a_name + " vs " + r.contact.pair.name_b + " depth " +
-                                    std::to_string(r.contact.penetration_depth);
+        *why = r.step_limited
+                   ? "step limited"
+                   : "segment " + std::to_string(k) + " tau " + std::to_string(r.tau) + ": " +
+                         r.contact.pair.link_a_name + " vs " + r.contact.pair.name_b + " depth " +
+                         std::to_string(r.contact.penetration_depth);
       }
       return false;
     }
@@ -331,13 +358,16 @@ double SpherePenetration(const Setup& s, const Eigen::VectorXd& q) {
   double worst = -1.0;
   const double* c = ws.centers_W.data();
   for (const int i : s.world_spheres) {
-    worst = std::max(worst, s.spheres->radius[i] - s.esdf->Distance(Eigen::Vector3d(c[3 * i], c[3 * i + 1], c[3 * i + 2])));
+    worst = std::max(worst, s.spheres->radius[i] - s.esdf->Distance(Eigen::Vector3d(
+                                                       c[3 * i], c[3 * i + 1], c[3 * i + 2])));
   }
   for (int k = 0; k < s.self->num_pairs(); ++k) {
     const int i = s.self->pair_a[k], j = s.self->pair_b[k];
     const double d = (Eigen::Vector3d(c[3 * i], c[3 * i + 1], c[3 * i + 2]) -
-                      Eigen::Vector3d(c[3 * j], c[3 * j + 1], c[3 * j + 2])).norm();
-    worst = std::max(worst, s.spheres->radius[i] + s.spheres->radius[j] + s.self->pair_buffer[k] - d);
+                      Eigen::Vector3d(c[3 * j], c[3 * j + 1], c[3 * j + 2]))
+                         .norm();
+    worst =
+        std::max(worst, s.spheres->radius[i] + s.spheres->radius[j] + s.self->pair_buffer[k] - d);
   }
   return worst;
 }
@@ -355,7 +385,8 @@ struct Outcome {
 struct Stats {
   std::vector<double> ms, ms_valid;
   int planner_ok = 0, valid = 0, retried = 0, runs = 0;
-  int feasible_runs = 0, feasible_valid = 0;  // problems whose start and goal clear the sphere model
+  int feasible_runs = 0,
+      feasible_valid = 0;  // problems whose start and goal clear the sphere model
   void Add(const Outcome& o, bool sphere_feasible) {
     feasible_runs += sphere_feasible;
     feasible_valid += sphere_feasible && o.valid;
@@ -378,9 +409,9 @@ trajopt::TrajoptOptions TrajoptBase(const Setup& s) {
 }
 
 // Plans problems[i] for i in `which` (one call), then retries the failures.
-std::vector<Outcome> PlanTrajopt(const Setup& s, const std::vector<Problem>& problems, const std::vector<int>& which,
-                                 const Args& args, int threads, uint64_t random_seed,
-                                 const collision::MotionCheckOptions& mo) {
+std::vector<Outcome> PlanTrajopt(const Setup& s, const std::vector<Problem>& problems,
+                                 const std::vector<int>& which, const Args& args, int threads,
+                                 uint64_t random_seed, const collision::MotionCheckOptions& mo) {
   trajopt::TrajoptOptions o = TrajoptBase(s);
   o.num_threads = threads;
   o.num_seeds = args.seeds;
@@ -395,24 +426,29 @@ std::vector<Outcome> PlanTrajopt(const Setup& s, const std::vector<Problem>& pro
   std::vector<trajopt::TrajoptProblem> tp;
   for (size_t k = 0; k < which.size(); ++k) {
     const Problem& p = problems[which[k]];
-    if (args.precheck && (SpherePenetration(s, p.start) > 0.0 || SpherePenetration(s, p.goal) > 0.0)) continue;
+    if (args.precheck &&
+        (SpherePenetration(s, p.start) > 0.0 || SpherePenetration(s, p.goal) > 0.0))
+      continue;
     posed.push_back(static_cast<int>(k));
     tp.push_back(trajopt::TrajoptProblem::ToConfiguration(p.start, p.goal));
   }
-  std::vector<trajopt::TrajoptResult> r = OrDie(trajopt::OptimizeTrajectories(*s.vkc, tp, o), "OptimizeTrajectories");
+  std::vector<trajopt::TrajoptResult> r =
+      OrDie(trajopt::OptimizeTrajectories(*s.vkc, tp, o), "OptimizeTrajectories");
   // Retry set: optimizer failures and (validate_retry) successes that the
   // exact check rejects — the service's plan-then-validate loop.
   std::vector<int> failed;
   Data vdata(s.vkc->model);
   for (size_t k = 0; k < r.size(); ++k) {
     const bool ok = r[k].outcome == trajopt::TrajoptOutcome::kSuccess &&
-                    (!args.validate_retry || ValidPath(s, problems[which[posed[k]]], r[k].waypoints, mo, vdata));
+                    (!args.validate_retry ||
+                     ValidPath(s, problems[which[posed[k]]], r[k].waypoints, mo, vdata));
     if (!ok) failed.push_back(static_cast<int>(k));
   }
   if (args.verbose) {
     for (size_t k = 0; k < r.size(); ++k) {
-      std::printf("  [%d] %s seeds %d iters %d %.1f ms: %s\n", which[posed[k]], std::string(TrajoptOutcomeName(r[k].outcome)).c_str(),
-                  r[k].seeds_tried, r[k].total_iterations, 1e3 * r[k].solve_time_s, r[k].message.c_str());
+      std::printf("  [%d] %s seeds %d iters %d %.1f ms: %s\n", which[posed[k]],
+                  std::string(TrajoptOutcomeName(r[k].outcome)).c_str(), r[k].seeds_tried,
+                  r[k].total_iterations, 1e3 * r[k].solve_time_s, r[k].message.c_str());
     }
   }
   std::vector<bool> retried(r.size(), false);
@@ -441,7 +477,8 @@ std::vector<Outcome> PlanTrajopt(const Setup& s, const std::vector<Problem>& pro
     o.num_seeds = args.retry_seeds;
     o.seed_perturbation = args.retry_sigma;
     o.random_seed = random_seed ^ 0x9e3779b97f4a7c15ull;
-    std::vector<trajopt::TrajoptResult> r2 = OrDie(trajopt::OptimizeTrajectories(*s.vkc, again, o), "retry");
+    std::vector<trajopt::TrajoptResult> r2 =
+        OrDie(trajopt::OptimizeTrajectories(*s.vkc, again, o), "retry");
     for (size_t j = 0; j < failed.size(); ++j) {
       r[failed[j]] = std::move(r2[j]);
       retried[failed[j]] = true;
@@ -470,15 +507,20 @@ class ExactMotionValidator final : public ob::MotionValidator {
  public:
   ExactMotionValidator(const ob::SpaceInformationPtr& si, const collision::ExactChecker* checker,
                        collision::MotionCheckOptions options)
-      : ob::MotionValidator(si), checker_(checker), options_(options), data_(checker->model()),
-        q0_(checker->model().num_dofs), q1_(checker->model().num_dofs) {}
+      : ob::MotionValidator(si),
+        checker_(checker),
+        options_(options),
+        data_(checker->model()),
+        q0_(checker->model().num_dofs),
+        q1_(checker->model().num_dofs) {}
 
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     const collision::MotionCheckResult r = Run(s1, s2);
     (r.in_collision ? invalid_ : valid_)++;
     return !r.in_collision;
   }
-  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override {
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
     const collision::MotionCheckResult r = Run(s1, s2);
     if (!r.in_collision) {
       ++valid_;
@@ -487,7 +529,8 @@ class ExactMotionValidator final : public ob::MotionValidator {
     ++invalid_;
     // The sample before the first colliding one was free.
     const double tau = std::max(0.0, r.tau - 1.0 / std::max(1, r.num_steps));
-    if (last_valid.first != nullptr) si_->getStateSpace()->interpolate(s1, s2, tau, last_valid.first);
+    if (last_valid.first != nullptr)
+      si_->getStateSpace()->interpolate(s1, s2, tau, last_valid.first);
     last_valid.second = tau;
     return false;
   }
@@ -579,8 +622,8 @@ class OmplPlanner {
 void PrintRow(const char* name, const Stats& st) {
   std::printf("%-8s %6d %9.1f%% %8.1f%% %11.1f%% %10.2f %10.2f %13.2f %8d\n", name, st.runs,
               100.0 * st.planner_ok / st.runs, 100.0 * st.valid / st.runs,
-              100.0 * st.feasible_valid / std::max(1, st.feasible_runs), Percentile(st.ms, 0.5), Percentile(st.ms, 0.95),
-              Percentile(st.ms_valid, 0.5), st.retried);
+              100.0 * st.feasible_valid / std::max(1, st.feasible_runs), Percentile(st.ms, 0.5),
+              Percentile(st.ms, 0.95), Percentile(st.ms_valid, 0.5), st.retried);
 }
 
 }  // namespace
@@ -590,12 +633,16 @@ int main(int argc, char** argv) {
   const char* env = std::getenv("AUTOMOMA_SHARED_ASSETS");
   const std::string assets = env && *env ? env : AUTOMOMA_SHARED_ASSETS_DIR;
   if (!std::filesystem::exists(assets + "/franka_panda_curobo/franka_panda.urdf")) {
-    std::printf("bench_plan_franka: skipped, %s/franka_panda_curobo/franka_panda.urdf not found "
-                "(set AUTOMOMA_SHARED_ASSETS)\n", assets.c_str());
+    std::printf(
+        "bench_plan_franka: skipped, %s/franka_panda_curobo/franka_panda.urdf not found "
+        "(set AUTOMOMA_SHARED_ASSETS)\n",
+        assets.c_str());
     return 0;
   }
 #if !AUTOMOMA_HAVE_OMPL
-  std::printf("bench_plan_franka: built without OMPL (install libompl-dev and reconfigure); only trajopt runs\n");
+  std::printf(
+      "bench_plan_franka: built without OMPL (install libompl-dev and reconfigure); only trajopt "
+      "runs\n");
 #else
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   ompl::RNG::setSeed(args.seed);
@@ -605,29 +652,38 @@ int main(int argc, char** argv) {
   collision::MotionCheckOptions mo;
   mo.resolution = args.val_res;
   int drawn = 0;
-  const std::vector<Problem> problems = MakeProblems(s, std::max(args.problems, args.batch), args.seed, mo, &drawn);
+  const std::vector<Problem> problems =
+      MakeProblems(s, std::max(args.problems, args.batch), args.seed, mo, &drawn);
   const double setup_s = std::chrono::duration<double>(Clock::now() - t_setup).count();
   int infeasible_for_spheres = 0;
   std::vector<bool> sphere_feasible(problems.size());
   for (size_t i = 0; i < problems.size(); ++i) {
-    const double a = SpherePenetration(s, problems[i].start), b = SpherePenetration(s, problems[i].goal);
+    const double a = SpherePenetration(s, problems[i].start),
+                 b = SpherePenetration(s, problems[i].goal);
     sphere_feasible[i] = a <= 0.0 && b <= 0.0;
     infeasible_for_spheres += !sphere_feasible[i];
-    if (args.verbose) std::printf("  problem %zu: sphere penetration start %.4f goal %.4f m\n", i, a, b);
+    if (args.verbose)
+      std::printf("  problem %zu: sphere penetration start %.4f goal %.4f m\n", i, a, b);
   }
-  std::printf("Franka (7 DoF, fingers locked), %zu world shapes, ESDF %.0f mm, %d spheres, %d self pairs, "
-              "%d exact self geometry pairs\n",
-              s.world.elements.size(), 1e3 * args.esdf_res, s.spheres->num_spheres, s.self->num_pairs(),
-              s.checker->num_self_pairs());
-  std::printf("%zu problems (seed %u; %d configurations drawn for them, free by ExactChecker; straight line collides); "
-              "%d with a start or goal that penetrates the sphere model; setup %.1f s\n",
-              problems.size(), args.seed, drawn, infeasible_for_spheres, setup_s);
-  std::printf("trajopt: T = 32, dt = 0.15 s, banded LM %d iterations, %d seeds (sigma %.2f), retry with %d "
-              "(sigma %.2f), sphere precheck %s, validate-retry %s, sphere buffer %.1f mm; ompl: RRTConnect, %.1f s limit, simplifySolution, motion validator %s",
-              args.iters, args.seeds, args.sigma, args.retry_seeds, args.retry_sigma, args.precheck ? "on" : "off",
-              args.validate_retry ? "on" : "off", 1e3 * args.sphere_buffer,
-              args.ompl_time, args.ompl_motion.c_str());
-  if (args.ompl_motion != "exact") std::printf(" (resolution %.4f of the extent)", args.ompl_resolution);
+  std::printf(
+      "Franka (7 DoF, fingers locked), %zu world shapes, ESDF %.0f mm, %d spheres, %d self pairs, "
+      "%d exact self geometry pairs\n",
+      s.world.elements.size(), 1e3 * args.esdf_res, s.spheres->num_spheres, s.self->num_pairs(),
+      s.checker->num_self_pairs());
+  std::printf(
+      "%zu problems (seed %u; %d configurations drawn for them, free by ExactChecker; straight "
+      "line collides); "
+      "%d with a start or goal that penetrates the sphere model; setup %.1f s\n",
+      problems.size(), args.seed, drawn, infeasible_for_spheres, setup_s);
+  std::printf(
+      "trajopt: T = 32, dt = 0.15 s, banded LM %d iterations, %d seeds (sigma %.2f), retry with %d "
+      "(sigma %.2f), sphere precheck %s, validate-retry %s, sphere buffer %.1f mm; ompl: "
+      "RRTConnect, %.1f s limit, simplifySolution, motion validator %s",
+      args.iters, args.seeds, args.sigma, args.retry_seeds, args.retry_sigma,
+      args.precheck ? "on" : "off", args.validate_retry ? "on" : "off", 1e3 * args.sphere_buffer,
+      args.ompl_time, args.ompl_motion.c_str());
+  if (args.ompl_motion != "exact")
+    std::printf(" (resolution %.4f of the extent)", args.ompl_resolution);
   std::printf("; validation CheckMotion %.0f mm\n\n", 1e3 * args.val_res);
 
   Data data(s.vkc->model);
@@ -640,7 +696,8 @@ int main(int argc, char** argv) {
     Outcome o = PlanTrajopt(s, problems, {i}, args, 1, 1000 + i, mo)[0];
     std::string why;
     o.valid = o.planner_ok && ValidPath(s, problems[i], o.path, mo, data, &why);
-    if (args.verbose && o.planner_ok && !o.valid) std::printf("  problem %d: trajopt path invalid: %s\n", i, why.c_str());
+    if (args.verbose && o.planner_ok && !o.valid)
+      std::printf("  problem %d: trajopt path invalid: %s\n", i, why.c_str());
     if (o.valid && o.samples.cols() >= 2) {
       ++spline_checked;
       spline_valid += ValidPath(s, problems[i], o.samples, mo, data);
@@ -659,35 +716,42 @@ int main(int argc, char** argv) {
     }
   }
 #endif
-  std::printf("single problems, 1 thread (latency over all problems; success = valid paths only)\n");
-  std::printf("%-8s %6s %10s %9s %12s %10s %10s %13s %8s\n", "planner", "runs", "reported", "valid", "valid_feas",
-              "median_ms", "p95_ms", "median_ok_ms", "retried");
+  std::printf(
+      "single problems, 1 thread (latency over all problems; success = valid paths only)\n");
+  std::printf("%-8s %6s %10s %9s %12s %10s %10s %13s %8s\n", "planner", "runs", "reported", "valid",
+              "valid_feas", "median_ms", "p95_ms", "median_ok_ms", "retried");
   PrintRow("trajopt", ours);
   if (peer.runs > 0) PrintRow("ompl", peer);
   std::printf("valid_feas: among the %d problems whose start and goal clear the sphere model\n",
               ours.feasible_runs);
-  std::printf("trajopt's time-scaled spline (resampled at 20 ms) also valid: %d of %d valid plans\n", spline_valid,
-              spline_checked);
+  std::printf(
+      "trajopt's time-scaled spline (resampled at 20 ms) also valid: %d of %d valid plans\n",
+      spline_valid, spline_checked);
   std::printf("waypoints per valid path: trajopt %.1f, ompl %.1f (after simplification)\n",
               ours_wp / std::max(1, ours.valid), peer_wp / std::max(1, peer.valid));
   if (peer.runs > 0) {
     std::printf("ratio ompl / trajopt: median %.2fx, p95 %.2fx; success %.1f%% vs %.1f%%\n",
-                Percentile(peer.ms, 0.5) / Percentile(ours.ms, 0.5), Percentile(peer.ms, 0.95) / Percentile(ours.ms, 0.95),
+                Percentile(peer.ms, 0.5) / Percentile(ours.ms, 0.5),
+                Percentile(peer.ms, 0.95) / Percentile(ours.ms, 0.95),
                 100.0 * peer.valid / peer.runs, 100.0 * ours.valid / ours.runs);
   }
   if (peer.runs > 0) {
     std::printf("ratio ompl / trajopt, median over valid plans only: %.2fx\n",
                 Percentile(peer.ms_valid, 0.5) / Percentile(ours.ms_valid, 0.5));
   }
-  std::printf("vs cuRobo's reported 31 ms median at 99.85%% (workstation GPU, its own benchmark), median over valid "
-              "plans: trajopt %.2fx, ompl %.2fx\n",
-              Percentile(ours.ms_valid, 0.5) / 31.0, peer.runs > 0 ? Percentile(peer.ms_valid, 0.5) / 31.0 : std::nan(""));
+  std::printf(
+      "vs cuRobo's reported 31 ms median at 99.85%% (workstation GPU, its own benchmark), median "
+      "over valid "
+      "plans: trajopt %.2fx, ompl %.2fx\n",
+      Percentile(ours.ms_valid, 0.5) / 31.0,
+      peer.runs > 0 ? Percentile(peer.ms_valid, 0.5) / 31.0 : std::nan(""));
 
   // ---- Batch.
   const int nb = std::min<int>(args.batch, static_cast<int>(problems.size()));
   std::vector<int> which(nb);
   for (int i = 0; i < nb; ++i) which[i] = i;
-  std::printf("\nbatch of %d problems, %d threads (wall time of the whole batch)\n", nb, args.threads);
+  std::printf("\nbatch of %d problems, %d threads (wall time of the whole batch)\n", nb,
+              args.threads);
   {
     const auto t0 = Clock::now();
     std::vector<Outcome> r = PlanTrajopt(s, problems, which, args, args.threads, 77, mo);
@@ -697,8 +761,8 @@ int main(int argc, char** argv) {
       ok += r[i].planner_ok;
       valid += r[i].planner_ok && ValidPath(s, problems[i], r[i].path, mo, data);
     }
-    std::printf("  trajopt  %8.1f ms  %6.1f plans/s  reported %d/%d  valid %d/%d\n", 1e3 * wall, nb / wall, ok, nb,
-                valid, nb);
+    std::printf("  trajopt  %8.1f ms  %6.1f plans/s  reported %d/%d  valid %d/%d\n", 1e3 * wall,
+                nb / wall, ok, nb, valid, nb);
 #if AUTOMOMA_HAVE_OMPL
     const double ours_wall = wall;
     std::vector<Outcome> pr(nb);
@@ -718,8 +782,8 @@ int main(int argc, char** argv) {
       pok += pr[i].planner_ok;
       pvalid += pr[i].planner_ok && ValidPath(s, problems[i], pr[i].path, mo, data);
     }
-    std::printf("  ompl     %8.1f ms  %6.1f plans/s  reported %d/%d  valid %d/%d\n", 1e3 * pwall, nb / pwall, pok, nb,
-                pvalid, nb);
+    std::printf("  ompl     %8.1f ms  %6.1f plans/s  reported %d/%d  valid %d/%d\n", 1e3 * pwall,
+                nb / pwall, pok, nb, pvalid, nb);
     std::printf("  ratio ompl / trajopt batch wall time: %.2fx\n", pwall / ours_wall);
 #endif
   }

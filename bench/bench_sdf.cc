@@ -43,29 +43,31 @@ Eigen::Isometry3d At(double x, double y, double z, double yaw = 0.0) {
 std::vector<EsdfShape> Kitchen() {
   std::vector<EsdfShape> s;
   auto add = [&](const Geometry& g, const Eigen::Isometry3d& X) { s.push_back({g, X, nullptr}); };
-  add(Box(5.0, 5.0, 0.1), At(0, 0, -0.03));                    // floor
-  add(Box(5.0, 0.12, 2.7), At(0, 2.4, 1.35));                  // back wall
-  add(Box(0.12, 5.0, 2.7), At(-2.4, 0, 1.35));                 // left wall
-  add(Box(0.12, 3.0, 2.7), At(2.4, -1.0, 1.35));               // right wall (door gap)
-  for (int i = 0; i < 4; ++i) add(Box(0.6, 0.62, 0.88), At(-1.8 + 0.61 * i, 2.0, 0.44));  // counters
-  add(Box(2.5, 0.66, 0.04), At(-0.9, 2.0, 0.9));               // worktop
-  for (int i = 0; i < 3; ++i) add(Box(0.6, 0.35, 0.7), At(-1.8 + 0.61 * i, 2.15, 1.85));  // wall cabinets
-  add(Box(0.62, 2.0, 0.88), At(-2.0, 0.4, 0.44));              // side counter run
-  add(Box(0.9, 1.8, 0.92), At(0.6, 0.2, 0.46, 0.1));           // island
-  add(Box(0.7, 0.7, 1.9), At(1.9, 2.0, 0.95));                 // fridge
-  add(Box(1.4, 0.85, 0.04), At(0.5, -1.5, 0.74, 0.3));         // table top
+  add(Box(5.0, 5.0, 0.1), At(0, 0, -0.03));       // floor
+  add(Box(5.0, 0.12, 2.7), At(0, 2.4, 1.35));     // back wall
+  add(Box(0.12, 5.0, 2.7), At(-2.4, 0, 1.35));    // left wall
+  add(Box(0.12, 3.0, 2.7), At(2.4, -1.0, 1.35));  // right wall (door gap)
+  for (int i = 0; i < 4; ++i)
+    add(Box(0.6, 0.62, 0.88), At(-1.8 + 0.61 * i, 2.0, 0.44));  // counters
+  add(Box(2.5, 0.66, 0.04), At(-0.9, 2.0, 0.9));                // worktop
+  for (int i = 0; i < 3; ++i)
+    add(Box(0.6, 0.35, 0.7), At(-1.8 + 0.61 * i, 2.15, 1.85));  // wall cabinets
+  add(Box(0.62, 2.0, 0.88), At(-2.0, 0.4, 0.44));               // side counter run
+  add(Box(0.9, 1.8, 0.92), At(0.6, 0.2, 0.46, 0.1));            // island
+  add(Box(0.7, 0.7, 1.9), At(1.9, 2.0, 0.95));                  // fridge
+  add(Box(1.4, 0.85, 0.04), At(0.5, -1.5, 0.74, 0.3));          // table top
   for (int i = 0; i < 4; ++i) {                                 // table legs
     const double sx = (i & 1) ? 0.62 : -0.62, sy = (i & 2) ? 0.36 : -0.36;
     const Eigen::Vector3d p = At(0.5, -1.5, 0, 0.3) * Eigen::Vector3d(sx, sy, 0.36);
     add(Cylinder(0.025, 0.72), At(p.x(), p.y(), p.z()));
   }
-  for (int c = 0; c < 2; ++c) {                                 // chairs
+  for (int c = 0; c < 2; ++c) {  // chairs
     const double x = -0.3 + 1.6 * c, yaw = c == 0 ? 0.2 : -2.9;
     add(Box(0.45, 0.45, 0.04), At(x, -1.6, 0.45, yaw));
     add(Box(0.45, 0.04, 0.5), At(x, -1.6, 0.45, yaw) * At(0, -0.21, 0.25));
     add(Cylinder(0.02, 0.45), At(x, -1.6, 0.225));
   }
-  add(Cylinder(0.18, 0.65), At(-0.8, -0.4, 0.325));            // stool
+  add(Cylinder(0.18, 0.65), At(-0.8, -0.4, 0.325));  // stool
   return s;
 }
 
@@ -85,8 +87,8 @@ void BM_BuildEsdf_Kitchen250(benchmark::State& state) {
   }
   state.counters["voxels"] = static_cast<double>(voxels);
   state.counters["shapes"] = static_cast<double>(shapes.size());
-  state.counters["voxels/s"] =
-      benchmark::Counter(static_cast<double>(voxels), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["voxels/s"] = benchmark::Counter(static_cast<double>(voxels),
+                                                  benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_BuildEsdf_Kitchen250)
     ->ArgName("threads")

@@ -94,13 +94,15 @@ double Percentile(std::vector<double> v, double p) {
 }
 
 template <typename Request, typename Response>
-Row Measure(const std::string& address, const std::string& mode, int clients, const std::vector<Request>& requests,
-            const Args& args,
-            grpc::Status (automoma::v1::Planner::Stub::*method)(grpc::ClientContext*, const Request&, Response*)) {
+Row Measure(const std::string& address, const std::string& mode, int clients,
+            const std::vector<Request>& requests, const Args& args,
+            grpc::Status (automoma::v1::Planner::Stub::*method)(grpc::ClientContext*,
+                                                                const Request&, Response*)) {
   std::vector<std::vector<double>> latencies(clients);
   std::vector<int64_t> goals(clients, 0), errors(clients, 0), solved(clients, 0);
   const auto start = Clock::now();
-  const auto stop = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(args.duration_s));
+  const auto stop = start + std::chrono::duration_cast<Clock::duration>(
+                                std::chrono::duration<double>(args.duration_s));
   std::vector<std::thread> threads;
   for (int c = 0; c < clients; ++c) {
     threads.emplace_back([&, c] {
@@ -109,7 +111,8 @@ Row Measure(const std::string& address, const std::string& mode, int clients, co
         const auto& request = requests[k % requests.size()];
         const auto t0 = Clock::now();
         auto response = client.Call(client.stub(), method, request);
-        latencies[c].push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+        latencies[c].push_back(
+            std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
         if (!response.ok()) {
           ++errors[c];
           continue;
@@ -144,15 +147,20 @@ int main(int argc, char** argv) {
   Args args;
   if (!ParseArgs(argc, argv, args)) {
     std::fprintf(stderr,
-                 "usage: bench_service [--clients 1,4,16,64] [--duration-s S] [--seeds N] [--goals-per-call G] "
-                 "[--threads T] [--batch-wait-us W] [--plan] [--plan-clients 1,2,4] [--address HOST:PORT]\n");
+                 "usage: bench_service [--clients 1,4,16,64] [--duration-s S] [--seeds N] "
+                 "[--goals-per-call G] "
+                 "[--threads T] [--batch-wait-us W] [--plan] [--plan-clients 1,2,4] [--address "
+                 "HOST:PORT]\n");
     return 2;
   }
-  const std::string robot_yaml = std::string(AUTOMOMA_SOURCE_DIR) + "/configs/robots/summit_franka.yaml";
+  const std::string robot_yaml =
+      std::string(AUTOMOMA_SOURCE_DIR) + "/configs/robots/summit_franka.yaml";
   auto config = automoma::ReadRobotConfigFile(robot_yaml);
-  if (!config.ok()) return std::fprintf(stderr, "%s\n", std::string(config.status().message()).c_str()), 1;
+  if (!config.ok())
+    return std::fprintf(stderr, "%s\n", std::string(config.status().message()).c_str()), 1;
   auto robot = automoma::AssembleRobot(*config);
-  if (!robot.ok()) return std::fprintf(stderr, "%s\n", std::string(robot.status().message()).c_str()), 1;
+  if (!robot.ok())
+    return std::fprintf(stderr, "%s\n", std::string(robot.status().message()).c_str()), 1;
 
   // Reachable targets: TCP poses at random configurations (fixed seed).
   const automoma::Model& model = robot->model;
@@ -181,7 +189,8 @@ int main(int argc, char** argv) {
     std::vector<automoma::v1::SolveIkRequest> requests;
     for (size_t k = 0; k + args.goals_per_call <= targets.size(); k += args.goals_per_call) {
       std::vector<automoma::IkGoalSpec> goals;
-      for (int g = 0; g < args.goals_per_call; ++g) goals.push_back({.link = "panda_tcp", .X_WL = targets[k + g]});
+      for (int g = 0; g < args.goals_per_call; ++g)
+        goals.push_back({.link = "panda_tcp", .X_WL = targets[k + g]});
       automoma::v1::IkOptions options;
       options.set_num_seeds(args.seeds);
       options.set_random_seed(k);
@@ -195,7 +204,8 @@ int main(int argc, char** argv) {
     if (!args.plan) return true;
     // Plan: the wall-cabinet door (front_center grasp, cabinet at (1.1, 0, 0.9)) from 0 to 0.8 rad, free space.
     automoma::v1::LoadObjectRequest load;
-    load.mutable_config()->set_path(std::string(AUTOMOMA_SOURCE_DIR) + "/configs/objects/wall_cabinet.yaml");
+    load.mutable_config()->set_path(std::string(AUTOMOMA_SOURCE_DIR) +
+                                    "/configs/objects/wall_cabinet.yaml");
     auto object = client.Call(client.stub(), &automoma::v1::Planner::Stub::LoadObject, load);
     if (!object.ok()) return false;
     automoma::v1::BuildVkcRequest build;
@@ -222,7 +232,8 @@ int main(int argc, char** argv) {
       plans.push_back(plan);
     }
     const auto plan_method = &automoma::v1::Planner::Stub::Plan;
-    (void)Measure(address, mode, 1, plans, Args{.duration_s = 0.5}, plan_method);  // builds the planning context
+    (void)Measure(address, mode, 1, plans, Args{.duration_s = 0.5},
+                  plan_method);  // builds the planning context
     for (int c : args.plan_clients) {
       Row row = Measure(address, mode, c, plans, args, plan_method);
       row.mode += " (Plan)";
@@ -235,10 +246,13 @@ int main(int argc, char** argv) {
     if (!run_against(args.address, "external")) return 1;
   } else {
     for (const char* batching : {"on", "off"}) {
-      std::vector<std::string> flags = {"--config", std::string(AUTOMOMA_SOURCE_DIR) + "/configs/server.yaml",
-                                        "--threads", std::to_string(args.threads), "--batching", batching,
-                                        "--log-level", "warning"};
-      if (args.batch_wait_us >= 0) flags.insert(flags.end(), {"--batch-wait-us", std::to_string(args.batch_wait_us)});
+      std::vector<std::string> flags = {
+          "--config",    std::string(AUTOMOMA_SOURCE_DIR) + "/configs/server.yaml",
+          "--threads",   std::to_string(args.threads),
+          "--batching",  batching,
+          "--log-level", "warning"};
+      if (args.batch_wait_us >= 0)
+        flags.insert(flags.end(), {"--batch-wait-us", std::to_string(args.batch_wait_us)});
       automoma::testing::ServerProcess server(flags);
       if (!server.started()) {
         std::fprintf(stderr, "server: %s\n", server.error().c_str());
@@ -248,16 +262,19 @@ int main(int argc, char** argv) {
     }
   }
 
-  std::printf("SolveIk, summit_franka TCP pose goals, %d seeds/goal, %d goal(s)/call, %.1f s per row, server threads %d, "
-              "batch wait %s us\n",
-              args.seeds, args.goals_per_call, args.duration_s, args.threads,
-              args.batch_wait_us >= 0 ? std::to_string(args.batch_wait_us).c_str() : "the server default (0)");
+  std::printf(
+      "SolveIk, summit_franka TCP pose goals, %d seeds/goal, %d goal(s)/call, %.1f s per row, "
+      "server threads %d, "
+      "batch wait %s us\n",
+      args.seeds, args.goals_per_call, args.duration_s, args.threads,
+      args.batch_wait_us >= 0 ? std::to_string(args.batch_wait_us).c_str()
+                              : "the server default (0)");
   std::printf("| mode | clients | calls | items/s | p50 ms | p99 ms | solved | errors |\n");
   std::printf("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
   for (const Row& r : rows) {
-    std::printf("| %s | %d | %lld | %.0f | %.2f | %.2f | %.1f %% | %lld |\n", r.mode.c_str(), r.clients,
-                static_cast<long long>(r.calls), r.goals / r.seconds, r.p50_ms, r.p99_ms, 100.0 * r.success,
-                static_cast<long long>(r.errors));
+    std::printf("| %s | %d | %lld | %.0f | %.2f | %.2f | %.1f %% | %lld |\n", r.mode.c_str(),
+                r.clients, static_cast<long long>(r.calls), r.goals / r.seconds, r.p50_ms, r.p99_ms,
+                100.0 * r.success, static_cast<long long>(r.errors));
   }
   return 0;
 }

@@ -55,8 +55,8 @@ double Percentile(std::vector<double> v, double p) {
   return v[lo] + (idx - lo) * (v[hi] - v[lo]);
 }
 
-bool IndependentlyValid(const Vkc& vkc, const Eigen::Isometry3d& X_WO, int body, const Eigen::MatrixXd& X,
-                        double* worst_mm) {
+bool IndependentlyValid(const Vkc& vkc, const Eigen::Isometry3d& X_WO, int body,
+                        const Eigen::MatrixXd& X, double* worst_mm) {
   Data data(vkc.model);
   bool ok = true;
   for (int t = 0; t < X.cols(); ++t) {
@@ -66,7 +66,8 @@ bool IndependentlyValid(const Vkc& vkc, const Eigen::Isometry3d& X_WO, int body,
     const double th = Eigen::AngleAxisd(P.linear().transpose() * X_WO.linear()).angle();
     *worst_mm = std::max(*worst_mm, 1e3 * d);
     ok &= d <= 1e-3 && th <= 0.01;
-    for (int i = 0; i < vkc.num_dofs(); ++i) ok &= X(i, t) >= vkc.model.lower[i] && X(i, t) <= vkc.model.upper[i];
+    for (int i = 0; i < vkc.num_dofs(); ++i)
+      ok &= X(i, t) >= vkc.model.lower[i] && X(i, t) <= vkc.model.upper[i];
   }
   return ok;
 }
@@ -86,8 +87,10 @@ int main(int argc, char** argv) {
   Eigen::Isometry3d X_WO;
   RobotDescription robot;
   std::string fixed_link;
-  for (unsigned seed = 1; static_cast<int>(problems.size()) < num_problems && seed < 10u * num_problems; ++seed) {
-    auto s = testing::MakeScenario(AUTOMOMA_SOURCE_DIR, "wall_cabinet", "front_center", 0.0, 1.0, seed);
+  for (unsigned seed = 1;
+       static_cast<int>(problems.size()) < num_problems && seed < 10u * num_problems; ++seed) {
+    auto s =
+        testing::MakeScenario(AUTOMOMA_SOURCE_DIR, "wall_cabinet", "front_center", 0.0, 1.0, seed);
     if (!s.ok()) continue;
     if (vkc == nullptr) {
       vkc = s->vkc;
@@ -119,18 +122,21 @@ int main(int argc, char** argv) {
     configs.push_back({"lbfgs_300", o});
   }
 
-  std::printf("summit_franka + wall_cabinet door, phi 0 -> 1.0 rad, %d-DoF VKC, T = %d, dt = %.2f s, %zu problems, "
-              "%d repeats\n\n",
-              vkc->num_dofs(), base.num_waypoints, base.dt, problems.size(), repeats);
-  std::printf("%-10s %8s %8s %9s %9s %9s %9s %10s %9s %12s\n", "solver", "success", "valid", "median_ms", "mean_ms",
-              "p95_ms", "plans/s", "iters/plan", "ms/iter", "chain_mm_max");
+  std::printf(
+      "summit_franka + wall_cabinet door, phi 0 -> 1.0 rad, %d-DoF VKC, T = %d, dt = %.2f s, %zu "
+      "problems, "
+      "%d repeats\n\n",
+      vkc->num_dofs(), base.num_waypoints, base.dt, problems.size(), repeats);
+  std::printf("%-10s %8s %8s %9s %9s %9s %9s %10s %9s %12s\n", "solver", "success", "valid",
+              "median_ms", "mean_ms", "p95_ms", "plans/s", "iters/plan", "ms/iter", "chain_mm_max");
   std::vector<Stats> all(configs.size());
   for (size_t c = 0; c < configs.size(); ++c) {
     Stats& st = all[c];
     for (int rep = 0; rep < repeats; ++rep) {
       for (const TrajoptProblem& p : problems) {
         const auto t0 = Clock::now();
-        auto r = OptimizeTrajectories(*vkc, std::span<const TrajoptProblem>(&p, 1), configs[c].options);
+        auto r =
+            OptimizeTrajectories(*vkc, std::span<const TrajoptProblem>(&p, 1), configs[c].options);
         const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
         if (!r.ok()) {
           std::fprintf(stderr, "%s\n", std::string(r.status().message()).c_str());
@@ -145,16 +151,18 @@ int main(int argc, char** argv) {
       }
     }
     const double mean = std::accumulate(st.ms.begin(), st.ms.end(), 0.0) / st.ms.size();
-    std::printf("%-10s %7.1f%% %7.1f%% %9.2f %9.2f %9.2f %9.1f %10.1f %9.3f %12.4f\n", configs[c].name.c_str(),
-                100.0 * st.success / st.runs, 100.0 * st.valid / st.runs, Percentile(st.ms, 0.5), mean,
-                Percentile(st.ms, 0.95), 1e3 / mean, static_cast<double>(st.iterations) / st.runs,
-                mean / std::max(1.0, static_cast<double>(st.iterations) / st.runs), st.worst_chain_mm);
+    std::printf("%-10s %7.1f%% %7.1f%% %9.2f %9.2f %9.2f %9.1f %10.1f %9.3f %12.4f\n",
+                configs[c].name.c_str(), 100.0 * st.success / st.runs, 100.0 * st.valid / st.runs,
+                Percentile(st.ms, 0.5), mean, Percentile(st.ms, 0.95), 1e3 / mean,
+                static_cast<double>(st.iterations) / st.runs,
+                mean / std::max(1.0, static_cast<double>(st.iterations) / st.runs),
+                st.worst_chain_mm);
   }
   const double lm_med = Percentile(all[0].ms, 0.5);
   for (size_t c = 1; c < configs.size(); ++c) {
-    std::printf("ratio %s / banded_lm: median time %.2fx, success %.1f%% vs %.1f%%\n", configs[c].name.c_str(),
-                Percentile(all[c].ms, 0.5) / lm_med, 100.0 * all[c].success / all[c].runs,
-                100.0 * all[0].success / all[0].runs);
+    std::printf("ratio %s / banded_lm: median time %.2fx, success %.1f%% vs %.1f%%\n",
+                configs[c].name.c_str(), Percentile(all[c].ms, 0.5) / lm_med,
+                100.0 * all[c].success / all[c].runs, 100.0 * all[0].success / all[0].runs);
   }
 
   // Batch: every problem in one call.
@@ -172,8 +180,8 @@ int main(int argc, char** argv) {
       ok = 0;
       for (const TrajoptResult& res : *r) ok += res.outcome == TrajoptOutcome::kSuccess;
     }
-    std::printf("  %-10s best of %d: %.1f ms, %.1f plans/s, %d/%zu success\n", c.name.c_str(), repeats, best * 1e3,
-                problems.size() / best, ok, problems.size());
+    std::printf("  %-10s best of %d: %.1f ms, %.1f plans/s, %d/%zu success\n", c.name.c_str(),
+                repeats, best * 1e3, problems.size() / best, ok, problems.size());
   }
   return 0;
 }

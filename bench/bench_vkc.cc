@@ -46,8 +46,8 @@ constexpr int kNumConfigurations = 1024;
 
 struct Setup {
   Vkc vkc;
-  Eigen::MatrixXd Q;  // num_dofs × kNumConfigurations
-  KDL::Chain chain;   // root → world-fixed link
+  Eigen::MatrixXd Q;            // num_dofs × kNumConfigurations
+  KDL::Chain chain;             // root → world-fixed link
   std::vector<int> chain_dofs;  // VKC DoF of each KDL joint
   std::vector<KDL::JntArray> q_kdl;
 };
@@ -80,8 +80,9 @@ KDL::Chain ChainTo(const Vkc& vkc, const std::string& tip, std::vector<int>& cha
     KDL::Joint joint(j->name, KDL::Joint::Fixed);
     if (j->type != JointType::kFixed) {
       const KDL::Vector axis = F.M * KDL::Vector(j->axis.x(), j->axis.y(), j->axis.z());
-      joint = KDL::Joint(j->name, F.p, axis,
-                         j->type == JointType::kPrismatic ? KDL::Joint::TransAxis : KDL::Joint::RotAxis);
+      joint = KDL::Joint(
+          j->name, F.p, axis,
+          j->type == JointType::kPrismatic ? KDL::Joint::TransAxis : KDL::Joint::RotAxis);
       chain_dofs.push_back(vkc.model.DofIndex(j->name));
     }
     chain.addSegment(KDL::Segment(j->child_link, joint, F));
@@ -146,9 +147,11 @@ absl::Status MakeSetup(Setup& s) {
     }
   }
   if (err > 1e-9) return absl::InternalError(absl::StrCat("KDL and ours disagree by ", err));
-  std::printf("VKC '%s': %d DoF, %d links; KDL chain %u segments, %u joints; KDL vs ours max |diff| = %.1e\n",
-              s.vkc.tree.name.c_str(), m.num_dofs, m.num_links, s.chain.getNrOfSegments(), s.chain.getNrOfJoints(),
-              err);
+  std::printf(
+      "VKC '%s': %d DoF, %d links; KDL chain %u segments, %u joints; KDL vs ours max |diff| = "
+      "%.1e\n",
+      s.vkc.tree.name.c_str(), m.num_dofs, m.num_links, s.chain.getNrOfSegments(),
+      s.chain.getNrOfJoints(), err);
   return absl::OkStatus();
 }
 
@@ -258,16 +261,19 @@ class SummaryReporter : public benchmark::ConsoleReporter {
   }
   void Print() const {
     std::printf("\nconfigurations per second (one core):\n");
-    for (const auto& [name, ns] : cpu_ns_) std::printf("  %-34s %12.0f /s  (%.1f ns)\n", name.c_str(), 1e9 / ns, ns);
+    for (const auto& [name, ns] : cpu_ns_)
+      std::printf("  %-34s %12.0f /s  (%.1f ns)\n", name.c_str(), 1e9 / ns, ns);
     auto a = cpu_ns_.find("BM_Vkc_FkAllLinksFixedLinkJac");
     auto b = cpu_ns_.find("BM_Kdl_FkChainFixedLinkJac");
     if (a != cpu_ns_.end() && b != cpu_ns_.end()) {
-      std::printf("  FK + fixed-link Jacobian: ours/KDL speed ratio = %.2fx\n", b->second / a->second);
+      std::printf("  FK + fixed-link Jacobian: ours/KDL speed ratio = %.2fx\n",
+                  b->second / a->second);
     }
     a = cpu_ns_.find("BM_Vkc_FkAllLinks");
     b = cpu_ns_.find("BM_Kdl_FkChain");
     if (a != cpu_ns_.end() && b != cpu_ns_.end()) {
-      std::printf("  FK only:                  ours/KDL speed ratio = %.2fx\n", b->second / a->second);
+      std::printf("  FK only:                  ours/KDL speed ratio = %.2fx\n",
+                  b->second / a->second);
     }
   }
 

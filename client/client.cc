@@ -36,7 +36,8 @@ absl::StatusOr<v1::DatasetProgress> Client::GenerateDataset(
                          std::chrono::duration_cast<std::chrono::system_clock::duration>(
                              std::chrono::duration<double>(deadline_s)));
   }
-  std::unique_ptr<grpc::ClientReader<v1::DatasetProgress>> reader = planner_->GenerateDataset(&context, request);
+  std::unique_ptr<grpc::ClientReader<v1::DatasetProgress>> reader =
+      planner_->GenerateDataset(&context, request);
   v1::DatasetProgress message, last;
   bool finished = false;
   while (reader->Read(&message)) {
@@ -46,7 +47,8 @@ absl::StatusOr<v1::DatasetProgress> Client::GenerateDataset(
   }
   const grpc::Status status = reader->Finish();
   if (!status.ok()) return FromGrpcStatus(status);
-  if (!finished) return absl::InternalError("GenerateDataset ended without a final progress message");
+  if (!finished)
+    return absl::InternalError("GenerateDataset ended without a final progress message");
   return last;
 }
 
@@ -55,11 +57,13 @@ absl::StatusOr<HealthState> Client::CheckHealth(const std::string& service) {
   request.set_service(service);
   auto response = Call(*health_, &grpc::health::v1::Health::Stub::Check, request);
   if (!response.ok()) {
-    if (response.status().code() == absl::StatusCode::kNotFound) return HealthState::kServiceUnknown;
+    if (response.status().code() == absl::StatusCode::kNotFound)
+      return HealthState::kServiceUnknown;
     return response.status();
   }
-  return response->status() == grpc::health::v1::HealthCheckResponse::SERVING ? HealthState::kServing
-                                                                               : HealthState::kNotServing;
+  return response->status() == grpc::health::v1::HealthCheckResponse::SERVING
+             ? HealthState::kServing
+             : HealthState::kNotServing;
 }
 
 absl::StatusOr<v1::LoadRobotResponse> Client::LoadRobot(const std::string& server_path) {
@@ -97,14 +101,16 @@ absl::StatusOr<v1::LoadObjectResponse> Client::LoadObject(const InlineAsset& con
   return Call(*planner_, &v1::Planner::Stub::LoadObject, request);
 }
 
-absl::StatusOr<v1::LoadSceneResponse> Client::LoadScene(const std::string& server_path, double esdf_resolution) {
+absl::StatusOr<v1::LoadSceneResponse> Client::LoadScene(const std::string& server_path,
+                                                        double esdf_resolution) {
   v1::LoadSceneRequest request;
   request.mutable_scene()->set_path(server_path);
   request.set_esdf_resolution(esdf_resolution);
   return Call(*planner_, &v1::Planner::Stub::LoadScene, request);
 }
 
-absl::StatusOr<v1::LoadSceneResponse> Client::LoadScene(const InlineAsset& scene, double esdf_resolution) {
+absl::StatusOr<v1::LoadSceneResponse> Client::LoadScene(const InlineAsset& scene,
+                                                        double esdf_resolution) {
   v1::LoadSceneRequest request;
   *request.mutable_scene() = InlineToWire(scene);
   request.set_esdf_resolution(esdf_resolution);
@@ -134,10 +140,11 @@ absl::StatusOr<Eigen::Isometry3d> PoseFromWire(const v1::Pose& pose) {
   if (pose.has_orientation()) {
     const v1::Quaternion& o = pose.orientation();
     const Eigen::Quaterniond q(o.w(), o.x(), o.y(), o.z());
-    if (!q.coeffs().allFinite()) return absl::InvalidArgumentError("pose orientation has a non-finite component");
+    if (!q.coeffs().allFinite())
+      return absl::InvalidArgumentError("pose orientation has a non-finite component");
     if (q.norm() < 0.9 || q.norm() > 1.1) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("pose orientation (w, x, y, z) has norm ", q.norm(), "; expected a unit quaternion"));
+      return absl::InvalidArgumentError(absl::StrCat("pose orientation (w, x, y, z) has norm ",
+                                                     q.norm(), "; expected a unit quaternion"));
     }
     X.linear() = q.normalized().toRotationMatrix();
   }
@@ -150,8 +157,8 @@ absl::StatusOr<uint32_t> GraspIndex(const v1::LoadObjectResponse& object, const 
     if (object.grasps(i).name() == name) return static_cast<uint32_t>(i);
     absl::StrAppend(&names, i == 0 ? "" : ", ", object.grasps(i).name());
   }
-  return absl::NotFoundError(absl::StrCat("object ", object.object_id(), " has no grasp '", name, "' (it has: ",
-                                          names.empty() ? "none" : names, ")"));
+  return absl::NotFoundError(absl::StrCat("object ", object.object_id(), " has no grasp '", name,
+                                          "' (it has: ", names.empty() ? "none" : names, ")"));
 }
 
 absl::StatusOr<VkcInfo> Client::BuildVkc(const VkcSpec& spec) {
@@ -181,15 +188,15 @@ absl::StatusOr<VkcInfo> Client::BuildVkc(const VkcSpec& spec) {
   info.num_base_dofs = static_cast<int>(response->num_base_dofs());
   info.num_arm_dofs = static_cast<int>(response->num_arm_dofs());
   info.num_object_dofs = static_cast<int>(response->num_object_dofs());
-  info.object_dof_sign.assign(response->object_dof_sign().begin(), response->object_dof_sign().end());
+  info.object_dof_sign.assign(response->object_dof_sign().begin(),
+                              response->object_dof_sign().end());
   info.cache_hit = response->cache_hit();
   return info;
 }
 
-absl::StatusOr<v1::ForwardKinematicsRequest> MakeForwardKinematicsRequest(const std::string& model_id,
-                                                                          const std::vector<std::string>& dof_names,
-                                                                          const std::vector<Eigen::VectorXd>& states,
-                                                                          const std::vector<std::string>& links) {
+absl::StatusOr<v1::ForwardKinematicsRequest> MakeForwardKinematicsRequest(
+    const std::string& model_id, const std::vector<std::string>& dof_names,
+    const std::vector<Eigen::VectorXd>& states, const std::vector<std::string>& links) {
   v1::ForwardKinematicsRequest request;
   request.set_model_id(model_id);
   for (size_t k = 0; k < states.size(); ++k) {
@@ -207,19 +214,20 @@ absl::StatusOr<v1::ForwardKinematicsRequest> MakeForwardKinematicsRequest(const 
   return request;
 }
 
-absl::StatusOr<std::vector<LinkPoseMap>> LinkPosesFromWire(const v1::ForwardKinematicsResponse& response,
-                                                           size_t num_states) {
+absl::StatusOr<std::vector<LinkPoseMap>> LinkPosesFromWire(
+    const v1::ForwardKinematicsResponse& response, size_t num_states) {
   if (static_cast<size_t>(response.results_size()) != num_states) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("ForwardKinematics answered ", response.results_size(), " configurations for ", num_states));
+    return absl::InvalidArgumentError(absl::StrCat("ForwardKinematics answered ",
+                                                   response.results_size(), " configurations for ",
+                                                   num_states));
   }
   std::vector<LinkPoseMap> poses(num_states);
   for (size_t k = 0; k < num_states; ++k) {
     for (const v1::FramedPose& framed : response.results(k).poses()) {
       auto X = PoseFromWire(framed.pose());
       if (!X.ok()) {
-        return absl::InvalidArgumentError(
-            absl::StrCat("results[", k, "] pose of '", framed.frame(), "': ", X.status().message()));
+        return absl::InvalidArgumentError(absl::StrCat("results[", k, "] pose of '", framed.frame(),
+                                                       "': ", X.status().message()));
       }
       poses[k][framed.frame()] = *X;
     }
@@ -227,10 +235,9 @@ absl::StatusOr<std::vector<LinkPoseMap>> LinkPosesFromWire(const v1::ForwardKine
   return poses;
 }
 
-absl::StatusOr<std::vector<LinkPoseMap>> Client::ForwardKinematics(const std::string& model_id,
-                                                                   const std::vector<std::string>& dof_names,
-                                                                   const std::vector<Eigen::VectorXd>& states,
-                                                                   const std::vector<std::string>& links) {
+absl::StatusOr<std::vector<LinkPoseMap>> Client::ForwardKinematics(
+    const std::string& model_id, const std::vector<std::string>& dof_names,
+    const std::vector<Eigen::VectorXd>& states, const std::vector<std::string>& links) {
   auto request = MakeForwardKinematicsRequest(model_id, dof_names, states, links);
   if (!request.ok()) return request.status();
   auto response = Call(*planner_, &v1::Planner::Stub::ForwardKinematics, *request);
@@ -267,7 +274,8 @@ absl::StatusOr<EvictResult> EvictResultFromWire(const absl::StatusOr<v1::EvictRe
 }  // namespace
 
 absl::StatusOr<EvictResult> Client::Evict(const std::vector<std::string>& ids) {
-  if (ids.empty()) return absl::InvalidArgumentError("Evict needs at least one id (EvictAll evicts everything)");
+  if (ids.empty())
+    return absl::InvalidArgumentError("Evict needs at least one id (EvictAll evicts everything)");
   v1::EvictRequest request;
   for (const auto& id : ids) request.add_ids(id);
   return EvictResultFromWire(Call(*planner_, &v1::Planner::Stub::Evict, request));
@@ -303,8 +311,9 @@ absl::StatusOr<v1::SolveIkRequest> MakeSolveIkRequest(const std::string& model_i
     for (double m : spec.axis_mask) goal->add_axis_mask(m);
     for (size_t k = 0; k < spec.seeds.size(); ++k) {
       if (spec.seeds[k].size() != static_cast<Eigen::Index>(dof_names.size())) {
-        return absl::InvalidArgumentError(absl::StrCat("goals[", g, "].seeds[", k, "] has ", spec.seeds[k].size(),
-                                                       " values; dof_names has ", dof_names.size()));
+        return absl::InvalidArgumentError(
+            absl::StrCat("goals[", g, "].seeds[", k, "] has ", spec.seeds[k].size(),
+                         " values; dof_names has ", dof_names.size()));
       }
       v1::JointVector* seed = goal->add_seeds();
       for (size_t i = 0; i < dof_names.size(); ++i) {
@@ -328,13 +337,14 @@ absl::StatusOr<std::vector<IkAnswer>> IkAnswersFromWire(const v1::SolveIkRespons
     for (int k = 0; k < r.solutions_size(); ++k) {
       const v1::JointVector& joints = r.solutions(k);
       std::map<std::string, double> by_name;
-      for (int i = 0; i < joints.names_size() && i < joints.values_size(); ++i) by_name[joints.names(i)] = joints.values(i);
+      for (int i = 0; i < joints.names_size() && i < joints.values_size(); ++i)
+        by_name[joints.names(i)] = joints.values(i);
       Eigen::VectorXd q(dof_names.size());
       for (size_t i = 0; i < dof_names.size(); ++i) {
         auto it = by_name.find(dof_names[i]);
         if (it == by_name.end()) {
-          return absl::InvalidArgumentError(
-              absl::StrCat("results[", g, "].solutions[", k, "] has no value for '", dof_names[i], "'"));
+          return absl::InvalidArgumentError(absl::StrCat(
+              "results[", g, "].solutions[", k, "] has no value for '", dof_names[i], "'"));
         }
         q[i] = it->second;
       }
@@ -358,7 +368,8 @@ absl::StatusOr<std::vector<IkAnswer>> Client::SolveIk(const std::string& model_i
   return IkAnswersFromWire(*response, dof_names);
 }
 
-v1::Trajectory TrajectoryToWire(const Eigen::MatrixXd& X, double dt, const std::vector<std::string>& dof_names) {
+v1::Trajectory TrajectoryToWire(const Eigen::MatrixXd& X, double dt,
+                                const std::vector<std::string>& dof_names) {
   v1::Trajectory t;
   for (const auto& name : dof_names) t.add_joint_names(name);
   t.set_num_waypoints(X.cols());
@@ -369,11 +380,13 @@ v1::Trajectory TrajectoryToWire(const Eigen::MatrixXd& X, double dt, const std::
   return t;
 }
 
-absl::StatusOr<Eigen::MatrixXd> TrajectoryFromWire(const v1::Trajectory& t, const std::vector<std::string>& dof_names) {
+absl::StatusOr<Eigen::MatrixXd> TrajectoryFromWire(const v1::Trajectory& t,
+                                                   const std::vector<std::string>& dof_names) {
   const int n = t.joint_names_size();
   if (static_cast<int64_t>(t.positions_size()) != static_cast<int64_t>(n) * t.num_waypoints()) {
-    return absl::InvalidArgumentError(absl::StrCat("trajectory has ", t.positions_size(), " positions for ",
-                                                   t.num_waypoints(), " waypoints × ", n, " joints"));
+    return absl::InvalidArgumentError(absl::StrCat("trajectory has ", t.positions_size(),
+                                                   " positions for ", t.num_waypoints(),
+                                                   " waypoints × ", n, " joints"));
   }
   Eigen::MatrixXd X(dof_names.size(), t.num_waypoints());
   for (size_t i = 0; i < dof_names.size(); ++i) {
@@ -381,7 +394,9 @@ absl::StatusOr<Eigen::MatrixXd> TrajectoryFromWire(const v1::Trajectory& t, cons
     for (int c = 0; c < n; ++c) {
       if (t.joint_names(c) == dof_names[i]) column = c;
     }
-    if (column < 0) return absl::InvalidArgumentError(absl::StrCat("trajectory has no joint '", dof_names[i], "'"));
+    if (column < 0)
+      return absl::InvalidArgumentError(
+          absl::StrCat("trajectory has no joint '", dof_names[i], "'"));
     for (uint32_t k = 0; k < t.num_waypoints(); ++k) X(i, k) = t.positions(k * n + column);
   }
   return X;
@@ -396,8 +411,8 @@ void JointsToWire(const std::map<std::string, double>& values, v1::JointVector* 
   }
 }
 
-absl::Status StateToWire(const Eigen::VectorXd& x, const std::vector<std::string>& dof_names, v1::JointVector* out,
-                         const std::string& field) {
+absl::Status StateToWire(const Eigen::VectorXd& x, const std::vector<std::string>& dof_names,
+                         v1::JointVector* out, const std::string& field) {
   if (x.size() != static_cast<Eigen::Index>(dof_names.size())) {
     return absl::InvalidArgumentError(
         absl::StrCat(field, " has ", x.size(), " values; dof_names has ", dof_names.size()));
@@ -422,13 +437,15 @@ absl::StatusOr<std::vector<PlanAnswer>> Client::Plan(const std::string& vkc_id,
     const PlanItemSpec& spec = items[i];
     v1::PlanItem* item = request.add_items();
     if (spec.start_state) {
-      auto s = StateToWire(*spec.start_state, dof_names, item->mutable_start_state(), absl::StrCat("items[", i, "].start_state"));
+      auto s = StateToWire(*spec.start_state, dof_names, item->mutable_start_state(),
+                           absl::StrCat("items[", i, "].start_state"));
       if (!s.ok()) return s;
     } else if (!spec.start_object.empty()) {
       JointsToWire(spec.start_object, item->mutable_start_object());
     }
     if (spec.goal_state) {
-      auto s = StateToWire(*spec.goal_state, dof_names, item->mutable_goal_state(), absl::StrCat("items[", i, "].goal_state"));
+      auto s = StateToWire(*spec.goal_state, dof_names, item->mutable_goal_state(),
+                           absl::StrCat("items[", i, "].goal_state"));
       if (!s.ok()) return s;
     } else if (spec.goal_object_pose) {
       *item->mutable_goal_object_pose()->mutable_pose() = PoseToWire(*spec.goal_object_pose);
@@ -437,11 +454,12 @@ absl::StatusOr<std::vector<PlanAnswer>> Client::Plan(const std::string& vkc_id,
     }
     if (spec.initial_trajectory) {
       if (spec.initial_trajectory->rows() != static_cast<int>(dof_names.size())) {
-        return absl::InvalidArgumentError(absl::StrCat("items[", i, "].initial_trajectory has ",
-                                                       spec.initial_trajectory->rows(), " rows; expected ",
-                                                       dof_names.size(), " (dof_names)"));
+        return absl::InvalidArgumentError(
+            absl::StrCat("items[", i, "].initial_trajectory has ", spec.initial_trajectory->rows(),
+                         " rows; expected ", dof_names.size(), " (dof_names)"));
       }
-      *item->mutable_initial_trajectory() = TrajectoryToWire(*spec.initial_trajectory, 1.0, dof_names);
+      *item->mutable_initial_trajectory() =
+          TrajectoryToWire(*spec.initial_trajectory, 1.0, dof_names);
     }
   }
   auto response = Call(*planner_, &v1::Planner::Stub::Plan, request);
@@ -464,16 +482,16 @@ absl::StatusOr<std::vector<PlanAnswer>> Client::Plan(const std::string& vkc_id,
   return answers;
 }
 
-absl::StatusOr<std::vector<v1::ValidationReport>> Client::Validate(const std::string& vkc_id,
-                                                                   const std::vector<std::string>& dof_names,
-                                                                   const std::vector<TrajectorySpec>& trajectories,
-                                                                   const v1::ValidationOptions& options,
-                                                                   const std::string& scene_id) {
+absl::StatusOr<std::vector<v1::ValidationReport>> Client::Validate(
+    const std::string& vkc_id, const std::vector<std::string>& dof_names,
+    const std::vector<TrajectorySpec>& trajectories, const v1::ValidationOptions& options,
+    const std::string& scene_id) {
   v1::ValidateRequest request;
   request.set_vkc_id(vkc_id);
   request.set_scene_id(scene_id);
   *request.mutable_options() = options;
-  for (const TrajectorySpec& t : trajectories) *request.add_trajectories() = TrajectoryToWire(t.X, t.dt, dof_names);
+  for (const TrajectorySpec& t : trajectories)
+    *request.add_trajectories() = TrajectoryToWire(t.X, t.dt, dof_names);
   auto response = Call(*planner_, &v1::Planner::Stub::Validate, request);
   if (!response.ok()) return response.status();
   return std::vector<v1::ValidationReport>(response->reports().begin(), response->reports().end());

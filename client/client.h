@@ -32,9 +32,9 @@ namespace automoma {
 
 struct ClientOptions {
   std::string address = "127.0.0.1:50051";
-  double deadline_s = 30.0;          // per call
-  int max_attempts = 4;              // 1 = no retries
-  double initial_backoff_s = 0.05;   // doubled after each UNAVAILABLE
+  double deadline_s = 30.0;         // per call
+  int max_attempts = 4;             // 1 = no retries
+  double initial_backoff_s = 0.05;  // doubled after each UNAVAILABLE
   int max_message_bytes = 64 << 20;
 };
 
@@ -111,13 +111,14 @@ struct GraspPose {
 
 /// What BuildVkc compiles: robot + inverted object + grasp (DESIGN.md §2).
 struct VkcSpec {
-  std::string robot_id;                 // LoadRobotResponse::robot_id
-  std::string object_id;                // LoadObjectResponse::object_id
-  uint32_t grasp_index = 0;             // into LoadObjectResponse::grasps (see GraspIndex), unless
-  std::optional<GraspPose> grasp_pose{};  // an explicit grasp is given
+  std::string robot_id;      // LoadRobotResponse::robot_id
+  std::string object_id;     // LoadObjectResponse::object_id
+  uint32_t grasp_index = 0;  // into LoadObjectResponse::grasps (see GraspIndex), unless
+  std::optional<GraspPose> grasp_pose{};                   // an explicit grasp is given
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  // object root in W
-  std::map<std::string, double> object_state{};  // original object convention; unnamed joints keep their defaults
-  std::vector<std::string> task_joints{};        // object joints left actuated; empty = the object's
+  std::map<std::string, double>
+      object_state{};  // original object convention; unnamed joints keep their defaults
+  std::vector<std::string> task_joints{};  // object joints left actuated; empty = the object's
   v1::ChainConstraint constraint = v1::CHAIN_CONSTRAINT_UNSPECIFIED;  // = the object's declared one
 };
 
@@ -136,10 +137,10 @@ using LinkPoseMap = std::map<std::string, Eigen::Isometry3d>;
 /// One cache entry of the server (ListCacheResponse::entries).
 struct CacheEntryInfo {
   std::string id;
-  std::string kind;         // "robot", "object", "scene", "vkc"
-  std::string name;         // human name from the source
-  uint64_t bytes = 0;       // estimated resident bytes
-  uint32_t in_use = 0;      // in-flight calls holding it
+  std::string kind;     // "robot", "object", "scene", "vkc"
+  std::string name;     // human name from the source
+  uint64_t bytes = 0;   // estimated resident bytes
+  uint32_t in_use = 0;  // in-flight calls holding it
   double last_used_s_ago = 0.0;
   uint64_t hits = 0;
 };
@@ -172,8 +173,10 @@ class Client {
 
   /// Loads a scene YAML and builds its ESDF once (esdf_resolution m per
   /// voxel; 0 = the server default); the response has the id and bounds.
-  absl::StatusOr<v1::LoadSceneResponse> LoadScene(const std::string& server_path, double esdf_resolution = 0.0);
-  absl::StatusOr<v1::LoadSceneResponse> LoadScene(const InlineAsset& scene, double esdf_resolution = 0.0);
+  absl::StatusOr<v1::LoadSceneResponse> LoadScene(const std::string& server_path,
+                                                  double esdf_resolution = 0.0);
+  absl::StatusOr<v1::LoadSceneResponse> LoadScene(const InlineAsset& scene,
+                                                  double esdf_resolution = 0.0);
 
   /// Compiles a VKC from a loaded robot and object. NOT_FOUND for an
   /// unknown or evicted id; INVALID_ARGUMENT for a grasp index out of range
@@ -185,10 +188,9 @@ class Client {
   /// (every DoF of the model, e.g. LoadRobotResponse/VkcInfo dof_names) and
   /// is sent by name. INVALID_ARGUMENT here for a state of the wrong size,
   /// at the server for names that are not the model's DoF or unknown links.
-  absl::StatusOr<std::vector<LinkPoseMap>> ForwardKinematics(const std::string& model_id,
-                                                             const std::vector<std::string>& dof_names,
-                                                             const std::vector<Eigen::VectorXd>& states,
-                                                             const std::vector<std::string>& links = {});
+  absl::StatusOr<std::vector<LinkPoseMap>> ForwardKinematics(
+      const std::string& model_id, const std::vector<std::string>& dof_names,
+      const std::vector<Eigen::VectorXd>& states, const std::vector<std::string>& links = {});
 
   /// The server's cache entries of `kind` ("" = all; robot, object, scene, vkc).
   absl::StatusOr<std::vector<CacheEntryInfo>> ListCache(const std::string& kind = "");
@@ -208,16 +210,16 @@ class Client {
 
   /// Plans items on a VKC (BuildVkcResponse::vkc_id, dof_names). Per-item
   /// failures are PlanAnswer statuses; the Status is the RPC's.
-  absl::StatusOr<std::vector<PlanAnswer>> Plan(const std::string& vkc_id, const std::vector<std::string>& dof_names,
+  absl::StatusOr<std::vector<PlanAnswer>> Plan(const std::string& vkc_id,
+                                               const std::vector<std::string>& dof_names,
                                                const std::vector<PlanItemSpec>& items,
                                                const v1::PlanOptions& options = {});
 
   /// Validates trajectories of a VKC (in a scene when scene_id is set).
-  absl::StatusOr<std::vector<v1::ValidationReport>> Validate(const std::string& vkc_id,
-                                                             const std::vector<std::string>& dof_names,
-                                                             const std::vector<TrajectorySpec>& trajectories,
-                                                             const v1::ValidationOptions& options = {},
-                                                             const std::string& scene_id = "");
+  absl::StatusOr<std::vector<v1::ValidationReport>> Validate(
+      const std::string& vkc_id, const std::vector<std::string>& dof_names,
+      const std::vector<TrajectorySpec>& trajectories, const v1::ValidationOptions& options = {},
+      const std::string& scene_id = "");
 
   /// Runs a dataset job on the server (GenerateDataset, server streaming):
   /// `job_path` and `output_dir` are server paths inside its asset roots
@@ -225,10 +227,9 @@ class Client {
   /// one with finished = true, which is also returned. No deadline unless
   /// `deadline_s` > 0 (a job may run for hours); not retried (a job is not
   /// idempotent without resume).
-  absl::StatusOr<v1::DatasetProgress> GenerateDataset(const std::string& job_path, const std::string& output_dir,
-                                                      bool resume, uint64_t seed,
-                                                      const std::function<void(const v1::DatasetProgress&)>& on_progress,
-                                                      double deadline_s = 0.0);
+  absl::StatusOr<v1::DatasetProgress> GenerateDataset(
+      const std::string& job_path, const std::string& output_dir, bool resume, uint64_t seed,
+      const std::function<void(const v1::DatasetProgress&)>& on_progress, double deadline_s = 0.0);
 
   /// Direct stub access for RPCs the typed API does not wrap yet.
   v1::Planner::Stub& stub() { return *planner_; }
@@ -237,7 +238,8 @@ class Client {
   /// Unary call with deadline and UNAVAILABLE retries.
   template <typename Stub, typename Request, typename Response>
   absl::StatusOr<Response> Call(Stub& stub,
-                                grpc::Status (Stub::*method)(grpc::ClientContext*, const Request&, Response*),
+                                grpc::Status (Stub::*method)(grpc::ClientContext*, const Request&,
+                                                             Response*),
                                 const Request& request);
 
   /// Sends every request, keeping at most `max_in_flight` calls outstanding
@@ -279,14 +281,14 @@ absl::StatusOr<uint32_t> GraspIndex(const v1::LoadObjectResponse& object, const 
 /// The wire form of FK states (dof_names order) and the answer back, one
 /// LinkPoseMap per configuration. INVALID_ARGUMENT on a state of the wrong
 /// size, or an answer whose count does not match.
-absl::StatusOr<v1::ForwardKinematicsRequest> MakeForwardKinematicsRequest(const std::string& model_id,
-                                                                          const std::vector<std::string>& dof_names,
-                                                                          const std::vector<Eigen::VectorXd>& states,
-                                                                          const std::vector<std::string>& links);
-absl::StatusOr<std::vector<LinkPoseMap>> LinkPosesFromWire(const v1::ForwardKinematicsResponse& response,
-                                                           size_t num_states);
+absl::StatusOr<v1::ForwardKinematicsRequest> MakeForwardKinematicsRequest(
+    const std::string& model_id, const std::vector<std::string>& dof_names,
+    const std::vector<Eigen::VectorXd>& states, const std::vector<std::string>& links);
+absl::StatusOr<std::vector<LinkPoseMap>> LinkPosesFromWire(
+    const v1::ForwardKinematicsResponse& response, size_t num_states);
 /// X (n × T, dof_names order) ↔ the wire's row-major trajectory.
-v1::Trajectory TrajectoryToWire(const Eigen::MatrixXd& X, double dt, const std::vector<std::string>& dof_names);
+v1::Trajectory TrajectoryToWire(const Eigen::MatrixXd& X, double dt,
+                                const std::vector<std::string>& dof_names);
 absl::StatusOr<Eigen::MatrixXd> TrajectoryFromWire(const v1::Trajectory& trajectory,
                                                    const std::vector<std::string>& dof_names);
 absl::StatusOr<std::vector<IkAnswer>> IkAnswersFromWire(const v1::SolveIkResponse& response,
@@ -294,18 +296,21 @@ absl::StatusOr<std::vector<IkAnswer>> IkAnswersFromWire(const v1::SolveIkRespons
 
 template <typename Stub, typename Request, typename Response>
 absl::StatusOr<Response> Client::Call(Stub& stub,
-                                      grpc::Status (Stub::*method)(grpc::ClientContext*, const Request&, Response*),
+                                      grpc::Status (Stub::*method)(grpc::ClientContext*,
+                                                                   const Request&, Response*),
                                       const Request& request) {
   double backoff = options_.initial_backoff_s;
   grpc::Status status;
   for (int attempt = 1;; ++attempt) {
     grpc::ClientContext context;
-    context.set_deadline(std::chrono::system_clock::now() +
-                         std::chrono::microseconds(static_cast<int64_t>(options_.deadline_s * 1e6)));
+    context.set_deadline(
+        std::chrono::system_clock::now() +
+        std::chrono::microseconds(static_cast<int64_t>(options_.deadline_s * 1e6)));
     Response response;
     status = (stub.*method)(&context, request, &response);
     if (status.ok()) return response;
-    if (status.error_code() != grpc::StatusCode::UNAVAILABLE || attempt >= options_.max_attempts) break;
+    if (status.error_code() != grpc::StatusCode::UNAVAILABLE || attempt >= options_.max_attempts)
+      break;
     std::this_thread::sleep_for(std::chrono::microseconds(static_cast<int64_t>(backoff * 1e6)));
     backoff *= 2.0;
   }
@@ -319,7 +324,8 @@ std::vector<absl::StatusOr<Response>> Client::CallInFlight(
   std::vector<absl::StatusOr<Response>> results(requests.size(), absl::UnknownError("not sent"));
   std::atomic<size_t> next{0};
   auto worker = [&] {
-    for (size_t i; (i = next.fetch_add(1)) < requests.size();) results[i] = Call(stub, method, requests[i]);
+    for (size_t i; (i = next.fetch_add(1)) < requests.size();)
+      results[i] = Call(stub, method, requests[i]);
   };
   const size_t lanes = std::min<size_t>(std::max(max_in_flight, 1), requests.size());
   std::vector<std::thread> threads;

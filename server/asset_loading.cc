@@ -23,11 +23,13 @@ namespace fs = std::filesystem;
 // record of every file it allowed, whose contents make the cache id.
 class RequestFiles final : public FileResolver {
  public:
-  RequestFiles(const AssetPolicy& policy, std::string request) : policy_(policy), request_(std::move(request)) {}
+  RequestFiles(const AssetPolicy& policy, std::string request)
+      : policy_(policy), request_(std::move(request)) {}
 
   absl::StatusOr<fs::path> Resolve(const fs::path& path, std::string_view what) const override {
     if (path.is_relative()) {
-      return absl::InvalidArgumentError(absl::StrCat("inline ", request_, ": ", std::string(what), " '", path.string(),
+      return absl::InvalidArgumentError(absl::StrCat("inline ", request_, ": ", std::string(what),
+                                                     " '", path.string(),
                                                      "' must be an absolute server path"));
     }
     AUTOMOMA_ASSIGN_OR_RETURN(fs::path resolved, policy_.Resolve(path, what));
@@ -86,9 +88,11 @@ struct RequestText {
   fs::path path;         // the resolved file, or empty
 };
 
-absl::StatusOr<RequestText> ReadRequest(const AssetRequest& request, const RequestFiles& files, const char* what) {
+absl::StatusOr<RequestText> ReadRequest(const AssetRequest& request, const RequestFiles& files,
+                                        const char* what) {
   if (request.path.empty() == request.inline_text.empty()) {
-    return absl::InvalidArgumentError(absl::StrCat(what, " source needs exactly one of a path or inline text"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(what, " source needs exactly one of a path or inline text"));
   }
   RequestText out;
   if (request.path.empty()) {
@@ -105,9 +109,11 @@ absl::StatusOr<RequestText> ReadRequest(const AssetRequest& request, const Reque
 
 // The cache id: the kind, the request's package roots and text, and every
 // file that loading it opened.
-absl::StatusOr<std::string> RequestId(const char* kind, const AssetRequest& request, const RequestText& text,
-                                      const RequestFiles& files, std::vector<std::string> extra = {}) {
-  std::vector<std::string> parts = {PackageKey(request.package_roots), text.path.string(), text.text};
+absl::StatusOr<std::string> RequestId(const char* kind, const AssetRequest& request,
+                                      const RequestText& text, const RequestFiles& files,
+                                      std::vector<std::string> extra = {}) {
+  std::vector<std::string> parts = {PackageKey(request.package_roots), text.path.string(),
+                                    text.text};
   for (std::string& e : extra) parts.push_back(std::move(e));
   AUTOMOMA_ASSIGN_OR_RETURN(std::vector<std::string> opened, files.KeyParts());
   for (std::string& o : opened) parts.push_back(std::move(o));
@@ -116,13 +122,14 @@ absl::StatusOr<std::string> RequestId(const char* kind, const AssetRequest& requ
 
 }  // namespace
 
-absl::StatusOr<UrdfLoadOptions> ServerCore::ResolvePackages(const std::map<std::string, std::string>& roots,
-                                                            const FileResolver& files) const {
+absl::StatusOr<UrdfLoadOptions> ServerCore::ResolvePackages(
+    const std::map<std::string, std::string>& roots, const FileResolver& files) const {
   UrdfLoadOptions options;
   options.missing_mesh = MissingMeshPolicy::kError;
   options.files = &files;
   for (const auto& [name, dir] : roots) {
-    AUTOMOMA_ASSIGN_OR_RETURN(const fs::path resolved, files.Resolve(dir, absl::StrCat("package root '", name, "'")));
+    AUTOMOMA_ASSIGN_OR_RETURN(const fs::path resolved,
+                              files.Resolve(dir, absl::StrCat("package root '", name, "'")));
     options.package_roots[name] = resolved.string();
   }
   return options;
@@ -137,7 +144,8 @@ absl::StatusOr<Loaded<RobotDescription>> ServerCore::LoadRobot(const AssetReques
   } else {
     AUTOMOMA_ASSIGN_OR_RETURN(config, ParseRobotConfig(text.text, text.base_dir, text.origin));
   }
-  AUTOMOMA_ASSIGN_OR_RETURN(UrdfLoadOptions packages, ResolvePackages(request.package_roots, files));
+  AUTOMOMA_ASSIGN_OR_RETURN(UrdfLoadOptions packages,
+                            ResolvePackages(request.package_roots, files));
   config.urdf_options.files = &files;
   config.urdf_options.package_roots.merge(packages.package_roots);
   // Assembling opens every file the config names (URDFs, SRDF, cuRobo YAML,
@@ -148,8 +156,9 @@ absl::StatusOr<Loaded<RobotDescription>> ServerCore::LoadRobot(const AssetReques
   AUTOMOMA_RETURN_IF_ERROR(validate::FindHomePoseContacts(robot));
   const uint64_t bytes = EstimateBytes(robot.tree) + EstimateBytes(robot.model);
   const std::string name = robot.name;
-  AUTOMOMA_ASSIGN_OR_RETURN(auto entry,
-                            robots_.Insert(id, name, std::make_shared<const RobotDescription>(std::move(robot)), bytes));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      auto entry,
+      robots_.Insert(id, name, std::make_shared<const RobotDescription>(std::move(robot)), bytes));
   return Loaded<RobotDescription>{id, entry, false};
 }
 
@@ -170,24 +179,30 @@ absl::StatusOr<Loaded<ObjectDescription>> ServerCore::LoadObject(const AssetRequ
     for (const auto& j : object.tree.joints) {
       if (j.type != JointType::kFixed && !j.mimic) {
         object.task_joints.push_back(j.name);
-        object.default_joint_values[j.name] = j.limits ? std::clamp(0.0, j.limits->lower, j.limits->upper) : 0.0;
+        object.default_joint_values[j.name] =
+            j.limits ? std::clamp(0.0, j.limits->lower, j.limits->upper) : 0.0;
       }
     }
   } else {
-    AUTOMOMA_ASSIGN_OR_RETURN(object, ParseObjectConfig(text.text, text.base_dir, text.origin, options));
+    AUTOMOMA_ASSIGN_OR_RETURN(object,
+                              ParseObjectConfig(text.text, text.base_dir, text.origin, options));
   }
   AUTOMOMA_ASSIGN_OR_RETURN(const std::string id, RequestId("object", request, text, files));
   if (auto hit = objects_.Find(id)) return Loaded<ObjectDescription>{id, hit, true};
   const uint64_t bytes = EstimateBytes(object.tree);
   const std::string name = object.name;
-  AUTOMOMA_ASSIGN_OR_RETURN(auto entry,
-                            objects_.Insert(id, name, std::make_shared<const ObjectDescription>(std::move(object)), bytes));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      auto entry,
+      objects_.Insert(id, name, std::make_shared<const ObjectDescription>(std::move(object)),
+                      bytes));
   return Loaded<ObjectDescription>{id, entry, false};
 }
 
 absl::StatusOr<Loaded<LoadedVkc>> ServerCore::BuildVkc(const BuildVkcSpec& spec) {
-  AUTOMOMA_ASSIGN_OR_RETURN(std::shared_ptr<const RobotDescription> robot, robots_.Get(spec.robot_id));
-  AUTOMOMA_ASSIGN_OR_RETURN(std::shared_ptr<const ObjectDescription> object, objects_.Get(spec.object_id));
+  AUTOMOMA_ASSIGN_OR_RETURN(std::shared_ptr<const RobotDescription> robot,
+                            robots_.Get(spec.robot_id));
+  AUTOMOMA_ASSIGN_OR_RETURN(std::shared_ptr<const ObjectDescription> object,
+                            objects_.Get(spec.object_id));
 
   Grasp grasp;
   if (spec.grasp) {
@@ -196,18 +211,21 @@ absl::StatusOr<Loaded<LoadedVkc>> ServerCore::BuildVkc(const BuildVkcSpec& spec)
   } else {
     const int index = spec.grasp_index.value_or(0);
     if (index < 0 || index >= static_cast<int>(object->grasps.size())) {
-      return absl::InvalidArgumentError(absl::StrCat("grasp index ", index, " is out of range: object '", object->name,
+      return absl::InvalidArgumentError(absl::StrCat("grasp index ", index,
+                                                     " is out of range: object '", object->name,
                                                      "' has ", object->grasps.size(), " grasps"));
     }
     grasp = object->grasps[index];
   }
-  AUTOMOMA_ASSIGN_OR_RETURN(const VkcTask task,
-                            MakeVkcTask(*robot, *object, grasp,
-                                        {.X_W_root = spec.X_WO, .joint_values = spec.object_state,
-                                         .task_joints = spec.task_joints, .constraint = spec.constraint}));
+  AUTOMOMA_ASSIGN_OR_RETURN(const VkcTask task, MakeVkcTask(*robot, *object, grasp,
+                                                            {.X_W_root = spec.X_WO,
+                                                             .joint_values = spec.object_state,
+                                                             .task_joints = spec.task_joints,
+                                                             .constraint = spec.constraint}));
 
   std::string state_key, task_key = absl::StrJoin(task.task_joints, ",");
-  for (const auto& [name, value] : task.object_joint_values) absl::StrAppend(&state_key, name, "=", value, ";");
+  for (const auto& [name, value] : task.object_joint_values)
+    absl::StrAppend(&state_key, name, "=", value, ";");
   const std::string id = ContentId(
       "vkc", {spec.robot_id, spec.object_id, grasp.link, PoseKey(grasp.X_HG), PoseKey(spec.X_WO),
               state_key, task_key, absl::StrCat(static_cast<int>(task.constraint)), spec.scene_id});
@@ -215,18 +233,22 @@ absl::StatusOr<Loaded<LoadedVkc>> ServerCore::BuildVkc(const BuildVkcSpec& spec)
 
   AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, automoma::BuildVkc(MakeVkcRobot(*robot), object->tree, task));
   if (!spec.scene_id.empty()) {
-    AUTOMOMA_ASSIGN_OR_RETURN(const std::shared_ptr<const LoadedScene> scene, scenes_.Get(spec.scene_id));
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::shared_ptr<const LoadedScene> scene,
+                              scenes_.Get(spec.scene_id));
     AUTOMOMA_RETURN_IF_ERROR(NarrowBaseToBounds(vkc, scene->scene.bounds));
   }
   LoadedVkc loaded{std::move(vkc), spec.robot_id, spec.object_id, robot};
   const uint64_t bytes = EstimateBytes(loaded.vkc.tree) + EstimateBytes(loaded.vkc.model);
   AUTOMOMA_ASSIGN_OR_RETURN(
-      auto entry, vkcs_.Insert(id, absl::StrCat(robot->name, "+", object->name, "@", grasp.name.empty() ? grasp.link : grasp.name),
+      auto entry, vkcs_.Insert(id,
+                               absl::StrCat(robot->name, "+", object->name, "@",
+                                            grasp.name.empty() ? grasp.link : grasp.name),
                                std::make_shared<const LoadedVkc>(std::move(loaded)), bytes));
   return Loaded<LoadedVkc>{id, entry, false};
 }
 
-absl::StatusOr<ValidatedJob> ServerCore::PrepareDatasetJob(const AssetRequest& request, const std::string& output_dir,
+absl::StatusOr<ValidatedJob> ServerCore::PrepareDatasetJob(const AssetRequest& request,
+                                                           const std::string& output_dir,
                                                            uint64_t seed) {
   // The job's robot, scenes, objects, meshes and output folder are all
   // opened through the policy by LoadJob / ValidateJob.
@@ -234,41 +256,50 @@ absl::StatusOr<ValidatedJob> ServerCore::PrepareDatasetJob(const AssetRequest& r
   AUTOMOMA_ASSIGN_OR_RETURN(const RequestText text, ReadRequest(request, files, "job"));
   AUTOMOMA_ASSIGN_OR_RETURN(JobConfig config, ParseJob(text.text, text.base_dir, text.origin));
   if (!output_dir.empty()) config.output_dir = output_dir;
-  if (config.output_dir.empty()) return absl::InvalidArgumentError("the job has no output folder; set output_dir");
+  if (config.output_dir.empty())
+    return absl::InvalidArgumentError("the job has no output folder; set output_dir");
   const fs::path out = fs::path(config.output_dir).lexically_normal();
   std::error_code ec;
   const fs::path existing = fs::exists(out, ec) ? out : out.parent_path();
   auto inside = files.Resolve(existing, "output folder");
   if (!inside.ok()) {
-    return absl::Status(inside.status().code(),
-                        absl::StrCat("output folder '", out.string(), "': ", inside.status().message()));
+    return absl::Status(inside.status().code(), absl::StrCat("output folder '", out.string(),
+                                                             "': ", inside.status().message()));
   }
-  config.output_dir = (*inside / (existing == out ? fs::path() : out.filename())).lexically_normal().string();
+  config.output_dir =
+      (*inside / (existing == out ? fs::path() : out.filename())).lexically_normal().string();
   if (seed != 0) config.seed = seed;
   return ValidateJob(config, &files);
 }
 
-absl::StatusOr<Loaded<LoadedScene>> ServerCore::LoadScene(const AssetRequest& request, double resolution) {
+absl::StatusOr<Loaded<LoadedScene>> ServerCore::LoadScene(const AssetRequest& request,
+                                                          double resolution) {
   if (resolution == 0) resolution = 0.02;
   if (!(resolution >= 0.005 && resolution <= 1.0)) {
-    return absl::InvalidArgumentError(absl::StrCat("esdf_resolution ", resolution, " m is outside [0.005, 1]"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("esdf_resolution ", resolution, " m is outside [0.005, 1]"));
   }
   RequestFiles files(policy_, "scene");
   AUTOMOMA_ASSIGN_OR_RETURN(const RequestText text, ReadRequest(request, files, "scene"));
   AUTOMOMA_ASSIGN_OR_RETURN(UrdfLoadOptions options, ResolvePackages(request.package_roots, files));
   LoadedScene loaded;
-  AUTOMOMA_ASSIGN_OR_RETURN(loaded.scene, ParseScene(text.text, text.base_dir, text.origin, options));
-  AUTOMOMA_ASSIGN_OR_RETURN(const std::string id, RequestId("scene", request, text, files, {absl::StrCat(resolution)}));
+  AUTOMOMA_ASSIGN_OR_RETURN(loaded.scene,
+                            ParseScene(text.text, text.base_dir, text.origin, options));
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::string id,
+                            RequestId("scene", request, text, files, {absl::StrCat(resolution)}));
   if (auto hit = scenes_.Find(id)) return Loaded<LoadedScene>{id, hit, true};
   loaded.resolution = resolution;
   sdf::EsdfOptions esdf_options;
   esdf_options.num_threads = worker_threads_;
-  AUTOMOMA_ASSIGN_OR_RETURN(sdf::Esdf esdf, BuildSceneEsdf(loaded.scene, loaded.scene.bounds, resolution, {}, esdf_options));
+  AUTOMOMA_ASSIGN_OR_RETURN(sdf::Esdf esdf, BuildSceneEsdf(loaded.scene, loaded.scene.bounds,
+                                                           resolution, {}, esdf_options));
   loaded.esdf = std::make_shared<const sdf::Esdf>(std::move(esdf));
-  const uint64_t bytes = loaded.esdf->values().size() * sizeof(float) + 4096 * loaded.scene.elements.size();
+  const uint64_t bytes =
+      loaded.esdf->values().size() * sizeof(float) + 4096 * loaded.scene.elements.size();
   const std::string name = loaded.scene.name;
-  AUTOMOMA_ASSIGN_OR_RETURN(auto entry,
-                            scenes_.Insert(id, name, std::make_shared<const LoadedScene>(std::move(loaded)), bytes));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      auto entry,
+      scenes_.Insert(id, name, std::make_shared<const LoadedScene>(std::move(loaded)), bytes));
   return Loaded<LoadedScene>{id, entry, false};
 }
 

@@ -21,10 +21,8 @@ class KeyWriter {
   void AddOne(double v) { absl::StrAppendFormat(&key_, "%a|", v); }
   void AddOne(bool v) { key_ += v ? "1|" : "0|"; }
   template <typename T>
-    requires std::is_integral_v<T> || std::is_enum_v<T>
-  void AddOne(T v) {
-    absl::StrAppend(&key_, static_cast<int64_t>(v), "|");
-  }
+  requires std::is_integral_v<T> || std::is_enum_v<T>
+  void AddOne(T v) { absl::StrAppend(&key_, static_cast<int64_t>(v), "|"); }
   void AddOne(const Eigen::VectorXd& v) {
     absl::StrAppend(&key_, "[", v.size(), ":");
     for (Eigen::Index i = 0; i < v.size(); ++i) AddOne(v[i]);
@@ -33,7 +31,8 @@ class KeyWriter {
   // Cost terms are compared by identity: the same term objects, in order.
   void AddOne(const std::vector<std::shared_ptr<const IkCostTerm>>& costs) {
     absl::StrAppend(&key_, "costs", costs.size(), ":");
-    for (const auto& c : costs) absl::StrAppendFormat(&key_, "%p,", static_cast<const void*>(c.get()));
+    for (const auto& c : costs)
+      absl::StrAppendFormat(&key_, "%p,", static_cast<const void*>(c.get()));
     key_ += "|";
   }
   void AddOne(const IkTolerance& t) {
@@ -41,9 +40,10 @@ class KeyWriter {
     Add(position, rotation);
   }
   void AddOne(const validate::ValidationOptions& v) {
-    const auto& [max_position_drift, max_rotation_drift, check_limits, check_collision, motion_resolution,
-                 limit_tolerance] = v;
-    Add(max_position_drift, max_rotation_drift, check_limits, check_collision, motion_resolution, limit_tolerance);
+    const auto& [max_position_drift, max_rotation_drift, check_limits, check_collision,
+                 motion_resolution, limit_tolerance] = v;
+    Add(max_position_drift, max_rotation_drift, check_limits, check_collision, motion_resolution,
+        limit_tolerance);
   }
 
   std::string key_;
@@ -52,26 +52,28 @@ class KeyWriter {
 }  // namespace
 
 std::string BatchKey(const IkOptions& o) {
-  const auto& [tolerance, num_seeds, seeds_per_wave, enough_solutions, max_iterations, time_budget_s, num_threads,
-               random_seed, perturbations_per_seed, seed_perturbation, unbounded_sampling_range, joint_weights,
-               orientation_weight, retract_config, retract_gain, limit_mode, initial_damping, convergence_fraction,
-               stall_iterations, stall_decrease, costs, unique_distance, max_clusters, cluster_seed] = o;
+  const auto& [tolerance, num_seeds, seeds_per_wave, enough_solutions, max_iterations,
+               time_budget_s, num_threads, random_seed, perturbations_per_seed, seed_perturbation,
+               unbounded_sampling_range, joint_weights, orientation_weight, retract_config,
+               retract_gain, limit_mode, initial_damping, convergence_fraction, stall_iterations,
+               stall_decrease, costs, unique_distance, max_clusters, cluster_seed] = o;
   return KeyWriter()
-      .Add(tolerance, num_seeds, seeds_per_wave, enough_solutions, max_iterations, time_budget_s, num_threads,
-           random_seed, perturbations_per_seed, seed_perturbation, unbounded_sampling_range, joint_weights,
-           orientation_weight, retract_config, retract_gain, limit_mode, initial_damping, convergence_fraction,
-           stall_iterations, stall_decrease, costs, unique_distance, max_clusters, cluster_seed)
+      .Add(tolerance, num_seeds, seeds_per_wave, enough_solutions, max_iterations, time_budget_s,
+           num_threads, random_seed, perturbations_per_seed, seed_perturbation,
+           unbounded_sampling_range, joint_weights, orientation_weight, retract_config,
+           retract_gain, limit_mode, initial_damping, convergence_fraction, stall_iterations,
+           stall_decrease, costs, unique_distance, max_clusters, cluster_seed)
       .str();
 }
 
 std::string BatchKey(const tasks::PlanOptions& o) {
-  const auto& [num_waypoints, dt, ik_seeds, ik_clusters, ik_iterations, ik_filter_first, max_pair_yaw, max_pairs,
-               trajopt_seeds, trajopt_iterations, interpolation_dt, fixed_base, random_seed, num_threads,
-               time_budget_s, validate, validation] = o;
+  const auto& [num_waypoints, dt, ik_seeds, ik_clusters, ik_iterations, ik_filter_first,
+               max_pair_yaw, max_pairs, trajopt_seeds, trajopt_iterations, interpolation_dt,
+               fixed_base, random_seed, num_threads, time_budget_s, validate, validation] = o;
   return KeyWriter()
-      .Add(num_waypoints, dt, ik_seeds, ik_clusters, ik_iterations, ik_filter_first, max_pair_yaw, max_pairs,
-           trajopt_seeds, trajopt_iterations, interpolation_dt, fixed_base, random_seed, num_threads, time_budget_s,
-           validate, validation)
+      .Add(num_waypoints, dt, ik_seeds, ik_clusters, ik_iterations, ik_filter_first, max_pair_yaw,
+           max_pairs, trajopt_seeds, trajopt_iterations, interpolation_dt, fixed_base, random_seed,
+           num_threads, time_budget_s, validate, validation)
       .str();
 }
 

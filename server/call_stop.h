@@ -26,8 +26,10 @@ struct CallStopLatch {
     return stopped.load(std::memory_order_relaxed);
   }
   absl::Status Status(const char* rpc, size_t num_items, const char* what) const {
-    if (client_cancelled) return absl::CancelledError(absl::StrCat(rpc, " was cancelled by the client"));
-    return absl::DeadlineExceededError(absl::StrCat(rpc, " deadline passed before its ", num_items, " ", what));
+    if (client_cancelled)
+      return absl::CancelledError(absl::StrCat(rpc, " was cancelled by the client"));
+    return absl::DeadlineExceededError(
+        absl::StrCat(rpc, " deadline passed before its ", num_items, " ", what));
   }
 
   std::atomic<bool> stopped{false};  // also the batcher's cancel flag for the call's items

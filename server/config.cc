@@ -17,8 +17,8 @@ namespace {
 
 absl::Status KeyError(const std::string& origin, const std::string& key, const YAML::Node& node,
                       const std::string& what) {
-  return absl::InvalidArgumentError(absl::StrCat(origin, ":", node.Mark().line + 1, ": key '", key,
-                                                 "': ", what));
+  return absl::InvalidArgumentError(
+      absl::StrCat(origin, ":", node.Mark().line + 1, ": key '", key, "': ", what));
 }
 
 template <typename T>
@@ -56,7 +56,8 @@ absl::StatusOr<LogLevel> ParseLogLevel(const std::string& text) {
       absl::StrCat("log level '", text, "' is not one of debug, info, warning, error"));
 }
 
-absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text, const std::string& origin) {
+absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text,
+                                               const std::string& origin) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -65,12 +66,13 @@ absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text, con
   }
   ServerConfig config;
   if (root.IsNull()) return config;
-  if (!root.IsMap()) return absl::InvalidArgumentError(absl::StrCat(origin, ": expected a mapping"));
+  if (!root.IsMap())
+    return absl::InvalidArgumentError(absl::StrCat(origin, ": expected a mapping"));
 
   static const std::set<std::string> kKnown = {
-      "listen_address", "metrics_address", "worker_threads", "asset_roots",   "cache_budget_mb",
-      "max_message_mb", "max_batch_size",  "drain_grace_s",  "log_level",     "batching",
-      "solver_batch_size", "batch_wait_us", "max_queued_items"};
+      "listen_address",    "metrics_address", "worker_threads",  "asset_roots", "cache_budget_mb",
+      "max_message_mb",    "max_batch_size",  "drain_grace_s",   "log_level",   "batching",
+      "solver_batch_size", "batch_wait_us",   "max_queued_items"};
   const std::filesystem::path base = std::filesystem::path(origin).parent_path();
   for (const auto& item : root) {
     const std::string key = item.first.as<std::string>();
@@ -80,19 +82,22 @@ absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text, con
                       absl::StrCat("unknown key (known: ", absl::StrJoin(kKnown, ", "), ")"));
     }
     if (key == "listen_address") {
-      AUTOMOMA_ASSIGN_OR_RETURN(config.listen_address, As<std::string>(origin, key, value, "a string"));
+      AUTOMOMA_ASSIGN_OR_RETURN(config.listen_address,
+                                As<std::string>(origin, key, value, "a string"));
     } else if (key == "metrics_address") {
-      AUTOMOMA_ASSIGN_OR_RETURN(config.metrics_address, As<std::string>(origin, key, value, "a string"));
+      AUTOMOMA_ASSIGN_OR_RETURN(config.metrics_address,
+                                As<std::string>(origin, key, value, "a string"));
     } else if (key == "worker_threads") {
       AUTOMOMA_ASSIGN_OR_RETURN(config.worker_threads, As<int>(origin, key, value, "an integer"));
     } else if (key == "asset_roots") {
-      AUTOMOMA_ASSIGN_OR_RETURN(auto roots,
-                                As<std::vector<std::string>>(origin, key, value, "a list of folders"));
+      AUTOMOMA_ASSIGN_OR_RETURN(
+          auto roots, As<std::vector<std::string>>(origin, key, value, "a list of folders"));
       config.asset_roots.clear();
       // Relative roots are relative to the config file's folder.
       for (const auto& r : roots) {
         const std::filesystem::path p(r);
-        config.asset_roots.push_back(p.is_absolute() ? p.string() : (base / p).lexically_normal().string());
+        config.asset_roots.push_back(p.is_absolute() ? p.string()
+                                                     : (base / p).lexically_normal().string());
       }
     } else if (key == "cache_budget_mb") {
       AUTOMOMA_ASSIGN_OR_RETURN(const double mb, As<double>(origin, key, value, "a number"));
@@ -107,7 +112,8 @@ absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text, con
     } else if (key == "batching") {
       AUTOMOMA_ASSIGN_OR_RETURN(config.batching, As<bool>(origin, key, value, "true or false"));
     } else if (key == "solver_batch_size") {
-      AUTOMOMA_ASSIGN_OR_RETURN(config.solver_batch_size, As<int>(origin, key, value, "an integer"));
+      AUTOMOMA_ASSIGN_OR_RETURN(config.solver_batch_size,
+                                As<int>(origin, key, value, "an integer"));
     } else if (key == "batch_wait_us") {
       AUTOMOMA_ASSIGN_OR_RETURN(config.batch_wait_us, As<int>(origin, key, value, "an integer"));
     } else if (key == "max_queued_items") {
@@ -115,7 +121,8 @@ absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text, con
     } else if (key == "drain_grace_s") {
       AUTOMOMA_ASSIGN_OR_RETURN(config.drain_grace_s, As<double>(origin, key, value, "a number"));
     } else if (key == "log_level") {
-      AUTOMOMA_ASSIGN_OR_RETURN(const std::string level, As<std::string>(origin, key, value, "a string"));
+      AUTOMOMA_ASSIGN_OR_RETURN(const std::string level,
+                                As<std::string>(origin, key, value, "a string"));
       auto parsed = ParseLogLevel(level);
       if (!parsed.ok()) return KeyError(origin, key, value, std::string(parsed.status().message()));
       config.log_level = *parsed;
@@ -138,20 +145,24 @@ absl::Status ValidateServerConfig(const ServerConfig& config) {
     AUTOMOMA_RETURN_IF_ERROR(CheckHostPort("metrics_address", config.metrics_address));
   }
   if (config.worker_threads < 0 || config.worker_threads > 1024) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("worker_threads ", config.worker_threads, " must be in [0, 1024] (0 = all cores)"));
+    return absl::InvalidArgumentError(absl::StrCat("worker_threads ", config.worker_threads,
+                                                   " must be in [0, 1024] (0 = all cores)"));
   }
   if (config.max_batch_size <= 0) {
-    return absl::InvalidArgumentError(absl::StrCat("max_batch_size ", config.max_batch_size, " must be > 0"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_batch_size ", config.max_batch_size, " must be > 0"));
   }
   if (config.solver_batch_size <= 0) {
-    return absl::InvalidArgumentError(absl::StrCat("solver_batch_size ", config.solver_batch_size, " must be > 0"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("solver_batch_size ", config.solver_batch_size, " must be > 0"));
   }
   if (config.batch_wait_us < 0) {
-    return absl::InvalidArgumentError(absl::StrCat("batch_wait_us ", config.batch_wait_us, " must be >= 0"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("batch_wait_us ", config.batch_wait_us, " must be >= 0"));
   }
   if (config.max_queued_items <= 0) {
-    return absl::InvalidArgumentError(absl::StrCat("max_queued_items ", config.max_queued_items, " must be > 0"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_queued_items ", config.max_queued_items, " must be > 0"));
   }
   if (config.max_message_bytes <= 0) {
     return absl::InvalidArgumentError("max_message_mb must be > 0");

@@ -21,16 +21,16 @@ struct ServerConfig {
   int max_batch_size = 4096;                       // items per request
   // Dynamic batching (dynamic_batcher.h): IK goals of concurrent calls on the
   // same model and options are solved in one engine call.
-  bool batching = true;                            // false: every call solved on its own
-  int solver_batch_size = 64;                      // goals per engine call
+  bool batching = true;        // false: every call solved on its own
+  int solver_batch_size = 64;  // goals per engine call
   // Oldest goal's wait before a partial batch runs. 0 (default): a free
   // worker takes whatever is queued at once, so batches form only while all
   // workers are busy — measured best on CPU (bench/RESULTS.md "service":
   // 2000 µs cost a lone client 10× its throughput, 0 µs gains 1.5× at 16
   // clients over no batching).
   int batch_wait_us = 0;
-  int max_queued_items = 65536;                    // across all queues; beyond: RESOURCE_EXHAUSTED
-  double drain_grace_s = 10.0;                     // SIGTERM: time to finish in-flight calls
+  int max_queued_items = 65536;  // across all queues; beyond: RESOURCE_EXHAUSTED
+  double drain_grace_s = 10.0;   // SIGTERM: time to finish in-flight calls
   LogLevel log_level = LogLevel::kInfo;
   std::string port_file;  // if set, "<grpc_port> <metrics_port>\n" is written here once listening
 };
@@ -38,7 +38,8 @@ struct ServerConfig {
 /// Parses a YAML config. Unknown keys, wrong types and bad values are
 /// InvalidArgument naming the key; an unreadable file is NotFound.
 absl::StatusOr<ServerConfig> LoadServerConfig(const std::string& path);
-absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text, const std::string& origin);
+absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text,
+                                               const std::string& origin);
 
 /// Checks cross-field invariants (addresses are host:port with a valid port,
 /// positive limits, asset roots exist). Also used after flag overrides.

@@ -24,7 +24,8 @@ std::string ContentIdOf(std::string_view kind, const Parts& parts) {
   for (std::string_view part : parts) {
     for (unsigned char c : part) mix(c);
     // Separator with the length, so ("ab","c") and ("a","bc") differ.
-    for (size_t n = part.size(), i = 0; i < 8; ++i, n >>= 8) mix(static_cast<unsigned char>(n & 0xff));
+    for (size_t n = part.size(), i = 0; i < 8; ++i, n >>= 8)
+      mix(static_cast<unsigned char>(n & 0xff));
   }
   return absl::StrFormat("%s-%016x%016x", kind, a, b);
 }

@@ -21,7 +21,8 @@ class DerivedCache {
  public:
   /// The value built from exactly these sources (null sources allowed: a
   /// missing scene), or null.
-  std::shared_ptr<const Value> Find(const std::string& key, const std::shared_ptr<const Sources>&... sources) {
+  std::shared_ptr<const Value> Find(const std::string& key,
+                                    const std::shared_ptr<const Sources>&... sources) {
     std::lock_guard lock(mu_);
     auto it = entries_.find(key);
     if (it == entries_.end() || !it->second.SameSources(sources...)) return nullptr;
@@ -57,7 +58,8 @@ class DerivedCache {
       return std::apply([&](const auto&... s) { return ((s.ref.lock() == now) && ...); }, sources);
     }
     bool Expired() const {
-      return std::apply([](const auto&... s) { return ((s.present && s.ref.expired()) || ...); }, sources);
+      return std::apply([](const auto&... s) { return ((s.present && s.ref.expired()) || ...); },
+                        sources);
     }
   };
 

@@ -32,9 +32,9 @@
 namespace automoma::server {
 
 struct BatcherOptions {
-  int max_batch_size = 64;                                  // items per solver call
-  std::chrono::microseconds max_wait{2000};                 // oldest item's wait before a partial batch runs
-  int max_queued_items = 65536;                             // across all contexts
+  int max_batch_size = 64;                   // items per solver call
+  std::chrono::microseconds max_wait{2000};  // oldest item's wait before a partial batch runs
+  int max_queued_items = 65536;              // across all contexts
   int num_workers = 2;
   bool enabled = true;  // false: every call is solved on its own (for benchmarks)
 };
@@ -59,13 +59,15 @@ class DynamicBatcher {
  public:
   /// Solves one batch: results[i] for items[i]. Called on a worker thread
   /// with items that all share `context`.
-  using SolveFn = std::function<void(const std::string& context, std::span<const BatchItem<Item>> items,
-                                     std::span<Result> results)>;
+  using SolveFn =
+      std::function<void(const std::string& context, std::span<const BatchItem<Item>> items,
+                         std::span<Result> results)>;
   using DoneFn = std::function<void(std::vector<Result>)>;
 
   DynamicBatcher(BatcherOptions options, SolveFn solve, BatcherObserver observer = {})
       : options_(options), solve_(std::move(solve)), observer_(std::move(observer)) {
-    for (int i = 0; i < std::max(1, options_.num_workers); ++i) workers_.emplace_back([this] { WorkerLoop(); });
+    for (int i = 0; i < std::max(1, options_.num_workers); ++i)
+      workers_.emplace_back([this] { WorkerLoop(); });
   }
 
   ~DynamicBatcher() {
@@ -80,8 +82,8 @@ class DynamicBatcher {
   /// Queues one call's items. `done` runs exactly once, on a worker thread,
   /// with one result per item, after the last of its items is solved.
   /// `cancelled` must outlive the call (the handler owns it).
-  absl::Status Submit(const std::string& context, std::vector<Item> items, const std::atomic<bool>* cancelled,
-                      DoneFn done) {
+  absl::Status Submit(const std::string& context, std::vector<Item> items,
+                      const std::atomic<bool>* cancelled, DoneFn done) {
     auto call = std::make_shared<Call>();
     call->items = std::move(items);
     call->results.resize(call->items.size());
@@ -95,8 +97,9 @@ class DynamicBatcher {
     {
       std::lock_guard lock(mu_);
       if (queued_items_ + static_cast<int>(call->items.size()) > options_.max_queued_items) {
-        return absl::ResourceExhaustedError(absl::StrCat("work queue is full (", queued_items_, " items queued, limit ",
-                                                         options_.max_queued_items, "); retry later"));
+        return absl::ResourceExhaustedError(
+            absl::StrCat("work queue is full (", queued_items_, " items queued, limit ",
+                         options_.max_queued_items, "); retry later"));
       }
       auto& queue = queues_[context];
       const auto now = Clock::now();
@@ -138,7 +141,8 @@ class DynamicBatcher {
     for (auto& [key, queue] : queues_) {
       if (queue.empty()) continue;
       const auto due = queue.front().enqueued + options_.max_wait;
-      const bool ready = !options_.enabled || static_cast<int>(queue.size()) >= options_.max_batch_size || due <= now;
+      const bool ready = !options_.enabled ||
+                         static_cast<int>(queue.size()) >= options_.max_batch_size || due <= now;
       if (ready && queue.front().enqueued < oldest) {
         oldest = queue.front().enqueued;
         context = key;
@@ -161,12 +165,15 @@ class DynamicBatcher {
           Clock::time_point wake;
           if (PickReady(context, wake)) break;
           if (stopping_ && queued_items_ == 0) return;
-          if (wake == Clock::time_point::max()) cv_.wait(lock);
-          else cv_.wait_until(lock, wake);
+          if (wake == Clock::time_point::max())
+            cv_.wait(lock);
+          else
+            cv_.wait_until(lock, wake);
         }
         auto& queue = queues_[context];
         // Without batching a call's items still travel together (one call = one batch).
-        const size_t limit = options_.enabled ? options_.max_batch_size : queue.front().call->items.size();
+        const size_t limit =
+            options_.enabled ? options_.max_batch_size : queue.front().call->items.size();
         batch.clear();
         const Call* first_call = queue.front().call.get();
         while (!queue.empty() && batch.size() < limit) {
@@ -184,7 +191,8 @@ class DynamicBatcher {
       view.clear();
       for (const auto& slot : batch) {
         view.push_back({&slot.call->items[slot.index], slot.call->cancelled});
-        if (observer_.on_queue_wait) observer_.on_queue_wait(std::chrono::duration<double>(start - slot.enqueued).count());
+        if (observer_.on_queue_wait)
+          observer_.on_queue_wait(std::chrono::duration<double>(start - slot.enqueued).count());
       }
       if (observer_.on_batch) observer_.on_batch(static_cast<int>(batch.size()));
       results.assign(batch.size(), Result{});

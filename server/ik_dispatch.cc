@@ -19,7 +19,9 @@ struct ServerCore::IkCallState {
   CallStopLatch stop;
 
   bool Stopped() { return stop.Stopped(call.stop); }
-  absl::Status StopStatus() const { return stop.Status("SolveIk", call.goals.size(), "goals were solved"); }
+  absl::Status StopStatus() const {
+    return stop.Status("SolveIk", call.goals.size(), "goals were solved");
+  }
 };
 
 absl::Status ServerCore::SubmitIk(IkCall call, IkDone done) {
@@ -32,39 +34,46 @@ absl::Status ServerCore::SubmitIk(IkCall call, IkDone done) {
     if (!call.object_element.empty() && call.scene_id.empty()) {
       return absl::InvalidArgumentError("SolveIk: options.object_element needs options.scene_id");
     }
-    AUTOMOMA_ASSIGN_OR_RETURN(call.collision, GetIkCollisionModel(call.model_id, call.model, call.scene_id, call.scene,
-                                                                  call.object_element));
+    AUTOMOMA_ASSIGN_OR_RETURN(
+        call.collision, GetIkCollisionModel(call.model_id, call.model, call.scene_id, call.scene,
+                                            call.object_element));
   } else if (!call.scene_id.empty() || !call.object_element.empty()) {
     return absl::InvalidArgumentError(
-        "SolveIk: options.scene_id and options.object_element are only used with options.check_collision");
+        "SolveIk: options.scene_id and options.object_element are only used with "
+        "options.check_collision");
   }
   auto state = std::make_shared<IkCallState>();
   state->call = std::move(call);
   state->done = std::move(done);
   std::vector<IkWorkItem> items;
   items.reserve(state->call.goals.size());
-  for (size_t g = 0; g < state->call.goals.size(); ++g) items.push_back({state, static_cast<int>(g)});
+  for (size_t g = 0; g < state->call.goals.size(); ++g)
+    items.push_back({state, static_cast<int>(g)});
   std::string model_key = state->call.model_id;
-  if (state->call.check_collision) model_key += "|collision=" + state->call.scene_id + "|" + state->call.object_element;
+  if (state->call.check_collision)
+    model_key += "|collision=" + state->call.scene_id + "|" + state->call.object_element;
   const std::string key = absl::StrCat(model_key, "|", BatchKey(state->call.options));
-  return ik_batcher_->Submit(key, std::move(items), &state->stop.stopped, [state](std::vector<IkResult> results) {
-    IkDone done = std::move(state->done);
-    if (state->Stopped()) {
-      done(state->StopStatus());
-    } else {
-      done(std::move(results));
-    }
-  });
+  return ik_batcher_->Submit(key, std::move(items), &state->stop.stopped,
+                             [state](std::vector<IkResult> results) {
+                               IkDone done = std::move(state->done);
+                               if (state->Stopped()) {
+                                 done(state->StopStatus());
+                               } else {
+                                 done(std::move(results));
+                               }
+                             });
 }
 
-void ServerCore::SolveIkBatch(std::span<const BatchItem<IkWorkItem>> items, std::span<IkResult> results) {
+void ServerCore::SolveIkBatch(std::span<const BatchItem<IkWorkItem>> items,
+                              std::span<IkResult> results) {
   std::vector<IkGoal> goals;
   std::vector<size_t> slots;
   std::vector<IkCallState*> calls;  // distinct, in first-item order
   for (size_t i = 0; i < items.size(); ++i) {
     IkCallState* state = items[i].item->state.get();
     if (state->Stopped()) {
-      results[i].outcome = state->stop.client_cancelled ? IkOutcome::kCancelled : IkOutcome::kTimedOut;
+      results[i].outcome =
+          state->stop.client_cancelled ? IkOutcome::kCancelled : IkOutcome::kTimedOut;
       continue;
     }
     if (std::find(calls.begin(), calls.end(), state) == calls.end()) calls.push_back(state);
@@ -76,11 +85,13 @@ void ServerCore::SolveIkBatch(std::span<const BatchItem<IkWorkItem>> items, std:
   const IkCall& first = calls.front()->call;  // every call of a context has the same options
   IkOptions options = first.options;
   options.num_threads = 1;  // parallelism comes from the batch workers
-  if (std::isfinite(options.time_budget_s)) options.time_budget_s *= static_cast<double>(goals.size());
+  if (std::isfinite(options.time_budget_s))
+    options.time_budget_s *= static_cast<double>(goals.size());
   const StopCondition stop = BatchStop(calls);
   absl::StatusOr<std::vector<IkResult>> solved =
       first.collision != nullptr
-          ? tasks::SolveCollisionFreeIk(first.model.model(), first.model.vkc(), *first.collision, goals, options, stop)
+          ? tasks::SolveCollisionFreeIk(first.model.model(), first.model.vkc(), *first.collision,
+                                        goals, options, stop)
       : first.model.vkc() != nullptr ? SolveVkcIk(*first.model.vkc(), goals, options, stop)
                                      : SolveIk(first.model.model(), goals, options, stop);
   for (size_t k = 0; k < slots.size(); ++k) {
@@ -98,7 +109,8 @@ absl::StatusOr<std::shared_ptr<const tasks::IkCollisionModel>> ServerCore::GetIk
     const std::shared_ptr<const LoadedScene>& scene, const std::string& object_element) {
   if (model.empty()) return absl::InvalidArgumentError("SolveIk: no model");
   if (!object_element.empty() && model.vkc() == nullptr) {
-    return absl::InvalidArgumentError("SolveIk: options.object_element needs a VKC model (a robot holds no object)");
+    return absl::InvalidArgumentError(
+        "SolveIk: options.object_element needs a VKC model (a robot holds no object)");
   }
   const std::string key = absl::StrCat(model_id, "|", scene_id, "|", object_element);
   if (auto hit = ik_collision_models_.Find(key, model.owner(), scene)) return hit;
@@ -110,8 +122,10 @@ absl::StatusOr<std::shared_ptr<const tasks::IkCollisionModel>> ServerCore::GetIk
     if (scene) options.esdf_resolution = scene->resolution;
     AUTOMOMA_ASSIGN_OR_RETURN(
         const std::shared_ptr<const tasks::PlanningContext> context,
-        tasks::BuildPlanningContext(vkc, model.robot(), scene ? &scene->scene : nullptr, object_element, options));
-    built = std::make_shared<const tasks::IkCollisionModel>(tasks::IkCollisionModelFromPlanning(*context));
+        tasks::BuildPlanningContext(vkc, model.robot(), scene ? &scene->scene : nullptr,
+                                    object_element, options));
+    built = std::make_shared<const tasks::IkCollisionModel>(
+        tasks::IkCollisionModelFromPlanning(*context));
   } else {
     std::optional<validate::SceneCollisionWorld> world;
     std::shared_ptr<const sdf::Esdf> esdf;
@@ -122,13 +136,14 @@ absl::StatusOr<std::shared_ptr<const tasks::IkCollisionModel>> ServerCore::GetIk
         if (std::find(e.tags.begin(), e.tags.end(), "floor") != e.tags.end()) floor.insert(e.name);
       }
       AUTOMOMA_ASSIGN_OR_RETURN(world, validate::BuildCollisionWorld(scene->scene, floor));
-      AUTOMOMA_ASSIGN_OR_RETURN(sdf::Esdf field,
-                                BuildSceneEsdf(scene->scene, scene->scene.bounds, scene->resolution, floor));
+      AUTOMOMA_ASSIGN_OR_RETURN(sdf::Esdf field, BuildSceneEsdf(scene->scene, scene->scene.bounds,
+                                                                scene->resolution, floor));
       esdf = std::make_shared<const sdf::Esdf>(std::move(field));
     }
-    AUTOMOMA_ASSIGN_OR_RETURN(tasks::IkCollisionModel m,
-                              tasks::BuildIkCollisionModel(model.robot().tree, model.model(), nullptr,
-                                                           world ? &world->world : nullptr, esdf));
+    AUTOMOMA_ASSIGN_OR_RETURN(
+        tasks::IkCollisionModel m,
+        tasks::BuildIkCollisionModel(model.robot().tree, model.model(), nullptr,
+                                     world ? &world->world : nullptr, esdf));
     built = std::make_shared<const tasks::IkCollisionModel>(std::move(m));
   }
   ik_collision_models_.Insert(key, built, model.owner(), scene);

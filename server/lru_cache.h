@@ -43,7 +43,8 @@ template <typename T>
 class LruCache {
  public:
   /// `kind` names the cache in messages ("robot", "scene").
-  LruCache(std::string kind, uint64_t budget_bytes) : kind_(std::move(kind)), budget_(budget_bytes) {}
+  LruCache(std::string kind, uint64_t budget_bytes)
+      : kind_(std::move(kind)), budget_(budget_bytes) {}
 
   /// The entry for `id`, marking it most recently used. NOT_FOUND says
   /// whether the id was evicted or never loaded.
@@ -53,7 +54,8 @@ class LruCache {
     if (it == index_.end()) {
       ++stats_.misses;
       if (evicted_.contains(id)) {
-        return absl::NotFoundError(absl::StrCat(kind_, " '", id, "' was evicted from the cache; load it again"));
+        return absl::NotFoundError(
+            absl::StrCat(kind_, " '", id, "' was evicted from the cache; load it again"));
       }
       return absl::NotFoundError(absl::StrCat("unknown ", kind_, " id '", id, "'"));
     }
@@ -83,8 +85,8 @@ class LruCache {
       return it->second->value;
     }
     if (bytes > budget_) {
-      return absl::ResourceExhaustedError(absl::StrCat(kind_, " '", name, "' needs ", bytes,
-                                                       " bytes, more than the cache budget of ", budget_));
+      return absl::ResourceExhaustedError(absl::StrCat(
+          kind_, " '", name, "' needs ", bytes, " bytes, more than the cache budget of ", budget_));
     }
     lru_.push_front(Node{id, name, std::move(value), bytes, Now(), 0});
     index_[id] = lru_.begin();

@@ -29,17 +29,20 @@ int main(int argc, char** argv) {
   app.add_option("--listen", listen, "gRPC listen address host:port (port 0 = ephemeral)");
   app.add_option("--metrics", metrics, "Prometheus /metrics address host:port, or 'off'");
   app.add_option("--threads", threads, "Worker threads (0 = all cores)");
-  app.add_option("--asset-root", asset_roots, "Allowed asset root folder (repeatable; replaces the config's)");
+  app.add_option("--asset-root", asset_roots,
+                 "Allowed asset root folder (repeatable; replaces the config's)");
   app.add_option("--cache-budget-mb", cache_mb, "Memory budget of all caches, MiB");
   app.add_option("--max-message-mb", max_message_mb, "Largest gRPC message, MiB");
   app.add_option("--max-batch", max_batch, "Largest batch per request, items");
-  app.add_option("--batching", batching, "Dynamic batching across calls: on or off")->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--batching", batching, "Dynamic batching across calls: on or off")
+      ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--solver-batch", solver_batch, "Goals per engine call when batching");
   app.add_option("--batch-wait-us", batch_wait_us, "Longest wait of a partial batch, µs");
   app.add_option("--max-queued", max_queued, "Most items waiting in the batching queues");
   app.add_option("--grace-s", grace_s, "Drain grace period on SIGTERM, s");
   app.add_option("--log-level", log_level, "debug, info, warning, error");
-  app.add_option("--port-file", port_file, "Write '<grpc port> <metrics port>' here once listening");
+  app.add_option("--port-file", port_file,
+                 "Write '<grpc port> <metrics port>' here once listening");
   app.set_version_flag("--version", std::string(automoma::kVersion));
   CLI11_PARSE(app, argc, argv);
 
@@ -47,7 +50,8 @@ int main(int argc, char** argv) {
   if (!config_path.empty()) {
     auto loaded = automoma::server::LoadServerConfig(config_path);
     if (!loaded.ok()) {
-      std::fprintf(stderr, "automoma-server: config error: %s\n", std::string(loaded.status().message()).c_str());
+      std::fprintf(stderr, "automoma-server: config error: %s\n",
+                   std::string(loaded.status().message()).c_str());
       return 2;
     }
     config = *std::move(loaded);
@@ -56,8 +60,10 @@ int main(int argc, char** argv) {
   if (app.count("--metrics")) config.metrics_address = (metrics == "off") ? "" : metrics;
   if (app.count("--threads")) config.worker_threads = threads;
   if (app.count("--asset-root")) config.asset_roots = asset_roots;
-  if (app.count("--cache-budget-mb")) config.cache_budget_bytes = static_cast<uint64_t>(cache_mb * (1 << 20));
-  if (app.count("--max-message-mb")) config.max_message_bytes = static_cast<int>(max_message_mb * (1 << 20));
+  if (app.count("--cache-budget-mb"))
+    config.cache_budget_bytes = static_cast<uint64_t>(cache_mb * (1 << 20));
+  if (app.count("--max-message-mb"))
+    config.max_message_bytes = static_cast<int>(max_message_mb * (1 << 20));
   if (app.count("--max-batch")) config.max_batch_size = max_batch;
   if (app.count("--grace-s")) config.drain_grace_s = grace_s;
   if (app.count("--batching")) config.batching = batching == "on";
@@ -74,7 +80,8 @@ int main(int argc, char** argv) {
     config.log_level = *level;
   }
   if (auto status = automoma::server::ValidateServerConfig(config); !status.ok()) {
-    std::fprintf(stderr, "automoma-server: config error: %s\n", std::string(status.message()).c_str());
+    std::fprintf(stderr, "automoma-server: config error: %s\n",
+                 std::string(status.message()).c_str());
     return 2;
   }
   automoma::server::SetLogLevel(config.log_level);
@@ -103,7 +110,11 @@ int main(int argc, char** argv) {
   const std::string host = config.listen_address.substr(0, config.listen_address.rfind(':'));
   Log(LogLevel::kInfo, "listening",
       {{"address", absl::StrCat(host, ":", grpc_port)},
-       {"metrics", metrics_port ? absl::StrCat("http://", config.metrics_address.substr(0, config.metrics_address.rfind(':')), ":", metrics_port, "/metrics") : "off"},
+       {"metrics", metrics_port ? absl::StrCat("http://",
+                                               config.metrics_address.substr(
+                                                   0, config.metrics_address.rfind(':')),
+                                               ":", metrics_port, "/metrics")
+                                : "off"},
        {"version", std::string(automoma::kVersion)},
        {"threads", absl::StrCat((*server)->worker_threads())}});
 

@@ -13,8 +13,8 @@ namespace {
 // Latency buckets from 100 µs to 60 s (IK calls are sub-millisecond, dataset
 // jobs minutes).
 prometheus::Histogram::BucketBoundaries LatencyBuckets() {
-  return {1e-4, 2.5e-4, 5e-4, 1e-3, 2.5e-3, 5e-3, 0.01, 0.025, 0.05, 0.1,
-          0.25, 0.5,    1.0,  2.5,  5.0,    10.0, 30.0, 60.0};
+  return {1e-4, 2.5e-4, 5e-4, 1e-3, 2.5e-3, 5e-3, 0.01, 0.025, 0.05,
+          0.1,  0.25,   0.5,  1.0,  2.5,    5.0,  10.0, 30.0,  60.0};
 }
 
 prometheus::MetricFamily Family(const char* name, const char* help, prometheus::MetricType type) {
@@ -32,7 +32,8 @@ class ComputedCollectable : public prometheus::Collectable {
     auto uptime = Family("automoma_process_uptime_seconds", "Seconds since the server started",
                          prometheus::MetricType::Gauge);
     prometheus::ClientMetric metric;
-    metric.gauge.value = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    metric.gauge.value =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     uptime.metric.push_back(metric);
     std::vector<prometheus::MetricFamily> families = {uptime};
 
@@ -44,10 +45,14 @@ class ComputedCollectable : public prometheus::Collectable {
     if (!provider) return families;
     using prometheus::MetricType;
     auto entries = Family("automoma_cache_entries", "Entries in the cache", MetricType::Gauge);
-    auto bytes = Family("automoma_cache_bytes", "Estimated bytes held by the cache", MetricType::Gauge);
-    auto hits = Family("automoma_cache_hits_total", "Cache lookups that found the entry", MetricType::Counter);
-    auto misses = Family("automoma_cache_misses_total", "Cache lookups that did not", MetricType::Counter);
-    auto evictions = Family("automoma_cache_evictions_total", "Entries evicted (budget or Evict)", MetricType::Counter);
+    auto bytes =
+        Family("automoma_cache_bytes", "Estimated bytes held by the cache", MetricType::Gauge);
+    auto hits = Family("automoma_cache_hits_total", "Cache lookups that found the entry",
+                       MetricType::Counter);
+    auto misses =
+        Family("automoma_cache_misses_total", "Cache lookups that did not", MetricType::Counter);
+    auto evictions = Family("automoma_cache_evictions_total", "Entries evicted (budget or Evict)",
+                            MetricType::Counter);
     for (const auto& reading : provider()) {
       auto add = [&](prometheus::MetricFamily& f, double value, bool counter) {
         prometheus::ClientMetric m;
@@ -147,8 +152,8 @@ void Metrics::RecordRpc(const std::string& method, const std::string& code, doub
   latency_.Add({{"method", method}}, LatencyBuckets()).Observe(latency_s);
 }
 
-absl::StatusOr<std::unique_ptr<prometheus::Exposer>> StartMetricsEndpoint(const std::string& address,
-                                                                        const Metrics& metrics) {
+absl::StatusOr<std::unique_ptr<prometheus::Exposer>> StartMetricsEndpoint(
+    const std::string& address, const Metrics& metrics) {
   try {
     auto exposer = std::make_unique<prometheus::Exposer>(address, /*num_threads=*/1);
     exposer->RegisterCollectable(metrics.registry());

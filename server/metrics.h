@@ -67,7 +67,7 @@ class Metrics {
 
 /// Serves the metrics on http://address/metrics. Returns the exposer (owning
 /// the HTTP thread) or an error if the address cannot be bound.
-absl::StatusOr<std::unique_ptr<prometheus::Exposer>> StartMetricsEndpoint(const std::string& address,
-                                                                        const Metrics& metrics);
+absl::StatusOr<std::unique_ptr<prometheus::Exposer>> StartMetricsEndpoint(
+    const std::string& address, const Metrics& metrics);
 
 }  // namespace automoma::server

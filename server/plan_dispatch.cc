@@ -20,7 +20,9 @@ struct ServerCore::PlanCallState {
   CallStopLatch stop;
 
   bool Stopped() { return stop.Stopped(call.stop); }
-  absl::Status StopStatus() const { return stop.Status("Plan", call.items.size(), "items were planned"); }
+  absl::Status StopStatus() const {
+    return stop.Status("Plan", call.items.size(), "items were planned");
+  }
 };
 
 absl::StatusOr<std::shared_ptr<const tasks::PlanningContext>> ServerCore::GetPlanningContext(
@@ -31,9 +33,10 @@ absl::StatusOr<std::shared_ptr<const tasks::PlanningContext>> ServerCore::GetPla
   std::shared_ptr<const Vkc> view(std::shared_ptr<const Vkc>(), &vkc->vkc);
   tasks::PlanningContextOptions options;
   if (scene) options.esdf_resolution = scene->resolution;
-  AUTOMOMA_ASSIGN_OR_RETURN(std::shared_ptr<const tasks::PlanningContext> context,
-                            tasks::BuildPlanningContext(view, *vkc->robot, scene ? &scene->scene : nullptr,
-                                                        object_element, options));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      std::shared_ptr<const tasks::PlanningContext> context,
+      tasks::BuildPlanningContext(view, *vkc->robot, scene ? &scene->scene : nullptr,
+                                  object_element, options));
   planning_contexts_.Insert(key, context, vkc, scene);
   return context;
 }
@@ -44,15 +47,18 @@ absl::Status ServerCore::SubmitPlan(PlanCall call, PlanDone done) {
   if (!call.scene_id.empty()) {
     AUTOMOMA_ASSIGN_OR_RETURN(state->scene, scenes_.Get(call.scene_id));
   } else if (!call.object_element.empty()) {
-    return absl::InvalidArgumentError(absl::StrCat("object_element '", call.object_element, "' needs a scene_id"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("object_element '", call.object_element, "' needs a scene_id"));
   }
   const std::string key = absl::StrCat(call.vkc_id, "|", call.scene_id, "|", call.object_element);
-  AUTOMOMA_ASSIGN_OR_RETURN(state->context, GetPlanningContext(state->vkc, state->scene, key, call.object_element));
+  AUTOMOMA_ASSIGN_OR_RETURN(state->context,
+                            GetPlanningContext(state->vkc, state->scene, key, call.object_element));
   if (call.items.empty()) return absl::InvalidArgumentError("Plan needs at least one item");
   state->call = std::move(call);
   state->done = std::move(done);
   std::vector<PlanWorkItem> items;
-  for (size_t i = 0; i < state->call.items.size(); ++i) items.push_back({state, static_cast<int>(i)});
+  for (size_t i = 0; i < state->call.items.size(); ++i)
+    items.push_back({state, static_cast<int>(i)});
   const std::string context_key = absl::StrCat(key, "|", BatchKey(state->call.options));
   return plan_batcher_->Submit(context_key, std::move(items), &state->stop.stopped,
                                [state](std::vector<tasks::PlanResult> results) {
@@ -65,14 +71,16 @@ absl::Status ServerCore::SubmitPlan(PlanCall call, PlanDone done) {
                                });
 }
 
-void ServerCore::PlanBatch(std::span<const BatchItem<PlanWorkItem>> items, std::span<tasks::PlanResult> results) {
+void ServerCore::PlanBatch(std::span<const BatchItem<PlanWorkItem>> items,
+                           std::span<tasks::PlanResult> results) {
   std::vector<tasks::PlanItem> batch;
   std::vector<size_t> slots;
   std::vector<PlanCallState*> calls;
   for (size_t i = 0; i < items.size(); ++i) {
     PlanCallState* state = items[i].item->state.get();
     if (state->Stopped()) {
-      results[i].status = state->stop.client_cancelled ? tasks::PlanStatus::kCancelled : tasks::PlanStatus::kTimedOut;
+      results[i].status = state->stop.client_cancelled ? tasks::PlanStatus::kCancelled
+                                                       : tasks::PlanStatus::kTimedOut;
       continue;
     }
     if (std::find(calls.begin(), calls.end(), state) == calls.end()) calls.push_back(state);

@@ -36,19 +36,26 @@ absl::Status CheckBatchSize(int size, int limit, const char* what) {
 absl::StatusOr<ChainConstraint> FromWire(v1::ChainConstraint c) {
   switch (c) {
     case v1::CHAIN_CONSTRAINT_UNSPECIFIED:
-    case v1::FIXED: return ChainConstraint::kFixed;
-    case v1::PLANAR: return ChainConstraint::kPlanar;
-    case v1::FREE: return ChainConstraint::kFree;
-    default: return absl::InvalidArgumentError(absl::StrCat("unknown chain constraint ", static_cast<int>(c)));
+    case v1::FIXED:
+      return ChainConstraint::kFixed;
+    case v1::PLANAR:
+      return ChainConstraint::kPlanar;
+    case v1::FREE:
+      return ChainConstraint::kFree;
+    default:
+      return absl::InvalidArgumentError(
+          absl::StrCat("unknown chain constraint ", static_cast<int>(c)));
   }
 }
 
 // The call's gRPC deadline on the steady clock; none when infinite.
-std::optional<std::chrono::steady_clock::time_point> SteadyDeadline(const grpc::CallbackServerContext& context) {
+std::optional<std::chrono::steady_clock::time_point> SteadyDeadline(
+    const grpc::CallbackServerContext& context) {
   const auto deadline = context.deadline();
   const auto now = std::chrono::system_clock::now();
   if (deadline >= now + std::chrono::hours(24 * 365)) return std::nullopt;
-  return std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(deadline - now);
+  return std::chrono::steady_clock::now() +
+         std::chrono::duration_cast<std::chrono::steady_clock::duration>(deadline - now);
 }
 
 // The call's stop: its gRPC deadline and its client's cancel, polled by the
@@ -63,11 +70,13 @@ StopCondition CallStop(grpc::CallbackServerContext* context) {
 }  // namespace
 
 std::vector<std::string> PlannerService::ImplementedRpcs() {
-  return {"GetServerInfo", "LoadRobot", "LoadObject", "LoadScene", "BuildVkc", "ForwardKinematics", "SolveIk",
-          "Plan", "Validate", "GenerateDataset", "ListCache", "Evict"};
+  return {"GetServerInfo", "LoadRobot",         "LoadObject", "LoadScene",
+          "BuildVkc",      "ForwardKinematics", "SolveIk",    "Plan",
+          "Validate",      "GenerateDataset",   "ListCache",  "Evict"};
 }
 
-grpc::ServerUnaryReactor* PlannerService::GetServerInfo(Context* context, const v1::GetServerInfoRequest*,
+grpc::ServerUnaryReactor* PlannerService::GetServerInfo(Context* context,
+                                                        const v1::GetServerInfoRequest*,
                                                         v1::ServerInfo* response) {
   return Finish(context, [&] {
     response->set_version(std::string(kVersion));
@@ -88,7 +97,8 @@ grpc::ServerUnaryReactor* PlannerService::GetServerInfo(Context* context, const 
   });
 }
 
-grpc::ServerUnaryReactor* PlannerService::LoadRobot(Context* context, const v1::LoadRobotRequest* request,
+grpc::ServerUnaryReactor* PlannerService::LoadRobot(Context* context,
+                                                    const v1::LoadRobotRequest* request,
                                                     v1::LoadRobotResponse* response) {
   return Finish(context, [&]() -> absl::Status {
     AUTOMOMA_ASSIGN_OR_RETURN(const AssetRequest asset, AssetFromWire(request->config(), "config"));
@@ -109,7 +119,8 @@ grpc::ServerUnaryReactor* PlannerService::LoadRobot(Context* context, const v1::
   });
 }
 
-grpc::ServerUnaryReactor* PlannerService::LoadObject(Context* context, const v1::LoadObjectRequest* request,
+grpc::ServerUnaryReactor* PlannerService::LoadObject(Context* context,
+                                                     const v1::LoadObjectRequest* request,
                                                      v1::LoadObjectResponse* response) {
   return Finish(context, [&]() -> absl::Status {
     AUTOMOMA_ASSIGN_OR_RETURN(const AssetRequest asset, AssetFromWire(request->config(), "config"));
@@ -131,11 +142,13 @@ grpc::ServerUnaryReactor* PlannerService::LoadObject(Context* context, const v1:
   });
 }
 
-grpc::ServerUnaryReactor* PlannerService::LoadScene(Context* context, const v1::LoadSceneRequest* request,
+grpc::ServerUnaryReactor* PlannerService::LoadScene(Context* context,
+                                                    const v1::LoadSceneRequest* request,
                                                     v1::LoadSceneResponse* response) {
   return Finish(context, [&]() -> absl::Status {
     AUTOMOMA_ASSIGN_OR_RETURN(const AssetRequest asset, AssetFromWire(request->scene(), "scene"));
-    AUTOMOMA_ASSIGN_OR_RETURN(const auto loaded, core_->LoadScene(asset, request->esdf_resolution()));
+    AUTOMOMA_ASSIGN_OR_RETURN(const auto loaded,
+                              core_->LoadScene(asset, request->esdf_resolution()));
     const SceneDescription& scene = loaded.value->scene;
     response->set_scene_id(loaded.id);
     response->set_cache_hit(loaded.cache_hit);
@@ -152,7 +165,8 @@ grpc::ServerUnaryReactor* PlannerService::LoadScene(Context* context, const v1::
   });
 }
 
-grpc::ServerUnaryReactor* PlannerService::BuildVkc(Context* context, const v1::BuildVkcRequest* request,
+grpc::ServerUnaryReactor* PlannerService::BuildVkc(Context* context,
+                                                   const v1::BuildVkcRequest* request,
                                                    v1::BuildVkcResponse* response) {
   return Finish(context, [&]() -> absl::Status {
     BuildVkcSpec spec;
@@ -162,7 +176,8 @@ grpc::ServerUnaryReactor* PlannerService::BuildVkc(Context* context, const v1::B
       Grasp grasp;
       grasp.name = request->grasp_pose().name();
       grasp.link = request->grasp_pose().link();
-      AUTOMOMA_ASSIGN_OR_RETURN(grasp.X_HG, PoseFromWire(request->grasp_pose().x_hg(), "grasp_pose.X_HG"));
+      AUTOMOMA_ASSIGN_OR_RETURN(grasp.X_HG,
+                                PoseFromWire(request->grasp_pose().x_hg(), "grasp_pose.X_HG"));
       spec.grasp = grasp;
     } else {
       spec.grasp_index = static_cast<int>(request->grasp_index());
@@ -170,7 +185,8 @@ grpc::ServerUnaryReactor* PlannerService::BuildVkc(Context* context, const v1::B
     if (request->has_x_wo()) {
       AUTOMOMA_ASSIGN_OR_RETURN(spec.X_WO, PoseFromWire(request->x_wo(), "X_WO"));
     }
-    AUTOMOMA_ASSIGN_OR_RETURN(spec.object_state, JointMapFromWire(request->object_state(), "object_state"));
+    AUTOMOMA_ASSIGN_OR_RETURN(spec.object_state,
+                              JointMapFromWire(request->object_state(), "object_state"));
     spec.task_joints.assign(request->task_joints().begin(), request->task_joints().end());
     if (request->constraint() != v1::CHAIN_CONSTRAINT_UNSPECIFIED) {
       AUTOMOMA_ASSIGN_OR_RETURN(spec.constraint, FromWire(request->constraint()));
@@ -195,24 +211,24 @@ grpc::ServerUnaryReactor* PlannerService::BuildVkc(Context* context, const v1::B
   });
 }
 
-grpc::ServerUnaryReactor* PlannerService::ForwardKinematics(Context* context,
-                                                            const v1::ForwardKinematicsRequest* request,
-                                                            v1::ForwardKinematicsResponse* response) {
+grpc::ServerUnaryReactor* PlannerService::ForwardKinematics(
+    Context* context, const v1::ForwardKinematicsRequest* request,
+    v1::ForwardKinematicsResponse* response) {
   return Finish(context, [&]() -> absl::Status {
-    AUTOMOMA_RETURN_IF_ERROR(
-        CheckBatchSize(request->configurations_size(), core_->config().max_batch_size, "configurations"));
+    AUTOMOMA_RETURN_IF_ERROR(CheckBatchSize(request->configurations_size(),
+                                            core_->config().max_batch_size, "configurations"));
     AUTOMOMA_ASSIGN_OR_RETURN(const ModelHandle handle, core_->FindModel(request->model_id()));
     const Model& model = handle.model();
     std::vector<Eigen::VectorXd> configurations;
     configurations.reserve(request->configurations_size());
     for (int c = 0; c < request->configurations_size(); ++c) {
-      AUTOMOMA_ASSIGN_OR_RETURN(
-          configurations.emplace_back(),
-          StateFromWire(request->configurations(c), model.dof_names, absl::StrCat("configurations[", c, "]")));
+      AUTOMOMA_ASSIGN_OR_RETURN(configurations.emplace_back(),
+                                StateFromWire(request->configurations(c), model.dof_names,
+                                              absl::StrCat("configurations[", c, "]")));
     }
     const std::vector<std::string> links(request->links().begin(), request->links().end());
-    AUTOMOMA_ASSIGN_OR_RETURN(const FkBatch fk,
-                              core_->ForwardKinematics(handle, configurations, links, CallStop(context)));
+    AUTOMOMA_ASSIGN_OR_RETURN(const FkBatch fk, core_->ForwardKinematics(handle, configurations,
+                                                                         links, CallStop(context)));
     for (const std::vector<Eigen::Isometry3d>& poses : fk.poses) {
       auto* result = response->add_results();
       for (size_t k = 0; k < fk.links.size(); ++k) {
@@ -226,12 +242,15 @@ grpc::ServerUnaryReactor* PlannerService::ForwardKinematics(Context* context,
   });
 }
 
-grpc::ServerUnaryReactor* PlannerService::SolveIk(Context* context, const v1::SolveIkRequest* request,
+grpc::ServerUnaryReactor* PlannerService::SolveIk(Context* context,
+                                                  const v1::SolveIkRequest* request,
                                                   v1::SolveIkResponse* response) {
   auto* reactor = context->DefaultReactor();
   const absl::Status status = [&]() -> absl::Status {
-    if (request->goals().empty()) return absl::InvalidArgumentError("SolveIk needs at least one goal");
-    AUTOMOMA_RETURN_IF_ERROR(CheckBatchSize(request->goals_size(), core_->config().max_batch_size, "goals"));
+    if (request->goals().empty())
+      return absl::InvalidArgumentError("SolveIk needs at least one goal");
+    AUTOMOMA_RETURN_IF_ERROR(
+        CheckBatchSize(request->goals_size(), core_->config().max_batch_size, "goals"));
     IkCall call;
     call.model_id = request->model_id();
     AUTOMOMA_ASSIGN_OR_RETURN(call.model, core_->FindModel(request->model_id()));
@@ -246,7 +265,8 @@ grpc::ServerUnaryReactor* PlannerService::SolveIk(Context* context, const v1::So
     }
     call.stop = CallStop(context);
     const Model* model = &call.model.model();
-    const std::shared_ptr<const void> owner = call.model.owner();  // keeps dof_names alive until Finish
+    const std::shared_ptr<const void> owner =
+        call.model.owner();  // keeps dof_names alive until Finish
     return core_->SubmitIk(std::move(call), [reactor, response, model, owner, metrics = metrics_](
                                                 absl::StatusOr<std::vector<IkResult>> results) {
       if (!results.ok()) {
@@ -255,7 +275,8 @@ grpc::ServerUnaryReactor* PlannerService::SolveIk(Context* context, const v1::So
       }
       for (const IkResult& result : *results) {
         IkResultToWire(result, model->dof_names, response->add_results());
-        if (metrics) metrics->RecordOutcome("SolveIk", v1::ItemStatus_Name(IkOutcomeToWire(result.outcome)));
+        if (metrics)
+          metrics->RecordOutcome("SolveIk", v1::ItemStatus_Name(IkOutcomeToWire(result.outcome)));
       }
       reactor->Finish(grpc::Status::OK);
     });
@@ -264,28 +285,35 @@ grpc::ServerUnaryReactor* PlannerService::SolveIk(Context* context, const v1::So
   return reactor;
 }
 
-grpc::ServerUnaryReactor* PlannerService::Validate(Context* context, const v1::ValidateRequest* request,
+grpc::ServerUnaryReactor* PlannerService::Validate(Context* context,
+                                                   const v1::ValidateRequest* request,
                                                    v1::ValidateResponse* response) {
   return Finish(context, [&]() -> absl::Status {
-    if (request->trajectories().empty()) return absl::InvalidArgumentError("Validate needs at least one trajectory");
-    AUTOMOMA_RETURN_IF_ERROR(
-        CheckBatchSize(request->trajectories_size(), core_->config().max_batch_size, "trajectories"));
+    if (request->trajectories().empty())
+      return absl::InvalidArgumentError("Validate needs at least one trajectory");
+    AUTOMOMA_RETURN_IF_ERROR(CheckBatchSize(request->trajectories_size(),
+                                            core_->config().max_batch_size, "trajectories"));
     AUTOMOMA_ASSIGN_OR_RETURN(const validate::ValidationOptions options,
                               ValidationOptionsFromWire(request->options(), "options"));
     AUTOMOMA_ASSIGN_OR_RETURN(const ValidationHandle handle,
-                              core_->GetValidationContext(request->vkc_id(), request->scene_id(), request->object_element()));
+                              core_->GetValidationContext(request->vkc_id(), request->scene_id(),
+                                                          request->object_element()));
     const std::vector<std::string>& dofs = handle.vkc->vkc.model.dof_names;
     std::vector<TimedWaypoints> trajectories;
     for (int k = 0; k < request->trajectories_size(); ++k) {
       AUTOMOMA_ASSIGN_OR_RETURN(auto trajectory,
-                                TrajectoryFromWire(request->trajectories(k), dofs, absl::StrCat("trajectories[", k, "]")));
+                                TrajectoryFromWire(request->trajectories(k), dofs,
+                                                   absl::StrCat("trajectories[", k, "]")));
       trajectories.push_back({std::move(trajectory.first), trajectory.second});
     }
-    AUTOMOMA_ASSIGN_OR_RETURN(const std::vector<validate::ValidationReport> reports,
-                              core_->ValidateTrajectories(handle, trajectories, options, CallStop(context)));
+    AUTOMOMA_ASSIGN_OR_RETURN(
+        const std::vector<validate::ValidationReport> reports,
+        core_->ValidateTrajectories(handle, trajectories, options, CallStop(context)));
     for (const validate::ValidationReport& report : reports) {
       ValidationReportToWire(report, response->add_reports());
-      if (metrics_) metrics_->RecordOutcome("Validate", v1::ItemStatus_Name(response->reports().rbegin()->verdict()));
+      if (metrics_)
+        metrics_->RecordOutcome("Validate",
+                                v1::ItemStatus_Name(response->reports().rbegin()->verdict()));
     }
     return absl::OkStatus();
   });
@@ -296,33 +324,38 @@ grpc::ServerUnaryReactor* PlannerService::Plan(Context* context, const v1::PlanR
   auto* reactor = context->DefaultReactor();
   const absl::Status status = [&]() -> absl::Status {
     if (request->items().empty()) return absl::InvalidArgumentError("Plan needs at least one item");
-    AUTOMOMA_RETURN_IF_ERROR(CheckBatchSize(request->items_size(), core_->config().max_batch_size, "items"));
-    AUTOMOMA_ASSIGN_OR_RETURN(const std::shared_ptr<const LoadedVkc> vkc, core_->FindVkc(request->vkc_id()));
+    AUTOMOMA_RETURN_IF_ERROR(
+        CheckBatchSize(request->items_size(), core_->config().max_batch_size, "items"));
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::shared_ptr<const LoadedVkc> vkc,
+                              core_->FindVkc(request->vkc_id()));
     PlanCall call;
     call.vkc_id = request->vkc_id();
     call.scene_id = request->options().scene_id();
     call.object_element = request->options().object_element();
     AUTOMOMA_ASSIGN_OR_RETURN(call.options, PlanOptionsFromWire(request->options()));
     for (int i = 0; i < request->items_size(); ++i) {
-      AUTOMOMA_ASSIGN_OR_RETURN(tasks::PlanItem item, PlanItemFromWire(request->items(i), vkc->vkc, i));
+      AUTOMOMA_ASSIGN_OR_RETURN(tasks::PlanItem item,
+                                PlanItemFromWire(request->items(i), vkc->vkc, i));
       call.items.push_back(std::move(item));
     }
     call.stop = CallStop(context);
-    return core_->SubmitPlan(std::move(call), [reactor, response, vkc, metrics = metrics_](
-                                                  absl::StatusOr<std::vector<tasks::PlanResult>> results) {
-      if (!results.ok()) {
-        reactor->Finish(ToGrpcStatus(results.status()));
-        return;
-      }
-      int valid = 0;
-      for (const tasks::PlanResult& result : *results) {
-        PlanResultToWire(result, vkc->vkc.model.dof_names, response->add_results());
-        valid += result.status == tasks::PlanStatus::kSuccess;
-        if (metrics) metrics->RecordOutcome("Plan", v1::ItemStatus_Name(PlanStatusToWire(result.status)));
-      }
-      if (metrics && valid > 0) metrics->AddValidTrajectories(valid);
-      reactor->Finish(grpc::Status::OK);
-    });
+    return core_->SubmitPlan(
+        std::move(call), [reactor, response, vkc, metrics = metrics_](
+                             absl::StatusOr<std::vector<tasks::PlanResult>> results) {
+          if (!results.ok()) {
+            reactor->Finish(ToGrpcStatus(results.status()));
+            return;
+          }
+          int valid = 0;
+          for (const tasks::PlanResult& result : *results) {
+            PlanResultToWire(result, vkc->vkc.model.dof_names, response->add_results());
+            valid += result.status == tasks::PlanStatus::kSuccess;
+            if (metrics)
+              metrics->RecordOutcome("Plan", v1::ItemStatus_Name(PlanStatusToWire(result.status)));
+          }
+          if (metrics && valid > 0) metrics->AddValidTrajectories(valid);
+          reactor->Finish(grpc::Status::OK);
+        });
   }();
   if (!status.ok()) reactor->Finish(ToGrpcStatus(status));
   return reactor;
@@ -362,8 +395,10 @@ class DatasetReactor : public grpc::ServerWriteReactor<v1::DatasetProgress> {
   void OnDone() override {
     // Finish may complete inline on the worker thread, which then touches nothing more.
     if (worker_.joinable()) {
-      if (worker_.get_id() == std::this_thread::get_id()) worker_.detach();
-      else worker_.join();
+      if (worker_.get_id() == std::this_thread::get_id())
+        worker_.detach();
+      else
+        worker_.join();
     }
     delete this;
   }
@@ -378,14 +413,16 @@ class DatasetReactor : public grpc::ServerWriteReactor<v1::DatasetProgress> {
     m.set_valid_per_second(p.valid_per_s);
     m.set_eta_s(p.eta_s);
     m.set_current_unit(p.unit);
-    for (const auto& [status, count] : p.failures) (*m.mutable_failures())[status] = static_cast<uint64_t>(count);
+    for (const auto& [status, count] : p.failures)
+      (*m.mutable_failures())[status] = static_cast<uint64_t>(count);
     m.set_unit_top_failure(p.unit_top_failure);
     return m;
   }
 
   void Run() {
-    absl::StatusOr<JobSummary> summary = core_->RunDatasetJob(job_, resume_, StopCondition{}.WithFlag(&cancel_),
-                                                              [this](const JobProgress& p) { Post(ToWire(p)); });
+    absl::StatusOr<JobSummary> summary =
+        core_->RunDatasetJob(job_, resume_, StopCondition{}.WithFlag(&cancel_),
+                             [this](const JobProgress& p) { Post(ToWire(p)); });
     v1::DatasetProgress last;
     absl::Status status = summary.status();
     if (summary.ok()) {
@@ -400,10 +437,12 @@ class DatasetReactor : public grpc::ServerWriteReactor<v1::DatasetProgress> {
       last.set_unit_top_failure(summary->total.top_failure);
       last.set_finished(!summary->cancelled);
       last.add_output_files(summary->manifest_path);
-      last.set_message(absl::StrCat(summary->valid_this_run, " valid trajectories in ", summary->elapsed_s, " s; output ",
-                                    summary->output_dir));
-      if (metrics_ && summary->valid_this_run > 0) metrics_->AddValidTrajectories(summary->valid_this_run);
-      if (summary->cancelled) status = absl::CancelledError("GenerateDataset was cancelled; rerun with resume");
+      last.set_message(absl::StrCat(summary->valid_this_run, " valid trajectories in ",
+                                    summary->elapsed_s, " s; output ", summary->output_dir));
+      if (metrics_ && summary->valid_this_run > 0)
+        metrics_->AddValidTrajectories(summary->valid_this_run);
+      if (summary->cancelled)
+        status = absl::CancelledError("GenerateDataset was cancelled; rerun with resume");
     }
     {
       std::lock_guard lock(mu_);
@@ -463,8 +502,8 @@ class DatasetReactor : public grpc::ServerWriteReactor<v1::DatasetProgress> {
 
 }  // namespace
 
-grpc::ServerWriteReactor<v1::DatasetProgress>* PlannerService::GenerateDataset(Context* context,
-                                                                              const v1::GenerateDatasetRequest* request) {
+grpc::ServerWriteReactor<v1::DatasetProgress>* PlannerService::GenerateDataset(
+    Context* context, const v1::GenerateDatasetRequest* request) {
   (void)context;
   auto job = [&]() -> absl::StatusOr<ValidatedJob> {
     AUTOMOMA_ASSIGN_OR_RETURN(const AssetRequest asset, AssetFromWire(request->job(), "job"));
@@ -474,12 +513,14 @@ grpc::ServerWriteReactor<v1::DatasetProgress>* PlannerService::GenerateDataset(C
   return new DatasetReactor(core_, *std::move(job), request->resume(), metrics_);
 }
 
-grpc::ServerUnaryReactor* PlannerService::ListCache(Context* context, const v1::ListCacheRequest* request,
+grpc::ServerUnaryReactor* PlannerService::ListCache(Context* context,
+                                                    const v1::ListCacheRequest* request,
                                                     v1::ListCacheResponse* response) {
   return Finish(context, [&]() -> absl::Status {
     const std::string& kind = request->kind();
     if (!kind.empty() && kind != "robot" && kind != "object" && kind != "vkc" && kind != "scene") {
-      return absl::InvalidArgumentError(absl::StrCat("unknown cache kind '", kind, "' (robot, object, scene, vkc)"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("unknown cache kind '", kind, "' (robot, object, scene, vkc)"));
     }
     for (const auto& view : core_->ListCache(kind)) {
       auto* summary = response->add_summaries();
@@ -508,8 +549,9 @@ grpc::ServerUnaryReactor* PlannerService::Evict(Context* context, const v1::Evic
     if (request->ids().empty() && !request->all()) {
       return absl::InvalidArgumentError("Evict needs ids, or all=true");
     }
-    AUTOMOMA_ASSIGN_OR_RETURN(const auto result,
-                              core_->Evict({request->ids().begin(), request->ids().end()}, request->all()));
+    AUTOMOMA_ASSIGN_OR_RETURN(
+        const auto result,
+        core_->Evict({request->ids().begin(), request->ids().end()}, request->all()));
     for (const auto& id : result.first) response->add_evicted(id);
     for (const auto& id : result.second) response->add_in_use(id);
     return absl::OkStatus();

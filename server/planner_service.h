@@ -26,14 +26,16 @@ class PlannerService final : public automoma::v1::Planner::CallbackService {
   Reactor* LoadObject(Context*, const v1::LoadObjectRequest*, v1::LoadObjectResponse*) override;
   Reactor* LoadScene(Context*, const v1::LoadSceneRequest*, v1::LoadSceneResponse*) override;
   Reactor* BuildVkc(Context*, const v1::BuildVkcRequest*, v1::BuildVkcResponse*) override;
-  Reactor* ForwardKinematics(Context*, const v1::ForwardKinematicsRequest*, v1::ForwardKinematicsResponse*) override;
+  Reactor* ForwardKinematics(Context*, const v1::ForwardKinematicsRequest*,
+                             v1::ForwardKinematicsResponse*) override;
   Reactor* SolveIk(Context*, const v1::SolveIkRequest*, v1::SolveIkResponse*) override;
   Reactor* Plan(Context*, const v1::PlanRequest*, v1::PlanResponse*) override;
   Reactor* Validate(Context*, const v1::ValidateRequest*, v1::ValidateResponse*) override;
   /// Streams progress after every unit and a final message (finished =
   /// true, output files); a client cancel stops the job after the current
   /// unit (the manifest stays consistent; resume continues it).
-  grpc::ServerWriteReactor<v1::DatasetProgress>* GenerateDataset(Context*, const v1::GenerateDatasetRequest*) override;
+  grpc::ServerWriteReactor<v1::DatasetProgress>* GenerateDataset(
+      Context*, const v1::GenerateDatasetRequest*) override;
   Reactor* ListCache(Context*, const v1::ListCacheRequest*, v1::ListCacheResponse*) override;
   Reactor* Evict(Context*, const v1::EvictRequest*, v1::EvictResponse*) override;
 

@@ -17,7 +17,9 @@ namespace automoma::server {
 absl::StatusOr<std::unique_ptr<PlanningServer>> PlanningServer::Start(const ServerConfig& config) {
   AUTOMOMA_RETURN_IF_ERROR(ValidateServerConfig(config));
   std::unique_ptr<PlanningServer> self(new PlanningServer());
-  self->core_ = std::make_unique<ServerCore>(config, CoreObservers{.ik = self->metrics_.MakeBatcherObserver("SolveIk"), .plan = self->metrics_.MakeBatcherObserver("Plan")});
+  self->core_ = std::make_unique<ServerCore>(
+      config, CoreObservers{.ik = self->metrics_.MakeBatcherObserver("SolveIk"),
+                            .plan = self->metrics_.MakeBatcherObserver("Plan")});
   self->service_ = std::make_unique<PlannerService>(self->core_.get(), &self->metrics_);
   ServerCore* core = self->core_.get();
   self->metrics_.SetCacheProvider([core] {
@@ -36,7 +38,8 @@ absl::StatusOr<std::unique_ptr<PlanningServer>> PlanningServer::Start(const Serv
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(config.listen_address, grpc::InsecureServerCredentials(), &self->grpc_port_);
+  builder.AddListeningPort(config.listen_address, grpc::InsecureServerCredentials(),
+                           &self->grpc_port_);
   builder.RegisterService(self->service_.get());
   // gRPC sets SO_REUSEPORT by default, which would let two servers share a
   // port silently; a taken port must be a start-up error instead.
@@ -61,8 +64,8 @@ void PlanningServer::Drain(double grace_s) {
   drained_ = true;
   server_->GetHealthCheckService()->SetServingStatus(false);
   Log(LogLevel::kInfo, "draining", {{"grace_s", absl::StrCat(grace_s)}});
-  const auto deadline =
-      std::chrono::system_clock::now() + std::chrono::milliseconds(static_cast<int64_t>(grace_s * 1000));
+  const auto deadline = std::chrono::system_clock::now() +
+                        std::chrono::milliseconds(static_cast<int64_t>(grace_s * 1000));
   server_->Shutdown(deadline);
   server_->Wait();
   Log(LogLevel::kInfo, "stopped");

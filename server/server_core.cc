@@ -16,9 +16,12 @@ namespace automoma::server {
 namespace {
 
 // DEADLINE_EXCEEDED / CANCELLED for a stop after `done` of `total` `what`.
-absl::Status StoppedAfter(const StopCondition& stop, const char* rpc, size_t done, size_t total, const char* what) {
-  if (stop.Cancelled()) return absl::CancelledError(absl::StrCat(rpc, " was cancelled by the client"));
-  return absl::DeadlineExceededError(absl::StrCat(rpc, " deadline passed after ", done, " of ", total, " ", what));
+absl::Status StoppedAfter(const StopCondition& stop, const char* rpc, size_t done, size_t total,
+                          const char* what) {
+  if (stop.Cancelled())
+    return absl::CancelledError(absl::StrCat(rpc, " was cancelled by the client"));
+  return absl::DeadlineExceededError(
+      absl::StrCat(rpc, " deadline passed after ", done, " of ", total, " ", what));
 }
 
 }  // namespace
@@ -34,14 +37,16 @@ uint64_t EstimateBytes(const KinematicTree& tree) {
 }
 
 uint64_t EstimateBytes(const Model& model) {
-  return sizeof(Model) + model.num_links * (sizeof(Eigen::Isometry3d) + sizeof(Eigen::Vector3d) + 96) +
+  return sizeof(Model) +
+         model.num_links * (sizeof(Eigen::Isometry3d) + sizeof(Eigen::Vector3d) + 96) +
          model.num_dofs * 64;
 }
 
 ServerCore::ServerCore(const ServerConfig& config, CoreObservers observers)
     : config_(config),
-      worker_threads_(config.worker_threads > 0 ? config.worker_threads
-                                                : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
+      worker_threads_(config.worker_threads > 0
+                          ? config.worker_threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
       policy_(config.asset_roots),
       robots_("robot", config.cache_budget_bytes),
       objects_("object", config.cache_budget_bytes),
@@ -55,15 +60,13 @@ ServerCore::ServerCore(const ServerConfig& config, CoreObservers observers)
   batching.num_workers = worker_threads_;
   ik_batcher_ = std::make_unique<DynamicBatcher<IkWorkItem, IkResult>>(
       batching,
-      [this](const std::string&, std::span<const BatchItem<IkWorkItem>> items, std::span<IkResult> results) {
-        SolveIkBatch(items, results);
-      },
+      [this](const std::string&, std::span<const BatchItem<IkWorkItem>> items,
+             std::span<IkResult> results) { SolveIkBatch(items, results); },
       std::move(observers.ik));
   plan_batcher_ = std::make_unique<DynamicBatcher<PlanWorkItem, tasks::PlanResult>>(
       batching,
-      [this](const std::string&, std::span<const BatchItem<PlanWorkItem>> items, std::span<tasks::PlanResult> results) {
-        PlanBatch(items, results);
-      },
+      [this](const std::string&, std::span<const BatchItem<PlanWorkItem>> items,
+             std::span<tasks::PlanResult> results) { PlanBatch(items, results); },
       std::move(observers.plan));
 }
 
@@ -78,17 +81,19 @@ double ServerCore::uptime_s() const {
 
 // ---------------------------------------------------------------- validation and planning
 
-absl::StatusOr<std::shared_ptr<const LoadedVkc>> ServerCore::FindVkc(const std::string& id) { return vkcs_.Get(id); }
+absl::StatusOr<std::shared_ptr<const LoadedVkc>> ServerCore::FindVkc(const std::string& id) {
+  return vkcs_.Get(id);
+}
 
-absl::StatusOr<ValidationHandle> ServerCore::GetValidationContext(const std::string& vkc_id,
-                                                                   const std::string& scene_id,
-                                                                   const std::string& object_element) {
+absl::StatusOr<ValidationHandle> ServerCore::GetValidationContext(
+    const std::string& vkc_id, const std::string& scene_id, const std::string& object_element) {
   ValidationHandle handle;
   AUTOMOMA_ASSIGN_OR_RETURN(handle.vkc, vkcs_.Get(vkc_id));
   if (!scene_id.empty()) {
     AUTOMOMA_ASSIGN_OR_RETURN(handle.scene, scenes_.Get(scene_id));
   } else if (!object_element.empty()) {
-    return absl::InvalidArgumentError(absl::StrCat("object_element '", object_element, "' needs a scene_id"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("object_element '", object_element, "' needs a scene_id"));
   }
   const std::string key = absl::StrCat(vkc_id, "|", scene_id, "|", object_element);
   handle.context = validation_contexts_.Find(key, handle.vkc, handle.scene);
@@ -103,9 +108,10 @@ absl::StatusOr<ValidationHandle> ServerCore::GetValidationContext(const std::str
     // those resting on it (base, wheels; a pushed object's body).
     options.floor_elements = world->ElementsTagged(handle.scene->scene, "floor");
   }
-  AUTOMOMA_ASSIGN_OR_RETURN(validate::ValidationContext context,
-                            validate::MakeValidationContext(handle.vkc->vkc, handle.vkc->robot.get(),
-                                                            world ? &world->world : nullptr, options));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      validate::ValidationContext context,
+      validate::MakeValidationContext(handle.vkc->vkc, handle.vkc->robot.get(),
+                                      world ? &world->world : nullptr, options));
   handle.context = std::make_shared<const validate::ValidationContext>(std::move(context));
   validation_contexts_.Insert(key, handle.context, handle.vkc, handle.scene);
   return handle;
@@ -114,26 +120,29 @@ absl::StatusOr<ValidationHandle> ServerCore::GetValidationContext(const std::str
 absl::StatusOr<std::vector<validate::ValidationReport>> ServerCore::ValidateTrajectories(
     const ValidationHandle& handle, std::span<const TimedWaypoints> trajectories,
     const validate::ValidationOptions& options, const StopCondition& stop) {
-  if (handle.context == nullptr) return absl::InvalidArgumentError("Validate: no validation context");
+  if (handle.context == nullptr)
+    return absl::InvalidArgumentError("Validate: no validation context");
   std::vector<validate::ValidationReport> reports;
   reports.reserve(trajectories.size());
   for (const TimedWaypoints& t : trajectories) {
-    if (stop.ShouldStop()) return StoppedAfter(stop, "Validate", reports.size(), trajectories.size(), "trajectories");
+    if (stop.ShouldStop())
+      return StoppedAfter(stop, "Validate", reports.size(), trajectories.size(), "trajectories");
     reports.push_back(validate::ValidateTrajectory(*handle.context, t.waypoints, t.dt, options));
   }
   return reports;
 }
 
-absl::StatusOr<FkBatch> ServerCore::ForwardKinematics(const ModelHandle& handle,
-                                                      std::span<const Eigen::VectorXd> configurations,
-                                                      const std::vector<std::string>& link_names,
-                                                      const StopCondition& stop) {
+absl::StatusOr<FkBatch> ServerCore::ForwardKinematics(
+    const ModelHandle& handle, std::span<const Eigen::VectorXd> configurations,
+    const std::vector<std::string>& link_names, const StopCondition& stop) {
   if (handle.empty()) return absl::InvalidArgumentError("ForwardKinematics: no model");
   const Model& model = handle.model();
   FkBatch out;
   for (const std::string& name : link_names) {
     const int link = model.LinkIndex(name);
-    if (link < 0) return absl::InvalidArgumentError(absl::StrCat("links: '", name, "' is not a link of the model"));
+    if (link < 0)
+      return absl::InvalidArgumentError(
+          absl::StrCat("links: '", name, "' is not a link of the model"));
     out.links.push_back(link);
   }
   if (out.links.empty()) {
@@ -144,8 +153,8 @@ absl::StatusOr<FkBatch> ServerCore::ForwardKinematics(const ModelHandle& handle,
   for (size_t c = 0; c < configurations.size(); ++c) {
     const Eigen::VectorXd& q = configurations[c];
     if (q.size() != model.num_dofs || !q.allFinite()) {
-      return absl::InvalidArgumentError(absl::StrCat("configurations[", c, "] must be ", model.num_dofs,
-                                                     " finite values, got ", q.size()));
+      return absl::InvalidArgumentError(absl::StrCat(
+          "configurations[", c, "] must be ", model.num_dofs, " finite values, got ", q.size()));
     }
     if ((c & 63) == 63 && stop.ShouldStop()) {
       return StoppedAfter(stop, "ForwardKinematics", c, configurations.size(), "configurations");
@@ -158,7 +167,8 @@ absl::StatusOr<FkBatch> ServerCore::ForwardKinematics(const ModelHandle& handle,
   return out;
 }
 
-absl::StatusOr<JobSummary> ServerCore::RunDatasetJob(const ValidatedJob& job, bool resume, const StopCondition& stop,
+absl::StatusOr<JobSummary> ServerCore::RunDatasetJob(const ValidatedJob& job, bool resume,
+                                                     const StopCondition& stop,
                                                      const ProgressCallback& progress) {
   RunOptions options;
   options.resume = resume;
@@ -178,7 +188,8 @@ absl::StatusOr<ModelHandle> ServerCore::FindModel(const std::string& id) {
     AUTOMOMA_ASSIGN_OR_RETURN(auto robot, robots_.Get(id));
     return ModelHandle(std::move(robot));
   }
-  return absl::NotFoundError(absl::StrCat("unknown model id '", id, "' (expected a robot- or vkc- id)"));
+  return absl::NotFoundError(
+      absl::StrCat("unknown model id '", id, "' (expected a robot- or vkc- id)"));
 }
 
 std::vector<ServerCore::CacheView> ServerCore::ListCache(const std::string& kind) {

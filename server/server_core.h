@@ -67,8 +67,8 @@ struct LoadedScene {
 struct BuildVkcSpec {
   std::string robot_id;
   std::string object_id;
-  std::optional<int> grasp_index;   // into the object's grasps, or
-  std::optional<Grasp> grasp;       // an explicit grasp
+  std::optional<int> grasp_index;  // into the object's grasps, or
+  std::optional<Grasp> grasp;      // an explicit grasp
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   std::map<std::string, double> object_state;  // original object convention; missing → defaults
   std::vector<std::string> task_joints;        // empty → the object's task joints
@@ -173,8 +173,10 @@ class ServerCore {
   /// links (empty: every link, in model order). Errors: InvalidArgument for an
   /// unknown link or a bad configuration (naming its index); the stop's
   /// deadline/cancel as DEADLINE_EXCEEDED / CANCELLED.
-  absl::StatusOr<FkBatch> ForwardKinematics(const ModelHandle& model, std::span<const Eigen::VectorXd> configurations,
-                                            const std::vector<std::string>& link_names, const StopCondition& stop);
+  absl::StatusOr<FkBatch> ForwardKinematics(const ModelHandle& model,
+                                            std::span<const Eigen::VectorXd> configurations,
+                                            const std::vector<std::string>& link_names,
+                                            const StopCondition& stop);
 
   /// Validates each trajectory (validate::ValidateTrajectory) in `handle`'s
   /// context; reports in order. DEADLINE_EXCEEDED / CANCELLED when the stop
@@ -211,7 +213,8 @@ class ServerCore {
   /// per (vkc, scene, object element) and rebuilt if either was reloaded.
   /// `object_element` (may be empty) is left out of the world. Errors:
   /// NOT_FOUND ids, InvalidArgument (unknown element), mesh errors.
-  absl::StatusOr<ValidationHandle> GetValidationContext(const std::string& vkc_id, const std::string& scene_id,
+  absl::StatusOr<ValidationHandle> GetValidationContext(const std::string& vkc_id,
+                                                        const std::string& scene_id,
                                                         const std::string& object_element);
 
   /// Builds (once per vkc, scene, element) the planning context and queues
@@ -225,12 +228,14 @@ class ServerCore {
   /// the asset roots (PERMISSION_DENIED otherwise); so must the output
   /// folder (`output_dir` if non-empty, else the job's), which must exist or
   /// have an existing parent there. `seed` != 0 overrides the job's seed.
-  absl::StatusOr<ValidatedJob> PrepareDatasetJob(const AssetRequest& job, const std::string& output_dir, uint64_t seed);
+  absl::StatusOr<ValidatedJob> PrepareDatasetJob(const AssetRequest& job,
+                                                 const std::string& output_dir, uint64_t seed);
 
   /// Runs a prepared job (RunJob with the engine/tasks planner) on the
   /// caller's thread with the server's worker-thread budget. `progress` is
   /// called after every unit. A cancel is not an error (summary.cancelled).
-  absl::StatusOr<JobSummary> RunDatasetJob(const ValidatedJob& job, bool resume, const StopCondition& stop,
+  absl::StatusOr<JobSummary> RunDatasetJob(const ValidatedJob& job, bool resume,
+                                           const StopCondition& stop,
                                            const ProgressCallback& progress);
 
   struct CacheView {
@@ -284,7 +289,8 @@ class ServerCore {
     std::shared_ptr<PlanCallState> state;
     int item = 0;
   };
-  void PlanBatch(std::span<const BatchItem<PlanWorkItem>> items, std::span<tasks::PlanResult> results);
+  void PlanBatch(std::span<const BatchItem<PlanWorkItem>> items,
+                 std::span<tasks::PlanResult> results);
 
   // Last members: their workers stop before the caches go.
   std::unique_ptr<DynamicBatcher<IkWorkItem, IkResult>> ik_batcher_;

@@ -19,12 +19,13 @@ absl::StatusOr<Eigen::Isometry3d> PoseFromWire(const v1::Pose& pose, const std::
     const auto& q = pose.orientation();
     Eigen::Quaterniond quat(q.w(), q.x(), q.y(), q.z());
     if (!quat.coeffs().allFinite()) {
-      return absl::InvalidArgumentError(absl::StrCat(field, ".orientation has a non-finite component"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, ".orientation has a non-finite component"));
     }
     const double norm = quat.norm();
     if (norm < 0.9 || norm > 1.1) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(field, ".orientation (w, x, y, z) has norm ", norm, "; expected a unit quaternion"));
+      return absl::InvalidArgumentError(absl::StrCat(field, ".orientation (w, x, y, z) has norm ",
+                                                     norm, "; expected a unit quaternion"));
     }
     X.linear() = quat.normalized().toRotationMatrix();
   }
@@ -43,24 +44,28 @@ void PoseToWire(const Eigen::Isometry3d& X, v1::Pose* pose) {
   pose->mutable_orientation()->set_z(q.z());
 }
 
-absl::StatusOr<std::map<std::string, double>> JointMapFromWire(const v1::JointVector& joints, const std::string& field) {
+absl::StatusOr<std::map<std::string, double>> JointMapFromWire(const v1::JointVector& joints,
+                                                               const std::string& field) {
   if (joints.names_size() != joints.values_size()) {
-    return absl::InvalidArgumentError(absl::StrCat(field, " has ", joints.names_size(), " names but ",
-                                                   joints.values_size(), " values"));
+    return absl::InvalidArgumentError(absl::StrCat(field, " has ", joints.names_size(),
+                                                   " names but ", joints.values_size(), " values"));
   }
   std::map<std::string, double> out;
   for (int i = 0; i < joints.names_size(); ++i) {
     if (!std::isfinite(joints.values(i))) {
-      return absl::InvalidArgumentError(absl::StrCat(field, ": value of '", joints.names(i), "' is not finite"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, ": value of '", joints.names(i), "' is not finite"));
     }
     if (!out.emplace(joints.names(i), joints.values(i)).second) {
-      return absl::InvalidArgumentError(absl::StrCat(field, ": joint '", joints.names(i), "' is named twice"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, ": joint '", joints.names(i), "' is named twice"));
     }
   }
   return out;
 }
 
-absl::StatusOr<Eigen::VectorXd> StateFromWire(const v1::JointVector& joints, const std::vector<std::string>& dof_names,
+absl::StatusOr<Eigen::VectorXd> StateFromWire(const v1::JointVector& joints,
+                                              const std::vector<std::string>& dof_names,
                                               const std::string& field) {
   auto values = JointMapFromWire(joints, field);
   if (!values.ok()) return values.status();
@@ -69,8 +74,9 @@ absl::StatusOr<Eigen::VectorXd> StateFromWire(const v1::JointVector& joints, con
   for (size_t i = 0; i < dof_names.size(); ++i) {
     auto it = values->find(dof_names[i]);
     if (it == values->end()) {
-      return absl::InvalidArgumentError(absl::StrCat(field, " names ", named, " joints but the model has ",
-                                                     dof_names.size(), " DoF; '", dof_names[i], "' is missing"));
+      return absl::InvalidArgumentError(absl::StrCat(field, " names ", named,
+                                                     " joints but the model has ", dof_names.size(),
+                                                     " DoF; '", dof_names[i], "' is missing"));
     }
     x[i] = it->second;
     values->erase(it);
@@ -82,14 +88,16 @@ absl::StatusOr<Eigen::VectorXd> StateFromWire(const v1::JointVector& joints, con
   return x;
 }
 
-void StateToWire(const Eigen::VectorXd& x, const std::vector<std::string>& dof_names, v1::JointVector* joints) {
+void StateToWire(const Eigen::VectorXd& x, const std::vector<std::string>& dof_names,
+                 v1::JointVector* joints) {
   for (size_t i = 0; i < dof_names.size(); ++i) {
     joints->add_names(dof_names[i]);
     joints->add_values(x[i]);
   }
 }
 
-absl::StatusOr<IkGoal> IkGoalFromWire(const v1::IkGoal& wire, const ModelHandle& handle, int index) {
+absl::StatusOr<IkGoal> IkGoalFromWire(const v1::IkGoal& wire, const ModelHandle& handle,
+                                      int index) {
   const Model& model = handle.model();
   const std::string field = absl::StrCat("goals[", index, "]");
   IkGoal goal;
@@ -106,30 +114,36 @@ absl::StatusOr<IkGoal> IkGoalFromWire(const v1::IkGoal& wire, const ModelHandle&
             absl::StrCat(field, ".link_pose.frame: '", frame, "' is not a link of the model"));
       }
       if (!target.parent_frame().empty() && target.parent_frame() != "world") {
-        return absl::InvalidArgumentError(absl::StrCat(field, ".link_pose.parent_frame: '", target.parent_frame(),
-                                                       "' is not supported; targets are in 'world'"));
+        return absl::InvalidArgumentError(
+            absl::StrCat(field, ".link_pose.parent_frame: '", target.parent_frame(),
+                         "' is not supported; targets are in 'world'"));
       }
-      if (!target.has_pose()) return absl::InvalidArgumentError(absl::StrCat(field, ".link_pose.pose is missing"));
+      if (!target.has_pose())
+        return absl::InvalidArgumentError(absl::StrCat(field, ".link_pose.pose is missing"));
       auto X = PoseFromWire(target.pose(), absl::StrCat(field, ".link_pose.pose"));
       if (!X.ok()) return X.status();
       pose.X_WT = *X;
       if (!wire.axis_mask().empty()) {
         if (wire.axis_mask_size() != 6) {
-          return absl::InvalidArgumentError(absl::StrCat(field, ".axis_mask has ", wire.axis_mask_size(),
-                                                         " values; expected 6 (x, y, z, rx, ry, rz) or none"));
+          return absl::InvalidArgumentError(
+              absl::StrCat(field, ".axis_mask has ", wire.axis_mask_size(),
+                           " values; expected 6 (x, y, z, rx, ry, rz) or none"));
         }
         int rotations = 0;
         for (int k = 0; k < 6; ++k) {
           const double m = wire.axis_mask(k);
           if (m != 0.0 && m != 1.0) {
-            return absl::InvalidArgumentError(absl::StrCat(field, ".axis_mask[", k, "] is ", m, "; expected 0 or 1"));
+            return absl::InvalidArgumentError(
+                absl::StrCat(field, ".axis_mask[", k, "] is ", m, "; expected 0 or 1"));
           }
           pose.mask[k] = m == 1.0;
           if (k >= 3 && pose.mask[k]) ++rotations;
         }
         if (rotations == 1) {
-          return absl::InvalidArgumentError(absl::StrCat(
-              field, ".axis_mask constrains one rotation axis, which does not define a set of orientations (use 0, 2 or 3)"));
+          return absl::InvalidArgumentError(
+              absl::StrCat(field,
+                           ".axis_mask constrains one rotation axis, which does not define a set "
+                           "of orientations (use 0, 2 or 3)"));
         }
       }
       goal.poses.push_back(pose);
@@ -138,27 +152,32 @@ absl::StatusOr<IkGoal> IkGoalFromWire(const v1::IkGoal& wire, const ModelHandle&
     case v1::IkGoal::kObjectState: {
       if (handle.vkc() == nullptr) {
         return absl::InvalidArgumentError(
-            absl::StrCat(field, ".object_state needs a VKC model (a vkc- id); this is a ", std::string(handle.kind())));
+            absl::StrCat(field, ".object_state needs a VKC model (a vkc- id); this is a ",
+                         std::string(handle.kind())));
       }
       if (!wire.axis_mask().empty()) {
-        return absl::InvalidArgumentError(absl::StrCat(field, ".axis_mask applies to link_pose goals only"));
+        return absl::InvalidArgumentError(
+            absl::StrCat(field, ".axis_mask applies to link_pose goals only"));
       }
       auto values = JointMapFromWire(wire.object_state(), absl::StrCat(field, ".object_state"));
       if (!values.ok()) return values.status();
       auto made = MakeVkcGoal(*handle.vkc(), *values);
       if (!made.ok()) {
-        return absl::InvalidArgumentError(absl::StrCat(field, ".object_state: ", made.status().message()));
+        return absl::InvalidArgumentError(
+            absl::StrCat(field, ".object_state: ", made.status().message()));
       }
       goal.fixed_dofs = std::move(made->fixed_dofs);
       break;
     }
     default:
-      return absl::InvalidArgumentError(absl::StrCat(field, " has no target: set link_pose or object_state"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, " has no target: set link_pose or object_state"));
   }
   if (wire.seeds_size() > 0) {
     goal.seeds.resize(model.num_dofs, wire.seeds_size());
     for (int k = 0; k < wire.seeds_size(); ++k) {
-      auto q = StateFromWire(wire.seeds(k), model.dof_names, absl::StrCat(field, ".seeds[", k, "]"));
+      auto q =
+          StateFromWire(wire.seeds(k), model.dof_names, absl::StrCat(field, ".seeds[", k, "]"));
       if (!q.ok()) return q.status();
       goal.seeds.col(k) = *q;
     }
@@ -170,24 +189,28 @@ absl::StatusOr<IkOptions> IkOptionsFromWire(const v1::IkOptions& wire, const Mod
   constexpr uint32_t kMaxSeeds = 1 << 20, kMaxIterations = 100000;
   IkOptions o;
   if (wire.num_seeds() > kMaxSeeds) {
-    return absl::InvalidArgumentError(absl::StrCat("options.num_seeds ", wire.num_seeds(), " exceeds ", kMaxSeeds));
+    return absl::InvalidArgumentError(
+        absl::StrCat("options.num_seeds ", wire.num_seeds(), " exceeds ", kMaxSeeds));
   }
   if (wire.max_iterations() > kMaxIterations) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("options.max_iterations ", wire.max_iterations(), " exceeds ", kMaxIterations));
+    return absl::InvalidArgumentError(absl::StrCat("options.max_iterations ", wire.max_iterations(),
+                                                   " exceeds ", kMaxIterations));
   }
   if (wire.max_clusters() > kMaxSeeds) {
-    return absl::InvalidArgumentError(absl::StrCat("options.max_clusters ", wire.max_clusters(), " exceeds ", kMaxSeeds));
+    return absl::InvalidArgumentError(
+        absl::StrCat("options.max_clusters ", wire.max_clusters(), " exceeds ", kMaxSeeds));
   }
   if (wire.num_seeds() > 0) o.num_seeds = static_cast<int>(wire.num_seeds());
-  o.enough_solutions = wire.max_solutions() > 0 ? static_cast<int>(std::min(wire.max_solutions(), kMaxSeeds)) : 1;
+  o.enough_solutions =
+      wire.max_solutions() > 0 ? static_cast<int>(std::min(wire.max_solutions(), kMaxSeeds)) : 1;
   o.max_clusters = static_cast<int>(wire.max_clusters());
   if (wire.max_iterations() > 0) o.max_iterations = static_cast<int>(wire.max_iterations());
-  auto tolerance = [](double value, double fallback, const char* name, const char* unit) -> absl::StatusOr<double> {
+  auto tolerance = [](double value, double fallback, const char* name,
+                      const char* unit) -> absl::StatusOr<double> {
     if (value == 0.0) return fallback;
     if (!(value > 0.0) || !std::isfinite(value)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("options.", name, " must be positive and finite (", unit, "; 0 = default), got ", value));
+      return absl::InvalidArgumentError(absl::StrCat(
+          "options.", name, " must be positive and finite (", unit, "; 0 = default), got ", value));
     }
     return value;
   };
@@ -199,7 +222,8 @@ absl::StatusOr<IkOptions> IkOptionsFromWire(const v1::IkOptions& wire, const Mod
   if (wire.time_budget_s() != 0.0) {
     if (!(wire.time_budget_s() > 0.0) || !std::isfinite(wire.time_budget_s())) {
       return absl::InvalidArgumentError(
-          absl::StrCat("options.time_budget_s must be positive and finite (s; 0 = none), got ", wire.time_budget_s()));
+          absl::StrCat("options.time_budget_s must be positive and finite (s; 0 = none), got ",
+                       wire.time_budget_s()));
     }
     o.time_budget_s = wire.time_budget_s();
   }
@@ -219,16 +243,22 @@ absl::StatusOr<IkOptions> IkOptionsFromWire(const v1::IkOptions& wire, const Mod
 
 v1::ItemStatus IkOutcomeToWire(IkOutcome outcome) {
   switch (outcome) {
-    case IkOutcome::kSuccess: return v1::SUCCESS;
-    case IkOutcome::kIkFail: return v1::IK_FAIL;
-    case IkOutcome::kTimedOut: return v1::TIMED_OUT;
-    case IkOutcome::kCancelled: return v1::CANCELLED;
-    case IkOutcome::kInvalid: return v1::INVALID_ITEM;
+    case IkOutcome::kSuccess:
+      return v1::SUCCESS;
+    case IkOutcome::kIkFail:
+      return v1::IK_FAIL;
+    case IkOutcome::kTimedOut:
+      return v1::TIMED_OUT;
+    case IkOutcome::kCancelled:
+      return v1::CANCELLED;
+    case IkOutcome::kInvalid:
+      return v1::INVALID_ITEM;
   }
   return v1::ITEM_STATUS_UNSPECIFIED;
 }
 
-void IkResultToWire(const IkResult& result, const std::vector<std::string>& dof_names, v1::IkResult* out) {
+void IkResultToWire(const IkResult& result, const std::vector<std::string>& dof_names,
+                    v1::IkResult* out) {
   out->set_status(IkOutcomeToWire(result.outcome));
   for (const IkSolution& s : result.solutions) {
     StateToWire(s.q, dof_names, out->add_solutions());
@@ -239,57 +269,73 @@ void IkResultToWire(const IkResult& result, const std::vector<std::string>& dof_
   if (!result.message.empty()) {
     out->set_message(result.message);
   } else if (result.outcome == IkOutcome::kIkFail) {
-    out->set_message(absl::StrCat("no solution within tolerance from ", result.seeds_tried, " seeds"));
+    out->set_message(
+        absl::StrCat("no solution within tolerance from ", result.seeds_tried, " seeds"));
   } else if (result.outcome == IkOutcome::kTimedOut) {
     out->set_message(absl::StrCat("time budget ran out after ", result.seeds_tried, " seeds"));
   }
 }
 
-absl::StatusOr<validate::ValidationOptions> ValidationOptionsFromWire(const v1::ValidationOptions& wire,
-                                                                      const std::string& field) {
-  validate::ValidationOptions o = wire.strict() ? validate::ValidationOptions::Strict() : validate::ValidationOptions();
-  auto threshold = [&](double value, double& out, const char* name, const char* unit) -> absl::Status {
+absl::StatusOr<validate::ValidationOptions> ValidationOptionsFromWire(
+    const v1::ValidationOptions& wire, const std::string& field) {
+  validate::ValidationOptions o =
+      wire.strict() ? validate::ValidationOptions::Strict() : validate::ValidationOptions();
+  auto threshold = [&](double value, double& out, const char* name,
+                       const char* unit) -> absl::Status {
     if (value == 0.0) return absl::OkStatus();
     if (!(value > 0.0) || !std::isfinite(value)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(field, ".", name, " must be positive and finite (", unit, "; 0 = default), got ", value));
+      return absl::InvalidArgumentError(absl::StrCat(
+          field, ".", name, " must be positive and finite (", unit, "; 0 = default), got ", value));
     }
     out = value;
     return absl::OkStatus();
   };
-  if (auto s = threshold(wire.max_position_drift(), o.max_position_drift, "max_position_drift", "m"); !s.ok()) return s;
-  if (auto s = threshold(wire.max_rotation_drift(), o.max_rotation_drift, "max_rotation_drift", "rad"); !s.ok()) return s;
+  if (auto s =
+          threshold(wire.max_position_drift(), o.max_position_drift, "max_position_drift", "m");
+      !s.ok())
+    return s;
+  if (auto s =
+          threshold(wire.max_rotation_drift(), o.max_rotation_drift, "max_rotation_drift", "rad");
+      !s.ok())
+    return s;
   o.check_collision = wire.check_collision();
   o.check_limits = wire.check_limits();
   return o;
 }
 
-absl::StatusOr<std::pair<Eigen::MatrixXd, double>> TrajectoryFromWire(const v1::Trajectory& wire,
-                                                                      const std::vector<std::string>& dof_names,
-                                                                      const std::string& field) {
+absl::StatusOr<std::pair<Eigen::MatrixXd, double>> TrajectoryFromWire(
+    const v1::Trajectory& wire, const std::vector<std::string>& dof_names,
+    const std::string& field) {
   const int n = static_cast<int>(dof_names.size());
   const int64_t T = wire.num_waypoints();
-  if (T < 1) return absl::InvalidArgumentError(absl::StrCat(field, ".num_waypoints is 0; give at least one waypoint"));
+  if (T < 1)
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ".num_waypoints is 0; give at least one waypoint"));
   if (wire.joint_names_size() != n) {
-    return absl::InvalidArgumentError(absl::StrCat(field, ".joint_names has ", wire.joint_names_size(),
+    return absl::InvalidArgumentError(absl::StrCat(field, ".joint_names has ",
+                                                   wire.joint_names_size(),
                                                    " names but the model has ", n, " DoF"));
   }
   if (static_cast<int64_t>(wire.positions_size()) != T * n) {
-    return absl::InvalidArgumentError(absl::StrCat(field, ".positions has ", wire.positions_size(), " values; expected ",
-                                                   T, " waypoints × ", n, " joints = ", T * n));
+    return absl::InvalidArgumentError(absl::StrCat(field, ".positions has ", wire.positions_size(),
+                                                   " values; expected ", T, " waypoints × ", n,
+                                                   " joints = ", T * n));
   }
   if (!(wire.dt() > 0.0) || !std::isfinite(wire.dt())) {
-    return absl::InvalidArgumentError(absl::StrCat(field, ".dt must be positive and finite (s), got ", wire.dt()));
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ".dt must be positive and finite (s), got ", wire.dt()));
   }
   std::vector<int> column_of(n, -1);  // model DoF → column in the wire rows
   for (int c = 0; c < n; ++c) {
     const auto it = std::find(dof_names.begin(), dof_names.end(), wire.joint_names(c));
     if (it == dof_names.end()) {
-      return absl::InvalidArgumentError(absl::StrCat(field, ".joint_names: '", wire.joint_names(c), "' is not a DoF of the model"));
+      return absl::InvalidArgumentError(absl::StrCat(field, ".joint_names: '", wire.joint_names(c),
+                                                     "' is not a DoF of the model"));
     }
     const int dof = static_cast<int>(it - dof_names.begin());
     if (column_of[dof] >= 0) {
-      return absl::InvalidArgumentError(absl::StrCat(field, ".joint_names: '", wire.joint_names(c), "' is named twice"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, ".joint_names: '", wire.joint_names(c), "' is named twice"));
     }
     column_of[dof] = c;
   }
@@ -298,8 +344,8 @@ absl::StatusOr<std::pair<Eigen::MatrixXd, double>> TrajectoryFromWire(const v1::
     for (int i = 0; i < n; ++i) {
       const double v = wire.positions(t * n + column_of[i]);
       if (!std::isfinite(v)) {
-        return absl::InvalidArgumentError(
-            absl::StrCat(field, ".positions: waypoint ", t, ", joint '", dof_names[i], "' is not finite"));
+        return absl::InvalidArgumentError(absl::StrCat(
+            field, ".positions: waypoint ", t, ", joint '", dof_names[i], "' is not finite"));
       }
       X(i, t) = v;
     }
@@ -307,8 +353,8 @@ absl::StatusOr<std::pair<Eigen::MatrixXd, double>> TrajectoryFromWire(const v1::
   return std::make_pair(std::move(X), wire.dt());
 }
 
-void TrajectoryToWire(const Eigen::MatrixXd& X, double dt, const std::vector<std::string>& dof_names,
-                      v1::Trajectory* out) {
+void TrajectoryToWire(const Eigen::MatrixXd& X, double dt,
+                      const std::vector<std::string>& dof_names, v1::Trajectory* out) {
   for (const auto& name : dof_names) out->add_joint_names(name);
   out->set_num_waypoints(X.cols());
   out->set_dt(dt);
@@ -320,15 +366,23 @@ void TrajectoryToWire(const Eigen::MatrixXd& X, double dt, const std::vector<std
 v1::ItemStatus ViolationToWire(validate::ViolationKind kind) {
   using validate::ViolationKind;
   switch (kind) {
-    case ViolationKind::kNone: return v1::SUCCESS;
-    case ViolationKind::kInvalidInput: return v1::INVALID_ITEM;
+    case ViolationKind::kNone:
+      return v1::SUCCESS;
+    case ViolationKind::kInvalidInput:
+      return v1::INVALID_ITEM;
     case ViolationKind::kChainDrift:
-    case ViolationKind::kPlanarDrift: return v1::CONSTRAINT_VIOLATED;
-    case ViolationKind::kJointLimit: return v1::JOINT_LIMIT_VIOLATED;
-    case ViolationKind::kVelocityLimit: return v1::VELOCITY_LIMIT_VIOLATED;
-    case ViolationKind::kAccelerationLimit: return v1::ACCELERATION_LIMIT_VIOLATED;
-    case ViolationKind::kWorldCollision: return v1::WORLD_COLLISION;
-    case ViolationKind::kSelfCollision: return v1::SELF_COLLISION;
+    case ViolationKind::kPlanarDrift:
+      return v1::CONSTRAINT_VIOLATED;
+    case ViolationKind::kJointLimit:
+      return v1::JOINT_LIMIT_VIOLATED;
+    case ViolationKind::kVelocityLimit:
+      return v1::VELOCITY_LIMIT_VIOLATED;
+    case ViolationKind::kAccelerationLimit:
+      return v1::ACCELERATION_LIMIT_VIOLATED;
+    case ViolationKind::kWorldCollision:
+      return v1::WORLD_COLLISION;
+    case ViolationKind::kSelfCollision:
+      return v1::SELF_COLLISION;
   }
   return v1::ITEM_STATUS_UNSPECIFIED;
 }
@@ -352,10 +406,12 @@ absl::StatusOr<Eigen::VectorXd> ObjectVectorFromWire(const v1::JointVector& join
   auto values = JointMapFromWire(joints, field);
   if (!values.ok()) return values.status();
   auto q_O = ObjectValuesToVkc(vkc, *values);
-  if (!q_O.ok()) return absl::InvalidArgumentError(absl::StrCat(field, ": ", q_O.status().message()));
+  if (!q_O.ok())
+    return absl::InvalidArgumentError(absl::StrCat(field, ": ", q_O.status().message()));
   // Limits are checked here, where the field can be named.
   auto goal = MakeVkcGoal(vkc, *q_O);
-  if (!goal.ok()) return absl::InvalidArgumentError(absl::StrCat(field, ": ", goal.status().message()));
+  if (!goal.ok())
+    return absl::InvalidArgumentError(absl::StrCat(field, ": ", goal.status().message()));
   return *q_O;
 }
 
@@ -366,7 +422,8 @@ absl::StatusOr<Eigen::VectorXd> ObjectVectorFromWire(const v1::JointVector& join
 // (a known false positive with optional + Eigen's DenseStorage).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-absl::StatusOr<tasks::PlanItem> PlanItemFromWire(const v1::PlanItem& wire, const Vkc& vkc, int index) {
+absl::StatusOr<tasks::PlanItem> PlanItemFromWire(const v1::PlanItem& wire, const Vkc& vkc,
+                                                 int index) {
   const std::string field = absl::StrCat("items[", index, "]");
   tasks::PlanItem item;
   switch (wire.start_case()) {
@@ -385,7 +442,8 @@ absl::StatusOr<tasks::PlanItem> PlanItemFromWire(const v1::PlanItem& wire, const
     default:
       // An object-pose item starts at the VKC's placement.
       if (wire.goal_case() == v1::PlanItem::kGoalObjectPose) break;
-      return absl::InvalidArgumentError(absl::StrCat(field, " has no start: set start_state or start_object"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, " has no start: set start_state or start_object"));
   }
   switch (wire.goal_case()) {
     case v1::PlanItem::kGoalState: {
@@ -405,21 +463,25 @@ absl::StatusOr<tasks::PlanItem> PlanItemFromWire(const v1::PlanItem& wire, const
       const std::string where = field + ".goal_object_pose";
       if (vkc.constraint == ChainConstraint::kFixed) {
         return absl::InvalidArgumentError(absl::StrCat(
-            where, " needs a VKC built with constraint planar or free; this VKC holds its object fixed "
-                   "(set goal_object for its joints)"));
+            where,
+            " needs a VKC built with constraint planar or free; this VKC holds its object fixed "
+            "(set goal_object for its joints)"));
       }
       if (!target.frame().empty()) {
         const int l = vkc.ObjectLinkIndex(target.frame());
         if (l < 0 || vkc.object_links[l].link != vkc.fixed_link) {
-          return absl::InvalidArgumentError(absl::StrCat(where, ".frame: '", target.frame(),
-                                                         "' is not the object's world-fixed link (leave it empty)"));
+          return absl::InvalidArgumentError(
+              absl::StrCat(where, ".frame: '", target.frame(),
+                           "' is not the object's world-fixed link (leave it empty)"));
         }
       }
       if (!target.parent_frame().empty() && target.parent_frame() != "world") {
-        return absl::InvalidArgumentError(absl::StrCat(where, ".parent_frame: '", target.parent_frame(),
-                                                       "' is not supported; targets are in 'world'"));
+        return absl::InvalidArgumentError(
+            absl::StrCat(where, ".parent_frame: '", target.parent_frame(),
+                         "' is not supported; targets are in 'world'"));
       }
-      if (!target.has_pose()) return absl::InvalidArgumentError(absl::StrCat(where, ".pose is missing"));
+      if (!target.has_pose())
+        return absl::InvalidArgumentError(absl::StrCat(where, ".pose is missing"));
       auto X = PoseFromWire(target.pose(), where + ".pose");
       if (!X.ok()) return X.status();
       item.goal_object_pose = *X;
@@ -442,18 +504,23 @@ absl::StatusOr<tasks::PlanItem> PlanItemFromWire(const v1::PlanItem& wire, const
 
 absl::StatusOr<tasks::PlanOptions> PlanOptionsFromWire(const v1::PlanOptions& wire) {
   tasks::PlanOptions o;
-  auto bad = [](auto&&... parts) { return absl::InvalidArgumentError(absl::StrCat("options.", parts...)); };
+  auto bad = [](auto&&... parts) {
+    return absl::InvalidArgumentError(absl::StrCat("options.", parts...));
+  };
   if (wire.num_waypoints() != 0) {
-    if (wire.num_waypoints() < 2 || wire.num_waypoints() > 1024) return bad("num_waypoints ", wire.num_waypoints(), " is outside [2, 1024]");
+    if (wire.num_waypoints() < 2 || wire.num_waypoints() > 1024)
+      return bad("num_waypoints ", wire.num_waypoints(), " is outside [2, 1024]");
     o.num_waypoints = static_cast<int>(wire.num_waypoints());
   }
   if (wire.dt() != 0.0) {
-    if (!(wire.dt() > 0.0) || !std::isfinite(wire.dt())) return bad("dt must be positive and finite (s; 0 = 0.15), got ", wire.dt());
+    if (!(wire.dt() > 0.0) || !std::isfinite(wire.dt()))
+      return bad("dt must be positive and finite (s; 0 = 0.15), got ", wire.dt());
     o.dt = wire.dt();
   }
   if (wire.num_seeds() > 100000) return bad("num_seeds ", wire.num_seeds(), " exceeds 100000");
   if (wire.num_seeds() != 0) o.ik_seeds = static_cast<int>(wire.num_seeds());
-  if (wire.max_iterations() > 100000) return bad("max_iterations ", wire.max_iterations(), " exceeds 100000");
+  if (wire.max_iterations() > 100000)
+    return bad("max_iterations ", wire.max_iterations(), " exceeds 100000");
   if (wire.max_iterations() != 0) o.trajopt_iterations = static_cast<int>(wire.max_iterations());
   if (!(wire.interpolation_dt() >= 0.0) || !std::isfinite(wire.interpolation_dt())) {
     return bad("interpolation_dt must be >= 0 and finite (s), got ", wire.interpolation_dt());
@@ -463,7 +530,8 @@ absl::StatusOr<tasks::PlanOptions> PlanOptionsFromWire(const v1::PlanOptions& wi
   o.fixed_base = wire.fixed_base();
   if (wire.time_budget_s() != 0.0) {
     if (!(wire.time_budget_s() > 0.0) || !std::isfinite(wire.time_budget_s())) {
-      return bad("time_budget_s must be positive and finite (s; 0 = none), got ", wire.time_budget_s());
+      return bad("time_budget_s must be positive and finite (s; 0 = none), got ",
+                 wire.time_budget_s());
     }
     o.time_budget_s = wire.time_budget_s();
   }
@@ -479,28 +547,40 @@ absl::StatusOr<tasks::PlanOptions> PlanOptionsFromWire(const v1::PlanOptions& wi
 v1::ItemStatus PlanStatusToWire(tasks::PlanStatus status) {
   using tasks::PlanStatus;
   switch (status) {
-    case PlanStatus::kSuccess: return v1::SUCCESS;
-    case PlanStatus::kIkFail: return v1::IK_FAIL;
-    case PlanStatus::kStartInCollision: return v1::START_IN_COLLISION;
-    case PlanStatus::kGoalInCollision: return v1::GOAL_IN_COLLISION;
-    case PlanStatus::kTrajoptFail: return v1::TRAJOPT_FAIL;
-    case PlanStatus::kConstraintViolated: return v1::CONSTRAINT_VIOLATED;
-    case PlanStatus::kTimedOut: return v1::TIMED_OUT;
-    case PlanStatus::kCancelled: return v1::CANCELLED;
-    case PlanStatus::kInvalidInput: return v1::INVALID_ITEM;
+    case PlanStatus::kSuccess:
+      return v1::SUCCESS;
+    case PlanStatus::kIkFail:
+      return v1::IK_FAIL;
+    case PlanStatus::kStartInCollision:
+      return v1::START_IN_COLLISION;
+    case PlanStatus::kGoalInCollision:
+      return v1::GOAL_IN_COLLISION;
+    case PlanStatus::kTrajoptFail:
+      return v1::TRAJOPT_FAIL;
+    case PlanStatus::kConstraintViolated:
+      return v1::CONSTRAINT_VIOLATED;
+    case PlanStatus::kTimedOut:
+      return v1::TIMED_OUT;
+    case PlanStatus::kCancelled:
+      return v1::CANCELLED;
+    case PlanStatus::kInvalidInput:
+      return v1::INVALID_ITEM;
   }
   return v1::ITEM_STATUS_UNSPECIFIED;
 }
 
-void PlanResultToWire(const tasks::PlanResult& result, const std::vector<std::string>& dof_names, v1::PlanResult* out) {
+void PlanResultToWire(const tasks::PlanResult& result, const std::vector<std::string>& dof_names,
+                      v1::PlanResult* out) {
   out->set_status(PlanStatusToWire(result.status));
   out->set_message(result.message);
   out->set_plan_time_s(result.timings.total_s);
   // The time-scaled samples when resampled, else the optimizer's waypoints at the scaled spacing.
   if (result.timed && result.timed->samples.cols() > 0) {
-    TrajectoryToWire(result.timed->samples, result.timed->sample_dt, dof_names, out->mutable_trajectory());
+    TrajectoryToWire(result.timed->samples, result.timed->sample_dt, dof_names,
+                     out->mutable_trajectory());
   } else if (result.timed) {
-    TrajectoryToWire(result.timed->waypoints, result.timed->dt, dof_names, out->mutable_trajectory());
+    TrajectoryToWire(result.timed->waypoints, result.timed->dt, dof_names,
+                     out->mutable_trajectory());
   } else if (result.waypoints.size() > 0) {
     TrajectoryToWire(result.waypoints, result.dt, dof_names, out->mutable_trajectory());
   }
@@ -510,12 +590,19 @@ void PlanResultToWire(const tasks::PlanResult& result, const std::vector<std::st
   ValidationReportToWire(result.validation, out->mutable_validation());
 }
 
-absl::StatusOr<AssetRequest> AssetFromWire(const v1::AssetSource& source, const std::string& field) {
+absl::StatusOr<AssetRequest> AssetFromWire(const v1::AssetSource& source,
+                                           const std::string& field) {
   AssetRequest request;
   switch (source.source_case()) {
-    case v1::AssetSource::kPath: request.path = source.path(); break;
-    case v1::AssetSource::kInlineText: request.inline_text = source.inline_text(); break;
-    default: return absl::InvalidArgumentError(absl::StrCat(field, " is empty: give a path or inline_text"));
+    case v1::AssetSource::kPath:
+      request.path = source.path();
+      break;
+    case v1::AssetSource::kInlineText:
+      request.inline_text = source.inline_text();
+      break;
+    default:
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, " is empty: give a path or inline_text"));
   }
   for (const auto& [name, dir] : source.package_roots()) request.package_roots[name] = dir;
   return request;

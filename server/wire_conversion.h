@@ -20,12 +20,15 @@ void PoseToWire(const Eigen::Isometry3d& X, v1::Pose* pose);
 
 /// A named joint vector → a state in `dof_names` order. Every DoF must be
 /// named exactly once, and nothing else.
-absl::StatusOr<Eigen::VectorXd> StateFromWire(const v1::JointVector& joints, const std::vector<std::string>& dof_names,
+absl::StatusOr<Eigen::VectorXd> StateFromWire(const v1::JointVector& joints,
+                                              const std::vector<std::string>& dof_names,
                                               const std::string& field);
-void StateToWire(const Eigen::VectorXd& x, const std::vector<std::string>& dof_names, v1::JointVector* joints);
+void StateToWire(const Eigen::VectorXd& x, const std::vector<std::string>& dof_names,
+                 v1::JointVector* joints);
 
 /// A partial named joint vector (object states): names unique, values finite.
-absl::StatusOr<std::map<std::string, double>> JointMapFromWire(const v1::JointVector& joints, const std::string& field);
+absl::StatusOr<std::map<std::string, double>> JointMapFromWire(const v1::JointVector& joints,
+                                                               const std::string& field);
 
 /// goals[index] of a SolveIk request on `model` → an engine goal (its
 /// stream_index = index). INVALID_ARGUMENT, naming the field, for: no target,
@@ -40,31 +43,34 @@ absl::StatusOr<IkGoal> IkGoalFromWire(const v1::IkGoal& goal, const ModelHandle&
 /// scene_id are not engine options: the handler puts them on the IkCall.
 absl::StatusOr<IkOptions> IkOptionsFromWire(const v1::IkOptions& options, const ModelHandle& model);
 v1::ItemStatus IkOutcomeToWire(IkOutcome outcome);
-void IkResultToWire(const IkResult& result, const std::vector<std::string>& dof_names, v1::IkResult* out);
+void IkResultToWire(const IkResult& result, const std::vector<std::string>& dof_names,
+                    v1::IkResult* out);
 
 /// Validation thresholds: 0 = default (strict: 1 mm / 0.01 rad, else
 /// 0.01 m / 0.05 rad); negative or non-finite values are INVALID_ARGUMENT.
-absl::StatusOr<validate::ValidationOptions> ValidationOptionsFromWire(const v1::ValidationOptions& options,
-                                                                      const std::string& field);
+absl::StatusOr<validate::ValidationOptions> ValidationOptionsFromWire(
+    const v1::ValidationOptions& options, const std::string& field);
 /// A trajectory → X (n × T, column t = x_t, in `dof_names` order) and dt.
 /// INVALID_ARGUMENT (naming the field): names not exactly the model's DoFs,
 /// positions not num_waypoints × names, non-finite values, dt ≤ 0.
-absl::StatusOr<std::pair<Eigen::MatrixXd, double>> TrajectoryFromWire(const v1::Trajectory& trajectory,
-                                                                      const std::vector<std::string>& dof_names,
-                                                                      const std::string& field);
-void TrajectoryToWire(const Eigen::MatrixXd& X, double dt, const std::vector<std::string>& dof_names,
-                      v1::Trajectory* out);
+absl::StatusOr<std::pair<Eigen::MatrixXd, double>> TrajectoryFromWire(
+    const v1::Trajectory& trajectory, const std::vector<std::string>& dof_names,
+    const std::string& field);
+void TrajectoryToWire(const Eigen::MatrixXd& X, double dt,
+                      const std::vector<std::string>& dof_names, v1::Trajectory* out);
 v1::ItemStatus ViolationToWire(validate::ViolationKind kind);
 void ValidationReportToWire(const validate::ValidationReport& report, v1::ValidationReport* out);
 
 /// items[index] of a Plan request on `vkc` → an engine item. INVALID_ARGUMENT
 /// for a missing start or goal, bad joint vectors, object values outside the
 /// limits; UNIMPLEMENTED for goal_object_pose (relocation).
-absl::StatusOr<tasks::PlanItem> PlanItemFromWire(const v1::PlanItem& item, const Vkc& vkc, int index);
+absl::StatusOr<tasks::PlanItem> PlanItemFromWire(const v1::PlanItem& item, const Vkc& vkc,
+                                                 int index);
 /// Plan options with the wire's defaults; INVALID_ARGUMENT for bad values.
 absl::StatusOr<tasks::PlanOptions> PlanOptionsFromWire(const v1::PlanOptions& options);
 v1::ItemStatus PlanStatusToWire(tasks::PlanStatus status);
-void PlanResultToWire(const tasks::PlanResult& result, const std::vector<std::string>& dof_names, v1::PlanResult* out);
+void PlanResultToWire(const tasks::PlanResult& result, const std::vector<std::string>& dof_names,
+                      v1::PlanResult* out);
 
 absl::StatusOr<AssetRequest> AssetFromWire(const v1::AssetSource& source, const std::string& field);
 

@@ -28,3 +28,7 @@ foreach(module IN ITEMS common kinematics objects vkc geometry sdf scene scenege
     add_subdirectory(${module})
   endif()
 endforeach()
+
+# Formatting (.clang-format) is part of the suite, so CI checks it.
+add_test(NAME format_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
+set_tests_properties(format_check PROPERTIES LABELS "format")

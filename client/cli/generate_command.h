@@ -18,8 +18,8 @@ namespace automoma::cli {
 struct GenerateArgs {
   std::string job_file;
   bool resume = false;
-  std::string output_dir;         // overrides the job's output.dir
-  std::optional<uint64_t> seed;   // overrides the job's seed
+  std::string output_dir;        // overrides the job's output.dir
+  std::optional<uint64_t> seed;  // overrides the job's seed
   int num_threads = 1;
   /// "tasks" (engine/tasks planner) or "synthetic" (pipeline tests only: not
   /// physically valid data).
@@ -41,6 +41,7 @@ absl::Status RunGenerate(const GenerateArgs& args, std::ostream& out, std::ostre
 /// right for a server on the same machine). Live progress on stderr; at the
 /// end the totals, and the per-scene table when the manifest is readable
 /// here. --threads and --planner are the server's business and ignored.
-absl::Status RunGenerateOnServer(Client& client, const GenerateArgs& args, std::ostream& out, std::ostream& err);
+absl::Status RunGenerateOnServer(Client& client, const GenerateArgs& args, std::ostream& out,
+                                 std::ostream& err);
 
 }  // namespace automoma::cli

@@ -24,19 +24,24 @@ namespace {
 
 const char* TypeName(JointType type) {
   switch (type) {
-    case JointType::kFixed: return "fixed";
-    case JointType::kRevolute: return "revolute";
-    case JointType::kContinuous: return "continuous";
-    case JointType::kPrismatic: return "prismatic";
+    case JointType::kFixed:
+      return "fixed";
+    case JointType::kRevolute:
+      return "revolute";
+    case JointType::kContinuous:
+      return "continuous";
+    case JointType::kPrismatic:
+      return "prismatic";
   }
   return "?";
 }
 
-void PrintSubtree(const KinematicTree& tree, const std::string& link, int depth, std::ostream& out) {
+void PrintSubtree(const KinematicTree& tree, const std::string& link, int depth,
+                  std::ostream& out) {
   for (const auto& joint : tree.joints) {
     if (joint.parent_link != link) continue;
-    out << std::string(2 * depth + 2, ' ') << "└─ " << joint.child_link << "  [" << joint.name << ": "
-        << TypeName(joint.type);
+    out << std::string(2 * depth + 2, ' ') << "└─ " << joint.child_link << "  [" << joint.name
+        << ": " << TypeName(joint.type);
     if (joint.mimic) out << ", mimic " << joint.mimic->joint << "×" << joint.mimic->multiplier;
     out << "]\n";
     PrintSubtree(tree, joint.child_link, depth + 1, out);
@@ -44,7 +49,8 @@ void PrintSubtree(const KinematicTree& tree, const std::string& link, int depth,
 }
 
 bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 // The loaded thing behind a ModelSource.
@@ -63,11 +69,13 @@ absl::StatusOr<LocalModel> LoadLocalModel(const ModelSource& source) {
     AUTOMOMA_ASSIGN_OR_RETURN(const RobotDescription robot, AssembleRobot(config));
     AUTOMOMA_ASSIGN_OR_RETURN(const ObjectDescription object, LoadObjectConfig(source.vkc_object));
     if (source.grasp_index < 0 || source.grasp_index >= static_cast<int>(object.grasps.size())) {
-      return absl::InvalidArgumentError(absl::StrCat("--grasp ", source.grasp_index, " is out of range: '",
-                                                     object.name, "' has ", object.grasps.size(), " grasps"));
+      return absl::InvalidArgumentError(absl::StrCat("--grasp ", source.grasp_index,
+                                                     " is out of range: '", object.name, "' has ",
+                                                     object.grasps.size(), " grasps"));
     }
     VkcTaskSpec spec;
-    AUTOMOMA_ASSIGN_OR_RETURN(spec.X_W_root, ObjectPlacement(source.object_xyz, source.object_yaw, source.object_rpy));
+    AUTOMOMA_ASSIGN_OR_RETURN(
+        spec.X_W_root, ObjectPlacement(source.object_xyz, source.object_yaw, source.object_rpy));
     AUTOMOMA_RETURN_IF_ERROR(ParseJointAssignments(source.object_joints, spec.joint_values));
     const Grasp& grasp = object.grasps[source.grasp_index];
     AUTOMOMA_ASSIGN_OR_RETURN(const VkcTask task, MakeVkcTask(robot, object, grasp, spec));
@@ -85,9 +93,9 @@ absl::StatusOr<LocalModel> LoadLocalModel(const ModelSource& source) {
     if (!config.ok()) {
       absl::StatusOr<ObjectDescription> object = LoadObjectConfig(source.file);
       if (!object.ok()) {
-        return absl::InvalidArgumentError(absl::StrCat(source.file, " is neither a robot config (",
-                                                       config.status().message(), ") nor an object config (",
-                                                       object.status().message(), ")"));
+        return absl::InvalidArgumentError(
+            absl::StrCat(source.file, " is neither a robot config (", config.status().message(),
+                         ") nor an object config (", object.status().message(), ")"));
       }
       local.name = object->name;
       local.tree = object->tree;
@@ -99,7 +107,8 @@ absl::StatusOr<LocalModel> LoadLocalModel(const ModelSource& source) {
     local.name = robot.name;
     local.tree = std::move(robot.tree);
     local.model = std::move(robot.model);
-    local.tree.warnings.insert(local.tree.warnings.end(), robot.warnings.begin(), robot.warnings.end());
+    local.tree.warnings.insert(local.tree.warnings.end(), robot.warnings.begin(),
+                               robot.warnings.end());
     return local;
   }
   UrdfLoadOptions options;
@@ -121,19 +130,24 @@ absl::StatusOr<Eigen::Isometry3d> ObjectPlacement(const std::vector<double>& xyz
   }
   if (!rpy.empty()) {
     if (rpy.size() != 3) return absl::InvalidArgumentError("--object-rpy takes 3 values (rad)");
-    if (yaw != 0.0) return absl::InvalidArgumentError("give --object-yaw or --object-rpy, not both");
+    if (yaw != 0.0)
+      return absl::InvalidArgumentError("give --object-yaw or --object-rpy, not both");
     r = Eigen::Vector3d(rpy[0], rpy[1], rpy[2]);
   }
-  if (!p.allFinite() || !r.allFinite()) return absl::InvalidArgumentError("the object placement must be finite");
+  if (!p.allFinite() || !r.allFinite())
+    return absl::InvalidArgumentError("the object placement must be finite");
   return PoseFromXyzRpy(p, r);
 }
 
-absl::Status ParseJointAssignments(const std::vector<std::string>& assignments, std::map<std::string, double>& out) {
+absl::Status ParseJointAssignments(const std::vector<std::string>& assignments,
+                                   std::map<std::string, double>& out) {
   for (const auto& a : assignments) {
     const auto eq = a.find('=');
     double value = 0;
-    if (eq == std::string::npos || eq == 0 || !absl::SimpleAtod(a.substr(eq + 1), &value) || !std::isfinite(value)) {
-      return absl::InvalidArgumentError(absl::StrCat("joint assignment '", a, "' is not NAME=VALUE with a finite value"));
+    if (eq == std::string::npos || eq == 0 || !absl::SimpleAtod(a.substr(eq + 1), &value) ||
+        !std::isfinite(value)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("joint assignment '", a, "' is not NAME=VALUE with a finite value"));
     }
     out[a.substr(0, eq)] = value;
   }
@@ -145,7 +159,8 @@ absl::Status Inspect(const ModelSource& source, std::ostream& out) {
   const KinematicTree& tree = local.tree;
   const Model& model = local.model;
   out << "model: " << local.name << "\n";
-  out << "links: " << tree.links.size() << ", joints: " << tree.joints.size() << ", DoF: " << model.num_dofs << "\n";
+  out << "links: " << tree.links.size() << ", joints: " << tree.joints.size()
+      << ", DoF: " << model.num_dofs << "\n";
   out << "tree:\n  " << tree.root_link << "\n";
   PrintSubtree(tree, tree.root_link, 0, out);
   out << "degrees of freedom (state order):\n";
@@ -153,34 +168,40 @@ absl::Status Inspect(const ModelSource& source, std::ostream& out) {
     std::string origin;
     if (local.vkc) {
       const VkcDof& dof = local.vkc->dofs[i];
-      origin = dof.part == VkcDof::Part::kBase ? "base" : dof.part == VkcDof::Part::kArm ? "arm" : "object";
-      if (dof.part == VkcDof::Part::kObject) absl::StrAppend(&origin, " ", dof.joint, " sign ", dof.sign > 0 ? "+1" : "-1");
+      origin = dof.part == VkcDof::Part::kBase  ? "base"
+               : dof.part == VkcDof::Part::kArm ? "arm"
+                                                : "object";
+      if (dof.part == VkcDof::Part::kObject)
+        absl::StrAppend(&origin, " ", dof.joint, " sign ", dof.sign > 0 ? "+1" : "-1");
     }
-    out << absl::StrFormat("  %2d  %-28s %-10s [% .4f, % .4f]  vmax %.3f  %s\n", i, model.dof_names[i],
-                           TypeName(model.dof_type[i]), model.lower[i], model.upper[i], model.velocity_limit[i],
-                           origin);
+    out << absl::StrFormat("  %2d  %-28s %-10s [% .4f, % .4f]  vmax %.3f  %s\n", i,
+                           model.dof_names[i], TypeName(model.dof_type[i]), model.lower[i],
+                           model.upper[i], model.velocity_limit[i], origin);
   }
   std::set<std::string> meshes;
   for (const auto& link : tree.links) {
     for (const auto* list : {&link.visuals, &link.collisions}) {
       for (const auto& g : *list) {
         if (g.geometry.kind == Geometry::Kind::kMesh) {
-          meshes.insert(absl::StrCat(g.geometry.mesh_uri, " -> ", g.geometry.mesh_path.empty() ? "(missing)" : g.geometry.mesh_path));
+          meshes.insert(
+              absl::StrCat(g.geometry.mesh_uri, " -> ",
+                           g.geometry.mesh_path.empty() ? "(missing)" : g.geometry.mesh_path));
         }
       }
     }
   }
   if (local.object) {
     const ObjectDescription& o = *local.object;
-    out << "object: fixed link " << (o.fixed_link.empty() ? "(none: carried)" : o.fixed_link) << ", handle link "
-        << o.handle_link << ", task joints " << (o.task_joints.empty() ? "(none)" : absl::StrJoin(o.task_joints, ", "))
-        << "\n";
+    out << "object: fixed link " << (o.fixed_link.empty() ? "(none: carried)" : o.fixed_link)
+        << ", handle link " << o.handle_link << ", task joints "
+        << (o.task_joints.empty() ? "(none)" : absl::StrJoin(o.task_joints, ", ")) << "\n";
     out << "grasps: " << o.grasps.size() << "\n";
     for (size_t g = 0; g < o.grasps.size(); ++g) {
       const Eigen::Vector3d p = o.grasps[g].X_HG.translation();
       const Eigen::Vector3d z = o.grasps[g].X_HG.linear().col(2);
-      out << absl::StrFormat("  %2d  %-24s on %s: TCP at (%.3f, %.3f, %.3f), approach (%.3f, %.3f, %.3f)\n", g,
-                             o.grasps[g].name, o.grasps[g].link, p.x(), p.y(), p.z(), z.x(), z.y(), z.z());
+      out << absl::StrFormat(
+          "  %2d  %-24s on %s: TCP at (%.3f, %.3f, %.3f), approach (%.3f, %.3f, %.3f)\n", g,
+          o.grasps[g].name, o.grasps[g].link, p.x(), p.y(), p.z(), z.x(), z.y(), z.z());
     }
   }
   out << "mesh references: " << meshes.size() << "\n";
@@ -190,7 +211,8 @@ absl::Status Inspect(const ModelSource& source, std::ostream& out) {
   return absl::OkStatus();
 }
 
-absl::Status ForwardKinematicsJson(const ModelSource& source, const std::vector<std::string>& joint_assignments,
+absl::Status ForwardKinematicsJson(const ModelSource& source,
+                                   const std::vector<std::string>& joint_assignments,
                                    const std::vector<std::string>& links, std::ostream& out) {
   std::map<std::string, double> values;
   AUTOMOMA_RETURN_IF_ERROR(ParseJointAssignments(joint_assignments, values));
@@ -200,13 +222,16 @@ absl::Status ForwardKinematicsJson(const ModelSource& source, const std::vector<
   Eigen::VectorXd q = NeutralConfiguration(model);
   for (const auto& [name, value] : values) {
     const int dof = model.DofIndex(name);
-    if (dof < 0) return absl::InvalidArgumentError(absl::StrCat("'", name, "' is not a degree of freedom of ", tree.name));
+    if (dof < 0)
+      return absl::InvalidArgumentError(
+          absl::StrCat("'", name, "' is not a degree of freedom of ", tree.name));
     q[dof] = value;
   }
   std::vector<int> selected;
   for (const auto& name : links) {
     const int link = model.LinkIndex(name);
-    if (link < 0) return absl::InvalidArgumentError(absl::StrCat("'", name, "' is not a link of ", tree.name));
+    if (link < 0)
+      return absl::InvalidArgumentError(absl::StrCat("'", name, "' is not a link of ", tree.name));
     selected.push_back(link);
   }
   if (selected.empty()) {
@@ -228,7 +253,8 @@ absl::Status ForwardKinematicsJson(const ModelSource& source, const std::vector<
     ChainWorkspace ws(*local.vkc);
     Eigen::VectorXd residual(local.vkc->num_residuals());
     ChainResidual(*local.vkc, ws, q, residual);
-    result["chain_residual"] = std::vector<double>(residual.data(), residual.data() + residual.size());
+    result["chain_residual"] =
+        std::vector<double>(residual.data(), residual.data() + residual.size());
   }
   out << result.dump(2) << "\n";
   return absl::OkStatus();

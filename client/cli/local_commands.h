@@ -16,13 +16,14 @@ namespace automoma::cli {
 /// (configs/robots/*.yaml), or a VKC built from a robot config, an object
 /// config, a grasp and the object's placement/state.
 struct ModelSource {
-  std::string file;                // URDF or robot YAML (when vkc_object is empty)
-  std::string vkc_robot;           // robot YAML, with
-  std::string vkc_object;          // object YAML → a VKC
+  std::string file;        // URDF or robot YAML (when vkc_object is empty)
+  std::string vkc_robot;   // robot YAML, with
+  std::string vkc_object;  // object YAML → a VKC
   int grasp_index = 0;
   std::vector<double> object_xyz;  // object root position in W (m), 3 values or empty
   double object_yaw = 0.0;         // object root yaw about W z (rad)
-  std::vector<double> object_rpy;  // full orientation (URDF rpy, rad), 3 values or empty; excludes object_yaw
+  std::vector<double>
+      object_rpy;  // full orientation (URDF rpy, rad), 3 values or empty; excludes object_yaw
   std::vector<std::string> object_joints;  // NAME=VALUE, original object convention
 };
 
@@ -38,10 +39,12 @@ absl::Status Inspect(const ModelSource& source, std::ostream& out);
 /// `automoma fk ... --joint NAME=VALUE ... [--link L]`: world poses of the
 /// links (all, or those named) as JSON. Unnamed DoF take the neutral value
 /// (0 clamped to the limits); for a VKC the chain residual is printed too.
-absl::Status ForwardKinematicsJson(const ModelSource& source, const std::vector<std::string>& joint_assignments,
+absl::Status ForwardKinematicsJson(const ModelSource& source,
+                                   const std::vector<std::string>& joint_assignments,
                                    const std::vector<std::string>& links, std::ostream& out);
 
 /// Parses "NAME=VALUE" pairs; InvalidArgument names the bad entry.
-absl::Status ParseJointAssignments(const std::vector<std::string>& assignments, std::map<std::string, double>& out);
+absl::Status ParseJointAssignments(const std::vector<std::string>& assignments,
+                                   std::map<std::string, double>& out);
 
 }  // namespace automoma::cli

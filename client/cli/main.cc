@@ -85,11 +85,14 @@ void AddServerCommands(CommandLine& c) {
   CLI::App& app = c.app;
   c.info = app.add_subcommand("info", "Print version, build, backend, threads, uptime (JSON)");
   // Cache management on the server: load (prints the id), list, evict.
-  c.load = app.add_subcommand("load", "Load a robot, object or scene on the server; prints its id and summary (JSON)");
+  c.load = app.add_subcommand(
+      "load", "Load a robot, object or scene on the server; prints its id and summary (JSON)");
   c.load->add_option("kind", c.load_kind, "robot | object | scene")
       ->required()
       ->check(CLI::IsMember({"robot", "object", "scene"}));
-  c.load->add_option("path", c.load_path, "Server path (inside its asset roots; relative = this directory)")
+  c.load
+      ->add_option("path", c.load_path,
+                   "Server path (inside its asset roots; relative = this directory)")
       ->required();
   c.cache = app.add_subcommand("cache", "List the server's cache entries (JSON)");
   c.cache->add_option("--kind", c.cache_kind, "robot | object | scene | vkc (default: all)");
@@ -99,7 +102,8 @@ void AddServerCommands(CommandLine& c) {
   c.health = app.add_subcommand("health", "grpc.health.v1 check; exit 0 only when SERVING");
   c.health->add_option("--service", c.health_service, "Service name ('' = whole server)");
   c.metrics = app.add_subcommand("metrics", "Print /metrics lines of the server");
-  c.metrics->add_option("--metrics", c.metrics_address, "Metrics address host:port")->capture_default_str();
+  c.metrics->add_option("--metrics", c.metrics_address, "Metrics address host:port")
+      ->capture_default_str();
   c.metrics->add_option("--grep", c.metrics_grep, "Only lines starting with this prefix");
 }
 
@@ -107,32 +111,43 @@ void AddServerCommands(CommandLine& c) {
 void AddModelSourceOptions(CLI::App* sub, CommandLine& c) {
   automoma::cli::ModelSource& source = c.source;
   sub->add_option("file", source.file, "URDF file or robot config YAML");
-  sub->add_option("--vkc", c.vkc_files, "ROBOT.yaml OBJECT.yaml: a virtual kinematic chain")->expected(2);
+  sub->add_option("--vkc", c.vkc_files, "ROBOT.yaml OBJECT.yaml: a virtual kinematic chain")
+      ->expected(2);
   sub->add_option("--grasp", source.grasp_index, "Grasp index of the object (with --vkc)");
-  sub->add_option("--object-xyz", source.object_xyz, "Object root position in world, m (with --vkc)")->expected(3);
-  sub->add_option("--object-yaw", source.object_yaw, "Object root yaw about world z, rad (with --vkc)");
-  sub->add_option("--object-rpy", source.object_rpy, "Object root roll pitch yaw, rad (with --vkc; URDF rpy)")
+  sub->add_option("--object-xyz", source.object_xyz,
+                  "Object root position in world, m (with --vkc)")
       ->expected(3);
-  sub->add_option("--object-joint", source.object_joints, "Object joint NAME=VALUE (with --vkc), repeatable");
+  sub->add_option("--object-yaw", source.object_yaw,
+                  "Object root yaw about world z, rad (with --vkc)");
+  sub->add_option("--object-rpy", source.object_rpy,
+                  "Object root roll pitch yaw, rad (with --vkc; URDF rpy)")
+      ->expected(3);
+  sub->add_option("--object-joint", source.object_joints,
+                  "Object joint NAME=VALUE (with --vkc), repeatable");
 }
 
 void AddModelCommands(CommandLine& c) {
   CLI::App& app = c.app;
-  c.inspect = app.add_subcommand("inspect", "Print a model's tree, DoF, limits, meshes and warnings (local)");
+  c.inspect = app.add_subcommand("inspect",
+                                 "Print a model's tree, DoF, limits, meshes and warnings (local)");
   AddModelSourceOptions(c.inspect, c);
-  c.fk = app.add_subcommand(
-      "fk", "Link poses in world for a joint configuration, as JSON (local; with --server: the robot file is loaded "
-            "on the server and the poses come from its ForwardKinematics RPC)");
+  c.fk = app.add_subcommand("fk",
+                            "Link poses in world for a joint configuration, as JSON (local; with "
+                            "--server: the robot file is loaded "
+                            "on the server and the poses come from its ForwardKinematics RPC)");
   AddModelSourceOptions(c.fk, c);
   c.fk->add_option("--joint", c.fk_joints, "NAME=VALUE (rad or m), repeatable");
   c.fk->add_option("--link", c.fk_links, "Only these links (repeatable)");
-  c.ik = app.add_subcommand("ik", "IK for a link pose on the server (--server); prints JSON, exit 4 if unsolved");
+  c.ik = app.add_subcommand(
+      "ik", "IK for a link pose on the server (--server); prints JSON, exit 4 if unsolved");
   automoma::cli::IkCommand& ik = c.ik_command;
-  c.ik->add_option("file", ik.robot_file, "Robot config YAML or URDF, loaded on the server (server path)");
+  c.ik->add_option("file", ik.robot_file,
+                   "Robot config YAML or URDF, loaded on the server (server path)");
   c.ik->add_option("--model-id", ik.model_id, "A robot-/vkc- id already loaded on the server");
   c.ik->add_option("--link", ik.link, "Link whose pose is the target (default: end effector)");
   c.ik->add_option("--xyz", ik.xyz, "Target position in world, m")->expected(3)->required();
-  c.ik->add_option("--quat", ik.quat_wxyz, "Target orientation w x y z (omit: position only)")->expected(4);
+  c.ik->add_option("--quat", ik.quat_wxyz, "Target orientation w x y z (omit: position only)")
+      ->expected(4);
   c.ik->add_option("--mask", ik.axis_mask, "Axis mask x y z rx ry rz of 0/1")->expected(6);
   c.ik->add_option("--seeds", ik.num_seeds, "Random seeds (0 = server default)");
   c.ik->add_option("--max-solutions", ik.max_solutions, "Stop after this many unique solutions");
@@ -142,73 +157,93 @@ void AddModelCommands(CommandLine& c) {
 // plan / validate: a VKC built on the server from local (absolute) paths.
 void AddVkcOptions(CLI::App* sub, automoma::cli::VkcSource& vkc) {
   sub->add_option("robot", vkc.robot_file, "Robot config YAML (server-visible path)")->required();
-  sub->add_option("object", vkc.object_file, "Object config YAML (server-visible path)")->required();
+  sub->add_option("object", vkc.object_file, "Object config YAML (server-visible path)")
+      ->required();
   sub->add_option("--grasp", vkc.grasp_index, "Grasp index of the object");
   sub->add_option("--object-xyz", vkc.object_xyz, "Object root position in world, m")->expected(3);
   sub->add_option("--object-yaw", vkc.object_yaw, "Object root yaw about world z, rad");
-  sub->add_option("--object-rpy", vkc.object_rpy, "Object root roll pitch yaw, rad (URDF rpy)")->expected(3);
+  sub->add_option("--object-rpy", vkc.object_rpy, "Object root roll pitch yaw, rad (URDF rpy)")
+      ->expected(3);
 }
 
 void AddVkcCommands(CommandLine& c) {
   CLI::App& app = c.app;
-  c.vkc = app.add_subcommand("vkc", "Load a robot and an object on the server and build their VKC; prints the "
-                                    "vkc id and its DoF names (JSON)");
+  c.vkc =
+      app.add_subcommand("vkc",
+                         "Load a robot and an object on the server and build their VKC; prints the "
+                         "vkc id and its DoF names (JSON)");
   automoma::cli::VkcSource& vkc_source = c.vkc_source;
   AddVkcOptions(c.vkc, vkc_source);
   c.vkc->add_option("--grasp-name", vkc_source.grasp_name, "Grasp by name (instead of --grasp)");
-  c.vkc->add_option("--object-joint", vkc_source.object_joints, "Object joint NAME=VALUE at build time, repeatable");
+  c.vkc->add_option("--object-joint", vkc_source.object_joints,
+                    "Object joint NAME=VALUE at build time, repeatable");
   c.vkc->add_option("--task-joint", vkc_source.task_joints,
                     "Object joint left actuated, repeatable (default: the object's)");
-  c.vkc->add_option("--constraint", vkc_source.constraint,
-                    "Chain constraint: fixed | planar | free (default: the object's declared one)")
+  c.vkc
+      ->add_option("--constraint", vkc_source.constraint,
+                   "Chain constraint: fixed | planar | free (default: the object's declared one)")
       ->check(CLI::IsMember({"fixed", "planar", "free"}));
-  c.plan = app.add_subcommand("plan",
-                              "Plan the object's joint --from → --to, or to an object pose --goal-xyz/--goal-rpy, "
-                              "on the server; JSON, exit 4 if unsolved");
+  c.plan = app.add_subcommand(
+      "plan",
+      "Plan the object's joint --from → --to, or to an object pose --goal-xyz/--goal-rpy, "
+      "on the server; JSON, exit 4 if unsolved");
   automoma::cli::PlanCommand& plan = c.plan_command;
   AddVkcOptions(c.plan, plan.vkc);
   c.plan->add_option("--joint", plan.joint, "Object joint (default: its first joint)");
   c.plan->add_option("--from", plan.from, "Start value of the joint (rad or m)");
   c.plan->add_option("--to", plan.to, "Goal value of the joint (rad or m)");
-  c.plan->add_option("--goal-xyz", plan.goal_xyz, "Object pose goal instead: world position (m) of its fixed link")
+  c.plan
+      ->add_option("--goal-xyz", plan.goal_xyz,
+                   "Object pose goal instead: world position (m) of its fixed link")
       ->expected(3);
-  c.plan->add_option("--goal-rpy", plan.goal_rpy, "Object pose goal: roll pitch yaw (rad; default 0 0 0)")->expected(3);
+  c.plan
+      ->add_option("--goal-rpy", plan.goal_rpy,
+                   "Object pose goal: roll pitch yaw (rad; default 0 0 0)")
+      ->expected(3);
   c.plan->add_option("--seeds", plan.num_seeds, "IK seeds (0 = server default)");
   c.plan->add_option("--random-seed", plan.random_seed, "Seed of the random streams");
   c.plan->add_option("--time-budget", plan.time_budget_s, "Per-item budget, s (0 = none)");
-  c.plan->add_option("--scene", plan.scene_file, "Scene YAML loaded on the server (default: free space)");
+  c.plan->add_option("--scene", plan.scene_file,
+                     "Scene YAML loaded on the server (default: free space)");
   c.plan->add_option("--element", plan.object_element, "Scene element that is the object");
-  c.validate =
-      app.add_subcommand("validate", "Validate a trajectory JSON (from `plan`) on the server; exit 4 if invalid");
+  c.validate = app.add_subcommand(
+      "validate", "Validate a trajectory JSON (from `plan`) on the server; exit 4 if invalid");
   automoma::cli::ValidateCommand& validate = c.validate_command;
   AddVkcOptions(c.validate, validate.vkc);
   c.validate->add_option("trajectory", validate.trajectory_file, "Trajectory JSON")->required();
   c.validate->add_flag("--no-limits", c.no_limits, "Skip position/velocity/acceleration limits");
   c.validate->add_flag("--no-collision", c.no_collision, "Skip exact collision checks");
   c.validate->add_flag("--strict", validate.strict, "1 mm / 0.01 rad drift thresholds");
-  c.validate->add_option("--scene", validate.scene_file, "Scene YAML loaded on the server (default: free space)");
+  c.validate->add_option("--scene", validate.scene_file,
+                         "Scene YAML loaded on the server (default: free space)");
   c.validate->add_option("--element", validate.object_element, "Scene element that is the object");
 }
 
 void AddGenerateCommands(CommandLine& c) {
   CLI::App& app = c.app;
-  c.generate = app.add_subcommand("generate", "Run a dataset job (configs/jobs/*.yaml); --local: in-process");
+  c.generate = app.add_subcommand("generate",
+                                  "Run a dataset job (configs/jobs/*.yaml); --local: in-process");
   automoma::cli::GenerateArgs& args = c.generate_args;
   c.generate->add_option("job", args.job_file, "Job YAML")->required();
   c.generate->add_flag("--local", c.generate_local, "Run in this process instead of on --server");
   c.generate->add_flag("--resume", args.resume, "Continue the job in its output directory");
   c.generate->add_option("--out", args.output_dir, "Output directory (overrides output.dir)");
-  c.generate_seed_option = c.generate->add_option("--seed", c.generate_seed, "Base seed (overrides seed)");
-  c.generate->add_option("--threads", args.num_threads, "Units planned concurrently")->capture_default_str();
-  c.generate->add_option("--planner", args.planner, "tasks | synthetic (pipeline tests: stand-in data)")
+  c.generate_seed_option =
+      c.generate->add_option("--seed", c.generate_seed, "Base seed (overrides seed)");
+  c.generate->add_option("--threads", args.num_threads, "Units planned concurrently")
       ->capture_default_str();
-  c.generate->add_option("--synthetic-delay-ms", args.synthetic_delay_ms, "Sleep per synthetic item (tests)");
+  c.generate
+      ->add_option("--planner", args.planner, "tasks | synthetic (pipeline tests: stand-in data)")
+      ->capture_default_str();
+  c.generate->add_option("--synthetic-delay-ms", args.synthetic_delay_ms,
+                         "Sleep per synthetic item (tests)");
   c.generate->add_option("--ik-order", args.ik_order,
                          "IK rounds of the tasks planner: costs-first | filter-first (local runs)");
   // automoma scene generate --level N --seed S [--out FILE]: procedural kitchens (local).
   auto* scene = app.add_subcommand("scene", "Scene tools (local)");
   scene->require_subcommand(1);
-  c.scene_generate = scene->add_subcommand("generate", "Procedural kitchen (levels 1-6) as scene YAML (local)");
+  c.scene_generate =
+      scene->add_subcommand("generate", "Procedural kitchen (levels 1-6) as scene YAML (local)");
   automoma::cli::SceneGenerateArgs& scene_args = c.scene_args;
   c.scene_generate->add_option("--level", scene_args.level, "Complexity level 1..6")->required();
   c.scene_generate->add_option("--seed", scene_args.seed, "Layout seed")->capture_default_str();
@@ -218,8 +253,10 @@ void AddGenerateCommands(CommandLine& c) {
 }
 
 void DefineCommandLine(CommandLine& c) {
-  c.server_option = c.app.add_option("--server", c.options.address, "Server address host:port")->capture_default_str();
-  c.app.add_option("--timeout", c.options.deadline_s, "Deadline per call, s")->capture_default_str();
+  c.server_option = c.app.add_option("--server", c.options.address, "Server address host:port")
+                        ->capture_default_str();
+  c.app.add_option("--timeout", c.options.deadline_s, "Deadline per call, s")
+      ->capture_default_str();
   c.app.require_subcommand(1);
   AddServerCommands(c);
   AddModelCommands(c);
@@ -228,7 +265,9 @@ void DefineCommandLine(CommandLine& c) {
 }
 
 // ---------------------------------------------------------------- commands without a server client
-int RunSceneGenerate(CommandLine& c) { return Exit(automoma::cli::SceneGenerate(c.scene_args, std::cout, std::cerr)); }
+int RunSceneGenerate(CommandLine& c) {
+  return Exit(automoma::cli::SceneGenerate(c.scene_args, std::cout, std::cerr));
+}
 
 int RunDatasetGenerate(CommandLine& c) {
   if (*c.generate_seed_option) c.generate_args.seed = c.generate_seed;
@@ -243,10 +282,12 @@ bool FkOnServerSelected(const CommandLine& c) { return *c.fk && c.server_option-
 
 int RunFkOnServer(CommandLine& c) {  // the ForwardKinematics RPC
   if (!c.vkc_files.empty()) {
-    return Fail(absl::InvalidArgumentError("fk --server takes a robot file; --vkc is local only (drop --server)"));
+    return Fail(absl::InvalidArgumentError(
+        "fk --server takes a robot file; --vkc is local only (drop --server)"));
   }
   automoma::Client client(c.options);
-  return Exit(automoma::cli::ForwardKinematicsOnServer(client, {c.source.file, c.fk_joints, c.fk_links}, std::cout));
+  return Exit(automoma::cli::ForwardKinematicsOnServer(
+      client, {c.source.file, c.fk_joints, c.fk_links}, std::cout));
 }
 
 int RunInspectOrFk(CommandLine& c) {
@@ -254,10 +295,12 @@ int RunInspectOrFk(CommandLine& c) {
     c.source.vkc_robot = c.vkc_files[0];
     c.source.vkc_object = c.vkc_files[1];
   } else if (c.source.file.empty()) {
-    return Fail(absl::InvalidArgumentError("give a URDF/robot YAML file, or --vkc ROBOT.yaml OBJECT.yaml"));
+    return Fail(
+        absl::InvalidArgumentError("give a URDF/robot YAML file, or --vkc ROBOT.yaml OBJECT.yaml"));
   }
   return Exit(*c.inspect ? automoma::cli::Inspect(c.source, std::cout)
-                         : automoma::cli::ForwardKinematicsJson(c.source, c.fk_joints, c.fk_links, std::cout));
+                         : automoma::cli::ForwardKinematicsJson(c.source, c.fk_joints, c.fk_links,
+                                                                std::cout));
 }
 
 // ---------------------------------------------------------------- commands on the server
@@ -305,7 +348,8 @@ int RunCache(CommandLine& c, automoma::Client& client) {
 }
 
 int RunEvict(CommandLine& c, automoma::Client& client) {
-  if (c.evict_ids.empty() && !c.evict_all) return Fail(absl::InvalidArgumentError("give entry ids or --all"));
+  if (c.evict_ids.empty() && !c.evict_all)
+    return Fail(absl::InvalidArgumentError("give entry ids or --all"));
   automoma::v1::EvictRequest request;
   for (const std::string& id : c.evict_ids) request.add_ids(id);
   request.set_all(c.evict_all);
@@ -321,7 +365,8 @@ int RunVkc(CommandLine& c, automoma::Client& client) {
 
 int RunIk(CommandLine& c, automoma::Client& client) {
   bool solved = false;
-  const absl::Status status = automoma::cli::SolveIkCommand(client, c.ik_command, std::cout, &solved);
+  const absl::Status status =
+      automoma::cli::SolveIkCommand(client, c.ik_command, std::cout, &solved);
   if (!status.ok()) return Fail(status);
   return solved ? 0 : 4;
 }
@@ -330,8 +375,9 @@ int RunPlanOrValidate(CommandLine& c, automoma::Client& client) {
   c.validate_command.check_limits = !c.no_limits;
   c.validate_command.check_collision = !c.no_collision;
   bool ok = false;
-  const absl::Status status = *c.plan ? automoma::cli::PlanCommandRun(client, c.plan_command, std::cout, &ok)
-                                      : automoma::cli::ValidateCommandRun(client, c.validate_command, std::cout, &ok);
+  const absl::Status status =
+      *c.plan ? automoma::cli::PlanCommandRun(client, c.plan_command, std::cout, &ok)
+              : automoma::cli::ValidateCommandRun(client, c.validate_command, std::cout, &ok);
   if (!status.ok()) return Fail(status);
   return ok ? 0 : 4;
 }

@@ -15,9 +15,11 @@
 
 namespace automoma::cli {
 
-absl::Status SolveIkCommand(Client& client, const IkCommand& command, std::ostream& out, bool* solved) {
+absl::Status SolveIkCommand(Client& client, const IkCommand& command, std::ostream& out,
+                            bool* solved) {
   if (command.robot_file.empty() == command.model_id.empty()) {
-    return absl::InvalidArgumentError("ik needs a robot file (loaded on the server) or --model-id, not both");
+    return absl::InvalidArgumentError(
+        "ik needs a robot file (loaded on the server) or --model-id, not both");
   }
   if (command.xyz.size() != 3) return absl::InvalidArgumentError("--xyz takes 3 values (m)");
   if (!command.quat_wxyz.empty() && command.quat_wxyz.size() != 4) {
@@ -26,7 +28,8 @@ absl::Status SolveIkCommand(Client& client, const IkCommand& command, std::ostre
   std::string model_id = command.model_id;
   if (!command.robot_file.empty()) {
     // The server resolves paths on its own filesystem: send an absolute one.
-    const std::string path = std::filesystem::absolute(command.robot_file).lexically_normal().string();
+    const std::string path =
+        std::filesystem::absolute(command.robot_file).lexically_normal().string();
     auto robot = client.LoadRobot(path);
     if (!robot.ok()) return robot.status();
     model_id = robot->robot_id();
@@ -67,7 +70,8 @@ absl::Status SolveIkCommand(Client& client, const IkCommand& command, std::ostre
   for (int k = 0; k < result.solutions_size(); ++k) {
     nlohmann::json solution;
     const v1::JointVector& joints = result.solutions(k);
-    for (int i = 0; i < joints.names_size(); ++i) solution["joints"][joints.names(i)] = joints.values(i);
+    for (int i = 0; i < joints.names_size(); ++i)
+      solution["joints"][joints.names(i)] = joints.values(i);
     solution["position_error"] = result.position_errors(k);
     solution["rotation_error"] = result.rotation_errors(k);
     json["solutions"].push_back(solution);
@@ -95,14 +99,16 @@ absl::StatusOr<v1::ChainConstraint> ConstraintFromName(const std::string& name) 
   if (name == "fixed") return v1::FIXED;
   if (name == "planar") return v1::PLANAR;
   if (name == "free") return v1::FREE;
-  return absl::InvalidArgumentError(absl::StrCat("--constraint '", name, "' is not fixed, planar or free"));
+  return absl::InvalidArgumentError(
+      absl::StrCat("--constraint '", name, "' is not fixed, planar or free"));
 }
 
 absl::StatusOr<ServerVkc> BuildVkcOnServer(Client& client, const VkcSource& source) {
   if (source.robot_file.empty() || source.object_file.empty()) {
     return absl::InvalidArgumentError("give ROBOT.yaml OBJECT.yaml");
   }
-  if (source.grasp_index < 0) return absl::InvalidArgumentError(absl::StrCat("--grasp ", source.grasp_index, " is negative"));
+  if (source.grasp_index < 0)
+    return absl::InvalidArgumentError(absl::StrCat("--grasp ", source.grasp_index, " is negative"));
   ServerVkc out;
   AUTOMOMA_ASSIGN_OR_RETURN(out.robot, client.LoadRobot(Absolute(source.robot_file)));
   AUTOMOMA_ASSIGN_OR_RETURN(out.object, client.LoadObject(Absolute(source.object_file)));
@@ -114,7 +120,8 @@ absl::StatusOr<ServerVkc> BuildVkcOnServer(Client& client, const VkcSource& sour
     AUTOMOMA_ASSIGN_OR_RETURN(out.grasp_index, GraspIndex(out.object, source.grasp_name));
   }
   spec.grasp_index = out.grasp_index;
-  AUTOMOMA_ASSIGN_OR_RETURN(spec.X_WO, ObjectPlacement(source.object_xyz, source.object_yaw, source.object_rpy));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      spec.X_WO, ObjectPlacement(source.object_xyz, source.object_yaw, source.object_rpy));
   AUTOMOMA_RETURN_IF_ERROR(ParseJointAssignments(source.object_joints, spec.object_state));
   spec.task_joints = source.task_joints;
   AUTOMOMA_ASSIGN_OR_RETURN(spec.constraint, ConstraintFromName(source.constraint));
@@ -135,7 +142,8 @@ nlohmann::json ReportJson(const v1::ValidationReport& r) {
   return {{"verdict", v1::ItemStatus_Name(r.verdict())},
           {"first_violation_waypoint", r.first_violation_waypoint()},
           {"violation_magnitude", r.violation_magnitude()},
-          {"links_involved", std::vector<std::string>(r.links_involved().begin(), r.links_involved().end())},
+          {"links_involved",
+           std::vector<std::string>(r.links_involved().begin(), r.links_involved().end())},
           {"max_position_drift", r.max_position_drift()},
           {"max_rotation_drift", r.max_rotation_drift()},
           {"max_grasp_position_drift", r.max_grasp_position_drift()},
@@ -145,7 +153,8 @@ nlohmann::json ReportJson(const v1::ValidationReport& r) {
 
 }  // namespace
 
-absl::Status PlanCommandRun(Client& client, const PlanCommand& command, std::ostream& out, bool* success) {
+absl::Status PlanCommandRun(Client& client, const PlanCommand& command, std::ostream& out,
+                            bool* success) {
   auto vkc = BuildVkcOnServer(client, command.vkc);
   if (!vkc.ok()) return vkc.status();
   auto scene_id = LoadSceneOnServer(client, command.scene_file);
@@ -155,20 +164,25 @@ absl::Status PlanCommandRun(Client& client, const PlanCommand& command, std::ost
   auto* item = request.add_items();
   const bool pose_goal = !command.goal_xyz.empty();
   if (pose_goal == (command.from.has_value() || command.to.has_value())) {
-    return absl::InvalidArgumentError("give --from and --to (object joint) or --goal-xyz [--goal-rpy] (object pose), not both");
+    return absl::InvalidArgumentError(
+        "give --from and --to (object joint) or --goal-xyz [--goal-rpy] (object pose), not both");
   }
   if (pose_goal) {
-    if (command.goal_xyz.size() != 3) return absl::InvalidArgumentError("--goal-xyz takes 3 values (m)");
-    std::vector<double> rpy = command.goal_rpy.empty() ? std::vector<double>{0, 0, 0} : command.goal_rpy;
+    if (command.goal_xyz.size() != 3)
+      return absl::InvalidArgumentError("--goal-xyz takes 3 values (m)");
+    std::vector<double> rpy =
+        command.goal_rpy.empty() ? std::vector<double>{0, 0, 0} : command.goal_rpy;
     if (rpy.size() != 3) return absl::InvalidArgumentError("--goal-rpy takes 3 values (rad)");
-    const Eigen::Isometry3d X =
-        PoseFromXyzRpy({command.goal_xyz[0], command.goal_xyz[1], command.goal_xyz[2]}, {rpy[0], rpy[1], rpy[2]});
+    const Eigen::Isometry3d X = PoseFromXyzRpy(
+        {command.goal_xyz[0], command.goal_xyz[1], command.goal_xyz[2]}, {rpy[0], rpy[1], rpy[2]});
     *item->mutable_goal_object_pose()->mutable_pose() = PoseToWire(X);
   } else {
-    if (!command.from || !command.to) return absl::InvalidArgumentError("--from and --to go together");
+    if (!command.from || !command.to)
+      return absl::InvalidArgumentError("--from and --to go together");
     std::string joint = command.joint;
     if (joint.empty()) {
-      if (vkc->object.joint_names().empty()) return absl::InvalidArgumentError("the object has no joints to move");
+      if (vkc->object.joint_names().empty())
+        return absl::InvalidArgumentError("the object has no joints to move");
       joint = vkc->object.joint_names(0);
     }
     item->mutable_start_object()->add_names(joint);
@@ -195,26 +209,31 @@ absl::Status PlanCommandRun(Client& client, const PlanCommand& command, std::ost
   const int n = t.joint_names_size();
   nlohmann::json rows = nlohmann::json::array();
   for (uint32_t k = 0; k < t.num_waypoints(); ++k) {
-    rows.push_back(std::vector<double>(t.positions().begin() + k * n, t.positions().begin() + (k + 1) * n));
+    rows.push_back(
+        std::vector<double>(t.positions().begin() + k * n, t.positions().begin() + (k + 1) * n));
   }
-  json["trajectory"] = {{"joint_names", std::vector<std::string>(t.joint_names().begin(), t.joint_names().end())},
-                        {"dt", t.dt()},
-                        {"positions", rows}};
+  json["trajectory"] = {
+      {"joint_names", std::vector<std::string>(t.joint_names().begin(), t.joint_names().end())},
+      {"dt", t.dt()},
+      {"positions", rows}};
   out << json.dump(2) << "\n";
   if (success) *success = r.status() == v1::SUCCESS;
   return absl::OkStatus();
 }
 
-absl::Status ValidateCommandRun(Client& client, const ValidateCommand& command, std::ostream& out, bool* valid) {
+absl::Status ValidateCommandRun(Client& client, const ValidateCommand& command, std::ostream& out,
+                                bool* valid) {
   std::ifstream in(command.trajectory_file);
   if (!in) return absl::NotFoundError(absl::StrCat("cannot read '", command.trajectory_file, "'"));
   nlohmann::json file = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (file.is_discarded()) return absl::InvalidArgumentError(absl::StrCat("'", command.trajectory_file, "' is not JSON"));
+  if (file.is_discarded())
+    return absl::InvalidArgumentError(absl::StrCat("'", command.trajectory_file, "' is not JSON"));
   const nlohmann::json& t = file.contains("trajectory") ? file["trajectory"] : file;
   v1::ValidateRequest request;
   auto* trajectory = request.add_trajectories();
   try {
-    for (const auto& name : t.at("joint_names")) trajectory->add_joint_names(name.get<std::string>());
+    for (const auto& name : t.at("joint_names"))
+      trajectory->add_joint_names(name.get<std::string>());
     trajectory->set_dt(t.at("dt").get<double>());
     const auto& positions = t.at("positions");
     trajectory->set_num_waypoints(positions.size());
@@ -222,8 +241,9 @@ absl::Status ValidateCommandRun(Client& client, const ValidateCommand& command, 
       for (const auto& v : row) trajectory->add_positions(v.get<double>());
     }
   } catch (const nlohmann::json::exception& e) {
-    return absl::InvalidArgumentError(absl::StrCat("'", command.trajectory_file,
-                                                   "': expected {joint_names, dt, positions: [[...]]}: ", e.what()));
+    return absl::InvalidArgumentError(
+        absl::StrCat("'", command.trajectory_file,
+                     "': expected {joint_names, dt, positions: [[...]]}: ", e.what()));
   }
   auto vkc = BuildVkcOnServer(client, command.vkc);
   if (!vkc.ok()) return vkc.status();
@@ -262,15 +282,20 @@ absl::Status BuildVkcCommand(Client& client, const VkcSource& source, std::ostre
   return absl::OkStatus();
 }
 
-absl::Status ForwardKinematicsOnServer(Client& client, const FkCommand& command, std::ostream& out) {
-  if (command.robot_file.empty()) return absl::InvalidArgumentError("fk --server needs a robot config YAML or URDF");
+absl::Status ForwardKinematicsOnServer(Client& client, const FkCommand& command,
+                                       std::ostream& out) {
+  if (command.robot_file.empty())
+    return absl::InvalidArgumentError("fk --server needs a robot config YAML or URDF");
   std::map<std::string, double> values;
   AUTOMOMA_RETURN_IF_ERROR(ParseJointAssignments(command.joints, values));
-  AUTOMOMA_ASSIGN_OR_RETURN(const v1::LoadRobotResponse robot, client.LoadRobot(Absolute(command.robot_file)));
+  AUTOMOMA_ASSIGN_OR_RETURN(const v1::LoadRobotResponse robot,
+                            client.LoadRobot(Absolute(command.robot_file)));
   const std::vector<std::string> dofs(robot.dof_names().begin(), robot.dof_names().end());
-  if (robot.lower_limits_size() != robot.dof_names_size() || robot.upper_limits_size() != robot.dof_names_size()) {
-    return absl::InternalError(absl::StrCat("LoadRobot answered ", robot.dof_names_size(), " DoF but ",
-                                            robot.lower_limits_size(), "/", robot.upper_limits_size(), " limits"));
+  if (robot.lower_limits_size() != robot.dof_names_size() ||
+      robot.upper_limits_size() != robot.dof_names_size()) {
+    return absl::InternalError(absl::StrCat("LoadRobot answered ", robot.dof_names_size(),
+                                            " DoF but ", robot.lower_limits_size(), "/",
+                                            robot.upper_limits_size(), " limits"));
   }
   // The model's name, as the local command prints it: the cache entry's name.
   AUTOMOMA_ASSIGN_OR_RETURN(const std::vector<CacheEntryInfo> entries, client.ListCache("robot"));
@@ -280,10 +305,13 @@ absl::Status ForwardKinematicsOnServer(Client& client, const FkCommand& command,
   }
   // Neutral state: 0 clamped to [lower, upper], as NeutralConfiguration().
   Eigen::VectorXd q(dofs.size());
-  for (size_t i = 0; i < dofs.size(); ++i) q[i] = std::clamp(0.0, robot.lower_limits(i), robot.upper_limits(i));
+  for (size_t i = 0; i < dofs.size(); ++i)
+    q[i] = std::clamp(0.0, robot.lower_limits(i), robot.upper_limits(i));
   for (const auto& [joint, value] : values) {
     const auto it = std::find(dofs.begin(), dofs.end(), joint);
-    if (it == dofs.end()) return absl::InvalidArgumentError(absl::StrCat("'", joint, "' is not a degree of freedom of ", name));
+    if (it == dofs.end())
+      return absl::InvalidArgumentError(
+          absl::StrCat("'", joint, "' is not a degree of freedom of ", name));
     q[it - dofs.begin()] = value;
   }
   AUTOMOMA_ASSIGN_OR_RETURN(const std::vector<LinkPoseMap> poses,
@@ -294,8 +322,9 @@ absl::Status ForwardKinematicsOnServer(Client& client, const FkCommand& command,
   for (size_t i = 0; i < dofs.size(); ++i) json["joints"][dofs[i]] = q[i];
   for (const auto& [link, X] : poses.at(0)) {
     const Eigen::Quaterniond quat(X.linear());
-    json["links"][link] = {{"position", {X.translation().x(), X.translation().y(), X.translation().z()}},
-                           {"orientation_wxyz", {quat.w(), quat.x(), quat.y(), quat.z()}}};
+    json["links"][link] = {
+        {"position", {X.translation().x(), X.translation().y(), X.translation().z()}},
+        {"orientation_wxyz", {quat.w(), quat.x(), quat.y(), quat.z()}}};
   }
   out << json.dump(2) << "\n";
   return absl::OkStatus();

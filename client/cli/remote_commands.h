@@ -14,13 +14,13 @@ namespace automoma::cli {
 
 /// `automoma ik`: one pose goal for a link of a robot (or VKC) on the server.
 struct IkCommand {
-  std::string robot_file;          // robot config/URDF, loaded on the server first (a server path), or
-  std::string model_id;            // a robot-/vkc- id already loaded
-  std::string link;                // empty = the robot's end effector
-  std::vector<double> xyz;         // target position in world, m (3 values)
-  std::vector<double> quat_wxyz;   // target orientation (4 values); empty = position only
-  std::vector<double> axis_mask;   // 6 values of 0/1; empty = all six (or position only, see above)
-  uint32_t num_seeds = 0;          // 0 = server default
+  std::string robot_file;   // robot config/URDF, loaded on the server first (a server path), or
+  std::string model_id;     // a robot-/vkc- id already loaded
+  std::string link;         // empty = the robot's end effector
+  std::vector<double> xyz;  // target position in world, m (3 values)
+  std::vector<double> quat_wxyz;  // target orientation (4 values); empty = position only
+  std::vector<double> axis_mask;  // 6 values of 0/1; empty = all six (or position only, see above)
+  uint32_t num_seeds = 0;         // 0 = server default
   uint32_t max_solutions = 0;
   uint64_t random_seed = 0;
 };
@@ -29,7 +29,8 @@ struct IkCommand {
 /// "solutions": [{"joints": {name: value}, "position_error", "rotation_error"}]}
 /// as JSON. The RPC's error comes back as the Status; an IK failure is a
 /// status in the JSON (and exit code 4 in main.cc).
-absl::Status SolveIkCommand(Client& client, const IkCommand& command, std::ostream& out, bool* solved);
+absl::Status SolveIkCommand(Client& client, const IkCommand& command, std::ostream& out,
+                            bool* solved);
 
 /// `automoma --server ADDR fk ROBOT.yaml --joint NAME=VALUE ... [--link L]`:
 /// the robot is loaded on the server (by its absolute path) and its link
@@ -71,7 +72,7 @@ absl::Status BuildVkcCommand(Client& client, const VkcSource& source, std::ostre
 /// "positions": [[row per waypoint]]}}; *success = status SUCCESS.
 struct PlanCommand {
   VkcSource vkc;
-  std::string joint;  // empty = the object's first joint
+  std::string joint;               // empty = the object's first joint
   std::optional<double> from, to;  // object joint start/goal (rad or m), or:
   /// Object pose goal (a VKC whose object moves: planar push, free carry):
   /// the world pose of its world-fixed link, xyz (m) and rpy (rad); the
@@ -83,7 +84,8 @@ struct PlanCommand {
   std::string scene_file;      // optional, loaded on the server
   std::string object_element;  // the scene element that is the object
 };
-absl::Status PlanCommandRun(Client& client, const PlanCommand& command, std::ostream& out, bool* success);
+absl::Status PlanCommandRun(Client& client, const PlanCommand& command, std::ostream& out,
+                            bool* success);
 
 /// `automoma validate`: a trajectory JSON (the "trajectory" object printed by
 /// `automoma plan`, or the same keys at top level) checked on the server.
@@ -97,6 +99,7 @@ struct ValidateCommand {
   std::string scene_file;
   std::string object_element;
 };
-absl::Status ValidateCommandRun(Client& client, const ValidateCommand& command, std::ostream& out, bool* valid);
+absl::Status ValidateCommandRun(Client& client, const ValidateCommand& command, std::ostream& out,
+                                bool* valid);
 
 }  // namespace automoma::cli

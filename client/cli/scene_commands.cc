@@ -34,11 +34,12 @@ absl::Status SceneGenerate(const SceneGenerateArgs& args, std::ostream& out, std
     file.close();
     if (!file) return absl::InternalError(absl::StrCat("cannot write '", args.out, "'"));
   }
-  log << absl::StrFormat("%s: %d elements, %d targets (task: %s), free floor %.2f m^2%s, layout attempt %d%s\n",
-                         kitchen.scene.name, kitchen.scene.elements.size(), kitchen.targets.size(), kTaskWallCabinet,
-                         kitchen.free_floor_area,
-                         args.level == 6 ? absl::StrFormat(", galley %.2f m", kitchen.galley_width) : "",
-                         kitchen.attempts, args.out.empty() ? "" : " -> " + args.out);
+  log << absl::StrFormat(
+      "%s: %d elements, %d targets (task: %s), free floor %.2f m^2%s, layout attempt %d%s\n",
+      kitchen.scene.name, kitchen.scene.elements.size(), kitchen.targets.size(), kTaskWallCabinet,
+      kitchen.free_floor_area,
+      args.level == 6 ? absl::StrFormat(", galley %.2f m", kitchen.galley_width) : "",
+      kitchen.attempts, args.out.empty() ? "" : " -> " + args.out);
   return absl::OkStatus();
 }
 

@@ -10,9 +10,9 @@
 namespace automoma::cli {
 
 struct SceneGenerateArgs {
-  int level = 1;      // 1..6 (engine/scenegen/kitchen_generator.h)
+  int level = 1;  // 1..6 (engine/scenegen/kitchen_generator.h)
   uint64_t seed = 0;
-  std::string out;    // output YAML file; "" = stdout
+  std::string out;  // output YAML file; "" = stdout
   /// Object configs (wall_cabinet.yaml, ...); "" = ./configs/objects when it
   /// exists, else the source tree's configs/objects.
   std::string objects_dir;

@@ -38,14 +38,16 @@ GridChoice ChooseGrid(const Eigen::Vector3d& size, int max_cells, double max_ove
       for (int nz = 1; nx * ny * nz <= max_cells; ++nz) {
         const Eigen::Vector3i n(nx, ny, nz);
         // A zero extent never needs more than one cell.
-        if ((size.x() == 0 && nx > 1) || (size.y() == 0 && ny > 1) || (size.z() == 0 && nz > 1)) continue;
+        if ((size.x() == 0 && nx > 1) || (size.y() == 0 && ny > 1) || (size.z() == 0 && nz > 1))
+          continue;
         const double o = GridOvershoot(size, n);
         const int count = nx * ny * nz;
-        if (o <= max_overshoot &&
-            (count < best_feasible.count || (count == best_feasible.count && o < best_feasible.overshoot))) {
+        if (o <= max_overshoot && (count < best_feasible.count ||
+                                   (count == best_feasible.count && o < best_feasible.overshoot))) {
           best_feasible = {n, o, count};
         }
-        if (o < best_any.overshoot - 1e-12 || (std::abs(o - best_any.overshoot) <= 1e-12 && count < best_any.count)) {
+        if (o < best_any.overshoot - 1e-12 ||
+            (std::abs(o - best_any.overshoot) <= 1e-12 && count < best_any.count)) {
           best_any = {n, o, count};
         }
       }
@@ -77,8 +79,9 @@ std::vector<SphereSpec> GridSpheres(const Eigen::Vector3d& size, const Eigen::Ve
 
 // Akenine-Möller triangle–box overlap (separating axis theorem), box centred
 // at c with half-extents e, axis-aligned.
-bool TriangleOverlapsBox(const Eigen::Vector3d& c, const Eigen::Vector3d& e, const Eigen::Vector3d& a,
-                         const Eigen::Vector3d& b, const Eigen::Vector3d& d) {
+bool TriangleOverlapsBox(const Eigen::Vector3d& c, const Eigen::Vector3d& e,
+                         const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                         const Eigen::Vector3d& d) {
   const Eigen::Vector3d v0 = a - c, v1 = b - c, v2 = d - c;
   const Eigen::Vector3d f[3] = {v1 - v0, v2 - v1, v0 - v2};
   // 9 edge cross-product axes.
@@ -93,7 +96,8 @@ bool TriangleOverlapsBox(const Eigen::Vector3d& c, const Eigen::Vector3d& e, con
   }
   // 3 box face normals.
   for (int i = 0; i < 3; ++i) {
-    if (std::min({v0[i], v1[i], v2[i]}) > e[i] || std::max({v0[i], v1[i], v2[i]}) < -e[i]) return false;
+    if (std::min({v0[i], v1[i], v2[i]}) > e[i] || std::max({v0[i], v1[i], v2[i]}) < -e[i])
+      return false;
   }
   // Triangle normal.
   const Eigen::Vector3d normal = f[0].cross(f[1]);
@@ -105,7 +109,8 @@ bool TriangleOverlapsBox(const Eigen::Vector3d& c, const Eigen::Vector3d& e, con
 std::vector<SphereSpec> BoxSpheres(const Eigen::Vector3d& size, const Eigen::Isometry3d& X_LG,
                                    const CoveringSphereOptions& options) {
   const GridChoice g = ChooseGrid(size, options.max_spheres, options.max_overshoot);
-  return GridSpheres(size, g.n, X_LG, [](const Eigen::Vector3d&, const Eigen::Vector3d&) { return true; });
+  return GridSpheres(size, g.n, X_LG,
+                     [](const Eigen::Vector3d&, const Eigen::Vector3d&) { return true; });
 }
 
 std::vector<SphereSpec> CylinderSpheres(double R, double L, const Eigen::Isometry3d& X_LG,
@@ -191,7 +196,8 @@ absl::StatusOr<std::vector<SphereSpec>> MeshSpheres(const geometry::TriangleMesh
   for (int t = 0; t < mesh.num_triangles(); ++t) {
     Eigen::Vector3d v[3];
     for (int c = 0; c < 3; ++c) v[c] = X_BG * mesh.vertices.row(mesh.triangles(t, c)).transpose();
-    const Eigen::Vector3d tlo = v[0].cwiseMin(v[1]).cwiseMin(v[2]), thi = v[0].cwiseMax(v[1]).cwiseMax(v[2]);
+    const Eigen::Vector3d tlo = v[0].cwiseMin(v[1]).cwiseMin(v[2]),
+                          thi = v[0].cwiseMax(v[1]).cwiseMax(v[2]);
     Eigen::Vector3i i0, i1;
     for (int a = 0; a < 3; ++a) {
       if (h[a] <= 0) {
@@ -206,7 +212,8 @@ absl::StatusOr<std::vector<SphereSpec>> MeshSpheres(const geometry::TriangleMesh
         for (int i = i0.x(); i <= i1.x(); ++i) {
           char& kc = keep[cell_index(i, j, k)];
           if (kc) continue;
-          const Eigen::Vector3d c = -half + h.cwiseProduct(Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5));
+          const Eigen::Vector3d c =
+              -half + h.cwiseProduct(Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5));
           // Pad the box slightly so triangles on a shared face count for both cells.
           const Eigen::Vector3d e = 0.5 * h + Eigen::Vector3d::Constant(1e-9);
           if (TriangleOverlapsBox(c, e, v[0], v[1], v[2])) kc = 1;
@@ -220,7 +227,8 @@ absl::StatusOr<std::vector<SphereSpec>> MeshSpheres(const geometry::TriangleMesh
   for (int k = 0; k < n.z(); ++k) {
     for (int j = 0; j < n.y(); ++j) {
       for (int i = 0; i < n.x(); ++i) {
-        const Eigen::Vector3d c_B = -half + h.cwiseProduct(Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5));
+        const Eigen::Vector3d c_B =
+            -half + h.cwiseProduct(Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5));
         if (!keep[cell_index(i, j, k)] && !geometry::IsInside(mesh, X_GB * c_B)) continue;
         out.push_back({X_LB * c_B, radius});
       }
@@ -231,20 +239,23 @@ absl::StatusOr<std::vector<SphereSpec>> MeshSpheres(const geometry::TriangleMesh
 
 }  // namespace
 
-Eigen::Vector3i ChooseCoveringGrid(const Eigen::Vector3d& size, int max_cells, double max_overshoot) {
+Eigen::Vector3i ChooseCoveringGrid(const Eigen::Vector3d& size, int max_cells,
+                                   double max_overshoot) {
   return ChooseGrid(size, std::max(1, max_cells), max_overshoot).n;
 }
 
-absl::StatusOr<std::vector<SphereSpec>> FitCoveringSpheres(const Geometry& geometry, const Eigen::Isometry3d& X_LG,
+absl::StatusOr<std::vector<SphereSpec>> FitCoveringSpheres(const Geometry& geometry,
+                                                           const Eigen::Isometry3d& X_LG,
                                                            const CoveringSphereOptions& options,
                                                            const geometry::TriangleMesh* mesh) {
   if (options.max_spheres < 1) {
-    return absl::InvalidArgumentError(absl::StrCat("FitCoveringSpheres: max_spheres must be >= 1, got ",
-                                                   options.max_spheres));
+    return absl::InvalidArgumentError(
+        absl::StrCat("FitCoveringSpheres: max_spheres must be >= 1, got ", options.max_spheres));
   }
   switch (geometry.kind) {
     case Geometry::Kind::kSphere:
-      if (!(geometry.radius > 0)) return absl::InvalidArgumentError("FitCoveringSpheres: sphere radius must be > 0");
+      if (!(geometry.radius > 0))
+        return absl::InvalidArgumentError("FitCoveringSpheres: sphere radius must be > 0");
       return std::vector<SphereSpec>{{X_LG.translation(), geometry.radius}};
     case Geometry::Kind::kBox:
       if (!(geometry.box_size.minCoeff() > 0) || !geometry.box_size.allFinite()) {
@@ -254,7 +265,8 @@ absl::StatusOr<std::vector<SphereSpec>> FitCoveringSpheres(const Geometry& geome
     case Geometry::Kind::kCylinder:
       if (!(geometry.radius > 0) || !(geometry.length > 0) || !std::isfinite(geometry.radius) ||
           !std::isfinite(geometry.length)) {
-        return absl::InvalidArgumentError("FitCoveringSpheres: cylinder radius and length must be > 0");
+        return absl::InvalidArgumentError(
+            "FitCoveringSpheres: cylinder radius and length must be > 0");
       }
       return CylinderSpheres(geometry.radius, geometry.length, X_LG, options);
     case Geometry::Kind::kMesh: {

@@ -62,11 +62,12 @@ struct CoveringSphereOptions {
 /// Errors: InvalidArgument for non-positive primitive sizes or
 /// max_spheres < 1; NotFound/InvalidArgument from LoadMesh.
 absl::StatusOr<std::vector<SphereSpec>> FitCoveringSpheres(
-    const Geometry& geometry, const Eigen::Isometry3d& X_LG, const CoveringSphereOptions& options = {},
-    const geometry::TriangleMesh* mesh = nullptr);
+    const Geometry& geometry, const Eigen::Isometry3d& X_LG,
+    const CoveringSphereOptions& options = {}, const geometry::TriangleMesh* mesh = nullptr);
 
 /// The grid chosen for a box of full extents `size` (m): cell counts per axis
 /// by the rule of CoveringSphereOptions, product ≤ max_cells. O(max_cells³).
-Eigen::Vector3i ChooseCoveringGrid(const Eigen::Vector3d& size, int max_cells, double max_overshoot);
+Eigen::Vector3i ChooseCoveringGrid(const Eigen::Vector3d& size, int max_cells,
+                                   double max_overshoot);
 
 }  // namespace automoma::collision

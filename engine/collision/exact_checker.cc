@@ -23,14 +23,16 @@ namespace automoma::collision {
 // ---------------------------------------------------------------------------
 // CollisionWorld.
 
-void CollisionWorld::AddBox(std::string name, const Eigen::Vector3d& size, const Eigen::Isometry3d& X_WG) {
+void CollisionWorld::AddBox(std::string name, const Eigen::Vector3d& size,
+                            const Eigen::Isometry3d& X_WG) {
   WorldElement e{std::move(name), {}, X_WG, nullptr};
   e.geometry.kind = Geometry::Kind::kBox;
   e.geometry.box_size = size;
   elements.push_back(std::move(e));
 }
 
-void CollisionWorld::AddCylinder(std::string name, double radius, double length, const Eigen::Isometry3d& X_WG) {
+void CollisionWorld::AddCylinder(std::string name, double radius, double length,
+                                 const Eigen::Isometry3d& X_WG) {
   WorldElement e{std::move(name), {}, X_WG, nullptr};
   e.geometry.kind = Geometry::Kind::kCylinder;
   e.geometry.radius = radius;
@@ -101,11 +103,13 @@ absl::StatusOr<Geom> MakeGeom(const Geometry& g, const geometry::TriangleMesh* m
   Geom geom;
   switch (g.kind) {
     case Geometry::Kind::kBox:
-      if (!(g.box_size.minCoeff() > 0) || !g.box_size.allFinite()) return absl::InvalidArgumentError("box sizes must be > 0");
+      if (!(g.box_size.minCoeff() > 0) || !g.box_size.allFinite())
+        return absl::InvalidArgumentError("box sizes must be > 0");
       geom = std::make_shared<fcl::Boxd>(g.box_size);
       break;
     case Geometry::Kind::kCylinder:
-      if (!(g.radius > 0) || !(g.length > 0)) return absl::InvalidArgumentError("cylinder radius and length must be > 0");
+      if (!(g.radius > 0) || !(g.length > 0))
+        return absl::InvalidArgumentError("cylinder radius and length must be > 0");
       geom = std::make_shared<fcl::Cylinderd>(g.radius, g.length);
       break;
     case Geometry::Kind::kSphere:
@@ -114,10 +118,11 @@ absl::StatusOr<Geom> MakeGeom(const Geometry& g, const geometry::TriangleMesh* m
       break;
     case Geometry::Kind::kMesh: {
       if (mesh != nullptr) return MakeMeshGeom(*mesh);
-      const std::string key = absl::StrCat(g.mesh_path, "|", g.mesh_scale.x(), ",", g.mesh_scale.y(), ",",
-                                           g.mesh_scale.z());
+      const std::string key = absl::StrCat(g.mesh_path, "|", g.mesh_scale.x(), ",",
+                                           g.mesh_scale.y(), ",", g.mesh_scale.z());
       if (auto it = mesh_cache->find(key); it != mesh_cache->end()) return it->second;
-      AUTOMOMA_ASSIGN_OR_RETURN(const geometry::TriangleMesh loaded, geometry::LoadMesh(g.mesh_path, g.mesh_scale));
+      AUTOMOMA_ASSIGN_OR_RETURN(const geometry::TriangleMesh loaded,
+                                geometry::LoadMesh(g.mesh_path, g.mesh_scale));
       AUTOMOMA_ASSIGN_OR_RETURN(geom, MakeMeshGeom(loaded));
       (*mesh_cache)[key] = geom;
       return geom;
@@ -131,7 +136,8 @@ absl::StatusOr<Geom> MakeGeom(const Geometry& g, const geometry::TriangleMesh* m
 double RadiusAbout(const fcl::AABBd& local, const Eigen::Isometry3d& X_LG) {
   double r = 0.0;
   for (int c = 0; c < 8; ++c) {
-    const Eigen::Vector3d p((c & 1) ? local.max_.x() : local.min_.x(), (c & 2) ? local.max_.y() : local.min_.y(),
+    const Eigen::Vector3d p((c & 1) ? local.max_.x() : local.min_.x(),
+                            (c & 2) ? local.max_.y() : local.min_.y(),
                             (c & 4) ? local.max_.z() : local.min_.z());
     r = std::max(r, (X_LG * p).norm());
   }
@@ -143,7 +149,8 @@ double RadiusAbout(const fcl::AABBd& local, const Eigen::Isometry3d& X_LG) {
 // frames, mesh point first whatever the argument order. Of the four
 // readings, keep the one whose points are `d` apart.
 void NearestPointsInWorld(const fcl::DistanceResultd& r, double d, const Eigen::Isometry3d& X_WA,
-                          const Eigen::Isometry3d& X_WB, Eigen::Vector3d* p_WA, Eigen::Vector3d* p_WB) {
+                          const Eigen::Isometry3d& X_WB, Eigen::Vector3d* p_WA,
+                          Eigen::Vector3d* p_WB) {
   const Eigen::Vector3d& n0 = r.nearest_points[0];
   const Eigen::Vector3d& n1 = r.nearest_points[1];
   const Eigen::Vector3d candidates[4][2] = {
@@ -189,7 +196,8 @@ struct ExactChecker::Impl {
   GeometryPair SelfPair(int ga, int gb) const {
     const RobotGeometry& a = robot[ga];
     const RobotGeometry& b = robot[gb];
-    return {true, a.link, model.link_names[a.link], a.name, b.link, model.link_names[b.link], b.name};
+    return {true,  a.link, model.link_names[a.link], a.name, b.link, model.link_names[b.link],
+            b.name};
   }
 
   // Poses and boxes of the robot geometry after FK.
@@ -202,8 +210,8 @@ struct ExactChecker::Impl {
     }
   }
 
-  static bool Collide(const Geom& a, const Eigen::Isometry3d& Xa, const Geom& b, const Eigen::Isometry3d& Xb,
-                      CheckResult* out) {
+  static bool Collide(const Geom& a, const Eigen::Isometry3d& Xa, const Geom& b,
+                      const Eigen::Isometry3d& Xb, CheckResult* out) {
     fcl::CollisionRequestd request(1, true);
     fcl::CollisionResultd result;
     ++out->num_narrow_phase;
@@ -217,7 +225,8 @@ struct ExactChecker::Impl {
     return true;
   }
 
-  void CheckWorld(const std::vector<Eigen::Isometry3d>& X, const std::vector<Box3>& boxes, CheckResult* out) const {
+  void CheckWorld(const std::vector<Eigen::Isometry3d>& X, const std::vector<Box3>& boxes,
+                  CheckResult* out) const {
     for (size_t g = 0; g < robot.size(); ++g) {
       for (size_t w = 0; w < world.size(); ++w) {
         if (!Overlap(boxes[g], world[w].box)) continue;
@@ -229,7 +238,8 @@ struct ExactChecker::Impl {
     }
   }
 
-  void CheckSelf(const std::vector<Eigen::Isometry3d>& X, const std::vector<Box3>& boxes, CheckResult* out) const {
+  void CheckSelf(const std::vector<Eigen::Isometry3d>& X, const std::vector<Box3>& boxes,
+                 CheckResult* out) const {
     for (const auto& [a, b] : self_pairs) {
       if (!Overlap(boxes[a], boxes[b])) continue;
       if (Collide(robot[a].geom, X[a], robot[b].geom, X[b], out)) {
@@ -241,20 +251,22 @@ struct ExactChecker::Impl {
 };
 
 absl::StatusOr<ExactChecker> ExactChecker::Create(const KinematicTree& tree, const Model& model,
-                                                  const CollisionWorld& world, const LinkPairMask* self_mask,
+                                                  const CollisionWorld& world,
+                                                  const LinkPairMask* self_mask,
                                                   const ExactCheckerOptions& options) {
   auto impl = std::make_shared<Impl>();
   impl->model = model;
   if (self_mask != nullptr && self_mask->num_links() != model.num_links) {
-    return absl::InvalidArgumentError(absl::StrCat("ExactChecker: self-collision mask has ", self_mask->num_links(),
-                                                   " links, the model ", model.num_links));
+    return absl::InvalidArgumentError(absl::StrCat("ExactChecker: self-collision mask has ",
+                                                   self_mask->num_links(), " links, the model ",
+                                                   model.num_links));
   }
   std::set<int> excluded;
   for (const std::string& name : options.exclude_links) {
     const int l = model.LinkIndex(name);
     if (l < 0) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("ExactChecker: excluded link '", name, "' is not a link of model '", model.name, "'"));
+      return absl::InvalidArgumentError(absl::StrCat(
+          "ExactChecker: excluded link '", name, "' is not a link of model '", model.name, "'"));
     }
     excluded.insert(l);
   }
@@ -269,20 +281,23 @@ absl::StatusOr<ExactChecker> ExactChecker::Create(const KinematicTree& tree, con
       const GeometryInstance& gi = link->collisions[i];
       auto geom = MakeGeom(gi.geometry, nullptr, &mesh_cache);
       if (!geom.ok()) {
-        return absl::Status(geom.status().code(), absl::StrCat("ExactChecker: link '", link->name, "' collision '",
-                                                               gi.name, "': ", geom.status().message()));
+        return absl::Status(geom.status().code(),
+                            absl::StrCat("ExactChecker: link '", link->name, "' collision '",
+                                         gi.name, "': ", geom.status().message()));
       }
       const std::string name = gi.name.empty() ? absl::StrCat("#", i) : gi.name;
       impl->robot.push_back({l, name, gi.X_LG, *geom});
-      impl->link_radius[l] = std::max(impl->link_radius[l], RadiusAbout((*geom)->aabb_local, gi.X_LG));
+      impl->link_radius[l] =
+          std::max(impl->link_radius[l], RadiusAbout((*geom)->aabb_local, gi.X_LG));
       impl->link_has_geometry[l] = 1;
     }
   }
   for (const WorldElement& e : world.elements) {
     auto geom = MakeGeom(e.geometry, e.mesh.get(), &mesh_cache);
     if (!geom.ok()) {
-      return absl::Status(geom.status().code(),
-                          absl::StrCat("ExactChecker: world element '", e.name, "': ", geom.status().message()));
+      return absl::Status(
+          geom.status().code(),
+          absl::StrCat("ExactChecker: world element '", e.name, "': ", geom.status().message()));
     }
     impl->world.push_back({e.name, e.X_WG, *geom, TransformBox((*geom)->aabb_local, e.X_WG)});
   }
@@ -335,7 +350,8 @@ CheckResult ExactChecker::Check(const Eigen::Ref<const Eigen::VectorXd>& q, Data
   return r;
 }
 
-DistanceResult ExactChecker::WorldDistance(const Eigen::Ref<const Eigen::VectorXd>& q, Data& data) const {
+DistanceResult ExactChecker::WorldDistance(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                           Data& data) const {
   ForwardKinematics(impl_->model, data, q);
   std::vector<Eigen::Isometry3d> X;
   std::vector<Box3> boxes;
@@ -392,7 +408,8 @@ MotionCheckResult ExactChecker::CheckMotion(const Eigen::Ref<const Eigen::Vector
   out.displacement_bound = DisplacementBound(q0, q1);
   const double resolution = options.resolution > 0 ? options.resolution : 0.01;
   const double wanted = std::ceil(out.displacement_bound / resolution);
-  int steps = std::max(1, wanted > options.max_steps ? options.max_steps : static_cast<int>(wanted));
+  int steps =
+      std::max(1, wanted > options.max_steps ? options.max_steps : static_cast<int>(wanted));
   out.step_limited = wanted > options.max_steps;
   out.num_steps = steps;
   const double half_step_travel = out.displacement_bound / (2.0 * steps);
@@ -408,7 +425,8 @@ MotionCheckResult ExactChecker::CheckMotion(const Eigen::Ref<const Eigen::Vector
       out.certified = false;
       return out;
     }
-    if (options.certify) out.min_clearance = std::min(out.min_clearance, WorldDistance(q, data).distance);
+    if (options.certify)
+      out.min_clearance = std::min(out.min_clearance, WorldDistance(q, data).distance);
   }
   out.certified = options.certify && !out.step_limited && out.min_clearance > half_step_travel;
   return out;

@@ -86,8 +86,8 @@ struct CollisionWorld {
 
 /// A colliding or closest pair.
 struct GeometryPair {
-  bool self = false;       // robot–robot (else robot–world)
-  int link_a = -1;         // robot link (Model index)
+  bool self = false;  // robot–robot (else robot–world)
+  int link_a = -1;    // robot link (Model index)
   std::string link_a_name;
   std::string geometry_a;  // its <collision> name ("" when unnamed; then "#i")
   int link_b = -1;         // self: second robot link; world: -1
@@ -97,10 +97,10 @@ struct GeometryPair {
 
 struct CheckResult {
   bool in_collision = false;
-  GeometryPair pair;                 // the first colliding pair found
-  double penetration_depth = 0.0;    // m, ≥ 0 (FCL contact estimate)
+  GeometryPair pair;                               // the first colliding pair found
+  double penetration_depth = 0.0;                  // m, ≥ 0 (FCL contact estimate)
   Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();  // contact point C
-  int num_narrow_phase = 0;          // FCL pair tests run
+  int num_narrow_phase = 0;                        // FCL pair tests run
 };
 
 struct DistanceResult {
@@ -128,14 +128,15 @@ struct MotionCheckOptions {
 
 struct MotionCheckResult {
   bool in_collision = false;
-  double tau = 0.0;            // first colliding sample τ ∈ [0, 1]
-  CheckResult contact;         // the check at that sample
-  int num_steps = 0;           // N
+  double tau = 0.0;                 // first colliding sample τ ∈ [0, 1]
+  CheckResult contact;              // the check at that sample
+  int num_steps = 0;                // N
   double displacement_bound = 0.0;  // B (m): bound on any point's travel over the segment
-  bool step_limited = false;   // N was capped at max_steps
+  bool step_limited = false;        // N was capped at max_steps
   /// certify: every sample cleared by more than B/(2N).
   bool certified = false;
-  double min_clearance = std::numeric_limits<double>::infinity();  // certify: min world distance at samples
+  double min_clearance =
+      std::numeric_limits<double>::infinity();  // certify: min world distance at samples
 };
 
 struct ExactCheckerOptions {
@@ -154,7 +155,8 @@ class ExactChecker {
   /// Errors: InvalidArgument (mask size, unknown excluded link, bad
   /// primitive sizes), NotFound/InvalidArgument from LoadMesh naming the mesh.
   static absl::StatusOr<ExactChecker> Create(const KinematicTree& tree, const Model& model,
-                                             const CollisionWorld& world, const LinkPairMask* self_mask,
+                                             const CollisionWorld& world,
+                                             const LinkPairMask* self_mask,
                                              const ExactCheckerOptions& options = {});
 
   /// World then self check at q (FK into data). Stops at the first contact.

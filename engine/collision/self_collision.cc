@@ -16,18 +16,25 @@ namespace automoma::collision {
 
 const char* IgnoreReasonName(IgnoreReason reason) {
   switch (reason) {
-    case IgnoreReason::kNone: return "none";
-    case IgnoreReason::kAdjacent: return "adjacent";
-    case IgnoreReason::kConfig: return "config";
-    case IgnoreReason::kSrdf: return "srdf";
-    case IgnoreReason::kAlwaysColliding: return "always_colliding";
-    case IgnoreReason::kUser: return "user";
+    case IgnoreReason::kNone:
+      return "none";
+    case IgnoreReason::kAdjacent:
+      return "adjacent";
+    case IgnoreReason::kConfig:
+      return "config";
+    case IgnoreReason::kSrdf:
+      return "srdf";
+    case IgnoreReason::kAlwaysColliding:
+      return "always_colliding";
+    case IgnoreReason::kUser:
+      return "user";
   }
   return "unknown";
 }
 
 LinkPairMask::LinkPairMask(int num_links)
-    : num_links_(num_links), reason_(static_cast<size_t>(num_links) * num_links, IgnoreReason::kNone) {}
+    : num_links_(num_links),
+      reason_(static_cast<size_t>(num_links) * num_links, IgnoreReason::kNone) {}
 
 void LinkPairMask::Ignore(int a, int b, IgnoreReason reason) {
   assert(a >= 0 && a < num_links_ && b >= 0 && b < num_links_);
@@ -63,20 +70,23 @@ LinkPairMask AdjacentLinkMask(const Model& model) {
   };
   for (int a = 0; a < L; ++a) {
     for (int b = a + 1; b < L; ++b) {
-      if (group[a] == group[b] || groups_adjacent(group[a], group[b])) mask.Ignore(a, b, IgnoreReason::kAdjacent);
+      if (group[a] == group[b] || groups_adjacent(group[a], group[b]))
+        mask.Ignore(a, b, IgnoreReason::kAdjacent);
     }
   }
   return mask;
 }
 
-void IgnoreNamedPairs(const Model& model, std::span<const std::pair<std::string, std::string>> pairs,
+void IgnoreNamedPairs(const Model& model,
+                      std::span<const std::pair<std::string, std::string>> pairs,
                       IgnoreReason reason, LinkPairMask& mask, std::vector<std::string>* warnings) {
   for (const auto& [n1, n2] : pairs) {
     const int a = model.LinkIndex(n1), b = model.LinkIndex(n2);
     if (a < 0 || b < 0) {
       if (warnings != nullptr) {
-        warnings->push_back(absl::StrCat(IgnoreReasonName(reason), " ignore pair (", n1, ", ", n2, "): link '",
-                                         a < 0 ? n1 : n2, "' is not a link of model '", model.name, "'; skipped"));
+        warnings->push_back(absl::StrCat(IgnoreReasonName(reason), " ignore pair (", n1, ", ", n2,
+                                         "): link '", a < 0 ? n1 : n2, "' is not a link of model '",
+                                         model.name, "'; skipped"));
       }
       continue;
     }
@@ -84,16 +94,16 @@ void IgnoreNamedPairs(const Model& model, std::span<const std::pair<std::string,
   }
 }
 
-void IgnoreSrdfPairs(const Model& model, std::span<const DisabledCollision> entries, LinkPairMask& mask,
-                     std::vector<std::string>* warnings) {
+void IgnoreSrdfPairs(const Model& model, std::span<const DisabledCollision> entries,
+                     LinkPairMask& mask, std::vector<std::string>* warnings) {
   std::vector<std::pair<std::string, std::string>> pairs;
   pairs.reserve(entries.size());
   for (const DisabledCollision& e : entries) pairs.emplace_back(e.link1, e.link2);
   IgnoreNamedPairs(model, pairs, IgnoreReason::kSrdf, mask, warnings);
 }
 
-int IgnoreAlwaysColliding(const Model& model, const SphereModel& spheres, const AlwaysCollidingOptions& options,
-                          LinkPairMask& mask) {
+int IgnoreAlwaysColliding(const Model& model, const SphereModel& spheres,
+                          const AlwaysCollidingOptions& options, LinkPairMask& mask) {
   if (options.num_samples <= 0) return 0;
   const int L = model.num_links;
   std::vector<std::pair<int, int>> candidates;
@@ -111,8 +121,9 @@ int IgnoreAlwaysColliding(const Model& model, const SphereModel& spheres, const 
     for (int d = 0; d < model.num_dofs; ++d) {
       double lo = model.lower[d], hi = model.upper[d];
       if (!std::isfinite(lo) || !std::isfinite(hi)) {
-        const double range =
-            model.dof_type[d] == JointType::kPrismatic ? options.unbounded_prismatic_range : std::numbers::pi;
+        const double range = model.dof_type[d] == JointType::kPrismatic
+                                 ? options.unbounded_prismatic_range
+                                 : std::numbers::pi;
         lo = std::isfinite(lo) ? lo : -range;
         hi = std::isfinite(hi) ? hi : range;
         if (lo > hi) std::swap(lo, hi);
@@ -126,7 +137,8 @@ int IgnoreAlwaysColliding(const Model& model, const SphereModel& spheres, const 
       bool touching = false;
       for (int i = spheres.link_begin[a]; i < spheres.link_begin[a + 1] && !touching; ++i) {
         for (int j = spheres.link_begin[b]; j < spheres.link_begin[b + 1]; ++j) {
-          const double dx = c[3 * i] - c[3 * j], dy = c[3 * i + 1] - c[3 * j + 1], dz = c[3 * i + 2] - c[3 * j + 2];
+          const double dx = c[3 * i] - c[3 * j], dy = c[3 * i + 1] - c[3 * j + 1],
+                       dz = c[3 * i + 2] - c[3 * j + 2];
           const double reach = spheres.radius[i] + spheres.radius[j] + buffer;
           if (dx * dx + dy * dy + dz * dz < reach * reach) {
             touching = true;
@@ -157,10 +169,12 @@ SelfCollisionModel MakeSelfCollisionModel(const SphereModel& spheres, LinkPairMa
   return m;
 }
 
-SelfCollisionModel BuildSelfCollisionModel(const Model& model, const SphereModel& spheres, const SphereConfig* config,
+SelfCollisionModel BuildSelfCollisionModel(const Model& model, const SphereModel& spheres,
+                                           const SphereConfig* config,
                                            std::span<const DisabledCollision> srdf,
                                            const SelfCollisionOptions& options) {
-  LinkPairMask mask = options.ignore_adjacent ? AdjacentLinkMask(model) : LinkPairMask(model.num_links);
+  LinkPairMask mask =
+      options.ignore_adjacent ? AdjacentLinkMask(model) : LinkPairMask(model.num_links);
   std::vector<std::string> warnings;
   if (config != nullptr) {
     IgnoreNamedPairs(model, config->self_collision_ignore, IgnoreReason::kConfig, mask, &warnings);

@@ -37,7 +37,14 @@
 
 namespace automoma::collision {
 
-enum class IgnoreReason : std::uint8_t { kNone = 0, kAdjacent, kConfig, kSrdf, kAlwaysColliding, kUser };
+enum class IgnoreReason : std::uint8_t {
+  kNone = 0,
+  kAdjacent,
+  kConfig,
+  kSrdf,
+  kAlwaysColliding,
+  kUser
+};
 
 /// Name of a reason ("adjacent", "config", ...).
 const char* IgnoreReasonName(IgnoreReason reason);
@@ -70,8 +77,10 @@ LinkPairMask AdjacentLinkMask(const Model& model);
 /// Marks named pairs. A name that is not a link of the model is skipped
 /// and reported in `warnings` (cuRobo and MoveIt files often name links of
 /// other variants, e.g. attached_object). O(pairs · num_links).
-void IgnoreNamedPairs(const Model& model, std::span<const std::pair<std::string, std::string>> pairs,
-                      IgnoreReason reason, LinkPairMask& mask, std::vector<std::string>* warnings = nullptr);
+void IgnoreNamedPairs(const Model& model,
+                      std::span<const std::pair<std::string, std::string>> pairs,
+                      IgnoreReason reason, LinkPairMask& mask,
+                      std::vector<std::string>* warnings = nullptr);
 
 // SRDF parsing lives with the robot description (kinematics/srdf.h).
 using ::automoma::DisabledCollision;
@@ -79,11 +88,11 @@ using ::automoma::ParseSrdfDisabledCollisions;
 using ::automoma::ReadSrdfDisabledCollisions;
 
 /// Marks SRDF pairs (kSrdf); unknown links are warnings as in IgnoreNamedPairs.
-void IgnoreSrdfPairs(const Model& model, std::span<const DisabledCollision> entries, LinkPairMask& mask,
-                     std::vector<std::string>* warnings = nullptr);
+void IgnoreSrdfPairs(const Model& model, std::span<const DisabledCollision> entries,
+                     LinkPairMask& mask, std::vector<std::string>* warnings = nullptr);
 
 struct AlwaysCollidingOptions {
-  int num_samples = 1000;      // random configurations
+  int num_samples = 1000;  // random configurations
   std::uint64_t seed = 0x5eed;
   /// Sampling range for DoFs with infinite limits: [-π, π] for revolute and
   /// continuous, ±this (m) for prismatic (base x/y do not change self-collision).
@@ -96,8 +105,8 @@ struct AlwaysCollidingOptions {
 /// number of pairs marked. Links without spheres are never marked.
 /// Cost: O(samples · (links + candidate sphere pairs)); candidates shrink to
 /// the pairs touching in every sample so far.
-int IgnoreAlwaysColliding(const Model& model, const SphereModel& spheres, const AlwaysCollidingOptions& options,
-                          LinkPairMask& mask);
+int IgnoreAlwaysColliding(const Model& model, const SphereModel& spheres,
+                          const AlwaysCollidingOptions& options, LinkPairMask& mask);
 
 /// The flat sphere-pair table (see the header comment).
 struct SelfCollisionModel {
@@ -123,7 +132,8 @@ struct SelfCollisionOptions {
 /// (may be null), SRDF entries (may be empty), options.ignore_pairs, then
 /// always-colliding pairs, then the table. Unknown names become warnings.
 SelfCollisionModel BuildSelfCollisionModel(const Model& model, const SphereModel& spheres,
-                                           const SphereConfig* config, std::span<const DisabledCollision> srdf,
+                                           const SphereConfig* config,
+                                           std::span<const DisabledCollision> srdf,
                                            const SelfCollisionOptions& options = {});
 
 }  // namespace automoma::collision

@@ -9,9 +9,10 @@ namespace {
 
 // Subtree accumulation (header comment of sphere_cost.h). wrench: 6 per link
 // scratch [F; M]; grad is added to.
-void BackpropKernel(int num_links, const int* parent, const int* dof_of_link, const double* multiplier,
-                    const JointType* joint_type, const double* axis_L, const double* X_WL, const int* sphere_link,
-                    const double* centers, const double* dcost_dc, int num_spheres, double* wrench, double* grad) {
+void BackpropKernel(int num_links, const int* parent, const int* dof_of_link,
+                    const double* multiplier, const JointType* joint_type, const double* axis_L,
+                    const double* X_WL, const int* sphere_link, const double* centers,
+                    const double* dcost_dc, int num_spheres, double* wrench, double* grad) {
   std::fill(wrench, wrench + 6 * num_links, 0.0);
   for (int s = 0; s < num_spheres; ++s) {
     const double* g = dcost_dc + 3 * s;
@@ -53,14 +54,15 @@ void BackpropKernel(int num_links, const int* parent, const int* dof_of_link, co
 // J.row(row) += uᵀ J_s for sphere s (centre c on `link`), walking its
 // ancestors. O(depth).
 template <typename Row>
-void AddSphereRow(const Model& model, const Data& data, int link, const Eigen::Vector3d& c, const Eigen::Vector3d& u,
-                  Row&& row) {
+void AddSphereRow(const Model& model, const Data& data, int link, const Eigen::Vector3d& c,
+                  const Eigen::Vector3d& u, Row&& row) {
   for (int k = link; k >= 0; k = model.parent[k]) {
     const int d = model.dof_of_link[k];
     if (d < 0) continue;
     const Eigen::Isometry3d& X = data.X_WL[k];
     const Eigen::Vector3d a = model.dof_multiplier[k] * (X.linear() * model.axis[k]);
-    row(d) += model.joint_type[k] == JointType::kPrismatic ? a.dot(u) : a.dot((c - X.translation()).cross(u));
+    row(d) += model.joint_type[k] == JointType::kPrismatic ? a.dot(u)
+                                                           : a.dot((c - X.translation()).cross(u));
   }
 }
 
@@ -73,9 +75,10 @@ void AccumulateSphereGradient(const Model& model, const SphereModel& spheres, Sp
   assert(grad.size() == model.num_dofs);
   assert(static_cast<int>(ws.centers_W.size()) == 3 * spheres.num_spheres);
   if (model.num_links == 0) return;
-  BackpropKernel(model.num_links, model.parent.data(), model.dof_of_link.data(), model.dof_multiplier.data(),
-                 model.joint_type.data(), model.axis[0].data(), ws.data.X_WL[0].data(), spheres.link.data(),
-                 ws.centers_W.data(), ws.dcost_dc.data(), spheres.num_spheres, ws.link_wrench.data(), grad.data());
+  BackpropKernel(model.num_links, model.parent.data(), model.dof_of_link.data(),
+                 model.dof_multiplier.data(), model.joint_type.data(), model.axis[0].data(),
+                 ws.data.X_WL[0].data(), spheres.link.data(), ws.centers_W.data(),
+                 ws.dcost_dc.data(), spheres.num_spheres, ws.link_wrench.data(), grad.data());
 }
 
 double SphereEsdfCost(const Model& model, const SphereModel& spheres, const sdf::EsdfView& esdf,
@@ -91,25 +94,28 @@ double SphereEsdfCost(const Model& model, const SphereModel& spheres, const sdf:
                       SphereWorkspace& ws, Eigen::Ref<Eigen::VectorXd> grad) {
   UpdateSpheres(model, spheres, q, ws);
   Zero(ws.dcost_dc);
-  const double cost = SphereEsdfCostKernel(esdf, ws.centers_W.data(), spheres.radius.data(), spheres.num_spheres,
-                                           options.activation_distance, nullptr, ws.dcost_dc.data());
+  const double cost =
+      SphereEsdfCostKernel(esdf, ws.centers_W.data(), spheres.radius.data(), spheres.num_spheres,
+                           options.activation_distance, nullptr, ws.dcost_dc.data());
   grad.setZero();
   AccumulateSphereGradient(model, spheres, ws, grad);
   return cost;
 }
 
-double SweptSphereEsdfCost(const Model& model, const SphereModel& spheres, const sdf::EsdfView& esdf,
-                           const SphereCostOptions& options, const Eigen::Ref<const Eigen::VectorXd>& q0,
-                           const Eigen::Ref<const Eigen::VectorXd>& q1, SphereWorkspace& ws0, SphereWorkspace& ws1,
-                           Eigen::Ref<Eigen::VectorXd> grad0, Eigen::Ref<Eigen::VectorXd> grad1) {
+double SweptSphereEsdfCost(const Model& model, const SphereModel& spheres,
+                           const sdf::EsdfView& esdf, const SphereCostOptions& options,
+                           const Eigen::Ref<const Eigen::VectorXd>& q0,
+                           const Eigen::Ref<const Eigen::VectorXd>& q1, SphereWorkspace& ws0,
+                           SphereWorkspace& ws1, Eigen::Ref<Eigen::VectorXd> grad0,
+                           Eigen::Ref<Eigen::VectorXd> grad1) {
   UpdateSpheres(model, spheres, q0, ws0);
   UpdateSpheres(model, spheres, q1, ws1);
   Zero(ws0.dcost_dc);
   Zero(ws1.dcost_dc);
-  const double cost = SweptSphereEsdfCostKernel(esdf, ws0.centers_W.data(), ws1.centers_W.data(),
-                                                spheres.radius.data(), spheres.num_spheres,
-                                                options.activation_distance, std::max(1, options.swept_samples),
-                                                ws0.dcost_dc.data(), ws1.dcost_dc.data());
+  const double cost = SweptSphereEsdfCostKernel(
+      esdf, ws0.centers_W.data(), ws1.centers_W.data(), spheres.radius.data(), spheres.num_spheres,
+      options.activation_distance, std::max(1, options.swept_samples), ws0.dcost_dc.data(),
+      ws1.dcost_dc.data());
   grad0.setZero();
   grad1.setZero();
   AccumulateSphereGradient(model, spheres, ws0, grad0);
@@ -117,22 +123,22 @@ double SweptSphereEsdfCost(const Model& model, const SphereModel& spheres, const
   return cost;
 }
 
-double SelfCollisionCost(const Model& model, const SphereModel& spheres, const SelfCollisionModel& self,
-                         const SphereCostOptions& options, const Eigen::Ref<const Eigen::VectorXd>& q,
-                         SphereWorkspace& ws, Eigen::Ref<Eigen::VectorXd> grad) {
+double SelfCollisionCost(const Model& model, const SphereModel& spheres,
+                         const SelfCollisionModel& self, const SphereCostOptions& options,
+                         const Eigen::Ref<const Eigen::VectorXd>& q, SphereWorkspace& ws,
+                         Eigen::Ref<Eigen::VectorXd> grad) {
   UpdateSpheres(model, spheres, q, ws);
   Zero(ws.dcost_dc);
-  const double cost =
-      SelfCollisionCostKernel(self.pair_a.data(), self.pair_b.data(), self.pair_buffer.data(), self.num_pairs(),
-                              ws.centers_W.data(), spheres.radius.data(), options.activation_distance,
-                              ws.dcost_dc.data());
+  const double cost = SelfCollisionCostKernel(
+      self.pair_a.data(), self.pair_b.data(), self.pair_buffer.data(), self.num_pairs(),
+      ws.centers_W.data(), spheres.radius.data(), options.activation_distance, ws.dcost_dc.data());
   grad.setZero();
   AccumulateSphereGradient(model, spheres, ws, grad);
   return cost;
 }
 
-double MaxSelfPenetration(const SphereModel& spheres, const SelfCollisionModel& self, const SphereWorkspace& ws,
-                          int* pair) {
+double MaxSelfPenetration(const SphereModel& spheres, const SelfCollisionModel& self,
+                          const SphereWorkspace& ws, int* pair) {
   double best = -std::numeric_limits<double>::infinity();
   int best_p = -1;
   const double* c = ws.centers_W.data();
@@ -146,8 +152,8 @@ double MaxSelfPenetration(const SphereModel& spheres, const SelfCollisionModel& 
   return best;
 }
 
-double MinSphereClearance(const SphereModel& spheres, const sdf::EsdfView& esdf, const SphereWorkspace& ws,
-                          int* sphere) {
+double MinSphereClearance(const SphereModel& spheres, const sdf::EsdfView& esdf,
+                          const SphereWorkspace& ws, int* sphere) {
   double best = std::numeric_limits<double>::infinity();
   int best_s = -1;
   for (int s = 0; s < spheres.num_spheres; ++s) {
@@ -160,8 +166,9 @@ double MinSphereClearance(const SphereModel& spheres, const sdf::EsdfView& esdf,
 }
 
 int SphereEsdfResiduals(const Model& model, const SphereModel& spheres, const sdf::EsdfView& esdf,
-                        const SphereCostOptions& options, const Eigen::Ref<const Eigen::VectorXd>& q,
-                        SphereWorkspace& ws, Eigen::Ref<Eigen::VectorXd> residual, Eigen::Ref<Eigen::MatrixXd> J,
+                        const SphereCostOptions& options,
+                        const Eigen::Ref<const Eigen::VectorXd>& q, SphereWorkspace& ws,
+                        Eigen::Ref<Eigen::VectorXd> residual, Eigen::Ref<Eigen::MatrixXd> J,
                         int* index) {
   assert(J.rows() >= residual.size() && J.cols() == model.num_dofs);
   UpdateSpheres(model, spheres, q, ws);
@@ -178,7 +185,8 @@ int SphereEsdfResiduals(const Model& model, const SphereModel& spheres, const sd
     if (m < capacity) {
       residual[m] = rho;
       J.row(m).setZero();
-      AddSphereRow(model, ws.data, spheres.link[s], c, -drho * g, [&](int d) -> double& { return J(m, d); });
+      AddSphereRow(model, ws.data, spheres.link[s], c, -drho * g,
+                   [&](int d) -> double& { return J(m, d); });
       if (index != nullptr) index[m] = s;
     }
     ++m;
@@ -186,11 +194,13 @@ int SphereEsdfResiduals(const Model& model, const SphereModel& spheres, const sd
   return m;
 }
 
-int SweptSphereEsdfResiduals(const Model& model, const SphereModel& spheres, const sdf::EsdfView& esdf,
-                             const SphereCostOptions& options, const Eigen::Ref<const Eigen::VectorXd>& q0,
-                             const Eigen::Ref<const Eigen::VectorXd>& q1, SphereWorkspace& ws0, SphereWorkspace& ws1,
-                             Eigen::Ref<Eigen::VectorXd> residual, Eigen::Ref<Eigen::MatrixXd> J0,
-                             Eigen::Ref<Eigen::MatrixXd> J1, int* index) {
+int SweptSphereEsdfResiduals(const Model& model, const SphereModel& spheres,
+                             const sdf::EsdfView& esdf, const SphereCostOptions& options,
+                             const Eigen::Ref<const Eigen::VectorXd>& q0,
+                             const Eigen::Ref<const Eigen::VectorXd>& q1, SphereWorkspace& ws0,
+                             SphereWorkspace& ws1, Eigen::Ref<Eigen::VectorXd> residual,
+                             Eigen::Ref<Eigen::MatrixXd> J0, Eigen::Ref<Eigen::MatrixXd> J1,
+                             int* index) {
   assert(J0.rows() >= residual.size() && J1.rows() >= residual.size());
   UpdateSpheres(model, spheres, q0, ws0);
   UpdateSpheres(model, spheres, q1, ws1);
@@ -199,7 +209,8 @@ int SweptSphereEsdfResiduals(const Model& model, const SphereModel& spheres, con
   const int capacity = static_cast<int>(residual.size());
   int m = 0;
   for (int s = 0; s < spheres.num_spheres; ++s) {
-    const Eigen::Map<const Eigen::Vector3d> c0(ws0.centers_W.data() + 3 * s), c1(ws1.centers_W.data() + 3 * s);
+    const Eigen::Map<const Eigen::Vector3d> c0(ws0.centers_W.data() + 3 * s),
+        c1(ws1.centers_W.data() + 3 * s);
     for (int j = 1; j <= k; ++j) {
       const double tau = static_cast<double>(j) / (k + 1);
       const Eigen::Vector3d p = (1.0 - tau) * c0 + tau * c1;
@@ -213,8 +224,10 @@ int SweptSphereEsdfResiduals(const Model& model, const SphereModel& spheres, con
         J0.row(m).setZero();
         J1.row(m).setZero();
         const Eigen::Vector3d u = -drho * g;
-        AddSphereRow(model, ws0.data, spheres.link[s], c0, (1.0 - tau) * u, [&](int d) -> double& { return J0(m, d); });
-        AddSphereRow(model, ws1.data, spheres.link[s], c1, tau * u, [&](int d) -> double& { return J1(m, d); });
+        AddSphereRow(model, ws0.data, spheres.link[s], c0, (1.0 - tau) * u,
+                     [&](int d) -> double& { return J0(m, d); });
+        AddSphereRow(model, ws1.data, spheres.link[s], c1, tau * u,
+                     [&](int d) -> double& { return J1(m, d); });
         if (index != nullptr) index[m] = s * k + (j - 1);
       }
       ++m;
@@ -223,9 +236,10 @@ int SweptSphereEsdfResiduals(const Model& model, const SphereModel& spheres, con
   return m;
 }
 
-int SelfCollisionResiduals(const Model& model, const SphereModel& spheres, const SelfCollisionModel& self,
-                           const SphereCostOptions& options, const Eigen::Ref<const Eigen::VectorXd>& q,
-                           SphereWorkspace& ws, Eigen::Ref<Eigen::VectorXd> residual, Eigen::Ref<Eigen::MatrixXd> J,
+int SelfCollisionResiduals(const Model& model, const SphereModel& spheres,
+                           const SelfCollisionModel& self, const SphereCostOptions& options,
+                           const Eigen::Ref<const Eigen::VectorXd>& q, SphereWorkspace& ws,
+                           Eigen::Ref<Eigen::VectorXd> residual, Eigen::Ref<Eigen::MatrixXd> J,
                            int* index) {
   assert(J.rows() >= residual.size() && J.cols() == model.num_dofs);
   UpdateSpheres(model, spheres, q, ws);
@@ -239,7 +253,8 @@ int SelfCollisionResiduals(const Model& model, const SphereModel& spheres, const
     const Eigen::Vector3d delta = ci - cj;
     const double dist = delta.norm();
     double drho = 0.0;
-    const double rho = HingeResidual(spheres.radius[i] + spheres.radius[j] + self.pair_buffer[p] - dist, eta, &drho);
+    const double rho = HingeResidual(
+        spheres.radius[i] + spheres.radius[j] + self.pair_buffer[p] - dist, eta, &drho);
     if (drho == 0.0) continue;
     if (m < capacity) {
       residual[m] = rho;

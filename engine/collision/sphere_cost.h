@@ -123,8 +123,9 @@ AUTOMOMA_HOST_DEVICE inline double HingeResidual(double d, double eta, double* d
 /// Σ_s h(r_s + η − φ(c_s)) over S spheres (centers 3S, radius S). When
 /// sphere_cost is not null it receives each term (S); when dcost_dc is not
 /// null, ∂h/∂c_s is ADDED to dcost_dc[3s..3s+2]. O(S) ESDF lookups.
-AUTOMOMA_HOST_DEVICE inline double SphereEsdfCostKernel(const sdf::EsdfView& esdf, const double* centers,
-                                                        const double* radius, int num_spheres, double eta,
+AUTOMOMA_HOST_DEVICE inline double SphereEsdfCostKernel(const sdf::EsdfView& esdf,
+                                                        const double* centers, const double* radius,
+                                                        int num_spheres, double eta,
                                                         double* sphere_cost, double* dcost_dc) {
   double total = 0.0;
   for (int s = 0; s < num_spheres; ++s) {
@@ -145,9 +146,10 @@ AUTOMOMA_HOST_DEVICE inline double SphereEsdfCostKernel(const sdf::EsdfView& esd
 /// The swept cost of one segment (see the header comment) for centres c0
 /// (at q0) and c1 (at q1), k ≥ 1 interior samples. ∂C/∂c0 and ∂C/∂c1 are
 /// ADDED to dcost_dc0 / dcost_dc1 when not null. O(S·k) ESDF lookups.
-AUTOMOMA_HOST_DEVICE inline double SweptSphereEsdfCostKernel(const sdf::EsdfView& esdf, const double* c0,
-                                                             const double* c1, const double* radius,
-                                                             int num_spheres, double eta, int k, double* dcost_dc0,
+AUTOMOMA_HOST_DEVICE inline double SweptSphereEsdfCostKernel(const sdf::EsdfView& esdf,
+                                                             const double* c0, const double* c1,
+                                                             const double* radius, int num_spheres,
+                                                             double eta, int k, double* dcost_dc0,
                                                              double* dcost_dc1) {
   double total = 0.0;
   const bool grad = dcost_dc0 != nullptr || dcost_dc1 != nullptr;
@@ -173,7 +175,8 @@ AUTOMOMA_HOST_DEVICE inline double SweptSphereEsdfCostKernel(const sdf::EsdfView
 /// indices, pair_buffer b_p). ∂h/∂c is ADDED to dcost_dc when not null. O(P).
 AUTOMOMA_HOST_DEVICE inline double SelfCollisionCostKernel(const int* pair_a, const int* pair_b,
                                                            const double* pair_buffer, int num_pairs,
-                                                           const double* centers, const double* radius, double eta,
+                                                           const double* centers,
+                                                           const double* radius, double eta,
                                                            double* dcost_dc) {
   double total = 0.0;
   for (int p = 0; p < num_pairs; ++p) {
@@ -218,26 +221,29 @@ double SphereEsdfCost(const Model& model, const SphereModel& spheres, const sdf:
 
 /// C_swept(q0, q1) and ∇_{q0}, ∇_{q1} (only the swept term; add the static
 /// costs of the waypoints separately). ws0 ← q0, ws1 ← q1. O(links + S·k).
-double SweptSphereEsdfCost(const Model& model, const SphereModel& spheres, const sdf::EsdfView& esdf,
-                           const SphereCostOptions& options, const Eigen::Ref<const Eigen::VectorXd>& q0,
-                           const Eigen::Ref<const Eigen::VectorXd>& q1, SphereWorkspace& ws0, SphereWorkspace& ws1,
-                           Eigen::Ref<Eigen::VectorXd> grad0, Eigen::Ref<Eigen::VectorXd> grad1);
+double SweptSphereEsdfCost(const Model& model, const SphereModel& spheres,
+                           const sdf::EsdfView& esdf, const SphereCostOptions& options,
+                           const Eigen::Ref<const Eigen::VectorXd>& q0,
+                           const Eigen::Ref<const Eigen::VectorXd>& q1, SphereWorkspace& ws0,
+                           SphereWorkspace& ws1, Eigen::Ref<Eigen::VectorXd> grad0,
+                           Eigen::Ref<Eigen::VectorXd> grad1);
 
 /// C_self(q) and grad = ∇_q C_self. O(links + P).
-double SelfCollisionCost(const Model& model, const SphereModel& spheres, const SelfCollisionModel& self,
-                         const SphereCostOptions& options, const Eigen::Ref<const Eigen::VectorXd>& q,
-                         SphereWorkspace& ws, Eigen::Ref<Eigen::VectorXd> grad);
+double SelfCollisionCost(const Model& model, const SphereModel& spheres,
+                         const SelfCollisionModel& self, const SphereCostOptions& options,
+                         const Eigen::Ref<const Eigen::VectorXd>& q, SphereWorkspace& ws,
+                         Eigen::Ref<Eigen::VectorXd> grad);
 
 /// Penetration of the deepest self-collision pair, max_p d_p (m; ≤ 0 when
 /// free), and its pair index in *pair (may be null; −1 with no pairs).
 /// Uses ws.centers_W (call UpdateSpheres first). O(P).
-double MaxSelfPenetration(const SphereModel& spheres, const SelfCollisionModel& self, const SphereWorkspace& ws,
-                          int* pair = nullptr);
+double MaxSelfPenetration(const SphereModel& spheres, const SelfCollisionModel& self,
+                          const SphereWorkspace& ws, int* pair = nullptr);
 
 /// Clearance of the worst world sphere, min_s φ(c_s) − r_s (m), and its
 /// index in *sphere (may be null). Uses ws.centers_W. O(S).
-double MinSphereClearance(const SphereModel& spheres, const sdf::EsdfView& esdf, const SphereWorkspace& ws,
-                          int* sphere = nullptr);
+double MinSphereClearance(const SphereModel& spheres, const sdf::EsdfView& esdf,
+                          const SphereWorkspace& ws, int* sphere = nullptr);
 
 // ---------------------------------------------------------------------------
 // Residual form (see the header comment). Each returns the number m of
@@ -249,23 +255,27 @@ double MinSphereClearance(const SphereModel& spheres, const sdf::EsdfView& esdf,
 
 /// World residuals at q (capacity S suffices). O(links + S·depth).
 int SphereEsdfResiduals(const Model& model, const SphereModel& spheres, const sdf::EsdfView& esdf,
-                        const SphereCostOptions& options, const Eigen::Ref<const Eigen::VectorXd>& q,
-                        SphereWorkspace& ws, Eigen::Ref<Eigen::VectorXd> residual, Eigen::Ref<Eigen::MatrixXd> J,
+                        const SphereCostOptions& options,
+                        const Eigen::Ref<const Eigen::VectorXd>& q, SphereWorkspace& ws,
+                        Eigen::Ref<Eigen::VectorXd> residual, Eigen::Ref<Eigen::MatrixXd> J,
                         int* index = nullptr);
 
 /// Swept residuals of one segment, Jacobian blocks J0 = ∂ρ/∂q0 and J1 =
 /// ∂ρ/∂q1 (capacity S·k suffices). O(links + S·k·depth).
-int SweptSphereEsdfResiduals(const Model& model, const SphereModel& spheres, const sdf::EsdfView& esdf,
-                             const SphereCostOptions& options, const Eigen::Ref<const Eigen::VectorXd>& q0,
-                             const Eigen::Ref<const Eigen::VectorXd>& q1, SphereWorkspace& ws0, SphereWorkspace& ws1,
-                             Eigen::Ref<Eigen::VectorXd> residual, Eigen::Ref<Eigen::MatrixXd> J0,
-                             Eigen::Ref<Eigen::MatrixXd> J1, int* index = nullptr);
+int SweptSphereEsdfResiduals(const Model& model, const SphereModel& spheres,
+                             const sdf::EsdfView& esdf, const SphereCostOptions& options,
+                             const Eigen::Ref<const Eigen::VectorXd>& q0,
+                             const Eigen::Ref<const Eigen::VectorXd>& q1, SphereWorkspace& ws0,
+                             SphereWorkspace& ws1, Eigen::Ref<Eigen::VectorXd> residual,
+                             Eigen::Ref<Eigen::MatrixXd> J0, Eigen::Ref<Eigen::MatrixXd> J1,
+                             int* index = nullptr);
 
 /// Self-collision residuals at q (capacity P suffices; usually far fewer
 /// are active). O(links + P + m·depth).
-int SelfCollisionResiduals(const Model& model, const SphereModel& spheres, const SelfCollisionModel& self,
-                           const SphereCostOptions& options, const Eigen::Ref<const Eigen::VectorXd>& q,
-                           SphereWorkspace& ws, Eigen::Ref<Eigen::VectorXd> residual, Eigen::Ref<Eigen::MatrixXd> J,
+int SelfCollisionResiduals(const Model& model, const SphereModel& spheres,
+                           const SelfCollisionModel& self, const SphereCostOptions& options,
+                           const Eigen::Ref<const Eigen::VectorXd>& q, SphereWorkspace& ws,
+                           Eigen::Ref<Eigen::VectorXd> residual, Eigen::Ref<Eigen::MatrixXd> J,
                            int* index = nullptr);
 
 }  // namespace automoma::collision

@@ -19,9 +19,11 @@ namespace {
 
 // link → [{center: [x, y, z], radius: r}, ...]
 absl::Status ReadSphereMap(const YamlReader& yaml, const YAML::Node& map, SphereConfig* config) {
-  if (!map.IsMap()) return yaml.Error(map, "collision_spheres", "expected a map of link -> sphere list");
+  if (!map.IsMap())
+    return yaml.Error(map, "collision_spheres", "expected a map of link -> sphere list");
   for (const auto& kv : map) {
-    AUTOMOMA_ASSIGN_OR_RETURN(const std::string link, yaml.String(kv.first, "collision_spheres key"));
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::string link,
+                              yaml.String(kv.first, "collision_spheres key"));
     const std::string key = absl::StrCat("collision_spheres.", link);
     std::vector<SphereSpec>& out = config->spheres[link];
     if (kv.second.IsNull()) continue;
@@ -48,19 +50,22 @@ absl::Status ReadSphereMap(const YamlReader& yaml, const YAML::Node& map, Sphere
 
 // collision_spheres: a path (relative to base_dir) to a YAML file whose root
 // holds the sphere map, directly or under `collision_spheres`.
-absl::Status ReadSphereFile(const YamlReader& yaml, const YAML::Node& n, const std::string& base_dir,
-                            const FileResolver* files, SphereConfig* config) {
+absl::Status ReadSphereFile(const YamlReader& yaml, const YAML::Node& n,
+                            const std::string& base_dir, const FileResolver* files,
+                            SphereConfig* config) {
   std::filesystem::path p(n.Scalar());
   if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
   const std::string file = p.lexically_normal().string();
   const absl::StatusOr<std::filesystem::path> resolved = ResolveFile(files, file, "sphere file");
   if (!resolved.ok()) return yaml.Annotate(n, "collision_spheres", resolved.status());
   if (!std::filesystem::exists(*resolved)) {
-    return absl::NotFoundError(absl::StrCat(yaml.Where(n), ": collision_spheres: sphere file '", file, "' not found"));
+    return absl::NotFoundError(
+        absl::StrCat(yaml.Where(n), ": collision_spheres: sphere file '", file, "' not found"));
   }
   AUTOMOMA_ASSIGN_OR_RETURN(const std::string text, ReadFile(*resolved, "sphere file"));
   AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node sroot, ParseYamlText(text, file));
-  const YAML::Node map = sroot.IsMap() && sroot["collision_spheres"] ? sroot["collision_spheres"] : sroot;
+  const YAML::Node map =
+      sroot.IsMap() && sroot["collision_spheres"] ? sroot["collision_spheres"] : sroot;
   return ReadSphereMap(YamlReader(file), map, config);
 }
 
@@ -81,8 +86,10 @@ double SphereConfig::SphereBuffer(const std::string& link) const {
   return it == link_sphere_buffer.end() ? collision_sphere_buffer : it->second;
 }
 
-absl::StatusOr<SphereConfig> ParseCuroboSphereConfig(const std::string& yaml_text, const std::string& base_dir,
-                                                     const std::string& source, const FileResolver* files) {
+absl::StatusOr<SphereConfig> ParseCuroboSphereConfig(const std::string& yaml_text,
+                                                     const std::string& base_dir,
+                                                     const std::string& source,
+                                                     const FileResolver* files) {
   AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node root, ParseYamlText(yaml_text, source));
   const YamlReader yaml(source);
   if (!root.IsMap()) return yaml.Error(root, "", "expected a YAML map at the root");
@@ -97,7 +104,8 @@ absl::StatusOr<SphereConfig> ParseCuroboSphereConfig(const std::string& yaml_tex
   config.source = source;
 
   if (const YAML::Node n = k["collision_link_names"]; n && !n.IsNull()) {
-    if (!n.IsSequence()) return yaml.Error(n, "collision_link_names", "expected a list of link names");
+    if (!n.IsSequence())
+      return yaml.Error(n, "collision_link_names", "expected a list of link names");
     for (const auto& e : n) {
       AUTOMOMA_ASSIGN_OR_RETURN(std::string name, yaml.String(e, "collision_link_names"));
       config.collision_link_names.push_back(std::move(name));
@@ -112,10 +120,12 @@ absl::StatusOr<SphereConfig> ParseCuroboSphereConfig(const std::string& yaml_tex
   }
   if (const YAML::Node n = k["collision_sphere_buffer"]; n && !n.IsNull()) {
     if (n.IsScalar()) {
-      AUTOMOMA_ASSIGN_OR_RETURN(config.collision_sphere_buffer, yaml.Double(n, "collision_sphere_buffer"));
+      AUTOMOMA_ASSIGN_OR_RETURN(config.collision_sphere_buffer,
+                                yaml.Double(n, "collision_sphere_buffer"));
     } else if (n.IsMap()) {
       for (const auto& kv : n) {
-        AUTOMOMA_ASSIGN_OR_RETURN(const std::string link, yaml.String(kv.first, "collision_sphere_buffer"));
+        AUTOMOMA_ASSIGN_OR_RETURN(const std::string link,
+                                  yaml.String(kv.first, "collision_sphere_buffer"));
         AUTOMOMA_ASSIGN_OR_RETURN(config.link_sphere_buffer[link],
                                   yaml.Double(kv.second, "collision_sphere_buffer." + link));
       }
@@ -126,22 +136,26 @@ absl::StatusOr<SphereConfig> ParseCuroboSphereConfig(const std::string& yaml_tex
   if (const YAML::Node n = k["self_collision_buffer"]; n && !n.IsNull()) {
     if (!n.IsMap()) return yaml.Error(n, "self_collision_buffer", "expected a map link -> number");
     for (const auto& kv : n) {
-      AUTOMOMA_ASSIGN_OR_RETURN(const std::string link, yaml.String(kv.first, "self_collision_buffer"));
+      AUTOMOMA_ASSIGN_OR_RETURN(const std::string link,
+                                yaml.String(kv.first, "self_collision_buffer"));
       AUTOMOMA_ASSIGN_OR_RETURN(config.self_collision_buffer[link],
                                 yaml.Double(kv.second, "self_collision_buffer." + link));
     }
   }
   if (const YAML::Node n = k["self_collision_ignore"]; n && !n.IsNull()) {
-    if (!n.IsMap()) return yaml.Error(n, "self_collision_ignore", "expected a map link -> list of links");
+    if (!n.IsMap())
+      return yaml.Error(n, "self_collision_ignore", "expected a map link -> list of links");
     std::set<std::pair<std::string, std::string>> pairs;
     for (const auto& kv : n) {
-      AUTOMOMA_ASSIGN_OR_RETURN(const std::string a, yaml.String(kv.first, "self_collision_ignore"));
+      AUTOMOMA_ASSIGN_OR_RETURN(const std::string a,
+                                yaml.String(kv.first, "self_collision_ignore"));
       if (kv.second.IsNull()) continue;
       if (!kv.second.IsSequence()) {
         return yaml.Error(kv.second, "self_collision_ignore." + a, "expected a list of link names");
       }
       for (const auto& e : kv.second) {
-        AUTOMOMA_ASSIGN_OR_RETURN(const std::string b, yaml.String(e, "self_collision_ignore." + a));
+        AUTOMOMA_ASSIGN_OR_RETURN(const std::string b,
+                                  yaml.String(e, "self_collision_ignore." + a));
         if (a == b) continue;
         std::pair<std::string, std::string> p(a, b);
         Sort(p);
@@ -152,10 +166,13 @@ absl::StatusOr<SphereConfig> ParseCuroboSphereConfig(const std::string& yaml_tex
   if (const YAML::Node n = k["extra_collision_spheres"]; n && !n.IsNull()) {
     if (!n.IsMap()) return yaml.Error(n, "extra_collision_spheres", "expected a map link -> count");
     for (const auto& kv : n) {
-      AUTOMOMA_ASSIGN_OR_RETURN(const std::string link, yaml.String(kv.first, "extra_collision_spheres"));
-      AUTOMOMA_ASSIGN_OR_RETURN(const double c, yaml.Double(kv.second, "extra_collision_spheres." + link));
+      AUTOMOMA_ASSIGN_OR_RETURN(const std::string link,
+                                yaml.String(kv.first, "extra_collision_spheres"));
+      AUTOMOMA_ASSIGN_OR_RETURN(const double c,
+                                yaml.Double(kv.second, "extra_collision_spheres." + link));
       if (c < 0 || c != std::floor(c)) {
-        return yaml.Error(kv.second, "extra_collision_spheres." + link, "expected a non-negative integer");
+        return yaml.Error(kv.second, "extra_collision_spheres." + link,
+                          "expected a non-negative integer");
       }
       config.extra_collision_spheres[link] = static_cast<int>(c);
     }
@@ -163,8 +180,10 @@ absl::StatusOr<SphereConfig> ParseCuroboSphereConfig(const std::string& yaml_tex
   return config;
 }
 
-absl::StatusOr<SphereConfig> ReadCuroboSphereConfig(const std::string& path, const FileResolver* files) {
-  AUTOMOMA_ASSIGN_OR_RETURN(const std::filesystem::path resolved, ResolveFile(files, path, "sphere config"));
+absl::StatusOr<SphereConfig> ReadCuroboSphereConfig(const std::string& path,
+                                                    const FileResolver* files) {
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::filesystem::path resolved,
+                            ResolveFile(files, path, "sphere config"));
   AUTOMOMA_ASSIGN_OR_RETURN(const std::string text, ReadFile(resolved, "sphere config"));
   return ParseCuroboSphereConfig(text, resolved.parent_path().string(), path, files);
 }
@@ -208,7 +227,8 @@ void Append(SphereModel& m, int link, const SphereSpec& s) {
 
 }  // namespace
 
-absl::StatusOr<SphereModel> BuildSphereModel(const Model& model, const KinematicTree* tree, const SphereConfig* config,
+absl::StatusOr<SphereModel> BuildSphereModel(const Model& model, const KinematicTree* tree,
+                                             const SphereConfig* config,
                                              const SphereModelOptions& options) {
   SphereModel m;
   m.num_links = model.num_links;
@@ -220,8 +240,9 @@ absl::StatusOr<SphereModel> BuildSphereModel(const Model& model, const Kinematic
   for (const std::string& name : options.exclude_links) {
     const int l = model.LinkIndex(name);
     if (l < 0) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("BuildSphereModel: excluded link '", name, "' is not a link of model '", model.name, "'"));
+      return absl::InvalidArgumentError(absl::StrCat("BuildSphereModel: excluded link '", name,
+                                                     "' is not a link of model '", model.name,
+                                                     "'"));
     }
     excluded.insert(l);
   }
@@ -231,10 +252,12 @@ absl::StatusOr<SphereModel> BuildSphereModel(const Model& model, const Kinematic
       if (l < 0) {
         if (specs.empty()) continue;
         if (!options.skip_unknown_config_links) {
-          return absl::NotFoundError(absl::StrCat(config->source, ": link '", name, "' has ", specs.size(),
-                                                  " spheres but is not a link of model '", model.name, "'"));
+          return absl::NotFoundError(
+              absl::StrCat(config->source, ": link '", name, "' has ", specs.size(),
+                           " spheres but is not a link of model '", model.name, "'"));
         }
-        m.warnings.push_back(absl::StrCat(config->source, ": skipped the spheres of unknown link '", name, "'"));
+        m.warnings.push_back(
+            absl::StrCat(config->source, ": skipped the spheres of unknown link '", name, "'"));
         continue;
       }
       if (excluded.contains(l)) continue;
@@ -249,7 +272,8 @@ absl::StatusOr<SphereModel> BuildSphereModel(const Model& model, const Kinematic
     for (const auto& [name, buffer] : config->self_collision_buffer) {
       const int l = model.LinkIndex(name);
       if (l < 0) {
-        m.warnings.push_back(absl::StrCat(config->source, ": self_collision_buffer of unknown link '", name, "' ignored"));
+        m.warnings.push_back(absl::StrCat(
+            config->source, ": self_collision_buffer of unknown link '", name, "' ignored"));
         continue;
       }
       m.self_buffer[l] = buffer;
@@ -263,7 +287,8 @@ absl::StatusOr<SphereModel> BuildSphereModel(const Model& model, const Kinematic
       const LinkDescription* link = tree->FindLink(model.link_names[l]);
       if (link == nullptr || link->collisions.empty()) continue;
       auto error = [&](const absl::Status& status) {
-        return absl::Status(status.code(), absl::StrCat("BuildSphereModel: link '", link->name, "': ", status.message()));
+        return absl::Status(status.code(), absl::StrCat("BuildSphereModel: link '", link->name,
+                                                        "': ", status.message()));
       };
       if (options.fitter == SphereFitter::kGreedyCover) {
         auto fitted = geometry::FitLinkSpheres(*link, options.fit);
@@ -287,8 +312,9 @@ absl::StatusOr<SphereModel> BuildSphereModel(const Model& model, const Kinematic
           }
         }
         if (options.covering_report_samples > 0) {
-          m.fit_report[l] = geometry::EvaluateSpheres(merged, link_spheres, options.fit.collision_buffer,
-                                                      options.covering_report_samples, options.fit.seed);
+          m.fit_report[l] =
+              geometry::EvaluateSpheres(merged, link_spheres, options.fit.collision_buffer,
+                                        options.covering_report_samples, options.fit.seed);
         }
         m.fit_report[l].num_spheres = static_cast<int>(link_spheres.size());
       }
@@ -302,12 +328,13 @@ absl::StatusOr<SphereModel> BuildSphereModel(const Model& model, const Kinematic
 absl::Status AttachSpheres(SphereModel& spheres, int link, const Eigen::Isometry3d& X_LO,
                            std::span<const SphereSpec> spheres_O) {
   if (link < 0 || link >= spheres.num_links) {
-    return absl::InvalidArgumentError(absl::StrCat("AttachSpheres: link index ", link, " out of range [0, ",
-                                                   spheres.num_links, ")"));
+    return absl::InvalidArgumentError(absl::StrCat("AttachSpheres: link index ", link,
+                                                   " out of range [0, ", spheres.num_links, ")"));
   }
   for (const SphereSpec& s : spheres_O) {
     if (!(s.radius >= 0) || !std::isfinite(s.radius) || !s.p_LoS_L.allFinite()) {
-      return absl::InvalidArgumentError("AttachSpheres: sphere with a negative or non-finite radius or centre");
+      return absl::InvalidArgumentError(
+          "AttachSpheres: sphere with a negative or non-finite radius or centre");
     }
   }
   for (const SphereSpec& s : spheres_O) Append(spheres, link, {X_LO * s.p_LoS_L, s.radius});
@@ -338,12 +365,12 @@ void RemoveLinkSpheres(SphereModel& spheres, int link) {
 void ComputeSphereCenters(const SphereModel& spheres, const Data& data, double* centers_W) {
   assert(static_cast<int>(data.X_WL.size()) == spheres.num_links);
   if (spheres.num_spheres == 0) return;
-  SphereCentersKernel(data.X_WL[0].data(), spheres.link.data(), spheres.center_L.data(), spheres.num_spheres,
-                      centers_W);
+  SphereCentersKernel(data.X_WL[0].data(), spheres.link.data(), spheres.center_L.data(),
+                      spheres.num_spheres, centers_W);
 }
 
-void ComputeSphereJacobians(const Model& model, const SphereModel& spheres, const Data& data, const double* centers_W,
-                            double* J) {
+void ComputeSphereJacobians(const Model& model, const SphereModel& spheres, const Data& data,
+                            const double* centers_W, double* J) {
   const int n = model.num_dofs;
   std::fill(J, J + 3 * n * spheres.num_spheres, 0.0);
   for (int s = 0; s < spheres.num_spheres; ++s) {
@@ -354,8 +381,9 @@ void ComputeSphereJacobians(const Model& model, const SphereModel& spheres, cons
       if (d < 0) continue;
       const Eigen::Isometry3d& X_WK = data.X_WL[k];
       const Eigen::Vector3d a_W = model.dof_multiplier[k] * (X_WK.linear() * model.axis[k]);
-      const Eigen::Vector3d col =
-          model.joint_type[k] == JointType::kPrismatic ? a_W : Eigen::Vector3d(a_W.cross(c - X_WK.translation()));
+      const Eigen::Vector3d col = model.joint_type[k] == JointType::kPrismatic
+                                      ? a_W
+                                      : Eigen::Vector3d(a_W.cross(c - X_WK.translation()));
       for (int a = 0; a < 3; ++a) Js[3 * d + a] += col[a];
     }
   }
@@ -369,15 +397,15 @@ SphereWorkspace::SphereWorkspace(const Model& model, const SphereModel& spheres)
       link_wrench(6 * model.num_links, 0.0),
       jacobians(static_cast<size_t>(3) * model.num_dofs * spheres.num_spheres, 0.0) {}
 
-void UpdateSpheres(const Model& model, const SphereModel& spheres, const Eigen::Ref<const Eigen::VectorXd>& q,
-                   SphereWorkspace& ws) {
+void UpdateSpheres(const Model& model, const SphereModel& spheres,
+                   const Eigen::Ref<const Eigen::VectorXd>& q, SphereWorkspace& ws) {
   ForwardKinematics(model, ws.data, q);
   ComputeSphereCenters(spheres, ws.data, ws.centers_W.data());
 }
 
 void ComputeSphereCentersBatch(const Model& model, const SphereModel& spheres,
-                               const Eigen::Ref<const Eigen::MatrixXd>& Q, Eigen::MatrixXd& centers_W,
-                               int num_threads) {
+                               const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                               Eigen::MatrixXd& centers_W, int num_threads) {
   assert(Q.rows() == model.num_dofs);
   const int N = static_cast<int>(Q.cols());
   centers_W.resize(3 * spheres.num_spheres, N);

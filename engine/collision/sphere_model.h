@@ -91,12 +91,14 @@ struct SphereConfig {
 /// ("<source>:L: collision_spheres.panda_link0[1].center: ..."), NotFound for
 /// a referenced sphere file, which is opened through `files` (file_access.h;
 /// null = every path; a refusal is the resolver's PermissionDenied).
-absl::StatusOr<SphereConfig> ParseCuroboSphereConfig(const std::string& yaml_text, const std::string& base_dir,
+absl::StatusOr<SphereConfig> ParseCuroboSphereConfig(const std::string& yaml_text,
+                                                     const std::string& base_dir,
                                                      const std::string& source = "<string>",
                                                      const FileResolver* files = nullptr);
 /// Reads a cuRobo robot YAML file (paths relative to its folder), it and its
 /// sphere file through `files`.
-absl::StatusOr<SphereConfig> ReadCuroboSphereConfig(const std::string& path, const FileResolver* files = nullptr);
+absl::StatusOr<SphereConfig> ReadCuroboSphereConfig(const std::string& path,
+                                                    const FileResolver* files = nullptr);
 
 /// Where a link's spheres came from.
 enum class SphereSource : std::uint8_t { kNone, kConfig, kFitted, kAttached };
@@ -104,20 +106,20 @@ enum class SphereSource : std::uint8_t { kNone, kConfig, kFitted, kAttached };
 /// Flat sphere arrays bound to a Model. Spheres are sorted by link:
 /// link_begin[l] .. link_begin[l + 1] are the spheres of link l.
 struct SphereModel {
-  int num_links = 0;    // = model.num_links of the bound Model
-  int num_spheres = 0;  // S
-  std::vector<int> link;             // S, link index in the Model
-  std::vector<double> center_L;      // 3S, p_LoS_L (m), x y z per sphere
-  std::vector<double> radius;        // S, effective radius r (m), buffer included
-  std::vector<int> link_begin;       // num_links + 1
-  std::vector<double> self_buffer;   // num_links, self_collision_buffer (m)
-  std::vector<SphereSource> source;  // num_links
+  int num_links = 0;                    // = model.num_links of the bound Model
+  int num_spheres = 0;                  // S
+  std::vector<int> link;                // S, link index in the Model
+  std::vector<double> center_L;         // 3S, p_LoS_L (m), x y z per sphere
+  std::vector<double> radius;           // S, effective radius r (m), buffer included
+  std::vector<int> link_begin;          // num_links + 1
+  std::vector<double> self_buffer;      // num_links, self_collision_buffer (m)
+  std::vector<SphereSource> source;     // num_links
   std::vector<std::string> link_names;  // num_links, copied from the Model
   /// num_links; for fitted links the fitter's report (coverage of surface
   /// samples within SphereModelOptions::fit.collision_buffer, max gap,
   /// overshoot), default (num_spheres 0) for the others.
   std::vector<geometry::SphereFitReport> fit_report;
-  std::vector<std::string> warnings;    // config links not in the model, ...
+  std::vector<std::string> warnings;  // config links not in the model, ...
 
   int num_link_spheres(int l) const { return link_begin[l + 1] - link_begin[l]; }
   double max_radius() const;
@@ -156,7 +158,8 @@ struct SphereModelOptions {
 /// missing meshes) naming the link. O(links + spheres) plus the fits
 /// (kGreedyCover: ~0.1–0.5 s per link; kCovering: milliseconds).
 absl::StatusOr<SphereModel> BuildSphereModel(const Model& model, const KinematicTree* tree,
-                                             const SphereConfig* config, const SphereModelOptions& options = {});
+                                             const SphereConfig* config,
+                                             const SphereModelOptions& options = {});
 
 /// Adds spheres given in an object frame O (p_OoS_O) to link `link`, which
 /// holds O at X_LO (an attached rigid object; cuRobo's attached_object).
@@ -172,12 +175,14 @@ void RemoveLinkSpheres(SphereModel& spheres, int link);
 // Evaluation. Link poses are read as Eigen::Isometry3d storage: 16 doubles
 // per link, the column-major 4×4 matrix [R p; 0 1] (Data::X_WL[0].data()).
 
-static_assert(sizeof(Eigen::Isometry3d) == 16 * sizeof(double), "Isometry3d must be a plain 4x4 matrix");
+static_assert(sizeof(Eigen::Isometry3d) == 16 * sizeof(double),
+              "Isometry3d must be a plain 4x4 matrix");
 
 /// p_WoS_W = R_WL p_LoS_L + p_WoL_W for s < S. X_WL: 16 doubles per link as
 /// above; centers_W: 3S. O(S), no allocation.
-AUTOMOMA_HOST_DEVICE inline void SphereCentersKernel(const double* X_WL, const int* link, const double* center_L,
-                                                     int num_spheres, double* centers_W) {
+AUTOMOMA_HOST_DEVICE inline void SphereCentersKernel(const double* X_WL, const int* link,
+                                                     const double* center_L, int num_spheres,
+                                                     double* centers_W) {
   for (int s = 0; s < num_spheres; ++s) {
     const double* X = X_WL + 16 * link[s];
     const double* p = center_L + 3 * s;
@@ -214,14 +219,14 @@ struct SphereWorkspace {
 
 /// ForwardKinematics(q) then ComputeSphereCenters into ws.centers_W.
 /// q: model.num_dofs (assert). O(links + S), no allocation.
-void UpdateSpheres(const Model& model, const SphereModel& spheres, const Eigen::Ref<const Eigen::VectorXd>& q,
-                   SphereWorkspace& ws);
+void UpdateSpheres(const Model& model, const SphereModel& spheres,
+                   const Eigen::Ref<const Eigen::VectorXd>& q, SphereWorkspace& ws);
 
 /// Batch: column k of Q (num_dofs × N) gives column k of centers_W (3S × N,
 /// resized here once). Threads over columns (one Data per thread); results
 /// do not depend on num_threads. O(N · (links + S)).
 void ComputeSphereCentersBatch(const Model& model, const SphereModel& spheres,
-                               const Eigen::Ref<const Eigen::MatrixXd>& Q, Eigen::MatrixXd& centers_W,
-                               int num_threads = 1);
+                               const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                               Eigen::MatrixXd& centers_W, int num_threads = 1);
 
 }  // namespace automoma::collision

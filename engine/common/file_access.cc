@@ -25,12 +25,14 @@ bool IsInside(const fs::path& path, const fs::path& root) {
 }
 
 absl::Status CannotRead(std::string_view what, const fs::path& path, int error) {
-  return absl::NotFoundError(absl::StrCat("cannot read ", Sv(what), " '", path.string(), "': ", std::strerror(error)));
+  return absl::NotFoundError(
+      absl::StrCat("cannot read ", Sv(what), " '", path.string(), "': ", std::strerror(error)));
 }
 
 }  // namespace
 
-absl::StatusOr<fs::path> AllowAllFileResolver::Resolve(const fs::path& path, std::string_view what) const {
+absl::StatusOr<fs::path> AllowAllFileResolver::Resolve(const fs::path& path,
+                                                       std::string_view what) const {
   if (path.empty()) return absl::InvalidArgumentError(absl::StrCat("empty ", Sv(what), " path"));
   return path;
 }
@@ -48,11 +50,12 @@ RootedFileResolver::RootedFileResolver(std::vector<std::string> roots) {
   }
 }
 
-absl::StatusOr<fs::path> RootedFileResolver::Resolve(const fs::path& path, std::string_view what) const {
+absl::StatusOr<fs::path> RootedFileResolver::Resolve(const fs::path& path,
+                                                     std::string_view what) const {
   if (path.empty()) return absl::InvalidArgumentError(absl::StrCat("empty ", Sv(what), " path"));
   if (roots_.empty()) {
-    return absl::PermissionDeniedError(
-        absl::StrCat(Sv(what), " '", path.string(), "' refused: no allowed asset roots are configured"));
+    return absl::PermissionDeniedError(absl::StrCat(
+        Sv(what), " '", path.string(), "' refused: no allowed asset roots are configured"));
   }
   std::error_code ec;
   // weakly_canonical follows the symlinks of the existing prefix and folds
@@ -66,7 +69,8 @@ absl::StatusOr<fs::path> RootedFileResolver::Resolve(const fs::path& path, std::
   bool inside = false;
   for (const fs::path& root : roots_) inside = inside || IsInside(resolved, root);
   if (!inside) {
-    return absl::PermissionDeniedError(absl::StrCat(Sv(what), " '", path.string(), "' resolves to '", resolved.string(),
+    return absl::PermissionDeniedError(absl::StrCat(Sv(what), " '", path.string(),
+                                                    "' resolves to '", resolved.string(),
                                                     "', outside the allowed asset roots"));
   }
   if (!fs::exists(resolved, ec)) {
@@ -75,23 +79,27 @@ absl::StatusOr<fs::path> RootedFileResolver::Resolve(const fs::path& path, std::
   return resolved;
 }
 
-absl::StatusOr<fs::path> ResolveFile(const FileResolver* files, const fs::path& path, std::string_view what) {
+absl::StatusOr<fs::path> ResolveFile(const FileResolver* files, const fs::path& path,
+                                     std::string_view what) {
   if (files == nullptr) return path;
   return files->Resolve(path, what);
 }
 
-absl::StatusOr<std::string> ReadFile(const fs::path& path, std::string_view what, const FileResolver* files) {
+absl::StatusOr<std::string> ReadFile(const fs::path& path, std::string_view what,
+                                     const FileResolver* files) {
   absl::StatusOr<fs::path> resolved = ResolveFile(files, path, what);
   if (!resolved.ok()) return resolved.status();
   std::error_code ec;
   // fopen() of a directory succeeds on Linux; say what is wrong instead.
   if (fs::is_directory(*resolved, ec)) return CannotRead(what, *resolved, EISDIR);
   errno = 0;
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(resolved->c_str(), "rb"), &std::fclose);
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(resolved->c_str(), "rb"),
+                                                       &std::fclose);
   if (!file) return CannotRead(what, *resolved, errno != 0 ? errno : ENOENT);
   std::string text;
   char buffer[1 << 16];
-  for (size_t n; (n = std::fread(buffer, 1, sizeof(buffer), file.get())) > 0;) text.append(buffer, n);
+  for (size_t n; (n = std::fread(buffer, 1, sizeof(buffer), file.get())) > 0;)
+    text.append(buffer, n);
   if (std::ferror(file.get())) return CannotRead(what, *resolved, errno != 0 ? errno : EIO);
   return text;
 }

@@ -63,7 +63,8 @@ class RootedFileResolver final : public FileResolver {
 };
 
 /// `files->Resolve(path, what)`, or `path` unchanged when `files` is null.
-absl::StatusOr<std::filesystem::path> ResolveFile(const FileResolver* files, const std::filesystem::path& path,
+absl::StatusOr<std::filesystem::path> ResolveFile(const FileResolver* files,
+                                                  const std::filesystem::path& path,
                                                   std::string_view what);
 
 /// The whole file, after resolving `path` through `files` (null: allow all).

@@ -9,9 +9,9 @@
 #define AUTOMOMA_STATUS_CONCAT_(a, b) AUTOMOMA_STATUS_CONCAT_INNER_(a, b)
 
 /// Evaluates `expr` (an absl::Status); returns it from the caller if not OK.
-#define AUTOMOMA_RETURN_IF_ERROR(expr)                 \
-  do {                                                 \
-    const ::absl::Status automoma_status_ = (expr);    \
+#define AUTOMOMA_RETURN_IF_ERROR(expr)                   \
+  do {                                                   \
+    const ::absl::Status automoma_status_ = (expr);      \
     if (!automoma_status_.ok()) return automoma_status_; \
   } while (0)
 

@@ -39,8 +39,9 @@ struct StopCondition {
   /// zero or negative stops at once.
   [[nodiscard]] StopCondition WithBudget(double seconds) const {
     if (!std::isfinite(seconds)) return *this;
-    const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-                                        std::clamp(seconds, -1e9, 1e9)));  // clamp: no overflow of the tick count
+    const auto end = Clock::now() +
+                     std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                         std::clamp(seconds, -1e9, 1e9)));  // clamp: no overflow of the tick count
     return WithDeadline(end);
   }
 
@@ -73,7 +74,9 @@ struct StopCondition {
     if (!s.callback) {
       s.callback = std::move(also);
     } else {
-      s.callback = [previous = std::move(s.callback), also = std::move(also)] { return also() || previous(); };
+      s.callback = [previous = std::move(s.callback), also = std::move(also)] {
+        return also() || previous();
+      };
     }
     return s;
   }
@@ -109,7 +112,8 @@ class StopPoller {
 
   bool ShouldStop() {
     if (latch_->load(std::memory_order_relaxed) != 0) return true;
-    if (stop_.flag != nullptr && stop_.flag->load(std::memory_order_relaxed)) return Latch(StopReason::kCancelled);
+    if (stop_.flag != nullptr && stop_.flag->load(std::memory_order_relaxed))
+      return Latch(StopReason::kCancelled);
     const unsigned c = counter_++;
     if ((c & 7u) == 0 && stop_.Expired()) return Latch(StopReason::kTimedOut);
     if ((c & 63u) == 0 && stop_.callback && stop_.callback()) return Latch(StopReason::kCancelled);

@@ -15,7 +15,9 @@ absl::string_view Sv(std::string_view s) { return absl::string_view(s.data(), s.
 
 // Absent keys of a const map are "zombie" nodes whose type queries throw;
 // these treat them as "not that type".
-bool Is(const YAML::Node& node, YAML::NodeType::value type) { return node.IsDefined() && node.Type() == type; }
+bool Is(const YAML::Node& node, YAML::NodeType::value type) {
+  return node.IsDefined() && node.Type() == type;
+}
 bool IsScalar(const YAML::Node& node) { return Is(node, YAML::NodeType::Scalar); }
 bool IsSequence(const YAML::Node& node) { return Is(node, YAML::NodeType::Sequence); }
 bool IsMap(const YAML::Node& node) { return Is(node, YAML::NodeType::Map); }
@@ -26,7 +28,8 @@ absl::StatusOr<YAML::Node> ParseYamlText(std::string_view text, std::string_view
   try {
     return YAML::Load(std::string(text));
   } catch (const YAML::Exception& e) {
-    return absl::InvalidArgumentError(absl::StrCat(Sv(source), ":", e.mark.line + 1, ": malformed YAML: ", e.msg));
+    return absl::InvalidArgumentError(
+        absl::StrCat(Sv(source), ":", e.mark.line + 1, ": malformed YAML: ", e.msg));
   }
 }
 
@@ -52,14 +55,17 @@ std::string YamlReader::Where(const YAML::Node& node) const {
   return line > 0 ? absl::StrCat(source_, ":", line) : source_;
 }
 
-absl::Status YamlReader::Error(const YAML::Node& node, std::string_view key, std::string_view problem) const {
-  return absl::InvalidArgumentError(absl::StrCat(Where(node), ": ", Sv(key), key.empty() ? "" : ": ", Sv(problem)));
+absl::Status YamlReader::Error(const YAML::Node& node, std::string_view key,
+                               std::string_view problem) const {
+  return absl::InvalidArgumentError(
+      absl::StrCat(Where(node), ": ", Sv(key), key.empty() ? "" : ": ", Sv(problem)));
 }
 
-absl::Status YamlReader::Annotate(const YAML::Node& node, std::string_view key, const absl::Status& status) const {
+absl::Status YamlReader::Annotate(const YAML::Node& node, std::string_view key,
+                                  const absl::Status& status) const {
   if (status.ok()) return status;
-  return absl::Status(status.code(),
-                      absl::StrCat(Where(node), ": ", Sv(key), key.empty() ? "" : ": ", status.message()));
+  return absl::Status(status.code(), absl::StrCat(Where(node), ": ", Sv(key),
+                                                  key.empty() ? "" : ": ", status.message()));
 }
 
 absl::Status YamlReader::CheckMap(const YAML::Node& node, std::string_view key) const {
@@ -76,7 +82,9 @@ absl::Status YamlReader::CheckKeys(const YAML::Node& map, std::string_view key,
   for (const auto& kv : map) {
     const std::string name = IsScalar(kv.first) ? kv.first.Scalar() : "?";
     if (!allowed.contains(name)) {
-      return Error(kv.first, key, absl::StrCat("unknown key '", name, "' (known: ", absl::StrJoin(allowed, ", "), ")"));
+      return Error(
+          kv.first, key,
+          absl::StrCat("unknown key '", name, "' (known: ", absl::StrJoin(allowed, ", "), ")"));
     }
   }
   return absl::OkStatus();
@@ -99,8 +107,10 @@ absl::StatusOr<std::string> YamlReader::String(const YAML::Node& node, std::stri
   return node.Scalar();
 }
 
-absl::StatusOr<std::string> YamlReader::NonEmptyString(const YAML::Node& node, std::string_view key) const {
-  if (!IsScalar(node) || node.Scalar().empty()) return Error(node, key, "expected a non-empty string");
+absl::StatusOr<std::string> YamlReader::NonEmptyString(const YAML::Node& node,
+                                                       std::string_view key) const {
+  if (!IsScalar(node) || node.Scalar().empty())
+    return Error(node, key, "expected a non-empty string");
   return node.Scalar();
 }
 
@@ -122,7 +132,9 @@ absl::StatusOr<double> YamlReader::Positive(const YAML::Node& node, std::string_
 absl::StatusOr<int> YamlReader::Int(const YAML::Node& node, std::string_view key) const {
   int v = 0;
   if (!IsScalar(node) || !absl::SimpleAtoi(node.Scalar(), &v)) {
-    return Error(node, key, absl::StrCat("expected an integer, got '", IsScalar(node) ? node.Scalar() : "", "'"));
+    return Error(
+        node, key,
+        absl::StrCat("expected an integer, got '", IsScalar(node) ? node.Scalar() : "", "'"));
   }
   return v;
 }
@@ -130,7 +142,9 @@ absl::StatusOr<int> YamlReader::Int(const YAML::Node& node, std::string_view key
 absl::StatusOr<int> YamlReader::PositiveInt(const YAML::Node& node, std::string_view key) const {
   int v = 0;
   if (!IsScalar(node) || !absl::SimpleAtoi(node.Scalar(), &v) || v < 1) {
-    return Error(node, key, absl::StrCat("must be an integer >= 1, got '", IsScalar(node) ? node.Scalar() : "", "'"));
+    return Error(
+        node, key,
+        absl::StrCat("must be an integer >= 1, got '", IsScalar(node) ? node.Scalar() : "", "'"));
   }
   return v;
 }
@@ -139,12 +153,14 @@ absl::StatusOr<uint64_t> YamlReader::Uint64(const YAML::Node& node, std::string_
   uint64_t v = 0;
   if (!IsScalar(node) || !absl::SimpleAtoi(node.Scalar(), &v)) {
     return Error(node, key,
-                 absl::StrCat("expected an unsigned 64-bit integer, got '", IsScalar(node) ? node.Scalar() : "", "'"));
+                 absl::StrCat("expected an unsigned 64-bit integer, got '",
+                              IsScalar(node) ? node.Scalar() : "", "'"));
   }
   return v;
 }
 
-absl::StatusOr<bool> YamlReader::Bool(const YAML::Node& node, std::string_view key, bool yaml11_spellings) const {
+absl::StatusOr<bool> YamlReader::Bool(const YAML::Node& node, std::string_view key,
+                                      bool yaml11_spellings) const {
   if (IsScalar(node)) {
     if (node.Scalar() == "true" || node.Scalar() == "false") return node.Scalar() == "true";
     bool v = false;
@@ -153,7 +169,8 @@ absl::StatusOr<bool> YamlReader::Bool(const YAML::Node& node, std::string_view k
   return Error(node, key, "expected true or false");
 }
 
-absl::StatusOr<std::vector<double>> YamlReader::Doubles(const YAML::Node& node, std::string_view key, int size) const {
+absl::StatusOr<std::vector<double>> YamlReader::Doubles(const YAML::Node& node,
+                                                        std::string_view key, int size) const {
   if (!IsSequence(node)) return Error(node, key, "expected a list of numbers");
   if (size >= 0 && static_cast<int>(node.size()) != size) {
     return Error(node, key, absl::StrCat("expected ", size, " numbers, found ", node.size()));
@@ -167,12 +184,14 @@ absl::StatusOr<std::vector<double>> YamlReader::Doubles(const YAML::Node& node, 
   return out;
 }
 
-absl::StatusOr<Eigen::Vector3d> YamlReader::Vector3(const YAML::Node& node, std::string_view key) const {
+absl::StatusOr<Eigen::Vector3d> YamlReader::Vector3(const YAML::Node& node,
+                                                    std::string_view key) const {
   AUTOMOMA_ASSIGN_OR_RETURN(const std::vector<double> v, Doubles(node, key, 3));
   return Eigen::Vector3d(v[0], v[1], v[2]);
 }
 
-absl::StatusOr<std::pair<double, double>> YamlReader::Range(const YAML::Node& node, std::string_view key) const {
+absl::StatusOr<std::pair<double, double>> YamlReader::Range(const YAML::Node& node,
+                                                            std::string_view key) const {
   AUTOMOMA_ASSIGN_OR_RETURN(const std::vector<double> v, Doubles(node, key, 2));
   if (v[0] > v[1]) return Error(node, key, absl::StrCat("lower ", v[0], " > upper ", v[1]));
   return std::make_pair(v[0], v[1]);
@@ -190,7 +209,8 @@ absl::StatusOr<std::map<std::string, double>> YamlReader::DoubleMap(const YAML::
   return out;
 }
 
-absl::StatusOr<Eigen::Isometry3d> YamlReader::XyzRpyPose(const YAML::Node& map, std::string_view key) const {
+absl::StatusOr<Eigen::Isometry3d> YamlReader::XyzRpyPose(const YAML::Node& map,
+                                                         std::string_view key) const {
   Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), rpy = Eigen::Vector3d::Zero();
   if (IsMap(map) && map["xyz"]) {
     AUTOMOMA_ASSIGN_OR_RETURN(xyz, Vector3(map["xyz"], Join(key, "xyz")));
@@ -199,10 +219,10 @@ absl::StatusOr<Eigen::Isometry3d> YamlReader::XyzRpyPose(const YAML::Node& map, 
     AUTOMOMA_ASSIGN_OR_RETURN(rpy, Vector3(map["rpy"], Join(key, "rpy")));
   }
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() =
-      (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-       Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-          .toRotationMatrix();
+  X.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
   X.translation() = xyz;
   return X;
 }

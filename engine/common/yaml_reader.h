@@ -55,7 +55,8 @@ class YamlReader {
   absl::Status Error(const YAML::Node& node, std::string_view key, std::string_view problem) const;
   /// `status` (same code) with its message prefixed by "<source>:<line>: <key>: ",
   /// for errors of files a value names (a referenced URDF, mesh, ...).
-  absl::Status Annotate(const YAML::Node& node, std::string_view key, const absl::Status& status) const;
+  absl::Status Annotate(const YAML::Node& node, std::string_view key,
+                        const absl::Status& status) const;
 
   // ---- Structure ----------------------------------------------------------
 
@@ -65,10 +66,12 @@ class YamlReader {
   absl::Status CheckSequence(const YAML::Node& node, std::string_view key) const;
   /// CheckMap, and every key of `map` is in `allowed`; else, at the key's line,
   /// "unknown key 'K' (known: a, b, ...)".
-  absl::Status CheckKeys(const YAML::Node& map, std::string_view key, const std::set<std::string>& allowed) const;
+  absl::Status CheckKeys(const YAML::Node& map, std::string_view key,
+                         const std::set<std::string>& allowed) const;
   /// map[name]; "missing required key '<name>'" at the map's line when absent.
   /// `key` is the map's own path ("" for the root).
-  absl::StatusOr<YAML::Node> Required(const YAML::Node& map, std::string_view key, const std::string& name) const;
+  absl::StatusOr<YAML::Node> Required(const YAML::Node& map, std::string_view key,
+                                      const std::string& name) const;
   /// `key` + "." + `name`, or `name` when key is empty.
   static std::string Join(std::string_view key, std::string_view name);
 
@@ -91,20 +94,24 @@ class YamlReader {
   absl::StatusOr<uint64_t> Uint64(const YAML::Node& node, std::string_view key) const;
   /// The literals true / false; with `yaml11_spellings` also yaml-cpp's
   /// y/yes/on/n/no/off forms. Else "expected true or false".
-  absl::StatusOr<bool> Bool(const YAML::Node& node, std::string_view key, bool yaml11_spellings = false) const;
+  absl::StatusOr<bool> Bool(const YAML::Node& node, std::string_view key,
+                            bool yaml11_spellings = false) const;
 
   // ---- Lists, maps, poses ---------------------------------------------------
 
   /// A list of finite numbers, of `size` entries when size >= 0; else
   /// "expected a list of numbers" / "expected N numbers, found M" / Double's.
-  absl::StatusOr<std::vector<double>> Doubles(const YAML::Node& node, std::string_view key, int size = -1) const;
+  absl::StatusOr<std::vector<double>> Doubles(const YAML::Node& node, std::string_view key,
+                                              int size = -1) const;
   /// Doubles(node, key, 3).
   absl::StatusOr<Eigen::Vector3d> Vector3(const YAML::Node& node, std::string_view key) const;
   /// [lower, upper] with lower <= upper; else Doubles' errors or "lower L > upper U".
-  absl::StatusOr<std::pair<double, double>> Range(const YAML::Node& node, std::string_view key) const;
+  absl::StatusOr<std::pair<double, double>> Range(const YAML::Node& node,
+                                                  std::string_view key) const;
   /// {name: number, ...} (null = empty); else "expected a map of name to number"
   /// or Double's error at "<key>.<name>".
-  absl::StatusOr<std::map<std::string, double>> DoubleMap(const YAML::Node& node, std::string_view key) const;
+  absl::StatusOr<std::map<std::string, double>> DoubleMap(const YAML::Node& node,
+                                                          std::string_view key) const;
   /// The optional `xyz` (m) and `rpy` (rad, URDF R = Rz(y) Ry(p) Rx(r)) of
   /// `map` as a pose; absent entries are 0. Errors as Vector3 at "<key>.xyz" / "<key>.rpy".
   absl::StatusOr<Eigen::Isometry3d> XyzRpyPose(const YAML::Node& map, std::string_view key) const;

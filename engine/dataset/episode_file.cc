@@ -26,7 +26,8 @@ void WriteStringAttr(H5::H5Object& obj, const char* name, const std::string& val
   attr.write(VarString(), &c);
 }
 
-void WriteStringListAttr(H5::H5Object& obj, const char* name, const std::vector<std::string>& values) {
+void WriteStringListAttr(H5::H5Object& obj, const char* name,
+                         const std::vector<std::string>& values) {
   const hsize_t n = values.size();
   H5::Attribute attr = obj.createAttribute(name, VarString(), H5::DataSpace(1, &n));
   std::vector<const char*> ptrs;
@@ -84,7 +85,8 @@ std::vector<std::string> ReadStringListAttr(const H5::H5Object& obj, const char*
   std::vector<char*> ptrs(n);
   if (n > 0) attr.read(VarString(), ptrs.data());
   std::vector<std::string> out(ptrs.begin(), ptrs.end());
-  if (n > 0) H5Dvlen_reclaim(VarString().getId(), attr.getSpace().getId(), H5P_DEFAULT, ptrs.data());
+  if (n > 0)
+    H5Dvlen_reclaim(VarString().getId(), attr.getSpace().getId(), H5P_DEFAULT, ptrs.data());
   return out;
 }
 
@@ -111,7 +113,8 @@ absl::Status CheckRecord(const EpisodeRecord& e, size_t index) {
   };
   if (T < 1) return fail("no samples");
   if (e.joint_pos.cols() != static_cast<Eigen::Index>(e.joint_names.size())) {
-    return fail(absl::StrCat("joint_pos has ", e.joint_pos.cols(), " columns for ", e.joint_names.size(), " names"));
+    return fail(absl::StrCat("joint_pos has ", e.joint_pos.cols(), " columns for ",
+                             e.joint_names.size(), " names"));
   }
   if (e.object_joint_pos.cols() != static_cast<Eigen::Index>(e.object_joint_names.size())) {
     return fail("object_joint_pos columns differ from object_joint_names");
@@ -128,15 +131,17 @@ absl::Status CheckRecord(const EpisodeRecord& e, size_t index) {
                 {"joint_pos", &e.joint_pos, e.joint_pos.cols()}};
   for (const auto& c : checks) {
     if (c.m->rows() != T || c.m->cols() != c.cols) {
-      return fail(absl::StrCat(c.name, " is ", c.m->rows(), "×", c.m->cols(), ", expected ", T, "×", c.cols));
+      return fail(absl::StrCat(c.name, " is ", c.m->rows(), "×", c.m->cols(), ", expected ", T, "×",
+                               c.cols));
     }
     if (!c.m->allFinite()) return fail(absl::StrCat(c.name, " has non-finite values"));
   }
-  if (e.timestamps.size() != T || !e.timestamps.allFinite()) return fail("timestamps must have T finite values");
-  if (e.object_pose.size() > 0 && (e.object_pose.rows() != T || e.object_pose.cols() != 7 ||
-                                   !e.object_pose.allFinite())) {
-    return fail(absl::StrCat("object_pose is ", e.object_pose.rows(), "×", e.object_pose.cols(), ", expected ", T,
-                             "×7 finite"));
+  if (e.timestamps.size() != T || !e.timestamps.allFinite())
+    return fail("timestamps must have T finite values");
+  if (e.object_pose.size() > 0 &&
+      (e.object_pose.rows() != T || e.object_pose.cols() != 7 || !e.object_pose.allFinite())) {
+    return fail(absl::StrCat("object_pose is ", e.object_pose.rows(), "×", e.object_pose.cols(),
+                             ", expected ", T, "×7 finite"));
   }
   if ((e.goal_object_pose.size() != 0 && e.goal_object_pose.size() != 7) ||
       e.start_object_pose.size() != e.goal_object_pose.size()) {
@@ -146,7 +151,8 @@ absl::Status CheckRecord(const EpisodeRecord& e, size_t index) {
     return fail("grasp_names and grasp_ids differ in length");
   }
   if ((e.grasp_switch_index >= 0) != (e.transition_begin_index >= 0) ||
-      (e.grasp_switch_index >= 0 && !(e.transition_begin_index < e.grasp_switch_index && e.grasp_switch_index < T))) {
+      (e.grasp_switch_index >= 0 &&
+       !(e.transition_begin_index < e.grasp_switch_index && e.grasp_switch_index < T))) {
     return fail(absl::StrCat("transition [", e.transition_begin_index, ", ", e.grasp_switch_index,
                              "] is not inside the ", T, " samples"));
   }
@@ -166,7 +172,8 @@ absl::Status FsyncPath(const std::string& path, bool directory) {
 
 absl::Status WriteEpisodeFile(const std::string& path, const DatasetFileInfo& info,
                               const std::vector<EpisodeRecord>& episodes) {
-  for (size_t i = 0; i < episodes.size(); ++i) AUTOMOMA_RETURN_IF_ERROR(CheckRecord(episodes[i], i));
+  for (size_t i = 0; i < episodes.size(); ++i)
+    AUTOMOMA_RETURN_IF_ERROR(CheckRecord(episodes[i], i));
   const std::string tmp = absl::StrCat(path, ".tmp-", ::getpid());
   H5::Exception::dontPrint();
   try {
@@ -176,7 +183,8 @@ absl::Status WriteEpisodeFile(const std::string& path, const DatasetFileInfo& in
     WriteStringAttr(data, "robot", info.robot);
     WriteStringAttr(data, "software_version", info.software_version);
     WriteStringAttr(data, "env_args", info.env_args_json);
-    WriteScalarAttr(data, "num_demos", H5::PredType::NATIVE_INT64, static_cast<int64_t>(episodes.size()));
+    WriteScalarAttr(data, "num_demos", H5::PredType::NATIVE_INT64,
+                    static_cast<int64_t>(episodes.size()));
     for (size_t i = 0; i < episodes.size(); ++i) {
       const EpisodeRecord& e = episodes[i];
       H5::Group demo = data.createGroup(absl::StrCat("demo_", i));
@@ -186,22 +194,30 @@ absl::Status WriteEpisodeFile(const std::string& path, const DatasetFileInfo& in
       WriteIntListAttr(demo, "grasp_ids", e.grasp_ids);
       WriteStringListAttr(demo, "grasp_names", e.grasp_names);
       WriteScalarAttr(demo, "grasp_switch_index", H5::PredType::NATIVE_INT, e.grasp_switch_index);
-      WriteScalarAttr(demo, "transition_begin_index", H5::PredType::NATIVE_INT, e.transition_begin_index);
+      WriteScalarAttr(demo, "transition_begin_index", H5::PredType::NATIVE_INT,
+                      e.transition_begin_index);
       WriteScalarAttr(demo, "seed", H5::PredType::NATIVE_UINT64, e.seed);
-      WriteScalarAttr(demo, "max_position_drift", H5::PredType::NATIVE_DOUBLE, e.max_position_drift);
-      WriteScalarAttr(demo, "max_rotation_drift", H5::PredType::NATIVE_DOUBLE, e.max_rotation_drift);
-      WriteScalarAttr(demo, "max_grasp_position_drift", H5::PredType::NATIVE_DOUBLE, e.max_grasp_position_drift);
-      WriteScalarAttr(demo, "max_grasp_rotation_drift", H5::PredType::NATIVE_DOUBLE, e.max_grasp_rotation_drift);
+      WriteScalarAttr(demo, "max_position_drift", H5::PredType::NATIVE_DOUBLE,
+                      e.max_position_drift);
+      WriteScalarAttr(demo, "max_rotation_drift", H5::PredType::NATIVE_DOUBLE,
+                      e.max_rotation_drift);
+      WriteScalarAttr(demo, "max_grasp_position_drift", H5::PredType::NATIVE_DOUBLE,
+                      e.max_grasp_position_drift);
+      WriteScalarAttr(demo, "max_grasp_rotation_drift", H5::PredType::NATIVE_DOUBLE,
+                      e.max_grasp_rotation_drift);
       WriteScalarAttr(demo, "planning_time_s", H5::PredType::NATIVE_DOUBLE, e.planning_time_s);
-      WriteScalarAttr(demo, "num_samples", H5::PredType::NATIVE_INT64, static_cast<int64_t>(e.joint_pos.rows()));
+      WriteScalarAttr(demo, "num_samples", H5::PredType::NATIVE_INT64,
+                      static_cast<int64_t>(e.joint_pos.rows()));
       WriteStringListAttr(demo, "joint_names", e.joint_names);
       WriteStringListAttr(demo, "object_joint_names", e.object_joint_names);
       WriteStringAttr(demo, "task_kind", e.task_kind);
       if (!e.goal_object_pose.empty()) {
         WriteDoubleListAttr(demo, "goal_object_pose", e.goal_object_pose);
         WriteDoubleListAttr(demo, "start_object_pose", e.start_object_pose);
-        WriteScalarAttr(demo, "goal_position_error", H5::PredType::NATIVE_DOUBLE, e.goal_position_error);
-        WriteScalarAttr(demo, "goal_rotation_error", H5::PredType::NATIVE_DOUBLE, e.goal_rotation_error);
+        WriteScalarAttr(demo, "goal_position_error", H5::PredType::NATIVE_DOUBLE,
+                        e.goal_position_error);
+        WriteScalarAttr(demo, "goal_rotation_error", H5::PredType::NATIVE_DOUBLE,
+                        e.goal_rotation_error);
       }
       H5::Group obs = demo.createGroup("obs");
       WriteMatrix(obs, "joint_pos", e.joint_pos);
@@ -227,14 +243,18 @@ absl::Status WriteEpisodeFile(const std::string& path, const DatasetFileInfo& in
   fs::rename(tmp, path, ec);
   if (ec) {
     std::remove(tmp.c_str());
-    return absl::InternalError(absl::StrCat("cannot rename '", tmp, "' to '", path, "': ", ec.message()));
+    return absl::InternalError(
+        absl::StrCat("cannot rename '", tmp, "' to '", path, "': ", ec.message()));
   }
-  const std::string dir = fs::path(path).parent_path().empty() ? "." : fs::path(path).parent_path().string();
+  const std::string dir =
+      fs::path(path).parent_path().empty() ? "." : fs::path(path).parent_path().string();
   return FsyncPath(dir, true);
 }
 
-absl::StatusOr<std::vector<EpisodeRecord>> ReadEpisodeFile(const std::string& path, DatasetFileInfo* info) {
-  if (!fs::exists(path)) return absl::NotFoundError(absl::StrCat("dataset file '", path, "' does not exist"));
+absl::StatusOr<std::vector<EpisodeRecord>> ReadEpisodeFile(const std::string& path,
+                                                           DatasetFileInfo* info) {
+  if (!fs::exists(path))
+    return absl::NotFoundError(absl::StrCat("dataset file '", path, "' does not exist"));
   H5::Exception::dontPrint();
   std::vector<EpisodeRecord> episodes;
   try {
@@ -259,28 +279,36 @@ absl::StatusOr<std::vector<EpisodeRecord>> ReadEpisodeFile(const std::string& pa
         if (!e.grasp_ids.empty()) attr.read(H5::PredType::NATIVE_INT, e.grasp_ids.data());
       }
       if (demo.attrExists("grasp_names")) e.grasp_names = ReadStringListAttr(demo, "grasp_names");
-      e.grasp_switch_index = ReadScalarAttr<int>(demo, "grasp_switch_index", H5::PredType::NATIVE_INT);
+      e.grasp_switch_index =
+          ReadScalarAttr<int>(demo, "grasp_switch_index", H5::PredType::NATIVE_INT);
       if (demo.attrExists("transition_begin_index")) {
-        e.transition_begin_index = ReadScalarAttr<int>(demo, "transition_begin_index", H5::PredType::NATIVE_INT);
+        e.transition_begin_index =
+            ReadScalarAttr<int>(demo, "transition_begin_index", H5::PredType::NATIVE_INT);
       }
       e.seed = ReadScalarAttr<uint64_t>(demo, "seed", H5::PredType::NATIVE_UINT64);
-      e.max_position_drift = ReadScalarAttr<double>(demo, "max_position_drift", H5::PredType::NATIVE_DOUBLE);
-      e.max_rotation_drift = ReadScalarAttr<double>(demo, "max_rotation_drift", H5::PredType::NATIVE_DOUBLE);
-      if (demo.attrExists("max_grasp_position_drift")) {  // absent in files written before it existed
+      e.max_position_drift =
+          ReadScalarAttr<double>(demo, "max_position_drift", H5::PredType::NATIVE_DOUBLE);
+      e.max_rotation_drift =
+          ReadScalarAttr<double>(demo, "max_rotation_drift", H5::PredType::NATIVE_DOUBLE);
+      if (demo.attrExists(
+              "max_grasp_position_drift")) {  // absent in files written before it existed
         e.max_grasp_position_drift =
             ReadScalarAttr<double>(demo, "max_grasp_position_drift", H5::PredType::NATIVE_DOUBLE);
         e.max_grasp_rotation_drift =
             ReadScalarAttr<double>(demo, "max_grasp_rotation_drift", H5::PredType::NATIVE_DOUBLE);
       }
-      e.planning_time_s = ReadScalarAttr<double>(demo, "planning_time_s", H5::PredType::NATIVE_DOUBLE);
+      e.planning_time_s =
+          ReadScalarAttr<double>(demo, "planning_time_s", H5::PredType::NATIVE_DOUBLE);
       e.joint_names = ReadStringListAttr(demo, "joint_names");
       e.object_joint_names = ReadStringListAttr(demo, "object_joint_names");
       if (demo.attrExists("task_kind")) e.task_kind = ReadStringAttr(demo, "task_kind");
       if (demo.attrExists("goal_object_pose")) {
         e.goal_object_pose = ReadDoubleListAttr(demo, "goal_object_pose");
         e.start_object_pose = ReadDoubleListAttr(demo, "start_object_pose");
-        e.goal_position_error = ReadScalarAttr<double>(demo, "goal_position_error", H5::PredType::NATIVE_DOUBLE);
-        e.goal_rotation_error = ReadScalarAttr<double>(demo, "goal_rotation_error", H5::PredType::NATIVE_DOUBLE);
+        e.goal_position_error =
+            ReadScalarAttr<double>(demo, "goal_position_error", H5::PredType::NATIVE_DOUBLE);
+        e.goal_rotation_error =
+            ReadScalarAttr<double>(demo, "goal_rotation_error", H5::PredType::NATIVE_DOUBLE);
       }
       H5::Group obs = demo.openGroup("obs");
       e.joint_pos = ReadMatrix(obs, "joint_pos");
@@ -296,7 +324,8 @@ absl::StatusOr<std::vector<EpisodeRecord>> ReadEpisodeFile(const std::string& pa
       episodes.push_back(std::move(e));
     }
   } catch (const H5::Exception& e) {
-    return absl::DataLossError(absl::StrCat("dataset file '", path, "' is unreadable: ", e.getDetailMsg()));
+    return absl::DataLossError(
+        absl::StrCat("dataset file '", path, "' is unreadable: ", e.getDetailMsg()));
   }
   return episodes;
 }

@@ -61,8 +61,8 @@ struct EpisodeRecord {
   std::string task;
   std::vector<int> grasp_ids;
   std::vector<std::string> grasp_names;  // same length as grasp_ids
-  int grasp_switch_index = -1;      // waypoint where grasp B holds the object; -1 = none
-  int transition_begin_index = -1;  // waypoint where grasp A releases it; -1 = none
+  int grasp_switch_index = -1;           // waypoint where grasp B holds the object; -1 = none
+  int transition_begin_index = -1;       // waypoint where grasp A releases it; -1 = none
   uint64_t seed = 0;
   double max_position_drift = 0;        // m, at the object's root
   double max_rotation_drift = 0;        // rad
@@ -71,19 +71,19 @@ struct EpisodeRecord {
   double planning_time_s = 0;
   std::vector<std::string> joint_names;         // columns of joint_pos / actions
   std::vector<std::string> object_joint_names;  // columns of object_joint_pos
-  RowMatrix joint_pos;         // T × n
-  RowMatrix object_joint_pos;  // T × m
-  RowMatrix base_pose;         // T × 3
-  RowMatrix eef_pose;          // T × 7
-  RowMatrix object_link_pose;  // T × 7
+  RowMatrix joint_pos;                          // T × n
+  RowMatrix object_joint_pos;                   // T × m
+  RowMatrix base_pose;                          // T × 3
+  RowMatrix eef_pose;                           // T × 7
+  RowMatrix object_link_pose;                   // T × 7
   std::string task_kind = "joints";
   RowMatrix object_pose;                  // T × 7 for pose tasks; empty (0 × 0) = not written
   std::vector<double> goal_object_pose;   // 7 for pose tasks, else empty
   std::vector<double> start_object_pose;  // 7 for pose tasks, else empty
   double goal_position_error = 0;         // m, pose tasks
   double goal_rotation_error = 0;         // rad, pose tasks
-  Eigen::VectorXd timestamps;  // T
-  RowMatrix actions;           // T × n
+  Eigen::VectorXd timestamps;             // T
+  RowMatrix actions;                      // T × n
 };
 
 struct DatasetFileInfo {
@@ -100,6 +100,7 @@ absl::Status WriteEpisodeFile(const std::string& path, const DatasetFileInfo& in
                               const std::vector<EpisodeRecord>& episodes);
 
 /// Reads a file written by WriteEpisodeFile (for resume checks and tests).
-absl::StatusOr<std::vector<EpisodeRecord>> ReadEpisodeFile(const std::string& path, DatasetFileInfo* info = nullptr);
+absl::StatusOr<std::vector<EpisodeRecord>> ReadEpisodeFile(const std::string& path,
+                                                           DatasetFileInfo* info = nullptr);
 
 }  // namespace automoma

@@ -95,9 +95,9 @@ struct JobTask {
   std::map<std::string, double> start;  // object joint → value (rad or m), original convention
   std::map<std::string, double> goal;   // kJoints only
   JobTaskKind kind = JobTaskKind::kJoints;
-  JobPose goal_pose;  // kPoseOffset: X_FF* in F at the placement; kPose: X_WF* in W
+  JobPose goal_pose;          // kPoseOffset: X_FF* in F at the placement; kPose: X_WF* in W
   bool grasp_switch = false;  // one unit over the grasp list, PlanWithGraspSwitch (header comment)
-  int line = 0;               // 1-based line of the task in the job file (0 = unknown), for messages
+  int line = 0;  // 1-based line of the task in the job file (0 = unknown), for messages
   bool is_pose() const { return kind != JobTaskKind::kJoints; }
 };
 
@@ -188,7 +188,6 @@ struct ValidatedJob {
 /// resolver's status (PermissionDenied) prefixed with the job file.
 absl::StatusOr<ValidatedJob> ValidateJob(const JobConfig& job, const FileResolver* files = nullptr);
 
-
 /// Creates `dir` (and parents) when missing and checks that a file can be
 /// written in it. FailedPrecondition naming the directory otherwise.
 absl::Status PrepareOutputDirectory(const std::string& dir);
@@ -196,8 +195,8 @@ absl::Status PrepareOutputDirectory(const std::string& dir);
 /// Seed of a unit: the first 8 bytes of SHA-256("automoma-unit|<seed>|<scene
 /// name>|<element>|<grasp name>|<task name>"), big-endian. Depends only on
 /// names, so adding a scene does not change the other units' data.
-uint64_t UnitSeed(uint64_t job_seed, const std::string& scene, const std::string& element, const std::string& grasp,
-                  const std::string& task);
+uint64_t UnitSeed(uint64_t job_seed, const std::string& scene, const std::string& element,
+                  const std::string& grasp, const std::string& task);
 
 /// Seed of item i of a unit: SplitMix64 of unit_seed + (i + 1)·0x9E3779B97F4A7C15.
 uint64_t ItemSeed(uint64_t unit_seed, int item);

@@ -24,12 +24,14 @@ namespace fs = std::filesystem;
 // line tells which object or task it belongs to.
 class JobParser {
  public:
-  JobParser(const std::string& origin, std::string base_dir) : yaml_(origin), base_dir_(std::move(base_dir)) {}
+  JobParser(const std::string& origin, std::string base_dir)
+      : yaml_(origin), base_dir_(std::move(base_dir)) {}
 
   absl::StatusOr<JobConfig> Job(const YAML::Node& root) const {
-    AUTOMOMA_RETURN_IF_ERROR(yaml_.CheckKeys(
-        root, "",
-        {"name", "robot", "scenes", "objects", "trajectories_per_unit", "ik", "validation", "seed", "output"}));
+    AUTOMOMA_RETURN_IF_ERROR(
+        yaml_.CheckKeys(root, "",
+                        {"name", "robot", "scenes", "objects", "trajectories_per_unit", "ik",
+                         "validation", "seed", "output"}));
     JobConfig job;
     if (root["name"]) {
       AUTOMOMA_ASSIGN_OR_RETURN(job.name, yaml_.String(root["name"], "name"));
@@ -68,7 +70,8 @@ class JobParser {
     return p.lexically_normal().string();
   }
 
-  absl::StatusOr<std::map<std::string, double>> JointMap(const YAML::Node& node, const std::string& key) const {
+  absl::StatusOr<std::map<std::string, double>> JointMap(const YAML::Node& node,
+                                                         const std::string& key) const {
     if (!node.IsMap()) return yaml_.Error(node, key, "expected a map joint: value");
     return yaml_.DoubleMap(node, key);
   }
@@ -90,18 +93,20 @@ class JobParser {
     };
     if (node["xyz"]) AUTOMOMA_RETURN_IF_ERROR(triple("xyz", pose.xyz));
     if (node["rpy"] && node["yaw"]) {
-      return yaml_.Error(node["yaw"], key, absl::StrCat("'", key, "' has both 'rpy' and 'yaw': give one"));
+      return yaml_.Error(node["yaw"], key,
+                         absl::StrCat("'", key, "' has both 'rpy' and 'yaw': give one"));
     }
     if (node["rpy"]) AUTOMOMA_RETURN_IF_ERROR(triple("rpy", pose.rpy));
     if (node["yaw"]) {
-      AUTOMOMA_ASSIGN_OR_RETURN(pose.rpy[2], yaml_.Double(node["yaw"], YamlReader::Join(key, "yaw")));
+      AUTOMOMA_ASSIGN_OR_RETURN(pose.rpy[2],
+                                yaml_.Double(node["yaw"], YamlReader::Join(key, "yaw")));
     }
     return pose;
   }
 
   absl::StatusOr<JobTask> Task(const YAML::Node& node) const {
-    AUTOMOMA_RETURN_IF_ERROR(
-        yaml_.CheckKeys(node, "task", {"name", "start", "goal", "goal_offset", "goal_pose", "grasp_switch"}));
+    AUTOMOMA_RETURN_IF_ERROR(yaml_.CheckKeys(
+        node, "task", {"name", "start", "goal", "goal_offset", "goal_pose", "grasp_switch"}));
     JobTask task;
     task.line = YamlReader::Line(node);
     if (!node["name"]) return yaml_.Error(node, "task", "task needs a 'name'");
@@ -116,21 +121,24 @@ class JobParser {
       if (key == "goal" || key == "goal_offset" || key == "goal_pose") {
         goal_keys.push_back(key);
         if (goal_keys.size() > 1) {
-          return yaml_.Error(kv.first, key,
-                             absl::StrCat("task '", task.name, "' has both '", goal_keys[0], "' and '", key,
-                                          "': give exactly one of goal / goal_offset / goal_pose"));
+          return yaml_.Error(
+              kv.first, key,
+              absl::StrCat("task '", task.name, "' has both '", goal_keys[0], "' and '", key,
+                           "': give exactly one of goal / goal_offset / goal_pose"));
         }
       }
     }
     if (goal_keys.empty()) {
       return yaml_.Error(
           node, "task",
-          absl::StrCat("task '", task.name, "' needs one of 'goal' (joint values), 'goal_offset' or 'goal_pose'"));
+          absl::StrCat("task '", task.name,
+                       "' needs one of 'goal' (joint values), 'goal_offset' or 'goal_pose'"));
     }
     if (node["goal"]) {
       AUTOMOMA_ASSIGN_OR_RETURN(task.goal, JointMap(node["goal"], "goal"));
       if (task.goal.empty()) {
-        return yaml_.Error(node["goal"], "goal", absl::StrCat("task '", task.name, "' has an empty goal"));
+        return yaml_.Error(node["goal"], "goal",
+                           absl::StrCat("task '", task.name, "' has an empty goal"));
       }
     } else if (node["goal_offset"]) {
       task.kind = JobTaskKind::kPoseOffset;
@@ -141,7 +149,8 @@ class JobParser {
     }
     if (node["grasp_switch"]) {
       // Only the literals true / false (YAML's yes/on/1 are not booleans here).
-      AUTOMOMA_ASSIGN_OR_RETURN(task.grasp_switch, yaml_.Bool(node["grasp_switch"], "grasp_switch"));
+      AUTOMOMA_ASSIGN_OR_RETURN(task.grasp_switch,
+                                yaml_.Bool(node["grasp_switch"], "grasp_switch"));
     }
     return task;
   }
@@ -149,10 +158,12 @@ class JobParser {
   absl::StatusOr<JobObject> Object(const YAML::Node& node) const {
     AUTOMOMA_RETURN_IF_ERROR(yaml_.CheckKeys(node, "object", {"element", "grasps", "tasks"}));
     JobObject object;
-    if (!node["element"]) return yaml_.Error(node, "object", "object needs an 'element' (scene element name)");
+    if (!node["element"])
+      return yaml_.Error(node, "object", "object needs an 'element' (scene element name)");
     AUTOMOMA_ASSIGN_OR_RETURN(object.element, yaml_.String(node["element"], "element"));
     if (const YAML::Node grasps = node["grasps"]) {
-      if (!grasps.IsSequence()) return yaml_.Error(grasps, "grasps", "expected a list of grasp names or indices");
+      if (!grasps.IsSequence())
+        return yaml_.Error(grasps, "grasps", "expected a list of grasp names or indices");
       for (const auto& g : grasps) {
         AUTOMOMA_ASSIGN_OR_RETURN(std::string name, yaml_.String(g, "grasps[]"));
         object.grasps.push_back(std::move(name));
@@ -160,7 +171,9 @@ class JobParser {
     }
     const YAML::Node tasks = node["tasks"];
     if (!tasks || !tasks.IsSequence() || tasks.size() == 0) {
-      return yaml_.Error(node, "object", absl::StrCat("object '", object.element, "' needs a non-empty 'tasks' list"));
+      return yaml_.Error(
+          node, "object",
+          absl::StrCat("object '", object.element, "' needs a non-empty 'tasks' list"));
     }
     std::set<std::string> names;
     for (const auto& t : tasks) {
@@ -176,8 +189,9 @@ class JobParser {
   // trajectories_per_unit, ik, validation, seed.
   absl::Status Settings(const YAML::Node& root, JobConfig& job) const {
     if (root["trajectories_per_unit"]) {
-      AUTOMOMA_ASSIGN_OR_RETURN(job.trajectories_per_unit,
-                                yaml_.PositiveInt(root["trajectories_per_unit"], "trajectories_per_unit"));
+      AUTOMOMA_ASSIGN_OR_RETURN(
+          job.trajectories_per_unit,
+          yaml_.PositiveInt(root["trajectories_per_unit"], "trajectories_per_unit"));
     }
     if (const YAML::Node ik = root["ik"]) {
       AUTOMOMA_RETURN_IF_ERROR(yaml_.CheckKeys(ik, "ik", {"seeds", "clusters"}));
@@ -185,18 +199,22 @@ class JobParser {
         AUTOMOMA_ASSIGN_OR_RETURN(job.ik_seeds, yaml_.PositiveInt(ik["seeds"], "ik.seeds"));
       }
       if (ik["clusters"]) {
-        AUTOMOMA_ASSIGN_OR_RETURN(job.ik_clusters, yaml_.PositiveInt(ik["clusters"], "ik.clusters"));
+        AUTOMOMA_ASSIGN_OR_RETURN(job.ik_clusters,
+                                  yaml_.PositiveInt(ik["clusters"], "ik.clusters"));
       }
     }
     if (const YAML::Node v = root["validation"]) {
-      AUTOMOMA_RETURN_IF_ERROR(yaml_.CheckKeys(v, "validation", {"max_position_drift", "max_rotation_drift"}));
+      AUTOMOMA_RETURN_IF_ERROR(
+          yaml_.CheckKeys(v, "validation", {"max_position_drift", "max_rotation_drift"}));
       if (v["max_position_drift"]) {
-        AUTOMOMA_ASSIGN_OR_RETURN(job.max_position_drift,
-                                  yaml_.Positive(v["max_position_drift"], "validation.max_position_drift"));
+        AUTOMOMA_ASSIGN_OR_RETURN(
+            job.max_position_drift,
+            yaml_.Positive(v["max_position_drift"], "validation.max_position_drift"));
       }
       if (v["max_rotation_drift"]) {
-        AUTOMOMA_ASSIGN_OR_RETURN(job.max_rotation_drift,
-                                  yaml_.Positive(v["max_rotation_drift"], "validation.max_rotation_drift"));
+        AUTOMOMA_ASSIGN_OR_RETURN(
+            job.max_rotation_drift,
+            yaml_.Positive(v["max_rotation_drift"], "validation.max_rotation_drift"));
       }
     }
     if (const YAML::Node seed = root["seed"]) {
@@ -214,8 +232,9 @@ class JobParser {
     if (output["format"]) {
       AUTOMOMA_ASSIGN_OR_RETURN(job.format, yaml_.String(output["format"], "output.format"));
       if (job.format != "hdf5") {
-        return yaml_.Error(output["format"], "output.format",
-                           absl::StrCat("unsupported output format '", job.format, "' (only hdf5)"));
+        return yaml_.Error(
+            output["format"], "output.format",
+            absl::StrCat("unsupported output format '", job.format, "' (only hdf5)"));
       }
     }
     return absl::OkStatus();
@@ -227,7 +246,8 @@ class JobParser {
 
 void AppendFileDigest(nlohmann::json& j, const std::string& key, const std::string& path) {
   auto digest = Sha256File(path);
-  j[key] = {{"path", fs::path(path).filename().string()}, {"sha256", digest.ok() ? *digest : "unreadable"}};
+  j[key] = {{"path", fs::path(path).filename().string()},
+            {"sha256", digest.ok() ? *digest : "unreadable"}};
 }
 
 }  // namespace
@@ -236,9 +256,12 @@ Eigen::Isometry3d JobPose::ToIsometry() const { return PoseFromXyzRpy(xyz, rpy);
 
 const char* JobTaskKindName(JobTaskKind kind) {
   switch (kind) {
-    case JobTaskKind::kJoints: return "joints";
-    case JobTaskKind::kPoseOffset: return "pose_offset";
-    case JobTaskKind::kPose: return "pose";
+    case JobTaskKind::kJoints:
+      return "joints";
+    case JobTaskKind::kPoseOffset:
+      return "pose_offset";
+    case JobTaskKind::kPose:
+      return "pose";
   }
   return "?";
 }
@@ -275,11 +298,12 @@ std::string JobHash(const JobConfig& job) {
   }
   j["objects"] = nlohmann::json::array();
   for (const auto& o : job.objects) {
-    nlohmann::json oj = {{"element", o.element}, {"grasps", o.grasps}, {"tasks", nlohmann::json::array()}};
+    nlohmann::json oj = {
+        {"element", o.element}, {"grasps", o.grasps}, {"tasks", nlohmann::json::array()}};
     for (const auto& t : o.tasks) {
       nlohmann::json tj = {{"name", t.name}, {"start", t.start}, {"goal", t.goal}};
       if (t.grasp_switch) tj["grasp_switch"] = true;  // absent when false: older hashes stay valid
-      if (t.is_pose()) {                              // absent on joint tasks: older hashes stay valid
+      if (t.is_pose()) {  // absent on joint tasks: older hashes stay valid
         tj["goal"] = nullptr;
         tj[t.kind == JobTaskKind::kPoseOffset ? "goal_offset" : "goal_pose"] = {
             {"xyz", {t.goal_pose.xyz.x(), t.goal_pose.xyz.y(), t.goal_pose.xyz.z()}},
@@ -291,7 +315,8 @@ std::string JobHash(const JobConfig& job) {
   }
   j["trajectories_per_unit"] = job.trajectories_per_unit;
   j["ik"] = {{"seeds", job.ik_seeds}, {"clusters", job.ik_clusters}};
-  j["validation"] = {{"max_position_drift", job.max_position_drift}, {"max_rotation_drift", job.max_rotation_drift}};
+  j["validation"] = {{"max_position_drift", job.max_position_drift},
+                     {"max_rotation_drift", job.max_rotation_drift}};
   j["seed"] = job.seed;
   j["format"] = job.format;
   return Sha256Hex(j.dump());

@@ -90,7 +90,8 @@ absl::StatusOr<Manifest> ManifestFromJson(const std::string& text) {
       e.grasp = f.at("grasp").get<std::string>();
       e.task = f.at("task").get<std::string>();
       if (!absl::SimpleAtoi(f.at("unit_seed").get<std::string>(), &e.unit_seed)) {
-        return absl::InvalidArgumentError(absl::StrCat("manifest: bad unit_seed of '", e.unit, "'"));
+        return absl::InvalidArgumentError(
+            absl::StrCat("manifest: bad unit_seed of '", e.unit, "'"));
       }
       e.attempted = f.at("attempted").get<int>();
       e.valid = f.at("valid").get<int>();
@@ -118,7 +119,8 @@ absl::StatusOr<Manifest> ReadManifest(const std::string& path) {
   std::stringstream text;
   text << in.rdbuf();
   auto m = ManifestFromJson(text.str());
-  if (!m.ok()) return absl::Status(m.status().code(), absl::StrCat(path, ": ", m.status().message()));
+  if (!m.ok())
+    return absl::Status(m.status().code(), absl::StrCat(path, ": ", m.status().message()));
   return m;
 }
 
@@ -150,7 +152,8 @@ absl::Status WriteFileAtomically(const std::string& path, const std::string& con
     ::unlink(tmp.c_str());
     return status;
   }
-  const std::string dir = fs::path(path).parent_path().empty() ? "." : fs::path(path).parent_path().string();
+  const std::string dir =
+      fs::path(path).parent_path().empty() ? "." : fs::path(path).parent_path().string();
   const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
   if (dfd >= 0) {
     ::fsync(dfd);

@@ -35,12 +35,13 @@ struct ManifestEntry {
   uint64_t unit_seed = 0;
   int attempted = 0;
   int valid = 0;
-  int planner_valid = 0;  // items the planner called valid (valid = those that also passed the re-check)
+  int planner_valid =
+      0;  // items the planner called valid (valid = those that also passed the re-check)
   uint64_t bytes = 0;
   std::string sha256;
   bool complete = false;
-  double compute_s = 0;   // wall time of the unit on its worker thread
-  double planning_s = 0;  // sum of the planner's per-item times
+  double compute_s = 0;                  // wall time of the unit on its worker thread
+  double planning_s = 0;                 // sum of the planner's per-item times
   std::vector<double> base_travel_m;     // per valid episode: Σ_t ‖Δ(x, y)‖
   std::vector<double> arm_rotation_rad;  // per valid episode: Σ_t Σ_arm |Δq|
   std::map<std::string, int> failures;   // status → items (see the header comment)

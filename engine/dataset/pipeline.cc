@@ -25,17 +25,20 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
-
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
 
 void PoseRow(const Eigen::Isometry3d& X, RowMatrix& m, Eigen::Index row) {
   const Eigen::Quaterniond q(X.linear());
-  m.row(row) << X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(), q.y(), q.z();
+  m.row(row) << X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(), q.y(),
+      q.z();
 }
 
 std::vector<double> PoseVector(const Eigen::Isometry3d& X) {
   const Eigen::Quaterniond q(X.linear());
-  return {X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(), q.y(), q.z()};
+  return {
+      X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(), q.y(), q.z()};
 }
 
 // Angle of the relative rotation R_aᵀ R_b (rad).
@@ -61,34 +64,39 @@ namespace {
 absl::Status CheckPlanShape(const PlanningUnit& unit, const PlannedTrajectory& plan) {
   const int num_grasps = static_cast<int>(unit.vkcs.size());
   const bool switches = plan.switch_index >= 0;
-  if (plan.grasp_a < 0 || plan.grasp_a >= num_grasps || (switches && (plan.grasp_b < 0 || plan.grasp_b >= num_grasps ||
-                                                                      plan.grasp_b == plan.grasp_a))) {
-    return absl::InternalError(absl::StrCat("planner returned grasps ", plan.grasp_a, ", ", plan.grasp_b, " for ",
-                                            num_grasps, " grasps of unit ", unit.unit->id));
+  if (plan.grasp_a < 0 || plan.grasp_a >= num_grasps ||
+      (switches &&
+       (plan.grasp_b < 0 || plan.grasp_b >= num_grasps || plan.grasp_b == plan.grasp_a))) {
+    return absl::InternalError(absl::StrCat("planner returned grasps ", plan.grasp_a, ", ",
+                                            plan.grasp_b, " for ", num_grasps, " grasps of unit ",
+                                            unit.unit->id));
   }
   const int n = unit.vkcs[plan.grasp_a]->num_dofs();
   const Eigen::Index T = plan.waypoints.cols();
   if (plan.waypoints.rows() != n || T < 2 || !(plan.dt > 0)) {
     return absl::InternalError(absl::StrCat("planner returned ", plan.waypoints.rows(), "×", T,
-                                            " waypoints with dt ", plan.dt, " for a VKC with ", n, " DoF"));
+                                            " waypoints with dt ", plan.dt, " for a VKC with ", n,
+                                            " DoF"));
   }
-  if (switches && !(0 <= plan.transition_begin && plan.transition_begin < plan.switch_index && plan.switch_index < T)) {
-    return absl::InternalError(absl::StrCat("planner returned transition [", plan.transition_begin, ", ",
-                                            plan.switch_index, "] for ", T, " waypoints"));
+  if (switches && !(0 <= plan.transition_begin && plan.transition_begin < plan.switch_index &&
+                    plan.switch_index < T)) {
+    return absl::InternalError(absl::StrCat("planner returned transition [", plan.transition_begin,
+                                            ", ", plan.switch_index, "] for ", T, " waypoints"));
   }
   return absl::OkStatus();
 }
 
 // The record's identity and the arrays sized for T samples.
-void StartRecord(const PlanningUnit& unit, const PlannedTrajectory& plan, uint64_t seed, EpisodeRecord& e) {
+void StartRecord(const PlanningUnit& unit, const PlannedTrajectory& plan, uint64_t seed,
+                 EpisodeRecord& e) {
   const Vkc& vkc_a = *unit.vkcs[plan.grasp_a];
   const int n = vkc_a.num_dofs(), nr = vkc_a.num_base_dofs + vkc_a.num_arm_dofs;
   const Eigen::Index T = plan.waypoints.cols();
   e.scene = unit.scene->name;
   e.object = unit.element->name;
   e.task = unit.task->name;
-  const std::vector<int> unit_grasps = unit.unit->grasps.empty() ? std::vector<int>{unit.unit->grasp}
-                                                                  : unit.unit->grasps;
+  const std::vector<int> unit_grasps =
+      unit.unit->grasps.empty() ? std::vector<int>{unit.unit->grasp} : unit.unit->grasps;
   e.grasp_ids = {unit_grasps[plan.grasp_a]};
   e.grasp_names = {unit.grasps[plan.grasp_a]->name};
   if (plan.switch_index >= 0) {
@@ -116,7 +124,8 @@ void StartRecord(const PlanningUnit& unit, const PlannedTrajectory& plan, uint64
 // (ChainDrift: kFixed the whole pose of F, kPlanar its height and tilt,
 // kFree none), base travel and arm rotation. False when a sample leaves the
 // joint limits or the released object moves during a transition.
-absl::StatusOr<bool> FillSamples(const PlanningUnit& unit, const PlannedTrajectory& plan, Episode& episode) {
+absl::StatusOr<bool> FillSamples(const PlanningUnit& unit, const PlannedTrajectory& plan,
+                                 Episode& episode) {
   const bool switches = plan.switch_index >= 0;
   const Vkc& vkc_a = *unit.vkcs[plan.grasp_a];
   const Vkc& vkc_b = *unit.vkcs[switches ? plan.grasp_b : plan.grasp_a];
@@ -126,10 +135,11 @@ absl::StatusOr<bool> FillSamples(const PlanningUnit& unit, const PlannedTrajecto
   EpisodeRecord& e = episode.record;
   const Grasp& grasp_a = *unit.grasps[plan.grasp_a];
   const Grasp& grasp_b = *unit.grasps[switches ? plan.grasp_b : plan.grasp_a];
-  const int handle_a = vkc_a.ObjectLinkIndex(grasp_a.link), handle_b = vkc_b.ObjectLinkIndex(grasp_b.link);
+  const int handle_a = vkc_a.ObjectLinkIndex(grasp_a.link),
+            handle_b = vkc_b.ObjectLinkIndex(grasp_b.link);
   if (handle_a < 0 || handle_b < 0) {
-    return absl::InternalError(absl::StrCat("grasp link '", handle_a < 0 ? grasp_a.link : grasp_b.link,
-                                            "' is not in the VKC"));
+    return absl::InternalError(absl::StrCat(
+        "grasp link '", handle_a < 0 ? grasp_a.link : grasp_b.link, "' is not in the VKC"));
   }
   Data data_a(model), data_b(vkc_b.model);
   constexpr double kLimitSlack = 1e-6;
@@ -162,9 +172,11 @@ absl::StatusOr<bool> FillSamples(const PlanningUnit& unit, const PlannedTrajecto
       e.max_grasp_rotation_drift = std::max(e.max_grasp_rotation_drift, d.grasp_rotation);
     }
     if (t > 0) {
-      if (nb == 3) episode.base_travel += (e.joint_pos.row(t).head(2) - e.joint_pos.row(t - 1).head(2)).norm();
+      if (nb == 3)
+        episode.base_travel += (e.joint_pos.row(t).head(2) - e.joint_pos.row(t - 1).head(2)).norm();
       for (int i = nb; i < nr; ++i) {
-        if (model.dof_type[i] == JointType::kRevolute || model.dof_type[i] == JointType::kContinuous) {
+        if (model.dof_type[i] == JointType::kRevolute ||
+            model.dof_type[i] == JointType::kContinuous) {
           episode.arm_rotation += std::abs(e.joint_pos(t, i) - e.joint_pos(t - 1, i));
         }
       }
@@ -182,13 +194,15 @@ bool CheckPoseTask(const JobUnit& unit, const JobConfig& job, EpisodeRecord& e) 
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.translation() = e.object_pose.row(t).head(3).transpose();
     X.linear() = Eigen::Quaterniond(e.object_pose(t, 3), e.object_pose(t, 4), e.object_pose(t, 5),
-                                    e.object_pose(t, 6)).toRotationMatrix();
+                                    e.object_pose(t, 6))
+                     .toRotationMatrix();
     return X;
   };
   const Eigen::Isometry3d X_first = pose_at(0), X_last = pose_at(e.object_pose.rows() - 1);
   e.goal_position_error = (X_last.translation() - X_goal.translation()).norm();
   e.goal_rotation_error = RotationAngle(X_goal.linear(), X_last.linear());
-  if (e.goal_position_error > job.max_position_drift || e.goal_rotation_error > job.max_rotation_drift ||
+  if (e.goal_position_error > job.max_position_drift ||
+      e.goal_rotation_error > job.max_rotation_drift ||
       (X_first.translation() - X_start.translation()).norm() > job.max_position_drift ||
       RotationAngle(X_start.linear(), X_first.linear()) > job.max_rotation_drift) {
     return false;
@@ -200,8 +214,8 @@ bool CheckPoseTask(const JobUnit& unit, const JobConfig& job, EpisodeRecord& e) 
 
 }  // namespace
 
-absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, const PlannedTrajectory& plan,
-                                                   uint64_t seed) {
+absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit,
+                                                   const PlannedTrajectory& plan, uint64_t seed) {
   AUTOMOMA_RETURN_IF_ERROR(CheckPlanShape(unit, plan));
   if (!plan.waypoints.allFinite()) return std::optional<Episode>();
   const JobConfig& job = unit.job->config;
@@ -221,7 +235,8 @@ absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, con
     const double goal = unit.goal_values.at(vkc_a.dofs[i].joint);
     if (std::abs(e.object_joint_pos(T - 1, i - nr) - goal) > 1e-3) return std::optional<Episode>();
   }
-  if (unit.unit->goal_object_pose.has_value() && !CheckPoseTask(*unit.unit, job, e)) return std::optional<Episode>();
+  if (unit.unit->goal_object_pose.has_value() && !CheckPoseTask(*unit.unit, job, e))
+    return std::optional<Episode>();
   e.actions = e.joint_pos;
   e.actions.topRows(T - 1) = e.joint_pos.bottomRows(T - 1);
   return std::optional<Episode>(std::move(episode));
@@ -229,21 +244,23 @@ absl::StatusOr<std::optional<Episode>> MakeEpisode(const PlanningUnit& unit, con
 
 // The per-grasp VKCs of a grasp-switching unit must share the state layout
 // (DoF names and object-DoF signs).
-absl::Status CheckSameLayout(const std::vector<std::shared_ptr<const Vkc>>& vkcs, const std::string& unit) {
+absl::Status CheckSameLayout(const std::vector<std::shared_ptr<const Vkc>>& vkcs,
+                             const std::string& unit) {
   for (const auto& v : vkcs) {
-    bool same = v->num_dofs() == vkcs[0]->num_dofs() && v->num_base_dofs == vkcs[0]->num_base_dofs &&
+    bool same = v->num_dofs() == vkcs[0]->num_dofs() &&
+                v->num_base_dofs == vkcs[0]->num_base_dofs &&
                 v->num_arm_dofs == vkcs[0]->num_arm_dofs;
     for (int i = 0; same && i < v->num_dofs(); ++i) {
       same = v->dofs[i].joint == vkcs[0]->dofs[i].joint && v->dofs[i].sign == vkcs[0]->dofs[i].sign;
     }
     if (!same) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("unit ", unit, ": the per-grasp VKCs differ in their state layout (grasp switching needs one)"));
+      return absl::InvalidArgumentError(absl::StrCat(
+          "unit ", unit,
+          ": the per-grasp VKCs differ in their state layout (grasp switching needs one)"));
     }
   }
   return absl::OkStatus();
 }
-
 
 bool IsStrayTemporary(const std::string& name) { return name.find(".tmp-") != std::string::npos; }
 
@@ -280,7 +297,8 @@ std::vector<SceneSummary> SummarizeManifest(const Manifest& manifest) {
   std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> efforts;
   for (const auto& e : manifest.files) {
     if (!e.complete) continue;
-    auto it = std::find_if(scenes.begin(), scenes.end(), [&](const SceneSummary& s) { return s.scene == e.scene; });
+    auto it = std::find_if(scenes.begin(), scenes.end(),
+                           [&](const SceneSummary& s) { return s.scene == e.scene; });
     if (it == scenes.end()) {
       scenes.emplace_back();
       scenes.back().scene = e.scene;
@@ -311,7 +329,8 @@ UnitPlanner MakeSyntheticPlanner(int delay_ms) {
     const Vkc& vkc = *unit.vkc;
     const Model& model = vkc.model;
     const int n = vkc.num_dofs(), nr = vkc.num_base_dofs + vkc.num_arm_dofs;
-    AUTOMOMA_ASSIGN_OR_RETURN(const Eigen::VectorXd q_O0, ObjectValuesToVkc(vkc, unit.start_values));
+    AUTOMOMA_ASSIGN_OR_RETURN(const Eigen::VectorXd q_O0,
+                              ObjectValuesToVkc(vkc, unit.start_values));
     AUTOMOMA_ASSIGN_OR_RETURN(const Eigen::VectorXd q_O1, ObjectValuesToVkc(vkc, unit.goal_values));
     constexpr int kT = 32;
     std::vector<PlannedTrajectory> out;
@@ -383,15 +402,17 @@ class JobRunner {
     std::error_code ec;
     if (fs::exists(manifest_path_, ec)) {
       if (!options_.resume) {
-        return absl::FailedPreconditionError(absl::StrCat("'", out_dir_,
-                                                          "' already holds a dataset (manifest.json): pass --resume "
-                                                          "to continue it, or choose another output directory"));
+        return absl::FailedPreconditionError(
+            absl::StrCat("'", out_dir_,
+                         "' already holds a dataset (manifest.json): pass --resume "
+                         "to continue it, or choose another output directory"));
       }
       AUTOMOMA_ASSIGN_OR_RETURN(const Manifest old, ReadManifest(manifest_path_));
       if (old.job_hash != manifest_.job_hash || old.planner != manifest_.planner) {
-        return absl::FailedPreconditionError(absl::StrCat(
-            "cannot resume '", out_dir_, "': it was generated by a different job, seed or planner (manifest job '",
-            old.job, "', planner '", old.planner, "')"));
+        return absl::FailedPreconditionError(
+            absl::StrCat("cannot resume '", out_dir_,
+                         "': it was generated by a different job, seed or planner (manifest job '",
+                         old.job, "', planner '", old.planner, "')"));
       }
       for (const JobUnit& unit : job_.units) {
         const ManifestEntry* entry = old.Find(unit.id);
@@ -401,7 +422,8 @@ class JobRunner {
       }
     }
     for (const auto& item : fs::directory_iterator(out_dir_, ec)) {
-      if (item.is_regular_file() && IsStrayTemporary(item.path().filename().string())) fs::remove(item.path(), ec);
+      if (item.is_regular_file() && IsStrayTemporary(item.path().filename().string()))
+        fs::remove(item.path(), ec);
     }
     state_.units_total = num_units_;
     for (const JobUnit& unit : job_.units) {
@@ -428,9 +450,9 @@ class JobRunner {
     return WriteManifest(manifest_path_, manifest_);
   }
 
-  absl::StatusOr<std::shared_ptr<const Vkc>> GetVkc(const PlanningUnit& pu, const Grasp& grasp,
-                                                    const std::map<std::string, double>& state_values,
-                                                    const std::string& key) {
+  absl::StatusOr<std::shared_ptr<const Vkc>> GetVkc(
+      const PlanningUnit& pu, const Grasp& grasp, const std::map<std::string, double>& state_values,
+      const std::string& key) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       auto it = vkc_cache_.find(key);
@@ -443,7 +465,8 @@ class JobRunner {
     AUTOMOMA_ASSIGN_OR_RETURN(const VkcTask task, MakeVkcTask(*job_.robot, object, grasp, spec));
     auto vkc = BuildVkc(vkc_robot_, object.tree, task);
     if (!vkc.ok()) {
-      return absl::Status(vkc.status().code(), absl::StrCat("VKC of ", key, ": ", vkc.status().message()));
+      return absl::Status(vkc.status().code(),
+                          absl::StrCat("VKC of ", key, ": ", vkc.status().message()));
     }
     auto shared = std::make_shared<const Vkc>(*std::move(vkc));
     std::lock_guard<std::mutex> lock(mutex_);
@@ -458,7 +481,8 @@ class JobRunner {
     pu.scene = job_.scenes[unit.scene].get();
     const JobObject& job_object = config_.objects[unit.object];
     pu.element = pu.scene->FindElement(job_object.element);
-    const std::vector<int> unit_grasps = unit.grasps.empty() ? std::vector<int>{unit.grasp} : unit.grasps;
+    const std::vector<int> unit_grasps =
+        unit.grasps.empty() ? std::vector<int>{unit.grasp} : unit.grasps;
     for (const int g : unit_grasps) pu.grasps.push_back(&pu.element->object->grasps[g]);
     pu.grasp = pu.grasps[0];
     pu.task = &job_object.tasks[unit.task];
@@ -472,7 +496,8 @@ class JobRunner {
     for (size_t i = 0; i < unit_grasps.size(); ++i) {
       std::string key = absl::StrCat(pu.scene->name, "|", pu.element->name, "|", unit_grasps[i]);
       for (const auto& [joint, value] : state_values) absl::StrAppend(&key, "|", joint, "=", value);
-      AUTOMOMA_ASSIGN_OR_RETURN(std::shared_ptr<const Vkc> vkc, GetVkc(pu, *pu.grasps[i], state_values, key));
+      AUTOMOMA_ASSIGN_OR_RETURN(std::shared_ptr<const Vkc> vkc,
+                                GetVkc(pu, *pu.grasps[i], state_values, key));
       pu.vkcs.push_back(std::move(vkc));
     }
     AUTOMOMA_RETURN_IF_ERROR(CheckSameLayout(pu.vkcs, unit.id));
@@ -482,7 +507,8 @@ class JobRunner {
 
   // The unit's manifest entry from its plans; the re-checked episodes go to
   // `records`. A failure's status is the text before its first colon.
-  absl::StatusOr<ManifestEntry> CollectEpisodes(const PlanningUnit& pu, const std::vector<PlannedTrajectory>& plans,
+  absl::StatusOr<ManifestEntry> CollectEpisodes(const PlanningUnit& pu,
+                                                const std::vector<PlannedTrajectory>& plans,
                                                 const std::vector<uint64_t>& seeds,
                                                 std::vector<EpisodeRecord>& records) {
     const JobUnit& unit = *pu.unit;
@@ -509,9 +535,12 @@ class JobRunner {
         continue;
       }
       ++entry.planner_valid;
-      AUTOMOMA_ASSIGN_OR_RETURN(std::optional<Episode> episode, MakeEpisode(pu, plans[i], seeds[i]));
+      AUTOMOMA_ASSIGN_OR_RETURN(std::optional<Episode> episode,
+                                MakeEpisode(pu, plans[i], seeds[i]));
       if (!episode) {
-        fail("recheck", "recheck: the planner's trajectory failed the dataset re-check (limits, drift or goal)");
+        fail("recheck",
+             "recheck: the planner's trajectory failed the dataset re-check (limits, drift or "
+             "goal)");
         continue;
       }
       entry.base_travel_m.push_back(episode->base_travel);
@@ -520,7 +549,8 @@ class JobRunner {
     }
     entry.valid = static_cast<int>(records.size());
     for (const auto& [message, count] : messages) {
-      if (entry.top_failure.empty() || count > messages[entry.top_failure]) entry.top_failure = message;
+      if (entry.top_failure.empty() || count > messages[entry.top_failure])
+        entry.top_failure = message;
     }
     return entry;
   }
@@ -559,10 +589,11 @@ class JobRunner {
     AUTOMOMA_ASSIGN_OR_RETURN(const PlanningUnit pu, MakePlanningUnit(unit));
     std::vector<uint64_t> seeds(config_.trajectories_per_unit);
     for (int i = 0; i < config_.trajectories_per_unit; ++i) seeds[i] = ItemSeed(unit.seed, i);
-    AUTOMOMA_ASSIGN_OR_RETURN(const std::vector<PlannedTrajectory> plans, options_.planner(pu, seeds, options_.stop));
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::vector<PlannedTrajectory> plans,
+                              options_.planner(pu, seeds, options_.stop));
     if (plans.size() != seeds.size()) {
-      return absl::InternalError(absl::StrCat("planner returned ", plans.size(), " results for ", seeds.size(),
-                                              " seeds in unit ", unit.id));
+      return absl::InternalError(absl::StrCat("planner returned ", plans.size(), " results for ",
+                                              seeds.size(), " seeds in unit ", unit.id));
     }
     std::vector<EpisodeRecord> records;
     AUTOMOMA_ASSIGN_OR_RETURN(ManifestEntry entry, CollectEpisodes(pu, plans, seeds, records));
@@ -621,7 +652,8 @@ class JobRunner {
         }
       }
     };
-    const int num_threads = std::max(1, std::min<int>(options_.num_threads, static_cast<int>(todo_.size())));
+    const int num_threads =
+        std::max(1, std::min<int>(options_.num_threads, static_cast<int>(todo_.size())));
     if (num_threads == 1) {
       worker();
     } else {
@@ -648,9 +680,12 @@ class JobRunner {
       base.insert(base.end(), e.base_travel_m.begin(), e.base_travel_m.end());
       arm.insert(arm.end(), e.arm_rotation_rad.begin(), e.arm_rotation_rad.end());
     }
-    summary.total.valid_per_s = summary.total.compute_s > 0 ? summary.total.valid / summary.total.compute_s : 0;
+    summary.total.valid_per_s =
+        summary.total.compute_s > 0 ? summary.total.valid / summary.total.compute_s : 0;
     summary.total.success_rate =
-        summary.total.attempted > 0 ? static_cast<double>(summary.total.valid) / summary.total.attempted : 0;
+        summary.total.attempted > 0
+            ? static_cast<double>(summary.total.valid) / summary.total.attempted
+            : 0;
     summary.total.base_travel_m = ComputeStats(base);
     summary.total.arm_rotation_rad = ComputeStats(arm);
     summary.units_run = units_run_;
@@ -659,7 +694,8 @@ class JobRunner {
     summary.elapsed_s = Seconds(start_);
     summary.valid_per_s = summary.elapsed_s > 0 ? summary.valid_this_run / summary.elapsed_s : 0;
     summary.valid_per_h = 3600.0 * summary.valid_per_s;
-    summary.cancelled = options_.stop.Cancelled() && static_cast<int>(manifest_.files.size()) < num_units_;
+    summary.cancelled =
+        options_.stop.Cancelled() && static_cast<int>(manifest_.files.size()) < num_units_;
     summary.output_dir = out_dir_;
     summary.manifest_path = manifest_path_;
     return summary;

@@ -71,7 +71,7 @@ struct PlanningUnit {
   const JobUnit* unit = nullptr;
   const SceneDescription* scene = nullptr;
   const SceneElement* element = nullptr;  // the task object in the scene
-  const Grasp* grasp = nullptr;    // == grasps[0]
+  const Grasp* grasp = nullptr;           // == grasps[0]
   const JobTask* task = nullptr;
   std::shared_ptr<const Vkc> vkc;  // built at the start state; == vkcs[0]
   /// One per JobUnit::grasps (a single one for ordinary units), same order.
@@ -116,10 +116,10 @@ UnitPlanner MakeSyntheticPlanner(int delay_ms = 0);
 
 struct RunOptions {
   bool resume = false;
-  int num_threads = 1;             // units planned concurrently
-  std::string output_dir;          // overrides the job's output.dir when non-empty
-  StopCondition stop;  // cancel: stops before the next unit and inside the planner (not an error)
-  UnitPlanner planner;             // required
+  int num_threads = 1;     // units planned concurrently
+  std::string output_dir;  // overrides the job's output.dir when non-empty
+  StopCondition stop;   // cancel: stops before the next unit and inside the planner (not an error)
+  UnitPlanner planner;  // required
   std::string planner_name = "unnamed";  // recorded in the manifest; resume requires the same
 };
 
@@ -154,9 +154,9 @@ struct SceneSummary {
   int64_t attempted = 0;
   int64_t valid = 0;
   int64_t planner_valid = 0;  // the planner's verdict before the re-check
-  double compute_s = 0;     // Σ unit wall times (one worker thread each)
-  double valid_per_s = 0;   // valid / compute_s (per worker thread)
-  double success_rate = 0;  // valid / attempted
+  double compute_s = 0;       // Σ unit wall times (one worker thread each)
+  double valid_per_s = 0;     // valid / compute_s (per worker thread)
+  double success_rate = 0;    // valid / attempted
   EffortStats base_travel_m;
   EffortStats arm_rotation_rad;
   /// Items without an episode by status, and the top_failure of the unit

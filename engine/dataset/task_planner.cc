@@ -12,21 +12,20 @@
 namespace automoma {
 namespace {
 
-using ContextGetter =
-    std::function<absl::StatusOr<std::shared_ptr<const tasks::PlanningContext>>(const std::shared_ptr<const Vkc>&)>;
+using ContextGetter = std::function<absl::StatusOr<std::shared_ptr<const tasks::PlanningContext>>(
+    const std::shared_ptr<const Vkc>&)>;
 
 // A grasp-switching unit: contexts for every listed grasp, one
 // PlanWithGraspSwitch call per seed (task_planner.h).
-absl::StatusOr<std::vector<PlannedTrajectory>> PlanGraspSwitchUnit(const PlanningUnit& unit,
-                                                                   const std::vector<uint64_t>& seeds,
-                                                                   const StopCondition& stop,
-                                                                   const tasks::PlanOptions& plan,
-                                                                   const tasks::GraspSwitchOptions& switch_options,
-                                                                   const ContextGetter& get_context) {
+absl::StatusOr<std::vector<PlannedTrajectory>> PlanGraspSwitchUnit(
+    const PlanningUnit& unit, const std::vector<uint64_t>& seeds, const StopCondition& stop,
+    const tasks::PlanOptions& plan, const tasks::GraspSwitchOptions& switch_options,
+    const ContextGetter& get_context) {
   std::vector<std::shared_ptr<const tasks::PlanningContext>> contexts;  // keeps them alive
   std::vector<const tasks::PlanningContext*> raw;
   for (const auto& vkc : unit.vkcs) {
-    AUTOMOMA_ASSIGN_OR_RETURN(std::shared_ptr<const tasks::PlanningContext> context, get_context(vkc));
+    AUTOMOMA_ASSIGN_OR_RETURN(std::shared_ptr<const tasks::PlanningContext> context,
+                              get_context(vkc));
     raw.push_back(context.get());
     contexts.push_back(std::move(context));
   }
@@ -43,12 +42,15 @@ absl::StatusOr<std::vector<PlannedTrajectory>> PlanGraspSwitchUnit(const Plannin
     if (stop.Cancelled()) return absl::CancelledError("cancelled");
     tasks::PlanOptions item_options = plan;
     item_options.random_seed = seed;
-    AUTOMOMA_ASSIGN_OR_RETURN(tasks::GraspSwitchResult r,
-                              tasks::PlanWithGraspSwitch(raw, item, world, item_options, switch_options, stop));
+    AUTOMOMA_ASSIGN_OR_RETURN(
+        tasks::GraspSwitchResult r,
+        tasks::PlanWithGraspSwitch(raw, item, world, item_options, switch_options, stop));
     if (r.plan.status == tasks::PlanStatus::kCancelled) return absl::CancelledError("cancelled");
     PlannedTrajectory p;
     p.valid = r.plan.status == tasks::PlanStatus::kSuccess;
-    p.failure = p.valid ? "" : absl::StrCat(std::string(tasks::PlanStatusName(r.plan.status)), ": ", r.plan.message);
+    p.failure = p.valid ? ""
+                        : absl::StrCat(std::string(tasks::PlanStatusName(r.plan.status)), ": ",
+                                       r.plan.message);
     p.waypoints = std::move(r.plan.waypoints);
     p.dt = r.plan.dt;
     if (p.valid) {
@@ -77,7 +79,8 @@ UnitPlanner MakeTaskPlanner(const ValidatedJob& job, const TaskPlannerOptions& o
   // share a VKC (same scene, object, grasp, start) share its context.
   struct Cache {
     std::mutex mutex;
-    std::deque<std::pair<std::shared_ptr<const Vkc>, std::shared_ptr<const tasks::PlanningContext>>> contexts;
+    std::deque<std::pair<std::shared_ptr<const Vkc>, std::shared_ptr<const tasks::PlanningContext>>>
+        contexts;
   };
   // At least 4; a grasp-switching unit needs all of its grasps' at once.
   size_t max_contexts = 4;
@@ -98,8 +101,8 @@ UnitPlanner MakeTaskPlanner(const ValidatedJob& job, const TaskPlannerOptions& o
   return [cache, plan, context_options, switch_options, max_contexts, robot](
              const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
              const StopCondition& stop) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
-    auto get_context =
-        [&](const std::shared_ptr<const Vkc>& vkc) -> absl::StatusOr<std::shared_ptr<const tasks::PlanningContext>> {
+    auto get_context = [&](const std::shared_ptr<const Vkc>& vkc)
+        -> absl::StatusOr<std::shared_ptr<const tasks::PlanningContext>> {
       {
         std::lock_guard<std::mutex> lock(cache->mutex);
         for (const auto& [cached_vkc, cached] : cache->contexts) {
@@ -107,15 +110,17 @@ UnitPlanner MakeTaskPlanner(const ValidatedJob& job, const TaskPlannerOptions& o
         }
       }
       AUTOMOMA_ASSIGN_OR_RETURN(std::shared_ptr<const tasks::PlanningContext> context,
-                                tasks::BuildPlanningContext(vkc, *robot, unit.scene, unit.element->name,
-                                                            context_options));
+                                tasks::BuildPlanningContext(vkc, *robot, unit.scene,
+                                                            unit.element->name, context_options));
       std::lock_guard<std::mutex> lock(cache->mutex);
       cache->contexts.emplace_back(vkc, context);
       if (cache->contexts.size() > max_contexts) cache->contexts.pop_front();
       return context;
     };
-    if (unit.unit->grasp_switch) return PlanGraspSwitchUnit(unit, seeds, stop, plan, switch_options, get_context);
-    AUTOMOMA_ASSIGN_OR_RETURN(const std::shared_ptr<const tasks::PlanningContext> context, get_context(unit.vkc));
+    if (unit.unit->grasp_switch)
+      return PlanGraspSwitchUnit(unit, seeds, stop, plan, switch_options, get_context);
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::shared_ptr<const tasks::PlanningContext> context,
+                              get_context(unit.vkc));
     tasks::PlanItem item;
     if (unit.unit->goal_object_pose) {
       // Object-pose goal (planner.h point 5): from the element's placement to
@@ -123,7 +128,8 @@ UnitPlanner MakeTaskPlanner(const ValidatedJob& job, const TaskPlannerOptions& o
       item.goal_object_pose = *unit.unit->goal_object_pose;
       item.start_object_pose = *unit.unit->start_object_pose;
       if (unit.vkc->num_object_dofs > 0) {
-        AUTOMOMA_ASSIGN_OR_RETURN(item.start_object, ObjectValuesToVkc(*unit.vkc, unit.start_values));
+        AUTOMOMA_ASSIGN_OR_RETURN(item.start_object,
+                                  ObjectValuesToVkc(*unit.vkc, unit.start_values));
       }
     } else {
       AUTOMOMA_ASSIGN_OR_RETURN(item.start_object, ObjectValuesToVkc(*unit.vkc, unit.start_values));
@@ -134,15 +140,19 @@ UnitPlanner MakeTaskPlanner(const ValidatedJob& job, const TaskPlannerOptions& o
       if (stop.Cancelled()) return absl::CancelledError("cancelled");
       tasks::PlanOptions item_options = plan;
       item_options.random_seed = seed;
-      AUTOMOMA_ASSIGN_OR_RETURN(std::vector<tasks::PlanResult> results,
-                                tasks::PlanTasks(*context, std::span<const tasks::PlanItem>(&item, 1), item_options,
-                                                 stop));
-      if (results.size() != 1) return absl::InternalError("PlanTasks returned no result for one item");
+      AUTOMOMA_ASSIGN_OR_RETURN(
+          std::vector<tasks::PlanResult> results,
+          tasks::PlanTasks(*context, std::span<const tasks::PlanItem>(&item, 1), item_options,
+                           stop));
+      if (results.size() != 1)
+        return absl::InternalError("PlanTasks returned no result for one item");
       tasks::PlanResult& r = results[0];
       if (r.status == tasks::PlanStatus::kCancelled) return absl::CancelledError("cancelled");
       PlannedTrajectory p;
       p.valid = r.status == tasks::PlanStatus::kSuccess && (!plan.validate || r.validation.valid);
-      p.failure = p.valid ? "" : absl::StrCat(std::string(tasks::PlanStatusName(r.status)), ": ", r.message);
+      p.failure = p.valid
+                      ? ""
+                      : absl::StrCat(std::string(tasks::PlanStatusName(r.status)), ": ", r.message);
       if (r.timed && r.timed->waypoints.cols() >= 2 && r.timed->dt > 0) {
         p.waypoints = std::move(r.timed->waypoints);
         p.dt = r.timed->dt;

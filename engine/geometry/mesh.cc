@@ -37,8 +37,8 @@ void ConfigureImporter(Assimp::Importer* importer) {
 
 Eigen::Matrix4d ToEigen(const aiMatrix4x4& m) {
   Eigen::Matrix4d out;
-  out << m.a1, m.a2, m.a3, m.a4, m.b1, m.b2, m.b3, m.b4, m.c1, m.c2, m.c3, m.c4, m.d1, m.d2,
-      m.d3, m.d4;
+  out << m.a1, m.a2, m.a3, m.a4, m.b1, m.b2, m.b3, m.b4, m.c1, m.c2, m.c3, m.c4, m.d1, m.d2, m.d3,
+      m.d4;
   return out;
 }
 
@@ -172,9 +172,9 @@ void FlipOrientation(TriangleMesh* mesh) { mesh->triangles.col(1).swap(mesh->tri
 absl::StatusOr<TriangleMesh> LoadMesh(const std::string& requested, const Eigen::Vector3d& scale,
                                       const FileResolver* files) {
   if (!scale.allFinite() || (scale.array() == 0.0).any()) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("mesh scale must be finite and nonzero, got (", scale.x(), ", ", scale.y(),
-                     ", ", scale.z(), ") for ", requested));
+    return absl::InvalidArgumentError(absl::StrCat("mesh scale must be finite and nonzero, got (",
+                                                   scale.x(), ", ", scale.y(), ", ", scale.z(),
+                                                   ") for ", requested));
   }
   // Only the interface is used here (a virtual call), so geometry needs no
   // link dependency on the file-access library.
@@ -345,8 +345,7 @@ void AppendMesh(const TriangleMesh& src, TriangleMesh* dst) {
   dst->vertices.conservativeResize(nv + src.vertices.rows(), 3);
   dst->vertices.bottomRows(src.vertices.rows()) = src.vertices;
   dst->triangles.conservativeResize(nt + src.triangles.rows(), 3);
-  dst->triangles.bottomRows(src.triangles.rows()) =
-      src.triangles.array() + static_cast<int>(nv);
+  dst->triangles.bottomRows(src.triangles.rows()) = src.triangles.array() + static_cast<int>(nv);
 }
 
 Eigen::AlignedBox3d BoundingBox(const TriangleMesh& mesh) {
@@ -449,7 +448,8 @@ bool IsClosed(const TriangleMesh& mesh) {
   for (int i = 0; i < n_vertices; ++i) by_position[i] = i;
   auto less = [&](int a, int b) {
     for (int k = 0; k < 3; ++k) {
-      if (mesh.vertices(a, k) != mesh.vertices(b, k)) return mesh.vertices(a, k) < mesh.vertices(b, k);
+      if (mesh.vertices(a, k) != mesh.vertices(b, k))
+        return mesh.vertices(a, k) < mesh.vertices(b, k);
     }
     return false;
   };

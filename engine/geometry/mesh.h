@@ -153,9 +153,7 @@ struct Lattice {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   double spacing = 1.0;
   Eigen::Vector3i dims = Eigen::Vector3i::Zero();
-  std::int64_t size() const {
-    return std::int64_t{dims.x()} * dims.y() * dims.z();
-  }
+  std::int64_t size() const { return std::int64_t{dims.x()} * dims.y() * dims.z(); }
 };
 
 /// For every lattice point, whether it is inside the mesh (given in the

@@ -128,10 +128,10 @@ MeshDistance::Closest MeshDistance::FindClosest(const Eigen::Vector3d& p_MoQ_M) 
     if (node.count > 0) {
       for (int i = node.first; i < node.first + node.count; ++i) {
         const int t = order_[i];
-        const Eigen::Vector3d c = ClosestPointOnTriangle(
-            p_MoQ_M, mesh_.vertices.row(mesh_.triangles(t, 0)).transpose(),
-            mesh_.vertices.row(mesh_.triangles(t, 1)).transpose(),
-            mesh_.vertices.row(mesh_.triangles(t, 2)).transpose());
+        const Eigen::Vector3d c =
+            ClosestPointOnTriangle(p_MoQ_M, mesh_.vertices.row(mesh_.triangles(t, 0)).transpose(),
+                                   mesh_.vertices.row(mesh_.triangles(t, 1)).transpose(),
+                                   mesh_.vertices.row(mesh_.triangles(t, 2)).transpose());
         const double d2 = (c - p_MoQ_M).squaredNorm();
         if (d2 < best_d2) {
           best_d2 = d2;

@@ -42,7 +42,8 @@ std::vector<TriangleMesh> SplitComponents(const TriangleMesh& mesh) {
   std::iota(order.begin(), order.end(), 0);
   auto less = [&](int a, int b) {
     for (int k = 0; k < 3; ++k) {
-      if (mesh.vertices(a, k) != mesh.vertices(b, k)) return mesh.vertices(a, k) < mesh.vertices(b, k);
+      if (mesh.vertices(a, k) != mesh.vertices(b, k))
+        return mesh.vertices(a, k) < mesh.vertices(b, k);
     }
     return false;
   };
@@ -180,16 +181,19 @@ double ShrinkingBall(const MeshDistance& part, const Eigen::Vector3d& p, const E
 // Samples bucketed in a uniform grid for ball queries.
 class SampleGrid {
  public:
-  SampleGrid(const std::vector<Eigen::Vector3d>& points, double cell) : points_(points), cell_(cell) {
+  SampleGrid(const std::vector<Eigen::Vector3d>& points, double cell)
+      : points_(points), cell_(cell) {
     lo_ = Eigen::Vector3d::Constant(kInf);
     Eigen::Vector3d hi = -lo_;
     for (const auto& p : points) {
       lo_ = lo_.cwiseMin(p);
       hi = hi.cwiseMax(p);
     }
-    for (int a = 0; a < 3; ++a) dims_[a] = std::max(1, static_cast<int>((hi[a] - lo_[a]) / cell) + 1);
+    for (int a = 0; a < 3; ++a)
+      dims_[a] = std::max(1, static_cast<int>((hi[a] - lo_[a]) / cell) + 1);
     std::vector<std::pair<std::int64_t, int>> keyed(points.size());
-    for (size_t i = 0; i < points.size(); ++i) keyed[i] = {Key(Cell(points[i])), static_cast<int>(i)};
+    for (size_t i = 0; i < points.size(); ++i)
+      keyed[i] = {Key(Cell(points[i])), static_cast<int>(i)};
     std::sort(keyed.begin(), keyed.end());
     start_.assign(static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2] + 1, 0);
     order_.resize(points.size());
@@ -268,8 +272,7 @@ std::vector<Candidate> LatticeCandidates(const Solid& solid, const SphereFitOpti
   for (int a = 0; a < 3; ++a) {
     lattice.dims[a] = std::max(1, static_cast<int>(std::floor(extent[a] / spacing)) + 1);
     // Centre the lattice in the box.
-    lattice.origin[a] =
-        solid.box.min()[a] + 0.5 * (extent[a] - (lattice.dims[a] - 1) * spacing);
+    lattice.origin[a] = solid.box.min()[a] + 0.5 * (extent[a] - (lattice.dims[a] - 1) * spacing);
   }
   std::vector<std::uint8_t> inside(lattice.size(), 0);
   for (size_t k = 0; k < solid.parts.size(); ++k) {
@@ -281,7 +284,8 @@ std::vector<Candidate> LatticeCandidates(const Solid& solid, const SphereFitOpti
         for (int y = 0; y < lattice.dims.y(); ++y)
           for (int x = 0; x < lattice.dims.x(); ++x) {
             const Eigen::Vector3d p = lattice.origin + spacing * Eigen::Vector3d(x, y, z);
-            const std::int64_t idx = x + std::int64_t{lattice.dims.x()} * (y + std::int64_t{lattice.dims.y()} * z);
+            const std::int64_t idx =
+                x + std::int64_t{lattice.dims.x()} * (y + std::int64_t{lattice.dims.y()} * z);
             if (!inside[idx] && box.contains(p) && IsInside(solid.parts[k], p)) inside[idx] = 1;
           }
     }
@@ -290,7 +294,8 @@ std::vector<Candidate> LatticeCandidates(const Solid& solid, const SphereFitOpti
   for (int z = 0; z < lattice.dims.z(); ++z)
     for (int y = 0; y < lattice.dims.y(); ++y)
       for (int x = 0; x < lattice.dims.x(); ++x) {
-        const std::int64_t idx = x + std::int64_t{lattice.dims.x()} * (y + std::int64_t{lattice.dims.y()} * z);
+        const std::int64_t idx =
+            x + std::int64_t{lattice.dims.x()} * (y + std::int64_t{lattice.dims.y()} * z);
         if (!inside[idx]) continue;
         const Eigen::Vector3d p = lattice.origin + spacing * Eigen::Vector3d(x, y, z);
         double depth = -kInf;
@@ -327,8 +332,9 @@ std::vector<Candidate> MedialCandidates(const Solid& solid, const Samples& sampl
 
 // Greedy set cover of the samples by the candidates' buffered balls.
 // Spheres already in `chosen` count as cover; new ones are appended.
-void GreedyCover(const std::vector<Candidate>& candidates, const std::vector<Eigen::Vector3d>& samples,
-                 const SphereFitOptions& o, std::vector<Sphere>* chosen) {
+void GreedyCover(const std::vector<Candidate>& candidates,
+                 const std::vector<Eigen::Vector3d>& samples, const SphereFitOptions& o,
+                 std::vector<Sphere>* chosen) {
   const double b = o.collision_buffer;
   const double cell = std::max(2.0 * b, 1e-4);
   std::vector<char> covered(samples.size(), 0);
@@ -479,7 +485,8 @@ std::vector<Sphere> KMeansFit(const Solid& solid, const std::vector<Candidate>& 
   };
   int lo = 0, hi = 1;
   std::vector<Sphere> best = run(1);
-  while (CoveredFraction(best, samples, o.collision_buffer) < o.fit_coverage && hi < o.max_spheres) {
+  while (CoveredFraction(best, samples, o.collision_buffer) < o.fit_coverage &&
+         hi < o.max_spheres) {
     lo = hi;
     hi = std::min(2 * hi, o.max_spheres);
     best = run(hi);
@@ -551,14 +558,16 @@ SphereFitReport Evaluate(const Solid& solid, const std::vector<Sphere>& spheres,
       continue;
     }
     double gap = kInf;
-    for (const Sphere& s : spheres) gap = std::min(gap, (samples.points[i] - s.p_LoC_L).norm() - s.radius);
+    for (const Sphere& s : spheres)
+      gap = std::min(gap, (samples.points[i] - s.p_LoC_L).norm() - s.radius);
     max_gap = std::max(max_gap, gap);
   }
   if (num_covered == static_cast<int>(samples.points.size())) {
     // Every sample covered: the largest gap is still of interest (≤ b).
     for (size_t i = 0; i < samples.points.size(); i += 1) {
       double gap = kInf;
-      for (const Sphere& s : spheres) gap = std::min(gap, (samples.points[i] - s.p_LoC_L).norm() - s.radius);
+      for (const Sphere& s : spheres)
+        gap = std::min(gap, (samples.points[i] - s.p_LoC_L).norm() - s.radius);
       max_gap = std::max(max_gap, gap);
     }
   }
@@ -579,11 +588,12 @@ absl::StatusOr<SphereFit> FitSpheres(const TriangleMesh& mesh_L, const SphereFit
     return absl::InvalidArgumentError("sphere fit: collision_buffer must be positive");
   }
   if (!(o.overshoot > -o.collision_buffer) || !(o.overshoot < 1.0)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "sphere fit: need -collision_buffer < overshoot, got overshoot ", o.overshoot,
-        ", buffer ", o.collision_buffer));
+    return absl::InvalidArgumentError(
+        absl::StrCat("sphere fit: need -collision_buffer < overshoot, got overshoot ", o.overshoot,
+                     ", buffer ", o.collision_buffer));
   }
-  if (o.max_spheres < 1 || !(o.min_radius > 0.0) || !(o.fit_coverage > 0.0 && o.fit_coverage <= 1.0)) {
+  if (o.max_spheres < 1 || !(o.min_radius > 0.0) ||
+      !(o.fit_coverage > 0.0 && o.fit_coverage <= 1.0)) {
     return absl::InvalidArgumentError(
         "sphere fit: need max_spheres >= 1, min_radius > 0, 0 < fit_coverage <= 1");
   }
@@ -599,9 +609,9 @@ absl::StatusOr<SphereFit> FitSpheres(const TriangleMesh& mesh_L, const SphereFit
     candidates.insert(candidates.end(), medial.begin(), medial.end());
   }
   if (candidates.empty()) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "sphere fit: geometry too thin for a sphere of radius ", o.min_radius, " with overshoot ",
-        o.overshoot));
+    return absl::InvalidArgumentError(
+        absl::StrCat("sphere fit: geometry too thin for a sphere of radius ", o.min_radius,
+                     " with overshoot ", o.overshoot));
   }
   if (o.method == SphereFitMethod::kGreedyCover) {
     GreedyCover(candidates, fit.points, o, &spheres);

@@ -32,15 +32,15 @@ struct WaveRecord {
 
 struct GoalState {
   std::mutex mutex;
-  std::vector<WaveRecord> waves;         // grown as waves finish (num_seeds may be huge)
-  int prefix_end = 0;                    // waves [0, prefix_end) are complete and accounted
-  std::vector<Eigen::VectorXd> unique;   // unique solutions of the prefix
+  std::vector<WaveRecord> waves;            // grown as waves finish (num_seeds may be huge)
+  int prefix_end = 0;                       // waves [0, prefix_end) are complete and accounted
+  std::vector<Eigen::VectorXd> unique;      // unique solutions of the prefix
   std::atomic<int> resolved_wave{INT_MAX};  // last wave of the result once enough solutions
   double compute_time_s = 0.0;
 };
 
-bool IsUnique(const JointMetric& metric, const std::vector<Eigen::VectorXd>& kept, const Eigen::VectorXd& q,
-              double threshold) {
+bool IsUnique(const JointMetric& metric, const std::vector<Eigen::VectorXd>& kept,
+              const Eigen::VectorXd& q, double threshold) {
   for (const Eigen::VectorXd& k : kept) {
     if (metric.Distance(k, q) <= threshold) return false;
   }
@@ -53,7 +53,8 @@ bool IsUnique(const JointMetric& metric, const std::vector<Eigen::VectorXd>& kep
 bool AdvancePrefix(GoalState& st, const JointMetric& metric, const IkOptions& o, int num_waves) {
   if (st.resolved_wave.load() != INT_MAX || st.prefix_end == num_waves) return false;
   const int W = static_cast<int>(st.waves.size());
-  while (st.prefix_end < W && st.waves[st.prefix_end].done && !st.waves[st.prefix_end].interrupted) {
+  while (st.prefix_end < W && st.waves[st.prefix_end].done &&
+         !st.waves[st.prefix_end].interrupted) {
     for (const IkSolution& s : st.waves[st.prefix_end].solutions) {
       if (IsUnique(metric, st.unique, s.q, o.unique_distance)) st.unique.push_back(s.q);
     }
@@ -75,7 +76,8 @@ struct CompiledGoals {
   int max_rows = 1;
 };
 
-CompiledGoals CompileGoals(const Context& ctx, std::span<const IkGoal> goals, std::vector<IkResult>& results) {
+CompiledGoals CompileGoals(const Context& ctx, std::span<const IkGoal> goals,
+                           std::vector<IkResult>& results) {
   CompiledGoals out;
   for (size_t g = 0; g < goals.size(); ++g) {
     absl::StatusOr<CompiledGoal> c = ik_internal::CompileGoal(ctx, goals[g]);
@@ -87,7 +89,8 @@ CompiledGoals CompileGoals(const Context& ctx, std::span<const IkGoal> goals, st
     out.max_rows = std::max(out.max_rows, c->num_rows);
     out.goals.push_back(*std::move(c));
     out.original_index.push_back(static_cast<int>(g));
-    out.stream_key.push_back(goals[g].stream_index >= 0 ? goals[g].stream_index : static_cast<int>(g));
+    out.stream_key.push_back(goals[g].stream_index >= 0 ? goals[g].stream_index
+                                                        : static_cast<int>(g));
   }
   return out;
 }
@@ -95,8 +98,8 @@ CompiledGoals CompileGoals(const Context& ctx, std::span<const IkGoal> goals, st
 // The seeds [first, end) of one wave of one goal, stopping early once the
 // wave alone has enough unique solutions or a stop is seen.
 WaveRecord SolveWave(const Context& ctx, const JointMetric& metric, const IkOptions& options,
-                     const CompiledGoal& goal, int stream_key, int first, int end, ik_internal::Workspace& ws,
-                     StopPoller& stop) {
+                     const CompiledGoal& goal, int stream_key, int first, int end,
+                     ik_internal::Workspace& ws, StopPoller& stop) {
   WaveRecord rec;
   std::vector<Eigen::VectorXd> wave_unique;
   Eigen::VectorXd x(ctx.model->num_dofs);
@@ -115,14 +118,17 @@ WaveRecord SolveWave(const Context& ctx, const JointMetric& metric, const IkOpti
       sol.seed_index = s;
       sol.iterations = sr.iterations;
       sol.time_s = Seconds(Clock::now() - ts);
-      if (IsUnique(metric, wave_unique, sol.q, options.unique_distance)) wave_unique.push_back(sol.q);
+      if (IsUnique(metric, wave_unique, sol.q, options.unique_distance))
+        wave_unique.push_back(sol.q);
       rec.solutions.push_back(std::move(sol));
     }
     if (sr.exit == ik_internal::SeedExit::kStopped) {
       rec.interrupted = true;  // even a success here would have converged further
       break;
     }
-    if (options.enough_solutions > 0 && static_cast<int>(wave_unique.size()) >= options.enough_solutions) break;
+    if (options.enough_solutions > 0 &&
+        static_cast<int>(wave_unique.size()) >= options.enough_solutions)
+      break;
   }
   return rec;
 }
@@ -131,7 +137,8 @@ WaveRecord SolveWave(const Context& ctx, const JointMetric& metric, const IkOpti
 // thread from one counter; a goal's later waves are skipped once its
 // complete prefix has enough solutions. Returns why it stopped, if it did.
 StopReason RunWaves(const Context& ctx, const JointMetric& metric, const IkOptions& options,
-                    const CompiledGoals& compiled, const StopCondition& stop, std::vector<GoalState>& states) {
+                    const CompiledGoals& compiled, const StopCondition& stop,
+                    std::vector<GoalState>& states) {
   const int G = static_cast<int>(compiled.goals.size());
   const int S = options.seeds_per_wave;
   const int W = (options.num_seeds + S - 1) / S;
@@ -143,7 +150,8 @@ StopReason RunWaves(const Context& ctx, const JointMetric& metric, const IkOptio
   auto worker = [&] {
     ik_internal::Workspace ws(ctx, compiled.max_rows);
     StopPoller poller(stop, &latch);
-    while (latch.load(std::memory_order_relaxed) == 0 && unresolved.load(std::memory_order_relaxed) > 0) {
+    while (latch.load(std::memory_order_relaxed) == 0 &&
+           unresolved.load(std::memory_order_relaxed) > 0) {
       const int64_t u = next.fetch_add(1);
       if (u >= total) break;
       const int w = static_cast<int>(u / G);
@@ -151,8 +159,8 @@ StopReason RunWaves(const Context& ctx, const JointMetric& metric, const IkOptio
       GoalState& st = states[gi];
       if (w > st.resolved_wave.load()) continue;
       const Clock::time_point t0 = Clock::now();
-      WaveRecord rec = SolveWave(ctx, metric, options, compiled.goals[gi], compiled.stream_key[gi], w * S,
-                                 std::min(options.num_seeds, (w + 1) * S), ws, poller);
+      WaveRecord rec = SolveWave(ctx, metric, options, compiled.goals[gi], compiled.stream_key[gi],
+                                 w * S, std::min(options.num_seeds, (w + 1) * S), ws, poller);
       const double dt = Seconds(Clock::now() - t0);
       std::lock_guard<std::mutex> lock(st.mutex);
       rec.done = true;
@@ -163,8 +171,9 @@ StopReason RunWaves(const Context& ctx, const JointMetric& metric, const IkOptio
     }
   };
 
-  int threads = options.num_threads > 0 ? options.num_threads
-                                        : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int threads = options.num_threads > 0
+                    ? options.num_threads
+                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = static_cast<int>(std::min<int64_t>(threads, total));
   std::vector<std::thread> pool;
   pool.reserve(threads - 1);
@@ -177,8 +186,8 @@ StopReason RunWaves(const Context& ctx, const JointMetric& metric, const IkOptio
 // One goal's result from its accounted waves: the unique solutions of the
 // complete prefix (or of everything that ran, when a stop cut it short),
 // clustered to max_clusters representatives.
-void AssembleResult(const JointMetric& metric, const IkOptions& options, GoalState& st, int num_waves,
-                    int stream_key, StopReason stop_reason, IkResult& res) {
+void AssembleResult(const JointMetric& metric, const IkOptions& options, GoalState& st,
+                    int num_waves, int stream_key, StopReason stop_reason, IkResult& res) {
   const int resolved = st.resolved_wave.load();
   const bool complete = resolved != INT_MAX || st.prefix_end == num_waves;
   const int last = resolved != INT_MAX ? resolved : static_cast<int>(st.waves.size()) - 1;
@@ -200,8 +209,8 @@ void AssembleResult(const JointMetric& metric, const IkOptions& options, GoalSta
   if (options.max_clusters > 0 && static_cast<int>(unique.size()) > options.max_clusters) {
     Eigen::MatrixXd U(Q.rows(), unique.size());
     for (size_t j = 0; j < unique.size(); ++j) U.col(j) = Q.col(unique[j]);
-    const Clustering c =
-        KMeansPlusPlus(metric, U, options.max_clusters, options.cluster_seed ^ (kGoldenGamma * (stream_key + 1)));
+    const Clustering c = KMeansPlusPlus(metric, U, options.max_clusters,
+                                        options.cluster_seed ^ (kGoldenGamma * (stream_key + 1)));
     for (size_t k = 0; k < c.representatives.size(); ++k) {
       IkSolution s = sols[unique[c.representatives[k]]];
       s.cluster_size = c.cluster_size[k];
@@ -213,14 +222,16 @@ void AssembleResult(const JointMetric& metric, const IkOptions& options, GoalSta
   if (!res.solutions.empty()) {
     res.outcome = IkOutcome::kSuccess;
   } else if (!complete) {
-    res.outcome = stop_reason == StopReason::kCancelled ? IkOutcome::kCancelled : IkOutcome::kTimedOut;
+    res.outcome =
+        stop_reason == StopReason::kCancelled ? IkOutcome::kCancelled : IkOutcome::kTimedOut;
   } else {
     res.outcome = IkOutcome::kIkFail;
   }
 }
 
-absl::StatusOr<std::vector<IkResult>> Solve(const Model& model, const Vkc* vkc, std::span<const IkGoal> goals,
-                                            const IkOptions& options, const StopCondition& caller_stop) {
+absl::StatusOr<std::vector<IkResult>> Solve(const Model& model, const Vkc* vkc,
+                                            std::span<const IkGoal> goals, const IkOptions& options,
+                                            const StopCondition& caller_stop) {
   const StopCondition stop = caller_stop.WithBudget(options.time_budget_s);
   AUTOMOMA_RETURN_IF_ERROR(ValidateIkOptions(model, options));
   const Context ctx = ik_internal::MakeContext(model, vkc, options);
@@ -258,7 +269,9 @@ std::string_view IkOutcomeName(IkOutcome outcome) {
 }
 
 absl::Status ValidateIkOptions(const Model& model, const IkOptions& o) {
-  auto bad = [](auto&&... parts) { return absl::InvalidArgumentError(absl::StrCat("IkOptions.", parts...)); };
+  auto bad = [](auto&&... parts) {
+    return absl::InvalidArgumentError(absl::StrCat("IkOptions.", parts...));
+  };
   const int n = model.num_dofs;
   if (!(o.tolerance.position > 0.0) || !std::isfinite(o.tolerance.position)) {
     return bad("tolerance.position must be positive and finite, got ", o.tolerance.position);
@@ -272,12 +285,14 @@ absl::Status ValidateIkOptions(const Model& model, const IkOptions& o) {
   if (o.max_iterations < 1) return bad("max_iterations must be >= 1, got ", o.max_iterations);
   if (!(o.time_budget_s > 0.0)) return bad("time_budget_s must be positive, got ", o.time_budget_s);
   if (o.num_threads < 0) return bad("num_threads must be >= 0, got ", o.num_threads);
-  if (o.perturbations_per_seed < 0) return bad("perturbations_per_seed must be >= 0, got ", o.perturbations_per_seed);
+  if (o.perturbations_per_seed < 0)
+    return bad("perturbations_per_seed must be >= 0, got ", o.perturbations_per_seed);
   if (!(o.seed_perturbation >= 0.0) || !std::isfinite(o.seed_perturbation)) {
     return bad("seed_perturbation must be >= 0 and finite, got ", o.seed_perturbation);
   }
   if (!(o.unbounded_sampling_range > 0.0) || !std::isfinite(o.unbounded_sampling_range)) {
-    return bad("unbounded_sampling_range must be positive and finite, got ", o.unbounded_sampling_range);
+    return bad("unbounded_sampling_range must be positive and finite, got ",
+               o.unbounded_sampling_range);
   }
   if (o.joint_weights.size() != 0) {
     if (o.joint_weights.size() != n) {
@@ -285,18 +300,20 @@ absl::Status ValidateIkOptions(const Model& model, const IkOptions& o) {
     }
     for (int d = 0; d < n; ++d) {
       if (!(o.joint_weights[d] > 0.0) || !std::isfinite(o.joint_weights[d])) {
-        return bad("joint_weights[", d, "] ('", model.dof_names[d], "') must be positive and finite, got ",
-                   o.joint_weights[d]);
+        return bad("joint_weights[", d, "] ('", model.dof_names[d],
+                   "') must be positive and finite, got ", o.joint_weights[d]);
       }
     }
   }
   if (o.retract_config.size() != 0) {
     if (o.retract_config.size() != n) {
-      return bad("retract_config has size ", o.retract_config.size(), "; the model has ", n, " DoFs");
+      return bad("retract_config has size ", o.retract_config.size(), "; the model has ", n,
+                 " DoFs");
     }
     if (!o.retract_config.allFinite()) return bad("retract_config is not finite");
   }
-  if (!(o.retract_gain >= 0.0 && o.retract_gain <= 1.0)) return bad("retract_gain must be in [0, 1], got ", o.retract_gain);
+  if (!(o.retract_gain >= 0.0 && o.retract_gain <= 1.0))
+    return bad("retract_gain must be in [0, 1], got ", o.retract_gain);
   if (!(o.orientation_weight > 0.0) || !std::isfinite(o.orientation_weight)) {
     return bad("orientation_weight must be positive and finite, got ", o.orientation_weight);
   }
@@ -316,7 +333,8 @@ absl::Status ValidateIkOptions(const Model& model, const IkOptions& o) {
   if (o.max_clusters < 0) return bad("max_clusters must be >= 0, got ", o.max_clusters);
   for (size_t k = 0; k < o.costs.size(); ++k) {
     if (o.costs[k] == nullptr) return bad("costs[", k, "] is null");
-    if (o.costs[k]->num_residuals(model) < 0) return bad("costs[", k, "] ('", std::string(o.costs[k]->name()), "') has negative rows");
+    if (o.costs[k]->num_residuals(model) < 0)
+      return bad("costs[", k, "] ('", std::string(o.costs[k]->name()), "') has negative rows");
   }
   return absl::OkStatus();
 }
@@ -327,14 +345,16 @@ absl::StatusOr<std::vector<IkResult>> SolveIk(const Model& model, std::span<cons
 }
 
 absl::StatusOr<std::vector<IkResult>> SolveVkcIk(const Vkc& vkc, std::span<const IkGoal> goals,
-                                                 const IkOptions& options, const StopCondition& stop) {
+                                                 const IkOptions& options,
+                                                 const StopCondition& stop) {
   return Solve(vkc.model, &vkc, goals, options, stop);
 }
 
 absl::StatusOr<IkGoal> MakeVkcGoal(const Vkc& vkc, const Eigen::VectorXd& q_O) {
   if (q_O.size() != vkc.num_object_dofs) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("object values have size ", q_O.size(), "; the VKC has ", vkc.num_object_dofs, " object DoFs"));
+    return absl::InvalidArgumentError(absl::StrCat("object values have size ", q_O.size(),
+                                                   "; the VKC has ", vkc.num_object_dofs,
+                                                   " object DoFs"));
   }
   IkGoal goal;
   int k = 0;
@@ -342,25 +362,27 @@ absl::StatusOr<IkGoal> MakeVkcGoal(const Vkc& vkc, const Eigen::VectorXd& q_O) {
     if (vkc.dofs[d].part != VkcDof::Part::kObject) continue;
     const double v = q_O[k++];
     if (!std::isfinite(v) || v < vkc.model.lower[d] - 1e-9 || v > vkc.model.upper[d] + 1e-9) {
-      return absl::InvalidArgumentError(absl::StrCat("object DoF '", vkc.model.dof_names[d], "': value ", v,
-                                                     " is outside its limits [", vkc.model.lower[d], ", ",
-                                                     vkc.model.upper[d], "] (VKC convention)"));
+      return absl::InvalidArgumentError(absl::StrCat(
+          "object DoF '", vkc.model.dof_names[d], "': value ", v, " is outside its limits [",
+          vkc.model.lower[d], ", ", vkc.model.upper[d], "] (VKC convention)"));
     }
     goal.fixed_dofs.emplace_back(d, std::clamp(v, vkc.model.lower[d], vkc.model.upper[d]));
   }
   return goal;
 }
 
-absl::StatusOr<IkGoal> MakeVkcGoal(const Vkc& vkc, const std::map<std::string, double>& object_values) {
+absl::StatusOr<IkGoal> MakeVkcGoal(const Vkc& vkc,
+                                   const std::map<std::string, double>& object_values) {
   AUTOMOMA_ASSIGN_OR_RETURN(Eigen::VectorXd q_O, ObjectValuesToVkc(vkc, object_values));
   return MakeVkcGoal(vkc, q_O);
 }
 
 absl::StatusOr<Eigen::VectorXd> RobotVectorToVkc(const Vkc& vkc, const Model& robot,
-                                                 const Eigen::VectorXd& robot_values, double object_value) {
+                                                 const Eigen::VectorXd& robot_values,
+                                                 double object_value) {
   if (robot_values.size() != robot.num_dofs) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("robot vector has size ", robot_values.size(), "; the robot has ", robot.num_dofs, " DoFs"));
+    return absl::InvalidArgumentError(absl::StrCat("robot vector has size ", robot_values.size(),
+                                                   "; the robot has ", robot.num_dofs, " DoFs"));
   }
   Eigen::VectorXd out(vkc.num_dofs());
   for (int d = 0; d < vkc.num_dofs(); ++d) {
@@ -370,8 +392,8 @@ absl::StatusOr<Eigen::VectorXd> RobotVectorToVkc(const Vkc& vkc, const Model& ro
     }
     const int r = robot.DofIndex(vkc.dofs[d].joint);
     if (r < 0) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("VKC DoF '", vkc.dofs[d].joint, "' is not a DoF of robot '", robot.name, "'"));
+      return absl::InvalidArgumentError(absl::StrCat("VKC DoF '", vkc.dofs[d].joint,
+                                                     "' is not a DoF of robot '", robot.name, "'"));
     }
     out[d] = robot_values[r];
   }

@@ -156,18 +156,18 @@ enum class JointLimitMode {
 struct IkOptions {
   IkTolerance tolerance;
   // ---- Seeds and budgets.
-  int num_seeds = 64;          // seeds per goal, given seeds and perturbations included (≥ 1)
-  int seeds_per_wave = 8;      // work-item size (≥ 1)
-  int enough_solutions = 1;    // unique solutions after which a goal stops; 0 = run every seed
-  int max_iterations = 100;    // LM iterations per seed (≥ 1)
+  int num_seeds = 64;        // seeds per goal, given seeds and perturbations included (≥ 1)
+  int seeds_per_wave = 8;    // work-item size (≥ 1)
+  int enough_solutions = 1;  // unique solutions after which a goal stops; 0 = run every seed
+  int max_iterations = 100;  // LM iterations per seed (≥ 1)
   double time_budget_s = std::numeric_limits<double>::infinity();  // whole call, wall clock
-  int num_threads = 1;         // 0 = std::thread::hardware_concurrency()
+  int num_threads = 1;  // 0 = std::thread::hardware_concurrency()
   uint64_t random_seed = 0;
-  int perturbations_per_seed = 3;       // perturbed copies of each given seed
-  double seed_perturbation = 0.1;       // σ of the perturbations (rad or m, divided by w_i)
+  int perturbations_per_seed = 3;         // perturbed copies of each given seed
+  double seed_perturbation = 0.1;         // σ of the perturbations (rad or m, divided by w_i)
   double unbounded_sampling_range = 1.0;  // m or rad, for infinite non-continuous bounds
   // ---- Problem scaling.
-  Eigen::VectorXd joint_weights;  // w (> 0), size num_dofs; empty = 1
+  Eigen::VectorXd joint_weights;    // w (> 0), size num_dofs; empty = 1
   double orientation_weight = 0.1;  // m/rad, on rotation rows
   /// Null-space pull toward retract_config: after an accepted step the next
   /// step adds P_ε δ₀ with δ₀ = −retract_gain · (x − x_retract); 0 = off.
@@ -175,10 +175,10 @@ struct IkOptions {
   double retract_gain = 0.0;       // in [0, 1]
   JointLimitMode limit_mode = JointLimitMode::kActiveSet;
   // ---- LM internals.
-  double initial_damping = 0.1;         // λ₀ = this · max_i (JᵀJ)_ii / D_ii
-  double convergence_fraction = 0.1;    // stop a seed at errors ≤ this × tolerance
-  int stall_iterations = 5;             // abandon after this many iterations without
-  double stall_decrease = 1e-2;         //   a relative decrease of F above this
+  double initial_damping = 0.1;       // λ₀ = this · max_i (JᵀJ)_ii / D_ii
+  double convergence_fraction = 0.1;  // stop a seed at errors ≤ this × tolerance
+  int stall_iterations = 5;           // abandon after this many iterations without
+  double stall_decrease = 1e-2;       //   a relative decrease of F above this
   // ---- Extra costs (collision, ...), applied to every goal.
   std::vector<std::shared_ptr<const IkCostTerm>> costs;
   // ---- Output.
@@ -203,8 +203,8 @@ struct IkSolution {
   double cost = 0.0;            // ½ Σ_k ‖r_k‖² of the extra terms
   int seed_index = -1;
   int iterations = 0;
-  double time_s = 0.0;          // this seed's solve time
-  int cluster_size = 1;         // unique solutions it stands for
+  double time_s = 0.0;   // this seed's solve time
+  int cluster_size = 1;  // unique solutions it stands for
 };
 
 struct IkResult {
@@ -227,26 +227,30 @@ absl::Status ValidateIkOptions(const Model& model, const IkOptions& options);
 /// no target, non-finite pose, bad mask, seed size, fixed DoF out of range
 /// or outside its limits) gives IkOutcome::kInvalid for that goal only.
 absl::StatusOr<std::vector<IkResult>> SolveIk(const Model& model, std::span<const IkGoal> goals,
-                                              const IkOptions& options, const StopCondition& stop = {});
+                                              const IkOptions& options,
+                                              const StopCondition& stop = {});
 
 /// VKC IK on vkc.model: every goal closes the chain (h_chain = 0) in
 /// addition to its pose targets and fixed DoFs (MakeVkcGoal fixes the object
 /// joints at φ). Same errors and outcomes as SolveIk.
 absl::StatusOr<std::vector<IkResult>> SolveVkcIk(const Vkc& vkc, std::span<const IkGoal> goals,
-                                                 const IkOptions& options, const StopCondition& stop = {});
+                                                 const IkOptions& options,
+                                                 const StopCondition& stop = {});
 
 /// The VKC goal "object joints at q_O with the chain closed": fixed_dofs =
 /// the object DoFs at q_O (VKC convention, size vkc.num_object_dofs).
 /// InvalidArgument on size mismatch, non-finite or out-of-limits values.
 absl::StatusOr<IkGoal> MakeVkcGoal(const Vkc& vkc, const Eigen::VectorXd& q_O);
 /// The same from original-convention values by joint name (ObjectValuesToVkc).
-absl::StatusOr<IkGoal> MakeVkcGoal(const Vkc& vkc, const std::map<std::string, double>& object_values);
+absl::StatusOr<IkGoal> MakeVkcGoal(const Vkc& vkc,
+                                   const std::map<std::string, double>& object_values);
 
 /// A per-DoF vector of the VKC (weights, retract) from one of the robot
 /// model: base and arm DoFs by name from `robot_values` (size
 /// robot.num_dofs), object DoFs = object_value. InvalidArgument when a VKC
 /// base/arm DoF is not a DoF of `robot` or the size differs.
 absl::StatusOr<Eigen::VectorXd> RobotVectorToVkc(const Vkc& vkc, const Model& robot,
-                                                 const Eigen::VectorXd& robot_values, double object_value);
+                                                 const Eigen::VectorXd& robot_values,
+                                                 double object_value);
 
 }  // namespace automoma

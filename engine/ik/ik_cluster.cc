@@ -37,7 +37,8 @@ JointMetric JointMetric::ForModel(const Model& model, const Eigen::VectorXd& wei
   JointMetric m;
   m.weights = weights.size() == 0 ? Eigen::VectorXd::Ones(model.num_dofs) : weights;
   m.continuous.resize(model.num_dofs);
-  for (int d = 0; d < model.num_dofs; ++d) m.continuous[d] = model.dof_type[d] == JointType::kContinuous;
+  for (int d = 0; d < model.num_dofs; ++d)
+    m.continuous[d] = model.dof_type[d] == JointType::kContinuous;
   return m;
 }
 
@@ -47,8 +48,8 @@ double JointMetric::Distance(const Eigen::Ref<const Eigen::VectorXd>& a,
   return std::sqrt(Distance2(*this, a, b));
 }
 
-std::vector<int> UniqueColumns(const JointMetric& metric, const Eigen::Ref<const Eigen::MatrixXd>& Q,
-                               double threshold) {
+std::vector<int> UniqueColumns(const JointMetric& metric,
+                               const Eigen::Ref<const Eigen::MatrixXd>& Q, double threshold) {
   std::vector<int> kept;
   const double t2 = threshold * threshold;
   for (int j = 0; j < Q.cols(); ++j) {
@@ -67,8 +68,8 @@ std::vector<int> UniqueColumns(const JointMetric& metric, const Eigen::Ref<const
 namespace {
 
 // k-means++ seeding (D² sampling): K centres from the columns of Q.
-Eigen::MatrixXd SeedCentres(const JointMetric& metric, const Eigen::Ref<const Eigen::MatrixXd>& Q, int K,
-                            uint64_t seed) {
+Eigen::MatrixXd SeedCentres(const JointMetric& metric, const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                            int K, uint64_t seed) {
   const int N = static_cast<int>(Q.cols());
   Rng rng(seed, 0x6b6d65616e73ull);
   Eigen::MatrixXd C(Q.rows(), K);
@@ -102,8 +103,8 @@ Eigen::MatrixXd SeedCentres(const JointMetric& metric, const Eigen::Ref<const Ei
 }
 
 // Assigns every column to its nearest centre; true when any assignment changed.
-bool AssignToNearest(const JointMetric& metric, const Eigen::Ref<const Eigen::MatrixXd>& Q, const Eigen::MatrixXd& C,
-                     std::vector<int>& assign) {
+bool AssignToNearest(const JointMetric& metric, const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                     const Eigen::MatrixXd& C, std::vector<int>& assign) {
   bool changed = false;
   for (int j = 0; j < static_cast<int>(Q.cols()); ++j) {
     int best = 0;
@@ -125,9 +126,10 @@ bool AssignToNearest(const JointMetric& metric, const Eigen::Ref<const Eigen::Ma
 
 // Centroids of the clusters (circular means for continuous DoFs); an empty
 // cluster is re-seeded with the point farthest from its centroid.
-void UpdateCentroids(const JointMetric& metric, const Eigen::Ref<const Eigen::MatrixXd>& Q, Eigen::MatrixXd& C,
-                     std::vector<int>& assign) {
-  const int N = static_cast<int>(Q.cols()), n = static_cast<int>(Q.rows()), K = static_cast<int>(C.cols());
+void UpdateCentroids(const JointMetric& metric, const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                     Eigen::MatrixXd& C, std::vector<int>& assign) {
+  const int N = static_cast<int>(Q.cols()), n = static_cast<int>(Q.rows()),
+            K = static_cast<int>(C.cols());
   std::vector<int> count(K, 0);
   for (int j = 0; j < N; ++j) ++count[assign[j]];
   for (int c = 0; c < K; ++c) {
@@ -198,8 +200,8 @@ Clustering Representatives(const JointMetric& metric, const Eigen::Ref<const Eig
 
 }  // namespace
 
-Clustering KMeansPlusPlus(const JointMetric& metric, const Eigen::Ref<const Eigen::MatrixXd>& Q, int K,
-                          uint64_t seed, int iterations) {
+Clustering KMeansPlusPlus(const JointMetric& metric, const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                          int K, uint64_t seed, int iterations) {
   const int N = static_cast<int>(Q.cols());
   Clustering out;
   if (N == 0 || K <= 0) return out;

@@ -17,23 +17,24 @@
 namespace automoma {
 
 struct JointMetric {
-  Eigen::VectorXd weights;        // w_i > 0, size n
-  std::vector<bool> continuous;   // size n; wrapped differences where true
+  Eigen::VectorXd weights;       // w_i > 0, size n
+  std::vector<bool> continuous;  // size n; wrapped differences where true
 
   /// Unit weights, continuous flags from model.dof_type.
   static JointMetric ForModel(const Model& model);
   /// Given weights (size model.num_dofs; empty = 1), continuous flags from the model.
   static JointMetric ForModel(const Model& model, const Eigen::VectorXd& weights);
 
-  double Distance(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b) const;
+  double Distance(const Eigen::Ref<const Eigen::VectorXd>& a,
+                  const Eigen::Ref<const Eigen::VectorXd>& b) const;
 };
 
 /// Greedy uniqueness: walks the columns of Q (n × N) in order and keeps
 /// column j when d(Q_j, Q_k) > threshold for every kept k. Returns the kept
 /// column indices, increasing. Kept columns are pairwise farther apart than
 /// `threshold`. O(N · kept · n).
-std::vector<int> UniqueColumns(const JointMetric& metric, const Eigen::Ref<const Eigen::MatrixXd>& Q,
-                               double threshold);
+std::vector<int> UniqueColumns(const JointMetric& metric,
+                               const Eigen::Ref<const Eigen::MatrixXd>& Q, double threshold);
 
 struct Clustering {
   std::vector<int> representatives;  // column indices of Q, increasing; at most min(K, N)
@@ -50,7 +51,7 @@ struct Clustering {
 /// cluster is re-seeded with the point farthest from its centroid. With
 /// N ≤ K every column is its own cluster. Deterministic for a given seed.
 /// O(iterations · N · K · n).
-Clustering KMeansPlusPlus(const JointMetric& metric, const Eigen::Ref<const Eigen::MatrixXd>& Q, int K,
-                          uint64_t seed, int iterations = 30);
+Clustering KMeansPlusPlus(const JointMetric& metric, const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                          int K, uint64_t seed, int iterations = 30);
 
 }  // namespace automoma

@@ -57,20 +57,27 @@ struct HalfSpaceScratch : IkCostTerm::Workspace {
 
 }  // namespace
 
-std::shared_ptr<const IkCostTerm> MakeScalarCostTerm(std::string name, IkScalarCost cost, double tolerance) {
+std::shared_ptr<const IkCostTerm> MakeScalarCostTerm(std::string name, IkScalarCost cost,
+                                                     double tolerance) {
   return std::make_shared<ScalarCostTerm>(std::move(name), std::move(cost), tolerance);
 }
 
-HalfSpaceCost::HalfSpaceCost(int link, const Eigen::Vector3d& p_LQ, const Eigen::Vector3d& n_W, double c,
-                             double weight, double tolerance)
-    : link_(link), p_LQ_(p_LQ), n_W_(n_W.normalized()), c_(c), weight_(weight), tolerance_(tolerance) {}
+HalfSpaceCost::HalfSpaceCost(int link, const Eigen::Vector3d& p_LQ, const Eigen::Vector3d& n_W,
+                             double c, double weight, double tolerance)
+    : link_(link),
+      p_LQ_(p_LQ),
+      n_W_(n_W.normalized()),
+      c_(c),
+      weight_(weight),
+      tolerance_(tolerance) {}
 
 std::unique_ptr<IkCostTerm::Workspace> HalfSpaceCost::NewWorkspace(const Model& model) const {
   return std::make_unique<HalfSpaceScratch>(model.num_dofs);
 }
 
-void HalfSpaceCost::Evaluate(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>&,
-                             Workspace* workspace, Eigen::Ref<Eigen::VectorXd> residual,
+void HalfSpaceCost::Evaluate(const Model& model, const Data& data,
+                             const Eigen::Ref<const Eigen::VectorXd>&, Workspace* workspace,
+                             Eigen::Ref<Eigen::VectorXd> residual,
                              Eigen::Ref<Eigen::MatrixXd>* jacobian) const {
   assert(link_ >= 0 && link_ < model.num_links);
   const Eigen::Vector3d p_WQ = data.X_WL[link_] * p_LQ_;

@@ -64,8 +64,9 @@ class IkCostTerm {
   /// Writes r_k(x) into `residual` (size num_residuals(model)) and, when
   /// `jacobian` is not null, ∂r_k/∂x into *jacobian (num_residuals × num_dofs,
   /// every entry written). `workspace` is this thread's NewWorkspace() result.
-  virtual void Evaluate(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>& x,
-                        Workspace* workspace, Eigen::Ref<Eigen::VectorXd> residual,
+  virtual void Evaluate(const Model& model, const Data& data,
+                        const Eigen::Ref<const Eigen::VectorXd>& x, Workspace* workspace,
+                        Eigen::Ref<Eigen::VectorXd> residual,
                         Eigen::Ref<Eigen::MatrixXd>* jacobian) const = 0;
 };
 
@@ -79,8 +80,9 @@ using IkScalarCost = std::function<double(const Model& model, const Data& data,
 
 /// One residual row r = √(2c), Jacobian ∇cᵀ/r (a zero row where c = 0). A
 /// solution needs r ≤ tolerance, i.e. c ≤ tolerance²/2. Costs one call of `cost`.
-std::shared_ptr<const IkCostTerm> MakeScalarCostTerm(std::string name, IkScalarCost cost,
-                                                     double tolerance = std::numeric_limits<double>::infinity());
+std::shared_ptr<const IkCostTerm> MakeScalarCostTerm(
+    std::string name, IkScalarCost cost,
+    double tolerance = std::numeric_limits<double>::infinity());
 
 /// Keeps point Q of a link on the positive side of a plane in W:
 ///   n · p_WQ ≥ c,   n unit (normalized here), c in m.
@@ -90,8 +92,8 @@ std::shared_ptr<const IkCostTerm> MakeScalarCostTerm(std::string name, IkScalarC
 /// Example: the TCP above a table, a link above the floor. O(depth).
 class HalfSpaceCost final : public IkCostTerm {
  public:
-  HalfSpaceCost(int link, const Eigen::Vector3d& p_LQ, const Eigen::Vector3d& n_W, double c, double weight = 1.0,
-                double tolerance = 1e-4);
+  HalfSpaceCost(int link, const Eigen::Vector3d& p_LQ, const Eigen::Vector3d& n_W, double c,
+                double weight = 1.0, double tolerance = 1e-4);
 
   std::string_view name() const override { return "half_space"; }
   int num_residuals(const Model&) const override { return 1; }

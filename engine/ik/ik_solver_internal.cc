@@ -60,7 +60,8 @@ bool CholeskySolve(double* M, int n, double* b, double* inv_diag) {
 // e = Log(R) and J_r⁻¹(e) (so3.h) from one quaternion conversion and one
 // atan2: with q = (w, v), θ = 2 atan2(|v|, w), cos θ = w² − |v|²,
 // sin θ = 2 w |v| (w ≥ 0), so no further trigonometry is needed.
-void LogAndRightJacobianInverse(const Eigen::Matrix3d& R, Eigen::Vector3d& e, Eigen::Matrix3d* Jinv) {
+void LogAndRightJacobianInverse(const Eigen::Matrix3d& R, Eigen::Vector3d& e,
+                                Eigen::Matrix3d* Jinv) {
   Eigen::Quaterniond q(R);
   if (q.w() < 0.0) q.coeffs() = -q.coeffs();
   const Eigen::Vector3d v = q.vec();
@@ -89,14 +90,14 @@ void LogAndRightJacobianInverse(const Eigen::Matrix3d& R, Eigen::Vector3d& e, Ei
 
 }  // namespace
 
-
 Context MakeContext(const Model& model, const Vkc* vkc, const IkOptions& options) {
   Context ctx;
   const int n = model.num_dofs;
   ctx.model = &model;
   ctx.vkc = vkc;
   ctx.options = &options;
-  ctx.weights = options.joint_weights.size() == n ? options.joint_weights : Eigen::VectorXd::Ones(n);
+  ctx.weights =
+      options.joint_weights.size() == n ? options.joint_weights : Eigen::VectorXd::Ones(n);
   ctx.damping = ctx.weights.cwiseAbs2();
   ctx.continuous.resize(n);
   for (int d = 0; d < n; ++d) ctx.continuous[d] = model.dof_type[d] == JointType::kContinuous;
@@ -129,14 +130,15 @@ absl::StatusOr<CompiledGoal> CompileGoal(const Context& ctx, const IkGoal& goal)
   const Model& model = *ctx.model;
   const int n = model.num_dofs;
   CompiledGoal out;
-  if (ctx.vkc == nullptr && goal.poses.empty()) return absl::InvalidArgumentError("goal has no pose target");
+  if (ctx.vkc == nullptr && goal.poses.empty())
+    return absl::InvalidArgumentError("goal has no pose target");
   int row = 0;
   for (size_t t = 0; t < goal.poses.size(); ++t) {
     const PoseTarget& target = goal.poses[t];
     const std::string where = absl::StrCat("pose target ", t, ": ");
     if (target.link < 0 || target.link >= model.num_links) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(where, "link index ", target.link, " is out of range [0, ", model.num_links, ")"));
+      return absl::InvalidArgumentError(absl::StrCat(
+          where, "link index ", target.link, " is out of range [0, ", model.num_links, ")"));
     }
     if (!Finite(target.X_LT) || !Finite(target.X_WT)) {
       return absl::InvalidArgumentError(absl::StrCat(where, "non-finite pose"));
@@ -166,10 +168,11 @@ absl::StatusOr<CompiledGoal> CompileGoal(const Context& ctx, const IkGoal& goal)
     } else if (rot_flags == 0) {
       p.rotation = RotationRows::kNone;
     } else {
-      return absl::InvalidArgumentError(
-          absl::StrCat(where, "mask constrains exactly one rotation axis; constrain 0, 2 (one free axis) or 3"));
+      return absl::InvalidArgumentError(absl::StrCat(
+          where, "mask constrains exactly one rotation axis; constrain 0, 2 (one free axis) or 3"));
     }
-    if (p.num_rows() == 0) return absl::InvalidArgumentError(absl::StrCat(where, "mask constrains nothing"));
+    if (p.num_rows() == 0)
+      return absl::InvalidArgumentError(absl::StrCat(where, "mask constrains nothing"));
     p.row = row;
     row += p.num_rows();
     out.poses.push_back(p);
@@ -182,20 +185,25 @@ absl::StatusOr<CompiledGoal> CompileGoal(const Context& ctx, const IkGoal& goal)
   out.cost_row = row;
   row += ctx.num_cost_rows;
   out.num_rows = row;
-  if (row == 0) return absl::InvalidArgumentError("goal has no residual rows (no target, free chain, no cost)");
+  if (row == 0)
+    return absl::InvalidArgumentError("goal has no residual rows (no target, free chain, no cost)");
 
   out.lower = model.lower;
   out.upper = model.upper;
   out.fixed.assign(n, 0);
   for (const auto& [dof, value] : goal.fixed_dofs) {
     if (dof < 0 || dof >= n) {
-      return absl::InvalidArgumentError(absl::StrCat("fixed DoF index ", dof, " is out of range [0, ", n, ")"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("fixed DoF index ", dof, " is out of range [0, ", n, ")"));
     }
-    if (out.fixed[dof]) return absl::InvalidArgumentError(absl::StrCat("fixed DoF '", model.dof_names[dof], "' given twice"));
-    if (!std::isfinite(value) || value < model.lower[dof] - 1e-9 || value > model.upper[dof] + 1e-9) {
-      return absl::InvalidArgumentError(absl::StrCat("fixed DoF '", model.dof_names[dof], "': value ", value,
-                                                     " is outside its limits [", model.lower[dof], ", ",
-                                                     model.upper[dof], "]"));
+    if (out.fixed[dof])
+      return absl::InvalidArgumentError(
+          absl::StrCat("fixed DoF '", model.dof_names[dof], "' given twice"));
+    if (!std::isfinite(value) || value < model.lower[dof] - 1e-9 ||
+        value > model.upper[dof] + 1e-9) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("fixed DoF '", model.dof_names[dof], "': value ", value,
+                       " is outside its limits [", model.lower[dof], ", ", model.upper[dof], "]"));
     }
     out.fixed[dof] = 1;
     out.lower[dof] = out.upper[dof] = value;
@@ -262,8 +270,9 @@ void WrapContinuous(const Context& ctx, Eigen::Ref<Eigen::VectorXd> x) {
   }
 }
 
-Errors Evaluate(const Context& ctx, const CompiledGoal& goal, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& x,
-                Eigen::Ref<Eigen::VectorXd> r, bool want_jacobian, bool run_fk) {
+Errors Evaluate(const Context& ctx, const CompiledGoal& goal, Workspace& ws,
+                const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> r,
+                bool want_jacobian, bool run_fk) {
   const Model& model = *ctx.model;
   const double ow = ctx.options->orientation_weight;
   Data& data = *ws.data;
@@ -385,8 +394,8 @@ inline double ReducedNormalMatrix(const JacobianRows& J, const Eigen::VectorXd& 
 
 // The null-space pull toward the retract configuration, added to
 // ws.x_trial: (JᵀJ + εD)⁻¹ εD δ₀ with δ₀ = −retract_gain · (x − x_retract).
-inline void AddRetractPull(const Context& ctx, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& x,
-                           double scale) {
+inline void AddRetractPull(const Context& ctx, Workspace& ws,
+                           const Eigen::Ref<const Eigen::VectorXd>& x, double scale) {
   const IkOptions& o = *ctx.options;
   const Eigen::VectorXd& D = ctx.damping;
   const int na = static_cast<int>(ws.active.size());
@@ -406,8 +415,8 @@ inline void AddRetractPull(const Context& ctx, Workspace& ws, const Eigen::Ref<c
 
 }  // namespace
 
-SeedResult SolveSeed(const Context& ctx, const CompiledGoal& goal, Workspace& ws, Eigen::Ref<Eigen::VectorXd> x,
-                     StopPoller& stop) {
+SeedResult SolveSeed(const Context& ctx, const CompiledGoal& goal, Workspace& ws,
+                     Eigen::Ref<Eigen::VectorXd> x, StopPoller& stop) {
   const IkOptions& o = *ctx.options;
   const int n = ctx.model->num_dofs;
   const int m = goal.num_rows;
@@ -467,7 +476,8 @@ SeedResult SolveSeed(const Context& ctx, const CompiledGoal& goal, Workspace& ws
     ws.x_trial = x;
     for (int a = 0; a < na; ++a) ws.x_trial[ws.active[a]] += ws.b[a];
     if (pull_ok) AddRetractPull(ctx, ws, x, scale);
-    for (int d = 0; d < n; ++d) ws.x_trial[d] = std::clamp(ws.x_trial[d], goal.lower[d], goal.upper[d]);
+    for (int d = 0; d < n; ++d)
+      ws.x_trial[d] = std::clamp(ws.x_trial[d], goal.lower[d], goal.upper[d]);
     ws.step = ws.x_trial - x;
     if (ws.step.cwiseAbs().maxCoeff() < 1e-14) {
       result.exit = SeedExit::kStalled;
@@ -508,7 +518,8 @@ SeedResult SolveSeed(const Context& ctx, const CompiledGoal& goal, Workspace& ws
   }
   result.iterations = it;
   const Errors& e = result.errors;
-  result.success = e.finite && e.costs_ok && e.position <= tol_p && e.rotation <= tol_r && x.allFinite();
+  result.success =
+      e.finite && e.costs_ok && e.position <= tol_p && e.rotation <= tol_r && x.allFinite();
   if (result.exit == SeedExit::kMaxIterations && converged(e)) result.exit = SeedExit::kConverged;
   return result;
 }

@@ -30,7 +30,8 @@ struct CompiledPose {
   Eigen::Matrix3d R_LT = Eigen::Matrix3d::Identity();
   Eigen::Vector3d p_WT = Eigen::Vector3d::Zero();  // target
   Eigen::Matrix3d R_WT = Eigen::Matrix3d::Identity();
-  std::array<int, 3> position_axes{0, 1, 2};  // constrained axes of T*, first num_position_rows used
+  std::array<int, 3> position_axes{0, 1,
+                                   2};  // constrained axes of T*, first num_position_rows used
   int num_position_rows = 3;
   RotationRows rotation = RotationRows::kFull;
   int free_axis = -1;  // for kAxis
@@ -42,7 +43,7 @@ struct CompiledGoal {
   std::vector<CompiledPose> poses;
   int chain_row = -1;  // first row of h_chain, −1 = none
   int chain_rows = 0;
-  int cost_row = 0;    // first row of the extra terms
+  int cost_row = 0;  // first row of the extra terms
   int num_rows = 0;
   Eigen::VectorXd lower, upper;  // fixed DoFs: lower = upper = value
   std::vector<char> fixed;       // per DoF
@@ -54,8 +55,8 @@ struct Context {
   const Model* model = nullptr;
   const Vkc* vkc = nullptr;  // null for pose IK
   const IkOptions* options = nullptr;
-  Eigen::VectorXd weights;   // w
-  Eigen::VectorXd damping;   // D = w²
+  Eigen::VectorXd weights;  // w
+  Eigen::VectorXd damping;  // D = w²
   std::vector<char> continuous;
   bool retract = false;
   Eigen::VectorXd retract_config;
@@ -74,15 +75,16 @@ absl::StatusOr<CompiledGoal> CompileGoal(const Context& ctx, const IkGoal& goal)
 /// Per-thread buffers, sized once for goals of up to max_rows rows.
 struct Workspace {
   Workspace(const Context& ctx, int max_rows);
-  std::unique_ptr<Data> own_data;           // pose IK
-  std::unique_ptr<ChainWorkspace> chain;    // VKC IK (its data is used)
+  std::unique_ptr<Data> own_data;         // pose IK
+  std::unique_ptr<ChainWorkspace> chain;  // VKC IK (its data is used)
   Data* data = nullptr;
   Matrix6Xd J6;
   Eigen::VectorXd r, r_trial, Js;
   Eigen::MatrixXd J;  // max_rows × n
   Eigen::VectorXd g, x_trial, step, pull;
-  std::vector<double> M, M2, b, b2, inv_diag;  // reduced normal equations (row-major), right-hand sides
-  std::vector<int> active;           // DoF indices in the reduced system
+  std::vector<double> M, M2, b, b2,
+      inv_diag;             // reduced normal equations (row-major), right-hand sides
+  std::vector<int> active;  // DoF indices in the reduced system
   std::vector<std::unique_ptr<IkCostTerm::Workspace>> cost_ws;
 };
 
@@ -104,19 +106,19 @@ struct SeedResult {
   int iterations = 0;
 };
 
-
 /// Seed `seed_index` of goal `goal_index` (ik.h, "Seeds") into x.
 void MakeSeed(const Context& ctx, const CompiledGoal& goal, int goal_index, int seed_index,
               Eigen::Ref<Eigen::VectorXd> x);
 
 /// Runs FK at x (unless run_fk is false: ws.data already holds FK at x) and
 /// fills r (goal.num_rows) and, when want_jacobian, ws.J's top rows.
-Errors Evaluate(const Context& ctx, const CompiledGoal& goal, Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& x,
-                Eigen::Ref<Eigen::VectorXd> r, bool want_jacobian, bool run_fk = true);
+Errors Evaluate(const Context& ctx, const CompiledGoal& goal, Workspace& ws,
+                const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> r,
+                bool want_jacobian, bool run_fk = true);
 
 /// LM from the seed in x; x holds the final iterate (inside the box).
-SeedResult SolveSeed(const Context& ctx, const CompiledGoal& goal, Workspace& ws, Eigen::Ref<Eigen::VectorXd> x,
-                     StopPoller& stop);
+SeedResult SolveSeed(const Context& ctx, const CompiledGoal& goal, Workspace& ws,
+                     Eigen::Ref<Eigen::VectorXd> x, StopPoller& stop);
 
 /// Wraps continuous DoFs into (−π, π].
 void WrapContinuous(const Context& ctx, Eigen::Ref<Eigen::VectorXd> x);

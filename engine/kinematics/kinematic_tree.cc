@@ -21,7 +21,8 @@ const JointDescription* KinematicTree::FindJoint(const std::string& joint_name) 
 }
 
 JointDescription* KinematicTree::FindJoint(const std::string& joint_name) {
-  return const_cast<JointDescription*>(static_cast<const KinematicTree*>(this)->FindJoint(joint_name));
+  return const_cast<JointDescription*>(
+      static_cast<const KinematicTree*>(this)->FindJoint(joint_name));
 }
 
 const JointDescription* KinematicTree::ParentJoint(const std::string& link_name) const {

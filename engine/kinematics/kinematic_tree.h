@@ -43,8 +43,8 @@ struct Geometry {
   Eigen::Vector3d box_size = Eigen::Vector3d::Zero();  // full extents, m
   double radius = 0.0;                                 // sphere, cylinder (m)
   double length = 0.0;                                 // cylinder along its z (m)
-  std::string mesh_path;  // resolved absolute filesystem path
-  std::string mesh_uri;   // as written in the source (package://, relative, file://)
+  std::string mesh_path;                               // resolved absolute filesystem path
+  std::string mesh_uri;  // as written in the source (package://, relative, file://)
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
 };
 
@@ -74,7 +74,7 @@ struct JointDescription {
   std::string child_link;
   Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();  // joint origin in parent link
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX();         // unit, in J
-  std::optional<JointLimits> limits;  // required for revolute and prismatic
+  std::optional<JointLimits> limits;                       // required for revolute and prismatic
   std::optional<Mimic> mimic;
 };
 

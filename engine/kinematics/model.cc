@@ -45,8 +45,8 @@ Eigen::Isometry3d JointMotion(JointType type, const Eigen::Vector3d& axis, doubl
 // offset, or a constant (locked, or mimicking a locked joint).
 struct JointSource {
   bool constant = false;
-  double value = 0.0;        // when constant
-  std::string master;        // when not constant: the actuated joint it follows
+  double value = 0.0;  // when constant
+  std::string master;  // when not constant: the actuated joint it follows
   double multiplier = 1.0;
   double offset = 0.0;
 };
@@ -75,7 +75,8 @@ void ParallelChunks(int n, int num_threads, const Body& body) {
 class CompileError {
  public:
   explicit CompileError(const KinematicTree& tree)
-      : where_(tree.name.empty() ? "CompileModel" : absl::StrCat("CompileModel('", tree.name, "')")) {}
+      : where_(tree.name.empty() ? "CompileModel"
+                                 : absl::StrCat("CompileModel('", tree.name, "')")) {}
   template <typename... Parts>
   absl::Status operator()(const Parts&... parts) const {
     return absl::InvalidArgumentError(absl::StrCat(where_, ": ", parts...));
@@ -109,7 +110,8 @@ absl::StatusOr<TreeIndex> IndexTree(const KinematicTree& tree, const CompileErro
   index.child_joints.resize(tree.links.size());
   for (int j = 0; j < static_cast<int>(tree.joints.size()); ++j) {
     const JointDescription& joint = tree.joints[j];
-    if (!index.joint_index.emplace(joint.name, j).second) return error("duplicate joint '", joint.name, "'");
+    if (!index.joint_index.emplace(joint.name, j).second)
+      return error("duplicate joint '", joint.name, "'");
     auto p = index.link_index.find(joint.parent_link);
     auto c = index.link_index.find(joint.child_link);
     if (p == index.link_index.end()) {
@@ -129,13 +131,15 @@ absl::StatusOr<TreeIndex> IndexTree(const KinematicTree& tree, const CompileErro
   if (index.root_name.empty()) {
     for (size_t i = 0; i < tree.links.size(); ++i) {
       if (index.parent_joint[i] < 0) {
-        if (!index.root_name.empty()) return error("no root_link given and several links have no parent");
+        if (!index.root_name.empty())
+          return error("no root_link given and several links have no parent");
         index.root_name = tree.links[i].name;
       }
     }
   }
   auto root_it = index.link_index.find(index.root_name);
-  if (root_it == index.link_index.end()) return error("root link '", index.root_name, "' is not a link of the tree");
+  if (root_it == index.link_index.end())
+    return error("root link '", index.root_name, "' is not a link of the tree");
   if (index.parent_joint[root_it->second] >= 0) {
     return error("root link '", index.root_name, "' is the child of joint '",
                  tree.joints[index.parent_joint[root_it->second]].name, "'");
@@ -173,7 +177,8 @@ absl::Status OrderLinks(const KinematicTree& tree, const CompileError& error, Tr
 }
 
 // Origins, axes, limits and mimics of every joint.
-absl::Status CheckJoints(const KinematicTree& tree, const TreeIndex& index, const CompileError& error) {
+absl::Status CheckJoints(const KinematicTree& tree, const TreeIndex& index,
+                         const CompileError& error) {
   for (const JointDescription& joint : tree.joints) {
     if (!IsFinite(joint.X_PJ)) return error("joint '", joint.name, "': non-finite origin");
     if (!IsActuated(joint.type)) continue;
@@ -182,12 +187,14 @@ absl::Status CheckJoints(const KinematicTree& tree, const TreeIndex& index, cons
     }
     if (joint.type == JointType::kRevolute || joint.type == JointType::kPrismatic) {
       if (!joint.limits) {
-        return error("joint '", joint.name, "': ", joint.type == JointType::kRevolute ? "revolute" : "prismatic",
+        return error("joint '", joint.name,
+                     "': ", joint.type == JointType::kRevolute ? "revolute" : "prismatic",
                      " joint without limits");
       }
       if (std::isnan(joint.limits->lower) || std::isnan(joint.limits->upper) ||
           joint.limits->lower > joint.limits->upper) {
-        return error("joint '", joint.name, "': invalid limits [", joint.limits->lower, ", ", joint.limits->upper, "]");
+        return error("joint '", joint.name, "': invalid limits [", joint.limits->lower, ", ",
+                     joint.limits->upper, "]");
       }
     }
     if (joint.limits && (std::isnan(joint.limits->velocity) || joint.limits->velocity < 0)) {
@@ -210,18 +217,19 @@ absl::Status CheckJoints(const KinematicTree& tree, const TreeIndex& index, cons
 }
 
 // Every locked joint exists, moves, and is locked at a finite value within its limits.
-absl::Status CheckLockedJoints(const KinematicTree& tree, const TreeIndex& index, const CompileOptions& options,
-                               const CompileError& error) {
+absl::Status CheckLockedJoints(const KinematicTree& tree, const TreeIndex& index,
+                               const CompileOptions& options, const CompileError& error) {
   for (const auto& [name, value] : options.locked_joints) {
     auto it = index.joint_index.find(name);
-    if (it == index.joint_index.end()) return error("locked joint '", name, "' is not a joint of the tree");
+    if (it == index.joint_index.end())
+      return error("locked joint '", name, "' is not a joint of the tree");
     const JointDescription& joint = tree.joints[it->second];
     if (!IsActuated(joint.type)) return error("locked joint '", name, "' is a fixed joint");
     if (!std::isfinite(value)) return error("locked joint '", name, "': non-finite value");
-    if (joint.limits &&
-        (value < joint.limits->lower - kLockTolerance || value > joint.limits->upper + kLockTolerance)) {
-      return error("locked joint '", name, "': value ", value, " outside its limits [", joint.limits->lower, ", ",
-                   joint.limits->upper, "]");
+    if (joint.limits && (value < joint.limits->lower - kLockTolerance ||
+                         value > joint.limits->upper + kLockTolerance)) {
+      return error("locked joint '", name, "': value ", value, " outside its limits [",
+                   joint.limits->lower, ", ", joint.limits->upper, "]");
     }
   }
   return absl::OkStatus();
@@ -230,7 +238,8 @@ absl::Status CheckLockedJoints(const KinematicTree& tree, const TreeIndex& index
 // The source of actuated joint j: its own DoF, its lock, or (through a chain
 // of mimics, `visiting` guarding against cycles) its master's.
 absl::StatusOr<JointSource> ResolveJointSource(const KinematicTree& tree, const TreeIndex& index,
-                                               const CompileOptions& options, const CompileError& error, int j,
+                                               const CompileOptions& options,
+                                               const CompileError& error, int j,
                                                std::set<int>& visiting) {
   const JointDescription& joint = tree.joints[j];
   if (!joint.mimic) {
@@ -243,9 +252,11 @@ absl::StatusOr<JointSource> ResolveJointSource(const KinematicTree& tree, const 
     }
     return s;
   }
-  if (!visiting.insert(j).second) return error("mimic joints form a cycle through '", joint.name, "'");
+  if (!visiting.insert(j).second)
+    return error("mimic joints form a cycle through '", joint.name, "'");
   const int master = index.joint_index.at(joint.mimic->joint);
-  AUTOMOMA_ASSIGN_OR_RETURN(JointSource m, ResolveJointSource(tree, index, options, error, master, visiting));
+  AUTOMOMA_ASSIGN_OR_RETURN(JointSource m,
+                            ResolveJointSource(tree, index, options, error, master, visiting));
   JointSource s;
   const double a = joint.mimic->multiplier, b = joint.mimic->offset;
   if (m.constant) {
@@ -258,12 +269,12 @@ absl::StatusOr<JointSource> ResolveJointSource(const KinematicTree& tree, const 
   }
   if (auto lock = options.locked_joints.find(joint.name); lock != options.locked_joints.end()) {
     if (!s.constant) {
-      return error("locked joint '", joint.name, "' mimics '", s.master, "', which is not locked; lock '", s.master,
-                   "' instead");
+      return error("locked joint '", joint.name, "' mimics '", s.master,
+                   "', which is not locked; lock '", s.master, "' instead");
     }
     if (std::abs(lock->second - s.value) > kLockTolerance) {
-      return error("locked joint '", joint.name, "': value ", lock->second, " disagrees with its mimic value ",
-                   s.value);
+      return error("locked joint '", joint.name, "': value ", lock->second,
+                   " disagrees with its mimic value ", s.value);
     }
   }
   return s;
@@ -273,12 +284,14 @@ using JointSources = std::unordered_map<std::string, JointSource>;  // by actuat
 
 // Mimic chains and locks resolved into a JointSource per actuated joint.
 absl::StatusOr<JointSources> ResolveJointSources(const KinematicTree& tree, const TreeIndex& index,
-                                                 const CompileOptions& options, const CompileError& error) {
+                                                 const CompileOptions& options,
+                                                 const CompileError& error) {
   JointSources source;
   for (int j = 0; j < static_cast<int>(tree.joints.size()); ++j) {
     if (!IsActuated(tree.joints[j].type)) continue;
     std::set<int> visiting;
-    AUTOMOMA_ASSIGN_OR_RETURN(JointSource s, ResolveJointSource(tree, index, options, error, j, visiting));
+    AUTOMOMA_ASSIGN_OR_RETURN(JointSource s,
+                              ResolveJointSource(tree, index, options, error, j, visiting));
     source.emplace(tree.joints[j].name, std::move(s));
   }
   return source;
@@ -287,7 +300,8 @@ absl::StatusOr<JointSources> ResolveJointSources(const KinematicTree& tree, cons
 // DoF joint names: the joints that are their own master, in link order, or
 // options.dof_order when given (which must list exactly those).
 absl::StatusOr<std::vector<std::string>> DofOrder(const KinematicTree& tree, const TreeIndex& index,
-                                                  const JointSources& source, const CompileOptions& options,
+                                                  const JointSources& source,
+                                                  const CompileOptions& options,
                                                   const CompileError& error) {
   std::vector<std::string> dofs;
   for (int l : index.order) {
@@ -362,8 +376,8 @@ void FillLinks(const KinematicTree& tree, const TreeIndex& index, const JointSou
 
 // Per-DoF tables: names, types, position limits (±∞ for continuous joints)
 // and velocity limits (∞ where none is given).
-void FillDofs(const KinematicTree& tree, const TreeIndex& index, const std::vector<std::string>& dofs,
-              Model& model) {
+void FillDofs(const KinematicTree& tree, const TreeIndex& index,
+              const std::vector<std::string>& dofs, Model& model) {
   model.dof_names = dofs;
   model.lower.resize(model.num_dofs);
   model.upper.resize(model.num_dofs);
@@ -406,8 +420,10 @@ absl::StatusOr<Model> CompileModel(const KinematicTree& tree, const CompileOptio
   AUTOMOMA_RETURN_IF_ERROR(OrderLinks(tree, error, index));
   AUTOMOMA_RETURN_IF_ERROR(CheckJoints(tree, index, error));
   AUTOMOMA_RETURN_IF_ERROR(CheckLockedJoints(tree, index, options, error));
-  AUTOMOMA_ASSIGN_OR_RETURN(const JointSources source, ResolveJointSources(tree, index, options, error));
-  AUTOMOMA_ASSIGN_OR_RETURN(const std::vector<std::string> dofs, DofOrder(tree, index, source, options, error));
+  AUTOMOMA_ASSIGN_OR_RETURN(const JointSources source,
+                            ResolveJointSources(tree, index, options, error));
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::vector<std::string> dofs,
+                            DofOrder(tree, index, source, options, error));
   Model model;
   model.name = tree.name;
   model.num_links = static_cast<int>(index.order.size());
@@ -418,7 +434,8 @@ absl::StatusOr<Model> CompileModel(const KinematicTree& tree, const CompileOptio
 }
 
 Data::Data(const Model& model)
-    : X_WL(model.num_links, Eigen::Isometry3d::Identity()), joint_value(Eigen::VectorXd::Zero(model.num_links)) {}
+    : X_WL(model.num_links, Eigen::Isometry3d::Identity()),
+      joint_value(Eigen::VectorXd::Zero(model.num_links)) {}
 
 void ForwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                        const Eigen::Isometry3d& X_WB) {
@@ -495,8 +512,8 @@ void PointJacobian(const Model& model, const Data& data, int link, const Eigen::
   }
 }
 
-void ForwardKinematicsBatch(const Model& model, const Eigen::Ref<const Eigen::MatrixXd>& Q, int link,
-                            std::vector<Eigen::Isometry3d>& X_WL_out, int num_threads) {
+void ForwardKinematicsBatch(const Model& model, const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                            int link, std::vector<Eigen::Isometry3d>& X_WL_out, int num_threads) {
   assert(Q.rows() == model.num_dofs);
   assert(link >= 0 && link < model.num_links);
   const int N = static_cast<int>(Q.cols());
@@ -514,7 +531,8 @@ Eigen::VectorXd NeutralConfiguration(const Model& model) {
   return Eigen::VectorXd::Zero(model.num_dofs).cwiseMax(model.lower).cwiseMin(model.upper);
 }
 
-void LinkJacobian(const Model& model, const Data& data, int link, JacobianFrame frame, Eigen::Ref<Matrix6Xd> J) {
+void LinkJacobian(const Model& model, const Data& data, int link, JacobianFrame frame,
+                  Eigen::Ref<Matrix6Xd> J) {
   PointJacobian(model, data, link, Eigen::Vector3d::Zero(), J);
   if (frame == JacobianFrame::kLocal) {
     const Eigen::Matrix3d R_LW = data.X_WL[link].linear().transpose();
@@ -527,8 +545,9 @@ void LinkJacobian(const Model& model, const Data& data, int link, JacobianFrame 
   }
 }
 
-void ForwardKinematicsJacobianBatch(const Model& model, const Eigen::Ref<const Eigen::MatrixXd>& Q, int link,
-                                    const Eigen::Vector3d& p_LQ, std::vector<Eigen::Isometry3d>& X_WL_out,
+void ForwardKinematicsJacobianBatch(const Model& model, const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                                    int link, const Eigen::Vector3d& p_LQ,
+                                    std::vector<Eigen::Isometry3d>& X_WL_out,
                                     Eigen::MatrixXd& J_out, int num_threads) {
   assert(Q.rows() == model.num_dofs);
   assert(link >= 0 && link < model.num_links);
@@ -541,7 +560,8 @@ void ForwardKinematicsJacobianBatch(const Model& model, const Eigen::Ref<const E
     for (int k = begin; k < end; ++k) {
       ForwardKinematics(model, data, Q.col(k));
       X_WL_out[k] = data.X_WL[link];
-      PointJacobian(model, data, link, p_LQ, J_out.middleCols(static_cast<Eigen::Index>(k) * nv, nv));
+      PointJacobian(model, data, link, p_LQ,
+                    J_out.middleCols(static_cast<Eigen::Index>(k) * nv, nv));
     }
   });
 }

@@ -87,8 +87,9 @@ void PointJacobian(const Model& model, const Data& data, int link, const Eigen::
 /// Batch FK: Q is num_dofs × N (one configuration per column); writes the
 /// world pose of `link` for each column into X_WL_out (size N). Threads over
 /// columns when num_threads > 1; results do not depend on the thread count.
-void ForwardKinematicsBatch(const Model& model, const Eigen::Ref<const Eigen::MatrixXd>& Q, int link,
-                            std::vector<Eigen::Isometry3d>& X_WL_out, int num_threads = 1);
+void ForwardKinematicsBatch(const Model& model, const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                            int link, std::vector<Eigen::Isometry3d>& X_WL_out,
+                            int num_threads = 1);
 
 // ---------------------------------------------------------------------------
 // Additions beyond the original contract (nothing above was renamed).
@@ -104,7 +105,8 @@ enum class JacobianFrame {
 
 /// Jacobian (6 × num_dofs) of link frame L's origin in the given frame.
 /// Needs ForwardKinematics(q) first. O(depth); no allocation.
-void LinkJacobian(const Model& model, const Data& data, int link, JacobianFrame frame, Eigen::Ref<Matrix6Xd> J);
+void LinkJacobian(const Model& model, const Data& data, int link, JacobianFrame frame,
+                  Eigen::Ref<Matrix6Xd> J);
 
 /// Batch FK + PointJacobian of point Q (p_LQ on `link`): for column k of Q
 /// (num_dofs × N), X_WL_out[k] is the world pose of `link` and
@@ -112,8 +114,9 @@ void LinkJacobian(const Model& model, const Data& data, int link, JacobianFrame 
 /// at Q. X_WL_out and J_out (6 × N·num_dofs) are resized here, once.
 /// Threads over columns; results do not depend on num_threads.
 /// O(N · num_links).
-void ForwardKinematicsJacobianBatch(const Model& model, const Eigen::Ref<const Eigen::MatrixXd>& Q, int link,
-                                    const Eigen::Vector3d& p_LQ, std::vector<Eigen::Isometry3d>& X_WL_out,
+void ForwardKinematicsJacobianBatch(const Model& model, const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                                    int link, const Eigen::Vector3d& p_LQ,
+                                    std::vector<Eigen::Isometry3d>& X_WL_out,
                                     Eigen::MatrixXd& J_out, int num_threads = 1);
 
 }  // namespace automoma

@@ -37,29 +37,34 @@ absl::Status InsertPlanarBase(KinematicTree& tree, const PlanarBaseOptions& o) {
   }
   for (const std::string* name : {&o.origin_link, &o.x_link, &o.y_link}) {
     if (tree.FindLink(*name)) {
-      return absl::InvalidArgumentError(absl::StrCat("InsertPlanarBase: link '", *name, "' already exists"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("InsertPlanarBase: link '", *name, "' already exists"));
     }
   }
   for (const std::string* name : {&o.x_joint, &o.y_joint, &o.yaw_joint}) {
     if (tree.FindJoint(*name)) {
-      return absl::InvalidArgumentError(absl::StrCat("InsertPlanarBase: joint '", *name, "' already exists"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("InsertPlanarBase: joint '", *name, "' already exists"));
     }
   }
   auto check = [](const std::string& what, double lo, double hi) -> absl::Status {
     if (std::isnan(lo) || std::isnan(hi) || lo > hi) {
-      return absl::InvalidArgumentError(absl::StrCat("InsertPlanarBase: invalid ", what, " limits [", lo, ", ", hi, "]"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("InsertPlanarBase: invalid ", what, " limits [", lo, ", ", hi, "]"));
     }
     return absl::OkStatus();
   };
   AUTOMOMA_RETURN_IF_ERROR(check("x", o.x_lower, o.x_upper));
   AUTOMOMA_RETURN_IF_ERROR(check("y", o.y_lower, o.y_upper));
-  if (o.yaw_limits) AUTOMOMA_RETURN_IF_ERROR(check("yaw", o.yaw_limits->first, o.yaw_limits->second));
+  if (o.yaw_limits)
+    AUTOMOMA_RETURN_IF_ERROR(check("yaw", o.yaw_limits->first, o.yaw_limits->second));
   if (!o.velocity.allFinite() || (o.velocity.array() < 0).any()) {
     return absl::InvalidArgumentError("InsertPlanarBase: velocity limits must be finite and >= 0");
   }
 
-  auto make_joint = [](const std::string& name, JointType type, const std::string& parent, const std::string& child,
-                       const Eigen::Vector3d& axis, double lo, double hi, double velocity) {
+  auto make_joint = [](const std::string& name, JointType type, const std::string& parent,
+                       const std::string& child, const Eigen::Vector3d& axis, double lo, double hi,
+                       double velocity) {
     JointDescription j;
     j.name = name;
     j.type = type;
@@ -70,12 +75,13 @@ absl::Status InsertPlanarBase(KinematicTree& tree, const PlanarBaseOptions& o) {
     return j;
   };
   std::vector<JointDescription> joints = {
-      make_joint(o.x_joint, JointType::kPrismatic, o.origin_link, o.x_link, Eigen::Vector3d::UnitX(), o.x_lower,
-                 o.x_upper, o.velocity[0]),
-      make_joint(o.y_joint, JointType::kPrismatic, o.x_link, o.y_link, Eigen::Vector3d::UnitY(), o.y_lower, o.y_upper,
-                 o.velocity[1]),
-      o.yaw_limits ? make_joint(o.yaw_joint, JointType::kRevolute, o.y_link, tree.root_link, Eigen::Vector3d::UnitZ(),
-                                o.yaw_limits->first, o.yaw_limits->second, o.velocity[2])
+      make_joint(o.x_joint, JointType::kPrismatic, o.origin_link, o.x_link,
+                 Eigen::Vector3d::UnitX(), o.x_lower, o.x_upper, o.velocity[0]),
+      make_joint(o.y_joint, JointType::kPrismatic, o.x_link, o.y_link, Eigen::Vector3d::UnitY(),
+                 o.y_lower, o.y_upper, o.velocity[1]),
+      o.yaw_limits ? make_joint(o.yaw_joint, JointType::kRevolute, o.y_link, tree.root_link,
+                                Eigen::Vector3d::UnitZ(), o.yaw_limits->first, o.yaw_limits->second,
+                                o.velocity[2])
                    : make_joint(o.yaw_joint, JointType::kContinuous, o.y_link, tree.root_link,
                                 Eigen::Vector3d::UnitZ(), -kInf, kInf, o.velocity[2]),
   };
@@ -89,26 +95,31 @@ absl::Status InsertPlanarBase(KinematicTree& tree, const PlanarBaseOptions& o) {
   return absl::OkStatus();
 }
 
-absl::Status AttachTree(KinematicTree& parent, const KinematicTree& child, const std::string& parent_link,
-                        const Eigen::Isometry3d& X_PC, const std::string& joint_name) {
+absl::Status AttachTree(KinematicTree& parent, const KinematicTree& child,
+                        const std::string& parent_link, const Eigen::Isometry3d& X_PC,
+                        const std::string& joint_name) {
   if (!parent.FindLink(parent_link)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("AttachTree: parent link '", parent_link, "' is not a link of '", parent.name, "'"));
+    return absl::InvalidArgumentError(absl::StrCat("AttachTree: parent link '", parent_link,
+                                                   "' is not a link of '", parent.name, "'"));
   }
   if (child.root_link.empty() || !child.FindLink(child.root_link)) {
-    return absl::InvalidArgumentError(absl::StrCat("AttachTree: tree '", child.name, "' has no root link"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("AttachTree: tree '", child.name, "' has no root link"));
   }
-  if (!X_PC.matrix().allFinite()) return absl::InvalidArgumentError("AttachTree: non-finite mount transform");
+  if (!X_PC.matrix().allFinite())
+    return absl::InvalidArgumentError("AttachTree: non-finite mount transform");
   std::vector<std::string> clashes;
   for (const LinkDescription& l : child.links) {
     if (parent.FindLink(l.name)) clashes.push_back(absl::StrCat("link '", l.name, "'"));
   }
   for (const JointDescription& j : child.joints) {
-    if (parent.FindJoint(j.name) || j.name == joint_name) clashes.push_back(absl::StrCat("joint '", j.name, "'"));
+    if (parent.FindJoint(j.name) || j.name == joint_name)
+      clashes.push_back(absl::StrCat("joint '", j.name, "'"));
   }
   if (parent.FindJoint(joint_name)) clashes.push_back(absl::StrCat("joint '", joint_name, "'"));
   if (!clashes.empty()) {
-    return absl::InvalidArgumentError(absl::StrCat("AttachTree: names in both '", parent.name, "' and '", child.name,
+    return absl::InvalidArgumentError(absl::StrCat("AttachTree: names in both '", parent.name,
+                                                   "' and '", child.name,
                                                    "': ", absl::StrJoin(clashes, ", ")));
   }
   JointDescription mount;
@@ -144,7 +155,8 @@ absl::StatusOr<CuroboCspace> ReadCuroboCspace(const std::string& path, const Fil
   CuroboCspace out;
   const YAML::Node names = cspace["joint_names"];
   if (!names || !names.IsSequence() || names.size() == 0) {
-    return yaml.Error(names ? names : cspace, "cspace.joint_names", "expected a non-empty list of joint names");
+    return yaml.Error(names ? names : cspace, "cspace.joint_names",
+                      "expected a non-empty list of joint names");
   }
   for (size_t i = 0; i < names.size(); ++i) {
     AUTOMOMA_ASSIGN_OR_RETURN(std::string n, yaml.NonEmptyString(names[i], "cspace.joint_names"));
@@ -163,14 +175,16 @@ absl::StatusOr<CuroboCspace> ReadCuroboCspace(const std::string& path, const Fil
     AUTOMOMA_ASSIGN_OR_RETURN(dst, yaml.Doubles(node, k, n));
     return absl::OkStatus();
   };
-  AUTOMOMA_RETURN_IF_ERROR(list(cspace["retract_config"] ? "retract_config" : "default_joint_position",
-                                out.retract_config, false));
+  AUTOMOMA_RETURN_IF_ERROR(
+      list(cspace["retract_config"] ? "retract_config" : "default_joint_position",
+           out.retract_config, false));
   AUTOMOMA_RETURN_IF_ERROR(list("null_space_weight", out.null_space_weight, false));
   AUTOMOMA_RETURN_IF_ERROR(list("cspace_distance_weight", out.cspace_distance_weight, false));
   AUTOMOMA_RETURN_IF_ERROR(list("max_acceleration", out.max_acceleration, true));
   AUTOMOMA_RETURN_IF_ERROR(list("max_jerk", out.max_jerk, true));
   if (kinematics.IsMap() && kinematics["lock_joints"]) {
-    AUTOMOMA_ASSIGN_OR_RETURN(out.lock_joints, yaml.DoubleMap(kinematics["lock_joints"], "kinematics.lock_joints"));
+    AUTOMOMA_ASSIGN_OR_RETURN(out.lock_joints,
+                              yaml.DoubleMap(kinematics["lock_joints"], "kinematics.lock_joints"));
   }
   return out;
 }
@@ -186,12 +200,30 @@ class RobotConfigParser {
   }
 
   absl::StatusOr<RobotConfig> Parse() {
-    AUTOMOMA_RETURN_IF_ERROR(yaml_.CheckKeys(
-        root_, "",
-        {"name", "urdf", "base_urdf", "arm_urdf", "mount", "package_roots", "missing_meshes", "base_link",
-         "end_effector_link", "virtual_base", "locked_joints", "joint_weights", "velocity_limits",
-         "acceleration_limits", "default_acceleration_limit", "jerk_limits", "default_jerk_limit", "retract_config",
-         "curobo", "srdf", "self_collision_ignore", "home_pose_contacts", "tcp_axes"}));
+    AUTOMOMA_RETURN_IF_ERROR(yaml_.CheckKeys(root_, "",
+                                             {"name",
+                                              "urdf",
+                                              "base_urdf",
+                                              "arm_urdf",
+                                              "mount",
+                                              "package_roots",
+                                              "missing_meshes",
+                                              "base_link",
+                                              "end_effector_link",
+                                              "virtual_base",
+                                              "locked_joints",
+                                              "joint_weights",
+                                              "velocity_limits",
+                                              "acceleration_limits",
+                                              "default_acceleration_limit",
+                                              "jerk_limits",
+                                              "default_jerk_limit",
+                                              "retract_config",
+                                              "curobo",
+                                              "srdf",
+                                              "self_collision_ignore",
+                                              "home_pose_contacts",
+                                              "tcp_axes"}));
     AUTOMOMA_RETURN_IF_ERROR(ParseModelFiles());
     AUTOMOMA_RETURN_IF_ERROR(ParseMount());
     AUTOMOMA_RETURN_IF_ERROR(ParseUrdfOptions());
@@ -221,12 +253,14 @@ class RobotConfigParser {
     AUTOMOMA_RETURN_IF_ERROR(StringKey("arm_urdf", c_.arm_urdf, true));
     AUTOMOMA_RETURN_IF_ERROR(StringKey("base_link", c_.base_link, false));
     AUTOMOMA_RETURN_IF_ERROR(StringKey("end_effector_link", c_.end_effector_link, false));
-    if (c_.end_effector_link.empty()) return yaml_.Error(root_, "", "missing required key 'end_effector_link'");
+    if (c_.end_effector_link.empty())
+      return yaml_.Error(root_, "", "missing required key 'end_effector_link'");
     if (c_.urdf.empty() == (c_.base_urdf.empty() && c_.arm_urdf.empty())) {
       return yaml_.Error(root_, "urdf", "give either 'urdf' or both 'base_urdf' and 'arm_urdf'");
     }
     if (c_.urdf.empty() && (c_.base_urdf.empty() || c_.arm_urdf.empty())) {
-      return yaml_.Error(root_, c_.base_urdf.empty() ? "base_urdf" : "arm_urdf", "required with the other one");
+      return yaml_.Error(root_, c_.base_urdf.empty() ? "base_urdf" : "arm_urdf",
+                         "required with the other one");
     }
     return absl::OkStatus();
   }
@@ -236,16 +270,20 @@ class RobotConfigParser {
       AUTOMOMA_RETURN_IF_ERROR(yaml_.CheckKeys(m, "mount", {"parent_link", "xyz", "rpy", "joint"}));
       MountConfig mount;
       AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node parent, yaml_.Required(m, "mount", "parent_link"));
-      AUTOMOMA_ASSIGN_OR_RETURN(mount.parent_link, yaml_.NonEmptyString(parent, "mount.parent_link"));
+      AUTOMOMA_ASSIGN_OR_RETURN(mount.parent_link,
+                                yaml_.NonEmptyString(parent, "mount.parent_link"));
       if (m["joint"]) {
-        AUTOMOMA_ASSIGN_OR_RETURN(mount.joint_name, yaml_.NonEmptyString(m["joint"], "mount.joint"));
+        AUTOMOMA_ASSIGN_OR_RETURN(mount.joint_name,
+                                  yaml_.NonEmptyString(m["joint"], "mount.joint"));
       }
       AUTOMOMA_ASSIGN_OR_RETURN(mount.X_PA, yaml_.XyzRpyPose(m, "mount"));
       c_.mount = mount;
     }
-    if (!c_.urdf.empty() && c_.mount) return yaml_.Error(root_["mount"], "mount", "only with base_urdf and arm_urdf");
+    if (!c_.urdf.empty() && c_.mount)
+      return yaml_.Error(root_["mount"], "mount", "only with base_urdf and arm_urdf");
     if (c_.urdf.empty() && !c_.mount) {
-      return yaml_.Error(root_, "", "missing required key 'mount' (required with base_urdf and arm_urdf)");
+      return yaml_.Error(root_, "",
+                         "missing required key 'mount' (required with base_urdf and arm_urdf)");
     }
     return absl::OkStatus();
   }
@@ -253,20 +291,27 @@ class RobotConfigParser {
   // package_roots, missing_meshes.
   absl::Status ParseUrdfOptions() {
     if (const YAML::Node p = root_["package_roots"]) {
-      if (!p.IsMap()) return yaml_.Error(p, "package_roots", "expected a map of package name to folder");
+      if (!p.IsMap())
+        return yaml_.Error(p, "package_roots", "expected a map of package name to folder");
       for (const auto& kv : p) {
-        AUTOMOMA_ASSIGN_OR_RETURN(std::string name, yaml_.NonEmptyString(kv.first, "package_roots"));
-        AUTOMOMA_ASSIGN_OR_RETURN(std::string dir,
-                                  yaml_.NonEmptyString(kv.second, YamlReader::Join("package_roots", name)));
+        AUTOMOMA_ASSIGN_OR_RETURN(std::string name,
+                                  yaml_.NonEmptyString(kv.first, "package_roots"));
+        AUTOMOMA_ASSIGN_OR_RETURN(
+            std::string dir,
+            yaml_.NonEmptyString(kv.second, YamlReader::Join("package_roots", name)));
         c_.urdf_options.package_roots[name] = Absolute(dir, base_dir_);
       }
     }
     if (const YAML::Node m = root_["missing_meshes"]) {
       AUTOMOMA_ASSIGN_OR_RETURN(std::string v, yaml_.NonEmptyString(m, "missing_meshes"));
-      if (v == "error") c_.urdf_options.missing_mesh = MissingMeshPolicy::kError;
-      else if (v == "warn") c_.urdf_options.missing_mesh = MissingMeshPolicy::kWarn;
-      else if (v == "ignore") c_.urdf_options.missing_mesh = MissingMeshPolicy::kIgnore;
-      else return yaml_.Error(m, "missing_meshes", "expected error, warn or ignore");
+      if (v == "error")
+        c_.urdf_options.missing_mesh = MissingMeshPolicy::kError;
+      else if (v == "warn")
+        c_.urdf_options.missing_mesh = MissingMeshPolicy::kWarn;
+      else if (v == "ignore")
+        c_.urdf_options.missing_mesh = MissingMeshPolicy::kIgnore;
+      else
+        return yaml_.Error(m, "missing_meshes", "expected error, warn or ignore");
     }
     return absl::OkStatus();
   }
@@ -274,7 +319,8 @@ class RobotConfigParser {
   absl::Status ParseVirtualBase() {
     const YAML::Node vb = root_["virtual_base"];
     if (!vb) return absl::OkStatus();
-    AUTOMOMA_RETURN_IF_ERROR(yaml_.CheckKeys(vb, "virtual_base", {"x", "y", "yaw", "velocity", "acceleration"}));
+    AUTOMOMA_RETURN_IF_ERROR(
+        yaml_.CheckKeys(vb, "virtual_base", {"x", "y", "yaw", "velocity", "acceleration"}));
     VirtualBaseConfig v;
     if (vb["x"]) {
       AUTOMOMA_ASSIGN_OR_RETURN(auto r, yaml_.Range(vb["x"], "virtual_base.x"));
@@ -290,13 +336,15 @@ class RobotConfigParser {
       }
     }
     if (vb["velocity"]) {
-      AUTOMOMA_ASSIGN_OR_RETURN(v.joints.velocity, yaml_.Vector3(vb["velocity"], "virtual_base.velocity"));
+      AUTOMOMA_ASSIGN_OR_RETURN(v.joints.velocity,
+                                yaml_.Vector3(vb["velocity"], "virtual_base.velocity"));
       if ((v.joints.velocity.array() <= 0).any()) {
         return yaml_.Error(vb["velocity"], "virtual_base.velocity", "must be > 0");
       }
     }
     if (vb["acceleration"]) {
-      AUTOMOMA_ASSIGN_OR_RETURN(v.acceleration, yaml_.Vector3(vb["acceleration"], "virtual_base.acceleration"));
+      AUTOMOMA_ASSIGN_OR_RETURN(v.acceleration,
+                                yaml_.Vector3(vb["acceleration"], "virtual_base.acceleration"));
       if ((v.acceleration->array() <= 0).any()) {
         return yaml_.Error(vb["acceleration"], "virtual_base.acceleration", "must be > 0");
       }
@@ -318,14 +366,16 @@ class RobotConfigParser {
     for (const auto& [key, m] : maps) {
       if (std::string(key) == "locked_joints" || std::string(key) == "retract_config") continue;
       for (const auto& [joint, value] : *m) {
-        if (!(value > 0)) return yaml_.Error(root_[key][joint], YamlReader::Join(key, joint), "must be > 0");
+        if (!(value > 0))
+          return yaml_.Error(root_[key][joint], YamlReader::Join(key, joint), "must be > 0");
       }
     }
     for (const char* key : {"default_acceleration_limit", "default_jerk_limit"}) {
       if (!root_[key]) continue;
       AUTOMOMA_ASSIGN_OR_RETURN(double v, yaml_.Double(root_[key], key));
       if (!(v > 0)) return yaml_.Error(root_[key], key, "must be > 0");
-      (key == std::string("default_acceleration_limit") ? c_.default_acceleration_limit : c_.default_jerk_limit) = v;
+      (key == std::string("default_acceleration_limit") ? c_.default_acceleration_limit
+                                                        : c_.default_jerk_limit) = v;
     }
     return absl::OkStatus();
   }
@@ -339,9 +389,11 @@ class RobotConfigParser {
     };
     if (ig.IsMap()) {
       for (const auto& kv : ig) {
-        AUTOMOMA_ASSIGN_OR_RETURN(const std::string a, yaml_.String(kv.first, "self_collision_ignore"));
+        AUTOMOMA_ASSIGN_OR_RETURN(const std::string a,
+                                  yaml_.String(kv.first, "self_collision_ignore"));
         const std::string key = YamlReader::Join("self_collision_ignore", a);
-        if (!kv.second.IsSequence()) return yaml_.Error(kv.second, key, "expected a list of link names");
+        if (!kv.second.IsSequence())
+          return yaml_.Error(kv.second, key, "expected a list of link names");
         for (const YAML::Node& b : kv.second) {
           AUTOMOMA_ASSIGN_OR_RETURN(const std::string name, yaml_.NonEmptyString(b, key));
           pair(a, name);
@@ -352,12 +404,15 @@ class RobotConfigParser {
         if (!p.IsSequence() || p.size() != 2) {
           return yaml_.Error(p, "self_collision_ignore", "expected a pair [link_a, link_b]");
         }
-        AUTOMOMA_ASSIGN_OR_RETURN(const std::string a, yaml_.NonEmptyString(p[0], "self_collision_ignore"));
-        AUTOMOMA_ASSIGN_OR_RETURN(const std::string b, yaml_.NonEmptyString(p[1], "self_collision_ignore"));
+        AUTOMOMA_ASSIGN_OR_RETURN(const std::string a,
+                                  yaml_.NonEmptyString(p[0], "self_collision_ignore"));
+        AUTOMOMA_ASSIGN_OR_RETURN(const std::string b,
+                                  yaml_.NonEmptyString(p[1], "self_collision_ignore"));
         pair(a, b);
       }
     } else {
-      return yaml_.Error(ig, "self_collision_ignore", "expected {link: [links]} or a list of [link_a, link_b] pairs");
+      return yaml_.Error(ig, "self_collision_ignore",
+                         "expected {link: [links]} or a list of [link_a, link_b] pairs");
     }
     return absl::OkStatus();
   }
@@ -390,9 +445,12 @@ class RobotConfigParser {
     const YAML::Node h = root_["home_pose_contacts"];
     if (!h) return absl::OkStatus();
     AUTOMOMA_ASSIGN_OR_RETURN(const std::string v, yaml_.NonEmptyString(h, "home_pose_contacts"));
-    if (v == "excuse") c_.excuse_home_pose_contacts = true;
-    else if (v == "check") c_.excuse_home_pose_contacts = false;
-    else return yaml_.Error(h, "home_pose_contacts", "expected excuse or check");
+    if (v == "excuse")
+      c_.excuse_home_pose_contacts = true;
+    else if (v == "check")
+      c_.excuse_home_pose_contacts = false;
+    else
+      return yaml_.Error(h, "home_pose_contacts", "expected excuse or check");
     return absl::OkStatus();
   }
 
@@ -405,8 +463,9 @@ class RobotConfigParser {
     c_.curobo_yaml = Absolute(c_.curobo_yaml, base_dir_);
     if (cu["lock_joints"]) {
       // yaml-cpp's spellings (yes/on/...) as before the shared reader.
-      AUTOMOMA_ASSIGN_OR_RETURN(c_.curobo_lock_joints,
-                                yaml_.Bool(cu["lock_joints"], "curobo.lock_joints", /*yaml11_spellings=*/true));
+      AUTOMOMA_ASSIGN_OR_RETURN(
+          c_.curobo_lock_joints,
+          yaml_.Bool(cu["lock_joints"], "curobo.lock_joints", /*yaml11_spellings=*/true));
     }
     return absl::OkStatus();
   }
@@ -419,18 +478,21 @@ class RobotConfigParser {
 
 }  // namespace
 
-absl::StatusOr<RobotConfig> ParseRobotConfig(const std::string& yaml_text, const std::string& base_dir,
+absl::StatusOr<RobotConfig> ParseRobotConfig(const std::string& yaml_text,
+                                             const std::string& base_dir,
                                              const std::string& source) {
   AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node root, ParseYamlText(yaml_text, source));
   return RobotConfigParser(root, base_dir, source).Parse();
 }
 
-absl::StatusOr<RobotConfig> ReadRobotConfigFile(const std::string& path, const FileResolver* files) {
+absl::StatusOr<RobotConfig> ReadRobotConfigFile(const std::string& path,
+                                                const FileResolver* files) {
   AUTOMOMA_ASSIGN_OR_RETURN(const fs::path resolved, ResolveFile(files, path, "robot config"));
   AUTOMOMA_ASSIGN_OR_RETURN(std::string text, ReadFile(resolved, "robot config"));
   std::error_code ec;
-  AUTOMOMA_ASSIGN_OR_RETURN(RobotConfig config,
-                            ParseRobotConfig(text, fs::absolute(resolved, ec).parent_path().string(), path));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      RobotConfig config,
+      ParseRobotConfig(text, fs::absolute(resolved, ec).parent_path().string(), path));
   config.urdf_options.files = files;
   return config;
 }
@@ -491,9 +553,11 @@ class RobotAssembler {
   absl::Status CheckPackageRoots() const {
     if (files() == nullptr) return absl::OkStatus();
     for (const auto& [name, dir] : config_.urdf_options.package_roots) {
-      const absl::StatusOr<fs::path> allowed = files()->Resolve(dir, absl::StrCat("package root '", name, "'"));
+      const absl::StatusOr<fs::path> allowed =
+          files()->Resolve(dir, absl::StrCat("package root '", name, "'"));
       if (!allowed.ok()) {
-        return absl::Status(allowed.status().code(), absl::StrCat(where_, ": ", allowed.status().message()));
+        return absl::Status(allowed.status().code(),
+                            absl::StrCat(where_, ": ", allowed.status().message()));
       }
     }
     return absl::OkStatus();
@@ -510,16 +574,18 @@ class RobotAssembler {
         return Error("give either urdf, or base_urdf + arm_urdf + mount");
       }
       AUTOMOMA_ASSIGN_OR_RETURN(tree_, LoadUrdfFile(config_.base_urdf, config_.urdf_options));
-      AUTOMOMA_ASSIGN_OR_RETURN(KinematicTree arm, LoadUrdfFile(config_.arm_urdf, config_.urdf_options));
+      AUTOMOMA_ASSIGN_OR_RETURN(KinematicTree arm,
+                                LoadUrdfFile(config_.arm_urdf, config_.urdf_options));
       const std::string base_name = tree_.name;
-      AUTOMOMA_RETURN_IF_ERROR(
-          AttachTree(tree_, arm, config_.mount->parent_link, config_.mount->X_PA, config_.mount->joint_name));
+      AUTOMOMA_RETURN_IF_ERROR(AttachTree(tree_, arm, config_.mount->parent_link,
+                                          config_.mount->X_PA, config_.mount->joint_name));
       tree_.name = absl::StrCat(base_name, "+", arm.name);
     }
     if (!config_.name.empty()) tree_.name = config_.name;
     robot_.name = tree_.name;
     if (!config_.base_link.empty() && config_.base_link != tree_.root_link) {
-      return Error("base_link '", config_.base_link, "' is not the root link of the robot ('", tree_.root_link, "')");
+      return Error("base_link '", config_.base_link, "' is not the root link of the robot ('",
+                   tree_.root_link, "')");
     }
     robot_.base_link = tree_.root_link;
     return absl::OkStatus();
@@ -552,7 +618,8 @@ class RobotAssembler {
     if (robot_.end_effector_link.empty()) {
       robot_.end_effector_link = DeepestLink(robot_.model);
       robot_.warnings.push_back(absl::StrCat(where_, ": no end_effector_link given; using '",
-                                             robot_.end_effector_link, "', the link behind the most movable joints"));
+                                             robot_.end_effector_link,
+                                             "', the link behind the most movable joints"));
     }
     robot_.end_effector = robot_.model.LinkIndex(robot_.end_effector_link);
     if (robot_.end_effector < 0) {
@@ -565,14 +632,17 @@ class RobotAssembler {
   absl::StatusOr<int> DofOf(const std::string& joint, const std::string& what) const {
     const int d = robot_.model.DofIndex(joint);
     if (d >= 0) return d;
-    if (robot_.locked_joints.contains(joint)) return Error(what, " names locked joint '", joint, "'");
+    if (robot_.locked_joints.contains(joint))
+      return Error(what, " names locked joint '", joint, "'");
     if (const JointDescription* j = tree_.FindJoint(joint)) {
-      return Error(what, " names '", joint, "', which is not a DoF (", j->mimic ? "mimic" : "fixed", " joint)");
+      return Error(what, " names '", joint, "', which is not a DoF (", j->mimic ? "mimic" : "fixed",
+                   " joint)");
     }
     return Error(what, " names '", joint, "', which is not a joint of the robot");
   }
 
-  absl::Status ApplyMap(const std::map<std::string, double>& m, const std::string& what, Eigen::VectorXd& dst) const {
+  absl::Status ApplyMap(const std::map<std::string, double>& m, const std::string& what,
+                        Eigen::VectorXd& dst) const {
     for (const auto& [joint, value] : m) {
       AUTOMOMA_ASSIGN_OR_RETURN(int d, DofOf(joint, what));
       dst[d] = value;
@@ -606,17 +676,21 @@ class RobotAssembler {
     }
     robot_.joint_weights = Eigen::VectorXd::Ones(n);
     if (cspace_) ApplyCspace(cspace_->cspace_distance_weight, robot_.joint_weights);
-    AUTOMOMA_RETURN_IF_ERROR(ApplyMap(config_.joint_weights, "joint_weights", robot_.joint_weights));
+    AUTOMOMA_RETURN_IF_ERROR(
+        ApplyMap(config_.joint_weights, "joint_weights", robot_.joint_weights));
 
     robot_.null_space_weights = Eigen::VectorXd::Ones(n);
     if (cspace_) ApplyCspace(cspace_->null_space_weight, robot_.null_space_weights);
 
     robot_.velocity_limits = model.velocity_limit;
-    AUTOMOMA_RETURN_IF_ERROR(ApplyMap(config_.velocity_limits, "velocity_limits", robot_.velocity_limits));
+    AUTOMOMA_RETURN_IF_ERROR(
+        ApplyMap(config_.velocity_limits, "velocity_limits", robot_.velocity_limits));
 
-    robot_.acceleration_limits = Eigen::VectorXd::Constant(n, config_.default_acceleration_limit.value_or(kInf));
+    robot_.acceleration_limits =
+        Eigen::VectorXd::Constant(n, config_.default_acceleration_limit.value_or(kInf));
     if (cspace_) ApplyCspace(cspace_->max_acceleration, robot_.acceleration_limits);
-    if (config_.virtual_base) ApplyBase(config_.virtual_base->acceleration, robot_.acceleration_limits);
+    if (config_.virtual_base)
+      ApplyBase(config_.virtual_base->acceleration, robot_.acceleration_limits);
     AUTOMOMA_RETURN_IF_ERROR(
         ApplyMap(config_.acceleration_limits, "acceleration_limits", robot_.acceleration_limits));
 
@@ -635,7 +709,8 @@ class RobotAssembler {
     for (int d = 0; d < model.num_dofs; ++d) {
       const std::string& dof = model.dof_names[d];
       if (!(robot_.joint_weights[d] > 0) || !std::isfinite(robot_.joint_weights[d])) {
-        return Error("joint weight of '", dof, "' must be finite and > 0, is ", robot_.joint_weights[d]);
+        return Error("joint weight of '", dof, "' must be finite and > 0, is ",
+                     robot_.joint_weights[d]);
       }
       for (const auto& [label, v] :
            {std::pair<const char*, const Eigen::VectorXd*>{"velocity", &robot_.velocity_limits},
@@ -644,15 +719,17 @@ class RobotAssembler {
         if (!((*v)[d] > 0)) return Error(label, " limit of '", dof, "' must be > 0, is ", (*v)[d]);
       }
       const double r = robot_.retract_config[d];
-      if (!std::isfinite(r) || r < model.lower[d] - kLimitTolerance || r > model.upper[d] + kLimitTolerance) {
-        return Error("retract value ", r, " of '", dof, "' is outside its limits [", model.lower[d], ", ",
-                     model.upper[d], "]");
+      if (!std::isfinite(r) || r < model.lower[d] - kLimitTolerance ||
+          r > model.upper[d] + kLimitTolerance) {
+        return Error("retract value ", r, " of '", dof, "' is outside its limits [", model.lower[d],
+                     ", ", model.upper[d], "]");
       }
       if (std::isinf(robot_.velocity_limits[d])) {
         robot_.warnings.push_back(absl::StrCat(where_, ": DoF '", dof, "' has no velocity limit"));
       }
       if (std::isinf(robot_.acceleration_limits[d])) {
-        robot_.warnings.push_back(absl::StrCat(where_, ": DoF '", dof, "' has no acceleration limit"));
+        robot_.warnings.push_back(
+            absl::StrCat(where_, ": DoF '", dof, "' has no acceleration limit"));
       }
     }
     return absl::OkStatus();
@@ -673,8 +750,9 @@ class RobotAssembler {
     const Model& model = robot_.model;
     for (const auto& [a, b] : ignore) {
       if (model.LinkIndex(a) < 0 || model.LinkIndex(b) < 0) {
-        robot_.warnings.push_back(absl::StrCat(where_, ": self-collision ignore pair (", a, ", ", b, ") names '",
-                                               model.LinkIndex(a) < 0 ? a : b, "', not a link of the robot; skipped"));
+        robot_.warnings.push_back(absl::StrCat(where_, ": self-collision ignore pair (", a, ", ", b,
+                                               ") names '", model.LinkIndex(a) < 0 ? a : b,
+                                               "', not a link of the robot; skipped"));
         continue;
       }
       robot_.self_collision_ignore.emplace_back(a, b);
@@ -704,7 +782,8 @@ class RobotAssembler {
 
 bool IsBareUrdf(const std::string& path_or_text) {
   return IsXmlText(path_or_text) ||
-         (path_or_text.size() > 5 && path_or_text.compare(path_or_text.size() - 5, 5, ".urdf") == 0);
+         (path_or_text.size() > 5 &&
+          path_or_text.compare(path_or_text.size() - 5, 5, ".urdf") == 0);
 }
 
 RobotConfig BareUrdfRobotConfig(const std::string& path_or_text) {
@@ -723,7 +802,8 @@ absl::StatusOr<RobotDescription> AssembleRobot(const RobotConfig& config) {
   return RobotAssembler(config).Assemble();
 }
 
-absl::StatusOr<RobotDescription> LoadRobotConfig(const std::string& path, const FileResolver* files) {
+absl::StatusOr<RobotDescription> LoadRobotConfig(const std::string& path,
+                                                 const FileResolver* files) {
   AUTOMOMA_ASSIGN_OR_RETURN(RobotConfig config, ReadRobotConfigFile(path, files));
   return AssembleRobot(config);
 }

@@ -116,8 +116,9 @@ absl::Status InsertPlanarBase(KinematicTree& tree, const PlanarBaseOptions& opti
 /// (child root frame C in the parent link P). child.warnings are appended.
 /// Errors: InvalidArgument for an unknown parent_link or any link/joint name
 /// present in both trees (all of them listed). O(size of both trees).
-absl::Status AttachTree(KinematicTree& parent, const KinematicTree& child, const std::string& parent_link,
-                        const Eigen::Isometry3d& X_PC, const std::string& joint_name);
+absl::Status AttachTree(KinematicTree& parent, const KinematicTree& child,
+                        const std::string& parent_link, const Eigen::Isometry3d& X_PC,
+                        const std::string& joint_name);
 
 /// The `cspace` block of a cuRobo robot YAML (robot_cfg.kinematics.cspace),
 /// plus the sibling kinematics.lock_joints. Vectors are indexed like
@@ -137,7 +138,8 @@ struct CuroboCspace {
 /// path). Errors: NotFound (file), the resolver's PermissionDenied,
 /// InvalidArgument (no cspace block, no joint_names, a list whose length
 /// differs from joint_names, non-numbers; "<file>:<line>: <key>: ...").
-absl::StatusOr<CuroboCspace> ReadCuroboCspace(const std::string& path, const FileResolver* files = nullptr);
+absl::StatusOr<CuroboCspace> ReadCuroboCspace(const std::string& path,
+                                              const FileResolver* files = nullptr);
 
 struct MountConfig {
   std::string parent_link;
@@ -192,15 +194,15 @@ struct RobotDescription {
   KinematicTree tree;
   Model model;
   std::map<std::string, double> locked_joints;
-  std::string base_link;           // the real base (child of base_yaw), = the URDF root
+  std::string base_link;  // the real base (child of base_yaw), = the URDF root
   std::string end_effector_link;
-  int end_effector = -1;           // index in model
+  int end_effector = -1;  // index in model
   /// The robot's TCP frame T in the grasp convention's frame G (z =
   /// approach, y = closing, x = y × z): a rotation, identity for a TCP that
   /// follows the convention. A grasp X_HG (object YAML) puts T at X_HG · X_GT.
   Eigen::Isometry3d X_GraspTcp = Eigen::Isometry3d::Identity();
   bool has_virtual_base = false;
-  std::vector<std::string> base_dofs;  // {"base_x", "base_y", "base_yaw"} or empty
+  std::vector<std::string> base_dofs;   // {"base_x", "base_y", "base_yaw"} or empty
   Eigen::VectorXd joint_weights;        // w (eq. 7)
   Eigen::VectorXd velocity_limits;      // rad/s or m/s (+inf = none)
   Eigen::VectorXd acceleration_limits;  // rad/s² or m/s² (+inf = none)
@@ -217,12 +219,13 @@ struct RobotDescription {
   /// Those pairs, once found for this robot (validate::FindHomePoseContacts
   /// at load); unset: each planning context finds them itself.
   std::optional<std::vector<std::pair<std::string, std::string>>> home_pose_contacts;
-  std::vector<std::string> warnings;    // loader warnings + assembly notes
+  std::vector<std::string> warnings;  // loader warnings + assembly notes
 };
 
 /// Parses robot-config YAML text; relative paths against `base_dir`. Opens
 /// no file. Errors: InvalidArgument "<source>:<line>: <key>: <problem>".
-absl::StatusOr<RobotConfig> ParseRobotConfig(const std::string& yaml_text, const std::string& base_dir,
+absl::StatusOr<RobotConfig> ParseRobotConfig(const std::string& yaml_text,
+                                             const std::string& base_dir,
                                              const std::string& source = "<string>");
 
 /// Reads a robot config file through `files` (file_access.h; null = every
@@ -230,11 +233,13 @@ absl::StatusOr<RobotConfig> ParseRobotConfig(const std::string& yaml_text, const
 /// file the config names (URDFs and their meshes, SRDF, cuRobo YAML, package
 /// roots) through the same resolver. Errors: NotFound, InvalidArgument, the
 /// resolver's PermissionDenied.
-absl::StatusOr<RobotConfig> ReadRobotConfigFile(const std::string& path, const FileResolver* files = nullptr);
+absl::StatusOr<RobotConfig> ReadRobotConfigFile(const std::string& path,
+                                                const FileResolver* files = nullptr);
 
 /// The robot's TCP pose in the grasped link H for a grasp written in the
 /// project's convention (object YAML X_HG = X_HG): X_HG · X_GT.
-inline Eigen::Isometry3d RobotTcpInGrasp(const RobotDescription& robot, const Eigen::Isometry3d& X_HG) {
+inline Eigen::Isometry3d RobotTcpInGrasp(const RobotDescription& robot,
+                                         const Eigen::Isometry3d& X_HG) {
   return X_HG * robot.X_GraspTcp;
 }
 
@@ -260,6 +265,7 @@ RobotConfig BareUrdfRobotConfig(const std::string& path_or_text);
 absl::StatusOr<RobotDescription> AssembleRobot(const RobotConfig& config);
 
 /// ReadRobotConfigFile + AssembleRobot, every file through `files`.
-absl::StatusOr<RobotDescription> LoadRobotConfig(const std::string& path, const FileResolver* files = nullptr);
+absl::StatusOr<RobotDescription> LoadRobotConfig(const std::string& path,
+                                                 const FileResolver* files = nullptr);
 
 }  // namespace automoma

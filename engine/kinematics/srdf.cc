@@ -8,10 +8,11 @@
 
 namespace automoma {
 
-absl::StatusOr<std::vector<DisabledCollision>> ParseSrdfDisabledCollisions(const std::string& srdf_text,
-                                                                           const std::string& source) {
+absl::StatusOr<std::vector<DisabledCollision>> ParseSrdfDisabledCollisions(
+    const std::string& srdf_text, const std::string& source) {
   auto doc = internal::ScanXml(srdf_text);
-  if (!doc.ok()) return absl::InvalidArgumentError(absl::StrCat(source, ": ", doc.status().message()));
+  if (!doc.ok())
+    return absl::InvalidArgumentError(absl::StrCat(source, ": ", doc.status().message()));
   if (doc->elements.empty() || doc->elements[0].tag != "robot") {
     return absl::InvalidArgumentError(absl::StrCat(source, ": the root element must be <robot>"));
   }
@@ -22,7 +23,8 @@ absl::StatusOr<std::vector<DisabledCollision>> ParseSrdfDisabledCollisions(const
     const internal::XmlAttribute* l1 = e.Find("link1");
     const internal::XmlAttribute* l2 = e.Find("link2");
     if (l1 == nullptr || l2 == nullptr || l1->value.empty() || l2->value.empty()) {
-      return absl::InvalidArgumentError(absl::StrCat(source, ":", e.line, ": <disable_collisions> needs link1 and link2"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(source, ":", e.line, ": <disable_collisions> needs link1 and link2"));
     }
     const internal::XmlAttribute* r = e.Find("reason");
     out.push_back({l1->value, l2->value, r != nullptr ? r->value : ""});
@@ -30,8 +32,8 @@ absl::StatusOr<std::vector<DisabledCollision>> ParseSrdfDisabledCollisions(const
   return out;
 }
 
-absl::StatusOr<std::vector<DisabledCollision>> ReadSrdfDisabledCollisions(const std::string& path,
-                                                                          const FileResolver* files) {
+absl::StatusOr<std::vector<DisabledCollision>> ReadSrdfDisabledCollisions(
+    const std::string& path, const FileResolver* files) {
   AUTOMOMA_ASSIGN_OR_RETURN(const std::filesystem::path resolved, ResolveFile(files, path, "SRDF"));
   AUTOMOMA_ASSIGN_OR_RETURN(const std::string text, ReadFile(resolved, "SRDF"));
   return ParseSrdfDisabledCollisions(text, path);

@@ -20,11 +20,11 @@ struct DisabledCollision {
 /// The <disable_collisions> entries of SRDF text (other elements are
 /// ignored). Errors: InvalidArgument for malformed XML, a root other than
 /// <robot>, or an entry without link1/link2 (naming its line).
-absl::StatusOr<std::vector<DisabledCollision>> ParseSrdfDisabledCollisions(const std::string& srdf_text,
-                                                                           const std::string& source = "<string>");
+absl::StatusOr<std::vector<DisabledCollision>> ParseSrdfDisabledCollisions(
+    const std::string& srdf_text, const std::string& source = "<string>");
 /// Reads an SRDF file through `files` (file_access.h; null = every path).
 /// NotFound when absent, the resolver's PermissionDenied, else as above.
-absl::StatusOr<std::vector<DisabledCollision>> ReadSrdfDisabledCollisions(const std::string& path,
-                                                                          const FileResolver* files = nullptr);
+absl::StatusOr<std::vector<DisabledCollision>> ReadSrdfDisabledCollisions(
+    const std::string& path, const FileResolver* files = nullptr);
 
 }  // namespace automoma

@@ -41,17 +41,36 @@ struct NumberAttr {
   int count;
 };
 constexpr NumberAttr kNumberAttrs[] = {
-    {"origin", "xyz", 3},        {"origin", "rpy", 3},          {"axis", "xyz", 3},
-    {"box", "size", 3},          {"mesh", "scale", 3},          {"cylinder", "radius", 1},
-    {"cylinder", "length", 1},   {"sphere", "radius", 1},       {"mass", "value", 1},
-    {"inertia", "ixx", 1},       {"inertia", "ixy", 1},         {"inertia", "ixz", 1},
-    {"inertia", "iyy", 1},       {"inertia", "iyz", 1},         {"inertia", "izz", 1},
-    {"limit", "lower", 1},       {"limit", "upper", 1},         {"limit", "effort", 1},
-    {"limit", "velocity", 1},    {"mimic", "multiplier", 1},    {"mimic", "offset", 1},
-    {"dynamics", "damping", 1},  {"dynamics", "friction", 1},   {"safety_controller", "soft_lower_limit", 1},
-    {"safety_controller", "soft_upper_limit", 1},               {"safety_controller", "k_position", 1},
-    {"safety_controller", "k_velocity", 1},                     {"calibration", "rising", 1},
-    {"calibration", "falling", 1},                              {"calibration", "reference_position", 1},
+    {"origin", "xyz", 3},
+    {"origin", "rpy", 3},
+    {"axis", "xyz", 3},
+    {"box", "size", 3},
+    {"mesh", "scale", 3},
+    {"cylinder", "radius", 1},
+    {"cylinder", "length", 1},
+    {"sphere", "radius", 1},
+    {"mass", "value", 1},
+    {"inertia", "ixx", 1},
+    {"inertia", "ixy", 1},
+    {"inertia", "ixz", 1},
+    {"inertia", "iyy", 1},
+    {"inertia", "iyz", 1},
+    {"inertia", "izz", 1},
+    {"limit", "lower", 1},
+    {"limit", "upper", 1},
+    {"limit", "effort", 1},
+    {"limit", "velocity", 1},
+    {"mimic", "multiplier", 1},
+    {"mimic", "offset", 1},
+    {"dynamics", "damping", 1},
+    {"dynamics", "friction", 1},
+    {"safety_controller", "soft_lower_limit", 1},
+    {"safety_controller", "soft_upper_limit", 1},
+    {"safety_controller", "k_position", 1},
+    {"safety_controller", "k_velocity", 1},
+    {"calibration", "rising", 1},
+    {"calibration", "falling", 1},
+    {"calibration", "reference_position", 1},
 };
 
 int NumberCount(std::string_view tag, std::string_view attr) {
@@ -64,7 +83,8 @@ int NumberCount(std::string_view tag, std::string_view attr) {
 // Parses a whitespace-separated list of doubles; false if a token is not a number.
 bool ParseNumbers(absl::string_view text, std::vector<double>& out, std::string& bad_token) {
   out.clear();
-  for (absl::string_view token : absl::StrSplit(text, absl::ByAnyChar(" \t\r\n"), absl::SkipEmpty())) {
+  for (absl::string_view token :
+       absl::StrSplit(text, absl::ByAnyChar(" \t\r\n"), absl::SkipEmpty())) {
     std::string s(token);
     char* end = nullptr;
     const double v = std::strtod(s.c_str(), &end);
@@ -81,8 +101,10 @@ bool ParseNumbers(absl::string_view text, std::vector<double>& out, std::string&
 class UrdfdomLog : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) errors.push_back(text);
-    else if (level == console_bridge::CONSOLE_BRIDGE_LOG_WARN) warnings.push_back(text);
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR)
+      errors.push_back(text);
+    else if (level == console_bridge::CONSOLE_BRIDGE_LOG_WARN)
+      warnings.push_back(text);
   }
   std::vector<std::string> errors;
   std::vector<std::string> warnings;
@@ -95,9 +117,9 @@ struct RequiredAttrs {
 };
 const std::vector<RequiredAttrs>& LinkRequiredAttrs() {
   static const std::vector<RequiredAttrs> kRequired = {
-      {"box", {"size"}},     {"cylinder", {"radius", "length"}},
+      {"box", {"size"}},      {"cylinder", {"radius", "length"}},
       {"sphere", {"radius"}}, {"mesh", {"filename"}},
-      {"mass", {"value"}},   {"inertia", {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}},
+      {"mass", {"value"}},    {"inertia", {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}},
   };
   return kRequired;
 }
@@ -109,7 +131,8 @@ class UrdfReader {
 
   absl::StatusOr<KinematicTree> Load(std::string_view text) {
     absl::StatusOr<XmlDocument> doc = internal::ScanXml(text);
-    if (!doc.ok()) return absl::InvalidArgumentError(absl::StrCat(source_, ": ", doc.status().message()));
+    if (!doc.ok())
+      return absl::InvalidArgumentError(absl::StrCat(source_, ": ", doc.status().message()));
     doc_ = *std::move(doc);
     sanitized_.assign(text);
     AUTOMOMA_RETURN_IF_ERROR(CheckStructure());
@@ -131,10 +154,12 @@ class UrdfReader {
       console_bridge::useOutputHandler(previous);
     }
     if (!model) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          source_, ": urdfdom rejected the URDF: ", log.errors.empty() ? "no reason given" : absl::StrJoin(log.errors, "; ")));
+      return absl::InvalidArgumentError(
+          absl::StrCat(source_, ": urdfdom rejected the URDF: ",
+                       log.errors.empty() ? "no reason given" : absl::StrJoin(log.errors, "; ")));
     }
-    for (const std::string& w : log.warnings) warnings_.push_back(absl::StrCat(source_, ": urdfdom: ", w));
+    for (const std::string& w : log.warnings)
+      warnings_.push_back(absl::StrCat(source_, ": urdfdom: ", w));
     return Convert(*model);
   }
 
@@ -158,7 +183,8 @@ class UrdfReader {
     return absl::StrCat(Describe(top), ": ", Describe(element));
   }
   absl::Status Invalid(int element, absl::string_view what) const {
-    return absl::InvalidArgumentError(absl::StrCat(source_, ": ", DescribeNested(element), ": ", what));
+    return absl::InvalidArgumentError(
+        absl::StrCat(source_, ": ", DescribeNested(element), ": ", what));
   }
   void Warn(int element, absl::string_view what) {
     warnings_.push_back(absl::StrCat(source_, ": ", DescribeNested(element), ": ", what));
@@ -189,14 +215,16 @@ class UrdfReader {
   absl::Status IndexTopLevel() {
     const XmlElement& root = doc_.elements[0];
     if (root.tag != "robot") {
-      return absl::InvalidArgumentError(absl::StrCat(source_, ": not a URDF: the root element is <", root.tag,
-                                                     "> (line ", root.line, "), expected <robot>"));
+      return absl::InvalidArgumentError(absl::StrCat(source_, ": not a URDF: the root element is <",
+                                                     root.tag, "> (line ", root.line,
+                                                     "), expected <robot>"));
     }
     for (int c : root.children) {
       const XmlElement& el = doc_.elements[c];
       if (el.tag != "link" && el.tag != "joint") continue;
       const XmlAttribute* name = el.Find("name");
-      if (!name || name->value.empty()) return Invalid(c, absl::StrCat("<", el.tag, "> without a name"));
+      if (!name || name->value.empty())
+        return Invalid(c, absl::StrCat("<", el.tag, "> without a name"));
       auto& index = el.tag == "link" ? link_elements_ : joint_elements_;
       if (auto [it, inserted] = index.emplace(name->value, c); !inserted) {
         return Invalid(c, absl::StrCat("duplicate ", el.tag, " name (first defined at line ",
@@ -205,14 +233,15 @@ class UrdfReader {
       (el.tag == "link" ? link_order_ : joint_order_).push_back(c);
     }
     if (link_order_.empty()) {
-      return absl::InvalidArgumentError(absl::StrCat(source_, ": <robot> (line ", root.line, ") has no <link>"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(source_, ": <robot> (line ", root.line, ") has no <link>"));
     }
     return absl::OkStatus();
   }
 
   struct ParentMaps {
-    std::unordered_map<std::string, int> joint_of;          // child link → joint element
-    std::unordered_map<std::string, std::string> link_of;   // child link → parent link
+    std::unordered_map<std::string, int> joint_of;         // child link → joint element
+    std::unordered_map<std::string, std::string> link_of;  // child link → parent link
   };
 
   // Type, parent/child links (one parent joint per link), limits, axis.
@@ -222,8 +251,10 @@ class UrdfReader {
     if (!type) return Invalid(j, "joint without a type");
     const std::string& t = type->value;
     if (t == "floating" || t == "planar") {
-      return Invalid(j, absl::StrCat(t, " joints are not supported (use fixed, revolute, continuous or "
-                                        "prismatic; robot assembly inserts the planar virtual base)"));
+      return Invalid(j,
+                     absl::StrCat(t,
+                                  " joints are not supported (use fixed, revolute, continuous or "
+                                  "prismatic; robot assembly inserts the planar virtual base)"));
     }
     if (t != "fixed" && t != "revolute" && t != "continuous" && t != "prismatic") {
       return Invalid(j, absl::StrCat("unknown joint type '", t, "'"));
@@ -233,7 +264,8 @@ class UrdfReader {
     for (int r = 0; r < 2; ++r) {
       const int e = Child(j, roles[r]);
       const XmlAttribute* link = e >= 0 ? doc_.elements[e].Find("link") : nullptr;
-      if (!link || link->value.empty()) return Invalid(j, absl::StrCat("no <", roles[r], " link=...>"));
+      if (!link || link->value.empty())
+        return Invalid(j, absl::StrCat("no <", roles[r], " link=...>"));
       if (!link_elements_.contains(link->value)) {
         return Invalid(j, absl::StrCat(roles[r], " link '", link->value, "' is not defined"));
       }
@@ -243,8 +275,8 @@ class UrdfReader {
       return Invalid(j, absl::StrCat("parent and child are the same link '", link_names[0], "'"));
     }
     if (auto [it, inserted] = parents.joint_of.emplace(link_names[1], j); !inserted) {
-      return Invalid(j, absl::StrCat("link '", link_names[1], "' is already the child of ", Describe(it->second),
-                                     "; a link has one parent joint"));
+      return Invalid(j, absl::StrCat("link '", link_names[1], "' is already the child of ",
+                                     Describe(it->second), "; a link has one parent joint"));
     }
     parents.link_of[link_names[1]] = link_names[0];
 
@@ -264,8 +296,8 @@ class UrdfReader {
           std::string bad;
           std::string value = xyz->value;
           std::replace(value.begin(), value.end(), ',', ' ');
-          if (ParseNumbers(value, v, bad) && v.size() == 3 && std::isfinite(v[0]) && std::isfinite(v[1]) &&
-              std::isfinite(v[2]) && v[0] == 0 && v[1] == 0 && v[2] == 0) {
+          if (ParseNumbers(value, v, bad) && v.size() == 3 && std::isfinite(v[0]) &&
+              std::isfinite(v[1]) && std::isfinite(v[2]) && v[0] == 0 && v[1] == 0 && v[2] == 0) {
             return Invalid(axis, "zero joint axis");
           }
         }
@@ -301,8 +333,9 @@ class UrdfReader {
     if (roots.size() != 1) {
       std::vector<std::string> names;
       for (int r : roots) names.push_back(Describe(r));
-      return absl::InvalidArgumentError(absl::StrCat(source_, ": several root links (links without a parent joint): ",
-                                                     absl::StrJoin(names, ", "), "; a URDF must form one tree"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(source_, ": several root links (links without a parent joint): ",
+                       absl::StrJoin(names, ", "), "; a URDF must form one tree"));
     }
     root_link_ = doc_.elements[roots[0]].Find("name")->value;
     return absl::OkStatus();
@@ -316,9 +349,11 @@ class UrdfReader {
     if (!target || target->value.empty()) return Invalid(mimic, "<mimic> without 'joint'");
     auto it = joint_elements_.find(target->value);
     if (it == joint_elements_.end()) {
-      return Invalid(mimic, absl::StrCat("mimics joint '", target->value, "', which is not defined"));
+      return Invalid(mimic,
+                     absl::StrCat("mimics joint '", target->value, "', which is not defined"));
     }
-    if (doc_.elements[j].Find("type")->value == "fixed") return Invalid(mimic, "a fixed joint cannot mimic");
+    if (doc_.elements[j].Find("type")->value == "fixed")
+      return Invalid(mimic, "a fixed joint cannot mimic");
     if (doc_.elements[it->second].Find("type")->value == "fixed") {
       return Invalid(mimic, absl::StrCat("mimics fixed joint '", target->value, "'"));
     }
@@ -342,7 +377,8 @@ class UrdfReader {
         const int g = Child(c, "geometry");
         if (g < 0) return Invalid(c, absl::StrCat("<", el.tag, "> without <geometry>"));
         const std::vector<int>& shapes = doc_.elements[g].children;
-        if (shapes.size() != 1) return Invalid(g, "<geometry> must hold exactly one of box, cylinder, sphere, mesh");
+        if (shapes.size() != 1)
+          return Invalid(g, "<geometry> must hold exactly one of box, cylinder, sphere, mesh");
         const std::string& shape = doc_.elements[shapes[0]].tag;
         if (shape != "box" && shape != "cylinder" && shape != "sphere" && shape != "mesh") {
           return Invalid(shapes[0], absl::StrCat("unknown geometry type <", shape, ">"));
@@ -359,7 +395,8 @@ class UrdfReader {
     for (const RequiredAttrs& r : LinkRequiredAttrs()) {
       if (r.tag != el.tag) continue;
       for (std::string_view a : r.attrs) {
-        if (!el.Find(a)) return Invalid(element, absl::StrCat("<", el.tag, "> without '", std::string(a), "'"));
+        if (!el.Find(a))
+          return Invalid(element, absl::StrCat("<", el.tag, "> without '", std::string(a), "'"));
       }
     }
     for (int c : el.children) AUTOMOMA_RETURN_IF_ERROR(CheckRequiredBelow(c));
@@ -385,20 +422,24 @@ class UrdfReader {
       const bool has_comma = value.find(',') != std::string::npos;
       if (has_comma && count > 1) std::replace(value.begin(), value.end(), ',', ' ');
       if (!ParseNumbers(value, values, bad)) {
-        return Invalid(element, absl::StrCat(a.name, "=\"", a.value, "\": '", bad, "' is not a number"));
+        return Invalid(element,
+                       absl::StrCat(a.name, "=\"", a.value, "\": '", bad, "' is not a number"));
       }
       if (static_cast<int>(values.size()) != count) {
-        return Invalid(element, absl::StrCat(a.name, "=\"", a.value, "\": expected ", count,
-                                             count == 1 ? " number" : " numbers", ", found ", values.size()));
+        return Invalid(
+            element, absl::StrCat(a.name, "=\"", a.value, "\": expected ", count,
+                                  count == 1 ? " number" : " numbers", ", found ", values.size()));
       }
       for (double v : values) {
-        if (!std::isfinite(v)) return Invalid(element, absl::StrCat(a.name, "=\"", a.value, "\": non-finite number"));
+        if (!std::isfinite(v))
+          return Invalid(element, absl::StrCat(a.name, "=\"", a.value, "\": non-finite number"));
       }
       if (has_comma) {
         for (size_t i = a.value_offset; i < a.value_offset + a.value_length; ++i) {
           if (sanitized_[i] == ',') sanitized_[i] = ' ';
         }
-        Warn(element, absl::StrCat(a.name, "=\"", a.value, "\": commas in a number list read as spaces"));
+        Warn(element,
+             absl::StrCat(a.name, "=\"", a.value, "\": commas in a number list read as spaces"));
       }
     }
     if (el.tag == "limit") {
@@ -477,7 +518,8 @@ class UrdfReader {
         // A refused mesh is an error under every policy: the policy is for missing files.
         if (options_.missing_mesh == MissingMeshPolicy::kError ||
             problem.code() == absl::StatusCode::kPermissionDenied) {
-          return absl::Status(problem.code(), absl::StrCat(source_, ": ", DescribeNested(element), ": ", what));
+          return absl::Status(problem.code(),
+                              absl::StrCat(source_, ": ", DescribeNested(element), ": ", what));
         }
         if (options_.missing_mesh == MissingMeshPolicy::kWarn) Warn(element, what);
         return absl::OkStatus();
@@ -514,9 +556,10 @@ class UrdfReader {
         const std::vector<int> elements = GeometryElements(l, visual ? "visual" : "collision");
         const size_t n = visual ? link->visual_array.size() : link->collision_array.size();
         for (size_t i = 0; i < n; ++i) {
-          const urdf::Geometry* geometry =
-              visual ? link->visual_array[i]->geometry.get() : link->collision_array[i]->geometry.get();
-          const urdf::Pose& origin = visual ? link->visual_array[i]->origin : link->collision_array[i]->origin;
+          const urdf::Geometry* geometry = visual ? link->visual_array[i]->geometry.get()
+                                                  : link->collision_array[i]->geometry.get();
+          const urdf::Pose& origin =
+              visual ? link->visual_array[i]->origin : link->collision_array[i]->origin;
           const int element = elements.size() == n ? elements[i] : l;
           if (!geometry) return Invalid(element, "geometry missing");
           GeometryInstance g;
@@ -546,11 +589,20 @@ class UrdfReader {
       out.child_link = joint->child_link_name;
       out.X_PJ = ToIsometry(joint->parent_to_joint_origin_transform);
       switch (joint->type) {
-        case urdf::Joint::FIXED: out.type = JointType::kFixed; break;
-        case urdf::Joint::REVOLUTE: out.type = JointType::kRevolute; break;
-        case urdf::Joint::CONTINUOUS: out.type = JointType::kContinuous; break;
-        case urdf::Joint::PRISMATIC: out.type = JointType::kPrismatic; break;
-        default: return Invalid(j, "unsupported joint type");
+        case urdf::Joint::FIXED:
+          out.type = JointType::kFixed;
+          break;
+        case urdf::Joint::REVOLUTE:
+          out.type = JointType::kRevolute;
+          break;
+        case urdf::Joint::CONTINUOUS:
+          out.type = JointType::kContinuous;
+          break;
+        case urdf::Joint::PRISMATIC:
+          out.type = JointType::kPrismatic;
+          break;
+        default:
+          return Invalid(j, "unsupported joint type");
       }
       if (out.type != JointType::kFixed) {
         const Eigen::Vector3d axis(joint->axis.x, joint->axis.y, joint->axis.z);
@@ -579,7 +631,8 @@ class UrdfReader {
       if ((out.type == JointType::kRevolute || out.type == JointType::kPrismatic) && !out.limits) {
         return Invalid(j, "joint without <limit>");
       }
-      if (joint->mimic) out.mimic = Mimic{joint->mimic->joint_name, joint->mimic->multiplier, joint->mimic->offset};
+      if (joint->mimic)
+        out.mimic = Mimic{joint->mimic->joint_name, joint->mimic->multiplier, joint->mimic->offset};
       tree.joints.push_back(std::move(out));
     }
     tree.warnings = std::move(warnings_);
@@ -637,23 +690,27 @@ absl::StatusOr<std::string> ResolveMeshUri(std::string_view uri_in, const std::s
       if (fs::is_directory(candidate, ec)) return (candidate / rest).lexically_normal().string();
     }
     if (options.discover_packages && !base_dir.empty()) {
-      for (fs::path at = fs::absolute(fs::path(base_dir), ec).lexically_normal();; at = at.parent_path()) {
-        if (PackageXmlName(at / "package.xml", options.files) == name) return (at / rest).lexically_normal().string();
+      for (fs::path at = fs::absolute(fs::path(base_dir), ec).lexically_normal();;
+           at = at.parent_path()) {
+        if (PackageXmlName(at / "package.xml", options.files) == name)
+          return (at / rest).lexically_normal().string();
         if (PackageXmlName(at / name / "package.xml", options.files) == name) {
           return (at / name / rest).lexically_normal().string();
         }
         if (at == at.parent_path() || at.empty()) break;
       }
     }
-    return absl::NotFoundError(absl::StrCat(
-        "unknown package '", name, "' (not in package_roots or package_search_paths",
-        options.discover_packages && !base_dir.empty()
-            ? absl::StrCat(", and no package.xml with <name>", name, "</name> above '", base_dir, "'")
-            : std::string(),
-        ")"));
+    return absl::NotFoundError(
+        absl::StrCat("unknown package '", name, "' (not in package_roots or package_search_paths",
+                     options.discover_packages && !base_dir.empty()
+                         ? absl::StrCat(", and no package.xml with <name>", name, "</name> above '",
+                                        base_dir, "'")
+                         : std::string(),
+                     ")"));
   }
   std::string path(uri);
-  if (absl::ConsumePrefix(&uri, "file://")) path = std::string(uri);
+  if (absl::ConsumePrefix(&uri, "file://"))
+    path = std::string(uri);
   else if (absl::StrContains(uri, "://")) {
     return absl::InvalidArgumentError(absl::StrCat("unsupported URI scheme in '", uri, "'"));
   }
@@ -661,7 +718,8 @@ absl::StatusOr<std::string> ResolveMeshUri(std::string_view uri_in, const std::s
   fs::path p(path);
   if (p.is_relative()) {
     if (base_dir.empty()) {
-      return absl::InvalidArgumentError(absl::StrCat("relative mesh path '", path, "' but no base folder"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("relative mesh path '", path, "' but no base folder"));
     }
     std::error_code ec;
     p = fs::absolute(fs::path(base_dir), ec) / p;
@@ -669,7 +727,8 @@ absl::StatusOr<std::string> ResolveMeshUri(std::string_view uri_in, const std::s
   return p.lexically_normal().string();
 }
 
-absl::StatusOr<KinematicTree> LoadUrdfFile(const std::string& path, const UrdfLoadOptions& options) {
+absl::StatusOr<KinematicTree> LoadUrdfFile(const std::string& path,
+                                           const UrdfLoadOptions& options) {
   AUTOMOMA_ASSIGN_OR_RETURN(const fs::path resolved, ResolveFile(options.files, path, "URDF"));
   AUTOMOMA_ASSIGN_OR_RETURN(std::string text, ReadFile(resolved, "URDF"));
   std::error_code ec;

@@ -86,7 +86,8 @@ struct UrdfLoadOptions {
 /// meshes resolve against its folder. Errors: NotFound (file, package, mesh),
 /// InvalidArgument (malformed URDF, see above), the resolver's
 /// PermissionDenied. Messages start with the file name.
-absl::StatusOr<KinematicTree> LoadUrdfFile(const std::string& path, const UrdfLoadOptions& options = {});
+absl::StatusOr<KinematicTree> LoadUrdfFile(const std::string& path,
+                                           const UrdfLoadOptions& options = {});
 
 /// Loads URDF text. `base_dir` is the folder that relative mesh paths and
 /// package discovery start from; when empty, a relative mesh path or a

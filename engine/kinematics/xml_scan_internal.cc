@@ -11,9 +11,7 @@ bool IsNameStart(char c) {
   return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_' || c == ':' ||
          static_cast<unsigned char>(c) >= 0x80;
 }
-bool IsNameChar(char c) {
-  return IsNameStart(c) || (c >= '0' && c <= '9') || c == '-' || c == '.';
-}
+bool IsNameChar(char c) { return IsNameStart(c) || (c >= '0' && c <= '9') || c == '-' || c == '.'; }
 bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
 
 void AppendUtf8(uint32_t cp, std::string& out) {
@@ -48,7 +46,8 @@ class Scanner {
       if (c != '<') {
         if (c == '\n') ++line_;
         if (!IsSpace(c) && open.empty()) {
-          return Error(root_closed ? "text after the root element" : "text before the root element");
+          return Error(root_closed ? "text after the root element"
+                                   : "text before the root element");
         }
         ++pos_;
         continue;
@@ -83,13 +82,21 @@ class Scanner {
         el.line = line_;
         ++pos_;
         if (!ReadName(el.tag)) return Error("malformed start tag");
-        if (open.empty() && root_closed) return ErrorAt(el.line, "a second root element <" + el.tag + ">");
+        if (open.empty() && root_closed)
+          return ErrorAt(el.line, "a second root element <" + el.tag + ">");
         bool self_closing = false;
         while (true) {
           const bool had_space = SkipSpaces();
           if (pos_ >= text_.size()) return ErrorAt(el.line, "unterminated start tag <" + el.tag);
-          if (text_[pos_] == '>') { ++pos_; break; }
-          if (StartsWith("/>")) { pos_ += 2; self_closing = true; break; }
+          if (text_[pos_] == '>') {
+            ++pos_;
+            break;
+          }
+          if (StartsWith("/>")) {
+            pos_ += 2;
+            self_closing = true;
+            break;
+          }
           if (!had_space) return Error("expected a space between attributes of <" + el.tag + ">");
           XmlAttribute attr;
           attr.line = line_;
@@ -101,23 +108,28 @@ class Scanner {
           ++pos_;
           SkipSpaces();
           if (pos_ >= text_.size() || (text_[pos_] != '"' && text_[pos_] != '\'')) {
-            return Error("value of attribute '" + attr.name + "' of <" + el.tag + "> is not quoted");
+            return Error("value of attribute '" + attr.name + "' of <" + el.tag +
+                         "> is not quoted");
           }
           const char quote = text_[pos_++];
           attr.value_offset = pos_;
           while (pos_ < text_.size() && text_[pos_] != quote) {
-            if (text_[pos_] == '<') return Error("'<' in the value of attribute '" + attr.name + "'");
+            if (text_[pos_] == '<')
+              return Error("'<' in the value of attribute '" + attr.name + "'");
             if (text_[pos_] == '\n') ++line_;
             ++pos_;
           }
-          if (pos_ >= text_.size()) return ErrorAt(attr.line, "unterminated value of attribute '" + attr.name + "'");
+          if (pos_ >= text_.size())
+            return ErrorAt(attr.line, "unterminated value of attribute '" + attr.name + "'");
           attr.value_length = pos_ - attr.value_offset;
           ++pos_;
           auto decoded = Decode(text_.substr(attr.value_offset, attr.value_length), attr.line);
           if (!decoded.ok()) return decoded.status();
           attr.value = *std::move(decoded);
           for (const XmlAttribute& other : el.attributes) {
-            if (other.name == attr.name) return ErrorAt(attr.line, "duplicate attribute '" + attr.name + "' in <" + el.tag + ">");
+            if (other.name == attr.name)
+              return ErrorAt(attr.line,
+                             "duplicate attribute '" + attr.name + "' in <" + el.tag + ">");
           }
           el.attributes.push_back(std::move(attr));
         }
@@ -143,7 +155,8 @@ class Scanner {
  private:
   absl::Status Error(absl::string_view what) const { return ErrorAt(line_, what); }
   static absl::Status ErrorAt(int line, absl::string_view what) {
-    return absl::InvalidArgumentError(absl::StrCat("not well-formed XML: ", what, " (line ", line, ")"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("not well-formed XML: ", what, " (line ", line, ")"));
   }
 
   bool StartsWith(std::string_view s) const { return text_.substr(pos_, s.size()) == s; }
@@ -165,7 +178,10 @@ class Scanner {
       if (c == '\n') ++line_;
       if (c == '[') ++bracket;
       if (c == ']') --bracket;
-      if (c == '>' && bracket <= 0) { ++pos_; return true; }
+      if (c == '>' && bracket <= 0) {
+        ++pos_;
+        return true;
+      }
     }
     return false;
   }
@@ -200,27 +216,39 @@ class Scanner {
         continue;
       }
       const size_t semi = raw.find(';', i);
-      if (semi == std::string_view::npos) return ErrorAt(line, "'&' without ';' in an attribute value");
+      if (semi == std::string_view::npos)
+        return ErrorAt(line, "'&' without ';' in an attribute value");
       const std::string_view entity = raw.substr(i + 1, semi - i - 1);
-      if (entity == "amp") out.push_back('&');
-      else if (entity == "lt") out.push_back('<');
-      else if (entity == "gt") out.push_back('>');
-      else if (entity == "quot") out.push_back('"');
-      else if (entity == "apos") out.push_back('\'');
+      if (entity == "amp")
+        out.push_back('&');
+      else if (entity == "lt")
+        out.push_back('<');
+      else if (entity == "gt")
+        out.push_back('>');
+      else if (entity == "quot")
+        out.push_back('"');
+      else if (entity == "apos")
+        out.push_back('\'');
       else if (!entity.empty() && entity[0] == '#') {
         uint32_t cp = 0;
         const bool hex = entity.size() > 1 && (entity[1] == 'x' || entity[1] == 'X');
         const std::string_view digits = entity.substr(hex ? 2 : 1);
-        if (digits.empty() || digits.size() > 8) return ErrorAt(line, "bad character reference &" + std::string(entity) + ";");
+        if (digits.empty() || digits.size() > 8)
+          return ErrorAt(line, "bad character reference &" + std::string(entity) + ";");
         for (char d : digits) {
           int v;
-          if (d >= '0' && d <= '9') v = d - '0';
-          else if (hex && d >= 'a' && d <= 'f') v = d - 'a' + 10;
-          else if (hex && d >= 'A' && d <= 'F') v = d - 'A' + 10;
-          else return ErrorAt(line, "bad character reference &" + std::string(entity) + ";");
+          if (d >= '0' && d <= '9')
+            v = d - '0';
+          else if (hex && d >= 'a' && d <= 'f')
+            v = d - 'a' + 10;
+          else if (hex && d >= 'A' && d <= 'F')
+            v = d - 'A' + 10;
+          else
+            return ErrorAt(line, "bad character reference &" + std::string(entity) + ";");
           cp = cp * (hex ? 16 : 10) + static_cast<uint32_t>(v);
         }
-        if (cp == 0 || cp > 0x10FFFF) return ErrorAt(line, "bad character reference &" + std::string(entity) + ";");
+        if (cp == 0 || cp > 0x10FFFF)
+          return ErrorAt(line, "bad character reference &" + std::string(entity) + ";");
         AppendUtf8(cp, out);
       } else {
         return ErrorAt(line, "unknown entity &" + std::string(entity) + ";");

@@ -16,16 +16,16 @@ namespace automoma::internal {
 
 struct XmlAttribute {
   std::string name;
-  std::string value;          // entity-decoded
-  size_t value_offset = 0;    // offset of the raw value (inside the quotes) in the text
-  size_t value_length = 0;    // length of the raw value
-  int line = 0;               // 1-based
+  std::string value;        // entity-decoded
+  size_t value_offset = 0;  // offset of the raw value (inside the quotes) in the text
+  size_t value_length = 0;  // length of the raw value
+  int line = 0;             // 1-based
 };
 
 struct XmlElement {
   std::string tag;
-  int line = 0;    // 1-based line of the '<' that opens the element
-  int parent = -1; // index into XmlDocument::elements, -1 for the root
+  int line = 0;     // 1-based line of the '<' that opens the element
+  int parent = -1;  // index into XmlDocument::elements, -1 for the root
   std::vector<XmlAttribute> attributes;
   std::vector<int> children;  // indices, in document order
 

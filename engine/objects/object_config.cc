@@ -45,29 +45,37 @@ struct ObjectYaml {
                            std::string& out) const {
     AUTOMOMA_ASSIGN_OR_RETURN(out, yaml.String(node, key));
     if (!out.empty() && object.tree.FindLink(out) == nullptr) {
-      return yaml.Error(node, key, absl::StrCat(label, " '", out, "' is not a link of ", urdf_name));
+      return yaml.Error(node, key,
+                        absl::StrCat(label, " '", out, "' is not a link of ", urdf_name));
     }
     return absl::OkStatus();
   }
 
-  absl::StatusOr<const JointDescription*> RequireJoint(const YAML::Node& node, const std::string& key,
+  absl::StatusOr<const JointDescription*> RequireJoint(const YAML::Node& node,
+                                                       const std::string& key,
                                                        const std::string& name) const {
     const JointDescription* joint = object.tree.FindJoint(name);
-    if (joint == nullptr) return yaml.Error(node, key, absl::StrCat("joint '", name, "' is not in ", urdf_name));
+    if (joint == nullptr)
+      return yaml.Error(node, key, absl::StrCat("joint '", name, "' is not in ", urdf_name));
     if (!IsActuated(*joint)) {
-      return yaml.Error(node, key, absl::StrCat("joint '", name, "' is fixed or a mimic joint; it cannot be set"));
+      return yaml.Error(
+          node, key,
+          absl::StrCat("joint '", name, "' is fixed or a mimic joint; it cannot be set"));
     }
     return joint;
   }
 
   absl::Status Links(const YAML::Node& root) const {
     if (root["fixed_link"]) {
-      AUTOMOMA_RETURN_IF_ERROR(RequireLink(root["fixed_link"], "fixed_link", "fixed_link", object.fixed_link));
+      AUTOMOMA_RETURN_IF_ERROR(
+          RequireLink(root["fixed_link"], "fixed_link", "fixed_link", object.fixed_link));
     }
     if (root["handle_link"]) {
-      AUTOMOMA_RETURN_IF_ERROR(RequireLink(root["handle_link"], "handle_link", "handle_link", object.handle_link));
+      AUTOMOMA_RETURN_IF_ERROR(
+          RequireLink(root["handle_link"], "handle_link", "handle_link", object.handle_link));
     }
-    object.constraint = object.fixed_link.empty() ? ChainConstraint::kFree : ChainConstraint::kFixed;
+    object.constraint =
+        object.fixed_link.empty() ? ChainConstraint::kFree : ChainConstraint::kFixed;
     if (const YAML::Node node = root["constraint"]) {
       AUTOMOMA_ASSIGN_OR_RETURN(const std::string c, yaml.String(node, "constraint"));
       if (c == "fixed") {
@@ -77,7 +85,8 @@ struct ObjectYaml {
       } else if (c == "free") {
         object.constraint = ChainConstraint::kFree;
       } else {
-        return yaml.Error(node, "constraint", absl::StrCat("constraint '", c, "' is not one of fixed, planar, free"));
+        return yaml.Error(node, "constraint",
+                          absl::StrCat("constraint '", c, "' is not one of fixed, planar, free"));
       }
     }
     return absl::OkStatus();
@@ -93,16 +102,20 @@ struct ObjectYaml {
       }
     }
     if (const YAML::Node dv = root["default_joint_values"]) {
-      if (!dv.IsMap()) return yaml.Error(dv, "default_joint_values", "expected a map of joint name to value");
+      if (!dv.IsMap())
+        return yaml.Error(dv, "default_joint_values", "expected a map of joint name to value");
       for (const auto& item : dv) {
-        AUTOMOMA_ASSIGN_OR_RETURN(const std::string name, yaml.String(item.first, "default_joint_values"));
+        AUTOMOMA_ASSIGN_OR_RETURN(const std::string name,
+                                  yaml.String(item.first, "default_joint_values"));
         const std::string key = YamlReader::Join("default_joint_values", name);
-        AUTOMOMA_ASSIGN_OR_RETURN(const JointDescription* joint, RequireJoint(item.first, key, name));
+        AUTOMOMA_ASSIGN_OR_RETURN(const JointDescription* joint,
+                                  RequireJoint(item.first, key, name));
         AUTOMOMA_ASSIGN_OR_RETURN(const double value, yaml.Double(item.second, key));
         if (joint->limits && joint->type != JointType::kContinuous &&
             (value < joint->limits->lower || value > joint->limits->upper)) {
-          return yaml.Error(item.second, key, absl::StrCat("default value ", value, " of '", name, "' is outside [",
-                                                           joint->limits->lower, ", ", joint->limits->upper, "]"));
+          return yaml.Error(item.second, key,
+                            absl::StrCat("default value ", value, " of '", name, "' is outside [",
+                                         joint->limits->lower, ", ", joint->limits->upper, "]"));
         }
         object.default_joint_values[name] = value;
       }
@@ -129,9 +142,11 @@ struct ObjectYaml {
       }
       grasp.link = object.handle_link;
       if (g["link"]) {
-        AUTOMOMA_RETURN_IF_ERROR(RequireLink(g["link"], YamlReader::Join(key, "link"), "grasp link", grasp.link));
+        AUTOMOMA_RETURN_IF_ERROR(
+            RequireLink(g["link"], YamlReader::Join(key, "link"), "grasp link", grasp.link));
       }
-      if (grasp.link.empty()) return yaml.Error(g, key, "grasp has no link and the object has no handle_link");
+      if (grasp.link.empty())
+        return yaml.Error(g, key, "grasp has no link and the object has no handle_link");
       AUTOMOMA_ASSIGN_OR_RETURN(grasp.X_HG, yaml.XyzRpyPose(g, key));
       object.grasps.push_back(std::move(grasp));
     }
@@ -151,19 +166,23 @@ Eigen::Isometry3d PoseFromXyzRpy(const Eigen::Vector3d& xyz, const Eigen::Vector
   return X;
 }
 
-absl::StatusOr<ObjectDescription> ParseObjectConfig(const std::string& yaml_text, const std::string& base_dir,
-                                                    const std::string& origin, const UrdfLoadOptions& options) {
+absl::StatusOr<ObjectDescription> ParseObjectConfig(const std::string& yaml_text,
+                                                    const std::string& base_dir,
+                                                    const std::string& origin,
+                                                    const UrdfLoadOptions& options) {
   AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node root, ParseYamlText(yaml_text, origin));
   const YamlReader yaml(origin);
   if (!root.IsMap()) return yaml.Error(root, "", "expected a mapping");
-  AUTOMOMA_RETURN_IF_ERROR(yaml.CheckKeys(root, "",
-                                          {"name", "urdf", "fixed_link", "handle_link", "task_joints",
-                                           "default_joint_values", "grasps", "constraint"}));
+  AUTOMOMA_RETURN_IF_ERROR(
+      yaml.CheckKeys(root, "",
+                     {"name", "urdf", "fixed_link", "handle_link", "task_joints",
+                      "default_joint_values", "grasps", "constraint"}));
   AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node urdf, yaml.Required(root, "", "urdf"));
 
   ObjectDescription object;
   AUTOMOMA_ASSIGN_OR_RETURN(const std::string urdf_rel, yaml.String(urdf, "urdf"));
-  const fs::path urdf_path = fs::path(urdf_rel).is_absolute() ? fs::path(urdf_rel) : fs::path(base_dir) / urdf_rel;
+  const fs::path urdf_path =
+      fs::path(urdf_rel).is_absolute() ? fs::path(urdf_rel) : fs::path(base_dir) / urdf_rel;
   AUTOMOMA_ASSIGN_OR_RETURN(object.tree, LoadUrdfFile(urdf_path.string(), options));
   object.warnings = object.tree.warnings;
   object.name = object.tree.name;
@@ -178,7 +197,8 @@ absl::StatusOr<ObjectDescription> ParseObjectConfig(const std::string& yaml_text
   return object;
 }
 
-absl::StatusOr<ObjectDescription> LoadObjectConfig(const std::string& path, const UrdfLoadOptions& options) {
+absl::StatusOr<ObjectDescription> LoadObjectConfig(const std::string& path,
+                                                   const UrdfLoadOptions& options) {
   const fs::path p(path);
   if (p.extension() == ".urdf" || p.extension() == ".xml") {
     ObjectDescription object;
@@ -193,10 +213,12 @@ absl::StatusOr<ObjectDescription> LoadObjectConfig(const std::string& path, cons
     FillDefaults(object);
     return object;
   }
-  AUTOMOMA_ASSIGN_OR_RETURN(const fs::path resolved, ResolveFile(options.files, p, "object config"));
+  AUTOMOMA_ASSIGN_OR_RETURN(const fs::path resolved,
+                            ResolveFile(options.files, p, "object config"));
   AUTOMOMA_ASSIGN_OR_RETURN(const std::string text, ReadFile(resolved, "object config"));
-  AUTOMOMA_ASSIGN_OR_RETURN(ObjectDescription object,
-                            ParseObjectConfig(text, resolved.parent_path().string(), path, options));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      ObjectDescription object,
+      ParseObjectConfig(text, resolved.parent_path().string(), path, options));
   object.source_path = path;
   return object;
 }

@@ -30,7 +30,7 @@ namespace automoma {
 
 struct Grasp {
   std::string name;
-  std::string link;                                           // object link held
+  std::string link;                                        // object link held
   Eigen::Isometry3d X_HG = Eigen::Isometry3d::Identity();  // TCP pose in that link
 };
 
@@ -49,7 +49,7 @@ struct ObjectDescription {
   std::string name;
   std::string source_path;  // the YAML (or URDF) it was read from; "" for inline text
   KinematicTree tree;
-  std::string fixed_link;   // "" = rigid object, carried (chain constraint FREE)
+  std::string fixed_link;  // "" = rigid object, carried (chain constraint FREE)
   std::string handle_link;
   std::vector<std::string> task_joints;
   std::map<std::string, double> default_joint_values;  // every actuated joint (rad or m)
@@ -66,12 +66,15 @@ struct ObjectDescription {
 /// numbers, missing files (NotFound). The YAML, its URDF and the meshes are
 /// opened through options.files (file_access.h; null = every path); a
 /// refused file is the resolver's PermissionDenied.
-absl::StatusOr<ObjectDescription> LoadObjectConfig(const std::string& path, const UrdfLoadOptions& options = {});
+absl::StatusOr<ObjectDescription> LoadObjectConfig(const std::string& path,
+                                                   const UrdfLoadOptions& options = {});
 
 /// The same from YAML text; `base_dir` anchors the relative `urdf:` path
 /// (opened through options.files).
-absl::StatusOr<ObjectDescription> ParseObjectConfig(const std::string& yaml_text, const std::string& base_dir,
-                                                    const std::string& origin, const UrdfLoadOptions& options = {});
+absl::StatusOr<ObjectDescription> ParseObjectConfig(const std::string& yaml_text,
+                                                    const std::string& base_dir,
+                                                    const std::string& origin,
+                                                    const UrdfLoadOptions& options = {});
 
 /// X from URDF-style xyz (m) and rpy (rad): R = Rz(yaw) Ry(pitch) Rx(roll).
 Eigen::Isometry3d PoseFromXyzRpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy);

@@ -45,11 +45,11 @@ struct SceneElement {
   Type type = Type::kBox;
   Eigen::Isometry3d X_WE = Eigen::Isometry3d::Identity();
   std::vector<std::string> tags;
-  Geometry geometry;                                    // primitives and meshes
-  std::shared_ptr<const ObjectDescription> object;      // kObject
-  std::map<std::string, double> joint_values;           // kObject: complete (defaults filled)
-  std::shared_ptr<const sdf::OctomapCells> octomap;     // kOctomap
-  std::string file;                                     // mesh/object/octomap source (absolute)
+  Geometry geometry;                                 // primitives and meshes
+  std::shared_ptr<const ObjectDescription> object;   // kObject
+  std::map<std::string, double> joint_values;        // kObject: complete (defaults filled)
+  std::shared_ptr<const sdf::OctomapCells> octomap;  // kOctomap
+  std::string file;                                  // mesh/object/octomap source (absolute)
 };
 
 struct SceneDescription {
@@ -76,23 +76,28 @@ struct SceneShape {
 /// options.files (file_access.h; null = every path). Errors: NotFound (file,
 /// referenced files), the resolver's PermissionDenied, InvalidArgument
 /// (malformed: "<file>:<line>: elements.<name>.<key>: <problem>").
-absl::StatusOr<SceneDescription> LoadScene(const std::string& path, const UrdfLoadOptions& options = {});
-absl::StatusOr<SceneDescription> ParseScene(const std::string& yaml_text, const std::string& base_dir,
-                                            const std::string& origin, const UrdfLoadOptions& options = {});
+absl::StatusOr<SceneDescription> LoadScene(const std::string& path,
+                                           const UrdfLoadOptions& options = {});
+absl::StatusOr<SceneDescription> ParseScene(const std::string& yaml_text,
+                                            const std::string& base_dir, const std::string& origin,
+                                            const UrdfLoadOptions& options = {});
 
 /// Every static shape of the scene in W, leaving out the elements named in
 /// `exclude` (the manipulated object). Octomaps are not shapes (see
 /// BuildSceneEsdf). O(total geometries).
-std::vector<SceneShape> StaticShapes(const SceneDescription& scene, const std::set<std::string>& exclude = {});
+std::vector<SceneShape> StaticShapes(const SceneDescription& scene,
+                                     const std::set<std::string>& exclude = {});
 
 /// World-frame AABB of one element (object elements: over all link
 /// collision geometries at its joint values). NotFound for an unknown name.
-absl::StatusOr<Eigen::AlignedBox3d> ElementBounds(const SceneDescription& scene, const std::string& element);
+absl::StatusOr<Eigen::AlignedBox3d> ElementBounds(const SceneDescription& scene,
+                                                  const std::string& element);
 
 /// The ESDF of the scene over `box` (W) at `resolution` (m), leaving out
 /// `exclude`; octomap cells are marked too. Cost O(voxels) + voxelization.
-absl::StatusOr<sdf::Esdf> BuildSceneEsdf(const SceneDescription& scene, const Eigen::AlignedBox3d& box,
-                                         double resolution, const std::set<std::string>& exclude = {},
+absl::StatusOr<sdf::Esdf> BuildSceneEsdf(const SceneDescription& scene,
+                                         const Eigen::AlignedBox3d& box, double resolution,
+                                         const std::set<std::string>& exclude = {},
                                          const sdf::EsdfOptions& options = {});
 
 }  // namespace automoma

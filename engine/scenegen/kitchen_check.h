@@ -63,7 +63,7 @@ struct KitchenTarget {
   std::string element;        // scene element name (an object element)
   std::string object_config;  // the config path as written in the scene YAML
   KitchenTaskKind kind = KitchenTaskKind::kDoor;
-  std::string joint;          // the task joint (opened from lower to upper limit)
+  std::string joint;  // the task joint (opened from lower to upper limit)
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  // object root O in W
   /// Free floor for the robot base in front of the object, W, m:
   /// z in [0, base_clearance]; x/y cover footprint + margins.
@@ -75,10 +75,10 @@ struct KitchenCheckOptions {
   int sweep_samples = 48;           // joint samples over [lower, upper] (≥ 2)
   double sweep_padding = 0.001;     // m added on every side of a swept AABB (> the sampling error)
   Eigen::Vector2d robot_footprint{0.72, 0.61};  // summit_franka base, m (length, width)
-  double footprint_margin = 0.10;   // m on each side of the footprint
-  double base_clearance = 0.40;     // m: top of the base (0.38) + margin
-  double passage_width = 0.70;      // m: base width (0.61) + margin, for connectivity
-  double grid_resolution = 0.05;    // m, connectivity grid
+  double footprint_margin = 0.10;               // m on each side of the footprint
+  double base_clearance = 0.40;                 // m: top of the base (0.38) + margin
+  double passage_width = 0.70;                  // m: base width (0.61) + margin, for connectivity
+  double grid_resolution = 0.05;                // m, connectivity grid
   // Reach of summit_franka to a wall-cabinet door handle with the front
   // grasps, measured by VKC IK with the base held at the approach region's
   // near edge (tests/scenegen/kitchen_reach_test.cc): over a counter with the
@@ -86,7 +86,7 @@ struct KitchenCheckOptions {
   // for 19–25 of 25 (grasp, base pose) pairs, 1.45 m for 13–15, 1.50 m for
   // 4–9, 1.55 m for 0–2. The range keeps the cabinet bottom (handle − 0.12 m)
   // at 1.24–1.35 m, in the object's documented 1.3–1.4 m band or just below.
-  double handle_min_z = 1.36;        // m above the floor
+  double handle_min_z = 1.36;  // m above the floor
   double handle_max_z = 1.47;
   double handle_max_setback = 0.30;  // m from the approach region's near edge
   // Grasp reach by the robot's own kinematics (GraspReachOf), for door
@@ -113,7 +113,7 @@ struct KitchenCheckOptions {
   /// (tests/scenegen/kitchen_reach_test.cc: ScanOfFrontUpperHeights,
   /// KitchenBasicWallCabinetGrasps).
   double reach_height_margin = 0.01;  // m
-  int reach_seeds = 32;           // IK seeds per (grasp, joint value); stops at the first success
+  int reach_seeds = 32;            // IK seeds per (grasp, joint value); stops at the first success
   uint64_t reach_random_seed = 7;  // IK seed stream (deterministic)
 };
 
@@ -123,7 +123,7 @@ struct GraspReach {
   double joint_value = 0.0;  // the target's joint
   /// TCP position in W: X_WO · X_O_handle(q) · X_HG (FK of the object).
   Eigen::Vector3d p_W_tcp = Eigen::Vector3d::Zero();
-  bool reached = false;      // the VKC IK closed the chain with the base in the approach region
+  bool reached = false;  // the VKC IK closed the chain with the base in the approach region
   int seeds_tried = 0;
   /// The IK solution's robot joints (robot.model DoF order; base_x, base_y,
   /// base_yaw first), empty when not reached. Its TCP sits at p_W_tcp raised
@@ -140,7 +140,8 @@ struct GraspReach {
 /// limits. Deterministic (one thread, reach_random_seed). NotFound /
 /// InvalidArgument as SweptBounds, or for an unknown grasp name, a joint value
 /// outside the limits, or an approach region too small for the footprint.
-absl::StatusOr<std::vector<GraspReach>> GraspReachOf(const SceneDescription& scene, const KitchenTarget& target,
+absl::StatusOr<std::vector<GraspReach>> GraspReachOf(const SceneDescription& scene,
+                                                     const KitchenTarget& target,
                                                      const RobotDescription& robot,
                                                      const KitchenCheckOptions& options);
 
@@ -155,7 +156,8 @@ std::string_view KitchenProblemKindName(KitchenProblem::Kind kind);
 
 /// Every problem of `scene` with `targets` (empty = a valid kitchen). The
 /// floor is the union of the xy AABBs of the elements tagged `floor`.
-std::vector<KitchenProblem> CheckKitchen(const SceneDescription& scene, std::span<const KitchenTarget> targets,
+std::vector<KitchenProblem> CheckKitchen(const SceneDescription& scene,
+                                         std::span<const KitchenTarget> targets,
                                          const KitchenCheckOptions& options = {});
 
 /// AABB in W of the links of object element `element` that move with
@@ -165,17 +167,20 @@ std::vector<KitchenProblem> CheckKitchen(const SceneDescription& scene, std::spa
 /// between samples by at most r·(1 − cos(Δ/2)) for radius r and step Δ
 /// (0.15 mm for the fridge door at 48 samples). NotFound: no such element;
 /// InvalidArgument: not an object, unknown joint or joint without limits.
-absl::StatusOr<Eigen::AlignedBox3d> SweptBounds(const SceneDescription& scene, const std::string& element,
+absl::StatusOr<Eigen::AlignedBox3d> SweptBounds(const SceneDescription& scene,
+                                                const std::string& element,
                                                 const std::string& joint, int samples = 48);
 
 /// The handle position of a target in W (the object's handle link origin at
 /// the element's joint values). NotFound / InvalidArgument as SweptBounds.
-absl::StatusOr<Eigen::Vector3d> HandlePosition(const SceneDescription& scene, const std::string& element);
+absl::StatusOr<Eigen::Vector3d> HandlePosition(const SceneDescription& scene,
+                                               const std::string& element);
 
 /// Free floor area, m²: cells of a `resolution` grid over the union of the
 /// xy AABBs of `floor`-tagged elements whose centre is under no other
 /// element that reaches below `base_clearance` (AABB min z). O(cells · E).
-double FreeFloorArea(const SceneDescription& scene, double base_clearance = 0.40, double resolution = 0.05);
+double FreeFloorArea(const SceneDescription& scene, double base_clearance = 0.40,
+                     double resolution = 0.05);
 
 /// True when a and b overlap by more than `tolerance` in every axis.
 bool BoxesOverlap(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b, double tolerance);

@@ -47,7 +47,7 @@ inline constexpr int kMinKitchenLevel = 1;
 inline constexpr int kMaxKitchenLevel = 6;
 
 struct KitchenOptions {
-  int level = 1;       // 1..6
+  int level = 1;  // 1..6
   uint64_t seed = 0;
   /// Directory holding wall_cabinet.yaml, base_cabinet_drawer.yaml,
   /// dishwasher.yaml, fridge.yaml (and their URDFs).

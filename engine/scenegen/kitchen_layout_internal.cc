@@ -32,56 +32,74 @@ Eigen::AlignedBox3d Inflated(Eigen::AlignedBox3d b, double xy) {
 
 Side MakeSide(char id, double Lx, double Ly) {
   switch (id) {
-    case 'N': return {id, {-Lx / 2, Ly / 2}, {1, 0}, {0, -1}, 3, Lx};
-    case 'E': return {id, {Lx / 2, Ly / 2}, {0, -1}, {-1, 0}, 2, Ly};
-    case 'S': return {id, {Lx / 2, -Ly / 2}, {-1, 0}, {0, 1}, 1, Lx};
-    default: return {'W', {-Lx / 2, -Ly / 2}, {0, 1}, {1, 0}, 0, Ly};
+    case 'N':
+      return {id, {-Lx / 2, Ly / 2}, {1, 0}, {0, -1}, 3, Lx};
+    case 'E':
+      return {id, {Lx / 2, Ly / 2}, {0, -1}, {-1, 0}, 2, Ly};
+    case 'S':
+      return {id, {Lx / 2, -Ly / 2}, {-1, 0}, {0, 1}, 1, Lx};
+    default:
+      return {'W', {-Lx / 2, -Ly / 2}, {0, 1}, {1, 0}, 0, Ly};
   }
 }
 
 std::string WallName(char id) {
   switch (id) {
-    case 'N': return "north";
-    case 'E': return "east";
-    case 'S': return "south";
-    default: return "west";
+    case 'N':
+      return "north";
+    case 'E':
+      return "east";
+    case 'S':
+      return "south";
+    default:
+      return "west";
   }
 }
 std::string RunTag(char id) { return absl::StrCat("run_", WallName(id)); }
-Eigen::AlignedBox2d Flat(const Eigen::AlignedBox3d& b) { return {b.min().head<2>(), b.max().head<2>()}; }
+Eigen::AlignedBox2d Flat(const Eigen::AlignedBox3d& b) {
+  return {b.min().head<2>(), b.max().head<2>()};
+}
 Eigen::AlignedBox3d Round(const Eigen::AlignedBox3d& b) {
-  auto r = [](const Eigen::Vector3d& v) { return Eigen::Vector3d((v * 1e4).array().round() / 1e4); };
+  auto r = [](const Eigen::Vector3d& v) {
+    return Eigen::Vector3d((v * 1e4).array().round() / 1e4);
+  };
   return {r(b.min()), r(b.max())};
 }
 
 }  // namespace
 
-absl::StatusOr<ObjectInfos> MeasureObjects(const std::string& object_dir, const KitchenCheckOptions& check) {
-  const std::vector<std::pair<ObjectKind, std::string>> files = {{ObjectKind::kWallCabinet, "wall_cabinet.yaml"},
-                                                                  {ObjectKind::kBaseCabinet, "base_cabinet_drawer.yaml"},
-                                                                  {ObjectKind::kDishwasher, "dishwasher.yaml"},
-                                                                  {ObjectKind::kFridge, "fridge.yaml"}};
+absl::StatusOr<ObjectInfos> MeasureObjects(const std::string& object_dir,
+                                           const KitchenCheckOptions& check) {
+  const std::vector<std::pair<ObjectKind, std::string>> files = {
+      {ObjectKind::kWallCabinet, "wall_cabinet.yaml"},
+      {ObjectKind::kBaseCabinet, "base_cabinet_drawer.yaml"},
+      {ObjectKind::kDishwasher, "dishwasher.yaml"},
+      {ObjectKind::kFridge, "fridge.yaml"}};
   std::string yaml = "name: probe\nbounds: {min: [-5, -5, -5], max: [5, 5, 5]}\nelements:\n";
   for (size_t i = 0; i < files.size(); ++i) {
     if (!fs::exists(fs::path(object_dir) / files[i].second)) {
-      return absl::NotFoundError(absl::StrCat("object config '", (fs::path(object_dir) / files[i].second).string(),
-                                              "' not found"));
+      return absl::NotFoundError(absl::StrCat(
+          "object config '", (fs::path(object_dir) / files[i].second).string(), "' not found"));
     }
-    absl::StrAppend(&yaml, "  - {name: o", i, ", type: object, config: ", files[i].second, ", xyz: [0, 0, 0]}\n");
+    absl::StrAppend(&yaml, "  - {name: o", i, ", type: object, config: ", files[i].second,
+                    ", xyz: [0, 0, 0]}\n");
   }
-  AUTOMOMA_ASSIGN_OR_RETURN(const SceneDescription probe, ParseScene(yaml, object_dir, "scenegen object probe"));
+  AUTOMOMA_ASSIGN_OR_RETURN(const SceneDescription probe,
+                            ParseScene(yaml, object_dir, "scenegen object probe"));
   ObjectInfos infos;
   for (size_t i = 0; i < files.size(); ++i) {
     const std::string name = absl::StrCat("o", i);
     const SceneElement& e = *probe.FindElement(name);
     if (e.object->task_joints.empty()) {
-      return absl::InvalidArgumentError(absl::StrCat("object config '", files[i].second, "' has no task joint"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("object config '", files[i].second, "' has no task joint"));
     }
     ObjectInfo info;
     info.file = files[i].second;
     info.joint = e.object->task_joints[0];
     AUTOMOMA_ASSIGN_OR_RETURN(info.closed, ElementBounds(probe, name));
-    AUTOMOMA_ASSIGN_OR_RETURN(info.sweep, SweptBounds(probe, name, info.joint, check.sweep_samples));
+    AUTOMOMA_ASSIGN_OR_RETURN(info.sweep,
+                              SweptBounds(probe, name, info.joint, check.sweep_samples));
     info.sweep.min().array() -= check.sweep_padding;
     info.sweep.max().array() += check.sweep_padding;
     AUTOMOMA_ASSIGN_OR_RETURN(info.p_OH, HandlePosition(probe, name));
@@ -95,14 +113,17 @@ double FridgeHingeClearance(const ObjectInfos& objects) {
   return f.sweep.max().y() - f.closed.max().y() + 0.02;
 }
 
-Eigen::AlignedBox3d Place(const Eigen::AlignedBox3d& local, const Eigen::Vector3d& xyz, int quarter) {
+Eigen::AlignedBox3d Place(const Eigen::AlignedBox3d& local, const Eigen::Vector3d& xyz,
+                          int quarter) {
   const Eigen::Matrix3d R = QuarterTurn(quarter);
   Eigen::AlignedBox3d out;
-  for (int c = 0; c < 8; ++c) out.extend(xyz + R * local.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
+  for (int c = 0; c < 8; ++c)
+    out.extend(xyz + R * local.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
   return out;
 }
 
-KitchenLayout::KitchenLayout(const ObjectInfos& objects, const KitchenCheckOptions& check, uint64_t seed)
+KitchenLayout::KitchenLayout(const ObjectInfos& objects, const KitchenCheckOptions& check,
+                             uint64_t seed)
     : objects_(objects), check_(check), rng_(seed) {
   region_depth_ = check.robot_footprint.maxCoeff() + 2 * check.footprint_margin + 0.03;
   region_width_ = check.robot_footprint.maxCoeff() + 2 * check.footprint_margin + 0.08;
@@ -119,11 +140,13 @@ void KitchenLayout::Room(double Lx, double Ly, const std::string& walls) {
   Ly_ = Ly;
   for (char id : std::string("NESW")) sides_[id] = MakeSide(id, Lx, Ly);
   const double T = kWallThickness;
-  AddBox("floor", {Lx + 2 * T, Ly + 2 * T, kFloorThickness}, {0, 0, -kFloorThickness / 2}, 0, {"floor"});
+  AddBox("floor", {Lx + 2 * T, Ly + 2 * T, kFloorThickness}, {0, 0, -kFloorThickness / 2}, 0,
+         {"floor"});
   for (char id : walls) {
     const bool ns = id == 'N' || id == 'S';
     const double sign = (id == 'N' || id == 'E') ? 1 : -1;
-    const Eigen::Vector3d size = ns ? Eigen::Vector3d(Lx + 2 * T, T, kWallHeight) : Eigen::Vector3d(T, Ly, kWallHeight);
+    const Eigen::Vector3d size =
+        ns ? Eigen::Vector3d(Lx + 2 * T, T, kWallHeight) : Eigen::Vector3d(T, Ly, kWallHeight);
     const Eigen::Vector3d xyz = ns ? Eigen::Vector3d(0, sign * (Ly + T) / 2, kWallHeight / 2)
                                    : Eigen::Vector3d(sign * (Lx + T) / 2, 0, kWallHeight / 2);
     AddBox(absl::StrCat("wall_", WallName(id)), size, xyz, 0, {"wall"});
@@ -134,9 +157,10 @@ void KitchenLayout::Room(double Lx, double Ly, const std::string& walls) {
 void KitchenLayout::Counter(char side_id, double t0, double w) {
   const Side& s = side(side_id);
   const double h = CabinetHeight();
-  const std::string name = absl::StrCat("counter_", std::string(1, side_id), "_", modules_[side_id].size());
-  const Elem& e = AddBox(name, {kCounterDepth, w, h}, s.At(t0 + w / 2, kCounterDepth / 2, h / 2), s.quarter,
-                         {"counter", RunTag(side_id)});
+  const std::string name =
+      absl::StrCat("counter_", std::string(1, side_id), "_", modules_[side_id].size());
+  const Elem& e = AddBox(name, {kCounterDepth, w, h}, s.At(t0 + w / 2, kCounterDepth / 2, h / 2),
+                         s.quarter, {"counter", RunTag(side_id)});
   modules_[side_id].push_back({t0, t0 + w, kCounterDepth, h});
   worktops_.push_back({Flat(e.box), h});
 }
@@ -148,17 +172,19 @@ double KitchenLayout::FloorObject(char side_id, double t0, ObjectKind kind) {
   const std::string base = kind == ObjectKind::kBaseCabinet  ? "base_cabinet"
                            : kind == ObjectKind::kDishwasher ? "dishwasher"
                                                              : "fridge";
-  const std::string name = absl::StrCat(base, "_", std::string(1, side_id), "_", modules_[side_id].size());
+  const std::string name =
+      absl::StrCat(base, "_", std::string(1, side_id), "_", modules_[side_id].size());
   std::vector<std::string> tags = {kind == ObjectKind::kBaseCabinet ? "counter" : "appliance", base,
                                    RunTag(side_id)};
   const Elem& e = AddObject(name, kind, s.At(t_root, 0, 0), s.quarter, tags);
   const double w = info.closed.sizes().y();
   modules_[side_id].push_back({t0, t0 + w, info.closed.max().x(), info.closed.max().z()});
   if (kind == ObjectKind::kBaseCabinet) {
-    worktops_.push_back({Flat(Place(Eigen::AlignedBox3d(Eigen::Vector3d(0, info.closed.min().y(), 0),
-                                                        Eigen::Vector3d(kCounterDepth, info.closed.max().y(), 0)),
-                                    e.xyz, e.quarter)),
-                         info.closed.max().z()});
+    worktops_.push_back(
+        {Flat(Place(Eigen::AlignedBox3d(Eigen::Vector3d(0, info.closed.min().y(), 0),
+                                        Eigen::Vector3d(kCounterDepth, info.closed.max().y(), 0)),
+                    e.xyz, e.quarter)),
+         info.closed.max().z()});
   }
   const KitchenTaskKind task = kind == ObjectKind::kBaseCabinet  ? KitchenTaskKind::kDrawer
                                : kind == ObjectKind::kDishwasher ? KitchenTaskKind::kDishwasher
@@ -192,9 +218,13 @@ double KitchenLayout::MaxOver(char side_id, double a, double b, double Module::*
   return most;
 }
 
-double KitchenLayout::FrontOver(char side_id, double a, double b) const { return MaxOver(side_id, a, b, &Module::front); }
+double KitchenLayout::FrontOver(char side_id, double a, double b) const {
+  return MaxOver(side_id, a, b, &Module::front);
+}
 
-double KitchenLayout::TopOver(char side_id, double a, double b) const { return MaxOver(side_id, a, b, &Module::top); }
+double KitchenLayout::TopOver(char side_id, double a, double b) const {
+  return MaxOver(side_id, a, b, &Module::top);
+}
 
 bool KitchenLayout::TaskWallCabinet(char side_id, double a, double b) {
   const ObjectInfo& info = objects_.at(ObjectKind::kWallCabinet);
@@ -207,9 +237,10 @@ bool KitchenLayout::TaskWallCabinet(char side_id, double a, double b) {
     const Eigen::Vector3d xyz = s.At(t, 0, wall_cabinet_z_[side_id]);
     const Eigen::AlignedBox3d body = Place(info.closed, xyz, s.quarter);
     const Eigen::AlignedBox3d sweep = Place(info.sweep, xyz, s.quarter);
-    const double setback = FrontOver(side_id, t - region_width_ / 2, t + region_width_ / 2) + kRegionGap -
-                           info.p_OH.x();
-    if (Free(body, 0, true) && Free(sweep, 0, true) && setback <= check_.handle_max_setback - 0.01 &&
+    const double setback = FrontOver(side_id, t - region_width_ / 2, t + region_width_ / 2) +
+                           kRegionGap - info.p_OH.x();
+    if (Free(body, 0, true) && Free(sweep, 0, true) &&
+        setback <= check_.handle_max_setback - 0.01 &&
         TopOver(side_id, t - half, t + half) + 0.05 < body.min().z()) {
       candidates.push_back(t);
     }
@@ -217,9 +248,10 @@ bool KitchenLayout::TaskWallCabinet(char side_id, double a, double b) {
   if (candidates.empty()) return false;
   const double t = candidates[rng_.Int(0, static_cast<int>(candidates.size()) - 1)];
   const Elem& e =
-      AddObject(kTaskWallCabinet, ObjectKind::kWallCabinet, s.At(t, 0, wall_cabinet_z_[side_id]), s.quarter,
-                {"task", "wall_cabinet", RunTag(side_id)});
-  PendingTarget task{kTaskWallCabinet, ObjectKind::kWallCabinet, KitchenTaskKind::kDoor, side_id, t, {}};
+      AddObject(kTaskWallCabinet, ObjectKind::kWallCabinet, s.At(t, 0, wall_cabinet_z_[side_id]),
+                s.quarter, {"task", "wall_cabinet", RunTag(side_id)});
+  PendingTarget task{
+      kTaskWallCabinet, ObjectKind::kWallCabinet, KitchenTaskKind::kDoor, side_id, t, {}};
   targets_.insert(targets_.begin(), task);
   Reserve(Place(info.sweep, e.xyz, e.quarter));
   task_t_ = t;
@@ -246,7 +278,8 @@ int KitchenLayout::WallCabinets(char side_id, double a, double b, int count) {
     if (placed == count) break;
     const Eigen::Vector3d xyz = s.At(t, 0, z);
     const Eigen::AlignedBox3d body = Place(info.closed, xyz, s.quarter);
-    if (!Free(body, 0, true) || TopOver(side_id, t - w / 2, t + w / 2) + 0.05 >= body.min().z()) continue;
+    if (!Free(body, 0, true) || TopOver(side_id, t - w / 2, t + w / 2) + 0.05 >= body.min().z())
+      continue;
     AddObject(absl::StrCat("wall_cabinet_", std::string(1, side_id), "_", wall_cabinet_count_++),
               ObjectKind::kWallCabinet, xyz, s.quarter, {"wall_cabinet", RunTag(side_id)});
     ++placed;
@@ -274,15 +307,18 @@ void KitchenLayout::ApproachRegions() {
   }
 }
 
-bool KitchenLayout::FreeStanding(const std::string& name, const Eigen::Vector3d& size, double radius, double clearance,
-                  bool against_walls, std::vector<std::string> tags, int tries) {
+bool KitchenLayout::FreeStanding(const std::string& name, const Eigen::Vector3d& size,
+                                 double radius, double clearance, bool against_walls,
+                                 std::vector<std::string> tags, int tries) {
   for (int i = 0; i < tries; ++i) {
     const int quarter = radius > 0 ? 0 : rng_.Int(0, 1);
     const Eigen::Vector3d extent = quarter ? Eigen::Vector3d(size.y(), size.x(), size.z()) : size;
     const Eigen::Vector3d xyz(rng_.Cm(-Lx_ / 2 + extent.x() / 2, Lx_ / 2 - extent.x() / 2),
-                              rng_.Cm(-Ly_ / 2 + extent.y() / 2, Ly_ / 2 - extent.y() / 2), size.z() / 2);
+                              rng_.Cm(-Ly_ / 2 + extent.y() / 2, Ly_ / 2 - extent.y() / 2),
+                              size.z() / 2);
     const Eigen::AlignedBox3d box(xyz - extent / 2, xyz + extent / 2);
-    if (!Free(Inflated(box, clearance), 0, false, /*walls=*/!against_walls) || !Free(box, 0, true)) continue;
+    if (!Free(Inflated(box, clearance), 0, false, /*walls=*/!against_walls) || !Free(box, 0, true))
+      continue;
     if (radius > 0) {
       AddCylinder(name, radius, size.z(), xyz, tags);
     } else {
@@ -298,10 +334,11 @@ int KitchenLayout::Chairs(int count) {
   const Eigen::AlignedBox3d table = last_;
   const Eigen::Vector3d size(0.44, 0.44, 0.90);
   const Eigen::Vector3d c = table.center();
-  std::vector<Eigen::Vector3d> spots = {{table.min().x() - 0.05 - size.x() / 2, c.y(), size.z() / 2},
-                                        {table.max().x() + 0.05 + size.x() / 2, c.y(), size.z() / 2},
-                                        {c.x(), table.min().y() - 0.05 - size.y() / 2, size.z() / 2},
-                                        {c.x(), table.max().y() + 0.05 + size.y() / 2, size.z() / 2}};
+  std::vector<Eigen::Vector3d> spots = {
+      {table.min().x() - 0.05 - size.x() / 2, c.y(), size.z() / 2},
+      {table.max().x() + 0.05 + size.x() / 2, c.y(), size.z() / 2},
+      {c.x(), table.min().y() - 0.05 - size.y() / 2, size.z() / 2},
+      {c.x(), table.max().y() + 0.05 + size.y() / 2, size.z() / 2}};
   rng_.Shuffle(spots);
   int placed = 0;
   for (const auto& xyz : spots) {
@@ -315,20 +352,24 @@ int KitchenLayout::Chairs(int count) {
   return placed;
 }
 
-void KitchenLayout::AddWorktop(const Eigen::AlignedBox3d& box) { worktops_.push_back({Flat(box), box.max().z()}); }
+void KitchenLayout::AddWorktop(const Eigen::AlignedBox3d& box) {
+  worktops_.push_back({Flat(box), box.max().z()});
+}
 
 int KitchenLayout::WorktopClutter(int count) {
   int placed = 0;
   for (int i = 0; i < 60 * count && placed < count && !worktops_.empty(); ++i) {
     const Worktop& w = worktops_[rng_.Int(0, static_cast<int>(worktops_.size()) - 1)];
     const bool cylinder = rng_.Chance(0.5);
-    const Eigen::Vector3d size = cylinder ? Eigen::Vector3d::Constant(2 * rng_.Cm(0.04, 0.10))
-                                          : Eigen::Vector3d(rng_.Cm(0.08, 0.25), rng_.Cm(0.08, 0.25), 0);
+    const Eigen::Vector3d size = cylinder
+                                     ? Eigen::Vector3d::Constant(2 * rng_.Cm(0.04, 0.10))
+                                     : Eigen::Vector3d(rng_.Cm(0.08, 0.25), rng_.Cm(0.08, 0.25), 0);
     const double h = rng_.Cm(0.08, 0.32);
     if (w.xy.sizes().x() < size.x() + 0.06 || w.xy.sizes().y() < size.y() + 0.06) continue;
-    const Eigen::Vector3d xyz(rng_.Cm(w.xy.min().x() + size.x() / 2 + 0.03, w.xy.max().x() - size.x() / 2 - 0.03),
-                              rng_.Cm(w.xy.min().y() + size.y() / 2 + 0.03, w.xy.max().y() - size.y() / 2 - 0.03),
-                              w.z + h / 2);
+    const Eigen::Vector3d xyz(
+        rng_.Cm(w.xy.min().x() + size.x() / 2 + 0.03, w.xy.max().x() - size.x() / 2 - 0.03),
+        rng_.Cm(w.xy.min().y() + size.y() / 2 + 0.03, w.xy.max().y() - size.y() / 2 - 0.03),
+        w.z + h / 2);
     const Eigen::Vector3d extent(size.x(), size.y(), h);
     const Eigen::AlignedBox3d box(xyz - extent / 2, xyz + extent / 2);
     if (!Free(Inflated(box, 0.02), 0, true)) continue;
@@ -368,7 +409,8 @@ int KitchenLayout::FloorClutter(int count) {
   return placed;
 }
 
-bool KitchenLayout::Free(const Eigen::AlignedBox3d& box, double margin, bool reservations, bool walls) const {
+bool KitchenLayout::Free(const Eigen::AlignedBox3d& box, double margin, bool reservations,
+                         bool walls) const {
   const Eigen::AlignedBox3d b = Inflated(box, margin);
   for (const Elem& e : elems_) {
     if (e.name == "floor" || (!walls && !e.tags.empty() && e.tags[0] == "wall")) continue;
@@ -389,8 +431,9 @@ char KitchenLayout::sides_of_task() const {
   return 0;
 }
 
-const Elem& KitchenLayout::AddBox(const std::string& name, const Eigen::Vector3d& size, const Eigen::Vector3d& xyz,
-                                  int quarter, std::vector<std::string> tags) {
+const Elem& KitchenLayout::AddBox(const std::string& name, const Eigen::Vector3d& size,
+                                  const Eigen::Vector3d& xyz, int quarter,
+                                  std::vector<std::string> tags) {
   Elem e;
   e.name = name;
   e.type = Elem::Type::kBox;
@@ -418,8 +461,9 @@ const Elem& KitchenLayout::AddCylinder(const std::string& name, double radius, d
   return elems_.back();
 }
 
-const Elem& KitchenLayout::AddObject(const std::string& name, ObjectKind kind, const Eigen::Vector3d& xyz, int quarter,
-                      std::vector<std::string> tags) {
+const Elem& KitchenLayout::AddObject(const std::string& name, ObjectKind kind,
+                                     const Eigen::Vector3d& xyz, int quarter,
+                                     std::vector<std::string> tags) {
   Elem e;
   e.name = name;
   e.type = Elem::Type::kObject;

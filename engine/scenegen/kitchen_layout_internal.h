@@ -30,11 +30,15 @@ class Stream {
   explicit Stream(uint64_t seed) : state_(seed) {}
   uint64_t Next() { return SplitMix64Next(state_); }
   /// Uniform in [a, b) from the top 53 bits.
-  double Uniform(double a, double b) { return a + (b - a) * static_cast<double>(Next() >> 11) * 0x1.0p-53; }
+  double Uniform(double a, double b) {
+    return a + (b - a) * static_cast<double>(Next() >> 11) * 0x1.0p-53;
+  }
   /// Uniform in [a, b], rounded to whole centimetres (tidy YAML, exact layout arithmetic in cm).
   double Cm(double a, double b) { return std::round(Uniform(a, b) * 100.0) / 100.0; }
   /// Uniform integer in [lo, hi].
-  int Int(int lo, int hi) { return lo + static_cast<int>(Next() % static_cast<uint64_t>(hi - lo + 1)); }
+  int Int(int lo, int hi) {
+    return lo + static_cast<int>(Next() % static_cast<uint64_t>(hi - lo + 1));
+  }
   bool Chance(double p) { return Uniform(0, 1) < p; }
   template <typename T>
   void Shuffle(std::vector<T>& v) {  // Fisher–Yates
@@ -49,11 +53,14 @@ class Stream {
 inline constexpr double kWallThickness = 0.10;  // m
 inline constexpr double kWallHeight = 2.50;
 inline constexpr double kFloorThickness = 0.05;
-inline constexpr double kCounterDepth = 0.60;  // worktop depth of base_cabinet_drawer (URDF: x in [0, 0.6])
-inline constexpr double kRegionGap = 0.03;     // approach region starts this far in front of the furniture
+inline constexpr double kCounterDepth =
+    0.60;  // worktop depth of base_cabinet_drawer (URDF: x in [0, 0.6])
+inline constexpr double kRegionGap =
+    0.03;  // approach region starts this far in front of the furniture
 inline constexpr double kIslandHeight = 0.90;
 inline constexpr double kTableHeight = 0.75;
-inline constexpr double kCabinetGap = 0.02;  // between a task wall cabinet and its free-edge neighbour
+inline constexpr double kCabinetGap =
+    0.02;  // between a task wall cabinet and its free-edge neighbour
 inline constexpr double kTol = 1e-4;
 
 // ---------------------------------------------------------------- objects
@@ -71,14 +78,16 @@ using ObjectInfos = std::map<ObjectKind, ObjectInfo>;
 
 /// Footprints measured on the object configs themselves (a probe scene with
 /// each object at the identity), so the layout follows the configs.
-absl::StatusOr<ObjectInfos> MeasureObjects(const std::string& object_dir, const KitchenCheckOptions& check);
+absl::StatusOr<ObjectInfos> MeasureObjects(const std::string& object_dir,
+                                           const KitchenCheckOptions& check);
 
 /// Clearance the fridge needs beyond its hinge side (+u) for its door sweep.
 double FridgeHingeClearance(const ObjectInfos& objects);
 
 // ---------------------------------------------------------------- geometry
 /// The AABB of `local` turned by quarter·π/2 about z and moved to xyz.
-Eigen::AlignedBox3d Place(const Eigen::AlignedBox3d& local, const Eigen::Vector3d& xyz, int quarter);
+Eigen::AlignedBox3d Place(const Eigen::AlignedBox3d& local, const Eigen::Vector3d& xyz,
+                          int quarter);
 
 // A wall of the room seen from inside: points P(t, d) = corner + t·u + d·n
 // (t along the wall, d out of it into the room). Objects on it get yaw
@@ -108,7 +117,7 @@ struct Elem {
   Eigen::AlignedBox3d box;  // expected world AABB
 };
 
-struct Module {  // a floor-standing piece of a run
+struct Module {           // a floor-standing piece of a run
   double t0 = 0, t1 = 0;  // span along the wall
   double front = 0;       // extent out of the wall (handles included)
   double top = 0;         // height
@@ -177,8 +186,9 @@ class KitchenLayout {
   /// A box (or cylinder when radius > 0) placed uniformly in the room
   /// interior, `clearance` (xy) from every element (but the walls when
   /// `against_walls`: it may stand against one) and free of reservations.
-  bool FreeStanding(const std::string& name, const Eigen::Vector3d& size, double radius, double clearance,
-                    bool against_walls, std::vector<std::string> tags, int tries = 200);
+  bool FreeStanding(const std::string& name, const Eigen::Vector3d& size, double radius,
+                    double clearance, bool against_walls, std::vector<std::string> tags,
+                    int tries = 200);
   const Eigen::AlignedBox3d& last_box() const { return last_; }
   /// Chairs beside the last free-standing piece (the table), free of everything.
   int Chairs(int count);
@@ -204,16 +214,17 @@ class KitchenLayout {
   /// True when `box` (inflated by `margin` in xy) touches no element (floor
   /// aside; walls too unless `walls` is false) and, with `reservations`, no
   /// reserved region or sweep.
-  bool Free(const Eigen::AlignedBox3d& box, double margin, bool reservations, bool walls = true) const;
+  bool Free(const Eigen::AlignedBox3d& box, double margin, bool reservations,
+            bool walls = true) const;
   void Reserve(const Eigen::AlignedBox3d& box) { reserved_.push_back(box); }
   char sides_of_task() const;
 
-  const Elem& AddBox(const std::string& name, const Eigen::Vector3d& size, const Eigen::Vector3d& xyz, int quarter,
-                     std::vector<std::string> tags);
-  const Elem& AddCylinder(const std::string& name, double radius, double length, const Eigen::Vector3d& xyz,
-                          std::vector<std::string> tags);
-  const Elem& AddObject(const std::string& name, ObjectKind kind, const Eigen::Vector3d& xyz, int quarter,
-                        std::vector<std::string> tags);
+  const Elem& AddBox(const std::string& name, const Eigen::Vector3d& size,
+                     const Eigen::Vector3d& xyz, int quarter, std::vector<std::string> tags);
+  const Elem& AddCylinder(const std::string& name, double radius, double length,
+                          const Eigen::Vector3d& xyz, std::vector<std::string> tags);
+  const Elem& AddObject(const std::string& name, ObjectKind kind, const Eigen::Vector3d& xyz,
+                        int quarter, std::vector<std::string> tags);
 
   const ObjectInfos& objects_;
   const KitchenCheckOptions& check_;

@@ -16,7 +16,9 @@ constexpr ObjectKind kFridge = ObjectKind::kFridge;
 PieceRecipe Obj(ObjectKind kind) { return {kind, {}}; }
 PieceRecipe Plain(double lo, double hi) { return {std::nullopt, {lo, hi}}; }
 
-CountRecipe Count(int lo, int hi, int min = 0, std::string too_few = "") { return {lo, hi, min, std::move(too_few)}; }
+CountRecipe Count(int lo, int hi, int min = 0, std::string too_few = "") {
+  return {lo, hi, min, std::move(too_few)};
+}
 
 RunStart DrawnStart(Range range) {
   RunStart start;
@@ -158,8 +160,9 @@ double RunFront(const std::vector<Piece>& pieces, const ObjectInfos& objects) {
 
 // The floor and the walls. A galley is sized by its two runs; other rooms
 // by the seed's room draw.
-void LayRoom(const KitchenRecipe& recipe, const RoomDraw& room, const std::vector<std::vector<Piece>>& pieces,
-             const ObjectInfos& objects, KitchenLayout& L) {
+void LayRoom(const KitchenRecipe& recipe, const RoomDraw& room,
+             const std::vector<std::vector<Piece>>& pieces, const ObjectInfos& objects,
+             KitchenLayout& L) {
   if (!recipe.galley) {
     L.Room(std::round((recipe.base_x + 0.4 * room.rx) * 100) / 100,
            std::round((recipe.base_y + 0.4 * room.ry) * 100) / 100, recipe.walls);
@@ -167,10 +170,12 @@ void LayRoom(const KitchenRecipe& recipe, const RoomDraw& room, const std::vecto
   }
   Stream& rng = L.rng();
   const double len_n = L.PiecesLength(pieces[0]), len_s = L.PiecesLength(pieces[1]);
-  const double Lx =
-      std::max(len_n + FridgeHingeClearance(objects) + rng.Cm(recipe.galley->slack.lo, recipe.galley->slack.hi), len_s);
+  const double Lx = std::max(len_n + FridgeHingeClearance(objects) +
+                                 rng.Cm(recipe.galley->slack.lo, recipe.galley->slack.hi),
+                             len_s);
   const double gap = rng.Cm(recipe.galley->aisle.lo, recipe.galley->aisle.hi);
-  const double Ly = std::round((RunFront(pieces[0], objects) + gap + RunFront(pieces[1], objects)) * 1e4) / 1e4;
+  const double Ly =
+      std::round((RunFront(pieces[0], objects) + gap + RunFront(pieces[1], objects)) * 1e4) / 1e4;
   L.Room(std::round(Lx * 100) / 100, Ly, recipe.walls);
 }
 
@@ -184,12 +189,17 @@ RunSpan LayRun(const RunRecipe& run, const std::vector<Piece>& pieces, const Obj
   const double length = L.PiecesLength(pieces);
   double t0 = 0.0;
   switch (run.start.kind) {
-    case RunStart::Kind::kCorner: break;
-    case RunStart::Kind::kDrawn: t0 = L.rng().Cm(run.start.range.lo, run.start.range.hi); break;
+    case RunStart::Kind::kCorner:
+      break;
+    case RunStart::Kind::kDrawn:
+      t0 = L.rng().Cm(run.start.range.lo, run.start.range.hi);
+      break;
     case RunStart::Kind::kWithMargin:
       t0 = L.rng().Cm(run.start.margin, L.side(run.side).length - length - run.start.margin);
       break;
-    case RunStart::Kind::kEndAtCorner: t0 = L.side(run.side).length - length; break;
+    case RunStart::Kind::kEndAtCorner:
+      t0 = L.side(run.side).length - length;
+      break;
   }
   const double end = L.Run(run.side, t0, pieces);
   if (run.end_piece == kFridge && end + FridgeHingeClearance(objects) > L.side(run.side).length) {
@@ -203,8 +213,8 @@ void LayIsland(const BoxRecipe& island, KitchenLayout& L) {
   Stream& rng = L.rng();
   // Both draws in one constructor call, as before: C++ leaves their order open, and the committed
   // scenes hold the order this compiler picks (see also FreeStanding, WorktopClutter).
-  const Eigen::Vector3d size = Eigen::Vector3d(rng.Cm(island.x.lo, island.x.hi), rng.Cm(island.y.lo, island.y.hi),
-                                               kIslandHeight);
+  const Eigen::Vector3d size = Eigen::Vector3d(rng.Cm(island.x.lo, island.x.hi),
+                                               rng.Cm(island.y.lo, island.y.hi), kIslandHeight);
   if (!L.FreeStanding("island", size, 0, island.clearance, false, {"island", "counter"})) {
     L.Fail("no room for the island");
   }
@@ -218,7 +228,8 @@ bool LayTable(const TableRecipe& table, KitchenLayout& L) {
   bool placed;
   if (rng.Chance(table.round_chance)) {
     const double r = rng.Cm(table.radius.lo, table.radius.hi);
-    placed = L.FreeStanding("table", {2 * r, 2 * r, kTableHeight}, r, clearance, true, {"furniture", "table"});
+    placed = L.FreeStanding("table", {2 * r, 2 * r, kTableHeight}, r, clearance, true,
+                            {"furniture", "table"});
   } else {
     placed = L.FreeStanding("table",
                             {rng.Cm(table.rectangle.x.lo, table.rectangle.x.hi),
@@ -254,8 +265,10 @@ void BuildKitchen(const KitchenRecipe& recipe, const RoomDraw& room, const Objec
   for (const RunRecipe& run : recipe.runs) pieces.push_back(DrawPieces(run, rng));
   LayRoom(recipe, room, pieces, objects, L);
   std::vector<RunSpan> spans;
-  for (size_t i = 0; i < recipe.runs.size(); ++i) spans.push_back(LayRun(recipe.runs[i], pieces[i], objects, L));
-  if (!L.TaskWallCabinet(recipe.runs[0].side, spans[0].t0, spans[0].end)) L.Fail("no spot for the task wall cabinet");
+  for (size_t i = 0; i < recipe.runs.size(); ++i)
+    spans.push_back(LayRun(recipe.runs[i], pieces[i], objects, L));
+  if (!L.TaskWallCabinet(recipe.runs[0].side, spans[0].t0, spans[0].end))
+    L.Fail("no spot for the task wall cabinet");
   for (size_t i = 0; i < recipe.runs.size(); ++i) {
     const CountRecipe& cabinets = recipe.runs[i].wall_cabinets;
     if (cabinets.hi == 0) continue;
@@ -275,7 +288,8 @@ void BuildKitchen(const KitchenRecipe& recipe, const RoomDraw& room, const Objec
       clutter && L.WorktopClutter(DrawCount(*clutter, rng)) < clutter->min) {
     L.Fail(clutter->too_few);
   }
-  if (const auto& clutter = recipe.floor_clutter; clutter && L.FloorClutter(DrawCount(*clutter, rng)) < clutter->min) {
+  if (const auto& clutter = recipe.floor_clutter;
+      clutter && L.FloorClutter(DrawCount(*clutter, rng)) < clutter->min) {
     L.Fail(clutter->too_few);
   }
 }

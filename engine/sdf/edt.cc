@@ -44,8 +44,8 @@ void SquaredDistanceTransform1D(const float* f, int n, float* d, int* v, double*
   }
 }
 
-void SquaredEdt(std::span<const std::uint8_t> mask, const Eigen::Vector3i& dims,
-                bool sites_are_set, std::span<float> out, int num_threads) {
+void SquaredEdt(std::span<const std::uint8_t> mask, const Eigen::Vector3i& dims, bool sites_are_set,
+                std::span<float> out, int num_threads) {
   const int nx = dims.x(), ny = dims.y(), nz = dims.z();
   const std::int64_t n = std::int64_t{nx} * ny * nz;
   if (n <= 0 || static_cast<std::int64_t>(mask.size()) != n ||
@@ -58,24 +58,24 @@ void SquaredEdt(std::span<const std::uint8_t> mask, const Eigen::Vector3i& dims,
   float* o = out.data();
 
   // Pass 1, along x: distance to the nearest site in the row, squared.
-  internal::ParallelFor(std::int64_t{ny} * nz, threads, [&](std::int64_t begin, std::int64_t end,
-                                                            int) {
-    for (std::int64_t row = begin; row < end; ++row) {
-      const std::uint8_t* mr = m + row * nx;
-      float* r = o + row * nx;
-      float dist = kInf;
-      for (int i = 0; i < nx; ++i) {
-        dist = ((mr[i] != 0) == sites_are_set) ? 0.0f : dist + 1.0f;
-        r[i] = dist;
-      }
-      dist = kInf;
-      for (int i = nx - 1; i >= 0; --i) {
-        dist = (r[i] == 0.0f) ? 0.0f : dist + 1.0f;
-        const float best = std::min(r[i], dist);
-        r[i] = best * best;
-      }
-    }
-  });
+  internal::ParallelFor(std::int64_t{ny} * nz, threads,
+                        [&](std::int64_t begin, std::int64_t end, int) {
+                          for (std::int64_t row = begin; row < end; ++row) {
+                            const std::uint8_t* mr = m + row * nx;
+                            float* r = o + row * nx;
+                            float dist = kInf;
+                            for (int i = 0; i < nx; ++i) {
+                              dist = ((mr[i] != 0) == sites_are_set) ? 0.0f : dist + 1.0f;
+                              r[i] = dist;
+                            }
+                            dist = kInf;
+                            for (int i = nx - 1; i >= 0; --i) {
+                              dist = (r[i] == 0.0f) ? 0.0f : dist + 1.0f;
+                              const float best = std::min(r[i], dist);
+                              r[i] = best * best;
+                            }
+                          }
+                        });
 
   const int max_line = std::max({nx, ny, nz});
   struct Scratch {

@@ -26,7 +26,7 @@ void SquaredDistanceTransform1D(const float* f, int n, float* d, int* v, double*
 /// Requires mask.size() == out.size() == nx·ny·nz (x fastest) and squared
 /// distances below 2^24 (exact in float): dims up to ~2300 per axis.
 /// Cost O(nx·ny·nz) time; O((nx + ny + nz) + nx·nz) scratch per thread.
-void SquaredEdt(std::span<const std::uint8_t> mask, const Eigen::Vector3i& dims,
-                bool sites_are_set, std::span<float> out, int num_threads = 0);
+void SquaredEdt(std::span<const std::uint8_t> mask, const Eigen::Vector3i& dims, bool sites_are_set,
+                std::span<float> out, int num_threads = 0);
 
 }  // namespace automoma::sdf

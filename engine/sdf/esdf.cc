@@ -31,9 +31,9 @@ absl::Status Esdf::DistanceBatch(std::span<const double> points, std::span<doubl
                                  std::span<double> gradient) const {
   if (points.size() != 3 * distance.size() ||
       (!gradient.empty() && gradient.size() != points.size())) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "DistanceBatch: ", points.size(), " coordinates, ", distance.size(), " distances, ",
-        gradient.size(), " gradient entries (want 3n, n, 3n or 0)"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("DistanceBatch: ", points.size(), " coordinates, ", distance.size(),
+                     " distances, ", gradient.size(), " gradient entries (want 3n, n, 3n or 0)"));
   }
   EsdfDistanceBatch(view(), points.data(), static_cast<std::int64_t>(distance.size()),
                     distance.data(), gradient.empty() ? nullptr : gradient.data());

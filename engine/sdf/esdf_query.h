@@ -23,7 +23,7 @@ namespace automoma::sdf {
 
 /// A read-only view of a signed distance grid (see voxel_grid.h for layout).
 struct EsdfView {
-  const float* data = nullptr;  // nx·ny·nz values (m), x fastest
+  const float* data = nullptr;   // nx·ny·nz values (m), x fastest
   double origin[3] = {0, 0, 0};  // p_WoG_W, the grid's min corner (m)
   double resolution = 0.0;       // h (m)
   int dims[3] = {0, 0, 0};       // nx, ny, nz, each ≥ 2
@@ -41,7 +41,7 @@ AUTOMOMA_HOST_DEVICE inline double EsdfDistance(const EsdfView& v, double x, dou
   const double p[3] = {x, y, z};
   int i0[3];
   double t[3];
-  double c[3];       // the clamped point C (m)
+  double c[3];  // the clamped point C (m)
   bool clamped[3];
   for (int a = 0; a < 3; ++a) {
     const double hi = v.dims[a] - 1.0;

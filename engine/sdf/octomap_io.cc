@@ -31,7 +31,8 @@ void CollectOccupied(const Tree& tree, OctomapCells* out) {
 absl::StatusOr<OctomapCells> LoadOctomap(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (!fs::exists(path, ec)) return absl::NotFoundError(absl::StrCat("octomap file not found: ", path));
+  if (!fs::exists(path, ec))
+    return absl::NotFoundError(absl::StrCat("octomap file not found: ", path));
   if (!fs::is_regular_file(path, ec)) {
     return absl::InvalidArgumentError(absl::StrCat("octomap path is not a regular file: ", path));
   }
@@ -47,8 +48,7 @@ absl::StatusOr<OctomapCells> LoadOctomap(const std::string& path) {
     return out;
   }
   if (ext != ".ot") {
-    return absl::InvalidArgumentError(
-        absl::StrCat("octomap file must end in .bt or .ot: ", path));
+    return absl::InvalidArgumentError(absl::StrCat("octomap file must end in .bt or .ot: ", path));
   }
   std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(path));
   if (tree == nullptr) {

@@ -20,7 +20,7 @@ struct OccupiedCell {
 };
 
 struct OctomapCells {
-  std::string tree_type;  // "OcTree", "ColorOcTree", "OcTreeStamped"
+  std::string tree_type;    // "OcTree", "ColorOcTree", "OcTreeStamped"
   double resolution = 0.0;  // finest leaf edge (m)
   std::vector<OccupiedCell> cells;
 };

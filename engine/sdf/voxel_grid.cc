@@ -16,10 +16,10 @@ absl::StatusOr<GridSpec> MakeGridSpec(const Eigen::Vector3d& box_min_W,
   }
   if (!box_min_W.allFinite() || !box_max_W.allFinite() ||
       !(box_max_W.array() > box_min_W.array()).all()) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "grid box must be finite with max > min on every axis, got min (", box_min_W.x(), ", ",
-        box_min_W.y(), ", ", box_min_W.z(), ") max (", box_max_W.x(), ", ", box_max_W.y(), ", ",
-        box_max_W.z(), ")"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("grid box must be finite with max > min on every axis, got min (",
+                     box_min_W.x(), ", ", box_min_W.y(), ", ", box_min_W.z(), ") max (",
+                     box_max_W.x(), ", ", box_max_W.y(), ", ", box_max_W.z(), ")"));
   }
   GridSpec spec;
   spec.origin_W = box_min_W;

@@ -26,8 +26,8 @@ namespace automoma::sdf {
 /// Flat index of voxel (i, j, k) in a grid of nx × ny × nz voxels.
 AUTOMOMA_HOST_DEVICE inline std::int64_t VoxelIndex(int i, int j, int k, int nx, int ny) {
   return static_cast<std::int64_t>(i) +
-         static_cast<std::int64_t>(nx) * (static_cast<std::int64_t>(j) +
-                                          static_cast<std::int64_t>(ny) * k);
+         static_cast<std::int64_t>(nx) *
+             (static_cast<std::int64_t>(j) + static_cast<std::int64_t>(ny) * k);
 }
 
 /// Geometry of a grid: where it is, how fine, how many voxels.

@@ -72,41 +72,44 @@ void MarkPrimitive(const Geometry& geometry, const Eigen::Isometry3d& X_WG, Occu
       const Eigen::Vector3d half = 0.5 * geometry.box_size;
       const Eigen::Matrix3d R_WG = X_WG.linear();
       const Eigen::Vector3d p_WoGo_W = X_WG.translation();
-      MarkCentres(WorldBox(half, X_WG), X_WG,
-                  [&](const Eigen::Vector3d& p_GoC_G) {
-                    if ((p_GoC_G.cwiseAbs() - half).maxCoeff() <= 0.0) return true;
-                    // Voxel cube (axis-aligned in W, centre C) against the box.
-                    const Eigen::Vector3d p_CGo_W = p_WoGo_W - X_WG * p_GoC_G;
-                    return BoxBoxOverlap(voxel_half, R_WG, p_CGo_W, half);
-                  },
-                  grid, h);
+      MarkCentres(
+          WorldBox(half, X_WG), X_WG,
+          [&](const Eigen::Vector3d& p_GoC_G) {
+            if ((p_GoC_G.cwiseAbs() - half).maxCoeff() <= 0.0) return true;
+            // Voxel cube (axis-aligned in W, centre C) against the box.
+            const Eigen::Vector3d p_CGo_W = p_WoGo_W - X_WG * p_GoC_G;
+            return BoxBoxOverlap(voxel_half, R_WG, p_CGo_W, half);
+          },
+          grid, h);
       break;
     }
     case Geometry::Kind::kSphere: {
       const double r = geometry.radius;
       const Eigen::Matrix3d R_WG = X_WG.linear();
-      MarkCentres(WorldBox(Eigen::Vector3d::Constant(r), X_WG), X_WG,
-                  [&](const Eigen::Vector3d& p_GoC_G) {
-                    // Closest point of the voxel cube to the sphere centre.
-                    const Eigen::Vector3d p_CGo_W = -(R_WG * p_GoC_G);
-                    const Eigen::Vector3d gap = (p_CGo_W.cwiseAbs() - voxel_half).cwiseMax(0.0);
-                    return gap.squaredNorm() <= r * r;
-                  },
-                  grid, h);
+      MarkCentres(
+          WorldBox(Eigen::Vector3d::Constant(r), X_WG), X_WG,
+          [&](const Eigen::Vector3d& p_GoC_G) {
+            // Closest point of the voxel cube to the sphere centre.
+            const Eigen::Vector3d p_CGo_W = -(R_WG * p_GoC_G);
+            const Eigen::Vector3d gap = (p_CGo_W.cwiseAbs() - voxel_half).cwiseMax(0.0);
+            return gap.squaredNorm() <= r * r;
+          },
+          grid, h);
       break;
     }
     case Geometry::Kind::kCylinder: {
       const double r = geometry.radius, hz = 0.5 * geometry.length;
       const double reach = 0.5 * std::sqrt(3.0) * h;
-      MarkCentres(WorldBox(Eigen::Vector3d(r, r, hz), X_WG), X_WG,
-                  [&](const Eigen::Vector3d& p) {
-                    const double radial = std::hypot(p.x(), p.y()) - r;
-                    const double axial = std::abs(p.z()) - hz;
-                    const double sdf = std::hypot(std::max(radial, 0.0), std::max(axial, 0.0)) +
-                                       std::min(std::max(radial, axial), 0.0);
-                    return sdf <= reach;
-                  },
-                  grid, h);
+      MarkCentres(
+          WorldBox(Eigen::Vector3d(r, r, hz), X_WG), X_WG,
+          [&](const Eigen::Vector3d& p) {
+            const double radial = std::hypot(p.x(), p.y()) - r;
+            const double axial = std::abs(p.z()) - hz;
+            const double sdf = std::hypot(std::max(radial, 0.0), std::max(axial, 0.0)) +
+                               std::min(std::max(radial, axial), 0.0);
+            return sdf <= reach;
+          },
+          grid, h);
       break;
     }
     case Geometry::Kind::kMesh:
@@ -129,8 +132,9 @@ void MarkMesh(const geometry::TriangleMesh& mesh_W, OccupancyGrid* grid, MeshFil
     geometry::MarkInsideLattice(mesh_W, lattice, grid->data);
   } else if (fill == MeshFill::kWindingNumber) {
     const Eigen::AlignedBox3d box = geometry::BoundingBox(mesh_W);
-    MarkCentres(box, Eigen::Isometry3d::Identity(),
-                [&](const Eigen::Vector3d& p) { return geometry::IsInside(mesh_W, p); }, grid);
+    MarkCentres(
+        box, Eigen::Isometry3d::Identity(),
+        [&](const Eigen::Vector3d& p) { return geometry::IsInside(mesh_W, p); }, grid);
   }
 }
 

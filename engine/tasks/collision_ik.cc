@@ -19,7 +19,9 @@ namespace {
 
 struct IkSphereWorkspace final : IkCostTerm::Workspace {
   IkSphereWorkspace(const Model& model, int num_spheres)
-      : centers(3 * static_cast<size_t>(num_spheres)), J(6, model.num_dofs), overflow(model.num_dofs) {}
+      : centers(3 * static_cast<size_t>(num_spheres)),
+        J(6, model.num_dofs),
+        overflow(model.num_dofs) {}
   std::vector<double> centers;
   Matrix6Xd J;
   Eigen::VectorXd overflow;  // Σ ρ ∂ρ/∂x of the rows folded into the last one
@@ -30,7 +32,8 @@ struct IkSphereWorkspace final : IkCostTerm::Workspace {
 // √(Σ_{rest} ρ_k²) with gradient Σ ρ_k g_k / √(Σ ρ_k²) (½‖r‖² unchanged).
 class RowPacker {
  public:
-  RowPacker(Eigen::Ref<Eigen::VectorXd>& residual, Eigen::Ref<Eigen::MatrixXd>* jacobian, IkSphereWorkspace& ws)
+  RowPacker(Eigen::Ref<Eigen::VectorXd>& residual, Eigen::Ref<Eigen::MatrixXd>* jacobian,
+            IkSphereWorkspace& ws)
       : r_(residual), J_(jacobian), ws_(ws), rows_(static_cast<int>(residual.size())) {
     r_.setZero();
     if (J_ != nullptr) J_->setZero();
@@ -72,13 +75,12 @@ class RowPacker {
 
 // row += uᵀ J_s, J_s the linear rows of the point Jacobian at sphere s.
 template <typename Row>
-void AddRow(const Model& model, const collision::SphereModel& sp, const Data& data, int s, const Eigen::Vector3d& u,
-            Matrix6Xd& J, Row& row) {
+void AddRow(const Model& model, const collision::SphereModel& sp, const Data& data, int s,
+            const Eigen::Vector3d& u, Matrix6Xd& J, Row& row) {
   const Eigen::Vector3d p(sp.center_L[3 * s], sp.center_L[3 * s + 1], sp.center_L[3 * s + 2]);
   PointJacobian(model, data, sp.link[s], p, J);
   row.noalias() += u.transpose() * J.topRows<3>();
 }
-
 
 std::string PairName(const collision::CheckResult& c) {
   const collision::GeometryPair& p = c.pair;
@@ -87,7 +89,6 @@ std::string PairName(const collision::CheckResult& c) {
 
 }  // namespace
 
-
 // The IK form of the clearance rows (collision_terms.cc): one hinge row per
 // active sphere s against d(c) with gradient ∇d, packed into the cost's
 // fixed rows. The world and floor costs.
@@ -95,7 +96,8 @@ template <typename Clearance>
 void EvaluateIkSphereClearance(const Model& model, const Data& data, IkSphereWorkspace& ws,
                                const collision::SphereModel& sp, const std::vector<int>& indices,
                                const CollisionTermOptions& options, Clearance clearance,
-                               Eigen::Ref<Eigen::VectorXd> residual, Eigen::Ref<Eigen::MatrixXd>* jacobian) {
+                               Eigen::Ref<Eigen::VectorXd> residual,
+                               Eigen::Ref<Eigen::MatrixXd>* jacobian) {
   collision::ComputeSphereCenters(sp, data, ws.centers.data());
   RowPacker pack(residual, jacobian, ws);
   const double eta = options.activation_distance;
@@ -106,64 +108,81 @@ void EvaluateIkSphereClearance(const Model& model, const Data& data, IkSphereWor
     const double rho = collision::HingeResidual(sp.radius[s] + eta - d, eta, &drho);
     if (drho == 0.0) continue;
     const Eigen::Vector3d u = -options.weight * drho * g;
-    pack.Add(options.weight * rho, [&](double scale, auto& row) { AddRow(model, sp, data, s, scale * u, ws.J, row); });
+    pack.Add(options.weight * rho,
+             [&](double scale, auto& row) { AddRow(model, sp, data, s, scale * u, ws.J, row); });
   }
   pack.Finish();
 }
 
 // ---------------------------------------------------------------------------
 IkWorldCollisionCost::IkWorldCollisionCost(std::shared_ptr<const collision::SphereModel> spheres,
-                                           std::shared_ptr<const sdf::Esdf> esdf, std::vector<int> world,
+                                           std::shared_ptr<const sdf::Esdf> esdf,
+                                           std::vector<int> world,
                                            const CollisionTermOptions& options, int rows)
-    : spheres_(std::move(spheres)), esdf_(std::move(esdf)), view_(esdf_->view()), world_(std::move(world)),
-      options_(options), rows_(std::max(1, std::min<int>(rows, static_cast<int>(world_.size())))) {}
+    : spheres_(std::move(spheres)),
+      esdf_(std::move(esdf)),
+      view_(esdf_->view()),
+      world_(std::move(world)),
+      options_(options),
+      rows_(std::max(1, std::min<int>(rows, static_cast<int>(world_.size())))) {}
 
-std::unique_ptr<IkCostTerm::Workspace> IkWorldCollisionCost::NewWorkspace(const Model& model) const {
+std::unique_ptr<IkCostTerm::Workspace> IkWorldCollisionCost::NewWorkspace(
+    const Model& model) const {
   return std::make_unique<IkSphereWorkspace>(model, spheres_->num_spheres);
 }
 
-void IkWorldCollisionCost::Evaluate(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>&,
-                                    Workspace* workspace, Eigen::Ref<Eigen::VectorXd> residual,
+void IkWorldCollisionCost::Evaluate(const Model& model, const Data& data,
+                                    const Eigen::Ref<const Eigen::VectorXd>&, Workspace* workspace,
+                                    Eigen::Ref<Eigen::VectorXd> residual,
                                     Eigen::Ref<Eigen::MatrixXd>* jacobian) const {
   auto esdf = [this](const double* c, Eigen::Vector3d& g) {
     return sdf::EsdfDistance(view_, c[0], c[1], c[2], g.data());
   };
-  EvaluateIkSphereClearance(model, data, *static_cast<IkSphereWorkspace*>(workspace), *spheres_, world_, options_, esdf,
-                            residual, jacobian);
+  EvaluateIkSphereClearance(model, data, *static_cast<IkSphereWorkspace*>(workspace), *spheres_,
+                            world_, options_, esdf, residual, jacobian);
 }
 
-IkFloorCollisionCost::IkFloorCollisionCost(std::shared_ptr<const collision::SphereModel> spheres, double floor_z,
-                                           std::vector<int> floor, const CollisionTermOptions& options, int rows)
-    : spheres_(std::move(spheres)), floor_z_(floor_z), floor_(std::move(floor)), options_(options),
+IkFloorCollisionCost::IkFloorCollisionCost(std::shared_ptr<const collision::SphereModel> spheres,
+                                           double floor_z, std::vector<int> floor,
+                                           const CollisionTermOptions& options, int rows)
+    : spheres_(std::move(spheres)),
+      floor_z_(floor_z),
+      floor_(std::move(floor)),
+      options_(options),
       rows_(std::max(1, std::min<int>(rows, static_cast<int>(floor_.size())))) {}
 
-std::unique_ptr<IkCostTerm::Workspace> IkFloorCollisionCost::NewWorkspace(const Model& model) const {
+std::unique_ptr<IkCostTerm::Workspace> IkFloorCollisionCost::NewWorkspace(
+    const Model& model) const {
   return std::make_unique<IkSphereWorkspace>(model, spheres_->num_spheres);
 }
 
-void IkFloorCollisionCost::Evaluate(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>&,
-                                    Workspace* workspace, Eigen::Ref<Eigen::VectorXd> residual,
+void IkFloorCollisionCost::Evaluate(const Model& model, const Data& data,
+                                    const Eigen::Ref<const Eigen::VectorXd>&, Workspace* workspace,
+                                    Eigen::Ref<Eigen::VectorXd> residual,
                                     Eigen::Ref<Eigen::MatrixXd>* jacobian) const {
   auto plane = [this](const double* c, Eigen::Vector3d& g) {
     g = Eigen::Vector3d::UnitZ();
     return c[2] - floor_z_;
   };
-  EvaluateIkSphereClearance(model, data, *static_cast<IkSphereWorkspace*>(workspace), *spheres_, floor_, options_,
-                            plane, residual, jacobian);
+  EvaluateIkSphereClearance(model, data, *static_cast<IkSphereWorkspace*>(workspace), *spheres_,
+                            floor_, options_, plane, residual, jacobian);
 }
 
 IkSelfCollisionCost::IkSelfCollisionCost(std::shared_ptr<const collision::SphereModel> spheres,
                                          std::shared_ptr<const collision::SelfCollisionModel> self,
                                          const CollisionTermOptions& options, int rows)
-    : spheres_(std::move(spheres)), self_(std::move(self)), options_(options),
+    : spheres_(std::move(spheres)),
+      self_(std::move(self)),
+      options_(options),
       rows_(std::max(1, std::min(rows, self_->num_pairs()))) {}
 
 std::unique_ptr<IkCostTerm::Workspace> IkSelfCollisionCost::NewWorkspace(const Model& model) const {
   return std::make_unique<IkSphereWorkspace>(model, spheres_->num_spheres);
 }
 
-void IkSelfCollisionCost::Evaluate(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>&,
-                                   Workspace* workspace, Eigen::Ref<Eigen::VectorXd> residual,
+void IkSelfCollisionCost::Evaluate(const Model& model, const Data& data,
+                                   const Eigen::Ref<const Eigen::VectorXd>&, Workspace* workspace,
+                                   Eigen::Ref<Eigen::VectorXd> residual,
                                    Eigen::Ref<Eigen::MatrixXd>* jacobian) const {
   auto& ws = *static_cast<IkSphereWorkspace*>(workspace);
   const collision::SphereModel& sp = *spheres_;
@@ -174,15 +193,16 @@ void IkSelfCollisionCost::Evaluate(const Model& model, const Data& data, const E
   for (int p = 0; p < self.num_pairs(); ++p) {
     const int i = self.pair_a[p], j = self.pair_b[p];
     const double reach = sp.radius[i] + sp.radius[j] + self.pair_buffer[p];
-    const Eigen::Vector3d delta(c[3 * i] - c[3 * j], c[3 * i + 1] - c[3 * j + 1], c[3 * i + 2] - c[3 * j + 2]);
+    const Eigen::Vector3d delta(c[3 * i] - c[3 * j], c[3 * i + 1] - c[3 * j + 1],
+                                c[3 * i + 2] - c[3 * j + 2]);
     const double d2 = delta.squaredNorm();
     if (d2 >= reach * reach) continue;
     const double dist = std::sqrt(d2);
     double drho = 0.0;
     const double rho = collision::HingeResidual(reach - dist, options_.activation_distance, &drho);
     if (drho == 0.0) continue;
-    const Eigen::Vector3d u =
-        dist >= 1e-12 ? Eigen::Vector3d(options_.weight * drho * delta / dist) : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d u = dist >= 1e-12 ? Eigen::Vector3d(options_.weight * drho * delta / dist)
+                                            : Eigen::Vector3d::Zero();
     pack.Add(options_.weight * rho, [&](double scale, auto& row) {
       AddRow(model, sp, data, i, -scale * u, ws.J, row);
       AddRow(model, sp, data, j, scale * u, ws.J, row);
@@ -203,29 +223,34 @@ int MovableJointsBetween(const Model& model, int a, int b) {
 }
 
 // ---------------------------------------------------------------------------
-absl::StatusOr<IkCollisionModel> BuildIkCollisionModel(const KinematicTree& tree, const Model& model,
+absl::StatusOr<IkCollisionModel> BuildIkCollisionModel(const KinematicTree& tree,
+                                                       const Model& model,
                                                        const collision::SphereConfig* sphere_config,
                                                        const collision::CollisionWorld* world,
                                                        std::shared_ptr<const sdf::Esdf> esdf,
                                                        const IkCollisionModelOptions& options) {
-  if (options.ik_collision_rows < 1) return absl::InvalidArgumentError("BuildIkCollisionModel: ik_collision_rows must be ≥ 1");
+  if (options.ik_collision_rows < 1)
+    return absl::InvalidArgumentError("BuildIkCollisionModel: ik_collision_rows must be ≥ 1");
   if (!(options.collision.activation_distance > 0.0) || !(options.collision.weight > 0.0)) {
-    return absl::InvalidArgumentError("BuildIkCollisionModel: collision needs activation_distance > 0 and weight > 0");
+    return absl::InvalidArgumentError(
+        "BuildIkCollisionModel: collision needs activation_distance > 0 and weight > 0");
   }
   if (options.always_colliding_samples < 0 || options.self_ignore_joint_distance < 0) {
     return absl::InvalidArgumentError(
-        "BuildIkCollisionModel: always_colliding_samples and self_ignore_joint_distance must be ≥ 0");
+        "BuildIkCollisionModel: always_colliding_samples and self_ignore_joint_distance must be ≥ "
+        "0");
   }
   IkCollisionModel out;
-  AUTOMOMA_ASSIGN_OR_RETURN(collision::SphereModel spheres,
-                            collision::BuildSphereModel(model, &tree, sphere_config, options.spheres));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      collision::SphereModel spheres,
+      collision::BuildSphereModel(model, &tree, sphere_config, options.spheres));
   out.spheres = std::make_shared<const collision::SphereModel>(std::move(spheres));
 
   // Exact mask: adjacent + config ignores + always touching.
   collision::LinkPairMask exact_mask = collision::AdjacentLinkMask(model);
   if (sphere_config != nullptr) {
-    collision::IgnoreNamedPairs(model, sphere_config->self_collision_ignore, collision::IgnoreReason::kConfig,
-                                exact_mask);
+    collision::IgnoreNamedPairs(model, sphere_config->self_collision_ignore,
+                                collision::IgnoreReason::kConfig, exact_mask);
   }
   if (options.always_colliding_samples > 0) {
     collision::AlwaysCollidingOptions ao;
@@ -237,7 +262,8 @@ absl::StatusOr<IkCollisionModel> BuildIkCollisionModel(const KinematicTree& tree
   if (options.self_ignore_joint_distance > 0) {
     for (int a = 0; a < model.num_links; ++a) {
       for (int b = a + 1; b < model.num_links; ++b) {
-        if (!cost_mask.ignored(a, b) && MovableJointsBetween(model, a, b) <= options.self_ignore_joint_distance) {
+        if (!cost_mask.ignored(a, b) &&
+            MovableJointsBetween(model, a, b) <= options.self_ignore_joint_distance) {
           cost_mask.Ignore(a, b, collision::IgnoreReason::kUser);
         }
       }
@@ -247,8 +273,9 @@ absl::StatusOr<IkCollisionModel> BuildIkCollisionModel(const KinematicTree& tree
       collision::MakeSelfCollisionModel(*out.spheres, std::move(cost_mask)));
 
   const collision::CollisionWorld empty;
-  AUTOMOMA_ASSIGN_OR_RETURN(collision::ExactChecker checker,
-                            collision::ExactChecker::Create(tree, model, world ? *world : empty, &exact_mask));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      collision::ExactChecker checker,
+      collision::ExactChecker::Create(tree, model, world ? *world : empty, &exact_mask));
   auto shared = std::make_shared<const collision::ExactChecker>(std::move(checker));
   if (world != nullptr) out.world_checker = shared;
   out.self_checker = shared;
@@ -257,12 +284,12 @@ absl::StatusOr<IkCollisionModel> BuildIkCollisionModel(const KinematicTree& tree
   if (out.esdf != nullptr && out.spheres->num_spheres > 0) {
     std::vector<int> all(out.spheres->num_spheres);
     for (int s = 0; s < out.spheres->num_spheres; ++s) all[s] = s;
-    out.costs.push_back(std::make_shared<IkWorldCollisionCost>(out.spheres, out.esdf, std::move(all), options.collision,
-                                                               options.ik_collision_rows));
+    out.costs.push_back(std::make_shared<IkWorldCollisionCost>(
+        out.spheres, out.esdf, std::move(all), options.collision, options.ik_collision_rows));
   }
   if (out.self->num_pairs() > 0) {
-    out.costs.push_back(
-        std::make_shared<IkSelfCollisionCost>(out.spheres, out.self, options.collision, options.ik_collision_rows));
+    out.costs.push_back(std::make_shared<IkSelfCollisionCost>(
+        out.spheres, out.self, options.collision, options.ik_collision_rows));
   }
   return out;
 }
@@ -281,22 +308,24 @@ IkCollisionModel IkCollisionModelFromPlanning(const PlanningContext& context) {
   return out;
 }
 
-bool CollidesExactly(const IkCollisionModel& collision, const Eigen::VectorXd& q, Data& data, std::string* why) {
+bool CollidesExactly(const IkCollisionModel& collision, const Eigen::VectorXd& q, Data& data,
+                     std::string* why) {
   // The two checkers may be one object (BuildIkCollisionModel): world from
   // the first, self from the second, each asked explicitly.
   collision::CheckResult c;
   if (collision.world_checker != nullptr) c = collision.world_checker->CheckWorld(q, data);
-  if (!c.in_collision && collision.floor_checker != nullptr) c = collision.floor_checker->CheckWorld(q, data);
-  if (!c.in_collision && collision.self_checker != nullptr) c = collision.self_checker->CheckSelf(q, data);
+  if (!c.in_collision && collision.floor_checker != nullptr)
+    c = collision.floor_checker->CheckWorld(q, data);
+  if (!c.in_collision && collision.self_checker != nullptr)
+    c = collision.self_checker->CheckSelf(q, data);
   if (c.in_collision && why != nullptr) *why = PairName(c);
   return c.in_collision;
 }
 
-absl::StatusOr<std::vector<IkResult>> SolveCollisionFreeIk(const Model& model, const Vkc* vkc,
-                                                           const IkCollisionModel& collision,
-                                                           std::span<const IkGoal> goals, const IkOptions& options,
-                                                           const StopCondition& stop,
-                                                           const CollisionIkOptions& collision_options) {
+absl::StatusOr<std::vector<IkResult>> SolveCollisionFreeIk(
+    const Model& model, const Vkc* vkc, const IkCollisionModel& collision,
+    std::span<const IkGoal> goals, const IkOptions& options, const StopCondition& stop,
+    const CollisionIkOptions& collision_options) {
   if (vkc != nullptr && &vkc->model != &model) {
     return absl::InvalidArgumentError("SolveCollisionFreeIk: model must be vkc->model");
   }
@@ -368,7 +397,8 @@ absl::StatusOr<std::vector<IkResult>> SolveCollisionFreeIk(const Model& model, c
     if (r.outcome != IkOutcome::kSuccess) continue;
     if (r.solutions.empty()) {
       r.outcome = IkOutcome::kIkFail;
-      r.message = absl::StrCat("all ", num_colliding[g], " IK solutions collide (first: ", first_pair[g], ")");
+      r.message = absl::StrCat("all ", num_colliding[g],
+                               " IK solutions collide (first: ", first_pair[g], ")");
       continue;
     }
     if (options.max_clusters > 0 && static_cast<int>(r.solutions.size()) > options.max_clusters) {
@@ -377,8 +407,9 @@ absl::StatusOr<std::vector<IkResult>> SolveCollisionFreeIk(const Model& model, c
       const JointMetric metric = options.joint_weights.size() == model.num_dofs
                                      ? JointMetric::ForModel(model, options.joint_weights)
                                      : JointMetric::ForModel(model);
-      const Clustering c = KMeansPlusPlus(metric, Q, options.max_clusters,
-                                          MixSeed(options.cluster_seed, static_cast<uint64_t>(keyed[g].stream_index)));
+      const Clustering c = KMeansPlusPlus(
+          metric, Q, options.max_clusters,
+          MixSeed(options.cluster_seed, static_cast<uint64_t>(keyed[g].stream_index)));
       std::vector<IkSolution> reps;
       for (size_t k = 0; k < c.representatives.size(); ++k) {
         IkSolution s = r.solutions[c.representatives[k]];

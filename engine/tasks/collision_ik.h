@@ -80,13 +80,15 @@ struct PlanningContext;  // planner.h
 /// spheres). A soft cost.
 class IkWorldCollisionCost final : public IkCostTerm {
  public:
-  IkWorldCollisionCost(std::shared_ptr<const collision::SphereModel> spheres, std::shared_ptr<const sdf::Esdf> esdf,
-                       std::vector<int> world, const CollisionTermOptions& options, int rows);
+  IkWorldCollisionCost(std::shared_ptr<const collision::SphereModel> spheres,
+                       std::shared_ptr<const sdf::Esdf> esdf, std::vector<int> world,
+                       const CollisionTermOptions& options, int rows);
   std::string_view name() const override { return "world_collision"; }
   int num_residuals(const Model&) const override { return rows_; }
   std::unique_ptr<Workspace> NewWorkspace(const Model& model) const override;
-  void Evaluate(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>& x, Workspace* workspace,
-                Eigen::Ref<Eigen::VectorXd> residual, Eigen::Ref<Eigen::MatrixXd>* jacobian) const override;
+  void Evaluate(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>& x,
+                Workspace* workspace, Eigen::Ref<Eigen::VectorXd> residual,
+                Eigen::Ref<Eigen::MatrixXd>* jacobian) const override;
 
  private:
   std::shared_ptr<const collision::SphereModel> spheres_;
@@ -103,13 +105,14 @@ class IkWorldCollisionCost final : public IkCostTerm {
 /// cost). A soft cost.
 class IkFloorCollisionCost final : public IkCostTerm {
  public:
-  IkFloorCollisionCost(std::shared_ptr<const collision::SphereModel> spheres, double floor_z, std::vector<int> floor,
-                       const CollisionTermOptions& options, int rows);
+  IkFloorCollisionCost(std::shared_ptr<const collision::SphereModel> spheres, double floor_z,
+                       std::vector<int> floor, const CollisionTermOptions& options, int rows);
   std::string_view name() const override { return "floor_collision"; }
   int num_residuals(const Model&) const override { return rows_; }
   std::unique_ptr<Workspace> NewWorkspace(const Model& model) const override;
-  void Evaluate(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>& x, Workspace* workspace,
-                Eigen::Ref<Eigen::VectorXd> residual, Eigen::Ref<Eigen::MatrixXd>* jacobian) const override;
+  void Evaluate(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>& x,
+                Workspace* workspace, Eigen::Ref<Eigen::VectorXd> residual,
+                Eigen::Ref<Eigen::MatrixXd>* jacobian) const override;
 
  private:
   std::shared_ptr<const collision::SphereModel> spheres_;
@@ -124,13 +127,14 @@ class IkFloorCollisionCost final : public IkCostTerm {
 class IkSelfCollisionCost final : public IkCostTerm {
  public:
   IkSelfCollisionCost(std::shared_ptr<const collision::SphereModel> spheres,
-                      std::shared_ptr<const collision::SelfCollisionModel> self, const CollisionTermOptions& options,
-                      int rows);
+                      std::shared_ptr<const collision::SelfCollisionModel> self,
+                      const CollisionTermOptions& options, int rows);
   std::string_view name() const override { return "self_collision"; }
   int num_residuals(const Model&) const override { return rows_; }
   std::unique_ptr<Workspace> NewWorkspace(const Model& model) const override;
-  void Evaluate(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>& x, Workspace* workspace,
-                Eigen::Ref<Eigen::VectorXd> residual, Eigen::Ref<Eigen::MatrixXd>* jacobian) const override;
+  void Evaluate(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>& x,
+                Workspace* workspace, Eigen::Ref<Eigen::VectorXd> residual,
+                Eigen::Ref<Eigen::MatrixXd>* jacobian) const override;
 
  private:
   std::shared_ptr<const collision::SphereModel> spheres_;
@@ -186,7 +190,8 @@ struct IkCollisionModelOptions {
 /// when `esdf` is set, and one ExactChecker (world = `world`, may be null
 /// for self only; the same mask) as both checkers. Errors: InvalidArgument
 /// (options), BuildSphereModel's and ExactChecker::Create's errors.
-absl::StatusOr<IkCollisionModel> BuildIkCollisionModel(const KinematicTree& tree, const Model& model,
+absl::StatusOr<IkCollisionModel> BuildIkCollisionModel(const KinematicTree& tree,
+                                                       const Model& model,
                                                        const collision::SphereConfig* sphere_config,
                                                        const collision::CollisionWorld* world,
                                                        std::shared_ptr<const sdf::Esdf> esdf,
@@ -206,11 +211,10 @@ struct CollisionIkOptions {
 /// IK with collision (header comment). `vkc` null: pose IK (SolveIk) on
 /// `model`; else VKC IK (SolveVkcIk) and `model` must be vkc->model. Same
 /// errors as SolveIk / SolveVkcIk.
-absl::StatusOr<std::vector<IkResult>> SolveCollisionFreeIk(const Model& model, const Vkc* vkc,
-                                                           const IkCollisionModel& collision,
-                                                           std::span<const IkGoal> goals, const IkOptions& options,
-                                                           const StopCondition& stop = {},
-                                                           const CollisionIkOptions& collision_options = {});
+absl::StatusOr<std::vector<IkResult>> SolveCollisionFreeIk(
+    const Model& model, const Vkc* vkc, const IkCollisionModel& collision,
+    std::span<const IkGoal> goals, const IkOptions& options, const StopCondition& stop = {},
+    const CollisionIkOptions& collision_options = {});
 
 /// Movable joints on the tree path between links a and b (int max when
 /// they are not connected). O(depth).

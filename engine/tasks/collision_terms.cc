@@ -15,7 +15,9 @@ namespace {
 
 struct CollisionScratch final : trajopt::TermScratch {
   CollisionScratch(const Vkc& vkc, int num_spheres)
-      : c0(3 * static_cast<size_t>(num_spheres)), c1(3 * static_cast<size_t>(num_spheres)), J(6, vkc.num_dofs()) {}
+      : c0(3 * static_cast<size_t>(num_spheres)),
+        c1(3 * static_cast<size_t>(num_spheres)),
+        J(6, vkc.num_dofs()) {}
   std::vector<double> c0, c1;  // sphere centres at the block's waypoints (3S)
   Matrix6Xd J;                 // point Jacobian scratch
 };
@@ -23,8 +25,10 @@ struct CollisionScratch final : trajopt::TermScratch {
 // row(0, col .. col+n) += uᵀ J_s, J_s the linear rows of the world point
 // Jacobian of sphere s at `data`.
 void AddSphereRow(const Vkc& vkc, const collision::SphereModel& spheres, const Data& data, int s,
-                  const Eigen::Vector3d& u, Matrix6Xd& J, Eigen::MatrixXd& jacobian, int row, int col) {
-  const Eigen::Vector3d p_LoS_L(spheres.center_L[3 * s], spheres.center_L[3 * s + 1], spheres.center_L[3 * s + 2]);
+                  const Eigen::Vector3d& u, Matrix6Xd& J, Eigen::MatrixXd& jacobian, int row,
+                  int col) {
+  const Eigen::Vector3d p_LoS_L(spheres.center_L[3 * s], spheres.center_L[3 * s + 1],
+                                spheres.center_L[3 * s + 2]);
   PointJacobian(vkc.model, data, spheres.link[s], p_LoS_L, J);
   jacobian.block(row, col, 1, vkc.num_dofs()).noalias() += u.transpose() * J.topRows<3>();
 }
@@ -33,9 +37,10 @@ void AddSphereRow(const Vkc& vkc, const collision::SphereModel& spheres, const D
 // with gradient ∇d at the sphere centre c (the ESDF; the floor plane):
 // r_s = W ρ(r_s + η − d), ∂r_s/∂x = −W ρ' ∇dᵀ J_s. The world and floor terms.
 template <typename Clearance>
-int EvaluateSphereClearance(const trajopt::BlockInput& in, CollisionScratch& ws, const collision::SphereModel& sp,
-                            const std::vector<int>& indices, const CollisionTermOptions& options,
-                            Clearance clearance, Eigen::Ref<Eigen::VectorXd> residual, Eigen::MatrixXd* jacobian,
+int EvaluateSphereClearance(const trajopt::BlockInput& in, CollisionScratch& ws,
+                            const collision::SphereModel& sp, const std::vector<int>& indices,
+                            const CollisionTermOptions& options, Clearance clearance,
+                            Eigen::Ref<Eigen::VectorXd> residual, Eigen::MatrixXd* jacobian,
                             double* violation) {
   const Data& data = in.data(0);
   collision::ComputeSphereCenters(sp, data, ws.c0.data());
@@ -77,7 +82,9 @@ std::vector<int> WorldSphereIndices(const Vkc& vkc, const collision::SphereModel
     fixed[vkc.fixed_link] = 1;
     // parent[i] < i: one pass marks the whole subtree of O'.
     for (int l = vkc.fixed_link + 1; l < model.num_links; ++l) {
-      if (model.parent[l] >= 0 && fixed[model.parent[l]] && model.joint_type[l] == JointType::kFixed) fixed[l] = 1;
+      if (model.parent[l] >= 0 && fixed[model.parent[l]] &&
+          model.joint_type[l] == JointType::kFixed)
+        fixed[l] = 1;
     }
   }
   std::vector<int> out;
@@ -91,9 +98,13 @@ std::vector<int> WorldSphereIndices(const Vkc& vkc, const collision::SphereModel
 // ---------------------------------------------------------------------------
 
 WorldCollisionTerm::WorldCollisionTerm(std::shared_ptr<const collision::SphereModel> spheres,
-                                       std::shared_ptr<const sdf::Esdf> esdf, std::vector<int> world_spheres,
+                                       std::shared_ptr<const sdf::Esdf> esdf,
+                                       std::vector<int> world_spheres,
                                        const CollisionTermOptions& options)
-    : spheres_(std::move(spheres)), esdf_(std::move(esdf)), view_(esdf_->view()), world_(std::move(world_spheres)),
+    : spheres_(std::move(spheres)),
+      esdf_(std::move(esdf)),
+      view_(esdf_->view()),
+      world_(std::move(world_spheres)),
       options_(options) {
   if (world_.empty()) world_ = AllSpheres(*spheres_);
 }
@@ -108,16 +119,20 @@ int WorldCollisionTerm::Evaluate(const trajopt::BlockInput& in, trajopt::TermScr
   auto esdf = [this](const double* c, Eigen::Vector3d& g) {
     return sdf::EsdfDistance(view_, c[0], c[1], c[2], g.data());
   };
-  return EvaluateSphereClearance(in, *static_cast<CollisionScratch*>(scratch), *spheres_, world_, options_, esdf,
-                                 residual, jacobian, violation);
+  return EvaluateSphereClearance(in, *static_cast<CollisionScratch*>(scratch), *spheres_, world_,
+                                 options_, esdf, residual, jacobian, violation);
 }
 
 // ---------------------------------------------------------------------------
 
 SweptCollisionTerm::SweptCollisionTerm(std::shared_ptr<const collision::SphereModel> spheres,
-                                       std::shared_ptr<const sdf::Esdf> esdf, std::vector<int> world_spheres,
+                                       std::shared_ptr<const sdf::Esdf> esdf,
+                                       std::vector<int> world_spheres,
                                        const CollisionTermOptions& options)
-    : spheres_(std::move(spheres)), esdf_(std::move(esdf)), view_(esdf_->view()), world_(std::move(world_spheres)),
+    : spheres_(std::move(spheres)),
+      esdf_(std::move(esdf)),
+      view_(esdf_->view()),
+      world_(std::move(world_spheres)),
       options_(options) {
   options_.swept_samples = std::max(1, options_.swept_samples);
   if (world_.empty()) world_ = AllSpheres(*spheres_);
@@ -144,7 +159,8 @@ int SweptCollisionTerm::Evaluate(const trajopt::BlockInput& in, trajopt::TermScr
     const double* b = ws.c1.data() + 3 * s;
     for (int j = 1; j <= k; ++j) {
       const double tau = static_cast<double>(j) / (k + 1);
-      const double p[3] = {(1 - tau) * a[0] + tau * b[0], (1 - tau) * a[1] + tau * b[1], (1 - tau) * a[2] + tau * b[2]};
+      const double p[3] = {(1 - tau) * a[0] + tau * b[0], (1 - tau) * a[1] + tau * b[1],
+                           (1 - tau) * a[2] + tau * b[2]};
       double g[3];
       const double phi = sdf::EsdfDistance(view_, p[0], p[1], p[2], g);
       worst = std::max(worst, sp.radius[s] - phi);
@@ -170,7 +186,8 @@ int SweptCollisionTerm::Evaluate(const trajopt::BlockInput& in, trajopt::TermScr
 std::vector<int> FloorSphereIndices(const Vkc& vkc, const collision::SphereModel& spheres,
                                     const std::vector<int>& world_spheres) {
   std::vector<char> resting(vkc.model.num_links, 0);
-  for (const std::string& name : validate::FloorRestingLinks(vkc)) resting[vkc.model.LinkIndex(name)] = 1;
+  for (const std::string& name : validate::FloorRestingLinks(vkc))
+    resting[vkc.model.LinkIndex(name)] = 1;
   if (vkc.constraint == ChainConstraint::kFixed) {
     // A door or drawer of an object standing on the floor moves by q_O
     // alone, along the task's path: its covering spheres overshoot its
@@ -187,9 +204,13 @@ std::vector<int> FloorSphereIndices(const Vkc& vkc, const collision::SphereModel
   return out;
 }
 
-FloorCollisionTerm::FloorCollisionTerm(std::shared_ptr<const collision::SphereModel> spheres, double floor_z,
-                                       std::vector<int> floor_spheres, const CollisionTermOptions& options)
-    : spheres_(std::move(spheres)), floor_z_(floor_z), floor_(std::move(floor_spheres)), options_(options) {}
+FloorCollisionTerm::FloorCollisionTerm(std::shared_ptr<const collision::SphereModel> spheres,
+                                       double floor_z, std::vector<int> floor_spheres,
+                                       const CollisionTermOptions& options)
+    : spheres_(std::move(spheres)),
+      floor_z_(floor_z),
+      floor_(std::move(floor_spheres)),
+      options_(options) {}
 
 std::unique_ptr<trajopt::TermScratch> FloorCollisionTerm::MakeScratch(const Vkc& vkc) const {
   return std::make_unique<CollisionScratch>(vkc, spheres_->num_spheres);
@@ -202,8 +223,8 @@ int FloorCollisionTerm::Evaluate(const trajopt::BlockInput& in, trajopt::TermScr
     g = Eigen::Vector3d::UnitZ();
     return c[2] - floor_z_;  // signed distance of the centre to the plane
   };
-  return EvaluateSphereClearance(in, *static_cast<CollisionScratch*>(scratch), *spheres_, floor_, options_, plane,
-                                 residual, jacobian, violation);
+  return EvaluateSphereClearance(in, *static_cast<CollisionScratch*>(scratch), *spheres_, floor_,
+                                 options_, plane, residual, jacobian, violation);
 }
 
 // ---------------------------------------------------------------------------
@@ -232,7 +253,8 @@ int SelfCollisionTerm::Evaluate(const trajopt::BlockInput& in, trajopt::TermScra
   int m = 0;
   for (int p = 0; p < self.num_pairs(); ++p) {
     const int i = self.pair_a[p], j = self.pair_b[p];
-    const Eigen::Vector3d delta(c[3 * i] - c[3 * j], c[3 * i + 1] - c[3 * j + 1], c[3 * i + 2] - c[3 * j + 2]);
+    const Eigen::Vector3d delta(c[3 * i] - c[3 * j], c[3 * i + 1] - c[3 * j + 1],
+                                c[3 * i + 2] - c[3 * j + 2]);
     const double dist = delta.norm();
     const double d = sp.radius[i] + sp.radius[j] + self.pair_buffer[p] - dist;
     worst = std::max(worst, d);

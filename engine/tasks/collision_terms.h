@@ -87,15 +87,17 @@ std::vector<int> WorldSphereIndices(const Vkc& vkc, const collision::SphereModel
 /// World ESDF term (see the header comment). `world_spheres` empty = all.
 class WorldCollisionTerm final : public trajopt::ResidualTerm {
  public:
-  WorldCollisionTerm(std::shared_ptr<const collision::SphereModel> spheres, std::shared_ptr<const sdf::Esdf> esdf,
-                     std::vector<int> world_spheres, const CollisionTermOptions& options);
+  WorldCollisionTerm(std::shared_ptr<const collision::SphereModel> spheres,
+                     std::shared_ptr<const sdf::Esdf> esdf, std::vector<int> world_spheres,
+                     const CollisionTermOptions& options);
   std::string_view name() const override { return "world_collision"; }
   int span() const override { return 1; }
   int max_rows(const Vkc&) const override { return static_cast<int>(world_.size()); }
   double tolerance() const override { return options_.tolerance; }
   std::unique_ptr<trajopt::TermScratch> MakeScratch(const Vkc& vkc) const override;
-  int Evaluate(const trajopt::BlockInput& in, trajopt::TermScratch* scratch, Eigen::Ref<Eigen::VectorXd> residual,
-               Eigen::MatrixXd* jacobian, double* violation) const override;
+  int Evaluate(const trajopt::BlockInput& in, trajopt::TermScratch* scratch,
+               Eigen::Ref<Eigen::VectorXd> residual, Eigen::MatrixXd* jacobian,
+               double* violation) const override;
 
  private:
   std::shared_ptr<const collision::SphereModel> spheres_;
@@ -108,15 +110,19 @@ class WorldCollisionTerm final : public trajopt::ResidualTerm {
 /// Swept world ESDF term between consecutive waypoints.
 class SweptCollisionTerm final : public trajopt::ResidualTerm {
  public:
-  SweptCollisionTerm(std::shared_ptr<const collision::SphereModel> spheres, std::shared_ptr<const sdf::Esdf> esdf,
-                     std::vector<int> world_spheres, const CollisionTermOptions& options);
+  SweptCollisionTerm(std::shared_ptr<const collision::SphereModel> spheres,
+                     std::shared_ptr<const sdf::Esdf> esdf, std::vector<int> world_spheres,
+                     const CollisionTermOptions& options);
   std::string_view name() const override { return "swept_collision"; }
   int span() const override { return 2; }
-  int max_rows(const Vkc&) const override { return static_cast<int>(world_.size()) * options_.swept_samples; }
+  int max_rows(const Vkc&) const override {
+    return static_cast<int>(world_.size()) * options_.swept_samples;
+  }
   double tolerance() const override { return options_.tolerance; }
   std::unique_ptr<trajopt::TermScratch> MakeScratch(const Vkc& vkc) const override;
-  int Evaluate(const trajopt::BlockInput& in, trajopt::TermScratch* scratch, Eigen::Ref<Eigen::VectorXd> residual,
-               Eigen::MatrixXd* jacobian, double* violation) const override;
+  int Evaluate(const trajopt::BlockInput& in, trajopt::TermScratch* scratch,
+               Eigen::Ref<Eigen::VectorXd> residual, Eigen::MatrixXd* jacobian,
+               double* violation) const override;
 
  private:
   std::shared_ptr<const collision::SphereModel> spheres_;
@@ -143,8 +149,9 @@ class FloorCollisionTerm final : public trajopt::ResidualTerm {
   int max_rows(const Vkc&) const override { return static_cast<int>(floor_.size()); }
   double tolerance() const override { return options_.tolerance; }
   std::unique_ptr<trajopt::TermScratch> MakeScratch(const Vkc& vkc) const override;
-  int Evaluate(const trajopt::BlockInput& in, trajopt::TermScratch* scratch, Eigen::Ref<Eigen::VectorXd> residual,
-               Eigen::MatrixXd* jacobian, double* violation) const override;
+  int Evaluate(const trajopt::BlockInput& in, trajopt::TermScratch* scratch,
+               Eigen::Ref<Eigen::VectorXd> residual, Eigen::MatrixXd* jacobian,
+               double* violation) const override;
   double floor_z() const { return floor_z_; }
 
  private:
@@ -158,14 +165,16 @@ class FloorCollisionTerm final : public trajopt::ResidualTerm {
 class SelfCollisionTerm final : public trajopt::ResidualTerm {
  public:
   SelfCollisionTerm(std::shared_ptr<const collision::SphereModel> spheres,
-                    std::shared_ptr<const collision::SelfCollisionModel> self, const CollisionTermOptions& options);
+                    std::shared_ptr<const collision::SelfCollisionModel> self,
+                    const CollisionTermOptions& options);
   std::string_view name() const override { return "self_collision"; }
   int span() const override { return 1; }
   int max_rows(const Vkc&) const override { return self_->num_pairs(); }
   double tolerance() const override { return options_.tolerance; }
   std::unique_ptr<trajopt::TermScratch> MakeScratch(const Vkc& vkc) const override;
-  int Evaluate(const trajopt::BlockInput& in, trajopt::TermScratch* scratch, Eigen::Ref<Eigen::VectorXd> residual,
-               Eigen::MatrixXd* jacobian, double* violation) const override;
+  int Evaluate(const trajopt::BlockInput& in, trajopt::TermScratch* scratch,
+               Eigen::Ref<Eigen::VectorXd> residual, Eigen::MatrixXd* jacobian,
+               double* violation) const override;
 
  private:
   std::shared_ptr<const collision::SphereModel> spheres_;

@@ -38,7 +38,8 @@ std::vector<std::string> RigidWith(const Model& model, int e) {
 
 absl::Status CheckLineOptions(const StraightLineOptions& o) {
   if (o.steps < 1 || !(o.distance >= 0.0) || !std::isfinite(o.distance) || !(o.max_ik_step > 0.0)) {
-    return absl::InvalidArgumentError("StraightLineOptions: need steps ≥ 1, distance ≥ 0, max_ik_step > 0");
+    return absl::InvalidArgumentError(
+        "StraightLineOptions: need steps ≥ 1, distance ≥ 0, max_ik_step > 0");
   }
   return absl::OkStatus();
 }
@@ -46,19 +47,20 @@ absl::Status CheckLineOptions(const StraightLineOptions& o) {
 // First DoF of x outside [lower, upper] (−1: none).
 int OutsideLimits(const Model& model, const Eigen::VectorXd& x) {
   for (int i = 0; i < model.num_dofs; ++i) {
-    if (!std::isfinite(x[i]) || x[i] < model.lower[i] - 1e-9 || x[i] > model.upper[i] + 1e-9) return i;
+    if (!std::isfinite(x[i]) || x[i] < model.lower[i] - 1e-9 || x[i] > model.upper[i] + 1e-9)
+      return i;
   }
   return -1;
 }
 
 }  // namespace
 
-absl::StatusOr<std::shared_ptr<const Vkc>> BuildFreeHandVkc(const RobotDescription& robot,
-                                                             const Eigen::Isometry3d& X_W_robot_root) {
+absl::StatusOr<std::shared_ptr<const Vkc>> BuildFreeHandVkc(
+    const RobotDescription& robot, const Eigen::Isometry3d& X_W_robot_root) {
   AUTOMOMA_ASSIGN_OR_RETURN(
       KinematicTree dummy,
-      LoadUrdfString(absl::StrFormat("<robot name=\"%s\"><link name=\"%s\"/></robot>", kFreeHandDummyLink,
-                                     kFreeHandDummyLink),
+      LoadUrdfString(absl::StrFormat("<robot name=\"%s\"><link name=\"%s\"/></robot>",
+                                     kFreeHandDummyLink, kFreeHandDummyLink),
                      ""));
   VkcTask task;
   task.grasp_link = kFreeHandDummyLink;
@@ -70,10 +72,13 @@ absl::StatusOr<std::shared_ptr<const Vkc>> BuildFreeHandVkc(const RobotDescripti
 }
 
 absl::StatusOr<FreeHandContext> BuildFreeHandContext(std::shared_ptr<const Vkc> free_hand,
-                                                     const RobotDescription& robot, const FreeHandWorld& w,
+                                                     const RobotDescription& robot,
+                                                     const FreeHandWorld& w,
                                                      const FreeHandContextOptions& options) {
-  if (free_hand == nullptr) return absl::InvalidArgumentError("BuildFreeHandContext: null free-hand VKC");
-  if (w.object == nullptr) return absl::InvalidArgumentError("BuildFreeHandContext: world.object is null");
+  if (free_hand == nullptr)
+    return absl::InvalidArgumentError("BuildFreeHandContext: null free-hand VKC");
+  if (w.object == nullptr)
+    return absl::InvalidArgumentError("BuildFreeHandContext: world.object is null");
   if (w.scene == nullptr && !(options.free_space_extent > 0.0)) {
     return absl::InvalidArgumentError("BuildFreeHandContext: free_space_extent must be > 0");
   }
@@ -81,13 +86,14 @@ absl::StatusOr<FreeHandContext> BuildFreeHandContext(std::shared_ptr<const Vkc> 
   SceneDescription& scene = out.scene;
   if (w.scene != nullptr) {
     scene = *w.scene;
-    std::erase_if(scene.elements, [&](const SceneElement& e) { return e.name == w.object_element; });
+    std::erase_if(scene.elements,
+                  [&](const SceneElement& e) { return e.name == w.object_element; });
   } else {
     scene.name = "free_hand_free_space";
     const Eigen::Vector3d c = w.X_WO.translation();
     const double r = options.free_space_extent;
-    scene.bounds =
-        Eigen::AlignedBox3d(Eigen::Vector3d(c.x() - r, c.y() - r, -0.1), Eigen::Vector3d(c.x() + r, c.y() + r, 2.3));
+    scene.bounds = Eigen::AlignedBox3d(Eigen::Vector3d(c.x() - r, c.y() - r, -0.1),
+                                       Eigen::Vector3d(c.x() + r, c.y() + r, 2.3));
   }
   SceneElement e;
   e.name = w.object_element.empty() ? std::string("free_hand_object") : w.object_element;
@@ -100,7 +106,8 @@ absl::StatusOr<FreeHandContext> BuildFreeHandContext(std::shared_ptr<const Vkc> 
   const std::string object_name = e.name;
   scene.elements.push_back(std::move(e));
 
-  AUTOMOMA_ASSIGN_OR_RETURN(out.context, BuildPlanningContext(free_hand, robot, &scene, "", options.context));
+  AUTOMOMA_ASSIGN_OR_RETURN(out.context,
+                            BuildPlanningContext(free_hand, robot, &scene, "", options.context));
   std::set<std::string> ignored;
   for (const SceneElement& el : scene.elements) {
     for (const std::string& tag : el.tags) {
@@ -108,7 +115,8 @@ absl::StatusOr<FreeHandContext> BuildFreeHandContext(std::shared_ptr<const Vkc> 
       if (std::find(ig.begin(), ig.end(), tag) != ig.end()) ignored.insert(el.name);
     }
   }
-  AUTOMOMA_ASSIGN_OR_RETURN(validate::SceneCollisionWorld world, validate::BuildCollisionWorld(scene, ignored));
+  AUTOMOMA_ASSIGN_OR_RETURN(validate::SceneCollisionWorld world,
+                            validate::BuildCollisionWorld(scene, ignored));
   out.world = std::make_shared<const validate::SceneCollisionWorld>(std::move(world));
   std::set<std::string> ignored_and_object = ignored;
   ignored_and_object.insert(object_name);
@@ -124,14 +132,17 @@ absl::StatusOr<FreeHandContext> BuildFreeHandContext(std::shared_ptr<const Vkc> 
   auto with_floor = [&](const validate::SceneCollisionWorld& w) {
     validate::ValidationContextOptions o = options.context.validation;
     for (const std::string& tag : options.context.floor_tags) {
-      for (std::string& name : w.ElementsTagged(scene, tag)) o.floor_elements.push_back(std::move(name));
+      for (std::string& name : w.ElementsTagged(scene, tag))
+        o.floor_elements.push_back(std::move(name));
     }
     return o;
   };
   validate::ValidationContextOptions vo = with_floor(*out.world);
-  vo.world_excluded_links.insert(vo.world_excluded_links.end(), out.gripper_links.begin(), out.gripper_links.end());
-  AUTOMOMA_ASSIGN_OR_RETURN(validate::ValidationContext a,
-                            validate::MakeValidationContext(*free_hand, &robot, &out.world->world, vo));
+  vo.world_excluded_links.insert(vo.world_excluded_links.end(), out.gripper_links.begin(),
+                                 out.gripper_links.end());
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      validate::ValidationContext a,
+      validate::MakeValidationContext(*free_hand, &robot, &out.world->world, vo));
   a.vkc_owner = free_hand;
   out.gripper_free = std::make_shared<const validate::ValidationContext>(std::move(a));
   AUTOMOMA_ASSIGN_OR_RETURN(
@@ -144,12 +155,12 @@ absl::StatusOr<FreeHandContext> BuildFreeHandContext(std::shared_ptr<const Vkc> 
 }
 
 absl::StatusOr<StraightLine> StraightTcpRetreat(const Vkc& hand, const VkcDofVectors& dof,
-                                                const Eigen::VectorXd& r0, const StraightLineOptions& so,
-                                                uint64_t seed) {
+                                                const Eigen::VectorXd& r0,
+                                                const StraightLineOptions& so, uint64_t seed) {
   AUTOMOMA_RETURN_IF_ERROR(CheckLineOptions(so));
   if (r0.size() != hand.num_dofs()) {
-    return absl::InvalidArgumentError(absl::StrFormat("StraightTcpRetreat: r0 has size %d, not %d", r0.size(),
-                                                      hand.num_dofs()));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("StraightTcpRetreat: r0 has size %d, not %d", r0.size(), hand.num_dofs()));
   }
   Data data(hand.model);
   ForwardKinematics(hand.model, data, r0, hand.X_W_robot_root);
@@ -175,7 +186,8 @@ absl::StatusOr<StraightLine> StraightTcpRetreat(const Vkc& hand, const VkcDofVec
     target.X_WT = X_WE0 * Eigen::Translation3d(-s * so.tcp_approach);
     goal.poses.push_back(target);
     goal.seeds = path.col(k - 1);
-    AUTOMOMA_ASSIGN_OR_RETURN(std::vector<IkResult> r, SolveIk(hand.model, std::span<const IkGoal>(&goal, 1), io));
+    AUTOMOMA_ASSIGN_OR_RETURN(std::vector<IkResult> r,
+                              SolveIk(hand.model, std::span<const IkGoal>(&goal, 1), io));
     double best = std::numeric_limits<double>::infinity();
     for (const IkSolution& sol : r[0].solutions) {
       const double step = (sol.q - path.col(k - 1)).cwiseAbs().maxCoeff();
@@ -185,8 +197,9 @@ absl::StatusOr<StraightLine> StraightTcpRetreat(const Vkc& hand, const VkcDofVec
       }
     }
     if (!(best <= so.max_ik_step)) {
-      out.message = r[0].solutions.empty() ? absl::StrFormat("retreat IK failed at %.3f m", s)
-                                           : absl::StrFormat("retreat IK jumps %.3f at %.3f m", best, s);
+      out.message = r[0].solutions.empty()
+                        ? absl::StrFormat("retreat IK failed at %.3f m", s)
+                        : absl::StrFormat("retreat IK jumps %.3f at %.3f m", best, s);
       return out;
     }
   }
@@ -195,9 +208,10 @@ absl::StatusOr<StraightLine> StraightTcpRetreat(const Vkc& hand, const VkcDofVec
   return out;
 }
 
-absl::StatusOr<FreeHandMove> PlanFreeHandMove(const PlanningContext& ctx, const Eigen::VectorXd& from,
-                                              const Eigen::VectorXd& to, int num_waypoints, const PlanOptions& o,
-                                              const StopCondition& stop) {
+absl::StatusOr<FreeHandMove> PlanFreeHandMove(const PlanningContext& ctx,
+                                              const Eigen::VectorXd& from,
+                                              const Eigen::VectorXd& to, int num_waypoints,
+                                              const PlanOptions& o, const StopCondition& stop) {
   if (ctx.vkc == nullptr) return absl::InvalidArgumentError("PlanFreeHandMove: null VKC");
   trajopt::TrajoptOptions to_options;
   to_options.num_waypoints = num_waypoints;
@@ -209,8 +223,9 @@ absl::StatusOr<FreeHandMove> PlanFreeHandMove(const PlanningContext& ctx, const 
   to_options.terms = ctx.collision_terms;
   to_options.random_seed = o.random_seed;
   const trajopt::TrajoptProblem problem = trajopt::TrajoptProblem::ToConfiguration(from, to);
-  AUTOMOMA_ASSIGN_OR_RETURN(std::vector<trajopt::TrajoptResult> tr,
-                            trajopt::OptimizeTrajectories(*ctx.vkc, std::span(&problem, 1), to_options, stop));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      std::vector<trajopt::TrajoptResult> tr,
+      trajopt::OptimizeTrajectories(*ctx.vkc, std::span(&problem, 1), to_options, stop));
   FreeHandMove out;
   out.outcome = tr[0].outcome;
   out.cost = tr[0].evaluation.cost;
@@ -223,25 +238,31 @@ absl::StatusOr<FreeHandMove> PlanFreeHandMove(const PlanningContext& ctx, const 
   return out;
 }
 
-validate::ValidationReport ValidateFreeHandSamples(const FreeHandContext& c, const Eigen::MatrixXd& samples,
-                                                   double sample_dt, PieceRule rule,
+validate::ValidationReport ValidateFreeHandSamples(const FreeHandContext& c,
+                                                   const Eigen::MatrixXd& samples, double sample_dt,
+                                                   PieceRule rule,
                                                    const validate::ValidationOptions& validation) {
-  if (rule == PieceRule::kStrict) return validate::ValidateTrajectory(*c.context->validation, samples, sample_dt, validation);
-  validate::ValidationReport a = validate::ValidateTrajectory(*c.gripper_free, samples, sample_dt, validation);
+  if (rule == PieceRule::kStrict)
+    return validate::ValidateTrajectory(*c.context->validation, samples, sample_dt, validation);
+  validate::ValidationReport a =
+      validate::ValidateTrajectory(*c.gripper_free, samples, sample_dt, validation);
   if (!a.valid) return a;
-  validate::ValidationReport b = validate::ValidateTrajectory(*c.without_object, samples, sample_dt, validation);
+  validate::ValidationReport b =
+      validate::ValidateTrajectory(*c.without_object, samples, sample_dt, validation);
   return b.valid ? a : b;
 }
 
-absl::StatusOr<FreeHandPiece> ScaleAndValidatePiece(const FreeHandContext& c, const Eigen::MatrixXd& waypoints,
-                                                    double dt, double sample_dt, PieceRule rule,
+absl::StatusOr<FreeHandPiece> ScaleAndValidatePiece(const FreeHandContext& c,
+                                                    const Eigen::MatrixXd& waypoints, double dt,
+                                                    double sample_dt, PieceRule rule,
                                                     const validate::ValidationOptions& validation) {
   const PlanningContext& ctx = *c.context;
   trajopt::TimeScalingOptions ts;
   ts.sample_dt = sample_dt;
-  AUTOMOMA_ASSIGN_OR_RETURN(trajopt::TimedTrajectory t,
-                            trajopt::TimeScaleAndResample(waypoints, dt, ctx.dof.velocity_limits,
-                                                          ctx.dof.acceleration_limits, ctx.dof.jerk_limits, ts));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      trajopt::TimedTrajectory t,
+      trajopt::TimeScaleAndResample(waypoints, dt, ctx.dof.velocity_limits,
+                                    ctx.dof.acceleration_limits, ctx.dof.jerk_limits, ts));
   FreeHandPiece p;
   p.samples = std::move(t.samples);
   for (int i = 0; i < p.samples.rows(); ++i) {
@@ -249,9 +270,10 @@ absl::StatusOr<FreeHandPiece> ScaleAndValidatePiece(const FreeHandContext& c, co
     p.samples.row(i) = p.samples.row(i).cwiseMax(lo).cwiseMin(hi);
   }
   p.report = ValidateFreeHandSamples(c, p.samples, sample_dt, rule, validation);
-  p.touch_free = rule == PieceRule::kStrict
-                     ? p.report.valid
-                     : validate::ValidateTrajectory(*ctx.validation, p.samples, sample_dt, validation).valid;
+  p.touch_free =
+      rule == PieceRule::kStrict
+          ? p.report.valid
+          : validate::ValidateTrajectory(*ctx.validation, p.samples, sample_dt, validation).valid;
   return p;
 }
 
@@ -266,21 +288,26 @@ void UnwrapContinuousDofs(const Model& model, Eigen::MatrixXd& X) {
 }
 
 absl::StatusOr<ApproachResult> PlanApproach(const FreeHandContext& c, const Eigen::VectorXd& start,
-                                            const Eigen::VectorXd& grasp, const PlanOptions& options,
-                                            const ApproachOptions& ao, const StopCondition& caller_stop) {
+                                            const Eigen::VectorXd& grasp,
+                                            const PlanOptions& options, const ApproachOptions& ao,
+                                            const StopCondition& caller_stop) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (c.context == nullptr || c.context->vkc == nullptr || c.gripper_free == nullptr || c.without_object == nullptr) {
+  if (c.context == nullptr || c.context->vkc == nullptr || c.gripper_free == nullptr ||
+      c.without_object == nullptr) {
     return absl::InvalidArgumentError("PlanApproach: incomplete free-hand context");
   }
   const Vkc& hand = *c.context->vkc;
   const int n = hand.num_dofs();
   if (start.size() != n || grasp.size() != n) {
-    return absl::InvalidArgumentError(absl::StrFormat("PlanApproach: start/grasp size must be %d", n));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("PlanApproach: start/grasp size must be %d", n));
   }
   AUTOMOMA_RETURN_IF_ERROR(CheckLineOptions(ao.approach));
-  if (ao.move_waypoints < 3) return absl::InvalidArgumentError("PlanApproach: move_waypoints must be ≥ 3");
+  if (ao.move_waypoints < 3)
+    return absl::InvalidArgumentError("PlanApproach: move_waypoints must be ≥ 3");
   if (!(options.dt > 0.0)) return absl::InvalidArgumentError("PlanApproach: dt must be > 0");
-  const double sample_dt = options.interpolation_dt > 0.0 ? options.interpolation_dt : trajopt::TimeScalingOptions{}.sample_dt;
+  const double sample_dt = options.interpolation_dt > 0.0 ? options.interpolation_dt
+                                                          : trajopt::TimeScalingOptions{}.sample_dt;
 
   ApproachResult res;
   auto finish = [&](PlanStatus s, std::string msg) {
@@ -296,14 +323,15 @@ absl::StatusOr<ApproachResult> PlanApproach(const FreeHandContext& c, const Eige
     const int i = OutsideLimits(hand.model, *x);
     if (i >= 0) {
       return finish(PlanStatus::kInvalidInput,
-                    absl::StrFormat("%s: %s = %g outside its limits", what, hand.model.dof_names[i], (*x)[i]));
+                    absl::StrFormat("%s: %s = %g outside its limits", what, hand.model.dof_names[i],
+                                    (*x)[i]));
     }
   }
   auto tv = std::chrono::steady_clock::now();
-  const validate::ValidationReport rs =
-      ValidateFreeHandSamples(c, Eigen::MatrixXd(start), sample_dt, PieceRule::kStrict, options.validation);
-  const validate::ValidationReport rg =
-      ValidateFreeHandSamples(c, Eigen::MatrixXd(grasp), sample_dt, PieceRule::kGripperMayTouch, options.validation);
+  const validate::ValidationReport rs = ValidateFreeHandSamples(
+      c, Eigen::MatrixXd(start), sample_dt, PieceRule::kStrict, options.validation);
+  const validate::ValidationReport rg = ValidateFreeHandSamples(
+      c, Eigen::MatrixXd(grasp), sample_dt, PieceRule::kGripperMayTouch, options.validation);
   res.validate_s += Seconds(tv);
   if (!rs.valid) {
     res.move_validation = rs;
@@ -317,14 +345,15 @@ absl::StatusOr<ApproachResult> PlanApproach(const FreeHandContext& c, const Eige
   auto tik = std::chrono::steady_clock::now();
   StraightLineOptions line_options = ao.approach;
   line_options.tcp_approach = TcpApproachAxis(*c.context->robot);
-  AUTOMOMA_ASSIGN_OR_RETURN(StraightLine line,
-                            StraightTcpRetreat(hand, c.context->dof, grasp, line_options, options.random_seed));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      StraightLine line,
+      StraightTcpRetreat(hand, c.context->dof, grasp, line_options, options.random_seed));
   res.ik_s += Seconds(tik);
   if (!line.ok) return finish(PlanStatus::kIkFail, "pre-grasp line: " + line.message);
   res.pre_grasp = line.path.col(line.path.cols() - 1);
   tv = std::chrono::steady_clock::now();
-  const validate::ValidationReport rp =
-      ValidateFreeHandSamples(c, Eigen::MatrixXd(res.pre_grasp), sample_dt, PieceRule::kStrict, options.validation);
+  const validate::ValidationReport rp = ValidateFreeHandSamples(
+      c, Eigen::MatrixXd(res.pre_grasp), sample_dt, PieceRule::kStrict, options.validation);
   res.validate_s += Seconds(tv);
   if (!rp.valid) {
     res.move_validation = rp;
@@ -334,22 +363,25 @@ absl::StatusOr<ApproachResult> PlanApproach(const FreeHandContext& c, const Eige
   if (stop.Expired()) return finish(PlanStatus::kTimedOut, "deadline before the move");
 
   const auto tt = std::chrono::steady_clock::now();
-  AUTOMOMA_ASSIGN_OR_RETURN(FreeHandMove move,
-                            PlanFreeHandMove(*c.context, start, res.pre_grasp, ao.move_waypoints, o, stop));
+  AUTOMOMA_ASSIGN_OR_RETURN(FreeHandMove move, PlanFreeHandMove(*c.context, start, res.pre_grasp,
+                                                                ao.move_waypoints, o, stop));
   res.trajopt_s += Seconds(tt);
   if (!move.ok) {
-    const PlanStatus s = move.outcome == trajopt::TrajoptOutcome::kTimedOut   ? PlanStatus::kTimedOut
-                         : move.outcome == trajopt::TrajoptOutcome::kCancelled ? PlanStatus::kCancelled
-                                                                                : PlanStatus::kTrajoptFail;
+    const PlanStatus s = move.outcome == trajopt::TrajoptOutcome::kTimedOut ? PlanStatus::kTimedOut
+                         : move.outcome == trajopt::TrajoptOutcome::kCancelled
+                             ? PlanStatus::kCancelled
+                             : PlanStatus::kTrajoptFail;
     return finish(s, "move: " + move.message);
   }
 
   tv = std::chrono::steady_clock::now();
   const Eigen::MatrixXd approach = line.path.rowwise().reverse();
-  AUTOMOMA_ASSIGN_OR_RETURN(FreeHandPiece pm, ScaleAndValidatePiece(c, move.waypoints, o.dt, sample_dt,
-                                                                    PieceRule::kStrict, options.validation));
-  AUTOMOMA_ASSIGN_OR_RETURN(FreeHandPiece pa, ScaleAndValidatePiece(c, approach, o.dt, sample_dt,
-                                                                    PieceRule::kGripperMayTouch, options.validation));
+  AUTOMOMA_ASSIGN_OR_RETURN(FreeHandPiece pm,
+                            ScaleAndValidatePiece(c, move.waypoints, o.dt, sample_dt,
+                                                  PieceRule::kStrict, options.validation));
+  AUTOMOMA_ASSIGN_OR_RETURN(FreeHandPiece pa,
+                            ScaleAndValidatePiece(c, approach, o.dt, sample_dt,
+                                                  PieceRule::kGripperMayTouch, options.validation));
   res.validate_s += Seconds(tv);
   res.move_validation = pm.report;
   res.approach_validation = pa.report;
@@ -362,16 +394,17 @@ absl::StatusOr<ApproachResult> PlanApproach(const FreeHandContext& c, const Eige
   UnwrapContinuousDofs(hand.model, res.waypoints);
   res.dt = sample_dt;
   res.approach_begin = static_cast<int>(TM - 1);
-  if (!pm.report.valid) return finish(PlanStatus::kConstraintViolated, "move: " + pm.report.message);
-  if (!pa.report.valid) return finish(PlanStatus::kConstraintViolated, "approach: " + pa.report.message);
+  if (!pm.report.valid)
+    return finish(PlanStatus::kConstraintViolated, "move: " + pm.report.message);
+  if (!pa.report.valid)
+    return finish(PlanStatus::kConstraintViolated, "approach: " + pa.report.message);
   return finish(PlanStatus::kSuccess, "");
 }
 
-absl::StatusOr<RelocationResult> PlanRelocation(const PlanningContext& carry, int grasp_index,
-                                                const FreeHandContext& world, const Eigen::VectorXd& start,
-                                                const Eigen::Isometry3d& X_WF_goal, const PlanOptions& options,
-                                                const ApproachOptions& approach_options,
-                                                const StopCondition& stop) {
+absl::StatusOr<RelocationResult> PlanRelocation(
+    const PlanningContext& carry, int grasp_index, const FreeHandContext& world,
+    const Eigen::VectorXd& start, const Eigen::Isometry3d& X_WF_goal, const PlanOptions& options,
+    const ApproachOptions& approach_options, const StopCondition& stop) {
   const auto t0 = std::chrono::steady_clock::now();
   if (carry.vkc == nullptr || world.context == nullptr || world.context->vkc == nullptr) {
     return absl::InvalidArgumentError("PlanRelocation: null context");
@@ -379,10 +412,12 @@ absl::StatusOr<RelocationResult> PlanRelocation(const PlanningContext& carry, in
   const Vkc& v = *carry.vkc;
   const Vkc& hand = *world.context->vkc;
   if (v.constraint != ChainConstraint::kFree || v.num_object_dofs != 0) {
-    return absl::InvalidArgumentError("PlanRelocation: the carry VKC must be a rigid object under kFree");
+    return absl::InvalidArgumentError(
+        "PlanRelocation: the carry VKC must be a rigid object under kFree");
   }
   if (v.model.dof_names != hand.model.dof_names) {
-    return absl::InvalidArgumentError("PlanRelocation: the carry VKC's robot DoFs differ from the free hand's");
+    return absl::InvalidArgumentError(
+        "PlanRelocation: the carry VKC's robot DoFs differ from the free hand's");
   }
   if (grasp_index < 0) return absl::InvalidArgumentError("PlanRelocation: grasp_index must be ≥ 0");
 
@@ -395,11 +430,13 @@ absl::StatusOr<RelocationResult> PlanRelocation(const PlanningContext& carry, in
   };
   PlanItem item;
   item.goal_object_pose = X_WF_goal;
-  AUTOMOMA_ASSIGN_OR_RETURN(std::vector<PlanResult> carried, PlanTasks(carry, std::span(&item, 1), options, stop));
+  AUTOMOMA_ASSIGN_OR_RETURN(std::vector<PlanResult> carried,
+                            PlanTasks(carry, std::span(&item, 1), options, stop));
   res.carry = std::move(carried[0]);
   res.plan.timings = res.carry.timings;
   res.plan.validation = res.carry.validation;
-  if (res.carry.status != PlanStatus::kSuccess) return finish(res.carry.status, "carry: " + res.carry.message);
+  if (res.carry.status != PlanStatus::kSuccess)
+    return finish(res.carry.status, "carry: " + res.carry.message);
   if (!res.carry.timed || res.carry.timed->samples.cols() < 1) {
     return absl::InternalError("PlanRelocation: the carry has no validated samples");
   }

@@ -99,12 +99,12 @@ inline constexpr const char* kFreeHandDummyLink = "free_hand_dummy";
 
 /// The free-hand VKC of the header comment, the robot root at X_W_robot_root
 /// (the same as the task VKCs'). Errors: BuildVkc's.
-absl::StatusOr<std::shared_ptr<const Vkc>> BuildFreeHandVkc(const RobotDescription& robot,
-                                                             const Eigen::Isometry3d& X_W_robot_root);
+absl::StatusOr<std::shared_ptr<const Vkc>> BuildFreeHandVkc(
+    const RobotDescription& robot, const Eigen::Isometry3d& X_W_robot_root);
 
 /// The object standing still among the scene.
 struct FreeHandWorld {
-  std::shared_ptr<const ObjectDescription> object;  // required
+  std::shared_ptr<const ObjectDescription> object;         // required
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  // X_WO, the object's root frame in W
   /// Joint values, original convention, by joint name; missing = defaults.
   std::map<std::string, double> object_joint_values;
@@ -146,11 +146,12 @@ struct FreeHandContext {
 /// vkc/object, free_space_extent ≤ 0), and those of BuildPlanningContext,
 /// BuildCollisionWorld and MakeValidationContext.
 absl::StatusOr<FreeHandContext> BuildFreeHandContext(std::shared_ptr<const Vkc> free_hand,
-                                                     const RobotDescription& robot, const FreeHandWorld& world,
+                                                     const RobotDescription& robot,
+                                                     const FreeHandWorld& world,
                                                      const FreeHandContextOptions& options = {});
 
 struct StraightLineOptions {
-  double distance = 0.08;     // d (m) along the TCP's −approach axis (≥ 0)
+  double distance = 0.08;  // d (m) along the TCP's −approach axis (≥ 0)
   /// The approach axis in the TCP frame: z in the grasp convention, else
   /// TcpApproachAxis(robot) (a hand that approaches along x).
   Eigen::Vector3d tcp_approach = Eigen::Vector3d::UnitZ();
@@ -166,7 +167,7 @@ inline Eigen::Vector3d TcpApproachAxis(const RobotDescription& robot) {
 
 struct StraightLine {
   bool ok = false;
-  std::string message;  // why not ok
+  std::string message;   // why not ok
   Eigen::MatrixXd path;  // n_r × (K+1), column 0 = r_0; empty when not ok
 };
 
@@ -175,22 +176,24 @@ struct StraightLine {
 /// InvalidArgument (sizes, options) and SolveIk's; "no solution" and branch
 /// flips are ok = false.
 absl::StatusOr<StraightLine> StraightTcpRetreat(const Vkc& free_hand, const VkcDofVectors& dof,
-                                                const Eigen::VectorXd& r0, const StraightLineOptions& options,
-                                                uint64_t seed);
+                                                const Eigen::VectorXd& r0,
+                                                const StraightLineOptions& options, uint64_t seed);
 
 struct FreeHandMove {
   bool ok = false;
   trajopt::TrajoptOutcome outcome = trajopt::TrajoptOutcome::kTrajoptFail;
-  std::string message;  // "<outcome> <trajopt's message>" when not ok
+  std::string message;        // "<outcome> <trajopt's message>" when not ok
   Eigen::MatrixXd waypoints;  // n_r × num_waypoints at PlanOptions::dt (when ok)
   double cost = 0.0;
 };
 
 /// The free-hand move of the header comment (num_waypoints ≥ 3). Errors:
 /// OptimizeTrajectories'. `stop` is the caller's cancel/deadline.
-absl::StatusOr<FreeHandMove> PlanFreeHandMove(const PlanningContext& context, const Eigen::VectorXd& from,
+absl::StatusOr<FreeHandMove> PlanFreeHandMove(const PlanningContext& context,
+                                              const Eigen::VectorXd& from,
                                               const Eigen::VectorXd& to, int num_waypoints,
-                                              const PlanOptions& options, const StopCondition& stop = {});
+                                              const PlanOptions& options,
+                                              const StopCondition& stop = {});
 
 enum class PieceRule {
   kStrict,          // full world, every link
@@ -198,7 +201,7 @@ enum class PieceRule {
 };
 
 struct FreeHandPiece {
-  Eigen::MatrixXd samples;  // n_r × K at sample_dt
+  Eigen::MatrixXd samples;            // n_r × K at sample_dt
   validate::ValidationReport report;  // under the piece's rule (the first failing check)
   /// The samples also pass the strict rule (the gripper touched nothing).
   bool touch_free = false;
@@ -206,14 +209,16 @@ struct FreeHandPiece {
 
 /// Time scaling, resampling, clamping and validation of a piece (header
 /// comment). Errors: TimeScaleAndResample's.
-absl::StatusOr<FreeHandPiece> ScaleAndValidatePiece(const FreeHandContext& context, const Eigen::MatrixXd& waypoints,
-                                                    double dt, double sample_dt, PieceRule rule,
+absl::StatusOr<FreeHandPiece> ScaleAndValidatePiece(const FreeHandContext& context,
+                                                    const Eigen::MatrixXd& waypoints, double dt,
+                                                    double sample_dt, PieceRule rule,
                                                     const validate::ValidationOptions& validation);
 
 /// Validates already timed samples under `rule` (what ScaleAndValidatePiece
 /// does after scaling): touch rule = (a) then (b) of the header comment.
-validate::ValidationReport ValidateFreeHandSamples(const FreeHandContext& context, const Eigen::MatrixXd& samples,
-                                                   double sample_dt, PieceRule rule,
+validate::ValidationReport ValidateFreeHandSamples(const FreeHandContext& context,
+                                                   const Eigen::MatrixXd& samples, double sample_dt,
+                                                   PieceRule rule,
                                                    const validate::ValidationOptions& validation);
 
 /// Continuous DoFs (the base yaw) made continuous from column to column:
@@ -234,10 +239,10 @@ struct ApproachResult {
   /// Column of r_p: the move is [0, approach_begin], the approach
   /// [approach_begin, T).
   int approach_begin = -1;
-  Eigen::VectorXd pre_grasp;                   // r_p (when found)
-  validate::ValidationReport move_validation;  // strict
+  Eigen::VectorXd pre_grasp;                       // r_p (when found)
+  validate::ValidationReport move_validation;      // strict
   validate::ValidationReport approach_validation;  // touch rule
-  bool approach_touch_free = false;  // the approach passes the strict rule too
+  bool approach_touch_free = false;                // the approach passes the strict rule too
   double ik_s = 0.0, trajopt_s = 0.0, validate_s = 0.0, total_s = 0.0;
 };
 
@@ -247,8 +252,10 @@ struct ApproachResult {
 /// random_seed, time_budget_s (tightening `stop`) and validation. Errors:
 /// InvalidArgument (null context, sizes, bad options); outcomes are in the
 /// status.
-absl::StatusOr<ApproachResult> PlanApproach(const FreeHandContext& context, const Eigen::VectorXd& start,
-                                            const Eigen::VectorXd& grasp, const PlanOptions& options,
+absl::StatusOr<ApproachResult> PlanApproach(const FreeHandContext& context,
+                                            const Eigen::VectorXd& start,
+                                            const Eigen::VectorXd& grasp,
+                                            const PlanOptions& options,
                                             const ApproachOptions& approach_options = {},
                                             const StopCondition& stop = {});
 
@@ -281,7 +288,7 @@ struct RelocationResult {
   /// summed (the approach's IK/trajopt/validate added to the carry's).
   PlanResult plan;
   ApproachResult approach;
-  PlanResult carry;    // as PlanTasks returned it
+  PlanResult carry;      // as PlanTasks returned it
   int carry_begin = -1;  // column of r_g in plan.waypoints
 };
 
@@ -292,10 +299,9 @@ struct RelocationResult {
 /// pose of the object's root frame F. Errors: InvalidArgument (a carry VKC
 /// that is not kFree rigid, robot DoFs that differ from the free hand's,
 /// sizes, options) and those of PlanTasks / PlanApproach.
-absl::StatusOr<RelocationResult> PlanRelocation(const PlanningContext& carry, int grasp_index,
-                                                const FreeHandContext& world, const Eigen::VectorXd& start,
-                                                const Eigen::Isometry3d& X_WF_goal, const PlanOptions& options,
-                                                const ApproachOptions& approach_options = {},
-                                                const StopCondition& stop = {});
+absl::StatusOr<RelocationResult> PlanRelocation(
+    const PlanningContext& carry, int grasp_index, const FreeHandContext& world,
+    const Eigen::VectorXd& start, const Eigen::Isometry3d& X_WF_goal, const PlanOptions& options,
+    const ApproachOptions& approach_options = {}, const StopCondition& stop = {});
 
 }  // namespace automoma::tasks

@@ -26,10 +26,9 @@ std::pair<Eigen::MatrixXd, double> ValidatedSamples(const PlanResult& r) {
 }
 
 // The free-hand world at φ_mid (free_hand_motion.h).
-absl::StatusOr<FreeHandContext> BuildTransitionWorld(std::shared_ptr<const Vkc> free_hand, const RobotDescription& robot,
-                                                     const GraspSwitchWorld& w,
-                                                     const std::map<std::string, double>& object_values,
-                                                     const GraspSwitchOptions& so) {
+absl::StatusOr<FreeHandContext> BuildTransitionWorld(
+    std::shared_ptr<const Vkc> free_hand, const RobotDescription& robot, const GraspSwitchWorld& w,
+    const std::map<std::string, double>& object_values, const GraspSwitchOptions& so) {
   FreeHandWorld fw;
   fw.object = w.object;
   fw.X_WO = w.X_WO;
@@ -48,8 +47,9 @@ struct Transition {
 };
 
 absl::StatusOr<Transition> PlanTransition(const FreeHandContext& tw, const Eigen::VectorXd& r_a,
-                                          const Eigen::VectorXd& r_b, double sample_dt, const PlanOptions& o,
-                                          const GraspSwitchOptions& so, const StopCondition& stop) {
+                                          const Eigen::VectorXd& r_b, double sample_dt,
+                                          const PlanOptions& o, const GraspSwitchOptions& so,
+                                          const StopCondition& stop) {
   const PlanningContext& ctx = *tw.context;
   const Vkc& hand = *ctx.vkc;
   Transition out;
@@ -58,19 +58,22 @@ absl::StatusOr<Transition> PlanTransition(const FreeHandContext& tw, const Eigen
   lo.steps = so.retreat_steps;
   lo.tcp_approach = TcpApproachAxis(*ctx.robot);
   lo.max_ik_step = so.max_ik_step;
-  AUTOMOMA_ASSIGN_OR_RETURN(StraightLine ret_a, StraightTcpRetreat(hand, ctx.dof, r_a, lo, o.random_seed));
+  AUTOMOMA_ASSIGN_OR_RETURN(StraightLine ret_a,
+                            StraightTcpRetreat(hand, ctx.dof, r_a, lo, o.random_seed));
   if (!ret_a.ok) {
     out.message = "grasp A: " + ret_a.message;
     return out;
   }
-  AUTOMOMA_ASSIGN_OR_RETURN(StraightLine ret_b, StraightTcpRetreat(hand, ctx.dof, r_b, lo, o.random_seed + 1));
+  AUTOMOMA_ASSIGN_OR_RETURN(StraightLine ret_b,
+                            StraightTcpRetreat(hand, ctx.dof, r_b, lo, o.random_seed + 1));
   if (!ret_b.ok) {
     out.message = "grasp B: " + ret_b.message;
     return out;
   }
-  AUTOMOMA_ASSIGN_OR_RETURN(FreeHandMove move,
-                            PlanFreeHandMove(ctx, ret_a.path.col(ret_a.path.cols() - 1),
-                                             ret_b.path.col(ret_b.path.cols() - 1), so.transition_waypoints, o, stop));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      FreeHandMove move,
+      PlanFreeHandMove(ctx, ret_a.path.col(ret_a.path.cols() - 1),
+                       ret_b.path.col(ret_b.path.cols() - 1), so.transition_waypoints, o, stop));
   if (!move.ok) {
     out.message = "transition trajopt: " + move.message;
     return out;
@@ -79,12 +82,15 @@ absl::StatusOr<Transition> PlanTransition(const FreeHandContext& tw, const Eigen
   // yaw (nearest the start): keep its columns as they are, they end where
   // ret_b ends up to 2π on continuous DoFs, which the validator's Δ wraps.
   const Eigen::MatrixXd approach = ret_b.path.rowwise().reverse();
-  AUTOMOMA_ASSIGN_OR_RETURN(FreeHandPiece p1, ScaleAndValidatePiece(tw, ret_a.path, o.dt, sample_dt,
-                                                                    PieceRule::kGripperMayTouch, o.validation));
-  AUTOMOMA_ASSIGN_OR_RETURN(FreeHandPiece p2, ScaleAndValidatePiece(tw, move.waypoints, o.dt, sample_dt,
-                                                                    PieceRule::kStrict, o.validation));
-  AUTOMOMA_ASSIGN_OR_RETURN(FreeHandPiece p3, ScaleAndValidatePiece(tw, approach, o.dt, sample_dt,
-                                                                    PieceRule::kGripperMayTouch, o.validation));
+  AUTOMOMA_ASSIGN_OR_RETURN(FreeHandPiece p1,
+                            ScaleAndValidatePiece(tw, ret_a.path, o.dt, sample_dt,
+                                                  PieceRule::kGripperMayTouch, o.validation));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      FreeHandPiece p2,
+      ScaleAndValidatePiece(tw, move.waypoints, o.dt, sample_dt, PieceRule::kStrict, o.validation));
+  AUTOMOMA_ASSIGN_OR_RETURN(FreeHandPiece p3,
+                            ScaleAndValidatePiece(tw, approach, o.dt, sample_dt,
+                                                  PieceRule::kGripperMayTouch, o.validation));
   const char* names[] = {"retreat", "move", "approach"};
   const FreeHandPiece* pieces[] = {&p1, &p2, &p3};
   out.ok = true;
@@ -103,9 +109,11 @@ absl::StatusOr<Transition> PlanTransition(const FreeHandContext& tw, const Eigen
   Eigen::Index c = 0;
   out.robot_samples.middleCols(c, p1.samples.cols()) = p1.samples;
   c += p1.samples.cols();
-  out.robot_samples.middleCols(c, p2.samples.cols() - 1) = p2.samples.rightCols(p2.samples.cols() - 1);
+  out.robot_samples.middleCols(c, p2.samples.cols() - 1) =
+      p2.samples.rightCols(p2.samples.cols() - 1);
   c += p2.samples.cols() - 1;
-  out.robot_samples.middleCols(c, p3.samples.cols() - 1) = p3.samples.rightCols(p3.samples.cols() - 1);
+  out.robot_samples.middleCols(c, p3.samples.cols() - 1) =
+      p3.samples.rightCols(p3.samples.cols() - 1);
   return out;
 }
 
@@ -117,13 +125,17 @@ absl::Status CheckContexts(std::span<const PlanningContext* const> ctxs) {
     }
   }
   const Vkc& v0 = *ctxs[0]->vkc;
-  if (v0.num_object_dofs < 1) return absl::InvalidArgumentError("PlanWithGraspSwitch: the VKC has no object DoFs");
+  if (v0.num_object_dofs < 1)
+    return absl::InvalidArgumentError("PlanWithGraspSwitch: the VKC has no object DoFs");
   for (const PlanningContext* c : ctxs) {
     const Vkc& v = *c->vkc;
-    bool same = v.model.dof_names == v0.model.dof_names && v.num_object_dofs == v0.num_object_dofs &&
-                v.num_base_dofs == v0.num_base_dofs && v.dofs.size() == v0.dofs.size();
+    bool same = v.model.dof_names == v0.model.dof_names &&
+                v.num_object_dofs == v0.num_object_dofs && v.num_base_dofs == v0.num_base_dofs &&
+                v.dofs.size() == v0.dofs.size();
     for (size_t i = 0; same && i < v.dofs.size(); ++i) same = v.dofs[i].sign == v0.dofs[i].sign;
-    if (!same) return absl::InvalidArgumentError("PlanWithGraspSwitch: contexts differ in their state layout");
+    if (!same)
+      return absl::InvalidArgumentError(
+          "PlanWithGraspSwitch: contexts differ in their state layout");
   }
   return absl::OkStatus();
 }
@@ -138,9 +150,16 @@ namespace {
 // grasps (a, b ≠ a) whose segments both succeeded, until one splices.
 class GraspSwitchPlanner {
  public:
-  GraspSwitchPlanner(std::span<const PlanningContext* const> ctxs, const PlanItem& item, const GraspSwitchWorld& world,
-                     const PlanOptions& options, const GraspSwitchOptions& so, const StopCondition& stop)
-      : ctxs_(ctxs), item_(item), world_(world), options_(options), so_(so), stop_(stop), v0_(*ctxs[0]->vkc) {}
+  GraspSwitchPlanner(std::span<const PlanningContext* const> ctxs, const PlanItem& item,
+                     const GraspSwitchWorld& world, const PlanOptions& options,
+                     const GraspSwitchOptions& so, const StopCondition& stop)
+      : ctxs_(ctxs),
+        item_(item),
+        world_(world),
+        options_(options),
+        so_(so),
+        stop_(stop),
+        v0_(*ctxs[0]->vkc) {}
 
   absl::StatusOr<GraspSwitchResult> Run() {
     AUTOMOMA_ASSIGN_OR_RETURN(const bool done, TrySingleGrasps());
@@ -158,18 +177,22 @@ class GraspSwitchPlanner {
   // The item's object values at the start and the goal (VKC convention).
   absl::Status CheckInputs() {
     const int m = v0_.num_object_dofs, n = v0_.num_dofs();
-    if (world_.object == nullptr) return absl::InvalidArgumentError("PlanWithGraspSwitch: world.object is null");
+    if (world_.object == nullptr)
+      return absl::InvalidArgumentError("PlanWithGraspSwitch: world.object is null");
     if (so_.retreat_steps < 1 || !(so_.retreat_distance >= 0.0) || so_.transition_waypoints < 3 ||
         !(so_.max_ik_step > 0.0)) {
       return absl::InvalidArgumentError("PlanWithGraspSwitch: bad GraspSwitchOptions");
     }
     for (const double f : so_.split_fractions) {
       if (!(f > 0.0 && f < 1.0)) {
-        return absl::InvalidArgumentError("PlanWithGraspSwitch: split fractions must lie in (0, 1)");
+        return absl::InvalidArgumentError(
+            "PlanWithGraspSwitch: split fractions must lie in (0, 1)");
       }
     }
-    if ((item_.start_state && item_.start_state->size() != n) || (item_.goal_state && item_.goal_state->size() != n)) {
-      return absl::InvalidArgumentError(absl::StrFormat("PlanWithGraspSwitch: start/goal state size must be %d", n));
+    if ((item_.start_state && item_.start_state->size() != n) ||
+        (item_.goal_state && item_.goal_state->size() != n)) {
+      return absl::InvalidArgumentError(
+          absl::StrFormat("PlanWithGraspSwitch: start/goal state size must be %d", n));
     }
     if (item_.start_state) {
       phi0_ = item_.start_state->tail(m);
@@ -182,7 +205,8 @@ class GraspSwitchPlanner {
       phiT_ = *item_.goal_object;
     }
     if (phi0_.size() != m || phiT_.size() != m) {
-      return absl::InvalidArgumentError("PlanWithGraspSwitch: the item needs a start and a goal of the object joints");
+      return absl::InvalidArgumentError(
+          "PlanWithGraspSwitch: the item needs a start and a goal of the object joints");
     }
     return absl::OkStatus();
   }
@@ -196,7 +220,8 @@ class GraspSwitchPlanner {
   }
 
   absl::StatusOr<PlanResult> PlanOne(const PlanningContext& c, const PlanItem& it) {
-    AUTOMOMA_ASSIGN_OR_RETURN(std::vector<PlanResult> r, PlanTasks(c, std::span(&it, 1), options_, stop_));
+    AUTOMOMA_ASSIGN_OR_RETURN(std::vector<PlanResult> r,
+                              PlanTasks(c, std::span(&it, 1), options_, stop_));
     res_.plan.timings.ik_s += r[0].timings.ik_s;
     res_.plan.timings.trajopt_s += r[0].timings.trajopt_s;
     res_.plan.timings.validate_s += r[0].timings.validate_s;
@@ -270,7 +295,8 @@ class GraspSwitchPlanner {
     return TryTransitions(f, mid, seg_a, seg_b);
   }
 
-  absl::StatusOr<bool> TryTransitions(double f, const Eigen::VectorXd& mid, const std::vector<PlanResult>& seg_a,
+  absl::StatusOr<bool> TryTransitions(double f, const Eigen::VectorXd& mid,
+                                      const std::vector<PlanResult>& seg_a,
                                       const std::vector<PlanResult>& seg_b) {
     const int nr = v0_.num_dofs() - v0_.num_object_dofs;
     using ObjectValues = std::map<std::string, double>;
@@ -283,8 +309,9 @@ class GraspSwitchPlanner {
         if (res_.transitions_tried >= so_.max_transitions || stop_.Cancelled()) break;
         if (!tw) {
           const auto tbuild = std::chrono::steady_clock::now();
-          AUTOMOMA_ASSIGN_OR_RETURN(FreeHandContext built,
-                                    BuildTransitionWorld(hand_, *ctxs_[0]->robot, world_, mid_values, so_));
+          AUTOMOMA_ASSIGN_OR_RETURN(
+              FreeHandContext built,
+              BuildTransitionWorld(hand_, *ctxs_[0]->robot, world_, mid_values, so_));
           tw = std::move(built);
           res_.transition_world_s += Seconds(tbuild);
         }
@@ -295,11 +322,13 @@ class GraspSwitchPlanner {
           return absl::InternalError("PlanWithGraspSwitch: segments sampled at different spacings");
         }
         const auto tstart = std::chrono::steady_clock::now();
-        AUTOMOMA_ASSIGN_OR_RETURN(Transition tr, PlanTransition(*tw, XA.col(XA.cols() - 1).head(nr),
-                                                                XB.col(0).head(nr), dtA, options_, so_, stop_));
+        AUTOMOMA_ASSIGN_OR_RETURN(
+            Transition tr, PlanTransition(*tw, XA.col(XA.cols() - 1).head(nr), XB.col(0).head(nr),
+                                          dtA, options_, so_, stop_));
         res_.transition_s += Seconds(tstart);
         if (!tr.ok) {
-          last_status_ = tr.robot_samples.cols() > 0 ? PlanStatus::kConstraintViolated : PlanStatus::kTrajoptFail;
+          last_status_ = tr.robot_samples.cols() > 0 ? PlanStatus::kConstraintViolated
+                                                     : PlanStatus::kTrajoptFail;
           last_message_ = absl::StrFormat("f = %.2f, grasps %d → %d: %s", f, a, b, tr.message);
           res_.transition_validation = tr.report;
           res_.attempts.push_back(last_message_);
@@ -315,7 +344,8 @@ class GraspSwitchPlanner {
 
   // A, the transition (q_O held at φ_mid), B; shared ends once.
   void Splice(const Eigen::MatrixXd& XA, const Eigen::MatrixXd& XB, double dt, const Transition& tr,
-              const Eigen::VectorXd& mid, int a, int b, const PlanResult& seg_a, const PlanResult& seg_b) {
+              const Eigen::VectorXd& mid, int a, int b, const PlanResult& seg_a,
+              const PlanResult& seg_b) {
     const int n = v0_.num_dofs(), m = v0_.num_object_dofs, nr = n - m;
     const Eigen::Index TA = XA.cols(), TT = tr.robot_samples.cols(), TB = XB.cols();
     Eigen::MatrixXd X(n, TA + TT - 2 + TB);
@@ -341,7 +371,8 @@ class GraspSwitchPlanner {
     res_.transition_begin = static_cast<int>(TA - 1);
     res_.switch_index = static_cast<int>(TA - 1 + TT - 1);
     res_.plan.grasp_schedule.assign(res_.plan.waypoints.cols(), b);
-    std::fill(res_.plan.grasp_schedule.begin(), res_.plan.grasp_schedule.begin() + res_.switch_index, a);
+    std::fill(res_.plan.grasp_schedule.begin(),
+              res_.plan.grasp_schedule.begin() + res_.switch_index, a);
     res_.segment_a = seg_a;
     res_.segment_b = seg_b;
     res_.transition_validation = tr.report;
@@ -365,9 +396,12 @@ class GraspSwitchPlanner {
 
 }  // namespace
 
-absl::StatusOr<GraspSwitchResult> PlanWithGraspSwitch(std::span<const PlanningContext* const> ctxs, const PlanItem& item,
-                                                      const GraspSwitchWorld& world, const PlanOptions& options,
-                                                      const GraspSwitchOptions& so, const StopCondition& stop) {
+absl::StatusOr<GraspSwitchResult> PlanWithGraspSwitch(std::span<const PlanningContext* const> ctxs,
+                                                      const PlanItem& item,
+                                                      const GraspSwitchWorld& world,
+                                                      const PlanOptions& options,
+                                                      const GraspSwitchOptions& so,
+                                                      const StopCondition& stop) {
   AUTOMOMA_RETURN_IF_ERROR(CheckContexts(ctxs));
   GraspSwitchPlanner planner(ctxs, item, world, options, so, stop);
   AUTOMOMA_RETURN_IF_ERROR(planner.CheckInputs());

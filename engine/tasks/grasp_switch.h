@@ -121,7 +121,7 @@ struct GraspSwitchResult {
   /// transition = [transition_begin, switch_index], B = [switch_index, T).
   int transition_begin = -1;
   int switch_index = -1;
-  PlanResult segment_a, segment_b;  // as PlanTasks returned them
+  PlanResult segment_a, segment_b;                   // as PlanTasks returned them
   validate::ValidationReport transition_validation;  // the worst (first failing) of its pieces
   /// The free-hand context of the chosen transition (its world holds the
   /// object at φ_mid); states are the robot part x.head(n − m).
@@ -143,10 +143,9 @@ struct GraspSwitchResult {
 /// errors: InvalidArgument for an empty/null/mismatched context list, an
 /// item without start/goal, a bad option; and those of building the
 /// free-hand context.
-absl::StatusOr<GraspSwitchResult> PlanWithGraspSwitch(std::span<const PlanningContext* const> per_grasp_contexts,
-                                                      const PlanItem& item, const GraspSwitchWorld& world,
-                                                      const PlanOptions& options,
-                                                      const GraspSwitchOptions& switch_options = {},
-                                                      const StopCondition& stop = {});
+absl::StatusOr<GraspSwitchResult> PlanWithGraspSwitch(
+    std::span<const PlanningContext* const> per_grasp_contexts, const PlanItem& item,
+    const GraspSwitchWorld& world, const PlanOptions& options,
+    const GraspSwitchOptions& switch_options = {}, const StopCondition& stop = {});
 
 }  // namespace automoma::tasks

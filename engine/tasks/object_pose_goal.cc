@@ -21,14 +21,17 @@ Eigen::Isometry3d PlanarPose(double x, double y, double yaw) {
 
 }  // namespace
 
-absl::Status CheckObjectPoseGoal(const Vkc& vkc, const Eigen::Isometry3d& X_WF, std::string_view what) {
+absl::Status CheckObjectPoseGoal(const Vkc& vkc, const Eigen::Isometry3d& X_WF,
+                                 std::string_view what) {
   if (vkc.constraint == ChainConstraint::kFixed) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "%s needs a VKC whose object moves (chain constraint planar or free); this VKC's object is fixed to the "
-        "world (constraint fixed): give goal_object (joint values) instead",
-        what));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("%s needs a VKC whose object moves (chain constraint planar or free); this "
+                        "VKC's object is fixed to the "
+                        "world (constraint fixed): give goal_object (joint values) instead",
+                        what));
   }
-  if (!X_WF.matrix().allFinite()) return absl::InvalidArgumentError(absl::StrFormat("%s is not finite", what));
+  if (!X_WF.matrix().allFinite())
+    return absl::InvalidArgumentError(absl::StrFormat("%s is not finite", what));
   const Eigen::Matrix3d R = X_WF.linear();
   if (!(R.transpose() * R).isApprox(Eigen::Matrix3d::Identity(), 1e-6) || R.determinant() < 0.0) {
     return absl::InvalidArgumentError(absl::StrFormat("%s: the rotation is not orthonormal", what));
@@ -40,7 +43,8 @@ absl::Status CheckObjectPoseGoal(const Vkc& vkc, const Eigen::Isometry3d& X_WF, 
     const double tilt = std::acos(std::clamp(v.dot(c), -1.0, 1.0));
     if (dz > kPlanarGoalPositionTolerance || tilt > kPlanarGoalRotationTolerance) {
       return absl::InvalidArgumentError(absl::StrFormat(
-          "%s leaves the planar constraint's plane: height off by %.4g m, tilt %.4g rad (tolerances %g m, %g rad); "
+          "%s leaves the planar constraint's plane: height off by %.4g m, tilt %.4g rad "
+          "(tolerances %g m, %g rad); "
           "only x, y and yaw may change",
           what, dz, tilt, kPlanarGoalPositionTolerance, kPlanarGoalRotationTolerance));
     }
@@ -73,7 +77,8 @@ Eigen::Isometry3d ObjectPoseAt(const Vkc& vkc, const Eigen::VectorXd& x) {
   return FixedLinkPose(vkc, data);
 }
 
-Eigen::VectorXd MoveBaseWithObject(const Vkc& vkc, const Eigen::VectorXd& x, const Eigen::Isometry3d& X_WF_from,
+Eigen::VectorXd MoveBaseWithObject(const Vkc& vkc, const Eigen::VectorXd& x,
+                                   const Eigen::Isometry3d& X_WF_from,
                                    const Eigen::Isometry3d& X_WF_to) {
   if (vkc.num_base_dofs != 3) return x;
   const Eigen::Isometry3d delta = X_WF_to * X_WF_from.inverse();
@@ -88,7 +93,8 @@ Eigen::VectorXd MoveBaseWithObject(const Vkc& vkc, const Eigen::VectorXd& x, con
   return out;
 }
 
-PoseError ObjectPoseError(const Vkc& vkc, const Eigen::VectorXd& x, const Eigen::Isometry3d& X_WF_goal) {
+PoseError ObjectPoseError(const Vkc& vkc, const Eigen::VectorXd& x,
+                          const Eigen::Isometry3d& X_WF_goal) {
   const Eigen::Isometry3d X_WF = ObjectPoseAt(vkc, x);
   PoseError e;
   e.position = (X_WF.translation() - X_WF_goal.translation()).norm();
@@ -96,13 +102,14 @@ PoseError ObjectPoseError(const Vkc& vkc, const Eigen::VectorXd& x, const Eigen:
   return e;
 }
 
-Eigen::Isometry3d InterpolatePose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double s) {
+Eigen::Isometry3d InterpolatePose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b,
+                                  double s) {
   const Eigen::Vector3d phi = so3::Log(a.linear().transpose() * b.linear());
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
   const double angle = phi.norm();
-  const Eigen::Matrix3d step =
-      angle < 1e-12 ? Eigen::Matrix3d::Identity()
-                    : Eigen::AngleAxisd(s * angle, phi / angle).toRotationMatrix();
+  const Eigen::Matrix3d step = angle < 1e-12
+                                   ? Eigen::Matrix3d::Identity()
+                                   : Eigen::AngleAxisd(s * angle, phi / angle).toRotationMatrix();
   out.linear() = a.linear() * step;
   out.translation() = (1.0 - s) * a.translation() + s * b.translation();
   return out;

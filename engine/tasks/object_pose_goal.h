@@ -57,7 +57,8 @@ inline constexpr double kPlanarGoalRotationTolerance = 1e-2;
 /// object cannot move), the pose is not finite or its rotation not
 /// orthonormal (1e-6), or, for kPlanar, the pose leaves the VKC's plane
 /// (see the header comment).
-absl::Status CheckObjectPoseGoal(const Vkc& vkc, const Eigen::Isometry3d& X_WF, std::string_view what);
+absl::Status CheckObjectPoseGoal(const Vkc& vkc, const Eigen::Isometry3d& X_WF,
+                                 std::string_view what);
 
 /// For kPlanar: X_WF moved exactly into the VKC's plane (the height of
 /// vkc.X_WF_target, R = Rz(ψ) R_WF_target with ψ the yaw of R_WF R_WF_targetᵀ),
@@ -75,7 +76,8 @@ Eigen::Isometry3d ObjectPoseAt(const Vkc& vkc, const Eigen::VectorXd& x);
 /// x with its base DoFs moved so that the robot and the held object move by
 /// Δ = X_WF_to · X_WF_from⁻¹ (header comment). Needs num_base_dofs == 3
 /// (base_x, base_y, base_yaw); otherwise returns x unchanged.
-Eigen::VectorXd MoveBaseWithObject(const Vkc& vkc, const Eigen::VectorXd& x, const Eigen::Isometry3d& X_WF_from,
+Eigen::VectorXd MoveBaseWithObject(const Vkc& vkc, const Eigen::VectorXd& x,
+                                   const Eigen::Isometry3d& X_WF_from,
                                    const Eigen::Isometry3d& X_WF_to);
 
 struct PoseError {
@@ -83,7 +85,8 @@ struct PoseError {
   double rotation = 0.0;  // rad
 };
 /// Distance of X_WF(x) from the target X_WF*.
-PoseError ObjectPoseError(const Vkc& vkc, const Eigen::VectorXd& x, const Eigen::Isometry3d& X_WF_goal);
+PoseError ObjectPoseError(const Vkc& vkc, const Eigen::VectorXd& x,
+                          const Eigen::Isometry3d& X_WF_goal);
 
 /// Geodesic interpolation: p = (1−s) p_a + s p_b, R = R_a Exp(s Log(R_aᵀ R_b)).
 Eigen::Isometry3d InterpolatePose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double s);

@@ -24,15 +24,16 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-
-double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
 
 // The self-collision mask of the header comment (MovableJointsBetween:
 // collision_ik.h).
-collision::LinkPairMask PlanningSelfMask(const Vkc& vkc, const collision::SphereModel& spheres,
-                                         const collision::SphereConfig* config, int always_colliding_samples,
-                                         int ignore_joint_distance,
-                                         std::span<const std::pair<std::string, std::string>> robot_pairs) {
+collision::LinkPairMask PlanningSelfMask(
+    const Vkc& vkc, const collision::SphereModel& spheres, const collision::SphereConfig* config,
+    int always_colliding_samples, int ignore_joint_distance,
+    std::span<const std::pair<std::string, std::string>> robot_pairs) {
   const Model& model = vkc.model;
   const int L = model.num_links;
   std::vector<char> is_object(L, 0);
@@ -41,7 +42,9 @@ collision::LinkPairMask PlanningSelfMask(const Vkc& vkc, const collision::Sphere
   }
   std::vector<int> body(L);
   for (int l = 0; l < L; ++l) {
-    body[l] = (model.parent[l] >= 0 && model.joint_type[l] == JointType::kFixed) ? body[model.parent[l]] : l;
+    body[l] = (model.parent[l] >= 0 && model.joint_type[l] == JointType::kFixed)
+                  ? body[model.parent[l]]
+                  : l;
   }
   const collision::LinkPairMask adjacent = collision::AdjacentLinkMask(model);
   collision::LinkPairMask mask(L);
@@ -55,12 +58,14 @@ collision::LinkPairMask PlanningSelfMask(const Vkc& vkc, const collision::Sphere
         }
       } else {
         const int robot_link = is_object[a] ? b : a;
-        if (body[robot_link] == hand_body) mask.Ignore(a, b, collision::IgnoreReason::kUser);  // the grasp
+        if (body[robot_link] == hand_body)
+          mask.Ignore(a, b, collision::IgnoreReason::kUser);  // the grasp
       }
     }
   }
   if (config != nullptr) {
-    collision::IgnoreNamedPairs(model, config->self_collision_ignore, collision::IgnoreReason::kConfig, mask);
+    collision::IgnoreNamedPairs(model, config->self_collision_ignore,
+                                collision::IgnoreReason::kConfig, mask);
   }
   collision::IgnoreNamedPairs(model, robot_pairs, collision::IgnoreReason::kConfig, mask);
   if (always_colliding_samples > 0) {
@@ -78,7 +83,8 @@ enum class SphereRole : char { kBoth, kSelfOnly, kWorldOnly };
 // to the same Model), sorted by link as SphereModel requires; role[s]: base
 // spheres of those links kSelfOnly, the added ones kWorldOnly, the rest
 // kBoth.
-collision::SphereModel AddLinkSpheres(const collision::SphereModel& base, const collision::SphereModel& other,
+collision::SphereModel AddLinkSpheres(const collision::SphereModel& base,
+                                      const collision::SphereModel& other,
                                       const std::vector<char>& add, std::vector<SphereRole>& role) {
   collision::SphereModel out = base;
   out.link.clear();
@@ -89,7 +95,8 @@ collision::SphereModel AddLinkSpheres(const collision::SphereModel& base, const 
   auto copy = [&](const collision::SphereModel& src, int l, SphereRole r) {
     for (int s = src.link_begin[l]; s < src.link_begin[l + 1]; ++s) {
       out.link.push_back(l);
-      out.center_L.insert(out.center_L.end(), src.center_L.begin() + 3 * s, src.center_L.begin() + 3 * s + 3);
+      out.center_L.insert(out.center_L.end(), src.center_L.begin() + 3 * s,
+                          src.center_L.begin() + 3 * s + 3);
       out.radius.push_back(src.radius[s]);
       role.push_back(r);
     }
@@ -108,15 +115,24 @@ collision::SphereModel AddLinkSpheres(const collision::SphereModel& base, const 
 
 std::string_view PlanStatusName(PlanStatus status) {
   switch (status) {
-    case PlanStatus::kSuccess: return "success";
-    case PlanStatus::kIkFail: return "ik_fail";
-    case PlanStatus::kStartInCollision: return "start_in_collision";
-    case PlanStatus::kGoalInCollision: return "goal_in_collision";
-    case PlanStatus::kTrajoptFail: return "trajopt_fail";
-    case PlanStatus::kConstraintViolated: return "constraint_violated";
-    case PlanStatus::kTimedOut: return "timed_out";
-    case PlanStatus::kCancelled: return "cancelled";
-    case PlanStatus::kInvalidInput: return "invalid_input";
+    case PlanStatus::kSuccess:
+      return "success";
+    case PlanStatus::kIkFail:
+      return "ik_fail";
+    case PlanStatus::kStartInCollision:
+      return "start_in_collision";
+    case PlanStatus::kGoalInCollision:
+      return "goal_in_collision";
+    case PlanStatus::kTrajoptFail:
+      return "trajopt_fail";
+    case PlanStatus::kConstraintViolated:
+      return "constraint_violated";
+    case PlanStatus::kTimedOut:
+      return "timed_out";
+    case PlanStatus::kCancelled:
+      return "cancelled";
+    case PlanStatus::kInvalidInput:
+      return "invalid_input";
   }
   return "unknown";
 }
@@ -131,9 +147,10 @@ absl::StatusOr<std::optional<double>> FloorHeight(const SceneDescription& scene,
     });
     if (!floor) continue;
     if (e.type != SceneElement::Type::kBox) {
-      return absl::InvalidArgumentError(absl::StrFormat(
-          "FloorHeight: floor element '%s' of scene '%s' is not a box (only box floors are supported)", e.name,
-          scene.name));
+      return absl::InvalidArgumentError(
+          absl::StrFormat("FloorHeight: floor element '%s' of scene '%s' is not a box (only box "
+                          "floors are supported)",
+                          e.name, scene.name));
     }
     // Top of a box with one axis vertical: c_z + ½ size_i along that axis.
     const Eigen::Matrix3d& R = e.X_WE.linear();
@@ -142,16 +159,18 @@ absl::StatusOr<std::optional<double>> FloorHeight(const SceneDescription& scene,
       if (std::abs(R(2, i)) >= 1.0 - 1e-9) vertical = i;
     }
     if (vertical < 0) {
-      return absl::InvalidArgumentError(absl::StrFormat(
-          "FloorHeight: floor element '%s' of scene '%s' is tilted (no box axis is vertical): unsupported", e.name,
-          scene.name));
+      return absl::InvalidArgumentError(
+          absl::StrFormat("FloorHeight: floor element '%s' of scene '%s' is tilted (no box axis is "
+                          "vertical): unsupported",
+                          e.name, scene.name));
     }
     const double top = e.X_WE.translation().z() + 0.5 * e.geometry.box_size[vertical];
     if (z_f && std::abs(top - *z_f) > 1e-3) {
-      return absl::InvalidArgumentError(absl::StrFormat(
-          "FloorHeight: floor elements '%s' (top z = %.4f m) and '%s' (top z = %.4f m) of scene '%s' are at "
-          "different heights: unsupported (one floor plane)",
-          first, *z_f, e.name, top, scene.name));
+      return absl::InvalidArgumentError(
+          absl::StrFormat("FloorHeight: floor elements '%s' (top z = %.4f m) and '%s' (top z = "
+                          "%.4f m) of scene '%s' are at "
+                          "different heights: unsupported (one floor plane)",
+                          first, *z_f, e.name, top, scene.name));
     }
     if (!z_f) first = e.name;
     z_f = z_f ? std::max(*z_f, top) : top;
@@ -162,9 +181,11 @@ absl::StatusOr<std::optional<double>> FloorHeight(const SceneDescription& scene,
 namespace {
 
 absl::Status CheckContextOptions(const PlanningContextOptions& options) {
-  if (options.ik_collision_rows < 1) return absl::InvalidArgumentError("BuildPlanningContext: ik_collision_rows must be ≥ 1");
+  if (options.ik_collision_rows < 1)
+    return absl::InvalidArgumentError("BuildPlanningContext: ik_collision_rows must be ≥ 1");
   if (!(options.esdf_resolution > 0.0) || !(options.esdf_margin >= 0.0)) {
-    return absl::InvalidArgumentError("BuildPlanningContext: esdf_resolution must be > 0 and esdf_margin ≥ 0");
+    return absl::InvalidArgumentError(
+        "BuildPlanningContext: esdf_resolution must be > 0 and esdf_margin ≥ 0");
   }
   if (!(options.moving_object_activation > 0.0)) {
     return absl::InvalidArgumentError("BuildPlanningContext: moving_object_activation must be > 0");
@@ -172,7 +193,8 @@ absl::Status CheckContextOptions(const PlanningContextOptions& options) {
   if (!(options.collision.activation_distance > 0.0) || !(options.collision.weight > 0.0) ||
       options.collision.swept_samples < 1 || !(options.collision.tolerance >= 0.0)) {
     return absl::InvalidArgumentError(
-        "BuildPlanningContext: collision options need activation_distance > 0, weight > 0, swept_samples ≥ 1, "
+        "BuildPlanningContext: collision options need activation_distance > 0, weight > 0, "
+        "swept_samples ≥ 1, "
         "tolerance ≥ 0");
   }
   return absl::OkStatus();
@@ -181,16 +203,19 @@ absl::Status CheckContextOptions(const PlanningContextOptions& options) {
 // The sphere model (with the moving object refit, see PlanningContextOptions::
 // moving_object_spheres), each sphere's role, and the world sphere lists.
 absl::Status BuildContextSpheres(PlanningContext& ctx, const PlanningContextOptions& options,
-                                 const std::vector<char>& is_object, std::vector<SphereRole>& role) {
+                                 const std::vector<char>& is_object,
+                                 std::vector<SphereRole>& role) {
   const Vkc& vkc = *ctx.vkc;
-  AUTOMOMA_ASSIGN_OR_RETURN(collision::SphereModel spheres,
-                            collision::BuildSphereModel(vkc.model, &vkc.tree, options.sphere_config.get(),
-                                                        options.spheres));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      collision::SphereModel spheres,
+      collision::BuildSphereModel(vkc.model, &vkc.tree, options.sphere_config.get(),
+                                  options.spheres));
   if (options.moving_object_spheres.covering.max_spheres > 0 && !vkc.object_links.empty()) {
     // A second, finer fit of the moving object links only, added for the
     // world terms; their coarse spheres stay for the self pairs.
     std::vector<char> moving(vkc.model.num_links, 0);
-    for (const int k : WorldSphereIndices(vkc, spheres)) moving[spheres.link[k]] = is_object[spheres.link[k]];
+    for (const int k : WorldSphereIndices(vkc, spheres))
+      moving[spheres.link[k]] = is_object[spheres.link[k]];
     if (std::find(moving.begin(), moving.end(), 1) != moving.end()) {
       collision::SphereModelOptions mo = options.moving_object_spheres;
       for (int l = 0; l < vkc.model.num_links; ++l) {
@@ -216,7 +241,8 @@ absl::Status BuildContextSpheres(PlanningContext& ctx, const PlanningContextOpti
 
 // The robot's own never-checked pairs (SRDF, config) and, unless the robot
 // says otherwise, those built into each other in its home pose.
-absl::StatusOr<std::vector<std::pair<std::string, std::string>>> RobotIgnoredPairs(const RobotDescription& robot) {
+absl::StatusOr<std::vector<std::pair<std::string, std::string>>> RobotIgnoredPairs(
+    const RobotDescription& robot) {
   std::vector<std::pair<std::string, std::string>> pairs = robot.self_collision_ignore;
   if (robot.excuse_home_pose_contacts) {
     std::vector<std::pair<std::string, std::string>> home;
@@ -232,16 +258,19 @@ absl::StatusOr<std::vector<std::pair<std::string, std::string>>> RobotIgnoredPai
 
 // The self pairs of the planning mask, without the fine moving-object
 // spheres (those are for the world only).
-collision::SelfCollisionModel BuildSelfModel(const PlanningContext& ctx, const PlanningContextOptions& options,
-                                             const std::vector<std::pair<std::string, std::string>>& robot_pairs,
-                                             const std::vector<SphereRole>& role) {
+collision::SelfCollisionModel BuildSelfModel(
+    const PlanningContext& ctx, const PlanningContextOptions& options,
+    const std::vector<std::pair<std::string, std::string>>& robot_pairs,
+    const std::vector<SphereRole>& role) {
   collision::SelfCollisionModel self = collision::MakeSelfCollisionModel(
       *ctx.spheres, PlanningSelfMask(*ctx.vkc, *ctx.spheres, options.sphere_config.get(),
-                                     options.always_colliding_samples, options.self_ignore_joint_distance,
-                                     robot_pairs));
+                                     options.always_colliding_samples,
+                                     options.self_ignore_joint_distance, robot_pairs));
   size_t kept = 0;
   for (size_t p = 0; p < self.pair_a.size(); ++p) {
-    if (role[self.pair_a[p]] == SphereRole::kWorldOnly || role[self.pair_b[p]] == SphereRole::kWorldOnly) continue;
+    if (role[self.pair_a[p]] == SphereRole::kWorldOnly ||
+        role[self.pair_b[p]] == SphereRole::kWorldOnly)
+      continue;
     self.pair_a[kept] = self.pair_a[p];
     self.pair_b[kept] = self.pair_b[p];
     self.pair_buffer[kept] = self.pair_buffer[p];
@@ -262,10 +291,12 @@ absl::StatusOr<std::optional<validate::SceneCollisionWorld>> BuildSceneParts(
     const PlanningContextOptions& options, validate::ValidationContextOptions& validation_options) {
   std::set<std::string> exclude;
   if (!object_element.empty()) {
-    if (scene == nullptr) return absl::InvalidArgumentError("BuildPlanningContext: object_element without a scene");
+    if (scene == nullptr)
+      return absl::InvalidArgumentError("BuildPlanningContext: object_element without a scene");
     if (scene->FindElement(object_element) == nullptr) {
       return absl::InvalidArgumentError(
-          absl::StrFormat("BuildPlanningContext: '%s' is not an element of scene '%s'", object_element, scene->name));
+          absl::StrFormat("BuildPlanningContext: '%s' is not an element of scene '%s'",
+                          object_element, scene->name));
     }
     exclude.insert(object_element);
   }
@@ -273,10 +304,12 @@ absl::StatusOr<std::optional<validate::SceneCollisionWorld>> BuildSceneParts(
   std::set<std::string> floor;  // left out of the ESDF only
   for (const SceneElement& e : scene->elements) {
     for (const std::string& tag : e.tags) {
-      if (std::find(options.ignore_tags.begin(), options.ignore_tags.end(), tag) != options.ignore_tags.end()) {
+      if (std::find(options.ignore_tags.begin(), options.ignore_tags.end(), tag) !=
+          options.ignore_tags.end()) {
         exclude.insert(e.name);
       }
-      if (std::find(options.floor_tags.begin(), options.floor_tags.end(), tag) != options.floor_tags.end()) {
+      if (std::find(options.floor_tags.begin(), options.floor_tags.end(), tag) !=
+          options.floor_tags.end()) {
         floor.insert(e.name);
       }
     }
@@ -292,7 +325,8 @@ absl::StatusOr<std::optional<validate::SceneCollisionWorld>> BuildSceneParts(
   }
   Eigen::AlignedBox3d box = scene->bounds;
   if (!object_element.empty()) {
-    AUTOMOMA_ASSIGN_OR_RETURN(Eigen::AlignedBox3d object_box, ElementBounds(*scene, object_element));
+    AUTOMOMA_ASSIGN_OR_RETURN(Eigen::AlignedBox3d object_box,
+                              ElementBounds(*scene, object_element));
     object_box.min() -= Eigen::Vector3d::Constant(options.esdf_margin);
     object_box.max() += Eigen::Vector3d::Constant(options.esdf_margin);
     box = object_box.intersection(scene->bounds);
@@ -300,24 +334,30 @@ absl::StatusOr<std::optional<validate::SceneCollisionWorld>> BuildSceneParts(
   }
   std::set<std::string> esdf_exclude = exclude;
   esdf_exclude.insert(floor.begin(), floor.end());
-  AUTOMOMA_ASSIGN_OR_RETURN(sdf::Esdf esdf, BuildSceneEsdf(*scene, box, options.esdf_resolution, esdf_exclude));
+  AUTOMOMA_ASSIGN_OR_RETURN(sdf::Esdf esdf,
+                            BuildSceneEsdf(*scene, box, options.esdf_resolution, esdf_exclude));
   ctx.esdf = std::make_shared<const sdf::Esdf>(std::move(esdf));
-  AUTOMOMA_ASSIGN_OR_RETURN(validate::SceneCollisionWorld world, validate::BuildCollisionWorld(*scene, exclude));
+  AUTOMOMA_ASSIGN_OR_RETURN(validate::SceneCollisionWorld world,
+                            validate::BuildCollisionWorld(*scene, exclude));
   for (size_t i = 0; i < world.world.elements.size(); ++i) {
-    if (floor.contains(world.scene_element[i])) validation_options.floor_elements.push_back(world.world.elements[i].name);
+    if (floor.contains(world.scene_element[i]))
+      validation_options.floor_elements.push_back(world.world.elements[i].name);
   }
   return world;
 }
 
 // Trajopt's collision terms and IK's costs: world (ESDF), floor and self.
-void AddCollisionTerms(PlanningContext& ctx, const PlanningContextOptions& options, const std::vector<char>& is_object) {
+void AddCollisionTerms(PlanningContext& ctx, const PlanningContextOptions& options,
+                       const std::vector<char>& is_object) {
   const Vkc& vkc = *ctx.vkc;
   // Robot spheres with the activation band η; the moving object's spheres
   // with moving_object_activation (see PlanningContextOptions): same
   // violation (penetration > tolerance), less pull on the chain.
   CollisionTermOptions object_options = options.collision;
-  object_options.activation_distance = std::min(options.collision.activation_distance, options.moving_object_activation);
-  auto split = [&](const std::vector<int>& spheres, std::vector<int>& robot, std::vector<int>& object) {
+  object_options.activation_distance =
+      std::min(options.collision.activation_distance, options.moving_object_activation);
+  auto split = [&](const std::vector<int>& spheres, std::vector<int>& robot,
+                   std::vector<int>& object) {
     for (const int k : spheres) (is_object[ctx.spheres->link[k]] ? object : robot).push_back(k);
   };
   if (ctx.esdf != nullptr) {
@@ -329,19 +369,22 @@ void AddCollisionTerms(PlanningContext& ctx, const PlanningContextOptions& optio
     if (vkc.constraint == ChainConstraint::kFixed) {
       world_object_options.tolerance = std::numeric_limits<double>::infinity();
     }
-    for (const auto& [indices, o] :
-         {std::pair{&robot_world, options.collision}, std::pair{&object_world, world_object_options}}) {
+    for (const auto& [indices, o] : {std::pair{&robot_world, options.collision},
+                                     std::pair{&object_world, world_object_options}}) {
       if (indices->empty()) continue;
-      ctx.collision_terms.push_back(std::make_shared<WorldCollisionTerm>(ctx.spheres, ctx.esdf, *indices, o));
-      ctx.collision_terms.push_back(std::make_shared<SweptCollisionTerm>(ctx.spheres, ctx.esdf, *indices, o));
+      ctx.collision_terms.push_back(
+          std::make_shared<WorldCollisionTerm>(ctx.spheres, ctx.esdf, *indices, o));
+      ctx.collision_terms.push_back(
+          std::make_shared<SweptCollisionTerm>(ctx.spheres, ctx.esdf, *indices, o));
     }
     // IK holds q_O fixed and closes the chain, so the object's spheres are at
     // fixed world positions: rows for them cannot be reduced and only pull
     // the chain open (a door flush with a neighbouring cabinet sits inside
     // the activation band). IK's world cost covers the robot links only; the
     // feasibility check after IK (and trajopt) still sees every world sphere.
-    ctx.ik_costs.push_back(std::make_shared<IkWorldCollisionCost>(ctx.spheres, ctx.esdf, std::move(robot_world),
-                                                                  options.collision, options.ik_collision_rows));
+    ctx.ik_costs.push_back(
+        std::make_shared<IkWorldCollisionCost>(ctx.spheres, ctx.esdf, std::move(robot_world),
+                                               options.collision, options.ik_collision_rows));
   }
   if (ctx.floor_z && !ctx.floor_spheres.empty()) {
     // Floor half-space, split the same way; IK's cost: the robot's spheres
@@ -349,20 +392,21 @@ void AddCollisionTerms(PlanningContext& ctx, const PlanningContextOptions& optio
     std::vector<int> robot_floor, object_floor;
     split(ctx.floor_spheres, robot_floor, object_floor);
     if (!robot_floor.empty()) {
-      ctx.collision_terms.push_back(
-          std::make_shared<FloorCollisionTerm>(ctx.spheres, *ctx.floor_z, robot_floor, options.collision));
-      ctx.ik_costs.push_back(std::make_shared<IkFloorCollisionCost>(ctx.spheres, *ctx.floor_z, robot_floor,
-                                                                    options.collision, options.ik_collision_rows));
+      ctx.collision_terms.push_back(std::make_shared<FloorCollisionTerm>(
+          ctx.spheres, *ctx.floor_z, robot_floor, options.collision));
+      ctx.ik_costs.push_back(std::make_shared<IkFloorCollisionCost>(
+          ctx.spheres, *ctx.floor_z, robot_floor, options.collision, options.ik_collision_rows));
     }
     if (!object_floor.empty()) {
-      ctx.collision_terms.push_back(
-          std::make_shared<FloorCollisionTerm>(ctx.spheres, *ctx.floor_z, object_floor, object_options));
+      ctx.collision_terms.push_back(std::make_shared<FloorCollisionTerm>(
+          ctx.spheres, *ctx.floor_z, object_floor, object_options));
     }
   }
   if (ctx.self->num_pairs() > 0) {
-    ctx.collision_terms.push_back(std::make_shared<SelfCollisionTerm>(ctx.spheres, ctx.self, options.collision));
-    ctx.ik_costs.push_back(
-        std::make_shared<IkSelfCollisionCost>(ctx.spheres, ctx.self, options.collision, options.ik_collision_rows));
+    ctx.collision_terms.push_back(
+        std::make_shared<SelfCollisionTerm>(ctx.spheres, ctx.self, options.collision));
+    ctx.ik_costs.push_back(std::make_shared<IkSelfCollisionCost>(
+        ctx.spheres, ctx.self, options.collision, options.ik_collision_rows));
   }
 }
 
@@ -386,16 +430,20 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
   std::vector<SphereRole> role;
   AUTOMOMA_RETURN_IF_ERROR(BuildContextSpheres(*ctx, options, is_object, role));
   AUTOMOMA_ASSIGN_OR_RETURN(const auto robot_pairs, RobotIgnoredPairs(robot));
-  ctx->self = std::make_shared<const collision::SelfCollisionModel>(BuildSelfModel(*ctx, options, robot_pairs, role));
+  ctx->self = std::make_shared<const collision::SelfCollisionModel>(
+      BuildSelfModel(*ctx, options, robot_pairs, role));
 
   validate::ValidationContextOptions validation_options = options.validation;
-  validation_options.ignore_pairs.insert(validation_options.ignore_pairs.end(), robot_pairs.begin(), robot_pairs.end());
-  AUTOMOMA_ASSIGN_OR_RETURN(const std::optional<validate::SceneCollisionWorld> world,
-                            BuildSceneParts(*ctx, scene, object_element, options, validation_options));
-  if (ctx->floor_z) ctx->floor_spheres = FloorSphereIndices(*vkc, *ctx->spheres, ctx->world_spheres);
+  validation_options.ignore_pairs.insert(validation_options.ignore_pairs.end(), robot_pairs.begin(),
+                                         robot_pairs.end());
   AUTOMOMA_ASSIGN_OR_RETURN(
-      validate::ValidationContext vctx,
-      validate::MakeValidationContext(*vkc, &robot, world ? &world->world : nullptr, validation_options));
+      const std::optional<validate::SceneCollisionWorld> world,
+      BuildSceneParts(*ctx, scene, object_element, options, validation_options));
+  if (ctx->floor_z)
+    ctx->floor_spheres = FloorSphereIndices(*vkc, *ctx->spheres, ctx->world_spheres);
+  AUTOMOMA_ASSIGN_OR_RETURN(validate::ValidationContext vctx,
+                            validate::MakeValidationContext(
+                                *vkc, &robot, world ? &world->world : nullptr, validation_options));
   vctx.vkc_owner = vkc;
   ctx->validation = std::make_shared<const validate::ValidationContext>(std::move(vctx));
   AddCollisionTerms(*ctx, options, is_object);
@@ -410,7 +458,8 @@ namespace {
 // `data` receives the FK.
 enum : int { kSceneContact = -1, kFloorContact = -2 };
 template <typename Visit>
-void VisitSphereContacts(const PlanningContext& ctx, const Eigen::VectorXd& x, Data& data, Visit&& visit) {
+void VisitSphereContacts(const PlanningContext& ctx, const Eigen::VectorXd& x, Data& data,
+                         Visit&& visit) {
   const Vkc& vkc = *ctx.vkc;
   const collision::SphereModel& sp = *ctx.spheres;
   ForwardKinematics(vkc.model, data, x, vkc.X_W_robot_root);
@@ -419,12 +468,14 @@ void VisitSphereContacts(const PlanningContext& ctx, const Eigen::VectorXd& x, D
   if (ctx.esdf != nullptr) {
     const sdf::EsdfView view = ctx.esdf->view();
     for (const int s : ctx.feasibility_world_spheres) {
-      visit(s, kSceneContact, sp.radius[s] - sdf::EsdfDistance(view, c[3 * s], c[3 * s + 1], c[3 * s + 2], nullptr));
+      visit(s, kSceneContact,
+            sp.radius[s] - sdf::EsdfDistance(view, c[3 * s], c[3 * s + 1], c[3 * s + 2], nullptr));
     }
   }
   if (ctx.floor_z) {
     // The floor half-space z ≤ z_f: penetration r_s − (c_z − z_f).
-    for (const int s : ctx.floor_spheres) visit(s, kFloorContact, sp.radius[s] - (c[3 * s + 2] - *ctx.floor_z));
+    for (const int s : ctx.floor_spheres)
+      visit(s, kFloorContact, sp.radius[s] - (c[3 * s + 2] - *ctx.floor_z));
   }
   const collision::SelfCollisionModel& self = *ctx.self;
   for (int k = 0; k < self.num_pairs(); ++k) {
@@ -500,7 +551,8 @@ Eigen::MatrixXd IkSeeds(const PlanningContext& ctx, const Vkc& vkc, const Eigen:
     collision::ComputeSphereCenters(*ctx.spheres, d, c.data());
     const sdf::EsdfView view = ctx.esdf->view();
     for (const int k : base_spheres) {
-      if (sdf::EsdfDistance(view, c[3 * k], c[3 * k + 1], c[3 * k + 2], nullptr) < ctx.spheres->radius[k] + 0.02) {
+      if (sdf::EsdfDistance(view, c[3 * k], c[3 * k + 1], c[3 * k + 2], nullptr) <
+          ctx.spheres->radius[k] + 0.02) {
         return false;
       }
     }
@@ -574,20 +626,20 @@ std::string DescribeCollision(const PlanningContext& ctx, const Eigen::VectorXd&
   const validate::ValidationContext& v = *ctx.validation;
   for (const auto* checker : {v.checker.get(), v.floor_checker.get(), v.self_checker.get()}) {
     if (checker == nullptr) continue;
-    const collision::CheckResult r =
-        checker == v.self_checker.get() ? checker->CheckSelf(x, data) : checker->CheckWorld(x, data);
+    const collision::CheckResult r = checker == v.self_checker.get() ? checker->CheckSelf(x, data)
+                                                                     : checker->CheckWorld(x, data);
     if (r.in_collision) {
-      return absl::StrFormat("%s; exact: %s vs %s by %.3g m", out, r.pair.link_a_name, r.pair.name_b,
-                             r.penetration_depth);
+      return absl::StrFormat("%s; exact: %s vs %s by %.3g m", out, r.pair.link_a_name,
+                             r.pair.name_b, r.penetration_depth);
     }
   }
   return out + "; exact geometry clear (the spheres' overshoot)";
 }
 
 IkOutcomeStates RunIk(const PlanningContext& ctx, const Vkc& vkc, const Eigen::VectorXd& q_O,
-                      const std::vector<std::pair<int, double>>& extra_fixed, const Eigen::MatrixXd& seeds,
-                      const PlanOptions& o, uint64_t seed, const StopCondition& stop, double budget_s,
-                      const Eigen::VectorXd& retract) {
+                      const std::vector<std::pair<int, double>>& extra_fixed,
+                      const Eigen::MatrixXd& seeds, const PlanOptions& o, uint64_t seed,
+                      const StopCondition& stop, double budget_s, const Eigen::VectorXd& retract) {
   IkOutcomeStates out;
   auto goal = MakeVkcGoal(vkc, q_O);
   if (!goal.ok()) {
@@ -667,8 +719,8 @@ IkOutcomeStates RunIk(const PlanningContext& ctx, const Vkc& vkc, const Eigen::V
   } else {
     Eigen::MatrixXd Q(vkc.num_dofs(), static_cast<int>(feasible.size()));
     for (size_t k = 0; k < feasible.size(); ++k) Q.col(static_cast<int>(k)) = feasible[k];
-    const Clustering c =
-        KMeansPlusPlus(JointMetric::ForModel(vkc.model, ctx.dof.joint_weights), Q, o.ik_clusters, MixSeed(seed, 17));
+    const Clustering c = KMeansPlusPlus(JointMetric::ForModel(vkc.model, ctx.dof.joint_weights), Q,
+                                        o.ik_clusters, MixSeed(seed, 17));
     for (const int k : c.representatives) chosen.push_back(feasible[k]);
   }
   // IK stops at 1 mm / 0.01 rad at the object's root, which a handle 0.5 m
@@ -687,17 +739,24 @@ IkOutcomeStates RunIk(const PlanningContext& ctx, const Vkc& vkc, const Eigen::V
 double WrapAngle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 
 absl::Status ValidatePlanOptions(const PlanOptions& o) {
-  if (o.num_waypoints < 3) return absl::InvalidArgumentError("PlanOptions.num_waypoints must be ≥ 3");
-  if (!(o.dt > 0.0) || !std::isfinite(o.dt)) return absl::InvalidArgumentError("PlanOptions.dt must be > 0");
+  if (o.num_waypoints < 3)
+    return absl::InvalidArgumentError("PlanOptions.num_waypoints must be ≥ 3");
+  if (!(o.dt > 0.0) || !std::isfinite(o.dt))
+    return absl::InvalidArgumentError("PlanOptions.dt must be > 0");
   if (o.ik_seeds < 1 || o.ik_clusters < 1 || o.ik_iterations < 1) {
-    return absl::InvalidArgumentError("PlanOptions.ik_seeds, ik_clusters, ik_iterations must be ≥ 1");
+    return absl::InvalidArgumentError(
+        "PlanOptions.ik_seeds, ik_clusters, ik_iterations must be ≥ 1");
   }
   if (o.trajopt_seeds < 1 || o.trajopt_iterations < 1 || o.max_pairs < 1) {
-    return absl::InvalidArgumentError("PlanOptions.trajopt_seeds, trajopt_iterations, max_pairs must be ≥ 1");
+    return absl::InvalidArgumentError(
+        "PlanOptions.trajopt_seeds, trajopt_iterations, max_pairs must be ≥ 1");
   }
-  if (!(o.max_pair_yaw > 0.0)) return absl::InvalidArgumentError("PlanOptions.max_pair_yaw must be > 0");
-  if (!(o.interpolation_dt >= 0.0)) return absl::InvalidArgumentError("PlanOptions.interpolation_dt must be ≥ 0");
-  if (!(o.time_budget_s > 0.0)) return absl::InvalidArgumentError("PlanOptions.time_budget_s must be > 0");
+  if (!(o.max_pair_yaw > 0.0))
+    return absl::InvalidArgumentError("PlanOptions.max_pair_yaw must be > 0");
+  if (!(o.interpolation_dt >= 0.0))
+    return absl::InvalidArgumentError("PlanOptions.interpolation_dt must be ≥ 0");
+  if (!(o.time_budget_s > 0.0))
+    return absl::InvalidArgumentError("PlanOptions.time_budget_s must be > 0");
   if (o.num_threads < 0) return absl::InvalidArgumentError("PlanOptions.num_threads must be ≥ 0");
   return absl::OkStatus();
 }
@@ -725,20 +784,23 @@ std::string CheckState(const Vkc& vkc, const Eigen::VectorXd& x, const char* wha
   }
   const ChainDrift e = ComputeChainDrift(vkc, x);
   if (std::max(e.position, e.grasp_position) > 1e-3 || e.rotation > 1e-2) {
-    return absl::StrFormat("%s does not close the chain (%.3g m at the grasp, %.3g m at the object, %.3g rad)", what,
-                           e.grasp_position, e.position, e.rotation);
+    return absl::StrFormat(
+        "%s does not close the chain (%.3g m at the grasp, %.3g m at the object, %.3g rad)", what,
+        e.grasp_position, e.position, e.rotation);
   }
   return "";
 }
 
 std::string CheckObject(const Vkc& vkc, const Eigen::VectorXd& q_O, const char* what) {
   const int m = vkc.num_object_dofs, o0 = vkc.num_dofs() - m;
-  if (q_O.size() != m) return absl::StrFormat("%s has size %d, the VKC has %d object DoFs", what, q_O.size(), m);
+  if (q_O.size() != m)
+    return absl::StrFormat("%s has size %d, the VKC has %d object DoFs", what, q_O.size(), m);
   if (!q_O.allFinite()) return absl::StrFormat("%s is not finite", what);
   for (int k = 0; k < m; ++k) {
     if (q_O[k] < vkc.model.lower[o0 + k] - 1e-9 || q_O[k] > vkc.model.upper[o0 + k] + 1e-9) {
-      return absl::StrFormat("%s: %s = %g outside its range [%g, %g]", what, vkc.model.dof_names[o0 + k], q_O[k],
-                             vkc.model.lower[o0 + k], vkc.model.upper[o0 + k]);
+      return absl::StrFormat("%s: %s = %g outside its range [%g, %g]", what,
+                             vkc.model.dof_names[o0 + k], q_O[k], vkc.model.lower[o0 + k],
+                             vkc.model.upper[o0 + k]);
     }
   }
   return "";
@@ -750,8 +812,8 @@ std::string CheckObject(const Vkc& vkc, const Eigen::VectorXd& q_O, const char* 
 // it has finished the result (a failure, a stop, or the success of the last).
 class ItemPlanner {
  public:
-  ItemPlanner(const PlanningContext& ctx, const PlanItem& item, int index, const PlanOptions& options,
-              const StopCondition& stop)
+  ItemPlanner(const PlanningContext& ctx, const PlanItem& item, int index,
+              const PlanOptions& options, const StopCondition& stop)
       : ctx_(ctx),
         vkc_(*ctx.vkc),
         item_(item),
@@ -762,7 +824,9 @@ class ItemPlanner {
         pose_goal_(item.goal_object_pose.has_value()),
         // The item's stream index, when set, replaces its position: a server
         // that batches several calls together keeps each item's randomness.
-        item_seed_(MixSeed(options.random_seed, static_cast<uint64_t>(item.stream_index >= 0 ? item.stream_index : index))),
+        item_seed_(
+            MixSeed(options.random_seed,
+                    static_cast<uint64_t>(item.stream_index >= 0 ? item.stream_index : index))),
         retract_(ClampedRetract(ctx)) {
     res_.dt = options.dt;
   }
@@ -778,7 +842,8 @@ class ItemPlanner {
   static Eigen::VectorXd ClampedRetract(const PlanningContext& ctx) {
     const Vkc& vkc = *ctx.vkc;
     Eigen::VectorXd retract = Eigen::VectorXd::Zero(vkc.num_dofs());
-    if (auto r = RobotVectorToVkc(vkc, ctx.robot->model, ctx.robot->retract_config, 0.0); r.ok()) retract = *r;
+    if (auto r = RobotVectorToVkc(vkc, ctx.robot->model, ctx.robot->retract_config, 0.0); r.ok())
+      retract = *r;
     retract = retract.cwiseMax(vkc.model.lower).cwiseMin(vkc.model.upper);
     for (int i = 0; i < vkc.num_dofs(); ++i) {
       if (!std::isfinite(retract[i])) retract[i] = 0.0;
@@ -797,60 +862,78 @@ class ItemPlanner {
                              : Finish(PlanStatus::kTimedOut, std::string(when_timed_out));
   }
   bool FinishIk(const IkOutcomeStates& r, const char* what) {
-    if (r.outcome == IkOutcome::kTimedOut) return Finish(PlanStatus::kTimedOut, absl::StrFormat("%s IK timed out", what));
+    if (r.outcome == IkOutcome::kTimedOut)
+      return Finish(PlanStatus::kTimedOut, absl::StrFormat("%s IK timed out", what));
     if (r.outcome == IkOutcome::kCancelled) return Finish(PlanStatus::kCancelled, "cancelled");
     if (r.outcome == IkOutcome::kInvalid) {
       return Finish(PlanStatus::kInvalidInput, absl::StrFormat("%s IK: %s", what, r.message));
     }
     if (r.closest) {
-      return Finish(PlanStatus::kIkFail,
-                    absl::StrFormat("no collision-free %s configuration (%d IK answers collide; the closest: %s)", what,
-                                    r.rejected, DescribeCollision(ctx_, *r.closest)));
+      return Finish(
+          PlanStatus::kIkFail,
+          absl::StrFormat(
+              "no collision-free %s configuration (%d IK answers collide; the closest: %s)", what,
+              r.rejected, DescribeCollision(ctx_, *r.closest)));
     }
-    return Finish(PlanStatus::kIkFail, absl::StrFormat("no collision-free %s configuration (no IK answer)", what));
+    return Finish(PlanStatus::kIkFail,
+                  absl::StrFormat("no collision-free %s configuration (no IK answer)", what));
   }
   // False (finished) when cancelled or out of time.
-  bool NotStopped() { return !stop_.ShouldStop() || FinishStopped("time budget or deadline reached"); }
+  bool NotStopped() {
+    return !stop_.ShouldStop() || FinishStopped("time budget or deadline reached");
+  }
 
   // ---- Stage 0: inputs. Object-pose items (header, 5.): the goal pose is
   // projected exactly onto the plane (kPlanar) once it passed the plane check.
   bool CheckInputs() {
     const PlanItem& item = item_;
     if (pose_goal_) {
-      if (item.goal_state) return Finish(PlanStatus::kInvalidInput, "give goal_state or goal_object_pose, not both");
-      if (absl::Status s = CheckObjectPoseGoal(vkc_, *item.goal_object_pose, "goal_object_pose"); !s.ok()) {
+      if (item.goal_state)
+        return Finish(PlanStatus::kInvalidInput, "give goal_state or goal_object_pose, not both");
+      if (absl::Status s = CheckObjectPoseGoal(vkc_, *item.goal_object_pose, "goal_object_pose");
+          !s.ok()) {
         return Finish(PlanStatus::kInvalidInput, std::string(s.message()));
       }
       if (item.start_object_pose) {
-        if (absl::Status s = CheckObjectPoseGoal(vkc_, *item.start_object_pose, "start_object_pose"); !s.ok()) {
+        if (absl::Status s =
+                CheckObjectPoseGoal(vkc_, *item.start_object_pose, "start_object_pose");
+            !s.ok()) {
           return Finish(PlanStatus::kInvalidInput, std::string(s.message()));
         }
       }
       goal_pose_ = ProjectOntoPlane(vkc_, *item.goal_object_pose);
     } else {
-      if (item.start_object_pose) return Finish(PlanStatus::kInvalidInput, "start_object_pose needs goal_object_pose");
+      if (item.start_object_pose)
+        return Finish(PlanStatus::kInvalidInput, "start_object_pose needs goal_object_pose");
       if (m_ == 0) return Finish(PlanStatus::kInvalidInput, "the VKC has no object DoFs");
-      if (!item.start_state && !item.start_object) return Finish(PlanStatus::kInvalidInput, "no start state or object");
-      if (!item.goal_state && !item.goal_object) return Finish(PlanStatus::kInvalidInput, "no goal state or object");
+      if (!item.start_state && !item.start_object)
+        return Finish(PlanStatus::kInvalidInput, "no start state or object");
+      if (!item.goal_state && !item.goal_object)
+        return Finish(PlanStatus::kInvalidInput, "no goal state or object");
     }
-    if (!CheckEnd(item.start_state, item.start_object, "start_state", "start_object", PlanStatus::kStartInCollision) ||
-        !CheckEnd(item.goal_state, item.goal_object, "goal_state", "goal_object", PlanStatus::kGoalInCollision)) {
+    if (!CheckEnd(item.start_state, item.start_object, "start_state", "start_object",
+                  PlanStatus::kStartInCollision) ||
+        !CheckEnd(item.goal_state, item.goal_object, "goal_state", "goal_object",
+                  PlanStatus::kGoalInCollision)) {
       return false;
     }
     if (item.initial_trajectory.size() != 0 &&
-        (item.initial_trajectory.rows() != n_ || item.initial_trajectory.cols() != o_.num_waypoints)) {
+        (item.initial_trajectory.rows() != n_ ||
+         item.initial_trajectory.cols() != o_.num_waypoints)) {
       return Finish(PlanStatus::kInvalidInput,
                     absl::StrFormat("initial_trajectory must be %d × %d", n_, o_.num_waypoints));
     }
     return true;
   }
-  bool CheckEnd(const std::optional<Eigen::VectorXd>& state, const std::optional<Eigen::VectorXd>& object,
-                const char* state_name, const char* object_name, PlanStatus in_collision) {
+  bool CheckEnd(const std::optional<Eigen::VectorXd>& state,
+                const std::optional<Eigen::VectorXd>& object, const char* state_name,
+                const char* object_name, PlanStatus in_collision) {
     if (state) {
       if (std::string e = CheckState(vkc_, *state, state_name); !e.empty()) {
         return Finish(PlanStatus::kInvalidInput, e);
       }
-      if (InCollision(ctx_, *state)) return Finish(in_collision, absl::StrCat(state_name, " collides"));
+      if (InCollision(ctx_, *state))
+        return Finish(in_collision, absl::StrCat(state_name, " collides"));
     } else if (object) {
       if (std::string e = CheckObject(vkc_, *object, object_name); !e.empty()) {
         return Finish(PlanStatus::kInvalidInput, e);
@@ -863,7 +946,8 @@ class ItemPlanner {
   IkOutcomeStates TimedIk(const Vkc& chain, const Eigen::VectorXd& q_O, const FixedDofs& fixed,
                           const Eigen::MatrixXd& seeds, uint64_t seed) {
     const Clock::time_point a = Clock::now();
-    IkOutcomeStates r = RunIk(ctx_, chain, q_O, fixed, seeds, o_, seed, stop_, stop_.RemainingSeconds(), retract_);
+    IkOutcomeStates r =
+        RunIk(ctx_, chain, q_O, fixed, seeds, o_, seed, stop_, stop_.RemainingSeconds(), retract_);
     res_.timings.ik_s += Seconds(a, Clock::now());
     return r;
   }
@@ -884,12 +968,13 @@ class ItemPlanner {
         } else if (auto v = ObjectValuesToVkc(vkc_, vkc_.object_joint_values); v.ok()) {
           q_O = *v;
         }
-        const std::shared_ptr<const Vkc> closed =
-            ClosedAtPose(vkc_, ProjectOntoPlane(vkc_, item_.start_object_pose.value_or(vkc_.X_WF_target)));
-        r = TimedIk(*closed, q_O, {}, IkSeeds(ctx_, *closed, q_O, retract_, {}), MixSeed(item_seed_, 1));
-      } else {
-        r = TimedIk(vkc_, *item_.start_object, {}, IkSeeds(ctx_, vkc_, *item_.start_object, retract_, {}),
+        const std::shared_ptr<const Vkc> closed = ClosedAtPose(
+            vkc_, ProjectOntoPlane(vkc_, item_.start_object_pose.value_or(vkc_.X_WF_target)));
+        r = TimedIk(*closed, q_O, {}, IkSeeds(ctx_, *closed, q_O, retract_, {}),
                     MixSeed(item_seed_, 1));
+      } else {
+        r = TimedIk(vkc_, *item_.start_object, {},
+                    IkSeeds(ctx_, vkc_, *item_.start_object, retract_, {}), MixSeed(item_seed_, 1));
       }
       if (r.states.empty()) return FinishIk(r, "start");
       starts_ = std::move(r.states);
@@ -901,8 +986,8 @@ class ItemPlanner {
 
   // Goal IK at `pose` (pose items: a VKC copy closed there), seeded by `from`
   // with the base moved along with the object; `heuristic` adds IkSeeds.
-  IkOutcomeStates PoseIk(const Eigen::Isometry3d& pose, const std::vector<Eigen::VectorXd>& from, bool heuristic,
-                         const FixedDofs& fixed, uint64_t seed) {
+  IkOutcomeStates PoseIk(const Eigen::Isometry3d& pose, const std::vector<Eigen::VectorXd>& from,
+                         bool heuristic, const FixedDofs& fixed, uint64_t seed) {
     const std::shared_ptr<const Vkc> closed = ClosedAtPose(vkc_, pose);
     std::vector<Eigen::VectorXd> extra;
     for (const Eigen::VectorXd& s : from) {
@@ -919,7 +1004,8 @@ class ItemPlanner {
     }
     return TimedIk(*closed, goal_q_O_, fixed, S, seed);
   }
-  IkOutcomeStates GoalIk(const std::vector<Eigen::VectorXd>& from, const FixedDofs& fixed, uint64_t seed) {
+  IkOutcomeStates GoalIk(const std::vector<Eigen::VectorXd>& from, const FixedDofs& fixed,
+                         uint64_t seed) {
     if (pose_goal_) return PoseIk(goal_pose_, from, true, fixed, seed);
     std::vector<Eigen::VectorXd> extra;
     for (const Eigen::VectorXd& s : from) {
@@ -927,7 +1013,8 @@ class ItemPlanner {
       x.tail(m_) = *item_.goal_object;
       extra.push_back(x);
     }
-    return TimedIk(vkc_, *item_.goal_object, fixed, IkSeeds(ctx_, vkc_, *item_.goal_object, retract_, extra), seed);
+    return TimedIk(vkc_, *item_.goal_object, fixed,
+                   IkSeeds(ctx_, vkc_, *item_.goal_object, retract_, extra), seed);
   }
   // Continuation when the goal IK alone finds nothing (wide door swings):
   // IK at φ_k = φ_0 + (k/N)(φ_T − φ_0), each stage seeded by the previous
@@ -942,7 +1029,8 @@ class ItemPlanner {
       const double dR = so3::Log(P0.linear().transpose() * goal_pose_.linear()).norm();
       const int N = std::max(1, static_cast<int>(std::ceil(std::max(dp / 0.25, dR / 0.3))));
       for (int k = 1; k <= N && !from.empty(); ++k) {
-        const Eigen::Isometry3d pose = k == N ? goal_pose_ : InterpolatePose(P0, goal_pose_, static_cast<double>(k) / N);
+        const Eigen::Isometry3d pose =
+            k == N ? goal_pose_ : InterpolatePose(P0, goal_pose_, static_cast<double>(k) / N);
         r = PoseIk(pose, from, false, fixed, MixSeed(seed, k));
         from = r.states;
       }
@@ -972,7 +1060,8 @@ class ItemPlanner {
       for (auto& g : goals_for_start_) g = {*item_.goal_state};
     } else if (!o_.fixed_base) {
       IkOutcomeStates r = GoalIk(starts_, {}, MixSeed(item_seed_, 2));
-      if (r.states.empty() && r.outcome == IkOutcome::kIkFail) r = GoalByContinuation({}, MixSeed(item_seed_, 3));
+      if (r.states.empty() && r.outcome == IkOutcome::kIkFail)
+        r = GoalByContinuation({}, MixSeed(item_seed_, 3));
       if (r.states.empty()) return FinishIk(r, "goal");
       for (auto& g : goals_for_start_) g = r.states;
     } else {
@@ -988,7 +1077,8 @@ class ItemPlanner {
       }
       if (!any) return FinishIk(last, "goal");
     }
-    for (const auto& g : goals_for_start_) res_.num_goals = std::max(res_.num_goals, static_cast<int>(g.size()));
+    for (const auto& g : goals_for_start_)
+      res_.num_goals = std::max(res_.num_goals, static_cast<int>(g.size()));
     if (stop_.Cancelled()) return Finish(PlanStatus::kCancelled, "cancelled");
     return true;
   }
@@ -1013,7 +1103,8 @@ class ItemPlanner {
     std::vector<std::pair<int, int>> pairs;
     for (size_t round = 0; round < rounds; ++round) {
       for (size_t i = 0; i < starts_.size(); ++i) {
-        if (round < goal_order[i].size()) pairs.emplace_back(static_cast<int>(i), goal_order[i][round]);
+        if (round < goal_order[i].size())
+          pairs.emplace_back(static_cast<int>(i), goal_order[i][round]);
       }
     }
     return {pairs, rounds};
@@ -1043,13 +1134,15 @@ class ItemPlanner {
       if (res_.pairs_tried >= o_.max_pairs) break;
       const Eigen::VectorXd& start = starts_[i];
       const Eigen::VectorXd& goal = goals_for_start_[i][j];
-      if (vkc_.num_base_dofs >= 3 && std::abs(WrapAngle(goal[2] - start[2])) > o_.max_pair_yaw) continue;
+      if (vkc_.num_base_dofs >= 3 && std::abs(WrapAngle(goal[2] - start[2])) > o_.max_pair_yaw)
+        continue;
       if (stop_.ShouldStop()) {
         FinishStopped("time budget spent");
         return;
       }
       ++res_.pairs_tried;
-      to.random_seed = MixSeed(item_seed_, 1000 + i * static_cast<int>(std::max<size_t>(rounds, 1)) + j);
+      to.random_seed =
+          MixSeed(item_seed_, 1000 + i * static_cast<int>(std::max<size_t>(rounds, 1)) + j);
       if (!OptimizePair(start, goal, to)) return;
     }
     if (any_trajectory_) {
@@ -1062,12 +1155,15 @@ class ItemPlanner {
   }
 
   // One pair; false once the result is finished (success, stop, bad input).
-  bool OptimizePair(const Eigen::VectorXd& start, const Eigen::VectorXd& goal, const trajopt::TrajoptOptions& to) {
+  bool OptimizePair(const Eigen::VectorXd& start, const Eigen::VectorXd& goal,
+                    const trajopt::TrajoptOptions& to) {
     const std::shared_ptr<const Vkc> pinned = o_.fixed_base ? PinnedBase(vkc_, start) : nullptr;
-    trajopt::TrajoptProblem p = item_.goal_state || pose_goal_
-                                    ? trajopt::TrajoptProblem::ToConfiguration(start, goal)
-                                    : trajopt::TrajoptProblem::ToObjectJoints(start, *item_.goal_object, goal);
-    if (item_.initial_trajectory.size() != 0 && res_.pairs_tried == 1) p.initial_trajectory = item_.initial_trajectory;
+    trajopt::TrajoptProblem p =
+        item_.goal_state || pose_goal_
+            ? trajopt::TrajoptProblem::ToConfiguration(start, goal)
+            : trajopt::TrajoptProblem::ToObjectJoints(start, *item_.goal_object, goal);
+    if (item_.initial_trajectory.size() != 0 && res_.pairs_tried == 1)
+      p.initial_trajectory = item_.initial_trajectory;
     const Clock::time_point a = Clock::now();
     auto rs = trajopt::OptimizeTrajectories(pinned ? *pinned : vkc_, {&p, 1}, to, stop_);
     res_.timings.trajopt_s += Seconds(a, Clock::now());
@@ -1100,7 +1196,8 @@ class ItemPlanner {
       }
     }
     if (!o_.validate) {
-      RecordPoseError(res_.timed && res_.timed->samples.cols() >= 1 ? res_.timed->samples : res_.waypoints);
+      RecordPoseError(res_.timed && res_.timed->samples.cols() >= 1 ? res_.timed->samples
+                                                                    : res_.waypoints);
       return Finish(PlanStatus::kSuccess, "");
     }
     if (Validate()) return Finish(PlanStatus::kSuccess, "");
@@ -1124,7 +1221,8 @@ class ItemPlanner {
         worst = t;
       }
     }
-    res_.message += absl::StrFormat(" (waypoint %d: %s)", worst, DescribeCollision(ctx_, r.waypoints.col(worst)));
+    res_.message += absl::StrFormat(" (waypoint %d: %s)", worst,
+                                    DescribeCollision(ctx_, r.waypoints.col(worst)));
   }
 
   // Pose items: where the object ends (the last column of X).
@@ -1140,7 +1238,9 @@ class ItemPlanner {
   bool Validate() {
     const Clock::time_point v = Clock::now();
     const bool samples = res_.timed && res_.timed->samples.cols() >= 2;
-    const Eigen::MatrixXd& X = samples ? res_.timed->samples : res_.timed ? res_.timed->waypoints : res_.waypoints;
+    const Eigen::MatrixXd& X = samples      ? res_.timed->samples
+                               : res_.timed ? res_.timed->waypoints
+                                            : res_.waypoints;
     const double dt = samples ? res_.timed->sample_dt : res_.timed ? res_.timed->dt : o_.dt;
     res_.validation = validate::ValidateTrajectory(*ctx_.validation, X, dt, o_.validation);
     RecordPoseError(X);
@@ -1149,9 +1249,10 @@ class ItemPlanner {
          res_.goal_pose_rotation_error > o_.validation.max_rotation_drift)) {
       res_.validation.valid = false;
       res_.validation.message = absl::StrFormat(
-          "final object pose misses goal_object_pose by %.3g m / %.3g rad (thresholds %g m / %g rad)",
-          res_.goal_pose_position_error, res_.goal_pose_rotation_error, o_.validation.max_position_drift,
-          o_.validation.max_rotation_drift);
+          "final object pose misses goal_object_pose by %.3g m / %.3g rad (thresholds %g m / %g "
+          "rad)",
+          res_.goal_pose_position_error, res_.goal_pose_rotation_error,
+          o_.validation.max_position_drift, o_.validation.max_rotation_drift);
     }
     res_.timings.validate_s += Seconds(v, Clock::now());
     return res_.validation.valid;
@@ -1177,15 +1278,19 @@ class ItemPlanner {
 
 }  // namespace
 
-absl::StatusOr<std::vector<PlanResult>> PlanTasks(const PlanningContext& context, std::span<const PlanItem> items,
-                                                  const PlanOptions& options, const StopCondition& stop) {
-  if (context.vkc == nullptr || context.spheres == nullptr || context.self == nullptr || context.validation == nullptr ||
-      context.robot == nullptr) {
-    return absl::InvalidArgumentError("PlanTasks: incomplete PlanningContext (use BuildPlanningContext)");
+absl::StatusOr<std::vector<PlanResult>> PlanTasks(const PlanningContext& context,
+                                                  std::span<const PlanItem> items,
+                                                  const PlanOptions& options,
+                                                  const StopCondition& stop) {
+  if (context.vkc == nullptr || context.spheres == nullptr || context.self == nullptr ||
+      context.validation == nullptr || context.robot == nullptr) {
+    return absl::InvalidArgumentError(
+        "PlanTasks: incomplete PlanningContext (use BuildPlanningContext)");
   }
   AUTOMOMA_RETURN_IF_ERROR(ValidatePlanOptions(options));
   std::vector<PlanResult> results(items.size());
-  int threads = options.num_threads == 0 ? static_cast<int>(std::thread::hardware_concurrency()) : options.num_threads;
+  int threads = options.num_threads == 0 ? static_cast<int>(std::thread::hardware_concurrency())
+                                         : options.num_threads;
   threads = std::max(1, std::min<int>(threads, static_cast<int>(items.size())));
   std::atomic<int> next{0};
   auto work = [&] {

@@ -278,14 +278,14 @@ absl::StatusOr<std::shared_ptr<const PlanningContext>> BuildPlanningContext(
 
 enum class PlanStatus {
   kSuccess,
-  kIkFail,             // no collision-free start or goal configuration
-  kStartInCollision,   // the given start_state collides (sphere model)
-  kGoalInCollision,    // the given goal_state collides
-  kTrajoptFail,        // every pair tried, no trajectory met the constraints
-  kConstraintViolated, // trajectories were found but none validated
+  kIkFail,              // no collision-free start or goal configuration
+  kStartInCollision,    // the given start_state collides (sphere model)
+  kGoalInCollision,     // the given goal_state collides
+  kTrajoptFail,         // every pair tried, no trajectory met the constraints
+  kConstraintViolated,  // trajectories were found but none validated
   kTimedOut,
   kCancelled,
-  kInvalidInput,       // malformed item (sizes, limits, chain not closed)
+  kInvalidInput,  // malformed item (sizes, limits, chain not closed)
 };
 /// "success", "ik_fail", ...
 std::string_view PlanStatusName(PlanStatus status);
@@ -336,7 +336,8 @@ struct PlanOptions {
   bool fixed_base = false;
   uint64_t random_seed = 0;
   int num_threads = 1;  // over items; 0 = hardware concurrency
-  double time_budget_s = std::numeric_limits<double>::infinity();  // per item (tightens the caller's stop)
+  double time_budget_s =
+      std::numeric_limits<double>::infinity();  // per item (tightens the caller's stop)
   // ---- Validation.
   bool validate = true;
   validate::ValidationOptions validation;
@@ -354,8 +355,8 @@ struct PlanResult {
   std::optional<trajopt::TimedTrajectory> timed;
   validate::ValidationReport validation;  // of the validated trajectory (the last one tried)
   PlanTimings timings;
-  double cost = 0.0;                 // trajopt cost F(X) of `waypoints` (collision terms included)
-  int num_starts = 0, num_goals = 0; // after clustering
+  double cost = 0.0;                  // trajopt cost F(X) of `waypoints` (collision terms included)
+  int num_starts = 0, num_goals = 0;  // after clustering
   int pairs_tried = 0;
   /// Grasp index per waypoint of `waypoints`, filled by grasp switching
   /// (grasp_switch.h); empty from PlanTasks (one grasp).
@@ -369,7 +370,9 @@ struct PlanResult {
 
 /// Plans every item (see the header comment); results in item order.
 /// Errors: InvalidArgument for bad options.
-absl::StatusOr<std::vector<PlanResult>> PlanTasks(const PlanningContext& context, std::span<const PlanItem> items,
-                                                  const PlanOptions& options, const StopCondition& stop = {});
+absl::StatusOr<std::vector<PlanResult>> PlanTasks(const PlanningContext& context,
+                                                  std::span<const PlanItem> items,
+                                                  const PlanOptions& options,
+                                                  const StopCondition& stop = {});
 
 }  // namespace automoma::tasks

@@ -30,7 +30,9 @@ namespace automoma::trajopt {
 class BlockBandedMatrix {
  public:
   BlockBandedMatrix() = default;
-  BlockBandedMatrix(int num_blocks, int block_size, int bandwidth) { Resize(num_blocks, block_size, bandwidth); }
+  BlockBandedMatrix(int num_blocks, int block_size, int bandwidth) {
+    Resize(num_blocks, block_size, bandwidth);
+  }
 
   /// Sizes the storage (allocates only when it grows) and zeroes it.
   void Resize(int num_blocks, int block_size, int bandwidth);
@@ -44,8 +46,12 @@ class BlockBandedMatrix {
   /// Block A(i, i − k), k in [0, bandwidth], column-major n × n.
   double* block(int i, int k) { return data_.data() + Offset(i, k); }
   const double* block(int i, int k) const { return data_.data() + Offset(i, k); }
-  Eigen::Map<Eigen::MatrixXd> Block(int i, int k) { return {block(i, k), block_size_, block_size_}; }
-  Eigen::Map<const Eigen::MatrixXd> Block(int i, int k) const { return {block(i, k), block_size_, block_size_}; }
+  Eigen::Map<Eigen::MatrixXd> Block(int i, int k) {
+    return {block(i, k), block_size_, block_size_};
+  }
+  Eigen::Map<const Eigen::MatrixXd> Block(int i, int k) const {
+    return {block(i, k), block_size_, block_size_};
+  }
 
   /// Entry (r, c) of the full symmetric matrix (0 outside the band). O(1).
   double operator()(int r, int c) const;

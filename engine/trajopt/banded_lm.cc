@@ -8,12 +8,18 @@ namespace automoma::trajopt {
 
 std::string_view SolveStatusName(SolveStatus status) {
   switch (status) {
-    case SolveStatus::kConverged: return "CONVERGED";
-    case SolveStatus::kMaxIterations: return "MAX_ITERATIONS";
-    case SolveStatus::kStalled: return "STALLED";
-    case SolveStatus::kCancelled: return "CANCELLED";
-    case SolveStatus::kTimedOut: return "TIMED_OUT";
-    case SolveStatus::kNumericalFailure: return "NUMERICAL_FAILURE";
+    case SolveStatus::kConverged:
+      return "CONVERGED";
+    case SolveStatus::kMaxIterations:
+      return "MAX_ITERATIONS";
+    case SolveStatus::kStalled:
+      return "STALLED";
+    case SolveStatus::kCancelled:
+      return "CANCELLED";
+    case SolveStatus::kTimedOut:
+      return "TIMED_OUT";
+    case SolveStatus::kNumericalFailure:
+      return "NUMERICAL_FAILURE";
   }
   return "UNKNOWN";
 }
@@ -21,7 +27,8 @@ std::string_view SolveStatusName(SolveStatus status) {
 void BandedLmWorkspace::Resize(int num_blocks, int block_size, int bandwidth) {
   const int dim = num_blocks * block_size;
   for (BlockBandedMatrix* m : {&H, &H_trial, &A}) {
-    if (m->num_blocks() != num_blocks || m->block_size() != block_size || m->bandwidth() != bandwidth) {
+    if (m->num_blocks() != num_blocks || m->block_size() != block_size ||
+        m->bandwidth() != bandwidth) {
       m->Resize(num_blocks, block_size, bandwidth);
     }
   }
@@ -86,8 +93,9 @@ double MaxAbs(const double* v, int dim) {
 
 }  // namespace
 
-SolveSummary SolveBandedLm(BandedLeastSquares& problem, double* z, const double* lo, const double* hi,
-                           const LmOptions& options, const StopCondition& stop, BandedLmWorkspace& ws) {
+SolveSummary SolveBandedLm(BandedLeastSquares& problem, double* z, const double* lo,
+                           const double* hi, const LmOptions& options, const StopCondition& stop,
+                           BandedLmWorkspace& ws) {
   const int N = problem.num_blocks(), n = problem.block_size(), B = problem.bandwidth();
   const int dim = N * n;
   ws.Resize(N, n, B);
@@ -178,8 +186,9 @@ SolveSummary SolveBandedLm(BandedLeastSquares& problem, double* z, const double*
   return summary;
 }
 
-SolveSummary SolveProjectedLbfgs(BandedLeastSquares& problem, double* z, const double* lo, const double* hi,
-                                 const LbfgsOptions& options, const StopCondition& stop, LbfgsWorkspace& ws) {
+SolveSummary SolveProjectedLbfgs(BandedLeastSquares& problem, double* z, const double* lo,
+                                 const double* hi, const LbfgsOptions& options,
+                                 const StopCondition& stop, LbfgsWorkspace& ws) {
   const int dim = problem.num_blocks() * problem.block_size();
   const int M = std::max(1, options.memory);
   ws.Resize(dim, M);
@@ -239,7 +248,8 @@ SolveSummary SolveProjectedLbfgs(BandedLeastSquares& problem, double* z, const d
     double alpha = 1.0, F_trial = F;
     bool accepted = false;
     for (int ls = 0; ls < options.max_line_search; ++ls) {
-      for (int v = 0; v < dim; ++v) ws.z_trial[v] = std::clamp(z[v] + alpha * ws.d[v], lo[v], hi[v]);
+      for (int v = 0; v < dim; ++v)
+        ws.z_trial[v] = std::clamp(z[v] + alpha * ws.d[v], lo[v], hi[v]);
       F_trial = problem.Evaluate(ws.z_trial.data(), ws.g_trial.data(), nullptr);
       ++summary.evaluations;
       ++summary.derivative_evaluations;

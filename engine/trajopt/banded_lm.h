@@ -63,7 +63,7 @@ class BandedLeastSquares {
 enum class SolveStatus {
   kConverged,
   kMaxIterations,
-  kStalled,           // damping beyond its cap, or no line-search progress
+  kStalled,  // damping beyond its cap, or no line-search progress
   kCancelled,
   kTimedOut,
   kNumericalFailure,  // non-finite cost at the start
@@ -72,10 +72,10 @@ std::string_view SolveStatusName(SolveStatus status);
 
 struct LmOptions {
   int max_iterations = 100;
-  double initial_damping = 1e-3;      // λ₀ (relative: D carries the scale)
-  double min_diagonal = 1e-6;         // floor of D_ii
+  double initial_damping = 1e-3;  // λ₀ (relative: D carries the scale)
+  double min_diagonal = 1e-6;     // floor of D_ii
   double max_damping = 1e10;
-  double function_tolerance = 1e-6;   // relative decrease of F per accepted step
+  double function_tolerance = 1e-6;  // relative decrease of F per accepted step
   double step_tolerance = 1e-10;
   double gradient_tolerance = 1e-10;
 };
@@ -93,7 +93,7 @@ struct LbfgsOptions {
 struct SolveSummary {
   SolveStatus status = SolveStatus::kMaxIterations;
   int iterations = 0;
-  int evaluations = 0;           // calls of Evaluate (with or without derivatives)
+  int evaluations = 0;             // calls of Evaluate (with or without derivatives)
   int derivative_evaluations = 0;  // of which with gradient (and JᵀJ for LM)
   double initial_cost = 0.0;
   double final_cost = 0.0;
@@ -116,11 +116,13 @@ struct LbfgsWorkspace {
 
 /// LM on `problem` from z (size N·n, projected into [lo, hi] first); z is
 /// updated in place to the last accepted iterate.
-SolveSummary SolveBandedLm(BandedLeastSquares& problem, double* z, const double* lo, const double* hi,
-                           const LmOptions& options, const StopCondition& stop, BandedLmWorkspace& ws);
+SolveSummary SolveBandedLm(BandedLeastSquares& problem, double* z, const double* lo,
+                           const double* hi, const LmOptions& options, const StopCondition& stop,
+                           BandedLmWorkspace& ws);
 
 /// Projected L-BFGS, same contract.
-SolveSummary SolveProjectedLbfgs(BandedLeastSquares& problem, double* z, const double* lo, const double* hi,
-                                 const LbfgsOptions& options, const StopCondition& stop, LbfgsWorkspace& ws);
+SolveSummary SolveProjectedLbfgs(BandedLeastSquares& problem, double* z, const double* lo,
+                                 const double* hi, const LbfgsOptions& options,
+                                 const StopCondition& stop, LbfgsWorkspace& ws);
 
 }  // namespace automoma::trajopt

@@ -13,7 +13,8 @@ namespace automoma::trajopt {
 VelocitySmoothnessTerm::VelocitySmoothnessTerm(Eigen::VectorXd weights, double coefficient)
     : scaled_weights_(std::sqrt(coefficient) * weights) {}
 
-int VelocitySmoothnessTerm::Evaluate(const BlockInput& in, TermScratch*, Eigen::Ref<Eigen::VectorXd> residual,
+int VelocitySmoothnessTerm::Evaluate(const BlockInput& in, TermScratch*,
+                                     Eigen::Ref<Eigen::VectorXd> residual,
                                      Eigen::MatrixXd* jacobian, double*) const {
   const int n = in.vkc->num_dofs();
   const double inv_dt = 1.0 / in.dt;
@@ -31,7 +32,8 @@ int VelocitySmoothnessTerm::Evaluate(const BlockInput& in, TermScratch*, Eigen::
 AccelerationSmoothnessTerm::AccelerationSmoothnessTerm(Eigen::VectorXd weights, double coefficient)
     : scaled_weights_(std::sqrt(coefficient) * weights) {}
 
-int AccelerationSmoothnessTerm::Evaluate(const BlockInput& in, TermScratch*, Eigen::Ref<Eigen::VectorXd> residual,
+int AccelerationSmoothnessTerm::Evaluate(const BlockInput& in, TermScratch*,
+                                         Eigen::Ref<Eigen::VectorXd> residual,
                                          Eigen::MatrixXd* jacobian, double*) const {
   const int n = in.vkc->num_dofs();
   const double inv_dt = 1.0 / in.dt;
@@ -53,13 +55,15 @@ int AccelerationSmoothnessTerm::Evaluate(const BlockInput& in, TermScratch*, Eig
 RestAtEndsTerm::RestAtEndsTerm(Eigen::VectorXd weights, double coefficient)
     : scaled_weights_(std::sqrt(coefficient) * weights) {}
 
-int RestAtEndsTerm::Evaluate(const BlockInput& in, TermScratch*, Eigen::Ref<Eigen::VectorXd> residual,
-                             Eigen::MatrixXd* jacobian, double*) const {
+int RestAtEndsTerm::Evaluate(const BlockInput& in, TermScratch*,
+                             Eigen::Ref<Eigen::VectorXd> residual, Eigen::MatrixXd* jacobian,
+                             double*) const {
   const int n = in.vkc->num_dofs();
   // Start block: ẋ_0 − 0; end block: 0 − ẋ_{T−2}.
   const double sign = in.first == 0 ? 1.0 : -1.0;
   const double inv_dt = 1.0 / in.dt;
-  for (int i = 0; i < n; ++i) residual[i] = sign * scaled_weights_[i] * (in.x[1][i] - in.x[0][i]) * inv_dt;
+  for (int i = 0; i < n; ++i)
+    residual[i] = sign * scaled_weights_[i] * (in.x[1][i] - in.x[0][i]) * inv_dt;
   if (jacobian != nullptr) {
     jacobian->topRows(n).setZero();
     for (int i = 0; i < n; ++i) {
@@ -75,8 +79,9 @@ int RestAtEndsTerm::Evaluate(const BlockInput& in, TermScratch*, Eigen::Ref<Eige
 ChainClosureTerm::ChainClosureTerm(double weight, double orientation_weight)
     : weight_(weight), orientation_weight_(orientation_weight) {}
 
-int ChainClosureTerm::Evaluate(const BlockInput& in, TermScratch*, Eigen::Ref<Eigen::VectorXd> residual,
-                               Eigen::MatrixXd* jacobian, double*) const {
+int ChainClosureTerm::Evaluate(const BlockInput& in, TermScratch*,
+                               Eigen::Ref<Eigen::VectorXd> residual, Eigen::MatrixXd* jacobian,
+                               double*) const {
   const Vkc& vkc = *in.vkc;
   const int m = vkc.num_residuals();
   if (m == 0) return 0;
@@ -99,11 +104,13 @@ int ChainClosureTerm::Evaluate(const BlockInput& in, TermScratch*, Eigen::Ref<Ei
 
 // ---- Limits.
 
-VelocityLimitTerm::VelocityLimitTerm(Eigen::VectorXd limits, double weight, double margin, double tolerance)
+VelocityLimitTerm::VelocityLimitTerm(Eigen::VectorXd limits, double weight, double margin,
+                                     double tolerance)
     : limits_(std::move(limits)), weight_(weight), margin_(margin), tolerance_(tolerance) {}
 
-int VelocityLimitTerm::Evaluate(const BlockInput& in, TermScratch*, Eigen::Ref<Eigen::VectorXd> residual,
-                                Eigen::MatrixXd* jacobian, double* violation) const {
+int VelocityLimitTerm::Evaluate(const BlockInput& in, TermScratch*,
+                                Eigen::Ref<Eigen::VectorXd> residual, Eigen::MatrixXd* jacobian,
+                                double* violation) const {
   const int n = in.vkc->num_dofs();
   const double inv_dt = 1.0 / in.dt;
   int m = 0;
@@ -128,11 +135,13 @@ int VelocityLimitTerm::Evaluate(const BlockInput& in, TermScratch*, Eigen::Ref<E
   return m;
 }
 
-AccelerationLimitTerm::AccelerationLimitTerm(Eigen::VectorXd limits, double weight, double margin, double tolerance)
+AccelerationLimitTerm::AccelerationLimitTerm(Eigen::VectorXd limits, double weight, double margin,
+                                             double tolerance)
     : limits_(std::move(limits)), weight_(weight), margin_(margin), tolerance_(tolerance) {}
 
-int AccelerationLimitTerm::Evaluate(const BlockInput& in, TermScratch*, Eigen::Ref<Eigen::VectorXd> residual,
-                                    Eigen::MatrixXd* jacobian, double* violation) const {
+int AccelerationLimitTerm::Evaluate(const BlockInput& in, TermScratch*,
+                                    Eigen::Ref<Eigen::VectorXd> residual, Eigen::MatrixXd* jacobian,
+                                    double* violation) const {
   const int n = in.vkc->num_dofs();
   const double inv_dt2 = 1.0 / (in.dt * in.dt);
   int m = 0;
@@ -160,7 +169,8 @@ int AccelerationLimitTerm::Evaluate(const BlockInput& in, TermScratch*, Eigen::R
 
 // ---- Goal.
 
-DofGoalTerm::DofGoalTerm(std::vector<int> dofs, Eigen::VectorXd values, double weight, double tolerance)
+DofGoalTerm::DofGoalTerm(std::vector<int> dofs, Eigen::VectorXd values, double weight,
+                         double tolerance)
     : dofs_(std::move(dofs)), values_(std::move(values)), weight_(weight), tolerance_(tolerance) {
   assert(static_cast<int>(dofs_.size()) == values_.size());
 }
@@ -192,16 +202,22 @@ struct PointObstacleScratch final : TermScratch {
 };
 }  // namespace
 
-PointObstacleTerm::PointObstacleTerm(int link, Eigen::Vector3d p_LQ, Eigen::Vector3d p_WoC, double radius,
-                                     double activation, double weight)
-    : link_(link), p_LQ_(p_LQ), p_WoC_(p_WoC), radius_(radius), activation_(activation), weight_(weight) {}
+PointObstacleTerm::PointObstacleTerm(int link, Eigen::Vector3d p_LQ, Eigen::Vector3d p_WoC,
+                                     double radius, double activation, double weight)
+    : link_(link),
+      p_LQ_(p_LQ),
+      p_WoC_(p_WoC),
+      radius_(radius),
+      activation_(activation),
+      weight_(weight) {}
 
 std::unique_ptr<TermScratch> PointObstacleTerm::MakeScratch(const Vkc& vkc) const {
   return std::make_unique<PointObstacleScratch>(vkc.num_dofs());
 }
 
-int PointObstacleTerm::Evaluate(const BlockInput& in, TermScratch* scratch, Eigen::Ref<Eigen::VectorXd> residual,
-                                Eigen::MatrixXd* jacobian, double* violation) const {
+int PointObstacleTerm::Evaluate(const BlockInput& in, TermScratch* scratch,
+                                Eigen::Ref<Eigen::VectorXd> residual, Eigen::MatrixXd* jacobian,
+                                double* violation) const {
   const Data& data = in.data(0);
   const Eigen::Vector3d p_WQ = data.X_WL[link_] * p_LQ_;
   const Eigen::Vector3d delta = p_WQ - p_WoC_;
@@ -213,8 +229,10 @@ int PointObstacleTerm::Evaluate(const BlockInput& in, TermScratch* scratch, Eige
   if (jacobian != nullptr) {
     auto& J = static_cast<PointObstacleScratch*>(scratch)->J;
     PointJacobian(in.vkc->model, data, link_, p_LQ_, J);
-    const Eigen::Vector3d normal = dist > 1e-12 ? Eigen::Vector3d(delta / dist) : Eigen::Vector3d::UnitZ();
-    jacobian->row(0).head(in.vkc->num_dofs()).noalias() = -weight_ * normal.transpose() * J.topRows<3>();
+    const Eigen::Vector3d normal =
+        dist > 1e-12 ? Eigen::Vector3d(delta / dist) : Eigen::Vector3d::UnitZ();
+    jacobian->row(0).head(in.vkc->num_dofs()).noalias() =
+        -weight_ * normal.transpose() * J.topRows<3>();
   }
   return 1;
 }

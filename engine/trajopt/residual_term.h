@@ -47,10 +47,10 @@ namespace automoma::trajopt {
 /// What one residual block sees.
 struct BlockInput {
   const Vkc* vkc = nullptr;
-  int num_waypoints = 0;  // T
-  double dt = 0.0;        // s
-  int first = 0;          // f: waypoint index of x[0]
-  int span = 0;           // waypoints touched (= the term's span())
+  int num_waypoints = 0;                             // T
+  double dt = 0.0;                                   // s
+  int first = 0;                                     // f: waypoint index of x[0]
+  int span = 0;                                      // waypoints touched (= the term's span())
   const double* x[3] = {nullptr, nullptr, nullptr};  // x_{f+k}, n entries each, k < span
   ChainWorkspace* kinematics[3] = {nullptr, nullptr, nullptr};  // FK at x_{f+k} (X_WR applied)
   const Data& data(int k) const { return kinematics[k]->data; }
@@ -89,8 +89,9 @@ class ResidualTerm {
   /// jacobian->block(0, k·n, m, n) (jacobian is max_rows × span·n; entries
   /// outside the first m rows and the touched columns are ignored). Sets
   /// *violation (initialized to −∞ by the caller). Returns m. No allocation.
-  virtual int Evaluate(const BlockInput& in, TermScratch* scratch, Eigen::Ref<Eigen::VectorXd> residual,
-                       Eigen::MatrixXd* jacobian, double* violation) const = 0;
+  virtual int Evaluate(const BlockInput& in, TermScratch* scratch,
+                       Eigen::Ref<Eigen::VectorXd> residual, Eigen::MatrixXd* jacobian,
+                       double* violation) const = 0;
 };
 
 // ---------------------------------------------------------------------------
@@ -138,7 +139,9 @@ class RestAtEndsTerm final : public ResidualTerm {
   std::string_view name() const override { return "rest_at_ends"; }
   int span() const override { return 2; }
   int max_rows(const Vkc& vkc) const override { return vkc.num_dofs(); }
-  bool Applies(int first, int num_waypoints) const override { return first == 0 || first == num_waypoints - 2; }
+  bool Applies(int first, int num_waypoints) const override {
+    return first == 0 || first == num_waypoints - 2;
+  }
   bool constant_jacobian() const override { return true; }
   int Evaluate(const BlockInput& in, TermScratch* scratch, Eigen::Ref<Eigen::VectorXd> residual,
                Eigen::MatrixXd* jacobian, double* violation) const override;
@@ -236,8 +239,8 @@ class DofGoalTerm final : public ResidualTerm {
 /// ‖p_WQ − p_WoC‖ (penetration of the un-inflated ball), tolerance 0.
 class PointObstacleTerm final : public ResidualTerm {
  public:
-  PointObstacleTerm(int link, Eigen::Vector3d p_LQ, Eigen::Vector3d p_WoC, double radius, double activation,
-                    double weight);
+  PointObstacleTerm(int link, Eigen::Vector3d p_LQ, Eigen::Vector3d p_WoC, double radius,
+                    double activation, double weight);
   std::string_view name() const override { return "point_obstacle"; }
   int span() const override { return 1; }
   int max_rows(const Vkc&) const override { return 1; }

@@ -45,18 +45,19 @@ void SplineMoments(const double* y, int stride, int T, double h, double* M, doub
 }
 
 double SplineVelocity(double yi, double yj, double Mi, double Mj, double h, double tau) {
-  return -Mi * (h - tau) * (h - tau) / (2.0 * h) + Mj * tau * tau / (2.0 * h) + (yj - yi) / h - (Mj - Mi) * h / 6.0;
+  return -Mi * (h - tau) * (h - tau) / (2.0 * h) + Mj * tau * tau / (2.0 * h) + (yj - yi) / h -
+         (Mj - Mi) * h / 6.0;
 }
 
 double SplineValue(double yi, double yj, double Mi, double Mj, double h, double tau) {
   const double u = h - tau;
-  return Mi * u * u * u / (6.0 * h) + Mj * tau * tau * tau / (6.0 * h) + (yi - Mi * h * h / 6.0) * u / h +
-         (yj - Mj * h * h / 6.0) * tau / h;
+  return Mi * u * u * u / (6.0 * h) + Mj * tau * tau * tau / (6.0 * h) +
+         (yi - Mi * h * h / 6.0) * u / h + (yj - Mj * h * h / 6.0) * tau / h;
 }
 
 // Maxima of |s'|, |s''|, |s'''| of one DoF's spline at spacing h (moments M).
-void SplineMaxima(const double* y, int stride, int T, double h, const double* M, double* vmax, double* amax,
-                  double* jmax) {
+void SplineMaxima(const double* y, int stride, int T, double h, const double* M, double* vmax,
+                  double* amax, double* jmax) {
   auto Y = [&](int i) { return y[static_cast<size_t>(i) * stride]; };
   double v = 0.0, a = 0.0, j = 0.0;
   for (int i = 0; i < T; ++i) a = std::max(a, std::abs(M[i]));
@@ -78,12 +79,13 @@ void SplineMaxima(const double* y, int stride, int T, double h, const double* M,
 absl::Status CheckLimits(const Eigen::VectorXd& limits, int n, const char* what) {
   if (limits.size() == 0) return absl::OkStatus();
   if (limits.size() != n) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("%s limits have size %d, expected %d (one per DoF)", what, limits.size(), n));
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "%s limits have size %d, expected %d (one per DoF)", what, limits.size(), n));
   }
   for (int i = 0; i < n; ++i) {
     if (!(limits[i] > 0.0)) {
-      return absl::InvalidArgumentError(absl::StrFormat("%s limit of DoF %d is %g, must be > 0", what, i, limits[i]));
+      return absl::InvalidArgumentError(
+          absl::StrFormat("%s limit of DoF %d is %g, must be > 0", what, i, limits[i]));
     }
   }
   return absl::OkStatus();
@@ -102,14 +104,19 @@ absl::StatusOr<TimedTrajectory> TimeScaleAndResample(const Eigen::MatrixXd& wayp
                                                      const TimeScalingOptions& options) {
   const int n = static_cast<int>(waypoints.rows());
   const int T = static_cast<int>(waypoints.cols());
-  if (T < 2) return absl::InvalidArgumentError(absl::StrFormat("time scaling needs >= 2 waypoints, got %d", T));
+  if (T < 2)
+    return absl::InvalidArgumentError(
+        absl::StrFormat("time scaling needs >= 2 waypoints, got %d", T));
   if (!(dt > 0.0) || !std::isfinite(dt)) {
-    return absl::InvalidArgumentError(absl::StrFormat("time scaling: dt = %g, must be finite and > 0", dt));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("time scaling: dt = %g, must be finite and > 0", dt));
   }
   if (!(options.margin > 0.0 && options.margin <= 1.0)) {
-    return absl::InvalidArgumentError(absl::StrFormat("time scaling: margin = %g, must be in (0, 1]", options.margin));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("time scaling: margin = %g, must be in (0, 1]", options.margin));
   }
-  if (!waypoints.allFinite()) return absl::InvalidArgumentError("time scaling: non-finite waypoints");
+  if (!waypoints.allFinite())
+    return absl::InvalidArgumentError("time scaling: non-finite waypoints");
   if (absl::Status s = CheckLimits(velocity_limits, n, "velocity"); !s.ok()) return s;
   if (absl::Status s = CheckLimits(acceleration_limits, n, "acceleration"); !s.ok()) return s;
   if (absl::Status s = CheckLimits(jerk_limits, n, "jerk"); !s.ok()) return s;
@@ -125,9 +132,11 @@ absl::StatusOr<TimedTrajectory> TimeScaleAndResample(const Eigen::MatrixXd& wayp
       SplineMaxima(y, n, T, 1.0, M.data(), &V[i], &A[i], &J[i]);
     } else {
       double v = 0.0, a = 0.0;
-      for (int t = 0; t + 1 < T; ++t) v = std::max(v, std::abs(waypoints(i, t + 1) - waypoints(i, t)));
+      for (int t = 0; t + 1 < T; ++t)
+        v = std::max(v, std::abs(waypoints(i, t + 1) - waypoints(i, t)));
       for (int t = 1; t + 1 < T; ++t) {
-        a = std::max(a, std::abs(waypoints(i, t + 1) - 2.0 * waypoints(i, t) + waypoints(i, t - 1)));
+        a = std::max(a,
+                     std::abs(waypoints(i, t + 1) - 2.0 * waypoints(i, t) + waypoints(i, t - 1)));
       }
       V[i] = v;
       A[i] = a;
@@ -147,7 +156,8 @@ absl::StatusOr<TimedTrajectory> TimeScaleAndResample(const Eigen::MatrixXd& wayp
   out.waypoints = waypoints;
   if (options.sample_dt > 0.0) {
     const double duration = (T - 1) * h;
-    const long K = std::max<long>(1, static_cast<long>(std::ceil(duration / options.sample_dt - 1e-9)));
+    const long K =
+        std::max<long>(1, static_cast<long>(std::ceil(duration / options.sample_dt - 1e-9)));
     h = static_cast<double>(K) * options.sample_dt / (T - 1);
     out.sample_dt = options.sample_dt;
     out.samples.resize(n, K + 1);
@@ -159,7 +169,8 @@ absl::StatusOr<TimedTrajectory> TimeScaleAndResample(const Eigen::MatrixXd& wayp
         const int seg = std::min(static_cast<int>(t / h), T - 2);
         const double tau = t - seg * h;
         const double yi = waypoints(i, seg), yj = waypoints(i, seg + 1);
-        out.samples(i, k) = spline ? SplineValue(yi, yj, M[seg], M[seg + 1], h, tau) : yi + (yj - yi) * tau / h;
+        out.samples(i, k) =
+            spline ? SplineValue(yi, yj, M[seg], M[seg + 1], h, tau) : yi + (yj - yi) * tau / h;
       }
       // Both ends exactly (the spline formula at τ = 0 can be 1 ulp off):
       // consecutive segments must meet bit for bit.
@@ -170,14 +181,18 @@ absl::StatusOr<TimedTrajectory> TimeScaleAndResample(const Eigen::MatrixXd& wayp
   out.dt = h;
   out.duration = (T - 1) * h;
   for (int i = 0; i < n; ++i) {
-    out.max_velocity_ratio = std::max(out.max_velocity_ratio, V[i] / (h * Limit(velocity_limits, i)));
-    out.max_acceleration_ratio = std::max(out.max_acceleration_ratio, A[i] / (h * h * Limit(acceleration_limits, i)));
-    if (spline) out.max_jerk_ratio = std::max(out.max_jerk_ratio, J[i] / (h * h * h * Limit(jerk_limits, i)));
+    out.max_velocity_ratio =
+        std::max(out.max_velocity_ratio, V[i] / (h * Limit(velocity_limits, i)));
+    out.max_acceleration_ratio =
+        std::max(out.max_acceleration_ratio, A[i] / (h * h * Limit(acceleration_limits, i)));
+    if (spline)
+      out.max_jerk_ratio = std::max(out.max_jerk_ratio, J[i] / (h * h * h * Limit(jerk_limits, i)));
   }
   return out;
 }
 
-InterpolatedState Interpolate(const Eigen::MatrixXd& waypoints, double h, double t, Interpolation interpolation) {
+InterpolatedState Interpolate(const Eigen::MatrixXd& waypoints, double h, double t,
+                              Interpolation interpolation) {
   const int n = static_cast<int>(waypoints.rows());
   const int T = static_cast<int>(waypoints.cols());
   InterpolatedState s{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};

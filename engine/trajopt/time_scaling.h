@@ -87,6 +87,7 @@ absl::StatusOr<TimedTrajectory> TimeScaleAndResample(const Eigen::MatrixXd& wayp
 struct InterpolatedState {
   Eigen::VectorXd position, velocity, acceleration;
 };
-InterpolatedState Interpolate(const Eigen::MatrixXd& waypoints, double h, double t, Interpolation interpolation);
+InterpolatedState Interpolate(const Eigen::MatrixXd& waypoints, double h, double t,
+                              Interpolation interpolation);
 
 }  // namespace automoma::trajopt

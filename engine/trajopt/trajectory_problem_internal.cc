@@ -7,7 +7,8 @@
 namespace automoma::trajopt::internal {
 
 void TrajectoryProblem::Setup(const Vkc& vkc, int num_waypoints, double dt,
-                              std::span<const ResidualTerm* const> terms, int first_free, int num_free) {
+                              std::span<const ResidualTerm* const> terms, int first_free,
+                              int num_free) {
   const bool same_vkc = vkc_ == &vkc && T_ == num_waypoints;
   vkc_ = &vkc;
   T_ = num_waypoints;
@@ -53,8 +54,10 @@ void TrajectoryProblem::RunFk() {
   }
 }
 
-double TrajectoryProblem::EvaluateBlocks(double* gradient, BlockBandedMatrix* normal, std::vector<double>* term_cost,
-                                         std::vector<double>* term_violation, bool constant_only_normal) {
+double TrajectoryProblem::EvaluateBlocks(double* gradient, BlockBandedMatrix* normal,
+                                         std::vector<double>* term_cost,
+                                         std::vector<double>* term_violation,
+                                         bool constant_only_normal) {
   const int n = n_;
   const bool jac = gradient != nullptr || normal != nullptr;
   if (gradient != nullptr) std::fill(gradient, gradient + num_free_ * n, 0.0);
@@ -80,7 +83,8 @@ double TrajectoryProblem::EvaluateBlocks(double* gradient, BlockBandedMatrix* no
       }
       const bool want_jac = jac && touches_free;
       double block_violation = -std::numeric_limits<double>::infinity();
-      const int m = inst.term->Evaluate(in, inst.scratch.get(), r_, want_jac ? &J_ : nullptr, &block_violation);
+      const int m = inst.term->Evaluate(in, inst.scratch.get(), r_, want_jac ? &J_ : nullptr,
+                                        &block_violation);
       assert(m <= inst.max_rows);
       violation = std::max(violation, block_violation);
       if (m == 0) continue;
@@ -92,7 +96,8 @@ double TrajectoryProblem::EvaluateBlocks(double* gradient, BlockBandedMatrix* no
         if (vk < 0 || vk >= num_free_) continue;
         const auto Jk = J_.block(0, k * n, m, n);
         if (gradient != nullptr && !constant_only_normal) {
-          Eigen::Map<Eigen::VectorXd>(gradient + static_cast<size_t>(vk) * n, n).noalias() += Jk.transpose() * r;
+          Eigen::Map<Eigen::VectorXd>(gradient + static_cast<size_t>(vk) * n, n).noalias() +=
+              Jk.transpose() * r;
         }
         if (normal == nullptr || (inst.constant && !constant_only_normal)) continue;
         for (int l = 0; l <= k; ++l) {
@@ -111,7 +116,8 @@ double TrajectoryProblem::EvaluateBlocks(double* gradient, BlockBandedMatrix* no
 
 double TrajectoryProblem::Evaluate(const double* z, double* gradient, BlockBandedMatrix* normal) {
   if (num_free_ > 0) {
-    std::copy(z, z + static_cast<size_t>(num_free_) * n_, X.data() + static_cast<size_t>(first_free_) * n_);
+    std::copy(z, z + static_cast<size_t>(num_free_) * n_,
+              X.data() + static_cast<size_t>(first_free_) * n_);
   }
   RunFk();
   if (normal != nullptr) {
@@ -125,7 +131,8 @@ double TrajectoryProblem::Evaluate(const double* z, double* gradient, BlockBande
   return EvaluateBlocks(gradient, normal, nullptr, nullptr, false);
 }
 
-double TrajectoryProblem::Report(std::vector<double>* term_cost, std::vector<double>* term_violation) {
+double TrajectoryProblem::Report(std::vector<double>* term_cost,
+                                 std::vector<double>* term_violation) {
   term_cost->assign(terms_.size(), 0.0);
   term_violation->assign(terms_.size(), -std::numeric_limits<double>::infinity());
   RunFk();

@@ -20,8 +20,8 @@ class TrajectoryProblem final : public BandedLeastSquares {
  public:
   /// Sizes everything for (vkc, T, dt, terms); X (n × T) must then be
   /// filled by the caller (fixed columns included). Allocates.
-  void Setup(const Vkc& vkc, int num_waypoints, double dt, std::span<const ResidualTerm* const> terms,
-             int first_free, int num_free);
+  void Setup(const Vkc& vkc, int num_waypoints, double dt,
+             std::span<const ResidualTerm* const> terms, int first_free, int num_free);
 
   int num_blocks() const override { return num_free_; }
   int block_size() const override { return n_; }

@@ -39,11 +39,16 @@ TrajoptProblem TrajoptProblem::ToObjectJoints(Eigen::VectorXd start, Eigen::Vect
 
 std::string_view TrajoptOutcomeName(TrajoptOutcome outcome) {
   switch (outcome) {
-    case TrajoptOutcome::kSuccess: return "SUCCESS";
-    case TrajoptOutcome::kTrajoptFail: return "TRAJOPT_FAIL";
-    case TrajoptOutcome::kTimedOut: return "TIMED_OUT";
-    case TrajoptOutcome::kCancelled: return "CANCELLED";
-    case TrajoptOutcome::kInvalid: return "INVALID";
+    case TrajoptOutcome::kSuccess:
+      return "SUCCESS";
+    case TrajoptOutcome::kTrajoptFail:
+      return "TRAJOPT_FAIL";
+    case TrajoptOutcome::kTimedOut:
+      return "TIMED_OUT";
+    case TrajoptOutcome::kCancelled:
+      return "CANCELLED";
+    case TrajoptOutcome::kInvalid:
+      return "INVALID";
   }
   return "UNKNOWN";
 }
@@ -60,11 +65,13 @@ namespace {
 absl::Status CheckPositiveVector(const Eigen::VectorXd& v, int n, const char* field) {
   if (v.size() == 0) return absl::OkStatus();
   if (v.size() != n) {
-    return absl::InvalidArgumentError(absl::StrFormat("%s has size %d, the VKC has %d DoFs", field, v.size(), n));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("%s has size %d, the VKC has %d DoFs", field, v.size(), n));
   }
   for (int i = 0; i < n; ++i) {
     if (!(v[i] > 0.0) || std::isnan(v[i])) {
-      return absl::InvalidArgumentError(absl::StrFormat("%s[%d] = %g, must be > 0", field, i, v[i]));
+      return absl::InvalidArgumentError(
+          absl::StrFormat("%s[%d] = %g, must be > 0", field, i, v[i]));
     }
   }
   return absl::OkStatus();
@@ -72,14 +79,16 @@ absl::Status CheckPositiveVector(const Eigen::VectorXd& v, int n, const char* fi
 
 absl::Status CheckNonNegative(double value, const char* field) {
   if (!(value >= 0.0) || !std::isfinite(value)) {
-    return absl::InvalidArgumentError(absl::StrFormat("%s = %g, must be finite and >= 0", field, value));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("%s = %g, must be finite and >= 0", field, value));
   }
   return absl::OkStatus();
 }
 
 absl::Status CheckPositive(double value, const char* field) {
   if (!(value > 0.0) || !std::isfinite(value)) {
-    return absl::InvalidArgumentError(absl::StrFormat("%s = %g, must be finite and > 0", field, value));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("%s = %g, must be finite and > 0", field, value));
   }
   return absl::OkStatus();
 }
@@ -89,7 +98,8 @@ absl::Status CheckPositive(double value, const char* field) {
 absl::Status ValidateTrajoptOptions(const Vkc& vkc, const TrajoptOptions& o) {
   const int n = vkc.num_dofs();
   if (o.num_waypoints < 3) {
-    return absl::InvalidArgumentError(absl::StrFormat("num_waypoints = %d, must be >= 3", o.num_waypoints));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("num_waypoints = %d, must be >= 3", o.num_waypoints));
   }
   AUTOMOMA_RETURN_IF_ERROR(CheckPositive(o.dt, "dt"));
   AUTOMOMA_RETURN_IF_ERROR(CheckPositiveVector(o.joint_weights, n, "joint_weights"));
@@ -102,7 +112,8 @@ absl::Status ValidateTrajoptOptions(const Vkc& vkc, const TrajoptOptions& o) {
   AUTOMOMA_RETURN_IF_ERROR(CheckPositive(o.chain_orientation_weight, "chain_orientation_weight"));
   AUTOMOMA_RETURN_IF_ERROR(CheckNonNegative(o.limit_weight, "limit_weight"));
   if (!(o.limit_margin > 0.0 && o.limit_margin <= 1.0)) {
-    return absl::InvalidArgumentError(absl::StrFormat("limit_margin = %g, must be in (0, 1]", o.limit_margin));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("limit_margin = %g, must be in (0, 1]", o.limit_margin));
   }
   AUTOMOMA_RETURN_IF_ERROR(CheckPositive(o.chain_position_tolerance, "chain_position_tolerance"));
   AUTOMOMA_RETURN_IF_ERROR(CheckPositive(o.chain_rotation_tolerance, "chain_rotation_tolerance"));
@@ -110,8 +121,10 @@ absl::Status ValidateTrajoptOptions(const Vkc& vkc, const TrajoptOptions& o) {
     return absl::InvalidArgumentError("lm.max_iterations and lbfgs.max_iterations must be >= 1");
   }
   if (o.lbfgs.memory < 1) return absl::InvalidArgumentError("lbfgs.memory must be >= 1");
-  if (o.num_seeds < 1) return absl::InvalidArgumentError(absl::StrFormat("num_seeds = %d, must be >= 1", o.num_seeds));
-  if (o.stop_after_successes < 0) return absl::InvalidArgumentError("stop_after_successes must be >= 0");
+  if (o.num_seeds < 1)
+    return absl::InvalidArgumentError(absl::StrFormat("num_seeds = %d, must be >= 1", o.num_seeds));
+  if (o.stop_after_successes < 0)
+    return absl::InvalidArgumentError("stop_after_successes must be >= 0");
   AUTOMOMA_RETURN_IF_ERROR(CheckNonNegative(o.seed_perturbation, "seed_perturbation"));
   if (o.num_threads < 0) return absl::InvalidArgumentError("num_threads must be >= 0");
   if (std::isnan(o.time_budget_s) || o.time_budget_s < 0.0) {
@@ -121,7 +134,8 @@ absl::Status ValidateTrajoptOptions(const Vkc& vkc, const TrajoptOptions& o) {
     return absl::InvalidArgumentError("time_scaling.margin must be in (0, 1]");
   }
   for (const auto& term : o.terms) {
-    if (term == nullptr) return absl::InvalidArgumentError("TrajoptOptions::terms holds a null term");
+    if (term == nullptr)
+      return absl::InvalidArgumentError("TrajoptOptions::terms holds a null term");
   }
   return absl::OkStatus();
 }
@@ -154,26 +168,31 @@ ResolvedOptions Resolve(const Vkc& vkc, const TrajoptOptions& o) {
   ResolvedOptions r;
   r.weights = o.joint_weights.size() ? o.joint_weights : Eigen::VectorXd::Ones(n);
   r.vmax = o.velocity_limits.size() ? o.velocity_limits : vkc.model.velocity_limit;
-  r.amax = o.acceleration_limits.size() ? o.acceleration_limits : Eigen::VectorXd::Constant(n, kInf);
+  r.amax =
+      o.acceleration_limits.size() ? o.acceleration_limits : Eigen::VectorXd::Constant(n, kInf);
   r.jmax = o.jerk_limits.size() ? o.jerk_limits : Eigen::VectorXd::Constant(n, kInf);
   if (o.velocity_weight > 0.0) {
     r.builtin.push_back(std::make_shared<VelocitySmoothnessTerm>(r.weights, o.velocity_weight));
   }
   if (o.acceleration_weight > 0.0) {
-    r.builtin.push_back(std::make_shared<AccelerationSmoothnessTerm>(r.weights, o.acceleration_weight));
-    if (o.rest_at_ends) r.builtin.push_back(std::make_shared<RestAtEndsTerm>(r.weights, o.acceleration_weight));
+    r.builtin.push_back(
+        std::make_shared<AccelerationSmoothnessTerm>(r.weights, o.acceleration_weight));
+    if (o.rest_at_ends)
+      r.builtin.push_back(std::make_shared<RestAtEndsTerm>(r.weights, o.acceleration_weight));
   }
   if (vkc.num_residuals() > 0) {
-    r.builtin.push_back(std::make_shared<ChainClosureTerm>(o.chain_weight, o.chain_orientation_weight));
+    r.builtin.push_back(
+        std::make_shared<ChainClosureTerm>(o.chain_weight, o.chain_orientation_weight));
   }
   // Limits are success conditions only without time scaling (violation ≤ 0).
   const double limit_tolerance = o.time_scale ? kInf : 0.0;
   if (o.limit_weight > 0.0 && r.vmax.array().isFinite().any()) {
-    r.builtin.push_back(std::make_shared<VelocityLimitTerm>(r.vmax, o.limit_weight, o.limit_margin, limit_tolerance));
+    r.builtin.push_back(std::make_shared<VelocityLimitTerm>(r.vmax, o.limit_weight, o.limit_margin,
+                                                            limit_tolerance));
   }
   if (o.limit_weight > 0.0 && r.amax.array().isFinite().any()) {
-    r.builtin.push_back(
-        std::make_shared<AccelerationLimitTerm>(r.amax, o.limit_weight, o.limit_margin, limit_tolerance));
+    r.builtin.push_back(std::make_shared<AccelerationLimitTerm>(r.amax, o.limit_weight,
+                                                                o.limit_margin, limit_tolerance));
   }
   return r;
 }
@@ -190,16 +209,19 @@ bool IsContinuous(const Vkc& vkc, int i) {
 }
 
 // Per-problem validation; returns "" when OK.
-std::string CheckProblem(const Vkc& vkc, const TrajoptProblem& p, const TrajoptOptions& o, ChainWorkspace& ws) {
+std::string CheckProblem(const Vkc& vkc, const TrajoptProblem& p, const TrajoptOptions& o,
+                         ChainWorkspace& ws) {
   const int n = vkc.num_dofs(), T = o.num_waypoints;
   auto check_state = [&](const Eigen::VectorXd& x, const char* what, bool closed) -> std::string {
-    if (x.size() != n) return absl::StrFormat("%s has size %d, the VKC has %d DoFs", what, x.size(), n);
+    if (x.size() != n)
+      return absl::StrFormat("%s has size %d, the VKC has %d DoFs", what, x.size(), n);
     if (!x.allFinite()) return absl::StrFormat("%s is not finite", what);
     for (int i = 0; i < n; ++i) {
       const double tol = 1e-9 * (1.0 + std::abs(x[i]));
       if (x[i] < vkc.model.lower[i] - tol || x[i] > vkc.model.upper[i] + tol) {
-        return absl::StrFormat("%s: DoF '%s' = %g is outside its limits [%g, %g]", what, vkc.model.dof_names[i], x[i],
-                               vkc.model.lower[i], vkc.model.upper[i]);
+        return absl::StrFormat("%s: DoF '%s' = %g is outside its limits [%g, %g]", what,
+                               vkc.model.dof_names[i], x[i], vkc.model.lower[i],
+                               vkc.model.upper[i]);
       }
     }
     if (closed) {
@@ -208,9 +230,11 @@ std::string CheckProblem(const Vkc& vkc, const TrajoptProblem& p, const TrajoptO
       if (std::max(e.position, e.grasp_position) > o.chain_position_tolerance ||
           e.rotation > o.chain_rotation_tolerance) {
         return absl::StrFormat(
-            "%s does not close the chain (d = %.3g m at the object, %.3g m at the grasp, theta = %.3g rad; tolerance "
+            "%s does not close the chain (d = %.3g m at the object, %.3g m at the grasp, theta = "
+            "%.3g rad; tolerance "
             "%g m, %g rad)",
-            what, e.position, e.grasp_position, e.rotation, o.chain_position_tolerance, o.chain_rotation_tolerance);
+            what, e.position, e.grasp_position, e.rotation, o.chain_position_tolerance,
+            o.chain_rotation_tolerance);
       }
     }
     return "";
@@ -224,7 +248,8 @@ std::string CheckProblem(const Vkc& vkc, const TrajoptProblem& p, const TrajoptO
       const int m = vkc.num_object_dofs;
       if (m == 0) return "goal_type kObjectJoints on a VKC without object DoFs";
       if (p.goal_object.size() != m) {
-        return absl::StrFormat("goal_object has size %d, the VKC has %d object DoFs", p.goal_object.size(), m);
+        return absl::StrFormat("goal_object has size %d, the VKC has %d object DoFs",
+                               p.goal_object.size(), m);
       }
       if (!p.goal_object.allFinite()) return "goal_object is not finite";
       const int o0 = n - m;
@@ -232,7 +257,8 @@ std::string CheckProblem(const Vkc& vkc, const TrajoptProblem& p, const TrajoptO
         const double v = p.goal_object[k];
         if (v < vkc.model.lower[o0 + k] || v > vkc.model.upper[o0 + k]) {
           return absl::StrFormat("goal_object: DoF '%s' = %g is outside its limits [%g, %g]",
-                                 vkc.model.dof_names[o0 + k], v, vkc.model.lower[o0 + k], vkc.model.upper[o0 + k]);
+                                 vkc.model.dof_names[o0 + k], v, vkc.model.lower[o0 + k],
+                                 vkc.model.upper[o0 + k]);
         }
       }
       [[fallthrough]];
@@ -245,8 +271,8 @@ std::string CheckProblem(const Vkc& vkc, const TrajoptProblem& p, const TrajoptO
   }
   if (p.initial_trajectory.size() != 0) {
     if (p.initial_trajectory.rows() != n || p.initial_trajectory.cols() != T) {
-      return absl::StrFormat("initial_trajectory is %d x %d, expected %d x %d", p.initial_trajectory.rows(),
-                             p.initial_trajectory.cols(), n, T);
+      return absl::StrFormat("initial_trajectory is %d x %d, expected %d x %d",
+                             p.initial_trajectory.rows(), p.initial_trajectory.cols(), n, T);
     }
     if (!p.initial_trajectory.allFinite()) return "initial_trajectory is not finite";
   }
@@ -274,7 +300,8 @@ struct SeedOutcome {
 
 // Evaluates the problem's current X: fills `eval` and the success verdict.
 SeedOutcome Assess(const Vkc& vkc, const TrajoptOptions& o, const ResolvedOptions& r,
-                   std::span<const ResidualTerm* const> terms, ThreadWorkspace& tw, TrajectoryEvaluation* eval) {
+                   std::span<const ResidualTerm* const> terms, ThreadWorkspace& tw,
+                   TrajectoryEvaluation* eval) {
   internal::TrajectoryProblem& prob = tw.problem;
   eval->cost = prob.Report(&tw.term_cost, &tw.term_violation);
   eval->terms.resize(terms.size());
@@ -286,7 +313,8 @@ SeedOutcome Assess(const Vkc& vkc, const TrajoptOptions& o, const ResolvedOption
     t.violation = tw.term_violation[k];
     t.tolerance = terms[k]->tolerance();
     if (t.violation > t.tolerance && out.failure.empty()) {
-      out.failure = absl::StrFormat("term '%s' violated by %.3g (tolerance %g)", t.name, t.violation, t.tolerance);
+      out.failure = absl::StrFormat("term '%s' violated by %.3g (tolerance %g)", t.name,
+                                    t.violation, t.tolerance);
     }
   }
   const int T = prob.num_waypoints();
@@ -299,7 +327,8 @@ SeedOutcome Assess(const Vkc& vkc, const TrajoptOptions& o, const ResolvedOption
     // after success (close_chain), and the validator checks the grasp.
     eval->max_chain_position_error = std::max(eval->max_chain_position_error, e.position);
     eval->max_chain_rotation_error = std::max(eval->max_chain_rotation_error, e.rotation);
-    const double score = std::max(e.position / o.chain_position_tolerance, e.rotation / o.chain_rotation_tolerance);
+    const double score =
+        std::max(e.position / o.chain_position_tolerance, e.rotation / o.chain_rotation_tolerance);
     if (score > worst) {
       worst = score;
       eval->worst_chain_waypoint = t;
@@ -313,7 +342,8 @@ SeedOutcome Assess(const Vkc& vkc, const TrajoptOptions& o, const ResolvedOption
   for (int t = 0; t + 1 < T; ++t) {
     for (int i = 0; i < n; ++i) {
       const double v = std::abs(X(i, t + 1) - X(i, t)) / o.dt;
-      if (std::isfinite(r.vmax[i])) eval->max_velocity_ratio = std::max(eval->max_velocity_ratio, v / r.vmax[i]);
+      if (std::isfinite(r.vmax[i]))
+        eval->max_velocity_ratio = std::max(eval->max_velocity_ratio, v / r.vmax[i]);
       if (t >= 1 && std::isfinite(r.amax[i])) {
         const double a = std::abs(X(i, t + 1) - 2.0 * X(i, t) + X(i, t - 1)) / (o.dt * o.dt);
         eval->max_acceleration_ratio = std::max(eval->max_acceleration_ratio, a / r.amax[i]);
@@ -346,8 +376,8 @@ Eigen::VectorXd UnwrappedGoal(const Vkc& vkc, const TrajoptProblem& p) {
 
 // Bounds of the free waypoints (the joint limits; kObjectJoints pins q_O of
 // the last one) and seed 0 (the initial trajectory, else the straight line).
-void SetupBoundsAndSeed(const Vkc& vkc, const TrajoptProblem& p, const TrajoptOptions& o, const Eigen::VectorXd& goal,
-                        int num_free, ThreadWorkspace& tw) {
+void SetupBoundsAndSeed(const Vkc& vkc, const TrajoptProblem& p, const TrajoptOptions& o,
+                        const Eigen::VectorXd& goal, int num_free, ThreadWorkspace& tw) {
   const int n = vkc.num_dofs(), T = o.num_waypoints;
   const int o0 = n - vkc.num_object_dofs;
   const int dim = num_free * n;
@@ -373,7 +403,8 @@ void SetupBoundsAndSeed(const Vkc& vkc, const TrajoptProblem& p, const TrajoptOp
   }
   tw.seed0.col(0) = p.start;
   if (p.goal_type == GoalType::kConfiguration) tw.seed0.col(T - 1) = goal;
-  if (p.goal_type == GoalType::kObjectJoints) tw.seed0.col(T - 1).tail(vkc.num_object_dofs) = p.goal_object;
+  if (p.goal_type == GoalType::kObjectJoints)
+    tw.seed0.col(T - 1).tail(vkc.num_object_dofs) = p.goal_object;
 }
 
 // Seeds in order: seed s > 0 perturbs seed 0 by a sine bump of N(0, σ/w_i)
@@ -384,9 +415,10 @@ struct SeedSearch {
   SolveStatus last_status = SolveStatus::kConverged;
 };
 
-SeedSearch RunSeeds(const Vkc& vkc, int problem_index, const TrajoptOptions& o, const ResolvedOptions& r,
-                    const std::vector<const ResidualTerm*>& terms, int num_free, const StopCondition& stop,
-                    ThreadWorkspace& tw, TrajoptResult& result) {
+SeedSearch RunSeeds(const Vkc& vkc, int problem_index, const TrajoptOptions& o,
+                    const ResolvedOptions& r, const std::vector<const ResidualTerm*>& terms,
+                    int num_free, const StopCondition& stop, ThreadWorkspace& tw,
+                    TrajoptResult& result) {
   const int n = vkc.num_dofs(), T = o.num_waypoints, dim = num_free * n;
   SeedSearch search;
   int successes = 0;
@@ -407,9 +439,11 @@ SeedSearch RunSeeds(const Vkc& vkc, int problem_index, const TrajoptOptions& o, 
     tw.z = Eigen::Map<const Eigen::VectorXd>(tw.problem.X.data() + n, dim);
     SolveSummary summary;
     if (o.solver == TrajoptSolver::kBandedLm) {
-      summary = SolveBandedLm(tw.problem, tw.z.data(), tw.lo.data(), tw.hi.data(), o.lm, stop, tw.lm);
+      summary =
+          SolveBandedLm(tw.problem, tw.z.data(), tw.lo.data(), tw.hi.data(), o.lm, stop, tw.lm);
     } else {
-      summary = SolveProjectedLbfgs(tw.problem, tw.z.data(), tw.lo.data(), tw.hi.data(), o.lbfgs, stop, tw.lbfgs);
+      summary = SolveProjectedLbfgs(tw.problem, tw.z.data(), tw.lo.data(), tw.hi.data(), o.lbfgs,
+                                    stop, tw.lbfgs);
     }
     // The problem's X holds the last evaluated point; restore the accepted one.
     Eigen::Map<Eigen::VectorXd>(tw.problem.X.data() + n, dim) = tw.z;
@@ -446,7 +480,8 @@ SeedSearch RunSeeds(const Vkc& vkc, int problem_index, const TrajoptOptions& o, 
       result.message = so.failure;
     }
     if (so.success) ++successes;
-    if (summary.status == SolveStatus::kCancelled || summary.status == SolveStatus::kTimedOut) break;
+    if (summary.status == SolveStatus::kCancelled || summary.status == SolveStatus::kTimedOut)
+      break;
     if (o.stop_after_successes > 0 && successes >= o.stop_after_successes) break;
   }
   return search;
@@ -454,8 +489,8 @@ SeedSearch RunSeeds(const Vkc& vkc, int problem_index, const TrajoptOptions& o, 
 
 // A success's finish: the exact object goal, the chain polish of the free
 // waypoints, and the time-scaled samples (closed too).
-void FinishSuccess(const Vkc& vkc, const TrajoptProblem& p, const TrajoptOptions& o, const ResolvedOptions& r,
-                   TrajoptResult& result) {
+void FinishSuccess(const Vkc& vkc, const TrajoptProblem& p, const TrajoptOptions& o,
+                   const ResolvedOptions& r, TrajoptResult& result) {
   const int T = o.num_waypoints;
   const bool fixed_goal = p.goal_type == GoalType::kConfiguration;
   if (p.goal_type == GoalType::kObjectJoints) {
@@ -464,7 +499,8 @@ void FinishSuccess(const Vkc& vkc, const TrajoptProblem& p, const TrajoptOptions
     // switching holds the object at exactly that value in between).
     result.waypoints.col(T - 1).tail(vkc.num_object_dofs) = p.goal_object;
   }
-  if (o.close_chain) CloseChainColumns(vkc, result.waypoints, 1, fixed_goal ? T - 2 : T - 1, r.weights);
+  if (o.close_chain)
+    CloseChainColumns(vkc, result.waypoints, 1, fixed_goal ? T - 2 : T - 1, r.weights);
   if (!o.time_scale) return;
   absl::StatusOr<TimedTrajectory> timed =
       TimeScaleAndResample(result.waypoints, o.dt, r.vmax, r.amax, r.jmax, o.time_scaling);
@@ -484,7 +520,8 @@ void FinishSuccess(const Vkc& vkc, const TrajoptProblem& p, const TrajoptOptions
 }
 
 void SolveOne(const Vkc& vkc, const TrajoptProblem& p, int problem_index, const TrajoptOptions& o,
-              const ResolvedOptions& r, const StopCondition& stop, ThreadWorkspace& tw, TrajoptResult& result) {
+              const ResolvedOptions& r, const StopCondition& stop, ThreadWorkspace& tw,
+              TrajoptResult& result) {
   const auto t_begin = Clock::now();
   const int T = o.num_waypoints;
   result = TrajoptResult{};
@@ -513,7 +550,9 @@ void SolveOne(const Vkc& vkc, const TrajoptProblem& p, int problem_index, const 
   if (fixed_goal) {
     result.goal_error = (result.waypoints.col(T - 1) - goal).cwiseAbs().maxCoeff();
   } else if (p.goal_type == GoalType::kObjectJoints) {
-    result.goal_error = (result.waypoints.col(T - 1).tail(vkc.num_object_dofs) - p.goal_object).cwiseAbs().maxCoeff();
+    result.goal_error = (result.waypoints.col(T - 1).tail(vkc.num_object_dofs) - p.goal_object)
+                            .cwiseAbs()
+                            .maxCoeff();
   }
   if (search.last_status == SolveStatus::kCancelled) {
     result.outcome = TrajoptOutcome::kCancelled;
@@ -533,15 +572,15 @@ void SolveOne(const Vkc& vkc, const TrajoptProblem& p, int problem_index, const 
 
 }  // namespace
 
-
-absl::StatusOr<std::vector<TrajoptResult>> OptimizeTrajectories(const Vkc& vkc, std::span<const TrajoptProblem> problems,
-                                                                const TrajoptOptions& options,
-                                                                const StopCondition& caller_stop) {
+absl::StatusOr<std::vector<TrajoptResult>> OptimizeTrajectories(
+    const Vkc& vkc, std::span<const TrajoptProblem> problems, const TrajoptOptions& options,
+    const StopCondition& caller_stop) {
   AUTOMOMA_RETURN_IF_ERROR(ValidateTrajoptOptions(vkc, options));
   const ResolvedOptions resolved = Resolve(vkc, options);
   const StopCondition stop = caller_stop.WithBudget(options.time_budget_s);
   std::vector<TrajoptResult> results(problems.size());
-  int threads = options.num_threads == 0 ? static_cast<int>(std::thread::hardware_concurrency()) : options.num_threads;
+  int threads = options.num_threads == 0 ? static_cast<int>(std::thread::hardware_concurrency())
+                                         : options.num_threads;
   threads = std::max(1, std::min<int>(threads, static_cast<int>(problems.size())));
   std::atomic<size_t> next{0};
   auto worker = [&]() {
@@ -553,7 +592,8 @@ absl::StatusOr<std::vector<TrajoptResult>> OptimizeTrajectories(const Vkc& vkc, 
         results[i] = TrajoptResult{};
         results[i].dt = options.dt;
         results[i].outcome = cancelled ? TrajoptOutcome::kCancelled : TrajoptOutcome::kTimedOut;
-        results[i].message = cancelled ? "cancelled before start" : "time budget or deadline reached before start";
+        results[i].message =
+            cancelled ? "cancelled before start" : "time budget or deadline reached before start";
         continue;
       }
       SolveOne(vkc, problems[i], static_cast<int>(i), options, resolved, stop, tw, results[i]);
@@ -570,13 +610,14 @@ absl::StatusOr<std::vector<TrajoptResult>> OptimizeTrajectories(const Vkc& vkc, 
   return results;
 }
 
-absl::StatusOr<TrajectoryEvaluation> EvaluateTrajectory(const Vkc& vkc, const Eigen::MatrixXd& X,
-                                                        const TrajoptOptions& options,
-                                                        std::span<const std::shared_ptr<const ResidualTerm>> extra_terms) {
+absl::StatusOr<TrajectoryEvaluation> EvaluateTrajectory(
+    const Vkc& vkc, const Eigen::MatrixXd& X, const TrajoptOptions& options,
+    std::span<const std::shared_ptr<const ResidualTerm>> extra_terms) {
   AUTOMOMA_RETURN_IF_ERROR(ValidateTrajoptOptions(vkc, options));
   if (X.rows() != vkc.num_dofs() || X.cols() != options.num_waypoints) {
-    return absl::InvalidArgumentError(absl::StrFormat("trajectory is %d x %d, expected %d x %d", X.rows(), X.cols(),
-                                                      vkc.num_dofs(), options.num_waypoints));
+    return absl::InvalidArgumentError(absl::StrFormat("trajectory is %d x %d, expected %d x %d",
+                                                      X.rows(), X.cols(), vkc.num_dofs(),
+                                                      options.num_waypoints));
   }
   for (const auto& t : extra_terms) {
     if (t == nullptr) return absl::InvalidArgumentError("extra_terms holds a null term");

@@ -124,8 +124,8 @@ struct TrajoptOptions {
   double dt = 0.15;        // s
   // ---- Per-DoF vectors (size n; empty = defaults). VkcDofVectors() maps a
   // robot description onto them.
-  Eigen::VectorXd joint_weights;        // w > 0; default 1
-  Eigen::VectorXd velocity_limits;      // > 0; default vkc.model.velocity_limit (URDF; +∞ when absent)
+  Eigen::VectorXd joint_weights;    // w > 0; default 1
+  Eigen::VectorXd velocity_limits;  // > 0; default vkc.model.velocity_limit (URDF; +∞ when absent)
   Eigen::VectorXd acceleration_limits;  // > 0; default +∞
   Eigen::VectorXd jerk_limits;          // > 0; default +∞ (time scaling only)
   // ---- Objective (eq. 7).
@@ -151,7 +151,8 @@ struct TrajoptOptions {
   uint64_t random_seed = 0;
   // ---- Batch.
   int num_threads = 1;  // 0 = std::thread::hardware_concurrency()
-  double time_budget_s = std::numeric_limits<double>::infinity();  // whole call, wall clock (tightens `stop`)
+  double time_budget_s =
+      std::numeric_limits<double>::infinity();  // whole call, wall clock (tightens `stop`)
   // ---- Chain polish of successful results, before time scaling: every
   // waypoint the problem leaves free (not x_0, not a fixed goal) is
   // projected onto h_chain = 0 with its object DoFs held (CloseChain,
@@ -184,7 +185,7 @@ std::string_view TrajoptOutcomeName(TrajoptOutcome outcome);
 /// Cost and worst violation of one residual term.
 struct TermReport {
   std::string name;
-  double cost = 0.0;       // ½ Σ ‖r‖²
+  double cost = 0.0;                                            // ½ Σ ‖r‖²
   double violation = -std::numeric_limits<double>::infinity();  // max over blocks
   double tolerance = std::numeric_limits<double>::infinity();
 };
@@ -222,7 +223,7 @@ struct TrajoptResult {
   /// Time-scaled and resampled result (time_scale on and success).
   std::optional<TimedTrajectory> timed;
   TrajectoryEvaluation evaluation;  // of `waypoints`
-  double goal_error = 0.0;          // kObjectJoints: max |q_O − goal|; kConfiguration: max |x_{T−1} − goal|
+  double goal_error = 0.0;  // kObjectJoints: max |q_O − goal|; kConfiguration: max |x_{T−1} − goal|
   int best_seed = -1;
   int iterations = 0;        // of the chosen seed
   int total_iterations = 0;  // over all seeds run
@@ -239,9 +240,9 @@ struct TrajoptResult {
 /// VKC without object DoFs, a bad initial_trajectory — gives kInvalid for
 /// that problem only. `stop` (the caller's cancel and deadline, tightened by
 /// options.time_budget_s) is checked every iteration.
-absl::StatusOr<std::vector<TrajoptResult>> OptimizeTrajectories(const Vkc& vkc, std::span<const TrajoptProblem> problems,
-                                                                const TrajoptOptions& options,
-                                                                const StopCondition& stop = {});
+absl::StatusOr<std::vector<TrajoptResult>> OptimizeTrajectories(
+    const Vkc& vkc, std::span<const TrajoptProblem> problems, const TrajoptOptions& options,
+    const StopCondition& stop = {});
 
 /// Costs and errors of a given trajectory X (n × T, spacing options.dt)
 /// under the options' terms plus `extra_terms`. Errors: InvalidArgument for
@@ -249,6 +250,5 @@ absl::StatusOr<std::vector<TrajoptResult>> OptimizeTrajectories(const Vkc& vkc, 
 absl::StatusOr<TrajectoryEvaluation> EvaluateTrajectory(
     const Vkc& vkc, const Eigen::MatrixXd& X, const TrajoptOptions& options,
     std::span<const std::shared_ptr<const ResidualTerm>> extra_terms = {});
-
 
 }  // namespace automoma::trajopt

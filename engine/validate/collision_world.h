@@ -32,14 +32,15 @@ struct SceneCollisionWorld {
   std::vector<std::string> scene_element;
   /// Names of the world elements that come from scene elements carrying
   /// `tag` (e.g. the floor's, for ValidationContextOptions::floor_elements).
-  std::vector<std::string> ElementsTagged(const SceneDescription& scene, const std::string& tag) const;
+  std::vector<std::string> ElementsTagged(const SceneDescription& scene,
+                                          const std::string& tag) const;
 };
 
 /// O(total geometries). Errors: InvalidArgument when an excluded name is not
 /// an element of the scene (a typo would silently keep the manipulated
 /// object in the world).
-absl::StatusOr<SceneCollisionWorld> BuildCollisionWorld(const SceneDescription& scene,
-                                                        const std::set<std::string>& exclude = {},
-                                                        const std::set<std::string>& exclude_tags = {});
+absl::StatusOr<SceneCollisionWorld> BuildCollisionWorld(
+    const SceneDescription& scene, const std::set<std::string>& exclude = {},
+    const std::set<std::string>& exclude_tags = {});
 
 }  // namespace automoma::validate

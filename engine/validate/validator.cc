@@ -39,9 +39,11 @@ double Difference(const Model& model, int dof, double a, double b) {
 }
 
 std::string PairName(const collision::GeometryPair& p) {
-  const std::string a = p.geometry_a.empty() ? p.link_a_name : absl::StrCat(p.link_a_name, " (", p.geometry_a, ")");
+  const std::string a =
+      p.geometry_a.empty() ? p.link_a_name : absl::StrCat(p.link_a_name, " (", p.geometry_a, ")");
   if (!p.self) return absl::StrCat(a, " vs world element '", p.name_b, "'");
-  const std::string b = p.geometry_b.empty() ? p.name_b : absl::StrCat(p.name_b, " (", p.geometry_b, ")");
+  const std::string b =
+      p.geometry_b.empty() ? p.name_b : absl::StrCat(p.name_b, " (", p.geometry_b, ")");
   return absl::StrCat(a, " vs ", b);
 }
 
@@ -49,7 +51,8 @@ using LinkIndexPairs = std::vector<std::pair<int, int>>;
 
 // Every link pair that touches at q among those `probe` leaves checked
 // (ExactChecker::CheckSelf stops at the first contact: mask it, look again).
-absl::StatusOr<LinkIndexPairs> TouchingPairs(const KinematicTree& tree, const Model& model, const Eigen::VectorXd& q,
+absl::StatusOr<LinkIndexPairs> TouchingPairs(const KinematicTree& tree, const Model& model,
+                                             const Eigen::VectorXd& q,
                                              collision::LinkPairMask probe,
                                              const collision::ExactCheckerOptions& options = {}) {
   LinkIndexPairs out;
@@ -105,15 +108,24 @@ ValidationOptions ValidationOptions::Strict() {
 
 std::string_view ViolationKindName(ViolationKind kind) {
   switch (kind) {
-    case ViolationKind::kNone: return "none";
-    case ViolationKind::kInvalidInput: return "invalid_input";
-    case ViolationKind::kChainDrift: return "chain_drift";
-    case ViolationKind::kPlanarDrift: return "planar_drift";
-    case ViolationKind::kJointLimit: return "joint_limit";
-    case ViolationKind::kVelocityLimit: return "velocity_limit";
-    case ViolationKind::kAccelerationLimit: return "acceleration_limit";
-    case ViolationKind::kWorldCollision: return "world_collision";
-    case ViolationKind::kSelfCollision: return "self_collision";
+    case ViolationKind::kNone:
+      return "none";
+    case ViolationKind::kInvalidInput:
+      return "invalid_input";
+    case ViolationKind::kChainDrift:
+      return "chain_drift";
+    case ViolationKind::kPlanarDrift:
+      return "planar_drift";
+    case ViolationKind::kJointLimit:
+      return "joint_limit";
+    case ViolationKind::kVelocityLimit:
+      return "velocity_limit";
+    case ViolationKind::kAccelerationLimit:
+      return "acceleration_limit";
+    case ViolationKind::kWorldCollision:
+      return "world_collision";
+    case ViolationKind::kSelfCollision:
+      return "self_collision";
   }
   return "unknown";
 }
@@ -136,8 +148,9 @@ absl::Status FillLimits(const Vkc& vkc, const RobotDescription* robot, Validatio
   }
   for (int i = 0; i < n; ++i) {
     if (!(ctx.velocity_limits[i] > 0) || !(ctx.acceleration_limits[i] > 0)) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "MakeValidationContext: non-positive velocity/acceleration limit of DoF '", model.dof_names[i], "'"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("MakeValidationContext: non-positive velocity/acceleration limit of DoF '",
+                       model.dof_names[i], "'"));
     }
   }
   return absl::OkStatus();
@@ -146,8 +159,8 @@ absl::Status FillLimits(const Vkc& vkc, const RobotDescription* robot, Validatio
 absl::StatusOr<int> ContextLinkIndex(const Model& model, const std::string& name) {
   const int l = model.LinkIndex(name);
   if (l < 0) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("MakeValidationContext: '", name, "' is not a link of VKC model '", model.name, "'"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "MakeValidationContext: '", name, "' is not a link of VKC model '", model.name, "'"));
   }
   return l;
 }
@@ -187,20 +200,22 @@ absl::StatusOr<std::set<std::string>> WorldExcludedLinks(const Vkc& vkc, const L
 // The world checker, and the floor checker when options name floor elements:
 // they go to their own checker, which also leaves out the floor-resting links.
 absl::Status MakeWorldCheckers(const Vkc& vkc, const collision::CollisionWorld& world,
-                               const ValidationContextOptions& options, const std::set<std::string>& excluded,
-                               ValidationContext& ctx) {
+                               const ValidationContextOptions& options,
+                               const std::set<std::string>& excluded, ValidationContext& ctx) {
   const Model& model = vkc.model;
-  const std::set<std::string> floor_names(options.floor_elements.begin(), options.floor_elements.end());
+  const std::set<std::string> floor_names(options.floor_elements.begin(),
+                                          options.floor_elements.end());
   collision::CollisionWorld rest, floor;
   for (const collision::WorldElement& e : world.elements) {
     (floor_names.contains(e.name) ? floor : rest).elements.push_back(e);
   }
   for (const std::string& name : floor_names) {
-    const bool known = std::any_of(floor.elements.begin(), floor.elements.end(),
-                                   [&](const collision::WorldElement& e) { return e.name == name; });
+    const bool known =
+        std::any_of(floor.elements.begin(), floor.elements.end(),
+                    [&](const collision::WorldElement& e) { return e.name == name; });
     if (!known) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("MakeValidationContext: floor element '", name, "' is not an element of the world"));
+      return absl::InvalidArgumentError(absl::StrCat("MakeValidationContext: floor element '", name,
+                                                     "' is not an element of the world"));
     }
   }
   collision::ExactCheckerOptions wo;
@@ -229,7 +244,8 @@ absl::Status MakeWorldCheckers(const Vkc& vkc, const collision::CollisionWorld& 
 
 // Self mask rules (a) adjacency on each side and (c) the caller's pairs.
 absl::Status MaskAdjacentAndUserPairs(const Model& model, const LinkSides& sides,
-                                      const ValidationContextOptions& options, ValidationContext& ctx) {
+                                      const ValidationContextOptions& options,
+                                      ValidationContext& ctx) {
   const collision::LinkPairMask adjacent = collision::AdjacentLinkMask(model);
   ctx.self_mask = collision::LinkPairMask(model.num_links);
   for (int a = 0; a < model.num_links; ++a) {
@@ -248,7 +264,8 @@ absl::Status MaskAdjacentAndUserPairs(const Model& model, const LinkSides& sides
 }
 
 // Self mask rule (a'): same-side pairs touching in every sampled configuration.
-absl::Status MaskAlwaysCollidingPairs(const Vkc& vkc, const LinkSides& sides, const ValidationContextOptions& options,
+absl::Status MaskAlwaysCollidingPairs(const Vkc& vkc, const LinkSides& sides,
+                                      const ValidationContextOptions& options,
                                       ValidationContext& ctx) {
   const Model& model = vkc.model;
   const int n = vkc.num_dofs();
@@ -274,7 +291,8 @@ absl::Status MaskAlwaysCollidingPairs(const Vkc& vkc, const LinkSides& sides, co
   };
   Data data(model);
   // Every touching pair of the first sample.
-  AUTOMOMA_ASSIGN_OR_RETURN(const LinkIndexPairs candidates, TouchingPairs(vkc.tree, model, sample(), probe));
+  AUTOMOMA_ASSIGN_OR_RETURN(const LinkIndexPairs candidates,
+                            TouchingPairs(vkc.tree, model, sample(), probe));
   // One two-link checker per candidate, then the other samples.
   std::vector<collision::ExactChecker> pair_checkers;
   for (const auto& [a, b] : candidates) {
@@ -298,26 +316,29 @@ absl::Status MaskAlwaysCollidingPairs(const Vkc& vkc, const LinkSides& sides, co
     if (!always[c]) continue;
     const auto [a, b] = candidates[c];
     ctx.self_mask.Ignore(a, b, collision::IgnoreReason::kAlwaysColliding);
-    ctx.always_colliding_pairs.push_back(absl::StrCat(model.link_names[a], "|", model.link_names[b]));
+    ctx.always_colliding_pairs.push_back(
+        absl::StrCat(model.link_names[a], "|", model.link_names[b]));
   }
   return absl::OkStatus();
 }
 
 // The configuration the grasp rule probes: options.grasp_configuration, or
 // the neutral one with the object at its build-time joint values.
-absl::StatusOr<Eigen::VectorXd> GraspReference(const Vkc& vkc, const ValidationContextOptions& options) {
+absl::StatusOr<Eigen::VectorXd> GraspReference(const Vkc& vkc,
+                                               const ValidationContextOptions& options) {
   const int n = vkc.num_dofs();
   if (options.grasp_configuration.size() != 0) {
     if (options.grasp_configuration.size() != n || !options.grasp_configuration.allFinite()) {
-      return absl::InvalidArgumentError(absl::StrCat("MakeValidationContext: grasp_configuration has size ",
-                                                     options.grasp_configuration.size(),
-                                                     " (or non-finite values), VKC has ", n, " DoFs"));
+      return absl::InvalidArgumentError(absl::StrCat(
+          "MakeValidationContext: grasp_configuration has size ",
+          options.grasp_configuration.size(), " (or non-finite values), VKC has ", n, " DoFs"));
     }
     return options.grasp_configuration;
   }
   Eigen::VectorXd x_ref = NeutralConfiguration(vkc.model);
   if (vkc.num_object_dofs > 0) {
-    AUTOMOMA_ASSIGN_OR_RETURN(const Eigen::VectorXd q_O, ObjectValuesToVkc(vkc, vkc.object_joint_values));
+    AUTOMOMA_ASSIGN_OR_RETURN(const Eigen::VectorXd q_O,
+                              ObjectValuesToVkc(vkc, vkc.object_joint_values));
     x_ref.tail(vkc.num_object_dofs) = q_O;
   }
   return x_ref;
@@ -341,7 +362,8 @@ absl::Status MaskGraspPairs(const Vkc& vkc, const LinkSides& sides, const Eigen:
   int candidates = 0;
   for (int a = 0; a < model.num_links; ++a) {
     for (int b = a + 1; b < model.num_links; ++b) {
-      const bool candidate = in_probe[a] && in_probe[b] && sides.is_object[a] != sides.is_object[b] &&
+      const bool candidate = in_probe[a] && in_probe[b] &&
+                             sides.is_object[a] != sides.is_object[b] &&
                              !ctx.self_mask.ignored(a, b);
       if (candidate) {
         ++candidates;
@@ -353,28 +375,33 @@ absl::Status MaskGraspPairs(const Vkc& vkc, const LinkSides& sides, const Eigen:
   collision::ExactCheckerOptions po;
   po.exclude_links = probe_excluded;
   if (candidates == 0) return absl::OkStatus();
-  AUTOMOMA_ASSIGN_OR_RETURN(const LinkIndexPairs touching, TouchingPairs(vkc.tree, model, x_ref, probe, po));
+  AUTOMOMA_ASSIGN_OR_RETURN(const LinkIndexPairs touching,
+                            TouchingPairs(vkc.tree, model, x_ref, probe, po));
   for (const auto& [a, b] : touching) {
     ctx.self_mask.Ignore(a, b, collision::IgnoreReason::kUser);
     const int robot_link = sides.is_object[a] ? b : a, object_link = sides.is_object[a] ? a : b;
-    ctx.grasp_pairs.push_back(absl::StrCat(model.link_names[robot_link], "|", model.link_names[object_link]));
+    ctx.grasp_pairs.push_back(
+        absl::StrCat(model.link_names[robot_link], "|", model.link_names[object_link]));
   }
   return absl::OkStatus();
 }
 
 }  // namespace
 
-absl::StatusOr<ValidationContext> MakeValidationContext(const Vkc& vkc, const RobotDescription* robot,
+absl::StatusOr<ValidationContext> MakeValidationContext(const Vkc& vkc,
+                                                        const RobotDescription* robot,
                                                         const collision::CollisionWorld* world,
                                                         const ValidationContextOptions& options) {
   ValidationContext ctx;
   ctx.vkc = &vkc;
   AUTOMOMA_RETURN_IF_ERROR(FillLimits(vkc, robot, ctx));
   const LinkSides sides = MakeLinkSides(vkc);
-  AUTOMOMA_ASSIGN_OR_RETURN(const std::set<std::string> excluded, WorldExcludedLinks(vkc, sides, options));
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::set<std::string> excluded,
+                            WorldExcludedLinks(vkc, sides, options));
   ctx.world_excluded_links.assign(excluded.begin(), excluded.end());
   if (world == nullptr && !options.floor_elements.empty()) {
-    return absl::InvalidArgumentError("MakeValidationContext: floor_elements given without a world");
+    return absl::InvalidArgumentError(
+        "MakeValidationContext: floor_elements given without a world");
   }
   if (world != nullptr) {
     AUTOMOMA_RETURN_IF_ERROR(MakeWorldCheckers(vkc, *world, options, excluded, ctx));
@@ -387,12 +414,12 @@ absl::StatusOr<ValidationContext> MakeValidationContext(const Vkc& vkc, const Ro
   AUTOMOMA_ASSIGN_OR_RETURN(const Eigen::VectorXd x_ref, GraspReference(vkc, options));
   AUTOMOMA_RETURN_IF_ERROR(MaskGraspPairs(vkc, sides, x_ref, ctx));
   collision::ExactCheckerOptions so;
-  AUTOMOMA_ASSIGN_OR_RETURN(collision::ExactChecker sc,
-                            collision::ExactChecker::Create(vkc.tree, vkc.model, {}, &ctx.self_mask, so));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      collision::ExactChecker sc,
+      collision::ExactChecker::Create(vkc.tree, vkc.model, {}, &ctx.self_mask, so));
   ctx.self_checker = std::make_shared<const collision::ExactChecker>(std::move(sc));
   return ctx;
 }
-
 
 namespace {
 
@@ -400,12 +427,14 @@ namespace {
 struct Verdict {
   ValidationReport& r;
   bool found() const { return r.kind != ViolationKind::kNone; }
-  void Set(ViolationKind kind, int waypoint, double magnitude, std::vector<std::string> links, std::string what) {
+  void Set(ViolationKind kind, int waypoint, double magnitude, std::vector<std::string> links,
+           std::string what) {
     r.kind = kind;
     r.waypoint = waypoint;
     r.magnitude = magnitude;
     r.links = std::move(links);
-    r.message = absl::StrCat(std::string(ViolationKindName(kind)), " at waypoint ", waypoint, ": ", what);
+    r.message =
+        absl::StrCat(std::string(ViolationKindName(kind)), " at waypoint ", waypoint, ": ", what);
   }
 };
 
@@ -413,13 +442,14 @@ struct Verdict {
 void SetInvalidInput(ValidationReport& r, int waypoint, std::string what) {
   r.kind = ViolationKind::kInvalidInput;
   r.waypoint = waypoint;
-  r.message = absl::StrCat("invalid_input", waypoint >= 0 ? absl::StrCat(" at waypoint ", waypoint) : "", ": ", what);
+  r.message = absl::StrCat(
+      "invalid_input", waypoint >= 0 ? absl::StrCat(" at waypoint ", waypoint) : "", ": ", what);
 }
 
 // False (with `r` marked invalid input) when the context, the trajectory, dt
 // or the options cannot be validated.
-bool CheckInput(const ValidationContext& ctx, const Eigen::MatrixXd& X, double dt, const ValidationOptions& options,
-                ValidationReport& r) {
+bool CheckInput(const ValidationContext& ctx, const Eigen::MatrixXd& X, double dt,
+                const ValidationOptions& options, ValidationReport& r) {
   if (ctx.vkc == nullptr) {
     SetInvalidInput(r, -1, "the validation context has no VKC");
     return false;
@@ -448,7 +478,8 @@ bool CheckInput(const ValidationContext& ctx, const Eigen::MatrixXd& X, double d
       if (!std::isfinite(X(i, t))) {
         r.dof = i;
         r.links = {model.dof_names[i]};
-        SetInvalidInput(r, t, absl::StrFormat("x[%d] (%s) = %g is not finite", i, model.dof_names[i], X(i, t)));
+        SetInvalidInput(
+            r, t, absl::StrFormat("x[%d] (%s) = %g is not finite", i, model.dof_names[i], X(i, t)));
         return false;
       }
     }
@@ -460,8 +491,8 @@ bool CheckInput(const ValidationContext& ctx, const Eigen::MatrixXd& X, double d
 // Static collision of a waypoint is computed once (segment t−1 → t needs it).
 class TrajectoryCheck {
  public:
-  TrajectoryCheck(const ValidationContext& ctx, const Eigen::MatrixXd& X, double dt, const ValidationOptions& options,
-                  ValidationReport& r)
+  TrajectoryCheck(const ValidationContext& ctx, const Eigen::MatrixXd& X, double dt,
+                  const ValidationOptions& options, ValidationReport& r)
       : ctx_(ctx),
         model_(ctx.vkc->model),
         X_(X),
@@ -532,7 +563,9 @@ class TrajectoryCheck {
   bool WaypointFree(int t) {
     return (!world_ || !StaticWorld(t).in_collision) && (!self_ || !StaticSelf(t).in_collision);
   }
-  double Velocity(int t, int i) const { return Difference(model_, i, X_(i, t + 1), X_(i, t)) / dt_; }
+  double Velocity(int t, int i) const {
+    return Difference(model_, i, X_(i, t + 1), X_(i, t)) / dt_;
+  }
 
   bool JointLimitViolated(int t) {
     const double tol = options_.limit_tolerance;
@@ -542,7 +575,8 @@ class TrajectoryCheck {
         r_.dof = i;
         const double beyond = x < lo ? lo - x : x - hi;
         v_.Set(ViolationKind::kJointLimit, t, beyond, {model_.dof_names[i]},
-               absl::StrFormat("DoF %s = %.6g outside [%.6g, %.6g] by %.3g", model_.dof_names[i], x, lo, hi, beyond));
+               absl::StrFormat("DoF %s = %.6g outside [%.6g, %.6g] by %.3g", model_.dof_names[i], x,
+                               lo, hi, beyond));
       }
     }
     return found();
@@ -571,20 +605,21 @@ class TrajectoryCheck {
     const double max_d = options_.max_position_drift, max_theta = options_.max_rotation_drift;
     if (d.grasp_position > max_d) {
       v_.Set(drift_kind_, t, d.grasp_position, {grasp_name_, fixed_name_},
-             absl::StrFormat("the grasp on %s drifts d = %.4g m > %.4g m (theta = %.4g rad; at %s: %.4g m)",
-                             grasp_name_, d.grasp_position, max_d, d.grasp_rotation, fixed_name_, d.position));
+             absl::StrFormat(
+                 "the grasp on %s drifts d = %.4g m > %.4g m (theta = %.4g rad; at %s: %.4g m)",
+                 grasp_name_, d.grasp_position, max_d, d.grasp_rotation, fixed_name_, d.position));
       return true;
     }
     if (d.position > max_d) {
       v_.Set(drift_kind_, t, d.position, {fixed_name_},
-             absl::StrFormat("world-fixed link %s drifts d = %.4g m > %.4g m (theta = %.4g rad)", fixed_name_,
-                             d.position, max_d, d.rotation));
+             absl::StrFormat("world-fixed link %s drifts d = %.4g m > %.4g m (theta = %.4g rad)",
+                             fixed_name_, d.position, max_d, d.rotation));
       return true;
     }
     if (d.rotation > max_theta) {
       v_.Set(drift_kind_, t, d.rotation, {fixed_name_},
-             absl::StrFormat("world-fixed link %s drifts theta = %.4g rad > %.4g rad (d = %.4g m)", fixed_name_,
-                             d.rotation, max_theta, d.position));
+             absl::StrFormat("world-fixed link %s drifts theta = %.4g rad > %.4g rad (d = %.4g m)",
+                             fixed_name_, d.rotation, max_theta, d.position));
       return true;
     }
     return false;
@@ -598,17 +633,19 @@ class TrajectoryCheck {
       if (std::abs(vel) > vmax * (1 + tol)) {
         r_.dof = i;
         v_.Set(ViolationKind::kVelocityLimit, t, std::abs(vel), {model_.dof_names[i]},
-               absl::StrFormat("DoF %s velocity |%.4g| > %.4g between waypoints %d and %d (ratio %.3g)",
-                               model_.dof_names[i], vel, vmax, t, t + 1, std::abs(vel) / vmax));
+               absl::StrFormat(
+                   "DoF %s velocity |%.4g| > %.4g between waypoints %d and %d (ratio %.3g)",
+                   model_.dof_names[i], vel, vmax, t, t + 1, std::abs(vel) / vmax));
       }
     }
     for (int i = 0; i < n_ && t >= 1 && !found(); ++i) {
-      const double acc = (Velocity(t, i) - Velocity(t - 1, i)) / dt_, amax = ctx_.acceleration_limits[i];
+      const double acc = (Velocity(t, i) - Velocity(t - 1, i)) / dt_,
+                   amax = ctx_.acceleration_limits[i];
       if (std::abs(acc) > amax * (1 + tol)) {
         r_.dof = i;
         v_.Set(ViolationKind::kAccelerationLimit, t, std::abs(acc), {model_.dof_names[i]},
-               absl::StrFormat("DoF %s acceleration |%.4g| > %.4g (ratio %.3g)", model_.dof_names[i], acc, amax,
-                               std::abs(acc) / amax));
+               absl::StrFormat("DoF %s acceleration |%.4g| > %.4g (ratio %.3g)",
+                               model_.dof_names[i], acc, amax, std::abs(acc) / amax));
       }
     }
     return found();
@@ -625,7 +662,8 @@ class TrajectoryCheck {
     ViolationKind kind = ViolationKind::kNone;
     auto check = [&](const collision::ExactChecker& c, ViolationKind contact_kind) {
       collision::MotionCheckResult m = c.CheckMotion(X_.col(t), q1, data_, mo);
-      r_.poses_checked += m.in_collision ? static_cast<int>(std::lround(m.tau * m.num_steps)) + 1 : m.num_steps + 1;
+      r_.poses_checked +=
+          m.in_collision ? static_cast<int>(std::lround(m.tau * m.num_steps)) + 1 : m.num_steps + 1;
       if (m.in_collision && (!hit || m.tau < hit->tau)) {
         hit = std::move(m);
         kind = contact_kind;
@@ -640,9 +678,10 @@ class TrajectoryCheck {
     if (!hit) return;
     r_.tau = hit->tau;
     v_.Set(kind, t, hit->contact.penetration_depth, ContactLinks(hit->contact),
-           absl::StrFormat("between waypoints %d and %d (tau = %.3g of %d steps%s): %s, penetration %.3g m", t, t + 1,
-                           hit->tau, hit->num_steps, hit->step_limited ? ", step-limited" : "",
-                           PairName(hit->contact.pair), hit->contact.penetration_depth));
+           absl::StrFormat(
+               "between waypoints %d and %d (tau = %.3g of %d steps%s): %s, penetration %.3g m", t,
+               t + 1, hit->tau, hit->num_steps, hit->step_limited ? ", step-limited" : "",
+               PairName(hit->contact.pair), hit->contact.penetration_depth));
   }
 
   const ValidationContext& ctx_;
@@ -665,9 +704,10 @@ class TrajectoryCheck {
 void FinishReport(const ValidationOptions& options, bool world, bool self, ValidationReport& r) {
   r.valid = r.kind == ViolationKind::kNone;
   if (r.valid) {
-    r.message = absl::StrFormat("valid: %d waypoints, max drift at the grasp %.3g m / %.3g rad (object %.3g m)",
-                                r.num_waypoints, r.max_grasp_position_drift, r.max_grasp_rotation_drift,
-                                r.max_position_drift);
+    r.message = absl::StrFormat(
+        "valid: %d waypoints, max drift at the grasp %.3g m / %.3g rad (object %.3g m)",
+        r.num_waypoints, r.max_grasp_position_drift, r.max_grasp_rotation_drift,
+        r.max_position_drift);
   }
   if (!world || !self) {
     std::vector<std::string> skipped;
@@ -680,8 +720,8 @@ void FinishReport(const ValidationOptions& options, bool world, bool self, Valid
 
 }  // namespace
 
-ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::MatrixXd& X, double dt,
-                                    const ValidationOptions& options) {
+ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::MatrixXd& X,
+                                    double dt, const ValidationOptions& options) {
   ValidationReport r;
   r.num_waypoints = static_cast<int>(X.cols());
   if (!CheckInput(ctx, X, dt, options, r)) return r;
@@ -694,18 +734,20 @@ ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::M
   return r;
 }
 
-
-absl::StatusOr<std::vector<std::pair<std::string, std::string>>> HomePoseContacts(const RobotDescription& robot) {
+absl::StatusOr<std::vector<std::pair<std::string, std::string>>> HomePoseContacts(
+    const RobotDescription& robot) {
   const Model& model = robot.model;
   collision::LinkPairMask probe = collision::AdjacentLinkMask(model);
-  collision::IgnoreNamedPairs(model, robot.self_collision_ignore, collision::IgnoreReason::kConfig, probe);
+  collision::IgnoreNamedPairs(model, robot.self_collision_ignore, collision::IgnoreReason::kConfig,
+                              probe);
   Eigen::VectorXd q = robot.retract_config;
   if (q.size() != model.num_dofs) q = NeutralConfiguration(model);
   AUTOMOMA_ASSIGN_OR_RETURN(const LinkIndexPairs touching,
                             TouchingPairs(robot.tree, model, q, std::move(probe)));
   std::vector<std::pair<std::string, std::string>> out;
   for (const auto& [a, b] : touching) {
-    out.emplace_back(std::min(model.link_names[a], model.link_names[b]), std::max(model.link_names[a], model.link_names[b]));
+    out.emplace_back(std::min(model.link_names[a], model.link_names[b]),
+                     std::max(model.link_names[a], model.link_names[b]));
   }
   std::sort(out.begin(), out.end());
   return out;
@@ -716,8 +758,9 @@ absl::Status FindHomePoseContacts(RobotDescription& robot) {
   for (const auto& [a, b] : *robot.home_pose_contacts) {
     robot.warnings.push_back(absl::StrCat(
         "links ", a, " and ", b, " touch in the home (retract) pose: ",
-        robot.excuse_home_pose_contacts ? "excused from self-collision checks (home_pose_contacts: check keeps them)"
-                                        : "checked (home_pose_contacts: check), so plans near that pose will fail"));
+        robot.excuse_home_pose_contacts
+            ? "excused from self-collision checks (home_pose_contacts: check keeps them)"
+            : "checked (home_pose_contacts: check), so plans near that pose will fail"));
   }
   return absl::OkStatus();
 }

@@ -110,12 +110,14 @@ namespace automoma::validate {
 /// AutoMoMa's code recommends (its 1 cm / 0.05 rad default is a loose
 /// setting that lets a handle slip 5 mm in the hand).
 struct ValidationOptions {
-  double max_position_drift = 1e-3;  // m, chain closure drift d_G (at the grasp) and d (at the root)
+  double max_position_drift =
+      1e-3;  // m, chain closure drift d_G (at the grasp) and d (at the root)
   double max_rotation_drift = 0.01;  // rad, θ
   bool check_limits = true;          // position, velocity, acceleration limits
   bool check_collision = true;       // exact FCL, at waypoints and between them (CheckMotion)
   double motion_resolution = 0.01;   // m, for CheckMotion (> 0)
-  double limit_tolerance = 1e-6;     // slack: absolute on positions (m, rad), relative on velocity/acceleration
+  double limit_tolerance =
+      1e-6;  // slack: absolute on positions (m, rad), relative on velocity/acceleration
   /// 1 mm / 0.01 rad (the optimizer's success tolerances, trajopt.h): the
   /// defaults, named for callers that must not follow a change of default.
   static ValidationOptions Strict();
@@ -139,29 +141,33 @@ std::string_view ViolationKindName(ViolationKind kind);
 struct ValidationReport {
   bool valid = false;
   ViolationKind kind = ViolationKind::kNone;  // the first violation (kNone when valid)
-  int waypoint = -1;    // its waypoint (motion between t and t+1: t); −1 when valid
-  double magnitude = 0.0;  // in the violation's unit: m (drift d, beyond-limit, penetration), rad, rad/s or m/s, ...
-  int dof = -1;            // limit violations: the DoF index (its name is in `links` and the message)
-  double tau = -1.0;       // motion collisions: first colliding τ ∈ (0, 1] of the segment; else −1
-  std::vector<std::string> links;  // links / world elements / DoF involved
+  int waypoint = -1;  // its waypoint (motion between t and t+1: t); −1 when valid
+  double magnitude =
+      0.0;  // in the violation's unit: m (drift d, beyond-limit, penetration), rad, rad/s or m/s, ...
+  int dof = -1;       // limit violations: the DoF index (its name is in `links` and the message)
+  double tau = -1.0;  // motion collisions: first colliding τ ∈ (0, 1] of the segment; else −1
+  std::vector<std::string> links;         // links / world elements / DoF involved
   double max_position_drift = 0.0;        // m, d at the object's root, over the whole trajectory
   double max_rotation_drift = 0.0;        // rad, θ, over the whole trajectory
   double max_grasp_position_drift = 0.0;  // m, d_G at the grasp, over the whole trajectory
   double max_grasp_rotation_drift = 0.0;  // rad, θ_G
   int num_waypoints = 0;
-  bool world_collision_checked = false;  // false: no world checker in the context (or check_collision off)
+  bool world_collision_checked =
+      false;  // false: no world checker in the context (or check_collision off)
   bool self_collision_checked = false;
-  int poses_checked = 0;  // configurations given to FCL (waypoints + CheckMotion samples, per checker)
-  std::string message;  // human-readable: kind, waypoint, magnitude, links / DoF name, skipped checks
+  int poses_checked =
+      0;  // configurations given to FCL (waypoints + CheckMotion samples, per checker)
+  std::string
+      message;  // human-readable: kind, waypoint, magnitude, links / DoF name, skipped checks
 };
 
 /// Constant, shareable across threads. Keeps a pointer to the VKC: the VKC
 /// must outlive the context (`vkc_owner` may hold it).
 struct ValidationContext {
   const Vkc* vkc = nullptr;
-  std::shared_ptr<const Vkc> vkc_owner;           // optional
-  Eigen::VectorXd velocity_limits;                // size n, > 0, may be +inf
-  Eigen::VectorXd acceleration_limits;            // size n, > 0, may be +inf
+  std::shared_ptr<const Vkc> vkc_owner;  // optional
+  Eigen::VectorXd velocity_limits;       // size n, > 0, may be +inf
+  Eigen::VectorXd acceleration_limits;   // size n, > 0, may be +inf
   /// World checker (VKC links vs the CollisionWorld, no self pairs); null =>
   /// world collision checks skipped (the report says so).
   std::shared_ptr<const collision::ExactChecker> checker;
@@ -220,14 +226,14 @@ std::vector<std::string> FloorRestingLinks(const Vkc& vkc);
 /// base/arm DoF unknown to `robot`, bad grasp_configuration size, unknown
 /// link names, a floor element that is not in `world`), and
 /// ExactChecker::Create's errors (meshes).
-absl::StatusOr<ValidationContext> MakeValidationContext(const Vkc& vkc, const RobotDescription* robot,
-                                                        const collision::CollisionWorld* world,
-                                                        const ValidationContextOptions& options = {});
+absl::StatusOr<ValidationContext> MakeValidationContext(
+    const Vkc& vkc, const RobotDescription* robot, const collision::CollisionWorld* world,
+    const ValidationContextOptions& options = {});
 
 /// Validates X (n × T, column t = x_t) at spacing dt (s). See the header
 /// comment. Never fails: malformed input is a kInvalidInput verdict.
-ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::MatrixXd& X, double dt,
-                                    const ValidationOptions& options = {});
+ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::MatrixXd& X,
+                                    double dt, const ValidationOptions& options = {});
 
 /// Robot link pairs whose collision geometry touches (exact FCL) in the
 /// robot's retract pose (its home; the URDF zero clamped into the limits
@@ -238,7 +244,8 @@ ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::M
 /// RobotDescription::excuse_home_pose_contacts) and the server warns with
 /// their names. Sorted, each pair (a, b) with a < b. Cost: one FCL self
 /// check per touching pair.
-absl::StatusOr<std::vector<std::pair<std::string, std::string>>> HomePoseContacts(const RobotDescription& robot);
+absl::StatusOr<std::vector<std::pair<std::string, std::string>>> HomePoseContacts(
+    const RobotDescription& robot);
 
 /// HomePoseContacts once, at load: stores them in robot.home_pose_contacts
 /// (so planning contexts need not look again) and appends one warning per

@@ -11,7 +11,9 @@
 
 namespace automoma {
 
-ChainWorkspace::ChainWorkspace(const Vkc& vkc) : data(vkc.model), J(6, vkc.num_dofs()) { J.setZero(); }
+ChainWorkspace::ChainWorkspace(const Vkc& vkc) : data(vkc.model), J(6, vkc.num_dofs()) {
+  J.setZero();
+}
 
 namespace {
 
@@ -60,7 +62,8 @@ void Evaluate(const Vkc& vkc, ChainWorkspace& ws, Eigen::Ref<Eigen::VectorXd> re
 
 }  // namespace
 
-void ChainResidualAfterFk(const Vkc& vkc, ChainWorkspace& ws, Eigen::Ref<Eigen::VectorXd> residual) {
+void ChainResidualAfterFk(const Vkc& vkc, ChainWorkspace& ws,
+                          Eigen::Ref<Eigen::VectorXd> residual) {
   Evaluate(vkc, ws, residual, nullptr);
 }
 
@@ -122,8 +125,9 @@ ChainDrift ComputeChainDrift(const Vkc& vkc, const Eigen::VectorXd& x) {
   return ChainDriftAfterFk(vkc, data);
 }
 
-CloseChainResult CloseChain(const Vkc& vkc, ChainWorkspace& ws, Eigen::VectorXd& x, std::span<const int> held,
-                            const Eigen::VectorXd& weights, const CloseChainOptions& options) {
+CloseChainResult CloseChain(const Vkc& vkc, ChainWorkspace& ws, Eigen::VectorXd& x,
+                            std::span<const int> held, const Eigen::VectorXd& weights,
+                            const CloseChainOptions& options) {
   CloseChainResult out;
   const int rows = vkc.num_residuals(), n = vkc.num_dofs();
   assert(x.size() == n);

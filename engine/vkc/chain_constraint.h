@@ -43,8 +43,8 @@ namespace automoma {
 /// Per-thread scratch for the chain constraint. Sized once from the VKC.
 struct ChainWorkspace {
   explicit ChainWorkspace(const Vkc& vkc);
-  Data data;     // FK workspace of vkc.model
-  Matrix6Xd J;   // 6 × num_dofs point Jacobian of F
+  Data data;    // FK workspace of vkc.model
+  Matrix6Xd J;  // 6 × num_dofs point Jacobian of F
 };
 
 /// h_chain(x): runs ForwardKinematics(vkc.model, ws.data, x, X_WR) and writes
@@ -126,8 +126,9 @@ struct CloseChainResult {
 /// answer). x is changed only when the result's ‖h‖∞ is below the input's.
 /// kFree VKCs: nothing to do (converged). Cost per iteration: FK + one
 /// PointJacobian + a 6×6 solve.
-CloseChainResult CloseChain(const Vkc& vkc, ChainWorkspace& ws, Eigen::VectorXd& x, std::span<const int> held,
-                            const Eigen::VectorXd& weights = {}, const CloseChainOptions& options = {});
+CloseChainResult CloseChain(const Vkc& vkc, ChainWorkspace& ws, Eigen::VectorXd& x,
+                            std::span<const int> held, const Eigen::VectorXd& weights = {},
+                            const CloseChainOptions& options = {});
 
 /// What a polish of a VKC state holds: the object DoFs (the task's φ, the
 /// last num_object_dofs) and every pinned DoF (lower = upper: a fixed base).

@@ -8,7 +8,8 @@
 
 namespace automoma {
 
-absl::StatusOr<InvertedTree> InvertTree(const KinematicTree& object, const std::string& new_root_link,
+absl::StatusOr<InvertedTree> InvertTree(const KinematicTree& object,
+                                        const std::string& new_root_link,
                                         const InversionOptions& options) {
   AUTOMOMA_ASSIGN_OR_RETURN(const vkc_internal::TreeIndex index, vkc_internal::IndexTree(object));
   if (!index.link.contains(new_root_link)) {
@@ -19,7 +20,8 @@ absl::StatusOr<InvertedTree> InvertTree(const KinematicTree& object, const std::
   InvertedTree out;
   out.old_root_link = object.root_link;
   for (const JointDescription& joint : object.joints) out.joint_sign[joint.name] = 1.0;
-  for (const LinkDescription& link : object.links) out.X_NewOld[link.name] = Eigen::Isometry3d::Identity();
+  for (const LinkDescription& link : object.links)
+    out.X_NewOld[link.name] = Eigen::Isometry3d::Identity();
 
   KinematicTree tree = object;
   tree.root_link = new_root_link;
@@ -33,7 +35,8 @@ absl::StatusOr<InvertedTree> InvertTree(const KinematicTree& object, const std::
 
     // Swap the ends; origin = inverse of the next path joint's old origin.
     std::swap(joint.parent_link, joint.child_link);
-    joint.X_PJ = k + 1 < path.size() ? object.joints[path[k + 1]].X_PJ.inverse() : Eigen::Isometry3d::Identity();
+    joint.X_PJ = k + 1 < path.size() ? object.joints[path[k + 1]].X_PJ.inverse()
+                                     : Eigen::Isometry3d::Identity();
     if (vkc_internal::IsMovable(old_joint.type)) {
       if (negate_value) {
         out.joint_sign[old_joint.name] = -1.0;

@@ -82,7 +82,8 @@ struct InvertedTree {
 /// identity records). Errors (InvalidArgument): `new_root_link` is not a link
 /// of the tree (message: "link 'X' is not a link of object 'Y'"), or the tree
 /// breaks its invariants (duplicate names, cycles, a link without parent).
-absl::StatusOr<InvertedTree> InvertTree(const KinematicTree& object, const std::string& new_root_link,
+absl::StatusOr<InvertedTree> InvertTree(const KinematicTree& object,
+                                        const std::string& new_root_link,
                                         const InversionOptions& options = {});
 
 }  // namespace automoma

@@ -31,8 +31,8 @@ absl::StatusOr<TreeIndex> IndexTree(const KinematicTree& tree) {
     }
   }
   if (!index.link.contains(tree.root_link)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("tree '", tree.name, "': root link '", tree.root_link, "' is not a link of the tree"));
+    return absl::InvalidArgumentError(absl::StrCat("tree '", tree.name, "': root link '",
+                                                   tree.root_link, "' is not a link of the tree"));
   }
   for (int j = 0; j < static_cast<int>(tree.joints.size()); ++j) {
     const JointDescription& joint = tree.joints[j];
@@ -42,19 +42,19 @@ absl::StatusOr<TreeIndex> IndexTree(const KinematicTree& tree) {
     }
     for (const std::string* link : {&joint.parent_link, &joint.child_link}) {
       if (!index.link.contains(*link)) {
-        return absl::InvalidArgumentError(absl::StrCat("tree '", tree.name, "': joint '", joint.name,
-                                                       "' names unknown link '", *link, "'"));
+        return absl::InvalidArgumentError(absl::StrCat(
+            "tree '", tree.name, "': joint '", joint.name, "' names unknown link '", *link, "'"));
       }
     }
     if (joint.child_link == tree.root_link) {
       return absl::InvalidArgumentError(absl::StrCat("tree '", tree.name, "': joint '", joint.name,
-                                                     "' has the root link '", tree.root_link, "' as child"));
+                                                     "' has the root link '", tree.root_link,
+                                                     "' as child"));
     }
     if (!index.parent_joint.emplace(joint.child_link, j).second) {
-      return absl::InvalidArgumentError(absl::StrCat("tree '", tree.name, "': link '", joint.child_link,
-                                                     "' is the child of two joints ('",
-                                                     tree.joints[index.parent_joint[joint.child_link]].name,
-                                                     "', '", joint.name, "')"));
+      return absl::InvalidArgumentError(absl::StrCat(
+          "tree '", tree.name, "': link '", joint.child_link, "' is the child of two joints ('",
+          tree.joints[index.parent_joint[joint.child_link]].name, "', '", joint.name, "')"));
     }
     index.child_joints[joint.parent_link].push_back(j);
   }
@@ -73,15 +73,17 @@ absl::StatusOr<TreeIndex> IndexTree(const KinematicTree& tree) {
       bool reached = false;
       for (int l : links) reached |= tree.links[l].name == link.name;
       if (!reached) {
-        return absl::InvalidArgumentError(absl::StrCat("tree '", tree.name, "': link '", link.name,
-                                                       "' is not reachable from the root (kinematic cycle)"));
+        return absl::InvalidArgumentError(
+            absl::StrCat("tree '", tree.name, "': link '", link.name,
+                         "' is not reachable from the root (kinematic cycle)"));
       }
     }
   }
   return index;
 }
 
-std::vector<int> PathFromRoot(const KinematicTree& tree, const TreeIndex& index, const std::string& link) {
+std::vector<int> PathFromRoot(const KinematicTree& tree, const TreeIndex& index,
+                              const std::string& link) {
   std::vector<int> path;
   std::string current = link;
   while (current != tree.root_link) {
@@ -115,7 +117,8 @@ void DepthFirstOrder(const KinematicTree& tree, const TreeIndex& index, std::vec
   }
 }
 
-absl::Status BakeLockedJoints(KinematicTree& tree, const std::unordered_map<std::string, double>& values,
+absl::Status BakeLockedJoints(KinematicTree& tree,
+                              const std::unordered_map<std::string, double>& values,
                               const std::string& what) {
   for (const auto& [name, value] : values) {
     const JointDescription* joint = nullptr;
@@ -123,16 +126,16 @@ absl::Status BakeLockedJoints(KinematicTree& tree, const std::unordered_map<std:
       if (j.name == name) joint = &j;
     }
     if (joint == nullptr) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(what, " '", tree.name, "': locked joint '", name, "' is not a joint of the ", what));
+      return absl::InvalidArgumentError(absl::StrCat(what, " '", tree.name, "': locked joint '",
+                                                     name, "' is not a joint of the ", what));
     }
     if (!IsMovable(joint->type)) {
       return absl::InvalidArgumentError(
           absl::StrCat(what, " '", tree.name, "': locked joint '", name, "' is a fixed joint"));
     }
     if (!std::isfinite(value)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(what, " '", tree.name, "': locked joint '", name, "' has a non-finite value"));
+      return absl::InvalidArgumentError(absl::StrCat(what, " '", tree.name, "': locked joint '",
+                                                     name, "' has a non-finite value"));
     }
   }
   for (JointDescription& joint : tree.joints) {

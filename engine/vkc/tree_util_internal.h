@@ -23,9 +23,9 @@ Eigen::Isometry3d JointMotion(JointType type, const Eigen::Vector3d& axis, doubl
 
 /// Name → index tables of one tree, plus the parent joint of every link.
 struct TreeIndex {
-  std::unordered_map<std::string, int> link;         // link name → index in tree.links
-  std::unordered_map<std::string, int> joint;        // joint name → index in tree.joints
-  std::unordered_map<std::string, int> parent_joint; // child link name → joint index
+  std::unordered_map<std::string, int> link;          // link name → index in tree.links
+  std::unordered_map<std::string, int> joint;         // joint name → index in tree.joints
+  std::unordered_map<std::string, int> parent_joint;  // child link name → joint index
   std::unordered_map<std::string, std::vector<int>> child_joints;  // link name → joints it parents
 };
 
@@ -51,7 +51,8 @@ void DepthFirstOrder(const KinematicTree& tree, const TreeIndex& index, std::vec
 /// source is in `values` by a fixed joint at multiplier * value + offset.
 /// Names must be movable joints of the tree (InvalidArgument otherwise);
 /// `what` names the tree in messages ("robot", "object").
-absl::Status BakeLockedJoints(KinematicTree& tree, const std::unordered_map<std::string, double>& values,
+absl::Status BakeLockedJoints(KinematicTree& tree,
+                              const std::unordered_map<std::string, double>& values,
                               const std::string& what);
 
 }  // namespace automoma::vkc_internal

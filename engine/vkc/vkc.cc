@@ -24,50 +24,54 @@ const JointDescription* Joint(const KinematicTree& tree, const vkc_internal::Tre
 }
 
 // Checks that `name` is a movable, non-mimic joint of the robot, listed once.
-absl::Status CheckRobotDof(const VkcRobot& robot, const vkc_internal::TreeIndex& index, const std::string& name,
-                           const char* role, std::unordered_set<std::string>& seen) {
+absl::Status CheckRobotDof(const VkcRobot& robot, const vkc_internal::TreeIndex& index,
+                           const std::string& name, const char* role,
+                           std::unordered_set<std::string>& seen) {
   const JointDescription* joint = Joint(robot.tree, index, name);
   if (joint == nullptr) {
     return absl::InvalidArgumentError(
         absl::StrCat(role, " joint '", name, "' is not a joint of robot '", robot.tree.name, "'"));
   }
   if (!IsMovable(joint->type)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(role, " joint '", name, "' of robot '", robot.tree.name, "' is a fixed joint"));
+    return absl::InvalidArgumentError(absl::StrCat(role, " joint '", name, "' of robot '",
+                                                   robot.tree.name, "' is a fixed joint"));
   }
   if (joint->mimic.has_value()) {
-    return absl::InvalidArgumentError(absl::StrCat(role, " joint '", name, "' of robot '", robot.tree.name,
-                                                   "' is a mimic of '", joint->mimic->joint, "'"));
+    return absl::InvalidArgumentError(absl::StrCat(role, " joint '", name, "' of robot '",
+                                                   robot.tree.name, "' is a mimic of '",
+                                                   joint->mimic->joint, "'"));
   }
   if (robot.locked_joints.contains(name)) {
     return absl::InvalidArgumentError(
         absl::StrCat(role, " joint '", name, "' of robot '", robot.tree.name, "' is also locked"));
   }
   if (!seen.insert(name).second) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("joint '", name, "' of robot '", robot.tree.name, "' is listed twice as a DoF"));
+    return absl::InvalidArgumentError(absl::StrCat("joint '", name, "' of robot '", robot.tree.name,
+                                                   "' is listed twice as a DoF"));
   }
   return absl::OkStatus();
 }
 
 // Original-convention value of every movable object joint: given, or 0, and
 // mimic joints from their source.
-absl::StatusOr<std::map<std::string, double>> ObjectValues(const KinematicTree& object,
-                                                           const vkc_internal::TreeIndex& index,
-                                                           const std::map<std::string, double>& given) {
+absl::StatusOr<std::map<std::string, double>> ObjectValues(
+    const KinematicTree& object, const vkc_internal::TreeIndex& index,
+    const std::map<std::string, double>& given) {
   for (const auto& [name, value] : given) {
     const JointDescription* joint = Joint(object, index, name);
     if (joint == nullptr) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("object joint value for '", name, "', which is not a joint of object '", object.name, "'"));
+      return absl::InvalidArgumentError(absl::StrCat("object joint value for '", name,
+                                                     "', which is not a joint of object '",
+                                                     object.name, "'"));
     }
     if (!IsMovable(joint->type)) {
-      return absl::InvalidArgumentError(absl::StrCat("object joint value for '", name, "' of object '",
-                                                     object.name, "', which is a fixed joint"));
+      return absl::InvalidArgumentError(absl::StrCat("object joint value for '", name,
+                                                     "' of object '", object.name,
+                                                     "', which is a fixed joint"));
     }
     if (!std::isfinite(value)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("object joint value for '", name, "' of object '", object.name, "' is not finite"));
+      return absl::InvalidArgumentError(absl::StrCat(
+          "object joint value for '", name, "' of object '", object.name, "' is not finite"));
     }
   }
   std::map<std::string, double> values;
@@ -80,15 +84,16 @@ absl::StatusOr<std::map<std::string, double>> ObjectValues(const KinematicTree& 
     if (!IsMovable(joint.type) || !joint.mimic.has_value()) continue;
     auto source = values.find(joint.mimic->joint);
     if (source == values.end()) {
-      return absl::InvalidArgumentError(absl::StrCat("object '", object.name, "': mimic joint '", joint.name,
-                                                     "' follows '", joint.mimic->joint,
+      return absl::InvalidArgumentError(absl::StrCat("object '", object.name, "': mimic joint '",
+                                                     joint.name, "' follows '", joint.mimic->joint,
                                                      "', which is not a movable non-mimic joint"));
     }
     const double value = joint.mimic->multiplier * source->second + joint.mimic->offset;
-    if (auto it = given.find(joint.name); it != given.end() && std::abs(it->second - value) > 1e-9) {
+    if (auto it = given.find(joint.name);
+        it != given.end() && std::abs(it->second - value) > 1e-9) {
       return absl::InvalidArgumentError(absl::StrCat(
-          "object joint value ", it->second, " for mimic joint '", joint.name, "' of object '", object.name,
-          "' disagrees with its source '", joint.mimic->joint, "' (", value, ")"));
+          "object joint value ", it->second, " for mimic joint '", joint.name, "' of object '",
+          object.name, "' disagrees with its source '", joint.mimic->joint, "' (", value, ")"));
     }
     values[joint.name] = value;
   }
@@ -153,10 +158,12 @@ struct RobotSide {
 };
 
 absl::StatusOr<RobotSide> PrepareRobot(const VkcRobot& robot) {
-  AUTOMOMA_ASSIGN_OR_RETURN(const vkc_internal::TreeIndex robot_index, vkc_internal::IndexTree(robot.tree));
+  AUTOMOMA_ASSIGN_OR_RETURN(const vkc_internal::TreeIndex robot_index,
+                            vkc_internal::IndexTree(robot.tree));
   if (!robot_index.link.contains(robot.end_effector_link)) {
     return absl::InvalidArgumentError(absl::StrCat("end-effector link '", robot.end_effector_link,
-                                                   "' is not a link of robot '", robot.tree.name, "'"));
+                                                   "' is not a link of robot '", robot.tree.name,
+                                                   "'"));
   }
   std::unordered_set<std::string> seen;
   for (const std::string& name : robot.base_joints) {
@@ -169,8 +176,8 @@ absl::StatusOr<RobotSide> PrepareRobot(const VkcRobot& robot) {
     vkc_internal::DepthFirstOrder(robot.tree, robot_index, &joint_order, &link_order);
     for (int j : joint_order) {
       const JointDescription& joint = robot.tree.joints[j];
-      if (IsMovable(joint.type) && !joint.mimic.has_value() && !robot.locked_joints.contains(joint.name) &&
-          !seen.contains(joint.name)) {
+      if (IsMovable(joint.type) && !joint.mimic.has_value() &&
+          !robot.locked_joints.contains(joint.name) && !seen.contains(joint.name)) {
         side.arm_joints.push_back(joint.name);
       }
     }
@@ -183,17 +190,17 @@ absl::StatusOr<RobotSide> PrepareRobot(const VkcRobot& robot) {
       side.tree, {robot.locked_joints.begin(), robot.locked_joints.end()}, "robot"));
   for (const JointDescription& joint : side.tree.joints) {
     if (IsMovable(joint.type) && !joint.mimic.has_value() && !seen.contains(joint.name)) {
-      return absl::InvalidArgumentError(absl::StrCat("joint '", joint.name, "' of robot '", robot.tree.name,
-                                                     "' is movable but neither a base/arm DoF nor locked"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("joint '", joint.name, "' of robot '", robot.tree.name,
+                       "' is movable but neither a base/arm DoF nor locked"));
     }
   }
   return side;
 }
 
 // Task joints must be distinct, movable, non-mimic joints of the object.
-absl::StatusOr<std::unordered_set<std::string>> CheckTaskJoints(const KinematicTree& object,
-                                                                const vkc_internal::TreeIndex& object_index,
-                                                                const VkcTask& task) {
+absl::StatusOr<std::unordered_set<std::string>> CheckTaskJoints(
+    const KinematicTree& object, const vkc_internal::TreeIndex& object_index, const VkcTask& task) {
   std::unordered_set<std::string> task_set;
   for (const std::string& name : task.task_joints) {
     const JointDescription* joint = Joint(object, object_index, name);
@@ -206,9 +213,9 @@ absl::StatusOr<std::unordered_set<std::string>> CheckTaskJoints(const KinematicT
           absl::StrCat("task joint '", name, "' of object '", object.name, "' is a fixed joint"));
     }
     if (joint->mimic.has_value()) {
-      return absl::InvalidArgumentError(absl::StrCat("task joint '", name, "' of object '", object.name,
-                                                     "' is a mimic of '", joint->mimic->joint, "'; name '",
-                                                     joint->mimic->joint, "' instead"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("task joint '", name, "' of object '", object.name, "' is a mimic of '",
+                       joint->mimic->joint, "'; name '", joint->mimic->joint, "' instead"));
     }
     if (!task_set.insert(name).second) {
       return absl::InvalidArgumentError(
@@ -227,26 +234,31 @@ struct ObjectSide {
   std::map<std::string, double> values;  // every actuated joint, original convention
 };
 
-absl::StatusOr<ObjectSide> PrepareObject(const KinematicTree& object, const VkcTask& task, const VkcOptions& options) {
-  AUTOMOMA_ASSIGN_OR_RETURN(const vkc_internal::TreeIndex object_index, vkc_internal::IndexTree(object));
+absl::StatusOr<ObjectSide> PrepareObject(const KinematicTree& object, const VkcTask& task,
+                                         const VkcOptions& options) {
+  AUTOMOMA_ASSIGN_OR_RETURN(const vkc_internal::TreeIndex object_index,
+                            vkc_internal::IndexTree(object));
   if (!object_index.link.contains(task.grasp_link)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("grasp link '", task.grasp_link, "' is not a link of object '", object.name, "'"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "grasp link '", task.grasp_link, "' is not a link of object '", object.name, "'"));
   }
-  AUTOMOMA_ASSIGN_OR_RETURN(const std::unordered_set<std::string> task_set, CheckTaskJoints(object, object_index, task));
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::unordered_set<std::string> task_set,
+                            CheckTaskJoints(object, object_index, task));
   ObjectSide side;
-  AUTOMOMA_ASSIGN_OR_RETURN(side.values, ObjectValues(object, object_index, task.object_joint_values));
+  AUTOMOMA_ASSIGN_OR_RETURN(side.values,
+                            ObjectValues(object, object_index, task.object_joint_values));
   if (!task.X_WO.matrix().allFinite() || !task.X_HE.matrix().allFinite()) {
     return absl::InvalidArgumentError("object placement or grasp pose is not finite");
   }
   side.fixed_link = task.fixed_link.empty() ? object.root_link : task.fixed_link;
   if (!object_index.link.contains(side.fixed_link)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("fixed link '", side.fixed_link, "' is not a link of object '", object.name, "'"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "fixed link '", side.fixed_link, "' is not a link of object '", object.name, "'"));
   }
   AUTOMOMA_ASSIGN_OR_RETURN(side.inverted, InvertTree(object, side.fixed_link, options.inversion));
   if (task.grasp_link != side.fixed_link) {
-    AUTOMOMA_ASSIGN_OR_RETURN(InvertedTree second, InvertTree(side.inverted.tree, task.grasp_link, options.inversion));
+    AUTOMOMA_ASSIGN_OR_RETURN(InvertedTree second,
+                              InvertTree(side.inverted.tree, task.grasp_link, options.inversion));
     for (auto& [name, sign] : second.joint_sign) sign *= side.inverted.joint_sign.at(name);
     for (auto& [name, X] : second.X_NewOld) X = X * side.inverted.X_NewOld.at(name);
     side.inverted = std::move(second);
@@ -257,7 +269,8 @@ absl::StatusOr<ObjectSide> PrepareObject(const KinematicTree& object, const VkcT
   side.tree = side.inverted.tree;
   std::unordered_map<std::string, double> object_locks;
   for (const JointDescription& joint : object.joints) {
-    if (!IsMovable(joint.type) || joint.mimic.has_value() || task_set.contains(joint.name)) continue;
+    if (!IsMovable(joint.type) || joint.mimic.has_value() || task_set.contains(joint.name))
+      continue;
     object_locks[joint.name] = side.inverted.Sign(joint.name) * side.values.at(joint.name);
   }
   AUTOMOMA_RETURN_IF_ERROR(vkc_internal::BakeLockedJoints(side.tree, object_locks, "object"));
@@ -281,16 +294,17 @@ absl::StatusOr<KinematicTree> ComposeTree(const VkcRobot& robot, const Kinematic
   names.insert("joint:" + options.grasp_joint_name);
   for (const LinkDescription& link : object_tree.links) {
     if (!names.insert("link:" + link.name).second) {
-      return absl::InvalidArgumentError(absl::StrCat("link name '", link.name, "' is used by both robot '",
-                                                     robot.tree.name, "' and object '", object.name,
-                                                     "'; set VkcOptions::object_prefix"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("link name '", link.name, "' is used by both robot '", robot.tree.name,
+                       "' and object '", object.name, "'; set VkcOptions::object_prefix"));
     }
   }
   for (const JointDescription& joint : object_tree.joints) {
     if (!names.insert("joint:" + joint.name).second) {
-      return absl::InvalidArgumentError(absl::StrCat("joint name '", joint.name, "' is used by both robot '",
-                                                     robot.tree.name, "' and object '", object.name,
-                                                     "' (or is the grasp joint); set VkcOptions::object_prefix"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("joint name '", joint.name, "' is used by both robot '", robot.tree.name,
+                       "' and object '", object.name,
+                       "' (or is the grasp joint); set VkcOptions::object_prefix"));
     }
   }
   tree.links = robot_tree.links;
@@ -327,15 +341,16 @@ absl::Status FillChain(const VkcRobot& robot, const KinematicTree& object, const
   vkc.planar_b = c.cross(vkc.planar_a);
   vkc.object_joint_values = std::move(side.values);
   for (const LinkDescription& link : object.links) {
-    vkc.object_links.push_back(
-        {link.name, vkc.model.LinkIndex(options.object_prefix + link.name), side.inverted.X_NewOld.at(link.name)});
+    vkc.object_links.push_back({link.name, vkc.model.LinkIndex(options.object_prefix + link.name),
+                                side.inverted.X_NewOld.at(link.name)});
     if (vkc.object_links.back().link < 0) {
       return absl::InternalError(absl::StrCat("VKC '", vkc.tree.name, "': object link '", link.name,
                                               "' missing from the compiled model"));
     }
   }
   if (vkc.end_effector_link < 0 || vkc.grasp_link < 0 || vkc.fixed_link < 0) {
-    return absl::InternalError(absl::StrCat("VKC '", vkc.tree.name, "': chain links missing from the model"));
+    return absl::InternalError(
+        absl::StrCat("VKC '", vkc.tree.name, "': chain links missing from the model"));
   }
   vkc.inverted_object = std::move(side.inverted);
   return absl::OkStatus();
@@ -343,12 +358,13 @@ absl::Status FillChain(const VkcRobot& robot, const KinematicTree& object, const
 
 }  // namespace
 
-absl::StatusOr<Vkc> BuildVkc(const VkcRobot& robot, const KinematicTree& object, const VkcTask& task,
-                             const VkcOptions& options) {
+absl::StatusOr<Vkc> BuildVkc(const VkcRobot& robot, const KinematicTree& object,
+                             const VkcTask& task, const VkcOptions& options) {
   AUTOMOMA_ASSIGN_OR_RETURN(RobotSide robot_side, PrepareRobot(robot));
   AUTOMOMA_ASSIGN_OR_RETURN(ObjectSide object_side, PrepareObject(object, task, options));
   Vkc vkc;
-  AUTOMOMA_ASSIGN_OR_RETURN(vkc.tree, ComposeTree(robot, robot_side.tree, object, object_side.tree, task, options));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      vkc.tree, ComposeTree(robot, robot_side.tree, object, object_side.tree, task, options));
   // DoF order x = (q_B, q_M, q_O).
   CompileOptions compile;
   for (const std::string& name : robot.base_joints) {
@@ -365,10 +381,12 @@ absl::StatusOr<Vkc> BuildVkc(const VkcRobot& robot, const KinematicTree& object,
   }
   AUTOMOMA_ASSIGN_OR_RETURN(vkc.model, CompileModel(vkc.tree, compile));
   if (vkc.model.dof_names != compile.dof_order) {
-    return absl::InternalError(absl::StrCat("VKC '", vkc.tree.name, "': compiled DoF order differs from x"));
+    return absl::InternalError(
+        absl::StrCat("VKC '", vkc.tree.name, "': compiled DoF order differs from x"));
   }
-  AUTOMOMA_RETURN_IF_ERROR(
-      FillChain(robot, object, task, options, static_cast<int>(robot_side.arm_joints.size()), object_side, vkc));
+  AUTOMOMA_RETURN_IF_ERROR(FillChain(robot, object, task, options,
+                                     static_cast<int>(robot_side.arm_joints.size()), object_side,
+                                     vkc));
   return vkc;
 }
 
@@ -384,8 +402,8 @@ absl::StatusOr<VkcDofVectors> MakeVkcDofVectors(const Vkc& vkc, const RobotDescr
     if (vkc.dofs[i].part == VkcDof::Part::kObject) continue;
     const int r = robot.model.DofIndex(vkc.model.dof_names[i]);
     if (r < 0) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("VKC DoF '", vkc.model.dof_names[i], "' is not a DoF of robot '", robot.name, "'"));
+      return absl::InvalidArgumentError(absl::StrCat("VKC DoF '", vkc.model.dof_names[i],
+                                                     "' is not a DoF of robot '", robot.name, "'"));
     }
     v.joint_weights[i] = robot.joint_weights[r];
     v.velocity_limits[i] = robot.velocity_limits[r];
@@ -395,12 +413,13 @@ absl::StatusOr<VkcDofVectors> MakeVkcDofVectors(const Vkc& vkc, const RobotDescr
   return v;
 }
 
-absl::StatusOr<Eigen::VectorXd> JoinState(const Vkc& vkc, const Eigen::VectorXd& q_B, const Eigen::VectorXd& q_M,
-                                          const Eigen::VectorXd& q_O) {
-  if (q_B.size() != vkc.num_base_dofs || q_M.size() != vkc.num_arm_dofs || q_O.size() != vkc.num_object_dofs) {
-    return absl::InvalidArgumentError(absl::StrCat("JoinState: sizes (", q_B.size(), ", ", q_M.size(), ", ",
-                                                   q_O.size(), ") != (", vkc.num_base_dofs, ", ",
-                                                   vkc.num_arm_dofs, ", ", vkc.num_object_dofs, ")"));
+absl::StatusOr<Eigen::VectorXd> JoinState(const Vkc& vkc, const Eigen::VectorXd& q_B,
+                                          const Eigen::VectorXd& q_M, const Eigen::VectorXd& q_O) {
+  if (q_B.size() != vkc.num_base_dofs || q_M.size() != vkc.num_arm_dofs ||
+      q_O.size() != vkc.num_object_dofs) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("JoinState: sizes (", q_B.size(), ", ", q_M.size(), ", ", q_O.size(), ") != (",
+                     vkc.num_base_dofs, ", ", vkc.num_arm_dofs, ", ", vkc.num_object_dofs, ")"));
   }
   Eigen::VectorXd x(vkc.num_dofs());
   x << q_B, q_M, q_O;
@@ -409,8 +428,8 @@ absl::StatusOr<Eigen::VectorXd> JoinState(const Vkc& vkc, const Eigen::VectorXd&
 
 absl::StatusOr<VkcState> SplitState(const Vkc& vkc, const Eigen::VectorXd& x) {
   if (x.size() != vkc.num_dofs()) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("SplitState: x has size ", x.size(), ", the VKC has ", vkc.num_dofs(), " DoFs"));
+    return absl::InvalidArgumentError(absl::StrCat("SplitState: x has size ", x.size(),
+                                                   ", the VKC has ", vkc.num_dofs(), " DoFs"));
   }
   VkcState s;
   s.q_B = x.head(vkc.num_base_dofs);
@@ -419,7 +438,8 @@ absl::StatusOr<VkcState> SplitState(const Vkc& vkc, const Eigen::VectorXd& x) {
   return s;
 }
 
-absl::StatusOr<Eigen::VectorXd> ObjectValuesToVkc(const Vkc& vkc, const std::map<std::string, double>& values) {
+absl::StatusOr<Eigen::VectorXd> ObjectValuesToVkc(const Vkc& vkc,
+                                                  const std::map<std::string, double>& values) {
   Eigen::VectorXd q_O(vkc.num_object_dofs);
   const int first = vkc.num_base_dofs + vkc.num_arm_dofs;
   for (int i = 0; i < vkc.num_object_dofs; ++i) {
@@ -433,10 +453,12 @@ absl::StatusOr<Eigen::VectorXd> ObjectValuesToVkc(const Vkc& vkc, const std::map
   return q_O;
 }
 
-absl::StatusOr<std::map<std::string, double>> VkcToObjectValues(const Vkc& vkc, const Eigen::VectorXd& q_O) {
+absl::StatusOr<std::map<std::string, double>> VkcToObjectValues(const Vkc& vkc,
+                                                                const Eigen::VectorXd& q_O) {
   if (q_O.size() != vkc.num_object_dofs) {
-    return absl::InvalidArgumentError(absl::StrCat("VkcToObjectValues: q_O has size ", q_O.size(), ", the VKC has ",
-                                                   vkc.num_object_dofs, " object DoFs"));
+    return absl::InvalidArgumentError(absl::StrCat("VkcToObjectValues: q_O has size ", q_O.size(),
+                                                   ", the VKC has ", vkc.num_object_dofs,
+                                                   " object DoFs"));
   }
   std::map<std::string, double> values = vkc.object_joint_values;
   const int first = vkc.num_base_dofs + vkc.num_arm_dofs;
@@ -461,15 +483,16 @@ absl::Status NarrowBaseToBounds(Vkc& vkc, const Eigen::AlignedBox3d& bounds_W) {
   if (vkc.num_base_dofs < 2 || bounds_W.isEmpty()) return absl::OkStatus();
   const Eigen::Isometry3d X_RW = vkc.X_W_robot_root.inverse();
   Eigen::AlignedBox3d box_R;
-  for (int c = 0; c < 8; ++c) box_R.extend(X_RW * bounds_W.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
+  for (int c = 0; c < 8; ++c)
+    box_R.extend(X_RW * bounds_W.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
   for (int i = 0; i < 2; ++i) {
     const double lo = std::max(vkc.model.lower[i], box_R.min()[i]);
     const double hi = std::min(vkc.model.upper[i], box_R.max()[i]);
     if (!(lo <= hi)) {
-      return absl::InvalidArgumentError(absl::StrCat("base DoF '", vkc.model.dof_names[i], "' limits [",
-                                                     vkc.model.lower[i], ", ", vkc.model.upper[i],
-                                                     "] do not overlap the scene's [", box_R.min()[i], ", ",
-                                                     box_R.max()[i], "]"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("base DoF '", vkc.model.dof_names[i], "' limits [", vkc.model.lower[i], ", ",
+                       vkc.model.upper[i], "] do not overlap the scene's [", box_R.min()[i], ", ",
+                       box_R.max()[i], "]"));
     }
     vkc.model.lower[i] = lo;
     vkc.model.upper[i] = hi;

@@ -60,13 +60,14 @@ struct VkcTask {
   /// O, the object link fixed to the world; "" = the object's root link. When
   /// it is not the root, the object is first re-rooted there (InvertTree).
   std::string fixed_link;
-  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  // X_WO, O's world pose (its original frame)
+  Eigen::Isometry3d X_WO =
+      Eigen::Isometry3d::Identity();  // X_WO, O's world pose (its original frame)
   /// Current object joint values in the original object's convention (rad or
   /// m), by joint name. Missing joints are 0. Mimic joints follow their
   /// source (a value given for one must agree to 1e-9).
   std::map<std::string, double> object_joint_values;
-  std::string grasp_link;                                      // H
-  Eigen::Isometry3d X_HE = Eigen::Isometry3d::Identity();      // grasp: TCP pose in H (X_HG)
+  std::string grasp_link;                                  // H
+  Eigen::Isometry3d X_HE = Eigen::Isometry3d::Identity();  // grasp: TCP pose in H (X_HG)
   /// Object joints that stay actuated, in the order of q_O. Must be movable,
   /// non-mimic joints; may lie on or off the grasp path.
   std::vector<std::string> task_joints;
@@ -94,7 +95,8 @@ struct VkcDof {
 struct VkcObjectLink {
   std::string name;  // in the original object
   int link = -1;     // index in Vkc::model
-  Eigen::Isometry3d X_NewOld = Eigen::Isometry3d::Identity();  // original frame in the VKC link frame
+  Eigen::Isometry3d X_NewOld =
+      Eigen::Isometry3d::Identity();  // original frame in the VKC link frame
 };
 
 /// The VKC robot side of an assembled robot (kinematics/robot.h): its tree,
@@ -121,7 +123,7 @@ struct Vkc {
   int end_effector_link = -1;  // E in model
   int grasp_link = -1;         // H in model
   int fixed_link = -1;         // O' in model: the object's world-fixed link
-  Eigen::Isometry3d X_LF = Eigen::Isometry3d::Identity();       // F (original frame of O) in O'
+  Eigen::Isometry3d X_LF = Eigen::Isometry3d::Identity();         // F (original frame of O) in O'
   Eigen::Isometry3d X_WF_target = Eigen::Isometry3d::Identity();  // = VkcTask::X_WO
   /// Planar constraint: unit vectors a, b ⊥ c = R_WF_targetᵀ e_z (in F), b = c × a.
   Eigen::Vector3d planar_a = Eigen::Vector3d::UnitX();
@@ -150,8 +152,8 @@ struct Vkc {
 ///     unknown or fixed joint, non-finite, or inconsistent with a mimic;
 ///   composition: a robot/object name collision (set object_prefix);
 ///   and whatever CompileModel reports (missing limits, ...).
-absl::StatusOr<Vkc> BuildVkc(const VkcRobot& robot, const KinematicTree& object, const VkcTask& task,
-                             const VkcOptions& options = {});
+absl::StatusOr<Vkc> BuildVkc(const VkcRobot& robot, const KinematicTree& object,
+                             const VkcTask& task, const VkcOptions& options = {});
 
 /// Narrows the planar base's x and y limits (the first two base DoFs) to a
 /// box given in the world frame W (a scene's bounds): the box is seen from
@@ -177,18 +179,20 @@ absl::StatusOr<VkcDofVectors> MakeVkcDofVectors(const Vkc& vkc, const RobotDescr
                                                 double object_weight = 1.0);
 
 /// x = [q_B, q_M, q_O] (q_O in VKC convention). InvalidArgument on size mismatch.
-absl::StatusOr<Eigen::VectorXd> JoinState(const Vkc& vkc, const Eigen::VectorXd& q_B, const Eigen::VectorXd& q_M,
-                                          const Eigen::VectorXd& q_O);
+absl::StatusOr<Eigen::VectorXd> JoinState(const Vkc& vkc, const Eigen::VectorXd& q_B,
+                                          const Eigen::VectorXd& q_M, const Eigen::VectorXd& q_O);
 /// Inverse of JoinState. InvalidArgument when x.size() != vkc.num_dofs().
 absl::StatusOr<VkcState> SplitState(const Vkc& vkc, const Eigen::VectorXd& x);
 
 /// q_O (VKC convention, size num_object_dofs) from original-convention values
 /// by joint name; every task joint must be present (InvalidArgument naming it).
-absl::StatusOr<Eigen::VectorXd> ObjectValuesToVkc(const Vkc& vkc, const std::map<std::string, double>& values);
+absl::StatusOr<Eigen::VectorXd> ObjectValuesToVkc(const Vkc& vkc,
+                                                  const std::map<std::string, double>& values);
 /// Original-convention values of every movable object joint for q_O: task
 /// joints from q_O (q = sign · x), locked joints at their locked values, mimic
 /// joints from their source. InvalidArgument on size mismatch.
-absl::StatusOr<std::map<std::string, double>> VkcToObjectValues(const Vkc& vkc, const Eigen::VectorXd& q_O);
+absl::StatusOr<std::map<std::string, double>> VkcToObjectValues(const Vkc& vkc,
+                                                                const Eigen::VectorXd& q_O);
 
 /// X_WL of original object link `object_links[i]` in its ORIGINAL frame,
 /// after ForwardKinematics on `data`: X_WL' · X_NewOld. O(1).

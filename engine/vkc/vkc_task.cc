@@ -10,9 +10,9 @@ ChainConstraint ToChainConstraint(const ObjectDescription& object) {
   return object.is_rigid() ? ChainConstraint::kFree : object.constraint;
 }
 
-absl::StatusOr<Eigen::Isometry3d> ObjectFixedLinkPose(const ObjectDescription& object,
-                                                      const Eigen::Isometry3d& X_W_root,
-                                                      const std::map<std::string, double>& joint_values) {
+absl::StatusOr<Eigen::Isometry3d> ObjectFixedLinkPose(
+    const ObjectDescription& object, const Eigen::Isometry3d& X_W_root,
+    const std::map<std::string, double>& joint_values) {
   if (object.is_rigid() || object.fixed_link == object.tree.root_link) return X_W_root;
   AUTOMOMA_ASSIGN_OR_RETURN(const Model model, CompileModel(object.tree));
   Eigen::VectorXd q = NeutralConfiguration(model);
@@ -24,7 +24,8 @@ absl::StatusOr<Eigen::Isometry3d> ObjectFixedLinkPose(const ObjectDescription& o
   ForwardKinematics(model, data, q, X_W_root);
   const int fixed = model.LinkIndex(object.fixed_link);
   if (fixed < 0) {
-    return absl::InternalError(absl::StrCat("object '", object.name, "' has no link '", object.fixed_link, "'"));
+    return absl::InternalError(
+        absl::StrCat("object '", object.name, "' has no link '", object.fixed_link, "'"));
   }
   return data.X_WL[fixed];
 }
@@ -32,7 +33,8 @@ absl::StatusOr<Eigen::Isometry3d> ObjectFixedLinkPose(const ObjectDescription& o
 absl::StatusOr<VkcTask> MakeVkcTask(const RobotDescription& robot, const ObjectDescription& object,
                                     const Grasp& grasp, const VkcTaskSpec& spec) {
   if (!spec.X_W_root.matrix().allFinite()) {
-    return absl::InvalidArgumentError(absl::StrCat("object '", object.name, "': the placement is not finite"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("object '", object.name, "': the placement is not finite"));
   }
   VkcTask task;
   task.fixed_link = object.fixed_link;
@@ -44,11 +46,13 @@ absl::StatusOr<VkcTask> MakeVkcTask(const RobotDescription& robot, const ObjectD
     }
     task.object_joint_values[name] = value;
   }
-  AUTOMOMA_ASSIGN_OR_RETURN(task.X_WO, ObjectFixedLinkPose(object, spec.X_W_root, task.object_joint_values));
+  AUTOMOMA_ASSIGN_OR_RETURN(task.X_WO,
+                            ObjectFixedLinkPose(object, spec.X_W_root, task.object_joint_values));
   task.grasp_link = grasp.link.empty() ? object.handle_link : grasp.link;
   task.X_HE = RobotTcpInGrasp(robot, grasp.X_HG);
   task.task_joints = spec.task_joints.empty() ? object.task_joints : spec.task_joints;
-  task.constraint = object.is_rigid() ? ChainConstraint::kFree : spec.constraint.value_or(ToChainConstraint(object));
+  task.constraint = object.is_rigid() ? ChainConstraint::kFree
+                                      : spec.constraint.value_or(ToChainConstraint(object));
   return task;
 }
 

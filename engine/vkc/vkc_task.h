@@ -50,8 +50,8 @@ absl::StatusOr<VkcTask> MakeVkcTask(const RobotDescription& robot, const ObjectD
 /// X_WO: the pose in W of the object's fixed link (its root for a rigid
 /// object) with its root at X_W_root and its joints at `joint_values`
 /// (missing joints at their neutral values).
-absl::StatusOr<Eigen::Isometry3d> ObjectFixedLinkPose(const ObjectDescription& object,
-                                                      const Eigen::Isometry3d& X_W_root,
-                                                      const std::map<std::string, double>& joint_values);
+absl::StatusOr<Eigen::Isometry3d> ObjectFixedLinkPose(
+    const ObjectDescription& object, const Eigen::Isometry3d& X_W_root,
+    const std::map<std::string, double>& joint_values);
 
 }  // namespace automoma

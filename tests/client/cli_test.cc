@@ -29,12 +29,14 @@ using ::testing::Not;
 using ::automoma::testing::RunCli;
 
 Eigen::Vector3d Position(const nlohmann::json& link) {
-  return {link["position"][0].get<double>(), link["position"][1].get<double>(), link["position"][2].get<double>()};
+  return {link["position"][0].get<double>(), link["position"][1].get<double>(),
+          link["position"][2].get<double>()};
 }
 
 TEST(CliTest, FkOfRobotConfigMatchesEngine) {
   const std::string robot_yaml = ProjectFile("configs/robots/summit_franka.yaml");
-  const auto result = RunCli("fk " + robot_yaml + " --joint base_x=0.5 --joint base_yaw=0.7 --joint panda_joint2=0.4");
+  const auto result = RunCli("fk " + robot_yaml +
+                             " --joint base_x=0.5 --joint base_yaw=0.7 --joint panda_joint2=0.4");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const auto json = nlohmann::json::parse(result.output);
   ASSERT_OK_AND_ASSIGN(RobotConfig config, ReadRobotConfigFile(robot_yaml));
@@ -48,16 +50,18 @@ TEST(CliTest, FkOfRobotConfigMatchesEngine) {
   ASSERT_EQ(json["links"].size(), static_cast<size_t>(robot.model.num_links));
   for (int i = 0; i < robot.model.num_links; ++i) {
     const auto& link = json["links"][robot.model.link_names[i]];
-    EXPECT_NEAR((Position(link) - data.X_WL[i].translation()).norm(), 0, 1e-12) << robot.model.link_names[i];
+    EXPECT_NEAR((Position(link) - data.X_WL[i].translation()).norm(), 0, 1e-12)
+        << robot.model.link_names[i];
   }
 }
 
 TEST(CliTest, FkOfVkcReportsChainResidual) {
   const std::string robot_yaml = ProjectFile("configs/robots/summit_franka.yaml");
   const std::string object_yaml = ProjectFile("configs/objects/wall_cabinet.yaml");
-  const auto result = RunCli("fk --vkc " + robot_yaml + " " + object_yaml +
-                             " --grasp 2 --object-xyz 1.2 0.1 1.3 --object-joint door_joint=0.4 --link panda_tcp"
-                             " --joint door_joint=0.4");
+  const auto result =
+      RunCli("fk --vkc " + robot_yaml + " " + object_yaml +
+             " --grasp 2 --object-xyz 1.2 0.1 1.3 --object-joint door_joint=0.4 --link panda_tcp"
+             " --joint door_joint=0.4");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const auto json = nlohmann::json::parse(result.output);
   ASSERT_EQ(json["chain_residual"].size(), 6u);
@@ -78,7 +82,8 @@ TEST(CliTest, FkOfVkcReportsChainResidual) {
   ChainWorkspace ws(vkc);
   Eigen::VectorXd residual(vkc.num_residuals());
   ChainResidual(vkc, ws, x, residual);
-  for (int i = 0; i < 6; ++i) EXPECT_NEAR(json["chain_residual"][i].get<double>(), residual[i], 1e-12);
+  for (int i = 0; i < 6; ++i)
+    EXPECT_NEAR(json["chain_residual"][i].get<double>(), residual[i], 1e-12);
   EXPECT_GT(residual.norm(), 1e-3);  // neutral robot pose does not reach the handle
 }
 
@@ -89,8 +94,9 @@ TEST(CliTest, InspectShowsTreeDofsAndWarnings) {
   EXPECT_THAT(result.output, HasSubstr("rack_joint"));
   EXPECT_THAT(result.output, HasSubstr("DoF: 2"));
   if (::automoma::testing::HaveSharedAssets()) {
-    const auto counter = RunCli("inspect " + ::automoma::testing::SharedAsset(
-                                                 "habitat_replicacad_test/kitchen_counter/kitchen_counter.urdf"));
+    const auto counter =
+        RunCli("inspect " + ::automoma::testing::SharedAsset(
+                                "habitat_replicacad_test/kitchen_counter/kitchen_counter.urdf"));
     ASSERT_EQ(counter.exit_code, 0) << counter.output;
     EXPECT_THAT(counter.output, HasSubstr("commas in a number list"));
     EXPECT_THAT(counter.output, HasSubstr(".glb"));
@@ -100,8 +106,9 @@ TEST(CliTest, InspectShowsTreeDofsAndWarnings) {
 TEST(CliTest, FkOfVkcTakesTheFullObjectOrientation) {
   const std::string robot_yaml = ProjectFile("configs/robots/summit_franka.yaml");
   const std::string object_yaml = ProjectFile("configs/objects/wall_cabinet.yaml");
-  const auto result = RunCli("fk --vkc " + robot_yaml + " " + object_yaml +
-                             " --grasp 0 --object-xyz 1.2 0.1 1.3 --object-rpy 0.1 -0.2 2.5 --link panda_tcp");
+  const auto result =
+      RunCli("fk --vkc " + robot_yaml + " " + object_yaml +
+             " --grasp 0 --object-xyz 1.2 0.1 1.3 --object-rpy 0.1 -0.2 2.5 --link panda_tcp");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const auto json = nlohmann::json::parse(result.output);
   ASSERT_OK_AND_ASSIGN(RobotDescription robot, LoadRobotConfig(robot_yaml));
@@ -110,8 +117,9 @@ TEST(CliTest, FkOfVkcTakesTheFullObjectOrientation) {
   // Reference placement: R = Rz(yaw) Ry(pitch) Rx(roll) written out here.
   task.X_WO.translation() = Eigen::Vector3d(1.2, 0.1, 1.3);
   task.X_WO.linear() = (Eigen::AngleAxisd(2.5, Eigen::Vector3d::UnitZ()) *
-                              Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitY()) *
-                              Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX())).toRotationMatrix();
+                        Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitY()) *
+                        Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()))
+                           .toRotationMatrix();
   task.object_joint_values = object.default_joint_values;
   task.grasp_link = object.grasps[0].link;
   task.X_HE = object.grasps[0].X_HG;
@@ -120,8 +128,10 @@ TEST(CliTest, FkOfVkcTakesTheFullObjectOrientation) {
   ChainWorkspace ws(vkc);
   Eigen::VectorXd residual(vkc.num_residuals());
   ChainResidual(vkc, ws, NeutralConfiguration(vkc.model), residual);
-  for (int i = 0; i < 6; ++i) EXPECT_NEAR(json["chain_residual"][i].get<double>(), residual[i], 1e-12);
-  const auto both = RunCli("fk --vkc " + robot_yaml + " " + object_yaml + " --object-yaw 1 --object-rpy 0 0 1");
+  for (int i = 0; i < 6; ++i)
+    EXPECT_NEAR(json["chain_residual"][i].get<double>(), residual[i], 1e-12);
+  const auto both =
+      RunCli("fk --vkc " + robot_yaml + " " + object_yaml + " --object-yaw 1 --object-rpy 0 0 1");
   EXPECT_NE(both.exit_code, 0);
   EXPECT_THAT(both.output, HasSubstr("not both"));
 }
@@ -138,7 +148,8 @@ TEST(CliTest, InspectOfAnObjectConfigListsItsGrasps) {
 }
 
 TEST(CliTest, BadInputFailsWithMessage) {
-  auto r = RunCli("fk " + ProjectFile("configs/robots/summit_franka.yaml") + " --joint panda_joint2=abc");
+  auto r = RunCli("fk " + ProjectFile("configs/robots/summit_franka.yaml") +
+                  " --joint panda_joint2=abc");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.output, HasSubstr("'panda_joint2=abc' is not NAME=VALUE"));
   r = RunCli("fk " + ProjectFile("configs/robots/summit_franka.yaml") + " --link nowhere");
@@ -169,9 +180,11 @@ TEST(CliTest, IkOnTheServerReachesTheTargetAndReportsErrors) {
   const Eigen::Isometry3d X = data.X_WL[robot.end_effector];
   const Eigen::Quaterniond quat(X.linear());
   char args[512];
-  std::snprintf(args, sizeof args, "--server %s ik %s --xyz %.17g %.17g %.17g --quat %.17g %.17g %.17g %.17g --random-seed 2",
-                server.grpc_address().c_str(), robot_yaml.c_str(), X.translation().x(), X.translation().y(),
-                X.translation().z(), quat.w(), quat.x(), quat.y(), quat.z());
+  std::snprintf(
+      args, sizeof args,
+      "--server %s ik %s --xyz %.17g %.17g %.17g --quat %.17g %.17g %.17g %.17g --random-seed 2",
+      server.grpc_address().c_str(), robot_yaml.c_str(), X.translation().x(), X.translation().y(),
+      X.translation().z(), quat.w(), quat.x(), quat.y(), quat.z());
   const auto result = RunCli(args);
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const auto json = nlohmann::json::parse(result.output);
@@ -179,16 +192,19 @@ TEST(CliTest, IkOnTheServerReachesTheTargetAndReportsErrors) {
   EXPECT_THAT(json["model_id"].get<std::string>(), ::testing::StartsWith("robot-"));
   ASSERT_GE(json["solutions"].size(), 1u);
   Eigen::VectorXd solution(robot.model.num_dofs);
-  for (int i = 0; i < robot.model.num_dofs; ++i) solution[i] = json["solutions"][0]["joints"][robot.model.dof_names[i]].get<double>();
+  for (int i = 0; i < robot.model.num_dofs; ++i)
+    solution[i] = json["solutions"][0]["joints"][robot.model.dof_names[i]].get<double>();
   ForwardKinematics(robot.model, data, solution);
   EXPECT_LT((data.X_WL[robot.end_effector].translation() - X.translation()).norm(), 5e-3);
   EXPECT_LT(Eigen::Quaterniond(data.X_WL[robot.end_effector].linear()).angularDistance(quat), 0.05);
 
   // Unreachable: exit 4 with IK_FAIL in the JSON; bad input: exit 1 with the code.
-  const auto far = RunCli("--server " + server.grpc_address() + " ik " + robot_yaml + " --xyz 40 0 1 --seeds 8");
+  const auto far =
+      RunCli("--server " + server.grpc_address() + " ik " + robot_yaml + " --xyz 40 0 1 --seeds 8");
   EXPECT_EQ(far.exit_code, 4) << far.output;
   EXPECT_THAT(far.output, HasSubstr("IK_FAIL"));
-  const auto bad = RunCli("--server " + server.grpc_address() + " ik " + robot_yaml + " --xyz 1 0 1 --link nowhere");
+  const auto bad = RunCli("--server " + server.grpc_address() + " ik " + robot_yaml +
+                          " --xyz 1 0 1 --link nowhere");
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_THAT(bad.output, HasSubstr("INVALID_ARGUMENT"));
   EXPECT_THAT(bad.output, HasSubstr("'nowhere' is not a link"));
@@ -201,7 +217,8 @@ TEST(CliTest, PlanThenValidateOnTheServer) {
                             ProjectFile("configs/objects/wall_cabinet.yaml");
   const std::string vkc_args = files + " --object-xyz 1.1 0 0.9";
   const std::string prefix = "--server " + server.grpc_address() + " ";
-  const auto planned = RunCli(prefix + "plan " + vkc_args + " --from 0 --to 0.7 --seeds 32 --random-seed 7");
+  const auto planned =
+      RunCli(prefix + "plan " + vkc_args + " --from 0 --to 0.7 --seeds 32 --random-seed 7");
   ASSERT_EQ(planned.exit_code, 0) << planned.output;
   const auto json = nlohmann::json::parse(planned.output);
   EXPECT_EQ(json["status"], "SUCCESS");
@@ -210,9 +227,11 @@ TEST(CliTest, PlanThenValidateOnTheServer) {
   ASSERT_GE(trajectory["positions"].size(), 2u);
 
   // Independent: the same VKC in-process; the chain stays closed and the door ends at 0.7 rad.
-  ASSERT_OK_AND_ASSIGN(RobotConfig config, ReadRobotConfigFile(ProjectFile("configs/robots/summit_franka.yaml")));
+  ASSERT_OK_AND_ASSIGN(RobotConfig config,
+                       ReadRobotConfigFile(ProjectFile("configs/robots/summit_franka.yaml")));
   ASSERT_OK_AND_ASSIGN(RobotDescription robot, AssembleRobot(config));
-  ASSERT_OK_AND_ASSIGN(ObjectDescription object, LoadObjectConfig(ProjectFile("configs/objects/wall_cabinet.yaml")));
+  ASSERT_OK_AND_ASSIGN(ObjectDescription object,
+                       LoadObjectConfig(ProjectFile("configs/objects/wall_cabinet.yaml")));
   VkcTask task;
   task.X_WO.translation() = Eigen::Vector3d(1.1, 0, 0.9);
   task.object_joint_values = object.default_joint_values;
@@ -234,14 +253,17 @@ TEST(CliTest, PlanThenValidateOnTheServer) {
   // The printed trajectory validates; with one arm joint bent mid-way it does not.
   const std::string dir = ::testing::TempDir();
   { std::ofstream(dir + "/planned.json") << planned.output; }
-  const auto valid = RunCli(prefix + "validate " + files + " " + dir + "/planned.json --object-xyz 1.1 0 0.9");
+  const auto valid =
+      RunCli(prefix + "validate " + files + " " + dir + "/planned.json --object-xyz 1.1 0 0.9");
   EXPECT_EQ(valid.exit_code, 0) << valid.output;
   EXPECT_THAT(valid.output, HasSubstr("\"verdict\": \"SUCCESS\""));
   nlohmann::json bent = json["trajectory"];
   const size_t k = bent["positions"].size() / 2;
-  bent["positions"][k][vkc.num_base_dofs + 1] = bent["positions"][k][vkc.num_base_dofs + 1].get<double>() + 0.3;
+  bent["positions"][k][vkc.num_base_dofs + 1] =
+      bent["positions"][k][vkc.num_base_dofs + 1].get<double>() + 0.3;
   { std::ofstream(dir + "/bent.json") << bent.dump(); }
-  const auto invalid = RunCli(prefix + "validate " + files + " " + dir + "/bent.json --object-xyz 1.1 0 0.9 --no-limits");
+  const auto invalid = RunCli(prefix + "validate " + files + " " + dir +
+                              "/bent.json --object-xyz 1.1 0 0.9 --no-limits");
   ASSERT_EQ(invalid.exit_code, 4) << invalid.output;
   const auto report = nlohmann::json::parse(invalid.output);
   EXPECT_EQ(report["verdict"], "CONSTRAINT_VIOLATED");
@@ -260,16 +282,19 @@ TEST(CliTest, PlanAChairPushToAnObjectPoseOnTheServer) {
   ASSERT_TRUE(server.started()) << server.error();
   const std::string files = ProjectFile("configs/robots/summit_franka.yaml") + " " +
                             ProjectFile("configs/objects/chair.yaml");
-  const std::string prefix = "--server " + server.grpc_address() + " plan " + files + " --object-xyz 1 0 0 ";
+  const std::string prefix =
+      "--server " + server.grpc_address() + " plan " + files + " --object-xyz 1 0 0 ";
   const auto planned = RunCli(prefix + "--goal-xyz 1.4 0.1 0 --goal-rpy 0 0 0.2 --random-seed 3");
   ASSERT_EQ(planned.exit_code, 0) << planned.output;
   const auto json = nlohmann::json::parse(planned.output);
   EXPECT_EQ(json["status"], "SUCCESS");
   EXPECT_EQ(json["validation"]["verdict"], "SUCCESS");
 
-  ASSERT_OK_AND_ASSIGN(RobotConfig config, ReadRobotConfigFile(ProjectFile("configs/robots/summit_franka.yaml")));
+  ASSERT_OK_AND_ASSIGN(RobotConfig config,
+                       ReadRobotConfigFile(ProjectFile("configs/robots/summit_franka.yaml")));
   ASSERT_OK_AND_ASSIGN(RobotDescription robot, AssembleRobot(config));
-  ASSERT_OK_AND_ASSIGN(ObjectDescription object, LoadObjectConfig(ProjectFile("configs/objects/chair.yaml")));
+  ASSERT_OK_AND_ASSIGN(ObjectDescription object,
+                       LoadObjectConfig(ProjectFile("configs/objects/chair.yaml")));
   VkcTask task;
   task.fixed_link = object.fixed_link;
   task.X_WO.translation() = Eigen::Vector3d(1, 0, 0);
@@ -301,11 +326,13 @@ TEST(CliTest, PlanAChairPushToAnObjectPoseOnTheServer) {
 // server (GenerateDataset); the CLI's totals agree with the manifest the
 // server wrote, and the per-scene table is printed from it.
 TEST(CliTest, GenerateOnTheServerWritesTheManifestItReports) {
-  const std::string root = ::testing::TempDir() + "/automoma_cli_generate_" + std::to_string(::getpid());
+  const std::string root =
+      ::testing::TempDir() + "/automoma_cli_generate_" + std::to_string(::getpid());
   std::filesystem::remove_all(root);
   std::filesystem::create_directories(root);
-  automoma::testing::ServerProcess server({"--config", ProjectFile("configs/server.yaml"), "--asset-root",
-                                           ProjectFile("configs"), "--asset-root", root});
+  automoma::testing::ServerProcess server({"--config", ProjectFile("configs/server.yaml"),
+                                           "--asset-root", ProjectFile("configs"), "--asset-root",
+                                           root});
   ASSERT_TRUE(server.started()) << server.error();
   {
     std::ofstream job(root + "/job.yaml");
@@ -317,8 +344,8 @@ TEST(CliTest, GenerateOnTheServerWritesTheManifestItReports) {
         << "trajectories_per_unit: 2\nik: {seeds: 32, clusters: 2}\nseed: 5\n"
         << "output: {dir: " << root << "/unused, format: hdf5}\n";
   }
-  const auto result = RunCli("--server " + server.grpc_address() + " generate " + root + "/job.yaml --out " + root +
-                             "/out");
+  const auto result = RunCli("--server " + server.grpc_address() + " generate " + root +
+                             "/job.yaml --out " + root + "/out");
   ASSERT_EQ(result.exit_code, 0) << result.output << "\n" << server.Stderr();
   EXPECT_THAT(result.output, HasSubstr("throughput (server):"));
   EXPECT_THAT(result.output, HasSubstr("kitchen_basic"));  // the per-scene table from the manifest
@@ -345,11 +372,13 @@ TEST(CliTest, LoadCacheEvictOnTheServer) {
   automoma::testing::ServerProcess server({"--config", ProjectFile("configs/server.yaml")});
   ASSERT_TRUE(server.started()) << server.error();
   const std::string prefix = "--server " + server.grpc_address() + " ";
-  const auto loaded = RunCli(prefix + "load robot " + ProjectFile("configs/robots/summit_franka.yaml"));
+  const auto loaded =
+      RunCli(prefix + "load robot " + ProjectFile("configs/robots/summit_franka.yaml"));
   ASSERT_EQ(loaded.exit_code, 0) << loaded.output;
   const std::string id = nlohmann::json::parse(loaded.output).at("robot_id");
   EXPECT_EQ(id.rfind("robot-", 0), 0u) << id;
-  const auto again = RunCli(prefix + "load robot " + ProjectFile("configs/robots/summit_franka.yaml"));
+  const auto again =
+      RunCli(prefix + "load robot " + ProjectFile("configs/robots/summit_franka.yaml"));
   ASSERT_EQ(again.exit_code, 0) << again.output;
   EXPECT_EQ(nlohmann::json::parse(again.output).at("robot_id"), id);  // content hash: same id
   const auto listed = RunCli(prefix + "cache --kind robot");

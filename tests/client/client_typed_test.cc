@@ -75,7 +75,9 @@ void ExpectPosesEqualEngine(const Model& model, const Eigen::VectorXd& x, const 
     ASSERT_GE(link, 0) << name;
     const auto it = answer.find(name);
     ASSERT_NE(it, answer.end()) << name;
-    EXPECT_LT((it->second.translation() - data.X_WL[link].translation()).cwiseAbs().maxCoeff(), 1e-9) << name;
+    EXPECT_LT((it->second.translation() - data.X_WL[link].translation()).cwiseAbs().maxCoeff(),
+              1e-9)
+        << name;
     EXPECT_LT((it->second.linear() - data.X_WL[link].linear()).cwiseAbs().maxCoeff(), 1e-9) << name;
   }
 }
@@ -95,22 +97,27 @@ TEST(ClientWireTest, PoseRoundTripsAndBadPosesAreRefused) {
   EXPECT_TRUE(p.linear().isIdentity(0.0));
   v1::Pose nan = wire;
   nan.mutable_position()->set_y(std::numeric_limits<double>::quiet_NaN());
-  EXPECT_THAT(PoseFromWire(nan), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("non-finite")));
+  EXPECT_THAT(PoseFromWire(nan),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("non-finite")));
   v1::Pose scaled = wire;
   scaled.mutable_orientation()->set_w(3.0);
-  EXPECT_THAT(PoseFromWire(scaled), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("unit quaternion")));
+  EXPECT_THAT(PoseFromWire(scaled),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("unit quaternion")));
 
   v1::LoadObjectResponse object;
   object.add_grasps()->set_name("a");
   object.add_grasps()->set_name("b");
   ASSERT_OK_AND_ASSIGN(const uint32_t b, GraspIndex(object, "b"));
   EXPECT_EQ(b, 1u);
-  EXPECT_THAT(GraspIndex(object, "c"), StatusIs(absl::StatusCode::kNotFound, HasSubstr("it has: a, b")));
+  EXPECT_THAT(GraspIndex(object, "c"),
+              StatusIs(absl::StatusCode::kNotFound, HasSubstr("it has: a, b")));
 
   // A state of the wrong size never leaves the client; the answer's count is checked.
   EXPECT_THAT(MakeForwardKinematicsRequest("robot-x", {"a", "b"}, {Eigen::VectorXd::Zero(3)}, {}),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("states[0] has 3 values; dof_names has 2")));
-  EXPECT_THAT(LinkPosesFromWire(v1::ForwardKinematicsResponse(), 1), StatusIs(absl::StatusCode::kInvalidArgument, _));
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("states[0] has 3 values; dof_names has 2")));
+  EXPECT_THAT(LinkPosesFromWire(v1::ForwardKinematicsResponse(), 1),
+              StatusIs(absl::StatusCode::kInvalidArgument, _));
 }
 
 TEST_F(ClientTypedTest, LoadObjectAndSceneIdsAreStable) {
@@ -132,8 +139,10 @@ TEST_F(ClientTypedTest, LoadObjectAndSceneIdsAreStable) {
 
   // Inline content: a bare URDF (no meshes), same text twice → same id.
   const std::string urdf = ReadText(ProjectFile("configs/objects/dishwasher.urdf"));
-  ASSERT_OK_AND_ASSIGN(const v1::LoadObjectResponse inline1, client_->LoadObject(InlineAsset{urdf}));
-  ASSERT_OK_AND_ASSIGN(const v1::LoadObjectResponse inline2, client_->LoadObject(InlineAsset{urdf}));
+  ASSERT_OK_AND_ASSIGN(const v1::LoadObjectResponse inline1,
+                       client_->LoadObject(InlineAsset{urdf}));
+  ASSERT_OK_AND_ASSIGN(const v1::LoadObjectResponse inline2,
+                       client_->LoadObject(InlineAsset{urdf}));
   EXPECT_EQ(inline1.object_id(), inline2.object_id());
   EXPECT_NE(inline1.object_id(), first.object_id());
   EXPECT_THAT(std::vector<std::string>(inline1.joint_names().begin(), inline1.joint_names().end()),
@@ -148,21 +157,27 @@ TEST_F(ClientTypedTest, LoadObjectAndSceneIdsAreStable) {
   EXPECT_EQ(scene1.num_elements(), 8u);  // floor, 2 walls, 4 objects, table
   EXPECT_DOUBLE_EQ(scene1.bounds_min().x(), -2.5);
   EXPECT_DOUBLE_EQ(scene1.bounds_max().z(), 2.5);
-  const std::string boxes = "name: two_boxes\nbounds: {min: [-1, -1, 0], max: [1, 1, 1]}\nelements:\n"
-                            "  - {name: a, type: box, size: [0.2, 0.2, 0.2], xyz: [0.5, 0, 0.1]}\n"
-                            "  - {name: b, type: box, size: [0.2, 0.2, 0.2], xyz: [-0.5, 0, 0.1]}\n";
-  ASSERT_OK_AND_ASSIGN(const v1::LoadSceneResponse inline_scene, client_->LoadScene(InlineAsset{boxes}, 0.05));
-  ASSERT_OK_AND_ASSIGN(const v1::LoadSceneResponse inline_again, client_->LoadScene(InlineAsset{boxes}, 0.05));
+  const std::string boxes =
+      "name: two_boxes\nbounds: {min: [-1, -1, 0], max: [1, 1, 1]}\nelements:\n"
+      "  - {name: a, type: box, size: [0.2, 0.2, 0.2], xyz: [0.5, 0, 0.1]}\n"
+      "  - {name: b, type: box, size: [0.2, 0.2, 0.2], xyz: [-0.5, 0, 0.1]}\n";
+  ASSERT_OK_AND_ASSIGN(const v1::LoadSceneResponse inline_scene,
+                       client_->LoadScene(InlineAsset{boxes}, 0.05));
+  ASSERT_OK_AND_ASSIGN(const v1::LoadSceneResponse inline_again,
+                       client_->LoadScene(InlineAsset{boxes}, 0.05));
   EXPECT_EQ(inline_scene.scene_id(), inline_again.scene_id());
   EXPECT_EQ(inline_scene.num_elements(), 2u);
 
   // Outside the asset roots: the server's PERMISSION_DENIED, carried through.
-  EXPECT_THAT(client_->LoadObject("/etc/hostname"), StatusIs(absl::StatusCode::kPermissionDenied, _));
-  EXPECT_THAT(client_->LoadScene("/no/such/scene.yaml"), StatusIs(absl::StatusCode::kPermissionDenied, _));
+  EXPECT_THAT(client_->LoadObject("/etc/hostname"),
+              StatusIs(absl::StatusCode::kPermissionDenied, _));
+  EXPECT_THAT(client_->LoadScene("/no/such/scene.yaml"),
+              StatusIs(absl::StatusCode::kPermissionDenied, _));
 }
 
 // The in-process VKC the server should have built for the same inputs.
-absl::StatusOr<Vkc> LocalVkc(const std::string& object_yaml, int grasp, const Eigen::Isometry3d& X_WO,
+absl::StatusOr<Vkc> LocalVkc(const std::string& object_yaml, int grasp,
+                             const Eigen::Isometry3d& X_WO,
                              const std::map<std::string, double>& state) {
   AUTOMOMA_ASSIGN_OR_RETURN(const RobotConfig config, ReadRobotConfigFile(ProjectFile(kRobot)));
   AUTOMOMA_ASSIGN_OR_RETURN(const RobotDescription robot, AssembleRobot(config));
@@ -189,10 +204,10 @@ TEST_F(ClientTypedTest, BuildVkcMatchesInProcessVkc) {
     std::map<std::string, double> state;
     state[object.joint_names(0)] = 0.05;
     ASSERT_OK_AND_ASSIGN(const VkcInfo vkc, client_->BuildVkc({.robot_id = robot.robot_id(),
-                                                              .object_id = object.object_id(),
-                                                              .grasp_index = index,
-                                                              .X_WO = X_WO,
-                                                              .object_state = state}));
+                                                               .object_id = object.object_id(),
+                                                               .grasp_index = index,
+                                                               .X_WO = X_WO,
+                                                               .object_state = state}));
     ASSERT_OK_AND_ASSIGN(const Vkc local, LocalVkc(object_yaml, grasp, X_WO, state));
     EXPECT_THAT(vkc.vkc_id, ::testing::StartsWith("vkc-"));
     EXPECT_THAT(vkc.dof_names, ElementsAreArray(local.model.dof_names));
@@ -208,18 +223,20 @@ TEST_F(ClientTypedTest, BuildVkcMatchesInProcessVkc) {
 
     // The same grasp as an explicit pose gives the same chain.
     ASSERT_OK_AND_ASSIGN(const Eigen::Isometry3d X_HG, PoseFromWire(object.grasps(grasp).x_hg()));
-    ASSERT_OK_AND_ASSIGN(const VkcInfo explicit_grasp,
-                         client_->BuildVkc({.robot_id = robot.robot_id(),
-                                            .object_id = object.object_id(),
-                                            .grasp_pose = GraspPose{"explicit", object.grasps(grasp).link(), X_HG},
-                                            .X_WO = X_WO,
-                                            .object_state = state}));
+    ASSERT_OK_AND_ASSIGN(
+        const VkcInfo explicit_grasp,
+        client_->BuildVkc({.robot_id = robot.robot_id(),
+                           .object_id = object.object_id(),
+                           .grasp_pose = GraspPose{"explicit", object.grasps(grasp).link(), X_HG},
+                           .X_WO = X_WO,
+                           .object_state = state}));
     EXPECT_EQ(explicit_grasp.dof_names, vkc.dof_names);
   }
   // Same inputs again: the cached VKC.
   ASSERT_OK_AND_ASSIGN(const v1::LoadObjectResponse cabinet,
                        client_->LoadObject(ProjectFile("configs/objects/wall_cabinet.yaml")));
-  const VkcSpec spec{.robot_id = robot.robot_id(), .object_id = cabinet.object_id(), .grasp_index = 1};
+  const VkcSpec spec{
+      .robot_id = robot.robot_id(), .object_id = cabinet.object_id(), .grasp_index = 1};
   ASSERT_OK_AND_ASSIGN(const VkcInfo a, client_->BuildVkc(spec));
   ASSERT_OK_AND_ASSIGN(const VkcInfo b, client_->BuildVkc(spec));
   EXPECT_EQ(a.vkc_id, b.vkc_id);
@@ -228,10 +245,12 @@ TEST_F(ClientTypedTest, BuildVkcMatchesInProcessVkc) {
   // Errors carried through the typed API with the server's code and message.
   VkcSpec bad = spec;
   bad.grasp_index = 99;
-  EXPECT_THAT(client_->BuildVkc(bad), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("out of range")));
+  EXPECT_THAT(client_->BuildVkc(bad),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("out of range")));
   bad = spec;
   bad.object_state = {{"no_such_joint", 0.1}};
-  EXPECT_THAT(client_->BuildVkc(bad), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("no_such_joint")));
+  EXPECT_THAT(client_->BuildVkc(bad),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("no_such_joint")));
   bad = spec;
   bad.object_id = "object-00000000000000000000000000000000";
   EXPECT_THAT(client_->BuildVkc(bad), StatusIs(absl::StatusCode::kNotFound, _));
@@ -247,36 +266,42 @@ TEST_F(ClientTypedTest, ForwardKinematicsEqualsTheEngine) {
   std::mt19937 rng(7);
   std::vector<Eigen::VectorXd> states;
   for (int k = 0; k < 16; ++k) states.push_back(RandomState(robot.model, rng));
-  ASSERT_OK_AND_ASSIGN(const std::vector<LinkPoseMap> all, client_->ForwardKinematics(loaded.robot_id(), dofs, states));
+  ASSERT_OK_AND_ASSIGN(const std::vector<LinkPoseMap> all,
+                       client_->ForwardKinematics(loaded.robot_id(), dofs, states));
   ASSERT_EQ(all.size(), states.size());
-  for (size_t k = 0; k < states.size(); ++k) ExpectPosesEqualEngine(robot.model, states[k], all[k], {});
+  for (size_t k = 0; k < states.size(); ++k)
+    ExpectPosesEqualEngine(robot.model, states[k], all[k], {});
 
   // A subset of links, and the states sent in another DoF order (mapped by name).
   const std::vector<std::string> links = {"panda_tcp", "panda_link4", robot.model.link_names[0]};
   std::vector<std::string> reversed(dofs.rbegin(), dofs.rend());
   std::vector<Eigen::VectorXd> reversed_states;
   for (const auto& x : states) reversed_states.push_back(x.reverse());
-  ASSERT_OK_AND_ASSIGN(const std::vector<LinkPoseMap> some,
-                       client_->ForwardKinematics(loaded.robot_id(), reversed, reversed_states, links));
-  for (size_t k = 0; k < states.size(); ++k) ExpectPosesEqualEngine(robot.model, states[k], some[k], links);
+  ASSERT_OK_AND_ASSIGN(
+      const std::vector<LinkPoseMap> some,
+      client_->ForwardKinematics(loaded.robot_id(), reversed, reversed_states, links));
+  for (size_t k = 0; k < states.size(); ++k)
+    ExpectPosesEqualEngine(robot.model, states[k], some[k], links);
 
   // On a VKC (door at 0.3 rad): its model, its DoF names.
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   X_WO.translation() = Eigen::Vector3d(1.1, 0.0, 0.9);
   ASSERT_OK_AND_ASSIGN(const v1::LoadObjectResponse object,
                        client_->LoadObject(ProjectFile("configs/objects/wall_cabinet.yaml")));
-  ASSERT_OK_AND_ASSIGN(const VkcInfo vkc, client_->BuildVkc({.robot_id = loaded.robot_id(),
-                                                            .object_id = object.object_id(),
-                                                            .grasp_index = 2,
-                                                            .X_WO = X_WO,
-                                                            .object_state = {{"door_joint", 0.3}}}));
-  ASSERT_OK_AND_ASSIGN(const Vkc local, LocalVkc(ProjectFile("configs/objects/wall_cabinet.yaml"), 2, X_WO,
-                                                 {{"door_joint", 0.3}}));
+  ASSERT_OK_AND_ASSIGN(const VkcInfo vkc,
+                       client_->BuildVkc({.robot_id = loaded.robot_id(),
+                                          .object_id = object.object_id(),
+                                          .grasp_index = 2,
+                                          .X_WO = X_WO,
+                                          .object_state = {{"door_joint", 0.3}}}));
+  ASSERT_OK_AND_ASSIGN(const Vkc local, LocalVkc(ProjectFile("configs/objects/wall_cabinet.yaml"),
+                                                 2, X_WO, {{"door_joint", 0.3}}));
   std::vector<Eigen::VectorXd> vkc_states;
   for (int k = 0; k < 8; ++k) vkc_states.push_back(RandomState(local.model, rng));
   ASSERT_OK_AND_ASSIGN(const std::vector<LinkPoseMap> vkc_poses,
                        client_->ForwardKinematics(vkc.vkc_id, vkc.dof_names, vkc_states));
-  for (size_t k = 0; k < vkc_states.size(); ++k) ExpectPosesEqualEngine(local.model, vkc_states[k], vkc_poses[k], {});
+  for (size_t k = 0; k < vkc_states.size(); ++k)
+    ExpectPosesEqualEngine(local.model, vkc_states[k], vkc_poses[k], {});
 }
 
 TEST_F(ClientTypedTest, ForwardKinematicsErrorsKeepTheirCodes) {
@@ -287,11 +312,13 @@ TEST_F(ClientTypedTest, ForwardKinematicsErrorsKeepTheirCodes) {
   EXPECT_THAT(client_->ForwardKinematics("robot-00000000000000000000000000000000", dofs, {zero}),
               StatusIs(absl::StatusCode::kNotFound, _));
   // Wrong state size: refused in the client, before any RPC.
-  EXPECT_THAT(client_->ForwardKinematics(loaded.robot_id(), dofs, {zero, Eigen::VectorXd::Zero(dofs.size() - 1)}),
+  EXPECT_THAT(client_->ForwardKinematics(loaded.robot_id(), dofs,
+                                         {zero, Eigen::VectorXd::Zero(dofs.size() - 1)}),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("states[1] has")));
   // A consistent but short DoF list: the server's INVALID_ARGUMENT names the missing DoF.
   const std::vector<std::string> short_dofs(dofs.begin(), dofs.end() - 1);
-  EXPECT_THAT(client_->ForwardKinematics(loaded.robot_id(), short_dofs, {Eigen::VectorXd::Zero(dofs.size() - 1)}),
+  EXPECT_THAT(client_->ForwardKinematics(loaded.robot_id(), short_dofs,
+                                         {Eigen::VectorXd::Zero(dofs.size() - 1)}),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr(dofs.back())));
   // A name that is not a DoF, an unknown link, a NaN.
   std::vector<std::string> renamed = dofs;
@@ -313,12 +340,13 @@ TEST_F(ClientTypedTest, ListCacheAndEvict) {
   ASSERT_OK_AND_ASSIGN(const v1::LoadRobotResponse robot, client_->LoadRobot(ProjectFile(kRobot)));
   ASSERT_OK_AND_ASSIGN(const v1::LoadObjectResponse object,
                        client_->LoadObject(ProjectFile("configs/objects/fridge.yaml")));
-  ASSERT_OK_AND_ASSIGN(const VkcInfo vkc,
-                       client_->BuildVkc({.robot_id = robot.robot_id(), .object_id = object.object_id()}));
+  ASSERT_OK_AND_ASSIGN(const VkcInfo vkc, client_->BuildVkc({.robot_id = robot.robot_id(),
+                                                             .object_id = object.object_id()}));
   ASSERT_OK(client_->LoadRobot(ProjectFile(kRobot)).status());  // a hit
 
   ASSERT_OK_AND_ASSIGN(const std::vector<CacheEntryInfo> all, client_->ListCache());
-  auto find = [](const std::vector<CacheEntryInfo>& entries, const std::string& id) -> const CacheEntryInfo* {
+  auto find = [](const std::vector<CacheEntryInfo>& entries,
+                 const std::string& id) -> const CacheEntryInfo* {
     for (const auto& e : entries) {
       if (e.id == id) return &e;
     }
@@ -338,41 +366,49 @@ TEST_F(ClientTypedTest, ListCacheAndEvict) {
   ASSERT_OK_AND_ASSIGN(const std::vector<CacheEntryInfo> robots, client_->ListCache("robot"));
   ASSERT_EQ(robots.size(), 1u);
   EXPECT_EQ(robots[0].id, robot.robot_id());
-  EXPECT_THAT(client_->ListCache("widgets"), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("widgets")));
+  EXPECT_THAT(client_->ListCache("widgets"),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("widgets")));
 
   // The VKC holds its robot: evicting the robot first reports it in use and keeps it.
   ASSERT_OK_AND_ASSIGN(const EvictResult held, client_->Evict({robot.robot_id()}));
   EXPECT_TRUE(held.evicted.empty());
   EXPECT_THAT(held.in_use, ElementsAreArray({robot.robot_id()}));
   const std::vector<std::string> dofs(robot.dof_names().begin(), robot.dof_names().end());
-  ASSERT_OK(client_->ForwardKinematics(robot.robot_id(), dofs, {Eigen::VectorXd::Zero(dofs.size())}).status());
+  ASSERT_OK(client_->ForwardKinematics(robot.robot_id(), dofs, {Eigen::VectorXd::Zero(dofs.size())})
+                .status());
 
   // Evict the VKC, then the robot: each id then answers NOT_FOUND, saying it was evicted.
   ASSERT_OK_AND_ASSIGN(const EvictResult vkc_gone, client_->Evict({vkc.vkc_id}));
   EXPECT_THAT(vkc_gone.evicted, ElementsAreArray({vkc.vkc_id}));
-  EXPECT_THAT(client_->ForwardKinematics(vkc.vkc_id, vkc.dof_names, {Eigen::VectorXd::Zero(vkc.dof_names.size())}),
+  EXPECT_THAT(client_->ForwardKinematics(vkc.vkc_id, vkc.dof_names,
+                                         {Eigen::VectorXd::Zero(vkc.dof_names.size())}),
               StatusIs(absl::StatusCode::kNotFound, HasSubstr("evicted")));
   ASSERT_OK_AND_ASSIGN(const EvictResult robot_gone, client_->Evict({robot.robot_id()}));
   EXPECT_THAT(robot_gone.evicted, ElementsAreArray({robot.robot_id()}));
   EXPECT_TRUE(robot_gone.in_use.empty());
-  EXPECT_THAT(client_->ForwardKinematics(robot.robot_id(), dofs, {Eigen::VectorXd::Zero(dofs.size())}),
-              StatusIs(absl::StatusCode::kNotFound, HasSubstr("evicted")));
-  EXPECT_THAT(client_->BuildVkc({.robot_id = robot.robot_id(), .object_id = object.object_id(), .grasp_index = 1}),
-              StatusIs(absl::StatusCode::kNotFound, HasSubstr("evicted")));
+  EXPECT_THAT(
+      client_->ForwardKinematics(robot.robot_id(), dofs, {Eigen::VectorXd::Zero(dofs.size())}),
+      StatusIs(absl::StatusCode::kNotFound, HasSubstr("evicted")));
+  EXPECT_THAT(
+      client_->BuildVkc(
+          {.robot_id = robot.robot_id(), .object_id = object.object_id(), .grasp_index = 1}),
+      StatusIs(absl::StatusCode::kNotFound, HasSubstr("evicted")));
   ASSERT_OK_AND_ASSIGN(const std::vector<CacheEntryInfo> after, client_->ListCache());
   EXPECT_EQ(find(after, robot.robot_id()), nullptr);
   EXPECT_EQ(find(after, vkc.vkc_id), nullptr);
   EXPECT_NE(find(after, object.object_id()), nullptr);
 
   // Unknown ids and an empty list are refused; EvictAll empties the cache.
-  EXPECT_THAT(client_->Evict({"robot-00000000000000000000000000000000"}), StatusIs(absl::StatusCode::kNotFound, _));
+  EXPECT_THAT(client_->Evict({"robot-00000000000000000000000000000000"}),
+              StatusIs(absl::StatusCode::kNotFound, _));
   EXPECT_THAT(client_->Evict({}), StatusIs(absl::StatusCode::kInvalidArgument, _));
   ASSERT_OK_AND_ASSIGN(const EvictResult everything, client_->EvictAll());
   EXPECT_THAT(everything.evicted, ElementsAreArray({object.object_id()}));
   ASSERT_OK_AND_ASSIGN(const std::vector<CacheEntryInfo> empty, client_->ListCache());
   EXPECT_TRUE(empty.empty());
   // Loading again works and gives the same content id.
-  ASSERT_OK_AND_ASSIGN(const v1::LoadRobotResponse reloaded, client_->LoadRobot(ProjectFile(kRobot)));
+  ASSERT_OK_AND_ASSIGN(const v1::LoadRobotResponse reloaded,
+                       client_->LoadRobot(ProjectFile(kRobot)));
   EXPECT_EQ(reloaded.robot_id(), robot.robot_id());
   EXPECT_FALSE(reloaded.cache_hit());
 }
@@ -385,7 +421,8 @@ std::map<std::string, Eigen::Isometry3d> FkJsonPoses(const nlohmann::json& json)
     const auto& p = link.at("position");
     const auto& q = link.at("orientation_wxyz");
     X.translation() = Eigen::Vector3d(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
-    X.linear() = Eigen::Quaterniond(q[0].get<double>(), q[1].get<double>(), q[2].get<double>(), q[3].get<double>())
+    X.linear() = Eigen::Quaterniond(q[0].get<double>(), q[1].get<double>(), q[2].get<double>(),
+                                    q[3].get<double>())
                      .normalized()
                      .toRotationMatrix();
     poses[name] = X;
@@ -396,15 +433,19 @@ std::map<std::string, Eigen::Isometry3d> FkJsonPoses(const nlohmann::json& json)
 TEST_F(ClientTypedTest, CliFkOnTheServerEqualsLocalFk) {
   const std::string robot_yaml = ProjectFile(kRobot);
   ASSERT_OK_AND_ASSIGN(const v1::LoadRobotResponse robot, client_->LoadRobot(robot_yaml));
-  const std::string joints = " --joint base_x=0.5 --joint base_y=-0.2 --joint base_yaw=0.7 --joint panda_joint2=0.4"
-                             " --joint panda_joint4=-1.9 --joint panda_joint7=2.2";
-  for (const std::string& links : {std::string(), std::string(" --link panda_tcp --link panda_link3")}) {
+  const std::string joints =
+      " --joint base_x=0.5 --joint base_y=-0.2 --joint base_yaw=0.7 --joint panda_joint2=0.4"
+      " --joint panda_joint4=-1.9 --joint panda_joint7=2.2";
+  for (const std::string& links :
+       {std::string(), std::string(" --link panda_tcp --link panda_link3")}) {
     SCOPED_TRACE(links);
     const auto local = RunCli("fk " + robot_yaml + joints + links);
     ASSERT_EQ(local.exit_code, 0) << local.output;
-    const auto remote = RunCli("--server " + server_->grpc_address() + " fk " + robot_yaml + joints + links);
+    const auto remote =
+        RunCli("--server " + server_->grpc_address() + " fk " + robot_yaml + joints + links);
     ASSERT_EQ(remote.exit_code, 0) << remote.output;
-    const nlohmann::json l = nlohmann::json::parse(local.output), r = nlohmann::json::parse(remote.output);
+    const nlohmann::json l = nlohmann::json::parse(local.output),
+                         r = nlohmann::json::parse(remote.output);
     EXPECT_EQ(r.at("model"), l.at("model"));
     EXPECT_THAT(r.at("model_id").get<std::string>(), ::testing::StartsWith("robot-"));
     ASSERT_EQ(r.at("joints").size(), l.at("joints").size());
@@ -420,11 +461,13 @@ TEST_F(ClientTypedTest, CliFkOnTheServerEqualsLocalFk) {
     }
   }
   // The server's and the CLI's errors, with the code.
-  const auto bad_link = RunCli("--server " + server_->grpc_address() + " fk " + robot_yaml + " --link nowhere");
+  const auto bad_link =
+      RunCli("--server " + server_->grpc_address() + " fk " + robot_yaml + " --link nowhere");
   EXPECT_EQ(bad_link.exit_code, 1);
   EXPECT_THAT(bad_link.output, HasSubstr("INVALID_ARGUMENT"));
   EXPECT_THAT(bad_link.output, HasSubstr("'nowhere' is not a link"));
-  const auto bad_joint = RunCli("--server " + server_->grpc_address() + " fk " + robot_yaml + " --joint nope=1");
+  const auto bad_joint =
+      RunCli("--server " + server_->grpc_address() + " fk " + robot_yaml + " --joint nope=1");
   EXPECT_EQ(bad_joint.exit_code, 1);
   EXPECT_THAT(bad_joint.output, HasSubstr("'nope' is not a degree of freedom of summit_franka"));
   const auto outside = RunCli("--server " + server_->grpc_address() + " fk /etc/hostname");
@@ -435,7 +478,8 @@ TEST_F(ClientTypedTest, CliFkOnTheServerEqualsLocalFk) {
 }
 
 TEST_F(ClientTypedTest, CliVkcPrintsTheTypedApisDofNames) {
-  const std::string robot_yaml = ProjectFile(kRobot), object_yaml = ProjectFile("configs/objects/dishwasher.yaml");
+  const std::string robot_yaml = ProjectFile(kRobot),
+                    object_yaml = ProjectFile("configs/objects/dishwasher.yaml");
   ASSERT_OK_AND_ASSIGN(const v1::LoadRobotResponse robot, client_->LoadRobot(robot_yaml));
   ASSERT_OK_AND_ASSIGN(const v1::LoadObjectResponse object, client_->LoadObject(object_yaml));
   ASSERT_GE(object.grasps_size(), 2);
@@ -443,12 +487,13 @@ TEST_F(ClientTypedTest, CliVkcPrintsTheTypedApisDofNames) {
   X_WO.translation() = Eigen::Vector3d(1.5, -0.2, 0.0);
   X_WO.linear() = Eigen::AngleAxisd(0.25, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   ASSERT_OK_AND_ASSIGN(const VkcInfo typed, client_->BuildVkc({.robot_id = robot.robot_id(),
-                                                              .object_id = object.object_id(),
-                                                              .grasp_index = 1,
-                                                              .X_WO = X_WO}));
-  const std::string prefix = "--server " + server_->grpc_address() + " vkc " + robot_yaml + " " + object_yaml +
-                             " --object-xyz 1.5 -0.2 0 --object-yaw 0.25";
-  for (const std::string& grasp : {std::string(" --grasp 1"), " --grasp-name " + object.grasps(1).name()}) {
+                                                               .object_id = object.object_id(),
+                                                               .grasp_index = 1,
+                                                               .X_WO = X_WO}));
+  const std::string prefix = "--server " + server_->grpc_address() + " vkc " + robot_yaml + " " +
+                             object_yaml + " --object-xyz 1.5 -0.2 0 --object-yaw 0.25";
+  for (const std::string& grasp :
+       {std::string(" --grasp 1"), " --grasp-name " + object.grasps(1).name()}) {
     SCOPED_TRACE(grasp);
     const auto result = RunCli(prefix + grasp);
     ASSERT_EQ(result.exit_code, 0) << result.output;
@@ -465,7 +510,8 @@ TEST_F(ClientTypedTest, CliVkcPrintsTheTypedApisDofNames) {
   // Both object joints left actuated: one more DoF than the default task.
   const auto both = RunCli(prefix + " --task-joint door_joint --task-joint rack_joint");
   ASSERT_EQ(both.exit_code, 0) << both.output;
-  EXPECT_EQ(nlohmann::json::parse(both.output).at("num_object_dofs").get<int>(), typed.num_object_dofs + 1);
+  EXPECT_EQ(nlohmann::json::parse(both.output).at("num_object_dofs").get<int>(),
+            typed.num_object_dofs + 1);
 
   const auto bad = RunCli(prefix + " --grasp-name nope");
   EXPECT_EQ(bad.exit_code, 1);

@@ -48,14 +48,19 @@ inline SelfCollisionOptions WithSamples(int samples) {
 inline std::string FrankaYaml() {
   return ::automoma::testing::SharedAsset("franka_panda_curobo/franka_curobo_v2.yml");
 }
-inline std::string FrankaUrdf() { return ::automoma::testing::SharedAsset("franka_panda_curobo/franka_panda.urdf"); }
-inline std::string SummitFrankaYaml() { return ::automoma::testing::ProjectFile("configs/robots/summit_franka.yaml"); }
+inline std::string FrankaUrdf() {
+  return ::automoma::testing::SharedAsset("franka_panda_curobo/franka_panda.urdf");
+}
+inline std::string SummitFrankaYaml() {
+  return ::automoma::testing::ProjectFile("configs/robots/summit_franka.yaml");
+}
 
 /// Uniform within limits; unbounded revolute in [-π, π], unbounded prismatic
 /// in [lo_inf, hi_inf] (tests/common/random_configuration.h).
-inline Eigen::VectorXd RandomConfiguration(const Model& model, std::mt19937_64& rng, double lo_inf = -1.0,
-                                           double hi_inf = 1.0) {
-  return ::automoma::testing::RandomConfiguration(model, rng, {.prismatic_lo = lo_inf, .prismatic_hi = hi_inf});
+inline Eigen::VectorXd RandomConfiguration(const Model& model, std::mt19937_64& rng,
+                                           double lo_inf = -1.0, double hi_inf = 1.0) {
+  return ::automoma::testing::RandomConfiguration(model, rng,
+                                                  {.prismatic_lo = lo_inf, .prismatic_hi = hi_inf});
 }
 
 inline Eigen::Isometry3d Translation(double x, double y, double z, double yaw = 0.0) {

@@ -31,14 +31,17 @@ namespace {
 TEST(EsdfFclAgreement, SummitFrankaInClutterHasNoFalseNegatives) {
   ASSERT_OK_AND_ASSIGN(const RobotDescription robot, LoadRobotConfig(testing::SummitFrankaYaml()));
   const Model& model = robot.model;
-  ASSERT_OK_AND_ASSIGN(const SphereModel spheres, BuildSphereModel(model, &robot.tree, nullptr, testing::Covering()));
+  ASSERT_OK_AND_ASSIGN(const SphereModel spheres,
+                       BuildSphereModel(model, &robot.tree, nullptr, testing::Covering()));
   const SelfCollisionModel self = BuildSelfCollisionModel(model, spheres, nullptr, {});
   const CollisionWorld world = testing::ClutteredWorld();
   const double h = 0.02;
   const std::vector<sdf::EsdfShape> shapes = world.ToEsdfShapes();
-  ASSERT_OK_AND_ASSIGN(const sdf::Esdf esdf,
-                       sdf::BuildEsdf(shapes, Eigen::Vector3d(-2.6, -2.6, -0.2), Eigen::Vector3d(2.6, 2.6, 2.3), h));
-  ASSERT_OK_AND_ASSIGN(const ExactChecker checker, ExactChecker::Create(robot.tree, model, world, &self.mask));
+  ASSERT_OK_AND_ASSIGN(
+      const sdf::Esdf esdf,
+      sdf::BuildEsdf(shapes, Eigen::Vector3d(-2.6, -2.6, -0.2), Eigen::Vector3d(2.6, 2.6, 2.3), h));
+  ASSERT_OK_AND_ASSIGN(const ExactChecker checker,
+                       ExactChecker::Create(robot.tree, model, world, &self.mask));
   const double buffer = h * std::sqrt(3.0) / 2 + 1e-3;
 
   SphereWorkspace ws(model, spheres);
@@ -56,8 +59,9 @@ TEST(EsdfFclAgreement, SummitFrankaInClutterHasNoFalseNegatives) {
     fcl_world += world_check.in_collision;
     if (spheres_clear && world_check.in_collision) {
       ++false_negative;
-      ADD_FAILURE() << "false negative at configuration " << i << ": " << world_check.pair.link_a_name << "/"
-                    << world_check.pair.geometry_a << " hits " << world_check.pair.name_b << " (depth "
+      ADD_FAILURE() << "false negative at configuration " << i << ": "
+                    << world_check.pair.link_a_name << "/" << world_check.pair.geometry_a
+                    << " hits " << world_check.pair.name_b << " (depth "
                     << world_check.penetration_depth << " m), sphere clearance "
                     << MinSphereClearance(spheres, esdf.view(), ws);
     }
@@ -68,22 +72,26 @@ TEST(EsdfFclAgreement, SummitFrankaInClutterHasNoFalseNegatives) {
     sphere_self += spheres_self;
     if (self_check.in_collision && !spheres_self) {
       ++self_false_negative;
-      ADD_FAILURE() << "self false negative at configuration " << i << ": " << self_check.pair.link_a_name << " - "
-                    << self_check.pair.name_b;
+      ADD_FAILURE() << "self false negative at configuration " << i << ": "
+                    << self_check.pair.link_a_name << " - " << self_check.pair.name_b;
     }
     if (spheres_self && !self_check.in_collision) ++self_false_positive;
   }
   const int fcl_free = N - fcl_world;
   std::printf("[   INFO   ] %d configurations, %d spheres, ESDF h = %.3f m, buffer = %.4f m\n", N,
               spheres.num_spheres, h, buffer);
-  std::printf("[   INFO   ] world: FCL in collision %d, spheres clear %d, false negatives %d, false positives %d "
-              "(%.1f %% of the %d FCL-free configurations)\n",
-              fcl_world, clear, false_negative, false_positive, 100.0 * false_positive / std::max(1, fcl_free),
-              fcl_free);
-  std::printf("[   INFO   ] self: FCL in collision %d, spheres penetrating %d, false negatives %d, false positives %d "
-              "(%.1f %% of the %d FCL self-free configurations)\n",
-              fcl_self, sphere_self, self_false_negative, self_false_positive,
-              100.0 * self_false_positive / std::max(1, N - fcl_self), N - fcl_self);
+  std::printf(
+      "[   INFO   ] world: FCL in collision %d, spheres clear %d, false negatives %d, false "
+      "positives %d "
+      "(%.1f %% of the %d FCL-free configurations)\n",
+      fcl_world, clear, false_negative, false_positive,
+      100.0 * false_positive / std::max(1, fcl_free), fcl_free);
+  std::printf(
+      "[   INFO   ] self: FCL in collision %d, spheres penetrating %d, false negatives %d, false "
+      "positives %d "
+      "(%.1f %% of the %d FCL self-free configurations)\n",
+      fcl_self, sphere_self, self_false_negative, self_false_positive,
+      100.0 * self_false_positive / std::max(1, N - fcl_self), N - fcl_self);
   EXPECT_EQ(false_negative, 0);
   EXPECT_EQ(self_false_negative, 0);
   // Both classes are well populated, so the check above means something.

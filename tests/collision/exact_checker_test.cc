@@ -53,7 +53,8 @@ TEST(ExactChecker, BoxDistancesPenetrationAndNames) {
   const Loaded r = Load(kSlider);
   CollisionWorld world;
   world.AddBox("obstacle", {0.2, 0.2, 0.2}, Translation(1.0, 0.0, 0.0));
-  ASSERT_OK_AND_ASSIGN(const ExactChecker checker, ExactChecker::Create(r.tree, r.model, world, nullptr));
+  ASSERT_OK_AND_ASSIGN(const ExactChecker checker,
+                       ExactChecker::Create(r.tree, r.model, world, nullptr));
   EXPECT_EQ(checker.num_robot_geometries(), 1);
   EXPECT_EQ(checker.num_world_geometries(), 1);
   Data data(r.model);
@@ -128,9 +129,11 @@ constexpr char kSpinner[] = R"(<robot name="spinner">
 
 TEST(ExactChecker, SelfCollisionUsesTheSphereMask) {
   const Loaded r = Load(kSpinner);
-  ASSERT_OK_AND_ASSIGN(const SphereModel spheres, BuildSphereModel(r.model, &r.tree, nullptr, testing::Covering()));
+  ASSERT_OK_AND_ASSIGN(const SphereModel spheres,
+                       BuildSphereModel(r.model, &r.tree, nullptr, testing::Covering()));
   const SelfCollisionModel self = BuildSelfCollisionModel(r.model, spheres, nullptr, {});
-  ASSERT_OK_AND_ASSIGN(const ExactChecker checker, ExactChecker::Create(r.tree, r.model, {}, &self.mask));
+  ASSERT_OK_AND_ASSIGN(const ExactChecker checker,
+                       ExactChecker::Create(r.tree, r.model, {}, &self.mask));
   EXPECT_EQ(checker.num_self_pairs(), 2);  // base.hub–tip, base.stop–tip
   Data data(r.model);
   Eigen::Vector3d q(0, 0, 0);
@@ -166,19 +169,23 @@ TEST(ExactChecker, FrankaMeshesAsBvh) {
   world.AddBox("block", {0.05, 0.05, 0.05}, Translation(p_hand.x(), p_hand.y(), p_hand.z()));
   world.AddSphere("far_ball", 0.1, Translation(1.5, 0, 0.5));
   ASSERT_OK_AND_ASSIGN(const SphereConfig config, ReadCuroboSphereConfig(testing::FrankaYaml()));
-  ASSERT_OK_AND_ASSIGN(const SphereModel spheres, BuildSphereModel(model, &tree, &config, testing::NoFit()));
+  ASSERT_OK_AND_ASSIGN(const SphereModel spheres,
+                       BuildSphereModel(model, &tree, &config, testing::NoFit()));
   const SelfCollisionModel self = BuildSelfCollisionModel(model, spheres, &config, {});
-  ASSERT_OK_AND_ASSIGN(const ExactChecker checker, ExactChecker::Create(tree, model, world, &self.mask));
+  ASSERT_OK_AND_ASSIGN(const ExactChecker checker,
+                       ExactChecker::Create(tree, model, world, &self.mask));
   EXPECT_EQ(checker.num_robot_geometries(), 11);
   const CheckResult c = checker.Check(q, data);
   ASSERT_TRUE(c.in_collision);
   EXPECT_EQ(c.pair.name_b, "block");
-  EXPECT_THAT(c.pair.link_a_name, AnyOf("panda_hand", "panda_link7", "panda_leftfinger", "panda_rightfinger"));
+  EXPECT_THAT(c.pair.link_a_name,
+              AnyOf("panda_hand", "panda_link7", "panda_leftfinger", "panda_rightfinger"));
   // Without the block: free, and the distance to the ball is consistent
   // with the reported points.
   CollisionWorld far;
   far.AddSphere("far_ball", 0.1, Translation(1.5, 0, 0.5));
-  ASSERT_OK_AND_ASSIGN(const ExactChecker free_checker, ExactChecker::Create(tree, model, far, &self.mask));
+  ASSERT_OK_AND_ASSIGN(const ExactChecker free_checker,
+                       ExactChecker::Create(tree, model, far, &self.mask));
   EXPECT_FALSE(free_checker.Check(q, data).in_collision);
   const DistanceResult d = free_checker.WorldDistance(q, data);
   EXPECT_GT(d.distance, 0.3);
@@ -210,7 +217,8 @@ TEST_F(SummitChecks, ContinuousCheckCatchesAThinWallBetweenFreeWaypoints) {
   ForwardKinematics(model, data, q0 + tau_wall * (q1 - q0));
   const Eigen::Vector3d p = data.X_WL[hand].translation();
   const Eigen::Vector3d arm_base = data.X_WL[model.LinkIndex("panda_link1")].translation();
-  const Eigen::Vector3d radial = Eigen::Vector3d(p.x() - arm_base.x(), p.y() - arm_base.y(), 0).normalized();
+  const Eigen::Vector3d radial =
+      Eigen::Vector3d(p.x() - arm_base.x(), p.y() - arm_base.y(), 0).normalized();
   const Eigen::Vector3d tangent = Eigen::Vector3d::UnitZ().cross(radial);
   Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
   X_WP.linear().col(0) = tangent;  // thin along the motion
@@ -219,7 +227,8 @@ TEST_F(SummitChecks, ContinuousCheckCatchesAThinWallBetweenFreeWaypoints) {
   X_WP.translation() = p;
   CollisionWorld world;
   world.AddBox("thin_wall", {0.005, 0.06, 0.06}, X_WP);
-  ASSERT_OK_AND_ASSIGN(const ExactChecker checker, ExactChecker::Create(robot_.tree, model, world, nullptr));
+  ASSERT_OK_AND_ASSIGN(const ExactChecker checker,
+                       ExactChecker::Create(robot_.tree, model, world, nullptr));
   EXPECT_FALSE(checker.Check(q0, data).in_collision);
   EXPECT_FALSE(checker.Check(q1, data).in_collision);
   EXPECT_FALSE(checker.Check(0.5 * (q0 + q1), data).in_collision);  // the midpoint misses it too
@@ -233,15 +242,17 @@ TEST_F(SummitChecks, ContinuousCheckCatchesAThinWallBetweenFreeWaypoints) {
   EXPECT_TRUE(checker.Check(q0 + m.tau * (q1 - q0), data).in_collision);
   EXPECT_FALSE(checker.Check(q0 + (m.tau - 1.0 / m.num_steps) * (q1 - q0), data).in_collision);
   EXPECT_GE(m.num_steps, static_cast<int>(m.displacement_bound / 0.004));
-  std::printf("[   INFO   ] thin wall: B = %.3f m, %d steps, hit at tau = %.3f by %s/%s\n", m.displacement_bound,
-              m.num_steps, m.tau, m.contact.pair.link_a_name.c_str(), m.contact.pair.geometry_a.c_str());
+  std::printf("[   INFO   ] thin wall: B = %.3f m, %d steps, hit at tau = %.3f by %s/%s\n",
+              m.displacement_bound, m.num_steps, m.tau, m.contact.pair.link_a_name.c_str(),
+              m.contact.pair.geometry_a.c_str());
   // The reverse motion finds it as well.
   EXPECT_TRUE(checker.CheckMotion(q1, q0, data, {.resolution = 0.004}).in_collision);
 }
 
 TEST_F(SummitChecks, DisplacementBoundHoldsForEveryGeometryPoint) {
   const Model& model = robot_.model;
-  ASSERT_OK_AND_ASSIGN(const ExactChecker checker, ExactChecker::Create(robot_.tree, model, {}, nullptr));
+  ASSERT_OK_AND_ASSIGN(const ExactChecker checker,
+                       ExactChecker::Create(robot_.tree, model, {}, nullptr));
   // Test points: corners of every collision primitive's bounding box.
   struct Point {
     int link;
@@ -253,10 +264,12 @@ TEST_F(SummitChecks, DisplacementBoundHoldsForEveryGeometryPoint) {
     for (const GeometryInstance& g : link.collisions) {
       Eigen::Vector3d half = Eigen::Vector3d::Zero();
       if (g.geometry.kind == Geometry::Kind::kBox) half = 0.5 * g.geometry.box_size;
-      if (g.geometry.kind == Geometry::Kind::kCylinder) half << g.geometry.radius, g.geometry.radius, 0.5 * g.geometry.length;
+      if (g.geometry.kind == Geometry::Kind::kCylinder)
+        half << g.geometry.radius, g.geometry.radius, 0.5 * g.geometry.length;
       if (g.geometry.kind == Geometry::Kind::kSphere) half.setConstant(g.geometry.radius);
       for (int c = 0; c < 8; ++c) {
-        points.push_back({l, g.X_LG * half.cwiseProduct(Eigen::Vector3d(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1))});
+        points.push_back({l, g.X_LG * half.cwiseProduct(Eigen::Vector3d(
+                                          c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1))});
       }
     }
   }
@@ -292,9 +305,11 @@ TEST_F(SummitChecks, CertificationNeedsClearanceOfHalfAStep) {
   for (const auto& [gap, certified] : {std::pair{0.003, false}, std::pair{0.02, true}}) {
     CollisionWorld world;
     world.AddBox("side_wall", {3.0, 0.02, 1.0}, Translation(0.5, 0.305 + gap + 0.01, 0.5));
-    ASSERT_OK_AND_ASSIGN(const ExactChecker checker, ExactChecker::Create(robot_.tree, model, world, nullptr));
+    ASSERT_OK_AND_ASSIGN(const ExactChecker checker,
+                         ExactChecker::Create(robot_.tree, model, world, nullptr));
     Data data(model);
-    const MotionCheckResult m = checker.CheckMotion(q0, q1, data, {.resolution = 0.01, .certify = true});
+    const MotionCheckResult m =
+        checker.CheckMotion(q0, q1, data, {.resolution = 0.01, .certify = true});
     EXPECT_FALSE(m.in_collision) << gap;
     EXPECT_NEAR(m.displacement_bound, 1.0, 1e-12);
     EXPECT_NEAR(m.num_steps, 100, 1);

@@ -50,11 +50,15 @@ TEST(AdjacentLinkMask, ReachesThroughFixedJointsOnTheFranka) {
   ASSERT_OK_AND_ASSIGN(const KinematicTree tree, LoadUrdfFile(testing::FrankaUrdf(), o));
   ASSERT_OK_AND_ASSIGN(const Model model, CompileModel(tree));
   const LinkPairMask mask = AdjacentLinkMask(model);
-  auto reason = [&](const char* a, const char* b) { return mask.reason(Link(model, a), Link(model, b)); };
+  auto reason = [&](const char* a, const char* b) {
+    return mask.reason(Link(model, a), Link(model, b));
+  };
   EXPECT_EQ(reason("panda_link0", "panda_link1"), IgnoreReason::kAdjacent);  // parent-child
-  EXPECT_EQ(reason("base_link", "panda_link1"), IgnoreReason::kAdjacent);    // base_link -fixed- link0 -rev- link1
-  EXPECT_EQ(reason("panda_link6", "panda_hand"), IgnoreReason::kAdjacent);   // link7 -fixed- link8 -fixed- hand
-  EXPECT_EQ(reason("panda_link7", "panda_hand"), IgnoreReason::kAdjacent);   // same rigid body
+  EXPECT_EQ(reason("base_link", "panda_link1"),
+            IgnoreReason::kAdjacent);  // base_link -fixed- link0 -rev- link1
+  EXPECT_EQ(reason("panda_link6", "panda_hand"),
+            IgnoreReason::kAdjacent);  // link7 -fixed- link8 -fixed- hand
+  EXPECT_EQ(reason("panda_link7", "panda_hand"), IgnoreReason::kAdjacent);  // same rigid body
   EXPECT_EQ(reason("panda_hand", "panda_leftfinger"), IgnoreReason::kAdjacent);
   EXPECT_EQ(reason("panda_link0", "panda_link2"), IgnoreReason::kNone);
   EXPECT_EQ(reason("panda_link5", "panda_hand"), IgnoreReason::kNone);  // two movable joints apart
@@ -67,12 +71,16 @@ TEST(AdjacentLinkMask, LockedJointsCountAsFixed) {
   const LinkPairMask mask = AdjacentLinkMask(robot.model);
   const Model& m = robot.model;
   // Wheels are locked: same rigid body as the chassis and panda_link0.
-  EXPECT_EQ(mask.reason(Link(m, "front_left_wheel_link"), Link(m, "rear_right_wheel_link")), IgnoreReason::kAdjacent);
-  EXPECT_EQ(mask.reason(Link(m, "front_left_wheel_link"), Link(m, "panda_link1")), IgnoreReason::kAdjacent);
+  EXPECT_EQ(mask.reason(Link(m, "front_left_wheel_link"), Link(m, "rear_right_wheel_link")),
+            IgnoreReason::kAdjacent);
+  EXPECT_EQ(mask.reason(Link(m, "front_left_wheel_link"), Link(m, "panda_link1")),
+            IgnoreReason::kAdjacent);
   EXPECT_EQ(mask.reason(Link(m, "base_link"), Link(m, "panda_link2")), IgnoreReason::kNone);
   // Fingers locked at 0.04: one body with the hand, adjacent to link6.
-  EXPECT_EQ(mask.reason(Link(m, "panda_leftfinger"), Link(m, "panda_rightfinger")), IgnoreReason::kAdjacent);
-  EXPECT_EQ(mask.reason(Link(m, "panda_link6"), Link(m, "panda_rightfinger")), IgnoreReason::kAdjacent);
+  EXPECT_EQ(mask.reason(Link(m, "panda_leftfinger"), Link(m, "panda_rightfinger")),
+            IgnoreReason::kAdjacent);
+  EXPECT_EQ(mask.reason(Link(m, "panda_link6"), Link(m, "panda_rightfinger")),
+            IgnoreReason::kAdjacent);
 }
 
 TEST(SelfCollisionModel, CuroboIgnoreListOnTheFranka) {
@@ -82,22 +90,28 @@ TEST(SelfCollisionModel, CuroboIgnoreListOnTheFranka) {
   ASSERT_OK_AND_ASSIGN(const KinematicTree tree, LoadUrdfFile(testing::FrankaUrdf(), o));
   ASSERT_OK_AND_ASSIGN(const Model model, CompileModel(tree));
   ASSERT_OK_AND_ASSIGN(const SphereConfig config, ReadCuroboSphereConfig(testing::FrankaYaml()));
-  ASSERT_OK_AND_ASSIGN(const SphereModel spheres, BuildSphereModel(model, &tree, &config, testing::NoFit()));
+  ASSERT_OK_AND_ASSIGN(const SphereModel spheres,
+                       BuildSphereModel(model, &tree, &config, testing::NoFit()));
   SelfCollisionOptions options;
   options.always_colliding.num_samples = 0;
   const SelfCollisionModel self = BuildSelfCollisionModel(model, spheres, &config, {}, options);
-  EXPECT_EQ(self.mask.reason(Link(model, "panda_link0"), Link(model, "panda_link2")), IgnoreReason::kConfig);
-  EXPECT_EQ(self.mask.reason(Link(model, "panda_link5"), Link(model, "panda_hand")), IgnoreReason::kConfig);
+  EXPECT_EQ(self.mask.reason(Link(model, "panda_link0"), Link(model, "panda_link2")),
+            IgnoreReason::kConfig);
+  EXPECT_EQ(self.mask.reason(Link(model, "panda_link5"), Link(model, "panda_hand")),
+            IgnoreReason::kConfig);
   EXPECT_EQ(self.mask.reason(Link(model, "panda_leftfinger"), Link(model, "panda_rightfinger")),
             IgnoreReason::kConfig);
-  EXPECT_EQ(self.mask.reason(Link(model, "panda_link0"), Link(model, "panda_link1")), IgnoreReason::kAdjacent);
-  EXPECT_EQ(self.mask.reason(Link(model, "panda_link0"), Link(model, "panda_link5")), IgnoreReason::kNone);
+  EXPECT_EQ(self.mask.reason(Link(model, "panda_link0"), Link(model, "panda_link1")),
+            IgnoreReason::kAdjacent);
+  EXPECT_EQ(self.mask.reason(Link(model, "panda_link0"), Link(model, "panda_link5")),
+            IgnoreReason::kNone);
   // attached_object is not in the URDF: reported, not fatal.
   EXPECT_THAT(self.warnings, ::testing::Contains(HasSubstr("'attached_object' is not a link")));
   // Pair table against brute force, buffers = sum of link buffers.
   int expected_pairs = 0;
   for (int i = 0; i < spheres.num_spheres; ++i) {
-    for (int j = i + 1; j < spheres.num_spheres; ++j) expected_pairs += !self.mask.ignored(spheres.link[i], spheres.link[j]);
+    for (int j = i + 1; j < spheres.num_spheres; ++j)
+      expected_pairs += !self.mask.ignored(spheres.link[i], spheres.link[j]);
   }
   EXPECT_EQ(self.num_pairs(), expected_pairs);
   EXPECT_GT(self.num_pairs(), 0);
@@ -125,7 +139,8 @@ constexpr char kSrdf[] = R"(<?xml version="1.0"?>
 )";
 
 TEST(Srdf, ImportsDisabledCollisions) {
-  ASSERT_OK_AND_ASSIGN(const std::vector<DisabledCollision> entries, ParseSrdfDisabledCollisions(kSrdf, "panda.srdf"));
+  ASSERT_OK_AND_ASSIGN(const std::vector<DisabledCollision> entries,
+                       ParseSrdfDisabledCollisions(kSrdf, "panda.srdf"));
   ASSERT_EQ(entries.size(), 3u);
   EXPECT_EQ(entries[0].link1, "panda_link0");
   EXPECT_EQ(entries[0].link2, "panda_link3");
@@ -138,7 +153,8 @@ TEST(Srdf, ImportsDisabledCollisions) {
   EXPECT_EQ(mask.reason(Link(m, "panda_link3"), Link(m, "panda_link0")), IgnoreReason::kSrdf);
   EXPECT_EQ(mask.reason(Link(m, "panda_link5"), Link(m, "panda_link7")), IgnoreReason::kSrdf);
   // An adjacent pair keeps its first reason.
-  IgnoreSrdfPairs(robot.model, std::vector<DisabledCollision>{{"panda_link1", "panda_link2", "Adjacent"}}, mask);
+  IgnoreSrdfPairs(robot.model,
+                  std::vector<DisabledCollision>{{"panda_link1", "panda_link2", "Adjacent"}}, mask);
   EXPECT_EQ(mask.reason(Link(m, "panda_link1"), Link(m, "panda_link2")), IgnoreReason::kAdjacent);
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_THAT(warnings[0], HasSubstr("'camera_mount' is not a link"));
@@ -147,10 +163,13 @@ TEST(Srdf, ImportsDisabledCollisions) {
 TEST(Srdf, Errors) {
   EXPECT_THAT(ParseSrdfDisabledCollisions("<robot><disable_collisions link1=\"a\"/>", "x.srdf"),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("x.srdf")));
-  EXPECT_THAT(ParseSrdfDisabledCollisions("<robot>\n\n<disable_collisions link1=\"a\"/></robot>", "x.srdf"),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("x.srdf:3: <disable_collisions> needs link1 and link2")));
-  EXPECT_THAT(ParseSrdfDisabledCollisions("<robt/>", "x.srdf"),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("root element must be <robot>")));
+  EXPECT_THAT(
+      ParseSrdfDisabledCollisions("<robot>\n\n<disable_collisions link1=\"a\"/></robot>", "x.srdf"),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               HasSubstr("x.srdf:3: <disable_collisions> needs link1 and link2")));
+  EXPECT_THAT(
+      ParseSrdfDisabledCollisions("<robt/>", "x.srdf"),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("root element must be <robot>")));
   EXPECT_THAT(ReadSrdfDisabledCollisions("/nonexistent/panda.srdf"),
               StatusIs(absl::StatusCode::kNotFound, HasSubstr("/nonexistent/panda.srdf")));
 }
@@ -177,7 +196,8 @@ constexpr char kSpinner[] = R"(<robot name="spinner">
 
 TEST(AlwaysColliding, MarksOnlyPairsTouchingInEverySample) {
   ASSERT_OK_AND_ASSIGN(const Loaded r, Load(kSpinner));
-  ASSERT_OK_AND_ASSIGN(const SphereModel spheres, BuildSphereModel(r.model, &r.tree, nullptr, testing::Covering()));
+  ASSERT_OK_AND_ASSIGN(const SphereModel spheres,
+                       BuildSphereModel(r.model, &r.tree, nullptr, testing::Covering()));
   const int base = Link(r.model, "base"), l2 = Link(r.model, "l2"), l3 = Link(r.model, "l3");
   LinkPairMask mask = AdjacentLinkMask(r.model);
   EXPECT_FALSE(mask.ignored(base, l2));
@@ -201,13 +221,15 @@ TEST(AlwaysColliding, MarksOnlyPairsTouchingInEverySample) {
   // User pairs.
   SelfCollisionOptions user_options = testing::WithSamples(0);
   user_options.ignore_pairs = {{"base", "l3"}};
-  const SelfCollisionModel user = BuildSelfCollisionModel(r.model, spheres, nullptr, {}, user_options);
+  const SelfCollisionModel user =
+      BuildSelfCollisionModel(r.model, spheres, nullptr, {}, user_options);
   EXPECT_EQ(user.mask.reason(base, l3), IgnoreReason::kUser);
 }
 
 TEST(AlwaysColliding, SummitFrankaDefaultMaskIsDeterministic) {
   ASSERT_OK_AND_ASSIGN(const RobotDescription robot, LoadRobotConfig(testing::SummitFrankaYaml()));
-  ASSERT_OK_AND_ASSIGN(const SphereModel spheres, BuildSphereModel(robot.model, &robot.tree, nullptr, testing::Covering()));
+  ASSERT_OK_AND_ASSIGN(const SphereModel spheres,
+                       BuildSphereModel(robot.model, &robot.tree, nullptr, testing::Covering()));
   const SelfCollisionModel a = BuildSelfCollisionModel(robot.model, spheres, nullptr, {});
   const SelfCollisionModel b = BuildSelfCollisionModel(robot.model, spheres, nullptr, {});
   EXPECT_EQ(a.pair_a, b.pair_a);
@@ -222,8 +244,10 @@ TEST(AlwaysColliding, SummitFrankaDefaultMaskIsDeterministic) {
       }
     }
   }
-  std::printf("[   INFO   ] summit_franka: %d spheres, %d self pairs, %d ignored link pairs (%d always colliding)\n",
-              spheres.num_spheres, a.num_pairs(), a.mask.num_ignored(), always);
+  std::printf(
+      "[   INFO   ] summit_franka: %d spheres, %d self pairs, %d ignored link pairs (%d always "
+      "colliding)\n",
+      spheres.num_spheres, a.num_pairs(), a.mask.num_ignored(), always);
   EXPECT_GT(a.num_pairs(), 100);
 }
 

@@ -50,7 +50,8 @@ TEST(SmoothHinge, ValuesSlopesAndContinuity) {
   // Slope against differences.
   for (double d : {0.001, 0.01, 0.049, 0.051, 0.2}) {
     SmoothHinge(d, eta, &s);
-    const double fd = (SmoothHinge(d + 1e-7, eta, nullptr) - SmoothHinge(d - 1e-7, eta, nullptr)) / 2e-7;
+    const double fd =
+        (SmoothHinge(d + 1e-7, eta, nullptr) - SmoothHinge(d - 1e-7, eta, nullptr)) / 2e-7;
     EXPECT_NEAR(s, fd, 1e-6) << d;
   }
   // η = 0: plain max(d, 0).
@@ -61,7 +62,8 @@ TEST(SmoothHinge, ValuesSlopesAndContinuity) {
     const double rho = HingeResidual(d, eta, &dr);
     EXPECT_NEAR(0.5 * rho * rho, SmoothHinge(d, eta, nullptr), 1e-15);
     double drp, drm;
-    const double fd = (HingeResidual(d + 1e-8, eta, &drp) - HingeResidual(d - 1e-8, eta, &drm)) / 2e-8;
+    const double fd =
+        (HingeResidual(d + 1e-8, eta, &drp) - HingeResidual(d - 1e-8, eta, &drm)) / 2e-8;
     EXPECT_NEAR(dr, fd, 1e-5) << d;
   }
 }
@@ -79,7 +81,8 @@ class SphereCostTest : public ::testing::Test {
     self_ = std::make_unique<SelfCollisionModel>(
         BuildSelfCollisionModel(robot_->model, *spheres_, nullptr, {}, testing::WithSamples(200)));
     const std::vector<sdf::EsdfShape> shapes = testing::ClutteredWorld().ToEsdfShapes();
-    auto esdf = sdf::BuildEsdf(shapes, Eigen::Vector3d(-2.5, -2.5, -0.3), Eigen::Vector3d(2.5, 2.5, 2.3), 0.03);
+    auto esdf = sdf::BuildEsdf(shapes, Eigen::Vector3d(-2.5, -2.5, -0.3),
+                               Eigen::Vector3d(2.5, 2.5, 2.3), 0.03);
     ASSERT_TRUE(esdf.ok()) << esdf.status();
     esdf_ = std::make_unique<sdf::Esdf>(*std::move(esdf));
   }
@@ -109,7 +112,8 @@ std::unique_ptr<sdf::Esdf> SphereCostTest::esdf_;
 
 // Max over DoFs of |g − fd| / (1 + |g|∞), fd by central differences of f.
 template <typename F>
-double GradientError(const Eigen::VectorXd& q, const Eigen::VectorXd& g, const F& f, double h = 1e-6) {
+double GradientError(const Eigen::VectorXd& q, const Eigen::VectorXd& g, const F& f,
+                     double h = 1e-6) {
   double err = 0.0;
   const double scale = 1.0 + g.cwiseAbs().maxCoeff();
   for (int d = 0; d < q.size(); ++d) {
@@ -139,19 +143,23 @@ TEST_F(SphereCostTest, WorldGradientMatchesFiniteDifferencesAndJacobians) {
     ComputeSphereJacobians(model(), *spheres_, ws.data, ws.centers_W.data(), ws.jacobians.data());
     grad_j.setZero();
     for (int s = 0; s < spheres_->num_spheres; ++s) {
-      grad_j += Eigen::Map<const Eigen::Matrix3Xd>(ws.jacobians.data() + 3 * n * s, 3, n).transpose() *
-                Eigen::Map<const Eigen::Vector3d>(ws.dcost_dc.data() + 3 * s);
+      grad_j +=
+          Eigen::Map<const Eigen::Matrix3Xd>(ws.jacobians.data() + 3 * n * s, 3, n).transpose() *
+          Eigen::Map<const Eigen::Vector3d>(ws.dcost_dc.data() + 3 * s);
     }
     EXPECT_LT((grad - grad_j).cwiseAbs().maxCoeff(), 1e-10 * (1 + grad.cwiseAbs().maxCoeff()));
     // Central differences (the ESDF gradient may jump slightly across voxel
     // faces; the max tolerance leaves room for a rare crossing).
-    errors.push_back(GradientError(
-        q, grad, [&](const Eigen::VectorXd& x) { return SphereEsdfCost(model(), *spheres_, view, options, x, ws_fd); }));
+    errors.push_back(GradientError(q, grad, [&](const Eigen::VectorXd& x) {
+      return SphereEsdfCost(model(), *spheres_, view, options, x, ws_fd);
+    }));
   }
   ASSERT_GE(tested, 20);
   std::sort(errors.begin(), errors.end());
-  std::printf("[   INFO   ] world gradient vs FD: median rel. error %.2e, max %.2e over %d configurations\n",
-              errors[errors.size() / 2], errors.back(), tested);
+  std::printf(
+      "[   INFO   ] world gradient vs FD: median rel. error %.2e, max %.2e over %d "
+      "configurations\n",
+      errors[errors.size() / 2], errors.back(), tested);
   EXPECT_LT(errors[errors.size() / 2], 1e-7);
   EXPECT_LT(errors.back(), 1e-4);
 }
@@ -172,7 +180,8 @@ struct LinearField {
     for (int k = 0; k < 16; ++k) {
       for (int j = 0; j < 24; ++j) {
         for (int i = 0; i < 24; ++i) {
-          const Eigen::Vector3d p(view.origin[0] + (i + 0.5) * 0.25, view.origin[1] + (j + 0.5) * 0.25,
+          const Eigen::Vector3d p(view.origin[0] + (i + 0.5) * 0.25,
+                                  view.origin[1] + (j + 0.5) * 0.25,
                                   view.origin[2] + (k + 0.5) * 0.25);
           data[i + 24 * (j + 24 * k)] = static_cast<float>(normal.dot(p) + c0);
         }
@@ -186,7 +195,8 @@ TEST_F(SphereCostTest, WorldAndSweptGradientsOnASmoothFieldAreTight) {
   // A tilted "floor" at height ~0.7 m that the arm dips into.
   const LinearField field(Eigen::Vector3d(0.1, -0.05, 1.0).normalized(), -0.7);
   const SphereCostOptions options{.activation_distance = 0.05, .swept_samples = 3};
-  SphereWorkspace ws0(model(), *spheres_), ws1(model(), *spheres_), a(model(), *spheres_), b(model(), *spheres_);
+  SphereWorkspace ws0(model(), *spheres_), ws1(model(), *spheres_), a(model(), *spheres_),
+      b(model(), *spheres_);
   std::mt19937_64 rng(4);
   const int n = model().num_dofs;
   Eigen::VectorXd g(n), g0(n), g1(n), scratch0(n), scratch1(n);
@@ -195,20 +205,26 @@ TEST_F(SphereCostTest, WorldAndSweptGradientsOnASmoothFieldAreTight) {
     const Eigen::VectorXd q0 = Sample(rng);
     const Eigen::VectorXd q1 = q0 + 0.2 * (Sample(rng) - q0);
     const double c = SphereEsdfCost(model(), *spheres_, field.view, options, q0, ws0, g);
-    const double cs = SweptSphereEsdfCost(model(), *spheres_, field.view, options, q0, q1, ws0, ws1, g0, g1);
+    const double cs =
+        SweptSphereEsdfCost(model(), *spheres_, field.view, options, q0, q1, ws0, ws1, g0, g1);
     if (c <= 1e-3 || cs <= 1e-3) continue;
     ++tested;
-    EXPECT_LT(GradientError(q0, g, [&](const Eigen::VectorXd& x) {
-                return SphereEsdfCost(model(), *spheres_, field.view, options, x, a);
-              }),
+    EXPECT_LT(GradientError(q0, g,
+                            [&](const Eigen::VectorXd& x) {
+                              return SphereEsdfCost(model(), *spheres_, field.view, options, x, a);
+                            }),
               1e-6);
-    EXPECT_LT(GradientError(q0, g0, [&](const Eigen::VectorXd& x) {
-                return SweptSphereEsdfCost(model(), *spheres_, field.view, options, x, q1, a, b, scratch0, scratch1);
-              }),
+    EXPECT_LT(GradientError(q0, g0,
+                            [&](const Eigen::VectorXd& x) {
+                              return SweptSphereEsdfCost(model(), *spheres_, field.view, options, x,
+                                                         q1, a, b, scratch0, scratch1);
+                            }),
               1e-6);
-    EXPECT_LT(GradientError(q1, g1, [&](const Eigen::VectorXd& x) {
-                return SweptSphereEsdfCost(model(), *spheres_, field.view, options, q0, x, a, b, scratch0, scratch1);
-              }),
+    EXPECT_LT(GradientError(q1, g1,
+                            [&](const Eigen::VectorXd& x) {
+                              return SweptSphereEsdfCost(model(), *spheres_, field.view, options,
+                                                         q0, x, a, b, scratch0, scratch1);
+                            }),
               1e-6);
   }
   EXPECT_GE(tested, 5);
@@ -217,7 +233,8 @@ TEST_F(SphereCostTest, WorldAndSweptGradientsOnASmoothFieldAreTight) {
 TEST_F(SphereCostTest, SweptGradientMatchesFiniteDifferencesOnTheEsdf) {
   const SphereCostOptions options{.activation_distance = 0.05, .swept_samples = 4};
   const sdf::EsdfView view = esdf_->view();
-  SphereWorkspace ws0(model(), *spheres_), ws1(model(), *spheres_), a(model(), *spheres_), b(model(), *spheres_);
+  SphereWorkspace ws0(model(), *spheres_), ws1(model(), *spheres_), a(model(), *spheres_),
+      b(model(), *spheres_);
   std::mt19937_64 rng(8);
   const int n = model().num_dofs;
   Eigen::VectorXd g0(n), g1(n), s0(n), s1(n);
@@ -225,7 +242,8 @@ TEST_F(SphereCostTest, SweptGradientMatchesFiniteDifferencesOnTheEsdf) {
   for (int trial = 0; trial < 400 && errors.size() < 40; ++trial) {
     const Eigen::VectorXd q0 = Sample(rng);
     const Eigen::VectorXd q1 = q0 + 0.1 * (Sample(rng) - q0);
-    if (SweptSphereEsdfCost(model(), *spheres_, view, options, q0, q1, ws0, ws1, g0, g1) <= 1e-4) continue;
+    if (SweptSphereEsdfCost(model(), *spheres_, view, options, q0, q1, ws0, ws1, g0, g1) <= 1e-4)
+      continue;
     errors.push_back(GradientError(q0, g0, [&](const Eigen::VectorXd& x) {
       return SweptSphereEsdfCost(model(), *spheres_, view, options, x, q1, a, b, s0, s1);
     }));
@@ -235,8 +253,8 @@ TEST_F(SphereCostTest, SweptGradientMatchesFiniteDifferencesOnTheEsdf) {
   }
   ASSERT_GE(errors.size(), 20u);
   std::sort(errors.begin(), errors.end());
-  std::printf("[   INFO   ] swept gradient vs FD: median rel. error %.2e, max %.2e\n", errors[errors.size() / 2],
-              errors.back());
+  std::printf("[   INFO   ] swept gradient vs FD: median rel. error %.2e, max %.2e\n",
+              errors[errors.size() / 2], errors.back());
   EXPECT_LT(errors[errors.size() / 2], 1e-7);
   EXPECT_LT(errors.back(), 1e-4);
 }
@@ -252,9 +270,11 @@ TEST_F(SphereCostTest, SelfGradientMatchesFiniteDifferences) {
     const Eigen::VectorXd q = Sample(rng);
     if (SelfCollisionCost(model(), *spheres_, *self_, options, q, ws, g) <= 1e-5) continue;
     ++tested;
-    EXPECT_LT(GradientError(q, g, [&](const Eigen::VectorXd& x) {
-                return SelfCollisionCost(model(), *spheres_, *self_, options, x, a, scratch);
-              }),
+    EXPECT_LT(GradientError(q, g,
+                            [&](const Eigen::VectorXd& x) {
+                              return SelfCollisionCost(model(), *spheres_, *self_, options, x, a,
+                                                       scratch);
+                            }),
               1e-6);
     EXPECT_GT(MaxSelfPenetration(*spheres_, *self_, ws), 0.0);
   }
@@ -271,13 +291,15 @@ TEST_F(SphereCostTest, ResidualsReproduceCostGradientAndJacobian) {
   const SphereCostOptions options{.activation_distance = 0.05, .swept_samples = 3};
   const sdf::EsdfView view = esdf_->view();
   const int S = spheres_->num_spheres, n = model().num_dofs, k = options.swept_samples;
-  SphereWorkspace ws(model(), *spheres_), ws1(model(), *spheres_), a(model(), *spheres_), b(model(), *spheres_);
+  SphereWorkspace ws(model(), *spheres_), ws1(model(), *spheres_), a(model(), *spheres_),
+      b(model(), *spheres_);
   Eigen::VectorXd r(S), g(n), g1(n), rs(S * k), rp(self_->num_pairs());
   Eigen::MatrixXd J(S, n), J0(S * k, n), J1(S * k, n), Jp(self_->num_pairs(), n);
   std::vector<int> index(std::max(S * k, self_->num_pairs()));
   std::mt19937_64 rng(17);
   int world_tested = 0, self_tested = 0, swept_tested = 0;
-  for (int trial = 0; trial < 1000 && (world_tested < 10 || self_tested < 10 || swept_tested < 10); ++trial) {
+  for (int trial = 0; trial < 1000 && (world_tested < 10 || self_tested < 10 || swept_tested < 10);
+       ++trial) {
     const Eigen::VectorXd q = Sample(rng);
     const Eigen::VectorXd q1 = q + 0.1 * (Sample(rng) - q);
     // World.
@@ -286,7 +308,8 @@ TEST_F(SphereCostTest, ResidualsReproduceCostGradientAndJacobian) {
     EXPECT_NEAR(0.5 * r.head(m).squaredNorm(), c, 1e-12 * (1 + c));
     if (m > 0) {
       ++world_tested;
-      EXPECT_LT((J.topRows(m).transpose() * r.head(m) - g).cwiseAbs().maxCoeff(), 1e-9 * (1 + g.norm()));
+      EXPECT_LT((J.topRows(m).transpose() * r.head(m) - g).cwiseAbs().maxCoeff(),
+                1e-9 * (1 + g.norm()));
       // Each active row against differences of its own residual √(2 h_s).
       std::vector<double> cost_p(S), cost_m(S);
       for (int d = 0; d < n; ++d) {
@@ -294,27 +317,32 @@ TEST_F(SphereCostTest, ResidualsReproduceCostGradientAndJacobian) {
         qp[d] += 1e-6;
         qm[d] -= 1e-6;
         UpdateSpheres(model(), *spheres_, qp, a);
-        SphereEsdfCostKernel(view, a.centers_W.data(), spheres_->radius.data(), S, options.activation_distance,
-                             cost_p.data(), nullptr);
+        SphereEsdfCostKernel(view, a.centers_W.data(), spheres_->radius.data(), S,
+                             options.activation_distance, cost_p.data(), nullptr);
         UpdateSpheres(model(), *spheres_, qm, a);
-        SphereEsdfCostKernel(view, a.centers_W.data(), spheres_->radius.data(), S, options.activation_distance,
-                             cost_m.data(), nullptr);
+        SphereEsdfCostKernel(view, a.centers_W.data(), spheres_->radius.data(), S,
+                             options.activation_distance, cost_m.data(), nullptr);
         for (int i = 0; i < m; ++i) {
           const int s = index[i];
           const double fd = (std::sqrt(2 * cost_p[s]) - std::sqrt(2 * cost_m[s])) / 2e-6;
-          EXPECT_NEAR(J(i, d), fd, 2e-3 * (1 + std::abs(J(i, d)))) << "sphere " << s << " dof " << d;
+          EXPECT_NEAR(J(i, d), fd, 2e-3 * (1 + std::abs(J(i, d))))
+              << "sphere " << s << " dof " << d;
         }
       }
     }
     // Swept.
     Eigen::VectorXd gs0(n), gs1(n);
-    const double cs = SweptSphereEsdfCost(model(), *spheres_, view, options, q, q1, ws, ws1, gs0, gs1);
-    const int ms = SweptSphereEsdfResiduals(model(), *spheres_, view, options, q, q1, ws, ws1, rs, J0, J1);
+    const double cs =
+        SweptSphereEsdfCost(model(), *spheres_, view, options, q, q1, ws, ws1, gs0, gs1);
+    const int ms =
+        SweptSphereEsdfResiduals(model(), *spheres_, view, options, q, q1, ws, ws1, rs, J0, J1);
     EXPECT_NEAR(0.5 * rs.head(ms).squaredNorm(), cs, 1e-12 * (1 + cs));
     if (ms > 0) {
       ++swept_tested;
-      EXPECT_LT((J0.topRows(ms).transpose() * rs.head(ms) - gs0).cwiseAbs().maxCoeff(), 1e-9 * (1 + gs0.norm()));
-      EXPECT_LT((J1.topRows(ms).transpose() * rs.head(ms) - gs1).cwiseAbs().maxCoeff(), 1e-9 * (1 + gs1.norm()));
+      EXPECT_LT((J0.topRows(ms).transpose() * rs.head(ms) - gs0).cwiseAbs().maxCoeff(),
+                1e-9 * (1 + gs0.norm()));
+      EXPECT_LT((J1.topRows(ms).transpose() * rs.head(ms) - gs1).cwiseAbs().maxCoeff(),
+                1e-9 * (1 + gs1.norm()));
     }
     // Self.
     const double cself = SelfCollisionCost(model(), *spheres_, *self_, options, q, ws, g);
@@ -322,7 +350,8 @@ TEST_F(SphereCostTest, ResidualsReproduceCostGradientAndJacobian) {
     EXPECT_NEAR(0.5 * rp.head(mp).squaredNorm(), cself, 1e-12 * (1 + cself));
     if (mp > 0) {
       ++self_tested;
-      EXPECT_LT((Jp.topRows(mp).transpose() * rp.head(mp) - g).cwiseAbs().maxCoeff(), 1e-9 * (1 + g.norm()));
+      EXPECT_LT((Jp.topRows(mp).transpose() * rp.head(mp) - g).cwiseAbs().maxCoeff(),
+                1e-9 * (1 + g.norm()));
     }
   }
   EXPECT_GE(world_tested, 10);
@@ -347,8 +376,8 @@ TEST_F(SphereCostTest, SweptCostSeesAWallBetweenClearWaypoints) {
   CollisionWorld world;
   world.AddBox("wall", {0.04, 3.0, 2.0}, Translation(0.0, 0.0, 1.0));
   const std::vector<sdf::EsdfShape> shapes = world.ToEsdfShapes();
-  ASSERT_OK_AND_ASSIGN(const sdf::Esdf esdf,
-                       sdf::BuildEsdf(shapes, Eigen::Vector3d(-2, -2, -0.2), Eigen::Vector3d(2, 2, 2.2), 0.02));
+  ASSERT_OK_AND_ASSIGN(const sdf::Esdf esdf, sdf::BuildEsdf(shapes, Eigen::Vector3d(-2, -2, -0.2),
+                                                            Eigen::Vector3d(2, 2, 2.2), 0.02));
   const SphereCostOptions options{.activation_distance = 0.02, .swept_samples = 8};
   Eigen::VectorXd q0 = robot_->retract_config, q1 = robot_->retract_config;
   q0[0] = -1.3;
@@ -358,7 +387,8 @@ TEST_F(SphereCostTest, SweptCostSeesAWallBetweenClearWaypoints) {
   Eigen::VectorXd g0(n), g1(n);
   EXPECT_EQ(SphereEsdfCost(model(), *spheres_, esdf.view(), options, q0, ws0), 0.0);
   EXPECT_EQ(SphereEsdfCost(model(), *spheres_, esdf.view(), options, q1, ws1), 0.0);
-  const double swept = SweptSphereEsdfCost(model(), *spheres_, esdf.view(), options, q0, q1, ws0, ws1, g0, g1);
+  const double swept =
+      SweptSphereEsdfCost(model(), *spheres_, esdf.view(), options, q0, q1, ws0, ws1, g0, g1);
   EXPECT_GT(swept, 0.1);
   // Pushing both waypoints in the same direction (−x) lowers the crossing;
   // the gradient has non-zero base-x components.
@@ -374,7 +404,8 @@ TEST_F(SphereCostTest, AllocationFree) {
   const int S = spheres_->num_spheres, n = model().num_dofs;
   SphereWorkspace ws0(model(), *spheres_), ws1(model(), *spheres_);
   Eigen::VectorXd g0(n), g1(n), r(S * options.swept_samples), rp(self_->num_pairs());
-  Eigen::MatrixXd J0(S * options.swept_samples, n), J1(S * options.swept_samples, n), Jp(self_->num_pairs(), n);
+  Eigen::MatrixXd J0(S * options.swept_samples, n), J1(S * options.swept_samples, n),
+      Jp(self_->num_pairs(), n);
   std::mt19937_64 rng(1);
   std::vector<Eigen::VectorXd> qs;
   for (int i = 0; i < 20; ++i) qs.push_back(Sample(rng));
@@ -382,12 +413,15 @@ TEST_F(SphereCostTest, AllocationFree) {
   double sink = 0;
   for (size_t i = 0; i + 1 < qs.size(); ++i) {
     sink += SphereEsdfCost(model(), *spheres_, view, options, qs[i], ws0, g0);
-    sink += SweptSphereEsdfCost(model(), *spheres_, view, options, qs[i], qs[i + 1], ws0, ws1, g0, g1);
+    sink +=
+        SweptSphereEsdfCost(model(), *spheres_, view, options, qs[i], qs[i + 1], ws0, ws1, g0, g1);
     sink += SelfCollisionCost(model(), *spheres_, *self_, options, qs[i], ws0, g0);
     sink += SphereEsdfResiduals(model(), *spheres_, view, options, qs[i], ws0, r, J0);
-    sink += SweptSphereEsdfResiduals(model(), *spheres_, view, options, qs[i], qs[i + 1], ws0, ws1, r, J0, J1);
+    sink += SweptSphereEsdfResiduals(model(), *spheres_, view, options, qs[i], qs[i + 1], ws0, ws1,
+                                     r, J0, J1);
     sink += SelfCollisionResiduals(model(), *spheres_, *self_, options, qs[i], ws0, rp, Jp);
-    ComputeSphereJacobians(model(), *spheres_, ws0.data, ws0.centers_W.data(), ws0.jacobians.data());
+    ComputeSphereJacobians(model(), *spheres_, ws0.data, ws0.centers_W.data(),
+                           ws0.jacobians.data());
   }
   EXPECT_EQ(g_malloc_calls.load() - before, 0);
   EXPECT_GT(sink, 0.0);

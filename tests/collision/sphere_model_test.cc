@@ -29,14 +29,15 @@ namespace automoma::collision {
 namespace {
 
 using ::automoma::testing::StatusIs;
-using ::testing::HasSubstr;
 using testing::FrankaUrdf;
 using testing::FrankaYaml;
+using ::testing::HasSubstr;
 using testing::RandomConfiguration;
 using testing::SummitFrankaYaml;
 
 std::string WriteTemp(const std::string& name, const std::string& text) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "automoma_collision_test";
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "automoma_collision_test";
   std::filesystem::create_directories(dir);
   const std::filesystem::path p = dir / name;
   std::ofstream(p) << text;
@@ -66,8 +67,10 @@ TEST(CuroboSphereConfig, FrankaV2) {
   EXPECT_EQ(config.self_collision_ignore.size(), 33u);
   using P = std::pair<std::string, std::string>;
   EXPECT_THAT(config.self_collision_ignore, ::testing::Contains(P("panda_link4", "panda_link8")));
-  EXPECT_THAT(config.self_collision_ignore, ::testing::Contains(P("panda_leftfinger", "panda_rightfinger")));
-  EXPECT_THAT(config.self_collision_ignore, ::testing::Contains(P("attached_object", "panda_rightfinger")));
+  EXPECT_THAT(config.self_collision_ignore,
+              ::testing::Contains(P("panda_leftfinger", "panda_rightfinger")));
+  EXPECT_THAT(config.self_collision_ignore,
+              ::testing::Contains(P("attached_object", "panda_rightfinger")));
   EXPECT_EQ(config.extra_collision_spheres.at("attached_object"), 4);
 }
 
@@ -91,33 +94,38 @@ TEST(CuroboSphereConfig, ReferencedSphereFileAndPerLinkBuffer) {
   EXPECT_DOUBLE_EQ(config.SphereBuffer("link_a"), 0.01);
   EXPECT_DOUBLE_EQ(config.SphereBuffer("link_b"), 0.0);
   ASSERT_EQ(config.self_collision_ignore.size(), 1u);
-  EXPECT_EQ(config.self_collision_ignore[0], std::make_pair(std::string("link_a"), std::string("link_b")));
+  EXPECT_EQ(config.self_collision_ignore[0],
+            std::make_pair(std::string("link_a"), std::string("link_b")));
 }
 
 TEST(CuroboSphereConfig, Errors) {
-  EXPECT_THAT(ParseCuroboSphereConfig("kinematics:\n  collision_spheres: missing_file.yml\n", "/nonexistent", "r.yml"),
+  EXPECT_THAT(ParseCuroboSphereConfig("kinematics:\n  collision_spheres: missing_file.yml\n",
+                                      "/nonexistent", "r.yml"),
               StatusIs(absl::StatusCode::kNotFound, HasSubstr("missing_file.yml")));
-  EXPECT_THAT(ParseCuroboSphereConfig("kinematics:\n"
-                                      "  collision_spheres:\n"
-                                      "    link_a:\n"
-                                      "      - {center: [0, 0], radius: 0.1}\n",
-                                      "", "r.yml"),
-              StatusIs(absl::StatusCode::kInvalidArgument,
-                       HasSubstr("r.yml:4: collision_spheres.link_a[0].center: expected 3 numbers")));
+  EXPECT_THAT(
+      ParseCuroboSphereConfig("kinematics:\n"
+                              "  collision_spheres:\n"
+                              "    link_a:\n"
+                              "      - {center: [0, 0], radius: 0.1}\n",
+                              "", "r.yml"),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               HasSubstr("r.yml:4: collision_spheres.link_a[0].center: expected 3 numbers")));
   EXPECT_THAT(ParseCuroboSphereConfig("kinematics:\n"
                                       "  collision_spheres:\n"
                                       "    link_a:\n"
                                       "      - {center: [0, 0, 0], radius: big}\n",
                                       "", "r.yml"),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("radius: expected a finite number, got 'big'")));
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("radius: expected a finite number, got 'big'")));
   EXPECT_THAT(ParseCuroboSphereConfig("kinematics:\n"
                                       "  collision_spheres:\n"
                                       "    link_a:\n"
                                       "      - {centre: [0, 0, 0], radius: 0.1}\n",
                                       "", "r.yml"),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("unknown key 'centre'")));
-  EXPECT_THAT(ParseCuroboSphereConfig("kinematics:\n  self_collision_buffer: [1, 2]\n", "", "r.yml"),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("r.yml:2: self_collision_buffer")));
+  EXPECT_THAT(
+      ParseCuroboSphereConfig("kinematics:\n  self_collision_buffer: [1, 2]\n", "", "r.yml"),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("r.yml:2: self_collision_buffer")));
   EXPECT_THAT(ParseCuroboSphereConfig("kinematics: [\n", "", "r.yml"),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("malformed YAML")));
   EXPECT_THAT(ReadCuroboSphereConfig("/nonexistent/robot.yml"),
@@ -163,7 +171,8 @@ TEST(SphereModel, BindsFrankaSpheresAndMatchesFk) {
     for (int s = 0; s < m.num_spheres; ++s) {
       const Eigen::Vector3d p_L(m.center_L[3 * s], m.center_L[3 * s + 1], m.center_L[3 * s + 2]);
       const Eigen::Vector3d expected = ws.data.X_WL[m.link[s]] * p_L;
-      EXPECT_LT((Eigen::Map<const Eigen::Vector3d>(ws.centers_W.data() + 3 * s) - expected).norm(), 1e-12);
+      EXPECT_LT((Eigen::Map<const Eigen::Vector3d>(ws.centers_W.data() + 3 * s) - expected).norm(),
+                1e-12);
     }
   }
 }
@@ -173,14 +182,16 @@ TEST(SphereModel, BufferIsAddedToRadiiAndUnknownLinksAreReported) {
   ASSERT_OK_AND_ASSIGN(Franka f, LoadFranka());
   f.config.collision_sphere_buffer = 0.005;
   f.config.link_sphere_buffer["panda_hand"] = -0.001;
-  ASSERT_OK_AND_ASSIGN(const SphereModel m, BuildSphereModel(f.model, &f.tree, &f.config, testing::NoFit()));
+  ASSERT_OK_AND_ASSIGN(const SphereModel m,
+                       BuildSphereModel(f.model, &f.tree, &f.config, testing::NoFit()));
   const int hand = f.model.LinkIndex("panda_hand"), link0 = f.model.LinkIndex("panda_link0");
   EXPECT_DOUBLE_EQ(m.radius[m.link_begin[link0]], 0.03 + 0.005);
   EXPECT_DOUBLE_EQ(m.radius[m.link_begin[hand]], 0.023 - 0.001);
 
   f.config.spheres["ghost_link"] = {{Eigen::Vector3d::Zero(), 0.1}};
   EXPECT_THAT(BuildSphereModel(f.model, &f.tree, &f.config),
-              StatusIs(absl::StatusCode::kNotFound, HasSubstr("link 'ghost_link' has 1 spheres but is not a link")));
+              StatusIs(absl::StatusCode::kNotFound,
+                       HasSubstr("link 'ghost_link' has 1 spheres but is not a link")));
   SphereModelOptions skip;
   skip.skip_unknown_config_links = true;
   skip.fit_missing = false;
@@ -194,7 +205,8 @@ TEST(SphereModel, BufferIsAddedToRadiiAndUnknownLinksAreReported) {
 // Uniform points in the solid of a primitive (in G).
 Eigen::Vector3d PointIn(const Geometry& g, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  if (g.kind == Geometry::Kind::kBox) return 0.5 * g.box_size.cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng)));
+  if (g.kind == Geometry::Kind::kBox)
+    return 0.5 * g.box_size.cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng)));
   for (;;) {
     const Eigen::Vector3d p(u(rng), u(rng), u(rng));
     if (g.kind == Geometry::Kind::kSphere && p.norm() <= 1.0) return g.radius * p;
@@ -217,8 +229,9 @@ TEST(CoveringSpheres, PrimitivesAreCoveredIncludingCornersAndRims) {
   X_LG.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   X_LG.translation() = Eigen::Vector3d(0.1, -0.2, 0.3);
   std::vector<Geometry> shapes;
-  for (const Eigen::Vector3d& size : {Eigen::Vector3d(0.72, 0.4, 0.26), Eigen::Vector3d(0.72, 0.61, 0.02),
-                                     Eigen::Vector3d(0.022, 0.026, 0.054)}) {
+  for (const Eigen::Vector3d& size :
+       {Eigen::Vector3d(0.72, 0.4, 0.26), Eigen::Vector3d(0.72, 0.61, 0.02),
+        Eigen::Vector3d(0.022, 0.026, 0.054)}) {
     Geometry g;
     g.kind = Geometry::Kind::kBox;
     g.box_size = size;
@@ -244,8 +257,8 @@ TEST(CoveringSpheres, PrimitivesAreCoveredIncludingCornersAndRims) {
     // Box corners and cylinder rim points, the hardest to cover.
     if (g.kind == Geometry::Kind::kBox) {
       for (int c = 0; c < 8; ++c) {
-        const Eigen::Vector3d corner =
-            0.5 * g.box_size.cwiseProduct(Eigen::Vector3d(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1));
+        const Eigen::Vector3d corner = 0.5 * g.box_size.cwiseProduct(Eigen::Vector3d(
+                                                 c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1));
         uncovered += !Covered(spheres, X_LG * corner);
       }
     }
@@ -253,23 +266,27 @@ TEST(CoveringSpheres, PrimitivesAreCoveredIncludingCornersAndRims) {
       for (int k = 0; k < 360; ++k) {
         const double a = k * std::numbers::pi / 180;
         for (double z : {-0.5, 0.5}) {
-          uncovered += !Covered(spheres, X_LG * Eigen::Vector3d(g.radius * std::cos(a), g.radius * std::sin(a),
-                                                                z * g.length));
+          uncovered += !Covered(
+              spheres,
+              X_LG * Eigen::Vector3d(g.radius * std::cos(a), g.radius * std::sin(a), z * g.length));
         }
       }
     }
-    EXPECT_EQ(uncovered, 0) << "kind " << static_cast<int>(g.kind) << ", " << spheres.size() << " spheres";
+    EXPECT_EQ(uncovered, 0) << "kind " << static_cast<int>(g.kind) << ", " << spheres.size()
+                            << " spheres";
   }
   Geometry bad;
   bad.kind = Geometry::Kind::kBox;
   bad.box_size = Eigen::Vector3d(0.1, 0.0, 0.1);
-  EXPECT_THAT(FitCoveringSpheres(bad, X_LG), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("box sizes")));
+  EXPECT_THAT(FitCoveringSpheres(bad, X_LG),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("box sizes")));
 }
 
 TEST(CoveringSpheres, FrankaMeshesAreCovered) {
   SKIP_WITHOUT_SHARED_ASSETS();
   ASSERT_OK_AND_ASSIGN(const Franka f, LoadFranka());
-  ASSERT_OK_AND_ASSIGN(const SphereModel m, BuildSphereModel(f.model, &f.tree, nullptr, testing::Covering()));
+  ASSERT_OK_AND_ASSIGN(const SphereModel m,
+                       BuildSphereModel(f.model, &f.tree, nullptr, testing::Covering()));
   int links = 0;
   for (const LinkDescription& link : f.tree.links) {
     if (link.collisions.empty()) continue;
@@ -278,11 +295,13 @@ TEST(CoveringSpheres, FrankaMeshesAreCovered) {
     EXPECT_EQ(m.source[l], SphereSource::kFitted) << link.name;
     std::vector<SphereSpec> spheres;
     for (int s = m.link_begin[l]; s < m.link_begin[l + 1]; ++s) {
-      spheres.push_back({Eigen::Vector3d(m.center_L[3 * s], m.center_L[3 * s + 1], m.center_L[3 * s + 2]),
-                         m.radius[s]});
+      spheres.push_back(
+          {Eigen::Vector3d(m.center_L[3 * s], m.center_L[3 * s + 1], m.center_L[3 * s + 2]),
+           m.radius[s]});
     }
     for (const GeometryInstance& g : link.collisions) {
-      ASSERT_OK_AND_ASSIGN(const geometry::TriangleMesh mesh, geometry::MeshFromGeometry(g.geometry));
+      ASSERT_OK_AND_ASSIGN(const geometry::TriangleMesh mesh,
+                           geometry::MeshFromGeometry(g.geometry));
       const geometry::SurfaceSamples samples = geometry::SampleSurface(mesh, 5000, 3);
       int uncovered = 0;
       for (int i = 0; i < samples.points.rows(); ++i) {
@@ -301,7 +320,8 @@ TEST(CoveringSpheres, FrankaMeshesAreCovered) {
 TEST(SphereModel, JacobiansMatchPointJacobianAndFiniteDifferences) {
   ASSERT_OK_AND_ASSIGN(const RobotDescription robot, LoadRobotConfig(SummitFrankaYaml()));
   const Model& model = robot.model;
-  ASSERT_OK_AND_ASSIGN(const SphereModel m, BuildSphereModel(model, &robot.tree, nullptr, testing::Covering()));
+  ASSERT_OK_AND_ASSIGN(const SphereModel m,
+                       BuildSphereModel(model, &robot.tree, nullptr, testing::Covering()));
   ASSERT_GT(m.num_spheres, 30);
   SphereWorkspace ws(model, m), ws2(model, m);
   std::mt19937_64 rng(3);
@@ -338,28 +358,33 @@ TEST(SphereModel, JacobiansMatchPointJacobianAndFiniteDifferences) {
 
 TEST(SphereModel, SummitFrankaFitsEveryCollisionLinkAndCanMixWithCuroboSpheres) {
   ASSERT_OK_AND_ASSIGN(const RobotDescription robot, LoadRobotConfig(SummitFrankaYaml()));
-  ASSERT_OK_AND_ASSIGN(const SphereModel fitted, BuildSphereModel(robot.model, &robot.tree, nullptr, testing::Covering()));
+  ASSERT_OK_AND_ASSIGN(const SphereModel fitted,
+                       BuildSphereModel(robot.model, &robot.tree, nullptr, testing::Covering()));
   for (const LinkDescription& link : robot.tree.links) {
     const int l = robot.model.LinkIndex(link.name);
     EXPECT_EQ(fitted.num_link_spheres(l) > 0, !link.collisions.empty()) << link.name;
   }
-  if (!::automoma::testing::HaveSharedAssets()) GTEST_SKIP() << "no shared assets for the cuRobo spheres";
+  if (!::automoma::testing::HaveSharedAssets())
+    GTEST_SKIP() << "no shared assets for the cuRobo spheres";
   // The Panda-like arm uses the Franka frames: cuRobo spheres bind by name,
   // the base and wheels are fitted.
   ASSERT_OK_AND_ASSIGN(const SphereConfig config, ReadCuroboSphereConfig(FrankaYaml()));
-  ASSERT_OK_AND_ASSIGN(const SphereModel mixed, BuildSphereModel(robot.model, &robot.tree, &config, testing::Covering()));
+  ASSERT_OK_AND_ASSIGN(const SphereModel mixed,
+                       BuildSphereModel(robot.model, &robot.tree, &config, testing::Covering()));
   EXPECT_EQ(mixed.source[robot.model.LinkIndex("panda_link3")], SphereSource::kConfig);
   EXPECT_EQ(mixed.source[robot.model.LinkIndex("base_link")], SphereSource::kFitted);
   EXPECT_EQ(mixed.source[robot.model.LinkIndex("front_left_wheel_link")], SphereSource::kFitted);
   int config_spheres = 0;
-  for (int s = 0; s < mixed.num_spheres; ++s) config_spheres += mixed.source[mixed.link[s]] == SphereSource::kConfig;
+  for (int s = 0; s < mixed.num_spheres; ++s)
+    config_spheres += mixed.source[mixed.link[s]] == SphereSource::kConfig;
   EXPECT_EQ(config_spheres, 61);
 }
 
 TEST(SphereModel, VkcObjectLinksCarryFittedSpheres) {
   ASSERT_OK_AND_ASSIGN(const RobotDescription robot, LoadRobotConfig(SummitFrankaYaml()));
-  ASSERT_OK_AND_ASSIGN(const ObjectDescription object,
-                       LoadObjectConfig(::automoma::testing::ProjectFile("configs/objects/wall_cabinet.yaml")));
+  ASSERT_OK_AND_ASSIGN(
+      const ObjectDescription object,
+      LoadObjectConfig(::automoma::testing::ProjectFile("configs/objects/wall_cabinet.yaml")));
   ASSERT_FALSE(object.grasps.empty());
   VkcTask task;
   task.fixed_link = object.fixed_link;
@@ -369,7 +394,8 @@ TEST(SphereModel, VkcObjectLinksCarryFittedSpheres) {
   task.X_HE = object.grasps[0].X_HG;
   task.task_joints = object.task_joints;
   ASSERT_OK_AND_ASSIGN(const Vkc vkc, BuildVkc(MakeVkcRobot(robot), object.tree, task));
-  ASSERT_OK_AND_ASSIGN(const SphereModel m, BuildSphereModel(vkc.model, &vkc.tree, nullptr, testing::Covering()));
+  ASSERT_OK_AND_ASSIGN(const SphereModel m,
+                       BuildSphereModel(vkc.model, &vkc.tree, nullptr, testing::Covering()));
   int object_links_with_geometry = 0;
   for (const VkcObjectLink& ol : vkc.object_links) {
     const LinkDescription* original = object.tree.FindLink(ol.name);
@@ -394,7 +420,8 @@ TEST(SphereModel, VkcObjectLinksCarryFittedSpheres) {
   }
   EXPECT_GT(object_links_with_geometry, 0);
   // The default fitter is the covering one: the same spheres.
-  ASSERT_OK_AND_ASSIGN(const SphereModel by_default, BuildSphereModel(vkc.model, &vkc.tree, nullptr));
+  ASSERT_OK_AND_ASSIGN(const SphereModel by_default,
+                       BuildSphereModel(vkc.model, &vkc.tree, nullptr));
   EXPECT_EQ(by_default.num_spheres, m.num_spheres);
 }
 
@@ -403,8 +430,9 @@ TEST(SphereModel, VkcObjectLinksCarryFittedSpheres) {
 double SurfaceCoverage(const LinkDescription& link, const SphereModel& m, int l, double buffer) {
   std::vector<SphereSpec> spheres;
   for (int s = m.link_begin[l]; s < m.link_begin[l + 1]; ++s) {
-    spheres.push_back({Eigen::Vector3d(m.center_L[3 * s], m.center_L[3 * s + 1], m.center_L[3 * s + 2]),
-                       m.radius[s] + buffer});
+    spheres.push_back(
+        {Eigen::Vector3d(m.center_L[3 * s], m.center_L[3 * s + 1], m.center_L[3 * s + 2]),
+         m.radius[s] + buffer});
   }
   geometry::TriangleMesh merged;
   for (const GeometryInstance& g : link.collisions) {
@@ -414,7 +442,8 @@ double SurfaceCoverage(const LinkDescription& link, const SphereModel& m, int l,
   }
   const geometry::SurfaceSamples samples = geometry::SampleSurface(merged, 4000, 99);
   int covered = 0;
-  for (int i = 0; i < samples.points.rows(); ++i) covered += Covered(spheres, samples.points.row(i).transpose());
+  for (int i = 0; i < samples.points.rows(); ++i)
+    covered += Covered(spheres, samples.points.row(i).transpose());
   return double(covered) / samples.points.rows();
 }
 
@@ -422,7 +451,8 @@ TEST(SphereModel, GreedyFitCoversSummitFrankaWithinTheBuffer) {
   ASSERT_OK_AND_ASSIGN(const RobotDescription robot, LoadRobotConfig(SummitFrankaYaml()));
   SphereModelOptions options;  // buffer 1 cm
   options.fitter = SphereFitter::kGreedyCover;
-  ASSERT_OK_AND_ASSIGN(const SphereModel greedy, BuildSphereModel(robot.model, &robot.tree, nullptr, options));
+  ASSERT_OK_AND_ASSIGN(const SphereModel greedy,
+                       BuildSphereModel(robot.model, &robot.tree, nullptr, options));
   ASSERT_OK_AND_ASSIGN(const SphereModel covering,
                        BuildSphereModel(robot.model, &robot.tree, nullptr, testing::Covering()));
   for (const LinkDescription& link : robot.tree.links) {
@@ -436,21 +466,26 @@ TEST(SphereModel, GreedyFitCoversSummitFrankaWithinTheBuffer) {
     EXPECT_EQ(covering.fit_report[l].coverage, 1.0) << link.name;
     EXPECT_LE(covering.fit_report[l].max_gap, 0.0) << link.name;
     EXPECT_EQ(SurfaceCoverage(link, covering, l, 0.0), 1.0) << link.name;
-    std::printf("[   INFO   ] %-24s greedy %3d spheres (coverage %.4f, overshoot %.4f m) | covering %3d (overshoot %.4f m)\n",
-                link.name.c_str(), greedy.num_link_spheres(l), greedy.fit_report[l].coverage,
-                greedy.fit_report[l].overshoot, covering.num_link_spheres(l), covering.fit_report[l].overshoot);
+    std::printf(
+        "[   INFO   ] %-24s greedy %3d spheres (coverage %.4f, overshoot %.4f m) | covering %3d "
+        "(overshoot %.4f m)\n",
+        link.name.c_str(), greedy.num_link_spheres(l), greedy.fit_report[l].coverage,
+        greedy.fit_report[l].overshoot, covering.num_link_spheres(l),
+        covering.fit_report[l].overshoot);
   }
-  std::printf("[   INFO   ] summit_franka: %d greedy spheres, %d covering spheres\n", greedy.num_spheres,
-              covering.num_spheres);
+  std::printf("[   INFO   ] summit_franka: %d greedy spheres, %d covering spheres\n",
+              greedy.num_spheres, covering.num_spheres);
 }
 
 TEST(SphereModel, AttachAndRemoveObjectSpheres) {
   ASSERT_OK_AND_ASSIGN(const RobotDescription robot, LoadRobotConfig(SummitFrankaYaml()));
-  ASSERT_OK_AND_ASSIGN(SphereModel m, BuildSphereModel(robot.model, &robot.tree, nullptr, testing::Covering()));
+  ASSERT_OK_AND_ASSIGN(SphereModel m,
+                       BuildSphereModel(robot.model, &robot.tree, nullptr, testing::Covering()));
   const int before = m.num_spheres;
   const int tcp = robot.model.LinkIndex("panda_tcp");
   const Eigen::Isometry3d X_LO = testing::Translation(0, 0, 0.05);
-  const std::vector<SphereSpec> cup = {{Eigen::Vector3d(0, 0, 0), 0.04}, {Eigen::Vector3d(0, 0, 0.06), 0.04}};
+  const std::vector<SphereSpec> cup = {{Eigen::Vector3d(0, 0, 0), 0.04},
+                                       {Eigen::Vector3d(0, 0, 0.06), 0.04}};
   ASSERT_OK(AttachSpheres(m, tcp, X_LO, cup));
   EXPECT_EQ(m.num_spheres, before + 2);
   EXPECT_EQ(m.source[tcp], SphereSource::kAttached);
@@ -458,8 +493,10 @@ TEST(SphereModel, AttachAndRemoveObjectSpheres) {
   UpdateSpheres(robot.model, m, robot.retract_config, ws);
   const int s = m.link_begin[tcp] + 1;
   const Eigen::Vector3d expected = ws.data.X_WL[tcp] * X_LO * cup[1].p_LoS_L;
-  EXPECT_LT((Eigen::Map<const Eigen::Vector3d>(ws.centers_W.data() + 3 * s) - expected).norm(), 1e-12);
-  EXPECT_THAT(AttachSpheres(m, 999, X_LO, cup), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("out of range")));
+  EXPECT_LT((Eigen::Map<const Eigen::Vector3d>(ws.centers_W.data() + 3 * s) - expected).norm(),
+            1e-12);
+  EXPECT_THAT(AttachSpheres(m, 999, X_LO, cup),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("out of range")));
   RemoveLinkSpheres(m, tcp);
   EXPECT_EQ(m.num_spheres, before);
   EXPECT_EQ(m.num_link_spheres(tcp), 0);
@@ -467,7 +504,8 @@ TEST(SphereModel, AttachAndRemoveObjectSpheres) {
 
 TEST(SphereModel, BatchCentresMatchSingleAndIgnoreThreadCount) {
   ASSERT_OK_AND_ASSIGN(const RobotDescription robot, LoadRobotConfig(SummitFrankaYaml()));
-  ASSERT_OK_AND_ASSIGN(const SphereModel m, BuildSphereModel(robot.model, &robot.tree, nullptr, testing::Covering()));
+  ASSERT_OK_AND_ASSIGN(const SphereModel m,
+                       BuildSphereModel(robot.model, &robot.tree, nullptr, testing::Covering()));
   std::mt19937_64 rng(5);
   Eigen::MatrixXd Q(robot.model.num_dofs, 37);
   for (int k = 0; k < Q.cols(); ++k) Q.col(k) = RandomConfiguration(robot.model, rng);

@@ -30,9 +30,9 @@ inline std::string ProjectFile(const std::string& relative) {
 
 }  // namespace automoma::testing
 
-#define SKIP_WITHOUT_SHARED_ASSETS()                                                        \
-  do {                                                                                      \
-    if (!::automoma::testing::HaveSharedAssets())                                           \
-      GTEST_SKIP() << "shared test assets not found at "                                    \
-                   << ::automoma::testing::SharedAssetsDir() << " (set AUTOMOMA_SHARED_ASSETS)"; \
+#define SKIP_WITHOUT_SHARED_ASSETS()                                                               \
+  do {                                                                                             \
+    if (!::automoma::testing::HaveSharedAssets())                                                  \
+      GTEST_SKIP() << "shared test assets not found at " << ::automoma::testing::SharedAssetsDir() \
+                   << " (set AUTOMOMA_SHARED_ASSETS)";                                             \
   } while (0)

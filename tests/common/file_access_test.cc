@@ -32,25 +32,29 @@ class FileAccessTest : public ::testing::Test {
     Write("outside/secret.urdf", "<robot/>");
   }
   void TearDown() override { fs::remove_all(base_); }
-  void Write(const std::string& relative, const std::string& text) const { std::ofstream(base_ / relative) << text; }
+  void Write(const std::string& relative, const std::string& text) const {
+    std::ofstream(base_ / relative) << text;
+  }
   fs::path Path(const std::string& relative) const { return base_ / relative; }
 
   fs::path base_;
 };
 
 TEST_F(FileAccessTest, ReadFileReadsAndNamesWhatIsMissing) {
-  ASSERT_OK_AND_ASSIGN(const std::string text, ReadFile(Path("root/sub/robot.yaml"), "robot config"));
+  ASSERT_OK_AND_ASSIGN(const std::string text,
+                       ReadFile(Path("root/sub/robot.yaml"), "robot config"));
   EXPECT_EQ(text, "name: r\n");
-  EXPECT_THAT(
-      ReadFile(Path("root/none.yaml"), "robot config"),
-      StatusIs(absl::StatusCode::kNotFound, HasSubstr("cannot read robot config '" + Path("root/none.yaml").string() +
-                                                      "': No such file or directory")));
+  EXPECT_THAT(ReadFile(Path("root/none.yaml"), "robot config"),
+              StatusIs(absl::StatusCode::kNotFound,
+                       HasSubstr("cannot read robot config '" + Path("root/none.yaml").string() +
+                                 "': No such file or directory")));
   EXPECT_THAT(ReadFile(Path("root/sub"), "scene file"),
               StatusIs(absl::StatusCode::kNotFound, HasSubstr("': Is a directory")));
 }
 
 TEST_F(FileAccessTest, DefaultResolverAllowsEverythingUnchanged) {
-  ASSERT_OK_AND_ASSIGN(const fs::path p, DefaultFileResolver().Resolve("some/../relative.txt", "mesh"));
+  ASSERT_OK_AND_ASSIGN(const fs::path p,
+                       DefaultFileResolver().Resolve("some/../relative.txt", "mesh"));
   EXPECT_EQ(p, fs::path("some/../relative.txt"));
   ASSERT_OK_AND_ASSIGN(const fs::path same, ResolveFile(nullptr, "x/y", "mesh"));
   EXPECT_EQ(same, fs::path("x/y"));
@@ -60,9 +64,11 @@ TEST_F(FileAccessTest, DefaultResolverAllowsEverythingUnchanged) {
 
 TEST_F(FileAccessTest, RootedInsideIsCanonical) {
   const RootedFileResolver files({Path("root").string()});
-  ASSERT_OK_AND_ASSIGN(const fs::path p, files.Resolve(Path("root/sub/../sub/robot.yaml"), "robot config"));
+  ASSERT_OK_AND_ASSIGN(const fs::path p,
+                       files.Resolve(Path("root/sub/../sub/robot.yaml"), "robot config"));
   EXPECT_EQ(p, fs::canonical(Path("root/sub/robot.yaml")));
-  ASSERT_OK_AND_ASSIGN(const std::string text, ReadFile(Path("root/sub/robot.yaml"), "robot config", &files));
+  ASSERT_OK_AND_ASSIGN(const std::string text,
+                       ReadFile(Path("root/sub/robot.yaml"), "robot config", &files));
   EXPECT_EQ(text, "name: r\n");
 }
 
@@ -70,8 +76,9 @@ TEST_F(FileAccessTest, RootedDotDotEscapeIsDenied) {
   const RootedFileResolver files({Path("root").string()});
   const fs::path escape = Path("root/sub/../../outside/secret.urdf");
   EXPECT_THAT(files.Resolve(escape, "URDF"),
-              StatusIs(absl::StatusCode::kPermissionDenied, AllOf(HasSubstr("URDF '" + escape.string() + "'"),
-                                                                  HasSubstr("outside the allowed asset roots"))));
+              StatusIs(absl::StatusCode::kPermissionDenied,
+                       AllOf(HasSubstr("URDF '" + escape.string() + "'"),
+                             HasSubstr("outside the allowed asset roots"))));
   EXPECT_THAT(ReadFile(escape, "URDF", &files),
               StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("secret.urdf")));
   // A sibling whose name extends the root's is not inside it.
@@ -85,9 +92,10 @@ TEST_F(FileAccessTest, RootedSymlinkEscapeIsDenied) {
   const RootedFileResolver files({Path("root").string()});
   fs::create_symlink(Path("outside/secret.urdf"), Path("root/link.urdf"));
   fs::create_directory_symlink(Path("outside"), Path("root/linked_dir"));
-  EXPECT_THAT(files.Resolve(Path("root/link.urdf"), "URDF"),
-              StatusIs(absl::StatusCode::kPermissionDenied,
-                       HasSubstr("resolves to '" + fs::canonical(Path("outside/secret.urdf")).string())));
+  EXPECT_THAT(
+      files.Resolve(Path("root/link.urdf"), "URDF"),
+      StatusIs(absl::StatusCode::kPermissionDenied,
+               HasSubstr("resolves to '" + fs::canonical(Path("outside/secret.urdf")).string())));
   EXPECT_THAT(files.Resolve(Path("root/linked_dir/secret.urdf"), "mesh"),
               StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("mesh '")));
   // A symlink that stays inside is fine.
@@ -106,7 +114,8 @@ TEST_F(FileAccessTest, RootedMissingInsideIsNotFoundAndNoRootsIsDenied) {
   const RootedFileResolver none({});
   EXPECT_THAT(none.Resolve(Path("root/sub/robot.yaml"), "robot config"),
               StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("robot config")));
-  EXPECT_THAT(files.Resolve("", "URDF"), StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
+  EXPECT_THAT(files.Resolve("", "URDF"),
+              StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
 }
 
 TEST_F(FileAccessTest, RootThatIsASymlinkCountsAsItsTarget) {
@@ -115,8 +124,10 @@ TEST_F(FileAccessTest, RootThatIsASymlinkCountsAsItsTarget) {
   ASSERT_EQ(files.roots().size(), 1u);
   EXPECT_EQ(files.roots()[0], fs::canonical(Path("root")));
   // Reachable through the link and through the real folder alike.
-  ASSERT_OK_AND_ASSIGN(const fs::path via_link, files.Resolve(Path("root_link/sub/robot.yaml"), "robot config"));
-  ASSERT_OK_AND_ASSIGN(const fs::path direct, files.Resolve(Path("root/sub/robot.yaml"), "robot config"));
+  ASSERT_OK_AND_ASSIGN(const fs::path via_link,
+                       files.Resolve(Path("root_link/sub/robot.yaml"), "robot config"));
+  ASSERT_OK_AND_ASSIGN(const fs::path direct,
+                       files.Resolve(Path("root/sub/robot.yaml"), "robot config"));
   EXPECT_EQ(via_link, direct);
   EXPECT_THAT(files.Resolve(Path("root_link/../outside/secret.urdf"), "URDF"),
               StatusIs(absl::StatusCode::kPermissionDenied, ::testing::_));

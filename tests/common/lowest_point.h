@@ -24,7 +24,8 @@ enum class MeshGeometry {
 /// Lowest world z of link l's collision geometry at `data`: boxes: the
 /// lowest corner, c_z − Σ_k |R_zk| h_k; cylinders: c_z − |a_z| L/2 −
 /// r √(1 − a_z²); spheres: c_z − r. +inf for a link without geometry.
-inline double LowestPointZ(const Vkc& vkc, const Data& data, int l, MeshGeometry mesh = MeshGeometry::kIgnore) {
+inline double LowestPointZ(const Vkc& vkc, const Data& data, int l,
+                           MeshGeometry mesh = MeshGeometry::kIgnore) {
   const LinkDescription* link = vkc.tree.FindLink(vkc.model.link_names[l]);
   double z = std::numeric_limits<double>::infinity();
   if (link == nullptr) return z;
@@ -35,15 +36,19 @@ inline double LowestPointZ(const Vkc& vkc, const Data& data, int l, MeshGeometry
     switch (g.geometry.kind) {
       case Geometry::Kind::kBox: {
         const Eigen::Vector3d h = 0.5 * g.geometry.box_size;
-        z = std::min(z, c - (std::abs(R(2, 0)) * h.x() + std::abs(R(2, 1)) * h.y() + std::abs(R(2, 2)) * h.z()));
+        z = std::min(z, c - (std::abs(R(2, 0)) * h.x() + std::abs(R(2, 1)) * h.y() +
+                             std::abs(R(2, 2)) * h.z()));
         break;
       }
       case Geometry::Kind::kCylinder: {
         const double az = std::abs(R(2, 2));
-        z = std::min(z, c - az * 0.5 * g.geometry.length - g.geometry.radius * std::sqrt(std::max(0.0, 1 - az * az)));
+        z = std::min(z, c - az * 0.5 * g.geometry.length -
+                            g.geometry.radius * std::sqrt(std::max(0.0, 1 - az * az)));
         break;
       }
-      case Geometry::Kind::kSphere: z = std::min(z, c - g.geometry.radius); break;
+      case Geometry::Kind::kSphere:
+        z = std::min(z, c - g.geometry.radius);
+        break;
       case Geometry::Kind::kMesh:
         if (mesh == MeshGeometry::kFail) ADD_FAILURE() << "mesh geometry on " << link->name;
         break;

@@ -28,14 +28,17 @@ struct UnboundedDofRange {
 /// Uniform in [lower, upper] per DoF; a missing (non-finite) bound is taken
 /// from `unbounded` (prismatic DoFs: prismatic_lo/hi; others: revolute_lo/hi).
 template <class Urbg>
-Eigen::VectorXd RandomConfiguration(const Model& model, Urbg& rng, const UnboundedDofRange& unbounded) {
+Eigen::VectorXd RandomConfiguration(const Model& model, Urbg& rng,
+                                    const UnboundedDofRange& unbounded) {
   Eigen::VectorXd q(model.num_dofs);
   for (int d = 0; d < model.num_dofs; ++d) {
     const bool prismatic = model.dof_type[d] == JointType::kPrismatic;
-    const double lo = std::isfinite(model.lower[d]) ? model.lower[d]
-                                                    : (prismatic ? unbounded.prismatic_lo : unbounded.revolute_lo);
-    const double hi = std::isfinite(model.upper[d]) ? model.upper[d]
-                                                    : (prismatic ? unbounded.prismatic_hi : unbounded.revolute_hi);
+    const double lo = std::isfinite(model.lower[d])
+                          ? model.lower[d]
+                          : (prismatic ? unbounded.prismatic_lo : unbounded.revolute_lo);
+    const double hi = std::isfinite(model.upper[d])
+                          ? model.upper[d]
+                          : (prismatic ? unbounded.prismatic_hi : unbounded.revolute_hi);
     q[d] = std::uniform_real_distribution<double>(lo, hi)(rng);
   }
   return q;

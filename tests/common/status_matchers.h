@@ -12,7 +12,9 @@ namespace automoma::testing {
 
 inline const absl::Status& GetStatus(const absl::Status& s) { return s; }
 template <typename T>
-const absl::Status& GetStatus(const absl::StatusOr<T>& s) { return s.status(); }
+const absl::Status& GetStatus(const absl::StatusOr<T>& s) {
+  return s.status();
+}
 
 MATCHER(IsOk, "is OK") {
   const absl::Status& s = GetStatus(arg);
@@ -31,10 +33,10 @@ MATCHER_P2(StatusIs, code, message_matcher,
 }  // namespace automoma::testing
 
 /// ASSERT that a StatusOr is OK and move its value into `lhs`.
-#define ASSERT_OK_AND_ASSIGN(lhs, expr)                                  \
-  auto AUTOMOMA_TEST_CONCAT_(statusor_, __LINE__) = (expr);              \
-  ASSERT_TRUE(AUTOMOMA_TEST_CONCAT_(statusor_, __LINE__).ok())           \
-      << AUTOMOMA_TEST_CONCAT_(statusor_, __LINE__).status();            \
+#define ASSERT_OK_AND_ASSIGN(lhs, expr)                        \
+  auto AUTOMOMA_TEST_CONCAT_(statusor_, __LINE__) = (expr);    \
+  ASSERT_TRUE(AUTOMOMA_TEST_CONCAT_(statusor_, __LINE__).ok()) \
+      << AUTOMOMA_TEST_CONCAT_(statusor_, __LINE__).status();  \
   lhs = std::move(AUTOMOMA_TEST_CONCAT_(statusor_, __LINE__)).value()
 #define AUTOMOMA_TEST_CONCAT_INNER_(a, b) a##b
 #define AUTOMOMA_TEST_CONCAT_(a, b) AUTOMOMA_TEST_CONCAT_INNER_(a, b)

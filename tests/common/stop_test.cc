@@ -24,7 +24,8 @@ TEST(StopCondition, BudgetsAndDeadlinesOnlyTighten) {
   EXPECT_NEAR(one_hour.RemainingSeconds(), 3600.0, 1.0);
   // A longer budget or a later deadline keeps the earlier one.
   EXPECT_EQ(one_hour.WithBudget(7200.0).deadline, one_hour.deadline);
-  EXPECT_EQ(one_hour.WithDeadline(*one_hour.deadline + std::chrono::hours(1)).deadline, one_hour.deadline);
+  EXPECT_EQ(one_hour.WithDeadline(*one_hour.deadline + std::chrono::hours(1)).deadline,
+            one_hour.deadline);
   EXPECT_EQ(one_hour.WithDeadline(std::nullopt).deadline, one_hour.deadline);
   // A shorter one wins; zero and negative budgets stop at once.
   EXPECT_LT(one_hour.WithBudget(1.0).RemainingSeconds(), 2.0);
@@ -38,7 +39,8 @@ TEST(StopCondition, BudgetsAndDeadlinesOnlyTighten) {
 TEST(StopCondition, FlagsAndCallbacksCombine) {
   std::atomic<bool> a{false}, b{false};
   bool c = false;
-  const StopCondition s = StopCondition{}.WithFlag(&a).WithFlag(&b).WithCallback([&c] { return c; });
+  const StopCondition s =
+      StopCondition{}.WithFlag(&a).WithFlag(&b).WithCallback([&c] { return c; });
   EXPECT_EQ(s.flag, &a);  // the first flag keeps the cheap check
   EXPECT_EQ(s.Check(), StopReason::kNone);
   b = true;

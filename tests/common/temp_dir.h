@@ -19,7 +19,8 @@ namespace automoma::testing {
 class TempDir {
  public:
   explicit TempDir(std::string_view prefix = "automoma_test") {
-    std::string pattern = (std::filesystem::temp_directory_path() / (std::string(prefix) + "_XXXXXX")).string();
+    std::string pattern =
+        (std::filesystem::temp_directory_path() / (std::string(prefix) + "_XXXXXX")).string();
     if (mkdtemp(pattern.data()) != nullptr) {
       path_ = pattern;
     } else {
@@ -36,7 +37,9 @@ class TempDir {
   bool ok() const { return !path_.empty(); }
   const std::filesystem::path& path() const { return path_; }
   std::string string() const { return path_.string(); }
-  operator const std::filesystem::path&() const { return path_; }  // NOLINT: use it where a path goes
+  operator const std::filesystem::path&() const {
+    return path_;
+  }  // NOLINT: use it where a path goes
   std::filesystem::path operator/(const std::filesystem::path& p) const { return path_ / p; }
 
  private:

@@ -26,8 +26,9 @@ namespace automoma::testing {
 
 /// BuildVkc(MakeVkcRobot(robot), object.tree, MakeVkcTask(robot, object,
 /// grasp, spec), options). Errors: MakeVkcTask's and BuildVkc's.
-inline absl::StatusOr<Vkc> BuildObjectVkc(const RobotDescription& robot, const ObjectDescription& object,
-                                          const Grasp& grasp, const VkcTaskSpec& spec = {},
+inline absl::StatusOr<Vkc> BuildObjectVkc(const RobotDescription& robot,
+                                          const ObjectDescription& object, const Grasp& grasp,
+                                          const VkcTaskSpec& spec = {},
                                           const VkcOptions& options = {}) {
   AUTOMOMA_ASSIGN_OR_RETURN(const VkcTask task, MakeVkcTask(robot, object, grasp, spec));
   return BuildVkc(MakeVkcRobot(robot), object.tree, task, options);

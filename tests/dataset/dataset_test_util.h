@@ -55,11 +55,9 @@ struct PlannedJob {
 /// to <temp dir>/run, validates it and runs it with MakeTaskPlanner(job,
 /// options) recorded as planner "tasks". Errors: those of ParseJob,
 /// ValidateJob and RunJob.
-inline absl::StatusOr<std::unique_ptr<PlannedJob>> RunJobWithTaskPlanner(std::string_view dir_prefix,
-                                                                        const std::string& job_text,
-                                                                        const std::string& base_dir,
-                                                                        const std::string& source,
-                                                                        const TaskPlannerOptions& options) {
+inline absl::StatusOr<std::unique_ptr<PlannedJob>> RunJobWithTaskPlanner(
+    std::string_view dir_prefix, const std::string& job_text, const std::string& base_dir,
+    const std::string& source, const TaskPlannerOptions& options) {
   auto run = std::make_unique<PlannedJob>(dir_prefix);
   AUTOMOMA_ASSIGN_OR_RETURN(JobConfig config, ParseJob(job_text, base_dir, source));
   config.output_dir = (run->dir / "run").string();
@@ -67,9 +65,10 @@ inline absl::StatusOr<std::unique_ptr<PlannedJob>> RunJobWithTaskPlanner(std::st
   const UnitPlanner planner = MakeTaskPlanner(run->job, options);
   auto mutex = std::make_shared<std::mutex>();
   RunOptions run_options;
-  run_options.planner = [planner, mutex, plans = &run->plans](
-                            const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
-                            const StopCondition& stop) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
+  run_options.planner =
+      [planner, mutex, plans = &run->plans](
+          const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
+          const StopCondition& stop) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
     auto planned = planner(unit, seeds, stop);
     if (planned.ok()) {
       const std::lock_guard<std::mutex> lock(*mutex);

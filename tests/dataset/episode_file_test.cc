@@ -105,7 +105,8 @@ TEST_F(EpisodeFileTest, PoseDemoRoundTripsWithZeroObjectJoints) {
   for (int t = 0; t < 12; ++t) {
     const double s = t / 11.0;
     const Eigen::Quaterniond q = q_start.slerp(s, q_goal);
-    e.object_pose.row(t) << 1.0, -0.5 + s, 0.48 + 0.2 * std::sin(M_PI * s), q.w(), q.x(), q.y(), q.z();
+    e.object_pose.row(t) << 1.0, -0.5 + s, 0.48 + 0.2 * std::sin(M_PI * s), q.w(), q.x(), q.y(),
+        q.z();
   }
   e.object_pose(11, 0) += 0.004;  // ends 4 mm off the goal
   e.start_object_pose = {1.0, -0.5, 0.48, q_start.w(), q_start.x(), q_start.y(), q_start.z()};
@@ -126,20 +127,22 @@ TEST_F(EpisodeFileTest, PoseDemoRoundTripsWithZeroObjectJoints) {
   EXPECT_EQ(read[0].goal_position_error, 0.004);
   auto python = [&](double tolerance) {
     nlohmann::json expected = {{"num_demos", 1}, {"robot", "summit_franka"}};
-    expected["demos"].push_back({{"joint_names", e.joint_names},
-                                 {"T", 12},
-                                 {"joint_pos_00", e.joint_pos(0, 0)},
-                                 {"eef_pose_last", std::vector<double>(e.eef_pose.row(11).data(),
-                                                                       e.eef_pose.row(11).data() + 7)},
-                                 {"scene", e.scene},
-                                 {"grasp_ids", e.grasp_ids},
-                                 {"task_kind", "pose"},
-                                 {"goal_object_pose", e.goal_object_pose},
-                                 {"goal_tolerance", {tolerance, 0.01}}});
+    expected["demos"].push_back(
+        {{"joint_names", e.joint_names},
+         {"T", 12},
+         {"joint_pos_00", e.joint_pos(0, 0)},
+         {"eef_pose_last",
+          std::vector<double>(e.eef_pose.row(11).data(), e.eef_pose.row(11).data() + 7)},
+         {"scene", e.scene},
+         {"grasp_ids", e.grasp_ids},
+         {"task_kind", "pose"},
+         {"goal_object_pose", e.goal_object_pose},
+         {"goal_tolerance", {tolerance, 0.01}}});
     std::ofstream((dir_ / "expected.json").string()) << expected.dump();
-    return ::automoma::testing::RunCommand("/usr/bin/python3 " +
-                                           ::automoma::testing::ProjectFile("tests/dataset/check_episode_file.py") +
-                                           " " + path + " " + (dir_ / "expected.json").string());
+    return ::automoma::testing::RunCommand(
+        "/usr/bin/python3 " +
+        ::automoma::testing::ProjectFile("tests/dataset/check_episode_file.py") + " " + path + " " +
+        (dir_ / "expected.json").string());
   };
   const auto ok = python(0.005);
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
@@ -147,7 +150,8 @@ TEST_F(EpisodeFileTest, PoseDemoRoundTripsWithZeroObjectJoints) {
   EXPECT_NE(off.exit_code, 0);
   EXPECT_THAT(off.output, HasSubstr("final object pose off the goal"));
   // A joint demo reads back as "joints" without pose attributes.
-  ASSERT_OK(WriteEpisodeFile(path, {"job.yaml", "summit_franka", "0.1.0", "{}"}, {MakeEpisode(6, 10, 6)}));
+  ASSERT_OK(WriteEpisodeFile(path, {"job.yaml", "summit_franka", "0.1.0", "{}"},
+                             {MakeEpisode(6, 10, 6)}));
   ASSERT_OK_AND_ASSIGN(const auto joints, ReadEpisodeFile(path));
   EXPECT_EQ(joints[0].task_kind, "joints");
   EXPECT_TRUE(joints[0].goal_object_pose.empty());
@@ -168,20 +172,23 @@ TEST_F(EpisodeFileTest, PythonH5pyReadsTheDocumentedLayout) {
   ASSERT_OK(WriteEpisodeFile(path, {"job.yaml", "summit_franka", "0.1.0", "{}"}, episodes));
   nlohmann::json expected = {{"num_demos", 2}, {"robot", "summit_franka"}};
   for (const auto& e : episodes) {
-    expected["demos"].push_back({{"joint_names", e.joint_names},
-                                 {"T", e.joint_pos.rows()},
-                                 {"joint_pos_00", e.joint_pos(0, 0)},
-                                 {"eef_pose_last", std::vector<double>(e.eef_pose.row(e.eef_pose.rows() - 1).data(),
-                                                                       e.eef_pose.row(e.eef_pose.rows() - 1).data() + 7)},
-                                 {"scene", e.scene},
-                                 {"grasp_ids", e.grasp_ids},
-                                 {"grasp_names", e.grasp_names},
-                                 {"grasp_switch_index", e.grasp_switch_index},
-                                 {"transition_begin_index", e.transition_begin_index}});
+    expected["demos"].push_back(
+        {{"joint_names", e.joint_names},
+         {"T", e.joint_pos.rows()},
+         {"joint_pos_00", e.joint_pos(0, 0)},
+         {"eef_pose_last", std::vector<double>(e.eef_pose.row(e.eef_pose.rows() - 1).data(),
+                                               e.eef_pose.row(e.eef_pose.rows() - 1).data() + 7)},
+         {"scene", e.scene},
+         {"grasp_ids", e.grasp_ids},
+         {"grasp_names", e.grasp_names},
+         {"grasp_switch_index", e.grasp_switch_index},
+         {"transition_begin_index", e.transition_begin_index}});
   }
   std::ofstream(dir_ / "expected.json") << expected.dump();
-  const std::string command = "/usr/bin/python3 " + ::automoma::testing::ProjectFile("tests/dataset/check_episode_file.py") +
-                              " " + path + " " + (dir_ / "expected.json").string();
+  const std::string command =
+      "/usr/bin/python3 " +
+      ::automoma::testing::ProjectFile("tests/dataset/check_episode_file.py") + " " + path + " " +
+      (dir_ / "expected.json").string();
   const ::automoma::testing::CommandResult checked = ::automoma::testing::RunCommand(command);
   EXPECT_EQ(checked.exit_code, 0) << checked.output;
 }
@@ -199,29 +206,36 @@ TEST_F(EpisodeFileTest, BadRecordsAreRejectedAndNothingIsWritten) {
   EpisodeRecord wrong_names = MakeEpisode(8, 4, 8);
   wrong_names.joint_names.pop_back();
   EXPECT_THAT(WriteEpisodeFile(path, {}, {wrong_names}),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("joint_pos has 4 columns for 3 names")));
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("joint_pos has 4 columns for 3 names")));
   EpisodeRecord short_eef = MakeEpisode(8, 4, 9);
   short_eef.eef_pose.conservativeResize(7, 7);
   EXPECT_THAT(WriteEpisodeFile(path, {}, {MakeEpisode(8, 4, 1), short_eef}),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("episode 1: eef_pose is 7×7, expected 8×7")));
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("episode 1: eef_pose is 7×7, expected 8×7")));
   EpisodeRecord nan = MakeEpisode(8, 4, 10);
   nan.base_pose(3, 1) = std::nan("");
-  EXPECT_THAT(WriteEpisodeFile(path, {}, {nan}),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("base_pose has non-finite values")));
+  EXPECT_THAT(
+      WriteEpisodeFile(path, {}, {nan}),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("base_pose has non-finite values")));
   EpisodeRecord names = MakeEpisode(8, 4, 11);
   names.grasp_names.pop_back();
-  EXPECT_THAT(WriteEpisodeFile(path, {}, {names}),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("grasp_names and grasp_ids differ")));
+  EXPECT_THAT(
+      WriteEpisodeFile(path, {}, {names}),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("grasp_names and grasp_ids differ")));
   EpisodeRecord late_switch = MakeEpisode(8, 4, 12);
   late_switch.grasp_switch_index = 8;
   EXPECT_THAT(WriteEpisodeFile(path, {}, {late_switch}),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("transition [2, 8] is not inside the 8 samples")));
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("transition [2, 8] is not inside the 8 samples")));
   EpisodeRecord half_switch = MakeEpisode(8, 4, 13);
   half_switch.transition_begin_index = -1;
-  EXPECT_THAT(WriteEpisodeFile(path, {}, {half_switch}), StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
+  EXPECT_THAT(WriteEpisodeFile(path, {}, {half_switch}),
+              StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
   EXPECT_FALSE(fs::exists(path));
-  EXPECT_THAT(WriteEpisodeFile((dir_ / "no/such/dir/unit.hdf5").string(), {}, {MakeEpisode(8, 4, 1)}),
-              StatusIs(absl::StatusCode::kInternal, HasSubstr("unit.hdf5")));
+  EXPECT_THAT(
+      WriteEpisodeFile((dir_ / "no/such/dir/unit.hdf5").string(), {}, {MakeEpisode(8, 4, 1)}),
+      StatusIs(absl::StatusCode::kInternal, HasSubstr("unit.hdf5")));
 }
 
 // Files from before grasp_names / transition_begin_index (h5py removes the
@@ -231,7 +245,8 @@ TEST_F(EpisodeFileTest, FilesWithoutTheGraspNamesStillRead) {
   ASSERT_OK(WriteEpisodeFile(path, {}, {MakeEpisode(16, 4, 14)}));
   const auto removed = ::automoma::testing::RunCommand(
       "/usr/bin/python3 -c \"import h5py, sys; d = h5py.File(sys.argv[1], 'r+')['data/demo_0']; "
-      "del d.attrs['grasp_names']; del d.attrs['transition_begin_index']\" " + path);
+      "del d.attrs['grasp_names']; del d.attrs['transition_begin_index']\" " +
+      path);
   ASSERT_EQ(removed.exit_code, 0) << removed.output;
   ASSERT_OK_AND_ASSIGN(auto read, ReadEpisodeFile(path));
   ASSERT_EQ(read.size(), 1u);
@@ -245,8 +260,10 @@ TEST_F(EpisodeFileTest, TruncatedFileIsDataLoss) {
   const std::string path = (dir_ / "unit.hdf5").string();
   ASSERT_OK(WriteEpisodeFile(path, {}, {MakeEpisode(32, 11, 1)}));
   fs::resize_file(path, fs::file_size(path) / 2);
-  EXPECT_THAT(ReadEpisodeFile(path), StatusIs(absl::StatusCode::kDataLoss, HasSubstr("unreadable")));
-  EXPECT_THAT(ReadEpisodeFile((dir_ / "none.hdf5").string()), StatusIs(absl::StatusCode::kNotFound, ::testing::_));
+  EXPECT_THAT(ReadEpisodeFile(path),
+              StatusIs(absl::StatusCode::kDataLoss, HasSubstr("unreadable")));
+  EXPECT_THAT(ReadEpisodeFile((dir_ / "none.hdf5").string()),
+              StatusIs(absl::StatusCode::kNotFound, ::testing::_));
 }
 
 }  // namespace

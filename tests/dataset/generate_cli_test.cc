@@ -37,18 +37,21 @@ const std::string kCli = std::string(AUTOMOMA_BINARY_DIR) + "/bin/automoma";
 
 // 12 units (6 grasps × 2 tasks) × 4 items.
 std::string JobText(const std::string& goal = "1.2") {
-  return absl::StrCat("name: cli_test\nrobot: ", ProjectFile("configs/robots/summit_franka.yaml"), "\nscenes: [",
-                      ProjectFile("configs/scenes/kitchen_basic.yaml"),
-                      "]\nobjects:\n  - element: wall_cabinet\n    tasks:\n"
-                      "      - {name: open, start: {door_joint: 0.0}, goal: {door_joint: ",
-                      goal,
-                      "}}\n      - {name: close, start: {door_joint: 1.0}, goal: {door_joint: 0.1}}\n"
-                      "trajectories_per_unit: 4\nvalidation: {max_position_drift: 100, max_rotation_drift: 4}\n"
-                      "seed: 3\noutput: {dir: unused}\n");
+  return absl::StrCat(
+      "name: cli_test\nrobot: ", ProjectFile("configs/robots/summit_franka.yaml"), "\nscenes: [",
+      ProjectFile("configs/scenes/kitchen_basic.yaml"),
+      "]\nobjects:\n  - element: wall_cabinet\n    tasks:\n"
+      "      - {name: open, start: {door_joint: 0.0}, goal: {door_joint: ",
+      goal,
+      "}}\n      - {name: close, start: {door_joint: 1.0}, goal: {door_joint: 0.1}}\n"
+      "trajectories_per_unit: 4\nvalidation: {max_position_drift: 100, max_rotation_drift: 4}\n"
+      "seed: 3\noutput: {dir: unused}\n");
 }
 
 using Result = ::automoma::testing::CommandResult;
-inline Result RunShell(const std::string& command) { return ::automoma::testing::RunCommand(command); }
+inline Result RunShell(const std::string& command) {
+  return ::automoma::testing::RunCommand(command);
+}
 
 class GenerateCliTest : public ::testing::Test {
  protected:
@@ -58,8 +61,8 @@ class GenerateCliTest : public ::testing::Test {
   }
 
   std::string Generate(const std::string& out, const std::string& extra = "") const {
-    return absl::StrCat(kCli, " generate ", (dir_ / "job.yaml").string(), " --local --planner synthetic --out ",
-                        (dir_ / out).string(), " ", extra);
+    return absl::StrCat(kCli, " generate ", (dir_ / "job.yaml").string(),
+                        " --local --planner synthetic --out ", (dir_ / out).string(), " ", extra);
   }
 
   static int ManifestFiles(const fs::path& dir) {
@@ -133,13 +136,15 @@ TEST_F(GenerateCliTest, KilledJobResumesToTheUninterruptedResult) {
   EXPECT_EQ(ManifestFiles(out), 12);
 
   // Same trajectories, no duplicates, nothing torn: C++ reader ...
-  ASSERT_OK_AND_ASSIGN(const Manifest ref_manifest, ReadManifest((dir_ / "reference" / "manifest.json").string()));
+  ASSERT_OK_AND_ASSIGN(const Manifest ref_manifest,
+                       ReadManifest((dir_ / "reference" / "manifest.json").string()));
   ASSERT_OK_AND_ASSIGN(const Manifest res_manifest, ReadManifest(out + "/manifest.json"));
   ASSERT_EQ(ref_manifest.files.size(), res_manifest.files.size());
   int compared = 0;
   for (size_t i = 0; i < ref_manifest.files.size(); ++i) {
     ASSERT_EQ(ref_manifest.files[i].unit, res_manifest.files[i].unit);
-    ASSERT_OK_AND_ASSIGN(const auto a, ReadEpisodeFile((dir_ / "reference" / ref_manifest.files[i].file).string()));
+    ASSERT_OK_AND_ASSIGN(
+        const auto a, ReadEpisodeFile((dir_ / "reference" / ref_manifest.files[i].file).string()));
     ASSERT_OK_AND_ASSIGN(const auto b, ReadEpisodeFile(out + "/" + res_manifest.files[i].file));
     ASSERT_EQ(a.size(), b.size());
     for (size_t k = 0; k < a.size(); ++k) {
@@ -150,8 +155,9 @@ TEST_F(GenerateCliTest, KilledJobResumesToTheUninterruptedResult) {
   }
   EXPECT_GT(compared, 20);
   // ... and an independent one (h5py, hashlib).
-  const Result python = RunShell(absl::StrCat("/usr/bin/python3 ", ProjectFile("tests/dataset/check_dataset.py"), " ",
-                                         (dir_ / "reference").string(), " ", out));
+  const Result python =
+      RunShell(absl::StrCat("/usr/bin/python3 ", ProjectFile("tests/dataset/check_dataset.py"), " ",
+                            (dir_ / "reference").string(), " ", out));
   EXPECT_EQ(python.exit_code, 0) << python.output;
   EXPECT_THAT(python.output, HasSubstr("ok: 12 units"));
 }
@@ -190,7 +196,8 @@ TEST_F(GenerateCliTest, SigtermStopsAfterTheCurrentUnitWithAConsistentManifest) 
     EXPECT_EQ(digest, e.sha256) << e.file;
   }
   for (const auto& f : fs::directory_iterator(out)) {
-    EXPECT_EQ(f.path().string().find(".tmp-"), std::string::npos) << "a clean stop leaves no temporary";
+    EXPECT_EQ(f.path().string().find(".tmp-"), std::string::npos)
+        << "a clean stop leaves no temporary";
   }
 }
 
@@ -201,14 +208,16 @@ TEST_F(GenerateCliTest, InvalidJobFailsBeforeAnyWork) {
   EXPECT_THAT(r.output, HasSubstr("goal door_joint = 3 is outside [0, 1.9]"));
   EXPECT_FALSE(fs::exists(dir_ / "never"));
   std::ofstream(dir_ / "job.yaml") << JobText();
-  const Result planner = RunShell(absl::StrCat(kCli, " generate ", (dir_ / "job.yaml").string(),
-                                               " --local --planner magic --out ", (dir_ / "never2").string()));
+  const Result planner =
+      RunShell(absl::StrCat(kCli, " generate ", (dir_ / "job.yaml").string(),
+                            " --local --planner magic --out ", (dir_ / "never2").string()));
   EXPECT_EQ(planner.exit_code, 1);
   EXPECT_THAT(planner.output, HasSubstr("unknown --planner 'magic'"));
   // Without --local the job goes to --server; with nothing listening there the
   // CLI says so (UNAVAILABLE) and writes nothing.
-  const Result remote = RunShell(absl::StrCat(kCli, " --server 127.0.0.1:1 generate ", (dir_ / "job.yaml").string(),
-                                              " --out ", (dir_ / "never3").string()));
+  const Result remote =
+      RunShell(absl::StrCat(kCli, " --server 127.0.0.1:1 generate ", (dir_ / "job.yaml").string(),
+                            " --out ", (dir_ / "never3").string()));
   EXPECT_EQ(remote.exit_code, 1);
   EXPECT_THAT(remote.output, HasSubstr("UNAVAILABLE"));
   EXPECT_FALSE(fs::exists(dir_ / "never3"));

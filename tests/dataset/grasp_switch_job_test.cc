@@ -84,7 +84,8 @@ class GraspSwitchJobTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     auto run = ::automoma::testing::RunJobWithTaskPlanner(
-        "automoma_grasp_switch_job", kJob, ProjectFile("tests/dataset"), "grasp_switch_job_test.yaml", FastOptions());
+        "automoma_grasp_switch_job", kJob, ProjectFile("tests/dataset"),
+        "grasp_switch_job_test.yaml", FastOptions());
     ASSERT_TRUE(run.ok()) << run.status();
     run_ = run->release();
     dir_ = &run_->dir.path();
@@ -96,9 +97,7 @@ class GraspSwitchJobTest : public ::testing::Test {
     delete run_;
     run_ = nullptr;
   }
-  void SetUp() override {
-    ASSERT_NE(summary_, nullptr) << "the job did not run";
-  }
+  void SetUp() override { ASSERT_NE(summary_, nullptr) << "the job did not run"; }
   static ::automoma::testing::PlannedJob* run_;
   static const fs::path* dir_;
   static const ValidatedJob* job_;
@@ -119,16 +118,19 @@ TEST_F(GraspSwitchJobTest, SwitchUnitWritesASplicedTrajectoryThatValidatesPiecew
   const JobUnit& unit = job.units[0];
   EXPECT_EQ(unit.id, "dishwasher_free_space__dishwasher__switch__open_fully");
   EXPECT_TRUE(unit.grasp_switch);
-  std::cout << "[ info ] valid " << summary.total.valid << " / " << summary.total.attempted << " (planner "
-            << summary.total.planner_valid << ") in " << summary.elapsed_s << " s\n";
+  std::cout << "[ info ] valid " << summary.total.valid << " / " << summary.total.attempted
+            << " (planner " << summary.total.planner_valid << ") in " << summary.elapsed_s
+            << " s\n";
   EXPECT_EQ(summary.total.attempted, 2);
-  ASSERT_GE(summary.total.valid, 1) << "seed 1: item 0 switches front_neg_y → from_door_top_45 at φ_mid = 0.8";
+  ASSERT_GE(summary.total.valid, 1)
+      << "seed 1: item 0 switches front_neg_y → from_door_top_45 at φ_mid = 0.8";
 
   ASSERT_OK_AND_ASSIGN(const auto episodes, ReadEpisodeFile((dir / (unit.id + ".hdf5")).string()));
   ASSERT_EQ(static_cast<int64_t>(episodes.size()), summary.total.valid);
   const SceneElement& element = *job.scenes[0]->FindElement("dishwasher");
   const ObjectDescription& object = *element.object;
-  ASSERT_OK_AND_ASSIGN(const RobotDescription robot, LoadRobotConfig(ProjectFile("configs/robots/summit_franka.yaml")));
+  ASSERT_OK_AND_ASSIGN(const RobotDescription robot,
+                       LoadRobotConfig(ProjectFile("configs/robots/summit_franka.yaml")));
   nlohmann::json expected = {{"num_demos", episodes.size()}, {"robot", job.robot->name}};
   for (const EpisodeRecord& e : episodes) {
     SCOPED_TRACE(absl::StrCat("seed ", e.seed));
@@ -143,8 +145,9 @@ TEST_F(GraspSwitchJobTest, SwitchUnitWritesASplicedTrajectoryThatValidatesPiecew
       EXPECT_THAT(e.grasp_names[k], ::testing::AnyOf("front_neg_y", "from_door_top_45"));
     }
     const int begin = e.transition_begin_index, sw = e.grasp_switch_index;
-    std::cout << "[ info ] " << e.grasp_names[0] << " → " << e.grasp_names[1] << ", " << T << " samples, transition ["
-              << begin << ", " << sw << "], door at release " << e.object_joint_pos(begin, 0) << " rad\n";
+    std::cout << "[ info ] " << e.grasp_names[0] << " → " << e.grasp_names[1] << ", " << T
+              << " samples, transition [" << begin << ", " << sw << "], door at release "
+              << e.object_joint_pos(begin, 0) << " rad\n";
     ASSERT_GT(begin, 0);
     ASSERT_GT(sw, begin);
     ASSERT_LT(sw, T - 1);
@@ -156,34 +159,42 @@ TEST_F(GraspSwitchJobTest, SwitchUnitWritesASplicedTrajectoryThatValidatesPiecew
     EXPECT_NEAR(e.object_joint_pos(T - 1, 0), 1.2, 1e-3);
     EXPECT_GT(e.object_joint_pos(begin, 0), 0.05);
     EXPECT_LT(e.object_joint_pos(begin, 0), 1.15);
-    for (int t = begin; t <= sw; ++t) EXPECT_EQ(e.object_joint_pos(t, 0), e.object_joint_pos(begin, 0)) << t;
+    for (int t = begin; t <= sw; ++t)
+      EXPECT_EQ(e.object_joint_pos(t, 0), e.object_joint_pos(begin, 0)) << t;
 
     // Independent VKCs and validators of the two grasps.
     std::vector<std::shared_ptr<const tasks::PlanningContext>> contexts;
     for (int k = 0; k < 2; ++k) {
       const Grasp& g = object.grasps[e.grasp_ids[k]];
-      ASSERT_OK_AND_ASSIGN(Vkc vkc, ::automoma::testing::BuildObjectVkc(
-                                        robot, object, g, {.X_W_root = element.X_WE, .joint_values = {{"door_joint", 0.0}}}));
-      ASSERT_OK_AND_ASSIGN(auto ctx, tasks::BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), robot,
-                                                                 job.scenes[0].get(), "dishwasher"));
+      ASSERT_OK_AND_ASSIGN(
+          Vkc vkc,
+          ::automoma::testing::BuildObjectVkc(
+              robot, object, g, {.X_W_root = element.X_WE, .joint_values = {{"door_joint", 0.0}}}));
+      ASSERT_OK_AND_ASSIGN(
+          auto ctx, tasks::BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), robot,
+                                                job.scenes[0].get(), "dishwasher"));
       contexts.push_back(ctx);
     }
     const Vkc& va = *contexts[0]->vkc;
     const Vkc& vb = *contexts[1]->vkc;
-    ASSERT_EQ(e.joint_names.size() + e.object_joint_names.size(), static_cast<size_t>(va.num_dofs()));
-    for (size_t i = 0; i < e.joint_names.size(); ++i) EXPECT_EQ(e.joint_names[i], va.model.dof_names[i]);
+    ASSERT_EQ(e.joint_names.size() + e.object_joint_names.size(),
+              static_cast<size_t>(va.num_dofs()));
+    for (size_t i = 0; i < e.joint_names.size(); ++i)
+      EXPECT_EQ(e.joint_names[i], va.model.dof_names[i]);
     const Eigen::MatrixXd X = VkcStates(va, e);
     ASSERT_TRUE(X.isApprox(VkcStates(vb, e)));  // one state layout
-    validate::ValidationOptions v;  // the job's thresholds (the defaults)
+    validate::ValidationOptions v;              // the job's thresholds (the defaults)
     const Eigen::MatrixXd XA = X.leftCols(begin + 1), XB = X.rightCols(T - sw);
     const auto rep_a = validate::ValidateTrajectory(*contexts[0]->validation, XA, dt, v);
     const auto rep_b = validate::ValidateTrajectory(*contexts[1]->validation, XB, dt, v);
-    std::cout << "[ info ] segment A: " << rep_a.message << "\n[ info ] segment B: " << rep_b.message << "\n";
+    std::cout << "[ info ] segment A: " << rep_a.message
+              << "\n[ info ] segment B: " << rep_b.message << "\n";
     EXPECT_TRUE(rep_a.valid) << rep_a.message;
     EXPECT_TRUE(rep_b.valid) << rep_b.message;
     EXPECT_TRUE(rep_a.world_collision_checked && rep_b.world_collision_checked);
     EXPECT_TRUE(rep_a.self_collision_checked && rep_b.self_collision_checked);
-    EXPECT_LE(std::max(rep_a.max_position_drift, rep_b.max_position_drift), e.max_position_drift + 1e-12);
+    EXPECT_LE(std::max(rep_a.max_position_drift, rep_b.max_position_drift),
+              e.max_position_drift + 1e-12);
 
     // Controls: B's samples under A's VKC open the chain; a 0.2 rad jump of
     // the first arm joint after the switch breaks the limits.
@@ -191,26 +202,31 @@ TEST_F(GraspSwitchJobTest, SwitchUnitWritesASplicedTrajectoryThatValidatesPiecew
     // would pass through it, so a collision would be reported first.)
     validate::ValidationOptions drift_only = v;
     drift_only.check_collision = false;
-    const auto wrong_vkc = validate::ValidateTrajectory(*contexts[0]->validation, XB, dt, drift_only);
+    const auto wrong_vkc =
+        validate::ValidateTrajectory(*contexts[0]->validation, XB, dt, drift_only);
     EXPECT_FALSE(wrong_vkc.valid);
     EXPECT_EQ(wrong_vkc.kind, validate::ViolationKind::kChainDrift) << wrong_vkc.message;
 
     // Limits over the whole spliced trajectory, junctions included.
     validate::ValidationOptions limits_only = v;
     limits_only.check_collision = false;
-    limits_only.max_position_drift = limits_only.max_rotation_drift = std::numeric_limits<double>::infinity();
-    const auto rep_limits = validate::ValidateTrajectory(*contexts[0]->validation, X, dt, limits_only);
+    limits_only.max_position_drift = limits_only.max_rotation_drift =
+        std::numeric_limits<double>::infinity();
+    const auto rep_limits =
+        validate::ValidateTrajectory(*contexts[0]->validation, X, dt, limits_only);
     EXPECT_TRUE(rep_limits.valid) << rep_limits.message;
     Eigen::MatrixXd jump = X;
     jump.rightCols(T - sw).row(va.num_base_dofs).array() += 0.2;
-    EXPECT_FALSE(validate::ValidateTrajectory(*contexts[0]->validation, jump, dt, limits_only).valid);
+    EXPECT_FALSE(
+        validate::ValidateTrajectory(*contexts[0]->validation, jump, dt, limits_only).valid);
 
     // h5py reads the grasp attributes as documented.
     expected["demos"].push_back(
         {{"joint_names", e.joint_names},
          {"T", T},
          {"joint_pos_00", e.joint_pos(0, 0)},
-         {"eef_pose_last", std::vector<double>(e.eef_pose.row(T - 1).data(), e.eef_pose.row(T - 1).data() + 7)},
+         {"eef_pose_last",
+          std::vector<double>(e.eef_pose.row(T - 1).data(), e.eef_pose.row(T - 1).data() + 7)},
          {"scene", e.scene},
          {"grasp_ids", e.grasp_ids},
          {"grasp_names", e.grasp_names},
@@ -256,16 +272,19 @@ TEST_F(GraspSwitchJobTest, PipelineRecheckRejectsCorruptedSwitches) {
   ASSERT_EQ(plans_->size(), 2u);
   int first = -1;
   for (size_t i = 0; i < plans_->size(); ++i) {
-    if ((*plans_)[i].valid && (*plans_)[i].switch_index >= 0 && first < 0) first = static_cast<int>(i);
+    if ((*plans_)[i].valid && (*plans_)[i].switch_index >= 0 && first < 0)
+      first = static_cast<int>(i);
   }
   ASSERT_GE(first, 0) << "no switched trajectory to replay";
   const PlannedTrajectory& good = (*plans_)[first];
-  auto replay = [&](const std::string& name, const PlannedTrajectory& plan) -> absl::StatusOr<JobSummary> {
+  auto replay = [&](const std::string& name,
+                    const PlannedTrajectory& plan) -> absl::StatusOr<JobSummary> {
     RunOptions options;
     options.output_dir = (*dir_ / name).string();
     options.planner_name = "replay";
-    options.planner = [plan](const PlanningUnit&, const std::vector<uint64_t>& seeds,
-                             const StopCondition&) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
+    options.planner = [plan](
+                          const PlanningUnit&, const std::vector<uint64_t>& seeds,
+                          const StopCondition&) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
       return std::vector<PlannedTrajectory>(seeds.size(), plan);
     };
     return RunJob(*job_, options);
@@ -289,7 +308,8 @@ TEST_F(GraspSwitchJobTest, PipelineRecheckRejectsCorruptedSwitches) {
   std::swap(swapped.grasp_a, swapped.grasp_b);
   PlannedTrajectory early = good;
   early.switch_index = good.transition_begin + 1;
-  const std::pair<std::string, PlannedTrajectory> bad[] = {{"moved", moved}, {"swapped", swapped}, {"early", early}};
+  const std::pair<std::string, PlannedTrajectory> bad[] = {
+      {"moved", moved}, {"swapped", swapped}, {"early", early}};
   for (const auto& [name, plan] : bad) {
     ASSERT_OK_AND_ASSIGN(const JobSummary s, replay(name, plan));
     EXPECT_EQ(s.total.planner_valid, 2) << name;
@@ -299,7 +319,8 @@ TEST_F(GraspSwitchJobTest, PipelineRecheckRejectsCorruptedSwitches) {
   PlannedTrajectory outside = good;
   outside.switch_index = static_cast<int>(good.waypoints.cols());
   EXPECT_THAT(replay("outside", outside).status(),
-              ::automoma::testing::StatusIs(absl::StatusCode::kInternal, ::testing::HasSubstr("transition")));
+              ::automoma::testing::StatusIs(absl::StatusCode::kInternal,
+                                            ::testing::HasSubstr("transition")));
 }
 
 }  // namespace

@@ -44,8 +44,9 @@ output: {dir: /nonexistent}
 // so the expected counts do not depend on its internals.
 UnitPlanner IndexedPlanner(int* calls = nullptr) {
   UnitPlanner synthetic = MakeSyntheticPlanner();
-  return [synthetic, calls](const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
-                            const StopCondition& stop) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
+  return [synthetic, calls](
+             const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
+             const StopCondition& stop) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
     if (calls != nullptr) ++*calls;
     auto plans = synthetic(unit, seeds, stop);
     if (!plans.ok()) return plans;
@@ -121,8 +122,9 @@ std::string ShellSha256(const std::string& path) {
 
 TEST_F(PipelineTest, WritesOneFilePerUnitWithManifestChecksums) {
   std::vector<JobProgress> reports;
-  ASSERT_OK_AND_ASSIGN(const JobSummary summary,
-                       RunJob(job_, Options("run"), [&](const JobProgress& p) { reports.push_back(p); }));
+  ASSERT_OK_AND_ASSIGN(
+      const JobSummary summary,
+      RunJob(job_, Options("run"), [&](const JobProgress& p) { reports.push_back(p); }));
   EXPECT_FALSE(summary.cancelled);
   EXPECT_EQ(summary.units_run, 6);
   EXPECT_EQ(summary.units_skipped, 0);
@@ -159,7 +161,8 @@ TEST_F(PipelineTest, WritesOneFilePerUnitWithManifestChecksums) {
     files.insert(e.file);
   }
   int on_disk = 0;
-  for (const auto& f : fs::directory_iterator(dir_ / "run")) on_disk += f.path().extension() == ".hdf5";
+  for (const auto& f : fs::directory_iterator(dir_ / "run"))
+    on_disk += f.path().extension() == ".hdf5";
   EXPECT_EQ(on_disk, 6);
   EXPECT_EQ(files.size(), 6u);
 }
@@ -203,12 +206,14 @@ TEST_F(PipelineTest, EpisodesMatchIndependentRobotForwardKinematics) {
         }
         ForwardKinematics(robot.model, data, q);
         const Eigen::Isometry3d& X_WTcp = data.X_WL[robot.end_effector];
-        const Eigen::Quaterniond r(ep.eef_pose(t, 3), ep.eef_pose(t, 4), ep.eef_pose(t, 5), ep.eef_pose(t, 6));
+        const Eigen::Quaterniond r(ep.eef_pose(t, 3), ep.eef_pose(t, 4), ep.eef_pose(t, 5),
+                                   ep.eef_pose(t, 6));
         EXPECT_LT((ep.eef_pose.row(t).head(3).transpose() - X_WTcp.translation()).norm(), 1e-9);
         EXPECT_LT(r.angularDistance(Eigen::Quaterniond(X_WTcp.linear())), 1e-9);
         // The handle rides on the TCP through the grasp: X_WH = X_WTcp · X_HTcp⁻¹.
         const Eigen::Isometry3d X_WH = X_WTcp * grasp->X_HG.inverse();
-        EXPECT_LT((ep.object_link_pose.row(t).head(3).transpose() - X_WH.translation()).norm(), 1e-9);
+        EXPECT_LT((ep.object_link_pose.row(t).head(3).transpose() - X_WH.translation()).norm(),
+                  1e-9);
         ++checked;
       }
     }
@@ -228,7 +233,8 @@ TEST_F(PipelineTest, SameSeedSameDataForAnyThreadCount) {
   for (auto& u : reseeded.units) {
     const auto& scene = *reseeded.scenes[u.scene];
     const auto& object = reseeded.config.objects[u.object];
-    u.seed = UnitSeed(6, scene.name, object.element, scene.FindElement(object.element)->object->grasps[u.grasp].name,
+    u.seed = UnitSeed(6, scene.name, object.element,
+                      scene.FindElement(object.element)->object->grasps[u.grasp].name,
                       object.tasks[u.task].name);
   }
   ASSERT_OK(RunJob(reseeded, Options("reseeded")).status());
@@ -243,16 +249,19 @@ TEST_F(PipelineTest, ResumeAfterCancelSkipsFinishedUnitsAndRedoesBrokenOnes) {
   std::atomic<bool> cancel{false};
   RunOptions first = Options("resumed");
   first.stop.flag = &cancel;
-  ASSERT_OK_AND_ASSIGN(const JobSummary cut,
-                       RunJob(job_, first, [&](const JobProgress& p) { cancel = p.units_done >= 2; }));
+  ASSERT_OK_AND_ASSIGN(const JobSummary cut, RunJob(job_, first, [&](const JobProgress& p) {
+                         cancel = p.units_done >= 2;
+                       }));
   EXPECT_TRUE(cut.cancelled);
   EXPECT_EQ(cut.units_run, 2);
 
   // Without --resume the directory is refused.
-  EXPECT_THAT(RunJob(job_, Options("resumed")), StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("--resume")));
+  EXPECT_THAT(RunJob(job_, Options("resumed")),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("--resume")));
 
   // A stray temporary (a crash mid-write) is removed.
-  std::ofstream(dir_ / "resumed" / "kitchen_basic__wall_cabinet__front_upper__open.hdf5.tmp-999") << "torn";
+  std::ofstream(dir_ / "resumed" / "kitchen_basic__wall_cabinet__front_upper__open.hdf5.tmp-999")
+      << "torn";
   int calls = 0;
   RunOptions resume = Options("resumed", IndexedPlanner(&calls));
   resume.resume = true;
@@ -262,7 +271,8 @@ TEST_F(PipelineTest, ResumeAfterCancelSkipsFinishedUnitsAndRedoesBrokenOnes) {
   EXPECT_EQ(rest.units_run, 4);
   EXPECT_EQ(calls, 4);
   EXPECT_EQ(rest.total.valid, 24);
-  EXPECT_FALSE(fs::exists(dir_ / "resumed" / "kitchen_basic__wall_cabinet__front_upper__open.hdf5.tmp-999"));
+  EXPECT_FALSE(
+      fs::exists(dir_ / "resumed" / "kitchen_basic__wall_cabinet__front_upper__open.hdf5.tmp-999"));
   ExpectSameData(ReadDataset(dir_ / "reference"), ReadDataset(dir_ / "resumed"));
 
   // A file whose bytes changed after it was listed is planned again.
@@ -288,9 +298,11 @@ TEST_F(PipelineTest, ResumeRefusesAnotherJobOrPlanner) {
   reseeded.config.seed = 77;
   RunOptions resume = Options("a");
   resume.resume = true;
-  EXPECT_THAT(RunJob(reseeded, resume), StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("different job")));
+  EXPECT_THAT(RunJob(reseeded, resume),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("different job")));
   resume.planner_name = "another";
-  EXPECT_THAT(RunJob(job_, resume), StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("planner")));
+  EXPECT_THAT(RunJob(job_, resume),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("planner")));
 }
 
 TEST_F(PipelineTest, RecheckRejectsDriftLimitAndGoalViolations) {
@@ -305,21 +317,27 @@ TEST_F(PipelineTest, RecheckRejectsDriftLimitAndGoalViolations) {
   EXPECT_EQ(summary.total.attempted, 36);
   EXPECT_EQ(summary.total.valid, 0);
   EXPECT_EQ(summary.total.planner_valid, 24);  // the indexed planner calls 2 of every 3 valid
-  ASSERT_OK_AND_ASSIGN(const auto episodes,
-                       ReadEpisodeFile((dir_ / "strict" / "kitchen_basic__wall_cabinet__front_center__open.hdf5").string()));
+  ASSERT_OK_AND_ASSIGN(
+      const auto episodes,
+      ReadEpisodeFile(
+          (dir_ / "strict" / "kitchen_basic__wall_cabinet__front_center__open.hdf5").string()));
   EXPECT_TRUE(episodes.empty());
 
   // Out of joint limits, and short of the goal.
   UnitPlanner synthetic = MakeSyntheticPlanner();
-  auto broken = [synthetic](const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
-                            const StopCondition& stop) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
+  auto broken = [synthetic](
+                    const PlanningUnit& unit, const std::vector<uint64_t>& seeds,
+                    const StopCondition& stop) -> absl::StatusOr<std::vector<PlannedTrajectory>> {
     auto plans = synthetic(unit, seeds, stop);
     if (!plans.ok()) return plans;
     for (size_t i = 0; i < plans->size(); ++i) {
       auto& p = (*plans)[i];
       p.valid = true;
-      if (i == 0) p.waypoints(3, 10) = unit.vkc->model.upper[3] + 0.01;  // panda_joint1 past its limit
-      if (i == 1) p.waypoints(p.waypoints.rows() - 1, p.waypoints.cols() - 1) -= 0.01;  // door short of the goal
+      if (i == 0)
+        p.waypoints(3, 10) = unit.vkc->model.upper[3] + 0.01;  // panda_joint1 past its limit
+      if (i == 1)
+        p.waypoints(p.waypoints.rows() - 1, p.waypoints.cols() - 1) -=
+            0.01;  // door short of the goal
     }
     return plans;
   };
@@ -336,12 +354,15 @@ TEST_F(PipelineTest, PlannerErrorsStopTheJobAndKeepFinishedUnits) {
     if (++calls == 3) return absl::InternalError("solver exploded");
     return synthetic(unit, seeds, stop);
   };
-  EXPECT_THAT(RunJob(job_, Options("fail", failing)), StatusIs(absl::StatusCode::kInternal, HasSubstr("exploded")));
-  ASSERT_OK_AND_ASSIGN(const Manifest manifest, ReadManifest((dir_ / "fail" / "manifest.json").string()));
+  EXPECT_THAT(RunJob(job_, Options("fail", failing)),
+              StatusIs(absl::StatusCode::kInternal, HasSubstr("exploded")));
+  ASSERT_OK_AND_ASSIGN(const Manifest manifest,
+                       ReadManifest((dir_ / "fail" / "manifest.json").string()));
   EXPECT_EQ(manifest.files.size(), 2u);
   RunOptions none = Options("none");
   none.planner = nullptr;
-  EXPECT_THAT(RunJob(job_, none), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("planner")));
+  EXPECT_THAT(RunJob(job_, none),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("planner")));
 }
 
 TEST(ComputeStatsTest, MeanAndPopulationStddev) {

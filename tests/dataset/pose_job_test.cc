@@ -87,7 +87,8 @@ TEST(PoseJobParse, ReadsGoalOffsetAndGoalPose) {
     tasks:
       - name: to_b
         goal_pose: {xyz: [1.05, 0.5, 0.48], rpy: [0.1, 0.2, 0.3]}
-)", "/nonexistent")));
+)",
+                                                          "/nonexistent")));
   ASSERT_EQ(job.objects.size(), 2u);
   const JobTask& push = job.objects[0].tasks[0];
   EXPECT_EQ(push.kind, JobTaskKind::kPoseOffset);
@@ -114,62 +115,83 @@ TEST(PoseJobParse, ExactlyOneGoalKeyWithLine) {
       - name: both
         goal: {door_joint: 1.0}
         goal_offset: {xyz: [0.5, 0, 0]}
-)", "/nonexistent")).status(),
+)",
+                            "/nonexistent"))
+                  .status(),
               StatusIs(absl::StatusCode::kInvalidArgument,
-                       AllOf(HasSubstr("job.yaml:9:"), HasSubstr("task 'both' has both 'goal' and 'goal_offset'"),
+                       AllOf(HasSubstr("job.yaml:9:"),
+                             HasSubstr("task 'both' has both 'goal' and 'goal_offset'"),
                              HasSubstr("exactly one of goal / goal_offset / goal_pose"))));
-  EXPECT_THAT(Parse(JobWith(R"(  - element: chair
+  EXPECT_THAT(
+      Parse(JobWith(R"(  - element: chair
     tasks:
       - name: two_poses
         goal_pose: {xyz: [1.5, 1.7, 0]}
         goal_offset: {xyz: [0.5, 0, 0]}
-)", "/nonexistent")).status(),
-              StatusIs(absl::StatusCode::kInvalidArgument,
-                       AllOf(HasSubstr("job.yaml:9:"), HasSubstr("'goal_pose' and 'goal_offset'"))));
+)",
+                    "/nonexistent"))
+          .status(),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               AllOf(HasSubstr("job.yaml:9:"), HasSubstr("'goal_pose' and 'goal_offset'"))));
   EXPECT_THAT(Parse(JobWith(R"(  - element: chair
     tasks:
       - name: none
-)", "/nonexistent")).status(),
+)",
+                            "/nonexistent"))
+                  .status(),
               StatusIs(absl::StatusCode::kInvalidArgument,
-                       AllOf(HasSubstr("job.yaml:7:"), HasSubstr("needs one of 'goal' (joint values), 'goal_offset'"))));
+                       AllOf(HasSubstr("job.yaml:7:"),
+                             HasSubstr("needs one of 'goal' (joint values), 'goal_offset'"))));
   EXPECT_THAT(Parse(JobWith(R"(  - element: chair
     tasks:
       - name: typo
         goal_offset: {xyz: [0.5, 0, 0], yaw: 0.1, rpy: [0, 0, 0.1]}
-)", "/nonexistent")).status(),
-              StatusIs(absl::StatusCode::kInvalidArgument, AllOf(HasSubstr("job.yaml:8:"), HasSubstr("both 'rpy' and 'yaw'"))));
+)",
+                            "/nonexistent"))
+                  .status(),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       AllOf(HasSubstr("job.yaml:8:"), HasSubstr("both 'rpy' and 'yaw'"))));
   EXPECT_THAT(Parse(JobWith(R"(  - element: chair
     tasks:
       - name: short
         goal_offset: {xyz: [0.5, 0]}
-)", "/nonexistent")).status(),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("'goal_offset.xyz' must be a list of 3 numbers")));
+)",
+                            "/nonexistent"))
+                  .status(),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("'goal_offset.xyz' must be a list of 3 numbers")));
 }
 
 TEST(PoseJobParse, PoseTargetEntersTheJobHash) {
   auto hash = [](const std::string& offset) {
-    auto job = Parse(JobWith(absl::StrCat("  - element: chair\n    tasks:\n      - {name: push, goal_offset: ", offset,
-                                          "}\n"),
-                             "/nonexistent"));
+    auto job = Parse(JobWith(
+        absl::StrCat("  - element: chair\n    tasks:\n      - {name: push, goal_offset: ", offset,
+                     "}\n"),
+        "/nonexistent"));
     EXPECT_TRUE(job.ok()) << job.status();
     return job.ok() ? JobHash(*job) : std::string();
   };
   const std::string a = hash("{xyz: [0.5, 0, 0], yaw: 0.3}");
-  EXPECT_EQ(a, hash("{xyz: [0.5, 0.0, 0.0], rpy: [0, 0, 0.3]}"));  // the same pose, written differently
+  EXPECT_EQ(
+      a, hash("{xyz: [0.5, 0.0, 0.0], rpy: [0, 0, 0.3]}"));  // the same pose, written differently
   EXPECT_NE(a, hash("{xyz: [0.5, 0, 0], yaw: 0.31}"));
   EXPECT_NE(a, hash("{xyz: [0.6, 0, 0], yaw: 0.3}"));
   // goal_offset and goal_pose with the same numbers are different tasks.
-  auto job = Parse(JobWith("  - element: chair\n    tasks:\n      - {name: push, goal_pose: {xyz: [0.5, 0, 0], yaw: 0.3}}\n",
-                           "/nonexistent"));
+  auto job =
+      Parse(JobWith("  - element: chair\n    tasks:\n      - {name: push, goal_pose: {xyz: [0.5, "
+                    "0, 0], yaw: 0.3}}\n",
+                    "/nonexistent"));
   ASSERT_OK(job.status());
   EXPECT_NE(a, JobHash(*job));
 }
 
 class PoseJobValidate : public ::testing::Test {
  protected:
-  absl::Status Validate(const std::string& objects, const std::string& scene = "scenes/push_and_carry.yaml") {
+  absl::Status Validate(const std::string& objects,
+                        const std::string& scene = "scenes/push_and_carry.yaml") {
     std::string text = JobWith(objects, (dir_ / "out").string());
-    text.replace(text.find("scenes/push_and_carry.yaml"), std::string("scenes/push_and_carry.yaml").size(), scene);
+    text.replace(text.find("scenes/push_and_carry.yaml"),
+                 std::string("scenes/push_and_carry.yaml").size(), scene);
     auto job = Parse(text);
     if (!job.ok()) return job.status();
     return ValidateJob(*job).status();
@@ -186,7 +208,8 @@ TEST_F(PoseJobValidate, ResolvesTargetsPerScene) {
     grasps: [top]
     tasks:
       - {name: to_b, goal_pose: {xyz: [1.05, 0.5, 0.48]}}
-)", (dir_ / "out").string())));
+)",
+                                                             (dir_ / "out").string())));
   ASSERT_OK_AND_ASSIGN(const ValidatedJob job, ValidateJob(config));
   ASSERT_EQ(job.units.size(), 2u);
   EXPECT_EQ(job.units[0].id, "push_and_carry__chair__back_center__push_forward");
@@ -196,20 +219,27 @@ TEST_F(PoseJobValidate, ResolvesTargetsPerScene) {
   const Eigen::Isometry3d& g = *job.units[0].goal_object_pose;
   EXPECT_LT((g.translation() - Eigen::Vector3d(1.5, 1.7, 0.0)).norm(), 1e-12);
   EXPECT_NEAR(std::atan2(g.linear()(1, 0), g.linear()(0, 0)), 0.3, 1e-12);
-  EXPECT_LT((job.units[0].start_object_pose->translation() - Eigen::Vector3d(1.0, 1.7, 0.0)).norm(), 1e-12);
-  EXPECT_LT((job.units[1].goal_object_pose->translation() - Eigen::Vector3d(1.05, 0.5, 0.48)).norm(), 1e-12);
-  EXPECT_LT((job.units[1].start_object_pose->translation() - Eigen::Vector3d(1.05, -0.5, 0.48)).norm(), 1e-12);
+  EXPECT_LT((job.units[0].start_object_pose->translation() - Eigen::Vector3d(1.0, 1.7, 0.0)).norm(),
+            1e-12);
+  EXPECT_LT(
+      (job.units[1].goal_object_pose->translation() - Eigen::Vector3d(1.05, 0.5, 0.48)).norm(),
+      1e-12);
+  EXPECT_LT(
+      (job.units[1].start_object_pose->translation() - Eigen::Vector3d(1.05, -0.5, 0.48)).norm(),
+      1e-12);
 }
 
 TEST_F(PoseJobValidate, PoseTaskOnAFixedObjectFailsBeforeAnyWork) {
-  EXPECT_THAT(Validate(R"(  - element: wall_cabinet
+  EXPECT_THAT(
+      Validate(R"(  - element: wall_cabinet
     tasks:
       - name: push_door
         goal_offset: {xyz: [0.5, 0, 0]}
-)", "scenes/kitchen_basic.yaml"),
-              StatusIs(absl::StatusCode::kInvalidArgument,
-                       AllOf(HasSubstr("job.yaml:7: task 'push_door'"), HasSubstr("object 'wall_cabinet'"),
-                             HasSubstr("has constraint fixed"))));
+)",
+               "scenes/kitchen_basic.yaml"),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               AllOf(HasSubstr("job.yaml:7: task 'push_door'"), HasSubstr("object 'wall_cabinet'"),
+                     HasSubstr("has constraint fixed"))));
   EXPECT_FALSE(fs::exists(dir_ / "out")) << "nothing may be created before every check passed";
 }
 
@@ -221,20 +251,28 @@ TEST_F(PoseJobValidate, PlanarTargetOffThePlaneFailsBeforeAnyWork) {
 )"),
               StatusIs(absl::StatusCode::kInvalidArgument,
                        AllOf(HasSubstr("job.yaml:7: task 'lift' in scene 'push_and_carry'"),
-                             HasSubstr("leaves the plane of planar object 'chair'"), HasSubstr("height off by 0.05 m"))));
+                             HasSubstr("leaves the plane of planar object 'chair'"),
+                             HasSubstr("height off by 0.05 m"))));
   EXPECT_THAT(Validate(R"(  - element: chair
     tasks:
       - name: tilt
         goal_offset: {xyz: [0.5, 0, 0], rpy: [0.05, 0, 0]}
 )"),
-              StatusIs(absl::StatusCode::kInvalidArgument, AllOf(HasSubstr("job.yaml:7:"), HasSubstr("tilt 0.05 rad"))));
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       AllOf(HasSubstr("job.yaml:7:"), HasSubstr("tilt 0.05 rad"))));
   // Within the planner's tolerance (0.5 mm) is accepted; the same lift on
   // the FREE box is fine (it may leave any plane).
-  EXPECT_OK(Validate("  - element: chair\n    tasks:\n      - {name: ok, goal_offset: {xyz: [0.5, 0, 0.0005]}}\n"));
-  EXPECT_OK(Validate("  - element: box\n    tasks:\n      - {name: up, goal_offset: {xyz: [0, 0, 0.05], yaw: 0.2}}\n"));
+  EXPECT_OK(
+      Validate("  - element: chair\n    tasks:\n      - {name: ok, goal_offset: {xyz: [0.5, 0, "
+               "0.0005]}}\n"));
+  EXPECT_OK(
+      Validate("  - element: box\n    tasks:\n      - {name: up, goal_offset: {xyz: [0, 0, 0.05], "
+               "yaw: 0.2}}\n"));
   fs::remove_all(dir_ / "out");
-  EXPECT_THAT(Validate("  - element: box\n    tasks:\n      - {name: stay, goal_pose: {xyz: [1.05, -0.5, 0.48]}}\n"),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("the target equals the element's placement")));
+  EXPECT_THAT(Validate("  - element: box\n    tasks:\n      - {name: stay, goal_pose: {xyz: [1.05, "
+                       "-0.5, 0.48]}}\n"),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("the target equals the element's placement")));
   EXPECT_FALSE(fs::exists(dir_ / "out"));
 }
 
@@ -242,11 +280,13 @@ TEST_F(PoseJobValidate, PlanarTargetOffThePlaneFailsBeforeAnyWork) {
 // (tasks::CheckObjectPoseGoal on the chair's planar VKC at its placement)
 // across the tolerance boundaries.
 TEST_F(PoseJobValidate, PlaneCheckAgreesWithThePlanner) {
-  ASSERT_OK_AND_ASSIGN(const SceneDescription scene, LoadScene(ProjectFile("configs/scenes/push_and_carry.yaml")));
+  ASSERT_OK_AND_ASSIGN(const SceneDescription scene,
+                       LoadScene(ProjectFile("configs/scenes/push_and_carry.yaml")));
   const SceneElement& chair = *scene.FindElement("chair");
   const Grasp& grasp = chair.object->grasps[0];
   ASSERT_OK_AND_ASSIGN(const Vkc vkc, BuildObjectVkc(Robot(), *chair.object, grasp,
-                                                     {.X_W_root = chair.X_WE, .constraint = ChainConstraint::kPlanar}));
+                                                     {.X_W_root = chair.X_WE,
+                                                      .constraint = ChainConstraint::kPlanar}));
   int accepted = 0, refused = 0;
   for (const double dz : {0.0, 5e-4, 0.0015, 0.05}) {
     for (const double roll : {0.0, 0.005, 0.02}) {
@@ -254,10 +294,11 @@ TEST_F(PoseJobValidate, PlaneCheckAgreesWithThePlanner) {
       JobPose offset;
       offset.xyz = Eigen::Vector3d(0.4, -0.1, dz);
       offset.rpy = Eigen::Vector3d(roll, 0.0, 0.2);
-      const bool planner_ok = tasks::CheckObjectPoseGoal(vkc, chair.X_WE * offset.ToIsometry(), "goal").ok();
+      const bool planner_ok =
+          tasks::CheckObjectPoseGoal(vkc, chair.X_WE * offset.ToIsometry(), "goal").ok();
       const absl::Status job = Validate(absl::StrCat(
-          "  - element: chair\n    tasks:\n      - {name: p, goal_offset: {xyz: [0.4, -0.1, ", dz, "], rpy: [", roll,
-          ", 0, 0.2]}}\n"));
+          "  - element: chair\n    tasks:\n      - {name: p, goal_offset: {xyz: [0.4, -0.1, ", dz,
+          "], rpy: [", roll, ", 0, 0.2]}}\n"));
       EXPECT_EQ(job.ok(), planner_ok) << job;
       (planner_ok ? accepted : refused) += 1;
     }
@@ -267,12 +308,16 @@ TEST_F(PoseJobValidate, PlaneCheckAgreesWithThePlanner) {
 }
 
 TEST_F(PoseJobValidate, JointGoalOnAnObjectWithoutJointsAndSwitchingAreRefused) {
-  EXPECT_THAT(Validate("  - element: chair\n    tasks:\n      - {name: open, goal: {door_joint: 1.0}}\n"),
-              StatusIs(absl::StatusCode::kInvalidArgument,
-                       AllOf(HasSubstr("job.yaml:7: task 'open'"), HasSubstr("object 'chair' (constraint planar)"),
-                             HasSubstr("has no task joints"))));
-  EXPECT_THAT(Validate("  - element: box\n    tasks:\n      - {name: sw, goal_offset: {xyz: [0, 1, 0]}, grasp_switch: true}\n"),
-              StatusIs(absl::StatusCode::kUnimplemented, HasSubstr("grasp_switch is for joint-value goals")));
+  EXPECT_THAT(
+      Validate("  - element: chair\n    tasks:\n      - {name: open, goal: {door_joint: 1.0}}\n"),
+      StatusIs(
+          absl::StatusCode::kInvalidArgument,
+          AllOf(HasSubstr("job.yaml:7: task 'open'"),
+                HasSubstr("object 'chair' (constraint planar)"), HasSubstr("has no task joints"))));
+  EXPECT_THAT(Validate("  - element: box\n    tasks:\n      - {name: sw, goal_offset: {xyz: [0, 1, "
+                       "0]}, grasp_switch: true}\n"),
+              StatusIs(absl::StatusCode::kUnimplemented,
+                       HasSubstr("grasp_switch is for joint-value goals")));
   EXPECT_FALSE(fs::exists(dir_ / "out"));
 }
 
@@ -308,8 +353,8 @@ output: {dir: /nonexistent}
 )";
 
 // X_WF of the object's root from the robot model alone (header comment).
-Eigen::Isometry3d RobotOnlyObjectPose(const ObjectDescription& object, const Grasp& grasp, const EpisodeRecord& e,
-                                      Eigen::Index t) {
+Eigen::Isometry3d RobotOnlyObjectPose(const ObjectDescription& object, const Grasp& grasp,
+                                      const EpisodeRecord& e, Eigen::Index t) {
   const Model& robot = Robot().model;
   Eigen::VectorXd q = Eigen::VectorXd::Zero(robot.num_dofs);
   for (int i = 0; i < robot.num_dofs; ++i) {
@@ -328,18 +373,21 @@ Eigen::Isometry3d RobotOnlyObjectPose(const ObjectDescription& object, const Gra
   return data.X_WL[Robot().end_effector] * grasp.X_HG.inverse() * handle_joint->X_PJ.inverse();
 }
 
-double Angle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) { return Eigen::AngleAxisd(a.transpose() * b).angle(); }
+double Angle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return Eigen::AngleAxisd(a.transpose() * b).angle();
+}
 
 std::vector<double> PoseVector(const Eigen::Isometry3d& X) {
   const Eigen::Quaterniond q(X.linear());
-  return {X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(), q.y(), q.z()};
+  return {
+      X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(), q.y(), q.z()};
 }
 
 class PoseJobTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    auto run = RunJobWithTaskPlanner("automoma_pose_job", kJob, ProjectFile("configs"), "pose_job_test.yaml",
-                                     FastTaskPlannerOptions());
+    auto run = RunJobWithTaskPlanner("automoma_pose_job", kJob, ProjectFile("configs"),
+                                     "pose_job_test.yaml", FastTaskPlannerOptions());
     ASSERT_TRUE(run.ok()) << run.status();
     run_ = run->release();
     dir_ = &run_->dir.path();
@@ -367,14 +415,16 @@ const std::map<std::string, std::vector<PlannedTrajectory>>* PoseJobTest::plans_
 TEST_F(PoseJobTest, PushAndCarryEpisodesReachTheirTargetsByIndependentFkAndValidateAgain) {
   const ValidatedJob& job = *job_;
   const fs::path dir = *dir_ / "run";
-  std::cout << "[ info ] valid " << summary_->total.valid << " / " << summary_->total.attempted << " (planner "
-            << summary_->total.planner_valid << ") in " << summary_->elapsed_s << " s\n";
+  std::cout << "[ info ] valid " << summary_->total.valid << " / " << summary_->total.attempted
+            << " (planner " << summary_->total.planner_valid << ") in " << summary_->elapsed_s
+            << " s\n";
   ASSERT_EQ(job.units.size(), 2u);
   EXPECT_EQ(summary_->total.attempted, 4);
   const double max_dp = job.config.max_position_drift, max_dr = job.config.max_rotation_drift;
   for (const JobUnit& unit : job.units) {
     SCOPED_TRACE(unit.id);
-    const SceneElement& element = *job.scenes[0]->FindElement(job.config.objects[unit.object].element);
+    const SceneElement& element =
+        *job.scenes[0]->FindElement(job.config.objects[unit.object].element);
     const ObjectDescription& object = *element.object;
     const Grasp& grasp = object.grasps[unit.grasp];
     const bool planar = object.constraint == ChainConstraint::kPlanar;
@@ -386,13 +436,14 @@ TEST_F(PoseJobTest, PushAndCarryEpisodesReachTheirTargetsByIndependentFkAndValid
 
     // A validator of its own: VKC from the object config with its declared
     // constraint, at the scene's placement.
-    ASSERT_OK_AND_ASSIGN(Vkc vkc,
-                         BuildObjectVkc(Robot(), object, grasp,
-                                        {.X_W_root = element.X_WE,
-                                         .constraint = planar ? ChainConstraint::kPlanar : ChainConstraint::kFree}));
+    ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildObjectVkc(Robot(), object, grasp,
+                                                 {.X_W_root = element.X_WE,
+                                                  .constraint = planar ? ChainConstraint::kPlanar
+                                                                       : ChainConstraint::kFree}));
     ASSERT_EQ(vkc.num_object_dofs, 0);
-    ASSERT_OK_AND_ASSIGN(auto ctx, tasks::BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), Robot(),
-                                                               job.scenes[0].get(), element.name));
+    ASSERT_OK_AND_ASSIGN(
+        auto ctx, tasks::BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), Robot(),
+                                              job.scenes[0].get(), element.name));
 
     nlohmann::json expected = {{"num_demos", episodes.size()}, {"robot", job.robot->name}};
     for (const EpisodeRecord& e : episodes) {
@@ -412,13 +463,15 @@ TEST_F(PoseJobTest, PushAndCarryEpisodesReachTheirTargetsByIndependentFkAndValid
         const Eigen::Isometry3d X = RobotOnlyObjectPose(object, grasp, e, t);
         max_dz = std::max(max_dz, std::abs(X.translation().z() - element.X_WE.translation().z()));
         max_tilt = std::max(max_tilt, std::acos(std::clamp(X.linear().col(2).z(), -1.0, 1.0)));
-        max_stored = std::max(max_stored, (X.translation() - e.object_pose.row(t).head(3).transpose()).norm());
+        max_stored = std::max(max_stored,
+                              (X.translation() - e.object_pose.row(t).head(3).transpose()).norm());
       }
       const Eigen::Isometry3d X0 = RobotOnlyObjectPose(object, grasp, e, 0);
       const Eigen::Isometry3d XT = RobotOnlyObjectPose(object, grasp, e, T - 1);
-      std::cout << "[ info ] " << T << " samples, dt " << e.timestamps[1] - e.timestamps[0] << " s, end ("
-                << XT.translation().transpose() << "), goal error " << (XT.translation() - goal.translation()).norm()
-                << " m / " << Angle(goal.linear(), XT.linear()) << " rad, max |dz| " << max_dz << ", tilt "
+      std::cout << "[ info ] " << T << " samples, dt " << e.timestamps[1] - e.timestamps[0]
+                << " s, end (" << XT.translation().transpose() << "), goal error "
+                << (XT.translation() - goal.translation()).norm() << " m / "
+                << Angle(goal.linear(), XT.linear()) << " rad, max |dz| " << max_dz << ", tilt "
                 << max_tilt << "\n";
       EXPECT_LT(max_stored, 1e-6) << "obs/object_pose is the object's root";
       EXPECT_LE((X0.translation() - element.X_WE.translation()).norm(), max_dp);
@@ -444,7 +497,8 @@ TEST_F(PoseJobTest, PushAndCarryEpisodesReachTheirTargetsByIndependentFkAndValid
       validate::ValidationOptions v;
       v.max_position_drift = max_dp;
       v.max_rotation_drift = max_dr;
-      const validate::ValidationReport rep = validate::ValidateTrajectory(*ctx->validation, X, dt, v);
+      const validate::ValidationReport rep =
+          validate::ValidateTrajectory(*ctx->validation, X, dt, v);
       EXPECT_TRUE(rep.valid) << rep.message;
       EXPECT_TRUE(rep.world_collision_checked);
       EXPECT_TRUE(rep.self_collision_checked);
@@ -456,7 +510,8 @@ TEST_F(PoseJobTest, PushAndCarryEpisodesReachTheirTargetsByIndependentFkAndValid
           {{"joint_names", e.joint_names},
            {"T", T},
            {"joint_pos_00", e.joint_pos(0, 0)},
-           {"eef_pose_last", std::vector<double>(e.eef_pose.row(T - 1).data(), e.eef_pose.row(T - 1).data() + 7)},
+           {"eef_pose_last",
+            std::vector<double>(e.eef_pose.row(T - 1).data(), e.eef_pose.row(T - 1).data() + 7)},
            {"scene", e.scene},
            {"grasp_ids", e.grasp_ids},
            {"task_kind", e.task_kind},
@@ -466,13 +521,15 @@ TEST_F(PoseJobTest, PushAndCarryEpisodesReachTheirTargetsByIndependentFkAndValid
     // h5py reads the layout, the zero-column object joints and the goal.
     const std::string expected_path = (*dir_ / (unit.id + ".expected.json")).string();
     std::ofstream(expected_path) << expected.dump();
-    const auto checked = ::automoma::testing::RunCommand(absl::StrCat(
-        "/usr/bin/python3 ", ProjectFile("tests/dataset/check_episode_file.py"), " ", file, " ", expected_path));
+    const auto checked = ::automoma::testing::RunCommand(
+        absl::StrCat("/usr/bin/python3 ", ProjectFile("tests/dataset/check_episode_file.py"), " ",
+                     file, " ", expected_path));
     EXPECT_EQ(checked.exit_code, 0) << checked.output;
   }
   // The manifest and every file as check_dataset.py reads them.
-  const auto checked = ::automoma::testing::RunCommand(absl::StrCat(
-      "/usr/bin/python3 ", ProjectFile("tests/dataset/check_dataset.py"), " ", dir.string(), " ", dir.string()));
+  const auto checked = ::automoma::testing::RunCommand(
+      absl::StrCat("/usr/bin/python3 ", ProjectFile("tests/dataset/check_dataset.py"), " ",
+                   dir.string(), " ", dir.string()));
   EXPECT_EQ(checked.exit_code, 0) << checked.output;
 }
 
@@ -485,8 +542,10 @@ TEST_F(PoseJobTest, SameJobAndSeedGiveTheSameTrajectories) {
   ASSERT_OK_AND_ASSIGN(const JobSummary again, RunJob(*job_, options));
   EXPECT_EQ(again.total.valid, summary_->total.valid);
   for (const JobUnit& unit : job_->units) {
-    ASSERT_OK_AND_ASSIGN(const auto a, ReadEpisodeFile((*dir_ / "run" / (unit.id + ".hdf5")).string()));
-    ASSERT_OK_AND_ASSIGN(const auto b, ReadEpisodeFile((*dir_ / "again" / (unit.id + ".hdf5")).string()));
+    ASSERT_OK_AND_ASSIGN(const auto a,
+                         ReadEpisodeFile((*dir_ / "run" / (unit.id + ".hdf5")).string()));
+    ASSERT_OK_AND_ASSIGN(const auto b,
+                         ReadEpisodeFile((*dir_ / "again" / (unit.id + ".hdf5")).string()));
     ASSERT_EQ(a.size(), b.size());
     for (size_t i = 0; i < a.size(); ++i) {
       EXPECT_EQ(a[i].seed, b[i].seed);
@@ -508,7 +567,8 @@ TEST_F(PoseJobTest, PipelineRecheckRejectsATrajectoryCutBeforeTheGoal) {
       std::vector<PlannedTrajectory> plans = plans_->at(unit.unit->id);
       EXPECT_EQ(plans.size(), seeds.size());
       for (PlannedTrajectory& p : plans) {
-        if (cut && p.valid) p.waypoints = Eigen::MatrixXd(p.waypoints.leftCols(p.waypoints.cols() / 2));
+        if (cut && p.valid)
+          p.waypoints = Eigen::MatrixXd(p.waypoints.leftCols(p.waypoints.cols() / 2));
       }
       return plans;
     };

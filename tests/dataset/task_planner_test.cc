@@ -42,7 +42,8 @@ output: {dir: /nonexistent}
 
 TEST(TaskPlannerTest, WrittenTrajectoriesCloseTheChainByIndependentObjectFk) {
   const ::automoma::testing::TempDir dir("automoma_task_planner");
-  ASSERT_OK_AND_ASSIGN(JobConfig config, ParseJob(kJob, ProjectFile("configs"), "task_planner_test.yaml"));
+  ASSERT_OK_AND_ASSIGN(JobConfig config,
+                       ParseJob(kJob, ProjectFile("configs"), "task_planner_test.yaml"));
   config.output_dir = dir.string();
   ASSERT_OK_AND_ASSIGN(const ValidatedJob job, ValidateJob(config));
   RunOptions options;
@@ -50,7 +51,8 @@ TEST(TaskPlannerTest, WrittenTrajectoriesCloseTheChainByIndependentObjectFk) {
   options.planner_name = "tasks";
   ASSERT_OK_AND_ASSIGN(const JobSummary summary, RunJob(job, options));
   EXPECT_EQ(summary.total.attempted, 2);
-  ASSERT_GE(summary.total.valid, 1) << "front_lower opens the kitchen_basic door in every seed so far";
+  ASSERT_GE(summary.total.valid, 1)
+      << "front_lower opens the kitchen_basic door in every seed so far";
 
   const SceneElement& element = *job.scenes[0]->FindElement("wall_cabinet");
   const ObjectDescription& cabinet = *element.object;
@@ -60,8 +62,9 @@ TEST(TaskPlannerTest, WrittenTrajectoriesCloseTheChainByIndependentObjectFk) {
   const int door = object_model.DofIndex("door_joint");
   ASSERT_GE(handle, 0);
   ASSERT_GE(door, 0);
-  ASSERT_OK_AND_ASSIGN(const auto episodes,
-                       ReadEpisodeFile((dir / "kitchen_basic__wall_cabinet__front_lower__open_door.hdf5").string()));
+  ASSERT_OK_AND_ASSIGN(
+      const auto episodes,
+      ReadEpisodeFile((dir / "kitchen_basic__wall_cabinet__front_lower__open_door.hdf5").string()));
   ASSERT_EQ(static_cast<int64_t>(episodes.size()), summary.total.valid);
   for (const EpisodeRecord& e : episodes) {
     const Eigen::Index T = e.joint_pos.rows();
@@ -74,9 +77,10 @@ TEST(TaskPlannerTest, WrittenTrajectoriesCloseTheChainByIndependentObjectFk) {
       q[door] = e.object_joint_pos(t, 0);
       ForwardKinematics(object_model, object_data, q, element.X_WE);
       const Eigen::Isometry3d& X_WH = object_data.X_WL[handle];
-      const Eigen::Vector3d p(e.object_link_pose(t, 0), e.object_link_pose(t, 1), e.object_link_pose(t, 2));
-      const Eigen::Quaterniond r(e.object_link_pose(t, 3), e.object_link_pose(t, 4), e.object_link_pose(t, 5),
-                                 e.object_link_pose(t, 6));
+      const Eigen::Vector3d p(e.object_link_pose(t, 0), e.object_link_pose(t, 1),
+                              e.object_link_pose(t, 2));
+      const Eigen::Quaterniond r(e.object_link_pose(t, 3), e.object_link_pose(t, 4),
+                                 e.object_link_pose(t, 5), e.object_link_pose(t, 6));
       EXPECT_LT((p - X_WH.translation()).norm(), 0.01) << "waypoint " << t;
       EXPECT_LT(r.angularDistance(Eigen::Quaterniond(X_WH.linear())), 0.05) << "waypoint " << t;
     }
@@ -97,9 +101,11 @@ TEST(TaskPlannerTest, ObjectFixedBelowItsRootLink) {
   std::string text = urdf.str();
   const std::string body = "<link name=\"cabinet_body\">";
   ASSERT_NE(text.find(body), std::string::npos);
-  text.replace(text.find(body), 0,
-               "<link name=\"mount\"/>\n  <joint name=\"mount_joint\" type=\"fixed\"><parent link=\"mount\"/>"
-               "<child link=\"cabinet_body\"/><origin xyz=\"0.05 0.1 0.2\" rpy=\"0 0 0.3\"/></joint>\n  ");
+  text.replace(
+      text.find(body), 0,
+      "<link name=\"mount\"/>\n  <joint name=\"mount_joint\" type=\"fixed\"><parent "
+      "link=\"mount\"/>"
+      "<child link=\"cabinet_body\"/><origin xyz=\"0.05 0.1 0.2\" rpy=\"0 0 0.3\"/></joint>\n  ");
   std::ofstream(dir / "mounted_cabinet.urdf") << text;
   std::ifstream config_in(ProjectFile("configs/objects/wall_cabinet.yaml"));
   std::stringstream config;
@@ -122,14 +128,17 @@ TEST(TaskPlannerTest, ObjectFixedBelowItsRootLink) {
       "  - {name: wall_east, type: box, size: [0.1, 4.0, 2.5], xyz: [2.05, 0, 1.25]}\n"
       "  - {name: cabinet, type: object, config: mounted_cabinet.yaml, xyz: [%.17g, %.17g, %.17g], "
       "rpy: [0, 0, %.17g], joints: {door_joint: 0.0}}\n",
-      X_W_mount.translation().x(), X_W_mount.translation().y(), X_W_mount.translation().z(), M_PI - 0.3);
-  const std::string job_text = absl::StrCat(
-      "name: mounted\nrobot: ", ProjectFile("configs/robots/summit_franka.yaml"),
-      "\nscenes: [scene.yaml]\nobjects:\n  - element: cabinet\n    grasps: [front_lower]\n    tasks:\n"
-      "      - {name: open_door, start: {door_joint: 0.0}, goal: {door_joint: 1.2}}\n"
-      "trajectories_per_unit: 1\nseed: 1\noutput: {dir: ",
-      (dir / "out").string(), "}\n");
-  ASSERT_OK_AND_ASSIGN(const JobConfig config_job, ParseJob(job_text, dir.string(), "mounted.yaml"));
+      X_W_mount.translation().x(), X_W_mount.translation().y(), X_W_mount.translation().z(),
+      M_PI - 0.3);
+  const std::string job_text =
+      absl::StrCat("name: mounted\nrobot: ", ProjectFile("configs/robots/summit_franka.yaml"),
+                   "\nscenes: [scene.yaml]\nobjects:\n  - element: cabinet\n    grasps: "
+                   "[front_lower]\n    tasks:\n"
+                   "      - {name: open_door, start: {door_joint: 0.0}, goal: {door_joint: 1.2}}\n"
+                   "trajectories_per_unit: 1\nseed: 1\noutput: {dir: ",
+                   (dir / "out").string(), "}\n");
+  ASSERT_OK_AND_ASSIGN(const JobConfig config_job,
+                       ParseJob(job_text, dir.string(), "mounted.yaml"));
   ASSERT_OK_AND_ASSIGN(const ValidatedJob job, ValidateJob(config_job));
   const SceneElement& element = *job.scenes[0]->FindElement("cabinet");
   const ObjectDescription& cabinet = *element.object;
@@ -155,8 +164,9 @@ TEST(TaskPlannerTest, ObjectFixedBelowItsRootLink) {
   Data object_data(object_model);
   const int handle = object_model.LinkIndex(cabinet.handle_link);
   const int door = object_model.DofIndex("door_joint");
-  ASSERT_OK_AND_ASSIGN(const auto episodes,
-                       ReadEpisodeFile((dir / "out" / "mounted__cabinet__front_lower__open_door.hdf5").string()));
+  ASSERT_OK_AND_ASSIGN(
+      const auto episodes,
+      ReadEpisodeFile((dir / "out" / "mounted__cabinet__front_lower__open_door.hdf5").string()));
   ASSERT_EQ(episodes.size(), 1u);
   const EpisodeRecord& e = episodes[0];
   const Eigen::Index T = e.joint_pos.rows();
@@ -166,7 +176,8 @@ TEST(TaskPlannerTest, ObjectFixedBelowItsRootLink) {
     q[door] = e.object_joint_pos(t, 0);
     ForwardKinematics(object_model, object_data, q, element.X_WE);
     const Eigen::Isometry3d& X_WH = object_data.X_WL[handle];
-    const Eigen::Vector3d p(e.object_link_pose(t, 0), e.object_link_pose(t, 1), e.object_link_pose(t, 2));
+    const Eigen::Vector3d p(e.object_link_pose(t, 0), e.object_link_pose(t, 1),
+                            e.object_link_pose(t, 2));
     EXPECT_LT((p - X_WH.translation()).norm(), 0.01) << "waypoint " << t;
   }
 }

@@ -79,8 +79,7 @@ std::string ColladaBoxes(const std::string& unit_meter, const std::string& up_ax
 
 void ExpectBox(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
                double tol) {
-  EXPECT_TRUE((box.min() - lo).norm() < tol)
-      << box.min().transpose() << " vs " << lo.transpose();
+  EXPECT_TRUE((box.min() - lo).norm() < tol) << box.min().transpose() << " vs " << lo.transpose();
   EXPECT_TRUE((box.max() - hi).norm() < tol) << box.max().transpose() << " vs " << hi.transpose();
 }
 
@@ -239,8 +238,8 @@ TEST(MeshUtilityTest, LatticeInsideMaskIsExactIncludingDegenerateRays) {
                                Eigen::AngleAxisd(std::numbers::pi / 4, Eigen::Vector3d::UnitZ()));
   const Eigen::Vector3d rotated_size(0.5, 0.5, 0.5);
   AppendMesh(TransformMesh(MakeBoxMesh(rotated_size), X_WR), &mesh);
-  const TriangleMesh sphere =
-      TransformMesh(MakeSphereMesh(0.2, 3), Eigen::Isometry3d(Eigen::Translation3d(-0.6, 0.6, -0.6)));
+  const TriangleMesh sphere = TransformMesh(
+      MakeSphereMesh(0.2, 3), Eigen::Isometry3d(Eigen::Translation3d(-0.6, 0.6, -0.6)));
   AppendMesh(sphere, &mesh);
   ASSERT_TRUE(IsClosed(mesh));
 
@@ -275,9 +274,9 @@ TEST(MeshUtilityTest, LatticeInsideMaskIsExactIncludingDegenerateRays) {
     for (int j = 0; j < 17; ++j) {
       for (int i = 0; i < 17; ++i) {
         const Eigen::Vector3d p = lattice.origin + lattice.spacing * Eigen::Vector3d(i, j, k);
-        const double d = ((p - Eigen::Vector3d(0, 0, 0.125)).cwiseAbs() -
-                          Eigen::Vector3d(0.5, 0.25, 0.375))
-                             .maxCoeff();
+        const double d =
+            ((p - Eigen::Vector3d(0, 0, 0.125)).cwiseAbs() - Eigen::Vector3d(0.5, 0.25, 0.375))
+                .maxCoeff();
         const double dr = ((X_WR.inverse() * p).cwiseAbs() - rotated_size / 2).maxCoeff();
         if (d > 1e-9 && dr > 1e-9 && (p - Eigen::Vector3d(-0.6, 0.6, -0.6)).norm() > 0.21) {
           EXPECT_EQ(mask[i + 17 * (j + 17 * k)], 0) << "leak at " << p.transpose();
@@ -307,8 +306,9 @@ TEST(LoadMeshTest, ResolverIsAskedBeforeTheFileIsOpened) {
   ASSERT_OK_AND_ASSIGN(const TriangleMesh mesh, LoadMesh(inside, Eigen::Vector3d::Ones(), &files));
   EXPECT_EQ(mesh.triangles.rows(), 1);
   EXPECT_OK(LoadMesh(outside).status());  // no resolver: every path
-  EXPECT_THAT(LoadMesh(outside, Eigen::Vector3d::Ones(), &files),
-              StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("mesh file '" + outside + "'")));
+  EXPECT_THAT(
+      LoadMesh(outside, Eigen::Vector3d::Ones(), &files),
+      StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("mesh file '" + outside + "'")));
   fs::remove_all(root);
   fs::remove(outside);
 }
@@ -398,7 +398,8 @@ TEST(LoadMeshTest, ColladaWithoutUnitIsMetresAndYUpIsUntouched) {
 
 TEST(LoadMeshTest, GlbKitchenCounterHasPlausibleExtents) {
   SKIP_WITHOUT_SHARED_ASSETS();
-  const std::string path = SharedAsset("habitat_replicacad_test/kitchen_counter/kitchen_counter.glb");
+  const std::string path =
+      SharedAsset("habitat_replicacad_test/kitchen_counter/kitchen_counter.glb");
   ASSERT_OK_AND_ASSIGN(const TriangleMesh mesh, LoadMesh(path));
   EXPECT_GT(mesh.num_triangles(), 100);
   const Eigen::Vector3d extent = BoundingBox(mesh).sizes();
@@ -413,8 +414,8 @@ TEST(LoadMeshTest, GlbKitchenCounterHasPlausibleExtents) {
 
 TEST(LoadMeshTest, FrankaCollisionMeshesAreClosedAndLinkSized) {
   SKIP_WITHOUT_SHARED_ASSETS();
-  for (const char* name : {"link0", "link1", "link2", "link3", "link4", "link5", "link6", "link7",
-                           "hand", "finger"}) {
+  for (const char* name :
+       {"link0", "link1", "link2", "link3", "link4", "link5", "link6", "link7", "hand", "finger"}) {
     const std::string path =
         SharedAsset(absl::StrCat("franka_panda_curobo/meshes/collision/", name, ".obj"));
     ASSERT_OK_AND_ASSIGN(const TriangleMesh mesh, LoadMesh(path));
@@ -453,10 +454,10 @@ TEST(MeshDistanceTest, TreeAgreesWithBruteForce) {
     const Eigen::Vector3d p(u(rng), u(rng), u(rng));
     double brute = std::numeric_limits<double>::infinity();
     for (int t = 0; t < mesh.num_triangles(); ++t) {
-      const Eigen::Vector3d c = ClosestPointOnTriangle(
-          p, mesh.vertices.row(mesh.triangles(t, 0)).transpose(),
-          mesh.vertices.row(mesh.triangles(t, 1)).transpose(),
-          mesh.vertices.row(mesh.triangles(t, 2)).transpose());
+      const Eigen::Vector3d c =
+          ClosestPointOnTriangle(p, mesh.vertices.row(mesh.triangles(t, 0)).transpose(),
+                                 mesh.vertices.row(mesh.triangles(t, 1)).transpose(),
+                                 mesh.vertices.row(mesh.triangles(t, 2)).transpose());
       brute = std::min(brute, (c - p).norm());
     }
     const MeshDistance::Closest closest = tree.FindClosest(p);

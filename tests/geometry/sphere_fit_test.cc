@@ -42,7 +42,8 @@ double IndependentCoverage(const TriangleMesh& mesh, const std::vector<Sphere>& 
 double IndependentOvershoot(const TriangleMesh& mesh, const std::vector<Sphere>& spheres) {
   auto distance = MeshDistance::Create(mesh);
   double worst = -1.0;
-  for (const Sphere& s : spheres) worst = std::max(worst, s.radius + distance->SignedDistance(s.p_LoC_L));
+  for (const Sphere& s : spheres)
+    worst = std::max(worst, s.radius + distance->SignedDistance(s.p_LoC_L));
   return worst;
 }
 
@@ -68,11 +69,11 @@ TEST(SphereFitTest, FrankaCollisionMeshesAreCoveredWithDefaults) {
   SKIP_WITHOUT_SHARED_ASSETS();
   const SphereFitOptions options;
   int total = 0;
-  for (const char* name : {"link0", "link1", "link2", "link3", "link4", "link5", "link6", "link7",
-                           "hand", "finger"}) {
-    ASSERT_OK_AND_ASSIGN(const TriangleMesh mesh,
-                         LoadMesh(SharedAsset(absl::StrCat(
-                             "franka_panda_curobo/meshes/collision/", name, ".obj"))));
+  for (const char* name :
+       {"link0", "link1", "link2", "link3", "link4", "link5", "link6", "link7", "hand", "finger"}) {
+    ASSERT_OK_AND_ASSIGN(
+        const TriangleMesh mesh,
+        LoadMesh(SharedAsset(absl::StrCat("franka_panda_curobo/meshes/collision/", name, ".obj"))));
     ASSERT_OK_AND_ASSIGN(const SphereFit fit, FitSpheres(mesh, options));
     ExpectGoodFit(name, mesh, fit, options, /*closed=*/true);
     EXPECT_LE(fit.report.num_spheres, 48) << name;
@@ -156,8 +157,8 @@ TEST(SphereFitTest, EvaluateSpheresMatchesHandComputedCases) {
 }
 
 TEST(SphereFitTest, ErrorsAreSpecific) {
-  EXPECT_THAT(FitSpheres(TriangleMesh{}), StatusIs(absl::StatusCode::kInvalidArgument,
-                                                   HasSubstr("non-empty")));
+  EXPECT_THAT(FitSpheres(TriangleMesh{}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("non-empty")));
   const TriangleMesh box = MakeBoxMesh({0.1, 0.1, 0.1});
   SphereFitOptions bad;
   bad.collision_buffer = 0.0;

@@ -26,7 +26,8 @@ inline collision::CollisionWorld ClutteredTable() {
   w.AddBox("pedestal", {0.3, 0.3, 0.39}, TableAt(0.0, 0.0, -0.205));
   w.AddBox("table_top", {0.7, 1.2, 0.04}, TableAt(0.7, 0.0, 0.18));
   for (const double x : {0.4, 1.0}) {
-    for (const double y : {-0.55, 0.55}) w.AddCylinder("table_leg", 0.03, 0.56, TableAt(x, y, -0.12));
+    for (const double y : {-0.55, 0.55})
+      w.AddCylinder("table_leg", 0.03, 0.56, TableAt(x, y, -0.12));
   }
   w.AddBox("box_tall", {0.1, 0.1, 0.25}, TableAt(0.5, 0.2, 0.325));
   w.AddBox("box_flat", {0.15, 0.1, 0.12}, TableAt(0.6, -0.25, 0.26));

@@ -22,7 +22,8 @@ JointMetric Metric(int n, std::vector<bool> continuous = {}) {
 }
 
 // `per_blob` points around each centre, spread σ.
-Eigen::MatrixXd Blobs(const std::vector<Eigen::VectorXd>& centres, int per_blob, double sigma, std::mt19937& rng) {
+Eigen::MatrixXd Blobs(const std::vector<Eigen::VectorXd>& centres, int per_blob, double sigma,
+                      std::mt19937& rng) {
   const int n = static_cast<int>(centres[0].size());
   Eigen::MatrixXd Q(n, centres.size() * per_blob);
   std::normal_distribution<double> g(0.0, sigma);

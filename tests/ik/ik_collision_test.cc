@@ -32,15 +32,20 @@ class IkCollisionTest : public ::testing::Test {
     const std::string assets = automoma::testing::SharedAssetsDir().string();
     ASSERT_OK_AND_ASSIGN(robot_, AssembleFranka(assets));
     world_ = ClutteredTable();
-    ASSERT_OK_AND_ASSIGN(sdf::Esdf esdf, sdf::BuildEsdf(world_.ToEsdfShapes(), automoma::testing::ClutteredTableMin(),
-                                                        automoma::testing::ClutteredTableMax(), 0.02));
+    ASSERT_OK_AND_ASSIGN(
+        sdf::Esdf esdf,
+        sdf::BuildEsdf(world_.ToEsdfShapes(), automoma::testing::ClutteredTableMin(),
+                       automoma::testing::ClutteredTableMax(), 0.02));
     esdf_ = std::make_shared<const sdf::Esdf>(std::move(esdf));
-    ASSERT_OK_AND_ASSIGN(spheres_, collision::ReadCuroboSphereConfig(assets + "/franka_panda_curobo/franka_curobo_v2.yml"));
-    ASSERT_OK_AND_ASSIGN(collision_, BuildIkCollisionModel(robot_.tree, robot_.model, &spheres_, &world_, esdf_));
+    ASSERT_OK_AND_ASSIGN(spheres_, collision::ReadCuroboSphereConfig(
+                                       assets + "/franka_panda_curobo/franka_curobo_v2.yml"));
+    ASSERT_OK_AND_ASSIGN(
+        collision_, BuildIkCollisionModel(robot_.tree, robot_.model, &spheres_, &world_, esdf_));
 
     // The test's own checker.
     collision::LinkPairMask mask = collision::AdjacentLinkMask(robot_.model);
-    collision::IgnoreNamedPairs(robot_.model, spheres_.self_collision_ignore, collision::IgnoreReason::kConfig, mask);
+    collision::IgnoreNamedPairs(robot_.model, spheres_.self_collision_ignore,
+                                collision::IgnoreReason::kConfig, mask);
     ASSERT_OK_AND_ASSIGN(collision::ExactChecker checker,
                          collision::ExactChecker::Create(robot_.tree, robot_.model, world_, &mask));
     reference_ = std::make_unique<collision::ExactChecker>(std::move(checker));
@@ -58,11 +63,13 @@ class IkCollisionTest : public ::testing::Test {
     for (int tries = 0; tries < 200000 && static_cast<int>(out.size()) < count; ++tries) {
       Eigen::VectorXd q(robot_.model.num_dofs);
       for (int d = 0; d < q.size(); ++d) {
-        q[d] = std::uniform_real_distribution<double>(robot_.model.lower[d], robot_.model.upper[d])(rng);
+        q[d] = std::uniform_real_distribution<double>(robot_.model.lower[d],
+                                                      robot_.model.upper[d])(rng);
       }
       ForwardKinematics(robot_.model, data, q);
       const Eigen::Vector3d p = data.X_WL[robot_.end_effector].translation();
-      if (p.x() < 0.35 || p.x() > 0.95 || std::abs(p.y()) > 0.5 || p.z() < 0.22 || p.z() > 0.6) continue;
+      if (p.x() < 0.35 || p.x() > 0.95 || std::abs(p.y()) > 0.5 || p.z() < 0.22 || p.z() > 0.6)
+        continue;
       if (reference_->Check(q, data).in_collision) continue;
       out.push_back(data.X_WL[robot_.end_effector]);
     }
@@ -72,7 +79,8 @@ class IkCollisionTest : public ::testing::Test {
   std::vector<IkGoal> Goals() const {
     std::vector<IkGoal> goals(targets_.size());
     for (size_t g = 0; g < targets_.size(); ++g) {
-      goals[g].poses.push_back({robot_.end_effector, Eigen::Isometry3d::Identity(), targets_[g], kFullPose});
+      goals[g].poses.push_back(
+          {robot_.end_effector, Eigen::Isometry3d::Identity(), targets_[g], kFullPose});
     }
     return goals;
   }
@@ -119,10 +127,12 @@ TEST_F(IkCollisionTest, EveryReturnedSolutionIsCollisionFreeAndPlainIkCollides) 
   // (its second round is costs-first's first, on the same seeds).
   std::vector<bool> solved_by_costs_first;
   int solved = 0;
-  for (const CollisionIkOrder order : {CollisionIkOrder::kCostsFirst, CollisionIkOrder::kFilterFirst}) {
+  for (const CollisionIkOrder order :
+       {CollisionIkOrder::kCostsFirst, CollisionIkOrder::kFilterFirst}) {
     SCOPED_TRACE(order == CollisionIkOrder::kCostsFirst ? "costs first" : "filter first");
     ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results,
-                         SolveCollisionFreeIk(robot_.model, nullptr, collision_, goals, Options(), {}, {.order = order}));
+                         SolveCollisionFreeIk(robot_.model, nullptr, collision_, goals, Options(),
+                                              {}, {.order = order}));
     ASSERT_EQ(results.size(), goals.size());
     solved = 0;
     for (size_t g = 0; g < results.size(); ++g) {
@@ -159,7 +169,8 @@ TEST_F(IkCollisionTest, EveryReturnedSolutionIsCollisionFreeAndPlainIkCollides) 
       colliding += ReferenceCollides(s.q);
     }
   }
-  std::printf("collision-aware: %d/12 solved; plain IK: %d of %d unique solutions collide\n", solved, colliding, total);
+  std::printf("collision-aware: %d/12 solved; plain IK: %d of %d unique solutions collide\n",
+              solved, colliding, total);
   EXPECT_GT(colliding, total / 10) << colliding << " of " << total;
 }
 
@@ -172,7 +183,8 @@ TEST_F(IkCollisionTest, AllCollidingSolutionsEndIkFailWithAMessage) {
   std::vector<IkGoal> goals = Goals();
   IkGoal inside;
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::AngleAxisd(3.14159265358979, Eigen::Vector3d::UnitX()).toRotationMatrix();  // pointing down
+  X.linear() = Eigen::AngleAxisd(3.14159265358979, Eigen::Vector3d::UnitX())
+                   .toRotationMatrix();  // pointing down
   X.translation() = Eigen::Vector3d(0.6, -0.25, 0.26);
   inside.poses.push_back({robot_.end_effector, Eigen::Isometry3d::Identity(), X, kFullPose});
   goals.push_back(inside);
@@ -183,7 +195,8 @@ TEST_F(IkCollisionTest, AllCollidingSolutionsEndIkFailWithAMessage) {
   EXPECT_EQ(results.back().outcome, IkOutcome::kIkFail);
   EXPECT_TRUE(results.back().solutions.empty());
   std::printf("message: %s\n", results.back().message.c_str());
-  EXPECT_NE(results.back().message.find("IK solutions collide"), std::string::npos) << results.back().message;
+  EXPECT_NE(results.back().message.find("IK solutions collide"), std::string::npos)
+      << results.back().message;
   EXPECT_NE(results.back().message.find("vs world"), std::string::npos) << results.back().message;
   for (size_t g = 0; g + 1 < results.size(); ++g) {
     for (const IkSolution& s : results[g].solutions) EXPECT_FALSE(ReferenceCollides(s.q));
@@ -195,9 +208,11 @@ TEST_F(IkCollisionTest, DeterministicForAnyThreadCountAndClustered) {
   IkOptions o = Options();
   o.enough_solutions = 6;
   o.max_clusters = 2;
-  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> one, SolveCollisionFreeIk(robot_.model, nullptr, collision_, goals, o));
+  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> one,
+                       SolveCollisionFreeIk(robot_.model, nullptr, collision_, goals, o));
   o.num_threads = 2;
-  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> two, SolveCollisionFreeIk(robot_.model, nullptr, collision_, goals, o));
+  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> two,
+                       SolveCollisionFreeIk(robot_.model, nullptr, collision_, goals, o));
   ASSERT_EQ(one.size(), two.size());
   for (size_t g = 0; g < one.size(); ++g) {
     EXPECT_EQ(one[g].outcome, two[g].outcome);
@@ -211,8 +226,9 @@ TEST_F(IkCollisionTest, DeterministicForAnyThreadCountAndClustered) {
 }
 
 TEST_F(IkCollisionTest, SelfOnlyModelChecksNoWorld) {
-  ASSERT_OK_AND_ASSIGN(const IkCollisionModel self_only,
-                       BuildIkCollisionModel(robot_.tree, robot_.model, &spheres_, nullptr, nullptr));
+  ASSERT_OK_AND_ASSIGN(
+      const IkCollisionModel self_only,
+      BuildIkCollisionModel(robot_.tree, robot_.model, &spheres_, nullptr, nullptr));
   EXPECT_EQ(self_only.costs.size(), 1u);
   EXPECT_EQ(self_only.world_checker, nullptr);
   ASSERT_NE(self_only.self_checker, nullptr);
@@ -228,7 +244,8 @@ TEST_F(IkCollisionTest, SelfOnlyModelChecksNoWorld) {
   IkCollisionModelOptions bad;
   bad.ik_collision_rows = 0;
   EXPECT_THAT(BuildIkCollisionModel(robot_.tree, robot_.model, &spheres_, nullptr, nullptr, bad),
-              automoma::testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::HasSubstr("ik_collision_rows")));
+              automoma::testing::StatusIs(absl::StatusCode::kInvalidArgument,
+                                          ::testing::HasSubstr("ik_collision_rows")));
 }
 
 TEST_F(IkCollisionTest, ExactCheckAgreesWithTheReferenceOnWorldAndSelfContacts) {
@@ -240,7 +257,8 @@ TEST_F(IkCollisionTest, ExactCheckAgreesWithTheReferenceOnWorldAndSelfContacts) 
   for (int k = 0; k < 400; ++k) {
     Eigen::VectorXd q(robot_.model.num_dofs);
     for (int d = 0; d < q.size(); ++d) {
-      q[d] = std::uniform_real_distribution<double>(robot_.model.lower[d], robot_.model.upper[d])(rng);
+      q[d] =
+          std::uniform_real_distribution<double>(robot_.model.lower[d], robot_.model.upper[d])(rng);
     }
     const bool w = reference_->CheckWorld(q, data).in_collision;
     const bool s = reference_->CheckSelf(q, data).in_collision;

@@ -39,14 +39,17 @@ class FrankaIk : public ::testing::Test {
   std::vector<Eigen::Isometry3d> Targets(int count, uint32_t seed) const {
     std::mt19937 rng(seed);
     std::vector<Eigen::Isometry3d> targets;
-    for (int i = 0; i < count; ++i) targets.push_back(franka_.KdlPose(RandomConfiguration(franka_.model, rng)));
+    for (int i = 0; i < count; ++i)
+      targets.push_back(franka_.KdlPose(RandomConfiguration(franka_.model, rng)));
     return targets;
   }
 
-  std::vector<IkGoal> Goals(const std::vector<Eigen::Isometry3d>& targets, const PoseMask& mask = kFullPose) const {
+  std::vector<IkGoal> Goals(const std::vector<Eigen::Isometry3d>& targets,
+                            const PoseMask& mask = kFullPose) const {
     std::vector<IkGoal> goals(targets.size());
     for (size_t i = 0; i < targets.size(); ++i) {
-      goals[i].poses.push_back(PoseTarget{franka_.hand, Eigen::Isometry3d::Identity(), targets[i], mask});
+      goals[i].poses.push_back(
+          PoseTarget{franka_.hand, Eigen::Isometry3d::Identity(), targets[i], mask});
     }
     return goals;
   }
@@ -59,13 +62,15 @@ TEST_F(FrankaIk, ThousandReachableTargetsAtLeast99PercentVerifiedByKdl) {
   IkOptions options;
   options.num_threads = 2;
   const Clock::time_point t0 = Clock::now();
-  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results, SolveIk(franka_.model, Goals(targets), options));
+  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results,
+                       SolveIk(franka_.model, Goals(targets), options));
   const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   ASSERT_EQ(results.size(), targets.size());
   int success = 0, solutions = 0;
   for (size_t t = 0; t < targets.size(); ++t) {
     const IkResult& r = results[t];
-    EXPECT_TRUE(r.outcome == IkOutcome::kSuccess || r.outcome == IkOutcome::kIkFail) << IkOutcomeName(r.outcome);
+    EXPECT_TRUE(r.outcome == IkOutcome::kSuccess || r.outcome == IkOutcome::kIkFail)
+        << IkOutcomeName(r.outcome);
     EXPECT_FALSE(r.interrupted);
     if (r.outcome != IkOutcome::kSuccess) continue;
     ++success;
@@ -83,15 +88,16 @@ TEST_F(FrankaIk, ThousandReachableTargetsAtLeast99PercentVerifiedByKdl) {
     }
   }
   EXPECT_GE(success, 990) << success << " of 1000";
-  std::cout << "[ info ] Franka: " << success << "/1000 targets solved, " << solutions << " solutions, " << seconds
-            << " s wall (2 threads)\n";
+  std::cout << "[ info ] Franka: " << success << "/1000 targets solved, " << solutions
+            << " solutions, " << seconds << " s wall (2 threads)\n";
 }
 
 TEST_F(FrankaIk, StrictToleranceVerifiedByKdl) {
   const std::vector<Eigen::Isometry3d> targets = Targets(300, 77);
   IkOptions options;
   options.tolerance = IkTolerance::Strict();
-  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results, SolveIk(franka_.model, Goals(targets), options));
+  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results,
+                       SolveIk(franka_.model, Goals(targets), options));
   int success = 0;
   for (size_t t = 0; t < targets.size(); ++t) {
     if (results[t].outcome != IkOutcome::kSuccess) continue;
@@ -110,8 +116,10 @@ TEST_F(FrankaIk, YawFreeTargets) {
   std::vector<Eigen::Isometry3d> targets = Targets(300, 5);
   std::mt19937 rng(9);
   for (Eigen::Isometry3d& X : targets) {
-    X.linear() = X.linear() * Eigen::AngleAxisd(std::uniform_real_distribution<double>(-3.0, 3.0)(rng),
-                                                Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    X.linear() =
+        X.linear() * Eigen::AngleAxisd(std::uniform_real_distribution<double>(-3.0, 3.0)(rng),
+                                       Eigen::Vector3d::UnitZ())
+                         .toRotationMatrix();
   }
   IkOptions options;
   ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results,
@@ -159,13 +167,15 @@ TEST_F(FrankaIk, FreeTranslationAxis) {
     X.translation() += std::uniform_real_distribution<double>(-0.1, 0.1)(rng) * X.linear().col(0);
   }
   const PoseMask mask = {false, true, true, true, true, true};
-  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results, SolveIk(franka_.model, Goals(targets, mask), IkOptions{}));
+  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results,
+                       SolveIk(franka_.model, Goals(targets, mask), IkOptions{}));
   int success = 0;
   for (size_t t = 0; t < targets.size(); ++t) {
     if (results[t].outcome != IkOutcome::kSuccess) continue;
     ++success;
     const Eigen::Isometry3d X = franka_.KdlPose(results[t].solutions[0].q);
-    const Eigen::Vector3d e_T = targets[t].linear().transpose() * (X.translation() - targets[t].translation());
+    const Eigen::Vector3d e_T =
+        targets[t].linear().transpose() * (X.translation() - targets[t].translation());
     EXPECT_LE(e_T.tail<2>().norm(), 5e-3);
     EXPECT_LE(RotationError(X, targets[t]), 0.05);
   }
@@ -179,14 +189,16 @@ TEST_F(FrankaIk, UnreachableTargetsFailWithinBudgetWithoutNan) {
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.linear() = RandomRotation(rng);
     const Eigen::Vector3d dir = RandomUnitVector(rng);
-    X.translation() = (1.5 + std::uniform_real_distribution<double>(0.0, 2.0)(rng)) * dir;  // reach is ~1.2 m
+    X.translation() =
+        (1.5 + std::uniform_real_distribution<double>(0.0, 2.0)(rng)) * dir;  // reach is ~1.2 m
     targets.push_back(X);
   }
   IkOptions options;
   options.num_seeds = 64;
   options.time_budget_s = 20.0;
   const Clock::time_point t0 = Clock::now();
-  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results, SolveIk(franka_.model, Goals(targets), options));
+  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results,
+                       SolveIk(franka_.model, Goals(targets), options));
   const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   EXPECT_LT(seconds, options.time_budget_s);
   for (const IkResult& r : results) {
@@ -208,7 +220,8 @@ TEST_F(FrankaIk, TimeBudgetStopsAnEndlessSearch) {
   options.num_seeds = 100000000;
   options.time_budget_s = 0.05;
   const Clock::time_point t0 = Clock::now();
-  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results, SolveIk(franka_.model, std::vector<IkGoal>{goal}, options));
+  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results,
+                       SolveIk(franka_.model, std::vector<IkGoal>{goal}, options));
   const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   EXPECT_EQ(results[0].outcome, IkOutcome::kTimedOut);
   EXPECT_TRUE(results[0].interrupted);
@@ -245,7 +258,8 @@ TEST_F(FrankaIk, DeterministicAcrossThreadCounts) {
       EXPECT_EQ(a.num_unique, b.num_unique);
       ASSERT_EQ(a.solutions.size(), b.solutions.size()) << "goal " << g;
       for (size_t k = 0; k < a.solutions.size(); ++k) {
-        EXPECT_TRUE(a.solutions[k].q == b.solutions[k].q) << "goal " << g << " solution " << k;  // bitwise
+        EXPECT_TRUE(a.solutions[k].q == b.solutions[k].q)
+            << "goal " << g << " solution " << k;  // bitwise
         EXPECT_EQ(a.solutions[k].seed_index, b.solutions[k].seed_index);
         EXPECT_EQ(a.solutions[k].iterations, b.solutions[k].iterations);
         EXPECT_EQ(a.solutions[k].position_error, b.solutions[k].position_error);
@@ -257,7 +271,8 @@ TEST_F(FrankaIk, DeterministicAcrossThreadCounts) {
   EXPECT_GE(solved, 100);
   // A different random seed gives different solutions.
   options.random_seed = 99;
-  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> other, SolveIk(franka_.model, Goals(targets), options));
+  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> other,
+                       SolveIk(franka_.model, Goals(targets), options));
   int differ = 0;
   for (size_t g = 0; g < targets.size(); ++g) {
     if (!other[g].solutions.empty() && !runs[0][g].solutions.empty() &&
@@ -272,7 +287,8 @@ TEST_F(FrankaIk, CancelFlagStopsWithinMilliseconds) {
   Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
   far.translation() = Eigen::Vector3d(0.0, 3.0, 0.0);
   std::vector<IkGoal> goals(8);
-  for (IkGoal& g : goals) g.poses.push_back(PoseTarget{franka_.hand, Eigen::Isometry3d::Identity(), far, kFullPose});
+  for (IkGoal& g : goals)
+    g.poses.push_back(PoseTarget{franka_.hand, Eigen::Isometry3d::Identity(), far, kFullPose});
   IkOptions options;
   options.num_seeds = 100000000;
   options.num_threads = 2;
@@ -285,7 +301,8 @@ TEST_F(FrankaIk, CancelFlagStopsWithinMilliseconds) {
     cancelled_at = Clock::now();
     cancel_flag.store(true);
   });
-  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results, SolveIk(franka_.model, goals, options, cancel));
+  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results,
+                       SolveIk(franka_.model, goals, options, cancel));
   const double after = std::chrono::duration<double>(Clock::now() - cancelled_at).count();
   canceller.join();
   for (const IkResult& r : results) {
@@ -307,14 +324,16 @@ TEST_F(FrankaIk, CancelCallbackAndDeadline) {
     const Clock::time_point stop_at = Clock::now() + std::chrono::milliseconds(40);
     StopCondition cancel;
     cancel.callback = [stop_at] { return Clock::now() >= stop_at; };
-    ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results, SolveIk(franka_.model, goals, options, cancel));
+    ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results,
+                         SolveIk(franka_.model, goals, options, cancel));
     EXPECT_EQ(results[0].outcome, IkOutcome::kCancelled);
     EXPECT_LT(std::chrono::duration<double>(Clock::now() - stop_at).count(), 1.0);
   }
   {
     StopCondition cancel;
     cancel.deadline = Clock::now() + std::chrono::milliseconds(40);
-    ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results, SolveIk(franka_.model, goals, options, cancel));
+    ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results,
+                         SolveIk(franka_.model, goals, options, cancel));
     EXPECT_EQ(results[0].outcome, IkOutcome::kTimedOut);
     EXPECT_LT(std::chrono::duration<double>(Clock::now() - *cancel.deadline).count(), 1.0);
   }
@@ -324,9 +343,11 @@ TEST_F(FrankaIk, GivenSeedIsTriedFirst) {
   std::mt19937 rng(4);
   const Eigen::VectorXd q = RandomConfiguration(franka_.model, rng);
   IkGoal goal;
-  goal.poses.push_back(PoseTarget{franka_.hand, Eigen::Isometry3d::Identity(), franka_.KdlPose(q), kFullPose});
+  goal.poses.push_back(
+      PoseTarget{franka_.hand, Eigen::Isometry3d::Identity(), franka_.KdlPose(q), kFullPose});
   goal.seeds = q;
-  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results, SolveIk(franka_.model, std::vector<IkGoal>{goal}, IkOptions{}));
+  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results,
+                       SolveIk(franka_.model, std::vector<IkGoal>{goal}, IkOptions{}));
   ASSERT_EQ(results[0].outcome, IkOutcome::kSuccess);
   EXPECT_EQ(results[0].solutions[0].seed_index, 0);
   EXPECT_EQ(results[0].solutions[0].iterations, 0);
@@ -356,7 +377,8 @@ TEST_F(FrankaIk, ClusteringReturnsAtMostKDiverseSolutions) {
     int members = 0;
     for (size_t a = 0; a < r.solutions.size(); ++a) {
       members += r.solutions[a].cluster_size;
-      EXPECT_LE(PositionError(franka_.KdlPose(r.solutions[a].q), targets[t]), options.tolerance.position);
+      EXPECT_LE(PositionError(franka_.KdlPose(r.solutions[a].q), targets[t]),
+                options.tolerance.position);
       for (size_t b = 0; b < a; ++b) {
         EXPECT_GT(metric.Distance(r.solutions[a].q, r.solutions[b].q), options.unique_distance);
       }

@@ -28,18 +28,21 @@ using ::automoma::testing::RotationError;
 using ::automoma::testing::WithinLimits;
 
 TEST(Lifter7Ik, ReachableTargetsSolvedAndVerifiedByKdl) {
-  ASSERT_OK_AND_ASSIGN(const RobotDescription robot,
-                       LoadRobotConfig(::automoma::testing::ProjectFile("configs/robots/lifter7.yaml")));
+  ASSERT_OK_AND_ASSIGN(
+      const RobotDescription robot,
+      LoadRobotConfig(::automoma::testing::ProjectFile("configs/robots/lifter7.yaml")));
   KdlReference kdl;
   std::string error;
-  ASSERT_TRUE(BuildKdlReference(::automoma::testing::ReadText(::automoma::testing::ProjectFile("configs/robots/lifter7.urdf")),
+  ASSERT_TRUE(BuildKdlReference(::automoma::testing::ReadText(::automoma::testing::ProjectFile(
+                                    "configs/robots/lifter7.urdf")),
                                 kdl, error))
       << error;
   KDL::TreeFkSolverPos_recursive fk(kdl.tree);
   const Model& model = robot.model;
   // KDL's tree has no virtual base: the arm's pose relative to base_link.
   auto kdl_tcp = [&](const Eigen::VectorXd& q) {
-    std::map<std::string, double> values = {{"l_gripper_finger_joint", 0.045}, {"r_gripper_finger_joint", 0.045}};
+    std::map<std::string, double> values = {{"l_gripper_finger_joint", 0.045},
+                                            {"r_gripper_finger_joint", 0.045}};
     for (int d = 3; d < model.num_dofs; ++d) values[model.dof_names[d]] = q[d];
     KDL::Frame F;
     fk.JntToCart(KdlJointArray(kdl, values), F, "gripper_tcp");
@@ -54,7 +57,8 @@ TEST(Lifter7Ik, ReachableTargetsSolvedAndVerifiedByKdl) {
     q.head(3).setZero();
     targets.push_back(kdl_tcp(q));
     IkGoal g;
-    g.poses.push_back(PoseTarget{robot.end_effector, Eigen::Isometry3d::Identity(), targets.back(), kFullPose});
+    g.poses.push_back(
+        PoseTarget{robot.end_effector, Eigen::Isometry3d::Identity(), targets.back(), kFullPose});
     g.fixed_dofs = {{0, 0.0}, {1, 0.0}, {2, 0.0}};  // the base stays at the origin
     goals.push_back(std::move(g));
   }

@@ -94,26 +94,31 @@ TEST_P(ResidualJacobian, MatchesCentralDifferences) {
     ForwardKinematics(model, data, q_target);
     IkGoal goal;
     const Eigen::Isometry3d X_LT = RandomOffset(rng, 0.1);
-    goal.poses.push_back(PoseTarget{robot.end_effector, X_LT, data.X_WL[robot.end_effector] * X_LT, GetParam().mask});
+    goal.poses.push_back(PoseTarget{robot.end_effector, X_LT, data.X_WL[robot.end_effector] * X_LT,
+                                    GetParam().mask});
     // A second target on another link, always full.
     const int elbow = model.LinkIndex("panda_link4");
-    goal.poses.push_back(PoseTarget{elbow, Eigen::Isometry3d::Identity(), data.X_WL[elbow], kFullPose});
-    ASSERT_OK_AND_ASSIGN(const ik_internal::CompiledGoal compiled, ik_internal::CompileGoal(ctx, goal));
+    goal.poses.push_back(
+        PoseTarget{elbow, Eigen::Isometry3d::Identity(), data.X_WL[elbow], kFullPose});
+    ASSERT_OK_AND_ASSIGN(const ik_internal::CompiledGoal compiled,
+                         ik_internal::CompileGoal(ctx, goal));
     // Off the target by up to ~0.5 rad per joint (rotation errors stay < π).
     Eigen::VectorXd x = q_target;
-    for (int d = 0; d < x.size(); ++d) x[d] += std::uniform_real_distribution<double>(-0.25, 0.25)(rng);
+    for (int d = 0; d < x.size(); ++d)
+      x[d] += std::uniform_real_distribution<double>(-0.25, 0.25)(rng);
     EXPECT_LT(JacobianError(ctx, compiled, x), 2e-7) << GetParam().name << " trial " << trial;
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Masks, ResidualJacobian,
-                         ::testing::Values(MaskCase{"full", kFullPose}, MaskCase{"position_only", kPositionOnly},
-                                           MaskCase{"free_x", FreeRotationAbout(0)},
-                                           MaskCase{"free_y", FreeRotationAbout(1)},
-                                           MaskCase{"free_yaw", FreeRotationAbout(2)},
-                                           MaskCase{"slide_x", PoseMask{false, true, true, true, true, true}},
-                                           MaskCase{"xz_only", PoseMask{true, false, true, false, false, false}}),
-                         [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(
+    Masks, ResidualJacobian,
+    ::testing::Values(MaskCase{"full", kFullPose}, MaskCase{"position_only", kPositionOnly},
+                      MaskCase{"free_x", FreeRotationAbout(0)},
+                      MaskCase{"free_y", FreeRotationAbout(1)},
+                      MaskCase{"free_yaw", FreeRotationAbout(2)},
+                      MaskCase{"slide_x", PoseMask{false, true, true, true, true, true}},
+                      MaskCase{"xz_only", PoseMask{true, false, true, false, false, false}}),
+    [](const auto& info) { return std::string(info.param.name); });
 
 TEST(ResidualJacobianCosts, HalfSpaceAndScalarCostsMatchCentralDifferences) {
   const RobotDescription& robot = SummitFranka();
@@ -121,11 +126,11 @@ TEST(ResidualJacobianCosts, HalfSpaceAndScalarCostsMatchCentralDifferences) {
   const int elbow = model.LinkIndex("panda_link4");
   IkOptions options;
   // Always violated (a plane far above), so the hinge is in its smooth part.
-  options.costs.push_back(std::make_shared<HalfSpaceCost>(elbow, Eigen::Vector3d(0.01, 0.02, 0.03),
-                                                          Eigen::Vector3d(0.1, -0.2, 1.0), 5.0, 2.0));
+  options.costs.push_back(std::make_shared<HalfSpaceCost>(
+      elbow, Eigen::Vector3d(0.01, 0.02, 0.03), Eigen::Vector3d(0.1, -0.2, 1.0), 5.0, 2.0));
   options.costs.push_back(MakeScalarCostTerm(
-      "quadratic_bowl",
-      [](const Model& m, const Data&, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> grad) {
+      "quadratic_bowl", [](const Model& m, const Data&, const Eigen::Ref<const Eigen::VectorXd>& x,
+                           Eigen::Ref<Eigen::VectorXd> grad) {
         const double c = 0.5 * x.squaredNorm() + 1.0;
         if (grad.size() == m.num_dofs) grad = x;
         return c;
@@ -137,9 +142,10 @@ TEST(ResidualJacobianCosts, HalfSpaceAndScalarCostsMatchCentralDifferences) {
     const Eigen::VectorXd x = RandomConfiguration(model, rng);
     ForwardKinematics(model, data, x);
     IkGoal goal;
-    goal.poses.push_back(PoseTarget{robot.end_effector, Eigen::Isometry3d::Identity(), data.X_WL[robot.end_effector],
-                                    kPositionOnly});
-    ASSERT_OK_AND_ASSIGN(const ik_internal::CompiledGoal compiled, ik_internal::CompileGoal(ctx, goal));
+    goal.poses.push_back(PoseTarget{robot.end_effector, Eigen::Isometry3d::Identity(),
+                                    data.X_WL[robot.end_effector], kPositionOnly});
+    ASSERT_OK_AND_ASSIGN(const ik_internal::CompiledGoal compiled,
+                         ik_internal::CompileGoal(ctx, goal));
     EXPECT_EQ(compiled.num_rows, 3 + 1 + 1);
     EXPECT_LT(JacobianError(ctx, compiled, x), 2e-7) << "trial " << trial;
   }
@@ -171,14 +177,17 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadOptionsCase{"tolerance", [](IkOptions& o) { o.tolerance.position = 0.0; },
                        "IkOptions.tolerance.position must be positive"},
-        BadOptionsCase{"rotation_nan", [](IkOptions& o) { o.tolerance.rotation = NAN; }, "tolerance.rotation"},
-        BadOptionsCase{"seeds", [](IkOptions& o) { o.num_seeds = 0; }, "IkOptions.num_seeds must be >= 1, got 0"},
+        BadOptionsCase{"rotation_nan", [](IkOptions& o) { o.tolerance.rotation = NAN; },
+                       "tolerance.rotation"},
+        BadOptionsCase{"seeds", [](IkOptions& o) { o.num_seeds = 0; },
+                       "IkOptions.num_seeds must be >= 1, got 0"},
         BadOptionsCase{"wave", [](IkOptions& o) { o.seeds_per_wave = 0; }, "seeds_per_wave"},
         BadOptionsCase{"enough", [](IkOptions& o) { o.enough_solutions = -1; }, "enough_solutions"},
         BadOptionsCase{"iterations", [](IkOptions& o) { o.max_iterations = 0; }, "max_iterations"},
         BadOptionsCase{"budget", [](IkOptions& o) { o.time_budget_s = 0.0; }, "time_budget_s"},
         BadOptionsCase{"threads", [](IkOptions& o) { o.num_threads = -2; }, "num_threads"},
-        BadOptionsCase{"weights_size", [](IkOptions& o) { o.joint_weights = Eigen::VectorXd::Ones(3); },
+        BadOptionsCase{"weights_size",
+                       [](IkOptions& o) { o.joint_weights = Eigen::VectorXd::Ones(3); },
                        "joint_weights has size 3; the model has 10 DoFs"},
         BadOptionsCase{"weights_sign",
                        [](IkOptions& o) {
@@ -186,16 +195,21 @@ INSTANTIATE_TEST_SUITE_P(
                          o.joint_weights[4] = -1.0;
                        },
                        "joint_weights[4] ('panda_joint2') must be positive"},
-        BadOptionsCase{"retract_size", [](IkOptions& o) { o.retract_config = Eigen::VectorXd::Zero(2); },
+        BadOptionsCase{"retract_size",
+                       [](IkOptions& o) { o.retract_config = Eigen::VectorXd::Zero(2); },
                        "retract_config has size 2"},
-        BadOptionsCase{"retract_gain", [](IkOptions& o) { o.retract_gain = 2.0; }, "retract_gain must be in [0, 1]"},
-        BadOptionsCase{"orientation_weight", [](IkOptions& o) { o.orientation_weight = -1.0; }, "orientation_weight"},
+        BadOptionsCase{"retract_gain", [](IkOptions& o) { o.retract_gain = 2.0; },
+                       "retract_gain must be in [0, 1]"},
+        BadOptionsCase{"orientation_weight", [](IkOptions& o) { o.orientation_weight = -1.0; },
+                       "orientation_weight"},
         BadOptionsCase{"damping", [](IkOptions& o) { o.initial_damping = 0.0; }, "initial_damping"},
-        BadOptionsCase{"convergence", [](IkOptions& o) { o.convergence_fraction = 1.5; }, "convergence_fraction"},
+        BadOptionsCase{"convergence", [](IkOptions& o) { o.convergence_fraction = 1.5; },
+                       "convergence_fraction"},
         BadOptionsCase{"stall", [](IkOptions& o) { o.stall_iterations = 0; }, "stall_iterations"},
         BadOptionsCase{"unique", [](IkOptions& o) { o.unique_distance = -1.0; }, "unique_distance"},
         BadOptionsCase{"clusters", [](IkOptions& o) { o.max_clusters = -1; }, "max_clusters"},
-        BadOptionsCase{"null_cost", [](IkOptions& o) { o.costs.push_back(nullptr); }, "IkOptions.costs[0] is null"}),
+        BadOptionsCase{"null_cost", [](IkOptions& o) { o.costs.push_back(nullptr); },
+                       "IkOptions.costs[0] is null"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(IkGoals, MalformedGoalsAreInvalidOneByOne) {
@@ -203,7 +217,8 @@ TEST(IkGoals, MalformedGoalsAreInvalidOneByOne) {
   const Model& model = robot.model;
   Data data(model);
   ForwardKinematics(model, data, robot.retract_config);
-  const PoseTarget good{robot.end_effector, Eigen::Isometry3d::Identity(), data.X_WL[robot.end_effector], kFullPose};
+  const PoseTarget good{robot.end_effector, Eigen::Isometry3d::Identity(),
+                        data.X_WL[robot.end_effector], kFullPose};
   std::vector<IkGoal> goals(8);
   goals[0].poses = {good};
   goals[1].poses = {good};
@@ -231,7 +246,8 @@ TEST(IkGoals, MalformedGoalsAreInvalidOneByOne) {
                             "pose target 0: mask constrains nothing"};
   for (int g = 1; g < 8; ++g) {
     EXPECT_EQ(results[g].outcome, IkOutcome::kInvalid) << g;
-    EXPECT_THAT(results[g].message, HasSubstr(g == 1 ? absl::StrCat("link index ", model.num_links) : expected[g]))
+    EXPECT_THAT(results[g].message,
+                HasSubstr(g == 1 ? absl::StrCat("link index ", model.num_links) : expected[g]))
         << g;
   }
   EXPECT_EQ(IkOutcomeName(IkOutcome::kInvalid), "INVALID");
@@ -247,12 +263,13 @@ TEST(IkGoals, FixedDofsAreHeldExactly) {
   q.head<3>() << 0.3, -0.2, 0.4;
   ForwardKinematics(model, data, q);
   IkGoal goal;
-  goal.poses.push_back(PoseTarget{robot.end_effector, Eigen::Isometry3d::Identity(), data.X_WL[robot.end_effector],
-                                  kFullPose});
+  goal.poses.push_back(PoseTarget{robot.end_effector, Eigen::Isometry3d::Identity(),
+                                  data.X_WL[robot.end_effector], kFullPose});
   goal.fixed_dofs = {{0, 0.3}, {1, -0.2}, {2, 0.4}};
   IkOptions options;
   options.enough_solutions = 4;
-  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results, SolveIk(model, std::vector<IkGoal>{goal}, options));
+  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results,
+                       SolveIk(model, std::vector<IkGoal>{goal}, options));
   ASSERT_EQ(results[0].outcome, IkOutcome::kSuccess);
   for (const IkSolution& s : results[0].solutions) {
     EXPECT_EQ(s.q[0], 0.3);
@@ -271,7 +288,8 @@ class HalfSpace : public ::testing::Test {
     // Base fixed at the origin; a TCP position low in front of the robot.
     target_ = Eigen::Isometry3d::Identity();
     target_.translation() = Eigen::Vector3d(0.7, 0.0, 0.35);
-    goal_.poses.push_back(PoseTarget{robot.end_effector, Eigen::Isometry3d::Identity(), target_, kPositionOnly});
+    goal_.poses.push_back(
+        PoseTarget{robot.end_effector, Eigen::Isometry3d::Identity(), target_, kPositionOnly});
     goal_.fixed_dofs = {{0, 0.0}, {1, 0.0}, {2, 0.0}};
     options_.num_seeds = 200;
     options_.enough_solutions = 0;
@@ -299,17 +317,21 @@ class HalfSpace : public ::testing::Test {
 
 TEST_F(HalfSpace, ResidualFormKeepsTheElbowAbovePlane) {
   const Model& model = SummitFranka().model;
-  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> free, SolveIk(model, std::vector<IkGoal>{goal_}, options_));
+  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> free,
+                       SolveIk(model, std::vector<IkGoal>{goal_}, options_));
   ASSERT_EQ(free[0].outcome, IkOutcome::kSuccess);
   const std::vector<double> z_free = ElbowHeights(free[0]);
   const double c = 0.9;
   const int below = std::count_if(z_free.begin(), z_free.end(), [&](double z) { return z < c; });
-  ASSERT_GT(below, 0) << "the plane must cut the unconstrained solution set for the test to mean something";
+  ASSERT_GT(below, 0)
+      << "the plane must cut the unconstrained solution set for the test to mean something";
   ASSERT_LT(below, static_cast<int>(z_free.size()));
 
-  options_.costs.push_back(std::make_shared<HalfSpaceCost>(elbow_, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(),
-                                                           c, /*weight=*/1.0, /*tolerance=*/1e-4));
-  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> held, SolveIk(model, std::vector<IkGoal>{goal_}, options_));
+  options_.costs.push_back(std::make_shared<HalfSpaceCost>(elbow_, Eigen::Vector3d::Zero(),
+                                                           Eigen::Vector3d::UnitZ(), c,
+                                                           /*weight=*/1.0, /*tolerance=*/1e-4));
+  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> held,
+                       SolveIk(model, std::vector<IkGoal>{goal_}, options_));
   ASSERT_EQ(held[0].outcome, IkOutcome::kSuccess);
   for (double z : ElbowHeights(held[0])) EXPECT_GE(z, c - 1e-4);
   for (const IkSolution& s : held[0].solutions) EXPECT_LE(s.cost, 0.5 * 1e-8);
@@ -334,16 +356,18 @@ TEST_F(HalfSpace, ScalarFormKeepsTheElbowAbovePlane) {
         return 0.5 * v * v;
       },
       /*tolerance=*/1e-4));
-  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> held, SolveIk(model, std::vector<IkGoal>{goal_}, options_));
+  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> held,
+                       SolveIk(model, std::vector<IkGoal>{goal_}, options_));
   ASSERT_EQ(held[0].outcome, IkOutcome::kSuccess);
   for (double z : ElbowHeights(held[0])) EXPECT_GE(z, c - 1e-4);
 }
 
 TEST_F(HalfSpace, UnsatisfiableConstraintFails) {
   options_.num_seeds = 16;
-  options_.costs.push_back(std::make_shared<HalfSpaceCost>(elbow_, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(),
-                                                           5.0));
-  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> r, SolveIk(SummitFranka().model, std::vector<IkGoal>{goal_}, options_));
+  options_.costs.push_back(std::make_shared<HalfSpaceCost>(elbow_, Eigen::Vector3d::Zero(),
+                                                           Eigen::Vector3d::UnitZ(), 5.0));
+  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> r,
+                       SolveIk(SummitFranka().model, std::vector<IkGoal>{goal_}, options_));
   EXPECT_EQ(r[0].outcome, IkOutcome::kIkFail);
   EXPECT_EQ(r[0].seeds_tried, 16);
 }
@@ -359,17 +383,18 @@ TEST(SeedKernel, DoesNotAllocate) {
   IkOptions options;
   options.retract_config = robot.retract_config;
   options.retract_gain = 0.3;
-  options.costs.push_back(std::make_shared<HalfSpaceCost>(model.LinkIndex("panda_link4"), Eigen::Vector3d::Zero(),
-                                                          Eigen::Vector3d::UnitZ(), 0.5));
+  options.costs.push_back(std::make_shared<HalfSpaceCost>(
+      model.LinkIndex("panda_link4"), Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), 0.5));
   const ik_internal::Context ctx = ik_internal::MakeContext(model, nullptr, options);
   Data data(model);
   ForwardKinematics(model, data, robot.retract_config);
   IkGoal goal;
-  goal.poses.push_back(PoseTarget{robot.end_effector, Eigen::Isometry3d::Identity(), data.X_WL[robot.end_effector],
-                                  kFullPose});
+  goal.poses.push_back(PoseTarget{robot.end_effector, Eigen::Isometry3d::Identity(),
+                                  data.X_WL[robot.end_effector], kFullPose});
   goal.poses.push_back(PoseTarget{model.LinkIndex("panda_link3"), Eigen::Isometry3d::Identity(),
                                   data.X_WL[model.LinkIndex("panda_link3")], FreeRotationAbout(2)});
-  ASSERT_OK_AND_ASSIGN(const ik_internal::CompiledGoal compiled, ik_internal::CompileGoal(ctx, goal));
+  ASSERT_OK_AND_ASSIGN(const ik_internal::CompiledGoal compiled,
+                       ik_internal::CompileGoal(ctx, goal));
   ik_internal::Workspace ws(ctx, compiled.num_rows);
   std::atomic<int> reason{0};
   const StopCondition never;

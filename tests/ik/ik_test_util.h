@@ -51,8 +51,10 @@ struct Franka {
   std::unique_ptr<KDL::TreeFkSolverPos_recursive> kdl_fk;
 
   /// World pose of `link` at q by KDL (independent of engine/kinematics).
-  Eigen::Isometry3d KdlPose(const Eigen::VectorXd& q, const std::string& link = "panda_hand") const {
-    std::map<std::string, double> values = {{"panda_finger_joint1", 0.04}, {"panda_finger_joint2", 0.04}};
+  Eigen::Isometry3d KdlPose(const Eigen::VectorXd& q,
+                            const std::string& link = "panda_hand") const {
+    std::map<std::string, double> values = {{"panda_finger_joint1", 0.04},
+                                            {"panda_finger_joint2", 0.04}};
     for (int d = 0; d < model.num_dofs; ++d) values[model.dof_names[d]] = q[d];
     KDL::Frame F;
     kdl_fk->JntToCart(KdlJointArray(kdl, values), F, link);
@@ -97,8 +99,9 @@ inline bool LoadFranka(Franka& out, std::string& why) {
 /// Uniform in the limits; unbounded DoFs, revolute or prismatic (the
 /// virtual base), in [−π, π] (tests/common/random_configuration.h).
 inline Eigen::VectorXd RandomConfiguration(const Model& model, std::mt19937& rng) {
-  return RandomConfiguration(model, rng,
-                             UnboundedDofRange{.prismatic_lo = -std::numbers::pi, .prismatic_hi = std::numbers::pi});
+  return RandomConfiguration(
+      model, rng,
+      UnboundedDofRange{.prismatic_lo = -std::numbers::pi, .prismatic_hi = std::numbers::pi});
 }
 
 /// Uniform random rotation (normalized Gaussian quaternion).
@@ -136,9 +139,9 @@ inline bool WithinLimits(const Model& model, const Eigen::VectorXd& q) {
 
 }  // namespace automoma::testing
 
-#define LOAD_FRANKA_OR_SKIP(franka)                             \
-  SKIP_WITHOUT_SHARED_ASSETS();                                 \
-  {                                                             \
-    std::string why_;                                           \
+#define LOAD_FRANKA_OR_SKIP(franka)                                           \
+  SKIP_WITHOUT_SHARED_ASSETS();                                               \
+  {                                                                           \
+    std::string why_;                                                         \
     if (!::automoma::testing::LoadFranka(franka, why_)) GTEST_SKIP() << why_; \
   }

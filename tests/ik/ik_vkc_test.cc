@@ -42,12 +42,16 @@ struct Scene {
 class VkcIk : public ::testing::TestWithParam<Scene> {
  protected:
   void SetUp() override {
-    ASSERT_OK_AND_ASSIGN(robot_, LoadRobotConfig(::automoma::testing::ProjectFile("configs/robots/summit_franka.yaml")));
-    ASSERT_OK_AND_ASSIGN(object_, LoadObjectConfig(::automoma::testing::ProjectFile(
-                                      std::string("configs/objects/") + GetParam().object + ".yaml")));
+    ASSERT_OK_AND_ASSIGN(
+        robot_,
+        LoadRobotConfig(::automoma::testing::ProjectFile("configs/robots/summit_franka.yaml")));
+    ASSERT_OK_AND_ASSIGN(
+        object_, LoadObjectConfig(::automoma::testing::ProjectFile(std::string("configs/objects/") +
+                                                                   GetParam().object + ".yaml")));
     X_W_object_ = Eigen::Isometry3d::Identity();
     X_W_object_.translation() = GetParam().p_W_object;
-    X_W_object_.linear() = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    X_W_object_.linear() =
+        Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   }
 
   Vkc Build(const Grasp& grasp) const {
@@ -100,9 +104,11 @@ TEST_P(VkcIk, ChainClosedAtRequestedObjectValue) {
     std::vector<IkGoal> goals;
     std::vector<double> phis;
     for (int i = 0; i < 8; ++i) {
-      const double phi = joint->limits->lower + (joint->limits->upper - joint->limits->lower) * 0.8 * i / 7.0;
+      const double phi =
+          joint->limits->lower + (joint->limits->upper - joint->limits->lower) * 0.8 * i / 7.0;
       phis.push_back(phi);
-      ASSERT_OK_AND_ASSIGN(IkGoal goal, MakeVkcGoal(vkc, std::map<std::string, double>{{joint->name, phi}}));
+      ASSERT_OK_AND_ASSIGN(IkGoal goal,
+                           MakeVkcGoal(vkc, std::map<std::string, double>{{joint->name, phi}}));
       goals.push_back(std::move(goal));
     }
     ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results, SolveVkcIk(vkc, goals, options));
@@ -110,11 +116,13 @@ TEST_P(VkcIk, ChainClosedAtRequestedObjectValue) {
     Eigen::VectorXd h(vkc.num_residuals());
     for (size_t i = 0; i < goals.size(); ++i) {
       ++attempted;
-      SCOPED_TRACE(::testing::Message() << GetParam().object << " grasp " << grasp.name << " phi " << phis[i]);
+      SCOPED_TRACE(::testing::Message()
+                   << GetParam().object << " grasp " << grasp.name << " phi " << phis[i]);
       if (results[i].outcome != IkOutcome::kSuccess) continue;
       ++solved;
-      ASSERT_OK_AND_ASSIGN(const Eigen::VectorXd q_O,
-                           ObjectValuesToVkc(vkc, std::map<std::string, double>{{joint->name, phis[i]}}));
+      ASSERT_OK_AND_ASSIGN(
+          const Eigen::VectorXd q_O,
+          ObjectValuesToVkc(vkc, std::map<std::string, double>{{joint->name, phis[i]}}));
       for (const IkSolution& s : results[i].solutions) {
         EXPECT_EQ(s.q[object_dof], q_O[0]);  // held exactly
         EXPECT_TRUE(::automoma::testing::WithinLimits(vkc.model, s.q));
@@ -146,8 +154,11 @@ TEST_P(VkcIk, ManySeedsClusteredIntoDiverseStarts) {
   options.max_clusters = 8;
   options.unique_distance = 0.2;
   const double phi = 0.3 * object_.tree.FindJoint(object_.task_joints[0])->limits->upper;
-  ASSERT_OK_AND_ASSIGN(const IkGoal goal, MakeVkcGoal(vkc, std::map<std::string, double>{{object_.task_joints[0], phi}}));
-  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results, SolveVkcIk(vkc, std::vector<IkGoal>{goal}, options));
+  ASSERT_OK_AND_ASSIGN(
+      const IkGoal goal,
+      MakeVkcGoal(vkc, std::map<std::string, double>{{object_.task_joints[0], phi}}));
+  ASSERT_OK_AND_ASSIGN(const std::vector<IkResult> results,
+                       SolveVkcIk(vkc, std::vector<IkGoal>{goal}, options));
   const IkResult& r = results[0];
   ASSERT_EQ(r.outcome, IkOutcome::kSuccess);
   EXPECT_EQ(r.seeds_tried, 256);
@@ -159,25 +170,31 @@ TEST_P(VkcIk, ManySeedsClusteredIntoDiverseStarts) {
     const auto [ep, er] = IndependentClosure(vkc, grasp, phi, r.solutions[a].q);
     EXPECT_LE(ep, options.tolerance.position);
     EXPECT_LE(er, options.tolerance.rotation);
-    for (size_t b = 0; b < a; ++b) EXPECT_GT(metric.Distance(r.solutions[a].q, r.solutions[b].q), 0.2);
+    for (size_t b = 0; b < a; ++b)
+      EXPECT_GT(metric.Distance(r.solutions[a].q, r.solutions[b].q), 0.2);
   }
-  std::cout << "[ info ] " << GetParam().object << ": " << r.num_converged << "/256 seeds converged, "
-            << r.num_unique << " unique, " << r.solutions.size() << " clusters, " << r.solve_time_s << " s CPU\n";
+  std::cout << "[ info ] " << GetParam().object << ": " << r.num_converged
+            << "/256 seeds converged, " << r.num_unique << " unique, " << r.solutions.size()
+            << " clusters, " << r.solve_time_s << " s CPU\n";
 }
 
 INSTANTIATE_TEST_SUITE_P(ProjectObjects, VkcIk,
                          ::testing::Values(Scene{"wall_cabinet", Eigen::Vector3d(1.6, 0.0, 1.3)},
-                                           Scene{"base_cabinet_drawer", Eigen::Vector3d(1.4, 0.3, 0.0)}),
+                                           Scene{"base_cabinet_drawer",
+                                                 Eigen::Vector3d(1.4, 0.3, 0.0)}),
                          [](const auto& info) { return std::string(info.param.object); });
 
 TEST(VkcGoal, RejectsBadObjectValues) {
-  ASSERT_OK_AND_ASSIGN(const RobotDescription robot,
-                       LoadRobotConfig(::automoma::testing::ProjectFile("configs/robots/summit_franka.yaml")));
-  ASSERT_OK_AND_ASSIGN(const ObjectDescription object,
-                       LoadObjectConfig(::automoma::testing::ProjectFile("configs/objects/wall_cabinet.yaml")));
+  ASSERT_OK_AND_ASSIGN(
+      const RobotDescription robot,
+      LoadRobotConfig(::automoma::testing::ProjectFile("configs/robots/summit_franka.yaml")));
+  ASSERT_OK_AND_ASSIGN(
+      const ObjectDescription object,
+      LoadObjectConfig(::automoma::testing::ProjectFile("configs/objects/wall_cabinet.yaml")));
   ASSERT_OK_AND_ASSIGN(const Vkc vkc, BuildObjectVkc(robot, object, object.grasps[0]));
   EXPECT_THAT(MakeVkcGoal(vkc, Eigen::VectorXd::Zero(2)),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("object values have size 2; the VKC has 1")));
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("object values have size 2; the VKC has 1")));
   EXPECT_THAT(MakeVkcGoal(vkc, std::map<std::string, double>{{"door_joint", 2.5}}),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("is outside its limits")));
   EXPECT_THAT(MakeVkcGoal(vkc, std::map<std::string, double>{}),

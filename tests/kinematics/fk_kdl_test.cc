@@ -66,8 +66,8 @@ double PoseError(const Eigen::Isometry3d& A, const Eigen::Isometry3d& B) {
 
 struct Asset {
   std::string label;
-  std::string path;     // absolute
-  bool shared = true;   // below the shared asset folder (skip when absent)
+  std::string path;    // absolute
+  bool shared = true;  // below the shared asset folder (skip when absent)
 };
 
 void PrintTo(const Asset& a, std::ostream* os) { *os << a.label; }
@@ -78,9 +78,11 @@ class FkAgainstKdlTest : public ::testing::TestWithParam<Asset> {
  protected:
   void SetUp() override {
     if (GetParam().shared) SKIP_WITHOUT_SHARED_ASSETS();
-    if (!std::filesystem::exists(GetParam().path)) GTEST_SKIP() << GetParam().path << " does not exist";
+    if (!std::filesystem::exists(GetParam().path))
+      GTEST_SKIP() << GetParam().path << " does not exist";
     UrdfLoadOptions options;
-    options.missing_mesh = MissingMeshPolicy::kWarn;  // visual meshes were not copied with the assets
+    options.missing_mesh =
+        MissingMeshPolicy::kWarn;  // visual meshes were not copied with the assets
     ASSERT_OK_AND_ASSIGN(tree_, LoadUrdfFile(GetParam().path, options));
     ASSERT_OK_AND_ASSIGN(model_, CompileModel(tree_));
     std::string error;
@@ -138,7 +140,8 @@ TEST_P(FkAgainstKdlTest, EveryLinkPoseMatchesKdl) {
     }
   }
   std::ostringstream os;
-  os << std::scientific << worst << " over " << model_.num_links << " links, " << model_.num_dofs << " dofs";
+  os << std::scientific << worst << " over " << model_.num_links << " links, " << model_.num_dofs
+     << " dofs";
   RecordProperty("worst_pose_error", os.str());
 }
 
@@ -174,7 +177,8 @@ TEST_P(FkAgainstKdlTest, LinkJacobiansMatchKdl) {
         for (int r = 0; r < 6; ++r) expected(r, d) += multiplier * jac(r, index);
       }
       PointJacobian(model_, data, i, Eigen::Vector3d::Zero(), J);
-      EXPECT_LT((J - expected).cwiseAbs().maxCoeff(), kTolerance) << "link " << model_.link_names[i];
+      EXPECT_LT((J - expected).cwiseAbs().maxCoeff(), kTolerance)
+          << "link " << model_.link_names[i];
     }
   }
 }
@@ -186,10 +190,13 @@ std::vector<Asset> Assets() {
   std::vector<Asset> assets = {
       shared("franka_panda", "franka_panda_curobo/franka_panda.urdf"),
       shared("franka_panda_mobile_xy_tz", "franka_panda_curobo/franka_panda_mobile_xy_tz.urdf"),
-      shared("panda_moveit", "panda_moveit_resources/moveit_resources_panda_description/urdf/panda.urdf"),
+      shared("panda_moveit",
+             "panda_moveit_resources/moveit_resources_panda_description/urdf/panda.urdf"),
       shared("summit_xls", "summit_xls_robotnik/summit_xl_description/robots/summit_xls_std.urdf"),
-      shared("sektion_cabinet", "sektion_cabinet_isaacgymenvs/sektion_cabinet_model/urdf/sektion_cabinet.urdf"),
-      shared("sektion_cabinet_2", "sektion_cabinet_isaacgymenvs/sektion_cabinet_model/urdf/sektion_cabinet_2.urdf"),
+      shared("sektion_cabinet",
+             "sektion_cabinet_isaacgymenvs/sektion_cabinet_model/urdf/sektion_cabinet.urdf"),
+      shared("sektion_cabinet_2",
+             "sektion_cabinet_isaacgymenvs/sektion_cabinet_model/urdf/sektion_cabinet_2.urdf"),
       shared("kitchen_counter", "habitat_replicacad_test/kitchen_counter/kitchen_counter.urdf"),
   };
   // The project's own assets (configs/), always present.

@@ -9,8 +9,9 @@ namespace automoma::testing {
 namespace {
 
 KDL::Frame ToKdl(const urdf::Pose& p) {
-  return KDL::Frame(KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
-                    KDL::Vector(p.position.x, p.position.y, p.position.z));
+  return KDL::Frame(
+      KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
+      KDL::Vector(p.position.x, p.position.y, p.position.z));
 }
 
 KDL::Joint ToKdl(const urdf::Joint& j) {
@@ -56,25 +57,28 @@ bool BuildKdlReference(const std::string& urdf_text, KdlReference& out, std::str
   out.tree = KDL::Tree(root->name);
   out.links.push_back(root->name);
   out.joint_of_link[root->name] = "";
-  std::function<bool(const urdf::LinkConstSharedPtr&)> add = [&](const urdf::LinkConstSharedPtr& link) {
-    for (const urdf::LinkSharedPtr& child : link->child_links) {
-      const urdf::Joint& j = *child->parent_joint;
-      KDL::Segment segment(child->name, ToKdl(j), ToKdl(j.parent_to_joint_origin_transform));
-      if (!out.tree.addSegment(segment, link->name)) {
-        error = "KDL refused segment " + child->name;
-        return false;
-      }
-      out.links.push_back(child->name);
-      out.joint_of_link[child->name] = j.name;
-      if (j.mimic) out.mimic[j.name] = KdlMimic{j.mimic->joint_name, j.mimic->multiplier, j.mimic->offset};
-      if (!add(child)) return false;
-    }
-    return true;
-  };
+  std::function<bool(const urdf::LinkConstSharedPtr&)> add =
+      [&](const urdf::LinkConstSharedPtr& link) {
+        for (const urdf::LinkSharedPtr& child : link->child_links) {
+          const urdf::Joint& j = *child->parent_joint;
+          KDL::Segment segment(child->name, ToKdl(j), ToKdl(j.parent_to_joint_origin_transform));
+          if (!out.tree.addSegment(segment, link->name)) {
+            error = "KDL refused segment " + child->name;
+            return false;
+          }
+          out.links.push_back(child->name);
+          out.joint_of_link[child->name] = j.name;
+          if (j.mimic)
+            out.mimic[j.name] = KdlMimic{j.mimic->joint_name, j.mimic->multiplier, j.mimic->offset};
+          if (!add(child)) return false;
+        }
+        return true;
+      };
   if (!add(root)) return false;
   for (const auto& [name, element] : out.tree.getSegments()) {
     const KDL::Joint& joint = GetTreeElementSegment(element).getJoint();
-    if (joint.getType() != KDL::Joint::Fixed) out.q_nr[joint.getName()] = GetTreeElementQNr(element);
+    if (joint.getType() != KDL::Joint::Fixed)
+      out.q_nr[joint.getName()] = GetTreeElementQNr(element);
   }
   return true;
 }

@@ -24,9 +24,9 @@ struct KdlMimic {
 struct KdlReference {
   KDL::Tree tree;
   std::string root;
-  std::vector<std::string> links;             // every link, root included
-  std::map<std::string, unsigned> q_nr;       // non-fixed joint → index in the KDL joint array
-  std::map<std::string, KdlMimic> mimic;      // mimic joint → its master
+  std::vector<std::string> links;         // every link, root included
+  std::map<std::string, unsigned> q_nr;   // non-fixed joint → index in the KDL joint array
+  std::map<std::string, KdlMimic> mimic;  // mimic joint → its master
   std::map<std::string, std::string> joint_of_link;  // link → joint that moves it ("" for root)
 };
 

@@ -59,8 +59,9 @@ Eigen::Isometry3d Rotation(double angle, const Eigen::Vector3d& axis) {
   return X;
 }
 
-JointDescription MakeJoint(const std::string& name, JointType type, const std::string& parent, const std::string& child,
-                           const Eigen::Isometry3d& X_PJ, const Eigen::Vector3d& axis, double lo = -3, double hi = 3) {
+JointDescription MakeJoint(const std::string& name, JointType type, const std::string& parent,
+                           const std::string& child, const Eigen::Isometry3d& X_PJ,
+                           const Eigen::Vector3d& axis, double lo = -3, double hi = 3) {
   JointDescription j;
   j.name = name;
   j.type = type;
@@ -80,20 +81,26 @@ KinematicTree MimicTree() {
   KinematicTree t;
   t.name = "mimic_tree";
   t.root_link = "root";
-  for (const char* l : {"root", "l1", "l2", "l3", "l4", "tip", "side"}) t.links.push_back(LinkDescription{l, {}, {}, {}});
-  t.joints.push_back(MakeJoint("a", JointType::kRevolute, "root", "l1", Translation(0, 0, 1), Eigen::Vector3d::UnitZ()));
-  t.joints.push_back(MakeJoint("b", JointType::kPrismatic, "l1", "l2", Translation(0.3, 0, 0), Eigen::Vector3d::UnitX(), -10, 10));
+  for (const char* l : {"root", "l1", "l2", "l3", "l4", "tip", "side"})
+    t.links.push_back(LinkDescription{l, {}, {}, {}});
+  t.joints.push_back(MakeJoint("a", JointType::kRevolute, "root", "l1", Translation(0, 0, 1),
+                               Eigen::Vector3d::UnitZ()));
+  t.joints.push_back(MakeJoint("b", JointType::kPrismatic, "l1", "l2", Translation(0.3, 0, 0),
+                               Eigen::Vector3d::UnitX(), -10, 10));
   t.joints.back().mimic = Mimic{"a", 2.0, 0.1};
-  t.joints.push_back(MakeJoint("c", JointType::kRevolute, "l2", "l3", Translation(0.5, 0, 0), Eigen::Vector3d::UnitY(), -10, 10));
+  t.joints.push_back(MakeJoint("c", JointType::kRevolute, "l2", "l3", Translation(0.5, 0, 0),
+                               Eigen::Vector3d::UnitY(), -10, 10));
   t.joints.back().mimic = Mimic{"b", -0.5, 0.3};
   t.joints.push_back(MakeJoint("d", JointType::kContinuous, "l3", "l4", Translation(0, 0.2, 0),
                                Eigen::Vector3d(1, 1, 0).normalized()));
   t.joints.back().limits = JointLimits{-std::numeric_limits<double>::infinity(),
                                        std::numeric_limits<double>::infinity(), 0, 0};
-  t.joints.push_back(MakeJoint("e", JointType::kFixed, "l4", "tip", Translation(0.1, 0.1, 0.1) * Rotation(0.4, {1, 0, 0}),
+  t.joints.push_back(MakeJoint("e", JointType::kFixed, "l4", "tip",
+                               Translation(0.1, 0.1, 0.1) * Rotation(0.4, {1, 0, 0}),
                                Eigen::Vector3d::UnitX()));
   t.joints.push_back(MakeJoint("f", JointType::kPrismatic, "root", "side",
-                               Translation(-0.2, 0.1, 0) * Rotation(0.3, {0, 1, 1}), Eigen::Vector3d::UnitZ(), -1, 1));
+                               Translation(-0.2, 0.1, 0) * Rotation(0.3, {0, 1, 1}),
+                               Eigen::Vector3d::UnitZ(), -1, 1));
   return t;
 }
 
@@ -114,13 +121,14 @@ Eigen::VectorXd RandomConfiguration(const Model& model, std::mt19937& rng) {
 TEST(CompileModelTest, MimicTreeLayout) {
   ASSERT_OK_AND_ASSIGN(const Model model, CompileModel(MimicTree()));
   EXPECT_EQ(model.num_links, 7);
-  EXPECT_THAT(model.dof_names, ::testing::ElementsAre("a", "d", "f"));  // depth-first; b, c are mimics
+  EXPECT_THAT(model.dof_names,
+              ::testing::ElementsAre("a", "d", "f"));  // depth-first; b, c are mimics
   EXPECT_EQ(model.link_names[0], "root");
   for (int i = 1; i < model.num_links; ++i) EXPECT_LT(model.parent[i], i);
   const int l3 = model.LinkIndex("l3");
   ASSERT_GE(l3, 0);
   EXPECT_EQ(model.dof_of_link[l3], model.DofIndex("a"));
-  EXPECT_DOUBLE_EQ(model.dof_multiplier[l3], -1.0);     // −0.5 · 2
+  EXPECT_DOUBLE_EQ(model.dof_multiplier[l3], -1.0);  // −0.5 · 2
   EXPECT_DOUBLE_EQ(model.dof_offset[l3], -0.5 * 0.1 + 0.3);
   EXPECT_EQ(model.lower[model.DofIndex("d")], -std::numeric_limits<double>::infinity());
   EXPECT_EQ(model.upper[model.DofIndex("d")], std::numeric_limits<double>::infinity());
@@ -144,7 +152,8 @@ TEST(ForwardKinematicsTest, MimicChainMatchesHandComputedPoses) {
     const double c = -0.5 * b + 0.3;
     const Eigen::Isometry3d X_W1 = Translation(0, 0, 1) * Rotation(a, Eigen::Vector3d::UnitZ());
     const Eigen::Isometry3d X_W2 = X_W1 * Translation(0.3 + b, 0, 0);
-    const Eigen::Isometry3d X_W3 = X_W2 * Translation(0.5, 0, 0) * Rotation(c, Eigen::Vector3d::UnitY());
+    const Eigen::Isometry3d X_W3 =
+        X_W2 * Translation(0.5, 0, 0) * Rotation(c, Eigen::Vector3d::UnitY());
     const Eigen::Isometry3d X_W4 = X_W3 * Translation(0, 0.2, 0) * Rotation(d, d_axis);
     const Eigen::Isometry3d X_Wtip = X_W4 * Translation(0.1, 0.1, 0.1) * Rotation(0.4, {1, 0, 0});
     const Eigen::Isometry3d X_Wside =
@@ -178,9 +187,10 @@ TEST(ForwardKinematicsTest, ContinuousJointIsPeriodicAndRootFollowsBasePose) {
 // each against R_PJ · AngleAxis(q, axis) computed by Eigen, plus one skew axis.
 TEST(ForwardKinematicsTest, EveryAxisDirectionMatchesAngleAxis) {
   const Eigen::Isometry3d X_PJ = Translation(0.1, -0.2, 0.3) * Rotation(0.8, {0.3, -0.5, 0.2});
-  for (const Eigen::Vector3d& axis : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(-1, 0, 0), Eigen::Vector3d(0, 1, 0),
-                                      Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0, -1),
-                                      Eigen::Vector3d(0.2, -0.4, 0.9).normalized()}) {
+  for (const Eigen::Vector3d& axis :
+       {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(-1, 0, 0), Eigen::Vector3d(0, 1, 0),
+        Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0, -1),
+        Eigen::Vector3d(0.2, -0.4, 0.9).normalized()}) {
     for (JointType type : {JointType::kRevolute, JointType::kPrismatic}) {
       KinematicTree t;
       t.root_link = "p";
@@ -191,9 +201,12 @@ TEST(ForwardKinematicsTest, EveryAxisDirectionMatchesAngleAxis) {
       for (double q : {-2.5, -0.3, 0.0, 0.7, 2.9}) {
         ForwardKinematics(model, data, Eigen::VectorXd::Constant(1, q));
         Eigen::Isometry3d M = Eigen::Isometry3d::Identity();
-        if (type == JointType::kRevolute) M.linear() = Eigen::AngleAxisd(q, axis).toRotationMatrix();
-        else M.translation() = q * axis;
-        EXPECT_LT(MaxPoseError(data.X_WL[1], X_PJ * M), 1e-14) << "axis " << axis.transpose() << " q " << q;
+        if (type == JointType::kRevolute)
+          M.linear() = Eigen::AngleAxisd(q, axis).toRotationMatrix();
+        else
+          M.translation() = q * axis;
+        EXPECT_LT(MaxPoseError(data.X_WL[1], X_PJ * M), 1e-14)
+            << "axis " << axis.transpose() << " q " << q;
       }
     }
   }
@@ -203,8 +216,8 @@ TEST(ForwardKinematicsTest, EveryAxisDirectionMatchesAngleAxis) {
 
 // Linear rows: (p_WQ(q + h e_i) − p_WQ(q − h e_i)) / 2h, in W; angular rows:
 // log(R₊ R₋ᵀ) / 2h (in W) or, when `local`, log(R₋ᵀ R₊) / 2h (in L).
-Matrix6Xd FiniteDifferenceJacobian(const Model& model, const Eigen::VectorXd& q, int link, const Eigen::Vector3d& p_LQ,
-                                   bool local) {
+Matrix6Xd FiniteDifferenceJacobian(const Model& model, const Eigen::VectorXd& q, int link,
+                                   const Eigen::Vector3d& p_LQ, bool local) {
   constexpr double h = 1e-6;
   Data plus(model), minus(model);
   Matrix6Xd J(6, model.num_dofs);
@@ -239,18 +252,21 @@ void CheckJacobians(const Model& model, const std::vector<std::string>& links, u
     for (const std::string& name : links) {
       const int link = model.LinkIndex(name);
       ASSERT_GE(link, 0) << name;
-      for (const Eigen::Vector3d& p_LQ : {Eigen::Vector3d::Zero().eval(),
-                                          Eigen::Vector3d(point(rng), point(rng), point(rng))}) {
+      for (const Eigen::Vector3d& p_LQ :
+           {Eigen::Vector3d::Zero().eval(), Eigen::Vector3d(point(rng), point(rng), point(rng))}) {
         PointJacobian(model, data, link, p_LQ, J);
         const Matrix6Xd J_fd = FiniteDifferenceJacobian(model, q, link, p_LQ, false);
         ASSERT_GT(J_fd.norm(), 1e-3) << name;  // the link moves: the comparison is not vacuous
-        EXPECT_LT(RelativeError(J, J_fd), 1e-6) << "link " << name << " p_LQ " << p_LQ.transpose() << "\nJ\n"
-                                                << J << "\nFD\n" << J_fd;
+        EXPECT_LT(RelativeError(J, J_fd), 1e-6)
+            << "link " << name << " p_LQ " << p_LQ.transpose() << "\nJ\n"
+            << J << "\nFD\n"
+            << J_fd;
       }
       // Local frame, link origin: angular part from R₋ᵀR₊, linear = R_WLᵀ v.
       LinkJacobian(model, data, link, JacobianFrame::kLocal, J);
       Matrix6Xd J_fd = FiniteDifferenceJacobian(model, q, link, Eigen::Vector3d::Zero(), true);
-      Matrix6Xd J_world_fd = FiniteDifferenceJacobian(model, q, link, Eigen::Vector3d::Zero(), false);
+      Matrix6Xd J_world_fd =
+          FiniteDifferenceJacobian(model, q, link, Eigen::Vector3d::Zero(), false);
       J_fd.topRows<3>() = data.X_WL[link].linear().transpose() * J_world_fd.topRows<3>();
       EXPECT_LT(RelativeError(J, J_fd), 1e-6) << "local Jacobian of " << name;
     }
@@ -272,7 +288,8 @@ TEST(PointJacobianTest, SharedAssetsMatchFiniteDifferences) {
   };
   const std::vector<Case> cases = {
       // prismatic base_x/base_y + revolute base_z in front of the arm
-      {"franka_panda_curobo/franka_panda_mobile_xy_tz.urdf", {"panda_link3", "panda_hand", "panda_leftfinger"}},
+      {"franka_panda_curobo/franka_panda_mobile_xy_tz.urdf",
+       {"panda_link3", "panda_hand", "panda_leftfinger"}},
       // mimic prismatic finger (panda_finger_joint2 follows joint1)
       {"panda_moveit_resources/moveit_resources_panda_description/urdf/panda.urdf",
        {"panda_link7", "panda_rightfinger"}},
@@ -283,7 +300,8 @@ TEST(PointJacobianTest, SharedAssetsMatchFiniteDifferences) {
   uint32_t seed = 100;
   for (const Case& c : cases) {
     SCOPED_TRACE(c.path);
-    ASSERT_OK_AND_ASSIGN(const KinematicTree tree, LoadUrdfFile(::automoma::testing::SharedAsset(c.path), options));
+    ASSERT_OK_AND_ASSIGN(const KinematicTree tree,
+                         LoadUrdfFile(::automoma::testing::SharedAsset(c.path), options));
     ASSERT_OK_AND_ASSIGN(const Model model, CompileModel(tree));
     CheckJacobians(model, c.links, seed++);
   }
@@ -295,7 +313,8 @@ TEST(CompileModelTest, LockedJointsEqualTheUnlockedModelAtTheLockedValue) {
   const KinematicTree tree = MimicTree();
   ASSERT_OK_AND_ASSIGN(const Model full, CompileModel(tree));
   CompileOptions options;
-  options.locked_joints = {{"a", 0.7}, {"f", -0.25}};  // a drives mimics b and c: they become fixed too
+  options.locked_joints = {{"a", 0.7},
+                           {"f", -0.25}};  // a drives mimics b and c: they become fixed too
   ASSERT_OK_AND_ASSIGN(const Model locked, CompileModel(tree, options));
   EXPECT_THAT(locked.dof_names, ::testing::ElementsAre("d"));
   for (const char* l : {"l1", "l2", "l3", "side"}) {
@@ -324,10 +343,12 @@ TEST(CompileModelTest, LockingAMimicJointTogetherWithItsMaster) {
   EXPECT_OK(CompileModel(MimicTree(), options));
   options.locked_joints = {{"a", 0.5}, {"b", 0.3}};
   EXPECT_THAT(CompileModel(MimicTree(), options),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("locked joint 'b': value 0.3 disagrees")));
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("locked joint 'b': value 0.3 disagrees")));
   options.locked_joints = {{"b", 0.3}};
-  EXPECT_THAT(CompileModel(MimicTree(), options),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("mimics 'a', which is not locked")));
+  EXPECT_THAT(
+      CompileModel(MimicTree(), options),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("mimics 'a', which is not locked")));
 }
 
 TEST(CompileModelTest, ExplicitDofOrder) {
@@ -353,39 +374,62 @@ TEST(CompileModelTest, ErrorsNameTheProblem) {
        "locked joint 'e' is a fixed joint"},
       {"locked outside limits", [](KinematicTree&, CompileOptions& o) { o.locked_joints["f"] = 2; },
        "locked joint 'f': value 2 outside its limits [-1, 1]"},
-      {"dof_order unknown", [](KinematicTree&, CompileOptions& o) { o.dof_order = {"a", "b", "d", "f"}; },
+      {"dof_order unknown",
+       [](KinematicTree&, CompileOptions& o) {
+         o.dof_order = {"a", "b", "d", "f"};
+       },
        "dof_order entry 'b' is not an actuated, unlocked, non-mimic joint"},
-      {"dof_order incomplete", [](KinematicTree&, CompileOptions& o) { o.dof_order = {"a", "f"}; },
+      {"dof_order incomplete",
+       [](KinematicTree&, CompileOptions& o) {
+         o.dof_order = {"a", "f"};
+       },
        "dof_order misses d"},
-      {"dof_order duplicate", [](KinematicTree&, CompileOptions& o) { o.dof_order = {"a", "a", "d", "f"}; },
+      {"dof_order duplicate",
+       [](KinematicTree&, CompileOptions& o) {
+         o.dof_order = {"a", "a", "d", "f"};
+       },
        "dof_order lists 'a' twice"},
-      {"mimic unknown", [](KinematicTree& t, CompileOptions&) { t.FindJoint("b")->mimic->joint = "ghost"; },
+      {"mimic unknown",
+       [](KinematicTree& t, CompileOptions&) { t.FindJoint("b")->mimic->joint = "ghost"; },
        "joint 'b' mimics unknown joint 'ghost'"},
-      {"mimic cycle", [](KinematicTree& t, CompileOptions&) { t.FindJoint("a")->mimic = Mimic{"c", 1, 0}; },
+      {"mimic cycle",
+       [](KinematicTree& t, CompileOptions&) {
+         t.FindJoint("a")->mimic = Mimic{"c", 1, 0};
+       },
        "mimic joints form a cycle"},
-      {"missing limits", [](KinematicTree& t, CompileOptions&) { t.FindJoint("f")->limits.reset(); },
+      {"missing limits",
+       [](KinematicTree& t, CompileOptions&) { t.FindJoint("f")->limits.reset(); },
        "joint 'f': prismatic joint without limits"},
       {"NaN origin",
-       [](KinematicTree& t, CompileOptions&) { t.FindJoint("e")->X_PJ.translation().x() = std::nan(""); },
+       [](KinematicTree& t, CompileOptions&) {
+         t.FindJoint("e")->X_PJ.translation().x() = std::nan("");
+       },
        "joint 'e': non-finite origin"},
       {"zero axis", [](KinematicTree& t, CompileOptions&) { t.FindJoint("a")->axis.setZero(); },
        "joint 'a': zero or non-finite axis"},
-      {"unknown parent", [](KinematicTree& t, CompileOptions&) { t.FindJoint("e")->parent_link = "ghost"; },
+      {"unknown parent",
+       [](KinematicTree& t, CompileOptions&) { t.FindJoint("e")->parent_link = "ghost"; },
        "joint 'e': unknown parent link 'ghost'"},
-      {"two parents", [](KinematicTree& t, CompileOptions&) { t.FindJoint("f")->child_link = "l1"; },
+      {"two parents",
+       [](KinematicTree& t, CompileOptions&) { t.FindJoint("f")->child_link = "l1"; },
        "link 'l1' is the child of joints 'a' and 'f'"},
-      {"disconnected", [](KinematicTree& t, CompileOptions&) { t.links.push_back(LinkDescription{"island", {}, {}, {}}); },
+      {"disconnected",
+       [](KinematicTree& t, CompileOptions&) {
+         t.links.push_back(LinkDescription{"island", {}, {}, {}});
+       },
        "link 'island' is not connected to root 'root'"},
       {"bad root", [](KinematicTree& t, CompileOptions&) { t.root_link = "l2"; },
        "root link 'l2' is the child of joint 'b'"},
-      {"inverted limits", [](KinematicTree& t, CompileOptions&) { t.FindJoint("a")->limits->lower = 5; },
+      {"inverted limits",
+       [](KinematicTree& t, CompileOptions&) { t.FindJoint("a")->limits->lower = 5; },
        "joint 'a': invalid limits [5, 3]"},
   };
   for (const CompileErrorCase& c : cases) {
     KinematicTree tree = MimicTree();
     CompileOptions options;
     c.edit(tree, options);
-    EXPECT_THAT(CompileModel(tree, options), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr(c.message)))
+    EXPECT_THAT(CompileModel(tree, options),
+                StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr(c.message)))
         << c.label;
   }
 }

@@ -52,7 +52,8 @@ double Uniform(std::mt19937& rng, double lo, double hi) {
 class TempDir {
  public:
   explicit TempDir(const std::string& tag)
-      : path_(fs::temp_directory_path() / ("automoma_robot_test_" + tag + "_" + std::to_string(::getpid()))) {
+      : path_(fs::temp_directory_path() /
+              ("automoma_robot_test_" + tag + "_" + std::to_string(::getpid()))) {
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -71,14 +72,15 @@ class TempDir {
 // ---- summit_franka (the project's own robot) ------------------------------------
 
 TEST(SummitFrankaTest, VirtualBaseComposesInFrontOfTheRobot) {
-  ASSERT_OK_AND_ASSIGN(const RobotDescription robot, LoadRobotConfig(ProjectFile("configs/robots/summit_franka.yaml")));
+  ASSERT_OK_AND_ASSIGN(const RobotDescription robot,
+                       LoadRobotConfig(ProjectFile("configs/robots/summit_franka.yaml")));
   const Model& model = robot.model;
   EXPECT_EQ(robot.name, "summit_franka");
   EXPECT_TRUE(robot.has_virtual_base);
   EXPECT_EQ(robot.base_link, "base_link");
-  EXPECT_THAT(model.dof_names, ElementsAre("base_x", "base_y", "base_yaw", "panda_joint1", "panda_joint2",
-                                           "panda_joint3", "panda_joint4", "panda_joint5", "panda_joint6",
-                                           "panda_joint7"));
+  EXPECT_THAT(model.dof_names, ElementsAre("base_x", "base_y", "base_yaw", "panda_joint1",
+                                           "panda_joint2", "panda_joint3", "panda_joint4",
+                                           "panda_joint5", "panda_joint6", "panda_joint7"));
   EXPECT_EQ(model.link_names[0], "base_origin");
   EXPECT_EQ(robot.tree.root_link, "base_origin");
   EXPECT_EQ(robot.end_effector, model.LinkIndex("panda_tcp"));
@@ -88,7 +90,8 @@ TEST(SummitFrankaTest, VirtualBaseComposesInFrontOfTheRobot) {
   EXPECT_EQ(model.lower[2], -kInf);
 
   // The same robot without the virtual base, from its URDF alone.
-  ASSERT_OK_AND_ASSIGN(const KinematicTree urdf_tree, LoadUrdfFile(ProjectFile("configs/robots/summit_franka.urdf")));
+  ASSERT_OK_AND_ASSIGN(const KinematicTree urdf_tree,
+                       LoadUrdfFile(ProjectFile("configs/robots/summit_franka.urdf")));
   CompileOptions locks;
   locks.locked_joints = robot.locked_joints;
   ASSERT_OK_AND_ASSIGN(const Model arm_model, CompileModel(urdf_tree, locks));
@@ -112,13 +115,15 @@ TEST(SummitFrankaTest, VirtualBaseComposesInFrontOfTheRobot) {
 }
 
 TEST(SummitFrankaTest, LockedJointsAndPerDofVectorsFromTheConfig) {
-  ASSERT_OK_AND_ASSIGN(const RobotDescription robot, LoadRobotConfig(ProjectFile("configs/robots/summit_franka.yaml")));
+  ASSERT_OK_AND_ASSIGN(const RobotDescription robot,
+                       LoadRobotConfig(ProjectFile("configs/robots/summit_franka.yaml")));
   const Model& model = robot.model;
   EXPECT_EQ(robot.locked_joints.size(), 5u);
   EXPECT_EQ(robot.locked_joints.at("panda_finger_joint1"), 0.04);
   for (const char* wheel : {"front_left_wheel_joint", "rear_right_wheel_joint"}) {
     EXPECT_EQ(model.DofIndex(wheel), -1);
-    EXPECT_EQ(model.joint_type[model.LinkIndex(robot.tree.FindJoint(wheel)->child_link)], JointType::kFixed);
+    EXPECT_EQ(model.joint_type[model.LinkIndex(robot.tree.FindJoint(wheel)->child_link)],
+              JointType::kFixed);
   }
   // Fingers (finger 2 mimics finger 1) held open at 0.04 m along ±y of the hand.
   Data data(model);
@@ -129,11 +134,12 @@ TEST(SummitFrankaTest, LockedJointsAndPerDofVectorsFromTheConfig) {
   EXPECT_LT((X_HL.translation() - Eigen::Vector3d(0, 0.04, 0.0584)).norm(), 1e-12);
   EXPECT_LT((X_HR.translation() - Eigen::Vector3d(0, -0.04, 0.0584)).norm(), 1e-12);
 
-  const int bx = model.DofIndex("base_x"), yaw = model.DofIndex("base_yaw"), j2 = model.DofIndex("panda_joint2");
+  const int bx = model.DofIndex("base_x"), yaw = model.DofIndex("base_yaw"),
+            j2 = model.DofIndex("panda_joint2");
   EXPECT_EQ(robot.joint_weights[bx], 2.0);
   EXPECT_EQ(robot.joint_weights[yaw], 1.5);
   EXPECT_EQ(robot.joint_weights[j2], 1.0);
-  EXPECT_EQ(robot.velocity_limits[bx], 0.5);    // virtual_base.velocity
+  EXPECT_EQ(robot.velocity_limits[bx], 0.5);  // virtual_base.velocity
   EXPECT_EQ(robot.velocity_limits[yaw], 1.0);
   EXPECT_EQ(robot.velocity_limits[j2], 2.175);  // from the URDF
   EXPECT_EQ(robot.acceleration_limits[yaw], 2.0);
@@ -141,7 +147,8 @@ TEST(SummitFrankaTest, LockedJointsAndPerDofVectorsFromTheConfig) {
   EXPECT_EQ(robot.jerk_limits[j2], kInf);
   EXPECT_EQ(robot.retract_config[model.DofIndex("panda_joint4")], -2.356);
   EXPECT_EQ(robot.retract_config[bx], 0.0);
-  for (const std::string& w : robot.warnings) EXPECT_THAT(w, ::testing::Not(HasSubstr("acceleration"))) << w;
+  for (const std::string& w : robot.warnings)
+    EXPECT_THAT(w, ::testing::Not(HasSubstr("acceleration"))) << w;
 }
 
 // ---- InsertPlanarBase / AttachTree -----------------------------------------------
@@ -179,8 +186,9 @@ TEST(InsertPlanarBaseTest, StructureLimitsAndNames) {
   EXPECT_LT(MaxError(data.X_WL[model.LinkIndex("r_root")], PlanarBase(0.3, -0.7, 0.9)), 1e-15);
 
   // Inserting twice clashes; bad limits are rejected.
-  EXPECT_THAT(InsertPlanarBase(tree, options),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("link 'base_origin' already exists")));
+  EXPECT_THAT(
+      InsertPlanarBase(tree, options),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("link 'base_origin' already exists")));
   KinematicTree other = OneLink("o");
   options.x_lower = 4;
   EXPECT_THAT(InsertPlanarBase(other, options),
@@ -193,16 +201,19 @@ TEST(AttachTreeTest, NameClashesAreListed) {
   ASSERT_OK(AttachTree(a, b, "a_root", Eigen::Isometry3d::Identity(), "mount"));
   EXPECT_EQ(a.ParentJoint("b_root")->name, "mount");
   EXPECT_THAT(AttachTree(a, b, "a_root", Eigen::Isometry3d::Identity(), "mount"),
-              StatusIs(absl::StatusCode::kInvalidArgument, AllOf(HasSubstr("link 'b_root'"), HasSubstr("joint 'mount'"))));
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       AllOf(HasSubstr("link 'b_root'"), HasSubstr("joint 'mount'"))));
   EXPECT_THAT(AttachTree(a, OneLink("c"), "ghost", Eigen::Isometry3d::Identity(), "m2"),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("parent link 'ghost' is not a link of 'a'")));
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("parent link 'ghost' is not a link of 'a'")));
 }
 
 // ---- Base URDF + arm URDF + mount ------------------------------------------------
 
 TEST(RobotAssemblyTest, BasePlusArmPlusMountComposes) {
   SKIP_WITHOUT_SHARED_ASSETS();
-  const std::string base_urdf = SharedAsset("summit_xls_robotnik/summit_xl_description/robots/summit_xls_std.urdf");
+  const std::string base_urdf =
+      SharedAsset("summit_xls_robotnik/summit_xl_description/robots/summit_xls_std.urdf");
   const std::string arm_urdf = SharedAsset("franka_panda_curobo/franka_panda.urdf");
   TempDir dir("mount");
   const std::string config = dir.Write("robot.yaml", R"(
@@ -241,7 +252,8 @@ default_acceleration_limit: 3.0
   ASSERT_EQ(arm_model.num_dofs, 7);
   Eigen::Isometry3d X_PA = Eigen::Isometry3d::Identity();
   X_PA.translation() = Eigen::Vector3d(0.2, -0.05, 0.4);
-  X_PA.linear() = (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitY()) *
+  X_PA.linear() = (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) *
+                   Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitY()) *
                    Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()))
                       .toRotationMatrix();
 
@@ -256,11 +268,14 @@ default_acceleration_limit: 3.0
     ForwardKinematics(arm_model, arm_data, q.tail(7));
     const Eigen::Isometry3d X_WB = PlanarBase(q[0], q[1], q[2]);
     for (int i = 0; i < base_model.num_links; ++i) {
-      EXPECT_LT(MaxError(data.X_WL[model.LinkIndex(base_model.link_names[i])], X_WB * base_data.X_WL[i]), 1e-12)
+      EXPECT_LT(
+          MaxError(data.X_WL[model.LinkIndex(base_model.link_names[i])], X_WB * base_data.X_WL[i]),
+          1e-12)
           << base_model.link_names[i];
     }
     for (int i = 0; i < arm_model.num_links; ++i) {
-      EXPECT_LT(MaxError(data.X_WL[model.LinkIndex(arm_model.link_names[i])], X_WB * X_BP * X_PA * arm_data.X_WL[i]),
+      EXPECT_LT(MaxError(data.X_WL[model.LinkIndex(arm_model.link_names[i])],
+                         X_WB * X_BP * X_PA * arm_data.X_WL[i]),
                 1e-12)
           << arm_model.link_names[i];
     }
@@ -271,7 +286,8 @@ default_acceleration_limit: 3.0
 
 TEST(CuroboCspaceTest, ReadsTheFrankaV2Block) {
   SKIP_WITHOUT_SHARED_ASSETS();
-  ASSERT_OK_AND_ASSIGN(const CuroboCspace cspace, ReadCuroboCspace(SharedAsset("franka_panda_curobo/franka_curobo_v2.yml")));
+  ASSERT_OK_AND_ASSIGN(const CuroboCspace cspace,
+                       ReadCuroboCspace(SharedAsset("franka_panda_curobo/franka_curobo_v2.yml")));
   ASSERT_EQ(cspace.joint_names.size(), 9u);
   EXPECT_EQ(cspace.joint_names[0], "panda_joint1");
   EXPECT_EQ(cspace.joint_names[8], "panda_finger_joint2");
@@ -287,11 +303,13 @@ TEST(CuroboCspaceTest, RobotConfigAppliesItWithPrecedence) {
   SKIP_WITHOUT_SHARED_ASSETS();
   TempDir dir("curobo");
   const std::string config = dir.Write("panda.yaml", R"(
-urdf: )" + SharedAsset("franka_panda_curobo/franka_panda.urdf") + R"(
+urdf: )" + SharedAsset("franka_panda_curobo/franka_panda.urdf") +
+                                                         R"(
 missing_meshes: warn
 end_effector_link: panda_hand
 virtual_base: {x: [-1, 1], y: [-1, 1], velocity: [0.3, 0.3, 0.6], acceleration: [1, 1, 2]}
-curobo: {file: )" + SharedAsset("franka_panda_curobo/franka_curobo_v2.yml") + R"(}
+curobo: {file: )" + SharedAsset("franka_panda_curobo/franka_curobo_v2.yml") +
+                                                         R"(}
 joint_weights: {panda_joint3: 4.0}
 acceleration_limits: {panda_joint1: 5.0}
 retract_config: {panda_joint7: 0.1}
@@ -299,13 +317,13 @@ retract_config: {panda_joint7: 0.1}
   ASSERT_OK_AND_ASSIGN(const RobotDescription robot, LoadRobotConfig(config));
   const Model& model = robot.model;
   // Fingers locked by the cuRobo lock_joints; the base in front.
-  EXPECT_THAT(model.dof_names, ElementsAre("base_x", "base_y", "base_yaw", "panda_joint1", "panda_joint2",
-                                           "panda_joint3", "panda_joint4", "panda_joint5", "panda_joint6",
-                                           "panda_joint7"));
+  EXPECT_THAT(model.dof_names, ElementsAre("base_x", "base_y", "base_yaw", "panda_joint1",
+                                           "panda_joint2", "panda_joint3", "panda_joint4",
+                                           "panda_joint5", "panda_joint6", "panda_joint7"));
   EXPECT_EQ(robot.locked_joints.at("panda_finger_joint2"), 0.04);
   const auto at = [&](const Eigen::VectorXd& v, const char* dof) { return v[model.DofIndex(dof)]; };
-  EXPECT_EQ(at(robot.joint_weights, "panda_joint3"), 4.0);      // config
-  EXPECT_EQ(at(robot.joint_weights, "panda_joint2"), 1.0);      // cspace_distance_weight
+  EXPECT_EQ(at(robot.joint_weights, "panda_joint3"), 4.0);         // config
+  EXPECT_EQ(at(robot.joint_weights, "panda_joint2"), 1.0);         // cspace_distance_weight
   EXPECT_EQ(at(robot.acceleration_limits, "panda_joint1"), 5.0);   // config
   EXPECT_EQ(at(robot.acceleration_limits, "panda_joint2"), 15.0);  // cspace max_acceleration
   EXPECT_EQ(at(robot.acceleration_limits, "base_yaw"), 2.0);       // virtual_base
@@ -340,14 +358,17 @@ TEST(CuroboCspaceTest, V1StyleListsAndErrors) {
       joint_names: [j1, j2]
       null_space_weight: [1.0]
 )");
-  EXPECT_THAT(ReadCuroboCspace(short_list),
-              StatusIs(absl::StatusCode::kInvalidArgument,
-                       HasSubstr("short.yml:5: cspace.null_space_weight: expected 2 numbers, found 1")));
+  EXPECT_THAT(
+      ReadCuroboCspace(short_list),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               HasSubstr("short.yml:5: cspace.null_space_weight: expected 2 numbers, found 1")));
   const std::string none = dir.Write("none.yml", "robot_cfg: {kinematics: {}}\n");
-  EXPECT_THAT(ReadCuroboCspace(none), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("no robot_cfg.kinematics.cspace")));
+  EXPECT_THAT(ReadCuroboCspace(none), StatusIs(absl::StatusCode::kInvalidArgument,
+                                               HasSubstr("no robot_cfg.kinematics.cspace")));
   EXPECT_THAT(ReadCuroboCspace(dir.Write("bad.yml", "robot_cfg: [unclosed\n")),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("malformed YAML")));
-  EXPECT_THAT(ReadCuroboCspace("/nonexistent/x.yml"), StatusIs(absl::StatusCode::kNotFound, HasSubstr("x.yml")));
+  EXPECT_THAT(ReadCuroboCspace("/nonexistent/x.yml"),
+              StatusIs(absl::StatusCode::kNotFound, HasSubstr("x.yml")));
 }
 
 // ---- Config errors ------------------------------------------------------------------
@@ -356,7 +377,8 @@ TEST(RobotConfigTest, ErrorsNameTheKeyAndLine) {
   const std::string urdf = ProjectFile("configs/robots/summit_franka.urdf");
   const std::string head = "urdf: " + urdf + "\nend_effector_link: panda_tcp\n";  // lines 1-2
   const std::string wheels =
-      "locked_joints: {front_left_wheel_joint: 0, front_right_wheel_joint: 0, rear_left_wheel_joint: 0, "
+      "locked_joints: {front_left_wheel_joint: 0, front_right_wheel_joint: 0, "
+      "rear_left_wheel_joint: 0, "
       "rear_right_wheel_joint: 0}\n";
   struct Case {
     std::string label;
@@ -365,11 +387,15 @@ TEST(RobotConfigTest, ErrorsNameTheKeyAndLine) {
     bool parse_error;  // from ParseRobotConfig (else from AssembleRobot)
   };
   const std::vector<Case> cases = {
-      {"unknown key", head + "jiont_weights: {a: 1}\n", "robot.yaml:3: unknown key 'jiont_weights'", true},
+      {"unknown key", head + "jiont_weights: {a: 1}\n", "robot.yaml:3: unknown key 'jiont_weights'",
+       true},
       {"no end effector", "urdf: x.urdf\n", "'end_effector_link'", true},
-      {"urdf and base_urdf", head + "base_urdf: b.urdf\n", "give either 'urdf' or both 'base_urdf' and 'arm_urdf'", true},
-      {"mount missing", "base_urdf: b.urdf\narm_urdf: a.urdf\nend_effector_link: e\n", "'mount'", true},
-      {"bad range", head + "virtual_base: {x: [1, -1]}\n", "robot.yaml:3: virtual_base.x: lower 1 > upper -1", true},
+      {"urdf and base_urdf", head + "base_urdf: b.urdf\n",
+       "give either 'urdf' or both 'base_urdf' and 'arm_urdf'", true},
+      {"mount missing", "base_urdf: b.urdf\narm_urdf: a.urdf\nend_effector_link: e\n", "'mount'",
+       true},
+      {"bad range", head + "virtual_base: {x: [1, -1]}\n",
+       "robot.yaml:3: virtual_base.x: lower 1 > upper -1", true},
       {"not a number", head + "joint_weights: {panda_joint1: heavy}\n",
        "robot.yaml:3: joint_weights.panda_joint1: expected a finite number, got 'heavy'", true},
       {"non-positive weight", head + "joint_weights: {panda_joint1: -1}\n",
@@ -388,12 +414,14 @@ TEST(RobotConfigTest, ErrorsNameTheKeyAndLine) {
        "retract value 0.5 of 'panda_joint4' is outside its limits", false},
       {"base link not root", head + "base_link: panda_link0\n",
        "base_link 'panda_link0' is not the root link of the robot ('base_link')", false},
-      {"missing urdf", "urdf: /nonexistent/robot.urdf\nend_effector_link: e\n", "robot.urdf", false},
+      {"missing urdf", "urdf: /nonexistent/robot.urdf\nend_effector_link: e\n", "robot.urdf",
+       false},
   };
   for (const Case& c : cases) {
     absl::StatusOr<RobotConfig> config = ParseRobotConfig(c.yaml, "/", "robot.yaml");
     if (c.parse_error) {
-      EXPECT_THAT(config, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr(c.message))) << c.label;
+      EXPECT_THAT(config, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr(c.message)))
+          << c.label;
       continue;
     }
     ASSERT_OK(config) << c.label;
@@ -404,19 +432,20 @@ TEST(RobotConfigTest, ErrorsNameTheKeyAndLine) {
 }
 
 TEST(RobotConfigTest, MissingLimitsAreWarnedNotInvented) {
-  const std::string yaml = "urdf: " + ProjectFile("configs/robots/summit_franka.urdf") +
-                           "\nend_effector_link: panda_tcp\nvirtual_base: {x: [-1, 1]}\n"
-                           "locked_joints: {front_left_wheel_joint: 0, front_right_wheel_joint: 0, "
-                           "rear_left_wheel_joint: 0, rear_right_wheel_joint: 0, panda_finger_joint1: 0.01}\n";
+  const std::string yaml =
+      "urdf: " + ProjectFile("configs/robots/summit_franka.urdf") +
+      "\nend_effector_link: panda_tcp\nvirtual_base: {x: [-1, 1]}\n"
+      "locked_joints: {front_left_wheel_joint: 0, front_right_wheel_joint: 0, "
+      "rear_left_wheel_joint: 0, rear_right_wheel_joint: 0, panda_finger_joint1: 0.01}\n";
   ASSERT_OK_AND_ASSIGN(const RobotConfig config, ParseRobotConfig(yaml, "/", "r.yaml"));
   ASSERT_OK_AND_ASSIGN(const RobotDescription robot, AssembleRobot(config));
   EXPECT_EQ(robot.velocity_limits[0], kInf);
   EXPECT_EQ(robot.acceleration_limits[5], kInf);
   EXPECT_EQ(robot.model.lower[1], -kInf);  // y not given: unbounded
   EXPECT_THAT(robot.warnings, ::testing::Contains(HasSubstr("DoF 'base_x' has no velocity limit")));
-  EXPECT_THAT(robot.warnings, ::testing::Contains(HasSubstr("DoF 'panda_joint3' has no acceleration limit")));
+  EXPECT_THAT(robot.warnings,
+              ::testing::Contains(HasSubstr("DoF 'panda_joint3' has no acceleration limit")));
 }
-
 
 using ::automoma::testing::kFoldingArmUrdf;
 
@@ -431,25 +460,34 @@ TEST(RobotConfigTest, SelfCollisionIgnoreFromSrdfAndBothYamlForms) {
   const std::string common = "urdf: arm.urdf\nend_effector_link: tip\nsrdf: arm.srdf\n";
   for (const std::string ignore : {"self_collision_ignore: {a: [tip], b: [base]}\n",
                                    "self_collision_ignore: [[tip, a], [b, base]]\n"}) {
-    ASSERT_OK_AND_ASSIGN(RobotConfig config, ParseRobotConfig(common + ignore, dir.path(), "arm.yaml"));
+    ASSERT_OK_AND_ASSIGN(RobotConfig config,
+                         ParseRobotConfig(common + ignore, dir.path(), "arm.yaml"));
     EXPECT_TRUE(config.excuse_home_pose_contacts);
     ASSERT_OK_AND_ASSIGN(const RobotDescription robot, AssembleRobot(config));
     using P = std::pair<std::string, std::string>;
     // Sorted, each pair (min, max), duplicates folded, the SRDF's unknown link dropped with a warning.
-    EXPECT_THAT(robot.self_collision_ignore, ElementsAre(P{"a", "tip"}, P{"b", "base"}, P{"base", "tip"})) << ignore;
-    EXPECT_THAT(robot.warnings, Contains(AllOf(HasSubstr("ghost_link"), HasSubstr("not a link of the robot"))));
+    EXPECT_THAT(robot.self_collision_ignore,
+                ElementsAre(P{"a", "tip"}, P{"b", "base"}, P{"base", "tip"}))
+        << ignore;
+    EXPECT_THAT(robot.warnings,
+                Contains(AllOf(HasSubstr("ghost_link"), HasSubstr("not a link of the robot"))));
   }
   // home_pose_contacts: check | excuse; anything else names the key.
-  ASSERT_OK_AND_ASSIGN(RobotConfig checked, ParseRobotConfig(common + "home_pose_contacts: check\n", dir.path(), "arm.yaml"));
+  ASSERT_OK_AND_ASSIGN(RobotConfig checked, ParseRobotConfig(common + "home_pose_contacts: check\n",
+                                                             dir.path(), "arm.yaml"));
   EXPECT_FALSE(checked.excuse_home_pose_contacts);
-  EXPECT_THAT(ParseRobotConfig(common + "home_pose_contacts: maybe\n", dir.path(), "arm.yaml").status(),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("home_pose_contacts")));
-  EXPECT_THAT(ParseRobotConfig(common + "self_collision_ignore: [[a]]\n", dir.path(), "arm.yaml").status(),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("self_collision_ignore")));
+  EXPECT_THAT(
+      ParseRobotConfig(common + "home_pose_contacts: maybe\n", dir.path(), "arm.yaml").status(),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("home_pose_contacts")));
+  EXPECT_THAT(
+      ParseRobotConfig(common + "self_collision_ignore: [[a]]\n", dir.path(), "arm.yaml").status(),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("self_collision_ignore")));
   // A missing SRDF is an error naming it.
   ASSERT_OK_AND_ASSIGN(RobotConfig missing,
-                       ParseRobotConfig("urdf: arm.urdf\nend_effector_link: tip\nsrdf: nope.srdf\n", dir.path(), "arm.yaml"));
-  EXPECT_THAT(AssembleRobot(missing).status(), StatusIs(absl::StatusCode::kNotFound, HasSubstr("nope.srdf")));
+                       ParseRobotConfig("urdf: arm.urdf\nend_effector_link: tip\nsrdf: nope.srdf\n",
+                                        dir.path(), "arm.yaml"));
+  EXPECT_THAT(AssembleRobot(missing).status(),
+              StatusIs(absl::StatusCode::kNotFound, HasSubstr("nope.srdf")));
 }
 
 TEST(RobotConfigTest, BareUrdfLoadsWithDefaults) {
@@ -465,7 +503,8 @@ TEST(RobotConfigTest, BareUrdfLoadsWithDefaults) {
     EXPECT_THAT(robot.model.dof_names, ElementsAre("j1", "j2", "j3"));
     // The end effector: the link behind the most movable joints, named in a warning.
     EXPECT_EQ(robot.end_effector_link, "tip");
-    EXPECT_THAT(robot.warnings, Contains(AllOf(HasSubstr("no end_effector_link"), HasSubstr("'tip'"))));
+    EXPECT_THAT(robot.warnings,
+                Contains(AllOf(HasSubstr("no end_effector_link"), HasSubstr("'tip'"))));
     EXPECT_EQ(robot.retract_config, Eigen::VectorXd::Zero(3));
   }
 }
@@ -484,37 +523,44 @@ TEST(RobotConfigTest, RootedResolverRefusesEveryFileOutsideTheRoot) {
   dir.Write("outside/base.urdf", base);
   dir.Write("root/arm.urdf", arm);
   const std::string mount = "mount: {parent_link: cart}\nend_effector_link: a1\n";
-  const std::string inside = dir.Write("root/robot.yaml", "base_urdf: base.urdf\narm_urdf: arm.urdf\n" + mount);
-  const std::string escape =
-      dir.Write("root/escape.yaml", "base_urdf: ../outside/base.urdf\narm_urdf: arm.urdf\n" + mount);
+  const std::string inside =
+      dir.Write("root/robot.yaml", "base_urdf: base.urdf\narm_urdf: arm.urdf\n" + mount);
+  const std::string escape = dir.Write(
+      "root/escape.yaml", "base_urdf: ../outside/base.urdf\narm_urdf: arm.urdf\n" + mount);
   const RootedFileResolver files({dir.path() + "/root"});
   ASSERT_OK(LoadRobotConfig(inside, &files).status());
   EXPECT_OK(LoadRobotConfig(escape).status());  // no resolver: every path, as before
   EXPECT_THAT(LoadRobotConfig(escape, &files).status(),
-              StatusIs(absl::StatusCode::kPermissionDenied, AllOf(HasSubstr("URDF '"), HasSubstr("outside/base.urdf"),
-                                                                  HasSubstr("outside the allowed asset roots"))));
+              StatusIs(absl::StatusCode::kPermissionDenied,
+                       AllOf(HasSubstr("URDF '"), HasSubstr("outside/base.urdf"),
+                             HasSubstr("outside the allowed asset roots"))));
   // The robot YAML itself.
-  const std::string outside_yaml = dir.Write("outside/robot.yaml", "urdf: ../root/arm.urdf\nend_effector_link: a1\n");
+  const std::string outside_yaml =
+      dir.Write("outside/robot.yaml", "urdf: ../root/arm.urdf\nend_effector_link: a1\n");
   EXPECT_THAT(LoadRobotConfig(outside_yaml, &files).status(),
-              StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("robot config '" + outside_yaml + "'")));
+              StatusIs(absl::StatusCode::kPermissionDenied,
+                       HasSubstr("robot config '" + outside_yaml + "'")));
   // A mesh outside, named by a URDF inside: refused even when missing meshes are ignored.
   dir.Write("outside/m.stl", "solid m\nendsolid m\n");
   dir.Write("root/meshy.urdf", R"(<robot name="m"><link name="b"><collision><geometry>
     <mesh filename="../outside/m.stl"/></geometry></collision></link></robot>)");
-  const std::string meshy =
-      dir.Write("root/meshy.yaml", "urdf: meshy.urdf\nend_effector_link: b\nmissing_meshes: ignore\n");
+  const std::string meshy = dir.Write(
+      "root/meshy.yaml", "urdf: meshy.urdf\nend_effector_link: b\nmissing_meshes: ignore\n");
   EXPECT_OK(LoadRobotConfig(meshy).status());
   EXPECT_THAT(LoadRobotConfig(meshy, &files).status(),
-              StatusIs(absl::StatusCode::kPermissionDenied, AllOf(HasSubstr("mesh file"), HasSubstr("m.stl"))));
+              StatusIs(absl::StatusCode::kPermissionDenied,
+                       AllOf(HasSubstr("mesh file"), HasSubstr("m.stl"))));
   // The SRDF and a package root.
   dir.Write("outside/x.srdf", R"(<robot name="arm"/>)");
-  const std::string srdf =
-      dir.Write("root/srdf.yaml", "urdf: arm.urdf\nend_effector_link: a1\nsrdf: ../outside/x.srdf\n");
+  const std::string srdf = dir.Write(
+      "root/srdf.yaml", "urdf: arm.urdf\nend_effector_link: a1\nsrdf: ../outside/x.srdf\n");
   EXPECT_OK(LoadRobotConfig(srdf).status());
-  EXPECT_THAT(LoadRobotConfig(srdf, &files).status(),
-              StatusIs(absl::StatusCode::kPermissionDenied, AllOf(HasSubstr("SRDF"), HasSubstr("x.srdf"))));
+  EXPECT_THAT(
+      LoadRobotConfig(srdf, &files).status(),
+      StatusIs(absl::StatusCode::kPermissionDenied, AllOf(HasSubstr("SRDF"), HasSubstr("x.srdf"))));
   const std::string package =
-      dir.Write("root/package.yaml", "urdf: arm.urdf\nend_effector_link: a1\npackage_roots: {other: ../outside}\n");
+      dir.Write("root/package.yaml",
+                "urdf: arm.urdf\nend_effector_link: a1\npackage_roots: {other: ../outside}\n");
   EXPECT_OK(LoadRobotConfig(package).status());
   EXPECT_THAT(LoadRobotConfig(package, &files).status(),
               StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("package root 'other'")));

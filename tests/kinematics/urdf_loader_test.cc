@@ -119,8 +119,9 @@ TEST(UrdfLoaderTest, ConvertsLinksJointsGeometryAndLimits) {
   EXPECT_EQ(wheel.limits->upper, std::numeric_limits<double>::infinity());
   // Non-unit axis: normalized, with a warning naming the element and line.
   EXPECT_EQ(wheel.axis, Eigen::Vector3d::UnitZ());
-  EXPECT_THAT(tree.warnings, ElementsAre(AllOf(HasSubstr("joint 'wheel' (line 25)"), HasSubstr("<axis> (line 28)"),
-                                               HasSubstr("normalized"))));
+  EXPECT_THAT(tree.warnings,
+              ElementsAre(AllOf(HasSubstr("joint 'wheel' (line 25)"), HasSubstr("<axis> (line 28)"),
+                                HasSubstr("normalized"))));
   EXPECT_EQ(tree.ParentJoint("arm"), tree.FindJoint("shoulder"));
   EXPECT_EQ(tree.ParentJoint("base"), nullptr);
 }
@@ -138,29 +139,42 @@ struct MalformedCase {
 
 // Two links a, b and one joint j (line 4) whose body is `joint_body` (lines 5..).
 std::string WithJoint(const std::string& type, const std::string& joint_body) {
-  return "<robot name=\"r\">\n"             // 1
-         "  <link name=\"a\"/>\n"           // 2
-         "  <link name=\"b\"/>\n"           // 3
-         "  <joint name=\"j\" type=\"" +    // 4
-         type + "\">\n" + joint_body + "  </joint>\n</robot>\n";
+  return "<robot name=\"r\">\n"           // 1
+         "  <link name=\"a\"/>\n"         // 2
+         "  <link name=\"b\"/>\n"         // 3
+         "  <joint name=\"j\" type=\"" +  // 4
+         type +
+         "\">\n" + joint_body + "  </joint>\n</robot>\n";
 }
-const std::string kParentChild = "    <parent link=\"a\"/>\n    <child link=\"b\"/>\n";  // lines 5, 6
+const std::string kParentChild =
+    "    <parent link=\"a\"/>\n    <child link=\"b\"/>\n";  // lines 5, 6
 const std::string kLimit = "    <limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>\n";
 
 std::vector<MalformedCase> MalformedCases() {
   return {
-      {"not XML", "<robot name=\"r\">\n  <link name=\"a\">\n</robot>\n",
-       {"<string>: not well-formed XML", "</robot> does not match <link> opened at line 2", "(line 3)"}},
+      {"not XML",
+       "<robot name=\"r\">\n  <link name=\"a\">\n</robot>\n",
+       {"<string>: not well-formed XML", "</robot> does not match <link> opened at line 2",
+        "(line 3)"}},
       {"empty text", "", {"not well-formed XML: no root element"}},
-      {"unquoted attribute", "<robot name=r>\n</robot>\n", {"not well-formed XML", "is not quoted", "(line 1)"}},
-      {"root is not robot", "<?xml version=\"1.0\"?>\n<model name=\"m\"/>\n",
+      {"unquoted attribute",
+       "<robot name=r>\n</robot>\n",
+       {"not well-formed XML", "is not quoted", "(line 1)"}},
+      {"root is not robot",
+       "<?xml version=\"1.0\"?>\n<model name=\"m\"/>\n",
        {"not a URDF: the root element is <model> (line 2)"}},
-      {"no links", "<robot name=\"r\">\n  <material name=\"m\"/>\n</robot>\n", {"<robot> (line 1) has no <link>"}},
-      {"missing parent link", WithJoint("fixed", "    <parent link=\"ghost\"/>\n    <child link=\"b\"/>\n"),
+      {"no links",
+       "<robot name=\"r\">\n  <material name=\"m\"/>\n</robot>\n",
+       {"<robot> (line 1) has no <link>"}},
+      {"missing parent link",
+       WithJoint("fixed", "    <parent link=\"ghost\"/>\n    <child link=\"b\"/>\n"),
        {"joint 'j' (line 4): parent link 'ghost' is not defined"}},
-      {"missing child link", WithJoint("fixed", "    <parent link=\"a\"/>\n    <child link=\"nobody\"/>\n"),
+      {"missing child link",
+       WithJoint("fixed", "    <parent link=\"a\"/>\n    <child link=\"nobody\"/>\n"),
        {"joint 'j' (line 4): child link 'nobody' is not defined"}},
-      {"no parent element", WithJoint("fixed", "    <child link=\"b\"/>\n"), {"joint 'j' (line 4): no <parent link=...>"}},
+      {"no parent element",
+       WithJoint("fixed", "    <child link=\"b\"/>\n"),
+       {"joint 'j' (line 4): no <parent link=...>"}},
       {"cycle",
        "<robot name=\"r\">\n"
        "  <link name=\"a\"/>\n  <link name=\"b\"/>\n  <link name=\"c\"/>\n"
@@ -168,7 +182,8 @@ std::vector<MalformedCase> MalformedCases() {
        "  <joint name=\"j2\" type=\"fixed\"><parent link=\"b\"/><child link=\"c\"/></joint>\n"  // 6
        "  <joint name=\"j3\" type=\"fixed\"><parent link=\"c\"/><child link=\"a\"/></joint>\n"  // 7
        "</robot>\n",
-       {"kinematic cycle through", "joint 'j1' (line 5)", "joint 'j2' (line 6)", "joint 'j3' (line 7)"}},
+       {"kinematic cycle through", "joint 'j1' (line 5)", "joint 'j2' (line 6)",
+        "joint 'j3' (line 7)"}},
       {"two parents",
        "<robot name=\"r\">\n"
        "  <link name=\"a\"/>\n  <link name=\"b\"/>\n  <link name=\"c\"/>\n"
@@ -176,51 +191,78 @@ std::vector<MalformedCase> MalformedCases() {
        "  <joint name=\"j2\" type=\"fixed\"><parent link=\"b\"/><child link=\"c\"/></joint>\n"  // 6
        "</robot>\n",
        {"joint 'j2' (line 6): link 'c' is already the child of joint 'j1' (line 5)"}},
-      {"two roots", "<robot name=\"r\">\n  <link name=\"a\"/>\n  <link name=\"b\"/>\n</robot>\n",
+      {"two roots",
+       "<robot name=\"r\">\n  <link name=\"a\"/>\n  <link name=\"b\"/>\n</robot>\n",
        {"several root links", "link 'a' (line 2)", "link 'b' (line 3)"}},
-      {"revolute without limit", WithJoint("revolute", kParentChild + "    <axis xyz=\"0 0 1\"/>\n"),
+      {"revolute without limit",
+       WithJoint("revolute", kParentChild + "    <axis xyz=\"0 0 1\"/>\n"),
        {"joint 'j' (line 4): revolute joint without <limit>"}},
-      {"prismatic without limit", WithJoint("prismatic", kParentChild), {"joint 'j' (line 4): prismatic joint without <limit>"}},
+      {"prismatic without limit",
+       WithJoint("prismatic", kParentChild),
+       {"joint 'j' (line 4): prismatic joint without <limit>"}},
       {"limit without effort",
-       WithJoint("revolute", kParentChild + "    <limit lower=\"0\" upper=\"1\" velocity=\"1\"/>\n"),
+       WithJoint("revolute",
+                 kParentChild + "    <limit lower=\"0\" upper=\"1\" velocity=\"1\"/>\n"),
        {"joint 'j' (line 4): <limit> (line 7): <limit> without 'effort'"}},
-      {"NaN in origin", WithJoint("fixed", kParentChild + "    <origin xyz=\"nan 0 0\" rpy=\"0 0 0\"/>\n"),
+      {"NaN in origin",
+       WithJoint("fixed", kParentChild + "    <origin xyz=\"nan 0 0\" rpy=\"0 0 0\"/>\n"),
        {"joint 'j' (line 4): <origin> (line 7): xyz=\"nan 0 0\": non-finite number"}},
-      {"inf in limit", WithJoint("revolute", kParentChild + "    <limit lower=\"0\" upper=\"inf\" effort=\"1\" velocity=\"1\"/>\n"),
+      {"inf in limit",
+       WithJoint(
+           "revolute",
+           kParentChild + "    <limit lower=\"0\" upper=\"inf\" effort=\"1\" velocity=\"1\"/>\n"),
        {"joint 'j' (line 4): <limit> (line 7): upper=\"inf\": non-finite number"}},
       {"NaN in geometry",
        "<robot name=\"r\">\n  <link name=\"a\">\n    <collision>\n      <geometry>\n"
-       "        <box size=\"1 nan 1\"/>\n      </geometry>\n    </collision>\n  </link>\n</robot>\n",
+       "        <box size=\"1 nan 1\"/>\n      </geometry>\n    </collision>\n  "
+       "</link>\n</robot>\n",
        {"link 'a' (line 2): <box> (line 5): size=\"1 nan 1\": non-finite number"}},
-      {"not a number", WithJoint("fixed", kParentChild + "    <origin xyz=\"1 two 3\"/>\n"),
+      {"not a number",
+       WithJoint("fixed", kParentChild + "    <origin xyz=\"1 two 3\"/>\n"),
        {"<origin> (line 7): xyz=\"1 two 3\": 'two' is not a number"}},
-      {"wrong count", WithJoint("fixed", kParentChild + "    <origin xyz=\"1 2\"/>\n"),
+      {"wrong count",
+       WithJoint("fixed", kParentChild + "    <origin xyz=\"1 2\"/>\n"),
        {"<origin> (line 7): xyz=\"1 2\": expected 3 numbers, found 2"}},
-      {"floating joint", WithJoint("floating", kParentChild), {"joint 'j' (line 4): floating joints are not supported"}},
-      {"planar joint", WithJoint("planar", kParentChild), {"joint 'j' (line 4): planar joints are not supported"}},
-      {"unknown joint type", WithJoint("ball", kParentChild), {"joint 'j' (line 4): unknown joint type 'ball'"}},
-      {"duplicate link", "<robot name=\"r\">\n  <link name=\"a\"/>\n  <link name=\"a\"/>\n</robot>\n",
+      {"floating joint",
+       WithJoint("floating", kParentChild),
+       {"joint 'j' (line 4): floating joints are not supported"}},
+      {"planar joint",
+       WithJoint("planar", kParentChild),
+       {"joint 'j' (line 4): planar joints are not supported"}},
+      {"unknown joint type",
+       WithJoint("ball", kParentChild),
+       {"joint 'j' (line 4): unknown joint type 'ball'"}},
+      {"duplicate link",
+       "<robot name=\"r\">\n  <link name=\"a\"/>\n  <link name=\"a\"/>\n</robot>\n",
        {"link 'a' (line 3): duplicate link name (first defined at line 2)"}},
       {"mimic of unknown joint",
-       WithJoint("revolute", kParentChild + kLimit + "    <mimic joint=\"ghost\" multiplier=\"2\"/>\n"),
+       WithJoint("revolute",
+                 kParentChild + kLimit + "    <mimic joint=\"ghost\" multiplier=\"2\"/>\n"),
        {"joint 'j' (line 4): <mimic> (line 8): mimics joint 'ghost', which is not defined"}},
-      {"zero axis", WithJoint("revolute", kParentChild + kLimit + "    <axis xyz=\"0 0 0\"/>\n"),
+      {"zero axis",
+       WithJoint("revolute", kParentChild + kLimit + "    <axis xyz=\"0 0 0\"/>\n"),
        {"joint 'j' (line 4): <axis> (line 8): zero joint axis"}},
       {"unknown geometry type",
        "<robot name=\"r\">\n  <link name=\"a\">\n    <collision>\n      <geometry>\n"
-       "        <capsule radius=\"1\"/>\n      </geometry>\n    </collision>\n  </link>\n</robot>\n",
+       "        <capsule radius=\"1\"/>\n      </geometry>\n    </collision>\n  "
+       "</link>\n</robot>\n",
        {"link 'a' (line 2): <capsule> (line 5): unknown geometry type <capsule>"}},
-      {"visual without geometry", "<robot name=\"r\">\n  <link name=\"a\">\n    <visual/>\n  </link>\n</robot>\n",
+      {"visual without geometry",
+       "<robot name=\"r\">\n  <link name=\"a\">\n    <visual/>\n  </link>\n</robot>\n",
        {"link 'a' (line 2): <visual> (line 3): <visual> without <geometry>"}},
       {"mass without value",
        "<robot name=\"r\">\n  <link name=\"a\">\n    <inertial>\n      <mass/>\n"
-       "      <inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/>\n    </inertial>\n  </link>\n</robot>\n",
+       "      <inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/>\n    "
+       "</inertial>\n  </link>\n</robot>\n",
        {"link 'a' (line 2): <mass> (line 4): <mass> without 'value'"}},
       // Rejected by urdfdom itself (not pre-checked): its message is captured.
-      {"robot without a name", "<robot>\n  <link name=\"a\"/>\n</robot>\n",
+      {"robot without a name",
+       "<robot>\n  <link name=\"a\"/>\n</robot>\n",
        {"<string>: urdfdom rejected the URDF: No name given for the robot."}},
       {"lower above upper",
-       WithJoint("prismatic", kParentChild + "    <limit lower=\"1\" upper=\"-1\" effort=\"1\" velocity=\"1\"/>\n"),
+       WithJoint(
+           "prismatic",
+           kParentChild + "    <limit lower=\"1\" upper=\"-1\" effort=\"1\" velocity=\"1\"/>\n"),
        {"joint 'j' (line 4): <limit> (line 7): lower limit 1 > upper limit -1"}},
   };
 }
@@ -231,7 +273,8 @@ TEST(UrdfLoaderTest, MalformedUrdfsNameTheElementAndLine) {
   for (const MalformedCase& c : cases) {
     const absl::StatusOr<KinematicTree> result = LoadUrdfString(c.urdf, "");
     ASSERT_FALSE(result.ok()) << c.label;
-    EXPECT_EQ(result.status().code(), absl::StatusCode::kInvalidArgument) << c.label << ": " << result.status();
+    EXPECT_EQ(result.status().code(), absl::StatusCode::kInvalidArgument)
+        << c.label << ": " << result.status();
     for (const std::string& part : c.message_parts) {
       EXPECT_THAT(std::string(result.status().message()), HasSubstr(part)) << c.label;
     }
@@ -274,9 +317,10 @@ TEST(UrdfLoaderTest, FileErrorsStartWithTheFileName) {
   fs::create_directories(dir);
   const std::string path = (dir / "bad.urdf").string();
   std::ofstream(path) << WithJoint("floating", kParentChild);
-  EXPECT_THAT(LoadUrdfFile(path),
-              StatusIs(absl::StatusCode::kInvalidArgument,
-                       HasSubstr(path + ": joint 'j' (line 4): floating joints are not supported")));
+  EXPECT_THAT(
+      LoadUrdfFile(path),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               HasSubstr(path + ": joint 'j' (line 4): floating joints are not supported")));
   EXPECT_THAT(LoadUrdfFile((dir / "absent.urdf").string()),
               StatusIs(absl::StatusCode::kNotFound, HasSubstr("absent.urdf")));
   fs::remove_all(dir);
@@ -286,7 +330,8 @@ TEST(UrdfLoaderTest, FileErrorsStartWithTheFileName) {
 
 TEST(UrdfLoaderTest, CommasInScaleAreRepairedWithAWarning) {
   SKIP_WITHOUT_SHARED_ASSETS();
-  const std::string path = SharedAsset("habitat_replicacad_test/kitchen_counter/kitchen_counter.urdf");
+  const std::string path =
+      SharedAsset("habitat_replicacad_test/kitchen_counter/kitchen_counter.urdf");
   ASSERT_OK_AND_ASSIGN(const KinematicTree tree, LoadUrdfFile(path));
   // urdfdom alone would drop these visuals; after the repair they are there.
   const LinkDescription* body = tree.FindLink("body");
@@ -295,12 +340,16 @@ TEST(UrdfLoaderTest, CommasInScaleAreRepairedWithAWarning) {
   EXPECT_EQ(body->visuals[0].geometry.kind, Geometry::Kind::kMesh);
   EXPECT_EQ(body->visuals[0].geometry.mesh_scale, Eigen::Vector3d::Ones());
   EXPECT_EQ(body->visuals[0].geometry.mesh_path,
-            fs::path(SharedAsset("habitat_replicacad_test/kitchen_counter/kitchen_counter.glb")).lexically_normal().string());
-  EXPECT_THAT(tree.warnings,
-              Contains(AllOf(HasSubstr("kitchen_counter.urdf: link 'body' (line 10): <mesh> (line 20)"),
-                             HasSubstr("scale=\"1, 1, 1\": commas in a number list read as spaces"))));
+            fs::path(SharedAsset("habitat_replicacad_test/kitchen_counter/kitchen_counter.glb"))
+                .lexically_normal()
+                .string());
+  EXPECT_THAT(
+      tree.warnings,
+      Contains(AllOf(HasSubstr("kitchen_counter.urdf: link 'body' (line 10): <mesh> (line 20)"),
+                     HasSubstr("scale=\"1, 1, 1\": commas in a number list read as spaces"))));
   int comma_warnings = 0;
-  for (const std::string& w : tree.warnings) comma_warnings += w.find("commas") != std::string::npos;
+  for (const std::string& w : tree.warnings)
+    comma_warnings += w.find("commas") != std::string::npos;
   EXPECT_EQ(comma_warnings, 8);  // one per <mesh scale="1, 1, 1"> in the file
   EXPECT_EQ(tree.joints.size(), 8u);
 }
@@ -314,7 +363,9 @@ class MeshResolutionTest : public ::testing::Test {
   void SetUp() override {
     root_ = fs::temp_directory_path() / ("automoma_mesh_test_" + std::to_string(::getpid()));
     fs::remove_all(root_);
-    Write("ws/my_pkg/package.xml", "<?xml version=\"1.0\"?>\n<package format=\"2\">\n  <!-- <name>wrong</name> -->\n  <name> my_pkg </name>\n</package>\n");
+    Write("ws/my_pkg/package.xml",
+          "<?xml version=\"1.0\"?>\n<package format=\"2\">\n  <!-- <name>wrong</name> -->\n  "
+          "<name> my_pkg </name>\n</package>\n");
     Write("ws/my_pkg/meshes/a.stl", "solid a\nendsolid a\n");
     Write("ws/other_pkg/package.xml", "<package><name>other_pkg</name></package>\n");
     Write("ws/other_pkg/b.stl", "solid b\nendsolid b\n");
@@ -333,11 +384,14 @@ class MeshResolutionTest : public ::testing::Test {
   static std::string MeshUrdf(const std::vector<std::string>& uris) {
     std::string s = "<robot name=\"m\">\n  <link name=\"l\">\n";
     for (const std::string& u : uris) {
-      s += "    <collision>\n      <geometry>\n        <mesh filename=\"" + u + "\"/>\n      </geometry>\n    </collision>\n";
+      s += "    <collision>\n      <geometry>\n        <mesh filename=\"" + u +
+           "\"/>\n      </geometry>\n    </collision>\n";
     }
     return s + "  </link>\n</robot>\n";
   }
-  std::string P(const std::string& relative) const { return (root_ / relative).lexically_normal().string(); }
+  std::string P(const std::string& relative) const {
+    return (root_ / relative).lexically_normal().string();
+  }
 
   fs::path root_;
   fs::path urdf_dir_;
@@ -345,10 +399,11 @@ class MeshResolutionTest : public ::testing::Test {
 
 TEST_F(MeshResolutionTest, RelativeFileAndPackageUris) {
   const std::string abs_c = P("elsewhere/c.stl");
-  ASSERT_OK_AND_ASSIGN(const KinematicTree tree,
-                       LoadUrdfString(MeshUrdf({"../meshes/a.stl", "file://" + abs_c, abs_c, "package://my_pkg/meshes/a.stl",
-                                                "package://other_pkg/b.stl"}),
-                                      urdf_dir_.string()));
+  ASSERT_OK_AND_ASSIGN(
+      const KinematicTree tree,
+      LoadUrdfString(MeshUrdf({"../meshes/a.stl", "file://" + abs_c, abs_c,
+                               "package://my_pkg/meshes/a.stl", "package://other_pkg/b.stl"}),
+                     urdf_dir_.string()));
   const auto& c = tree.FindLink("l")->collisions;
   ASSERT_THAT(c, SizeIs(5));
   EXPECT_EQ(c[0].geometry.mesh_path, P("ws/my_pkg/meshes/a.stl"));  // relative to the URDF's folder
@@ -363,8 +418,9 @@ TEST_F(MeshResolutionTest, RelativeFileAndPackageUris) {
 TEST_F(MeshResolutionTest, PackageRootsAndSearchPathsComeFirst) {
   UrdfLoadOptions options;
   options.package_roots["my_pkg"] = P("roots/alt");
-  ASSERT_OK_AND_ASSIGN(KinematicTree tree,
-                       LoadUrdfString(MeshUrdf({"package://my_pkg/meshes/a.stl"}), urdf_dir_.string(), options));
+  ASSERT_OK_AND_ASSIGN(
+      KinematicTree tree,
+      LoadUrdfString(MeshUrdf({"package://my_pkg/meshes/a.stl"}), urdf_dir_.string(), options));
   EXPECT_EQ(tree.FindLink("l")->collisions[0].geometry.mesh_path, P("roots/alt/meshes/a.stl"));
 
   UrdfLoadOptions search;
@@ -375,14 +431,16 @@ TEST_F(MeshResolutionTest, PackageRootsAndSearchPathsComeFirst) {
 }
 
 TEST_F(MeshResolutionTest, UnknownPackageIsNotFoundNamingThePackage) {
-  EXPECT_THAT(LoadUrdfString(MeshUrdf({"package://nope_pkg/x.stl"}), urdf_dir_.string()),
-              StatusIs(absl::StatusCode::kNotFound,
-                       AllOf(HasSubstr("link 'l' (line 2): <mesh> (line 5)"), HasSubstr("package://nope_pkg/x.stl"),
-                             HasSubstr("unknown package 'nope_pkg'"))));
+  EXPECT_THAT(
+      LoadUrdfString(MeshUrdf({"package://nope_pkg/x.stl"}), urdf_dir_.string()),
+      StatusIs(absl::StatusCode::kNotFound, AllOf(HasSubstr("link 'l' (line 2): <mesh> (line 5)"),
+                                                  HasSubstr("package://nope_pkg/x.stl"),
+                                                  HasSubstr("unknown package 'nope_pkg'"))));
   UrdfLoadOptions no_discovery;
   no_discovery.discover_packages = false;
-  EXPECT_THAT(LoadUrdfString(MeshUrdf({"package://my_pkg/meshes/a.stl"}), urdf_dir_.string(), no_discovery),
-              StatusIs(absl::StatusCode::kNotFound, HasSubstr("unknown package 'my_pkg'")));
+  EXPECT_THAT(
+      LoadUrdfString(MeshUrdf({"package://my_pkg/meshes/a.stl"}), urdf_dir_.string(), no_discovery),
+      StatusIs(absl::StatusCode::kNotFound, HasSubstr("unknown package 'my_pkg'")));
 }
 
 TEST_F(MeshResolutionTest, MissingMeshFileErrorsOrWarns) {
@@ -390,13 +448,15 @@ TEST_F(MeshResolutionTest, MissingMeshFileErrorsOrWarns) {
   EXPECT_THAT(LoadUrdfString(urdf, urdf_dir_.string()),
               StatusIs(absl::StatusCode::kNotFound,
                        AllOf(HasSubstr("<mesh> (line 10)"),
-                             HasSubstr("mesh file '" + P("ws/my_pkg/meshes/missing.stl") + "' does not exist"))));
+                             HasSubstr("mesh file '" + P("ws/my_pkg/meshes/missing.stl") +
+                                       "' does not exist"))));
   UrdfLoadOptions warn;
   warn.missing_mesh = MissingMeshPolicy::kWarn;
   ASSERT_OK_AND_ASSIGN(const KinematicTree tree, LoadUrdfString(urdf, urdf_dir_.string(), warn));
   EXPECT_EQ(tree.FindLink("l")->collisions[1].geometry.mesh_path, "");
   EXPECT_EQ(tree.FindLink("l")->collisions[1].geometry.mesh_uri, "../meshes/missing.stl");
-  EXPECT_THAT(tree.warnings, ElementsAre(AllOf(HasSubstr("<mesh> (line 10)"), HasSubstr("missing.stl"))));
+  EXPECT_THAT(tree.warnings,
+              ElementsAre(AllOf(HasSubstr("<mesh> (line 10)"), HasSubstr("missing.stl"))));
   UrdfLoadOptions ignore;
   ignore.missing_mesh = MissingMeshPolicy::kIgnore;
   ASSERT_OK_AND_ASSIGN(const KinematicTree quiet, LoadUrdfString(urdf, urdf_dir_.string(), ignore));
@@ -404,11 +464,13 @@ TEST_F(MeshResolutionTest, MissingMeshFileErrorsOrWarns) {
 }
 
 TEST(ResolveMeshUriTest, RejectsWhatCannotBeResolved) {
-  EXPECT_THAT(ResolveMeshUri("meshes/a.stl", ""), StatusIs(absl::StatusCode::kInvalidArgument,
-                                                           HasSubstr("relative mesh path 'meshes/a.stl' but no base folder")));
+  EXPECT_THAT(ResolveMeshUri("meshes/a.stl", ""),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("relative mesh path 'meshes/a.stl' but no base folder")));
   EXPECT_THAT(ResolveMeshUri("http://example.com/a.stl", "/tmp"),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("unsupported URI scheme")));
-  EXPECT_THAT(ResolveMeshUri("", "/tmp"), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("empty")));
+  EXPECT_THAT(ResolveMeshUri("", "/tmp"),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("empty")));
   EXPECT_THAT(ResolveMeshUri("package:///a.stl", "/tmp"),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("without a package name")));
   ASSERT_OK_AND_ASSIGN(const std::string p, ResolveMeshUri("file:///x/../y/a.stl", ""));
@@ -419,44 +481,58 @@ TEST(SharedAssetMeshTest, PackageAndRelativePathsOfTheSharedAssets) {
   SKIP_WITHOUT_SHARED_ASSETS();
   // panda_moveit_resources: package:// found by walking up to its package.xml.
   // Its visual .dae files were not copied: by default that is NotFound naming the file.
-  const std::string moveit = SharedAsset("panda_moveit_resources/moveit_resources_panda_description/urdf/panda.urdf");
-  EXPECT_THAT(LoadUrdfFile(moveit),
-              StatusIs(absl::StatusCode::kNotFound,
-                       AllOf(HasSubstr("package://moveit_resources_panda_description/meshes/visual/link0.dae"),
-                             HasSubstr("meshes/visual/link0.dae' does not exist"))));
+  const std::string moveit =
+      SharedAsset("panda_moveit_resources/moveit_resources_panda_description/urdf/panda.urdf");
+  EXPECT_THAT(
+      LoadUrdfFile(moveit),
+      StatusIs(
+          absl::StatusCode::kNotFound,
+          AllOf(HasSubstr("package://moveit_resources_panda_description/meshes/visual/link0.dae"),
+                HasSubstr("meshes/visual/link0.dae' does not exist"))));
   UrdfLoadOptions no_visuals;
   no_visuals.load_visuals = false;
   ASSERT_OK_AND_ASSIGN(KinematicTree tree, LoadUrdfFile(moveit, no_visuals));
   EXPECT_THAT(tree.warnings, IsEmpty());
   EXPECT_EQ(tree.FindLink("panda_link0")->collisions[0].geometry.mesh_path,
-            fs::path(SharedAsset("panda_moveit_resources/moveit_resources_panda_description/meshes/collision/link0.stl"))
+            fs::path(SharedAsset("panda_moveit_resources/moveit_resources_panda_description/meshes/"
+                                 "collision/link0.stl"))
                 .lexically_normal()
                 .string());
   EXPECT_THAT(tree.FindLink("panda_link0")->visuals, IsEmpty());
 
   // franka_panda_curobo: relative paths.
-  ASSERT_OK_AND_ASSIGN(tree, LoadUrdfFile(SharedAsset("franka_panda_curobo/franka_panda.urdf"), no_visuals));
+  ASSERT_OK_AND_ASSIGN(
+      tree, LoadUrdfFile(SharedAsset("franka_panda_curobo/franka_panda.urdf"), no_visuals));
   EXPECT_EQ(tree.FindLink("panda_link3")->collisions[0].geometry.mesh_path,
-            fs::path(SharedAsset("franka_panda_curobo/meshes/collision/link3.obj")).lexically_normal().string());
+            fs::path(SharedAsset("franka_panda_curobo/meshes/collision/link3.obj"))
+                .lexically_normal()
+                .string());
 
   // summit_xls: package://robotnik_sensors is a sibling package of summit_xl_description.
   UrdfLoadOptions warn;
   warn.missing_mesh = MissingMeshPolicy::kWarn;
-  ASSERT_OK_AND_ASSIGN(tree, LoadUrdfFile(SharedAsset("summit_xls_robotnik/summit_xl_description/robots/summit_xls_std.urdf"), warn));
+  ASSERT_OK_AND_ASSIGN(
+      tree, LoadUrdfFile(
+                SharedAsset("summit_xls_robotnik/summit_xl_description/robots/summit_xls_std.urdf"),
+                warn));
   bool found_sensor = false;
   for (const LinkDescription& l : tree.links) {
     for (const GeometryInstance& g : l.collisions) {
       if (g.geometry.mesh_uri == "package://robotnik_sensors/meshes/sick_s300.dae") {
         found_sensor = true;
         EXPECT_EQ(g.geometry.mesh_path,
-                  fs::path(SharedAsset("summit_xls_robotnik/robotnik_sensors/meshes/sick_s300.dae")).lexically_normal().string());
+                  fs::path(SharedAsset("summit_xls_robotnik/robotnik_sensors/meshes/sick_s300.dae"))
+                      .lexically_normal()
+                      .string());
       }
     }
   }
   EXPECT_TRUE(found_sensor);
 
   // sektion cabinet: every package://sektion_cabinet_model mesh resolves and exists.
-  ASSERT_OK_AND_ASSIGN(tree, LoadUrdfFile(SharedAsset("sektion_cabinet_isaacgymenvs/sektion_cabinet_model/urdf/sektion_cabinet_2.urdf")));
+  ASSERT_OK_AND_ASSIGN(
+      tree, LoadUrdfFile(SharedAsset(
+                "sektion_cabinet_isaacgymenvs/sektion_cabinet_model/urdf/sektion_cabinet_2.urdf")));
   EXPECT_THAT(tree.warnings, IsEmpty());
 }
 

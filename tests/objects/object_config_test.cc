@@ -22,7 +22,8 @@ using ::testing::HasSubstr;
 TEST(ObjectConfigTest, LoadsEveryProjectObject) {
   for (const std::string name : {"wall_cabinet", "base_cabinet_drawer", "dishwasher", "fridge"}) {
     SCOPED_TRACE(name);
-    ASSERT_OK_AND_ASSIGN(ObjectDescription object, LoadObjectConfig(ProjectFile("configs/objects/" + name + ".yaml")));
+    ASSERT_OK_AND_ASSIGN(ObjectDescription object,
+                         LoadObjectConfig(ProjectFile("configs/objects/" + name + ".yaml")));
     EXPECT_EQ(object.name, name);
     EXPECT_FALSE(object.is_rigid());
     EXPECT_NE(object.tree.FindLink(object.fixed_link), nullptr);
@@ -32,7 +33,9 @@ TEST(ObjectConfigTest, LoadsEveryProjectObject) {
     for (const auto& g : object.grasps) {
       EXPECT_EQ(g.link, object.handle_link);
       // A proper rigid transform.
-      EXPECT_NEAR((g.X_HG.linear() * g.X_HG.linear().transpose() - Eigen::Matrix3d::Identity()).norm(), 0, 1e-12);
+      EXPECT_NEAR(
+          (g.X_HG.linear() * g.X_HG.linear().transpose() - Eigen::Matrix3d::Identity()).norm(), 0,
+          1e-12);
       EXPECT_NEAR(g.X_HG.linear().determinant(), 1.0, 1e-12);
     }
     for (const auto& j : object.tree.joints) {
@@ -55,7 +58,8 @@ TEST(ObjectConfigTest, RpyFollowsUrdfConvention) {
 }
 
 TEST(ObjectConfigTest, BareUrdfIsAnObjectWithDefaults) {
-  ASSERT_OK_AND_ASSIGN(ObjectDescription object, LoadObjectConfig(ProjectFile("configs/objects/dishwasher.urdf")));
+  ASSERT_OK_AND_ASSIGN(ObjectDescription object,
+                       LoadObjectConfig(ProjectFile("configs/objects/dishwasher.urdf")));
   EXPECT_EQ(object.fixed_link, object.tree.root_link);
   EXPECT_EQ(object.handle_link, object.tree.root_link);
   EXPECT_TRUE(object.grasps.empty());
@@ -84,28 +88,40 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadObjectCase{"unknown_key", std::string(kHeader) + "handel_link: door_handle\n",
                       absl::StatusCode::kInvalidArgument, "bad.yaml:2: unknown key 'handel_link'"},
-        BadObjectCase{"no_urdf", "name: x\n", absl::StatusCode::kInvalidArgument, "missing required key 'urdf'"},
-        BadObjectCase{"missing_urdf", "urdf: nope.urdf\n", absl::StatusCode::kNotFound, "nope.urdf"},
+        BadObjectCase{"no_urdf", "name: x\n", absl::StatusCode::kInvalidArgument,
+                      "missing required key 'urdf'"},
+        BadObjectCase{"missing_urdf", "urdf: nope.urdf\n", absl::StatusCode::kNotFound,
+                      "nope.urdf"},
         BadObjectCase{"bad_fixed_link", std::string(kHeader) + "fixed_link: wall\n",
-                      absl::StatusCode::kInvalidArgument, "fixed_link 'wall' is not a link of wall_cabinet.urdf"},
+                      absl::StatusCode::kInvalidArgument,
+                      "fixed_link 'wall' is not a link of wall_cabinet.urdf"},
         BadObjectCase{"bad_task_joint", std::string(kHeader) + "task_joints: [hinge]\n",
-                      absl::StatusCode::kInvalidArgument, "joint 'hinge' is not in wall_cabinet.urdf"},
-        BadObjectCase{"value_outside_limits", std::string(kHeader) + "default_joint_values: {door_joint: 3.5}\n",
-                      absl::StatusCode::kInvalidArgument, "default value 3.5 of 'door_joint' is outside [0, 1.9]"},
-        BadObjectCase{"nan_value", std::string(kHeader) + "default_joint_values: {door_joint: .nan}\n",
+                      absl::StatusCode::kInvalidArgument,
+                      "joint 'hinge' is not in wall_cabinet.urdf"},
+        BadObjectCase{"value_outside_limits",
+                      std::string(kHeader) + "default_joint_values: {door_joint: 3.5}\n",
+                      absl::StatusCode::kInvalidArgument,
+                      "default value 3.5 of 'door_joint' is outside [0, 1.9]"},
+        BadObjectCase{"nan_value",
+                      std::string(kHeader) + "default_joint_values: {door_joint: .nan}\n",
                       absl::StatusCode::kInvalidArgument,
                       "default_joint_values.door_joint: expected a finite number, got '.nan'"},
-        BadObjectCase{"short_xyz", std::string(kHeader) + "handle_link: door_handle\ngrasps:\n  - {name: g, xyz: [0, 0]}\n",
-                      absl::StatusCode::kInvalidArgument, "bad.yaml:4: grasps.g.xyz: expected 3 numbers, found 2"},
+        BadObjectCase{"short_xyz",
+                      std::string(kHeader) +
+                          "handle_link: door_handle\ngrasps:\n  - {name: g, xyz: [0, 0]}\n",
+                      absl::StatusCode::kInvalidArgument,
+                      "bad.yaml:4: grasps.g.xyz: expected 3 numbers, found 2"},
         BadObjectCase{"duplicate_grasp",
-                      std::string(kHeader) + "handle_link: door_handle\ngrasps:\n  - {name: g}\n  - {name: g}\n",
+                      std::string(kHeader) +
+                          "handle_link: door_handle\ngrasps:\n  - {name: g}\n  - {name: g}\n",
                       absl::StatusCode::kInvalidArgument, "duplicate grasp name 'g'"},
         BadObjectCase{"not_yaml", "urdf: [\n", absl::StatusCode::kInvalidArgument, "bad.yaml:"}),
     [](const auto& info) { return info.param.name; });
 
 TEST(ObjectConfigTest, RootedResolverRefusesAUrdfOutsideTheRoot) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("automoma_object_rooted_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("automoma_object_rooted_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "root");
   fs::create_directories(dir / "outside");
@@ -117,9 +133,11 @@ TEST(ObjectConfigTest, RootedResolverRefusesAUrdfOutsideTheRoot) {
   UrdfLoadOptions rooted;
   rooted.files = &files;
   EXPECT_OK(LoadObjectConfig((dir / "root/ok.yaml").string(), rooted).status());
-  EXPECT_OK(LoadObjectConfig((dir / "root/escape.yaml").string()).status());  // no resolver: as before
+  EXPECT_OK(
+      LoadObjectConfig((dir / "root/escape.yaml").string()).status());  // no resolver: as before
   EXPECT_THAT(LoadObjectConfig((dir / "root/escape.yaml").string(), rooted).status(),
-              StatusIs(absl::StatusCode::kPermissionDenied, AllOf(HasSubstr("URDF"), HasSubstr("outside/o.urdf"))));
+              StatusIs(absl::StatusCode::kPermissionDenied,
+                       AllOf(HasSubstr("URDF"), HasSubstr("outside/o.urdf"))));
   EXPECT_THAT(LoadObjectConfig((dir / "outside/o.urdf").string(), rooted).status(),
               StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("URDF")));
   fs::remove_all(dir);

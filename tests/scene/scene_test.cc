@@ -23,7 +23,8 @@ using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 TEST(SceneTest, DefaultKitchenLoads) {
-  ASSERT_OK_AND_ASSIGN(SceneDescription scene, LoadScene(ProjectFile("configs/scenes/kitchen_basic.yaml")));
+  ASSERT_OK_AND_ASSIGN(SceneDescription scene,
+                       LoadScene(ProjectFile("configs/scenes/kitchen_basic.yaml")));
   EXPECT_EQ(scene.name, "kitchen_basic");
   EXPECT_EQ(scene.elements.size(), 8u);
   EXPECT_TRUE(scene.bounds.min().isApprox(Eigen::Vector3d(-2.5, -2.0, -0.05)));
@@ -34,7 +35,8 @@ TEST(SceneTest, DefaultKitchenLoads) {
 }
 
 TEST(SceneTest, ObjectShapesArePosedByFkOfThePlacedObject) {
-  ASSERT_OK_AND_ASSIGN(SceneDescription scene, LoadScene(ProjectFile("configs/scenes/kitchen_basic.yaml")));
+  ASSERT_OK_AND_ASSIGN(SceneDescription scene,
+                       LoadScene(ProjectFile("configs/scenes/kitchen_basic.yaml")));
   const SceneElement& cabinet = *scene.FindElement("wall_cabinet");
   // Independent pose: the door's collision box, computed from the tree by hand.
   ASSERT_OK_AND_ASSIGN(Model model, CompileModel(cabinet.object->tree));
@@ -44,7 +46,8 @@ TEST(SceneTest, ObjectShapesArePosedByFkOfThePlacedObject) {
   for (const auto& s : StaticShapes(scene)) {
     if (s.element != "wall_cabinet" || s.link != "door") continue;
     const auto& link = *cabinet.object->tree.FindLink("door");
-    EXPECT_TRUE(s.X_WG.isApprox(data.X_WL[model.LinkIndex("door")] * link.collisions[door_shapes].X_LG, 1e-12));
+    EXPECT_TRUE(s.X_WG.isApprox(
+        data.X_WL[model.LinkIndex("door")] * link.collisions[door_shapes].X_LG, 1e-12));
     ++door_shapes;
   }
   EXPECT_GT(door_shapes, 0);
@@ -56,7 +59,8 @@ TEST(SceneTest, ObjectShapesArePosedByFkOfThePlacedObject) {
 }
 
 TEST(SceneTest, EsdfSeesPrimitivesAndObjectsAndExcludesTheTaskObject) {
-  ASSERT_OK_AND_ASSIGN(SceneDescription scene, LoadScene(ProjectFile("configs/scenes/kitchen_basic.yaml")));
+  ASSERT_OK_AND_ASSIGN(SceneDescription scene,
+                       LoadScene(ProjectFile("configs/scenes/kitchen_basic.yaml")));
   const Eigen::AlignedBox3d box(Eigen::Vector3d(-1.9, -1.9, 0.05), Eigen::Vector3d(1.95, 1.0, 2.2));
   ASSERT_OK_AND_ASSIGN(sdf::Esdf esdf, BuildSceneEsdf(scene, box, 0.04));
   const double h = 0.04, tol = h * std::sqrt(3.0) / 2 + 1e-9;
@@ -69,7 +73,8 @@ TEST(SceneTest, EsdfSeesPrimitivesAndObjectsAndExcludesTheTaskObject) {
   const double with_cabinet = esdf.Distance(in_front);
   ASSERT_OK_AND_ASSIGN(sdf::Esdf without, BuildSceneEsdf(scene, box, 0.04, {"wall_cabinet"}));
   EXPECT_LT(with_cabinet, 0.25);
-  EXPECT_GT(without.Distance(in_front), with_cabinet + 0.1);  // the moving object is not a static obstacle
+  EXPECT_GT(without.Distance(in_front),
+            with_cabinet + 0.1);  // the moving object is not a static obstacle
 }
 
 TEST(SceneTest, OctomapElementsAreOccupancy) {
@@ -83,12 +88,13 @@ TEST(SceneTest, OctomapElementsAreOccupancy) {
     }
   }
   ASSERT_TRUE(tree.writeBinary((dir / "map.bt").string()));
-  std::ofstream(dir / "scene.yaml") << "name: mapped\nbounds: {min: [-1, -1, 0], max: [1, 1, 1]}\n"
-                                       "elements:\n  - {name: map, type: octomap, file: map.bt, xyz: [0.3, 0, 0]}\n";
+  std::ofstream(dir / "scene.yaml")
+      << "name: mapped\nbounds: {min: [-1, -1, 0], max: [1, 1, 1]}\n"
+         "elements:\n  - {name: map, type: octomap, file: map.bt, xyz: [0.3, 0, 0]}\n";
   ASSERT_OK_AND_ASSIGN(SceneDescription scene, LoadScene((dir / "scene.yaml").string()));
   ASSERT_OK_AND_ASSIGN(sdf::Esdf esdf, BuildSceneEsdf(scene, scene.bounds, 0.05));
-  EXPECT_LT(esdf.Distance(Eigen::Vector3d(0.3, 0, 0.5)), 0.0);       // the occupied slab, shifted by xyz
-  EXPECT_GT(esdf.Distance(Eigen::Vector3d(0.3, 0, 0.9)), 0.25);      // ~0.33 m above its top
+  EXPECT_LT(esdf.Distance(Eigen::Vector3d(0.3, 0, 0.5)), 0.0);  // the occupied slab, shifted by xyz
+  EXPECT_GT(esdf.Distance(Eigen::Vector3d(0.3, 0, 0.9)), 0.25);  // ~0.33 m above its top
   ASSERT_OK_AND_ASSIGN(Eigen::AlignedBox3d box, ElementBounds(scene, "map"));
   EXPECT_NEAR(box.center().x(), 0.3, 0.05);
   fs::remove_all(dir);
@@ -111,43 +117,68 @@ TEST_P(BadSceneTest, FailsWithPreciseError) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, BadSceneTest,
     ::testing::Values(
-        BadScene{"unknown_key", "name: x\nelemnts: []\n", absl::StatusCode::kInvalidArgument, "bad.yaml:2: unknown key 'elemnts'"},
-        BadScene{"no_elements", "name: x\n", absl::StatusCode::kInvalidArgument, "bad.yaml:1: missing required key 'elements'"},
-        BadScene{"bad_type", "elements:\n  - {name: a, type: cone}\n", absl::StatusCode::kInvalidArgument, "elements.a.type: unknown type 'cone'"},
-        BadScene{"negative_size", "elements:\n  - {name: a, type: box, size: [1, -1, 1]}\n", absl::StatusCode::kInvalidArgument, "elements.a.size: must be > 0"},
-        BadScene{"nan_pose", "elements:\n  - {name: a, type: sphere, radius: 1, xyz: [0, .nan, 0]}\n", absl::StatusCode::kInvalidArgument, "elements.a.xyz: expected a finite number, got '.nan'"},
-        BadScene{"missing_radius", "elements:\n  - {name: a, type: cylinder, length: 1}\n", absl::StatusCode::kInvalidArgument, "type cylinder needs 'radius'"},
-        BadScene{"duplicate", "elements:\n  - {name: a, type: sphere, radius: 1}\n  - {name: a, type: sphere, radius: 1}\n", absl::StatusCode::kInvalidArgument, "duplicate element name 'a'"},
-        BadScene{"missing_mesh", "elements:\n  - {name: m, type: mesh, file: nothere.obj}\n", absl::StatusCode::kNotFound, "nothere.obj"},
-        BadScene{"missing_object", "elements:\n  - {name: o, type: object, config: nope.yaml}\n", absl::StatusCode::kNotFound, "nope.yaml"},
-        BadScene{"bad_object_joint", "elements:\n  - {name: o, type: object, config: ../objects/fridge.yaml, joints: {hinge: 1}}\n", absl::StatusCode::kInvalidArgument, "'hinge' is not an actuated joint of fridge"},
-        BadScene{"bad_bounds", "bounds: {min: [0, 0, 0], max: [1, 0, 1]}\nelements: []\n", absl::StatusCode::kInvalidArgument, "bounds.max must exceed"},
-        BadScene{"unknown_element_key", "elements:\n  - {name: a, type: sphere, radius: 1, colour: red}\n", absl::StatusCode::kInvalidArgument, "elements.a: unknown key 'colour'"}),
+        BadScene{"unknown_key", "name: x\nelemnts: []\n", absl::StatusCode::kInvalidArgument,
+                 "bad.yaml:2: unknown key 'elemnts'"},
+        BadScene{"no_elements", "name: x\n", absl::StatusCode::kInvalidArgument,
+                 "bad.yaml:1: missing required key 'elements'"},
+        BadScene{"bad_type", "elements:\n  - {name: a, type: cone}\n",
+                 absl::StatusCode::kInvalidArgument, "elements.a.type: unknown type 'cone'"},
+        BadScene{"negative_size", "elements:\n  - {name: a, type: box, size: [1, -1, 1]}\n",
+                 absl::StatusCode::kInvalidArgument, "elements.a.size: must be > 0"},
+        BadScene{"nan_pose",
+                 "elements:\n  - {name: a, type: sphere, radius: 1, xyz: [0, .nan, 0]}\n",
+                 absl::StatusCode::kInvalidArgument,
+                 "elements.a.xyz: expected a finite number, got '.nan'"},
+        BadScene{"missing_radius", "elements:\n  - {name: a, type: cylinder, length: 1}\n",
+                 absl::StatusCode::kInvalidArgument, "type cylinder needs 'radius'"},
+        BadScene{"duplicate",
+                 "elements:\n  - {name: a, type: sphere, radius: 1}\n  - {name: a, type: sphere, "
+                 "radius: 1}\n",
+                 absl::StatusCode::kInvalidArgument, "duplicate element name 'a'"},
+        BadScene{"missing_mesh", "elements:\n  - {name: m, type: mesh, file: nothere.obj}\n",
+                 absl::StatusCode::kNotFound, "nothere.obj"},
+        BadScene{"missing_object", "elements:\n  - {name: o, type: object, config: nope.yaml}\n",
+                 absl::StatusCode::kNotFound, "nope.yaml"},
+        BadScene{"bad_object_joint",
+                 "elements:\n  - {name: o, type: object, config: ../objects/fridge.yaml, joints: "
+                 "{hinge: 1}}\n",
+                 absl::StatusCode::kInvalidArgument, "'hinge' is not an actuated joint of fridge"},
+        BadScene{"bad_bounds", "bounds: {min: [0, 0, 0], max: [1, 0, 1]}\nelements: []\n",
+                 absl::StatusCode::kInvalidArgument, "bounds.max must exceed"},
+        BadScene{"unknown_element_key",
+                 "elements:\n  - {name: a, type: sphere, radius: 1, colour: red}\n",
+                 absl::StatusCode::kInvalidArgument, "elements.a: unknown key 'colour'"}),
     [](const auto& info) { return info.param.name; });
 
 TEST(SceneTest, RootedResolverRefusesElementFilesOutsideTheRoot) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("automoma_scene_rooted_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("automoma_scene_rooted_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "root");
   fs::create_directories(dir / "outside");
   std::ofstream(dir / "outside/m.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
   std::ofstream(dir / "root/m.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
   std::ofstream(dir / "outside/o.urdf") << R"(<robot name="o"><link name="b"/></robot>)";
-  std::ofstream(dir / "root/mesh.yaml") << "elements:\n  - {name: m, type: mesh, file: ../outside/m.obj}\n";
-  std::ofstream(dir / "root/object.yaml") << "elements:\n  - {name: o, type: object, config: ../outside/o.urdf}\n";
+  std::ofstream(dir / "root/mesh.yaml")
+      << "elements:\n  - {name: m, type: mesh, file: ../outside/m.obj}\n";
+  std::ofstream(dir / "root/object.yaml")
+      << "elements:\n  - {name: o, type: object, config: ../outside/o.urdf}\n";
   std::ofstream(dir / "root/ok.yaml") << "elements:\n  - {name: m, type: mesh, file: m.obj}\n";
-  std::ofstream(dir / "outside/scene.yaml") << "elements:\n  - {name: m, type: mesh, file: ../root/m.obj}\n";
+  std::ofstream(dir / "outside/scene.yaml")
+      << "elements:\n  - {name: m, type: mesh, file: ../root/m.obj}\n";
   const RootedFileResolver files({(dir / "root").string()});
   UrdfLoadOptions rooted;
   rooted.files = &files;
   EXPECT_OK(LoadScene((dir / "root/ok.yaml").string(), rooted).status());
   EXPECT_OK(LoadScene((dir / "root/mesh.yaml").string()).status());  // no resolver: as before
-  EXPECT_THAT(LoadScene((dir / "root/mesh.yaml").string(), rooted).status(),
-              StatusIs(absl::StatusCode::kPermissionDenied,
-                       AllOf(HasSubstr("mesh.yaml:2: elements.m.file: mesh file"), HasSubstr("m.obj"))));
+  EXPECT_THAT(
+      LoadScene((dir / "root/mesh.yaml").string(), rooted).status(),
+      StatusIs(absl::StatusCode::kPermissionDenied,
+               AllOf(HasSubstr("mesh.yaml:2: elements.m.file: mesh file"), HasSubstr("m.obj"))));
   EXPECT_THAT(LoadScene((dir / "root/object.yaml").string(), rooted).status(),
-              StatusIs(absl::StatusCode::kPermissionDenied, AllOf(HasSubstr("object config"), HasSubstr("o.urdf"))));
+              StatusIs(absl::StatusCode::kPermissionDenied,
+                       AllOf(HasSubstr("object config"), HasSubstr("o.urdf"))));
   EXPECT_THAT(LoadScene((dir / "outside/scene.yaml").string(), rooted).status(),
               StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("scene file")));
   fs::remove_all(dir);

@@ -40,7 +40,8 @@ bool HasTag(const SceneElement& e, const std::string& tag) {
 
 std::string Describe(const std::vector<KitchenProblem>& problems) {
   std::string s;
-  for (const auto& p : problems) s += std::string(KitchenProblemKindName(p.kind)) + ": " + p.message + "\n";
+  for (const auto& p : problems)
+    s += std::string(KitchenProblemKindName(p.kind)) + ": " + p.message + "\n";
   return s;
 }
 
@@ -75,7 +76,8 @@ TEST_P(EveryLevel, ParsesAndPassesTheChecks) {
     EXPECT_EQ(tagged_task, 1);
     EXPECT_TRUE(task->X_WE.isApprox(k.targets[0].X_WO, 1e-12));
     // The wall cabinet hangs above whatever stands under it.
-    ASSERT_OK_AND_ASSIGN(const Eigen::AlignedBox3d task_box, ElementBounds(scene, kTaskWallCabinet));
+    ASSERT_OK_AND_ASSIGN(const Eigen::AlignedBox3d task_box,
+                         ElementBounds(scene, kTaskWallCabinet));
     EXPECT_GT(task_box.min().z(), 0.9);
     // Every target's object exists with its joint; kinds by level.
     int drawers = 0, dishwashers = 0, fridges = 0;
@@ -113,7 +115,8 @@ TEST_P(EveryLevel, DeterministicForASeed) {
   EXPECT_NE(a.yaml, c.yaml);
 }
 
-INSTANTIATE_TEST_SUITE_P(Levels, EveryLevel, ::testing::Range(kMinKitchenLevel, kMaxKitchenLevel + 1),
+INSTANTIATE_TEST_SUITE_P(Levels, EveryLevel,
+                         ::testing::Range(kMinKitchenLevel, kMaxKitchenLevel + 1),
                          [](const auto& info) { return "Level" + std::to_string(info.param); });
 
 TEST(KitchenGenerator, ComplexityRisesWithLevel) {
@@ -124,8 +127,8 @@ TEST(KitchenGenerator, ComplexityRisesWithLevel) {
     for (int level = kMinKitchenLevel; level <= kMaxKitchenLevel; ++level) {
       ASSERT_OK_AND_ASSIGN(const GeneratedKitchen k, GenerateKitchen(Options(level, seed)));
       std::cout << "[ info ] seed " << seed << " level " << level << ": " << k.scene.elements.size()
-                << " elements, free floor " << k.free_floor_area << " m², " << k.targets.size() << " targets, "
-                << k.attempts << " attempt(s)\n";
+                << " elements, free floor " << k.free_floor_area << " m², " << k.targets.size()
+                << " targets, " << k.attempts << " attempt(s)\n";
       EXPECT_GT(k.scene.elements.size(), last_elements) << "level " << level;
       EXPECT_LT(k.free_floor_area, last_area) << "level " << level;
       last_elements = k.scene.elements.size();
@@ -165,22 +168,28 @@ TEST(KitchenGenerator, CommittedScenesAreTheGeneratorsSeedZero) {
     text << in.rdbuf();
     ASSERT_OK_AND_ASSIGN(const GeneratedKitchen k, GenerateKitchen(Options(level, 0)));
     EXPECT_EQ(text.str(), k.yaml) << "regenerate with: automoma scene generate --level " << level
-                                  << " --seed 0 --out configs/scenes/kitchen_level" << level << ".yaml";
-    ASSERT_OK_AND_ASSIGN(const SceneDescription loaded,
-                         LoadScene(ProjectFile("configs/scenes/kitchen_level" + std::to_string(level) + ".yaml")));
+                                  << " --seed 0 --out configs/scenes/kitchen_level" << level
+                                  << ".yaml";
+    ASSERT_OK_AND_ASSIGN(
+        const SceneDescription loaded,
+        LoadScene(ProjectFile("configs/scenes/kitchen_level" + std::to_string(level) + ".yaml")));
     EXPECT_NE(loaded.FindElement(kTaskWallCabinet), nullptr);
   }
 }
 
 TEST(KitchenGenerator, RejectsBadOptions) {
-  EXPECT_THAT(GenerateKitchen(Options(0, 0)), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("level")));
-  EXPECT_THAT(GenerateKitchen(Options(7, 0)), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("level")));
+  EXPECT_THAT(GenerateKitchen(Options(0, 0)),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("level")));
+  EXPECT_THAT(GenerateKitchen(Options(7, 0)),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("level")));
   KitchenOptions o = Options(1, 0);
   o.object_config_dir = ProjectFile("configs/no_such_dir");
-  EXPECT_THAT(GenerateKitchen(o), StatusIs(absl::StatusCode::kNotFound, HasSubstr("wall_cabinet.yaml")));
+  EXPECT_THAT(GenerateKitchen(o),
+              StatusIs(absl::StatusCode::kNotFound, HasSubstr("wall_cabinet.yaml")));
   o = Options(1, 0);
   o.max_attempts = 0;
-  EXPECT_THAT(GenerateKitchen(o), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("max_attempts")));
+  EXPECT_THAT(GenerateKitchen(o),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("max_attempts")));
 }
 
 TEST(KitchenGenerator, ObjectPathsFollowTheSceneDirectory) {
@@ -200,15 +209,16 @@ SceneDescription WithExtra(const GeneratedKitchen& k, const std::string& lines) 
   return *std::move(scene);
 }
 
-std::string BoxLine(const std::string& name, const Eigen::Vector3d& size, const Eigen::Vector3d& xyz) {
+std::string BoxLine(const std::string& name, const Eigen::Vector3d& size,
+                    const Eigen::Vector3d& xyz) {
   std::ostringstream s;
-  s << "  - {name: " << name << ", type: box, size: [" << size.x() << ", " << size.y() << ", " << size.z()
-    << "], xyz: [" << xyz.x() << ", " << xyz.y() << ", " << xyz.z() << "]}\n";
+  s << "  - {name: " << name << ", type: box, size: [" << size.x() << ", " << size.y() << ", "
+    << size.z() << "], xyz: [" << xyz.x() << ", " << xyz.y() << ", " << xyz.z() << "]}\n";
   return s.str();
 }
 
-bool HasProblem(const std::vector<KitchenProblem>& problems, KitchenProblem::Kind kind, const std::string& element,
-                const std::string& other) {
+bool HasProblem(const std::vector<KitchenProblem>& problems, KitchenProblem::Kind kind,
+                const std::string& element, const std::string& other) {
   for (const auto& p : problems) {
     if (p.kind == kind && p.element == element && p.other == other) return true;
     if (p.kind == kind && p.element == other && p.other == element) return true;
@@ -235,14 +245,18 @@ TEST_F(Checker, FindsAnOverlapButNotContact) {
   // Level 2's run is on the north wall: cabinets face −y.
   const Eigen::Vector3d c = cabinet_.center();
   const auto overlap = CheckKitchen(
-      WithExtra(kitchen_, BoxLine("intruder", {0.2, 0.2, 0.2}, {c.x(), cabinet_.max().y() - 0.05, c.z()})),
+      WithExtra(kitchen_,
+                BoxLine("intruder", {0.2, 0.2, 0.2}, {c.x(), cabinet_.max().y() - 0.05, c.z()})),
       kitchen_.targets);
-  EXPECT_TRUE(HasProblem(overlap, KitchenProblem::Kind::kOverlap, "intruder", kTaskWallCabinet)) << Describe(overlap);
+  EXPECT_TRUE(HasProblem(overlap, KitchenProblem::Kind::kOverlap, "intruder", kTaskWallCabinet))
+      << Describe(overlap);
   // The same box resting on the cabinet's top: contact only.
-  const auto contact = CheckKitchen(
-      WithExtra(kitchen_, BoxLine("on_top", {0.2, 0.2, 0.2}, {c.x(), c.y() + 0.05, cabinet_.max().z() + 0.1})),
-      kitchen_.targets);
-  EXPECT_FALSE(HasProblem(contact, KitchenProblem::Kind::kOverlap, "on_top", kTaskWallCabinet)) << Describe(contact);
+  const auto contact =
+      CheckKitchen(WithExtra(kitchen_, BoxLine("on_top", {0.2, 0.2, 0.2},
+                                               {c.x(), c.y() + 0.05, cabinet_.max().z() + 0.1})),
+                   kitchen_.targets);
+  EXPECT_FALSE(HasProblem(contact, KitchenProblem::Kind::kOverlap, "on_top", kTaskWallCabinet))
+      << Describe(contact);
 }
 
 TEST_F(Checker, FindsABlockedDoorSweep) {
@@ -250,9 +264,11 @@ TEST_F(Checker, FindsABlockedDoorSweep) {
   // and above the base's approach region.
   const Eigen::Vector3d c = cabinet_.center();
   const auto problems = CheckKitchen(
-      WithExtra(kitchen_, BoxLine("lamp", {0.1, 0.1, 0.1}, {c.x(), cabinet_.min().y() - 0.3, c.z()})),
+      WithExtra(kitchen_,
+                BoxLine("lamp", {0.1, 0.1, 0.1}, {c.x(), cabinet_.min().y() - 0.3, c.z()})),
       kitchen_.targets);
-  EXPECT_TRUE(HasProblem(problems, KitchenProblem::Kind::kSweep, kTaskWallCabinet, "lamp")) << Describe(problems);
+  EXPECT_TRUE(HasProblem(problems, KitchenProblem::Kind::kSweep, kTaskWallCabinet, "lamp"))
+      << Describe(problems);
   EXPECT_FALSE(HasProblem(problems, KitchenProblem::Kind::kOverlap, kTaskWallCabinet, "lamp"));
 }
 
@@ -260,8 +276,10 @@ TEST_F(Checker, FindsABlockedApproachRegion) {
   const Eigen::AlignedBox3d& region = kitchen_.targets[0].approach_region;
   const Eigen::Vector3d c = region.center();
   const auto problems =
-      CheckKitchen(WithExtra(kitchen_, BoxLine("crate", {0.3, 0.3, 0.3}, {c.x(), c.y(), 0.15})), kitchen_.targets);
-  EXPECT_TRUE(HasProblem(problems, KitchenProblem::Kind::kApproach, kTaskWallCabinet, "crate")) << Describe(problems);
+      CheckKitchen(WithExtra(kitchen_, BoxLine("crate", {0.3, 0.3, 0.3}, {c.x(), c.y(), 0.15})),
+                   kitchen_.targets);
+  EXPECT_TRUE(HasProblem(problems, KitchenProblem::Kind::kApproach, kTaskWallCabinet, "crate"))
+      << Describe(problems);
 
   std::vector<KitchenTarget> small = kitchen_.targets;
   small[0].approach_region.max().y() = small[0].approach_region.min().y() + 0.5;
@@ -283,7 +301,8 @@ TEST_F(Checker, FindsAnUnreachableHandle) {
   std::ostringstream repl;
   repl << "xyz: [" << p.x() << ", " << p.y() << ", " << p.z() + 0.5;
   yaml.replace(xyz, end - xyz, repl.str());
-  ASSERT_OK_AND_ASSIGN(const SceneDescription raised, ParseScene(yaml, ProjectFile("configs/scenes"), "raised.yaml"));
+  ASSERT_OK_AND_ASSIGN(const SceneDescription raised,
+                       ParseScene(yaml, ProjectFile("configs/scenes"), "raised.yaml"));
   const auto problems = CheckKitchen(raised, kitchen_.targets);
   ASSERT_FALSE(problems.empty());
   EXPECT_TRUE(std::any_of(problems.begin(), problems.end(), [](const KitchenProblem& p) {
@@ -309,9 +328,10 @@ TEST(CheckerConnectivity, FindsACutFloor) {
   ASSERT_LT(west_max + 0.1, north_min);
   ASSERT_TRUE(CheckKitchen(k.scene, k.targets).empty());
   const Eigen::AlignedBox3d floor = *ElementBounds(k.scene, "floor");
-  const auto problems = CheckKitchen(
-      WithExtra(k, BoxLine("fence", {floor.sizes().x() - 0.2, 0.04, 0.2}, {0, (west_max + north_min) / 2, 0.1})),
-      k.targets);
+  const auto problems =
+      CheckKitchen(WithExtra(k, BoxLine("fence", {floor.sizes().x() - 0.2, 0.04, 0.2},
+                                        {0, (west_max + north_min) / 2, 0.1})),
+                   k.targets);
   EXPECT_TRUE(std::any_of(problems.begin(), problems.end(), [&](const KitchenProblem& p) {
     return p.kind == KitchenProblem::Kind::kConnectivity && p.element == west_drawer &&
            p.other == kTaskWallCabinet;
@@ -335,16 +355,18 @@ TEST_F(Checker, FindsAMissingTarget) {
 TEST(SweptBounds, MatchesElementBoundsOverTheJointRange) {
   for (const std::string object : {"wall_cabinet", "base_cabinet_drawer", "dishwasher", "fridge"}) {
     SCOPED_TRACE(object);
-    const std::string yaml = "name: s\nelements:\n  - {name: o, type: object, config: ../objects/" + object +
-                             ".yaml, xyz: [0.3, -0.2, 0.1], rpy: [0, 0, 0.7]}\n";
-    ASSERT_OK_AND_ASSIGN(SceneDescription scene, ParseScene(yaml, ProjectFile("configs/scenes"), "s"));
+    const std::string yaml = "name: s\nelements:\n  - {name: o, type: object, config: ../objects/" +
+                             object + ".yaml, xyz: [0.3, -0.2, 0.1], rpy: [0, 0, 0.7]}\n";
+    ASSERT_OK_AND_ASSIGN(SceneDescription scene,
+                         ParseScene(yaml, ProjectFile("configs/scenes"), "s"));
     const std::string joint = scene.elements[0].object->task_joints[0];
     const JointDescription* j = scene.elements[0].object->tree.FindJoint(joint);
     ASSERT_OK_AND_ASSIGN(const Eigen::AlignedBox3d closed, ElementBounds(scene, "o"));
     ASSERT_OK_AND_ASSIGN(Eigen::AlignedBox3d swept, SweptBounds(scene, "o", joint, 48));
     Eigen::AlignedBox3d reference;
     for (int i = 0; i <= 2000; ++i) {
-      scene.elements[0].joint_values[joint] = j->limits->lower + (j->limits->upper - j->limits->lower) * i / 2000.0;
+      scene.elements[0].joint_values[joint] =
+          j->limits->lower + (j->limits->upper - j->limits->lower) * i / 2000.0;
       ASSERT_OK_AND_ASSIGN(const Eigen::AlignedBox3d b, ElementBounds(scene, "o"));
       reference.extend(b);
     }
@@ -357,13 +379,17 @@ TEST(SweptBounds, MatchesElementBoundsOverTheJointRange) {
 }
 
 TEST(SweptBounds, Errors) {
-  ASSERT_OK_AND_ASSIGN(const SceneDescription scene,
-                       ParseScene("name: s\nelements:\n  - {name: b, type: box, size: [1, 1, 1], xyz: [0, 0, 0]}\n"
-                                  "  - {name: o, type: object, config: ../objects/fridge.yaml, xyz: [3, 0, 0]}\n",
-                                  ProjectFile("configs/scenes"), "s"));
-  EXPECT_THAT(SweptBounds(scene, "x", "door_joint"), StatusIs(absl::StatusCode::kNotFound, HasSubstr("no element")));
-  EXPECT_THAT(SweptBounds(scene, "b", "door_joint"), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("not an object")));
-  EXPECT_THAT(SweptBounds(scene, "o", "hinge"), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("hinge")));
+  ASSERT_OK_AND_ASSIGN(
+      const SceneDescription scene,
+      ParseScene("name: s\nelements:\n  - {name: b, type: box, size: [1, 1, 1], xyz: [0, 0, 0]}\n"
+                 "  - {name: o, type: object, config: ../objects/fridge.yaml, xyz: [3, 0, 0]}\n",
+                 ProjectFile("configs/scenes"), "s"));
+  EXPECT_THAT(SweptBounds(scene, "x", "door_joint"),
+              StatusIs(absl::StatusCode::kNotFound, HasSubstr("no element")));
+  EXPECT_THAT(SweptBounds(scene, "b", "door_joint"),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("not an object")));
+  EXPECT_THAT(SweptBounds(scene, "o", "hinge"),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("hinge")));
 }
 
 // Level 1 has a floor, one wall and one counter box: its free floor area is

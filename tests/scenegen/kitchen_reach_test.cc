@@ -51,10 +51,11 @@ class Reach : public ::testing::Test {
 
   /// Base poses [x, y, yaw] inside `region`, facing −x_O, the footprint
   /// (0.72 × 0.61 m) `inset` m inside the region on every side.
-  static std::vector<Eigen::Vector3d> BasePoses(const Eigen::Isometry3d& X_WO, const Eigen::AlignedBox3d& region,
-                                                double inset) {
+  static std::vector<Eigen::Vector3d> BasePoses(const Eigen::Isometry3d& X_WO,
+                                                const Eigen::AlignedBox3d& region, double inset) {
     const Eigen::Vector2d p_O = X_WO.translation().head<2>();
-    const Eigen::Vector2d x_O = X_WO.linear().col(0).head<2>(), y_O = X_WO.linear().col(1).head<2>();
+    const Eigen::Vector2d x_O = X_WO.linear().col(0).head<2>(),
+                          y_O = X_WO.linear().col(1).head<2>();
     double d_lo = 1e9, s_lo = 1e9, s_hi = -1e9;
     for (int c = 0; c < 4; ++c) {
       const Eigen::Vector2d corner((c & 1) ? region.max().x() : region.min().x(),
@@ -129,7 +130,8 @@ Synthetic CabinetOver(double front, double handle_z) {
   Synthetic s;
   s.X_WO = Eigen::Isometry3d::Identity();
   s.X_WO.translation() = Eigen::Vector3d(0, 0, handle_z - handle_local_z);
-  s.region = Eigen::AlignedBox3d(Eigen::Vector3d(front + 0.03, -0.5, 0), Eigen::Vector3d(front + 0.98, 0.5, 0.4));
+  s.region = Eigen::AlignedBox3d(Eigen::Vector3d(front + 0.03, -0.5, 0),
+                                 Eigen::Vector3d(front + 0.98, 0.5, 0.4));
   return s;
 }
 
@@ -147,7 +149,8 @@ TEST_F(Reach, ScanOfHandleHeightsOverACounter) {
         EXPECT_GT(at_edge, 0) << "front " << front << " handle z " << z;
       }
     }
-    std::cout << "[ info ] front " << front << " m: handle z: reachable (grasp, pose) pairs of 25, base at edge / "
+    std::cout << "[ info ] front " << front
+              << " m: handle z: reachable (grasp, pose) pairs of 25, base at edge / "
               << check.footprint_margin << " m inset:" << line << "\n";
   }
 }
@@ -162,7 +165,8 @@ TEST_F(Reach, EveryLevelsTaskCabinetIsReachable) {
     ASSERT_OK_AND_ASSIGN(const GeneratedKitchen k, GenerateKitchen(o));
     const KitchenTarget& t = k.targets[0];
     const int solved = Reachable(t.X_WO, BasePoses(t.X_WO, t.approach_region, 0.0));
-    std::cout << "[ info ] level " << level << ": " << solved << "/25 (grasp, base pose) pairs reach the handle\n";
+    std::cout << "[ info ] level " << level << ": " << solved
+              << "/25 (grasp, base pose) pairs reach the handle\n";
     EXPECT_GT(solved, 0) << "level " << level;
   }
 }
@@ -181,8 +185,10 @@ TEST_F(Reach, GraspReachOfEveryLevelsTaskCabinet) {
     ASSERT_OK_AND_ASSIGN(const GeneratedKitchen k, GenerateKitchen(o));
     KitchenCheckOptions check;  // every grasp of the object
     const auto t0 = std::chrono::steady_clock::now();
-    ASSERT_OK_AND_ASSIGN(const std::vector<GraspReach> reach, GraspReachOf(k.scene, k.targets[0], *robot_, check));
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    ASSERT_OK_AND_ASSIGN(const std::vector<GraspReach> reach,
+                         GraspReachOf(k.scene, k.targets[0], *robot_, check));
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     std::string line;
     for (const GraspReach& r : reach) {
       line += absl::StrFormat(" %s@%.1f:z=%.3f:%s(%d)", r.grasp, r.joint_value, r.p_W_tcp.z(),
@@ -205,7 +211,8 @@ GeneratedKitchen Level(int level) {
 }
 
 // `scene` with the task cabinet (`element`) moved up by dz.
-SceneDescription Raised(SceneDescription scene, double dz, const std::string& element = kTaskWallCabinet) {
+SceneDescription Raised(SceneDescription scene, double dz,
+                        const std::string& element = kTaskWallCabinet) {
   for (SceneElement& e : scene.elements) {
     if (e.name == element) e.X_WE.translation().z() += dz;
   }
@@ -228,10 +235,11 @@ TEST_F(Reach, ScanOfFrontUpperHeights) {
   const double upper_offset = 0.05;  // front_upper: TCP 0.05 m above the handle centre
   auto reached_at = [&](double tcp_z, const KitchenCheckOptions& o) {
     const Synthetic s = CabinetOver(0.60, tcp_z - upper_offset);
-    auto scene = ParseScene(absl::StrFormat("name: s\nelements:\n  - {name: %s, type: object, config: "
-                                            "../objects/wall_cabinet.yaml, xyz: [0, 0, %.4f]}\n",
-                                            kTaskWallCabinet, s.X_WO.translation().z()),
-                            ProjectFile("configs/scenes"), "synthetic.yaml");
+    auto scene =
+        ParseScene(absl::StrFormat("name: s\nelements:\n  - {name: %s, type: object, config: "
+                                   "../objects/wall_cabinet.yaml, xyz: [0, 0, %.4f]}\n",
+                                   kTaskWallCabinet, s.X_WO.translation().z()),
+                   ProjectFile("configs/scenes"), "synthetic.yaml");
     EXPECT_TRUE(scene.ok()) << scene.status();
     if (!scene.ok()) return false;
     KitchenTarget t;
@@ -250,7 +258,8 @@ TEST_F(Reach, ScanOfFrontUpperHeights) {
     line += absl::StrFormat(" %.2f:%d/%d", cm / 100.0, reached_at(cm / 100.0, no_margin),
                             reached_at(cm / 100.0, with_margin));
   }
-  std::cout << "[ info ] front 0.60 m, front_upper TCP z: reached without / with the margin:" << line << "\n";
+  std::cout << "[ info ] front 0.60 m, front_upper TCP z: reached without / with the margin:"
+            << line << "\n";
   EXPECT_TRUE(reached_at(1.46, with_margin));
   EXPECT_TRUE(reached_at(1.48, no_margin));
   EXPECT_FALSE(reached_at(1.48, with_margin));
@@ -302,10 +311,12 @@ TEST_F(Reach, GraspReachOfMatchesTheRobotsForwardKinematics) {
     const Grasp& g = *std::find_if(object_->grasps.begin(), object_->grasps.end(),
                                    [&](const Grasp& x) { return x.name == r.grasp; });
     if (r.joint_value == 0.0) {
-      EXPECT_LT((r.p_W_tcp - (handle + t.X_WO.linear() * g.X_HG.translation())).norm(), 1e-9) << r.grasp;
+      EXPECT_LT((r.p_W_tcp - (handle + t.X_WO.linear() * g.X_HG.translation())).norm(), 1e-9)
+          << r.grasp;
     } else {  // the door swung: the TCP stays at the handle's height
       EXPECT_NEAR(r.p_W_tcp.z(), handle.z() + g.X_HG.translation().z(), 1e-9) << r.grasp;
-      EXPECT_GT((r.p_W_tcp - (handle + t.X_WO.linear() * g.X_HG.translation())).norm(), 0.1) << r.grasp;
+      EXPECT_GT((r.p_W_tcp - (handle + t.X_WO.linear() * g.X_HG.translation())).norm(), 0.1)
+          << r.grasp;
     }
     ASSERT_TRUE(r.reached) << r.grasp << " at " << r.joint_value;
     ASSERT_EQ(r.q_robot.size(), robot_->model.num_dofs);
@@ -314,8 +325,10 @@ TEST_F(Reach, GraspReachOfMatchesTheRobotsForwardKinematics) {
     // The IK's tolerances bound the chain closure at the cabinet root F
     // (5 mm, 0.05 rad): at the TCP, e_p + lever · e_R.
     const Eigen::Vector3d target = r.p_W_tcp + Eigen::Vector3d(0, 0, o.reach_height_margin);
-    const double lever = (target - (t.X_WO.translation() + Eigen::Vector3d(0, 0, o.reach_height_margin))).norm();
-    EXPECT_LT((tcp - target).norm(), 5e-3 + lever * 0.05 + 1e-6) << r.grasp << " at " << r.joint_value;
+    const double lever =
+        (target - (t.X_WO.translation() + Eigen::Vector3d(0, 0, o.reach_height_margin))).norm();
+    EXPECT_LT((tcp - target).norm(), 5e-3 + lever * 0.05 + 1e-6)
+        << r.grasp << " at " << r.joint_value;
     const int bx = robot_->model.DofIndex("base_x"), by = robot_->model.DofIndex("base_y");
     const double yaw = r.q_robot[robot_->model.DofIndex("base_yaw")];
     for (int c = 0; c < 4; ++c) {  // footprint corners
@@ -337,8 +350,9 @@ TEST_F(Reach, CommittedLevelsPassTheGraspReachRule) {
   with_robot.reach_robot = robot_;
   for (int level = kMinKitchenLevel; level <= kMaxKitchenLevel; ++level) {
     const GeneratedKitchen k = Level(level);
-    ASSERT_OK_AND_ASSIGN(const SceneDescription committed,
-                         LoadScene(ProjectFile("configs/scenes/kitchen_level" + std::to_string(level) + ".yaml")));
+    ASSERT_OK_AND_ASSIGN(
+        const SceneDescription committed,
+        LoadScene(ProjectFile("configs/scenes/kitchen_level" + std::to_string(level) + ".yaml")));
     for (const KitchenProblem& p : CheckKitchen(committed, k.targets, with_robot)) {
       ADD_FAILURE() << "level " << level << ": " << p.message;
     }
@@ -353,7 +367,8 @@ TEST_F(Reach, CommittedLevelsPassTheGraspReachRule) {
 // planned front_upper 0/4 at 1.35 m, 1/4 at 1.30 m, 4/4 at 1.28 m;
 // front_lower 4/4 at each).
 TEST_F(Reach, KitchenBasicWallCabinetGrasps) {
-  ASSERT_OK_AND_ASSIGN(const SceneDescription scene, LoadScene(ProjectFile("configs/scenes/kitchen_basic.yaml")));
+  ASSERT_OK_AND_ASSIGN(const SceneDescription scene,
+                       LoadScene(ProjectFile("configs/scenes/kitchen_basic.yaml")));
   ASSERT_OK_AND_ASSIGN(const Eigen::AlignedBox3d counter, ElementBounds(scene, "counter_run"));
   const SceneElement* cabinet = scene.FindElement("wall_cabinet");
   ASSERT_NE(cabinet, nullptr);
@@ -370,10 +385,11 @@ TEST_F(Reach, KitchenBasicWallCabinetGrasps) {
   ASSERT_OK_AND_ASSIGN(const auto now, GraspReachOf(scene, t, *robot_, o));
   for (const GraspReach& r : now) EXPECT_TRUE(r.reached) << r.grasp << " at " << r.joint_value;
   for (double bottom : {1.30, 1.35}) {
-    ASSERT_OK_AND_ASSIGN(const auto higher, GraspReachOf(Raised(scene, bottom - 1.28, "wall_cabinet"), t, *robot_, o));
+    ASSERT_OK_AND_ASSIGN(const auto higher,
+                         GraspReachOf(Raised(scene, bottom - 1.28, "wall_cabinet"), t, *robot_, o));
     for (const GraspReach& r : higher) {
-      std::cout << "[ info ] kitchen_basic, cabinet bottom " << bottom << " m: " << r.grasp << " at "
-                << r.joint_value << (r.reached ? " reached" : " out of reach") << "\n";
+      std::cout << "[ info ] kitchen_basic, cabinet bottom " << bottom << " m: " << r.grasp
+                << " at " << r.joint_value << (r.reached ? " reached" : " out of reach") << "\n";
       if (r.grasp == "front_upper" && r.joint_value == 0.0) {
         EXPECT_FALSE(r.reached) << bottom;
       }

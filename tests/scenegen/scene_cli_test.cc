@@ -25,7 +25,8 @@ using ::testing::HasSubstr;
 using ::automoma::testing::RunCli;
 
 TEST(SceneCli, GenerateWritesTheLibrarysYaml) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "automoma_scene_cli_test";
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "automoma_scene_cli_test";
   std::filesystem::create_directories(dir);
   const std::string file = (dir / "kitchen.yaml").string();
   const auto result = RunCli("scene generate --level 6 --seed 11 --out " + file + " --objects " +

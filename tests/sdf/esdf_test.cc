@@ -140,8 +140,8 @@ TEST(EsdfAccuracyTest, GradientMatchesFiniteDifferencesAndSurfaceNormal) {
   for (const Case& c : Cases()) {
     const Eigen::Isometry3d X_WG = RandomPose(rng, 0.05);
     const EsdfShape shape{c.geometry, X_WG, nullptr};
-    ASSERT_OK_AND_ASSIGN(const Esdf esdf, BuildEsdf(std::span(&shape, 1), {-0.7, -0.7, -0.7},
-                                                    {0.7, 0.7, 0.7}, h));
+    ASSERT_OK_AND_ASSIGN(const Esdf esdf,
+                         BuildEsdf(std::span(&shape, 1), {-0.7, -0.7, -0.7}, {0.7, 0.7, 0.7}, h));
     const Eigen::Isometry3d X_GW = X_WG.inverse();
     std::uniform_real_distribution<double> u(-0.65, 0.65);
     int checked = 0;
@@ -182,10 +182,10 @@ TEST(EsdfTest, NodeValuesFollowTheConvention) {
                        BuildEsdf(std::span(&shape, 1), {-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5}, h));
   EXPECT_EQ(esdf.spec().dims, Eigen::Vector3i(20, 20, 20));
   // Centre x of voxel i is −0.475 + 0.05 i. Occupied: |x| ≤ 0.125 (i = 7..12).
-  EXPECT_FLOAT_EQ(esdf.at(12, 10, 10), 0.0f);          // outermost occupied: zero
-  EXPECT_FLOAT_EQ(esdf.at(11, 10, 10), -0.05f);        // one voxel deeper
+  EXPECT_FLOAT_EQ(esdf.at(12, 10, 10), 0.0f);    // outermost occupied: zero
+  EXPECT_FLOAT_EQ(esdf.at(11, 10, 10), -0.05f);  // one voxel deeper
   EXPECT_FLOAT_EQ(esdf.at(10, 10, 10), -0.10f);
-  EXPECT_FLOAT_EQ(esdf.at(13, 10, 10), 0.05f);         // first free: distance to a centre
+  EXPECT_FLOAT_EQ(esdf.at(13, 10, 10), 0.05f);  // first free: distance to a centre
   EXPECT_FLOAT_EQ(esdf.at(16, 10, 10), 0.20f);
   // Diagonal: exact Euclidean distance to the nearest occupied centre.
   EXPECT_FLOAT_EQ(esdf.at(15, 15, 10), static_cast<float>(std::sqrt(2.0) * 3 * h));
@@ -204,7 +204,8 @@ TEST(EsdfTest, BatchQueryEqualsSingleQueriesAndChecksSizes) {
   const EsdfShape shapes[] = {
       {Sphere(0.2), Eigen::Isometry3d(Eigen::Translation3d(0.1, 0, 0)), nullptr},
       {Box({0.1, 0.5, 0.1}), Eigen::Isometry3d(Eigen::Translation3d(-0.3, 0.2, 0)), nullptr}};
-  ASSERT_OK_AND_ASSIGN(const Esdf esdf, BuildEsdf(shapes, {-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5}, 0.03));
+  ASSERT_OK_AND_ASSIGN(const Esdf esdf,
+                       BuildEsdf(shapes, {-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5}, 0.03));
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> u(-0.8, 0.8);  // some outside the box
   const int n = 257;
@@ -214,7 +215,8 @@ TEST(EsdfTest, BatchQueryEqualsSingleQueriesAndChecksSizes) {
   ASSERT_OK(esdf.DistanceBatch(points, distance_only));
   for (int q = 0; q < n; ++q) {
     Eigen::Vector3d g;
-    const double d = esdf.Distance(Eigen::Vector3d(points[3 * q], points[3 * q + 1], points[3 * q + 2]), &g);
+    const double d =
+        esdf.Distance(Eigen::Vector3d(points[3 * q], points[3 * q + 1], points[3 * q + 2]), &g);
     ASSERT_EQ(distance[q], d);
     ASSERT_EQ(distance_only[q], d);
     ASSERT_EQ(Eigen::Vector3d(gradient[3 * q], gradient[3 * q + 1], gradient[3 * q + 2]), g);
@@ -271,8 +273,8 @@ TEST(EsdfTest, MeshObstaclesAreConservativeAndFilledWhenClosed) {
   Geometry mesh_geometry;
   mesh_geometry.kind = Geometry::Kind::kMesh;
   const EsdfShape as_mesh{mesh_geometry, X_WG, box_mesh};
-  ASSERT_OK_AND_ASSIGN(const Esdf esdf, BuildEsdf(std::span(&as_mesh, 1), {-0.5, -0.5, -0.5},
-                                                  {0.5, 0.5, 0.5}, h));
+  ASSERT_OK_AND_ASSIGN(const Esdf esdf,
+                       BuildEsdf(std::span(&as_mesh, 1), {-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5}, h));
   std::mt19937_64 rng(2);
   std::uniform_real_distribution<double> u(-0.45, 0.45);
   const double half_diagonal = h * std::sqrt(3.0) / 2;
@@ -296,10 +298,9 @@ TEST(EsdfTest, MeshObstaclesAreConservativeAndFilledWhenClosed) {
   ASSERT_OK_AND_ASSIGN(const Esdf shell, BuildEsdf(std::span(&open_shape, 1), {-0.5, -0.5, -0.5},
                                                    {0.5, 0.5, 0.5}, h));
   EXPECT_GT(shell.Distance(Eigen::Vector3d::Zero()), 0.2);
-  ASSERT_OK_AND_ASSIGN(
-      const Esdf filled,
-      BuildEsdf(std::span(&open_shape, 1), {-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5}, h,
-                {.mesh_fill = MeshFill::kWindingNumber}));
+  ASSERT_OK_AND_ASSIGN(const Esdf filled,
+                       BuildEsdf(std::span(&open_shape, 1), {-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5}, h,
+                                 {.mesh_fill = MeshFill::kWindingNumber}));
   EXPECT_LT(filled.Distance(Eigen::Vector3d::Zero()), -0.25);
 }
 

@@ -93,8 +93,8 @@ TEST(OctomapIoTest, PrunedLeavesAreCoarserCells) {
   for (int i = 0; i < 2; ++i)
     for (int j = 0; j < 2; ++j)
       for (int k = 0; k < 2; ++k)
-        tree.updateNode(octomap::point3d(0.025f + 0.05f * i, 0.025f + 0.05f * j, 0.025f + 0.05f * k),
-                        true);
+        tree.updateNode(
+            octomap::point3d(0.025f + 0.05f * i, 0.025f + 0.05f * j, 0.025f + 0.05f * k), true);
   tree.prune();
   const std::string path = TempPath("pruned.bt");
   ASSERT_TRUE(tree.writeBinary(path));
@@ -130,7 +130,7 @@ TEST(OctomapIoTest, CellsMarkTheGridAndFeedTheEsdf) {
   EXPECT_LT(esdf.Distance({0.1, 0.1, 0.525}), 0.0);        // inside the slab
   EXPECT_LT(esdf.Distance({-0.475, 0.325, 0.125}), 0.01);  // the lone cell
   EXPECT_NEAR(esdf.Distance({0.1, 0.1, 0.3}), 0.5 - 0.3, 0.02 * std::sqrt(3.0) / 2);
-  EXPECT_GT(esdf.Distance({0.325, 0.325, 0.325}), 0.1);    // the free cell is free
+  EXPECT_GT(esdf.Distance({0.325, 0.325, 0.325}), 0.1);  // the free cell is free
 
   // A map pose moves the cells.
   const Eigen::Isometry3d X_WM(Eigen::Translation3d(0.0, 0.0, -0.4));
@@ -146,7 +146,8 @@ TEST(OctomapIoTest, ErrorsNameTheFile) {
   EXPECT_THAT(LoadOctomap(missing), StatusIs(absl::StatusCode::kNotFound, HasSubstr(missing)));
   const std::string garbage = TempPath("garbage.bt");
   std::ofstream(garbage) << "not an octree";
-  EXPECT_THAT(LoadOctomap(garbage), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr(garbage)));
+  EXPECT_THAT(LoadOctomap(garbage),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr(garbage)));
   const std::string garbage_ot = TempPath("garbage.ot");
   std::ofstream(garbage_ot) << "# Octomap OcTree file\nid Nonsense\n";
   EXPECT_THAT(LoadOctomap(garbage_ot),

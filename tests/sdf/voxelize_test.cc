@@ -61,8 +61,18 @@ std::array<Vec, 8> Corners(const Vec& c, const Eigen::Matrix3d& R, const Vec& h)
   }
   return out;
 }
-constexpr std::array<std::array<int, 2>, 12> kEdges = {{{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3},
-                                                        {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}}};
+constexpr std::array<std::array<int, 2>, 12> kEdges = {{{0, 1},
+                                                        {2, 3},
+                                                        {4, 5},
+                                                        {6, 7},
+                                                        {0, 2},
+                                                        {1, 3},
+                                                        {4, 6},
+                                                        {5, 7},
+                                                        {0, 4},
+                                                        {1, 5},
+                                                        {2, 6},
+                                                        {3, 7}}};
 
 // Box A: axis-aligned at the origin, half_a. Box B: centre p, rotation R,
 // half_b (the arguments of BoxBoxOverlap).
@@ -74,7 +84,8 @@ bool ReferenceBoxBox(const Vec& half_a, const Eigen::Matrix3d& R, const Vec& p, 
   // A's edges in B's frame.
   const auto a = Corners(Vec::Zero(), Eigen::Matrix3d::Identity(), half_a);
   for (const auto& e : kEdges) {
-    if (SegmentMeetsBox(R.transpose() * (a[e[0]] - p), R.transpose() * (a[e[1]] - p), Vec::Zero(), half_b)) {
+    if (SegmentMeetsBox(R.transpose() * (a[e[0]] - p), R.transpose() * (a[e[1]] - p), Vec::Zero(),
+                        half_b)) {
       return true;
     }
   }
@@ -89,11 +100,13 @@ bool SegmentMeetsTriangle(const Vec& p, const Vec& q, const Vec& a, const Vec& b
   if (dp == dq) return false;  // parallel (coplanar segments do not occur here)
   const Vec x = p + (dp / (dp - dq)) * (q - p);
   // Barycentric: x on the inner side of the three edges.
-  const double s0 = n.dot((b - a).cross(x - a)), s1 = n.dot((c - b).cross(x - b)), s2 = n.dot((a - c).cross(x - c));
+  const double s0 = n.dot((b - a).cross(x - a)), s1 = n.dot((c - b).cross(x - b)),
+               s2 = n.dot((a - c).cross(x - c));
   return s0 >= 0 && s1 >= 0 && s2 >= 0;
 }
 
-bool ReferenceTriangleBox(const Vec& centre, const Vec& half, const Vec& a, const Vec& b, const Vec& c) {
+bool ReferenceTriangleBox(const Vec& centre, const Vec& half, const Vec& a, const Vec& b,
+                          const Vec& c) {
   if (SegmentMeetsBox(a, b, centre, half) || SegmentMeetsBox(b, c, centre, half) ||
       SegmentMeetsBox(c, a, centre, half)) {
     return true;
@@ -144,7 +157,8 @@ TEST(BoxBoxOverlap, AgreesWithEdgeClippingOnRandomBoxes) {
       ++skipped;
       continue;
     }
-    EXPECT_EQ(BoxBoxOverlap(half_a, R, p, half_b), shrunk) << "trial " << trial << " p " << p.transpose();
+    EXPECT_EQ(BoxBoxOverlap(half_a, R, p, half_b), shrunk)
+        << "trial " << trial << " p " << p.transpose();
     (shrunk ? overlap : apart) += 1;
     if (!shrunk && FaceAxesOverlap(half_a, R, p, half_b)) ++edge_edge;
   }
@@ -178,7 +192,8 @@ TEST(BoxBoxOverlap, EdgeToEdgeSeparationNeedsTheCrossAxes) {
   // overlaps until d ≈ 1.5; only an edge × edge axis separates.
   const Vec half = Vec::Constant(0.5);
   const Eigen::Matrix3d R =
-      (Eigen::AngleAxisd(0.1, Vec::UnitZ()) * Eigen::AngleAxisd(0.1, Vec::UnitX())).toRotationMatrix();
+      (Eigen::AngleAxisd(0.1, Vec::UnitZ()) * Eigen::AngleAxisd(0.1, Vec::UnitX()))
+          .toRotationMatrix();
   const Vec u = Vec(1, 0, 1).normalized();
   for (const double d : {1.2, 1.3, 1.38}) {
     EXPECT_TRUE(ReferenceBoxBox(half, R, d * u, half)) << d;
@@ -186,7 +201,8 @@ TEST(BoxBoxOverlap, EdgeToEdgeSeparationNeedsTheCrossAxes) {
   }
   for (const double d : {1.42, 1.45}) {
     EXPECT_FALSE(ReferenceBoxBox(half, R, d * u, half)) << d;
-    EXPECT_TRUE(FaceAxesOverlap(half, R, d * u, half)) << d << ": the face axes alone do not separate";
+    EXPECT_TRUE(FaceAxesOverlap(half, R, d * u, half))
+        << d << ": the face axes alone do not separate";
     EXPECT_FALSE(BoxBoxOverlap(half, R, d * u, half)) << d;
   }
   EXPECT_FALSE(FaceAxesOverlap(half, R, 1.6 * u, half));
@@ -229,14 +245,15 @@ TEST(TriangleBoxOverlap, HandMadeCases) {
   // A big triangle through the middle: no vertex or edge inside the box.
   EXPECT_TRUE(TriangleBoxOverlap(c, h, Vec(-10, -10, 0.1), Vec(10, -10, 0.1), Vec(0, 10, 0.1)));
   // The same plane just above the box: apart; on its top face: touching.
-  EXPECT_FALSE(TriangleBoxOverlap(c, h, Vec(-10, -10, 0.5 + 1e-9), Vec(10, -10, 0.5 + 1e-9), Vec(0, 10, 0.5 + 1e-9)));
+  EXPECT_FALSE(TriangleBoxOverlap(c, h, Vec(-10, -10, 0.5 + 1e-9), Vec(10, -10, 0.5 + 1e-9),
+                                  Vec(0, 10, 0.5 + 1e-9)));
   EXPECT_TRUE(TriangleBoxOverlap(c, h, Vec(-10, -10, 0.5), Vec(10, -10, 0.5), Vec(0, 10, 0.5)));
   // A small triangle wholly inside.
   EXPECT_TRUE(TriangleBoxOverlap(c, h, Vec(0.1, 0, 0), Vec(0, 0.1, 0), Vec(0, 0, 0.1)));
   // Tilted, cutting off a corner region without containing the corner: the
   // plane x + y + z = 1.4 meets the box (corner sum 1.5) ...
-  EXPECT_TRUE(TriangleBoxOverlap(c, h, Vec(1.4, 0, 0) * 3 - Vec(0, 0, 2.8), Vec(0, 1.4, 0) * 3 - Vec(0, 0, 2.8),
-                                 Vec(0, 0, 1.4)));
+  EXPECT_TRUE(TriangleBoxOverlap(c, h, Vec(1.4, 0, 0) * 3 - Vec(0, 0, 2.8),
+                                 Vec(0, 1.4, 0) * 3 - Vec(0, 0, 2.8), Vec(0, 0, 1.4)));
   // ... the plane x + y + z = 1.6 does not, though its triangle's box
   // overlaps the box (only the normal axis separates).
   EXPECT_FALSE(TriangleBoxOverlap(c, h, Vec(1.6, 0, 0), Vec(0, 1.6, 0), Vec(0, 0, 1.6)));
@@ -257,7 +274,8 @@ void ExpectOccupancy(const OccupancyGrid& grid, Meets meets) {
     for (int j = 0; j < s.dims.y(); ++j) {
       for (int i = 0; i < s.dims.x(); ++i) {
         const Vec centre = s.VoxelCentre(i, j, k);
-        const bool lo = meets(centre, half - Vec::Constant(kTouch)), hi = meets(centre, half + Vec::Constant(kTouch));
+        const bool lo = meets(centre, half - Vec::Constant(kTouch)),
+                   hi = meets(centre, half + Vec::Constant(kTouch));
         if (lo != hi) continue;
         EXPECT_EQ(grid.at(i, j, k) != 0, lo) << "voxel " << i << " " << j << " " << k;
         (lo ? occupied : empty) += 1;

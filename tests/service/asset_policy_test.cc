@@ -41,8 +41,9 @@ TEST_F(AssetPolicyTest, InsideRootResolves) {
 
 TEST_F(AssetPolicyTest, DotDotEscapeIsDenied) {
   AssetPolicy policy({(base_ / "root").string()});
-  EXPECT_THAT(policy.Resolve((base_ / "root/../outside/secret.urdf").string()),
-              StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("outside the allowed asset roots")));
+  EXPECT_THAT(
+      policy.Resolve((base_ / "root/../outside/secret.urdf").string()),
+      StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("outside the allowed asset roots")));
   EXPECT_THAT(policy.Resolve((base_ / "root/robots/../../outside/secret.urdf").string()),
               StatusIs(absl::StatusCode::kPermissionDenied, ::testing::_));
 }

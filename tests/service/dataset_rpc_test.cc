@@ -40,23 +40,29 @@ Streamed Generate(Client& client, const v1::GenerateDatasetRequest& request) {
 TEST(DatasetRpcTest, OneUnitJobStreamsProgressWritesFilesAndResumes) {
   const ::automoma::testing::TempDir dir("automoma_dataset_rpc");
   const fs::path& root = dir.path();
-  ServerProcess server({"--config", ProjectFile("configs/server.yaml"), "--asset-root", ProjectFile("configs"),
-                        "--asset-root", root.string()});
+  ServerProcess server({"--config", ProjectFile("configs/server.yaml"), "--asset-root",
+                        ProjectFile("configs"), "--asset-root", root.string()});
   ASSERT_TRUE(server.started()) << server.error();
   Client client(ClientOptions{.address = server.grpc_address(), .deadline_s = 300});
 
-  const std::string job = "name: rpc_test\n"
-                          "robot: " + ProjectFile("configs/robots/summit_franka.yaml") + "\n"
-                          "scenes: [" + ProjectFile("configs/scenes/kitchen_basic.yaml") + "]\n"
-                          "objects:\n"
-                          "  - element: wall_cabinet\n"
-                          "    grasps: [front_center]\n"
-                          "    tasks:\n"
-                          "      - {name: open_door, start: {door_joint: 0.0}, goal: {door_joint: 0.6}}\n"
-                          "trajectories_per_unit: 1\n"
-                          "ik: {seeds: 32, clusters: 2}\n"
-                          "seed: 3\n"
-                          "output: {dir: " + (root / "job_default").string() + ", format: hdf5}\n";
+  const std::string job =
+      "name: rpc_test\n"
+      "robot: " +
+      ProjectFile("configs/robots/summit_franka.yaml") +
+      "\n"
+      "scenes: [" +
+      ProjectFile("configs/scenes/kitchen_basic.yaml") +
+      "]\n"
+      "objects:\n"
+      "  - element: wall_cabinet\n"
+      "    grasps: [front_center]\n"
+      "    tasks:\n"
+      "      - {name: open_door, start: {door_joint: 0.0}, goal: {door_joint: 0.6}}\n"
+      "trajectories_per_unit: 1\n"
+      "ik: {seeds: 32, clusters: 2}\n"
+      "seed: 3\n"
+      "output: {dir: " +
+      (root / "job_default").string() + ", format: hdf5}\n";
   v1::GenerateDatasetRequest request;
   request.mutable_job()->set_inline_text(job);
   request.set_output_dir((root / "out").string());
@@ -79,7 +85,8 @@ TEST(DatasetRpcTest, OneUnitJobStreamsProgressWritesFilesAndResumes) {
 
   // Again without resume: the folder holds a manifest.
   const Streamed again = Generate(client, request);
-  EXPECT_EQ(again.status.error_code(), grpc::StatusCode::FAILED_PRECONDITION) << again.status.error_message();
+  EXPECT_EQ(again.status.error_code(), grpc::StatusCode::FAILED_PRECONDITION)
+      << again.status.error_message();
   request.set_resume(true);
   const Streamed resumed = Generate(client, request);
   ASSERT_TRUE(resumed.status.ok()) << resumed.status.error_message();

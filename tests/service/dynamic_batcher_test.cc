@@ -19,7 +19,8 @@ struct Recorder {
   std::vector<int> batch_sizes;
   std::vector<std::string> contexts;
   std::atomic<int> skipped{0};
-  void Solve(const std::string& context, std::span<const BatchItem<int>> items, std::span<int> results) {
+  void Solve(const std::string& context, std::span<const BatchItem<int>> items,
+             std::span<int> results) {
     {
       std::lock_guard lock(mu);
       batch_sizes.push_back(items.size());
@@ -37,10 +38,12 @@ struct Recorder {
 };
 
 std::future<std::vector<int>> SubmitAsync(DynamicBatcher<int, int>& batcher, const std::string& ctx,
-                                          std::vector<int> items, const std::atomic<bool>* cancelled = nullptr) {
+                                          std::vector<int> items,
+                                          const std::atomic<bool>* cancelled = nullptr) {
   auto promise = std::make_shared<std::promise<std::vector<int>>>();
   auto future = promise->get_future();
-  EXPECT_OK(batcher.Submit(ctx, std::move(items), cancelled, [promise](std::vector<int> r) { promise->set_value(std::move(r)); }));
+  EXPECT_OK(batcher.Submit(ctx, std::move(items), cancelled,
+                           [promise](std::vector<int> r) { promise->set_value(std::move(r)); }));
   return future;
 }
 
@@ -48,9 +51,11 @@ TEST(DynamicBatcherTest, ConcurrentCallsShareBatchesAndGetTheirOwnResultsInOrder
   Recorder recorder;
   // A wait far longer than the test: only a full batch can start the solver.
   BatcherOptions options{.max_batch_size = 16, .max_wait = 3600s, .num_workers = 1};
-  DynamicBatcher<int, int> batcher(options, [&](auto& c, auto items, auto results) { recorder.Solve(c, items, results); });
+  DynamicBatcher<int, int> batcher(
+      options, [&](auto& c, auto items, auto results) { recorder.Solve(c, items, results); });
   std::vector<std::future<std::vector<int>>> futures;
-  for (int call = 0; call < 8; ++call) futures.push_back(SubmitAsync(batcher, "model-a", {call * 10, call * 10 + 1}));
+  for (int call = 0; call < 8; ++call)
+    futures.push_back(SubmitAsync(batcher, "model-a", {call * 10, call * 10 + 1}));
   for (int call = 0; call < 8; ++call) {
     EXPECT_THAT(futures[call].get(), ::testing::ElementsAre(call * 20, call * 20 + 2));
   }
@@ -74,16 +79,19 @@ TEST(DynamicBatcherTest, ContextsAreNeverMixed) {
 TEST(DynamicBatcherTest, PartialBatchRunsAfterMaxWait) {
   Recorder recorder;
   BatcherOptions options{.max_batch_size = 1000, .max_wait = 20ms, .num_workers = 1};
-  DynamicBatcher<int, int> batcher(options, [&](auto& c, auto items, auto results) { recorder.Solve(c, items, results); });
+  DynamicBatcher<int, int> batcher(
+      options, [&](auto& c, auto items, auto results) { recorder.Solve(c, items, results); });
   auto f = SubmitAsync(batcher, "m", {1, 2, 3});
-  ASSERT_EQ(f.wait_for(5s), std::future_status::ready);  // far fewer than 1000 items: the wait releases them
+  ASSERT_EQ(f.wait_for(5s),
+            std::future_status::ready);  // far fewer than 1000 items: the wait releases them
   EXPECT_THAT(f.get(), ::testing::ElementsAre(2, 4, 6));
 }
 
 TEST(DynamicBatcherTest, LargeCallsAreSplitIntoMaxSizeBatches) {
   Recorder recorder;
   BatcherOptions options{.max_batch_size = 8, .max_wait = 1ms, .num_workers = 2};
-  DynamicBatcher<int, int> batcher(options, [&](auto& c, auto items, auto results) { recorder.Solve(c, items, results); });
+  DynamicBatcher<int, int> batcher(
+      options, [&](auto& c, auto items, auto results) { recorder.Solve(c, items, results); });
   std::vector<int> items(50);
   for (int i = 0; i < 50; ++i) items[i] = i;
   auto f = SubmitAsync(batcher, "m", items);
@@ -95,15 +103,18 @@ TEST(DynamicBatcherTest, LargeCallsAreSplitIntoMaxSizeBatches) {
 TEST(DynamicBatcherTest, FullQueueIsResourceExhausted) {
   std::promise<void> release;
   auto gate = release.get_future().share();
-  BatcherOptions options{.max_batch_size = 4, .max_wait = 0ms, .max_queued_items = 10, .num_workers = 1};
+  BatcherOptions options{
+      .max_batch_size = 4, .max_wait = 0ms, .max_queued_items = 10, .num_workers = 1};
   DynamicBatcher<int, int> batcher(options, [gate](auto&, auto, auto) { gate.wait(); });
   std::atomic<int> done{0};
   auto count = [&done](std::vector<int>) { ++done; };
   ASSERT_OK(batcher.Submit("m", std::vector<int>(4, 1), nullptr, count));
-  while (batcher.queued_items() > 0) std::this_thread::sleep_for(1ms);  // the worker took them and blocks
+  while (batcher.queued_items() > 0)
+    std::this_thread::sleep_for(1ms);  // the worker took them and blocks
   ASSERT_OK(batcher.Submit("m", std::vector<int>(10, 1), nullptr, count));
-  EXPECT_THAT(batcher.Submit("m", std::vector<int>(1, 1), nullptr, count),
-              StatusIs(absl::StatusCode::kResourceExhausted, ::testing::HasSubstr("work queue is full")));
+  EXPECT_THAT(
+      batcher.Submit("m", std::vector<int>(1, 1), nullptr, count),
+      StatusIs(absl::StatusCode::kResourceExhausted, ::testing::HasSubstr("work queue is full")));
   release.set_value();
   while (done.load() < 2) std::this_thread::sleep_for(1ms);
 }
@@ -111,7 +122,8 @@ TEST(DynamicBatcherTest, FullQueueIsResourceExhausted) {
 TEST(DynamicBatcherTest, CancelledCallsAreSkippedOthersUnaffected) {
   Recorder recorder;
   BatcherOptions options{.max_batch_size = 64, .max_wait = 30ms, .num_workers = 1};
-  DynamicBatcher<int, int> batcher(options, [&](auto& c, auto items, auto results) { recorder.Solve(c, items, results); });
+  DynamicBatcher<int, int> batcher(
+      options, [&](auto& c, auto items, auto results) { recorder.Solve(c, items, results); });
   std::atomic<bool> cancelled{true}, live{false};
   auto dead = SubmitAsync(batcher, "m", {5, 6}, &cancelled);
   auto alive = SubmitAsync(batcher, "m", {7}, &live);
@@ -122,8 +134,10 @@ TEST(DynamicBatcherTest, CancelledCallsAreSkippedOthersUnaffected) {
 
 TEST(DynamicBatcherTest, DisabledBatchingSolvesEachCallAlone) {
   Recorder recorder;
-  BatcherOptions options{.max_batch_size = 64, .max_wait = 50ms, .num_workers = 1, .enabled = false};
-  DynamicBatcher<int, int> batcher(options, [&](auto& c, auto items, auto results) { recorder.Solve(c, items, results); });
+  BatcherOptions options{
+      .max_batch_size = 64, .max_wait = 50ms, .num_workers = 1, .enabled = false};
+  DynamicBatcher<int, int> batcher(
+      options, [&](auto& c, auto items, auto results) { recorder.Solve(c, items, results); });
   std::vector<std::future<std::vector<int>>> futures;
   for (int call = 0; call < 5; ++call) futures.push_back(SubmitAsync(batcher, "m", {call, call}));
   for (auto& f : futures) f.get();

@@ -44,7 +44,8 @@ using ::testing::HasSubstr;
 const char kRobotYaml[] = "configs/robots/summit_franka.yaml";
 
 // Value of the first sample `name{...}` whose line contains every part; -1 if absent.
-double MetricValue(const std::string& body, const std::string& name, const std::vector<std::string>& parts) {
+double MetricValue(const std::string& body, const std::string& name,
+                   const std::vector<std::string>& parts) {
   std::istringstream lines(body);
   for (std::string line; std::getline(lines, line);) {
     if (line.rfind(name + "{", 0) != 0 && line.rfind(name + " ", 0) != 0) continue;
@@ -128,13 +129,15 @@ class IkRpcTest : public ::automoma::testing::SharedServerTest<IkRpcTest> {
     ASSERT_OK_AND_ASSIGN(loaded_, client_->LoadRobot(ProjectFile(kRobotYaml)));
   }
 
-  absl::StatusOr<v1::SolveIkResponse> Ik(const v1::SolveIkRequest& request, Client* client = nullptr) {
+  absl::StatusOr<v1::SolveIkResponse> Ik(const v1::SolveIkRequest& request,
+                                         Client* client = nullptr) {
     Client& c = client ? *client : *client_;
     return c.Call(c.stub(), &v1::Planner::Stub::SolveIk, request);
   }
 
   // A request of reachable pose goals on the robot.
-  v1::SolveIkRequest PoseRequest(const std::vector<Target>& targets, uint64_t random_seed, uint32_t num_seeds) {
+  v1::SolveIkRequest PoseRequest(const std::vector<Target>& targets, uint64_t random_seed,
+                                 uint32_t num_seeds) {
     v1::SolveIkRequest request;
     request.set_model_id(loaded_.robot_id());
     for (const Target& t : targets) TargetToWire(t, "panda_tcp", request.add_goals());
@@ -165,7 +168,8 @@ TEST_F(IkRpcTest, PoseIkOverTheSocketEqualsTheInProcessEngine) {
 
   std::vector<IkGoal> goals(targets.size());
   for (size_t g = 0; g < targets.size(); ++g) {
-    goals[g].poses.push_back({robot_.end_effector, Eigen::Isometry3d::Identity(), targets[g].X(), kFullPose});
+    goals[g].poses.push_back(
+        {robot_.end_effector, Eigen::Isometry3d::Identity(), targets[g].X(), kFullPose});
   }
   ASSERT_OK_AND_ASSIGN(auto local, SolveIk(robot_.model, goals, EngineOptions(5, 32)));
   int solved = 0;
@@ -179,7 +183,8 @@ TEST_F(IkRpcTest, PoseIkOverTheSocketEqualsTheInProcessEngine) {
       ASSERT_EQ(wire.solutions(k).names_size(), robot_.model.num_dofs);
       for (int i = 0; i < robot_.model.num_dofs; ++i) {
         EXPECT_EQ(wire.solutions(k).names(i), robot_.model.dof_names[i]);
-        EXPECT_EQ(wire.solutions(k).values(i), local[g].solutions[k].q[i]) << robot_.model.dof_names[i];
+        EXPECT_EQ(wire.solutions(k).values(i), local[g].solutions[k].q[i])
+            << robot_.model.dof_names[i];
       }
       EXPECT_EQ(wire.position_errors(k), local[g].solutions[k].position_error);
       // Independent check: FK of the returned joints reaches the target.
@@ -216,21 +221,25 @@ TEST_F(IkRpcTest, PoseIkOverTheSocketEqualsTheInProcessEngine) {
 TEST_F(IkRpcTest, VkcObjectGoalOverTheSocketEqualsTheInProcessEngine) {
   v1::LoadObjectRequest load_object;
   load_object.mutable_config()->set_path(ProjectFile("configs/objects/wall_cabinet.yaml"));
-  ASSERT_OK_AND_ASSIGN(auto object, client_->Call(client_->stub(), &v1::Planner::Stub::LoadObject, load_object));
+  ASSERT_OK_AND_ASSIGN(auto object,
+                       client_->Call(client_->stub(), &v1::Planner::Stub::LoadObject, load_object));
   v1::BuildVkcRequest build;
   build.set_robot_id(loaded_.robot_id());
   build.set_object_id(object.object_id());
   build.set_grasp_index(0);
   build.mutable_x_wo()->mutable_position()->set_x(1.2);
   build.mutable_x_wo()->mutable_position()->set_z(1.3);
-  ASSERT_OK_AND_ASSIGN(auto vkc_wire, client_->Call(client_->stub(), &v1::Planner::Stub::BuildVkc, build));
+  ASSERT_OK_AND_ASSIGN(auto vkc_wire,
+                       client_->Call(client_->stub(), &v1::Planner::Stub::BuildVkc, build));
 
   // The same VKC in-process (as ServerCore::BuildVkc builds it).
-  ASSERT_OK_AND_ASSIGN(ObjectDescription local_object, LoadObjectConfig(ProjectFile("configs/objects/wall_cabinet.yaml")));
+  ASSERT_OK_AND_ASSIGN(ObjectDescription local_object,
+                       LoadObjectConfig(ProjectFile("configs/objects/wall_cabinet.yaml")));
   Eigen::Isometry3d X_W_root = Eigen::Isometry3d::Identity();
   X_W_root.translation() = Eigen::Vector3d(1.2, 0, 1.3);
-  ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildObjectVkc(robot_, local_object, local_object.grasps[0],
-                                               {.X_W_root = X_W_root, .constraint = ChainConstraint::kFixed}));
+  ASSERT_OK_AND_ASSIGN(
+      Vkc vkc, BuildObjectVkc(robot_, local_object, local_object.grasps[0],
+                              {.X_W_root = X_W_root, .constraint = ChainConstraint::kFixed}));
   ASSERT_EQ(vkc.num_object_dofs, 1);
   const std::string joint = local_object.task_joints.at(0);
 
@@ -251,12 +260,14 @@ TEST_F(IkRpcTest, VkcObjectGoalOverTheSocketEqualsTheInProcessEngine) {
   options.random_seed = 9;
   options.num_seeds = 24;
   options.num_threads = 1;
-  ASSERT_OK_AND_ASSIGN(options.joint_weights, RobotVectorToVkc(vkc, robot_.model, robot_.joint_weights, 1.0));
+  ASSERT_OK_AND_ASSIGN(options.joint_weights,
+                       RobotVectorToVkc(vkc, robot_.model, robot_.joint_weights, 1.0));
   ASSERT_OK_AND_ASSIGN(auto local, SolveVkcIk(vkc, goals, options));
   ASSERT_EQ(response.results_size(), 2);
   for (int g = 0; g < 2; ++g) {
     SCOPED_TRACE(g);
-    EXPECT_EQ(response.results(g).status(), local[g].outcome == IkOutcome::kSuccess ? v1::SUCCESS : v1::IK_FAIL);
+    EXPECT_EQ(response.results(g).status(),
+              local[g].outcome == IkOutcome::kSuccess ? v1::SUCCESS : v1::IK_FAIL);
     ASSERT_EQ(response.results(g).solutions_size(), static_cast<int>(local[g].solutions.size()));
     for (int k = 0; k < response.results(g).solutions_size(); ++k) {
       for (int i = 0; i < vkc.num_dofs(); ++i) {
@@ -278,21 +289,26 @@ TEST_F(IkRpcTest, VkcObjectGoalOverTheSocketEqualsTheInProcessEngine) {
   request.mutable_options()->set_check_collision(true);
   ASSERT_OK_AND_ASSIGN(auto checked, Ik(request));
   auto shared_vkc = std::make_shared<const Vkc>(vkc);
-  ASSERT_OK_AND_ASSIGN(auto context, tasks::BuildPlanningContext(shared_vkc, robot_, nullptr, "", {}));
+  ASSERT_OK_AND_ASSIGN(auto context,
+                       tasks::BuildPlanningContext(shared_vkc, robot_, nullptr, "", {}));
   const tasks::IkCollisionModel cm = tasks::IkCollisionModelFromPlanning(*context);
   ASSERT_NE(cm.self_checker, nullptr);
   EXPECT_EQ(cm.world_checker, nullptr);
-  ASSERT_OK_AND_ASSIGN(auto local_checked,
-                       tasks::SolveCollisionFreeIk(shared_vkc->model, shared_vkc.get(), cm, goals, options));
+  ASSERT_OK_AND_ASSIGN(
+      auto local_checked,
+      tasks::SolveCollisionFreeIk(shared_vkc->model, shared_vkc.get(), cm, goals, options));
   // Independent self check: the validator's context built here.
-  ASSERT_OK_AND_ASSIGN(validate::ValidationContext vctx, validate::MakeValidationContext(*shared_vkc, &robot_, nullptr));
+  ASSERT_OK_AND_ASSIGN(validate::ValidationContext vctx,
+                       validate::MakeValidationContext(*shared_vkc, &robot_, nullptr));
   ASSERT_NE(vctx.self_checker, nullptr);
   Data vdata(shared_vkc->model);
   ASSERT_EQ(checked.results_size(), 2);
   for (int g = 0; g < 2; ++g) {
     SCOPED_TRACE(g);
-    EXPECT_EQ(checked.results(g).status(), local_checked[g].outcome == IkOutcome::kSuccess ? v1::SUCCESS : v1::IK_FAIL);
-    ASSERT_EQ(checked.results(g).solutions_size(), static_cast<int>(local_checked[g].solutions.size()));
+    EXPECT_EQ(checked.results(g).status(),
+              local_checked[g].outcome == IkOutcome::kSuccess ? v1::SUCCESS : v1::IK_FAIL);
+    ASSERT_EQ(checked.results(g).solutions_size(),
+              static_cast<int>(local_checked[g].solutions.size()));
     for (int k = 0; k < checked.results(g).solutions_size(); ++k) {
       Eigen::VectorXd x(vkc.num_dofs());
       for (int i = 0; i < x.size(); ++i) x[i] = checked.results(g).solutions(k).values(i);
@@ -308,7 +324,8 @@ TEST_F(IkRpcTest, SixteenConcurrentClientsGetTheSerialAnswers) {
   const std::vector<Target> targets = ReachableTargets(robot_, 32, 23);
   std::vector<v1::SolveIkRequest> ik_requests;
   for (int r = 0; r < 8; ++r) {
-    ik_requests.push_back(PoseRequest({targets.begin() + 4 * r, targets.begin() + 4 * r + 4}, 3, 16));
+    ik_requests.push_back(
+        PoseRequest({targets.begin() + 4 * r, targets.begin() + 4 * r + 4}, 3, 16));
   }
   v1::ForwardKinematicsRequest fk;
   fk.set_model_id(loaded_.robot_id());
@@ -325,7 +342,8 @@ TEST_F(IkRpcTest, SixteenConcurrentClientsGetTheSerialAnswers) {
     ASSERT_OK_AND_ASSIGN(auto response, Ik(request));
     serial.push_back(response);
   }
-  ASSERT_OK_AND_ASSIGN(auto fk_serial, client_->Call(client_->stub(), &v1::Planner::Stub::ForwardKinematics, fk));
+  ASSERT_OK_AND_ASSIGN(auto fk_serial,
+                       client_->Call(client_->stub(), &v1::Planner::Stub::ForwardKinematics, fk));
 
   constexpr int kThreads = 16, kCallsPerThread = 6;
   std::atomic<int> answered{0}, mismatched{0}, failed{0};
@@ -360,7 +378,8 @@ TEST_F(IkRpcTest, SixteenConcurrentClientsGetTheSerialAnswers) {
         }
         if (!same) {
           ++mismatched;
-          for (int g = 0; g < response->results_size(); ++g) ExpectSameIkAnswer(response->results(g), serial[r].results(g));
+          for (int g = 0; g < response->results_size(); ++g)
+            ExpectSameIkAnswer(response->results(g), serial[r].results(g));
         }
       }
     });
@@ -376,7 +395,9 @@ TEST_F(IkRpcTest, SixteenConcurrentClientsGetTheSerialAnswers) {
   const double goals = MetricValue(body, "automoma_batch_size_sum", {"rpc=\"SolveIk\""});
   EXPECT_GT(batches, 0);
   EXPECT_GT(goals, batches);
-  EXPECT_GE(MetricValue(body, "automoma_item_outcomes_total", {"rpc=\"SolveIk\"", "status=\"SUCCESS\""}), 1);
+  EXPECT_GE(
+      MetricValue(body, "automoma_item_outcomes_total", {"rpc=\"SolveIk\"", "status=\"SUCCESS\""}),
+      1);
   ASSERT_OK_AND_ASSIGN(HealthState health, client_->CheckHealth());
   EXPECT_EQ(health, HealthState::kServing);
 }
@@ -385,9 +406,12 @@ TEST_F(IkRpcTest, DeadlineStopsAHugeBatchAndTheServerStaysResponsive) {
   // 64 unreachable goals × 200,000 seeds: minutes of work if nothing stopped it.
   v1::SolveIkRequest request;
   request.set_model_id(loaded_.robot_id());
-  for (int g = 0; g < 64; ++g) TargetToWire({Eigen::Vector3d(50.0 + g, 0, 1), Eigen::Quaterniond::Identity()}, "panda_tcp", request.add_goals());
+  for (int g = 0; g < 64; ++g)
+    TargetToWire({Eigen::Vector3d(50.0 + g, 0, 1), Eigen::Quaterniond::Identity()}, "panda_tcp",
+                 request.add_goals());
   request.mutable_options()->set_num_seeds(200000);
-  Client hurried(ClientOptions{.address = server_->grpc_address(), .deadline_s = 0.05, .max_attempts = 1});
+  Client hurried(
+      ClientOptions{.address = server_->grpc_address(), .deadline_s = 0.05, .max_attempts = 1});
   const auto start = std::chrono::steady_clock::now();
   EXPECT_THAT(Ik(request, &hurried), StatusIs(absl::StatusCode::kDeadlineExceeded, ::testing::_));
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
@@ -405,7 +429,8 @@ TEST_F(IkRpcTest, DeadlineStopsAHugeBatchAndTheServerStaysResponsive) {
   EXPECT_EQ(busy, 0);
   EXPECT_EQ(queued, 0);
   // A following call is served (10 s deadline, a few ms of work).
-  Client next(ClientOptions{.address = server_->grpc_address(), .deadline_s = 10, .max_attempts = 1});
+  Client next(
+      ClientOptions{.address = server_->grpc_address(), .deadline_s = 10, .max_attempts = 1});
   ASSERT_OK_AND_ASSIGN(auto response, Ik(PoseRequest(ReachableTargets(robot_, 1, 3), 1, 8), &next));
   EXPECT_EQ(response.results_size(), 1);
 
@@ -426,7 +451,8 @@ TEST_F(IkRpcTest, DeadlineStopsAHugeBatchAndTheServerStaysResponsive) {
 TEST_F(IkRpcTest, TimeBudgetGivesPerGoalTimedOut) {
   v1::SolveIkRequest request;
   request.set_model_id(loaded_.robot_id());
-  TargetToWire({Eigen::Vector3d(40, 0, 1), Eigen::Quaterniond::Identity()}, "panda_tcp", request.add_goals());
+  TargetToWire({Eigen::Vector3d(40, 0, 1), Eigen::Quaterniond::Identity()}, "panda_tcp",
+               request.add_goals());
   request.mutable_options()->set_num_seeds(1 << 20);
   request.mutable_options()->set_time_budget_s(0.05);
   ASSERT_OK_AND_ASSIGN(auto response, Ik(request));
@@ -439,8 +465,12 @@ TEST_F(IkRpcTest, TimeBudgetGivesPerGoalTimedOut) {
   ASSERT_OK_AND_ASSIGN(auto failed, Ik(request));
   EXPECT_EQ(failed.results(0).status(), v1::IK_FAIL);
   ASSERT_OK_AND_ASSIGN(std::string body, HttpGet(server_->metrics_address(), "/metrics"));
-  EXPECT_GE(MetricValue(body, "automoma_item_outcomes_total", {"rpc=\"SolveIk\"", "status=\"IK_FAIL\""}), 1);
-  EXPECT_GE(MetricValue(body, "automoma_item_outcomes_total", {"rpc=\"SolveIk\"", "status=\"TIMED_OUT\""}), 1);
+  EXPECT_GE(
+      MetricValue(body, "automoma_item_outcomes_total", {"rpc=\"SolveIk\"", "status=\"IK_FAIL\""}),
+      1);
+  EXPECT_GE(MetricValue(body, "automoma_item_outcomes_total",
+                        {"rpc=\"SolveIk\"", "status=\"TIMED_OUT\""}),
+            1);
 }
 
 struct BadIk {
@@ -454,21 +484,26 @@ TEST_F(IkRpcTest, BadIkInputGetsPreciseErrorsAndServerStaysHealthy) {
   // A VKC for the object-goal cases, and one that is evicted.
   v1::LoadObjectRequest load_object;
   load_object.mutable_config()->set_path(ProjectFile("configs/objects/dishwasher.yaml"));
-  ASSERT_OK_AND_ASSIGN(auto object, client_->Call(client_->stub(), &v1::Planner::Stub::LoadObject, load_object));
+  ASSERT_OK_AND_ASSIGN(auto object,
+                       client_->Call(client_->stub(), &v1::Planner::Stub::LoadObject, load_object));
   v1::BuildVkcRequest build;
   build.set_robot_id(loaded_.robot_id());
   build.set_object_id(object.object_id());
   build.mutable_x_wo()->mutable_position()->set_x(1.0);
-  ASSERT_OK_AND_ASSIGN(auto vkc, client_->Call(client_->stub(), &v1::Planner::Stub::BuildVkc, build));
+  ASSERT_OK_AND_ASSIGN(auto vkc,
+                       client_->Call(client_->stub(), &v1::Planner::Stub::BuildVkc, build));
   build.mutable_x_wo()->mutable_position()->set_x(1.1);
-  ASSERT_OK_AND_ASSIGN(auto doomed, client_->Call(client_->stub(), &v1::Planner::Stub::BuildVkc, build));
+  ASSERT_OK_AND_ASSIGN(auto doomed,
+                       client_->Call(client_->stub(), &v1::Planner::Stub::BuildVkc, build));
   v1::EvictRequest evict;
   evict.add_ids(doomed.vkc_id());
   ASSERT_OK(client_->Call(client_->stub(), &v1::Planner::Stub::Evict, evict).status());
   const std::string object_joint = "door_joint";  // the dishwasher's task joint
 
   const Target target = ReachableTargets(robot_, 1, 5)[0];
-  auto pose = [](v1::SolveIkRequest& r) { return r.mutable_goals(0)->mutable_link_pose()->mutable_pose(); };
+  auto pose = [](v1::SolveIkRequest& r) {
+    return r.mutable_goals(0)->mutable_link_pose()->mutable_pose();
+  };
   auto add_seed = [this](v1::SolveIkRequest& r) {
     auto* seed = r.mutable_goals(0)->add_seeds();
     for (int i = 0; i < loaded_.dof_names_size(); ++i) {
@@ -487,51 +522,88 @@ TEST_F(IkRpcTest, BadIkInputGetsPreciseErrorsAndServerStaysHealthy) {
   };
   using Code = absl::StatusCode;
   const std::vector<BadIk> cases = {
-      {"empty request", [](auto& r) { r.clear_goals(); }, Code::kInvalidArgument, "at least one goal"},
-      {"unknown id", [](auto& r) { r.set_model_id("robot-nothing"); }, Code::kNotFound, "unknown robot id"},
-      {"not a model id", [](auto& r) { r.set_model_id("scene-1"); }, Code::kNotFound, "expected a robot- or vkc- id"},
-      {"evicted id", [&](auto& r) { r.set_model_id(doomed.vkc_id()); }, Code::kNotFound, "was evicted"},
-      {"nan position", [&](auto& r) { pose(r)->mutable_position()->set_y(std::nan("")); }, Code::kInvalidArgument,
-       "goals[0].link_pose.pose.position has a non-finite component"},
-      {"inf quaternion", [&](auto& r) { pose(r)->mutable_orientation()->set_x(INFINITY); }, Code::kInvalidArgument,
-       "orientation has a non-finite component"},
-      {"non-unit quaternion", [&](auto& r) { pose(r)->mutable_orientation()->set_w(2.0); }, Code::kInvalidArgument,
-       "expected a unit quaternion"},
-      {"unknown link", [](auto& r) { r.mutable_goals(0)->mutable_link_pose()->set_frame("no_link"); },
+      {"empty request", [](auto& r) { r.clear_goals(); }, Code::kInvalidArgument,
+       "at least one goal"},
+      {"unknown id", [](auto& r) { r.set_model_id("robot-nothing"); }, Code::kNotFound,
+       "unknown robot id"},
+      {"not a model id", [](auto& r) { r.set_model_id("scene-1"); }, Code::kNotFound,
+       "expected a robot- or vkc- id"},
+      {"evicted id", [&](auto& r) { r.set_model_id(doomed.vkc_id()); }, Code::kNotFound,
+       "was evicted"},
+      {"nan position", [&](auto& r) { pose(r)->mutable_position()->set_y(std::nan("")); },
+       Code::kInvalidArgument, "goals[0].link_pose.pose.position has a non-finite component"},
+      {"inf quaternion", [&](auto& r) { pose(r)->mutable_orientation()->set_x(INFINITY); },
+       Code::kInvalidArgument, "orientation has a non-finite component"},
+      {"non-unit quaternion", [&](auto& r) { pose(r)->mutable_orientation()->set_w(2.0); },
+       Code::kInvalidArgument, "expected a unit quaternion"},
+      {"unknown link",
+       [](auto& r) { r.mutable_goals(0)->mutable_link_pose()->set_frame("no_link"); },
        Code::kInvalidArgument, "'no_link' is not a link of the model"},
-      {"other parent frame", [](auto& r) { r.mutable_goals(0)->mutable_link_pose()->set_parent_frame("base_link"); },
+      {"other parent frame",
+       [](auto& r) { r.mutable_goals(0)->mutable_link_pose()->set_parent_frame("base_link"); },
        Code::kInvalidArgument, "parent_frame: 'base_link' is not supported"},
       {"no target", [](auto& r) { r.mutable_goals(0)->clear_link_pose(); }, Code::kInvalidArgument,
        "goals[0] has no target"},
-      {"no pose", [](auto& r) { r.mutable_goals(0)->mutable_link_pose()->clear_pose(); }, Code::kInvalidArgument,
-       "pose is missing"},
-      {"short mask", [](auto& r) { for (int k = 0; k < 5; ++k) r.mutable_goals(0)->add_axis_mask(1); },
+      {"no pose", [](auto& r) { r.mutable_goals(0)->mutable_link_pose()->clear_pose(); },
+       Code::kInvalidArgument, "pose is missing"},
+      {"short mask",
+       [](auto& r) {
+         for (int k = 0; k < 5; ++k) r.mutable_goals(0)->add_axis_mask(1);
+       },
        Code::kInvalidArgument, "axis_mask has 5 values"},
-      {"fractional mask", [](auto& r) { for (double m : {1.0, 1.0, 1.0, 0.5, 1.0, 1.0}) r.mutable_goals(0)->add_axis_mask(m); },
+      {"fractional mask",
+       [](auto& r) {
+         for (double m : {1.0, 1.0, 1.0, 0.5, 1.0, 1.0}) r.mutable_goals(0)->add_axis_mask(m);
+       },
        Code::kInvalidArgument, "axis_mask[3] is 0.5"},
-      {"one rotation axis", [](auto& r) { for (double m : {1, 1, 1, 0, 0, 1}) r.mutable_goals(0)->add_axis_mask(m); },
+      {"one rotation axis",
+       [](auto& r) {
+         for (double m : {1, 1, 1, 0, 0, 1}) r.mutable_goals(0)->add_axis_mask(m);
+       },
        Code::kInvalidArgument, "constrains one rotation axis"},
-      {"seed missing joint", [&](auto& r) { auto* s = add_seed(r); s->mutable_names()->RemoveLast(); s->mutable_values()->RemoveLast(); },
+      {"seed missing joint",
+       [&](auto& r) {
+         auto* s = add_seed(r);
+         s->mutable_names()->RemoveLast();
+         s->mutable_values()->RemoveLast();
+       },
        Code::kInvalidArgument, "goals[0].seeds[0] names 9 joints but the model has 10 DoF"},
-      {"seed nan", [&](auto& r) { add_seed(r)->set_values(1, std::nan("")); }, Code::kInvalidArgument, "is not finite"},
-      {"seed extra joint", [&](auto& r) { auto* s = add_seed(r); s->add_names("knee"); s->add_values(0); },
+      {"seed nan", [&](auto& r) { add_seed(r)->set_values(1, std::nan("")); },
+       Code::kInvalidArgument, "is not finite"},
+      {"seed extra joint",
+       [&](auto& r) {
+         auto* s = add_seed(r);
+         s->add_names("knee");
+         s->add_values(0);
+       },
        Code::kInvalidArgument, "'knee' is not a DoF"},
-      {"object goal on a robot", [&](auto& r) {
-         auto* s = r.mutable_goals(0)->mutable_object_state(); s->add_names("door"); s->add_values(0.1); },
+      {"object goal on a robot",
+       [&](auto& r) {
+         auto* s = r.mutable_goals(0)->mutable_object_state();
+         s->add_names("door");
+         s->add_values(0.1);
+       },
        Code::kInvalidArgument, "needs a VKC model"},
-      {"object goal outside limits", object_goal(99.0), Code::kInvalidArgument, "outside its limits"},
-      {"object goal unknown joint", [&](auto& r) {
-         object_goal(0.1)(r); r.mutable_goals(0)->mutable_object_state()->set_names(0, "lid"); },
+      {"object goal outside limits", object_goal(99.0), Code::kInvalidArgument,
+       "outside its limits"},
+      {"object goal unknown joint",
+       [&](auto& r) {
+         object_goal(0.1)(r);
+         r.mutable_goals(0)->mutable_object_state()->set_names(0, "lid");
+       },
        Code::kInvalidArgument, "goals[0].object_state"},
       {"negative tolerance", [](auto& r) { r.mutable_options()->set_position_tolerance(-1e-3); },
        Code::kInvalidArgument, "options.position_tolerance must be positive and finite"},
       {"nan tolerance", [](auto& r) { r.mutable_options()->set_rotation_tolerance(std::nan("")); },
        Code::kInvalidArgument, "options.rotation_tolerance"},
-      {"negative budget", [](auto& r) { r.mutable_options()->set_time_budget_s(-1); }, Code::kInvalidArgument,
-       "options.time_budget_s"},
-      {"too many seeds", [](auto& r) { r.mutable_options()->set_num_seeds(4000000000u); }, Code::kInvalidArgument,
-       "options.num_seeds 4000000000 exceeds"},
-      {"oversize batch", [](auto& r) { for (int g = 0; g < 64; ++g) *r.add_goals() = r.goals(0); },
+      {"negative budget", [](auto& r) { r.mutable_options()->set_time_budget_s(-1); },
+       Code::kInvalidArgument, "options.time_budget_s"},
+      {"too many seeds", [](auto& r) { r.mutable_options()->set_num_seeds(4000000000u); },
+       Code::kInvalidArgument, "options.num_seeds 4000000000 exceeds"},
+      {"oversize batch",
+       [](auto& r) {
+         for (int g = 0; g < 64; ++g) *r.add_goals() = r.goals(0);
+       },
        Code::kResourceExhausted, "65 goals exceed the server's max_batch_size of 64"},
       {"unknown collision scene",
        [](auto& r) {
@@ -590,11 +662,13 @@ collision::CollisionWorld ClutterWorld() {
 TEST_F(IkRpcTest, CollisionAwareIkIsFreeByFclAndEqualsTheInProcessEngine) {
   v1::LoadSceneRequest load_scene;
   load_scene.mutable_scene()->set_inline_text(kClutterScene);
-  ASSERT_OK_AND_ASSIGN(auto scene_loaded, client_->Call(client_->stub(), &v1::Planner::Stub::LoadScene, load_scene));
+  ASSERT_OK_AND_ASSIGN(auto scene_loaded,
+                       client_->Call(client_->stub(), &v1::Planner::Stub::LoadScene, load_scene));
 
   // Reference: world-only FCL checker on the hand-built world.
-  ASSERT_OK_AND_ASSIGN(collision::ExactChecker reference,
-                       collision::ExactChecker::Create(robot_.tree, robot_.model, ClutterWorld(), nullptr));
+  ASSERT_OK_AND_ASSIGN(
+      collision::ExactChecker reference,
+      collision::ExactChecker::Create(robot_.tree, robot_.model, ClutterWorld(), nullptr));
   Data data(robot_.model);
   // Targets: TCP poses over the table, among the boxes, of random
   // configurations (base within 1 m of the origin) that are collision free.
@@ -610,7 +684,8 @@ TEST_F(IkRpcTest, CollisionAwareIkIsFreeByFclAndEqualsTheInProcessEngine) {
     ForwardKinematics(robot_.model, data, q);
     const Eigen::Isometry3d X = data.X_WL[robot_.end_effector];
     const Eigen::Vector3d p = X.translation();
-    if (p.x() < 0.95 || p.x() > 1.45 || std::abs(p.y()) > 0.4 || p.z() < 0.76 || p.z() > 1.1) continue;
+    if (p.x() < 0.95 || p.x() > 1.45 || std::abs(p.y()) > 0.4 || p.z() < 0.76 || p.z() > 1.1)
+      continue;
     if (reference.CheckWorld(q, data).in_collision) continue;
     targets.push_back({p, Eigen::Quaterniond(X.linear())});
   }
@@ -625,24 +700,30 @@ TEST_F(IkRpcTest, CollisionAwareIkIsFreeByFclAndEqualsTheInProcessEngine) {
 
   // In-process: the model the server documents (ServerCore::
   // GetIkCollisionModel): fitted spheres, the scene without its floor.
-  ASSERT_OK_AND_ASSIGN(SceneDescription scene, ParseScene(kClutterScene, ProjectFile("configs/scenes"), "inline"));
-  ASSERT_OK_AND_ASSIGN(validate::SceneCollisionWorld world, validate::BuildCollisionWorld(scene, {"floor"}));
+  ASSERT_OK_AND_ASSIGN(SceneDescription scene,
+                       ParseScene(kClutterScene, ProjectFile("configs/scenes"), "inline"));
+  ASSERT_OK_AND_ASSIGN(validate::SceneCollisionWorld world,
+                       validate::BuildCollisionWorld(scene, {"floor"}));
   ASSERT_OK_AND_ASSIGN(sdf::Esdf esdf, BuildSceneEsdf(scene, scene.bounds, 0.02, {"floor"}));
-  ASSERT_OK_AND_ASSIGN(const tasks::IkCollisionModel local_model,
-                       tasks::BuildIkCollisionModel(robot_.tree, robot_.model, nullptr, &world.world,
-                                                    std::make_shared<const sdf::Esdf>(std::move(esdf))));
+  ASSERT_OK_AND_ASSIGN(
+      const tasks::IkCollisionModel local_model,
+      tasks::BuildIkCollisionModel(robot_.tree, robot_.model, nullptr, &world.world,
+                                   std::make_shared<const sdf::Esdf>(std::move(esdf))));
   std::vector<IkGoal> goals(targets.size());
   for (size_t g = 0; g < targets.size(); ++g) {
-    goals[g].poses.push_back({robot_.end_effector, Eigen::Isometry3d::Identity(), targets[g].X(), kFullPose});
+    goals[g].poses.push_back(
+        {robot_.end_effector, Eigen::Isometry3d::Identity(), targets[g].X(), kFullPose});
   }
   IkOptions options = EngineOptions(9, 128);
   options.enough_solutions = 4;
-  ASSERT_OK_AND_ASSIGN(auto local, tasks::SolveCollisionFreeIk(robot_.model, nullptr, local_model, goals, options));
+  ASSERT_OK_AND_ASSIGN(
+      auto local, tasks::SolveCollisionFreeIk(robot_.model, nullptr, local_model, goals, options));
   int solved = 0;
   for (size_t g = 0; g < targets.size(); ++g) {
     SCOPED_TRACE(g);
     const v1::IkResult& wire = response.results(g);
-    EXPECT_EQ(wire.status(), local[g].outcome == IkOutcome::kSuccess ? v1::SUCCESS : v1::IK_FAIL) << wire.message();
+    EXPECT_EQ(wire.status(), local[g].outcome == IkOutcome::kSuccess ? v1::SUCCESS : v1::IK_FAIL)
+        << wire.message();
     ASSERT_EQ(wire.solutions_size(), static_cast<int>(local[g].solutions.size()));
     for (int k = 0; k < wire.solutions_size(); ++k) {
       Eigen::VectorXd q(robot_.model.num_dofs);
@@ -671,11 +752,13 @@ TEST_F(IkRpcTest, CollisionAwareIkIsFreeByFclAndEqualsTheInProcessEngine) {
     }
   }
   EXPECT_GT(colliding, 0) << "of " << total;
-  std::printf("collision-aware: %d/6 solved; unchecked: %d of %d solutions collide\n", solved, colliding, total);
+  std::printf("collision-aware: %d/6 solved; unchecked: %d of %d solutions collide\n", solved,
+              colliding, total);
 
   // A second call reuses the cached collision model: same answer.
   ASSERT_OK_AND_ASSIGN(auto again, Ik(request));
-  for (int g = 0; g < again.results_size(); ++g) ExpectSameIkAnswer(again.results(g), response.results(g));
+  for (int g = 0; g < again.results_size(); ++g)
+    ExpectSameIkAnswer(again.results(g), response.results(g));
 }
 
 // SolveIk on a VKC in the scene that holds its object: the object's own
@@ -685,11 +768,14 @@ TEST_F(IkRpcTest, CollisionAwareIkIsFreeByFclAndEqualsTheInProcessEngine) {
 TEST_F(IkRpcTest, CollisionAwareVkcIkLeavesTheObjectsOwnElementOut) {
   v1::LoadSceneRequest load_scene;
   load_scene.mutable_scene()->set_path(ProjectFile("configs/scenes/kitchen_basic.yaml"));
-  ASSERT_OK_AND_ASSIGN(auto scene_loaded, client_->Call(client_->stub(), &v1::Planner::Stub::LoadScene, load_scene));
+  ASSERT_OK_AND_ASSIGN(auto scene_loaded,
+                       client_->Call(client_->stub(), &v1::Planner::Stub::LoadScene, load_scene));
   v1::LoadObjectRequest load_object;
   load_object.mutable_config()->set_path(ProjectFile("configs/objects/wall_cabinet.yaml"));
-  ASSERT_OK_AND_ASSIGN(auto object, client_->Call(client_->stub(), &v1::Planner::Stub::LoadObject, load_object));
-  ASSERT_OK_AND_ASSIGN(SceneDescription scene, LoadScene(ProjectFile("configs/scenes/kitchen_basic.yaml")));
+  ASSERT_OK_AND_ASSIGN(auto object,
+                       client_->Call(client_->stub(), &v1::Planner::Stub::LoadObject, load_object));
+  ASSERT_OK_AND_ASSIGN(SceneDescription scene,
+                       LoadScene(ProjectFile("configs/scenes/kitchen_basic.yaml")));
   const SceneElement* element = scene.FindElement("wall_cabinet");
   ASSERT_NE(element, nullptr);
   v1::BuildVkcRequest build;
@@ -708,7 +794,8 @@ TEST_F(IkRpcTest, CollisionAwareVkcIkLeavesTheObjectsOwnElementOut) {
     pose->mutable_orientation()->set_y(q.y());
     pose->mutable_orientation()->set_z(q.z());
   }
-  ASSERT_OK_AND_ASSIGN(auto vkc_wire, client_->Call(client_->stub(), &v1::Planner::Stub::BuildVkc, build));
+  ASSERT_OK_AND_ASSIGN(auto vkc_wire,
+                       client_->Call(client_->stub(), &v1::Planner::Stub::BuildVkc, build));
   v1::SolveIkRequest request;
   request.set_model_id(vkc_wire.vkc_id());
   request.mutable_options()->set_random_seed(3);
@@ -721,7 +808,8 @@ TEST_F(IkRpcTest, CollisionAwareVkcIkLeavesTheObjectsOwnElementOut) {
   // Without the element: the handle is part of the world.
   ASSERT_OK_AND_ASSIGN(auto blocked, Ik(request));
   ASSERT_EQ(blocked.results_size(), 1);
-  EXPECT_NE(blocked.results(0).status(), v1::SUCCESS) << "every answer should touch the cabinet it grasps";
+  EXPECT_NE(blocked.results(0).status(), v1::SUCCESS)
+      << "every answer should touch the cabinet it grasps";
   request.mutable_options()->set_object_element("wall_cabinet");
   ASSERT_OK_AND_ASSIGN(auto response, Ik(request));
   ASSERT_EQ(response.results(0).status(), v1::SUCCESS) << response.results(0).message();
@@ -729,8 +817,9 @@ TEST_F(IkRpcTest, CollisionAwareVkcIkLeavesTheObjectsOwnElementOut) {
   // wheels rest on it), the robot's links only.
   ASSERT_OK_AND_ASSIGN(validate::SceneCollisionWorld world,
                        validate::BuildCollisionWorld(scene, {"wall_cabinet", "floor"}));
-  ASSERT_OK_AND_ASSIGN(collision::ExactChecker reference,
-                       collision::ExactChecker::Create(robot_.tree, robot_.model, world.world, nullptr));
+  ASSERT_OK_AND_ASSIGN(
+      collision::ExactChecker reference,
+      collision::ExactChecker::Create(robot_.tree, robot_.model, world.world, nullptr));
   Data data(robot_.model);
   for (const auto& solution : response.results(0).solutions()) {
     Eigen::VectorXd q = Eigen::VectorXd::Zero(robot_.model.num_dofs);
@@ -743,13 +832,15 @@ TEST_F(IkRpcTest, CollisionAwareVkcIkLeavesTheObjectsOwnElementOut) {
   // A robot holds no object; an element needs a scene; it must exist.
   v1::SolveIkRequest robot_request = PoseRequest(ReachableTargets(robot_, 1, 3), 1, 8);
   *robot_request.mutable_options() = request.options();
-  EXPECT_THAT(Ik(robot_request), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("object_element")));
+  EXPECT_THAT(Ik(robot_request),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("object_element")));
   v1::SolveIkRequest no_scene = request;
   no_scene.mutable_options()->clear_scene_id();
   EXPECT_THAT(Ik(no_scene), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("scene_id")));
   v1::SolveIkRequest unknown = request;
   unknown.mutable_options()->set_object_element("no_such_element");
-  EXPECT_THAT(Ik(unknown), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("no_such_element")));
+  EXPECT_THAT(Ik(unknown),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("no_such_element")));
 }
 
 TEST_F(IkRpcTest, CollisionAwareIkBadInputs) {
@@ -760,7 +851,8 @@ TEST_F(IkRpcTest, CollisionAwareIkBadInputs) {
   EXPECT_THAT(Ik(request), StatusIs(absl::StatusCode::kNotFound, HasSubstr("scene-doesnotexist")));
   // scene_id without check_collision is a mistake, not silently ignored.
   request.mutable_options()->set_check_collision(false);
-  EXPECT_THAT(Ik(request), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("check_collision")));
+  EXPECT_THAT(Ik(request),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("check_collision")));
   // check_collision without a scene: self-collision only, answered.
   request.mutable_options()->set_check_collision(true);
   request.mutable_options()->clear_scene_id();
@@ -780,41 +872,49 @@ TEST(IkRpcLimitsTest, MessageSizeQueueLimitAndSmallCacheBudget) {
   ASSERT_OK_AND_ASSIGN(auto robot, probe_client.LoadRobot(ProjectFile(kRobotYaml)));
   v1::ListCacheRequest list;
   list.set_kind("robot");
-  ASSERT_OK_AND_ASSIGN(auto listed, probe_client.Call(probe_client.stub(), &v1::Planner::Stub::ListCache, list));
+  ASSERT_OK_AND_ASSIGN(auto listed,
+                       probe_client.Call(probe_client.stub(), &v1::Planner::Stub::ListCache, list));
   ASSERT_EQ(listed.entries_size(), 1);
   const double robot_bytes = listed.entries(0).bytes();
 
   // Budget for one robot and a half: a second robot evicts the first.
   const double budget_mb = 1.5 * robot_bytes / (1 << 20);
-  ServerProcess server({"--config", ProjectFile("configs/server.yaml"), "--cache-budget-mb", std::to_string(budget_mb),
-                        "--max-message-mb", "1", "--max-queued", "16"});
+  ServerProcess server({"--config", ProjectFile("configs/server.yaml"), "--cache-budget-mb",
+                        std::to_string(budget_mb), "--max-message-mb", "1", "--max-queued", "16"});
   ASSERT_TRUE(server.started()) << server.error();
-  Client client(ClientOptions{.address = server.grpc_address(), .deadline_s = 30, .max_attempts = 1});
+  Client client(
+      ClientOptions{.address = server.grpc_address(), .deadline_s = 30, .max_attempts = 1});
   std::ifstream in(ProjectFile(kRobotYaml));
   std::stringstream text;
   text << in.rdbuf();
   std::string yaml = text.str();
   const std::string rel = "urdf: summit_franka.urdf";
-  yaml.replace(yaml.find(rel), rel.size(), "urdf: " + ProjectFile("configs/robots/summit_franka.urdf"));
+  yaml.replace(yaml.find(rel), rel.size(),
+               "urdf: " + ProjectFile("configs/robots/summit_franka.urdf"));
   std::vector<std::string> ids;
   for (int variant = 0; variant < 3; ++variant) {
     v1::LoadRobotRequest load;
     load.mutable_config()->set_inline_text(yaml + "\n# variant " + std::to_string(variant) + "\n");
-    ASSERT_OK_AND_ASSIGN(auto loaded, client.Call(client.stub(), &v1::Planner::Stub::LoadRobot, load));
+    ASSERT_OK_AND_ASSIGN(auto loaded,
+                         client.Call(client.stub(), &v1::Planner::Stub::LoadRobot, load));
     ids.push_back(loaded.robot_id());
   }
   EXPECT_NE(ids[0], ids[1]);
-  ASSERT_OK_AND_ASSIGN(auto cached, client.Call(client.stub(), &v1::Planner::Stub::ListCache, list));
+  ASSERT_OK_AND_ASSIGN(auto cached,
+                       client.Call(client.stub(), &v1::Planner::Stub::ListCache, list));
   EXPECT_EQ(cached.entries_size(), 1);
   EXPECT_LE(cached.summaries(0).bytes(), cached.budget_bytes());
   v1::SolveIkRequest request;
-  TargetToWire({Eigen::Vector3d(0.5, 0, 1), Eigen::Quaterniond::Identity()}, "", request.add_goals());
+  TargetToWire({Eigen::Vector3d(0.5, 0, 1), Eigen::Quaterniond::Identity()}, "",
+               request.add_goals());
   request.mutable_options()->set_num_seeds(8);
   request.set_model_id(ids[0]);
   EXPECT_THAT(client.Call(client.stub(), &v1::Planner::Stub::SolveIk, request),
-              StatusIs(absl::StatusCode::kNotFound, HasSubstr("was evicted from the cache; load it again")));
+              StatusIs(absl::StatusCode::kNotFound,
+                       HasSubstr("was evicted from the cache; load it again")));
   request.set_model_id(ids[2]);
-  ASSERT_OK_AND_ASSIGN(auto solved, client.Call(client.stub(), &v1::Planner::Stub::SolveIk, request));
+  ASSERT_OK_AND_ASSIGN(auto solved,
+                       client.Call(client.stub(), &v1::Planner::Stub::SolveIk, request));
   EXPECT_EQ(solved.results_size(), 1);  // empty frame = the end effector
   ASSERT_OK_AND_ASSIGN(std::string body, HttpGet(server.metrics_address(), "/metrics"));
   EXPECT_GE(MetricValue(body, "automoma_cache_evictions_total", {"kind=\"robot\""}), 2);

@@ -35,7 +35,8 @@ TEST(LruCacheTest, EvictsLeastRecentlyUsedWhenOverBudget) {
   ASSERT_OK(cache.Insert("d", "D", Value(4), 10).status());
   EXPECT_THAT(cache.Ids(), UnorderedElementsAre("a", "c", "d"));
   EXPECT_THAT(cache.Get("b"), StatusIs(absl::StatusCode::kNotFound, HasSubstr("was evicted")));
-  EXPECT_THAT(cache.Get("zzz"), StatusIs(absl::StatusCode::kNotFound, HasSubstr("unknown robot id 'zzz'")));
+  EXPECT_THAT(cache.Get("zzz"),
+              StatusIs(absl::StatusCode::kNotFound, HasSubstr("unknown robot id 'zzz'")));
   const CacheStats stats = cache.Stats();
   EXPECT_EQ(stats.entries, 3u);
   EXPECT_EQ(stats.bytes, 30u);
@@ -57,8 +58,9 @@ TEST(LruCacheTest, HeldEntriesAreNeverEvicted) {
 
 TEST(LruCacheTest, OversizeEntryIsResourceExhausted) {
   LruCache<int> cache("scene", 20);
-  EXPECT_THAT(cache.Insert("big", "kitchen", Value(1), 21),
-              StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("more than the cache budget")));
+  EXPECT_THAT(
+      cache.Insert("big", "kitchen", Value(1), 21),
+      StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("more than the cache budget")));
 }
 
 TEST(LruCacheTest, ConcurrentUseKeepsAccounting) {

@@ -34,7 +34,8 @@ using ::automoma::testing::ServerProcess;
 using ::automoma::testing::StatusIs;
 using ::testing::HasSubstr;
 
-double MetricValue(const std::string& body, const std::string& name, const std::vector<std::string>& parts) {
+double MetricValue(const std::string& body, const std::string& name,
+                   const std::vector<std::string>& parts) {
   std::istringstream lines(body);
   for (std::string line; std::getline(lines, line);) {
     if (line.rfind(name + "{", 0) != 0 && line.rfind(name + " ", 0) != 0) continue;
@@ -59,10 +60,12 @@ Eigen::MatrixXd FromWire(const v1::Trajectory& t) {
 // Loads the default robot and the wall cabinet on a server and builds the
 // door VKC with the front_center grasp (the cabinet at (1.1, 0, 0.9)).
 absl::StatusOr<v1::BuildVkcResponse> LoadDoorVkc(Client& client, int& grasp) {
-  AUTOMOMA_ASSIGN_OR_RETURN(auto robot, client.LoadRobot(ProjectFile("configs/robots/summit_franka.yaml")));
+  AUTOMOMA_ASSIGN_OR_RETURN(auto robot,
+                            client.LoadRobot(ProjectFile("configs/robots/summit_franka.yaml")));
   v1::LoadObjectRequest load;
   load.mutable_config()->set_path(ProjectFile("configs/objects/wall_cabinet.yaml"));
-  AUTOMOMA_ASSIGN_OR_RETURN(auto object, client.Call(client.stub(), &v1::Planner::Stub::LoadObject, load));
+  AUTOMOMA_ASSIGN_OR_RETURN(auto object,
+                            client.Call(client.stub(), &v1::Planner::Stub::LoadObject, load));
   grasp = -1;
   for (int g = 0; g < object.grasps_size(); ++g) {
     if (object.grasps(g).name() == "front_center") grasp = g;
@@ -92,12 +95,15 @@ class PlanRpcTest : public ::automoma::testing::SharedServerTest<PlanRpcTest> {
     dofs_.assign(vkc_wire_.dof_names().begin(), vkc_wire_.dof_names().end());
 
     // The same VKC in-process, as ServerCore::BuildVkc builds it.
-    ASSERT_OK_AND_ASSIGN(RobotConfig config, ReadRobotConfigFile(ProjectFile("configs/robots/summit_franka.yaml")));
+    ASSERT_OK_AND_ASSIGN(RobotConfig config,
+                         ReadRobotConfigFile(ProjectFile("configs/robots/summit_franka.yaml")));
     ASSERT_OK_AND_ASSIGN(robot_, AssembleRobot(config));
-    ASSERT_OK_AND_ASSIGN(object_, LoadObjectConfig(ProjectFile("configs/objects/wall_cabinet.yaml")));
+    ASSERT_OK_AND_ASSIGN(object_,
+                         LoadObjectConfig(ProjectFile("configs/objects/wall_cabinet.yaml")));
     Eigen::Isometry3d X_W_root = Eigen::Isometry3d::Identity();
     X_W_root.translation() = Eigen::Vector3d(1.1, 0, 0.9);
-    ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildObjectVkc(robot_, object_, object_.grasps[grasp_], {.X_W_root = X_W_root}));
+    ASSERT_OK_AND_ASSIGN(
+        Vkc vkc, BuildObjectVkc(robot_, object_, object_.grasps[grasp_], {.X_W_root = X_W_root}));
     vkc_ = std::make_shared<const Vkc>(std::move(vkc));
     ASSERT_EQ(vkc_->model.dof_names, dofs_);
     joint_ = object_.task_joints.at(0);
@@ -141,7 +147,8 @@ class PlanRpcTest : public ::automoma::testing::SharedServerTest<PlanRpcTest> {
 };
 
 TEST_F(PlanRpcTest, DoorPlanEqualsInProcessPlanTasksAndKeepsTheChainClosed) {
-  ASSERT_OK_AND_ASSIGN(auto response, client_->Call(client_->stub(), &v1::Planner::Stub::Plan, DoorRequest(0.0, 1.2)));
+  ASSERT_OK_AND_ASSIGN(auto response, client_->Call(client_->stub(), &v1::Planner::Stub::Plan,
+                                                    DoorRequest(0.0, 1.2)));
   ASSERT_EQ(response.results_size(), 1);
   const v1::PlanResult& wire = response.results(0);
   ASSERT_EQ(wire.status(), v1::SUCCESS) << wire.message();
@@ -154,14 +161,17 @@ TEST_F(PlanRpcTest, DoorPlanEqualsInProcessPlanTasksAndKeepsTheChainClosed) {
   ASSERT_OK_AND_ASSIGN(auto local, tasks::PlanTasks(*context, {&item, 1}, DoorOptions()));
   ASSERT_EQ(local[0].status, tasks::PlanStatus::kSuccess);
   ASSERT_TRUE(local[0].timed.has_value());
-  const Eigen::MatrixXd& expected = local[0].timed->samples.cols() > 0 ? local[0].timed->samples : local[0].timed->waypoints;
+  const Eigen::MatrixXd& expected =
+      local[0].timed->samples.cols() > 0 ? local[0].timed->samples : local[0].timed->waypoints;
   const Eigen::MatrixXd X = FromWire(wire.trajectory());
   ASSERT_EQ(X.rows(), expected.rows());
   ASSERT_EQ(X.cols(), expected.cols());
   EXPECT_LT((X - expected).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_DOUBLE_EQ(wire.validation().max_position_drift(), local[0].validation.max_position_drift);
-  EXPECT_DOUBLE_EQ(wire.validation().max_grasp_position_drift(), local[0].validation.max_grasp_position_drift);
-  EXPECT_DOUBLE_EQ(wire.validation().max_grasp_rotation_drift(), local[0].validation.max_grasp_rotation_drift);
+  EXPECT_DOUBLE_EQ(wire.validation().max_grasp_position_drift(),
+                   local[0].validation.max_grasp_position_drift);
+  EXPECT_DOUBLE_EQ(wire.validation().max_grasp_rotation_drift(),
+                   local[0].validation.max_grasp_rotation_drift);
   // Closed at the grasp far inside the 1 mm threshold (IK answers, waypoints and samples are polished).
   EXPECT_LT(wire.validation().max_grasp_position_drift(), 1e-6);
 
@@ -172,17 +182,20 @@ TEST_F(PlanRpcTest, DoorPlanEqualsInProcessPlanTasksAndKeepsTheChainClosed) {
     ChainResidual(*vkc_, ws, X.col(k), residual);
     EXPECT_LT(residual.norm(), 0.02) << "waypoint " << k;
   }
-  ASSERT_OK_AND_ASSIGN(auto end, VkcToObjectValues(*vkc_, X.col(X.cols() - 1).tail(vkc_->num_object_dofs)));
+  ASSERT_OK_AND_ASSIGN(auto end,
+                       VkcToObjectValues(*vkc_, X.col(X.cols() - 1).tail(vkc_->num_object_dofs)));
   EXPECT_NEAR(end.at(joint_), 1.2, 1e-6);
 
   ASSERT_OK_AND_ASSIGN(std::string body, HttpGet(server_->metrics_address(), "/metrics"));
   EXPECT_GE(MetricValue(body, "automoma_valid_trajectories_total", {}), 1);
-  EXPECT_GE(MetricValue(body, "automoma_item_outcomes_total", {"rpc=\"Plan\"", "status=\"SUCCESS\""}), 1);
+  EXPECT_GE(
+      MetricValue(body, "automoma_item_outcomes_total", {"rpc=\"Plan\"", "status=\"SUCCESS\""}), 1);
   EXPECT_GE(MetricValue(body, "automoma_batch_size_count", {"rpc=\"Plan\""}), 1);
 }
 
 TEST_F(PlanRpcTest, ValidateEqualsTheInProcessValidator) {
-  ASSERT_OK_AND_ASSIGN(auto planned, client_->Call(client_->stub(), &v1::Planner::Stub::Plan, DoorRequest(0.0, 0.8)));
+  ASSERT_OK_AND_ASSIGN(auto planned, client_->Call(client_->stub(), &v1::Planner::Stub::Plan,
+                                                   DoorRequest(0.0, 0.8)));
   ASSERT_EQ(planned.results(0).status(), v1::SUCCESS) << planned.results(0).message();
   const v1::Trajectory& good = planned.results(0).trajectory();
   Eigen::MatrixXd bad = FromWire(good);
@@ -197,7 +210,8 @@ TEST_F(PlanRpcTest, ValidateEqualsTheInProcessValidator) {
   drift.set_vkc_id(vkc_wire_.vkc_id());
   *drift.add_trajectories() = good;
   *drift.add_trajectories() = TrajectoryToWire(bad, good.dt(), dofs_);
-  ASSERT_OK_AND_ASSIGN(auto drift_reports, client_->Call(client_->stub(), &v1::Planner::Stub::Validate, drift));
+  ASSERT_OK_AND_ASSIGN(auto drift_reports,
+                       client_->Call(client_->stub(), &v1::Planner::Stub::Validate, drift));
   ASSERT_EQ(drift_reports.reports_size(), 2);
   EXPECT_EQ(drift_reports.reports(0).verdict(), v1::SUCCESS) << drift_reports.reports(0).message();
   EXPECT_EQ(drift_reports.reports(0).first_violation_waypoint(), -1);
@@ -211,7 +225,8 @@ TEST_F(PlanRpcTest, ValidateEqualsTheInProcessValidator) {
   *full.add_trajectories() = TrajectoryToWire(limit, good.dt(), dofs_);
   full.mutable_options()->set_check_limits(true);
   full.mutable_options()->set_check_collision(true);
-  ASSERT_OK_AND_ASSIGN(auto full_reports, client_->Call(client_->stub(), &v1::Planner::Stub::Validate, full));
+  ASSERT_OK_AND_ASSIGN(auto full_reports,
+                       client_->Call(client_->stub(), &v1::Planner::Stub::Validate, full));
   ASSERT_EQ(full_reports.reports_size(), 2);
   EXPECT_EQ(full_reports.reports(0).verdict(), v1::SUCCESS) << full_reports.reports(0).message();
   EXPECT_EQ(full_reports.reports(1).verdict(), v1::JOINT_LIMIT_VIOLATED);
@@ -224,15 +239,16 @@ TEST_F(PlanRpcTest, ValidateEqualsTheInProcessValidator) {
   drift_only.check_limits = false;
   drift_only.check_collision = false;
   const validate::ValidationOptions all;
-  const std::vector<std::tuple<Eigen::MatrixXd, validate::ValidationOptions, v1::ValidationReport>> checks = {
-      {FromWire(good), drift_only, drift_reports.reports(0)},
-      {bad, drift_only, drift_reports.reports(1)},
-      {FromWire(good), all, full_reports.reports(0)},
-      {limit, all, full_reports.reports(1)}};
+  const std::vector<std::tuple<Eigen::MatrixXd, validate::ValidationOptions, v1::ValidationReport>>
+      checks = {{FromWire(good), drift_only, drift_reports.reports(0)},
+                {bad, drift_only, drift_reports.reports(1)},
+                {FromWire(good), all, full_reports.reports(0)},
+                {limit, all, full_reports.reports(1)}};
   for (size_t t = 0; t < checks.size(); ++t) {
     SCOPED_TRACE(t);
     const auto& [X, options, wire] = checks[t];
-    const validate::ValidationReport local = validate::ValidateTrajectory(context, X, good.dt(), options);
+    const validate::ValidationReport local =
+        validate::ValidateTrajectory(context, X, good.dt(), options);
     EXPECT_EQ(wire.verdict() == v1::SUCCESS, local.valid);
     EXPECT_EQ(wire.violation_magnitude(), local.magnitude);
     EXPECT_EQ(wire.max_position_drift(), local.max_position_drift);
@@ -272,52 +288,76 @@ TEST_F(PlanRpcTest, BadPlanAndValidateInputGetPreciseErrors) {
   };
   using Code = absl::StatusCode;
   const std::vector<BadCall> cases = {
-      {"plan: no items", plan([](auto& r) { r.clear_items(); }), Code::kInvalidArgument, "at least one item"},
-      {"plan: unknown vkc", plan([](auto& r) { r.set_vkc_id("vkc-nothing"); }), Code::kNotFound, "unknown vkc id"},
-      {"plan: unknown scene", plan([](auto& r) { r.mutable_options()->set_scene_id("scene-nothing"); }),
-       Code::kNotFound, "unknown scene id"},
-      {"plan: element without scene", plan([](auto& r) { r.mutable_options()->set_object_element("wall_cabinet"); }),
+      {"plan: no items", plan([](auto& r) { r.clear_items(); }), Code::kInvalidArgument,
+       "at least one item"},
+      {"plan: unknown vkc", plan([](auto& r) { r.set_vkc_id("vkc-nothing"); }), Code::kNotFound,
+       "unknown vkc id"},
+      {"plan: unknown scene",
+       plan([](auto& r) { r.mutable_options()->set_scene_id("scene-nothing"); }), Code::kNotFound,
+       "unknown scene id"},
+      {"plan: element without scene",
+       plan([](auto& r) { r.mutable_options()->set_object_element("wall_cabinet"); }),
        Code::kInvalidArgument, "needs a scene_id"},
-      {"plan: no start", plan([](auto& r) { r.mutable_items(0)->clear_start_object(); }), Code::kInvalidArgument,
-       "items[0] has no start"},
-      {"plan: no goal", plan([](auto& r) { r.mutable_items(0)->clear_goal_object(); }), Code::kInvalidArgument,
-       "items[0] has no goal"},
-      {"plan: goal beyond limits", plan([](auto& r) { r.mutable_items(0)->mutable_goal_object()->set_values(0, 9.0); }),
+      {"plan: no start", plan([](auto& r) { r.mutable_items(0)->clear_start_object(); }),
+       Code::kInvalidArgument, "items[0] has no start"},
+      {"plan: no goal", plan([](auto& r) { r.mutable_items(0)->clear_goal_object(); }),
+       Code::kInvalidArgument, "items[0] has no goal"},
+      {"plan: goal beyond limits",
+       plan([](auto& r) { r.mutable_items(0)->mutable_goal_object()->set_values(0, 9.0); }),
        Code::kInvalidArgument, "items[0].goal_object"},
-      {"plan: nan start", plan([](auto& r) { r.mutable_items(0)->mutable_start_object()->set_values(0, std::nan("")); }),
+      {"plan: nan start", plan([](auto& r) {
+         r.mutable_items(0)->mutable_start_object()->set_values(0, std::nan(""));
+       }),
        Code::kInvalidArgument, "is not finite"},
       {"plan: short start state", plan([this](auto& r) {
          auto* s = r.mutable_items(0)->mutable_start_state();
-         for (size_t i = 0; i + 1 < dofs_.size(); ++i) { s->add_names(dofs_[i]); s->add_values(0); } }),
+         for (size_t i = 0; i + 1 < dofs_.size(); ++i) {
+           s->add_names(dofs_[i]);
+           s->add_values(0);
+         }
+       }),
        Code::kInvalidArgument, "items[0].start_state names 10 joints but the model has 11 DoF"},
-      {"plan: relocation", plan([](auto& r) { r.mutable_items(0)->mutable_goal_object_pose()->set_frame("x"); }),
+      {"plan: relocation",
+       plan([](auto& r) { r.mutable_items(0)->mutable_goal_object_pose()->set_frame("x"); }),
        Code::kInvalidArgument, "goal_object_pose needs a VKC built with constraint planar or free"},
-      {"plan: bad dt", plan([](auto& r) { r.mutable_options()->set_dt(-0.1); }), Code::kInvalidArgument, "options.dt"},
-      {"plan: bad waypoints", plan([](auto& r) { r.mutable_options()->set_num_waypoints(1); }), Code::kInvalidArgument,
-       "num_waypoints 1 is outside [2, 1024]"},
-      {"plan: bad drift tolerance", plan([](auto& r) { r.mutable_options()->mutable_validation()->set_max_position_drift(-1); }),
+      {"plan: bad dt", plan([](auto& r) { r.mutable_options()->set_dt(-0.1); }),
+       Code::kInvalidArgument, "options.dt"},
+      {"plan: bad waypoints", plan([](auto& r) { r.mutable_options()->set_num_waypoints(1); }),
+       Code::kInvalidArgument, "num_waypoints 1 is outside [2, 1024]"},
+      {"plan: bad drift tolerance",
+       plan([](auto& r) { r.mutable_options()->mutable_validation()->set_max_position_drift(-1); }),
        Code::kInvalidArgument, "options.validation.max_position_drift must be positive"},
-      {"plan: oversize batch", plan([](auto& r) { for (int i = 0; i < 16; ++i) *r.add_items() = r.items(0); }),
+      {"plan: oversize batch", plan([](auto& r) {
+         for (int i = 0; i < 16; ++i) *r.add_items() = r.items(0);
+       }),
        Code::kResourceExhausted, "17 items exceed the server's max_batch_size of 16"},
-      {"validate: no trajectories", validate([](auto& r) { r.clear_trajectories(); }), Code::kInvalidArgument,
-       "at least one trajectory"},
-      {"validate: unknown vkc", validate([](auto& r) { r.set_vkc_id("vkc-nothing"); }), Code::kNotFound, "unknown vkc id"},
-      {"validate: positions size", validate([](auto& r) { r.mutable_trajectories(0)->add_positions(0); }),
-       Code::kInvalidArgument, "trajectories[0].positions has 34 values; expected 3 waypoints × 11 joints = 33"},
-      {"validate: nan", validate([](auto& r) { r.mutable_trajectories(0)->set_positions(13, std::nan("")); }),
+      {"validate: no trajectories", validate([](auto& r) { r.clear_trajectories(); }),
+       Code::kInvalidArgument, "at least one trajectory"},
+      {"validate: unknown vkc", validate([](auto& r) { r.set_vkc_id("vkc-nothing"); }),
+       Code::kNotFound, "unknown vkc id"},
+      {"validate: positions size",
+       validate([](auto& r) { r.mutable_trajectories(0)->add_positions(0); }),
+       Code::kInvalidArgument,
+       "trajectories[0].positions has 34 values; expected 3 waypoints × 11 joints = 33"},
+      {"validate: nan",
+       validate([](auto& r) { r.mutable_trajectories(0)->set_positions(13, std::nan("")); }),
        Code::kInvalidArgument, "waypoint 1, joint"},
-      {"validate: zero dt", validate([](auto& r) { r.mutable_trajectories(0)->set_dt(0); }), Code::kInvalidArgument,
-       "trajectories[0].dt must be positive"},
-      {"validate: unknown joint", validate([](auto& r) { r.mutable_trajectories(0)->set_joint_names(2, "elbow"); }),
+      {"validate: zero dt", validate([](auto& r) { r.mutable_trajectories(0)->set_dt(0); }),
+       Code::kInvalidArgument, "trajectories[0].dt must be positive"},
+      {"validate: unknown joint",
+       validate([](auto& r) { r.mutable_trajectories(0)->set_joint_names(2, "elbow"); }),
        Code::kInvalidArgument, "'elbow' is not a DoF"},
-      {"validate: duplicate joint", validate([this](auto& r) { r.mutable_trajectories(0)->set_joint_names(2, dofs_[1]); }),
+      {"validate: duplicate joint",
+       validate([this](auto& r) { r.mutable_trajectories(0)->set_joint_names(2, dofs_[1]); }),
        Code::kInvalidArgument, "is named twice"},
-      {"validate: no waypoints", validate([](auto& r) { r.mutable_trajectories(0)->set_num_waypoints(0); }),
+      {"validate: no waypoints",
+       validate([](auto& r) { r.mutable_trajectories(0)->set_num_waypoints(0); }),
        Code::kInvalidArgument, "num_waypoints is 0"},
-      {"validate: bad tolerance", validate([](auto& r) { r.mutable_options()->set_max_rotation_drift(std::nan("")); }),
+      {"validate: bad tolerance",
+       validate([](auto& r) { r.mutable_options()->set_max_rotation_drift(std::nan("")); }),
        Code::kInvalidArgument, "options.max_rotation_drift"},
-      {"validate: unknown scene", validate([](auto& r) { r.set_scene_id("scene-nothing"); }), Code::kNotFound,
-       "unknown scene id"},
+      {"validate: unknown scene", validate([](auto& r) { r.set_scene_id("scene-nothing"); }),
+       Code::kNotFound, "unknown scene id"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.name);
@@ -330,7 +370,8 @@ TEST_F(PlanRpcTest, BadPlanAndValidateInputGetPreciseErrors) {
 TEST_F(PlanRpcTest, DeadlineStopsPlanningAndTheNextCallIsServed) {
   v1::PlanRequest request = DoorRequest(0.0, 1.2);
   for (int i = 0; i < 15; ++i) *request.add_items() = request.items(0);  // seconds of work
-  Client hurried(ClientOptions{.address = server_->grpc_address(), .deadline_s = 0.1, .max_attempts = 1});
+  Client hurried(
+      ClientOptions{.address = server_->grpc_address(), .deadline_s = 0.1, .max_attempts = 1});
   EXPECT_THAT(hurried.Call(hurried.stub(), &v1::Planner::Stub::Plan, request),
               StatusIs(absl::StatusCode::kDeadlineExceeded, ::testing::_));
   // The work stops: the workers go idle well before the 16 items (seconds of
@@ -342,15 +383,19 @@ TEST_F(PlanRpcTest, DeadlineStopsPlanningAndTheNextCallIsServed) {
     if (busy != 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   EXPECT_EQ(busy, 0);
-  ASSERT_OK_AND_ASSIGN(auto next, client_->Call(client_->stub(), &v1::Planner::Stub::Plan, DoorRequest(0.0, 0.3)));
+  ASSERT_OK_AND_ASSIGN(
+      auto next, client_->Call(client_->stub(), &v1::Planner::Stub::Plan, DoorRequest(0.0, 0.3)));
   EXPECT_EQ(next.results(0).status(), v1::SUCCESS) << next.results(0).message();
 }
 
 TEST_F(PlanRpcTest, TypedClientPlanAndValidateMatchTheWire) {
   const v1::PlanRequest request = DoorRequest(0.0, 0.6);
-  ASSERT_OK_AND_ASSIGN(auto wire, client_->Call(client_->stub(), &v1::Planner::Stub::Plan, request));
-  ASSERT_OK_AND_ASSIGN(auto typed, client_->Plan(vkc_wire_.vkc_id(), dofs_, {{.start_object = {{joint_, 0.0}}, .goal_object = {{joint_, 0.6}}}},
-                                                 request.options()));
+  ASSERT_OK_AND_ASSIGN(auto wire,
+                       client_->Call(client_->stub(), &v1::Planner::Stub::Plan, request));
+  ASSERT_OK_AND_ASSIGN(
+      auto typed, client_->Plan(vkc_wire_.vkc_id(), dofs_,
+                                {{.start_object = {{joint_, 0.0}}, .goal_object = {{joint_, 0.6}}}},
+                                request.options()));
   ASSERT_EQ(typed.size(), 1u);
   EXPECT_EQ(typed[0].status, wire.results(0).status());
   EXPECT_EQ(typed[0].dt, wire.results(0).trajectory().dt());
@@ -360,12 +405,15 @@ TEST_F(PlanRpcTest, TypedClientPlanAndValidateMatchTheWire) {
   EXPECT_EQ((typed[0].X - X).cwiseAbs().maxCoeff(), 0.0);
   v1::ValidationOptions options;
   options.set_check_limits(true);
-  ASSERT_OK_AND_ASSIGN(auto reports, client_->Validate(vkc_wire_.vkc_id(), dofs_, {{typed[0].X, typed[0].dt}}, options));
+  ASSERT_OK_AND_ASSIGN(auto reports, client_->Validate(vkc_wire_.vkc_id(), dofs_,
+                                                       {{typed[0].X, typed[0].dt}}, options));
   ASSERT_EQ(reports.size(), 1u);
   EXPECT_EQ(reports[0].verdict(), v1::SUCCESS) << reports[0].message();
   // A state of the wrong size is refused before anything is sent.
-  EXPECT_THAT(client_->Plan(vkc_wire_.vkc_id(), dofs_, {{.start_state = Eigen::VectorXd::Zero(3), .goal_object = {{joint_, 0.6}}}}),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("items[0].start_state has 3 values")));
+  EXPECT_THAT(
+      client_->Plan(vkc_wire_.vkc_id(), dofs_,
+                    {{.start_state = Eigen::VectorXd::Zero(3), .goal_object = {{joint_, 0.6}}}}),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("items[0].start_state has 3 values")));
 }
 
 // Calls merged into one batch by the dynamic batcher plan exactly as they
@@ -373,8 +421,8 @@ TEST_F(PlanRpcTest, TypedClientPlanAndValidateMatchTheWire) {
 // (PlanItem::stream_index), not by its place in the merged batch.
 TEST_F(PlanRpcTest, CallsMergedIntoOneBatchPlanAsTheyWouldAlone) {
   // One worker and a long batch wait, so concurrent calls share a batch.
-  ServerProcess batching({"--config", ProjectFile("configs/server.yaml"), "--max-batch", "16", "--threads", "1",
-                          "--batch-wait-us", "400000"});
+  ServerProcess batching({"--config", ProjectFile("configs/server.yaml"), "--max-batch", "16",
+                          "--threads", "1", "--batch-wait-us", "400000"});
   ASSERT_TRUE(batching.started()) << batching.error();
   Client client(ClientOptions{.address = batching.grpc_address(), .deadline_s = 120});
   int grasp = -1;
@@ -384,13 +432,15 @@ TEST_F(PlanRpcTest, CallsMergedIntoOneBatchPlanAsTheyWouldAlone) {
   // Call 0 has two items (door to 1.2 and to 0.5), call 1 one (to 0.8).
   std::vector<v1::PlanRequest> requests = {DoorRequest(0.0, 1.2), DoorRequest(0.0, 0.8)};
   *requests[0].add_items() = DoorRequest(0.0, 0.5).items(0);
-  const std::vector<std::vector<std::pair<double, double>>> spans = {{{0.0, 1.2}, {0.0, 0.5}}, {{0.0, 0.8}}};
+  const std::vector<std::vector<std::pair<double, double>>> spans = {{{0.0, 1.2}, {0.0, 0.5}},
+                                                                     {{0.0, 0.8}}};
   auto answers = client.CallInFlight(client.stub(), &v1::Planner::Stub::Plan, requests, 2);
 
   ASSERT_OK_AND_ASSIGN(std::string body, HttpGet(batching.metrics_address(), "/metrics"));
   const double batches = MetricValue(body, "automoma_batch_size_count", {"rpc=\"Plan\""});
   const double batched_items = MetricValue(body, "automoma_batch_size_sum", {"rpc=\"Plan\""});
-  EXPECT_LT(batches, batched_items) << "no batch held items of both calls; the test did not exercise merging";
+  EXPECT_LT(batches, batched_items)
+      << "no batch held items of both calls; the test did not exercise merging";
 
   ASSERT_OK_AND_ASSIGN(auto context, tasks::BuildPlanningContext(vkc_, robot_, nullptr, ""));
   for (size_t c = 0; c < requests.size(); ++c) {
@@ -398,8 +448,10 @@ TEST_F(PlanRpcTest, CallsMergedIntoOneBatchPlanAsTheyWouldAlone) {
     ASSERT_EQ(answers[c]->results_size(), static_cast<int>(spans[c].size()));
     std::vector<tasks::PlanItem> items(spans[c].size());
     for (size_t i = 0; i < items.size(); ++i) {
-      ASSERT_OK_AND_ASSIGN(items[i].start_object, ObjectValuesToVkc(*vkc_, {{joint_, spans[c][i].first}}));
-      ASSERT_OK_AND_ASSIGN(items[i].goal_object, ObjectValuesToVkc(*vkc_, {{joint_, spans[c][i].second}}));
+      ASSERT_OK_AND_ASSIGN(items[i].start_object,
+                           ObjectValuesToVkc(*vkc_, {{joint_, spans[c][i].first}}));
+      ASSERT_OK_AND_ASSIGN(items[i].goal_object,
+                           ObjectValuesToVkc(*vkc_, {{joint_, spans[c][i].second}}));
     }
     ASSERT_OK_AND_ASSIGN(auto alone, tasks::PlanTasks(*context, items, DoorOptions()));
     // Not vacuous: the same items at other stream indices (where a merged
@@ -408,13 +460,16 @@ TEST_F(PlanRpcTest, CallsMergedIntoOneBatchPlanAsTheyWouldAlone) {
     for (size_t i = 0; i < shifted.size(); ++i) shifted[i].stream_index = static_cast<int>(i) + 1;
     ASSERT_OK_AND_ASSIGN(auto moved, tasks::PlanTasks(*context, shifted, DoorOptions()));
     for (size_t i = 0; i < items.size(); ++i) {
-      EXPECT_GT((moved[i].waypoints - alone[i].waypoints).cwiseAbs().maxCoeff(), 1e-6) << "call " << c << " item " << i;
+      EXPECT_GT((moved[i].waypoints - alone[i].waypoints).cwiseAbs().maxCoeff(), 1e-6)
+          << "call " << c << " item " << i;
     }
     for (size_t i = 0; i < items.size(); ++i) {
       const v1::PlanResult& wire = answers[c]->results(static_cast<int>(i));
-      ASSERT_EQ(wire.status(), v1::SUCCESS) << "call " << c << " item " << i << ": " << wire.message();
+      ASSERT_EQ(wire.status(), v1::SUCCESS)
+          << "call " << c << " item " << i << ": " << wire.message();
       ASSERT_EQ(alone[i].status, tasks::PlanStatus::kSuccess);
-      const Eigen::MatrixXd& expected = alone[i].timed->samples.cols() > 0 ? alone[i].timed->samples : alone[i].timed->waypoints;
+      const Eigen::MatrixXd& expected =
+          alone[i].timed->samples.cols() > 0 ? alone[i].timed->samples : alone[i].timed->waypoints;
       const Eigen::MatrixXd X = FromWire(wire.trajectory());
       ASSERT_EQ(X.cols(), expected.cols()) << "call " << c << " item " << i;
       EXPECT_LT((X - expected).cwiseAbs().maxCoeff(), 1e-12) << "call " << c << " item " << i;
@@ -427,7 +482,8 @@ TEST_F(PlanRpcTest, CallsMergedIntoOneBatchPlanAsTheyWouldAlone) {
 // chair starts at the VKC's placement), the answer equals PlanTasks
 // in-process, and the chair ends at the goal (FK of the VKC).
 TEST_F(PlanRpcTest, ChairPushWithAnObjectPoseGoalEqualsInProcessPlanTasks) {
-  ASSERT_OK_AND_ASSIGN(auto robot, client_->LoadRobot(ProjectFile("configs/robots/summit_franka.yaml")));
+  ASSERT_OK_AND_ASSIGN(auto robot,
+                       client_->LoadRobot(ProjectFile("configs/robots/summit_franka.yaml")));
   ASSERT_OK_AND_ASSIGN(auto chair, client_->LoadObject(ProjectFile("configs/objects/chair.yaml")));
   VkcSpec spec;
   spec.robot_id = robot.robot_id();
@@ -438,15 +494,19 @@ TEST_F(PlanRpcTest, ChairPushWithAnObjectPoseGoalEqualsInProcessPlanTasks) {
   goal.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   goal.translation() = Eigen::Vector3d(1.5, 0.0, 0.0);
   v1::PlanOptions options = DoorRequest(0, 0).options();
-  ASSERT_OK_AND_ASSIGN(auto answers, client_->Plan(info.vkc_id, info.dof_names, {{.goal_object_pose = goal}}, options));
+  ASSERT_OK_AND_ASSIGN(auto answers, client_->Plan(info.vkc_id, info.dof_names,
+                                                   {{.goal_object_pose = goal}}, options));
   ASSERT_EQ(answers.size(), 1u);
-  ASSERT_EQ(answers[0].status, v1::SUCCESS) << answers[0].message << " / " << answers[0].validation.message();
+  ASSERT_EQ(answers[0].status, v1::SUCCESS)
+      << answers[0].message << " / " << answers[0].validation.message();
 
   // In-process: the same VKC (the chair's own constraint) and options.
-  ASSERT_OK_AND_ASSIGN(ObjectDescription object, LoadObjectConfig(ProjectFile("configs/objects/chair.yaml")));
+  ASSERT_OK_AND_ASSIGN(ObjectDescription object,
+                       LoadObjectConfig(ProjectFile("configs/objects/chair.yaml")));
   ASSERT_EQ(object.constraint, ChainConstraint::kPlanar);
-  ASSERT_OK_AND_ASSIGN(Vkc built, BuildObjectVkc(robot_, object, object.grasps[0],
-                                                 {.X_W_root = spec.X_WO, .constraint = ChainConstraint::kPlanar}));
+  ASSERT_OK_AND_ASSIGN(
+      Vkc built, BuildObjectVkc(robot_, object, object.grasps[0],
+                                {.X_W_root = spec.X_WO, .constraint = ChainConstraint::kPlanar}));
   auto vkc = std::make_shared<const Vkc>(std::move(built));
   ASSERT_EQ(vkc->model.dof_names, info.dof_names);
   ASSERT_OK_AND_ASSIGN(auto context, tasks::BuildPlanningContext(vkc, robot_, nullptr, ""));
@@ -454,7 +514,8 @@ TEST_F(PlanRpcTest, ChairPushWithAnObjectPoseGoalEqualsInProcessPlanTasks) {
   item.goal_object_pose = goal;
   ASSERT_OK_AND_ASSIGN(auto local, tasks::PlanTasks(*context, {&item, 1}, DoorOptions()));
   ASSERT_EQ(local[0].status, tasks::PlanStatus::kSuccess) << local[0].message;
-  const Eigen::MatrixXd& expected = local[0].timed->samples.cols() > 0 ? local[0].timed->samples : local[0].timed->waypoints;
+  const Eigen::MatrixXd& expected =
+      local[0].timed->samples.cols() > 0 ? local[0].timed->samples : local[0].timed->waypoints;
   ASSERT_EQ(answers[0].X.cols(), expected.cols());
   EXPECT_LT((answers[0].X - expected).cwiseAbs().maxCoeff(), 1e-12);
 
@@ -492,24 +553,29 @@ TEST_F(PlanRpcTest, WarmStartTrajectoryEqualsInProcessPlanTasks) {
   ASSERT_EQ(local[0].status, tasks::PlanStatus::kSuccess) << local[0].message;
 
   const v1::PlanOptions options = DoorRequest(0, 0).options();
-  ASSERT_OK_AND_ASSIGN(auto answers,
-                       client_->Plan(vkc_wire_.vkc_id(), dofs_,
-                                     {{.start_object = {{joint_, 0.0}}, .goal_object = {{joint_, 1.0}},
-                                       .initial_trajectory = first[0].waypoints}},
-                                     options));
+  ASSERT_OK_AND_ASSIGN(auto answers, client_->Plan(vkc_wire_.vkc_id(), dofs_,
+                                                   {{.start_object = {{joint_, 0.0}},
+                                                     .goal_object = {{joint_, 1.0}},
+                                                     .initial_trajectory = first[0].waypoints}},
+                                                   options));
   ASSERT_EQ(answers[0].status, v1::SUCCESS) << answers[0].message;
-  const Eigen::MatrixXd& expected = local[0].timed->samples.cols() > 0 ? local[0].timed->samples : local[0].timed->waypoints;
+  const Eigen::MatrixXd& expected =
+      local[0].timed->samples.cols() > 0 ? local[0].timed->samples : local[0].timed->waypoints;
   ASSERT_EQ(answers[0].X.cols(), expected.cols());
   EXPECT_LT((answers[0].X - expected).cwiseAbs().maxCoeff(), 1e-12);
   // Not vacuous: without the warm start the same request plans differently.
-  ASSERT_OK_AND_ASSIGN(auto cold, client_->Plan(vkc_wire_.vkc_id(), dofs_,
-                                                {{.start_object = {{joint_, 0.0}}, .goal_object = {{joint_, 1.0}}}}, options));
+  ASSERT_OK_AND_ASSIGN(
+      auto cold,
+      client_->Plan(vkc_wire_.vkc_id(), dofs_,
+                    {{.start_object = {{joint_, 0.0}}, .goal_object = {{joint_, 1.0}}}}, options));
   ASSERT_EQ(cold[0].status, v1::SUCCESS);
-  EXPECT_TRUE(cold[0].X.cols() != answers[0].X.cols() || (cold[0].X - answers[0].X).cwiseAbs().maxCoeff() > 1e-9);
+  EXPECT_TRUE(cold[0].X.cols() != answers[0].X.cols() ||
+              (cold[0].X - answers[0].X).cwiseAbs().maxCoeff() > 1e-9);
 
   const Eigen::MatrixXd short_warm = first[0].waypoints.leftCols(5);
   ASSERT_OK_AND_ASSIGN(auto bad, client_->Plan(vkc_wire_.vkc_id(), dofs_,
-                                               {{.start_object = {{joint_, 0.0}}, .goal_object = {{joint_, 1.0}},
+                                               {{.start_object = {{joint_, 0.0}},
+                                                 .goal_object = {{joint_, 1.0}},
                                                  .initial_trajectory = short_warm}},
                                                options));
   EXPECT_EQ(bad[0].status, v1::INVALID_ITEM) << bad[0].message;

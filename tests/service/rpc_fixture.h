@@ -31,8 +31,8 @@ class SharedServerTest : public ::testing::Test {
   }
   void SetUp() override {
     ASSERT_TRUE(server_->started()) << server_->error();
-    client_ =
-        std::make_unique<Client>(ClientOptions{.address = server_->grpc_address(), .deadline_s = Suite::kDeadlineS});
+    client_ = std::make_unique<Client>(
+        ClientOptions{.address = server_->grpc_address(), .deadline_s = Suite::kDeadlineS});
   }
 
   static inline ServerProcess* server_ = nullptr;
@@ -45,7 +45,8 @@ class ServerPerTest : public ::testing::Test {
   void StartServer(std::vector<std::string> args, double deadline_s) {
     server_ = std::make_unique<ServerProcess>(std::move(args));
     ASSERT_TRUE(server_->started()) << server_->error();
-    client_ = std::make_unique<Client>(ClientOptions{.address = server_->grpc_address(), .deadline_s = deadline_s});
+    client_ = std::make_unique<Client>(
+        ClientOptions{.address = server_->grpc_address(), .deadline_s = deadline_s});
   }
 
   std::unique_ptr<ServerProcess> server_;

@@ -32,8 +32,10 @@ class ServerCoreTest : public ::testing::Test {
  protected:
   void SetUp() override {
     core_ = std::make_unique<ServerCore>(TestConfig());
-    ASSERT_OK_AND_ASSIGN(robot_, core_->LoadRobot({.path = ProjectFile("configs/robots/summit_franka.yaml")}));
-    ASSERT_OK_AND_ASSIGN(object_, core_->LoadObject({.path = ProjectFile("configs/objects/wall_cabinet.yaml")}));
+    ASSERT_OK_AND_ASSIGN(
+        robot_, core_->LoadRobot({.path = ProjectFile("configs/robots/summit_franka.yaml")}));
+    ASSERT_OK_AND_ASSIGN(
+        object_, core_->LoadObject({.path = ProjectFile("configs/objects/wall_cabinet.yaml")}));
   }
   absl::StatusOr<Loaded<LoadedVkc>> Vkc() {
     BuildVkcSpec spec;
@@ -66,12 +68,15 @@ TEST_F(ServerCoreTest, ForwardKinematicsMatchesTheEngine) {
   ASSERT_OK_AND_ASSIGN(const FkBatch all, core_->ForwardKinematics(handle, qs, {}, {}));
   EXPECT_EQ(static_cast<int>(all.links.size()), model.num_links);
 
-  EXPECT_EQ(core_->ForwardKinematics(handle, qs, {"no_link"}, {}).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(core_->ForwardKinematics(handle, qs, {"no_link"}, {}).status().code(),
+            absl::StatusCode::kInvalidArgument);
   std::vector<Eigen::VectorXd> bad = {Eigen::VectorXd::Zero(model.num_dofs + 1)};
-  EXPECT_EQ(core_->ForwardKinematics(handle, bad, {}, {}).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(core_->ForwardKinematics(handle, bad, {}, {}).status().code(),
+            absl::StatusCode::kInvalidArgument);
   bad = {qs[0]};
   bad[0][0] = std::nan("");
-  EXPECT_EQ(core_->ForwardKinematics(handle, bad, {}, {}).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(core_->ForwardKinematics(handle, bad, {}, {}).status().code(),
+            absl::StatusCode::kInvalidArgument);
   std::vector<Eigen::VectorXd> many(200, qs[0]);
   const auto late = core_->ForwardKinematics(handle, many, {}, StopCondition{}.WithBudget(-1.0));
   EXPECT_EQ(late.status().code(), absl::StatusCode::kDeadlineExceeded) << late.status();
@@ -111,16 +116,21 @@ TEST_F(ServerCoreTest, ValidateStopsAtTheDeadlineAndSaysHowFarItGot) {
   ASSERT_OK_AND_ASSIGN(const ValidationHandle handle, core_->GetValidationContext(vkc.id, "", ""));
   const int n = vkc.value->vkc.num_dofs();
   std::vector<TimedWaypoints> trajectories(3, TimedWaypoints{Eigen::MatrixXd::Zero(n, 4), 0.1});
-  const auto late = core_->ValidateTrajectories(handle, trajectories, {}, StopCondition{}.WithBudget(-1.0));
+  const auto late =
+      core_->ValidateTrajectories(handle, trajectories, {}, StopCondition{}.WithBudget(-1.0));
   EXPECT_EQ(late.status().code(), absl::StatusCode::kDeadlineExceeded);
   EXPECT_NE(late.status().message().find("after 0 of 3"), std::string_view::npos) << late.status();
   std::atomic<bool> cancelled{true};
-  EXPECT_EQ(core_->ValidateTrajectories(handle, trajectories, {}, StopCondition{}.WithFlag(&cancelled)).status().code(),
-            absl::StatusCode::kCancelled);
-  ASSERT_OK_AND_ASSIGN(const auto reports, core_->ValidateTrajectories(handle, trajectories, {}, {}));
+  EXPECT_EQ(
+      core_->ValidateTrajectories(handle, trajectories, {}, StopCondition{}.WithFlag(&cancelled))
+          .status()
+          .code(),
+      absl::StatusCode::kCancelled);
+  ASSERT_OK_AND_ASSIGN(const auto reports,
+                       core_->ValidateTrajectories(handle, trajectories, {}, {}));
   ASSERT_EQ(reports.size(), 3u);
-  const validate::ValidationReport direct =
-      validate::ValidateTrajectory(*handle.context, trajectories[0].waypoints, trajectories[0].dt, {});
+  const validate::ValidationReport direct = validate::ValidateTrajectory(
+      *handle.context, trajectories[0].waypoints, trajectories[0].dt, {});
   EXPECT_EQ(reports[0].valid, direct.valid);
   EXPECT_EQ(reports[0].message, direct.message);
 }
@@ -133,16 +143,18 @@ TEST_F(ServerCoreTest, AStoppedIkCallFinishesWithItsStatus) {
     call.model = handle;
     IkGoal goal;
     Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
-    far.translation() = Eigen::Vector3d(0, 0, 30.0);  // unreachable: the solver would run every seed
-    goal.poses.push_back(PoseTarget{handle.robot().end_effector, Eigen::Isometry3d::Identity(), far, kFullPose});
+    far.translation() =
+        Eigen::Vector3d(0, 0, 30.0);  // unreachable: the solver would run every seed
+    goal.poses.push_back(
+        PoseTarget{handle.robot().end_effector, Eigen::Isometry3d::Identity(), far, kFullPose});
     call.goals = {goal};
     call.options.num_seeds = 1000000;
     call.stop = std::move(stop);
     auto promise = std::make_shared<std::promise<absl::Status>>();
     auto future = promise->get_future();
-    const absl::Status submitted = core_->SubmitIk(std::move(call), [promise](absl::StatusOr<std::vector<IkResult>> r) {
-      promise->set_value(r.status());
-    });
+    const absl::Status submitted = core_->SubmitIk(
+        std::move(call),
+        [promise](absl::StatusOr<std::vector<IkResult>> r) { promise->set_value(r.status()); });
     EXPECT_OK(submitted);
     return future.get();
   };
@@ -181,33 +193,41 @@ TEST_F(SandboxTest, ARobotConfigInsideNamingAUrdfOutsideIsRefused) {
   const std::string yaml = Write("robot.yaml", text);
   const auto loaded = core_->LoadRobot({.path = yaml});
   EXPECT_EQ(loaded.status().code(), absl::StatusCode::kPermissionDenied) << loaded.status();
-  EXPECT_NE(loaded.status().message().find("lifter7.urdf"), std::string_view::npos) << loaded.status();
+  EXPECT_NE(loaded.status().message().find("lifter7.urdf"), std::string_view::npos)
+      << loaded.status();
   // The same config as inline text is refused the same way.
   const auto inline_robot = core_->LoadRobot({.inline_text = text});
-  EXPECT_EQ(inline_robot.status().code(), absl::StatusCode::kPermissionDenied) << inline_robot.status();
+  EXPECT_EQ(inline_robot.status().code(), absl::StatusCode::kPermissionDenied)
+      << inline_robot.status();
 }
 
 TEST_F(SandboxTest, AMeshOutsideIsRefusedEvenFromAUrdfInside) {
-  const std::string outside_mesh = (std::filesystem::temp_directory_path() / "automoma_outside_mesh.stl").string();
+  const std::string outside_mesh =
+      (std::filesystem::temp_directory_path() / "automoma_outside_mesh.stl").string();
   std::ofstream(outside_mesh) << "solid x\nendsolid x\n";
-  const std::string urdf = Write("box.urdf", "<robot name=\"box\"><link name=\"base\"><collision><geometry>"
-                                             "<mesh filename=\"" + outside_mesh + "\"/></geometry></collision>"
-                                             "</link></robot>");
+  const std::string urdf = Write("box.urdf",
+                                 "<robot name=\"box\"><link name=\"base\"><collision><geometry>"
+                                 "<mesh filename=\"" +
+                                     outside_mesh +
+                                     "\"/></geometry></collision>"
+                                     "</link></robot>");
   const auto loaded = core_->LoadObject({.path = urdf});
   EXPECT_EQ(loaded.status().code(), absl::StatusCode::kPermissionDenied) << loaded.status();
   std::filesystem::remove(outside_mesh);
 }
 
 TEST_F(SandboxTest, AJobInsideNamingARobotOutsideIsRefused) {
-  const std::string job = Write("job.yaml", "name: escape\nrobot: " + ProjectFile("configs/robots/summit_franka.yaml") +
-                                                "\nscenes: [" + ProjectFile("configs/scenes/kitchen_basic.yaml") +
-                                                "]\nobjects:\n  - element: wall_cabinet\n    grasps: [front_center]\n"
-                                                "    tasks:\n      - {name: open, start: {door_joint: 0.0}, "
-                                                "goal: {door_joint: 1.0}}\ntrajectories_per_unit: 1\noutput: {dir: " +
-                                                (root_ / "out").string() + "}\n");
+  const std::string job =
+      Write("job.yaml", "name: escape\nrobot: " + ProjectFile("configs/robots/summit_franka.yaml") +
+                            "\nscenes: [" + ProjectFile("configs/scenes/kitchen_basic.yaml") +
+                            "]\nobjects:\n  - element: wall_cabinet\n    grasps: [front_center]\n"
+                            "    tasks:\n      - {name: open, start: {door_joint: 0.0}, "
+                            "goal: {door_joint: 1.0}}\ntrajectories_per_unit: 1\noutput: {dir: " +
+                            (root_ / "out").string() + "}\n");
   const auto prepared = core_->PrepareDatasetJob({.path = job}, "", 0);
   EXPECT_EQ(prepared.status().code(), absl::StatusCode::kPermissionDenied) << prepared.status();
-  EXPECT_NE(prepared.status().message().find("summit_franka.yaml"), std::string_view::npos) << prepared.status();
+  EXPECT_NE(prepared.status().message().find("summit_franka.yaml"), std::string_view::npos)
+      << prepared.status();
   // And an output folder outside the roots.
   const auto out = core_->PrepareDatasetJob({.path = job}, "/tmp/automoma_escape_out", 0);
   EXPECT_EQ(out.status().code(), absl::StatusCode::kPermissionDenied) << out.status();
@@ -217,19 +237,24 @@ TEST_F(SandboxTest, AJobInsideNamingARobotOutsideIsRefused) {
 // urdf/config/file keys, so a job's robot could open an SRDF anywhere.
 TEST_F(SandboxTest, AJobsRobotNamingAnSrdfOutsideIsRefused) {
   std::ifstream urdf_in(ProjectFile("configs/robots/lifter7.urdf"));
-  Write("lifter7.urdf", std::string((std::istreambuf_iterator<char>(urdf_in)), std::istreambuf_iterator<char>()));
+  Write("lifter7.urdf",
+        std::string((std::istreambuf_iterator<char>(urdf_in)), std::istreambuf_iterator<char>()));
   std::ifstream yaml_in(ProjectFile("configs/robots/lifter7.yaml"));
   std::string yaml((std::istreambuf_iterator<char>(yaml_in)), std::istreambuf_iterator<char>());
-  const std::string outside_srdf = (std::filesystem::temp_directory_path() / "automoma_outside.srdf").string();
+  const std::string outside_srdf =
+      (std::filesystem::temp_directory_path() / "automoma_outside.srdf").string();
   std::ofstream(outside_srdf) << "<robot name=\"lifter7\"></robot>\n";
   Write("robot.yaml", yaml + "\nsrdf: " + outside_srdf + "\n");
-  const std::string job = Write("job.yaml", "name: escape\nrobot: robot.yaml\nscenes: [scene.yaml]\nobjects:\n"
-                                            "  - element: cabinet\n    grasps: [front_center]\n    tasks:\n"
-                                            "      - {name: open, start: {door_joint: 0.0}, goal: {door_joint: 1.0}}\n"
-                                            "trajectories_per_unit: 1\noutput: {dir: out}\n");
+  const std::string job =
+      Write("job.yaml",
+            "name: escape\nrobot: robot.yaml\nscenes: [scene.yaml]\nobjects:\n"
+            "  - element: cabinet\n    grasps: [front_center]\n    tasks:\n"
+            "      - {name: open, start: {door_joint: 0.0}, goal: {door_joint: 1.0}}\n"
+            "trajectories_per_unit: 1\noutput: {dir: out}\n");
   const auto prepared = core_->PrepareDatasetJob({.path = job}, "", 0);
   EXPECT_EQ(prepared.status().code(), absl::StatusCode::kPermissionDenied) << prepared.status();
-  EXPECT_NE(prepared.status().message().find("automoma_outside.srdf"), std::string_view::npos) << prepared.status();
+  EXPECT_NE(prepared.status().message().find("automoma_outside.srdf"), std::string_view::npos)
+      << prepared.status();
   // The robot config on its own too.
   const auto robot = core_->LoadRobot({.path = (root_ / "robot.yaml").string()});
   EXPECT_EQ(robot.status().code(), absl::StatusCode::kPermissionDenied) << robot.status();

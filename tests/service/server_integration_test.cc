@@ -26,7 +26,8 @@ using ::testing::HasSubstr;
 
 // Value of the first sample `name{labels...}` whose label text contains
 // every string in `label_parts`; -1 if absent.
-double MetricValue(const std::string& body, const std::string& name, std::vector<std::string> label_parts) {
+double MetricValue(const std::string& body, const std::string& name,
+                   std::vector<std::string> label_parts) {
   std::istringstream lines(body);
   for (std::string line; std::getline(lines, line);) {
     if (line.rfind(name + "{", 0) != 0 && line.rfind(name + " ", 0) != 0) continue;
@@ -40,7 +41,9 @@ double MetricValue(const std::string& body, const std::string& name, std::vector
 class ServerIntegrationTest : public ::automoma::testing::ServerPerTest {
  protected:
   void SetUp() override {
-    StartServer({"--config", std::string(AUTOMOMA_SOURCE_DIR) + "/configs/server.yaml", "--threads", "3"}, 10);
+    StartServer(
+        {"--config", std::string(AUTOMOMA_SOURCE_DIR) + "/configs/server.yaml", "--threads", "3"},
+        10);
   }
 };
 
@@ -59,14 +62,16 @@ TEST_F(ServerIntegrationTest, HealthAndInfo) {
   EXPECT_GE(info.uptime_s(), 0.0);
   EXPECT_LT(info.uptime_s(), 600.0);
   EXPECT_FALSE(info.build_flags().empty());
-  EXPECT_THAT(std::vector<std::string>(info.implemented_rpcs().begin(), info.implemented_rpcs().end()),
-              ::testing::Contains("GetServerInfo"));
+  EXPECT_THAT(
+      std::vector<std::string>(info.implemented_rpcs().begin(), info.implemented_rpcs().end()),
+      ::testing::Contains("GetServerInfo"));
 }
 
 TEST_F(ServerIntegrationTest, UnimplementedRpcsSayUnimplemented) {
   // Every RPC not listed as implemented must answer UNIMPLEMENTED (not hang, not crash).
   ASSERT_OK_AND_ASSIGN(v1::ServerInfo info, client_->GetServerInfo());
-  const std::set<std::string> implemented(info.implemented_rpcs().begin(), info.implemented_rpcs().end());
+  const std::set<std::string> implemented(info.implemented_rpcs().begin(),
+                                          info.implemented_rpcs().end());
   auto& stub = client_->stub();
   auto check = [&](const std::string& name, auto method, auto request) {
     if (implemented.contains(name)) return;
@@ -91,12 +96,14 @@ TEST_F(ServerIntegrationTest, UnimplementedRpcsSayUnimplemented) {
 TEST_F(ServerIntegrationTest, MetricsCountRpcsByMethodAndCode) {
   ASSERT_OK_AND_ASSIGN(std::string before, HttpGet(server_->metrics_address(), "/metrics"));
   const double info_before =
-      std::max(0.0, MetricValue(before, "automoma_rpc_requests_total", {"method=\"GetServerInfo\"", "code=\"OK\""}));
+      std::max(0.0, MetricValue(before, "automoma_rpc_requests_total",
+                                {"method=\"GetServerInfo\"", "code=\"OK\""}));
   for (int i = 0; i < 3; ++i) ASSERT_OK(client_->GetServerInfo().status());
   (void)client_->Call(client_->stub(), &v1::Planner::Stub::Plan, v1::PlanRequest());
 
   ASSERT_OK_AND_ASSIGN(std::string after, HttpGet(server_->metrics_address(), "/metrics"));
-  EXPECT_EQ(MetricValue(after, "automoma_rpc_requests_total", {"method=\"GetServerInfo\"", "code=\"OK\""}),
+  EXPECT_EQ(MetricValue(after, "automoma_rpc_requests_total",
+                        {"method=\"GetServerInfo\"", "code=\"OK\""}),
             info_before + 3);
   EXPECT_EQ(MetricValue(after, "automoma_rpc_latency_seconds_count", {"method=\"GetServerInfo\""}),
             info_before + 3);
@@ -114,7 +121,8 @@ TEST_F(ServerIntegrationTest, SigtermDrainsAndExitsZero) {
   EXPECT_THAT(log, HasSubstr("msg=draining"));
   EXPECT_THAT(log, HasSubstr("msg=stopped"));
   // Now the port is closed: the client gets UNAVAILABLE after its retries.
-  Client late(ClientOptions{.address = server_->grpc_address(), .deadline_s = 1, .max_attempts = 2});
+  Client late(
+      ClientOptions{.address = server_->grpc_address(), .deadline_s = 1, .max_attempts = 2});
   EXPECT_THAT(late.GetServerInfo(), StatusIs(absl::StatusCode::kUnavailable, ::testing::_));
 }
 
@@ -128,7 +136,8 @@ TEST(ServerStartup, LogLinesAreStructured) {
   ServerProcess server({"--log-level", "debug"});
   ASSERT_TRUE(server.started()) << server.error();
   ASSERT_EQ(server.StopWith(SIGTERM), 0);
-  const std::regex line_format(R"(^ts=\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{3}Z level=(debug|info|warning|error) msg=.*$)");
+  const std::regex line_format(
+      R"(^ts=\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{3}Z level=(debug|info|warning|error) msg=.*$)");
   std::istringstream lines(server.Stderr());
   int count = 0;
   for (std::string line; std::getline(lines, line); ++count) {
@@ -139,8 +148,8 @@ TEST(ServerStartup, LogLinesAreStructured) {
 
 struct BadStartCase {
   std::string name;
-  std::string config_text;            // written to a file and passed with --config ("" = none)
-  std::vector<std::string> args;      // extra flags
+  std::string config_text;        // written to a file and passed with --config ("" = none)
+  std::vector<std::string> args;  // extra flags
   std::string expected_message;
 };
 
@@ -151,7 +160,8 @@ class BadStartTest : public ::testing::TestWithParam<BadStartCase> {};
 TEST_P(BadStartTest, ExitsNonZeroWithClearMessage) {
   const BadStartCase& c = GetParam();
   std::vector<std::string> args = c.args;
-  const std::string path = (std::filesystem::temp_directory_path() / ("automoma_bad_" + c.name + ".yaml")).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("automoma_bad_" + c.name + ".yaml")).string();
   if (!c.config_text.empty()) {
     std::ofstream(path) << c.config_text;
     args.insert(args.begin(), {"--config", path});
@@ -166,16 +176,27 @@ TEST_P(BadStartTest, ExitsNonZeroWithClearMessage) {
 INSTANTIATE_TEST_SUITE_P(
     Config, BadStartTest,
     ::testing::Values(
-        BadStartCase{"unknown_key", "listen_address: 127.0.0.1:0\nlisten_adress: x\n", {},
+        BadStartCase{"unknown_key",
+                     "listen_address: 127.0.0.1:0\nlisten_adress: x\n",
+                     {},
                      "key 'listen_adress': unknown key"},
         BadStartCase{"bad_address", "listen_address: localhost\n", {}, "is not host:port"},
         BadStartCase{"bad_port", "listen_address: 127.0.0.1:99999\n", {}, "has no valid port"},
-        BadStartCase{"wrong_type", "worker_threads: many\n", {}, "key 'worker_threads': expected an integer"},
+        BadStartCase{"wrong_type",
+                     "worker_threads: many\n",
+                     {},
+                     "key 'worker_threads': expected an integer"},
         BadStartCase{"bad_yaml", "listen_address: [unclosed\n", {}, "config error"},
-        BadStartCase{"bad_level", "log_level: loud\n", {}, "not one of debug, info, warning, error"},
-        BadStartCase{"missing_root", "asset_roots: [/definitely/not/here]\n", {}, "is not a folder"},
-        BadStartCase{"unreadable", "", {"--config", "/definitely/not/here.yaml"}, "cannot read config file"},
-        BadStartCase{"flag_bad_address", "", {"--metrics", "nohost"}, "metrics_address 'nohost' is not host:port"},
+        BadStartCase{
+            "bad_level", "log_level: loud\n", {}, "not one of debug, info, warning, error"},
+        BadStartCase{
+            "missing_root", "asset_roots: [/definitely/not/here]\n", {}, "is not a folder"},
+        BadStartCase{
+            "unreadable", "", {"--config", "/definitely/not/here.yaml"}, "cannot read config file"},
+        BadStartCase{"flag_bad_address",
+                     "",
+                     {"--metrics", "nohost"},
+                     "metrics_address 'nohost' is not host:port"},
         BadStartCase{"negative_budget", "cache_budget_mb: -5\n", {}, "must be > 0"}),
     [](const auto& info) { return info.param.name; });
 

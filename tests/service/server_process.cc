@@ -21,7 +21,8 @@ namespace {
 int Spawn(const std::vector<std::string>& args, const std::string& stderr_path) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, stderr_path.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -57,8 +58,8 @@ std::string ServerBinary() { return std::string(AUTOMOMA_BINARY_DIR) + "/bin/aut
 
 ServerProcess::ServerProcess(std::vector<std::string> extra_args) {
   const std::string port_file = dir_.string() + "/ports";
-  std::vector<std::string> args = {ServerBinary(), "--listen", "127.0.0.1:0", "--metrics", "127.0.0.1:0",
-                                    "--port-file", port_file};
+  std::vector<std::string> args = {ServerBinary(), "--listen",    "127.0.0.1:0", "--metrics",
+                                   "127.0.0.1:0",  "--port-file", port_file};
   args.insert(args.end(), extra_args.begin(), extra_args.end());
   pid_ = Spawn(args, dir_.string() + "/stderr");
   if (pid_ <= 0) {

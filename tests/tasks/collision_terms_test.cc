@@ -23,10 +23,10 @@
 namespace automoma::tasks {
 namespace {
 
-using collision::SelfCollisionModel;
-using collision::SphereModel;
 using ::automoma::testing::MakeScenario;
 using ::automoma::testing::Scenario;
+using collision::SelfCollisionModel;
+using collision::SphereModel;
 
 const Scenario& Door() {
   static const Scenario* s = [] {
@@ -68,7 +68,8 @@ Eigen::Isometry3d At(const Eigen::Vector3d& p) {
   return X;
 }
 
-std::shared_ptr<const sdf::Esdf> BoxEsdf(const Eigen::Vector3d& center, double size, double resolution) {
+std::shared_ptr<const sdf::Esdf> BoxEsdf(const Eigen::Vector3d& center, double size,
+                                         double resolution) {
   sdf::EsdfShape shape;
   shape.geometry.kind = Geometry::Kind::kBox;
   shape.geometry.box_size = Eigen::Vector3d::Constant(size);
@@ -87,8 +88,8 @@ struct BlockEval {
   double violation = 0.0;
 };
 
-BlockEval EvalBlock(const trajopt::ResidualTerm& term, const Vkc& vkc, const std::vector<Eigen::VectorXd>& xs,
-                    bool jacobian) {
+BlockEval EvalBlock(const trajopt::ResidualTerm& term, const Vkc& vkc,
+                    const std::vector<Eigen::VectorXd>& xs, bool jacobian) {
   const int span = term.span();
   std::vector<std::unique_ptr<ChainWorkspace>> kin;
   trajopt::BlockInput in;
@@ -116,8 +117,8 @@ BlockEval EvalBlock(const trajopt::ResidualTerm& term, const Vkc& vkc, const std
 }
 
 // ∂r/∂x by central differences, compared with the analytic Jacobian.
-void CheckJacobian(const trajopt::ResidualTerm& term, const Vkc& vkc, const std::vector<Eigen::VectorXd>& xs,
-                   int min_rows) {
+void CheckJacobian(const trajopt::ResidualTerm& term, const Vkc& vkc,
+                   const std::vector<Eigen::VectorXd>& xs, int min_rows) {
   const BlockEval e = EvalBlock(term, vkc, xs, true);
   ASSERT_GE(e.rows, min_rows) << term.name();
   const int n = vkc.num_dofs();
@@ -129,16 +130,18 @@ void CheckJacobian(const trajopt::ResidualTerm& term, const Vkc& vkc, const std:
       std::vector<Eigen::VectorXd> plus = xs, minus = xs;
       plus[k][i] += h;
       minus[k][i] -= h;
-      const BlockEval ep = EvalBlock(term, vkc, plus, false), em = EvalBlock(term, vkc, minus, false);
-      if (ep.rows != e.rows || em.rows != e.rows) continue;  // an activation boundary: skip the column
+      const BlockEval ep = EvalBlock(term, vkc, plus, false),
+                      em = EvalBlock(term, vkc, minus, false);
+      if (ep.rows != e.rows || em.rows != e.rows)
+        continue;  // an activation boundary: skip the column
       const Eigen::VectorXd fd = (ep.r - em.r) / (2 * h);
       worst = std::max(worst, (fd - e.J.col(k * n + i)).cwiseAbs().maxCoeff());
       scale = std::max(scale, fd.cwiseAbs().maxCoeff());
       ++compared;
     }
   }
-  std::cout << "[ info ] " << term.name() << ": " << e.rows << " active rows, " << compared << " columns, max |J − FD| "
-            << worst << " (max |FD| " << scale << ")\n";
+  std::cout << "[ info ] " << term.name() << ": " << e.rows << " active rows, " << compared
+            << " columns, max |J − FD| " << worst << " (max |FD| " << scale << ")\n";
   EXPECT_GE(compared, term.span() * n - 2);
   EXPECT_GT(scale, 1e-2);
   EXPECT_LT(worst, 1e-5 * std::max(1.0, scale));
@@ -148,7 +151,8 @@ TEST(CollisionTerms, WorldSpheresLeaveOutTheFixedBody) {
   const Vkc& vkc = *Door().vkc;
   const Models& m = DoorModels();
   int fixed_spheres = 0;
-  for (int s = 0; s < m.spheres->num_spheres; ++s) fixed_spheres += m.spheres->link[s] == vkc.fixed_link;
+  for (int s = 0; s < m.spheres->num_spheres; ++s)
+    fixed_spheres += m.spheres->link[s] == vkc.fixed_link;
   EXPECT_GT(fixed_spheres, 0);
   EXPECT_EQ(static_cast<int>(m.world.size()) + fixed_spheres, m.spheres->num_spheres);
   for (const int s : m.world) EXPECT_NE(m.spheres->link[s], vkc.fixed_link);
@@ -201,7 +205,8 @@ TEST(CollisionTerms, WorldAndSweptJacobiansMatchFiniteDifferences) {
   collision::SphereWorkspace ws1(vkc.model, *m.spheres);
   co.swept_samples = o.swept_samples;
   Eigen::VectorXd g0(vkc.num_dofs()), g1(vkc.num_dofs());
-  const double Cs = collision::SweptSphereEsdfCost(vkc.model, *m.spheres, esdf->view(), co, s.start, x1, ws, ws1, g0, g1);
+  const double Cs = collision::SweptSphereEsdfCost(vkc.model, *m.spheres, esdf->view(), co, s.start,
+                                                   x1, ws, ws1, g0, g1);
   EXPECT_NEAR(0.5 * es.r.squaredNorm(), o.weight * o.weight * Cs, 1e-9 * std::max(1.0, Cs));
 }
 
@@ -213,12 +218,15 @@ TEST(CollisionTerms, FloorJacobianMatchesFiniteDifferences) {
   const Vkc& vkc = *s.vkc;
   const Models& m = DoorModels();
   const std::vector<int> floor = FloorSphereIndices(vkc, *m.spheres, m.world);
-  const std::set<std::string> resting = {"base_link", "front_left_wheel_link", "rear_right_wheel_link", "panda_link0"};
+  const std::set<std::string> resting = {"base_link", "front_left_wheel_link",
+                                         "rear_right_wheel_link", "panda_link0"};
   int base_spheres = 0;
-  for (const int k : m.world) base_spheres += resting.contains(vkc.model.link_names[m.spheres->link[k]]);
+  for (const int k : m.world)
+    base_spheres += resting.contains(vkc.model.link_names[m.spheres->link[k]]);
   EXPECT_GT(base_spheres, 0);
   for (const int k : floor) {
-    EXPECT_FALSE(resting.contains(vkc.model.link_names[m.spheres->link[k]])) << vkc.model.link_names[m.spheres->link[k]];
+    EXPECT_FALSE(resting.contains(vkc.model.link_names[m.spheres->link[k]]))
+        << vkc.model.link_names[m.spheres->link[k]];
   }
   EXPECT_LT(floor.size(), m.world.size());
   Data data(vkc.model);
@@ -306,7 +314,8 @@ TEST(CollisionTerms, IkFloorCostMatchesTheTermAndFiniteDifferences) {
       worst = std::max(worst, (fd - J.col(i)).cwiseAbs().maxCoeff());
       scale = std::max(scale, fd.cwiseAbs().maxCoeff());
     }
-    std::cout << "[ info ] IK floor cost, " << rows << " rows: max |J − FD| " << worst << " (max |FD| " << scale << ")\n";
+    std::cout << "[ info ] IK floor cost, " << rows << " rows: max |J − FD| " << worst
+              << " (max |FD| " << scale << ")\n";
     EXPECT_GT(scale, 1e-2);
     EXPECT_LT(worst, 1e-5 * std::max(1.0, scale));
   }
@@ -358,7 +367,8 @@ TEST(CollisionTerms, LmRemovesAnObstacleCrossing) {
   o.num_seeds = 2;
   const int T = o.num_waypoints;
   Eigen::MatrixXd X(vkc.num_dofs(), T);
-  for (int t = 0; t < T; ++t) X.col(t) = s.start + (s.goal - s.start) * (static_cast<double>(t) / (T - 1));
+  for (int t = 0; t < T; ++t)
+    X.col(t) = s.start + (s.goal - s.start) * (static_cast<double>(t) / (T - 1));
   // A box next to an arm sphere at the middle waypoint, clear (by 3 cm,
   // bounding-sphere test) of every world sphere at the fixed start and goal.
   Data data(vkc.model);
@@ -396,7 +406,8 @@ TEST(CollisionTerms, LmRemovesAnObstacleCrossing) {
   std::vector<std::shared_ptr<const trajopt::ResidualTerm>> terms = {
       std::make_shared<WorldCollisionTerm>(m.spheres, esdf, m.world, co),
       std::make_shared<SweptCollisionTerm>(m.spheres, esdf, m.world, co)};
-  ASSERT_OK_AND_ASSIGN(const trajopt::TrajectoryEvaluation before, trajopt::EvaluateTrajectory(vkc, X, o, terms));
+  ASSERT_OK_AND_ASSIGN(const trajopt::TrajectoryEvaluation before,
+                       trajopt::EvaluateTrajectory(vkc, X, o, terms));
   double world_before = 0.0;
   for (const auto& t : before.terms) {
     if (t.name == "world_collision") {
@@ -411,8 +422,8 @@ TEST(CollisionTerms, LmRemovesAnObstacleCrossing) {
   p.initial_trajectory = X;
   ASSERT_OK_AND_ASSIGN(const auto results, trajopt::OptimizeTrajectories(vkc, {&p, 1}, o));
   const trajopt::TrajoptResult& r = results[0];
-  std::cout << "[ info ] obstacle: " << trajopt::TrajoptOutcomeName(r.outcome) << " iters " << r.iterations
-            << ", world cost before " << world_before << "\n";
+  std::cout << "[ info ] obstacle: " << trajopt::TrajoptOutcomeName(r.outcome) << " iters "
+            << r.iterations << ", world cost before " << world_before << "\n";
   if (r.outcome != trajopt::TrajoptOutcome::kSuccess) {
     for (int t = 0; t < T; ++t) {
       const BlockEval e0 = EvalBlock(*terms[0], vkc, {X.col(t)}, false);

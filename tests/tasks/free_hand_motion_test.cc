@@ -64,9 +64,11 @@ const SceneDescription& Kitchen() {
 
 absl::StatusOr<ApproachSetup> MakeSetup(bool kitchen) {
   ApproachSetup s;
-  AUTOMOMA_ASSIGN_OR_RETURN(RobotDescription robot, LoadRobotConfig(ProjectFile("configs/robots/summit_franka.yaml")));
+  AUTOMOMA_ASSIGN_OR_RETURN(RobotDescription robot,
+                            LoadRobotConfig(ProjectFile("configs/robots/summit_franka.yaml")));
   s.robot = std::make_shared<const RobotDescription>(std::move(robot));
-  AUTOMOMA_ASSIGN_OR_RETURN(ObjectDescription object, LoadObjectConfig(ProjectFile("configs/objects/wall_cabinet.yaml")));
+  AUTOMOMA_ASSIGN_OR_RETURN(ObjectDescription object,
+                            LoadObjectConfig(ProjectFile("configs/objects/wall_cabinet.yaml")));
   s.object = std::make_shared<const ObjectDescription>(std::move(object));
   const SceneDescription* scene = kitchen ? &Kitchen() : nullptr;
   if (kitchen) {
@@ -83,12 +85,15 @@ absl::StatusOr<ApproachSetup> MakeSetup(bool kitchen) {
   }
   if (grasp == nullptr) return absl::NotFoundError("front_center");
   // The grasp pose from the original tree (door closed).
-  const auto X_links = ::automoma::testing::TreeFk(s.object->tree, s.X_WO, s.object->default_joint_values);
+  const auto X_links =
+      ::automoma::testing::TreeFk(s.object->tree, s.X_WO, s.object->default_joint_values);
   s.X_WE_grasp = X_links.at(grasp->link) * grasp->X_HG;
 
-  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildObjectVkc(*s.robot, *s.object, *grasp, {.X_W_root = s.X_WO}));
-  AUTOMOMA_ASSIGN_OR_RETURN(s.task, BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), *s.robot, scene,
-                                                         kitchen ? "wall_cabinet" : ""));
+  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc,
+                            BuildObjectVkc(*s.robot, *s.object, *grasp, {.X_W_root = s.X_WO}));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      s.task, BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), *s.robot, scene,
+                                   kitchen ? "wall_cabinet" : ""));
   const Vkc& v = *s.task->vkc;
 
   // VKC IK at the closed door, seeded with the base 0.8 m in front of the
@@ -96,7 +101,8 @@ absl::StatusOr<ApproachSetup> MakeSetup(bool kitchen) {
   const Eigen::Vector3d front = s.X_WO.linear().col(0);  // out of the cabinet's front
   const Eigen::Vector3d p_base = s.X_WO.translation() + 0.8 * front;
   const double yaw = std::atan2(-front.y(), -front.x());
-  AUTOMOMA_ASSIGN_OR_RETURN(Eigen::VectorXd seed, RobotVectorToVkc(v, s.robot->model, s.robot->retract_config, 0.0));
+  AUTOMOMA_ASSIGN_OR_RETURN(Eigen::VectorXd seed,
+                            RobotVectorToVkc(v, s.robot->model, s.robot->retract_config, 0.0));
   seed[0] = p_base.x();
   seed[1] = p_base.y();
   seed[2] = yaw;
@@ -107,15 +113,18 @@ absl::StatusOr<ApproachSetup> MakeSetup(bool kitchen) {
   io.num_seeds = 32;
   io.joint_weights = s.task->dof.joint_weights;
   io.random_seed = 7;
-  AUTOMOMA_ASSIGN_OR_RETURN(std::vector<IkResult> ik, SolveCollisionFreeIk(v.model, &v, IkCollisionModelFromPlanning(*s.task),
-                                                                           std::span(&goal, 1), io));
-  if (ik[0].solutions.empty()) return absl::InternalError("no collision-free grasp IK: " + ik[0].message);
+  AUTOMOMA_ASSIGN_OR_RETURN(std::vector<IkResult> ik,
+                            SolveCollisionFreeIk(v.model, &v, IkCollisionModelFromPlanning(*s.task),
+                                                 std::span(&goal, 1), io));
+  if (ik[0].solutions.empty())
+    return absl::InternalError("no collision-free grasp IK: " + ik[0].message);
   const int nr = v.num_dofs() - v.num_object_dofs;
   s.grasp = ik[0].solutions[0].q.head(nr);
 
   s.hand = nullptr;
   AUTOMOMA_ASSIGN_OR_RETURN(s.hand, BuildFreeHandVkc(*s.robot, v.X_W_robot_root));
-  if (s.hand->num_dofs() != nr) return absl::InternalError("free-hand DoFs differ from the task VKC's robot part");
+  if (s.hand->num_dofs() != nr)
+    return absl::InternalError("free-hand DoFs differ from the task VKC's robot part");
   FreeHandWorld w;
   w.object = s.object;
   w.X_WO = s.X_WO;
@@ -125,7 +134,8 @@ absl::StatusOr<ApproachSetup> MakeSetup(bool kitchen) {
 
   // Start: retract arm, the base 1.5 m further back along the cabinet's
   // front normal, facing the cabinet.
-  AUTOMOMA_ASSIGN_OR_RETURN(s.start, RobotVectorToVkc(*s.hand, s.robot->model, s.robot->retract_config, 0.0));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      s.start, RobotVectorToVkc(*s.hand, s.robot->model, s.robot->retract_config, 0.0));
   s.start[0] = s.grasp[0] + 1.5 * front.x();
   s.start[1] = s.grasp[1] + 1.5 * front.y();
   s.start[2] = yaw;
@@ -149,7 +159,9 @@ Eigen::Isometry3d Tcp(const Vkc& hand, const Eigen::VectorXd& r) {
   return data.X_WL[hand.end_effector_link];
 }
 
-double Angle(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) { return Eigen::AngleAxisd(A.transpose() * B).angle(); }
+double Angle(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) {
+  return Eigen::AngleAxisd(A.transpose() * B).angle();
+}
 
 // The independent checks of the file comment on a successful approach.
 void CheckApproach(const ApproachSetup& s, const ApproachResult& r, const ApproachOptions& ao) {
@@ -183,8 +195,9 @@ void CheckApproach(const ApproachSetup& s, const ApproachResult& r, const Approa
     back = std::max(back, -d.dot(z));
     EXPECT_LE(d.dot(z), 1e-3) << "the TCP passes the grasp at " << t;
   }
-  std::cout << "[ info ] approach: " << T - r.approach_begin << " samples, off the line " << off_line * 1e3
-            << " mm, orientation change " << turn << " rad, length " << back << " m\n";
+  std::cout << "[ info ] approach: " << T - r.approach_begin << " samples, off the line "
+            << off_line * 1e3 << " mm, orientation change " << turn << " rad, length " << back
+            << " m\n";
   EXPECT_LT(off_line, 1e-3);
   EXPECT_LT(turn, 0.01);
   EXPECT_NEAR(back, ao.approach.distance, 1e-3);
@@ -202,13 +215,16 @@ void CheckApproach(const ApproachSetup& s, const ApproachResult& r, const Approa
   const auto strict = validate::ValidationOptions::Strict();
   const Eigen::MatrixXd move = X.leftCols(r.approach_begin + 1);
   const Eigen::MatrixXd approach = X.rightCols(T - r.approach_begin);
-  const auto rm = validate::ValidateTrajectory(*s.free_hand.context->validation, move, r.dt, strict);
+  const auto rm =
+      validate::ValidateTrajectory(*s.free_hand.context->validation, move, r.dt, strict);
   EXPECT_TRUE(rm.valid) << rm.message;
   EXPECT_TRUE(rm.world_collision_checked);
   EXPECT_TRUE(rm.self_collision_checked);
-  const auto ra = ValidateFreeHandSamples(s.free_hand, approach, r.dt, PieceRule::kGripperMayTouch, strict);
+  const auto ra =
+      ValidateFreeHandSamples(s.free_hand, approach, r.dt, PieceRule::kGripperMayTouch, strict);
   EXPECT_TRUE(ra.valid) << ra.message;
-  const auto rs = validate::ValidateTrajectory(*s.free_hand.context->validation, approach, r.dt, strict);
+  const auto rs =
+      validate::ValidateTrajectory(*s.free_hand.context->validation, approach, r.dt, strict);
   std::cout << "[ info ] approach under the strict rule: " << rs.message << " (touch-free reported "
             << r.approach_touch_free << ")\n";
   EXPECT_EQ(rs.valid, r.approach_touch_free);
@@ -223,16 +239,17 @@ void CheckApproach(const ApproachSetup& s, const ApproachResult& r, const Approa
   const Eigen::Vector3d front = s.X_WO.linear().col(0);
   pushed[0] -= 0.3 * front.x();
   pushed[1] -= 0.3 * front.y();
-  const auto rp = validate::ValidateTrajectory(*s.free_hand.context->validation, Eigen::MatrixXd(pushed), r.dt, strict);
+  const auto rp = validate::ValidateTrajectory(*s.free_hand.context->validation,
+                                               Eigen::MatrixXd(pushed), r.dt, strict);
   EXPECT_FALSE(rp.valid);
   EXPECT_EQ(rp.kind, validate::ViolationKind::kWorldCollision) << rp.message;
 }
 
 void Print(const char* label, const ApproachResult& r) {
   std::cout << "[ info ] " << label << ": " << PlanStatusName(r.status) << " " << r.message << "; "
-            << r.waypoints.cols() << " samples at " << r.dt << " s (approach from " << r.approach_begin << "), IK "
-            << r.ik_s << " s, trajopt " << r.trajopt_s << " s, validate " << r.validate_s << " s, total " << r.total_s
-            << " s\n";
+            << r.waypoints.cols() << " samples at " << r.dt << " s (approach from "
+            << r.approach_begin << "), IK " << r.ik_s << " s, trajopt " << r.trajopt_s
+            << " s, validate " << r.validate_s << " s, total " << r.total_s << " s\n";
 }
 
 PlanOptions TestOptions() {
@@ -245,7 +262,8 @@ TEST(FreeHandMotionTest, ApproachesTheCabinetHandleInFreeSpace) {
   const ApproachSetup& s = Get(false);
   ASSERT_NE(s.hand, nullptr);
   const ApproachOptions ao;
-  ASSERT_OK_AND_ASSIGN(ApproachResult r, PlanApproach(s.free_hand, s.start, s.grasp, TestOptions(), ao));
+  ASSERT_OK_AND_ASSIGN(ApproachResult r,
+                       PlanApproach(s.free_hand, s.start, s.grasp, TestOptions(), ao));
   Print("free space", r);
   CheckApproach(s, r, ao);
 }
@@ -254,7 +272,8 @@ TEST(FreeHandMotionTest, ApproachesTheCabinetHandleInTheKitchen) {
   const ApproachSetup& s = Get(true);
   ASSERT_NE(s.hand, nullptr);
   const ApproachOptions ao;
-  ASSERT_OK_AND_ASSIGN(ApproachResult r, PlanApproach(s.free_hand, s.start, s.grasp, TestOptions(), ao));
+  ASSERT_OK_AND_ASSIGN(ApproachResult r,
+                       PlanApproach(s.free_hand, s.start, s.grasp, TestOptions(), ao));
   Print("kitchen", r);
   CheckApproach(s, r, ao);
 }
@@ -269,10 +288,12 @@ TEST(FreeHandMotionTest, ApproachesTheCabinetHandleFromTheSideInTheKitchen) {
   side.start[0] = s.grasp[0] - 1.0;
   side.start[1] = s.grasp[1] + 1.1;
   side.start[2] = M_PI / 2;
-  std::cout << "[ info ] start base (" << side.start[0] << ", " << side.start[1] << "), grasp base (" << s.grasp[0]
-            << ", " << s.grasp[1] << ", yaw " << s.grasp[2] << ")\n";
+  std::cout << "[ info ] start base (" << side.start[0] << ", " << side.start[1]
+            << "), grasp base (" << s.grasp[0] << ", " << s.grasp[1] << ", yaw " << s.grasp[2]
+            << ")\n";
   const ApproachOptions ao;
-  ASSERT_OK_AND_ASSIGN(ApproachResult r, PlanApproach(side.free_hand, side.start, side.grasp, TestOptions(), ao));
+  ASSERT_OK_AND_ASSIGN(ApproachResult r,
+                       PlanApproach(side.free_hand, side.start, side.grasp, TestOptions(), ao));
   Print("kitchen, from the side", r);
   CheckApproach(side, r, ao);
 }
@@ -284,7 +305,8 @@ TEST(FreeHandMotionTest, StraightRetreatFollowsTheTcpZ) {
   StraightLineOptions lo;
   lo.distance = 0.1;
   lo.steps = 5;
-  ASSERT_OK_AND_ASSIGN(StraightLine line, StraightTcpRetreat(*s.hand, s.free_hand.context->dof, s.grasp, lo, 3));
+  ASSERT_OK_AND_ASSIGN(StraightLine line,
+                       StraightTcpRetreat(*s.hand, s.free_hand.context->dof, s.grasp, lo, 3));
   ASSERT_TRUE(line.ok) << line.message;
   ASSERT_EQ(line.path.cols(), 6);
   const Eigen::Isometry3d X0 = Tcp(*s.hand, s.grasp);
@@ -297,7 +319,8 @@ TEST(FreeHandMotionTest, StraightRetreatFollowsTheTcpZ) {
   }
   // A branch-flip bound no step can meet fails without an error.
   lo.max_ik_step = 1e-6;
-  ASSERT_OK_AND_ASSIGN(StraightLine flip, StraightTcpRetreat(*s.hand, s.free_hand.context->dof, s.grasp, lo, 3));
+  ASSERT_OK_AND_ASSIGN(StraightLine flip,
+                       StraightTcpRetreat(*s.hand, s.free_hand.context->dof, s.grasp, lo, 3));
   EXPECT_FALSE(flip.ok);
   EXPECT_THAT(flip.message, ::testing::HasSubstr("jumps"));
 }
@@ -327,9 +350,11 @@ TEST(FreeHandMotionTest, TouchRuleLetsTheGripperTouchOnlyTheObject) {
     x[1] += d * z.y();
     const Eigen::MatrixXd X = x;
     const auto rs = ValidateFreeHandSamples(s.free_hand, X, 0.02, PieceRule::kStrict, strict);
-    const auto rt = ValidateFreeHandSamples(s.free_hand, X, 0.02, PieceRule::kGripperMayTouch, strict);
+    const auto rt =
+        ValidateFreeHandSamples(s.free_hand, X, 0.02, PieceRule::kGripperMayTouch, strict);
     if (!rs.valid && gripper_only < 0.0) {
-      std::cout << "[ info ] pushed " << d << " m: strict " << rs.message << "; touch rule " << rt.message << "\n";
+      std::cout << "[ info ] pushed " << d << " m: strict " << rs.message << "; touch rule "
+                << rt.message << "\n";
       EXPECT_EQ(rs.kind, validate::ViolationKind::kWorldCollision);
       EXPECT_TRUE(is_gripper(rs)) << rs.message;
       EXPECT_THAT(rs.message, ::testing::HasSubstr("free_hand_object"));
@@ -353,13 +378,15 @@ elements:
   - {name: finger_box, type: box, size: [0.08, 0.08, 0.08], xyz: [%.6f, %.6f, %.6f]}
 )",
                                            p.x(), p.y(), p.z());
-  ASSERT_OK_AND_ASSIGN(SceneDescription scene, ParseScene(yaml, ProjectFile("configs/scenes"), "finger_box.yaml"));
+  ASSERT_OK_AND_ASSIGN(SceneDescription scene,
+                       ParseScene(yaml, ProjectFile("configs/scenes"), "finger_box.yaml"));
   FreeHandWorld w;
   w.object = s.object;
   w.X_WO = s.X_WO;
   w.scene = &scene;
   ASSERT_OK_AND_ASSIGN(FreeHandContext boxed, BuildFreeHandContext(s.hand, *s.robot, w));
-  const auto rb = ValidateFreeHandSamples(boxed, Eigen::MatrixXd(s.grasp), 0.02, PieceRule::kGripperMayTouch, strict);
+  const auto rb = ValidateFreeHandSamples(boxed, Eigen::MatrixXd(s.grasp), 0.02,
+                                          PieceRule::kGripperMayTouch, strict);
   std::cout << "[ info ] finger box: " << rb.message << "\n";
   ASSERT_FALSE(rb.valid);
   EXPECT_EQ(rb.kind, validate::ViolationKind::kWorldCollision);
@@ -380,10 +407,12 @@ elements:
 TEST(FreeHandMotionTest, RelocatesTheBoxFromTableToTable) {
   constexpr double kTableTop = 0.45, kRelease = 0.03;
   const std::string yaml = test_util::kTableRoomYaml;
-  ASSERT_OK_AND_ASSIGN(const SceneDescription scene, ParseScene(yaml, ProjectFile("configs/scenes"), "table_room.yaml"));
+  ASSERT_OK_AND_ASSIGN(const SceneDescription scene,
+                       ParseScene(yaml, ProjectFile("configs/scenes"), "table_room.yaml"));
   const std::shared_ptr<const RobotDescription> robot = test_util::SummitFranka();
   ASSERT_NE(robot, nullptr);
-  ASSERT_OK_AND_ASSIGN(ObjectDescription box_desc, LoadObjectConfig(ProjectFile("configs/objects/box.yaml")));
+  ASSERT_OK_AND_ASSIGN(ObjectDescription box_desc,
+                       LoadObjectConfig(ProjectFile("configs/objects/box.yaml")));
   const auto box = std::make_shared<const ObjectDescription>(std::move(box_desc));
   const int g = 0;
   const Grasp& grasp = box->grasps.at(g);
@@ -392,23 +421,28 @@ TEST(FreeHandMotionTest, RelocatesTheBoxFromTableToTable) {
   X_WF1.translation() = Eigen::Vector3d(1.05, 0.5, kTableTop + kRelease);
 
   ASSERT_OK_AND_ASSIGN(Vkc vkc,
-                       BuildObjectVkc(*robot, *box, grasp, {.X_W_root = X_WF0, .constraint = ChainConstraint::kFree}));
-  ASSERT_OK_AND_ASSIGN(auto carry, BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), *robot, &scene, ""));
+                       BuildObjectVkc(*robot, *box, grasp,
+                                      {.X_W_root = X_WF0, .constraint = ChainConstraint::kFree}));
+  ASSERT_OK_AND_ASSIGN(auto carry, BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)),
+                                                        *robot, &scene, ""));
   ASSERT_OK_AND_ASSIGN(auto hand, BuildFreeHandVkc(*robot, carry->vkc->X_W_robot_root));
   FreeHandWorld w;
   w.object = box;
   w.X_WO = X_WF0;
   w.scene = &scene;
   ASSERT_OK_AND_ASSIGN(const FreeHandContext world, BuildFreeHandContext(hand, *robot, w));
-  ASSERT_OK_AND_ASSIGN(Eigen::VectorXd start, RobotVectorToVkc(*hand, robot->model, robot->retract_config, 0.0));
+  ASSERT_OK_AND_ASSIGN(Eigen::VectorXd start,
+                       RobotVectorToVkc(*hand, robot->model, robot->retract_config, 0.0));
   start[0] = -0.45;
   start[1] = -0.5;
   start[2] = 0.0;
 
-  ASSERT_OK_AND_ASSIGN(RelocationResult r, PlanRelocation(*carry, g, world, start, X_WF1, TestOptions()));
-  std::cout << "[ info ] relocation: " << PlanStatusName(r.plan.status) << " " << r.plan.message << "; "
-            << r.plan.waypoints.cols() << " samples (carry from " << r.carry_begin << "), total " << r.plan.timings.total_s
-            << " s (IK " << r.plan.timings.ik_s << ", trajopt " << r.plan.timings.trajopt_s << ", validate "
+  ASSERT_OK_AND_ASSIGN(RelocationResult r,
+                       PlanRelocation(*carry, g, world, start, X_WF1, TestOptions()));
+  std::cout << "[ info ] relocation: " << PlanStatusName(r.plan.status) << " " << r.plan.message
+            << "; " << r.plan.waypoints.cols() << " samples (carry from " << r.carry_begin
+            << "), total " << r.plan.timings.total_s << " s (IK " << r.plan.timings.ik_s
+            << ", trajopt " << r.plan.timings.trajopt_s << ", validate "
             << r.plan.timings.validate_s << ")\n";
   Print("relocation approach", r.approach);
   ASSERT_EQ(r.plan.status, PlanStatus::kSuccess) << r.plan.message;
@@ -422,32 +456,37 @@ TEST(FreeHandMotionTest, RelocatesTheBoxFromTableToTable) {
   for (int t = 0; t < T; ++t) EXPECT_EQ(r.plan.grasp_schedule[t], t < r.carry_begin ? -1 : g) << t;
 
   // The hand closes at the grasp: the TCP vs the box tree's handle · grasp.
-  const auto X_F = ::automoma::testing::TreeFk(box->tree, Eigen::Isometry3d::Identity(), box->default_joint_values);
+  const auto X_F = ::automoma::testing::TreeFk(box->tree, Eigen::Isometry3d::Identity(),
+                                               box->default_joint_values);
   const Eigen::Isometry3d X_FH = X_F.at(grasp.link);
   const Eigen::Isometry3d X_WE_grasp = X_WF0 * X_FH * grasp.X_HG;
   const Eigen::Isometry3d X_junction = Tcp(*hand, X.col(r.carry_begin));
   EXPECT_LT((X_junction.translation() - X_WE_grasp.translation()).norm(), 1e-3);
   EXPECT_LT(Angle(X_junction.linear(), X_WE_grasp.linear()), 0.01);
   // The box ends at its target (held: X_WF = X_WE · X_HG⁻¹ · X_FH⁻¹).
-  const Eigen::Isometry3d X_WF_end = Tcp(*hand, X.col(T - 1)) * grasp.X_HG.inverse() * X_FH.inverse();
+  const Eigen::Isometry3d X_WF_end =
+      Tcp(*hand, X.col(T - 1)) * grasp.X_HG.inverse() * X_FH.inverse();
   const double end_p = (X_WF_end.translation() - X_WF1.translation()).norm();
   const double end_r = Angle(X_WF_end.linear(), X_WF1.linear());
   std::cout << "[ info ] box final pose vs target: " << end_p * 1e3 << " mm, " << end_r << " rad\n";
   EXPECT_LT(end_p, 1e-3);
   EXPECT_LT(end_r, 0.01);
   // The box moved: it was carried ~1 m.
-  const Eigen::Isometry3d X_WF_mid = Tcp(*hand, X.col((r.carry_begin + T) / 2)) * grasp.X_HG.inverse() * X_FH.inverse();
+  const Eigen::Isometry3d X_WF_mid =
+      Tcp(*hand, X.col((r.carry_begin + T) / 2)) * grasp.X_HG.inverse() * X_FH.inverse();
   EXPECT_GT(X_WF_mid.translation().z(), kTableTop + kRelease - 1e-3);
 
   // Each part re-validated; limits over the whole.
   const auto strict = validate::ValidationOptions::Strict();
   const int ab = r.approach.approach_begin;
-  const auto rm = validate::ValidateTrajectory(*world.context->validation, X.leftCols(ab + 1), r.plan.dt, strict);
+  const auto rm = validate::ValidateTrajectory(*world.context->validation, X.leftCols(ab + 1),
+                                               r.plan.dt, strict);
   EXPECT_TRUE(rm.valid) << rm.message;
-  const auto ra = ValidateFreeHandSamples(world, X.middleCols(ab, r.carry_begin - ab + 1), r.plan.dt,
-                                          PieceRule::kGripperMayTouch, strict);
+  const auto ra = ValidateFreeHandSamples(world, X.middleCols(ab, r.carry_begin - ab + 1),
+                                          r.plan.dt, PieceRule::kGripperMayTouch, strict);
   EXPECT_TRUE(ra.valid) << ra.message;
-  const auto rc = validate::ValidateTrajectory(*carry->validation, X.rightCols(T - r.carry_begin), r.plan.dt, strict);
+  const auto rc = validate::ValidateTrajectory(*carry->validation, X.rightCols(T - r.carry_begin),
+                                               r.plan.dt, strict);
   EXPECT_TRUE(rc.valid) << rc.message;
   EXPECT_TRUE(rc.world_collision_checked);
   validate::ValidationOptions limits_only = strict;
@@ -461,7 +500,8 @@ TEST(FreeHandMotionTest, RelocatesTheBoxFromTableToTable) {
       (X_WF0.translation().head<2>() - Eigen::Vector2d(pushed[0], pushed[1])).normalized();
   pushed[0] += 0.25 * toward.x();
   pushed[1] += 0.25 * toward.y();
-  const auto rp = validate::ValidateTrajectory(*world.context->validation, Eigen::MatrixXd(pushed), r.plan.dt, strict);
+  const auto rp = validate::ValidateTrajectory(*world.context->validation, Eigen::MatrixXd(pushed),
+                                               r.plan.dt, strict);
   EXPECT_FALSE(rp.valid);
 
   // The approach fails (start inside table A): the relocation fails with
@@ -469,7 +509,8 @@ TEST(FreeHandMotionTest, RelocatesTheBoxFromTableToTable) {
   Eigen::VectorXd bad_start = start;
   bad_start[0] = 1.05;
   bad_start[1] = -0.5;
-  ASSERT_OK_AND_ASSIGN(RelocationResult bad, PlanRelocation(*carry, g, world, bad_start, X_WF1, TestOptions()));
+  ASSERT_OK_AND_ASSIGN(RelocationResult bad,
+                       PlanRelocation(*carry, g, world, bad_start, X_WF1, TestOptions()));
   EXPECT_EQ(bad.plan.status, PlanStatus::kStartInCollision) << bad.plan.message;
   EXPECT_EQ(bad.plan.waypoints.cols(), 0);
   EXPECT_TRUE(bad.plan.grasp_schedule.empty());
@@ -509,7 +550,8 @@ TEST(FreeHandMotionTest, FailsOnCollidingOrUnreachableInputs) {
   // Pre-grasp unreachable: the straight line cannot be followed within the step bound.
   ApproachOptions stiff;
   stiff.approach.max_ik_step = 1e-6;
-  ASSERT_OK_AND_ASSIGN(ApproachResult d, PlanApproach(s.free_hand, s.start, s.grasp, TestOptions(), stiff));
+  ASSERT_OK_AND_ASSIGN(ApproachResult d,
+                       PlanApproach(s.free_hand, s.start, s.grasp, TestOptions(), stiff));
   EXPECT_EQ(d.status, PlanStatus::kIkFail) << d.message;
   // Malformed calls.
   EXPECT_THAT(PlanApproach(s.free_hand, s.start.head(3), s.grasp, TestOptions()).status(),

@@ -57,16 +57,20 @@ struct Dishwasher {
 
 absl::StatusOr<Dishwasher> MakeDishwasher() {
   Dishwasher d;
-  AUTOMOMA_ASSIGN_OR_RETURN(RobotDescription robot, LoadRobotConfig(ProjectFile("configs/robots/summit_franka.yaml")));
+  AUTOMOMA_ASSIGN_OR_RETURN(RobotDescription robot,
+                            LoadRobotConfig(ProjectFile("configs/robots/summit_franka.yaml")));
   d.robot = std::make_shared<const RobotDescription>(std::move(robot));
-  AUTOMOMA_ASSIGN_OR_RETURN(ObjectDescription object, LoadObjectConfig(ProjectFile("configs/objects/dishwasher.yaml")));
+  AUTOMOMA_ASSIGN_OR_RETURN(ObjectDescription object,
+                            LoadObjectConfig(ProjectFile("configs/objects/dishwasher.yaml")));
   d.object = std::make_shared<const ObjectDescription>(std::move(object));
   d.X_WO.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   d.X_WO.translation() = Eigen::Vector3d(1.1, 0.0, 0.0);
   for (const Grasp& g : d.object->grasps) {
-    AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildObjectVkc(*d.robot, *d.object, g, {.X_W_root = d.X_WO}));
-    AUTOMOMA_ASSIGN_OR_RETURN(auto ctx,
-                              BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), *d.robot, nullptr, ""));
+    AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc,
+                              BuildObjectVkc(*d.robot, *d.object, g, {.X_W_root = d.X_WO}));
+    AUTOMOMA_ASSIGN_OR_RETURN(
+        auto ctx,
+        BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), *d.robot, nullptr, ""));
     d.contexts.push_back(ctx);
     d.raw.push_back(ctx.get());
   }
@@ -108,8 +112,8 @@ TEST(GraspSwitchTest, NoSingleGraspOpensTheDoor) {
   for (size_t g = 0; g < d.contexts.size(); ++g) {
     const PlanItem item = Item(*d.contexts[g]->vkc, 0.0, kGoal);
     ASSERT_OK_AND_ASSIGN(auto r, PlanTasks(*d.contexts[g], std::span(&item, 1), TestOptions()));
-    std::cout << "[ info ] " << d.object->grasps[g].name << " 0 → " << kGoal << ": " << PlanStatusName(r[0].status)
-              << " " << r[0].message << "\n";
+    std::cout << "[ info ] " << d.object->grasps[g].name << " 0 → " << kGoal << ": "
+              << PlanStatusName(r[0].status) << " " << r[0].message << "\n";
     EXPECT_NE(r[0].status, PlanStatus::kSuccess) << d.object->grasps[g].name << " to " << kGoal;
   }
 }
@@ -124,17 +128,20 @@ TEST(GraspSwitchTest, SwitchOpensTheDoor) {
   world.object = d.object;
   world.X_WO = d.X_WO;
   GraspSwitchOptions so;
-  so.try_single_grasp = false;  // shown by NoSingleGraspOpensTheDoor
+  so.try_single_grasp = false;                 // shown by NoSingleGraspOpensTheDoor
   so.split_fractions = {0.6, 0.5, 2.0 / 3.0};  // measured: 0.6 (φ_mid = 0.942) works (file comment)
-  ASSERT_OK_AND_ASSIGN(GraspSwitchResult r, PlanWithGraspSwitch(d.raw, item, world, TestOptions(), so));
-  std::cout << "[ info ] switch: " << PlanStatusName(r.plan.status) << " " << r.plan.message << "; grasps "
-            << (r.grasp_a >= 0 ? d.object->grasps[r.grasp_a].name : "-") << " → "
-            << (r.grasp_b >= 0 ? d.object->grasps[r.grasp_b].name : "-") << ", splits " << r.splits_tried
-            << ", transitions " << r.transitions_tried << ", samples " << r.plan.waypoints.cols() << " (transition ["
-            << r.transition_begin << ", " << r.switch_index << "]), dt " << r.plan.dt << " s; time: total " << r.plan.timings.total_s << " s (IK "
-            << r.plan.timings.ik_s << ", trajopt " << r.plan.timings.trajopt_s << ", validate "
-            << r.plan.timings.validate_s << "), transition world " << r.transition_world_s << " s, transition "
-            << r.transition_s << " s\n";
+  ASSERT_OK_AND_ASSIGN(GraspSwitchResult r,
+                       PlanWithGraspSwitch(d.raw, item, world, TestOptions(), so));
+  std::cout << "[ info ] switch: " << PlanStatusName(r.plan.status) << " " << r.plan.message
+            << "; grasps " << (r.grasp_a >= 0 ? d.object->grasps[r.grasp_a].name : "-") << " → "
+            << (r.grasp_b >= 0 ? d.object->grasps[r.grasp_b].name : "-") << ", splits "
+            << r.splits_tried << ", transitions " << r.transitions_tried << ", samples "
+            << r.plan.waypoints.cols() << " (transition [" << r.transition_begin << ", "
+            << r.switch_index << "]), dt " << r.plan.dt << " s; time: total "
+            << r.plan.timings.total_s << " s (IK " << r.plan.timings.ik_s << ", trajopt "
+            << r.plan.timings.trajopt_s << ", validate " << r.plan.timings.validate_s
+            << "), transition world " << r.transition_world_s << " s, transition " << r.transition_s
+            << " s\n";
   for (const std::string& line : r.attempts) std::cout << "[ info ]   " << line << "\n";
   ASSERT_EQ(r.plan.status, PlanStatus::kSuccess) << r.plan.message;
   ASSERT_GE(r.grasp_a, 0);
@@ -164,7 +171,8 @@ TEST(GraspSwitchTest, SwitchOpensTheDoor) {
     for (int i = 0; i < n; ++i) {
       const double step = std::abs(X(i, t + 1) - X(i, t));
       if (std::isfinite(vmax[i])) worst = std::max(worst, step / (vmax[i] * r.plan.dt));
-      ASSERT_LE(step, vmax[i] * r.plan.dt * (1.0 + 1e-6) + 1e-9) << "dof " << v0.model.dof_names[i] << " at " << t;
+      ASSERT_LE(step, vmax[i] * r.plan.dt * (1.0 + 1e-6) + 1e-9)
+          << "dof " << v0.model.dof_names[i] << " at " << t;
     }
   }
   std::cout << "[ info ] worst step / (v_max dt) = " << worst << "\n";
@@ -176,11 +184,13 @@ TEST(GraspSwitchTest, SwitchOpensTheDoor) {
     limits_only.check_collision = false;
     limits_only.max_position_drift = std::numeric_limits<double>::infinity();
     limits_only.max_rotation_drift = std::numeric_limits<double>::infinity();
-    const auto rep = validate::ValidateTrajectory(*d.contexts[0]->validation, X, r.plan.dt, limits_only);
+    const auto rep =
+        validate::ValidateTrajectory(*d.contexts[0]->validation, X, r.plan.dt, limits_only);
     EXPECT_TRUE(rep.valid) << rep.message;
     Eigen::MatrixXd jump = X;  // control: a 0.2 rad jump of the first arm joint after the switch
     jump.rightCols(T - r.switch_index).row(3).array() += 0.2;
-    const auto bad = validate::ValidateTrajectory(*d.contexts[0]->validation, jump, r.plan.dt, limits_only);
+    const auto bad =
+        validate::ValidateTrajectory(*d.contexts[0]->validation, jump, r.plan.dt, limits_only);
     EXPECT_FALSE(bad.valid);
   }
 
@@ -193,17 +203,18 @@ TEST(GraspSwitchTest, SwitchOpensTheDoor) {
   // Monotone up to 1e-4 rad: the clamped-spline resampling of segment A
   // wiggles by ≤ 3e-5 rad while the door is still at 0 (measured).
   for (int t = 0; t + 1 < T; ++t) EXPECT_GE(Door(v0, X.col(t + 1)), Door(v0, X.col(t)) - 1e-4) << t;
-  for (int t = r.transition_begin; t <= r.switch_index; ++t) EXPECT_EQ(Door(v0, X.col(t)), mid) << t;
+  for (int t = r.transition_begin; t <= r.switch_index; ++t)
+    EXPECT_EQ(Door(v0, X.col(t)), mid) << t;
 
   // Segments: strict validation with their own VKC's validator, on the
   // spliced columns (independently of what PlanTasks reported).
   EXPECT_TRUE(r.segment_a.validation.valid);
   EXPECT_TRUE(r.segment_b.validation.valid);
   const auto strict = validate::ValidationOptions::Strict();
-  const auto rep_a = validate::ValidateTrajectory(*d.contexts[r.grasp_a]->validation,
-                                                  X.leftCols(r.transition_begin + 1), r.plan.dt, strict);
-  const auto rep_b = validate::ValidateTrajectory(*d.contexts[r.grasp_b]->validation,
-                                                  X.rightCols(T - r.switch_index), r.plan.dt, strict);
+  const auto rep_a = validate::ValidateTrajectory(
+      *d.contexts[r.grasp_a]->validation, X.leftCols(r.transition_begin + 1), r.plan.dt, strict);
+  const auto rep_b = validate::ValidateTrajectory(
+      *d.contexts[r.grasp_b]->validation, X.rightCols(T - r.switch_index), r.plan.dt, strict);
   EXPECT_TRUE(rep_a.valid) << rep_a.message;
   EXPECT_TRUE(rep_b.valid) << rep_b.message;
   EXPECT_TRUE(r.transition_validation.valid) << r.transition_validation.message;
@@ -216,14 +227,19 @@ TEST(GraspSwitchTest, SwitchOpensTheDoor) {
   ASSERT_NE(r.transition_context, nullptr);
   const int nr = r.transition_context->vkc->num_dofs();
   ASSERT_EQ(nr, n - 1);
-  const Eigen::MatrixXd R = X.block(0, r.transition_begin, nr, r.switch_index - r.transition_begin + 1);
-  const auto rep_t = validate::ValidateTrajectory(*r.transition_context->validation, R, r.plan.dt, strict);
-  std::cout << "[ info ] transition re-validated: " << rep_t.message << " (" << rep_t.poses_checked << " poses)\n";
+  const Eigen::MatrixXd R =
+      X.block(0, r.transition_begin, nr, r.switch_index - r.transition_begin + 1);
+  const auto rep_t =
+      validate::ValidateTrajectory(*r.transition_context->validation, R, r.plan.dt, strict);
+  std::cout << "[ info ] transition re-validated: " << rep_t.message << " (" << rep_t.poses_checked
+            << " poses)\n";
   Eigen::MatrixXd pushed = R.col(0);
-  const Eigen::Vector3d toward = (d.X_WO.translation() - Eigen::Vector3d(R(0, 0), R(1, 0), 0.0)).normalized();
+  const Eigen::Vector3d toward =
+      (d.X_WO.translation() - Eigen::Vector3d(R(0, 0), R(1, 0), 0.0)).normalized();
   pushed(0, 0) += 0.3 * toward.x();
   pushed(1, 0) += 0.3 * toward.y();
-  const auto rep_p = validate::ValidateTrajectory(*r.transition_context->validation, pushed, r.plan.dt, strict);
+  const auto rep_p =
+      validate::ValidateTrajectory(*r.transition_context->validation, pushed, r.plan.dt, strict);
   EXPECT_FALSE(rep_p.valid);
   EXPECT_EQ(rep_p.kind, validate::ViolationKind::kWorldCollision) << rep_p.message;
 
@@ -231,7 +247,8 @@ TEST(GraspSwitchTest, SwitchOpensTheDoor) {
   auto chain_error = [&](const Vkc& vkc, int t) {
     Data data(vkc.model);
     ForwardKinematics(vkc.model, data, X.col(t), vkc.X_W_robot_root);
-    const Eigen::Isometry3d Xb = ObjectLinkPose(vkc, data, vkc.ObjectLinkIndex(d.object->fixed_link));
+    const Eigen::Isometry3d Xb =
+        ObjectLinkPose(vkc, data, vkc.ObjectLinkIndex(d.object->fixed_link));
     return (Xb.translation() - d.X_WO.translation()).norm();
   };
   for (int t = 0; t <= r.transition_begin; ++t) EXPECT_LT(chain_error(va, t), 1e-2) << t;
@@ -248,7 +265,8 @@ TEST(GraspSwitchTest, SwitchOpensTheDoor) {
     ForwardKinematics(va.model, dt, X.col(t), va.X_W_robot_root);
     away = std::max(away, (dt.X_WL[va.end_effector_link].translation() - p_grasp_a).norm());
   }
-  std::cout << "[ info ] gripper touch-free through the retreat/approach: " << r.transition_touch_free << "\n";
+  std::cout << "[ info ] gripper touch-free through the retreat/approach: "
+            << r.transition_touch_free << "\n";
   std::cout << "[ info ] TCP leaves grasp A's pose by up to " << away << " m\n";
   EXPECT_GT(away, so.retreat_distance - 1e-3);
 }
@@ -257,7 +275,8 @@ TEST(GraspSwitchTest, SwitchOpensTheDoor) {
 TEST(GraspSwitchTest, SingleGraspWhenItSuffices) {
   const Dishwasher& d = Get();
   ASSERT_EQ(d.contexts.size(), 7u);
-  const std::vector<const PlanningContext*> ctxs = {d.raw[6], d.raw[2]};  // from_door_edge fails (start), front_neg_y works
+  const std::vector<const PlanningContext*> ctxs = {
+      d.raw[6], d.raw[2]};  // from_door_edge fails (start), front_neg_y works
   GraspSwitchWorld world;
   world.object = d.object;
   world.X_WO = d.X_WO;
@@ -269,9 +288,10 @@ TEST(GraspSwitchTest, SingleGraspWhenItSuffices) {
   EXPECT_EQ(r.switch_index, -1);
   ASSERT_EQ(r.plan.grasp_schedule.size(), static_cast<size_t>(r.plan.waypoints.cols()));
   for (const int g : r.plan.grasp_schedule) EXPECT_EQ(g, 1);
-  EXPECT_NEAR(Door(*d.contexts[2]->vkc, r.plan.waypoints.col(r.plan.waypoints.cols() - 1)), 0.6, 1e-9);
-  const auto rep = validate::ValidateTrajectory(*d.contexts[2]->validation, r.plan.waypoints, r.plan.dt,
-                                                validate::ValidationOptions::Strict());
+  EXPECT_NEAR(Door(*d.contexts[2]->vkc, r.plan.waypoints.col(r.plan.waypoints.cols() - 1)), 0.6,
+              1e-9);
+  const auto rep = validate::ValidateTrajectory(*d.contexts[2]->validation, r.plan.waypoints,
+                                                r.plan.dt, validate::ValidationOptions::Strict());
   EXPECT_TRUE(rep.valid) << rep.message;
 }
 
@@ -289,7 +309,8 @@ TEST(GraspSwitchTest, FailsWhenNoGraspCoversSegmentB) {
   so.try_single_grasp = false;
   so.split_fractions = {0.5};
   const PlanItem item = Item(*d.contexts[2]->vkc, 0.0, kGoal);
-  ASSERT_OK_AND_ASSIGN(GraspSwitchResult r, PlanWithGraspSwitch(ctxs, item, world, TestOptions(), so));
+  ASSERT_OK_AND_ASSIGN(GraspSwitchResult r,
+                       PlanWithGraspSwitch(ctxs, item, world, TestOptions(), so));
   EXPECT_NE(r.plan.status, PlanStatus::kSuccess);
   EXPECT_EQ(r.splits_tried, 1);
   EXPECT_EQ(r.transitions_tried, 0);
@@ -319,7 +340,6 @@ TEST(GraspSwitchTest, RejectsMalformedCalls) {
   EXPECT_THAT(PlanWithGraspSwitch(d.raw, item, no_object, TestOptions()).status(),
               ::automoma::testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
 }
-
 
 }  // namespace
 }  // namespace automoma::tasks

@@ -36,7 +36,8 @@ using ::testing::HasSubstr;
 RobotDescription LoadFoldingArm(const std::string& extra_yaml) {
   const ::automoma::testing::TempDir dir("automoma_home_pose");
   std::ofstream(dir / "arm.urdf") << kFoldingArmUrdf;
-  std::ofstream(dir / "arm.yaml") << "urdf: arm.urdf\nend_effector_link: tip\n" << kFoldingArmRetract << extra_yaml;
+  std::ofstream(dir / "arm.yaml") << "urdf: arm.urdf\nend_effector_link: tip\n"
+                                  << kFoldingArmRetract << extra_yaml;
   absl::StatusOr<RobotDescription> robot = LoadRobotConfig((dir / "arm.yaml").string());
   EXPECT_TRUE(robot.ok()) << robot.status();
   return robot.ok() ? *std::move(robot) : RobotDescription{};
@@ -68,7 +69,8 @@ TEST(HomePoseContacts, TheFoldedTipTouchesTheBase) {
   ASSERT_OK(validate::FindHomePoseContacts(robot));
   ASSERT_TRUE(robot.home_pose_contacts.has_value());
   EXPECT_EQ(*robot.home_pose_contacts, pairs);
-  EXPECT_THAT(robot.warnings, Contains(AllOf(HasSubstr("base"), HasSubstr("tip"), HasSubstr("excused"))));
+  EXPECT_THAT(robot.warnings,
+              Contains(AllOf(HasSubstr("base"), HasSubstr("tip"), HasSubstr("excused"))));
 }
 
 // A 3-sample trajectory resting at the home pose, validated by the planning
@@ -99,8 +101,8 @@ TEST(HomePoseContacts, ExcusedByDefaultCheckedOnRequest) {
   EXPECT_THAT(checked.links, Contains("tip"));
   EXPECT_THAT(checked.links, Contains("base"));
   // An explicit ignore pair excuses it too.
-  const validate::ValidationReport listed =
-      ValidateAtHome(LoadFoldingArm("home_pose_contacts: check\nself_collision_ignore: {base: [tip]}\n"));
+  const validate::ValidationReport listed = ValidateAtHome(
+      LoadFoldingArm("home_pose_contacts: check\nself_collision_ignore: {base: [tip]}\n"));
   EXPECT_TRUE(listed.valid) << listed.message;
 }
 

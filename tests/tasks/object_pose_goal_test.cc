@@ -82,13 +82,16 @@ struct Task {
 absl::StatusOr<Task> MakeTask(const std::string& name, const Eigen::Isometry3d& X_WO,
                               const SceneDescription* scene) {
   Task t;
-  AUTOMOMA_ASSIGN_OR_RETURN(t.object, LoadObjectConfig(ProjectFile("configs/objects/" + name + ".yaml")));
+  AUTOMOMA_ASSIGN_OR_RETURN(t.object,
+                            LoadObjectConfig(ProjectFile("configs/objects/" + name + ".yaml")));
   t.grasp = t.object.grasps.at(0);
   t.X_WO = X_WO;
   // The object's declared constraint (planar chair, free box).
-  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildObjectVkc(Robot(), t.object, t.grasp, {.X_W_root = X_WO}));
-  AUTOMOMA_ASSIGN_OR_RETURN(t.context,
-                            BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), Robot(), scene, ""));
+  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc,
+                            BuildObjectVkc(Robot(), t.object, t.grasp, {.X_W_root = X_WO}));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      t.context,
+      BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), Robot(), scene, ""));
   return t;
 }
 
@@ -139,7 +142,8 @@ double Yaw(const Eigen::Isometry3d& X) { return std::atan2(X.linear()(1, 0), X.l
 
 // Prints and checks one successful plan's object motion: per sample, the
 // independent pose; for a planar task z / tilt stay on the start's plane.
-void CheckObjectMotion(const Task& t, const PlanResult& r, const Eigen::Isometry3d& goal, bool planar) {
+void CheckObjectMotion(const Task& t, const PlanResult& r, const Eigen::Isometry3d& goal,
+                       bool planar) {
   ASSERT_TRUE(r.timed.has_value());
   const Eigen::MatrixXd& S = r.timed->samples;
   ASSERT_GE(S.cols(), 2);
@@ -151,9 +155,10 @@ void CheckObjectMotion(const Task& t, const PlanResult& r, const Eigen::Isometry
   }
   const Eigen::Isometry3d X0 = IndependentObjectPose(t, S.col(0));
   const Eigen::Isometry3d XT = IndependentObjectPose(t, S.col(S.cols() - 1));
-  std::cout << "  samples " << S.cols() << ", duration " << r.timed->duration << " s, max |dz| " << max_dz
-            << " m, max tilt " << max_tilt << " rad, start (" << X0.translation().transpose() << ", yaw " << Yaw(X0)
-            << "), end (" << XT.translation().transpose() << ", yaw " << Yaw(XT) << ")\n";
+  std::cout << "  samples " << S.cols() << ", duration " << r.timed->duration << " s, max |dz| "
+            << max_dz << " m, max tilt " << max_tilt << " rad, start ("
+            << X0.translation().transpose() << ", yaw " << Yaw(X0) << "), end ("
+            << XT.translation().transpose() << ", yaw " << Yaw(XT) << ")\n";
   if (planar) {
     EXPECT_LE(max_dz, 1e-3);
     EXPECT_LE(max_tilt, 0.01);
@@ -167,33 +172,39 @@ void CheckObjectMotion(const Task& t, const PlanResult& r, const Eigen::Isometry
   EXPECT_LE(r.goal_pose_rotation_error, 0.01);
 }
 
-PlanResult PlanOnce(const Task& t, const PlanItem& item, PlanOptions o = test_util::FastPlanOptions()) {
+PlanResult PlanOnce(const Task& t, const PlanItem& item,
+                    PlanOptions o = test_util::FastPlanOptions()) {
   auto rs = PlanTasks(*t.context, {&item, 1}, o);
   EXPECT_TRUE(rs.ok()) << rs.status();
   return rs.ok() ? (*rs)[0] : PlanResult{};
 }
 
 void Report(const char* what, const PlanResult& r) {
-  std::cout << what << ": " << PlanStatusName(r.status) << " (" << r.message << ") total " << r.timings.total_s
-            << " s (IK " << r.timings.ik_s << ", trajopt " << r.timings.trajopt_s << ", validate "
-            << r.timings.validate_s << "), starts " << r.num_starts << ", goals " << r.num_goals << ", pairs "
-            << r.pairs_tried << "\n";
+  std::cout << what << ": " << PlanStatusName(r.status) << " (" << r.message << ") total "
+            << r.timings.total_s << " s (IK " << r.timings.ik_s << ", trajopt "
+            << r.timings.trajopt_s << ", validate " << r.timings.validate_s << "), starts "
+            << r.num_starts << ", goals " << r.num_goals << ", pairs " << r.pairs_tried << "\n";
 }
 
 // ---------------------------------------------------------------------------
 
 TEST(ChainConstraintConfig, ProjectObjectsDeclareTheirConstraint) {
-  ASSERT_OK_AND_ASSIGN(const ObjectDescription chair, LoadObjectConfig(ProjectFile("configs/objects/chair.yaml")));
+  ASSERT_OK_AND_ASSIGN(const ObjectDescription chair,
+                       LoadObjectConfig(ProjectFile("configs/objects/chair.yaml")));
   EXPECT_EQ(chair.constraint, ChainConstraint::kPlanar);
   EXPECT_TRUE(chair.task_joints.empty());
-  ASSERT_OK_AND_ASSIGN(const ObjectDescription box, LoadObjectConfig(ProjectFile("configs/objects/box.yaml")));
+  ASSERT_OK_AND_ASSIGN(const ObjectDescription box,
+                       LoadObjectConfig(ProjectFile("configs/objects/box.yaml")));
   EXPECT_EQ(box.constraint, ChainConstraint::kFree);
-  ASSERT_OK_AND_ASSIGN(const ObjectDescription door, LoadObjectConfig(ProjectFile("configs/objects/wall_cabinet.yaml")));
+  ASSERT_OK_AND_ASSIGN(const ObjectDescription door,
+                       LoadObjectConfig(ProjectFile("configs/objects/wall_cabinet.yaml")));
   EXPECT_EQ(door.constraint, ChainConstraint::kFixed);  // default with a fixed_link
   const std::string dir = ProjectFile("configs/objects");
   EXPECT_THAT(ParseObjectConfig("urdf: box.urdf\nconstraint: sliding\n", dir, "bad.yaml").status(),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("constraint 'sliding' is not one of")));
-  ASSERT_OK_AND_ASSIGN(const ObjectDescription rigid, ParseObjectConfig("urdf: box.urdf\n", dir, "rigid.yaml"));
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("constraint 'sliding' is not one of")));
+  ASSERT_OK_AND_ASSIGN(const ObjectDescription rigid,
+                       ParseObjectConfig("urdf: box.urdf\n", dir, "rigid.yaml"));
   EXPECT_EQ(rigid.constraint, ChainConstraint::kFree);  // default without a fixed_link
 }
 
@@ -224,7 +235,8 @@ TEST(ObjectPoseGoal, MovingObjectSpheresAreWorldSpheres) {
     const Vkc& vkc = *t->context->vkc;
     std::set<int> world_links;
     for (const int k : t->context->world_spheres) world_links.insert(t->context->spheres->link[k]);
-    for (const VkcObjectLink& l : vkc.object_links) EXPECT_TRUE(world_links.contains(l.link)) << l.name;
+    for (const VkcObjectLink& l : vkc.object_links)
+      EXPECT_TRUE(world_links.contains(l.link)) << l.name;
     EXPECT_TRUE(t->context->validation->world_excluded_links.empty());
     // Robot–object pairs away from the grasp stay checked: the base and the
     // object's root (chair legs, box body), in the planner's sphere pairs and
@@ -241,8 +253,8 @@ TEST(ObjectPoseGoal, MovingObjectSpheresAreWorldSpheres) {
       paired = (a == base && b == root) || (a == root && b == base);
     }
     EXPECT_TRUE(paired);
-    std::cout << t->object.name << ": " << t->context->world_spheres.size() << " world spheres, " << self.num_pairs()
-              << " self pairs\n";
+    std::cout << t->object.name << ": " << t->context->world_spheres.size() << " world spheres, "
+              << self.num_pairs() << " self pairs\n";
   }
 }
 
@@ -281,16 +293,19 @@ TEST(ObjectPoseGoal, BoxCarriedToAnotherTable) {
   }
   validate::ValidationOptions vo = validate::ValidationOptions::Strict();
   vo.check_limits = false;
-  const validate::ValidationReport v = validate::ValidateTrajectory(*t.context->validation, line, 1.0, vo);
+  const validate::ValidationReport v =
+      validate::ValidateTrajectory(*t.context->validation, line, 1.0, vo);
   EXPECT_EQ(v.kind, validate::ViolationKind::kWorldCollision) << v.message;
   EXPECT_THAT(v.links, ::testing::Contains("divider")) << v.message;
   EXPECT_THAT(v.links, ::testing::Contains(::testing::AnyOf("box", "box_handle"))) << v.message;
 }
 
 TEST(ObjectPoseGoal, PoseGoalOnAFixedVkcIsInvalid) {
-  ASSERT_OK_AND_ASSIGN(const ObjectDescription door, LoadObjectConfig(ProjectFile("configs/objects/wall_cabinet.yaml")));
-  ASSERT_OK_AND_ASSIGN(const VkcTask task,
-                       MakeVkcTask(Robot(), door, door.grasps[0], {.X_W_root = PlanarPose(1.1, 0.0, 0.9, M_PI)}));
+  ASSERT_OK_AND_ASSIGN(const ObjectDescription door,
+                       LoadObjectConfig(ProjectFile("configs/objects/wall_cabinet.yaml")));
+  ASSERT_OK_AND_ASSIGN(
+      const VkcTask task,
+      MakeVkcTask(Robot(), door, door.grasps[0], {.X_W_root = PlanarPose(1.1, 0.0, 0.9, M_PI)}));
   ASSERT_OK_AND_ASSIGN(Vkc vkc, BuildVkc(MakeVkcRobot(Robot()), door.tree, task));
   ASSERT_EQ(vkc.constraint, ChainConstraint::kFixed);
   EXPECT_THAT(CheckObjectPoseGoal(vkc, task.X_WO, "goal_object_pose"),
@@ -298,8 +313,8 @@ TEST(ObjectPoseGoal, PoseGoalOnAFixedVkcIsInvalid) {
   PlanningContextOptions co;
   co.always_colliding_samples = 20;
   co.validation.always_colliding_samples = 20;
-  ASSERT_OK_AND_ASSIGN(auto ctx, BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), Robot(), nullptr,
-                                                      "", co));
+  ASSERT_OK_AND_ASSIGN(auto ctx, BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)),
+                                                      Robot(), nullptr, "", co));
   PlanItem item;
   item.goal_object_pose = PlanarPose(1.3, 0.0, 0.9, M_PI);
   auto rs = PlanTasks(*ctx, {&item, 1}, test_util::FastPlanOptions());
@@ -316,13 +331,15 @@ TEST(ObjectPoseGoal, PlanarTargetOffThePlaneIsInvalid) {
   EXPECT_EQ(r.status, PlanStatus::kInvalidInput);
   EXPECT_THAT(r.message, HasSubstr("leaves the planar constraint's plane: height off by 0.05 m"));
   Eigen::Isometry3d tilted = PlanarPose(1.5, 0.0, 0.0, 0.3);
-  tilted.linear() = tilted.linear() * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  tilted.linear() =
+      tilted.linear() * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX()).toRotationMatrix();
   item.goal_object_pose = tilted;
   r = PlanOnce(t, item);
   EXPECT_EQ(r.status, PlanStatus::kInvalidInput);
   EXPECT_THAT(r.message, HasSubstr("tilt 0.05 rad"));
   // Within tolerance (0.5 mm high) is accepted: projected onto the plane.
-  EXPECT_OK(CheckObjectPoseGoal(*t.context->vkc, PlanarPose(1.5, 0.0, 5e-4, 0.3), "goal_object_pose"));
+  EXPECT_OK(
+      CheckObjectPoseGoal(*t.context->vkc, PlanarPose(1.5, 0.0, 5e-4, 0.3), "goal_object_pose"));
   const Eigen::Isometry3d p = ProjectOntoPlane(*t.context->vkc, PlanarPose(1.5, 0.2, 5e-4, 0.3));
   EXPECT_TRUE(p.isApprox(PlanarPose(1.5, 0.2, 0.0, 0.3), 1e-12));
 }
@@ -340,7 +357,6 @@ TEST(ObjectPoseGoal, UnreachableTargetFailsWithinItsBudget) {
   EXPECT_FALSE(r.timed.has_value());
 }
 
-
 // Success and plan time over 8 random seeds per task (deterministic per
 // seed); each success is re-checked independently as above.
 TEST(ObjectPoseGoal, SucceedsOverSeeds) {
@@ -350,8 +366,9 @@ TEST(ObjectPoseGoal, SucceedsOverSeeds) {
     Eigen::Isometry3d goal;
     bool planar;
   };
-  const Case cases[] = {{"chair push", &Chair(), PlanarPose(1.5, 0.0, 0.0, 0.3), true},
-                        {"box carry", &Box(), PlanarPose(1.05, 0.5, kTableTop + kRelease, 0.0), false}};
+  const Case cases[] = {
+      {"chair push", &Chair(), PlanarPose(1.5, 0.0, 0.0, 0.3), true},
+      {"box carry", &Box(), PlanarPose(1.05, 0.5, kTableTop + kRelease, 0.0), false}};
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
     int ok = 0;
@@ -371,8 +388,8 @@ TEST(ObjectPoseGoal, SucceedsOverSeeds) {
       CheckObjectMotion(*c.task, r, c.goal, c.planar);
     }
     std::sort(times.begin(), times.end());
-    std::cout << c.name << ": " << ok << "/8 succeeded, plan time median " << 0.5 * (times[3] + times[4])
-              << " s, max " << times.back() << " s\n";
+    std::cout << c.name << ": " << ok << "/8 succeeded, plan time median "
+              << 0.5 * (times[3] + times[4]) << " s, max " << times.back() << " s\n";
     EXPECT_GE(ok, 7);
   }
 }

@@ -44,7 +44,8 @@ const SceneDescription& KitchenLevel(int level) {
   static std::map<int, SceneDescription>* scenes = new std::map<int, SceneDescription>;
   auto it = scenes->find(level);
   if (it != scenes->end()) return it->second;
-  auto scene = LoadScene(ProjectFile("configs/scenes/kitchen_level" + std::to_string(level) + ".yaml"));
+  auto scene =
+      LoadScene(ProjectFile("configs/scenes/kitchen_level" + std::to_string(level) + ".yaml"));
   EXPECT_TRUE(scene.ok()) << scene.status();
   return scenes->emplace(level, scene.ok() ? *std::move(scene) : SceneDescription{}).first->second;
 }
@@ -96,10 +97,12 @@ Eigen::Isometry3d FreePlacement(const std::string& name, double z) {
   return X;
 }
 
-absl::StatusOr<Task> MakeTask(const std::string& object_name, const std::string& grasp_name, const SceneDescription* scene,
-                              const std::string& element, double z = 0.9) {
+absl::StatusOr<Task> MakeTask(const std::string& object_name, const std::string& grasp_name,
+                              const SceneDescription* scene, const std::string& element,
+                              double z = 0.9) {
   Task t;
-  AUTOMOMA_ASSIGN_OR_RETURN(t.object, LoadObjectConfig(ProjectFile("configs/objects/" + object_name + ".yaml")));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      t.object, LoadObjectConfig(ProjectFile("configs/objects/" + object_name + ".yaml")));
   t.task_joint = t.object.task_joints.at(0);
   const Grasp* grasp = nullptr;
   for (const Grasp& g : t.object.grasps) {
@@ -113,10 +116,12 @@ absl::StatusOr<Task> MakeTask(const std::string& object_name, const std::string&
   } else {
     t.X_WO = FreePlacement(object_name, z);
   }
-  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc, BuildObjectVkc(Robot(), t.object, *grasp, {.X_W_root = t.X_WO}));
+  AUTOMOMA_ASSIGN_OR_RETURN(Vkc vkc,
+                            BuildObjectVkc(Robot(), t.object, *grasp, {.X_W_root = t.X_WO}));
   PlanningContextOptions co;
-  AUTOMOMA_ASSIGN_OR_RETURN(t.context, BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), Robot(), scene,
-                                                            scene != nullptr ? element : "", co));
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      t.context, BuildPlanningContext(std::make_shared<const Vkc>(std::move(vkc)), Robot(), scene,
+                                      scene != nullptr ? element : "", co));
   return t;
 }
 
@@ -127,10 +132,14 @@ const Task& Cached(const std::string& key) {
   absl::StatusOr<Task> t;
   if (key == "door") t = MakeTask("wall_cabinet", "front_center", nullptr, "");
   if (key == "drawer") t = MakeTask("base_cabinet_drawer", "front_center", nullptr, "");
-  if (key == "kitchen_wall_cabinet") t = MakeTask("wall_cabinet", "front_center", &Kitchen(), "wall_cabinet");
-  if (key == "kitchen_drawer") t = MakeTask("base_cabinet_drawer", "front_center", &Kitchen(), "counter_run");
-  if (key == "level2_wall_cabinet") t = MakeTask("wall_cabinet", "front_center", &KitchenLevel(2), "task_wall_cabinet");
-  if (key == "level3_wall_cabinet") t = MakeTask("wall_cabinet", "front_center", &KitchenLevel(3), "task_wall_cabinet");
+  if (key == "kitchen_wall_cabinet")
+    t = MakeTask("wall_cabinet", "front_center", &Kitchen(), "wall_cabinet");
+  if (key == "kitchen_drawer")
+    t = MakeTask("base_cabinet_drawer", "front_center", &Kitchen(), "counter_run");
+  if (key == "level2_wall_cabinet")
+    t = MakeTask("wall_cabinet", "front_center", &KitchenLevel(2), "task_wall_cabinet");
+  if (key == "level3_wall_cabinet")
+    t = MakeTask("wall_cabinet", "front_center", &KitchenLevel(3), "task_wall_cabinet");
   if (key == "room_door") t = MakeTask("wall_cabinet", "front_center", &DoorRoom(), "cabinet");
   if (key == "high_door") t = MakeTask("wall_cabinet", "front_center", nullptr, "", 3.2);
   EXPECT_TRUE(t.ok()) << key << ": " << t.status();
@@ -150,11 +159,12 @@ PlanItem Item(const Task& t, double phi0, double phi1) {
 }
 
 void Print(const char* label, const PlanResult& r) {
-  std::cout << "[ info ] " << label << ": " << PlanStatusName(r.status) << " starts " << r.num_starts << " goals "
-            << r.num_goals << " pairs " << r.pairs_tried << ", ik " << r.timings.ik_s << " s, trajopt "
-            << r.timings.trajopt_s << " s, validate " << r.timings.validate_s << " s, total " << r.timings.total_s
-            << " s; drift " << r.validation.max_position_drift << " m / " << r.validation.max_rotation_drift << " rad "
-            << r.message << "\n";
+  std::cout << "[ info ] " << label << ": " << PlanStatusName(r.status) << " starts "
+            << r.num_starts << " goals " << r.num_goals << " pairs " << r.pairs_tried << ", ik "
+            << r.timings.ik_s << " s, trajopt " << r.timings.trajopt_s << " s, validate "
+            << r.timings.validate_s << " s, total " << r.timings.total_s << " s; drift "
+            << r.validation.max_position_drift << " m / " << r.validation.max_rotation_drift
+            << " rad " << r.message << "\n";
 }
 
 double Angle(const Eigen::Isometry3d& A, const Eigen::Isometry3d& B) {
@@ -176,8 +186,10 @@ void CheckSuccess(const Task& t, const PlanResult& r, double phi_start, double p
     EXPECT_LT((X.translation() - t.X_WO.translation()).norm(), 1e-3) << "waypoint " << k;
     EXPECT_LT(Angle(X, t.X_WO), 0.01) << "waypoint " << k;
   }
-  ASSERT_OK_AND_ASSIGN(const auto start_values, VkcToObjectValues(vkc, r.waypoints.col(0).tail(vkc.num_object_dofs)));
-  ASSERT_OK_AND_ASSIGN(const auto goal_values, VkcToObjectValues(vkc, r.waypoints.col(T - 1).tail(vkc.num_object_dofs)));
+  ASSERT_OK_AND_ASSIGN(const auto start_values,
+                       VkcToObjectValues(vkc, r.waypoints.col(0).tail(vkc.num_object_dofs)));
+  ASSERT_OK_AND_ASSIGN(const auto goal_values,
+                       VkcToObjectValues(vkc, r.waypoints.col(T - 1).tail(vkc.num_object_dofs)));
   EXPECT_NEAR(start_values.at(t.task_joint), phi_start, 1e-9);
   EXPECT_NEAR(goal_values.at(t.task_joint), phi_goal, 1e-9);
   std::map<std::string, double> values = t.object.default_joint_values;
@@ -192,7 +204,9 @@ void CheckSuccess(const Task& t, const PlanResult& r, double phi_start, double p
   for (const LinkDescription& link : t.object.tree.links) {
     const Eigen::Isometry3d X = ObjectLinkPose(vkc, data, vkc.ObjectLinkIndex(link.name));
     const double lever = (X_ref.at(link.name).translation() - t.X_WO.translation()).norm();
-    EXPECT_LT((X.translation() - X_ref.at(link.name).translation()).norm(), e_p + lever * e_R + 1e-9) << link.name;
+    EXPECT_LT((X.translation() - X_ref.at(link.name).translation()).norm(),
+              e_p + lever * e_R + 1e-9)
+        << link.name;
     EXPECT_LT(Angle(X, X_ref.at(link.name)), e_R + 1e-9) << link.name;
   }
   ASSERT_TRUE(r.timed.has_value());
@@ -277,7 +291,8 @@ TEST_P(GeneratedKitchen, WallCabinetNextToANeighbour) {
   for (const int s : t.context->world_spheres) {
     if (sp.link[s] != door) continue;
     ++door_spheres;
-    EXPECT_LE(sp.radius[s] - sdf::EsdfDistance(t.context->esdf->view(), c[3 * s], c[3 * s + 1], c[3 * s + 2], nullptr),
+    EXPECT_LE(sp.radius[s] - sdf::EsdfDistance(t.context->esdf->view(), c[3 * s], c[3 * s + 1],
+                                               c[3 * s + 2], nullptr),
               0.0);
   }
   EXPECT_GT(door_spheres, 12);
@@ -296,12 +311,13 @@ TEST(PlanTasks, DoorToNinetyDegreesInASceneWithObstacles) {
   EXPECT_TRUE(results[0].validation.world_collision_checked);
   // The obstacles matter: the free-space plan (same seed) hits the room.
   const Task& free = Cached("door");
-  ASSERT_OK_AND_ASSIGN(const auto free_results, PlanTasks(*free.context, {&item, 1}, TestOptions()));
+  ASSERT_OK_AND_ASSIGN(const auto free_results,
+                       PlanTasks(*free.context, {&item, 1}, TestOptions()));
   ASSERT_EQ(free_results[0].status, PlanStatus::kSuccess);
   ASSERT_TRUE(free_results[0].timed.has_value());
-  const validate::ValidationReport in_room =
-      validate::ValidateTrajectory(*t.context->validation, free_results[0].timed->samples,
-                                   free_results[0].timed->sample_dt, validate::ValidationOptions::Strict());
+  const validate::ValidationReport in_room = validate::ValidateTrajectory(
+      *t.context->validation, free_results[0].timed->samples, free_results[0].timed->sample_dt,
+      validate::ValidationOptions::Strict());
   std::cout << "[ info ] free-space plan in the room: " << in_room.message << "\n";
   EXPECT_FALSE(in_room.valid);
   EXPECT_EQ(in_room.kind, validate::ViolationKind::kWorldCollision);
@@ -335,7 +351,8 @@ TEST(PlanTasks, DoorToNinetyDegreesInASceneWithObstacles) {
     probe.goal_state = W.col(colliding);
     ASSERT_OK_AND_ASSIGN(const auto p, PlanTasks(*t.context, {&probe, 1}, TestOptions()));
     // W.col(0) may itself collide in the room; otherwise the goal does.
-    EXPECT_THAT(p[0].status, ::testing::AnyOf(PlanStatus::kGoalInCollision, PlanStatus::kStartInCollision));
+    EXPECT_THAT(p[0].status,
+                ::testing::AnyOf(PlanStatus::kGoalInCollision, PlanStatus::kStartInCollision));
   }
 }
 
@@ -383,7 +400,8 @@ TEST(PlanTasks, FixedBaseKeepsTheBaseStill) {
   CheckSuccess(t, results[0], 0.0, 0.3);
   const PlanResult& r = results[0];
   for (int k = 0; k < r.waypoints.cols(); ++k) {
-    for (int i = 0; i < t.context->vkc->num_base_dofs; ++i) EXPECT_EQ(r.waypoints(i, k), r.waypoints(i, 0)) << k;
+    for (int i = 0; i < t.context->vkc->num_base_dofs; ++i)
+      EXPECT_EQ(r.waypoints(i, k), r.waypoints(i, 0)) << k;
   }
   for (int k = 0; k < r.timed->samples.cols(); ++k) {
     for (int i = 0; i < t.context->vkc->num_base_dofs; ++i) {
@@ -418,7 +436,8 @@ TEST(PlanTasks, CancelAndBudgetStopTheItem) {
   ASSERT_NE(t.context, nullptr);
   const std::vector<PlanItem> items = {Item(t, 0.0, 1.0), Item(t, 0.0, 1.2)};
   std::atomic<bool> cancel{true};
-  ASSERT_OK_AND_ASSIGN(const auto c, PlanTasks(*t.context, items, TestOptions(), StopCondition{}.WithFlag(&cancel)));
+  ASSERT_OK_AND_ASSIGN(
+      const auto c, PlanTasks(*t.context, items, TestOptions(), StopCondition{}.WithFlag(&cancel)));
   for (const PlanResult& r : c) EXPECT_EQ(r.status, PlanStatus::kCancelled) << r.message;
   PlanOptions o = TestOptions();
   o.time_budget_s = 1e-6;
@@ -436,7 +455,9 @@ TEST(PlanTasks, RejectsBadOptionsAndItems) {
   PlanOptions o = TestOptions();
   o.num_waypoints = 2;
   const PlanItem item = Item(t, 0.0, 1.0);
-  EXPECT_THAT(PlanTasks(*t.context, {&item, 1}, o), testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::HasSubstr("num_waypoints")));
+  EXPECT_THAT(
+      PlanTasks(*t.context, {&item, 1}, o),
+      testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::HasSubstr("num_waypoints")));
   PlanItem no_goal;
   no_goal.start_object = item.start_object;
   ASSERT_OK_AND_ASSIGN(const auto r, PlanTasks(*t.context, {&no_goal, 1}, TestOptions()));
@@ -446,7 +467,8 @@ TEST(PlanTasks, RejectsBadOptionsAndItems) {
   const Model& model = t.context->vkc->model;
   Eigen::VectorXd x = Eigen::VectorXd::Zero(model.num_dofs);
   for (int i = 0; i < model.num_dofs; ++i) {
-    if (std::isfinite(model.lower[i]) && std::isfinite(model.upper[i])) x[i] = 0.5 * (model.lower[i] + model.upper[i]);
+    if (std::isfinite(model.lower[i]) && std::isfinite(model.upper[i]))
+      x[i] = 0.5 * (model.lower[i] + model.upper[i]);
   }
   open_chain.start_state = x;
   ASSERT_OK_AND_ASSIGN(const auto r2, PlanTasks(*t.context, {&open_chain, 1}, TestOptions()));
@@ -455,11 +477,11 @@ TEST(PlanTasks, RejectsBadOptionsAndItems) {
   EXPECT_EQ(PlanStatusName(PlanStatus::kConstraintViolated), "constraint_violated");
 }
 
-
 // ---- The floor (PlanningContextOptions::floor_tags).
 
 // Lowest point over the columns of X of the links in `links`.
-double LowestOver(const Vkc& vkc, const Eigen::MatrixXd& X, const std::vector<int>& links, std::string* which) {
+double LowestOver(const Vkc& vkc, const Eigen::MatrixXd& X, const std::vector<int>& links,
+                  std::string* which) {
   Data data(vkc.model);
   double low = std::numeric_limits<double>::infinity();
   for (int k = 0; k < X.cols(); ++k) {
@@ -509,15 +531,18 @@ TEST(PlanTasks, RaisedFloorIsAvoided) {
       if (name != "panda_link1") moving_robot.push_back(l);
     }
     for (const VkcObjectLink& o : vkc.object_links) {
-      if (o.link != vkc.fixed_link && o.name != free.object.fixed_link) object_moving.push_back(o.link);
+      if (o.link != vkc.fixed_link && o.name != free.object.fixed_link)
+        object_moving.push_back(o.link);
     }
     const Eigen::MatrixXd& samples = free_results[0].timed->samples;
     std::string which;
     const double low = LowestOver(vkc, samples, moving_robot, &which);
-    const double link1 = LowestOver(vkc, samples.leftCols(1), {vkc.model.LinkIndex("panda_link1")}, nullptr);
+    const double link1 =
+        LowestOver(vkc, samples.leftCols(1), {vkc.model.LinkIndex("panda_link1")}, nullptr);
     const double door = LowestOver(vkc, samples, object_moving, nullptr);
-    std::cout << "[ info ] cabinet at z = " << z << ": free-space plan's lowest robot point " << low << " m (" << which
-              << "), panda_link1 bottom " << link1 << " m, door bottom " << door << " m\n";
+    std::cout << "[ info ] cabinet at z = " << z << ": free-space plan's lowest robot point " << low
+              << " m (" << which << "), panda_link1 bottom " << link1 << " m, door bottom " << door
+              << " m\n";
     if (low + 0.03 < std::min(link1 - 0.06, door - 0.02)) {
       kCabinetZ = z;
       z_f = low + 0.03;
@@ -532,23 +557,27 @@ TEST(PlanTasks, RaisedFloorIsAvoided) {
   const PlanItem item = Item(free, 0.0, M_PI / 2);
   const Eigen::MatrixXd& free_samples = free_result->timed->samples;
   std::string which;
-  std::cout << "[ info ] floor top z_f = " << z_f << " m under the cabinet at " << kCabinetZ << " m\n";
+  std::cout << "[ info ] floor top z_f = " << z_f << " m under the cabinet at " << kCabinetZ
+            << " m\n";
 
   const std::string yaml = absl::StrFormat(R"(name: raised_floor
 bounds: {min: [-2.0, -2.0, -0.1], max: [2.5, 2.0, 2.3]}
 elements:
   - {name: floor, type: box, size: [4.5, 4.0, 0.2], xyz: [0.25, 0, %.6f], tags: [floor]}
   - {name: cabinet, type: object, config: ../objects/wall_cabinet.yaml, xyz: [1.1, 0, %.6f], rpy: [0, 0, 3.14159265358979], tags: [task]}
-)", z_f - 0.1, kCabinetZ);
-  ASSERT_OK_AND_ASSIGN(const SceneDescription scene, ParseScene(yaml, ProjectFile("configs/scenes"), "raised_floor.yaml"));
-  ASSERT_OK_AND_ASSIGN(const Task floor, MakeTask("wall_cabinet", "front_center", &scene, "cabinet", kCabinetZ));
+)",
+                                           z_f - 0.1, kCabinetZ);
+  ASSERT_OK_AND_ASSIGN(const SceneDescription scene,
+                       ParseScene(yaml, ProjectFile("configs/scenes"), "raised_floor.yaml"));
+  ASSERT_OK_AND_ASSIGN(const Task floor,
+                       MakeTask("wall_cabinet", "front_center", &scene, "cabinet", kCabinetZ));
   ASSERT_TRUE(floor.context->floor_z.has_value());
   EXPECT_NEAR(*floor.context->floor_z, z_f, 1e-6);  // the YAML's 6 decimals
   EXPECT_FALSE(floor.context->floor_spheres.empty());
   ASSERT_NE(floor.context->validation->floor_checker, nullptr);
   // The free-space plan goes through the floor (exactly: FCL).
-  const validate::ValidationReport through =
-      validate::ValidateTrajectory(*floor.context->validation, free_samples, free_result->timed->sample_dt);
+  const validate::ValidationReport through = validate::ValidateTrajectory(
+      *floor.context->validation, free_samples, free_result->timed->sample_dt);
   std::cout << "[ info ] free-space plan over the floor: " << through.message << "\n";
   EXPECT_EQ(through.kind, validate::ViolationKind::kWorldCollision);
   EXPECT_THAT(through.links, ::testing::Contains("floor"));
@@ -565,8 +594,8 @@ elements:
   ASSERT_TRUE(results[0].timed.has_value());
   const double robot_low = LowestOver(vkc, results[0].timed->samples, moving_robot, &which);
   const double object_low = LowestOver(vkc, results[0].timed->samples, object_moving, nullptr);
-  std::cout << "[ info ] raised-floor plan: lowest robot point " << robot_low << " m (" << which << "), door "
-            << object_low << " m, floor " << z_f << " m\n";
+  std::cout << "[ info ] raised-floor plan: lowest robot point " << robot_low << " m (" << which
+            << "), door " << object_low << " m, floor " << z_f << " m\n";
   EXPECT_GT(robot_low, z_f);
   EXPECT_GT(object_low, z_f);
   EXPECT_TRUE(results[0].validation.valid) << results[0].validation.message;
@@ -574,28 +603,37 @@ elements:
 
 TEST(PlanTasks, FloorHeightSupportsLevelBoxesOnly) {
   auto parse = [](const std::string& elements) {
-    return ParseScene("name: floors\nbounds: {min: [-3, -3, -0.5], max: [3, 3, 2]}\nelements:\n" + elements,
-                      ProjectFile("configs/scenes"), "floors.yaml");
+    return ParseScene(
+        "name: floors\nbounds: {min: [-3, -3, -0.5], max: [3, 3, 2]}\nelements:\n" + elements,
+        ProjectFile("configs/scenes"), "floors.yaml");
   };
-  ASSERT_OK_AND_ASSIGN(const SceneDescription two, parse(
-      "  - {name: a, type: box, size: [2, 2, 0.05], xyz: [0, 0, -0.025], rpy: [0, 0, 0.7], tags: [floor]}\n"
-      "  - {name: b, type: box, size: [2, 2, 0.1], xyz: [2, 0, -1.0], rpy: [0, 1.5707963267948966, 0], tags: [floor]}\n"));
+  ASSERT_OK_AND_ASSIGN(const SceneDescription two,
+                       parse("  - {name: a, type: box, size: [2, 2, 0.05], xyz: [0, 0, -0.025], "
+                             "rpy: [0, 0, 0.7], tags: [floor]}\n"
+                             "  - {name: b, type: box, size: [2, 2, 0.1], xyz: [2, 0, -1.0], rpy: "
+                             "[0, 1.5707963267948966, 0], tags: [floor]}\n"));
   ASSERT_OK_AND_ASSIGN(const std::optional<double> z, FloorHeight(two, {"floor"}));
   ASSERT_TRUE(z.has_value());
   EXPECT_NEAR(*z, 0.0, 1e-9);  // b: pitched 90°, its x axis is vertical: top at −1 + 2/2 = 0
   EXPECT_FALSE(FloorHeight(two, {"ground"})->has_value());
-  ASSERT_OK_AND_ASSIGN(const SceneDescription step, parse(
-      "  - {name: a, type: box, size: [2, 2, 0.05], xyz: [0, 0, -0.025], tags: [floor]}\n"
-      "  - {name: b, type: box, size: [2, 2, 0.05], xyz: [2, 0, 0.075], tags: [floor]}\n"));
-  EXPECT_THAT(FloorHeight(step, {"floor"}), testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::HasSubstr("different heights")));
-  ASSERT_OK_AND_ASSIGN(const SceneDescription tilted, parse(
-      "  - {name: ramp, type: box, size: [2, 2, 0.05], xyz: [0, 0, 0], rpy: [0.1, 0, 0], tags: [floor]}\n"));
-  EXPECT_THAT(FloorHeight(tilted, {"floor"}), testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::HasSubstr("tilted")));
-  ASSERT_OK_AND_ASSIGN(const SceneDescription round, parse(
-      "  - {name: disc, type: cylinder, radius: 2, length: 0.05, xyz: [0, 0, -0.025], tags: [floor]}\n"));
-  EXPECT_THAT(FloorHeight(round, {"floor"}), testing::StatusIs(absl::StatusCode::kInvalidArgument, ::testing::HasSubstr("not a box")));
+  ASSERT_OK_AND_ASSIGN(
+      const SceneDescription step,
+      parse("  - {name: a, type: box, size: [2, 2, 0.05], xyz: [0, 0, -0.025], tags: [floor]}\n"
+            "  - {name: b, type: box, size: [2, 2, 0.05], xyz: [2, 0, 0.075], tags: [floor]}\n"));
+  EXPECT_THAT(FloorHeight(step, {"floor"}),
+              testing::StatusIs(absl::StatusCode::kInvalidArgument,
+                                ::testing::HasSubstr("different heights")));
+  ASSERT_OK_AND_ASSIGN(const SceneDescription tilted,
+                       parse("  - {name: ramp, type: box, size: [2, 2, 0.05], xyz: [0, 0, 0], rpy: "
+                             "[0.1, 0, 0], tags: [floor]}\n"));
+  EXPECT_THAT(FloorHeight(tilted, {"floor"}), testing::StatusIs(absl::StatusCode::kInvalidArgument,
+                                                                ::testing::HasSubstr("tilted")));
+  ASSERT_OK_AND_ASSIGN(const SceneDescription round,
+                       parse("  - {name: disc, type: cylinder, radius: 2, length: 0.05, xyz: [0, "
+                             "0, -0.025], tags: [floor]}\n"));
+  EXPECT_THAT(FloorHeight(round, {"floor"}), testing::StatusIs(absl::StatusCode::kInvalidArgument,
+                                                               ::testing::HasSubstr("not a box")));
 }
 
 }  // namespace
 }  // namespace automoma::tasks
-

@@ -64,7 +64,8 @@ TEST_P(BandedCholeskyTest, MatchesDenseLltFactorAndSolve) {
     ASSERT_TRUE(BandedCholeskyFactor(M));
     const Eigen::MatrixXd L_dense = llt.matrixL();
     const Eigen::MatrixXd L_banded = M.LowerToDense();
-    EXPECT_LT((L_banded - L_dense).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + L_dense.cwiseAbs().maxCoeff()));
+    EXPECT_LT((L_banded - L_dense).cwiseAbs().maxCoeff(),
+              1e-9 * (1.0 + L_dense.cwiseAbs().maxCoeff()));
     Eigen::VectorXd x = b;
     BandedCholeskySolve(M, x.data());
     const Eigen::VectorXd x_dense = llt.solve(b);
@@ -74,9 +75,9 @@ TEST_P(BandedCholeskyTest, MatchesDenseLltFactorAndSolve) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, BandedCholeskyTest,
-                         ::testing::Values(Shape{1, 1, 2}, Shape{1, 5, 2}, Shape{2, 3, 2}, Shape{7, 4, 2},
-                                           Shape{31, 11, 2}, Shape{10, 3, 1}, Shape{9, 2, 3}, Shape{6, 1, 0},
-                                           Shape{12, 7, 2}));
+                         ::testing::Values(Shape{1, 1, 2}, Shape{1, 5, 2}, Shape{2, 3, 2},
+                                           Shape{7, 4, 2}, Shape{31, 11, 2}, Shape{10, 3, 1},
+                                           Shape{9, 2, 3}, Shape{6, 1, 0}, Shape{12, 7, 2}));
 
 TEST(BandedCholesky, RejectsIndefiniteMatrices) {
   std::mt19937 rng(5);
@@ -200,7 +201,8 @@ TEST(ProjectedLbfgs, SolvesChainedRosenbrockToTheKnownMinimum) {
     options.max_iterations = 5000;
     options.function_tolerance = 0.0;
     LbfgsWorkspace ws;
-    const SolveSummary s = SolveProjectedLbfgs(problem, z.data(), lo.data(), hi.data(), options, {}, ws);
+    const SolveSummary s =
+        SolveProjectedLbfgs(problem, z.data(), lo.data(), hi.data(), options, {}, ws);
     EXPECT_NE(s.status, SolveStatus::kMaxIterations);
     EXPECT_LT((z - Eigen::VectorXd::Ones(2 * N)).cwiseAbs().maxCoeff(), 1e-5);
   }
@@ -228,7 +230,8 @@ void ExpectKkt(ChainedRosenbrock& problem, const Eigen::VectorXd& z, const Eigen
 
 TEST(BandedSolvers, RespectBoundsAndReachTheSameKktPoint) {
   const int N = 6;
-  Eigen::VectorXd lo = Eigen::VectorXd::Constant(2 * N, -2.0), hi = Eigen::VectorXd::Constant(2 * N, 2.0);
+  Eigen::VectorXd lo = Eigen::VectorXd::Constant(2 * N, -2.0),
+                  hi = Eigen::VectorXd::Constant(2 * N, 2.0);
   hi[4] = 0.5;  // z_{2,0} ≤ 0.5
   lo[9] = 1.2;  // z_{4,1} ≥ 1.2
   ChainedRosenbrock p1(N), p2(N);

@@ -36,8 +36,8 @@ struct BlockEval {
   double violation = 0.0;
 };
 
-BlockEval EvalBlock(const Vkc& vkc, const ResidualTerm& term, const Eigen::MatrixXd& X, double dt, int f,
-                    bool jacobian) {
+BlockEval EvalBlock(const Vkc& vkc, const ResidualTerm& term, const Eigen::MatrixXd& X, double dt,
+                    int f, bool jacobian) {
   const int span = term.span();
   std::vector<ChainWorkspace> kin;
   for (int k = 0; k < span; ++k) kin.emplace_back(vkc);
@@ -56,7 +56,8 @@ BlockEval EvalBlock(const Vkc& vkc, const ResidualTerm& term, const Eigen::Matri
   BlockEval e;
   const int max_rows = term.max_rows(vkc);
   e.r.setZero(max_rows);
-  Eigen::MatrixXd J = Eigen::MatrixXd::Constant(max_rows, span * vkc.num_dofs(), 1e300);  // garbage in
+  Eigen::MatrixXd J =
+      Eigen::MatrixXd::Constant(max_rows, span * vkc.num_dofs(), 1e300);  // garbage in
   e.violation = -1e300;
   e.rows = term.Evaluate(in, scratch.get(), e.r, jacobian ? &J : nullptr, &e.violation);
   e.r.conservativeResize(e.rows);
@@ -65,7 +66,8 @@ BlockEval EvalBlock(const Vkc& vkc, const ResidualTerm& term, const Eigen::Matri
 }
 
 // Checks the Jacobian of block f against central differences.
-void CheckJacobian(const Vkc& vkc, const ResidualTerm& term, const Eigen::MatrixXd& X, double dt, int f) {
+void CheckJacobian(const Vkc& vkc, const ResidualTerm& term, const Eigen::MatrixXd& X, double dt,
+                   int f) {
   SCOPED_TRACE(std::string(term.name()) + " block " + std::to_string(f));
   const BlockEval e = EvalBlock(vkc, term, X, dt, f, true);
   ASSERT_GT(e.rows, 0) << "term inactive: the check would be vacuous";
@@ -85,7 +87,9 @@ void CheckJacobian(const Vkc& vkc, const ResidualTerm& term, const Eigen::Matrix
     }
   }
   const double scale = std::max(1.0, J_fd.cwiseAbs().maxCoeff());
-  EXPECT_LT((e.J - J_fd).cwiseAbs().maxCoeff() / scale, 1e-6) << "analytic\n" << e.J << "\nfd\n" << J_fd;
+  EXPECT_LT((e.J - J_fd).cwiseAbs().maxCoeff() / scale, 1e-6) << "analytic\n"
+                                                              << e.J << "\nfd\n"
+                                                              << J_fd;
 }
 
 // A random trajectory near the door's start-goal line.
@@ -113,7 +117,8 @@ TEST(ResidualTermJacobians, MatchCentralDifferences) {
   Data data(vkc.model);
   ForwardKinematics(vkc.model, data, X.col(3), vkc.X_W_robot_root);
   const Eigen::Vector3d p_LQ(0.01, 0.02, 0.03);
-  const Eigen::Vector3d c = data.X_WL[vkc.end_effector_link] * p_LQ + Eigen::Vector3d(0.05, -0.02, 0.03);
+  const Eigen::Vector3d c =
+      data.X_WL[vkc.end_effector_link] * p_LQ + Eigen::Vector3d(0.05, -0.02, 0.03);
 
   std::vector<std::unique_ptr<ResidualTerm>> terms;
   terms.push_back(std::make_unique<VelocitySmoothnessTerm>(w, 0.7));
@@ -122,8 +127,10 @@ TEST(ResidualTermJacobians, MatchCentralDifferences) {
   terms.push_back(std::make_unique<ChainClosureTerm>(300.0, 0.2));
   terms.push_back(std::make_unique<VelocityLimitTerm>(tiny, 5.0, 0.9, 0.0));
   terms.push_back(std::make_unique<AccelerationLimitTerm>(tiny, 5.0, 0.9, 0.0));
-  terms.push_back(std::make_unique<DofGoalTerm>(std::vector<int>{0, 4, n - 1}, Eigen::Vector3d(0.1, 0.2, 0.3), 7.0, 1e-3));
-  terms.push_back(std::make_unique<PointObstacleTerm>(vkc.end_effector_link, p_LQ, c, 0.1, 0.02, 50.0));
+  terms.push_back(std::make_unique<DofGoalTerm>(std::vector<int>{0, 4, n - 1},
+                                                Eigen::Vector3d(0.1, 0.2, 0.3), 7.0, 1e-3));
+  terms.push_back(
+      std::make_unique<PointObstacleTerm>(vkc.end_effector_link, p_LQ, c, 0.1, 0.02, 50.0));
   for (const auto& term : terms) {
     for (int f = 0; f + term->span() <= T; ++f) {
       if (!term->Applies(f, T)) continue;
@@ -156,7 +163,8 @@ TEST(ResidualTerms, ValuesAndViolationsAreTheDocumentedOnes) {
   ASSERT_EQ(e.rows, 1);
   EXPECT_NEAR(e.r[0], 10.0 * 0.2, 1e-12);
   EXPECT_NEAR(e.violation, 0.5, 1e-12);
-  e = EvalBlock(vkc, VelocityLimitTerm(vmax, 10.0, 0.5, 0.0), X, dt, 2, false);  // no motion: inactive
+  e = EvalBlock(vkc, VelocityLimitTerm(vmax, 10.0, 0.5, 0.0), X, dt, 2,
+                false);  // no motion: inactive
   EXPECT_EQ(e.rows, 0);
   EXPECT_NEAR(e.violation, -1.0, 1e-12);
   // Chain: the start closes it.
@@ -167,8 +175,9 @@ TEST(ResidualTerms, ValuesAndViolationsAreTheDocumentedOnes) {
   Data data(vkc.model);
   ForwardKinematics(vkc.model, data, X.col(0), vkc.X_W_robot_root);
   const Eigen::Vector3d p = data.X_WL[vkc.end_effector_link].translation();
-  e = EvalBlock(vkc, PointObstacleTerm(vkc.end_effector_link, Eigen::Vector3d::Zero(), p + Eigen::Vector3d(0.3, 0, 0),
-                                       0.25, 0.1, 2.0),
+  e = EvalBlock(vkc,
+                PointObstacleTerm(vkc.end_effector_link, Eigen::Vector3d::Zero(),
+                                  p + Eigen::Vector3d(0.3, 0, 0), 0.25, 0.1, 2.0),
                 X, dt, 0, false);
   ASSERT_EQ(e.rows, 1);
   EXPECT_NEAR(e.violation, -0.05, 1e-12);
@@ -223,7 +232,8 @@ TEST(TrajectoryProblem, GradientAndNormalEquationsMatchFiniteDifferences) {
     EXPECT_LT((g - g_fd).cwiseAbs().maxCoeff() / gs, 1e-6);
     if (linear_only) {  // F is quadratic: its Hessian is exactly JᵀJ
       const Eigen::MatrixXd Hd = H.ToDense();
-      EXPECT_LT((Hd - H_fd).cwiseAbs().maxCoeff() / std::max(1.0, H_fd.cwiseAbs().maxCoeff()), 1e-6);
+      EXPECT_LT((Hd - H_fd).cwiseAbs().maxCoeff() / std::max(1.0, H_fd.cwiseAbs().maxCoeff()),
+                1e-6);
     }
   }
 }

@@ -72,7 +72,8 @@ void ExpectGridAndWaypoints(const TimedTrajectory& r, const Eigen::MatrixXd& X, 
   EXPECT_EQ(r.sample_dt, sample_dt);
   const long K = r.samples.cols() - 1;
   EXPECT_NEAR(r.duration, (T - 1) * r.dt, 1e-12 * r.duration);
-  EXPECT_NEAR(K * sample_dt, r.duration, 1e-9 * r.duration) << "the duration is a whole number of samples";
+  EXPECT_NEAR(K * sample_dt, r.duration, 1e-9 * r.duration)
+      << "the duration is a whole number of samples";
   EXPECT_EQ(r.waypoints, X) << "the waypoints come back unchanged";
   // First and last samples: exactly the end waypoints.
   for (int i = 0; i < X.rows(); ++i) {
@@ -86,7 +87,8 @@ void ExpectGridAndWaypoints(const TimedTrajectory& r, const Eigen::MatrixXd& X, 
     if ((t * K) % (T - 1) != 0) continue;
     ++hits;
     const long k = t * K / (T - 1);
-    EXPECT_LT((r.samples.col(k) - X.col(t)).cwiseAbs().maxCoeff(), 1e-9) << "waypoint " << t << " at sample " << k;
+    EXPECT_LT((r.samples.col(k) - X.col(t)).cwiseAbs().maxCoeff(), 1e-9)
+        << "waypoint " << t << " at sample " << k;
   }
   EXPECT_GE(hits, 2);
 }
@@ -165,22 +167,26 @@ TEST(TimeScaleAndResample, KeepsTheOptimizersSpacingUnlessSpeedupIsAllowed) {
   const Eigen::MatrixXd X = Waypoints(3, 10, 4);
   const Limits l = MakeLimits();
   TimeScalingOptions o;
-  o.sample_dt = 0.0;  // no resampling: h itself
+  o.sample_dt = 0.0;           // no resampling: h itself
   const double slow_dt = 5.0;  // far slower than the limits need
-  ASSERT_OK_AND_ASSIGN(const TimedTrajectory kept, TimeScaleAndResample(X, slow_dt, l.v, l.a, l.j, o));
+  ASSERT_OK_AND_ASSIGN(const TimedTrajectory kept,
+                       TimeScaleAndResample(X, slow_dt, l.v, l.a, l.j, o));
   EXPECT_EQ(kept.dt, slow_dt);
   EXPECT_EQ(kept.duration, 9 * slow_dt);
   EXPECT_EQ(kept.samples.size(), 0) << "sample_dt <= 0: no resampling";
   EXPECT_LT(kept.max_velocity_ratio, o.margin);
   o.allow_speedup = true;
-  ASSERT_OK_AND_ASSIGN(const TimedTrajectory fast, TimeScaleAndResample(X, slow_dt, l.v, l.a, l.j, o));
+  ASSERT_OK_AND_ASSIGN(const TimedTrajectory fast,
+                       TimeScaleAndResample(X, slow_dt, l.v, l.a, l.j, o));
   EXPECT_LT(fast.dt, slow_dt);
   // The smallest feasible spacing: the largest ratio is the margin.
-  const double top = std::max({fast.max_velocity_ratio, fast.max_acceleration_ratio, fast.max_jerk_ratio});
+  const double top =
+      std::max({fast.max_velocity_ratio, fast.max_acceleration_ratio, fast.max_jerk_ratio});
   EXPECT_NEAR(top, o.margin, 1e-9);
   // No limits at all: nothing to scale for, the spacing is dt.
-  ASSERT_OK_AND_ASSIGN(const TimedTrajectory unlimited,
-                       TimeScaleAndResample(X, 0.3, Eigen::VectorXd(), Eigen::VectorXd(), Eigen::VectorXd(), o));
+  ASSERT_OK_AND_ASSIGN(
+      const TimedTrajectory unlimited,
+      TimeScaleAndResample(X, 0.3, Eigen::VectorXd(), Eigen::VectorXd(), Eigen::VectorXd(), o));
   EXPECT_EQ(unlimited.dt, 0.3);
   EXPECT_EQ(unlimited.max_velocity_ratio, 0.0);
 }
@@ -204,9 +210,11 @@ TEST(TimeScaleAndResample, ErrorsNameTheProblem) {
   const auto kInvalid = absl::StatusCode::kInvalidArgument;
   EXPECT_THAT(TimeScaleAndResample(X.leftCols(1), 0.1, l.v, l.a, l.j, o).status(),
               StatusIs(kInvalid, HasSubstr(">= 2 waypoints")));
-  EXPECT_THAT(TimeScaleAndResample(X, 0.0, l.v, l.a, l.j, o).status(), StatusIs(kInvalid, HasSubstr("dt")));
-  EXPECT_THAT(TimeScaleAndResample(X, std::numeric_limits<double>::infinity(), l.v, l.a, l.j, o).status(),
+  EXPECT_THAT(TimeScaleAndResample(X, 0.0, l.v, l.a, l.j, o).status(),
               StatusIs(kInvalid, HasSubstr("dt")));
+  EXPECT_THAT(
+      TimeScaleAndResample(X, std::numeric_limits<double>::infinity(), l.v, l.a, l.j, o).status(),
+      StatusIs(kInvalid, HasSubstr("dt")));
   EXPECT_THAT(TimeScaleAndResample(X, 0.1, Eigen::Vector2d(1, 1), l.a, l.j, o).status(),
               StatusIs(kInvalid, HasSubstr("velocity limits have size 2, expected 3")));
   EXPECT_THAT(TimeScaleAndResample(X, 0.1, l.v, Eigen::Vector3d(1, 0, 1), l.j, o).status(),
@@ -215,10 +223,12 @@ TEST(TimeScaleAndResample, ErrorsNameTheProblem) {
               StatusIs(kInvalid, HasSubstr("jerk limit of DoF 2")));
   TimeScalingOptions bad = o;
   bad.margin = 1.5;
-  EXPECT_THAT(TimeScaleAndResample(X, 0.1, l.v, l.a, l.j, bad).status(), StatusIs(kInvalid, HasSubstr("margin")));
+  EXPECT_THAT(TimeScaleAndResample(X, 0.1, l.v, l.a, l.j, bad).status(),
+              StatusIs(kInvalid, HasSubstr("margin")));
   Eigen::MatrixXd nan = X;
   nan(1, 2) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THAT(TimeScaleAndResample(nan, 0.1, l.v, l.a, l.j, o).status(), StatusIs(kInvalid, HasSubstr("non-finite")));
+  EXPECT_THAT(TimeScaleAndResample(nan, 0.1, l.v, l.a, l.j, o).status(),
+              StatusIs(kInvalid, HasSubstr("non-finite")));
 }
 
 }  // namespace

@@ -29,7 +29,8 @@ namespace automoma::testing {
 /// LM on h_chain(x) over the non-object DoFs, object DoFs fixed at their
 /// values in x. Converges when ‖h‖∞ < 1e-10. Weighted damping diag(w²)
 /// (heavier DoFs move less). Returns false when it does not converge.
-inline bool VkcChainIk(const Vkc& vkc, const Eigen::VectorXd& weights, Eigen::VectorXd& x, int max_iterations = 200) {
+inline bool VkcChainIk(const Vkc& vkc, const Eigen::VectorXd& weights, Eigen::VectorXd& x,
+                       int max_iterations = 200) {
   const int n = vkc.num_dofs(), m = vkc.num_residuals();
   const int free = n - vkc.num_object_dofs;
   ChainWorkspace ws(vkc);
@@ -44,7 +45,9 @@ inline bool VkcChainIk(const Vkc& vkc, const Eigen::VectorXd& weights, Eigen::Ve
     for (int i = 0; i < free; ++i) H(i, i) += lambda * weights[i] * weights[i];
     const Eigen::VectorXd dx = -H.ldlt().solve(A.transpose() * h);
     Eigen::VectorXd x_new = x;
-    x_new.head(free) = (x.head(free) + dx).cwiseMax(vkc.model.lower.head(free)).cwiseMin(vkc.model.upper.head(free));
+    x_new.head(free) = (x.head(free) + dx)
+                           .cwiseMax(vkc.model.lower.head(free))
+                           .cwiseMin(vkc.model.upper.head(free));
     ChainResidual(vkc, ws, x_new, h_new);
     if (h_new.norm() < h.norm()) {
       x = x_new;
@@ -81,10 +84,10 @@ inline Eigen::Isometry3d DefaultPlacement(const std::string& object_name) {
 /// Loads robot + object, builds the VKC for `grasp` and finds closed-chain
 /// start (φ_start) and goal (φ_goal) configurations. `seed` varies the IK
 /// seeds (and so the start configuration).
-inline absl::StatusOr<Scenario> MakeScenario(const std::string& source_dir, const std::string& object_name,
-                                             const std::string& grasp_name, double phi_start, double phi_goal,
-                                             unsigned seed = 1,
-                                             std::optional<Eigen::Isometry3d> placement = std::nullopt) {
+inline absl::StatusOr<Scenario> MakeScenario(
+    const std::string& source_dir, const std::string& object_name, const std::string& grasp_name,
+    double phi_start, double phi_goal, unsigned seed = 1,
+    std::optional<Eigen::Isometry3d> placement = std::nullopt) {
   Scenario s;
   auto robot = LoadRobotConfig(source_dir + "/configs/robots/summit_franka.yaml");
   if (!robot.ok()) return robot.status();
@@ -92,7 +95,8 @@ inline absl::StatusOr<Scenario> MakeScenario(const std::string& source_dir, cons
   auto object = LoadObjectConfig(source_dir + "/configs/objects/" + object_name + ".yaml");
   if (!object.ok()) return object.status();
   s.object = *std::move(object);
-  if (s.object.task_joints.size() != 1) return absl::InvalidArgumentError("expected one task joint");
+  if (s.object.task_joints.size() != 1)
+    return absl::InvalidArgumentError("expected one task joint");
   s.task_joint = s.object.task_joints[0];
   const Grasp* grasp = nullptr;
   for (const Grasp& g : s.object.grasps) {
@@ -142,8 +146,9 @@ inline absl::StatusOr<Scenario> MakeScenario(const std::string& source_dir, cons
     x[0] = base.x();
     x[1] = base.y();
     x[2] = std::atan2(approach.y(), approach.x()) + 0.3 * u(rng);
-    x.head(n - v.num_object_dofs) =
-        x.head(n - v.num_object_dofs).cwiseMax(v.model.lower.head(n - v.num_object_dofs)).cwiseMin(v.model.upper.head(n - v.num_object_dofs));
+    x.head(n - v.num_object_dofs) = x.head(n - v.num_object_dofs)
+                                        .cwiseMax(v.model.lower.head(n - v.num_object_dofs))
+                                        .cwiseMin(v.model.upper.head(n - v.num_object_dofs));
     if (VkcChainIk(v, s.weights, x)) {
       s.start = x;
       found = true;
@@ -158,7 +163,8 @@ inline absl::StatusOr<Scenario> MakeScenario(const std::string& source_dir, cons
     if (!q.ok()) return q.status();
     x.tail(v.num_object_dofs) = *q;
     if (!VkcChainIk(v, s.weights, x)) {
-      return absl::NotFoundError(absl::StrFormat("goal continuation failed at step %d of %d", k, steps));
+      return absl::NotFoundError(
+          absl::StrFormat("goal continuation failed at step %d of %d", k, steps));
     }
   }
   s.goal = x;

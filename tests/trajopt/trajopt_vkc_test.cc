@@ -59,8 +59,8 @@ double RotationAngle(const Eigen::Isometry3d& A, const Eigen::Isometry3d& B) {
 }
 
 // The independent checks of the header comment.
-void CheckTrajectory(const Scenario& s, const TrajoptOptions& o, const TrajoptResult& r, double pos_tol,
-                     double rot_tol) {
+void CheckTrajectory(const Scenario& s, const TrajoptOptions& o, const TrajoptResult& r,
+                     double pos_tol, double rot_tol) {
   const Vkc& vkc = *s.vkc;
   ASSERT_EQ(r.outcome, TrajoptOutcome::kSuccess) << r.message;
   ASSERT_EQ(r.waypoints.rows(), vkc.num_dofs());
@@ -107,30 +107,36 @@ void CheckTrajectory(const Scenario& s, const TrajoptOptions& o, const TrajoptRe
   for (int k = 0; k + 1 < tt.samples.cols(); ++k) {
     for (int i = 0; i < vkc.num_dofs(); ++i) {
       const double vel = (tt.samples(i, k + 1) - tt.samples(i, k)) / h;
-      EXPECT_LE(std::abs(vel), v->velocity_limits[i] * (1 + 1e-9)) << "sample " << k << " DoF " << i;
+      EXPECT_LE(std::abs(vel), v->velocity_limits[i] * (1 + 1e-9))
+          << "sample " << k << " DoF " << i;
       if (k >= 1) {
-        const double acc = (tt.samples(i, k + 1) - 2 * tt.samples(i, k) + tt.samples(i, k - 1)) / (h * h);
-        EXPECT_LE(std::abs(acc), v->acceleration_limits[i] * (1 + 1e-9)) << "sample " << k << " DoF " << i;
+        const double acc =
+            (tt.samples(i, k + 1) - 2 * tt.samples(i, k) + tt.samples(i, k - 1)) / (h * h);
+        EXPECT_LE(std::abs(acc), v->acceleration_limits[i] * (1 + 1e-9))
+            << "sample " << k << " DoF " << i;
       }
     }
   }
 }
 
 void PrintResult(const char* label, const TrajoptResult& r) {
-  std::cout << "[ info ] " << label << ": " << TrajoptOutcomeName(r.outcome) << " seed " << r.best_seed << " iters "
-            << r.iterations << " (total " << r.total_iterations << ", evals " << r.evaluations << ") cost "
-            << r.evaluation.cost << " chain " << r.evaluation.max_chain_position_error << " m / "
+  std::cout << "[ info ] " << label << ": " << TrajoptOutcomeName(r.outcome) << " seed "
+            << r.best_seed << " iters " << r.iterations << " (total " << r.total_iterations
+            << ", evals " << r.evaluations << ") cost " << r.evaluation.cost << " chain "
+            << r.evaluation.max_chain_position_error << " m / "
             << r.evaluation.max_chain_rotation_error << " rad, " << r.solve_time_s * 1e3 << " ms";
   if (r.timed) std::cout << ", duration " << r.timed->duration << " s";
   std::cout << " " << r.message << "\n";
-  for (const TermReport& t : r.evaluation.terms) std::cout << "         " << t.name << " cost " << t.cost << " viol " << t.violation << "\n";
+  for (const TermReport& t : r.evaluation.terms)
+    std::cout << "         " << t.name << " cost " << t.cost << " viol " << t.violation << "\n";
 }
 
 TEST(TrajoptVkc, WallCabinetDoorOpensToOneRadianWithTheChainClosed) {
   const Scenario& s = Door();
   TrajoptOptions o = OptionsFor(s);
   const std::vector<TrajoptProblem> problems = {TrajoptProblem::ToConfiguration(s.start, s.goal)};
-  ASSERT_OK_AND_ASSIGN(const std::vector<TrajoptResult> results, OptimizeTrajectories(*s.vkc, problems, o));
+  ASSERT_OK_AND_ASSIGN(const std::vector<TrajoptResult> results,
+                       OptimizeTrajectories(*s.vkc, problems, o));
   PrintResult("door, fixed goal, LM", results[0]);
   CheckTrajectory(s, o, results[0], 1e-3, 0.01);
 }
@@ -139,9 +145,11 @@ TEST(TrajoptVkc, WallCabinetDoorTaskGoal) {
   const Scenario& s = Door();
   TrajoptOptions o = OptionsFor(s);
   ASSERT_OK_AND_ASSIGN(const Eigen::VectorXd q_O, ObjectValuesToVkc(*s.vkc, {{s.task_joint, 1.0}}));
-  const std::vector<TrajoptProblem> problems = {TrajoptProblem::ToObjectJoints(s.start, q_O, s.goal),
-                                                TrajoptProblem::ToObjectJoints(s.start, q_O)};
-  ASSERT_OK_AND_ASSIGN(const std::vector<TrajoptResult> results, OptimizeTrajectories(*s.vkc, problems, o));
+  const std::vector<TrajoptProblem> problems = {
+      TrajoptProblem::ToObjectJoints(s.start, q_O, s.goal),
+      TrajoptProblem::ToObjectJoints(s.start, q_O)};
+  ASSERT_OK_AND_ASSIGN(const std::vector<TrajoptResult> results,
+                       OptimizeTrajectories(*s.vkc, problems, o));
   PrintResult("door, task goal with guess, LM", results[0]);
   PrintResult("door, task goal without guess, LM", results[1]);
   CheckTrajectory(s, o, results[0], 1e-3, 0.01);
@@ -153,7 +161,8 @@ TEST(TrajoptVkc, DoorWithLbfgs) {
   TrajoptOptions o = OptionsFor(s);
   o.solver = TrajoptSolver::kLbfgs;
   const std::vector<TrajoptProblem> problems = {TrajoptProblem::ToConfiguration(s.start, s.goal)};
-  ASSERT_OK_AND_ASSIGN(const std::vector<TrajoptResult> results, OptimizeTrajectories(*s.vkc, problems, o));
+  ASSERT_OK_AND_ASSIGN(const std::vector<TrajoptResult> results,
+                       OptimizeTrajectories(*s.vkc, problems, o));
   PrintResult("door, fixed goal, L-BFGS", results[0]);
 }
 
@@ -161,7 +170,8 @@ TEST(TrajoptVkc, DrawerPullsThirtyCentimetres) {
   const Scenario& s = Drawer();
   TrajoptOptions o = OptionsFor(s);
   const std::vector<TrajoptProblem> problems = {TrajoptProblem::ToConfiguration(s.start, s.goal)};
-  ASSERT_OK_AND_ASSIGN(const std::vector<TrajoptResult> results, OptimizeTrajectories(*s.vkc, problems, o));
+  ASSERT_OK_AND_ASSIGN(const std::vector<TrajoptResult> results,
+                       OptimizeTrajectories(*s.vkc, problems, o));
   PrintResult("drawer, fixed goal, LM", results[0]);
   CheckTrajectory(s, o, results[0], 1e-3, 0.01);
 }

@@ -89,8 +89,8 @@ const DoorFixture& Door() {
       }
     }
     out->dt = std::max(0.5, 2.0 * std::max(dt_v, dt_a));
-    std::cout << "[ info ] door trajectory: " << kWaypoints << " waypoints, dt " << out->dt << " s (dt_v " << dt_v
-              << ", dt_a " << dt_a << ")\n";
+    std::cout << "[ info ] door trajectory: " << kWaypoints << " waypoints, dt " << out->dt
+              << " s (dt_v " << dt_v << ", dt_a " << dt_a << ")\n";
     return out;
   }();
   return *f;
@@ -130,7 +130,8 @@ Eigen::Vector3d FixedLinkPosition(const Scenario& s, const Eigen::VectorXd& x) {
 
 // A VKC of the door scenario's robot and object with another grasp or
 // constraint (same DoFs, same placement, door at 0).
-absl::StatusOr<Vkc> VariantVkc(const Scenario& s, const Eigen::Isometry3d& X_HE, ChainConstraint constraint) {
+absl::StatusOr<Vkc> VariantVkc(const Scenario& s, const Eigen::Isometry3d& X_HE,
+                               ChainConstraint constraint) {
   VkcTask task;
   task.fixed_link = s.object.fixed_link;
   task.X_WO = s.X_WO;
@@ -174,7 +175,8 @@ TEST(Validator, NoCheckersMeansCollisionNotChecked) {
   const DoorFixture& d = Door();
   ValidationContextOptions o;
   o.check_self = false;
-  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx, MakeValidationContext(*d.s.vkc, &d.s.robot, nullptr, o));
+  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx,
+                       MakeValidationContext(*d.s.vkc, &d.s.robot, nullptr, o));
   EXPECT_EQ(ctx.checker, nullptr);
   EXPECT_EQ(ctx.self_checker, nullptr);
   const ValidationReport r = ValidateTrajectory(ctx, d.X, d.dt);
@@ -274,7 +276,8 @@ TEST(Validator, AccelerationLimit) {
   ASSERT_TRUE(v.ok());
   ValidationContextOptions o;
   o.check_self = false;
-  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx, MakeValidationContext(vkc, &d.s.robot, nullptr, o));
+  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx,
+                       MakeValidationContext(vkc, &d.s.robot, nullptr, o));
   const double dt = 0.1;
   Eigen::MatrixXd X(vkc.num_dofs(), 3);
   X.col(0) = d.X.col(0);
@@ -337,7 +340,8 @@ TEST(Validator, NanIsInvalidInput) {
   EXPECT_EQ(ValidateTrajectory(Context(), d.X.topRows(5), d.dt).kind, ViolationKind::kInvalidInput);
   EXPECT_EQ(ValidateTrajectory(Context(), d.X, 0.0).kind, ViolationKind::kInvalidInput);
   EXPECT_EQ(ValidateTrajectory(Context(), d.X, std::nan("")).kind, ViolationKind::kInvalidInput);
-  EXPECT_EQ(ValidateTrajectory(Context(), Eigen::MatrixXd(d.X.rows(), 0), d.dt).kind, ViolationKind::kInvalidInput);
+  EXPECT_EQ(ValidateTrajectory(Context(), Eigen::MatrixXd(d.X.rows(), 0), d.dt).kind,
+            ViolationKind::kInvalidInput);
   EXPECT_EQ(ValidateTrajectory(ValidationContext{}, d.X, d.dt).kind, ViolationKind::kInvalidInput);
 }
 
@@ -366,7 +370,8 @@ TEST(Validator, WaypointMovedIntoAnObstacle) {
     world.AddBox("side_box", {0.1, 0.1, 0.2}, X_WBox);
     ASSERT_OK_AND_ASSIGN(ValidationContext ctx, MakeValidationContext(vkc, &d.s.robot, &world, o));
     bool clear = true;
-    for (int t = 0; t < kWaypoints && clear; ++t) clear = ctx.checker->WorldDistance(d.X.col(t), data).distance > 0.02;
+    for (int t = 0; t < kWaypoints && clear; ++t)
+      clear = ctx.checker->WorldDistance(d.X.col(t), data).distance > 0.02;
     if (clear) found = std::move(ctx);
   }
   ASSERT_TRUE(found.has_value());
@@ -374,8 +379,9 @@ TEST(Validator, WaypointMovedIntoAnObstacle) {
   const double clearance = ctx.checker->WorldDistance(d.X.col(k), data).distance;
   {
     const collision::DistanceResult dr = ctx.checker->WorldDistance(d.X.col(k), data);
-    std::cout << "[ info ] side box clearance at waypoint " << k << ": " << clearance << " m (" << dr.pair.link_a_name
-              << " " << dr.pair.geometry_a << " vs " << dr.pair.name_b << ")\n";
+    std::cout << "[ info ] side box clearance at waypoint " << k << ": " << clearance << " m ("
+              << dr.pair.link_a_name << " " << dr.pair.geometry_a << " vs " << dr.pair.name_b
+              << ")\n";
   }
   ASSERT_TRUE(ValidateTrajectory(ctx, d.X, d.dt).valid);
   // Move the base to the right at waypoint k by the clearance + 3 cm: the
@@ -410,7 +416,8 @@ TEST(Validator, ContinuousCheckCatchesAThinWallBetweenFreeWaypoints) {
   };
   const Eigen::Vector3d p_mid = tcp(0.5), dir = (tcp(0.55) - tcp(0.45)).normalized();
   Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
-  X_WP.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), dir).toRotationMatrix();
+  X_WP.linear() =
+      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), dir).toRotationMatrix();
   X_WP.translation() = p_mid;
   collision::CollisionWorld world = FarBoxWorld();
   world.AddBox("thin_plate", {0.02, 0.08, 0.08}, X_WP);
@@ -421,7 +428,8 @@ TEST(Validator, ContinuousCheckCatchesAThinWallBetweenFreeWaypoints) {
   // the plate is free too.
   EXPECT_GT(ctx.checker->WorldDistance(X.col(0), data).distance, 0.02);
   EXPECT_GT(ctx.checker->WorldDistance(X.col(1), data).distance, 0.02);
-  EXPECT_TRUE(ValidateTrajectory(Context(), X, 100.0, o).valid) << ValidateTrajectory(Context(), X, 100.0, o).message;
+  EXPECT_TRUE(ValidateTrajectory(Context(), X, 100.0, o).valid)
+      << ValidateTrajectory(Context(), X, 100.0, o).message;
   const ValidationReport r = ValidateTrajectory(ctx, X, 100.0, o);
   EXPECT_EQ(r.kind, ViolationKind::kWorldCollision) << r.message;
   EXPECT_EQ(r.waypoint, 0);
@@ -493,37 +501,45 @@ TEST(Validator, GraspContactIsMaskedAndOnlyThere) {
     collision::LinkPairMask without(vkc.model.num_links);
     for (int a = 0; a < vkc.model.num_links; ++a) {
       for (int b = a + 1; b < vkc.model.num_links; ++b) {
-        if (ctx.self_mask.ignored(a, b) && !grasp.contains({a, b})) without.Ignore(a, b, ctx.self_mask.reason(a, b));
+        if (ctx.self_mask.ignored(a, b) && !grasp.contains({a, b}))
+          without.Ignore(a, b, ctx.self_mask.reason(a, b));
       }
     }
     ASSERT_OK_AND_ASSIGN(const collision::ExactChecker unmasked,
                          collision::ExactChecker::Create(vkc.tree, vkc.model, {}, &without));
     Data data(vkc.model);
-    const collision::CheckResult c = unmasked.CheckSelf(d.X.col(0), data);  // door at its build-time angle
+    const collision::CheckResult c =
+        unmasked.CheckSelf(d.X.col(0), data);  // door at its build-time angle
     ASSERT_TRUE(c.in_collision);
-    EXPECT_TRUE(grasp.contains({std::min(c.pair.link_a, c.pair.link_b), std::max(c.pair.link_a, c.pair.link_b)}));
+    EXPECT_TRUE(grasp.contains(
+        {std::min(c.pair.link_a, c.pair.link_b), std::max(c.pair.link_a, c.pair.link_b)}));
   }
   // Robot–object pairs off the grasp are checked: the forearm vs the door and
   // the chassis vs the carcass.
   for (const auto& [ra, ob] : {std::pair<std::string, std::string>{"panda_link5", "door"},
-                               {"base_link", "cabinet_body"}, {"panda_link6", "door"}}) {
+                               {"base_link", "cabinet_body"},
+                               {"panda_link6", "door"}}) {
     const int a = vkc.model.LinkIndex(ra), b = vkc.model.LinkIndex(ob);
     ASSERT_GE(a, 0) << ra;
     ASSERT_GE(b, 0) << ob;
     EXPECT_FALSE(ctx.self_mask.ignored(a, b)) << ra << " " << ob;
   }
   // Door vs carcass (one hinge apart) and the hand's own links are adjacent.
-  EXPECT_TRUE(ctx.self_mask.ignored(vkc.model.LinkIndex("door"), vkc.model.LinkIndex("cabinet_body")));
-  EXPECT_TRUE(ctx.self_mask.ignored(vkc.model.LinkIndex("panda_hand"), vkc.model.LinkIndex("panda_leftfinger")));
+  EXPECT_TRUE(
+      ctx.self_mask.ignored(vkc.model.LinkIndex("door"), vkc.model.LinkIndex("cabinet_body")));
+  EXPECT_TRUE(ctx.self_mask.ignored(vkc.model.LinkIndex("panda_hand"),
+                                    vkc.model.LinkIndex("panda_leftfinger")));
 }
 
 TEST(Validator, PlanarConstraintIgnoresPlanarMotion) {
   const DoorFixture& d = Door();
-  ASSERT_OK_AND_ASSIGN(const Vkc planar, VariantVkc(d.s, FrontCenterGrasp(d.s), ChainConstraint::kPlanar));
+  ASSERT_OK_AND_ASSIGN(const Vkc planar,
+                       VariantVkc(d.s, FrontCenterGrasp(d.s), ChainConstraint::kPlanar));
   ASSERT_EQ(planar.num_dofs(), d.s.vkc->num_dofs());
   ValidationContextOptions o;
   o.check_self = false;
-  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx, MakeValidationContext(planar, &d.s.robot, nullptr, o));
+  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx,
+                       MakeValidationContext(planar, &d.s.robot, nullptr, o));
   EXPECT_TRUE(ValidateTrajectory(ctx, d.X, d.dt, ValidationOptions::Strict()).valid);
   // Turning the arm about the vertical (joint 1) moves the carcass in the
   // plane only: fine for kPlanar, a drift for kFixed.
@@ -531,7 +547,8 @@ TEST(Validator, PlanarConstraintIgnoresPlanarMotion) {
   X(Dof(planar, "panda_joint1"), 6) += 0.05;
   EXPECT_TRUE(ValidateTrajectory(ctx, X, d.dt, ValidationOptions::Strict()).valid)
       << ValidateTrajectory(ctx, X, d.dt, ValidationOptions::Strict()).message;
-  EXPECT_EQ(ValidateTrajectory(Context(), X, d.dt, ValidationOptions::Strict()).kind, ViolationKind::kChainDrift);
+  EXPECT_EQ(ValidateTrajectory(Context(), X, d.dt, ValidationOptions::Strict()).kind,
+            ViolationKind::kChainDrift);
   // The shoulder (joint 2) lifts/tilts it: kPlanarDrift with d = |Δz| by FK.
   Eigen::MatrixXd Y = d.X;
   Y(Dof(planar, "panda_joint2"), 6) += 0.05;
@@ -540,9 +557,11 @@ TEST(Validator, PlanarConstraintIgnoresPlanarMotion) {
   EXPECT_EQ(r.waypoint, 6);
   Data data(planar.model);
   ForwardKinematics(planar.model, data, Y.col(6), planar.X_W_robot_root);
-  const Eigen::Isometry3d X_WF = ObjectLinkPose(planar, data, planar.ObjectLinkIndex(d.s.object.fixed_link));
+  const Eigen::Isometry3d X_WF =
+      ObjectLinkPose(planar, data, planar.ObjectLinkIndex(d.s.object.fixed_link));
   const double dz = std::abs(X_WF.translation().z() - d.s.X_WO.translation().z());
-  const double tilt = std::acos(std::clamp(X_WF.linear().col(2).dot(d.s.X_WO.linear().col(2)), -1.0, 1.0));
+  const double tilt =
+      std::acos(std::clamp(X_WF.linear().col(2).dot(d.s.X_WO.linear().col(2)), -1.0, 1.0));
   // The grasp is tested first: the hand would have to follow the object back
   // into its plane (a tilt about F's origin moves the handle by its lever arm).
   EXPECT_NEAR(r.magnitude, r.max_grasp_position_drift, 1e-12);
@@ -561,7 +580,8 @@ TEST(Validator, OffsetGraspTouchesTheHandleAndIsMasked) {
   Eigen::Isometry3d X_HE = FrontCenterGrasp(d.s);
   X_HE = X_HE * Eigen::Translation3d(0.0, 0.04, 0.0);
   ASSERT_OK_AND_ASSIGN(const Vkc offset, VariantVkc(d.s, X_HE, ChainConstraint::kFixed));
-  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx, MakeValidationContext(offset, &d.s.robot, nullptr));
+  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx,
+                       MakeValidationContext(offset, &d.s.robot, nullptr));
   std::cout << "[ info ] offset grasp pairs masked:";
   for (const std::string& p : ctx.grasp_pairs) std::cout << " " << p;
   std::cout << "\n";
@@ -569,7 +589,8 @@ TEST(Validator, OffsetGraspTouchesTheHandleAndIsMasked) {
   std::set<std::pair<int, int>> grasp;
   for (const std::string& p : ctx.grasp_pairs) {
     const auto bar = p.find('|');
-    const int a = offset.model.LinkIndex(p.substr(0, bar)), b = offset.model.LinkIndex(p.substr(bar + 1));
+    const int a = offset.model.LinkIndex(p.substr(0, bar)),
+              b = offset.model.LinkIndex(p.substr(bar + 1));
     ASSERT_GE(a, 0);
     ASSERT_GE(b, 0);
     EXPECT_THAT(p.substr(0, bar), HasSubstr("finger"));
@@ -588,7 +609,8 @@ TEST(Validator, OffsetGraspTouchesTheHandleAndIsMasked) {
     ASSERT_OK_AND_ASSIGN(const collision::ExactChecker pair,
                          collision::ExactChecker::Create(offset.tree, offset.model, {}, &only, po));
     Data data(offset.model);
-    EXPECT_TRUE(pair.CheckSelf(x, data).in_collision) << offset.model.link_names[a] << " " << offset.model.link_names[b];
+    EXPECT_TRUE(pair.CheckSelf(x, data).in_collision)
+        << offset.model.link_names[a] << " " << offset.model.link_names[b];
   }
   // With the mask the trajectory is not reported for it (drift ignored: this
   // VKC's chain is not closed by the door trajectory).
@@ -605,7 +627,8 @@ TEST(Validator, ConcurrentValidationsAgree) {
   const ValidationReport ref = ValidateTrajectory(Context(), X, d.dt);
   std::vector<ValidationReport> out(4);
   std::vector<std::thread> threads;
-  for (int i = 0; i < 4; ++i) threads.emplace_back([&, i] { out[i] = ValidateTrajectory(Context(), X, d.dt); });
+  for (int i = 0; i < 4; ++i)
+    threads.emplace_back([&, i] { out[i] = ValidateTrajectory(Context(), X, d.dt); });
   for (std::thread& t : threads) t.join();
   for (const ValidationReport& r : out) {
     EXPECT_EQ(r.kind, ref.kind);
@@ -628,7 +651,8 @@ TEST(Validator, AlwaysTouchingPairsAreMasked) {
   EXPECT_THAT(Context().always_colliding_pairs, Contains("panda_link5|panda_link7"));
   ValidationContextOptions o;
   o.always_colliding_samples = 0;
-  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx, MakeValidationContext(*d.s.vkc, &d.s.robot, nullptr, o));
+  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx,
+                       MakeValidationContext(*d.s.vkc, &d.s.robot, nullptr, o));
   const ValidationReport r = ValidateTrajectory(ctx, d.X, d.dt);
   EXPECT_EQ(r.kind, ViolationKind::kSelfCollision);
   EXPECT_EQ(r.waypoint, 0);
@@ -645,7 +669,8 @@ TEST(Validator, WheelsRestingOnTheFloor) {
   for (const double top : {0.0, 0.001}) {
     collision::CollisionWorld world;
     world.AddBox("floor", {6.0, 6.0, 0.05}, At(0.0, 0.0, top - 0.025));
-    ASSERT_OK_AND_ASSIGN(const ValidationContext ctx, MakeValidationContext(*d.s.vkc, &d.s.robot, &world, o));
+    ASSERT_OK_AND_ASSIGN(const ValidationContext ctx,
+                         MakeValidationContext(*d.s.vkc, &d.s.robot, &world, o));
     const ValidationReport r = ValidateTrajectory(ctx, d.X, d.dt);
     std::cout << "[ info ] floor top at z = " << top << ": " << r.message << "\n";
     if (top == 0.0) {
@@ -678,26 +703,32 @@ TEST(Validator, FloorRestingLinksAreTheBaseBody) {
   for (const std::string& l : links) std::cout << " " << l;
   std::cout << "\n";
   EXPECT_THAT(links, Contains("base_link"));
-  for (const char* w : {"front_left_wheel_link", "front_right_wheel_link", "rear_left_wheel_link", "rear_right_wheel_link"}) {
+  for (const char* w : {"front_left_wheel_link", "front_right_wheel_link", "rear_left_wheel_link",
+                        "rear_right_wheel_link"}) {
     EXPECT_THAT(links, Contains(w));
   }
   // Independently: no link beyond a movable arm or object joint.
   for (const std::string& name : links) {
     for (int l = vkc.model.LinkIndex(name); l >= 0; l = vkc.model.parent[l]) {
       const int dof = vkc.model.dof_of_link[l];
-      EXPECT_TRUE(dof < 0 || vkc.dofs[dof].part == VkcDof::Part::kBase) << name << " moves with " << vkc.model.dof_names[dof];
+      EXPECT_TRUE(dof < 0 || vkc.dofs[dof].part == VkcDof::Part::kBase)
+          << name << " moves with " << vkc.model.dof_names[dof];
     }
   }
   for (const char* arm : {"panda_link1", "panda_link7", "panda_hand", "panda_leftfinger"}) {
     EXPECT_THAT(links, ::testing::Not(Contains(arm)));
   }
-  for (const VkcObjectLink& o : vkc.object_links) EXPECT_THAT(links, ::testing::Not(Contains(vkc.model.link_names[o.link])));
+  for (const VkcObjectLink& o : vkc.object_links)
+    EXPECT_THAT(links, ::testing::Not(Contains(vkc.model.link_names[o.link])));
   // A pushed (kPlanar) object's body slides on the floor: excused; carried
   // (kFree): not.
-  ASSERT_OK_AND_ASSIGN(const Vkc planar, VariantVkc(d.s, FrontCenterGrasp(d.s), ChainConstraint::kPlanar));
+  ASSERT_OK_AND_ASSIGN(const Vkc planar,
+                       VariantVkc(d.s, FrontCenterGrasp(d.s), ChainConstraint::kPlanar));
   EXPECT_THAT(FloorRestingLinks(planar), Contains(planar.model.link_names[planar.fixed_link]));
-  ASSERT_OK_AND_ASSIGN(const Vkc carried, VariantVkc(d.s, FrontCenterGrasp(d.s), ChainConstraint::kFree));
-  EXPECT_THAT(FloorRestingLinks(carried), ::testing::Not(Contains(carried.model.link_names[carried.fixed_link])));
+  ASSERT_OK_AND_ASSIGN(const Vkc carried,
+                       VariantVkc(d.s, FrontCenterGrasp(d.s), ChainConstraint::kFree));
+  EXPECT_THAT(FloorRestingLinks(carried),
+              ::testing::Not(Contains(carried.model.link_names[carried.fixed_link])));
 }
 
 TEST(Validator, BaseSunkIntoTheFloorIsExcused) {
@@ -709,7 +740,8 @@ TEST(Validator, BaseSunkIntoTheFloorIsExcused) {
   o.check_self = false;
   o.floor_elements = {"floor"};
   const collision::CollisionWorld world = FloorWorld(0.001);
-  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx, MakeValidationContext(*d.s.vkc, &d.s.robot, &world, o));
+  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx,
+                       MakeValidationContext(*d.s.vkc, &d.s.robot, &world, o));
   ASSERT_NE(ctx.floor_checker, nullptr);
   EXPECT_EQ(ctx.floor_excused_links, FloorRestingLinks(*d.s.vkc));
   const ValidationReport r = ValidateTrajectory(ctx, d.X, d.dt);
@@ -725,7 +757,8 @@ TEST(Validator, BaseSunkIntoTheFloorIsExcused) {
 // panda_hand and the fingers) is at z = hand_z, every other non-base link
 // staying above z = 1 cm. nullopt when the scan finds no such pose.
 std::optional<Eigen::VectorXd> HandDownAt(const DoorFixture& d, int k, double hand_z,
-                                          const std::vector<double>& joint6 = {1.2, 1.6, 2.0, 2.4}) {
+                                          const std::vector<double>& joint6 = {1.2, 1.6, 2.0,
+                                                                               2.4}) {
   const Vkc& vkc = *d.s.vkc;
   const std::vector<std::string> resting = FloorRestingLinks(vkc);
   const std::set<std::string> hand = {"panda_hand", "panda_leftfinger", "panda_rightfinger"};
@@ -735,7 +768,8 @@ std::optional<Eigen::VectorXd> HandDownAt(const DoorFixture& d, int k, double ha
   x[Dof(vkc, "panda_joint3")] = 0.0;
   x[Dof(vkc, "panda_joint5")] = 0.0;
   x[Dof(vkc, "panda_joint7")] = 0.785;
-  const int j2 = Dof(vkc, "panda_joint2"), j4 = Dof(vkc, "panda_joint4"), j6 = Dof(vkc, "panda_joint6");
+  const int j2 = Dof(vkc, "panda_joint2"), j4 = Dof(vkc, "panda_joint4"),
+            j6 = Dof(vkc, "panda_joint6");
   // (lowest hand z, lowest other z).
   auto lowest = [&](const Eigen::VectorXd& q) {
     ForwardKinematics(vkc.model, data, q, vkc.X_W_robot_root);
@@ -744,7 +778,8 @@ std::optional<Eigen::VectorXd> HandDownAt(const DoorFixture& d, int k, double ha
       const std::string& name = vkc.model.link_names[l];
       if (std::find(resting.begin(), resting.end(), name) != resting.end()) continue;
       if (vkc.ObjectLinkIndex(name) >= 0 || vkc.model.LinkIndex(name) == vkc.fixed_link) continue;
-      (hand.contains(name) ? h : o) = std::min(hand.contains(name) ? h : o, LowestPointZ(vkc, data, l));
+      (hand.contains(name) ? h : o) =
+          std::min(hand.contains(name) ? h : o, LowestPointZ(vkc, data, l));
     }
     return std::pair{h, o};
   };
@@ -781,8 +816,9 @@ TEST(Validator, HandTwoCentimetresBelowTheFloor) {
   const int k = 7;
   const std::optional<Eigen::VectorXd> x = HandDownAt(d, k, -0.02);
   ASSERT_TRUE(x.has_value()) << "no arm pose puts the hand 2 cm below the floor";
-  std::cout << "[ info ] hand 2 cm down: panda_joint2 = " << (*x)[Dof(vkc, "panda_joint2")] << ", joint4 = "
-            << (*x)[Dof(vkc, "panda_joint4")] << ", joint6 = " << (*x)[Dof(vkc, "panda_joint6")] << "\n";
+  std::cout << "[ info ] hand 2 cm down: panda_joint2 = " << (*x)[Dof(vkc, "panda_joint2")]
+            << ", joint4 = " << (*x)[Dof(vkc, "panda_joint4")]
+            << ", joint6 = " << (*x)[Dof(vkc, "panda_joint6")] << "\n";
   Eigen::MatrixXd X = d.X;
   X.col(k) = *x;
   ValidationOptions vo;  // the pose also breaks the chain; collision is named first
@@ -790,8 +826,10 @@ TEST(Validator, HandTwoCentimetresBelowTheFloor) {
   o.check_self = false;
   o.floor_elements = {"floor"};
   const collision::CollisionWorld world = FloorWorld(0.0);
-  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx, MakeValidationContext(vkc, &d.s.robot, &world, o));
-  EXPECT_TRUE(ValidateTrajectory(ctx, d.X, d.dt).valid);  // the untouched trajectory, base on the floor
+  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx,
+                       MakeValidationContext(vkc, &d.s.robot, &world, o));
+  EXPECT_TRUE(
+      ValidateTrajectory(ctx, d.X, d.dt).valid);  // the untouched trajectory, base on the floor
   const ValidationReport r = ValidateTrajectory(ctx, X, 1000.0, vo);
   EXPECT_EQ(r.kind, ViolationKind::kWorldCollision) << r.message;
   EXPECT_EQ(r.waypoint, k);
@@ -805,8 +843,10 @@ TEST(Validator, HandTwoCentimetresBelowTheFloor) {
   const std::optional<Eigen::VectorXd> above = HandDownAt(d, k, 0.01);
   ASSERT_TRUE(above.has_value());
   X.col(k) = *above;
-  for (const VkcObjectLink& l : vkc.object_links) o.floor_excused_links.push_back(vkc.model.link_names[l.link]);
-  ASSERT_OK_AND_ASSIGN(const ValidationContext robot_only, MakeValidationContext(vkc, &d.s.robot, &world, o));
+  for (const VkcObjectLink& l : vkc.object_links)
+    o.floor_excused_links.push_back(vkc.model.link_names[l.link]);
+  ASSERT_OK_AND_ASSIGN(const ValidationContext robot_only,
+                       MakeValidationContext(vkc, &d.s.robot, &world, o));
   const ValidationReport a = ValidateTrajectory(robot_only, X, 1000.0, vo);
   EXPECT_NE(a.kind, ViolationKind::kWorldCollision) << a.message;
 }
@@ -841,8 +881,9 @@ TEST(Validator, HandSweepsThroughTheFloorBetweenFreeWaypoints) {
       if (hand_low(a) > 0.01 && hand_low(b) > 0.01) {
         X = Eigen::MatrixXd(vkc.num_dofs(), 2);
         *X << a, b;
-        std::cout << "[ info ] wrist sweep: joint6 " << a[j6] << " -> " << b[j6] << " through " << (*p)[j6]
-                  << ", hand lowest " << hand_low(a) << " / " << hand_low(*p) << " / " << hand_low(b) << " m\n";
+        std::cout << "[ info ] wrist sweep: joint6 " << a[j6] << " -> " << b[j6] << " through "
+                  << (*p)[j6] << ", hand lowest " << hand_low(a) << " / " << hand_low(*p) << " / "
+                  << hand_low(b) << " m\n";
         break;
       }
     }
@@ -853,9 +894,11 @@ TEST(Validator, HandSweepsThroughTheFloorBetweenFreeWaypoints) {
   o.floor_elements = {"floor"};
   // The open chain drags the door along with the hand: excuse the object
   // links, so only the robot meets the floor.
-  for (const VkcObjectLink& l : vkc.object_links) o.floor_excused_links.push_back(vkc.model.link_names[l.link]);
+  for (const VkcObjectLink& l : vkc.object_links)
+    o.floor_excused_links.push_back(vkc.model.link_names[l.link]);
   const collision::CollisionWorld world = FloorWorld(0.0);
-  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx, MakeValidationContext(vkc, &d.s.robot, &world, o));
+  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx,
+                       MakeValidationContext(vkc, &d.s.robot, &world, o));
   ValidationOptions vo;
   vo.max_position_drift = vo.max_rotation_drift = 1e3;  // the arm poses open the chain
   vo.check_limits = false;
@@ -894,8 +937,9 @@ TEST(Validator, UnknownLinksAreErrors) {
   const DoorFixture& d = Door();
   ValidationContextOptions o;
   o.world_excluded_links = {"no_such_link"};
-  EXPECT_THAT(MakeValidationContext(*d.s.vkc, &d.s.robot, nullptr, o),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("'no_such_link' is not a link")));
+  EXPECT_THAT(
+      MakeValidationContext(*d.s.vkc, &d.s.robot, nullptr, o),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("'no_such_link' is not a link")));
   ValidationContextOptions g;
   g.grasp_configuration = Eigen::VectorXd::Zero(3);
   EXPECT_THAT(MakeValidationContext(*d.s.vkc, &d.s.robot, nullptr, g),
@@ -903,13 +947,17 @@ TEST(Validator, UnknownLinksAreErrors) {
 }
 
 TEST(SceneCollisionWorld, KitchenBasic) {
-  ASSERT_OK_AND_ASSIGN(const SceneDescription scene, LoadScene(::automoma::testing::ProjectFile("configs/scenes/kitchen_basic.yaml")));
+  ASSERT_OK_AND_ASSIGN(
+      const SceneDescription scene,
+      LoadScene(::automoma::testing::ProjectFile("configs/scenes/kitchen_basic.yaml")));
   ASSERT_OK_AND_ASSIGN(const SceneCollisionWorld all, BuildCollisionWorld(scene));
-  ASSERT_OK_AND_ASSIGN(const SceneCollisionWorld no_task, BuildCollisionWorld(scene, {"wall_cabinet"}, {"floor"}));
+  ASSERT_OK_AND_ASSIGN(const SceneCollisionWorld no_task,
+                       BuildCollisionWorld(scene, {"wall_cabinet"}, {"floor"}));
   EXPECT_EQ(all.world.elements.size(), StaticShapes(scene).size());
   EXPECT_EQ(no_task.world.elements.size(), StaticShapes(scene, {"wall_cabinet", "floor"}).size());
   std::set<std::string> names;
-  for (const collision::WorldElement& e : all.world.elements) EXPECT_TRUE(names.insert(e.name).second) << e.name;
+  for (const collision::WorldElement& e : all.world.elements)
+    EXPECT_TRUE(names.insert(e.name).second) << e.name;
   EXPECT_TRUE(names.contains("floor"));
   EXPECT_TRUE(names.contains("table"));
   // The floor's world elements by tag (for floor_elements); none once excluded.

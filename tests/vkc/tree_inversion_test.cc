@@ -27,7 +27,8 @@ using Convention = InversionOptions::Convention;
 constexpr double kTol = 1e-9;
 
 // Values in the inverted tree's convention (mimic joints follow by TreeFk).
-std::map<std::string, double> ToInverted(const InvertedTree& inv, const std::map<std::string, double>& values) {
+std::map<std::string, double> ToInverted(const InvertedTree& inv,
+                                         const std::map<std::string, double>& values) {
   std::map<std::string, double> out;
   for (const auto& [name, v] : values) out[name] = inv.Sign(name) * v;
   return out;
@@ -63,7 +64,8 @@ void ExpectSamePoses(const KinematicTree& original, const std::map<std::string, 
     ASSERT_EQ(new_link.visuals.size(), link.visuals.size());
     ASSERT_EQ(new_link.collisions.size(), link.collisions.size());
     for (size_t i = 0; i < link.visuals.size(); ++i) {
-      EXPECT_LT(PoseError(mapped.at(link.name) * new_link.visuals[i].X_LG, orig.at(link.name) * link.visuals[i].X_LG),
+      EXPECT_LT(PoseError(mapped.at(link.name) * new_link.visuals[i].X_LG,
+                          orig.at(link.name) * link.visuals[i].X_LG),
                 kTol)
           << "visual " << i << " of " << link.name;
     }
@@ -75,7 +77,8 @@ void ExpectSamePoses(const KinematicTree& original, const std::map<std::string, 
     }
     ASSERT_EQ(new_link.inertial.has_value(), link.inertial.has_value());
     if (link.inertial.has_value()) {
-      EXPECT_LT(PoseError(mapped.at(link.name) * new_link.inertial->X_LI, orig.at(link.name) * link.inertial->X_LI),
+      EXPECT_LT(PoseError(mapped.at(link.name) * new_link.inertial->X_LI,
+                          orig.at(link.name) * link.inertial->X_LI),
                 kTol)
           << "inertial of " << link.name;
     }
@@ -99,7 +102,8 @@ TEST_P(InvertTreeTest, ReproducesEveryLinkAndGeometryPose) {
 
 INSTANTIATE_TEST_SUITE_P(
     Grasps, InvertTreeTest,
-    ::testing::Combine(::testing::Values("handle", "door", "slider", "anchor", "knob", "latch", "drawer_handle", "body"),
+    ::testing::Combine(::testing::Values("handle", "door", "slider", "anchor", "knob", "latch",
+                                         "drawer_handle", "body"),
                        ::testing::Values(Convention::kNegateAxis, Convention::kNegateValue)),
     [](const auto& info) {
       return std::get<0>(info.param) +
@@ -110,7 +114,8 @@ TEST(InvertTree, PathJointsSwapEndsAndRecordSigns) {
   const KinematicTree cabinet = MakeTestCabinet();
   for (Convention convention : {Convention::kNegateAxis, Convention::kNegateValue}) {
     ASSERT_OK_AND_ASSIGN(const InvertedTree inv, InvertTree(cabinet, "handle", {convention}));
-    EXPECT_THAT(inv.path_joints, ::testing::ElementsAre("anchor_fixed", "door_shift", "door_hinge", "handle_fixed"));
+    EXPECT_THAT(inv.path_joints,
+                ::testing::ElementsAre("anchor_fixed", "door_shift", "door_hinge", "handle_fixed"));
     const bool negate_value = convention == Convention::kNegateValue;
     for (const std::string& name : inv.path_joints) {
       const JointDescription& old_j = FindJoint(cabinet, name);
@@ -122,15 +127,20 @@ TEST(InvertTree, PathJointsSwapEndsAndRecordSigns) {
         continue;
       }
       EXPECT_EQ(inv.Sign(name), negate_value ? -1.0 : 1.0) << name;
-      EXPECT_TRUE(new_j.axis.isApprox(negate_value ? old_j.axis : Eigen::Vector3d(-old_j.axis))) << name;
-      EXPECT_EQ(new_j.limits->lower, negate_value ? -old_j.limits->upper : old_j.limits->lower) << name;
-      EXPECT_EQ(new_j.limits->upper, negate_value ? -old_j.limits->lower : old_j.limits->upper) << name;
+      EXPECT_TRUE(new_j.axis.isApprox(negate_value ? old_j.axis : Eigen::Vector3d(-old_j.axis)))
+          << name;
+      EXPECT_EQ(new_j.limits->lower, negate_value ? -old_j.limits->upper : old_j.limits->lower)
+          << name;
+      EXPECT_EQ(new_j.limits->upper, negate_value ? -old_j.limits->lower : old_j.limits->upper)
+          << name;
     }
     // The first joint walked from the new root gets the identity origin; the
     // others the inverse of the next path joint's old origin.
     EXPECT_TRUE(FindJoint(inv.tree, "handle_fixed").X_PJ.isApprox(Eigen::Isometry3d::Identity()));
-    EXPECT_TRUE(FindJoint(inv.tree, "door_hinge").X_PJ.isApprox(FindJoint(cabinet, "handle_fixed").X_PJ.inverse()));
-    EXPECT_TRUE(FindJoint(inv.tree, "anchor_fixed").X_PJ.isApprox(FindJoint(cabinet, "door_shift").X_PJ.inverse()));
+    EXPECT_TRUE(FindJoint(inv.tree, "door_hinge")
+                    .X_PJ.isApprox(FindJoint(cabinet, "handle_fixed").X_PJ.inverse()));
+    EXPECT_TRUE(FindJoint(inv.tree, "anchor_fixed")
+                    .X_PJ.isApprox(FindJoint(cabinet, "door_shift").X_PJ.inverse()));
     // The mimic on the path keeps its meaning: q'_m = (s_m s_s c) q'_s + s_m d.
     const Mimic& mimic = *FindJoint(inv.tree, "door_shift").mimic;
     EXPECT_EQ(mimic.joint, "door_hinge");
@@ -150,7 +160,8 @@ TEST(InvertTree, OutputIsRootedDepthFirst) {
   ASSERT_OK_AND_ASSIGN(const InvertedTree inv, InvertTree(MakeTestCabinet(), "handle"));
   EXPECT_EQ(inv.tree.links.front().name, "handle");
   std::map<std::string, int> position;
-  for (size_t i = 0; i < inv.tree.links.size(); ++i) position[inv.tree.links[i].name] = static_cast<int>(i);
+  for (size_t i = 0; i < inv.tree.links.size(); ++i)
+    position[inv.tree.links[i].name] = static_cast<int>(i);
   std::map<std::string, int> parents;
   for (const JointDescription& j : inv.tree.joints) {
     EXPECT_LT(position.at(j.parent_link), position.at(j.child_link)) << j.name;
@@ -185,10 +196,12 @@ TEST(InvertTree, InvertingBackRestoresTheOriginal) {
       std::map<std::string, double> v2;
       for (const auto& [name, v] : values) v2[name] = twice.Sign(name) * once.Sign(name) * v;
       // Rooted at body again; its new frame differs from the original by X_NewOld(once) ∘ X_NewOld(twice).
-      const Eigen::Isometry3d X_W_body_new = orig.at("body") * (twice.X_NewOld.at("body") * once.X_NewOld.at("body")).inverse();
+      const Eigen::Isometry3d X_W_body_new =
+          orig.at("body") * (twice.X_NewOld.at("body") * once.X_NewOld.at("body")).inverse();
       const auto back = TreeFk(twice.tree, X_W_body_new, v2);
       for (const LinkDescription& link : cabinet.links) {
-        const Eigen::Isometry3d X_NewOld = twice.X_NewOld.at(link.name) * once.X_NewOld.at(link.name);
+        const Eigen::Isometry3d X_NewOld =
+            twice.X_NewOld.at(link.name) * once.X_NewOld.at(link.name);
         EXPECT_LT(PoseError(back.at(link.name) * X_NewOld, orig.at(link.name)), kTol) << link.name;
       }
     }
@@ -207,32 +220,37 @@ TEST(InvertTree, InvertingBackRestoresTheOriginal) {
 TEST(InvertTree, Errors) {
   const KinematicTree cabinet = MakeTestCabinet();
   EXPECT_THAT(InvertTree(cabinet, "ghost"),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("link 'ghost' is not a link of object 'test_cabinet'")));
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("link 'ghost' is not a link of object 'test_cabinet'")));
 
   KinematicTree duplicate = cabinet;
   duplicate.links.push_back(duplicate.links[1]);
-  EXPECT_THAT(InvertTree(duplicate, "handle"),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("duplicate link name 'anchor'")));
+  EXPECT_THAT(InvertTree(duplicate, "handle"), StatusIs(absl::StatusCode::kInvalidArgument,
+                                                        HasSubstr("duplicate link name 'anchor'")));
 
   KinematicTree dangling = cabinet;
   dangling.joints[3].child_link = "nowhere";
   EXPECT_THAT(InvertTree(dangling, "door"),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("joint 'handle_fixed' names unknown link 'nowhere'")));
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("joint 'handle_fixed' names unknown link 'nowhere'")));
 
   KinematicTree two_parents = cabinet;
   two_parents.joints[4].child_link = "door";  // latch_joint now also parents door
   EXPECT_THAT(InvertTree(two_parents, "handle"),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("link 'door' is the child of two joints")));
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("link 'door' is the child of two joints")));
 
   KinematicTree cycle = cabinet;  // anchor ↔ slider loop, detached from body
   cycle.joints[0].parent_link = "slider";
   EXPECT_THAT(InvertTree(cycle, "handle"),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("not reachable from the root (kinematic cycle)")));
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("not reachable from the root (kinematic cycle)")));
 
   KinematicTree bad_root = cabinet;
   bad_root.root_link = "attic";
-  EXPECT_THAT(InvertTree(bad_root, "handle"),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("root link 'attic' is not a link")));
+  EXPECT_THAT(
+      InvertTree(bad_root, "handle"),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("root link 'attic' is not a link")));
 }
 
 }  // namespace

@@ -38,12 +38,14 @@ TEST_F(VkcTaskTest, UsesTheDeclaredConstraintAndRigidObjectsAreCarried) {
   ASSERT_EQ(chair.constraint, ChainConstraint::kPlanar);
   ASSERT_OK_AND_ASSIGN(VkcTask task, MakeVkcTask(*robot_, chair, chair.grasps[0], {}));
   EXPECT_EQ(task.constraint, ChainConstraint::kPlanar);  // the CLI once built it as kFixed
-  ASSERT_OK_AND_ASSIGN(task, MakeVkcTask(*robot_, chair, chair.grasps[0], {.constraint = ChainConstraint::kFixed}));
+  ASSERT_OK_AND_ASSIGN(
+      task, MakeVkcTask(*robot_, chair, chair.grasps[0], {.constraint = ChainConstraint::kFixed}));
   EXPECT_EQ(task.constraint, ChainConstraint::kFixed);  // an explicit request wins
 
   const ObjectDescription box = Object("box");
   ASSERT_TRUE(box.is_rigid());
-  ASSERT_OK_AND_ASSIGN(task, MakeVkcTask(*robot_, box, box.grasps[0], {.constraint = ChainConstraint::kFixed}));
+  ASSERT_OK_AND_ASSIGN(
+      task, MakeVkcTask(*robot_, box, box.grasps[0], {.constraint = ChainConstraint::kFixed}));
   EXPECT_EQ(task.constraint, ChainConstraint::kFree);  // nothing holds a carried object
 
   const ObjectDescription cabinet = Object("wall_cabinet");
@@ -57,17 +59,19 @@ TEST_F(VkcTaskTest, UsesTheDeclaredConstraintAndRigidObjectsAreCarried) {
 TEST_F(VkcTaskTest, MergesJointValuesOverTheDefaultsAndRejectsUnknownNames) {
   const ObjectDescription cabinet = Object("wall_cabinet");
   const std::string joint = cabinet.task_joints.at(0);
-  ASSERT_OK_AND_ASSIGN(const VkcTask task,
-                       MakeVkcTask(*robot_, cabinet, cabinet.grasps[0], {.joint_values = {{joint, 0.7}}}));
+  ASSERT_OK_AND_ASSIGN(const VkcTask task, MakeVkcTask(*robot_, cabinet, cabinet.grasps[0],
+                                                       {.joint_values = {{joint, 0.7}}}));
   EXPECT_EQ(task.object_joint_values.at(joint), 0.7);
   EXPECT_EQ(task.object_joint_values.size(), cabinet.default_joint_values.size());
-  const auto bad = MakeVkcTask(*robot_, cabinet, cabinet.grasps[0], {.joint_values = {{"no_such_joint", 1.0}}});
+  const auto bad =
+      MakeVkcTask(*robot_, cabinet, cabinet.grasps[0], {.joint_values = {{"no_such_joint", 1.0}}});
   EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_NE(bad.status().message().find("no_such_joint"), std::string_view::npos) << bad.status();
   Eigen::Isometry3d nan_pose = Eigen::Isometry3d::Identity();
   nan_pose.translation().x() = std::nan("");
-  EXPECT_EQ(MakeVkcTask(*robot_, cabinet, cabinet.grasps[0], {.X_W_root = nan_pose}).status().code(),
-            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(
+      MakeVkcTask(*robot_, cabinet, cabinet.grasps[0], {.X_W_root = nan_pose}).status().code(),
+      absl::StatusCode::kInvalidArgument);
 }
 
 TEST_F(VkcTaskTest, FixesTheFixedLinkAtItsWorldPoseWhenItIsNotTheRoot) {
@@ -85,8 +89,10 @@ TEST_F(VkcTaskTest, FixesTheFixedLinkAtItsWorldPoseWhenItIsNotTheRoot) {
   tree.links.push_back(mount);
   tree.joints.push_back(j);
   tree.root_link = "mount";
-  const Eigen::Isometry3d X_W_root = testing::Pose(Eigen::Vector3d(2.0, -0.3, 1.0), Eigen::Vector3d(0.1, 0.0, 2.0));
-  ASSERT_OK_AND_ASSIGN(const VkcTask task, MakeVkcTask(*robot_, cabinet, cabinet.grasps[0], {.X_W_root = X_W_root}));
+  const Eigen::Isometry3d X_W_root =
+      testing::Pose(Eigen::Vector3d(2.0, -0.3, 1.0), Eigen::Vector3d(0.1, 0.0, 2.0));
+  ASSERT_OK_AND_ASSIGN(const VkcTask task,
+                       MakeVkcTask(*robot_, cabinet, cabinet.grasps[0], {.X_W_root = X_W_root}));
   const auto fk = testing::TreeFk(tree, X_W_root, task.object_joint_values);
   EXPECT_TRUE(task.X_WO.isApprox(fk.at(cabinet.fixed_link), 1e-12));
   EXPECT_FALSE(task.X_WO.isApprox(X_W_root, 1e-3));

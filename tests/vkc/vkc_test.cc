@@ -60,20 +60,22 @@ VkcRobot MakeVkcRobot(const FloatingRobot& floating) {
 
 // A grasp case: which link is held and which joints stay actuated.
 struct GraspCase {
-  GraspCase(std::string grasp, std::vector<std::string> task, std::vector<std::string> path_task, std::string fixed = "")
+  GraspCase(std::string grasp, std::vector<std::string> task, std::vector<std::string> path_task,
+            std::string fixed = "")
       : grasp_link(std::move(grasp)),
         task_joints(std::move(task)),
         path_task_joints(std::move(path_task)),
         fixed_link(std::move(fixed)) {}
   std::string grasp_link;
   std::vector<std::string> task_joints;
-  std::vector<std::string> path_task_joints;  // task joints on the grasp path (perturbing one breaks closure)
-  std::string fixed_link;                     // "" = the object's root
+  std::vector<std::string>
+      path_task_joints;    // task joints on the grasp path (perturbing one breaks closure)
+  std::string fixed_link;  // "" = the object's root
 };
 
 // Runs the closure check of the header comment for `trials` random states.
-void CheckClosure(const KinematicTree& object, const GraspCase& grasp, Convention convention, int trials,
-                  unsigned seed, ChainConstraint constraint = ChainConstraint::kFixed) {
+void CheckClosure(const KinematicTree& object, const GraspCase& grasp, Convention convention,
+                  int trials, unsigned seed, ChainConstraint constraint = ChainConstraint::kFixed) {
   SCOPED_TRACE(object.name + " grasped at " + grasp.grasp_link);
   const FloatingRobot floating = MakeFloatingRobot();
   const VkcRobot robot = MakeVkcRobot(floating);
@@ -97,7 +99,8 @@ void CheckClosure(const KinematicTree& object, const GraspCase& grasp, Conventio
 
     // The IK-free robot configuration.
     const Eigen::Isometry3d X_W_tcp = X_W.at(grasp.grasp_link) * task.X_HE;
-    ASSERT_OK_AND_ASSIGN(const Eigen::VectorXd q_O, ObjectValuesToVkc(vkc, task.object_joint_values));
+    ASSERT_OK_AND_ASSIGN(const Eigen::VectorXd q_O,
+                         ObjectValuesToVkc(vkc, task.object_joint_values));
     ASSERT_OK_AND_ASSIGN(const Eigen::VectorXd x,
                          JoinState(vkc, FloatingRobotIk(floating, X_W_tcp).head<3>(),
                                    FloatingRobotIk(floating, X_W_tcp).tail<3>(), q_O));
@@ -116,7 +119,8 @@ void CheckClosure(const KinematicTree& object, const GraspCase& grasp, Conventio
     for (const LinkDescription& link : object.links) {
       const int i = vkc.ObjectLinkIndex(link.name);
       ASSERT_GE(i, 0) << link.name;
-      EXPECT_LT(PoseError(ObjectLinkPose(vkc, ws.data, i), X_W.at(link.name)), kTol) << "link " << link.name;
+      EXPECT_LT(PoseError(ObjectLinkPose(vkc, ws.data, i), X_W.at(link.name)), kTol)
+          << "link " << link.name;
       // (d) visual / collision / inertial origins land where the original puts them.
       const int l = vkc.object_links[i].link;
       const LinkDescription* vkc_link = nullptr;
@@ -127,18 +131,22 @@ void CheckClosure(const KinematicTree& object, const GraspCase& grasp, Conventio
       ASSERT_EQ(vkc_link->visuals.size(), link.visuals.size());
       ASSERT_EQ(vkc_link->collisions.size(), link.collisions.size());
       for (size_t g = 0; g < link.visuals.size(); ++g) {
-        EXPECT_LT(PoseError(ws.data.X_WL[l] * vkc_link->visuals[g].X_LG, X_W.at(link.name) * link.visuals[g].X_LG), kTol)
+        EXPECT_LT(PoseError(ws.data.X_WL[l] * vkc_link->visuals[g].X_LG,
+                            X_W.at(link.name) * link.visuals[g].X_LG),
+                  kTol)
             << "visual " << g << " of " << link.name;
       }
       for (size_t g = 0; g < link.collisions.size(); ++g) {
-        EXPECT_LT(
-            PoseError(ws.data.X_WL[l] * vkc_link->collisions[g].X_LG, X_W.at(link.name) * link.collisions[g].X_LG),
-            kTol)
+        EXPECT_LT(PoseError(ws.data.X_WL[l] * vkc_link->collisions[g].X_LG,
+                            X_W.at(link.name) * link.collisions[g].X_LG),
+                  kTol)
             << "collision " << g << " of " << link.name;
       }
       if (link.inertial.has_value()) {
         ASSERT_TRUE(vkc_link->inertial.has_value());
-        EXPECT_LT(PoseError(ws.data.X_WL[l] * vkc_link->inertial->X_LI, X_W.at(link.name) * link.inertial->X_LI), kTol);
+        EXPECT_LT(PoseError(ws.data.X_WL[l] * vkc_link->inertial->X_LI,
+                            X_W.at(link.name) * link.inertial->X_LI),
+                  kTol);
       }
     }
 
@@ -163,15 +171,20 @@ class TestCabinetClosure : public ::testing::TestWithParam<std::tuple<int, Conve
 const std::vector<GraspCase>& TestCabinetGrasps() {
   static const std::vector<GraspCase> cases = {
       {"handle", {"door_hinge"}, {"door_hinge"}},
-      {"handle", {"door_hinge", "drawer_slide", "latch_joint"}, {"door_hinge"}},  // off-path task joints
+      {"handle",
+       {"door_hinge", "drawer_slide", "latch_joint"},
+       {"door_hinge"}},  // off-path task joints
       {"knob", {"knob_joint", "door_hinge"}, {"knob_joint", "door_hinge"}},
       {"latch", {"latch_joint"}, {"latch_joint"}},
       {"drawer_handle", {"drawer_slide"}, {"drawer_slide"}},
-      {"door", {}, {}},  // every object joint locked
+      {"door", {}, {}},              // every object joint locked
       {"body", {"door_hinge"}, {}},  // grasping the world-fixed link itself
       // A world-fixed link that is not the root: the object is re-rooted there first.
       {"handle", {"door_hinge"}, {"door_hinge"}, "drawer"},
-      {"drawer_handle", {"drawer_slide", "door_hinge", "knob_joint"}, {"drawer_slide", "door_hinge"}, "door"},
+      {"drawer_handle",
+       {"drawer_slide", "door_hinge", "knob_joint"},
+       {"drawer_slide", "door_hinge"},
+       "door"},
       {"door", {"drawer_slide"}, {}, "door"},
   };
   return cases;
@@ -184,11 +197,14 @@ TEST_P(TestCabinetClosure, ReproducesEveryOriginalLinkPose) {
 
 INSTANTIATE_TEST_SUITE_P(Grasps, TestCabinetClosure,
                          ::testing::Combine(::testing::Range(0, 10),
-                                            ::testing::Values(Convention::kNegateAxis, Convention::kNegateValue)));
+                                            ::testing::Values(Convention::kNegateAxis,
+                                                              Convention::kNegateValue)));
 
 TEST(VkcClosure, PlanarAndFreeConstraintsHoldAtTheIkFreeConfiguration) {
-  CheckClosure(MakeTestCabinet(), {"handle", {"door_hinge"}, {}}, Convention::kNegateAxis, 5, 3, ChainConstraint::kPlanar);
-  CheckClosure(MakeTestCabinet(), {"drawer_handle", {}, {}}, Convention::kNegateAxis, 5, 4, ChainConstraint::kFree);
+  CheckClosure(MakeTestCabinet(), {"handle", {"door_hinge"}, {}}, Convention::kNegateAxis, 5, 3,
+               ChainConstraint::kPlanar);
+  CheckClosure(MakeTestCabinet(), {"drawer_handle", {}, {}}, Convention::kNegateAxis, 5, 4,
+               ChainConstraint::kFree);
 }
 
 // ---- Shared assets: the Sektion cabinet and the ReplicaCAD kitchen counter.
@@ -199,8 +215,10 @@ absl::StatusOr<KinematicTree> LoadAsset(const std::string& relative) {
   return LoadUrdfFile(testing::SharedAsset(relative), options);
 }
 
-constexpr const char* kSektion = "sektion_cabinet_isaacgymenvs/sektion_cabinet_model/urdf/sektion_cabinet.urdf";
-constexpr const char* kSektion2 = "sektion_cabinet_isaacgymenvs/sektion_cabinet_model/urdf/sektion_cabinet_2.urdf";
+constexpr const char* kSektion =
+    "sektion_cabinet_isaacgymenvs/sektion_cabinet_model/urdf/sektion_cabinet.urdf";
+constexpr const char* kSektion2 =
+    "sektion_cabinet_isaacgymenvs/sektion_cabinet_model/urdf/sektion_cabinet_2.urdf";
 
 // The shared Sektion URDFs keep each door's prismatic "shift" joint (a mimic
 // of the hinge) commented out; this re-inserts it as that commented block
@@ -214,10 +232,11 @@ KinematicTree WithDoorShiftJoints(KinematicTree tree) {
     const std::string joint_anchor = "door_" + side + "_joint_anchor_link";
     tree.links.push_back(testing::MakeLink(anchor));
     tree.links.push_back(testing::MakeLink(joint_anchor));
-    tree.joints.push_back(testing::MakeJoint("door_" + side + "_joint_fixed", JointType::kFixed, "sektion", anchor,
-                                             X_hinge));
-    JointDescription shift = testing::MakeJoint("door_" + side + "_shift_joint", JointType::kPrismatic, anchor,
-                                                joint_anchor, Eigen::Isometry3d::Identity(), {0, 1, 0}, -0.015, 0.0);
+    tree.joints.push_back(testing::MakeJoint("door_" + side + "_joint_fixed", JointType::kFixed,
+                                             "sektion", anchor, X_hinge));
+    JointDescription shift =
+        testing::MakeJoint("door_" + side + "_shift_joint", JointType::kPrismatic, anchor,
+                           joint_anchor, Eigen::Isometry3d::Identity(), {0, 1, 0}, -0.015, 0.0);
     shift.mimic = Mimic{hinge_name, -0.009554, 0.0};
     tree.joints.push_back(shift);
     JointDescription* hinge = tree.FindJoint(hinge_name);
@@ -232,7 +251,9 @@ const std::vector<GraspCase>& SektionGrasps() {
       {"door_right_nob_link", {"door_right_joint"}, {"door_right_joint"}},
       {"door_left_nob_link", {"door_left_joint", "drawer_top_joint"}, {"door_left_joint"}},
       {"drawer_handle_top", {"drawer_top_joint"}, {"drawer_top_joint"}},
-      {"drawer_handle_bottom", {"drawer_bottom_joint", "door_right_joint"}, {"drawer_bottom_joint"}},
+      {"drawer_handle_bottom",
+       {"drawer_bottom_joint", "door_right_joint"},
+       {"drawer_bottom_joint"}},
   };
   return cases;
 }
@@ -265,7 +286,8 @@ TEST(VkcSharedAssets, SektionCabinetWithShiftJoints) {
   const VkcTask task = SyntheticVkcTask("door_right_nob_link", {"door_right_joint"});
   ASSERT_OK_AND_ASSIGN(const Vkc vkc, BuildVkc(MakeVkcRobot(MakeFloatingRobot()), cabinet, task));
   EXPECT_EQ(vkc.num_object_dofs, 1);
-  const int shift_link = vkc.model.LinkIndex("door_right_anchor_link");  // child of the inverted shift joint
+  const int shift_link =
+      vkc.model.LinkIndex("door_right_anchor_link");  // child of the inverted shift joint
   ASSERT_GE(shift_link, 0);
   EXPECT_EQ(vkc.model.joint_names[shift_link], "door_right_shift_joint");
   EXPECT_EQ(vkc.model.dof_of_link[shift_link], vkc.model.DofIndex("door_right_joint"));
@@ -274,12 +296,15 @@ TEST(VkcSharedAssets, SektionCabinetWithShiftJoints) {
 
 TEST(VkcSharedAssets, KitchenCounterDrawers) {
   SKIP_WITHOUT_SHARED_ASSETS();
-  ASSERT_OK_AND_ASSIGN(const KinematicTree counter, LoadAsset("habitat_replicacad_test/kitchen_counter/kitchen_counter.urdf"));
-  for (const auto& [link, joint] : std::vector<std::pair<std::string, std::string>>{{"drawer1_top", "left_slide_top"},
-                                                                                     {"drawer2_middle", "middle_slide_middle"},
-                                                                                     {"drawer4", "right_slide_bottom"}}) {
+  ASSERT_OK_AND_ASSIGN(const KinematicTree counter,
+                       LoadAsset("habitat_replicacad_test/kitchen_counter/kitchen_counter.urdf"));
+  for (const auto& [link, joint] :
+       std::vector<std::pair<std::string, std::string>>{{"drawer1_top", "left_slide_top"},
+                                                        {"drawer2_middle", "middle_slide_middle"},
+                                                        {"drawer4", "right_slide_bottom"}}) {
     CheckClosure(counter, {link, {joint}, {joint}}, Convention::kNegateValue, 10, 31);
-    CheckClosure(counter, {link, {joint, "left_slide_bottom"}, {joint}}, Convention::kNegateAxis, 5, 32);
+    CheckClosure(counter, {link, {joint, "left_slide_bottom"}, {joint}}, Convention::kNegateAxis, 5,
+                 32);
   }
 }
 
@@ -293,7 +318,8 @@ TEST(VkcProjectObjects, EveryObjectEveryLeaf) {
       if (entry.path().extension() != ".urdf") continue;
       UrdfLoadOptions options;
       options.missing_mesh = MissingMeshPolicy::kWarn;
-      ASSERT_OK_AND_ASSIGN(const KinematicTree object, LoadUrdfFile(entry.path().string(), options));
+      ASSERT_OK_AND_ASSIGN(const KinematicTree object,
+                           LoadUrdfFile(entry.path().string(), options));
       ASSERT_OK_AND_ASSIGN(const InvertedTree identity, InvertTree(object, object.root_link));
       for (const LinkDescription& link : object.links) {
         // Task joints: the movable joints on the path to this link.
@@ -301,7 +327,8 @@ TEST(VkcProjectObjects, EveryObjectEveryLeaf) {
         GraspCase grasp{link.name, {}, {}};
         for (const std::string& j : inv.path_joints) {
           const JointDescription* joint = object.FindJoint(j);
-          if (joint->type != JointType::kFixed && !joint->mimic.has_value()) grasp.task_joints.push_back(j);
+          if (joint->type != JointType::kFixed && !joint->mimic.has_value())
+            grasp.task_joints.push_back(j);
         }
         grasp.path_task_joints = grasp.task_joints;
         CheckClosure(object, grasp, Convention::kNegateAxis, 5, 41);
@@ -317,8 +344,8 @@ TEST(VkcProjectObjects, EveryObjectEveryLeaf) {
 // IK-free configuration for a general robot: Levenberg–Marquardt on the
 // robot's OWN model (not the VKC) for the TCP pose X_W_tcp, from seeds in
 // front of the target. Returns false when no seed converges to 1e-12.
-bool SolveRobotTcp(const RobotDescription& robot, const Eigen::Isometry3d& X_W_tcp, std::mt19937& rng,
-                   Eigen::VectorXd* q_out) {
+bool SolveRobotTcp(const RobotDescription& robot, const Eigen::Isometry3d& X_W_tcp,
+                   std::mt19937& rng, Eigen::VectorXd* q_out) {
   const Model& model = robot.model;
   Data data(model);
   Matrix6Xd J(6, model.num_dofs);
@@ -344,8 +371,10 @@ bool SolveRobotTcp(const RobotDescription& robot, const Eigen::Isometry3d& X_W_t
       PointJacobian(model, data, robot.end_effector, Eigen::Vector3d::Zero(), J);
       Eigen::MatrixXd A(6, model.num_dofs);
       A.topRows<3>() = J.topRows<3>();
-      A.bottomRows<3>() = so3::RightJacobianInverse(r.tail<3>()) * X.linear().transpose() * J.bottomRows<3>();
-      const Eigen::MatrixXd H = A.transpose() * A + lambda * Eigen::MatrixXd::Identity(model.num_dofs, model.num_dofs);
+      A.bottomRows<3>() =
+          so3::RightJacobianInverse(r.tail<3>()) * X.linear().transpose() * J.bottomRows<3>();
+      const Eigen::MatrixXd H =
+          A.transpose() * A + lambda * Eigen::MatrixXd::Identity(model.num_dofs, model.num_dofs);
       const Eigen::VectorXd dq = -H.ldlt().solve(A.transpose() * r);
       const Eigen::VectorXd q_new = (q + dq).cwiseMax(model.lower).cwiseMin(model.upper);
       ForwardKinematics(model, data, q_new);
@@ -390,15 +419,21 @@ TEST(VkcProjectAssets, TcpAxesLetOneObjectYamlServeAHandApproachingAlongX) {
   std::ifstream yin(robot_file);
   std::string yaml((std::istreambuf_iterator<char>(yin)), std::istreambuf_iterator<char>());
   yaml = std::regex_replace(yaml, std::regex("urdf: summit_franka.urdf"), "urdf: robot.urdf");
-  yaml = std::regex_replace(yaml, std::regex("end_effector_link: panda_tcp"), "end_effector_link: tcp_x");
+  yaml = std::regex_replace(yaml, std::regex("end_effector_link: panda_tcp"),
+                            "end_effector_link: tcp_x");
   yaml += "\ntcp_axes: {approach: x, closing: y}\n";
   std::ofstream(dir / "robot.yaml") << yaml;
   ASSERT_OK_AND_ASSIGN(const RobotDescription z_hand, LoadRobotConfig(robot_file));
-  ASSERT_OK_AND_ASSIGN(const RobotDescription x_hand, LoadRobotConfig((dir / "robot.yaml").string()));
+  ASSERT_OK_AND_ASSIGN(const RobotDescription x_hand,
+                       LoadRobotConfig((dir / "robot.yaml").string()));
   EXPECT_EQ(x_hand.end_effector_link, "tcp_x");
   // X_GT maps the hand's x (approach) to z and keeps y (closing).
-  EXPECT_LT((x_hand.X_GraspTcp.linear() * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitZ()).norm(), 1e-15);
-  EXPECT_LT((x_hand.X_GraspTcp.linear() * Eigen::Vector3d::UnitY() - Eigen::Vector3d::UnitY()).norm(), 1e-15);
+  EXPECT_LT(
+      (x_hand.X_GraspTcp.linear() * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitZ()).norm(),
+      1e-15);
+  EXPECT_LT(
+      (x_hand.X_GraspTcp.linear() * Eigen::Vector3d::UnitY() - Eigen::Vector3d::UnitY()).norm(),
+      1e-15);
   EXPECT_TRUE(z_hand.X_GraspTcp.isApprox(Eigen::Isometry3d::Identity()));
   ASSERT_OK_AND_ASSIGN(const ObjectDescription object,
                        LoadObjectConfig(testing::ProjectFile("configs/objects/wall_cabinet.yaml")));
@@ -425,10 +460,14 @@ TEST(VkcProjectAssets, TcpAxesLetOneObjectYamlServeAHandApproachingAlongX) {
     }
   }
   // Bad axes name the key.
-  EXPECT_THAT(ParseRobotConfig("urdf: a.urdf\nend_effector_link: t\ntcp_axes: {approach: x, closing: x}\n", "/", "r.yaml")
+  EXPECT_THAT(
+      ParseRobotConfig("urdf: a.urdf\nend_effector_link: t\ntcp_axes: {approach: x, closing: x}\n",
+                       "/", "r.yaml")
+          .status(),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("perpendicular")));
+  EXPECT_THAT(ParseRobotConfig("urdf: a.urdf\nend_effector_link: t\ntcp_axes: {approach: w}\n", "/",
+                               "r.yaml")
                   .status(),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("perpendicular")));
-  EXPECT_THAT(ParseRobotConfig("urdf: a.urdf\nend_effector_link: t\ntcp_axes: {approach: w}\n", "/", "r.yaml").status(),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("tcp_axes.approach")));
 }
 
@@ -452,30 +491,37 @@ TEST(VkcProjectAssets, SummitFrankaWithEveryObjectAndGrasp) {
         for (const std::string& j : object.task_joints) {
           const JointDescription* joint = object.tree.FindJoint(j);
           task.object_joint_values[j] = std::uniform_real_distribution<double>(
-              joint->limits->lower, joint->limits->lower + 0.6 * (joint->limits->upper - joint->limits->lower))(rng);
+              joint->limits->lower,
+              joint->limits->lower + 0.6 * (joint->limits->upper - joint->limits->lower))(rng);
         }
-        const Eigen::Isometry3d X_W_root = Pose({0.0, 0.0, std::string(name) == "wall_cabinet" ? 0.8 : 0.0}, {0, 0, 0});
+        const Eigen::Isometry3d X_W_root =
+            Pose({0.0, 0.0, std::string(name) == "wall_cabinet" ? 0.8 : 0.0}, {0, 0, 0});
         const auto X_W = TreeFk(object.tree, X_W_root, task.object_joint_values);
         task.X_WO = X_W.at(object.fixed_link);
         task.grasp_link = grasp.link;
         task.X_HE = grasp.X_HG;
         task.task_joints = object.task_joints;
         ASSERT_OK_AND_ASSIGN(const Vkc vkc, BuildVkc(vkc_robot, object.tree, task));
-        ASSERT_EQ(vkc.num_dofs(), robot.model.num_dofs + static_cast<int>(object.task_joints.size()));
+        ASSERT_EQ(vkc.num_dofs(),
+                  robot.model.num_dofs + static_cast<int>(object.task_joints.size()));
         ++attempted;
         Eigen::VectorXd q_robot;
         if (!SolveRobotTcp(robot, X_W.at(grasp.link) * grasp.X_HG, rng, &q_robot)) continue;
         ++solved;
-        ASSERT_OK_AND_ASSIGN(const Eigen::VectorXd q_O, ObjectValuesToVkc(vkc, task.object_joint_values));
+        ASSERT_OK_AND_ASSIGN(const Eigen::VectorXd q_O,
+                             ObjectValuesToVkc(vkc, task.object_joint_values));
         Eigen::VectorXd x(vkc.num_dofs());
-        for (int i = 0; i < robot.model.num_dofs; ++i) x[i] = q_robot[robot.model.DofIndex(vkc.model.dof_names[i])];
+        for (int i = 0; i < robot.model.num_dofs; ++i)
+          x[i] = q_robot[robot.model.DofIndex(vkc.model.dof_names[i])];
         x.tail(q_O.size()) = q_O;
         ChainWorkspace ws(vkc);
         Eigen::VectorXd h(6);
         ChainResidual(vkc, ws, x, h);
         EXPECT_LT(h.cwiseAbs().maxCoeff(), 1e-9) << grasp.name;
         for (const LinkDescription& link : object.tree.links) {
-          EXPECT_LT(PoseError(ObjectLinkPose(vkc, ws.data, vkc.ObjectLinkIndex(link.name)), X_W.at(link.name)), 1e-9)
+          EXPECT_LT(PoseError(ObjectLinkPose(vkc, ws.data, vkc.ObjectLinkIndex(link.name)),
+                              X_W.at(link.name)),
+                    1e-9)
               << grasp.name << " " << link.name;
         }
         for (int d = vkc.num_base_dofs + vkc.num_arm_dofs; d < vkc.num_dofs(); ++d) {
@@ -490,7 +536,8 @@ TEST(VkcProjectAssets, SummitFrankaWithEveryObjectAndGrasp) {
   if (attempted == 0) GTEST_SKIP() << "no project objects";
   // Reachability is the assets' business; the closure check needs enough solved cases.
   EXPECT_GE(solved, attempted / 2) << solved << " of " << attempted << " TCP targets reached";
-  std::cout << "[ info ] summit_franka closure checked on " << solved << " of " << attempted << " targets\n";
+  std::cout << "[ info ] summit_franka closure checked on " << solved << " of " << attempted
+            << " targets\n";
 }
 
 // ---- DoF mapping and state helpers.
@@ -502,9 +549,10 @@ TEST(Vkc, StateLayoutAndDofMapping) {
   VkcOptions options;
   options.inversion.convention = Convention::kNegateValue;
   options.object_prefix = "cab/";
-  ASSERT_OK_AND_ASSIGN(const Vkc vkc, BuildVkc(MakeVkcRobot(MakeFloatingRobot()), MakeTestCabinet(), task, options));
-  EXPECT_THAT(vkc.model.dof_names, ElementsAre("base_x", "base_y", "base_yaw", "arm_z", "arm_roll", "arm_pitch",
-                                               "cab/door_hinge", "cab/drawer_slide"));
+  ASSERT_OK_AND_ASSIGN(
+      const Vkc vkc, BuildVkc(MakeVkcRobot(MakeFloatingRobot()), MakeTestCabinet(), task, options));
+  EXPECT_THAT(vkc.model.dof_names, ElementsAre("base_x", "base_y", "base_yaw", "arm_z", "arm_roll",
+                                               "arm_pitch", "cab/door_hinge", "cab/drawer_slide"));
   EXPECT_EQ(vkc.num_base_dofs, 3);
   EXPECT_EQ(vkc.num_arm_dofs, 3);
   EXPECT_EQ(vkc.num_object_dofs, 2);
@@ -528,8 +576,8 @@ TEST(Vkc, StateLayoutAndDofMapping) {
   ASSERT_OK_AND_ASSIGN(const auto values, VkcToObjectValues(vkc, Eigen::Vector2d(-0.4, 0.1)));
   EXPECT_DOUBLE_EQ(values.at("door_hinge"), 0.4);
   EXPECT_DOUBLE_EQ(values.at("drawer_slide"), 0.1);
-  EXPECT_DOUBLE_EQ(values.at("latch_joint"), -0.3);  // locked
-  EXPECT_DOUBLE_EQ(values.at("knob_joint"), 2.0);    // locked
+  EXPECT_DOUBLE_EQ(values.at("latch_joint"), -0.3);                    // locked
+  EXPECT_DOUBLE_EQ(values.at("knob_joint"), 2.0);                      // locked
   EXPECT_DOUBLE_EQ(values.at("door_shift"), -0.009554 * 0.4 + 0.001);  // mimic of the hinge
 
   const Eigen::Vector3d q_B(1, 2, 3), q_M(4, 5, 6);
@@ -538,10 +586,13 @@ TEST(Vkc, StateLayoutAndDofMapping) {
   EXPECT_EQ(s.q_B, q_B);
   EXPECT_EQ(s.q_M, q_M);
   EXPECT_EQ(s.q_O, q_O);
-  EXPECT_THAT(JoinState(vkc, q_B, q_M, Eigen::VectorXd(1)), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("sizes")));
-  EXPECT_THAT(SplitState(vkc, Eigen::VectorXd(3)), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("8 DoFs")));
+  EXPECT_THAT(JoinState(vkc, q_B, q_M, Eigen::VectorXd(1)),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("sizes")));
+  EXPECT_THAT(SplitState(vkc, Eigen::VectorXd(3)),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("8 DoFs")));
   EXPECT_THAT(ObjectValuesToVkc(vkc, {{"door_hinge", 0.1}}),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("no value for task joint 'drawer_slide'")));
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("no value for task joint 'drawer_slide'")));
 }
 
 TEST(Vkc, RobotLinksAreUnchangedByTheObject) {
@@ -584,65 +635,95 @@ TEST_F(VkcErrors, Valid) { EXPECT_OK(Build()); }
 
 TEST_F(VkcErrors, GraspLinkNotInObject) {
   task_.grasp_link = "tcp";  // a robot link
-  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
-                                HasSubstr("grasp link 'tcp' is not a link of object 'test_cabinet'")));
+  EXPECT_THAT(Build(),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("grasp link 'tcp' is not a link of object 'test_cabinet'")));
 }
 
 TEST_F(VkcErrors, FixedLinkNotInObject) {
   task_.fixed_link = "wall";
-  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
-                                HasSubstr("fixed link 'wall' is not a link of object 'test_cabinet'")));
+  EXPECT_THAT(Build(),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("fixed link 'wall' is not a link of object 'test_cabinet'")));
 }
 
 TEST_F(VkcErrors, UnknownEndEffectorLink) {
   robot_.end_effector_link = "hand";
-  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
-                                HasSubstr("end-effector link 'hand' is not a link of robot 'floating_robot'")));
+  EXPECT_THAT(
+      Build(),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               HasSubstr("end-effector link 'hand' is not a link of robot 'floating_robot'")));
 }
 
 TEST_F(VkcErrors, TaskJointUnknownFixedMimicOrTwice) {
   task_.task_joints = {"door_hinge", "hinge_2"};
-  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
-                                HasSubstr("task joint 'hinge_2' is not a joint of object 'test_cabinet'")));
+  EXPECT_THAT(Build(),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("task joint 'hinge_2' is not a joint of object 'test_cabinet'")));
   task_.task_joints = {"handle_fixed"};
-  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
-                                HasSubstr("task joint 'handle_fixed' of object 'test_cabinet' is a fixed joint")));
+  EXPECT_THAT(
+      Build(),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               HasSubstr("task joint 'handle_fixed' of object 'test_cabinet' is a fixed joint")));
   task_.task_joints = {"door_shift"};
-  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
-                                HasSubstr("task joint 'door_shift' of object 'test_cabinet' is a mimic of 'door_hinge'")));
+  EXPECT_THAT(
+      Build(),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               HasSubstr(
+                   "task joint 'door_shift' of object 'test_cabinet' is a mimic of 'door_hinge'")));
   task_.task_joints = {"door_hinge", "door_hinge"};
-  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("'door_hinge' of object 'test_cabinet' is listed twice")));
+  EXPECT_THAT(Build(),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("'door_hinge' of object 'test_cabinet' is listed twice")));
 }
 
 TEST_F(VkcErrors, ObjectJointValues) {
   task_.object_joint_values = {{"hinge_2", 0.1}};
-  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
-                                HasSubstr("object joint value for 'hinge_2', which is not a joint of object 'test_cabinet'")));
+  EXPECT_THAT(
+      Build(),
+      StatusIs(
+          absl::StatusCode::kInvalidArgument,
+          HasSubstr(
+              "object joint value for 'hinge_2', which is not a joint of object 'test_cabinet'")));
   task_.object_joint_values = {{"door_hinge", 0.5}, {"door_shift", 0.3}};
-  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
-                                HasSubstr("mimic joint 'door_shift' of object 'test_cabinet' disagrees with its source")));
+  EXPECT_THAT(
+      Build(),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               HasSubstr(
+                   "mimic joint 'door_shift' of object 'test_cabinet' disagrees with its source")));
   task_.object_joint_values = {{"door_hinge", 0.5}, {"door_shift", -0.009554 * 0.5 + 0.001}};
   EXPECT_OK(Build());
   task_.object_joint_values = {{"latch_joint", NAN}};
-  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("'latch_joint' of object 'test_cabinet' is not finite")));
+  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
+                                HasSubstr("'latch_joint' of object 'test_cabinet' is not finite")));
 }
 
 TEST_F(VkcErrors, RobotJoints) {
   robot_.base_joints = {"base_x", "base_y", "base_theta"};
-  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
-                                HasSubstr("base joint 'base_theta' is not a joint of robot 'floating_robot'")));
+  EXPECT_THAT(
+      Build(),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               HasSubstr("base joint 'base_theta' is not a joint of robot 'floating_robot'")));
   robot_.base_joints = {"base_x", "base_y", "base_yaw"};
   robot_.locked_joints = {{"finger_c_joint", 0.0}};
-  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
-                                HasSubstr("locked joint 'finger_c_joint' is not a joint of the robot")));
+  EXPECT_THAT(Build(),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("locked joint 'finger_c_joint' is not a joint of the robot")));
   robot_.locked_joints = {{"finger_a_joint", 0.0}};
   robot_.arm_joints = {"arm_z", "arm_roll"};  // arm_pitch forgotten
-  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
-                                HasSubstr("joint 'arm_pitch' of robot 'floating_robot' is movable but neither")));
+  EXPECT_THAT(
+      Build(),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               HasSubstr("joint 'arm_pitch' of robot 'floating_robot' is movable but neither")));
   robot_.arm_joints = {"arm_z", "arm_roll", "arm_pitch", "finger_b_joint"};
-  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("arm joint 'finger_b_joint' of robot 'floating_robot' is a mimic")));
+  EXPECT_THAT(
+      Build(),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               HasSubstr("arm joint 'finger_b_joint' of robot 'floating_robot' is a mimic")));
   robot_.arm_joints = {"arm_z", "arm_roll", "arm_pitch", "base_x"};
-  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("joint 'base_x' of robot 'floating_robot' is listed twice")));
+  EXPECT_THAT(Build(),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("joint 'base_x' of robot 'floating_robot' is listed twice")));
 }
 
 TEST_F(VkcErrors, NameCollisionAskForAPrefix) {
@@ -651,9 +732,11 @@ TEST_F(VkcErrors, NameCollisionAskForAPrefix) {
     if (j.parent_link == "body") j.parent_link = "base_link";
   }
   cabinet_.root_link = "base_link";
-  EXPECT_THAT(Build(), StatusIs(absl::StatusCode::kInvalidArgument,
-                                HasSubstr("link name 'base_link' is used by both robot 'floating_robot' and object "
-                                          "'test_cabinet'; set VkcOptions::object_prefix")));
+  EXPECT_THAT(
+      Build(),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               HasSubstr("link name 'base_link' is used by both robot 'floating_robot' and object "
+                         "'test_cabinet'; set VkcOptions::object_prefix")));
   options_.object_prefix = "object/";
   ASSERT_OK_AND_ASSIGN(const Vkc vkc, Build());
   EXPECT_EQ(vkc.model.link_names[vkc.fixed_link], "object/base_link");

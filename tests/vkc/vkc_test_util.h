@@ -29,8 +29,9 @@ inline Eigen::Isometry3d Motion(const JointDescription& j, double q) {
 
 /// World pose of every link: X_WC = X_WP · X_PJ · M(axis, q), q from `values`
 /// (missing = 0; mimic joints from their source). Independent of CompileModel.
-inline std::map<std::string, Eigen::Isometry3d> TreeFk(const KinematicTree& tree, const Eigen::Isometry3d& X_W_root,
-                                                      const std::map<std::string, double>& values) {
+inline std::map<std::string, Eigen::Isometry3d> TreeFk(
+    const KinematicTree& tree, const Eigen::Isometry3d& X_W_root,
+    const std::map<std::string, double>& values) {
   std::map<std::string, Eigen::Isometry3d> X_W;
   X_W[tree.root_link] = X_W_root;
   auto value = [&](const JointDescription& j) {
@@ -79,10 +80,11 @@ inline double PoseError(const Eigen::Isometry3d& A, const Eigen::Isometry3d& B) 
   return (A.matrix() - B.matrix()).cwiseAbs().maxCoeff();
 }
 
-inline JointDescription MakeJoint(const std::string& name, JointType type, const std::string& parent,
-                                  const std::string& child, const Eigen::Isometry3d& X_PJ,
-                                  const Eigen::Vector3d& axis = Eigen::Vector3d::UnitZ(), double lower = -1.0,
-                                  double upper = 1.0) {
+inline JointDescription MakeJoint(const std::string& name, JointType type,
+                                  const std::string& parent, const std::string& child,
+                                  const Eigen::Isometry3d& X_PJ,
+                                  const Eigen::Vector3d& axis = Eigen::Vector3d::UnitZ(),
+                                  double lower = -1.0, double upper = 1.0) {
   JointDescription j;
   j.name = name;
   j.type = type;
@@ -94,7 +96,8 @@ inline JointDescription MakeJoint(const std::string& name, JointType type, const
   return j;
 }
 
-inline LinkDescription MakeLink(const std::string& name, const Eigen::Isometry3d& X_LG = Eigen::Isometry3d::Identity()) {
+inline LinkDescription MakeLink(const std::string& name,
+                                const Eigen::Isometry3d& X_LG = Eigen::Isometry3d::Identity()) {
   LinkDescription l;
   l.name = name;
   GeometryInstance box;
@@ -125,25 +128,31 @@ inline KinematicTree MakeTestCabinet() {
   KinematicTree t;
   t.name = "test_cabinet";
   t.root_link = "body";
-  for (const char* name : {"body", "anchor", "slider", "door", "handle", "latch", "knob", "drawer", "drawer_handle"}) {
+  for (const char* name :
+       {"body", "anchor", "slider", "door", "handle", "latch", "knob", "drawer", "drawer_handle"}) {
     t.links.push_back(MakeLink(name, Pose({0.05, 0.1, -0.02}, {0.2, -0.1, 0.4})));
   }
-  t.joints.push_back(MakeJoint("anchor_fixed", JointType::kFixed, "body", "anchor", Pose({0.3, 0.35, -0.1}, {0.1, 0.0, 0.5})));
-  JointDescription shift = MakeJoint("door_shift", JointType::kPrismatic, "anchor", "slider",
-                                     Pose({0.01, 0.02, 0.0}, {0.0, 0.2, 0.0}), {0, 1, 0}, -0.02, 0.0);
+  t.joints.push_back(MakeJoint("anchor_fixed", JointType::kFixed, "body", "anchor",
+                               Pose({0.3, 0.35, -0.1}, {0.1, 0.0, 0.5})));
+  JointDescription shift =
+      MakeJoint("door_shift", JointType::kPrismatic, "anchor", "slider",
+                Pose({0.01, 0.02, 0.0}, {0.0, 0.2, 0.0}), {0, 1, 0}, -0.02, 0.0);
   shift.mimic = Mimic{"door_hinge", -0.009554, 0.001};
   t.joints.push_back(shift);
-  t.joints.push_back(MakeJoint("door_hinge", JointType::kRevolute, "slider", "door", Pose({0.0, 0.0, 0.02}, {0.0, 0.0, -0.3}),
-                               {0.1, 0.2, 1.0}, -0.5, 1.6));
-  t.joints.push_back(MakeJoint("handle_fixed", JointType::kFixed, "door", "handle", Pose({0.02, -0.33, 0.1}, {1.57, 0.0, 0.1})));
-  t.joints.push_back(MakeJoint("latch_joint", JointType::kRevolute, "anchor", "latch", Pose({0.0, 0.1, 0.2}, {0.3, 0.1, 0.0}),
-                               {1, 0, 0}, -1.0, 1.0));
-  t.joints.push_back(MakeJoint("knob_joint", JointType::kContinuous, "door", "knob", Pose({0.05, -0.2, 0.0}, {0.0, 1.2, 0.0}),
-                               {0, 0, 1}));
+  t.joints.push_back(MakeJoint("door_hinge", JointType::kRevolute, "slider", "door",
+                               Pose({0.0, 0.0, 0.02}, {0.0, 0.0, -0.3}), {0.1, 0.2, 1.0}, -0.5,
+                               1.6));
+  t.joints.push_back(MakeJoint("handle_fixed", JointType::kFixed, "door", "handle",
+                               Pose({0.02, -0.33, 0.1}, {1.57, 0.0, 0.1})));
+  t.joints.push_back(MakeJoint("latch_joint", JointType::kRevolute, "anchor", "latch",
+                               Pose({0.0, 0.1, 0.2}, {0.3, 0.1, 0.0}), {1, 0, 0}, -1.0, 1.0));
+  t.joints.push_back(MakeJoint("knob_joint", JointType::kContinuous, "door", "knob",
+                               Pose({0.05, -0.2, 0.0}, {0.0, 1.2, 0.0}), {0, 0, 1}));
   t.joints.back().limits = JointLimits{-INFINITY, INFINITY, 1.0, 1.0};
-  t.joints.push_back(MakeJoint("drawer_slide", JointType::kPrismatic, "body", "drawer", Pose({0.05, 0.0, 0.3}, {0.0, 0.0, 0.05}),
-                               {1, 0, 0}, 0.0, 0.4));
-  t.joints.push_back(MakeJoint("drawer_handle_fixed", JointType::kFixed, "drawer", "drawer_handle", Pose({0.2, 0.0, 0.01}, {0.0, 0.3, 0.0})));
+  t.joints.push_back(MakeJoint("drawer_slide", JointType::kPrismatic, "body", "drawer",
+                               Pose({0.05, 0.0, 0.3}, {0.0, 0.0, 0.05}), {1, 0, 0}, 0.0, 0.4));
+  t.joints.push_back(MakeJoint("drawer_handle_fixed", JointType::kFixed, "drawer", "drawer_handle",
+                               Pose({0.2, 0.0, 0.01}, {0.0, 0.3, 0.0})));
   return t;
 }
 
@@ -163,21 +172,27 @@ inline FloatingRobot MakeFloatingRobot() {
   KinematicTree& t = r.tree;
   t.name = "floating_robot";
   t.root_link = "world";
-  for (const char* name : {"world", "bx", "by", "base_link", "lz", "lr", "lp", "tcp", "finger_a", "finger_b"}) {
+  for (const char* name :
+       {"world", "bx", "by", "base_link", "lz", "lr", "lp", "tcp", "finger_a", "finger_b"}) {
     t.links.push_back(MakeLink(name, Pose({0.0, 0.0, 0.05}, {0.0, 0.0, 0.1})));
   }
   const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
   auto translate = [](const Eigen::Vector3d& p) { return Pose(p, Eigen::Vector3d::Zero()); };
-  t.joints.push_back(MakeJoint("base_x", JointType::kPrismatic, "world", "bx", I, {1, 0, 0}, -50, 50));
+  t.joints.push_back(
+      MakeJoint("base_x", JointType::kPrismatic, "world", "bx", I, {1, 0, 0}, -50, 50));
   t.joints.push_back(MakeJoint("base_y", JointType::kPrismatic, "bx", "by", I, {0, 1, 0}, -50, 50));
-  t.joints.push_back(MakeJoint("base_yaw", JointType::kRevolute, "by", "base_link", I, {0, 0, 1}, -4, 4));
-  t.joints.push_back(MakeJoint("arm_z", JointType::kPrismatic, "base_link", "lz", translate(r.t1), {0, 0, 1}, -50, 50));
-  t.joints.push_back(MakeJoint("arm_roll", JointType::kRevolute, "lz", "lr", translate(r.t2), {1, 0, 0}, -4, 4));
+  t.joints.push_back(
+      MakeJoint("base_yaw", JointType::kRevolute, "by", "base_link", I, {0, 0, 1}, -4, 4));
+  t.joints.push_back(MakeJoint("arm_z", JointType::kPrismatic, "base_link", "lz", translate(r.t1),
+                               {0, 0, 1}, -50, 50));
+  t.joints.push_back(
+      MakeJoint("arm_roll", JointType::kRevolute, "lz", "lr", translate(r.t2), {1, 0, 0}, -4, 4));
   t.joints.push_back(MakeJoint("arm_pitch", JointType::kRevolute, "lr", "lp", I, {0, 1, 0}, -4, 4));
   t.joints.push_back(MakeJoint("tcp_fixed", JointType::kFixed, "lp", "tcp", r.X_d));
-  t.joints.push_back(MakeJoint("finger_a_joint", JointType::kPrismatic, "tcp", "finger_a", translate({0, 0.02, 0}), {0, 1, 0}, 0, 0.04));
-  JointDescription fb = MakeJoint("finger_b_joint", JointType::kPrismatic, "tcp", "finger_b", translate({0, -0.02, 0}),
-                                  {0, -1, 0}, 0, 0.04);
+  t.joints.push_back(MakeJoint("finger_a_joint", JointType::kPrismatic, "tcp", "finger_a",
+                               translate({0, 0.02, 0}), {0, 1, 0}, 0, 0.04));
+  JointDescription fb = MakeJoint("finger_b_joint", JointType::kPrismatic, "tcp", "finger_b",
+                                  translate({0, -0.02, 0}), {0, -1, 0}, 0, 0.04);
   fb.mimic = Mimic{"finger_a_joint", 1.0, 0.0};
   t.joints.push_back(fb);
   return r;
@@ -186,7 +201,8 @@ inline FloatingRobot MakeFloatingRobot() {
 /// [base_x, base_y, base_yaw, arm_z, arm_roll, arm_pitch] placing tcp at X_W_tcp.
 /// R = Rz(ψ) Rx(r) Ry(β) R_d: r = asin(Q21), β = atan2(−Q20, Q22), ψ = atan2(−Q01, Q11)
 /// for Q = R R_dᵀ; then [x, y, z] = p − Q p_d − Rz(ψ)(t1 + t2).
-inline Eigen::Matrix<double, 6, 1> FloatingRobotIk(const FloatingRobot& r, const Eigen::Isometry3d& X_W_tcp) {
+inline Eigen::Matrix<double, 6, 1> FloatingRobotIk(const FloatingRobot& r,
+                                                   const Eigen::Isometry3d& X_W_tcp) {
   const Eigen::Matrix3d Q = X_W_tcp.linear() * r.X_d.linear().transpose();
   const double roll = std::asin(std::clamp(Q(2, 1), -1.0, 1.0));
   const double pitch = std::atan2(-Q(2, 0), Q(2, 2));
@@ -200,7 +216,8 @@ inline Eigen::Matrix<double, 6, 1> FloatingRobotIk(const FloatingRobot& r, const
 
 /// Uniform random values for the movable, non-mimic joints within limits
 /// (continuous: [−π, π]).
-inline std::map<std::string, double> RandomJointValues(const KinematicTree& tree, std::mt19937& rng) {
+inline std::map<std::string, double> RandomJointValues(const KinematicTree& tree,
+                                                       std::mt19937& rng) {
   std::map<std::string, double> values;
   for (const JointDescription& j : tree.joints) {
     if (j.type == JointType::kFixed || j.mimic.has_value()) continue;
