@@ -3,33 +3,15 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
-#include <fstream>
-#include <set>
-#include <sstream>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_join.h"
+#include "engine/common/file_access.h"
 #include "engine/common/status_macros.h"
+#include "engine/common/yaml_reader.h"
 
 namespace automoma::server {
 namespace {
-
-absl::Status KeyError(const std::string& origin, const std::string& key, const YAML::Node& node,
-                      const std::string& what) {
-  return absl::InvalidArgumentError(
-      absl::StrCat(origin, ":", node.Mark().line + 1, ": key '", key, "': ", what));
-}
-
-template <typename T>
-absl::StatusOr<T> As(const std::string& origin, const std::string& key, const YAML::Node& node,
-                     const char* type_name) {
-  try {
-    return node.as<T>();
-  } catch (const YAML::Exception&) {
-    return KeyError(origin, key, node, absl::StrCat("expected ", type_name));
-  }
-}
 
 absl::Status CheckHostPort(const std::string& what, const std::string& address) {
   const auto colon = address.rfind(':');
@@ -41,6 +23,54 @@ absl::Status CheckHostPort(const std::string& what, const std::string& address) 
   if (!absl::SimpleAtoi(address.substr(colon + 1), &port) || port < 0 || port > 65535) {
     return absl::InvalidArgumentError(
         absl::StrCat(what, " '", address, "' has no valid port (0..65535)"));
+  }
+  return absl::OkStatus();
+}
+
+// One key of the config into `config` (the shared YAML reader's errors:
+// "<file>:<line>: <key>: <problem>").
+absl::Status ParseKey(const YamlReader& yaml, const std::string& key, const YAML::Node& value,
+                      const std::filesystem::path& base, ServerConfig& config) {
+  if (key == "listen_address") {
+    AUTOMOMA_ASSIGN_OR_RETURN(config.listen_address, yaml.String(value, key));
+  } else if (key == "metrics_address") {
+    AUTOMOMA_ASSIGN_OR_RETURN(config.metrics_address, yaml.String(value, key));
+  } else if (key == "worker_threads") {
+    AUTOMOMA_ASSIGN_OR_RETURN(config.worker_threads, yaml.Int(value, key));
+  } else if (key == "asset_roots") {
+    AUTOMOMA_RETURN_IF_ERROR(yaml.CheckSequence(value, key));
+    config.asset_roots.clear();
+    for (const YAML::Node& root : value) {
+      AUTOMOMA_ASSIGN_OR_RETURN(const std::string r, yaml.NonEmptyString(root, key));
+      // Relative roots are relative to the config file's folder.
+      const std::filesystem::path p(r);
+      config.asset_roots.push_back(p.is_absolute() ? p.string()
+                                                   : (base / p).lexically_normal().string());
+    }
+  } else if (key == "cache_budget_mb") {
+    AUTOMOMA_ASSIGN_OR_RETURN(const double mb, yaml.Positive(value, key));
+    config.cache_budget_bytes = static_cast<uint64_t>(mb * 1024.0 * 1024.0);
+  } else if (key == "max_message_mb") {
+    AUTOMOMA_ASSIGN_OR_RETURN(const double mb, yaml.Positive(value, key));
+    if (mb > 2047) return yaml.Error(value, key, "must be in (0, 2047]");
+    config.max_message_bytes = static_cast<int>(mb * 1024.0 * 1024.0);
+  } else if (key == "max_batch_size") {
+    AUTOMOMA_ASSIGN_OR_RETURN(config.max_batch_size, yaml.Int(value, key));
+  } else if (key == "batching") {
+    AUTOMOMA_ASSIGN_OR_RETURN(config.batching, yaml.Bool(value, key));
+  } else if (key == "solver_batch_size") {
+    AUTOMOMA_ASSIGN_OR_RETURN(config.solver_batch_size, yaml.Int(value, key));
+  } else if (key == "batch_wait_us") {
+    AUTOMOMA_ASSIGN_OR_RETURN(config.batch_wait_us, yaml.Int(value, key));
+  } else if (key == "max_queued_items") {
+    AUTOMOMA_ASSIGN_OR_RETURN(config.max_queued_items, yaml.Int(value, key));
+  } else if (key == "drain_grace_s") {
+    AUTOMOMA_ASSIGN_OR_RETURN(config.drain_grace_s, yaml.Double(value, key));
+  } else if (key == "log_level") {
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::string level, yaml.String(value, key));
+    auto parsed = ParseLogLevel(level);
+    if (!parsed.ok()) return yaml.Error(value, key, std::string(parsed.status().message()));
+    config.log_level = *parsed;
   }
   return absl::OkStatus();
 }
@@ -58,85 +88,26 @@ absl::StatusOr<LogLevel> ParseLogLevel(const std::string& text) {
 
 absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text,
                                                const std::string& origin) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    return absl::InvalidArgumentError(absl::StrCat(origin, ":", e.mark.line + 1, ": ", e.msg));
-  }
+  AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node root, ParseYamlText(yaml_text, origin));
   ServerConfig config;
   if (root.IsNull()) return config;
-  if (!root.IsMap())
-    return absl::InvalidArgumentError(absl::StrCat(origin, ": expected a mapping"));
-
-  static const std::set<std::string> kKnown = {
-      "listen_address",    "metrics_address", "worker_threads",  "asset_roots", "cache_budget_mb",
-      "max_message_mb",    "max_batch_size",  "drain_grace_s",   "log_level",   "batching",
-      "solver_batch_size", "batch_wait_us",   "max_queued_items"};
+  const YamlReader yaml(origin);
+  AUTOMOMA_RETURN_IF_ERROR(yaml.CheckKeys(
+      root, "",
+      {"listen_address", "metrics_address", "worker_threads", "asset_roots", "cache_budget_mb",
+       "max_message_mb", "max_batch_size", "drain_grace_s", "log_level", "batching",
+       "solver_batch_size", "batch_wait_us", "max_queued_items"}));
   const std::filesystem::path base = std::filesystem::path(origin).parent_path();
   for (const auto& item : root) {
-    const std::string key = item.first.as<std::string>();
-    const YAML::Node& value = item.second;
-    if (!kKnown.contains(key)) {
-      return KeyError(origin, key, item.first,
-                      absl::StrCat("unknown key (known: ", absl::StrJoin(kKnown, ", "), ")"));
-    }
-    if (key == "listen_address") {
-      AUTOMOMA_ASSIGN_OR_RETURN(config.listen_address,
-                                As<std::string>(origin, key, value, "a string"));
-    } else if (key == "metrics_address") {
-      AUTOMOMA_ASSIGN_OR_RETURN(config.metrics_address,
-                                As<std::string>(origin, key, value, "a string"));
-    } else if (key == "worker_threads") {
-      AUTOMOMA_ASSIGN_OR_RETURN(config.worker_threads, As<int>(origin, key, value, "an integer"));
-    } else if (key == "asset_roots") {
-      AUTOMOMA_ASSIGN_OR_RETURN(
-          auto roots, As<std::vector<std::string>>(origin, key, value, "a list of folders"));
-      config.asset_roots.clear();
-      // Relative roots are relative to the config file's folder.
-      for (const auto& r : roots) {
-        const std::filesystem::path p(r);
-        config.asset_roots.push_back(p.is_absolute() ? p.string()
-                                                     : (base / p).lexically_normal().string());
-      }
-    } else if (key == "cache_budget_mb") {
-      AUTOMOMA_ASSIGN_OR_RETURN(const double mb, As<double>(origin, key, value, "a number"));
-      if (!(mb > 0)) return KeyError(origin, key, value, "must be > 0");
-      config.cache_budget_bytes = static_cast<uint64_t>(mb * 1024.0 * 1024.0);
-    } else if (key == "max_message_mb") {
-      AUTOMOMA_ASSIGN_OR_RETURN(const double mb, As<double>(origin, key, value, "a number"));
-      if (!(mb > 0 && mb <= 2047)) return KeyError(origin, key, value, "must be in (0, 2047]");
-      config.max_message_bytes = static_cast<int>(mb * 1024.0 * 1024.0);
-    } else if (key == "max_batch_size") {
-      AUTOMOMA_ASSIGN_OR_RETURN(config.max_batch_size, As<int>(origin, key, value, "an integer"));
-    } else if (key == "batching") {
-      AUTOMOMA_ASSIGN_OR_RETURN(config.batching, As<bool>(origin, key, value, "true or false"));
-    } else if (key == "solver_batch_size") {
-      AUTOMOMA_ASSIGN_OR_RETURN(config.solver_batch_size,
-                                As<int>(origin, key, value, "an integer"));
-    } else if (key == "batch_wait_us") {
-      AUTOMOMA_ASSIGN_OR_RETURN(config.batch_wait_us, As<int>(origin, key, value, "an integer"));
-    } else if (key == "max_queued_items") {
-      AUTOMOMA_ASSIGN_OR_RETURN(config.max_queued_items, As<int>(origin, key, value, "an integer"));
-    } else if (key == "drain_grace_s") {
-      AUTOMOMA_ASSIGN_OR_RETURN(config.drain_grace_s, As<double>(origin, key, value, "a number"));
-    } else if (key == "log_level") {
-      AUTOMOMA_ASSIGN_OR_RETURN(const std::string level,
-                                As<std::string>(origin, key, value, "a string"));
-      auto parsed = ParseLogLevel(level);
-      if (!parsed.ok()) return KeyError(origin, key, value, std::string(parsed.status().message()));
-      config.log_level = *parsed;
-    }
+    AUTOMOMA_RETURN_IF_ERROR(
+        ParseKey(yaml, item.first.as<std::string>(), item.second, base, config));
   }
   return config;
 }
 
 absl::StatusOr<ServerConfig> LoadServerConfig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return absl::NotFoundError(absl::StrCat("cannot read config file '", path, "'"));
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseServerConfig(text.str(), path);
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::string text, ReadFile(path, "config file"));
+  return ParseServerConfig(text, path);
 }
 
 absl::Status ValidateServerConfig(const ServerConfig& config) {

@@ -179,13 +179,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadStartCase{"unknown_key",
                      "listen_address: 127.0.0.1:0\nlisten_adress: x\n",
                      {},
-                     "key 'listen_adress': unknown key"},
+                     "unknown key 'listen_adress'"},
         BadStartCase{"bad_address", "listen_address: localhost\n", {}, "is not host:port"},
         BadStartCase{"bad_port", "listen_address: 127.0.0.1:99999\n", {}, "has no valid port"},
-        BadStartCase{"wrong_type",
-                     "worker_threads: many\n",
-                     {},
-                     "key 'worker_threads': expected an integer"},
+        BadStartCase{
+            "wrong_type", "worker_threads: many\n", {}, "worker_threads: expected an integer"},
         BadStartCase{"bad_yaml", "listen_address: [unclosed\n", {}, "config error"},
         BadStartCase{
             "bad_level", "log_level: loud\n", {}, "not one of debug, info, warning, error"},
