@@ -39,11 +39,6 @@ class DerivedCache {
     entries_[key] = Entry{{Source<Sources>{sources, sources != nullptr}...}, std::move(value)};
   }
 
-  size_t size() {
-    std::lock_guard lock(mu_);
-    return entries_.size();
-  }
-
  private:
   template <typename S>
   struct Source {

@@ -5,6 +5,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "engine/common/pose.h"
 #include "engine/common/status_macros.h"
 
 namespace automoma {
@@ -218,13 +219,7 @@ absl::StatusOr<Eigen::Isometry3d> YamlReader::XyzRpyPose(const YAML::Node& map,
   if (IsMap(map) && map["rpy"]) {
     AUTOMOMA_ASSIGN_OR_RETURN(rpy, Vector3(map["rpy"], Join(key, "rpy")));
   }
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-                   .toRotationMatrix();
-  X.translation() = xyz;
-  return X;
+  return PoseFromXyzRpy(xyz, rpy);
 }
 
 }  // namespace automoma

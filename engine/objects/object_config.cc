@@ -156,16 +156,6 @@ struct ObjectYaml {
 
 }  // namespace
 
-Eigen::Isometry3d PoseFromXyzRpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-                   .toRotationMatrix();
-  X.translation() = xyz;
-  return X;
-}
-
 absl::StatusOr<ObjectDescription> ParseObjectConfig(const std::string& yaml_text,
                                                     const std::string& base_dir,
                                                     const std::string& origin,

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "engine/common/pose.h"  // PoseFromXyzRpy
 #include "engine/kinematics/kinematic_tree.h"
 #include "engine/kinematics/urdf_loader.h"
 
@@ -75,8 +76,5 @@ absl::StatusOr<ObjectDescription> ParseObjectConfig(const std::string& yaml_text
                                                     const std::string& base_dir,
                                                     const std::string& origin,
                                                     const UrdfLoadOptions& options = {});
-
-/// X from URDF-style xyz (m) and rpy (rad): R = Rz(yaw) Ry(pitch) Rx(roll).
-Eigen::Isometry3d PoseFromXyzRpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy);
 
 }  // namespace automoma
