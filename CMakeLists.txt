@@ -19,6 +19,13 @@ option(AUTOMOMA_BUILD_TESTS "Build tests/" ON)
 option(AUTOMOMA_BUILD_BENCH "Build bench/" ON)
 set(AUTOMOMA_SKIP_MODULES "" CACHE STRING "Engine modules (and their tests) to leave out, e.g. \"collision;ik\" (development only)")
 
+# ccache, when installed, makes rebuilds in fresh clones and worktrees cheap.
+find_program(AUTOMOMA_CCACHE ccache)
+if(AUTOMOMA_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${AUTOMOMA_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${AUTOMOMA_CCACHE})
+endif()
+
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_compile_options(-Wall -Wextra)
 if(AUTOMOMA_SANITIZE)

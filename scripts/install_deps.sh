@@ -9,7 +9,7 @@ PACKAGES=(
   libabsl-dev libeigen3-dev liburdfdom-dev libfcl-dev libccd-dev liboctomap-dev
   prometheus-cpp-dev libyaml-cpp-dev libassimp-dev nlohmann-json3-dev libcli11-dev
   libhdf5-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev libompl-dev
-  python3 python3-h5py python3-numpy python3-grpcio python3-pykdl clang-format
+  python3 python3-h5py python3-numpy python3-grpcio python3-pykdl clang-format ccache
 )
 
 missing=()
