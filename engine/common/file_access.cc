@@ -57,23 +57,40 @@ absl::StatusOr<fs::path> RootedFileResolver::Resolve(const fs::path& path,
     return absl::PermissionDeniedError(absl::StrCat(
         Sv(what), " '", path.string(), "' refused: no allowed asset roots are configured"));
   }
+  // One answer for every path outside the roots, whether it exists, is
+  // unreadable or is a symlink's target: no existence oracle, and the
+  // server's own paths outside the roots are never named.
+  const auto outside = [&] {
+    return absl::PermissionDeniedError(
+        absl::StrCat(Sv(what), " '", path.string(), "' is outside the allowed asset roots"));
+  };
+  const auto within_roots = [&](const fs::path& p) {
+    for (const fs::path& root : roots_) {
+      if (IsInside(p, root)) return true;
+    }
+    return false;
+  };
   std::error_code ec;
   // weakly_canonical follows the symlinks of the existing prefix and folds
   // "..", so a symlink or "../" escape is judged by where it really points.
   const fs::path absolute = fs::absolute(path, ec);
   const fs::path resolved = ec ? fs::path() : fs::weakly_canonical(absolute, ec);
   if (ec) {
+    if (!within_roots(absolute.lexically_normal())) return outside();
     return absl::InvalidArgumentError(
         absl::StrCat("cannot resolve ", Sv(what), " '", path.string(), "': ", ec.message()));
   }
-  bool inside = false;
-  for (const fs::path& root : roots_) inside = inside || IsInside(resolved, root);
-  if (!inside) {
-    return absl::PermissionDeniedError(absl::StrCat(Sv(what), " '", path.string(),
-                                                    "' resolves to '", resolved.string(),
-                                                    "', outside the allowed asset roots"));
-  }
+  if (!within_roots(resolved)) return outside();
   if (!fs::exists(resolved, ec)) {
+    // A dangling symlink is left unresolved by weakly_canonical: judge it by
+    // its target, or a planted link would tell whether an outside file exists.
+    fs::path link = resolved;
+    for (int hops = 0; hops < 40 && fs::is_symlink(fs::symlink_status(link, ec)); ++hops) {
+      const fs::path target = fs::read_symlink(link, ec);
+      if (ec) break;
+      link = (target.is_absolute() ? target : link.parent_path() / target).lexically_normal();
+      if (!within_roots(link)) return outside();
+    }
     return absl::NotFoundError(absl::StrCat(Sv(what), " '", path.string(), "' does not exist"));
   }
   return resolved;

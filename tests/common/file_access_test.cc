@@ -20,6 +20,7 @@ namespace fs = std::filesystem;
 using ::automoma::testing::StatusIs;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 class FileAccessTest : public ::testing::Test {
  protected:
@@ -92,16 +93,52 @@ TEST_F(FileAccessTest, RootedSymlinkEscapeIsDenied) {
   const RootedFileResolver files({Path("root").string()});
   fs::create_symlink(Path("outside/secret.urdf"), Path("root/link.urdf"));
   fs::create_directory_symlink(Path("outside"), Path("root/linked_dir"));
-  EXPECT_THAT(
-      files.Resolve(Path("root/link.urdf"), "URDF"),
-      StatusIs(absl::StatusCode::kPermissionDenied,
-               HasSubstr("resolves to '" + fs::canonical(Path("outside/secret.urdf")).string())));
+  // Refused, and the link's target (a server path outside the roots) is not named.
+  const absl::Status escaped = files.Resolve(Path("root/link.urdf"), "URDF").status();
+  EXPECT_THAT(escaped, StatusIs(absl::StatusCode::kPermissionDenied,
+                                HasSubstr("outside the allowed asset roots")));
+  EXPECT_THAT(std::string(escaped.message()), Not(HasSubstr("outside/secret.urdf")));
   EXPECT_THAT(files.Resolve(Path("root/linked_dir/secret.urdf"), "mesh"),
               StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("mesh '")));
   // A symlink that stays inside is fine.
   fs::create_symlink(Path("root/sub/robot.yaml"), Path("root/alias.yaml"));
   ASSERT_OK_AND_ASSIGN(const fs::path p, files.Resolve(Path("root/alias.yaml"), "robot config"));
   EXPECT_EQ(p, fs::canonical(Path("root/sub/robot.yaml")));
+}
+
+// No existence oracle: outside the roots, an existing file, a missing one, a
+// file in an unreadable folder and a dangling link inside the root that
+// points out all get the same code and the same message shape.
+TEST_F(FileAccessTest, OutsideTheRootsExistenceIsNotDisclosed) {
+  const RootedFileResolver files({Path("root").string()});
+  fs::create_directories(Path("outside/locked"));
+  Write("outside/locked/secret.stl", "solid x\nendsolid x\n");
+  fs::create_symlink(Path("outside/secret.urdf"), Path("root/to_existing.urdf"));
+  fs::create_symlink(Path("outside/missing.urdf"), Path("root/to_missing.urdf"));
+  fs::create_symlink("../outside/missing_too.urdf", Path("root/relative_missing.urdf"));
+  fs::permissions(Path("outside/locked"), fs::perms::none);
+  const auto message_for = [&](const fs::path& p) {
+    const absl::Status s = files.Resolve(p, "mesh").status();
+    EXPECT_EQ(s.code(), absl::StatusCode::kPermissionDenied) << p << ": " << s;
+    // The shape: "mesh '<requested>' is outside the allowed asset roots".
+    std::string m(s.message());
+    const std::string requested = "'" + p.string() + "'";
+    EXPECT_NE(m.find(requested), std::string::npos) << m;
+    if (m.find(requested) != std::string::npos) m.replace(m.find(requested), requested.size(), "*");
+    return m;
+  };
+  const std::string expected = message_for(Path("outside/secret.urdf"));
+  EXPECT_EQ(message_for(Path("outside/missing.urdf")), expected);
+  EXPECT_EQ(message_for(Path("outside/locked/secret.stl")), expected);
+  EXPECT_EQ(message_for(Path("outside/locked/missing.stl")), expected);
+  EXPECT_EQ(message_for(Path("root/to_existing.urdf")), expected);
+  EXPECT_EQ(message_for(Path("root/to_missing.urdf")), expected);
+  EXPECT_EQ(message_for(Path("root/relative_missing.urdf")), expected);
+  fs::permissions(Path("outside/locked"), fs::perms::owner_all);
+  // A dangling link that points inside is an ordinary missing file.
+  fs::create_symlink(Path("root/none.urdf"), Path("root/to_inside_missing.urdf"));
+  EXPECT_THAT(files.Resolve(Path("root/to_inside_missing.urdf"), "mesh"),
+              StatusIs(absl::StatusCode::kNotFound, HasSubstr("does not exist")));
 }
 
 TEST_F(FileAccessTest, RootedMissingInsideIsNotFoundAndNoRootsIsDenied) {

@@ -36,6 +36,6 @@ add_dependencies(dataset_rpc_test automoma-server)
 
 # ServerCore in-process (no sockets, no gRPC).
 automoma_add_test(NAME server_core_test
-  SOURCES server_core_test.cc
+  SOURCES server_core_test.cc sandbox_test.cc
   LIBS automoma_server_core
   LABELS service)
