@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
@@ -28,6 +29,46 @@ namespace fs = std::filesystem;
 
 constexpr unsigned kImportFlags =
     aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType;
+
+// Assimp opens more than the file it is given: an OBJ's material library, a
+// glTF's buffers and images, a Collada's external references. Those must lie
+// in the mesh's own folder (or below it) and, with a resolver, pass it like
+// the mesh itself, so a mesh inside the asset roots cannot make the server
+// read a file outside them (meshes are reloaded later without the request's
+// resolver, hence the folder rule on its own too).
+class ConfinedIOSystem final : public Assimp::DefaultIOSystem {
+ public:
+  ConfinedIOSystem(const fs::path& mesh_path, const FileResolver* files)
+      : folder_(fs::weakly_canonical(fs::absolute(mesh_path).parent_path())), files_(files) {}
+  bool Exists(const char* file) const override {
+    const std::optional<fs::path> allowed = Allowed(file);
+    return allowed.has_value() && Assimp::DefaultIOSystem::Exists(allowed->c_str());
+  }
+  Assimp::IOStream* Open(const char* file, const char* mode) override {
+    const std::string_view m(mode == nullptr ? "rb" : mode);
+    if (m.find_first_of("wa+") != std::string_view::npos) return nullptr;  // read-only
+    const std::optional<fs::path> allowed = Allowed(file);
+    return allowed.has_value() ? Assimp::DefaultIOSystem::Open(allowed->c_str(), "rb") : nullptr;
+  }
+
+ private:
+  std::optional<fs::path> Allowed(const char* file) const {
+    if (file == nullptr || *file == '\0') return std::nullopt;
+    std::error_code ec;
+    const fs::path resolved = fs::weakly_canonical(fs::absolute(file, ec), ec);
+    if (ec) return std::nullopt;
+    auto r = resolved.begin();
+    for (auto f = folder_.begin(); f != folder_.end(); ++f, ++r) {
+      if (r == resolved.end() || *r != *f) return std::nullopt;
+    }
+    if (files_ != nullptr && !files_->Resolve(resolved, "file referenced by a mesh").ok()) {
+      return std::nullopt;
+    }
+    return resolved;
+  }
+  const fs::path folder_;
+  const FileResolver* files_;
+};
 
 void ConfigureImporter(Assimp::Importer* importer) {
   importer->SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
@@ -193,6 +234,7 @@ absl::StatusOr<TriangleMesh> LoadMesh(const std::string& requested, const Eigen:
 
   Assimp::Importer importer;
   ConfigureImporter(&importer);
+  importer.SetIOHandler(new ConfinedIOSystem(path, files));  // owned by the importer
   const aiScene* scene = importer.ReadFile(path, kImportFlags);
   if (scene == nullptr || scene->mRootNode == nullptr) {
     return absl::InvalidArgumentError(

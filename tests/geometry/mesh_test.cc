@@ -3,8 +3,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/inotify.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <numbers>
 #include <random>
@@ -311,6 +315,70 @@ TEST(LoadMeshTest, ResolverIsAskedBeforeTheFileIsOpened) {
       StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("mesh file '" + outside + "'")));
   fs::remove_all(root);
   fs::remove(outside);
+}
+
+// How many times files in `dir` were opened while `load` ran (inotify).
+int OpensDuring(const std::filesystem::path& dir, const std::function<void()>& load) {
+  const int fd = inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
+  EXPECT_GE(fd, 0);
+  EXPECT_GE(inotify_add_watch(fd, dir.c_str(), IN_OPEN), 0);
+  load();
+  int opens = 0;
+  alignas(inotify_event) char buffer[4096];
+  for (ssize_t n; (n = read(fd, buffer, sizeof(buffer))) > 0;) {
+    for (char* p = buffer; p < buffer + n;) {
+      const auto* event = reinterpret_cast<const inotify_event*>(p);
+      if (event->mask & IN_OPEN) ++opens;
+      p += sizeof(inotify_event) + event->len;
+    }
+  }
+  close(fd);
+  return opens;
+}
+
+// Issue 14: a mesh inside the roots made assimp open files outside them (an
+// OBJ's material library here). Files a mesh references must lie in its own
+// folder and pass the resolver; the mesh still loads without them.
+TEST(LoadMeshTest, FilesAMeshReferencesStayInItsFolder) {
+  namespace fs = std::filesystem;
+  const fs::path root = TempPath("referenced_root");
+  const fs::path outside = TempPath("referenced_outside");
+  fs::create_directories(root);
+  fs::create_directories(outside);
+  WriteFile((outside / "evil.mtl").string(), "newmtl evil\nKd 1 0 0\n");
+  WriteFile((root / "good.mtl").string(), "newmtl good\nKd 0 1 0\n");
+  const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  WriteFile((root / "escape.obj").string(),
+            "mtllib " + (outside / "evil.mtl").string() + "\nusemtl evil\n" + tri);
+  WriteFile((root / "relative.obj").string(),
+            "mtllib ../" + outside.filename().string() + "/evil.mtl\nusemtl evil\n" + tri);
+  WriteFile((root / "local.obj").string(), "mtllib good.mtl\nusemtl good\n" + tri);
+  const RootedFileResolver files({root.string()});
+  for (const char* name : {"escape.obj", "relative.obj"}) {
+    for (const FileResolver* resolver :
+         {static_cast<const FileResolver*>(nullptr), static_cast<const FileResolver*>(&files)}) {
+      EXPECT_EQ(OpensDuring(outside,
+                            [&] {
+                              ASSERT_OK_AND_ASSIGN(const TriangleMesh mesh,
+                                                   LoadMesh((root / name).string(),
+                                                            Eigen::Vector3d::Ones(), resolver));
+                              EXPECT_EQ(mesh.num_triangles(), 1);
+                            }),
+                0)
+          << name << (resolver ? " with" : " without") << " a resolver opened a file outside";
+    }
+  }
+  // The detector sees opens: a material library beside the mesh is read.
+  EXPECT_GE(
+      OpensDuring(
+          root,
+          [&] {
+            EXPECT_OK(
+                LoadMesh((root / "local.obj").string(), Eigen::Vector3d::Ones(), &files).status());
+          }),
+      2);
+  fs::remove_all(root);
+  fs::remove_all(outside);
 }
 
 TEST(LoadMeshTest, UnreadableFileIsInvalidArgument) {
