@@ -1,5 +1,11 @@
 #include "client/client.h"
 
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 
 namespace automoma {
@@ -9,11 +15,86 @@ absl::Status FromGrpcStatus(const grpc::Status& status) {
   return absl::Status(static_cast<absl::StatusCode>(status.error_code()), status.error_message());
 }
 
+namespace {
+
+absl::StatusOr<std::string> ReadText(const std::string& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  if (in) text << in.rdbuf();
+  if (!in || in.bad()) {
+    return absl::NotFoundError(
+        absl::StrCat("cannot read ", what, " '", path, "': ", std::strerror(errno)));
+  }
+  return text.str();
+}
+
+}  // namespace
+
+absl::StatusOr<ClientTlsOptions> LoadClientTls(const std::string& ca_file,
+                                               const std::string& cert_file,
+                                               const std::string& key_file,
+                                               const std::string& server_name) {
+  if (cert_file.empty() != key_file.empty()) {
+    return absl::InvalidArgumentError(
+        "a client certificate and its key go together (--tls-cert with --tls-key)");
+  }
+  ClientTlsOptions tls;
+  tls.enabled = true;
+  tls.server_name = server_name;
+  if (!ca_file.empty()) {
+    auto ca = ReadText(ca_file, "TLS CA file");
+    if (!ca.ok()) return ca.status();
+    tls.root_certs_pem = *std::move(ca);
+  }
+  if (!cert_file.empty()) {
+    auto cert = ReadText(cert_file, "TLS client certificate");
+    if (!cert.ok()) return cert.status();
+    auto key = ReadText(key_file, "TLS client key");
+    if (!key.ok()) return key.status();
+    tls.cert_chain_pem = *std::move(cert);
+    tls.private_key_pem = *std::move(key);
+  }
+  return tls;
+}
+
+absl::StatusOr<std::string> LoadBearerToken(const std::string& path) {
+  auto text = ReadText(path, "token file");
+  if (!text.ok()) return text.status();
+  std::istringstream lines(*text);
+  for (std::string line; std::getline(lines, line);) {
+    const std::string token(absl::StripAsciiWhitespace(line));
+    if (!token.empty() && token.front() != '#') return token;
+  }
+  return absl::InvalidArgumentError(absl::StrCat("token file '", path, "' has no token"));
+}
+
+void Client::PrepareContext(grpc::ClientContext& context, double deadline_s) const {
+  if (deadline_s > 0) {
+    context.set_deadline(std::chrono::system_clock::now() +
+                         std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                             std::chrono::duration<double>(deadline_s)));
+  }
+  if (!options_.bearer_token.empty()) {
+    context.AddMetadata("authorization", "Bearer " + options_.bearer_token);
+  }
+}
+
 Client::Client(ClientOptions options) : options_(std::move(options)) {
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(options_.max_message_bytes);
   args.SetMaxSendMessageSize(options_.max_message_bytes);
-  channel_ = grpc::CreateCustomChannel(options_.address, grpc::InsecureChannelCredentials(), args);
+  std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials();
+  if (options_.tls.enabled) {
+    grpc::SslCredentialsOptions ssl;
+    ssl.pem_root_certs = options_.tls.root_certs_pem;
+    ssl.pem_cert_chain = options_.tls.cert_chain_pem;
+    ssl.pem_private_key = options_.tls.private_key_pem;
+    credentials = grpc::SslCredentials(ssl);
+    if (!options_.tls.server_name.empty()) {
+      args.SetSslTargetNameOverride(options_.tls.server_name);
+    }
+  }
+  channel_ = grpc::CreateCustomChannel(options_.address, credentials, args);
   planner_ = v1::Planner::NewStub(channel_);
   health_ = grpc::health::v1::Health::NewStub(channel_);
 }
@@ -31,11 +112,7 @@ absl::StatusOr<v1::DatasetProgress> Client::GenerateDataset(
   request.set_resume(resume);
   request.set_seed(seed);
   grpc::ClientContext context;
-  if (deadline_s > 0) {
-    context.set_deadline(std::chrono::system_clock::now() +
-                         std::chrono::duration_cast<std::chrono::system_clock::duration>(
-                             std::chrono::duration<double>(deadline_s)));
-  }
+  PrepareContext(context, deadline_s);
   std::unique_ptr<grpc::ClientReader<v1::DatasetProgress>> reader =
       planner_->GenerateDataset(&context, request);
   v1::DatasetProgress message, last;

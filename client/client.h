@@ -30,13 +30,38 @@
 
 namespace automoma {
 
+/// TLS of the channel, as PEM text (LoadClientTls reads the files).
+struct ClientTlsOptions {
+  bool enabled = false;
+  std::string root_certs_pem{};   // CA that signed the server's certificate ("" = system roots)
+  std::string cert_chain_pem{};   // client certificate, for a server that wants mTLS
+  std::string private_key_pem{};  // its key
+  std::string server_name{};      // name checked against the certificate ("" = address host)
+};
+
 struct ClientOptions {
   std::string address = "127.0.0.1:50051";
   double deadline_s = 30.0;         // per call
   int max_attempts = 4;             // 1 = no retries
   double initial_backoff_s = 0.05;  // doubled after each UNAVAILABLE
   int max_message_bytes = 64 << 20;
+  ClientTlsOptions tls{};
+  /// Sent as "authorization: Bearer <token>" on every call ("" = none). Per
+  /// call, not as channel call credentials: gRPC drops those on a plaintext
+  /// channel, and a loopback server may take tokens without TLS.
+  std::string bearer_token{};
 };
+
+/// TLS options from PEM files: `ca_file` ("" = system roots), and for mTLS
+/// `cert_file` and `key_file` (both or neither). NOT_FOUND names an
+/// unreadable file; INVALID_ARGUMENT a cert without a key.
+absl::StatusOr<ClientTlsOptions> LoadClientTls(const std::string& ca_file,
+                                               const std::string& cert_file,
+                                               const std::string& key_file,
+                                               const std::string& server_name = "");
+/// The first token of a token file (one per line, '#' comments and blank
+/// lines ignored, as the server's). NOT_FOUND / INVALID_ARGUMENT (no token).
+absl::StatusOr<std::string> LoadBearerToken(const std::string& path);
 
 enum class HealthState { kServing, kNotServing, kServiceUnknown };
 
@@ -235,6 +260,10 @@ class Client {
   v1::Planner::Stub& stub() { return *planner_; }
   const ClientOptions& options() const { return options_; }
 
+  /// Sets what every call of this client carries: the deadline (`deadline_s`
+  /// from now; <= 0: none) and the bearer token. For callers of stub().
+  void PrepareContext(grpc::ClientContext& context, double deadline_s) const;
+
   /// Unary call with deadline and UNAVAILABLE retries.
   template <typename Stub, typename Request, typename Response>
   absl::StatusOr<Response> Call(Stub& stub,
@@ -303,9 +332,7 @@ absl::StatusOr<Response> Client::Call(Stub& stub,
   grpc::Status status;
   for (int attempt = 1;; ++attempt) {
     grpc::ClientContext context;
-    context.set_deadline(
-        std::chrono::system_clock::now() +
-        std::chrono::microseconds(static_cast<int64_t>(options_.deadline_s * 1e6)));
+    PrepareContext(context, options_.deadline_s);
     Response response;
     status = (stub.*method)(&context, request, &response);
     if (status.ok()) return response;

@@ -17,4 +17,7 @@ RUN apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq 
 COPY --from=build /src/build/bin/automoma-server /src/build/bin/automoma /usr/local/bin/
 COPY configs /opt/automoma/configs
 EXPOSE 50051 9464
-ENTRYPOINT ["automoma-server", "--config", "/opt/automoma/configs/server.yaml", "--listen", "0.0.0.0:50051", "--metrics", "0.0.0.0:9464"]
+# 0.0.0.0 inside the container is how the published port reaches the server;
+# plaintext there needs --allow-insecure-remote. For TLS, mount certificates
+# and add --tls-cert/--tls-key (and --tokens-file) instead.
+ENTRYPOINT ["automoma-server", "--config", "/opt/automoma/configs/server.yaml", "--listen", "0.0.0.0:50051", "--metrics", "0.0.0.0:9464", "--allow-insecure-remote"]

@@ -11,6 +11,31 @@ namespace automoma::server {
 
 enum class LogLevel { kDebug, kInfo, kWarning, kError };
 
+/// TLS of the gRPC port (server.cc). Off unless cert_file and key_file are
+/// set; with client_ca_file, clients present a certificate signed by it (mTLS).
+struct TlsConfig {
+  std::string cert_file;       // PEM certificate chain of the server
+  std::string key_file;        // PEM private key of cert_file
+  std::string client_ca_file;  // PEM CA bundle that signs client certificates ("" = no mTLS)
+  // With client_ca_file: true = a call without a valid client certificate is
+  // refused in the handshake; false = a certificate is verified only when sent.
+  bool require_client_cert = true;
+
+  bool enabled() const { return !cert_file.empty(); }
+};
+
+/// Bearer-token authentication (auth.h). Off unless a tokens file is set;
+/// then every RPC but grpc.health.v1 and reflection needs
+/// `authorization: Bearer <token>` with a token of either file. With
+/// admin_tokens_file, the RPCs that change server state or write files
+/// (LoadRobot, LoadObject, LoadScene, Evict, GenerateDataset) need an admin token.
+struct AuthConfig {
+  std::string tokens_file;        // one token per line; '#' comments and blank lines ignored
+  std::string admin_tokens_file;  // same format; admin tokens also pass as user tokens
+
+  bool enabled() const { return !tokens_file.empty() || !admin_tokens_file.empty(); }
+};
+
 struct ServerConfig {
   std::string listen_address = "127.0.0.1:50051";  // host:port; port 0 = ephemeral
   std::string metrics_address = "127.0.0.1:9464";  // host:port of /metrics; "" = off
@@ -33,17 +58,62 @@ struct ServerConfig {
   double drain_grace_s = 10.0;   // SIGTERM: time to finish in-flight calls
   LogLevel log_level = LogLevel::kInfo;
   std::string port_file;  // if set, "<grpc_port> <metrics_port>\n" is written here once listening
+  TlsConfig tls;
+  AuthConfig auth;
+  // Plaintext gRPC on a non-loopback address is refused unless this is set
+  // (ValidateServerConfig): tokens and requests would cross the network in clear.
+  bool allow_insecure_remote = false;
 };
 
+/// The documented range of a numeric setting; the config key and its flag
+/// share it. Values are checked as parsed numbers before any conversion to
+/// an integer type, so no out-of-range double is ever cast.
+struct NumericRange {
+  double min;
+  double max;
+  bool integer;  // fractions are refused
+};
+
+namespace limits {
+inline constexpr NumericRange kWorkerThreads{0, 1024, true};       // 0 = all cores
+inline constexpr NumericRange kCacheBudgetMb{1, 1 << 20, false};   // 1 MiB .. 1 TiB
+inline constexpr NumericRange kMaxMessageMb{1, 2047, false};       // gRPC's int limit: < 2 GiB
+inline constexpr NumericRange kMaxBatchSize{1, 1 << 20, true};     // items per request
+inline constexpr NumericRange kSolverBatchSize{1, 1 << 16, true};  // items per engine call
+inline constexpr NumericRange kBatchWaitUs{0, 1000000, true};      // at most 1 s
+inline constexpr NumericRange kMaxQueuedItems{1, 1 << 24, true};   // across all queues
+inline constexpr NumericRange kDrainGraceS{0, 3600, false};        // at most 1 h
+}  // namespace limits
+
+/// "[min, max]" as the messages write it.
+std::string FormatRange(NumericRange range);
+
+/// Parses `text` as a finite number inside `range` (an integer when
+/// range.integer). INVALID_ARGUMENT "<name>: <text> is out of range [min, max]",
+/// "<name>: '<text>' is not a number" or "<name>: <text> is not an integer".
+absl::StatusOr<double> ParseNumberInRange(const std::string& name, const std::string& text,
+                                          NumericRange range);
+/// OK when `value` lies in `range` (and is integral when range.integer);
+/// else INVALID_ARGUMENT "<name>: <value> is out of range [min, max]".
+absl::Status CheckInRange(const std::string& name, double value, NumericRange range);
+
 /// Parses a YAML config. Unknown keys, wrong types and bad values are
-/// InvalidArgument naming the key; an unreadable file is NotFound.
+/// InvalidArgument naming the key; an unreadable file is NotFound. Relative
+/// paths (asset roots, TLS and token files) are relative to the file's folder.
 absl::StatusOr<ServerConfig> LoadServerConfig(const std::string& path);
 absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text,
                                                const std::string& origin);
 
 /// Checks cross-field invariants (addresses are host:port with a valid port,
-/// positive limits, asset roots exist). Also used after flag overrides.
+/// numbers in their limits:: ranges, asset roots exist, TLS and token files
+/// readable and paired, no plaintext on a non-loopback address unless
+/// allow_insecure_remote). Also used after flag overrides.
 absl::Status ValidateServerConfig(const ServerConfig& config);
+
+/// True for 127.0.0.0/8, ::1 (also v4-mapped), "localhost" and unix: addresses;
+/// `address` is host:port as in listen_address. "0.0.0.0" and "[::]" (every
+/// interface) are not loopback.
+bool IsLoopbackAddress(const std::string& address);
 
 absl::StatusOr<LogLevel> ParseLogLevel(const std::string& text);
 

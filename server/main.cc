@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iostream>
 
 #include "absl/strings/str_cat.h"
@@ -18,59 +19,117 @@
 using automoma::server::Log;
 using automoma::server::LogLevel;
 
+namespace {
+
+// A numeric flag: parsed as text and range-checked before any conversion
+// (CLI11's own int/double parsing would let -1 wrap around in a uint64_t or
+// 1e30 overflow an int). The ranges are config.h's limits::, shared with the
+// config keys.
+struct NumericFlag {
+  const char* name;  // "--threads"
+  const char* help;
+  automoma::server::NumericRange range;
+  // Stores the checked value (integral and in range for integer flags).
+  std::function<void(automoma::server::ServerConfig&, double)> apply;
+  std::string text{};  // as given
+};
+
+int ConfigError(const absl::Status& status) {
+  std::fprintf(stderr, "automoma-server: config error: %s\n",
+               std::string(status.message()).c_str());
+  return 2;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  namespace limits = automoma::server::limits;
+  using Config = automoma::server::ServerConfig;
   CLI::App app{"AutoMoMa planning service"};
   std::string config_path, listen, metrics, log_level, port_file;
-  int threads = 0, max_batch = 0, solver_batch = 0, batch_wait_us = 0, max_queued = 0;
-  std::string batching;
-  double cache_mb = 0, max_message_mb = 0, grace_s = 0;
+  std::string batching, require_client_cert;
+  std::string tls_cert, tls_key, tls_client_ca, tokens_file, admin_tokens_file;
+  bool allow_insecure_remote = false;
   std::vector<std::string> asset_roots;
+  std::vector<NumericFlag> numeric = {
+      {"--threads", "Worker threads (0 = all cores)", limits::kWorkerThreads,
+       [](Config& c, double v) { c.worker_threads = static_cast<int>(v); }},
+      {"--cache-budget-mb", "Memory budget of all caches, MiB", limits::kCacheBudgetMb,
+       [](Config& c, double v) { c.cache_budget_bytes = static_cast<uint64_t>(v * (1 << 20)); }},
+      {"--max-message-mb", "Largest gRPC message, MiB", limits::kMaxMessageMb,
+       [](Config& c, double v) { c.max_message_bytes = static_cast<int>(v * (1 << 20)); }},
+      {"--max-batch", "Largest batch per request, items", limits::kMaxBatchSize,
+       [](Config& c, double v) { c.max_batch_size = static_cast<int>(v); }},
+      {"--solver-batch", "Goals per engine call when batching", limits::kSolverBatchSize,
+       [](Config& c, double v) { c.solver_batch_size = static_cast<int>(v); }},
+      {"--batch-wait-us", "Longest wait of a partial batch, µs", limits::kBatchWaitUs,
+       [](Config& c, double v) { c.batch_wait_us = static_cast<int>(v); }},
+      {"--max-queued", "Most items waiting in the batching queues", limits::kMaxQueuedItems,
+       [](Config& c, double v) { c.max_queued_items = static_cast<int>(v); }},
+      {"--grace-s", "Drain grace period on SIGTERM, s", limits::kDrainGraceS,
+       [](Config& c, double v) { c.drain_grace_s = v; }},
+  };
   app.add_option("--config", config_path, "Server config YAML (configs/server.yaml)");
-  app.add_option("--listen", listen, "gRPC listen address host:port (port 0 = ephemeral)");
-  app.add_option("--metrics", metrics, "Prometheus /metrics address host:port, or 'off'");
-  app.add_option("--threads", threads, "Worker threads (0 = all cores)");
+  // The last --listen / --metrics wins, so a wrapper's defaults can be overridden.
+  app.add_option("--listen", listen, "gRPC listen address host:port (port 0 = ephemeral)")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.add_option("--metrics", metrics, "Prometheus /metrics address host:port, or 'off'")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.add_option("--asset-root", asset_roots,
                  "Allowed asset root folder (repeatable; replaces the config's)");
-  app.add_option("--cache-budget-mb", cache_mb, "Memory budget of all caches, MiB");
-  app.add_option("--max-message-mb", max_message_mb, "Largest gRPC message, MiB");
-  app.add_option("--max-batch", max_batch, "Largest batch per request, items");
+  for (NumericFlag& flag : numeric) {
+    app.add_option(flag.name, flag.text,
+                   absl::StrCat(flag.help, "; ", automoma::server::FormatRange(flag.range)))
+        ->type_name(flag.range.integer ? "INT" : "NUMBER");
+  }
   app.add_option("--batching", batching, "Dynamic batching across calls: on or off")
       ->check(CLI::IsMember({"on", "off"}));
-  app.add_option("--solver-batch", solver_batch, "Goals per engine call when batching");
-  app.add_option("--batch-wait-us", batch_wait_us, "Longest wait of a partial batch, µs");
-  app.add_option("--max-queued", max_queued, "Most items waiting in the batching queues");
-  app.add_option("--grace-s", grace_s, "Drain grace period on SIGTERM, s");
   app.add_option("--log-level", log_level, "debug, info, warning, error");
   app.add_option("--port-file", port_file,
                  "Write '<grpc port> <metrics port>' here once listening");
+  app.add_option("--tls-cert", tls_cert, "PEM certificate chain: serve gRPC over TLS");
+  app.add_option("--tls-key", tls_key, "PEM private key of --tls-cert");
+  app.add_option("--tls-client-ca", tls_client_ca,
+                 "PEM CA of client certificates: mutual TLS (needs --tls-cert)");
+  app.add_option("--require-client-cert", require_client_cert,
+                 "With --tls-client-ca: on (default) refuses clients without a certificate, "
+                 "off verifies one only when sent")
+      ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--tokens-file", tokens_file,
+                 "Bearer tokens, one per line: every RPC but health and reflection needs one");
+  app.add_option("--admin-tokens-file", admin_tokens_file,
+                 "Admin bearer tokens: only they may LoadRobot/LoadObject/LoadScene, Evict, "
+                 "GenerateDataset");
+  app.add_flag("--allow-insecure-remote", allow_insecure_remote,
+               "Allow plaintext gRPC on a non-loopback --listen address");
   app.set_version_flag("--version", std::string(automoma::kVersion));
   CLI11_PARSE(app, argc, argv);
 
-  automoma::server::ServerConfig config;
+  Config config;
   if (!config_path.empty()) {
     auto loaded = automoma::server::LoadServerConfig(config_path);
-    if (!loaded.ok()) {
-      std::fprintf(stderr, "automoma-server: config error: %s\n",
-                   std::string(loaded.status().message()).c_str());
-      return 2;
-    }
+    if (!loaded.ok()) return ConfigError(loaded.status());
     config = *std::move(loaded);
+  }
+  for (const NumericFlag& flag : numeric) {
+    if (app.count(flag.name) == 0) continue;
+    auto value = automoma::server::ParseNumberInRange(flag.name, flag.text, flag.range);
+    if (!value.ok()) return ConfigError(value.status());
+    flag.apply(config, *value);
   }
   if (app.count("--listen")) config.listen_address = listen;
   if (app.count("--metrics")) config.metrics_address = (metrics == "off") ? "" : metrics;
-  if (app.count("--threads")) config.worker_threads = threads;
   if (app.count("--asset-root")) config.asset_roots = asset_roots;
-  if (app.count("--cache-budget-mb"))
-    config.cache_budget_bytes = static_cast<uint64_t>(cache_mb * (1 << 20));
-  if (app.count("--max-message-mb"))
-    config.max_message_bytes = static_cast<int>(max_message_mb * (1 << 20));
-  if (app.count("--max-batch")) config.max_batch_size = max_batch;
-  if (app.count("--grace-s")) config.drain_grace_s = grace_s;
   if (app.count("--batching")) config.batching = batching == "on";
-  if (app.count("--solver-batch")) config.solver_batch_size = solver_batch;
-  if (app.count("--batch-wait-us")) config.batch_wait_us = batch_wait_us;
-  if (app.count("--max-queued")) config.max_queued_items = max_queued;
   if (app.count("--port-file")) config.port_file = port_file;
+  if (app.count("--tls-cert")) config.tls.cert_file = tls_cert;
+  if (app.count("--tls-key")) config.tls.key_file = tls_key;
+  if (app.count("--tls-client-ca")) config.tls.client_ca_file = tls_client_ca;
+  if (app.count("--require-client-cert"))
+    config.tls.require_client_cert = require_client_cert == "on";
+  if (app.count("--tokens-file")) config.auth.tokens_file = tokens_file;
+  if (app.count("--admin-tokens-file")) config.auth.admin_tokens_file = admin_tokens_file;
+  if (allow_insecure_remote) config.allow_insecure_remote = true;
   if (app.count("--log-level")) {
     auto level = automoma::server::ParseLogLevel(log_level);
     if (!level.ok()) {
@@ -80,9 +139,7 @@ int main(int argc, char** argv) {
     config.log_level = *level;
   }
   if (auto status = automoma::server::ValidateServerConfig(config); !status.ok()) {
-    std::fprintf(stderr, "automoma-server: config error: %s\n",
-                 std::string(status.message()).c_str());
-    return 2;
+    return ConfigError(status);
   }
   automoma::server::SetLogLevel(config.log_level);
 

@@ -102,6 +102,10 @@ Metrics::Metrics()
                     .Name("automoma_item_outcomes_total")
                     .Help("Per-item outcomes of batch RPCs (IK, plan, validate) by ItemStatus")
                     .Register(*registry_)),
+      auth_rejections_(prometheus::BuildCounter()
+                           .Name("automoma_auth_rejections_total")
+                           .Help("Calls refused by bearer-token auth, by gRPC status code")
+                           .Register(*registry_)),
       valid_trajectories_(prometheus::BuildCounter()
                               .Name("automoma_valid_trajectories_total")
                               .Help("Trajectories that passed validation (rate = throughput)")
@@ -126,6 +130,10 @@ Metrics::Metrics()
 
 void Metrics::RecordOutcome(const std::string& rpc, const std::string& status) {
   outcomes_.Add({{"rpc", rpc}, {"status", status}}).Increment();
+}
+
+void Metrics::RecordAuthRejection(const std::string& code) {
+  auth_rejections_.Add({{"code", code}}).Increment();
 }
 
 void Metrics::AddValidTrajectories(double n) { valid_trajectories_.Increment(n); }

@@ -30,6 +30,11 @@ class Metrics {
   /// automoma_rpc_latency_seconds{method}. `method` is the short name ("Plan").
   void RecordRpc(const std::string& method, const std::string& code, double latency_s);
 
+  /// A call refused by bearer-token auth before any handler (so the RPC
+  /// counters never see it): automoma_auth_rejections_total{code}, code
+  /// UNAUTHENTICATED or PERMISSION_DENIED.
+  void RecordAuthRejection(const std::string& code);
+
   /// Per-item outcome of a batch RPC: automoma_item_outcomes_total{rpc,status}
   /// (status = ItemStatus name, e.g. "SUCCESS", "IK_FAIL").
   void RecordOutcome(const std::string& rpc, const std::string& status);
@@ -58,6 +63,7 @@ class Metrics {
   prometheus::Family<prometheus::Counter>& requests_;
   prometheus::Family<prometheus::Histogram>& latency_;
   prometheus::Family<prometheus::Counter>& outcomes_;
+  prometheus::Family<prometheus::Counter>& auth_rejections_;
   prometheus::Counter& valid_trajectories_;
   prometheus::Family<prometheus::Histogram>& batch_size_;
   prometheus::Family<prometheus::Histogram>& queue_wait_;

@@ -1,7 +1,14 @@
 #include "server/metrics_interceptor.h"
 
+#include <google/protobuf/descriptor.h>
+
 #include <chrono>
+#include <set>
 #include <string>
+#include <string_view>
+
+#include "absl/strings/str_cat.h"
+#include "automoma/v1/planner.pb.h"
 
 namespace automoma::server {
 namespace {
@@ -32,10 +39,25 @@ class MetricsInterceptor : public grpc::experimental::Interceptor {
 }  // namespace
 
 std::string ShortMethodName(const char* full_method) {
-  std::string name = full_method ? full_method : "";
-  static const std::string kPrefix = "/automoma.v1.Planner/";
-  if (name.rfind(kPrefix, 0) == 0) return name.substr(kPrefix.size());
-  return name;
+  // The known methods, read once from the service's descriptor so a new RPC
+  // in planner.proto gets its own label without an edit here.
+  static const std::set<std::string, std::less<>>* const kKnown = [] {
+    auto* known = new std::set<std::string, std::less<>>{
+        "/grpc.health.v1.Health/Check", "/grpc.health.v1.Health/Watch",
+        "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo",
+        "/grpc.reflection.v1.ServerReflection/ServerReflectionInfo"};
+    const google::protobuf::ServiceDescriptor* planner =
+        automoma::v1::GetServerInfoRequest::descriptor()->file()->FindServiceByName("Planner");
+    for (int i = 0; i < planner->method_count(); ++i) {
+      known->insert(absl::StrCat("/", planner->full_name(), "/", planner->method(i)->name()));
+    }
+    return known;
+  }();
+  const std::string_view name = full_method ? full_method : "";
+  if (!kKnown->contains(name)) return "unknown";
+  constexpr std::string_view kPrefix = "/automoma.v1.Planner/";
+  if (name.substr(0, kPrefix.size()) == kPrefix) return std::string(name.substr(kPrefix.size()));
+  return std::string(name);
 }
 
 const char* StatusCodeName(int code) {

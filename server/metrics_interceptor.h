@@ -18,7 +18,10 @@ class MetricsInterceptorFactory : public grpc::experimental::ServerInterceptorFa
   Metrics* metrics_;
 };
 
-/// "/automoma.v1.Planner/Plan" → "Plan"; other services keep their full name.
+/// The method label of a call: "/automoma.v1.Planner/Plan" → "Plan"; the
+/// health and reflection methods keep their full name; any other path (a
+/// client may send any string) → "unknown", so the number of label values,
+/// and of series, stays fixed whatever clients send.
 std::string ShortMethodName(const char* full_method);
 
 /// grpc::StatusCode → "OK", "INVALID_ARGUMENT", ...

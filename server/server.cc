@@ -9,10 +9,34 @@
 
 #include "absl/strings/str_cat.h"
 #include "engine/common/status_macros.h"
+#include "server/auth_credentials.h"
 #include "server/logging.h"
 #include "server/metrics_interceptor.h"
 
 namespace automoma::server {
+namespace {
+
+// TLS and bearer tokens of the gRPC port (auth_credentials.h), with their
+// warnings logged.
+absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakePortCredentials(
+    const ServerConfig& config, Metrics* metrics) {
+  std::shared_ptr<const AuthPolicy> policy;
+  if (config.auth.enabled()) {
+    std::vector<std::string> warnings;
+    AUTOMOMA_ASSIGN_OR_RETURN(AuthPolicy loaded, AuthPolicy::Load(config.auth, &warnings));
+    for (const std::string& warning : warnings) Log(LogLevel::kWarning, warning);
+    if (!config.tls.enabled() && !IsLoopbackAddress(config.listen_address)) {
+      Log(LogLevel::kWarning, "bearer tokens cross the network in plaintext (no TLS)",
+          {{"address", config.listen_address}});
+    }
+    policy = std::make_shared<const AuthPolicy>(std::move(loaded));
+  }
+  return MakeServerCredentials(config.tls, std::move(policy), [metrics](const absl::Status& s) {
+    metrics->RecordAuthRejection(StatusCodeName(static_cast<int>(s.code())));
+  });
+}
+
+}  // namespace
 
 absl::StatusOr<std::unique_ptr<PlanningServer>> PlanningServer::Start(const ServerConfig& config) {
   AUTOMOMA_RETURN_IF_ERROR(ValidateServerConfig(config));
@@ -38,8 +62,8 @@ absl::StatusOr<std::unique_ptr<PlanningServer>> PlanningServer::Start(const Serv
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(config.listen_address, grpc::InsecureServerCredentials(),
-                           &self->grpc_port_);
+  AUTOMOMA_ASSIGN_OR_RETURN(const auto credentials, MakePortCredentials(config, &self->metrics_));
+  builder.AddListeningPort(config.listen_address, credentials, &self->grpc_port_);
   builder.RegisterService(self->service_.get());
   // gRPC sets SO_REUSEPORT by default, which would let two servers share a
   // port silently; a taken port must be a start-up error instead.

@@ -12,11 +12,14 @@
 //   automoma [--server host:port] ik ROBOT.yaml|--model-id ID --xyz X Y Z [--quat W X Y Z] [--link L] ...
 //   automoma [--server host:port] plan ROBOT.yaml OBJECT.yaml (--from A --to B | --goal-xyz X Y Z [--goal-rpy R P Y]) [--grasp N] ...
 //   automoma [--server host:port] validate ROBOT.yaml OBJECT.yaml TRAJECTORY.json [--grasp N] [--object-xyz X Y Z] ...
+// Every command that connects takes [--tls | --tls-ca CA.pem] [--tls-cert C.pem --tls-key K.pem]
+// [--tls-server-name NAME] [--token-file FILE] (or $AUTOMOMA_TOKEN) before the command name.
 
 #include <google/protobuf/util/json_util.h>
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -52,6 +55,9 @@ void PrintJson(const google::protobuf::Message& message) {
 struct CommandLine {
   CLI::App app{"AutoMoMa planning service client"};
   automoma::ClientOptions options;
+  // TLS and bearer token of every command that connects (ResolveSecurity).
+  bool tls = false;
+  std::string tls_ca, tls_cert, tls_key, tls_server_name, token_file;
   CLI::Option* server_option = nullptr;
   // Server: info, load, cache, evict, health, metrics.
   CLI::App *info = nullptr, *load = nullptr, *cache = nullptr, *evict = nullptr, *health = nullptr,
@@ -202,7 +208,8 @@ void AddVkcCommands(CommandLine& c) {
       ->expected(3);
   c.plan->add_option("--seeds", plan.num_seeds, "IK seeds (0 = server default)");
   c.plan->add_option("--random-seed", plan.random_seed, "Seed of the random streams");
-  c.plan->add_option("--time-budget", plan.time_budget_s, "Per-item budget, s (0 = none)");
+  c.plan->add_option("--time-budget", plan.time_budget_s, "Per-item budget, s (0 = none)")
+      ->check(CLI::Range(0.0, 86400.0));
   c.plan->add_option("--scene", plan.scene_file,
                      "Scene YAML loaded on the server (default: free space)");
   c.plan->add_option("--element", plan.object_element, "Scene element that is the object");
@@ -231,12 +238,15 @@ void AddGenerateCommands(CommandLine& c) {
   c.generate_seed_option =
       c.generate->add_option("--seed", c.generate_seed, "Base seed (overrides seed)");
   c.generate->add_option("--threads", args.num_threads, "Units planned concurrently")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
   c.generate
       ->add_option("--planner", args.planner, "tasks | synthetic (pipeline tests: stand-in data)")
       ->capture_default_str();
-  c.generate->add_option("--synthetic-delay-ms", args.synthetic_delay_ms,
-                         "Sleep per synthetic item (tests)");
+  c.generate
+      ->add_option("--synthetic-delay-ms", args.synthetic_delay_ms,
+                   "Sleep per synthetic item (tests)")
+      ->check(CLI::Range(0, 3600000));
   c.generate->add_option("--ik-order", args.ik_order,
                          "IK rounds of the tasks planner: costs-first | filter-first (local runs)");
   // automoma scene generate --level N --seed S [--out FILE]: procedural kitchens (local).
@@ -256,7 +266,16 @@ void DefineCommandLine(CommandLine& c) {
   c.server_option = c.app.add_option("--server", c.options.address, "Server address host:port")
                         ->capture_default_str();
   c.app.add_option("--timeout", c.options.deadline_s, "Deadline per call, s")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(1e-3, 86400.0));
+  c.app.add_flag("--tls", c.tls, "Connect over TLS, verifying the server with the system CAs");
+  c.app.add_option("--tls-ca", c.tls_ca, "PEM CA of the server's certificate (implies --tls)");
+  c.app.add_option("--tls-cert", c.tls_cert, "PEM client certificate, for mTLS (implies --tls)");
+  c.app.add_option("--tls-key", c.tls_key, "PEM key of --tls-cert");
+  c.app.add_option("--tls-server-name", c.tls_server_name,
+                   "Name to check in the server's certificate (default: --server's host)");
+  c.app.add_option("--token-file", c.token_file,
+                   "Bearer token file (first token line; default: $AUTOMOMA_TOKEN)");
   c.app.require_subcommand(1);
   AddServerCommands(c);
   AddModelCommands(c);
@@ -434,6 +453,25 @@ int Dispatch(CommandLine& c) {
   return 0;
 }
 
+// TLS files and the bearer token into c.options (flags first, then
+// $AUTOMOMA_TOKEN); read once, before any command connects.
+absl::Status ResolveSecurity(CommandLine& c) {
+  if (c.tls || !c.tls_ca.empty() || !c.tls_cert.empty() || !c.tls_key.empty() ||
+      !c.tls_server_name.empty()) {
+    auto tls = automoma::LoadClientTls(c.tls_ca, c.tls_cert, c.tls_key, c.tls_server_name);
+    if (!tls.ok()) return tls.status();
+    c.options.tls = *std::move(tls);
+  }
+  if (!c.token_file.empty()) {
+    auto token = automoma::LoadBearerToken(c.token_file);
+    if (!token.ok()) return token.status();
+    c.options.bearer_token = *std::move(token);
+  } else if (const char* env = std::getenv("AUTOMOMA_TOKEN"); env != nullptr && *env != '\0') {
+    c.options.bearer_token = env;
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -441,5 +479,6 @@ int main(int argc, char** argv) {
   DefineCommandLine(command_line);
   CLI::App& app = command_line.app;
   CLI11_PARSE(app, argc, argv);
+  if (absl::Status status = ResolveSecurity(command_line); !status.ok()) return Fail(status);
   return Dispatch(command_line);
 }

@@ -39,3 +39,17 @@ automoma_add_test(NAME server_core_test
   SOURCES server_core_test.cc
   LIBS automoma_server_core
   LABELS service)
+
+# Security (issue #14): token policy, config ranges, TLS/auth keys, metric
+# labels without sockets; then TLS, mTLS, tokens, the CLI and bad flags against
+# the real binaries (certificates made by openssl at test time).
+automoma_add_test(NAME security_config_test
+  SOURCES security_config_test.cc
+  LIBS automoma_server_lib
+  LABELS service)
+
+automoma_add_test(NAME tls_auth_test
+  SOURCES tls_auth_test.cc server_process.cc
+  LIBS automoma_client
+  LABELS service)
+add_dependencies(tls_auth_test automoma-server automoma)

@@ -195,7 +195,10 @@ INSTANTIATE_TEST_SUITE_P(
                      "",
                      {"--metrics", "nohost"},
                      "metrics_address 'nohost' is not host:port"},
-        BadStartCase{"negative_budget", "cache_budget_mb: -5\n", {}, "must be > 0"}),
+        BadStartCase{"negative_budget",
+                     "cache_budget_mb: -5\n",
+                     {},
+                     "cache_budget_mb: -5 is out of range [1, 1048576]"}),
     [](const auto& info) { return info.param.name; });
 
 TEST(ServerStartup, PortInUseIsAnError) {
