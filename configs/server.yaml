@@ -5,7 +5,7 @@ listen_address: 127.0.0.1:50051   # gRPC, host:port (port 0 = ephemeral)
 metrics_address: 127.0.0.1:9464   # Prometheus text format at /metrics (plain HTTP, no auth)
 worker_threads: 0                 # [0, 1024]; 0 = all cores
 asset_roots: [.]                  # relative to this file: the configs/ folder
-cache_budget_mb: 2048             # [1, 1048576]; robots + objects + scenes/ESDFs + VKCs
+cache_budget_mb: 2048             # [0.01, 1048576]; robots + objects + scenes/ESDFs + VKCs
 max_message_mb: 64                # [1, 2047]
 max_batch_size: 4096              # [1, 1048576] items per request
 batching: true                    # IK/Plan items of concurrent calls solved together

@@ -277,9 +277,9 @@ absl::Status ValidateServerConfig(const ServerConfig& config) {
   }
   AUTOMOMA_RETURN_IF_ERROR(
       CheckInRange("worker_threads", config.worker_threads, limits::kWorkerThreads));
-  AUTOMOMA_RETURN_IF_ERROR(
-      CheckInRange("cache_budget_mb", static_cast<double>(config.cache_budget_bytes) / (1 << 20),
-                   NumericRange{limits::kCacheBudgetMb.min, limits::kCacheBudgetMb.max, false}));
+  AUTOMOMA_RETURN_IF_ERROR(CheckInRange("cache_budget_mb",
+                                        static_cast<double>(config.cache_budget_bytes) / (1 << 20),
+                                        limits::kCacheBudgetMb));
   AUTOMOMA_RETURN_IF_ERROR(CheckInRange("max_message_mb",
                                         static_cast<double>(config.max_message_bytes) / (1 << 20),
                                         limits::kMaxMessageMb));

@@ -75,8 +75,10 @@ struct NumericRange {
 };
 
 namespace limits {
-inline constexpr NumericRange kWorkerThreads{0, 1024, true};       // 0 = all cores
-inline constexpr NumericRange kCacheBudgetMb{1, 1 << 20, false};   // 1 MiB .. 1 TiB
+inline constexpr NumericRange kWorkerThreads{0, 1024, true};  // 0 = all cores
+// 10 KiB .. 1 TiB. Far below one robot's entry (~40 KiB) is useless but not
+// wrong: tests run a server whose budget holds one and a half robots.
+inline constexpr NumericRange kCacheBudgetMb{0.01, 1 << 20, false};
 inline constexpr NumericRange kMaxMessageMb{1, 2047, false};       // gRPC's int limit: < 2 GiB
 inline constexpr NumericRange kMaxBatchSize{1, 1 << 20, true};     // items per request
 inline constexpr NumericRange kSolverBatchSize{1, 1 << 16, true};  // items per engine call

@@ -173,9 +173,9 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         // Before: 1.8e19 bytes (-1 wrapped), 0 bytes (1e30 overflowed).
         RangeCase{"cache_budget_mb: -1\n",
-                  "server.yaml:1: cache_budget_mb: -1 is out of range [1, 1048576]"},
-        RangeCase{"cache_budget_mb: 0\n", "cache_budget_mb: 0 is out of range [1, 1048576]"},
-        RangeCase{"cache_budget_mb: 1e30\n", "cache_budget_mb: 1e30 is out of range [1, 1048576]"},
+                  "server.yaml:1: cache_budget_mb: -1 is out of range [0.01, 1048576]"},
+        RangeCase{"cache_budget_mb: 0\n", "cache_budget_mb: 0 is out of range [0.01, 1048576]"},
+        RangeCase{"cache_budget_mb: 1e30\n", "cache_budget_mb: 1e30 is out of range [0.01, 1048576]"},
         RangeCase{"max_message_mb: 5000\n", "max_message_mb: 5000 is out of range [1, 2047]"},
         RangeCase{"worker_threads: 2000\n", "worker_threads: 2000 is out of range [0, 1024]"},
         RangeCase{"worker_threads: 99999999999\n",
@@ -203,7 +203,7 @@ TEST(ConfigRange, InRangeValuesConvertExactly) {
 TEST(ConfigRange, ParseNumberInRangeNamesTheFlag) {
   EXPECT_THAT(ParseNumberInRange("--cache-budget-mb", "-1", limits::kCacheBudgetMb),
               StatusIs(absl::StatusCode::kInvalidArgument,
-                       "--cache-budget-mb: -1 is out of range [1, 1048576]"));
+                       "--cache-budget-mb: -1 is out of range [0.01, 1048576]"));
   EXPECT_THAT(
       ParseNumberInRange("--threads", "abc", limits::kWorkerThreads),
       StatusIs(absl::StatusCode::kInvalidArgument, "--threads: expected an integer, got 'abc'"));
@@ -218,7 +218,7 @@ TEST(ConfigRange, ValidateChecksProgrammaticValuesToo) {
   config.cache_budget_bytes = 0;
   EXPECT_THAT(ValidateServerConfig(config),
               StatusIs(absl::StatusCode::kInvalidArgument,
-                       HasSubstr("cache_budget_mb: 0 is out of range [1, 1048576]")));
+                       HasSubstr("cache_budget_mb: 0 is out of range [0.01, 1048576]")));
   config = ServerConfig();
   config.max_queued_items = -1;
   EXPECT_THAT(ValidateServerConfig(config),

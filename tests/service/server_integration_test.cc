@@ -198,7 +198,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadStartCase{"negative_budget",
                      "cache_budget_mb: -5\n",
                      {},
-                     "cache_budget_mb: -5 is out of range [1, 1048576]"}),
+                     "cache_budget_mb: -5 is out of range [0.01, 1048576]"}),
     [](const auto& info) { return info.param.name; });
 
 TEST(ServerStartup, PortInUseIsAnError) {

@@ -344,9 +344,9 @@ TEST_F(TlsAuthTest, OutOfRangeNumericFlagsExitTwoNamingFlagValueAndRange) {
   const std::vector<Case> cases = {
       // Before: -1 started with a budget of 1.8e19 bytes, 0 and 1e30 with 0;
       // --max-message-mb 5000 was refused as "must be > 0".
-      {"--cache-budget-mb", "-1", "--cache-budget-mb: -1 is out of range [1, 1048576]"},
-      {"--cache-budget-mb", "0", "--cache-budget-mb: 0 is out of range [1, 1048576]"},
-      {"--cache-budget-mb", "1e30", "--cache-budget-mb: 1e30 is out of range [1, 1048576]"},
+      {"--cache-budget-mb", "-1", "--cache-budget-mb: -1 is out of range [0.01, 1048576]"},
+      {"--cache-budget-mb", "0", "--cache-budget-mb: 0 is out of range [0.01, 1048576]"},
+      {"--cache-budget-mb", "1e30", "--cache-budget-mb: 1e30 is out of range [0.01, 1048576]"},
       {"--max-message-mb", "5000", "--max-message-mb: 5000 is out of range [1, 2047]"},
       {"--threads", "2000", "--threads: 2000 is out of range [0, 1024]"},
       {"--threads", "1.5", "--threads: expected an integer, got '1.5'"},
