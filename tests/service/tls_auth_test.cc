@@ -41,8 +41,8 @@ constexpr char kAdminToken[] = "admin-0123456789abcdef012345678";
 class Pki {
  public:
   static const Pki& Get() {
-    static const Pki* pki = new Pki();  // once per test binary; the folder goes with the process
-    return *pki;
+    static const Pki pki;  // once per test binary; its folder is removed at exit
+    return pki;
   }
   std::string Path(const std::string& name) const { return (dir_ / name).string(); }
   const std::string& error() const { return error_; }
