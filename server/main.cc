@@ -172,6 +172,12 @@ int main(int argc, char** argv) {
                                                    0, config.metrics_address.rfind(':')),
                                                ":", metrics_port, "/metrics")
                                 : "off"},
+       {"tls", !config.tls.enabled()               ? "off"
+               : config.tls.client_ca_file.empty() ? "on"
+                                                   : "mutual"},
+       {"auth", !config.auth.enabled()                  ? "off"
+                : config.auth.admin_tokens_file.empty() ? "tokens"
+                                                        : "tokens+admin"},
        {"version", std::string(automoma::kVersion)},
        {"threads", absl::StrCat((*server)->worker_threads())}});
 
