@@ -11,5 +11,6 @@ batching: true                    # IK/Plan items of concurrent calls solved tog
 solver_batch_size: 64             # items per engine call
 batch_wait_us: 0                  # 0: batch only what queues while workers are busy
 max_queued_items: 65536           # beyond: RESOURCE_EXHAUSTED
+max_concurrent_jobs: 2            # GenerateDataset jobs at once; beyond: RESOURCE_EXHAUSTED
 drain_grace_s: 10                 # SIGTERM: time for in-flight calls
 log_level: info

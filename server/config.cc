@@ -64,6 +64,8 @@ absl::Status ParseKey(const YamlReader& yaml, const std::string& key, const YAML
     AUTOMOMA_ASSIGN_OR_RETURN(config.batch_wait_us, yaml.Int(value, key));
   } else if (key == "max_queued_items") {
     AUTOMOMA_ASSIGN_OR_RETURN(config.max_queued_items, yaml.Int(value, key));
+  } else if (key == "max_concurrent_jobs") {
+    AUTOMOMA_ASSIGN_OR_RETURN(config.max_concurrent_jobs, yaml.Int(value, key));
   } else if (key == "drain_grace_s") {
     AUTOMOMA_ASSIGN_OR_RETURN(config.drain_grace_s, yaml.Double(value, key));
   } else if (key == "log_level") {
@@ -96,7 +98,7 @@ absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text,
       root, "",
       {"listen_address", "metrics_address", "worker_threads", "asset_roots", "cache_budget_mb",
        "max_message_mb", "max_batch_size", "drain_grace_s", "log_level", "batching",
-       "solver_batch_size", "batch_wait_us", "max_queued_items"}));
+       "solver_batch_size", "batch_wait_us", "max_queued_items", "max_concurrent_jobs"}));
   const std::filesystem::path base = std::filesystem::path(origin).parent_path();
   for (const auto& item : root) {
     AUTOMOMA_RETURN_IF_ERROR(
@@ -134,6 +136,10 @@ absl::Status ValidateServerConfig(const ServerConfig& config) {
   if (config.max_queued_items <= 0) {
     return absl::InvalidArgumentError(
         absl::StrCat("max_queued_items ", config.max_queued_items, " must be > 0"));
+  }
+  if (config.max_concurrent_jobs < 1 || config.max_concurrent_jobs > 64) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_concurrent_jobs ", config.max_concurrent_jobs, " must be in [1, 64]"));
   }
   if (config.max_message_bytes <= 0) {
     return absl::InvalidArgumentError("max_message_mb must be > 0");

@@ -31,6 +31,9 @@ struct ServerConfig {
   int batch_wait_us = 0;
   int max_queued_items = 65536;  // across all queues; beyond: RESOURCE_EXHAUSTED
   double drain_grace_s = 10.0;   // SIGTERM: time to finish in-flight calls
+  // GenerateDataset jobs running at once (each uses worker_threads threads
+  // for as long as it runs); beyond: RESOURCE_EXHAUSTED. 1..64.
+  int max_concurrent_jobs = 2;
   LogLevel log_level = LogLevel::kInfo;
   std::string port_file;  // if set, "<grpc_port> <metrics_port>\n" is written here once listening
 };

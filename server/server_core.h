@@ -10,6 +10,7 @@
 // job files through the asset policy), ik_dispatch.cc and plan_dispatch.cc
 // (batched SolveIk and Plan).
 
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <map>
@@ -234,6 +235,10 @@ class ServerCore {
   /// Runs a prepared job (RunJob with the engine/tasks planner) on the
   /// caller's thread with the server's worker-thread budget. `progress` is
   /// called after every unit. A cancel is not an error (summary.cancelled).
+  /// At most config.max_concurrent_jobs run at once (each takes
+  /// worker_threads threads for hours): beyond, ResourceExhausted at once.
+  /// FailedPrecondition when another job (of this or another process) holds
+  /// the output folder (RunJob's lock).
   absl::StatusOr<JobSummary> RunDatasetJob(const ValidatedJob& job, bool resume,
                                            const StopCondition& stop,
                                            const ProgressCallback& progress);
@@ -257,6 +262,7 @@ class ServerCore {
 
   ServerConfig config_;
   int worker_threads_;
+  std::atomic<int> dataset_jobs_{0};  // RunDatasetJob calls in progress
   AssetPolicy policy_;
   std::chrono::steady_clock::time_point start_time_ = std::chrono::steady_clock::now();
   LruCache<RobotDescription> robots_;

@@ -1,5 +1,5 @@
 # Dataset generation: episode files (HDF5), manifests, jobs, the pipeline.
-add_library(automoma_dataset STATIC episode_file.cc job_parser.cc job_validation.cc manifest.cc pipeline.cc)
+add_library(automoma_dataset STATIC episode_file.cc job_parser.cc job_validation.cc manifest.cc output_dir.cc pipeline.cc)
 target_include_directories(automoma_dataset SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(automoma_dataset
   PUBLIC automoma_common automoma_version automoma_files automoma_kinematics automoma_objects automoma_scene

@@ -1,14 +1,11 @@
 #include "engine/dataset/episode_file.h"
 
 #include <H5Cpp.h>
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cstdio>
 #include <filesystem>
 
 #include "absl/strings/str_cat.h"
 #include "engine/common/status_macros.h"
+#include "engine/dataset/output_dir.h"
 
 namespace automoma {
 namespace {
@@ -159,96 +156,93 @@ absl::Status CheckRecord(const EpisodeRecord& e, size_t index) {
   return absl::OkStatus();
 }
 
-absl::Status FsyncPath(const std::string& path, bool directory) {
-  const int fd = ::open(path.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
-  if (fd < 0) return absl::InternalError(absl::StrCat("cannot open '", path, "' to sync"));
-  const int rc = ::fsync(fd);
-  ::close(fd);
-  if (rc != 0) return absl::InternalError(absl::StrCat("fsync of '", path, "' failed"));
-  return absl::OkStatus();
-}
-
 }  // namespace
+
+absl::StatusOr<std::string> EncodeEpisodeFile(const DatasetFileInfo& info,
+                                              const std::vector<EpisodeRecord>& episodes) {
+  for (size_t i = 0; i < episodes.size(); ++i)
+    AUTOMOMA_RETURN_IF_ERROR(CheckRecord(episodes[i], i));
+  H5::Exception::dontPrint();
+  try {
+    // In memory only (backing_store = false): the name is never opened.
+    H5::FileAccPropList access;
+    access.setCore(1 << 20, false);
+    H5::H5File file("automoma-episode-image.hdf5", H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT,
+                    access);
+    {
+      H5::Group data = file.createGroup("data");
+      WriteStringAttr(data, "job", info.job);
+      WriteStringAttr(data, "robot", info.robot);
+      WriteStringAttr(data, "software_version", info.software_version);
+      WriteStringAttr(data, "env_args", info.env_args_json);
+      WriteScalarAttr(data, "num_demos", H5::PredType::NATIVE_INT64,
+                      static_cast<int64_t>(episodes.size()));
+      for (size_t i = 0; i < episodes.size(); ++i) {
+        const EpisodeRecord& e = episodes[i];
+        H5::Group demo = data.createGroup(absl::StrCat("demo_", i));
+        WriteStringAttr(demo, "scene", e.scene);
+        WriteStringAttr(demo, "object", e.object);
+        WriteStringAttr(demo, "task", e.task);
+        WriteIntListAttr(demo, "grasp_ids", e.grasp_ids);
+        WriteStringListAttr(demo, "grasp_names", e.grasp_names);
+        WriteScalarAttr(demo, "grasp_switch_index", H5::PredType::NATIVE_INT, e.grasp_switch_index);
+        WriteScalarAttr(demo, "transition_begin_index", H5::PredType::NATIVE_INT,
+                        e.transition_begin_index);
+        WriteScalarAttr(demo, "seed", H5::PredType::NATIVE_UINT64, e.seed);
+        WriteScalarAttr(demo, "max_position_drift", H5::PredType::NATIVE_DOUBLE,
+                        e.max_position_drift);
+        WriteScalarAttr(demo, "max_rotation_drift", H5::PredType::NATIVE_DOUBLE,
+                        e.max_rotation_drift);
+        WriteScalarAttr(demo, "max_grasp_position_drift", H5::PredType::NATIVE_DOUBLE,
+                        e.max_grasp_position_drift);
+        WriteScalarAttr(demo, "max_grasp_rotation_drift", H5::PredType::NATIVE_DOUBLE,
+                        e.max_grasp_rotation_drift);
+        WriteScalarAttr(demo, "planning_time_s", H5::PredType::NATIVE_DOUBLE, e.planning_time_s);
+        WriteScalarAttr(demo, "num_samples", H5::PredType::NATIVE_INT64,
+                        static_cast<int64_t>(e.joint_pos.rows()));
+        WriteStringListAttr(demo, "joint_names", e.joint_names);
+        WriteStringListAttr(demo, "object_joint_names", e.object_joint_names);
+        WriteStringAttr(demo, "task_kind", e.task_kind);
+        if (!e.goal_object_pose.empty()) {
+          WriteDoubleListAttr(demo, "goal_object_pose", e.goal_object_pose);
+          WriteDoubleListAttr(demo, "start_object_pose", e.start_object_pose);
+          WriteScalarAttr(demo, "goal_position_error", H5::PredType::NATIVE_DOUBLE,
+                          e.goal_position_error);
+          WriteScalarAttr(demo, "goal_rotation_error", H5::PredType::NATIVE_DOUBLE,
+                          e.goal_rotation_error);
+        }
+        H5::Group obs = demo.createGroup("obs");
+        WriteMatrix(obs, "joint_pos", e.joint_pos);
+        WriteMatrix(obs, "object_joint_pos", e.object_joint_pos);
+        WriteMatrix(obs, "base_pose", e.base_pose);
+        WriteMatrix(obs, "eef_pose", e.eef_pose);
+        WriteMatrix(obs, "object_link_pose", e.object_link_pose);
+        if (e.object_pose.size() > 0) WriteMatrix(obs, "object_pose", e.object_pose);
+        WriteVector(demo, "timestamps", e.timestamps);
+        WriteMatrix(demo, "actions", e.actions);
+      }
+    }
+    file.flush(H5F_SCOPE_GLOBAL);
+    const ssize_t size = H5Fget_file_image(file.getId(), nullptr, 0);
+    if (size < 0) return absl::InternalError("HDF5: cannot size the episode file image");
+    std::string bytes(static_cast<size_t>(size), '\0');
+    if (H5Fget_file_image(file.getId(), bytes.data(), bytes.size()) != size)
+      return absl::InternalError("HDF5: cannot copy the episode file image");
+    file.close();
+    return bytes;
+  } catch (const H5::Exception& e) {
+    return absl::InternalError(absl::StrCat("building the episode file: HDF5: ", e.getDetailMsg()));
+  }
+}
 
 absl::Status WriteEpisodeFile(const std::string& path, const DatasetFileInfo& info,
                               const std::vector<EpisodeRecord>& episodes) {
-  for (size_t i = 0; i < episodes.size(); ++i)
-    AUTOMOMA_RETURN_IF_ERROR(CheckRecord(episodes[i], i));
-  const std::string tmp = absl::StrCat(path, ".tmp-", ::getpid());
-  H5::Exception::dontPrint();
-  try {
-    H5::H5File file(tmp, H5F_ACC_TRUNC);
-    H5::Group data = file.createGroup("data");
-    WriteStringAttr(data, "job", info.job);
-    WriteStringAttr(data, "robot", info.robot);
-    WriteStringAttr(data, "software_version", info.software_version);
-    WriteStringAttr(data, "env_args", info.env_args_json);
-    WriteScalarAttr(data, "num_demos", H5::PredType::NATIVE_INT64,
-                    static_cast<int64_t>(episodes.size()));
-    for (size_t i = 0; i < episodes.size(); ++i) {
-      const EpisodeRecord& e = episodes[i];
-      H5::Group demo = data.createGroup(absl::StrCat("demo_", i));
-      WriteStringAttr(demo, "scene", e.scene);
-      WriteStringAttr(demo, "object", e.object);
-      WriteStringAttr(demo, "task", e.task);
-      WriteIntListAttr(demo, "grasp_ids", e.grasp_ids);
-      WriteStringListAttr(demo, "grasp_names", e.grasp_names);
-      WriteScalarAttr(demo, "grasp_switch_index", H5::PredType::NATIVE_INT, e.grasp_switch_index);
-      WriteScalarAttr(demo, "transition_begin_index", H5::PredType::NATIVE_INT,
-                      e.transition_begin_index);
-      WriteScalarAttr(demo, "seed", H5::PredType::NATIVE_UINT64, e.seed);
-      WriteScalarAttr(demo, "max_position_drift", H5::PredType::NATIVE_DOUBLE,
-                      e.max_position_drift);
-      WriteScalarAttr(demo, "max_rotation_drift", H5::PredType::NATIVE_DOUBLE,
-                      e.max_rotation_drift);
-      WriteScalarAttr(demo, "max_grasp_position_drift", H5::PredType::NATIVE_DOUBLE,
-                      e.max_grasp_position_drift);
-      WriteScalarAttr(demo, "max_grasp_rotation_drift", H5::PredType::NATIVE_DOUBLE,
-                      e.max_grasp_rotation_drift);
-      WriteScalarAttr(demo, "planning_time_s", H5::PredType::NATIVE_DOUBLE, e.planning_time_s);
-      WriteScalarAttr(demo, "num_samples", H5::PredType::NATIVE_INT64,
-                      static_cast<int64_t>(e.joint_pos.rows()));
-      WriteStringListAttr(demo, "joint_names", e.joint_names);
-      WriteStringListAttr(demo, "object_joint_names", e.object_joint_names);
-      WriteStringAttr(demo, "task_kind", e.task_kind);
-      if (!e.goal_object_pose.empty()) {
-        WriteDoubleListAttr(demo, "goal_object_pose", e.goal_object_pose);
-        WriteDoubleListAttr(demo, "start_object_pose", e.start_object_pose);
-        WriteScalarAttr(demo, "goal_position_error", H5::PredType::NATIVE_DOUBLE,
-                        e.goal_position_error);
-        WriteScalarAttr(demo, "goal_rotation_error", H5::PredType::NATIVE_DOUBLE,
-                        e.goal_rotation_error);
-      }
-      H5::Group obs = demo.createGroup("obs");
-      WriteMatrix(obs, "joint_pos", e.joint_pos);
-      WriteMatrix(obs, "object_joint_pos", e.object_joint_pos);
-      WriteMatrix(obs, "base_pose", e.base_pose);
-      WriteMatrix(obs, "eef_pose", e.eef_pose);
-      WriteMatrix(obs, "object_link_pose", e.object_link_pose);
-      if (e.object_pose.size() > 0) WriteMatrix(obs, "object_pose", e.object_pose);
-      WriteVector(demo, "timestamps", e.timestamps);
-      WriteMatrix(demo, "actions", e.actions);
-    }
-    file.flush(H5F_SCOPE_GLOBAL);
-    file.close();
-  } catch (const H5::Exception& e) {
-    std::remove(tmp.c_str());
-    return absl::InternalError(absl::StrCat("writing '", path, "': HDF5: ", e.getDetailMsg()));
-  }
-  if (auto status = FsyncPath(tmp, false); !status.ok()) {
-    std::remove(tmp.c_str());
-    return status;
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    return absl::InternalError(
-        absl::StrCat("cannot rename '", tmp, "' to '", path, "': ", ec.message()));
-  }
-  const std::string dir =
-      fs::path(path).parent_path().empty() ? "." : fs::path(path).parent_path().string();
-  return FsyncPath(dir, true);
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::string bytes, EncodeEpisodeFile(info, episodes));
+  const fs::path p(path);
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      const OutputDir dir,
+      OutputDir::Open(p.parent_path().empty() ? "." : p.parent_path().string(), /*create=*/false));
+  return dir.WriteAtomically(p.filename().string(), bytes);
 }
 
 absl::StatusOr<std::vector<EpisodeRecord>> ReadEpisodeFile(const std::string& path,

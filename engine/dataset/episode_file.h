@@ -41,9 +41,12 @@
 // holds it from grasp_switch_index on. Files written before grasp_names /
 // transition_begin_index existed read back with empty names and -1.
 //
-// Files are written atomically: to "<path>.tmp-<pid>" first, flushed and
-// fsync'ed, then renamed over <path>, so a crash leaves either the old file,
-// the new file, or a stray temporary that resume deletes — never a torn file.
+// Files are built in memory (HDF5's core driver, no backing store: HDF5 never
+// opens a path) and written atomically through the output folder's
+// descriptor (output_dir.h): to a fresh O_EXCL "<name>.tmp-<pid>-<seq>-<rand>"
+// first, fsync'ed, then renamed over <name>, so a crash leaves either the old
+// file, the new file, or a stray temporary that resume deletes — never a torn
+// file — and a link planted in the folder is never followed.
 
 #include <Eigen/Core>
 #include <string>
@@ -94,8 +97,14 @@ struct DatasetFileInfo {
 };
 
 /// Checks shapes (every T equal, column counts match the names, finite
-/// values) and writes the file atomically. InvalidArgument for bad records,
-/// Internal for HDF5 or filesystem failures (the temporary is removed).
+/// values) and returns the bytes of the HDF5 file. InvalidArgument for bad
+/// records, Internal for HDF5 failures.
+absl::StatusOr<std::string> EncodeEpisodeFile(const DatasetFileInfo& info,
+                                              const std::vector<EpisodeRecord>& episodes);
+
+/// EncodeEpisodeFile, then written atomically into path's parent folder
+/// (which must exist and not be a link; OutputDir::WriteAtomically).
+/// Internal for filesystem failures (the temporary is removed).
 absl::Status WriteEpisodeFile(const std::string& path, const DatasetFileInfo& info,
                               const std::vector<EpisodeRecord>& episodes);
 

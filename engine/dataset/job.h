@@ -75,6 +75,7 @@
 
 #include "absl/status/statusor.h"
 #include "engine/common/file_access.h"
+#include "engine/dataset/output_dir.h"
 #include "engine/kinematics/robot.h"
 #include "engine/scene/scene.h"
 
@@ -164,6 +165,10 @@ struct ValidatedJob {
   std::shared_ptr<const RobotDescription> robot;
   std::vector<std::shared_ptr<const SceneDescription>> scenes;
   std::vector<JobUnit> units;
+  /// The output folder (config.output_dir) as ValidateJob checked and
+  /// created it, held open so that RunJob writes into that very folder
+  /// (output_dir.h) even if the path is swapped for a link later.
+  std::shared_ptr<const OutputDir> output;
 };
 
 /// Loads the robot and every scene and checks, before any work starts:
@@ -180,16 +185,21 @@ struct ValidatedJob {
 /// (Unimplemented otherwise; ordinary tasks accept any world-fixed link,
 /// pipeline.h step 1); the output directory exists or can be created and is
 /// writable (FailedPrecondition); format is hdf5. Creates the output
-/// directory. Cost: loading the robot and scenes.
+/// directory and keeps it open (ValidatedJob::output). Cost: loading the
+/// robot and scenes.
 ///
 /// With `files` (null = every path allowed) the robot config, the scenes and
 /// every file they name are opened through the resolver, and the output
-/// directory's nearest existing ancestor must pass it too; a refusal is the
+/// directory's nearest existing ancestor must pass it too (checked again on
+/// the folder actually opened, so a parent swapped for a link in between is
+/// refused); a refusal is the
 /// resolver's status (PermissionDenied) prefixed with the job file.
 absl::StatusOr<ValidatedJob> ValidateJob(const JobConfig& job, const FileResolver* files = nullptr);
 
 /// Creates `dir` (and parents) when missing and checks that a file can be
-/// written in it. FailedPrecondition naming the directory otherwise.
+/// written in it (OutputDir::Open, ProbeWritable). FailedPrecondition naming
+/// the directory otherwise (also when it or a folder created for it is a
+/// symbolic link).
 absl::Status PrepareOutputDirectory(const std::string& dir);
 
 /// Seed of a unit: the first 8 bytes of SHA-256("automoma-unit|<seed>|<scene

@@ -387,34 +387,19 @@ absl::StatusOr<ValidatedJob> ValidateJob(const JobConfig& job, const FileResolve
       AUTOMOMA_RETURN_IF_ERROR(units.AddObject(s, o));
   }
   AUTOMOMA_RETURN_IF_ERROR(CheckOutputDirectory(job.output_dir, files, where));
-  AUTOMOMA_RETURN_IF_ERROR(PrepareOutputDirectory(job.output_dir));
+  auto output = OutputDir::Open(job.output_dir, /*create=*/true, files);
+  if (!output.ok()) {
+    return absl::Status(output.status().code(),
+                        absl::StrCat(where, ": ", output.status().message()));
+  }
+  AUTOMOMA_RETURN_IF_ERROR(output->ProbeWritable());
+  out.output = std::make_shared<const OutputDir>(*std::move(output));
   return out;
 }
 
 absl::Status PrepareOutputDirectory(const std::string& dir) {
-  std::error_code ec;
-  const fs::path existing = ExistingAncestor(dir);
-  if (!fs::is_directory(existing, ec)) {
-    return absl::FailedPreconditionError(absl::StrCat("output directory '", dir,
-                                                      "' cannot be created: '", existing.string(),
-                                                      "' is not a directory"));
-  }
-  fs::create_directories(dir, ec);
-  if (ec) {
-    return absl::FailedPreconditionError(
-        absl::StrCat("output directory '", dir, "' cannot be created: ", ec.message()));
-  }
-  // access() says yes to root for everything; a probe file tells the truth.
-  const fs::path probe = fs::path(dir) / absl::StrCat(".write-probe-", ::getpid());
-  {
-    std::ofstream out(probe);
-    if (!out || !(out << "probe") || !out.flush()) {
-      return absl::FailedPreconditionError(
-          absl::StrCat("output directory '", dir, "' is not writable"));
-    }
-  }
-  fs::remove(probe, ec);
-  return absl::OkStatus();
+  AUTOMOMA_ASSIGN_OR_RETURN(const OutputDir opened, OutputDir::Open(dir, /*create=*/true));
+  return opened.ProbeWritable();
 }
 
 uint64_t UnitSeed(uint64_t job_seed, const std::string& scene, const std::string& element,

@@ -1,14 +1,7 @@
 #include "engine/dataset/manifest.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
@@ -18,10 +11,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-absl::Status Errno(const std::string& what) {
-  return absl::InternalError(absl::StrCat(what, ": ", std::strerror(errno)));
-}
 
 }  // namespace
 
@@ -108,58 +97,63 @@ absl::StatusOr<Manifest> ManifestFromJson(const std::string& text) {
       m.files.push_back(std::move(e));
     }
     return m;
+  } catch (const json::parse_error& e) {
+    // parse_error's text quotes the bytes it stopped at: never echo them.
+    return absl::InvalidArgumentError(
+        absl::StrCat("manifest.json is not valid JSON (at byte ", e.byte, ")"));
   } catch (const json::exception& e) {
+    // type_error / out_of_range name types and this code's keys only.
     return absl::InvalidArgumentError(absl::StrCat("manifest: ", e.what()));
   }
 }
 
-absl::StatusOr<Manifest> ReadManifest(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return absl::NotFoundError(absl::StrCat("no manifest at '", path, "'"));
-  std::stringstream text;
-  text << in.rdbuf();
-  auto m = ManifestFromJson(text.str());
-  if (!m.ok())
-    return absl::Status(m.status().code(), absl::StrCat(path, ": ", m.status().message()));
+namespace {
+
+// The folder and file name of a manifest or file path.
+absl::StatusOr<std::pair<OutputDir, std::string>> SplitPath(const std::string& path) {
+  const fs::path p(path);
+  const std::string parent = p.parent_path().empty() ? "." : p.parent_path().string();
+  auto dir = OutputDir::Open(parent, /*create=*/false);
+  if (!dir.ok()) return dir.status();
+  return std::make_pair(*std::move(dir), p.filename().string());
+}
+
+absl::StatusOr<Manifest> ReadManifestFile(const OutputDir& dir, const std::string& name) {
+  auto text = dir.ReadFile(name, kMaxManifestBytes);
+  if (absl::IsNotFound(text.status())) {
+    return absl::NotFoundError(absl::StrCat("no manifest at '", dir.PathOf(name), "'"));
+  }
+  if (!text.ok()) return text.status();
+  auto m = ManifestFromJson(*text);
+  if (!m.ok()) {
+    return absl::Status(m.status().code(),
+                        absl::StrCat(dir.PathOf(name), ": ", m.status().message()));
+  }
   return m;
 }
 
+}  // namespace
+
+absl::StatusOr<Manifest> ReadManifest(const OutputDir& dir) {
+  return ReadManifestFile(dir, kManifestName);
+}
+
+absl::StatusOr<Manifest> ReadManifest(const std::string& path) {
+  auto split = SplitPath(path);
+  if (absl::IsNotFound(split.status()))
+    return absl::NotFoundError(absl::StrCat("no manifest at '", path, "'"));
+  if (!split.ok()) return split.status();
+  return ReadManifestFile(split->first, split->second);
+}
+
 absl::Status WriteFileAtomically(const std::string& path, const std::string& contents) {
-  const std::string tmp = absl::StrCat(path, ".tmp-", ::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) return Errno(absl::StrCat("cannot create '", tmp, "'"));
-  size_t written = 0;
-  while (written < contents.size()) {
-    const ssize_t n = ::write(fd, contents.data() + written, contents.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const absl::Status status = Errno(absl::StrCat("cannot write '", tmp, "'"));
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      return status;
-    }
-    written += static_cast<size_t>(n);
-  }
-  if (::fsync(fd) != 0) {
-    const absl::Status status = Errno(absl::StrCat("fsync of '", tmp, "' failed"));
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    return status;
-  }
-  ::close(fd);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const absl::Status status = Errno(absl::StrCat("cannot rename '", tmp, "' to '", path, "'"));
-    ::unlink(tmp.c_str());
-    return status;
-  }
-  const std::string dir =
-      fs::path(path).parent_path().empty() ? "." : fs::path(path).parent_path().string();
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
-  return absl::OkStatus();
+  auto split = SplitPath(path);
+  if (!split.ok()) return split.status();
+  return split->first.WriteAtomically(split->second, contents);
+}
+
+absl::Status WriteManifest(const OutputDir& dir, const Manifest& manifest) {
+  return dir.WriteAtomically(kManifestName, ManifestToJson(manifest));
 }
 
 absl::Status WriteManifest(const std::string& path, const Manifest& manifest) {

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "engine/dataset/output_dir.h"
 
 namespace automoma {
 
@@ -60,16 +61,27 @@ struct Manifest {
   const ManifestEntry* Find(const std::string& unit) const;
 };
 
+inline constexpr char kManifestName[] = "manifest.json";
+/// Largest manifest read back (about 400 bytes per unit plus 40 per episode).
+inline constexpr uint64_t kMaxManifestBytes = 512ull << 20;
+
 std::string ManifestToJson(const Manifest& manifest);
-/// InvalidArgument for malformed JSON or missing fields.
+/// InvalidArgument for malformed JSON ("not valid JSON (at byte N)": the
+/// offending text is never echoed) or missing fields.
 absl::StatusOr<Manifest> ManifestFromJson(const std::string& text);
-/// NotFound when the file does not exist.
+/// The manifest.json of an output folder: NotFound when there is none,
+/// FailedPrecondition when it is a link or not a regular file (output_dir.h).
+absl::StatusOr<Manifest> ReadManifest(const OutputDir& dir);
+/// The same by path (the folder is `path`'s parent; the file name is kept).
 absl::StatusOr<Manifest> ReadManifest(const std::string& path);
-/// Atomic: writes "<path>.tmp-<pid>", fsyncs it, renames it over path and
-/// fsyncs the directory. Internal on filesystem errors.
+/// Atomic (OutputDir::WriteAtomically: a fresh O_EXCL temporary, fsync,
+/// renameat over manifest.json, fsync of the folder). Internal on
+/// filesystem errors.
+absl::Status WriteManifest(const OutputDir& dir, const Manifest& manifest);
 absl::Status WriteManifest(const std::string& path, const Manifest& manifest);
 
-/// Writes `contents` to path atomically (as above).
+/// Writes `contents` to path atomically (as above, in path's parent folder,
+/// which must exist and not be a link).
 absl::Status WriteFileAtomically(const std::string& path, const std::string& contents);
 
 }  // namespace automoma

@@ -262,7 +262,7 @@ absl::Status CheckSameLayout(const std::vector<std::shared_ptr<const Vkc>>& vkcs
   return absl::OkStatus();
 }
 
-bool IsStrayTemporary(const std::string& name) { return name.find(".tmp-") != std::string::npos; }
+std::string UnitFileName(const JobUnit& unit) { return unit.id + ".hdf5"; }
 
 }  // namespace
 
@@ -377,21 +377,37 @@ class JobRunner {
         options_(options),
         progress_(progress),
         out_dir_(options.output_dir.empty() ? job.config.output_dir : options.output_dir),
-        manifest_path_((fs::path(out_dir_) / "manifest.json").string()),
+        manifest_path_((fs::path(out_dir_) / kManifestName).string()),
         num_units_(static_cast<int>(job.units.size())),
         vkc_robot_(MakeVkcRobot(*job.robot)),
         entries_(num_units_) {}
 
   absl::StatusOr<JobSummary> Run() {
-    AUTOMOMA_RETURN_IF_ERROR(PrepareOutputDirectory(out_dir_));
+    AUTOMOMA_RETURN_IF_ERROR(OpenOutput());
     AUTOMOMA_RETURN_IF_ERROR(OpenManifest());
     AUTOMOMA_RETURN_IF_ERROR(RunUnits());
     return Summarize();
   }
 
  private:
+  // The output folder, opened once (the one ValidateJob checked, unless
+  // options.output_dir names another) and locked for the job's life; every
+  // file of the job is written relative to it (output_dir.h).
+  absl::Status OpenOutput() {
+    if (options_.output_dir.empty() && job_.output != nullptr) {
+      AUTOMOMA_ASSIGN_OR_RETURN(OutputDir dir, job_.output->Reopen());
+      dir_.emplace(std::move(dir));
+    } else {
+      AUTOMOMA_ASSIGN_OR_RETURN(OutputDir dir, OutputDir::Open(out_dir_, /*create=*/true));
+      dir_.emplace(std::move(dir));
+    }
+    AUTOMOMA_RETURN_IF_ERROR(dir_->LockExclusive());
+    return dir_->ProbeWritable();
+  }
+
   // The manifest of this run; a resumed run keeps the units whose files
-  // still match their hashes and drops stray temporaries.
+  // still match their hashes and drops stray temporaries (under the lock,
+  // so they are a dead run's).
   absl::Status OpenManifest() {
     manifest_.job = config_.name;
     manifest_.job_hash = JobHash(config_);
@@ -399,15 +415,15 @@ class JobRunner {
     manifest_.seed = config_.seed;
     manifest_.software_version = std::string(kVersion);
     manifest_.units_total = num_units_;
-    std::error_code ec;
-    if (fs::exists(manifest_path_, ec)) {
+    AUTOMOMA_ASSIGN_OR_RETURN(const bool has_manifest, dir_->HasRegularFile(kManifestName));
+    if (has_manifest) {
       if (!options_.resume) {
         return absl::FailedPreconditionError(
             absl::StrCat("'", out_dir_,
                          "' already holds a dataset (manifest.json): pass --resume "
                          "to continue it, or choose another output directory"));
       }
-      AUTOMOMA_ASSIGN_OR_RETURN(const Manifest old, ReadManifest(manifest_path_));
+      AUTOMOMA_ASSIGN_OR_RETURN(const Manifest old, ReadManifest(*dir_));
       if (old.job_hash != manifest_.job_hash || old.planner != manifest_.planner) {
         return absl::FailedPreconditionError(
             absl::StrCat("cannot resume '", out_dir_,
@@ -416,15 +432,15 @@ class JobRunner {
       }
       for (const JobUnit& unit : job_.units) {
         const ManifestEntry* entry = old.Find(unit.id);
-        if (entry == nullptr || !entry->complete) continue;
-        auto digest = Sha256File((fs::path(out_dir_) / entry->file).string());
+        // The file name is the unit's own, whatever the manifest says.
+        if (entry == nullptr || !entry->complete || entry->file != UnitFileName(unit)) continue;
+        auto digest = dir_->HashFile(entry->file);
+        // A link or non-file where a unit file belongs is refused, not replaced.
+        if (absl::IsFailedPrecondition(digest.status())) return digest.status();
         if (digest.ok() && *digest == entry->sha256) entries_[unit.index] = *entry;
       }
     }
-    for (const auto& item : fs::directory_iterator(out_dir_, ec)) {
-      if (item.is_regular_file() && IsStrayTemporary(item.path().filename().string()))
-        fs::remove(item.path(), ec);
-    }
+    dir_->RemoveStrayTemporaries();
     state_.units_total = num_units_;
     for (const JobUnit& unit : job_.units) {
       if (const auto& kept = entries_[unit.index]) {
@@ -447,7 +463,7 @@ class JobRunner {
     for (const auto& e : entries_) {
       if (e) manifest_.files.push_back(*e);
     }
-    return WriteManifest(manifest_path_, manifest_);
+    return WriteManifest(*dir_, manifest_);
   }
 
   absl::StatusOr<std::shared_ptr<const Vkc>> GetVkc(
@@ -514,7 +530,7 @@ class JobRunner {
     const JobUnit& unit = *pu.unit;
     ManifestEntry entry;
     entry.unit = unit.id;
-    entry.file = unit.id + ".hdf5";
+    entry.file = UnitFileName(unit);
     entry.scene = pu.scene->name;
     entry.object = pu.element->name;
     entry.grasp = unit.grasp_switch ? std::string(kSwitchGraspId) : pu.grasp->name;
@@ -602,11 +618,10 @@ class JobRunner {
     info.robot = job_.robot->name;
     info.software_version = std::string(kVersion);
     info.env_args_json = EnvArgs(pu, entry);
-    const std::string path = (fs::path(out_dir_) / entry.file).string();
-    AUTOMOMA_RETURN_IF_ERROR(WriteEpisodeFile(path, info, records));
-    AUTOMOMA_ASSIGN_OR_RETURN(entry.sha256, Sha256File(path));
-    std::error_code ec;
-    entry.bytes = fs::file_size(path, ec);
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::string bytes, EncodeEpisodeFile(info, records));
+    AUTOMOMA_RETURN_IF_ERROR(dir_->WriteAtomically(entry.file, bytes));
+    entry.sha256 = Sha256Hex(bytes);
+    entry.bytes = bytes.size();
     entry.complete = true;
     entry.compute_s = Seconds(unit_start);
     return RecordUnit(unit, std::move(entry));
@@ -710,6 +725,7 @@ class JobRunner {
   const std::string manifest_path_;
   const int num_units_;
   const VkcRobot vkc_robot_;
+  std::optional<OutputDir> dir_;  // set (and locked) by OpenOutput
 
   std::mutex mutex_;  // guards everything below
   Manifest manifest_;

@@ -183,14 +183,20 @@ struct JobSummary {
   std::string manifest_path;
 };
 
-/// Runs the job (see the header comment). Resume (options.resume): a unit is
-/// skipped when the manifest lists it complete and its file's SHA-256
-/// matches; every other unit is planned again and its file replaced; stray
-/// "*.tmp-*" files are removed. Errors: FailedPrecondition when the output
-/// directory already holds a manifest and resume is off, or when the
-/// manifest's job hash or planner differ; InvalidArgument without a planner;
-/// the first unit error otherwise (the manifest keeps the units finished so
-/// far). Cancellation is not an error: summary.cancelled = true.
+/// Runs the job (see the header comment). The output folder is the one
+/// ValidateJob opened (job.output) unless options.output_dir names another;
+/// it is locked for the whole run and written only through its descriptor
+/// (output_dir.h). Resume (options.resume): a unit is skipped when the
+/// manifest lists it complete and its file's SHA-256 matches; every other
+/// unit is planned again and its file replaced; stray "*.tmp-*" regular
+/// files are removed. Errors: FailedPrecondition when another job holds the
+/// folder ("in use by another job"), when it already holds a manifest and
+/// resume is off, when the manifest's job hash or planner differ, or when
+/// manifest.json or a unit file to check is a symbolic link or not a regular
+/// file; InvalidArgument without a planner or for a manifest that is not
+/// valid JSON (its bytes are never quoted); the first unit error otherwise
+/// (the manifest keeps the units finished so far). Cancellation is not an
+/// error: summary.cancelled = true.
 absl::StatusOr<JobSummary> RunJob(const ValidatedJob& job, const RunOptions& options,
                                   const ProgressCallback& progress = {});
 

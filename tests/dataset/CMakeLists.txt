@@ -2,6 +2,9 @@ automoma_add_test(NAME dataset_test SOURCES episode_file_test.cc LIBS automoma_d
   LABELS dataset)
 automoma_add_test(NAME dataset_job_test SOURCES job_test.cc LIBS automoma_dataset LABELS dataset)
 automoma_add_test(NAME dataset_pipeline_test SOURCES pipeline_test.cc LIBS automoma_dataset LABELS dataset)
+# The output folder as a held descriptor: planted links, no content echo, the job lock (issue #14).
+automoma_add_test(NAME dataset_output_dir_test SOURCES output_dir_test.cc LIBS automoma_dataset
+  LABELS dataset)
 # `automoma generate` as a child process: SIGKILL mid-run, --resume, compare (needs the CLI).
 if(TARGET automoma)
   automoma_add_test(NAME dataset_generate_cli_test SOURCES generate_cli_test.cc LIBS automoma_dataset

@@ -3,10 +3,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 
 #include "absl/strings/str_cat.h"
 #include "engine/common/sha256.h"
@@ -22,7 +25,9 @@ namespace {
 namespace fs = std::filesystem;
 using ::automoma::testing::ProjectFile;
 using ::automoma::testing::StatusIs;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 // 1 scene × wall_cabinet × 3 grasps × 2 tasks = 6 units, 6 items each.
 constexpr char kJob[] = R"(name: pipeline_test
@@ -363,6 +368,177 @@ TEST_F(PipelineTest, PlannerErrorsStopTheJobAndKeepFinishedUnits) {
   none.planner = nullptr;
   EXPECT_THAT(RunJob(job_, none),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("planner")));
+}
+
+// ---- The output folder (issue #14): planted links, swaps, the job lock.
+
+int CountFiles(const fs::path& dir) {
+  return static_cast<int>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+}
+
+std::string Slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST_F(PipelineTest, DanglingTemporaryLinksOfEveryUnitCreateNothingOutside) {
+  const fs::path outside = dir_ / "outside";
+  fs::create_directories(outside);
+  fs::create_directories(dir_ / "planted");
+  const std::string pid = absl::StrCat(::getpid());
+  for (const JobUnit& unit : job_.units) {
+    fs::create_symlink(outside / unit.id, dir_ / "planted" / (unit.id + ".hdf5.tmp-" + pid));
+  }
+  fs::create_symlink(outside / "manifest", dir_ / "planted" / ("manifest.json.tmp-" + pid));
+  ASSERT_OK_AND_ASSIGN(const JobSummary summary, RunJob(job_, Options("planted")));
+  EXPECT_EQ(summary.units_run, 6);
+  EXPECT_EQ(CountFiles(outside), 0) << "a planted link was followed";
+  EXPECT_EQ(ReadDataset(dir_ / "planted").size(), 6u);
+}
+
+TEST_F(PipelineTest, OutputFolderSwappedForALinkMidJobWritesNothingOutside) {
+  const fs::path outside = dir_ / "outside";
+  fs::create_directories(outside);
+  bool swapped = false;
+  ASSERT_OK_AND_ASSIGN(const JobSummary summary,
+                       RunJob(job_, Options("swap"), [&](const JobProgress&) {
+                         if (swapped) return;
+                         swapped = true;
+                         fs::rename(dir_ / "swap", dir_ / "swap_moved");
+                         fs::create_directory_symlink(outside, dir_ / "swap");
+                       }));
+  ASSERT_TRUE(swapped);
+  EXPECT_EQ(summary.units_run, 6);
+  EXPECT_EQ(CountFiles(outside), 0) << "files followed the swapped path";
+  EXPECT_EQ(ReadDataset(dir_ / "swap_moved").size(), 6u);
+}
+
+TEST_F(PipelineTest, FolderSwappedBetweenValidationAndRunIsNotFollowed) {
+  // The server validates (asset roots) and runs later: the run writes into
+  // the folder that was validated, not whatever the path names by then.
+  const fs::path outside = dir_ / "outside";
+  fs::create_directories(outside);
+  auto config = ParseJob(kJob, ProjectFile("configs"), "pipeline_test.yaml");
+  ASSERT_OK(config.status());
+  config->output_dir = (dir_ / "checked").string();
+  ASSERT_OK_AND_ASSIGN(const ValidatedJob job, ValidateJob(*config));
+  fs::rename(dir_ / "checked", dir_ / "checked_moved");
+  fs::create_directory_symlink(outside, dir_ / "checked");
+  RunOptions options = Options("unused");
+  options.output_dir.clear();
+  ASSERT_OK_AND_ASSIGN(const JobSummary summary, RunJob(job, options));
+  EXPECT_EQ(summary.units_run, 6);
+  EXPECT_EQ(CountFiles(outside), 0);
+  EXPECT_EQ(ReadDataset(dir_ / "checked_moved").size(), 6u);
+}
+
+TEST_F(PipelineTest, SecondJobIntoTheSameFolderIsRefusedWhileTheFirstRuns) {
+  absl::Status second;
+  bool tried = false;
+  ASSERT_OK_AND_ASSIGN(const JobSummary first,
+                       RunJob(job_, Options("shared"), [&](const JobProgress&) {
+                         if (tried) return;
+                         tried = true;
+                         RunOptions again = Options("shared");
+                         again.resume = true;  // so only the lock can refuse it
+                         second = RunJob(job_, again).status();
+                       }));
+  EXPECT_EQ(first.units_run, 6);
+  EXPECT_THAT(second, StatusIs(absl::StatusCode::kFailedPrecondition,
+                               HasSubstr("is in use by another job")));
+  // The validated job's own folder handle locks too (a reopened description).
+  bool tried_validated = false;
+  RunOptions own = Options("unused");
+  own.output_dir.clear();
+  ASSERT_OK(RunJob(job_, own, [&](const JobProgress&) {
+              if (tried_validated) return;
+              tried_validated = true;
+              RunOptions again = Options("unused");
+              again.output_dir.clear();
+              again.resume = true;
+              second = RunJob(job_, again).status();
+            }).status());
+  EXPECT_THAT(second, StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("in use")));
+  // Released at the end: a resume now runs (and has nothing left to do).
+  RunOptions resume = Options("shared");
+  resume.resume = true;
+  ASSERT_OK_AND_ASSIGN(const JobSummary resumed, RunJob(job_, resume));
+  EXPECT_EQ(resumed.units_skipped, 6);
+}
+
+TEST_F(PipelineTest, ResumeRefusesLinksAndNeverEchoesTheManifest) {
+  ASSERT_OK(RunJob(job_, Options("links")).status());
+  const fs::path out = dir_ / "links";
+  const fs::path outside = dir_ / "outside";
+  fs::create_directories(outside);
+  RunOptions resume = Options("links");
+  resume.resume = true;
+
+  // manifest.json as a link to an outside file.
+  std::ofstream(outside / "secret") << "SECRET";
+  fs::rename(out / "manifest.json", dir_ / "manifest.saved");
+  fs::create_symlink(outside / "secret", out / "manifest.json");
+  EXPECT_THAT(RunJob(job_, resume),
+              StatusIs(absl::StatusCode::kFailedPrecondition,
+                       AllOf(HasSubstr("manifest.json"), HasSubstr("symbolic link"),
+                             Not(HasSubstr("SECRET")), Not(HasSubstr("'S'")))));
+  EXPECT_EQ(Slurp(outside / "secret"), "SECRET");
+  // Without resume too: a link is not "a dataset", and it is never replaced.
+  EXPECT_THAT(RunJob(job_, Options("links")),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("symbolic link")));
+  EXPECT_EQ(Slurp(outside / "secret"), "SECRET");
+
+  // Not JSON: a position, not the bytes.
+  fs::remove(out / "manifest.json");
+  std::ofstream(out / "manifest.json") << "SECRET";
+  EXPECT_THAT(RunJob(job_, resume),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       AllOf(HasSubstr("not valid JSON (at byte"), Not(HasSubstr("SECRET")),
+                             Not(HasSubstr("'S'")))));
+  fs::remove(out / "manifest.json");
+  fs::rename(dir_ / "manifest.saved", out / "manifest.json");
+
+  // A unit file swapped for a link to an identical outside copy.
+  const std::string unit = job_.units[0].id + ".hdf5";
+  fs::rename(out / unit, outside / unit);
+  fs::create_symlink(outside / unit, out / unit);
+  const std::string before = Slurp(outside / unit);
+  EXPECT_THAT(RunJob(job_, resume), StatusIs(absl::StatusCode::kFailedPrecondition,
+                                             AllOf(HasSubstr(unit), HasSubstr("symbolic link"))));
+  EXPECT_EQ(Slurp(outside / unit), before);
+  fs::remove(out / unit);
+  fs::rename(outside / unit, out / unit);
+
+  // A manifest entry naming a file elsewhere is not trusted: that unit is
+  // planned again, the named file is not read.
+  ASSERT_OK_AND_ASSIGN(Manifest manifest, ReadManifest((out / "manifest.json").string()));
+  fs::copy_file(out / unit, outside / "copy.hdf5");
+  manifest.files[0].file = "../outside/copy.hdf5";
+  ASSERT_OK(WriteManifest((out / "manifest.json").string(), manifest));
+  int calls = 0;
+  RunOptions counted = Options("links", IndexedPlanner(&calls));
+  counted.resume = true;
+  ASSERT_OK_AND_ASSIGN(const JobSummary resumed, RunJob(job_, counted));
+  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(resumed.units_skipped, 5);
+}
+
+TEST_F(PipelineTest, StaleTemporariesOfADeadRunAreRemovedButLinksNeverFollowed) {
+  ASSERT_OK(RunJob(job_, Options("stale")).status());
+  const fs::path out = dir_ / "stale";
+  const fs::path outside = dir_ / "outside";
+  fs::create_directories(outside);
+  std::ofstream(outside / "victim") << "keep";
+  std::ofstream(out / "manifest.json.tmp-123-4-abc") << "torn";
+  fs::create_symlink(outside / "victim", out / "x.hdf5.tmp-123-5-abc");
+  RunOptions resume = Options("stale");
+  resume.resume = true;
+  ASSERT_OK(RunJob(job_, resume).status());
+  EXPECT_FALSE(fs::exists(out / "manifest.json.tmp-123-4-abc"));
+  EXPECT_TRUE(fs::is_symlink(out / "x.hdf5.tmp-123-5-abc"));
+  EXPECT_EQ(Slurp(outside / "victim"), "keep");
 }
 
 TEST(ComputeStatsTest, MeanAndPopulationStddev) {
