@@ -1,6 +1,7 @@
 #include "engine/dataset/episode_file.h"
 
 #include <H5Cpp.h>
+#include <atomic>
 #include <filesystem>
 
 #include "absl/strings/str_cat.h"
@@ -164,11 +165,13 @@ absl::StatusOr<std::string> EncodeEpisodeFile(const DatasetFileInfo& info,
     AUTOMOMA_RETURN_IF_ERROR(CheckRecord(episodes[i], i));
   H5::Exception::dontPrint();
   try {
-    // In memory only (backing_store = false): the name is never opened.
+    // In memory only (backing_store = false): the name is never opened, but
+    // HDF5 refuses a second open file of the same name, so each is unique.
+    static std::atomic<uint64_t> images{0};
     H5::FileAccPropList access;
     access.setCore(1 << 20, false);
-    H5::H5File file("automoma-episode-image.hdf5", H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT,
-                    access);
+    H5::H5File file(absl::StrCat("automoma-episode-image-", images.fetch_add(1), ".hdf5"),
+                    H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
     {
       H5::Group data = file.createGroup("data");
       WriteStringAttr(data, "job", info.job);

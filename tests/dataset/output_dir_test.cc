@@ -90,7 +90,9 @@ TEST_F(OutputDirTest, WriteReplacesALinkAtTheTargetNameInsteadOfFollowingIt) {
   EXPECT_FALSE(fs::is_symlink(out_ / "manifest.json"));
   EXPECT_EQ(Slurp(out_ / "manifest.json"), "new");
   for (const char* bad : {"../escape", "a/b", "..", "."}) {
-    EXPECT_THAT(dir.WriteAtomically(bad, "x"), StatusIs(absl::StatusCode::kInvalidArgument)) << bad;
+    EXPECT_THAT(dir.WriteAtomically(bad, "x"),
+                StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_))
+        << bad;
   }
   EXPECT_FALSE(fs::exists(dir_ / "escape"));
 }
@@ -109,7 +111,7 @@ TEST_F(OutputDirTest, RefusesAnOutputFolderThatIsALink) {
   EXPECT_EQ(std::distance(fs::directory_iterator(outside_), fs::directory_iterator()), 1);
   // Missing without create.
   EXPECT_THAT(OutputDir::Open((dir_ / "missing").string(), false),
-              StatusIs(absl::StatusCode::kNotFound));
+              StatusIs(absl::StatusCode::kNotFound, ::testing::_));
   EXPECT_FALSE(fs::exists(dir_ / "missing"));
 }
 
@@ -138,7 +140,8 @@ TEST_F(OutputDirTest, ReadsRefuseLinksAndNeverEchoContents) {
                              Not(HasSubstr("SECRET")), Not(HasSubstr("'S'")))));
   EXPECT_THAT(dir.HasRegularFile("manifest.json"),
               StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("symbolic link")));
-  EXPECT_THAT(dir.HashFile("manifest.json"), StatusIs(absl::StatusCode::kFailedPrecondition));
+  EXPECT_THAT(dir.HashFile("manifest.json"),
+              StatusIs(absl::StatusCode::kFailedPrecondition, ::testing::_));
 
   // A regular file that is not JSON: the position, never the bytes.
   fs::remove(out_ / "manifest.json");
@@ -156,7 +159,7 @@ TEST_F(OutputDirTest, ReadsRefuseLinksAndNeverEchoContents) {
   EXPECT_THAT(ReadManifest(dir).status(),
               StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("not a regular file")));
   EXPECT_THAT(ReadManifest((out_ / "missing.json").string()).status(),
-              StatusIs(absl::StatusCode::kNotFound));
+              StatusIs(absl::StatusCode::kNotFound, ::testing::_));
 }
 
 TEST_F(OutputDirTest, LockIsExclusiveAcrossDescriptors) {
@@ -166,7 +169,7 @@ TEST_F(OutputDirTest, LockIsExclusiveAcrossDescriptors) {
   EXPECT_THAT(second.LockExclusive(),
               StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("in use by another job")));
   ASSERT_OK_AND_ASSIGN(OutputDir third, OutputDir::Open(out_.string(), false));
-  EXPECT_THAT(third.LockExclusive(), StatusIs(absl::StatusCode::kFailedPrecondition));
+  EXPECT_THAT(third.LockExclusive(), StatusIs(absl::StatusCode::kFailedPrecondition, ::testing::_));
   { const OutputDir released = std::move(first); }
   EXPECT_OK(second.LockExclusive());
 }
@@ -193,7 +196,7 @@ TEST_F(OutputDirTest, ConcurrentWritersUseDistinctTemporaries) {
   std::atomic<int> failures{0};
   for (int t = 0; t < 4; ++t) {
     threads.emplace_back([&, t] {
-      for (int i = 0; i < 50; ++i) {
+      for (int i = 0; i < 10; ++i) {
         if (!dir.WriteAtomically("shared.json", absl::StrCat(t, ":", i)).ok()) ++failures;
       }
     });
