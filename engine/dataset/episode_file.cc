@@ -242,10 +242,12 @@ absl::Status WriteEpisodeFile(const std::string& path, const DatasetFileInfo& in
                               const std::vector<EpisodeRecord>& episodes) {
   AUTOMOMA_ASSIGN_OR_RETURN(const std::string bytes, EncodeEpisodeFile(info, episodes));
   const fs::path p(path);
-  AUTOMOMA_ASSIGN_OR_RETURN(
-      const OutputDir dir,
-      OutputDir::Open(p.parent_path().empty() ? "." : p.parent_path().string(), /*create=*/false));
-  return dir.WriteAtomically(p.filename().string(), bytes);
+  auto dir =
+      OutputDir::Open(p.parent_path().empty() ? "." : p.parent_path().string(), /*create=*/false);
+  if (!dir.ok()) {
+    return absl::InternalError(absl::StrCat("writing '", path, "': ", dir.status().message()));
+  }
+  return dir->WriteAtomically(p.filename().string(), bytes);
 }
 
 absl::StatusOr<std::vector<EpisodeRecord>> ReadEpisodeFile(const std::string& path,

@@ -161,11 +161,17 @@ class DatasetOutputRpcTest : public ::testing::Test {
     std::ofstream(outside_.path() / "secret") << "SECRET";
   }
 
-  // A server allowed only `root_` (and configs/), at most `max_jobs` jobs.
-  std::unique_ptr<ServerProcess> Start(int max_jobs) {
-    return std::make_unique<ServerProcess>(std::vector<std::string>{
-        "--config", ProjectFile("configs/server.yaml"), "--asset-root", ProjectFile("configs"),
-        "--asset-root", root_.string(), "--max-concurrent-jobs", std::to_string(max_jobs)});
+  // A server allowed only `root_` (and configs/); `max_jobs` > 0 sets
+  // --max-concurrent-jobs (else the config's).
+  std::unique_ptr<ServerProcess> Start(int max_jobs = 0) {
+    std::vector<std::string> args = {"--config",     ProjectFile("configs/server.yaml"),
+                                     "--asset-root", ProjectFile("configs"),
+                                     "--asset-root", root_.string()};
+    if (max_jobs > 0) {
+      args.push_back("--max-concurrent-jobs");
+      args.push_back(std::to_string(max_jobs));
+    }
+    return std::make_unique<ServerProcess>(args);
   }
 
   v1::GenerateDatasetRequest Request(const std::string& out, int grasps = 1, int tasks = 1,
@@ -183,7 +189,7 @@ class DatasetOutputRpcTest : public ::testing::Test {
 
 TEST_F(DatasetOutputRpcTest, FolderLockedByAnotherJobIsFailedPrecondition) {
   fs::create_directories(root_ / "locked");
-  auto server = Start(2);
+  auto server = Start();
   ASSERT_TRUE(server->started()) << server->error();
   Client client(ClientOptions{.address = server->grpc_address(), .deadline_s = 300});
   // Another job's lock (what RunJob takes: flock on the folder), e.g. an
@@ -204,7 +210,7 @@ TEST_F(DatasetOutputRpcTest, FolderLockedByAnotherJobIsFailedPrecondition) {
 TEST_F(DatasetOutputRpcTest, ManifestLinkIsRefusedWithoutEchoingItsTarget) {
   fs::create_directories(root_ / "linked");
   fs::create_symlink(outside_.path() / "secret", root_ / "linked" / "manifest.json");
-  auto server = Start(2);
+  auto server = Start();
   ASSERT_TRUE(server->started()) << server->error();
   Client client(ClientOptions{.address = server->grpc_address(), .deadline_s = 300});
   for (const bool resume : {true, false}) {
@@ -263,6 +269,22 @@ TEST_F(DatasetOutputRpcTest, JobsBeyondTheLimitAreRefusedAndASwappedFolderGetsNo
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
   }
   EXPECT_TRUE(status.ok()) << status.error_message();
+}
+
+TEST(DatasetJobLimitTest, MaxConcurrentJobsOutsideItsRangeIsAConfigError) {
+  for (const char* bad : {"0", "65"}) {
+    const ::automoma::testing::RunResult run = ::automoma::testing::RunServerToExit(
+        {"--listen", "127.0.0.1:0", "--metrics", "off", "--max-concurrent-jobs", bad});
+    EXPECT_EQ(run.exit_code, 2) << run.stderr_text;
+    EXPECT_THAT(run.stderr_text,
+                HasSubstr(std::string("max_concurrent_jobs ") + bad + " must be in [1, 64]"));
+  }
+  const ::automoma::testing::TempDir dir("automoma_job_limit");
+  std::ofstream(dir / "server.yaml") << "max_concurrent_jobs: 100\n";
+  const ::automoma::testing::RunResult run = ::automoma::testing::RunServerToExit(
+      {"--config", (dir / "server.yaml").string(), "--listen", "127.0.0.1:0", "--metrics", "off"});
+  EXPECT_EQ(run.exit_code, 2) << run.stderr_text;
+  EXPECT_THAT(run.stderr_text, HasSubstr("max_concurrent_jobs 100"));
 }
 
 }  // namespace
