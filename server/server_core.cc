@@ -170,17 +170,20 @@ absl::StatusOr<FkBatch> ServerCore::ForwardKinematics(
 absl::StatusOr<JobSummary> ServerCore::RunDatasetJob(const ValidatedJob& job, bool resume,
                                                      const StopCondition& stop,
                                                      const ProgressCallback& progress) {
-  // A slot for the job's whole run; taken before any file is touched.
-  const int running = dataset_jobs_.fetch_add(1) + 1;
+  // A slot for the job's whole run, taken before any file is touched; a
+  // refused call never holds one.
+  int running = dataset_jobs_.load();
+  do {
+    if (running >= config_.max_concurrent_jobs) {
+      return absl::ResourceExhaustedError(absl::StrCat(
+          running, " dataset jobs are running (max_concurrent_jobs = ", config_.max_concurrent_jobs,
+          "); retry when one has finished"));
+    }
+  } while (!dataset_jobs_.compare_exchange_weak(running, running + 1));
   struct Release {
     std::atomic<int>& count;
     ~Release() { count.fetch_sub(1); }
   } release{dataset_jobs_};
-  if (running > config_.max_concurrent_jobs) {
-    return absl::ResourceExhaustedError(
-        absl::StrCat(running - 1, " dataset jobs are running (max_concurrent_jobs = ",
-                     config_.max_concurrent_jobs, "); retry when one has finished"));
-  }
   RunOptions options;
   options.resume = resume;
   options.num_threads = worker_threads_;

@@ -116,8 +116,10 @@ UnitPlanner MakeSyntheticPlanner(int delay_ms = 0);
 
 struct RunOptions {
   bool resume = false;
-  int num_threads = 1;     // units planned concurrently
-  std::string output_dir;  // overrides the job's output.dir when non-empty
+  int num_threads = 1;  // units planned concurrently
+  /// Overrides the job's output.dir when non-empty: then that folder is
+  /// opened (and created) by path here, without the resolver ValidateJob had.
+  std::string output_dir;
   StopCondition stop;   // cancel: stops before the next unit and inside the planner (not an error)
   UnitPlanner planner;  // required
   std::string planner_name = "unnamed";  // recorded in the manifest; resume requires the same
