@@ -111,8 +111,12 @@ absl::StatusOr<OutputDir> OutputDir::Open(const std::string& path, bool create,
     const std::string opened = FdPath(fd);
     auto inside = files->Resolve(opened.empty() ? ancestor : fs::path(opened), "output folder");
     if (!inside.ok()) {
-      return absl::Status(inside.status().code(), absl::StrCat("output folder '", p.string(),
-                                                               "': ", inside.status().message()));
+      // The resolver's message would name where the folder really is: a
+      // server path outside the roots, which a request must not learn.
+      return absl::Status(inside.status().code(),
+                          absl::StrCat("output folder '", p.string(),
+                                       "' is outside the allowed asset roots (or cannot be "
+                                       "checked against them)"));
     }
   }
   fs::path at = ancestor;

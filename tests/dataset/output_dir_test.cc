@@ -122,7 +122,9 @@ TEST_F(OutputDirTest, ResolverChecksTheFolderActuallyOpened) {
   fs::create_directory_symlink(outside_, dir_ / "root" / "parent");
   const RootedFileResolver root({(dir_ / "root").string()});
   EXPECT_THAT(OutputDir::Open((dir_ / "root" / "parent" / "out").string(), true, &root),
-              StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("output folder")));
+              StatusIs(absl::StatusCode::kPermissionDenied,
+                       AllOf(HasSubstr("outside the allowed asset roots"),
+                             Not(HasSubstr(outside_.string())))));
   EXPECT_FALSE(fs::exists(outside_ / "out"));
   ASSERT_OK_AND_ASSIGN(const OutputDir inside,
                        OutputDir::Open((dir_ / "root" / "a" / "b").string(), true, &root));
