@@ -165,6 +165,9 @@ absl::Status ParseKey(const YamlReader& yaml, const std::string& key, const YAML
   } else if (key == "max_queued_items") {
     AUTOMOMA_ASSIGN_OR_RETURN(config.max_queued_items,
                               IntKey(yaml, value, key, limits::kMaxQueuedItems));
+  } else if (key == "max_concurrent_jobs") {
+    AUTOMOMA_ASSIGN_OR_RETURN(config.max_concurrent_jobs,
+                              IntKey(yaml, value, key, limits::kMaxConcurrentJobs));
   } else if (key == "drain_grace_s") {
     AUTOMOMA_ASSIGN_OR_RETURN(config.drain_grace_s,
                               NumberKey(yaml, value, key, limits::kDrainGraceS));
@@ -256,7 +259,7 @@ absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text,
                      {"listen_address", "metrics_address", "worker_threads", "asset_roots",
                       "cache_budget_mb", "max_message_mb", "max_batch_size", "drain_grace_s",
                       "log_level", "batching", "solver_batch_size", "batch_wait_us",
-                      "max_queued_items", "tls", "auth", "allow_insecure_remote"}));
+                      "max_queued_items", "max_concurrent_jobs", "tls", "auth", "allow_insecure_remote"}));
   const std::filesystem::path base = std::filesystem::path(origin).parent_path();
   for (const auto& item : root) {
     AUTOMOMA_RETURN_IF_ERROR(
@@ -293,6 +296,8 @@ absl::Status ValidateServerConfig(const ServerConfig& config) {
       CheckInRange("max_queued_items", config.max_queued_items, limits::kMaxQueuedItems));
   AUTOMOMA_RETURN_IF_ERROR(
       CheckInRange("drain_grace_s", config.drain_grace_s, limits::kDrainGraceS));
+  AUTOMOMA_RETURN_IF_ERROR(
+      CheckInRange("max_concurrent_jobs", config.max_concurrent_jobs, limits::kMaxConcurrentJobs));
   for (const auto& root : config.asset_roots) {
     std::error_code ec;
     if (!std::filesystem::is_directory(root, ec)) {

@@ -56,6 +56,9 @@ struct ServerConfig {
   int batch_wait_us = 0;
   int max_queued_items = 65536;  // across all queues; beyond: RESOURCE_EXHAUSTED
   double drain_grace_s = 10.0;   // SIGTERM: time to finish in-flight calls
+  // GenerateDataset jobs running at once (each uses worker_threads threads
+  // for as long as it runs); beyond: RESOURCE_EXHAUSTED. 1..64.
+  int max_concurrent_jobs = 2;
   LogLevel log_level = LogLevel::kInfo;
   std::string port_file;  // if set, "<grpc_port> <metrics_port>\n" is written here once listening
   TlsConfig tls;
@@ -84,6 +87,7 @@ inline constexpr NumericRange kMaxBatchSize{1, 1 << 20, true};     // items per 
 inline constexpr NumericRange kSolverBatchSize{1, 1 << 16, true};  // items per engine call
 inline constexpr NumericRange kBatchWaitUs{0, 1000000, true};      // at most 1 s
 inline constexpr NumericRange kMaxQueuedItems{1, 1 << 24, true};   // across all queues
+inline constexpr NumericRange kMaxConcurrentJobs{1, 64, true};     // GenerateDataset jobs
 inline constexpr NumericRange kDrainGraceS{0, 3600, false};        // at most 1 h
 }  // namespace limits
 

@@ -66,6 +66,8 @@ int main(int argc, char** argv) {
        [](Config& c, double v) { c.batch_wait_us = static_cast<int>(v); }},
       {"--max-queued", "Most items waiting in the batching queues", limits::kMaxQueuedItems,
        [](Config& c, double v) { c.max_queued_items = static_cast<int>(v); }},
+      {"--max-concurrent-jobs", "Most GenerateDataset jobs at once", limits::kMaxConcurrentJobs,
+       [](Config& c, double v) { c.max_concurrent_jobs = static_cast<int>(v); }},
       {"--grace-s", "Drain grace period on SIGTERM, s", limits::kDrainGraceS,
        [](Config& c, double v) { c.drain_grace_s = v; }},
   };
