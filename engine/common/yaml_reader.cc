@@ -1,6 +1,11 @@
 #include "engine/common/yaml_reader.h"
 
 #include <cmath>
+#include <sstream>
+#include <vector>
+
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
@@ -23,9 +28,274 @@ bool IsScalar(const YAML::Node& node) { return Is(node, YAML::NodeType::Scalar);
 bool IsSequence(const YAML::Node& node) { return Is(node, YAML::NodeType::Sequence); }
 bool IsMap(const YAML::Node& node) { return Is(node, YAML::NodeType::Map); }
 
+bool IsBlank(char c) { return c == ' ' || c == '\t'; }
+
+absl::Status LimitError(std::string_view source, int line, std::string_view what) {
+  return absl::InvalidArgumentError(
+      absl::StrCat(Sv(source), line > 0 ? absl::StrCat(":", line) : std::string(), ": ", Sv(what)));
+}
+
+std::string DepthMessage() {
+  return absl::StrCat("YAML nesting depth exceeds the limit of ", kMaxYamlDepth,
+                      " levels (kMaxYamlDepth)");
+}
+
+// An upper bound of the collection nesting of `text`, checked against
+// kMaxYamlDepth line by line without recursion, so that yaml-cpp's recursive
+// parser never sees a deeper document. It follows YAML's own rules loosely:
+// block collections open where a line's indentation grows, at each leading
+// "- " / "? " indicator and at a "key:" line; flow collections at each '['
+// and '{' outside quoted scalars and comments; block scalar (| >) bodies and
+// quoted or flow continuation lines open nothing. Where it is unsure it
+// counts a level too many, never one too few for the cases yaml-cpp recurses
+// on (and yaml-cpp's own depth guard stays the backstop).
+absl::Status CheckLexicalDepth(std::string_view text, std::string_view source) {
+  struct Open {
+    size_t column;
+    bool sequence;
+  };
+  std::vector<Open> block;  // open block collections, innermost last
+  int flow = 0;             // open '[' and '{'
+  char quote = 0;           // the quote of a scalar continued from an earlier line
+  bool block_scalar = false;
+  size_t block_scalar_indent = 0;
+  int line = 0;
+  const auto too_deep = [&] { return static_cast<int>(block.size()) + flow > kMaxYamlDepth; };
+  for (size_t start = 0; start <= text.size();) {
+    ++line;
+    size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view l = text.substr(start, end - start);
+    start = end + 1;
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    size_t indent = 0;
+    while (indent < l.size() && IsBlank(l[indent])) ++indent;
+    const bool blank = indent == l.size() || l[indent] == '#';
+    if (block_scalar) {
+      if (blank || indent > block_scalar_indent) continue;
+      block_scalar = false;
+    }
+    if (blank && quote == 0) continue;
+    const bool structure = quote == 0 && flow == 0;
+    size_t p = 0;
+    if (structure) {
+      if (l[0] == '%') continue;  // a directive
+      if ((l.substr(0, 3) == "---" || l.substr(0, 3) == "...") &&
+          (l.size() == 3 || IsBlank(l[3]))) {
+        block.clear();  // a document marker
+        p = 3;
+        while (p < l.size() && IsBlank(l[p])) ++p;
+        if (p == l.size()) continue;
+      } else {
+        const bool dash = l[indent] == '-' && (indent + 1 == l.size() || IsBlank(l[indent + 1]));
+        while (!block.empty() &&
+               (block.back().column > indent ||
+                (block.back().column == indent && block.back().sequence && !dash))) {
+          block.pop_back();
+        }
+        p = indent;
+      }
+      // Leading "- " and "? " indicators (and anchors or tags between them)
+      // each open a collection at their column.
+      while (p < l.size()) {
+        if (l[p] == '&' || l[p] == '!') {
+          while (p < l.size() && !IsBlank(l[p])) ++p;
+        } else if ((l[p] == '-' || l[p] == '?') && (p + 1 == l.size() || IsBlank(l[p + 1]))) {
+          const bool sequence = l[p] == '-';
+          if (block.empty() || block.back().column < p ||
+              (block.back().column == p && sequence && !block.back().sequence)) {
+            block.push_back({p, sequence});
+            if (too_deep()) return LimitError(source, line, DepthMessage());
+          }
+          ++p;
+        } else {
+          break;
+        }
+        while (p < l.size() && IsBlank(l[p])) ++p;
+      }
+    }
+    const size_t content = p;
+    bool key = false;
+    bool value_next = false;                     // the next token is the value of a "key:"
+    size_t last_token = std::string_view::npos;  // start of the line's last plain token
+    size_t last_end = p;
+    for (size_t i = p; i < l.size(); ++i) {
+      const char c = l[i];
+      if (quote != 0) {
+        if (quote == '"' && c == '\\') {
+          ++i;
+        } else if (c == quote) {
+          if (quote == '\'' && i + 1 < l.size() && l[i + 1] == '\'') {
+            ++i;  // '' inside a single-quoted scalar
+          } else {
+            quote = 0;
+          }
+        }
+        last_end = i + 1;
+        continue;
+      }
+      const char prev = i > 0 ? l[i - 1] : ' ';
+      const bool token_start = i == content || IsBlank(prev) ||
+                               (flow > 0 && (prev == '[' || prev == '{' || prev == ','));
+      if (c == '#' && IsBlank(prev)) break;  // a comment
+      if (IsBlank(c)) continue;
+      // Where a node may begin: in block context only at the line's content or
+      // a key's value (a plain scalar may hold " [" or " '"), in flow context
+      // at any token.
+      const bool node_start = flow > 0 ? token_start : (i == content || value_next);
+      value_next = false;
+      if (token_start) last_token = i;
+      last_end = i + 1;
+      if ((c == '\'' || c == '"') && node_start) {
+        quote = c;
+        last_token = std::string_view::npos;
+      } else if ((c == '[' || c == '{') && node_start) {
+        ++flow;
+        if (too_deep()) return LimitError(source, line, DepthMessage());
+      } else if ((c == ']' || c == '}') && flow > 0) {
+        --flow;
+      } else if (c == ':' && structure && flow == 0 && (i + 1 == l.size() || IsBlank(l[i + 1]))) {
+        key = true;
+        value_next = true;
+      }
+    }
+    if (key && (block.empty() || block.back().column < content)) {
+      block.push_back({content, false});
+      if (too_deep()) return LimitError(source, line, DepthMessage());
+    }
+    // "key: |" or "- >-": the following more indented lines are the scalar's text.
+    if (quote == 0 && flow == 0 && last_token != std::string_view::npos &&
+        (l[last_token] == '|' || l[last_token] == '>') &&
+        l.substr(last_token + 1, last_end - last_token - 1).find_first_not_of("+-0123456789") ==
+            std::string_view::npos) {
+      block_scalar = true;
+      block_scalar_indent = indent;
+    }
+  }
+  return absl::OkStatus();
+}
+
+// Counts the nodes of the first document with aliases expanded, its aliases
+// and its exact depth from yaml-cpp's parse events, one pass, no tree. A
+// limit throws LimitExceeded out of the parser.
+class LimitCounter final : public YAML::EventHandler {
+ public:
+  struct LimitExceeded {
+    absl::Status status;
+  };
+
+  explicit LimitCounter(std::string_view source) : source_(source) {}
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { Leaf(mark, anchor); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                const std::string&) override {
+    Leaf(mark, anchor);
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    if (++aliases_ > kMaxYamlAliases) {
+      Fail(mark, absl::StrCat("YAML alias count exceeds the limit of ", kMaxYamlAliases,
+                              " (kMaxYamlAliases)"));
+    }
+    if (anchor >= sizes_.size() || sizes_[anchor] <= 0) {
+      // yaml-cpp accepts "&a [*a]" and builds a node that holds itself.
+      Fail(mark, absl::StrCat("YAML alias *", anchor < names_.size() ? names_[anchor] : "?",
+                              " refers to a node that contains it"));
+    }
+    Add(mark, sizes_[anchor]);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    Open(mark, anchor);
+  }
+  void OnSequenceEnd() override { Close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                  YAML::EmitterStyle::value) override {
+    Open(mark, anchor);
+  }
+  void OnMapEnd() override { Close(); }
+  void OnAnchor(const YAML::Mark&, const std::string& name) override { pending_name_ = name; }
+
+ private:
+  struct Frame {
+    YAML::anchor_t anchor;
+    int64_t size;  // expanded nodes of this collection, itself included
+  };
+
+  [[noreturn]] void Fail(const YAML::Mark& mark, std::string_view what) const {
+    throw LimitExceeded{LimitError(source_, mark.line >= 0 ? mark.line + 1 : 0, what)};
+  }
+  void Count(const YAML::Mark& mark, int64_t nodes) {
+    total_ += nodes;
+    if (total_ > kMaxYamlExpandedNodes) {
+      Fail(mark, absl::StrCat("YAML node count with aliases expanded exceeds the limit of ",
+                              kMaxYamlExpandedNodes, " (kMaxYamlExpandedNodes)"));
+    }
+  }
+  void Add(const YAML::Mark& mark, int64_t nodes) {
+    Count(mark, nodes);
+    if (!stack_.empty()) stack_.back().size += nodes;
+  }
+  void Name(YAML::anchor_t anchor, int64_t size) {
+    if (anchor == YAML::NullAnchor) return;
+    if (anchor >= sizes_.size()) {
+      sizes_.resize(anchor + 1, 0);
+      names_.resize(anchor + 1);
+    }
+    sizes_[anchor] = size;
+    names_[anchor] = pending_name_;
+  }
+  void Leaf(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    Add(mark, 1);
+    Name(anchor, 1);
+  }
+  void Open(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    if (static_cast<int>(stack_.size()) >= kMaxYamlDepth) Fail(mark, DepthMessage());
+    Count(mark, 1);   // added to the parent's size with its contents at Close
+    Name(anchor, 0);  // open: an alias to it now is a cycle
+    stack_.push_back({anchor, 1});
+  }
+  void Close() {
+    const Frame done = stack_.back();
+    stack_.pop_back();
+    if (done.anchor != YAML::NullAnchor) sizes_[done.anchor] = done.size;
+    if (!stack_.empty()) stack_.back().size += done.size;
+  }
+
+  std::string_view source_;
+  std::vector<Frame> stack_;
+  std::vector<int64_t> sizes_;  // by anchor id; 0 while the anchored collection is open
+  std::vector<std::string> names_;
+  std::string pending_name_;
+  int64_t total_ = 0;
+  int aliases_ = 0;
+};
+
 }  // namespace
 
+absl::Status CheckYamlLimits(std::string_view text, std::string_view source) {
+  if (text.size() > kMaxYamlBytes) {
+    return LimitError(source, 0,
+                      absl::StrCat("YAML text of ", text.size(), " bytes exceeds the limit of ",
+                                   kMaxYamlBytes, " bytes (kMaxYamlBytes)"));
+  }
+  if (absl::Status s = CheckLexicalDepth(text, source); !s.ok()) return s;
+  std::istringstream in{std::string(text)};
+  LimitCounter counter(source);
+  try {
+    YAML::Parser parser(in);
+    parser.HandleNextDocument(counter);  // YAML::Load reads the first document only
+  } catch (const LimitCounter::LimitExceeded& e) {
+    return e.status;
+  } catch (const YAML::Exception&) {
+    // Malformed: ParseYamlText reports yaml-cpp's message for it.
+  }
+  return absl::OkStatus();
+}
+
 absl::StatusOr<YAML::Node> ParseYamlText(std::string_view text, std::string_view source) {
+  if (absl::Status s = CheckYamlLimits(text, source); !s.ok()) return s;
   try {
     return YAML::Load(std::string(text));
   } catch (const YAML::Exception& e) {

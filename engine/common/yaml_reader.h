@@ -29,7 +29,33 @@
 
 namespace automoma {
 
-/// Parses YAML text; `source` names it in messages.
+// ---- Limits of ParseYamlText ------------------------------------------------
+// Inline YAML comes from clients: these bound what one document may cost
+// before yaml-cpp (whose parser recurses once per nesting level) or any
+// config reader sees it. Real configs are a few KB, < 10 levels deep and use
+// a handful of anchors; each limit is far above that.
+
+/// Largest YAML text accepted, in bytes.
+inline constexpr size_t kMaxYamlBytes = size_t{8} << 20;  // 8 MiB
+/// Deepest nesting of collections (maps and lists) accepted. yaml-cpp needs
+/// about 0.5 KB of stack per level; 64 levels fit any thread's stack.
+inline constexpr int kMaxYamlDepth = 64;
+/// Most aliases (*name) in one document.
+inline constexpr int kMaxYamlAliases = 10'000;
+/// Most nodes of the document with every alias expanded. yaml-cpp shares an
+/// aliased node, but readers that visit the tree see each use: nine levels
+/// of nine aliases ("billion laughs") are 489 bytes and 9^9 nodes.
+inline constexpr int64_t kMaxYamlExpandedNodes = 1'000'000;
+
+/// OK when `text` is within the limits above; else INVALID_ARGUMENT
+/// "<source>[:<line>]: YAML ... exceeds the limit of N (kMax...)". Linear in
+/// the text and without recursion beyond kMaxYamlDepth: nesting is bounded
+/// by a lexical scan before yaml-cpp's event parser counts nodes and aliases.
+/// A text yaml-cpp cannot parse is OK here (ParseYamlText reports it).
+absl::Status CheckYamlLimits(std::string_view text, std::string_view source);
+
+/// Parses YAML text; `source` names it in messages. CheckYamlLimits first:
+/// every YAML the engine and server read comes through here.
 absl::StatusOr<YAML::Node> ParseYamlText(std::string_view text, std::string_view source);
 
 /// Reads (through `files`, see file_access.h) and parses a YAML file; `what`

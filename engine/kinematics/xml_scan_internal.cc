@@ -37,6 +37,11 @@ class Scanner {
   explicit Scanner(std::string_view text) : text_(text) {}
 
   absl::StatusOr<XmlDocument> Run() {
+    if (text_.size() > kMaxXmlBytes) {
+      return absl::InvalidArgumentError(absl::StrCat("XML text of ", text_.size(),
+                                                     " bytes exceeds the limit of ", kMaxXmlBytes,
+                                                     " bytes (kMaxXmlBytes)"));
+    }
     XmlDocument doc;
     std::vector<int> open;  // stack of element indices
     bool root_closed = false;
@@ -84,6 +89,10 @@ class Scanner {
         if (!ReadName(el.tag)) return Error("malformed start tag");
         if (open.empty() && root_closed)
           return ErrorAt(el.line, "a second root element <" + el.tag + ">");
+        if (static_cast<int>(open.size()) >= kMaxXmlDepth) {
+          return absl::InvalidArgumentError(absl::StrCat("XML nesting depth exceeds ", kMaxXmlDepth,
+                                                         " at line ", el.line, " (kMaxXmlDepth)"));
+        }
         bool self_closing = false;
         while (true) {
           const bool had_space = SkipSpaces();
@@ -98,6 +107,11 @@ class Scanner {
             break;
           }
           if (!had_space) return Error("expected a space between attributes of <" + el.tag + ">");
+          if (static_cast<int>(el.attributes.size()) >= kMaxXmlAttributes) {
+            return absl::InvalidArgumentError(
+                absl::StrCat("XML element <", el.tag, "> at line ", el.line, " has more than ",
+                             kMaxXmlAttributes, " attributes (kMaxXmlAttributes)"));
+          }
           XmlAttribute attr;
           attr.line = line_;
           if (!ReadName(attr.name)) return Error("malformed attribute in <" + el.tag + ">");

@@ -37,7 +37,25 @@ struct XmlDocument {
   std::vector<XmlElement> elements;  // document order; elements[0] is the root
 };
 
-/// Scans `text`. Errors: InvalidArgument "not well-formed XML: ... (line N)".
+// ---- Limits -------------------------------------------------------------------
+// ScanXml runs before urdfdom, whose TinyXML parses (and frees) elements
+// recursively, about 130 bytes of stack per level, and in time quadratic in
+// the depth and in the attributes of one element (30,000 levels: 10 s). A real
+// URDF or SRDF is < 10 levels deep, < 10 attributes per element and a few MB
+// at most: the limits are far above that and far below the trouble.
+
+/// Largest XML text accepted, in bytes.
+inline constexpr size_t kMaxXmlBytes = size_t{32} << 20;  // 32 MiB
+/// Deepest element nesting accepted (the root is level 1).
+inline constexpr int kMaxXmlDepth = 256;
+/// Most attributes of one element.
+inline constexpr int kMaxXmlAttributes = 64;
+
+/// Scans `text`, without recursion and in time linear in its size. Errors
+/// (InvalidArgument): "not well-formed XML: ... (line N)"; over a limit,
+/// "XML text of N bytes exceeds the limit of M bytes (kMaxXmlBytes)",
+/// "XML nesting depth exceeds 256 at line N (kMaxXmlDepth)" and
+/// "XML element <tag> at line N has more than 64 attributes (kMaxXmlAttributes)".
 absl::StatusOr<XmlDocument> ScanXml(std::string_view text);
 
 }  // namespace automoma::internal

@@ -6,9 +6,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 
+#include "tests/common/assets.h"
+#include "tests/common/parser_bombs.h"
+#include "tests/common/small_stack.h"
 #include "tests/common/status_matchers.h"
 
 namespace automoma {
@@ -104,6 +108,139 @@ TEST(YamlReaderTest, StructureListsAndPoses) {
       StatusIs(kInvalid, HasSubstr("t.yaml:1: p.xyz: expected a finite number, got '.inf'")));
   EXPECT_THAT(yaml.Annotate(root["map"], "map.a", absl::NotFoundError("inner")),
               StatusIs(absl::StatusCode::kNotFound, HasSubstr("t.yaml:6: map.a: inner")));
+}
+
+// ---- Limits (issue #14, defect 6) -----------------------------------------------
+
+using ::automoma::testing::DeepYaml;
+using ::automoma::testing::YamlAliasBomb;
+using ::automoma::testing::YamlNesting;
+
+TEST(YamlLimitsTest, AliasBombIsRefusedAtOnceNamingTheLimit) {
+  // yaml-cpp shares aliased nodes, so the tree loads; any reader visiting it
+  // sees 9^9 nodes. The bound only catches a hang.
+  const std::string bomb = YamlAliasBomb(9, 9);
+  EXPECT_LT(bomb.size(), 500u);
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_THAT(
+      ParseYamlText(bomb, "bomb.yaml"),
+      StatusIs(kInvalid, HasSubstr("bomb.yaml:7: YAML node count with aliases expanded "
+                                   "exceeds the limit of 1000000 (kMaxYamlExpandedNodes)")));
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(1));
+  // 3 levels of 100: 1,010,101 nodes, just over; 3 of 50: 127,551, fine.
+  EXPECT_THAT(ParseYamlText(YamlAliasBomb(3, 100), "t.yaml"),
+              StatusIs(kInvalid, HasSubstr("kMaxYamlExpandedNodes")));
+  EXPECT_TRUE(ParseYamlText(YamlAliasBomb(3, 50), "t.yaml").ok());
+}
+
+TEST(YamlLimitsTest, DeepNestingIsRefusedBeforeYamlCppRecurses) {
+  // yaml-cpp's own guard stops at 500 levels, ~0.5 KB of stack each: deeper
+  // than a 128 KiB thread holds.
+  struct Case {
+    YamlNesting shape;
+    int depth;
+    int line;
+  };
+  for (const Case& c :
+       {Case{YamlNesting::kFlowList, 100'000, 1}, Case{YamlNesting::kFlowMap, 100'000, 1},
+        Case{YamlNesting::kBlockList, 100'000, 1},
+        Case{YamlNesting::kBlockMap, 3'000, kMaxYamlDepth + 1}}) {
+    const std::string text = DeepYaml(c.shape, c.depth);
+    SCOPED_TRACE(text.substr(0, 40));
+    ::automoma::testing::RunOnSmallStack(
+        [&] {
+          EXPECT_THAT(ParseYamlText(text, "deep.yaml"),
+                      StatusIs(kInvalid, HasSubstr(absl::StrCat(
+                                             "deep.yaml:", c.line,
+                                             ": YAML nesting depth exceeds the limit of 64 levels "
+                                             "(kMaxYamlDepth)"))));
+        },
+        size_t{128} << 10);
+  }
+}
+
+TEST(YamlLimitsTest, NestingUpToTheLimitIsAccepted) {
+  for (YamlNesting shape : {YamlNesting::kFlowList, YamlNesting::kFlowMap, YamlNesting::kBlockList,
+                            YamlNesting::kBlockMap}) {
+    SCOPED_TRACE(static_cast<int>(shape));
+    EXPECT_TRUE(ParseYamlText(DeepYaml(shape, kMaxYamlDepth), "t.yaml").ok());
+    EXPECT_THAT(ParseYamlText(DeepYaml(shape, kMaxYamlDepth + 1), "t.yaml"),
+                StatusIs(kInvalid, HasSubstr("kMaxYamlDepth")));
+  }
+  // Brackets in block scalars, quoted scalars, plain scalars and comments open nothing.
+  std::string text;
+  for (int i = 0; i < kMaxYamlDepth - 1; ++i) text += std::string(i, ' ') + "a:\n";
+  const std::string indent(kMaxYamlDepth - 1, ' ');
+  const std::string brackets(100, '[');
+  text += indent + "b: |\n" + indent + "  " + brackets + "\n" + indent + "  - - - - x: y\n";
+  text += indent + "c: '" + brackets + " it''s'\n";
+  text += indent + "d: \"" + brackets + "\\\" \"\n";
+  text += indent + "e: x " + brackets + "\n";
+  text += indent + "f: 1  # " + brackets + "\n";
+  text += indent + "g: >-\n" + indent + "   {{{{\n";
+  absl::StatusOr<YAML::Node> node = ParseYamlText(text, "t.yaml");
+  ASSERT_TRUE(node.ok()) << node.status();
+}
+
+TEST(YamlLimitsTest, AliasCountIsLimited) {
+  const auto aliases = [](int n) {
+    std::string text = "a: &a 1\nb: [";
+    for (int i = 0; i < n; ++i) text += "*a, ";
+    return text + "1]\n";
+  };
+  EXPECT_TRUE(ParseYamlText(aliases(kMaxYamlAliases), "t.yaml").ok());
+  EXPECT_THAT(ParseYamlText(aliases(kMaxYamlAliases + 1), "t.yaml"),
+              StatusIs(kInvalid, HasSubstr("t.yaml:2: YAML alias count exceeds the limit of 10000 "
+                                           "(kMaxYamlAliases)")));
+}
+
+TEST(YamlLimitsTest, AnAliasInsideItsOwnAnchorIsRefused) {
+  // yaml-cpp builds a node that holds itself: a reader walking it never ends.
+  EXPECT_THAT(ParseYamlText("a: &self [1, *self]\n", "t.yaml"),
+              StatusIs(kInvalid, HasSubstr("t.yaml:1: YAML alias *self refers to a node that "
+                                           "contains it")));
+  EXPECT_THAT(ParseYamlText("a: &m {b: {c: *m}}\n", "t.yaml"),
+              StatusIs(kInvalid, HasSubstr("alias *m refers to a node that contains it")));
+  // An anchor redefined later is a new node: an alias to the first is fine.
+  EXPECT_TRUE(ParseYamlText("a: &x [1]\nb: &x [*x]\nc: *x\n", "t.yaml").ok());
+}
+
+TEST(YamlLimitsTest, TooLargeTextIsRefusedNamingTheLimit) {
+  std::string text = "a: 1\n#";
+  text.append(kMaxYamlBytes, ' ');
+  EXPECT_THAT(ParseYamlText(text, "big.yaml"),
+              StatusIs(kInvalid, HasSubstr(absl::StrCat("big.yaml: YAML text of ", text.size(),
+                                                        " bytes exceeds the limit of 8388608 "
+                                                        "bytes (kMaxYamlBytes)"))));
+  text.resize(kMaxYamlBytes);
+  EXPECT_TRUE(ParseYamlText(text, "big.yaml").ok());
+}
+
+TEST(YamlLimitsTest, FilesGoThroughTheSameLimits) {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("automoma_yaml_bomb_" + std::to_string(::getpid()) + ".yaml"))
+                               .string();
+  std::ofstream(path) << YamlAliasBomb();
+  EXPECT_THAT(ParseYamlFile(path, "robot config"),
+              StatusIs(kInvalid, HasSubstr(path + ":7: YAML node count with aliases expanded")));
+  std::filesystem::remove(path);
+}
+
+TEST(YamlLimitsTest, RealConfigsAreWithinTheLimits) {
+  std::vector<std::filesystem::path> roots = {::automoma::testing::ProjectFile("configs")};
+  if (::automoma::testing::HaveSharedAssets())
+    roots.push_back(::automoma::testing::SharedAssetsDir());
+  int files = 0;
+  for (const std::filesystem::path& root : roots) {
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+      const std::string ext = entry.path().extension().string();
+      if (ext != ".yaml" && ext != ".yml") continue;
+      ++files;
+      absl::StatusOr<YAML::Node> node = ParseYamlFile(entry.path(), "config");
+      EXPECT_TRUE(node.ok()) << node.status();
+    }
+  }
+  EXPECT_GE(files, 20);
 }
 
 }  // namespace

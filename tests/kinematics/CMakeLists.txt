@@ -4,7 +4,7 @@ add_library(automoma_kdl_reference STATIC kdl_reference.cc)
 target_include_directories(automoma_kdl_reference PUBLIC ${PROJECT_SOURCE_DIR} ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(automoma_kdl_reference PUBLIC urdfdom::urdfdom_model ${orocos_kdl_LIBRARIES})
 
-foreach(name IN ITEMS fk_kdl model urdf_loader robot)
+foreach(name IN ITEMS fk_kdl model urdf_loader robot xml_limits)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cc)
     automoma_add_test(NAME kinematics_${name}_test SOURCES ${name}_test.cc
       LIBS automoma_kinematics automoma_kdl_reference yaml-cpp LABELS kinematics)

@@ -39,3 +39,9 @@ automoma_add_test(NAME server_core_test
   SOURCES server_core_test.cc
   LIBS automoma_server_core
   LABELS service)
+
+# Parser limits of inline YAML/URDF through ServerCore (issue #14).
+automoma_add_test(NAME parse_limits_test
+  SOURCES parse_limits_test.cc
+  LIBS automoma_server_core
+  LABELS service)

@@ -1,0 +1,2 @@
+a: &self [1, *self]
+b: &m {c: {d: *m}}
