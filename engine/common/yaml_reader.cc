@@ -47,8 +47,9 @@ std::string DepthMessage() {
 // "- " / "? " indicator and at a "key:" line; flow collections at each '['
 // and '{' outside quoted scalars and comments; block scalar (| >) bodies and
 // quoted or flow continuation lines open nothing. Where it is unsure it
-// counts a level too many, never one too few for the cases yaml-cpp recurses
-// on (and yaml-cpp's own depth guard stays the backstop).
+// rather counts a level too many. The exact depth is counted again from
+// yaml-cpp's events (LimitCounter), and yaml-cpp's own guard (500 levels,
+// ~0.5 KB of stack each) stays the backstop for a text this scan misjudges.
 absl::Status CheckLexicalDepth(std::string_view text, std::string_view source) {
   struct Open {
     size_t column;
@@ -59,6 +60,7 @@ absl::Status CheckLexicalDepth(std::string_view text, std::string_view source) {
   char quote = 0;           // the quote of a scalar continued from an earlier line
   bool block_scalar = false;
   size_t block_scalar_indent = 0;
+  bool plain_open = false;  // the last line ended in a plain scalar (it may go on)
   int line = 0;
   const auto too_deep = [&] { return static_cast<int>(block.size()) + flow > kMaxYamlDepth; };
   for (size_t start = 0; start <= text.size();) {
@@ -76,6 +78,11 @@ absl::Status CheckLexicalDepth(std::string_view text, std::string_view source) {
       block_scalar = false;
     }
     if (blank && quote == 0) continue;
+    // A line below a plain scalar and indented into it continues the scalar.
+    if (plain_open && quote == 0 && flow == 0 && (block.empty() || indent > block.back().column)) {
+      continue;
+    }
+    plain_open = false;
     const bool structure = quote == 0 && flow == 0;
     size_t p = 0;
     if (structure) {
@@ -116,6 +123,7 @@ absl::Status CheckLexicalDepth(std::string_view text, std::string_view source) {
     }
     const size_t content = p;
     bool key = false;
+    bool last_plain = false;                     // the last token is (part of) a plain scalar
     bool value_next = false;                     // the next token is the value of a "key:"
     size_t last_token = std::string_view::npos;  // start of the line's last plain token
     size_t last_end = p;
@@ -135,8 +143,9 @@ absl::Status CheckLexicalDepth(std::string_view text, std::string_view source) {
         continue;
       }
       const char prev = i > 0 ? l[i - 1] : ' ';
-      const bool token_start = i == content || IsBlank(prev) ||
-                               (flow > 0 && (prev == '[' || prev == '{' || prev == ','));
+      const bool token_start =
+          i == content || IsBlank(prev) ||
+          (flow > 0 && (prev == '[' || prev == '{' || prev == ',' || prev == ':'));
       if (c == '#' && IsBlank(prev)) break;  // a comment
       if (IsBlank(c)) continue;
       // Where a node may begin: in block context only at the line's content or
@@ -146,7 +155,13 @@ absl::Status CheckLexicalDepth(std::string_view text, std::string_view source) {
       value_next = false;
       if (token_start) last_token = i;
       last_end = i + 1;
-      if ((c == '\'' || c == '"') && node_start) {
+      last_plain = false;
+      if ((c == '&' || c == '!') && node_start) {
+        // An anchor or tag: the node itself follows it.
+        while (i + 1 < l.size() && !IsBlank(l[i + 1])) ++i;
+        last_end = i + 1;
+        value_next = true;
+      } else if ((c == '\'' || c == '"') && node_start) {
         quote = c;
         last_token = std::string_view::npos;
       } else if ((c == '[' || c == '{') && node_start) {
@@ -157,12 +172,15 @@ absl::Status CheckLexicalDepth(std::string_view text, std::string_view source) {
       } else if (c == ':' && structure && flow == 0 && (i + 1 == l.size() || IsBlank(l[i + 1]))) {
         key = true;
         value_next = true;
+      } else {
+        last_plain = true;
       }
     }
     if (key && (block.empty() || block.back().column < content)) {
       block.push_back({content, false});
       if (too_deep()) return LimitError(source, line, DepthMessage());
     }
+    plain_open = quote == 0 && flow == 0 && last_plain;
     // "key: |" or "- >-": the following more indented lines are the scalar's text.
     if (quote == 0 && flow == 0 && last_token != std::string_view::npos &&
         (l[last_token] == '|' || l[last_token] == '>') &&
