@@ -14,9 +14,9 @@ inline std::string YamlAliasBomb(int levels = 9, int width = 9) {
   for (int j = 1; j < width; ++j) text += ", lol";
   text += "]\n";
   for (int i = 1; i < levels; ++i) {
-    const std::string prev = "*l" + std::to_string(i - 1);
-    text += "l" + std::to_string(i) + ": &l" + std::to_string(i) + " [" + prev;
-    for (int j = 1; j < width; ++j) text += ", " + prev;
+    const std::string name = std::to_string(i), prev = std::to_string(i - 1);
+    text.append("l").append(name).append(": &l").append(name).append(" [*l").append(prev);
+    for (int j = 1; j < width; ++j) text.append(", *l").append(prev);
     text += "]\n";
   }
   return text;

@@ -201,8 +201,14 @@ TEST(YamlLimitsTest, AnAliasInsideItsOwnAnchorIsRefused) {
                                            "contains it")));
   EXPECT_THAT(ParseYamlText("a: &m {b: {c: *m}}\n", "t.yaml"),
               StatusIs(kInvalid, HasSubstr("alias *m refers to a node that contains it")));
-  // An anchor redefined later is a new node: an alias to the first is fine.
-  EXPECT_TRUE(ParseYamlText("a: &x [1]\nb: &x [*x]\nc: *x\n", "t.yaml").ok());
+  // yaml-cpp binds an anchor before its contents: *x inside b's &x is b.
+  EXPECT_THAT(ParseYamlText("a: &x [1]\nb: &x [*x]\n", "t.yaml"),
+              StatusIs(kInvalid, HasSubstr("t.yaml:2: YAML alias *x refers to a node that")));
+  // A redefined anchor is a new node; aliases before and after it are fine.
+  ASSERT_OK_AND_ASSIGN(const YAML::Node root,
+                       ParseYamlText("a: &x [1]\nb: *x\nc: &x [2]\nd: *x\n", "t.yaml"));
+  EXPECT_EQ(root["b"][0].as<int>(), 1);
+  EXPECT_EQ(root["d"][0].as<int>(), 2);
 }
 
 TEST(YamlLimitsTest, TooLargeTextIsRefusedNamingTheLimit) {
