@@ -10,9 +10,9 @@
 #include <fstream>
 #include <limits>
 #include <mutex>
-#include <set>
 #include <sstream>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
@@ -312,12 +312,17 @@ class UrdfReader {
     for (int l : link_order_) {
       if (!parents.joint_of.contains(doc_.elements[l].Find("name")->value)) roots.push_back(l);
     }
-    // A link is in (or below) a cycle if walking up its parents never reaches a root.
+    // A link is in (or below) a cycle if walking up its parents never reaches
+    // a root. Links whose walk reached a root are remembered, so that every
+    // link is walked once: a 100,000-link chain is linear, not quadratic.
+    std::unordered_map<std::string, bool> reaches_root;  // false: on the current walk
     for (int l : link_order_) {
       std::string link = doc_.elements[l].Find("name")->value;
-      std::set<std::string> seen;
+      std::vector<std::string> walk;
       while (parents.link_of.contains(link)) {
-        if (!seen.insert(link).second) {
+        auto [it, first] = reaches_root.emplace(link, false);
+        if (!first && it->second) break;
+        if (!first) {
           std::vector<std::string> cycle;
           std::string at = link;
           do {
@@ -327,8 +332,10 @@ class UrdfReader {
           return absl::InvalidArgumentError(
               absl::StrCat(source_, ": kinematic cycle through ", absl::StrJoin(cycle, ", ")));
         }
+        walk.push_back(link);
         link = parents.link_of.at(link);
       }
+      for (const std::string& w : walk) reaches_root[w] = true;
     }
     if (roots.size() != 1) {
       std::vector<std::string> names;
@@ -342,7 +349,7 @@ class UrdfReader {
   }
 
   // A <mimic> names a defined, non-fixed joint and mimic chains have no cycle.
-  absl::Status CheckMimic(int j) const {
+  absl::Status CheckMimic(int j) {
     const int mimic = Child(j, "mimic");
     if (mimic < 0) return absl::OkStatus();
     const XmlAttribute* target = doc_.elements[mimic].Find("joint");
@@ -357,14 +364,19 @@ class UrdfReader {
     if (doc_.elements[it->second].Find("type")->value == "fixed") {
       return Invalid(mimic, absl::StrCat("mimics fixed joint '", target->value, "'"));
     }
-    std::set<int> seen = {j};
-    for (int at = it->second; at >= 0;) {
+    // Joints whose chain was walked before are known to end: each joint is
+    // walked once (a chain of 100,000 mimics is linear, not quadratic).
+    std::vector<int> walk = {j};
+    std::unordered_set<int> seen = {j};
+    for (int at = it->second; at >= 0 && !mimic_chain_ends_.contains(at);) {
       if (!seen.insert(at).second) return Invalid(mimic, "mimic joints form a cycle");
+      walk.push_back(at);
       const int m = Child(at, "mimic");
       const XmlAttribute* next = m >= 0 ? doc_.elements[m].Find("joint") : nullptr;
       auto nit = next ? joint_elements_.find(next->value) : joint_elements_.end();
       at = nit == joint_elements_.end() ? -1 : nit->second;
     }
+    mimic_chain_ends_.insert(walk.begin(), walk.end());
     return absl::OkStatus();
   }
 
@@ -647,6 +659,7 @@ class UrdfReader {
   std::vector<std::string> warnings_;
   std::unordered_map<std::string, int> link_elements_, joint_elements_;
   std::vector<int> link_order_, joint_order_;
+  std::unordered_set<int> mimic_chain_ends_;  // joints whose mimic chain has no cycle
   std::string root_link_;
   std::unordered_map<std::string, absl::StatusOr<std::string>> resolved_;
 };

@@ -119,6 +119,37 @@ TEST(XmlLimitsTest, TooLargeTextIsRefusedBeforeScanning) {
               StatusIs(kInvalid, HasSubstr("big.srdf: XML text of")));
 }
 
+// `links` links in one chain of revolute joints, each joint mimicking the one before.
+std::string ChainUrdf(int links) {
+  std::string text = "<robot name=\"chain\">\n";
+  for (int i = 0; i < links; ++i) {
+    text += "<link name=\"l" + std::to_string(i) + "\"/>\n";
+    if (i == 0) continue;
+    text += "<joint name=\"j" + std::to_string(i) + "\" type=\"revolute\"><parent link=\"l" +
+            std::to_string(i - 1) + "\"/><child link=\"l" + std::to_string(i) +
+            "\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>";
+    if (i > 1) text += "<mimic joint=\"j" + std::to_string(i - 1) + "\"/>";
+    text += "</joint>\n";
+  }
+  return text + "</robot>\n";
+}
+
+TEST(XmlLimitsTest, LongChainsAreCheckedInLinearTime) {
+  // The cycle checks walked every link's parents and every joint's mimic
+  // chain from the start: quadratic in a chain. The bound only catches that.
+  const std::string text = ChainUrdf(20'000);
+  const auto start = std::chrono::steady_clock::now();
+  absl::StatusOr<KinematicTree> tree = LoadUrdfString(text, "");
+  ASSERT_TRUE(tree.ok()) << tree.status();
+  EXPECT_EQ(tree->links.size(), 20'000u);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+  // The cycle errors are unchanged.
+  std::string cycle = ChainUrdf(4);
+  cycle.replace(cycle.find("<mimic joint=\"j1\"/>"), 19, "<mimic joint=\"j3\"/>");
+  EXPECT_THAT(LoadUrdfString(cycle, ""),
+              StatusIs(kInvalid, HasSubstr("mimic joints form a cycle")));
+}
+
 TEST(XmlLimitsTest, RealUrdfsAreFarBelowTheLimits) {
   // configs/ URDFs load; the shared assets' URDFs and SRDFs (some use
   // features the loader refuses, such as floating joints) are scanned.

@@ -91,7 +91,7 @@ TEST(ParseLimitsTest, DeepInlineYamlAndUrdfFailWithoutCrashingASmallStack) {
 
 TEST(ParseLimitsTest, MessagesNameTheInlineSourceNotAServerPath) {
   ServerCore core(TestConfig());
-  const absl::Status status = core.LoadRobot(Inline(::automoma::testing::YamlAliasBomb()));
+  const absl::Status status = core.LoadRobot(Inline(::automoma::testing::YamlAliasBomb())).status();
   EXPECT_THAT(status, StatusIs(kInvalid, HasSubstr("<inline robot config>:7: YAML node count")));
   EXPECT_THAT(std::string(status.message()), ::testing::Not(HasSubstr(ProjectFile(""))));
 }
