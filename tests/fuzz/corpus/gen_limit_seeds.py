@@ -24,6 +24,19 @@ def many_attributes_urdf(count):
     return f'<robot name="r">\n<link name="l">\n<a{attrs}/>\n</link>\n</robot>\n'
 
 
+def chain_urdf(links):
+    out = ['<robot name="chain">']
+    for i in range(links):
+        out.append(f'<link name="l{i}"/>')
+        if i == 0:
+            continue
+        mimic = f'<mimic joint="j{i - 1}"/>' if i > 1 else ""
+        out.append(f'<joint name="j{i}" type="revolute"><parent link="l{i - 1}"/>'
+                   f'<child link="l{i}"/><limit lower="-1" upper="1" effort="1" velocity="1"/>'
+                   f'{mimic}</joint>')
+    return "\n".join(out) + "\n</robot>\n"
+
+
 def alias_bomb(levels=9, width=9):
     lines = ["l0: &l0 [" + ", ".join(["lol"] * width) + "]"]
     for i in range(1, levels):
@@ -49,6 +62,7 @@ def seeds(big):
         "urdf/limits_nested_2000_one_line.urdf": nested_urdf(2000, one_line=True),
         "urdf/limits_attributes_65.urdf": many_attributes_urdf(65),
         "urdf/limits_attributes_2000.urdf": many_attributes_urdf(2000),
+        "urdf/limits_chain_300.urdf": chain_urdf(300),
         "yaml/limits_alias_bomb_9x9.yaml": alias_bomb(9, 9),
         "yaml/limits_alias_bomb_3x100.yaml": alias_bomb(3, 100),
         "yaml/limits_alias_cycle.yaml": "a: &self [1, *self]\nb: &m {c: {d: *m}}\n",
@@ -61,6 +75,7 @@ def seeds(big):
     if big:
         out["urdf/limits_nested_100000.urdf"] = nested_urdf(100000)
         out["urdf/limits_nested_30000.urdf"] = nested_urdf(30000)
+        out["urdf/limits_chain_20000.urdf"] = chain_urdf(20000)
         out["yaml/limits_flow_list_100000.yaml"] = deep_yaml("flow_list", 100000)
         out["yaml/limits_flow_map_100000.yaml"] = deep_yaml("flow_map", 100000)
     return out
