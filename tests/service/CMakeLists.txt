@@ -53,3 +53,9 @@ automoma_add_test(NAME tls_auth_test
   LIBS automoma_client
   LABELS service)
 add_dependencies(tls_auth_test automoma-server automoma)
+
+# Parser limits of inline YAML/URDF through ServerCore (issue #14).
+automoma_add_test(NAME parse_limits_test
+  SOURCES parse_limits_test.cc
+  LIBS automoma_server_core
+  LABELS service)
