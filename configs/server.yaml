@@ -10,6 +10,7 @@ max_batch_size: 4096              # items per request
 batching: true                    # IK/Plan items of concurrent calls solved together
 solver_batch_size: 64             # items per engine call
 batch_wait_us: 0                  # 0: batch only what queues while workers are busy
-max_queued_items: 65536           # beyond: RESOURCE_EXHAUSTED
+max_queued_items: 65536           # beyond: UNAVAILABLE with a retry pushback
+max_inflight_calls: 0             # unbatched calls at once; 0 = 4 × worker threads
 drain_grace_s: 10                 # SIGTERM: time for in-flight calls
 log_level: info

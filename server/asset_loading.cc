@@ -11,6 +11,7 @@
 #include "engine/common/status_macros.h"
 #include "engine/validate/collision_world.h"
 #include "server/content_hash.h"
+#include "server/context_bytes.h"
 #include "server/server_core.h"
 
 namespace automoma::server {
@@ -289,13 +290,22 @@ absl::StatusOr<Loaded<LoadedScene>> ServerCore::LoadScene(const AssetRequest& re
                             RequestId("scene", request, text, files, {absl::StrCat(resolution)}));
   if (auto hit = scenes_.Find(id)) return Loaded<LoadedScene>{id, hit, true};
   loaded.resolution = resolution;
+  // Refused before allocating when the estimate alone exceeds the budget;
+  // else the least recently used entries make room for it first, so the
+  // process peaks near the budget rather than at budget + this scene.
+  AUTOMOMA_ASSIGN_OR_RETURN(const EsdfEstimate estimate,
+                            EstimateEsdf(loaded.scene.bounds, resolution));
+  const uint64_t estimated = estimate.bytes + SceneDescriptionBytes(loaded.scene);
+  AUTOMOMA_RETURN_IF_ERROR(
+      budget_.MakeRoom(estimated, absl::StrCat("scene '", loaded.scene.name, "' needs ~",
+                                               MiB(estimated), " (", estimate.Describe(), ")")));
+  ++esdf_builds_started_;
   sdf::EsdfOptions esdf_options;
   esdf_options.num_threads = worker_threads_;
   AUTOMOMA_ASSIGN_OR_RETURN(sdf::Esdf esdf, BuildSceneEsdf(loaded.scene, loaded.scene.bounds,
                                                            resolution, {}, esdf_options));
   loaded.esdf = std::make_shared<const sdf::Esdf>(std::move(esdf));
-  const uint64_t bytes =
-      loaded.esdf->values().size() * sizeof(float) + 4096 * loaded.scene.elements.size();
+  const uint64_t bytes = ApproxBytes(*loaded.esdf) + SceneDescriptionBytes(loaded.scene);
   const std::string name = loaded.scene.name;
   AUTOMOMA_ASSIGN_OR_RETURN(
       auto entry,

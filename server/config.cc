@@ -64,6 +64,8 @@ absl::Status ParseKey(const YamlReader& yaml, const std::string& key, const YAML
     AUTOMOMA_ASSIGN_OR_RETURN(config.batch_wait_us, yaml.Int(value, key));
   } else if (key == "max_queued_items") {
     AUTOMOMA_ASSIGN_OR_RETURN(config.max_queued_items, yaml.Int(value, key));
+  } else if (key == "max_inflight_calls") {
+    AUTOMOMA_ASSIGN_OR_RETURN(config.max_inflight_calls, yaml.Int(value, key));
   } else if (key == "drain_grace_s") {
     AUTOMOMA_ASSIGN_OR_RETURN(config.drain_grace_s, yaml.Double(value, key));
   } else if (key == "log_level") {
@@ -96,7 +98,7 @@ absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text,
       root, "",
       {"listen_address", "metrics_address", "worker_threads", "asset_roots", "cache_budget_mb",
        "max_message_mb", "max_batch_size", "drain_grace_s", "log_level", "batching",
-       "solver_batch_size", "batch_wait_us", "max_queued_items"}));
+       "solver_batch_size", "batch_wait_us", "max_queued_items", "max_inflight_calls"}));
   const std::filesystem::path base = std::filesystem::path(origin).parent_path();
   for (const auto& item : root) {
     AUTOMOMA_RETURN_IF_ERROR(
@@ -137,6 +139,10 @@ absl::Status ValidateServerConfig(const ServerConfig& config) {
   }
   if (config.max_message_bytes <= 0) {
     return absl::InvalidArgumentError("max_message_mb must be > 0");
+  }
+  if (config.max_inflight_calls < 0) {
+    return absl::InvalidArgumentError(absl::StrCat("max_inflight_calls ", config.max_inflight_calls,
+                                                   " must be >= 0 (0 = 4 × worker threads)"));
   }
   if (!(config.drain_grace_s >= 0)) {
     return absl::InvalidArgumentError("drain_grace_s must be >= 0");

@@ -29,8 +29,11 @@ struct ServerConfig {
   // 2000 µs cost a lone client 10× its throughput, 0 µs gains 1.5× at 16
   // clients over no batching).
   int batch_wait_us = 0;
-  int max_queued_items = 65536;  // across all queues; beyond: RESOURCE_EXHAUSTED
-  double drain_grace_s = 10.0;   // SIGTERM: time to finish in-flight calls
+  int max_queued_items = 65536;  // across all queues; beyond: UNAVAILABLE + retry pushback
+  // Unbatched calls (LoadScene, Validate, ForwardKinematics, ...) running at
+  // once; beyond: UNAVAILABLE + retry pushback. 0 = 4 × worker threads.
+  int max_inflight_calls = 0;
+  double drain_grace_s = 10.0;  // SIGTERM: time to finish in-flight calls
   LogLevel log_level = LogLevel::kInfo;
   std::string port_file;  // if set, "<grpc_port> <metrics_port>\n" is written here once listening
 };

@@ -2,64 +2,56 @@
 // DerivedCache: values derived from cache entries — a validation or planning
 // context from a VKC and a scene, a collision model from a model and a scene
 // — keyed by a string and valid only while the entries they were built from
-// are the ones the caller holds now. It keeps weak references to those
-// sources, so the LRU caches can still evict them; an entry whose source has
-// gone is dropped at the next insert, and a source that was reloaded under
-// the same id (a new object) misses. Thread-safe.
+// are the ones the caller holds now. Their bytes count against the same
+// CacheBudget as the entries (memory_budget.h): a derived context is often
+// larger than its sources (its own ESDF), so leaving it out let the process
+// grow far past the budget. It keeps weak references to its sources, so the
+// sources stay evictable; evicting a source drops the entries built from it
+// (the budget tracks the source ids), and a source reloaded under the same id
+// (a new object) misses. Thread-safe.
 
-#include <map>
 #include <memory>
-#include <mutex>
 #include <string>
-#include <tuple>
-#include <utility>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "server/lru_cache.h"
+#include "server/memory_budget.h"
 
 namespace automoma::server {
 
 template <typename Value, typename... Sources>
 class DerivedCache {
  public:
+  /// `kind` names the cache in ListCache and messages ("planning_context").
+  DerivedCache(std::string kind, CacheBudget* budget) : cache_(std::move(kind), budget) {}
+
   /// The value built from exactly these sources (null sources allowed: a
   /// missing scene), or null.
   std::shared_ptr<const Value> Find(const std::string& key,
                                     const std::shared_ptr<const Sources>&... sources) {
-    std::lock_guard lock(mu_);
-    auto it = entries_.find(key);
-    if (it == entries_.end() || !it->second.SameSources(sources...)) return nullptr;
-    return it->second.value;
+    return cache_.FindFrom(key, {std::shared_ptr<const void>(sources)...});
   }
 
-  /// Stores `value` for `key` and drops the entries whose sources expired.
-  void Insert(const std::string& key, std::shared_ptr<const Value> value,
-              const std::shared_ptr<const Sources>&... sources) {
-    std::lock_guard lock(mu_);
-    for (auto it = entries_.begin(); it != entries_.end();) {
-      it = it->second.Expired() ? entries_.erase(it) : std::next(it);
-    }
-    entries_[key] = Entry{{Source<Sources>{sources, sources != nullptr}...}, std::move(value)};
+  /// Stores `value` for `key`, built from `sources` whose cache ids are
+  /// `source_ids` (same order; "" for a null source), evicting LRU entries
+  /// to make room. Returns the cached value (another caller's, if it stored
+  /// one first). RESOURCE_EXHAUSTED as LruCache::Insert.
+  absl::StatusOr<std::shared_ptr<const Value>> Insert(
+      const std::string& key, const std::string& name, std::shared_ptr<const Value> value,
+      uint64_t bytes, const std::vector<std::string>& source_ids,
+      const std::shared_ptr<const Sources>&... sources) {
+    std::vector<std::shared_ptr<const void>> refs = {std::shared_ptr<const void>(sources)...};
+    std::vector<CacheSource> named;
+    for (size_t i = 0; i < refs.size(); ++i)
+      named.push_back({i < source_ids.size() && refs[i] ? source_ids[i] : "", refs[i]});
+    return cache_.Insert(key, name, std::move(value), bytes, std::move(named));
   }
+
+  LruCache<Value>& cache() { return cache_; }
 
  private:
-  template <typename S>
-  struct Source {
-    std::weak_ptr<const S> ref;
-    bool present = false;  // a null source (no scene) never expires
-  };
-  struct Entry {
-    std::tuple<Source<Sources>...> sources;
-    std::shared_ptr<const Value> value;
-
-    bool SameSources(const std::shared_ptr<const Sources>&... now) const {
-      return std::apply([&](const auto&... s) { return ((s.ref.lock() == now) && ...); }, sources);
-    }
-    bool Expired() const {
-      return std::apply([](const auto&... s) { return ((s.present && s.ref.expired()) || ...); },
-                        sources);
-    }
-  };
-
-  std::mutex mu_;
-  std::map<std::string, Entry> entries_;
+  LruCache<Value> cache_;
 };
 
 }  // namespace automoma::server

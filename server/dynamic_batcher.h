@@ -8,11 +8,13 @@
 //   batcher.Submit("vkc-1f…", goals, cancel_flag, [](std::vector<IkResult> r) { … });
 //
 // Results go back to each caller in the order of its items. A full queue
-// answers RESOURCE_EXHAUSTED at Submit. A call whose cancel flag is set
+// sheds load: Submit answers UNAVAILABLE with a retry hint (overload.h), the
+// time the workers need to drain the queue at the measured per-item speed. A call whose cancel flag is set
 // (client cancel or deadline) is dropped from batches that have not started
 // and its items are marked cancelled for the solver to skip; the other items
 // of a batch are unaffected.
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -28,6 +30,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "server/overload.h"
 
 namespace automoma::server {
 
@@ -97,9 +100,12 @@ class DynamicBatcher {
     {
       std::lock_guard lock(mu_);
       if (queued_items_ + static_cast<int>(call->items.size()) > options_.max_queued_items) {
-        return absl::ResourceExhaustedError(
-            absl::StrCat("work queue is full (", queued_items_, " items queued, limit ",
-                         options_.max_queued_items, "); retry later"));
+        const int64_t retry_ms = RetryAfterMsLocked();
+        return Overloaded(
+            absl::StrCat("server overloaded: ", queued_items_, " items queued, ",
+                         call->items.size(), " more do not fit (max_queued_items = ",
+                         options_.max_queued_items, "); retry after ~", retry_ms, " ms"),
+            retry_ms);
       }
       auto& queue = queues_[context];
       const auto now = Clock::now();
@@ -116,6 +122,13 @@ class DynamicBatcher {
     return queued_items_;
   }
 
+  /// Time (ms) the workers need to solve what is queued at the measured
+  /// per-item speed (100 ms before anything was solved).
+  int64_t RetryAfterMs() {
+    std::lock_guard lock(mu_);
+    return RetryAfterMsLocked();
+  }
+
  private:
   using Clock = std::chrono::steady_clock;
   struct Call {
@@ -130,6 +143,12 @@ class DynamicBatcher {
     size_t index;
     Clock::time_point enqueued;
   };
+
+  int64_t RetryAfterMsLocked() const {
+    if (item_seconds_ <= 0) return 100;
+    const double s = item_seconds_ * queued_items_ / std::max(1, options_.num_workers);
+    return std::clamp<int64_t>(static_cast<int64_t>(s * 1000.0 + 0.5), 1, 60000);
+  }
 
   // Picks the context whose batch is ready: full, or its oldest item waited
   // max_wait (or batching is off). Returns false and the time to wait otherwise.
@@ -202,9 +221,13 @@ class DynamicBatcher {
         call.results[batch[i].index] = std::move(results[i]);
         if (call.remaining.fetch_sub(1) == 1) call.done(std::move(call.results));
       }
+      const double per_item =
+          std::chrono::duration<double>(Clock::now() - start).count() / batch.size();
       batch.clear();  // drop call references before sleeping
       {
         std::lock_guard lock(mu_);
+        // Moving average of the solve time per item, for the retry hint.
+        item_seconds_ = item_seconds_ <= 0 ? per_item : 0.8 * item_seconds_ + 0.2 * per_item;
         --busy_;
         if (observer_.on_busy_workers) observer_.on_busy_workers(busy_);
       }
@@ -219,6 +242,7 @@ class DynamicBatcher {
   std::map<std::string, std::deque<Slot>> queues_;
   int queued_items_ = 0;
   int busy_ = 0;
+  double item_seconds_ = 0;  // moving average of solve time per item
   bool stopping_ = false;
   std::vector<std::thread> workers_;
 };

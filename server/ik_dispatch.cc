@@ -9,6 +9,7 @@
 #include "engine/validate/collision_world.h"
 #include "server/batch_key.h"
 #include "server/call_stop.h"
+#include "server/context_bytes.h"
 #include "server/server_core.h"
 
 namespace automoma::server {
@@ -112,24 +113,31 @@ absl::StatusOr<std::shared_ptr<const tasks::IkCollisionModel>> ServerCore::GetIk
     return absl::InvalidArgumentError(
         "SolveIk: options.object_element needs a VKC model (a robot holds no object)");
   }
+  if (model.vkc() != nullptr) {
+    // The VKC's planning context (one cached context for Plan and SolveIk).
+    // The model aliases it: a call holding the model holds the context, so
+    // it is not evicted under the call.
+    const auto vkc = std::static_pointer_cast<const LoadedVkc>(model.owner());
+    AUTOMOMA_ASSIGN_OR_RETURN(std::shared_ptr<const tasks::PlanningContext> context,
+                              GetPlanningContext(model_id, vkc, scene_id, scene, object_element));
+    struct Holder {
+      std::shared_ptr<const tasks::PlanningContext> context;
+      tasks::IkCollisionModel model;
+    };
+    auto holder = std::make_shared<const Holder>(
+        Holder{context, tasks::IkCollisionModelFromPlanning(*context)});
+    return std::shared_ptr<const tasks::IkCollisionModel>(holder, &holder->model);
+  }
   const std::string key = absl::StrCat(model_id, "|", scene_id, "|", object_element);
   if (auto hit = ik_collision_models_.Find(key, model.owner(), scene)) return hit;
+  AUTOMOMA_RETURN_IF_ERROR(
+      MakeRoomForContext("IK collision model", key, scene, /*with_esdf=*/true));
   std::shared_ptr<const tasks::IkCollisionModel> built;
-  if (model.vkc() != nullptr) {
-    // Non-owning: used only while a call holds the VKC entry (ModelHandle).
-    std::shared_ptr<const Vkc> vkc(std::shared_ptr<const Vkc>(), model.vkc());
-    tasks::PlanningContextOptions options;
-    if (scene) options.esdf_resolution = scene->resolution;
-    AUTOMOMA_ASSIGN_OR_RETURN(
-        const std::shared_ptr<const tasks::PlanningContext> context,
-        tasks::BuildPlanningContext(vkc, model.robot(), scene ? &scene->scene : nullptr,
-                                    object_element, options));
-    built = std::make_shared<const tasks::IkCollisionModel>(
-        tasks::IkCollisionModelFromPlanning(*context));
-  } else {
+  {
     std::optional<validate::SceneCollisionWorld> world;
     std::shared_ptr<const sdf::Esdf> esdf;
     if (scene) {
+      ++esdf_builds_started_;
       // The floor is left out as in the planner (wheels rest on it).
       std::set<std::string> floor;
       for (const SceneElement& e : scene->scene.elements) {
@@ -146,8 +154,9 @@ absl::StatusOr<std::shared_ptr<const tasks::IkCollisionModel>> ServerCore::GetIk
                                      world ? &world->world : nullptr, esdf));
     built = std::make_shared<const tasks::IkCollisionModel>(std::move(m));
   }
-  ik_collision_models_.Insert(key, built, model.owner(), scene);
-  return built;
+  const uint64_t bytes = ApproxBytes(*built);
+  return ik_collision_models_.Insert(key, key, std::move(built), bytes, {model_id, scene_id},
+                                     model.owner(), scene);
 }
 
 }  // namespace automoma::server

@@ -21,7 +21,8 @@ using automoma::server::LogLevel;
 int main(int argc, char** argv) {
   CLI::App app{"AutoMoMa planning service"};
   std::string config_path, listen, metrics, log_level, port_file;
-  int threads = 0, max_batch = 0, solver_batch = 0, batch_wait_us = 0, max_queued = 0;
+  int threads = 0, max_batch = 0, solver_batch = 0, batch_wait_us = 0, max_queued = 0,
+      max_inflight = 0;
   std::string batching;
   double cache_mb = 0, max_message_mb = 0, grace_s = 0;
   std::vector<std::string> asset_roots;
@@ -39,6 +40,8 @@ int main(int argc, char** argv) {
   app.add_option("--solver-batch", solver_batch, "Goals per engine call when batching");
   app.add_option("--batch-wait-us", batch_wait_us, "Longest wait of a partial batch, µs");
   app.add_option("--max-queued", max_queued, "Most items waiting in the batching queues");
+  app.add_option("--max-inflight", max_inflight,
+                 "Most unbatched calls running at once (0 = 4 × worker threads)");
   app.add_option("--grace-s", grace_s, "Drain grace period on SIGTERM, s");
   app.add_option("--log-level", log_level, "debug, info, warning, error");
   app.add_option("--port-file", port_file,
@@ -70,6 +73,7 @@ int main(int argc, char** argv) {
   if (app.count("--solver-batch")) config.solver_batch_size = solver_batch;
   if (app.count("--batch-wait-us")) config.batch_wait_us = batch_wait_us;
   if (app.count("--max-queued")) config.max_queued_items = max_queued;
+  if (app.count("--max-inflight")) config.max_inflight_calls = max_inflight;
   if (app.count("--port-file")) config.port_file = port_file;
   if (app.count("--log-level")) {
     auto level = automoma::server::ParseLogLevel(log_level);

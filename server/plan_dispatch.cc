@@ -7,6 +7,7 @@
 #include "engine/common/status_macros.h"
 #include "server/batch_key.h"
 #include "server/call_stop.h"
+#include "server/context_bytes.h"
 #include "server/server_core.h"
 
 namespace automoma::server {
@@ -26,9 +27,13 @@ struct ServerCore::PlanCallState {
 };
 
 absl::StatusOr<std::shared_ptr<const tasks::PlanningContext>> ServerCore::GetPlanningContext(
-    const std::shared_ptr<const LoadedVkc>& vkc, const std::shared_ptr<const LoadedScene>& scene,
-    const std::string& key, const std::string& object_element) {
+    const std::string& vkc_id, const std::shared_ptr<const LoadedVkc>& vkc,
+    const std::string& scene_id, const std::shared_ptr<const LoadedScene>& scene,
+    const std::string& object_element) {
+  const std::string key = absl::StrCat(vkc_id, "|", scene_id, "|", object_element);
   if (auto hit = planning_contexts_.Find(key, vkc, scene)) return hit;
+  AUTOMOMA_RETURN_IF_ERROR(MakeRoomForContext("planning context", key, scene, /*with_esdf=*/true));
+  if (scene) ++esdf_builds_started_;
   // Non-owning: the context is used only while a call holds the VKC entry.
   std::shared_ptr<const Vkc> view(std::shared_ptr<const Vkc>(), &vkc->vkc);
   tasks::PlanningContextOptions options;
@@ -37,8 +42,9 @@ absl::StatusOr<std::shared_ptr<const tasks::PlanningContext>> ServerCore::GetPla
       std::shared_ptr<const tasks::PlanningContext> context,
       tasks::BuildPlanningContext(view, *vkc->robot, scene ? &scene->scene : nullptr,
                                   object_element, options));
-  planning_contexts_.Insert(key, context, vkc, scene);
-  return context;
+  const uint64_t bytes = ApproxBytes(*context);
+  return planning_contexts_.Insert(key, key, std::move(context), bytes, {vkc_id, scene_id}, vkc,
+                                   scene);
 }
 
 absl::Status ServerCore::SubmitPlan(PlanCall call, PlanDone done) {
@@ -52,7 +58,8 @@ absl::Status ServerCore::SubmitPlan(PlanCall call, PlanDone done) {
   }
   const std::string key = absl::StrCat(call.vkc_id, "|", call.scene_id, "|", call.object_element);
   AUTOMOMA_ASSIGN_OR_RETURN(state->context,
-                            GetPlanningContext(state->vkc, state->scene, key, call.object_element));
+                            GetPlanningContext(call.vkc_id, state->vkc, call.scene_id, state->scene,
+                                               call.object_element));
   if (call.items.empty()) return absl::InvalidArgumentError("Plan needs at least one item");
   state->call = std::move(call);
   state->done = std::move(done);

@@ -1,5 +1,6 @@
 #include "server/planner_service.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <deque>
@@ -8,20 +9,31 @@
 #include <thread>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "engine/common/status_macros.h"
 #include "engine/common/version.h"
 #include "engine/dataset/pipeline.h"
+#include "server/overload.h"
 #include "server/status_conversion.h"
 #include "server/wire_conversion.h"
 
 namespace automoma::server {
 namespace {
 
+// The gRPC status of `status`; an overload's retry hint goes out as the
+// standard "grpc-retry-pushback-ms" trailer (must precede Finish).
+grpc::Status WithPushback(grpc::CallbackServerContext* context, const absl::Status& status) {
+  if (const std::optional<int64_t> ms = RetryPushbackMs(status)) {
+    context->AddTrailingMetadata(kRetryPushbackTrailer, std::to_string(*ms));
+  }
+  return ToGrpcStatus(status);
+}
+
 // Runs a handler body that returns absl::Status and finishes the call with it.
 template <typename Body>
 grpc::ServerUnaryReactor* Finish(grpc::CallbackServerContext* context, Body&& body) {
   auto* reactor = context->DefaultReactor();
-  reactor->Finish(ToGrpcStatus(body()));
+  reactor->Finish(WithPushback(context, body()));
   return reactor;
 }
 
@@ -69,6 +81,52 @@ StopCondition CallStop(grpc::CallbackServerContext* context) {
 
 }  // namespace
 
+PlannerService::PlannerService(ServerCore* core, Metrics* metrics)
+    : core_(core),
+      metrics_(metrics),
+      max_inflight_(core->config().max_inflight_calls > 0 ? core->config().max_inflight_calls
+                                                          : 4 * core->worker_threads()) {}
+
+PlannerService::Admission::Admission(Admission&& other) noexcept
+    : service_(other.service_), start_(other.start_) {
+  other.service_ = nullptr;
+}
+
+PlannerService::Admission::~Admission() {
+  if (service_ == nullptr) return;
+  const int64_t us = std::chrono::duration_cast<std::chrono::microseconds>(
+                         std::chrono::steady_clock::now() - start_)
+                         .count();
+  const int64_t avg = service_->call_us_.load(std::memory_order_relaxed);
+  service_->call_us_.store(avg == 0 ? us : (4 * avg + us) / 5, std::memory_order_relaxed);
+  service_->inflight_.fetch_sub(1);
+}
+
+absl::StatusOr<PlannerService::Admission> PlannerService::Admit(const char* rpc) {
+  if (draining_) {
+    return Overloaded(absl::StrCat(rpc,
+                                   ": server is draining (shutting down); retry on another "
+                                   "replica or after the restart"),
+                      1000);
+  }
+  const int running = inflight_.fetch_add(1);
+  if (running >= max_inflight_) {
+    inflight_.fetch_sub(1);
+    // A slot frees in about one average call.
+    const int64_t retry_ms = std::max<int64_t>(10, call_us_.load() / 1000);
+    return Overloaded(absl::StrCat("server overloaded: ", running, " calls in flight (",
+                                   "max_inflight_calls = ", max_inflight_, "); ", rpc,
+                                   " refused, retry after ~", retry_ms, " ms"),
+                      retry_ms);
+  }
+  return Admission(this);  // releases the slot when the handler is done
+}
+
+std::shared_ptr<void> PlannerService::TrackCall() {
+  active_.fetch_add(1);
+  return std::shared_ptr<void>(nullptr, [this](void*) { active_.fetch_sub(1); });
+}
+
 std::vector<std::string> PlannerService::ImplementedRpcs() {
   return {"GetServerInfo", "LoadRobot",         "LoadObject", "LoadScene",
           "BuildVkc",      "ForwardKinematics", "SolveIk",    "Plan",
@@ -101,6 +159,8 @@ grpc::ServerUnaryReactor* PlannerService::LoadRobot(Context* context,
                                                     const v1::LoadRobotRequest* request,
                                                     v1::LoadRobotResponse* response) {
   return Finish(context, [&]() -> absl::Status {
+    AUTOMOMA_ASSIGN_OR_RETURN(const Admission admitted, Admit("LoadRobot"));
+    const auto active = TrackCall();
     AUTOMOMA_ASSIGN_OR_RETURN(const AssetRequest asset, AssetFromWire(request->config(), "config"));
     AUTOMOMA_ASSIGN_OR_RETURN(const auto loaded, core_->LoadRobot(asset));
     const RobotDescription& robot = *loaded.value;
@@ -123,6 +183,8 @@ grpc::ServerUnaryReactor* PlannerService::LoadObject(Context* context,
                                                      const v1::LoadObjectRequest* request,
                                                      v1::LoadObjectResponse* response) {
   return Finish(context, [&]() -> absl::Status {
+    AUTOMOMA_ASSIGN_OR_RETURN(const Admission admitted, Admit("LoadObject"));
+    const auto active = TrackCall();
     AUTOMOMA_ASSIGN_OR_RETURN(const AssetRequest asset, AssetFromWire(request->config(), "config"));
     AUTOMOMA_ASSIGN_OR_RETURN(const auto loaded, core_->LoadObject(asset));
     const ObjectDescription& object = *loaded.value;
@@ -146,6 +208,8 @@ grpc::ServerUnaryReactor* PlannerService::LoadScene(Context* context,
                                                     const v1::LoadSceneRequest* request,
                                                     v1::LoadSceneResponse* response) {
   return Finish(context, [&]() -> absl::Status {
+    AUTOMOMA_ASSIGN_OR_RETURN(const Admission admitted, Admit("LoadScene"));
+    const auto active = TrackCall();
     AUTOMOMA_ASSIGN_OR_RETURN(const AssetRequest asset, AssetFromWire(request->scene(), "scene"));
     AUTOMOMA_ASSIGN_OR_RETURN(const auto loaded,
                               core_->LoadScene(asset, request->esdf_resolution()));
@@ -169,6 +233,8 @@ grpc::ServerUnaryReactor* PlannerService::BuildVkc(Context* context,
                                                    const v1::BuildVkcRequest* request,
                                                    v1::BuildVkcResponse* response) {
   return Finish(context, [&]() -> absl::Status {
+    AUTOMOMA_ASSIGN_OR_RETURN(const Admission admitted, Admit("BuildVkc"));
+    const auto active = TrackCall();
     BuildVkcSpec spec;
     spec.robot_id = request->robot_id();
     spec.object_id = request->object_id();
@@ -215,6 +281,8 @@ grpc::ServerUnaryReactor* PlannerService::ForwardKinematics(
     Context* context, const v1::ForwardKinematicsRequest* request,
     v1::ForwardKinematicsResponse* response) {
   return Finish(context, [&]() -> absl::Status {
+    AUTOMOMA_ASSIGN_OR_RETURN(const Admission admitted, Admit("ForwardKinematics"));
+    const auto active = TrackCall();
     AUTOMOMA_RETURN_IF_ERROR(CheckBatchSize(request->configurations_size(),
                                             core_->config().max_batch_size, "configurations"));
     AUTOMOMA_ASSIGN_OR_RETURN(const ModelHandle handle, core_->FindModel(request->model_id()));
@@ -247,6 +315,8 @@ grpc::ServerUnaryReactor* PlannerService::SolveIk(Context* context,
                                                   v1::SolveIkResponse* response) {
   auto* reactor = context->DefaultReactor();
   const absl::Status status = [&]() -> absl::Status {
+    AUTOMOMA_ASSIGN_OR_RETURN(const Admission admitted, Admit("SolveIk"));
+    auto active = TrackCall();  // until the batched call is done
     if (request->goals().empty())
       return absl::InvalidArgumentError("SolveIk needs at least one goal");
     AUTOMOMA_RETURN_IF_ERROR(
@@ -267,7 +337,8 @@ grpc::ServerUnaryReactor* PlannerService::SolveIk(Context* context,
     const Model* model = &call.model.model();
     const std::shared_ptr<const void> owner =
         call.model.owner();  // keeps dof_names alive until Finish
-    return core_->SubmitIk(std::move(call), [reactor, response, model, owner, metrics = metrics_](
+    return core_->SubmitIk(std::move(call), [reactor, response, model, owner, metrics = metrics_,
+                                             active = std::move(active)](
                                                 absl::StatusOr<std::vector<IkResult>> results) {
       if (!results.ok()) {
         reactor->Finish(ToGrpcStatus(results.status()));
@@ -281,7 +352,7 @@ grpc::ServerUnaryReactor* PlannerService::SolveIk(Context* context,
       reactor->Finish(grpc::Status::OK);
     });
   }();
-  if (!status.ok()) reactor->Finish(ToGrpcStatus(status));
+  if (!status.ok()) reactor->Finish(WithPushback(context, status));
   return reactor;
 }
 
@@ -289,6 +360,8 @@ grpc::ServerUnaryReactor* PlannerService::Validate(Context* context,
                                                    const v1::ValidateRequest* request,
                                                    v1::ValidateResponse* response) {
   return Finish(context, [&]() -> absl::Status {
+    AUTOMOMA_ASSIGN_OR_RETURN(const Admission admitted, Admit("Validate"));
+    const auto active = TrackCall();
     if (request->trajectories().empty())
       return absl::InvalidArgumentError("Validate needs at least one trajectory");
     AUTOMOMA_RETURN_IF_ERROR(CheckBatchSize(request->trajectories_size(),
@@ -323,6 +396,8 @@ grpc::ServerUnaryReactor* PlannerService::Plan(Context* context, const v1::PlanR
                                                v1::PlanResponse* response) {
   auto* reactor = context->DefaultReactor();
   const absl::Status status = [&]() -> absl::Status {
+    AUTOMOMA_ASSIGN_OR_RETURN(const Admission admitted, Admit("Plan"));
+    auto active = TrackCall();  // until the batched call is done
     if (request->items().empty()) return absl::InvalidArgumentError("Plan needs at least one item");
     AUTOMOMA_RETURN_IF_ERROR(
         CheckBatchSize(request->items_size(), core_->config().max_batch_size, "items"));
@@ -340,7 +415,7 @@ grpc::ServerUnaryReactor* PlannerService::Plan(Context* context, const v1::PlanR
     }
     call.stop = CallStop(context);
     return core_->SubmitPlan(
-        std::move(call), [reactor, response, vkc, metrics = metrics_](
+        std::move(call), [reactor, response, vkc, metrics = metrics_, active = std::move(active)](
                              absl::StatusOr<std::vector<tasks::PlanResult>> results) {
           if (!results.ok()) {
             reactor->Finish(ToGrpcStatus(results.status()));
@@ -357,7 +432,7 @@ grpc::ServerUnaryReactor* PlannerService::Plan(Context* context, const v1::PlanR
           reactor->Finish(grpc::Status::OK);
         });
   }();
-  if (!status.ok()) reactor->Finish(ToGrpcStatus(status));
+  if (!status.ok()) reactor->Finish(WithPushback(context, status));
   return reactor;
 }
 
@@ -369,11 +444,17 @@ namespace {
 class DatasetReactor : public grpc::ServerWriteReactor<v1::DatasetProgress> {
  public:
   // The job starts once the call is bound (initial metadata sent), on its own thread.
-  DatasetReactor(ServerCore* core, ValidatedJob job, bool resume, Metrics* metrics)
-      : core_(core), job_(std::move(job)), resume_(resume), metrics_(metrics) {
+  DatasetReactor(ServerCore* core, ValidatedJob job, bool resume, Metrics* metrics,
+                 std::shared_ptr<void> active)
+      : core_(core),
+        job_(std::move(job)),
+        resume_(resume),
+        metrics_(metrics),
+        active_(std::move(active)) {
     StartSendInitialMetadata();
   }
   explicit DatasetReactor(const absl::Status& error) { Finish(ToGrpcStatus(error)); }
+  explicit DatasetReactor(const grpc::Status& error) { Finish(error); }
 
   void OnSendInitialMetadataDone(bool ok) override {
     if (!ok) {
@@ -498,19 +579,25 @@ class DatasetReactor : public grpc::ServerWriteReactor<v1::DatasetProgress> {
   absl::Status status_;
   std::atomic<bool> cancel_{false};
   std::thread worker_;
+  std::shared_ptr<void> active_;  // PlannerService::TrackCall, released with the reactor
 };
 
 }  // namespace
 
 grpc::ServerWriteReactor<v1::DatasetProgress>* PlannerService::GenerateDataset(
     Context* context, const v1::GenerateDatasetRequest* request) {
-  (void)context;
+  if (draining_) {
+    // A job runs for minutes: none starts on a server that is going away.
+    const absl::Status refused = Overloaded(
+        "GenerateDataset: server is draining (shutting down); retry on another replica", 1000);
+    return new DatasetReactor(WithPushback(context, refused));
+  }
   auto job = [&]() -> absl::StatusOr<ValidatedJob> {
     AUTOMOMA_ASSIGN_OR_RETURN(const AssetRequest asset, AssetFromWire(request->job(), "job"));
     return core_->PrepareDatasetJob(asset, request->output_dir(), request->seed());
   }();
   if (!job.ok()) return new DatasetReactor(job.status());
-  return new DatasetReactor(core_, *std::move(job), request->resume(), metrics_);
+  return new DatasetReactor(core_, *std::move(job), request->resume(), metrics_, TrackCall());
 }
 
 grpc::ServerUnaryReactor* PlannerService::ListCache(Context* context,
@@ -518,9 +605,10 @@ grpc::ServerUnaryReactor* PlannerService::ListCache(Context* context,
                                                     v1::ListCacheResponse* response) {
   return Finish(context, [&]() -> absl::Status {
     const std::string& kind = request->kind();
-    if (!kind.empty() && kind != "robot" && kind != "object" && kind != "vkc" && kind != "scene") {
+    const std::vector<std::string>& kinds = ServerCore::CacheKinds();
+    if (!kind.empty() && std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) {
       return absl::InvalidArgumentError(
-          absl::StrCat("unknown cache kind '", kind, "' (robot, object, scene, vkc)"));
+          absl::StrCat("unknown cache kind '", kind, "' (", absl::StrJoin(kinds, ", "), ")"));
     }
     for (const auto& view : core_->ListCache(kind)) {
       auto* summary = response->add_summaries();

@@ -4,6 +4,8 @@
 // statuses are converted once (status_conversion.h) and metrics are recorded
 // by the interceptor.
 
+#include <atomic>
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -16,7 +18,7 @@ namespace automoma::server {
 class PlannerService final : public automoma::v1::Planner::CallbackService {
  public:
   /// `metrics` (may be null) receives per-item outcomes.
-  PlannerService(ServerCore* core, Metrics* metrics) : core_(core), metrics_(metrics) {}
+  PlannerService(ServerCore* core, Metrics* metrics);
 
   using Context = grpc::CallbackServerContext;
   using Reactor = grpc::ServerUnaryReactor;
@@ -42,9 +44,45 @@ class PlannerService final : public automoma::v1::Planner::CallbackService {
   /// Method names answered by this build (GetServerInfo.implemented_rpcs).
   static std::vector<std::string> ImplementedRpcs();
 
+  /// Drain's first phase: from now on new work calls (loads, FK, IK, Plan,
+  /// Validate, GenerateDataset) answer UNAVAILABLE "server is draining",
+  /// while calls in flight go on and GetServerInfo/ListCache/Evict and the
+  /// health service still answer.
+  void StartDraining() { draining_ = true; }
+  /// Unbatched calls running now (tests, metrics).
+  int inflight_calls() const { return inflight_.load(); }
+  /// Work calls not finished yet, batched ones (queued or solving) and
+  /// dataset streams included: Drain keeps serving until they are done.
+  int active_calls() const { return active_.load(); }
+
  private:
+  // A slot among max_inflight_calls, held while a work call's handler runs
+  // (for SolveIk and Plan: until the call is queued; the batcher's queue
+  // bounds the rest).
+  class Admission {
+   public:
+    explicit Admission(PlannerService* service) : service_(service) {}
+    Admission(Admission&& other) noexcept;
+    Admission& operator=(Admission&&) = delete;
+    ~Admission();
+
+   private:
+    PlannerService* service_;
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  };
+  /// A slot, or UNAVAILABLE with a retry hint: "server is draining", or
+  /// "server overloaded: N calls in flight (max_inflight_calls = M)".
+  absl::StatusOr<Admission> Admit(const char* rpc);
+  /// Counts a work call in active_calls() until the token's last copy goes.
+  std::shared_ptr<void> TrackCall();
+
   ServerCore* core_;
   Metrics* metrics_;
+  const int max_inflight_;
+  std::atomic<bool> draining_{false};
+  std::atomic<int> inflight_{0};
+  std::atomic<int> active_{0};
+  std::atomic<int64_t> call_us_{0};  // moving average of admitted calls' duration
 };
 
 }  // namespace automoma::server

@@ -4,6 +4,7 @@
 #include <grpcpp/health_check_service_interface.h>
 #include <grpcpp/server_builder.h>
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 
@@ -62,10 +63,27 @@ absl::StatusOr<std::unique_ptr<PlanningServer>> PlanningServer::Start(const Serv
 void PlanningServer::Drain(double grace_s) {
   if (drained_) return;
   drained_ = true;
+  // Phase 1: health says NOT_SERVING while the server still answers it, so
+  // load balancers and `grpc_health_probe` see the drain instead of a
+  // refused connection; new work calls get UNAVAILABLE "server is
+  // draining" (a retryable code: the client goes elsewhere); calls in
+  // flight go on. Once Shutdown starts, gRPC refuses every new call, the
+  // health check included (it would read UNAVAILABLE, not NOT_SERVING).
   server_->GetHealthCheckService()->SetServingStatus(false);
-  Log(LogLevel::kInfo, "draining", {{"grace_s", absl::StrCat(grace_s)}});
-  const auto deadline = std::chrono::system_clock::now() +
-                        std::chrono::milliseconds(static_cast<int64_t>(grace_s * 1000));
+  service_->StartDraining();
+  const double notice_s = std::min(grace_s, kDrainNoticeS);
+  Log(LogLevel::kInfo, "draining",
+      {{"grace_s", absl::StrCat(grace_s)}, {"notice_s", absl::StrCat(notice_s)}});
+  const auto start = std::chrono::system_clock::now();
+  const auto deadline = start + std::chrono::milliseconds(static_cast<int64_t>(grace_s * 1000));
+  std::this_thread::sleep_until(start +
+                                std::chrono::milliseconds(static_cast<int64_t>(notice_s * 1000)));
+  // ... and on while work calls are in flight (they finish under the same
+  // answers), up to the grace deadline.
+  while (service_->active_calls() > 0 && std::chrono::system_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  // Phase 2: gRPC refuses new calls; what is left may finish until the
+  // deadline, then is cancelled.
   server_->Shutdown(deadline);
   server_->Wait();
   Log(LogLevel::kInfo, "stopped");

@@ -25,9 +25,14 @@ class PlanningServer {
   int metrics_port() const { return metrics_port_; }  // 0 when metrics are off
   int worker_threads() const { return core_->worker_threads(); }
 
-  /// Health → NOT_SERVING, stop accepting new calls, let in-flight calls finish
-  /// for up to `grace_s`, then cancel the rest. Idempotent.
+  /// Two phases within `grace_s`: first, for min(grace_s, kDrainNoticeS)
+  /// and then as long as work calls are in flight (up to grace_s), health
+  /// reads NOT_SERVING (and is still answered) while new work calls get
+  /// UNAVAILABLE "server is draining"; then gRPC shuts down: what is still
+  /// in flight may finish until grace_s, the rest is cancelled. Blocks until
+  /// stopped. Idempotent.
   void Drain(double grace_s);
+  static constexpr double kDrainNoticeS = 1.0;
 
  private:
   PlanningServer() = default;

@@ -11,6 +11,7 @@
 #include "engine/common/status_macros.h"
 #include "engine/dataset/task_planner.h"
 #include "engine/validate/collision_world.h"
+#include "server/context_bytes.h"
 
 namespace automoma::server {
 namespace {
@@ -48,10 +49,14 @@ ServerCore::ServerCore(const ServerConfig& config, CoreObservers observers)
                           ? config.worker_threads
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
       policy_(config.asset_roots),
-      robots_("robot", config.cache_budget_bytes),
-      objects_("object", config.cache_budget_bytes),
-      vkcs_("vkc", config.cache_budget_bytes),
-      scenes_("scene", config.cache_budget_bytes) {
+      budget_(config.cache_budget_bytes),
+      robots_("robot", &budget_),
+      objects_("object", &budget_),
+      vkcs_("vkc", &budget_),
+      scenes_("scene", &budget_),
+      validation_contexts_("validation_context", &budget_),
+      planning_contexts_("planning_context", &budget_),
+      ik_collision_models_("ik_collision_model", &budget_) {
   BatcherOptions batching;
   batching.enabled = config.batching;
   batching.max_batch_size = config.solver_batch_size;
@@ -98,6 +103,8 @@ absl::StatusOr<ValidationHandle> ServerCore::GetValidationContext(
   const std::string key = absl::StrCat(vkc_id, "|", scene_id, "|", object_element);
   handle.context = validation_contexts_.Find(key, handle.vkc, handle.scene);
   if (handle.context) return handle;
+  AUTOMOMA_RETURN_IF_ERROR(
+      MakeRoomForContext("validation context", key, handle.scene, /*with_esdf=*/false));
   std::optional<validate::SceneCollisionWorld> world;
   validate::ValidationContextOptions options;
   if (handle.scene) {
@@ -112,8 +119,11 @@ absl::StatusOr<ValidationHandle> ServerCore::GetValidationContext(
       validate::ValidationContext context,
       validate::MakeValidationContext(handle.vkc->vkc, handle.vkc->robot.get(),
                                       world ? &world->world : nullptr, options));
-  handle.context = std::make_shared<const validate::ValidationContext>(std::move(context));
-  validation_contexts_.Insert(key, handle.context, handle.vkc, handle.scene);
+  auto built = std::make_shared<const validate::ValidationContext>(std::move(context));
+  const uint64_t bytes = ApproxBytes(*built);
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      handle.context, validation_contexts_.Insert(key, key, std::move(built), bytes,
+                                                  {vkc_id, scene_id}, handle.vkc, handle.scene));
   return handle;
 }
 
@@ -192,6 +202,13 @@ absl::StatusOr<ModelHandle> ServerCore::FindModel(const std::string& id) {
       absl::StrCat("unknown model id '", id, "' (expected a robot- or vkc- id)"));
 }
 
+const std::vector<std::string>& ServerCore::CacheKinds() {
+  static const std::vector<std::string> kinds = {
+      "robot",           "object", "vkc", "scene", "ik_collision_model", "validation_context",
+      "planning_context"};
+  return kinds;
+}
+
 std::vector<ServerCore::CacheView> ServerCore::ListCache(const std::string& kind) {
   std::vector<CacheView> views;
   auto add = [&](auto& cache) {
@@ -202,24 +219,50 @@ std::vector<ServerCore::CacheView> ServerCore::ListCache(const std::string& kind
   add(objects_);
   add(vkcs_);
   add(scenes_);
+  add(ik_collision_models_.cache());
+  add(validation_contexts_.cache());
+  add(planning_contexts_.cache());
   return views;
+}
+
+absl::Status ServerCore::MakeRoomForContext(const char* what, const std::string& key,
+                                            const std::shared_ptr<const LoadedScene>& scene,
+                                            bool with_esdf) {
+  EsdfEstimate field;
+  if (scene != nullptr && scene->esdf != nullptr) {
+    field.dims = scene->esdf->spec().dims;
+    field.resolution = scene->resolution;
+  }
+  const uint64_t bytes =
+      DerivedContextUpperBound(field, scene ? &scene->scene : nullptr, with_esdf);
+  return budget_.MakeRoom(
+      bytes, absl::StrCat(what, " '", key, "' needs up to ~", MiB(bytes),
+                          scene && with_esdf ? absl::StrCat(" (", field.Describe(), ")") : ""));
 }
 
 absl::StatusOr<std::pair<std::vector<std::string>, std::vector<std::string>>> ServerCore::Evict(
     const std::vector<std::string>& ids, bool all) {
-  std::vector<std::string> targets = ids;
-  if (all) {
-    for (auto& id : robots_.Ids()) targets.push_back(id);
-    for (auto& id : objects_.Ids()) targets.push_back(id);
-    for (auto& id : vkcs_.Ids()) targets.push_back(id);
-    for (auto& id : scenes_.Ids()) targets.push_back(id);
-  }
   std::vector<std::string> evicted, in_use;
+  if (all) {
+    // Everything unheld, derived contexts included, in rounds (a VKC's
+    // robot is free once the VKC is gone); then what is left is in use.
+    for (auto& [kind, key] : budget_.EvictAllUnheld()) {
+      if (key.find('|') == std::string::npos) evicted.push_back(key);  // not a derived key
+    }
+    for (auto& id : robots_.Ids()) in_use.push_back(id);
+    for (auto& id : objects_.Ids()) in_use.push_back(id);
+    for (auto& id : vkcs_.Ids()) in_use.push_back(id);
+    for (auto& id : scenes_.Ids()) in_use.push_back(id);
+  }
+  std::vector<std::string> targets = ids;
   // VKCs first: they hold their robot.
   std::stable_sort(targets.begin(), targets.end(), [](const std::string& a, const std::string& b) {
     return (a.rfind("vkc-", 0) == 0) > (b.rfind("vkc-", 0) == 0);
   });
   for (const auto& id : targets) {
+    if (all && (std::find(evicted.begin(), evicted.end(), id) != evicted.end() ||
+                std::find(in_use.begin(), in_use.end(), id) != in_use.end()))
+      continue;
     bool known = false, done = false;
     if (robots_.Contains(id)) {
       known = true;

@@ -10,6 +10,7 @@
 // job files through the asset policy), ik_dispatch.cc and plan_dispatch.cc
 // (batched SolveIk and Plan).
 
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <map>
@@ -37,6 +38,7 @@
 #include "server/derived_cache.h"
 #include "server/dynamic_batcher.h"
 #include "server/lru_cache.h"
+#include "server/memory_budget.h"
 #include "server/model_handle.h"
 
 namespace automoma::server {
@@ -243,9 +245,21 @@ class ServerCore {
     CacheStats stats;
     std::vector<CacheEntryInfo> entries;
   };
+  /// Every cache kind (robot, object, vkc, scene, and the derived
+  /// ik_collision_model, validation_context, planning_context), or one. All
+  /// count against one budget: the sum of their bytes is cache_bytes().
   std::vector<CacheView> ListCache(const std::string& kind);
-  /// Evicts the ids (or everything unheld when all=true); returns evicted and
-  /// in-use ids. Unknown ids are NOT_FOUND.
+  /// The kinds ListCache knows.
+  static const std::vector<std::string>& CacheKinds();
+  /// Estimated bytes of everything cached (≤ config().cache_budget_bytes).
+  uint64_t cache_bytes() { return budget_.used_bytes(); }
+  CacheBudget& cache_budget() { return budget_; }
+  /// ESDF builds started (scene loads, derived contexts with a scene): a
+  /// refused oversize request must not have started one (tests).
+  uint64_t esdf_builds_started() const { return esdf_builds_started_.load(); }
+  /// Evicts the ids (or everything unheld when all=true, derived contexts
+  /// included) and what was built from them; returns evicted and in-use
+  /// ids. Unknown ids are NOT_FOUND.
   absl::StatusOr<std::pair<std::vector<std::string>, std::vector<std::string>>> Evict(
       const std::vector<std::string>& ids, bool all);
 
@@ -259,6 +273,9 @@ class ServerCore {
   int worker_threads_;
   AssetPolicy policy_;
   std::chrono::steady_clock::time_point start_time_ = std::chrono::steady_clock::now();
+  // One budget over every cache below (declared first: it outlives them).
+  CacheBudget budget_;
+  std::atomic<uint64_t> esdf_builds_started_{0};
   LruCache<RobotDescription> robots_;
   LruCache<ObjectDescription> objects_;
   LruCache<LoadedVkc> vkcs_;
@@ -274,12 +291,21 @@ class ServerCore {
   /// The planning context of a VKC in a scene (or free space), built once
   /// per (vkc, scene, element).
   absl::StatusOr<std::shared_ptr<const tasks::PlanningContext>> GetPlanningContext(
-      const std::shared_ptr<const LoadedVkc>& vkc, const std::shared_ptr<const LoadedScene>& scene,
-      const std::string& key, const std::string& object_element);
+      const std::string& vkc_id, const std::shared_ptr<const LoadedVkc>& vkc,
+      const std::string& scene_id, const std::shared_ptr<const LoadedScene>& scene,
+      const std::string& object_element);
+
+  /// Before building a context derived from `scene` (may be null): refuses
+  /// (RESOURCE_EXHAUSTED) when its upper-bound estimate cannot fit the
+  /// budget, else evicts to make room for it.
+  absl::Status MakeRoomForContext(const char* what, const std::string& key,
+                                  const std::shared_ptr<const LoadedScene>& scene, bool with_esdf);
 
   // Derived contexts, keyed by "model|scene|element"; they point into the
-  // model and scene entries without owning them (so those stay evictable)
-  // and are used only while a call holds the entries.
+  // model and scene entries without owning them (so those stay evictable),
+  // are used only while a call holds the entries, count against the budget
+  // and are dropped when an entry they were built from is evicted. A VKC's
+  // IK collision model is its planning context's (not cached twice).
   DerivedCache<validate::ValidationContext, LoadedVkc, LoadedScene> validation_contexts_;
   DerivedCache<tasks::PlanningContext, LoadedVkc, LoadedScene> planning_contexts_;
   DerivedCache<tasks::IkCollisionModel, void, LoadedScene> ik_collision_models_;

@@ -319,6 +319,27 @@ int ExactChecker::num_robot_geometries() const { return static_cast<int>(impl_->
 int ExactChecker::num_world_geometries() const { return static_cast<int>(impl_->world.size()); }
 int ExactChecker::num_self_pairs() const { return static_cast<int>(impl_->self_pairs.size()); }
 
+uint64_t ExactChecker::ApproxBytes() const {
+  const Impl& m = *impl_;
+  uint64_t bytes = sizeof(Impl) + m.self_pairs.size() * sizeof(m.self_pairs[0]) +
+                   m.link_radius.size() * (sizeof(double) + 1) +
+                   m.model.num_links * (sizeof(Eigen::Isometry3d) + 128) + m.model.num_dofs * 64;
+  std::set<const fcl::CollisionGeometryd*> seen;
+  auto geom_bytes = [&](const Geom& g) -> uint64_t {
+    if (!g || !seen.insert(g.get()).second) return 0;
+    if (const auto* bvh = dynamic_cast<const fcl::BVHModel<fcl::OBBRSSd>*>(g.get())) {
+      return sizeof(*bvh) + static_cast<uint64_t>(bvh->num_vertices) * sizeof(fcl::Vector3d) +
+             static_cast<uint64_t>(bvh->num_tris) * sizeof(fcl::Triangle) +
+             static_cast<uint64_t>(bvh->getNumBVs()) * sizeof(fcl::BVNode<fcl::OBBRSSd>) +
+             static_cast<uint64_t>(bvh->num_tris) * sizeof(unsigned int);  // primitive indices
+    }
+    return 256;  // a primitive shape
+  };
+  for (const auto& r : m.robot) bytes += sizeof(r) + r.name.size() + geom_bytes(r.geom);
+  for (const auto& w : m.world) bytes += sizeof(w) + w.name.size() + geom_bytes(w.geom);
+  return bytes;
+}
+
 CheckResult ExactChecker::CheckWorld(const Eigen::Ref<const Eigen::VectorXd>& q, Data& data) const {
   ForwardKinematics(impl_->model, data, q);
   std::vector<Eigen::Isometry3d> X;

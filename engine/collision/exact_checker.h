@@ -46,6 +46,7 @@
 // (FCL's narrow phase does); this is the validation path, not the
 // optimizer's inner loop.
 
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
@@ -182,6 +183,13 @@ class ExactChecker {
   int num_world_geometries() const;
   /// Robot geometry pairs the self check tests (after the mask).
   int num_self_pairs() const;
+  /// Estimated resident bytes of the checker (the server's cache budget):
+  /// FCL primitives at a flat size each, mesh BVHs from their vertex,
+  /// triangle and node counts (OBBRSS node + vertices + triangles, ~500 B per
+  /// triangle), the model copy and pair tables. An estimate, not a
+  /// measurement (allocator overhead is not counted). Shared meshes (one
+  /// file used twice) are counted once. O(geometries).
+  uint64_t ApproxBytes() const;
 
  private:
   struct Impl;

@@ -6,7 +6,7 @@ automoma_add_test(NAME server_integration_test
 add_dependencies(server_integration_test automoma-server)
 
 automoma_add_test(NAME server_units_test
-  SOURCES asset_policy_test.cc lru_cache_test.cc dynamic_batcher_test.cc
+  SOURCES asset_policy_test.cc lru_cache_test.cc dynamic_batcher_test.cc cache_budget_test.cc
   LIBS automoma_server_lib
   LABELS service)
 
@@ -38,4 +38,16 @@ add_dependencies(dataset_rpc_test automoma-server)
 automoma_add_test(NAME server_core_test
   SOURCES server_core_test.cc
   LIBS automoma_server_core
+  LABELS service)
+
+# One cache budget over ServerCore's caches and derived contexts, in-process.
+automoma_add_test(NAME memory_budget_test
+  SOURCES memory_budget_test.cc
+  LIBS automoma_server_core
+  LABELS service)
+
+# Load shedding and two-phase drain, over a socket to an in-process server.
+automoma_add_test(NAME overload_rpc_test
+  SOURCES overload_rpc_test.cc
+  LIBS automoma_server_lib automoma_client
   LABELS service)

@@ -100,7 +100,7 @@ TEST(DynamicBatcherTest, LargeCallsAreSplitIntoMaxSizeBatches) {
   for (int s : recorder.batch_sizes) EXPECT_LE(s, 8);
 }
 
-TEST(DynamicBatcherTest, FullQueueIsResourceExhausted) {
+TEST(DynamicBatcherTest, FullQueueIsUnavailableWithARetryHint) {
   std::promise<void> release;
   auto gate = release.get_future().share();
   BatcherOptions options{
@@ -112,9 +112,13 @@ TEST(DynamicBatcherTest, FullQueueIsResourceExhausted) {
   while (batcher.queued_items() > 0)
     std::this_thread::sleep_for(1ms);  // the worker took them and blocks
   ASSERT_OK(batcher.Submit("m", std::vector<int>(10, 1), nullptr, count));
-  EXPECT_THAT(
-      batcher.Submit("m", std::vector<int>(1, 1), nullptr, count),
-      StatusIs(absl::StatusCode::kResourceExhausted, ::testing::HasSubstr("work queue is full")));
+  const absl::Status full = batcher.Submit("m", std::vector<int>(1, 1), nullptr, count);
+  EXPECT_THAT(full,
+              StatusIs(absl::StatusCode::kUnavailable,
+                       ::testing::HasSubstr("server overloaded: 10 items queued, 1 more do "
+                                            "not fit (max_queued_items = 10); retry after ~")));
+  // Nothing solved yet: the default hint.
+  EXPECT_EQ(RetryPushbackMs(full), std::optional<int64_t>(100));
   release.set_value();
   while (done.load() < 2) std::this_thread::sleep_for(1ms);
 }

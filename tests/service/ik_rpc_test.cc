@@ -919,11 +919,13 @@ TEST(IkRpcLimitsTest, MessageSizeQueueLimitAndSmallCacheBudget) {
   ASSERT_OK_AND_ASSIGN(std::string body, HttpGet(server.metrics_address(), "/metrics"));
   EXPECT_GE(MetricValue(body, "automoma_cache_evictions_total", {"kind=\"robot\""}), 2);
 
-  // More goals than the queue holds: RESOURCE_EXHAUSTED at once.
+  // More goals than the queue holds: shed at once, UNAVAILABLE (retryable).
   v1::SolveIkRequest many = request;
   for (int g = 0; g < 20; ++g) *many.add_goals() = request.goals(0);
   EXPECT_THAT(client.Call(client.stub(), &v1::Planner::Stub::SolveIk, many),
-              StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("work queue is full")));
+              StatusIs(absl::StatusCode::kUnavailable,
+                       HasSubstr("server overloaded: 0 items queued, 21 more do not fit "
+                                 "(max_queued_items = 16)")));
   // A message over the server's 1 MiB limit.
   v1::SolveIkRequest huge = request;
   huge.mutable_goals(0)->mutable_link_pose()->set_frame(std::string(2 << 20, 'x'));
