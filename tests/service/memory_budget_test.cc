@@ -30,7 +30,7 @@ constexpr uint64_t kBudget = 32 * kMiB;
 // What RSS may grow by beyond the budget: allocator slack (arenas of the
 // batch workers, fragmentation between evictions), thread stacks, FCL and
 // Eigen temporaries of the builds in progress.
-constexpr uint64_t kRssOverhead = 64 * kMiB;
+constexpr uint64_t kRssOverhead = 48 * kMiB;
 
 uint64_t ResidentBytes() {
   std::ifstream statm("/proc/self/statm");
@@ -163,14 +163,26 @@ TEST_F(MemoryBudgetTest, FortyScenesWithDerivedContextsStayWithinTheBudget) {
     EXPECT_LE(core_->cache_bytes(), kBudget) << "after scene " << i;
     rss_peak = std::max(rss_peak, ResidentBytes());
   }
+  std::printf("RSS before %.1f MiB, peak %.1f MiB (+%.1f); cached %.1f MiB, peak %.1f MiB\n",
+              rss_before / double(kMiB), rss_peak / double(kMiB),
+              (rss_peak - rss_before) / double(kMiB), core_->cache_bytes() / double(kMiB),
+              core_->cache_budget().peak_bytes() / double(kMiB));
+  for (const auto& view : core_->ListCache("")) {
+    std::printf("  %-20s %3llu entries %8.2f MiB %3llu evictions\n", view.kind.c_str(),
+                static_cast<unsigned long long>(view.stats.entries),
+                view.stats.bytes / double(kMiB),
+                static_cast<unsigned long long>(view.stats.evictions));
+  }
   // Every kind counts: the derived contexts are cached, and accounted.
   uint64_t sum = 0;
   for (const auto& view : core_->ListCache("")) sum += view.stats.bytes;
   EXPECT_EQ(sum, core_->cache_bytes());
   EXPECT_GT(DerivedEntries(), 0u);
   EXPECT_LE(core_->cache_budget().peak_bytes(), kBudget);
-  // 40 scenes × (scene + IK model + planning context) ≈ 40 × 6 MiB would be
-  // ~240 MiB if anything were left out of the budget or outlived its scene.
+  // Measured: +24 MiB. Before the one budget (scenes alone up to 32 MiB,
+  // derived contexts uncounted and alive as long as their scenes, a VKC's IK
+  // model a second planning context) this grew by ~130 MiB; 40 scenes ×
+  // ~6.5 MiB would be ~260 MiB if nothing were ever freed.
   EXPECT_LE(rss_peak, rss_before + kBudget + kRssOverhead)
       << "RSS grew by " << (rss_peak - rss_before) / kMiB << " MiB under a " << kBudget / kMiB
       << " MiB budget";
@@ -183,6 +195,7 @@ TEST_F(MemoryBudgetTest, FortyScenesWithDerivedContextsStayWithinTheBudget) {
   ASSERT_OK(core_->Evict({}, true).status());
   EXPECT_EQ(core_->cache_bytes(), 0u);
   EXPECT_EQ(DerivedEntries(), 0u);
+  std::printf("RSS after Evict(all) %.1f MiB\n", ResidentBytes() / double(kMiB));
   EXPECT_LE(ResidentBytes(), rss_before + kRssOverhead);
 }
 
