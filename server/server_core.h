@@ -166,6 +166,9 @@ class ServerCore {
   absl::StatusOr<Loaded<ObjectDescription>> LoadObject(const AssetRequest& request);
   absl::StatusOr<Loaded<LoadedVkc>> BuildVkc(const BuildVkcSpec& spec);
   /// Loads a scene and builds its ESDF at `resolution` (m; 0 = 0.02).
+  /// RESOURCE_EXHAUSTED before building when the ESDF's estimate (voxels ×
+  /// 4 B) exceeds the cache budget, or cannot fit beside the entries calls
+  /// hold; otherwise older entries are evicted to make room first.
   absl::StatusOr<Loaded<LoadedScene>> LoadScene(const AssetRequest& request, double resolution);
 
   /// A robot or VKC by id (NOT_FOUND says whether it was evicted).
@@ -188,7 +191,9 @@ class ServerCore {
       const validate::ValidationOptions& options, const StopCondition& stop);
 
   /// Queues an IK call. Errors at once: InvalidArgument for bad options,
-  /// ResourceExhausted when the queue is full. Otherwise `done` runs exactly
+  /// UNAVAILABLE with a retry hint (overload.h) when the queue is full,
+  /// RESOURCE_EXHAUSTED when its collision context cannot fit the cache
+  /// budget (estimated before building). Otherwise `done` runs exactly
   /// once, on a batch worker. Stopping (deadline, cancel) is checked before
   /// every batch and inside the solver; a stopped call's remaining goals are
   /// skipped and the solver stops when every call of its batch is stopped.
@@ -214,7 +219,8 @@ class ServerCore {
   /// The validator of `vkc_id` in `scene_id` ("" = free space), built once
   /// per (vkc, scene, object element) and rebuilt if either was reloaded.
   /// `object_element` (may be empty) is left out of the world. Errors:
-  /// NOT_FOUND ids, InvalidArgument (unknown element), mesh errors.
+  /// NOT_FOUND ids, InvalidArgument (unknown element), mesh errors,
+  /// RESOURCE_EXHAUSTED (cannot fit the cache budget).
   absl::StatusOr<ValidationHandle> GetValidationContext(const std::string& vkc_id,
                                                         const std::string& scene_id,
                                                         const std::string& object_element);
@@ -222,7 +228,8 @@ class ServerCore {
   /// Builds (once per vkc, scene, element) the planning context and queues
   /// the call's items; `done` runs once on a batch worker. Errors at once:
   /// NOT_FOUND ids, InvalidArgument (bad options, unknown element),
-  /// ResourceExhausted (queue full).
+  /// UNAVAILABLE + retry hint (queue full), RESOURCE_EXHAUSTED (the context
+  /// cannot fit the cache budget).
   absl::Status SubmitPlan(PlanCall call, PlanDone done);
 
   /// Loads and validates a dataset job (engine/dataset/job.h). The job
