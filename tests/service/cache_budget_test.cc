@@ -7,6 +7,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <thread>
+
 #include "server/derived_cache.h"
 #include "server/lru_cache.h"
 #include "tests/common/status_matchers.h"
@@ -127,6 +129,40 @@ TEST(CacheBudgetTest, AHeldContextKeepsItsSourcesAndEvictAllEmptiesTheRest) {
   EXPECT_EQ(evicted.size(), 3u);  // context, VKC, robot
   EXPECT_EQ(budget.used_bytes(), 0u);
   EXPECT_EQ(robots.Stats().entries + vkcs.Stats().entries + contexts.cache().Stats().entries, 0u);
+}
+
+TEST(CacheBudgetTest, ConcurrentCachesKeepTheSumWithinTheBudget) {
+  // Primary and derived inserts, lookups and evictions from 8 threads on one
+  // budget: no deadlock (eviction drops entries of other caches under the
+  // one lock), and the accounted sum never passes the budget.
+  CacheBudget budget(200);
+  LruCache<int> scenes("scene", &budget);
+  LruCache<int> robots("robot", &budget);
+  DerivedCache<int, int, int> contexts("planning_context", &budget);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 8; ++t) {
+    threads.emplace_back([&, t] {
+      for (int i = 0; i < 300; ++i) {
+        const std::string s = "scene-" + std::to_string((t * 5 + i) % 11);
+        const std::string r = "robot-" + std::to_string((t + i) % 3);
+        auto scene = scenes.Insert(s, s, Value(i), 20);
+        auto robot = robots.Insert(r, r, Value(i), 5);
+        if (scene.ok() && robot.ok()) {
+          auto context =
+              contexts.Insert(r + "|" + s + "|", "c", Value(i), 10, {r, s}, *robot, *scene);
+          (void)context;
+        }
+        if (i % 17 == 0) (void)scenes.Evict(s);
+        EXPECT_LE(budget.used_bytes(), 200u);
+      }
+    });
+  }
+  for (auto& th : threads) th.join();
+  EXPECT_LE(budget.peak_bytes(), 200u);
+  EXPECT_EQ(budget.used_bytes(),
+            scenes.Stats().bytes + robots.Stats().bytes + contexts.cache().Stats().bytes);
+  budget.EvictAllUnheld();
+  EXPECT_EQ(budget.used_bytes(), 0u);
 }
 
 }  // namespace
