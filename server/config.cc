@@ -168,6 +168,9 @@ absl::Status ParseKey(const YamlReader& yaml, const std::string& key, const YAML
   } else if (key == "max_concurrent_jobs") {
     AUTOMOMA_ASSIGN_OR_RETURN(config.max_concurrent_jobs,
                               IntKey(yaml, value, key, limits::kMaxConcurrentJobs));
+  } else if (key == "max_inflight_calls") {
+    AUTOMOMA_ASSIGN_OR_RETURN(config.max_inflight_calls,
+                              IntKey(yaml, value, key, limits::kMaxInflightCalls));
   } else if (key == "drain_grace_s") {
     AUTOMOMA_ASSIGN_OR_RETURN(config.drain_grace_s,
                               NumberKey(yaml, value, key, limits::kDrainGraceS));
@@ -254,12 +257,12 @@ absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text,
   ServerConfig config;
   if (root.IsNull()) return config;
   const YamlReader yaml(origin);
-  AUTOMOMA_RETURN_IF_ERROR(
-      yaml.CheckKeys(root, "",
-                     {"listen_address", "metrics_address", "worker_threads", "asset_roots",
-                      "cache_budget_mb", "max_message_mb", "max_batch_size", "drain_grace_s",
-                      "log_level", "batching", "solver_batch_size", "batch_wait_us",
-                      "max_queued_items", "max_concurrent_jobs", "tls", "auth", "allow_insecure_remote"}));
+  AUTOMOMA_RETURN_IF_ERROR(yaml.CheckKeys(
+      root, "",
+      {"listen_address", "metrics_address", "worker_threads", "asset_roots", "cache_budget_mb",
+       "max_message_mb", "max_batch_size", "drain_grace_s", "log_level", "batching",
+       "solver_batch_size", "batch_wait_us", "max_queued_items", "max_concurrent_jobs",
+       "max_inflight_calls", "tls", "auth", "allow_insecure_remote"}));
   const std::filesystem::path base = std::filesystem::path(origin).parent_path();
   for (const auto& item : root) {
     AUTOMOMA_RETURN_IF_ERROR(
@@ -298,6 +301,8 @@ absl::Status ValidateServerConfig(const ServerConfig& config) {
       CheckInRange("drain_grace_s", config.drain_grace_s, limits::kDrainGraceS));
   AUTOMOMA_RETURN_IF_ERROR(
       CheckInRange("max_concurrent_jobs", config.max_concurrent_jobs, limits::kMaxConcurrentJobs));
+  AUTOMOMA_RETURN_IF_ERROR(
+      CheckInRange("max_inflight_calls", config.max_inflight_calls, limits::kMaxInflightCalls));
   for (const auto& root : config.asset_roots) {
     std::error_code ec;
     if (!std::filesystem::is_directory(root, ec)) {

@@ -54,8 +54,11 @@ struct ServerConfig {
   // 2000 µs cost a lone client 10× its throughput, 0 µs gains 1.5× at 16
   // clients over no batching).
   int batch_wait_us = 0;
-  int max_queued_items = 65536;  // across all queues; beyond: RESOURCE_EXHAUSTED
-  double drain_grace_s = 10.0;   // SIGTERM: time to finish in-flight calls
+  int max_queued_items = 65536;  // across all queues; beyond: UNAVAILABLE + retry pushback
+  // Unbatched calls (LoadScene, Validate, ForwardKinematics, ...) running at
+  // once; beyond: UNAVAILABLE + retry pushback. 0 = 4 × worker threads.
+  int max_inflight_calls = 0;
+  double drain_grace_s = 10.0;  // SIGTERM: time to finish in-flight calls
   // GenerateDataset jobs running at once (each uses worker_threads threads
   // for as long as it runs); beyond: RESOURCE_EXHAUSTED. 1..64.
   int max_concurrent_jobs = 2;
@@ -82,13 +85,14 @@ inline constexpr NumericRange kWorkerThreads{0, 1024, true};  // 0 = all cores
 // 10 KiB .. 1 TiB. Far below one robot's entry (~40 KiB) is useless but not
 // wrong: tests run a server whose budget holds one and a half robots.
 inline constexpr NumericRange kCacheBudgetMb{0.01, 1 << 20, false};
-inline constexpr NumericRange kMaxMessageMb{1, 2047, false};       // gRPC's int limit: < 2 GiB
-inline constexpr NumericRange kMaxBatchSize{1, 1 << 20, true};     // items per request
-inline constexpr NumericRange kSolverBatchSize{1, 1 << 16, true};  // items per engine call
-inline constexpr NumericRange kBatchWaitUs{0, 1000000, true};      // at most 1 s
-inline constexpr NumericRange kMaxQueuedItems{1, 1 << 24, true};   // across all queues
-inline constexpr NumericRange kMaxConcurrentJobs{1, 64, true};     // GenerateDataset jobs
-inline constexpr NumericRange kDrainGraceS{0, 3600, false};        // at most 1 h
+inline constexpr NumericRange kMaxMessageMb{1, 2047, false};        // gRPC's int limit: < 2 GiB
+inline constexpr NumericRange kMaxBatchSize{1, 1 << 20, true};      // items per request
+inline constexpr NumericRange kSolverBatchSize{1, 1 << 16, true};   // items per engine call
+inline constexpr NumericRange kBatchWaitUs{0, 1000000, true};       // at most 1 s
+inline constexpr NumericRange kMaxQueuedItems{1, 1 << 24, true};    // across all queues
+inline constexpr NumericRange kMaxInflightCalls{0, 1 << 16, true};  // 0 = 4 × worker threads
+inline constexpr NumericRange kMaxConcurrentJobs{1, 64, true};      // GenerateDataset jobs
+inline constexpr NumericRange kDrainGraceS{0, 3600, false};         // at most 1 h
 }  // namespace limits
 
 /// "[min, max]" as the messages write it.
