@@ -10,6 +10,7 @@ PACKAGES=(
   prometheus-cpp-dev libyaml-cpp-dev libassimp-dev nlohmann-json3-dev libcli11-dev
   libhdf5-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev libompl-dev
   python3 python3-h5py python3-numpy python3-grpcio python3-pykdl clang-format ccache
+  clang-14 libclang-rt-14-dev  # scripts/run_fuzzers.sh (libFuzzer)
 )
 
 missing=()
