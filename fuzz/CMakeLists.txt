@@ -26,7 +26,7 @@ if(AUTOMOMA_BUILD_SERVICE)
   # wire_conversion.cc alone (not automoma_server_lib, which would pull in
   # every engine module and gRPC server code the conversions do not call).
   automoma_add_fuzzer(fuzz_wire SOURCES ${PROJECT_SOURCE_DIR}/server/wire_conversion.cc
-    LIBS automoma_proto automoma_vkc automoma_objects automoma_kinematics)
+    LIBS automoma_proto automoma_ik automoma_validate automoma_vkc automoma_objects automoma_kinematics)
 endif()
 
 # `cmake --build build-fuzz --target fuzzers` builds only the harnesses and what they link.

@@ -77,12 +77,21 @@ def alias_bomb(levels=9, fanout=9):
     return "\n".join(lines) + "\n"
 
 
+def alias_bomb_inline(levels=9, fanout=9):
+    """The bomb as one flow sequence (anchors defined inside it), for a value."""
+    items = ['&a0 ["lol"' + ',"lol"' * (fanout - 1) + "]"]
+    for i in range(1, levels):
+        items.append(f"&a{i} [" + ",".join([f"*a{i - 1}"] * fanout) + "]")
+    return "[" + ", ".join(items) + "]"
+
+
 def yaml_adversarial(key):
     """Adversarial YAML seeds, `key` the first key the reader sees (name/urdf...)."""
     bomb = alias_bomb()
     return {
         "fuzz_alias_bomb.yaml": bomb,
         f"fuzz_alias_bomb_in_{key}.yaml": bomb + f"{key}: *a8\n",
+        f"fuzz_alias_bomb_value_{key}.yaml": f"{key}: {alias_bomb_inline()}\n",
         "fuzz_nested_seq_20000.yaml": "[" * 20_000 + "]" * 20_000 + "\n",
         "fuzz_nested_map_10000.yaml": "{a: " * 10_000 + "b" + "}" * 10_000 + "\n",
         "fuzz_nan_huge.yaml": f"{key}: .nan\nx: [1e308, -1e309, .inf, -.inf, 0x7fffffffffffffffff]\n",
@@ -93,6 +102,13 @@ def yaml_adversarial(key):
 def yaml():
     for name, text in yaml_adversarial("name").items():
         write("yaml", name, text)
+    # The bomb as the value of a list key each reader walks.
+    bomb = alias_bomb_inline()
+    write("robot_yaml", "fuzz_alias_bomb_self_collision_ignore.yaml",
+          f"urdf: summit_franka.urdf\nend_effector_link: panda_tcp\nself_collision_ignore: {bomb}\n")
+    write("object_yaml", "fuzz_alias_bomb_grasps.yaml", f"urdf: box.urdf\ngrasps: {bomb}\n")
+    write("scene_yaml", "fuzz_alias_bomb_elements.yaml", f"name: s\nelements: {bomb}\n")
+    write("job_yaml", "fuzz_alias_bomb_scenes.yaml", f"robot: r.yaml\nscenes: {bomb}\nobjects: {bomb}\n")
 
 
 def robot_yaml():

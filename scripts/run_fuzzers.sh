@@ -54,9 +54,13 @@ cmake --build "$BUILD_DIR" -j"$JOBS" --target "${HARNESSES[@]}"
 [ "${FUZZ_BUILD_ONLY:-0}" = "1" ] && exit 0
 
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}"
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 COMMON=(-timeout=10 -rss_limit_mb=2048 -print_final_stats=0)
 failures=()
+report() {  # the sanitizer / libFuzzer report of a log, its first stack frames only
+  grep -m 1 -A 24 -E '^==[0-9]+==.*(ERROR|ALARM|WARNING)|runtime error|deadly signal' "$1" || tail -n 25 "$1"
+}
 for h in "${HARNESSES[@]}"; do
   bin="$BUILD_DIR/fuzz/$h"
   work="$BUILD_DIR/fuzz-run/$h"
@@ -70,18 +74,19 @@ for h in "${HARNESSES[@]}"; do
   done
   echo "=== $h: ${#seeds[@]} seeds, then ${SECONDS_PER_HARNESS}s (max_len ${MAX_LEN[$h]})"
   # 1. Every committed seed once, untruncated (libFuzzer runs file arguments one by one).
+  #    A crash here is recorded and the mutation still runs (its corpus copy
+  #    holds the same seed, truncated to max_len).
   if [ ${#seeds[@]} -gt 0 ] && ! "$bin" "${COMMON[@]}" "${seeds[@]}" >"$work/replay.log" 2>&1; then
     crashing=$(grep -o 'Running: .*' "$work/replay.log" | tail -n 1 | cut -d' ' -f2-)
-    tail -n 40 "$work/replay.log"
+    report "$work/replay.log"
     echo "run_fuzzers: $h CRASHED on committed seed: $crashing (log: $work/replay.log)" >&2
     failures+=("$h: $crashing")
-    continue
   fi
   # 2. Mutation on the copy.
   if ! "$bin" "${COMMON[@]}" -max_total_time="$SECONDS_PER_HARNESS" -max_len="${MAX_LEN[$h]}" \
       -artifact_prefix="$work/artifacts/" "$work/corpus" >"$work/fuzz.log" 2>&1; then
     crashing=$(grep -o 'Test unit written to .*' "$work/fuzz.log" | tail -n 1 | cut -d' ' -f5-)
-    tail -n 40 "$work/fuzz.log"
+    report "$work/fuzz.log"
     echo "run_fuzzers: $h CRASHED: ${crashing:-see log} (log: $work/fuzz.log)" >&2
     failures+=("$h: ${crashing:-$work/fuzz.log}")
     continue

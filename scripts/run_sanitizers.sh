@@ -9,6 +9,9 @@
 #
 #   scripts/run_sanitizers.sh [asan|tsan|all]   (default all)
 #   AUTOMOMA_JOBS=2 (build parallelism)
+#   SANITIZE_QUICK=1: only the tests that need no server build (asan: the
+#     parser tests; tsan: tsan_units_test = stop + LRU cache + batcher tests,
+#     cmake/TsanTests.cmake), for a loaded machine.
 #
 # Builds only the test targets below (and what they link), runs each test
 # binary from its ctest working folder, and writes every sanitizer report of
@@ -26,21 +29,30 @@ ASAN_TESTS=(
   common_yaml_reader_test:common common_file_access_test:common
   kinematics_urdf_loader_test:kinematics kinematics_robot_test:kinematics
   object_config_test:objects scene_test:scene mesh_test:geometry dataset_job_test:dataset
+)
+ASAN_SERVICE_TESTS=(
   server_units_test:service server_core_test:service model_rpc_test:service
   ik_rpc_test:service plan_rpc_test:service dataset_rpc_test:service
   server_integration_test:service
 )
 # The concurrency tests: StopCondition, LruCache + DynamicBatcher
 # (server_units_test), ServerCore, and the RPC tests that race calls.
-TSAN_TESTS=(
-  common_stop_test:common server_units_test:service server_core_test:service
-  ik_rpc_test:service plan_rpc_test:service
-)
+TSAN_TESTS=(tsan_units_test:.)
+TSAN_SERVICE_TESTS=(server_core_test:service ik_rpc_test:service plan_rpc_test:service)
+SERVER=(automoma-server)
+if [ "${SANITIZE_QUICK:-0}" != "1" ]; then
+  ASAN_TESTS+=("${ASAN_SERVICE_TESTS[@]}")
+  TSAN_TESTS+=("${TSAN_SERVICE_TESTS[@]}")
+else
+  SERVER=()
+fi
 
 run_tests() {  # <build dir> <sanitizer options var> <tests...>
   local build="$1" var="$2"
   shift 2
-  local logs="$build/sanitizer-logs" failed=0 passed=0 t name dir start
+  local root logs failed=0 passed=0 t name dir start
+  root=$(cd "$build" && pwd)
+  logs="$root/sanitizer-logs"
   rm -rf "$logs"
   mkdir -p "$logs"
   for t in "$@"; do
@@ -48,8 +60,8 @@ run_tests() {  # <build dir> <sanitizer options var> <tests...>
     dir="${t##*:}"
     start=$(date +%s)
     # log_path: reports of the test and of every server process it starts.
-    if (cd "$build/tests/$dir" && env "$var=${!var}:log_path=$PWD/../../sanitizer-logs/$name" \
-          timeout 1800 "../$name" --gtest_brief=1 >"../../sanitizer-logs/$name.out" 2>&1); then
+    if (cd "$root/tests/$dir" && env "$var=${!var}:log_path=$logs/$name" \
+          timeout 1800 "$root/tests/$name" --gtest_brief=1 >"$logs/$name.out" 2>&1); then
       passed=$((passed + 1))
       echo "  PASS $name ($(($(date +%s) - start)) s, $(grep -c '^\[       OK \]' "$logs/$name.out" || true) ok)"
     else
@@ -70,7 +82,7 @@ status=0
 if [ "$MODE" = asan ] || [ "$MODE" = all ]; then
   start=$(date +%s)
   # shellcheck disable=SC2046
-  AUTOMOMA_SANITIZE=1 AUTOMOMA_JOBS="$JOBS" scripts/build.sh --target $(targets "${ASAN_TESTS[@]}") automoma-server >/dev/null
+  AUTOMOMA_SANITIZE=1 AUTOMOMA_JOBS="$JOBS" scripts/build.sh --target $(targets "${ASAN_TESTS[@]}") "${SERVER[@]}" >/dev/null
   echo "asan: build $(($(date +%s) - start)) s"
   export ASAN_RUN_OPTIONS="detect_leaks=1:halt_on_error=1"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
@@ -87,7 +99,7 @@ if [ "$MODE" = tsan ] || [ "$MODE" = all ]; then
       -DAUTOMOMA_BUILD_BENCH=OFF >/dev/null
   fi
   # shellcheck disable=SC2046
-  cmake --build build-tsan -j"$JOBS" --target $(targets "${TSAN_TESTS[@]}") automoma-server >/dev/null
+  cmake --build build-tsan -j"$JOBS" --target $(targets "${TSAN_TESTS[@]}") "${SERVER[@]}" >/dev/null
   echo "tsan: build $(($(date +%s) - start)) s"
   # second_deadlock_stack: both stacks of a lock-order report.
   export TSAN_OPTIONS="halt_on_error=0:second_deadlock_stack=1"
