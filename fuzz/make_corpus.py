@@ -47,8 +47,10 @@ def copy_configs(sub, pattern):
 def urdf():
     copy_configs("urdf", "objects/*.urdf")
     copy_configs("urdf", "robots/summit_franka.urdf")
-    depth = 20_000  # 100 000 levels crash the same way; 20 000 keep the file < 200 KB
-    write("urdf", "fuzz_nested_20000.urdf",
+    # 100 000 levels: minutes in tinyxml (O(depth²)); 28 000 keep the file < 200 KB and
+    # still take well over the 10 s per-input timeout of run_fuzzers.sh.
+    depth = 28_000
+    write("urdf", "fuzz_nested_28000.urdf",
           '<robot name="deep"><link name="a"/>' + "<b>" * depth + "</b>" * depth + "</robot>\n")
     write("urdf", "fuzz_nan_huge.urdf", """<robot name="nan">
   <link name="base"><inertial><mass value="1e308"/><inertia ixx="nan" ixy="0" ixz="0" iyy="inf" iyz="0" izz="-1e308"/></inertial>
