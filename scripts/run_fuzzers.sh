@@ -10,7 +10,9 @@
 #   AUTOMOMA_JOBS=2 (build parallelism)   FUZZ_BUILD_ONLY=1 (build, run nothing)
 #
 # Exits non-zero when any harness crashes (crash, sanitizer report, leak,
-# timeout > 10 s per input, > 2 GB RSS); prints each crashing input's path.
+# > 10 s per mutated input or > 5 s per committed seed, > 2 GB RSS); prints
+# each crashing input's path. Leaks inside third-party libraries are
+# suppressed by fuzz/lsan.supp (each entry names its input).
 # Reproduce one: build-fuzz/fuzz/<harness> <input>.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -76,7 +78,9 @@ for h in "${HARNESSES[@]}"; do
   # 1. Every committed seed once, untruncated (libFuzzer runs file arguments one by one).
   #    A crash here is recorded and the mutation still runs (its corpus copy
   #    holds the same seed, truncated to max_len).
-  if [ ${#seeds[@]} -gt 0 ] && ! "$bin" "${COMMON[@]}" "${seeds[@]}" >"$work/replay.log" 2>&1; then
+  #    Timeout 5 s: every seed parses in well under 1 s (0.6 s on a loaded
+  #    2-core machine), and the deep-nesting seed must fail also on an idle one.
+  if [ ${#seeds[@]} -gt 0 ] && ! "$bin" "${COMMON[@]}" -timeout=5 "${seeds[@]}" >"$work/replay.log" 2>&1; then
     crashing=$(grep -o 'Running: .*' "$work/replay.log" | tail -n 1 | cut -d' ' -f2-)
     report "$work/replay.log"
     echo "run_fuzzers: $h CRASHED on committed seed: $crashing (log: $work/replay.log)" >&2
