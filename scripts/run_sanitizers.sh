@@ -63,7 +63,7 @@ run_tests() {  # <build dir> <sanitizer options var> <tests...>
     if (cd "$root/tests/$dir" && env "$var=${!var}:log_path=$logs/$name" \
           timeout 1800 "$root/tests/$name" --gtest_brief=1 >"$logs/$name.out" 2>&1); then
       passed=$((passed + 1))
-      echo "  PASS $name ($(($(date +%s) - start)) s, $(grep -c '^\[       OK \]' "$logs/$name.out" || true) ok)"
+      echo "  PASS $name ($(($(date +%s) - start)) s: $(grep -o 'PASSED  \] [0-9]* tests\?' "$logs/$name.out" | awk '{print $3}') tests)"
     else
       failed=$((failed + 1))
       echo "  FAIL $name ($(($(date +%s) - start)) s): $logs/$name.out"
