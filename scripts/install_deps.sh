@@ -11,6 +11,7 @@ PACKAGES=(
   libhdf5-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev libompl-dev
   python3 python3-h5py python3-numpy python3-grpcio python3-pykdl clang-format ccache
   openssl  # tests/service/tls_auth_test makes its certificates at test time
+  clang-14 libclang-rt-14-dev  # scripts/run_fuzzers.sh (libFuzzer)
 )
 
 missing=()

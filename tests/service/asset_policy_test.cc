@@ -51,7 +51,7 @@ TEST_F(AssetPolicyTest, DotDotEscapeIsDenied) {
 TEST_F(AssetPolicyTest, SymlinkEscapesAreDenied) {
   AssetPolicy policy({(base_ / "root").string()});
   EXPECT_THAT(policy.Resolve((base_ / "root/link_out.urdf").string()),
-              StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("secret.urdf")));
+              StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("link_out.urdf")));
   EXPECT_THAT(policy.Resolve((base_ / "root/dir_out/secret.urdf").string()),
               StatusIs(absl::StatusCode::kPermissionDenied, ::testing::_));
   // A link from outside pointing inside is judged by its target: allowed.

@@ -6,6 +6,9 @@
 // oversize scene or context is refused from its estimate, before any ESDF
 // build starts.
 #include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
 #include <unistd.h>
 
 #include <cstdio>
@@ -192,7 +195,12 @@ TEST_F(MemoryBudgetTest, FortyScenesWithDerivedContextsStayWithinTheBudget) {
   robot_ = {};
   object_ = {};
   vkc_ = {};
-  ASSERT_OK(core_->Evict({}, true).status());
+  // (Retried: a batch worker may still be dropping the last call's holds.)
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    ASSERT_OK(core_->Evict({}, true).status());
+    if (core_->cache_bytes() == 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   EXPECT_EQ(core_->cache_bytes(), 0u);
   EXPECT_EQ(DerivedEntries(), 0u);
   std::printf("RSS after Evict(all) %.1f MiB\n", ResidentBytes() / double(kMiB));
@@ -209,7 +217,14 @@ TEST_F(MemoryBudgetTest, EvictingASceneFreesTheContextsBuiltFromIt) {
   const std::string id = scene.id;
   const std::weak_ptr<const LoadedScene> watch = scene.value;
   scene.value.reset();
-  ASSERT_OK_AND_ASSIGN(const auto evicted, core_->Evict({id}, false));
+  // A batch worker may still be releasing the last call's hold on the scene
+  // just after that call answered: then Evict reports it in use; retry.
+  std::pair<std::vector<std::string>, std::vector<std::string>> evicted;
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    ASSERT_OK_AND_ASSIGN(evicted, core_->Evict({id}, false));
+    if (!evicted.first.empty()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   EXPECT_EQ(evicted.first, std::vector<std::string>{id});
   EXPECT_TRUE(watch.expired());
   EXPECT_EQ(DerivedEntries(), 0u);
