@@ -19,6 +19,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/ascii.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "engine/common/random.h"
 
@@ -155,6 +156,74 @@ bool AssimpAppliesColladaUnit() {
   return applies;
 }
 
+// assimp 5.2's PLY reader loops forever on a header it cannot parse (cut
+// off before end_header, or a garbled element line: found by fuzz_mesh), so
+// a PLY header is checked here first. Header grammar (PLY 1.0): "ply",
+// "format <ascii|binary_little_endian|binary_big_endian> 1.0", "comment ...",
+// "obj_info ...", "element <name> <count>", "property <type> <name>",
+// "property list <count type> <item type> <name>", "end_header".
+absl::Status CheckPlyHeader(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(64 << 10, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  if (head.rfind("ply", 0) != 0 || (head.size() > 3 && head[3] != '\n' && head[3] != '\r')) {
+    return absl::OkStatus();  // not a PLY file
+  }
+  static const std::vector<std::string> kTypes = {
+      "char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
+      "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
+  const auto is_type = [&](const std::string& t) {
+    return std::find(kTypes.begin(), kTypes.end(), t) != kTypes.end();
+  };
+  const auto bad = [&](int line, const std::string& why) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("PLY mesh ", path, ": header line ", line, ": ", why));
+  };
+  size_t begin = 0;
+  for (int line = 1; begin < head.size(); ++line) {
+    const size_t end = head.find('\n', begin);
+    if (end == std::string::npos) break;
+    std::string text = head.substr(begin, end - begin);
+    begin = end + 1;
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    std::vector<std::string> words;
+    for (size_t a = 0; a < text.size();) {
+      const size_t b = text.find_first_of(" \t", a);
+      if (b != a) words.push_back(text.substr(a, b == std::string::npos ? b : b - a));
+      if (b == std::string::npos) break;
+      a = b + 1;
+    }
+    if (line == 1) continue;  // "ply"
+    if (words.empty()) return bad(line, "empty line");
+    const std::string& key = words[0];
+    if (key == "end_header") return absl::OkStatus();
+    if (key == "comment" || key == "obj_info") continue;
+    if (key == "format") {
+      if (words.size() != 3 || (words[1] != "ascii" && words[1] != "binary_little_endian" &&
+                                words[1] != "binary_big_endian")) {
+        return bad(line, "expected 'format <ascii|binary_*> <version>'");
+      }
+    } else if (key == "element") {
+      uint64_t count = 0;
+      if (words.size() != 3 || !absl::SimpleAtoi(words[2], &count)) {
+        return bad(line, "expected 'element <name> <count>'");
+      }
+    } else if (key == "property") {
+      const bool list =
+          words.size() == 5 && words[1] == "list" && is_type(words[2]) && is_type(words[3]);
+      if (!list && !(words.size() == 3 && is_type(words[1]))) {
+        return bad(line,
+                   "expected 'property <type> <name>' or 'property list <type> <type> <name>'");
+      }
+    } else {
+      return bad(line, absl::StrCat("unknown keyword '", key.substr(0, 32), "'"));
+    }
+  }
+  return absl::InvalidArgumentError(
+      absl::StrCat("PLY mesh ", path, ": no end_header in its first ", head.size(), " bytes"));
+}
+
 // The meter="..." of the first <unit> inside the document's <asset>, if any.
 std::optional<double> ReadColladaUnitMeter(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -232,6 +301,7 @@ absl::StatusOr<TriangleMesh> LoadMesh(const std::string& requested, const Eigen:
     return absl::InvalidArgumentError(absl::StrCat("mesh path is not a regular file: ", path));
   }
 
+  if (absl::Status ply = CheckPlyHeader(path); !ply.ok()) return ply;
   Assimp::Importer importer;
   ConfigureImporter(&importer);
   importer.SetIOHandler(new ConfinedIOSystem(path, files));  // owned by the importer

@@ -381,6 +381,34 @@ TEST(LoadMeshTest, FilesAMeshReferencesStayInItsFolder) {
   fs::remove_all(outside);
 }
 
+// fuzz_mesh found two PLY headers that make assimp 5.2 loop forever; they
+// are refused before assimp sees them, and a well-formed PLY still loads.
+TEST(LoadMeshTest, PlyHeadersAssimpWouldHangOnAreRefused) {
+  for (const char* finding : {"found_assimp_ply_hang.bin", "found_assimp_ply_truncated_hang.bin"}) {
+    std::ifstream in(
+        ::automoma::testing::ProjectFile(std::string("tests/fuzz/corpus/mesh/") + finding),
+        std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_GT(bytes.size(), 1u) << finding;
+    const std::string path = TempPath(std::string(finding) + ".ply");
+    WriteFile(path, bytes.substr(1));  // byte 0 picks the harness's file extension
+    EXPECT_THAT(LoadMesh(path), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("PLY")))
+        << finding;
+  }
+  const std::string path = TempPath("tetra.ply");
+  WriteFile(path,
+            "ply\nformat ascii 1.0\ncomment a unit tetrahedron\nelement vertex 4\n"
+            "property float x\nproperty float y\nproperty float z\nelement face 4\n"
+            "property list uchar int vertex_indices\nend_header\n"
+            "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  ASSERT_OK_AND_ASSIGN(const TriangleMesh mesh, LoadMesh(path));
+  EXPECT_EQ(mesh.num_triangles(), 4);
+  EXPECT_NEAR(ComputeVolumeProperties(mesh).volume, 1.0 / 6.0, 1e-12);
+  WriteFile(path, "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n");
+  EXPECT_THAT(LoadMesh(path),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("no end_header")));
+}
+
 TEST(LoadMeshTest, UnreadableFileIsInvalidArgument) {
   const std::string path = TempPath("garbage.dae");
   WriteFile(path, "<COLLADA this is not xml");
