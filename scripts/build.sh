@@ -4,6 +4,9 @@
 #   scripts/build.sh [cmake --build args...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# ccache (when installed) keys objects by paths relative to the checkout, so
+# fresh clones and worktrees reuse each other's objects.
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$PWD}" CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-1}"
 scripts/install_deps.sh
 
 if [ "${AUTOMOMA_SANITIZE:-0}" = "1" ]; then

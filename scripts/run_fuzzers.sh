@@ -8,6 +8,8 @@
 #
 #   scripts/run_fuzzers.sh [SECONDS per harness, default 30] [harness...]
 #   AUTOMOMA_JOBS=2 (build parallelism)   FUZZ_BUILD_ONLY=1 (build, run nothing)
+#   FUZZ_RUNS=N: N mutations per harness from a fixed seed instead of SECONDS,
+#   so a run is reproducible (what scripts/run_tests.sh uses in CI).
 #
 # Exits non-zero when any harness crashes (crash, sanitizer report, leak,
 # > 10 s per mutated input or > 5 s per committed seed, > 2 GB RSS); prints
@@ -16,6 +18,9 @@
 # Reproduce one: build-fuzz/fuzz/<harness> <input>.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# ccache (when installed) keys objects by paths relative to the checkout, so
+# fresh clones and worktrees reuse each other's objects.
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$PWD}" CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-1}"
 SECONDS_PER_HARNESS="${1:-30}"
 shift || true
 BUILD_DIR=build-fuzz
@@ -74,7 +79,7 @@ for h in "${HARNESSES[@]}"; do
     while IFS= read -r -d '' f; do seeds+=("$f"); done < <(find "$CORPUS/$d" -type f -print0 | sort -z)
     cp -r "$CORPUS/$d/." "$work/corpus/"
   done
-  echo "=== $h: ${#seeds[@]} seeds, then ${SECONDS_PER_HARNESS}s (max_len ${MAX_LEN[$h]})"
+  echo "=== $h: ${#seeds[@]} seeds, then ${FUZZ_RUNS:+$FUZZ_RUNS runs}${FUZZ_RUNS:-${SECONDS_PER_HARNESS}s} (max_len ${MAX_LEN[$h]})"
   # 1. Every committed seed once, untruncated (libFuzzer runs file arguments one by one).
   #    A crash here is recorded and the mutation still runs (its corpus copy
   #    holds the same seed, truncated to max_len).
@@ -87,7 +92,12 @@ for h in "${HARNESSES[@]}"; do
     failures+=("$h: $crashing")
   fi
   # 2. Mutation on the copy.
-  if ! "$bin" "${COMMON[@]}" -max_total_time="$SECONDS_PER_HARNESS" -max_len="${MAX_LEN[$h]}" \
+  if [ -n "${FUZZ_RUNS:-}" ]; then
+    budget=(-runs="$FUZZ_RUNS" -seed=1)
+  else
+    budget=(-max_total_time="$SECONDS_PER_HARNESS")
+  fi
+  if ! "$bin" "${COMMON[@]}" "${budget[@]}" -max_len="${MAX_LEN[$h]}" \
       -artifact_prefix="$work/artifacts/" "$work/corpus" >"$work/fuzz.log" 2>&1; then
     crashing=$(grep -o 'Test unit written to .*' "$work/fuzz.log" | tail -n 1 | cut -d' ' -f5-)
     report "$work/fuzz.log"

@@ -276,8 +276,8 @@ TEST(DatasetJobLimitTest, MaxConcurrentJobsOutsideItsRangeIsAConfigError) {
     const ::automoma::testing::RunResult run = ::automoma::testing::RunServerToExit(
         {"--listen", "127.0.0.1:0", "--metrics", "off", "--max-concurrent-jobs", bad});
     EXPECT_EQ(run.exit_code, 2) << run.stderr_text;
-    EXPECT_THAT(run.stderr_text,
-                HasSubstr(std::string("--max-concurrent-jobs: ") + bad + " is out of range [1, 64]"));
+    EXPECT_THAT(run.stderr_text, HasSubstr(std::string("--max-concurrent-jobs: ") + bad +
+                                           " is out of range [1, 64]"));
   }
   const ::automoma::testing::TempDir dir("automoma_job_limit");
   std::ofstream(dir / "server.yaml") << "max_concurrent_jobs: 100\n";
