@@ -273,7 +273,8 @@ absl::StatusOr<ValidatedJob> ServerCore::PrepareDatasetJob(const AssetRequest& r
 }
 
 absl::StatusOr<Loaded<LoadedScene>> ServerCore::LoadScene(const AssetRequest& request,
-                                                          double resolution) {
+                                                          double resolution,
+                                                          const StopCondition& stop) {
   if (resolution == 0) resolution = 0.02;
   if (!(resolution >= 0.005 && resolution <= 1.0)) {
     return absl::InvalidArgumentError(
@@ -292,7 +293,7 @@ absl::StatusOr<Loaded<LoadedScene>> ServerCore::LoadScene(const AssetRequest& re
   sdf::EsdfOptions esdf_options;
   esdf_options.num_threads = worker_threads_;
   AUTOMOMA_ASSIGN_OR_RETURN(sdf::Esdf esdf, BuildSceneEsdf(loaded.scene, loaded.scene.bounds,
-                                                           resolution, {}, esdf_options));
+                                                           resolution, {}, esdf_options, stop));
   loaded.esdf = std::make_shared<const sdf::Esdf>(std::move(esdf));
   const uint64_t bytes =
       loaded.esdf->values().size() * sizeof(float) + 4096 * loaded.scene.elements.size();

@@ -147,8 +147,8 @@ grpc::ServerUnaryReactor* PlannerService::LoadScene(Context* context,
                                                     v1::LoadSceneResponse* response) {
   return Finish(context, [&]() -> absl::Status {
     AUTOMOMA_ASSIGN_OR_RETURN(const AssetRequest asset, AssetFromWire(request->scene(), "scene"));
-    AUTOMOMA_ASSIGN_OR_RETURN(const auto loaded,
-                              core_->LoadScene(asset, request->esdf_resolution()));
+    AUTOMOMA_ASSIGN_OR_RETURN(
+        const auto loaded, core_->LoadScene(asset, request->esdf_resolution(), CallStop(context)));
     const SceneDescription& scene = loaded.value->scene;
     response->set_scene_id(loaded.id);
     response->set_cache_hit(loaded.cache_hit);

@@ -107,6 +107,7 @@ absl::StatusOr<ValidationHandle> ServerCore::GetValidationContext(
     // As the planner's validator: the floor checked against every link but
     // those resting on it (base, wheels; a pushed object's body).
     options.floor_elements = world->ElementsTagged(handle.scene->scene, "floor");
+    options.scene_bounds_W = handle.scene->scene.bounds;  // absurd base poses: invalid input
   }
   AUTOMOMA_ASSIGN_OR_RETURN(
       validate::ValidationContext context,
@@ -127,7 +128,12 @@ absl::StatusOr<std::vector<validate::ValidationReport>> ServerCore::ValidateTraj
   for (const TimedWaypoints& t : trajectories) {
     if (stop.ShouldStop())
       return StoppedAfter(stop, "Validate", reports.size(), trajectories.size(), "trajectories");
-    reports.push_back(validate::ValidateTrajectory(*handle.context, t.waypoints, t.dt, options));
+    reports.push_back(
+        validate::ValidateTrajectory(*handle.context, t.waypoints, t.dt, options, stop));
+    // Stopped inside the trajectory: no verdict to report.
+    if (reports.back().stop_reason != StopReason::kNone)
+      return StoppedAfter(stop, "Validate", reports.size() - 1, trajectories.size(),
+                          "trajectories");
   }
   return reports;
 }

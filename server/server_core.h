@@ -164,7 +164,11 @@ class ServerCore {
   absl::StatusOr<Loaded<ObjectDescription>> LoadObject(const AssetRequest& request);
   absl::StatusOr<Loaded<LoadedVkc>> BuildVkc(const BuildVkcSpec& spec);
   /// Loads a scene and builds its ESDF at `resolution` (m; 0 = 0.02).
-  absl::StatusOr<Loaded<LoadedScene>> LoadScene(const AssetRequest& request, double resolution);
+  /// ResourceExhausted for a grid above limits::kMaxEsdfVoxels (checked
+  /// before allocating); DeadlineExceeded / Cancelled when `stop` (the
+  /// call's) fires during the build.
+  absl::StatusOr<Loaded<LoadedScene>> LoadScene(const AssetRequest& request, double resolution,
+                                                const StopCondition& stop = {});
 
   /// A robot or VKC by id (NOT_FOUND says whether it was evicted).
   absl::StatusOr<ModelHandle> FindModel(const std::string& id);

@@ -9,6 +9,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "engine/common/file_access.h"
+#include "engine/common/limits.h"
 #include "engine/common/sha256.h"
 #include "engine/common/status_macros.h"
 #include "engine/common/yaml_reader.h"
@@ -192,11 +193,23 @@ class JobParser {
       AUTOMOMA_ASSIGN_OR_RETURN(
           job.trajectories_per_unit,
           yaml_.PositiveInt(root["trajectories_per_unit"], "trajectories_per_unit"));
+      // Sizes the unit's seed list before any planning: bounded here.
+      if (job.trajectories_per_unit > limits::kMaxTrajectoriesPerUnit) {
+        return yaml_.Error(
+            root["trajectories_per_unit"], "trajectories_per_unit",
+            absl::StrCat(job.trajectories_per_unit, " exceeds the limit of ",
+                         limits::kMaxTrajectoriesPerUnit, " (kMaxTrajectoriesPerUnit)"));
+      }
     }
     if (const YAML::Node ik = root["ik"]) {
       AUTOMOMA_RETURN_IF_ERROR(yaml_.CheckKeys(ik, "ik", {"seeds", "clusters"}));
       if (ik["seeds"]) {
         AUTOMOMA_ASSIGN_OR_RETURN(job.ik_seeds, yaml_.PositiveInt(ik["seeds"], "ik.seeds"));
+        if (job.ik_seeds > limits::kMaxPlanIkSeeds) {
+          return yaml_.Error(ik["seeds"], "ik.seeds",
+                             absl::StrCat(job.ik_seeds, " exceeds the limit of ",
+                                          limits::kMaxPlanIkSeeds, " (kMaxPlanIkSeeds)"));
+        }
       }
       if (ik["clusters"]) {
         AUTOMOMA_ASSIGN_OR_RETURN(job.ik_clusters,

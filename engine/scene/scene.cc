@@ -370,11 +370,17 @@ absl::StatusOr<Eigen::AlignedBox3d> ElementBounds(const SceneDescription& scene,
 absl::StatusOr<sdf::Esdf> BuildSceneEsdf(const SceneDescription& scene,
                                          const Eigen::AlignedBox3d& box, double resolution,
                                          const std::set<std::string>& exclude,
-                                         const sdf::EsdfOptions& options) {
+                                         const sdf::EsdfOptions& options,
+                                         const StopCondition& stop) {
   AUTOMOMA_ASSIGN_OR_RETURN(const sdf::GridSpec spec,
                             sdf::MakeGridSpec(box.min(), box.max(), resolution));
+  // Sized before allocating: the scene's bounds and the request's resolution.
+  AUTOMOMA_RETURN_IF_ERROR(sdf::CheckEsdfSize(spec));
+  const std::string what = absl::StrCat("the ESDF of scene '", scene.name, "'");
+  AUTOMOMA_RETURN_IF_ERROR(sdf::StoppedStatus(stop.Check(), what.c_str()));
   sdf::OccupancyGrid occupancy(spec, 0);
   for (const auto& shape : StaticShapes(scene, exclude)) {
+    AUTOMOMA_RETURN_IF_ERROR(sdf::StoppedStatus(stop.Check(), what.c_str()));
     sdf::EsdfShape esdf_shape{shape.geometry, shape.X_WG, nullptr};
     auto status = sdf::MarkShape(esdf_shape, &occupancy, options);
     if (!status.ok()) {
@@ -390,7 +396,7 @@ absl::StatusOr<sdf::Esdf> BuildSceneEsdf(const SceneDescription& scene,
       sdf::MarkOctomapCells(*e.octomap, e.X_WE, &occupancy);
     }
   }
-  return sdf::ComputeEsdf(occupancy, options.num_threads);
+  return sdf::ComputeEsdf(occupancy, options.num_threads, stop);
 }
 
 }  // namespace automoma

@@ -95,9 +95,13 @@ absl::StatusOr<Eigen::AlignedBox3d> ElementBounds(const SceneDescription& scene,
 
 /// The ESDF of the scene over `box` (W) at `resolution` (m), leaving out
 /// `exclude`; octomap cells are marked too. Cost O(voxels) + voxelization.
+/// ResourceExhausted (sdf::CheckEsdfSize) before allocating a grid above
+/// limits::kMaxEsdfVoxels; DeadlineExceeded / Cancelled when `stop` fires
+/// (polled between shapes and per line of the distance transforms).
 absl::StatusOr<sdf::Esdf> BuildSceneEsdf(const SceneDescription& scene,
                                          const Eigen::AlignedBox3d& box, double resolution,
                                          const std::set<std::string>& exclude = {},
-                                         const sdf::EsdfOptions& options = {});
+                                         const sdf::EsdfOptions& options = {},
+                                         const StopCondition& stop = {});
 
 }  // namespace automoma

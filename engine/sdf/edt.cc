@@ -1,6 +1,7 @@
 #include "engine/sdf/edt.h"
 
 #include <algorithm>
+#include <atomic>
 #include <limits>
 #include <vector>
 
@@ -44,14 +45,18 @@ void SquaredDistanceTransform1D(const float* f, int n, float* d, int* v, double*
   }
 }
 
-void SquaredEdt(std::span<const std::uint8_t> mask, const Eigen::Vector3i& dims, bool sites_are_set,
-                std::span<float> out, int num_threads) {
+StopReason SquaredEdt(std::span<const std::uint8_t> mask, const Eigen::Vector3i& dims,
+                      bool sites_are_set, std::span<float> out, int num_threads,
+                      const StopCondition& stop) {
   const int nx = dims.x(), ny = dims.y(), nz = dims.z();
   const std::int64_t n = std::int64_t{nx} * ny * nz;
   if (n <= 0 || static_cast<std::int64_t>(mask.size()) != n ||
       static_cast<std::int64_t>(out.size()) != n) {
-    return;
+    return StopReason::kNone;
   }
+  // Shared by every thread's poller: the first to see the stop ends them all.
+  std::atomic<int> latch{0};
+  if (const StopReason reason = stop.Check(); reason != StopReason::kNone) return reason;
   const int threads = internal::ResolveThreads(num_threads);
   constexpr float kInf = std::numeric_limits<float>::infinity();
   const std::uint8_t* m = mask.data();
@@ -60,7 +65,9 @@ void SquaredEdt(std::span<const std::uint8_t> mask, const Eigen::Vector3i& dims,
   // Pass 1, along x: distance to the nearest site in the row, squared.
   internal::ParallelFor(std::int64_t{ny} * nz, threads,
                         [&](std::int64_t begin, std::int64_t end, int) {
+                          StopPoller poller(stop, &latch);
                           for (std::int64_t row = begin; row < end; ++row) {
+                            if (poller.ShouldStop()) return;
                             const std::uint8_t* mr = m + row * nx;
                             float* r = o + row * nx;
                             float dist = kInf;
@@ -92,11 +99,14 @@ void SquaredEdt(std::span<const std::uint8_t> mask, const Eigen::Vector3i& dims,
   }
 
   // Pass 2, along y, one z-slice (contiguous nx·ny block) at a time.
+  if (LatchedReason(latch) != StopReason::kNone) return LatchedReason(latch);
   internal::ParallelFor(nz, threads, [&](std::int64_t begin, std::int64_t end, int t) {
     Scratch& s = scratch[t];
+    StopPoller poller(stop, &latch);
     for (std::int64_t k = begin; k < end; ++k) {
       float* slice = o + k * nx * ny;
       for (int i = 0; i < nx; ++i) {
+        if (poller.ShouldStop()) return;
         bool all_zero = true;
         for (int j = 0; j < ny; ++j) {
           s.f[j] = slice[i + std::int64_t{nx} * j];
@@ -111,11 +121,14 @@ void SquaredEdt(std::span<const std::uint8_t> mask, const Eigen::Vector3i& dims,
 
   // Pass 3, along z: gather the (x, z) plane of each y so reads stay
   // contiguous in x, transform its columns, scatter back.
+  if (LatchedReason(latch) != StopReason::kNone) return LatchedReason(latch);
   for (auto& s : scratch) s.plane.resize(static_cast<size_t>(nx) * nz);
   internal::ParallelFor(ny, threads, [&](std::int64_t begin, std::int64_t end, int t) {
     Scratch& s = scratch[t];
     float* plane = s.plane.data();
+    StopPoller poller(stop, &latch);
     for (std::int64_t j = begin; j < end; ++j) {
+      if (poller.ShouldStop()) return;
       for (int k = 0; k < nz; ++k) {
         std::copy_n(o + VoxelIndex(0, static_cast<int>(j), k, nx, ny), nx,
                     plane + std::int64_t{k} * nx);
@@ -136,6 +149,7 @@ void SquaredEdt(std::span<const std::uint8_t> mask, const Eigen::Vector3i& dims,
       }
     }
   });
+  return LatchedReason(latch);
 }
 
 }  // namespace automoma::sdf

@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "engine/common/stop.h"
+
 namespace automoma::sdf {
 
 /// 1D squared distance transform of a sampled function:
@@ -26,7 +28,11 @@ void SquaredDistanceTransform1D(const float* f, int n, float* d, int* v, double*
 /// Requires mask.size() == out.size() == nx·ny·nz (x fastest) and squared
 /// distances below 2^24 (exact in float): dims up to ~2300 per axis.
 /// Cost O(nx·ny·nz) time; O((nx + ny + nz) + nx·nz) scratch per thread.
-void SquaredEdt(std::span<const std::uint8_t> mask, const Eigen::Vector3i& dims, bool sites_are_set,
-                std::span<float> out, int num_threads = 0);
+/// `stop` is polled per row / column of every pass (StopPoller, one per
+/// thread): a fired stop ends every thread at its next line and returns why;
+/// `out` is then partial. kNone when the transform is complete.
+StopReason SquaredEdt(std::span<const std::uint8_t> mask, const Eigen::Vector3i& dims,
+                      bool sites_are_set, std::span<float> out, int num_threads = 0,
+                      const StopCondition& stop = {});
 
 }  // namespace automoma::sdf

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "absl/strings/str_cat.h"
+#include "engine/common/limits.h"
 #include "engine/common/status_macros.h"
 #include "engine/sdf/edt.h"
 #include "engine/sdf/parallel_internal.h"
@@ -71,20 +72,47 @@ absl::Status MarkShape(const EsdfShape& shape, OccupancyGrid* grid, const EsdfOp
   return absl::OkStatus();
 }
 
-absl::StatusOr<Esdf> ComputeEsdf(const OccupancyGrid& occupancy, int num_threads) {
+absl::Status CheckEsdfSize(const GridSpec& spec) {
+  if (spec.size() <= limits::kMaxEsdfVoxels) return absl::OkStatus();
+  return absl::ResourceExhaustedError(absl::StrCat(
+      "ESDF grid of ", spec.dims.x(), " x ", spec.dims.y(), " x ", spec.dims.z(), " = ",
+      spec.size(), " voxels at resolution ", spec.resolution, " m exceeds the limit of ",
+      limits::kMaxEsdfVoxels, " voxels (kMaxEsdfVoxels); use a coarser resolution"));
+}
+
+absl::Status StoppedStatus(StopReason reason, const char* what) {
+  switch (reason) {
+    case StopReason::kNone:
+      return absl::OkStatus();
+    case StopReason::kCancelled:
+      return absl::CancelledError(absl::StrCat(what, " was cancelled"));
+    case StopReason::kTimedOut:
+      break;
+  }
+  return absl::DeadlineExceededError(absl::StrCat("deadline passed while building ", what));
+}
+
+absl::StatusOr<Esdf> ComputeEsdf(const OccupancyGrid& occupancy, int num_threads,
+                                 const StopCondition& stop) {
   const GridSpec& spec = occupancy.spec;
   if (!(spec.dims.array() >= 2).all() || !(spec.resolution > 0.0) ||
       static_cast<std::int64_t>(occupancy.data.size()) != spec.size()) {
     return absl::InvalidArgumentError("ComputeEsdf: malformed occupancy grid");
   }
+  AUTOMOMA_RETURN_IF_ERROR(CheckEsdfSize(spec));
+  AUTOMOMA_RETURN_IF_ERROR(StoppedStatus(stop.Check(), "the ESDF"));
   const int threads = internal::ResolveThreads(num_threads);
   const std::int64_t n = spec.size();
   DistanceGrid out;
   out.spec = spec;
   out.data.resize(static_cast<size_t>(n));
   std::vector<float> inside(static_cast<size_t>(n));
-  SquaredEdt(occupancy.data, spec.dims, /*sites_are_set=*/true, out.data, threads);
-  SquaredEdt(occupancy.data, spec.dims, /*sites_are_set=*/false, inside, threads);
+  AUTOMOMA_RETURN_IF_ERROR(StoppedStatus(
+      SquaredEdt(occupancy.data, spec.dims, /*sites_are_set=*/true, out.data, threads, stop),
+      "the ESDF"));
+  AUTOMOMA_RETURN_IF_ERROR(StoppedStatus(
+      SquaredEdt(occupancy.data, spec.dims, /*sites_are_set=*/false, inside, threads, stop),
+      "the ESDF"));
 
   const float h = static_cast<float>(spec.resolution);
   const float far = static_cast<float>(spec.resolution * spec.dims.cast<double>().norm());
@@ -107,13 +135,16 @@ absl::StatusOr<Esdf> ComputeEsdf(const OccupancyGrid& occupancy, int num_threads
 
 absl::StatusOr<Esdf> BuildEsdf(std::span<const EsdfShape> shapes, const Eigen::Vector3d& box_min_W,
                                const Eigen::Vector3d& box_max_W, double resolution,
-                               const EsdfOptions& options) {
+                               const EsdfOptions& options, const StopCondition& stop) {
   AUTOMOMA_ASSIGN_OR_RETURN(const GridSpec spec, MakeGridSpec(box_min_W, box_max_W, resolution));
+  AUTOMOMA_RETURN_IF_ERROR(CheckEsdfSize(spec));
+  AUTOMOMA_RETURN_IF_ERROR(StoppedStatus(stop.Check(), "the ESDF"));
   OccupancyGrid occupancy(spec, 0);
   for (const EsdfShape& shape : shapes) {
+    AUTOMOMA_RETURN_IF_ERROR(StoppedStatus(stop.Check(), "the ESDF"));
     AUTOMOMA_RETURN_IF_ERROR(MarkShape(shape, &occupancy, options));
   }
-  return ComputeEsdf(occupancy, options.num_threads);
+  return ComputeEsdf(occupancy, options.num_threads, stop);
 }
 
 }  // namespace automoma::sdf

@@ -46,6 +46,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "engine/common/stop.h"
 #include "engine/geometry/mesh.h"
 #include "engine/kinematics/kinematic_tree.h"
 #include "engine/sdf/esdf_query.h"
@@ -103,14 +104,28 @@ struct EsdfOptions {
 absl::Status MarkShape(const EsdfShape& shape, OccupancyGrid* grid,
                        const EsdfOptions& options = {});
 
+/// ResourceExhausted when a grid of `spec` is larger than an ESDF build may
+/// be (limits::kMaxEsdfVoxels: about 9 bytes per voxel while building),
+/// naming the dims and the limit. Call before allocating the occupancy.
+absl::Status CheckEsdfSize(const GridSpec& spec);
+
+/// DeadlineExceeded / Cancelled for a stop that fired, saying `what` was
+/// being built; OK for kNone.
+absl::Status StoppedStatus(StopReason reason, const char* what);
+
 /// The ESDF of an occupancy grid (the conventions above).
-/// InvalidArgument for an empty or malformed grid. O(N).
-absl::StatusOr<Esdf> ComputeEsdf(const OccupancyGrid& occupancy, int num_threads = 0);
+/// InvalidArgument for an empty or malformed grid, CheckEsdfSize's error.
+/// `stop` is polled per line of each distance transform pass (the O(N)
+/// bulk): DeadlineExceeded / Cancelled when it fires. O(N).
+absl::StatusOr<Esdf> ComputeEsdf(const OccupancyGrid& occupancy, int num_threads = 0,
+                                 const StopCondition& stop = {});
 
 /// The ESDF of `shapes` over the box [box_min_W, box_max_W] at `resolution`
-/// (m): MakeGridSpec + MarkShape for each + ComputeEsdf. Errors from those.
+/// (m): MakeGridSpec + CheckEsdfSize (before allocating) + MarkShape for
+/// each + ComputeEsdf. Errors from those; `stop` is polled between shapes
+/// and inside ComputeEsdf.
 absl::StatusOr<Esdf> BuildEsdf(std::span<const EsdfShape> shapes, const Eigen::Vector3d& box_min_W,
                                const Eigen::Vector3d& box_max_W, double resolution,
-                               const EsdfOptions& options = {});
+                               const EsdfOptions& options = {}, const StopCondition& stop = {});
 
 }  // namespace automoma::sdf

@@ -6,8 +6,10 @@
 #include <set>
 #include <thread>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "engine/collision/sphere_cost.h"
+#include "engine/common/limits.h"
 #include "engine/common/random.h"
 #include "engine/common/status_macros.h"
 #include "engine/ik/ik.h"
@@ -753,8 +755,20 @@ absl::Status ValidatePlanOptions(const PlanOptions& o) {
   }
   if (!(o.max_pair_yaw > 0.0))
     return absl::InvalidArgumentError("PlanOptions.max_pair_yaw must be > 0");
-  if (!(o.interpolation_dt >= 0.0))
-    return absl::InvalidArgumentError("PlanOptions.interpolation_dt must be ≥ 0");
+  if (!(o.interpolation_dt >= 0.0) || !std::isfinite(o.interpolation_dt))
+    return absl::InvalidArgumentError("PlanOptions.interpolation_dt must be ≥ 0 and finite");
+  // duration / interpolation_dt samples per trajectory: a tiny spacing asks
+  // for gigabytes (the resampling checks the count too, knowing the duration).
+  if (o.interpolation_dt > 0.0 && o.interpolation_dt < limits::kMinInterpolationDt) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "PlanOptions.interpolation_dt = ", o.interpolation_dt, " s is below the limit of ",
+        limits::kMinInterpolationDt, " s (kMinInterpolationDt; 0 = the default 0.02 s)"));
+  }
+  if (o.ik_seeds > limits::kMaxPlanIkSeeds) {
+    return absl::InvalidArgumentError(absl::StrCat("PlanOptions.ik_seeds = ", o.ik_seeds,
+                                                   " exceeds the limit of ",
+                                                   limits::kMaxPlanIkSeeds, " (kMaxPlanIkSeeds)"));
+  }
   if (!(o.time_budget_s > 0.0))
     return absl::InvalidArgumentError("PlanOptions.time_budget_s must be > 0");
   if (o.num_threads < 0) return absl::InvalidArgumentError("PlanOptions.num_threads must be ≥ 0");

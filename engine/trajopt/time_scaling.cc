@@ -6,6 +6,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_format.h"
+#include "engine/common/limits.h"
 
 namespace automoma::trajopt {
 namespace {
@@ -156,8 +157,17 @@ absl::StatusOr<TimedTrajectory> TimeScaleAndResample(const Eigen::MatrixXd& wayp
   out.waypoints = waypoints;
   if (options.sample_dt > 0.0) {
     const double duration = (T - 1) * h;
-    const long K =
-        std::max<long>(1, static_cast<long>(std::ceil(duration / options.sample_dt - 1e-9)));
+    // Counted in double first: a tiny sample_dt (or a huge duration) must be
+    // refused here, before the n × (K+1) allocation, not overflow a long.
+    const double wanted = std::ceil(duration / options.sample_dt - 1e-9);
+    if (!(wanted + 1 <= static_cast<double>(limits::kMaxTrajectorySamples))) {
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "time scaling: a %.6g s trajectory at sample_dt = %.6g s needs %.6g samples, above the "
+          "limit of %d samples per trajectory (kMaxTrajectorySamples); use a larger "
+          "interpolation_dt",
+          duration, options.sample_dt, wanted + 1, limits::kMaxTrajectorySamples));
+    }
+    const long K = std::max<long>(1, static_cast<long>(wanted));
     h = static_cast<double>(K) * options.sample_dt / (T - 1);
     out.sample_dt = options.sample_dt;
     out.samples.resize(n, K + 1);

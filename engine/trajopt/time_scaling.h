@@ -74,7 +74,8 @@ struct TimedTrajectory {
 /// Scales and resamples (see the header comment). Errors (InvalidArgument):
 /// fewer than 2 waypoints, dt ≤ 0 or non-finite, a limit vector whose size
 /// is not n (an empty one = no limits), a non-positive limit, margin outside
-/// (0, 1], non-finite waypoints.
+/// (0, 1], non-finite waypoints, and a resampling that would hold more
+/// than limits::kMaxTrajectorySamples samples (checked before allocating).
 absl::StatusOr<TimedTrajectory> TimeScaleAndResample(const Eigen::MatrixXd& waypoints, double dt,
                                                      const Eigen::VectorXd& velocity_limits,
                                                      const Eigen::VectorXd& acceleration_limits,

@@ -1,6 +1,7 @@
 #include "engine/validate/validator.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -10,6 +11,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "engine/common/limits.h"
 #include "engine/common/random.h"
 #include "engine/common/status_macros.h"
 #include "engine/vkc/chain_constraint.h"
@@ -394,6 +396,7 @@ absl::StatusOr<ValidationContext> MakeValidationContext(const Vkc& vkc,
                                                         const ValidationContextOptions& options) {
   ValidationContext ctx;
   ctx.vkc = &vkc;
+  ctx.scene_bounds_W = options.scene_bounds_W;
   AUTOMOMA_RETURN_IF_ERROR(FillLimits(vkc, robot, ctx));
   const LinkSides sides = MakeLinkSides(vkc);
   AUTOMOMA_ASSIGN_OR_RETURN(const std::set<std::string> excluded,
@@ -446,6 +449,57 @@ void SetInvalidInput(ValidationReport& r, int waypoint, std::string what) {
       "invalid_input", waypoint >= 0 ? absl::StrCat(" at waypoint ", waypoint) : "", ": ", what);
 }
 
+// False (with `r` marked invalid input) when a waypoint is absurd: a DoF
+// more than kMaxOutsideLimits beyond a finite limit, or the planar base
+// (DoFs 0 and 1, in the robot root frame) more than kMaxOutsideBounds
+// outside the scene's x/y extent. Independent of check_limits: such a
+// waypoint is garbage, and sweeping a segment to it costs minutes of FCL.
+bool CheckPlausible(const ValidationContext& ctx, const Eigen::MatrixXd& X, ValidationReport& r) {
+  const Vkc& vkc = *ctx.vkc;
+  const Model& model = vkc.model;
+  const int n = vkc.num_dofs();
+  double base_lo[2] = {-kInf, -kInf}, base_hi[2] = {kInf, kInf};
+  if (ctx.scene_bounds_W.has_value() && !ctx.scene_bounds_W->isEmpty() && vkc.num_base_dofs >= 2) {
+    // As NarrowBaseToBounds: the box seen from the robot root frame.
+    const Eigen::Isometry3d X_RW = vkc.X_W_robot_root.inverse();
+    Eigen::AlignedBox3d box_R;
+    for (int c = 0; c < 8; ++c) {
+      box_R.extend(X_RW *
+                   ctx.scene_bounds_W->corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
+    }
+    for (int a = 0; a < 2; ++a) {
+      base_lo[a] = box_R.min()[a] - limits::kMaxOutsideBounds;
+      base_hi[a] = box_R.max()[a] + limits::kMaxOutsideBounds;
+    }
+  }
+  for (int t = 0; t < static_cast<int>(X.cols()); ++t) {
+    for (int i = 0; i < n; ++i) {
+      const double x = X(i, t), lo = model.lower[i], hi = model.upper[i];
+      std::string what;
+      if (i < 2 && vkc.num_base_dofs >= 2 && (x < base_lo[i] || x > base_hi[i])) {
+        what = absl::StrFormat(
+            "base DoF %s = %g m is outside the scene bounds [%g, %g] by more than the limit of "
+            "%g m (kMaxOutsideBounds)",
+            model.dof_names[i], x, base_lo[i] + limits::kMaxOutsideBounds,
+            base_hi[i] - limits::kMaxOutsideBounds, limits::kMaxOutsideBounds);
+      } else if ((std::isfinite(lo) && x < lo - limits::kMaxOutsideLimits) ||
+                 (std::isfinite(hi) && x > hi + limits::kMaxOutsideLimits)) {
+        what = absl::StrFormat(
+            "x[%d] (%s) = %g is beyond its limits [%g, %g] by more than the limit of %g "
+            "(kMaxOutsideLimits, m or rad)",
+            i, model.dof_names[i], x, lo, hi, limits::kMaxOutsideLimits);
+      }
+      if (!what.empty()) {
+        r.dof = i;
+        r.links = {model.dof_names[i]};
+        SetInvalidInput(r, t, std::move(what));
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
 // False (with `r` marked invalid input) when the context, the trajectory, dt
 // or the options cannot be validated.
 bool CheckInput(const ValidationContext& ctx, const Eigen::MatrixXd& X, double dt,
@@ -484,7 +538,7 @@ bool CheckInput(const ValidationContext& ctx, const Eigen::MatrixXd& X, double d
       }
     }
   }
-  return true;
+  return CheckPlausible(ctx, X, r);
 }
 
 // The checks of one trajectory, waypoint by waypoint, into one report.
@@ -492,8 +546,9 @@ bool CheckInput(const ValidationContext& ctx, const Eigen::MatrixXd& X, double d
 class TrajectoryCheck {
  public:
   TrajectoryCheck(const ValidationContext& ctx, const Eigen::MatrixXd& X, double dt,
-                  const ValidationOptions& options, ValidationReport& r)
+                  const ValidationOptions& options, const StopCondition& stop, ValidationReport& r)
       : ctx_(ctx),
+        stop_(stop),
         model_(ctx.vkc->model),
         X_(X),
         dt_(dt),
@@ -515,11 +570,18 @@ class TrajectoryCheck {
   bool world() const { return world_; }
   bool self() const { return self_; }
   bool found() const { return v_.found(); }
+  bool stopped() const { return r_.stop_reason != StopReason::kNone; }
 
   /// Drift over the whole trajectory (maxima regardless of the verdict).
   void MeasureDrift() {
     drift_.resize(T_);
+    std::atomic<int> latch{0};
+    StopPoller poller(stop_, &latch);  // one FK per waypoint: poll cheaply
     for (int t = 0; t < T_; ++t) {
+      if (poller.ShouldStop()) {
+        Stop(LatchedReason(latch), t, "measuring the chain drift");
+        return;
+      }
       drift_[t] = ComputeChainDrift(*ctx_.vkc, X_.col(t));
       r_.max_position_drift = std::max(r_.max_position_drift, drift_[t].position);
       r_.max_rotation_drift = std::max(r_.max_rotation_drift, drift_[t].rotation);
@@ -529,16 +591,37 @@ class TrajectoryCheck {
   }
 
   /// Every check in waypoint order up to the first violation.
+  /// Every check in waypoint order up to the first violation, or until the
+  /// stop fires (checked before each waypoint and each segment: one of them
+  /// is at least one FCL check, so the full Check is cheap next to it).
   void Run() {
+    if (stopped()) return;
     for (int t = 0; t < T_ && !found(); ++t) {
+      if (StopNow(t, "at waypoint")) return;
       if (options_.check_limits && JointLimitViolated(t)) break;
       if (WaypointCollides(t) || Drifts(t)) break;
       if (options_.check_limits && t + 1 < T_ && RateLimitViolated(t)) break;
-      if ((world_ || self_) && t + 1 < T_ && WaypointFree(t + 1)) CheckMotion(t);
+      if ((world_ || self_) && t + 1 < T_ && WaypointFree(t + 1)) {
+        if (StopNow(t, "before the segment from waypoint")) return;
+        CheckMotion(t);
+      }
     }
   }
 
  private:
+  void Stop(StopReason reason, int t, const char* where) {
+    r_.stop_reason = reason;
+    r_.waypoint = t;
+    r_.message = absl::StrCat(reason == StopReason::kCancelled ? "cancelled" : "deadline passed",
+                              " ", where, " ", t, " of ", T_, "; no verdict");
+  }
+  bool StopNow(int t, const char* where) {
+    const StopReason reason = stop_.Check();
+    if (reason == StopReason::kNone) return false;
+    Stop(reason, t, where);
+    return true;
+  }
+
   const collision::CheckResult& StaticWorld(int t) {
     if (!world_at_[t]) {
       world_at_[t] = ctx_.checker->CheckWorld(X_.col(t), data_);
@@ -658,6 +741,26 @@ class TrajectoryCheck {
     for (int i = 0; i < n_; ++i) q1[i] = X_(i, t) + Difference(model_, i, X_(i, t + 1), X_(i, t));
     collision::MotionCheckOptions mo;
     mo.resolution = options_.motion_resolution;
+    mo.max_steps = limits::kMaxMotionSubsteps;
+    // The number of poses a checker would walk, before walking them: a
+    // segment whose robot points travel more than kMaxMotionSubsteps
+    // resolutions is invalid input, not a sweep of minutes.
+    for (const collision::ExactChecker* c :
+         {world_ ? ctx_.checker.get() : nullptr, world_ ? ctx_.floor_checker.get() : nullptr,
+          self_ ? ctx_.self_checker.get() : nullptr}) {
+      if (c == nullptr) continue;
+      const double travel = c->DisplacementBound(X_.col(t), q1);
+      const double wanted = std::ceil(travel / mo.resolution);
+      if (!(wanted <= limits::kMaxMotionSubsteps)) {
+        SetInvalidInput(
+            r_, t,
+            absl::StrFormat("the segment to waypoint %d moves a robot point up to %.6g m: %.6g "
+                            "poses at motion_resolution %g m exceed the limit of %d per segment "
+                            "(kMaxMotionSubsteps)",
+                            t + 1, travel, wanted, mo.resolution, limits::kMaxMotionSubsteps));
+        return;
+      }
+    }
     std::optional<collision::MotionCheckResult> hit;
     ViolationKind kind = ViolationKind::kNone;
     auto check = [&](const collision::ExactChecker& c, ViolationKind contact_kind) {
@@ -685,6 +788,7 @@ class TrajectoryCheck {
   }
 
   const ValidationContext& ctx_;
+  const StopCondition& stop_;
   const Model& model_;
   const Eigen::MatrixXd& X_;
   const double dt_;
@@ -721,15 +825,17 @@ void FinishReport(const ValidationOptions& options, bool world, bool self, Valid
 }  // namespace
 
 ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::MatrixXd& X,
-                                    double dt, const ValidationOptions& options) {
+                                    double dt, const ValidationOptions& options,
+                                    const StopCondition& stop) {
   ValidationReport r;
   r.num_waypoints = static_cast<int>(X.cols());
   if (!CheckInput(ctx, X, dt, options, r)) return r;
-  TrajectoryCheck check(ctx, X, dt, options, r);
+  TrajectoryCheck check(ctx, X, dt, options, stop, r);
   check.MeasureDrift();
   r.world_collision_checked = check.world();
   r.self_collision_checked = check.self();
   check.Run();
+  if (check.stopped()) return r;  // no verdict: valid stays false
   FinishReport(options, check.world(), check.self(), r);
   return r;
 }

@@ -8,7 +8,15 @@
 // Checks, per waypoint t (and per segment t → t+1):
 //  - kInvalidInput: X has n rows and T ≥ 1 columns, dt > 0 and finite, every
 //    entry finite. Checked over the whole X first; waypoint = the first
-//    column holding a NaN/inf (−1 for size or dt errors).
+//    column holding a NaN/inf (−1 for size or dt errors). Absurd
+//    coordinates too, whatever check_limits says (engine/common/limits.h):
+//    a DoF more than kMaxOutsideLimits (m or rad) beyond a finite limit, or
+//    (a context with scene_bounds_W) the planar base more than
+//    kMaxOutsideBounds m outside the scene's x/y extent. A pose 10⁶ m away
+//    is not a motion to sweep through, and the sweep would take minutes.
+//    And, found when the segment is reached: a segment t → t+1 whose motion
+//    check would need more than kMaxMotionSubsteps poses (⌈B /
+//    motion_resolution⌉, B the bound on any point's travel), waypoint t.
 //  - kJointLimit: lower_i − tol ≤ x_t,i ≤ upper_i + tol (tol =
 //    limit_tolerance, m or rad; continuous DoFs have no position limit).
 //    magnitude = distance beyond the limit.
@@ -86,13 +94,17 @@
 //    reported later either (a known, documented blind spot).
 //
 // Cost: O(T · links) FK for the drift; collision O(T · (G·E + self pairs))
-// FCL tests plus, per segment, N = ⌈B / motion_resolution⌉ samples
-// (exact_checker.h). Allocates (FCL). Thread safety: a ValidationContext is
+// FCL tests plus, per segment, N = ⌈B / motion_resolution⌉ ≤
+// kMaxMotionSubsteps samples (exact_checker.h). A StopCondition is polled
+// per waypoint and per segment (and in the drift pass): a stopped
+// validation returns at once with stop_reason set and valid = false. Allocates (FCL). Thread safety: a ValidationContext is
 // immutable; ValidateTrajectory may run concurrently on one context.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -101,6 +113,7 @@
 #include "absl/status/statusor.h"
 #include "engine/collision/exact_checker.h"
 #include "engine/collision/self_collision.h"
+#include "engine/common/stop.h"
 #include "engine/kinematics/robot.h"
 #include "engine/vkc/vkc.h"
 
@@ -159,6 +172,9 @@ struct ValidationReport {
       0;  // configurations given to FCL (waypoints + CheckMotion samples, per checker)
   std::string
       message;  // human-readable: kind, waypoint, magnitude, links / DoF name, skipped checks
+  /// Not kNone: the StopCondition fired before the verdict (valid = false,
+  /// kind = kNone, `waypoint` = where it stopped); not a verdict on X.
+  StopReason stop_reason = StopReason::kNone;
 };
 
 /// Constant, shareable across threads. Keeps a pointer to the VKC: the VKC
@@ -184,6 +200,10 @@ struct ValidationContext {
   /// no world). `checker` then holds the world without the floor.
   std::shared_ptr<const collision::ExactChecker> floor_checker;
   std::vector<std::string> floor_excused_links;  // model link names, sorted
+  /// The scene's bounds (W), when validating in a scene: a waypoint whose
+  /// planar base stands more than limits::kMaxOutsideBounds outside them is
+  /// invalid input. Unset: no such check.
+  std::optional<Eigen::AlignedBox3d> scene_bounds_W;
 };
 
 struct ValidationContextOptions {
@@ -204,6 +224,8 @@ struct ValidationContextOptions {
   std::vector<std::string> floor_elements;
   /// Extra links excused from the floor (model link names).
   std::vector<std::string> floor_excused_links;
+  /// The scene's bounds (W), copied to ValidationContext::scene_bounds_W.
+  std::optional<Eigen::AlignedBox3d> scene_bounds_W;
   /// Rule (a'): random configurations (uniform within the limits; ±π / ±1 m
   /// where unbounded) for the always-touching test; 0 = off.
   int always_colliding_samples = 200;
@@ -231,9 +253,12 @@ absl::StatusOr<ValidationContext> MakeValidationContext(
     const ValidationContextOptions& options = {});
 
 /// Validates X (n × T, column t = x_t) at spacing dt (s). See the header
-/// comment. Never fails: malformed input is a kInvalidInput verdict.
+/// comment. Never fails: malformed input is a kInvalidInput verdict; a
+/// fired `stop` (the caller's deadline or cancel) returns early with
+/// ValidationReport::stop_reason set.
 ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::MatrixXd& X,
-                                    double dt, const ValidationOptions& options = {});
+                                    double dt, const ValidationOptions& options = {},
+                                    const StopCondition& stop = {});
 
 /// Robot link pairs whose collision geometry touches (exact FCL) in the
 /// robot's retract pose (its home; the URDF zero clamped into the limits
