@@ -10,6 +10,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "tests/common/assets.h"
+#include "engine/common/limits.h"
 #include "tests/common/status_matchers.h"
 
 namespace automoma {
@@ -401,6 +402,23 @@ TEST_F(JobTest, RootedResolverRefusesARobotOutsideTheRoot) {
   // A job file outside every root is refused before it is read.
   EXPECT_THAT(LoadJob(ProjectFile("configs/jobs/default.yaml"), &root_only),
               StatusIs(absl::StatusCode::kPermissionDenied, HasSubstr("job file")));
+}
+
+// Issue #14: trajectories_per_unit sizes a unit's seed list before anything
+// is planned (2e9 of them asked for 16 GB); it and ik.seeds are bounded.
+TEST_F(JobTest, SizesAJobDrivesAreBoundedAndTheErrorNamesTheLimit) {
+  std::string text = JobText();
+  text.replace(text.find("trajectories_per_unit: 2"), 24, "trajectories_per_unit: 2000000000");
+  EXPECT_THAT(Parse(text), StatusIs(absl::StatusCode::kInvalidArgument,
+                                    AllOf(HasSubstr("trajectories_per_unit"),
+                                          HasSubstr("kMaxTrajectoriesPerUnit"))));
+  EXPECT_THAT(Parse(JobText() + "ik: {seeds: 1000000000}\n"),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       AllOf(HasSubstr("ik.seeds"), HasSubstr("kMaxPlanIkSeeds"))));
+  text = JobText();
+  text.replace(text.find("trajectories_per_unit: 2"), 24,
+               absl::StrCat("trajectories_per_unit: ", limits::kMaxTrajectoriesPerUnit));
+  EXPECT_OK(Parse(text + "ik: {seeds: 100000}\n").status());
 }
 
 }  // namespace

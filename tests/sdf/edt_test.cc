@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -104,6 +105,26 @@ TEST(SquaredEdtTest, SingleSiteInLargeGridIsExactEuclidean) {
         const float expected = static_cast<float>((Eigen::Vector3i(i, j, k) - s).squaredNorm());
         ASSERT_EQ(out[i + 64 * (j + 48 * k)], expected);
       }
+}
+
+// Issue #14: the transform polls its stop per line and says why it stopped.
+TEST(SquaredEdtTest, AStopEndsTheTransformAndSaysWhy) {
+  const Eigen::Vector3i dims(40, 30, 20);
+  std::vector<std::uint8_t> mask(24000, 0);
+  mask[1234] = 1;
+  std::vector<float> out(24000, 0.0f);
+  const std::atomic<bool> cancelled{true};
+  EXPECT_EQ(SquaredEdt(mask, dims, true, out, 2, StopCondition{}.WithFlag(&cancelled)),
+            StopReason::kCancelled);
+  EXPECT_EQ(SquaredEdt(mask, dims, true, out, 2, StopCondition{}.WithBudget(-1.0)),
+            StopReason::kTimedOut);
+  // A stop that never fires changes nothing, bit for bit.
+  std::vector<float> plain(24000, 0.0f);
+  EXPECT_EQ(SquaredEdt(mask, dims, true, plain, 2), StopReason::kNone);
+  const std::atomic<bool> never{false};
+  EXPECT_EQ(SquaredEdt(mask, dims, true, out, 2, StopCondition{}.WithFlag(&never).WithBudget(600)),
+            StopReason::kNone);
+  EXPECT_EQ(out, plain);
 }
 
 }  // namespace

@@ -3,7 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <memory>
 #include <numbers>
@@ -17,6 +19,7 @@ namespace automoma::sdf {
 namespace {
 
 using ::automoma::testing::StatusIs;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 // Exact signed distances (negative inside) in the shape frame G.
@@ -345,6 +348,56 @@ TEST(GridSpecTest, DimsCoverTheBox) {
   EXPECT_EQ(odd.dims, Eigen::Vector3i(11, 2, 10));
   EXPECT_TRUE(odd.max_corner_W().isApprox(Eigen::Vector3d(1.1, 0.2, 1.0)));
   EXPECT_TRUE(odd.VoxelCentre(0, 1, 9).isApprox(Eigen::Vector3d(0.05, 0.15, 0.95)));
+}
+
+// Issue #14: LoadScene finished its ESDF seconds after a 1 ms deadline. The
+// build polls its stop (between shapes, per line of each transform) and
+// says why it stopped; a stop that never fires leaves the field bit for bit.
+TEST(EsdfTest, AStoppedBuildSaysWhyAndAnUnfiredStopChangesNothing) {
+  const EsdfShape shapes[] = {
+      {Box({0.4, 0.3, 0.2}), Eigen::Isometry3d::Identity(), nullptr},
+      {Sphere(0.15), Eigen::Isometry3d(Eigen::Translation3d(0.5, 0.2, 0.1)), nullptr}};
+  const Eigen::Vector3d lo(-1, -1, -0.5), hi(1, 1, 0.5);
+  const std::atomic<bool> cancelled{true};
+  EXPECT_THAT(BuildEsdf(shapes, lo, hi, 0.02, {}, StopCondition{}.WithFlag(&cancelled)).status(),
+              StatusIs(absl::StatusCode::kCancelled, ::testing::_));
+  EXPECT_THAT(BuildEsdf(shapes, lo, hi, 0.02, {}, StopCondition{}.WithBudget(-1.0)).status(),
+              StatusIs(absl::StatusCode::kDeadlineExceeded, ::testing::_));
+  ASSERT_OK_AND_ASSIGN(const GridSpec spec, MakeGridSpec(lo, hi, 0.02));
+  OccupancyGrid occupancy(spec, 0);
+  for (const EsdfShape& shape : shapes) ASSERT_OK(MarkShape(shape, &occupancy));
+  EXPECT_THAT(ComputeEsdf(occupancy, 2, StopCondition{}.WithFlag(&cancelled)).status(),
+              StatusIs(absl::StatusCode::kCancelled, ::testing::_));
+  // A stop polled from inside the transforms: it fires on its 50th poll.
+  std::atomic<int> polls{0};
+  EXPECT_THAT(ComputeEsdf(occupancy, 2, StopCondition{}.WithCallback([&] {
+                return ++polls > 50;
+              })).status(),
+              StatusIs(absl::StatusCode::kCancelled, ::testing::_));
+  EXPECT_GT(polls.load(), 50);
+
+  ASSERT_OK_AND_ASSIGN(const Esdf plain, BuildEsdf(shapes, lo, hi, 0.02, {.num_threads = 2}));
+  const std::atomic<bool> never{false};
+  ASSERT_OK_AND_ASSIGN(const Esdf watched,
+                       BuildEsdf(shapes, lo, hi, 0.02, {.num_threads = 2},
+                                 StopCondition{}.WithFlag(&never).WithBudget(600).WithCallback(
+                                     [] { return false; })));
+  ASSERT_EQ(plain.values().size(), watched.values().size());
+  EXPECT_EQ(std::memcmp(plain.values().data(), watched.values().data(),
+                        plain.values().size() * sizeof(float)),
+            0);
+}
+
+// Issue #14: a grid above kMaxEsdfVoxels is refused before it is allocated
+// (a 40 m × 40 m × 3 m room at 2 cm is 600M voxels, 5 GB while building).
+TEST(EsdfTest, AGridAboveTheVoxelLimitIsRefusedBeforeAllocating) {
+  EXPECT_THAT(BuildEsdf({}, {-20, -20, 0}, {20, 20, 3}, 0.02).status(),
+              StatusIs(absl::StatusCode::kResourceExhausted,
+                       AllOf(HasSubstr("kMaxEsdfVoxels"), HasSubstr("2000 x 2000 x 150"))));
+  ASSERT_OK_AND_ASSIGN(const GridSpec spec, MakeGridSpec({-20, -20, 0}, {20, 20, 3}, 0.02));
+  EXPECT_THAT(CheckEsdfSize(spec), StatusIs(absl::StatusCode::kResourceExhausted, ::testing::_));
+  ASSERT_OK_AND_ASSIGN(const GridSpec fits, MakeGridSpec({-2.5, -2, 0}, {2.5, 2, 2.5}, 0.02));
+  EXPECT_OK(CheckEsdfSize(fits));
 }
 
 }  // namespace

@@ -39,3 +39,16 @@ automoma_add_test(NAME server_core_test
   SOURCES server_core_test.cc
   LIBS automoma_server_core
   LABELS service)
+
+# Issue #14: request-driven sizes and the call's stop in LoadScene / Validate,
+# in-process (bounds_core_test) and over a real socket (bounds_rpc_test).
+automoma_add_test(NAME bounds_core_test
+  SOURCES bounds_core_test.cc
+  LIBS automoma_server_core
+  LABELS service)
+
+automoma_add_test(NAME bounds_rpc_test
+  SOURCES bounds_rpc_test.cc server_process.cc
+  LIBS automoma_client
+  LABELS service)
+add_dependencies(bounds_rpc_test automoma-server)

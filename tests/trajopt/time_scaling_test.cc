@@ -18,6 +18,7 @@
 #include <limits>
 #include <random>
 
+#include "engine/common/limits.h"
 #include "tests/common/status_matchers.h"
 
 namespace automoma::trajopt {
@@ -229,6 +230,31 @@ TEST(TimeScaleAndResample, ErrorsNameTheProblem) {
   nan(1, 2) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THAT(TimeScaleAndResample(nan, 0.1, l.v, l.a, l.j, o).status(),
               StatusIs(kInvalid, HasSubstr("non-finite")));
+}
+
+// Issue #14: the sample count (duration / sample_dt) is checked before the
+// n × (K+1) allocation; 1e-12 s used to abort with std::bad_alloc and 1e-9
+// to 1e-6 s asked for gigabytes.
+TEST(TimeScaleAndResample, ATinySampleSpacingIsRefusedBeforeAllocating) {
+  const Eigen::MatrixXd X = Waypoints(3, 6, 5);
+  const Limits l = MakeLimits();
+  for (const double sample_dt : {1e-300, 1e-12, 1e-9, 1e-6}) {
+    TimeScalingOptions o;
+    o.sample_dt = sample_dt;
+    EXPECT_THAT(TimeScaleAndResample(X, 0.1, l.v, l.a, l.j, o).status(),
+                StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("kMaxTrajectorySamples")))
+        << sample_dt;
+  }
+  // The limit itself is reachable: the same trajectory at a spacing that
+  // just fits, and the default spacing, both resample.
+  TimeScalingOptions fits;
+  ASSERT_OK_AND_ASSIGN(const TimedTrajectory ref,
+                       TimeScaleAndResample(X, 0.1, l.v, l.a, l.j, fits));
+  fits.sample_dt = ref.duration / (limits::kMaxTrajectorySamples - 10);
+  ASSERT_OK_AND_ASSIGN(const TimedTrajectory fine,
+                       TimeScaleAndResample(X, 0.1, l.v, l.a, l.j, fits));
+  EXPECT_LE(fine.samples.cols(), limits::kMaxTrajectorySamples);
+  EXPECT_GT(fine.samples.cols(), limits::kMaxTrajectorySamples / 2);
 }
 
 }  // namespace

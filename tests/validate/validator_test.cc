@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -19,6 +21,7 @@
 #include <set>
 #include <thread>
 
+#include "engine/common/limits.h"
 #include "engine/validate/collision_world.h"
 #include "engine/trajopt/trajopt.h"
 #include "engine/validate/validator.h"
@@ -33,6 +36,7 @@ namespace {
 using ::automoma::testing::MakeScenario;
 using ::automoma::testing::Scenario;
 using ::automoma::testing::StatusIs;
+using ::testing::AllOf;
 using ::testing::Contains;
 using ::testing::HasSubstr;
 
@@ -977,6 +981,139 @@ TEST(SceneCollisionWorld, KitchenBasic) {
   }
   EXPECT_THAT(BuildCollisionWorld(scene, {"no_such_element"}),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("no_such_element")));
+}
+
+// ---------------------------------------------------------------- issue #14
+
+// 91 waypoints alternating base_x between ±1e6 m used to take 15 s of FCL
+// sweeps (with a 1 s deadline): absurd coordinates are invalid input at
+// once, whatever check_limits says, and nothing is swept.
+TEST(Validator, AbsurdCoordinatesAreInvalidInputBeforeAnySweep) {
+  const DoorFixture& d = Door();
+  Eigen::MatrixXd X(d.X.rows(), 91);
+  for (int t = 0; t < 91; ++t) {
+    X.col(t) = d.X.col(0);
+    X(0, t) = (t % 2 == 0 ? 1e6 : -1e6);
+  }
+  for (const bool check_limits : {true, false}) {
+    ValidationOptions vo;
+    vo.check_limits = check_limits;
+    const ValidationReport r = ValidateTrajectory(Context(), X, d.dt, vo);
+    EXPECT_FALSE(r.valid);
+    EXPECT_EQ(r.kind, ViolationKind::kInvalidInput) << r.message;
+    EXPECT_EQ(r.waypoint, 0);
+    EXPECT_EQ(r.dof, 0);
+    EXPECT_EQ(r.poses_checked, 0);
+    EXPECT_THAT(r.message, AllOf(HasSubstr("base_x"), HasSubstr("kMaxOutsideLimits")));
+  }
+  // Beyond a limit by less than the margin: an ordinary verdict (the
+  // velocity into it, or the limit itself), not invalid input.
+  X = d.X;
+  X(0, 3) = d.s.vkc->model.upper[0] + 0.5 * limits::kMaxOutsideLimits;
+  const ValidationReport near = ValidateTrajectory(Context(), X, d.dt);
+  EXPECT_THAT(near.kind,
+              ::testing::AnyOf(ViolationKind::kJointLimit, ViolationKind::kVelocityLimit))
+      << near.message;
+}
+
+// With the scene's bounds in the context, a base standing more than
+// kMaxOutsideBounds outside them is invalid input (a base within its own
+// ±5 m limits, far from the scene).
+TEST(Validator, ABaseFarOutsideTheSceneIsInvalidInput) {
+  const DoorFixture& d = Door();
+  const Vkc& vkc = *d.s.vkc;
+  ASSERT_TRUE(vkc.X_W_robot_root.linear().isIdentity(1e-12)) << "the test assumes R = W axes";
+  const Eigen::Vector3d p_WR = vkc.X_W_robot_root.translation();
+  Eigen::AlignedBox3d bounds_W;
+  for (int t = 0; t < d.X.cols(); ++t) {
+    bounds_W.extend(p_WR + Eigen::Vector3d(d.X(0, t), d.X(1, t), 0.0));
+  }
+  bounds_W.min() -= Eigen::Vector3d(0.5, 0.5, 0.05);
+  bounds_W.max() += Eigen::Vector3d(0.5, 0.5, 2.5);
+  ValidationContextOptions o;
+  o.scene_bounds_W = bounds_W;
+  o.always_colliding_samples = 0;
+  static const collision::CollisionWorld world = FarBoxWorld();
+  ASSERT_OK_AND_ASSIGN(const ValidationContext ctx,
+                       MakeValidationContext(vkc, &d.s.robot, &world, o));
+  EXPECT_TRUE(ValidateTrajectory(ctx, d.X, d.dt).valid);  // inside: unchanged
+  Eigen::MatrixXd X = d.X;
+  const double edge_R = bounds_W.max().y() - p_WR.y();
+  X(1, 7) = edge_R + limits::kMaxOutsideBounds + 0.5;
+  ASSERT_LE(X(1, 7), vkc.model.upper[1]);  // within the robot's own limits
+  const ValidationReport r = ValidateTrajectory(ctx, X, d.dt);
+  EXPECT_EQ(r.kind, ViolationKind::kInvalidInput) << r.message;
+  EXPECT_EQ(r.waypoint, 7);
+  EXPECT_EQ(r.dof, 1);
+  EXPECT_THAT(r.message, AllOf(HasSubstr("base_y"), HasSubstr("kMaxOutsideBounds")));
+  X(1, 7) = edge_R + 0.5 * limits::kMaxOutsideBounds;  // within the margin: a normal verdict
+  EXPECT_NE(ValidateTrajectory(ctx, X, d.dt).kind, ViolationKind::kInvalidInput);
+}
+
+// A segment whose motion check would need more than kMaxMotionSubsteps
+// poses is invalid input at its first waypoint; it was walked (100000 poses
+// per checker, step-limited) before.
+TEST(Validator, ASegmentNeedingTooManySubstepsIsInvalidInput) {
+  const DoorFixture& d = Door();
+  Eigen::MatrixXd X(d.X.rows(), 3);
+  X.col(0) = X.col(1) = X.col(2) = d.X.col(0);
+  X(0, 1) += 4.0;  // 4 m towards the cabinet (away from the far box), within ±5 m + margin
+  ValidationOptions vo;
+  vo.check_limits = false;
+  vo.max_position_drift = vo.max_rotation_drift = 1e6;  // the chain opens: not this test
+  vo.motion_resolution = 1e-5;                          // 4 m / 10 µm = 400000 poses
+  const ValidationReport r = ValidateTrajectory(Context(), X, d.dt, vo);
+  EXPECT_EQ(r.kind, ViolationKind::kInvalidInput) << r.message;
+  EXPECT_EQ(r.waypoint, 0);
+  EXPECT_THAT(r.message, HasSubstr("kMaxMotionSubsteps"));
+  EXPECT_LT(r.poses_checked, 10);  // the two waypoints' static checks, no sweep
+  vo.motion_resolution = 1e-2;     // 400 poses: swept as usual
+  const ValidationReport swept = ValidateTrajectory(Context(), X, d.dt, vo);
+  EXPECT_NE(swept.kind, ViolationKind::kInvalidInput) << swept.message;
+  EXPECT_GT(swept.poses_checked, 400);
+}
+
+// The stop is polled inside a trajectory (per waypoint and segment): a long
+// valid trajectory stops at its deadline with stop_reason set and no
+// verdict; a cancelled stop before anything is checked; an unfired stop
+// changes nothing.
+TEST(Validator, TheStopIsPolledInsideATrajectory) {
+  const DoorFixture& d = Door();
+  const int T = static_cast<int>(d.X.cols());
+  Eigen::MatrixXd X(d.X.rows(), 250 * (T - 1) + 1);  // the door opened and closed 125 times
+  for (int c = 0; c < X.cols(); ++c) {
+    const int k = c % (2 * (T - 1));
+    X.col(c) = d.X.col(k < T ? k : 2 * (T - 1) - k);
+  }
+  ValidationOptions vo;
+  vo.check_limits = false;  // the turnarounds spike the acceleration
+  const auto t0 = std::chrono::steady_clock::now();
+  const ValidationReport late =
+      ValidateTrajectory(Context(), X, d.dt, vo, StopCondition{}.WithBudget(0.05));
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(late.stop_reason, StopReason::kTimedOut) << late.message;
+  EXPECT_FALSE(late.valid);
+  EXPECT_EQ(late.kind, ViolationKind::kNone);
+  EXPECT_LT(late.waypoint, X.cols() - 1);
+  EXPECT_THAT(late.message, HasSubstr("deadline passed"));
+  EXPECT_LT(elapsed, 2.0);  // 40× the deadline: generous, the full run takes seconds
+  std::cout << "[ info ] " << late.message << " after " << elapsed << " s\n";
+
+  const std::atomic<bool> cancelled{true};
+  const ValidationReport stopped =
+      ValidateTrajectory(Context(), X, d.dt, vo, StopCondition{}.WithFlag(&cancelled));
+  EXPECT_EQ(stopped.stop_reason, StopReason::kCancelled);
+  EXPECT_EQ(stopped.poses_checked, 0);
+
+  const std::atomic<bool> never{false};
+  const ValidationReport plain = ValidateTrajectory(Context(), d.X, d.dt);
+  const ValidationReport watched = ValidateTrajectory(
+      Context(), d.X, d.dt, {}, StopCondition{}.WithFlag(&never).WithBudget(600));
+  EXPECT_EQ(watched.stop_reason, StopReason::kNone);
+  EXPECT_EQ(watched.valid, plain.valid);
+  EXPECT_EQ(watched.message, plain.message);
+  EXPECT_EQ(watched.poses_checked, plain.poses_checked);
 }
 
 }  // namespace
