@@ -654,7 +654,6 @@ TEST(Validator, AlwaysTouchingPairsAreMasked) {
   std::cout << "\n";
   EXPECT_THAT(Context().always_colliding_pairs, Contains("panda_link5|panda_link7"));
   ValidationContextOptions o;
-  o.always_colliding_samples = 0;
   ASSERT_OK_AND_ASSIGN(const ValidationContext ctx,
                        MakeValidationContext(*d.s.vkc, &d.s.robot, nullptr, o));
   const ValidationReport r = ValidateTrajectory(ctx, d.X, d.dt);
@@ -1022,23 +1021,28 @@ TEST(Validator, AbsurdCoordinatesAreInvalidInputBeforeAnySweep) {
 TEST(Validator, ABaseFarOutsideTheSceneIsInvalidInput) {
   const DoorFixture& d = Door();
   const Vkc& vkc = *d.s.vkc;
-  ASSERT_TRUE(vkc.X_W_robot_root.linear().isIdentity(1e-12)) << "the test assumes R = W axes";
-  const Eigen::Vector3d p_WR = vkc.X_W_robot_root.translation();
+  // The base DoFs live in the robot root frame R; the bounds are in W.
   Eigen::AlignedBox3d bounds_W;
   for (int t = 0; t < d.X.cols(); ++t) {
-    bounds_W.extend(p_WR + Eigen::Vector3d(d.X(0, t), d.X(1, t), 0.0));
+    bounds_W.extend(vkc.X_W_robot_root * Eigen::Vector3d(d.X(0, t), d.X(1, t), 0.0));
   }
   bounds_W.min() -= Eigen::Vector3d(0.5, 0.5, 0.05);
   bounds_W.max() += Eigen::Vector3d(0.5, 0.5, 2.5);
   ValidationContextOptions o;
   o.scene_bounds_W = bounds_W;
-  o.always_colliding_samples = 0;
   static const collision::CollisionWorld world = FarBoxWorld();
   ASSERT_OK_AND_ASSIGN(const ValidationContext ctx,
                        MakeValidationContext(vkc, &d.s.robot, &world, o));
-  EXPECT_TRUE(ValidateTrajectory(ctx, d.X, d.dt).valid);  // inside: unchanged
+  const ValidationReport inside = ValidateTrajectory(ctx, d.X, d.dt);
+  EXPECT_TRUE(inside.valid) << inside.message;  // inside: unchanged
+  // The bounds as the validator sees them from R (their AABB there).
+  Eigen::AlignedBox3d box_R;
+  for (int c = 0; c < 8; ++c) {
+    box_R.extend(vkc.X_W_robot_root.inverse() *
+                 bounds_W.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
+  }
   Eigen::MatrixXd X = d.X;
-  const double edge_R = bounds_W.max().y() - p_WR.y();
+  const double edge_R = box_R.max().y();
   X(1, 7) = edge_R + limits::kMaxOutsideBounds + 0.5;
   ASSERT_LE(X(1, 7), vkc.model.upper[1]);  // within the robot's own limits
   const ValidationReport r = ValidateTrajectory(ctx, X, d.dt);
