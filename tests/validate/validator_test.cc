@@ -654,6 +654,7 @@ TEST(Validator, AlwaysTouchingPairsAreMasked) {
   std::cout << "\n";
   EXPECT_THAT(Context().always_colliding_pairs, Contains("panda_link5|panda_link7"));
   ValidationContextOptions o;
+  o.always_colliding_samples = 0;
   ASSERT_OK_AND_ASSIGN(const ValidationContext ctx,
                        MakeValidationContext(*d.s.vkc, &d.s.robot, nullptr, o));
   const ValidationReport r = ValidateTrajectory(ctx, d.X, d.dt);
