@@ -113,6 +113,10 @@ TEST_F(BoundsValidateTest, AbsurdBasePositionsInASceneAreInvalidAtOnce) {
   validate::ValidationOptions options;
   options.check_collision = true;
   options.check_limits = false;
+  // Thresholds the jumps pass (the base carries the door along): otherwise
+  // the chain drift at waypoint 0 would be the verdict before any sweep.
+  options.max_position_drift = 1e7;
+  options.max_rotation_drift = 10;
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_OK_AND_ASSIGN(
       const auto reports,

@@ -151,6 +151,10 @@ TEST_F(BoundsRpcTest, AnAbsurdValidateTrajectoryIsInvalidWithinItsDeadline) {
   request.set_vkc_id(vkc.vkc_id());
   request.set_scene_id(scene.scene_id());
   request.mutable_options()->set_check_collision(true);
+  // Drift thresholds that the jumps pass (the base carries the door along):
+  // otherwise the chain drift at waypoint 0 is the verdict before any sweep.
+  request.mutable_options()->set_max_position_drift(1e7);
+  request.mutable_options()->set_max_rotation_drift(10);
   auto* t = request.add_trajectories();
   const int n = vkc.dof_names_size();
   for (const auto& name : vkc.dof_names()) t->add_joint_names(name);
