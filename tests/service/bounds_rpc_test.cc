@@ -90,6 +90,18 @@ TEST_F(BoundsRpcTest, PlanWithATinyInterpolationDtIsInvalidAndTheServerLives) {
         << dt;
     ExpectTheServerAnswers();
   }
+  // A long trajectory at a fine enough spacing: the sample count is only
+  // known after optimizing (duration / interpolation_dt), so the engine's
+  // resampling refuses it and the item fails, naming the limit. dt = 1e5 s
+  // per waypoint at the default 20 ms asked for 20 GB.
+  v1::PlanRequest slow = DoorRequest(vkc);
+  slow.mutable_options()->set_dt(1e5);
+  ASSERT_OK_AND_ASSIGN(const auto slow_plan,
+                       client_->Call(client_->stub(), &v1::Planner::Stub::Plan, slow));
+  ASSERT_EQ(slow_plan.results_size(), 1);
+  EXPECT_NE(slow_plan.results(0).status(), v1::SUCCESS);
+  EXPECT_THAT(slow_plan.results(0).message(), HasSubstr("kMaxTrajectorySamples"));
+  ExpectTheServerAnswers();
   v1::PlanRequest seeds = DoorRequest(vkc);
   seeds.mutable_options()->set_num_seeds(1000000000);
   EXPECT_THAT(client_->Call(client_->stub(), &v1::Planner::Stub::Plan, seeds).status(),
