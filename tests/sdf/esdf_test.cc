@@ -376,10 +376,12 @@ TEST(EsdfTest, AStoppedBuildSaysWhyAndAnUnfiredStopChangesNothing) {
               StatusIs(absl::StatusCode::kCancelled, ::testing::_));
   EXPECT_GT(polls.load(), 50);
 
-  ASSERT_OK_AND_ASSIGN(const Esdf plain, BuildEsdf(shapes, lo, hi, 0.02, {.num_threads = 2}));
+  EsdfOptions two;
+  two.num_threads = 2;
+  ASSERT_OK_AND_ASSIGN(const Esdf plain, BuildEsdf(shapes, lo, hi, 0.02, two));
   const std::atomic<bool> never{false};
   ASSERT_OK_AND_ASSIGN(const Esdf watched,
-                       BuildEsdf(shapes, lo, hi, 0.02, {.num_threads = 2},
+                       BuildEsdf(shapes, lo, hi, 0.02, two,
                                  StopCondition{}.WithFlag(&never).WithBudget(600).WithCallback(
                                      [] { return false; })));
   ASSERT_EQ(plain.values().size(), watched.values().size());
