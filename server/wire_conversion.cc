@@ -5,7 +5,7 @@
 #include <set>
 
 #include "absl/strings/str_cat.h"
-#include "engine/common/limits.h"
+#include "engine/common/limits.h"  // automoma::limits (not server::limits, config ranges)
 
 namespace automoma::server {
 
@@ -493,10 +493,11 @@ absl::StatusOr<tasks::PlanItem> PlanItemFromWire(const v1::PlanItem& wire, const
           absl::StrCat(field, " has no goal: set goal_state, goal_object or goal_object_pose"));
   }
   if (wire.has_initial_trajectory()) {
-    if (wire.initial_trajectory().num_waypoints() > limits::kMaxPlanWaypoints) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          field, ".initial_trajectory has ", wire.initial_trajectory().num_waypoints(),
-          " waypoints, above the limit of ", limits::kMaxPlanWaypoints, " (kMaxPlanWaypoints)"));
+    if (wire.initial_trajectory().num_waypoints() > automoma::limits::kMaxPlanWaypoints) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, ".initial_trajectory has ", wire.initial_trajectory().num_waypoints(),
+                       " waypoints, above the limit of ", automoma::limits::kMaxPlanWaypoints,
+                       " (kMaxPlanWaypoints)"));
     }
     v1::Trajectory warm = wire.initial_trajectory();
     warm.set_dt(1.0);  // not used: the optimizer's spacing is options.dt
@@ -514,9 +515,9 @@ absl::StatusOr<tasks::PlanOptions> PlanOptionsFromWire(const v1::PlanOptions& wi
     return absl::InvalidArgumentError(absl::StrCat("options.", parts...));
   };
   if (wire.num_waypoints() != 0) {
-    if (wire.num_waypoints() < 2 || wire.num_waypoints() > limits::kMaxPlanWaypoints)
+    if (wire.num_waypoints() < 2 || wire.num_waypoints() > automoma::limits::kMaxPlanWaypoints)
       return bad("num_waypoints ", wire.num_waypoints(), " is outside [2, ",
-                 limits::kMaxPlanWaypoints, "] (kMaxPlanWaypoints)");
+                 automoma::limits::kMaxPlanWaypoints, "] (kMaxPlanWaypoints)");
     o.num_waypoints = static_cast<int>(wire.num_waypoints());
   }
   if (wire.dt() != 0.0) {
@@ -524,9 +525,9 @@ absl::StatusOr<tasks::PlanOptions> PlanOptionsFromWire(const v1::PlanOptions& wi
       return bad("dt must be positive and finite (s; 0 = 0.15), got ", wire.dt());
     o.dt = wire.dt();
   }
-  if (wire.num_seeds() > static_cast<uint32_t>(limits::kMaxPlanIkSeeds))
-    return bad("num_seeds ", wire.num_seeds(), " exceeds the limit of ", limits::kMaxPlanIkSeeds,
-               " (kMaxPlanIkSeeds)");
+  if (wire.num_seeds() > static_cast<uint32_t>(automoma::limits::kMaxPlanIkSeeds))
+    return bad("num_seeds ", wire.num_seeds(), " exceeds the limit of ",
+               automoma::limits::kMaxPlanIkSeeds, " (kMaxPlanIkSeeds)");
   if (wire.num_seeds() != 0) o.ik_seeds = static_cast<int>(wire.num_seeds());
   if (wire.max_iterations() > 100000)
     return bad("max_iterations ", wire.max_iterations(), " exceeds 100000");
@@ -535,9 +536,11 @@ absl::StatusOr<tasks::PlanOptions> PlanOptionsFromWire(const v1::PlanOptions& wi
     return bad("interpolation_dt must be >= 0 and finite (s), got ", wire.interpolation_dt());
   }
   // Every trajectory is resampled at this spacing: duration / dt samples.
-  if (wire.interpolation_dt() > 0.0 && wire.interpolation_dt() < limits::kMinInterpolationDt) {
+  if (wire.interpolation_dt() > 0.0 &&
+      wire.interpolation_dt() < automoma::limits::kMinInterpolationDt) {
     return bad("interpolation_dt ", wire.interpolation_dt(), " s is below the limit of ",
-               limits::kMinInterpolationDt, " s (kMinInterpolationDt; 0 = the default 0.02 s)");
+               automoma::limits::kMinInterpolationDt,
+               " s (kMinInterpolationDt; 0 = the default 0.02 s)");
   }
   o.interpolation_dt = wire.interpolation_dt();
   o.random_seed = wire.random_seed();
