@@ -4,15 +4,40 @@
 #include <grpcpp/health_check_service_interface.h>
 #include <grpcpp/server_builder.h>
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 
 #include "absl/strings/str_cat.h"
 #include "engine/common/status_macros.h"
+#include "server/auth_credentials.h"
 #include "server/logging.h"
 #include "server/metrics_interceptor.h"
 
 namespace automoma::server {
+namespace {
+
+// TLS and bearer tokens of the gRPC port (auth_credentials.h), with their
+// warnings logged.
+absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakePortCredentials(
+    const ServerConfig& config, Metrics* metrics) {
+  std::shared_ptr<const AuthPolicy> policy;
+  if (config.auth.enabled()) {
+    std::vector<std::string> warnings;
+    AUTOMOMA_ASSIGN_OR_RETURN(AuthPolicy loaded, AuthPolicy::Load(config.auth, &warnings));
+    for (const std::string& warning : warnings) Log(LogLevel::kWarning, warning);
+    if (!config.tls.enabled() && !IsLoopbackAddress(config.listen_address)) {
+      Log(LogLevel::kWarning, "bearer tokens cross the network in plaintext (no TLS)",
+          {{"address", config.listen_address}});
+    }
+    policy = std::make_shared<const AuthPolicy>(std::move(loaded));
+  }
+  return MakeServerCredentials(config.tls, std::move(policy), [metrics](const absl::Status& s) {
+    metrics->RecordAuthRejection(StatusCodeName(static_cast<int>(s.code())));
+  });
+}
+
+}  // namespace
 
 absl::StatusOr<std::unique_ptr<PlanningServer>> PlanningServer::Start(const ServerConfig& config) {
   AUTOMOMA_RETURN_IF_ERROR(ValidateServerConfig(config));
@@ -38,8 +63,8 @@ absl::StatusOr<std::unique_ptr<PlanningServer>> PlanningServer::Start(const Serv
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(config.listen_address, grpc::InsecureServerCredentials(),
-                           &self->grpc_port_);
+  AUTOMOMA_ASSIGN_OR_RETURN(const auto credentials, MakePortCredentials(config, &self->metrics_));
+  builder.AddListeningPort(config.listen_address, credentials, &self->grpc_port_);
   builder.RegisterService(self->service_.get());
   // gRPC sets SO_REUSEPORT by default, which would let two servers share a
   // port silently; a taken port must be a start-up error instead.
@@ -62,10 +87,27 @@ absl::StatusOr<std::unique_ptr<PlanningServer>> PlanningServer::Start(const Serv
 void PlanningServer::Drain(double grace_s) {
   if (drained_) return;
   drained_ = true;
+  // Phase 1: health says NOT_SERVING while the server still answers it, so
+  // load balancers and `grpc_health_probe` see the drain instead of a
+  // refused connection; new work calls get UNAVAILABLE "server is
+  // draining" (a retryable code: the client goes elsewhere); calls in
+  // flight go on. Once Shutdown starts, gRPC refuses every new call, the
+  // health check included (it would read UNAVAILABLE, not NOT_SERVING).
   server_->GetHealthCheckService()->SetServingStatus(false);
-  Log(LogLevel::kInfo, "draining", {{"grace_s", absl::StrCat(grace_s)}});
-  const auto deadline = std::chrono::system_clock::now() +
-                        std::chrono::milliseconds(static_cast<int64_t>(grace_s * 1000));
+  service_->StartDraining();
+  const double notice_s = std::min(grace_s, kDrainNoticeS);
+  Log(LogLevel::kInfo, "draining",
+      {{"grace_s", absl::StrCat(grace_s)}, {"notice_s", absl::StrCat(notice_s)}});
+  const auto start = std::chrono::system_clock::now();
+  const auto deadline = start + std::chrono::milliseconds(static_cast<int64_t>(grace_s * 1000));
+  std::this_thread::sleep_until(start +
+                                std::chrono::milliseconds(static_cast<int64_t>(notice_s * 1000)));
+  // ... and on while work calls are in flight (they finish under the same
+  // answers), up to the grace deadline.
+  while (service_->active_calls() > 0 && std::chrono::system_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  // Phase 2: gRPC refuses new calls; what is left may finish until the
+  // deadline, then is cancelled.
   server_->Shutdown(deadline);
   server_->Wait();
   Log(LogLevel::kInfo, "stopped");

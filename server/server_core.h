@@ -10,6 +10,7 @@
 // job files through the asset policy), ik_dispatch.cc and plan_dispatch.cc
 // (batched SolveIk and Plan).
 
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <map>
@@ -37,6 +38,7 @@
 #include "server/derived_cache.h"
 #include "server/dynamic_batcher.h"
 #include "server/lru_cache.h"
+#include "server/memory_budget.h"
 #include "server/model_handle.h"
 
 namespace automoma::server {
@@ -164,9 +166,12 @@ class ServerCore {
   absl::StatusOr<Loaded<ObjectDescription>> LoadObject(const AssetRequest& request);
   absl::StatusOr<Loaded<LoadedVkc>> BuildVkc(const BuildVkcSpec& spec);
   /// Loads a scene and builds its ESDF at `resolution` (m; 0 = 0.02).
-  /// ResourceExhausted for a grid above limits::kMaxEsdfVoxels (checked
-  /// before allocating); DeadlineExceeded / Cancelled when `stop` (the
-  /// call's) fires during the build.
+  /// RESOURCE_EXHAUSTED before building when the ESDF's estimate (voxels ×
+  /// 4 B) exceeds the cache budget, or cannot fit beside the entries calls
+  /// hold; otherwise older entries are evicted to make room first. Also
+  /// RESOURCE_EXHAUSTED for a grid above automoma::limits::kMaxEsdfVoxels
+  /// (checked before allocating); DeadlineExceeded / Cancelled when `stop`
+  /// (the call's) fires during the build.
   absl::StatusOr<Loaded<LoadedScene>> LoadScene(const AssetRequest& request, double resolution,
                                                 const StopCondition& stop = {});
 
@@ -190,7 +195,9 @@ class ServerCore {
       const validate::ValidationOptions& options, const StopCondition& stop);
 
   /// Queues an IK call. Errors at once: InvalidArgument for bad options,
-  /// ResourceExhausted when the queue is full. Otherwise `done` runs exactly
+  /// UNAVAILABLE with a retry hint (overload.h) when the queue is full,
+  /// RESOURCE_EXHAUSTED when its collision context cannot fit the cache
+  /// budget (estimated before building). Otherwise `done` runs exactly
   /// once, on a batch worker. Stopping (deadline, cancel) is checked before
   /// every batch and inside the solver; a stopped call's remaining goals are
   /// skipped and the solver stops when every call of its batch is stopped.
@@ -216,7 +223,8 @@ class ServerCore {
   /// The validator of `vkc_id` in `scene_id` ("" = free space), built once
   /// per (vkc, scene, object element) and rebuilt if either was reloaded.
   /// `object_element` (may be empty) is left out of the world. Errors:
-  /// NOT_FOUND ids, InvalidArgument (unknown element), mesh errors.
+  /// NOT_FOUND ids, InvalidArgument (unknown element), mesh errors,
+  /// RESOURCE_EXHAUSTED (cannot fit the cache budget).
   absl::StatusOr<ValidationHandle> GetValidationContext(const std::string& vkc_id,
                                                         const std::string& scene_id,
                                                         const std::string& object_element);
@@ -224,7 +232,8 @@ class ServerCore {
   /// Builds (once per vkc, scene, element) the planning context and queues
   /// the call's items; `done` runs once on a batch worker. Errors at once:
   /// NOT_FOUND ids, InvalidArgument (bad options, unknown element),
-  /// ResourceExhausted (queue full).
+  /// UNAVAILABLE + retry hint (queue full), RESOURCE_EXHAUSTED (the context
+  /// cannot fit the cache budget).
   absl::Status SubmitPlan(PlanCall call, PlanDone done);
 
   /// Loads and validates a dataset job (engine/dataset/job.h). The job
@@ -238,6 +247,10 @@ class ServerCore {
   /// Runs a prepared job (RunJob with the engine/tasks planner) on the
   /// caller's thread with the server's worker-thread budget. `progress` is
   /// called after every unit. A cancel is not an error (summary.cancelled).
+  /// At most config.max_concurrent_jobs run at once (each takes
+  /// worker_threads threads for hours): beyond, ResourceExhausted at once.
+  /// FailedPrecondition when another job (of this or another process) holds
+  /// the output folder (RunJob's lock).
   absl::StatusOr<JobSummary> RunDatasetJob(const ValidatedJob& job, bool resume,
                                            const StopCondition& stop,
                                            const ProgressCallback& progress);
@@ -247,9 +260,21 @@ class ServerCore {
     CacheStats stats;
     std::vector<CacheEntryInfo> entries;
   };
+  /// Every cache kind (robot, object, vkc, scene, and the derived
+  /// ik_collision_model, validation_context, planning_context), or one. All
+  /// count against one budget: the sum of their bytes is cache_bytes().
   std::vector<CacheView> ListCache(const std::string& kind);
-  /// Evicts the ids (or everything unheld when all=true); returns evicted and
-  /// in-use ids. Unknown ids are NOT_FOUND.
+  /// The kinds ListCache knows.
+  static const std::vector<std::string>& CacheKinds();
+  /// Estimated bytes of everything cached (≤ config().cache_budget_bytes).
+  uint64_t cache_bytes() { return budget_.used_bytes(); }
+  CacheBudget& cache_budget() { return budget_; }
+  /// ESDF builds started (scene loads, derived contexts with a scene): a
+  /// refused oversize request must not have started one (tests).
+  uint64_t esdf_builds_started() const { return esdf_builds_started_.load(); }
+  /// Evicts the ids (or everything unheld when all=true, derived contexts
+  /// included) and what was built from them; returns evicted and in-use
+  /// ids. Unknown ids are NOT_FOUND.
   absl::StatusOr<std::pair<std::vector<std::string>, std::vector<std::string>>> Evict(
       const std::vector<std::string>& ids, bool all);
 
@@ -261,8 +286,12 @@ class ServerCore {
 
   ServerConfig config_;
   int worker_threads_;
+  std::atomic<int> dataset_jobs_{0};  // RunDatasetJob calls in progress
   AssetPolicy policy_;
   std::chrono::steady_clock::time_point start_time_ = std::chrono::steady_clock::now();
+  // One budget over every cache below (declared first: it outlives them).
+  CacheBudget budget_;
+  std::atomic<uint64_t> esdf_builds_started_{0};
   LruCache<RobotDescription> robots_;
   LruCache<ObjectDescription> objects_;
   LruCache<LoadedVkc> vkcs_;
@@ -278,12 +307,21 @@ class ServerCore {
   /// The planning context of a VKC in a scene (or free space), built once
   /// per (vkc, scene, element).
   absl::StatusOr<std::shared_ptr<const tasks::PlanningContext>> GetPlanningContext(
-      const std::shared_ptr<const LoadedVkc>& vkc, const std::shared_ptr<const LoadedScene>& scene,
-      const std::string& key, const std::string& object_element);
+      const std::string& vkc_id, const std::shared_ptr<const LoadedVkc>& vkc,
+      const std::string& scene_id, const std::shared_ptr<const LoadedScene>& scene,
+      const std::string& object_element);
+
+  /// Before building a context derived from `scene` (may be null): refuses
+  /// (RESOURCE_EXHAUSTED) when its upper-bound estimate cannot fit the
+  /// budget, else evicts to make room for it.
+  absl::Status MakeRoomForContext(const char* what, const std::string& key,
+                                  const std::shared_ptr<const LoadedScene>& scene, bool with_esdf);
 
   // Derived contexts, keyed by "model|scene|element"; they point into the
-  // model and scene entries without owning them (so those stay evictable)
-  // and are used only while a call holds the entries.
+  // model and scene entries without owning them (so those stay evictable),
+  // are used only while a call holds the entries, count against the budget
+  // and are dropped when an entry they were built from is evicted. A VKC's
+  // IK collision model is its planning context's (not cached twice).
   DerivedCache<validate::ValidationContext, LoadedVkc, LoadedScene> validation_contexts_;
   DerivedCache<tasks::PlanningContext, LoadedVkc, LoadedScene> planning_contexts_;
   DerivedCache<tasks::IkCollisionModel, void, LoadedScene> ik_collision_models_;

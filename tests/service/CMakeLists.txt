@@ -6,7 +6,7 @@ automoma_add_test(NAME server_integration_test
 add_dependencies(server_integration_test automoma-server)
 
 automoma_add_test(NAME server_units_test
-  SOURCES asset_policy_test.cc lru_cache_test.cc dynamic_batcher_test.cc
+  SOURCES asset_policy_test.cc lru_cache_test.cc dynamic_batcher_test.cc cache_budget_test.cc
   LIBS automoma_server_lib
   LABELS service)
 
@@ -36,8 +36,40 @@ add_dependencies(dataset_rpc_test automoma-server)
 
 # ServerCore in-process (no sockets, no gRPC).
 automoma_add_test(NAME server_core_test
-  SOURCES server_core_test.cc
+  SOURCES server_core_test.cc sandbox_test.cc
   LIBS automoma_server_core
+  LABELS service)
+
+# Security (issue #14): token policy, config ranges, TLS/auth keys, metric
+# labels without sockets; then TLS, mTLS, tokens, the CLI and bad flags against
+# the real binaries (certificates made by openssl at test time).
+automoma_add_test(NAME security_config_test
+  SOURCES security_config_test.cc
+  LIBS automoma_server_lib
+  LABELS service)
+
+automoma_add_test(NAME tls_auth_test
+  SOURCES tls_auth_test.cc server_process.cc
+  LIBS automoma_client
+  LABELS service)
+add_dependencies(tls_auth_test automoma-server automoma)
+
+# Parser limits of inline YAML/URDF through ServerCore (issue #14).
+automoma_add_test(NAME parse_limits_test
+  SOURCES parse_limits_test.cc
+  LIBS automoma_server_core
+  LABELS service)
+
+# One cache budget over ServerCore's caches and derived contexts, in-process.
+automoma_add_test(NAME memory_budget_test
+  SOURCES memory_budget_test.cc
+  LIBS automoma_server_core
+  LABELS service)
+
+# Load shedding and two-phase drain, over a socket to an in-process server.
+automoma_add_test(NAME overload_rpc_test
+  SOURCES overload_rpc_test.cc
+  LIBS automoma_server_lib automoma_client
   LABELS service)
 
 # Issue #14: request-driven sizes and the call's stop in LoadScene / Validate,

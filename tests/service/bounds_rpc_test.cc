@@ -121,22 +121,23 @@ TEST_F(BoundsRpcTest, PlanWithATinyInterpolationDtIsInvalidAndTheServerLives) {
 }
 
 // The voxel count (bounds volume / resolution³) is checked before the grid
-// is allocated: a 40 m × 40 m × 3 m room at 2 cm is 600M voxels.
+// is allocated: a 20 m × 20 m × 3 m hall at 2 cm is 150M voxels (1.4 GB
+// while building, below the default 2 GB cache budget's estimate check).
 TEST_F(BoundsRpcTest, LoadSceneAboveTheVoxelLimitIsRefusedAndTheServerLives) {
   const std::string hall =
       "name: hall\n"
-      "bounds: {min: [-20, -20, -0.05], max: [20, 20, 2.95]}\n"
+      "bounds: {min: [-10, -10, -0.05], max: [10, 10, 2.95]}\n"
       "elements:\n"
-      "  - {name: floor, type: box, size: [40, 40, 0.05], xyz: [0, 0, -0.025], tags: [floor]}\n";
+      "  - {name: floor, type: box, size: [20, 20, 0.05], xyz: [0, 0, -0.025], tags: [floor]}\n";
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_THAT(client_->LoadScene(InlineAsset{hall}, 0.02).status(),
               StatusIs(absl::StatusCode::kResourceExhausted,
-                       AllOf(HasSubstr("kMaxEsdfVoxels"), HasSubstr("2000 x 2000 x 150"))));
+                       AllOf(HasSubstr("kMaxEsdfVoxels"), HasSubstr("1000 x 1000 x 150"))));
   EXPECT_LT(SecondsSince(t0), 5.0);
   EXPECT_THAT(client_->LoadScene(InlineAsset{hall}, 1e-6).status(),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("esdf_resolution")));
   ExpectTheServerAnswers();
-  EXPECT_OK(client_->LoadScene(InlineAsset{hall}, 0.5).status());  // 80 × 80 × 6: fine
+  EXPECT_OK(client_->LoadScene(InlineAsset{hall}, 0.5).status());  // 40 × 40 × 6: fine
 }
 
 // A LoadScene whose deadline passes during its ESDF build ends there; the
