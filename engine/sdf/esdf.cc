@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <span>
 
 #include "absl/strings/str_cat.h"
 #include "engine/common/limits.h"
@@ -106,7 +108,11 @@ absl::StatusOr<Esdf> ComputeEsdf(const OccupancyGrid& occupancy, int num_threads
   DistanceGrid out;
   out.spec = spec;
   out.data.resize(static_cast<size_t>(n));
-  std::vector<float> inside(static_cast<size_t>(n));
+  // Not value-initialized: pass 1 of SquaredEdt writes every voxel, inside
+  // its stop-polled loop, so the pages are first touched there (zero-filling
+  // 4N bytes up front took ~0.5 s at 51M voxels, deaf to the deadline).
+  const std::unique_ptr<float[]> inside_buffer(new float[static_cast<size_t>(n)]);
+  const std::span<float> inside(inside_buffer.get(), static_cast<size_t>(n));
   AUTOMOMA_RETURN_IF_ERROR(StoppedStatus(
       SquaredEdt(occupancy.data, spec.dims, /*sites_are_set=*/true, out.data, threads, stop),
       "the ESDF"));

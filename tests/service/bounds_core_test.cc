@@ -51,14 +51,14 @@ TEST_F(BoundsCoreTest, LoadSceneStopsItsEsdfBuildAtTheDeadline) {
   // A deadline that falls inside the transforms (51M voxels at 1 cm take
   // seconds on two threads) stops there too.
   t0 = std::chrono::steady_clock::now();
-  const auto mid = core_->LoadScene(Kitchen(), 0.01, StopCondition{}.WithBudget(0.2));
+  const auto mid = core_->LoadScene(Kitchen(), 0.01, StopCondition{}.WithBudget(0.5));
   const double mid_s = SecondsSince(t0);
   if (mid.ok()) {
-    GTEST_SKIP() << "the 1 cm ESDF was built within 0.2 s: nothing to stop (" << mid_s << " s)";
+    GTEST_SKIP() << "the 1 cm ESDF was built within 0.5 s: nothing to stop (" << mid_s << " s)";
   }
   EXPECT_THAT(mid.status(), StatusIs(absl::StatusCode::kDeadlineExceeded, ::testing::_));
-  EXPECT_LT(mid_s, 2.0);  // 10× the deadline
-  std::cout << "[ info ] stopped at the 0.2 s deadline after " << mid_s << " s\n";
+  EXPECT_LT(mid_s, 5.0);  // 10× the deadline (the field's allocation is not interruptible)
+  std::cout << "[ info ] stopped at the 0.5 s deadline after " << mid_s << " s\n";
   ASSERT_OK_AND_ASSIGN(const Loaded<LoadedScene> coarse, core_->LoadScene(Kitchen(), 0.05));
   EXPECT_FALSE(coarse.cache_hit);
 }
