@@ -291,17 +291,21 @@ absl::StatusOr<Loaded<LoadedScene>> ServerCore::LoadScene(const AssetRequest& re
                             RequestId("scene", request, text, files, {absl::StrCat(resolution)}));
   if (auto hit = scenes_.Find(id)) return Loaded<LoadedScene>{id, hit, true};
   loaded.resolution = resolution;
-  // Above the ESDF voxel limit: refused before the budget makes room for it.
-  AUTOMOMA_ASSIGN_OR_RETURN(
-      const sdf::GridSpec grid,
-      sdf::MakeGridSpec(loaded.scene.bounds.min(), loaded.scene.bounds.max(), resolution));
-  AUTOMOMA_RETURN_IF_ERROR(sdf::CheckEsdfSize(grid));
   // Refused before allocating when the estimate alone exceeds the budget;
   // else the least recently used entries make room for it first, so the
   // process peaks near the budget rather than at budget + this scene.
   AUTOMOMA_ASSIGN_OR_RETURN(const EsdfEstimate estimate,
                             EstimateEsdf(loaded.scene.bounds, resolution));
   const uint64_t estimated = estimate.bytes + SceneDescriptionBytes(loaded.scene);
+  // Above the ESDF voxel limit (automoma::limits::kMaxEsdfVoxels): refused
+  // before MakeRoom evicts anything for it. A scene larger than the whole
+  // budget is left to MakeRoom, which refuses it without evicting.
+  if (estimated <= budget_.budget_bytes()) {
+    AUTOMOMA_ASSIGN_OR_RETURN(
+        const sdf::GridSpec grid,
+        sdf::MakeGridSpec(loaded.scene.bounds.min(), loaded.scene.bounds.max(), resolution));
+    AUTOMOMA_RETURN_IF_ERROR(sdf::CheckEsdfSize(grid));
+  }
   AUTOMOMA_RETURN_IF_ERROR(
       budget_.MakeRoom(estimated, absl::StrCat("scene '", loaded.scene.name, "' needs ~",
                                                MiB(estimated), " (", estimate.Describe(), ")")));
