@@ -274,7 +274,8 @@ absl::StatusOr<ValidatedJob> ServerCore::PrepareDatasetJob(const AssetRequest& r
 }
 
 absl::StatusOr<Loaded<LoadedScene>> ServerCore::LoadScene(const AssetRequest& request,
-                                                          double resolution) {
+                                                          double resolution,
+                                                          const StopCondition& stop) {
   if (resolution == 0) resolution = 0.02;
   if (!(resolution >= 0.005 && resolution <= 1.0)) {
     return absl::InvalidArgumentError(
@@ -296,6 +297,15 @@ absl::StatusOr<Loaded<LoadedScene>> ServerCore::LoadScene(const AssetRequest& re
   AUTOMOMA_ASSIGN_OR_RETURN(const EsdfEstimate estimate,
                             EstimateEsdf(loaded.scene.bounds, resolution));
   const uint64_t estimated = estimate.bytes + SceneDescriptionBytes(loaded.scene);
+  // Above the ESDF voxel limit (automoma::limits::kMaxEsdfVoxels): refused
+  // before MakeRoom evicts anything for it. A scene larger than the whole
+  // budget is left to MakeRoom, which refuses it without evicting.
+  if (estimated <= budget_.budget_bytes()) {
+    AUTOMOMA_ASSIGN_OR_RETURN(
+        const sdf::GridSpec grid,
+        sdf::MakeGridSpec(loaded.scene.bounds.min(), loaded.scene.bounds.max(), resolution));
+    AUTOMOMA_RETURN_IF_ERROR(sdf::CheckEsdfSize(grid));
+  }
   AUTOMOMA_RETURN_IF_ERROR(
       budget_.MakeRoom(estimated, absl::StrCat("scene '", loaded.scene.name, "' needs ~",
                                                MiB(estimated), " (", estimate.Describe(), ")")));
@@ -303,7 +313,7 @@ absl::StatusOr<Loaded<LoadedScene>> ServerCore::LoadScene(const AssetRequest& re
   sdf::EsdfOptions esdf_options;
   esdf_options.num_threads = worker_threads_;
   AUTOMOMA_ASSIGN_OR_RETURN(sdf::Esdf esdf, BuildSceneEsdf(loaded.scene, loaded.scene.bounds,
-                                                           resolution, {}, esdf_options));
+                                                           resolution, {}, esdf_options, stop));
   loaded.esdf = std::make_shared<const sdf::Esdf>(std::move(esdf));
   const uint64_t bytes = ApproxBytes(*loaded.esdf) + SceneDescriptionBytes(loaded.scene);
   const std::string name = loaded.scene.name;

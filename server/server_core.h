@@ -168,8 +168,12 @@ class ServerCore {
   /// Loads a scene and builds its ESDF at `resolution` (m; 0 = 0.02).
   /// RESOURCE_EXHAUSTED before building when the ESDF's estimate (voxels ×
   /// 4 B) exceeds the cache budget, or cannot fit beside the entries calls
-  /// hold; otherwise older entries are evicted to make room first.
-  absl::StatusOr<Loaded<LoadedScene>> LoadScene(const AssetRequest& request, double resolution);
+  /// hold; otherwise older entries are evicted to make room first. Also
+  /// RESOURCE_EXHAUSTED for a grid above automoma::limits::kMaxEsdfVoxels
+  /// (checked before allocating); DeadlineExceeded / Cancelled when `stop`
+  /// (the call's) fires during the build.
+  absl::StatusOr<Loaded<LoadedScene>> LoadScene(const AssetRequest& request, double resolution,
+                                                const StopCondition& stop = {});
 
   /// A robot or VKC by id (NOT_FOUND says whether it was evicted).
   absl::StatusOr<ModelHandle> FindModel(const std::string& id);
