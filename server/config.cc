@@ -135,7 +135,7 @@ absl::Status ParseKey(const YamlReader& yaml, const std::string& key, const YAML
     AUTOMOMA_ASSIGN_OR_RETURN(config.metrics_address, yaml.String(value, key));
   } else if (key == "worker_threads") {
     AUTOMOMA_ASSIGN_OR_RETURN(config.worker_threads,
-                              IntKey(yaml, value, key, limits::kWorkerThreads));
+                              IntKey(yaml, value, key, config_ranges::kWorkerThreads));
   } else if (key == "asset_roots") {
     AUTOMOMA_RETURN_IF_ERROR(yaml.CheckSequence(value, key));
     config.asset_roots.clear();
@@ -147,33 +147,36 @@ absl::Status ParseKey(const YamlReader& yaml, const std::string& key, const YAML
                                                    : (base / p).lexically_normal().string());
     }
   } else if (key == "cache_budget_mb") {
-    AUTOMOMA_ASSIGN_OR_RETURN(const double mb, NumberKey(yaml, value, key, limits::kCacheBudgetMb));
+    AUTOMOMA_ASSIGN_OR_RETURN(const double mb,
+                              NumberKey(yaml, value, key, config_ranges::kCacheBudgetMb));
     config.cache_budget_bytes = static_cast<uint64_t>(mb * 1024.0 * 1024.0);  // <= 2^40
   } else if (key == "max_message_mb") {
-    AUTOMOMA_ASSIGN_OR_RETURN(const double mb, NumberKey(yaml, value, key, limits::kMaxMessageMb));
+    AUTOMOMA_ASSIGN_OR_RETURN(const double mb,
+                              NumberKey(yaml, value, key, config_ranges::kMaxMessageMb));
     config.max_message_bytes = static_cast<int>(mb * 1024.0 * 1024.0);  // < 2^31
   } else if (key == "max_batch_size") {
     AUTOMOMA_ASSIGN_OR_RETURN(config.max_batch_size,
-                              IntKey(yaml, value, key, limits::kMaxBatchSize));
+                              IntKey(yaml, value, key, config_ranges::kMaxBatchSize));
   } else if (key == "batching") {
     AUTOMOMA_ASSIGN_OR_RETURN(config.batching, yaml.Bool(value, key));
   } else if (key == "solver_batch_size") {
     AUTOMOMA_ASSIGN_OR_RETURN(config.solver_batch_size,
-                              IntKey(yaml, value, key, limits::kSolverBatchSize));
+                              IntKey(yaml, value, key, config_ranges::kSolverBatchSize));
   } else if (key == "batch_wait_us") {
-    AUTOMOMA_ASSIGN_OR_RETURN(config.batch_wait_us, IntKey(yaml, value, key, limits::kBatchWaitUs));
+    AUTOMOMA_ASSIGN_OR_RETURN(config.batch_wait_us,
+                              IntKey(yaml, value, key, config_ranges::kBatchWaitUs));
   } else if (key == "max_queued_items") {
     AUTOMOMA_ASSIGN_OR_RETURN(config.max_queued_items,
-                              IntKey(yaml, value, key, limits::kMaxQueuedItems));
+                              IntKey(yaml, value, key, config_ranges::kMaxQueuedItems));
   } else if (key == "max_concurrent_jobs") {
     AUTOMOMA_ASSIGN_OR_RETURN(config.max_concurrent_jobs,
-                              IntKey(yaml, value, key, limits::kMaxConcurrentJobs));
+                              IntKey(yaml, value, key, config_ranges::kMaxConcurrentJobs));
   } else if (key == "max_inflight_calls") {
     AUTOMOMA_ASSIGN_OR_RETURN(config.max_inflight_calls,
-                              IntKey(yaml, value, key, limits::kMaxInflightCalls));
+                              IntKey(yaml, value, key, config_ranges::kMaxInflightCalls));
   } else if (key == "drain_grace_s") {
     AUTOMOMA_ASSIGN_OR_RETURN(config.drain_grace_s,
-                              NumberKey(yaml, value, key, limits::kDrainGraceS));
+                              NumberKey(yaml, value, key, config_ranges::kDrainGraceS));
   } else if (key == "log_level") {
     AUTOMOMA_ASSIGN_OR_RETURN(const std::string level, yaml.String(value, key));
     auto parsed = ParseLogLevel(level);
@@ -282,27 +285,27 @@ absl::Status ValidateServerConfig(const ServerConfig& config) {
     AUTOMOMA_RETURN_IF_ERROR(CheckHostPort("metrics_address", config.metrics_address));
   }
   AUTOMOMA_RETURN_IF_ERROR(
-      CheckInRange("worker_threads", config.worker_threads, limits::kWorkerThreads));
+      CheckInRange("worker_threads", config.worker_threads, config_ranges::kWorkerThreads));
   AUTOMOMA_RETURN_IF_ERROR(CheckInRange("cache_budget_mb",
                                         static_cast<double>(config.cache_budget_bytes) / (1 << 20),
-                                        limits::kCacheBudgetMb));
+                                        config_ranges::kCacheBudgetMb));
   AUTOMOMA_RETURN_IF_ERROR(CheckInRange("max_message_mb",
                                         static_cast<double>(config.max_message_bytes) / (1 << 20),
-                                        limits::kMaxMessageMb));
+                                        config_ranges::kMaxMessageMb));
   AUTOMOMA_RETURN_IF_ERROR(
-      CheckInRange("max_batch_size", config.max_batch_size, limits::kMaxBatchSize));
+      CheckInRange("max_batch_size", config.max_batch_size, config_ranges::kMaxBatchSize));
   AUTOMOMA_RETURN_IF_ERROR(
-      CheckInRange("solver_batch_size", config.solver_batch_size, limits::kSolverBatchSize));
+      CheckInRange("solver_batch_size", config.solver_batch_size, config_ranges::kSolverBatchSize));
   AUTOMOMA_RETURN_IF_ERROR(
-      CheckInRange("batch_wait_us", config.batch_wait_us, limits::kBatchWaitUs));
+      CheckInRange("batch_wait_us", config.batch_wait_us, config_ranges::kBatchWaitUs));
   AUTOMOMA_RETURN_IF_ERROR(
-      CheckInRange("max_queued_items", config.max_queued_items, limits::kMaxQueuedItems));
+      CheckInRange("max_queued_items", config.max_queued_items, config_ranges::kMaxQueuedItems));
   AUTOMOMA_RETURN_IF_ERROR(
-      CheckInRange("drain_grace_s", config.drain_grace_s, limits::kDrainGraceS));
-  AUTOMOMA_RETURN_IF_ERROR(
-      CheckInRange("max_concurrent_jobs", config.max_concurrent_jobs, limits::kMaxConcurrentJobs));
-  AUTOMOMA_RETURN_IF_ERROR(
-      CheckInRange("max_inflight_calls", config.max_inflight_calls, limits::kMaxInflightCalls));
+      CheckInRange("drain_grace_s", config.drain_grace_s, config_ranges::kDrainGraceS));
+  AUTOMOMA_RETURN_IF_ERROR(CheckInRange("max_concurrent_jobs", config.max_concurrent_jobs,
+                                        config_ranges::kMaxConcurrentJobs));
+  AUTOMOMA_RETURN_IF_ERROR(CheckInRange("max_inflight_calls", config.max_inflight_calls,
+                                        config_ranges::kMaxInflightCalls));
   for (const auto& root : config.asset_roots) {
     std::error_code ec;
     if (!std::filesystem::is_directory(root, ec)) {

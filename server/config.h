@@ -80,7 +80,7 @@ struct NumericRange {
   bool integer;  // fractions are refused
 };
 
-namespace limits {
+namespace config_ranges {
 inline constexpr NumericRange kWorkerThreads{0, 1024, true};  // 0 = all cores
 // 10 KiB .. 1 TiB. Far below one robot's entry (~40 KiB) is useless but not
 // wrong: tests run a server whose budget holds one and a half robots.
@@ -93,7 +93,7 @@ inline constexpr NumericRange kMaxQueuedItems{1, 1 << 24, true};    // across al
 inline constexpr NumericRange kMaxInflightCalls{0, 1 << 16, true};  // 0 = 4 × worker threads
 inline constexpr NumericRange kMaxConcurrentJobs{1, 64, true};      // GenerateDataset jobs
 inline constexpr NumericRange kDrainGraceS{0, 3600, false};         // at most 1 h
-}  // namespace limits
+}  // namespace config_ranges
 
 /// "[min, max]" as the messages write it.
 std::string FormatRange(NumericRange range);
@@ -115,7 +115,7 @@ absl::StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text,
                                                const std::string& origin);
 
 /// Checks cross-field invariants (addresses are host:port with a valid port,
-/// numbers in their limits:: ranges, asset roots exist, TLS and token files
+/// numbers in their config_ranges:: ranges, asset roots exist, TLS and token files
 /// readable and paired, no plaintext on a non-loopback address unless
 /// allow_insecure_remote). Also used after flag overrides.
 absl::Status ValidateServerConfig(const ServerConfig& config);

@@ -23,7 +23,7 @@ namespace {
 
 // A numeric flag: parsed as text and range-checked before any conversion
 // (CLI11's own int/double parsing would let -1 wrap around in a uint64_t or
-// 1e30 overflow an int). The ranges are config.h's limits::, shared with the
+// 1e30 overflow an int). The ranges are config.h's config_ranges::, shared with the
 // config keys.
 struct NumericFlag {
   const char* name;  // "--threads"
@@ -43,7 +43,7 @@ int ConfigError(const absl::Status& status) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  namespace limits = automoma::server::limits;
+  namespace config_ranges = automoma::server::config_ranges;
   using Config = automoma::server::ServerConfig;
   CLI::App app{"AutoMoMa planning service"};
   std::string config_path, listen, metrics, log_level, port_file;
@@ -52,26 +52,27 @@ int main(int argc, char** argv) {
   bool allow_insecure_remote = false;
   std::vector<std::string> asset_roots;
   std::vector<NumericFlag> numeric = {
-      {"--threads", "Worker threads (0 = all cores)", limits::kWorkerThreads,
+      {"--threads", "Worker threads (0 = all cores)", config_ranges::kWorkerThreads,
        [](Config& c, double v) { c.worker_threads = static_cast<int>(v); }},
-      {"--cache-budget-mb", "Memory budget of all caches, MiB", limits::kCacheBudgetMb,
+      {"--cache-budget-mb", "Memory budget of all caches, MiB", config_ranges::kCacheBudgetMb,
        [](Config& c, double v) { c.cache_budget_bytes = static_cast<uint64_t>(v * (1 << 20)); }},
-      {"--max-message-mb", "Largest gRPC message, MiB", limits::kMaxMessageMb,
+      {"--max-message-mb", "Largest gRPC message, MiB", config_ranges::kMaxMessageMb,
        [](Config& c, double v) { c.max_message_bytes = static_cast<int>(v * (1 << 20)); }},
-      {"--max-batch", "Largest batch per request, items", limits::kMaxBatchSize,
+      {"--max-batch", "Largest batch per request, items", config_ranges::kMaxBatchSize,
        [](Config& c, double v) { c.max_batch_size = static_cast<int>(v); }},
-      {"--solver-batch", "Goals per engine call when batching", limits::kSolverBatchSize,
+      {"--solver-batch", "Goals per engine call when batching", config_ranges::kSolverBatchSize,
        [](Config& c, double v) { c.solver_batch_size = static_cast<int>(v); }},
-      {"--batch-wait-us", "Longest wait of a partial batch, µs", limits::kBatchWaitUs,
+      {"--batch-wait-us", "Longest wait of a partial batch, µs", config_ranges::kBatchWaitUs,
        [](Config& c, double v) { c.batch_wait_us = static_cast<int>(v); }},
-      {"--max-queued", "Most items waiting in the batching queues", limits::kMaxQueuedItems,
+      {"--max-queued", "Most items waiting in the batching queues", config_ranges::kMaxQueuedItems,
        [](Config& c, double v) { c.max_queued_items = static_cast<int>(v); }},
       {"--max-inflight", "Most unbatched calls at once (0 = 4 x threads)",
-       limits::kMaxInflightCalls,
+       config_ranges::kMaxInflightCalls,
        [](Config& c, double v) { c.max_inflight_calls = static_cast<int>(v); }},
-      {"--max-concurrent-jobs", "Most GenerateDataset jobs at once", limits::kMaxConcurrentJobs,
+      {"--max-concurrent-jobs", "Most GenerateDataset jobs at once",
+       config_ranges::kMaxConcurrentJobs,
        [](Config& c, double v) { c.max_concurrent_jobs = static_cast<int>(v); }},
-      {"--grace-s", "Drain grace period on SIGTERM, s", limits::kDrainGraceS,
+      {"--grace-s", "Drain grace period on SIGTERM, s", config_ranges::kDrainGraceS,
        [](Config& c, double v) { c.drain_grace_s = v; }},
   };
   app.add_option("--config", config_path, "Server config YAML (configs/server.yaml)");

@@ -202,15 +202,16 @@ TEST(ConfigRange, InRangeValuesConvertExactly) {
 }
 
 TEST(ConfigRange, ParseNumberInRangeNamesTheFlag) {
-  EXPECT_THAT(ParseNumberInRange("--cache-budget-mb", "-1", limits::kCacheBudgetMb),
+  EXPECT_THAT(ParseNumberInRange("--cache-budget-mb", "-1", config_ranges::kCacheBudgetMb),
               StatusIs(absl::StatusCode::kInvalidArgument,
                        "--cache-budget-mb: -1 is out of range [0.01, 1048576]"));
   EXPECT_THAT(
-      ParseNumberInRange("--threads", "abc", limits::kWorkerThreads),
+      ParseNumberInRange("--threads", "abc", config_ranges::kWorkerThreads),
       StatusIs(absl::StatusCode::kInvalidArgument, "--threads: expected an integer, got 'abc'"));
-  EXPECT_THAT(ParseNumberInRange("--grace-s", "nan", limits::kDrainGraceS),
+  EXPECT_THAT(ParseNumberInRange("--grace-s", "nan", config_ranges::kDrainGraceS),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("finite")));
-  ASSERT_OK_AND_ASSIGN(double v, ParseNumberInRange("--grace-s", "2.5", limits::kDrainGraceS));
+  ASSERT_OK_AND_ASSIGN(double v,
+                       ParseNumberInRange("--grace-s", "2.5", config_ranges::kDrainGraceS));
   EXPECT_EQ(v, 2.5);
 }
 
