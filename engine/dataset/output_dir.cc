@@ -236,7 +236,9 @@ absl::Status OutputDir::WriteAtomically(const std::string& name, std::string_vie
   if (auto status = CheckName(name); !status.ok()) return status;
   auto created = CreateTemporary(name);
   if (!created.ok()) return created.status();
-  const auto [fd, tmp] = *std::move(created);
+  // Not a structured binding: clang 14 (the fuzz build) cannot capture one.
+  const int fd = created->first;
+  const std::string tmp = std::move(created->second);
   auto fail = [&](const std::string& what) {
     const absl::Status status =
         absl::InternalError(absl::StrCat(what, " '", PathOf(tmp), "': ", ErrnoText(errno)));
