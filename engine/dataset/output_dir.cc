@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -296,6 +297,29 @@ absl::StatusOr<int> OutputDir::OpenRegular(const std::string& name) const {
   return fd;
 }
 
+// Reads `fd` to its end in 64 KiB chunks, handing each to `consume` (which
+// may stop the read with an error), and closes it.
+absl::Status OutputDir::ReadChunks(
+    int fd, const std::string& name,
+    const std::function<absl::Status(const char*, size_t)>& consume) const {
+  std::array<char, 1 << 16> buffer;
+  absl::Status status;
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer.data(), buffer.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      status = absl::FailedPreconditionError(
+          absl::StrCat("cannot read '", PathOf(name), "': ", ErrnoText(errno)));
+      break;
+    }
+    if (n == 0) break;
+    status = consume(buffer.data(), static_cast<size_t>(n));
+    if (!status.ok()) break;
+  }
+  ::close(fd);
+  return status;
+}
+
 absl::StatusOr<std::string> OutputDir::ReadFile(const std::string& name, uint64_t max_bytes) const {
   auto fd = OpenRegular(name);
   if (!fd.ok()) return fd.status();
@@ -306,25 +330,15 @@ absl::StatusOr<std::string> OutputDir::ReadFile(const std::string& name, uint64_
         "'", PathOf(name), "' is ", st.st_size, " bytes, more than the ", max_bytes, " allowed"));
   }
   std::string text;
-  std::array<char, 1 << 16> buffer;
-  for (;;) {
-    const ssize_t n = ::read(*fd, buffer.data(), buffer.size());
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int error = errno;
-      ::close(*fd);
-      return absl::FailedPreconditionError(
-          absl::StrCat("cannot read '", PathOf(name), "': ", ErrnoText(error)));
-    }
-    if (n == 0) break;
-    if (text.size() + static_cast<size_t>(n) > max_bytes) {
-      ::close(*fd);
+  const absl::Status read = ReadChunks(*fd, name, [&](const char* data, size_t n) {
+    if (text.size() + n > max_bytes) {
       return absl::FailedPreconditionError(
           absl::StrCat("'", PathOf(name), "' is more than the ", max_bytes, " bytes allowed"));
     }
-    text.append(buffer.data(), static_cast<size_t>(n));
-  }
-  ::close(*fd);
+    text.append(data, n);
+    return absl::OkStatus();
+  });
+  if (!read.ok()) return read;
   return text;
 }
 
@@ -332,20 +346,11 @@ absl::StatusOr<std::string> OutputDir::HashFile(const std::string& name) const {
   auto fd = OpenRegular(name);
   if (!fd.ok()) return fd.status();
   Sha256 hash;
-  std::array<char, 1 << 16> buffer;
-  for (;;) {
-    const ssize_t n = ::read(*fd, buffer.data(), buffer.size());
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int error = errno;
-      ::close(*fd);
-      return absl::FailedPreconditionError(
-          absl::StrCat("cannot read '", PathOf(name), "': ", ErrnoText(error)));
-    }
-    if (n == 0) break;
-    hash.Update(buffer.data(), static_cast<size_t>(n));
-  }
-  ::close(*fd);
+  const absl::Status read = ReadChunks(*fd, name, [&](const char* data, size_t n) {
+    hash.Update(data, n);
+    return absl::OkStatus();
+  });
+  if (!read.ok()) return read;
   return hash.HexDigest();
 }
 

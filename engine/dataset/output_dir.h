@@ -24,6 +24,7 @@
 // refused rather than written.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -101,6 +102,8 @@ class OutputDir {
 
   // Creates a fresh temporary for `name` (O_EXCL); returns its fd and name.
   absl::StatusOr<std::pair<int, std::string>> CreateTemporary(const std::string& name) const;
+  absl::Status ReadChunks(int fd, const std::string& name,
+                          const std::function<absl::Status(const char*, size_t)>& consume) const;
   // Opens `name` for reading: a regular file, never through a link.
   absl::StatusOr<int> OpenRegular(const std::string& name) const;
 

@@ -18,6 +18,7 @@
 namespace automoma {
 namespace {
 
+using ::automoma::testing::LoadDoorVkc;
 using ::automoma::testing::ProjectFile;
 using ::automoma::testing::StatusIs;
 using ::testing::AllOf;
@@ -38,23 +39,8 @@ class BoundsRpcTest : public ::automoma::testing::SharedServerTest<BoundsRpcTest
   // The door VKC of plan_rpc_test (summit_franka, wall_cabinet front_center
   // at (1.1, 0, 0.9)), optionally narrowed to a scene.
   absl::StatusOr<v1::BuildVkcResponse> DoorVkc(const std::string& scene_id = "") {
-    AUTOMOMA_ASSIGN_OR_RETURN(auto robot,
-                              client_->LoadRobot(ProjectFile("configs/robots/summit_franka.yaml")));
-    AUTOMOMA_ASSIGN_OR_RETURN(
-        auto object, client_->LoadObject(ProjectFile("configs/objects/wall_cabinet.yaml")));
     int grasp = -1;
-    for (int g = 0; g < object.grasps_size(); ++g) {
-      if (object.grasps(g).name() == "front_center") grasp = g;
-    }
-    if (grasp < 0) return absl::NotFoundError("wall_cabinet has no grasp front_center");
-    v1::BuildVkcRequest build;
-    build.set_robot_id(robot.robot_id());
-    build.set_object_id(object.object_id());
-    build.set_grasp_index(grasp);
-    build.mutable_x_wo()->mutable_position()->set_x(1.1);
-    build.mutable_x_wo()->mutable_position()->set_z(0.9);
-    build.set_scene_id(scene_id);
-    return client_->Call(client_->stub(), &v1::Planner::Stub::BuildVkc, build);
+    return LoadDoorVkc(*client_, grasp, scene_id);
   }
 
   v1::PlanRequest DoorRequest(const v1::BuildVkcResponse& vkc) const {

@@ -29,6 +29,7 @@ namespace automoma {
 namespace {
 
 using ::automoma::testing::BuildObjectVkc;
+using ::automoma::testing::LoadDoorVkc;
 using ::automoma::testing::ProjectFile;
 using ::automoma::testing::ServerProcess;
 using ::automoma::testing::StatusIs;
@@ -55,29 +56,6 @@ Eigen::MatrixXd FromWire(const v1::Trajectory& t) {
     for (int i = 0; i < n; ++i) X(i, k) = t.positions(k * n + i);
   }
   return X;
-}
-
-// Loads the default robot and the wall cabinet on a server and builds the
-// door VKC with the front_center grasp (the cabinet at (1.1, 0, 0.9)).
-absl::StatusOr<v1::BuildVkcResponse> LoadDoorVkc(Client& client, int& grasp) {
-  AUTOMOMA_ASSIGN_OR_RETURN(auto robot,
-                            client.LoadRobot(ProjectFile("configs/robots/summit_franka.yaml")));
-  v1::LoadObjectRequest load;
-  load.mutable_config()->set_path(ProjectFile("configs/objects/wall_cabinet.yaml"));
-  AUTOMOMA_ASSIGN_OR_RETURN(auto object,
-                            client.Call(client.stub(), &v1::Planner::Stub::LoadObject, load));
-  grasp = -1;
-  for (int g = 0; g < object.grasps_size(); ++g) {
-    if (object.grasps(g).name() == "front_center") grasp = g;
-  }
-  if (grasp < 0) return absl::NotFoundError("wall_cabinet has no grasp front_center");
-  v1::BuildVkcRequest build;
-  build.set_robot_id(robot.robot_id());
-  build.set_object_id(object.object_id());
-  build.set_grasp_index(grasp);
-  build.mutable_x_wo()->mutable_position()->set_x(1.1);
-  build.mutable_x_wo()->mutable_position()->set_z(0.9);
-  return client.Call(client.stub(), &v1::Planner::Stub::BuildVkc, build);
 }
 
 class PlanRpcTest : public ::automoma::testing::SharedServerTest<PlanRpcTest> {

@@ -17,6 +17,8 @@
 #include <vector>
 
 #include "client/client.h"
+#include "engine/common/status_macros.h"
+#include "tests/common/assets.h"
 #include "tests/service/server_process.h"
 
 namespace automoma::testing {
@@ -52,5 +54,31 @@ class ServerPerTest : public ::testing::Test {
   std::unique_ptr<ServerProcess> server_;
   std::unique_ptr<Client> client_;
 };
+
+// Loads the default robot and the wall cabinet on a server and builds the
+// door VKC with the front_center grasp (the cabinet at (1.1, 0, 0.9)); with
+// a scene id, the base is narrowed to that scene.
+inline absl::StatusOr<v1::BuildVkcResponse> LoadDoorVkc(Client& client, int& grasp,
+                                                        const std::string& scene_id = "") {
+  AUTOMOMA_ASSIGN_OR_RETURN(auto robot,
+                            client.LoadRobot(ProjectFile("configs/robots/summit_franka.yaml")));
+  v1::LoadObjectRequest load;
+  load.mutable_config()->set_path(ProjectFile("configs/objects/wall_cabinet.yaml"));
+  AUTOMOMA_ASSIGN_OR_RETURN(auto object,
+                            client.Call(client.stub(), &v1::Planner::Stub::LoadObject, load));
+  grasp = -1;
+  for (int g = 0; g < object.grasps_size(); ++g) {
+    if (object.grasps(g).name() == "front_center") grasp = g;
+  }
+  if (grasp < 0) return absl::NotFoundError("wall_cabinet has no grasp front_center");
+  v1::BuildVkcRequest build;
+  build.set_robot_id(robot.robot_id());
+  build.set_object_id(object.object_id());
+  build.set_grasp_index(grasp);
+  build.mutable_x_wo()->mutable_position()->set_x(1.1);
+  build.mutable_x_wo()->mutable_position()->set_z(0.9);
+  build.set_scene_id(scene_id);
+  return client.Call(client.stub(), &v1::Planner::Stub::BuildVkc, build);
+}
 
 }  // namespace automoma::testing
