@@ -79,7 +79,8 @@ for h in "${HARNESSES[@]}"; do
     while IFS= read -r -d '' f; do seeds+=("$f"); done < <(find "$CORPUS/$d" -type f -print0 | sort -z)
     cp -r "$CORPUS/$d/." "$work/corpus/"
   done
-  echo "=== $h: ${#seeds[@]} seeds, then ${FUZZ_RUNS:+$FUZZ_RUNS runs}${FUZZ_RUNS:-${SECONDS_PER_HARNESS}s} (max_len ${MAX_LEN[$h]})"
+  if [ -n "${FUZZ_RUNS:-}" ]; then budget_text="$FUZZ_RUNS runs"; else budget_text="${SECONDS_PER_HARNESS}s"; fi
+  echo "=== $h: ${#seeds[@]} seeds, then $budget_text (max_len ${MAX_LEN[$h]})"
   # 1. Every committed seed once, untruncated (libFuzzer runs file arguments one by one).
   #    A crash here is recorded and the mutation still runs (its corpus copy
   #    holds the same seed, truncated to max_len).
@@ -91,7 +92,15 @@ for h in "${HARNESSES[@]}"; do
     echo "run_fuzzers: $h CRASHED on committed seed: $crashing (log: $work/replay.log)" >&2
     failures+=("$h: $crashing")
   fi
-  # 2. Mutation on the copy.
+  # 2. Mutation on the copy. In CI mode (FUZZ_RUNS) the mesh harness only
+  #    replays its seeds: its mutations explore assimp itself, which aborts
+  #    or hangs on new inputs every few thousand runs (each finding becomes a
+  #    guard in engine/geometry/mesh.cc and a seed here), and CI must not go
+  #    red on a bug it did not bring. Run it with SECONDS to explore.
+  if [ -n "${FUZZ_RUNS:-}" ] && [ "$h" = fuzz_mesh ]; then
+    echo "(CI mode: seeds replayed, no mutation)"
+    continue
+  fi
   if [ -n "${FUZZ_RUNS:-}" ]; then
     budget=(-runs="$FUZZ_RUNS" -seed=1)
   else

@@ -167,8 +167,12 @@ absl::Status CheckPlyHeader(const std::string& path) {
   std::string head(64 << 10, '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<size_t>(in.gcount()));
-  if (head.rfind("ply", 0) != 0 || (head.size() > 3 && head[3] != '\n' && head[3] != '\r')) {
-    return absl::OkStatus();  // not a PLY file
+  const bool ply_extension = absl::AsciiStrToLower(fs::path(path).extension().string()) == ".ply";
+  if (!ply_extension && head.rfind("ply", 0) != 0) return absl::OkStatus();  // not a PLY file
+  const size_t first_end = head.find_first_of("\r\n");
+  if (first_end == std::string::npos || head.substr(0, first_end) != "ply") {
+    return absl::InvalidArgumentError(
+        absl::StrCat("PLY mesh ", path, ": the first line must be 'ply'"));
   }
   static const std::vector<std::string> kTypes = {
       "char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
@@ -301,11 +305,29 @@ absl::StatusOr<TriangleMesh> LoadMesh(const std::string& requested, const Eigen:
     return absl::InvalidArgumentError(absl::StrCat("mesh path is not a regular file: ", path));
   }
 
+  // Only the formats robot and scene descriptions use: for any other name
+  // assimp would guess the importer from the first bytes, and each importer
+  // it can reach is more attack surface (they abort and hang on bad input).
+  static const std::vector<std::string> kFormats = {".stl", ".obj", ".dae", ".ply",
+                                                    ".off", ".glb", ".gltf"};
+  const std::string ext = absl::AsciiStrToLower(fs::path(path).extension().string());
+  if (std::find(kFormats.begin(), kFormats.end(), ext) == kFormats.end()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("mesh file ", path, ": unsupported format '", ext,
+                     "' (supported: .stl, .obj, .dae, .ply, .off, .glb, .gltf)"));
+  }
   if (absl::Status ply = CheckPlyHeader(path); !ply.ok()) return ply;
   Assimp::Importer importer;
   ConfigureImporter(&importer);
   importer.SetIOHandler(new ConfinedIOSystem(path, files));  // owned by the importer
-  const aiScene* scene = importer.ReadFile(path, kImportFlags);
+  // Read with only assimp's structure validation, then post-process: the
+  // post-processing steps assert (abort the process) on faces a broken file
+  // leaves behind (an OFF file cut short: a face without indices, found by
+  // fuzz_mesh), which the validation step reports as an error instead.
+  const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure);
+  if (scene != nullptr && scene->mRootNode != nullptr) {
+    scene = importer.ApplyPostProcessing(kImportFlags);
+  }
   if (scene == nullptr || scene->mRootNode == nullptr) {
     return absl::InvalidArgumentError(
         absl::StrCat("cannot read mesh file ", path, ": ", importer.GetErrorString()));

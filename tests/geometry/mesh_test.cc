@@ -383,8 +383,30 @@ TEST(LoadMeshTest, FilesAMeshReferencesStayInItsFolder) {
 
 // fuzz_mesh found two PLY headers that make assimp 5.2 loop forever; they
 // are refused before assimp sees them, and a well-formed PLY still loads.
+// And an OFF file cut short, on which assimp's triangulation aborted the
+// process: now an error.
+TEST(LoadMeshTest, AnOffFileCutShortIsAnErrorNotAnAbort) {
+  std::ifstream in(::automoma::testing::ProjectFile(
+                       "tests/fuzz/corpus/mesh/found_assimp_off_triangulate_abort.bin"),
+                   std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 1u);
+  const std::string path = TempPath("cut_short.off");
+  WriteFile(path, bytes.substr(1));  // byte 0 picks the harness's file extension
+  EXPECT_THAT(LoadMesh(path), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr(path)));
+  // A format outside the supported list is refused by name, not guessed.
+  const std::string unknown = TempPath("tetra.xyz");
+  WriteFile(unknown, "ply\nformat ascii 1.0\n");
+  EXPECT_THAT(LoadMesh(unknown),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("unsupported format '.xyz'")));
+  WriteFile(path, "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  ASSERT_OK_AND_ASSIGN(const TriangleMesh mesh, LoadMesh(path));
+  EXPECT_EQ(mesh.num_triangles(), 4);
+}
+
 TEST(LoadMeshTest, PlyHeadersAssimpWouldHangOnAreRefused) {
-  for (const char* finding : {"found_assimp_ply_hang.bin", "found_assimp_ply_truncated_hang.bin"}) {
+  for (const char* finding : {"found_assimp_ply_hang.bin", "found_assimp_ply_truncated_hang.bin",
+                              "found_assimp_ply_bad_magic_hang.bin"}) {
     std::ifstream in(
         ::automoma::testing::ProjectFile(std::string("tests/fuzz/corpus/mesh/") + finding),
         std::ios::binary);
