@@ -1,6 +1,13 @@
 #include "engine/geometry/mesh.h"
 
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -27,6 +34,9 @@ namespace automoma::geometry {
 namespace {
 
 namespace fs = std::filesystem;
+
+// The longest a mesh import may take (assimp hangs on some malformed files).
+constexpr std::chrono::seconds kMeshImportTimeout{60};
 
 constexpr unsigned kImportFlags =
     aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType;
@@ -281,6 +291,153 @@ bool IsColladaPath(const std::string& path) {
 
 void FlipOrientation(TriangleMesh* mesh) { mesh->triangles.col(1).swap(mesh->triangles.col(2)); }
 
+// The assimp import itself, in this process.
+absl::StatusOr<TriangleMesh> ImportWithAssimp(const std::string& path, const FileResolver* files) {
+  Assimp::Importer importer;
+  ConfigureImporter(&importer);
+  importer.SetIOHandler(new ConfinedIOSystem(path, files));  // owned by the importer
+  // Read with only assimp's structure validation, then post-process: the
+  // post-processing steps assert (abort the process) on faces a broken file
+  // leaves behind (an OFF file cut short: a face without indices, found by
+  // fuzz_mesh), which the validation step reports as an error instead.
+  const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure);
+  if (scene != nullptr && scene->mRootNode != nullptr) {
+    scene = importer.ApplyPostProcessing(kImportFlags);
+  }
+  if (scene == nullptr || scene->mRootNode == nullptr) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("cannot read mesh file ", path, ": ", importer.GetErrorString()));
+  }
+  TriangleMesh mesh = CollectScene(*scene);
+  if (mesh.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat("mesh file ", path, " holds no triangles"));
+  }
+  return mesh;
+}
+
+// Child → parent message of ImportIsolated: 'M', rows of vertices and
+// triangles (int64 each), the vertices (doubles), the triangles (ints); or
+// 'E', the status code (int32), the message.
+std::string EncodeImport(const absl::StatusOr<TriangleMesh>& mesh) {
+  std::string out;
+  const auto put = [&out](const void* data, size_t n) {
+    out.append(static_cast<const char*>(data), n);
+  };
+  if (!mesh.ok()) {
+    out.push_back('E');
+    const int32_t code = static_cast<int32_t>(mesh.status().code());
+    put(&code, sizeof(code));
+    out.append(mesh.status().message().data(), mesh.status().message().size());
+    return out;
+  }
+  out.push_back('M');
+  const int64_t rows[2] = {mesh->vertices.rows(), mesh->triangles.rows()};
+  put(rows, sizeof(rows));
+  put(mesh->vertices.data(), sizeof(double) * static_cast<size_t>(mesh->vertices.size()));
+  put(mesh->triangles.data(), sizeof(int) * static_cast<size_t>(mesh->triangles.size()));
+  return out;
+}
+
+absl::StatusOr<TriangleMesh> DecodeImport(const std::string& in, const std::string& path) {
+  const auto truncated = [&] {
+    return absl::InternalError(
+        absl::StrCat("mesh importer for ", path, " sent a truncated answer"));
+  };
+  if (in.empty()) return truncated();
+  if (in[0] == 'E') {
+    int32_t code = 0;
+    if (in.size() < 1 + sizeof(code)) return truncated();
+    std::memcpy(&code, in.data() + 1, sizeof(code));
+    return absl::Status(static_cast<absl::StatusCode>(code), in.substr(1 + sizeof(code)));
+  }
+  int64_t rows[2] = {0, 0};
+  if (in[0] != 'M' || in.size() < 1 + sizeof(rows)) return truncated();
+  std::memcpy(rows, in.data() + 1, sizeof(rows));
+  if (rows[0] < 0 || rows[1] < 0) return truncated();
+  const size_t vertex_bytes = sizeof(double) * 3 * static_cast<size_t>(rows[0]);
+  const size_t triangle_bytes = sizeof(int) * 3 * static_cast<size_t>(rows[1]);
+  if (in.size() != 1 + sizeof(rows) + vertex_bytes + triangle_bytes) return truncated();
+  TriangleMesh mesh;
+  mesh.vertices.resize(rows[0], 3);
+  mesh.triangles.resize(rows[1], 3);
+  std::memcpy(mesh.vertices.data(), in.data() + 1 + sizeof(rows), vertex_bytes);
+  std::memcpy(mesh.triangles.data(), in.data() + 1 + sizeof(rows) + vertex_bytes, triangle_bytes);
+  return mesh;
+}
+
+// assimp 5.2 aborts, crashes and hangs on malformed files (fuzz_mesh found
+// a Collada null dereference, a triangulation assert and PLY loops), and a
+// mesh is read while the server serves other calls. So the import runs in a
+// forked child: a crash or a hang there is this mesh's error, never the
+// server's. The child only imports and writes its answer to a pipe, then
+// _exit()s (no destructors, no atexit handlers of the parent's state).
+absl::StatusOr<TriangleMesh> ImportIsolated(const std::string& path, const FileResolver* files) {
+  int pipe_fds[2];
+  if (::pipe2(pipe_fds, O_CLOEXEC) != 0) {
+    return absl::InternalError(absl::StrCat("pipe for the mesh importer: ", std::strerror(errno)));
+  }
+  const pid_t child = ::fork();
+  if (child < 0) {
+    const int error = errno;
+    ::close(pipe_fds[0]);
+    ::close(pipe_fds[1]);
+    return absl::InternalError(absl::StrCat("fork for the mesh importer: ", std::strerror(error)));
+  }
+  if (child == 0) {
+    ::close(pipe_fds[0]);
+    const std::string answer = EncodeImport(ImportWithAssimp(path, files));
+    for (size_t sent = 0; sent < answer.size();) {
+      const ssize_t n = ::write(pipe_fds[1], answer.data() + sent, answer.size() - sent);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) ::_exit(3);
+      sent += static_cast<size_t>(n);
+    }
+    ::_exit(0);
+  }
+  ::close(pipe_fds[1]);
+  std::string answer;
+  bool timed_out = false;
+  const auto deadline = std::chrono::steady_clock::now() + kMeshImportTimeout;
+  char buffer[1 << 16];
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) {
+      timed_out = true;
+      break;
+    }
+    pollfd poll_fd{pipe_fds[0], POLLIN, 0};
+    const int ready = ::poll(&poll_fd, 1, static_cast<int>(std::min<int64_t>(left.count(), 1000)));
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready <= 0) continue;
+    const ssize_t n = ::read(pipe_fds[0], buffer, sizeof(buffer));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;  // EOF: the child finished or died
+    answer.append(buffer, static_cast<size_t>(n));
+  }
+  ::close(pipe_fds[0]);
+  if (timed_out) ::kill(child, SIGKILL);
+  int wait_status = 0;
+  while (::waitpid(child, &wait_status, 0) < 0 && errno == EINTR) {
+  }
+  if (timed_out) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("cannot read mesh file ", path, ": the importer took longer than ",
+                     std::chrono::duration_cast<std::chrono::seconds>(kMeshImportTimeout).count(),
+                     " s and was stopped"));
+  }
+  if (WIFSIGNALED(wait_status)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("cannot read mesh file ", path, ": the importer crashed on it (signal ",
+                     WTERMSIG(wait_status), ", ", strsignal(WTERMSIG(wait_status)), ")"));
+  }
+  if (!WIFEXITED(wait_status) || WEXITSTATUS(wait_status) != 0) {
+    return absl::InternalError(
+        absl::StrCat("mesh importer for ", path, " exited with status ", WEXITSTATUS(wait_status)));
+  }
+  return DecodeImport(answer, path);
+}
+
 }  // namespace
 
 absl::StatusOr<TriangleMesh> LoadMesh(const std::string& requested, const Eigen::Vector3d& scale,
@@ -317,25 +474,9 @@ absl::StatusOr<TriangleMesh> LoadMesh(const std::string& requested, const Eigen:
                      "' (supported: .stl, .obj, .dae, .ply, .off, .glb, .gltf)"));
   }
   if (absl::Status ply = CheckPlyHeader(path); !ply.ok()) return ply;
-  Assimp::Importer importer;
-  ConfigureImporter(&importer);
-  importer.SetIOHandler(new ConfinedIOSystem(path, files));  // owned by the importer
-  // Read with only assimp's structure validation, then post-process: the
-  // post-processing steps assert (abort the process) on faces a broken file
-  // leaves behind (an OFF file cut short: a face without indices, found by
-  // fuzz_mesh), which the validation step reports as an error instead.
-  const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure);
-  if (scene != nullptr && scene->mRootNode != nullptr) {
-    scene = importer.ApplyPostProcessing(kImportFlags);
-  }
-  if (scene == nullptr || scene->mRootNode == nullptr) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("cannot read mesh file ", path, ": ", importer.GetErrorString()));
-  }
-  TriangleMesh mesh = CollectScene(*scene);
-  if (mesh.empty()) {
-    return absl::InvalidArgumentError(absl::StrCat("mesh file ", path, " holds no triangles"));
-  }
+  absl::StatusOr<TriangleMesh> imported = ImportIsolated(path, files);
+  if (!imported.ok()) return imported.status();
+  TriangleMesh mesh = *std::move(imported);
 
   double unit = 1.0;
   if (IsColladaPath(path) && !AssimpAppliesColladaUnit()) {

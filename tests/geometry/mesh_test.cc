@@ -25,6 +25,7 @@ namespace {
 
 using ::automoma::testing::SharedAsset;
 using ::automoma::testing::StatusIs;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 std::string TempPath(const std::string& name) {
@@ -385,6 +386,25 @@ TEST(LoadMeshTest, FilesAMeshReferencesStayInItsFolder) {
 // are refused before assimp sees them, and a well-formed PLY still loads.
 // And an OFF file cut short, on which assimp's triangulation aborted the
 // process: now an error.
+// fuzz_mesh: a malformed Collada file on which assimp dereferences null.
+// The import runs in a child process, so the crash is this mesh's error and
+// the caller (a server) lives on; the next mesh loads as usual.
+TEST(LoadMeshTest, AnImporterCrashIsTheMeshsErrorNotTheProcesss) {
+  std::ifstream in(
+      ::automoma::testing::ProjectFile("tests/fuzz/corpus/mesh/found_assimp_collada_segv.bin"),
+      std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 1u);
+  const std::string path = TempPath("segv.dae");
+  WriteFile(path, bytes.substr(1));  // byte 0 picks the harness's file extension
+  EXPECT_THAT(LoadMesh(path), StatusIs(absl::StatusCode::kInvalidArgument,
+                                       AllOf(HasSubstr(path), HasSubstr("importer crashed"))));
+  const std::string obj = TempPath("after_crash.obj");
+  WriteFile(obj, kTetraObj);
+  ASSERT_OK_AND_ASSIGN(const TriangleMesh mesh, LoadMesh(obj));
+  EXPECT_EQ(mesh.num_triangles(), 4);
+}
+
 TEST(LoadMeshTest, AnOffFileCutShortIsAnErrorNotAnAbort) {
   std::ifstream in(::automoma::testing::ProjectFile(
                        "tests/fuzz/corpus/mesh/found_assimp_off_triangulate_abort.bin"),
