@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "absl/strings/ascii.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 
 namespace automoma {
@@ -55,6 +56,19 @@ absl::StatusOr<ClientTlsOptions> LoadClientTls(const std::string& ca_file,
     tls.private_key_pem = *std::move(key);
   }
   return tls;
+}
+
+double RetryDelaySeconds(double backoff_s,
+                         const std::multimap<grpc::string_ref, grpc::string_ref>& trailers,
+                         double max_s) {
+  double wait_s = backoff_s;
+  const auto pushback = trailers.find("grpc-retry-pushback-ms");
+  if (pushback != trailers.end()) {
+    int64_t ms = 0;
+    const std::string text(pushback->second.data(), pushback->second.size());
+    if (absl::SimpleAtoi(text, &ms) && ms >= 0) wait_s = static_cast<double>(ms) / 1000.0;
+  }
+  return std::min(wait_s, max_s);
 }
 
 absl::StatusOr<std::string> LoadBearerToken(const std::string& path) {

@@ -63,6 +63,14 @@ absl::StatusOr<ClientTlsOptions> LoadClientTls(const std::string& ca_file,
 /// lines ignored, as the server's). NOT_FOUND / INVALID_ARGUMENT (no token).
 absl::StatusOr<std::string> LoadBearerToken(const std::string& path);
 
+/// The wait before retrying a call that failed UNAVAILABLE: the server's
+/// `grpc-retry-pushback-ms` trailer when it sent one (an overloaded server
+/// says how long to stay away), else `backoff_s`; at most `max_s`. A
+/// negative or malformed pushback is ignored.
+double RetryDelaySeconds(double backoff_s,
+                         const std::multimap<grpc::string_ref, grpc::string_ref>& trailers,
+                         double max_s = 10.0);
+
 enum class HealthState { kServing, kNotServing, kServiceUnknown };
 
 /// One IK goal: the pose X_WL of `link` in world (empty link = the robot's
@@ -338,7 +346,8 @@ absl::StatusOr<Response> Client::Call(Stub& stub,
     if (status.ok()) return response;
     if (status.error_code() != grpc::StatusCode::UNAVAILABLE || attempt >= options_.max_attempts)
       break;
-    std::this_thread::sleep_for(std::chrono::microseconds(static_cast<int64_t>(backoff * 1e6)));
+    const double wait_s = RetryDelaySeconds(backoff, context.GetServerTrailingMetadata());
+    std::this_thread::sleep_for(std::chrono::microseconds(static_cast<int64_t>(wait_s * 1e6)));
     backoff *= 2.0;
   }
   return FromGrpcStatus(status);

@@ -82,6 +82,19 @@ void ExpectPosesEqualEngine(const Model& model, const Eigen::VectorXd& x, const 
   }
 }
 
+// An overloaded server answers UNAVAILABLE with grpc-retry-pushback-ms
+// (issue 14); the client waits that long instead of its own backoff.
+TEST(ClientRetryTest, PushbackTrailerSetsTheRetryDelay) {
+  using Trailers = std::multimap<grpc::string_ref, grpc::string_ref>;
+  EXPECT_DOUBLE_EQ(RetryDelaySeconds(0.05, Trailers{}), 0.05);
+  EXPECT_DOUBLE_EQ(RetryDelaySeconds(0.05, Trailers{{"grpc-retry-pushback-ms", "250"}}), 0.25);
+  EXPECT_DOUBLE_EQ(RetryDelaySeconds(0.05, Trailers{{"grpc-retry-pushback-ms", "0"}}), 0.0);
+  EXPECT_DOUBLE_EQ(RetryDelaySeconds(0.05, Trailers{{"grpc-retry-pushback-ms", "junk"}}), 0.05);
+  EXPECT_DOUBLE_EQ(RetryDelaySeconds(0.05, Trailers{{"grpc-retry-pushback-ms", "-5"}}), 0.05);
+  EXPECT_DOUBLE_EQ(RetryDelaySeconds(0.05, Trailers{{"grpc-retry-pushback-ms", "600000"}}), 10.0);
+  EXPECT_DOUBLE_EQ(RetryDelaySeconds(0.05, Trailers{{"other", "250"}}), 0.05);
+}
+
 TEST(ClientWireTest, PoseRoundTripsAndBadPosesAreRefused) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = Eigen::Vector3d(0.3, -1.2, 2.5);
