@@ -5,4 +5,4 @@ add_library(automoma_geometry STATIC
   mesh_distance.cc
   sphere_fit.cc
 )
-target_link_libraries(automoma_geometry PUBLIC automoma_common PRIVATE assimp::assimp)
+target_link_libraries(automoma_geometry PUBLIC automoma_common PRIVATE automoma_files assimp::assimp)

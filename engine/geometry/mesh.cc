@@ -28,6 +28,7 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
 #include "engine/common/random.h"
 
 namespace automoma::geometry {
@@ -50,7 +51,7 @@ constexpr unsigned kImportFlags =
 class ConfinedIOSystem final : public Assimp::DefaultIOSystem {
  public:
   ConfinedIOSystem(const fs::path& mesh_path, const FileResolver* files)
-      : folder_(fs::weakly_canonical(fs::absolute(mesh_path).parent_path())), files_(files) {}
+      : folder_({fs::absolute(mesh_path).parent_path().string()}), files_(files) {}
   bool Exists(const char* file) const override {
     const std::optional<fs::path> allowed = Allowed(file);
     return allowed.has_value() && Assimp::DefaultIOSystem::Exists(allowed->c_str());
@@ -64,20 +65,15 @@ class ConfinedIOSystem final : public Assimp::DefaultIOSystem {
 
  private:
   std::optional<fs::path> Allowed(const char* file) const {
-    if (file == nullptr || *file == '\0') return std::nullopt;
-    std::error_code ec;
-    const fs::path resolved = fs::weakly_canonical(fs::absolute(file, ec), ec);
-    if (ec) return std::nullopt;
-    auto r = resolved.begin();
-    for (auto f = folder_.begin(); f != folder_.end(); ++f, ++r) {
-      if (r == resolved.end() || *r != *f) return std::nullopt;
-    }
-    if (files_ != nullptr && !files_->Resolve(resolved, "file referenced by a mesh").ok()) {
+    if (file == nullptr) return std::nullopt;
+    absl::StatusOr<fs::path> resolved = folder_.Resolve(file, "file referenced by a mesh");
+    if (!resolved.ok()) return std::nullopt;
+    if (files_ != nullptr && !files_->Resolve(*resolved, "file referenced by a mesh").ok()) {
       return std::nullopt;
     }
-    return resolved;
+    return *std::move(resolved);
   }
-  const fs::path folder_;
+  const RootedFileResolver folder_;  // the mesh's own folder
   const FileResolver* files_;
 };
 
@@ -201,13 +197,8 @@ absl::Status CheckPlyHeader(const std::string& path) {
     std::string text = head.substr(begin, end - begin);
     begin = end + 1;
     if (!text.empty() && text.back() == '\r') text.pop_back();
-    std::vector<std::string> words;
-    for (size_t a = 0; a < text.size();) {
-      const size_t b = text.find_first_of(" \t", a);
-      if (b != a) words.push_back(text.substr(a, b == std::string::npos ? b : b - a));
-      if (b == std::string::npos) break;
-      a = b + 1;
-    }
+    const std::vector<std::string> words =
+        absl::StrSplit(text, absl::ByAnyChar(" \t"), absl::SkipEmpty());
     if (line == 1) continue;  // "ply"
     if (words.empty()) return bad(line, "empty line");
     const std::string& key = words[0];
@@ -447,8 +438,6 @@ absl::StatusOr<TriangleMesh> LoadMesh(const std::string& requested, const Eigen:
                                                    scale.x(), ", ", scale.y(), ", ", scale.z(),
                                                    ") for ", requested));
   }
-  // Only the interface is used here (a virtual call), so geometry needs no
-  // link dependency on the file-access library.
   std::string path = requested;
   if (files != nullptr) {
     absl::StatusOr<fs::path> allowed = files->Resolve(requested, "mesh file");
