@@ -29,6 +29,8 @@
 namespace automoma {
 namespace {
 
+using ::automoma::testing::FileText;
+
 using ::automoma::testing::ProjectFile;
 using ::automoma::testing::RunCli;
 using ::automoma::testing::StatusIs;
@@ -38,13 +40,6 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 
 const std::string kRobot = "configs/robots/summit_franka.yaml";
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // A server on ephemeral ports and a client of it, one per test.
 class ClientTypedTest : public ::automoma::testing::ServerPerTest {
@@ -151,7 +146,7 @@ TEST_F(ClientTypedTest, LoadObjectAndSceneIdsAreStable) {
   EXPECT_EQ(first.fixed_link(), object.fixed_link);
 
   // Inline content: a bare URDF (no meshes), same text twice → same id.
-  const std::string urdf = ReadText(ProjectFile("configs/objects/dishwasher.urdf"));
+  const std::string urdf = FileText(ProjectFile("configs/objects/dishwasher.urdf"));
   ASSERT_OK_AND_ASSIGN(const v1::LoadObjectResponse inline1,
                        client_->LoadObject(InlineAsset{urdf}));
   ASSERT_OK_AND_ASSIGN(const v1::LoadObjectResponse inline2,

@@ -7,6 +7,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 namespace automoma::testing {
@@ -21,6 +23,12 @@ inline bool HaveSharedAssets() { return std::filesystem::is_directory(SharedAsse
 /// Path of a file below the shared asset folder.
 inline std::string SharedAsset(const std::string& relative) {
   return (SharedAssetsDir() / relative).string();
+}
+
+/// The bytes of a file ("" when it cannot be read).
+inline std::string FileText(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 /// The project's own files (configs/, ...), always present.

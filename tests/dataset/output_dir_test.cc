@@ -22,24 +22,20 @@
 #include "engine/dataset/episode_file.h"
 #include "engine/dataset/job.h"
 #include "engine/dataset/manifest.h"
+#include "tests/common/assets.h"
 #include "tests/common/status_matchers.h"
 #include "tests/common/temp_dir.h"
 
 namespace automoma {
 namespace {
 
+using ::automoma::testing::FileText;
+
 namespace fs = std::filesystem;
 using ::automoma::testing::StatusIs;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::Not;
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 class OutputDirTest : public ::testing::Test {
  protected:
@@ -59,7 +55,7 @@ TEST_F(OutputDirTest, WriteProbeNeverFollowsAPlantedLink) {
   // The old probe was "<out>/.write-probe-<pid>", opened by path.
   fs::create_symlink(victim_, out_ / absl::StrCat(".write-probe-", ::getpid()));
   ASSERT_OK(PrepareOutputDirectory(out_.string()));
-  EXPECT_EQ(Slurp(victim_), "keep");
+  EXPECT_EQ(FileText(victim_), "keep");
   EXPECT_TRUE(fs::is_symlink(out_ / absl::StrCat(".write-probe-", ::getpid())));
 }
 
@@ -86,9 +82,9 @@ TEST_F(OutputDirTest, WriteReplacesALinkAtTheTargetNameInsteadOfFollowingIt) {
   fs::create_symlink(victim_, out_ / "manifest.json");
   ASSERT_OK_AND_ASSIGN(const OutputDir dir, OutputDir::Open(out_.string(), false));
   ASSERT_OK(dir.WriteAtomically("manifest.json", "new"));
-  EXPECT_EQ(Slurp(victim_), "keep");
+  EXPECT_EQ(FileText(victim_), "keep");
   EXPECT_FALSE(fs::is_symlink(out_ / "manifest.json"));
-  EXPECT_EQ(Slurp(out_ / "manifest.json"), "new");
+  EXPECT_EQ(FileText(out_ / "manifest.json"), "new");
   for (const char* bad : {"../escape", "a/b", "..", "."}) {
     EXPECT_THAT(dir.WriteAtomically(bad, "x"),
                 StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_))
@@ -189,7 +185,7 @@ TEST_F(OutputDirTest, StrayTemporariesRemovedOnlyWhenRegularFiles) {
   EXPECT_TRUE(fs::exists(out_ / "keep.hdf5"));
   EXPECT_TRUE(fs::is_symlink(out_ / "linked.hdf5.tmp-9"));
   EXPECT_TRUE(fs::is_directory(out_ / "folder.tmp-4"));
-  EXPECT_EQ(Slurp(victim_), "keep");
+  EXPECT_EQ(FileText(victim_), "keep");
 }
 
 TEST_F(OutputDirTest, ConcurrentWritersUseDistinctTemporaries) {

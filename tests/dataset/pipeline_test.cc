@@ -22,6 +22,8 @@
 namespace automoma {
 namespace {
 
+using ::automoma::testing::FileText;
+
 namespace fs = std::filesystem;
 using ::automoma::testing::ProjectFile;
 using ::automoma::testing::StatusIs;
@@ -376,13 +378,6 @@ int CountFiles(const fs::path& dir) {
   return static_cast<int>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
 }
 
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 TEST_F(PipelineTest, DanglingTemporaryLinksOfEveryUnitCreateNothingOutside) {
   const fs::path outside = dir_ / "outside";
   fs::create_directories(outside);
@@ -484,11 +479,11 @@ TEST_F(PipelineTest, ResumeRefusesLinksAndNeverEchoesTheManifest) {
               StatusIs(absl::StatusCode::kFailedPrecondition,
                        AllOf(HasSubstr("manifest.json"), HasSubstr("symbolic link"),
                              Not(HasSubstr("SECRET")), Not(HasSubstr("'S'")))));
-  EXPECT_EQ(Slurp(outside / "secret"), "SECRET");
+  EXPECT_EQ(FileText(outside / "secret"), "SECRET");
   // Without resume too: a link is not "a dataset", and it is never replaced.
   EXPECT_THAT(RunJob(job_, Options("links")),
               StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("symbolic link")));
-  EXPECT_EQ(Slurp(outside / "secret"), "SECRET");
+  EXPECT_EQ(FileText(outside / "secret"), "SECRET");
 
   // Not JSON: a position, not the bytes.
   fs::remove(out / "manifest.json");
@@ -504,10 +499,10 @@ TEST_F(PipelineTest, ResumeRefusesLinksAndNeverEchoesTheManifest) {
   const std::string unit = job_.units[0].id + ".hdf5";
   fs::rename(out / unit, outside / unit);
   fs::create_symlink(outside / unit, out / unit);
-  const std::string before = Slurp(outside / unit);
+  const std::string before = FileText(outside / unit);
   EXPECT_THAT(RunJob(job_, resume), StatusIs(absl::StatusCode::kFailedPrecondition,
                                              AllOf(HasSubstr(unit), HasSubstr("symbolic link"))));
-  EXPECT_EQ(Slurp(outside / unit), before);
+  EXPECT_EQ(FileText(outside / unit), before);
   fs::remove(out / unit);
   fs::rename(outside / unit, out / unit);
 
@@ -538,7 +533,7 @@ TEST_F(PipelineTest, StaleTemporariesOfADeadRunAreRemovedButLinksNeverFollowed) 
   ASSERT_OK(RunJob(job_, resume).status());
   EXPECT_FALSE(fs::exists(out / "manifest.json.tmp-123-4-abc"));
   EXPECT_TRUE(fs::is_symlink(out / "x.hdf5.tmp-123-5-abc"));
-  EXPECT_EQ(Slurp(outside / "victim"), "keep");
+  EXPECT_EQ(FileText(outside / "victim"), "keep");
 }
 
 TEST(ComputeStatsTest, MeanAndPopulationStddev) {

@@ -390,10 +390,8 @@ TEST(LoadMeshTest, FilesAMeshReferencesStayInItsFolder) {
 // The import runs in a child process, so the crash is this mesh's error and
 // the caller (a server) lives on; the next mesh loads as usual.
 TEST(LoadMeshTest, AnImporterCrashIsTheMeshsErrorNotTheProcesss) {
-  std::ifstream in(
-      ::automoma::testing::ProjectFile("tests/fuzz/corpus/mesh/found_assimp_collada_segv.bin"),
-      std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes = ::automoma::testing::FileText(
+      ::automoma::testing::ProjectFile("tests/fuzz/corpus/mesh/found_assimp_collada_segv.bin"));
   ASSERT_GT(bytes.size(), 1u);
   const std::string path = TempPath("segv.dae");
   WriteFile(path, bytes.substr(1));  // byte 0 picks the harness's file extension
@@ -406,10 +404,8 @@ TEST(LoadMeshTest, AnImporterCrashIsTheMeshsErrorNotTheProcesss) {
 }
 
 TEST(LoadMeshTest, AnOffFileCutShortIsAnErrorNotAnAbort) {
-  std::ifstream in(::automoma::testing::ProjectFile(
-                       "tests/fuzz/corpus/mesh/found_assimp_off_triangulate_abort.bin"),
-                   std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes = ::automoma::testing::FileText(::automoma::testing::ProjectFile(
+      "tests/fuzz/corpus/mesh/found_assimp_off_triangulate_abort.bin"));
   ASSERT_GT(bytes.size(), 1u);
   const std::string path = TempPath("cut_short.off");
   WriteFile(path, bytes.substr(1));  // byte 0 picks the harness's file extension
@@ -427,10 +423,8 @@ TEST(LoadMeshTest, AnOffFileCutShortIsAnErrorNotAnAbort) {
 TEST(LoadMeshTest, PlyHeadersAssimpWouldHangOnAreRefused) {
   for (const char* finding : {"found_assimp_ply_hang.bin", "found_assimp_ply_truncated_hang.bin",
                               "found_assimp_ply_bad_magic_hang.bin"}) {
-    std::ifstream in(
-        ::automoma::testing::ProjectFile(std::string("tests/fuzz/corpus/mesh/") + finding),
-        std::ios::binary);
-    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string bytes = ::automoma::testing::FileText(
+        ::automoma::testing::ProjectFile(std::string("tests/fuzz/corpus/mesh/") + finding));
     ASSERT_GT(bytes.size(), 1u) << finding;
     const std::string path = TempPath(std::string(finding) + ".ply");
     WriteFile(path, bytes.substr(1));  // byte 0 picks the harness's file extension

@@ -33,7 +33,7 @@ TEST(Lifter7Ik, ReachableTargetsSolvedAndVerifiedByKdl) {
       LoadRobotConfig(::automoma::testing::ProjectFile("configs/robots/lifter7.yaml")));
   KdlReference kdl;
   std::string error;
-  ASSERT_TRUE(BuildKdlReference(::automoma::testing::ReadText(::automoma::testing::ProjectFile(
+  ASSERT_TRUE(BuildKdlReference(::automoma::testing::FileText(::automoma::testing::ProjectFile(
                                     "configs/robots/lifter7.urdf")),
                                 kdl, error))
       << error;

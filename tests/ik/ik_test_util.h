@@ -26,13 +26,6 @@
 
 namespace automoma::testing {
 
-inline std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 inline Eigen::Isometry3d FromKdlFrame(const KDL::Frame& F) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   for (int r = 0; r < 3; ++r) {
@@ -88,7 +81,7 @@ inline bool LoadFranka(Franka& out, std::string& why) {
   out.model = *std::move(model);
   out.hand = out.model.LinkIndex("panda_hand");
   std::string error;
-  if (!BuildKdlReference(ReadText(path), out.kdl, error)) {
+  if (!BuildKdlReference(FileText(path), out.kdl, error)) {
     why = error;
     return false;
   }

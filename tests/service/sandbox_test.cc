@@ -17,6 +17,8 @@
 namespace automoma::server {
 namespace {
 
+using ::automoma::testing::FileText;
+
 namespace fs = std::filesystem;
 using ::automoma::testing::ProjectFile;
 
@@ -24,11 +26,6 @@ AssetRequest At(const std::string& path) {
   AssetRequest request;
   request.path = path;
   return request;
-}
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 // The sandbox: files named from inside an asset root that lie outside it are
@@ -67,7 +64,7 @@ class SandboxTest : public ::testing::Test {
 
 TEST_F(SandboxTest, ARobotConfigInsideNamingAUrdfOutsideIsRefused) {
   // lifter7's own config, its URDF named by the absolute path outside the root.
-  std::string text = ReadText(ProjectFile("configs/robots/lifter7.yaml"));
+  std::string text = FileText(ProjectFile("configs/robots/lifter7.yaml"));
   const std::string key = "urdf: lifter7.urdf";
   ASSERT_NE(text.find(key), std::string::npos);
   text.replace(text.find(key), key.size(), "urdf: " + ProjectFile("configs/robots/lifter7.urdf"));
@@ -148,7 +145,7 @@ TEST_F(SandboxTest, AJobsRobotNamingAnSrdfOutsideIsRefused) {
 
 // base_urdf / arm_urdf: the keys the old job checker did not follow.
 TEST_F(SandboxTest, AJobsRobotWithBaseOrArmUrdfOutsideIsRefused) {
-  const std::string urdf = ReadText(ProjectFile("configs/robots/lifter7.urdf"));
+  const std::string urdf = FileText(ProjectFile("configs/robots/lifter7.urdf"));
   Write("arm.urdf", urdf);
   const std::string outside_urdf = WriteOutside("base.urdf", urdf);
   Write("scene.yaml", "name: s\nbounds: {min: [-1, -1, 0], max: [1, 1, 1]}\nelements: []\n");
@@ -188,8 +185,8 @@ TEST_F(SandboxTest, ARobotsPackageRootOutsideIsRefused) {
 
 // A job's scene naming a mesh outside.
 TEST_F(SandboxTest, AJobsSceneMeshOutsideIsRefused) {
-  Write("robot.yaml", ReadText(ProjectFile("configs/robots/lifter7.yaml")));
-  Write("lifter7.urdf", ReadText(ProjectFile("configs/robots/lifter7.urdf")));
+  Write("robot.yaml", FileText(ProjectFile("configs/robots/lifter7.yaml")));
+  Write("lifter7.urdf", FileText(ProjectFile("configs/robots/lifter7.urdf")));
   const std::string mesh = WriteOutside("wall.stl", "solid x\nendsolid x\n");
   Write("scene.yaml",
         "name: s\nbounds: {min: [-1, -1, 0], max: [1, 1, 1]}\nelements:\n"
