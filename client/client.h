@@ -108,6 +108,34 @@ struct PlanAnswer {
   v1::ValidationReport validation;
   double plan_time_s = 0.0;
   std::string message;
+  v1::PlanSource source = v1::PLAN_SOURCE_UNSPECIFIED;
+  int spline_repairs = 0;
+  bool start_exact_override = false, goal_exact_override = false;
+};
+
+/// A grasp of a loaded object for PlanMotion (GraspGoal).
+struct MotionGraspSpec {
+  std::string object_id;
+  std::optional<int> grasp_index{};         // into the object's grasps, or
+  std::optional<Eigen::Isometry3d> X_HG{};  // an explicit grasp on `grasp_link`
+  std::string grasp_link{};
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  std::map<std::string, double> object_state{};
+  double pre_grasp_distance = 0.0;  // m; 0 = server default (0.08)
+};
+
+/// One PlanMotion item (robot only): a start state and exactly one goal —
+/// a joint state, a link pose (empty link = end effector; axis_mask of
+/// (x, y, z, rx, ry, rz), empty = all six) or a grasp. States are in the
+/// `dof_names` order given to PlanMotion.
+struct MotionItemSpec {
+  Eigen::VectorXd start;
+  std::optional<Eigen::VectorXd> goal_joints{};
+  std::optional<Eigen::Isometry3d> goal_X_WL{};
+  std::string goal_link{};
+  std::vector<double> axis_mask{};
+  std::optional<MotionGraspSpec> goal_grasp{};
+  std::optional<Eigen::MatrixXd> initial_trajectory{};  // n × T
 };
 
 /// A trajectory for Validate: X is n × T in the `dof_names` order.
@@ -247,6 +275,13 @@ class Client {
                                                const std::vector<std::string>& dof_names,
                                                const std::vector<PlanItemSpec>& items,
                                                const v1::PlanOptions& options = {});
+
+  /// Robot-only plans (PlanMotion) for a robot (LoadRobotResponse::robot_id,
+  /// dof_names); answers as Plan's.
+  absl::StatusOr<std::vector<PlanAnswer>> PlanMotion(const std::string& robot_id,
+                                                     const std::vector<std::string>& dof_names,
+                                                     const std::vector<MotionItemSpec>& items,
+                                                     const v1::PlanOptions& options = {});
 
   /// Validates trajectories of a VKC (in a scene when scene_id is set).
   absl::StatusOr<std::vector<v1::ValidationReport>> Validate(

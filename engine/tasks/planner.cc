@@ -139,6 +139,20 @@ std::string_view PlanStatusName(PlanStatus status) {
   return "unknown";
 }
 
+std::string_view PlanSourceName(PlanSource source) {
+  switch (source) {
+    case PlanSource::kNone:
+      return "none";
+    case PlanSource::kTrajopt:
+      return "trajopt";
+    case PlanSource::kTrajoptGeometricSeed:
+      return "trajopt_geometric_seed";
+    case PlanSource::kGeometricPath:
+      return "geometric_path";
+  }
+  return "unknown";
+}
+
 absl::StatusOr<std::optional<double>> FloorHeight(const SceneDescription& scene,
                                                   const std::vector<std::string>& floor_tags) {
   std::optional<double> z_f;

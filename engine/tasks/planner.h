@@ -343,6 +343,15 @@ struct PlanOptions {
   validate::ValidationOptions validation;
 };
 
+/// What produced a successful trajectory (robot_motion.h's fallbacks).
+enum class PlanSource {
+  kNone,                  // no trajectory
+  kTrajopt,               // trajopt from its own seeds
+  kTrajoptGeometricSeed,  // trajopt seeded by a geometric path
+  kGeometricPath,         // the densified, time-scaled geometric path itself
+};
+std::string_view PlanSourceName(PlanSource source);
+
 struct PlanTimings {
   double ik_s = 0.0, trajopt_s = 0.0, validate_s = 0.0, total_s = 0.0;
 };
@@ -366,6 +375,13 @@ struct PlanResult {
   /// (object_pose_goal.h, ObjectPoseError); 0 otherwise.
   double goal_pose_position_error = 0.0;  // m
   double goal_pose_rotation_error = 0.0;  // rad
+  PlanSource source = PlanSource::kNone;
+  /// Repairs of the time-scaled spline before it validated (robot_motion.h).
+  int spline_repairs = 0;
+  /// The start / goal collided in the sphere model but the exact checker
+  /// found it free, and decided (robot_motion.h).
+  bool start_exact_override = false;
+  bool goal_exact_override = false;
 };
 
 /// Plans every item (see the header comment); results in item order.
