@@ -260,6 +260,23 @@ ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::M
                                     double dt, const ValidationOptions& options = {},
                                     const StopCondition& stop = {});
 
+/// The exact collision checks of ValidateTrajectory at ONE configuration x
+/// (size n): joint position limits (check_limits), then world, floor (its
+/// excused links) and self under the mask (check_collision). valid = free
+/// and within limits; the first violation as ValidateTrajectory reports it
+/// (waypoint 0). No velocity/acceleration, no drift. `data` is scratch for
+/// FK (Data of ctx.vkc->model). Never fails (bad sizes: kInvalidInput).
+ValidationReport ValidateState(const ValidationContext& ctx, const Eigen::VectorXd& x, Data& data,
+                               const ValidationOptions& options = {});
+
+/// The same checks along the straight segment x0 → x1 (both endpoints and
+/// between them at options.motion_resolution, as ValidateTrajectory does
+/// between consecutive waypoints). Position limits at the endpoints only
+/// (a segment between in-limit points stays within the box).
+ValidationReport ValidateSegment(const ValidationContext& ctx, const Eigen::VectorXd& x0,
+                                 const Eigen::VectorXd& x1, Data& data,
+                                 const ValidationOptions& options = {});
+
 /// Robot link pairs whose collision geometry touches (exact FCL) in the
 /// robot's retract pose (its home; the URDF zero clamped into the limits
 /// when none is configured), other than adjacent pairs and the robot's own
