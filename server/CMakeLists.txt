@@ -2,7 +2,7 @@
 # then the gRPC handlers, metrics and process around it. Links the engine.
 add_library(automoma_server_core STATIC
   asset_loading.cc asset_policy.cc auth_policy.cc batch_key.cc config.cc context_bytes.cc
-  ik_dispatch.cc memory_budget.cc plan_dispatch.cc server_core.cc)
+  ik_dispatch.cc memory_budget.cc motion_dispatch.cc plan_dispatch.cc server_core.cc)
 target_include_directories(automoma_server_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(automoma_server_core PUBLIC
   automoma_version automoma_kinematics automoma_objects automoma_vkc automoma_scene automoma_ik automoma_validate

@@ -8,7 +8,10 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "engine/common/file_access.h"
+#include "engine/collision/sphere_model.h"
 #include "engine/common/status_macros.h"
+#include "engine/common/yaml_reader.h"
+#include "engine/tasks/planner.h"
 #include "engine/validate/collision_world.h"
 #include "server/content_hash.h"
 #include "server/context_bytes.h"
@@ -136,7 +139,47 @@ absl::StatusOr<UrdfLoadOptions> ServerCore::ResolvePackages(
   return options;
 }
 
-absl::StatusOr<Loaded<RobotDescription>> ServerCore::LoadRobot(const AssetRequest& request) {
+namespace {
+
+// Whether a sphere file's text is a bare map link → spheres rather than a
+// cuRobo robot YAML (robot_cfg / kinematics / collision_spheres at the root).
+// A text that does not parse is not bare: the cuRobo parser reports it.
+bool IsBareSphereMap(const std::string& text, const std::string& source) {
+  const absl::StatusOr<YAML::Node> root = ParseYamlText(text, source);
+  if (!root.ok() || !root->IsMap()) return false;
+  for (const char* key : {"robot_cfg", "kinematics", "collision_spheres", "collision_link_names"}) {
+    if ((*root)[key]) return false;
+  }
+  return true;
+}
+
+// Spheres on links the robot does not have: an error for a request (a typo
+// would silently leave a link unprotected), dropped with a warning for the
+// config's cuRobo YAML (its placeholder links, e.g. attached_object).
+absl::Status CheckSphereLinks(collision::SphereConfig& config, RobotDescription& robot, bool strict,
+                              const std::string& field) {
+  for (auto it = config.spheres.begin(); it != config.spheres.end();) {
+    if (it->second.empty() || robot.model.LinkIndex(it->first) >= 0) {
+      ++it;
+      continue;
+    }
+    if (strict) {
+      return absl::InvalidArgumentError(absl::StrCat(field, " (", config.source, "): link '",
+                                                     it->first, "' is not a link of robot '",
+                                                     robot.name, "'"));
+    }
+    robot.warnings.push_back(absl::StrCat(config.source, ": ", it->second.size(),
+                                          " spheres of link '", it->first,
+                                          "' ignored (not a link of the robot)"));
+    it = config.spheres.erase(it);
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<Loaded<LoadedRobot>> ServerCore::LoadRobot(
+    const AssetRequest& request, const std::optional<AssetRequest>& collision_spheres) {
   RequestFiles files(policy_, "robot config");
   AUTOMOMA_ASSIGN_OR_RETURN(const RequestText text, ReadRequest(request, files, "robot config"));
   RobotConfig config;
@@ -152,15 +195,67 @@ absl::StatusOr<Loaded<RobotDescription>> ServerCore::LoadRobot(const AssetReques
   // Assembling opens every file the config names (URDFs, SRDF, cuRobo YAML,
   // meshes) through `files`: the id covers them all.
   AUTOMOMA_ASSIGN_OR_RETURN(RobotDescription robot, AssembleRobot(config));
-  AUTOMOMA_ASSIGN_OR_RETURN(const std::string id, RequestId("robot", request, text, files));
-  if (auto hit = robots_.Find(id)) return Loaded<RobotDescription>{id, hit, true};
+
+  // The declared sphere model: the request's, else the cuRobo YAML's
+  // collision_spheres, else none (fitted). Its files go through the same
+  // policy, and its source and text are part of the id.
+  LoadedRobot loaded;
+  std::vector<std::string> sphere_key;
+  if (collision_spheres) {
+    RequestFiles sphere_files(policy_, "collision_spheres");
+    AUTOMOMA_ASSIGN_OR_RETURN(const RequestText sphere_text,
+                              ReadRequest(*collision_spheres, sphere_files, "collision_spheres"));
+    absl::StatusOr<collision::SphereConfig> parsed =
+        IsBareSphereMap(sphere_text.text, sphere_text.origin)
+            ? collision::ParseSphereFileText(sphere_text.text, sphere_text.origin)
+            : collision::ParseCuroboSphereConfig(sphere_text.text, sphere_text.base_dir,
+                                                 sphere_text.origin, &sphere_files);
+    if (!parsed.ok()) {
+      return absl::Status(parsed.status().code(),
+                          absl::StrCat("collision_spheres: ", parsed.status().message()));
+    }
+    AUTOMOMA_RETURN_IF_ERROR(
+        CheckSphereLinks(*parsed, robot, /*strict=*/true, "collision_spheres"));
+    if (parsed->num_spheres() == 0) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("collision_spheres (", sphere_text.origin, ") declares no spheres"));
+    }
+    loaded.spheres = std::make_shared<const collision::SphereConfig>(*std::move(parsed));
+    loaded.sphere_source = "request";
+    sphere_key = {"spheres=request", PackageKey(collision_spheres->package_roots),
+                  sphere_text.path.string(), sphere_text.text};
+    AUTOMOMA_ASSIGN_OR_RETURN(std::vector<std::string> opened, sphere_files.KeyParts());
+    for (std::string& o : opened) sphere_key.push_back(std::move(o));
+  } else if (!config.curobo_yaml.empty()) {
+    // TODO(issue 15): tasks::RobotSphereConfig (branch i15_spheres) once merged.
+    AUTOMOMA_ASSIGN_OR_RETURN(collision::SphereConfig declared,
+                              collision::ReadCuroboSphereConfig(config.curobo_yaml, &files));
+    AUTOMOMA_RETURN_IF_ERROR(CheckSphereLinks(declared, robot, /*strict=*/false, "curobo.file"));
+    if (declared.num_spheres() > 0) {
+      loaded.spheres = std::make_shared<const collision::SphereConfig>(std::move(declared));
+      loaded.sphere_source = absl::StrCat("curobo:", config.curobo_yaml);
+    }
+    sphere_key = {absl::StrCat("spheres=", loaded.sphere_source)};
+  }
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::string id,
+                            RequestId("robot", request, text, files, std::move(sphere_key)));
+  if (auto hit = robots_.Find(id)) return Loaded<LoadedRobot>{id, hit, true};
   AUTOMOMA_RETURN_IF_ERROR(validate::FindHomePoseContacts(robot));
-  const uint64_t bytes = EstimateBytes(robot.tree) + EstimateBytes(robot.model);
+  // The spheres the planner's contexts will bind (declared + fitted for the
+  // links left out), counted once here; fitting errors surface at load.
+  const collision::SphereModelOptions sphere_options = tasks::PlanningContextOptions().spheres;
+  AUTOMOMA_ASSIGN_OR_RETURN(
+      const collision::SphereModel model,
+      collision::BuildSphereModel(robot.model, &robot.tree, loaded.spheres.get(), sphere_options));
+  loaded.num_spheres = model.num_spheres;
+  const uint64_t bytes = EstimateBytes(robot.tree) + EstimateBytes(robot.model) +
+                         (loaded.spheres ? 64ull * loaded.spheres->num_spheres() : 0);
   const std::string name = robot.name;
+  loaded.robot = std::move(robot);
   AUTOMOMA_ASSIGN_OR_RETURN(
       auto entry,
-      robots_.Insert(id, name, std::make_shared<const RobotDescription>(std::move(robot)), bytes));
-  return Loaded<RobotDescription>{id, entry, false};
+      robots_.Insert(id, name, std::make_shared<const LoadedRobot>(std::move(loaded)), bytes));
+  return Loaded<LoadedRobot>{id, entry, false};
 }
 
 absl::StatusOr<Loaded<ObjectDescription>> ServerCore::LoadObject(const AssetRequest& request) {
@@ -200,8 +295,10 @@ absl::StatusOr<Loaded<ObjectDescription>> ServerCore::LoadObject(const AssetRequ
 }
 
 absl::StatusOr<Loaded<LoadedVkc>> ServerCore::BuildVkc(const BuildVkcSpec& spec) {
-  AUTOMOMA_ASSIGN_OR_RETURN(std::shared_ptr<const RobotDescription> robot,
+  AUTOMOMA_ASSIGN_OR_RETURN(const std::shared_ptr<const LoadedRobot> loaded_robot,
                             robots_.Get(spec.robot_id));
+  // Aliases the entry: holding the VKC holds its robot.
+  const std::shared_ptr<const RobotDescription> robot(loaded_robot, &loaded_robot->robot);
   AUTOMOMA_ASSIGN_OR_RETURN(std::shared_ptr<const ObjectDescription> object,
                             objects_.Get(spec.object_id));
 
@@ -238,7 +335,7 @@ absl::StatusOr<Loaded<LoadedVkc>> ServerCore::BuildVkc(const BuildVkcSpec& spec)
                               scenes_.Get(spec.scene_id));
     AUTOMOMA_RETURN_IF_ERROR(NarrowBaseToBounds(vkc, scene->scene.bounds));
   }
-  LoadedVkc loaded{std::move(vkc), spec.robot_id, spec.object_id, robot};
+  LoadedVkc loaded{std::move(vkc), spec.robot_id, spec.object_id, robot, loaded_robot->spheres};
   const uint64_t bytes = EstimateBytes(loaded.vkc.tree) + EstimateBytes(loaded.vkc.model);
   AUTOMOMA_ASSIGN_OR_RETURN(
       auto entry, vkcs_.Insert(id,

@@ -77,4 +77,11 @@ std::string BatchKey(const tasks::PlanOptions& o) {
       .str();
 }
 
+std::string BatchKey(const tasks::RobotMotionOptions& o) {
+  const auto& [geometric_seeds, geometric_time_budget_s, ramp_waypoints, max_spline_repairs] = o;
+  return KeyWriter()
+      .Add(geometric_seeds, geometric_time_budget_s, ramp_waypoints, max_spline_repairs)
+      .str();
+}
+
 }  // namespace automoma::server

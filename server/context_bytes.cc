@@ -106,6 +106,16 @@ uint64_t ApproxBytes(const tasks::IkCollisionModel& m) {
          counter.Checker(m.self_checker) + counter.Checker(m.floor_checker);
 }
 
+uint64_t ApproxBytes(const tasks::FreeHandContext& f) {
+  uint64_t bytes = sizeof(f) + SceneDescriptionBytes(f.scene) + f.gripper_links.size() * kPerString;
+  if (f.context) bytes += ApproxBytes(*f.context);
+  // The touch rule's validators: their checkers hold the two worlds' BVHs.
+  for (const auto& v : {f.gripper_free, f.without_object}) {
+    if (v) bytes += ApproxBytes(*v);
+  }
+  return bytes;
+}
+
 std::string EsdfEstimate::Describe() const {
   return absl::StrCat("ESDF ", dims.x(), "×", dims.y(), "×", dims.z(), " at ", resolution, " m");
 }

@@ -20,6 +20,7 @@
 #include "engine/scene/scene.h"
 #include "engine/sdf/esdf.h"
 #include "engine/tasks/collision_ik.h"
+#include "engine/tasks/free_hand_motion.h"
 #include "engine/tasks/planner.h"
 #include "engine/validate/validator.h"
 
@@ -31,6 +32,9 @@ uint64_t ApproxBytes(const collision::SelfCollisionModel& self);
 uint64_t ApproxBytes(const validate::ValidationContext& context);
 uint64_t ApproxBytes(const tasks::PlanningContext& context);
 uint64_t ApproxBytes(const tasks::IkCollisionModel& model);
+/// The free-hand world: its planning context, the touch rule's two
+/// validators and their worlds, shared parts counted once.
+uint64_t ApproxBytes(const tasks::FreeHandContext& context);
 
 /// The ESDF a grid over `box` at `resolution` would be: its dimensions and
 /// bytes (voxels × sizeof(float)), from sdf::MakeGridSpec without

@@ -150,7 +150,7 @@ absl::StatusOr<std::shared_ptr<const tasks::IkCollisionModel>> ServerCore::GetIk
     }
     AUTOMOMA_ASSIGN_OR_RETURN(
         tasks::IkCollisionModel m,
-        tasks::BuildIkCollisionModel(model.robot().tree, model.model(), nullptr,
+        tasks::BuildIkCollisionModel(model.robot().tree, model.model(), model.sphere_config(),
                                      world ? &world->world : nullptr, esdf));
     built = std::make_shared<const tasks::IkCollisionModel>(std::move(m));
   }

@@ -38,6 +38,7 @@ absl::StatusOr<std::shared_ptr<const tasks::PlanningContext>> ServerCore::GetPla
   std::shared_ptr<const Vkc> view(std::shared_ptr<const Vkc>(), &vkc->vkc);
   tasks::PlanningContextOptions options;
   if (scene) options.esdf_resolution = scene->resolution;
+  options.sphere_config = vkc->robot_spheres;  // the robot's declared spheres (null: fitted)
   AUTOMOMA_ASSIGN_OR_RETURN(
       std::shared_ptr<const tasks::PlanningContext> context,
       tasks::BuildPlanningContext(view, *vkc->robot, scene ? &scene->scene : nullptr,

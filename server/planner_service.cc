@@ -128,9 +128,9 @@ std::shared_ptr<void> PlannerService::TrackCall() {
 }
 
 std::vector<std::string> PlannerService::ImplementedRpcs() {
-  return {"GetServerInfo", "LoadRobot",         "LoadObject", "LoadScene",
-          "BuildVkc",      "ForwardKinematics", "SolveIk",    "Plan",
-          "Validate",      "GenerateDataset",   "ListCache",  "Evict"};
+  return {"GetServerInfo",     "LoadRobot", "LoadObject", "LoadScene",  "BuildVkc",
+          "ForwardKinematics", "SolveIk",   "Plan",       "PlanMotion", "Validate",
+          "GenerateDataset",   "ListCache", "Evict"};
 }
 
 grpc::ServerUnaryReactor* PlannerService::GetServerInfo(Context* context,
@@ -162,8 +162,15 @@ grpc::ServerUnaryReactor* PlannerService::LoadRobot(Context* context,
     AUTOMOMA_ASSIGN_OR_RETURN(const Admission admitted, Admit("LoadRobot"));
     const auto active = TrackCall();
     AUTOMOMA_ASSIGN_OR_RETURN(const AssetRequest asset, AssetFromWire(request->config(), "config"));
-    AUTOMOMA_ASSIGN_OR_RETURN(const auto loaded, core_->LoadRobot(asset));
-    const RobotDescription& robot = *loaded.value;
+    std::optional<AssetRequest> spheres;
+    if (request->has_collision_spheres()) {
+      AUTOMOMA_ASSIGN_OR_RETURN(spheres,
+                                AssetFromWire(request->collision_spheres(), "collision_spheres"));
+    }
+    AUTOMOMA_ASSIGN_OR_RETURN(const auto loaded, core_->LoadRobot(asset, spheres));
+    const RobotDescription& robot = loaded.value->robot;
+    response->set_sphere_source(loaded.value->sphere_source);
+    response->set_num_spheres(static_cast<uint32_t>(loaded.value->num_spheres));
     response->set_robot_id(loaded.id);
     response->set_cache_hit(loaded.cache_hit);
     for (const auto& n : robot.model.dof_names) response->add_dof_names(n);
@@ -408,6 +415,8 @@ grpc::ServerUnaryReactor* PlannerService::Plan(Context* context, const v1::PlanR
     call.scene_id = request->options().scene_id();
     call.object_element = request->options().object_element();
     AUTOMOMA_ASSIGN_OR_RETURN(call.options, PlanOptionsFromWire(request->options()));
+    // Range-checked here too, though PlanTasks has no geometric seeds.
+    AUTOMOMA_RETURN_IF_ERROR(MotionOptionsFromWire(request->options()).status());
     for (int i = 0; i < request->items_size(); ++i) {
       AUTOMOMA_ASSIGN_OR_RETURN(tasks::PlanItem item,
                                 PlanItemFromWire(request->items(i), vkc->vkc, i));
@@ -427,6 +436,55 @@ grpc::ServerUnaryReactor* PlannerService::Plan(Context* context, const v1::PlanR
             valid += result.status == tasks::PlanStatus::kSuccess;
             if (metrics)
               metrics->RecordOutcome("Plan", v1::ItemStatus_Name(PlanStatusToWire(result.status)));
+          }
+          if (metrics && valid > 0) metrics->AddValidTrajectories(valid);
+          reactor->Finish(grpc::Status::OK);
+        });
+  }();
+  if (!status.ok()) reactor->Finish(WithPushback(context, status));
+  return reactor;
+}
+
+grpc::ServerUnaryReactor* PlannerService::PlanMotion(Context* context,
+                                                     const v1::PlanMotionRequest* request,
+                                                     v1::PlanResponse* response) {
+  auto* reactor = context->DefaultReactor();
+  const absl::Status status = [&]() -> absl::Status {
+    AUTOMOMA_ASSIGN_OR_RETURN(const Admission admitted, Admit("PlanMotion"));
+    auto active = TrackCall();  // until the batched call is done
+    if (request->items().empty())
+      return absl::InvalidArgumentError("PlanMotion needs at least one item");
+    AUTOMOMA_RETURN_IF_ERROR(
+        CheckBatchSize(request->items_size(), core_->config().max_batch_size, "items"));
+    AUTOMOMA_ASSIGN_OR_RETURN(const std::shared_ptr<const LoadedRobot> robot,
+                              core_->FindRobot(request->robot_id()));
+    PlanMotionCall call;
+    call.robot_id = request->robot_id();
+    call.scene_id = request->options().scene_id();
+    call.object_element = request->options().object_element();
+    AUTOMOMA_ASSIGN_OR_RETURN(call.options, PlanOptionsFromWire(request->options()));
+    AUTOMOMA_ASSIGN_OR_RETURN(call.motion, MotionOptionsFromWire(request->options()));
+    for (int i = 0; i < request->items_size(); ++i) {
+      AUTOMOMA_ASSIGN_OR_RETURN(
+          MotionCallItem item,
+          MotionItemFromWire(request->items(i), robot->robot, call.options.num_waypoints, i));
+      call.items.push_back(std::move(item));
+    }
+    call.stop = CallStop(context);
+    return core_->SubmitPlanMotion(
+        std::move(call), [reactor, response, robot, metrics = metrics_, active = std::move(active)](
+                             absl::StatusOr<std::vector<tasks::PlanResult>> results) {
+          if (!results.ok()) {
+            reactor->Finish(ToGrpcStatus(results.status()));
+            return;
+          }
+          int valid = 0;
+          for (const tasks::PlanResult& result : *results) {
+            PlanResultToWire(result, robot->robot.model.dof_names, response->add_results());
+            valid += result.status == tasks::PlanStatus::kSuccess;
+            if (metrics)
+              metrics->RecordOutcome("PlanMotion",
+                                     v1::ItemStatus_Name(PlanStatusToWire(result.status)));
           }
           if (metrics && valid > 0) metrics->AddValidTrajectories(valid);
           reactor->Finish(grpc::Status::OK);

@@ -32,6 +32,7 @@ class PlannerService final : public automoma::v1::Planner::CallbackService {
                              v1::ForwardKinematicsResponse*) override;
   Reactor* SolveIk(Context*, const v1::SolveIkRequest*, v1::SolveIkResponse*) override;
   Reactor* Plan(Context*, const v1::PlanRequest*, v1::PlanResponse*) override;
+  Reactor* PlanMotion(Context*, const v1::PlanMotionRequest*, v1::PlanResponse*) override;
   Reactor* Validate(Context*, const v1::ValidateRequest*, v1::ValidateResponse*) override;
   /// Streams progress after every unit and a final message (finished =
   /// true, output files); a client cancel stops the job after the current

@@ -44,7 +44,8 @@ absl::StatusOr<std::unique_ptr<PlanningServer>> PlanningServer::Start(const Serv
   std::unique_ptr<PlanningServer> self(new PlanningServer());
   self->core_ = std::make_unique<ServerCore>(
       config, CoreObservers{.ik = self->metrics_.MakeBatcherObserver("SolveIk"),
-                            .plan = self->metrics_.MakeBatcherObserver("Plan")});
+                            .plan = self->metrics_.MakeBatcherObserver("Plan"),
+                            .motion = self->metrics_.MakeBatcherObserver("PlanMotion")});
   self->service_ = std::make_unique<PlannerService>(self->core_.get(), &self->metrics_);
   ServerCore* core = self->core_.get();
   self->metrics_.SetCacheProvider([core] {

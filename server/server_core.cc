@@ -56,7 +56,9 @@ ServerCore::ServerCore(const ServerConfig& config, CoreObservers observers)
       scenes_("scene", &budget_),
       validation_contexts_("validation_context", &budget_),
       planning_contexts_("planning_context", &budget_),
-      ik_collision_models_("ik_collision_model", &budget_) {
+      ik_collision_models_("ik_collision_model", &budget_),
+      motion_contexts_("motion_context", &budget_),
+      free_hand_contexts_("free_hand_context", &budget_) {
   BatcherOptions batching;
   batching.enabled = config.batching;
   batching.max_batch_size = config.solver_batch_size;
@@ -73,11 +75,17 @@ ServerCore::ServerCore(const ServerConfig& config, CoreObservers observers)
       [this](const std::string&, std::span<const BatchItem<PlanWorkItem>> items,
              std::span<tasks::PlanResult> results) { PlanBatch(items, results); },
       std::move(observers.plan));
+  motion_batcher_ = std::make_unique<DynamicBatcher<MotionWorkItem, tasks::PlanResult>>(
+      batching,
+      [this](const std::string&, std::span<const BatchItem<MotionWorkItem>> items,
+             std::span<tasks::PlanResult> results) { PlanMotionBatch(items, results); },
+      std::move(observers.motion));
 }
 
 ServerCore::~ServerCore() {
   ik_batcher_.reset();
   plan_batcher_.reset();
+  motion_batcher_.reset();
 }
 
 double ServerCore::uptime_s() const {
@@ -209,6 +217,13 @@ absl::StatusOr<JobSummary> ServerCore::RunDatasetJob(const ValidatedJob& job, bo
   return RunJob(job, options, progress);
 }
 
+absl::StatusOr<std::shared_ptr<const LoadedRobot>> ServerCore::FindRobot(const std::string& id) {
+  if (id.rfind("robot-", 0) != 0) {
+    return absl::NotFoundError(absl::StrCat("unknown robot id '", id, "' (expected a robot- id)"));
+  }
+  return robots_.Get(id);
+}
+
 absl::StatusOr<ModelHandle> ServerCore::FindModel(const std::string& id) {
   if (id.rfind("vkc-", 0) == 0) {
     AUTOMOMA_ASSIGN_OR_RETURN(auto vkc, vkcs_.Get(id));
@@ -223,9 +238,15 @@ absl::StatusOr<ModelHandle> ServerCore::FindModel(const std::string& id) {
 }
 
 const std::vector<std::string>& ServerCore::CacheKinds() {
-  static const std::vector<std::string> kinds = {
-      "robot",           "object", "vkc", "scene", "ik_collision_model", "validation_context",
-      "planning_context"};
+  static const std::vector<std::string> kinds = {"robot",
+                                                 "object",
+                                                 "vkc",
+                                                 "scene",
+                                                 "ik_collision_model",
+                                                 "validation_context",
+                                                 "planning_context",
+                                                 "motion_context",
+                                                 "free_hand_context"};
   return kinds;
 }
 
@@ -242,6 +263,8 @@ std::vector<ServerCore::CacheView> ServerCore::ListCache(const std::string& kind
   add(ik_collision_models_.cache());
   add(validation_contexts_.cache());
   add(planning_contexts_.cache());
+  add(motion_contexts_.cache());
+  add(free_hand_contexts_.cache());
   return views;
 }
 

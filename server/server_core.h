@@ -29,7 +29,9 @@
 #include "engine/objects/object_config.h"
 #include "engine/scene/scene.h"
 #include "engine/tasks/collision_ik.h"
+#include "engine/tasks/free_hand_motion.h"
 #include "engine/tasks/planner.h"
+#include "engine/tasks/robot_motion.h"
 #include "engine/validate/validator.h"
 #include "engine/vkc/vkc.h"
 #include "engine/vkc/vkc_task.h"
@@ -134,6 +136,41 @@ struct PlanCall {
 };
 using PlanDone = std::function<void(absl::StatusOr<std::vector<tasks::PlanResult>>)>;
 
+/// A PlanMotion grasp goal (GraspGoal) in engine terms: the object
+/// `object_id` standing still at X_WO (its URDF root in W) with its joints
+/// at object_state, and the grasp the hand ends at.
+struct MotionGraspGoal {
+  std::string object_id;
+  std::optional<int> grasp_index;  // into the object's grasps, or
+  std::optional<Grasp> grasp;      // an explicit grasp (empty link: the handle link)
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  std::map<std::string, double> object_state;  // original convention; missing → defaults
+  double pre_grasp_distance = 0.08;            // m along the approach axis
+};
+
+/// One PlanMotion item: the robot-motion item (start, joint or link-pose
+/// goal, warm start), or with `grasp` set a grasp goal from `motion.start`.
+struct MotionCallItem {
+  tasks::RobotMotionItem motion;
+  std::optional<MotionGraspGoal> grasp;
+};
+
+/// One PlanMotion request in engine terms. Joint and link-pose items of
+/// concurrent calls with the same robot, scene and options are planned in
+/// one tasks::PlanRobotMotion call per batch; grasp items in one free-hand
+/// context (robot, object, grasp, placement, state, scene, element) the same
+/// way, each by tasks::PlanApproach. Randomness is keyed by an item's index
+/// in its own call, as Plan's.
+struct PlanMotionCall {
+  std::string robot_id;
+  std::string scene_id;        // empty: free space
+  std::string object_element;  // grasp goals: the scene element the object replaces
+  std::vector<MotionCallItem> items;
+  tasks::PlanOptions options;  // num_threads is the server's
+  tasks::RobotMotionOptions motion;
+  StopCondition stop;
+};
+
 /// Link poses of a batch of configurations: poses[c][k] is X_W of links[k] at
 /// configuration c.
 struct FkBatch {
@@ -151,6 +188,7 @@ struct TimedWaypoints {
 struct CoreObservers {
   BatcherObserver ik;
   BatcherObserver plan;
+  BatcherObserver motion;
 };
 
 class ServerCore {
@@ -162,7 +200,16 @@ class ServerCore {
   int worker_threads() const { return worker_threads_; }
   double uptime_s() const;
 
-  absl::StatusOr<Loaded<RobotDescription>> LoadRobot(const AssetRequest& request);
+  /// Loads a robot config or bare URDF. `collision_spheres` (a cuRobo robot
+  /// YAML or a bare sphere file, through the asset policy like every file)
+  /// replaces the spheres the config declares; absent, the config's cuRobo
+  /// YAML's collision_spheres when it has any, else the spheres are fitted.
+  /// The id hashes the sphere source with the rest. Errors: the loaders',
+  /// PERMISSION_DENIED outside the asset roots, INVALID_ARGUMENT for a sphere
+  /// file that does not parse (naming its line), declares no sphere or names
+  /// a link the robot does not have.
+  absl::StatusOr<Loaded<LoadedRobot>> LoadRobot(
+      const AssetRequest& request, const std::optional<AssetRequest>& collision_spheres = {});
   absl::StatusOr<Loaded<ObjectDescription>> LoadObject(const AssetRequest& request);
   absl::StatusOr<Loaded<LoadedVkc>> BuildVkc(const BuildVkcSpec& spec);
   /// Loads a scene and builds its ESDF at `resolution` (m; 0 = 0.02).
@@ -177,6 +224,8 @@ class ServerCore {
 
   /// A robot or VKC by id (NOT_FOUND says whether it was evicted).
   absl::StatusOr<ModelHandle> FindModel(const std::string& id);
+  /// A robot by id (NOT_FOUND says whether it was evicted).
+  absl::StatusOr<std::shared_ptr<const LoadedRobot>> FindRobot(const std::string& id);
 
   /// FK of every configuration (each of size num_dofs, finite) at the named
   /// links (empty: every link, in model order). Errors: InvalidArgument for an
@@ -236,6 +285,16 @@ class ServerCore {
   /// cannot fit the cache budget).
   absl::Status SubmitPlan(PlanCall call, PlanDone done);
 
+  /// Builds (once per robot and scene; per free-hand world for grasp goals)
+  /// the contexts and queues the call's items; `done` runs once on a batch
+  /// worker with one result per item, in item order. Errors at once:
+  /// NOT_FOUND ids (robot, scene, a grasp goal's object), INVALID_ARGUMENT
+  /// naming the item and field (a grasp index out of range, an unknown
+  /// object joint or link, object_element without a scene or without a
+  /// grasp goal, an unknown element), UNAVAILABLE + retry hint (queue full),
+  /// RESOURCE_EXHAUSTED (a context cannot fit the cache budget).
+  absl::Status SubmitPlanMotion(PlanMotionCall call, PlanDone done);
+
   /// Loads and validates a dataset job (engine/dataset/job.h). The job
   /// file, its robot and scene files (and the files those name) must lie in
   /// the asset roots (PERMISSION_DENIED otherwise); so must the output
@@ -261,7 +320,8 @@ class ServerCore {
     std::vector<CacheEntryInfo> entries;
   };
   /// Every cache kind (robot, object, vkc, scene, and the derived
-  /// ik_collision_model, validation_context, planning_context), or one. All
+  /// ik_collision_model, validation_context, planning_context,
+  /// motion_context, free_hand_context), or one. All
   /// count against one budget: the sum of their bytes is cache_bytes().
   std::vector<CacheView> ListCache(const std::string& kind);
   /// The kinds ListCache knows.
@@ -292,7 +352,7 @@ class ServerCore {
   // One budget over every cache below (declared first: it outlives them).
   CacheBudget budget_;
   std::atomic<uint64_t> esdf_builds_started_{0};
-  LruCache<RobotDescription> robots_;
+  LruCache<LoadedRobot> robots_;
   LruCache<ObjectDescription> objects_;
   LruCache<LoadedVkc> vkcs_;
   LruCache<LoadedScene> scenes_;
@@ -325,6 +385,19 @@ class ServerCore {
   DerivedCache<validate::ValidationContext, LoadedVkc, LoadedScene> validation_contexts_;
   DerivedCache<tasks::PlanningContext, LoadedVkc, LoadedScene> planning_contexts_;
   DerivedCache<tasks::IkCollisionModel, void, LoadedScene> ik_collision_models_;
+  // PlanMotion: the robot-motion context per "robot|scene", and the free-hand
+  // world of grasp goals per "robot|object|grasp|X_WO|state|scene|element".
+  DerivedCache<tasks::PlanningContext, LoadedRobot, LoadedScene> motion_contexts_;
+  DerivedCache<tasks::FreeHandContext, LoadedRobot, ObjectDescription, LoadedScene>
+      free_hand_contexts_;
+
+  absl::StatusOr<std::shared_ptr<const tasks::PlanningContext>> GetMotionContext(
+      const std::string& robot_id, const std::shared_ptr<const LoadedRobot>& robot,
+      const std::string& scene_id, const std::shared_ptr<const LoadedScene>& scene);
+  struct GraspWorld;
+  absl::StatusOr<GraspWorld> GetGraspWorld(const PlanMotionCall& call, int index,
+                                           const std::shared_ptr<const LoadedRobot>& robot,
+                                           const std::shared_ptr<const LoadedScene>& scene);
 
   struct PlanCallState;
   struct PlanWorkItem {
@@ -334,9 +407,20 @@ class ServerCore {
   void PlanBatch(std::span<const BatchItem<PlanWorkItem>> items,
                  std::span<tasks::PlanResult> results);
 
+  struct MotionCallState;
+  struct MotionGroup;
+  struct MotionWorkItem {
+    std::shared_ptr<MotionCallState> state;
+    int item = 0;
+    int group = 0;
+  };
+  void PlanMotionBatch(std::span<const BatchItem<MotionWorkItem>> items,
+                       std::span<tasks::PlanResult> results);
+
   // Last members: their workers stop before the caches go.
   std::unique_ptr<DynamicBatcher<IkWorkItem, IkResult>> ik_batcher_;
   std::unique_ptr<DynamicBatcher<PlanWorkItem, tasks::PlanResult>> plan_batcher_;
+  std::unique_ptr<DynamicBatcher<MotionWorkItem, tasks::PlanResult>> motion_batcher_;
 };
 
 /// Rough resident size of a tree / model, for cache accounting.

@@ -552,6 +552,10 @@ absl::StatusOr<tasks::PlanOptions> PlanOptionsFromWire(const v1::PlanOptions& wi
     }
     o.time_budget_s = wire.time_budget_s();
   }
+  if (wire.trajopt_seeds() > static_cast<uint32_t>(automoma::limits::kMaxTrajoptSeeds))
+    return bad("trajopt_seeds ", wire.trajopt_seeds(), " exceeds the limit of ",
+               automoma::limits::kMaxTrajoptSeeds, " (kMaxTrajoptSeeds)");
+  if (wire.trajopt_seeds() != 0) o.trajopt_seeds = static_cast<int>(wire.trajopt_seeds());
   if (wire.has_validation()) {
     auto v = ValidationOptionsFromWire(wire.validation(), "options.validation");
     if (!v.ok()) return v.status();
@@ -559,6 +563,195 @@ absl::StatusOr<tasks::PlanOptions> PlanOptionsFromWire(const v1::PlanOptions& wi
   }
   o.num_threads = 1;
   return o;
+}
+
+absl::StatusOr<tasks::RobotMotionOptions> MotionOptionsFromWire(const v1::PlanOptions& wire) {
+  tasks::RobotMotionOptions o;
+  o.geometric_seeds = !wire.disable_geometric_seeds();
+  const double budget = wire.geometric_time_budget_s();
+  if (budget != 0.0) {
+    if (!(budget > 0.0) || !std::isfinite(budget) ||
+        budget > automoma::limits::kMaxGeometricTimeBudgetS) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("options.geometric_time_budget_s must be in (0, ",
+                       automoma::limits::kMaxGeometricTimeBudgetS,
+                       "] s (kMaxGeometricTimeBudgetS; 0 = the default ", o.geometric_time_budget_s,
+                       " s), got ", budget));
+    }
+    o.geometric_time_budget_s = budget;
+  }
+  return o;
+}
+
+namespace {
+
+// A link-pose goal's axis mask: empty = all six; else 6 values of 0/1, not
+// exactly one rotation flag (no set of orientations) and not all zero.
+absl::StatusOr<Eigen::Matrix<double, 6, 1>> AxisMaskFromWire(
+    const google::protobuf::RepeatedField<double>& wire, const std::string& field) {
+  Eigen::Matrix<double, 6, 1> mask = Eigen::Matrix<double, 6, 1>::Ones();
+  if (wire.empty()) return mask;
+  if (wire.size() != 6) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        field, " has ", wire.size(), " values; expected 6 (x, y, z, rx, ry, rz) or none"));
+  }
+  int rotations = 0;
+  for (int k = 0; k < 6; ++k) {
+    const double m = wire.Get(k);
+    if (m != 0.0 && m != 1.0) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, "[", k, "] is ", m, "; expected 0 or 1"));
+    }
+    mask[k] = m;
+    if (k >= 3 && m == 1.0) ++rotations;
+  }
+  if (rotations == 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field,
+                     " constrains one rotation axis, which does not define a set of orientations "
+                     "(use 0, 2 or 3)"));
+  }
+  if (mask.isZero()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, " is all zero: it constrains nothing (give a joint goal instead)"));
+  }
+  return mask;
+}
+
+}  // namespace
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+absl::StatusOr<MotionCallItem> MotionItemFromWire(const v1::MotionItem& wire,
+                                                  const RobotDescription& robot, int num_waypoints,
+                                                  int index) {
+  const std::string field = absl::StrCat("items[", index, "]");
+  const std::vector<std::string>& dofs = robot.model.dof_names;
+  MotionCallItem item;
+  if (!wire.has_start())
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ".start is missing: name every DoF of the robot"));
+  {
+    auto x = StateFromWire(wire.start(), dofs, field + ".start");
+    if (!x.ok()) return x.status();
+    item.motion.start = *std::move(x);
+  }
+  if (!wire.has_goal())
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ".goal is missing: set joints, link_pose or grasp"));
+  const v1::MotionGoal& goal = wire.goal();
+  const std::string where = field + ".goal";
+  if (goal.target_case() != v1::MotionGoal::kLinkPose && !goal.axis_mask().empty()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(where, ".axis_mask applies to link_pose goals only"));
+  }
+  switch (goal.target_case()) {
+    case v1::MotionGoal::kJoints: {
+      auto x = StateFromWire(goal.joints(), dofs, where + ".joints");
+      if (!x.ok()) return x.status();
+      item.motion.goal.kind = tasks::RobotMotionGoal::Kind::kJoints;
+      item.motion.goal.joints = *std::move(x);
+      break;
+    }
+    case v1::MotionGoal::kLinkPose: {
+      const v1::FramedPose& target = goal.link_pose();
+      const std::string link = target.frame().empty() ? robot.end_effector_link : target.frame();
+      if (robot.model.LinkIndex(link) < 0) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            where, ".link_pose.frame: '", link, "' is not a link of robot '", robot.name, "'"));
+      }
+      if (!target.parent_frame().empty() && target.parent_frame() != "world") {
+        return absl::InvalidArgumentError(
+            absl::StrCat(where, ".link_pose.parent_frame: '", target.parent_frame(),
+                         "' is not supported; targets are in 'world'"));
+      }
+      if (!target.has_pose())
+        return absl::InvalidArgumentError(absl::StrCat(where, ".link_pose.pose is missing"));
+      auto X = PoseFromWire(target.pose(), where + ".link_pose.pose");
+      if (!X.ok()) return X.status();
+      auto mask = AxisMaskFromWire(goal.axis_mask(), where + ".axis_mask");
+      if (!mask.ok()) return mask.status();
+      item.motion.goal.kind = tasks::RobotMotionGoal::Kind::kLinkPose;
+      item.motion.goal.link = target.frame();  // empty: the end effector
+      item.motion.goal.X_WL = *X;
+      item.motion.goal.axis_mask = *mask;
+      break;
+    }
+    case v1::MotionGoal::kGrasp: {
+      const v1::GraspGoal& g = goal.grasp();
+      const std::string gw = where + ".grasp";
+      MotionGraspGoal grasp;
+      if (g.object_id().empty())
+        return absl::InvalidArgumentError(
+            absl::StrCat(gw, ".object_id is empty: give a LoadObject id"));
+      grasp.object_id = g.object_id();
+      if (g.has_grasp_pose()) {
+        Grasp explicit_grasp;
+        explicit_grasp.name = g.grasp_pose().name();
+        explicit_grasp.link = g.grasp_pose().link();
+        auto X_HG = PoseFromWire(g.grasp_pose().x_hg(), gw + ".grasp_pose.X_HG");
+        if (!X_HG.ok()) return X_HG.status();
+        explicit_grasp.X_HG = *X_HG;
+        grasp.grasp = explicit_grasp;
+      } else {
+        grasp.grasp_index = static_cast<int>(std::min<uint32_t>(g.grasp_index(), 1u << 30));
+      }
+      if (g.has_x_wo()) {
+        auto X_WO = PoseFromWire(g.x_wo(), gw + ".X_WO");
+        if (!X_WO.ok()) return X_WO.status();
+        grasp.X_WO = *X_WO;
+      }
+      auto state = JointMapFromWire(g.object_state(), gw + ".object_state");
+      if (!state.ok()) return state.status();
+      grasp.object_state = *std::move(state);
+      if (g.pre_grasp_distance() != 0.0) {
+        if (!(g.pre_grasp_distance() > 0.0) || g.pre_grasp_distance() > 1.0) {
+          return absl::InvalidArgumentError(
+              absl::StrCat(gw, ".pre_grasp_distance must be in (0, 1] m (0 = 0.08), got ",
+                           g.pre_grasp_distance()));
+        }
+        grasp.pre_grasp_distance = g.pre_grasp_distance();
+      }
+      item.grasp = std::move(grasp);
+      break;
+    }
+    default:
+      return absl::InvalidArgumentError(
+          absl::StrCat(where, " has no target: set joints, link_pose or grasp"));
+  }
+  if (wire.has_initial_trajectory()) {
+    const v1::Trajectory& warm = wire.initial_trajectory();
+    if (item.grasp) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, ".initial_trajectory is not used with grasp goals (leave it empty)"));
+    }
+    if (warm.num_waypoints() != static_cast<uint32_t>(num_waypoints)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, ".initial_trajectory has ", warm.num_waypoints(),
+                       " waypoints; it must have options.num_waypoints = ", num_waypoints));
+    }
+    v1::Trajectory copy = warm;
+    copy.set_dt(1.0);  // not used: the optimizer's spacing is options.dt
+    auto X = TrajectoryFromWire(copy, dofs, field + ".initial_trajectory");
+    if (!X.ok()) return X.status();
+    item.motion.initial_trajectory = std::move(X->first);
+  }
+  return item;
+}
+#pragma GCC diagnostic pop
+
+v1::PlanSource PlanSourceToWire(tasks::PlanSource source) {
+  switch (source) {
+    case tasks::PlanSource::kNone:
+      return v1::PLAN_SOURCE_UNSPECIFIED;
+    case tasks::PlanSource::kTrajopt:
+      return v1::TRAJOPT;
+    case tasks::PlanSource::kTrajoptGeometricSeed:
+      return v1::TRAJOPT_GEOMETRIC_SEED;
+    case tasks::PlanSource::kGeometricPath:
+      return v1::GEOMETRIC_PATH;
+  }
+  return v1::PLAN_SOURCE_UNSPECIFIED;
 }
 
 v1::ItemStatus PlanStatusToWire(tasks::PlanStatus status) {
@@ -605,6 +798,10 @@ void PlanResultToWire(const tasks::PlanResult& result, const std::vector<std::st
     for (int g : result.grasp_schedule) out->mutable_trajectory()->add_grasp_index(g);
   }
   ValidationReportToWire(result.validation, out->mutable_validation());
+  out->set_source(PlanSourceToWire(result.source));
+  out->set_spline_repairs(static_cast<uint32_t>(std::max(result.spline_repairs, 0)));
+  out->set_start_exact_override(result.start_exact_override);
+  out->set_goal_exact_override(result.goal_exact_override);
 }
 
 absl::StatusOr<AssetRequest> AssetFromWire(const v1::AssetSource& source,

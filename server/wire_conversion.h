@@ -68,6 +68,24 @@ absl::StatusOr<tasks::PlanItem> PlanItemFromWire(const v1::PlanItem& item, const
                                                  int index);
 /// Plan options with the wire's defaults; INVALID_ARGUMENT for bad values.
 absl::StatusOr<tasks::PlanOptions> PlanOptionsFromWire(const v1::PlanOptions& options);
+/// The geometric-seed options of PlanOptions (disable_geometric_seeds,
+/// geometric_time_budget_s: 0 = 1 s, else positive, finite and at most
+/// automoma::limits::kMaxGeometricTimeBudgetS); INVALID_ARGUMENT otherwise.
+absl::StatusOr<tasks::RobotMotionOptions> MotionOptionsFromWire(const v1::PlanOptions& options);
+/// items[index] of a PlanMotion request for `robot` (states named by its
+/// DoFs; `num_waypoints` = the options' T) → an engine item. INVALID_ARGUMENT
+/// naming the item and field for: a missing start or goal, a goal with no
+/// target, joint vectors that do not name every DoF once or hold NaN, a
+/// link that is not the robot's, a parent frame other than world, a
+/// non-unit pose, an axis mask that is not 6 values of 0/1 (or constrains
+/// one rotation axis, or nothing), a mask on a non-pose goal, a grasp goal
+/// without an object id or with a bad pre-grasp distance, a warm start of
+/// the wrong shape or on a grasp goal. The object of a grasp goal is
+/// checked by ServerCore::SubmitPlanMotion (it needs the cache).
+absl::StatusOr<MotionCallItem> MotionItemFromWire(const v1::MotionItem& item,
+                                                  const RobotDescription& robot, int num_waypoints,
+                                                  int index);
+v1::PlanSource PlanSourceToWire(tasks::PlanSource source);
 v1::ItemStatus PlanStatusToWire(tasks::PlanStatus status);
 void PlanResultToWire(const tasks::PlanResult& result, const std::vector<std::string>& dof_names,
                       v1::PlanResult* out);

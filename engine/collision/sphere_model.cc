@@ -188,6 +188,17 @@ absl::StatusOr<SphereConfig> ReadCuroboSphereConfig(const std::string& path,
   return ParseCuroboSphereConfig(text, resolved.parent_path().string(), path, files);
 }
 
+absl::StatusOr<SphereConfig> ParseSphereFileText(const std::string& yaml_text,
+                                                 const std::string& source) {
+  AUTOMOMA_ASSIGN_OR_RETURN(const YAML::Node root, ParseYamlText(yaml_text, source));
+  const YAML::Node map =
+      root.IsMap() && root["collision_spheres"] ? root["collision_spheres"] : root;
+  SphereConfig config;
+  config.source = source;
+  AUTOMOMA_RETURN_IF_ERROR(ReadSphereMap(YamlReader(source), map, &config));
+  return config;
+}
+
 double SphereModel::max_radius() const {
   double r = 0.0;
   for (double v : radius) r = std::max(r, v);

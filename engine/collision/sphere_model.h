@@ -99,6 +99,11 @@ absl::StatusOr<SphereConfig> ParseCuroboSphereConfig(const std::string& yaml_tex
 /// sphere file through `files`.
 absl::StatusOr<SphereConfig> ReadCuroboSphereConfig(const std::string& path,
                                                     const FileResolver* files = nullptr);
+/// Parses the text of a bare sphere file (what a cuRobo YAML's
+/// collision_spheres path names): a map link → [{center, radius}], at the
+/// root or under `collision_spheres`. Errors as ParseCuroboSphereConfig's.
+absl::StatusOr<SphereConfig> ParseSphereFileText(const std::string& yaml_text,
+                                                 const std::string& source = "<string>");
 
 /// Where a link's spheres came from.
 enum class SphereSource : std::uint8_t { kNone, kConfig, kFitted, kAttached };

@@ -27,6 +27,16 @@ inline constexpr int kMaxPlanWaypoints = 1024;
 /// wire's options.num_seeds, a job's ik.seeds).
 inline constexpr int kMaxPlanIkSeeds = 100'000;
 
+/// Trajopt seeds per start/goal pair of one Plan or PlanMotion item
+/// (PlanOptions::trajopt_seeds; the wire's options.trajopt_seeds): each seed
+/// is a full optimisation, O(iterations · T · n³).
+inline constexpr int kMaxTrajoptSeeds = 1024;
+
+/// Geometric (RRT-Connect) planning time of one PlanMotion item (s; the
+/// wire's options.geometric_time_budget_s): an hour is far beyond any
+/// problem the planner solves, and bounds a call sent without a deadline.
+inline constexpr double kMaxGeometricTimeBudgetS = 3600.0;
+
 /// Trajectories one dataset unit asks for (a job's trajectories_per_unit):
 /// the unit's seed list is sized by it before anything is planned.
 inline constexpr int kMaxTrajectoriesPerUnit = 100'000;

@@ -91,7 +91,7 @@ class BoundsValidateTest : public BoundsCoreTest {
     spec.scene_id = scene_id;
     return core_->BuildVkc(spec);
   }
-  Loaded<RobotDescription> robot_;
+  Loaded<LoadedRobot> robot_;
   Loaded<ObjectDescription> object_;
 };
 

@@ -141,7 +141,7 @@ class MemoryBudgetTest : public ::testing::Test {
 
   std::atomic<bool> stopped_{true};
   std::unique_ptr<ServerCore> core_;
-  Loaded<RobotDescription> robot_;
+  Loaded<LoadedRobot> robot_;
   Loaded<ObjectDescription> object_;
   Loaded<LoadedVkc> vkc_;
 };

@@ -46,7 +46,7 @@ class ServerCoreTest : public ::testing::Test {
     return core_->BuildVkc(spec);
   }
   std::unique_ptr<ServerCore> core_;
-  Loaded<RobotDescription> robot_;
+  Loaded<LoadedRobot> robot_;
   Loaded<ObjectDescription> object_;
 };
 
@@ -95,7 +95,7 @@ TEST_F(ServerCoreTest, DerivedContextsLiveAsLongAsTheirEntries) {
     ASSERT_OK_AND_ASSIGN(const ModelHandle model, core_->FindModel(id));
     EXPECT_EQ(model.kind(), "vkc");
     EXPECT_NE(model.vkc(), nullptr);
-    EXPECT_EQ(&model.robot(), robot_.value.get());
+    EXPECT_EQ(&model.robot(), &robot_.value->robot);
   }
   // Evicted (nobody holds it now) and built again: a new entry under the same
   // content id, so a new context, and the old one is released.
