@@ -517,6 +517,30 @@ absl::Status StateToWire(const Eigen::VectorXd& x, const std::vector<std::string
 
 }  // namespace
 
+absl::StatusOr<std::vector<PlanAnswer>> PlanAnswersFromWire(
+    const v1::PlanResponse& response, const std::vector<std::string>& dof_names) {
+  std::vector<PlanAnswer> answers;
+  for (const v1::PlanResult& r : response.results()) {
+    PlanAnswer a;
+    a.status = r.status();
+    a.dt = r.trajectory().dt();
+    a.validation = r.validation();
+    a.plan_time_s = r.plan_time_s();
+    a.message = r.message();
+    a.source = r.source();
+    a.spline_repairs = static_cast<int>(r.spline_repairs());
+    a.start_exact_override = r.start_exact_override();
+    a.goal_exact_override = r.goal_exact_override();
+    if (r.trajectory().num_waypoints() > 0) {
+      auto X = TrajectoryFromWire(r.trajectory(), dof_names);
+      if (!X.ok()) return X.status();
+      a.X = *std::move(X);
+    }
+    answers.push_back(std::move(a));
+  }
+  return answers;
+}
+
 absl::StatusOr<std::vector<PlanAnswer>> Client::Plan(const std::string& vkc_id,
                                                      const std::vector<std::string>& dof_names,
                                                      const std::vector<PlanItemSpec>& items,
@@ -555,22 +579,64 @@ absl::StatusOr<std::vector<PlanAnswer>> Client::Plan(const std::string& vkc_id,
   }
   auto response = Call(*planner_, &v1::Planner::Stub::Plan, request);
   if (!response.ok()) return response.status();
-  std::vector<PlanAnswer> answers;
-  for (const v1::PlanResult& r : response->results()) {
-    PlanAnswer a;
-    a.status = r.status();
-    a.dt = r.trajectory().dt();
-    a.validation = r.validation();
-    a.plan_time_s = r.plan_time_s();
-    a.message = r.message();
-    if (r.trajectory().num_waypoints() > 0) {
-      auto X = TrajectoryFromWire(r.trajectory(), dof_names);
-      if (!X.ok()) return X.status();
-      a.X = *std::move(X);
+  return PlanAnswersFromWire(*response, dof_names);
+}
+
+absl::StatusOr<std::vector<PlanAnswer>> Client::PlanMotion(
+    const std::string& robot_id, const std::vector<std::string>& dof_names,
+    const std::vector<MotionItemSpec>& items, const v1::PlanOptions& options) {
+  v1::PlanMotionRequest request;
+  request.set_robot_id(robot_id);
+  *request.mutable_options() = options;
+  for (size_t i = 0; i < items.size(); ++i) {
+    const MotionItemSpec& spec = items[i];
+    const std::string field = absl::StrCat("items[", i, "]");
+    v1::MotionItem* item = request.add_items();
+    auto s = StateToWire(spec.start, dof_names, item->mutable_start(), field + ".start");
+    if (!s.ok()) return s;
+    const int goals = spec.goal_joints.has_value() + spec.goal_X_WL.has_value() +
+                      spec.goal_grasp.has_value();
+    if (goals != 1) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          field, " has ", goals, " goals; set exactly one of goal_joints, goal_X_WL, goal_grasp"));
     }
-    answers.push_back(std::move(a));
+    v1::MotionGoal* goal = item->mutable_goal();
+    if (spec.goal_joints) {
+      s = StateToWire(*spec.goal_joints, dof_names, goal->mutable_joints(), field + ".goal_joints");
+      if (!s.ok()) return s;
+    } else if (spec.goal_X_WL) {
+      v1::FramedPose* pose = goal->mutable_link_pose();
+      pose->set_frame(spec.goal_link);
+      pose->set_parent_frame("world");
+      *pose->mutable_pose() = PoseToWire(*spec.goal_X_WL);
+    } else {
+      const MotionGraspSpec& g = *spec.goal_grasp;
+      v1::GraspGoal* grasp = goal->mutable_grasp();
+      grasp->set_object_id(g.object_id);
+      if (g.X_HG) {
+        grasp->mutable_grasp_pose()->set_link(g.grasp_link);
+        *grasp->mutable_grasp_pose()->mutable_x_hg() = PoseToWire(*g.X_HG);
+      } else {
+        grasp->set_grasp_index(static_cast<uint32_t>(std::max(g.grasp_index.value_or(0), 0)));
+      }
+      *grasp->mutable_x_wo() = PoseToWire(g.X_WO);
+      JointsToWire(g.object_state, grasp->mutable_object_state());
+      grasp->set_pre_grasp_distance(g.pre_grasp_distance);
+    }
+    for (const double m : spec.axis_mask) goal->add_axis_mask(m);
+    if (spec.initial_trajectory) {
+      if (spec.initial_trajectory->rows() != static_cast<int>(dof_names.size())) {
+        return absl::InvalidArgumentError(
+            absl::StrCat(field, ".initial_trajectory has ", spec.initial_trajectory->rows(),
+                         " rows; expected ", dof_names.size(), " (dof_names)"));
+      }
+      *item->mutable_initial_trajectory() =
+          TrajectoryToWire(*spec.initial_trajectory, 1.0, dof_names);
+    }
   }
-  return answers;
+  auto response = Call(*planner_, &v1::Planner::Stub::PlanMotion, request);
+  if (!response.ok()) return response.status();
+  return PlanAnswersFromWire(*response, dof_names);
 }
 
 absl::StatusOr<std::vector<v1::ValidationReport>> Client::Validate(

@@ -363,6 +363,10 @@ v1::Trajectory TrajectoryToWire(const Eigen::MatrixXd& X, double dt,
                                 const std::vector<std::string>& dof_names);
 absl::StatusOr<Eigen::MatrixXd> TrajectoryFromWire(const v1::Trajectory& trajectory,
                                                    const std::vector<std::string>& dof_names);
+/// Plan / PlanMotion answers in the `dof_names` order (mapped by name).
+/// INVALID_ARGUMENT when a trajectory lacks one of them.
+absl::StatusOr<std::vector<PlanAnswer>> PlanAnswersFromWire(
+    const v1::PlanResponse& response, const std::vector<std::string>& dof_names);
 absl::StatusOr<std::vector<IkAnswer>> IkAnswersFromWire(const v1::SolveIkResponse& response,
                                                         const std::vector<std::string>& dof_names);
 

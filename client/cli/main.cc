@@ -11,6 +11,7 @@
 //   automoma [--server host:port] vkc ROBOT.yaml OBJECT.yaml [--grasp N | --grasp-name G] [--object-xyz X Y Z] ...
 //   automoma [--server host:port] ik ROBOT.yaml|--model-id ID --xyz X Y Z [--quat W X Y Z] [--link L] ...
 //   automoma [--server host:port] plan ROBOT.yaml OBJECT.yaml (--from A --to B | --goal-xyz X Y Z [--goal-rpy R P Y]) [--grasp N] ...
+//   automoma [--server host:port] plan --robot-only ROBOT.yaml [--start v1,...] (--goal-joints v1,... | --goal-pose x,y,z,qw,qx,qy,qz [--link L] [--axis-mask 1,1,1,1,1,0]) [--scene S] [--fixed-base] ...
 //   automoma [--server host:port] validate ROBOT.yaml OBJECT.yaml TRAJECTORY.json [--grasp N] [--object-xyz X Y Z] ...
 // Every command that connects takes [--tls | --tls-ca CA.pem] [--tls-cert C.pem --tls-key K.pem]
 // [--tls-server-name NAME] [--token-file FILE] (or $AUTOMOMA_TOKEN) before the command name.
@@ -75,6 +76,8 @@ struct CommandLine {
   CLI::App *vkc = nullptr, *plan = nullptr, *validate = nullptr;
   automoma::cli::VkcSource vkc_source;
   automoma::cli::PlanCommand plan_command;
+  automoma::cli::RobotPlanCommand robot_plan_command;
+  bool robot_only = false;
   automoma::cli::ValidateCommand validate_command;
   bool no_limits = false, no_collision = false;
   // Datasets and scenes: generate, scene generate.
@@ -161,10 +164,14 @@ void AddModelCommands(CommandLine& c) {
 }
 
 // plan / validate: a VKC built on the server from local (absolute) paths.
-void AddVkcOptions(CLI::App* sub, automoma::cli::VkcSource& vkc) {
+void AddVkcOptions(CLI::App* sub, automoma::cli::VkcSource& vkc, bool object_required = true) {
   sub->add_option("robot", vkc.robot_file, "Robot config YAML (server-visible path)")->required();
-  sub->add_option("object", vkc.object_file, "Object config YAML (server-visible path)")
-      ->required();
+  auto* object = sub->add_option("object", vkc.object_file,
+                                 object_required
+                                     ? "Object config YAML (server-visible path)"
+                                     : "Object config YAML (server-visible path; not with "
+                                       "--robot-only)");
+  if (object_required) object->required();
   sub->add_option("--grasp", vkc.grasp_index, "Grasp index of the object");
   sub->add_option("--object-xyz", vkc.object_xyz, "Object root position in world, m")->expected(3);
   sub->add_option("--object-yaw", vkc.object_yaw, "Object root yaw about world z, rad");
@@ -194,7 +201,7 @@ void AddVkcCommands(CommandLine& c) {
       "Plan the object's joint --from → --to, or to an object pose --goal-xyz/--goal-rpy, "
       "on the server; JSON, exit 4 if unsolved");
   automoma::cli::PlanCommand& plan = c.plan_command;
-  AddVkcOptions(c.plan, plan.vkc);
+  AddVkcOptions(c.plan, plan.vkc, /*object_required=*/false);
   c.plan->add_option("--joint", plan.joint, "Object joint (default: its first joint)");
   c.plan->add_option("--from", plan.from, "Start value of the joint (rad or m)");
   c.plan->add_option("--to", plan.to, "Goal value of the joint (rad or m)");
@@ -213,6 +220,32 @@ void AddVkcCommands(CommandLine& c) {
   c.plan->add_option("--scene", plan.scene_file,
                      "Scene YAML loaded on the server (default: free space)");
   c.plan->add_option("--element", plan.object_element, "Scene element that is the object");
+  c.plan->add_option("--trajopt-seeds", plan.trajopt_seeds,
+                     "Trajopt seeds per start/goal pair (0 = server default)");
+  c.plan->add_flag("--fixed-base", plan.fixed_base, "Hold the base at the start (arm only)");
+  // Robot only (PlanMotion): the robot alone to a joint state or a link pose.
+  automoma::cli::RobotPlanCommand& robot = c.robot_plan_command;
+  c.plan->add_flag("--robot-only", c.robot_only,
+                   "Plan the robot alone (PlanMotion): no object, a joint or link-pose goal");
+  c.plan->add_option("--start", robot.start,
+                     "Robot start, every DoF in LoadRobot's order, comma-separated (default: 0 "
+                     "clamped into the limits)")
+      ->delimiter(',');
+  c.plan->add_option("--goal-joints", robot.goal_joints,
+                     "Robot goal state, every DoF in LoadRobot's order, comma-separated")
+      ->delimiter(',');
+  c.plan->add_option("--goal-pose", robot.goal_pose,
+                     "Link goal pose in world: x,y,z,qw,qx,qy,qz (m, unit quaternion)")
+      ->delimiter(',');
+  c.plan->add_option("--link", robot.link, "Link of --goal-pose (default: the end effector)");
+  c.plan->add_option("--axis-mask", robot.axis_mask,
+                     "Constrained axes of --goal-pose: x,y,z,rx,ry,rz of 0/1 (default all six)")
+      ->delimiter(',');
+  c.plan->add_flag("--no-geometric-seeds", robot.no_geometric_seeds,
+                   "No RRT-Connect seeds when trajopt fails (robot only)");
+  c.plan->add_option("--geometric-budget", robot.geometric_budget_s,
+                     "RRT-Connect time per item, s (0 = server default; robot only)")
+      ->check(CLI::Range(0.0, 3600.0));
   c.validate = app.add_subcommand(
       "validate", "Validate a trajectory JSON (from `plan`) on the server; exit 4 if invalid");
   automoma::cli::ValidateCommand& validate = c.validate_command;
@@ -390,13 +423,47 @@ int RunIk(CommandLine& c, automoma::Client& client) {
   return solved ? 0 : 4;
 }
 
+// `plan --robot-only`: the plan command's shared options into the robot's.
+absl::Status RunRobotPlan(CommandLine& c, automoma::Client& client, bool* ok) {
+  const automoma::cli::PlanCommand& plan = c.plan_command;
+  if (!plan.vkc.object_file.empty() || plan.from || plan.to || !plan.goal_xyz.empty() ||
+      !plan.object_element.empty()) {
+    return absl::InvalidArgumentError(
+        "--robot-only plans the robot alone: no OBJECT.yaml, --from/--to, --goal-xyz or --element");
+  }
+  automoma::cli::RobotPlanCommand& robot = c.robot_plan_command;
+  robot.robot_file = plan.vkc.robot_file;
+  robot.scene_file = plan.scene_file;
+  robot.fixed_base = plan.fixed_base;
+  robot.num_seeds = plan.num_seeds;
+  robot.trajopt_seeds = plan.trajopt_seeds;
+  robot.random_seed = plan.random_seed;
+  robot.time_budget_s = plan.time_budget_s;
+  return automoma::cli::RobotPlanCommandRun(client, robot, std::cout, ok);
+}
+
 int RunPlanOrValidate(CommandLine& c, automoma::Client& client) {
   c.validate_command.check_limits = !c.no_limits;
   c.validate_command.check_collision = !c.no_collision;
   bool ok = false;
-  const absl::Status status =
-      *c.plan ? automoma::cli::PlanCommandRun(client, c.plan_command, std::cout, &ok)
-              : automoma::cli::ValidateCommandRun(client, c.validate_command, std::cout, &ok);
+  const automoma::cli::RobotPlanCommand& robot = c.robot_plan_command;
+  const bool robot_flags = !robot.start.empty() || !robot.goal_joints.empty() ||
+                           !robot.goal_pose.empty() || !robot.link.empty() ||
+                           !robot.axis_mask.empty() || robot.no_geometric_seeds ||
+                           robot.geometric_budget_s != 0.0;
+  absl::Status status;
+  if (*c.plan && c.robot_only) {
+    status = RunRobotPlan(c, client, &ok);
+  } else if (*c.plan && robot_flags) {
+    status = absl::InvalidArgumentError(
+        "--start, --goal-joints, --goal-pose, --link, --axis-mask and the geometric-seed flags "
+        "need --robot-only");
+  } else if (*c.plan && c.plan_command.vkc.object_file.empty()) {
+    status = absl::InvalidArgumentError("plan needs OBJECT.yaml (or --robot-only)");
+  } else {
+    status = *c.plan ? automoma::cli::PlanCommandRun(client, c.plan_command, std::cout, &ok)
+                     : automoma::cli::ValidateCommandRun(client, c.validate_command, std::cout, &ok);
+  }
   if (!status.ok()) return Fail(status);
   return ok ? 0 : 4;
 }

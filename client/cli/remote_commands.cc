@@ -9,6 +9,7 @@
 #include <map>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "client/cli/local_commands.h"
 #include "engine/common/status_macros.h"
 #include "engine/objects/object_config.h"
@@ -196,6 +197,8 @@ absl::Status PlanCommandRun(Client& client, const PlanCommand& command, std::ost
   o->set_time_budget_s(command.time_budget_s);
   o->set_scene_id(*scene_id);
   o->set_object_element(command.object_element);
+  o->set_trajopt_seeds(command.trajopt_seeds);
+  o->set_fixed_base(command.fixed_base);
   auto response = client.Call(client.stub(), &v1::Planner::Stub::Plan, request);
   if (!response.ok()) return response.status();
   const v1::PlanResult& r = response->results(0);
@@ -218,6 +221,99 @@ absl::Status PlanCommandRun(Client& client, const PlanCommand& command, std::ost
       {"positions", rows}};
   out << json.dump(2) << "\n";
   if (success) *success = r.status() == v1::SUCCESS;
+  return absl::OkStatus();
+}
+
+absl::Status RobotPlanCommandRun(Client& client, const RobotPlanCommand& command,
+                                 std::ostream& out, bool* success) {
+  if (command.goal_joints.empty() == command.goal_pose.empty()) {
+    return absl::InvalidArgumentError(
+        "plan --robot-only needs --goal-joints v1,v2,... or --goal-pose x,y,z,qw,qx,qy,qz (one)");
+  }
+  if (!command.goal_pose.empty() && command.goal_pose.size() != 7) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--goal-pose takes 7 values x,y,z,qw,qx,qy,qz; got ", command.goal_pose.size()));
+  }
+  if (command.goal_pose.empty() && (!command.link.empty() || !command.axis_mask.empty())) {
+    return absl::InvalidArgumentError("--link and --axis-mask go with --goal-pose");
+  }
+  if (!command.axis_mask.empty() && command.axis_mask.size() != 6) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--axis-mask takes 6 values x,y,z,rx,ry,rz of 0/1; got ", command.axis_mask.size()));
+  }
+  // The server resolves paths on its own filesystem: send an absolute one.
+  auto robot = client.LoadRobot(
+      std::filesystem::absolute(command.robot_file).lexically_normal().string());
+  if (!robot.ok()) return robot.status();
+  const std::vector<std::string> dofs(robot->dof_names().begin(), robot->dof_names().end());
+  const size_t n = dofs.size();
+  auto vector_of = [&](const std::vector<double>& v,
+                       const char* flag) -> absl::StatusOr<Eigen::VectorXd> {
+    if (v.size() != n) {
+      return absl::InvalidArgumentError(absl::StrCat(flag, " has ", v.size(), " values; robot '",
+                                                     command.robot_file, "' has ", n, " DoF (",
+                                                     absl::StrJoin(dofs, ","), ")"));
+    }
+    return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(n));
+  };
+  MotionItemSpec item;
+  if (command.start.empty()) {
+    item.start = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+    for (size_t i = 0; i < n; ++i)
+      item.start[i] = std::clamp(0.0, robot->lower_limits(i), robot->upper_limits(i));
+  } else {
+    AUTOMOMA_ASSIGN_OR_RETURN(item.start, vector_of(command.start, "--start"));
+  }
+  if (!command.goal_joints.empty()) {
+    AUTOMOMA_ASSIGN_OR_RETURN(item.goal_joints, vector_of(command.goal_joints, "--goal-joints"));
+  } else {
+    const std::vector<double>& p = command.goal_pose;
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+    const Eigen::Quaterniond q(p[3], p[4], p[5], p[6]);
+    if (!(q.norm() > 0.9 && q.norm() < 1.1)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--goal-pose: the quaternion qw,qx,qy,qz has norm ", q.norm(),
+                       "; give a unit quaternion"));
+    }
+    X.linear() = q.normalized().toRotationMatrix();
+    item.goal_X_WL = X;
+    item.goal_link = command.link;
+    item.axis_mask = command.axis_mask;
+  }
+  auto scene_id = LoadSceneOnServer(client, command.scene_file);
+  if (!scene_id.ok()) return scene_id.status();
+  v1::PlanOptions options;
+  options.set_scene_id(*scene_id);
+  options.set_fixed_base(command.fixed_base);
+  options.set_num_seeds(command.num_seeds);
+  options.set_trajopt_seeds(command.trajopt_seeds);
+  options.set_disable_geometric_seeds(command.no_geometric_seeds);
+  options.set_geometric_time_budget_s(command.geometric_budget_s);
+  options.set_random_seed(command.random_seed);
+  options.set_time_budget_s(command.time_budget_s);
+  auto answers = client.PlanMotion(robot->robot_id(), dofs, {item}, options);
+  if (!answers.ok()) return answers.status();
+  const PlanAnswer& a = answers->at(0);
+  nlohmann::json json;
+  json["robot_id"] = robot->robot_id();
+  json["dof_names"] = dofs;
+  json["status"] = v1::ItemStatus_Name(a.status);
+  json["message"] = a.message;
+  json["plan_time_s"] = a.plan_time_s;
+  json["source"] = v1::PlanSource_Name(a.source);
+  json["spline_repairs"] = a.spline_repairs;
+  json["start_exact_override"] = a.start_exact_override;
+  json["goal_exact_override"] = a.goal_exact_override;
+  json["validation"] = ReportJson(a.validation);
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index k = 0; k < a.X.cols(); ++k) {
+    const Eigen::VectorXd column = a.X.col(k);
+    rows.push_back(std::vector<double>(column.data(), column.data() + column.size()));
+  }
+  json["trajectory"] = {{"joint_names", dofs}, {"dt", a.dt}, {"positions", rows}};
+  out << json.dump(2) << "\n";
+  if (success) *success = a.status == v1::SUCCESS;
   return absl::OkStatus();
 }
 

@@ -83,9 +83,39 @@ struct PlanCommand {
   double time_budget_s = 0.0;
   std::string scene_file;      // optional, loaded on the server
   std::string object_element;  // the scene element that is the object
+  uint32_t trajopt_seeds = 0;  // 0 = server default
+  bool fixed_base = false;
 };
 absl::Status PlanCommandRun(Client& client, const PlanCommand& command, std::ostream& out,
                             bool* success);
+
+/// `automoma plan --robot-only ROBOT.yaml`: one PlanMotion item for the
+/// robot alone, from --start (every DoF, in the robot's DoF order as
+/// LoadRobot reports it; default: each DoF at 0 clamped into its limits) to
+/// --goal-joints (the same order) or --goal-pose x,y,z,qw,qx,qy,qz of --link
+/// (default the end effector) in world with --axis-mask. Prints {"robot_id",
+/// "dof_names", "status", "message", "plan_time_s", "source",
+/// "spline_repairs", "start_exact_override", "goal_exact_override",
+/// "validation", "trajectory"} (the trajectory as `plan` prints it);
+/// *success = status SUCCESS.
+struct RobotPlanCommand {
+  std::string robot_file;
+  std::vector<double> start;       // empty = neutral
+  std::vector<double> goal_joints;  // or
+  std::vector<double> goal_pose;    // x y z qw qx qy qz
+  std::string link;                 // goal_pose's link; empty = end effector
+  std::vector<double> axis_mask;    // 6 values of 0/1; empty = all six
+  std::string scene_file;
+  bool fixed_base = false;
+  uint32_t num_seeds = 0;      // IK seeds (0 = server default)
+  uint32_t trajopt_seeds = 0;  // 0 = server default
+  bool no_geometric_seeds = false;
+  double geometric_budget_s = 0.0;  // 0 = server default
+  uint64_t random_seed = 0;
+  double time_budget_s = 0.0;
+};
+absl::Status RobotPlanCommandRun(Client& client, const RobotPlanCommand& command,
+                                 std::ostream& out, bool* success);
 
 /// `automoma validate`: a trajectory JSON (the "trajectory" object printed by
 /// `automoma plan`, or the same keys at top level) checked on the server.
