@@ -594,8 +594,8 @@ absl::StatusOr<std::vector<PlanAnswer>> Client::PlanMotion(
     v1::MotionItem* item = request.add_items();
     auto s = StateToWire(spec.start, dof_names, item->mutable_start(), field + ".start");
     if (!s.ok()) return s;
-    const int goals = spec.goal_joints.has_value() + spec.goal_X_WL.has_value() +
-                      spec.goal_grasp.has_value();
+    const int goals =
+        spec.goal_joints.has_value() + spec.goal_X_WL.has_value() + spec.goal_grasp.has_value();
     if (goals != 1) {
       return absl::InvalidArgumentError(absl::StrCat(
           field, " has ", goals, " goals; set exactly one of goal_joints, goal_X_WL, goal_grasp"));

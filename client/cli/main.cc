@@ -166,11 +166,11 @@ void AddModelCommands(CommandLine& c) {
 // plan / validate: a VKC built on the server from local (absolute) paths.
 void AddVkcOptions(CLI::App* sub, automoma::cli::VkcSource& vkc, bool object_required = true) {
   sub->add_option("robot", vkc.robot_file, "Robot config YAML (server-visible path)")->required();
-  auto* object = sub->add_option("object", vkc.object_file,
-                                 object_required
-                                     ? "Object config YAML (server-visible path)"
-                                     : "Object config YAML (server-visible path; not with "
-                                       "--robot-only)");
+  auto* object =
+      sub->add_option("object", vkc.object_file,
+                      object_required ? "Object config YAML (server-visible path)"
+                                      : "Object config YAML (server-visible path; not with "
+                                        "--robot-only)");
   if (object_required) object->required();
   sub->add_option("--grasp", vkc.grasp_index, "Grasp index of the object");
   sub->add_option("--object-xyz", vkc.object_xyz, "Object root position in world, m")->expected(3);
@@ -227,24 +227,29 @@ void AddVkcCommands(CommandLine& c) {
   automoma::cli::RobotPlanCommand& robot = c.robot_plan_command;
   c.plan->add_flag("--robot-only", c.robot_only,
                    "Plan the robot alone (PlanMotion): no object, a joint or link-pose goal");
-  c.plan->add_option("--start", robot.start,
-                     "Robot start, every DoF in LoadRobot's order, comma-separated (default: 0 "
-                     "clamped into the limits)")
+  c.plan
+      ->add_option("--start", robot.start,
+                   "Robot start, every DoF in LoadRobot's order, comma-separated (default: 0 "
+                   "clamped into the limits)")
       ->delimiter(',');
-  c.plan->add_option("--goal-joints", robot.goal_joints,
-                     "Robot goal state, every DoF in LoadRobot's order, comma-separated")
+  c.plan
+      ->add_option("--goal-joints", robot.goal_joints,
+                   "Robot goal state, every DoF in LoadRobot's order, comma-separated")
       ->delimiter(',');
-  c.plan->add_option("--goal-pose", robot.goal_pose,
-                     "Link goal pose in world: x,y,z,qw,qx,qy,qz (m, unit quaternion)")
+  c.plan
+      ->add_option("--goal-pose", robot.goal_pose,
+                   "Link goal pose in world: x,y,z,qw,qx,qy,qz (m, unit quaternion)")
       ->delimiter(',');
   c.plan->add_option("--link", robot.link, "Link of --goal-pose (default: the end effector)");
-  c.plan->add_option("--axis-mask", robot.axis_mask,
-                     "Constrained axes of --goal-pose: x,y,z,rx,ry,rz of 0/1 (default all six)")
+  c.plan
+      ->add_option("--axis-mask", robot.axis_mask,
+                   "Constrained axes of --goal-pose: x,y,z,rx,ry,rz of 0/1 (default all six)")
       ->delimiter(',');
   c.plan->add_flag("--no-geometric-seeds", robot.no_geometric_seeds,
                    "No RRT-Connect seeds when trajopt fails (robot only)");
-  c.plan->add_option("--geometric-budget", robot.geometric_budget_s,
-                     "RRT-Connect time per item, s (0 = server default; robot only)")
+  c.plan
+      ->add_option("--geometric-budget", robot.geometric_budget_s,
+                   "RRT-Connect time per item, s (0 = server default; robot only)")
       ->check(CLI::Range(0.0, 3600.0));
   c.validate = app.add_subcommand(
       "validate", "Validate a trajectory JSON (from `plan`) on the server; exit 4 if invalid");
@@ -461,8 +466,9 @@ int RunPlanOrValidate(CommandLine& c, automoma::Client& client) {
   } else if (*c.plan && c.plan_command.vkc.object_file.empty()) {
     status = absl::InvalidArgumentError("plan needs OBJECT.yaml (or --robot-only)");
   } else {
-    status = *c.plan ? automoma::cli::PlanCommandRun(client, c.plan_command, std::cout, &ok)
-                     : automoma::cli::ValidateCommandRun(client, c.validate_command, std::cout, &ok);
+    status = *c.plan
+                 ? automoma::cli::PlanCommandRun(client, c.plan_command, std::cout, &ok)
+                 : automoma::cli::ValidateCommandRun(client, c.validate_command, std::cout, &ok);
   }
   if (!status.ok()) return Fail(status);
   return ok ? 0 : 4;

@@ -224,8 +224,8 @@ absl::Status PlanCommandRun(Client& client, const PlanCommand& command, std::ost
   return absl::OkStatus();
 }
 
-absl::Status RobotPlanCommandRun(Client& client, const RobotPlanCommand& command,
-                                 std::ostream& out, bool* success) {
+absl::Status RobotPlanCommandRun(Client& client, const RobotPlanCommand& command, std::ostream& out,
+                                 bool* success) {
   if (command.goal_joints.empty() == command.goal_pose.empty()) {
     return absl::InvalidArgumentError(
         "plan --robot-only needs --goal-joints v1,v2,... or --goal-pose x,y,z,qw,qx,qy,qz (one)");
@@ -242,8 +242,8 @@ absl::Status RobotPlanCommandRun(Client& client, const RobotPlanCommand& command
         "--axis-mask takes 6 values x,y,z,rx,ry,rz of 0/1; got ", command.axis_mask.size()));
   }
   // The server resolves paths on its own filesystem: send an absolute one.
-  auto robot = client.LoadRobot(
-      std::filesystem::absolute(command.robot_file).lexically_normal().string());
+  auto robot =
+      client.LoadRobot(std::filesystem::absolute(command.robot_file).lexically_normal().string());
   if (!robot.ok()) return robot.status();
   const std::vector<std::string> dofs(robot->dof_names().begin(), robot->dof_names().end());
   const size_t n = dofs.size();

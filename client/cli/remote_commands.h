@@ -100,7 +100,7 @@ absl::Status PlanCommandRun(Client& client, const PlanCommand& command, std::ost
 /// *success = status SUCCESS.
 struct RobotPlanCommand {
   std::string robot_file;
-  std::vector<double> start;       // empty = neutral
+  std::vector<double> start;        // empty = neutral
   std::vector<double> goal_joints;  // or
   std::vector<double> goal_pose;    // x y z qw qx qy qz
   std::string link;                 // goal_pose's link; empty = end effector
@@ -114,8 +114,8 @@ struct RobotPlanCommand {
   uint64_t random_seed = 0;
   double time_budget_s = 0.0;
 };
-absl::Status RobotPlanCommandRun(Client& client, const RobotPlanCommand& command,
-                                 std::ostream& out, bool* success);
+absl::Status RobotPlanCommandRun(Client& client, const RobotPlanCommand& command, std::ostream& out,
+                                 bool* success);
 
 /// `automoma validate`: a trajectory JSON (the "trajectory" object printed by
 /// `automoma plan`, or the same keys at top level) checked on the server.

@@ -273,6 +273,91 @@ TEST(CliTest, PlanThenValidateOnTheServer) {
   EXPECT_THAT(missing.output, HasSubstr("NOT_FOUND"));
 }
 
+// `automoma plan --robot-only`: a joint goal and a link-pose goal of the
+// robot alone (PlanMotion). The joint plan starts and ends where asked; the
+// pose plan's last row puts the TCP at the target (FK in-process); flags
+// that do not go together are refused with a message, exit 1.
+TEST(CliTest, PlanTheRobotAloneOnTheServer) {
+  automoma::testing::ServerProcess server({"--config", ProjectFile("configs/server.yaml")});
+  ASSERT_TRUE(server.started()) << server.error();
+  const std::string robot_yaml = ProjectFile("configs/robots/summit_franka.yaml");
+  ASSERT_OK_AND_ASSIGN(RobotDescription robot, LoadRobotConfig(robot_yaml));
+  auto csv = [](const Eigen::VectorXd& v) {
+    std::string s;
+    for (Eigen::Index i = 0; i < v.size(); ++i) absl::StrAppend(&s, i ? "," : "", v[i]);
+    return s;
+  };
+  Eigen::VectorXd start = robot.retract_config, goal = robot.retract_config;
+  goal[robot.model.DofIndex("base_x")] += 0.4;
+  goal[robot.model.DofIndex("panda_joint1")] += 0.5;
+  const std::string prefix =
+      "--server " + server.grpc_address() + " plan --robot-only " + robot_yaml + " ";
+  const auto planned = RunCli(prefix + "--start " + csv(start) + " --goal-joints " + csv(goal) +
+                              " --seeds 16 --random-seed 3 --trajopt-seeds 3");
+  ASSERT_EQ(planned.exit_code, 0) << planned.output;
+  const auto json = nlohmann::json::parse(planned.output);
+  EXPECT_EQ(json["status"], "SUCCESS");
+  EXPECT_EQ(json["validation"]["verdict"], "SUCCESS");
+  EXPECT_THAT(json["robot_id"].get<std::string>(), ::testing::StartsWith("robot-"));
+  EXPECT_NE(json["source"], "PLAN_SOURCE_UNSPECIFIED");
+  ASSERT_EQ(json["trajectory"]["joint_names"].get<std::vector<std::string>>(),
+            robot.model.dof_names);
+  const auto& rows = json["trajectory"]["positions"];
+  ASSERT_GE(rows.size(), 2u);
+  for (int i = 0; i < robot.model.num_dofs; ++i) {
+    EXPECT_NEAR(rows[0][i].get<double>(), start[i], 1e-6) << robot.model.dof_names[i];
+    EXPECT_NEAR(rows[rows.size() - 1][i].get<double>(), goal[i], 1e-6) << robot.model.dof_names[i];
+  }
+
+  // A link-pose goal with the base held: the TCP of a configuration chosen here.
+  Eigen::VectorXd posed = start;
+  posed[robot.model.DofIndex("panda_joint2")] += 0.4;
+  Data data(robot.model);
+  ForwardKinematics(robot.model, data, posed);
+  const Eigen::Isometry3d X = data.X_WL[robot.end_effector];
+  const Eigen::Quaterniond q(X.linear());
+  const std::string pose =
+      absl::StrCat(X.translation().x(), ",", X.translation().y(), ",", X.translation().z(), ",",
+                   q.w(), ",", q.x(), ",", q.y(), ",", q.z());
+  const auto reached = RunCli(prefix + "--start " + csv(start) + " --goal-pose " + pose +
+                              " --axis-mask 1,1,1,1,1,1 --fixed-base --random-seed 3");
+  ASSERT_EQ(reached.exit_code, 0) << reached.output;
+  const auto pose_json = nlohmann::json::parse(reached.output);
+  ASSERT_EQ(pose_json["status"], "SUCCESS") << reached.output;
+  const auto& last = pose_json["trajectory"]["positions"].back();
+  Eigen::VectorXd end(robot.model.num_dofs);
+  for (int i = 0; i < end.size(); ++i) end[i] = last[i].get<double>();
+  ForwardKinematics(robot.model, data, end);
+  EXPECT_LT((data.X_WL[robot.end_effector].translation() - X.translation()).norm(), 1e-3);
+  for (const char* base : {"base_x", "base_y", "base_yaw"})
+    EXPECT_NEAR(end[robot.model.DofIndex(base)], start[robot.model.DofIndex(base)], 1e-9) << base;
+
+  // Refused before any call: both goals, a short vector, a stray flag.
+  const auto both = RunCli(prefix + "--goal-joints " + csv(goal) + " --goal-pose " + pose);
+  EXPECT_EQ(both.exit_code, 1);
+  EXPECT_THAT(both.output, HasSubstr("--goal-joints v1,v2,... or --goal-pose"));
+  const auto short_goal = RunCli(prefix + "--goal-joints 0,1,2");
+  EXPECT_EQ(short_goal.exit_code, 1);
+  EXPECT_THAT(short_goal.output, HasSubstr("--goal-joints has 3 values"));
+  const auto mask = RunCli(prefix + "--goal-joints " + csv(goal) + " --axis-mask 1,1,1,1,1,0");
+  EXPECT_EQ(mask.exit_code, 1);
+  EXPECT_THAT(mask.output, HasSubstr("--link and --axis-mask go with --goal-pose"));
+  const auto stray = RunCli("--server " + server.grpc_address() + " plan " + robot_yaml +
+                            " --goal-joints " + csv(goal));
+  EXPECT_EQ(stray.exit_code, 1);
+  EXPECT_THAT(stray.output, HasSubstr("need --robot-only"));
+  const auto with_object = RunCli(prefix + ProjectFile("configs/objects/wall_cabinet.yaml") +
+                                  " --goal-joints " + csv(goal));
+  EXPECT_EQ(with_object.exit_code, 1);
+  EXPECT_THAT(with_object.output, HasSubstr("--robot-only plans the robot alone"));
+  // The server's refusal comes back with its code: a NaN start.
+  const auto nan = RunCli(prefix + "--start nan," + csv(start.tail(start.size() - 1)) +
+                          " --goal-joints " + csv(goal));
+  EXPECT_EQ(nan.exit_code, 1);
+  EXPECT_THAT(nan.output, HasSubstr("INVALID_ARGUMENT"));
+  EXPECT_THAT(nan.output, HasSubstr("items[0].start"));
+}
+
 // `automoma plan ... --goal-xyz X Y Z --goal-rpy R P Y`: a planar push of the
 // chair (its declared constraint) to an object pose; the chair's root ends
 // there by FK of the VKC built in-process, on the floor all along; the

@@ -438,6 +438,76 @@ std::map<std::string, Eigen::Isometry3d> FkJsonPoses(const nlohmann::json& json)
   return poses;
 }
 
+// Client::PlanMotion maps states and answers by DoF name: the same item
+// asked in a permuted DoF order gives the same trajectory, rows permuted,
+// as the raw PlanMotion RPC in the server's order. Client-side refusals
+// (a state of the wrong size, zero or two goals) never reach the server.
+TEST_F(ClientTypedTest, PlanMotionMapsStatesAndAnswersByDofName) {
+  ASSERT_OK_AND_ASSIGN(const auto robot, client_->LoadRobot(ProjectFile(kRobot)));
+  const std::vector<std::string> dofs(robot.dof_names().begin(), robot.dof_names().end());
+  const int n = static_cast<int>(dofs.size());
+  ASSERT_OK_AND_ASSIGN(const RobotDescription local, LoadRobotConfig(ProjectFile(kRobot)));
+  const Eigen::VectorXd start = local.retract_config;
+  Eigen::VectorXd goal = start;
+  goal[local.model.DofIndex("panda_joint1")] += 0.4;
+  goal[local.model.DofIndex("base_x")] += 0.3;
+  v1::PlanOptions options;
+  options.set_random_seed(5);
+  options.set_num_seeds(8);
+
+  // The raw RPC in the server's order.
+  v1::PlanMotionRequest raw;
+  raw.set_robot_id(robot.robot_id());
+  *raw.mutable_options() = options;
+  auto* item = raw.add_items();
+  for (int i = 0; i < n; ++i) {
+    item->mutable_start()->add_names(dofs[i]);
+    item->mutable_start()->add_values(start[i]);
+    item->mutable_goal()->mutable_joints()->add_names(dofs[i]);
+    item->mutable_goal()->mutable_joints()->add_values(goal[i]);
+  }
+  ASSERT_OK_AND_ASSIGN(const auto response,
+                       client_->Call(client_->stub(), &v1::Planner::Stub::PlanMotion, raw));
+  ASSERT_EQ(response.results_size(), 1);
+  ASSERT_EQ(response.results(0).status(), v1::SUCCESS) << response.results(0).message();
+  const v1::Trajectory& t = response.results(0).trajectory();
+  ASSERT_EQ(std::vector<std::string>(t.joint_names().begin(), t.joint_names().end()), dofs);
+
+  // Typed, reversed order.
+  const std::vector<std::string> reversed(dofs.rbegin(), dofs.rend());
+  const Eigen::VectorXd start_r = start.reverse(), goal_r = goal.reverse();
+  ASSERT_OK_AND_ASSIGN(
+      const auto answers,
+      client_->PlanMotion(robot.robot_id(), reversed,
+                          {MotionItemSpec{.start = start_r, .goal_joints = goal_r}}, options));
+  ASSERT_EQ(answers.size(), 1u);
+  const PlanAnswer& a = answers[0];
+  ASSERT_EQ(a.status, v1::SUCCESS) << a.message;
+  EXPECT_EQ(a.source, response.results(0).source());
+  EXPECT_EQ(a.spline_repairs, static_cast<int>(response.results(0).spline_repairs()));
+  ASSERT_EQ(a.X.rows(), n);
+  ASSERT_EQ(a.X.cols(), static_cast<int>(t.num_waypoints()));
+  EXPECT_DOUBLE_EQ(a.dt, t.dt());
+  for (uint32_t k = 0; k < t.num_waypoints(); ++k) {
+    for (int i = 0; i < n; ++i)
+      ASSERT_EQ(a.X(n - 1 - i, k), t.positions(k * n + i)) << k << " " << i;
+  }
+
+  EXPECT_THAT(
+      client_
+          ->PlanMotion(robot.robot_id(), dofs,
+                       {MotionItemSpec{.start = start.head(3), .goal_joints = goal}})
+          .status(),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("items[0].start has 3 values")));
+  EXPECT_THAT(
+      client_->PlanMotion(robot.robot_id(), dofs, {MotionItemSpec{.start = start}}).status(),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("items[0] has 0 goals")));
+  MotionItemSpec two{
+      .start = start, .goal_joints = goal, .goal_X_WL = Eigen::Isometry3d::Identity()};
+  EXPECT_THAT(client_->PlanMotion(robot.robot_id(), dofs, {two}).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("items[0] has 2 goals")));
+}
+
 TEST_F(ClientTypedTest, CliFkOnTheServerEqualsLocalFk) {
   const std::string robot_yaml = ProjectFile(kRobot);
   ASSERT_OK_AND_ASSIGN(const v1::LoadRobotResponse robot, client_->LoadRobot(robot_yaml));

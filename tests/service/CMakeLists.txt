@@ -28,6 +28,13 @@ automoma_add_test(NAME plan_rpc_test
   LABELS service)
 add_dependencies(plan_rpc_test automoma-server)
 
+# PlanMotion (robot-only planning, grasp goals) and LoadRobot.collision_spheres (issue 15).
+automoma_add_test(NAME motion_rpc_test
+  SOURCES motion_rpc_test.cc server_process.cc
+  LIBS automoma_client automoma_tasks automoma_validate automoma_kinematics automoma_objects automoma_vkc automoma_scene
+  LABELS service)
+add_dependencies(motion_rpc_test automoma-server)
+
 automoma_add_test(NAME dataset_rpc_test
   SOURCES dataset_rpc_test.cc server_process.cc
   LIBS automoma_client
