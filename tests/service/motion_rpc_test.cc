@@ -13,6 +13,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "absl/strings/str_cat.h"
 #include "client/client.h"
@@ -279,8 +280,9 @@ TEST_F(MotionRpcTest, GraspGoalEndsAtTheGrasp) {
             << Angle(X_end.linear(), X_WE.linear()) << " rad, " << a.plan_time_s << " s\n";
   EXPECT_LT((X_end.translation() - X_WE.translation()).norm(), 1e-3);
   EXPECT_LT(Angle(X_end.linear(), X_WE.linear()), 0.01);
-  // The move ends far from the start: the base travelled toward the cabinet.
-  EXPECT_GT(a.X(Robot().model.DofIndex("base_x"), a.X.cols() - 1), -0.2);
+  // It travelled: the TCP started far from the grasp.
+  ASSERT_OK_AND_ASSIGN(const Eigen::Isometry3d X_start, TcpOnServer(a.X.col(0)));
+  EXPECT_GT((X_start.translation() - X_WE.translation()).norm(), 0.5);
 }
 
 TEST_F(MotionRpcTest, FixedBaseHoldsTheBaseForJointAndPoseGoals) {
@@ -479,8 +481,13 @@ TEST_F(MotionRpcTest, ContextsAreCachedPerRobotAndScene) {
     }
   }
   EXPECT_EQ(mine, 1);
-  // Evicting the robot drops its contexts.
-  ASSERT_OK(client_->Evict({robot_.robot_id()}).status());
+  // Evicting the robot drops its contexts. The batch worker lets go of the
+  // robot just after the answer is sent: retry while it is still held.
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    ASSERT_OK_AND_ASSIGN(const EvictResult evicted, client_->Evict({robot_.robot_id()}));
+    if (!evicted.evicted.empty()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   ASSERT_OK_AND_ASSIGN(const auto after, client_->ListCache("motion_context"));
   for (const CacheEntryInfo& e : after) EXPECT_NE(e.id, robot_.robot_id() + "|");
 }

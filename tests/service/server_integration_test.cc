@@ -85,6 +85,7 @@ TEST_F(ServerIntegrationTest, UnimplementedRpcsSayUnimplemented) {
   check("ForwardKinematics", &v1::Planner::Stub::ForwardKinematics, v1::ForwardKinematicsRequest());
   check("SolveIk", &v1::Planner::Stub::SolveIk, v1::SolveIkRequest());
   check("Plan", &v1::Planner::Stub::Plan, v1::PlanRequest());
+  check("PlanMotion", &v1::Planner::Stub::PlanMotion, v1::PlanMotionRequest());
   check("Validate", &v1::Planner::Stub::Validate, v1::ValidateRequest());
   check("ListCache", &v1::Planner::Stub::ListCache, v1::ListCacheRequest());
   check("Evict", &v1::Planner::Stub::Evict, v1::EvictRequest());
