@@ -277,4 +277,45 @@ int SelfCollisionTerm::Evaluate(const trajopt::BlockInput& in, trajopt::TermScra
   return m;
 }
 
+RampedCollisionTerm::RampedCollisionTerm(std::shared_ptr<const trajopt::ResidualTerm> inner,
+                                         int ramp_start, double allowance_start, int ramp_goal,
+                                         double allowance_goal)
+    : inner_(std::move(inner)),
+      ramp_start_(std::max(ramp_start, 0)),
+      ramp_goal_(std::max(ramp_goal, 0)),
+      allowance_start_(std::max(allowance_start, 0.0)),
+      allowance_goal_(std::max(allowance_goal, 0.0)),
+      name_(std::string(inner_->name()) + "_ramped") {}
+
+std::pair<double, double> RampedCollisionTerm::Ramp(int first, int num_waypoints) const {
+  double s = 1.0, allowance = 0.0;
+  for (int t = first; t < first + inner_->span(); ++t) {
+    const double s_start =
+        ramp_start_ > 0 ? std::min(1.0, static_cast<double>(t) / ramp_start_) : 1.0;
+    const double s_goal =
+        ramp_goal_ > 0 ? std::min(1.0, static_cast<double>(num_waypoints - 1 - t) / ramp_goal_)
+                       : 1.0;
+    const double s_t = std::min(s_start, s_goal);
+    if (s_t < s) {
+      s = s_t;
+      allowance =
+          std::max((1.0 - s_start) * allowance_start_, (1.0 - s_goal) * allowance_goal_);
+    }
+  }
+  return {std::max(s, 0.0), allowance};
+}
+
+int RampedCollisionTerm::Evaluate(const trajopt::BlockInput& in, trajopt::TermScratch* scratch,
+                                  Eigen::Ref<Eigen::VectorXd> residual, Eigen::MatrixXd* jacobian,
+                                  double* violation) const {
+  const int m = inner_->Evaluate(in, scratch, residual, jacobian, violation);
+  const auto [s, allowance] = Ramp(in.first, in.num_waypoints);
+  if (s < 1.0) {
+    residual.head(m) *= s;
+    if (jacobian != nullptr) jacobian->topRows(m) *= s;
+  }
+  *violation -= allowance;
+  return m;
+}
+
 }  // namespace automoma::tasks

@@ -60,7 +60,9 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "engine/collision/self_collision.h"
@@ -180,6 +182,50 @@ class SelfCollisionTerm final : public trajopt::ResidualTerm {
   std::shared_ptr<const collision::SphereModel> spheres_;
   std::shared_ptr<const collision::SelfCollisionModel> self_;
   CollisionTermOptions options_;
+};
+
+/// Endpoint ramp of any collision term (robot_motion.h: a start or goal the
+/// sphere model rejects but the exact checker accepts). A fixed endpoint
+/// that the spheres see penetrating by A ≥ 0 (m) cannot pass the term's
+/// success test, and pulls hard on its neighbours; within R waypoints of it
+/// the wrapped term is faded in. Per waypoint t (T waypoints):
+///   s_start(t) = min(1, t / R_start),  s_goal(t) = min(1, (T−1−t) / R_goal)
+/// (≡ 1 for an end without a ramp, R = 0), and for block f of span k
+///   s = min over t ∈ [f, f+k−1] of min(s_start(t), s_goal(t)),
+///   r' = s · r,  ∂r'/∂x = s · ∂r/∂x          (the weight fades: cost s²·h)
+///   v' = v − max((1 − s_start) A_start, (1 − s_goal) A_goal)
+/// with s_start, s_goal taken at the same minimizing waypoints as s. So the
+/// endpoint's own block passes with its imagined penetration, the allowance
+/// shrinks linearly to 0 at R waypoints, and from there on the term is the
+/// original. The exact validator still judges the result. Span, rows,
+/// tolerance and scratch are the wrapped term's; no allocation.
+class RampedCollisionTerm final : public trajopt::ResidualTerm {
+ public:
+  /// ramp_start / ramp_goal: R (waypoints, ≥ 0; 0 = no ramp at that end);
+  /// allowance_*: A (m, ≥ 0).
+  RampedCollisionTerm(std::shared_ptr<const trajopt::ResidualTerm> inner, int ramp_start,
+                      double allowance_start, int ramp_goal, double allowance_goal);
+  std::string_view name() const override { return name_; }
+  int span() const override { return inner_->span(); }
+  int max_rows(const Vkc& vkc) const override { return inner_->max_rows(vkc); }
+  bool Applies(int first, int num_waypoints) const override {
+    return inner_->Applies(first, num_waypoints);
+  }
+  double tolerance() const override { return inner_->tolerance(); }
+  std::unique_ptr<trajopt::TermScratch> MakeScratch(const Vkc& vkc) const override {
+    return inner_->MakeScratch(vkc);
+  }
+  int Evaluate(const trajopt::BlockInput& in, trajopt::TermScratch* scratch,
+               Eigen::Ref<Eigen::VectorXd> residual, Eigen::MatrixXd* jacobian,
+               double* violation) const override;
+  /// (s, allowance) of block `first` of a T-waypoint trajectory (header).
+  std::pair<double, double> Ramp(int first, int num_waypoints) const;
+
+ private:
+  std::shared_ptr<const trajopt::ResidualTerm> inner_;
+  int ramp_start_, ramp_goal_;
+  double allowance_start_, allowance_goal_;
+  std::string name_;
 };
 
 }  // namespace automoma::tasks

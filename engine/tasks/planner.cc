@@ -799,6 +799,21 @@ std::shared_ptr<const Vkc> PinnedBase(const Vkc& vkc, const Eigen::VectorXd& x) 
   return pinned;
 }
 
+}  // namespace
+
+absl::Status CheckPlanOptions(const PlanOptions& options) { return ValidatePlanOptions(options); }
+
+double SpherePenetration(const PlanningContext& context, const Eigen::VectorXd& x) {
+  const StatePenetration p = Penetration(context, x);
+  return std::max(p.world, p.self);
+}
+
+std::shared_ptr<const Vkc> PinnedBaseVkc(const Vkc& vkc, const Eigen::VectorXd& x) {
+  return PinnedBase(vkc, x);
+}
+
+namespace {
+
 std::string CheckState(const Vkc& vkc, const Eigen::VectorXd& x, const char* what) {
   if (x.size() != vkc.num_dofs()) {
     return absl::StrFormat("%s has size %d, the VKC has %d DoFs", what, x.size(), vkc.num_dofs());
@@ -1226,9 +1241,13 @@ class ItemPlanner {
     if (!o_.validate) {
       RecordPoseError(res_.timed && res_.timed->samples.cols() >= 1 ? res_.timed->samples
                                                                     : res_.waypoints);
+      res_.source = PlanSource::kTrajopt;
       return Finish(PlanStatus::kSuccess, "");
     }
-    if (Validate()) return Finish(PlanStatus::kSuccess, "");
+    if (Validate()) {
+      res_.source = PlanSource::kTrajopt;
+      return Finish(PlanStatus::kSuccess, "");
+    }
     res_.message = res_.validation.message;
     return true;
   }

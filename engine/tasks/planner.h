@@ -391,4 +391,18 @@ absl::StatusOr<std::vector<PlanResult>> PlanTasks(const PlanningContext& context
                                                   const PlanOptions& options,
                                                   const StopCondition& stop = {});
 
+/// The checks PlanTasks applies to its options (InvalidArgument naming the
+/// field); robot_motion.h shares them.
+absl::Status CheckPlanOptions(const PlanOptions& options);
+
+/// Worst penetration (m; negative = clearance) of the context's sphere model
+/// at state x: world spheres vs the ESDF and the floor half-space, and the
+/// self pairs — what PlanTasks compares with collision.tolerance to decide
+/// that a start, goal or IK answer collides.
+double SpherePenetration(const PlanningContext& context, const Eigen::VectorXd& x);
+
+/// A copy of `vkc` whose base DoFs are pinned (lower = upper) at x's values
+/// (fixed-base planning: trajopt then never moves them).
+std::shared_ptr<const Vkc> PinnedBaseVkc(const Vkc& vkc, const Eigen::VectorXd& x);
+
 }  // namespace automoma::tasks
