@@ -26,8 +26,26 @@ if(AUTOMOMA_BUILD_BENCH)
   if(NOT orocos_kdl_FOUND)
     find_package(orocos_kdl CONFIG REQUIRED)
   endif()
-  # Optional classical peer for bench_plan_franka (Debian's libompl-dev).
-  find_package(ompl QUIET)
+endif()
+# OMPL 1.5 (Debian's libompl-dev): RRT-Connect for the engine's geometric
+# paths (engine/tasks/geometric_path.h) and bench_plan_franka's peer.
+# omplConfig.cmake defines OMPL_INCLUDE_DIR(S) / OMPL_LIBRARIES and no
+# imported target, so automoma_ompl wraps them. Debian 12's omplConfig lists
+# the boost_{serialization,filesystem,system} .so development links, which
+# libompl-dev does not pull in (and boost_system has none at all); libompl.so
+# records its own boost runtime libraries (DT_NEEDED) and no AutoMoMa code
+# uses a boost library directly, so only the listed libraries that exist are
+# linked. OMPL's headers include boost headers (libboost-dev, a dependency of
+# libompl-dev).
+find_package(ompl REQUIRED)
+if(NOT TARGET automoma_ompl)
+  add_library(automoma_ompl INTERFACE)
+  target_include_directories(automoma_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIR})
+  foreach(lib IN LISTS OMPL_LIBRARIES)
+    if(NOT IS_ABSOLUTE "${lib}" OR EXISTS "${lib}")
+      target_link_libraries(automoma_ompl INTERFACE ${lib})
+    endif()
+  endforeach()
 endif()
 # HDF5 C++ API (Debian's serial build) for dataset files.
 find_package(HDF5 REQUIRED COMPONENTS C CXX)

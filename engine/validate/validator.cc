@@ -500,9 +500,10 @@ bool CheckPlausible(const ValidationContext& ctx, const Eigen::MatrixXd& X, Vali
   return true;
 }
 
-// False (with `r` marked invalid input) when the context, the trajectory, dt
-// or the options cannot be validated.
-bool CheckInput(const ValidationContext& ctx, const Eigen::MatrixXd& X, double dt,
+// False (with `r` marked invalid input) when the context, the states X, dt
+// (unset: a state or segment check, no rates) or the options cannot be
+// validated.
+bool CheckInput(const ValidationContext& ctx, const Eigen::MatrixXd& X, std::optional<double> dt,
                 const ValidationOptions& options, ValidationReport& r) {
   if (ctx.vkc == nullptr) {
     SetInvalidInput(r, -1, "the validation context has no VKC");
@@ -516,8 +517,8 @@ bool CheckInput(const ValidationContext& ctx, const Eigen::MatrixXd& X, double d
     what = absl::StrFormat("trajectory has %d rows, the VKC has %d DoFs", X.rows(), n);
   } else if (T < 1) {
     what = "trajectory has no waypoints";
-  } else if (!std::isfinite(dt) || dt <= 0) {
-    what = absl::StrFormat("dt = %g s is not positive and finite", dt);
+  } else if (dt.has_value() && (!std::isfinite(*dt) || *dt <= 0)) {
+    what = absl::StrFormat("dt = %g s is not positive and finite", *dt);
   } else if (!(options.motion_resolution > 0)) {
     what = absl::StrFormat("motion_resolution = %g m is not positive", options.motion_resolution);
   } else if (ctx.velocity_limits.size() != n || ctx.acceleration_limits.size() != n) {
@@ -541,12 +542,23 @@ bool CheckInput(const ValidationContext& ctx, const Eigen::MatrixXd& X, double d
   return CheckPlausible(ctx, X, r);
 }
 
-// The checks of one trajectory, waypoint by waypoint, into one report.
-// Static collision of a waypoint is computed once (segment t−1 → t needs it).
+// Which checks of the header comment a TrajectoryCheck runs: all of them
+// (ValidateTrajectory), or only limits and collision at the states and
+// between them (ValidateState, ValidateSegment: no chain drift, no rates).
+struct CheckSet {
+  bool drift = true;
+  bool rates = true;  // velocity and acceleration (needs dt)
+};
+
+// The checks of one trajectory, waypoint by waypoint, into one report: the
+// ONE implementation of the per-state and per-segment checks, also behind
+// ValidateState (one column) and ValidateSegment (two). Static collision of a
+// waypoint is computed once (segment t−1 → t needs it).
 class TrajectoryCheck {
  public:
   TrajectoryCheck(const ValidationContext& ctx, const Eigen::MatrixXd& X, double dt,
-                  const ValidationOptions& options, const StopCondition& stop, ValidationReport& r)
+                  const ValidationOptions& options, const StopCondition& stop, ValidationReport& r,
+                  Data& data, CheckSet checks = {})
       : ctx_(ctx),
         stop_(stop),
         model_(ctx.vkc->model),
@@ -563,7 +575,8 @@ class TrajectoryCheck {
                                                                     : ViolationKind::kChainDrift),
         fixed_name_(ctx.vkc->fixed_link >= 0 ? model_.link_names[ctx.vkc->fixed_link] : ""),
         grasp_name_(ctx.vkc->grasp_link >= 0 ? model_.link_names[ctx.vkc->grasp_link] : ""),
-        data_(model_),
+        checks_(checks),
+        data_(data),
         world_at_(T_),
         self_at_(T_) {}
 
@@ -574,6 +587,7 @@ class TrajectoryCheck {
 
   /// Drift over the whole trajectory (maxima regardless of the verdict).
   void MeasureDrift() {
+    if (!checks_.drift) return;
     drift_.resize(T_);
     std::atomic<int> latch{0};
     StopPoller poller(stop_, &latch);  // one FK per waypoint: poll cheaply
@@ -590,7 +604,6 @@ class TrajectoryCheck {
     }
   }
 
-  /// Every check in waypoint order up to the first violation.
   /// Every check in waypoint order up to the first violation, or until the
   /// stop fires (checked before each waypoint and each segment: one of them
   /// is at least one FCL check, so the full Check is cheap next to it).
@@ -599,8 +612,8 @@ class TrajectoryCheck {
     for (int t = 0; t < T_ && !found(); ++t) {
       if (StopNow(t, "at waypoint")) return;
       if (options_.check_limits && JointLimitViolated(t)) break;
-      if (WaypointCollides(t) || Drifts(t)) break;
-      if (options_.check_limits && t + 1 < T_ && RateLimitViolated(t)) break;
+      if (WaypointCollides(t) || (checks_.drift && Drifts(t))) break;
+      if (checks_.rates && options_.check_limits && t + 1 < T_ && RateLimitViolated(t)) break;
       if ((world_ || self_) && t + 1 < T_ && WaypointFree(t + 1)) {
         if (StopNow(t, "before the segment from waypoint")) return;
         CheckMotion(t);
@@ -799,19 +812,25 @@ class TrajectoryCheck {
   const bool world_, self_;
   const ViolationKind drift_kind_;
   const std::string fixed_name_, grasp_name_;
+  const CheckSet checks_;
   std::vector<ChainDrift> drift_;
-  Data data_;
+  Data& data_;
   std::vector<std::optional<collision::CheckResult>> world_at_, self_at_;
 };
 
-// The verdict's message when valid, and what was not checked.
-void FinishReport(const ValidationOptions& options, bool world, bool self, ValidationReport& r) {
+// The verdict's message when valid (`what` was validated; empty: a
+// trajectory, with its drift), and what was not checked.
+void FinishReport(const ValidationOptions& options, bool world, bool self, ValidationReport& r,
+                  std::string_view what = {}) {
   r.valid = r.kind == ViolationKind::kNone;
   if (r.valid) {
-    r.message = absl::StrFormat(
-        "valid: %d waypoints, max drift at the grasp %.3g m / %.3g rad (object %.3g m)",
-        r.num_waypoints, r.max_grasp_position_drift, r.max_grasp_rotation_drift,
-        r.max_position_drift);
+    r.message =
+        what.empty()
+            ? absl::StrFormat(
+                  "valid: %d waypoints, max drift at the grasp %.3g m / %.3g rad (object %.3g m)",
+                  r.num_waypoints, r.max_grasp_position_drift, r.max_grasp_rotation_drift,
+                  r.max_position_drift)
+            : absl::StrCat("valid: ", std::string(what), " (", r.poses_checked, " poses checked)");
   }
   if (!world || !self) {
     std::vector<std::string> skipped;
@@ -830,7 +849,8 @@ ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::M
   ValidationReport r;
   r.num_waypoints = static_cast<int>(X.cols());
   if (!CheckInput(ctx, X, dt, options, r)) return r;
-  TrajectoryCheck check(ctx, X, dt, options, stop, r);
+  Data data(ctx.vkc->model);
+  TrajectoryCheck check(ctx, X, dt, options, stop, r, data);
   check.MeasureDrift();
   r.world_collision_checked = check.world();
   r.self_collision_checked = check.self();
@@ -838,6 +858,51 @@ ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::M
   if (check.stopped()) return r;  // no verdict: valid stays false
   FinishReport(options, check.world(), check.self(), r);
   return r;
+}
+
+namespace {
+
+// ValidateState / ValidateSegment: the columns of X as waypoints, limits and
+// collision only (TrajectoryCheck with CheckSet{drift, rates off}).
+ValidationReport ValidateStates(const ValidationContext& ctx, const Eigen::MatrixXd& X, Data& data,
+                                const ValidationOptions& options, std::string_view what) {
+  ValidationReport r;
+  r.num_waypoints = static_cast<int>(X.cols());
+  if (!CheckInput(ctx, X, std::nullopt, options, r)) return r;
+  if (static_cast<int>(data.X_WL.size()) != ctx.vkc->model.num_links) {
+    SetInvalidInput(r, -1, "the FK scratch Data is not one of the VKC model");
+    return r;
+  }
+  const StopCondition never;
+  TrajectoryCheck check(ctx, X, /*dt=*/0.0, options, never, r, data,
+                        CheckSet{.drift = false, .rates = false});
+  r.world_collision_checked = check.world();
+  r.self_collision_checked = check.self();
+  check.Run();
+  FinishReport(options, check.world(), check.self(), r, what);
+  return r;
+}
+
+}  // namespace
+
+ValidationReport ValidateState(const ValidationContext& ctx, const Eigen::VectorXd& x, Data& data,
+                               const ValidationOptions& options) {
+  return ValidateStates(ctx, x, data, options, "1 configuration");
+}
+
+ValidationReport ValidateSegment(const ValidationContext& ctx, const Eigen::VectorXd& x0,
+                                 const Eigen::VectorXd& x1, Data& data,
+                                 const ValidationOptions& options) {
+  if (x0.size() != x1.size()) {
+    ValidationReport r;
+    r.num_waypoints = 2;
+    SetInvalidInput(
+        r, -1, absl::StrFormat("segment endpoints have sizes %d and %d", x0.size(), x1.size()));
+    return r;
+  }
+  Eigen::MatrixXd X(x0.size(), 2);
+  X << x0, x1;
+  return ValidateStates(ctx, X, data, options, "segment");
 }
 
 absl::StatusOr<std::vector<std::pair<std::string, std::string>>> HomePoseContacts(

@@ -260,19 +260,29 @@ ValidationReport ValidateTrajectory(const ValidationContext& ctx, const Eigen::M
                                     double dt, const ValidationOptions& options = {},
                                     const StopCondition& stop = {});
 
-/// The exact collision checks of ValidateTrajectory at ONE configuration x
-/// (size n): joint position limits (check_limits), then world, floor (its
-/// excused links) and self under the mask (check_collision). valid = free
-/// and within limits; the first violation as ValidateTrajectory reports it
-/// (waypoint 0). No velocity/acceleration, no drift. `data` is scratch for
-/// FK (Data of ctx.vkc->model). Never fails (bad sizes: kInvalidInput).
+/// The checks of ValidateTrajectory at ONE configuration x (size n), by the
+/// same code (a one-column trajectory with the drift and rate checks off):
+/// invalid input (size, non-finite, absurd coordinates), joint position
+/// limits (check_limits), then world, floor (its excused links) and self
+/// under the mask (check_collision). valid = free and within limits;
+/// otherwise the first violation as ValidateTrajectory reports it (waypoint
+/// 0). No velocity/acceleration, no chain drift (drift maxima stay 0).
+/// `data` is scratch for FK: a Data of ctx.vkc->model (another model's is
+/// kInvalidInput). Never fails. Thread safety: concurrent calls on one
+/// context are fine, each with its own `data`.
 ValidationReport ValidateState(const ValidationContext& ctx, const Eigen::VectorXd& x, Data& data,
                                const ValidationOptions& options = {});
 
-/// The same checks along the straight segment x0 → x1 (both endpoints and
-/// between them at options.motion_resolution, as ValidateTrajectory does
-/// between consecutive waypoints). Position limits at the endpoints only
-/// (a segment between in-limit points stays within the box).
+/// The same checks on the straight segment x0 → x1, exactly as
+/// ValidateTrajectory checks two consecutive waypoints (a two-column
+/// trajectory, drift and rates off), in its order: limits and collision at
+/// x0 (waypoint 0), the motion x0 → x1 when both ends are free (waypoint 0,
+/// `tau` set; continuous DoFs unwrapped to the short way; no robot point
+/// moves more than options.motion_resolution between checked poses; more
+/// than kMaxMotionSubsteps poses is kInvalidInput), then limits and
+/// collision at x1 (waypoint 1; when x1 collides the motion is not checked).
+/// Position limits at the endpoints only: a segment between in-limit points
+/// stays within the box.
 ValidationReport ValidateSegment(const ValidationContext& ctx, const Eigen::VectorXd& x0,
                                  const Eigen::VectorXd& x1, Data& data,
                                  const ValidationOptions& options = {});
