@@ -298,8 +298,7 @@ std::pair<double, double> RampedCollisionTerm::Ramp(int first, int num_waypoints
     const double s_t = std::min(s_start, s_goal);
     if (s_t < s) {
       s = s_t;
-      allowance =
-          std::max((1.0 - s_start) * allowance_start_, (1.0 - s_goal) * allowance_goal_);
+      allowance = std::max((1.0 - s_start) * allowance_start_, (1.0 - s_goal) * allowance_goal_);
     }
   }
   return {std::max(s, 0.0), allowance};

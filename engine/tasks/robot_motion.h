@@ -12,44 +12,65 @@
 // costs and the exact validator.
 //
 // Pipeline per item:
-//  1. Start. Checked: size, joint limits (kInvalidInput), then collision —
-//     the sphere model first (world ESDF, floor, self pairs, penetration ≤
-//     collision.tolerance); a start the spheres reject is checked by the
-//     exact checker (the validator's world, floor and self checkers), which
-//     DECIDES: exact-colliding → kStartInCollision; exact-free → accepted,
-//     PlanResult::start_exact_override = true.
+//  0. Inputs (kInvalidInput): sizes, finite values, joint limits of the
+//     start and a joint goal; a link-pose goal's link (a robot link), pose
+//     (finite, a rotation) and mask (entries 0 or 1, at least one set, not
+//     exactly one rotation axis: IK's rule, ik.h); a warm start of n_r × T
+//     finite values; with fixed_base a joint goal whose base DoFs differ
+//     from the start's.
+//  1. Start. Collision — the sphere model first (SpherePenetration: world
+//     ESDF, floor, self pairs, penetration ≤ collision.tolerance); a start
+//     the spheres reject is checked by the exact checker
+//     (validate::ValidateState: limits, world, floor, self), which DECIDES:
+//     exact-colliding → kStartInCollision (PlanResult::validation names the
+//     contact); exact-free → accepted, PlanResult::start_exact_override.
 //  2. Goal. kJoints: the given state, checked like the start
-//     (kGoalInCollision, goal_exact_override). kLinkPose: pose IK of the
-//     link (default the end effector) to X_WL* with the axis mask, strict
-//     tolerances (1 mm / 0.01 rad on the active axes), ik_seeds random seeds
-//     plus the start, filtered by the same collision rule and clustered to
-//     ≤ ik_clusters goals, nearest the start (weighted joint distance) first;
-//     none → kIkFail (kGoalInCollision when IK solutions exist and all
-//     collide). With fixed_base the base DoFs are held at the start's.
-//  3. Trajopt. kConfiguration from start to each goal in turn
-//     (trajopt_seeds seeds: the line / warm start, then sine bumps), the
-//     context's collision terms. Where an endpoint was accepted by the
-//     exact override, the collision terms RAMP IN over the first / last
-//     ramp_waypoints waypoints (weight and violation scaled by t/R), so
-//     trajopt is not asked to clear a penetration the sphere model imagines.
-//  4. Geometric seeds (unless disabled). When every trajopt seed fails for
-//     every goal: RRT-Connect (OMPL) in joint space over the exact checker
-//     (states: limits + world + floor + self; edges: CheckMotion at the
-//     validation resolution), simplified (shortcut + smoothing), then
-//     resampled to T waypoints by arc length and used as trajopt's seed 0.
-//     Trajopt then smooths and time-parameterizes it (source
-//     kTrajoptGeometricSeed). If trajopt still fails, the geometric path
-//     itself — densified so no joint step exceeds the validation
-//     resolution, time scaled at rest at every vertex (straight segments,
-//     exact) — is returned when it validates (source kGeometricPath).
-//  5. Returned = validated. Every successful trajectory is time scaled and
-//     resampled at interpolation_dt (0 = 0.02 s), clamped into the limits,
-//     and ValidateTrajectory checks THOSE samples (limits, velocity,
-//     acceleration, exact collision between samples). When the spline leaves
-//     the waypoints' validity (it bulges between knots), it is repaired: the
-//     knot polyline is densified (midpoints inserted, time scaled again),
-//     up to max_spline_repairs times (PlanResult::spline_repairs); then the
-//     straight-segment timing of 4. is the last resort.
+//     (kGoalInCollision, goal_exact_override). kLinkPose: VKC pose IK
+//     (SolveVkcIk) of the link (default the end effector) to X_WL with the
+//     axis mask, strict tolerances (1 mm / 0.01 rad on the active axes),
+//     ik_iterations, seeds = the start + ik_seeds (perturbations of it,
+//     then uniform), stopping at 4·ik_clusters unique answers; a second
+//     round with the context's IK collision costs (every seed) only when no
+//     answer of the first passes the collision rule of 1. The answers that
+//     pass are clustered (k-means++) to ≤ ik_clusters goals, ordered
+//     sphere-free first, then nearest the start (weighted joint distance);
+//     none → kIkFail (no answer), kGoalInCollision (answers, all colliding).
+//     With fixed_base the base DoFs are held at the start's.
+//  3. Trajopt. kConfiguration from start to each goal in turn (at most
+//     max_pairs), trajopt_seeds seeds (the line, or the warm start for the
+//     first goal, then sine bumps), the collision terms. Fixed base: the
+//     spheres of links that only the base DoFs move are constants, so
+//     their world/swept/floor terms and the self pairs between two of them
+//     are left out (their overshoot into a nearby obstacle would be an
+//     imagined violation no trajectory can clear; the exact validator
+//     still checks those links). Where an endpoint was accepted by the
+//     exact override and the terms see it penetrate by A > tolerance, the
+//     terms RAMP IN over the first / last ramp_waypoints waypoints
+//     (RampedCollisionTerm, collision_terms.h: rows scaled by t/R, A
+//     allowed at the endpoint and shrinking to 0 at R), so trajopt is not
+//     asked to clear a penetration the sphere model imagines.
+//  4. Geometric seeds (unless disabled). When no goal gave a validated
+//     trajectory in 3. (trajopt failed, or its result did not validate):
+//     for each goal in turn PlanGeometricPath (geometric_path.h: RRT-Connect
+//     over the exact checker, simplified; geometric_time_budget_s, seeded
+//     per item and goal), ResamplePath to T waypoints (joint weights), used
+//     as trajopt's seed 0 (source kTrajoptGeometricSeed). If that does not
+//     validate either, the geometric path itself, timed with rest at every
+//     vertex (TimeStraightSegments, spline_repair.h: samples on the
+//     straight edges the planner checked, so they are the densified path),
+//     is returned when it validates (source kGeometricPath; its waypoints
+//     are then those samples at sample_dt).
+//  5. Returned = validated (TimeScaleAndValidate, spline_repair.h): each
+//     trajectory is time scaled, resampled at interpolation_dt (0 = 0.02 s)
+//     and clamped into the limits, and ValidateTrajectory checks THOSE
+//     samples (limits, velocity, acceleration, exact collision between
+//     samples). When the spline leaves the waypoints' validity (it bulges
+//     between knots) and the knot polyline is valid, it is repaired: the
+//     knots densified (midpoints inserted, time scaled again), up to
+//     max_spline_repairs times, then the straight-segment timing of the
+//     knots as the last resort. PlanResult::spline_repairs = the
+//     densifications, + 1 when the last resort was used. validate = false
+//     skips the validation and the repair (the spline is returned).
 // Outcomes are per item (PlanStatus), never errors; an error Status is for
 // malformed calls (bad options, sizes). Determinism, budgets and threads as
 // PlanTasks (planner.h): randomness keyed by (random_seed, stream_index),
@@ -100,18 +121,28 @@ struct RobotMotionItem {
 struct RobotMotionOptions {
   /// Geometric seeds (4. of the header comment).
   bool geometric_seeds = true;
-  double geometric_time_budget_s = 1.0;  // RRT-Connect solve, per item (> 0)
+  /// Wall clock of one PlanGeometricPath call (one per goal tried; > 0,
+  /// finite), within the item's time_budget_s.
+  double geometric_time_budget_s = 1.0;
   /// Waypoints over which the collision terms ramp in at an endpoint the
   /// exact checker accepted (≥ 1).
   int ramp_waypoints = 4;
-  int max_spline_repairs = 3;  // ≥ 0
+  /// Densifications of a spline that fails validation, in [0, 6] (each
+  /// doubles the knots).
+  int max_spline_repairs = 3;
 };
 
 /// Plans every item (header comment); results in item order. `plan`
 /// supplies num_waypoints, dt, IK and trajopt seeds/iterations,
 /// fixed_base, random_seed, num_threads, time_budget_s, validate and the
-/// validation options. Errors: InvalidArgument for bad options or a
-/// context that is not a robot-motion context.
+/// validation options. Results: waypoints (n_r × T at dt: the optimizer's;
+/// kGeometricPath: the returned samples), timed (the validated samples),
+/// validation (of the returned samples, or of the last trajectory tried /
+/// the colliding endpoint), source, spline_repairs, the two exact
+/// overrides, num_starts = 1, num_goals (after clustering), pairs_tried
+/// (trajopt calls), timings (the geometric planner counts as trajopt_s).
+/// Errors: InvalidArgument for bad options or a context that is not a
+/// robot-motion context.
 absl::StatusOr<std::vector<PlanResult>> PlanRobotMotion(const PlanningContext& context,
                                                         std::span<const RobotMotionItem> items,
                                                         const PlanOptions& plan,

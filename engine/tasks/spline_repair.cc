@@ -96,8 +96,8 @@ absl::StatusOr<trajopt::TimedTrajectory> TimeStraightSegments(
       const double u = static_cast<double>(k) / K;
       const double s = u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
       // The last sample is the knot itself, exactly.
-      out.samples.col(c++) = k == K ? Eigen::VectorXd(knots.col(j + 1))
-                                    : Eigen::VectorXd(knots.col(j) + s * delta);
+      out.samples.col(c++) =
+          k == K ? Eigen::VectorXd(knots.col(j + 1)) : Eigen::VectorXd(knots.col(j) + s * delta);
     }
   }
   out.sample_dt = sample_dt;
@@ -194,7 +194,8 @@ absl::StatusOr<RepairedTrajectory> TimeScaleAndValidate(
   if (out.valid || out.report.stop_reason != StopReason::kNone) return out;
 
   out.polyline_checked = true;
-  const validate::ValidationReport polyline = ValidatePolyline(context, waypoints, validation, stop);
+  const validate::ValidationReport polyline =
+      ValidatePolyline(context, waypoints, validation, stop);
   out.polyline_valid = polyline.valid;
   if (!polyline.valid) return out;  // nothing to repair toward: the knots' chords collide
 
@@ -210,8 +211,8 @@ absl::StatusOr<RepairedTrajectory> TimeScaleAndValidate(
   if (!options.straight_fallback) return out;
   AUTOMOMA_ASSIGN_OR_RETURN(
       trajopt::TimedTrajectory straight,
-      TimeStraightSegments(waypoints, dof.velocity_limits, dof.acceleration_limits,
-                           dof.jerk_limits, options.sample_dt, options.margin));
+      TimeStraightSegments(waypoints, dof.velocity_limits, dof.acceleration_limits, dof.jerk_limits,
+                           options.sample_dt, options.margin));
   out.timed = std::move(straight);
   ClampIntoLimits(model, out.timed.samples);
   out.timed.waypoints = out.timed.samples;
