@@ -17,6 +17,7 @@
 #include "engine/sdf/esdf_query.h"
 #include "engine/tasks/collision_ik.h"
 #include "engine/tasks/object_pose_goal.h"
+#include "engine/tasks/spline_repair.h"
 #include "engine/validate/collision_world.h"
 #include "engine/vkc/chain_constraint.h"
 #include "engine/vkc/so3.h"
@@ -1244,12 +1245,36 @@ class ItemPlanner {
       res_.source = PlanSource::kTrajopt;
       return Finish(PlanStatus::kSuccess, "");
     }
-    if (Validate()) {
+    if (Validate() || RepairSpline()) {
       res_.source = PlanSource::kTrajopt;
       return Finish(PlanStatus::kSuccess, "");
     }
     res_.message = res_.validation.message;
     return true;
+  }
+
+  // A spline that collides between waypoints whose polyline is free is
+  // repaired (spline_repair.h), when the VKC has no chain to drift off
+  // (kFree: robot-only, a carried object): true when the repaired samples
+  // validate (Validate() checks them again, with the pose goal).
+  bool RepairSpline() {
+    const validate::ViolationKind kind = res_.validation.kind;
+    if (vkc_.constraint != ChainConstraint::kFree || !res_.timed ||
+        (kind != validate::ViolationKind::kWorldCollision &&
+         kind != validate::ViolationKind::kSelfCollision)) {
+      return false;
+    }
+    SplineRepairOptions ro;
+    ro.sample_dt = res_.timed->sample_dt > 0.0 ? res_.timed->sample_dt
+                                               : trajopt::TimeScalingOptions{}.sample_dt;
+    const Clock::time_point v = Clock::now();
+    auto rep = TimeScaleAndValidate(*ctx_.validation, ctx_.dof, res_.waypoints, o_.dt, ro,
+                                    o_.validation, stop_);
+    res_.timings.validate_s += Seconds(v, Clock::now());
+    if (!rep.ok() || !rep->valid) return false;
+    res_.timed = std::move(rep->timed);
+    res_.spline_repairs = rep->repairs + (rep->straight_segments ? 1 : 0);
+    return Validate();
   }
 
   // The first failed trajectory is returned when nothing succeeds; a

@@ -39,7 +39,10 @@
 //     time scaling + resampling (samples clamped into the joint limits: the
 //     spline may overshoot a bound a waypoint touches by ~1e-5), then
 //     (validate on) ValidateTrajectory on the resampled samples at their
-//     spacing. The FIRST pair that succeeds and validates wins.
+//     spacing; on a kFree VKC, samples that collide between waypoints whose
+//     polyline is free are repaired (TimeScaleAndValidate, spline_repair.h;
+//     PlanResult::spline_repairs). The FIRST pair that succeeds and
+//     validates wins (PlanResult::source = kTrajopt).
 //  4. Fixed base (PlanOptions::fixed_base): the base DoFs are held at each
 //     start's q_B at every waypoint (trajopt on a VKC copy whose base limits
 //     are pinned, lower = upper) and the goal IK fixes them too.
