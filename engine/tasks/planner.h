@@ -39,7 +39,10 @@
 //     time scaling + resampling (samples clamped into the joint limits: the
 //     spline may overshoot a bound a waypoint touches by ~1e-5), then
 //     (validate on) ValidateTrajectory on the resampled samples at their
-//     spacing. The FIRST pair that succeeds and validates wins.
+//     spacing; on a kFree VKC, samples that collide between waypoints whose
+//     polyline is free are repaired (TimeScaleAndValidate, spline_repair.h;
+//     PlanResult::spline_repairs). The FIRST pair that succeeds and
+//     validates wins (PlanResult::source = kTrajopt).
 //  4. Fixed base (PlanOptions::fixed_base): the base DoFs are held at each
 //     start's q_B at every waypoint (trajopt on a VKC copy whose base limits
 //     are pinned, lower = upper) and the goal IK fixes them too.
@@ -390,5 +393,19 @@ absl::StatusOr<std::vector<PlanResult>> PlanTasks(const PlanningContext& context
                                                   std::span<const PlanItem> items,
                                                   const PlanOptions& options,
                                                   const StopCondition& stop = {});
+
+/// The checks PlanTasks applies to its options (InvalidArgument naming the
+/// field); robot_motion.h shares them.
+absl::Status CheckPlanOptions(const PlanOptions& options);
+
+/// Worst penetration (m; negative = clearance) of the context's sphere model
+/// at state x: world spheres vs the ESDF and the floor half-space, and the
+/// self pairs — what PlanTasks compares with collision.tolerance to decide
+/// that a start, goal or IK answer collides.
+double SpherePenetration(const PlanningContext& context, const Eigen::VectorXd& x);
+
+/// A copy of `vkc` whose base DoFs are pinned (lower = upper) at x's values
+/// (fixed-base planning: trajopt then never moves them).
+std::shared_ptr<const Vkc> PinnedBaseVkc(const Vkc& vkc, const Eigen::VectorXd& x);
 
 }  // namespace automoma::tasks
