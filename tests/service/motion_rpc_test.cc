@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -408,15 +409,17 @@ TEST_F(MotionRpcTest, BadInputIsPreciseAndTheServerStaysHealthy) {
                        client_->LoadObject(ProjectFile("configs/objects/wall_cabinet.yaml")));
   expect(
       [&](auto& r) {
-        grasp_goal(r)->set_object_id(cabinet.object_id());
-        grasp_goal(r)->set_grasp_index(99);
+        v1::GraspGoal* g = grasp_goal(r);
+        g->set_object_id(cabinet.object_id());
+        g->set_grasp_index(99);
       },
       StatusCode::kInvalidArgument, "items[0].goal.grasp.grasp_index 99 is out of range");
   expect(
       [&](auto& r) {
-        grasp_goal(r)->set_object_id(cabinet.object_id());
-        grasp_goal(r)->mutable_object_state()->add_names("no_joint");
-        grasp_goal(r)->mutable_object_state()->add_values(0.1);
+        v1::GraspGoal* g = grasp_goal(r);
+        g->set_object_id(cabinet.object_id());
+        g->mutable_object_state()->add_names("no_joint");
+        g->mutable_object_state()->add_values(0.1);
       },
       StatusCode::kInvalidArgument, "items[0].goal.grasp.object_state: 'no_joint'");
   expect([](auto& r) { r.mutable_options()->set_scene_id("scene-nope"); }, StatusCode::kNotFound,
@@ -567,30 +570,41 @@ TEST_F(MotionRpcTest, LoadRobotTakesTheRequestSpheres) {
 }
 
 // The declared spheres reach every context built for the robot: a robot
-// whose base link carries a 3 m sphere collides with its own arm in the
-// sphere model everywhere, while the exact geometry is untouched.
+// whose base link carries a 3 m sphere reaches, in the sphere model, a box
+// about 2 m away, while its exact geometry is nowhere near it.
 TEST_F(MotionRpcTest, DeclaredSpheresAreTheOnesContextsUse) {
+  const char* const kFarBox = R"(name: far_box
+bounds: {min: [-2.5, -2.5, -0.05], max: [2.5, 2.5, 2.0]}
+elements:
+  - {name: floor, type: box, size: [5.0, 5.0, 0.05], xyz: [0, 0, -0.025], tags: [floor]}
+  - {name: far_box, type: box, size: [0.3, 0.3, 0.3], xyz: [1.9, -1.1, 0.15]}
+)";
+  ASSERT_OK_AND_ASSIGN(auto scene, client_->LoadScene(InlineAsset{kFarBox}, 0.05));
   v1::LoadRobotRequest request;
   request.mutable_config()->set_path(ProjectFile(kRobotYaml));
   request.mutable_collision_spheres()->set_inline_text(
-      absl::StrCat(Robot().base_link, ":\n  - {center: [0, 0, 0], radius: 3.0}\n"));
+      absl::StrCat(Robot().base_link, ":\n  - {center: [0, 0, 0.3], radius: 3.0}\n"));
   ASSERT_OK_AND_ASSIGN(const auto giant,
                        client_->Call(client_->stub(), &v1::Planner::Stub::LoadRobot, request));
   const Eigen::VectorXd start = Retract(0.0, 0.0, 0.0);
   Eigen::VectorXd goal = start;
   goal[Robot().model.DofIndex("panda_joint1")] += 0.3;
+  v1::PlanOptions options = Options();
+  options.set_scene_id(scene.scene_id());
   ASSERT_OK_AND_ASSIGN(
       const auto fitted,
       client_->PlanMotion(robot_.robot_id(), dofs_,
-                          {MotionItemSpec{.start = start, .goal_joints = goal}}, Options()));
+                          {MotionItemSpec{.start = start, .goal_joints = goal}}, options));
   ASSERT_EQ(fitted.at(0).status, v1::SUCCESS) << fitted.at(0).message;
   EXPECT_FALSE(fitted.at(0).start_exact_override);
+  EXPECT_FALSE(fitted.at(0).goal_exact_override);
   ASSERT_OK_AND_ASSIGN(
       const auto declared,
       client_->PlanMotion(giant.robot_id(), dofs_,
-                          {MotionItemSpec{.start = start, .goal_joints = goal}}, Options()));
-  // The sphere model rejects the start, the exact checker accepts it.
+                          {MotionItemSpec{.start = start, .goal_joints = goal}}, options));
+  // The sphere model rejects the start and the goal, the exact checker accepts them.
   EXPECT_TRUE(declared.at(0).start_exact_override) << declared.at(0).message;
+  EXPECT_TRUE(declared.at(0).goal_exact_override) << declared.at(0).message;
 
   // Plan on a VKC of that robot: its IK starts are filtered by the sphere
   // model, which now rejects every one.
@@ -610,7 +624,7 @@ TEST_F(MotionRpcTest, DeclaredSpheresAreTheOnesContextsUse) {
     item->mutable_start_object()->add_values(0.0);
     item->mutable_goal_object()->add_names("door_joint");
     item->mutable_goal_object()->add_values(0.6);
-    *plan.mutable_options() = Options();
+    *plan.mutable_options() = options;  // the far box's scene
     AUTOMOMA_ASSIGN_OR_RETURN(auto response,
                               client_->Call(client_->stub(), &v1::Planner::Stub::Plan, plan));
     return response.results(0);
@@ -624,12 +638,14 @@ TEST_F(MotionRpcTest, DeclaredSpheresAreTheOnesContextsUse) {
 // The shared cuRobo Franka: the config's cuRobo YAML declares the spheres.
 TEST_F(MotionRpcTest, CuroboYamlSpheresAreTheDefault) {
   SKIP_WITHOUT_SHARED_ASSETS();
-  const std::string curobo =
-      ::automoma::testing::SharedAsset("franka_panda_curobo/franka_curobo_v2.yml");
+  const std::string curobo = std::filesystem::path(::automoma::testing::SharedAsset(
+                                                      "franka_panda_curobo/franka_curobo_v2.yml"))
+                                 .lexically_normal()
+                                 .string();
   const std::string config = (Dir().path() / "franka.yaml").string();
   std::ofstream(config) << "name: franka\nurdf: "
                         << ::automoma::testing::SharedAsset("franka_panda_curobo/franka_panda.urdf")
-                        << "\nend_effector_link: panda_hand\ncurobo: {file: " << curobo << "}\n";
+                        << "\nend_effector_link: panda_hand\nmissing_meshes: warn  # the shared assets ship no visual meshes\ncurobo: {file: " << curobo << "}\n";
   ASSERT_OK_AND_ASSIGN(const auto franka, client_->LoadRobot(config));
   EXPECT_EQ(franka.sphere_source(), "curobo:" + curobo);
   // The YAML's spheres on the robot's links (its attached_object placeholder
