@@ -12,6 +12,7 @@
 #include "absl/strings/str_join.h"
 #include "client/cli/local_commands.h"
 #include "engine/common/status_macros.h"
+#include "engine/kinematics/robot.h"
 #include "engine/objects/object_config.h"
 
 namespace automoma::cli {
@@ -258,9 +259,26 @@ absl::Status RobotPlanCommandRun(Client& client, const RobotPlanCommand& command
   };
   MotionItemSpec item;
   if (command.start.empty()) {
+    // The robot's retract pose, read here from the same file (by DoF name;
+    // the neutral 0 clamped into the limits the server reports for any DoF
+    // it lacks): 0 everywhere folds many arms into themselves.
+    const std::string path =
+        std::filesystem::absolute(command.robot_file).lexically_normal().string();
+    absl::StatusOr<RobotDescription> local =
+        IsBareUrdf(path) ? AssembleRobot(BareUrdfRobotConfig(path)) : LoadRobotConfig(path);
+    if (!local.ok()) {
+      return absl::Status(
+          local.status().code(),
+          absl::StrCat("--start not given and the retract pose of '", command.robot_file,
+                       "' cannot be read here: ", local.status().message()));
+    }
     item.start = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
-    for (size_t i = 0; i < n; ++i)
-      item.start[i] = std::clamp(0.0, robot->lower_limits(i), robot->upper_limits(i));
+    for (size_t i = 0; i < n; ++i) {
+      const int d = local->model.DofIndex(dofs[i]);
+      item.start[i] = d >= 0 && d < local->retract_config.size()
+                          ? local->retract_config[d]
+                          : std::clamp(0.0, robot->lower_limits(i), robot->upper_limits(i));
+    }
   } else {
     AUTOMOMA_ASSIGN_OR_RETURN(item.start, vector_of(command.start, "--start"));
   }

@@ -91,7 +91,8 @@ absl::Status PlanCommandRun(Client& client, const PlanCommand& command, std::ost
 
 /// `automoma plan --robot-only ROBOT.yaml`: one PlanMotion item for the
 /// robot alone, from --start (every DoF, in the robot's DoF order as
-/// LoadRobot reports it; default: each DoF at 0 clamped into its limits) to
+/// LoadRobot reports it; default: the robot's retract pose, read from the
+/// same file here) to
 /// --goal-joints (the same order) or --goal-pose x,y,z,qw,qx,qy,qz of --link
 /// (default the end effector) in world with --axis-mask. Prints {"robot_id",
 /// "dof_names", "status", "message", "plan_time_s", "source",

@@ -309,6 +309,16 @@ TEST(CliTest, PlanTheRobotAloneOnTheServer) {
     EXPECT_NEAR(rows[rows.size() - 1][i].get<double>(), goal[i], 1e-6) << robot.model.dof_names[i];
   }
 
+  // Without --start: the robot's retract pose.
+  const auto from_retract = RunCli(prefix + "--goal-joints " + csv(goal) + " --random-seed 3");
+  ASSERT_EQ(from_retract.exit_code, 0) << from_retract.output;
+  const auto retract_json = nlohmann::json::parse(from_retract.output);
+  for (int i = 0; i < robot.model.num_dofs; ++i) {
+    EXPECT_NEAR(retract_json["trajectory"]["positions"][0][i].get<double>(),
+                robot.retract_config[i], 1e-6)
+        << robot.model.dof_names[i];
+  }
+
   // A link-pose goal with the base held: the TCP of a configuration chosen here.
   Eigen::VectorXd posed = start;
   posed[robot.model.DofIndex("panda_joint2")] += 0.4;

@@ -639,13 +639,15 @@ elements:
 TEST_F(MotionRpcTest, CuroboYamlSpheresAreTheDefault) {
   SKIP_WITHOUT_SHARED_ASSETS();
   const std::string curobo = std::filesystem::path(::automoma::testing::SharedAsset(
-                                                      "franka_panda_curobo/franka_curobo_v2.yml"))
+                                                       "franka_panda_curobo/franka_curobo_v2.yml"))
                                  .lexically_normal()
                                  .string();
   const std::string config = (Dir().path() / "franka.yaml").string();
   std::ofstream(config) << "name: franka\nurdf: "
                         << ::automoma::testing::SharedAsset("franka_panda_curobo/franka_panda.urdf")
-                        << "\nend_effector_link: panda_hand\nmissing_meshes: warn  # the shared assets ship no visual meshes\ncurobo: {file: " << curobo << "}\n";
+                        << "\nend_effector_link: panda_hand\nmissing_meshes: warn  # the shared "
+                           "assets ship no visual meshes\ncurobo: {file: "
+                        << curobo << "}\n";
   ASSERT_OK_AND_ASSIGN(const auto franka, client_->LoadRobot(config));
   EXPECT_EQ(franka.sphere_source(), "curobo:" + curobo);
   // The YAML's spheres on the robot's links (its attached_object placeholder
