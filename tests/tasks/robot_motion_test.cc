@@ -887,12 +887,14 @@ TEST(PlanRobotMotion, FrankaJointGoalsAmongTableClutter) {
   PlanOptions o;
   o.random_seed = 5;
   o.validation = validate::ValidationOptions::Strict();
-  std::vector<double> ms;
+  std::vector<double> ms, trajopt_ms, validate_ms;
   int succeeded = 0;
   std::map<std::string, int> sources;
   for (const RobotMotionItem& item : items) {
     const PlanResult r = PlanOne(ctx, item, o);
     ms.push_back(1e3 * r.timings.total_s);
+    trajopt_ms.push_back(1e3 * r.timings.trajopt_s);
+    validate_ms.push_back(1e3 * r.timings.validate_s);
     ++sources[r.status == PlanStatus::kSuccess ? std::string(PlanSourceName(r.source))
                                                : std::string(PlanStatusName(r.status))];
     if (r.status != PlanStatus::kSuccess) {
@@ -902,10 +904,16 @@ TEST(PlanRobotMotion, FrankaJointGoalsAmongTableClutter) {
     ++succeeded;
     ExpectValidMotion(ctx, &s.scene, r, item.start, item.goal.joints);
   }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
   std::sort(ms.begin(), ms.end());
   std::cout << absl::StrFormat(
-      "[franka table] %d/%d valid, plan time median %.1f ms, p95 %.1f ms, max %.1f ms;", succeeded,
-      count, ms[ms.size() / 2], ms[std::min(ms.size() - 1, ms.size() * 95 / 100)], ms.back());
+      "[franka table] %d/%d valid, plan time median %.1f ms, p95 %.1f ms, max %.1f ms "
+      "(medians: trajopt %.1f ms, validation %.1f ms);",
+      succeeded, count, ms[ms.size() / 2], ms[std::min(ms.size() - 1, ms.size() * 95 / 100)],
+      ms.back(), median(trajopt_ms), median(validate_ms));
   for (const auto& [k, v] : sources) std::cout << " " << k << " " << v;
   std::cout << "\n";
 }
