@@ -4,3 +4,5 @@
 automoma_add_test(NAME validate_validator_test SOURCES validator_test.cc
   LIBS automoma_validate automoma_trajopt automoma_vkc automoma_objects automoma_scene automoma_kinematics
   LABELS validate)
+automoma_add_test(NAME validate_validate_state_test SOURCES validate_state_test.cc
+  LIBS automoma_validate automoma_ik automoma_vkc automoma_kinematics LABELS validate)
