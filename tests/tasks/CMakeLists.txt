@@ -13,3 +13,5 @@ automoma_add_test(NAME tasks_object_pose_goal_test SOURCES object_pose_goal_test
   LIBS automoma_tasks automoma_objects automoma_scene LABELS tasks)
 automoma_add_test(NAME tasks_home_pose_contacts_test SOURCES home_pose_contacts_test.cc
   LIBS automoma_tasks LABELS tasks)
+automoma_add_test(NAME tasks_geometric_path_test SOURCES geometric_path_test.cc
+  LIBS automoma_tasks LABELS tasks)
