@@ -435,9 +435,15 @@ MotionCheckResult ExactChecker::CheckMotion(const Eigen::Ref<const Eigen::Vector
   out.num_steps = steps;
   const double half_step_travel = out.displacement_bound / (2.0 * steps);
   Eigen::VectorXd q(q0.size());
+  bool whole = true;
   for (int i = 0; i <= steps; ++i) {
     const double tau = static_cast<double>(i) / steps;
+    if (tau > options.max_tau) {
+      whole = false;
+      break;
+    }
     q = q0 + tau * (q1 - q0);
+    ++out.num_checked;
     CheckResult r = Check(q, data);
     if (r.in_collision) {
       out.in_collision = true;
@@ -449,7 +455,8 @@ MotionCheckResult ExactChecker::CheckMotion(const Eigen::Ref<const Eigen::Vector
     if (options.certify)
       out.min_clearance = std::min(out.min_clearance, WorldDistance(q, data).distance);
   }
-  out.certified = options.certify && !out.step_limited && out.min_clearance > half_step_travel;
+  out.certified =
+      options.certify && whole && !out.step_limited && out.min_clearance > half_step_travel;
   return out;
 }
 

@@ -125,6 +125,10 @@ struct MotionCheckOptions {
   /// Upper bound on N (InvalidArgument beyond it is not raised: the result
   /// reports `step_limited` and the check ran with max_steps).
   int max_steps = 100000;
+  /// Samples with τ > max_tau are not checked (the sweep ends there, free):
+  /// a caller that already knows a contact at τ* needs only τ ≤ τ* of
+  /// another checker. 1 = the whole segment.
+  double max_tau = 1.0;
 };
 
 struct MotionCheckResult {
@@ -132,9 +136,11 @@ struct MotionCheckResult {
   double tau = 0.0;                 // first colliding sample τ ∈ [0, 1]
   CheckResult contact;              // the check at that sample
   int num_steps = 0;                // N
+  int num_checked = 0;              // configurations given to Check (≤ N + 1)
   double displacement_bound = 0.0;  // B (m): bound on any point's travel over the segment
   bool step_limited = false;        // N was capped at max_steps
-  /// certify: every sample cleared by more than B/(2N).
+  /// certify: every sample cleared by more than B/(2N) (and every sample
+  /// checked: max_tau = 1).
   bool certified = false;
   double min_clearance =
       std::numeric_limits<double>::infinity();  // certify: min world distance at samples

@@ -776,10 +776,13 @@ class TrajectoryCheck {
     }
     std::optional<collision::MotionCheckResult> hit;
     ViolationKind kind = ViolationKind::kNone;
+    // Each checker after a contact at τ* sweeps only τ ≤ τ* (a later contact
+    // could not be the first): the same verdict as full sweeps, and a world
+    // contact found cheaply spares most of the (costly) self sweep.
     auto check = [&](const collision::ExactChecker& c, ViolationKind contact_kind) {
+      mo.max_tau = hit ? hit->tau : 1.0;
       collision::MotionCheckResult m = c.CheckMotion(X_.col(t), q1, data_, mo);
-      r_.poses_checked +=
-          m.in_collision ? static_cast<int>(std::lround(m.tau * m.num_steps)) + 1 : m.num_steps + 1;
+      r_.poses_checked += m.num_checked;
       if (m.in_collision && (!hit || m.tau < hit->tau)) {
         hit = std::move(m);
         kind = contact_kind;

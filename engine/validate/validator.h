@@ -95,9 +95,13 @@
 //
 // Cost: O(T · links) FK for the drift; collision O(T · (G·E + self pairs))
 // FCL tests plus, per segment, N = ⌈B / motion_resolution⌉ ≤
-// kMaxMotionSubsteps samples (exact_checker.h). A StopCondition is polled
-// per waypoint and per segment (and in the drift pass): a stopped
-// validation returns at once with stop_reason set and valid = false. Allocates (FCL). Thread safety: a ValidationContext is
+// kMaxMotionSubsteps samples (exact_checker.h) per checker, in the order
+// world, floor, self; after a contact at τ* the next checkers sweep only
+// τ ≤ τ* (MotionCheckOptions::max_tau: a later contact could not be the
+// first), so a cheap world contact spares most of the costly self sweep.
+// A StopCondition is polled per waypoint and per segment (and in the drift
+// pass): a stopped validation returns at once with stop_reason set and
+// valid = false. Allocates (FCL). Thread safety: a ValidationContext is
 // immutable; ValidateTrajectory may run concurrently on one context.
 
 #include <Eigen/Core>

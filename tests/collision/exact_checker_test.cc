@@ -9,6 +9,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <random>
 
@@ -247,6 +248,27 @@ TEST_F(SummitChecks, ContinuousCheckCatchesAThinWallBetweenFreeWaypoints) {
               m.contact.pair.geometry_a.c_str());
   // The reverse motion finds it as well.
   EXPECT_TRUE(checker.CheckMotion(q1, q0, data, {.resolution = 0.004}).in_collision);
+  EXPECT_EQ(m.num_checked, static_cast<int>(std::lround(m.tau * m.num_steps)) + 1);
+  // max_tau: a sweep that stops just before the contact sees none, and
+  // checked only the samples up to max_tau; one that reaches it, the same
+  // contact.
+  MotionCheckOptions before;
+  before.resolution = 0.004;
+  before.max_tau = m.tau - 0.5 / m.num_steps;
+  const MotionCheckResult short_sweep = checker.CheckMotion(q0, q1, data, before);
+  EXPECT_FALSE(short_sweep.in_collision);
+  EXPECT_EQ(short_sweep.num_checked, static_cast<int>(std::lround(m.tau * m.num_steps)));
+  EXPECT_EQ(short_sweep.num_steps, m.num_steps);
+  MotionCheckOptions upto = before;
+  upto.max_tau = m.tau;
+  const MotionCheckResult reach = checker.CheckMotion(q0, q1, data, upto);
+  EXPECT_TRUE(reach.in_collision);
+  EXPECT_EQ(reach.tau, m.tau);
+  // A free motion checks all N + 1 samples.
+  const MotionCheckResult free_part =
+      checker.CheckMotion(q0, q0 + 0.5 * m.tau * (q1 - q0), data, {.resolution = 0.004});
+  EXPECT_FALSE(free_part.in_collision);
+  EXPECT_EQ(free_part.num_checked, free_part.num_steps + 1);
 }
 
 TEST_F(SummitChecks, DisplacementBoundHoldsForEveryGeometryPoint) {
