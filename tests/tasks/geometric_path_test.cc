@@ -575,7 +575,8 @@ TEST(ResamplePath, BadInputs) {
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("weight 1")));
   Eigen::MatrixXd nan = P;
   nan(1, 2) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THAT(ResamplePath(nan, 5), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("non-finite")));
+  EXPECT_THAT(ResamplePath(nan, 5),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("non-finite")));
   // One point: T copies.
   ASSERT_OK_AND_ASSIGN(const Eigen::MatrixXd one, ResamplePath(P.col(0), 3));
   EXPECT_EQ(one, P.col(0).replicate(1, 3));
