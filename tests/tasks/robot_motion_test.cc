@@ -472,9 +472,16 @@ TEST(PlanRobotMotion, JointGoalAroundAWallThroughItsWindow) {
   ASSERT_TRUE(validate::ValidateState(*ctx->validation, item.goal.joints, data).valid);
   ASSERT_FALSE(
       validate::ValidateSegment(*ctx->validation, item.start, item.goal.joints, data).valid);
+  // The chassis' fitted spheres overshoot into the wall's foot (x = 0.42 m)
+  // in every configuration, the meshes clear it: both ends are accepted by
+  // the exact checker, and with the base fixed those spheres are left out
+  // of trajopt's terms (a constant violation), so trajopt itself succeeds.
+  EXPECT_GT(SpherePenetration(*ctx, item.start), ctx->collision_options.tolerance);
   const PlanResult r = PlanOne(*ctx, item, ArmOnly());
   ExpectValidMotion(*ctx, &scene, r, item.start, item.goal.joints);
-  EXPECT_NE(r.source, PlanSource::kNone);
+  EXPECT_TRUE(r.start_exact_override);
+  EXPECT_TRUE(r.goal_exact_override);
+  EXPECT_EQ(r.source, PlanSource::kTrajopt) << Describe(r);
   EXPECT_EQ(r.num_goals, 1);
   EXPECT_GE(r.pairs_tried, 1);
   // The base never moved (fixed_base), exactly.
@@ -801,7 +808,10 @@ TEST(PlanRobotMotion, RejectsInvalidInputsAndOptions) {
   not_motion.vkc = nullptr;
   EXPECT_FALSE(PlanRobotMotion(not_motion, {&good, 1}, ArmOnly()).ok());
 
-  // A cancelled call finishes every item as cancelled.
+  // A spent budget times the item out; a cancelled call cancels it.
+  PlanOptions tiny = ArmOnly();
+  tiny.time_budget_s = 1e-9;
+  EXPECT_EQ(PlanOne(*ctx, good, tiny).status, PlanStatus::kTimedOut);
   std::atomic<bool> cancel{true};
   StopCondition stop;
   stop.flag = &cancel;
