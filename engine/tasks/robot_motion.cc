@@ -332,6 +332,7 @@ class MotionPlanner {
         return Finish(PlanStatus::kGoalInCollision, "goal collides: " + why.message);
       }
       goals_.push_back({item_.goal.joints, rule == 1});
+      res_.goal_exact_override = rule == 1;
     } else if (!PoseGoals()) {
       return false;
     }
@@ -509,7 +510,14 @@ class MotionPlanner {
     trajopt::TrajoptOptions to = TrajoptOptionsFor(goal);
     to.random_seed = random_seed;
     trajopt::TrajoptProblem p = trajopt::TrajoptProblem::ToConfiguration(item_.start, goal.x);
-    if (seed.size() != 0) p.initial_trajectory = seed;
+    if (seed.size() != 0) {
+      p.initial_trajectory = seed;
+      // Fixed base: a warm start's base rows held where the start has them.
+      if (pinned_) {
+        for (int d = 0; d < vkc_.num_base_dofs; ++d)
+          p.initial_trajectory.row(d).setConstant(item_.start[d]);
+      }
+    }
     ++res_.pairs_tried;
     const Clock::time_point a = Clock::now();
     auto rs = trajopt::OptimizeTrajectories(TrajoptVkc(), {&p, 1}, to, stop_);
