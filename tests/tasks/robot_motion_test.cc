@@ -472,9 +472,16 @@ TEST(PlanRobotMotion, JointGoalAroundAWallThroughItsWindow) {
   ASSERT_TRUE(validate::ValidateState(*ctx->validation, item.goal.joints, data).valid);
   ASSERT_FALSE(
       validate::ValidateSegment(*ctx->validation, item.start, item.goal.joints, data).valid);
+  // The chassis' fitted spheres overshoot into the wall's foot (x = 0.42 m)
+  // in every configuration, the meshes clear it: both ends are accepted by
+  // the exact checker, and with the base fixed those spheres are left out
+  // of trajopt's terms (a constant violation), so trajopt itself succeeds.
+  EXPECT_GT(SpherePenetration(*ctx, item.start), ctx->collision_options.tolerance);
   const PlanResult r = PlanOne(*ctx, item, ArmOnly());
   ExpectValidMotion(*ctx, &scene, r, item.start, item.goal.joints);
-  EXPECT_NE(r.source, PlanSource::kNone);
+  EXPECT_TRUE(r.start_exact_override);
+  EXPECT_TRUE(r.goal_exact_override);
+  EXPECT_EQ(r.source, PlanSource::kTrajopt) << Describe(r);
   EXPECT_EQ(r.num_goals, 1);
   EXPECT_GE(r.pairs_tried, 1);
   // The base never moved (fixed_base), exactly.
@@ -801,7 +808,10 @@ TEST(PlanRobotMotion, RejectsInvalidInputsAndOptions) {
   not_motion.vkc = nullptr;
   EXPECT_FALSE(PlanRobotMotion(not_motion, {&good, 1}, ArmOnly()).ok());
 
-  // A cancelled call finishes every item as cancelled.
+  // A spent budget times the item out; a cancelled call cancels it.
+  PlanOptions tiny = ArmOnly();
+  tiny.time_budget_s = 1e-9;
+  EXPECT_EQ(PlanOne(*ctx, good, tiny).status, PlanStatus::kTimedOut);
   std::atomic<bool> cancel{true};
   StopCondition stop;
   stop.flag = &cancel;
@@ -887,12 +897,14 @@ TEST(PlanRobotMotion, FrankaJointGoalsAmongTableClutter) {
   PlanOptions o;
   o.random_seed = 5;
   o.validation = validate::ValidationOptions::Strict();
-  std::vector<double> ms;
+  std::vector<double> ms, trajopt_ms, validate_ms;
   int succeeded = 0;
   std::map<std::string, int> sources;
   for (const RobotMotionItem& item : items) {
     const PlanResult r = PlanOne(ctx, item, o);
     ms.push_back(1e3 * r.timings.total_s);
+    trajopt_ms.push_back(1e3 * r.timings.trajopt_s);
+    validate_ms.push_back(1e3 * r.timings.validate_s);
     ++sources[r.status == PlanStatus::kSuccess ? std::string(PlanSourceName(r.source))
                                                : std::string(PlanStatusName(r.status))];
     if (r.status != PlanStatus::kSuccess) {
@@ -902,10 +914,16 @@ TEST(PlanRobotMotion, FrankaJointGoalsAmongTableClutter) {
     ++succeeded;
     ExpectValidMotion(ctx, &s.scene, r, item.start, item.goal.joints);
   }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
   std::sort(ms.begin(), ms.end());
   std::cout << absl::StrFormat(
-      "[franka table] %d/%d valid, plan time median %.1f ms, p95 %.1f ms, max %.1f ms;", succeeded,
-      count, ms[ms.size() / 2], ms[std::min(ms.size() - 1, ms.size() * 95 / 100)], ms.back());
+      "[franka table] %d/%d valid, plan time median %.1f ms, p95 %.1f ms, max %.1f ms "
+      "(medians: trajopt %.1f ms, validation %.1f ms);",
+      succeeded, count, ms[ms.size() / 2], ms[std::min(ms.size() - 1, ms.size() * 95 / 100)],
+      ms.back(), median(trajopt_ms), median(validate_ms));
   for (const auto& [k, v] : sources) std::cout << " " << k << " " << v;
   std::cout << "\n";
 }
