@@ -359,7 +359,11 @@ tasks::PlanResult PlanGraspGoal(const tasks::FreeHandContext& world, const Eigen
     use = &*pinned;
   }
 
-  // Seeds: the start, then base poses in front of the grasp.
+  // Seeds: the start, then the base on a grid in front of the grasp — 0.6
+  // to 1.0 m back along the approach, 0 to ±0.5 m to either side — facing
+  // the TCP, the arm at its retract pose (the planner's VKC IK seeds, spread
+  // sideways: under a wall cabinet the counter below keeps the base back,
+  // and the arm then reaches the handle best from beside it).
   Eigen::VectorXd retract = start;
   if (auto r = RobotVectorToVkc(hand, robot.model, robot.retract_config, 0.0); r.ok())
     retract = r->cwiseMax(hand.model.lower).cwiseMin(hand.model.upper);
@@ -368,15 +372,17 @@ tasks::PlanResult PlanGraspGoal(const tasks::FreeHandContext& world, const Eigen
     Eigen::Vector3d approach = X_WE.linear() * tasks::TcpApproachAxis(robot);
     approach.z() = 0.0;
     approach = approach.norm() > 1e-3 ? approach.normalized() : Eigen::Vector3d::UnitX();
-    for (const double yaw : {0.0, 0.35, -0.35, 0.7, -0.7}) {
-      for (const double dist : {0.7, 0.85, 0.6, 0.95}) {
-        if (seeds.size() > 12) break;
+    const Eigen::Vector3d side(-approach.y(), approach.x(), 0.0);
+    const Eigen::Vector3d p(X_WE.translation().x(), X_WE.translation().y(), 0.0);
+    for (const double lateral : {0.0, 0.3, -0.3, 0.5, -0.5}) {
+      for (const double dist : {0.8, 0.6, 1.0}) {
+        const Eigen::Vector3d base = p - dist * approach + lateral * side;
+        const Eigen::Vector3d facing = p - base;
         Eigen::VectorXd x = retract;
-        const Eigen::Vector3d base = X_WE.translation() - dist * approach;
         x[0] = base.x();
         x[1] = base.y();
-        x[2] = std::atan2(approach.y(), approach.x()) + yaw;
-        seeds.push_back(x);
+        x[2] = std::atan2(facing.y(), facing.x());
+        seeds.push_back(x.cwiseMax(hand.model.lower).cwiseMin(hand.model.upper));
       }
     }
   }
@@ -393,20 +399,14 @@ tasks::PlanResult PlanGraspGoal(const tasks::FreeHandContext& world, const Eigen
     ik_goal.seeds.col(static_cast<Eigen::Index>(k)) = seeds[k];
   IkOptions io;
   io.tolerance = IkTolerance::Strict();
-  io.num_seeds = options.ik_seeds;
-  io.enough_solutions = std::max(4 * options.ik_clusters, 8);
+  // The given seeds count among num_seeds: ik_seeds random ones on top, and
+  // every seed runs (the free answers are picked after the exact check).
+  io.num_seeds = options.ik_seeds + static_cast<int>(seeds.size());
+  io.enough_solutions = 0;
   io.max_iterations = options.ik_iterations;
   io.joint_weights = world.context->dof.joint_weights;
   io.random_seed = options.random_seed;
   io.num_threads = 1;
-  const auto ik_start = std::chrono::steady_clock::now();
-  absl::StatusOr<std::vector<IkResult>> ik =
-      SolveVkcIk(hand, std::span<const IkGoal>(&ik_goal, 1), io, stop);
-  out.timings.ik_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - ik_start).count();
-  if (!ik.ok()) return finish(PlanStatus::kInvalidInput, std::string(ik.status().message()));
-  if (stop.Cancelled()) return finish(PlanStatus::kCancelled, "cancelled during the grasp IK");
-  if (stop.Expired()) return finish(PlanStatus::kTimedOut, "time budget spent in the grasp IK");
 
   // The exact checker decides which grasp configurations are free: the
   // gripper may touch the object (the touch rule), nothing else.
@@ -415,22 +415,46 @@ tasks::PlanResult PlanGraspGoal(const tasks::FreeHandContext& world, const Eigen
   check.check_limits = true;
   std::vector<Eigen::VectorXd> grasps;
   std::string first_collision;
-  for (const IkSolution& s : (*ik)[0].solutions) {
-    const validate::ValidationReport r = tasks::ValidateFreeHandSamples(
-        *use, Eigen::MatrixXd(s.q), 0.02, tasks::PieceRule::kGripperMayTouch, check);
-    if (r.valid) {
-      grasps.push_back(s.q);
-    } else if (first_collision.empty()) {
-      first_collision = r.message;
+  int solutions = 0;
+  std::string ik_message, rounds;
+  // Two rounds: the seeds above and ik_seeds random ones; when none of the
+  // answers is free, four times as many random seeds on a second stream.
+  // (Soft sphere costs, the planner's second round, do not help here: the
+  // object is in the free-hand world's ESDF and the hand sits on it.)
+  for (int round = 0; round < 2 && grasps.empty(); ++round) {
+    if (round == 1) {
+      io.num_seeds = 4 * options.ik_seeds + static_cast<int>(seeds.size());
+      io.random_seed = ItemSeed(options.random_seed, 1 << 20);
+    }
+    const auto ik_start = std::chrono::steady_clock::now();
+    absl::StatusOr<std::vector<IkResult>> ik =
+        SolveVkcIk(hand, std::span<const IkGoal>(&ik_goal, 1), io, stop);
+    out.timings.ik_s +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - ik_start).count();
+    if (!ik.ok()) return finish(PlanStatus::kInvalidInput, std::string(ik.status().message()));
+    if (stop.Cancelled()) return finish(PlanStatus::kCancelled, "cancelled during the grasp IK");
+    if (stop.Expired()) return finish(PlanStatus::kTimedOut, "time budget spent in the grasp IK");
+    solutions += static_cast<int>((*ik)[0].solutions.size());
+    absl::StrAppend(&rounds, round == 0 ? "" : " + ", (*ik)[0].solutions.size(), " of ",
+                    io.num_seeds, " seeds");
+    if (ik_message.empty()) ik_message = (*ik)[0].message;
+    for (const IkSolution& s : (*ik)[0].solutions) {
+      const validate::ValidationReport r = tasks::ValidateFreeHandSamples(
+          *use, Eigen::MatrixXd(s.q), 0.02, tasks::PieceRule::kGripperMayTouch, check);
+      if (r.valid) {
+        grasps.push_back(s.q);
+      } else if (first_collision.empty()) {
+        first_collision = r.message;
+      }
     }
   }
   if (grasps.empty()) {
-    if ((*ik)[0].solutions.empty())
-      return finish(PlanStatus::kIkFail, absl::StrCat("no IK solution puts the TCP at the grasp (",
-                                                      (*ik)[0].message, ")"));
+    if (solutions == 0)
+      return finish(PlanStatus::kIkFail,
+                    absl::StrCat("no IK solution puts the TCP at the grasp (", ik_message, ")"));
     return finish(PlanStatus::kGoalInCollision,
-                  absl::StrCat("all ", (*ik)[0].solutions.size(),
-                               " grasp configurations collide (first: ", first_collision, ")"));
+                  absl::StrCat("all ", solutions, " grasp configurations (", rounds,
+                               ") collide (first: ", first_collision, ")"));
   }
   const Eigen::VectorXd& w = world.context->dof.joint_weights;
   std::stable_sort(grasps.begin(), grasps.end(), [&](const auto& a, const auto& b) {

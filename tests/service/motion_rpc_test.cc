@@ -13,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -85,21 +86,26 @@ struct RobotValidator {
   std::optional<validate::SceneCollisionWorld> world;
   std::optional<validate::ValidationContext> context;
 };
-absl::StatusOr<std::unique_ptr<RobotValidator>> MakeRobotValidator(const std::string& scene_text) {
+absl::StatusOr<std::unique_ptr<RobotValidator>> MakeRobotValidator(
+    const SceneDescription* scene, const std::set<std::string>& exclude = {}) {
   auto v = std::make_unique<RobotValidator>();
   AUTOMOMA_ASSIGN_OR_RETURN(v->vkc,
                             tasks::BuildFreeHandVkc(Robot(), Eigen::Isometry3d::Identity()));
   validate::ValidationContextOptions options;
-  if (!scene_text.empty()) {
-    AUTOMOMA_ASSIGN_OR_RETURN(const SceneDescription scene,
-                              ParseScene(scene_text, "", "<test scene>"));
-    AUTOMOMA_ASSIGN_OR_RETURN(v->world, validate::BuildCollisionWorld(scene));
-    options.floor_elements = v->world->ElementsTagged(scene, "floor");
+  if (scene != nullptr) {
+    AUTOMOMA_ASSIGN_OR_RETURN(v->world, validate::BuildCollisionWorld(*scene, exclude));
+    options.floor_elements = v->world->ElementsTagged(*scene, "floor");
   }
   AUTOMOMA_ASSIGN_OR_RETURN(
       v->context, validate::MakeValidationContext(*v->vkc, &Robot(),
                                                   v->world ? &v->world->world : nullptr, options));
   return v;
+}
+absl::StatusOr<std::unique_ptr<RobotValidator>> MakeRobotValidator(const std::string& scene_text) {
+  if (scene_text.empty()) return MakeRobotValidator(nullptr);
+  AUTOMOMA_ASSIGN_OR_RETURN(const SceneDescription scene,
+                            ParseScene(scene_text, "", "<test scene>"));
+  return MakeRobotValidator(&scene);
 }
 
 validate::ValidationOptions StrictChecks() {
@@ -284,6 +290,88 @@ TEST_F(MotionRpcTest, GraspGoalEndsAtTheGrasp) {
   // It travelled: the TCP started far from the grasp.
   ASSERT_OK_AND_ASSIGN(const Eigen::Isometry3d X_start, TcpOnServer(a.X.col(0)));
   EXPECT_GT((X_start.translation() - X_WE.translation()).norm(), 0.5);
+
+  // From a state of the first plan whose TCP is still 10 cm or more from the
+  // grasp (collision-free: that plan validated), with the base held there:
+  // only the arm moves, and it still ends at the grasp.
+  const int bx = Robot().model.DofIndex("base_x"), by = Robot().model.DofIndex("base_y"),
+            byaw = Robot().model.DofIndex("base_yaw");
+  std::vector<Eigen::VectorXd> states;
+  for (Eigen::Index k = 0; k < a.X.cols(); ++k) states.push_back(a.X.col(k));
+  ASSERT_OK_AND_ASSIGN(const auto tcps, client_->ForwardKinematics(robot_.robot_id(), dofs_, states,
+                                                                   {Robot().end_effector_link}));
+  Eigen::Index back = -1;
+  for (Eigen::Index k = 0; k < a.X.cols(); ++k) {
+    const auto& X_k = tcps[k].at(Robot().end_effector_link);
+    if ((X_k.translation() - X_WE.translation()).norm() >= 0.1) back = k;
+  }
+  ASSERT_GE(back, 0);
+  MotionItemSpec held = item;
+  held.start = a.X.col(back);
+  v1::PlanOptions options = Options();
+  options.set_fixed_base(true);
+  ASSERT_OK_AND_ASSIGN(const auto fixed,
+                       client_->PlanMotion(robot_.robot_id(), dofs_, {held}, options));
+  const PlanAnswer& f = fixed.at(0);
+  ASSERT_EQ(f.status, v1::SUCCESS) << f.message;
+  for (const int i : {bx, by, byaw})
+    EXPECT_LT((f.X.row(i).array() - held.start[i]).abs().maxCoeff(), 1e-9) << dofs_[i];
+  ASSERT_OK_AND_ASSIGN(const Eigen::Isometry3d X_held, TcpOnServer(f.X.col(f.X.cols() - 1)));
+  EXPECT_LT((X_held.translation() - X_WE.translation()).norm(), 1e-3);
+  EXPECT_LT(Angle(X_held.linear(), X_WE.linear()), 0.01);
+}
+
+// In a kitchen: the loaded cabinet replaces the scene's element of the same
+// name (options.object_element). The plan ends at the grasp, and the whole
+// trajectory is clear of the rest of the kitchen (re-validated here with
+// every link against the scene without the cabinet: the touch rule lets only
+// the gripper touch the cabinet, in the approach).
+TEST_F(MotionRpcTest, GraspGoalInAKitchenReplacesTheSceneElement) {
+  const std::string scene_file = ProjectFile("configs/scenes/kitchen_basic.yaml");
+  ASSERT_OK_AND_ASSIGN(auto scene, client_->LoadScene(scene_file, 0.05));
+  ASSERT_OK_AND_ASSIGN(
+      const SceneDescription kitchen,
+      ParseScene(FileText(scene_file), std::filesystem::path(scene_file).parent_path().string(),
+                 scene_file));
+  const SceneElement* element = kitchen.FindElement("wall_cabinet");
+  ASSERT_NE(element, nullptr);
+  ASSERT_OK_AND_ASSIGN(auto object,
+                       client_->LoadObject(ProjectFile("configs/objects/wall_cabinet.yaml")));
+  ASSERT_OK_AND_ASSIGN(const uint32_t grasp, GraspIndex(object, "front_center"));
+  ASSERT_OK_AND_ASSIGN(const ObjectDescription cabinet,
+                       LoadObjectConfig(ProjectFile("configs/objects/wall_cabinet.yaml")));
+  // 1.5 m in front of the cabinet, facing it.
+  const Eigen::Vector3d front = element->X_WE.linear().col(0);
+  const Eigen::Vector3d p = element->X_WE.translation() + 1.5 * front;
+  MotionItemSpec item{.start = Retract(p.x(), p.y(), std::atan2(-front.y(), -front.x()))};
+  item.goal_grasp = MotionGraspSpec{.object_id = object.object_id(),
+                                    .grasp_index = static_cast<int>(grasp),
+                                    .X_WO = element->X_WE,
+                                    .object_state = {{"door_joint", 0.0}}};
+  v1::PlanOptions options = Options();
+  options.set_scene_id(scene.scene_id());
+  options.set_object_element("wall_cabinet");
+  options.set_num_seeds(0);  // the server's default (64): the kitchen needs more than 16
+  ASSERT_OK_AND_ASSIGN(const auto answers,
+                       client_->PlanMotion(robot_.robot_id(), dofs_, {item}, options));
+  const PlanAnswer& a = answers.at(0);
+  ASSERT_EQ(a.status, v1::SUCCESS) << a.message;
+  const Grasp& g = cabinet.grasps.at(grasp);
+  const auto X_links =
+      ::automoma::testing::TreeFk(cabinet.tree, element->X_WE, {{"door_joint", 0.0}});
+  const Eigen::Isometry3d X_WE = X_links.at(g.link) * g.X_HG * Robot().X_GraspTcp;
+  ASSERT_OK_AND_ASSIGN(const Eigen::Isometry3d X_end, TcpOnServer(a.X.col(a.X.cols() - 1)));
+  EXPECT_LT((X_end.translation() - X_WE.translation()).norm(), 1e-3);
+  EXPECT_LT(Angle(X_end.linear(), X_WE.linear()), 0.01);
+  ASSERT_OK_AND_ASSIGN(const auto validator, MakeRobotValidator(&kitchen, {"wall_cabinet"}));
+  const auto report = validate::ValidateTrajectory(*validator->context, a.X, a.dt, StrictChecks());
+  EXPECT_TRUE(report.valid) << report.message;
+  EXPECT_TRUE(report.world_collision_checked);
+  // An element the scene does not have is refused.
+  options.set_object_element("no_such_element");
+  EXPECT_THAT(client_->PlanMotion(robot_.robot_id(), dofs_, {item}, options).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("options.object_element: 'no_such_element' is not an element")));
 }
 
 TEST_F(MotionRpcTest, FixedBaseHoldsTheBaseForJointAndPoseGoals) {
@@ -461,6 +549,43 @@ TEST_F(MotionRpcTest, BadInputIsPreciseAndTheServerStaysHealthy) {
                         {"rpc=\"PlanMotion\"", "status=\"SUCCESS\""}),
             1);
   EXPECT_GE(MetricValue(body, "automoma_batch_size_count", {"rpc=\"PlanMotion\""}), 1);
+}
+
+TEST_F(MotionRpcTest, DeadlineStopsPlanningAndTheNextCallIsServed) {
+  // Seconds of IK per item: a pose no base position reaches, every seed tried.
+  v1::PlanMotionRequest request;
+  request.set_robot_id(robot_.robot_id());
+  *request.mutable_options() = Options();
+  request.mutable_options()->set_num_seeds(100000);
+  for (int i = 0; i < 8; ++i) {
+    v1::MotionItem* item = request.add_items();
+    const Eigen::VectorXd start = Retract(0.0, 0.0, 0.0);
+    for (size_t d = 0; d < dofs_.size(); ++d) {
+      item->mutable_start()->add_names(dofs_[d]);
+      item->mutable_start()->add_values(start[d]);
+    }
+    item->mutable_goal()->mutable_link_pose()->mutable_pose()->mutable_position()->set_z(40.0);
+  }
+  Client hurried(
+      ClientOptions{.address = server_->grpc_address(), .deadline_s = 0.1, .max_attempts = 1});
+  EXPECT_THAT(hurried.Call(hurried.stub(), &v1::Planner::Stub::PlanMotion, request),
+              StatusIs(absl::StatusCode::kDeadlineExceeded, ::testing::_));
+  // The work stops: the workers go idle long before 8 × 100000 IK seeds could be done.
+  double busy = -1;
+  for (int i = 0; i < 50 && busy != 0; ++i) {
+    ASSERT_OK_AND_ASSIGN(std::string body, HttpGet(server_->metrics_address(), "/metrics"));
+    busy = MetricValue(body, "automoma_busy_workers", {"rpc=\"PlanMotion\""});
+    if (busy != 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_EQ(busy, 0);
+  Eigen::VectorXd goal = Retract(0.0, 0.0, 0.0);
+  goal[Robot().model.DofIndex("panda_joint1")] += 0.3;
+  ASSERT_OK_AND_ASSIGN(
+      const auto next,
+      client_->PlanMotion(robot_.robot_id(), dofs_,
+                          {MotionItemSpec{.start = Retract(0.0, 0.0, 0.0), .goal_joints = goal}},
+                          Options()));
+  EXPECT_EQ(next.at(0).status, v1::SUCCESS) << next.at(0).message;
 }
 
 TEST_F(MotionRpcTest, ContextsAreCachedPerRobotAndScene) {
