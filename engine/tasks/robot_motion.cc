@@ -295,18 +295,21 @@ class MotionPlanner {
     return pinned_validation_ ? *pinned_validation_ : *ctx_.validation;
   }
 
-  // The collision rule of an endpoint (header, 1.): 0 = free by the
-  // spheres, 1 = free by the exact checker only (override), −1 = collides
-  // (`why` gets the exact checker's report).
+  // The collision rule of an endpoint (header, 1.): the exact checker
+  // decides, both ways: −1 = collides exactly (`why` gets its report; also
+  // when the spheres miss it, e.g. a contact inside a near-neighbour pair
+  // the sphere mask skips), 0 = free by both, 1 = free by the exact checker
+  // only (override). One exact check (~0.1 ms) per endpoint.
   int EndpointRule(const Eigen::VectorXd& x, validate::ValidationReport* why) {
-    if (SpherePenetration(ctx_, x) <= ctx_.collision_options.tolerance) return 0;
     const Clock::time_point a = Clock::now();
     Data data(TrajoptVkc().model);
     validate::ValidationReport r = validate::ValidateState(Validation(), x, data, o_.validation);
     res_.timings.validate_s += Seconds(a, Clock::now());
-    if (r.valid) return 1;
-    if (why != nullptr) *why = std::move(r);
-    return -1;
+    if (!r.valid) {
+      if (why != nullptr) *why = std::move(r);
+      return -1;
+    }
+    return SpherePenetration(ctx_, x) <= ctx_.collision_options.tolerance ? 0 : 1;
   }
 
   // ---- 1. Start.

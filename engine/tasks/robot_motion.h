@@ -18,12 +18,13 @@
 //     exactly one rotation axis: IK's rule, ik.h); a warm start of n_r × T
 //     finite values; with fixed_base a joint goal whose base DoFs differ
 //     from the start's.
-//  1. Start. Collision — the sphere model first (SpherePenetration: world
-//     ESDF, floor, self pairs, penetration ≤ collision.tolerance); a start
-//     the spheres reject is checked by the exact checker
-//     (validate::ValidateState: limits, world, floor, self), which DECIDES:
-//     exact-colliding → kStartInCollision (PlanResult::validation names the
-//     contact); exact-free → accepted, PlanResult::start_exact_override.
+//  1. Start. Collision — the exact checker (validate::ValidateState:
+//     limits, world, floor, self) DECIDES: exact-colliding →
+//     kStartInCollision (PlanResult::validation names the contact), also
+//     when the spheres miss the contact; exact-free → accepted, and when the
+//     sphere model (SpherePenetration: world ESDF, floor, self pairs,
+//     penetration ≤ collision.tolerance) rejects it,
+//     PlanResult::start_exact_override.
 //  2. Goal. kJoints: the given state, checked like the start
 //     (kGoalInCollision, goal_exact_override). kLinkPose: VKC pose IK
 //     (SolveVkcIk) of the link (default the end effector) to X_WL with the

@@ -607,6 +607,17 @@ TEST(PlanRobotMotion, ExactCheckerDecidesAtEndpointsTheSpheresReject) {
   bad.goal.joints[j1] = p.contact_right - 0.05;
   b = PlanOne(*ctx, bad, ArmOnly());
   EXPECT_EQ(b.status, PlanStatus::kGoalInCollision) << Describe(b);
+  // A start the spheres ACCEPT but the exact checker rejects is refused
+  // too: every DoF at 0 clamped into the limits folds the hand into
+  // panda_link5, a near-neighbour pair the sphere mask skips.
+  bad = p.item;
+  bad.start =
+      Eigen::VectorXd::Zero(vkc.num_dofs()).cwiseMax(vkc.model.lower).cwiseMin(vkc.model.upper);
+  ASSERT_LE(SpherePenetration(*ctx, bad.start), ctx->collision_options.tolerance);
+  ASSERT_FALSE(validate::ValidateState(*ctx->validation, bad.start, data).valid);
+  b = PlanOne(*ctx, bad, ArmOnly());
+  EXPECT_EQ(b.status, PlanStatus::kStartInCollision) << Describe(b);
+  EXPECT_EQ(b.validation.kind, validate::ViolationKind::kSelfCollision) << b.validation.message;
   // A start the spheres accept needs no override.
   RobotMotionItem easy = p.item;
   easy.start = Retract(vkc);
