@@ -12,13 +12,13 @@
 // from the same shapes at --esdf-res): a floor, a pedestal under the robot,
 // a table in front of it (x 0.35..1.05 m, top at z = 0.2 m) with boxes and
 // cylinders on it, a shelf board above it, a side wall, a pole and a crate
-// around it.
+// around it (bench/franka_planning.h, shared with bench_motion).
 //
 // Problems: configurations drawn uniformly within the joint limits, kept
 // when ExactChecker (FCL on the URDF collision meshes: world + self) finds
 // them free; a (start, goal) pair is kept when the straight joint-space
 // segment between them collides (ExactChecker::CheckMotion), so no problem
-// is trivial. Fixed seed.
+// is trivial. Fixed seed (bench::MakeFreeSegmentProblems).
 //
 // Our planner ("trajopt"): one Vkc of the robot alone — BuildVkc with an
 // empty base, the 7 arm joints and a one-link "payload" object without
@@ -94,11 +94,9 @@
 #include "engine/trajopt/trajopt.h"
 #include "engine/vkc/vkc.h"
 
+#include "bench/franka_planning.h"
+
 #if AUTOMOMA_HAVE_OMPL
-#include <ompl/base/MotionValidator.h>
-#include <ompl/base/spaces/RealVectorStateSpace.h>
-#include <ompl/geometric/SimpleSetup.h>
-#include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 #endif
@@ -177,43 +175,7 @@ Args ParseArgs(int argc, char** argv) {
   return a;
 }
 
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double idx = p * (v.size() - 1);
-  const size_t lo = static_cast<size_t>(idx);
-  const size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (idx - lo) * (v[hi] - v[lo]);
-}
-
-Eigen::Isometry3d At(double x, double y, double z) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(x, y, z);
-  return X;
-}
-
-// The cluttered table scene of the header comment (robot base at the origin).
-collision::CollisionWorld TableScene() {
-  collision::CollisionWorld w;
-  w.AddBox("floor", {3.0, 3.0, 0.05}, At(0.0, 0.0, -0.425));
-  w.AddBox("pedestal", {0.3, 0.3, 0.39}, At(0.0, 0.0, -0.205));
-  w.AddBox("table_top", {0.7, 1.2, 0.04}, At(0.7, 0.0, 0.18));
-  for (const double x : {0.4, 1.0}) {
-    for (const double y : {-0.55, 0.55}) {
-      w.AddCylinder("table_leg", 0.03, 0.56, At(x, y, -0.12));
-    }
-  }
-  w.AddBox("box_tall", {0.1, 0.1, 0.25}, At(0.5, 0.2, 0.325));
-  w.AddBox("box_flat", {0.15, 0.1, 0.12}, At(0.6, -0.25, 0.26));
-  w.AddBox("box_wide", {0.2, 0.2, 0.1}, At(0.85, -0.05, 0.25));
-  w.AddCylinder("bottle", 0.04, 0.3, At(0.45, -0.05, 0.35));
-  w.AddCylinder("can", 0.05, 0.2, At(0.75, 0.35, 0.3));
-  w.AddBox("shelf_board", {0.45, 0.8, 0.02}, At(0.75, 0.0, 0.75));
-  w.AddBox("side_wall", {0.6, 0.02, 0.9}, At(0.7, -0.62, 0.65));
-  w.AddCylinder("pole", 0.04, 1.2, At(0.1, 0.6, 0.2));
-  w.AddBox("crate", {0.3, 0.3, 0.5}, At(-0.45, -0.45, -0.15));
-  return w;
-}
+using bench::Percentile;
 
 // Everything both planners share.
 struct Setup {
@@ -262,7 +224,7 @@ Setup MakeSetup(const std::string& assets, const Args& args) {
   vo.object_prefix = "payload_";
   s.vkc = std::make_shared<const Vkc>(OrDie(BuildVkc(vr, payload, task, vo), "BuildVkc"));
 
-  s.world = TableScene();
+  s.world = bench::FrankaTableScene();
   const std::vector<sdf::EsdfShape> shapes = s.world.ToEsdfShapes();
   s.esdf = std::make_shared<const sdf::Esdf>(
       OrDie(sdf::BuildEsdf(shapes, Eigen::Vector3d(-1.1, -1.1, -0.5),
@@ -295,30 +257,11 @@ Setup MakeSetup(const std::string& assets, const Args& args) {
   return s;
 }
 
-struct Problem {
-  Eigen::VectorXd start, goal;
-};
+using Problem = bench::JointProblem;
 
 std::vector<Problem> MakeProblems(const Setup& s, int count, unsigned seed,
                                   const collision::MotionCheckOptions& mo, int* samples_drawn) {
-  const Model& m = s.vkc->model;
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  Data data(m);
-  auto free_config = [&]() {
-    for (;;) {
-      Eigen::VectorXd q(m.num_dofs);
-      for (int d = 0; d < m.num_dofs; ++d) q[d] = m.lower[d] + (m.upper[d] - m.lower[d]) * u(rng);
-      ++*samples_drawn;
-      if (!s.checker->Check(q, data).in_collision) return q;
-    }
-  };
-  std::vector<Problem> out;
-  while (static_cast<int>(out.size()) < count) {
-    Problem p{free_config(), free_config()};
-    if (s.checker->CheckMotion(p.start, p.goal, data, mo).in_collision) out.push_back(std::move(p));
-  }
-  return out;
+  return bench::MakeFreeSegmentProblems(*s.checker, count, seed, mo, samples_drawn);
 }
 
 // The independent check of the header comment. path: n × K.
@@ -499,123 +442,27 @@ std::vector<Outcome> PlanTrajopt(const Setup& s, const std::vector<Problem>& pro
 }
 
 #if AUTOMOMA_HAVE_OMPL
-namespace ob = ompl::base;
-namespace og = ompl::geometric;
-
-// Edges checked by ExactChecker::CheckMotion (the validation's check).
-class ExactMotionValidator final : public ob::MotionValidator {
- public:
-  ExactMotionValidator(const ob::SpaceInformationPtr& si, const collision::ExactChecker* checker,
-                       collision::MotionCheckOptions options)
-      : ob::MotionValidator(si),
-        checker_(checker),
-        options_(options),
-        data_(checker->model()),
-        q0_(checker->model().num_dofs),
-        q1_(checker->model().num_dofs) {}
-
-  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
-    const collision::MotionCheckResult r = Run(s1, s2);
-    (r.in_collision ? invalid_ : valid_)++;
-    return !r.in_collision;
-  }
-  bool checkMotion(const ob::State* s1, const ob::State* s2,
-                   std::pair<ob::State*, double>& last_valid) const override {
-    const collision::MotionCheckResult r = Run(s1, s2);
-    if (!r.in_collision) {
-      ++valid_;
-      return true;
-    }
-    ++invalid_;
-    // The sample before the first colliding one was free.
-    const double tau = std::max(0.0, r.tau - 1.0 / std::max(1, r.num_steps));
-    if (last_valid.first != nullptr)
-      si_->getStateSpace()->interpolate(s1, s2, tau, last_valid.first);
-    last_valid.second = tau;
-    return false;
-  }
-
- private:
-  collision::MotionCheckResult Run(const ob::State* s1, const ob::State* s2) const {
-    const auto* a = s1->as<ob::RealVectorStateSpace::StateType>();
-    const auto* b = s2->as<ob::RealVectorStateSpace::StateType>();
-    for (int d = 0; d < q0_.size(); ++d) {
-      q0_[d] = a->values[d];
-      q1_[d] = b->values[d];
-    }
-    return checker_->CheckMotion(q0_, q1_, data_, options_);
-  }
-  const collision::ExactChecker* checker_;
-  collision::MotionCheckOptions options_;
-  // One validator per SimpleSetup, one SimpleSetup per thread.
-  mutable Data data_;
-  mutable Eigen::VectorXd q0_, q1_;
-};
-
+// The peer of the header comment (bench/franka_planning.h), in this file's Outcome.
 class OmplPlanner {
  public:
   OmplPlanner(const Setup& s, const Args& args, const collision::MotionCheckOptions& mo)
-      : s_(s), args_(args), data_(s.vkc->model), q_(s.vkc->model.num_dofs) {
-    const Model& m = s.vkc->model;
-    const int n = m.num_dofs;
-    auto space = std::make_shared<ob::RealVectorStateSpace>(n);
-    ob::RealVectorBounds bounds(n);
-    for (int d = 0; d < n; ++d) {
-      bounds.setLow(d, m.lower[d]);
-      bounds.setHigh(d, m.upper[d]);
-    }
-    space->setBounds(bounds);
-    ss_ = std::make_unique<og::SimpleSetup>(space);
-    ss_->setStateValidityChecker([this](const ob::State* st) {
-      const auto* v = st->as<ob::RealVectorStateSpace::StateType>();
-      for (int d = 0; d < q_.size(); ++d) q_[d] = v->values[d];
-      return !s_.checker->Check(q_, data_).in_collision;
-    });
-    const ob::SpaceInformationPtr& si = ss_->getSpaceInformation();
-    if (args.ompl_motion == "exact") {
-      si->setMotionValidator(std::make_shared<ExactMotionValidator>(si, s.checker.get(), mo));
-    } else {
-      si->setStateValidityCheckingResolution(args.ompl_resolution);
-    }
-    ss_->setPlanner(std::make_shared<og::RRTConnect>(si));
-    ss_->setup();
-  }
+      : peer_(*s.checker, {.time_s = args.ompl_time,
+                           .motion_validator = args.ompl_motion,
+                           .resolution = args.ompl_resolution,
+                           .motion = mo}) {}
 
   Outcome Plan(const Problem& p) {
-    const int n = static_cast<int>(p.start.size());
-    ob::ScopedState<> start(ss_->getStateSpace()), goal(ss_->getStateSpace());
-    for (int d = 0; d < n; ++d) {
-      start[d] = p.start[d];
-      goal[d] = p.goal[d];
-    }
+    bench::OmplPeerResult r = peer_.Plan(p.start, p.goal);
     Outcome o;
-    const auto t0 = Clock::now();
-    ss_->clear();
-    ss_->setStartAndGoalStates(start, goal);
-    const ob::PlannerStatus st = ss_->solve(args_.ompl_time);
-    if (st == ob::PlannerStatus::EXACT_SOLUTION) {
-      ss_->simplifySolution();
-      o.planner_ok = true;
-    }
-    o.ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    if (o.planner_ok) {
-      const og::PathGeometric& path = ss_->getSolutionPath();
-      o.path.resize(n, static_cast<Eigen::Index>(path.getStateCount()));
-      for (size_t k = 0; k < path.getStateCount(); ++k) {
-        const auto* v = path.getState(k)->as<ob::RealVectorStateSpace::StateType>();
-        for (int d = 0; d < n; ++d) o.path(d, static_cast<Eigen::Index>(k)) = v->values[d];
-      }
-      o.waypoints = static_cast<int>(o.path.cols());
-    }
+    o.ms = r.ms;
+    o.planner_ok = r.solved;
+    o.path = std::move(r.path);
+    o.waypoints = static_cast<int>(o.path.cols());
     return o;
   }
 
  private:
-  const Setup& s_;
-  const Args& args_;
-  Data data_;
-  Eigen::VectorXd q_;
-  std::unique_ptr<og::SimpleSetup> ss_;
+  bench::OmplPeer peer_;
 };
 #endif
 

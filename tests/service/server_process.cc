@@ -56,14 +56,15 @@ int WaitFor(int pid, double timeout_s) {
 
 std::string ServerBinary() { return std::string(AUTOMOMA_BINARY_DIR) + "/bin/automoma-server"; }
 
-ServerProcess::ServerProcess(std::vector<std::string> extra_args) {
+ServerProcess::ServerProcess(std::vector<std::string> extra_args, std::string binary) {
+  if (binary.empty()) binary = ServerBinary();
   const std::string port_file = dir_.string() + "/ports";
-  std::vector<std::string> args = {ServerBinary(), "--listen",    "127.0.0.1:0", "--metrics",
-                                   "127.0.0.1:0",  "--port-file", port_file};
+  std::vector<std::string> args = {binary,        "--listen",    "127.0.0.1:0", "--metrics",
+                                   "127.0.0.1:0", "--port-file", port_file};
   args.insert(args.end(), extra_args.begin(), extra_args.end());
   pid_ = Spawn(args, dir_.string() + "/stderr");
   if (pid_ <= 0) {
-    error_ = "cannot spawn " + ServerBinary();
+    error_ = "cannot spawn " + binary;
     return;
   }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);

@@ -11,10 +11,11 @@ namespace automoma::testing {
 
 class ServerProcess {
  public:
-  /// Starts build/bin/automoma-server with `extra_args` plus ephemeral
-  /// --listen/--metrics and a --port-file; waits until both ports are known.
-  /// On failure, started() is false and error() says why (with stderr).
-  explicit ServerProcess(std::vector<std::string> extra_args = {});
+  /// Starts `binary` ("" = ServerBinary(), build/bin/automoma-server) with
+  /// `extra_args` plus ephemeral --listen/--metrics and a --port-file; waits
+  /// until both ports are known. On failure, started() is false and error()
+  /// says why (with stderr).
+  explicit ServerProcess(std::vector<std::string> extra_args = {}, std::string binary = "");
   ~ServerProcess();  // SIGKILL if still running
 
   bool started() const { return pid_ > 0 && grpc_port_ > 0; }
