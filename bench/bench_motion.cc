@@ -273,6 +273,9 @@ double SceneRoundTripError(const std::string& yaml, const collision::CollisionWo
 struct Problem {
   int index = 0;  // MBM file number, or the table problem's number
   Eigen::VectorXd start, goal;
+  // The JSON's checks.straight_line_exact: "free", "world_collision", ...
+  // ("" when absent), to cross-check the independent check.
+  std::string straight_line;
 };
 
 struct Family {
@@ -319,6 +322,8 @@ Family ReadMbm(const std::string& path, const Model& model, double* finger_value
       pr.start[dof_of[k]] = p.at("start")[k].get<double>();
       pr.goal[dof_of[k]] = p.at("goal")[k].get<double>();
     }
+    if (p.contains("checks") && p.at("checks").contains("straight_line_exact"))
+      pr.straight_line = p.at("checks").at("straight_line_exact").get<std::string>();
     if (p.contains("start_other_joints")) {
       for (const auto& [joint, v] : p.at("start_other_joints").items()) {
         if (joint.find("finger") != std::string::npos) *finger_value = v.get<double>();
@@ -407,6 +412,49 @@ PathVerdict CheckPath(const collision::ExactChecker& checker, const Problem& p,
   }
   v.valid = true;
   return v;
+}
+
+// The problem itself by the independent check: its start and goal (limits
+// and collision; one it rejects makes the problem unsolvable under this
+// rule), and the straight joint-space line between them, densified like a
+// returned path, against the file's own straight_line_exact verdict.
+struct ProblemAudit {
+  std::map<std::string, int> endpoint_issues;  // category → count
+  int endpoints_rejected = 0, endpoints = 0;
+  int lines_checked = 0, lines_agree = 0;
+  std::map<std::string, int> line_disagreements;  // "ours/file: category" → count
+};
+
+void AuditProblem(const collision::ExactChecker& checker, const Problem& p, Data& data,
+                  const std::string& family, bool verbose, ProblemAudit& audit) {
+  for (const Eigen::VectorXd* q : {&p.start, &p.goal}) {
+    ++audit.endpoints;
+    Eigen::MatrixXd one(q->size(), 1);
+    one.col(0) = *q;
+    Problem at = p;
+    at.start = at.goal = *q;
+    const PathVerdict v = CheckPath(checker, at, one, data);
+    if (v.valid) continue;
+    ++audit.endpoints_rejected;
+    ++audit.endpoint_issues[(q == &p.start ? "start " : "goal ") + v.why];
+    if (verbose)
+      std::printf("  %s %d: %s rejected: %s\n", family.c_str(), p.index,
+                  q == &p.start ? "start" : "goal", v.detail.c_str());
+  }
+  if (p.straight_line.empty()) return;
+  Eigen::MatrixXd line(p.start.size(), 2);
+  line << p.start, p.goal;
+  const PathVerdict v = CheckPath(checker, p, line, data);
+  const bool file_free = p.straight_line == "free";
+  ++audit.lines_checked;
+  audit.lines_agree += v.valid == file_free;
+  if (v.valid != file_free) {
+    ++audit.line_disagreements[v.valid ? "free here, " + p.straight_line + " in the file"
+                                       : v.why + " here, free in the file"];
+    if (verbose)
+      std::printf("  %s %d: straight line %s here (%s), %s in the file\n", family.c_str(), p.index,
+                  v.valid ? "free" : "rejected", v.detail.c_str(), p.straight_line.c_str());
+  }
 }
 
 // ---- One family's outcomes.
@@ -630,7 +678,7 @@ int main(int argc, char** argv) {
     const auto problems = bench::MakeFreeSegmentProblems(checker, args.table_problems, args.seed,
                                                          motion, &table_drawn);
     for (size_t i = 0; i < problems.size(); ++i)
-      t.problems.push_back({static_cast<int>(i), problems[i].start, problems[i].goal});
+      t.problems.push_back({static_cast<int>(i), problems[i].start, problems[i].goal, ""});
     families.push_back(std::move(t));
   }
   if (args.limit >= 0) {
@@ -691,36 +739,9 @@ int main(int argc, char** argv) {
                           .c_str());
   }
 
-  // ---- The problems' own endpoints by the independent check (an endpoint
-  // it rejects makes the problem unsolvable under this rule).
-  {
-    Data d(model);
-    for (const Family& f : families) {
-      if (!f.per_problem_scene) continue;  // the table's: drawn free by this checker
-      std::map<std::string, int> why;
-      int colliding = 0;
-      for (size_t i = 0; i < f.problems.size(); ++i) {
-        const collision::ExactChecker c = make_checker(f.World(i));
-        for (const Eigen::VectorXd* q : {&f.problems[i].start, &f.problems[i].goal}) {
-          const collision::CheckResult r = c.Check(*q, d);
-          if (!r.in_collision) continue;
-          ++colliding;
-          const std::string a = r.pair.link_a_name, b = r.pair.name_b;
-          ++why[r.pair.self ? "self " + std::min(a, b) + "-" + std::max(a, b) : "world " + a];
-          if (args.verbose)
-            std::printf("  %s %d: %s in collision (%s vs %s, depth %.4f m)\n", f.name.c_str(),
-                        f.problems[i].index, q == &f.problems[i].start ? "start" : "goal",
-                        a.c_str(), b.c_str(), r.penetration_depth);
-        }
-      }
-      std::printf("family %s: %d of %zu starts and goals collide by the independent check%s%s\n",
-                  f.name.c_str(), colliding, 2 * f.problems.size(), colliding ? ": " : "",
-                  colliding ? Counts(why).c_str() : "");
-    }
-  }
-
   // ---- Runs.
   std::vector<std::vector<Outcome>> outcomes(families.size());
+  std::vector<ProblemAudit> audits(families.size());
   double worst_round_trip = 0.0;
   Data data(model);
   for (size_t fi = 0; fi < families.size(); ++fi) {
@@ -743,6 +764,7 @@ int main(int argc, char** argv) {
         o.load_scene_ms = MsSince(t0);
         scene_id = scene.scene_id();
         checker.emplace(make_checker(f.World(i)));
+        if (f.per_problem_scene) AuditProblem(*checker, p, data, f.name, args.verbose, audits[fi]);
 #if AUTOMOMA_HAVE_OMPL
         peer = std::make_unique<bench::OmplPeer>(*checker,
                                                  bench::OmplPeerOptions{.time_s = args.ompl_time,
@@ -835,7 +857,18 @@ int main(int argc, char** argv) {
   }
   if (num_mbm > 1) rows.push_back(mbm);
   if (rows.size() > 1) rows.push_back(all);
-  std::printf("scene YAML round trip: largest pose difference %.2g\n\n", worst_round_trip);
+  std::printf("scene YAML round trip: largest pose difference %.2g\n", worst_round_trip);
+  for (size_t fi = 0; fi < families.size(); ++fi) {
+    const ProblemAudit& a = audits[fi];
+    if (!families[fi].per_problem_scene) continue;  // the table's: drawn free by this checker
+    std::printf(
+        "family %s by the independent check: %d of %d starts and goals rejected (%s); the "
+        "straight start-goal line agrees with the file's straight_line_exact on %d of %d (%s)\n",
+        families[fi].name.c_str(), a.endpoints_rejected, a.endpoints,
+        Counts(a.endpoint_issues).c_str(), a.lines_agree, a.lines_checked,
+        Counts(a.line_disagreements).c_str());
+  }
+  std::printf("\n");
 
   std::printf(
       "PlanMotion over gRPC (first call on each scene; success = SUCCESS and independently "
