@@ -544,6 +544,7 @@ void PrintPeerRow(const Aggregate& a) {
 
 void PrintFirstPlanRow(const Aggregate& a) {
   std::vector<double> diff, first_rpc, warm_rpc, diff_server;
+  int same_status = 0;
   for (const Outcome* o : a.all) {
     // Only first calls that followed a LoadScene.
     if (!std::isfinite(o->warm_rpc_ms) || !std::isfinite(o->load_scene_ms)) continue;
@@ -551,12 +552,13 @@ void PrintFirstPlanRow(const Aggregate& a) {
     warm_rpc.push_back(o->warm_rpc_ms);
     diff.push_back(o->rpc_ms - o->warm_rpc_ms);
     diff_server.push_back(o->server_ms - o->warm_server_ms);
+    same_status += o->warm_success == o->server_success;
   }
   const auto load = Collect(a, &Outcome::load_scene_ms);
-  std::printf("| %s | %zu | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n", a.name.c_str(),
+  std::printf("| %s | %zu | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %d |\n", a.name.c_str(),
               diff.size(), Percentile(load, 0.5), Percentile(first_rpc, 0.5),
               Percentile(warm_rpc, 0.5), Percentile(diff, 0.5), Percentile(diff, 0.95),
-              Percentile(diff_server, 0.5));
+              Percentile(diff_server, 0.5), same_status);
 }
 
 }  // namespace
@@ -620,6 +622,7 @@ int main(int argc, char** argv) {
   }
   double mbm_finger = 0.065;  // the MBM value (the JSON's start_other_joints overrides it)
   std::vector<Family> families;
+  std::vector<std::string> probe_dofs;
   // The Model for reading the JSON joint order; the same config is compiled
   // again below once the finger value is known (joints do not depend on it).
   {
@@ -629,6 +632,7 @@ int main(int argc, char** argv) {
     probe.end_effector_link = "panda_hand";
     probe.locked_joints = {{"panda_finger_joint1", 0.0}, {"panda_finger_joint2", 0.0}};
     const RobotDescription r = OrDie(AssembleRobot(probe), "AssembleRobot");
+    probe_dofs = r.model.dof_names;
     for (const std::string& file : args.mbm)
       families.push_back(ReadMbm(file, r.model, &mbm_finger));
   }
@@ -644,6 +648,10 @@ int main(int argc, char** argv) {
   cfg.urdf_options.load_visuals = false;
   const RobotDescription robot = OrDie(AssembleRobot(cfg), "AssembleRobot");
   const Model& model = robot.model;
+  if (model.dof_names != probe_dofs) {
+    std::fprintf(stderr, "the robot's DoF order changed with the finger value\n");
+    return 1;
+  }
 
   // ---- The independent checker's self rule.
   collision::LinkPairMask mask = collision::AdjacentLinkMask(model);
@@ -763,6 +771,9 @@ int main(int argc, char** argv) {
             OrDie(client.LoadScene(InlineAsset{yaml, {}}), "LoadScene " + f.name);
         o.load_scene_ms = MsSince(t0);
         scene_id = scene.scene_id();
+#if AUTOMOMA_HAVE_OMPL
+        peer.reset();  // it holds the previous checker
+#endif
         checker.emplace(make_checker(f.World(i)));
         if (f.per_problem_scene) AuditProblem(*checker, p, data, f.name, args.verbose, audits[fi]);
 #if AUTOMOMA_HAVE_OMPL
@@ -896,8 +907,9 @@ int main(int argc, char** argv) {
         "problem that follows a LoadScene (the table: its first problem only)\n");
     std::printf(
         "| family | pairs | median LoadScene ms | median first RPC ms | median second RPC ms | "
-        "median first − second ms | p95 first − second ms | median first − second server ms |\n");
-    std::printf("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
+        "median first − second ms | p95 first − second ms | median first − second server ms | "
+        "pairs with the same SUCCESS verdict |\n");
+    std::printf("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
     for (const Aggregate& a : rows) PrintFirstPlanRow(a);
   }
   return 0;
