@@ -518,11 +518,12 @@ void PrintServerRow(const Aggregate& a) {
     failures["SUCCESS rejected by the independent check: " + Counts(rejected_why)] = rejected;
   const auto rpc = Collect(a, &Outcome::rpc_ms), srv = Collect(a, &Outcome::server_ms),
              warm = Collect(a, &Outcome::warm_rpc_ms);
-  std::printf("| %s | %d | %.2f %% | %.2f %% | %.1f | %.1f | %.1f | %.1f | %.1f | %s | %s |\n",
-              a.name.c_str(), n, 100.0 * ok / std::max(1, n), 100.0 * server_ok / std::max(1, n),
-              Percentile(rpc, 0.5), Percentile(rpc, 0.95), Percentile(srv, 0.5),
-              Percentile(srv, 0.95), Percentile(warm, 0.5), Counts(failures).c_str(),
-              Counts(sources).c_str());
+  std::printf(
+      "| %s | %d | %.2f %% | %.2f %% | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %s | %s |\n",
+      a.name.c_str(), n, 100.0 * ok / std::max(1, n), 100.0 * server_ok / std::max(1, n),
+      Percentile(rpc, 0.5), Percentile(rpc, 0.95), Percentile(srv, 0.5), Percentile(srv, 0.95),
+      Percentile(warm, 0.5), Percentile(warm, 0.95), Counts(failures).c_str(),
+      Counts(sources).c_str());
 }
 
 void PrintPeerRow(const Aggregate& a) {
@@ -833,6 +834,11 @@ int main(int argc, char** argv) {
                       o.spline_repairs ? ", spline repaired" : "");
         }
       }
+      if (!repeat) {  // the context was warm already: the first call is the warm figure
+        o.warm_rpc_ms = o.rpc_ms;
+        o.warm_server_ms = o.server_ms;
+        o.warm_success = o.server_success;
+      }
 #if AUTOMOMA_HAVE_OMPL
       {
         bench::OmplPeerResult r = peer->Plan(p.start, p.goal);
@@ -882,12 +888,15 @@ int main(int argc, char** argv) {
   std::printf("\n");
 
   std::printf(
-      "PlanMotion over gRPC (first call on each scene; success = SUCCESS and independently "
-      "valid; ms over all problems)\n");
+      "PlanMotion over gRPC (success = SUCCESS and independently valid, of the first call on "
+      "each scene; ms over all problems; RPC ms of a first call include the server's planning "
+      "context build; warm = the repeated call on MBM scenes, the table's later problems)\n");
   std::printf(
       "| family | problems | success | server SUCCESS | median RPC ms | p95 RPC ms | median "
-      "server ms | p95 server ms | median warm RPC ms | failures | source of successes |\n");
-  std::printf("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- | --- |\n");
+      "server ms | p95 server ms | median warm RPC ms | p95 warm RPC ms | failures | source of "
+      "successes |\n");
+  std::printf(
+      "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- | --- |\n");
   for (const Aggregate& a : rows) PrintServerRow(a);
 
 #if AUTOMOMA_HAVE_OMPL
