@@ -20,6 +20,26 @@
 namespace automoma::server {
 namespace {
 
+// The end of a batched Plan / PlanMotion call: results to the wire (states
+// named by `dof_names`), outcomes and valid trajectories to the metrics.
+void FinishPlanCall(grpc::ServerUnaryReactor* reactor, v1::PlanResponse* response,
+                    const std::vector<std::string>& dof_names, Metrics* metrics, const char* method,
+                    absl::StatusOr<std::vector<tasks::PlanResult>> results) {
+  if (!results.ok()) {
+    reactor->Finish(ToGrpcStatus(results.status()));
+    return;
+  }
+  int valid = 0;
+  for (const tasks::PlanResult& result : *results) {
+    PlanResultToWire(result, dof_names, response->add_results());
+    valid += result.status == tasks::PlanStatus::kSuccess;
+    if (metrics)
+      metrics->RecordOutcome(method, v1::ItemStatus_Name(PlanStatusToWire(result.status)));
+  }
+  if (metrics && valid > 0) metrics->AddValidTrajectories(valid);
+  reactor->Finish(grpc::Status::OK);
+}
+
 // The gRPC status of `status`; an overload's retry hint goes out as the
 // standard "grpc-retry-pushback-ms" trailer (must precede Finish).
 grpc::Status WithPushback(grpc::CallbackServerContext* context, const absl::Status& status) {
@@ -426,19 +446,8 @@ grpc::ServerUnaryReactor* PlannerService::Plan(Context* context, const v1::PlanR
     return core_->SubmitPlan(
         std::move(call), [reactor, response, vkc, metrics = metrics_, active = std::move(active)](
                              absl::StatusOr<std::vector<tasks::PlanResult>> results) {
-          if (!results.ok()) {
-            reactor->Finish(ToGrpcStatus(results.status()));
-            return;
-          }
-          int valid = 0;
-          for (const tasks::PlanResult& result : *results) {
-            PlanResultToWire(result, vkc->vkc.model.dof_names, response->add_results());
-            valid += result.status == tasks::PlanStatus::kSuccess;
-            if (metrics)
-              metrics->RecordOutcome("Plan", v1::ItemStatus_Name(PlanStatusToWire(result.status)));
-          }
-          if (metrics && valid > 0) metrics->AddValidTrajectories(valid);
-          reactor->Finish(grpc::Status::OK);
+          FinishPlanCall(reactor, response, vkc->vkc.model.dof_names, metrics, "Plan",
+                         std::move(results));
         });
   }();
   if (!status.ok()) reactor->Finish(WithPushback(context, status));
@@ -474,20 +483,8 @@ grpc::ServerUnaryReactor* PlannerService::PlanMotion(Context* context,
     return core_->SubmitPlanMotion(
         std::move(call), [reactor, response, robot, metrics = metrics_, active = std::move(active)](
                              absl::StatusOr<std::vector<tasks::PlanResult>> results) {
-          if (!results.ok()) {
-            reactor->Finish(ToGrpcStatus(results.status()));
-            return;
-          }
-          int valid = 0;
-          for (const tasks::PlanResult& result : *results) {
-            PlanResultToWire(result, robot->robot.model.dof_names, response->add_results());
-            valid += result.status == tasks::PlanStatus::kSuccess;
-            if (metrics)
-              metrics->RecordOutcome("PlanMotion",
-                                     v1::ItemStatus_Name(PlanStatusToWire(result.status)));
-          }
-          if (metrics && valid > 0) metrics->AddValidTrajectories(valid);
-          reactor->Finish(grpc::Status::OK);
+          FinishPlanCall(reactor, response, robot->robot.model.dof_names, metrics, "PlanMotion",
+                         std::move(results));
         });
   }();
   if (!status.ok()) reactor->Finish(WithPushback(context, status));

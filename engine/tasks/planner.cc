@@ -1,6 +1,7 @@
 #include "engine/tasks/planner.h"
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <numbers>
 #include <set>
@@ -1361,14 +1362,18 @@ absl::StatusOr<std::vector<PlanResult>> PlanTasks(const PlanningContext& context
   }
   AUTOMOMA_RETURN_IF_ERROR(ValidatePlanOptions(options));
   std::vector<PlanResult> results(items.size());
-  int threads = options.num_threads == 0 ? static_cast<int>(std::thread::hardware_concurrency())
-                                         : options.num_threads;
-  threads = std::max(1, std::min<int>(threads, static_cast<int>(items.size())));
+  ForEachItem(static_cast<int>(items.size()), options.num_threads,
+              [&](int k) { results[k] = ItemPlanner(context, items[k], k, options, stop).Run(); });
+  return results;
+}
+
+void ForEachItem(int num_items, int num_threads, const std::function<void(int)>& plan_item) {
+  int threads =
+      num_threads == 0 ? static_cast<int>(std::thread::hardware_concurrency()) : num_threads;
+  threads = std::max(1, std::min(threads, num_items));
   std::atomic<int> next{0};
   auto work = [&] {
-    for (int k = next.fetch_add(1); k < static_cast<int>(items.size()); k = next.fetch_add(1)) {
-      results[k] = ItemPlanner(context, items[k], k, options, stop).Run();
-    }
+    for (int k = next.fetch_add(1); k < num_items; k = next.fetch_add(1)) plan_item(k);
   };
   if (threads <= 1) {
     work();
@@ -1377,7 +1382,6 @@ absl::StatusOr<std::vector<PlanResult>> PlanTasks(const PlanningContext& context
     for (int t = 0; t < threads; ++t) pool.emplace_back(work);
     for (std::thread& t : pool) t.join();
   }
-  return results;
 }
 
 }  // namespace automoma::tasks

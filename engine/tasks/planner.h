@@ -114,6 +114,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -386,6 +387,12 @@ struct PlanResult {
   bool start_exact_override = false;
   bool goal_exact_override = false;
 };
+
+/// Runs plan_item(k) for every k < num_items on min(num_threads (0 =
+/// hardware concurrency), num_items) threads that take items from a shared
+/// counter (one item start to end per thread); the caller's thread alone
+/// when that is 1.
+void ForEachItem(int num_items, int num_threads, const std::function<void(int)>& plan_item);
 
 /// Plans every item (see the header comment); results in item order.
 /// Errors: InvalidArgument for bad options.

@@ -693,21 +693,9 @@ absl::StatusOr<std::vector<PlanResult>> PlanRobotMotion(const PlanningContext& c
       plan.fixed_base && context.vkc->num_base_dofs > 0 ? FixedBaseTerms(context)
                                                         : context.collision_terms;
   std::vector<PlanResult> results(items.size());
-  int threads = plan.num_threads == 0 ? static_cast<int>(std::thread::hardware_concurrency())
-                                      : plan.num_threads;
-  threads = std::max(1, std::min<int>(threads, static_cast<int>(items.size())));
-  std::atomic<int> next{0};
-  auto work = [&] {
-    for (int k = next.fetch_add(1); k < static_cast<int>(items.size()); k = next.fetch_add(1))
-      results[k] = MotionPlanner(context, items[k], k, plan, motion, terms, stop).Run();
-  };
-  if (threads <= 1) {
-    work();
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) pool.emplace_back(work);
-    for (std::thread& t : pool) t.join();
-  }
+  ForEachItem(static_cast<int>(items.size()), plan.num_threads, [&](int k) {
+    results[k] = MotionPlanner(context, items[k], k, plan, motion, terms, stop).Run();
+  });
   return results;
 }
 
