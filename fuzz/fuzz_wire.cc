@@ -60,7 +60,9 @@ const Models& GetModels() {
     loaded->robot_id = "robot";
     loaded->object_id = "object";
     loaded->robot = shared_robot;
-    return new Models{ModelHandle(shared_robot),
+    auto loaded_robot = std::make_shared<LoadedRobot>();
+    loaded_robot->robot = *shared_robot;
+    return new Models{ModelHandle(std::shared_ptr<const LoadedRobot>(loaded_robot)),
                       ModelHandle(std::shared_ptr<const LoadedVkc>(loaded))};
   }();
   return *models;
